@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.20)
+project(julia4d VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(JULIA4D_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(JULIA4D_WERROR "Treat warnings as errors" OFF)
+option(JULIA4D_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(yaml-cpp CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+find_package(hwy CONFIG REQUIRED)
+# Debian's OpenImageIOConfig.cmake points at a missing /usr/include/opencv4, so use pkg-config.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+
+if(TARGET yaml-cpp::yaml-cpp)
+  set(J4D_YAML yaml-cpp::yaml-cpp)
+else()
+  set(J4D_YAML yaml-cpp)
+endif()
+
+add_library(julia4d_warnings INTERFACE)
+target_compile_options(julia4d_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(JULIA4D_WERROR)
+  target_compile_options(julia4d_warnings INTERFACE -Werror)
+endif()
+if(JULIA4D_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+file(GLOB J4D_LIB_SOURCES CONFIGURE_DEPENDS
+  src/core/*.cpp src/math/*.cpp src/scene/*.cpp src/fractal/*.cpp
+  src/render/*.cpp src/timeline/*.cpp src/io/*.cpp)
+add_library(julia4d_lib STATIC ${J4D_LIB_SOURCES})
+target_include_directories(julia4d_lib PUBLIC src)
+target_compile_definitions(julia4d_lib PUBLIC JULIA4D_VERSION="${PROJECT_VERSION}")
+target_link_libraries(julia4d_lib
+  PUBLIC glm::glm fmt::fmt TBB::tbb Threads::Threads
+  PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::OIIO PkgConfig::LIBAV hwy::hwy)
+
+add_executable(julia4d src/cli/main.cpp src/cli/commands.cpp src/cli/bench.cpp)
+target_link_libraries(julia4d PRIVATE julia4d_lib julia4d_warnings)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(julia4d PRIVATE CLI11::CLI11)
+endif()
+
+if(JULIA4D_BUILD_TESTS)
+  find_package(Catch2 REQUIRED)
+  include(CTest)
+  include(Catch)
+  file(GLOB J4D_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+  add_executable(julia4d_tests ${J4D_TEST_SOURCES})
+  target_link_libraries(julia4d_tests PRIVATE julia4d_lib julia4d_warnings Catch2::Catch2
+    ${J4D_YAML} PkgConfig::OIIO PkgConfig::LIBAV)
+  target_compile_definitions(julia4d_tests PRIVATE
+    J4D_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    J4D_BINARY="$<TARGET_FILE:julia4d>")
+  add_dependencies(julia4d_tests julia4d)
+  catch_discover_tests(julia4d_tests)
+endif()

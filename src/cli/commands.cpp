@@ -1,0 +1,67 @@
+#include "cli/commands.h"
+
+#include <cstdio>
+#include <fmt/format.h>
+#include <iostream>
+
+#include "core/error.h"
+#include "io/image_io.h"
+#include "render/march.h"
+#include "render/renderer.h"
+#include "timeline/scene_doc.h"
+
+namespace j4d::cli {
+
+std::atomic<bool> g_interrupted{false};
+
+static void printPixelTrace(const Scene& scene, const std::string& spec) {
+    int x = -1, y = -1;
+    if (std::sscanf(spec.c_str(), "%d,%d", &x, &y) != 2 || x < 0 || y < 0 || x >= scene.image.width ||
+        y >= scene.image.height)
+        throw InputError({"--pixel", 1, 1}, "--pixel", "expected x,y inside the image, got \"" + spec + "\"");
+    Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
+    MarchSetup setup = makeMarchSetup(scene);
+    Vec4 dir = cam.ray(x, y);
+    double t0 = 0, t1 = 0;
+    bool meets = rayInterval(setup, cam.eye, dir, t0, t1);
+    RayHit h = marchRay(setup, cam.eye, dir);
+    std::cout << fmt::format("pixel: [{}, {}]\norigin: [{}, {}, {}, {}]\ndirection: [{}, {}, {}, {}]\n", x, y,
+                             cam.eye.x, cam.eye.y, cam.eye.z, cam.eye.w, dir.x, dir.y, dir.z, dir.w);
+    if (meets) std::cout << fmt::format("interval: [{}, {}]\n", t0, t1);
+    else std::cout << "interval: none (the ray misses the bounding sphere)\n";
+    std::cout << fmt::format("hit: {}\ndepth: {}\niterations: {}\n", h.hit, h.t, h.iterations);
+    if (h.hit) {
+        Vec4 p = cam.eye + h.t * dir;
+        std::cout << fmt::format("point: [{}, {}, {}, {}]\n", p.x, p.y, p.z, p.w);
+    }
+}
+
+int renderCommand(const RenderArgs& a) {
+    SceneDoc doc = loadSceneFile(a.scene);
+    for (size_t i = 0; i < a.sets.size(); ++i) applyOverride(doc, a.sets[i], int(i + 1));
+    if (a.width) {
+        doc.scene.image.width = a.width;
+        doc.locs["image.width"] = {"--width", 0, 0};
+    }
+    if (a.height) {
+        doc.scene.image.height = a.height;
+        doc.locs["image.height"] = {"--height", 0, 0};
+    }
+    doc.validate();
+    if (!isImagePath(a.output))
+        throw InputError({"-o", 0, 0}, "--output", "unknown image extension in \"" + a.output + "\" (use .png, .tif, .exr or .jpg)");
+    if (!a.pixel.empty()) {
+        printPixelTrace(doc.scene, a.pixel);
+        return 0;
+    }
+    RenderStats stats;
+    RenderOptions opt;
+    opt.threads = a.threads;
+    opt.cancel = &g_interrupted;
+    Image img = render(doc.scene, opt, &stats);
+    writeImage(img, a.output);
+    if (!a.statsFile.empty()) writeFileAtomic(a.statsFile, statsJson(stats, doc.scene));
+    return 0;
+}
+
+}  // namespace j4d::cli

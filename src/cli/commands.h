@@ -1,0 +1,71 @@
+#pragma once
+// The subcommands; main() parses flags into these option structs and calls them.
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+namespace j4d::cli {
+
+/// Set by SIGINT/SIGTERM; long-running commands stop cleanly when it is true.
+extern std::atomic<bool> g_interrupted;
+
+struct RenderArgs {
+    std::string scene;
+    std::string output;
+    int width = 0, height = 0;  // 0 = from the scene
+    std::vector<std::string> sets;
+    int threads = 0;
+    std::string statsFile;
+    std::string pixel;  // "x,y": print the march trace of one pixel
+};
+int renderCommand(const RenderArgs& a);
+
+struct AnimateArgs {
+    std::string timeline;
+    std::string output;
+    std::string frames;  // "A-B"
+    std::string shard;   // "I/N"
+    bool resume = false;
+    bool preview = false;
+    bool quiet = false;
+    int threads = 0;
+    std::vector<std::string> sets;
+    std::string statsFile;
+    // video
+    std::string codec, preset, pixFmt, keepFrames;
+    int crf = -1;
+    long bitrate = 0;
+};
+int animateCommand(const AnimateArgs& a);
+
+int validateCommand(const std::string& timeline);
+int sampleCommand(const std::string& timeline, int frame, bool preview);
+
+struct SheetArgs {
+    std::string timeline, output;
+    int count = 12, columns = 4, thumbWidth = 320, threads = 0;
+    bool preview = true;
+};
+int sheetCommand(const SheetArgs& a);
+
+struct EncodeArgs {
+    std::string pattern, output;
+    double fps = 30;
+    std::string codec, preset, pixFmt;
+    int crf = -1;
+    long bitrate = 0;
+    int start = 0;
+    bool quiet = false;
+};
+int encodeCommand(const EncodeArgs& a);
+
+struct BenchArgs {
+    int threads = 0;
+    int repeats = 3;
+    bool quick = false;
+    std::string povray;  // path of the povray binary to compare against ("" = skip)
+};
+int benchCommand(const BenchArgs& a);
+
+}  // namespace j4d::cli

@@ -1,0 +1,120 @@
+// julia4d: command-line front end. Parses flags and hands over to cli/commands.cpp.
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "core/error.h"
+
+using namespace j4d;
+
+static void onSignal(int) { cli::g_interrupted = true; }
+
+int main(int argc, char** argv) {
+    CLI::App app{"julia4d " JULIA4D_VERSION " - ray-traces 4D quaternion Julia sets and animates them"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "julia4d " JULIA4D_VERSION);
+
+    cli::RenderArgs r;
+    auto* render = app.add_subcommand("render", "render one still image of a scene");
+    render->add_option("scene", r.scene, "scene file (YAML)")->required();
+    render->add_option("-o,--output", r.output, "output image: .png, .tif, .exr or .jpg")->required();
+    render->add_option("--width", r.width, "override image.width");
+    render->add_option("--height", r.height, "override image.height");
+    render->add_option("--set", r.sets, "override a key: key.path=value (repeatable)")->take_all();
+    render->add_option("--threads", r.threads, "worker threads (0 = all cores)");
+    render->add_option("--stats", r.statsFile, "write render statistics as JSON");
+    render->add_option("--pixel", r.pixel, "print the march of one pixel, given as x,y");
+
+    cli::AnimateArgs an;
+    auto* animate = app.add_subcommand("animate", "render every frame of a timeline");
+    animate->add_option("timeline", an.timeline, "timeline file (YAML)")->required();
+    animate->add_option("-o,--output", an.output,
+                        "frames pattern (frames/f_%05d.png, .exr, .tif) or a video (.mp4 .mkv .webm .mov)")
+        ->required();
+    animate->add_option("--frames", an.frames, "only frames A-B (inclusive)");
+    animate->add_option("--shard", an.shard, "only frames f with f mod N = I, given as I/N");
+    animate->add_flag("--resume", an.resume, "skip frames already complete on disk");
+    animate->add_flag("--preview", an.preview, "fast draft: quarter size, a quarter of the z-resolution");
+    animate->add_flag("-q,--quiet", an.quiet, "no progress output");
+    animate->add_option("--threads", an.threads, "worker threads (0 = all cores)");
+    animate->add_option("--set", an.sets, "override a key in every frame: key.path=value")->take_all();
+    animate->add_option("--stats", an.statsFile, "write animation statistics as JSON");
+    animate->add_option("--codec", an.codec, "video codec: h264 h265 vp9 av1 prores ffv1");
+    animate->add_option("--crf", an.crf, "constant rate factor (quality; lower is better)");
+    animate->add_option("--preset", an.preset, "encoder preset (x264/x265: ultrafast..veryslow)");
+    animate->add_option("--bitrate", an.bitrate, "target bitrate in bits per second (instead of CRF)");
+    animate->add_option("--pix-fmt", an.pixFmt, "yuv420p (default), yuv444p, yuv420p10le, ...");
+    animate->add_option("--keep-frames", an.keepFrames, "also write the frames as PNG into this folder");
+
+    std::string validateFile;
+    auto* validate = app.add_subcommand("validate", "check a timeline (or scene) without rendering");
+    validate->add_option("timeline", validateFile, "timeline or scene file")->required();
+
+    std::string sampleFile;
+    int sampleFrame = 0;
+    bool samplePreview = false;
+    auto* sample = app.add_subcommand("sample", "print the interpolated scene of one frame as YAML");
+    sample->add_option("timeline", sampleFile, "timeline file")->required();
+    sample->add_option("--frame", sampleFrame, "frame number")->required();
+    sample->add_flag("--preview", samplePreview, "the scene --preview would render");
+
+    cli::SheetArgs sh;
+    auto* sheet = app.add_subcommand("sheet", "contact sheet of thumbnails at evenly spaced frames");
+    sheet->add_option("timeline", sh.timeline, "timeline file")->required();
+    sheet->add_option("-o,--output", sh.output, "output image")->required();
+    sheet->add_option("--count", sh.count, "number of thumbnails");
+    sheet->add_option("--columns", sh.columns, "thumbnails per row");
+    sheet->add_option("--thumb-width", sh.thumbWidth, "thumbnail width in pixels");
+    sheet->add_option("--threads", sh.threads, "worker threads (0 = all cores)");
+
+    cli::EncodeArgs en;
+    auto* encode = app.add_subcommand("encode", "encode an image sequence into a video");
+    encode->add_option("pattern", en.pattern, "frames pattern, e.g. 'frames/frame_%05d.png'")->required();
+    encode->add_option("-o,--output", en.output, "output video")->required();
+    encode->add_option("--fps", en.fps, "frames per second");
+    encode->add_option("--start", en.start, "number of the first frame");
+    encode->add_option("--codec", en.codec, "video codec: h264 h265 vp9 av1 prores ffv1");
+    encode->add_option("--crf", en.crf, "constant rate factor");
+    encode->add_option("--preset", en.preset, "encoder preset");
+    encode->add_option("--bitrate", en.bitrate, "target bitrate in bits per second");
+    encode->add_option("--pix-fmt", en.pixFmt, "pixel format");
+    encode->add_flag("-q,--quiet", en.quiet, "no progress output");
+
+    cli::BenchArgs b;
+    auto* bench = app.add_subcommand("bench", "time the benchmark scenes");
+    bench->add_option("--threads", b.threads, "worker threads (0 = all cores)");
+    bench->add_option("--repeats", b.repeats, "timed runs per scene (the best is reported)");
+    bench->add_flag("--quick", b.quick, "small images, one run (a smoke test)");
+    bench->add_option("--povray", b.povray, "also time POV-Ray's julia_fractal (path to povray)");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        int code = app.exit(e);
+        return code == 0 ? 0 : 2;
+    }
+
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    try {
+        if (*render) return cli::renderCommand(r);
+        if (*animate) return cli::animateCommand(an);
+        if (*validate) return cli::validateCommand(validateFile);
+        if (*sample) return cli::sampleCommand(sampleFile, sampleFrame, samplePreview);
+        if (*sheet) return cli::sheetCommand(sh);
+        if (*encode) return cli::encodeCommand(en);
+        if (*bench) return cli::benchCommand(b);
+    } catch (const InputError& e) {
+        std::cerr << e.what() << "\n";
+        return 2;
+    } catch (const Interrupted&) {
+        std::cerr << "julia4d: interrupted\n";
+        return 130;
+    } catch (const std::exception& e) {
+        std::cerr << "julia4d: error: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,38 @@
+#pragma once
+// The 4D camera of paper section 4: an orthonormal frame (R, U, F) spanning the 3-space the rays
+// travel in, and the limbo direction L that this 3-space is perpendicular to.
+
+#include <string>
+
+#include "math/vec4.h"
+#include "scene/scene.h"
+
+namespace j4d {
+
+struct Camera {
+    Vec4 eye;      // ray origin (after camera.rotate)
+    Vec4 forward;  // F = normalize(target - eye)
+    Vec4 right;    // R = normalize(cross4(U, F, L))
+    Vec4 up;       // U = up made orthogonal to F and L
+    Vec4 limbo;    // L = limbo made orthogonal to F
+    double tanHalfFov = 0;
+    int width = 0, height = 0;
+
+    /// Camera-space direction (sx, sy, 1) of pixel centre (px, py); py = 0 is the top row.
+    Vec3 screen(double px, double py) const;
+    /// Unit world direction of the ray through pixel centre (px, py).
+    Vec4 ray(int px, int py) const;
+    /// Maps camera-space (right, up, forward) coordinates to a world direction.
+    Vec4 toWorld(const Vec3& c) const { return c.x * right + c.y * up + c.z * forward; }
+};
+
+/// The frame for a camera; the parameters must pass cameraProblem() first.
+Camera makeCamera(const CameraParams& p, int width, int height);
+
+/// Position, up and limbo after camera.rotate (turned about the target).
+CameraParams applyRotation(const CameraParams& p);
+
+/// True, with the offending key and a message, if the camera cannot form a frame.
+bool cameraProblem(const CameraParams& p, std::string& key, std::string& why);
+
+}  // namespace j4d

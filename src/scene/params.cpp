@@ -1,0 +1,305 @@
+#include "scene/params.h"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <sstream>
+
+#include "core/error.h"
+#include "render/camera.h"
+
+namespace j4d {
+
+namespace {
+
+struct Entry {
+    ParamInfo info;
+    std::function<void*(Scene&)> ref;  // points at the field; its type follows info.kind
+};
+
+const std::vector<std::string> XYZW{"x", "y", "z", "w"};
+const std::vector<std::string> RIJK{"r", "i", "j", "k"};
+const std::vector<std::string> RGB{"r", "g", "b"};
+
+#define J4D_FIELD(expr) [](Scene & s) -> void* { return &s.expr; }
+
+const std::vector<Entry>& entries() {
+    static const std::vector<Entry> table = {
+        {{"fractal.algebra", ParamKind::Enum, {"quaternion", "hypercomplex", "cquat", "commutative"},
+          "multiplication rules of f(q) = q^2 + mu (paper eqs. 3, 13, 14, 15)"},
+         J4D_FIELD(fractal.algebra)},
+        {{"fractal.mu", ParamKind::Vector4, RIJK, "the constant mu, components (1, i, j, k)"},
+         J4D_FIELD(fractal.mu)},
+        {{"fractal.max_iterations", ParamKind::Integer, {}, "n: iterations before a point counts as inside"},
+         J4D_FIELD(fractal.maxIterations)},
+        {{"fractal.bailout", ParamKind::Number, {}, "a point escapes once |q_k| > bailout"},
+         J4D_FIELD(fractal.bailout)},
+        {{"camera.position", ParamKind::Vector4, XYZW, "eye point (x, y, z, w)"}, J4D_FIELD(camera.position)},
+        {{"camera.target", ParamKind::Vector4, XYZW, "point looked at"}, J4D_FIELD(camera.target)},
+        {{"camera.up", ParamKind::Vector4, XYZW, "image up direction"}, J4D_FIELD(camera.up)},
+        {{"camera.limbo", ParamKind::Vector4, XYZW, "the image space is perpendicular to it"},
+         J4D_FIELD(camera.limbo)},
+        {{"camera.fov", ParamKind::Number, {}, "vertical field of view, degrees"}, J4D_FIELD(camera.fov)},
+        {{"camera.rotate.xy", ParamKind::Number, {}, "turn the camera about the target in the x-y plane, degrees"},
+         J4D_FIELD(camera.rotate.xy)},
+        {{"camera.rotate.xz", ParamKind::Number, {}, "same, x-z plane"}, J4D_FIELD(camera.rotate.xz)},
+        {{"camera.rotate.xw", ParamKind::Number, {}, "same, x-w plane"}, J4D_FIELD(camera.rotate.xw)},
+        {{"camera.rotate.yz", ParamKind::Number, {}, "same, y-z plane"}, J4D_FIELD(camera.rotate.yz)},
+        {{"camera.rotate.yw", ParamKind::Number, {}, "same, y-w plane"}, J4D_FIELD(camera.rotate.yw)},
+        {{"camera.rotate.zw", ParamKind::Number, {}, "same, z-w plane"}, J4D_FIELD(camera.rotate.zw)},
+        {{"march.method", ParamKind::Enum, {"fixed", "poststep", "de", "hybrid"}, "how rays find the surface"},
+         J4D_FIELD(march.method)},
+        {{"march.z_resolution", ParamKind::Integer, {}, "samples between near and far"},
+         J4D_FIELD(march.zResolution)},
+        {{"march.post_steps", ParamKind::Integer, {}, "bisection steps after the first inside sample"},
+         J4D_FIELD(march.postSteps)},
+        {{"march.near", ParamKind::NumberOrAuto, {}, "start of the scan along each ray, or auto"},
+         J4D_FIELD(march.nearPlane)},
+        {{"march.far", ParamKind::NumberOrAuto, {}, "end of the scan along each ray, or auto"},
+         J4D_FIELD(march.farPlane)},
+        {{"march.de_safety", ParamKind::Number, {}, "fraction of the distance estimate taken per step"},
+         J4D_FIELD(march.deSafety)},
+        {{"march.de_max_steps", ParamKind::Integer, {}, "de: estimates per ray before giving up"},
+         J4D_FIELD(march.deMaxSteps)},
+        {{"march.de_epsilon", ParamKind::Number, {}, "de: hit when the estimate is below this many pixel footprints"},
+         J4D_FIELD(march.deEpsilon)},
+        {{"shading.normals", ParamKind::Enum, {"zbuffer2", "zbuffer4", "zbuffer8", "gradient"},
+          "how surface normals are estimated"},
+         J4D_FIELD(shading.normals)},
+        {{"shading.color", ParamKind::Vector3, RGB, "surface colour, linear RGB"}, J4D_FIELD(shading.color)},
+        {{"shading.background", ParamKind::Vector3, RGB, "colour where rays miss, linear RGB"},
+         J4D_FIELD(shading.background)},
+        {{"shading.light", ParamKind::Vector4, XYZW, "4D direction toward the light"}, J4D_FIELD(shading.light)},
+        {{"shading.ambient", ParamKind::Number, {}, "ambient light, 0..1"}, J4D_FIELD(shading.ambient)},
+        {{"shading.specular", ParamKind::Number, {}, "Phong highlight strength, 0..1"}, J4D_FIELD(shading.specular)},
+        {{"shading.shininess", ParamKind::Number, {}, "Phong exponent"}, J4D_FIELD(shading.shininess)},
+        {{"image.width", ParamKind::Integer, {}, "pixels"}, J4D_FIELD(image.width)},
+        {{"image.height", ParamKind::Integer, {}, "pixels"}, J4D_FIELD(image.height)},
+    };
+    return table;
+}
+#undef J4D_FIELD
+
+const Entry& entryOf(const ParamInfo& p) {
+    for (const auto& e : entries())
+        if (e.info.path == p.path) return e;
+    throw std::logic_error("unregistered parameter " + p.path);
+}
+
+void* refOf(const Scene& s, const ParamInfo& p) { return entryOf(p).ref(const_cast<Scene&>(s)); }
+
+// All scene enums are plain `enum class : int` with values 0..choices-1.
+int& enumInt(void* ref) { return *static_cast<int*>(ref); }
+
+}  // namespace
+
+const std::vector<ParamInfo>& sceneParams() {
+    static const std::vector<ParamInfo> infos = [] {
+        std::vector<ParamInfo> v;
+        for (const auto& e : entries()) v.push_back(e.info);
+        return v;
+    }();
+    return infos;
+}
+
+static const ParamInfo* exact(const std::string& path) {
+    for (const auto& p : sceneParams())
+        if (p.path == path) return &p;
+    return nullptr;
+}
+
+static std::optional<ParamTarget> resolveFull(const std::string& path) {
+    if (const ParamInfo* p = exact(path)) return ParamTarget{p, -1, path};
+    auto dot = path.rfind('.');
+    if (dot == std::string::npos) return std::nullopt;
+    const ParamInfo* p = exact(path.substr(0, dot));
+    if (!p || numericWidth(p->kind) < 2) return std::nullopt;
+    std::string comp = path.substr(dot + 1);
+    for (size_t c = 0; c < p->choices.size(); ++c)
+        if (p->choices[c] == comp) return ParamTarget{p, int(c), path};
+    // Vectors also accept x y z w (colour: r g b) and 0-based indices.
+    if (p->kind == ParamKind::Vector4)
+        for (size_t c = 0; c < 4; ++c)
+            if (XYZW[c] == comp) return ParamTarget{p, int(c), p->path + "." + p->choices[c]};
+    return std::nullopt;
+}
+
+std::optional<ParamTarget> resolveParam(const std::string& path) {
+    if (auto t = resolveFull(path)) return t;
+    // Short forms: "mu" -> "fractal.mu", "fov" -> "camera.fov", when exactly one section has it.
+    std::optional<ParamTarget> found;
+    for (const char* section : {"fractal.", "camera.", "march.", "shading.", "image."}) {
+        if (auto t = resolveFull(section + path)) {
+            if (found) return std::nullopt;
+            found = t;
+        }
+    }
+    return found;
+}
+
+std::vector<std::string> allParamPaths() {
+    std::vector<std::string> v;
+    for (const auto& e : entries()) {
+        v.push_back(e.info.path);
+        if (numericWidth(e.info.kind) > 1)
+            for (const auto& c : e.info.choices) v.push_back(e.info.path + "." + c);
+    }
+    return v;
+}
+
+int numericWidth(ParamKind kind) {
+    switch (kind) {
+        case ParamKind::Vector3: return 3;
+        case ParamKind::Vector4: return 4;
+        case ParamKind::Enum: return 0;
+        default: return 1;
+    }
+}
+
+int targetWidth(const ParamTarget& t) { return t.component >= 0 ? 1 : numericWidth(t.param->kind); }
+
+std::vector<double> getNumeric(const Scene& s, const ParamTarget& t) {
+    void* r = refOf(s, *t.param);
+    std::vector<double> v;
+    switch (t.param->kind) {
+        case ParamKind::Number: v = {*static_cast<double*>(r)}; break;
+        case ParamKind::Integer: v = {double(*static_cast<int*>(r))}; break;
+        case ParamKind::NumberOrAuto: {
+            auto& o = *static_cast<std::optional<double>*>(r);
+            v = {o ? *o : std::nan("")};
+            break;
+        }
+        case ParamKind::Vector3: {
+            auto& x = *static_cast<Vec3*>(r);
+            v = {x[0], x[1], x[2]};
+            break;
+        }
+        case ParamKind::Vector4: {
+            auto& x = *static_cast<Vec4*>(r);
+            v = {x[0], x[1], x[2], x[3]};
+            break;
+        }
+        case ParamKind::Enum: break;
+    }
+    if (t.component >= 0) return {v.at(size_t(t.component))};
+    return v;
+}
+
+void setNumeric(Scene& s, const ParamTarget& t, const std::vector<double>& value) {
+    std::vector<double> v = value;
+    if (t.component >= 0) {
+        v = getNumeric(s, ParamTarget{t.param, -1, t.param->path});
+        v.at(size_t(t.component)) = value.at(0);
+    }
+    void* r = refOf(s, *t.param);
+    switch (t.param->kind) {
+        case ParamKind::Number: *static_cast<double*>(r) = v.at(0); break;
+        case ParamKind::Integer: {
+            double x = std::round(v.at(0));
+            *static_cast<int*>(r) = std::isfinite(x) && std::abs(x) < 2e9 ? int(x) : -1;
+            break;
+        }
+        case ParamKind::NumberOrAuto: *static_cast<std::optional<double>*>(r) = v.at(0); break;
+        case ParamKind::Vector3: *static_cast<Vec3*>(r) = Vec3(v.at(0), v.at(1), v.at(2)); break;
+        case ParamKind::Vector4: *static_cast<Vec4*>(r) = Vec4(v.at(0), v.at(1), v.at(2), v.at(3)); break;
+        case ParamKind::Enum: break;
+    }
+}
+
+bool isAuto(const Scene& s, const ParamInfo& p) {
+    return p.kind == ParamKind::NumberOrAuto && !static_cast<std::optional<double>*>(refOf(s, p))->has_value();
+}
+
+void setAuto(Scene& s, const ParamInfo& p) { static_cast<std::optional<double>*>(refOf(s, p))->reset(); }
+
+std::string getEnum(const Scene& s, const ParamInfo& p) {
+    return p.choices.at(size_t(enumInt(refOf(s, p))));
+}
+
+bool setEnum(Scene& s, const ParamInfo& p, const std::string& name) {
+    for (size_t i = 0; i < p.choices.size(); ++i)
+        if (p.choices[i] == name) {
+            enumInt(refOf(s, p)) = int(i);
+            return true;
+        }
+    return false;
+}
+
+std::string sceneToYaml(const Scene& s) {
+    // Grouped by section; numbers in shortest round-trip form so the file reloads bit for bit.
+    std::ostringstream out;
+    std::string section, sub;
+    for (const auto& p : sceneParams()) {
+        auto first = p.path.find('.');
+        std::string sec = p.path.substr(0, first);
+        std::string rest = p.path.substr(first + 1);
+        if (sec != section) {
+            out << sec << ":\n";
+            section = sec;
+            sub.clear();
+        }
+        std::string indent = "  ";
+        if (auto d = rest.find('.'); d != std::string::npos) {
+            std::string group = rest.substr(0, d);
+            if (group != sub) {
+                out << "  " << group << ":\n";
+                sub = group;
+            }
+            rest = rest.substr(d + 1);
+            indent = "    ";
+        }
+        out << indent << rest << ": ";
+        if (p.kind == ParamKind::Enum) {
+            out << getEnum(s, p);
+        } else if (isAuto(s, p)) {
+            out << "auto";
+        } else {
+            auto v = getNumeric(s, ParamTarget{&p, -1, p.path});
+            if (v.size() == 1) {
+                out << fmt::format("{}", v[0]);
+            } else {
+                out << "[";
+                for (size_t i = 0; i < v.size(); ++i) out << (i ? ", " : "") << fmt::format("{}", v[i]);
+                out << "]";
+            }
+        }
+        out << "\n";
+    }
+    return out.str();
+}
+
+void validateScene(const Scene& s, const std::function<SourceLoc(const std::string&)>& locOf) {
+    auto fail = [&](const std::string& key, const std::string& msg) { throw InputError(locOf(key), key, msg); };
+    for (const auto& p : sceneParams()) {
+        if (p.kind == ParamKind::Enum || isAuto(s, p)) continue;
+        for (double x : getNumeric(s, ParamTarget{&p, -1, p.path}))
+            if (!std::isfinite(x)) fail(p.path, "must be a finite number");
+    }
+    auto range = [&](const std::string& key, double v, double lo, double hi) {
+        if (v < lo || v > hi) fail(key, fmt::format("{} is out of range [{}, {}]", v, lo, hi));
+    };
+    range("fractal.max_iterations", s.fractal.maxIterations, 1, 100000);
+    if (s.fractal.bailout <= 0) fail("fractal.bailout", "must be positive");
+    if (s.camera.fov <= 0 || s.camera.fov >= 180) fail("camera.fov", "must be between 0 and 180 degrees (exclusive)");
+    range("march.z_resolution", s.march.zResolution, 1, 10000000);
+    range("march.post_steps", s.march.postSteps, 0, 60);
+    if (s.march.nearPlane && *s.march.nearPlane < 0) fail("march.near", "must not be negative");
+    if (s.march.nearPlane && s.march.farPlane && *s.march.farPlane <= *s.march.nearPlane)
+        fail("march.far", "must be greater than march.near");
+    if (s.march.farPlane && *s.march.farPlane <= 0) fail("march.far", "must be positive");
+    if (s.march.deSafety <= 0 || s.march.deSafety > 1) fail("march.de_safety", "must be in (0, 1]");
+    range("march.de_max_steps", s.march.deMaxSteps, 1, 1000000);
+    if (s.march.deEpsilon <= 0) fail("march.de_epsilon", "must be positive");
+    range("shading.ambient", s.shading.ambient, 0, 1);
+    range("shading.specular", s.shading.specular, 0, 10);
+    range("shading.shininess", s.shading.shininess, 0, 10000);
+    if (glm::length(s.shading.light) == 0) fail("shading.light", "must not be the zero vector");
+    range("image.width", s.image.width, 1, 16384);
+    range("image.height", s.image.height, 1, 16384);
+    if (double(s.image.width) * s.image.height > 100e6)
+        fail("image.width", "the image has more than 100 megapixels");
+    std::string key, why;
+    if (!cameraProblem(s.camera, key, why)) return;
+    fail(key, why);
+}
+
+}  // namespace j4d

@@ -1,0 +1,60 @@
+#pragma once
+// The registry of scene key paths ("camera.position", "fractal.mu", ...). One table drives the
+// YAML loader, --set, timeline tracks, `julia4d sample` and the did-you-mean suggestions.
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace j4d {
+
+enum class ParamKind { Number, Integer, Vector3, Vector4, Enum, NumberOrAuto };
+
+struct ParamInfo {
+    std::string path;                  // full key path, e.g. "camera.position"
+    ParamKind kind;
+    std::vector<std::string> choices;  // Enum: accepted names; vectors: component names
+    std::string doc;                   // one line for the README and `julia4d keys`
+};
+
+/// Every scene key, in the order `sample` writes them.
+const std::vector<ParamInfo>& sceneParams();
+
+/// A parameter or one component of it (component -1 = the whole value).
+struct ParamTarget {
+    const ParamInfo* param = nullptr;
+    int component = -1;
+    std::string path;  // canonical path, with the component suffix if any
+};
+
+/// Resolves "camera.position", "camera.position.w", "fractal.mu.i" and the short forms the
+/// timeline uses ("mu", "mu.r", "fov"); nullopt if nothing matches.
+std::optional<ParamTarget> resolveParam(const std::string& path);
+
+/// Key paths a user could have meant, for did-you-mean.
+std::vector<std::string> allParamPaths();
+
+/// Number of doubles in a numeric parameter's value (1, 3 or 4); 0 for enums.
+int numericWidth(ParamKind kind);
+/// Width of the target: 1 for a component, else numericWidth.
+int targetWidth(const ParamTarget& t);
+
+/// Numeric read/write (Integer rounds to nearest; NumberOrAuto: nullopt reads as NaN).
+std::vector<double> getNumeric(const Scene& s, const ParamTarget& t);
+void setNumeric(Scene& s, const ParamTarget& t, const std::vector<double>& v);
+bool isAuto(const Scene& s, const ParamInfo& p);
+void setAuto(Scene& s, const ParamInfo& p);
+std::string getEnum(const Scene& s, const ParamInfo& p);
+/// Returns false when the name is not one of p.choices.
+bool setEnum(Scene& s, const ParamInfo& p, const std::string& name);
+
+/// The whole scene as YAML that loads back to the same Scene bit for bit.
+std::string sceneToYaml(const Scene& s);
+
+/// Checks every value of a Scene; throws InputError at locOf(key) for the first bad one.
+void validateScene(const Scene& s, const std::function<struct SourceLoc(const std::string&)>& locOf);
+
+}  // namespace j4d

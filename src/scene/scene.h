@@ -1,0 +1,76 @@
+#pragma once
+// Plain value structs describing one frame. Defaults live here and nowhere else.
+// Units: lengths in scene units, angles in degrees, colours linear RGB in [0, 1].
+
+#include <optional>
+#include <string>
+
+#include "math/algebra.h"
+#include "math/vec4.h"
+
+namespace j4d {
+
+enum class Method { Fixed, PostStep, DE, Hybrid };
+enum class Normals { ZBuffer2, ZBuffer4, ZBuffer8, Gradient };
+
+struct FractalParams {
+    Algebra algebra = Algebra::Quaternion;  // quaternion | hypercomplex | cquat | commutative
+    Vec4 mu{-0.803762, -0.40615, 0, 0};     // the constant, components (1, i, j, k)
+    int maxIterations = 8;                  // n: iterations of f before a point counts as inside
+    double bailout = 4.0;                   // a point escapes once |q_k| > bailout
+};
+
+/// Rotations applied to the whole camera frame about the target, in degrees, in the order
+/// xy, xz, xw, yz, yw, zw. Each turns the first axis toward the second.
+struct CameraRotation {
+    double xy = 0, xz = 0, xw = 0, yz = 0, yw = 0, zw = 0;
+};
+
+struct CameraParams {
+    Vec4 position{0, 0, 3, 0};  // eye point in 4D (x, y, z, w)
+    Vec4 target{0, 0, 0, 0};    // point looked at
+    Vec4 up{0, 1, 0, 0};        // image up, made orthogonal to forward and limbo
+    Vec4 limbo{0, 0, 0, 1};     // the image space is perpendicular to it (paper section 4)
+    double fov = 40;            // vertical field of view, degrees
+    CameraRotation rotate;      // animation helper: turns position, up and limbo about the target
+};
+
+struct MarchParams {
+    Method method = Method::Hybrid;  // fixed | poststep | de | hybrid
+    int zResolution = 1000;          // samples between near and far (hybrid skips most of them)
+    int postSteps = 10;              // bisection steps after the first inside sample
+    std::optional<double> nearPlane;  // distance along the ray; empty = auto
+    std::optional<double> farPlane;   // empty = auto
+    double deSafety = 0.9;           // hybrid/de: fraction of the distance estimate taken per step
+    int deMaxSteps = 1000;           // de: give up on a ray after this many estimates
+    double deEpsilon = 0.1;          // de: stop when the estimate is below this many pixel footprints
+};
+
+struct ShadingParams {
+    Normals normals = Normals::ZBuffer4;  // zbuffer2 | zbuffer4 | zbuffer8 | gradient
+    Vec3 color{0.85, 0.55, 0.3};          // surface albedo
+    Vec3 background{0, 0, 0};             // colour of rays that miss
+    Vec4 light{-1, 1, 1, 0};              // 4D world direction toward the light
+    double ambient = 0.1;                 // light reaching every surface point
+    double specular = 0.5;                // strength of the Phong highlight (paper section 5.2)
+    double shininess = 32;                // Phong exponent
+};
+
+struct ImageParams {
+    int width = 640;   // pixels
+    int height = 480;  // pixels
+};
+
+struct Scene {
+    FractalParams fractal;
+    CameraParams camera;
+    MarchParams march;
+    ShadingParams shading;
+    ImageParams image;
+};
+
+const char* toString(Algebra a);
+const char* toString(Method m);
+const char* toString(Normals n);
+
+}  // namespace j4d

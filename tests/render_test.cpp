@@ -1,0 +1,301 @@
+// Camera conventions, membership, post-stepping, distance estimates, method agreement, threads.
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "render/camera.h"
+#include "render/march.h"
+#include "render/renderer.h"
+#include "timeline/scene_doc.h"
+
+using namespace j4d;
+
+namespace {
+
+Scene sceneFrom(const std::string& yaml) { return loadSceneText(yaml, "test").scene; }
+
+/// The figure-5 set seen from (0, 0, 3, 0), small.
+Scene fig5(int w = 64, int h = 48) {
+    Scene s;
+    s.fractal.mu = {-0.803762, -0.40615, 0, 0};
+    s.image = {w, h};
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE("camera: the default look-at frame", "[camera]") {
+    CameraParams p;  // from (0,0,3,0) toward the origin, up +y, limbo +w
+    Camera c = makeCamera(p, 64, 48);
+    CHECK(c.forward == Vec4(0, 0, -1, 0));
+    CHECK(c.right == Vec4(1, 0, 0, 0));
+    CHECK(c.up == Vec4(0, 1, 0, 0));
+    CHECK(c.limbo == Vec4(0, 0, 0, 1));
+    // Pixel (0, 0) is the top-left corner: its ray leans left (-x) and up (+y).
+    Vec4 d = c.ray(0, 0);
+    CHECK(d.x < 0);
+    CHECK(d.y > 0);
+    CHECK(d.w == 0);
+    // The centre of an even-sized image lies between pixels; the formula is symmetric about it.
+    Vec4 a = c.ray(31, 23), b = c.ray(32, 24);
+    CHECK(a.x == Approx(-b.x));
+    CHECK(a.y == Approx(-b.y));
+    // Vertical field of view: the top edge of the image is fov/2 above the axis.
+    Vec3 top = c.screen(0, -0.5);
+    CHECK(std::atan(top.y) * 360 / M_PI == Approx(40));
+}
+
+TEST_CASE("camera: the frame is orthonormal for any 4D placement", "[camera]") {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-2, 2);
+    for (int i = 0; i < 200; ++i) {
+        CameraParams p;
+        p.position = {u(rng), u(rng), u(rng), u(rng)};
+        p.target = {u(rng), u(rng), u(rng), u(rng)};
+        p.up = {u(rng), u(rng), u(rng), u(rng)};
+        p.limbo = {u(rng), u(rng), u(rng), u(rng)};
+        std::string key, why;
+        if (cameraProblem(p, key, why)) continue;
+        Camera c = makeCamera(p, 10, 10);
+        Vec4 v[4] = {c.right, c.up, c.forward, c.limbo};
+        for (int a = 0; a < 4; ++a)
+            for (int b = 0; b < 4; ++b) CHECK(glm::dot(v[a], v[b]) == Approx(a == b ? 1.0 : 0.0).margin(1e-12));
+        // The up vector keeps its sense.
+        CHECK(glm::dot(c.up, p.up) > 0);
+    }
+}
+
+TEST_CASE("camera: degenerate frames are reported with their key", "[camera]") {
+    std::string key, why;
+    CameraParams p;
+    p.target = p.position;
+    CHECK(cameraProblem(p, key, why));
+    CHECK(key == "camera.position");
+    p = {};
+    p.up = {0, 0, 1, 0};  // parallel to forward
+    CHECK(cameraProblem(p, key, why));
+    CHECK(key == "camera.up");
+    p = {};
+    p.limbo = {0, 0, -2, 0};
+    CHECK(cameraProblem(p, key, why));
+    CHECK(key == "camera.limbo");
+    p = {};
+    p.rotate.zw = 90;  // turns the whole frame, limbo with it: still fine
+    CHECK_FALSE(cameraProblem(p, key, why));
+}
+
+TEST_CASE("camera.rotate turns the camera about its target", "[camera]") {
+    CameraParams p;
+    p.target = {0.5, 0, 0, 0.2};
+    p.position = {0.5, 0, 3, 0.2};
+    for (double deg : {30.0, 90.0, 200.0}) {
+        p.rotate = {};
+        p.rotate.zw = deg;
+        CameraParams r = applyRotation(p);
+        CHECK(glm::length(r.position - r.target) == Approx(3));
+        CHECK(r.position.w - 0.2 == Approx(3 * std::sin(deg * M_PI / 180)).margin(1e-12));
+        std::string key, why;
+        CHECK_FALSE(cameraProblem(p, key, why));
+    }
+}
+
+TEST_CASE("membership of known points", "[fractal]") {
+    FractalParams f;
+    f.mu = {0, 0, 0, 0};  // the unit 3-sphere, for every algebra whose norm is multiplicative
+    f.maxIterations = 20;
+    CHECK(insideSet(f, {0, 0, 0, 0}));
+    CHECK(insideSet(f, {0.5, 0.5, 0.5, 0.3}));
+    CHECK_FALSE(insideSet(f, {0.6, 0.6, 0.6, 0.3}));  // |p| = 1.08
+    CHECK_FALSE(insideSet(f, {2, 0, 0, 0}));
+    // mu = -1: the orbit of 0 is the 2-cycle 0, -1, 0, ... and stays inside; a far point
+    // escapes at the first step. `iterations` counts applications of f.
+    f = FractalParams{};
+    f.mu = {-1, 0, 0, 0};
+    uint64_t it = 0;
+    CHECK(insideSet(f, {0, 0, 0, 0}, &it));
+    CHECK(it == 8);
+    it = 0;
+    CHECK_FALSE(insideSet(f, {3, 0, 0, 0}, &it));
+    CHECK(it == 1);
+    // The figure-5 constant: the origin escapes (that set is dust near it) but later than step 1.
+    f.mu = FractalParams{}.mu;
+    it = 0;
+    CHECK_FALSE(insideSet(f, {0, 0, 0, 0}, &it));
+    CHECK(it > 1);
+    // Every algebra agrees on the real axis (they all square reals the same way).
+    for (auto a : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+        f.algebra = a;
+        CHECK(insideSet(f, {-0.3, 0, 0, 0}) == insideSet(FractalParams{}, {-0.3, 0, 0, 0}));
+    }
+}
+
+TEST_CASE("bounding sphere holds every inside point", "[fractal]") {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-3, 3);
+    for (auto a : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+        FractalParams f;
+        f.algebra = a;
+        f.mu = {-0.2, 0.8, 0.1, 0};
+        double r = boundingRadius(f);
+        for (int i = 0; i < 100000; ++i) {
+            Vec4 p(u(rng), u(rng), u(rng), u(rng));
+            if (insideSet(f, p)) REQUIRE(glm::length(p) <= r);
+        }
+    }
+}
+
+// With mu = 0, |q_k| = |p|^(2^k), so the n-iteration set is the ball of radius bailout^(2^-n).
+static double ballRadius(const Scene& s) { return std::pow(s.fractal.bailout, std::pow(2.0, -s.fractal.maxIterations)); }
+
+TEST_CASE("post-stepping halves its step and converges on the unit sphere", "[march]") {
+    // mu = 0: the centre ray from z = 3 meets the ball at t = 3 - radius.
+    Scene s = sceneFrom("fractal: {mu: [0, 0, 0, 0], max_iterations: 10}\n"
+                        "march: {method: poststep, z_resolution: 7, near: 1, far: 5}\n"
+                        "image: {width: 1, height: 1}\n");
+    MarchSetup setup = makeMarchSetup(s);
+    Vec4 o = s.camera.position, d(0, 0, -1, 0);
+    double dt = 4.0 / 7;
+    double surface = 3 - ballRadius(s);
+    for (int steps = 0; steps <= 30; ++steps) {
+        setup.march.postSteps = steps;
+        RayHit h = marchRay(setup, o, d);
+        REQUIRE(h.hit);
+        double err = std::abs(h.t - surface);
+        INFO("post_steps " << steps);
+        // After m steps the surface is known to within dt / 2^m: each step halves the bracket.
+        CHECK(err <= dt / std::pow(2.0, steps) + 1e-12);
+    }
+    setup.march.postSteps = 40;
+    CHECK(marchRay(setup, o, d).t == Approx(surface).margin(1e-11));
+    // With no post-steps the hit is the first grid sample inside: 1 + 2 * 4/7.
+    setup.march.postSteps = 0;
+    CHECK(marchRay(setup, o, d).t == Approx(1 + 2 * dt));
+}
+
+TEST_CASE("distance estimates never exceed the distance along the ray", "[march]") {
+    // Brute force: the first inside point along each ray at a very fine step; every estimate at
+    // a point before it must stay below the remaining distance.
+    for (auto alg : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+        Scene s = fig5(24, 18);
+        s.fractal.algebra = alg;
+        if (alg != Algebra::Quaternion) s.fractal.mu = {-0.2, 0.8, 0, 0};
+        Camera cam = makeCamera(s.camera, s.image.width, s.image.height);
+        int violations = 0, samples = 0;
+        for (int y = 0; y < s.image.height; ++y)
+            for (int x = 0; x < s.image.width; ++x) {
+                Vec4 d = cam.ray(x, y);
+                const double step = 2e-4;
+                double hit = INFINITY;
+                for (double t = 1.0; t < 5.0; t += step)
+                    if (insideSet(s.fractal, cam.eye + t * d)) {
+                        hit = t;
+                        break;
+                    }
+                if (!std::isfinite(hit)) continue;
+                for (double t = 1.0; t < hit - step; t += (hit - 1.0) / 40) {
+                    double de = distanceEstimate(s.fractal, cam.eye + t * d, DEForm::Level);
+                    ++samples;
+                    if (s.march.deSafety * de > hit - t + step) ++violations;
+                }
+            }
+        INFO("algebra " << toString(alg) << ": " << violations << " of " << samples);
+        CHECK(samples > 1000);
+        CHECK(violations == 0);
+    }
+}
+
+TEST_CASE("hybrid finds poststep's surface at a fine z-resolution with far fewer iterations", "[march]") {
+    for (auto alg : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+        Scene s = fig5(80, 60);
+        s.fractal.algebra = alg;
+        s.march.zResolution = 2000;
+        s.march.method = Method::PostStep;
+        RenderStats ps, hy;
+        Image a = renderDepth(s, {}, &ps);
+        s.march.method = Method::Hybrid;
+        Image b = renderDepth(s, {}, &hy);
+        int differ = 0;
+        for (size_t i = 0; i < a.depth.size(); ++i)
+            if (!(a.depth[i] == b.depth[i] || std::abs(a.depth[i] - b.depth[i]) < 1e-5)) ++differ;
+        INFO("algebra " << toString(alg) << ": " << differ << " pixels differ; iterations " << ps.iterations
+                        << " vs " << hy.iterations);
+        CHECK(ps.hits > 100);
+        CHECK(differ <= 1);
+        // Quaternions have an exact derivative bound; the other algebras' bound is looser.
+        if (alg == Algebra::Quaternion) CHECK(hy.iterations * 4 < ps.iterations);
+        else CHECK(hy.iterations < ps.iterations);
+    }
+}
+
+TEST_CASE("every method renders every algebra", "[march]") {
+    for (auto alg : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative})
+        for (auto m : {Method::Fixed, Method::PostStep, Method::DE, Method::Hybrid}) {
+            Scene s = fig5(48, 36);
+            s.fractal.algebra = alg;
+            s.march.method = m;
+            s.march.zResolution = 300;
+            RenderStats st;
+            Image img = render(s, {}, &st);
+            INFO(toString(alg) << " / " << toString(m));
+            CHECK(st.hits > 50);
+            CHECK(st.hits < st.rays);
+            // Lit pixels: some diffuse light reaches the surface.
+            float maxR = 0;
+            for (size_t i = 0; i < img.depth.size(); ++i) maxR = std::max(maxR, img.rgba[i * 4]);
+            CHECK(maxR > 0.3f);
+        }
+}
+
+TEST_CASE("de agrees with poststep to within its epsilon on a sphere", "[march]") {
+    Scene s = sceneFrom("fractal: {mu: [0, 0, 0, 0], max_iterations: 12}\nimage: {width: 32, height: 24}\n");
+    for (auto m : {Method::DE, Method::PostStep, Method::Hybrid, Method::Fixed}) {
+        s.march.method = m;
+        Image img = renderDepth(s);
+        // The centre pixel sees the n-iteration ball; de converges on the limit set J, the
+        // unit sphere, and stops within de_epsilon footprints of it (Hart's estimate is about
+        // half the distance there, hence the factor 2).
+        double t = img.depth[img.index(16, 12)];
+        double footprint = 2 * std::tan(20 * M_PI / 180) / 24 * 2;
+        Camera cam = makeCamera(s.camera, 32, 24);
+        Vec4 d = cam.ray(16, 12);
+        auto sphereHit = [&](double radius) {
+            double b = glm::dot(cam.eye, d), c = glm::dot(cam.eye, cam.eye) - radius * radius;
+            return -b - std::sqrt(b * b - c);
+        };
+        INFO(toString(m) << ": t = " << t);
+        if (m == Method::DE) CHECK(t == Approx(sphereHit(1.0)).margin(2 * s.march.deEpsilon * footprint));
+        else if (m == Method::Fixed) CHECK(t == Approx(sphereHit(ballRadius(s))).margin(2.0 * std::sqrt(3.0) / 1000));
+        else CHECK(t == Approx(sphereHit(ballRadius(s))).margin(1e-5));
+    }
+}
+
+TEST_CASE("output is bit-identical for any thread count", "[render]") {
+    Scene s = fig5(96, 72);
+    for (auto n : {Normals::ZBuffer4, Normals::Gradient}) {
+        s.shading.normals = n;
+        Image one = render(s, {1});
+        Image two = render(s, {2});
+        CHECK(one.rgba == two.rgba);
+        CHECK(one.depth == two.depth);
+    }
+}
+
+TEST_CASE("every normal method lights the surface plausibly", "[render]") {
+    // On the unit ball seen head-on, the brightest pixel faces the light (-1, 1, 1): upper left.
+    Scene s = sceneFrom("fractal: {mu: [0, 0, 0, 0], max_iterations: 12}\n"
+                        "shading: {specular: 0}\nimage: {width: 48, height: 48}\n");
+    for (auto n : {Normals::ZBuffer2, Normals::ZBuffer4, Normals::ZBuffer8, Normals::Gradient}) {
+        s.shading.normals = n;
+        Image img = render(s);
+        int bx = 0, by = 0;
+        float best = -1;
+        for (int y = 0; y < 48; ++y)
+            for (int x = 0; x < 48; ++x)
+                if (img.pixel(x, y)[0] > best) best = img.pixel(x, y)[0], bx = x, by = y;
+        INFO(toString(n) << ": brightest at " << bx << "," << by);
+        CHECK(bx < 24);
+        CHECK(by < 24);
+        CHECK(best > 0.8f);
+    }
+}

@@ -1,0 +1,67 @@
+#pragma once
+// Helpers for tests: temporary folders, running the julia4d binary, reading files.
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace j4d::test {
+
+namespace fs = std::filesystem;
+
+/// A fresh folder removed at the end of the test.
+struct TempDir {
+    fs::path path;
+    explicit TempDir(const std::string& tag = "t") {
+        static int counter = 0;
+        path = fs::temp_directory_path() /
+               ("julia4d-test-" + tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+        fs::remove_all(path);
+        fs::create_directories(path);
+    }
+    ~TempDir() {
+        std::error_code ec;
+        fs::remove_all(path, ec);
+    }
+    std::string operator/(const std::string& name) const { return (path / name).string(); }
+};
+
+struct RunResult {
+    int status = -1;     // exit status
+    std::string output;  // stdout and stderr together
+};
+
+/// Runs `julia4d ARGS` through the shell, capturing output.
+inline RunResult runJulia(const std::string& args) {
+    std::string cmd = std::string(J4D_BINARY) + " " + args + " 2>&1";
+    RunResult r;
+    FILE* p = ::popen(cmd.c_str(), "r");
+    if (!p) return r;
+    char buf[4096];
+    size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+    int st = ::pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    return r;
+}
+
+inline std::string readText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+inline void writeText(const std::string& path, const std::string& text) {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+}
+
+inline std::string sourcePath(const std::string& rel) { return std::string(J4D_SOURCE_DIR) + "/" + rel; }
+
+}  // namespace j4d::test
