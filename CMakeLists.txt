@@ -51,7 +51,8 @@ target_link_libraries(julia4d_lib
   PUBLIC glm::glm fmt::fmt TBB::tbb Threads::Threads
   PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::OIIO PkgConfig::LIBAV hwy::hwy)
 
-add_executable(julia4d src/cli/main.cpp src/cli/commands.cpp src/cli/bench.cpp)
+file(GLOB J4D_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(julia4d ${J4D_CLI_SOURCES})
 target_link_libraries(julia4d PRIVATE julia4d_lib julia4d_warnings)
 if(TARGET CLI11::CLI11)
   target_link_libraries(julia4d PRIVATE CLI11::CLI11)

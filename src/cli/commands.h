@@ -55,7 +55,7 @@ struct EncodeArgs {
     std::string codec, preset, pixFmt;
     int crf = -1;
     long bitrate = 0;
-    int start = 0;
+    int start = -1;  // -1 = the lowest frame number found
     bool quiet = false;
 };
 int encodeCommand(const EncodeArgs& a);

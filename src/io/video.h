@@ -1,0 +1,75 @@
+#pragma once
+// Video encoding in-process with FFmpeg's libavcodec/libavformat/libswscale.
+//
+// Container by extension: .mp4 .mkv .webm .mov. Codecs (--codec): h264 (libx264, the default
+// for .mp4/.mkv), h265 (libx265), vp9 (libvpx-vp9, default for .webm), av1 (libaom-av1),
+// prores (prores_ks, default for .mov), ffv1 (lossless; .mkv). Frames arrive as 8-bit sRGB RGB
+// and are converted with BT.709 matrices; streams are tagged BT.709 (primaries, transfer,
+// matrix) with limited range, or as full-range RGB for ffv1, which keeps the frames bit-exact.
+// Subsampled formats (yuv420p) need even sizes: an odd width or height is padded by one
+// repeated edge column or row.
+// The file is written under a temporary name and renamed by finish(); a writer destroyed
+// without finish() (an error) removes it, so no broken file ever appears under the final name.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace j4d {
+
+struct VideoOptions {
+    double fps = 30;
+    std::string codec;    // "" = the container's default
+    int crf = -1;         // -1 = codec default (h264/h265: 18)
+    std::string preset;   // "" = medium (x264/x265)
+    int64_t bitrate = 0;  // bits per second; 0 = constant quality (CRF)
+    std::string pixFmt;   // "" = yuv420p (prores: yuv422p10le, ffv1: gbrp)
+    std::string title;    // container metadata
+    std::string comment;
+};
+
+/// True if the extension names a video container this writer supports.
+bool isVideoPath(const std::string& path);
+
+class VideoWriter {
+  public:
+    VideoWriter(const std::string& path, int width, int height, const VideoOptions& options);
+    ~VideoWriter();
+    VideoWriter(const VideoWriter&) = delete;
+    VideoWriter& operator=(const VideoWriter&) = delete;
+
+    /// Encodes one frame: width * height * 3 bytes of sRGB RGB, rows top to bottom.
+    void write(const uint8_t* rgb);
+    /// Flushes the encoder, writes the trailer and renames the file into place.
+    void finish();
+    int64_t framesWritten() const;
+    /// Encoded size (after padding to even sizes where needed).
+    int encodedWidth() const;
+    int encodedHeight() const;
+    std::string codecName() const;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> m;
+};
+
+/// What a video file holds, read back with libavformat/libavcodec (for tests and `encode`).
+struct VideoInfo {
+    int width = 0, height = 0;
+    int64_t frames = 0;      // decoded frames
+    double fps = 0;          // the stream's average frame rate
+    int fpsNum = 0, fpsDen = 1;
+    double duration = 0;     // seconds, from the container
+    std::string codec;
+    std::string pixFmt;
+    std::string colorPrimaries, colorTransfer, colorSpace, colorRange;
+    std::string comment, title;
+};
+
+/// Opens and decodes the whole file; if `onFrame` is given it receives each frame as sRGB RGB
+/// (converted back with the matching BT.709 matrices).
+VideoInfo readVideo(const std::string& path,
+                    const std::function<void(int64_t index, const uint8_t* rgb, int w, int h)>& onFrame = {});
+
+}  // namespace j4d

@@ -1,0 +1,57 @@
+#include "timeline/timeline.h"
+
+#include <algorithm>
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace j4d {
+
+Scene Timeline::evaluate(int frame) const {
+    Scene s = base.scene;
+    for (const Track& t : tracks) {
+        if (t.target.param->kind == ParamKind::Enum) {
+            int i = std::max(0, segmentAt(t.keys, frame));
+            setEnum(s, *t.target.param, t.enumValues[size_t(i)]);
+        } else {
+            setNumeric(s, t.target, interpolate(t.keys, frame));
+        }
+    }
+    return s;
+}
+
+Scene Timeline::frameScene(int frame) const {
+    Scene s = evaluate(frame);
+    auto locOf = [&](const std::string& key) -> SourceLoc {
+        // The track that drives this key (or a component of it), else the base scene's location.
+        for (const Track& t : tracks)
+            if (t.target.param->path == key) return t.loc;
+        if (key.rfind("camera.", 0) == 0)
+            for (const Track& t : tracks)
+                if (t.target.param->path.rfind("camera.", 0) == 0) return t.loc;
+        return base.locOf(key);
+    };
+    try {
+        validateScene(s, locOf);
+    } catch (const InputError& e) {
+        throw InputError(e.loc(), e.key(), fmt::format("{} at frame {} (t = {:.4g} s)", e.message(), frame, frame / fps));
+    }
+    return s;
+}
+
+void Timeline::validateAllFrames() const {
+    for (int f = 0; f < frameCount; ++f) frameScene(f);
+}
+
+std::string Timeline::hashHex() const { return fmt::format("{:016x}", hash); }
+
+Scene previewScene(const Scene& in) {
+    Scene s = in;
+    s.image.width = std::max(32, in.image.width / 4);
+    s.image.height = std::max(32 * in.image.height / std::max(1, in.image.width), in.image.height / 4);
+    s.image.height = std::max(1, s.image.height);
+    s.march.zResolution = std::max(64, in.march.zResolution / 4);
+    return s;
+}
+
+}  // namespace j4d
