@@ -148,6 +148,9 @@ struct VideoWriter::Impl {
 
 VideoWriter::VideoWriter(const std::string& path, int width, int height, const VideoOptions& o)
     : m(std::make_unique<Impl>()) {
+    // libav's own chatter (x264's statistics) would drown the progress output; errors still
+    // reach the user through checkAv.
+    av_log_set_level(AV_LOG_ERROR);
     m->path = path;
     m->tmp = tempSibling(path);
     m->width = width;
