@@ -147,8 +147,8 @@ TEST_CASE("shards together are the whole animation, bit for bit", "[cli][animate
 TEST_CASE("resume after a kill completes the animation with nothing lost", "[cli][animate]") {
     test::TempDir dir("resume");
     std::string tl = dir / "tl.yaml";
-    test::writeText(tl, "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 160, height: 120}\nfps: 10\nframes: 40\n"
-                        "tracks:\n  camera.rotate.xz:\n    - {frame: 0, value: 0, interp: linear}\n    - {frame: 40, value: 90}\n");
+    test::writeText(tl, "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 160, height: 120}\nfps: 10\nframes: 120\n"
+                        "tracks:\n  camera.rotate.xz:\n    - {frame: 0, value: 0, interp: linear}\n    - {frame: 120, value: 90}\n");
     REQUIRE(runJulia("animate " + tl + " -q -o " + (dir / "ref/f_%03d.png")).status == 0);
     // Start a run, kill it hard once some frames are there.
     std::string cmd = std::string(J4D_BINARY) + " animate " + tl + " -q --threads 1 -o " + (dir / "out/f_%03d.png") +
@@ -173,12 +173,12 @@ TEST_CASE("resume after a kill completes the animation with nothing lost", "[cli
             CHECK(readImage(e.path().string()).width == 160);
         }
     CHECK(before >= 5);
-    CHECK(before < 40);
+    CHECK(before < 120);
     auto r = runJulia("animate " + tl + " --resume -o " + (dir / "out/f_%03d.png") + " --stats " + (dir / "st.json"));
     REQUIRE(r.status == 0);
     std::string st = test::readText(dir / "st.json");
-    CHECK(st.find("\"rendered\": " + std::to_string(40 - before)) != std::string::npos);
-    for (int f = 0; f < 40; ++f) {
+    CHECK(st.find("\"rendered\": " + std::to_string(120 - before)) != std::string::npos);
+    for (int f = 0; f < 120; ++f) {
         char name[32];
         std::snprintf(name, sizeof name, "f_%03d.png", f);
         CHECK(sameFiles(dir / ("ref/" + std::string(name)), dir / ("out/" + std::string(name))));

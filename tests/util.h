@@ -9,6 +9,7 @@
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <vector>
 
 namespace j4d::test {
 
@@ -48,6 +49,34 @@ inline RunResult runJulia(const std::string& args) {
     int st = ::pclose(p);
     r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
     return r;
+}
+
+/// Starts `julia4d ARGS...` as a child process (output to `log`); returns its pid.
+inline pid_t spawnJulia(const std::vector<std::string>& args, const std::string& log) {
+    pid_t pid = ::fork();
+    if (pid == 0) {
+        FILE* f = std::fopen(log.c_str(), "w");
+        if (f) {
+            ::dup2(fileno(f), 1);
+            ::dup2(fileno(f), 2);
+        }
+        std::vector<char*> argv;
+        std::string bin = J4D_BINARY;
+        argv.push_back(bin.data());
+        std::vector<std::string> copy = args;
+        for (auto& a : copy) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        ::execv(bin.c_str(), argv.data());
+        ::_exit(127);
+    }
+    return pid;
+}
+
+/// Waits for a child; returns its exit status (128 + signal if it was killed).
+inline int waitChild(pid_t pid) {
+    int st = 0;
+    ::waitpid(pid, &st, 0);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
 inline std::string readText(const std::string& path) {

@@ -167,7 +167,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
 
     std::string pixName = o.pixFmt;
     if (pixName.empty())
-        pixName = choice.encoder == "prores_ks" ? "yuv422p10le" : choice.encoder == "ffv1" ? "gbrp" : "yuv420p";
+        pixName = choice.encoder == "prores_ks" ? "yuv422p10le" : choice.encoder == "ffv1" ? "bgr0" : "yuv420p";
     AVPixelFormat pix = av_get_pix_fmt(pixName.c_str());
     if (pix == AV_PIX_FMT_NONE) throw RuntimeError("unknown --pix-fmt \"" + pixName + "\"");
     if (codec->pix_fmts) {
@@ -213,7 +213,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
         c->bit_rate = o.bitrate;
     } else if (x26x || choice.encoder == "libvpx-vp9" || choice.encoder == "libaom-av1" ||
                choice.encoder == "libsvtav1") {
-        int crf = o.crf >= 0 ? o.crf : x26x ? 18 : 30;
+        int crf = o.crf >= 0 ? o.crf : x26x ? 18 : 24;
         if (choice.encoder == "libsvtav1") av_opt_set_int(c->priv_data, "crf", crf, 0);
         else checkAv(av_opt_set_int(c->priv_data, "crf", crf, 0), "setting --crf for " + choice.user);
         if (!x26x) c->bit_rate = 0;
@@ -265,7 +265,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
     checkAv(av_frame_get_buffer(m->frame.get(), 0), "allocating a video frame");
     m->packet.reset(av_packet_alloc());
     m->sws.reset(sws_getContext(m->encW, m->encH, AV_PIX_FMT_RGB24, m->encW, m->encH, pix,
-                                SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT, nullptr, nullptr, nullptr));
+                                SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP, nullptr, nullptr, nullptr));
     if (!m->sws) throw RuntimeError("libswscale cannot convert RGB to " + pixName);
     const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
     sws_setColorspaceDetails(m->sws.get(), bt709, 1, bt709, c->color_range == AVCOL_RANGE_JPEG ? 1 : 0, 0,

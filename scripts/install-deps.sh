@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs what julia4d needs to build and test on Debian 12 (run as root). Installs nothing
+# that is already there, so it is cheap to run again.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config
+  libglm-dev libyaml-cpp-dev libopenimageio-dev
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
+  libtbb-dev libfmt-dev libcli11-dev libhwy-dev catch2
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "installing: ${missing[*]}"
+  if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
