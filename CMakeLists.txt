@@ -47,6 +47,9 @@ file(GLOB J4D_LIB_SOURCES CONFIGURE_DEPENDS
 add_library(julia4d_lib STATIC ${J4D_LIB_SOURCES})
 target_include_directories(julia4d_lib PUBLIC src)
 target_compile_definitions(julia4d_lib PUBLIC JULIA4D_VERSION="${PROJECT_VERSION}")
+# No fused multiply-add contraction: the same frame must come out bit for bit on every machine
+# of a render farm, whatever instruction set Highway picks there (tests/render_test.cpp).
+target_compile_options(julia4d_lib PRIVATE -ffp-contract=off)
 target_link_libraries(julia4d_lib
   PUBLIC glm::glm fmt::fmt TBB::tbb Threads::Threads
   PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::OIIO PkgConfig::LIBAV hwy::hwy)

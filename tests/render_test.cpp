@@ -6,6 +6,7 @@
 
 #include "render/camera.h"
 #include "render/march.h"
+#include "render/march_simd.h"
 #include "render/renderer.h"
 #include "timeline/scene_doc.h"
 
@@ -297,5 +298,52 @@ TEST_CASE("every normal method lights the surface plausibly", "[render]") {
         CHECK(bx < 24);
         CHECK(by < 24);
         CHECK(best > 0.8f);
+    }
+}
+
+TEST_CASE("the SIMD packet marcher agrees with the scalar double-precision reference", "[march][simd]") {
+    for (auto alg : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative})
+        for (auto m : {Method::Fixed, Method::PostStep, Method::Hybrid}) {
+            Scene s = fig5(64, 48);
+            s.fractal.algebra = alg;
+            s.march.method = m;
+            s.march.zResolution = 400;
+            Image img = renderDepth(s);
+            Camera cam = makeCamera(s.camera, 64, 48);
+            MarchSetup setup = makeMarchSetup(s);
+            int hitDiff = 0, depthDiff = 0, hits = 0;
+            for (int y = 0; y < 48; ++y)
+                for (int x = 0; x < 64; ++x) {
+                    RayHit ref = marchRay(setup, cam.eye, cam.ray(x, y));
+                    double t = img.depth[img.index(x, y)];
+                    if (ref.hit != std::isfinite(t)) ++hitDiff;
+                    else if (ref.hit && std::abs(ref.t - t) > 1e-4) ++depthDiff;
+                    hits += ref.hit;
+                }
+            INFO(toString(alg) << " / " << toString(m) << ": " << hitDiff << " hit and " << depthDiff
+                               << " depth differences among " << hits << " hits");
+            CHECK(hits > 100);
+            CHECK(hitDiff <= 2);
+            CHECK(depthDiff <= hits / 100);
+        }
+}
+
+TEST_CASE("every SIMD instruction set gives bit-identical depths", "[march][simd]") {
+    // Membership uses only +, - and * (no FMA contraction), and the distance estimate only
+    // decides which samples to skip, so each target must give the same depths bit for bit.
+    Scene s = fig5(64, 48);
+    s.march.zResolution = 600;
+    auto targets = simdTargets();
+    REQUIRE(targets.size() >= 2);  // at least one SIMD target and Highway's scalar fallback
+    for (auto m : {Method::PostStep, Method::Hybrid}) {
+        s.march.method = m;
+        Image best = renderDepth(s);
+        for (int64_t t : targets) {
+            forceSimdTarget(t);
+            INFO(toString(m) << " on " << simdTargetName(t));
+            CHECK(std::string(simdTarget()) == simdTargetName(t));
+            CHECK(renderDepth(s).depth == best.depth);
+        }
+        forceSimdTarget(0);
     }
 }

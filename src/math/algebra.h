@@ -3,6 +3,9 @@
 // scalar so the same code runs on double, float and SIMD lanes. Components are (r, i, j, k),
 // which the renderer maps to world (x, y, z, w).
 //
+// Only +, - and * are used, so the same code serves Highway's SIMD vectors, and the results
+// are bit-identical on every instruction set (no fused multiply-add).
+//
 // Each algebra gives sqr(q) (what the Julia iteration needs) and mul(a, b) (the multiplication
 // table, used by the tests and the derivative). NORM_MUL_BOUND is sup |ab| / (|a||b|) and
 // SQR_NORM_MIN is inf |q^2| / |q|^2 over nonzero arguments; both are used to keep the distance
@@ -13,100 +16,9 @@
 
 namespace j4d {
 
-template <class T>
-struct Q4 {
-    T r, i, j, k;
-};
-
-template <class T>
-inline Q4<T> operator+(const Q4<T>& a, const Q4<T>& b) {
-    return {a.r + b.r, a.i + b.i, a.j + b.j, a.k + b.k};
-}
-template <class T>
-inline T norm2(const Q4<T>& a) {
-    return a.r * a.r + a.i * a.i + a.j * a.j + a.k * a.k;
-}
-
 enum class Algebra { Quaternion, Hypercomplex, CQuat, Commutative };
 
-/// Hamilton's quaternions (eq. 3): i^2 = j^2 = k^2 = -1, ij = -ji = k, jk = -kj = i, ki = -ik = j.
-struct Quaternion {
-    static constexpr Algebra ID = Algebra::Quaternion;
-    static constexpr double NORM_MUL_BOUND = 1.0;  // |ab| = |a||b|
-    static constexpr double SQR_NORM_MIN = 1.0;
-    template <class T>
-    static Q4<T> sqr(const Q4<T>& q) {
-        T two_r = q.r + q.r;
-        return {q.r * q.r - q.i * q.i - q.j * q.j - q.k * q.k, two_r * q.i, two_r * q.j, two_r * q.k};
-    }
-    template <class T>
-    static Q4<T> mul(const Q4<T>& a, const Q4<T>& b) {
-        return {a.r * b.r - a.i * b.i - a.j * b.j - a.k * b.k,
-                a.r * b.i + a.i * b.r + a.j * b.k - a.k * b.j,
-                a.r * b.j - a.i * b.k + a.j * b.r + a.k * b.i,
-                a.r * b.k + a.i * b.j - a.j * b.i + a.k * b.r};
-    }
-};
-
-/// Gintz's hypercomplex numbers (eq. 13), commutative: i^2 = j^2 = -1, k^2 = 1, ij = k, ik = -j, jk = -i.
-struct Hypercomplex {
-    static constexpr Algebra ID = Algebra::Hypercomplex;
-    static constexpr double NORM_MUL_BOUND = 1.41422;  // sqrt(2), attained
-    static constexpr double SQR_NORM_MIN = 1.0;
-    template <class T>
-    static Q4<T> sqr(const Q4<T>& q) {
-        T two = T(2);
-        return {q.r * q.r - q.i * q.i - q.j * q.j + q.k * q.k, two * (q.r * q.i - q.j * q.k),
-                two * (q.r * q.j - q.i * q.k), two * (q.r * q.k + q.i * q.j)};
-    }
-    template <class T>
-    static Q4<T> mul(const Q4<T>& a, const Q4<T>& b) {
-        return {a.r * b.r - a.i * b.i - a.j * b.j + a.k * b.k,
-                a.r * b.i + a.i * b.r - a.j * b.k - a.k * b.j,
-                a.r * b.j + a.j * b.r - a.i * b.k - a.k * b.i,
-                a.r * b.k + a.k * b.r + a.i * b.j + a.j * b.i};
-    }
-};
-
-/// Gintz's complexified quaternions (eq. 14), commutative: i^2 = -1, j^2 = k^2 = 1, ij = -k, ik = -j, jk = i.
-struct CQuat {
-    static constexpr Algebra ID = Algebra::CQuat;
-    static constexpr double NORM_MUL_BOUND = 1.5883;  // measured sup 1.58821
-    static constexpr double SQR_NORM_MIN = 0.9519;    // measured inf 0.951926
-    template <class T>
-    static Q4<T> sqr(const Q4<T>& q) {
-        T two = T(2);
-        return {q.r * q.r - q.i * q.i + q.j * q.j + q.k * q.k, two * (q.r * q.i + q.j * q.k),
-                two * (q.r * q.j - q.i * q.k), two * (q.r * q.k - q.i * q.j)};
-    }
-    template <class T>
-    static Q4<T> mul(const Q4<T>& a, const Q4<T>& b) {
-        return {a.r * b.r - a.i * b.i + a.j * b.j + a.k * b.k,
-                a.r * b.i + a.i * b.r + a.j * b.k + a.k * b.j,
-                a.r * b.j + a.j * b.r - a.i * b.k - a.k * b.i,
-                a.r * b.k + a.k * b.r - a.i * b.j - a.j * b.i};
-    }
-};
-
-/// The paper's naive commutative quaternions (eq. 15): i^2 = j^2 = k^2 = -1, ij = k, ki = j, jk = i.
-struct Commutative {
-    static constexpr Algebra ID = Algebra::Commutative;
-    static constexpr double NORM_MUL_BOUND = 1.8345;  // measured sup 1.834467
-    static constexpr double SQR_NORM_MIN = 0.3491;    // measured inf 0.349155
-    template <class T>
-    static Q4<T> sqr(const Q4<T>& q) {
-        T two = T(2);
-        return {q.r * q.r - q.i * q.i - q.j * q.j - q.k * q.k, two * (q.r * q.i + q.j * q.k),
-                two * (q.r * q.j + q.i * q.k), two * (q.r * q.k + q.i * q.j)};
-    }
-    template <class T>
-    static Q4<T> mul(const Q4<T>& a, const Q4<T>& b) {
-        return {a.r * b.r - a.i * b.i - a.j * b.j - a.k * b.k,
-                a.r * b.i + a.i * b.r + a.j * b.k + a.k * b.j,
-                a.r * b.j + a.j * b.r + a.i * b.k + a.k * b.i,
-                a.r * b.k + a.k * b.r + a.i * b.j + a.j * b.i};
-    }
-};
+#include "math/algebra-inl.h"  // Q4, norm2, Quaternion, Hypercomplex, CQuat, Commutative
 
 /// Calls fn(AlgebraType{}) for the runtime algebra, so hot loops are instantiated per algebra.
 template <class Fn>

@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "render/march.h"
+#include "render/march_simd.h"
 
 namespace j4d {
 
@@ -18,7 +19,8 @@ namespace {
 
 constexpr int TILE = 16;  // pixels per tile side: small enough to balance, big enough to amortise
 
-/// Runs fn(x0, y0, x1, y1) over tiles of the image on `threads` threads (0 = all cores).
+/// Runs fn(x0, y0, x1, y1) over tiles of at most TILE x TILE pixels on `threads` threads
+/// (0 = all cores).
 template <class Fn>
 void forTiles(int width, int height, int threads, const std::atomic<bool>* cancel, Fn&& fn) {
     int n = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
@@ -28,7 +30,8 @@ void forTiles(int width, int height, int threads, const std::atomic<bool>* cance
                           [&](const tbb::blocked_range2d<int>& r) {
                               if (cancel && cancel->load(std::memory_order_relaxed)) return;
                               fn(r.cols().begin(), r.rows().begin(), r.cols().end(), r.rows().end());
-                          });
+                          },
+                          tbb::simple_partitioner());  // chunks never exceed TILE x TILE
     });
     if (cancel && cancel->load()) throw Interrupted();
 }
@@ -39,21 +42,63 @@ struct DepthPass {
     uint64_t hits = 0;
 };
 
+/// Depth of every pixel. fixed, poststep and hybrid go through the packet marcher (float,
+/// SIMD); de through the scalar reference (double).
 DepthPass traceDepth(const Scene& scene, const Camera& cam, const RenderOptions& opt) {
     DepthPass pass{Image(scene.image.width, scene.image.height)};
     MarchSetup setup = makeMarchSetup(scene);
+    const bool packets = scene.march.method != Method::DE;
+    PacketMarch pm;
+    pm.algebra = scene.fractal.algebra;
+    for (int c = 0; c < 4; ++c) {
+        pm.mu[c] = float(scene.fractal.mu[c]);
+        pm.origin[c] = float(cam.eye[c]);
+    }
+    pm.maxIterations = scene.fractal.maxIterations;
+    pm.bailout2 = float(scene.fractal.bailout * scene.fractal.bailout);
+    pm.zResolution = scene.march.zResolution;
+    pm.postSteps = scene.march.method == Method::Fixed ? 0 : scene.march.postSteps;
+    pm.skipByDE = scene.march.method == Method::Hybrid;
+    pm.safety = float(scene.march.deSafety);
+
     std::atomic<uint64_t> iters{0}, hits{0};
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t localIters = 0, localHits = 0;
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) {
-                RayHit h = marchRay(setup, cam.eye, cam.ray(x, y));
-                localIters += h.iterations;
-                if (h.hit) {
-                    ++localHits;
-                    pass.img.depth[pass.img.index(x, y)] = float(h.t);
+        if (!packets) {
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) {
+                    RayHit h = marchRay(setup, cam.eye, cam.ray(x, y));
+                    localIters += h.iterations;
+                    if (h.hit) {
+                        ++localHits;
+                        pass.img.depth[pass.img.index(x, y)] = float(h.t);
+                    }
                 }
-            }
+        } else {
+            // Rays that can meet the set, in 4x4 blocks so neighbouring lanes stay coherent.
+            constexpr int MAXRAYS = TILE * TILE;
+            alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], th[MAXRAYS];
+            int px[MAXRAYS], py[MAXRAYS];
+            size_t n = 0;
+            for (int by = y0; by < y1; by += 4)
+                for (int bx = x0; bx < x1; bx += 4)
+                    for (int y = by; y < std::min(by + 4, y1); ++y)
+                        for (int x = bx; x < std::min(bx + 4, x1); ++x) {
+                            Vec4 d = cam.ray(x, y);
+                            double a, b;
+                            if (!rayInterval(setup, cam.eye, d, a, b)) continue;
+                            dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
+                            t0[n] = float(a), t1[n] = float(b);
+                            px[n] = x, py[n] = y;
+                            ++n;
+                        }
+            localIters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, th);
+            for (size_t i = 0; i < n; ++i)
+                if (std::isfinite(th[i])) {
+                    ++localHits;
+                    pass.img.depth[pass.img.index(px[i], py[i])] = th[i];
+                }
+        }
         iters += localIters;
         hits += localHits;
     });

@@ -1,0 +1,47 @@
+#pragma once
+// The packet marcher: fixed, poststep and hybrid over many rays at once, in float, on the
+// widest SIMD instruction set the processor has (Highway's runtime dispatch: SSE4, AVX2,
+// AVX-512 ...). Lanes run the same state machine as the scalar reference in march.cpp:
+// grid samples, distance-estimate skips (hybrid) and post-steps, masked per lane.
+//
+// Results are the same on every instruction set: membership uses only +, - and *, and the
+// distance estimate (whose logarithm is a per-target approximation) only decides which grid
+// samples are skipped, never where the hit is, as long as it is a lower bound.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "math/algebra.h"
+
+namespace j4d {
+
+struct PacketMarch {
+    Algebra algebra = Algebra::Quaternion;
+    float mu[4] = {0, 0, 0, 0};
+    float origin[4] = {0, 0, 0, 0};
+    int maxIterations = 8;
+    float bailout2 = 16;
+    int zResolution = 250;
+    int postSteps = 10;
+    bool skipByDE = false;  // hybrid
+    float safety = 0.9f;
+};
+
+/// Marches `count` rays given as structure-of-arrays directions and [t0, t1] intervals.
+/// Writes the hit parameter (or +inf) to tHit and returns the number of applications of f.
+uint64_t marchPacket(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
+                     const float* dw, const float* t0, const float* t1, float* tHit);
+
+/// Name of the instruction set marchPacket runs on here (e.g. "AVX3").
+const char* simdTarget();
+
+/// The instruction sets (Highway target bits) this machine can run, best first.
+std::vector<int64_t> simdTargets();
+/// Makes marchPacket use only the given target (for tests and benchmarks); 0 restores the best.
+void forceSimdTarget(int64_t target);
+/// Highway's name of a target bit.
+std::string simdTargetName(int64_t target);
+
+}  // namespace j4d
