@@ -19,20 +19,121 @@ namespace hn = hwy::HWY_NAMESPACE;
 // The algebras again, compiled for this target (see math/algebra-inl.h).
 #include "math/algebra-inl.h"
 
+
+template <class V, class M>
+struct Orbit {
+    V r2;       // |q|^2 where the orbit stopped
+    V dr2;      // bound on |q'|^2 there
+    M escaped;  // the orbit passed the bailout (the point is outside)
+};
+
+template <class V>
+struct OrbitConst {
+    Q4<V> mu;
+    V bail2, derivGrowth, one;
+    int maxIterations;
+};
+
+/// Iterates f for the lanes in `active` until |q|^2 > stop2 or n iterations; counts them.
+template <class A, class D, class V, class M, class VI>
+HWY_INLINE Orbit<V, M> orbit(D df, const OrbitConst<V>& c, Q4<V> q, M active, V stop2, VI& iterCount) {
+    const hn::RebindToSigned<D> di;
+    V r2 = norm2(q), dr2 = c.one;
+    M running = active, escaped = hn::FirstN(df, 0);
+    for (int it = 1; it <= c.maxIterations; ++it) {
+        dr2 = hn::IfThenElse(running, dr2 * c.derivGrowth * r2, dr2);
+        Q4<V> nq = A::sqr(q) + c.mu;
+        q.r = hn::IfThenElse(running, nq.r, q.r);
+        q.i = hn::IfThenElse(running, nq.i, q.i);
+        q.j = hn::IfThenElse(running, nq.j, q.j);
+        q.k = hn::IfThenElse(running, nq.k, q.k);
+        iterCount = hn::IfThenElse(hn::RebindMask(di, running), iterCount + hn::Set(di, 1), iterCount);
+        r2 = norm2(q);
+        escaped = hn::Or(escaped, hn::And(running, r2 > c.bail2));
+        running = hn::AndNot(r2 > stop2, running);
+        if (hn::AllFalse(df, running)) break;
+    }
+    return {r2, dr2, escaped};
+}
+
+/// The level-set distance estimate from an orbit's end: |q| ln(|q| / bailout) / (2 |q'|).
+template <class D, class V>
+HWY_INLINE V levelDE(D df, V r2, V dr2, V bail2) {
+    return hn::Sqrt(r2 / dr2) * hn::Log(df, r2 / bail2) * hn::Set(df, 0.25f);
+}
+
+template <class A, class D>
+OrbitConst<hn::Vec<D>> orbitConst(D df, const PacketMarch& p) {
+    return {{hn::Set(df, p.mu[0]), hn::Set(df, p.mu[1]), hn::Set(df, p.mu[2]), hn::Set(df, p.mu[3])},
+            hn::Set(df, p.bailout2),
+            hn::Set(df, float(4 * A::NORM_MUL_BOUND * A::NORM_MUL_BOUND)),  // (2C)^2
+            hn::Set(df, 1.0f),
+            p.maxIterations};
+}
+
+template <class A>
+uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const float* ayp, const float* azp,
+                    const float* awp, const float* spreadp, const float* t0p, const float* t1p, float* tOut) {
+    const hn::ScalableTag<float> df;
+    const hn::RebindToSigned<decltype(df)> di;
+    using V = hn::Vec<decltype(df)>;
+    using M = hn::Mask<decltype(df)>;
+    const size_t N = hn::Lanes(df);
+    const OrbitConst<V> c = orbitConst<A>(df, p);
+    const V ox = hn::Set(df, p.origin[0]), oy = hn::Set(df, p.origin[1]), oz = hn::Set(df, p.origin[2]),
+            ow = hn::Set(df, p.origin[3]);
+    const V deR2 = hn::Set(df, float(DE_RADIUS2)), safety = hn::Set(df, p.safety), zero = hn::Zero(df);
+    uint64_t iterations = 0;
+    alignas(64) float buf[64];
+    alignas(64) int32_t counts[64];
+    for (size_t base = 0; base < count; base += N) {
+        const size_t lanes = count - base < N ? count - base : N;
+        auto load = [&](const float* src) {
+            for (size_t i = 0; i < N; ++i) buf[i] = i < lanes ? src[base + i] : 0.0f;
+            return hn::Load(df, buf);
+        };
+        const V ax = load(axp), ay = load(ayp), az = load(azp), aw = load(awp), spread = load(spreadp);
+        const V t1 = load(t1p);
+        V t = load(t0p), result = t;
+        M active = hn::FirstN(df, lanes);
+        auto iterCount = hn::Zero(di);
+        for (int step = 0; step < 256 && !hn::AllFalse(df, active); ++step) {
+            Orbit<V, M> o = orbit<A>(df, c, Q4<V>{ox + t * ax, oy + t * ay, oz + t * az, ow + t * aw}, active, deR2,
+                                     iterCount);
+            // Inside points have no empty ball (advance <= 0 ends the cone).
+            V d = hn::IfThenElse(o.escaped, safety * levelDE(df, o.r2, o.dr2, c.bail2), zero);
+            V width = t * spread;
+            V advance = d - width;
+            // The ball covers every ray of the block on [t - advance, t + advance].
+            const M covered = hn::And(active, advance > zero);
+            result = hn::IfThenElse(covered, t + advance, result);
+            // Go on while the ball is still at least twice as wide as the cone.
+            const M onward = hn::And(covered, advance > width);
+            t = hn::IfThenElse(onward, t + advance, t);
+            active = hn::And(onward, t < t1);
+        }
+        result = hn::Min(result, t1);
+        hn::Store(result, df, buf);
+        for (size_t i = 0; i < lanes; ++i) tOut[base + i] = buf[i];
+        hn::Store(iterCount, di, counts);
+        for (size_t i = 0; i < lanes; ++i) iterations += uint64_t(counts[i]);
+    }
+    return iterations;
+}
+
 template <class A>
 uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
-                      const float* dw, const float* t0p, const float* t1p, float* tHit) {
+                      const float* dw, const float* t0p, const float* t1p, const float* tStartp, float* tHit) {
     const hn::ScalableTag<float> df;
     using V = hn::Vec<decltype(df)>;
     using M = hn::Mask<decltype(df)>;
     const size_t N = hn::Lanes(df);
 
-    const Q4<V> mu{hn::Set(df, p.mu[0]), hn::Set(df, p.mu[1]), hn::Set(df, p.mu[2]), hn::Set(df, p.mu[3])};
+    const OrbitConst<V> c = orbitConst<A>(df, p);
     const V ox = hn::Set(df, p.origin[0]), oy = hn::Set(df, p.origin[1]), oz = hn::Set(df, p.origin[2]),
             ow = hn::Set(df, p.origin[3]);
     const V bail2 = hn::Set(df, p.bailout2);
     const V deR2 = hn::Set(df, float(DE_RADIUS2));
-    const V derivGrowth = hn::Set(df, float(4 * A::NORM_MUL_BOUND * A::NORM_MUL_BOUND));  // (2C)^2
     const V one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f), zero = hn::Zero(df);
     const V zRes = hn::Set(df, float(p.zResolution));
     const V safety = hn::Set(df, p.safety);
@@ -52,9 +153,11 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         const V t0 = load(t0p, 0), t1 = load(t1p, 0);
         const V dt = (t1 - t0) / zRes;
         // Per-lane state: grid index k, position t, post-step count m and step size.
-        V k = zero, t = t0, m = zero, step = zero, result = inf;
+        V k = zero;
+        if (tStartp) k = hn::Max(zero, hn::Ceil((load(tStartp, 0) - t0) / dt));
+        V t = t0 + k * dt, m = zero, step = zero, result = inf;
         M post = hn::FirstN(df, 0);                     // lanes bisecting
-        M active = hn::FirstN(df, lanes);               // lanes not finished
+        M active = hn::AndNot(k > zRes, hn::FirstN(df, lanes));  // lanes not finished
         hn::Vec<hn::RebindToSigned<decltype(df)>> iterCount = hn::Zero(hn::RebindToSigned<decltype(df)>());
         const hn::RebindToSigned<decltype(df)> di;
 
@@ -62,22 +165,10 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             // One orbit per lane: membership (stop at the bailout) for bisecting lanes and for
             // the plain scan; membership plus distance estimate (go on to DE_RADIUS) for hybrid.
             const V stop2 = p.skipByDE ? hn::IfThenElse(post, bail2, deR2) : bail2;
-            Q4<V> q{ox + t * ddx, oy + t * ddy, oz + t * ddz, ow + t * ddw};
-            V r2 = norm2(q), dr2 = one;
-            M running = active, escaped = hn::FirstN(df, 0);
-            for (int it = 1; it <= p.maxIterations; ++it) {
-                dr2 = hn::IfThenElse(running, dr2 * derivGrowth * r2, dr2);
-                Q4<V> nq = A::sqr(q) + mu;
-                q.r = hn::IfThenElse(running, nq.r, q.r);
-                q.i = hn::IfThenElse(running, nq.i, q.i);
-                q.j = hn::IfThenElse(running, nq.j, q.j);
-                q.k = hn::IfThenElse(running, nq.k, q.k);
-                iterCount = hn::IfThenElse(hn::RebindMask(di, running), iterCount + hn::Set(di, 1), iterCount);
-                r2 = norm2(q);
-                escaped = hn::Or(escaped, hn::And(running, r2 > bail2));
-                running = hn::AndNot(r2 > stop2, running);
-                if (hn::AllFalse(df, running)) break;
-            }
+            Orbit<V, M> o = orbit<A>(df, c, Q4<V>{ox + t * ddx, oy + t * ddy, oz + t * ddz, ow + t * ddw}, active,
+                                     stop2, iterCount);
+            const V r2 = o.r2, dr2 = o.dr2;
+            const M escaped = o.escaped;
             const M inside = hn::AndNot(escaped, active);
 
             // Scanning lanes that found the set: start bisecting half a step back.
@@ -98,7 +189,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             V skip = one;
             if (p.skipByDE) {
                 // d = |q| ln(|q| / bailout) / (2 |q'|) = sqrt(r2 / dr2) ln(r2 / bailout^2) / 4
-                V de = hn::Sqrt(r2 / dr2) * hn::Log(df, r2 / bail2) * hn::Set(df, 0.25f);
+                V de = levelDE(df, r2, dr2, bail2);
                 // Written so that inf skips everything and NaN (0/0 at a critical point) nothing.
                 const V x = safety * de / dt;
                 skip = hn::IfThenElse(x < zRes, hn::Max(one, hn::Ceil(x)), hn::IfThenElse(x >= zRes, zRes + one, one));
@@ -127,14 +218,25 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
 }
 
 uint64_t MarchPacket(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
-                     const float* dw, const float* t0, const float* t1, float* tHit) {
+                     const float* dw, const float* t0, const float* t1, const float* tStart, float* tHit) {
     switch (p.algebra) {
-        case Algebra::Hypercomplex: return MarchPacketT<Hypercomplex>(p, count, dx, dy, dz, dw, t0, t1, tHit);
-        case Algebra::CQuat: return MarchPacketT<CQuat>(p, count, dx, dy, dz, dw, t0, t1, tHit);
-        case Algebra::Commutative: return MarchPacketT<Commutative>(p, count, dx, dy, dz, dw, t0, t1, tHit);
+        case Algebra::Hypercomplex: return MarchPacketT<Hypercomplex>(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit);
+        case Algebra::CQuat: return MarchPacketT<CQuat>(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit);
+        case Algebra::Commutative: return MarchPacketT<Commutative>(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit);
         case Algebra::Quaternion: break;
     }
-    return MarchPacketT<Quaternion>(p, count, dx, dy, dz, dw, t0, t1, tHit);
+    return MarchPacketT<Quaternion>(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit);
+}
+
+uint64_t ConeStart(const PacketMarch& p, size_t count, const float* ax, const float* ay, const float* az,
+                   const float* aw, const float* spread, const float* t0, const float* t1, float* tOut) {
+    switch (p.algebra) {
+        case Algebra::Hypercomplex: return ConeStartT<Hypercomplex>(p, count, ax, ay, az, aw, spread, t0, t1, tOut);
+        case Algebra::CQuat: return ConeStartT<CQuat>(p, count, ax, ay, az, aw, spread, t0, t1, tOut);
+        case Algebra::Commutative: return ConeStartT<Commutative>(p, count, ax, ay, az, aw, spread, t0, t1, tOut);
+        case Algebra::Quaternion: break;
+    }
+    return ConeStartT<Quaternion>(p, count, ax, ay, az, aw, spread, t0, t1, tOut);
 }
 
 const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
@@ -147,11 +249,17 @@ HWY_AFTER_NAMESPACE();
 namespace j4d {
 
 HWY_EXPORT(MarchPacket);
+HWY_EXPORT(ConeStart);
 HWY_EXPORT(TargetName);
 
 uint64_t marchPacket(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
-                     const float* dw, const float* t0, const float* t1, float* tHit) {
-    return HWY_DYNAMIC_DISPATCH(MarchPacket)(p, count, dx, dy, dz, dw, t0, t1, tHit);
+                     const float* dw, const float* t0, const float* t1, const float* tStart, float* tHit) {
+    return HWY_DYNAMIC_DISPATCH(MarchPacket)(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit);
+}
+
+uint64_t coneStart(const PacketMarch& p, size_t count, const float* ax, const float* ay, const float* az,
+                   const float* aw, const float* spread, const float* t0, const float* t1, float* tOut) {
+    return HWY_DYNAMIC_DISPATCH(ConeStart)(p, count, ax, ay, az, aw, spread, t0, t1, tOut);
 }
 
 const char* simdTarget() { return HWY_DYNAMIC_DISPATCH(TargetName)(); }

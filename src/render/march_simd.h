@@ -30,9 +30,19 @@ struct PacketMarch {
 };
 
 /// Marches `count` rays given as structure-of-arrays directions and [t0, t1] intervals.
+/// tStart (may be null) is, per ray, a parameter before which the ray is known to be empty
+/// (from coneStart); the scan then begins at the first grid sample at or after it.
 /// Writes the hit parameter (or +inf) to tHit and returns the number of applications of f.
 uint64_t marchPacket(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
-                     const float* dw, const float* t0, const float* t1, float* tHit);
+                     const float* dw, const float* t0, const float* t1, const float* tStart, float* tHit);
+
+/// Cone marching for blocks of neighbouring rays. Each cone has a unit axis and a spread
+/// (2 sin of its half-angle: every ray of the block is within spread * t of the axis point at t).
+/// Balls that the distance estimate proves empty are chained along the axis, each shrunk by the
+/// cone's width, from t0 until they become too small; tOut is where the chain ends. Every ray of
+/// the block is empty before tOut, so its own march can start there. Returns f's applications.
+uint64_t coneStart(const PacketMarch& p, size_t count, const float* ax, const float* ay, const float* az,
+                   const float* aw, const float* spread, const float* t0, const float* t1, float* tOut);
 
 /// Name of the instruction set marchPacket runs on here (e.g. "AVX3").
 const char* simdTarget();

@@ -76,23 +76,46 @@ DepthPass traceDepth(const Scene& scene, const Camera& cam, const RenderOptions&
                 }
         } else {
             // Rays that can meet the set, in 4x4 blocks so neighbouring lanes stay coherent.
-            constexpr int MAXRAYS = TILE * TILE;
-            alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], th[MAXRAYS];
-            int px[MAXRAYS], py[MAXRAYS];
-            size_t n = 0;
+            constexpr int MAXRAYS = TILE * TILE, MAXBLOCKS = MAXRAYS / 16;
+            alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], th[MAXRAYS],
+                ts[MAXRAYS];
+            alignas(64) float cx[MAXBLOCKS], cy[MAXBLOCKS], cz[MAXBLOCKS], cw[MAXBLOCKS], spread[MAXBLOCKS],
+                c0[MAXBLOCKS], c1[MAXBLOCKS], cOut[MAXBLOCKS];
+            int px[MAXRAYS], py[MAXRAYS], blockOf[MAXRAYS];
+            size_t n = 0, blocks = 0;
             for (int by = y0; by < y1; by += 4)
-                for (int bx = x0; bx < x1; bx += 4)
-                    for (int y = by; y < std::min(by + 4, y1); ++y)
-                        for (int x = bx; x < std::min(bx + 4, x1); ++x) {
+                for (int bx = x0; bx < x1; bx += 4) {
+                    int ex = std::min(bx + 4, x1), ey = std::min(by + 4, y1);
+                    // The cone around this block: axis through its centre, spread to its widest ray.
+                    Vec4 axis = glm::normalize(cam.toWorld(cam.screen(0.5 * (bx + ex - 1), 0.5 * (by + ey - 1))));
+                    double widest = 0, lo = INFINITY, hi = 0;
+                    size_t first = n;
+                    for (int y = by; y < ey; ++y)
+                        for (int x = bx; x < ex; ++x) {
                             Vec4 d = cam.ray(x, y);
                             double a, b;
                             if (!rayInterval(setup, cam.eye, d, a, b)) continue;
                             dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
                             t0[n] = float(a), t1[n] = float(b);
-                            px[n] = x, py[n] = y;
+                            px[n] = x, py[n] = y, blockOf[n] = int(blocks);
+                            widest = std::max(widest, glm::length(d - axis));
+                            lo = std::min(lo, a), hi = std::max(hi, b);
                             ++n;
                         }
-            localIters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, th);
+                    if (n == first) continue;
+                    cx[blocks] = float(axis.x), cy[blocks] = float(axis.y), cz[blocks] = float(axis.z),
+                    cw[blocks] = float(axis.w);
+                    spread[blocks] = float(widest * (1 + 1e-6));
+                    c0[blocks] = float(lo), c1[blocks] = float(hi);
+                    ++blocks;
+                }
+            const float* tStart = nullptr;
+            if (pm.skipByDE && blocks) {
+                localIters += coneStart(pm, blocks, cx, cy, cz, cw, spread, c0, c1, cOut);
+                for (size_t i = 0; i < n; ++i) ts[i] = cOut[blockOf[i]];
+                tStart = ts;
+            }
+            localIters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th);
             for (size_t i = 0; i < n; ++i)
                 if (std::isfinite(th[i])) {
                     ++localHits;
@@ -200,7 +223,8 @@ Image renderDepth(const Scene& scene, const RenderOptions& opt, RenderStats* sta
         stats->hits = pass.hits;
         stats->iterations = stats->marchIterations = pass.iterations;
         stats->threads = opt.threads;
-        stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        stats->seconds = stats->marchSeconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
     for (size_t i = 0; i < pass.img.depth.size(); ++i)
         if (std::isfinite(pass.img.depth[i])) pass.img.rgba[i * 4 + 3] = 1.0f;
@@ -211,6 +235,7 @@ Image render(const Scene& scene, const RenderOptions& opt, RenderStats* stats) {
     auto start = std::chrono::steady_clock::now();
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
     DepthPass pass = traceDepth(scene, cam, opt);
+    double marchSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     Image& img = pass.img;
     const ShadingParams& sh = scene.shading;
     const Vec4 light = glm::normalize(sh.light);
@@ -251,6 +276,7 @@ Image render(const Scene& scene, const RenderOptions& opt, RenderStats* stats) {
         stats->marchIterations = pass.iterations;
         stats->iterations = pass.iterations + shadeIters.load();
         stats->threads = opt.threads;
+        stats->marchSeconds = marchSeconds;
         stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
     return std::move(img);
@@ -260,9 +286,10 @@ std::string statsJson(const RenderStats& s, const Scene& scene) {
     return fmt::format(
         "{{\n  \"width\": {},\n  \"height\": {},\n  \"rays\": {},\n  \"hits\": {},\n  \"iterations\": {},\n"
         "  \"march_iterations\": {},\n  \"iterations_per_pixel\": {:.3f},\n  \"seconds\": {:.6f},\n"
+        "  \"march_seconds\": {:.6f},\n"
         "  \"method\": \"{}\",\n  \"algebra\": \"{}\",\n  \"z_resolution\": {},\n  \"threads\": {}\n}}\n",
         s.width, s.height, s.rays, s.hits, s.iterations, s.marchIterations,
-        s.rays ? double(s.iterations) / double(s.rays) : 0.0, s.seconds, toString(scene.march.method),
+        s.rays ? double(s.iterations) / double(s.rays) : 0.0, s.seconds, s.marchSeconds, toString(scene.march.method),
         toString(scene.fractal.algebra), scene.march.zResolution, s.threads);
 }
 

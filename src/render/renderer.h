@@ -21,6 +21,7 @@ struct RenderStats {
     uint64_t iterations = 0;  // applications of f, march and normals together (deterministic)
     uint64_t marchIterations = 0;
     double seconds = 0;       // wall time of render()
+    double marchSeconds = 0;  // of which finding the surface
     int threads = 0;
 };
 
