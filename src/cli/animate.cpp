@@ -180,6 +180,9 @@ int animateCommand(const AnimateArgs& a) {
     };
     Progress progress(int(frames.size()), fs::path(a.timeline).stem().string(), a.quiet);
     BoundedQueue<Job> queue(2);
+    // Written frames' buffers go back to the renderer: fresh memory costs page faults.
+    std::mutex spareMutex;
+    std::vector<Image> spare;
     std::exception_ptr writerError;
     double writeSeconds = 0;
     std::thread writer([&] {
@@ -189,6 +192,10 @@ int animateCommand(const AnimateArgs& a) {
                 if (!job->rgb.empty()) videoSink->writeRgb(job->rgb.data());
                 else sink->write(job->frame, job->img);
                 writeSeconds += since(t);
+                {
+                    std::lock_guard lock(spareMutex);
+                    spare.push_back(std::move(job->img));
+                }
                 progress.frameDone(job->frame, job->seconds);
             } catch (...) {
                 writerError = std::current_exception();
@@ -231,7 +238,14 @@ int animateCommand(const AnimateArgs& a) {
             RenderStats st;
             RenderOptions opt;
             opt.threads = a.threads;
-            job.img = render(sceneOf(f), opt, &st);
+            {
+                std::lock_guard lock(spareMutex);
+                if (!spare.empty()) {
+                    job.img = std::move(spare.back());
+                    spare.pop_back();
+                }
+            }
+            renderInto(job.img, sceneOf(f), opt, &st);
             job.seconds = since(t);
             renderSeconds += job.seconds;
             iterations += st.iterations;

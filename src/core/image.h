@@ -2,21 +2,51 @@
 // A rendered frame: linear RGBA plus the depth buffer, row-major with row 0 at the top.
 
 #include <cstddef>
+#include <cstdlib>
 #include <limits>
 #include <vector>
 
 namespace j4d {
 
+/// An allocator that asks the kernel for transparent huge pages on big blocks: first touching
+/// a fresh 720p frame buffer costs tens of milliseconds in 4 KiB page faults otherwise.
+template <class T>
+struct HugePageAllocator {
+    using value_type = T;
+    HugePageAllocator() = default;
+    template <class U>
+    HugePageAllocator(const HugePageAllocator<U>&) {}
+    T* allocate(size_t n);
+    void deallocate(T* p, size_t) { std::free(p); }
+    template <class U>
+    bool operator==(const HugePageAllocator<U>&) const { return true; }
+};
+
+void* allocateHuge(size_t bytes);
+
+template <class T>
+T* HugePageAllocator<T>::allocate(size_t n) {
+    return static_cast<T*>(allocateHuge(n * sizeof(T)));
+}
+
+using FloatBuffer = std::vector<float, HugePageAllocator<float>>;
+
 struct Image {
     int width = 0;
     int height = 0;
-    std::vector<float> rgba;   // 4 floats per pixel, linear RGB, alpha 1 where the ray hit
-    std::vector<float> depth;  // ray parameter t of the hit; +inf where the ray missed
+    FloatBuffer rgba;   // 4 floats per pixel, linear RGB, alpha 1 where the ray hit
+    FloatBuffer depth;  // ray parameter t of the hit; +inf where the ray missed
 
     Image() = default;
-    Image(int w, int h)
-        : width(w), height(h), rgba(size_t(w) * h * 4, 0.0f),
-          depth(size_t(w) * h, std::numeric_limits<float>::infinity()) {}
+    Image(int w, int h) { reset(w, h); }
+
+    /// Resizes and clears (black, no hits), reusing the memory it already has.
+    void reset(int w, int h) {
+        width = w;
+        height = h;
+        rgba.assign(size_t(w) * h * 4, 0.0f);
+        depth.assign(size_t(w) * h, std::numeric_limits<float>::infinity());
+    }
 
     size_t index(int x, int y) const { return size_t(y) * width + x; }
     float* pixel(int x, int y) { return &rgba[index(x, y) * 4]; }

@@ -37,15 +37,16 @@ void forTiles(int width, int height, int threads, const std::atomic<bool>* cance
 }
 
 struct DepthPass {
-    Image img;
+    Image& img;
     uint64_t iterations = 0;
     uint64_t hits = 0;
 };
 
 /// Depth of every pixel. fixed, poststep and hybrid go through the packet marcher (float,
 /// SIMD); de through the scalar reference (double).
-DepthPass traceDepth(const Scene& scene, const Camera& cam, const RenderOptions& opt) {
-    DepthPass pass{Image(scene.image.width, scene.image.height)};
+DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const RenderOptions& opt) {
+    out.reset(scene.image.width, scene.image.height);
+    DepthPass pass{out};
     MarchSetup setup = makeMarchSetup(scene);
     const bool packets = scene.march.method != Method::DE;
     PacketMarch pm;
@@ -214,7 +215,8 @@ Vec4 gradientNormal(const FractalParams& f, const Camera& cam, const Vec4& p, co
 Image renderDepth(const Scene& scene, const RenderOptions& opt, RenderStats* stats) {
     auto start = std::chrono::steady_clock::now();
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
-    DepthPass pass = traceDepth(scene, cam, opt);
+    Image img;
+    DepthPass pass = traceDepth(img, scene, cam, opt);
     if (stats) {
         *stats = {};
         stats->width = cam.width;
@@ -226,15 +228,21 @@ Image renderDepth(const Scene& scene, const RenderOptions& opt, RenderStats* sta
         stats->seconds = stats->marchSeconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
-    for (size_t i = 0; i < pass.img.depth.size(); ++i)
-        if (std::isfinite(pass.img.depth[i])) pass.img.rgba[i * 4 + 3] = 1.0f;
-    return std::move(pass.img);
+    for (size_t i = 0; i < img.depth.size(); ++i)
+        if (std::isfinite(img.depth[i])) img.rgba[i * 4 + 3] = 1.0f;
+    return img;
 }
 
 Image render(const Scene& scene, const RenderOptions& opt, RenderStats* stats) {
+    Image img;
+    renderInto(img, scene, opt, stats);
+    return img;
+}
+
+void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, RenderStats* stats) {
     auto start = std::chrono::steady_clock::now();
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
-    DepthPass pass = traceDepth(scene, cam, opt);
+    DepthPass pass = traceDepth(out, scene, cam, opt);
     double marchSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     Image& img = pass.img;
     const ShadingParams& sh = scene.shading;
@@ -279,7 +287,6 @@ Image render(const Scene& scene, const RenderOptions& opt, RenderStats* stats) {
         stats->marchSeconds = marchSeconds;
         stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
-    return std::move(img);
 }
 
 std::string statsJson(const RenderStats& s, const Scene& scene) {

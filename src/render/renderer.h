@@ -32,6 +32,9 @@ struct RenderOptions {
 
 Image render(const Scene& scene, const RenderOptions& options = {}, RenderStats* stats = nullptr);
 
+/// render() into an existing image, reusing its memory (animations recycle frame buffers).
+void renderInto(Image& out, const Scene& scene, const RenderOptions& options = {}, RenderStats* stats = nullptr);
+
 /// Only the depth buffer (no shading); what the golden depth contract checks.
 Image renderDepth(const Scene& scene, const RenderOptions& options = {}, RenderStats* stats = nullptr);
 
