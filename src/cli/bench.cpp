@@ -1,4 +1,149 @@
+// julia4d bench: fixed benchmark scenes, timed, beside the machine's own kernel rate and,
+// when asked, POV-Ray's julia_fractal on the same set.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <iostream>
+#include <thread>
+#include <unistd.h>
+
 #include "cli/commands.h"
+#include "core/error.h"
+#include "io/image_io.h"
+#include "render/march_simd.h"
+#include "render/renderer.h"
+
 namespace j4d::cli {
-int benchCommand(const BenchArgs&) { return 1; }
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct BenchScene {
+    std::string name;
+    Scene scene;
+};
+
+std::vector<BenchScene> benchScenes(bool quick) {
+    std::vector<BenchScene> v;
+    Scene a;  // the comparison scene: POV-Ray's bench/povray-julia.pov is the same set
+    a.fractal.mu = {-0.2, 0.8, 0, 0};
+    a.image = {1280, 720};
+    v.push_back({"mu=(-0.2,0.8) n=8, hybrid z1000", a});
+    Scene b;  // paper figure 5 at a fine scan
+    b.fractal.mu = {-0.803762, -0.40615, 0, 0};
+    b.march.zResolution = 2000;
+    b.image = {1280, 720};
+    v.push_back({"paper fig. 5, hybrid z2000", b});
+    Scene c = b;
+    c.march.method = Method::PostStep;
+    c.march.zResolution = 250;
+    v.push_back({"paper fig. 5, poststep z250 (paper)", c});
+    Scene d;  // a frame of timelines/w-sweep.yaml (frame 120: target w = 0.5)
+    d.fractal.mu = {-0.7323, -0.2179, 0, 0};
+    d.camera.target = {0, 0, 0, 0.5};
+    d.camera.fov = 45;
+    d.image = {1280, 720};
+    v.push_back({"w-sweep frame 120", d});
+    if (quick)
+        for (auto& s : v) s.scene.image = {320, 180};
+    return v;
 }
+
+double runSeconds(const std::string& cmd) {
+    auto t = Clock::now();
+    int rc = std::system(cmd.c_str());
+    if (rc != 0) throw RuntimeError("benchmark command failed: " + cmd);
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+}  // namespace
+
+int benchCommand(const BenchArgs& a) {
+    int threads = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    int repeats = a.quick ? 1 : std::max(1, a.repeats);
+    std::cout << fmt::format("julia4d {} bench: {} thread(s), SIMD target {}\n", JULIA4D_VERSION, threads, simdTarget());
+
+    // The machine's own rate for the bare kernel, on every thread at once.
+    std::vector<double> rates(static_cast<size_t>(threads), 0.0);
+    {
+        std::vector<std::thread> pool;
+        for (int t = 0; t < threads; ++t)
+            pool.emplace_back([&, t] { rates[size_t(t)] = kernelRate(a.quick ? 0.05 : 0.3); });
+        for (auto& t : pool) t.join();
+    }
+    double kernel = 0;
+    for (double r : rates) kernel += r;
+    std::cout << fmt::format("kernel: branch-free q^2+mu in float, {:.2f} G iterations/s on {} thread(s)\n\n",
+                             kernel / 1e9, threads);
+
+    std::cout << fmt::format("{:<38} {:>9} {:>9} {:>8} {:>9} {:>8} {:>7}\n", "scene", "size", "s/frame", "Mrays/s",
+                             "Giter/s", "iter/px", "kernel");
+    RenderOptions opt;
+    opt.threads = threads;
+    opt.cancel = &g_interrupted;
+    Image img;
+    for (const auto& bs : benchScenes(a.quick)) {
+        RenderStats st, best;
+        best.seconds = 1e30;
+        renderInto(img, bs.scene, opt, &st);  // warm-up: first touch of the buffers
+        for (int r = 0; r < repeats; ++r) {
+            renderInto(img, bs.scene, opt, &st);
+            if (st.seconds < best.seconds) best = st;
+        }
+        double rate = double(best.iterations) / best.seconds;
+        std::cout << fmt::format("{:<38} {:>9} {:>9.4f} {:>8.1f} {:>9.2f} {:>8.1f} {:>6.0f}%\n", bs.name,
+                                 fmt::format("{}x{}", best.width, best.height), best.seconds,
+                                 double(best.rays) / best.seconds / 1e6, rate / 1e9,
+                                 double(best.iterations) / double(best.rays), 100 * rate / kernel);
+    }
+
+    if (a.quick) return 0;
+    // Whole animations through the real pipeline (render, PNG or H.264 on the writer thread).
+    fs::path dir = fs::temp_directory_path() / ("julia4d-bench-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    std::string tl = (dir / "anim.yaml").string();
+    auto writeTimeline = [&](int frames) {
+        writeFileAtomic(tl, fmt::format("fps: 30\nframes: {}\nfractal: {{mu: [-0.2, 0.8, 0, 0]}}\n"
+                                        "image: {{width: 1280, height: 720}}\ntracks:\n  camera.rotate.xz:\n"
+                                        "    - {{frame: 0, value: 0, interp: linear}}\n    - {{frame: {}, value: {}}}\n",
+                                        frames, frames, frames));
+    };
+    std::string self = fs::read_symlink("/proc/self/exe").string();
+    std::string th = " --threads " + std::to_string(threads);
+    writeTimeline(10);
+    double png10 = runSeconds(self + " animate " + tl + " -q" + th + " -o " + (dir / "f_%03d.png").string());
+    std::cout << fmt::format("\n10 frames 1280x720 to PNG:      {:7.2f} s ({:.3f} s a frame)\n", png10, png10 / 10);
+    writeTimeline(300);
+    double h264 = runSeconds(self + " animate " + tl + " -q" + th + " -o " + (dir / "a.mp4").string() +
+                             " --stats " + (dir / "a.json").string());
+    std::cout << fmt::format("300 frames 1280x720 to H.264:   {:7.2f} s ({:.3f} s a frame)\n", h264, h264 / 300);
+
+    if (!a.povray.empty()) {
+        // POV-Ray 3.7's julia_fractal on the same set (bench/povray-julia.pov), same size and threads.
+        std::string pov = (dir / "julia.pov").string();
+        writeFileAtomic(pov, R"(#version 3.7;
+global_settings { assumed_gamma 1.0 }
+camera { perspective location <0, 0, -3> look_at <0, 0, 0> up y right x*image_width/image_height angle 65.8 }
+light_source { <-10, 10, -10> color rgb 1 }
+background { color rgb 0 }
+julia_fractal { <-0.2, 0.8, 0, 0> quaternion sqr max_iteration 8 precision 15 slice <0, 0, 0, 1>, 0
+  pigment { color rgb <0.85, 0.55, 0.3> } finish { ambient 0.1 diffuse 0.9 specular 0.5 } }
+)");
+        std::string base = a.povray + " +I" + pov + " +W1280 +H720 +WT" + std::to_string(threads) + " -D -A -GA";
+        double one = runSeconds(base + " +O" + (dir / "pov.png").string() + " >/dev/null 2>&1");
+        double ten = runSeconds(base + " +KFI1 +KFF10 +O" + (dir / "pov.png").string() + " >/dev/null 2>&1");
+        std::cout << fmt::format("POV-Ray julia_fractal, 1 frame:  {:7.2f} s (whole process)\n", one);
+        std::cout << fmt::format("POV-Ray julia_fractal, 10 frames:{:7.2f} s; julia4d is {:.1f}x faster\n", ten,
+                                 ten / png10);
+    }
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    return 0;
+}
+
+}  // namespace j4d::cli

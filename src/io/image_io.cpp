@@ -81,6 +81,9 @@ void writeImage(const Image& img, const std::string& path) {
     } else {
         spec = ImageSpec(img.width, img.height, 3, TypeDesc::UINT8);
         spec.attribute("oiio:ColorSpace", "sRGB");
+        // zlib level 6 (the default) takes about twice as long as level 3 for 15% smaller files;
+        // frames come as fast as they render, so the cheaper level keeps the writer ahead.
+        spec.attribute("png:compressionLevel", 3);
         bytes = toSrgb8(img);
         data = bytes.data();
     }

@@ -5,6 +5,7 @@
 
 #include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
+#include <chrono>
 #include <limits>
 
 #include "fractal/julia.h"  // DE_RADIUS2
@@ -241,6 +242,30 @@ uint64_t ConeStart(const PacketMarch& p, size_t count, const float* ax, const fl
 
 const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
 
+double KernelRate(double seconds) {
+    const hn::ScalableTag<float> df;
+    using V = hn::Vec<decltype(df)>;
+    const size_t N = hn::Lanes(df);
+    // Four independent packets hide the latency of the dependent chain q -> q^2 + mu. The
+    // orbit of a point near 0 for mu = (-0.2, 0.8) stays bounded, so nothing overflows.
+    const Q4<V> mu{hn::Set(df, -0.2f), hn::Set(df, 0.8f), hn::Zero(df), hn::Zero(df)};
+    Q4<V> q[4];
+    for (int i = 0; i < 4; ++i) q[i] = {hn::Set(df, 0.01f * i), hn::Set(df, 0.02f), hn::Zero(df), hn::Set(df, 0.001f)};
+    uint64_t iterations = 0;
+    auto start = std::chrono::steady_clock::now();
+    double elapsed = 0;
+    while (elapsed < seconds) {
+        for (int rep = 0; rep < 4096; ++rep)
+            for (int i = 0; i < 4; ++i) q[i] = Quaternion::sqr(q[i]) + mu;
+        iterations += 4096 * 4 * N;
+        elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    alignas(64) float sink[64];
+    hn::Store(q[0].r + q[1].r + q[2].r + q[3].r, df, sink);
+    if (sink[0] == 12345.0f) iterations++;  // keeps the loop alive
+    return double(iterations) / elapsed;
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace j4d
 HWY_AFTER_NAMESPACE();
@@ -251,6 +276,9 @@ namespace j4d {
 HWY_EXPORT(MarchPacket);
 HWY_EXPORT(ConeStart);
 HWY_EXPORT(TargetName);
+HWY_EXPORT(KernelRate);
+
+double kernelRate(double seconds) { return HWY_DYNAMIC_DISPATCH(KernelRate)(seconds); }
 
 uint64_t marchPacket(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
                      const float* dw, const float* t0, const float* t1, const float* tStart, float* tHit) {

@@ -44,6 +44,11 @@ uint64_t marchPacket(const PacketMarch& p, size_t count, const float* dx, const 
 uint64_t coneStart(const PacketMarch& p, size_t count, const float* ax, const float* ay, const float* az,
                    const float* aw, const float* spread, const float* t0, const float* t1, float* tOut);
 
+/// The machine's own rate for the bare kernel on one thread: q = q^2 + mu (quaternions, float,
+/// no bailout test, no masks) over independent SIMD packets, in applications of f per second.
+/// The benchmark compares the renderer's rate against it.
+double kernelRate(double seconds);
+
 /// Name of the instruction set marchPacket runs on here (e.g. "AVX3").
 const char* simdTarget();
 
