@@ -74,4 +74,8 @@ if(JULIA4D_BUILD_TESTS)
     J4D_BINARY="$<TARGET_FILE:julia4d>")
   add_dependencies(julia4d_tests julia4d)
   catch_discover_tests(julia4d_tests)
+  # Render-farm tests: a real local SLURM cluster, and GNU parallel (exit 77 = skipped, loudly).
+  add_test(NAME slurm_e2e COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm_e2e.sh $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
+  add_test(NAME parallel_e2e COMMAND bash ${PROJECT_SOURCE_DIR}/tests/parallel_e2e.sh $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(slurm_e2e parallel_e2e PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150 RUN_SERIAL TRUE)
 endif()

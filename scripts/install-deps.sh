@@ -7,6 +7,8 @@ packages=(
   libglm-dev libyaml-cpp-dev libopenimageio-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   libtbb-dev libfmt-dev libcli11-dev libhwy-dev catch2
+  # the render-farm tests: a local SLURM cluster and GNU parallel
+  slurmctld slurmd slurm-client munge parallel
 )
 missing=()
 for p in "${packages[@]}"; do

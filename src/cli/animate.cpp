@@ -18,6 +18,7 @@
 #include "core/error.h"
 #include "io/frame_sink.h"
 #include "io/image_io.h"
+#include "io/video.h"
 #include "render/renderer.h"
 #include "timeline/timeline.h"
 
@@ -371,7 +372,17 @@ int encodeCommand(const EncodeArgs& a) {
         throw InputError({"encode", 0, 0}, "pattern", "\"" + a.pattern + "\" has no frame number like %05d");
     if (!isVideoPath(a.output))
         throw InputError({"-o", 0, 0}, "--output", "unknown video extension in \"" + a.output + "\" (.mp4 .mkv .webm .mov)");
-    if (!(a.fps > 0)) throw InputError({"--fps", 0, 0}, "--fps", "must be positive");
+    double fps = a.fps;
+    int expectFirst = a.start, expectLast = -1;
+    std::string provenance;
+    if (!a.timeline.empty()) {
+        Timeline tl = loadTimeline(a.timeline);
+        fps = tl.fps;
+        expectFirst = 0;
+        expectLast = tl.frameCount - 1;
+        provenance = fmt::format(" timeline {} hash {}", fs::path(a.timeline).filename().string(), tl.hashHex());
+    }
+    if (!(fps > 0)) throw InputError({"--fps", 0, 0}, "--fps", "must be positive");
     // Find every file the pattern matches, then insist on an unbroken run of frame numbers.
     fs::path pat(a.pattern);
     fs::path dir = pat.parent_path().empty() ? fs::path(".") : pat.parent_path();
@@ -391,8 +402,8 @@ int encodeCommand(const EncodeArgs& a) {
             if (std::regex_match(fn, fm, fileRe) && framePath(name, std::stoi(fm[1])) == fn) found.insert(std::stoi(fm[1]));
         }
     if (found.empty()) throw RuntimeError("no frames match " + a.pattern);
-    int first = a.start >= 0 ? a.start : *found.begin();
-    int last = *found.rbegin();
+    int first = expectFirst >= 0 ? expectFirst : *found.begin();
+    int last = expectLast >= 0 ? expectLast : *found.rbegin();
     std::vector<int> missing;
     for (int f = first; f <= last; ++f)
         if (!found.count(f)) missing.push_back(f);
@@ -405,9 +416,9 @@ int encodeCommand(const EncodeArgs& a) {
     }
     int w = 0, h = 0;
     std::vector<uint8_t> rgb = loadRgb8(framePath(a.pattern, first), w, h);
-    VideoOptions o = videoOptions(a.codec, a.crf, a.preset, a.bitrate, a.pixFmt, a.fps);
+    VideoOptions o = videoOptions(a.codec, a.crf, a.preset, a.bitrate, a.pixFmt, fps);
     o.title = fs::path(a.output).stem().string();
-    o.comment = fmt::format("julia4d {} encode of {} frames {}-{}", JULIA4D_VERSION, a.pattern, first, last);
+    o.comment = fmt::format("julia4d {} encode of {} frames {}-{}{}", JULIA4D_VERSION, a.pattern, first, last, provenance);
     VideoSink sink(a.output, w, h, o);
     Progress progress(last - first + 1, "encode", a.quiet);
     for (int f = first; f <= last; ++f) {
@@ -428,6 +439,17 @@ int encodeCommand(const EncodeArgs& a) {
         std::cerr << fmt::format("julia4d: interrupted; {} holds {} frames\n", a.output, sink.framesWritten());
         return 130;
     }
+    return 0;
+}
+
+int probeCommand(const std::string& video) {
+    if (!std::filesystem::exists(video)) throw InputError({video, 0, 0}, "", "no such file");
+    VideoInfo v = readVideo(video);
+    std::cout << fmt::format("file: {}\ncodec: {}\nwidth: {}\nheight: {}\nframes: {}\nfps: {}/{}\nduration: {}\n"
+                             "pix_fmt: {}\ncolor_primaries: {}\ncolor_transfer: {}\ncolor_space: {}\ncolor_range: {}\n"
+                             "title: \"{}\"\ncomment: \"{}\"\n",
+                             video, v.codec, v.width, v.height, v.frames, v.fpsNum, v.fpsDen, v.duration, v.pixFmt,
+                             v.colorPrimaries, v.colorTransfer, v.colorSpace, v.colorRange, v.title, v.comment);
     return 0;
 }
 

@@ -57,8 +57,11 @@ struct EncodeArgs {
     long bitrate = 0;
     int start = -1;  // -1 = the lowest frame number found
     bool quiet = false;
+    std::string timeline;  // take fps and the frame count (0..N-1, all required) from it
 };
 int encodeCommand(const EncodeArgs& a);
+
+int probeCommand(const std::string& video);
 
 struct BenchArgs {
     int threads = 0;

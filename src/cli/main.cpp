@@ -81,6 +81,11 @@ int main(int argc, char** argv) {
     encode->add_option("--bitrate", en.bitrate, "target bitrate in bits per second");
     encode->add_option("--pix-fmt", en.pixFmt, "pixel format");
     encode->add_flag("-q,--quiet", en.quiet, "no progress output");
+    encode->add_option("--timeline", en.timeline, "take fps and frame count from this timeline (every frame required)");
+
+    std::string probeFile;
+    auto* probe = app.add_subcommand("probe", "decode a video and print its frames, rate, size and colour tags");
+    probe->add_option("video", probeFile, "video file")->required();
 
     cli::BenchArgs b;
     auto* bench = app.add_subcommand("bench", "time the benchmark scenes");
@@ -106,6 +111,7 @@ int main(int argc, char** argv) {
         if (*sheet) return cli::sheetCommand(sh);
         if (*encode) return cli::encodeCommand(en);
         if (*bench) return cli::benchCommand(b);
+        if (*probe) return cli::probeCommand(probeFile);
     } catch (const InputError& e) {
         std::cerr << e.what() << "\n";
         return 2;
