@@ -8,6 +8,7 @@
 #include "io/image_io.h"
 #include "render/march.h"
 #include "render/renderer.h"
+#include "scene/params.h"
 #include "timeline/scene_doc.h"
 
 namespace j4d::cli {
@@ -61,6 +62,29 @@ int renderCommand(const RenderArgs& a) {
     Image img = render(doc.scene, opt, &stats);
     writeImage(img, a.output);
     if (!a.statsFile.empty()) writeFileAtomic(a.statsFile, statsJson(stats, doc.scene));
+    return 0;
+}
+
+int keysCommand() {
+    // A Markdown table, so the README's can be regenerated: julia4d keys > table.md
+    Scene defaults;
+    std::cout << "| key | default | meaning |\n|---|---|---|\n";
+    for (const auto& p : sceneParams()) {
+        std::string value;
+        if (p.kind == ParamKind::Enum) value = getEnum(defaults, p);
+        else if (isAuto(defaults, p)) value = "auto";
+        else {
+            auto v = getNumeric(defaults, ParamTarget{&p, -1, p.path});
+            for (size_t i = 0; i < v.size(); ++i) value += (i ? ", " : "") + fmt::format("{}", v[i]);
+            if (v.size() > 1) value = "[" + value + "]";
+        }
+        std::string doc = p.doc;
+        if (p.kind == ParamKind::Enum) {
+            doc += ":";
+            for (const auto& c : p.choices) doc += " `" + c + "`";
+        }
+        std::cout << fmt::format("| `{}` | `{}` | {} |\n", p.path, value, doc);
+    }
     return 0;
 }
 

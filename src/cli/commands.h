@@ -62,6 +62,7 @@ struct EncodeArgs {
 int encodeCommand(const EncodeArgs& a);
 
 int probeCommand(const std::string& video);
+int keysCommand();
 
 struct BenchArgs {
     int threads = 0;

@@ -83,6 +83,8 @@ int main(int argc, char** argv) {
     encode->add_flag("-q,--quiet", en.quiet, "no progress output");
     encode->add_option("--timeline", en.timeline, "take fps and frame count from this timeline (every frame required)");
 
+    auto* keys = app.add_subcommand("keys", "list every scene key with its default and meaning");
+
     std::string probeFile;
     auto* probe = app.add_subcommand("probe", "decode a video and print its frames, rate, size and colour tags");
     probe->add_option("video", probeFile, "video file")->required();
@@ -112,6 +114,7 @@ int main(int argc, char** argv) {
         if (*encode) return cli::encodeCommand(en);
         if (*bench) return cli::benchCommand(b);
         if (*probe) return cli::probeCommand(probeFile);
+        if (*keys) return cli::keysCommand();
     } catch (const InputError& e) {
         std::cerr << e.what() << "\n";
         return 2;

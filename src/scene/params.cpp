@@ -31,7 +31,7 @@ const std::vector<Entry>& entries() {
          J4D_FIELD(fractal.mu)},
         {{"fractal.max_iterations", ParamKind::Integer, {}, "n: iterations before a point counts as inside"},
          J4D_FIELD(fractal.maxIterations)},
-        {{"fractal.bailout", ParamKind::Number, {}, "a point escapes once |q_k| > bailout"},
+        {{"fractal.bailout", ParamKind::Number, {}, "a point escapes once the norm of q_k exceeds it"},
          J4D_FIELD(fractal.bailout)},
         {{"camera.position", ParamKind::Vector4, XYZW, "eye point (x, y, z, w)"}, J4D_FIELD(camera.position)},
         {{"camera.target", ParamKind::Vector4, XYZW, "point looked at"}, J4D_FIELD(camera.target)},
