@@ -151,20 +151,17 @@ TEST_CASE("resume after a kill completes the animation with nothing lost", "[cli
                         "tracks:\n  camera.rotate.xz:\n    - {frame: 0, value: 0, interp: linear}\n    - {frame: 120, value: 90}\n");
     REQUIRE(runJulia("animate " + tl + " -q -o " + (dir / "ref/f_%03d.png")).status == 0);
     // Start a run, kill it hard once some frames are there.
-    std::string cmd = std::string(J4D_BINARY) + " animate " + tl + " -q --threads 1 -o " + (dir / "out/f_%03d.png") +
-                      " & echo $! > " + (dir / "pid");
-    REQUIRE(std::system(cmd.c_str()) == 0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    int pid = std::stoi(test::readText(dir / "pid"));
-    for (int i = 0; i < 200; ++i) {
+    pid_t pid = test::spawnJulia({"animate", tl, "-q", "--threads", "1", "-o", dir / "out/f_%03d.png"}, dir / "log");
+    auto countFrames = [&] {
         int n = 0;
         if (std::filesystem::exists(dir / "out"))
-            for (const auto& e : std::filesystem::directory_iterator(dir / "out")) n += e.path().extension() == ".png";
-        if (n >= 5) break;
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+            for (const auto& e : std::filesystem::directory_iterator(dir / "out"))
+                n += e.path().extension() == ".png" && e.path().filename().string()[0] != '.';
+        return n;
+    };
+    for (int i = 0; i < 1000 && countFrames() < 5; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     ::kill(pid, SIGKILL);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    CHECK(test::waitChild(pid) == 128 + SIGKILL);
     int before = 0;
     for (const auto& e : std::filesystem::directory_iterator(dir / "out"))
         if (e.path().filename().string()[0] != '.') {
@@ -178,6 +175,7 @@ TEST_CASE("resume after a kill completes the animation with nothing lost", "[cli
     REQUIRE(r.status == 0);
     std::string st = test::readText(dir / "st.json");
     CHECK(st.find("\"rendered\": " + std::to_string(120 - before)) != std::string::npos);
+    CHECK(tempFiles(dir / "out") == 0);  // what the killed run had half-written is gone
     for (int f = 0; f < 120; ++f) {
         char name[32];
         std::snprintf(name, sizeof name, "f_%03d.png", f);

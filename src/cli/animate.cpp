@@ -12,6 +12,8 @@
 #include <regex>
 #include <set>
 #include <thread>
+#include <cerrno>
+#include <csignal>
 
 #include "cli/commands.h"
 #include "cli/progress.h"
@@ -105,6 +107,24 @@ Timeline loadWithSets(const std::string& file, const std::vector<std::string>& s
     return tl;
 }
 
+/// Removes the temporary files ("dir/.name.tmp-PID.ext") that killed runs left in `dir`, when
+/// their process is gone; a live run's files are left alone.
+int removeStaleTemporaries(const fs::path& dir) {
+    static const std::regex tmpName(R"(^\..+\.tmp-(\d+)(\.[^.]+)?$)");
+    int removed = 0;
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) return 0;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+        std::smatch m;
+        std::string name = e.path().filename().string();
+        if (!std::regex_match(name, m, tmpName)) continue;
+        pid_t pid = pid_t(std::stol(m[1]));
+        if (::kill(pid, 0) == 0 || errno != ESRCH) continue;
+        removed += fs::remove(e.path(), ec) ? 1 : 0;
+    }
+    return removed;
+}
+
 /// An 8-bit sRGB RGB frame from an image file (PNG/TIFF/JPEG as stored, EXR converted).
 std::vector<uint8_t> loadRgb8(const std::string& path, int& w, int& h) {
     LoadedImage li = readImage(path);
@@ -122,14 +142,13 @@ std::vector<uint8_t> loadRgb8(const std::string& path, int& w, int& h) {
     return linear ? toSrgb8(img) : rgb;
 }
 
-VideoOptions videoOptions(const std::string& codec, int crf, const std::string& preset, long bitrate,
-                          const std::string& pixFmt, double fps) {
+VideoOptions videoOptions(const VideoFlags& f, double fps) {
     VideoOptions o;
-    o.codec = codec;
-    o.crf = crf;
-    o.preset = preset;
-    o.bitrate = bitrate;
-    o.pixFmt = pixFmt;
+    o.codec = f.codec;
+    o.crf = f.crf;
+    o.preset = f.preset;
+    o.bitrate = f.bitrate;
+    o.pixFmt = f.pixFmt;
     o.fps = fps;
     return o;
 }
@@ -157,13 +176,17 @@ int animateCommand(const AnimateArgs& a) {
         throw InputError({"--resume", 0, 0}, "--resume",
                          "a video can only resume from kept frames: add --keep-frames DIR");
 
+    if (a.resume) {
+        fs::path dir = fs::path(video ? keep : a.output).parent_path();
+        removeStaleTemporaries(dir.empty() ? fs::path(".") : dir);
+    }
     auto sceneOf = [&](int f) { return a.preview ? previewScene(tl.frameScene(f)) : tl.frameScene(f); };
     Scene first = sceneOf(frames.front());
 
     std::unique_ptr<FrameSink> sink;
     VideoSink* videoSink = nullptr;
     if (video) {
-        VideoOptions o = videoOptions(a.codec, a.crf, a.preset, a.bitrate, a.pixFmt, tl.fps);
+        VideoOptions o = videoOptions(a.video, tl.fps);
         o.title = fs::path(a.timeline).filename().string();
         o.comment = fmt::format("julia4d {} timeline {} hash {}", JULIA4D_VERSION, o.title, tl.hashHex());
         auto vs = std::make_unique<VideoSink>(a.output, first.image.width, first.image.height, o, keep);
@@ -416,7 +439,7 @@ int encodeCommand(const EncodeArgs& a) {
     }
     int w = 0, h = 0;
     std::vector<uint8_t> rgb = loadRgb8(framePath(a.pattern, first), w, h);
-    VideoOptions o = videoOptions(a.codec, a.crf, a.preset, a.bitrate, a.pixFmt, fps);
+    VideoOptions o = videoOptions(a.video, fps);
     o.title = fs::path(a.output).stem().string();
     o.comment = fmt::format("julia4d {} encode of {} frames {}-{}{}", JULIA4D_VERSION, a.pattern, first, last, provenance);
     VideoSink sink(a.output, w, h, o);

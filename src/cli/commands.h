@@ -10,6 +10,13 @@ namespace j4d::cli {
 /// Set by SIGINT/SIGTERM; long-running commands stop cleanly when it is true.
 extern std::atomic<bool> g_interrupted;
 
+/// The encoder flags animate and encode share.
+struct VideoFlags {
+    std::string codec, preset, pixFmt;
+    int crf = -1;
+    long bitrate = 0;
+};
+
 struct RenderArgs {
     std::string scene;
     std::string output;
@@ -32,10 +39,8 @@ struct AnimateArgs {
     int threads = 0;
     std::vector<std::string> sets;
     std::string statsFile;
-    // video
-    std::string codec, preset, pixFmt, keepFrames;
-    int crf = -1;
-    long bitrate = 0;
+    VideoFlags video;
+    std::string keepFrames;
 };
 int animateCommand(const AnimateArgs& a);
 
@@ -52,9 +57,7 @@ int sheetCommand(const SheetArgs& a);
 struct EncodeArgs {
     std::string pattern, output;
     double fps = 30;
-    std::string codec, preset, pixFmt;
-    int crf = -1;
-    long bitrate = 0;
+    VideoFlags video;
     int start = -1;  // -1 = the lowest frame number found
     bool quiet = false;
     std::string timeline;  // take fps and the frame count (0..N-1, all required) from it

@@ -11,6 +11,14 @@ using namespace j4d;
 
 static void onSignal(int) { cli::g_interrupted = true; }
 
+static void addVideoFlags(CLI::App* cmd, cli::VideoFlags& v) {
+    cmd->add_option("--codec", v.codec, "video codec: h264 h265 vp9 av1 prores ffv1");
+    cmd->add_option("--crf", v.crf, "constant rate factor (quality; lower is better)");
+    cmd->add_option("--preset", v.preset, "encoder preset (x264/x265: ultrafast..veryslow; vp9/av1: cpu-used)");
+    cmd->add_option("--bitrate", v.bitrate, "target bitrate in bits per second (instead of CRF)");
+    cmd->add_option("--pix-fmt", v.pixFmt, "yuv420p (default), yuv444p, yuv420p10le, ...");
+}
+
 int main(int argc, char** argv) {
     CLI::App app{"julia4d " JULIA4D_VERSION " - ray-traces 4D quaternion Julia sets and animates them"};
     app.require_subcommand(1);
@@ -41,11 +49,7 @@ int main(int argc, char** argv) {
     animate->add_option("--threads", an.threads, "worker threads (0 = all cores)");
     animate->add_option("--set", an.sets, "override a key in every frame: key.path=value")->take_all();
     animate->add_option("--stats", an.statsFile, "write animation statistics as JSON");
-    animate->add_option("--codec", an.codec, "video codec: h264 h265 vp9 av1 prores ffv1");
-    animate->add_option("--crf", an.crf, "constant rate factor (quality; lower is better)");
-    animate->add_option("--preset", an.preset, "encoder preset (x264/x265: ultrafast..veryslow)");
-    animate->add_option("--bitrate", an.bitrate, "target bitrate in bits per second (instead of CRF)");
-    animate->add_option("--pix-fmt", an.pixFmt, "yuv420p (default), yuv444p, yuv420p10le, ...");
+    addVideoFlags(animate, an.video);
     animate->add_option("--keep-frames", an.keepFrames, "also write the frames as PNG into this folder");
 
     std::string validateFile;
@@ -75,11 +79,7 @@ int main(int argc, char** argv) {
     encode->add_option("-o,--output", en.output, "output video")->required();
     encode->add_option("--fps", en.fps, "frames per second");
     encode->add_option("--start", en.start, "number of the first frame");
-    encode->add_option("--codec", en.codec, "video codec: h264 h265 vp9 av1 prores ffv1");
-    encode->add_option("--crf", en.crf, "constant rate factor");
-    encode->add_option("--preset", en.preset, "encoder preset");
-    encode->add_option("--bitrate", en.bitrate, "target bitrate in bits per second");
-    encode->add_option("--pix-fmt", en.pixFmt, "pixel format");
+    addVideoFlags(encode, en.video);
     encode->add_flag("-q,--quiet", en.quiet, "no progress output");
     encode->add_option("--timeline", en.timeline, "take fps and frame count from this timeline (every frame required)");
 

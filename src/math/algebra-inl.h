@@ -94,3 +94,14 @@ struct Commutative {
     }
 };
 
+/// Calls fn(AlgebraType{}) for the runtime algebra, so hot loops are instantiated per algebra.
+template <class Fn>
+decltype(auto) withAlgebra(::j4d::Algebra a, Fn&& fn) {
+    switch (a) {
+        case ::j4d::Algebra::Hypercomplex: return fn(Hypercomplex{});
+        case ::j4d::Algebra::CQuat: return fn(CQuat{});
+        case ::j4d::Algebra::Commutative: return fn(Commutative{});
+        case ::j4d::Algebra::Quaternion: break;
+    }
+    return fn(Quaternion{});
+}

@@ -20,18 +20,6 @@ enum class Algebra { Quaternion, Hypercomplex, CQuat, Commutative };
 
 #include "math/algebra-inl.h"  // Q4, norm2, Quaternion, Hypercomplex, CQuat, Commutative
 
-/// Calls fn(AlgebraType{}) for the runtime algebra, so hot loops are instantiated per algebra.
-template <class Fn>
-decltype(auto) withAlgebra(Algebra a, Fn&& fn) {
-    switch (a) {
-        case Algebra::Hypercomplex: return fn(Hypercomplex{});
-        case Algebra::CQuat: return fn(CQuat{});
-        case Algebra::Commutative: return fn(Commutative{});
-        case Algebra::Quaternion: break;
-    }
-    return fn(Quaternion{});
-}
-
 double normMulBound(Algebra a);
 double sqrNormMin(Algebra a);
 

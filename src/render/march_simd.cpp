@@ -220,24 +220,16 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
 
 uint64_t MarchPacket(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
                      const float* dw, const float* t0, const float* t1, const float* tStart, float* tHit) {
-    switch (p.algebra) {
-        case Algebra::Hypercomplex: return MarchPacketT<Hypercomplex>(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit);
-        case Algebra::CQuat: return MarchPacketT<CQuat>(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit);
-        case Algebra::Commutative: return MarchPacketT<Commutative>(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit);
-        case Algebra::Quaternion: break;
-    }
-    return MarchPacketT<Quaternion>(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit);
+    return (withAlgebra)(p.algebra, [&](auto alg) {  // parenthesised: this target's types, not ADL's
+        return MarchPacketT<decltype(alg)>(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit);
+    });
 }
 
 uint64_t ConeStart(const PacketMarch& p, size_t count, const float* ax, const float* ay, const float* az,
                    const float* aw, const float* spread, const float* t0, const float* t1, float* tOut) {
-    switch (p.algebra) {
-        case Algebra::Hypercomplex: return ConeStartT<Hypercomplex>(p, count, ax, ay, az, aw, spread, t0, t1, tOut);
-        case Algebra::CQuat: return ConeStartT<CQuat>(p, count, ax, ay, az, aw, spread, t0, t1, tOut);
-        case Algebra::Commutative: return ConeStartT<Commutative>(p, count, ax, ay, az, aw, spread, t0, t1, tOut);
-        case Algebra::Quaternion: break;
-    }
-    return ConeStartT<Quaternion>(p, count, ax, ay, az, aw, spread, t0, t1, tOut);
+    return (withAlgebra)(p.algebra, [&](auto alg) {  // parenthesised: this target's types, not ADL's
+        return ConeStartT<decltype(alg)>(p, count, ax, ay, az, aw, spread, t0, t1, tOut);
+    });
 }
 
 const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
