@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
+#include "core/image.h"
 #include "math/algebra.h"
 #include "math/vec4.h"
 
@@ -129,4 +130,8 @@ TEST_CASE("plane rotations preserve length and turn the first axis toward the se
     Vec4 q(0.3, -1.2, 2.0, 0.5);
     for (int a = 0; a < 4; ++a)
         for (int b = a + 1; b < 4; ++b) CHECK(glm::length(rotatePlane(q, a, b, 37)) == Approx(glm::length(q)));
+}
+
+TEST_CASE("the sRGB lookup table gives exactly the curve's 8-bit values", "[image]") {
+    CHECK(srgbTableMatchesCurve());
 }

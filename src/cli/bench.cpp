@@ -15,6 +15,7 @@
 #include "io/image_io.h"
 #include "render/march_simd.h"
 #include "render/renderer.h"
+#include "timeline/timeline.h"
 
 namespace j4d::cli {
 
@@ -119,6 +120,15 @@ int benchCommand(const BenchArgs& a) {
     double png10 = runSeconds(self + " animate " + tl + " -q" + th + " -o " + (dir / "f_%03d.png").string());
     std::cout << fmt::format("\n10 frames 1280x720 to PNG:      {:7.2f} s ({:.3f} s a frame)\n", png10, png10 / 10);
     writeTimeline(300);
+    // The same 300 frames rendered in-process with no output at all, to see what encoding adds.
+    {
+        Timeline anim = loadTimeline(tl);
+        auto t = Clock::now();
+        for (int f = 0; f < anim.frameCount; ++f) renderInto(img, anim.frameScene(f), opt);
+        double renderOnly = std::chrono::duration<double>(Clock::now() - t).count();
+        std::cout << fmt::format("300 frames 1280x720, render only:{:7.2f} s ({:.3f} s a frame)\n", renderOnly,
+                                 renderOnly / 300);
+    }
     double h264 = runSeconds(self + " animate " + tl + " -q" + th + " -o " + (dir / "a.mp4").string() +
                              " --stats " + (dir / "a.json").string());
     std::cout << fmt::format("300 frames 1280x720 to H.264:   {:7.2f} s ({:.3f} s a frame)\n", h264, h264 / 300);

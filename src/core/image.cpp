@@ -27,11 +27,75 @@ static unsigned char encodeSrgb(float v) {
     return static_cast<unsigned char>(std::lround(s * 255.0f));
 }
 
-std::vector<unsigned char> toSrgb8(const Image& img) {
-    std::vector<unsigned char> out(size_t(img.width) * img.height * 3);
+namespace {
+
+/// encodeSrgb() without a pow per channel: the curve's steepest slope (12.92) moves the 8-bit
+/// result by less than one step within 1/4096 of linear range, so a 4096-entry table gives the
+/// value at the start of each bin and one comparison with the next threshold (the smallest
+/// float that encodes to the next value, found by bisection on encodeSrgb itself) finishes it.
+/// The result is exactly encodeSrgb's.
+struct SrgbTable {
+    static constexpr int BINS = 4096;
+    unsigned char start[BINS + 1];
+    float next[256];  // next[k]: smallest v with encodeSrgb(v) > k (inf for 255)
+
+    SrgbTable() {
+        for (int k = 0; k < 256; ++k) {
+            if (k == 255) {
+                next[k] = INFINITY;
+                break;
+            }
+            float lo = 0.0f, hi = 1.0f;  // encodeSrgb(lo) <= k < encodeSrgb(hi)
+            while (std::nextafter(lo, 2.0f) < hi) {
+                float mid = lo + (hi - lo) * 0.5f;
+                if (mid <= lo || mid >= hi) mid = std::nextafter(lo, 2.0f);
+                (encodeSrgb(mid) > k ? hi : lo) = mid;
+            }
+            next[k] = hi;
+        }
+        for (int i = 0; i <= BINS; ++i) start[i] = encodeSrgb(float(i) / BINS);
+    }
+
+    unsigned char operator()(float v) const {
+        if (!(v > 0.0f)) return 0;  // also NaN
+        if (v >= 1.0f) return 255;
+        int bin = int(v * BINS);
+        unsigned char c = start[bin];
+        return v >= next[c] ? c + 1 : c;
+    }
+};
+
+const SrgbTable& srgbTable() {
+    static const SrgbTable table;
+    return table;
+}
+
+}  // namespace
+
+void toSrgb8(const Image& img, std::vector<unsigned char>& out) {
+    const SrgbTable& table = srgbTable();
+    out.resize(size_t(img.width) * img.height * 3);
     for (size_t i = 0, n = size_t(img.width) * img.height; i < n; ++i)
-        for (int c = 0; c < 3; ++c) out[i * 3 + c] = encodeSrgb(img.rgba[i * 4 + c]);
+        for (int c = 0; c < 3; ++c) out[i * 3 + c] = table(img.rgba[i * 4 + c]);
+}
+
+std::vector<unsigned char> toSrgb8(const Image& img) {
+    std::vector<unsigned char> out;
+    toSrgb8(img, out);
     return out;
+}
+
+bool srgbTableMatchesCurve() {
+    const SrgbTable& table = srgbTable();
+    // Every float in [0, 1] near a threshold or bin edge, plus a dense sweep.
+    for (int k = 0; k < 255; ++k)
+        for (float v : {std::nextafter(table.next[k], 0.0f), table.next[k], std::nextafter(table.next[k], 2.0f)})
+            if (table(v) != encodeSrgb(v)) return false;
+    for (int i = 0; i <= 1 << 22; ++i) {
+        float v = float(i) / float(1 << 22);
+        if (table(v) != encodeSrgb(v)) return false;
+    }
+    return table(-1.0f) == 0 && table(2.0f) == 255 && table(NAN) == 0;
 }
 
 }  // namespace j4d

@@ -55,5 +55,10 @@ struct Image {
 
 /// 8-bit sRGB (RGB, 3 bytes a pixel) from the linear colour, as written to PNG and fed to video.
 std::vector<unsigned char> toSrgb8(const Image& img);
+/// The same into a buffer the caller keeps, so a frame loop does not fault in fresh pages.
+void toSrgb8(const Image& img, std::vector<unsigned char>& out);
+
+/// Self-check of the lookup table toSrgb8 uses against the exact curve (for the tests).
+bool srgbTableMatchesCurve();
 
 }  // namespace j4d

@@ -46,8 +46,8 @@ void VideoSink::write(int index, const Image& img) {
         ensureParent(p);
         writeImage(img, p);
     }
-    std::vector<unsigned char> rgb = toSrgb8(img);
-    m_writer.write(rgb.data());
+    toSrgb8(img, m_rgb);
+    m_writer.write(m_rgb.data());
 }
 
 void VideoSink::writeRgb(const uint8_t* rgb) { m_writer.write(rgb); }

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/image.h"
 #include "io/video.h"
@@ -47,6 +48,7 @@ class VideoSink : public FrameSink {
   private:
     VideoWriter m_writer;
     std::string m_keep;
+    std::vector<unsigned char> m_rgb;
 };
 
 }  // namespace j4d

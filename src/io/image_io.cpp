@@ -49,7 +49,7 @@ void writeImage(const Image& img, const std::string& path) {
     if (!out) throw RuntimeError(path + ": OpenImageIO has no writer for this format: " + geterror());
 
     ImageSpec spec;
-    std::vector<unsigned char> bytes;
+    thread_local std::vector<unsigned char> bytes;  // kept: frame loops write one after another
     std::vector<uint16_t> words;
     std::vector<float> floats;
     const void* data = nullptr;
@@ -84,7 +84,7 @@ void writeImage(const Image& img, const std::string& path) {
         // zlib level 6 (the default) takes about twice as long as level 3 for 15% smaller files;
         // frames come as fast as they render, so the cheaper level keeps the writer ahead.
         spec.attribute("png:compressionLevel", 3);
-        bytes = toSrgb8(img);
+        toSrgb8(img, bytes);
         data = bytes.data();
     }
     spec.attribute("Software", "julia4d " JULIA4D_VERSION);
