@@ -77,11 +77,11 @@ std::vector<int> selectFrames(int count, const std::string& range, const std::st
         std::smatch m;
         static const std::regex re(R"((\d+)(?:-(\d+))?)");
         if (!std::regex_match(range, m, re))
-            throw InputError({"--frames", 0, 0}, "--frames", "expected A-B (inclusive) or N, got \"" + range + "\"");
+            throw InputError(CMDLINE, "--frames", "expected A-B (inclusive) or N, got \"" + range + "\"");
         first = std::stoi(m[1]);
         last = m[2].matched ? std::stoi(m[2]) : first;
         if (first > last || last >= count)
-            throw InputError({"--frames", 0, 0}, "--frames",
+            throw InputError(CMDLINE, "--frames",
                              fmt::format("{} is outside the timeline's frames 0-{}", range, count - 1));
     }
     int index = 0, n = 1;
@@ -89,7 +89,7 @@ std::vector<int> selectFrames(int count, const std::string& range, const std::st
         std::smatch m;
         static const std::regex re(R"((\d+)/(\d+))");
         if (!std::regex_match(shard, m, re) || std::stoi(m[2]) < 1 || std::stoi(m[1]) >= std::stoi(m[2]))
-            throw InputError({"--shard", 0, 0}, "--shard", "expected I/N with 0 <= I < N, got \"" + shard + "\"");
+            throw InputError(CMDLINE, "--shard", "expected I/N with 0 <= I < N, got \"" + shard + "\"");
         index = std::stoi(m[1]);
         n = std::stoi(m[2]);
     }
@@ -160,20 +160,20 @@ int animateCommand(const AnimateArgs& a) {
     std::vector<int> frames = selectFrames(tl.frameCount, a.frames, a.shard);
     const bool video = isVideoPath(a.output);
     if (!video && !isFramePattern(a.output))
-        throw InputError({"-o", 0, 0}, "--output",
+        throw InputError(CMDLINE, "--output",
                          "\"" + a.output + "\" is neither a video (.mp4 .mkv .webm .mov) nor a frame pattern like frames/frame_%05d.png");
     if (!video && !isImagePath(a.output))
-        throw InputError({"-o", 0, 0}, "--output", "unknown image extension in \"" + a.output + "\"");
+        throw InputError(CMDLINE, "--output", "unknown image extension in \"" + a.output + "\"");
     if (video && !a.shard.empty())
-        throw InputError({"--shard", 0, 0}, "--shard",
+        throw InputError(CMDLINE, "--shard",
                          "shards write image sequences; join them afterwards with julia4d encode");
     std::string keep;
     if (!a.keepFrames.empty()) {
-        if (!video) throw InputError({"--keep-frames", 0, 0}, "--keep-frames", "only applies to a video output");
+        if (!video) throw InputError(CMDLINE, "--keep-frames", "only applies to a video output");
         keep = (fs::path(a.keepFrames) / "frame_%05d.png").string();
     }
     if (video && a.resume && keep.empty())
-        throw InputError({"--resume", 0, 0}, "--resume",
+        throw InputError(CMDLINE, "--resume",
                          "a video can only resume from kept frames: add --keep-frames DIR");
 
     if (a.resume) {
@@ -316,7 +316,7 @@ int validateCommand(const std::string& file) {
 int sampleCommand(const std::string& file, int frame, bool preview) {
     Timeline tl = loadWithSets(file, {});
     if (frame < 0 || frame >= tl.frameCount)
-        throw InputError({"--frame", 0, 0}, "--frame",
+        throw InputError(CMDLINE, "--frame",
                          fmt::format("{} is outside the timeline's frames 0-{}", frame, tl.frameCount - 1));
     Scene s = tl.frameScene(frame);
     if (preview) s = previewScene(s);
@@ -359,8 +359,8 @@ void drawLabel(Image& img, int x0, int y0, const std::string& text, int scale) {
 int sheetCommand(const SheetArgs& a) {
     Timeline tl = loadWithSets(a.timeline, {});
     if (a.count < 1 || a.columns < 1 || a.thumbWidth < 8)
-        throw InputError({"sheet", 0, 0}, "--count", "count and columns must be positive, thumb width at least 8");
-    if (!isImagePath(a.output)) throw InputError({"-o", 0, 0}, "--output", "unknown image extension in \"" + a.output + "\"");
+        throw InputError(CMDLINE, "--count", "count and columns must be positive, thumb width at least 8");
+    if (!isImagePath(a.output)) throw InputError(CMDLINE, "--output", "unknown image extension in \"" + a.output + "\"");
     int count = std::min(a.count, tl.frameCount);
     const Scene& base = tl.base.scene;
     int tw = a.thumbWidth, th = std::max(8, int(std::lround(double(tw) * base.image.height / base.image.width)));
@@ -392,9 +392,9 @@ int sheetCommand(const SheetArgs& a) {
 
 int encodeCommand(const EncodeArgs& a) {
     if (!isFramePattern(a.pattern))
-        throw InputError({"encode", 0, 0}, "pattern", "\"" + a.pattern + "\" has no frame number like %05d");
+        throw InputError(CMDLINE, "pattern", "\"" + a.pattern + "\" has no frame number like %05d");
     if (!isVideoPath(a.output))
-        throw InputError({"-o", 0, 0}, "--output", "unknown video extension in \"" + a.output + "\" (.mp4 .mkv .webm .mov)");
+        throw InputError(CMDLINE, "--output", "unknown video extension in \"" + a.output + "\" (.mp4 .mkv .webm .mov)");
     double fps = a.fps;
     int expectFirst = a.start, expectLast = -1;
     std::string provenance;
@@ -405,7 +405,7 @@ int encodeCommand(const EncodeArgs& a) {
         expectLast = tl.frameCount - 1;
         provenance = fmt::format(" timeline {} hash {}", fs::path(a.timeline).filename().string(), tl.hashHex());
     }
-    if (!(fps > 0)) throw InputError({"--fps", 0, 0}, "--fps", "must be positive");
+    if (!(fps > 0)) throw InputError(CMDLINE, "--fps", "must be positive");
     // Find every file the pattern matches, then insist on an unbroken run of frame numbers.
     fs::path pat(a.pattern);
     fs::path dir = pat.parent_path().empty() ? fs::path(".") : pat.parent_path();
@@ -413,7 +413,7 @@ int encodeCommand(const EncodeArgs& a) {
     std::smatch m;
     static const std::regex conv(R"(%(0?)(\d*)d)");
     if (!std::regex_search(name, m, conv))
-        throw InputError({"encode", 0, 0}, "pattern", "the frame number must be in the file name");
+        throw InputError(CMDLINE, "pattern", "the frame number must be in the file name");
     auto quote = [](const std::string& s) { return std::regex_replace(s, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)"); };
     std::regex fileRe(quote(m.prefix().str()) + "(\\d+)" + quote(m.suffix().str()));
     std::set<int> found;

@@ -19,7 +19,7 @@ static void printPixelTrace(const Scene& scene, const std::string& spec) {
     int x = -1, y = -1;
     if (std::sscanf(spec.c_str(), "%d,%d", &x, &y) != 2 || x < 0 || y < 0 || x >= scene.image.width ||
         y >= scene.image.height)
-        throw InputError({"--pixel", 1, 1}, "--pixel", "expected x,y inside the image, got \"" + spec + "\"");
+        throw InputError(CMDLINE, "--pixel", "expected x,y inside the image, got \"" + spec + "\"");
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
     MarchSetup setup = makeMarchSetup(scene);
     Vec4 dir = cam.ray(x, y);
@@ -40,17 +40,17 @@ static void printPixelTrace(const Scene& scene, const std::string& spec) {
 int renderCommand(const RenderArgs& a) {
     SceneDoc doc = loadSceneFile(a.scene);
     for (size_t i = 0; i < a.sets.size(); ++i) applyOverride(doc, a.sets[i], int(i + 1));
-    if (a.width) {
+    if (a.width != -1) {
         doc.scene.image.width = a.width;
-        doc.locs["image.width"] = {"--width", 0, 0};
+        doc.locs["image.width"] = {"command line (--width)", 0, 0};
     }
-    if (a.height) {
+    if (a.height != -1) {
         doc.scene.image.height = a.height;
-        doc.locs["image.height"] = {"--height", 0, 0};
+        doc.locs["image.height"] = {"command line (--height)", 0, 0};
     }
     doc.validate();
     if (!isImagePath(a.output))
-        throw InputError({"-o", 0, 0}, "--output", "unknown image extension in \"" + a.output + "\" (use .png, .tif, .exr or .jpg)");
+        throw InputError(CMDLINE, "--output", "unknown image extension in \"" + a.output + "\" (use .png, .tif, .exr or .jpg)");
     if (!a.pixel.empty()) {
         printPixelTrace(doc.scene, a.pixel);
         return 0;

@@ -2,10 +2,15 @@
 // The subcommands; main() parses flags into these option structs and calls them.
 
 #include <atomic>
+
+#include "core/error.h"
 #include <string>
 #include <vector>
 
 namespace j4d::cli {
+
+/// Where errors in command-line flags are reported: "command line: error: --frames: ...".
+inline const SourceLoc CMDLINE{"command line", 0, 0};
 
 /// Set by SIGINT/SIGTERM; long-running commands stop cleanly when it is true.
 extern std::atomic<bool> g_interrupted;
@@ -20,7 +25,7 @@ struct VideoFlags {
 struct RenderArgs {
     std::string scene;
     std::string output;
-    int width = 0, height = 0;  // 0 = from the scene
+    int width = -1, height = -1;  // -1 = from the scene
     std::vector<std::string> sets;
     int threads = 0;
     std::string statsFile;
