@@ -147,6 +147,13 @@ TEST_CASE("timeline errors name file:line:column and the key", "[timeline][error
     has(e, "did you mean quaternion?");
 }
 
+TEST_CASE("timeline: a key after the end is a warning with its location", "[timeline]") {
+    Timeline tl = timelineFrom("fps: 10\nframes: 20\ntracks:\n  camera.fov:\n    - {frame: 0, value: 40}\n"
+                               "    - {frame: 20, value: 50}\n    - {time: 3, value: 60}\n");
+    REQUIRE(tl.warnings.size() == 1);  // frame 20 is the end itself: fine; 3 s = frame 30 is not
+    CHECK(tl.warnings[0].find(":7:7: warning: tracks.camera.fov: key at frame 30 is after the end") != std::string::npos);
+}
+
 TEST_CASE("every shipped timeline loads and every frame validates", "[timeline]") {
     int count = 0;
     for (const auto& entry : std::filesystem::directory_iterator(test::sourcePath("timelines"))) {
@@ -156,6 +163,7 @@ TEST_CASE("every shipped timeline loads and every frame validates", "[timeline]"
         CHECK_NOTHROW(tl.validateAllFrames());
         CHECK(tl.frameCount > 1);
         CHECK(!tl.tracks.empty());
+        CHECK(tl.warnings.empty());
         ++count;
     }
     CHECK(count >= 6);

@@ -101,6 +101,7 @@ std::vector<int> selectFrames(int count, const std::string& range, const std::st
 
 Timeline loadWithSets(const std::string& file, const std::vector<std::string>& sets) {
     Timeline tl = loadTimeline(file);
+    for (const auto& w : tl.warnings) std::cerr << w << "\n";
     for (size_t i = 0; i < sets.size(); ++i) applyOverride(tl.base, sets[i], int(i + 1));
     tl.base.validate();
     tl.validateAllFrames();

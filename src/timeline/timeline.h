@@ -28,6 +28,7 @@ struct Timeline {
     int frameCount = 0;
     std::vector<Track> tracks;  // whole-vector tracks first, then components (they override)
     uint64_t hash = 0;      // of the timeline and base scene text, for provenance
+    std::vector<std::string> warnings;  // legal but suspicious, "file:line:col: warning: ..." 
 
     /// The scene of frame f (not validated).
     Scene evaluate(int frame) const;

@@ -173,6 +173,14 @@ Timeline loadTimeline(const std::string& path) {
         tl.tracks = std::move(whole);
         for (auto& t : parts) tl.tracks.push_back(std::move(t));
     }
+    // A key after the end time only bends the curve before it; say so, it is often a typo.
+    for (const Track& t : tl.tracks)
+        for (size_t i = 0; i < t.keys.size(); ++i)
+            if (t.keys[i].time > tl.frameCount)
+                tl.warnings.push_back(fmt::format("{}: warning: tracks.{}: key at frame {:g} is after the end (frame {}, "
+                                                  "{:g} s); only its pull on the curve before it is seen",
+                                                  t.keyLocs[i].str(), t.target.path, t.keys[i].time, tl.frameCount,
+                                                  tl.frameCount / tl.fps));
     tl.base.validate();
     return tl;
 }
