@@ -47,6 +47,13 @@ struct Image {
         rgba.assign(size_t(w) * h * 4, 0.0f);
         depth.assign(size_t(w) * h, std::numeric_limits<float>::infinity());
     }
+    /// Resizes without clearing, for a renderer that writes every pixel itself.
+    void resize(int w, int h) {
+        width = w;
+        height = h;
+        rgba.resize(size_t(w) * h * 4);
+        depth.resize(size_t(w) * h);
+    }
 
     size_t index(int x, int y) const { return size_t(y) * width + x; }
     float* pixel(int x, int y) { return &rgba[index(x, y) * 4]; }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -45,7 +46,8 @@ struct DepthPass {
 /// Depth of every pixel. fixed, poststep and hybrid go through the packet marcher (float,
 /// SIMD); de through the scalar reference (double).
 DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const RenderOptions& opt) {
-    out.reset(scene.image.width, scene.image.height);
+    // Every pixel's depth is written by its tile (in parallel), so nothing is cleared here.
+    out.resize(scene.image.width, scene.image.height);
     DepthPass pass{out};
     MarchSetup setup = makeMarchSetup(scene);
     const bool packets = scene.march.method != Method::DE;
@@ -65,6 +67,8 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
     std::atomic<uint64_t> iters{0}, hits{0};
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t localIters = 0, localHits = 0;
+        for (int y = y0; y < y1; ++y)
+            std::fill_n(&pass.img.depth[pass.img.index(x0, y)], x1 - x0, std::numeric_limits<float>::infinity());
         if (!packets) {
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {
@@ -228,8 +232,10 @@ Image renderDepth(const Scene& scene, const RenderOptions& opt, RenderStats* sta
         stats->seconds = stats->marchSeconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
-    for (size_t i = 0; i < img.depth.size(); ++i)
-        if (std::isfinite(img.depth[i])) img.rgba[i * 4 + 3] = 1.0f;
+    for (size_t i = 0; i < img.depth.size(); ++i) {
+        std::fill_n(&img.rgba[i * 4], 3, 0.0f);
+        img.rgba[i * 4 + 3] = std::isfinite(img.depth[i]) ? 1.0f : 0.0f;
+    }
     return img;
 }
 
