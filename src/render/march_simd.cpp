@@ -36,25 +36,32 @@ struct OrbitConst {
 };
 
 /// Iterates f for the lanes in `active` until |q|^2 > stop2 or n iterations; counts them.
+/// Lanes that have stopped keep iterating (values they no longer need, possibly inf or NaN)
+/// rather than being masked every step: what they stopped at is recorded once, when they stop.
 template <class A, class D, class V, class M, class VI>
 HWY_INLINE Orbit<V, M> orbit(D df, const OrbitConst<V>& c, Q4<V> q, M active, V stop2, VI& iterCount) {
     const hn::RebindToSigned<D> di;
     V r2 = norm2(q), dr2 = c.one;
+    V r2Stop = r2, dr2Stop = dr2;
+    VI stopIter = hn::Set(di, c.maxIterations);
     M running = active, escaped = hn::FirstN(df, 0);
     for (int it = 1; it <= c.maxIterations; ++it) {
-        dr2 = hn::IfThenElse(running, dr2 * c.derivGrowth * r2, dr2);
-        Q4<V> nq = A::sqr(q) + c.mu;
-        q.r = hn::IfThenElse(running, nq.r, q.r);
-        q.i = hn::IfThenElse(running, nq.i, q.i);
-        q.j = hn::IfThenElse(running, nq.j, q.j);
-        q.k = hn::IfThenElse(running, nq.k, q.k);
-        iterCount = hn::IfThenElse(hn::RebindMask(di, running), iterCount + hn::Set(di, 1), iterCount);
+        dr2 = dr2 * c.derivGrowth * r2;
+        q = A::sqr(q) + c.mu;
         r2 = norm2(q);
         escaped = hn::Or(escaped, hn::And(running, r2 > c.bail2));
-        running = hn::AndNot(r2 > stop2, running);
+        const M stop = hn::And(running, r2 > stop2);
+        r2Stop = hn::IfThenElse(stop, r2, r2Stop);
+        dr2Stop = hn::IfThenElse(stop, dr2, dr2Stop);
+        stopIter = hn::IfThenElse(hn::RebindMask(di, stop), hn::Set(di, it), stopIter);
+        running = hn::AndNot(stop, running);
         if (hn::AllFalse(df, running)) break;
     }
-    return {r2, dr2, escaped};
+    // Lanes that ran all n iterations end where the loop did.
+    r2Stop = hn::IfThenElse(running, r2, r2Stop);
+    dr2Stop = hn::IfThenElse(running, dr2, dr2Stop);
+    iterCount = hn::IfThenElse(hn::RebindMask(di, active), iterCount + stopIter, iterCount);
+    return {r2Stop, dr2Stop, escaped};
 }
 
 /// The level-set distance estimate from an orbit's end: |q| ln(|q| / bailout) / (2 |q'|).
