@@ -79,6 +79,33 @@ OrbitConst<hn::Vec<D>> orbitConst(D df, const PacketMarch& p) {
             p.maxIterations};
 }
 
+/// Loads lanes [base, base + lanes) of src; lanes past the end read 0.
+template <class D>
+HWY_INLINE hn::Vec<D> loadLanes(D df, const float* src, size_t base, size_t lanes) {
+    if (lanes == hn::Lanes(df)) return hn::LoadU(df, src + base);
+    alignas(64) float buf[64] = {};
+    for (size_t i = 0; i < lanes; ++i) buf[i] = src[base + i];
+    return hn::Load(df, buf);
+}
+
+/// Stores the first `lanes` lanes of v to dst + base.
+template <class D>
+HWY_INLINE void storeLanes(D df, hn::Vec<D> v, float* dst, size_t base, size_t lanes) {
+    alignas(64) float buf[64];
+    hn::Store(v, df, buf);
+    for (size_t i = 0; i < lanes; ++i) dst[base + i] = buf[i];
+}
+
+/// Sum of the first `lanes` lanes of an iteration counter.
+template <class DI>
+HWY_INLINE uint64_t sumLanes(DI di, hn::Vec<DI> v, size_t lanes) {
+    alignas(64) int32_t buf[64];
+    hn::Store(v, di, buf);
+    uint64_t sum = 0;
+    for (size_t i = 0; i < lanes; ++i) sum += uint64_t(buf[i]);
+    return sum;
+}
+
 template <class A>
 uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const float* ayp, const float* azp,
                     const float* awp, const float* spreadp, const float* t0p, const float* t1p, float* tOut) {
@@ -92,14 +119,9 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
             ow = hn::Set(df, p.origin[3]);
     const V deR2 = hn::Set(df, float(DE_RADIUS2)), safety = hn::Set(df, p.safety), zero = hn::Zero(df);
     uint64_t iterations = 0;
-    alignas(64) float buf[64];
-    alignas(64) int32_t counts[64];
     for (size_t base = 0; base < count; base += N) {
         const size_t lanes = count - base < N ? count - base : N;
-        auto load = [&](const float* src) {
-            for (size_t i = 0; i < N; ++i) buf[i] = i < lanes ? src[base + i] : 0.0f;
-            return hn::Load(df, buf);
-        };
+        auto load = [&](const float* src) { return loadLanes(df, src, base, lanes); };
         const V ax = load(axp), ay = load(ayp), az = load(azp), aw = load(awp), spread = load(spreadp);
         const V t1 = load(t1p);
         V t = load(t0p), result = t;
@@ -120,11 +142,8 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
             t = hn::IfThenElse(onward, t + advance, t);
             active = hn::And(onward, t < t1);
         }
-        result = hn::Min(result, t1);
-        hn::Store(result, df, buf);
-        for (size_t i = 0; i < lanes; ++i) tOut[base + i] = buf[i];
-        hn::Store(iterCount, di, counts);
-        for (size_t i = 0; i < lanes; ++i) iterations += uint64_t(counts[i]);
+        storeLanes(df, hn::Min(result, t1), tOut, base, lanes);
+        iterations += sumLanes(di, iterCount, lanes);
     }
     return iterations;
 }
@@ -149,20 +168,15 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     const V postSteps = hn::Set(df, float(p.postSteps));
     uint64_t iterations = 0;
 
-    alignas(64) float buf[4][64];
     for (size_t base = 0; base < count; base += N) {
         const size_t lanes = count - base < N ? count - base : N;
-        auto load = [&](const float* src, float fill) {
-            if (lanes == N) return hn::LoadU(df, src + base);
-            for (size_t i = 0; i < N; ++i) buf[0][i] = i < lanes ? src[base + i] : fill;
-            return hn::Load(df, buf[0]);
-        };
-        const V ddx = load(dx, 0), ddy = load(dy, 0), ddz = load(dz, 0), ddw = load(dw, 0);
-        const V t0 = load(t0p, 0), t1 = load(t1p, 0);
+        auto load = [&](const float* src) { return loadLanes(df, src, base, lanes); };
+        const V ddx = load(dx), ddy = load(dy), ddz = load(dz), ddw = load(dw);
+        const V t0 = load(t0p), t1 = load(t1p);
         const V dt = (t1 - t0) / zRes;
         // Per-lane state: grid index k, position t, post-step count m and step size.
         V k = zero;
-        if (tStartp) k = hn::Max(zero, hn::Ceil((load(tStartp, 0) - t0) / dt));
+        if (tStartp) k = hn::Max(zero, hn::Ceil((load(tStartp) - t0) / dt));
         V t = t0 + k * dt, m = zero, step = zero, result = inf;
         M post = hn::FirstN(df, 0);                     // lanes bisecting
         M active = hn::AndNot(k > zRes, hn::FirstN(df, lanes));  // lanes not finished
@@ -216,11 +230,8 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             result = hn::IfThenElse(finished, t, result);
             active = hn::AndNot(finished, active);
         }
-        hn::Store(result, df, buf[1]);
-        for (size_t i = 0; i < lanes; ++i) tHit[base + i] = buf[1][i];
-        alignas(64) int32_t counts[64];
-        hn::Store(iterCount, di, counts);
-        for (size_t i = 0; i < lanes; ++i) iterations += uint64_t(counts[i]);
+        storeLanes(df, result, tHit, base, lanes);
+        iterations += sumLanes(di, iterCount, lanes);
     }
     return iterations;
 }
