@@ -33,6 +33,13 @@ struct OrbitConst {
     Q4<V> mu;
     V bail2, derivGrowth, one;
     int maxIterations;
+    Q4<V> origin;  // the camera: every ray starts here
+    V deR2;        // orbits for a distance estimate go on to this |q|^2
+
+    /// The point at parameter t along direction d.
+    Q4<V> at(V t, const Q4<V>& d) const {
+        return {origin.r + t * d.r, origin.i + t * d.i, origin.j + t * d.j, origin.k + t * d.k};
+    }
 };
 
 /// Iterates f for the lanes in `active` until |q|^2 > stop2 or n iterations; counts them.
@@ -76,7 +83,9 @@ OrbitConst<hn::Vec<D>> orbitConst(D df, const PacketMarch& p) {
             hn::Set(df, p.bailout2),
             hn::Set(df, float(4 * A::NORM_MUL_BOUND * A::NORM_MUL_BOUND)),  // (2C)^2
             hn::Set(df, 1.0f),
-            p.maxIterations};
+            p.maxIterations,
+            {hn::Set(df, p.origin[0]), hn::Set(df, p.origin[1]), hn::Set(df, p.origin[2]), hn::Set(df, p.origin[3])},
+            hn::Set(df, float(DE_RADIUS2))};
 }
 
 /// Loads lanes [base, base + lanes) of src; lanes past the end read 0.
@@ -115,21 +124,19 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     using M = hn::Mask<decltype(df)>;
     const size_t N = hn::Lanes(df);
     const OrbitConst<V> c = orbitConst<A>(df, p);
-    const V ox = hn::Set(df, p.origin[0]), oy = hn::Set(df, p.origin[1]), oz = hn::Set(df, p.origin[2]),
-            ow = hn::Set(df, p.origin[3]);
-    const V deR2 = hn::Set(df, float(DE_RADIUS2)), safety = hn::Set(df, p.safety), zero = hn::Zero(df);
+    const V safety = hn::Set(df, p.safety), zero = hn::Zero(df);
     uint64_t iterations = 0;
     for (size_t base = 0; base < count; base += N) {
         const size_t lanes = count - base < N ? count - base : N;
         auto load = [&](const float* src) { return loadLanes(df, src, base, lanes); };
-        const V ax = load(axp), ay = load(ayp), az = load(azp), aw = load(awp), spread = load(spreadp);
+        const Q4<V> axis{load(axp), load(ayp), load(azp), load(awp)};
+        const V spread = load(spreadp);
         const V t1 = load(t1p);
         V t = load(t0p), result = t;
         M active = hn::FirstN(df, lanes);
         auto iterCount = hn::Zero(di);
         for (int step = 0; step < 256 && !hn::AllFalse(df, active); ++step) {
-            Orbit<V, M> o = orbit<A>(df, c, Q4<V>{ox + t * ax, oy + t * ay, oz + t * az, ow + t * aw}, active, deR2,
-                                     iterCount);
+            Orbit<V, M> o = orbit<A>(df, c, c.at(t, axis), active, c.deR2, iterCount);
             // Inside points have no empty ball (advance <= 0 ends the cone).
             V d = hn::IfThenElse(o.escaped, safety * levelDE(df, o.r2, o.dr2, c.bail2), zero);
             V width = t * spread;
@@ -157,10 +164,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     const size_t N = hn::Lanes(df);
 
     const OrbitConst<V> c = orbitConst<A>(df, p);
-    const V ox = hn::Set(df, p.origin[0]), oy = hn::Set(df, p.origin[1]), oz = hn::Set(df, p.origin[2]),
-            ow = hn::Set(df, p.origin[3]);
-    const V bail2 = hn::Set(df, p.bailout2);
-    const V deR2 = hn::Set(df, float(DE_RADIUS2));
+    const V bail2 = c.bail2, deR2 = c.deR2;
     const V one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f), zero = hn::Zero(df);
     const V zRes = hn::Set(df, float(p.zResolution));
     const V safety = hn::Set(df, p.safety);
@@ -171,7 +175,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     for (size_t base = 0; base < count; base += N) {
         const size_t lanes = count - base < N ? count - base : N;
         auto load = [&](const float* src) { return loadLanes(df, src, base, lanes); };
-        const V ddx = load(dx), ddy = load(dy), ddz = load(dz), ddw = load(dw);
+        const Q4<V> dir{load(dx), load(dy), load(dz), load(dw)};
         const V t0 = load(t0p), t1 = load(t1p);
         const V dt = (t1 - t0) / zRes;
         // Per-lane state: grid index k, position t, post-step count m and step size.
@@ -187,8 +191,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             // One orbit per lane: membership (stop at the bailout) for bisecting lanes and for
             // the plain scan; membership plus distance estimate (go on to DE_RADIUS) for hybrid.
             const V stop2 = p.skipByDE ? hn::IfThenElse(post, bail2, deR2) : bail2;
-            Orbit<V, M> o = orbit<A>(df, c, Q4<V>{ox + t * ddx, oy + t * ddy, oz + t * ddz, ow + t * ddw}, active,
-                                     stop2, iterCount);
+            Orbit<V, M> o = orbit<A>(df, c, c.at(t, dir), active, stop2, iterCount);
             const V r2 = o.r2, dr2 = o.dr2;
             const M escaped = o.escaped;
             const M inside = hn::AndNot(escaped, active);
