@@ -135,20 +135,32 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
     return pass;
 }
 
-/// Camera-space hit point of pixel (x, y) from its depth (t along the unit ray).
-Vec3 hitPoint(const Camera& cam, int x, int y, double t) {
-    return t * glm::normalize(cam.screen(x, y));
-}
+/// Unit camera-space ray directions of one tile and a one-pixel border around it, computed
+/// once: the normals look at each pixel's neighbours, which would otherwise normalise every
+/// direction five times.
+struct TileRays {
+    static constexpr int SIDE = TILE + 2;
+    int x0 = 0, y0 = 0;
+    Vec3 unit[SIDE * SIDE];
+
+    TileRays(const Camera& cam, int tx0, int ty0, int tx1, int ty1) : x0(tx0 - 1), y0(ty0 - 1) {
+        for (int y = y0; y <= ty1; ++y)
+            for (int x = x0; x <= tx1; ++x) unit[(y - y0) * SIDE + (x - x0)] = glm::normalize(cam.screen(x, y));
+    }
+    const Vec3& operator()(int x, int y) const { return unit[(y - y0) * SIDE + (x - x0)]; }
+    /// Camera-space hit point of pixel (x, y) from its depth (t along the unit ray).
+    Vec3 hitPoint(int x, int y, double t) const { return t * (*this)(x, y); }
+};
 
 /// Normal from the depth buffer, in camera space (right, up, forward), facing the camera.
 /// This is eqs. 7-9 done in camera space: the tangents are differences of neighbouring hit
 /// points, so perspective and the pixel spacing (the paper's epsilon) are exact. A neighbour
 /// that missed, or lies on another shelf (depth jump beyond MAX_SLOPE pixel footprints), is
 /// replaced by the one on the other side, or by a flat step.
-Vec3 depthNormal(const Image& img, const Camera& cam, int x, int y, Normals mode) {
+Vec3 depthNormal(const Image& img, const Camera& cam, const TileRays& rays, int x, int y, Normals mode) {
     constexpr double MAX_SLOPE = 12.0;
     double t = img.depth[img.index(x, y)];
-    Vec3 p = hitPoint(cam, x, y, t);
+    Vec3 p = rays.hitPoint(x, y, t);
     double footprint = t * 2.0 * cam.tanHalfFov / cam.height;
     auto at = [&](int dx, int dy, Vec3& q) {
         int nx = x + dx, ny = y + dy;
@@ -156,7 +168,7 @@ Vec3 depthNormal(const Image& img, const Camera& cam, int x, int y, Normals mode
         double tn = img.depth[img.index(nx, ny)];
         if (!std::isfinite(tn) || std::abs(tn - t) > MAX_SLOPE * footprint * std::max(std::abs(dx), std::abs(dy)))
             return false;
-        q = hitPoint(cam, nx, ny, tn);
+        q = rays.hitPoint(nx, ny, tn);
         return true;
     };
     // Tangent along +dx (dy = 0) or +up (dx = 0, image rows grow downward).
@@ -167,7 +179,7 @@ Vec3 depthNormal(const Image& img, const Camera& cam, int x, int y, Normals mode
         if (hasA) return a - p;
         if (hasB) return p - b;
         // Flat: the step a neighbour on the same depth would give.
-        return hitPoint(cam, x + dx, y + dy, t) - p;
+        return rays.hitPoint(x + dx, y + dy, t) - p;
     };
     Vec3 tx, ty;
     switch (mode) {
@@ -256,6 +268,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
     std::atomic<uint64_t> shadeIters{0};
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t localIters = 0;
+        const TileRays rays(cam, x0, y0, x1, y1);
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
                 float* px = img.pixel(x, y);
@@ -265,13 +278,13 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                     px[3] = 0.0f;
                     continue;
                 }
-                Vec4 dir = cam.ray(x, y);
+                Vec4 dir = cam.toWorld(rays(x, y));
                 Vec4 n;
                 if (sh.normals == Normals::Gradient) {
                     double h = 0.5 * t * 2.0 * cam.tanHalfFov / cam.height;
                     n = gradientNormal(scene.fractal, cam, cam.eye + t * dir, dir, h, localIters);
                 } else {
-                    n = cam.toWorld(depthNormal(img, cam, x, y, sh.normals));
+                    n = cam.toWorld(depthNormal(img, cam, rays, x, y, sh.normals));
                 }
                 double diffuse = std::max(0.0, glm::dot(n, light));
                 Vec4 reflected = 2.0 * glm::dot(n, light) * n - light;
