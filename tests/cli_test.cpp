@@ -13,7 +13,8 @@ using test::runJulia;
 
 namespace {
 
-const char* SMALL_SCENE = "fractal: {mu: [-0.2, 0.8, 0, 0]}\nmarch: {z_resolution: 300}\nimage: {width: 48, height: 36}\n";
+const char* SMALL_SCENE =
+    "fractal: {mu: [-0.2, 0.8, 0, 0]}\nmarch: {z_resolution: 300}\nimage: {width: 48, height: 36}\n";
 
 /// Renders a scene file with the given YAML, expecting failure; returns the output.
 test::RunResult renderBad(const test::TempDir& dir, const std::string& yaml, const std::string& extra = "") {
@@ -28,7 +29,9 @@ test::RunResult renderBad(const test::TempDir& dir, const std::string& yaml, con
     return r;
 }
 
-bool sameFiles(const std::string& a, const std::string& b) { return test::readText(a) == test::readText(b); }
+bool sameFiles(const std::string& a, const std::string& b) {
+    return test::readText(a) == test::readText(b);
+}
 
 /// Leftover temporary files ("dir/.name.tmp-PID.ext") in a folder.
 int tempFiles(const std::string& dir) {
@@ -46,15 +49,18 @@ TEST_CASE("scene errors: one line, file:line:column, the key, exit status 2", "[
         std::string yaml, extra, expect;
     };
     std::vector<Case> cases = {
-        {"fractal:\n  mu: [0, 0, 0, 0]\n  max_iteration: 8\n", "", ":3:3: error: fractal.max_iteration: unknown key (did you mean max_iterations?)"},
+        {"fractal:\n  mu: [0, 0, 0, 0]\n  max_iteration: 8\n", "",
+         ":3:3: error: fractal.max_iteration: unknown key (did you mean max_iterations?)"},
         {"camera:\n  fov: wide\n", "", ":2:8: error: camera.fov: expected a number, got \"wide\""},
-        {"camera:\n  position: [0, 0, 3]\n", "", ":2:13: error: camera.position: expected a list of 4 numbers, got a list of 3"},
+        {"camera:\n  position: [0, 0, 3]\n", "",
+         ":2:13: error: camera.position: expected a list of 4 numbers, got a list of 3"},
         {"fractal: {bailout: .nan}\n", "", "fractal.bailout: expected a finite number"},
         {"image: {width: 0, height: 10}\n", "", ":1:16: error: image.width: 0 is out of range"},
         {"image: {width: -5, height: 10}\n", "", "image.width: -5 is out of range"},
         {"image: {width: 100000, height: 100000}\n", "", "image.width: 100000 is out of range"},
         {"image: {width: 12000, height: 12000}\n", "", "more than 100 megapixels"},
-        {"camera: {position: [1, 2, 3, 4], target: [1, 2, 3, 4]}\n", "", ":1:20: error: camera.position: position and target are the same point"},
+        {"camera: {position: [1, 2, 3, 4], target: [1, 2, 3, 4]}\n", "",
+         ":1:20: error: camera.position: position and target are the same point"},
         {"camera: {up: [0, 0, 1, 0]}\n", "", ":1:14: error: camera.up: is parallel to the viewing direction"},
         {"camera: {limbo: [0, 0, 2, 0]}\n", "", ":1:17: error: camera.limbo: is parallel to the viewing direction"},
         {"march: {method: bisect}\n", "", "march.method: expected one of fixed poststep de hybrid, got \"bisect\""},
@@ -64,8 +70,10 @@ TEST_CASE("scene errors: one line, file:line:column, the key, exit status 2", "[
         {"fractal: {mu: [0, 0, 0, 0]\n", "", "error: YAML syntax"},
         {"fractal: {mu: [0, 0, 0, 0]}\nfractal: {max_iterations: 3}\n", "", ":2:1: error: fractal: duplicate key"},
         {SMALL_SCENE, "--set camera.fov=abc", "--set 1:1:12: error: camera.fov: expected a number, got \"abc\""},
-        {SMALL_SCENE, "--set camera.positon.w=1", "--set 1:1:1: error: camera.positon.w: unknown key (did you mean camera.position.w?)"},
-        {SMALL_SCENE, "--set fractal.mu=[1,2]", "--set 1:1:12: error: fractal.mu: expected a list of 4 numbers, got a list of 2"},
+        {SMALL_SCENE, "--set camera.positon.w=1",
+         "--set 1:1:1: error: camera.positon.w: unknown key (did you mean camera.position.w?)"},
+        {SMALL_SCENE, "--set fractal.mu=[1,2]",
+         "--set 1:1:12: error: fractal.mu: expected a list of 4 numbers, got a list of 2"},
         {SMALL_SCENE, "--set camera.target=[0,0,3,0]", "camera.position: position and target are the same point"},
     };
     for (const auto& c : cases) {
@@ -91,7 +99,8 @@ TEST_CASE("render writes PNG, EXR with depth, and stats", "[cli]") {
     CHECK(png.height == 30);
     CHECK(png.channels == 3);
     std::string json = test::readText(dir / "a.json");
-    for (const char* key : {"\"width\": 40", "\"height\": 30", "\"rays\": 1200", "\"hits\"", "\"iterations\"", "\"seconds\""})
+    for (const char* key :
+         {"\"width\": 40", "\"height\": 30", "\"rays\": 1200", "\"hits\"", "\"iterations\"", "\"seconds\""})
         CHECK(json.find(key) != std::string::npos);
     REQUIRE(runJulia("render " + scene + " -o " + (dir / "a.exr")).status == 0);
     LoadedImage exr = readImage(dir / "a.exr");
@@ -121,11 +130,14 @@ TEST_CASE("render writes PNG, EXR with depth, and stats", "[cli]") {
 TEST_CASE("shards together are the whole animation, bit for bit", "[cli][animate]") {
     test::TempDir dir("shard");
     std::string tl = dir / "tl.yaml";
-    test::writeText(tl, std::string(SMALL_SCENE) + "fps: 10\nframes: 9\ntracks:\n  mu.i:\n"
-                                                   "    - {frame: 0, value: 0.6}\n    - {frame: 8, value: 0.9}\n");
+    test::writeText(tl, std::string(SMALL_SCENE) +
+                            "fps: 10\nframes: 9\ntracks:\n  mu.i:\n"
+                            "    - {frame: 0, value: 0.6}\n    - {frame: 8, value: 0.9}\n");
     REQUIRE(runJulia("animate " + tl + " -q -o " + (dir / "full/f_%03d.png")).status == 0);
     for (int i = 0; i < 3; ++i)
-        REQUIRE(runJulia("animate " + tl + " -q --threads 1 --shard " + std::to_string(i) + "/3 -o " + (dir / "sh/f_%03d.png")).status == 0);
+        REQUIRE(runJulia("animate " + tl + " -q --threads 1 --shard " + std::to_string(i) + "/3 -o " +
+                         (dir / "sh/f_%03d.png"))
+                    .status == 0);
     for (int f = 0; f < 9; ++f) {
         char name[32];
         std::snprintf(name, sizeof name, "f_%03d.png", f);
@@ -147,8 +159,10 @@ TEST_CASE("shards together are the whole animation, bit for bit", "[cli][animate
 TEST_CASE("resume after a kill completes the animation with nothing lost", "[cli][animate]") {
     test::TempDir dir("resume");
     std::string tl = dir / "tl.yaml";
-    test::writeText(tl, "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 160, height: 120}\nfps: 10\nframes: 120\n"
-                        "tracks:\n  camera.rotate.xz:\n    - {frame: 0, value: 0, interp: linear}\n    - {frame: 120, value: 90}\n");
+    test::writeText(
+        tl,
+        "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 160, height: 120}\nfps: 10\nframes: 120\n"
+        "tracks:\n  camera.rotate.xz:\n    - {frame: 0, value: 0, interp: linear}\n    - {frame: 120, value: 90}\n");
     REQUIRE(runJulia("animate " + tl + " -q -o " + (dir / "ref/f_%03d.png")).status == 0);
     // Start a run, kill it hard once some frames are there.
     pid_t pid = test::spawnJulia({"animate", tl, "-q", "--threads", "1", "-o", dir / "out/f_%03d.png"}, dir / "log");
@@ -186,10 +200,11 @@ TEST_CASE("resume after a kill completes the animation with nothing lost", "[cli
 TEST_CASE("sample prints a scene that renders exactly like the frame", "[cli][animate]") {
     test::TempDir dir("sample");
     std::string tl = dir / "tl.yaml";
-    test::writeText(tl, std::string(SMALL_SCENE) + "fps: 7\nframes: 12\ntracks:\n  mu:\n"
-                        "    - {frame: 0, value: [-0.2, 0.8, 0, 0]}\n    - {frame: 5, value: [-0.3, 0.7, 0.1, 0]}\n"
-                        "    - {frame: 11, value: [-0.1, 0.75, 0, 0.1]}\n  camera.rotate.yw:\n"
-                        "    - {time: 0, value: 0, interp: ease}\n    - {time: 1.5, value: 33.3}\n");
+    test::writeText(tl, std::string(SMALL_SCENE) +
+                            "fps: 7\nframes: 12\ntracks:\n  mu:\n"
+                            "    - {frame: 0, value: [-0.2, 0.8, 0, 0]}\n    - {frame: 5, value: [-0.3, 0.7, 0.1, 0]}\n"
+                            "    - {frame: 11, value: [-0.1, 0.75, 0, 0.1]}\n  camera.rotate.yw:\n"
+                            "    - {time: 0, value: 0, interp: ease}\n    - {time: 1.5, value: 33.3}\n");
     auto s = runJulia("sample " + tl + " --frame 7");
     REQUIRE(s.status == 0);
     test::writeText(dir / "f7.yaml", s.output);
@@ -207,14 +222,16 @@ TEST_CASE("the shipped timelines render at --preview", "[cli][animate]") {
         std::string name = entry.path().stem().string();
         INFO(name);
         // Every tenth frame keeps the suite fast; the test above shows shards equal a full run.
-        auto r = runJulia("animate " + entry.path().string() + " --preview -q --shard 0/10 -o " + (dir / (name + "/f_%04d.png")));
+        auto r = runJulia("animate " + entry.path().string() + " --preview -q --shard 0/10 -o " +
+                          (dir / (name + "/f_%04d.png")));
         INFO(r.output);
         REQUIRE(r.status == 0);
         LoadedImage img = readImage(dir / (name + "/f_0000.png"));
         CHECK(img.width == 320);
         CHECK(img.height == 180);
     }
-    auto r = runJulia("sheet " + test::sourcePath("timelines/w-sweep.yaml") + " -o " + (dir / "sheet.png") + " --count 6 --thumb-width 96");
+    auto r = runJulia("sheet " + test::sourcePath("timelines/w-sweep.yaml") + " -o " + (dir / "sheet.png") +
+                      " --count 6 --thumb-width 96");
     REQUIRE(r.status == 0);
     LoadedImage sheet = readImage(dir / "sheet.png");
     CHECK(sheet.width == 5 * 4 + 4 * 96);  // 4 columns between and beside 4-pixel gaps

@@ -33,11 +33,13 @@ std::vector<GoldenScene> loadGolden(const std::string& path) {
         }
         if (!started) continue;
         std::smatch m;
-        if (std::regex_search(line, m, hitsRe)) scenes.back().hits = std::stoi(m[1]);
+        if (std::regex_search(line, m, hitsRe))
+            scenes.back().hits = std::stoi(m[1]);
         else if (std::regex_search(line, m, depthRe))
             scenes.back().depths.emplace_back(std::stoi(m[1]), std::stoi(m[2]),
                                               m[3] == "inf" ? INFINITY : std::stod(m[3]));
-        else if (line.empty() || line[0] != '#') scenes.back().yaml += line + "\n";
+        else if (line.empty() || line[0] != '#')
+            scenes.back().yaml += line + "\n";
     }
     return scenes;
 }
@@ -55,8 +57,10 @@ void checkGolden(const std::string& path) {
         for (auto [x, y, t] : g.depths) {
             INFO("pixel " << x << "," << y);
             double got = img.depth[img.index(x, y)];
-            if (std::isinf(t)) CHECK(std::isinf(got));
-            else CHECK(got == Approx(t).margin(1e-4));
+            if (std::isinf(t))
+                CHECK(std::isinf(got));
+            else
+                CHECK(got == Approx(t).margin(1e-4));
         }
     }
 }

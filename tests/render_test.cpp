@@ -14,7 +14,9 @@ using namespace j4d;
 
 namespace {
 
-Scene sceneFrom(const std::string& yaml) { return loadSceneText(yaml, "test").scene; }
+Scene sceneFrom(const std::string& yaml) {
+    return loadSceneText(yaml, "test").scene;
+}
 
 /// The figure-5 set seen from (0, 0, 3, 0), small.
 Scene fig5(int w = 64, int h = 48) {
@@ -147,13 +149,16 @@ TEST_CASE("bounding sphere holds every inside point", "[fractal]") {
 }
 
 // With mu = 0, |q_k| = |p|^(2^k), so the n-iteration set is the ball of radius bailout^(2^-n).
-static double ballRadius(const Scene& s) { return std::pow(s.fractal.bailout, std::pow(2.0, -s.fractal.maxIterations)); }
+static double ballRadius(const Scene& s) {
+    return std::pow(s.fractal.bailout, std::pow(2.0, -s.fractal.maxIterations));
+}
 
 TEST_CASE("post-stepping halves its step and converges on the unit sphere", "[march]") {
     // mu = 0: the centre ray from z = 3 meets the ball at t = 3 - radius.
-    Scene s = sceneFrom("fractal: {mu: [0, 0, 0, 0], max_iterations: 10}\n"
-                        "march: {method: poststep, z_resolution: 7, near: 1, far: 5}\n"
-                        "image: {width: 1, height: 1}\n");
+    Scene s = sceneFrom(
+        "fractal: {mu: [0, 0, 0, 0], max_iterations: 10}\n"
+        "march: {method: poststep, z_resolution: 7, near: 1, far: 5}\n"
+        "image: {width: 1, height: 1}\n");
     MarchSetup setup = makeMarchSetup(s);
     Vec4 o = s.camera.position, d(0, 0, -1, 0);
     double dt = 4.0 / 7;
@@ -219,13 +224,15 @@ TEST_CASE("hybrid finds poststep's surface at a fine z-resolution with far fewer
         int differ = 0;
         for (size_t i = 0; i < a.depth.size(); ++i)
             if (!(a.depth[i] == b.depth[i] || std::abs(a.depth[i] - b.depth[i]) < 1e-5)) ++differ;
-        INFO("algebra " << toString(alg) << ": " << differ << " pixels differ; iterations " << ps.iterations
-                        << " vs " << hy.iterations);
+        INFO("algebra " << toString(alg) << ": " << differ << " pixels differ; iterations " << ps.iterations << " vs "
+                        << hy.iterations);
         CHECK(ps.hits > 100);
         CHECK(differ <= 1);
         // Quaternions have an exact derivative bound; the other algebras' bound is looser.
-        if (alg == Algebra::Quaternion) CHECK(hy.iterations * 4 < ps.iterations);
-        else CHECK(hy.iterations < ps.iterations);
+        if (alg == Algebra::Quaternion)
+            CHECK(hy.iterations * 4 < ps.iterations);
+        else
+            CHECK(hy.iterations < ps.iterations);
     }
 }
 
@@ -265,9 +272,12 @@ TEST_CASE("de agrees with poststep to within its epsilon on a sphere", "[march]"
             return -b - std::sqrt(b * b - c);
         };
         INFO(toString(m) << ": t = " << t);
-        if (m == Method::DE) CHECK(t == Approx(sphereHit(1.0)).margin(2 * s.march.deEpsilon * footprint));
-        else if (m == Method::Fixed) CHECK(t == Approx(sphereHit(ballRadius(s))).margin(2.0 * std::sqrt(3.0) / 1000));
-        else CHECK(t == Approx(sphereHit(ballRadius(s))).margin(1e-5));
+        if (m == Method::DE)
+            CHECK(t == Approx(sphereHit(1.0)).margin(2 * s.march.deEpsilon * footprint));
+        else if (m == Method::Fixed)
+            CHECK(t == Approx(sphereHit(ballRadius(s))).margin(2.0 * std::sqrt(3.0) / 1000));
+        else
+            CHECK(t == Approx(sphereHit(ballRadius(s))).margin(1e-5));
     }
 }
 
@@ -284,8 +294,9 @@ TEST_CASE("output is bit-identical for any thread count", "[render]") {
 
 TEST_CASE("every normal method lights the surface plausibly", "[render]") {
     // On the unit ball seen head-on, the brightest pixel faces the light (-1, 1, 1): upper left.
-    Scene s = sceneFrom("fractal: {mu: [0, 0, 0, 0], max_iterations: 12}\n"
-                        "shading: {specular: 0}\nimage: {width: 48, height: 48}\n");
+    Scene s = sceneFrom(
+        "fractal: {mu: [0, 0, 0, 0], max_iterations: 12}\n"
+        "shading: {specular: 0}\nimage: {width: 48, height: 48}\n");
     for (auto n : {Normals::ZBuffer2, Normals::ZBuffer4, Normals::ZBuffer8, Normals::Gradient}) {
         s.shading.normals = n;
         Image img = render(s);
@@ -316,8 +327,10 @@ TEST_CASE("the SIMD packet marcher agrees with the scalar double-precision refer
                 for (int x = 0; x < 64; ++x) {
                     RayHit ref = marchRay(setup, cam.eye, cam.ray(x, y));
                     double t = img.depth[img.index(x, y)];
-                    if (ref.hit != std::isfinite(t)) ++hitDiff;
-                    else if (ref.hit && std::abs(ref.t - t) > 1e-4) ++depthDiff;
+                    if (ref.hit != std::isfinite(t))
+                        ++hitDiff;
+                    else if (ref.hit && std::abs(ref.t - t) > 1e-4)
+                        ++depthDiff;
                     hits += ref.hit;
                 }
             INFO(toString(alg) << " / " << toString(m) << ": " << hitDiff << " hit and " << depthDiff

@@ -17,7 +17,9 @@ std::vector<Keyframe> keys(Interp in, std::vector<std::pair<double, double>> tv)
     for (auto [t, v] : tv) k.push_back({t, {v}, in, {}, {}});
     return k;
 }
-double at(const std::vector<Keyframe>& k, double t) { return interpolate(k, t)[0]; }
+double at(const std::vector<Keyframe>& k, double t) {
+    return interpolate(k, t)[0];
+}
 
 Timeline timelineFrom(const std::string& yaml) {
     static test::TempDir dir("timeline");
@@ -87,11 +89,11 @@ tracks:
 )");
     CHECK(tl.frameCount == 60);  // duration * fps, end exclusive
     Scene s = tl.evaluate(30);
-    CHECK(s.camera.position.z == Approx(4));  // the vector track
-    CHECK(s.camera.position.w == Approx(1.5));  // overridden by the component track (t = 1.25 s holds)
+    CHECK(s.camera.position.z == Approx(4));                  // the vector track
+    CHECK(s.camera.position.w == Approx(1.5));                // overridden by the component track (t = 1.25 s holds)
     CHECK(tl.evaluate(12).camera.position.w == Approx(1.0));  // frame 12 = 0.5 s
-    CHECK(tl.evaluate(1).march.zResolution == 100);  // 100.33 rounds down
-    CHECK(tl.evaluate(2).march.zResolution == 101);  // 100.67 rounds up
+    CHECK(tl.evaluate(1).march.zResolution == 100);           // 100.33 rounds down
+    CHECK(tl.evaluate(2).march.zResolution == 101);           // 100.67 rounds up
     CHECK(tl.evaluate(9).march.method == Method::PostStep);
     CHECK(tl.evaluate(10).march.method == Method::Fixed);
     CHECK(timelineFrom("frames: 7\n").frameCount == 7);
@@ -135,8 +137,9 @@ TEST_CASE("timeline errors name file:line:column and the key", "[timeline][error
     has(e, "tracks.camera.fov.interp: unknown interp \"cubic\"");
     e = errorOf("tracks:\n  camera.fov:\n    - {frame: 0, valu: 30}\n");
     has(e, "tracks.camera.fov.valu: unknown key field (did you mean value?)");
-    e = errorOf("fps: 10\nframes: 30\ntracks:\n  camera.target.z:\n    - {frame: 0, value: 0, interp: linear}\n"
-                "    - {frame: 20, value: 6}\n");
+    e = errorOf(
+        "fps: 10\nframes: 30\ntracks:\n  camera.target.z:\n    - {frame: 0, value: 0, interp: linear}\n"
+        "    - {frame: 20, value: 6}\n");
     has(e, ":4:3: error: camera.position: position and target are the same point");
     has(e, "at frame 10");
     e = errorOf("fps: 30\nframs: 3\n");
@@ -148,10 +151,12 @@ TEST_CASE("timeline errors name file:line:column and the key", "[timeline][error
 }
 
 TEST_CASE("timeline: a key after the end is a warning with its location", "[timeline]") {
-    Timeline tl = timelineFrom("fps: 10\nframes: 20\ntracks:\n  camera.fov:\n    - {frame: 0, value: 40}\n"
-                               "    - {frame: 20, value: 50}\n    - {time: 3, value: 60}\n");
+    Timeline tl = timelineFrom(
+        "fps: 10\nframes: 20\ntracks:\n  camera.fov:\n    - {frame: 0, value: 40}\n"
+        "    - {frame: 20, value: 50}\n    - {time: 3, value: 60}\n");
     REQUIRE(tl.warnings.size() == 1);  // frame 20 is the end itself: fine; 3 s = frame 30 is not
-    CHECK(tl.warnings[0].find(":7:7: warning: tracks.camera.fov: key at frame 30 is after the end") != std::string::npos);
+    CHECK(tl.warnings[0].find(":7:7: warning: tracks.camera.fov: key at frame 30 is after the end") !=
+          std::string::npos);
 }
 
 TEST_CASE("every shipped timeline loads and every frame validates", "[timeline]") {

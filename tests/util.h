@@ -91,6 +91,8 @@ inline void writeText(const std::string& path, const std::string& text) {
     out << text;
 }
 
-inline std::string sourcePath(const std::string& rel) { return std::string(J4D_SOURCE_DIR) + "/" + rel; }
+inline std::string sourcePath(const std::string& rel) {
+    return std::string(J4D_SOURCE_DIR) + "/" + rel;
+}
 
 }  // namespace j4d::test

@@ -109,8 +109,8 @@ TEST_CASE("FFV1 round-trips bit-exact, and other codecs and containers work", "[
     struct C {
         std::string file, codec, decoder;
     };
-    for (const C& c : {C{"b.webm", "", "vp9"}, C{"c.mov", "", "prores"}, C{"d.mp4", "h265", "hevc"},
-                       C{"e.mkv", "av1", ""}}) {
+    for (const C& c :
+         {C{"b.webm", "", "vp9"}, C{"c.mov", "", "prores"}, C{"d.mp4", "h265", "hevc"}, C{"e.mkv", "av1", ""}}) {
         INFO(c.file << " " << c.codec);
         VideoOptions oc;
         oc.fps = 12;
@@ -159,9 +159,10 @@ TEST_CASE("odd sizes are padded for 4:2:0, and bad codec choices are clear error
 TEST_CASE("animate -o video, encode of a sequence, missing frames, interrupt", "[video][cli]") {
     test::TempDir dir("anim");
     std::string tl = dir / "tl.yaml";
-    test::writeText(tl, "fractal: {mu: [-0.2, 0.8, 0, 0]}\nmarch: {z_resolution: 200}\nimage: {width: 64, height: 48}\n"
-                        "fps: 25\nframes: 30\ntracks:\n  camera.rotate.xz:\n    - {frame: 0, value: 0, interp: linear}\n"
-                        "    - {frame: 30, value: 60}\n");
+    test::writeText(tl,
+                    "fractal: {mu: [-0.2, 0.8, 0, 0]}\nmarch: {z_resolution: 200}\nimage: {width: 64, height: 48}\n"
+                    "fps: 25\nframes: 30\ntracks:\n  camera.rotate.xz:\n    - {frame: 0, value: 0, interp: linear}\n"
+                    "    - {frame: 30, value: 60}\n");
     auto r = runJulia("animate " + tl + " -q -o " + (dir / "a.mp4") + " --keep-frames " + (dir / "kept"));
     REQUIRE(r.status == 0);
     VideoInfo vi = readVideo(dir / "a.mp4");
@@ -209,10 +210,12 @@ TEST_CASE("animate -o video, encode of a sequence, missing frames, interrupt", "
 TEST_CASE("SIGINT mid-encode leaves a playable video of the frames done so far", "[video][cli]") {
     test::TempDir dir("sigint");
     std::string tl = dir / "tl.yaml";
-    test::writeText(tl, "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 192, height: 144}\nfps: 30\nframes: 300\n"
-                        "tracks:\n  camera.rotate.xz:\n    - {frame: 0, value: 0, interp: linear}\n    - {frame: 300, value: 360}\n");
-    pid_t pid = test::spawnJulia({"animate", tl, "-q", "--threads", "1", "-o", dir / "v.mp4", "--keep-frames", dir / "k"},
-                                 dir / "log");
+    test::writeText(
+        tl,
+        "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 192, height: 144}\nfps: 30\nframes: 300\n"
+        "tracks:\n  camera.rotate.xz:\n    - {frame: 0, value: 0, interp: linear}\n    - {frame: 300, value: 360}\n");
+    pid_t pid = test::spawnJulia(
+        {"animate", tl, "-q", "--threads", "1", "-o", dir / "v.mp4", "--keep-frames", dir / "k"}, dir / "log");
     // Wait until a few frames are kept, then interrupt.
     for (int i = 0; i < 1000 && !std::filesystem::exists(dir / "k/frame_00004.png"); ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(10));

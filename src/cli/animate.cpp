@@ -31,7 +31,9 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 /// A bounded FIFO between the render loop and the writer thread, so memory stays flat.
 template <class T>
@@ -137,8 +139,10 @@ std::vector<uint8_t> loadRgb8(const std::string& path, int& w, int& h) {
     for (size_t i = 0; i < size_t(w) * h; ++i)
         for (int c = 0; c < 3; ++c) {
             float v = li.pixels[i * li.channels + size_t(std::min(c, li.channels - 1))];
-            if (linear) img.rgba[i * 4 + c] = v;
-            else rgb[i * 3 + c] = uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+            if (linear)
+                img.rgba[i * 4 + c] = v;
+            else
+                rgb[i * 3 + c] = uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
         }
     return linear ? toSrgb8(img) : rgb;
 }
@@ -161,21 +165,21 @@ int animateCommand(const AnimateArgs& a) {
     std::vector<int> frames = selectFrames(tl.frameCount, a.frames, a.shard);
     const bool video = isVideoPath(a.output);
     if (!video && !isFramePattern(a.output))
-        throw InputError(CMDLINE, "--output",
-                         "\"" + a.output + "\" is neither a video (.mp4 .mkv .webm .mov) nor a frame pattern like frames/frame_%05d.png");
+        throw InputError(
+            CMDLINE, "--output",
+            "\"" + a.output +
+                "\" is neither a video (.mp4 .mkv .webm .mov) nor a frame pattern like frames/frame_%05d.png");
     if (!video && !isImagePath(a.output))
         throw InputError(CMDLINE, "--output", "unknown image extension in \"" + a.output + "\"");
     if (video && !a.shard.empty())
-        throw InputError(CMDLINE, "--shard",
-                         "shards write image sequences; join them afterwards with julia4d encode");
+        throw InputError(CMDLINE, "--shard", "shards write image sequences; join them afterwards with julia4d encode");
     std::string keep;
     if (!a.keepFrames.empty()) {
         if (!video) throw InputError(CMDLINE, "--keep-frames", "only applies to a video output");
         keep = (fs::path(a.keepFrames) / "frame_%05d.png").string();
     }
     if (video && a.resume && keep.empty())
-        throw InputError(CMDLINE, "--resume",
-                         "a video can only resume from kept frames: add --keep-frames DIR");
+        throw InputError(CMDLINE, "--resume", "a video can only resume from kept frames: add --keep-frames DIR");
 
     if (a.resume) {
         fs::path dir = fs::path(video ? keep : a.output).parent_path();
@@ -214,8 +218,10 @@ int animateCommand(const AnimateArgs& a) {
         while (auto job = queue.pop()) {
             try {
                 auto t = Clock::now();
-                if (!job->rgb.empty()) videoSink->writeRgb(job->rgb.data());
-                else sink->write(job->frame, job->img);
+                if (!job->rgb.empty())
+                    videoSink->writeRgb(job->rgb.data());
+                else
+                    sink->write(job->frame, job->img);
                 writeSeconds += since(t);
                 {
                     std::lock_guard lock(spareMutex);
@@ -288,12 +294,13 @@ int animateCommand(const AnimateArgs& a) {
     progress.done();
     double total = since(start);
     if (!a.statsFile.empty())
-        writeFileAtomic(a.statsFile,
-                        fmt::format("{{\n  \"frames\": {},\n  \"rendered\": {},\n  \"resumed\": {},\n  \"iterations\": {},\n"
-                                    "  \"render_seconds\": {:.6f},\n  \"write_seconds\": {:.6f},\n  \"seconds\": {:.6f},\n"
-                                    "  \"width\": {},\n  \"height\": {},\n  \"interrupted\": {}\n}}\n",
-                                    frames.size(), rendered, skipped, iterations, renderSeconds, writeSeconds, total,
-                                    first.image.width, first.image.height, interrupted));
+        writeFileAtomic(
+            a.statsFile,
+            fmt::format("{{\n  \"frames\": {},\n  \"rendered\": {},\n  \"resumed\": {},\n  \"iterations\": {},\n"
+                        "  \"render_seconds\": {:.6f},\n  \"write_seconds\": {:.6f},\n  \"seconds\": {:.6f},\n"
+                        "  \"width\": {},\n  \"height\": {},\n  \"interrupted\": {}\n}}\n",
+                        frames.size(), rendered, skipped, iterations, renderSeconds, writeSeconds, total,
+                        first.image.width, first.image.height, interrupted));
     if (interrupted) {
         std::cerr << fmt::format("julia4d: interrupted after {} of {} frames; {} holds every frame finished so far\n",
                                  rendered + skipped, frames.size(), a.output);
@@ -346,7 +353,8 @@ void drawLabel(Image& img, int x0, int y0, const std::string& text, int scale) {
                 if (DIGITS[d][row] & (4 >> col))
                     for (int sy = 0; sy < scale; ++sy)
                         for (int sx = 0; sx < scale; ++sx) {
-                            int x = x0 + scale + int(i) * 4 * scale + col * scale + sx, y = y0 + scale + row * scale + sy;
+                            int x = x0 + scale + int(i) * 4 * scale + col * scale + sx,
+                                y = y0 + scale + row * scale + sy;
                             if (x < img.width && y < img.height) {
                                 float* p = img.pixel(x, y);
                                 p[0] = p[1] = p[2] = 1.0f;
@@ -361,7 +369,8 @@ int sheetCommand(const SheetArgs& a) {
     Timeline tl = loadWithSets(a.timeline, {});
     if (a.count < 1 || a.columns < 1 || a.thumbWidth < 8)
         throw InputError(CMDLINE, "--count", "count and columns must be positive, thumb width at least 8");
-    if (!isImagePath(a.output)) throw InputError(CMDLINE, "--output", "unknown image extension in \"" + a.output + "\"");
+    if (!isImagePath(a.output))
+        throw InputError(CMDLINE, "--output", "unknown image extension in \"" + a.output + "\"");
     int count = std::min(a.count, tl.frameCount);
     const Scene& base = tl.base.scene;
     int tw = a.thumbWidth, th = std::max(8, int(std::lround(double(tw) * base.image.height / base.image.width)));
@@ -415,7 +424,9 @@ int encodeCommand(const EncodeArgs& a) {
     static const std::regex conv(R"(%(0?)(\d*)d)");
     if (!std::regex_search(name, m, conv))
         throw InputError(CMDLINE, "pattern", "the frame number must be in the file name");
-    auto quote = [](const std::string& s) { return std::regex_replace(s, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)"); };
+    auto quote = [](const std::string& s) {
+        return std::regex_replace(s, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)");
+    };
     std::regex fileRe(quote(m.prefix().str()) + "(\\d+)" + quote(m.suffix().str()));
     std::set<int> found;
     if (fs::is_directory(dir))
@@ -423,7 +434,8 @@ int encodeCommand(const EncodeArgs& a) {
             std::smatch fm;
             std::string fn = e.path().filename().string();
             // The number must also be spelled the way the pattern writes it (padding).
-            if (std::regex_match(fn, fm, fileRe) && framePath(name, std::stoi(fm[1])) == fn) found.insert(std::stoi(fm[1]));
+            if (std::regex_match(fn, fm, fileRe) && framePath(name, std::stoi(fm[1])) == fn)
+                found.insert(std::stoi(fm[1]));
         }
     if (found.empty()) throw RuntimeError("no frames match " + a.pattern);
     int first = expectFirst >= 0 ? expectFirst : *found.begin();
@@ -435,14 +447,15 @@ int encodeCommand(const EncodeArgs& a) {
         std::string list;
         for (size_t i = 0; i < missing.size() && i < 20; ++i) list += (i ? ", " : "") + std::to_string(missing[i]);
         if (missing.size() > 20) list += fmt::format(" and {} more", missing.size() - 20);
-        throw RuntimeError(fmt::format("{}: {} frame(s) missing between {} and {}: {}", a.pattern, missing.size(), first,
-                                       last, list));
+        throw RuntimeError(
+            fmt::format("{}: {} frame(s) missing between {} and {}: {}", a.pattern, missing.size(), first, last, list));
     }
     int w = 0, h = 0;
     std::vector<uint8_t> rgb = loadRgb8(framePath(a.pattern, first), w, h);
     VideoOptions o = videoOptions(a.video, fps);
     o.title = fs::path(a.output).stem().string();
-    o.comment = fmt::format("julia4d {} encode of {} frames {}-{}{}", JULIA4D_VERSION, a.pattern, first, last, provenance);
+    o.comment =
+        fmt::format("julia4d {} encode of {} frames {}-{}{}", JULIA4D_VERSION, a.pattern, first, last, provenance);
     VideoSink sink(a.output, w, h, o);
     Progress progress(last - first + 1, "encode", a.quiet);
     for (int f = first; f <= last; ++f) {
@@ -452,7 +465,8 @@ int encodeCommand(const EncodeArgs& a) {
             int fw = 0, fh = 0;
             rgb = loadRgb8(framePath(a.pattern, f), fw, fh);
             if (fw != w || fh != h)
-                throw RuntimeError(fmt::format("{} is {}x{}, the first frame {}x{}", framePath(a.pattern, f), fw, fh, w, h));
+                throw RuntimeError(
+                    fmt::format("{} is {}x{}, the first frame {}x{}", framePath(a.pattern, f), fw, fh, w, h));
         }
         sink.writeRgb(rgb.data());
         progress.frameDone(f, since(t));
@@ -469,11 +483,12 @@ int encodeCommand(const EncodeArgs& a) {
 int probeCommand(const std::string& video) {
     if (!std::filesystem::exists(video)) throw InputError({video, 0, 0}, "", "no such file");
     VideoInfo v = readVideo(video);
-    std::cout << fmt::format("file: {}\ncodec: {}\nwidth: {}\nheight: {}\nframes: {}\nfps: {}/{}\nduration: {}\n"
-                             "pix_fmt: {}\ncolor_primaries: {}\ncolor_transfer: {}\ncolor_space: {}\ncolor_range: {}\n"
-                             "title: \"{}\"\ncomment: \"{}\"\n",
-                             video, v.codec, v.width, v.height, v.frames, v.fpsNum, v.fpsDen, v.duration, v.pixFmt,
-                             v.colorPrimaries, v.colorTransfer, v.colorSpace, v.colorRange, v.title, v.comment);
+    std::cout << fmt::format(
+        "file: {}\ncodec: {}\nwidth: {}\nheight: {}\nframes: {}\nfps: {}/{}\nduration: {}\n"
+        "pix_fmt: {}\ncolor_primaries: {}\ncolor_transfer: {}\ncolor_space: {}\ncolor_range: {}\n"
+        "title: \"{}\"\ncomment: \"{}\"\n",
+        video, v.codec, v.width, v.height, v.frames, v.fpsNum, v.fpsDen, v.duration, v.pixFmt, v.colorPrimaries,
+        v.colorTransfer, v.colorSpace, v.colorRange, v.title, v.comment);
     return 0;
 }
 

@@ -67,7 +67,8 @@ double runSeconds(const std::string& cmd) {
 int benchCommand(const BenchArgs& a) {
     int threads = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
     int repeats = a.quick ? 1 : std::max(1, a.repeats);
-    std::cout << fmt::format("julia4d {} bench: {} thread(s), SIMD target {}\n", JULIA4D_VERSION, threads, simdTarget());
+    std::cout << fmt::format("julia4d {} bench: {} thread(s), SIMD target {}\n", JULIA4D_VERSION, threads,
+                             simdTarget());
 
     // The machine's own rate for the bare kernel, on every thread at once.
     std::vector<double> rates(static_cast<size_t>(threads), 0.0);
@@ -109,10 +110,11 @@ int benchCommand(const BenchArgs& a) {
     fs::create_directories(dir);
     std::string tl = (dir / "anim.yaml").string();
     auto writeTimeline = [&](int frames) {
-        writeFileAtomic(tl, fmt::format("fps: 30\nframes: {}\nfractal: {{mu: [-0.2, 0.8, 0, 0]}}\n"
-                                        "image: {{width: 1280, height: 720}}\ntracks:\n  camera.rotate.xz:\n"
-                                        "    - {{frame: 0, value: 0, interp: linear}}\n    - {{frame: {}, value: {}}}\n",
-                                        frames, frames, frames));
+        writeFileAtomic(tl,
+                        fmt::format("fps: 30\nframes: {}\nfractal: {{mu: [-0.2, 0.8, 0, 0]}}\n"
+                                    "image: {{width: 1280, height: 720}}\ntracks:\n  camera.rotate.xz:\n"
+                                    "    - {{frame: 0, value: 0, interp: linear}}\n    - {{frame: {}, value: {}}}\n",
+                                    frames, frames, frames));
     };
     std::string self = fs::read_symlink("/proc/self/exe").string();
     std::string th = " --threads " + std::to_string(threads);
@@ -129,8 +131,8 @@ int benchCommand(const BenchArgs& a) {
         std::cout << fmt::format("300 frames 1280x720, render only:{:7.2f} s ({:.3f} s a frame)\n", renderOnly,
                                  renderOnly / 300);
     }
-    double h264 = runSeconds(self + " animate " + tl + " -q" + th + " -o " + (dir / "a.mp4").string() +
-                             " --stats " + (dir / "a.json").string());
+    double h264 = runSeconds(self + " animate " + tl + " -q" + th + " -o " + (dir / "a.mp4").string() + " --stats " +
+                             (dir / "a.json").string());
     std::cout << fmt::format("300 frames 1280x720 to H.264:   {:7.2f} s ({:.3f} s a frame)\n", h264, h264 / 300);
 
     if (!a.povray.empty()) {

@@ -28,8 +28,10 @@ static void printPixelTrace(const Scene& scene, const std::string& spec) {
     RayHit h = marchRay(setup, cam.eye, dir);
     std::cout << fmt::format("pixel: [{}, {}]\norigin: [{}, {}, {}, {}]\ndirection: [{}, {}, {}, {}]\n", x, y,
                              cam.eye.x, cam.eye.y, cam.eye.z, cam.eye.w, dir.x, dir.y, dir.z, dir.w);
-    if (meets) std::cout << fmt::format("interval: [{}, {}]\n", t0, t1);
-    else std::cout << "interval: none (the ray misses the bounding sphere)\n";
+    if (meets)
+        std::cout << fmt::format("interval: [{}, {}]\n", t0, t1);
+    else
+        std::cout << "interval: none (the ray misses the bounding sphere)\n";
     std::cout << fmt::format("hit: {}\ndepth: {}\niterations: {}\n", h.hit, h.t, h.iterations);
     if (h.hit) {
         Vec4 p = cam.eye + h.t * dir;
@@ -50,7 +52,8 @@ int renderCommand(const RenderArgs& a) {
     }
     doc.validate();
     if (!isImagePath(a.output))
-        throw InputError(CMDLINE, "--output", "unknown image extension in \"" + a.output + "\" (use .png, .tif, .exr or .jpg)");
+        throw InputError(CMDLINE, "--output",
+                         "unknown image extension in \"" + a.output + "\" (use .png, .tif, .exr or .jpg)");
     if (!a.pixel.empty()) {
         printPixelTrace(doc.scene, a.pixel);
         return 0;
@@ -71,8 +74,10 @@ int keysCommand() {
     std::cout << "| key | default | meaning |\n|---|---|---|\n";
     for (const auto& p : sceneParams()) {
         std::string value;
-        if (p.kind == ParamKind::Enum) value = getEnum(defaults, p);
-        else if (isAuto(defaults, p)) value = "auto";
+        if (p.kind == ParamKind::Enum)
+            value = getEnum(defaults, p);
+        else if (isAuto(defaults, p))
+            value = "auto";
         else {
             auto v = getNumeric(defaults, ParamTarget{&p, -1, p.path});
             for (size_t i = 0; i < v.size(); ++i) value += (i ? ", " : "") + fmt::format("{}", v[i]);

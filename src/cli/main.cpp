@@ -9,7 +9,9 @@
 
 using namespace j4d;
 
-static void onSignal(int) { cli::g_interrupted = true; }
+static void onSignal(int) {
+    cli::g_interrupted = true;
+}
 
 static void addVideoFlags(CLI::App* cmd, cli::VideoFlags& v) {
     cmd->add_option("--codec", v.codec, "video codec: h264 h265 vp9 av1 prores ffv1");
@@ -38,8 +40,9 @@ int main(int argc, char** argv) {
     cli::AnimateArgs an;
     auto* animate = app.add_subcommand("animate", "render every frame of a timeline");
     animate->add_option("timeline", an.timeline, "timeline file (YAML)")->required();
-    animate->add_option("-o,--output", an.output,
-                        "frames pattern (frames/f_%05d.png, .exr, .tif) or a video (.mp4 .mkv .webm .mov)")
+    animate
+        ->add_option("-o,--output", an.output,
+                     "frames pattern (frames/f_%05d.png, .exr, .tif) or a video (.mp4 .mkv .webm .mov)")
         ->required();
     animate->add_option("--frames", an.frames, "only frames A-B (inclusive)");
     animate->add_option("--shard", an.shard, "only frames f with f mod N = I, given as I/N");

@@ -14,7 +14,10 @@ std::string formatDuration(double s) {
 }
 
 Progress::Progress(int total, std::string title, bool quiet)
-    : m_total(total), m_title(std::move(title)), m_quiet(quiet), m_tty(::isatty(2)),
+    : m_total(total),
+      m_title(std::move(title)),
+      m_quiet(quiet),
+      m_tty(::isatty(2)),
       m_start(std::chrono::steady_clock::now()) {}
 
 void Progress::frameDone(int frame, double seconds) {
@@ -27,7 +30,8 @@ void Progress::frameDone(int frame, double seconds) {
         const int width = 30;
         int filled = m_total ? width * m_done / m_total : width;
         std::string bar = std::string(size_t(filled), '#') + std::string(size_t(width - filled), '-');
-        fmt::print(stderr, "\r{} [{}] {}/{} {:.2f} fps ETA {}   ", m_title, bar, m_done, m_total, fps, formatDuration(eta));
+        fmt::print(stderr, "\r{} [{}] {}/{} {:.2f} fps ETA {}   ", m_title, bar, m_done, m_total, fps,
+                   formatDuration(eta));
         if (m_done == m_total) fmt::print(stderr, "\n");
     } else {
         fmt::print(stderr, "{}: frame {} done ({}/{}, {:.2f} s, ETA {})\n", m_title, frame, m_done, m_total, seconds,

@@ -19,7 +19,9 @@ struct HugePageAllocator {
     T* allocate(size_t n);
     void deallocate(T* p, size_t) { std::free(p); }
     template <class U>
-    bool operator==(const HugePageAllocator<U>&) const { return true; }
+    bool operator==(const HugePageAllocator<U>&) const {
+        return true;
+    }
 };
 
 void* allocateHuge(size_t bytes);

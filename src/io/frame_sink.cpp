@@ -50,8 +50,12 @@ void VideoSink::write(int index, const Image& img) {
     m_writer.write(m_rgb.data());
 }
 
-void VideoSink::writeRgb(const uint8_t* rgb) { m_writer.write(rgb); }
+void VideoSink::writeRgb(const uint8_t* rgb) {
+    m_writer.write(rgb);
+}
 
-void VideoSink::finish() { m_writer.finish(); }
+void VideoSink::finish() {
+    m_writer.finish();
+}
 
 }  // namespace j4d

@@ -79,14 +79,13 @@ CodecChoice chooseCodec(const std::string& ext, const std::string& requested) {
     std::string c = requested;
     if (c.empty()) c = ext == ".webm" ? "vp9" : ext == ".mov" ? "prores" : "h264";
     static const std::vector<std::pair<std::string, std::string>> table = {
-        {"h264", "libx264"}, {"x264", "libx264"},        {"h265", "libx265"},  {"hevc", "libx265"},
-        {"x265", "libx265"}, {"vp9", "libvpx-vp9"},       {"av1", "libaom-av1"}, {"svtav1", "libsvtav1"},
+        {"h264", "libx264"},     {"x264", "libx264"},   {"h265", "libx265"},   {"hevc", "libx265"},
+        {"x265", "libx265"},     {"vp9", "libvpx-vp9"}, {"av1", "libaom-av1"}, {"svtav1", "libsvtav1"},
         {"prores", "prores_ks"}, {"ffv1", "ffv1"}};
     std::string encoder;
     for (const auto& [name, enc] : table)
         if (name == c || enc == c) encoder = enc;
-    if (encoder.empty())
-        throw RuntimeError("unknown --codec \"" + c + "\": use h264, h265, vp9, av1, prores or ffv1");
+    if (encoder.empty()) throw RuntimeError("unknown --codec \"" + c + "\": use h264, h265, vp9, av1, prores or ffv1");
     // Containers and the codecs they carry.
     auto allowed = [&](std::initializer_list<const char*> encs) {
         for (const char* e : encs)
@@ -121,8 +120,8 @@ bool isVideoPath(const std::string& path) {
 
 struct VideoWriter::Impl {
     std::string path, tmp;
-    int width = 0, height = 0;      // input frame size
-    int encW = 0, encH = 0;         // encoded (padded) size
+    int width = 0, height = 0;  // input frame size
+    int encW = 0, encH = 0;     // encoded (padded) size
     FormatPtr fmt;
     CodecPtr enc;
     AVStream* stream = nullptr;
@@ -178,7 +177,8 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
             if (list.size() < 200) list += std::string(list.empty() ? "" : " ") + av_get_pix_fmt_name(*p);
         }
         if (!supported)
-            throw RuntimeError("codec " + choice.user + " does not take --pix-fmt " + pixName + " (it takes: " + list + ")");
+            throw RuntimeError("codec " + choice.user + " does not take --pix-fmt " + pixName + " (it takes: " + list +
+                               ")");
     }
     m->encW = subsampled(pix) ? (width + 1) & ~1 : width;
     m->encH = subsampled(pix) ? (height + 1) & ~1 : height;
@@ -214,8 +214,10 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
     } else if (x26x || choice.encoder == "libvpx-vp9" || choice.encoder == "libaom-av1" ||
                choice.encoder == "libsvtav1") {
         int crf = o.crf >= 0 ? o.crf : x26x ? 18 : 24;
-        if (choice.encoder == "libsvtav1") av_opt_set_int(c->priv_data, "crf", crf, 0);
-        else checkAv(av_opt_set_int(c->priv_data, "crf", crf, 0), "setting --crf for " + choice.user);
+        if (choice.encoder == "libsvtav1")
+            av_opt_set_int(c->priv_data, "crf", crf, 0);
+        else
+            checkAv(av_opt_set_int(c->priv_data, "crf", crf, 0), "setting --crf for " + choice.user);
         if (!x26x) c->bit_rate = 0;
     } else if (o.crf >= 0) {
         throw RuntimeError("--crf does not apply to codec " + choice.user + " (use --bitrate, or none)");
@@ -265,11 +267,12 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
     checkAv(av_frame_get_buffer(m->frame.get(), 0), "allocating a video frame");
     m->packet.reset(av_packet_alloc());
     m->sws.reset(sws_getContext(m->encW, m->encH, AV_PIX_FMT_RGB24, m->encW, m->encH, pix,
-                                SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP, nullptr, nullptr, nullptr));
+                                SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP, nullptr,
+                                nullptr, nullptr));
     if (!m->sws) throw RuntimeError("libswscale cannot convert RGB to " + pixName);
     const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
-    sws_setColorspaceDetails(m->sws.get(), bt709, 1, bt709, c->color_range == AVCOL_RANGE_JPEG ? 1 : 0, 0,
-                             1 << 16, 1 << 16);
+    sws_setColorspaceDetails(m->sws.get(), bt709, 1, bt709, c->color_range == AVCOL_RANGE_JPEG ? 1 : 0, 0, 1 << 16,
+                             1 << 16);
 }
 
 VideoWriter::~VideoWriter() {
@@ -316,19 +319,27 @@ void VideoWriter::finish() {
     m->finished = true;
 }
 
-int64_t VideoWriter::framesWritten() const { return m->count; }
-int VideoWriter::encodedWidth() const { return m->encW; }
-int VideoWriter::encodedHeight() const { return m->encH; }
-std::string VideoWriter::codecName() const { return m->codecUser; }
+int64_t VideoWriter::framesWritten() const {
+    return m->count;
+}
+int VideoWriter::encodedWidth() const {
+    return m->encW;
+}
+int VideoWriter::encodedHeight() const {
+    return m->encH;
+}
+std::string VideoWriter::codecName() const {
+    return m->codecUser;
+}
 
-VideoInfo readVideo(const std::string& path,
-                    const std::function<void(int64_t, const uint8_t*, int, int)>& onFrame) {
+VideoInfo readVideo(const std::string& path, const std::function<void(int64_t, const uint8_t*, int, int)>& onFrame) {
     AVFormatContext* raw = nullptr;
     checkAv(avformat_open_input(&raw, path.c_str(), nullptr, nullptr), "opening " + path);
     InputPtr in(raw);
     checkAv(avformat_find_stream_info(in.get(), nullptr), "reading stream info of " + path);
     const AVCodec* dec = nullptr;
-    int si = checkAv(av_find_best_stream(in.get(), AVMEDIA_TYPE_VIDEO, -1, -1, &dec, 0), "finding a video stream in " + path);
+    int si = checkAv(av_find_best_stream(in.get(), AVMEDIA_TYPE_VIDEO, -1, -1, &dec, 0),
+                     "finding a video stream in " + path);
     AVStream* st = in->streams[si];
     CodecPtr ctx(avcodec_alloc_context3(dec));
     checkAv(avcodec_parameters_to_context(ctx.get(), st->codecpar), "reading codec parameters");
@@ -364,11 +375,12 @@ VideoInfo readVideo(const std::string& path,
             if (onFrame) {
                 if (!sws) {
                     sws.reset(sws_getContext(frame->width, frame->height, AVPixelFormat(frame->format), frame->width,
-                                             frame->height, AV_PIX_FMT_RGB24, SWS_BICUBIC | SWS_ACCURATE_RND |
-                                             SWS_FULL_CHR_H_INT, nullptr, nullptr, nullptr));
+                                             frame->height, AV_PIX_FMT_RGB24,
+                                             SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT, nullptr, nullptr,
+                                             nullptr));
                     const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
-                    sws_setColorspaceDetails(sws.get(), bt709, frame->color_range == AVCOL_RANGE_JPEG ? 1 : 0, bt709,
-                                             1, 0, 1 << 16, 1 << 16);
+                    sws_setColorspaceDetails(sws.get(), bt709, frame->color_range == AVCOL_RANGE_JPEG ? 1 : 0, bt709, 1,
+                                             0, 1 << 16, 1 << 16);
                     rgb.resize(size_t(frame->width) * frame->height * 3);
                 }
                 uint8_t* planes[1] = {rgb.data()};

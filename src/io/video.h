@@ -57,10 +57,10 @@ class VideoWriter {
 /// What a video file holds, read back with libavformat/libavcodec (for tests and `encode`).
 struct VideoInfo {
     int width = 0, height = 0;
-    int64_t frames = 0;      // decoded frames
-    double fps = 0;          // the stream's average frame rate
+    int64_t frames = 0;  // decoded frames
+    double fps = 0;      // the stream's average frame rate
     int fpsNum = 0, fpsDen = 1;
-    double duration = 0;     // seconds, from the container
+    double duration = 0;  // seconds, from the container
     std::string codec;
     std::string pixFmt;
     std::string colorPrimaries, colorTransfer, colorSpace, colorRange;

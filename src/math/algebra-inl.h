@@ -30,10 +30,8 @@ struct Quaternion {
     }
     template <class T>
     static Q4<T> mul(const Q4<T>& a, const Q4<T>& b) {
-        return {a.r * b.r - a.i * b.i - a.j * b.j - a.k * b.k,
-                a.r * b.i + a.i * b.r + a.j * b.k - a.k * b.j,
-                a.r * b.j - a.i * b.k + a.j * b.r + a.k * b.i,
-                a.r * b.k + a.i * b.j - a.j * b.i + a.k * b.r};
+        return {a.r * b.r - a.i * b.i - a.j * b.j - a.k * b.k, a.r * b.i + a.i * b.r + a.j * b.k - a.k * b.j,
+                a.r * b.j - a.i * b.k + a.j * b.r + a.k * b.i, a.r * b.k + a.i * b.j - a.j * b.i + a.k * b.r};
     }
 };
 
@@ -49,10 +47,8 @@ struct Hypercomplex {
     }
     template <class T>
     static Q4<T> mul(const Q4<T>& a, const Q4<T>& b) {
-        return {a.r * b.r - a.i * b.i - a.j * b.j + a.k * b.k,
-                a.r * b.i + a.i * b.r - a.j * b.k - a.k * b.j,
-                a.r * b.j + a.j * b.r - a.i * b.k - a.k * b.i,
-                a.r * b.k + a.k * b.r + a.i * b.j + a.j * b.i};
+        return {a.r * b.r - a.i * b.i - a.j * b.j + a.k * b.k, a.r * b.i + a.i * b.r - a.j * b.k - a.k * b.j,
+                a.r * b.j + a.j * b.r - a.i * b.k - a.k * b.i, a.r * b.k + a.k * b.r + a.i * b.j + a.j * b.i};
     }
 };
 
@@ -68,10 +64,8 @@ struct CQuat {
     }
     template <class T>
     static Q4<T> mul(const Q4<T>& a, const Q4<T>& b) {
-        return {a.r * b.r - a.i * b.i + a.j * b.j + a.k * b.k,
-                a.r * b.i + a.i * b.r + a.j * b.k + a.k * b.j,
-                a.r * b.j + a.j * b.r - a.i * b.k - a.k * b.i,
-                a.r * b.k + a.k * b.r - a.i * b.j - a.j * b.i};
+        return {a.r * b.r - a.i * b.i + a.j * b.j + a.k * b.k, a.r * b.i + a.i * b.r + a.j * b.k + a.k * b.j,
+                a.r * b.j + a.j * b.r - a.i * b.k - a.k * b.i, a.r * b.k + a.k * b.r - a.i * b.j - a.j * b.i};
     }
 };
 
@@ -87,10 +81,8 @@ struct Commutative {
     }
     template <class T>
     static Q4<T> mul(const Q4<T>& a, const Q4<T>& b) {
-        return {a.r * b.r - a.i * b.i - a.j * b.j - a.k * b.k,
-                a.r * b.i + a.i * b.r + a.j * b.k + a.k * b.j,
-                a.r * b.j + a.j * b.r + a.i * b.k + a.k * b.i,
-                a.r * b.k + a.k * b.r + a.i * b.j + a.j * b.i};
+        return {a.r * b.r - a.i * b.i - a.j * b.j - a.k * b.k, a.r * b.i + a.i * b.r + a.j * b.k + a.k * b.j,
+                a.r * b.j + a.j * b.r + a.i * b.k + a.k * b.i, a.r * b.k + a.k * b.r + a.i * b.j + a.j * b.i};
     }
 };
 
@@ -98,10 +90,14 @@ struct Commutative {
 template <class Fn>
 decltype(auto) withAlgebra(::j4d::Algebra a, Fn&& fn) {
     switch (a) {
-        case ::j4d::Algebra::Hypercomplex: return fn(Hypercomplex{});
-        case ::j4d::Algebra::CQuat: return fn(CQuat{});
-        case ::j4d::Algebra::Commutative: return fn(Commutative{});
-        case ::j4d::Algebra::Quaternion: break;
+        case ::j4d::Algebra::Hypercomplex:
+            return fn(Hypercomplex{});
+        case ::j4d::Algebra::CQuat:
+            return fn(CQuat{});
+        case ::j4d::Algebra::Commutative:
+            return fn(Commutative{});
+        case ::j4d::Algebra::Quaternion:
+            break;
     }
     return fn(Quaternion{});
 }

@@ -34,14 +34,19 @@ std::vector<double> interpolate(const std::vector<Keyframe>& keys, double t) {
     for (size_t c = 0; c < v.size(); ++c) {
         double p0 = a.value[c], p1 = b.value[c];
         switch (a.interp) {
-            case Interp::Step: v[c] = p0; break;
-            case Interp::Linear: v[c] = p0 + (p1 - p0) * u; break;
-            case Interp::Ease: v[c] = p0 + (p1 - p0) * u * u * (3 - 2 * u); break;
+            case Interp::Step:
+                v[c] = p0;
+                break;
+            case Interp::Linear:
+                v[c] = p0 + (p1 - p0) * u;
+                break;
+            case Interp::Ease:
+                v[c] = p0 + (p1 - p0) * u * u * (3 - 2 * u);
+                break;
             case Interp::Smooth: {
                 double m0 = tangent(keys, size_t(i), c) * span, m1 = tangent(keys, size_t(i) + 1, c) * span;
                 double u2 = u * u, u3 = u2 * u;
-                v[c] = (2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * p1 +
-                       (u3 - u2) * m1;
+                v[c] = (2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * m1;
                 break;
             }
             case Interp::Bezier: {
@@ -58,11 +63,16 @@ std::vector<double> interpolate(const std::vector<Keyframe>& keys, double t) {
 
 const char* toString(Interp i) {
     switch (i) {
-        case Interp::Step: return "step";
-        case Interp::Linear: return "linear";
-        case Interp::Smooth: return "smooth";
-        case Interp::Ease: return "ease";
-        case Interp::Bezier: return "bezier";
+        case Interp::Step:
+            return "step";
+        case Interp::Linear:
+            return "linear";
+        case Interp::Smooth:
+            return "smooth";
+        case Interp::Ease:
+            return "ease";
+        case Interp::Bezier:
+            return "bezier";
     }
     return "?";
 }

@@ -18,7 +18,7 @@ namespace j4d {
 enum class Interp { Step, Linear, Smooth, Ease, Bezier };
 
 struct Keyframe {
-    double time = 0;                // in frames
+    double time = 0;  // in frames
     std::vector<double> value;
     Interp interp = Interp::Smooth;  // how the segment that starts here is interpolated
     std::vector<double> out;         // bezier: control value after this key (empty = default)

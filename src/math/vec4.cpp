@@ -9,14 +9,11 @@ namespace j4d {
 
 Vec4 cross4(const Vec4& a, const Vec4& b, const Vec4& c) {
     // Components as printed in the paper, with its 1-based indices shifted to 0-based.
-    return {a[1] * (b[3] * c[2] - b[2] * c[3]) + b[1] * (a[2] * c[3] - a[3] * c[2]) +
-                c[1] * (a[3] * b[2] - a[2] * b[3]),
-            a[0] * (b[2] * c[3] - b[3] * c[2]) + b[0] * (a[3] * c[2] - a[2] * c[3]) +
-                c[0] * (a[2] * b[3] - a[3] * b[2]),
-            a[0] * (b[3] * c[1] - b[1] * c[3]) + b[0] * (a[1] * c[3] - a[3] * c[1]) +
-                c[0] * (a[3] * b[1] - a[1] * b[3]),
-            a[0] * (b[1] * c[2] - b[2] * c[1]) + b[0] * (a[2] * c[1] - a[1] * c[2]) +
-                c[0] * (a[1] * b[2] - a[2] * b[1])};
+    return {
+        a[1] * (b[3] * c[2] - b[2] * c[3]) + b[1] * (a[2] * c[3] - a[3] * c[2]) + c[1] * (a[3] * b[2] - a[2] * b[3]),
+        a[0] * (b[2] * c[3] - b[3] * c[2]) + b[0] * (a[3] * c[2] - a[2] * c[3]) + c[0] * (a[2] * b[3] - a[3] * b[2]),
+        a[0] * (b[3] * c[1] - b[1] * c[3]) + b[0] * (a[1] * c[3] - a[3] * c[1]) + c[0] * (a[3] * b[1] - a[1] * b[3]),
+        a[0] * (b[1] * c[2] - b[2] * c[1]) + b[0] * (a[2] * c[1] - a[1] * c[2]) + c[0] * (a[1] * b[2] - a[2] * b[1])};
 }
 
 Vec4 rotatePlane(const Vec4& v, int a, int b, double degrees) {

@@ -92,6 +92,8 @@ Vec3 Camera::screen(double px, double py) const {
     return {sx, sy, 1.0};
 }
 
-Vec4 Camera::ray(int px, int py) const { return glm::normalize(toWorld(screen(px, py))); }
+Vec4 Camera::ray(int px, int py) const {
+    return glm::normalize(toWorld(screen(px, py)));
+}
 
 }  // namespace j4d

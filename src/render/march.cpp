@@ -118,10 +118,14 @@ RayHit marchRay(const MarchSetup& s, const Vec4& origin, const Vec4& dir) {
     return withAlgebra(s.fractal.algebra, [&](auto alg) {
         Marcher<decltype(alg)> m{s, juliaConst(s.fractal), origin, dir};
         switch (s.march.method) {
-            case Method::Fixed: return m.scan(t0, t1, false, false);
-            case Method::PostStep: return m.scan(t0, t1, true, false);
-            case Method::Hybrid: return m.scan(t0, t1, true, true);
-            case Method::DE: break;
+            case Method::Fixed:
+                return m.scan(t0, t1, false, false);
+            case Method::PostStep:
+                return m.scan(t0, t1, true, false);
+            case Method::Hybrid:
+                return m.scan(t0, t1, true, true);
+            case Method::DE:
+                break;
         }
         return m.sphereTrace(t0, t1);
     });
@@ -129,9 +133,8 @@ RayHit marchRay(const MarchSetup& s, const Vec4& origin, const Vec4& dir) {
 
 bool insideSet(const FractalParams& f, const Vec4& p, uint64_t* iterations) {
     uint64_t it = 0;
-    bool in = withAlgebra(f.algebra, [&](auto alg) {
-        return escapeIteration<decltype(alg)>(toQ(p), juliaConst(f), it) == 0;
-    });
+    bool in = withAlgebra(f.algebra,
+                          [&](auto alg) { return escapeIteration<decltype(alg)>(toQ(p), juliaConst(f), it) == 0; });
     if (iterations) *iterations += it;
     return in;
 }

@@ -35,8 +35,8 @@ struct RayHit {
 struct MarchSetup {
     FractalParams fractal;
     MarchParams march;
-    double boundRadius = 0;      // radius of the sphere holding the set
-    double pixelAngle = 0;       // pixel footprint per unit distance (for de_epsilon)
+    double boundRadius = 0;  // radius of the sphere holding the set
+    double pixelAngle = 0;   // pixel footprint per unit distance (for de_epsilon)
 };
 
 MarchSetup makeMarchSetup(const Scene& scene);
@@ -55,7 +55,9 @@ bool insideSet(const FractalParams& f, const Vec4& p, uint64_t* iterations = nul
 double distanceEstimate(const FractalParams& f, const Vec4& p, DEForm form, uint64_t* iterations = nullptr);
 double fieldPotential(const FractalParams& f, const Vec4& p, uint64_t* iterations = nullptr);
 
-inline Q4<double> toQ(const Vec4& v) { return {v.x, v.y, v.z, v.w}; }
+inline Q4<double> toQ(const Vec4& v) {
+    return {v.x, v.y, v.z, v.w};
+}
 inline JuliaConst<double> juliaConst(const FractalParams& f) {
     return {toQ(f.mu), f.maxIterations, f.bailout, f.bailout * f.bailout};
 }

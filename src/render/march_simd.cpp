@@ -20,7 +20,6 @@ namespace hn = hwy::HWY_NAMESPACE;
 // The algebras again, compiled for this target (see math/algebra-inl.h).
 #include "math/algebra-inl.h"
 
-
 template <class V, class M>
 struct Orbit {
     V r2;       // |q|^2 where the orbit stopped
@@ -182,7 +181,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         V k = zero;
         if (tStartp) k = hn::Max(zero, hn::Ceil((load(tStartp) - t0) / dt));
         V t = t0 + k * dt, m = zero, step = zero, result = inf;
-        M post = hn::FirstN(df, 0);                     // lanes bisecting
+        M post = hn::FirstN(df, 0);                              // lanes bisecting
         M active = hn::AndNot(k > zRes, hn::FirstN(df, lanes));  // lanes not finished
         hn::Vec<hn::RebindToSigned<decltype(df)>> iterCount = hn::Zero(hn::RebindToSigned<decltype(df)>());
         const hn::RebindToSigned<decltype(df)> di;
@@ -253,7 +252,9 @@ uint64_t ConeStart(const PacketMarch& p, size_t count, const float* ax, const fl
     });
 }
 
-const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
+const char* TargetName() {
+    return hwy::TargetName(HWY_TARGET);
+}
 
 double KernelRate(double seconds) {
     const hn::ScalableTag<float> df;
@@ -291,7 +292,9 @@ HWY_EXPORT(ConeStart);
 HWY_EXPORT(TargetName);
 HWY_EXPORT(KernelRate);
 
-double kernelRate(double seconds) { return HWY_DYNAMIC_DISPATCH(KernelRate)(seconds); }
+double kernelRate(double seconds) {
+    return HWY_DYNAMIC_DISPATCH(KernelRate)(seconds);
+}
 
 uint64_t marchPacket(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
                      const float* dw, const float* t0, const float* t1, const float* tStart, float* tHit) {
@@ -303,7 +306,9 @@ uint64_t coneStart(const PacketMarch& p, size_t count, const float* ax, const fl
     return HWY_DYNAMIC_DISPATCH(ConeStart)(p, count, ax, ay, az, aw, spread, t0, t1, tOut);
 }
 
-const char* simdTarget() { return HWY_DYNAMIC_DISPATCH(TargetName)(); }
+const char* simdTarget() {
+    return HWY_DYNAMIC_DISPATCH(TargetName)();
+}
 
 std::vector<int64_t> simdTargets() {
     std::vector<int64_t> out;
@@ -318,7 +323,9 @@ void forceSimdTarget(int64_t target) {
     hwy::GetChosenTarget().Update(hwy::SupportedTargets());
 }
 
-std::string simdTargetName(int64_t target) { return hwy::TargetName(target); }
+std::string simdTargetName(int64_t target) {
+    return hwy::TargetName(target);
+}
 
 }  // namespace j4d
 #endif

@@ -27,12 +27,13 @@ void forTiles(int width, int height, int threads, const std::atomic<bool>* cance
     int n = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
     tbb::task_arena arena(n);
     arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range2d<int>(0, height, TILE, 0, width, TILE),
-                          [&](const tbb::blocked_range2d<int>& r) {
-                              if (cancel && cancel->load(std::memory_order_relaxed)) return;
-                              fn(r.cols().begin(), r.rows().begin(), r.cols().end(), r.rows().end());
-                          },
-                          tbb::simple_partitioner());  // chunks never exceed TILE x TILE
+        tbb::parallel_for(
+            tbb::blocked_range2d<int>(0, height, TILE, 0, width, TILE),
+            [&](const tbb::blocked_range2d<int>& r) {
+                if (cancel && cancel->load(std::memory_order_relaxed)) return;
+                fn(r.cols().begin(), r.rows().begin(), r.cols().end(), r.rows().end());
+            },
+            tbb::simple_partitioner());  // chunks never exceed TILE x TILE
     });
     if (cancel && cancel->load()) throw Interrupted();
 }

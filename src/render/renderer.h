@@ -26,7 +26,7 @@ struct RenderStats {
 };
 
 struct RenderOptions {
-    int threads = 0;                         // 0 = every core
+    int threads = 0;                            // 0 = every core
     const std::atomic<bool>* cancel = nullptr;  // when set and true, render() throws Interrupted
 };
 

@@ -20,15 +20,16 @@ const std::vector<std::string> XYZW{"x", "y", "z", "w"};
 const std::vector<std::string> RIJK{"r", "i", "j", "k"};
 const std::vector<std::string> RGB{"r", "g", "b"};
 
-#define J4D_FIELD(expr) [](Scene & s) -> void* { return &s.expr; }
+#define J4D_FIELD(expr) [](Scene& s) -> void* { return &s.expr; }
 
 const std::vector<Entry>& entries() {
     static const std::vector<Entry> table = {
-        {{"fractal.algebra", ParamKind::Enum, {"quaternion", "hypercomplex", "cquat", "commutative"},
+        {{"fractal.algebra",
+          ParamKind::Enum,
+          {"quaternion", "hypercomplex", "cquat", "commutative"},
           "multiplication rules of f(q) = q^2 + mu (paper eqs. 3, 13, 14, 15)"},
          J4D_FIELD(fractal.algebra)},
-        {{"fractal.mu", ParamKind::Vector4, RIJK, "the constant mu, components (1, i, j, k)"},
-         J4D_FIELD(fractal.mu)},
+        {{"fractal.mu", ParamKind::Vector4, RIJK, "the constant mu, components (1, i, j, k)"}, J4D_FIELD(fractal.mu)},
         {{"fractal.max_iterations", ParamKind::Integer, {}, "n: iterations before a point counts as inside"},
          J4D_FIELD(fractal.maxIterations)},
         {{"fractal.bailout", ParamKind::Number, {}, "a point escapes once the norm of q_k exceeds it"},
@@ -36,8 +37,7 @@ const std::vector<Entry>& entries() {
         {{"camera.position", ParamKind::Vector4, XYZW, "eye point (x, y, z, w)"}, J4D_FIELD(camera.position)},
         {{"camera.target", ParamKind::Vector4, XYZW, "point looked at"}, J4D_FIELD(camera.target)},
         {{"camera.up", ParamKind::Vector4, XYZW, "image up direction"}, J4D_FIELD(camera.up)},
-        {{"camera.limbo", ParamKind::Vector4, XYZW, "the image space is perpendicular to it"},
-         J4D_FIELD(camera.limbo)},
+        {{"camera.limbo", ParamKind::Vector4, XYZW, "the image space is perpendicular to it"}, J4D_FIELD(camera.limbo)},
         {{"camera.fov", ParamKind::Number, {}, "vertical field of view, degrees"}, J4D_FIELD(camera.fov)},
         {{"camera.rotate.xy", ParamKind::Number, {}, "turn the camera about the target in the x-y plane, degrees"},
          J4D_FIELD(camera.rotate.xy)},
@@ -48,8 +48,7 @@ const std::vector<Entry>& entries() {
         {{"camera.rotate.zw", ParamKind::Number, {}, "same, z-w plane"}, J4D_FIELD(camera.rotate.zw)},
         {{"march.method", ParamKind::Enum, {"fixed", "poststep", "de", "hybrid"}, "how rays find the surface"},
          J4D_FIELD(march.method)},
-        {{"march.z_resolution", ParamKind::Integer, {}, "samples between near and far"},
-         J4D_FIELD(march.zResolution)},
+        {{"march.z_resolution", ParamKind::Integer, {}, "samples between near and far"}, J4D_FIELD(march.zResolution)},
         {{"march.post_steps", ParamKind::Integer, {}, "bisection steps after the first inside sample"},
          J4D_FIELD(march.postSteps)},
         {{"march.near", ParamKind::NumberOrAuto, {}, "start of the scan along each ray, or auto"},
@@ -62,7 +61,9 @@ const std::vector<Entry>& entries() {
          J4D_FIELD(march.deMaxSteps)},
         {{"march.de_epsilon", ParamKind::Number, {}, "de: hit when the estimate is below this many pixel footprints"},
          J4D_FIELD(march.deEpsilon)},
-        {{"shading.normals", ParamKind::Enum, {"zbuffer2", "zbuffer4", "zbuffer8", "gradient"},
+        {{"shading.normals",
+          ParamKind::Enum,
+          {"zbuffer2", "zbuffer4", "zbuffer8", "gradient"},
           "how surface normals are estimated"},
          J4D_FIELD(shading.normals)},
         {{"shading.color", ParamKind::Vector3, RGB, "surface colour, linear RGB"}, J4D_FIELD(shading.color)},
@@ -85,10 +86,14 @@ const Entry& entryOf(const ParamInfo& p) {
     throw std::logic_error("unregistered parameter " + p.path);
 }
 
-void* refOf(const Scene& s, const ParamInfo& p) { return entryOf(p).ref(const_cast<Scene&>(s)); }
+void* refOf(const Scene& s, const ParamInfo& p) {
+    return entryOf(p).ref(const_cast<Scene&>(s));
+}
 
 // All scene enums are plain `enum class : int` with values 0..choices-1.
-int& enumInt(void* ref) { return *static_cast<int*>(ref); }
+int& enumInt(void* ref) {
+    return *static_cast<int*>(ref);
+}
 
 }  // namespace
 
@@ -148,21 +153,31 @@ std::vector<std::string> allParamPaths() {
 
 int numericWidth(ParamKind kind) {
     switch (kind) {
-        case ParamKind::Vector3: return 3;
-        case ParamKind::Vector4: return 4;
-        case ParamKind::Enum: return 0;
-        default: return 1;
+        case ParamKind::Vector3:
+            return 3;
+        case ParamKind::Vector4:
+            return 4;
+        case ParamKind::Enum:
+            return 0;
+        default:
+            return 1;
     }
 }
 
-int targetWidth(const ParamTarget& t) { return t.component >= 0 ? 1 : numericWidth(t.param->kind); }
+int targetWidth(const ParamTarget& t) {
+    return t.component >= 0 ? 1 : numericWidth(t.param->kind);
+}
 
 std::vector<double> getNumeric(const Scene& s, const ParamTarget& t) {
     void* r = refOf(s, *t.param);
     std::vector<double> v;
     switch (t.param->kind) {
-        case ParamKind::Number: v = {*static_cast<double*>(r)}; break;
-        case ParamKind::Integer: v = {double(*static_cast<int*>(r))}; break;
+        case ParamKind::Number:
+            v = {*static_cast<double*>(r)};
+            break;
+        case ParamKind::Integer:
+            v = {double(*static_cast<int*>(r))};
+            break;
         case ParamKind::NumberOrAuto: {
             auto& o = *static_cast<std::optional<double>*>(r);
             v = {o ? *o : std::nan("")};
@@ -178,7 +193,8 @@ std::vector<double> getNumeric(const Scene& s, const ParamTarget& t) {
             v = {x[0], x[1], x[2], x[3]};
             break;
         }
-        case ParamKind::Enum: break;
+        case ParamKind::Enum:
+            break;
     }
     if (t.component >= 0) return {v.at(size_t(t.component))};
     return v;
@@ -192,16 +208,25 @@ void setNumeric(Scene& s, const ParamTarget& t, const std::vector<double>& value
     }
     void* r = refOf(s, *t.param);
     switch (t.param->kind) {
-        case ParamKind::Number: *static_cast<double*>(r) = v.at(0); break;
+        case ParamKind::Number:
+            *static_cast<double*>(r) = v.at(0);
+            break;
         case ParamKind::Integer: {
             double x = std::round(v.at(0));
             *static_cast<int*>(r) = std::isfinite(x) && std::abs(x) < 2e9 ? int(x) : -1;
             break;
         }
-        case ParamKind::NumberOrAuto: *static_cast<std::optional<double>*>(r) = v.at(0); break;
-        case ParamKind::Vector3: *static_cast<Vec3*>(r) = Vec3(v.at(0), v.at(1), v.at(2)); break;
-        case ParamKind::Vector4: *static_cast<Vec4*>(r) = Vec4(v.at(0), v.at(1), v.at(2), v.at(3)); break;
-        case ParamKind::Enum: break;
+        case ParamKind::NumberOrAuto:
+            *static_cast<std::optional<double>*>(r) = v.at(0);
+            break;
+        case ParamKind::Vector3:
+            *static_cast<Vec3*>(r) = Vec3(v.at(0), v.at(1), v.at(2));
+            break;
+        case ParamKind::Vector4:
+            *static_cast<Vec4*>(r) = Vec4(v.at(0), v.at(1), v.at(2), v.at(3));
+            break;
+        case ParamKind::Enum:
+            break;
     }
 }
 
@@ -209,7 +234,9 @@ bool isAuto(const Scene& s, const ParamInfo& p) {
     return p.kind == ParamKind::NumberOrAuto && !static_cast<std::optional<double>*>(refOf(s, p))->has_value();
 }
 
-void setAuto(Scene& s, const ParamInfo& p) { static_cast<std::optional<double>*>(refOf(s, p))->reset(); }
+void setAuto(Scene& s, const ParamInfo& p) {
+    static_cast<std::optional<double>*>(refOf(s, p))->reset();
+}
 
 std::string getEnum(const Scene& s, const ParamInfo& p) {
     return p.choices.at(size_t(enumInt(refOf(s, p))));
@@ -295,8 +322,7 @@ void validateScene(const Scene& s, const std::function<SourceLoc(const std::stri
     if (glm::length(s.shading.light) == 0) fail("shading.light", "must not be the zero vector");
     range("image.width", s.image.width, 1, 16384);
     range("image.height", s.image.height, 1, 16384);
-    if (double(s.image.width) * s.image.height > 100e6)
-        fail("image.width", "the image has more than 100 megapixels");
+    if (double(s.image.width) * s.image.height > 100e6) fail("image.width", "the image has more than 100 megapixels");
     std::string key, why;
     if (!cameraProblem(s.camera, key, why)) return;
     fail(key, why);

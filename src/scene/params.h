@@ -14,7 +14,7 @@ namespace j4d {
 enum class ParamKind { Number, Integer, Vector3, Vector4, Enum, NumberOrAuto };
 
 struct ParamInfo {
-    std::string path;                  // full key path, e.g. "camera.position"
+    std::string path;  // full key path, e.g. "camera.position"
     ParamKind kind;
     std::vector<std::string> choices;  // Enum: accepted names; vectors: component names
     std::string doc;                   // one line for the README and `julia4d keys`

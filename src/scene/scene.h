@@ -36,14 +36,14 @@ struct CameraParams {
 };
 
 struct MarchParams {
-    Method method = Method::Hybrid;  // fixed | poststep | de | hybrid
-    int zResolution = 1000;          // samples between near and far (hybrid skips most of them)
-    int postSteps = 10;              // bisection steps after the first inside sample
+    Method method = Method::Hybrid;   // fixed | poststep | de | hybrid
+    int zResolution = 1000;           // samples between near and far (hybrid skips most of them)
+    int postSteps = 10;               // bisection steps after the first inside sample
     std::optional<double> nearPlane;  // distance along the ray; empty = auto
     std::optional<double> farPlane;   // empty = auto
-    double deSafety = 0.9;           // hybrid/de: fraction of the distance estimate taken per step
-    int deMaxSteps = 1000;           // de: give up on a ray after this many estimates
-    double deEpsilon = 0.1;          // de: stop when the estimate is below this many pixel footprints
+    double deSafety = 0.9;            // hybrid/de: fraction of the distance estimate taken per step
+    int deMaxSteps = 1000;            // de: give up on a ray after this many estimates
+    double deEpsilon = 0.1;           // de: stop when the estimate is below this many pixel footprints
 };
 
 struct ShadingParams {

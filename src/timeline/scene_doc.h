@@ -12,8 +12,8 @@ namespace j4d {
 
 struct SceneDoc {
     Scene scene;
-    std::string file;                        // the file the scene came from ("" for defaults)
-    std::map<std::string, SourceLoc> locs;   // key path -> where it was last set
+    std::string file;                       // the file the scene came from ("" for defaults)
+    std::map<std::string, SourceLoc> locs;  // key path -> where it was last set
 
     /// Where key (or, failing that, the whole file) was set.
     SourceLoc locOf(const std::string& key) const;

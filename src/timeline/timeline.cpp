@@ -34,7 +34,8 @@ Scene Timeline::frameScene(int frame) const {
     try {
         validateScene(s, locOf);
     } catch (const InputError& e) {
-        throw InputError(e.loc(), e.key(), fmt::format("{} at frame {} (t = {:.4g} s)", e.message(), frame, frame / fps));
+        throw InputError(e.loc(), e.key(),
+                         fmt::format("{} at frame {} (t = {:.4g} s)", e.message(), frame, frame / fps));
     }
     return s;
 }
@@ -43,7 +44,9 @@ void Timeline::validateAllFrames() const {
     for (int f = 0; f < frameCount; ++f) frameScene(f);
 }
 
-std::string Timeline::hashHex() const { return fmt::format("{:016x}", hash); }
+std::string Timeline::hashHex() const {
+    return fmt::format("{:016x}", hash);
+}
 
 Scene previewScene(const Scene& in) {
     Scene s = in;

@@ -14,21 +14,21 @@
 namespace j4d {
 
 struct Track {
-    ParamTarget target;            // the key (or component) it drives
-    std::vector<Keyframe> keys;    // sorted by time (frames)
+    ParamTarget target;                   // the key (or component) it drives
+    std::vector<Keyframe> keys;           // sorted by time (frames)
     std::vector<std::string> enumValues;  // enum tracks: one name per key (they only step)
-    SourceLoc loc;                 // where the track was declared
+    SourceLoc loc;                        // where the track was declared
     std::vector<SourceLoc> keyLocs;
 };
 
 struct Timeline {
     std::string file;
-    SceneDoc base;          // the base scene with the timeline's own overrides
+    SceneDoc base;  // the base scene with the timeline's own overrides
     double fps = 30;
     int frameCount = 0;
-    std::vector<Track> tracks;  // whole-vector tracks first, then components (they override)
-    uint64_t hash = 0;      // of the timeline and base scene text, for provenance
-    std::vector<std::string> warnings;  // legal but suspicious, "file:line:col: warning: ..." 
+    std::vector<Track> tracks;          // whole-vector tracks first, then components (they override)
+    uint64_t hash = 0;                  // of the timeline and base scene text, for provenance
+    std::vector<std::string> warnings;  // legal but suspicious, "file:line:col: warning: ..."
 
     /// The scene of frame f (not validated).
     Scene evaluate(int frame) const;

@@ -81,15 +81,15 @@ void assignParam(Scene& s, const ParamTarget& t, const YAML::Node& n, const std:
                 throw InputError(locOf(file, n), key, "expected a whole number, got " + describe(n));
             break;
         }
-        default: break;
+        default:
+            break;
     }
     setNumeric(s, t, numbers(n, targetWidth(t), file, key));
 }
 
 std::vector<std::pair<YAML::Node, YAML::Node>> mapEntries(const YAML::Node& map, const std::string& file,
                                                           const std::string& key) {
-    if (!map.IsMap())
-        throw InputError(locOf(file, map), key, "expected a map of keys, got " + describe(map));
+    if (!map.IsMap()) throw InputError(locOf(file, map), key, "expected a map of keys, got " + describe(map));
     std::vector<std::pair<YAML::Node, YAML::Node>> out;
     std::set<std::string> seen;
     for (auto it = map.begin(); it != map.end(); ++it) {
@@ -175,8 +175,7 @@ SceneDoc loadSceneText(const std::string& text, const std::string& name) {
 void applyOverride(SceneDoc& doc, const std::string& assignment, int index) {
     std::string file = "--set " + std::to_string(index);
     auto eq = assignment.find('=');
-    if (eq == std::string::npos || eq == 0)
-        throw InputError({file, 1, 1}, assignment, "expected key.path=value");
+    if (eq == std::string::npos || eq == 0) throw InputError({file, 1, 1}, assignment, "expected key.path=value");
     std::string key = assignment.substr(0, eq);
     auto target = resolveParam(key);
     if (!target) {

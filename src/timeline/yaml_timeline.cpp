@@ -89,17 +89,18 @@ Track parseTrack(const YAML::Node& keyNode, const YAML::Node& list, const std::s
                 (n == "in" ? kf.in : kf.out) = detail::numbers(v, width, file, key + "." + n);
             } else {
                 std::string guess = didYouMean(n, {"time", "frame", "value", "interp", "in", "out"});
-                throw InputError(locOf(file, name), key + "." + n,
-                                 "unknown key field" + (guess.empty() ? std::string() : " (did you mean " + guess + "?)"));
+                throw InputError(
+                    locOf(file, name), key + "." + n,
+                    "unknown key field" + (guess.empty() ? std::string() : " (did you mean " + guess + "?)"));
             }
         }
         if (hasTime == hasFrame)
             throw InputError(locOf(file, k), key, "each key needs exactly one of time (seconds) or frame");
         if (!hasValue) throw InputError(locOf(file, k), key, "key has no value");
         if (!t.keys.empty() && !(kf.time > t.keys.back().time))
-            throw InputError(locOf(file, k), key,
-                             kf.time == t.keys.back().time ? "two keys at the same time"
-                                                           : "keys must be in increasing time order");
+            throw InputError(
+                locOf(file, k), key,
+                kf.time == t.keys.back().time ? "two keys at the same time" : "keys must be in increasing time order");
         t.keys.push_back(std::move(kf));
         t.keyLocs.push_back(locOf(file, k));
     }
@@ -177,10 +178,10 @@ Timeline loadTimeline(const std::string& path) {
     for (const Track& t : tl.tracks)
         for (size_t i = 0; i < t.keys.size(); ++i)
             if (t.keys[i].time > tl.frameCount)
-                tl.warnings.push_back(fmt::format("{}: warning: tracks.{}: key at frame {:g} is after the end (frame {}, "
-                                                  "{:g} s); only its pull on the curve before it is seen",
-                                                  t.keyLocs[i].str(), t.target.path, t.keys[i].time, tl.frameCount,
-                                                  tl.frameCount / tl.fps));
+                tl.warnings.push_back(fmt::format(
+                    "{}: warning: tracks.{}: key at frame {:g} is after the end (frame {}, "
+                    "{:g} s); only its pull on the curve before it is seen",
+                    t.keyLocs[i].str(), t.target.path, t.keys[i].time, tl.frameCount, tl.frameCount / tl.fps));
     tl.base.validate();
     return tl;
 }

@@ -15,7 +15,9 @@ inline SourceLoc locOf(const std::string& file, const YAML::Mark& m) {
     if (m.line < 0) return {file, 0, 0};
     return {file, m.line + 1, m.column + 1};
 }
-inline SourceLoc locOf(const std::string& file, const YAML::Node& n) { return locOf(file, n.Mark()); }
+inline SourceLoc locOf(const std::string& file, const YAML::Node& n) {
+    return locOf(file, n.Mark());
+}
 
 /// Parses a whole document, turning syntax errors into InputError.
 YAML::Node parseYaml(const std::string& text, const std::string& file);
