@@ -236,3 +236,26 @@ TEST_CASE("the shipped timelines render at --preview", "[cli][animate]") {
     LoadedImage sheet = readImage(dir / "sheet.png");
     CHECK(sheet.width == 5 * 4 + 4 * 96);  // 4 columns between and beside 4-pixel gaps
 }
+
+TEST_CASE("the README's key table is what julia4d keys prints", "[cli][docs]") {
+    auto r = runJulia("keys");
+    REQUIRE(r.status == 0);
+    std::string readme = test::readText(test::sourcePath("README.md"));
+    std::istringstream lines(r.output);
+    int n = 0;
+    for (std::string line; std::getline(lines, line); ++n) {
+        INFO(line);
+        CHECK(readme.find(line) != std::string::npos);
+    }
+    CHECK(n > 30);
+}
+
+TEST_CASE("--pixel prints one ray's march", "[cli]") {
+    auto r = runJulia("render " + test::sourcePath("examples/fig5.yaml") + " -o /tmp/unused.png --pixel 320,240");
+    REQUIRE(r.status == 0);
+    CHECK(r.output.find("pixel: [320, 240]") != std::string::npos);
+    CHECK(r.output.find("hit: true") != std::string::npos);
+    CHECK(r.output.find("iterations: ") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists("/tmp/unused.png"));
+    CHECK(runJulia("render " + test::sourcePath("examples/fig5.yaml") + " -o x.png --pixel 999,1").status == 2);
+}
