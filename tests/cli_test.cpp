@@ -250,7 +250,7 @@ TEST_CASE("the README's key table is what julia4d keys prints", "[cli][docs]") {
     CHECK(n > 30);
 }
 
-TEST_CASE("--pixel prints one ray's march", "[cli]") {
+TEST_CASE("render --pixel prints one ray's march", "[cli]") {
     auto r = runJulia("render " + test::sourcePath("examples/fig5.yaml") + " -o /tmp/unused.png --pixel 320,240");
     REQUIRE(r.status == 0);
     CHECK(r.output.find("pixel: [320, 240]") != std::string::npos);
