@@ -83,17 +83,10 @@ Camera makeCamera(const CameraParams& params, int width, int height) {
     c.tanHalfFov = std::tan(p.fov * std::numbers::pi / 360.0);
     c.width = width;
     c.height = height;
+    c.xScale = 2.0 / width;
+    c.yScale = 2.0 / height;
+    c.aspectTan = double(width) / height * c.tanHalfFov;
     return c;
-}
-
-Vec3 Camera::screen(double px, double py) const {
-    double sx = (2.0 * (px + 0.5) / width - 1.0) * (double(width) / height) * tanHalfFov;
-    double sy = (1.0 - 2.0 * (py + 0.5) / height) * tanHalfFov;
-    return {sx, sy, 1.0};
-}
-
-Vec4 Camera::ray(int px, int py) const {
-    return glm::normalize(toWorld(screen(px, py)));
 }
 
 }  // namespace j4d

@@ -17,11 +17,14 @@ struct Camera {
     Vec4 limbo;    // L = limbo made orthogonal to F
     double tanHalfFov = 0;
     int width = 0, height = 0;
+    double xScale = 0, yScale = 0, aspectTan = 0;  // 2/W, 2/H, (W/H) tan(fov/2): no divisions per ray
 
     /// Camera-space direction (sx, sy, 1) of pixel centre (px, py); py = 0 is the top row.
-    Vec3 screen(double px, double py) const;
+    Vec3 screen(double px, double py) const {
+        return {((px + 0.5) * xScale - 1.0) * aspectTan, (1.0 - (py + 0.5) * yScale) * tanHalfFov, 1.0};
+    }
     /// Unit world direction of the ray through pixel centre (px, py).
-    Vec4 ray(int px, int py) const;
+    Vec4 ray(int px, int py) const { return glm::normalize(toWorld(screen(px, py))); }
     /// Maps camera-space (right, up, forward) coordinates to a world direction.
     Vec4 toWorld(const Vec3& c) const { return c.x * right + c.y * up + c.z * forward; }
 };

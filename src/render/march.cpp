@@ -21,25 +21,6 @@ MarchSetup makeMarchSetup(const Scene& scene) {
     return s;
 }
 
-bool rayInterval(const MarchSetup& s, const Vec4& o, const Vec4& d, double& t0, double& t1) {
-    bool autoNear = !s.march.nearPlane, autoFar = !s.march.farPlane;
-    double sNear = 0, sFar = 0;
-    if (autoNear || autoFar) {
-        // |o + t d|^2 = R^2 with |d| = 1.
-        double b = glm::dot(o, d);
-        double c = glm::dot(o, o) - s.boundRadius * s.boundRadius;
-        double disc = b * b - c;
-        if (disc < 0) return false;
-        double sq = std::sqrt(disc);
-        sNear = std::max(0.0, -b - sq);
-        sFar = -b + sq;
-        if (sFar <= 0) return false;
-    }
-    t0 = autoNear ? sNear : *s.march.nearPlane;
-    t1 = autoFar ? sFar : *s.march.farPlane;
-    return t1 > t0;
-}
-
 namespace {
 
 template <class A>

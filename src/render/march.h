@@ -16,6 +16,8 @@
 // point satisfies |q_1| <= bailout and |q^2| >= m |q|^2 (m = SQR_NORM_MIN), so
 // |q_0| <= sqrt((bailout + |mu|) / m).
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -45,7 +47,24 @@ MarchSetup makeMarchSetup(const Scene& scene);
 double boundingRadius(const FractalParams& f);
 
 /// The [near, far] interval a ray scans; false if the ray cannot meet the set.
-bool rayInterval(const MarchSetup& s, const Vec4& origin, const Vec4& dir, double& t0, double& t1);
+inline bool rayInterval(const MarchSetup& s, const Vec4& o, const Vec4& d, double& t0, double& t1) {
+    bool autoNear = !s.march.nearPlane, autoFar = !s.march.farPlane;
+    double sNear = 0, sFar = 0;
+    if (autoNear || autoFar) {
+        // |o + t d|^2 = R^2 with |d| = 1.
+        double b = glm::dot(o, d);
+        double c = glm::dot(o, o) - s.boundRadius * s.boundRadius;
+        double disc = b * b - c;
+        if (disc < 0) return false;
+        double sq = std::sqrt(disc);
+        sNear = std::max(0.0, -b - sq);
+        sFar = -b + sq;
+        if (sFar <= 0) return false;
+    }
+    t0 = autoNear ? sNear : *s.march.nearPlane;
+    t1 = autoFar ? sFar : *s.march.farPlane;
+    return t1 > t0;
+}
 
 /// Marches one ray (any algebra, any method).
 RayHit marchRay(const MarchSetup& s, const Vec4& origin, const Vec4& dir);

@@ -104,14 +104,14 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                             dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
                             t0[n] = float(a), t1[n] = float(b);
                             px[n] = x, py[n] = y, blockOf[n] = int(blocks);
-                            widest = std::max(widest, glm::length(d - axis));
+                            widest = std::max(widest, 2.0 - 2.0 * glm::dot(d, axis));  // |d - axis|^2
                             lo = std::min(lo, a), hi = std::max(hi, b);
                             ++n;
                         }
                     if (n == first) continue;
                     cx[blocks] = float(axis.x), cy[blocks] = float(axis.y), cz[blocks] = float(axis.z),
                     cw[blocks] = float(axis.w);
-                    spread[blocks] = float(widest * (1 + 1e-6));
+                    spread[blocks] = float(std::sqrt(std::max(widest, 0.0)) * (1 + 1e-6));
                     c0[blocks] = float(lo), c1[blocks] = float(hi);
                     ++blocks;
                 }
