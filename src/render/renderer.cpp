@@ -24,7 +24,9 @@ constexpr int TILE = 16;  // pixels per tile side: small enough to balance, big 
 /// (0 = all cores).
 template <class Fn>
 void forTiles(int width, int height, int threads, const std::atomic<bool>* cancel, Fn&& fn) {
-    int n = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    // More threads than TBB's workers (the cores) cannot run anyway; asking only earns a warning.
+    int cores = tbb::this_task_arena::max_concurrency();
+    int n = threads > 0 ? std::min(threads, cores) : cores;
     tbb::task_arena arena(n);
     arena.execute([&] {
         tbb::parallel_for(
