@@ -8,7 +8,6 @@
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
-#include <thread>
 
 #include "core/error.h"
 #include "render/march.h"
