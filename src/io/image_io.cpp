@@ -44,6 +44,10 @@ void writeImage(const Image& img, const std::string& path) {
     using namespace OIIO;
     std::string ext = lowerExt(path);
     if (!isImagePath(path)) throw RuntimeError(path + ": unknown image extension (use .png, .tif, .exr or .jpg)");
+    std::error_code dirError;
+    if (auto parent = fs::path(path).parent_path(); !parent.empty() && !fs::exists(parent))
+        fs::create_directories(parent, dirError);
+    if (dirError) throw RuntimeError(path + ": cannot create its folder: " + dirError.message());
     std::string tmp = tempSibling(path);
     auto out = ImageOutput::create(path);
     if (!out) throw RuntimeError(path + ": OpenImageIO has no writer for this format: " + geterror());
