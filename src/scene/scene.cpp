@@ -2,44 +2,13 @@
 
 namespace j4d {
 
-const char* toString(Algebra a) {
-    switch (a) {
-        case Algebra::Quaternion:
-            return "quaternion";
-        case Algebra::Hypercomplex:
-            return "hypercomplex";
-        case Algebra::CQuat:
-            return "cquat";
-        case Algebra::Commutative:
-            return "commutative";
-    }
-    return "?";
-}
-const char* toString(Method m) {
-    switch (m) {
-        case Method::Fixed:
-            return "fixed";
-        case Method::PostStep:
-            return "poststep";
-        case Method::DE:
-            return "de";
-        case Method::Hybrid:
-            return "hybrid";
-    }
-    return "?";
-}
-const char* toString(Normals n) {
-    switch (n) {
-        case Normals::ZBuffer2:
-            return "zbuffer2";
-        case Normals::ZBuffer4:
-            return "zbuffer4";
-        case Normals::ZBuffer8:
-            return "zbuffer8";
-        case Normals::Gradient:
-            return "gradient";
-    }
-    return "?";
-}
+// The one place the names are spelled; index = the enum's value.
+const std::vector<std::string> ALGEBRA_NAMES = {"quaternion", "hypercomplex", "cquat", "commutative"};
+const std::vector<std::string> METHOD_NAMES = {"fixed", "poststep", "de", "hybrid"};
+const std::vector<std::string> NORMALS_NAMES = {"zbuffer2", "zbuffer4", "zbuffer8", "gradient"};
+
+const char* toString(Algebra a) { return ALGEBRA_NAMES.at(size_t(a)).c_str(); }
+const char* toString(Method m) { return METHOD_NAMES.at(size_t(m)).c_str(); }
+const char* toString(Normals n) { return NORMALS_NAMES.at(size_t(n)).c_str(); }
 
 }  // namespace j4d

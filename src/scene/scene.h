@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "math/algebra.h"
 #include "math/vec4.h"
@@ -68,6 +69,11 @@ struct Scene {
     ShadingParams shading;
     ImageParams image;
 };
+
+/// The YAML names of the choices, indexed by the enum's value (the key registry uses them too).
+extern const std::vector<std::string> ALGEBRA_NAMES;
+extern const std::vector<std::string> METHOD_NAMES;
+extern const std::vector<std::string> NORMALS_NAMES;
 
 const char* toString(Algebra a);
 const char* toString(Method m);
