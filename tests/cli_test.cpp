@@ -173,7 +173,7 @@ TEST_CASE("resume after a kill completes the animation with nothing lost", "[cli
                 n += e.path().extension() == ".png" && e.path().filename().string()[0] != '.';
         return n;
     };
-    for (int i = 0; i < 1000 && countFrames() < 5; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    test::waitUntil([&] { return countFrames() >= 5; });
     ::kill(pid, SIGKILL);
     CHECK(test::waitChild(pid) == 128 + SIGKILL);
     int before = 0;

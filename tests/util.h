@@ -9,6 +9,9 @@
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <chrono>
+#include <functional>
+#include <thread>
 #include <vector>
 
 namespace j4d::test {
@@ -77,6 +80,15 @@ inline int waitChild(pid_t pid) {
     int st = 0;
     ::waitpid(pid, &st, 0);
     return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+/// Polls `done` every 10 ms for at most `ms` milliseconds; returns its last answer.
+inline bool waitUntil(const std::function<bool()>& done, int ms = 10000) {
+    for (int waited = 0; waited < ms; waited += 10) {
+        if (done()) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return done();
 }
 
 inline std::string readText(const std::string& path) {

@@ -217,8 +217,7 @@ TEST_CASE("SIGINT mid-encode leaves a playable video of the frames done so far",
     pid_t pid = test::spawnJulia(
         {"animate", tl, "-q", "--threads", "1", "-o", dir / "v.mp4", "--keep-frames", dir / "k"}, dir / "log");
     // Wait until a few frames are kept, then interrupt.
-    for (int i = 0; i < 1000 && !std::filesystem::exists(dir / "k/frame_00004.png"); ++i)
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    test::waitUntil([&] { return std::filesystem::exists(dir / "k/frame_00004.png"); });
     ::kill(pid, SIGINT);
     int status = test::waitChild(pid);
     INFO(test::readText(dir / "log"));
