@@ -228,6 +228,25 @@ Vec4 gradientNormal(const FractalParams& f, const Camera& cam, const Vec4& p, co
     return g;
 }
 
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+RenderStats makeStats(const Camera& cam, const DepthPass& pass, const RenderOptions& opt, uint64_t shadeIterations,
+                      double marchSeconds, double seconds) {
+    RenderStats s;
+    s.width = cam.width;
+    s.height = cam.height;
+    s.rays = uint64_t(cam.width) * cam.height;
+    s.hits = pass.hits;
+    s.marchIterations = pass.iterations;
+    s.iterations = pass.iterations + shadeIterations;
+    s.threads = opt.threads;
+    s.marchSeconds = marchSeconds;
+    s.seconds = seconds;
+    return s;
+}
+
 }  // namespace
 
 Image renderDepth(const Scene& scene, const RenderOptions& opt, RenderStats* stats) {
@@ -235,17 +254,8 @@ Image renderDepth(const Scene& scene, const RenderOptions& opt, RenderStats* sta
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
     Image img;
     DepthPass pass = traceDepth(img, scene, cam, opt);
-    if (stats) {
-        *stats = {};
-        stats->width = cam.width;
-        stats->height = cam.height;
-        stats->rays = uint64_t(cam.width) * cam.height;
-        stats->hits = pass.hits;
-        stats->iterations = stats->marchIterations = pass.iterations;
-        stats->threads = opt.threads;
-        stats->seconds = stats->marchSeconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    }
+    double seconds = secondsSince(start);
+    if (stats) *stats = makeStats(cam, pass, opt, 0, seconds, seconds);
     for (size_t i = 0; i < img.depth.size(); ++i) {
         std::fill_n(&img.rgba[i * 4], 3, 0.0f);
         img.rgba[i * 4 + 3] = std::isfinite(img.depth[i]) ? 1.0f : 0.0f;
@@ -263,7 +273,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
     auto start = std::chrono::steady_clock::now();
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
     DepthPass pass = traceDepth(out, scene, cam, opt);
-    double marchSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    double marchSeconds = secondsSince(start);
     Image& img = pass.img;
     const ShadingParams& sh = scene.shading;
     const Vec4 light = glm::normalize(sh.light);
@@ -296,18 +306,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
             }
         shadeIters += localIters;
     });
-    if (stats) {
-        *stats = {};
-        stats->width = cam.width;
-        stats->height = cam.height;
-        stats->rays = uint64_t(cam.width) * cam.height;
-        stats->hits = pass.hits;
-        stats->marchIterations = pass.iterations;
-        stats->iterations = pass.iterations + shadeIters.load();
-        stats->threads = opt.threads;
-        stats->marchSeconds = marchSeconds;
-        stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    }
+    if (stats) *stats = makeStats(cam, pass, opt, shadeIters.load(), marchSeconds, secondsSince(start));
 }
 
 std::string statsJson(const RenderStats& s, const Scene& scene) {
