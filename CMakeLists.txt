@@ -54,9 +54,23 @@ target_link_libraries(julia4d_lib
   PUBLIC glm::glm fmt::fmt TBB::tbb Threads::Threads
   PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::OIIO PkgConfig::LIBAV hwy::hwy)
 
+# The studio (src/studio/): an HTTP server and its page, whose files are embedded at build time.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+file(GLOB J4D_STUDIO_WEB CONFIGURE_DEPENDS src/studio/web/*)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/studio_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/studio_assets.cpp
+          -DDIR=${PROJECT_SOURCE_DIR}/src/studio/web -P ${PROJECT_SOURCE_DIR}/cmake/embed_assets.cmake
+  DEPENDS ${J4D_STUDIO_WEB} ${PROJECT_SOURCE_DIR}/cmake/embed_assets.cmake
+  COMMENT "Embedding the studio page" VERBATIM)
+file(GLOB J4D_STUDIO_SOURCES CONFIGURE_DEPENDS src/studio/*.cpp)
+add_library(julia4d_studio STATIC ${J4D_STUDIO_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/studio_assets.cpp)
+target_link_libraries(julia4d_studio PUBLIC julia4d_lib PRIVATE julia4d_warnings PkgConfig::HTTPLIB)
+
 file(GLOB J4D_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(julia4d ${J4D_CLI_SOURCES})
 target_link_libraries(julia4d PRIVATE julia4d_lib julia4d_warnings)
+target_link_libraries(julia4d PRIVATE julia4d_studio)
 if(TARGET CLI11::CLI11)
   target_link_libraries(julia4d PRIVATE CLI11::CLI11)
 endif()
@@ -78,4 +92,9 @@ if(JULIA4D_BUILD_TESTS)
   add_test(NAME slurm_e2e COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm_e2e.sh $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   add_test(NAME parallel_e2e COMMAND bash ${PROJECT_SOURCE_DIR}/tests/parallel_e2e.sh $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   set_tests_properties(slurm_e2e parallel_e2e PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150 RUN_SERIAL TRUE)
+  # The studio in a real headless Chromium (exit 77 = skipped where Chromium is missing).
+  target_link_libraries(julia4d_tests PRIVATE julia4d_studio)
+  add_test(NAME studio_browser COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/studio_browser.py
+           $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(studio_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 RUN_SERIAL TRUE)
 endif()

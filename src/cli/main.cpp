@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "cli/studio.h"
 #include "core/error.h"
 
 using namespace j4d;
@@ -99,6 +100,9 @@ int main(int argc, char** argv) {
     bench->add_flag("--quick", b.quick, "small images, one run (a smoke test)");
     bench->add_option("--povray", b.povray, "also time POV-Ray's julia_fractal (path to povray)");
 
+    studio::StudioOptions st;
+    auto* studio = cli::addStudioCommand(app, st);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -118,6 +122,7 @@ int main(int argc, char** argv) {
         if (*bench) return cli::benchCommand(b);
         if (*probe) return cli::probeCommand(probeFile);
         if (*keys) return cli::keysCommand();
+        if (*studio) return cli::studioCommand(st);
     } catch (const InputError& e) {
         std::cerr << e.what() << "\n";
         return 2;

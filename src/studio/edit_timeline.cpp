@@ -1,0 +1,199 @@
+#include "studio/edit_timeline.h"
+
+#include <algorithm>
+#include <fmt/format.h>
+#include <sstream>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include "core/error.h"
+#include "scene/params.h"
+#include "timeline/scene_doc.h"
+
+namespace j4d::studio {
+
+namespace {
+
+const SourceLoc STUDIO{"studio", 0, 0};
+
+std::string numbers(const std::vector<double>& v) {
+    if (v.size() == 1) return fmt::format("{}", v[0]);
+    std::string s = "[";
+    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt::format("{}", v[i]);
+    return s + "]";
+}
+
+/// Replaces every occurrence of `from` in s with `to`.
+std::string replaceAll(std::string s, const std::string& from, const std::string& to) {
+    for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+        s.replace(at, from.size(), to);
+    return s;
+}
+
+}  // namespace
+
+Interp parseInterpName(const std::string& name) {
+    for (Interp i : {Interp::Step, Interp::Linear, Interp::Smooth, Interp::Ease, Interp::Bezier})
+        if (name == toString(i)) return i;
+    throw InputError(STUDIO, "interp", "unknown interp \"" + name + "\": use step, linear, smooth, ease or bezier");
+}
+
+EditTimeline EditTimeline::fromTimeline(const Timeline& tl) {
+    EditTimeline e;
+    e.base = tl.base.scene;
+    e.fps = tl.fps;
+    e.frames = tl.frameCount;
+    for (const Track& t : tl.tracks) {
+        EditTrack et;
+        et.path = t.target.path;
+        et.isEnum = t.target.param->kind == ParamKind::Enum;
+        for (size_t i = 0; i < t.keys.size(); ++i) {
+            const Keyframe& k = t.keys[i];
+            EditKey ek{
+                k.time, et.isEnum ? std::vector<double>{} : k.value, et.isEnum ? t.enumValues[i] : "", k.interp, k.in,
+                k.out};
+            et.keys.push_back(std::move(ek));
+        }
+        e.tracks.push_back(std::move(et));
+    }
+    return e;
+}
+
+EditTimeline EditTimeline::fromScene(const Scene& s, double fps, int frames) {
+    EditTimeline e;
+    e.base = s;
+    e.fps = fps;
+    e.frames = frames;
+    return e;
+}
+
+std::string EditTimeline::toYaml() const {
+    std::ostringstream out;
+    out << "# julia4d studio timeline: the base scene, then tracks of keys placed by frame\n";
+    out << fmt::format("fps: {}\nframes: {}\n", fps, frames);
+    out << sceneToYaml(base);
+    if (!tracks.empty()) out << "tracks:\n";
+    for (const EditTrack& t : tracks) {
+        out << "  " << t.path << ":\n";
+        for (const EditKey& k : t.keys) {
+            out << fmt::format("    - {{frame: {}, value: {}, interp: {}", k.frame,
+                               t.isEnum ? k.choice : numbers(k.value), toString(t.isEnum ? Interp::Step : k.interp));
+            if (!k.out.empty()) out << ", out: " << numbers(k.out);
+            if (!k.in.empty()) out << ", in: " << numbers(k.in);
+            out << "}\n";
+        }
+    }
+    return out.str();
+}
+
+void EditTimeline::setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values,
+                           Interp interp) {
+    if (!(frame >= 0) || frame > 1e7) throw InputError(STUDIO, "frame", fmt::format("{} is not a frame", frame));
+    // Parse every value first (the registry checks paths, widths and choices), then apply all.
+    std::vector<EditTrack> staged;
+    SceneDoc probe;
+    probe.scene = base;
+    for (size_t i = 0; i < values.size(); ++i) {
+        auto target = resolveParam(values[i].first);
+        if (!target) throw InputError(STUDIO, values[i].first, "unknown key");
+        applyOverride(probe, target->path + "=" + values[i].second, int(i + 1));
+        EditTrack t;
+        t.path = target->path;
+        t.isEnum = target->param->kind == ParamKind::Enum;
+        EditKey k;
+        k.frame = frame;
+        k.interp = t.isEnum ? Interp::Step : interp;
+        if (t.isEnum)
+            k.choice = getEnum(probe.scene, *target->param);
+        else if (target->param->kind == ParamKind::NumberOrAuto && isAuto(probe.scene, *target->param))
+            throw InputError(STUDIO, t.path, "auto cannot be keyed; give a number");
+        else
+            k.value = getNumeric(probe.scene, *target);
+        t.keys.push_back(std::move(k));
+        staged.push_back(std::move(t));
+    }
+    for (EditTrack& s : staged) {
+        auto it = std::find_if(tracks.begin(), tracks.end(), [&](const EditTrack& t) { return t.path == s.path; });
+        if (it == tracks.end()) {
+            tracks.push_back(std::move(s));
+            continue;
+        }
+        EditKey& k = s.keys[0];
+        auto pos = std::lower_bound(it->keys.begin(), it->keys.end(), frame,
+                                    [](const EditKey& a, double f) { return a.frame < f; });
+        if (pos != it->keys.end() && pos->frame == frame)
+            *pos = std::move(k);
+        else
+            it->keys.insert(pos, std::move(k));
+    }
+}
+
+bool EditTimeline::deleteKeys(double frame) {
+    bool any = false;
+    for (EditTrack& t : tracks) {
+        auto n = t.keys.size();
+        std::erase_if(t.keys, [&](const EditKey& k) { return k.frame == frame; });
+        any |= t.keys.size() != n;
+    }
+    std::erase_if(tracks, [](const EditTrack& t) { return t.keys.empty(); });
+    return any;
+}
+
+bool EditTimeline::moveKeys(double from, double to) {
+    if (!(to >= 0) || to > 1e7) throw InputError(STUDIO, "frame", fmt::format("{} is not a frame", to));
+    if (from == to) return true;
+    bool any = false;
+    for (const EditTrack& t : tracks) {
+        bool hasFrom = false, hasTo = false;
+        for (const EditKey& k : t.keys) {
+            hasFrom |= k.frame == from;
+            hasTo |= k.frame == to;
+        }
+        if (hasFrom && hasTo)
+            throw InputError(STUDIO, "tracks." + t.path, fmt::format("a key already sits at frame {}", to));
+        any |= hasFrom;
+    }
+    for (EditTrack& t : tracks) {
+        for (EditKey& k : t.keys)
+            if (k.frame == from) k.frame = to;
+        std::sort(t.keys.begin(), t.keys.end(), [](const EditKey& a, const EditKey& b) { return a.frame < b.frame; });
+    }
+    return any;
+}
+
+std::vector<double> EditTimeline::keyFrames() const {
+    std::vector<double> f;
+    for (const EditTrack& t : tracks)
+        for (const EditKey& k : t.keys) f.push_back(k.frame);
+    std::sort(f.begin(), f.end());
+    f.erase(std::unique(f.begin(), f.end()), f.end());
+    return f;
+}
+
+Timeline compileTimeline(const std::string& yaml, const std::string& name) {
+    // An anonymous in-memory file: the loader reads a path, and nothing reaches the disk.
+    int fd = ::memfd_create("julia4d-studio", MFD_CLOEXEC);
+    if (fd < 0) throw RuntimeError("memfd_create failed");
+    struct Closer {
+        int fd;
+        ~Closer() { ::close(fd); }
+    } closer{fd};
+    for (size_t done = 0; done < yaml.size();) {
+        ssize_t n = ::write(fd, yaml.data() + done, yaml.size() - done);
+        if (n <= 0) throw RuntimeError("cannot write the in-memory timeline");
+        done += size_t(n);
+    }
+    const std::string path = "/proc/self/fd/" + std::to_string(fd);
+    try {
+        Timeline tl = loadTimeline(path);
+        tl.validateAllFrames();
+        tl.file = name;
+        return tl;
+    } catch (const InputError& e) {
+        SourceLoc loc = e.loc();
+        if (loc.file == path) loc.file = name;
+        throw InputError(loc, e.key(), replaceAll(e.message(), path, name));
+    }
+}
+
+}  // namespace j4d::studio

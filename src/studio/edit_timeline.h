@@ -1,0 +1,64 @@
+#pragma once
+// The timeline the studio edits: a base scene, the frame rate and length, and tracks of keys,
+// all as plain values. toYaml() writes the documented timeline format (every base-scene key
+// inline, keys placed by frame, numbers in shortest round-trip form), and compile() loads that
+// text with the real loader, so what the studio renders is what `julia4d animate` renders from
+// the saved file, bit for bit.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "math/interp.h"
+#include "scene/scene.h"
+#include "timeline/timeline.h"
+
+namespace j4d::studio {
+
+struct EditKey {
+    double frame = 0;           // key position in frames (the loader's Keyframe::time)
+    std::vector<double> value;  // numeric tracks
+    std::string choice;         // enum tracks (they only step)
+    Interp interp = Interp::Smooth;
+    std::vector<double> in, out;  // bezier controls, kept from a loaded file
+};
+
+struct EditTrack {
+    std::string path;  // canonical key path, e.g. "camera.position" or "fractal.mu.i"
+    bool isEnum = false;
+    std::vector<EditKey> keys;  // sorted by frame, no two at the same frame
+};
+
+struct EditTimeline {
+    Scene base;
+    double fps = 30;
+    int frames = 90;
+    std::vector<EditTrack> tracks;
+
+    static EditTimeline fromTimeline(const Timeline& tl);
+    /// A scene file opened in the studio: no tracks yet, `frames` long.
+    static EditTimeline fromScene(const Scene& s, double fps = 30, int frames = 90);
+
+    /// The timeline as YAML in the documented format.
+    std::string toYaml() const;
+
+    /// Sets (or replaces) a key at `frame` on each path, creating tracks as needed. Values are
+    /// YAML text as --set takes them ("[0, 0, 3, 0]", "0.5", "hybrid"); enum keys always step.
+    /// Throws InputError (located at "studio") for an unknown path or a bad value.
+    void setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values, Interp interp);
+    /// Removes every key at `frame` (tracks left without keys go too); false if there was none.
+    bool deleteKeys(double frame);
+    /// Moves every key at `from` to `to`; throws InputError if a key already sits at `to`.
+    bool moveKeys(double from, double to);
+    /// The frames that hold at least one key, ascending.
+    std::vector<double> keyFrames() const;
+};
+
+/// Loads text with loadTimeline() (from an in-memory file, nothing is written to disk) and
+/// checks every frame; errors name `name` instead of the in-memory file.
+Timeline compileTimeline(const std::string& yaml, const std::string& name);
+
+/// Interp from its YAML name; throws InputError for an unknown one.
+Interp parseInterpName(const std::string& name);
+
+}  // namespace j4d::studio

@@ -1,0 +1,33 @@
+#pragma once
+// `julia4d studio`: the HTTP server behind the page. Every request must carry the session token
+// (?token=... or an X-Studio-Token header), or it is answered 403.
+//
+//   GET  /                          the page (index.html, studio.js, studio.css are embedded)
+//   GET  /api/state                 file names, fps, frames, tracks, key frames, the key registry
+//   GET  /api/scene?frame=N         every key's value at frame N
+//   POST /api/render?gen=G&quality=draft|full[&frame=N]
+//                                   a PNG of frame N, or (no frame) of the scene the body's
+//                                   "key=value" lines describe; 204 when a newer gen superseded it
+//   POST /api/key?frame=F&interp=I  body "key=value" lines: set keys at frame F
+//   POST /api/key/delete?frame=F, /api/key/move?from=A&to=B, /api/length?fps=R&frames=N
+//   POST /api/save?path=P, /api/open?path=P, /api/video?save=P&output=V[&preview=1]
+//   GET  /api/jobs, /files?path=P  (a finished video; paths stay inside the folder)
+
+#include <atomic>
+#include <string>
+
+namespace j4d::studio {
+
+struct StudioOptions {
+    std::string file;  // timeline or scene; "" = a new timeline in the current folder
+    std::string host = "127.0.0.1";
+    int port = 8080;  // 0 = any free port
+    int threads = 0;
+    std::string token;  // "" = a fresh random one
+};
+
+/// Serves until `stop` becomes true, then stops the jobs and returns 0. Prints the page's URL
+/// (with the token) on stdout.
+int runStudio(const StudioOptions& options, const std::atomic<bool>& stop);
+
+}  // namespace j4d::studio

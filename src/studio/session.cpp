@@ -1,0 +1,414 @@
+#include "studio/session.h"
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <regex>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "core/error.h"
+#include "io/image_io.h"
+#include "io/image_memory.h"
+#include "render/renderer.h"
+#include "scene/params.h"
+#include "studio/security.h"
+#include "timeline/scene_doc.h"
+
+extern char** environ;
+
+namespace j4d::studio {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double msSince(Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+std::string numberJson(double v) {
+    return std::isfinite(v) ? fmt::format("{}", v) : "null";
+}
+
+std::string vecJson(const std::vector<double>& v) {
+    std::string s = "[";
+    for (size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + numberJson(v[i]);
+    return s + "]";
+}
+
+std::string vec4Json(const Vec4& v) {
+    return vecJson({v.x, v.y, v.z, v.w});
+}
+
+const char* kindName(ParamKind k) {
+    switch (k) {
+        case ParamKind::Number:
+            return "number";
+        case ParamKind::Integer:
+            return "integer";
+        case ParamKind::Vector3:
+            return "vector3";
+        case ParamKind::Vector4:
+            return "vector4";
+        case ParamKind::Enum:
+            return "enum";
+        case ParamKind::NumberOrAuto:
+            return "number_or_auto";
+    }
+    return "number";
+}
+
+}  // namespace
+
+std::string jsonString(const std::string& s) {
+    std::string out = "\"";
+    for (unsigned char c : s) {
+        if (c == '"' || c == '\\')
+            out += '\\', out += char(c);
+        else if (c < 0x20)
+            out += fmt::format("\\u{:04x}", c);
+        else
+            out += char(c);
+    }
+    return out + "\"";
+}
+
+std::string sceneValuesJson(const Scene& s) {
+    std::string out = "{";
+    bool first = true;
+    for (const auto& p : sceneParams()) {
+        out += (first ? "" : ",") + jsonString(p.path) + ":";
+        first = false;
+        if (p.kind == ParamKind::Enum)
+            out += jsonString(getEnum(s, p));
+        else if (isAuto(s, p))
+            out += "\"auto\"";
+        else {
+            auto v = getNumeric(s, ParamTarget{&p, -1, p.path});
+            out += v.size() == 1 ? numberJson(v[0]) : vecJson(v);
+        }
+    }
+    return out + "}";
+}
+
+Session::Session(fs::path root, const std::string& file, std::string exe, int threads)
+    : m_root(fs::canonical(root)), m_exe(std::move(exe)), m_threads(threads) {
+    if (file.empty()) {
+        m_saveName = "studio.yaml";
+        recompile(EditTimeline::fromScene(Scene{}));
+    } else {
+        load(fs::canonical(file));
+    }
+}
+
+Session::~Session() {
+    stopJobs();
+}
+
+std::string Session::relative(const fs::path& full) const {
+    return fs::relative(full, m_root).string();
+}
+
+void Session::load(const fs::path& full) {
+    // Both start as a timeline: a scene becomes the base of a new one, saved next to it.
+    EditTimeline next;
+    std::string saveName;
+    std::vector<std::string> warnings;
+    if (looksLikeTimeline(full.string())) {
+        Timeline tl = loadTimeline(full.string());
+        tl.validateAllFrames();
+        warnings = tl.warnings;
+        next = EditTimeline::fromTimeline(tl);
+        saveName = relative(full);
+    } else {
+        SceneDoc doc = loadSceneFile(full.string());
+        doc.validate();
+        next = EditTimeline::fromScene(doc.scene);
+        saveName = (fs::path(relative(full)).parent_path() / (full.stem().string() + "-timeline.yaml")).string();
+    }
+    recompile(std::move(next));
+    std::lock_guard lock(m_mutex);
+    m_opened = relative(full);
+    m_saveName = saveName;
+    m_warnings = warnings;
+}
+
+void Session::open(const std::string& rel) {
+    fs::path full = resolveUnder(m_root, rel);
+    if (!fs::is_regular_file(full)) throw InputError({rel, 0, 0}, "", "no such file in the folder");
+    load(full);
+}
+
+void Session::recompile(EditTimeline next) {
+    std::string name;
+    {
+        std::lock_guard lock(m_mutex);
+        name = m_saveName.empty() ? "studio" : m_saveName;
+    }
+    auto tl = std::make_shared<const Timeline>(compileTimeline(next.toYaml(), name));
+    std::lock_guard lock(m_mutex);
+    m_edit = std::move(next);
+    m_compiled = std::move(tl);
+}
+
+std::string Session::stateJson() {
+    std::lock_guard lock(m_mutex);
+    std::string out = "{";
+    out += "\"file\":" + jsonString(m_opened) + ",\"save\":" + jsonString(m_saveName) +
+           ",\"folder\":" + jsonString(m_root.string());
+    out += fmt::format(",\"fps\":{},\"frames\":{}", m_edit.fps, m_edit.frames);
+    out += ",\"tracks\":[";
+    for (size_t i = 0; i < m_edit.tracks.size(); ++i) {
+        const EditTrack& t = m_edit.tracks[i];
+        out += (i ? "," : "") + std::string("{\"path\":") + jsonString(t.path) + ",\"keys\":[";
+        for (size_t j = 0; j < t.keys.size(); ++j) {
+            const EditKey& k = t.keys[j];
+            out += (j ? "," : "") +
+                   fmt::format("{{\"frame\":{},\"interp\":\"{}\",\"value\":", k.frame, toString(k.interp)) +
+                   (t.isEnum ? jsonString(k.choice) : vecJson(k.value)) + "}";
+        }
+        out += "]}";
+    }
+    out += "],\"keyFrames\":" + vecJson(m_edit.keyFrames());
+    out += ",\"params\":[";
+    bool first = true;
+    for (const auto& p : sceneParams()) {
+        out += (first ? "" : ",") + fmt::format("{{\"path\":{},\"kind\":\"{}\",\"doc\":{},\"choices\":[",
+                                                jsonString(p.path), kindName(p.kind), jsonString(p.doc));
+        first = false;
+        for (size_t i = 0; i < p.choices.size(); ++i) out += (i ? "," : "") + jsonString(p.choices[i]);
+        out += "]}";
+    }
+    out += "],\"warnings\":[";
+    for (size_t i = 0; i < m_warnings.size(); ++i) out += (i ? "," : "") + jsonString(m_warnings[i]);
+    return out + "]}";
+}
+
+Scene Session::frameScene(int frame) {
+    std::shared_ptr<const Timeline> tl;
+    {
+        std::lock_guard lock(m_mutex);
+        tl = m_compiled;
+    }
+    if (frame < 0 || frame >= tl->frameCount)
+        throw InputError({"studio", 0, 0}, "frame",
+                         fmt::format("{} is outside the timeline's frames 0-{}", frame, tl->frameCount - 1));
+    return tl->frameScene(frame);
+}
+
+std::string Session::sceneJson(int frame) {
+    return fmt::format("{{\"frame\":{},\"values\":{}}}", frame, sceneValuesJson(frameScene(frame)));
+}
+
+ViewImage Session::renderView(uint64_t gen, const Scene& scene, bool draft) {
+    ViewImage v;
+    {
+        std::lock_guard lock(m_genMutex);
+        if (gen < m_latestGen) {
+            v.stale = true;
+            return v;
+        }
+        m_latestGen = gen;
+        if (m_currentCancel) m_currentCancel->store(true);
+    }
+    std::lock_guard renderLock(m_renderMutex);
+    std::atomic<bool> cancel{false};
+    {
+        std::lock_guard lock(m_genMutex);
+        if (gen < m_latestGen) {
+            v.stale = true;
+            return v;
+        }
+        m_currentCancel = &cancel;
+    }
+    struct Release {
+        Session* s;
+        std::atomic<bool>* c;
+        ~Release() {
+            std::lock_guard lock(s->m_genMutex);
+            if (s->m_currentCancel == c) s->m_currentCancel = nullptr;
+        }
+    } release{this, &cancel};
+    Scene s = draft ? previewScene(scene) : scene;
+    RenderOptions opt;
+    opt.threads = m_threads;
+    opt.cancel = &cancel;
+    RenderStats st;
+    auto t = Clock::now();
+    Image img;
+    try {
+        img = render(s, opt, &st);
+    } catch (const Interrupted&) {
+        v.stale = true;
+        return v;
+    }
+    v.renderMs = msSince(t);
+    t = Clock::now();
+    v.png = encodePng(img);
+    v.encodeMs = msSince(t);
+    v.width = img.width;
+    v.height = img.height;
+    v.iterations = st.iterations;
+    v.camera = makeCamera(s.camera, s.image.width, s.image.height);
+    return v;
+}
+
+void Session::setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values, Interp interp) {
+    EditTimeline next;
+    {
+        std::lock_guard lock(m_mutex);
+        next = m_edit;
+    }
+    next.setKeys(frame, values, interp);
+    recompile(std::move(next));
+}
+
+void Session::deleteKeys(double frame) {
+    EditTimeline next;
+    {
+        std::lock_guard lock(m_mutex);
+        next = m_edit;
+    }
+    if (!next.deleteKeys(frame)) throw InputError({"studio", 0, 0}, "frame", fmt::format("no key at frame {}", frame));
+    recompile(std::move(next));
+}
+
+void Session::moveKeys(double from, double to) {
+    EditTimeline next;
+    {
+        std::lock_guard lock(m_mutex);
+        next = m_edit;
+    }
+    if (!next.moveKeys(from, to)) throw InputError({"studio", 0, 0}, "frame", fmt::format("no key at frame {}", from));
+    recompile(std::move(next));
+}
+
+void Session::setLength(double fps, int frames) {
+    if (!(fps > 0) || fps > 1000) throw InputError({"studio", 0, 0}, "fps", "must be in (0, 1000]");
+    if (frames < 1 || frames > 10000000) throw InputError({"studio", 0, 0}, "frames", "expected a whole number >= 1");
+    EditTimeline next;
+    {
+        std::lock_guard lock(m_mutex);
+        next = m_edit;
+    }
+    next.fps = fps;
+    next.frames = frames;
+    recompile(std::move(next));
+}
+
+std::string Session::save(const std::string& rel) {
+    fs::path full = resolveUnder(m_root, rel);
+    std::string ext = full.extension().string();
+    if (ext != ".yaml" && ext != ".yml") throw InputError({rel, 0, 0}, "save", "a timeline is saved as .yaml or .yml");
+    if (!fs::is_directory(full.parent_path()))
+        throw InputError({rel, 0, 0}, "save", "no such folder inside " + m_root.string());
+    std::string yaml;
+    {
+        std::lock_guard lock(m_mutex);
+        yaml = m_edit.toYaml();
+    }
+    writeFileAtomic(full.string(), yaml);
+    std::lock_guard lock(m_mutex);
+    m_saveName = relative(full);
+    return m_saveName;
+}
+
+int Session::startVideo(const std::string& saveAs, const std::string& output, bool preview) {
+    fs::path out = resolveUnder(m_root, output);
+    std::string ext = out.extension().string();
+    if (ext != ".mp4" && ext != ".mkv" && ext != ".webm" && ext != ".mov")
+        throw InputError({output, 0, 0}, "output", "a video is .mp4, .mkv, .webm or .mov");
+    std::string saved = save(saveAs);
+    int total = 0;
+    {
+        std::lock_guard lock(m_mutex);
+        total = m_edit.frames;
+    }
+
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0) throw RuntimeError("pipe failed");
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_adddup2(&actions, fds[1], 2);
+    std::string timelinePath = (m_root / saved).string(), outPath = out.string();
+    std::vector<std::string> args = {
+        m_exe, "animate", timelinePath, "-o", outPath, "--threads", std::to_string(m_threads)};
+    if (preview) args.push_back("--preview");
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = -1;
+    int rc = posix_spawn(&pid, m_exe.c_str(), &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    ::close(fds[1]);
+    if (rc != 0) {
+        ::close(fds[0]);
+        throw RuntimeError(fmt::format("cannot start {}: {}", m_exe, std::strerror(rc)));
+    }
+
+    std::lock_guard lock(m_jobsMutex);
+    VideoJob& job = m_jobs.emplace_back();
+    job.id = int(m_jobs.size());
+    job.timeline = saved;
+    job.output = relative(out);
+    job.pid = pid;
+    job.total = total;
+    int readFd = fds[0];
+    m_jobThreads.emplace_back([this, &job, readFd, pid] {
+        // animate prints one plain line per frame when stderr is not a terminal.
+        static const std::regex progress(R"(frame \d+ done \((\d+)/(\d+))");
+        FILE* f = ::fdopen(readFd, "r");
+        char buf[4096];
+        while (f && std::fgets(buf, sizeof buf, f)) {
+            std::string line(buf);
+            while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+            std::smatch m;
+            std::lock_guard jl(m_jobsMutex);
+            if (std::regex_search(line, m, progress)) job.done = std::stoi(m[1]), job.total = std::stoi(m[2]);
+            if (!line.empty()) job.lastLine = line;
+        }
+        if (f) std::fclose(f);
+        int status = 0;
+        ::waitpid(pid, &status, 0);
+        std::lock_guard jl(m_jobsMutex);
+        job.running = false;
+        job.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    });
+    return job.id;
+}
+
+std::string Session::jobsJson() {
+    std::lock_guard lock(m_jobsMutex);
+    std::string out = "[";
+    bool first = true;
+    for (const VideoJob& j : m_jobs) {
+        out += (first ? "" : ",") +
+               fmt::format(
+                   "{{\"id\":{},\"timeline\":{},\"output\":{},\"done\":{},\"total\":{},\"running\":{},"
+                   "\"exitCode\":{},\"lastLine\":{}}}",
+                   j.id, jsonString(j.timeline), jsonString(j.output), j.done, j.total, j.running, j.exitCode,
+                   jsonString(j.lastLine));
+        first = false;
+    }
+    return out + "]";
+}
+
+void Session::stopJobs() {
+    std::vector<std::thread> threads;
+    {
+        std::lock_guard lock(m_jobsMutex);
+        for (const VideoJob& j : m_jobs)
+            if (j.running) ::kill(j.pid, SIGINT);
+        threads.swap(m_jobThreads);
+    }
+    for (auto& t : threads) t.join();
+}
+
+}  // namespace j4d::studio

@@ -1,0 +1,111 @@
+#pragma once
+// The studio's state: the opened file and its folder, the timeline being edited (and its
+// compiled form, what frames are rendered from), the live view's render slot, and the
+// background `animate` jobs. Every method is safe to call from the server's threads.
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <list>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "render/camera.h"
+#include "scene/scene.h"
+#include "studio/edit_timeline.h"
+#include "timeline/timeline.h"
+
+namespace j4d::studio {
+
+/// One rendered view for the page.
+struct ViewImage {
+    bool stale = false;  // a newer request superseded it (nothing rendered or sent)
+    std::vector<unsigned char> png;
+    int width = 0, height = 0;
+    double renderMs = 0, encodeMs = 0;
+    uint64_t iterations = 0;
+    Camera camera;  // the frame the rays used (after camera.rotate), for panning on the page
+};
+
+/// A background `julia4d animate` of the saved timeline.
+struct VideoJob {
+    int id = 0;
+    std::string timeline, output;  // relative to the folder
+    int pid = -1;
+    int done = 0, total = 0;
+    bool running = true;
+    int exitCode = -1;
+    std::string lastLine;  // the child's latest progress or error line
+};
+
+class Session {
+  public:
+    /// Opens `file` (a timeline or a scene, relative to `root` or absolute inside it), or an
+    /// empty timeline when file is "". `exe` is the julia4d binary (for animate jobs).
+    Session(std::filesystem::path root, const std::string& file, std::string exe, int threads);
+    ~Session();
+
+    const std::filesystem::path& root() const { return m_root; }
+
+    /// Opens another file of the folder (path checked with resolveUnder).
+    void open(const std::string& relative);
+
+    /// The page's state: file names, fps, frames, tracks and keys, the key registry.
+    std::string stateJson();
+    /// Every key's value at `frame` of the timeline.
+    std::string sceneJson(int frame);
+
+    /// The scene of timeline frame `frame`, exactly what `julia4d sample --frame` gives.
+    Scene frameScene(int frame);
+
+    /// Renders for the live view. Requests carry a generation: a newer one cancels the render
+    /// of an older one, and an older one arriving late is answered stale without rendering.
+    ViewImage renderView(uint64_t generation, const Scene& scene, bool draft);
+
+    void setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values, Interp interp);
+    void deleteKeys(double frame);
+    void moveKeys(double from, double to);
+    void setLength(double fps, int frames);
+
+    /// Writes the timeline YAML to `relative` (atomically) and makes it the save name.
+    std::string save(const std::string& relative);
+    /// Saves, then runs `animate` on the saved file into `output`, in the background.
+    int startVideo(const std::string& saveAs, const std::string& output, bool preview);
+    std::string jobsJson();
+    /// Asks running jobs to stop (SIGINT: they finish the frame and close the video) and waits.
+    void stopJobs();
+
+  private:
+    void load(const std::filesystem::path& full);
+    void recompile(EditTimeline next);  // throws and keeps the old state when next is invalid
+    std::string relative(const std::filesystem::path& full) const;
+
+    std::filesystem::path m_root;
+    std::string m_exe;
+    int m_threads = 0;
+
+    std::mutex m_mutex;  // guards everything below up to the render slot
+    std::string m_opened, m_saveName;
+    EditTimeline m_edit;
+    std::shared_ptr<const Timeline> m_compiled;
+    std::vector<std::string> m_warnings;
+
+    std::mutex m_renderMutex;  // one render at a time: both cores go to the newest view
+    std::mutex m_genMutex;
+    uint64_t m_latestGen = 0;
+    std::atomic<bool>* m_currentCancel = nullptr;
+
+    std::mutex m_jobsMutex;
+    std::list<VideoJob> m_jobs;
+    std::vector<std::thread> m_jobThreads;
+};
+
+/// Writes a string as a JSON string literal (quotes and escapes).
+std::string jsonString(const std::string& s);
+/// Every scene key's value as a JSON object: numbers, arrays, "auto", or choice names.
+std::string sceneValuesJson(const Scene& s);
+
+}  // namespace j4d::studio
