@@ -1,0 +1,405 @@
+#!/usr/bin/env python3
+"""julia4d studio in a real headless Chromium (Debian's chromium + chromium-driver + python3-selenium).
+
+Usage: studio_browser.py JULIA4D_BINARY SOURCE_DIR
+
+Checks, against the real server and the real page:
+  - the page loads with the token and shows a rendered (non-blank) canvas;
+  - a drag changes the image and the camera fields;
+  - adding two keys and saving writes a timeline whose tracks hold those values;
+  - scrubbing to a frame shows exactly the pixels of `julia4d render` of `julia4d sample`;
+  - requests without the token get 403; path traversal (.., absolute, a symlink out) is refused;
+    an oversized body is refused;
+  - "render video" runs in the background, links the finished file, and keeps running when the
+    page is closed; SIGINT stops the server cleanly.
+Prints the latency from a drag event to the first draft image and to the full frame, measured on
+the page with performance.now(), and saves a screenshot to SOURCE_DIR/docs/studio.png.
+Exit 77 (skipped) when Chromium, chromedriver or selenium is missing.
+"""
+
+import json
+import os
+import re
+import shutil
+import signal
+import statistics
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.error
+import urllib.request
+import zlib
+
+SKIP = 77
+
+
+def find_selenium():
+    try:
+        import selenium  # noqa: F401
+    except ImportError:
+        # Debian's python3-selenium lives in the system Python's dist-packages; a pyenv or venv
+        # python3 earlier on PATH does not see it.
+        sys.path.append("/usr/lib/python3/dist-packages")
+        try:
+            import selenium  # noqa: F401
+        except ImportError:
+            return False
+    return True
+
+
+def png_rgb(path):
+    """Decodes an 8-bit RGB, non-interlaced PNG (what julia4d writes) to (w, h, bytes)."""
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    i, idat = 8, b""
+    while i < len(data):
+        (n,) = struct.unpack(">I", data[i : i + 4])
+        kind, chunk = data[i + 4 : i + 8], data[i + 8 : i + 8 + n]
+        i += 12 + n
+        if kind == b"IHDR":
+            w, h, depth, ctype, _, _, interlace = struct.unpack(">IIBBBBB", chunk)
+            assert depth == 8 and ctype == 2 and interlace == 0, (depth, ctype, interlace)
+        elif kind == b"IDAT":
+            idat += chunk
+    raw = zlib.decompress(idat)
+    stride = w * 3
+    out = bytearray(h * stride)
+    prev = bytearray(stride)
+    pos = 0
+    for y in range(h):
+        f = raw[pos]
+        line = bytearray(raw[pos + 1 : pos + 1 + stride])
+        pos += 1 + stride
+        if f == 1:
+            for x in range(3, stride):
+                line[x] = (line[x] + line[x - 3]) & 255
+        elif f == 2:
+            for x in range(stride):
+                line[x] = (line[x] + prev[x]) & 255
+        elif f == 3:
+            for x in range(stride):
+                left = line[x - 3] if x >= 3 else 0
+                line[x] = (line[x] + ((left + prev[x]) >> 1)) & 255
+        elif f == 4:
+            for x in range(stride):
+                a = line[x - 3] if x >= 3 else 0
+                b = prev[x]
+                c = prev[x - 3] if x >= 3 else 0
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                pr = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+                line[x] = (line[x] + pr) & 255
+        out[y * stride : (y + 1) * stride] = line
+        prev = line
+    return w, h, bytes(out)
+
+
+class Failure(Exception):
+    pass
+
+
+def check(cond, what):
+    if not cond:
+        raise Failure(what)
+    print("ok:", what)
+
+
+def http(url, method="GET", body=None):
+    req = urllib.request.Request(url, data=body, method=method)
+    try:
+        with urllib.request.urlopen(req, timeout=30) as r:
+            return r.status, r.read()
+    except urllib.error.HTTPError as e:
+        return e.code, e.read()
+
+
+TIMELINE = """# the studio browser test's timeline
+fps: 10
+frames: 20
+fractal: {mu: [-0.2, 0.8, 0, 0], max_iterations: 8}
+camera: {position: [0, 0, 3, 0], fov: 40}
+image: {width: 640, height: 360}
+"""
+
+# JavaScript run in the page.
+JS_CANVAS_RGB = """
+const c = document.getElementById('canvas');
+const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+const rgb = new Uint8Array(c.width * c.height * 3);
+for (let i = 0, j = 0; i < d.length; i += 4) { rgb[j++] = d[i]; rgb[j++] = d[i + 1]; rgb[j++] = d[i + 2]; }
+let s = '';
+for (let i = 0; i < rgb.length; i += 0x8000) s += String.fromCharCode.apply(null, rgb.subarray(i, i + 0x8000));
+return [c.width, c.height, btoa(s)];
+"""
+
+
+def main():
+    if len(sys.argv) != 3:
+        print(__doc__)
+        return 2
+    exe, source = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    driver_bin = shutil.which("chromedriver") or (
+        "/usr/bin/chromedriver" if os.path.exists("/usr/bin/chromedriver") else None
+    )
+    if not chromium or not driver_bin or not find_selenium():
+        print("SKIPPED: needs chromium, chromium-driver and python3-selenium (scripts/install-deps.sh)")
+        return SKIP
+    import base64
+
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+
+    work = tempfile.mkdtemp(prefix="julia4d-studio-")
+    folder = os.path.join(work, "project")
+    os.makedirs(folder)
+    with open(os.path.join(folder, "orbit.yaml"), "w") as f:
+        f.write(TIMELINE)
+    with open(os.path.join(work, "secret.txt"), "w") as f:
+        f.write("SECRET\n")
+    os.symlink(work, os.path.join(folder, "out"))  # a symlink that leads out of the folder
+
+    server = subprocess.Popen(
+        [exe, "studio", "orbit.yaml", "--port", "0"],
+        cwd=folder,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    driver = None
+    try:
+        url = server.stdout.readline().strip()
+        m = re.match(r"^(http://127\.0\.0\.1:\d+)/\?token=([0-9a-f]{32})$", url)
+        check(m is not None, "the server prints http://127.0.0.1:PORT/?token=... (got %r)" % url)
+        base, token = m.group(1), m.group(2)
+
+        # ---- the token and the folder wall, over plain HTTP ----
+        check(http(base + "/")[0] == 403, "the page without the token: 403")
+        check(http(base + "/?token=" + "0" * 32)[0] == 403, "the page with a wrong token: 403")
+        check(http(base + "/api/state")[0] == 403, "the API without the token: 403")
+        check(http(base + "/studio.js")[0] == 403, "a page asset without the token: 403")
+        status, _ = http(base + "/api/save?path=x.yaml", "POST", b"")
+        check(status == 403 and not os.path.exists(os.path.join(folder, "x.yaml")), "save without the token: 403")
+        t = "token=" + token
+        for path, why in [
+            ("../secret.txt", "'..'"),
+            (os.path.join(work, "secret.txt"), "an absolute path"),
+            ("out/secret.txt", "a symlink out of the folder"),
+        ]:
+            q = urllib.request.quote(path)
+            status, body = http(base + "/files?%s&path=%s" % (t, q))
+            check(status == 403 and b"SECRET" not in body, "reading %s is refused (403)" % why)
+            status, _ = http(base + "/api/open?%s&path=%s" % (t, q), "POST", b"")
+            check(status == 403, "opening %s is refused (403)" % why)
+        status, _ = http(base + "/api/save?%s&path=%s" % (t, urllib.request.quote("../escaped.yaml")), "POST", b"")
+        check(status == 403 and not os.path.exists(os.path.join(work, "escaped.yaml")), "saving to '..' is refused (403)")
+        status, _ = http(base + "/api/render?%s&gen=1&quality=draft" % t, "POST", b"x" * (1 << 20))
+        check(status == 413, "a 1 MiB request body is refused (413)")
+        check(http(base + "/files?%s&path=orbit.yaml" % t)[1] == TIMELINE.encode(), "a file inside the folder is served")
+
+        # ---- the page in Chromium ----
+        opts = webdriver.ChromeOptions()
+        opts.binary_location = chromium
+        for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+                  "--window-size=1400,900", "--force-device-scale-factor=1", "--force-color-profile=srgb"]:
+            opts.add_argument(a)
+        driver = webdriver.Chrome(service=Service(driver_bin), options=opts)
+        driver.set_script_timeout(60)
+        driver.get(url)
+
+        def wait(cond_js, what, timeout=60):
+            end = time.time() + timeout
+            while time.time() < end:
+                if driver.execute_script("return !!(" + cond_js + ")"):
+                    return
+                time.sleep(0.02)
+            raise Failure("timed out waiting for " + what + "; page says: " +
+                          driver.find_element(By.ID, "message").text)
+
+        def wait_full(before):
+            wait("window.studio && studio.gen > %d && studio.drawnFull === studio.gen" % before, "the full frame")
+
+        def gen():
+            return driver.execute_script("return studio.gen")
+
+        def canvas_rgb():
+            w, h, b64 = driver.execute_script(JS_CANVAS_RGB)
+            return w, h, base64.b64decode(b64)
+
+        def field(key):
+            return driver.find_element(By.CSS_SELECTOR, '[data-key="%s"]' % key)
+
+        def set_field(key, value):
+            driver.execute_script(
+                "const e = document.querySelector(arguments[0]); e.value = arguments[1];"
+                "e.dispatchEvent(new Event('change'));", '[data-key="%s"]' % key, str(value))
+
+        def goto(frame):
+            before = gen()
+            set_field_id("frame", frame)
+            wait_full(before)
+
+        def set_field_id(i, value):
+            driver.execute_script(
+                "const e = document.getElementById(arguments[0]); e.value = arguments[1];"
+                "e.dispatchEvent(new Event('change'));", i, str(value))
+
+        wait("document.body.dataset.ready === '1' && studio.drawnFull > 0", "the first frame")
+        w, h, rgb = canvas_rgb()
+        lit = sum(1 for i in range(0, len(rgb), 3 * 7) if max(rgb[i : i + 3]) > 16)
+        check((w, h) == (640, 360) and lit > (w * h // 7) * 0.02,
+              "the page shows a rendered, non-blank canvas (%dx%d, %d of %d sampled pixels lit)" % (w, h, lit, w * h // 7))
+
+        # ---- drags: the image and the camera fields change; latency from the event ----
+        canvas = driver.find_element(By.ID, "canvas")
+        xz0 = field("camera.rotate.xz").get_attribute("value")
+        yz0 = field("camera.rotate.yz").get_attribute("value")
+
+        def drag(dx, dy):
+            before = gen()
+            actions = ActionChains(driver, duration=0)
+            actions.move_to_element(canvas).click_and_hold().move_by_offset(dx, dy).release().perform()
+            wait_full(before)
+
+        drag(40, 0)
+        _, _, rgb2 = canvas_rgb()
+        xz1 = field("camera.rotate.xz").get_attribute("value")
+        check(rgb2 != rgb, "a drag changes the image")
+        check(xz1 != xz0 and abs(float(xz1) - 16.0) < 1e-9,
+              "a horizontal drag of 40 px turns camera.rotate.xz by 16 degrees (%s -> %s)" % (xz0, xz1))
+        drag(0, -25)
+        check(field("camera.rotate.yz").get_attribute("value") != yz0, "a vertical drag turns camera.rotate.yz")
+        driver.execute_script("studio.latency.draft = []; studio.latency.full = [];")
+        for i in range(12):
+            drag(6 if i % 2 else -6, 3 if i % 3 else -3)
+        lat = driver.execute_script("return studio.latency")
+        check(len(lat["draft"]) >= 10 and len(lat["full"]) >= 10, "latencies recorded for each drag")
+
+        # ---- two keys ----
+        goto(0)
+        drag(50, 20)
+        set_field("fractal.mu.i", "0.75")
+        wait("studio.drawnFull === studio.gen", "the view after editing mu")
+        v0 = driver.execute_script("return studio.values")
+        driver.find_element(By.ID, "addKey").click()
+        wait("studio.state.keyFrames.length === 1", "the first key")
+        goto(12)
+        drag(-30, 10)
+        set_field("fractal.mu.i", "0.6")
+        set_field("camera.fov", "35")
+        wait("studio.drawnFull === studio.gen", "the view after editing mu and fov")
+        v12 = driver.execute_script("return studio.values")
+        driver.find_element(By.ID, "interp").send_keys("linear")
+        driver.find_element(By.ID, "addKey").click()
+        wait("studio.state.keyFrames.length === 2", "the second key")
+        marks = driver.find_elements(By.CSS_SELECTOR, "#marks .mark")
+        check([mk.get_attribute("data-frame") for mk in marks] == ["0", "12"], "the scrubber marks keys at 0 and 12")
+        set_field_id("saveName", "keyed.yaml")
+        driver.find_element(By.ID, "save").click()
+        wait("document.body.dataset.saved === 'keyed.yaml'", "the save")
+        saved = os.path.join(folder, "keyed.yaml")
+        text = open(saved).read()
+        check("tracks:" in text and "camera.rotate.xz:" in text and "fractal.mu:" in text,
+              "the saved file has tracks for the camera and mu")
+
+        def sample(frame):
+            r = subprocess.run([exe, "sample", saved, "--frame", str(frame)], capture_output=True, text=True, check=True)
+            return r.stdout
+
+        def yaml_value(text, section, key):
+            block = re.search(r"^%s:\n((?:  .*\n)+)" % section, text, re.M).group(1)
+            m = re.search(r"^\s+%s: (.*)$" % key, block, re.M)
+            v = m.group(1).strip()
+            return json.loads(v) if v.startswith("[") else float(v)
+
+        for frame, v in [(0, v0), (12, v12)]:
+            s = sample(frame)
+            check(yaml_value(s, "fractal", "mu") == v["fractal.mu"], "frame %d of the saved file has the key's mu %s" % (frame, v["fractal.mu"]))
+            rot = re.search(r"^  rotate:\n((?:    .*\n)+)", s, re.M).group(1)
+            xz = float(re.search(r"xz: (.*)", rot).group(1))
+            check(xz == v["camera.rotate.xz"], "frame %d of the saved file has the key's rotate.xz %s" % (frame, xz))
+            check(yaml_value(s, "camera", "position") == v["camera.position"], "frame %d has the key's camera position" % frame)
+            check(yaml_value(s, "camera", "fov") == v["camera.fov"], "frame %d has the key's fov %s" % (frame, v["camera.fov"]))
+        check(re.search(r"camera.rotate.xz:\n\s+- \{frame: 0, [^\n]*interp: smooth\}\n\s+- \{frame: 12, [^\n]*interp: linear\}",
+                        text) is not None, "the keys carry the chosen interps")
+
+        # ---- scrubbing shows what sample + render give, pixel for pixel ----
+        for frame in (5, 12, 17):
+            goto(frame)
+            w, h, page = canvas_rgb()
+            scene = os.path.join(work, "f%d.yaml" % frame)
+            png = os.path.join(work, "f%d.png" % frame)
+            with open(scene, "w") as f:
+                f.write(sample(frame))
+            subprocess.run([exe, "render", scene, "-o", png], check=True)
+            rw, rh, ref = png_rgb(png)
+            diff = sum(1 for a, b in zip(page, ref) if a != b)
+            check((w, h) == (rw, rh) and diff == 0,
+                  "scrubbed to frame %d: the canvas equals `julia4d render` of `julia4d sample` (%d of %d bytes differ)"
+                  % (frame, diff, len(ref)))
+
+        goto(8)
+        os.makedirs(os.path.join(source, "docs"), exist_ok=True)
+        driver.save_screenshot(os.path.join(source, "docs", "studio.png"))
+        print("screenshot:", os.path.join(source, "docs", "studio.png"))
+
+        # ---- render video: background job, progress, link ----
+        set_field_id("videoName", "draft.mp4")
+        driver.execute_script("document.getElementById('videoPreview').checked = true")
+        driver.find_element(By.ID, "video").click()
+        wait("document.querySelector('#jobs a[data-job]')", "the finished draft video's link", timeout=120)
+        href = driver.find_element(By.CSS_SELECTOR, "#jobs a[data-job]").get_attribute("href")
+        status, body = http(href)
+        check(status == 200 and body == open(os.path.join(folder, "draft.mp4"), "rb").read() and len(body) > 1000,
+              "the page links the finished video (%d bytes)" % len(body))
+        probe = subprocess.run([exe, "probe", os.path.join(folder, "draft.mp4")], capture_output=True, text=True).stdout
+        check("frames: 20" in probe and "width: 160" in probe, "the draft video has the timeline's 20 frames at draft size")
+
+        driver.execute_script("document.getElementById('videoPreview').checked = false")
+        set_field_id("videoName", "full.mp4")
+        driver.find_element(By.ID, "video").click()
+        wait("document.querySelectorAll('#jobs .job').length === 2", "the second job")
+        driver.quit()
+        driver = None
+        end = time.time() + 180
+        while time.time() < end:
+            jobs = json.loads(http(base + "/api/jobs?" + t)[1])
+            if not jobs[1]["running"]:
+                break
+            time.sleep(0.2)
+        check(jobs[1]["exitCode"] == 0 and jobs[1]["done"] == 20, "closing the page does not stop a running video (%s)" % jobs[1])
+        probe = subprocess.run([exe, "probe", os.path.join(folder, "full.mp4")], capture_output=True, text=True).stdout
+        check("frames: 20" in probe and "width: 640" in probe, "the full video has 20 frames at 640x360")
+
+        # ---- Ctrl-C stops the server cleanly ----
+        server.send_signal(signal.SIGINT)
+        rc = server.wait(timeout=20)
+        err = server.stderr.read()
+        check(rc == 0 and "stopped" in err, "SIGINT stops the server cleanly (exit %d)" % rc)
+        leftovers = [n for n in os.listdir(folder) if n.startswith(".")]
+        check(not leftovers, "no temporary files left in the folder (%s)" % leftovers)
+
+        med = lambda a: statistics.median(a)
+        print("studio latency at 640x360 in Chromium (performance.now, drag event -> image drawn), %d drags:" % len(lat["draft"]))
+        print("  draft (160x90, z/4): median %.1f ms, min %.1f, max %.1f" % (med(lat["draft"]), min(lat["draft"]), max(lat["draft"])))
+        print("  full  (640x360):     median %.1f ms, min %.1f, max %.1f" % (med(lat["full"]), min(lat["full"]), max(lat["full"])))
+        print("PASS")
+        return 0
+    except Failure as e:
+        print("FAIL:", e)
+        return 1
+    finally:
+        if driver is not None:
+            driver.quit()
+        if server.poll() is None:
+            server.kill()
+            server.wait()
+        shutil.rmtree(work, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
