@@ -1,0 +1,232 @@
+// The studio's parts in-process: the folder wall, the token, the timeline it edits and writes
+// (round trip through the real loader, bit for bit), key editing, the in-memory PNG, and the
+// session's render slot. The page itself is tested in Chromium by tests/studio_browser.py.
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <set>
+
+#include "core/error.h"
+#include "io/image_io.h"
+#include "io/image_memory.h"
+#include "render/renderer.h"
+#include "scene/params.h"
+#include "studio/edit_timeline.h"
+#include "studio/security.h"
+#include "studio/session.h"
+#include "timeline/timeline.h"
+#include "util.h"
+
+using namespace j4d;
+using namespace j4d::studio;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Every frame of two timelines gives the same scene, bit for bit (sceneToYaml prints shortest
+/// round-trip numbers, so equal text means equal doubles).
+void requireSameFrames(const Timeline& a, const Timeline& b) {
+    REQUIRE(a.frameCount == b.frameCount);
+    REQUIRE(a.fps == b.fps);
+    for (int f = 0; f < a.frameCount; ++f) {
+        INFO("frame " << f);
+        REQUIRE(sceneToYaml(a.frameScene(f)) == sceneToYaml(b.frameScene(f)));
+    }
+}
+
+}  // namespace
+
+TEST_CASE("resolveUnder keeps paths inside the folder", "[studio]") {
+    test::TempDir dir("studio-paths");
+    fs::create_directories(dir.path / "root" / "sub");
+    test::writeText(dir / "root/a.yaml", "fps: 30\n");
+    test::writeText(dir / "secret.txt", "x");
+    fs::create_directory_symlink(dir.path, dir.path / "root" / "out");                // a folder link out
+    fs::create_symlink(dir.path / "secret.txt", dir.path / "root" / "s.txt");         // a file link out
+    fs::create_symlink(dir.path / "root" / "a.yaml", dir.path / "root" / "in.yaml");  // a link inside
+    fs::path root = dir.path / "root";
+    fs::path canon = fs::canonical(root);
+
+    CHECK(resolveUnder(root, "a.yaml") == canon / "a.yaml");
+    CHECK(resolveUnder(root, "sub/new.yaml") == canon / "sub" / "new.yaml");  // need not exist
+    CHECK(resolveUnder(root, "./a.yaml") == canon / "a.yaml");
+    CHECK(resolveUnder(root, "in.yaml") == canon / "a.yaml");
+    const std::vector<std::string> refused = {"../secret.txt",
+                                              "sub/../../secret.txt",
+                                              "sub/..",
+                                              "..",
+                                              "/etc/passwd",
+                                              (dir.path / "secret.txt").string(),
+                                              "out/secret.txt",
+                                              "s.txt",
+                                              "out",
+                                              "",
+                                              ".",
+                                              std::string("a.yaml\0x", 8)};
+    for (const std::string& bad : refused) {
+        INFO("path \"" << bad << "\"");
+        CHECK_THROWS_AS(resolveUnder(root, bad), PathRefused);
+    }
+}
+
+TEST_CASE("the session token is random hex and compared exactly", "[studio]") {
+    std::set<std::string> seen;
+    for (int i = 0; i < 20; ++i) {
+        std::string t = makeToken();
+        REQUIRE(t.size() == 32);
+        REQUIRE(t.find_first_not_of("0123456789abcdef") == std::string::npos);
+        seen.insert(t);
+    }
+    CHECK(seen.size() == 20);
+    std::string t = makeToken();
+    CHECK(tokenMatches(t, t));
+    CHECK_FALSE(tokenMatches("", t));
+    CHECK_FALSE(tokenMatches(t.substr(0, 31), t));
+    CHECK_FALSE(tokenMatches(t + "0", t));
+    std::string other = t;
+    other[31] = other[31] == '0' ? '1' : '0';
+    CHECK_FALSE(tokenMatches(other, t));
+    CHECK_FALSE(tokenMatches("", ""));
+    CHECK(isLoopback("127.0.0.1"));
+    CHECK(isLoopback("::1"));
+    CHECK(isLoopback("localhost"));
+    CHECK_FALSE(isLoopback("0.0.0.0"));
+    CHECK_FALSE(isLoopback("192.168.1.2"));
+}
+
+TEST_CASE("every shipped timeline survives the studio's YAML round trip bit for bit", "[studio]") {
+    test::TempDir dir("studio-roundtrip");
+    for (const auto& e : fs::directory_iterator(test::sourcePath("timelines"))) {
+        if (e.path().extension() != ".yaml") continue;
+        INFO(e.path().string());
+        Timeline original = loadTimeline(e.path().string());
+        EditTimeline edit = EditTimeline::fromTimeline(original);
+        std::string yaml = edit.toYaml();
+        Timeline compiled = compileTimeline(yaml, "studio.yaml");
+        requireSameFrames(original, compiled);
+        // What save writes, loaded from the disk as `julia4d animate` would.
+        std::string saved = dir / e.path().filename().string();
+        writeFileAtomic(saved, yaml);
+        requireSameFrames(original, loadTimeline(saved));
+        // And a second round trip writes the same text.
+        CHECK(EditTimeline::fromTimeline(compiled).toYaml() == yaml);
+    }
+}
+
+TEST_CASE("bezier controls and choice tracks survive the round trip", "[studio]") {
+    test::TempDir dir("studio-bezier");
+    std::string file = dir / "t.yaml";
+    test::writeText(file,
+                    "fps: 24\nframes: 48\nimage: {width: 64, height: 48}\ntracks:\n"
+                    "  camera.target.w:\n    - {time: 0, value: -1, interp: bezier, out: 0.25}\n"
+                    "    - {time: 1.3, value: 1, in: 0.7}\n"
+                    "  march.method:\n    - {frame: 0, value: hybrid}\n    - {frame: 20, value: poststep}\n");
+    Timeline original = loadTimeline(file);
+    EditTimeline edit = EditTimeline::fromTimeline(original);
+    requireSameFrames(original, compileTimeline(edit.toYaml(), "t.yaml"));
+    CHECK(edit.toYaml().find("interp: bezier, out: 0.25") != std::string::npos);
+    CHECK(edit.toYaml().find("value: poststep, interp: step") != std::string::npos);
+}
+
+TEST_CASE("setKeys, deleteKeys and moveKeys edit tracks the loader then interpolates", "[studio]") {
+    EditTimeline e = EditTimeline::fromScene(Scene{}, 10, 30);
+    e.setKeys(0, {{"camera.position", "[0, 0, 3, 0]"}, {"mu", "[-0.2, 0.8, 0, 0]"}, {"march.method", "hybrid"}},
+              Interp::Linear);
+    e.setKeys(20, {{"camera.position", "[0, 0, 5, 0]"}, {"fractal.mu", "[-0.4, 0.6, 0, 0]"}, {"march.method", "fixed"}},
+              Interp::Linear);
+    REQUIRE(e.tracks.size() == 3);
+    CHECK(e.tracks[1].path == "fractal.mu");  // the short form is stored canonically
+    CHECK(e.keyFrames() == std::vector<double>{0, 20});
+    Timeline tl = compileTimeline(e.toYaml(), "t.yaml");
+    CHECK(tl.frameScene(0).camera.position == Vec4(0, 0, 3, 0));
+    CHECK(tl.frameScene(10).camera.position == Vec4(0, 0, 4, 0));
+    CHECK(tl.frameScene(20).fractal.mu == Vec4(-0.4, 0.6, 0, 0));
+    CHECK(tl.frameScene(19).march.method == Method::Hybrid);
+    CHECK(tl.frameScene(20).march.method == Method::Fixed);
+
+    // Replacing a key keeps one key per frame; a key in between lands in order.
+    e.setKeys(20, {{"camera.position", "[0, 0, 6, 0]"}}, Interp::Smooth);
+    e.setKeys(5, {{"camera.position", "[0, 1, 3, 0]"}}, Interp::Smooth);
+    REQUIRE(e.tracks[0].keys.size() == 3);
+    CHECK(e.tracks[0].keys[1].frame == 5);
+    CHECK(e.tracks[0].keys[2].value == std::vector<double>{0, 0, 6, 0});
+
+    CHECK_THROWS_AS(e.moveKeys(5, 20), InputError);  // a key already sits there
+    CHECK(e.moveKeys(5, 25));
+    CHECK(e.keyFrames() == std::vector<double>{0, 20, 25});
+    CHECK(e.tracks[0].keys.back().frame == 25);
+    CHECK(e.deleteKeys(25));
+    CHECK_FALSE(e.deleteKeys(25));
+    CHECK(e.deleteKeys(0));
+    CHECK(e.deleteKeys(20));
+    CHECK(e.tracks.empty());  // tracks without keys go
+
+    CHECK_THROWS_AS(e.setKeys(0, {{"camera.positon", "[0, 0, 3, 0]"}}, Interp::Linear), InputError);
+    CHECK_THROWS_AS(e.setKeys(0, {{"camera.position", "[0, 0, 3]"}}, Interp::Linear), InputError);
+    CHECK_THROWS_AS(e.setKeys(0, {{"march.near", "auto"}}, Interp::Linear), InputError);
+    CHECK_THROWS_AS(e.setKeys(-1, {{"camera.fov", "30"}}, Interp::Linear), InputError);
+    CHECK(e.tracks.empty());  // a bad value adds nothing, not even the good ones before it
+    CHECK_THROWS_AS(parseInterpName("cubic"), InputError);
+    CHECK(parseInterpName("ease") == Interp::Ease);
+}
+
+TEST_CASE("compileTimeline names the studio's file in errors", "[studio]") {
+    EditTimeline e = EditTimeline::fromScene(Scene{}, 10, 30);
+    e.setKeys(10, {{"camera.position", "[0, 0, 0, 0]"}}, Interp::Linear);  // eye on the target
+    try {
+        compileTimeline(e.toYaml(), "orbit.yaml");
+        FAIL("a degenerate camera was accepted");
+    } catch (const InputError& err) {
+        std::string what = err.what();
+        CHECK(what.rfind("orbit.yaml:", 0) == 0);
+        CHECK(what.find("/proc/self") == std::string::npos);
+        CHECK(what.find("at frame") != std::string::npos);
+    }
+}
+
+TEST_CASE("encodePng holds the pixels writeImage puts in a .png", "[studio]") {
+    test::TempDir dir("studio-png");
+    Scene s;
+    s.image = {96, 54};
+    s.fractal.mu = {-0.2, 0.8, 0, 0};
+    Image img = render(s);
+    std::vector<unsigned char> png = encodePng(img);
+    REQUIRE(png.size() > 8);
+    CHECK(std::string(png.begin() + 1, png.begin() + 4) == "PNG");
+    std::string mem = dir / "mem.png", file = dir / "file.png";
+    test::writeText(mem, std::string(png.begin(), png.end()));
+    writeImage(img, file);
+    LoadedImage a = readImage(mem), b = readImage(file);
+    REQUIRE(a.width == 96);
+    REQUIRE(a.height == 54);
+    REQUIRE(a.channels == 3);
+    CHECK(a.pixels == b.pixels);
+}
+
+TEST_CASE("the session renders timeline frames exactly and answers stale requests", "[studio]") {
+    test::TempDir dir("studio-session");
+    test::writeText(dir / "t.yaml",
+                    "fps: 10\nframes: 10\nfractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 64, height: 36}\n"
+                    "tracks:\n  camera.rotate.xw:\n    - {frame: 0, value: 0}\n    - {frame: 9, value: 90}\n");
+    Session session(dir.path, dir / "t.yaml", J4D_BINARY, 1);
+    Timeline tl = loadTimeline(dir / "t.yaml");
+    CHECK(sceneToYaml(session.frameScene(4)) == sceneToYaml(tl.frameScene(4)));
+    CHECK_THROWS_AS(session.frameScene(10), InputError);
+
+    ViewImage full = session.renderView(5, session.frameScene(4), false);
+    REQUIRE_FALSE(full.stale);
+    CHECK(full.width == 64);
+    CHECK(full.png == encodePng(render(tl.frameScene(4))));
+    ViewImage draft = session.renderView(5, session.frameScene(4), true);  // same generation: allowed
+    REQUIRE_FALSE(draft.stale);
+    CHECK(draft.width == previewScene(tl.frameScene(4)).image.width);
+    CHECK(session.renderView(4, session.frameScene(4), false).stale);  // older than the latest
+
+    session.setKeys(3, {{"camera.rotate.xw", "10"}}, Interp::Linear);
+    CHECK(session.frameScene(3).camera.rotate.xw == 10);
+    CHECK_THROWS_AS(session.open("../t.yaml"), PathRefused);
+    CHECK(session.save("saved.yaml") == "saved.yaml");
+    requireSameFrames(loadTimeline(dir / "saved.yaml"), compileTimeline(test::readText(dir / "saved.yaml"), "x"));
+    CHECK_THROWS_AS(session.save("saved.txt"), InputError);
+    CHECK(session.stateJson().find("\"keyFrames\":[0,3,9]") != std::string::npos);
+}
