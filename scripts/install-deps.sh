@@ -9,6 +9,8 @@ packages=(
   libtbb-dev libfmt-dev libcli11-dev libhwy-dev catch2
   # the render-farm tests: a local SLURM cluster and GNU parallel
   slurmctld slurmd slurm-client munge parallel
+  # julia4d studio: its HTTP server, and the browser test (headless Chromium driven by selenium)
+  libcpp-httplib-dev chromium chromium-driver python3-selenium
 )
 missing=()
 for p in "${packages[@]}"; do

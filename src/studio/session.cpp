@@ -41,10 +41,6 @@ std::string vecJson(const std::vector<double>& v) {
     return s + "]";
 }
 
-std::string vec4Json(const Vec4& v) {
-    return vecJson({v.x, v.y, v.z, v.w});
-}
-
 const char* kindName(ParamKind k) {
     switch (k) {
         case ParamKind::Number:
