@@ -5,39 +5,16 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
-#include <tbb/blocked_range2d.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "core/error.h"
 #include "render/march.h"
 #include "render/march_simd.h"
+#include "render/shading.h"
+#include "render/tiles.h"
 
 namespace j4d {
 
 namespace {
-
-constexpr int TILE = 16;  // pixels per tile side: small enough to balance, big enough to amortise
-
-/// Runs fn(x0, y0, x1, y1) over tiles of at most TILE x TILE pixels on `threads` threads
-/// (0 = all cores).
-template <class Fn>
-void forTiles(int width, int height, int threads, const std::atomic<bool>* cancel, Fn&& fn) {
-    // More threads than TBB's workers (the cores) cannot run anyway; asking only earns a warning.
-    int cores = tbb::this_task_arena::max_concurrency();
-    int n = threads > 0 ? std::min(threads, cores) : cores;
-    tbb::task_arena arena(n);
-    arena.execute([&] {
-        tbb::parallel_for(
-            tbb::blocked_range2d<int>(0, height, TILE, 0, width, TILE),
-            [&](const tbb::blocked_range2d<int>& r) {
-                if (cancel && cancel->load(std::memory_order_relaxed)) return;
-                fn(r.cols().begin(), r.rows().begin(), r.cols().end(), r.rows().end());
-            },
-            tbb::simple_partitioner());  // chunks never exceed TILE x TILE
-    });
-    if (cancel && cancel->load()) throw Interrupted();
-}
 
 struct DepthPass {
     Image& img;
@@ -137,97 +114,6 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
     return pass;
 }
 
-/// Unit camera-space ray directions of one tile and a one-pixel border around it, computed
-/// once: the normals look at each pixel's neighbours, which would otherwise normalise every
-/// direction five times.
-struct TileRays {
-    static constexpr int SIDE = TILE + 2;
-    int x0 = 0, y0 = 0;
-    Vec3 unit[SIDE * SIDE];
-
-    TileRays(const Camera& cam, int tx0, int ty0, int tx1, int ty1) : x0(tx0 - 1), y0(ty0 - 1) {
-        for (int y = y0; y <= ty1; ++y)
-            for (int x = x0; x <= tx1; ++x) unit[(y - y0) * SIDE + (x - x0)] = glm::normalize(cam.screen(x, y));
-    }
-    const Vec3& operator()(int x, int y) const { return unit[(y - y0) * SIDE + (x - x0)]; }
-    /// Camera-space hit point of pixel (x, y) from its depth (t along the unit ray).
-    Vec3 hitPoint(int x, int y, double t) const { return t * (*this)(x, y); }
-};
-
-/// Normal from the depth buffer, in camera space (right, up, forward), facing the camera.
-/// This is eqs. 7-9 done in camera space: the tangents are differences of neighbouring hit
-/// points, so perspective and the pixel spacing (the paper's epsilon) are exact. A neighbour
-/// that missed, or lies on another shelf (depth jump beyond MAX_SLOPE pixel footprints), is
-/// replaced by the one on the other side, or by a flat step.
-Vec3 depthNormal(const Image& img, const Camera& cam, const TileRays& rays, int x, int y, Normals mode) {
-    constexpr double MAX_SLOPE = 12.0;
-    double t = img.depth[img.index(x, y)];
-    Vec3 p = rays.hitPoint(x, y, t);
-    double footprint = t * 2.0 * cam.tanHalfFov / cam.height;
-    auto at = [&](int dx, int dy, Vec3& q) {
-        int nx = x + dx, ny = y + dy;
-        if (nx < 0 || ny < 0 || nx >= img.width || ny >= img.height) return false;
-        double tn = img.depth[img.index(nx, ny)];
-        if (!std::isfinite(tn) || std::abs(tn - t) > MAX_SLOPE * footprint * std::max(std::abs(dx), std::abs(dy)))
-            return false;
-        q = rays.hitPoint(nx, ny, tn);
-        return true;
-    };
-    // Tangent along +dx (dy = 0) or +up (dx = 0, image rows grow downward).
-    auto tangent = [&](int dx, int dy, bool twoSided) {
-        Vec3 a(0), b(0);
-        bool hasA = at(dx, dy, a), hasB = twoSided && at(-dx, -dy, b);
-        if (hasA && hasB) return (a - b) * 0.5;
-        if (hasA) return a - p;
-        if (hasB) return p - b;
-        // Flat: the step a neighbour on the same depth would give.
-        return rays.hitPoint(x + dx, y + dy, t) - p;
-    };
-    Vec3 tx, ty;
-    switch (mode) {
-        case Normals::ZBuffer2:  // right and below only (Hart et al.)
-            tx = tangent(1, 0, false);
-            ty = -tangent(0, 1, false);
-            break;
-        case Normals::ZBuffer8: {  // the four diagonals join the two axes, weighted 1:2 (Sobel)
-            tx = 2.0 * tangent(1, 0, true);
-            ty = -2.0 * tangent(0, 1, true);
-            Vec3 a(0), b(0);
-            for (int s : {-1, 1}) {
-                tx += at(1, s, a) && at(-1, s, b) ? (a - b) * 0.5 : tangent(1, 0, true);
-                ty += at(s, -1, a) && at(s, 1, b) ? (a - b) * 0.5 : -tangent(0, 1, true);
-            }
-            break;
-        }
-        default:  // ZBuffer4, eqs. 7-9
-            tx = tangent(1, 0, true);
-            ty = -tangent(0, 1, true);
-            break;
-    }
-    Vec3 n = glm::cross(tx, ty);  // right x up = toward the camera (-forward)
-    double len = glm::length(n);
-    if (!(len > 0)) return {0, 0, -1};
-    n /= len;
-    if (glm::dot(n, p) > 0) n = -n;
-    return n;
-}
-
-/// Normal from the gradient of the field's potential, in world space, facing the ray's origin.
-Vec4 gradientNormal(const FractalParams& f, const Camera& cam, const Vec4& p, const Vec4& dir, double h,
-                    uint64_t& iters) {
-    Vec4 axes[3] = {cam.right, cam.up, cam.forward};
-    Vec4 g(0);
-    for (const Vec4& a : axes) {
-        double d = fieldPotential(f, p + h * a, &iters) - fieldPotential(f, p - h * a, &iters);
-        g += d * a;
-    }
-    double len = glm::length(g);
-    if (!(len > 0) || !std::isfinite(len)) return -dir;
-    g /= len;
-    if (glm::dot(g, dir) > 0) g = -g;
-    return g;
-}
-
 double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -275,8 +161,8 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
     DepthPass pass = traceDepth(out, scene, cam, opt);
     double marchSeconds = secondsSince(start);
     Image& img = pass.img;
-    const ShadingParams& sh = scene.shading;
-    const Vec4 light = glm::normalize(sh.light);
+    const ShadingContext ctx(scene, cam);
+    const Normals normals = scene.shading.normals;
     std::atomic<uint64_t> shadeIters{0};
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t localIters = 0;
@@ -285,24 +171,26 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
             for (int x = x0; x < x1; ++x) {
                 float* px = img.pixel(x, y);
                 double t = img.depth[img.index(x, y)];
+                Vec4 dir = cam.toWorld(rays(x, y));
                 if (!std::isfinite(t)) {
-                    px[0] = float(sh.background.r), px[1] = float(sh.background.g), px[2] = float(sh.background.b);
+                    Vec3 bg = missColor(ctx, dir);
+                    px[0] = float(bg.r), px[1] = float(bg.g), px[2] = float(bg.b);
                     px[3] = 0.0f;
                     continue;
                 }
-                Vec4 dir = cam.toWorld(rays(x, y));
-                Vec4 n;
-                if (sh.normals == Normals::Gradient) {
+                ShadeInput in;
+                in.point = cam.eye + t * dir;
+                in.dir = dir;
+                in.t = t;
+                if (normals == Normals::Gradient) {
                     double h = 0.5 * t * 2.0 * cam.tanHalfFov / cam.height;
-                    n = gradientNormal(scene.fractal, cam, cam.eye + t * dir, dir, h, localIters);
+                    in.normal = gradientNormal(scene.fractal, cam, in.point, dir, h, localIters);
                 } else {
-                    n = cam.toWorld(depthNormal(img, cam, rays, x, y, sh.normals));
+                    in.normal = cam.toWorld(depthNormal(img, cam, rays, x, y, normals));
                 }
-                double diffuse = std::max(0.0, glm::dot(n, light));
-                Vec4 reflected = 2.0 * glm::dot(n, light) * n - light;
-                double spec = diffuse > 0 ? std::pow(std::max(0.0, glm::dot(reflected, -dir)), sh.shininess) : 0.0;
-                Vec3 c = sh.color * (sh.ambient + (1.0 - sh.ambient) * diffuse) + Vec3(sh.specular * spec);
-                px[0] = float(c.r), px[1] = float(c.g), px[2] = float(c.b), px[3] = 1.0f;
+                ShadeResult r = shadeHit(ctx, in);
+                localIters += r.iterations;
+                px[0] = float(r.color.r), px[1] = float(r.color.g), px[2] = float(r.color.b), px[3] = 1.0f;
             }
         shadeIters += localIters;
     });

@@ -1,0 +1,70 @@
+#pragma once
+// Surface shading: normals (from the depth buffer, paper eqs. 7-9, or from the field's gradient)
+// and the lighting model that turns a hit into a colour. Everything here is a function of the
+// hit point, its normal and the ray, never of the thread or the tile, so frames stay
+// bit-identical across thread counts.
+//
+// Units: directions are unit 4D world vectors; colours are linear RGB.
+
+#include <cstdint>
+
+#include "core/image.h"
+#include "render/camera.h"
+#include "render/tiles.h"
+#include "scene/scene.h"
+
+namespace j4d {
+
+/// Unit camera-space ray directions of one tile and a one-pixel border around it, computed
+/// once: the depth-buffer normals look at each pixel's neighbours, which would otherwise
+/// normalise every direction five times.
+struct TileRays {
+    static constexpr int SIDE = TILE + 2;
+    int x0 = 0, y0 = 0;
+    Vec3 unit[SIDE * SIDE];
+
+    TileRays(const Camera& cam, int tx0, int ty0, int tx1, int ty1);
+    const Vec3& operator()(int x, int y) const { return unit[(y - y0) * SIDE + (x - x0)]; }
+    /// Camera-space hit point of pixel (x, y) from its depth (t along the unit ray).
+    Vec3 hitPoint(int x, int y, double t) const { return t * (*this)(x, y); }
+};
+
+/// Normal from the depth buffer, in camera space (right, up, forward), facing the camera.
+Vec3 depthNormal(const Image& img, const Camera& cam, const TileRays& rays, int x, int y, Normals mode);
+
+/// Normal from the gradient of the field's potential at world point p, facing the ray's
+/// origin; h is the central-difference step. Adds the iterations it spends to `iters`.
+Vec4 gradientNormal(const FractalParams& f, const Camera& cam, const Vec4& p, const Vec4& dir, double h,
+                    uint64_t& iters);
+
+/// What the lighting model needs of one frame, computed once (normalised light, ...).
+struct ShadingContext {
+    const Scene& scene;
+    const Camera& cam;
+    Vec4 light;  // unit direction toward the light
+
+    ShadingContext(const Scene& s, const Camera& c);
+};
+
+/// One surface sample to shade: where the ray hit and how the surface faces.
+struct ShadeInput {
+    Vec4 point;    // world hit point
+    Vec4 normal;   // unit world normal, facing the ray's origin
+    Vec4 dir;      // unit world ray direction
+    double t = 0;  // distance from the eye along dir
+};
+
+/// The colour of a sample and the components it is made of (the compositing passes).
+struct ShadeResult {
+    Vec3 color{0};            // beauty, linear RGB
+    Vec3 diffuse{0};          // albedo x (ambient + diffuse light)
+    Vec3 specular{0};         // highlight
+    uint64_t iterations = 0;  // applications of f spent shading (shadow rays, AO, ...)
+};
+
+ShadeResult shadeHit(const ShadingContext& ctx, const ShadeInput& in);
+
+/// The colour of a ray that misses the set.
+Vec3 missColor(const ShadingContext& ctx, const Vec4& dir);
+
+}  // namespace j4d
