@@ -199,6 +199,7 @@ def main():
         check(status == 403 and not os.path.exists(os.path.join(work, "escaped.yaml")), "saving to '..' is refused (403)")
         status, _ = http(base + "/api/render?%s&gen=1&quality=draft" % t, "POST", b"x" * (1 << 20))
         check(status == 413, "a 1 MiB request body is refused (413)")
+        check(http(base + "/api/state?%s&x=%s" % (t, "a" * 9000))[0] == 414, "a 9 KB URL is refused (414)")
         check(http(base + "/files?%s&path=orbit.yaml" % t)[1] == TIMELINE.encode(), "a file inside the folder is served")
 
         # ---- the page in Chromium ----

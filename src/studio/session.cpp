@@ -98,7 +98,7 @@ Session::Session(fs::path root, const std::string& file, std::string exe, int th
         m_saveName = "studio.yaml";
         recompile(EditTimeline::fromScene(Scene{}));
     } else {
-        load(fs::canonical(file));
+        load(file);
     }
 }
 
@@ -110,19 +110,21 @@ std::string Session::relative(const fs::path& full) const {
     return fs::relative(full, m_root).string();
 }
 
-void Session::load(const fs::path& full) {
+void Session::load(const std::string& path) {
+    // Messages name the file as given; the folder-relative names come from its real path.
+    const fs::path full = fs::canonical(path);
     // Both start as a timeline: a scene becomes the base of a new one, saved next to it.
     EditTimeline next;
     std::string saveName;
     std::vector<std::string> warnings;
-    if (looksLikeTimeline(full.string())) {
-        Timeline tl = loadTimeline(full.string());
+    if (looksLikeTimeline(path)) {
+        Timeline tl = loadTimeline(path);
         tl.validateAllFrames();
         warnings = tl.warnings;
         next = EditTimeline::fromTimeline(tl);
         saveName = relative(full);
     } else {
-        SceneDoc doc = loadSceneFile(full.string());
+        SceneDoc doc = loadSceneFile(path);
         doc.validate();
         next = EditTimeline::fromScene(doc.scene);
         saveName = (fs::path(relative(full)).parent_path() / (full.stem().string() + "-timeline.yaml")).string();
@@ -137,7 +139,7 @@ void Session::load(const fs::path& full) {
 void Session::open(const std::string& rel) {
     fs::path full = resolveUnder(m_root, rel);
     if (!fs::is_regular_file(full)) throw InputError({rel, 0, 0}, "", "no such file in the folder");
-    load(full);
+    load(full.string());
 }
 
 void Session::recompile(EditTimeline next) {

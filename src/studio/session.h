@@ -79,7 +79,7 @@ class Session {
     void stopJobs();
 
   private:
-    void load(const std::filesystem::path& full);
+    void load(const std::string& path);
     void recompile(EditTimeline next);  // throws and keeps the old state when next is invalid
     std::string relative(const std::filesystem::path& full) const;
 
