@@ -274,10 +274,29 @@ def main():
               "a horizontal drag of 40 px turns camera.rotate.xz by 16 degrees (%s -> %s)" % (xz0, xz1))
         drag(0, -25)
         check(field("camera.rotate.yz").get_attribute("value") != yz0, "a vertical drag turns camera.rotate.yz")
-        driver.execute_script("studio.latency.draft = []; studio.latency.full = [];")
+        # the wheel dollies (toward the target), pan mode moves the target and the eye together
+        before = gen()
+        driver.execute_script("document.getElementById('canvas').dispatchEvent("
+                              "new WheelEvent('wheel', {deltaY: -200, bubbles: true, cancelable: true}))")
+        wait_full(before)
+        pos = driver.execute_script("return studio.values['camera.position']")
+        check(abs(pos[2] - 3 * 2.718281828459045 ** -0.2) < 1e-9, "the wheel dollies the eye toward the target (z %s)" % pos[2])
+        driver.find_element(By.CSS_SELECTOR, "input[name=mode][value=pan]").click()
+        tgt0 = driver.execute_script("return studio.values['camera.target']")
+        drag(30, 0)
+        tgt1 = driver.execute_script("return studio.values['camera.target']")
+        pos1 = driver.execute_script("return studio.values['camera.position']")
+        moved = [b - a for a, b in zip(tgt0, tgt1)]
+        check(any(abs(d) > 1e-6 for d in moved) and all(abs((q - p) - d) < 1e-9 for p, q, d in zip(pos, pos1, moved)),
+              "a drag in pan mode moves the target, and the eye by the same amount (%s)" % moved)
+        driver.find_element(By.CSS_SELECTOR, "input[name=mode][value=orbit]").click()
+
+        driver.execute_script("studio.latency = {draft: [], full: []}; studio.serverMs = {draft: [], full: []}; studio.stages = {draft: [], full: []};")
         for i in range(12):
             drag(6 if i % 2 else -6, 3 if i % 3 else -3)
         lat = driver.execute_script("return studio.latency")
+        server_ms = driver.execute_script("return studio.serverMs")
+        stages = driver.execute_script("return studio.stages")
         check(len(lat["draft"]) >= 10 and len(lat["full"]) >= 10, "latencies recorded for each drag")
 
         # ---- two keys ----
@@ -376,18 +395,31 @@ def main():
         probe = subprocess.run([exe, "probe", os.path.join(folder, "full.mp4")], capture_output=True, text=True).stdout
         check("frames: 20" in probe and "width: 640" in probe, "the full video has 20 frames at 640x360")
 
-        # ---- Ctrl-C stops the server cleanly ----
+        # ---- Ctrl-C stops the server cleanly, and asks a running video to stop ----
+        status, body = http(base + "/api/video?%s&save=keyed.yaml&output=stopped.mp4" % t, "POST", b"")
+        check(status == 200, "a video started over the API (%s)" % body)
+        end = time.time() + 60
+        while time.time() < end and json.loads(http(base + "/api/jobs?" + t)[1])[2]["done"] < 1:
+            time.sleep(0.05)
         server.send_signal(signal.SIGINT)
         rc = server.wait(timeout=20)
         err = server.stderr.read()
         check(rc == 0 and "stopped" in err, "SIGINT stops the server cleanly (exit %d)" % rc)
+        probe = subprocess.run([exe, "probe", os.path.join(folder, "stopped.mp4")], capture_output=True, text=True).stdout
+        frames = int(re.search(r"frames: (\d+)", probe).group(1)) if "frames:" in probe else 0
+        check(1 <= frames <= 20, "the video running at SIGINT was closed playable (%d frames)" % frames)
         leftovers = [n for n in os.listdir(folder) if n.startswith(".")]
         check(not leftovers, "no temporary files left in the folder (%s)" % leftovers)
 
         med = lambda a: statistics.median(a)
         print("studio latency at 640x360 in Chromium (performance.now, drag event -> image drawn), %d drags:" % len(lat["draft"]))
-        print("  draft (160x90, z/4): median %.1f ms, min %.1f, max %.1f" % (med(lat["draft"]), min(lat["draft"]), max(lat["draft"])))
-        print("  full  (640x360):     median %.1f ms, min %.1f, max %.1f" % (med(lat["full"]), min(lat["full"]), max(lat["full"])))
+        for q, size in [("draft", "160x90, z/4"), ("full", "640x360")]:
+            print("  %-5s (%s): median %.1f ms, min %.1f, max %.1f; of which server render + PNG median %.1f ms"
+                  % (q, size, med(lat[q]), min(lat[q]), max(lat[q]), med(server_ms[q])))
+            st = stages[q]
+            print("        stages (median ms): event to request %.1f, request to PNG received %.1f, decode + draw %.1f"
+                  % tuple(med([x[k] for x in st]) for k in ("toRequest", "http", "draw")))
+        print("  load average while measuring: %.2f %.2f %.2f" % os.getloadavg())
         print("PASS")
         return 0
     except Failure as e:

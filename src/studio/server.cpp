@@ -104,6 +104,7 @@ int runStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
 
     httplib::Server svr;
     svr.set_payload_max_length(MAX_BODY);
+    svr.set_tcp_nodelay(true);  // no Nagle delay between a response's headers and its image
     svr.set_read_timeout(10, 0);
     svr.set_write_timeout(30, 0);
     svr.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {

@@ -19,6 +19,8 @@ const studio = {
   controller: null,
   pendingInteraction: null,  // {gen, t0}: a drag or wheel whose latency is measured
   latency: { draft: [], full: [] },  // ms from the interaction to the image on the canvas
+  serverMs: { draft: [], full: [] }, // the server's render + PNG ms for those images
+  stages: { draft: [], full: [] },   // {toRequest, http, draw} ms of those images
   lastStats: {},
   playing: false,
   fields: [],        // [{path, component, inputs}] refreshed from values
@@ -108,11 +110,17 @@ async function refresh(interactionT0) {
   const t0 = interactionT0 === undefined ? null : interactionT0;
   try {
     for (const quality of ["draft", "full"]) {
+      const tRequest = performance.now();
       const blob = await fetchView(gen, quality, controller.signal);
       if (!blob || gen !== studio.gen) return;
+      const tBlob = performance.now();
       const drawn = await drawBlob(blob, gen, quality === "full");
       if (drawn && t0 !== null) {
-        studio.latency[quality].push(performance.now() - t0);
+        const now = performance.now();
+        studio.latency[quality].push(now - t0);
+        const st = studio.lastStats[quality];
+        studio.serverMs[quality].push(Number(st.render) + Number(st.encode));
+        studio.stages[quality].push({ toRequest: tRequest - t0, http: tBlob - tRequest, draw: now - tBlob });
       }
       showStats();
     }
