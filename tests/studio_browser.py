@@ -367,6 +367,19 @@ def main():
         driver.save_screenshot(os.path.join(source, "docs", "studio.png"))
         print("screenshot:", os.path.join(source, "docs", "studio.png"))
 
+        # ---- play, move and delete keys (after the checks on the saved file) ----
+        driver.find_element(By.ID, "play").click()
+        wait("studio.playing && studio.frame >= 3", "playback to reach frame 3")
+        driver.find_element(By.ID, "play").click()
+        wait("document.body.dataset.playing === '0'", "playback to stop")
+        goto(12)
+        set_field_id("moveTo", 14)
+        driver.find_element(By.ID, "moveKey").click()
+        wait("studio.state.keyFrames.join() === '0,14'", "the key to move to frame 14")
+        driver.find_element(By.ID, "deleteKey").click()
+        wait("studio.state.keyFrames.join() === '0'", "the key at 14 to go")
+        print("ok: play runs the timeline; move and delete act on the keys at the scrubber's frame")
+
         # ---- render video: background job, progress, link ----
         set_field_id("videoName", "draft.mp4")
         driver.execute_script("document.getElementById('videoPreview').checked = true")

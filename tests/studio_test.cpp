@@ -3,6 +3,7 @@
 // session's render slot. The page itself is tested in Chromium by tests/studio_browser.py.
 
 #include <catch2/catch.hpp>
+#include <csignal>
 #include <filesystem>
 #include <set>
 
@@ -229,4 +230,29 @@ TEST_CASE("the session renders timeline frames exactly and answers stale request
     requireSameFrames(loadTimeline(dir / "saved.yaml"), compileTimeline(test::readText(dir / "saved.yaml"), "x"));
     CHECK_THROWS_AS(session.save("saved.txt"), InputError);
     CHECK(session.stateJson().find("\"keyFrames\":[0,3,9]") != std::string::npos);
+}
+
+TEST_CASE("julia4d studio: bad input exits 2 with one line, a non-loopback host warns, SIGINT stops it", "[studio]") {
+    test::TempDir dir("studio-cli");
+    auto r = test::runJulia("studio " + (dir / "missing.yaml"));
+    CHECK(r.status == 2);
+    CHECK(r.output == dir / "missing.yaml" + ": error: no such file\n");
+    test::writeText(dir / "bad.yaml", "fps: 30\nframes: 5\ncamera: {fov: wide}\n");
+    r = test::runJulia("studio " + (dir / "bad.yaml"));
+    CHECK(r.status == 2);
+    CHECK(r.output == dir / "bad.yaml" + ":3:15: error: camera.fov: expected a number, got \"wide\"\n");
+    r = test::runJulia("studio --port 70000");
+    CHECK(r.status == 2);
+    CHECK(r.output == "command line: error: --port: expected 0-65535\n");
+
+    std::string log = dir / "log.txt";
+    pid_t pid = test::spawnJulia({"studio", "--host", "0.0.0.0", "--port", "0"}, log);
+    bool up = test::waitUntil([&] { return test::readText(log).find("?token=") != std::string::npos; });
+    ::kill(pid, SIGINT);
+    int status = test::waitChild(pid);
+    REQUIRE(up);
+    std::string out = test::readText(log);
+    CHECK(out.find("warning: --host 0.0.0.0 is not a loopback address") != std::string::npos);
+    CHECK(out.find("julia4d studio: stopped") != std::string::npos);
+    CHECK(status == 0);
 }

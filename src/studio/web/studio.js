@@ -464,6 +464,7 @@ function stopPlaying() {
 async function play() {
   if (studio.playing) return stopPlaying();
   studio.playing = true;
+  document.body.dataset.playing = "1";
   $("play").textContent = "■";
   studio.fromFrame = true;
   let f = studio.frame;
@@ -487,6 +488,7 @@ async function play() {
   }
   stopPlaying();
   await gotoFrame(studio.frame);
+  document.body.dataset.playing = "0";
 }
 
 // ---- video jobs ----
