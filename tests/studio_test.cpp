@@ -167,6 +167,12 @@ TEST_CASE("setKeys, deleteKeys and moveKeys edit tracks the loader then interpol
     CHECK_THROWS_AS(e.setKeys(0, {{"march.near", "auto"}}, Interp::Linear), InputError);
     CHECK_THROWS_AS(e.setKeys(-1, {{"camera.fov", "30"}}, Interp::Linear), InputError);
     CHECK(e.tracks.empty());  // a bad value adds nothing, not even the good ones before it
+    try {
+        e.setKeys(0, {{"fov", "30"}, {"camera.fov", "abc"}}, Interp::Linear);
+        FAIL("a bad value was accepted");
+    } catch (const InputError& err) {
+        CHECK(std::string(err.what()) == "request:2:12: error: camera.fov: expected a number, got \"abc\"");
+    }
     CHECK_THROWS_AS(parseInterpName("cubic"), InputError);
     CHECK(parseInterpName("ease") == Interp::Ease);
 }

@@ -32,6 +32,14 @@ std::string replaceAll(std::string s, const std::string& from, const std::string
 
 }  // namespace
 
+void applyRequestLine(SceneDoc& doc, const std::string& key, const std::string& value, int line) {
+    try {
+        applyOverride(doc, key + "=" + value, line);
+    } catch (const InputError& e) {
+        throw InputError({"request", line, e.loc().line > 0 ? e.loc().column : 0}, e.key(), e.message());
+    }
+}
+
 Interp parseInterpName(const std::string& name) {
     for (Interp i : {Interp::Step, Interp::Linear, Interp::Smooth, Interp::Ease, Interp::Bezier})
         if (name == toString(i)) return i;
@@ -96,7 +104,7 @@ void EditTimeline::setKeys(double frame, const std::vector<std::pair<std::string
     for (size_t i = 0; i < values.size(); ++i) {
         auto target = resolveParam(values[i].first);
         if (!target) throw InputError(STUDIO, values[i].first, "unknown key");
-        applyOverride(probe, target->path + "=" + values[i].second, int(i + 1));
+        applyRequestLine(probe, values[i].first, values[i].second, int(i + 1));
         EditTrack t;
         t.path = target->path;
         t.isEnum = target->param->kind == ParamKind::Enum;

@@ -11,6 +11,7 @@
 
 #include "math/interp.h"
 #include "scene/scene.h"
+#include "timeline/scene_doc.h"
 #include "timeline/timeline.h"
 
 namespace j4d::studio {
@@ -53,6 +54,10 @@ struct EditTimeline {
     /// The frames that hold at least one key, ascending.
     std::vector<double> keyFrames() const;
 };
+
+/// applyOverride() of "key=value" given as line `line` of a request body: errors are located at
+/// "request:LINE:COLUMN" (the column counts in that line), not at a --set option.
+void applyRequestLine(SceneDoc& doc, const std::string& key, const std::string& value, int line);
 
 /// Loads text with loadTimeline() (from an in-memory file, nothing is written to disk) and
 /// checks every frame; errors name `name` instead of the in-memory file.

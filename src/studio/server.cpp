@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "studio/assets.h"
+#include "studio/edit_timeline.h"
 #include "studio/security.h"
 #include "studio/session.h"
 #include "timeline/scene_doc.h"
@@ -157,7 +158,7 @@ int runStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
                 doc.file = "studio";
                 auto lines = bodyLines(req.body);
                 for (size_t i = 0; i < lines.size(); ++i)
-                    applyOverride(doc, lines[i].first + "=" + lines[i].second, int(i + 1));
+                    applyRequestLine(doc, lines[i].first, lines[i].second, int(i + 1));
                 doc.validate();
                 scene = doc.scene;
             }
