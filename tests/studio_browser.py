@@ -274,6 +274,30 @@ def main():
               "a horizontal drag of 40 px turns camera.rotate.xz by 16 degrees (%s -> %s)" % (xz0, xz1))
         drag(0, -25)
         check(field("camera.rotate.yz").get_attribute("value") != yz0, "a vertical drag turns camera.rotate.yz")
+        # a continuous drag, a move every 4 ms for 1.5 s (faster than a draft comes back), keeps
+        # showing new drafts while it lasts
+        draws_during = driver.execute_async_script("""
+            const done = arguments[arguments.length - 1];
+            const c = document.getElementById('canvas');
+            const r = c.getBoundingClientRect();
+            let x = r.left + r.width / 2, y = r.top + r.height / 2, n = 0;
+            const ev = (type) => new PointerEvent(type, {clientX: x, clientY: y, pointerId: 7, bubbles: true});
+            c.dispatchEvent(ev('pointerdown'));
+            const draws0 = studio.draws;
+            const timer = setInterval(() => {
+                x += (n++ < 190) ? 1 : -1;
+                c.dispatchEvent(ev('pointermove'));
+                if (n === 375) {
+                    clearInterval(timer);
+                    const drawn = studio.draws - draws0;
+                    c.dispatchEvent(ev('pointerup'));
+                    done(drawn);
+                }
+            }, 4);
+        """)
+        wait("studio.drawnFull === studio.gen", "the full frame after the continuous drag")
+        check(draws_during >= 10, "a continuous drag shows images while it lasts (%d drawn in 1.5 s)" % draws_during)
+
         # the wheel dollies (toward the target), pan mode moves the target and the eye together
         before = gen()
         driver.execute_script("document.getElementById('canvas').dispatchEvent("

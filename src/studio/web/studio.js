@@ -16,7 +16,10 @@ const studio = {
   gen: 0,
   drawnGen: 0,
   drawnFull: 0,
-  controller: null,
+  draws: 0,          // images drawn so far
+  pending: null,      // {t0}: the view changed since the last request went out
+  pumping: null,      // the promise of the request loop while it runs
+  fullController: null,
   pendingInteraction: null,  // {gen, t0}: a drag or wheel whose latency is measured
   latency: { draft: [], full: [] },  // ms from the interaction to the image on the canvas
   serverMs: { draft: [], full: [] }, // the server's render + PNG ms for those images
@@ -73,6 +76,7 @@ async function drawBlob(blob, gen, full) {
   ctx.imageSmoothingEnabled = !full;
   ctx.drawImage(bmp, 0, 0, canvas.width, canvas.height);
   studio.drawnGen = gen;
+  studio.draws++;
   if (full) studio.drawnFull = gen;
   return true;
 }
@@ -101,32 +105,60 @@ async function fetchView(gen, quality, signal) {
   return res.blob();
 }
 
-/// Draft first, then the full frame; a newer call aborts this one (and the server cancels it).
-async function refresh(interactionT0) {
-  const gen = ++studio.gen;
-  if (studio.controller) studio.controller.abort();
-  const controller = new AbortController();
-  studio.controller = controller;
-  const t0 = interactionT0 === undefined ? null : interactionT0;
+/// Asks for the view to be redrawn: a draft first, then the full frame. A draft in flight is
+/// never abandoned (during a fast drag every draft would be, and nothing would show): changes
+/// that come meanwhile wait for it and go out together in the next one. A full frame in flight
+/// is abandoned, and the next request's newer generation cancels its render on the server.
+function refresh(interactionT0) {
+  studio.pending = { t0: interactionT0 === undefined ? null : interactionT0 };
+  if (studio.fullController) studio.fullController.abort();
+  if (!studio.pumping) studio.pumping = pump();
+  return studio.pumping;
+}
+
+function record(quality, t0, tRequest, tBlob) {
+  if (t0 === null) return;
+  const now = performance.now();
+  studio.latency[quality].push(now - t0);
+  const st = studio.lastStats[quality];
+  studio.serverMs[quality].push(Number(st.render) + Number(st.encode));
+  studio.stages[quality].push({ toRequest: tRequest - t0, http: tBlob - tRequest, draw: now - tBlob });
+}
+
+async function pump() {
   try {
-    for (const quality of ["draft", "full"]) {
-      const tRequest = performance.now();
-      const blob = await fetchView(gen, quality, controller.signal);
-      if (!blob || gen !== studio.gen) return;
-      const tBlob = performance.now();
-      const drawn = await drawBlob(blob, gen, quality === "full");
-      if (drawn && t0 !== null) {
-        const now = performance.now();
-        studio.latency[quality].push(now - t0);
-        const st = studio.lastStats[quality];
-        studio.serverMs[quality].push(Number(st.render) + Number(st.encode));
-        studio.stages[quality].push({ toRequest: tRequest - t0, http: tBlob - tRequest, draw: now - tBlob });
+    while (studio.pending) {
+      const t0 = studio.pending.t0;
+      studio.pending = null;
+      const gen = ++studio.gen;
+      let tRequest = performance.now();
+      const draft = await fetchView(gen, "draft", undefined);
+      let tBlob = performance.now();
+      if (draft && (await drawBlob(draft, gen, false))) record("draft", t0, tRequest, tBlob);
+      showStats();
+      if (studio.pending) continue;
+      const controller = new AbortController();
+      studio.fullController = controller;
+      tRequest = performance.now();
+      let full = null;
+      try {
+        full = await fetchView(gen, "full", controller.signal);
+      } catch (e) {
+        if (e.name !== "AbortError") throw e;
+      }
+      studio.fullController = null;
+      tBlob = performance.now();
+      if (full && !studio.pending && (await drawBlob(full, gen, true))) {
+        record("full", t0, tRequest, tBlob);
+        document.body.dataset.renderedGen = String(gen);
       }
       showStats();
     }
-    document.body.dataset.renderedGen = String(gen);
   } catch (e) {
+    studio.pending = null;
     fail(e);
+  } finally {
+    studio.pumping = null;
   }
 }
 
@@ -306,7 +338,11 @@ function setupCanvas() {
   let last = null;
   canvas.addEventListener("pointerdown", (ev) => {
     last = { x: ev.clientX, y: ev.clientY };
-    canvas.setPointerCapture(ev.pointerId);
+    try {
+      canvas.setPointerCapture(ev.pointerId);
+    } catch (e) {
+      // a synthetic pointer (tests) cannot be captured
+    }
     canvas.classList.add("dragging");
     stopPlaying();
   });
