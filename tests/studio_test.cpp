@@ -12,6 +12,7 @@
 #include "io/image_memory.h"
 #include "render/renderer.h"
 #include "scene/params.h"
+#include "studio/assets.h"
 #include "studio/edit_timeline.h"
 #include "studio/security.h"
 #include "studio/session.h"
@@ -261,4 +262,18 @@ TEST_CASE("julia4d studio: bad input exits 2 with one line, a non-loopback host 
     CHECK(out.find("warning: --host 0.0.0.0 is not a loopback address") != std::string::npos);
     CHECK(out.find("julia4d studio: stopped") != std::string::npos);
     CHECK(status == 0);
+}
+
+TEST_CASE("the page's files are embedded in the binary", "[studio]") {
+    for (const char* name : {"index.html", "studio.js", "studio.css"}) {
+        INFO(name);
+        const Asset* a = findAsset(name);
+        REQUIRE(a != nullptr);
+        CHECK(std::string(reinterpret_cast<const char*>(a->data), a->size) ==
+              test::readText(test::sourcePath(std::string("src/studio/web/") + name)));
+    }
+    CHECK(std::string(findAsset("index.html")->mime).rfind("text/html", 0) == 0);
+    CHECK(std::string(findAsset("studio.js")->mime).rfind("text/javascript", 0) == 0);
+    CHECK(findAsset("secret.txt") == nullptr);
+    CHECK(findAsset("../index.html") == nullptr);
 }

@@ -260,7 +260,9 @@ int runStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
     if (port < 0)
         throw InputError(
             {"command line", 0, 0}, "--port",
-            fmt::format("cannot listen on {}:{} (in use, or not an address of this machine)", o.host, o.port));
+            fmt::format(
+                "cannot listen on {}:{} (in use, or not an address of this machine; --port 0 takes any free port)",
+                o.host, o.port));
     if (!isLoopback(o.host))
         std::cerr << fmt::format(
             "julia4d studio: warning: --host {} is not a loopback address: anyone who can reach this machine and "
