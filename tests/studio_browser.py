@@ -438,6 +438,9 @@ def main():
         end = time.time() + 60
         while time.time() < end and json.loads(http(base + "/api/jobs?" + t)[1])[2]["done"] < 1:
             time.sleep(0.05)
+        child = json.loads(http(base + "/api/jobs?" + t)[1])[2]["pid"]
+        fds = [os.readlink("/proc/%d/fd/%s" % (child, n)) for n in os.listdir("/proc/%d/fd" % child)]
+        check(not [f for f in fds if f.startswith("socket:")], "the animate child holds none of the server's sockets")
         server.send_signal(signal.SIGINT)
         rc = server.wait(timeout=20)
         err = server.stderr.read()

@@ -1,6 +1,7 @@
 #include "studio/server.h"
 
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -100,6 +101,8 @@ int runStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
     char self[4096];
     ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
     std::string exe = n > 0 ? std::string(self, size_t(n)) : "/proc/self/exe";
+    // A page that abandons a request closes its socket; writing the answer must not kill us.
+    std::signal(SIGPIPE, SIG_IGN);
     Session session(root, o.file, exe, o.threads);
     const std::string token = o.token.empty() ? makeToken() : o.token;
 

@@ -335,6 +335,9 @@ int Session::startVideo(const std::string& saveAs, const std::string& output, bo
     posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
     posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
     posix_spawn_file_actions_adddup2(&actions, fds[1], 2);
+    // Nothing else: the server's sockets (httplib does not mark them close-on-exec) would
+    // otherwise live on in the child, holding the port and the page's connections.
+    posix_spawn_file_actions_addclosefrom_np(&actions, 3);
     std::string timelinePath = (m_root / saved).string(), outPath = out.string();
     std::vector<std::string> args = {
         m_exe, "animate", timelinePath, "-o", outPath, "--threads", std::to_string(m_threads)};
@@ -342,9 +345,18 @@ int Session::startVideo(const std::string& saveAs, const std::string& output, bo
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
+    // The server ignores SIGPIPE; the child gets the default back (ignored signals survive exec).
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    sigset_t defaults;
+    sigemptyset(&defaults);
+    sigaddset(&defaults, SIGPIPE);
+    posix_spawnattr_setsigdefault(&attr, &defaults);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
     pid_t pid = -1;
-    int rc = posix_spawn(&pid, m_exe.c_str(), &actions, nullptr, argv.data(), environ);
+    int rc = posix_spawn(&pid, m_exe.c_str(), &actions, &attr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
+    posix_spawnattr_destroy(&attr);
     ::close(fds[1]);
     if (rc != 0) {
         ::close(fds[0]);
@@ -389,9 +401,9 @@ std::string Session::jobsJson() {
     for (const VideoJob& j : m_jobs) {
         out += (first ? "" : ",") +
                fmt::format(
-                   "{{\"id\":{},\"timeline\":{},\"output\":{},\"done\":{},\"total\":{},\"running\":{},"
+                   "{{\"id\":{},\"pid\":{},\"timeline\":{},\"output\":{},\"done\":{},\"total\":{},\"running\":{},"
                    "\"exitCode\":{},\"lastLine\":{}}}",
-                   j.id, jsonString(j.timeline), jsonString(j.output), j.done, j.total, j.running, j.exitCode,
+                   j.id, j.pid, jsonString(j.timeline), jsonString(j.output), j.done, j.total, j.running, j.exitCode,
                    jsonString(j.lastLine));
         first = false;
     }
