@@ -277,3 +277,27 @@ TEST_CASE("the page's files are embedded in the binary", "[studio]") {
     CHECK(findAsset("secret.txt") == nullptr);
     CHECK(findAsset("../index.html") == nullptr);
 }
+
+TEST_CASE("a timeline opened from the page may not pull a base scene from outside the folder", "[studio]") {
+    CHECK(baseSceneReference("fps: 30\nscene: ../examples/fig6.yaml   # the base\n") == "../examples/fig6.yaml");
+    CHECK(baseSceneReference("scene: \"a b.yaml\"\n") == "a b.yaml");
+    CHECK(baseSceneReference("scene: 'x.yaml'\r\nfps: 3\n") == "x.yaml");
+    CHECK(baseSceneReference("fps: 30\ntracks: {}\n") == "");
+    CHECK(baseSceneReference("  scene: nested.yaml\n") == "");  // not top level
+
+    test::TempDir dir("studio-base");
+    fs::create_directories(dir.path / "root");
+    test::writeText(dir / "outside.yaml", "camera: {fov: 33}\n");
+    test::writeText(dir / "root/inside.yaml", "camera: {fov: 44}\n");
+    test::writeText(dir / "root/start.yaml", "fps: 10\nframes: 2\n");
+    test::writeText(dir / "root/out.yaml", "scene: ../outside.yaml\nfps: 10\nframes: 2\n");
+    test::writeText(dir / "root/in.yaml", "scene: inside.yaml\nfps: 10\nframes: 2\n");
+    Session session(dir.path / "root", dir / "root/start.yaml", J4D_BINARY, 1);
+    CHECK_THROWS_AS(session.open("out.yaml"), PathRefused);
+    CHECK(session.frameScene(0).camera.fov == 40);  // still the file opened before
+    session.open("in.yaml");
+    CHECK(session.frameScene(0).camera.fov == 44);
+    // The command line's file may use a base scene anywhere, as animate does.
+    Session cli(dir.path / "root", dir / "root/out.yaml", J4D_BINARY, 1);
+    CHECK(cli.frameScene(0).camera.fov == 33);
+}

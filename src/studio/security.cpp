@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <random>
+#include <regex>
 
 namespace j4d::studio {
 
@@ -46,6 +47,24 @@ fs::path resolveUnder(const fs::path& root, const std::string& relative) {
     if (!inside(base, full) || full == base)
         throw PathRefused("\"" + relative + "\" leads outside the folder " + base.string());
     return full;
+}
+
+bool isInside(const fs::path& root, const fs::path& p) {
+    std::error_code ec;
+    fs::path base = fs::canonical(root, ec);
+    if (ec) return false;
+    fs::path full = fs::weakly_canonical(p, ec);
+    return !ec && inside(base, full);
+}
+
+std::string baseSceneReference(const std::string& text) {
+    static const std::regex line(R"re(^scene:[ \t]*(?:"([^"]*)"|'([^']*)'|([^#\r\n]*?))[ \t]*(?:#.*)?\r?$)re",
+                                 std::regex::multiline);
+    std::smatch m;
+    if (!std::regex_search(text, m, line)) return "";
+    for (int i = 1; i <= 3; ++i)
+        if (m[i].matched) return m[i].str();
+    return "";
 }
 
 bool isLoopback(const std::string& addr) {

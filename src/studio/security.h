@@ -18,6 +18,13 @@ bool tokenMatches(const std::string& given, const std::string& token);
 /// The file itself need not exist (a save target), but its folder must lie inside root.
 std::filesystem::path resolveUnder(const std::filesystem::path& root, const std::string& relative);
 
+/// True if p (which need not exist) lies inside root once symlinks are resolved.
+bool isInside(const std::filesystem::path& root, const std::filesystem::path& p);
+
+/// The base scene a timeline file names in a top-level `scene:` line ("" if none), found without
+/// parsing YAML, so the path can be checked before the loader reads that file.
+std::string baseSceneReference(const std::string& timelineText);
+
 /// resolveUnder() refused the path; the server answers 403.
 struct PathRefused : std::runtime_error {
     using std::runtime_error::runtime_error;

@@ -4,6 +4,8 @@
 #include <csignal>
 #include <cstdio>
 #include <fcntl.h>
+#include <fstream>
+#include <iterator>
 #include <fmt/format.h>
 #include <regex>
 #include <spawn.h>
@@ -98,7 +100,7 @@ Session::Session(fs::path root, const std::string& file, std::string exe, int th
         m_saveName = "studio.yaml";
         recompile(EditTimeline::fromScene(Scene{}));
     } else {
-        load(file);
+        load(file, false);
     }
 }
 
@@ -110,7 +112,7 @@ std::string Session::relative(const fs::path& full) const {
     return fs::relative(full, m_root).string();
 }
 
-void Session::load(const std::string& path) {
+void Session::load(const std::string& path, bool walled) {
     // Messages name the file as given; the folder-relative names come from its real path.
     const fs::path full = fs::canonical(path);
     // Both start as a timeline: a scene becomes the base of a new one, saved next to it.
@@ -119,6 +121,8 @@ void Session::load(const std::string& path) {
     std::vector<std::string> warnings;
     if (looksLikeTimeline(path)) {
         Timeline tl = loadTimeline(path);
+        if (walled && !tl.base.file.empty() && !isInside(m_root, tl.base.file))
+            throw PathRefused("\"" + relative(full) + "\" uses a base scene outside the folder");
         tl.validateAllFrames();
         warnings = tl.warnings;
         next = EditTimeline::fromTimeline(tl);
@@ -139,7 +143,15 @@ void Session::load(const std::string& path) {
 void Session::open(const std::string& rel) {
     fs::path full = resolveUnder(m_root, rel);
     if (!fs::is_regular_file(full)) throw InputError({rel, 0, 0}, "", "no such file in the folder");
-    load(full.string());
+    // The folder wall covers what the file pulls in: a timeline's base scene must lie inside too
+    // (checked before the loader reads it, and again on what the loader did read).
+    std::ifstream in(full, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string base = baseSceneReference(text);
+    if (!base.empty() && !isInside(m_root, full.parent_path() / base))
+        throw PathRefused("\"" + rel + "\" names the base scene \"" + base + "\" outside the folder " +
+                          m_root.string());
+    load(full.string(), true);
 }
 
 void Session::recompile(EditTimeline next) {

@@ -79,7 +79,9 @@ class Session {
     void stopJobs();
 
   private:
-    void load(const std::string& path);
+    /// walled: the file came from a request, so what it references must be inside the folder.
+    /// (The file named on the command line may use a base scene anywhere, like animate.)
+    void load(const std::string& path, bool walled);
     void recompile(EditTimeline next);  // throws and keeps the old state when next is invalid
     std::string relative(const std::filesystem::path& full) const;
 
