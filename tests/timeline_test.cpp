@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "math/interp.h"
-#include "render/camera.h"
+#include "scene/camera_frame.h"
 #include "timeline/timeline.h"
 #include "util.h"
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "math/vec4.h"
+#include "scene/camera_frame.h"
 #include "scene/scene.h"
 
 namespace j4d {
@@ -29,13 +30,7 @@ struct Camera {
     Vec4 toWorld(const Vec3& c) const { return c.x * right + c.y * up + c.z * forward; }
 };
 
-/// The frame for a camera; the parameters must pass cameraProblem() first.
+/// The frame for a camera (scene/camera_frame.h); the parameters must pass cameraProblem() first.
 Camera makeCamera(const CameraParams& p, int width, int height);
-
-/// Position, up and limbo after camera.rotate (turned about the target).
-CameraParams applyRotation(const CameraParams& p);
-
-/// True, with the offending key and a message, if the camera cannot form a frame.
-bool cameraProblem(const CameraParams& p, std::string& key, std::string& why);
 
 }  // namespace j4d

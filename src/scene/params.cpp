@@ -3,30 +3,102 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <sstream>
+#include <type_traits>
+#include <variant>
 
+#include "core/check.h"
 #include "core/error.h"
-#include "render/camera.h"
+#include "scene/camera_frame.h"
 
 namespace j4d {
 
 namespace {
 
-struct Entry {
-    ParamInfo info;
-    std::function<void*(Scene&)> ref;  // points at the field; its type follows info.kind
+// A typed reference to one Scene field: a function returning the field itself. Enums go
+// through EnumField, which converts to and from the index into the key's choices.
+template <class T>
+using Field = T& (*)(Scene&);
+
+struct EnumField {
+    int (*get)(const Scene&) = nullptr;
+    void (*set)(Scene&, int) = nullptr;
 };
 
-const std::vector<std::string> XYZW{"x", "y", "z", "w"};
-const std::vector<std::string> RIJK{"r", "i", "j", "k"};
-const std::vector<std::string> RGB{"r", "g", "b"};
+using FieldRef =
+    std::variant<Field<double>, Field<int>, Field<std::optional<double>>, Field<Vec3>, Field<Vec4>, EnumField>;
 
-#define J4D_FIELD(expr) [](Scene& s) -> void* { return &s.expr; }
+/// Wraps a capture-less lambda `Scene& -> T&` into the FieldRef alternative for T.
+template <class F>
+FieldRef makeField(F) {
+    using T = std::remove_reference_t<std::invoke_result_t<F, Scene&>>;
+    if constexpr (std::is_enum_v<T>) {
+        return EnumField{[](const Scene& s) { return int(F{}(const_cast<Scene&>(s))); },
+                         [](Scene& s, int v) { F{}(s) = T(v); }};
+    } else {
+        return Field<T>(F{});
+    }
+}
+
+struct Entry {
+    ParamInfo info;
+    FieldRef ref;
+};
+
+// The type a kind's field must have.
+template <ParamKind K>
+struct KindField;
+template <>
+struct KindField<ParamKind::Number> {
+    using type = Field<double>;
+};
+template <>
+struct KindField<ParamKind::Integer> {
+    using type = Field<int>;
+};
+template <>
+struct KindField<ParamKind::NumberOrAuto> {
+    using type = Field<std::optional<double>>;
+};
+template <>
+struct KindField<ParamKind::Vector3> {
+    using type = Field<Vec3>;
+};
+template <>
+struct KindField<ParamKind::Vector4> {
+    using type = Field<Vec4>;
+};
+template <>
+struct KindField<ParamKind::Enum> {
+    using type = EnumField;
+};
+
+bool kindMatches(const Entry& e) {
+    switch (e.info.kind) {
+        case ParamKind::Number:
+            return std::holds_alternative<KindField<ParamKind::Number>::type>(e.ref);
+        case ParamKind::Integer:
+            return std::holds_alternative<KindField<ParamKind::Integer>::type>(e.ref);
+        case ParamKind::NumberOrAuto:
+            return std::holds_alternative<KindField<ParamKind::NumberOrAuto>::type>(e.ref);
+        case ParamKind::Vector3:
+            return std::holds_alternative<KindField<ParamKind::Vector3>::type>(e.ref) && e.info.choices.size() == 3;
+        case ParamKind::Vector4:
+            return std::holds_alternative<KindField<ParamKind::Vector4>::type>(e.ref) && e.info.choices.size() == 4;
+        case ParamKind::Enum:
+            return std::holds_alternative<KindField<ParamKind::Enum>::type>(e.ref) && !e.info.choices.empty();
+    }
+    return false;
+}
+
+constexpr std::array<std::string_view, 4> XYZW{"x", "y", "z", "w"};
+constexpr std::array<std::string_view, 4> RIJK{"r", "i", "j", "k"};
+constexpr std::array<std::string_view, 3> RGB{"r", "g", "b"};
+
+#define J4D_FIELD(expr) makeField([](Scene & s) -> auto& { return s.expr; })
 
 const std::vector<Entry>& entries() {
     static const std::vector<Entry> table = {
-        {{"fractal.algebra",
-          ParamKind::Enum,
-          ALGEBRA_NAMES,
+        {{"fractal.algebra", ParamKind::Enum, ALGEBRA_NAMES,
           "multiplication rules of f(q) = q^2 + mu (paper eqs. 3, 13, 14, 15)"},
          J4D_FIELD(fractal.algebra)},
         {{"fractal.mu", ParamKind::Vector4, RIJK, "the constant mu, components (1, i, j, k)"}, J4D_FIELD(fractal.mu)},
@@ -46,8 +118,7 @@ const std::vector<Entry>& entries() {
         {{"camera.rotate.yz", ParamKind::Number, {}, "same, y-z plane"}, J4D_FIELD(camera.rotate.yz)},
         {{"camera.rotate.yw", ParamKind::Number, {}, "same, y-w plane"}, J4D_FIELD(camera.rotate.yw)},
         {{"camera.rotate.zw", ParamKind::Number, {}, "same, z-w plane"}, J4D_FIELD(camera.rotate.zw)},
-        {{"march.method", ParamKind::Enum, METHOD_NAMES, "how rays find the surface"},
-         J4D_FIELD(march.method)},
+        {{"march.method", ParamKind::Enum, METHOD_NAMES, "how rays find the surface"}, J4D_FIELD(march.method)},
         {{"march.z_resolution", ParamKind::Integer, {}, "samples between near and far"}, J4D_FIELD(march.zResolution)},
         {{"march.post_steps", ParamKind::Integer, {}, "bisection steps after the first inside sample"},
          J4D_FIELD(march.postSteps)},
@@ -61,10 +132,7 @@ const std::vector<Entry>& entries() {
          J4D_FIELD(march.deMaxSteps)},
         {{"march.de_epsilon", ParamKind::Number, {}, "de: hit when the estimate is below this many pixel footprints"},
          J4D_FIELD(march.deEpsilon)},
-        {{"shading.normals",
-          ParamKind::Enum,
-          NORMALS_NAMES,
-          "how surface normals are estimated"},
+        {{"shading.normals", ParamKind::Enum, NORMALS_NAMES, "how surface normals are estimated"},
          J4D_FIELD(shading.normals)},
         {{"shading.color", ParamKind::Vector3, RGB, "surface colour, linear RGB"}, J4D_FIELD(shading.color)},
         {{"shading.background", ParamKind::Vector3, RGB, "colour where rays miss, linear RGB"},
@@ -81,18 +149,35 @@ const std::vector<Entry>& entries() {
 #undef J4D_FIELD
 
 const Entry& entryOf(const ParamInfo& p) {
+    static const bool checked = [] {
+        // A field whose type does not fit its kind is a bug in the table above.
+        for (const auto& e : entries()) {
+            if (!kindMatches(e))
+                detail::checkFailed("the field's type matches its ParamKind", e.info.path,
+                                    std::source_location::current());
+        }
+        return true;
+    }();
+    (void)checked;
     for (const auto& e : entries())
         if (e.info.path == p.path) return e;
-    throw std::logic_error("unregistered parameter " + p.path);
+    detail::checkFailed("the parameter is registered", p.path, std::source_location::current());
 }
 
-void* refOf(const Scene& s, const ParamInfo& p) {
-    return entryOf(p).ref(const_cast<Scene&>(s));
+/// The typed field of parameter p in s (the kind's type; a mismatch is a bug).
+template <ParamKind K>
+auto& fieldOf(const Scene& s, const ParamInfo& p) {
+    J4D_CHECK(p.kind == K);
+    const auto* f = std::get_if<typename KindField<K>::type>(&entryOf(p).ref);
+    J4D_CHECK(f != nullptr);
+    return (*f)(const_cast<Scene&>(s));
 }
 
-// All scene enums are plain `enum class : int` with values 0..choices-1.
-int& enumInt(void* ref) {
-    return *static_cast<int*>(ref);
+const EnumField& enumOf(const ParamInfo& p) {
+    J4D_CHECK(p.kind == ParamKind::Enum);
+    const auto* f = std::get_if<EnumField>(&entryOf(p).ref);
+    J4D_CHECK(f != nullptr);
+    return *f;
 }
 
 }  // namespace
@@ -169,83 +254,92 @@ int targetWidth(const ParamTarget& t) {
 }
 
 std::vector<double> getNumeric(const Scene& s, const ParamTarget& t) {
-    void* r = refOf(s, *t.param);
+    J4D_CHECK(t.param != nullptr);
+    const ParamInfo& p = *t.param;
     std::vector<double> v;
-    switch (t.param->kind) {
+    switch (p.kind) {
         case ParamKind::Number:
-            v = {*static_cast<double*>(r)};
+            v = {fieldOf<ParamKind::Number>(s, p)};
             break;
         case ParamKind::Integer:
-            v = {double(*static_cast<int*>(r))};
+            v = {double(fieldOf<ParamKind::Integer>(s, p))};
             break;
         case ParamKind::NumberOrAuto: {
-            auto& o = *static_cast<std::optional<double>*>(r);
+            const auto& o = fieldOf<ParamKind::NumberOrAuto>(s, p);
             v = {o ? *o : std::nan("")};
             break;
         }
         case ParamKind::Vector3: {
-            auto& x = *static_cast<Vec3*>(r);
+            const Vec3& x = fieldOf<ParamKind::Vector3>(s, p);
             v = {x[0], x[1], x[2]};
             break;
         }
         case ParamKind::Vector4: {
-            auto& x = *static_cast<Vec4*>(r);
+            const Vec4& x = fieldOf<ParamKind::Vector4>(s, p);
             v = {x[0], x[1], x[2], x[3]};
             break;
         }
         case ParamKind::Enum:
-            break;
+            J4D_CHECK(!"getNumeric on a choice key");
     }
-    if (t.component >= 0) return {v.at(size_t(t.component))};
+    if (t.component >= 0) {
+        J4D_CHECK(size_t(t.component) < v.size());
+        return {v[size_t(t.component)]};
+    }
     return v;
 }
 
 void setNumeric(Scene& s, const ParamTarget& t, const std::vector<double>& value) {
+    J4D_CHECK(t.param != nullptr);
+    const ParamInfo& p = *t.param;
+    J4D_CHECK_EQ(value.size(), size_t(targetWidth(t)));
     std::vector<double> v = value;
     if (t.component >= 0) {
-        v = getNumeric(s, ParamTarget{t.param, -1, t.param->path});
-        v.at(size_t(t.component)) = value.at(0);
+        v = getNumeric(s, ParamTarget{t.param, -1, p.path});
+        J4D_CHECK(size_t(t.component) < v.size());
+        v[size_t(t.component)] = value[0];
     }
-    void* r = refOf(s, *t.param);
-    switch (t.param->kind) {
+    switch (p.kind) {
         case ParamKind::Number:
-            *static_cast<double*>(r) = v.at(0);
+            fieldOf<ParamKind::Number>(s, p) = v[0];
             break;
         case ParamKind::Integer: {
-            double x = std::round(v.at(0));
-            *static_cast<int*>(r) = std::isfinite(x) && std::abs(x) < 2e9 ? int(x) : -1;
+            double x = std::round(v[0]);
+            fieldOf<ParamKind::Integer>(s, p) = std::isfinite(x) && std::abs(x) < 2e9 ? int(x) : -1;
             break;
         }
         case ParamKind::NumberOrAuto:
-            *static_cast<std::optional<double>*>(r) = v.at(0);
+            fieldOf<ParamKind::NumberOrAuto>(s, p) = v[0];
             break;
         case ParamKind::Vector3:
-            *static_cast<Vec3*>(r) = Vec3(v.at(0), v.at(1), v.at(2));
+            fieldOf<ParamKind::Vector3>(s, p) = Vec3(v[0], v[1], v[2]);
             break;
         case ParamKind::Vector4:
-            *static_cast<Vec4*>(r) = Vec4(v.at(0), v.at(1), v.at(2), v.at(3));
+            fieldOf<ParamKind::Vector4>(s, p) = Vec4(v[0], v[1], v[2], v[3]);
             break;
         case ParamKind::Enum:
-            break;
+            J4D_CHECK(!"setNumeric on a choice key");
     }
 }
 
 bool isAuto(const Scene& s, const ParamInfo& p) {
-    return p.kind == ParamKind::NumberOrAuto && !static_cast<std::optional<double>*>(refOf(s, p))->has_value();
+    return p.kind == ParamKind::NumberOrAuto && !fieldOf<ParamKind::NumberOrAuto>(s, p).has_value();
 }
 
 void setAuto(Scene& s, const ParamInfo& p) {
-    static_cast<std::optional<double>*>(refOf(s, p))->reset();
+    fieldOf<ParamKind::NumberOrAuto>(s, p).reset();
 }
 
 std::string getEnum(const Scene& s, const ParamInfo& p) {
-    return p.choices.at(size_t(enumInt(refOf(s, p))));
+    int i = enumOf(p).get(s);
+    J4D_CHECK(i >= 0 && size_t(i) < p.choices.size());
+    return p.choices[size_t(i)];
 }
 
 bool setEnum(Scene& s, const ParamInfo& p, const std::string& name) {
     for (size_t i = 0; i < p.choices.size(); ++i)
         if (p.choices[i] == name) {
-            enumInt(refOf(s, p)) = int(i);
+            enumOf(p).set(s, int(i));
             return true;
         }
     return false;

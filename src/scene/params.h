@@ -2,9 +2,11 @@
 // The registry of scene key paths ("camera.position", "fractal.mu", ...). One table drives the
 // YAML loader, --set, timeline tracks, `julia4d sample` and the did-you-mean suggestions.
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "scene/scene.h"
@@ -13,11 +15,20 @@ namespace j4d {
 
 enum class ParamKind { Number, Integer, Vector3, Vector4, Enum, NumberOrAuto };
 
+/// The names an Enum key accepts (index = the enum's value) or a vector's component names. Built
+/// from the constexpr name tables (ALGEBRA_NAMES, XYZW, ...) or a brace list; {} for none.
+struct Choices : std::vector<std::string> {
+    Choices() = default;
+    Choices(std::initializer_list<std::string> names) : std::vector<std::string>(names) {}
+    template <size_t N>
+    Choices(const std::array<std::string_view, N>& names) : std::vector<std::string>(names.begin(), names.end()) {}
+};
+
 struct ParamInfo {
     std::string path;  // full key path, e.g. "camera.position"
     ParamKind kind;
-    std::vector<std::string> choices;  // Enum: accepted names; vectors: component names
-    std::string doc;                   // one line for the README and `julia4d keys`
+    Choices choices;  // Enum: accepted names; vectors: component names
+    std::string doc;  // one line for the README and `julia4d keys`
 };
 
 /// Every scene key, in the order `sample` writes them.

@@ -1,14 +1,26 @@
 #include "scene/scene.h"
 
+#include "core/check.h"
+
 namespace j4d {
 
-// The one place the names are spelled; index = the enum's value.
-const std::vector<std::string> ALGEBRA_NAMES = {"quaternion", "hypercomplex", "cquat", "commutative"};
-const std::vector<std::string> METHOD_NAMES = {"fixed", "poststep", "de", "hybrid"};
-const std::vector<std::string> NORMALS_NAMES = {"zbuffer2", "zbuffer4", "zbuffer8", "gradient"};
+namespace {
+// The tables hold literals, so data() is a NUL-terminated C string.
+template <class E, size_t N>
+const char* nameOf(const std::array<std::string_view, N>& names, E e) {
+    J4D_CHECK(size_t(e) < N);
+    return names[size_t(e)].data();
+}
+}  // namespace
 
-const char* toString(Algebra a) { return ALGEBRA_NAMES.at(size_t(a)).c_str(); }
-const char* toString(Method m) { return METHOD_NAMES.at(size_t(m)).c_str(); }
-const char* toString(Normals n) { return NORMALS_NAMES.at(size_t(n)).c_str(); }
+const char* toString(Algebra a) {
+    return nameOf(ALGEBRA_NAMES, a);
+}
+const char* toString(Method m) {
+    return nameOf(METHOD_NAMES, m);
+}
+const char* toString(Normals n) {
+    return nameOf(NORMALS_NAMES, n);
+}
 
 }  // namespace j4d

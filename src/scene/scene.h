@@ -2,9 +2,10 @@
 // Plain value structs describing one frame. Defaults live here and nowhere else.
 // Units: lengths in scene units, angles in degrees, colours linear RGB in [0, 1].
 
+#include <array>
 #include <optional>
 #include <string>
-#include <vector>
+#include <string_view>
 
 #include "math/algebra.h"
 #include "math/vec4.h"
@@ -71,9 +72,10 @@ struct Scene {
 };
 
 /// The YAML names of the choices, indexed by the enum's value (the key registry uses them too).
-extern const std::vector<std::string> ALGEBRA_NAMES;
-extern const std::vector<std::string> METHOD_NAMES;
-extern const std::vector<std::string> NORMALS_NAMES;
+/// The one place the names are spelled.
+inline constexpr std::array<std::string_view, 4> ALGEBRA_NAMES{"quaternion", "hypercomplex", "cquat", "commutative"};
+inline constexpr std::array<std::string_view, 4> METHOD_NAMES{"fixed", "poststep", "de", "hybrid"};
+inline constexpr std::array<std::string_view, 4> NORMALS_NAMES{"zbuffer2", "zbuffer4", "zbuffer8", "gradient"};
 
 const char* toString(Algebra a);
 const char* toString(Method m);
