@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace j4d {
@@ -17,7 +18,9 @@ struct SourceLoc {
     std::string str() const;
 };
 
-/// Bad user input: "file:line:col: error: key: message".
+/// Bad user input: "file:line:col: error: key: message". The file, key and message are stored
+/// escaped (escapeText): control characters, terminal escapes and invalid UTF-8 never reach the
+/// terminal, and a key path is capped at MAX_KEY_CHARS.
 class InputError : public std::runtime_error {
   public:
     InputError(const SourceLoc& loc, const std::string& key, const std::string& message);
@@ -42,6 +45,15 @@ class Interrupted : public std::runtime_error {
   public:
     Interrupted() : std::runtime_error("interrupted") {}
 };
+
+/// Longest key path an InputError prints (a longer one is cut and ends in "...").
+inline constexpr size_t MAX_KEY_CHARS = 100;
+
+/// `text` made safe to print on one line of a terminal: \n \t \r as such, other control
+/// characters (C0, DEL, C1) and bytes that are not valid UTF-8 as \xNN; valid UTF-8 and
+/// backslashes are kept, so escaping is idempotent. With maxChars, at most that many input bytes
+/// are kept and a cut text ends in "...".
+std::string escapeText(std::string_view text, size_t maxChars = std::string_view::npos);
 
 /// The closest candidate by edit distance, or "" when nothing is close enough to suggest.
 std::string didYouMean(const std::string& word, const std::initializer_list<std::string>& candidates);

@@ -21,10 +21,16 @@ struct Track {
     std::vector<SourceLoc> keyLocs;
 };
 
+/// Limits on a timeline, so that every input costs bounded time and memory.
+inline constexpr int MAX_FRAMES = 1000000;    // frames in one timeline (9 h 15 min at 30 fps)
+inline constexpr double MAX_FPS = 1000;       // frames per second
+inline constexpr double MAX_KEY_FRAME = 1e9;  // |frame| of a key (time * fps)
+
 struct Timeline {
     std::string file;
-    SceneDoc base;  // the base scene with the timeline's own overrides
-    double fps = 30;
+    SceneDoc base;                // the base scene with the timeline's own overrides
+    double fps = 30;              // frames per second, = fpsNum / fpsDen
+    int fpsNum = 30, fpsDen = 1;  // the exact rate as written (24000/1001, 29.97 = 2997/100), reduced
     int frameCount = 0;
     std::vector<Track> tracks;          // whole-vector tracks first, then components (they override)
     uint64_t hash = 0;                  // of the timeline and base scene text, for provenance

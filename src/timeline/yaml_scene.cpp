@@ -1,8 +1,10 @@
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 
+#include "core/input_file.h"
 #include "scene/params.h"
 #include "timeline/scene_doc.h"
 #include "timeline/yaml_util.h"
@@ -20,18 +22,21 @@ YAML::Node parseYaml(const std::string& text, const std::string& file) {
 }
 
 YAML::Node parseYamlFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError({path, 0, 0}, "", "cannot open the file");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return parseYaml(ss.str(), path);
+    return parseYaml(readInputFile(path), path);
 }
 
 std::string describe(const YAML::Node& n) {
     if (!n.IsDefined() || n.IsNull()) return "nothing";
     if (n.IsSequence()) return "a list of " + std::to_string(n.size());
     if (n.IsMap()) return "a map";
-    return "\"" + n.Scalar() + "\"";
+    return "\"" + escapeText(n.Scalar(), MAX_QUOTE_CHARS) + "\"";
+}
+
+std::string describeShape(const YAML::Node& n) {
+    if (!n.IsDefined() || n.IsNull()) return "nothing";
+    if (n.IsSequence()) return "a list";
+    if (n.IsMap()) return "a map";
+    return "plain text";
 }
 
 double number(const YAML::Node& n, const std::string& file, const std::string& key) {
@@ -87,6 +92,13 @@ void assignParam(Scene& s, const ParamTarget& t, const YAML::Node& n, const std:
     setNumeric(s, t, numbers(n, targetWidth(t), file, key));
 }
 
+bool plausibleKeyName(const std::string& name) {
+    if (name.empty() || name.size() > MAX_QUOTE_CHARS) return false;
+    for (char c : name)
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-')) return false;
+    return true;
+}
+
 std::vector<std::pair<YAML::Node, YAML::Node>> mapEntries(const YAML::Node& map, const std::string& file,
                                                           const std::string& key) {
     if (!map.IsMap()) throw InputError(locOf(file, map), key, "expected a map of keys, got " + describe(map));
@@ -107,6 +119,12 @@ void applyMap(SceneDoc& doc, const YAML::Node& map, const std::string& file, con
               const std::set<std::string>& ignore) {
     for (auto& [k, v] : mapEntries(map, file, prefix)) {
         std::string name = k.Scalar();
+        if (!plausibleKeyName(name))
+            // Not even a key name (a line of some other file, say): do not quote it.
+            throw InputError(locOf(file, k), prefix,
+                             prefix.empty() ? "not a scene key: expected a name such as fractal or camera "
+                                              "(is this a scene file?)"
+                                            : "not a key name: expected letters, digits and _");
         if (prefix.empty() && ignore.count(name)) continue;
         std::string path = prefix.empty() ? name : prefix + "." + name;
         const ParamInfo* exact = nullptr;
@@ -156,7 +174,13 @@ void SceneDoc::validate() const {
 static SceneDoc fromNode(const YAML::Node& root, const std::string& name) {
     SceneDoc doc;
     doc.file = name;
-    if (root.IsDefined() && !root.IsNull()) detail::applyMap(doc, root, name, "", {});
+    if (!root.IsDefined() || root.IsNull()) return doc;
+    // Not a map at all: most likely not a scene file. Say so without quoting what it holds.
+    if (!root.IsMap())
+        throw InputError(detail::locOf(name, root), "",
+                         "not a scene file: expected a YAML map of keys (fractal:, camera:, ...), got " +
+                             detail::describeShape(root));
+    detail::applyMap(doc, root, name, "", {});
     return doc;
 }
 

@@ -1,9 +1,12 @@
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <sstream>
 
+#include "core/input_file.h"
 #include "timeline/timeline.h"
 #include "timeline/yaml_util.h"
 
@@ -25,12 +28,66 @@ uint64_t fnv1a(const std::string& s, uint64_t h = 1469598103934665603ull) {
     return h;
 }
 
-std::string readFile(const std::string& path, const SourceLoc& from, const std::string& key) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(from, key, "cannot open \"" + path + "\"");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+/// fps: a positive number (30, 29.97) or an exact ratio (24000/1001, also as a string).
+/// Returns the reduced ratio; decimals are taken exactly as written.
+std::pair<int, int> parseFps(const YAML::Node& n, const std::string& file) {
+    auto fail = [&](const std::string& why) { throw InputError(locOf(file, n), "fps", why); };
+    const std::string expect = "expected a number or a ratio such as 30000/1001, got ";
+    if (!n.IsScalar()) fail(expect + describe(n));
+    const std::string text = n.Scalar();
+    auto digits = [](const std::string& s) {
+        return !s.empty() && s.size() <= 10 &&
+               std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+    };
+    int64_t num = 0, den = 1;
+    if (auto slash = text.find('/'); slash != std::string::npos) {
+        std::string a = text.substr(0, slash), b = text.substr(slash + 1);
+        auto trim = [](std::string& s) {
+            s.erase(0, s.find_first_not_of(' '));
+            s.erase(s.find_last_not_of(' ') + 1);
+        };
+        trim(a);
+        trim(b);
+        if (!digits(a) || !digits(b)) fail(expect + describe(n));
+        num = std::stoll(a);
+        den = std::stoll(b);
+        if (den == 0) fail("the ratio's denominator must not be 0");
+    } else {
+        double v = 0;
+        if (!YAML::convert<double>::decode(n, v)) fail(expect + describe(n));
+        if (!std::isfinite(v)) fail("expected a finite number, got " + describe(n));
+        if (!(v > 0 && v <= MAX_FPS)) fail(fmt::format("must be in (0, {}]", MAX_FPS));
+        auto dot = text.find('.');
+        std::string ip = text.substr(0, dot), fp = dot == std::string::npos ? "" : text.substr(dot + 1);
+        if (!ip.empty() && ip[0] == '+') ip.erase(0, 1);
+        if (digits(ip.empty() ? "0" : ip) && (fp.empty() || (digits(fp) && fp.size() <= 6))) {
+            // As written: 29.97 is 2997/100.
+            den = 1;
+            for (size_t i = 0; i < fp.size(); ++i) den *= 10;
+            num = std::stoll(ip.empty() ? "0" : ip) * den + (fp.empty() ? 0 : std::stoll(fp));
+        } else if (v == std::floor(v)) {
+            num = int64_t(v);  // 3e1
+        } else {
+            // Other spellings (2.4e1, many decimals): the closest ratio with a denominator up to 1e6.
+            int64_t h0 = 0, h1 = 1, k0 = 1, k1 = 0;
+            double x = v;
+            for (int i = 0; i < 64; ++i) {
+                double a = std::floor(x);
+                int64_t h2 = int64_t(a) * h1 + h0, k2 = int64_t(a) * k1 + k0;
+                if (k2 > 1000000) break;
+                h0 = h1, h1 = h2, k0 = k1, k1 = k2;
+                if (x - a < 1e-12) break;
+                x = 1 / (x - a);
+            }
+            num = h1;
+            den = k1;
+        }
+    }
+    int64_t g = std::gcd(num, den);
+    if (g > 0) num /= g, den /= g;
+    if (num <= 0 || double(num) > MAX_FPS * double(den)) fail(fmt::format("must be in (0, {}]", MAX_FPS));
+    if (num > 1000000000 || den > 1000000000) fail("the ratio's terms must be at most 1000000000");
+    return {int(num), int(den)};
 }
 
 Interp parseInterp(const YAML::Node& n, const std::string& file, const std::string& key) {
@@ -46,6 +103,8 @@ Interp parseInterp(const YAML::Node& n, const std::string& file, const std::stri
 
 Track parseTrack(const YAML::Node& keyNode, const YAML::Node& list, const std::string& file, double fps) {
     std::string path = keyNode.Scalar();
+    if (!detail::plausibleKeyName(path))
+        throw InputError(locOf(file, keyNode), "tracks", "not a key name: expected a scene key such as camera.fov");
     auto target = resolveParam(path);
     if (!target) {
         std::string guess = didYouMean(path, allParamPaths());
@@ -72,6 +131,11 @@ Track parseTrack(const YAML::Node& keyNode, const YAML::Node& list, const std::s
             } else if (n == "frame") {
                 kf.time = detail::number(v, file, key + ".frame");
                 hasFrame = true;
+            }
+            if (n == "time" || n == "frame") {
+                if (!(std::abs(kf.time) <= MAX_KEY_FRAME))
+                    throw InputError(locOf(file, v), key + "." + n,
+                                     fmt::format("is more than {:g} frames away from frame 0", MAX_KEY_FRAME));
             } else if (n == "value") {
                 hasValue = true;
                 if (isEnum) {
@@ -87,6 +151,9 @@ Track parseTrack(const YAML::Node& keyNode, const YAML::Node& list, const std::s
                     throw InputError(locOf(file, v), key + ".interp", "a choice can only step");
             } else if (n == "in" || n == "out") {
                 (n == "in" ? kf.in : kf.out) = detail::numbers(v, width, file, key + "." + n);
+            } else if (!detail::plausibleKeyName(n)) {
+                throw InputError(locOf(file, name), key,
+                                 "not a key name: expected time, frame, value, interp, in or out");
             } else {
                 std::string guess = didYouMean(n, {"time", "frame", "value", "interp", "in", "out"});
                 throw InputError(
@@ -120,9 +187,12 @@ bool looksLikeTimeline(const std::string& path) {
 }
 
 Timeline loadTimeline(const std::string& path) {
-    std::string text = readFile(path, {path, 0, 0}, "");
+    std::string text = readInputFile(path);
     const YAML::Node root = detail::parseYaml(text, path);
-    if (!root.IsMap()) throw InputError({path, 1, 1}, "", "a timeline is a map of keys");
+    if (!root.IsMap())
+        throw InputError(
+            {path, 1, 1}, "",
+            "not a timeline: expected a YAML map of keys (fps:, tracks:, ...), got " + detail::describeShape(root));
     Timeline tl;
     tl.file = path;
     tl.hash = fnv1a(text);
@@ -131,9 +201,10 @@ Timeline loadTimeline(const std::string& path) {
     if (YAML::Node sc = root["scene"]) {
         if (!sc.IsScalar()) throw InputError(locOf(path, sc), "scene", "expected a file name, got " + describe(sc));
         fs::path base = fs::path(path).parent_path() / sc.Scalar();
-        std::string baseText = readFile(base.string(), locOf(path, sc), "scene");
+        if (sc.Scalar().empty()) throw InputError(locOf(path, sc), "scene", "expected a file name, got nothing");
+        std::string baseText = readInputFile(base.string(), locOf(path, sc), "scene");
         tl.hash = fnv1a(baseText, tl.hash);
-        tl.base = loadSceneFile(base.string());
+        tl.base = loadSceneText(baseText, base.string());  // the text just hashed, read once
     } else {
         tl.base.file = path;
     }
@@ -141,19 +212,28 @@ Timeline loadTimeline(const std::string& path) {
 
     tl.fps = 30;
     if (YAML::Node f = root["fps"]) {
-        tl.fps = detail::number(f, path, "fps");
-        if (tl.fps <= 0 || tl.fps > 1000) throw InputError(locOf(path, f), "fps", "must be in (0, 1000]");
+        auto [num, den] = parseFps(f, path);
+        tl.fpsNum = num;
+        tl.fpsDen = den;
+        tl.fps = double(num) / double(den);
     }
     YAML::Node dur = root["duration"], frames = root["frames"];
     if (dur && frames) throw InputError(locOf(path, frames), "frames", "give duration or frames, not both");
     if (frames) {
         double n = detail::number(frames, path, "frames");
-        if (n != std::floor(n) || n < 1 || n > 1e7)
+        if (n != std::floor(n) || n < 1)
             throw InputError(locOf(path, frames), "frames", "expected a whole number of frames >= 1");
+        if (n > MAX_FRAMES)
+            throw InputError(locOf(path, frames), "frames",
+                             fmt::format("{} frames is more than the limit of {}", n, MAX_FRAMES));
         tl.frameCount = int(n);
     } else if (dur) {
         double d = detail::number(dur, path, "duration");
-        if (d <= 0 || d * tl.fps > 1e7) throw InputError(locOf(path, dur), "duration", "must be positive");
+        if (d <= 0) throw InputError(locOf(path, dur), "duration", "must be positive");
+        if (d * tl.fps > MAX_FRAMES + 0.5)
+            throw InputError(locOf(path, dur), "duration",
+                             fmt::format("{} s at {} fps is {:.0f} frames, more than the limit of {}", d, tl.fps,
+                                         d * tl.fps, MAX_FRAMES));
         tl.frameCount = std::max(1, int(std::lround(d * tl.fps)));
     } else {
         tl.frameCount = 1;

@@ -23,8 +23,13 @@ inline SourceLoc locOf(const std::string& file, const YAML::Node& n) {
 YAML::Node parseYaml(const std::string& text, const std::string& file);
 YAML::Node parseYamlFile(const std::string& path);
 
-/// What a node holds, for messages: `a number`, `"wide"`, `a list of 3`, ...
+/// Longest excerpt of a scalar that a message quotes (escaped; a longer one ends in "...").
+inline constexpr size_t MAX_QUOTE_CHARS = 40;
+
+/// What a node holds, for messages: `"wide"` (escaped, at most MAX_QUOTE_CHARS), `a list of 3`, ...
 std::string describe(const YAML::Node& n);
+/// The node's shape without its content: `plain text`, `a list`, `a map`, `nothing`.
+std::string describeShape(const YAML::Node& n);
 
 /// One number; rejects non-numbers and non-finite values.
 double number(const YAML::Node& n, const std::string& file, const std::string& key);
@@ -33,6 +38,9 @@ std::vector<double> numbers(const YAML::Node& n, int width, const std::string& f
 
 /// Assigns a YAML value to a scene parameter (or component), checking its type.
 void assignParam(Scene& s, const ParamTarget& t, const YAML::Node& n, const std::string& file);
+
+/// A short name of letters, digits, '_', '-' and '.': what a key can be, and safe to quote.
+bool plausibleKeyName(const std::string& name);
 
 /// Map keys in order, rejecting duplicates and non-scalar keys.
 std::vector<std::pair<YAML::Node, YAML::Node>> mapEntries(const YAML::Node& map, const std::string& file,
