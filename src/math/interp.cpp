@@ -1,14 +1,17 @@
 #include "math/interp.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include "core/check.h"
 
 namespace j4d {
 
 int segmentAt(const std::vector<Keyframe>& keys, double t) {
-    int idx = -1;
-    for (size_t i = 0; i < keys.size(); ++i)
-        if (keys[i].time <= t) idx = int(i);
-    return idx;
+    if (std::isnan(t)) return -1;
+    // The last key at or before t (keys are sorted), in log time: a long track costs little per frame.
+    auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double x, const Keyframe& k) { return x < k.time; });
+    return int(it - keys.begin()) - 1;
 }
 
 // Catmull-Rom tangent at key i, in value per frame.
@@ -27,6 +30,15 @@ std::vector<double> interpolate(const std::vector<Keyframe>& keys, double t) {
     if (size_t(i) + 1 >= keys.size()) return keys.back().value;
     const Keyframe& a = keys[size_t(i)];
     const Keyframe& b = keys[size_t(i) + 1];
+    // The segment and the neighbours its tangents read must all have the same width.
+    J4D_CHECK_EQ(b.value.size(), a.value.size());
+    J4D_CHECK(b.time > a.time);
+    if (i > 0) J4D_CHECK_EQ(keys[size_t(i) - 1].value.size(), a.value.size());
+    if (size_t(i) + 2 < keys.size()) J4D_CHECK_EQ(keys[size_t(i) + 2].value.size(), a.value.size());
+    if (a.interp == Interp::Bezier) {
+        if (!a.out.empty()) J4D_CHECK_EQ(a.out.size(), a.value.size());
+        if (!b.in.empty()) J4D_CHECK_EQ(b.in.size(), a.value.size());
+    }
     double span = b.time - a.time;
     double u = (t - a.time) / span;
     if (u == 0) return a.value;  // exactly the key, whatever the interpolation

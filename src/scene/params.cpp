@@ -159,6 +159,11 @@ const Entry& entryOf(const ParamInfo& p) {
         return true;
     }();
     (void)checked;
+    // Fast path: p is an element of sceneParams(), which parallels entries().
+    const auto& infos = sceneParams();
+    std::less<const ParamInfo*> before;
+    if (!before(&p, infos.data()) && before(&p, infos.data() + infos.size()))
+        return entries()[size_t(&p - infos.data())];
     for (const auto& e : entries())
         if (e.info.path == p.path) return e;
     detail::checkFailed("the parameter is registered", p.path, std::source_location::current());

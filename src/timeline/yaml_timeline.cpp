@@ -135,7 +135,7 @@ Track parseTrack(const YAML::Node& keyNode, const YAML::Node& list, const std::s
             if (n == "time" || n == "frame") {
                 if (!(std::abs(kf.time) <= MAX_KEY_FRAME))
                     throw InputError(locOf(file, v), key + "." + n,
-                                     fmt::format("is more than {:g} frames away from frame 0", MAX_KEY_FRAME));
+                                     fmt::format("is more than {} frames away from frame 0", MAX_KEY_FRAME));
             } else if (n == "value") {
                 hasValue = true;
                 if (isEnum) {
