@@ -82,8 +82,10 @@ void assignParam(Scene& s, const ParamTarget& t, const YAML::Node& n, const std:
             break;
         case ParamKind::Integer: {
             double v = number(n, file, key);
-            if (v != std::floor(v) || std::abs(v) > 2e9)
+            if (v != std::floor(v))
                 throw InputError(locOf(file, n), key, "expected a whole number, got " + describe(n));
+            if (std::abs(v) > 2e9)
+                throw InputError(locOf(file, n), key, "is too large: " + describe(n) + " is beyond +-2000000000");
             break;
         }
         default:
