@@ -178,3 +178,36 @@ TEST_CASE("frame counts and key times are bounded", "[input][timeline][errors]")
     e = errorOf(fileWith("far2.yaml", "tracks:\n  fov:\n    - {frame: -2e9, value: 30}\n"));
     CHECK(e.find("tracks.fov.frame: is more than") != std::string::npos);
 }
+
+TEST_CASE("other odd input gets the one-line error", "[input][errors]") {
+    auto sceneError = [](const std::string& name, const std::string& yaml) {
+        std::string e = errorOf(fileWith(name, yaml), true);
+        INFO(e);
+        CHECK(e.find('\n') == std::string::npos);
+        return e;
+    };
+    auto has = [](const std::string& e, const std::string& part) {
+        INFO(e);
+        CHECK(e.find(part) != std::string::npos);
+    };
+    has(sceneError("big-int.yaml", "fractal: {max_iterations: 3e9}\n"),
+        "big-int.yaml:1:27: error: fractal.max_iterations: is too large: \"3e9\" is beyond +-2000000000");
+    has(sceneError("merge.yaml", "camera:\n  <<: {fov: 30}\n"),
+        "merge.yaml:2:3: error: camera.<<: YAML merge keys are not supported");
+    has(sceneError("dup.yaml", "camera: {fov: 30, fov: 40}\n"), "dup.yaml:1:19: error: camera.fov: duplicate key");
+    has(sceneError("inf.yaml", "camera: {fov: .inf}\n"), "camera.fov: expected a finite number, got \".inf\"");
+    has(sceneError("huge.yaml", "camera: {fov: 1e999}\n"), "camera.fov: expected a number, got \"1e999\"");
+    has(sceneError("type.yaml", "fractal: {mu: {r: 1}}\n"), "fractal.mu: expected a list of 4 numbers, got a map");
+    has(sceneError("alias.yaml", "camera: &c {fov: 30}\nshading: *c\n"), "shading.fov: unknown key");
+    has(sceneError("utf8.yaml", "camera: {f\xc3\xb6v: 30}\n"), "camera.f\xc3\xb6v: unknown key (did you mean fov?)");
+}
+
+TEST_CASE("keys after the end give one warning per track", "[input][timeline]") {
+    std::string yaml = "frames: 10\ntracks:\n  fov:\n    - {frame: 0, value: 30}\n";
+    for (int f = 20; f <= 60; f += 10) yaml += "    - {frame: " + std::to_string(f) + ", value: 40}\n";
+    Timeline tl = loadTimeline(fileWith("after-end.yaml", yaml));
+    REQUIRE(tl.warnings.size() == 1);
+    CHECK(tl.warnings[0].find(":5:7: warning: tracks.camera.fov: key at frame 20 is after the end") !=
+          std::string::npos);
+    CHECK(tl.warnings[0].find("(and 4 more keys after it)") != std::string::npos);
+}

@@ -96,8 +96,12 @@ void assignParam(Scene& s, const ParamTarget& t, const YAML::Node& n, const std:
 
 bool plausibleKeyName(const std::string& name) {
     if (name.empty() || name.size() > MAX_QUOTE_CHARS) return false;
-    for (char c : name)
-        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-')) return false;
+    // Bytes >= 0x80 are allowed (a non-ASCII typo still gets its did-you-mean); InputError
+    // escapes whatever is not valid UTF-8.
+    for (char c : name) {
+        auto u = static_cast<unsigned char>(c);
+        if (!(std::isalnum(u) || u >= 0x80 || c == '_' || c == '.' || c == '-')) return false;
+    }
     return true;
 }
 
@@ -121,6 +125,9 @@ void applyMap(SceneDoc& doc, const YAML::Node& map, const std::string& file, con
               const std::set<std::string>& ignore) {
     for (auto& [k, v] : mapEntries(map, file, prefix)) {
         std::string name = k.Scalar();
+        if (name == "<<")
+            throw InputError(locOf(file, k), prefix.empty() ? "<<" : prefix + ".<<",
+                             "YAML merge keys are not supported: repeat the keys, or use an alias for a whole value");
         if (!plausibleKeyName(name))
             // Not even a key name (a line of some other file, say): do not quote it.
             throw InputError(locOf(file, k), prefix,

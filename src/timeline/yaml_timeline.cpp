@@ -255,13 +255,18 @@ Timeline loadTimeline(const std::string& path) {
         for (auto& t : parts) tl.tracks.push_back(std::move(t));
     }
     // A key after the end time only bends the curve before it; say so, it is often a typo.
+    // One warning per track (the first such key), so a long track cannot flood the output.
     for (const Track& t : tl.tracks)
         for (size_t i = 0; i < t.keys.size(); ++i)
-            if (t.keys[i].time > tl.frameCount)
+            if (t.keys[i].time > tl.frameCount) {
+                size_t more = t.keys.size() - i - 1;
                 tl.warnings.push_back(fmt::format(
                     "{}: warning: tracks.{}: key at frame {:g} is after the end (frame {}, "
-                    "{:g} s); only its pull on the curve before it is seen",
-                    t.keyLocs[i].str(), t.target.path, t.keys[i].time, tl.frameCount, tl.frameCount / tl.fps));
+                    "{:g} s); only its pull on the curve before it is seen{}",
+                    t.keyLocs[i].str(), t.target.path, t.keys[i].time, tl.frameCount, tl.frameCount / tl.fps,
+                    more ? fmt::format(" (and {} more key{} after it)", more, more > 1 ? "s" : "") : ""));
+                break;
+            }
     tl.base.validate();
     return tl;
 }

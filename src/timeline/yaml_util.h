@@ -39,7 +39,7 @@ std::vector<double> numbers(const YAML::Node& n, int width, const std::string& f
 /// Assigns a YAML value to a scene parameter (or component), checking its type.
 void assignParam(Scene& s, const ParamTarget& t, const YAML::Node& n, const std::string& file);
 
-/// A short name of letters, digits, '_', '-' and '.': what a key can be, and safe to quote.
+/// A short name of letters, digits, non-ASCII bytes, '_', '-' and '.': what a key can be, and safe to quote.
 bool plausibleKeyName(const std::string& name);
 
 /// Map keys in order, rejecting duplicates and non-scalar keys.
