@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fmt/format.h>
 
+#include "core/check.h"
 #include "core/error.h"
 
 namespace j4d {
@@ -12,7 +13,8 @@ Scene Timeline::evaluate(int frame) const {
     for (const Track& t : tracks) {
         if (t.target.param->kind == ParamKind::Enum) {
             int i = std::max(0, segmentAt(t.keys, frame));
-            setEnum(s, *t.target.param, t.enumValues[size_t(i)]);
+            J4D_CHECK_EQ(t.enumValues.size(), t.keys.size());
+            J4D_CHECK(setEnum(s, *t.target.param, t.enumValues[size_t(i)]));
         } else {
             setNumeric(s, t.target, interpolate(t.keys, frame));
         }
