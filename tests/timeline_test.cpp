@@ -24,7 +24,9 @@ double at(const std::vector<Keyframe>& k, double t) {
 Timeline timelineFrom(const std::string& yaml) {
     static test::TempDir dir("timeline");
     static int n = 0;
-    std::string path = dir / ("t" + std::to_string(n++) + ".yaml");
+    std::string name = std::to_string(n++);
+    name.insert(name.begin(), 't');  // not "t" + to_string(): GCC 12 warns falsely (-Wrestrict) on that
+    std::string path = dir / (name + ".yaml");
     test::writeText(path, yaml);
     return loadTimeline(path);
 }
