@@ -298,6 +298,18 @@ def main():
         wait("studio.drawnFull === studio.gen", "the full frame after the continuous drag")
         check(draws_during >= 10, "a continuous drag shows images while it lasts (%d drawn in 1.5 s)" % draws_during)
 
+        # a slow view (fixed method, 2M samples a ray) does not hold up the next one: its draft
+        # is abandoned after 250 ms and its render cancelled on the server
+        driver.execute_script("studio.saved = [studio.values['march.method'], studio.values['march.z_resolution']];"
+                              "studio.values['march.method'] = 'fixed'; studio.values['march.z_resolution'] = 2000000;"
+                              "studio.fromFrame = false; refresh();")
+        time.sleep(0.5)
+        t_fast = time.time()
+        driver.execute_script("[studio.values['march.method'], studio.values['march.z_resolution']] = studio.saved;"
+                              "refresh();")
+        wait("studio.drawnFull === studio.gen && !studio.pumping", "the view after a slow one", timeout=20)
+        check(time.time() - t_fast < 10, "a slow view is abandoned for a newer one (%.1f s)" % (time.time() - t_fast))
+
         # the wheel dollies (toward the target), pan mode moves the target and the eye together
         before = gen()
         driver.execute_script("document.getElementById('canvas').dispatchEvent("

@@ -20,6 +20,8 @@ const studio = {
   pending: null,      // {t0}: the view changed since the last request went out
   pumping: null,      // the promise of the request loop while it runs
   fullController: null,
+  draftController: null,
+  draftStart: 0,
   pendingInteraction: null,  // {gen, t0}: a drag or wheel whose latency is measured
   latency: { draft: [], full: [] },  // ms from the interaction to the image on the canvas
   serverMs: { draft: [], full: [] }, // the server's render + PNG ms for those images
@@ -105,13 +107,17 @@ async function fetchView(gen, quality, signal) {
   return res.blob();
 }
 
+const DRAFT_PATIENCE_MS = 250;  // a draft slower than this is abandoned for a newer view
+
 /// Asks for the view to be redrawn: a draft first, then the full frame. A draft in flight is
-/// never abandoned (during a fast drag every draft would be, and nothing would show): changes
-/// that come meanwhile wait for it and go out together in the next one. A full frame in flight
-/// is abandoned, and the next request's newer generation cancels its render on the server.
+/// not abandoned (during a fast drag every draft would be, and nothing would show) unless it
+/// is slower than DRAFT_PATIENCE_MS: changes that come meanwhile wait for it and go out
+/// together in the next one. A full frame in flight is abandoned; the next request's newer
+/// generation cancels its render on the server.
 function refresh(interactionT0) {
   studio.pending = { t0: interactionT0 === undefined ? null : interactionT0 };
   if (studio.fullController) studio.fullController.abort();
+  if (studio.draftController && performance.now() - studio.draftStart > DRAFT_PATIENCE_MS) studio.draftController.abort();
   if (!studio.pumping) studio.pumping = pump();
   return studio.pumping;
 }
@@ -132,7 +138,15 @@ async function pump() {
       studio.pending = null;
       const gen = ++studio.gen;
       let tRequest = performance.now();
-      const draft = await fetchView(gen, "draft", undefined);
+      studio.draftController = new AbortController();
+      studio.draftStart = tRequest;
+      let draft = null;
+      try {
+        draft = await fetchView(gen, "draft", studio.draftController.signal);
+      } catch (e) {
+        if (e.name !== "AbortError") throw e;
+      }
+      studio.draftController = null;
       let tBlob = performance.now();
       if (draft && (await drawBlob(draft, gen, false))) record("draft", t0, tRequest, tBlob);
       showStats();
