@@ -208,6 +208,7 @@ def main():
         for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
                   "--window-size=1400,900", "--force-device-scale-factor=1", "--force-color-profile=srgb"]:
             opts.add_argument(a)
+        opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
         driver = webdriver.Chrome(service=Service(driver_bin), options=opts)
         driver.set_script_timeout(60)
         driver.get(url)
@@ -432,6 +433,10 @@ def main():
         set_field_id("videoName", "full.mp4")
         driver.find_element(By.ID, "video").click()
         wait("document.querySelectorAll('#jobs .job').length === 2", "the second job")
+        severe = [entry["message"] for entry in driver.get_log("browser") if entry["level"] == "SEVERE"]
+        check(not severe, "the page logged no errors (%s)" % severe)
+        msg = driver.find_element(By.ID, "message")
+        check(msg.get_attribute("class") != "error", "the page shows no error (%r)" % msg.text)
         driver.quit()
         driver = None
         end = time.time() + 180
