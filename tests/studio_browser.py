@@ -336,6 +336,15 @@ def main():
         stages = driver.execute_script("return studio.stages")
         check(len(lat["draft"]) >= 10 and len(lat["full"]) >= 10, "latencies recorded for each drag")
 
+        # a bad value is answered with the one-line error, shown on the page; the view stays
+        drawn = driver.execute_script("return studio.draws")
+        set_field("camera.fov", "500")
+        wait("document.getElementById('message').className === 'error'", "the error for fov 500")
+        text = driver.find_element(By.ID, "message").text
+        check(re.match(r"^request:\d+:\d+: error: camera.fov: ", text) is not None and "\n" not in text,
+              "a bad value shows the server's one-line error (%r)" % text)
+        check(driver.execute_script("return studio.draws") == drawn, "a bad value draws nothing")
+
         # ---- two keys ----
         goto(0)
         drag(50, 20)
@@ -433,7 +442,9 @@ def main():
         set_field_id("videoName", "full.mp4")
         driver.find_element(By.ID, "video").click()
         wait("document.querySelectorAll('#jobs .job').length === 2", "the second job")
-        severe = [entry["message"] for entry in driver.get_log("browser") if entry["level"] == "SEVERE"]
+        # (the 400 the bad fov above asked for is expected)
+        severe = [entry["message"] for entry in driver.get_log("browser")
+                  if entry["level"] == "SEVERE" and "status of 400" not in entry["message"]]
         check(not severe, "the page logged no errors (%s)" % severe)
         msg = driver.find_element(By.ID, "message")
         check(msg.get_attribute("class") != "error", "the page shows no error (%r)" % msg.text)

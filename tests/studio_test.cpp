@@ -15,6 +15,7 @@
 #include "studio/assets.h"
 #include "studio/edit_timeline.h"
 #include "studio/security.h"
+#include "timeline/scene_doc.h"
 #include "studio/session.h"
 #include "timeline/timeline.h"
 #include "util.h"
@@ -300,4 +301,22 @@ TEST_CASE("a timeline opened from the page may not pull a base scene from outsid
     // The command line's file may use a base scene anywhere, as animate does.
     Session cli(dir.path / "root", dir / "root/out.yaml", J4D_BINARY, 1);
     CHECK(cli.frameScene(0).camera.fov == 33);
+}
+
+TEST_CASE("request lines carry their place into validation errors", "[studio]") {
+    SceneDoc doc;
+    applyRequestLine(doc, "camera.position", "[0, 0, 3, 0]", 1);
+    applyRequestLine(doc, "camera.fov", "500", 2);
+    try {
+        doc.validate();
+        FAIL("fov 500 was accepted");
+    } catch (const InputError& e) {
+        CHECK(std::string(e.what()).rfind("request:2:12: error: camera.fov: ", 0) == 0);
+    }
+    try {
+        applyRequestLine(doc, "camera.fov", "wide", 3);
+        FAIL("fov \"wide\" was accepted");
+    } catch (const InputError& e) {
+        CHECK(std::string(e.what()) == "request:3:12: error: camera.fov: expected a number, got \"wide\"");
+    }
 }

@@ -38,6 +38,10 @@ void applyRequestLine(SceneDoc& doc, const std::string& key, const std::string& 
     } catch (const InputError& e) {
         throw InputError({"request", line, e.loc().line > 0 ? e.loc().column : 0}, e.key(), e.message());
     }
+    // Where the value came from, for validate()'s messages too.
+    const std::string setName = "--set " + std::to_string(line);
+    for (auto& [path, loc] : doc.locs)
+        if (loc.file == setName) loc = {"request", line, loc.line > 0 ? loc.column : 0};
 }
 
 Interp parseInterpName(const std::string& name) {
