@@ -123,6 +123,9 @@ int runStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
         res.set_header("Cache-Control", "no-store");
         res.set_header("X-Content-Type-Options", "nosniff");
         res.set_header("Referrer-Policy", "no-referrer");
+        // Only this server's own files run in the page, and no other site may frame it.
+        res.set_header("Content-Security-Policy",
+                       "default-src 'self'; img-src 'self' blob: data:; frame-ancestors 'none'; base-uri 'none'");
     });
 
     auto serveAsset = [&](const std::string& name, httplib::Response& res) {

@@ -2,7 +2,7 @@
 // build step; the server embeds this file. Every request carries the session token.
 "use strict";
 
-const TOKEN = window.STUDIO_TOKEN;
+const TOKEN = document.body.dataset.token;
 const $ = (id) => document.getElementById(id);
 
 const studio = {
