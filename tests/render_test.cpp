@@ -360,3 +360,152 @@ TEST_CASE("every SIMD instruction set gives bit-identical depths", "[march][simd
         forceSimdTarget(0);
     }
 }
+
+namespace {
+
+const Algebra ALL_ALGEBRAS[] = {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative};
+
+/// Pixels whose hit flag or depth differ between two depth buffers.
+int depthDifferences(const Image& a, const Image& b) {
+    int differ = 0;
+    for (size_t i = 0; i < a.depth.size(); ++i)
+        if (!(a.depth[i] == b.depth[i])) ++differ;
+    return differ;
+}
+
+}  // namespace
+
+TEST_CASE("hybrid is poststep sample for sample at high iteration depth", "[march][hybrid]") {
+    // The level-set distance estimate hybrid used to skip by is not a lower bound at n = 20-32
+    // (dust grains missed, hits too deep); the ball certificate is a proof, so hybrid's depth
+    // buffer must equal poststep's bit for bit, through the float packets.
+    const Vec4 mus[] = {{-0.803762, -0.40615, 0, 0}, {-0.2, 0.8, 0, 0}, {-0.12, 0.74, 0.1, 0}};
+    for (Algebra alg : ALL_ALGEBRAS)
+        for (const Vec4& mu : mus)
+            for (int n : {20, 24, 32}) {
+                Scene s = fig5(48, 36);
+                s.fractal.algebra = alg;
+                s.fractal.mu = mu;
+                s.fractal.maxIterations = n;
+                s.march.zResolution = 1000;
+                s.march.method = Method::PostStep;
+                RenderStats ps, hy;
+                Image a = renderDepth(s, {}, &ps);
+                s.march.method = Method::Hybrid;
+                Image b = renderDepth(s, {}, &hy);
+                INFO(toString(alg) << " mu " << mu.x << "," << mu.y << " n " << n << ": hits " << ps.hits << " vs "
+                                   << hy.hits << ", iterations " << ps.iterations << " vs " << hy.iterations);
+                CHECK(depthDifferences(a, b) == 0);
+                CHECK(hy.iterations < ps.iterations);
+            }
+}
+
+TEST_CASE("hybrid is poststep sample for sample in the double reference", "[march][hybrid]") {
+    for (Algebra alg : ALL_ALGEBRAS)
+        for (int n : {8, 24}) {
+            Scene s = fig5(24, 18);
+            s.fractal.algebra = alg;
+            s.fractal.mu = {-0.12, 0.74, 0.1, 0};
+            s.fractal.maxIterations = n;
+            s.march.zResolution = 600;
+            Camera cam = makeCamera(s.camera, 24, 18);
+            s.march.method = Method::PostStep;
+            MarchSetup ps = makeMarchSetup(s);
+            s.march.method = Method::Hybrid;
+            MarchSetup hy = makeMarchSetup(s);
+            int differ = 0, hits = 0;
+            uint64_t psIters = 0, hyIters = 0;
+            for (int y = 0; y < 18; ++y)
+                for (int x = 0; x < 24; ++x) {
+                    RayHit a = marchRay(ps, cam.eye, cam.ray(x, y)), b = marchRay(hy, cam.eye, cam.ray(x, y));
+                    differ += a.hit != b.hit || a.t != b.t;
+                    hits += a.hit;
+                    psIters += a.iterations, hyIters += b.iterations;
+                }
+            INFO(toString(alg) << " n " << n << ": " << differ << " differ among " << hits << " hits; iterations "
+                               << psIters << " vs " << hyIters);
+            CHECK(hits > 20);
+            CHECK(differ == 0);
+            CHECK(hyIters < psIters);
+        }
+}
+
+TEST_CASE("large bailouts: the image equals the double reference and --pixel's march", "[march][simd][bailout]") {
+    // The packets used to stop orbits at |q|^2 > 1e8 before the bailout test, so with a bailout
+    // above 1e4 nearly every pixel was a hit. Above PACKET_MAX_BAILOUT the double path renders.
+    for (double bailout : {1e5, 1e12, 1e20})
+        for (auto m : {Method::Hybrid, Method::PostStep}) {
+            Scene s = fig5(48, 36);
+            s.fractal.bailout = bailout;
+            s.march.method = m;
+            s.march.zResolution = 500;
+            s.march.nearPlane = 1;  // auto would scan the huge bounding sphere of such a bailout
+            s.march.farPlane = 5;
+            Image img = renderDepth(s);
+            Camera cam = makeCamera(s.camera, 48, 36);
+            MarchSetup setup = makeMarchSetup(s);
+            int hitDiff = 0, depthDiff = 0, hits = 0;
+            for (int y = 0; y < 36; ++y)
+                for (int x = 0; x < 48; ++x) {
+                    RayHit ref = marchRay(setup, cam.eye, cam.ray(x, y));  // what --pixel prints
+                    double t = img.depth[img.index(x, y)];
+                    if (ref.hit != std::isfinite(t))
+                        ++hitDiff;
+                    else if (ref.hit && std::abs(ref.t - t) > 1e-4)
+                        ++depthDiff;
+                    hits += ref.hit;
+                }
+            INFO("bailout " << bailout << " " << toString(m) << ": " << hitDiff << " hit and " << depthDiff
+                            << " depth differences among " << hits << " hits");
+            CHECK(hits > 100);
+            CHECK(hits < 48 * 36 * 9 / 10);
+            CHECK(hitDiff <= 2);
+            CHECK(depthDiff <= hits / 100);
+        }
+}
+
+TEST_CASE("the eye inside the set: hits at near, flagged as cuts, shaded with the clip's normal", "[march][cut]") {
+    // mu = 0, n = 8: the set is the ball of radius 4^(1/256) = 1.0054; the eye sits inside it.
+    Scene s = sceneFrom(
+        "fractal: {mu: [0, 0, 0, 0]}\n"
+        "camera: {position: [0, 0, 0.5, 0]}\n"
+        "shading: {specular: 0}\n"
+        "image: {width: 20, height: 16}\n");
+    CHECK(eyeInsideSet(s));
+    CHECK_FALSE(eyeInsideSet(fig5()));
+    Camera cam = makeCamera(s.camera, 20, 16);
+    for (auto m : {Method::Fixed, Method::PostStep, Method::Hybrid, Method::DE})
+        for (double nearPlane : {-1.0, 0.25}) {  // -1: auto (the eye itself, t = 0)
+            s.march.method = m;
+            s.march.nearPlane.reset();
+            if (nearPlane >= 0) s.march.nearPlane = nearPlane;
+            const float expectNear = nearPlane >= 0 ? float(nearPlane) : 0.0f;
+            INFO(toString(m) << ", near " << expectNear);
+            Image img = render(s);
+            int wrong = 0, notCut = 0;
+            for (size_t i = 0; i < img.depth.size(); ++i) {
+                wrong += img.depth[i] != expectNear;
+                notCut += !img.cut[i];
+            }
+            CHECK(wrong == 0);
+            CHECK(notCut == 0);
+            RayHit h = marchRay(makeMarchSetup(s), cam.eye, cam.ray(3, 5));
+            CHECK(h.hit);
+            CHECK(h.cut);
+            CHECK(h.t == expectNear);
+            // The clip's normal is -forward = +z; light (-1, 1, 1, 0) gives diffuse 1/sqrt(3).
+            const double lit = s.shading.ambient + (1 - s.shading.ambient) / std::sqrt(3.0);
+            for (int y = 0; y < 16; ++y)
+                for (int x = 0; x < 20; ++x) {
+                    INFO("pixel " << x << "," << y);
+                    REQUIRE(img.pixel(x, y)[0] == Approx(s.shading.color.r * lit).epsilon(1e-6));
+                    REQUIRE(img.pixel(x, y)[2] == Approx(s.shading.color.b * lit).epsilon(1e-6));
+                }
+        }
+    // Outside the set nothing is cut, though the set fills most of the picture.
+    Scene out = fig5(32, 24);
+    Image img = renderDepth(out);
+    int cuts = 0;
+    for (auto c : img.cut) cuts += c;
+    CHECK(cuts == 0);
+}

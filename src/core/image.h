@@ -38,6 +38,7 @@ struct Image {
     int height = 0;
     FloatBuffer rgba;   // 4 floats per pixel, linear RGB, alpha 1 where the ray hit
     FloatBuffer depth;  // ray parameter t of the hit; +inf where the ray missed
+    std::vector<unsigned char> cut;  // 1 where the near clip cuts the set (the hit is at t = near)
 
     Image() = default;
     Image(int w, int h) { reset(w, h); }
@@ -48,6 +49,7 @@ struct Image {
         height = h;
         rgba.assign(size_t(w) * h * 4, 0.0f);
         depth.assign(size_t(w) * h, std::numeric_limits<float>::infinity());
+        cut.assign(size_t(w) * h, 0);
     }
     /// Resizes without clearing, for a renderer that writes every pixel itself.
     void resize(int w, int h) {
@@ -55,6 +57,7 @@ struct Image {
         height = h;
         rgba.resize(size_t(w) * h * 4);
         depth.resize(size_t(w) * h);
+        cut.resize(size_t(w) * h);
     }
 
     size_t index(int x, int y) const { return size_t(y) * width + x; }

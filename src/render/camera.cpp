@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "fractal/queries.h"
+
 namespace j4d {
 
 namespace {
@@ -69,6 +71,10 @@ bool cameraProblem(const CameraParams& params, std::string& key, std::string& wh
         return true;
     }
     return false;
+}
+
+bool eyeInsideSet(const Scene& scene) {
+    return insideSet(scene.fractal, applyRotation(scene.camera).position);
 }
 
 Camera makeCamera(const CameraParams& params, int width, int height) {

@@ -35,6 +35,11 @@ Camera makeCamera(const CameraParams& p, int width, int height);
 /// Position, up and limbo after camera.rotate (turned about the target).
 CameraParams applyRotation(const CameraParams& p);
 
+/// True if the eye (camera.position after camera.rotate) lies inside the n-iteration set: the
+/// near clip then cuts the set open (rays whose first sample is inside are hits at t = near,
+/// flagged as cuts), which `validate` warns about.
+bool eyeInsideSet(const Scene& scene);
+
 /// True, with the offending key and a message, if the camera cannot form a frame.
 bool cameraProblem(const CameraParams& p, std::string& key, std::string& why);
 

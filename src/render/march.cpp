@@ -2,14 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace j4d {
-
-double boundingRadius(const FractalParams& f) {
-    double m = sqrNormMin(f.algebra);
-    // A hair of margin so rounding can never put an inside point outside the sphere.
-    return std::sqrt((f.bailout + glm::length(f.mu)) / m) * (1 + 1e-9) + 1e-9;
-}
 
 MarchSetup makeMarchSetup(const Scene& scene) {
     MarchSetup s;
@@ -29,6 +24,8 @@ struct Marcher {
     JuliaConst<double> c;
     Vec4 o, d;
     uint64_t iters = 0;
+    CertConst<double> cert = certConst(s.fractal);
+    std::vector<double> orbit = std::vector<double>(size_t(s.fractal.maxIterations) + 1);
 
     bool inside(double t) {
         Vec4 p = o + t * d;
@@ -47,19 +44,24 @@ struct Marcher {
         return t;
     }
 
-    RayHit scan(double t0, double t1, bool bisect, bool skipByDE) {
+    RayHit scan(double t0, double t1, bool bisect, bool skipEmpty) {
         const int z = s.march.zResolution;
         const double dt = (t1 - t0) / z;
-        const double safety = s.march.deSafety;
+        const double originNorm = glm::length(o);
         for (int k = 0; k <= z;) {
             double t = t0 + k * dt;
             int next = k + 1;
-            if (skipByDE) {
-                double de = distanceEstimate<A, DEForm::Level>(toQ(o + t * d), c, iters);
-                if (de == 0) return hitAt(bisect ? postStep(t, dt) : t);
-                double skip = std::ceil(safety * de / dt);
-                if (skip > 1) next = skip >= double(z + 1 - k) ? z + 1 : k + int(skip);
-            } else if (inside(t)) {
+            bool in;
+            if (skipEmpty) {
+                double r = ballCertificate<A>(toQ(o + t * d), c, cert, orbit.data(), in, iters);
+                // Samples k+1 .. k+skip-1 lie within (skip - 1) dt < x dt <= the usable radius.
+                double x = certSkipRadius(r, originNorm, t1) / dt;
+                if (x > 1) next = x >= double(z + 1 - k) ? z + 1 : k + int(std::ceil(x));
+            } else {
+                in = inside(t);
+            }
+            if (in) {
+                if (k == 0) return cutAt(t0);
                 return hitAt(bisect ? postStep(t, dt) : t);
             }
             k = next;
@@ -68,6 +70,7 @@ struct Marcher {
     }
 
     RayHit sphereTrace(double t0, double t1) {
+        if (inside(t0)) return cutAt(t0);
         double t = t0;
         for (int step = 0; step < s.march.deMaxSteps && t <= t1; ++step) {
             double eps = s.march.deEpsilon * s.pixelAngle * std::max(t, 1e-6);
@@ -87,8 +90,9 @@ struct Marcher {
         return miss();
     }
 
-    RayHit hitAt(double t) { return {t, true, iters}; }
-    RayHit miss() { return {std::numeric_limits<double>::infinity(), false, iters}; }
+    RayHit hitAt(double t) { return {t, true, false, iters}; }
+    RayHit cutAt(double t) { return {t, true, true, iters}; }
+    RayHit miss() { return {std::numeric_limits<double>::infinity(), false, false, iters}; }
 };
 
 }  // namespace
@@ -110,32 +114,6 @@ RayHit marchRay(const MarchSetup& s, const Vec4& origin, const Vec4& dir) {
         }
         return m.sphereTrace(t0, t1);
     });
-}
-
-bool insideSet(const FractalParams& f, const Vec4& p, uint64_t* iterations) {
-    uint64_t it = 0;
-    bool in = withAlgebra(f.algebra,
-                          [&](auto alg) { return escapeIteration<decltype(alg)>(toQ(p), juliaConst(f), it) == 0; });
-    if (iterations) *iterations += it;
-    return in;
-}
-
-double distanceEstimate(const FractalParams& f, const Vec4& p, DEForm form, uint64_t* iterations) {
-    uint64_t it = 0;
-    double d = withAlgebra(f.algebra, [&](auto alg) {
-        using A = decltype(alg);
-        return form == DEForm::Hart ? distanceEstimate<A, DEForm::Hart>(toQ(p), juliaConst(f), it)
-                                    : distanceEstimate<A, DEForm::Level>(toQ(p), juliaConst(f), it);
-    });
-    if (iterations) *iterations += it;
-    return d;
-}
-
-double fieldPotential(const FractalParams& f, const Vec4& p, uint64_t* iterations) {
-    uint64_t it = 0;
-    double v = withAlgebra(f.algebra, [&](auto alg) { return potential<decltype(alg)>(toQ(p), juliaConst(f), it); });
-    if (iterations) *iterations += it;
-    return v;
 }
 
 }  // namespace j4d

@@ -8,9 +8,13 @@
 //   de        Hart, Sandin & Kauffman's unbounding volumes: step by the distance estimate until
 //             it falls below de_epsilon pixel footprints. It finds the limit set J, which lies
 //             inside the n-iteration set the other methods show.
-//   hybrid    poststep's exact grid and bisection, but grid samples inside a ball that the
-//             level-set distance estimate proves empty are skipped. Wherever the estimate is a
-//             true lower bound the result is poststep's, sample for sample.
+//   hybrid    poststep's exact grid and bisection, but grid samples inside a ball that a
+//             ball-arithmetic certificate (fractal/julia.h) proves empty are skipped. The
+//             certificate is a proof, so the result is poststep's, sample for sample.
+//
+// Every method: when a ray's first sample (at near) is already inside, the hit is at t = near
+// exactly and flagged as a cut (the near clip cuts the set open; shading uses the clip's normal).
+// Depth is never below near.
 //
 // near/far "auto" clip each ray to a sphere that provably holds the whole set: every inside
 // point satisfies |q_1| <= bailout and |q^2| >= m |q|^2 (m = SQR_NORM_MIN), so
@@ -21,7 +25,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "fractal/julia.h"
+#include "fractal/queries.h"
 #include "render/camera.h"
 #include "scene/scene.h"
 
@@ -30,6 +34,7 @@ namespace j4d {
 struct RayHit {
     double t = std::numeric_limits<double>::infinity();  // +inf = miss
     bool hit = false;
+    bool cut = false;  // the first sample (at near) is inside: the near clip cuts the set
     uint64_t iterations = 0;
 };
 
@@ -42,9 +47,6 @@ struct MarchSetup {
 };
 
 MarchSetup makeMarchSetup(const Scene& scene);
-
-/// Radius of a sphere about the origin that contains the whole n-iteration set.
-double boundingRadius(const FractalParams& f);
 
 /// The [near, far] interval a ray scans; false if the ray cannot meet the set.
 inline bool rayInterval(const MarchSetup& s, const Vec4& o, const Vec4& d, double& t0, double& t1) {
@@ -68,17 +70,5 @@ inline bool rayInterval(const MarchSetup& s, const Vec4& o, const Vec4& d, doubl
 
 /// Marches one ray (any algebra, any method).
 RayHit marchRay(const MarchSetup& s, const Vec4& origin, const Vec4& dir);
-
-/// Point queries, for tests and --pixel traces.
-bool insideSet(const FractalParams& f, const Vec4& p, uint64_t* iterations = nullptr);
-double distanceEstimate(const FractalParams& f, const Vec4& p, DEForm form, uint64_t* iterations = nullptr);
-double fieldPotential(const FractalParams& f, const Vec4& p, uint64_t* iterations = nullptr);
-
-inline Q4<double> toQ(const Vec4& v) {
-    return {v.x, v.y, v.z, v.w};
-}
-inline JuliaConst<double> juliaConst(const FractalParams& f) {
-    return {toQ(f.mu), f.maxIterations, f.bailout, f.bailout * f.bailout};
-}
 
 }  // namespace j4d

@@ -3,12 +3,14 @@
 #define HWY_TARGET_INCLUDE "render/march_simd.cpp"
 #include <hwy/foreach_target.h>  // must come before highway.h
 
-#include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
+#include <vector>
 
-#include "fractal/julia.h"  // DE_RADIUS2
+#include "fractal/julia.h"  // CertConst, CERT_GO_ON
 #include "render/march_simd.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -20,20 +22,23 @@ namespace hn = hwy::HWY_NAMESPACE;
 // The algebras again, compiled for this target (see math/algebra-inl.h).
 #include "math/algebra-inl.h"
 
-template <class V, class M>
+template <class V, class M, class VI>
 struct Orbit {
-    V r2;       // |q|^2 where the orbit stopped
-    V dr2;      // bound on |q'|^2 there
     M escaped;  // the orbit passed the bailout (the point is outside)
+    VI last;    // per lane: the last iteration whose |q|^2 is in the trace
+    int end;    // the last iteration any lane ran
 };
 
 template <class V>
 struct OrbitConst {
     Q4<V> mu;
-    V bail2, derivGrowth, one;
+    V bail2;  // the escape test is |q|^2 > bail2 (at most 1e36: PACKET_MAX_BAILOUT)
+    V goOn2;  // certificate orbits go on past the escape while |q|^2 <= goOn2
     int maxIterations;
     Q4<V> origin;  // the camera: every ray starts here
-    V deR2;        // orbits for a distance estimate go on to this |q|^2
+    V originSlack; // 64 u |o|: part of the positional rounding allowance (certSkipRadius)
+    // The certificate's recursion constants (fractal/julia.h: CertConst).
+    V bEsc, twoGamma, invCG, muNorm, lo, hi, shrink;
 
     /// The point at parameter t along direction d.
     Q4<V> at(V t, const Q4<V>& d) const {
@@ -42,49 +47,95 @@ struct OrbitConst {
 };
 
 /// Iterates f for the lanes in `active` until |q|^2 > stop2 or n iterations; counts them.
-/// Lanes that have stopped keep iterating (values they no longer need, possibly inf or NaN)
-/// rather than being masked every step: what they stopped at is recorded once, when they stop.
-template <class A, class D, class V, class M, class VI>
-HWY_INLINE Orbit<V, M> orbit(D df, const OrbitConst<V>& c, Q4<V> q, M active, V stop2, VI& iterCount) {
+/// The escape test (|q|^2 > bail2) comes before the stop test and stop2 >= bail2, so a lane
+/// never stops without its escape being decided. Lanes that have stopped keep iterating
+/// (values they no longer need, possibly inf or NaN) rather than being masked every step.
+/// With a trace (TRACE), |q_j|^2 (clamped to the largest float) is stored at trace[j * N] for
+/// j = 0 .. end, for the certificate's backward pass.
+template <class A, bool TRACE, class D, class V, class M, class VI>
+HWY_INLINE Orbit<V, M, VI> orbit(D df, const OrbitConst<V>& c, Q4<V> q, M active, V stop2, VI& iterCount,
+                                 float* trace) {
     const hn::RebindToSigned<D> di;
-    V r2 = norm2(q), dr2 = c.one;
-    V r2Stop = r2, dr2Stop = dr2;
+    const size_t N = hn::Lanes(df);
+    const V big = hn::Set(df, std::numeric_limits<float>::max());
+    V r2 = norm2(q);
+    if constexpr (TRACE) hn::StoreU(r2, df, trace);
     VI stopIter = hn::Set(di, c.maxIterations);
     M running = active, escaped = hn::FirstN(df, 0);
-    for (int it = 1; it <= c.maxIterations; ++it) {
-        dr2 = dr2 * c.derivGrowth * r2;
+    int it = 1;
+    for (; it <= c.maxIterations; ++it) {
         q = A::sqr(q) + c.mu;
         r2 = norm2(q);
+        if constexpr (TRACE) hn::StoreU(hn::Min(r2, big), df, trace + size_t(it) * N);
         escaped = hn::Or(escaped, hn::And(running, r2 > c.bail2));
         const M stop = hn::And(running, r2 > stop2);
-        r2Stop = hn::IfThenElse(stop, r2, r2Stop);
-        dr2Stop = hn::IfThenElse(stop, dr2, dr2Stop);
         stopIter = hn::IfThenElse(hn::RebindMask(di, stop), hn::Set(di, it), stopIter);
         running = hn::AndNot(stop, running);
         if (hn::AllFalse(df, running)) break;
     }
-    // Lanes that ran all n iterations end where the loop did.
-    r2Stop = hn::IfThenElse(running, r2, r2Stop);
-    dr2Stop = hn::IfThenElse(running, dr2, dr2Stop);
     iterCount = hn::IfThenElse(hn::RebindMask(di, active), iterCount + stopIter, iterCount);
-    return {r2Stop, dr2Stop, escaped};
+    return {escaped, stopIter, it > c.maxIterations ? c.maxIterations : it};
 }
 
-/// The level-set distance estimate from an orbit's end: |q| ln(|q| / bailout) / (2 |q'|).
-template <class D, class V>
-HWY_INLINE V levelDE(D df, V r2, V dr2, V bail2) {
-    return hn::Sqrt(r2 / dr2) * hn::Log(df, r2 / bail2) * hn::Set(df, 0.25f);
+/// The certificate's backward step (fractal/julia.h: certBack), lane by lane.
+template <class V>
+HWY_INLINE V certBack(const OrbitConst<V>& c, V rNext, V r2) {
+    const V a = hn::Sqrt(r2) * c.hi;
+    const V num = rNext - c.twoGamma * (a * a + c.muNorm);
+    const V s = num * c.invCG;
+    const V r = s / (hn::Sqrt(a * a + s) + a) * c.shrink;
+    return hn::IfThenElse(num > hn::Zero(hn::DFromV<V>()), r, hn::Zero(hn::DFromV<V>()));
+}
+
+/// The backward pass over a traced orbit (fractal/julia.h: certifiedRadius), then the share
+/// other samples may use (certSkipRadius): 64 u (|o| + tFar) and 2^-16 relative less.
+/// 0 (or less) for lanes without a certificate.
+template <class D, class V, class M, class VI>
+HWY_INLINE V certifiedSkip(D df, const OrbitConst<V>& c, const Orbit<V, M, VI>& o, const float* trace, V tFar) {
+    const hn::RebindToSigned<D> di;
+    const size_t N = hn::Lanes(df);
+    const V zero = hn::Zero(df);
+    V r = zero;
+    for (int j = o.end; j >= 1; --j) {
+        const V r2 = hn::LoadU(df, trace + size_t(j) * N);
+        const V direct = (hn::Sqrt(r2) * c.lo - c.bEsc) * c.shrink;
+        const M valid = hn::RebindMask(df, o.last > hn::Set(di, j - 1));
+        r = hn::IfThenElse(valid, hn::Max(direct, certBack(c, r, r2)), r);
+    }
+    r = certBack(c, r, hn::LoadU(df, trace));
+    const V usable = r * hn::Set(df, float(1 - 1.0 / 65536)) -
+                     (c.originSlack + hn::Set(df, 64 * unitRoundoff<float>()) * tFar);
+    return hn::IfThenElse(o.escaped, usable, zero);
 }
 
 template <class A, class D>
 OrbitConst<hn::Vec<D>> orbitConst(D df, const PacketMarch& p) {
+    const ::j4d::Q4<float> mu{p.mu[0], p.mu[1], p.mu[2], p.mu[3]};
+    const CertConst<float> k = certConst<float>(A::NORM_MUL_BOUND, p.bailout2, mu);
+    const float originNorm = std::sqrt(p.origin[0] * p.origin[0] + p.origin[1] * p.origin[1] +
+                                       p.origin[2] * p.origin[2] + p.origin[3] * p.origin[3]);
+    const double goOn2 = std::min(double(p.bailout2) * CERT_GO_ON, double(std::numeric_limits<float>::max()));
     return {{hn::Set(df, p.mu[0]), hn::Set(df, p.mu[1]), hn::Set(df, p.mu[2]), hn::Set(df, p.mu[3])},
             hn::Set(df, p.bailout2),
-            hn::Set(df, float(4 * A::NORM_MUL_BOUND * A::NORM_MUL_BOUND)),  // (2C)^2
-            hn::Set(df, 1.0f),
+            hn::Set(df, float(goOn2)),
             p.maxIterations,
             {hn::Set(df, p.origin[0]), hn::Set(df, p.origin[1]), hn::Set(df, p.origin[2]), hn::Set(df, p.origin[3])},
-            hn::Set(df, float(DE_RADIUS2))};
+            hn::Set(df, 64 * unitRoundoff<float>() * originNorm * (1 + 1e-6f)),
+            hn::Set(df, k.bEsc),
+            hn::Set(df, k.twoGamma),
+            hn::Set(df, k.invCG),
+            hn::Set(df, k.muNorm),
+            hn::Set(df, k.lo),
+            hn::Set(df, k.hi),
+            hn::Set(df, k.shrink)};
+}
+
+/// Scratch for orbit traces: (n + 1) x lanes floats, one buffer per thread.
+inline float* traceBuffer(int maxIterations, size_t lanes) {
+    thread_local std::vector<float> buf;
+    size_t need = (size_t(maxIterations) + 1) * lanes;
+    if (buf.size() < need) buf.resize(need);
+    return buf.data();
 }
 
 /// Loads lanes [base, base + lanes) of src; lanes past the end read 0.
@@ -123,7 +174,8 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     using M = hn::Mask<decltype(df)>;
     const size_t N = hn::Lanes(df);
     const OrbitConst<V> c = orbitConst<A>(df, p);
-    const V safety = hn::Set(df, p.safety), zero = hn::Zero(df);
+    const V zero = hn::Zero(df);
+    float* trace = traceBuffer(p.maxIterations, N);
     uint64_t iterations = 0;
     for (size_t base = 0; base < count; base += N) {
         const size_t lanes = count - base < N ? count - base : N;
@@ -135,9 +187,9 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
         M active = hn::FirstN(df, lanes);
         auto iterCount = hn::Zero(di);
         for (int step = 0; step < 256 && !hn::AllFalse(df, active); ++step) {
-            Orbit<V, M> o = orbit<A>(df, c, c.at(t, axis), active, c.deR2, iterCount);
+            auto o = orbit<A, true>(df, c, c.at(t, axis), active, c.goOn2, iterCount, trace);
             // Inside points have no empty ball (advance <= 0 ends the cone).
-            V d = hn::IfThenElse(o.escaped, safety * levelDE(df, o.r2, o.dr2, c.bail2), zero);
+            V d = certifiedSkip(df, c, o, trace, t1);
             V width = t * spread;
             V advance = d - width;
             // The ball covers every ray of the block on [t - advance, t + advance].
@@ -156,19 +208,21 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
 
 template <class A>
 uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
-                      const float* dw, const float* t0p, const float* t1p, const float* tStartp, float* tHit) {
+                      const float* dw, const float* t0p, const float* t1p, const float* tStartp, float* tHit,
+                      uint8_t* cut) {
     const hn::ScalableTag<float> df;
+    const hn::RebindToSigned<decltype(df)> di;
     using V = hn::Vec<decltype(df)>;
     using M = hn::Mask<decltype(df)>;
     const size_t N = hn::Lanes(df);
 
     const OrbitConst<V> c = orbitConst<A>(df, p);
-    const V bail2 = c.bail2, deR2 = c.deR2;
+    const V bail2 = c.bail2;
     const V one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f), zero = hn::Zero(df);
     const V zRes = hn::Set(df, float(p.zResolution));
-    const V safety = hn::Set(df, p.safety);
     const V inf = hn::Set(df, std::numeric_limits<float>::infinity());
     const V postSteps = hn::Set(df, float(p.postSteps));
+    float* trace = p.skipEmpty ? traceBuffer(p.maxIterations, N) : nullptr;
     uint64_t iterations = 0;
 
     for (size_t base = 0; base < count; base += N) {
@@ -180,44 +234,51 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         // Per-lane state: grid index k, position t, post-step count m and step size.
         V k = zero;
         if (tStartp) k = hn::Max(zero, hn::Ceil((load(tStartp) - t0) / dt));
-        V t = t0 + k * dt, m = zero, step = zero, result = inf;
+        V t = t0 + k * dt, m = zero, step = zero, result = inf, cutLanes = zero;
         M post = hn::FirstN(df, 0);                              // lanes bisecting
         M active = hn::AndNot(k > zRes, hn::FirstN(df, lanes));  // lanes not finished
-        hn::Vec<hn::RebindToSigned<decltype(df)>> iterCount = hn::Zero(hn::RebindToSigned<decltype(df)>());
-        const hn::RebindToSigned<decltype(df)> di;
+        auto iterCount = hn::Zero(di);
 
         while (!hn::AllFalse(df, active)) {
             // One orbit per lane: membership (stop at the bailout) for bisecting lanes and for
-            // the plain scan; membership plus distance estimate (go on to DE_RADIUS) for hybrid.
-            const V stop2 = p.skipByDE ? hn::IfThenElse(post, bail2, deR2) : bail2;
-            Orbit<V, M> o = orbit<A>(df, c, c.at(t, dir), active, stop2, iterCount);
-            const V r2 = o.r2, dr2 = o.dr2;
-            const M escaped = o.escaped;
+            // the plain scan; membership plus the certificate's orbit (on past the escape) for
+            // hybrid's scanning lanes.
+            M escaped;
+            V skip = one;
+            const M scan = hn::AndNot(post, active);
+            if (p.skipEmpty) {
+                auto o = orbit<A, true>(df, c, c.at(t, dir), active, hn::IfThenElse(post, bail2, c.goOn2), iterCount,
+                                        trace);
+                escaped = o.escaped;
+                // Samples k+1 .. k+skip-1 lie within (skip - 1) dt < x dt <= the usable radius.
+                // Written so that inf skips everything and NaN nothing.
+                const V x = certifiedSkip(df, c, o, trace, t1) / dt;
+                skip = hn::IfThenElse(x < zRes, hn::Max(one, hn::Ceil(x)), hn::IfThenElse(x >= zRes, zRes + one, one));
+            } else {
+                escaped = orbit<A, false>(df, c, c.at(t, dir), active, bail2, iterCount, nullptr).escaped;
+            }
             const M inside = hn::AndNot(escaped, active);
 
-            // Scanning lanes that found the set: start bisecting half a step back.
-            const M scan = hn::AndNot(post, active);
+            // Scanning lanes that found the set: start bisecting half a step back. At the first
+            // sample (k = 0, t = near) the near clip cuts the set: the hit is there, a cut.
             const M hit = hn::And(scan, inside);
+            const M atNear = hn::And(hit, k == zero);
+            result = hn::IfThenElse(atNear, t0, result);
+            cutLanes = hn::IfThenElse(atNear, one, cutLanes);
+            active = hn::AndNot(atNear, active);
+            const M found = hn::AndNot(atNear, hit);
             if (p.postSteps == 0) {
-                result = hn::IfThenElse(hit, t, result);
-                active = hn::AndNot(hit, active);
+                result = hn::IfThenElse(found, t, result);
+                active = hn::AndNot(found, active);
             } else {
-                step = hn::IfThenElse(hit, dt * half, step);
-                t = hn::IfThenElse(hit, t - dt * half, t);
-                m = hn::IfThenElse(hit, one, m);
-                post = hn::Or(post, hit);
+                step = hn::IfThenElse(found, dt * half, step);
+                t = hn::IfThenElse(found, t - dt * half, t);
+                m = hn::IfThenElse(found, one, m);
+                post = hn::Or(post, found);
             }
 
-            // Scanning lanes still outside: the next grid sample, or further by the estimate.
+            // Scanning lanes still outside: the next grid sample, or further by the certificate.
             const M miss = hn::AndNot(inside, scan);
-            V skip = one;
-            if (p.skipByDE) {
-                // d = |q| ln(|q| / bailout) / (2 |q'|) = sqrt(r2 / dr2) ln(r2 / bailout^2) / 4
-                V de = levelDE(df, r2, dr2, bail2);
-                // Written so that inf skips everything and NaN (0/0 at a critical point) nothing.
-                const V x = safety * de / dt;
-                skip = hn::IfThenElse(x < zRes, hn::Max(one, hn::Ceil(x)), hn::IfThenElse(x >= zRes, zRes + one, one));
-            }
             k = hn::IfThenElse(miss, k + skip, k);
             t = hn::IfThenElse(miss, t0 + k * dt, t);
             const M beyond = hn::And(miss, k > zRes);
@@ -233,15 +294,21 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             active = hn::AndNot(finished, active);
         }
         storeLanes(df, result, tHit, base, lanes);
+        if (cut) {
+            alignas(64) float buf[64];
+            storeLanes(df, cutLanes, buf, 0, lanes);
+            for (size_t i = 0; i < lanes; ++i) cut[base + i] = buf[i] != 0;
+        }
         iterations += sumLanes(di, iterCount, lanes);
     }
     return iterations;
 }
 
 uint64_t MarchPacket(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
-                     const float* dw, const float* t0, const float* t1, const float* tStart, float* tHit) {
+                     const float* dw, const float* t0, const float* t1, const float* tStart, float* tHit,
+                     uint8_t* cut) {
     return (withAlgebra)(p.algebra, [&](auto alg) {  // parenthesised: this target's types, not ADL's
-        return MarchPacketT<decltype(alg)>(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit);
+        return MarchPacketT<decltype(alg)>(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit, cut);
     });
 }
 
@@ -250,6 +317,33 @@ uint64_t ConeStart(const PacketMarch& p, size_t count, const float* ax, const fl
     return (withAlgebra)(p.algebra, [&](auto alg) {  // parenthesised: this target's types, not ADL's
         return ConeStartT<decltype(alg)>(p, count, ax, ay, az, aw, spread, t0, t1, tOut);
     });
+}
+
+template <class A>
+void CertifyPointsT(const PacketMarch& pin, size_t count, const float* xp, const float* yp, const float* zp,
+                    const float* wp, float* radius) {
+    const hn::ScalableTag<float> df;
+    const hn::RebindToSigned<decltype(df)> di;
+    using V = hn::Vec<decltype(df)>;
+    const size_t N = hn::Lanes(df);
+    PacketMarch p = pin;
+    for (float& o : p.origin) o = 0;  // the point is then 0 + 1 * (x, y, z, w), exactly
+    const OrbitConst<V> c = orbitConst<A>(df, p);
+    float* trace = traceBuffer(p.maxIterations, N);
+    for (size_t base = 0; base < count; base += N) {
+        const size_t lanes = count - base < N ? count - base : N;
+        auto load = [&](const float* src) { return loadLanes(df, src, base, lanes); };
+        const Q4<V> pt{load(xp), load(yp), load(zp), load(wp)};
+        auto iterCount = hn::Zero(di);
+        const V one = hn::Set(df, 1.0f);
+        auto o = orbit<A, true>(df, c, c.at(one, pt), hn::FirstN(df, lanes), c.goOn2, iterCount, trace);
+        storeLanes(df, certifiedSkip(df, c, o, trace, one), radius, base, lanes);
+    }
+}
+
+void CertifyPoints(const PacketMarch& p, size_t count, const float* x, const float* y, const float* z,
+                   const float* w, float* radius) {
+    (withAlgebra)(p.algebra, [&](auto alg) { CertifyPointsT<decltype(alg)>(p, count, x, y, z, w, radius); });
 }
 
 const char* TargetName() {
@@ -290,6 +384,12 @@ namespace j4d {
 HWY_EXPORT(MarchPacket);
 HWY_EXPORT(ConeStart);
 HWY_EXPORT(TargetName);
+HWY_EXPORT(CertifyPoints);
+
+void certifyPoints(const PacketMarch& p, size_t count, const float* x, const float* y, const float* z,
+                   const float* w, float* radius) {
+    HWY_DYNAMIC_DISPATCH(CertifyPoints)(p, count, x, y, z, w, radius);
+}
 HWY_EXPORT(KernelRate);
 
 double kernelRate(double seconds) {
@@ -297,8 +397,9 @@ double kernelRate(double seconds) {
 }
 
 uint64_t marchPacket(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
-                     const float* dw, const float* t0, const float* t1, const float* tStart, float* tHit) {
-    return HWY_DYNAMIC_DISPATCH(MarchPacket)(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit);
+                     const float* dw, const float* t0, const float* t1, const float* tStart, float* tHit,
+                     uint8_t* cut) {
+    return HWY_DYNAMIC_DISPATCH(MarchPacket)(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit, cut);
 }
 
 uint64_t coneStart(const PacketMarch& p, size_t count, const float* ax, const float* ay, const float* az,

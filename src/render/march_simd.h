@@ -2,11 +2,11 @@
 // The packet marcher: fixed, poststep and hybrid over many rays at once, in float, on the
 // widest SIMD instruction set the processor has (Highway's runtime dispatch: SSE4, AVX2,
 // AVX-512 ...). Lanes run the same state machine as the scalar reference in march.cpp:
-// grid samples, distance-estimate skips (hybrid) and post-steps, masked per lane.
+// grid samples, certified skips (hybrid) and post-steps, masked per lane.
 //
 // Results are the same on every instruction set: membership uses only +, - and *, and the
-// distance estimate (whose logarithm is a per-target approximation) only decides which grid
-// samples are skipped, never where the hit is, as long as it is a lower bound.
+// empty-space certificate (fractal/julia.h, computed here in float with its rounding
+// allowances) only decides which grid samples are skipped, never where the hit is.
 
 #include <cstddef>
 #include <cstdint>
@@ -25,24 +25,35 @@ struct PacketMarch {
     float bailout2 = 16;
     int zResolution = 250;
     int postSteps = 10;
-    bool skipByDE = false;  // hybrid
-    float safety = 0.9f;
+    bool skipEmpty = false;  // hybrid: skip samples in certified empty balls
 };
+
+/// The largest bailout the float packets decide exactly: bailout^2 (and the certificate's
+/// orbit) must stay finite in float. Larger bailouts go through the double reference.
+constexpr double PACKET_MAX_BAILOUT = 1e18;
 
 /// Marches `count` rays given as structure-of-arrays directions and [t0, t1] intervals.
 /// tStart (may be null) is, per ray, a parameter before which the ray is known to be empty
 /// (from coneStart); the scan then begins at the first grid sample at or after it.
 /// Writes the hit parameter (or +inf) to tHit and returns the number of applications of f.
+/// cut (may be null) receives 1 where the hit is the first sample, at t0 (a cut by the near clip).
 uint64_t marchPacket(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
-                     const float* dw, const float* t0, const float* t1, const float* tStart, float* tHit);
+                     const float* dw, const float* t0, const float* t1, const float* tStart, float* tHit,
+                     uint8_t* cut = nullptr);
 
 /// Cone marching for blocks of neighbouring rays. Each cone has a unit axis and a spread
 /// (2 sin of its half-angle: every ray of the block is within spread * t of the axis point at t).
-/// Balls that the distance estimate proves empty are chained along the axis, each shrunk by the
+/// Balls that the certificate proves empty are chained along the axis, each shrunk by the
 /// cone's width, from t0 until they become too small; tOut is where the chain ends. Every ray of
 /// the block is empty before tOut, so its own march can start there. Returns f's applications.
 uint64_t coneStart(const PacketMarch& p, size_t count, const float* ax, const float* ay, const float* az,
                    const float* aw, const float* spread, const float* t0, const float* t1, float* tOut);
+
+/// The packet marcher's empty-space certificate at `count` points (p.origin is ignored), as
+/// hybrid uses it: every point within radius[i] of point i escapes within n iterations, in
+/// float as computed here and in exact arithmetic (<= 0: nothing certified). For the tests.
+void certifyPoints(const PacketMarch& p, size_t count, const float* x, const float* y, const float* z,
+                   const float* w, float* radius);
 
 /// The machine's own rate for the bare kernel on one thread: q = q^2 + mu (quaternions, float,
 /// no bailout test, no masks) over independent SIMD packets, in applications of f per second.

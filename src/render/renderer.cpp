@@ -52,7 +52,8 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
     out.resize(scene.image.width, scene.image.height);
     DepthPass pass{out};
     MarchSetup setup = makeMarchSetup(scene);
-    const bool packets = scene.march.method != Method::DE;
+    // The float packets decide escapes exactly up to PACKET_MAX_BAILOUT; beyond, the double reference.
+    const bool packets = scene.march.method != Method::DE && scene.fractal.bailout <= PACKET_MAX_BAILOUT;
     PacketMarch pm;
     pm.algebra = scene.fractal.algebra;
     for (int c = 0; c < 4; ++c) {
@@ -63,14 +64,15 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
     pm.bailout2 = float(scene.fractal.bailout * scene.fractal.bailout);
     pm.zResolution = scene.march.zResolution;
     pm.postSteps = scene.march.method == Method::Fixed ? 0 : scene.march.postSteps;
-    pm.skipByDE = scene.march.method == Method::Hybrid;
-    pm.safety = float(scene.march.deSafety);
+    pm.skipEmpty = scene.march.method == Method::Hybrid;
 
     std::atomic<uint64_t> iters{0}, hits{0};
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t localIters = 0, localHits = 0;
-        for (int y = y0; y < y1; ++y)
+        for (int y = y0; y < y1; ++y) {
             std::fill_n(&pass.img.depth[pass.img.index(x0, y)], x1 - x0, std::numeric_limits<float>::infinity());
+            std::fill_n(&pass.img.cut[pass.img.index(x0, y)], x1 - x0, 0);
+        }
         if (!packets) {
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {
@@ -79,6 +81,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                     if (h.hit) {
                         ++localHits;
                         pass.img.depth[pass.img.index(x, y)] = float(h.t);
+                        pass.img.cut[pass.img.index(x, y)] = h.cut;
                     }
                 }
         } else {
@@ -88,6 +91,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                 ts[MAXRAYS];
             alignas(64) float cx[MAXBLOCKS], cy[MAXBLOCKS], cz[MAXBLOCKS], cw[MAXBLOCKS], spread[MAXBLOCKS],
                 c0[MAXBLOCKS], c1[MAXBLOCKS], cOut[MAXBLOCKS];
+            uint8_t cut[MAXRAYS];
             int px[MAXRAYS], py[MAXRAYS], blockOf[MAXRAYS];
             size_t n = 0, blocks = 0;
             for (int by = y0; by < y1; by += 4)
@@ -117,16 +121,17 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                     ++blocks;
                 }
             const float* tStart = nullptr;
-            if (pm.skipByDE && blocks) {
+            if (pm.skipEmpty && blocks) {
                 localIters += coneStart(pm, blocks, cx, cy, cz, cw, spread, c0, c1, cOut);
                 for (size_t i = 0; i < n; ++i) ts[i] = cOut[blockOf[i]];
                 tStart = ts;
             }
-            localIters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th);
+            localIters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th, cut);
             for (size_t i = 0; i < n; ++i)
                 if (std::isfinite(th[i])) {
                     ++localHits;
                     pass.img.depth[pass.img.index(px[i], py[i])] = th[i];
+                    pass.img.cut[pass.img.index(px[i], py[i])] = cut[i];
                 }
         }
         iters += localIters;
@@ -292,7 +297,9 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                 }
                 Vec4 dir = cam.toWorld(rays(x, y));
                 Vec4 n;
-                if (sh.normals == Normals::Gradient) {
+                if (img.cut[img.index(x, y)]) {
+                    n = -cam.forward;  // the near clip cuts the set open: the clip's normal
+                } else if (sh.normals == Normals::Gradient) {
                     double h = 0.5 * t * 2.0 * cam.tanHalfFov / cam.height;
                     n = gradientNormal(scene.fractal, cam, cam.eye + t * dir, dir, h, localIters);
                 } else {

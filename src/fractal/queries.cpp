@@ -1,0 +1,66 @@
+#include "fractal/queries.h"
+
+#include <cmath>
+#include <vector>
+
+namespace j4d {
+
+namespace {
+template <class Fn>
+auto counted(uint64_t* iterations, Fn&& fn) {
+    uint64_t it = 0;
+    auto v = fn(it);
+    if (iterations) *iterations += it;
+    return v;
+}
+}  // namespace
+
+bool insideSet(const FractalParams& f, const Vec4& p, uint64_t* iterations) {
+    return counted(iterations, [&](uint64_t& it) {
+        return withAlgebra(f.algebra,
+                           [&](auto alg) { return escapeIteration<decltype(alg)>(toQ(p), juliaConst(f), it) == 0; });
+    });
+}
+
+double distanceEstimate(const FractalParams& f, const Vec4& p, DEForm form, uint64_t* iterations) {
+    return counted(iterations, [&](uint64_t& it) {
+        return withAlgebra(f.algebra, [&](auto alg) {
+            using A = decltype(alg);
+            return form == DEForm::Hart ? distanceEstimate<A, DEForm::Hart>(toQ(p), juliaConst(f), it)
+                                        : distanceEstimate<A, DEForm::Level>(toQ(p), juliaConst(f), it);
+        });
+    });
+}
+
+double fieldPotential(const FractalParams& f, const Vec4& p, uint64_t* iterations) {
+    return counted(iterations, [&](uint64_t& it) {
+        return withAlgebra(f.algebra, [&](auto alg) { return potential<decltype(alg)>(toQ(p), juliaConst(f), it); });
+    });
+}
+
+double smoothPotential(const FractalParams& f, const Vec4& p, uint64_t* iterations) {
+    return counted(iterations, [&](uint64_t& it) {
+        return withAlgebra(f.algebra,
+                           [&](auto alg) { return smoothPotential<decltype(alg)>(toQ(p), juliaConst(f), it); });
+    });
+}
+
+double boundingRadius(const FractalParams& f) {
+    double m = sqrNormMin(f.algebra);
+    // A hair of margin so rounding can never put an inside point outside the sphere.
+    return std::sqrt((f.bailout + glm::length(f.mu)) / m) * (1 + 1e-9) + 1e-9;
+}
+
+double certifiedEmptyRadius(const FractalParams& f, const Vec4& p, bool* inside, uint64_t* iterations) {
+    std::vector<double> orbit(size_t(f.maxIterations) + 1);
+    bool in = false;
+    double r = counted(iterations, [&](uint64_t& it) {
+        return withAlgebra(f.algebra, [&](auto alg) {
+            return ballCertificate<decltype(alg)>(toQ(p), juliaConst(f), certConst(f), orbit.data(), in, it);
+        });
+    });
+    if (inside) *inside = in;
+    return r;
+}
+
+}  // namespace j4d
