@@ -150,8 +150,8 @@ TEST_CASE("certified balls hold no inside point (double and float certificates)"
                         CHECK(fr[i] <= radii[i] * 1.01 + 1e-5);
                     }
                     INFO(toString(alg) << " mu " << mu.x << "," << mu.y << " n " << n << " bailout " << bailout << ": "
-                                       << violations << " inside among " << checked << " points in "
-                                       << centres.size() << " balls (" << floatCertified << " float)");
+                                       << violations << " inside among " << checked << " points in " << centres.size()
+                                       << " balls (" << floatCertified << " float)");
                     CHECK(centres.size() >= 10);
                     CHECK(floatCertified * 2 >= int(centres.size()));
                     CHECK(violations == 0);

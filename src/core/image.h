@@ -38,6 +38,7 @@ struct Image {
     int height = 0;
     FloatBuffer rgba;   // 4 floats per pixel, linear RGB, alpha 1 where the ray hit
     FloatBuffer depth;  // ray parameter t of the hit; +inf where the ray missed
+
     std::vector<unsigned char> cut;  // 1 where the near clip cuts the set (the hit is at t = near)
 
     Image() = default;

@@ -144,20 +144,22 @@ inline T smoothPotential(Q4<T> q, const JuliaConst<T>& c, uint64_t& iterations) 
 // which inverts to s = (r_{k+1} - 2 gamma (a^2 + |mu|)) / (C + gamma). The computed escape test
 // fl(|y|^2) > fl(bailout^2) surely fires once |y| > bEsc = sqrt(bail2) (1 + 8u). Norms are taken
 // from fl(|c_k|^2) widened by 8u either way (a_hi for the backward steps, which shrink as a
-// grows; a_lo for the escape margin), every quantity subtracted is rounded up, and each step's
-// result is shrunk by 32u, so the radius computed in T is never larger than the exact one of
-// this recursion. The positional rounding of the samples themselves (fl(o + fl(t d))) is the
+// grows; a_lo for the escape margin), every quantity subtracted is rounded up, each step's
+// result is shrunk by 32u and the cancellation in sqrt(a^2 + s) - a is paid for by
+// 8u sqrt(a^2 + s), so the radius computed in T is never larger than the exact one of this
+// recursion. The positional rounding of the samples themselves (fl(o + fl(t d))) is the
 // caller's: see certSkipRadius.
 
 /// Constants of the certificate's recursion for one algebra, mu and bailout, in T.
 template <class T>
 struct CertConst {
-    T bEsc;       // |y| above which the escape test surely fires
-    T twoGamma;   // 2 gamma, rounded up
-    T invCG;      // 1 / (C + gamma), rounded down
-    T muNorm;     // |mu|, rounded up
-    T lo, hi;     // 1 -+ 8u: bounds on |c| from sqrt(fl(|c|^2))
-    T shrink;     // 1 - 32u: absorbs each step's own rounding
+    T bEsc;      // |y| above which the escape test surely fires
+    T twoGamma;  // 2 gamma, rounded up
+    T invCG;     // 1 / (C + gamma), rounded down
+    T muNorm;    // |mu|, rounded up
+    T lo, hi;    // 1 -+ 8u: bounds on |c| from sqrt(fl(|c|^2))
+    T shrink;    // 1 - 32u: absorbs each step's own rounding
+    T slack;     // 8u: the cancellation in sqrt(a^2 + s) - a, relative to sqrt(a^2 + s)
 };
 
 template <class T>
@@ -177,6 +179,7 @@ CertConst<T> certConst(double normMulBound, T bail2, const Q4<T>& mu) {
     k.lo = T(1 - 8 * u);
     k.hi = T(1 + 8 * u);
     k.shrink = T(1 - 32 * u);
+    k.slack = T(8 * u);
     return k;
 }
 
@@ -186,14 +189,16 @@ inline T certDirect(const CertConst<T>& k, T r2) {
     return (std::sqrt(r2) * k.lo - k.bEsc) * k.shrink;
 }
 
-/// The radius at step j whose ball maps into B(c_{j+1}, rNext), given r2 = fl(|c_j|^2); 0 if none.
+/// The radius at step j whose ball maps into B(c_{j+1}, rNext), given r2 = fl(|c_j|^2); <= 0 if
+/// none. r = sqrt(a^2 + s) - a is taken without the division of the cancellation-free form:
+/// its rounding is at most a few u sqrt(a^2 + s), which `slack` takes off.
 template <class T>
 inline T certBack(const CertConst<T>& k, T rNext, T r2) {
     const T a = std::sqrt(r2) * k.hi;
     const T num = rNext - k.twoGamma * (a * a + k.muNorm);
     if (!(num > T(0))) return T(0);
-    const T s = num * k.invCG;
-    return s / (std::sqrt(a * a + s) + a) * k.shrink;
+    const T root = std::sqrt(a * a + num * k.invCG);
+    return (root - a) * k.shrink - k.slack * root;
 }
 
 /// The backward pass: given orbitR2[j] = fl(|c_j|^2) of the centre for j = 0..last (last <= n),
@@ -205,7 +210,7 @@ inline T certifiedRadius(const CertConst<T>& k, const T* orbitR2, int last) {
         T back = j < last ? certBack(k, r, orbitR2[j]) : T(0);
         r = std::max(certDirect(k, orbitR2[j]), back);
     }
-    return last >= 1 ? certBack(k, r, orbitR2[0]) : T(0);
+    return last >= 1 ? std::max(T(0), certBack(k, r, orbitR2[0])) : T(0);
 }
 
 /// After the first escape the centre's orbit goes on (up to n) while |c|^2 <= CERT_GO_ON *

@@ -35,10 +35,10 @@ struct OrbitConst {
     V bail2;  // the escape test is |q|^2 > bail2 (at most 1e36: PACKET_MAX_BAILOUT)
     V goOn2;  // certificate orbits go on past the escape while |q|^2 <= goOn2
     int maxIterations;
-    Q4<V> origin;  // the camera: every ray starts here
-    V originSlack; // 64 u |o|: part of the positional rounding allowance (certSkipRadius)
+    Q4<V> origin;   // the camera: every ray starts here
+    V originSlack;  // 64 u |o|: part of the positional rounding allowance (certSkipRadius)
     // The certificate's recursion constants (fractal/julia.h: CertConst).
-    V bEsc, twoGamma, invCG, muNorm, lo, hi, shrink;
+    V bEsc, twoGamma, invCG, muNorm, lo, hi, shrink, slack;
 
     /// The point at parameter t along direction d.
     Q4<V> at(V t, const Q4<V>& d) const {
@@ -77,14 +77,14 @@ HWY_INLINE Orbit<V, M, VI> orbit(D df, const OrbitConst<V>& c, Q4<V> q, M active
     return {escaped, stopIter, it > c.maxIterations ? c.maxIterations : it};
 }
 
-/// The certificate's backward step (fractal/julia.h: certBack), lane by lane.
+/// The certificate's backward step (fractal/julia.h: certBack), lane by lane, given a0 = sqrt(r2).
 template <class V>
-HWY_INLINE V certBack(const OrbitConst<V>& c, V rNext, V r2) {
-    const V a = hn::Sqrt(r2) * c.hi;
+HWY_INLINE V certBack(const OrbitConst<V>& c, V rNext, V a0) {
+    const V zero = hn::Zero(hn::DFromV<V>());
+    const V a = a0 * c.hi;
     const V num = rNext - c.twoGamma * (a * a + c.muNorm);
-    const V s = num * c.invCG;
-    const V r = s / (hn::Sqrt(a * a + s) + a) * c.shrink;
-    return hn::IfThenElse(num > hn::Zero(hn::DFromV<V>()), r, hn::Zero(hn::DFromV<V>()));
+    const V root = hn::Sqrt(a * a + hn::Max(num, zero) * c.invCG);
+    return hn::IfThenElse(num > zero, (root - a) * c.shrink - c.slack * root, zero);
 }
 
 /// The backward pass over a traced orbit (fractal/julia.h: certifiedRadius), then the share
@@ -97,14 +97,14 @@ HWY_INLINE V certifiedSkip(D df, const OrbitConst<V>& c, const Orbit<V, M, VI>& 
     const V zero = hn::Zero(df);
     V r = zero;
     for (int j = o.end; j >= 1; --j) {
-        const V r2 = hn::LoadU(df, trace + size_t(j) * N);
-        const V direct = (hn::Sqrt(r2) * c.lo - c.bEsc) * c.shrink;
+        const V a = hn::Sqrt(hn::LoadU(df, trace + size_t(j) * N));
+        const V direct = (a * c.lo - c.bEsc) * c.shrink;
         const M valid = hn::RebindMask(df, o.last > hn::Set(di, j - 1));
-        r = hn::IfThenElse(valid, hn::Max(direct, certBack(c, r, r2)), r);
+        r = hn::IfThenElse(valid, hn::Max(direct, certBack(c, r, a)), r);
     }
-    r = certBack(c, r, hn::LoadU(df, trace));
-    const V usable = r * hn::Set(df, float(1 - 1.0 / 65536)) -
-                     (c.originSlack + hn::Set(df, 64 * unitRoundoff<float>()) * tFar);
+    r = certBack(c, r, hn::Sqrt(hn::LoadU(df, trace)));
+    const V usable =
+        r * hn::Set(df, float(1 - 1.0 / 65536)) - (c.originSlack + hn::Set(df, 64 * unitRoundoff<float>()) * tFar);
     return hn::IfThenElse(o.escaped, usable, zero);
 }
 
@@ -127,7 +127,8 @@ OrbitConst<hn::Vec<D>> orbitConst(D df, const PacketMarch& p) {
             hn::Set(df, k.muNorm),
             hn::Set(df, k.lo),
             hn::Set(df, k.hi),
-            hn::Set(df, k.shrink)};
+            hn::Set(df, k.shrink),
+            hn::Set(df, k.slack)};
 }
 
 /// Scratch for orbit traces: (n + 1) x lanes floats, one buffer per thread.
@@ -195,8 +196,9 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
             // The ball covers every ray of the block on [t - advance, t + advance].
             const M covered = hn::And(active, advance > zero);
             result = hn::IfThenElse(covered, t + advance, result);
-            // Go on while the ball is still at least twice as wide as the cone.
-            const M onward = hn::And(covered, advance > width);
+            // Go on while the ball is at least 1.25 times as wide as the cone (measured on
+            // examples/default.yaml, iterations: going on to 2x 89.0M, 1.25x 77.3M, 1.1x 75.8M).
+            const M onward = hn::And(covered, advance > width * hn::Set(df, 0.25f));
             t = hn::IfThenElse(onward, t + advance, t);
             active = hn::And(onward, t < t1);
         }
@@ -247,12 +249,12 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             V skip = one;
             const M scan = hn::AndNot(post, active);
             if (p.skipEmpty) {
-                auto o = orbit<A, true>(df, c, c.at(t, dir), active, hn::IfThenElse(post, bail2, c.goOn2), iterCount,
-                                        trace);
+                auto o =
+                    orbit<A, true>(df, c, c.at(t, dir), active, hn::IfThenElse(post, bail2, c.goOn2), iterCount, trace);
                 escaped = o.escaped;
                 // Samples k+1 .. k+skip-1 lie within (skip - 1) dt < x dt <= the usable radius.
                 // Written so that inf skips everything and NaN nothing.
-                const V x = certifiedSkip(df, c, o, trace, t1) / dt;
+                const V x = hn::AllFalse(df, hn::And(scan, escaped)) ? zero : certifiedSkip(df, c, o, trace, t1) / dt;
                 skip = hn::IfThenElse(x < zRes, hn::Max(one, hn::Ceil(x)), hn::IfThenElse(x >= zRes, zRes + one, one));
             } else {
                 escaped = orbit<A, false>(df, c, c.at(t, dir), active, bail2, iterCount, nullptr).escaped;
@@ -341,8 +343,8 @@ void CertifyPointsT(const PacketMarch& pin, size_t count, const float* xp, const
     }
 }
 
-void CertifyPoints(const PacketMarch& p, size_t count, const float* x, const float* y, const float* z,
-                   const float* w, float* radius) {
+void CertifyPoints(const PacketMarch& p, size_t count, const float* x, const float* y, const float* z, const float* w,
+                   float* radius) {
     (withAlgebra)(p.algebra, [&](auto alg) { CertifyPointsT<decltype(alg)>(p, count, x, y, z, w, radius); });
 }
 
@@ -386,8 +388,8 @@ HWY_EXPORT(ConeStart);
 HWY_EXPORT(TargetName);
 HWY_EXPORT(CertifyPoints);
 
-void certifyPoints(const PacketMarch& p, size_t count, const float* x, const float* y, const float* z,
-                   const float* w, float* radius) {
+void certifyPoints(const PacketMarch& p, size_t count, const float* x, const float* y, const float* z, const float* w,
+                   float* radius) {
     HWY_DYNAMIC_DISPATCH(CertifyPoints)(p, count, x, y, z, w, radius);
 }
 HWY_EXPORT(KernelRate);

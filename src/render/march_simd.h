@@ -52,8 +52,8 @@ uint64_t coneStart(const PacketMarch& p, size_t count, const float* ax, const fl
 /// The packet marcher's empty-space certificate at `count` points (p.origin is ignored), as
 /// hybrid uses it: every point within radius[i] of point i escapes within n iterations, in
 /// float as computed here and in exact arithmetic (<= 0: nothing certified). For the tests.
-void certifyPoints(const PacketMarch& p, size_t count, const float* x, const float* y, const float* z,
-                   const float* w, float* radius);
+void certifyPoints(const PacketMarch& p, size_t count, const float* x, const float* y, const float* z, const float* w,
+                   float* radius);
 
 /// The machine's own rate for the bare kernel on one thread: q = q^2 + mu (quaternions, float,
 /// no bailout test, no masks) over independent SIMD packets, in applications of f per second.
