@@ -3,6 +3,8 @@
 #include <cmath>
 #include <vector>
 
+#include "scene/camera_frame.h"
+
 namespace j4d {
 
 namespace {
@@ -61,6 +63,10 @@ double certifiedEmptyRadius(const FractalParams& f, const Vec4& p, bool* inside,
     });
     if (inside) *inside = in;
     return r;
+}
+
+bool eyeInsideSet(const Scene& scene) {
+    return insideSet(scene.fractal, applyRotation(scene.camera).position);
 }
 
 }  // namespace j4d

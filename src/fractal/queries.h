@@ -45,4 +45,9 @@ double boundingRadius(const FractalParams& f);
 double certifiedEmptyRadius(const FractalParams& f, const Vec4& p, bool* inside = nullptr,
                             uint64_t* iterations = nullptr);
 
+/// True if the eye (camera.position after camera.rotate) lies inside the n-iteration set: the
+/// near clip then cuts the set open (rays whose first sample is inside are hits at t = near,
+/// flagged as cuts), which `validate` warns about.
+bool eyeInsideSet(const Scene& scene);
+
 }  // namespace j4d
