@@ -43,7 +43,7 @@ endif()
 
 file(GLOB J4D_LIB_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/math/*.cpp src/scene/*.cpp src/fractal/*.cpp
-  src/render/*.cpp src/timeline/*.cpp src/io/*.cpp)
+  src/render/*.cpp src/timeline/*.cpp src/io/*.cpp src/pipeline/*.cpp)
 add_library(julia4d_lib STATIC ${J4D_LIB_SOURCES})
 target_include_directories(julia4d_lib PUBLIC src)
 target_compile_definitions(julia4d_lib PUBLIC JULIA4D_VERSION="${PROJECT_VERSION}")

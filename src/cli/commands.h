@@ -2,10 +2,16 @@
 // The subcommands; main() parses flags into these option structs and calls them.
 
 #include <atomic>
-
-#include "core/error.h"
 #include <string>
 #include <vector>
+
+#include "core/error.h"
+#include "io/frame_sequence.h"
+#include "io/video.h"
+
+namespace j4d {
+struct Timeline;
+}
 
 namespace j4d::cli {
 
@@ -15,12 +21,21 @@ inline const SourceLoc CMDLINE{"command line", 0, 0};
 /// Set by SIGINT/SIGTERM; long-running commands stop cleanly when it is true.
 extern std::atomic<bool> g_interrupted;
 
+/// Loads a timeline, prints its warnings, applies --set overrides and validates every frame.
+Timeline loadWithSets(const std::string& file, const std::vector<std::string>& sets);
+
+/// Command-line checks that throw InputError(CMDLINE, flag, ...) before anything is created.
+FramePattern checkFramePattern(const std::string& pattern, const std::string& flag);
+void checkOutputPath(const std::string& path, const std::string& flag);
+void checkVideoFlags(const std::string& output, const VideoOptions& o);
+
 /// The encoder flags animate and encode share.
 struct VideoFlags {
     std::string codec, preset, pixFmt;
     int crf = -1;
     long bitrate = 0;
 };
+VideoOptions videoOptions(const VideoFlags& f, double fps);
 
 struct RenderArgs {
     std::string scene;

@@ -3,25 +3,56 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <iostream>
+#include <regex>
+#include <unistd.h>
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "io/frame_sequence.h"
+#include "io/temp_file.h"
 
 using namespace j4d;
 
+// The first SIGINT/SIGTERM asks the run to stop after the frame in hand (a video stays
+// playable); a second one aborts at once: the temporaries being written are removed, so
+// nothing half-written is left under any name, and the status is 130.
 static void onSignal(int) {
-    cli::g_interrupted = true;
+    if (cli::g_interrupted.exchange(true)) {
+        removeRegisteredTemporaries();
+        static const char msg[] = "julia4d: aborted\n";
+        [[maybe_unused]] auto n = ::write(2, msg, sizeof msg - 1);
+        ::_exit(130);
+    }
+}
+
+/// CLI11's own errors in the one shape: "command line: error: --flag: message".
+static std::string cliMessage(const CLI::ParseError& e) {
+    std::string m = e.what();
+    if (auto n = m.find('\n'); n != std::string::npos) m.resize(n);
+    std::smatch g;
+    static const std::regex required(R"(^(\S+) is required$)"),
+        unexpected(R"(^The following arguments? (?:was|were) not expected: (.*)$)");
+    if (std::regex_match(m, g, required))
+        m = g[1].str() + ": is required";
+    else if (std::regex_match(m, g, unexpected))
+        m = g[1].str() + ": not expected here (see --help)";
+    else if (m == "A subcommand is required")
+        m = "command: expected one of render animate validate sample sheet encode probe keys bench";
+    return "command line: error: " + m;
 }
 
 static void addVideoFlags(CLI::App* cmd, cli::VideoFlags& v) {
     cmd->add_option("--codec", v.codec, "video codec: h264 h265 vp9 av1 prores ffv1");
-    cmd->add_option("--crf", v.crf, "constant rate factor (quality; lower is better)");
+    cmd->add_option("--crf", v.crf, "constant rate factor (quality; lower is better): x264/x265 0-51, vp9/av1 0-63")
+        ->check(CLI::Range(0, 63));
     cmd->add_option("--preset", v.preset, "encoder preset (x264/x265: ultrafast..veryslow; vp9/av1: cpu-used)");
-    cmd->add_option("--bitrate", v.bitrate, "target bitrate in bits per second (instead of CRF)");
+    cmd->add_option("--bitrate", v.bitrate, "target bitrate in bits per second (instead of CRF)")
+        ->check(CLI::Range(1L, 10'000'000'000L));
     cmd->add_option("--pix-fmt", v.pixFmt, "yuv420p (default), yuv444p, yuv420p10le, ...");
 }
 
 int main(int argc, char** argv) {
+    const CLI::Range THREADS(0, 1024);
     CLI::App app{"julia4d " JULIA4D_VERSION " - ray-traces 4D quaternion Julia sets and animates them"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "julia4d " JULIA4D_VERSION);
@@ -33,7 +64,7 @@ int main(int argc, char** argv) {
     render->add_option("--width", r.width, "override image.width");
     render->add_option("--height", r.height, "override image.height");
     render->add_option("--set", r.sets, "override a key: key.path=value (repeatable)")->take_all();
-    render->add_option("--threads", r.threads, "worker threads (0 = all cores)");
+    render->add_option("--threads", r.threads, "worker threads (0 = all cores)")->check(THREADS);
     render->add_option("--stats", r.statsFile, "write render statistics as JSON");
     render->add_option("--pixel", r.pixel, "print the march of one pixel, given as x,y");
 
@@ -49,7 +80,7 @@ int main(int argc, char** argv) {
     animate->add_flag("--resume", an.resume, "skip frames already complete on disk");
     animate->add_flag("--preview", an.preview, "fast draft: quarter size, a quarter of the z-resolution");
     animate->add_flag("-q,--quiet", an.quiet, "no progress output");
-    animate->add_option("--threads", an.threads, "worker threads (0 = all cores)");
+    animate->add_option("--threads", an.threads, "worker threads (0 = all cores)")->check(THREADS);
     animate->add_option("--set", an.sets, "override a key in every frame: key.path=value")->take_all();
     animate->add_option("--stats", an.statsFile, "write animation statistics as JSON");
     addVideoFlags(animate, an.video);
@@ -64,24 +95,24 @@ int main(int argc, char** argv) {
     bool samplePreview = false;
     auto* sample = app.add_subcommand("sample", "print the interpolated scene of one frame as YAML");
     sample->add_option("timeline", sampleFile, "timeline file")->required();
-    sample->add_option("--frame", sampleFrame, "frame number")->required();
+    sample->add_option("--frame", sampleFrame, "frame number")->required()->check(CLI::Range(0, MAX_FRAME_NUMBER));
     sample->add_flag("--preview", samplePreview, "the scene --preview would render");
 
     cli::SheetArgs sh;
     auto* sheet = app.add_subcommand("sheet", "contact sheet of thumbnails at evenly spaced frames");
     sheet->add_option("timeline", sh.timeline, "timeline file")->required();
     sheet->add_option("-o,--output", sh.output, "output image")->required();
-    sheet->add_option("--count", sh.count, "number of thumbnails");
-    sheet->add_option("--columns", sh.columns, "thumbnails per row");
-    sheet->add_option("--thumb-width", sh.thumbWidth, "thumbnail width in pixels");
-    sheet->add_option("--threads", sh.threads, "worker threads (0 = all cores)");
+    sheet->add_option("--count", sh.count, "number of thumbnails (1-1000)")->check(CLI::Range(1, 1000));
+    sheet->add_option("--columns", sh.columns, "thumbnails per row (1-100)")->check(CLI::Range(1, 100));
+    sheet->add_option("--thumb-width", sh.thumbWidth, "thumbnail width in pixels (8-4096)")->check(CLI::Range(8, 4096));
+    sheet->add_option("--threads", sh.threads, "worker threads (0 = all cores)")->check(THREADS);
 
     cli::EncodeArgs en;
     auto* encode = app.add_subcommand("encode", "encode an image sequence into a video");
     encode->add_option("pattern", en.pattern, "frames pattern, e.g. 'frames/frame_%05d.png'")->required();
     encode->add_option("-o,--output", en.output, "output video")->required();
-    encode->add_option("--fps", en.fps, "frames per second");
-    encode->add_option("--start", en.start, "number of the first frame");
+    encode->add_option("--fps", en.fps, "frames per second (above 0, at most 1000)")->check(CLI::Range(1e-3, 1000.0));
+    encode->add_option("--start", en.start, "number of the first frame")->check(CLI::Range(0, MAX_FRAME_NUMBER));
     addVideoFlags(encode, en.video);
     encode->add_flag("-q,--quiet", en.quiet, "no progress output");
     encode->add_option("--timeline", en.timeline, "take fps and frame count from this timeline (every frame required)");
@@ -94,16 +125,17 @@ int main(int argc, char** argv) {
 
     cli::BenchArgs b;
     auto* bench = app.add_subcommand("bench", "time the benchmark scenes");
-    bench->add_option("--threads", b.threads, "worker threads (0 = all cores)");
-    bench->add_option("--repeats", b.repeats, "timed runs per scene (the best is reported)");
+    bench->add_option("--threads", b.threads, "worker threads (0 = all cores)")->check(THREADS);
+    bench->add_option("--repeats", b.repeats, "timed runs per scene (the best is reported)")->check(CLI::Range(1, 100));
     bench->add_flag("--quick", b.quick, "small images, one run (a smoke test)");
     bench->add_option("--povray", b.povray, "also time POV-Ray's julia_fractal (path to povray)");
 
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        int code = app.exit(e);
-        return code == 0 ? 0 : 2;
+        if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+        std::cerr << cliMessage(e) << "\n";
+        return 2;
     }
 
     std::signal(SIGINT, onSignal);

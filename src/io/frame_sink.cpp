@@ -1,29 +1,12 @@
 #include "io/frame_sink.h"
 
 #include <filesystem>
-#include <regex>
+#include <fmt/format.h>
 
 #include "core/error.h"
 #include "io/image_io.h"
 
 namespace j4d {
-
-static const std::regex FRAME_CONV(R"(%(0?)(\d*)d)");
-
-bool isFramePattern(const std::string& pattern) {
-    auto begin = std::sregex_iterator(pattern.begin(), pattern.end(), FRAME_CONV);
-    return std::distance(begin, std::sregex_iterator()) == 1;
-}
-
-std::string framePath(const std::string& pattern, int index) {
-    std::smatch m;
-    if (!isFramePattern(pattern) || !std::regex_search(pattern, m, FRAME_CONV))
-        throw RuntimeError("\"" + pattern + "\" has no frame number (write it like frames/frame_%05d.png)");
-    std::string num = std::to_string(index);
-    size_t width = m[2].length() ? size_t(std::stoi(m[2])) : 0;
-    if (num.size() < width) num = std::string(width - num.size(), m[1].length() ? '0' : ' ') + num;
-    return m.prefix().str() + num + m.suffix().str();
-}
 
 static void ensureParent(const std::string& path) {
     auto parent = std::filesystem::path(path).parent_path();
@@ -31,23 +14,29 @@ static void ensureParent(const std::string& path) {
 }
 
 void ImageSequenceSink::write(int index, const Image& img) {
-    std::string path = framePath(m_pattern, index);
-    ensureParent(path);
-    writeImage(img, path);
+    writeImage(img, m_pattern.path(index));
 }
 
 VideoSink::VideoSink(const std::string& path, int width, int height, const VideoOptions& options,
                      std::string keepPattern)
-    : m_writer((ensureParent(path), path), width, height, options), m_keep(std::move(keepPattern)) {}
+    : m_width(width),
+      m_height(height),
+      m_writer((ensureParent(path), path), width, height, options),
+      m_keep(std::move(keepPattern)) {}
 
 void VideoSink::write(int index, const Image& img) {
-    if (!m_keep.empty()) {
-        std::string p = framePath(m_keep, index);
-        ensureParent(p);
-        writeImage(img, p);
-    }
+    if (img.width != m_width || img.height != m_height)
+        throw RuntimeError(fmt::format("frame {} is {}x{}, the video {}x{}: a video has one frame size", index,
+                                       img.width, img.height, m_width, m_height));
+    if (!m_keep.empty()) writeImage(img, framePath(m_keep, index));
     toSrgb8(img, m_rgb);
     m_writer.write(m_rgb.data());
+}
+
+void VideoSink::writeExisting(int index, const std::vector<uint8_t>& rgb) {
+    if (rgb.size() != size_t(m_width) * m_height * 3)
+        throw RuntimeError(fmt::format("kept frame {} has another size than the video", index));
+    m_writer.write(rgb.data());
 }
 
 void VideoSink::writeRgb(const uint8_t* rgb) {

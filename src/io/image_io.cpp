@@ -1,18 +1,30 @@
 #include "io/image_io.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fmt/format.h>
 #include <fstream>
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "core/error.h"
+#include "io/temp_file.h"
 
 namespace j4d {
 
 namespace fs = std::filesystem;
+
+static std::string firstLine(std::string s) {
+    if (auto n = s.find('\n'); n != std::string::npos) s.resize(n);
+    return s;
+}
 
 static std::string lowerExt(const std::string& path) {
     std::string e = fs::path(path).extension().string();
@@ -25,31 +37,13 @@ bool isImagePath(const std::string& path) {
     return e == ".png" || e == ".tif" || e == ".tiff" || e == ".exr" || e == ".jpg" || e == ".jpeg";
 }
 
-std::string tempSibling(const std::string& path) {
-    fs::path p(path);
-    std::string name = "." + p.stem().string() + ".tmp-" + std::to_string(::getpid()) + p.extension().string();
-    return (p.parent_path() / name).string();
-}
-
-static void commit(const std::string& tmp, const std::string& path) {
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw RuntimeError("cannot rename the finished file to " + path + ": " + ec.message());
-    }
-}
-
 void writeImage(const Image& img, const std::string& path) {
     using namespace OIIO;
-    std::string ext = lowerExt(path);
-    if (!isImagePath(path)) throw RuntimeError(path + ": unknown image extension (use .png, .tif, .exr or .jpg)");
-    std::error_code dirError;
-    if (auto parent = fs::path(path).parent_path(); !parent.empty() && !fs::exists(parent))
-        fs::create_directories(parent, dirError);
-    if (dirError) throw RuntimeError(path + ": cannot create its folder: " + dirError.message());
-    std::string tmp = tempSibling(path);
-    auto out = ImageOutput::create(path);
+    // "-" is stdout, as PNG.
+    const std::string named = path == "-" ? std::string("stdout.png") : path;
+    std::string ext = lowerExt(named);
+    if (!isImagePath(named)) throw RuntimeError(path + ": unknown image extension (use .png, .tif, .exr or .jpg)");
+    auto out = ImageOutput::create(named);
     if (!out) throw RuntimeError(path + ": OpenImageIO has no writer for this format: " + geterror());
 
     ImageSpec spec;
@@ -92,44 +86,229 @@ void writeImage(const Image& img, const std::string& path) {
         data = bytes.data();
     }
     spec.attribute("Software", "julia4d " JULIA4D_VERSION);
+    // Encode into memory, then write the bytes with every call checked: OpenImageIO's PNG and
+    // JPEG writers do not report a full disk, and would leave a truncated file behind.
+    std::vector<unsigned char> encoded;
+    Filesystem::IOVecOutput proxy(encoded);
+    bool inMemory = out->supports("ioproxy") && out->set_ioproxy(&proxy);
+    if (inMemory) {
+        bool ok = out->open(named, spec) && out->write_image(spec.format, data) && out->close();
+        if (!ok) throw RuntimeError(path + ": cannot encode the image: " + out->geterror());
+        writeFileAtomic(path, encoded.data(), encoded.size());
+        return;
+    }
+    // No in-memory writer for this format: write the temporary directly, then check the file.
+    OutputTarget target = outputTarget(path);
+    if (target.inPlace) throw RuntimeError(path + ": this format can only be written to a regular file");
+    std::error_code dirError;
+    if (auto parent = fs::path(path).parent_path(); !parent.empty() && !fs::exists(parent))
+        fs::create_directories(parent, dirError);
+    if (dirError) throw RuntimeError(path + ": cannot create its folder: " + dirError.message());
+    std::string tmp = tempSibling(target.path);
+    ScopedTemporary registered(tmp);
     bool ok = out->open(tmp, spec) && out->write_image(spec.format, data) && out->close();
     if (!ok) {
         std::string err = out->geterror();
-        std::error_code ec;
-        fs::remove(tmp, ec);
+        ::unlink(tmp.c_str());
         throw RuntimeError(path + ": cannot write the image: " + err);
     }
-    commit(tmp, path);
+    syncFile(tmp, path);
+    commitTemporary(tmp, target.path);
 }
 
-LoadedImage readImage(const std::string& path) {
-    using namespace OIIO;
-    auto in = ImageInput::open(path);
-    if (!in) throw RuntimeError(path + ": cannot read the image: " + geterror());
-    const ImageSpec& spec = in->spec();
+namespace {
+
+std::unique_ptr<OIIO::ImageInput> openImage(const std::string& path) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw RuntimeError(path + ": cannot read the image: " + firstLine(OIIO::geterror()));
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 ||
+        (long long)spec.width * spec.height > MAX_READ_PIXELS || spec.nchannels > 16)
+        throw RuntimeError(fmt::format("{}: {}x{} with {} channels is not an image julia4d reads (at most {} pixels)",
+                                       path, spec.width, spec.height, spec.nchannels, MAX_READ_PIXELS));
+    return in;
+}
+
+LoadedImage readPixels(OIIO::ImageInput& in, const std::string& path) {
+    const OIIO::ImageSpec& spec = in.spec();
     LoadedImage img;
     img.width = spec.width;
     img.height = spec.height;
     img.channels = spec.nchannels;
     img.names = spec.channelnames;
     img.pixels.resize(size_t(spec.width) * spec.height * spec.nchannels);
-    if (!in->read_image(0, 0, 0, spec.nchannels, TypeDesc::FLOAT, img.pixels.data()))
-        throw RuntimeError(path + ": cannot read the image: " + in->geterror());
+    if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
+        throw RuntimeError(path + ": cannot read the image: " + firstLine(in.geterror()));
+    // Some readers only warn about a damaged file; any pending error counts.
+    if (in.has_error()) throw RuntimeError(path + ": cannot read the image: " + firstLine(in.geterror()));
     return img;
 }
 
-void writeFileAtomic(const std::string& path, const std::string& contents) {
-    std::string tmp = tempSibling(path);
-    {
-        std::ofstream out(tmp, std::ios::binary);
-        out << contents;
-        if (!out.flush()) {
-            std::error_code ec;
-            fs::remove(tmp, ec);
-            throw RuntimeError("cannot write " + path);
+}  // namespace
+
+LoadedImage readImage(const std::string& path) {
+    auto in = openImage(path);
+    return readPixels(*in, path);
+}
+
+std::string checkImage(const std::string& path, int width, int height) {
+    try {
+        auto in = openImage(path);
+        if (in->spec().width != width || in->spec().height != height)
+            return fmt::format("it is {}x{}, the frames are {}x{}", in->spec().width, in->spec().height, width, height);
+        readPixels(*in, path);
+        return "";
+    } catch (const RuntimeError& e) {
+        std::string m = e.what();
+        if (m.rfind(path + ": ", 0) == 0) m = m.substr(path.size() + 2);
+        return m;
+    }
+}
+
+std::vector<uint8_t> loadRgb8(const std::string& path, int& w, int& h, int expectW, int expectH) {
+    auto in = openImage(path);
+    w = in->spec().width;
+    h = in->spec().height;
+    if (expectW > 0 && (w != expectW || h != expectH))
+        throw RuntimeError(fmt::format("{} is {}x{}, the other frames {}x{}", path, w, h, expectW, expectH));
+    LoadedImage li = readPixels(*in, path);
+    bool linear = lowerExt(path) == ".exr";
+    Image img(w, h);
+    std::vector<uint8_t> rgb(size_t(w) * h * 3);
+    for (size_t i = 0; i < size_t(w) * h; ++i)
+        for (int c = 0; c < 3; ++c) {
+            float v = li.pixels[i * li.channels + size_t(std::min(c, li.channels - 1))];
+            if (linear)
+                img.rgba[i * 4 + c] = v;
+            else
+                rgb[i * 3 + c] = uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+        }
+    return linear ? toSrgb8(img) : rgb;
+}
+
+OutputTarget outputTarget(const std::string& path) {
+    OutputTarget t;
+    t.path = path;
+    if (path == "-") {
+        t.inPlace = t.isStdout = true;
+        return t;
+    }
+    // Descriptors by name: written through the descriptor itself, at its position (opening
+    // /proc/self/fd/1 anew would start at offset 0 of a redirected file).
+    for (const char* prefix : {"/dev/fd/", "/proc/self/fd/"})
+        if (path.rfind(prefix, 0) == 0) {
+            std::string num = path.substr(std::strlen(prefix));
+            if (!num.empty() && num.size() < 6 && num.find_first_not_of("0123456789") == std::string::npos)
+                t.fd = std::stoi(num);
+        }
+    if (path == "/dev/stdout") t.fd = 1;
+    if (path == "/dev/stderr") t.fd = 2;
+    if (t.fd >= 0) {
+        t.inPlace = true;
+        return t;
+    }
+    struct stat st;
+    if (::lstat(path.c_str(), &st) != 0) return t;  // a new file
+    if (S_ISREG(st.st_mode)) return t;
+    if (S_ISLNK(st.st_mode)) {
+        // A link to a plain file is replaced through the link, atomically; a link to anything
+        // else (/dev/stdout -> /proc/self/fd/1 -> a pipe or a terminal) is written in place.
+        std::error_code ec;
+        // A chain through /proc or /dev (magic links to descriptors) is never replaced.
+        fs::path step = path;
+        for (int i = 0; i < 40 && fs::is_symlink(step, ec); ++i) {
+            fs::path next = fs::read_symlink(step, ec);
+            if (ec) break;
+            step = next.is_absolute() ? next : step.parent_path() / next;
+            std::string s = step.lexically_normal().string();
+            if (s.rfind("/proc/", 0) == 0 || s.rfind("/dev/", 0) == 0)
+                ec = std::make_error_code(std::errc::not_supported);
+            if (ec) break;
+        }
+        fs::path target = ec ? fs::path() : fs::canonical(path, ec);
+        struct stat ts;
+        if (!ec && target.string().rfind("/proc/", 0) != 0 && target.string().rfind("/dev/", 0) != 0 &&
+            ::stat(target.c_str(), &ts) == 0 && S_ISREG(ts.st_mode)) {
+            t.path = target.string();
+            return t;
         }
     }
-    commit(tmp, path);
+    if (S_ISDIR(st.st_mode)) throw RuntimeError(path + ": is a folder");
+    t.inPlace = true;
+    return t;
+}
+
+namespace {
+
+void writeAll(int fd, const void* data, size_t size, const std::string& what) {
+    const char* p = static_cast<const char*>(data);
+    while (size > 0) {
+        ssize_t n = ::write(fd, p, size);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) throw RuntimeError("cannot write " + what + ": " + std::strerror(n < 0 ? errno : EIO));
+        p += n;
+        size -= size_t(n);
+    }
+}
+
+}  // namespace
+
+void syncFile(const std::string& file, const std::string& what) {
+    int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0 || ::fsync(fd) != 0 || ::close(fd) != 0) {
+        int err = errno;
+        if (fd >= 0) ::close(fd);
+        ::unlink(file.c_str());
+        throw RuntimeError("cannot write " + what + ": " + std::strerror(err));
+    }
+}
+
+void writeFileAtomic(const std::string& path, const void* data, size_t size) {
+    OutputTarget target = outputTarget(path);
+    if (target.isStdout || target.fd >= 0) {
+        int fd = target.isStdout ? 1 : target.fd;
+        writeAll(fd, data, size, target.isStdout ? std::string("to stdout") : path);
+        return;
+    }
+    if (target.inPlace) {
+        // A device or a fifo: written as it is, never replaced.
+        int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+        if (fd < 0) throw RuntimeError("cannot open " + path + ": " + std::strerror(errno));
+        try {
+            writeAll(fd, data, size, path);
+        } catch (...) {
+            ::close(fd);
+            throw;
+        }
+        if (::close(fd) != 0) throw RuntimeError("cannot write " + path + ": " + std::strerror(errno));
+        return;
+    }
+    std::error_code dirError;
+    if (auto parent = fs::path(target.path).parent_path(); !parent.empty() && !fs::exists(parent))
+        fs::create_directories(parent, dirError);
+    if (dirError) throw RuntimeError(path + ": cannot create its folder: " + dirError.message());
+    std::string tmp = tempSibling(target.path);
+    ScopedTemporary registered(tmp);
+    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd < 0) throw RuntimeError("cannot create " + tmp + ": " + std::strerror(errno));
+    try {
+        writeAll(fd, data, size, path);
+        if (::fsync(fd) != 0) throw RuntimeError("cannot write " + path + ": " + std::strerror(errno));
+    } catch (...) {
+        ::close(fd);
+        ::unlink(tmp.c_str());
+        throw;
+    }
+    if (::close(fd) != 0) {
+        int err = errno;
+        ::unlink(tmp.c_str());
+        throw RuntimeError("cannot write " + path + ": " + std::strerror(err));
+    }
+    commitTemporary(tmp, target.path);
+}
+
+void writeFileAtomic(const std::string& path, const std::string& contents) {
+    writeFileAtomic(path, contents.data(), contents.size());
 }
 
 }  // namespace j4d

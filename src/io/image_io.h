@@ -5,6 +5,7 @@
 // Files are written under a temporary name in the same folder and renamed when complete, so a
 // failed or interrupted write never leaves a partial file under the final name.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -25,10 +26,35 @@ struct LoadedImage {
 };
 LoadedImage readImage(const std::string& path);
 
-/// Writes raw bytes under a temporary name and renames it to path (for JSON, YAML, ...).
+/// Where a write to `path` goes. "-" and /dev/stdout are stdout (fd 1, at its position); an existing device, fifo or
+/// socket (also through a link, as /dev/stdout) is written in place, never replaced; a link to a plain file is replaced
+/// atomically through the link; anything else gets a temporary and a rename.
+struct OutputTarget {
+    std::string path;      // the file to replace (a link's target), or what to open in place
+    bool inPlace = false;  // write into the existing node, no temporary
+    bool isStdout = false;
+    int fd = -1;  // /dev/stdout, /dev/stderr, /dev/fd/N, /proc/self/fd/N: that descriptor
+};
+OutputTarget outputTarget(const std::string& path);
+
+/// Writes bytes to `path` as outputTarget() says: whole or not at all (every write, the fsync
+/// and the close are checked; on failure the temporary is removed and RuntimeError thrown).
+void writeFileAtomic(const std::string& path, const void* data, size_t size);
 void writeFileAtomic(const std::string& path, const std::string& contents);
 
-/// A temporary sibling of path that keeps its extension: "dir/.name.tmp-PID.ext".
-std::string tempSibling(const std::string& path);
+/// fsyncs a written file; on failure removes it and throws RuntimeError naming `what`.
+void syncFile(const std::string& file, const std::string& what);
+
+/// "" if `path` is a whole image of width x height (the header agrees and every pixel decodes:
+/// PNG checks its CRCs, a truncated file fails), otherwise why not.
+std::string checkImage(const std::string& path, int width, int height);
+
+/// 8-bit sRGB RGB pixels of an image file (PNG/TIFF/JPEG as stored, EXR converted from
+/// linear). Throws RuntimeError if it cannot be read, or if its size is not expectW x expectH
+/// (when those are positive) - checked on the header, before any pixel is read.
+std::vector<uint8_t> loadRgb8(const std::string& path, int& width, int& height, int expectW = 0, int expectH = 0);
+
+/// The largest image readImage() reads (pixels), so no header makes it allocate without bound.
+inline constexpr long long MAX_READ_PIXELS = 100'000'000;
 
 }  // namespace j4d

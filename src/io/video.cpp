@@ -15,6 +15,7 @@ extern "C" {
 
 #include "core/error.h"
 #include "io/image_io.h"
+#include "io/temp_file.h"
 
 namespace j4d {
 
@@ -118,6 +119,67 @@ bool isVideoPath(const std::string& path) {
     return e == ".mp4" || e == ".mkv" || e == ".webm" || e == ".mov";
 }
 
+VideoOptionProblem checkVideoOptions(const std::string& path, const VideoOptions& o) {
+    if (!isVideoPath(path)) return {"--output", "unknown video extension in \"" + path + "\" (.mp4 .mkv .webm .mov)"};
+    CodecChoice choice;
+    try {
+        choice = chooseCodec(extOf(path), o.codec);
+    } catch (const RuntimeError& e) {
+        return {"--codec", e.what()};
+    }
+    const AVCodec* codec = avcodec_find_encoder_by_name(choice.encoder.c_str());
+    if (!codec)
+        return {"--codec", "this FFmpeg has no " + choice.encoder + " encoder for " + choice.user +
+                               "; choose another (h264, vp9, ffv1 ...)"};
+    std::string pixName = o.pixFmt;
+    if (pixName.empty())
+        pixName = choice.encoder == "prores_ks" ? "yuv422p10le" : choice.encoder == "ffv1" ? "bgr0" : "yuv420p";
+    AVPixelFormat pix = av_get_pix_fmt(pixName.c_str());
+    if (pix == AV_PIX_FMT_NONE) return {"--pix-fmt", "unknown pixel format \"" + pixName + "\""};
+    if (codec->pix_fmts) {
+        bool supported = false;
+        std::string list;
+        for (const AVPixelFormat* p = codec->pix_fmts; *p != AV_PIX_FMT_NONE; ++p) {
+            supported |= *p == pix;
+            if (list.size() < 200) list += std::string(list.empty() ? "" : " ") + av_get_pix_fmt_name(*p);
+        }
+        if (!supported)
+            return {"--pix-fmt", "codec " + choice.user + " does not take " + pixName + " (it takes: " + list + ")"};
+    }
+    bool x26x = choice.encoder == "libx264" || choice.encoder == "libx265";
+    bool crfCodec =
+        x26x || choice.encoder == "libvpx-vp9" || choice.encoder == "libaom-av1" || choice.encoder == "libsvtav1";
+    if (o.crf >= 0) {
+        int maxCrf = x26x ? 51 : 63;
+        if (!crfCodec) return {"--crf", "does not apply to codec " + choice.user + " (use --bitrate, or none)"};
+        if (o.crf > maxCrf)
+            return {"--crf", std::to_string(o.crf) + " is out of range for " + choice.user + " (0-" +
+                                 std::to_string(maxCrf) + ")"};
+    }
+    if (o.crf < -1) return {"--crf", std::to_string(o.crf) + " is out of range"};
+    if (o.bitrate < 0) return {"--bitrate", "must be positive"};
+    if (!o.preset.empty()) {
+        if (x26x) {
+            static const char* presets[] = {"ultrafast", "superfast", "veryfast", "faster",   "fast",
+                                            "medium",    "slow",      "slower",   "veryslow", "placebo"};
+            bool known = false;
+            for (const char* p : presets) known |= o.preset == p;
+            if (!known)
+                return {"--preset", "\"" + o.preset +
+                                        "\" is not an x264/x265 preset (ultrafast superfast veryfast faster fast "
+                                        "medium slow slower veryslow placebo)"};
+        } else if (choice.encoder == "libvpx-vp9" || choice.encoder == "libaom-av1") {
+            bool number = o.preset.size() <= 2 && o.preset.find_first_not_of("-0123456789") == std::string::npos &&
+                          o.preset != "-" && std::abs(std::stoi(o.preset)) <= 8;
+            if (!number) return {"--preset", "for " + choice.user + " it is the cpu-used speed, a number -8..8"};
+        } else {
+            return {"--preset", "does not apply to codec " + choice.user};
+        }
+    }
+    if (!(o.fps > 0) || o.fps > 1000) return {"--fps", "must be above 0 and at most 1000"};
+    return {};
+}
+
 struct VideoWriter::Impl {
     std::string path, tmp;
     int width = 0, height = 0;  // input frame size
@@ -132,6 +194,7 @@ struct VideoWriter::Impl {
     int64_t count = 0;
     bool finished = false;
     std::string codecUser;
+    std::unique_ptr<ScopedTemporary> registered;
 
     void drain() {
         for (;;) {
@@ -152,6 +215,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
     av_log_set_level(AV_LOG_ERROR);
     m->path = path;
     m->tmp = tempSibling(path);
+    m->registered = std::make_unique<ScopedTemporary>(m->tmp);
     m->width = width;
     m->height = height;
     std::string ext = extOf(path);
@@ -312,11 +376,12 @@ void VideoWriter::finish() {
     checkAv(avcodec_send_frame(m->enc.get(), nullptr), "flushing " + m->codecUser);
     m->drain();
     checkAv(av_write_trailer(m->fmt.get()), "writing the trailer of " + m->path);
+    // avio_closep flushes the last buffer: a full disk may only show here.
+    checkAv(avio_closep(&m->fmt->pb), "writing " + m->path);
     m->fmt.reset();
-    std::error_code ec;
-    fs::rename(m->tmp, m->path, ec);
-    if (ec) throw RuntimeError("cannot rename the finished video to " + m->path + ": " + ec.message());
+    syncFile(m->tmp, m->path);
     m->finished = true;
+    commitTemporary(m->tmp, m->path);
 }
 
 int64_t VideoWriter::framesWritten() const {

@@ -32,6 +32,14 @@ struct VideoOptions {
 /// True if the extension names a video container this writer supports.
 bool isVideoPath(const std::string& path);
 
+/// What is wrong with encoder options for a video at `path`, checked without creating
+/// anything (the codec exists and fits the container, the pixel format, the CRF range, the
+/// preset): `flag` is the command-line flag concerned ("--codec", "--crf", ...). Empty when fine.
+struct VideoOptionProblem {
+    std::string flag, message;
+};
+VideoOptionProblem checkVideoOptions(const std::string& path, const VideoOptions& options);
+
 class VideoWriter {
   public:
     VideoWriter(const std::string& path, int width, int height, const VideoOptions& options);

@@ -1,3 +1,5 @@
+// julia4d render: one still (or one pixel's march with --pixel).
+
 #include "cli/commands.h"
 
 #include <cstdio>
@@ -6,14 +8,13 @@
 
 #include "core/error.h"
 #include "io/image_io.h"
+#include "io/temp_file.h"
 #include "render/march.h"
 #include "render/renderer.h"
 #include "scene/params.h"
 #include "timeline/scene_doc.h"
 
 namespace j4d::cli {
-
-std::atomic<bool> g_interrupted{false};
 
 static void printPixelTrace(const Scene& scene, const std::string& spec) {
     int x = -1, y = -1;
@@ -51,9 +52,13 @@ int renderCommand(const RenderArgs& a) {
         doc.locs["image.height"] = {"command line (--height)", 0, 0};
     }
     doc.validate();
-    if (!isImagePath(a.output))
-        throw InputError(CMDLINE, "--output",
-                         "unknown image extension in \"" + a.output + "\" (use .png, .tif, .exr or .jpg)");
+    if (!isImagePath(a.output) && a.output != "-")
+        throw InputError(
+            CMDLINE, "--output",
+            "unknown image extension in \"" + a.output + "\" (use .png, .tif, .exr or .jpg, or - for a PNG on stdout)");
+    checkOutputPath(a.output, "--output");
+    if (!a.statsFile.empty()) checkOutputPath(a.statsFile, "--stats");
+    if (a.output == "-" && a.statsFile == "-") throw InputError(CMDLINE, "--stats", "the image already goes to stdout");
     if (!a.pixel.empty()) {
         printPixelTrace(doc.scene, a.pixel);
         return 0;
@@ -65,31 +70,6 @@ int renderCommand(const RenderArgs& a) {
     Image img = render(doc.scene, opt, &stats);
     writeImage(img, a.output);
     if (!a.statsFile.empty()) writeFileAtomic(a.statsFile, statsJson(stats, doc.scene));
-    return 0;
-}
-
-int keysCommand() {
-    // A Markdown table, so the README's can be regenerated: julia4d keys > table.md
-    Scene defaults;
-    std::cout << "| key | default | meaning |\n|---|---|---|\n";
-    for (const auto& p : sceneParams()) {
-        std::string value;
-        if (p.kind == ParamKind::Enum)
-            value = getEnum(defaults, p);
-        else if (isAuto(defaults, p))
-            value = "auto";
-        else {
-            auto v = getNumeric(defaults, ParamTarget{&p, -1, p.path});
-            for (size_t i = 0; i < v.size(); ++i) value += (i ? ", " : "") + fmt::format("{}", v[i]);
-            if (v.size() > 1) value = "[" + value + "]";
-        }
-        std::string doc = p.doc;
-        if (p.kind == ParamKind::Enum) {
-            doc += ":";
-            for (const auto& c : p.choices) doc += " `" + c + "`";
-        }
-        std::cout << fmt::format("| `{}` | `{}` | {} |\n", p.path, value, doc);
-    }
     return 0;
 }
 
