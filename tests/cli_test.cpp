@@ -43,7 +43,7 @@ int tempFiles(const std::string& dir) {
 
 }  // namespace
 
-TEST_CASE("scene errors: one line, file:line:column, the key, exit status 2", "[cli][errors]") {
+TEST_CASE("scene errors: one line with file:line:column and the key - exit status 2", "[cli][errors]") {
     test::TempDir dir("errors");
     struct Case {
         std::string yaml, extra, expect;
@@ -87,7 +87,7 @@ TEST_CASE("scene errors: one line, file:line:column, the key, exit status 2", "[
     CHECK(r.output.find("missing.yaml: error: cannot open the file") != std::string::npos);
 }
 
-TEST_CASE("render writes PNG, EXR with depth, and stats", "[cli]") {
+TEST_CASE("render writes PNG and EXR with depth and stats", "[cli]") {
     test::TempDir dir("render");
     std::string scene = dir / "s.yaml";
     test::writeText(scene, SMALL_SCENE);
@@ -127,7 +127,7 @@ TEST_CASE("render writes PNG, EXR with depth, and stats", "[cli]") {
     CHECK(sameFiles(dir / "t1.png", dir / "t2.png"));
 }
 
-TEST_CASE("shards together are the whole animation, bit for bit", "[cli][animate]") {
+TEST_CASE("shards together are the whole animation bit for bit", "[cli][animate]") {
     test::TempDir dir("shard");
     std::string tl = dir / "tl.yaml";
     test::writeText(tl, std::string(SMALL_SCENE) +

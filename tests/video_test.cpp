@@ -63,7 +63,7 @@ VideoInfo encodeAndRead(const std::string& path, const std::vector<std::vector<u
 
 }  // namespace
 
-TEST_CASE("H.264 in MP4: exact frame count, size, rate and duration; good quality; BT.709 tags", "[video]") {
+TEST_CASE("H.264 in MP4: exact frame count and size and rate and duration - good quality - BT.709 tags", "[video]") {
     test::TempDir dir("video");
     // 720p, the size the tool is made for: at thumbnail sizes 4:2:0 chroma alone costs more
     // than 40 dB on this detailed, coloured content (about 31 dB at 96x64, 39 dB at 640x360).
@@ -92,7 +92,7 @@ TEST_CASE("H.264 in MP4: exact frame count, size, rate and duration; good qualit
     CHECK(worst > 40);
 }
 
-TEST_CASE("FFV1 round-trips bit-exact, and other codecs and containers work", "[video]") {
+TEST_CASE("FFV1 round-trips bit-exact and other codecs and containers work", "[video]") {
     test::TempDir dir("codecs");
     const int w = 64, h = 48;
     auto frames = renderFrames(6, w, h);
@@ -124,7 +124,7 @@ TEST_CASE("FFV1 round-trips bit-exact, and other codecs and containers work", "[
     }
 }
 
-TEST_CASE("odd sizes are padded for 4:2:0, and bad codec choices are clear errors", "[video]") {
+TEST_CASE("odd sizes are padded for 4:2:0 and bad codec choices are clear errors", "[video]") {
     test::TempDir dir("odd");
     auto frames = renderFrames(3, 33, 21);
     VideoWriter vw(dir / "odd.mp4", 33, 21, VideoOptions{});
@@ -156,7 +156,7 @@ TEST_CASE("odd sizes are padded for 4:2:0, and bad codec choices are clear error
     CHECK(files == 0);
 }
 
-TEST_CASE("animate -o video, encode of a sequence, missing frames, interrupt", "[video][cli]") {
+TEST_CASE("animate -o video then encode of a sequence - missing frames - bad flags", "[video][cli]") {
     test::TempDir dir("anim");
     std::string tl = dir / "tl.yaml";
     test::writeText(tl,
@@ -200,11 +200,16 @@ TEST_CASE("animate -o video, encode of a sequence, missing frames, interrupt", "
     CHECK(test::readText(dir / "d.json").find("\"rendered\": 2") != std::string::npos);
     CHECK(readVideo(dir / "d.mp4").frames == 30);
 
-    // Unknown codec: a clear one-line error, no file.
-    r = runJulia("animate " + tl + " -q -o " + (dir / "e.mp4") + " --codec mpeg9");
-    CHECK(r.status == 1);
-    CHECK(r.output.find("unknown --codec") != std::string::npos);
-    CHECK_FALSE(std::filesystem::exists(dir / "e.mp4"));
+    // Unknown codec, a CRF out of the codec's range: a command-line error, checked before
+    // anything is created (not even the output's folder).
+    r = runJulia("animate " + tl + " -q -o " + (dir / "new/e.mp4") + " --codec mpeg9");
+    CHECK(r.status == 2);
+    CHECK(r.output.find("command line: error: --codec: unknown --codec \"mpeg9\"") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir / "new"));
+    r = runJulia("animate " + tl + " -q -o " + (dir / "new/e.mp4") + " --crf 60");
+    CHECK(r.status == 2);
+    CHECK(r.output.find("command line: error: --crf: 60 is out of range for h264 (0-51)") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir / "new"));
 }
 
 TEST_CASE("SIGINT mid-encode leaves a playable video of the frames done so far", "[video][cli]") {

@@ -90,7 +90,9 @@ void writeImage(const Image& img, const std::string& path) {
     // JPEG writers do not report a full disk, and would leave a truncated file behind.
     std::vector<unsigned char> encoded;
     Filesystem::IOVecOutput proxy(encoded);
-    bool inMemory = out->supports("ioproxy") && out->set_ioproxy(&proxy);
+    // (OpenImageIO 2.4's TIFF writer produces a broken file through a memory proxy: libtiff
+    // reports its own write errors, so TIFF goes to the temporary directly.)
+    bool inMemory = ext != ".tif" && ext != ".tiff" && out->supports("ioproxy") && out->set_ioproxy(&proxy);
     if (inMemory) {
         bool ok = out->open(named, spec) && out->write_image(spec.format, data) && out->close();
         if (!ok) throw RuntimeError(path + ": cannot encode the image: " + out->geterror());
