@@ -5,6 +5,7 @@
 #include <regex>
 #include <thread>
 
+#include "core/image.h"
 #include "io/image_io.h"
 #include "util.h"
 
@@ -127,33 +128,173 @@ TEST_CASE("render writes PNG and EXR with depth and stats", "[cli]") {
     CHECK(sameFiles(dir / "t1.png", dir / "t2.png"));
 }
 
-TEST_CASE("shards together are the whole animation bit for bit", "[cli][animate]") {
+TEST_CASE("shards end to end: an empty shard is a no-op and bad shards are refused", "[cli][animate]") {
+    // Bit-identity of shards is checked in-process (pipeline_test.cpp); here the command itself.
     test::TempDir dir("shard");
     std::string tl = dir / "tl.yaml";
     test::writeText(tl, std::string(SMALL_SCENE) +
-                            "fps: 10\nframes: 9\ntracks:\n  mu.i:\n"
-                            "    - {frame: 0, value: 0.6}\n    - {frame: 8, value: 0.9}\n");
-    REQUIRE(runJulia("animate " + tl + " -q -o " + (dir / "full/f_%03d.png")).status == 0);
-    for (int i = 0; i < 3; ++i)
-        REQUIRE(runJulia("animate " + tl + " -q --threads 1 --shard " + std::to_string(i) + "/3 -o " +
-                         (dir / "sh/f_%03d.png"))
-                    .status == 0);
-    for (int f = 0; f < 9; ++f) {
-        char name[32];
-        std::snprintf(name, sizeof name, "f_%03d.png", f);
-        INFO(name);
-        CHECK(sameFiles(dir / ("full/" + std::string(name)), dir / ("sh/" + std::string(name))));
-    }
-    // --frames selects an inclusive range.
-    REQUIRE(runJulia("animate " + tl + " -q --frames 2-4 -o " + (dir / "part/f_%03d.png")).status == 0);
-    int n = 0;
-    for (const auto& e : std::filesystem::directory_iterator(dir / "part")) n += e.path().extension() == ".png";
-    CHECK(n == 3);
-    CHECK(std::filesystem::exists(dir / "part/f_002.png"));
-    CHECK(std::filesystem::exists(dir / "part/f_004.png"));
+                            "fps: 10\nframes: 3\ntracks:\n  mu.i:\n"
+                            "    - {frame: 0, value: 0.6}\n    - {frame: 2, value: 0.9}\n");
+    auto r = runJulia("animate " + tl + " -q --shard 5/8 -o " + (dir / "sh/f_%03d.png"));
+    CHECK(r.status == 0);
+    CHECK(r.output.find("note: shard 5/8 of this 3-frame timeline has no frames") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir / "sh"));
+    REQUIRE(runJulia("animate " + tl + " -q --shard 1/8 -o " + (dir / "sh/f_%03d.png")).status == 0);
+    CHECK(std::filesystem::exists(dir / "sh/f_001.png"));
+    CHECK_FALSE(std::filesystem::exists(dir / "sh/f_000.png"));
     auto bad = runJulia("animate " + tl + " --shard 3/3 -o " + (dir / "x/f_%03d.png"));
     CHECK(bad.status == 2);
-    CHECK(bad.output.find("--shard") != std::string::npos);
+    CHECK(bad.output.find("command line: error: --shard") != std::string::npos);
+}
+
+TEST_CASE("command-line errors: one shape and exit 2 and nothing created", "[cli][errors]") {
+    test::TempDir dir("flags");
+    std::string tl = dir / "tl.yaml";
+    test::writeText(tl, std::string(SMALL_SCENE) + "fps: 10\nframes: 3\n");
+    std::string scene = dir / "s.yaml";
+    test::writeText(scene, SMALL_SCENE);
+    std::string out = dir / "new";  // no command may create it
+    struct Case {
+        std::string args, expect;
+    };
+    std::vector<Case> cases = {
+        {"animate " + tl + " --frames 99999999999 -o " + out + "/f_%d.png", "--frames: expected A-B"},
+        {"animate " + tl + " --shard 1/99999999999 -o " + out + "/f_%d.png", "--shard: expected I/N"},
+        {"animate " + tl + " --threads -3 -o " + out + "/f_%d.png", "--threads: "},
+        {"animate " + tl + " --threads 99999999999 -o " + out + "/f_%d.png", "--threads: "},
+        {"render " + scene + " --threads -3 -o " + out + "/a.png", "--threads: "},
+        {"animate " + tl + " --crf 1000 -o " + out + "/a.mp4", "--crf: "},
+        {"animate " + tl + " --crf 52 -o " + out + "/a.mp4", "--crf: 52 is out of range for h264 (0-51)"},
+        {"animate " + tl + " --codec mpeg9 -o " + out + "/a.mp4", "--codec: unknown --codec \"mpeg9\""},
+        {"animate " + tl + " --preset warp -o " + out + "/a.mp4", "--preset: \"warp\" is not an x264/x265 preset"},
+        {"animate " + tl + " --pix-fmt nope -o " + out + "/a.mp4", "--pix-fmt: unknown pixel format"},
+        {"animate " + tl + " --bitrate -5 -o " + out + "/a.mp4", "--bitrate: "},
+        {"animate " + tl + " -o " + out + "/f_%0999999999d.png",
+         "--output: \"" + out + "/f_%0999999999d.png\": the frame number's padding is at most 9 digits"},
+        {"animate " + tl + " -o " + out + "/f.png", "--output: "},
+        {"animate " + tl + " -o -", "--output: an animation cannot go to stdout"},
+        {"animate " + tl + " -o " + out + "/a.mp4 --shard 0/2", "--shard: shards write image sequences"},
+        {"animate " + tl + " -o " + out + "/f_%d.png --stats " + dir.path.string(),
+         "--stats: " + dir.path.string() + ": is a folder"},
+        {"sheet " + tl + " -o " + out + "/s.png --thumb-width 2147483647", "--thumb-width: "},
+        {"sheet " + tl + " -o " + out + "/s.png --count 0", "--count: "},
+        {"sample " + tl + " --frame 99999999999", "--frame: "},
+        {"sample " + tl + " --frame x", "--frame: "},
+        {"encode '" + out + "/f_%05d.png' -o " + out + "/a.mp4 --fps 0", "--fps: "},
+        {"encode '" + out + "/f_%05d.png' -o " + out + "/a.mp4 --start -2", "--start: "},
+        {"encode '" + out + "/f_%099d.png' -o " + out + "/a.mp4", "pattern: "},
+        {"bench --repeats 0", "--repeats: "},
+        {"render " + scene, "--output: is required"},
+        {"render " + scene + " -o " + out + "/a.png --bogus", "--bogus: not expected"},
+    };
+    for (const auto& c : cases) {
+        INFO(c.args);
+        auto r = runJulia(c.args);
+        INFO(r.output);
+        CHECK(r.status == 2);
+        CHECK(r.output.rfind("command line: error: " + c.expect, 0) == 0);
+        CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+        CHECK_FALSE(std::filesystem::exists(out));
+    }
+}
+
+TEST_CASE("encode is bounded: a stray frame number far away is refused at once", "[cli][errors]") {
+    test::TempDir dir("stray");
+    Image img(16, 16);
+    writeImage(img, dir / "f_0.png");
+    writeImage(img, dir / "f_1.png");
+    test::writeText(dir / "f_2000000000.png", "x");
+    auto r = runJulia("encode '" + (dir / "f_%d.png") + "' -q -o " + (dir / "a.mp4"));
+    CHECK(r.status == 1);
+    CHECK(r.output.find("f_2000000000.png: frame numbers above 99999999 are not read") != std::string::npos);
+    std::filesystem::remove(dir / "f_2000000000.png");
+    writeImage(img, dir / "f_9000000.png");
+    r = runJulia("encode '" + (dir / "f_%d.png") + "' -q -o " + (dir / "a.mp4"));
+    CHECK(r.status == 1);
+    CHECK(r.output.find("frames 0 to 9000000 are more than 1000000 frames") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir / "a.mp4"));
+}
+
+TEST_CASE("stdout and devices: - and /dev/stdout and /dev/full are written in place", "[cli]") {
+    test::TempDir dir("special");
+    std::string scene = dir / "s.yaml";
+    test::writeText(scene, SMALL_SCENE);
+    auto r = runJulia("render " + scene + " -o " + (dir / "a.png") + " --stats -");
+    REQUIRE(r.status == 0);
+    CHECK(r.output.find("\"rays\": 1728") != std::string::npos);
+    r = runJulia("render " + scene + " -o " + (dir / "b.png") + " --stats /dev/stdout");
+    REQUIRE(r.status == 0);
+    CHECK(r.output.find("\"rays\": 1728") != std::string::npos);
+    CHECK(std::filesystem::is_symlink("/dev/stdout"));
+    r = runJulia("render " + scene + " -o " + (dir / "c.png") + " --stats /dev/full");
+    CHECK(r.status == 1);
+    CHECK(r.output.find("cannot write /dev/full: No space left on device") != std::string::npos);
+    CHECK(std::filesystem::is_character_file("/dev/full"));
+    // A PNG on stdout, byte for byte the file.
+    r = runJulia("render " + scene + " -o - 2>/dev/null");
+    REQUIRE(r.status == 0);
+    CHECK(r.output == test::readText(dir / "a.png"));
+    CHECK(tempFiles(dir.path.string()) == 0);
+}
+
+TEST_CASE("a full disk makes animate fail and leaves no frame under its final name", "[cli][animate]") {
+    test::TempDir dir("fulldisk");
+    std::string tl = dir / "tl.yaml";
+    test::writeText(tl, std::string(SMALL_SCENE) + "fps: 10\nframes: 3\n");
+    for (const char* ext : {"png", "jpg"}) {
+        INFO(ext);
+        // Files are limited to 1 KiB (ulimit -f counts 512-byte blocks in sh) and SIGXFSZ is
+        // ignored, so writes fail with EFBIG as on a full disk.
+        auto r =
+            runJulia("animate " + tl + " -q -o " + (dir / "out/f_%d.") + ext + " 2>&1 --stats " + (dir / "st.json"));
+        REQUIRE(r.status == 0);  // without the limit it works
+        std::filesystem::remove_all(dir / "out");
+        std::string cmd = "trap '' XFSZ; ulimit -f 2; exec " + std::string(J4D_BINARY) + " animate " + tl + " -q -o " +
+                          (dir / "out/f_%d.") + ext;
+        r = test::runShell(cmd);
+        INFO(r.output);
+        CHECK(r.status == 1);
+        CHECK(r.output.find("File too large") != std::string::npos);
+        if (std::filesystem::exists(dir / "out")) CHECK(std::filesystem::is_empty(dir / "out"));
+    }
+}
+
+TEST_CASE("a second Ctrl-C aborts at once and leaves nothing half-written", "[cli][animate]") {
+    test::TempDir dir("twice");
+    std::string tl = dir / "tl.yaml";
+    // Slow frames (about a second each on one thread), so the first Ctrl-C alone would wait.
+    test::writeText(tl,
+                    "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 640, height: 480}\nmarch: {z_resolution: 4000}\n"
+                    "fps: 10\nframes: 50\n");
+    pid_t pid = test::spawnJulia({"animate", tl, "--threads", "1", "-o", dir / "out/f_%03d.png"}, dir / "log");
+    REQUIRE(
+        test::waitUntil([&] { return test::readText(dir / "log").find("frame 0 done") != std::string::npos; }, 60000));
+    ::kill(pid, SIGINT);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ::kill(pid, SIGINT);
+    int status = test::waitChild(pid);
+    std::string log = test::readText(dir / "log");
+    INFO(log);
+    CHECK(status == 130);
+    CHECK(log.find("julia4d: aborted") != std::string::npos);
+    CHECK(tempFiles(dir / "out") == 0);
+    for (const auto& e : std::filesystem::directory_iterator(dir / "out"))
+        CHECK(readImage(e.path().string()).width == 640);
+}
+
+TEST_CASE("a video refuses a timeline that changes the image size", "[cli][animate]") {
+    test::TempDir dir("vsize");
+    std::string tl = dir / "tl.yaml";
+    test::writeText(tl, std::string(SMALL_SCENE) +
+                            "fps: 10\nframes: 4\ntracks:\n  image.height:\n"
+                            "    - {frame: 0, value: 36}\n    - {frame: 3, value: 60}\n");
+    auto r = runJulia("animate " + tl + " -q -o " + (dir / "x.mp4"));
+    CHECK(r.status == 2);
+    CHECK(r.output.find("tl.yaml:7:3: error: image.height: a video has one frame size") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir / "x.mp4"));
+    CHECK(tempFiles(dir.path.string()) == 0);
+    // An image sequence may change size.
+    CHECK(runJulia("animate " + tl + " -q -o " + (dir / "f_%d.png")).status == 0);
 }
 
 TEST_CASE("resume after a kill completes the animation with nothing lost", "[cli][animate]") {

@@ -54,6 +54,19 @@ inline RunResult runJulia(const std::string& args) {
     return r;
 }
 
+/// Runs a shell command line as it is (no julia4d prefix), capturing output.
+inline RunResult runShell(const std::string& cmd) {
+    RunResult r;
+    FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+    if (!p) return r;
+    char buf[4096];
+    size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+    int st = ::pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    return r;
+}
+
 /// Starts `julia4d ARGS...` as a child process (output to `log`); returns its pid.
 inline pid_t spawnJulia(const std::vector<std::string>& args, const std::string& log) {
     pid_t pid = ::fork();
