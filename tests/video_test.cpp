@@ -237,3 +237,27 @@ TEST_CASE("SIGINT mid-encode leaves a playable video of the frames done so far",
     CHECK(vi.frames == kept);
     CHECK(vi.duration == Approx(kept / 30.0).margin(1e-3));
 }
+
+TEST_CASE("a SIGKILLed video run's temporary is removed by the next run", "[video][cli]") {
+    test::TempDir dir("vkill");
+    std::string tl = dir / "tl.yaml";
+    test::writeText(tl,
+                    "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 320, height: 240}\nmarch: {z_resolution: 2000}\n"
+                    "fps: 10\nframes: 50\n");
+    pid_t pid = test::spawnJulia({"animate", tl, "-q", "--threads", "1", "-o", dir / "v.mp4"}, dir / "log");
+    auto temporaries = [&] {
+        int n = 0;
+        for (const auto& e : std::filesystem::directory_iterator(dir.path))
+            n += e.path().filename().string().rfind(".v.tmp-", 0) == 0;
+        return n;
+    };
+    REQUIRE(test::waitUntil([&] { return temporaries() == 1; }, 30000));
+    ::kill(pid, SIGKILL);
+    CHECK(test::waitChild(pid) == 128 + SIGKILL);
+    REQUIRE(temporaries() == 1);
+    // A short run into the same folder finds it dead (this host, the process gone) and removes it.
+    auto r = runJulia("animate " + tl + " -q --preview --frames 0-1 -o " + (dir / "v.mp4"));
+    REQUIRE(r.status == 0);
+    CHECK(temporaries() == 0);
+    CHECK(readVideo(dir / "v.mp4").frames == 2);
+}
