@@ -114,7 +114,6 @@ void writeImage(const Image& img, const std::string& path) {
         ::unlink(tmp.c_str());
         throw RuntimeError(path + ": cannot write the image: " + err);
     }
-    syncFile(tmp, path);
     commitTemporary(tmp, target.path);
 }
 
@@ -294,8 +293,10 @@ void writeFileAtomic(const std::string& path, const void* data, size_t size) {
     int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (fd < 0) throw RuntimeError("cannot create " + tmp + ": " + std::strerror(errno));
     try {
+        // Each write and the close are checked; no fsync per frame (it doubled the writer's time
+        // on ext4): a full disk shows at write() on local file systems and at close() on NFS,
+        // and a file a power cut left empty is caught by --resume, which decodes every frame.
         writeAll(fd, data, size, path);
-        if (::fsync(fd) != 0) throw RuntimeError("cannot write " + path + ": " + std::strerror(errno));
     } catch (...) {
         ::close(fd);
         ::unlink(tmp.c_str());

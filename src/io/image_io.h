@@ -37,8 +37,8 @@ struct OutputTarget {
 };
 OutputTarget outputTarget(const std::string& path);
 
-/// Writes bytes to `path` as outputTarget() says: whole or not at all (every write, the fsync
-/// and the close are checked; on failure the temporary is removed and RuntimeError thrown).
+/// Writes bytes to `path` as outputTarget() says: whole or not at all (every write and the
+/// close are checked; on failure the temporary is removed and RuntimeError thrown).
 void writeFileAtomic(const std::string& path, const void* data, size_t size);
 void writeFileAtomic(const std::string& path, const std::string& contents);
 
