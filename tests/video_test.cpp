@@ -261,3 +261,31 @@ TEST_CASE("a SIGKILLed video run's temporary is removed by the next run", "[vide
     CHECK(temporaries() == 0);
     CHECK(readVideo(dir / "v.mp4").frames == 2);
 }
+
+TEST_CASE("encoder options are checked before anything is created", "[video]") {
+    auto problem = [](const std::string& path, const std::string& codec, int crf, const std::string& preset,
+                      const std::string& pix = "", int64_t bitrate = 0) {
+        VideoOptions o;
+        o.codec = codec;
+        o.crf = crf;
+        o.preset = preset;
+        o.pixFmt = pix;
+        o.bitrate = bitrate;
+        VideoOptionProblem p = checkVideoOptions(path, o);
+        return p.flag + ": " + p.message;
+    };
+    CHECK(problem("a.mp4", "", -1, "") == ": ");
+    CHECK(problem("a.webm", "", 63, "4") == ": ");
+    CHECK(problem("a.mp4", "mpeg9", -1, "").rfind("--codec: unknown --codec \"mpeg9\"", 0) == 0);
+    CHECK(problem("a.webm", "h264", -1, "").rfind("--codec: codec h264 cannot go into a .webm", 0) == 0);
+    CHECK(problem("a.mp4", "", 52, "") == "--crf: 52 is out of range for h264 (0-51)");
+    CHECK(problem("a.webm", "", 64, "") == "--crf: 64 is out of range for vp9 (0-63)");
+    CHECK(problem("a.mov", "prores", 10, "").rfind("--crf: does not apply to codec prores", 0) == 0);
+    CHECK(problem("a.mp4", "", -1, "warp").rfind("--preset: \"warp\" is not an x264/x265 preset", 0) == 0);
+    CHECK(problem("a.webm", "", -1, "fast").rfind("--preset: for vp9 it is the cpu-used speed", 0) == 0);
+    CHECK(problem("a.webm", "", -1, "99").rfind("--preset: ", 0) == 0);
+    CHECK(problem("a.mp4", "", -1, "", "nope") == "--pix-fmt: unknown pixel format \"nope\"");
+    CHECK(problem("a.mp4", "", -1, "", "rgb48le").rfind("--pix-fmt: codec h264 does not take rgb48le", 0) == 0);
+    CHECK(problem("a.mp4", "", -1, "", "", -5) == "--bitrate: must be positive");
+    CHECK(problem("a.avi", "", -1, "").rfind("--output: unknown video extension", 0) == 0);
+}

@@ -174,8 +174,8 @@ std::vector<uint8_t> loadRgb8(const std::string& path, int& w, int& h, int expec
         throw RuntimeError(fmt::format("{} is {}x{}, the other frames {}x{}", path, w, h, expectW, expectH));
     LoadedImage li = readPixels(*in, path);
     bool linear = lowerExt(path) == ".exr";
-    Image img(w, h);
-    std::vector<uint8_t> rgb(size_t(w) * h * 3);
+    Image img(linear ? w : 0, linear ? h : 0);
+    std::vector<uint8_t> rgb(linear ? 0 : size_t(w) * h * 3);
     for (size_t i = 0; i < size_t(w) * h; ++i)
         for (int c = 0; c < 3; ++c) {
             float v = li.pixels[i * li.channels + size_t(std::min(c, li.channels - 1))];
