@@ -171,7 +171,9 @@ TEST_CASE("command-line errors: one shape and exit 2 and nothing created", "[cli
          "--stats: " + dir.path.string() + ": is a folder"},
         {"sheet " + tl + " -o " + out + "/s.png --thumb-width 2147483647", "--thumb-width: "},
         {"sample " + tl + " --frame 99999999999", "--frame: "},
-        {"encode '" + out + "/f_%05d.png' -o " + out + "/a.mp4 --fps 0", "--fps: "},
+        {"encode '" + out + "/f_%05d.png' -o " + out + "/a.mp4 --fps 0", "--fps: expected a rate above 0"},
+        {"render " + scene + " --width 99999999999 -o " + out + "/a.png", "--width: "},
+        {"render " + scene + " --pixel 1,1, -o " + out + "/a.png", "--pixel: expected x,y"},
         {"render " + scene, "--output: is required"},
         {"render " + scene + " -o " + out + "/a.png --bogus", "--bogus: not expected"},
     };

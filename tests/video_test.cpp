@@ -184,6 +184,13 @@ TEST_CASE("animate -o video then encode of a sequence - missing frames - bad fla
     });
     CHECK(vb.frames == 30);
     CHECK(exact);
+    // NTSC rates are given as rationals and land in the container exactly.
+    r = runJulia("encode '" + (dir / "kept/frame_%05d.png") + "' -q -o " + (dir / "ntsc.mkv") +
+                 " --fps 30000/1001 --codec ffv1");
+    REQUIRE(r.status == 0);
+    VideoInfo vn = readVideo(dir / "ntsc.mkv");
+    CHECK(vn.fpsNum == 30000);
+    CHECK(vn.fpsDen == 1001);
 
     // A gap is refused, naming the missing frames.
     std::filesystem::remove(dir / "kept/frame_00007.png");

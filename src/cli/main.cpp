@@ -1,6 +1,8 @@
 // julia4d: command-line front end. Parses flags and hands over to cli/commands.cpp.
 
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cmath>
 #include <csignal>
 #include <iostream>
 #include <regex>
@@ -32,7 +34,10 @@ static std::string cliMessage(const CLI::ParseError& e) {
     std::smatch g;
     static const std::regex required(R"(^(\S+) is required$)"),
         unexpected(R"(^The following arguments? (?:was|were) not expected: (.*)$)");
-    if (std::regex_match(m, g, required))
+    static const std::regex convert(R"(^Could not convert: (\S+) = (.*)$)");
+    if (std::regex_match(m, g, convert))
+        m = g[1].str() + ": expected a number in its range, got \"" + g[2].str() + "\"";
+    else if (std::regex_match(m, g, required))
         m = g[1].str() + ": is required";
     else if (std::regex_match(m, g, unexpected))
         m = g[1].str() + ": not expected here (see --help)";
@@ -61,8 +66,8 @@ int main(int argc, char** argv) {
     auto* render = app.add_subcommand("render", "render one still image of a scene");
     render->add_option("scene", r.scene, "scene file (YAML)")->required();
     render->add_option("-o,--output", r.output, "output image: .png, .tif, .exr or .jpg")->required();
-    render->add_option("--width", r.width, "override image.width");
-    render->add_option("--height", r.height, "override image.height");
+    render->add_option("--width", r.width, "override image.width (1-16384)")->check(CLI::Range(1, 16384));
+    render->add_option("--height", r.height, "override image.height (1-16384)")->check(CLI::Range(1, 16384));
     render->add_option("--set", r.sets, "override a key: key.path=value (repeatable)")->take_all();
     render->add_option("--threads", r.threads, "worker threads (0 = all cores)")->check(THREADS);
     render->add_option("--stats", r.statsFile, "write render statistics as JSON");
@@ -111,7 +116,26 @@ int main(int argc, char** argv) {
     auto* encode = app.add_subcommand("encode", "encode an image sequence into a video");
     encode->add_option("pattern", en.pattern, "frames pattern, e.g. 'frames/frame_%05d.png'")->required();
     encode->add_option("-o,--output", en.output, "output video")->required();
-    encode->add_option("--fps", en.fps, "frames per second (above 0, at most 1000)")->check(CLI::Range(1e-3, 1000.0));
+    encode->add_option_function<std::string>(
+        "--fps",
+        [&en](const std::string& v) {
+            // A number or a rational such as 24000/1001 or 30000/1001.
+            double num = 0, den = 1;
+            size_t slash = v.find('/');
+            auto number = [](const std::string& t, double& out) {
+                auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
+                return !t.empty() && ec == std::errc() && end == t.data() + t.size() && std::isfinite(out);
+            };
+            bool ok = number(v.substr(0, slash), num) &&
+                      (slash == std::string::npos || number(v.substr(slash + 1), den)) && den > 0;
+            if (!ok || !(num / den > 0) || num / den > 1000)
+                throw CLI::ValidationError("--fps",
+                                           "expected a rate above 0 and at most 1000 (30, 29.97 or "
+                                           "30000/1001), got \"" +
+                                               v + "\"");
+            en.fps = num / den;
+        },
+        "frames per second, above 0 and at most 1000 (a rational like 30000/1001 is fine)");
     encode->add_option("--start", en.start, "number of the first frame")->check(CLI::Range(0, MAX_FRAME_NUMBER));
     addVideoFlags(encode, en.video);
     encode->add_flag("-q,--quiet", en.quiet, "no progress output");

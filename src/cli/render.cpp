@@ -18,8 +18,9 @@ namespace j4d::cli {
 
 static void printPixelTrace(const Scene& scene, const std::string& spec) {
     int x = -1, y = -1;
-    if (std::sscanf(spec.c_str(), "%d,%d", &x, &y) != 2 || x < 0 || y < 0 || x >= scene.image.width ||
-        y >= scene.image.height)
+    int used = 0;
+    if (std::sscanf(spec.c_str(), "%d,%d%n", &x, &y, &used) != 2 || size_t(used) != spec.size() || x < 0 || y < 0 ||
+        x >= scene.image.width || y >= scene.image.height)
         throw InputError(CMDLINE, "--pixel", "expected x,y inside the image, got \"" + spec + "\"");
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
     MarchSetup setup = makeMarchSetup(scene);
