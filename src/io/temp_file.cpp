@@ -87,8 +87,8 @@ std::string tempSibling(const std::string& path) {
     }();
     thread_local std::mt19937_64 rng{std::random_device{}()};
     fs::path p(path);
-    std::string name = "." + p.stem().string() + ".tmp-" + self + "-" + fmt::format("{:06x}", rng() & 0xffffff) +
-                       p.extension().string();
+    std::string name =
+        fmt::format(".{}.tmp-{}-{:06x}{}", p.stem().string(), self, rng() & 0xffffff, p.extension().string());
     return (p.parent_path() / name).string();
 }
 
