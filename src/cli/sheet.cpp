@@ -55,8 +55,9 @@ void drawLabel(Image& img, int x0, int y0, const std::string& text, int scale) {
 
 int sheetCommand(const SheetArgs& a) {
     // The flags' ranges are checked by the parser (main.cpp); the sheet's size here.
-    if (!isImagePath(a.output))
-        throw InputError(CMDLINE, "--output", "unknown image extension in \"" + a.output + "\"");
+    if (!isImagePath(a.output) && a.output != "-")
+        throw InputError(CMDLINE, "--output",
+                         "unknown image extension in \"" + a.output + "\" (or - for a PNG on stdout)");
     checkOutputPath(a.output, "--output");
     Timeline tl = loadWithSets(a.timeline, {});
     int count = std::min(a.count, tl.frameCount);
