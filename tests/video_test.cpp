@@ -63,7 +63,7 @@ VideoInfo encodeAndRead(const std::string& path, const std::vector<std::vector<u
 
 }  // namespace
 
-TEST_CASE("H.264 in MP4: exact frame count, size, rate and duration; good quality; BT.709 tags", "[video]") {
+TEST_CASE("H.264 in MP4: exact frame count and size and rate and duration - good quality - BT.709 tags", "[video]") {
     test::TempDir dir("video");
     // 720p, the size the tool is made for: at thumbnail sizes 4:2:0 chroma alone costs more
     // than 40 dB on this detailed, coloured content (about 31 dB at 96x64, 39 dB at 640x360).
@@ -92,7 +92,7 @@ TEST_CASE("H.264 in MP4: exact frame count, size, rate and duration; good qualit
     CHECK(worst > 40);
 }
 
-TEST_CASE("FFV1 round-trips bit-exact, and other codecs and containers work", "[video]") {
+TEST_CASE("FFV1 round-trips bit-exact and other codecs and containers work", "[video]") {
     test::TempDir dir("codecs");
     const int w = 64, h = 48;
     auto frames = renderFrames(6, w, h);
@@ -124,7 +124,7 @@ TEST_CASE("FFV1 round-trips bit-exact, and other codecs and containers work", "[
     }
 }
 
-TEST_CASE("odd sizes are padded for 4:2:0, and bad codec choices are clear errors", "[video]") {
+TEST_CASE("odd sizes are padded for 4:2:0 and bad codec choices are clear errors", "[video]") {
     test::TempDir dir("odd");
     auto frames = renderFrames(3, 33, 21);
     VideoWriter vw(dir / "odd.mp4", 33, 21, VideoOptions{});
@@ -156,7 +156,7 @@ TEST_CASE("odd sizes are padded for 4:2:0, and bad codec choices are clear error
     CHECK(files == 0);
 }
 
-TEST_CASE("animate -o video, encode of a sequence, missing frames, interrupt", "[video][cli]") {
+TEST_CASE("animate -o video then encode of a sequence - missing frames - bad flags", "[video][cli]") {
     test::TempDir dir("anim");
     std::string tl = dir / "tl.yaml";
     test::writeText(tl,
@@ -184,6 +184,13 @@ TEST_CASE("animate -o video, encode of a sequence, missing frames, interrupt", "
     });
     CHECK(vb.frames == 30);
     CHECK(exact);
+    // NTSC rates are given as rationals and land in the container exactly.
+    r = runJulia("encode '" + (dir / "kept/frame_%05d.png") + "' -q -o " + (dir / "ntsc.mkv") +
+                 " --fps 30000/1001 --codec ffv1");
+    REQUIRE(r.status == 0);
+    VideoInfo vn = readVideo(dir / "ntsc.mkv");
+    CHECK(vn.fpsNum == 30000);
+    CHECK(vn.fpsDen == 1001);
 
     // A gap is refused, naming the missing frames.
     std::filesystem::remove(dir / "kept/frame_00007.png");
@@ -200,11 +207,16 @@ TEST_CASE("animate -o video, encode of a sequence, missing frames, interrupt", "
     CHECK(test::readText(dir / "d.json").find("\"rendered\": 2") != std::string::npos);
     CHECK(readVideo(dir / "d.mp4").frames == 30);
 
-    // Unknown codec: a clear one-line error, no file.
-    r = runJulia("animate " + tl + " -q -o " + (dir / "e.mp4") + " --codec mpeg9");
-    CHECK(r.status == 1);
-    CHECK(r.output.find("unknown --codec") != std::string::npos);
-    CHECK_FALSE(std::filesystem::exists(dir / "e.mp4"));
+    // Unknown codec, a CRF out of the codec's range: a command-line error, checked before
+    // anything is created (not even the output's folder).
+    r = runJulia("animate " + tl + " -q -o " + (dir / "new/e.mp4") + " --codec mpeg9");
+    CHECK(r.status == 2);
+    CHECK(r.output.find("command line: error: --codec: unknown --codec \"mpeg9\"") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir / "new"));
+    r = runJulia("animate " + tl + " -q -o " + (dir / "new/e.mp4") + " --crf 60");
+    CHECK(r.status == 2);
+    CHECK(r.output.find("command line: error: --crf: 60 is out of range for h264 (0-51)") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir / "new"));
 }
 
 TEST_CASE("SIGINT mid-encode leaves a playable video of the frames done so far", "[video][cli]") {
@@ -231,4 +243,56 @@ TEST_CASE("SIGINT mid-encode leaves a playable video of the frames done so far",
     CHECK(vi.frames < 300);
     CHECK(vi.frames == kept);
     CHECK(vi.duration == Approx(kept / 30.0).margin(1e-3));
+}
+
+TEST_CASE("a SIGKILLed video run's temporary is removed by the next run", "[video][cli]") {
+    test::TempDir dir("vkill");
+    std::string tl = dir / "tl.yaml";
+    test::writeText(tl,
+                    "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 320, height: 240}\nmarch: {z_resolution: 2000}\n"
+                    "fps: 10\nframes: 50\n");
+    pid_t pid = test::spawnJulia({"animate", tl, "-q", "--threads", "1", "-o", dir / "v.mp4"}, dir / "log");
+    auto temporaries = [&] {
+        int n = 0;
+        for (const auto& e : std::filesystem::directory_iterator(dir.path))
+            n += e.path().filename().string().rfind(".v.tmp-", 0) == 0;
+        return n;
+    };
+    REQUIRE(test::waitUntil([&] { return temporaries() == 1; }, 30000));
+    ::kill(pid, SIGKILL);
+    CHECK(test::waitChild(pid) == 128 + SIGKILL);
+    REQUIRE(temporaries() == 1);
+    // A short run into the same folder finds it dead (this host, the process gone) and removes it.
+    auto r = runJulia("animate " + tl + " -q --preview --frames 0-1 -o " + (dir / "v.mp4"));
+    REQUIRE(r.status == 0);
+    CHECK(temporaries() == 0);
+    CHECK(readVideo(dir / "v.mp4").frames == 2);
+}
+
+TEST_CASE("encoder options are checked before anything is created", "[video]") {
+    auto problem = [](const std::string& path, const std::string& codec, int crf, const std::string& preset,
+                      const std::string& pix = "", int64_t bitrate = 0) {
+        VideoOptions o;
+        o.codec = codec;
+        o.crf = crf;
+        o.preset = preset;
+        o.pixFmt = pix;
+        o.bitrate = bitrate;
+        VideoOptionProblem p = checkVideoOptions(path, o);
+        return p.flag + ": " + p.message;
+    };
+    CHECK(problem("a.mp4", "", -1, "") == ": ");
+    CHECK(problem("a.webm", "", 63, "4") == ": ");
+    CHECK(problem("a.mp4", "mpeg9", -1, "").rfind("--codec: unknown --codec \"mpeg9\"", 0) == 0);
+    CHECK(problem("a.webm", "h264", -1, "").rfind("--codec: codec h264 cannot go into a .webm", 0) == 0);
+    CHECK(problem("a.mp4", "", 52, "") == "--crf: 52 is out of range for h264 (0-51)");
+    CHECK(problem("a.webm", "", 64, "") == "--crf: 64 is out of range for vp9 (0-63)");
+    CHECK(problem("a.mov", "prores", 10, "").rfind("--crf: does not apply to codec prores", 0) == 0);
+    CHECK(problem("a.mp4", "", -1, "warp").rfind("--preset: \"warp\" is not an x264/x265 preset", 0) == 0);
+    CHECK(problem("a.webm", "", -1, "fast").rfind("--preset: for vp9 it is the cpu-used speed", 0) == 0);
+    CHECK(problem("a.webm", "", -1, "99").rfind("--preset: ", 0) == 0);
+    CHECK(problem("a.mp4", "", -1, "", "nope") == "--pix-fmt: unknown pixel format \"nope\"");
+    CHECK(problem("a.mp4", "", -1, "", "rgb48le").rfind("--pix-fmt: codec h264 does not take rgb48le", 0) == 0);
+    CHECK(problem("a.mp4", "", -1, "", "", -5) == "--bitrate: must be positive");
+    CHECK(problem("a.avi", "", -1, "").rfind("--output: unknown video extension", 0) == 0);
 }
