@@ -216,7 +216,7 @@ TEST_CASE("interpolation: keys of different widths are a broken invariant, not a
     }
 }
 
-TEST_CASE("timeline property: tracks hit their keys exactly; linear, ease and step tracks stay in range",
+TEST_CASE("timeline property: tracks hit their keys exactly, and linear, ease and step tracks stay in range",
           "[timeline][property]") {
     test::TempDir dir("interp-prop");
     Rng r(6000);
