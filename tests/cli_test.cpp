@@ -390,3 +390,24 @@ TEST_CASE("render --pixel prints one ray's march", "[cli]") {
     CHECK_FALSE(std::filesystem::exists("/tmp/unused.png"));
     CHECK(runJulia("render " + test::sourcePath("examples/fig5.yaml") + " -o x.png --pixel 999,1").status == 2);
 }
+
+TEST_CASE("validate warns, at the key that moves the eye, about frames with the eye inside the set", "[cli]") {
+    test::TempDir dir("eye");
+    // mu = 0: the set is the unit ball, so z = 0.5 is inside and z = 3 is not.
+    test::writeText(dir / "in.yaml", "fractal: {mu: [0, 0, 0, 0]}\ncamera: {position: [0, 0, 0.5, 0]}\n");
+    auto r = runJulia("validate " + (dir / "in.yaml"));
+    CHECK(r.status == 0);
+    CHECK(r.output.find("in.yaml:2:20: warning: camera.position: the eye is inside the set;") != std::string::npos);
+    test::writeText(dir / "out.yaml", "fractal: {mu: [0, 0, 0, 0]}\ncamera: {position: [0, 0, 3, 0]}\n");
+    r = runJulia("validate " + (dir / "out.yaml"));
+    CHECK(r.status == 0);
+    CHECK(r.output.find("warning") == std::string::npos);
+    // The eye flies from z = 3 to z = 0.2 over frames 0-19: inside (|z| <= 1) from frame 13 on.
+    test::writeText(dir / "tl.yaml",
+                    "scene: out.yaml\nfps: 10\nframes: 20\ntracks:\n  camera.position.z:\n"
+                    "    - {frame: 0, value: 3}\n    - {frame: 19, value: 0.2}\n");
+    r = runJulia("validate " + (dir / "tl.yaml"));
+    CHECK(r.status == 0);
+    CHECK(r.output.find("tl.yaml:5:3: warning: camera.position: the eye is inside the set in frames 13-19;") !=
+          std::string::npos);
+}

@@ -148,6 +148,15 @@ TEST_CASE("timeline errors name file:line:column and the key", "[timeline][error
     has(e, ":2:1: error: frams: unknown key (did you mean frames?)");
     e = errorOf("duration: 2\nframes: 3\n");
     has(e, "give duration or frames, not both");
+    // Magnitudes beyond what the render core computes exactly are refused, at the track.
+    e = errorOf("fps: 10\nframes: 3\ntracks:\n  fractal.bailout:\n    - {frame: 0, value: 4}\n"
+                "    - {frame: 2, value: 1e300}\n");
+    has(e, ":4:3: error: fractal.bailout:");
+    has(e, "out of range");
+    e = errorOf("tracks:\n  fractal.mu.i:\n    - {frame: 0, value: 1e308}\n");
+    has(e, "error: fractal.mu:");
+    e = errorOf("tracks:\n  camera.position.w:\n    - {frame: 0, value: 1e9}\n");
+    has(e, "error: camera.position:");
     e = errorOf("tracks:\n  fractal.algebra:\n    - {frame: 0, value: quaternoin}\n");
     has(e, "did you mean quaternion?");
 }

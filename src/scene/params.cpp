@@ -404,7 +404,15 @@ void validateScene(const Scene& s, const std::function<SourceLoc(const std::stri
         if (v < lo || v > hi) fail(key, fmt::format("{} is out of range [{}, {}]", v, lo, hi));
     };
     range("fractal.max_iterations", s.fractal.maxIterations, 1, 100000);
+    // Magnitudes stay where the render core's arithmetic is exact: |q|^2 of an orbit beyond the
+    // bailout must not overflow a double, and positions must keep float-accurate ray setup.
     if (s.fractal.bailout <= 0) fail("fractal.bailout", "must be positive");
+    range("fractal.bailout", s.fractal.bailout, 0, MAX_BAILOUT);
+    for (int c = 0; c < 4; ++c) {
+        range("fractal.mu", s.fractal.mu[c], -MAX_COORDINATE, MAX_COORDINATE);
+        range("camera.position", s.camera.position[c], -MAX_COORDINATE, MAX_COORDINATE);
+        range("camera.target", s.camera.target[c], -MAX_COORDINATE, MAX_COORDINATE);
+    }
     if (s.camera.fov <= 0 || s.camera.fov >= 180) fail("camera.fov", "must be between 0 and 180 degrees (exclusive)");
     range("march.z_resolution", s.march.zResolution, 1, 10000000);
     range("march.post_steps", s.march.postSteps, 0, 60);

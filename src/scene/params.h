@@ -65,6 +65,12 @@ bool setEnum(Scene& s, const ParamInfo& p, const std::string& name);
 /// The whole scene as YAML that loads back to the same Scene bit for bit.
 std::string sceneToYaml(const Scene& s);
 
+/// Limits validateScene() enforces beyond each key's own range: the render core is exact up to
+/// them (an orbit's |q|^2 past the bailout stays finite in double; coordinates stay far from
+/// float's limits in ray setup).
+inline constexpr double MAX_BAILOUT = 1e100;
+inline constexpr double MAX_COORDINATE = 1e6;  // |component| of fractal.mu, camera.position, camera.target
+
 /// Checks every value of a Scene; throws InputError at locOf(key) for the first bad one.
 void validateScene(const Scene& s, const std::function<struct SourceLoc(const std::string&)>& locOf);
 
