@@ -23,7 +23,9 @@ find_package(CLI11 CONFIG QUIET)
 find_package(hwy CONFIG REQUIRED)
 # Debian's OpenImageIOConfig.cmake points at a missing /usr/include/opencv4, so use pkg-config.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale libswresample)
+# Expression tracks (timeline/expr.cpp) evaluate formulas with muparser.
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 
 if(TARGET yaml-cpp::yaml-cpp)
   set(J4D_YAML yaml-cpp::yaml-cpp)
@@ -52,7 +54,7 @@ target_compile_definitions(julia4d_lib PUBLIC JULIA4D_VERSION="${PROJECT_VERSION
 target_compile_options(julia4d_lib PRIVATE -ffp-contract=off)
 target_link_libraries(julia4d_lib
   PUBLIC glm::glm fmt::fmt TBB::tbb Threads::Threads
-  PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::OIIO PkgConfig::LIBAV hwy::hwy)
+  PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::OIIO PkgConfig::LIBAV PkgConfig::MUPARSER hwy::hwy)
 
 file(GLOB J4D_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(julia4d ${J4D_CLI_SOURCES})

@@ -14,7 +14,7 @@ Scene Timeline::evaluate(int frame) const {
             int i = std::max(0, segmentAt(t.keys, frame));
             setEnum(s, *t.target.param, t.enumValues[size_t(i)]);
         } else {
-            setNumeric(s, t.target, interpolate(t.keys, frame));
+            setNumeric(s, t.target, t.valueAt(frame, varsAt(frame)));
         }
     }
     return s;
@@ -42,6 +42,10 @@ Scene Timeline::frameScene(int frame) const {
 
 void Timeline::validateAllFrames() const {
     for (int f = 0; f < frameCount; ++f) frameScene(f);
+}
+
+ExprVars Timeline::varsAt(int frame) const {
+    return {frame / fps, double(frame), frameCount / fps, fps};
 }
 
 std::string Timeline::hashHex() const {

@@ -4,11 +4,14 @@
 // round(duration * fps) frames, so the end time itself is not rendered (loops join seamlessly).
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "math/interp.h"
 #include "scene/params.h"
+#include "timeline/audio_track.h"
+#include "timeline/expr.h"
 #include "timeline/scene_doc.h"
 
 namespace j4d {
@@ -19,6 +22,20 @@ struct Track {
     std::vector<std::string> enumValues;  // enum tracks: one name per key (they only step)
     SourceLoc loc;                        // where the track was declared
     std::vector<SourceLoc> keyLocs;
+
+    // The other forms (timeline/track_forms.cpp): a track has keys, a formula or an audio
+    // envelope, and `add` formulas may ride on any of them. One formula per component.
+    std::vector<std::shared_ptr<const Expr>> expr;  // non-empty: the value is the formula
+    std::vector<std::shared_ptr<const Expr>> add;   // non-empty: added to the value
+    std::vector<SourceLoc> exprLocs, addLocs;
+    bool isAudio = false;                  // the value follows a band of the soundtrack
+    AudioBand band;                        // which band, how fast it rises and falls
+    std::vector<double> audioLo, audioHi;  // the range the envelope's 0..1 maps to
+    std::vector<double> envelope;          // 0..1 per frame (none past the song: 0)
+
+    /// The value at a frame: keys interpolated, the formula or the envelope, plus add. Throws
+    /// InputError at the formula when it is not finite there.
+    std::vector<double> valueAt(int frame, const ExprVars& vars) const;
 };
 
 struct Timeline {
@@ -29,6 +46,12 @@ struct Timeline {
     std::vector<Track> tracks;          // whole-vector tracks first, then components (they override)
     uint64_t hash = 0;                  // of the timeline and base scene text, for provenance
     std::vector<std::string> warnings;  // legal but suspicious, "file:line:col: warning: ..."
+    std::string audioFile;              // the soundtrack (`audio:`), as a path usable from here; "" = none
+    SourceLoc audioLoc;
+    double audioDuration = 0;  // seconds of decoded audio
+
+    /// What formulas see at frame f: t = f / fps, f, T = frameCount / fps, fps.
+    ExprVars varsAt(int frame) const;
 
     /// The scene of frame f (not validated).
     Scene evaluate(int frame) const;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "timeline/timeline.h"
+#include "timeline/yaml_forms.h"
 #include "timeline/yaml_util.h"
 
 namespace j4d {
@@ -15,7 +16,7 @@ namespace fs = std::filesystem;
 using detail::describe;
 using detail::locOf;
 
-const std::set<std::string> TIMELINE_KEYS = {"scene", "fps", "duration", "frames", "tracks"};
+const std::set<std::string> TIMELINE_KEYS = {"scene", "fps", "duration", "frames", "tracks", "audio"};
 
 uint64_t fnv1a(const std::string& s, uint64_t h = 1469598103934665603ull) {
     for (unsigned char c : s) {
@@ -44,7 +45,8 @@ Interp parseInterp(const YAML::Node& n, const std::string& file, const std::stri
                          (guess.empty() ? "" : " (did you mean " + guess + "?)"));
 }
 
-Track parseTrack(const YAML::Node& keyNode, const YAML::Node& list, const std::string& file, double fps) {
+Track parseTrack(const YAML::Node& keyNode, const YAML::Node& value, const std::string& file, double fps,
+                 const detail::TrackFormContext& forms) {
     std::string path = keyNode.Scalar();
     auto target = resolveParam(path);
     if (!target) {
@@ -56,6 +58,11 @@ Track parseTrack(const YAML::Node& keyNode, const YAML::Node& list, const std::s
     t.target = *target;
     t.loc = locOf(file, keyNode);
     const std::string key = "tracks." + path;
+    YAML::Node list = value;
+    if (value.IsMap()) {  // {expr: ...}, {audio: ...} or {keys: [...], add: ...}
+        list = detail::parseTrackForm(t, value, forms);
+        if (!t.expr.empty() || t.isAudio) return t;
+    }
     if (!list.IsSequence() || list.size() == 0)
         throw InputError(locOf(file, list), key, "expected a list of keys, got " + describe(list));
     bool isEnum = target->param->kind == ParamKind::Enum;
@@ -144,6 +151,23 @@ Timeline loadTimeline(const std::string& path) {
         tl.fps = detail::number(f, path, "fps");
         if (tl.fps <= 0 || tl.fps > 1000) throw InputError(locOf(path, f), "fps", "must be in (0, 1000]");
     }
+    // The soundtrack: decoded once here; audio tracks are envelopes of it.
+    AudioClip clip;
+    if (YAML::Node a = root["audio"]) {
+        if (!a.IsScalar() || a.Scalar().empty())
+            throw InputError(locOf(path, a), "audio", "expected a sound file name, got " + describe(a));
+        fs::path file = fs::path(path).parent_path() / a.Scalar();
+        tl.audioFile = file.string();
+        tl.audioLoc = locOf(path, a);
+        tl.hash = fnv1a(readFile(tl.audioFile, tl.audioLoc, "audio"), tl.hash);
+        try {
+            clip = decodeAudioWithInstalled(tl.audioFile);
+        } catch (const RuntimeError& e) {
+            throw InputError(tl.audioLoc, "audio", std::string("cannot decode \"") + tl.audioFile + "\": " + e.what());
+        }
+        if (clip.samples.empty()) throw InputError(tl.audioLoc, "audio", "\"" + tl.audioFile + "\" holds no sound");
+        tl.audioDuration = clip.duration();
+    }
     YAML::Node dur = root["duration"], frames = root["frames"];
     if (dur && frames) throw InputError(locOf(path, frames), "frames", "give duration or frames, not both");
     if (frames) {
@@ -152,7 +176,10 @@ Timeline loadTimeline(const std::string& path) {
             throw InputError(locOf(path, frames), "frames", "expected a whole number of frames >= 1");
         tl.frameCount = int(n);
     } else if (dur) {
-        double d = detail::number(dur, path, "duration");
+        bool fromAudio = dur.IsScalar() && dur.Scalar() == "audio";
+        if (fromAudio && tl.audioFile.empty())
+            throw InputError(locOf(path, dur), "duration", "duration: audio needs a soundtrack (`audio: FILE`)");
+        double d = fromAudio ? tl.audioDuration : detail::number(dur, path, "duration");
         if (d <= 0 || d * tl.fps > 1e7) throw InputError(locOf(path, dur), "duration", "must be positive");
         tl.frameCount = std::max(1, int(std::lround(d * tl.fps)));
     } else {
@@ -161,8 +188,9 @@ Timeline loadTimeline(const std::string& path) {
 
     if (YAML::Node tracks = root["tracks"]) {
         std::vector<Track> whole, parts;
+        detail::TrackFormContext forms{path, &text, clip.rate};
         for (auto& [k, v] : detail::mapEntries(tracks, path, "tracks")) {
-            Track t = parseTrack(k, v, path, tl.fps);
+            Track t = parseTrack(k, v, path, tl.fps, forms);
             for (const auto& other : whole)
                 if (other.target.path == t.target.path)
                     throw InputError(t.loc, "tracks." + k.Scalar(), "a second track for " + t.target.path);
@@ -173,6 +201,15 @@ Timeline loadTimeline(const std::string& path) {
         }
         tl.tracks = std::move(whole);
         for (auto& t : parts) tl.tracks.push_back(std::move(t));
+    }
+    std::vector<AudioBand> bands;
+    for (const Track& t : tl.tracks)
+        if (t.isAudio) bands.push_back(t.band);
+    if (!bands.empty()) {
+        auto env = bandEnvelopes(clip, tl.fps, tl.frameCount, bands);
+        size_t i = 0;
+        for (Track& t : tl.tracks)
+            if (t.isAudio) t.envelope = std::move(env[i++]);
     }
     // A key after the end time only bends the curve before it; say so, it is often a typo.
     for (const Track& t : tl.tracks)

@@ -1,0 +1,42 @@
+// Track values for every form: keys, formulas (expr), audio envelopes, and added formulas.
+
+#include <cmath>
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "timeline/timeline.h"
+
+namespace j4d {
+
+namespace {
+
+double evalChecked(const Expr& e, const ExprVars& v, const SourceLoc& loc, const std::string& key, int frame) {
+    double r = e.eval(v);
+    if (!std::isfinite(r))
+        throw InputError(loc, key,
+                         fmt::format("\"{}\" is {} at frame {} (t = {:.4g} s){}", e.text(),
+                                     std::isnan(r) ? "not a number" : "infinite", frame, v.t,
+                                     std::isnan(r) ? "" : " (a division by zero?)"));
+    return r;
+}
+
+}  // namespace
+
+std::vector<double> Track::valueAt(int frame, const ExprVars& vars) const {
+    const std::string key = "tracks." + target.path;
+    std::vector<double> v;
+    if (!expr.empty()) {
+        for (size_t i = 0; i < expr.size(); ++i)
+            v.push_back(evalChecked(*expr[i], vars, exprLocs[i], key + ".expr", frame));
+    } else if (isAudio) {
+        double e = frame >= 0 && size_t(frame) < envelope.size() ? envelope[size_t(frame)] : 0.0;
+        for (size_t i = 0; i < audioLo.size(); ++i) v.push_back(audioLo[i] + (audioHi[i] - audioLo[i]) * e);
+    } else {
+        v = interpolate(keys, frame);
+    }
+    for (size_t i = 0; i < add.size() && i < v.size(); ++i)
+        v[i] += evalChecked(*add[i], vars, addLocs[i], key + ".add", frame);
+    return v;
+}
+
+}  // namespace j4d
