@@ -18,6 +18,8 @@
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "core/error.h"
+#include "io/audio_decode.h"
+#include "io/audio_mux.h"
 #include "io/frame_sink.h"
 #include "io/image_io.h"
 #include "io/video.h"
@@ -158,6 +160,23 @@ VideoOptions videoOptions(const VideoFlags& f, double fps) {
     return o;
 }
 
+/// The timeline's soundtrack for a video whose first frame is `firstFrame` (none without `audio:`).
+SoundtrackOptions soundtrackFor(const Timeline& tl, const VideoFlags& f, const std::string& output, int firstFrame) {
+    SoundtrackOptions s;
+    if (tl.audioFile.empty()) {
+        if (!f.audioCodec.empty()) throw InputError(CMDLINE, "--audio-codec", "the timeline has no soundtrack (audio:)");
+        return s;
+    }
+    std::string ext = fs::path(output).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    std::string problem = soundtrackCodecProblem(ext, f.audioCodec);
+    if (!problem.empty()) throw InputError(CMDLINE, "--audio-codec", problem);
+    s.file = tl.audioFile;
+    s.codec = f.audioCodec;
+    s.start = firstFrame / tl.fps;
+    return s;
+}
+
 }  // namespace
 
 int animateCommand(const AnimateArgs& a) {
@@ -192,6 +211,7 @@ int animateCommand(const AnimateArgs& a) {
     VideoSink* videoSink = nullptr;
     if (video) {
         VideoOptions o = videoOptions(a.video, tl.fps);
+        o.audio = soundtrackFor(tl, a.video, a.output, frames.front());
         o.title = fs::path(a.timeline).filename().string();
         o.comment = fmt::format("julia4d {} timeline {} hash {}", JULIA4D_VERSION, o.title, tl.hashHex());
         auto vs = std::make_unique<VideoSink>(a.output, first.image.width, first.image.height, o, keep);
@@ -408,14 +428,18 @@ int encodeCommand(const EncodeArgs& a) {
     double fps = a.fps;
     int expectFirst = a.start, expectLast = -1;
     std::string provenance;
+    SoundtrackOptions soundtrack;
     if (!a.timeline.empty()) {
         Timeline tl = loadTimeline(a.timeline);
+        soundtrack = soundtrackFor(tl, a.video, a.output, 0);
         fps = tl.fps;
         expectFirst = 0;
         expectLast = tl.frameCount - 1;
         provenance = fmt::format(" timeline {} hash {}", fs::path(a.timeline).filename().string(), tl.hashHex());
     }
     if (!(fps > 0)) throw InputError(CMDLINE, "--fps", "must be positive");
+    if (a.timeline.empty() && !a.video.audioCodec.empty())
+        throw InputError(CMDLINE, "--audio-codec", "a soundtrack comes from a timeline's audio: add --timeline T");
     // Find every file the pattern matches, then insist on an unbroken run of frame numbers.
     fs::path pat(a.pattern);
     fs::path dir = pat.parent_path().empty() ? fs::path(".") : pat.parent_path();
@@ -453,6 +477,7 @@ int encodeCommand(const EncodeArgs& a) {
     int w = 0, h = 0;
     std::vector<uint8_t> rgb = loadRgb8(framePath(a.pattern, first), w, h);
     VideoOptions o = videoOptions(a.video, fps);
+    o.audio = soundtrack;
     o.title = fs::path(a.output).stem().string();
     o.comment =
         fmt::format("julia4d {} encode of {} frames {}-{}{}", JULIA4D_VERSION, a.pattern, first, last, provenance);
@@ -489,6 +514,10 @@ int probeCommand(const std::string& video) {
         "title: \"{}\"\ncomment: \"{}\"\n",
         video, v.codec, v.width, v.height, v.frames, v.fpsNum, v.fpsDen, v.duration, v.pixFmt, v.colorPrimaries,
         v.colorTransfer, v.colorSpace, v.colorRange, v.title, v.comment);
+    AudioStreamInfo au = probeAudio(video);
+    if (au.present)
+        std::cout << fmt::format("audio_codec: {}\naudio_rate: {}\naudio_channels: {}\naudio_start: {}\naudio_duration: {}\n",
+                                 au.codec, au.rate, au.channels, au.firstSampleTime, au.duration());
     return 0;
 }
 

@@ -18,6 +18,7 @@ extern std::atomic<bool> g_interrupted;
 /// The encoder flags animate and encode share.
 struct VideoFlags {
     std::string codec, preset, pixFmt;
+    std::string audioCodec;  // the soundtrack's, when the timeline has `audio:`
     int crf = -1;
     long bitrate = 0;
 };

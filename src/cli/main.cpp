@@ -6,6 +6,8 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "io/audio_decode.h"
+#include "timeline/audio_track.h"
 
 using namespace j4d;
 
@@ -19,6 +21,8 @@ static void addVideoFlags(CLI::App* cmd, cli::VideoFlags& v) {
     cmd->add_option("--preset", v.preset, "encoder preset (x264/x265: ultrafast..veryslow; vp9/av1: cpu-used)");
     cmd->add_option("--bitrate", v.bitrate, "target bitrate in bits per second (instead of CRF)");
     cmd->add_option("--pix-fmt", v.pixFmt, "yuv420p (default), yuv444p, yuv420p10le, ...");
+    cmd->add_option("--audio-codec", v.audioCodec,
+                    "soundtrack codec: aac (.mp4 .mov default), opus (.webm .mkv default), vorbis, flac, pcm");
 }
 
 int main(int argc, char** argv) {
@@ -106,6 +110,7 @@ int main(int argc, char** argv) {
         return code == 0 ? 0 : 2;
     }
 
+    setAudioDecoder(decodeAudioMono);  // `audio: FILE` in timelines
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     try {

@@ -132,6 +132,8 @@ struct VideoWriter::Impl {
     int64_t count = 0;
     bool finished = false;
     std::string codecUser;
+    double fps = 30;
+    std::unique_ptr<SoundtrackEncoder> audio;  // after fmt: destroyed before it
 
     void drain() {
         for (;;) {
@@ -252,6 +254,8 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
     if (!o.title.empty()) av_dict_set(&m->fmt->metadata, "title", o.title.c_str(), 0);
     if (!o.comment.empty()) av_dict_set(&m->fmt->metadata, "comment", o.comment.c_str(), 0);
     av_dict_set(&m->fmt->metadata, "encoder", "julia4d " JULIA4D_VERSION, 0);
+    m->fps = o.fps;
+    if (!o.audio.file.empty()) m->audio = std::make_unique<SoundtrackEncoder>(m->fmt.get(), ext, o.audio);
 
     checkAv(avio_open(&m->fmt->pb, m->tmp.c_str(), AVIO_FLAG_WRITE), "creating " + m->tmp);
     AVDictionary* opts = nullptr;
@@ -305,12 +309,14 @@ void VideoWriter::write(const uint8_t* rgb) {
     m->frame->pts = m->count++;
     checkAv(avcodec_send_frame(m->enc.get(), m->frame.get()), "encoding with " + m->codecUser);
     m->drain();
+    if (m->audio) m->audio->encodeUntil(double(m->count) / m->fps);
 }
 
 void VideoWriter::finish() {
     if (m->finished) return;
     checkAv(avcodec_send_frame(m->enc.get(), nullptr), "flushing " + m->codecUser);
     m->drain();
+    if (m->audio) m->audio->finish(double(m->count) / m->fps);
     checkAv(av_write_trailer(m->fmt.get()), "writing the trailer of " + m->path);
     m->fmt.reset();
     std::error_code ec;

@@ -16,6 +16,8 @@
 #include <memory>
 #include <string>
 
+#include "io/audio_mux.h"
+
 namespace j4d {
 
 struct VideoOptions {
@@ -27,6 +29,7 @@ struct VideoOptions {
     std::string pixFmt;   // "" = yuv420p (prores: yuv422p10le, ffv1: bgr0)
     std::string title;    // container metadata
     std::string comment;
+    SoundtrackOptions audio;  // a soundtrack to mux in (io/audio_mux.h); file "" = silent
 };
 
 /// True if the extension names a video container this writer supports.

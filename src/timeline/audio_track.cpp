@@ -54,6 +54,10 @@ class Fft {
     std::vector<int> m_rev;
 };
 
+// A band is measured against its own peak, or against this fraction of the song's loudest
+// full-spectrum level when its peak is quieter (-26 dB): an empty band stays near 0.
+constexpr double FLOOR = 0.05;
+
 std::mutex g_decoderMutex;
 AudioDecoder g_decoder;
 
@@ -126,7 +130,7 @@ std::vector<std::vector<double>> bandEnvelopes(const AudioClip& clip, double fps
             v = y;
             peak = std::max(peak, y);
         }
-        double denom = std::max(peak, 1e-3 * peakAll);
+        double denom = std::max(peak, FLOOR * peakAll);
         if (!(denom > 0)) continue;
         for (int f = 0; f < frames && f < songFrames; ++f)
             out[b][size_t(f)] = std::clamp(lv[size_t(f)] / denom, 0.0, 1.0);

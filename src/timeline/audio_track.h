@@ -7,8 +7,8 @@
 // the bins whose centre lies in [lo, hi] Hz (the nearest bin when none does). The level is
 // smoothed frame by frame with attack and release times (seconds for a step up, or down, to go
 // 90% of the way), then divided by its peak over the whole song; a band whose peak is below
-// 1/1000 of the song's loudest full-spectrum level is divided by that instead, so a band with
-// nothing in it stays near 0 rather than amplifying leakage. Each frame's value therefore
+// 1/20 of the song's loudest full-spectrum level (-26 dB) is divided by that instead, so a band
+// with little in it stays low rather than amplifying leakage and clicks. Each frame's value therefore
 // depends only on the audio and the frame rate, never on which frames are rendered.
 
 #include <functional>

@@ -1,0 +1,69 @@
+#pragma once
+// RAII owners and the error check for the libav objects of the audio code (io/audio_*.cpp).
+// Private to src/io.
+
+#include <memory>
+#include <string>
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/audio_fifo.h>
+#include <libswresample/swresample.h>
+}
+
+#include "core/error.h"
+
+namespace j4d::detail {
+
+struct AvInputDeleter {
+    void operator()(AVFormatContext* f) const { avformat_close_input(&f); }
+};
+struct AvCodecDeleter {
+    void operator()(AVCodecContext* c) const { avcodec_free_context(&c); }
+};
+struct AvFrameDeleter {
+    void operator()(AVFrame* f) const { av_frame_free(&f); }
+};
+struct AvPacketDeleter {
+    void operator()(AVPacket* p) const { av_packet_free(&p); }
+};
+struct SwrDeleter {
+    void operator()(SwrContext* s) const { swr_free(&s); }
+};
+struct FifoDeleter {
+    void operator()(AVAudioFifo* f) const { av_audio_fifo_free(f); }
+};
+using AvInputPtr = std::unique_ptr<AVFormatContext, AvInputDeleter>;
+using AvCodecPtr = std::unique_ptr<AVCodecContext, AvCodecDeleter>;
+using AvFramePtr = std::unique_ptr<AVFrame, AvFrameDeleter>;
+using AvPacketPtr = std::unique_ptr<AVPacket, AvPacketDeleter>;
+using SwrPtr = std::unique_ptr<SwrContext, SwrDeleter>;
+using FifoPtr = std::unique_ptr<AVAudioFifo, FifoDeleter>;
+
+/// A negative libav return becomes a one-line RuntimeError: "what: reason".
+inline int checkAudioAv(int ret, const std::string& what) {
+    if (ret < 0) {
+        char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
+        av_strerror(ret, buf, sizeof buf);
+        throw RuntimeError(what + ": " + buf);
+    }
+    return ret;
+}
+
+/// An audio file opened for decoding: its best audio stream with an open decoder.
+struct AudioInput {
+    AvInputPtr fmt;
+    AvCodecPtr dec;
+    int stream = -1;
+
+    explicit AudioInput(const std::string& path);
+    /// Decodes up to the next frame; false at the end of the stream.
+    bool next(AVFrame* frame, const std::string& path);
+
+  private:
+    AvPacketPtr m_packet{av_packet_alloc()};
+    bool m_flushed = false;
+};
+
+}  // namespace j4d::detail
