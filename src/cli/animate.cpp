@@ -164,7 +164,8 @@ VideoOptions videoOptions(const VideoFlags& f, double fps) {
 SoundtrackOptions soundtrackFor(const Timeline& tl, const VideoFlags& f, const std::string& output, int firstFrame) {
     SoundtrackOptions s;
     if (tl.audioFile.empty()) {
-        if (!f.audioCodec.empty()) throw InputError(CMDLINE, "--audio-codec", "the timeline has no soundtrack (audio:)");
+        if (!f.audioCodec.empty())
+            throw InputError(CMDLINE, "--audio-codec", "the timeline has no soundtrack (audio:)");
         return s;
     }
     std::string ext = fs::path(output).extension().string();
@@ -516,8 +517,9 @@ int probeCommand(const std::string& video) {
         v.colorTransfer, v.colorSpace, v.colorRange, v.title, v.comment);
     AudioStreamInfo au = probeAudio(video);
     if (au.present)
-        std::cout << fmt::format("audio_codec: {}\naudio_rate: {}\naudio_channels: {}\naudio_start: {}\naudio_duration: {}\n",
-                                 au.codec, au.rate, au.channels, au.firstSampleTime, au.duration());
+        std::cout << fmt::format(
+            "audio_codec: {}\naudio_rate: {}\naudio_channels: {}\naudio_start: {}\naudio_duration: {}\n", au.codec,
+            au.rate, au.channels, au.firstSampleTime, au.duration());
     return 0;
 }
 

@@ -58,8 +58,15 @@ class Fft {
 // full-spectrum level when its peak is quieter (-26 dB): an empty band stays near 0.
 constexpr double FLOOR = 0.05;
 
-std::mutex g_decoderMutex;
-AudioDecoder g_decoder;
+// Function-local statics: the program may install a decoder from another static initialiser.
+std::mutex& decoderMutex() {
+    static std::mutex m;
+    return m;
+}
+AudioDecoder& installedDecoder() {
+    static AudioDecoder d;
+    return d;
+}
 
 }  // namespace
 
@@ -139,15 +146,15 @@ std::vector<std::vector<double>> bandEnvelopes(const AudioClip& clip, double fps
 }
 
 void setAudioDecoder(AudioDecoder decoder) {
-    std::lock_guard lock(g_decoderMutex);
-    g_decoder = std::move(decoder);
+    std::lock_guard lock(decoderMutex());
+    installedDecoder() = std::move(decoder);
 }
 
 AudioClip decodeAudioWithInstalled(const std::string& path) {
     AudioDecoder d;
     {
-        std::lock_guard lock(g_decoderMutex);
-        d = g_decoder;
+        std::lock_guard lock(decoderMutex());
+        d = installedDecoder();
     }
     if (!d) throw RuntimeError("no audio decoder is installed to read " + path);
     return d(path);
