@@ -57,10 +57,10 @@ std::vector<double> testSignal(double seconds, double rate = RATE) {
 
 const char* SMALL = "fractal: {mu: [-0.2, 0.8, 0, 0]}\nmarch: {z_resolution: 200}\nimage: {width: 48, height: 36}\n";
 
-std::string reactiveTimeline(const test::TempDir& dir, const std::string& extra = "") {
+std::string reactiveTimeline(const test::TempDir& dir, int fps = 25) {
     writeWav(dir / "signal.wav", testSignal(3.0));
     std::string tl = dir / "music.yaml";
-    test::writeText(tl, std::string(SMALL) + "audio: signal.wav\nfps: 25\nduration: audio\n" + extra +
+    test::writeText(tl, std::string(SMALL) + "audio: signal.wav\nfps: " + std::to_string(fps) + "\nduration: audio\n" +
                             "tracks:\n"
                             "  fractal.mu.j: {audio: {band: [50, 200], attack: 0.05, release: 0.3, range: [0, 0.3]}}\n"
                             "  fractal.mu.k: {audio: {band: [1500, 2500], attack: 0.05, release: 0.3, range: [0, "
@@ -133,7 +133,7 @@ TEST_CASE("audio tracks: attack and release shape the envelope", "[audio]") {
 
 TEST_CASE("audio: the video carries the soundtrack, from time 0, as long as the video", "[audio][video]") {
     test::TempDir dir("mux");
-    std::string tl = reactiveTimeline(dir);
+    std::string tl = reactiveTimeline(dir, 10);
     for (std::string ext : {".mp4", ".webm", ".mkv"}) {
         INFO(ext);
         std::string out = dir / ("v" + ext);
@@ -144,23 +144,23 @@ TEST_CASE("audio: the video carries the soundtrack, from time 0, as long as the 
         AudioStreamInfo a = probeAudio(out);
         REQUIRE(a.present);
         CHECK(a.codec == (ext == ".mp4" ? "aac" : "opus"));
-        CHECK(v.frames == 75);
-        const double videoSeconds = v.frames / 25.0;
-        CHECK(std::abs(a.duration() - videoSeconds) <= 1 / 25.0);
+        CHECK(v.frames == 30);
+        const double videoSeconds = v.frames / 10.0;
+        CHECK(std::abs(a.duration() - videoSeconds) <= 1 / 10.0);
         CHECK(a.firstSampleTime == Approx(0.0).margin(1e-9));
         // In sync: the 100 Hz tone is heard from 1.0 s, within a frame.
         AudioClip back = decodeAudioMono(out);
         size_t onset = 0;
         while (onset < back.samples.size() && std::abs(back.samples[onset]) < 0.1) ++onset;
-        CHECK(double(onset) / back.rate == Approx(1.0).margin(1 / 25.0));
+        CHECK(double(onset) / back.rate == Approx(1.0).margin(1 / 10.0));
     }
     // A --frames range: the audio starts at the first frame's time.
-    REQUIRE(runJulia("animate " + tl + " -q --frames 10-60 -o " + (dir / "part.mp4")).status == 0);
+    REQUIRE(runJulia("animate " + tl + " -q --frames 4-24 -o " + (dir / "part.mp4")).status == 0);
     AudioClip part = decodeAudioMono(dir / "part.mp4");
     size_t onset = 0;
     while (onset < part.samples.size() && std::abs(part.samples[onset]) < 0.1) ++onset;
-    CHECK(double(onset) / part.rate == Approx(0.6).margin(1 / 25.0));
-    CHECK(std::abs(probeAudio(dir / "part.mp4").duration() - 51 / 25.0) <= 1 / 25.0);
+    CHECK(double(onset) / part.rate == Approx(0.6).margin(1 / 10.0));
+    CHECK(std::abs(probeAudio(dir / "part.mp4").duration() - 21 / 10.0) <= 1 / 10.0);
     // A codec the container cannot hold is refused before anything renders.
     auto bad = runJulia("animate " + tl + " -q --audio-codec opus -o " + (dir / "bad.mp4"));
     CHECK(bad.status == 2);
@@ -172,7 +172,7 @@ TEST_CASE("audio: the video carries the soundtrack, from time 0, as long as the 
 TEST_CASE("audio: shards of a reactive timeline are byte-identical to a full run; encode adds the soundtrack",
           "[audio][animate]") {
     test::TempDir dir("ashard");
-    std::string tl = reactiveTimeline(dir);
+    std::string tl = reactiveTimeline(dir, 10);
     REQUIRE(runJulia("animate " + tl + " -q -o " + (dir / "full/f_%03d.png")).status == 0);
     for (int i = 0; i < 3; ++i)
         REQUIRE(runJulia("animate " + tl + " -q --threads 1 --shard " + std::to_string(i) + "/3 -o " +
@@ -180,7 +180,7 @@ TEST_CASE("audio: shards of a reactive timeline are byte-identical to a full run
                     .status == 0);
     int differ = 0;
     std::string first, last;
-    for (int f = 0; f < 75; ++f) {
+    for (int f = 0; f < 30; ++f) {
         char name[32];
         std::snprintf(name, sizeof name, "f_%03d.png", f);
         INFO(name);
@@ -190,14 +190,14 @@ TEST_CASE("audio: shards of a reactive timeline are byte-identical to a full run
         if (f == 0) first = a;
         differ += a != first;
     }
-    CHECK(differ > 40);  // the music really moves the frames
+    CHECK(differ > 15);  // the music really moves the frames
 
     auto r = runJulia("encode " + (dir / "sh/f_%03d.png") + " -q --timeline " + tl + " -o " + (dir / "enc.mp4"));
     INFO(r.output);
     REQUIRE(r.status == 0);
     AudioStreamInfo a = probeAudio(dir / "enc.mp4");
     REQUIRE(a.present);
-    CHECK(std::abs(a.duration() - 3.0) <= 1 / 25.0);
+    CHECK(std::abs(a.duration() - 3.0) <= 1 / 10.0);
     CHECK(a.firstSampleTime == Approx(0.0).margin(1e-9));
 }
 

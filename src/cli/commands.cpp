@@ -90,6 +90,18 @@ int keysCommand() {
         }
         std::cout << fmt::format("| `{}` | `{}` | {} |\n", p.path, value, doc);
     }
+    // The forms a timeline track takes (timeline/yaml_forms.h).
+    std::cout << "\n| track form | example | meaning |\n|---|---|---|\n"
+                 "| keys | `fov: [{time: 0, value: 40}, {time: 2, value: 60}]` | keyframes, interpolated "
+                 "(also `{keys: [...]}`) |\n"
+                 "| `expr` | `camera.rotate.xw: {expr: \"20*sin(2*pi*t/8)\"}` | a formula of t (seconds), f "
+                 "(frame), T (duration), fps; a vector key takes a list, one per component |\n"
+                 "| `audio` | `fractal.mu.j: {audio: {band: [50, 200], attack: 0.05, release: 0.3, range: [0, "
+                 "0.3]}}` | the soundtrack's level in a band (Hz), smoothed (attack/release: seconds to go "
+                 "90% of the way; defaults 0.01, 0.2), normalised over the song, mapped to range "
+                 "(default [0, 1]) |\n"
+                 "| `add` | `mu.i: {keys: [...], add: \"0.02*sin(2*pi*t)\"}` | a formula added to any of the "
+                 "above |\n";
     return 0;
 }
 

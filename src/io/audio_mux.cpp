@@ -42,12 +42,12 @@ std::string soundtrackCodecProblem(const std::string& ext, const std::string& re
     bool known = false;
     for (const auto& a : audioCodecs()) known |= a.name == c;
     if (!known) return "unknown audio codec \"" + c + "\": use aac, opus, vorbis, flac or pcm";
-    bool ok = ext == ".mkv" || ((ext == ".mp4" || ext == ".mov") && (c == "aac" || c == "flac" || c == "pcm")) ||
+    // FFmpeg 5.1 calls FLAC and Opus in MP4 experimental; they are left out.
+    bool ok = ext == ".mkv" || (ext == ".mp4" && c == "aac") || (ext == ".mov" && (c == "aac" || c == "pcm")) ||
               (ext == ".webm" && (c == "opus" || c == "vorbis"));
-    if (ext == ".mp4" && c == "pcm") ok = false;
     if (!ok)
         return "audio codec " + c + " cannot go into a " + ext +
-               " file: use aac in .mp4/.mov, opus or vorbis in .webm, any in .mkv";
+               " file: use aac in .mp4, aac or pcm in .mov, opus or vorbis in .webm, any in .mkv";
     return "";
 }
 
