@@ -161,6 +161,9 @@ TEST_CASE("audio: the video carries the soundtrack, from time 0, as long as the 
     while (onset < part.samples.size() && std::abs(part.samples[onset]) < 0.1) ++onset;
     CHECK(double(onset) / part.rate == Approx(0.6).margin(1 / 10.0));
     CHECK(std::abs(probeAudio(dir / "part.mp4").duration() - 21 / 10.0) <= 1 / 10.0);
+    // --no-audio: a silent video.
+    REQUIRE(runJulia("animate " + tl + " -q --frames 0-3 --no-audio -o " + (dir / "silent.mp4")).status == 0);
+    CHECK_FALSE(probeAudio(dir / "silent.mp4").present);
     // A codec the container cannot hold is refused before anything renders.
     auto bad = runJulia("animate " + tl + " -q --audio-codec opus -o " + (dir / "bad.mp4"));
     CHECK(bad.status == 2);

@@ -163,6 +163,9 @@ VideoOptions videoOptions(const VideoFlags& f, double fps) {
 /// The timeline's soundtrack for a video whose first frame is `firstFrame` (none without `audio:`).
 SoundtrackOptions soundtrackFor(const Timeline& tl, const VideoFlags& f, const std::string& output, int firstFrame) {
     SoundtrackOptions s;
+    if (f.noAudio && !f.audioCodec.empty())
+        throw InputError(CMDLINE, "--audio-codec", "give --audio-codec or --no-audio, not both");
+    if (f.noAudio) return s;
     if (tl.audioFile.empty()) {
         if (!f.audioCodec.empty())
             throw InputError(CMDLINE, "--audio-codec", "the timeline has no soundtrack (audio:)");

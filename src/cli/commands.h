@@ -19,6 +19,7 @@ extern std::atomic<bool> g_interrupted;
 struct VideoFlags {
     std::string codec, preset, pixFmt;
     std::string audioCodec;  // the soundtrack's, when the timeline has `audio:`
+    bool noAudio = false;    // a silent video even when the timeline has `audio:`
     int crf = -1;
     long bitrate = 0;
 };

@@ -23,6 +23,7 @@ static void addVideoFlags(CLI::App* cmd, cli::VideoFlags& v) {
     cmd->add_option("--pix-fmt", v.pixFmt, "yuv420p (default), yuv444p, yuv420p10le, ...");
     cmd->add_option("--audio-codec", v.audioCodec,
                     "soundtrack codec: aac (.mp4 .mov default), opus (.webm .mkv default), vorbis, flac, pcm");
+    cmd->add_flag("--no-audio", v.noAudio, "leave the timeline's soundtrack out of the video");
 }
 
 int main(int argc, char** argv) {

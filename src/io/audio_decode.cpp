@@ -1,5 +1,6 @@
 #include "io/audio_decode.h"
 
+#include <algorithm>
 #include <vector>
 
 #include "io/av_raii.h"
@@ -86,6 +87,10 @@ AudioClip decodeAudioMono(const std::string& path) {
     if (in.stream < 0) throw RuntimeError(path + " has no audio stream");
     AudioClip clip;
     clip.rate = in.dec->sample_rate;
+    const AVStream* st = in.fmt->streams[in.stream];
+    if (st->duration > 0 && clip.rate > 0)  // a hint only: the decoded count decides
+        clip.samples.reserve(size_t(
+            std::min<double>(double(st->duration) * av_q2d(st->time_base) * clip.rate + 4096, 48000.0 * 3600 * 3)));
     detail::AvFramePtr frame(av_frame_alloc());
     // Bounded: an hour at 192 kHz is 2.8 GB of floats; refuse more than 3 hours of samples at 48 kHz.
     const size_t limit = size_t(48000) * 3600 * 3;

@@ -159,7 +159,13 @@ Timeline loadTimeline(const std::string& path) {
         fs::path file = fs::path(path).parent_path() / a.Scalar();
         tl.audioFile = file.string();
         tl.audioLoc = locOf(path, a);
-        tl.hash = fnv1a(readFile(tl.audioFile, tl.audioLoc, "audio"), tl.hash);
+        {  // hashed in pieces: a song can be large
+            std::ifstream in(tl.audioFile, std::ios::binary);
+            if (!in) throw InputError(tl.audioLoc, "audio", "cannot open \"" + tl.audioFile + "\"");
+            std::string piece(1 << 16, '\0');
+            while (in.read(piece.data(), std::streamsize(piece.size())) || in.gcount() > 0)
+                tl.hash = fnv1a(piece.substr(0, size_t(in.gcount())), tl.hash);
+        }
         try {
             clip = decodeAudioWithInstalled(tl.audioFile);
         } catch (const RuntimeError& e) {
