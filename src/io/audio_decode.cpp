@@ -11,7 +11,9 @@ namespace detail {
 
 AudioInput::AudioInput(const std::string& path) {
     AVFormatContext* raw = nullptr;
-    checkAudioAv(avformat_open_input(&raw, path.c_str(), nullptr, nullptr), "opening " + path);
+    // "file:" keeps libavformat from reading the name as a protocol (http:, concat:, pipe: ...).
+    const std::string url = "file:" + path;
+    checkAudioAv(avformat_open_input(&raw, url.c_str(), nullptr, nullptr), "opening " + path);
     fmt.reset(raw);
     checkAudioAv(avformat_find_stream_info(fmt.get(), nullptr), "reading stream info of " + path);
     const AVCodec* codec = nullptr;
