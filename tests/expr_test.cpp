@@ -130,3 +130,11 @@ TEST_CASE("expression tracks: malformed forms are rejected", "[expr][errors]") {
     CHECK_THAT(errorOf("tracks:\n  fractal.algebra: {expr: \"t\"}\n"), Catch::Contains("a choice can only be keyed"));
     CHECK_THAT(errorOf("tracks:\n  camera.fov: {audio: {band: [50, 200]}}\n"), Catch::Contains("add `audio: FILE`"));
 }
+
+TEST_CASE("sample shows each formula track's value at the frame", "[expr][cli]") {
+    std::string tl = writeTimeline("fps: 10\nduration: 2\ntracks:\n  camera.fov: {expr: \"40 + f/2\"}\n");
+    auto r = test::runJulia("sample " + tl + " --frame 5");
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.output, Catch::Contains("# tracks.camera.fov: 42.5 (expr)"));
+    CHECK_THAT(r.output, Catch::Contains("fov: 42.5"));
+}

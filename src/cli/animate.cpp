@@ -352,7 +352,22 @@ int sampleCommand(const std::string& file, int frame, bool preview) {
                          fmt::format("{} is outside the timeline's frames 0-{}", frame, tl.frameCount - 1));
     Scene s = tl.frameScene(frame);
     if (preview) s = previewScene(s);
-    std::cout << fmt::format("# {} frame {} (t = {} s)\n", file, frame, frame / tl.fps) << sceneToYaml(s);
+    std::cout << fmt::format("# {} frame {} (t = {} s)\n", file, frame, frame / tl.fps);
+    // Formula and audio tracks, as comments: what each contributed at this frame.
+    for (const Track& t : tl.tracks) {
+        if (t.expr.empty() && !t.isAudio && t.add.empty()) continue;
+        std::string form = !t.expr.empty() ? "expr"
+                           : t.isAudio     ? fmt::format("audio {:g}-{:g} Hz", t.band.lo, t.band.hi)
+                                           : "keys";
+        if (t.isAudio && size_t(frame) < t.envelope.size())
+            form += fmt::format(", level {:.4f}", t.envelope[size_t(frame)]);
+        if (!t.add.empty()) form += " + add";
+        std::string values;
+        for (double v : t.valueAt(frame, tl.varsAt(frame)))
+            values += (values.empty() ? "" : ", ") + fmt::format("{}", v);
+        std::cout << fmt::format("# tracks.{}: {} ({})\n", t.target.path, values, form);
+    }
+    std::cout << sceneToYaml(s);
     return 0;
 }
 
