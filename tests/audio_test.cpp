@@ -172,7 +172,7 @@ TEST_CASE("audio: the video carries the soundtrack, from time 0, as long as the 
     CHECK_FALSE(std::filesystem::exists(dir / "bad.mp4"));
 }
 
-TEST_CASE("audio: shards of a reactive timeline are byte-identical to a full run; encode adds the soundtrack",
+TEST_CASE("audio: shards of a reactive timeline are byte-identical to a full run, and encode adds the soundtrack",
           "[audio][animate]") {
     test::TempDir dir("ashard");
     std::string tl = reactiveTimeline(dir, 10);

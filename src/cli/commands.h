@@ -2,10 +2,16 @@
 // The subcommands; main() parses flags into these option structs and calls them.
 
 #include <atomic>
-
-#include "core/error.h"
 #include <string>
 #include <vector>
+
+#include "core/error.h"
+#include "io/frame_sequence.h"
+#include "io/video.h"
+
+namespace j4d {
+struct Timeline;
+}
 
 namespace j4d::cli {
 
@@ -15,6 +21,14 @@ inline const SourceLoc CMDLINE{"command line", 0, 0};
 /// Set by SIGINT/SIGTERM; long-running commands stop cleanly when it is true.
 extern std::atomic<bool> g_interrupted;
 
+/// Loads a timeline, prints its warnings, applies --set overrides and validates every frame.
+Timeline loadWithSets(const std::string& file, const std::vector<std::string>& sets);
+
+/// Command-line checks that throw InputError(CMDLINE, flag, ...) before anything is created.
+FramePattern checkFramePattern(const std::string& pattern, const std::string& flag);
+void checkOutputPath(const std::string& path, const std::string& flag);
+void checkVideoFlags(const std::string& output, const VideoOptions& o);
+
 /// The encoder flags animate and encode share.
 struct VideoFlags {
     std::string codec, preset, pixFmt;
@@ -23,6 +37,11 @@ struct VideoFlags {
     int crf = -1;
     long bitrate = 0;
 };
+VideoOptions videoOptions(const VideoFlags& f, double fps);
+/// The timeline's soundtrack for a video whose first frame is `firstFrame` (none without
+/// `audio:` or with --no-audio); checks --audio-codec against the container (cli/soundtrack.cpp).
+SoundtrackOptions soundtrackFor(const struct Timeline& tl, const VideoFlags& f, const std::string& output,
+                                int firstFrame);
 
 struct RenderArgs {
     std::string scene;

@@ -1,0 +1,77 @@
+// julia4d render: one still (or one pixel's march with --pixel).
+
+#include "cli/commands.h"
+
+#include <cstdio>
+#include <fmt/format.h>
+#include <iostream>
+
+#include "core/error.h"
+#include "io/image_io.h"
+#include "io/temp_file.h"
+#include "render/march.h"
+#include "render/renderer.h"
+#include "scene/params.h"
+#include "timeline/scene_doc.h"
+
+namespace j4d::cli {
+
+static void printPixelTrace(const Scene& scene, const std::string& spec) {
+    int x = -1, y = -1;
+    int used = 0;
+    if (std::sscanf(spec.c_str(), "%d,%d%n", &x, &y, &used) != 2 || size_t(used) != spec.size() || x < 0 || y < 0 ||
+        x >= scene.image.width || y >= scene.image.height)
+        throw InputError(CMDLINE, "--pixel", "expected x,y inside the image, got \"" + spec + "\"");
+    Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
+    MarchSetup setup = makeMarchSetup(scene);
+    Vec4 dir = cam.ray(x, y);
+    double t0 = 0, t1 = 0;
+    bool meets = rayInterval(setup, cam.eye, dir, t0, t1);
+    RayHit h = marchRay(setup, cam.eye, dir);
+    std::cout << fmt::format("pixel: [{}, {}]\norigin: [{}, {}, {}, {}]\ndirection: [{}, {}, {}, {}]\n", x, y,
+                             cam.eye.x, cam.eye.y, cam.eye.z, cam.eye.w, dir.x, dir.y, dir.z, dir.w);
+    if (meets)
+        std::cout << fmt::format("interval: [{}, {}]\n", t0, t1);
+    else
+        std::cout << "interval: none (the ray misses the bounding sphere)\n";
+    std::cout << fmt::format("hit: {}\ndepth: {}\niterations: {}\n", h.hit, h.t, h.iterations);
+    if (h.hit) {
+        Vec4 p = cam.eye + h.t * dir;
+        std::cout << fmt::format("point: [{}, {}, {}, {}]\n", p.x, p.y, p.z, p.w);
+    }
+}
+
+int renderCommand(const RenderArgs& a) {
+    SceneDoc doc = loadSceneFile(a.scene);
+    for (size_t i = 0; i < a.sets.size(); ++i) applyOverride(doc, a.sets[i], int(i + 1));
+    if (a.width != -1) {
+        doc.scene.image.width = a.width;
+        doc.locs["image.width"] = {"command line (--width)", 0, 0};
+    }
+    if (a.height != -1) {
+        doc.scene.image.height = a.height;
+        doc.locs["image.height"] = {"command line (--height)", 0, 0};
+    }
+    doc.validate();
+    if (!isImagePath(a.output) && a.output != "-")
+        throw InputError(
+            CMDLINE, "--output",
+            "unknown image extension in \"" + a.output + "\" (use .png, .tif, .exr or .jpg, or - for a PNG on stdout)");
+    checkOutputPath(a.output, "--output");
+    if (!a.statsFile.empty()) checkOutputPath(a.statsFile, "--stats");
+    if (a.output == "-" && a.statsFile == "-") throw InputError(CMDLINE, "--stats", "the image already goes to stdout");
+    if (!a.pixel.empty()) {
+        printPixelTrace(doc.scene, a.pixel);
+        return 0;
+    }
+    RenderStats stats;
+    RenderOptions opt;
+    opt.threads = a.threads;
+    opt.cancel = &g_interrupted;
+    Image img = render(doc.scene, opt, &stats);
+    writeImage(img, a.output);
+    if (!a.statsFile.empty()) writeFileAtomic(a.statsFile, statsJson(stats, doc.scene));
+    return 0;
+}
+
+}  // namespace j4d::cli
