@@ -103,6 +103,13 @@ TEST_CASE("every shipped timeline survives the studio's YAML round trip bit for 
         if (e.path().extension() != ".yaml") continue;
         INFO(e.path().string());
         Timeline original = loadTimeline(e.path().string());
+        bool formulas = !original.audioFile.empty();
+        for (const Track& t : original.tracks) formulas |= !t.expr.empty() || !t.add.empty() || t.isAudio;
+        if (formulas) {
+            // Not editable yet: refused with a clear error rather than losing tracks on save.
+            CHECK_THROWS_AS(EditTimeline::fromTimeline(original), InputError);
+            continue;
+        }
         EditTimeline edit = EditTimeline::fromTimeline(original);
         std::string yaml = edit.toYaml();
         Timeline compiled = compileTimeline(yaml, "studio.yaml");
@@ -319,4 +326,18 @@ TEST_CASE("request lines carry their place into validation errors", "[studio]") 
     } catch (const InputError& e) {
         CHECK(std::string(e.what()) == "request:3:12: error: camera.fov: expected a number, got \"wide\"");
     }
+}
+
+TEST_CASE("an exact frame rate ratio survives the round trip", "[studio]") {
+    test::TempDir dir("studio-fps");
+    test::writeText(dir / "t.yaml",
+                    "fps: 30000/1001\nframes: 12\nimage: {width: 32, height: 18}\ntracks:\n"
+                    "  camera.fov:\n    - {time: 0, value: 30}\n    - {time: 0.3, value: 50}\n");
+    Timeline original = loadTimeline(dir / "t.yaml");
+    std::string yaml = EditTimeline::fromTimeline(original).toYaml();
+    CHECK(yaml.find("fps: 30000/1001\n") != std::string::npos);
+    Timeline back = compileTimeline(yaml, "t.yaml");
+    CHECK(back.fpsNum == 30000);
+    CHECK(back.fpsDen == 1001);
+    requireSameFrames(original, back);
 }

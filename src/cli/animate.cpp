@@ -72,6 +72,7 @@ int animateCommand(const AnimateArgs& a) {
     Scene first = animationFrameScene(tl, frames.front(), a.preview);
     std::unique_ptr<FrameSink> sink;
     if (video) {
+        vo.audio = soundtrackFor(tl, a.video, a.output, frames.front());
         vo.title = fs::path(a.timeline).filename().string();
         vo.comment = fmt::format("julia4d {} timeline {} hash {}", JULIA4D_VERSION, vo.title, tl.hashHex());
         sink = std::make_unique<VideoSink>(a.output, first.image.width, first.image.height, vo, keep);

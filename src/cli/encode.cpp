@@ -33,14 +33,18 @@ int encodeCommand(const EncodeArgs& a) {
     double fps = a.fps;
     int expectFirst = a.start, expectLast = -1;
     std::string provenance;
+    SoundtrackOptions soundtrack;
     if (!a.timeline.empty()) {
         Timeline tl = loadTimeline(a.timeline);
+        soundtrack = soundtrackFor(tl, a.video, a.output, 0);
         fps = tl.fps;
         expectFirst = 0;
         expectLast = tl.frameCount - 1;
         provenance = fmt::format(" timeline {} hash {}", fs::path(a.timeline).filename().string(), tl.hashHex());
     }
     checkVideoFlags(a.output, videoOptions(a.video, fps));
+    if (a.timeline.empty() && !a.video.audioCodec.empty())
+        throw InputError(CMDLINE, "--audio-codec", "a soundtrack comes from a timeline's audio: add --timeline T");
     // Find every file the pattern matches, then insist on an unbroken run of frame numbers.
     std::vector<int> found = scanSequence(a.pattern);
     if (found.empty()) throw RuntimeError("no frames match " + a.pattern);
@@ -66,6 +70,7 @@ int encodeCommand(const EncodeArgs& a) {
     int w = 0, h = 0;
     std::vector<uint8_t> rgb = loadRgb8(pattern.path(first), w, h);
     VideoOptions o = videoOptions(a.video, fps);
+    o.audio = soundtrack;
     o.title = fs::path(a.output).stem().string();
     o.comment =
         fmt::format("julia4d {} encode of {} frames {}-{}{}", JULIA4D_VERSION, a.pattern, first, last, provenance);

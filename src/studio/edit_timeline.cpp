@@ -51,9 +51,18 @@ Interp parseInterpName(const std::string& name) {
 }
 
 EditTimeline EditTimeline::fromTimeline(const Timeline& tl) {
+    if (!tl.audioFile.empty())
+        throw InputError(tl.audioLoc, "audio",
+                         "the studio cannot edit a timeline with a soundtrack yet (saving would lose it)");
+    for (const Track& t : tl.tracks)
+        if (!t.expr.empty() || !t.add.empty() || t.isAudio)
+            throw InputError(t.loc, "tracks." + t.target.path,
+                             "the studio cannot edit formula or audio tracks yet (saving would lose them)");
     EditTimeline e;
     e.base = tl.base.scene;
     e.fps = tl.fps;
+    e.fpsNum = tl.fpsNum;
+    e.fpsDen = tl.fpsDen;
     e.frames = tl.frameCount;
     for (const Track& t : tl.tracks) {
         EditTrack et;
@@ -82,7 +91,11 @@ EditTimeline EditTimeline::fromScene(const Scene& s, double fps, int frames) {
 std::string EditTimeline::toYaml() const {
     std::ostringstream out;
     out << "# julia4d studio timeline: the base scene, then tracks of keys placed by frame\n";
-    out << fmt::format("fps: {}\nframes: {}\n", fps, frames);
+    if (fpsNum > 0)
+        out << (fpsDen == 1 ? fmt::format("fps: {}\n", fpsNum) : fmt::format("fps: {}/{}\n", fpsNum, fpsDen));
+    else
+        out << fmt::format("fps: {}\n", fps);
+    out << fmt::format("frames: {}\n", frames);
     out << sceneToYaml(base);
     if (!tracks.empty()) out << "tracks:\n";
     for (const EditTrack& t : tracks) {

@@ -33,9 +33,12 @@ struct EditTrack {
 struct EditTimeline {
     Scene base;
     double fps = 30;
+    int fpsNum = 0, fpsDen = 1;  // the exact rate as loaded (30000/1001); 0 = write fps as a number
     int frames = 90;
     std::vector<EditTrack> tracks;
 
+    /// Throws InputError for what the studio cannot edit and would lose on saving: formula,
+    /// `add` and audio tracks, and a soundtrack.
     static EditTimeline fromTimeline(const Timeline& tl);
     /// A scene file opened in the studio: no tracks yet, `frames` long.
     static EditTimeline fromScene(const Scene& s, double fps = 30, int frames = 90);

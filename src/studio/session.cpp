@@ -306,6 +306,7 @@ void Session::setLength(double fps, int frames) {
         std::lock_guard lock(m_mutex);
         next = m_edit;
     }
+    if (fps != next.fps) next.fpsNum = 0;  // a rate typed on the page is written as typed
     next.fps = fps;
     next.frames = frames;
     recompile(std::move(next));

@@ -8,6 +8,7 @@
 
 #include "core/input_file.h"
 #include "timeline/timeline.h"
+#include "timeline/yaml_forms.h"
 #include "timeline/yaml_util.h"
 
 namespace j4d {
@@ -18,7 +19,10 @@ namespace fs = std::filesystem;
 using detail::describe;
 using detail::locOf;
 
-const std::set<std::string> TIMELINE_KEYS = {"scene", "fps", "duration", "frames", "tracks"};
+/// The largest soundtrack file read (a 3-hour 48 kHz stereo 16-bit WAV is about 2 GB).
+constexpr uintmax_t MAX_AUDIO_BYTES = uintmax_t(4) << 30;
+
+const std::set<std::string> TIMELINE_KEYS = {"scene", "fps", "duration", "frames", "tracks", "audio"};
 
 uint64_t fnv1a(const std::string& s, uint64_t h = 1469598103934665603ull) {
     for (unsigned char c : s) {
@@ -101,7 +105,8 @@ Interp parseInterp(const YAML::Node& n, const std::string& file, const std::stri
                          (guess.empty() ? "" : " (did you mean " + guess + "?)"));
 }
 
-Track parseTrack(const YAML::Node& keyNode, const YAML::Node& list, const std::string& file, double fps) {
+Track parseTrack(const YAML::Node& keyNode, const YAML::Node& value, const std::string& file, double fps,
+                 const detail::TrackFormContext& forms) {
     std::string path = keyNode.Scalar();
     if (!detail::plausibleKeyName(path))
         throw InputError(locOf(file, keyNode), "tracks", "not a key name: expected a scene key such as camera.fov");
@@ -115,6 +120,11 @@ Track parseTrack(const YAML::Node& keyNode, const YAML::Node& list, const std::s
     t.target = *target;
     t.loc = locOf(file, keyNode);
     const std::string key = "tracks." + path;
+    YAML::Node list = value;
+    if (value.IsMap()) {  // {expr: ...}, {audio: ...} or {keys: [...], add: ...}
+        list = detail::parseTrackForm(t, value, forms);
+        if (!t.expr.empty() || t.isAudio) return t;
+    }
     if (!list.IsSequence() || list.size() == 0)
         throw InputError(locOf(file, list), key, "expected a list of keys, got " + describe(list));
     bool isEnum = target->param->kind == ParamKind::Enum;
@@ -217,6 +227,36 @@ Timeline loadTimeline(const std::string& path) {
         tl.fpsDen = den;
         tl.fps = double(num) / double(den);
     }
+    // The soundtrack: decoded once here; audio tracks are envelopes of it.
+    AudioClip clip;
+    if (YAML::Node a = root["audio"]) {
+        if (!a.IsScalar() || a.Scalar().empty())
+            throw InputError(locOf(path, a), "audio", "expected a sound file name, got " + describe(a));
+        fs::path file = fs::path(path).parent_path() / a.Scalar();
+        tl.audioFile = file.string();
+        tl.audioLoc = locOf(path, a);
+        std::error_code ec;
+        if (!fs::exists(tl.audioFile, ec))
+            throw InputError(tl.audioLoc, "audio", "cannot open \"" + tl.audioFile + "\": no such file");
+        if (!fs::is_regular_file(tl.audioFile, ec))
+            throw InputError(tl.audioLoc, "audio", "\"" + tl.audioFile + "\" is not a regular file");
+        if (fs::file_size(tl.audioFile, ec) > MAX_AUDIO_BYTES)
+            throw InputError(tl.audioLoc, "audio", "\"" + tl.audioFile + "\" is larger than 4 GiB");
+        {  // hashed in pieces: a song can be large
+            std::ifstream in(tl.audioFile, std::ios::binary);
+            if (!in) throw InputError(tl.audioLoc, "audio", "cannot open \"" + tl.audioFile + "\"");
+            std::string piece(1 << 16, '\0');
+            while (in.read(piece.data(), std::streamsize(piece.size())) || in.gcount() > 0)
+                tl.hash = fnv1a(piece.substr(0, size_t(in.gcount())), tl.hash);
+        }
+        try {
+            clip = decodeAudioWithInstalled(tl.audioFile);
+        } catch (const RuntimeError& e) {
+            throw InputError(tl.audioLoc, "audio", std::string("cannot decode \"") + tl.audioFile + "\": " + e.what());
+        }
+        if (clip.samples.empty()) throw InputError(tl.audioLoc, "audio", "\"" + tl.audioFile + "\" holds no sound");
+        tl.audioDuration = clip.duration();
+    }
     YAML::Node dur = root["duration"], frames = root["frames"];
     if (dur && frames) throw InputError(locOf(path, frames), "frames", "give duration or frames, not both");
     if (frames) {
@@ -228,7 +268,10 @@ Timeline loadTimeline(const std::string& path) {
                              fmt::format("{} frames is more than the limit of {}", n, MAX_FRAMES));
         tl.frameCount = int(n);
     } else if (dur) {
-        double d = detail::number(dur, path, "duration");
+        bool fromAudio = dur.IsScalar() && dur.Scalar() == "audio";
+        if (fromAudio && tl.audioFile.empty())
+            throw InputError(locOf(path, dur), "duration", "duration: audio needs a soundtrack (`audio: FILE`)");
+        double d = fromAudio ? tl.audioDuration : detail::number(dur, path, "duration");
         if (d <= 0) throw InputError(locOf(path, dur), "duration", "must be positive");
         if (d * tl.fps > MAX_FRAMES + 0.5)
             throw InputError(locOf(path, dur), "duration",
@@ -241,8 +284,9 @@ Timeline loadTimeline(const std::string& path) {
 
     if (YAML::Node tracks = root["tracks"]) {
         std::vector<Track> whole, parts;
+        detail::TrackFormContext forms{path, &text, clip.rate};
         for (auto& [k, v] : detail::mapEntries(tracks, path, "tracks")) {
-            Track t = parseTrack(k, v, path, tl.fps);
+            Track t = parseTrack(k, v, path, tl.fps, forms);
             for (const auto& other : whole)
                 if (other.target.path == t.target.path)
                     throw InputError(t.loc, "tracks." + k.Scalar(), "a second track for " + t.target.path);
@@ -253,6 +297,15 @@ Timeline loadTimeline(const std::string& path) {
         }
         tl.tracks = std::move(whole);
         for (auto& t : parts) tl.tracks.push_back(std::move(t));
+    }
+    std::vector<AudioBand> bands;
+    for (const Track& t : tl.tracks)
+        if (t.isAudio) bands.push_back(t.band);
+    if (!bands.empty()) {
+        auto env = bandEnvelopes(clip, tl.fps, tl.frameCount, bands);
+        size_t i = 0;
+        for (Track& t : tl.tracks)
+            if (t.isAudio) t.envelope = std::move(env[i++]);
     }
     // A key after the end time only bends the curve before it; say so, it is often a typo.
     // One warning per track (the first such key), so a long track cannot flood the output.
