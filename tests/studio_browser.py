@@ -13,7 +13,7 @@ Checks, against the real server and the real page:
   - "render video" runs in the background, links the finished file, and keeps running when the
     page is closed; SIGINT stops the server cleanly.
 Prints the latency from a drag event to the first draft image and to the full frame, measured on
-the page with performance.now(), and saves a screenshot to SOURCE_DIR/docs/studio.png.
+the page with performance.now(), and saves a screenshot (to $J4D_STUDIO_SCREENSHOT, e.g. docs/studio.png, when set).
 Exit 77 (skipped) when Chromium, chromedriver or selenium is missing.
 """
 
@@ -409,9 +409,10 @@ def main():
                   % (frame, diff, len(ref)))
 
         goto(8)
-        os.makedirs(os.path.join(source, "docs"), exist_ok=True)
-        driver.save_screenshot(os.path.join(source, "docs", "studio.png"))
-        print("screenshot:", os.path.join(source, "docs", "studio.png"))
+        # The README's picture is refreshed on request only, so a test run leaves the tree clean.
+        shot = os.environ.get("J4D_STUDIO_SCREENSHOT") or os.path.join(work, "studio.png")
+        driver.save_screenshot(shot)
+        print("screenshot:", shot)
 
         # ---- play, move and delete keys (after the checks on the saved file) ----
         driver.find_element(By.ID, "play").click()
