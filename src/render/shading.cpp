@@ -104,6 +104,17 @@ ShadeResult shadeHit(const ShadingContext& ctx, const ShadeInput& in) {
     return r;
 }
 
+const std::vector<std::string>& shadePassChannels() {
+    static const std::vector<std::string> names = {"diffuse.R",  "diffuse.G",  "diffuse.B",
+                                                   "specular.R", "specular.G", "specular.B"};
+    return names;
+}
+
+void writeShadePasses(const ShadeResult& r, float* out) {
+    for (int c = 0; c < 3; ++c) out[c] = float(r.diffuse[c]);
+    for (int c = 0; c < 3; ++c) out[3 + c] = float(r.specular[c]);
+}
+
 Vec3 missColor(const ShadingContext& ctx, const Vec4&) {
     return ctx.scene.shading.background;
 }

@@ -7,6 +7,8 @@
 // Units: directions are unit 4D world vectors; colours are linear RGB.
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "core/image.h"
 #include "render/camera.h"
@@ -63,6 +65,16 @@ struct ShadeResult {
 };
 
 ShadeResult shadeHit(const ShadingContext& ctx, const ShadeInput& in);
+
+/// The compositing passes a ShadeResult carries besides the beauty colour, as EXR channel names
+/// in the Nuke/Blender layer convention ("diffuse.R", "shadow.Y", ...), in a fixed order. The
+/// renderer averages them per pixel like the colour (misses contribute zeros) and the EXR writer
+/// stores them after R G B A Z N P. Whoever adds a pass adds its channels here and in
+/// writeShadePasses, in the same order.
+const std::vector<std::string>& shadePassChannels();
+
+/// Writes r's passes into out[0 .. shadePassChannels().size()), in the order of the names.
+void writeShadePasses(const ShadeResult& r, float* out);
 
 /// The colour of a ray that misses the set.
 Vec3 missColor(const ShadingContext& ctx, const Vec4& dir);
