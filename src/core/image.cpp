@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <new>
 #include <sys/mman.h>
 
@@ -37,7 +38,8 @@ namespace {
 struct SrgbTable {
     static constexpr int BINS = 4096;
     unsigned char start[BINS + 1];
-    float next[256];  // next[k]: smallest v with encodeSrgb(v) > k (inf for 255)
+    float next[256];         // next[k]: smallest v with encodeSrgb(v) > k (inf for 255)
+    float scaled[BINS + 2];  // 255 x the exact curve at each bin edge, for the dithered path
 
     SrgbTable() {
         for (int k = 0; k < 256; ++k) {
@@ -54,6 +56,25 @@ struct SrgbTable {
             next[k] = hi;
         }
         for (int i = 0; i <= BINS; ++i) start[i] = encodeSrgb(float(i) / BINS);
+        for (int i = 0; i <= BINS + 1; ++i) {
+            double v = std::min(1.0, double(i) / BINS);
+            scaled[i] = float(255.0 * (v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055));
+        }
+    }
+
+    /// The encoded value in LSB (0..255) by linear interpolation between bin edges: within
+    /// 0.005 LSB of the curve, far below the dither's spread.
+    float encoded(float v) const {
+        float f = v * BINS;
+        int bin = int(f);
+        return scaled[bin] + (f - float(bin)) * (scaled[bin + 1] - scaled[bin]);
+    }
+
+    unsigned char dithered(float v, float noise) const {
+        if (!(v > 0.0f)) return 0;  // also NaN
+        if (v >= 1.0f) return 255;
+        float e = std::floor(encoded(v) + noise + 0.5f);
+        return static_cast<unsigned char>(std::clamp(e, 0.0f, 255.0f));
     }
 
     unsigned char operator()(float v) const {
@@ -72,16 +93,35 @@ const SrgbTable& srgbTable() {
 
 }  // namespace
 
-void toSrgb8(const Image& img, std::vector<unsigned char>& out) {
-    const SrgbTable& table = srgbTable();
-    out.resize(size_t(img.width) * img.height * 3);
-    for (size_t i = 0, n = size_t(img.width) * img.height; i < n; ++i)
-        for (int c = 0; c < 3; ++c) out[i * 3 + c] = table(img.rgba[i * 4 + c]);
+float ditherOffset(int x, int y, int c) {
+    uint32_t h = uint32_t(x) * 0x8da6b343u ^ uint32_t(y) * 0xd8163841u ^ uint32_t(c) * 0xcb1ab31fu;
+    h ^= h >> 16;
+    h *= 0x7feb352du;
+    h ^= h >> 15;
+    h *= 0x846ca68bu;
+    h ^= h >> 16;
+    // Two 16-bit uniforms; their difference is triangular on (-1, 1).
+    return float(int(h & 0xffffu) - int(h >> 16)) * (1.0f / 65536.0f);
 }
 
-std::vector<unsigned char> toSrgb8(const Image& img) {
+void toSrgb8(const Image& img, std::vector<unsigned char>& out, bool dither) {
+    const SrgbTable& table = srgbTable();
+    out.resize(size_t(img.width) * img.height * 3);
+    if (!dither) {
+        for (size_t i = 0, n = size_t(img.width) * img.height; i < n; ++i)
+            for (int c = 0; c < 3; ++c) out[i * 3 + c] = table(img.rgba[i * 4 + c]);
+        return;
+    }
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            size_t i = img.index(x, y);
+            for (int c = 0; c < 3; ++c) out[i * 3 + c] = table.dithered(img.rgba[i * 4 + c], ditherOffset(x, y, c));
+        }
+}
+
+std::vector<unsigned char> toSrgb8(const Image& img, bool dither) {
     std::vector<unsigned char> out;
-    toSrgb8(img, out);
+    toSrgb8(img, out, dither);
     return out;
 }
 

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "render/march.h"
 #include "render/march_simd.h"
+#include "render/sampling.h"
 #include "render/shading.h"
 #include "render/tiles.h"
 
@@ -124,6 +125,7 @@ RenderStats makeStats(const Camera& cam, const DepthPass& pass, const RenderOpti
     s.width = cam.width;
     s.height = cam.height;
     s.rays = uint64_t(cam.width) * cam.height;
+    s.samples = s.rays;
     s.hits = pass.hits;
     s.marchIterations = pass.iterations;
     s.iterations = pass.iterations + shadeIterations;
@@ -155,15 +157,277 @@ Image render(const Scene& scene, const RenderOptions& opt, RenderStats* stats) {
     return img;
 }
 
+const std::vector<std::string>& passChannels() {
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> v = {"N.x", "N.y", "N.z", "N.w", "P.x", "P.y", "P.z", "P.w"};
+        for (const auto& n : shadePassChannels()) v.push_back(n);
+        return v;
+    }();
+    return names;
+}
+
+namespace {
+
+constexpr int NP_CHANNELS = 8;  // N.x .. N.w, P.x .. P.w ahead of the shading passes in Image::aux
+
+void writeNP(float* aux, const Vec4& n, const Vec4& p) {
+    for (int c = 0; c < 4; ++c) aux[c] = float(n[c]), aux[4 + c] = float(p[c]);
+}
+
+/// The refinement pass: every pixel marked in `refine` gets image.samples new samples (see
+/// render/sampling.h), traced through the same packet marcher as the centres (a pixel's samples
+/// form one cone block) and shaded with gradient normals (depth-buffer normals do not exist
+/// between pixel centres). Only marked pixels are written, so tiles never race.
+struct Refiner {
+    const Scene& scene;
+    const Camera& cam;
+    const ShadingContext& ctx;
+    const MarchSetup setup;
+    PacketMarch pm;
+    Image& img;
+    const std::vector<uint8_t>& refine;
+    const bool passes;
+    const int samples;
+    const size_t passCount;
+
+    Refiner(const Scene& s, const Camera& c, const ShadingContext& sc, Image& im, const std::vector<uint8_t>& r,
+            bool withPasses)
+        : scene(s),
+          cam(c),
+          ctx(sc),
+          setup(makeMarchSetup(s)),
+          pm(packetMarch(s, c)),
+          img(im),
+          refine(r),
+          passes(withPasses),
+          samples(s.image.samples),
+          passCount(shadePassChannels().size()) {}
+
+    static PacketMarch packetMarch(const Scene& scene, const Camera& cam) {
+        PacketMarch pm;
+        pm.algebra = scene.fractal.algebra;
+        for (int c = 0; c < 4; ++c) {
+            pm.mu[c] = float(scene.fractal.mu[c]);
+            pm.origin[c] = float(cam.eye[c]);
+        }
+        pm.maxIterations = scene.fractal.maxIterations;
+        pm.bailout2 = float(scene.fractal.bailout * scene.fractal.bailout);
+        pm.zResolution = scene.march.zResolution;
+        pm.postSteps = scene.march.method == Method::Fixed ? 0 : scene.march.postSteps;
+        pm.skipByDE = scene.march.method == Method::Hybrid;
+        pm.safety = float(scene.march.deSafety);
+        return pm;
+    }
+
+    /// One traced and shaded sample.
+    struct Sample {
+        Vec4 dir;
+        double t = INFINITY;  // +inf: missed
+        Vec3 color{0};
+        Vec4 normal{0}, point{0};
+    };
+
+    /// Traces and shades the samples at `slots` (indices into `smp`, whose dir is set); passes
+    /// go to pass[slot * passCount ...]. Returns the applications of f spent.
+    uint64_t trace(const int* slots, int count, const int* blockOfSlot, const Vec4* axes, Sample* smp,
+                   float* pass) const {
+        constexpr int MAXRAYS = 256;
+        alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], ts[MAXRAYS],
+            th[MAXRAYS];
+        alignas(64) float cx[MAXRAYS], cy[MAXRAYS], cz[MAXRAYS], cw[MAXRAYS], spread[MAXRAYS], c0[MAXRAYS], c1[MAXRAYS],
+            cOut[MAXRAYS];
+        int slotOf[MAXRAYS], coneOf[MAXRAYS];
+        uint64_t iters = 0;
+        if (scene.march.method == Method::DE) {
+            for (int i = 0; i < count; ++i) {
+                Sample& sm = smp[slots[i]];
+                RayHit h = marchRay(setup, cam.eye, sm.dir);
+                iters += h.iterations;
+                sm.t = h.hit ? h.t : INFINITY;
+            }
+        } else {
+            // Rays that can meet the set; the rays of one pixel form one cone block.
+            size_t n = 0, blocks = 0, blockStart = 0;
+            double widest = 0, lo = INFINITY, hi = 0;
+            int block = -1;
+            auto closeBlock = [&] {
+                if (block < 0 || n == blockStart) return;
+                const Vec4& axis = axes[block];
+                cx[blocks] = float(axis.x), cy[blocks] = float(axis.y), cz[blocks] = float(axis.z),
+                cw[blocks] = float(axis.w);
+                spread[blocks] = float(std::sqrt(std::max(widest, 0.0)) * (1 + 1e-6));
+                c0[blocks] = float(lo), c1[blocks] = float(hi);
+                ++blocks;
+            };
+            for (int i = 0; i < count; ++i) {
+                Sample& sm = smp[slots[i]];
+                sm.t = INFINITY;
+                if (blockOfSlot[slots[i]] != block) {
+                    closeBlock();
+                    block = blockOfSlot[slots[i]];
+                    blockStart = n;
+                    widest = 0, lo = INFINITY, hi = 0;
+                }
+                const Vec4& d = sm.dir;
+                double a, e;
+                if (!rayInterval(setup, cam.eye, d, a, e)) continue;
+                dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
+                t0[n] = float(a), t1[n] = float(e);
+                slotOf[n] = slots[i], coneOf[n] = int(blocks);
+                widest = std::max(widest, 2.0 - 2.0 * glm::dot(d, axes[block]));
+                lo = std::min(lo, a), hi = std::max(hi, e);
+                ++n;
+            }
+            closeBlock();
+            if (n) {
+                const float* tStart = nullptr;
+                if (pm.skipByDE) {
+                    iters += coneStart(pm, blocks, cx, cy, cz, cw, spread, c0, c1, cOut);
+                    for (size_t i = 0; i < n; ++i) ts[i] = cOut[coneOf[i]];
+                    tStart = ts;
+                }
+                iters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th);
+                for (size_t i = 0; i < n; ++i)
+                    if (std::isfinite(th[i])) smp[slotOf[i]].t = th[i];
+            }
+        }
+        for (int i = 0; i < count; ++i) {
+            Sample& sm = smp[slots[i]];
+            if (!std::isfinite(sm.t)) {
+                sm.color = missColor(ctx, sm.dir);
+                if (passes) std::fill_n(pass + size_t(slots[i]) * passCount, passCount, 0.0f);
+                continue;
+            }
+            ShadeInput in;
+            in.point = cam.eye + sm.t * sm.dir;
+            in.dir = sm.dir;
+            in.t = sm.t;
+            double h = 0.5 * sm.t * 2.0 * cam.tanHalfFov / cam.height;
+            in.normal = gradientNormal(scene.fractal, cam, in.point, sm.dir, h, iters);
+            ShadeResult r = shadeHit(ctx, in);
+            iters += r.iterations;
+            sm.color = r.color, sm.normal = in.normal, sm.point = in.point;
+            if (passes) writeShadePasses(r, pass + size_t(slots[i]) * passCount);
+        }
+        return iters;
+    }
+
+    /// Whether the first-stage samples [0, k) of a pixel and its centre (colour c, depth t)
+    /// disagree (the sense of needsRefinement within the pixel).
+    bool disagree(const Sample* smp, int k, const float* c, float t) const {
+        const bool hit = std::isfinite(t);
+        const double jump = REFINE_DEPTH_FOOTPRINTS * (hit ? t : 0) * 2.0 * cam.tanHalfFov / cam.height;
+        for (int s = 0; s < k; ++s) {
+            if (std::isfinite(smp[s].t) != hit) return true;
+            if (hit && std::abs(smp[s].t - t) > jump) return true;
+            for (int ch = 0; ch < 3; ++ch)
+                if (std::abs(std::sqrt(std::clamp(float(smp[s].color[ch]), 0.0f, 1.0f)) -
+                             std::sqrt(std::clamp(c[ch], 0.0f, 1.0f))) > float(REFINE_CONTRAST))
+                    return true;
+        }
+        return false;
+    }
+
+    /// Refines the marked pixels of one tile; returns the applications of f spent and adds the
+    /// samples traced to `traced`.
+    uint64_t tile(int x0, int y0, int x1, int y1, uint64_t& traced) const {
+        constexpr int MAXRAYS = 256;
+        const int S = samples, first = firstStage(S);
+        const int perBatch = std::max(1, MAXRAYS / S);
+        Sample smp[MAXRAYS];
+        SampleOffset offsets[MAXRAYS];
+        int slots[MAXRAYS], blockOfSlot[MAXRAYS], bx[MAXRAYS], by[MAXRAYS], taken[MAXRAYS];
+        Vec4 axes[MAXRAYS];
+        std::vector<float> pass(passes ? MAXRAYS * passCount : 0);
+        uint64_t iters = 0;
+
+        auto flush = [&](int batch) {
+            int count = 0;
+            for (int b = 0; b < batch; ++b) {
+                axes[b] = glm::normalize(cam.toWorld(cam.screen(bx[b], by[b])));
+                pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S);
+                for (int s = 0; s < S; ++s) {
+                    const int slot = b * S + s;
+                    const SampleOffset& o = offsets[slot];
+                    smp[slot].dir = glm::normalize(cam.toWorld(cam.screen(bx[b] + o.dx, by[b] + o.dy)));
+                    blockOfSlot[slot] = b;
+                    if (s < first) slots[count++] = slot;
+                }
+                taken[b] = first;
+            }
+            iters += trace(slots, count, blockOfSlot, axes, smp, pass.data());
+            if (first < S) {
+                count = 0;
+                for (int b = 0; b < batch; ++b) {
+                    const size_t i = img.index(bx[b], by[b]);
+                    if (Refine(refine[i]) == Refine::Detail &&
+                        !disagree(smp + b * S, first, &img.rgba[i * 4], img.depth[i]))
+                        continue;
+                    for (int s = first; s < S; ++s) slots[count++] = b * S + s;
+                    taken[b] = S;
+                }
+                iters += trace(slots, count, blockOfSlot, axes, smp, pass.data());
+            }
+            for (int b = 0; b < batch; ++b) {
+                const int k = taken[b];
+                traced += uint64_t(k);
+                Vec3 color(0);
+                int hits = 0;
+                const Sample* nearest = nullptr;
+                for (int s = 0; s < k; ++s) {
+                    const Sample& sm = smp[b * S + s];
+                    color += sm.color;
+                    if (!std::isfinite(sm.t)) continue;
+                    ++hits;
+                    if (!nearest || sm.t < nearest->t) nearest = &sm;
+                }
+                float* px = img.pixel(bx[b], by[b]);
+                const double inv = 1.0 / k;
+                px[0] = float(color.r * inv), px[1] = float(color.g * inv), px[2] = float(color.b * inv);
+                px[3] = float(hits * inv);
+                img.depth[img.index(bx[b], by[b])] = nearest ? float(nearest->t) : INFINITY;
+                if (passes) {
+                    float* aux = img.auxPixel(bx[b], by[b]);
+                    if (nearest)
+                        writeNP(aux, nearest->normal, nearest->point);
+                    else
+                        std::fill_n(aux, NP_CHANNELS, 0.0f);
+                    for (size_t c = 0; c < passCount; ++c) {
+                        double sum = 0;
+                        for (int s = 0; s < k; ++s) sum += pass[size_t(b * S + s) * passCount + c];
+                        aux[NP_CHANNELS + c] = float(sum * inv);
+                    }
+                }
+            }
+        };
+
+        int batch = 0;
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) {
+                if (!refine[img.index(x, y)]) continue;
+                bx[batch] = x, by[batch] = y;
+                if (++batch == perBatch) flush(batch), batch = 0;
+            }
+        if (batch) flush(batch);
+        return iters;
+    }
+};
+
+}  // namespace
+
 void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, RenderStats* stats) {
     auto start = std::chrono::steady_clock::now();
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
+    out.setAux(opt.passes ? passChannels() : std::vector<std::string>{});
     DepthPass pass = traceDepth(out, scene, cam, opt);
     double marchSeconds = secondsSince(start);
     Image& img = pass.img;
     const ShadingContext ctx(scene, cam);
     const Normals normals = scene.shading.normals;
+    const bool passes = opt.passes;
+    const size_t passCount = shadePassChannels().size();
     std::atomic<uint64_t> shadeIters{0};
+    // The centre samples: the depth contract's rays, shaded.
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t localIters = 0;
         const TileRays rays(cam, x0, y0, x1, y1);
@@ -176,6 +440,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                     Vec3 bg = missColor(ctx, dir);
                     px[0] = float(bg.r), px[1] = float(bg.g), px[2] = float(bg.b);
                     px[3] = 0.0f;
+                    if (passes) std::fill_n(img.auxPixel(x, y), NP_CHANNELS + passCount, 0.0f);
                     continue;
                 }
                 ShadeInput in;
@@ -191,21 +456,61 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                 ShadeResult r = shadeHit(ctx, in);
                 localIters += r.iterations;
                 px[0] = float(r.color.r), px[1] = float(r.color.g), px[2] = float(r.color.b), px[3] = 1.0f;
+                if (passes) {
+                    float* aux = img.auxPixel(x, y);
+                    writeNP(aux, in.normal, in.point);
+                    writeShadePasses(r, aux + NP_CHANNELS);
+                }
             }
         shadeIters += localIters;
     });
-    if (stats) *stats = makeStats(cam, pass, opt, shadeIters.load(), marchSeconds, secondsSince(start));
+    // More samples where the centres disagree with their neighbours (or everywhere).
+    uint64_t refinedCount = 0;
+    std::atomic<uint64_t> traced{0};
+    if (scene.image.samples > 1) {
+        // Kept per calling thread (frame loops render one frame after another); the tiles run on
+        // other threads, so they must see it through this reference, not by its name.
+        static thread_local std::vector<uint8_t> kept;
+        std::vector<uint8_t>& refine = kept;
+        refine.resize(size_t(cam.width) * cam.height);
+        const bool adaptive = scene.image.adaptive == Toggle::True;
+        std::atomic<uint64_t> marked{0};
+        forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
+            uint64_t local = 0;
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) {
+                    Refine r = adaptive ? needsRefinement(img, cam, x, y) : Refine::Edge;
+                    refine[img.index(x, y)] = uint8_t(r);
+                    local += r != Refine::None;
+                }
+            marked += local;
+        });
+        refinedCount = marked;
+        const Refiner refiner(scene, cam, ctx, img, refine, passes);
+        forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
+            uint64_t n = 0;
+            shadeIters += refiner.tile(x0, y0, x1, y1, n);
+            traced += n;
+        });
+    }
+    if (stats) {
+        *stats = makeStats(cam, pass, opt, shadeIters.load(), marchSeconds, secondsSince(start));
+        stats->samples = stats->rays + traced.load();
+        stats->refined = refinedCount;
+    }
 }
 
 std::string statsJson(const RenderStats& s, const Scene& scene) {
     return fmt::format(
         "{{\n  \"width\": {},\n  \"height\": {},\n  \"rays\": {},\n  \"hits\": {},\n  \"iterations\": {},\n"
         "  \"march_iterations\": {},\n  \"iterations_per_pixel\": {:.3f},\n  \"seconds\": {:.6f},\n"
-        "  \"march_seconds\": {:.6f},\n"
+        "  \"march_seconds\": {:.6f},\n  \"samples\": {},\n  \"refined_fraction\": {:.6f},\n"
+        "  \"samples_per_pixel\": {:.3f},\n"
         "  \"method\": \"{}\",\n  \"algebra\": \"{}\",\n  \"z_resolution\": {},\n  \"threads\": {}\n}}\n",
         s.width, s.height, s.rays, s.hits, s.iterations, s.marchIterations,
-        s.rays ? double(s.iterations) / double(s.rays) : 0.0, s.seconds, s.marchSeconds, toString(scene.march.method),
-        toString(scene.fractal.algebra), scene.march.zResolution, s.threads);
+        s.rays ? double(s.iterations) / double(s.rays) : 0.0, s.seconds, s.marchSeconds, s.samples,
+        s.rays ? double(s.refined) / double(s.rays) : 0.0, s.rays ? double(s.samples) / double(s.rays) : 0.0,
+        toString(scene.march.method), toString(scene.fractal.algebra), scene.march.zResolution, s.threads);
 }
 
 }  // namespace j4d

@@ -1,12 +1,21 @@
 #pragma once
-// Scene -> Image: rays through every pixel, marched by the chosen method (render/march.h),
-// then normals from the depth buffer (or the field's gradient) and Phong shading in 4D.
+// Scene -> Image: rays through every pixel centre, marched by the chosen method (render/march.h),
+// then normals from the depth buffer (or the field's gradient) and shading (render/shading.h);
+// then, with image.samples > 1, more samples for the pixels that need them (render/sampling.h).
 // Rendering is parallel over tiles; every pixel is computed independently of the thread that
 // runs it, so the output is bit-identical for any thread count.
+//
+// A rendered pixel: RGB = the average of its samples' colours (misses give the background),
+// A = coverage (the fraction of samples that hit), depth = the nearest sample's t (+inf when
+// none hit). With RenderOptions::passes the image also carries, in Image::aux, the channels of
+// passChannels(): N (unit 4D world normal) and P (4D world hit point) of the nearest sample
+// (0 where every sample missed), then the shading passes averaged like the colour (misses
+// contribute 0), so RGB = the sum of the passes + (1 - A) x background.
 
 #include <atomic>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/image.h"
 #include "scene/scene.h"
@@ -16,8 +25,10 @@ namespace j4d {
 struct RenderStats {
     int width = 0;
     int height = 0;
-    uint64_t rays = 0;
-    uint64_t hits = 0;
+    uint64_t rays = 0;        // pixel-centre rays (width x height)
+    uint64_t samples = 0;     // every ray traced: the centres plus the refinement samples
+    uint64_t refined = 0;     // pixels that got image.samples more samples
+    uint64_t hits = 0;        // pixel-centre rays that hit
     uint64_t iterations = 0;  // applications of f, march and normals together (deterministic)
     uint64_t marchIterations = 0;
     double seconds = 0;       // wall time of render()
@@ -28,7 +39,12 @@ struct RenderStats {
 struct RenderOptions {
     int threads = 0;                            // 0 = every core
     const std::atomic<bool>* cancel = nullptr;  // when set and true, render() throws Interrupted
+    bool passes = false;                        // also fill Image::aux with passChannels()
 };
+
+/// The compositing channels render() writes into Image::aux with RenderOptions::passes:
+/// N.x N.y N.z N.w, P.x P.y P.z P.w, then shadePassChannels().
+const std::vector<std::string>& passChannels();
 
 Image render(const Scene& scene, const RenderOptions& options = {}, RenderStats* stats = nullptr);
 

@@ -24,9 +24,7 @@ const std::vector<std::string> RGB{"r", "g", "b"};
 
 const std::vector<Entry>& entries() {
     static const std::vector<Entry> table = {
-        {{"fractal.algebra",
-          ParamKind::Enum,
-          ALGEBRA_NAMES,
+        {{"fractal.algebra", ParamKind::Enum, ALGEBRA_NAMES,
           "multiplication rules of f(q) = q^2 + mu (paper eqs. 3, 13, 14, 15)"},
          J4D_FIELD(fractal.algebra)},
         {{"fractal.mu", ParamKind::Vector4, RIJK, "the constant mu, components (1, i, j, k)"}, J4D_FIELD(fractal.mu)},
@@ -46,8 +44,7 @@ const std::vector<Entry>& entries() {
         {{"camera.rotate.yz", ParamKind::Number, {}, "same, y-z plane"}, J4D_FIELD(camera.rotate.yz)},
         {{"camera.rotate.yw", ParamKind::Number, {}, "same, y-w plane"}, J4D_FIELD(camera.rotate.yw)},
         {{"camera.rotate.zw", ParamKind::Number, {}, "same, z-w plane"}, J4D_FIELD(camera.rotate.zw)},
-        {{"march.method", ParamKind::Enum, METHOD_NAMES, "how rays find the surface"},
-         J4D_FIELD(march.method)},
+        {{"march.method", ParamKind::Enum, METHOD_NAMES, "how rays find the surface"}, J4D_FIELD(march.method)},
         {{"march.z_resolution", ParamKind::Integer, {}, "samples between near and far"}, J4D_FIELD(march.zResolution)},
         {{"march.post_steps", ParamKind::Integer, {}, "bisection steps after the first inside sample"},
          J4D_FIELD(march.postSteps)},
@@ -61,10 +58,7 @@ const std::vector<Entry>& entries() {
          J4D_FIELD(march.deMaxSteps)},
         {{"march.de_epsilon", ParamKind::Number, {}, "de: hit when the estimate is below this many pixel footprints"},
          J4D_FIELD(march.deEpsilon)},
-        {{"shading.normals",
-          ParamKind::Enum,
-          NORMALS_NAMES,
-          "how surface normals are estimated"},
+        {{"shading.normals", ParamKind::Enum, NORMALS_NAMES, "how surface normals are estimated"},
          J4D_FIELD(shading.normals)},
         {{"shading.color", ParamKind::Vector3, RGB, "surface colour, linear RGB"}, J4D_FIELD(shading.color)},
         {{"shading.background", ParamKind::Vector3, RGB, "colour where rays miss, linear RGB"},
@@ -75,6 +69,17 @@ const std::vector<Entry>& entries() {
         {{"shading.shininess", ParamKind::Number, {}, "Phong exponent"}, J4D_FIELD(shading.shininess)},
         {{"image.width", ParamKind::Integer, {}, "pixels"}, J4D_FIELD(image.width)},
         {{"image.height", ParamKind::Integer, {}, "pixels"}, J4D_FIELD(image.height)},
+        {{"image.samples",
+          ParamKind::Integer,
+          {},
+          "most samples per pixel (antialiasing); 1 = one ray through each pixel centre"},
+         J4D_FIELD(image.samples)},
+        {{"image.adaptive", ParamKind::Enum, TOGGLE_NAMES,
+          "refine only pixels whose neighbourhood differs in hit/miss, depth or colour"},
+         J4D_FIELD(image.adaptive)},
+        {{"image.filter", ParamKind::Enum, FILTER_NAMES,
+          "how a pixel's samples spread: a box over the pixel, or a Gaussian of sigma 0.35 px"},
+         J4D_FIELD(image.filter)},
     };
     return table;
 }
@@ -322,6 +327,7 @@ void validateScene(const Scene& s, const std::function<SourceLoc(const std::stri
     if (glm::length(s.shading.light) == 0) fail("shading.light", "must not be the zero vector");
     range("image.width", s.image.width, 1, 16384);
     range("image.height", s.image.height, 1, 16384);
+    range("image.samples", s.image.samples, 1, 256);
     if (double(s.image.width) * s.image.height > 100e6) fail("image.width", "the image has more than 100 megapixels");
     std::string key, why;
     if (!cameraProblem(s.camera, key, why)) return;

@@ -13,6 +13,8 @@ namespace j4d {
 
 enum class Method { Fixed, PostStep, DE, Hybrid };
 enum class Normals { ZBuffer2, ZBuffer4, ZBuffer8, Gradient };
+enum class Filter { Box, Gaussian };
+enum class Toggle { False, True };  // a yes/no key (YAML true/false), an enum so it steps in tracks
 
 struct FractalParams {
     Algebra algebra = Algebra::Quaternion;  // quaternion | hypercomplex | cquat | commutative
@@ -48,7 +50,7 @@ struct MarchParams {
 };
 
 struct ShadingParams {
-    Normals normals = Normals::ZBuffer4;  // zbuffer2 | zbuffer4 | zbuffer8 | gradient
+    Normals normals = Normals::Gradient;  // zbuffer2 | zbuffer4 | zbuffer8 | gradient
     Vec3 color{0.85, 0.55, 0.3};          // surface albedo
     Vec3 background{0, 0, 0};             // colour of rays that miss
     Vec4 light{-1, 1, 1, 0};              // 4D world direction toward the light
@@ -58,8 +60,11 @@ struct ShadingParams {
 };
 
 struct ImageParams {
-    int width = 640;   // pixels
-    int height = 480;  // pixels
+    int width = 640;                   // pixels
+    int height = 480;                  // pixels
+    int samples = 16;                  // most samples per pixel (1 = one ray through each pixel centre)
+    Toggle adaptive = Toggle::True;    // true: only pixels whose 1-sample neighbourhood differs get more
+    Filter filter = Filter::Gaussian;  // box | gaussian: how a pixel's samples are spread (render/sampling.h)
 };
 
 struct Scene {
@@ -74,9 +79,12 @@ struct Scene {
 extern const std::vector<std::string> ALGEBRA_NAMES;
 extern const std::vector<std::string> METHOD_NAMES;
 extern const std::vector<std::string> NORMALS_NAMES;
+extern const std::vector<std::string> FILTER_NAMES;
+extern const std::vector<std::string> TOGGLE_NAMES;
 
 const char* toString(Algebra a);
 const char* toString(Method m);
 const char* toString(Normals n);
+const char* toString(Filter f);
 
 }  // namespace j4d

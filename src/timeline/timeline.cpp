@@ -54,6 +54,7 @@ Scene previewScene(const Scene& in) {
     s.image.height = std::max(32 * in.image.height / std::max(1, in.image.width), in.image.height / 4);
     s.image.height = std::max(1, s.image.height);
     s.march.zResolution = std::max(64, in.march.zResolution / 4);
+    s.image.samples = 1;  // a draft: one ray a pixel
     return s;
 }
 

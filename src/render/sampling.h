@@ -1,0 +1,68 @@
+#pragma once
+// How a pixel is sampled and reconstructed (antialiasing, image.samples / adaptive / filter).
+//
+// Every pixel first gets one ray through its centre (the depth contract's ray). With
+// image.samples = S > 1 a pixel is then refined: it gets S new stratified samples and its value
+// becomes their plain average (the centre sample is dropped). With image.adaptive only pixels
+// whose 3x3 neighbourhood in the 1-sample pass differs in hit/miss, jumps in depth by more than
+// a few pixel footprints, or differs strongly in colour are refined; the others keep the centre.
+//
+// Sample positions are Kensler's correlated multi-jittered pattern (stratified in 2D and in each
+// axis for any S), seeded by a hash of the pixel's (x, y) alone: never of the frame, the tile or
+// the thread, so frames are bit-identical across thread counts, shards and reruns, and a static
+// camera gives a static image.
+//
+// Reconstruction never reaches into other pixels' samples: each pixel averages its own samples
+// only, which keeps the "refine some pixels" bookkeeping exact. The filter shapes where those
+// samples fall: `box` spreads them uniformly over the pixel's square; `gaussian` warps the
+// stratified pattern through the inverse normal CDF (sigma GAUSSIAN_SIGMA pixels), so the plain
+// average is a Gaussian-weighted estimate whose support reaches about a pixel into the
+// neighbours' area (that is what suppresses flicker in motion more than a box).
+
+#include <cstdint>
+
+#include "core/image.h"
+#include "render/camera.h"
+#include "scene/scene.h"
+
+namespace j4d {
+
+constexpr double GAUSSIAN_SIGMA = 0.35;  // pixels
+
+/// Offset of a sample from its pixel centre, in pixels (+x right, +y down the rows).
+struct SampleOffset {
+    double dx = 0, dy = 0;
+};
+
+/// The n samples of pixel (x, y) under the filter, into out[0 .. n), in stage order: when n is
+/// the square of an even number (4, 16, 36, 64 ...) every run of four consecutive samples holds
+/// one sample of each quadrant of the pattern, so the first stage (firstStage(n) samples) is
+/// itself stratified 2x2.
+void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out);
+
+/// How many samples a refined pixel takes before deciding whether it needs all n: 4 when n
+/// is the square of an even number above 4, else n (one stage).
+int firstStage(int n);
+
+/// A point of [0, 1)^2: sample s of n of Kensler's correlated multi-jittered pattern `pattern`.
+void cmjSample(int s, int n, uint32_t pattern, double& u, double& v);
+
+/// The standard normal quantile (inverse CDF) of p in (0, 1).
+double normalQuantile(double p);
+
+/// Thresholds of the adaptive refinement (see needsRefinement). A refined pixel stops after its
+/// first stage when those samples and its centre agree in the same sense (all hit or all miss,
+/// depths within REFINE_DEPTH_FOOTPRINTS footprints, colours within REFINE_CONTRAST).
+constexpr double REFINE_DEPTH_FOOTPRINTS = 5.0;  // depth jump to a neighbour, in pixel footprints
+constexpr double REFINE_CONTRAST = 0.1;          // colour difference to a neighbour, gamma-2 encoded 0..1
+
+/// Whether pixel (x, y) of the 1-sample pass (depth and colour in img) needs more samples:
+/// some pixel of its 3x3 neighbourhood differs from it in hit/miss, in depth by more than
+/// REFINE_DEPTH_FOOTPRINTS footprints, or in any display-encoded (gamma 2) colour channel by more than
+/// REFINE_CONTRAST.
+/// Edge (hit/miss differs) pixels always take all their samples; Detail pixels (depth or colour
+/// only) may stop after the first stage.
+enum class Refine : uint8_t { None, Detail, Edge };
+Refine needsRefinement(const Image& img, const Camera& cam, int x, int y);
+
+}  // namespace j4d
