@@ -185,6 +185,7 @@ int animateCommand(const AnimateArgs& a) {
         fs::path dir = fs::path(video ? keep : a.output).parent_path();
         removeStaleTemporaries(dir.empty() ? fs::path(".") : dir);
     }
+    const bool passes = wantPasses(a.passes, video ? "" : a.output);
     auto sceneOf = [&](int f) { return a.preview ? previewScene(tl.frameScene(f)) : tl.frameScene(f); };
     Scene first = sceneOf(frames.front());
 
@@ -238,7 +239,7 @@ int animateCommand(const AnimateArgs& a) {
 
     auto start = Clock::now();
     double renderSeconds = 0;
-    uint64_t iterations = 0;
+    uint64_t iterations = 0, samples = 0;
     int rendered = 0, skipped = 0;
     bool interrupted = false;
     std::exception_ptr renderError;
@@ -269,6 +270,7 @@ int animateCommand(const AnimateArgs& a) {
             RenderStats st;
             RenderOptions opt;
             opt.threads = a.threads;
+            opt.passes = passes;
             {
                 std::lock_guard lock(spareMutex);
                 if (!spare.empty()) {
@@ -280,6 +282,7 @@ int animateCommand(const AnimateArgs& a) {
             job.seconds = since(t);
             renderSeconds += job.seconds;
             iterations += st.iterations;
+            samples += st.samples;
             ++rendered;
             if (!queue.push(std::move(job))) break;
         }
@@ -297,9 +300,10 @@ int animateCommand(const AnimateArgs& a) {
         writeFileAtomic(
             a.statsFile,
             fmt::format("{{\n  \"frames\": {},\n  \"rendered\": {},\n  \"resumed\": {},\n  \"iterations\": {},\n"
-                        "  \"render_seconds\": {:.6f},\n  \"write_seconds\": {:.6f},\n  \"seconds\": {:.6f},\n"
+                        "  \"samples\": {},\n  \"render_seconds\": {:.6f},\n  \"write_seconds\": {:.6f},\n  "
+                        "\"seconds\": {:.6f},\n"
                         "  \"width\": {},\n  \"height\": {},\n  \"interrupted\": {}\n}}\n",
-                        frames.size(), rendered, skipped, iterations, renderSeconds, writeSeconds, total,
+                        frames.size(), rendered, skipped, iterations, samples, renderSeconds, writeSeconds, total,
                         first.image.width, first.image.height, interrupted));
     if (interrupted) {
         std::cerr << fmt::format("julia4d: interrupted after {} of {} frames; {} holds every frame finished so far\n",

@@ -1,6 +1,8 @@
 #include "cli/commands.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
 
@@ -39,6 +41,14 @@ static void printPixelTrace(const Scene& scene, const std::string& spec) {
     }
 }
 
+bool wantPasses(const std::string& passes, const std::string& output) {
+    if (passes != "all" && passes != "none")
+        throw InputError(CMDLINE, "--passes", "expected all or none, got \"" + passes + "\"");
+    std::string ext = std::filesystem::path(output).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return passes == "all" && ext == ".exr";
+}
+
 int renderCommand(const RenderArgs& a) {
     SceneDoc doc = loadSceneFile(a.scene);
     for (size_t i = 0; i < a.sets.size(); ++i) applyOverride(doc, a.sets[i], int(i + 1));
@@ -61,6 +71,7 @@ int renderCommand(const RenderArgs& a) {
     RenderStats stats;
     RenderOptions opt;
     opt.threads = a.threads;
+    opt.passes = wantPasses(a.passes, a.output);
     opt.cancel = &g_interrupted;
     Image img = render(doc.scene, opt, &stats);
     writeImage(img, a.output);

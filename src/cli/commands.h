@@ -29,7 +29,8 @@ struct RenderArgs {
     std::vector<std::string> sets;
     int threads = 0;
     std::string statsFile;
-    std::string pixel;  // "x,y": print the march trace of one pixel
+    std::string pixel;           // "x,y": print the march trace of one pixel
+    std::string passes = "all";  // EXR channels besides R G B A Z: all | none
 };
 int renderCommand(const RenderArgs& a);
 
@@ -46,7 +47,12 @@ struct AnimateArgs {
     std::string statsFile;
     VideoFlags video;
     std::string keepFrames;
+    std::string passes = "all";  // EXR frames: all | none
 };
+
+/// Whether an output gets the compositing passes: --passes is all or none (anything else is an
+/// input error), and only EXR files carry them.
+bool wantPasses(const std::string& passes, const std::string& output);
 int animateCommand(const AnimateArgs& a);
 
 int validateCommand(const std::string& timeline);

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
     render->add_option("--threads", r.threads, "worker threads (0 = all cores)");
     render->add_option("--stats", r.statsFile, "write render statistics as JSON");
     render->add_option("--pixel", r.pixel, "print the march of one pixel, given as x,y");
+    render->add_option("--passes", r.passes, "EXR: all (N, P and the shading passes besides RGBAZ) or none");
 
     cli::AnimateArgs an;
     auto* animate = app.add_subcommand("animate", "render every frame of a timeline");
@@ -53,7 +54,9 @@ int main(int argc, char** argv) {
     animate->add_option("--set", an.sets, "override a key in every frame: key.path=value")->take_all();
     animate->add_option("--stats", an.statsFile, "write animation statistics as JSON");
     addVideoFlags(animate, an.video);
+    animate->add_option("--passes", an.passes, "EXR frames: all (N, P and the shading passes) or none");
     animate->add_option("--keep-frames", an.keepFrames, "also write the frames as PNG into this folder");
+    animate->add_option("--passes", an.passes, "EXR frames: all (N, P and the shading passes) or none");
 
     std::string validateFile;
     auto* validate = app.add_subcommand("validate", "check a timeline (or scene) without rendering");

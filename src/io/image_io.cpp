@@ -40,6 +40,27 @@ static void commit(const std::string& tmp, const std::string& path) {
     }
 }
 
+/// The EXR layout: R G B A Z, then the image's extra channels (the compositing passes) under
+/// their names, interleaved per pixel into `floats`.
+static OIIO::ImageSpec exrChannels(const Image& img, std::vector<float>& floats) {
+    using namespace OIIO;
+    const size_t extra = img.auxChannels(), channels = 5 + extra, n = size_t(img.width) * img.height;
+    ImageSpec spec(img.width, img.height, int(channels), TypeDesc::FLOAT);
+    spec.channelnames = {"R", "G", "B", "A", "Z"};
+    for (const auto& name : img.auxNames) spec.channelnames.push_back(name);
+    spec.alpha_channel = 3;
+    spec.z_channel = 4;
+    spec.attribute("compression", "zip");
+    floats.resize(n * channels);
+    for (size_t i = 0; i < n; ++i) {
+        float* px = &floats[i * channels];
+        std::copy_n(&img.rgba[i * 4], 4, px);
+        px[4] = img.depth[i];
+        std::copy_n(&img.aux[i * extra], extra, px + 5);
+    }
+    return spec;
+}
+
 void writeImage(const Image& img, const std::string& path) {
     using namespace OIIO;
     std::string ext = lowerExt(path);
@@ -59,16 +80,7 @@ void writeImage(const Image& img, const std::string& path) {
     const void* data = nullptr;
     size_t n = size_t(img.width) * img.height;
     if (ext == ".exr") {
-        spec = ImageSpec(img.width, img.height, 5, TypeDesc::FLOAT);
-        spec.channelnames = {"R", "G", "B", "A", "Z"};
-        spec.alpha_channel = 3;
-        spec.z_channel = 4;
-        spec.attribute("compression", "zip");
-        floats.resize(n * 5);
-        for (size_t i = 0; i < n; ++i) {
-            std::copy_n(&img.rgba[i * 4], 4, &floats[i * 5]);
-            floats[i * 5 + 4] = img.depth[i];
-        }
+        spec = exrChannels(img, floats);
         data = floats.data();
     } else if (ext == ".tif" || ext == ".tiff") {
         spec = ImageSpec(img.width, img.height, 3, TypeDesc::UINT16);

@@ -1,7 +1,8 @@
 #pragma once
 // Still images through OpenImageIO. The format follows the extension:
 //   .png  8-bit sRGB RGB          .tif/.tiff  16-bit sRGB RGB        .jpg  8-bit sRGB
-//   .exr  float linear R, G, B, A, Z (Z = depth t; A = 0 and Z = +inf where the ray missed)
+//   .exr  float linear R, G, B, A, Z (Z = depth t; A = 0 and Z = +inf where the ray missed),
+//         then the image's extra channels (Image::auxNames: N.x ... P.w, diffuse.R ...)
 // Files are written under a temporary name in the same folder and renamed when complete, so a
 // failed or interrupted write never leaves a partial file under the final name.
 
