@@ -99,10 +99,10 @@ TEST_CASE("render writes PNG, EXR with depth, and stats", "[cli]") {
     CHECK(png.height == 30);
     CHECK(png.channels == 3);
     std::string json = test::readText(dir / "a.json");
-    for (const char* key :
-         {"\"width\": 40", "\"height\": 30", "\"rays\": 1200", "\"hits\"", "\"iterations\"", "\"seconds\""})
+    for (const char* key : {"\"width\": 40", "\"height\": 30", "\"rays\": 1200", "\"hits\"", "\"iterations\"",
+                            "\"seconds\"", "\"samples\"", "\"refined_fraction\""})
         CHECK(json.find(key) != std::string::npos);
-    REQUIRE(runJulia("render " + scene + " -o " + (dir / "a.exr")).status == 0);
+    REQUIRE(runJulia("render " + scene + " -o " + (dir / "a.exr") + " --passes none").status == 0);
     LoadedImage exr = readImage(dir / "a.exr");
     REQUIRE(exr.channels == 5);
     CHECK(exr.names == std::vector<std::string>{"R", "G", "B", "A", "Z"});
@@ -121,6 +121,28 @@ TEST_CASE("render writes PNG, EXR with depth, and stats", "[cli]") {
     CHECK(hits > 100);
     CHECK(misses > 100);
     CHECK(tempFiles(dir.path.string()) == 0);
+    // By default an EXR also carries the compositing passes, named as Nuke and Blender read layers.
+    REQUIRE(runJulia("render " + scene + " -o " + (dir / "p.exr")).status == 0);
+    LoadedImage full = readImage(dir / "p.exr");
+    REQUIRE(full.channels > 13);
+    std::vector<std::string> head(full.names.begin(), full.names.begin() + 13);
+    CHECK(head == std::vector<std::string>{"R", "G", "B", "A", "Z", "N.x", "N.y", "N.z", "N.w", "P.x", "P.y", "P.z",
+                                           "P.w"});
+    CHECK(std::find(full.names.begin(), full.names.end(), "diffuse.R") != full.names.end());
+    CHECK(std::find(full.names.begin(), full.names.end(), "specular.B") != full.names.end());
+    for (int i = 0; i < full.width * full.height; ++i) {
+        const float* px = &full.pixels[size_t(i) * full.channels];
+        double n = std::sqrt(px[5] * px[5] + px[6] * px[6] + px[7] * px[7] + px[8] * px[8]);
+        if (px[3] == 0)
+            CHECK(n == 0);
+        else
+            CHECK(n == Approx(1).margin(1e-5));
+    }
+    // A bad --passes is a one-line input error.
+    auto bad = runJulia("render " + scene + " -o " + (dir / "b.exr") + " --passes some");
+    CHECK(bad.status == 2);
+    CHECK(bad.output.find("command line: error: --passes:") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir / "b.exr"));
     // The same scene and the same output, whatever the thread count.
     REQUIRE(runJulia("render " + scene + " -o " + (dir / "t1.png") + " --threads 1").status == 0);
     REQUIRE(runJulia("render " + scene + " -o " + (dir / "t2.png") + " --threads 2").status == 0);

@@ -56,7 +56,6 @@ int main(int argc, char** argv) {
     addVideoFlags(animate, an.video);
     animate->add_option("--passes", an.passes, "EXR frames: all (N, P and the shading passes) or none");
     animate->add_option("--keep-frames", an.keepFrames, "also write the frames as PNG into this folder");
-    animate->add_option("--passes", an.passes, "EXR frames: all (N, P and the shading passes) or none");
 
     std::string validateFile;
     auto* validate = app.add_subcommand("validate", "check a timeline (or scene) without rendering");
