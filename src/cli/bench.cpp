@@ -50,8 +50,25 @@ std::vector<BenchScene> benchScenes(bool quick) {
     d.camera.fov = 45;
     d.image = {1280, 720};
     v.push_back({"w-sweep frame 120", d});
+    // The rows above are the paper's look: one sample a pixel, depth-buffer normals.
+    for (auto& s : v) {
+        s.scene.image.samples = 1;
+        s.scene.shading.normals = Normals::ZBuffer4;
+    }
+    // Today's defaults: gradient normals, then adaptive antialiasing (16 samples, both filters).
+    Scene e = a;
+    e.shading.normals = Normals::Gradient;
+    e.image.samples = 1;
+    v.push_back({"mu=(-0.2,0.8), gradient normals, 1 spp", e});
+    Scene f = a;
+    f.shading.normals = Normals::Gradient;
+    f.image.samples = 16;
+    f.image.filter = Filter::Box;
+    v.push_back({"same, AA 16 spp adaptive, box", f});
+    f.image.filter = Filter::Gaussian;
+    v.push_back({"same, AA 16 spp adaptive, gaussian (default)", f});
     if (quick)
-        for (auto& s : v) s.scene.image = {320, 180};
+        for (auto& s : v) s.scene.image.width = 320, s.scene.image.height = 180;
     return v;
 }
 
@@ -83,8 +100,8 @@ int benchCommand(const BenchArgs& a) {
     std::cout << fmt::format("kernel: branch-free q^2+mu in float, {:.2f} G iterations/s on {} thread(s)\n\n",
                              kernel / 1e9, threads);
 
-    std::cout << fmt::format("{:<38} {:>9} {:>9} {:>8} {:>9} {:>8} {:>7}\n", "scene", "size", "s/frame", "Mrays/s",
-                             "Giter/s", "iter/px", "kernel");
+    std::cout << fmt::format("{:<44} {:>9} {:>9} {:>8} {:>9} {:>8} {:>7} {:>6} {:>8}\n", "scene", "size", "s/frame",
+                             "Mrays/s", "Giter/s", "iter/px", "kernel", "spp", "refined");
     RenderOptions opt;
     opt.threads = threads;
     opt.cancel = &g_interrupted;
@@ -98,10 +115,11 @@ int benchCommand(const BenchArgs& a) {
             if (st.seconds < best.seconds) best = st;
         }
         double rate = double(best.iterations) / best.seconds;
-        std::cout << fmt::format("{:<38} {:>9} {:>9.4f} {:>8.1f} {:>9.2f} {:>8.1f} {:>6.0f}%\n", bs.name,
-                                 fmt::format("{}x{}", best.width, best.height), best.seconds,
-                                 double(best.rays) / best.seconds / 1e6, rate / 1e9,
-                                 double(best.iterations) / double(best.rays), 100 * rate / kernel);
+        std::cout << fmt::format("{:<44} {:>9} {:>9.4f} {:>8.1f} {:>9.2f} {:>8.1f} {:>6.0f}% {:>6.2f} {:>7.1f}%\n",
+                                 bs.name, fmt::format("{}x{}", best.width, best.height), best.seconds,
+                                 double(best.samples) / best.seconds / 1e6, rate / 1e9,
+                                 double(best.iterations) / double(best.rays), 100 * rate / kernel,
+                                 double(best.samples) / double(best.rays), 100.0 * best.refined / double(best.rays));
     }
 
     if (a.quick) return 0;
@@ -112,7 +130,8 @@ int benchCommand(const BenchArgs& a) {
     auto writeTimeline = [&](int frames) {
         writeFileAtomic(tl,
                         fmt::format("fps: 30\nframes: {}\nfractal: {{mu: [-0.2, 0.8, 0, 0]}}\n"
-                                    "image: {{width: 1280, height: 720}}\ntracks:\n  camera.rotate.xz:\n"
+                                    "image: {{width: 1280, height: 720, samples: 1}}\nshading: {{normals: "
+                                    "zbuffer4}}\ntracks:\n  camera.rotate.xz:\n"
                                     "    - {{frame: 0, value: 0, interp: linear}}\n    - {{frame: {}, value: {}}}\n",
                                     frames, frames, frames));
     };
