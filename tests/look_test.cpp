@@ -71,6 +71,14 @@ TEST_CASE("antialiasing: the full-size PSNR and iteration table (measurement)", 
     s.image.samples = 1;
     RenderStats one;
     render(s, {}, &one);
+    {
+        Scene z = s;
+        z.shading.normals = Normals::ZBuffer4;
+        RenderStats st;
+        Image img = render(z, {}, &st);
+        WARN(fmt::format("1 spp zbuffer4: PSNR {:.2f} dB, iterations {} ({:.2f}x)", psnr(img, r), st.iterations,
+                         double(st.iterations) / one.iterations));
+    }
     for (Filter f : {Filter::Box, Filter::Gaussian})
         for (int n : {1, 4, 16}) {
             s.image.samples = n;
@@ -217,11 +225,11 @@ TEST_CASE("antialiasing: bit-identical across thread counts for every filter and
     Scene s = defaultScene(80, 45);
     for (Method m : {Method::Hybrid, Method::DE})
         for (Filter f : {Filter::Box, Filter::Gaussian})
-            for (Toggle adaptive : {Toggle::True, Toggle::False}) {
+            for (Toggle adaptive : {Toggle::On, Toggle::Off}) {
                 s.march.method = m;
                 s.image.filter = f;
                 s.image.adaptive = adaptive;
-                s.image.samples = adaptive == Toggle::True ? 16 : 4;
+                s.image.samples = adaptive == Toggle::On ? 16 : 4;
                 RenderOptions o1, o2;
                 o1.threads = 1, o2.threads = 2;
                 o1.passes = o2.passes = true;
@@ -405,7 +413,7 @@ TEST_CASE("AA keys: validated, keyframeable, and --preview stays at one sample",
     CHECK(bad("image: {adaptive: maybe}\n").find("image.adaptive") != std::string::npos);
     Scene s = sceneFrom("image: {samples: 4, adaptive: false, filter: box}\n");
     CHECK(s.image.samples == 4);
-    CHECK(s.image.adaptive == Toggle::False);
+    CHECK(s.image.adaptive == Toggle::Off);
     CHECK(s.image.filter == Filter::Box);
     CHECK(Scene{}.image.samples == 16);
     CHECK(Scene{}.image.filter == Filter::Gaussian);

@@ -473,7 +473,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
         static thread_local std::vector<uint8_t> kept;
         std::vector<uint8_t>& refine = kept;
         refine.resize(size_t(cam.width) * cam.height);
-        const bool adaptive = scene.image.adaptive == Toggle::True;
+        const bool adaptive = scene.image.adaptive == Toggle::On;
         std::atomic<uint64_t> marked{0};
         forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
             uint64_t local = 0;

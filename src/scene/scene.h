@@ -14,7 +14,7 @@ namespace j4d {
 enum class Method { Fixed, PostStep, DE, Hybrid };
 enum class Normals { ZBuffer2, ZBuffer4, ZBuffer8, Gradient };
 enum class Filter { Box, Gaussian };
-enum class Toggle { False, True };  // a yes/no key (YAML true/false), an enum so it steps in tracks
+enum class Toggle { Off, On };  // a yes/no key (YAML false/true), an enum so it steps in tracks
 
 struct FractalParams {
     Algebra algebra = Algebra::Quaternion;  // quaternion | hypercomplex | cquat | commutative
@@ -63,7 +63,7 @@ struct ImageParams {
     int width = 640;                   // pixels
     int height = 480;                  // pixels
     int samples = 16;                  // most samples per pixel (1 = one ray through each pixel centre)
-    Toggle adaptive = Toggle::True;    // true: only pixels whose 1-sample neighbourhood differs get more
+    Toggle adaptive = Toggle::On;    // true: only pixels whose 1-sample neighbourhood differs get more
     Filter filter = Filter::Gaussian;  // box | gaussian: how a pixel's samples are spread (render/sampling.h)
 };
 
