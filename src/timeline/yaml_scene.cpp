@@ -1,8 +1,10 @@
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 
+#include "core/input_file.h"
 #include "scene/params.h"
 #include "timeline/scene_doc.h"
 #include "timeline/yaml_util.h"
@@ -20,18 +22,21 @@ YAML::Node parseYaml(const std::string& text, const std::string& file) {
 }
 
 YAML::Node parseYamlFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError({path, 0, 0}, "", "cannot open the file");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return parseYaml(ss.str(), path);
+    return parseYaml(readInputFile(path), path);
 }
 
 std::string describe(const YAML::Node& n) {
     if (!n.IsDefined() || n.IsNull()) return "nothing";
     if (n.IsSequence()) return "a list of " + std::to_string(n.size());
     if (n.IsMap()) return "a map";
-    return "\"" + n.Scalar() + "\"";
+    return "\"" + escapeText(n.Scalar(), MAX_QUOTE_CHARS) + "\"";
+}
+
+std::string describeShape(const YAML::Node& n) {
+    if (!n.IsDefined() || n.IsNull()) return "nothing";
+    if (n.IsSequence()) return "a list";
+    if (n.IsMap()) return "a map";
+    return "plain text";
 }
 
 double number(const YAML::Node& n, const std::string& file, const std::string& key) {
@@ -77,14 +82,27 @@ void assignParam(Scene& s, const ParamTarget& t, const YAML::Node& n, const std:
             break;
         case ParamKind::Integer: {
             double v = number(n, file, key);
-            if (v != std::floor(v) || std::abs(v) > 2e9)
+            if (v != std::floor(v))
                 throw InputError(locOf(file, n), key, "expected a whole number, got " + describe(n));
+            if (std::abs(v) > 2e9)
+                throw InputError(locOf(file, n), key, "is too large: " + describe(n) + " is beyond +-2000000000");
             break;
         }
         default:
             break;
     }
     setNumeric(s, t, numbers(n, targetWidth(t), file, key));
+}
+
+bool plausibleKeyName(const std::string& name) {
+    if (name.empty() || name.size() > MAX_QUOTE_CHARS) return false;
+    // Bytes >= 0x80 are allowed (a non-ASCII typo still gets its did-you-mean); InputError
+    // escapes whatever is not valid UTF-8.
+    for (char c : name) {
+        auto u = static_cast<unsigned char>(c);
+        if (!(std::isalnum(u) || u >= 0x80 || c == '_' || c == '.' || c == '-')) return false;
+    }
+    return true;
 }
 
 std::vector<std::pair<YAML::Node, YAML::Node>> mapEntries(const YAML::Node& map, const std::string& file,
@@ -107,6 +125,15 @@ void applyMap(SceneDoc& doc, const YAML::Node& map, const std::string& file, con
               const std::set<std::string>& ignore) {
     for (auto& [k, v] : mapEntries(map, file, prefix)) {
         std::string name = k.Scalar();
+        if (name == "<<")
+            throw InputError(locOf(file, k), prefix.empty() ? "<<" : prefix + ".<<",
+                             "YAML merge keys are not supported: repeat the keys, or use an alias for a whole value");
+        if (!plausibleKeyName(name))
+            // Not even a key name (a line of some other file, say): do not quote it.
+            throw InputError(locOf(file, k), prefix,
+                             prefix.empty() ? "not a scene key: expected a name such as fractal or camera "
+                                              "(is this a scene file?)"
+                                            : "not a key name: expected letters, digits and _");
         if (prefix.empty() && ignore.count(name)) continue;
         std::string path = prefix.empty() ? name : prefix + "." + name;
         const ParamInfo* exact = nullptr;
@@ -156,7 +183,13 @@ void SceneDoc::validate() const {
 static SceneDoc fromNode(const YAML::Node& root, const std::string& name) {
     SceneDoc doc;
     doc.file = name;
-    if (root.IsDefined() && !root.IsNull()) detail::applyMap(doc, root, name, "", {});
+    if (!root.IsDefined() || root.IsNull()) return doc;
+    // Not a map at all: most likely not a scene file. Say so without quoting what it holds.
+    if (!root.IsMap())
+        throw InputError(detail::locOf(name, root), "",
+                         "not a scene file: expected a YAML map of keys (fractal:, camera:, ...), got " +
+                             detail::describeShape(root));
+    detail::applyMap(doc, root, name, "", {});
     return doc;
 }
 
