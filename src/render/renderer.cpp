@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <vector>
 
 #include "core/error.h"
 #include "render/march.h"
@@ -167,6 +168,10 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t localIters = 0;
         const TileRays rays(cam, x0, y0, x1, y1);
+        // The tile's hits are shaded together (shadow rays and AO taps in SIMD packets).
+        std::vector<ShadeInput> inputs;
+        std::vector<float*> targets;
+        inputs.reserve(size_t(x1 - x0) * size_t(y1 - y0));
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
                 float* px = img.pixel(x, y);
@@ -182,16 +187,24 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                 in.point = cam.eye + t * dir;
                 in.dir = dir;
                 in.t = t;
+                in.footprint = t * 2.0 * cam.tanHalfFov / cam.height;
                 if (normals == Normals::Gradient) {
-                    double h = 0.5 * t * 2.0 * cam.tanHalfFov / cam.height;
+                    double h = 0.5 * in.footprint;
                     in.normal = gradientNormal(scene.fractal, cam, in.point, dir, h, localIters);
                 } else {
                     in.normal = cam.toWorld(depthNormal(img, cam, rays, x, y, normals));
                 }
-                ShadeResult r = shadeHit(ctx, in);
-                localIters += r.iterations;
-                px[0] = float(r.color.r), px[1] = float(r.color.g), px[2] = float(r.color.b), px[3] = 1.0f;
+                inputs.push_back(in);
+                targets.push_back(px);
             }
+        std::vector<ShadeResult> results(inputs.size());
+        shadeHits(ctx, inputs.data(), inputs.size(), results.data());
+        for (size_t i = 0; i < results.size(); ++i) {
+            const ShadeResult& r = results[i];
+            float* px = targets[i];
+            localIters += r.iterations;
+            px[0] = float(r.color.r), px[1] = float(r.color.g), px[2] = float(r.color.b), px[3] = 1.0f;
+        }
         shadeIters += localIters;
     });
     if (stats) *stats = makeStats(cam, pass, opt, shadeIters.load(), marchSeconds, secondsSince(start));

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "render/march.h"
+#include "render/shade_simd.h"
 
 namespace j4d {
 
@@ -87,36 +89,246 @@ Vec4 gradientNormal(const FractalParams& f, const Camera& cam, const Vec4& p, co
 }
 
 ShadingContext::ShadingContext(const Scene& s, const Camera& c)
-    : scene(s), cam(c), light(glm::normalize(s.shading.light)) {}
+    : scene(s),
+      cam(c),
+      light(glm::normalize(s.shading.light.direction)),
+      fill(glm::normalize(s.shading.fill.direction)),
+      boundRadius(boundingRadius(s.fractal)),
+      tanSoft(s.shading.shadows == Shadows::Soft ? std::tan(s.shading.shadowSoftness * M_PI / 180) : 0.0),
+      exposureScale(std::exp2(s.shading.exposure)) {}
+
+namespace {
+
+constexpr int AO_TAPS = 4;          // distance taps along the normal
+constexpr int SHADOW_STEPS = 96;    // sphere-tracing steps per shadow ray before it counts as lit
+constexpr double SHADOW_OFFSET = 2;  // shadow rays start this many pixel footprints off the surface
+
+/// Narkowicz's fit of the ACES filmic curve: a toe, a straight middle and a shoulder that rolls
+/// highlights off toward 1 instead of clipping them.
+double filmic(double x) {
+    x = std::max(0.0, x);
+    return std::clamp(x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
+}
+
+Vec3 paletteColor(const PaletteParams& p, double v) {
+    double s = std::clamp(p.offset + p.scale * v, 0.0, 1.0);
+    if (!std::isfinite(s)) s = 0;
+    return s < 0.5 ? glm::mix(p.low, p.mid, 2 * s) : glm::mix(p.mid, p.high, 2 * s - 1);
+}
+
+/// The surface colour at world point p: a function of the point alone, so it cannot flicker
+/// under antialiasing or camera moves.
+Vec3 albedoAt(const Scene& scene, const Vec4& p, uint64_t& iters) {
+    const ShadingParams& sh = scene.shading;
+    const FractalParams& f = scene.fractal;
+    switch (sh.coloring) {
+        case Coloring::Flat:
+            return sh.color;
+        case Coloring::W:
+            return paletteColor(sh.palette, p.w);
+        case Coloring::Potential: {
+            // The potential's Newton distance from the hit to the limit set J, log scale: thin
+            // tips and creases lie close to J, round bulbs far from it.
+            double d = 2 * distanceEstimate(f, p, DEForm::Hart, &iters);
+            return paletteColor(sh.palette, std::log10(std::max(d, 1e-12)));
+        }
+        case Coloring::OrbitTrap: {
+            // The orbit's closest approach to the trap point, over q_0 .. q_n (until it escapes).
+            double m = withAlgebra(f.algebra, [&](auto alg) {
+                using A = decltype(alg);
+                Q4<double> q = toQ(p), mu = toQ(f.mu), trap = toQ(sh.trap);
+                auto dist = [&](const Q4<double>& a) {
+                    Q4<double> d{a.r - trap.r, a.i - trap.i, a.j - trap.j, a.k - trap.k};
+                    return std::sqrt(norm2(d));
+                };
+                double best = dist(q), b2 = f.bailout * f.bailout;
+                for (int k = 1; k <= f.maxIterations; ++k) {
+                    q = A::sqr(q) + mu;
+                    ++iters;
+                    if (norm2(q) > b2) break;
+                    best = std::min(best, dist(q));
+                }
+                return best;
+            });
+            return paletteColor(sh.palette, m);
+        }
+    }
+    return sh.color;
+}
+
+/// Parameter where the ray o + t d (|d| = 1) leaves the sphere of radius R about the origin.
+double sphereExit(const Vec4& o, const Vec4& d, double R) {
+    double b = glm::dot(o, d), c = glm::dot(o, o) - R * R, disc = b * b - c;
+    return disc > 0 ? std::max(0.0, -b + std::sqrt(disc)) : 0.0;
+}
+
+FieldPacket fieldPacket(const FractalParams& f) {
+    FieldPacket fp;
+    fp.algebra = f.algebra;
+    for (int c = 0; c < 4; ++c) fp.mu[c] = float(f.mu[c]);
+    fp.maxIterations = f.maxIterations;
+    fp.bailout = float(f.bailout);
+    return fp;
+}
+
+/// Structure-of-arrays scratch for one batch's packets.
+struct Lanes {
+    std::vector<float> x, y, z, w, a, b, c, out;
+    std::vector<uint32_t> iters;
+    std::vector<size_t> owner;
+    void clear() {
+        for (auto* v : {&x, &y, &z, &w, &a, &b, &c, &out}) v->clear();
+        iters.clear();
+        owner.clear();
+    }
+    void push(const Vec4& p, size_t who) {
+        x.push_back(float(p.x)), y.push_back(float(p.y)), z.push_back(float(p.z)), w.push_back(float(p.w));
+        owner.push_back(who);
+    }
+    void ready() {
+        out.assign(x.size(), 0.0f);
+        iters.assign(x.size(), 0);
+    }
+};
+
+}  // namespace
+
+void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeResult* out) {
+    const ShadingParams& sh = ctx.scene.shading;
+    const FieldPacket fp = fieldPacket(ctx.scene.fractal);
+    struct LightUse {
+        const LightParams& p;
+        const Vec4& dir;
+    };
+    const LightUse lights[2] = {{sh.light, ctx.light}, {sh.fill, ctx.fill}};
+    std::vector<double> visibility[2];
+    std::vector<double> occlusion;
+    Lanes lanes;
+
+    // Cast shadows: one packet of rays per light, for the samples that face it.
+    for (int l = 0; l < 2; ++l) {
+        const LightUse& L = lights[l];
+        visibility[l].assign(n, 1.0);
+        if (sh.shadows == Shadows::None || L.p.shadows == Toggle::Off || !(L.p.intensity > 0)) continue;
+        lanes.clear();
+        for (size_t i = 0; i < n; ++i) {
+            if (!(glm::dot(in[i].normal, L.dir) > 0)) continue;
+            double off = SHADOW_OFFSET * in[i].footprint;
+            Vec4 o = in[i].point + off * in[i].normal;
+            lanes.push(o, i);
+            lanes.a.push_back(float(sphereExit(o, L.dir, ctx.boundRadius)));
+            lanes.b.push_back(float(0.5 * in[i].footprint));  // smallest step
+            lanes.c.push_back(float(off));                    // penumbra bias
+        }
+        lanes.ready();
+        const float dir[4] = {float(L.dir.x), float(L.dir.y), float(L.dir.z), float(L.dir.w)};
+        shadowRays(fp, lanes.x.size(), lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(), dir,
+                   lanes.a.data(), lanes.b.data(), lanes.c.data(), float(ctx.tanSoft), SHADOW_STEPS,
+                   lanes.out.data(), lanes.iters.data());
+        for (size_t k = 0; k < lanes.owner.size(); ++k) {
+            size_t i = lanes.owner[k];
+            double v = lanes.out[k];
+            if (sh.shadows == Shadows::Soft) v = v * v * (3 - 2 * v);  // smoothstep: a softer edge
+            visibility[l][i] = v;
+            out[i].iterations += lanes.iters[k];
+        }
+    }
+
+    // Ambient occlusion: how much of each tap's distance along the normal the set takes away.
+    occlusion.assign(n, 1.0);
+    if (sh.ao > 0) {
+        lanes.clear();
+        for (size_t i = 0; i < n; ++i)
+            for (int j = 1; j <= AO_TAPS; ++j) lanes.push(in[i].point + (sh.aoRadius * j / AO_TAPS) * in[i].normal, i);
+        lanes.ready();
+        fieldDistance(fp, lanes.x.size(), lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(),
+                      lanes.out.data(), lanes.iters.data());
+        for (size_t i = 0; i < n; ++i) {
+            double occ = 0;
+            for (int j = 1; j <= AO_TAPS; ++j) {
+                size_t k = i * AO_TAPS + size_t(j - 1);
+                double h = sh.aoRadius * j / AO_TAPS;
+                occ += std::clamp((h - double(lanes.out[k])) / h, 0.0, 1.0) / j;  // near taps weigh more
+                out[i].iterations += lanes.iters[k];
+            }
+            occlusion[i] = 1.0 - sh.ao * std::min(1.0, occ / (1.0 + 0.5 + 1.0 / 3 + 0.25));
+        }
+    }
+
+    for (size_t i = 0; i < n; ++i) {
+        // Lambert plus Phong in 4D (paper section 5.2), summed over the lights, with a
+        // hemisphere ambient. With the paper preset every extra factor is exactly 1 or 0.
+        const ShadeInput& s = in[i];
+        ShadeResult& r = out[i];
+        const Vec4& nrm = s.normal;
+        Vec3 albedo = albedoAt(ctx.scene, s.point, r.iterations);
+        Vec3 lit(0), shine(0);
+        double ao = occlusion[i];
+        for (int l = 0; l < 2; ++l) {
+            const LightUse& L = lights[l];
+            if (!(L.p.intensity > 0)) continue;
+            double diffuse = std::max(0.0, glm::dot(nrm, L.dir));
+            Vec4 reflected = 2.0 * glm::dot(nrm, L.dir) * nrm - L.dir;
+            double spec = diffuse > 0 ? std::pow(std::max(0.0, glm::dot(reflected, -s.dir)), sh.shininess) : 0.0;
+            // Lights that cast no shadow get the occlusion instead (they light the creases too).
+            double vis = visibility[l][i];
+            bool shadowed = sh.shadows != Shadows::None && L.p.shadows == Toggle::On;
+            if (!shadowed) vis = ao;
+            lit += L.p.color * (L.p.intensity * diffuse * vis);
+            shine += L.p.color * (L.p.intensity * spec * vis);
+            if (l == 0) r.shadow = diffuse > 0 ? visibility[0][i] : 0.0;
+        }
+        Vec3 ambient = sh.sky;
+        if (sh.sky != sh.ground) {
+            double up = 0.5 + 0.5 * nrm.y;  // world +y is the sky
+            ambient = glm::mix(sh.ground, sh.sky, up);
+        }
+        ambient = sh.ambient * ambient;
+        if (sh.ao > 0) ambient *= ao;
+        r.ao = ao;
+        r.diffuse = albedo * (ambient + (1.0 - sh.ambient) * lit);
+        Vec3 specColor = sh.metallic > 0 ? glm::mix(sh.specularColor, albedo, sh.metallic) : sh.specularColor;
+        r.specular = specColor * (sh.specular * shine);
+        Vec3 c = r.diffuse + r.specular;
+        if (sh.exposure != 0) c *= ctx.exposureScale;
+        if (sh.tone == Tone::Filmic) c = {filmic(c.r), filmic(c.g), filmic(c.b)};
+        if (sh.fog.density > 0) {
+            // After the tone curve: a fully fogged surface shows the fog colour exactly.
+            r.fog = 1.0 - std::exp(-sh.fog.density * std::max(0.0, s.t - sh.fog.start));
+            c = glm::mix(c, sh.fog.color, r.fog);
+        }
+        r.color = c;
+    }
+}
 
 ShadeResult shadeHit(const ShadingContext& ctx, const ShadeInput& in) {
-    // Lambert plus Phong in 4D (paper section 5.2).
-    const ShadingParams& sh = ctx.scene.shading;
-    const Vec4& n = in.normal;
-    const Vec4& light = ctx.light;
-    double diffuse = std::max(0.0, glm::dot(n, light));
-    Vec4 reflected = 2.0 * glm::dot(n, light) * n - light;
-    double spec = diffuse > 0 ? std::pow(std::max(0.0, glm::dot(reflected, -in.dir)), sh.shininess) : 0.0;
     ShadeResult r;
-    r.diffuse = sh.color * (sh.ambient + (1.0 - sh.ambient) * diffuse);
-    r.specular = Vec3(sh.specular * spec);
-    r.color = r.diffuse + r.specular;
+    shadeHits(ctx, &in, 1, &r);
     return r;
 }
 
 const std::vector<std::string>& shadePassChannels() {
-    static const std::vector<std::string> names = {"diffuse.R",  "diffuse.G",  "diffuse.B",
-                                                   "specular.R", "specular.G", "specular.B"};
+    static const std::vector<std::string> names = {"diffuse.R",  "diffuse.G",  "diffuse.B", "specular.R",
+                                                   "specular.G", "specular.B", "shadow.Y",  "ao.Y",
+                                                   "fog.Y"};
     return names;
 }
 
 void writeShadePasses(const ShadeResult& r, float* out) {
     for (int c = 0; c < 3; ++c) out[c] = float(r.diffuse[c]);
     for (int c = 0; c < 3; ++c) out[3 + c] = float(r.specular[c]);
+    out[6] = float(r.shadow);
+    out[7] = float(r.ao);
+    out[8] = float(r.fog);
 }
 
-Vec3 missColor(const ShadingContext& ctx, const Vec4&) {
-    return ctx.scene.shading.background;
+Vec3 missColor(const ShadingContext& ctx, const Vec4& dir) {
+    // A vertical gradient in screen space: bottom at the image's lower edge, top at its upper.
+    const BackgroundParams& bg = ctx.scene.shading.background;
+    if (bg.top == bg.bottom) return bg.top;
+    double fwd = glm::dot(dir, ctx.cam.forward);
+    double y = fwd > 0 ? glm::dot(dir, ctx.cam.up) / (fwd * ctx.cam.tanHalfFov) : glm::dot(dir, ctx.cam.up);
+    return glm::mix(bg.bottom, bg.top, std::clamp(0.5 + 0.5 * y, 0.0, 1.0));
 }
 
 }  // namespace j4d

@@ -39,32 +39,48 @@ Vec3 depthNormal(const Image& img, const Camera& cam, const TileRays& rays, int 
 Vec4 gradientNormal(const FractalParams& f, const Camera& cam, const Vec4& p, const Vec4& dir, double h,
                     uint64_t& iters);
 
-/// What the lighting model needs of one frame, computed once (normalised light, ...).
+/// What the lighting model needs of one frame, computed once (unit light directions, ...).
 struct ShadingContext {
     const Scene& scene;
     const Camera& cam;
-    Vec4 light;  // unit direction toward the light
+    Vec4 light;            // unit direction toward the key light
+    Vec4 fill;             // unit direction toward the fill light
+    double boundRadius;    // a sphere about the origin holding the whole set (shadow rays end there)
+    double tanSoft;        // soft shadows: tangent of the light's angular radius; 0 = hard
+    double exposureScale;  // 2^exposure
 
     ShadingContext(const Scene& s, const Camera& c);
 };
 
 /// One surface sample to shade: where the ray hit and how the surface faces.
 struct ShadeInput {
-    Vec4 point;    // world hit point
-    Vec4 normal;   // unit world normal, facing the ray's origin
-    Vec4 dir;      // unit world ray direction
-    double t = 0;  // distance from the eye along dir
+    Vec4 point;            // world hit point
+    Vec4 normal;           // unit world normal, facing the ray's origin
+    Vec4 dir;              // unit world ray direction
+    double t = 0;          // distance from the eye along dir
+    double footprint = 0;  // width of the sample's pixel at the hit, world units (shadow offsets)
 };
 
-/// The colour of a sample and the components it is made of (the compositing passes).
+/// The colour of a sample and the components it is made of (the compositing passes). The
+/// passes are scene-referred (before exposure, tone curve and fog); the colour is display-
+/// referred linear RGB, ready for the pixel filter and the sRGB encoding.
 struct ShadeResult {
     Vec3 color{0};            // beauty, linear RGB
-    Vec3 diffuse{0};          // albedo x (ambient + diffuse light)
+    Vec3 diffuse{0};          // albedo x (ambient + diffuse light), shadows and AO included
     Vec3 specular{0};         // highlight
-    uint64_t iterations = 0;  // applications of f spent shading (shadow rays, AO, ...)
+    double shadow = 1;        // key light visibility: 1 lit, 0 in shadow or facing away
+    double ao = 1;            // ambient occlusion factor: 1 open, 0 fully occluded
+    double fog = 0;           // share of the fog colour in the beauty, 0..1
+    uint64_t iterations = 0;  // applications of f spent shading (shadow rays, AO, colouring)
 };
 
+/// Shades one sample. Exactly shadeHits(ctx, &in, 1, &out).
 ShadeResult shadeHit(const ShadingContext& ctx, const ShadeInput& in);
+
+/// Shades n samples at once: their shadow rays and occlusion taps go through SIMD packets
+/// together, which is several times faster than one at a time. out[i] depends on in[i] only
+/// (bit for bit, whatever else is in the batch), so any grouping gives the same frame.
+void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeResult* out);
 
 /// The compositing passes a ShadeResult carries besides the beauty colour, as EXR channel names
 /// in the Nuke/Blender layer convention ("diffuse.R", "shadow.Y", ...), in a fixed order. The

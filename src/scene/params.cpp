@@ -61,18 +61,78 @@ const std::vector<Entry>& entries() {
          J4D_FIELD(march.deMaxSteps)},
         {{"march.de_epsilon", ParamKind::Number, {}, "de: hit when the estimate is below this many pixel footprints"},
          J4D_FIELD(march.deEpsilon)},
+        {{"shading.preset",
+          ParamKind::Enum,
+          PRESET_NAMES,
+          "studio (shadows, AO, gradient background, filmic) or paper (section 5.2); keys set next to it override it"},
+         J4D_FIELD(shading.preset)},
         {{"shading.normals",
           ParamKind::Enum,
           NORMALS_NAMES,
           "how surface normals are estimated"},
          J4D_FIELD(shading.normals)},
-        {{"shading.color", ParamKind::Vector3, RGB, "surface colour, linear RGB"}, J4D_FIELD(shading.color)},
-        {{"shading.background", ParamKind::Vector3, RGB, "colour where rays miss, linear RGB"},
-         J4D_FIELD(shading.background)},
-        {{"shading.light", ParamKind::Vector4, XYZW, "4D direction toward the light"}, J4D_FIELD(shading.light)},
-        {{"shading.ambient", ParamKind::Number, {}, "ambient light, 0..1"}, J4D_FIELD(shading.ambient)},
+        {{"shading.color", ParamKind::Vector3, RGB, "surface colour (flat colouring), linear RGB"},
+         J4D_FIELD(shading.color)},
+        {{"shading.coloring",
+          ParamKind::Enum,
+          COLORING_NAMES,
+          "surface colour: flat, or the palette over the potential, an orbit trap or the hit's w"},
+         J4D_FIELD(shading.coloring)},
+        {{"shading.palette.low", ParamKind::Vector3, RGB, "palette stop at 0, linear RGB"},
+         J4D_FIELD(shading.palette.low)},
+        {{"shading.palette.mid", ParamKind::Vector3, RGB, "palette stop at 0.5"}, J4D_FIELD(shading.palette.mid)},
+        {{"shading.palette.high", ParamKind::Vector3, RGB, "palette stop at 1"}, J4D_FIELD(shading.palette.high)},
+        {{"shading.palette.offset", ParamKind::Number, {}, "palette position = offset + scale * value"},
+         J4D_FIELD(shading.palette.offset)},
+        {{"shading.palette.scale", ParamKind::Number, {}, "see palette.offset"}, J4D_FIELD(shading.palette.scale)},
+        {{"shading.trap", ParamKind::Vector4, RIJK, "orbit_trap: 4D point the orbit's closest approach is measured to"},
+         J4D_FIELD(shading.trap)},
+        {{"shading.background.top", ParamKind::Vector3, RGB, "colour where rays miss, top of the image, linear RGB"},
+         J4D_FIELD(shading.background.top)},
+        {{"shading.background.bottom", ParamKind::Vector3, RGB, "the same at the bottom (vertical gradient)"},
+         J4D_FIELD(shading.background.bottom)},
+        {{"shading.light", ParamKind::Vector4, XYZW, "4D world direction toward the key light"},
+         J4D_FIELD(shading.light.direction)},
+        {{"shading.light_color", ParamKind::Vector3, RGB, "key light colour, linear RGB"},
+         J4D_FIELD(shading.light.color)},
+        {{"shading.light_intensity", ParamKind::Number, {}, "key light intensity (multiplies its colour)"},
+         J4D_FIELD(shading.light.intensity)},
+        {{"shading.light_shadows", ParamKind::Enum, TOGGLE_NAMES, "whether the key light casts shadows"},
+         J4D_FIELD(shading.light.shadows)},
+        {{"shading.fill.direction", ParamKind::Vector4, XYZW, "4D world direction toward the fill light"},
+         J4D_FIELD(shading.fill.direction)},
+        {{"shading.fill.color", ParamKind::Vector3, RGB, "fill light colour, linear RGB"},
+         J4D_FIELD(shading.fill.color)},
+        {{"shading.fill.intensity", ParamKind::Number, {}, "fill light intensity, 0 = off"},
+         J4D_FIELD(shading.fill.intensity)},
+        {{"shading.fill.shadows", ParamKind::Enum, TOGGLE_NAMES, "whether the fill light casts shadows"},
+         J4D_FIELD(shading.fill.shadows)},
+        {{"shading.sky", ParamKind::Vector3, RGB, "hemisphere ambient from the image's up side, linear RGB"},
+         J4D_FIELD(shading.sky)},
+        {{"shading.ground", ParamKind::Vector3, RGB, "hemisphere ambient from below"}, J4D_FIELD(shading.ground)},
+        {{"shading.ambient", ParamKind::Number, {}, "share of ambient light, 0..1"}, J4D_FIELD(shading.ambient)},
         {{"shading.specular", ParamKind::Number, {}, "Phong highlight strength, 0..1"}, J4D_FIELD(shading.specular)},
         {{"shading.shininess", ParamKind::Number, {}, "Phong exponent"}, J4D_FIELD(shading.shininess)},
+        {{"shading.specular_color", ParamKind::Vector3, RGB, "highlight colour, linear RGB"},
+         J4D_FIELD(shading.specularColor)},
+        {{"shading.metallic", ParamKind::Number, {}, "0..1: tints the highlight by the surface colour"},
+         J4D_FIELD(shading.metallic)},
+        {{"shading.shadows", ParamKind::Enum, SHADOWS_NAMES, "cast shadows marched in 4D"},
+         J4D_FIELD(shading.shadows)},
+        {{"shading.shadow_softness", ParamKind::Number, {}, "soft shadows: the light's angular radius, degrees"},
+         J4D_FIELD(shading.shadowSoftness)},
+        {{"shading.ao", ParamKind::Number, {}, "ambient occlusion strength, 0..1 (0 = off)"}, J4D_FIELD(shading.ao)},
+        {{"shading.ao_radius", ParamKind::Number, {}, "reach of the occlusion taps along the normal, scene units"},
+         J4D_FIELD(shading.aoRadius)},
+        {{"shading.fog.density", ParamKind::Number, {}, "fog per scene unit beyond fog.start, 0 = off"},
+         J4D_FIELD(shading.fog.density)},
+        {{"shading.fog.start", ParamKind::Number, {}, "distance from the eye where the fog begins"},
+         J4D_FIELD(shading.fog.start)},
+        {{"shading.fog.color", ParamKind::Vector3, RGB, "fog colour, linear RGB"}, J4D_FIELD(shading.fog.color)},
+        {{"shading.exposure", ParamKind::Number, {}, "stops: colours are scaled by 2^exposure before the tone curve"},
+         J4D_FIELD(shading.exposure)},
+        {{"shading.tone", ParamKind::Enum, TONE_NAMES, "tone curve: none (clip) or filmic (highlights roll off)"},
+         J4D_FIELD(shading.tone)},
         {{"image.width", ParamKind::Integer, {}, "pixels"}, J4D_FIELD(image.width)},
         {{"image.height", ParamKind::Integer, {}, "pixels"}, J4D_FIELD(image.height)},
     };
@@ -316,10 +376,25 @@ void validateScene(const Scene& s, const std::function<SourceLoc(const std::stri
     if (s.march.deSafety <= 0 || s.march.deSafety > 1) fail("march.de_safety", "must be in (0, 1]");
     range("march.de_max_steps", s.march.deMaxSteps, 1, 1000000);
     if (s.march.deEpsilon <= 0) fail("march.de_epsilon", "must be positive");
-    range("shading.ambient", s.shading.ambient, 0, 1);
-    range("shading.specular", s.shading.specular, 0, 10);
-    range("shading.shininess", s.shading.shininess, 0, 10000);
-    if (glm::length(s.shading.light) == 0) fail("shading.light", "must not be the zero vector");
+    const ShadingParams& sh = s.shading;
+    range("shading.ambient", sh.ambient, 0, 1);
+    range("shading.specular", sh.specular, 0, 10);
+    range("shading.shininess", sh.shininess, 0, 10000);
+    range("shading.metallic", sh.metallic, 0, 1);
+    if (glm::length(sh.light.direction) == 0) fail("shading.light", "must not be the zero vector");
+    if (glm::length(sh.fill.direction) == 0) fail("shading.fill.direction", "must not be the zero vector");
+    range("shading.light_intensity", sh.light.intensity, 0, 1000);
+    range("shading.fill.intensity", sh.fill.intensity, 0, 1000);
+    range("shading.shadow_softness", sh.shadowSoftness, 0, 45);
+    range("shading.ao", sh.ao, 0, 1);
+    if (sh.aoRadius <= 0) fail("shading.ao_radius", "must be positive");
+    range("shading.fog.density", sh.fog.density, 0, 1e6);
+    if (sh.fog.start < 0) fail("shading.fog.start", "must not be negative");
+    range("shading.exposure", sh.exposure, -20, 20);
+    for (const auto& p : sceneParams())  // colours: no negative light
+        if (p.kind == ParamKind::Vector3)
+            for (double x : getNumeric(s, ParamTarget{&p, -1, p.path}))
+                if (x < 0) fail(p.path, fmt::format("{} is negative; colours are linear RGB, 0 or more", x));
     range("image.width", s.image.width, 1, 16384);
     range("image.height", s.image.height, 1, 16384);
     if (double(s.image.width) * s.image.height > 100e6) fail("image.width", "the image has more than 100 megapixels");

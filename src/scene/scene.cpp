@@ -6,9 +6,67 @@ namespace j4d {
 const std::vector<std::string> ALGEBRA_NAMES = {"quaternion", "hypercomplex", "cquat", "commutative"};
 const std::vector<std::string> METHOD_NAMES = {"fixed", "poststep", "de", "hybrid"};
 const std::vector<std::string> NORMALS_NAMES = {"zbuffer2", "zbuffer4", "zbuffer8", "gradient"};
+const std::vector<std::string> PRESET_NAMES = {"studio", "paper"};
+const std::vector<std::string> SHADOWS_NAMES = {"none", "hard", "soft"};
+const std::vector<std::string> COLORING_NAMES = {"flat", "potential", "orbit_trap", "w"};
+const std::vector<std::string> TONE_NAMES = {"none", "filmic"};
+const std::vector<std::string> TOGGLE_NAMES = {"false", "true"};
 
 const char* toString(Algebra a) { return ALGEBRA_NAMES.at(size_t(a)).c_str(); }
 const char* toString(Method m) { return METHOD_NAMES.at(size_t(m)).c_str(); }
 const char* toString(Normals n) { return NORMALS_NAMES.at(size_t(n)).c_str(); }
+const char* toString(Preset p) { return PRESET_NAMES.at(size_t(p)).c_str(); }
+
+void ShadingParams::applyPreset(Preset p) {
+    Normals keep = normals;
+    *this = ShadingParams(NoPreset{});
+    normals = keep;
+    preset = p;
+    if (p == Preset::Paper) {
+        // Lambert + Phong with one white light on black (paper section 5.2): the look the
+        // paper's figures were made with, and julia4d's output before the presets, bit for bit.
+        color = {0.85, 0.55, 0.3};
+        coloring = Coloring::Flat;
+        background = {{0, 0, 0}, {0, 0, 0}};
+        light = {{-1, 1, 1, 0}, {1, 1, 1}, 1, Toggle::On};
+        fill = {{1, 0.3, 1, 0}, {1, 1, 1}, 0, Toggle::Off};
+        sky = ground = {1, 1, 1};
+        ambient = 0.1;
+        specular = 0.5;
+        shininess = 32;
+        specularColor = {1, 1, 1};
+        metallic = 0;
+        shadows = Shadows::None;
+        ao = 0;
+        fog = {0, 0, {0.5, 0.5, 0.55}};
+        exposure = 0;
+        tone = Tone::None;
+        return;
+    }
+    // Studio: a warm key light with soft shadows from the upper left, a cool fill from the
+    // right, a sky/ground hemisphere, ambient occlusion, a dark blue-grey gradient behind and a
+    // filmic curve.
+    color = {0.85, 0.55, 0.3};
+    coloring = Coloring::OrbitTrap;
+    palette = {{0.05, 0.18, 0.42}, {0.85, 0.55, 0.3}, {0.97, 0.9, 0.72}, 0, 1};
+    trap = {0, 0, 0, 0};
+    background = {{0.16, 0.19, 0.25}, {0.02, 0.02, 0.03}};
+    light = {{-1, 1, 1, 0}, {1.0, 0.92, 0.8}, 2.6, Toggle::On};
+    fill = {{1, 0.2, 0.6, 0}, {0.55, 0.7, 1.0}, 0.5, Toggle::Off};
+    sky = {0.6, 0.7, 0.9};
+    ground = {0.25, 0.2, 0.18};
+    ambient = 0.35;
+    specular = 0.6;
+    shininess = 48;
+    specularColor = {1, 1, 1};
+    metallic = 0.2;
+    shadows = Shadows::Soft;
+    shadowSoftness = 2;
+    ao = 0.8;
+    aoRadius = 0.1;
+    fog = {0, 0, {0.1, 0.12, 0.16}};
+    exposure = 0;
+    tone = Tone::Filmic;
+}
 
 }  // namespace j4d

@@ -47,14 +47,74 @@ struct MarchParams {
     double deEpsilon = 0.1;           // de: stop when the estimate is below this many pixel footprints
 };
 
+enum class Preset { Studio, Paper };
+enum class Shadows { None, Hard, Soft };
+enum class Coloring { Flat, Potential, OrbitTrap, W };
+enum class Tone { None, Filmic };
+enum class Toggle { Off, On };
+
+/// One directional light. Directions are 4D world vectors toward the light: a component along
+/// the camera's limbo leaves the image's 3-space, so its shadow rays see parts of the 4D set
+/// the camera does not (README, "Light and material").
+struct LightParams {
+    Vec4 direction{-1, 1, 1, 0};  // toward the light, world 4D
+    Vec3 color{1, 1, 1};          // linear RGB
+    double intensity = 1;         // multiplies color
+    Toggle shadows = Toggle::On;  // whether it casts shadows (when shading.shadows is not none)
+};
+
+/// A gradient of three colour stops over a scalar v: s = offset + scale * v, clamped to [0, 1],
+/// low at 0, mid at 0.5, high at 1 (linear interpolation, linear RGB).
+struct PaletteParams {
+    Vec3 low{0.05, 0.18, 0.42};
+    Vec3 mid{0.85, 0.55, 0.3};
+    Vec3 high{0.97, 0.9, 0.72};
+    double offset = 0;
+    double scale = 1;
+};
+
+struct FogParams {
+    double density = 0;          // per scene unit beyond start; 0 = off
+    double start = 0;            // distance from the eye where fog begins
+    Vec3 color{0.5, 0.5, 0.55};  // linear RGB
+};
+
+struct BackgroundParams {
+    Vec3 top{0, 0, 0};     // colour of misses at the top of the image, linear RGB
+    Vec3 bottom{0, 0, 0};  // at the bottom (a vertical gradient in screen space)
+};
+
+/// Defaults here are the studio preset (see applyPreset, which also spells out the paper one).
 struct ShadingParams {
-    Normals normals = Normals::ZBuffer4;  // zbuffer2 | zbuffer4 | zbuffer8 | gradient
-    Vec3 color{0.85, 0.55, 0.3};          // surface albedo
-    Vec3 background{0, 0, 0};             // colour of rays that miss
-    Vec4 light{-1, 1, 1, 0};              // 4D world direction toward the light
-    double ambient = 0.1;                 // light reaching every surface point
-    double specular = 0.5;                // strength of the Phong highlight (paper section 5.2)
-    double shininess = 32;                // Phong exponent
+    Preset preset = Preset::Studio;          // studio | paper: sets every key below, which then override it
+    Normals normals = Normals::ZBuffer4;     // zbuffer2 | zbuffer4 | zbuffer8 | gradient
+    Vec3 color{0.85, 0.55, 0.3};             // surface albedo (flat colouring)
+    Coloring coloring = Coloring::Flat;      // flat | potential | orbit_trap | w
+    PaletteParams palette;                   // colours for the non-flat colourings
+    Vec4 trap{0, 0, 0, 0};                   // orbit_trap: the 4D point the orbit is measured against
+    BackgroundParams background;             // colour of rays that miss
+    LightParams light;                       // the key light
+    LightParams fill;                        // the fill light
+    Vec3 sky{1, 1, 1};                       // hemisphere ambient: light from the image's up direction
+    Vec3 ground{1, 1, 1};                    // and from below
+    double ambient = 0.1;                    // share of ambient light, 0..1 (diffuse gets 1 - ambient)
+    double specular = 0.5;                   // strength of the Phong highlight (paper section 5.2)
+    double shininess = 32;                   // Phong exponent
+    Vec3 specularColor{1, 1, 1};             // highlight colour, linear RGB
+    double metallic = 0;                     // 0..1: tints the highlight by the albedo
+    Shadows shadows = Shadows::None;         // none | hard | soft
+    double shadowSoftness = 2;               // soft: the light's angular radius, degrees
+    double ao = 0;                           // ambient occlusion strength, 0..1 (0 = off)
+    double aoRadius = 0.1;                   // reach of the occlusion taps along the normal, scene units
+    FogParams fog;                           // depth cue
+    double exposure = 0;                     // stops (x 2^exposure before the tone curve)
+    Tone tone = Tone::None;                  // none | filmic (highlights roll off instead of clipping)
+
+    ShadingParams() { applyPreset(Preset::Studio); }
+    struct NoPreset {};
+    explicit ShadingParams(NoPreset) {}  // the member initialisers only
+    /// Sets every shading key but normals to the preset's values.
+    void applyPreset(Preset p);
 };
 
 struct ImageParams {
@@ -74,9 +134,15 @@ struct Scene {
 extern const std::vector<std::string> ALGEBRA_NAMES;
 extern const std::vector<std::string> METHOD_NAMES;
 extern const std::vector<std::string> NORMALS_NAMES;
+extern const std::vector<std::string> PRESET_NAMES;
+extern const std::vector<std::string> SHADOWS_NAMES;
+extern const std::vector<std::string> COLORING_NAMES;
+extern const std::vector<std::string> TONE_NAMES;
+extern const std::vector<std::string> TOGGLE_NAMES;
 
 const char* toString(Algebra a);
 const char* toString(Method m);
 const char* toString(Normals n);
+const char* toString(Preset p);
 
 }  // namespace j4d

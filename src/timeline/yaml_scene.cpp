@@ -102,10 +102,35 @@ std::vector<std::pair<YAML::Node, YAML::Node>> mapEntries(const YAML::Node& map,
     return out;
 }
 
+/// shading.preset sets every shading key, then the keys the document set explicitly (in this
+/// file, its base scene or an earlier --set) are put back: explicit keys override the preset
+/// wherever they stand.
+void applyPreset(SceneDoc& doc, Preset preset) {
+    Scene before = doc.scene;
+    doc.scene.shading.applyPreset(preset);
+    for (const auto& p : sceneParams()) {
+        if (p.path.rfind("shading.", 0) != 0 || p.path == "shading.preset" || !doc.locs.count(p.path)) continue;
+        ParamTarget whole{&p, -1, p.path};
+        if (p.kind == ParamKind::Enum)
+            setEnum(doc.scene, p, getEnum(before, p));
+        else
+            setNumeric(doc.scene, whole, getNumeric(before, whole));
+    }
+}
+
 /// Applies a YAML map whose keys are scene key paths below `prefix` ("" = the top level).
 void applyMap(SceneDoc& doc, const YAML::Node& map, const std::string& file, const std::string& prefix,
               const std::set<std::string>& ignore) {
-    for (auto& [k, v] : mapEntries(map, file, prefix)) {
+    auto entries = mapEntries(map, file, prefix);
+    // The preset first, whatever its place in the map, so the keys beside it override it.
+    // (Indices, not a reordering: assigning a YAML::Node rebinds what it refers to.)
+    std::vector<size_t> order;
+    for (int pass = 0; pass < 2; ++pass)
+        for (size_t i = 0; i < entries.size(); ++i)
+            if ((prefix == "shading" && entries[i].first.Scalar() == "preset") == (pass == 0)) order.push_back(i);
+    for (size_t idx : order) {
+        const YAML::Node& k = entries[idx].first;
+        const YAML::Node& v = entries[idx].second;
         std::string name = k.Scalar();
         if (prefix.empty() && ignore.count(name)) continue;
         std::string path = prefix.empty() ? name : prefix + "." + name;
@@ -117,7 +142,17 @@ void applyMap(SceneDoc& doc, const YAML::Node& map, const std::string& file, con
         }
         if (exact) {
             assignParam(doc.scene, ParamTarget{exact, -1, path}, v, file);
+            if (path == "shading.preset") applyPreset(doc, doc.scene.shading.preset);
             doc.locs[path] = locOf(file, v);
+        } else if (isGroup && !v.IsMap() && path == "shading.background") {
+            // One colour for the whole background: top and bottom alike.
+            for (const char* end : {".top", ".bottom"}) {
+                const ParamInfo* p = nullptr;
+                for (const auto& q : sceneParams())
+                    if (q.path == path + end) p = &q;
+                assignParam(doc.scene, ParamTarget{p, -1, path + end}, v, file);
+                doc.locs[path + end] = locOf(file, v);
+            }
         } else if (isGroup) {
             doc.locs[path] = locOf(file, k);
             applyMap(doc, v, file, path, ignore);
@@ -192,6 +227,7 @@ void applyOverride(SceneDoc& doc, const std::string& assignment, int index) {
     } catch (const InputError& e) {
         throw InputError(loc, e.key(), e.message());
     }
+    if (target->param->path == "shading.preset") detail::applyPreset(doc, doc.scene.shading.preset);
     doc.locs[target->param->path] = loc;
     doc.locs[target->path] = loc;
 }

@@ -1,0 +1,40 @@
+#pragma once
+// Packet kernels for the lighting: shadow rays and distance taps (ambient occlusion), in float
+// on the widest SIMD instruction set (Highway's runtime dispatch, as in march_simd).
+//
+// The distance is the Newton estimate of the smooth potential G = 2^-m ln|q_m| (the orbit is
+// followed past the bailout, up to |q| = 1e4): d = (G - G_s) / |grad G|, where G_s = 2^-n ln(bailout)
+// is G's value on the n-iteration set's surface. Membership (the depth contract's test) decides
+// what is inside. Each lane depends on its own inputs only, and only +, -, *, /, sqrt and bit
+// operations are used (the logarithm is a polynomial of our own), so results are bit-identical
+// on every instruction set and whatever other samples share a packet.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "math/algebra.h"
+
+namespace j4d {
+
+struct FieldPacket {
+    Algebra algebra = Algebra::Quaternion;
+    float mu[4] = {0, 0, 0, 0};
+    int maxIterations = 8;
+    float bailout = 4;
+};
+
+/// Newton distance estimate to the n-iteration set at `count` points (structure of arrays);
+/// 0 where a point is inside. Adds each lane's applications of f to iters[i].
+void fieldDistance(const FieldPacket& f, size_t count, const float* px, const float* py, const float* pz,
+                   const float* pw, float* d, uint32_t* iters);
+
+/// Visibility along `count` shadow rays o + t L, t in [0, t1[i]], for one unit direction L.
+/// Sphere-traced by the Newton estimate (steps of at least minStep[i]); a sample inside the set
+/// blocks the ray (0). tanAngle > 0 gives soft shadows: the penumbra estimate
+/// min(d / (tanAngle (t + bias[i]))) clamped to [0, 1]; tanAngle = 0 gives 0 or 1.
+/// Adds each lane's applications of f to iters[i].
+void shadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz,
+                const float* ow, const float light[4], const float* t1, const float* minStep, const float* bias,
+                float tanAngle, int maxSteps, float* vis, uint32_t* iters);
+
+}  // namespace j4d
