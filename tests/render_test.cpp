@@ -296,7 +296,7 @@ TEST_CASE("every normal method lights the surface plausibly", "[render]") {
     // On the unit ball seen head-on, the brightest pixel faces the light (-1, 1, 1): upper left.
     Scene s = sceneFrom(
         "fractal: {mu: [0, 0, 0, 0], max_iterations: 12}\n"
-        "shading: {specular: 0}\nimage: {width: 48, height: 48}\n");
+        "shading: {preset: paper, specular: 0}\nimage: {width: 48, height: 48}\n");
     for (auto n : {Normals::ZBuffer2, Normals::ZBuffer4, Normals::ZBuffer8, Normals::Gradient}) {
         s.shading.normals = n;
         Image img = render(s);

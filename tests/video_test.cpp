@@ -27,6 +27,7 @@ std::vector<std::vector<uint8_t>> renderFrames(int n, int w, int h) {
         s.image = {w, h};
         s.march.zResolution = 300;
         s.camera.rotate.xz = 4.0 * i;
+        s.shading.applyPreset(Preset::Paper);  // the codecs were tuned on this content
         s.shading.background = {{0.1, 0.15, 0.3}, {0.1, 0.15, 0.3}};
         frames.push_back(toSrgb8(render(s)));
     }

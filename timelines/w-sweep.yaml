@@ -10,3 +10,5 @@ tracks:
   camera.target.w:
     - {time: 0, value: -1.5, interp: linear}
     - {time: 6, value: 1.5}
+# The studio look (shadows, AO, gold on a dark gradient) for the README's main job.
+shading: {preset: studio}

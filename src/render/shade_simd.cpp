@@ -143,9 +143,9 @@ void FieldDistanceT(const FieldPacket& f, size_t count, const float* px, const f
 }
 
 template <class A>
-void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz,
-                 const float* ow, const float light[4], const float* t1p, const float* minStepp, const float* biasp,
-                 float tanAngle, int maxSteps, float* vis, uint32_t* iters) {
+void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
+                 const float light[4], const float* t1p, const float* minStepp, const float* biasp, float tanAngle,
+                 int maxSteps, float* vis, uint32_t* iters) {
     const hn::ScalableTag<float> df;
     const hn::RebindToSigned<decltype(df)> di;
     using V = hn::Vec<decltype(df)>;
@@ -191,12 +191,11 @@ void FieldDistance(const FieldPacket& f, size_t count, const float* px, const fl
     (withAlgebra)(f.algebra, [&](auto alg) { FieldDistanceT<decltype(alg)>(f, count, px, py, pz, pw, d, iters); });
 }
 
-void ShadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz,
-                const float* ow, const float light[4], const float* t1, const float* minStep, const float* bias,
-                float tanAngle, int maxSteps, float* vis, uint32_t* iters) {
+void ShadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
+                const float light[4], const float* t1, const float* minStep, const float* bias, float tanAngle,
+                int maxSteps, float* vis, uint32_t* iters) {
     (withAlgebra)(f.algebra, [&](auto alg) {
-        ShadowRaysT<decltype(alg)>(f, count, ox, oy, oz, ow, light, t1, minStep, bias, tanAngle, maxSteps, vis,
-                                   iters);
+        ShadowRaysT<decltype(alg)>(f, count, ox, oy, oz, ow, light, t1, minStep, bias, tanAngle, maxSteps, vis, iters);
     });
 }
 
@@ -215,11 +214,11 @@ void fieldDistance(const FieldPacket& f, size_t count, const float* px, const fl
     HWY_DYNAMIC_DISPATCH(FieldDistance)(f, count, px, py, pz, pw, d, iters);
 }
 
-void shadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz,
-                const float* ow, const float light[4], const float* t1, const float* minStep, const float* bias,
-                float tanAngle, int maxSteps, float* vis, uint32_t* iters) {
-    HWY_DYNAMIC_DISPATCH(ShadowRays)(f, count, ox, oy, oz, ow, light, t1, minStep, bias, tanAngle, maxSteps, vis,
-                                     iters);
+void shadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
+                const float light[4], const float* t1, const float* minStep, const float* bias, float tanAngle,
+                int maxSteps, float* vis, uint32_t* iters) {
+    HWY_DYNAMIC_DISPATCH(ShadowRays)
+    (f, count, ox, oy, oz, ow, light, t1, minStep, bias, tanAngle, maxSteps, vis, iters);
 }
 
 }  // namespace j4d

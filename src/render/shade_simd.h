@@ -33,8 +33,8 @@ void fieldDistance(const FieldPacket& f, size_t count, const float* px, const fl
 /// blocks the ray (0). tanAngle > 0 gives soft shadows: the penumbra estimate
 /// min(d / (tanAngle (t + bias[i]))) clamped to [0, 1]; tanAngle = 0 gives 0 or 1.
 /// Adds each lane's applications of f to iters[i].
-void shadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz,
-                const float* ow, const float light[4], const float* t1, const float* minStep, const float* bias,
-                float tanAngle, int maxSteps, float* vis, uint32_t* iters);
+void shadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
+                const float light[4], const float* t1, const float* minStep, const float* bias, float tanAngle,
+                int maxSteps, float* vis, uint32_t* iters);
 
 }  // namespace j4d

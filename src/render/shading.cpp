@@ -99,8 +99,8 @@ ShadingContext::ShadingContext(const Scene& s, const Camera& c)
 
 namespace {
 
-constexpr int AO_TAPS = 4;          // distance taps along the normal
-constexpr int SHADOW_STEPS = 96;    // sphere-tracing steps per shadow ray before it counts as lit
+constexpr int AO_TAPS = 4;           // distance taps along the normal
+constexpr int SHADOW_STEPS = 96;     // sphere-tracing steps per shadow ray before it counts as lit
 constexpr double SHADOW_OFFSET = 2;  // shadow rays start this many pixel footprints off the surface
 
 /// Narkowicz's fit of the ACES filmic curve: a toe, a straight middle and a shoulder that rolls
@@ -223,8 +223,8 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
         lanes.ready();
         const float dir[4] = {float(L.dir.x), float(L.dir.y), float(L.dir.z), float(L.dir.w)};
         shadowRays(fp, lanes.x.size(), lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(), dir,
-                   lanes.a.data(), lanes.b.data(), lanes.c.data(), float(ctx.tanSoft), SHADOW_STEPS,
-                   lanes.out.data(), lanes.iters.data());
+                   lanes.a.data(), lanes.b.data(), lanes.c.data(), float(ctx.tanSoft), SHADOW_STEPS, lanes.out.data(),
+                   lanes.iters.data());
         for (size_t k = 0; k < lanes.owner.size(); ++k) {
             size_t i = lanes.owner[k];
             double v = lanes.out[k];
@@ -308,9 +308,8 @@ ShadeResult shadeHit(const ShadingContext& ctx, const ShadeInput& in) {
 }
 
 const std::vector<std::string>& shadePassChannels() {
-    static const std::vector<std::string> names = {"diffuse.R",  "diffuse.G",  "diffuse.B", "specular.R",
-                                                   "specular.G", "specular.B", "shadow.Y",  "ao.Y",
-                                                   "fog.Y"};
+    static const std::vector<std::string> names = {"diffuse.R",  "diffuse.G", "diffuse.B", "specular.R", "specular.G",
+                                                   "specular.B", "shadow.Y",  "ao.Y",      "fog.Y"};
     return names;
 }
 

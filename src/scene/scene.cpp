@@ -12,10 +12,18 @@ const std::vector<std::string> COLORING_NAMES = {"flat", "potential", "orbit_tra
 const std::vector<std::string> TONE_NAMES = {"none", "filmic"};
 const std::vector<std::string> TOGGLE_NAMES = {"false", "true"};
 
-const char* toString(Algebra a) { return ALGEBRA_NAMES.at(size_t(a)).c_str(); }
-const char* toString(Method m) { return METHOD_NAMES.at(size_t(m)).c_str(); }
-const char* toString(Normals n) { return NORMALS_NAMES.at(size_t(n)).c_str(); }
-const char* toString(Preset p) { return PRESET_NAMES.at(size_t(p)).c_str(); }
+const char* toString(Algebra a) {
+    return ALGEBRA_NAMES.at(size_t(a)).c_str();
+}
+const char* toString(Method m) {
+    return METHOD_NAMES.at(size_t(m)).c_str();
+}
+const char* toString(Normals n) {
+    return NORMALS_NAMES.at(size_t(n)).c_str();
+}
+const char* toString(Preset p) {
+    return PRESET_NAMES.at(size_t(p)).c_str();
+}
 
 void ShadingParams::applyPreset(Preset p) {
     Normals keep = normals;
@@ -44,27 +52,28 @@ void ShadingParams::applyPreset(Preset p) {
         return;
     }
     // Studio: a warm key light with soft shadows from the upper left, a cool fill from the
-    // right, a sky/ground hemisphere, ambient occlusion, a dark blue-grey gradient behind and a
-    // filmic curve.
+    // right, a sky/ground hemisphere, ambient occlusion, metallic gold coloured by an orbit
+    // trap, a dark blue gradient behind and a filmic curve. Tuned by eye on the default scene
+    // against Mandelbulber2's gold (object luminance p5/p50/p95 = 7/117/205 of 255).
     color = {0.85, 0.55, 0.3};
     coloring = Coloring::OrbitTrap;
-    palette = {{0.05, 0.18, 0.42}, {0.85, 0.55, 0.3}, {0.97, 0.9, 0.72}, 0, 1};
+    palette = {{0.3, 0.06, 0.02}, {0.8, 0.42, 0.1}, {0.98, 0.85, 0.55}, -1.2, 2};
     trap = {0, 0, 0, 0};
-    background = {{0.16, 0.19, 0.25}, {0.02, 0.02, 0.03}};
-    light = {{-1, 1, 1, 0}, {1.0, 0.92, 0.8}, 2.6, Toggle::On};
-    fill = {{1, 0.2, 0.6, 0}, {0.55, 0.7, 1.0}, 0.5, Toggle::Off};
-    sky = {0.6, 0.7, 0.9};
-    ground = {0.25, 0.2, 0.18};
-    ambient = 0.35;
-    specular = 0.6;
-    shininess = 48;
+    background = {{0.03, 0.035, 0.06}, {0.002, 0.002, 0.004}};
+    light = {{-1, 1, 1, 0}, {1.0, 0.93, 0.82}, 1.0, Toggle::On};
+    fill = {{1, 0.2, 0.6, 0}, {0.5, 0.65, 1.0}, 0.25, Toggle::Off};
+    sky = {0.55, 0.65, 0.9};
+    ground = {0.3, 0.22, 0.18};
+    ambient = 0.12;
+    specular = 1;
+    shininess = 40;
     specularColor = {1, 1, 1};
-    metallic = 0.2;
+    metallic = 0.7;
     shadows = Shadows::Soft;
     shadowSoftness = 2;
     ao = 0.8;
     aoRadius = 0.1;
-    fog = {0, 0, {0.1, 0.12, 0.16}};
+    fog = {0, 0, {0.03, 0.035, 0.06}};
     exposure = 0;
     tone = Tone::Filmic;
 }

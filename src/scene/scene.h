@@ -86,29 +86,29 @@ struct BackgroundParams {
 
 /// Defaults here are the studio preset (see applyPreset, which also spells out the paper one).
 struct ShadingParams {
-    Preset preset = Preset::Studio;          // studio | paper: sets every key below, which then override it
-    Normals normals = Normals::ZBuffer4;     // zbuffer2 | zbuffer4 | zbuffer8 | gradient
-    Vec3 color{0.85, 0.55, 0.3};             // surface albedo (flat colouring)
-    Coloring coloring = Coloring::Flat;      // flat | potential | orbit_trap | w
-    PaletteParams palette;                   // colours for the non-flat colourings
-    Vec4 trap{0, 0, 0, 0};                   // orbit_trap: the 4D point the orbit is measured against
-    BackgroundParams background;             // colour of rays that miss
-    LightParams light;                       // the key light
-    LightParams fill;                        // the fill light
-    Vec3 sky{1, 1, 1};                       // hemisphere ambient: light from the image's up direction
-    Vec3 ground{1, 1, 1};                    // and from below
-    double ambient = 0.1;                    // share of ambient light, 0..1 (diffuse gets 1 - ambient)
-    double specular = 0.5;                   // strength of the Phong highlight (paper section 5.2)
-    double shininess = 32;                   // Phong exponent
-    Vec3 specularColor{1, 1, 1};             // highlight colour, linear RGB
-    double metallic = 0;                     // 0..1: tints the highlight by the albedo
-    Shadows shadows = Shadows::None;         // none | hard | soft
-    double shadowSoftness = 2;               // soft: the light's angular radius, degrees
-    double ao = 0;                           // ambient occlusion strength, 0..1 (0 = off)
-    double aoRadius = 0.1;                   // reach of the occlusion taps along the normal, scene units
-    FogParams fog;                           // depth cue
-    double exposure = 0;                     // stops (x 2^exposure before the tone curve)
-    Tone tone = Tone::None;                  // none | filmic (highlights roll off instead of clipping)
+    Preset preset = Preset::Studio;       // studio | paper: sets every key below, which then override it
+    Normals normals = Normals::ZBuffer4;  // zbuffer2 | zbuffer4 | zbuffer8 | gradient
+    Vec3 color{0.85, 0.55, 0.3};          // surface albedo (flat colouring)
+    Coloring coloring = Coloring::Flat;   // flat | potential | orbit_trap | w
+    PaletteParams palette;                // colours for the non-flat colourings
+    Vec4 trap{0, 0, 0, 0};                // orbit_trap: the 4D point the orbit is measured against
+    BackgroundParams background;          // colour of rays that miss
+    LightParams light;                    // the key light
+    LightParams fill;                     // the fill light
+    Vec3 sky{1, 1, 1};                    // hemisphere ambient: light from the image's up direction
+    Vec3 ground{1, 1, 1};                 // and from below
+    double ambient = 0.1;                 // share of ambient light, 0..1 (diffuse gets 1 - ambient)
+    double specular = 0.5;                // strength of the Phong highlight (paper section 5.2)
+    double shininess = 32;                // Phong exponent
+    Vec3 specularColor{1, 1, 1};          // highlight colour, linear RGB
+    double metallic = 0;                  // 0..1: tints the highlight by the albedo
+    Shadows shadows = Shadows::None;      // none | hard | soft
+    double shadowSoftness = 2;            // soft: the light's angular radius, degrees
+    double ao = 0;                        // ambient occlusion strength, 0..1 (0 = off)
+    double aoRadius = 0.1;                // reach of the occlusion taps along the normal, scene units
+    FogParams fog;                        // depth cue
+    double exposure = 0;                  // stops (x 2^exposure before the tone curve)
+    Tone tone = Tone::None;               // none | filmic (highlights roll off instead of clipping)
 
     ShadingParams() { applyPreset(Preset::Studio); }
     struct NoPreset {};

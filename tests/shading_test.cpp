@@ -1,0 +1,288 @@
+// Light and material: presets, 4D cast shadows, ambient occlusion, background, fog, colouring.
+// The physics checks compare real renders of the same scene with one feature on and off.
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/error.h"
+#include "render/camera.h"
+#include "render/march_simd.h"
+#include "render/renderer.h"
+#include "render/shading.h"
+#include "timeline/scene_doc.h"
+#include "util.h"
+
+using namespace j4d;
+
+namespace {
+
+Scene sceneFrom(const std::string& yaml) {
+    return loadSceneText(yaml, "test").scene;
+}
+
+/// The default scene's set (mu = -0.2 + 0.8i) from (0, 0, 3, 0).
+Scene dusty(int w = 200, int h = 150) {
+    Scene s;
+    s.fractal.mu = {-0.2, 0.8, 0, 0};
+    s.image = {w, h};
+    return s;
+}
+
+double luma(const std::vector<unsigned char>& px, size_t i) {
+    return 0.2126 * px[i * 3] + 0.7152 * px[i * 3 + 1] + 0.0722 * px[i * 3 + 2];
+}
+
+struct Darkening {
+    size_t hits = 0;
+    size_t darker = 0;     // hit pixels darker by more than the threshold
+    double meanDelta = 0;  // mean (a - b) over hits, in 8-bit sRGB steps
+};
+
+/// How much image b is darker than a (same scene, one feature added), in 8-bit sRGB luminance.
+Darkening darkening(const Image& a, const Image& b, double threshold) {
+    auto pa = toSrgb8(a), pb = toSrgb8(b);
+    Darkening d;
+    for (size_t i = 0; i < a.depth.size(); ++i) {
+        if (!std::isfinite(a.depth[i])) continue;
+        ++d.hits;
+        double delta = luma(pa, i) - luma(pb, i);
+        d.meanDelta += delta;
+        if (delta > threshold) ++d.darker;
+    }
+    if (d.hits) d.meanDelta /= double(d.hits);
+    return d;
+}
+
+}  // namespace
+
+TEST_CASE("shading: the paper preset is the paper's Lambert + Phong, bit for bit", "[shading]") {
+    // Figure 5 as examples/fig5.yaml gives it, recomputed here from the depth buffer with the
+    // formula of section 5.2 as julia4d had it before the presets.
+    SceneDoc doc = loadSceneFile(test::sourcePath("examples/fig5.yaml"));
+    Scene s = doc.scene;
+    s.image = {96, 72};
+    REQUIRE(s.shading.preset == Preset::Paper);
+    Image img = render(s);
+    Camera cam = makeCamera(s.camera, 96, 72);
+    const Vec4 light = glm::normalize(Vec4(-1, 1, 1, 0));
+    int hits = 0, same = 0;
+    forTiles(96, 72, 1, nullptr, [&](int x0, int y0, int x1, int y1) {
+        TileRays rays(cam, x0, y0, x1, y1);
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) {
+                const float* px = img.pixel(x, y);
+                if (!std::isfinite(img.depth[img.index(x, y)])) {
+                    same += px[0] == 0 && px[1] == 0 && px[2] == 0 && px[3] == 0;
+                    continue;
+                }
+                ++hits;
+                Vec4 n = cam.toWorld(depthNormal(img, cam, rays, x, y, Normals::ZBuffer4));
+                Vec4 dir = cam.toWorld(rays(x, y));
+                double diffuse = std::max(0.0, glm::dot(n, light));
+                Vec4 reflected = 2.0 * glm::dot(n, light) * n - light;
+                double spec = diffuse > 0 ? std::pow(std::max(0.0, glm::dot(reflected, -dir)), 32.0) : 0.0;
+                Vec3 c = Vec3(0.85, 0.55, 0.3) * (0.1 + (1.0 - 0.1) * diffuse) + Vec3(0.5 * spec);
+                same += px[0] == float(c.r) && px[1] == float(c.g) && px[2] == float(c.b) && px[3] == 1.0f;
+            }
+    });
+    CHECK(hits > 1000);
+    CHECK(same == 96 * 72);
+}
+
+TEST_CASE("shadows: a light from the camera's direction casts almost none", "[shading][shadows]") {
+    Scene s = dusty();
+    s.shading.ao = 0;
+    s.shading.light.direction = {0, 0, 1, 0};  // toward the camera
+    s.shading.shadows = Shadows::None;
+    Image open = render(s);
+    s.shading.shadows = Shadows::Hard;
+    Image shadowed = render(s);
+    Darkening d = darkening(open, shadowed, 0.5);
+    INFO(d.darker << " of " << d.hits << " hit pixels darker");
+    CHECK(d.hits > 3000);
+    CHECK(d.darker <= d.hits / 100);
+}
+
+TEST_CASE("shadows: a side light darkens a share of the set", "[shading][shadows]") {
+    Scene s = dusty();
+    s.shading.ao = 0;
+    s.shading.light.direction = {-1, 1, 1, 0};
+    s.shading.shadows = Shadows::None;
+    Image open = render(s);
+    s.shading.shadows = Shadows::Hard;
+    Image hard = render(s);
+    Darkening d = darkening(open, hard, 20);
+    INFO(d.darker << " of " << d.hits << " hit pixels darker by more than 20/255");
+    CHECK(d.darker >= d.hits * 3 / 100);
+
+    // Soft shadows are not hard ones: their penumbra lightens some shadow and darkens some light.
+    s.shading.shadows = Shadows::Soft;
+    Image soft = render(s);
+    size_t differ = 0;
+    auto ph = toSrgb8(hard), ps = toSrgb8(soft);
+    for (size_t i = 0; i < ph.size(); ++i) differ += ph[i] != ps[i];
+    INFO(differ << " channel values differ between hard and soft");
+    CHECK(differ > ph.size() / 200);
+}
+
+TEST_CASE("shadows and AO leave a convex ball alone", "[shading][shadows][ao]") {
+    // mu = 0: the set is a ball, which shadows nothing but itself beyond its terminator and
+    // occludes nothing (the Newton estimate there is the distance itself, not half of it).
+    Scene s = dusty(160, 120);
+    s.fractal.mu = {0, 0, 0, 0};
+    s.fractal.maxIterations = 12;
+    s.shading.shadows = Shadows::None;
+    s.shading.ao = 0;
+    Image plain = render(s);
+    s.shading.shadows = Shadows::Hard;
+    Darkening sh = darkening(plain, render(s), 0.5);
+    INFO("shadows: " << sh.darker << " of " << sh.hits);
+    CHECK(sh.hits > 3000);
+    CHECK(sh.darker <= sh.hits / 200);
+    s.shading.shadows = Shadows::None;
+    s.shading.ao = 1;
+    Darkening ao = darkening(plain, render(s), 0.5);
+    INFO("AO: mean change " << ao.meanDelta);
+    CHECK(std::abs(ao.meanDelta) <= 4);
+}
+
+TEST_CASE("AO darkens the creases of the default scene", "[shading][ao]") {
+    Scene s = dusty();
+    s.shading.shadows = Shadows::None;
+    s.shading.ao = 0;
+    Image open = render(s);
+    s.shading.ao = 0.8;
+    Darkening d = darkening(open, render(s), 4);
+    INFO(d.darker << " of " << d.hits << " hit pixels darker by more than 4/255");
+    CHECK(d.darker >= d.hits / 10);
+}
+
+TEST_CASE("the studio look is the same on every SIMD target and for any batch", "[shading][simd]") {
+    Scene s = dusty(64, 48);
+    Image best = render(s);
+    for (int64_t t : simdTargets()) {
+        forceSimdTarget(t);
+        INFO("on " << simdTargetName(t));
+        CHECK(render(s).rgba == best.rgba);
+    }
+    forceSimdTarget(0);
+
+    // One sample alone or among others: the same result, bit for bit.
+    Camera cam = makeCamera(s.camera, 64, 48);
+    ShadingContext ctx(s, cam);
+    std::vector<ShadeInput> batch;
+    for (int y = 0; y < 48; y += 3)
+        for (int x = 0; x < 64; x += 3) {
+            double t = best.depth[best.index(x, y)];
+            if (!std::isfinite(t)) continue;
+            ShadeInput in;
+            in.dir = glm::normalize(cam.ray(x, y));
+            in.point = cam.eye + t * in.dir;
+            in.t = t;
+            in.footprint = t * 2 * cam.tanHalfFov / 48;
+            in.normal = -in.dir;
+            batch.push_back(in);
+        }
+    REQUIRE(batch.size() > 20);
+    std::vector<ShadeResult> together(batch.size());
+    shadeHits(ctx, batch.data(), batch.size(), together.data());
+    for (size_t i = 0; i < batch.size(); i += 7) {
+        ShadeResult alone = shadeHit(ctx, batch[i]);
+        CHECK(alone.color == together[i].color);
+        CHECK(alone.shadow == together[i].shadow);
+        CHECK(alone.ao == together[i].ao);
+        CHECK(alone.iterations == together[i].iterations);
+    }
+}
+
+TEST_CASE("misses show the background gradient exactly; fog fades hits to its colour", "[shading]") {
+    Scene s = dusty(40, 30);
+    s.shading.background = {{0.2, 0.3, 0.4}, {0.0, 0.05, 0.1}};
+    Image img = render(s);
+    Camera cam = makeCamera(s.camera, 40, 30);
+    ShadingContext ctx(s, cam);
+    // Corners miss: top rows near the top colour, bottom rows near the bottom one.
+    const float* top = img.pixel(0, 0);
+    const float* bottom = img.pixel(0, 29);
+    Vec3 want = missColor(ctx, glm::normalize(cam.ray(0, 0)));
+    CHECK(top[0] == float(want.r));
+    CHECK(top[2] == float(want.b));
+    CHECK(top[3] == 0.0f);
+    CHECK(top[2] > bottom[2]);
+    CHECK(top[2] == Approx(0.4).margin(0.03));
+    CHECK(bottom[2] == Approx(0.1).margin(0.03));
+
+    s.shading.fog = {1000, 0, {0.7, 0.1, 0.9}};
+    Image foggy = render(s);
+    int hits = 0;
+    for (size_t i = 0; i < foggy.depth.size(); ++i)
+        if (std::isfinite(foggy.depth[i])) {
+            ++hits;
+            CHECK(foggy.rgba[i * 4] == Approx(0.7));
+            CHECK(foggy.rgba[i * 4 + 2] == Approx(0.9));
+        }
+    CHECK(hits > 50);
+}
+
+TEST_CASE("presets: explicit keys override the preset wherever they stand", "[shading][preset]") {
+    Scene a = sceneFrom("shading: {ao: 0.3, preset: paper, shininess: 7}\n");
+    CHECK(a.shading.preset == Preset::Paper);
+    CHECK(a.shading.ao == 0.3);
+    CHECK(a.shading.shininess == 7);
+    CHECK(a.shading.shadows == Shadows::None);  // from paper
+    CHECK(a.shading.tone == Tone::None);
+
+    Scene d = sceneFrom("fractal: {max_iterations: 9}\n");  // no preset: studio
+    CHECK(d.shading.preset == Preset::Studio);
+    CHECK(d.shading.shadows == Shadows::Soft);
+    CHECK(d.shading.ao > 0);
+
+    // --set shading.preset keeps what the file set explicitly.
+    SceneDoc doc = loadSceneText("shading:\n  fog: {density: 0.5}\n  background: [0.1, 0.2, 0.3]\n", "f");
+    CHECK(doc.scene.shading.background.top == Vec3(0.1, 0.2, 0.3));
+    CHECK(doc.scene.shading.background.bottom == Vec3(0.1, 0.2, 0.3));
+    applyOverride(doc, "shading.preset=paper", 1);
+    CHECK(doc.scene.shading.preset == Preset::Paper);
+    CHECK(doc.scene.shading.fog.density == 0.5);
+    CHECK(doc.scene.shading.background.top == Vec3(0.1, 0.2, 0.3));
+    CHECK(doc.scene.shading.ao == 0);
+    CHECK(doc.scene.shading.tone == Tone::None);
+}
+
+TEST_CASE("shading keys are validated with their location", "[shading][errors]") {
+    auto message = [](const std::string& yaml) {
+        try {
+            loadSceneText(yaml, "s.yaml");
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    CHECK(message("shading:\n  ao: 2\n") == "s.yaml:2:7: error: shading.ao: 2 is out of range [0, 1]");
+    CHECK(message("shading:\n  preset: glossy\n")
+              .find("s.yaml:2:11: error: shading.preset: expected one of studio paper") == 0);
+    CHECK(message("shading:\n  fog: {color: [0, -1, 0]}\n")
+              .find("s.yaml:2:16: error: shading.fog.color: -1 is negative") == 0);
+    CHECK(message("shading:\n  shadows: sharp\n").find("error: shading.shadows: expected one of none hard soft") !=
+          std::string::npos);
+    CHECK(message("shading:\n  ao_radius: 0\n").find("error: shading.ao_radius: must be positive") !=
+          std::string::npos);
+    CHECK(
+        message("shading:\n  fill: {direction: [0, 0, 0, 0]}\n").find("shading.fill.direction: must not be the zero") !=
+        std::string::npos);
+}
+
+TEST_CASE("colourings are functions of the hit point", "[shading]") {
+    // Each colouring gives the same colour to a point whatever ray reaches it; here: the same
+    // frame twice, and each non-flat colouring differs from flat somewhere.
+    Scene s = dusty(48, 36);
+    s.shading.coloring = Coloring::Flat;
+    Image flat = render(s);
+    for (auto c : {Coloring::Potential, Coloring::OrbitTrap, Coloring::W}) {
+        s.shading.coloring = c;
+        if (c == Coloring::W) s.camera.target.w = 0.3;  // rays tilt into w
+        Image a = render(s), b = render(s);
+        CHECK(a.rgba == b.rgba);
+        if (c != Coloring::W) CHECK(a.rgba != flat.rgba);
+    }
+}
