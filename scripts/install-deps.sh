@@ -9,6 +9,8 @@ packages=(
   libtbb-dev libfmt-dev libcli11-dev libhwy-dev catch2
   # the render-farm tests: a local SLURM cluster and GNU parallel
   slurmctld slurmd slurm-client munge parallel
+  # the side-by-side timing against Mandelbulber2 (scripts/compare-mandelbulber.sh)
+  mandelbulber2
 )
 missing=()
 for p in "${packages[@]}"; do

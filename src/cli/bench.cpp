@@ -34,11 +34,16 @@ std::vector<BenchScene> benchScenes(bool quick) {
     Scene a;  // the comparison scene: POV-Ray's bench/povray-julia.pov is the same set
     a.fractal.mu = {-0.2, 0.8, 0, 0};
     a.image = {1280, 720};
+    a.shading.applyPreset(Preset::Paper);  // the rows before the presets measured this look
     v.push_back({"mu=(-0.2,0.8) n=8, hybrid z1000", a});
+    Scene studio = a;  // the same frame in the default look: shadows, AO, colouring
+    studio.shading.applyPreset(Preset::Studio);
+    v.push_back({"the same, studio look", studio});
     Scene b;  // paper figure 5 at a fine scan
     b.fractal.mu = {-0.803762, -0.40615, 0, 0};
     b.march.zResolution = 2000;
     b.image = {1280, 720};
+    b.shading.applyPreset(Preset::Paper);
     v.push_back({"paper fig. 5, hybrid z2000", b});
     Scene c = b;
     c.march.method = Method::PostStep;
@@ -49,6 +54,7 @@ std::vector<BenchScene> benchScenes(bool quick) {
     d.camera.target = {0, 0, 0, 0.5};
     d.camera.fov = 45;
     d.image = {1280, 720};
+    d.shading.applyPreset(Preset::Paper);
     v.push_back({"w-sweep frame 120", d});
     if (quick)
         for (auto& s : v) s.scene.image = {320, 180};
@@ -111,7 +117,7 @@ int benchCommand(const BenchArgs& a) {
     std::string tl = (dir / "anim.yaml").string();
     auto writeTimeline = [&](int frames) {
         writeFileAtomic(tl,
-                        fmt::format("fps: 30\nframes: {}\nfractal: {{mu: [-0.2, 0.8, 0, 0]}}\n"
+                        fmt::format("fps: 30\nframes: {}\nfractal: {{mu: [-0.2, 0.8, 0, 0]}}\nshading: {{preset: paper}}\n"
                                     "image: {{width: 1280, height: 720}}\ntracks:\n  camera.rotate.xz:\n"
                                     "    - {{frame: 0, value: 0, interp: linear}}\n    - {{frame: {}, value: {}}}\n",
                                     frames, frames, frames));
