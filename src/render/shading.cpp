@@ -127,9 +127,22 @@ Vec3 albedoAt(const Scene& scene, const Vec4& p, uint64_t& iters) {
         case Coloring::W:
             return paletteColor(sh.palette, p.w);
         case Coloring::Potential: {
-            // The potential's Newton distance from the hit to the limit set J, log scale: thin
-            // tips and creases lie close to J, round bulbs far from it.
-            double d = 2 * distanceEstimate(f, p, DEForm::Hart, &iters);
+            // The potential's Newton distance from the hit to the limit set J, G / |grad G| =
+            // |q_m| ln|q_m| / |q'_m|, with the orbit followed past n to |q| = 1e4 (log scale):
+            // thin tips and creases lie close to J, round bulbs far from it.
+            double d = withAlgebra(f.algebra, [&](auto alg) {
+                using A = decltype(alg);
+                Q4<double> q = toQ(p), mu = toQ(f.mu);
+                double dr = 1, r2 = norm2(q);
+                for (int k = 1; k <= f.maxIterations + 12 && r2 <= DE_RADIUS2; ++k) {
+                    dr *= 2 * A::NORM_MUL_BOUND * std::sqrt(r2);
+                    q = A::sqr(q) + mu;
+                    r2 = norm2(q);
+                    ++iters;
+                }
+                double r = std::sqrt(r2);
+                return r > 1 ? r * std::log(r) / dr : 0.0;
+            });
             return paletteColor(sh.palette, std::log10(std::max(d, 1e-12)));
         }
         case Coloring::OrbitTrap: {
