@@ -120,6 +120,33 @@ tracks:
     }
 }
 
+TEST_CASE("timeline: the studio look's keys are keyframeable", "[timeline][shading]") {
+    Timeline tl = timelineFrom(R"(
+frames: 10
+shading: {preset: paper, fog: {density: 0.5}}
+tracks:
+  shading.ao:
+    - {frame: 0, value: 0, interp: linear}
+    - {frame: 10, value: 1}
+  shading.fog.color.g:
+    - {frame: 0, value: 0.2, interp: linear}
+    - {frame: 10, value: 0.6}
+  shading.shadows:
+    - {frame: 0, value: none}
+    - {frame: 5, value: soft}
+)");
+    Scene a = tl.frameScene(0), b = tl.frameScene(5), c = tl.frameScene(10);
+    CHECK(a.shading.preset == Preset::Paper);
+    CHECK(a.shading.fog.density == 0.5);
+    CHECK(a.shading.ao == 0);
+    CHECK(b.shading.ao == Approx(0.5));
+    CHECK(c.shading.ao == 1);
+    CHECK(b.shading.fog.color.g == Approx(0.4));
+    CHECK(a.shading.shadows == Shadows::None);
+    CHECK(b.shading.shadows == Shadows::Soft);
+    CHECK(a.shading.tone == Tone::None);  // the rest stays paper
+}
+
 TEST_CASE("timeline errors name file:line:column and the key", "[timeline][errors]") {
     auto has = [](const std::string& msg, const std::string& part) {
         INFO(msg);
@@ -127,6 +154,8 @@ TEST_CASE("timeline errors name file:line:column and the key", "[timeline][error
     };
     std::string e = errorOf("tracks:\n  camera.positon.w:\n    - {frame: 0, value: 1}\n");
     has(e, ":2:3: error: tracks.camera.positon.w: unknown track key (did you mean camera.position.w?)");
+    e = errorOf("tracks:\n  shading.preset:\n    - {frame: 0, value: paper}\n");
+    has(e, ":2:3: error: tracks.shading.preset: a preset is applied when the file is read and cannot be animated");
     e = errorOf("tracks:\n  mu.r:\n    - {frame: 5, value: 1}\n    - {frame: 2, value: 1}\n");
     has(e, ":4:7: error: tracks.mu.r: keys must be in increasing time order");
     e = errorOf("tracks:\n  mu.r:\n    - {frame: 5, value: 1}\n    - {time: 0.16666666666666666, value: 1}\n");

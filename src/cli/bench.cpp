@@ -116,11 +116,11 @@ int benchCommand(const BenchArgs& a) {
     fs::create_directories(dir);
     std::string tl = (dir / "anim.yaml").string();
     auto writeTimeline = [&](int frames) {
-        writeFileAtomic(tl,
-                        fmt::format("fps: 30\nframes: {}\nfractal: {{mu: [-0.2, 0.8, 0, 0]}}\nshading: {{preset: paper}}\n"
-                                    "image: {{width: 1280, height: 720}}\ntracks:\n  camera.rotate.xz:\n"
-                                    "    - {{frame: 0, value: 0, interp: linear}}\n    - {{frame: {}, value: {}}}\n",
-                                    frames, frames, frames));
+        writeFileAtomic(
+            tl, fmt::format("fps: 30\nframes: {}\nfractal: {{mu: [-0.2, 0.8, 0, 0]}}\nshading: {{preset: paper}}\n"
+                            "image: {{width: 1280, height: 720}}\ntracks:\n  camera.rotate.xz:\n"
+                            "    - {{frame: 0, value: 0, interp: linear}}\n    - {{frame: {}, value: {}}}\n",
+                            frames, frames, frames));
     };
     std::string self = fs::read_symlink("/proc/self/exe").string();
     std::string th = " --threads " + std::to_string(threads);

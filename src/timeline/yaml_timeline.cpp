@@ -56,6 +56,9 @@ Track parseTrack(const YAML::Node& keyNode, const YAML::Node& list, const std::s
     t.target = *target;
     t.loc = locOf(file, keyNode);
     const std::string key = "tracks." + path;
+    if (target->param->path == "shading.preset")
+        throw InputError(t.loc, key,
+                         "a preset is applied when the file is read and cannot be animated; animate its keys instead");
     if (!list.IsSequence() || list.size() == 0)
         throw InputError(locOf(file, list), key, "expected a list of keys, got " + describe(list));
     bool isEnum = target->param->kind == ParamKind::Enum;
