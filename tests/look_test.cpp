@@ -52,8 +52,11 @@ double psnr(const Image& img, const std::vector<double>& ref) {
     return 10 * std::log10(double(n * 3) / se);
 }
 
-Scene defaultScene(int w, int h) {
+/// examples/default.yaml at w x h, in the paper look unless `studio`: the studio look's shadows
+/// depend on the pixel footprint (their ray offsets), so a 4x larger render is no reference for it.
+Scene defaultScene(int w, int h, bool studio = false) {
     Scene s = sceneFrom("fractal: {mu: [-0.2, 0.8, 0, 0]}\n");
+    if (!studio) s.shading.applyPreset(Preset::Paper);
     s.image.width = w;
     s.image.height = h;
     return s;
@@ -63,11 +66,12 @@ Scene defaultScene(int w, int h) {
 
 TEST_CASE("antialiasing: the full-size PSNR and iteration table (measurement)", "[.measure]") {
     // The issue's figure: 640x360 against a 2560x1440 1-spp render box-downsampled 4x.
-    Scene big = defaultScene(2560, 1440);
+    const bool studio = getenv("J4D_STUDIO") != nullptr;
+    Scene big = defaultScene(2560, 1440, studio);
     big.image.samples = 1;
     Image ref = render(big);
     std::vector<double> r = downsample(ref, 4);
-    Scene s = defaultScene(640, 360);
+    Scene s = defaultScene(640, 360, studio);
     s.image.samples = 1;
     RenderStats one;
     render(s, {}, &one);
@@ -118,7 +122,7 @@ BallErrors ballErrors(const Scene& s) {
     Image img = render(s, opt);
     REQUIRE(img.auxChannels() >= 8);
     const double radius = std::pow(s.fractal.bailout, std::pow(2.0, -s.fractal.maxIterations));
-    const Vec4 light = glm::normalize(s.shading.light);
+    const Vec4 light = glm::normalize(s.shading.light.direction);
     BallErrors e;
     double sum = 0;
     int over = 0;
@@ -222,7 +226,7 @@ TEST_CASE("antialiasing: image.samples 1 is the centre rays, and unrefined pixel
 }
 
 TEST_CASE("antialiasing: bit-identical across thread counts for every filter and method", "[look][aa]") {
-    Scene s = defaultScene(80, 45);
+    Scene s = defaultScene(80, 45, true);
     for (Method m : {Method::Hybrid, Method::DE})
         for (Filter f : {Filter::Box, Filter::Gaussian})
             for (Toggle adaptive : {Toggle::On, Toggle::Off}) {
@@ -275,8 +279,11 @@ TEST_CASE("sample patterns: stratified, stage-ordered, and a pure function of th
 }
 
 TEST_CASE("compositing passes recombine to the beauty image", "[look][passes]") {
+    // The passes are scene-referred (before exposure, tone curve and fog), so they add up to the
+    // beauty exactly where those are off: the paper preset, here on a grey-blue background.
     Scene s = defaultScene(96, 54);
-    s.shading.background = {0.1, 0.2, 0.3};
+    s.shading.applyPreset(Preset::Paper);
+    s.shading.background = {{0.1, 0.2, 0.3}, {0.1, 0.2, 0.3}};
     RenderOptions opt;
     opt.passes = true;
     for (int samples : {1, 16}) {
@@ -293,7 +300,7 @@ TEST_CASE("compositing passes recombine to the beauty image", "[look][passes]") 
                 const float* px = img.pixel(x, y);
                 const float* aux = img.auxPixel(x, y);
                 for (int c = 0; c < 3; ++c) {
-                    double sum = (1 - px[3]) * s.shading.background[c];
+                    double sum = (1 - px[3]) * s.shading.background.top[c];
                     for (size_t k = 8; k < names.size(); ++k)
                         if (names[k].back() == "RGB"[c]) sum += aux[k];
                     worst = std::max(worst, std::abs(sum - px[c]));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <vector>
 
 #include "core/error.h"
 #include "render/march.h"
@@ -291,6 +292,11 @@ struct Refiner {
                     if (std::isfinite(th[i])) smp[slotOf[i]].t = th[i];
             }
         }
+        // The hits are shaded in one batch (shadow rays and AO taps go through SIMD packets).
+        ShadeInput inputs[MAXRAYS];
+        ShadeResult results[MAXRAYS];
+        int hitSlot[MAXRAYS];
+        size_t hits = 0;
         for (int i = 0; i < count; ++i) {
             Sample& sm = smp[slots[i]];
             if (!std::isfinite(sm.t)) {
@@ -298,16 +304,20 @@ struct Refiner {
                 if (passes) std::fill_n(pass + size_t(slots[i]) * passCount, passCount, 0.0f);
                 continue;
             }
-            ShadeInput in;
+            ShadeInput& in = inputs[hits];
             in.point = cam.eye + sm.t * sm.dir;
             in.dir = sm.dir;
             in.t = sm.t;
-            double h = 0.5 * sm.t * 2.0 * cam.tanHalfFov / cam.height;
-            in.normal = gradientNormal(scene.fractal, cam, in.point, sm.dir, h, iters);
-            ShadeResult r = shadeHit(ctx, in);
-            iters += r.iterations;
-            sm.color = r.color, sm.normal = in.normal, sm.point = in.point;
-            if (passes) writeShadePasses(r, pass + size_t(slots[i]) * passCount);
+            in.footprint = sm.t * 2.0 * cam.tanHalfFov / cam.height;
+            in.normal = gradientNormal(scene.fractal, cam, in.point, sm.dir, 0.5 * in.footprint, iters);
+            sm.normal = in.normal, sm.point = in.point;
+            hitSlot[hits++] = slots[i];
+        }
+        if (hits) shadeHits(ctx, inputs, hits, results);
+        for (size_t i = 0; i < hits; ++i) {
+            iters += results[i].iterations;
+            smp[hitSlot[i]].color = results[i].color;
+            if (passes) writeShadePasses(results[i], pass + size_t(hitSlot[i]) * passCount);
         }
         return iters;
     }
@@ -431,6 +441,11 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t localIters = 0;
         const TileRays rays(cam, x0, y0, x1, y1);
+        // The tile's hits are shaded together (shadow rays and AO taps in SIMD packets).
+        std::vector<ShadeInput> inputs;
+        std::vector<float*> targets;
+        std::vector<int> hitX, hitY;
+        inputs.reserve(size_t(x1 - x0) * size_t(y1 - y0));
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
                 float* px = img.pixel(x, y);
@@ -447,21 +462,30 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                 in.point = cam.eye + t * dir;
                 in.dir = dir;
                 in.t = t;
+                in.footprint = t * 2.0 * cam.tanHalfFov / cam.height;
                 if (normals == Normals::Gradient) {
-                    double h = 0.5 * t * 2.0 * cam.tanHalfFov / cam.height;
+                    double h = 0.5 * in.footprint;
                     in.normal = gradientNormal(scene.fractal, cam, in.point, dir, h, localIters);
                 } else {
                     in.normal = cam.toWorld(depthNormal(img, cam, rays, x, y, normals));
                 }
-                ShadeResult r = shadeHit(ctx, in);
-                localIters += r.iterations;
-                px[0] = float(r.color.r), px[1] = float(r.color.g), px[2] = float(r.color.b), px[3] = 1.0f;
-                if (passes) {
-                    float* aux = img.auxPixel(x, y);
-                    writeNP(aux, in.normal, in.point);
-                    writeShadePasses(r, aux + NP_CHANNELS);
-                }
+                inputs.push_back(in);
+                targets.push_back(px);
+                hitX.push_back(x), hitY.push_back(y);
             }
+        std::vector<ShadeResult> results(inputs.size());
+        shadeHits(ctx, inputs.data(), inputs.size(), results.data());
+        for (size_t i = 0; i < results.size(); ++i) {
+            const ShadeResult& r = results[i];
+            float* px = targets[i];
+            localIters += r.iterations;
+            px[0] = float(r.color.r), px[1] = float(r.color.g), px[2] = float(r.color.b), px[3] = 1.0f;
+            if (passes) {
+                float* aux = img.auxPixel(hitX[i], hitY[i]);
+                writeNP(aux, inputs[i].normal, inputs[i].point);
+                writeShadePasses(r, aux + NP_CHANNELS);
+            }
+        }
         shadeIters += localIters;
     });
     // More samples where the centres disagree with their neighbours (or everywhere).

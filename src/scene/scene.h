@@ -15,7 +15,6 @@ namespace j4d {
 enum class Method { Fixed, PostStep, DE, Hybrid };
 enum class Normals { ZBuffer2, ZBuffer4, ZBuffer8, Gradient };
 enum class Filter { Box, Gaussian };
-enum class Toggle { Off, On };  // a yes/no key (YAML false/true), an enum so it steps in tracks
 
 struct FractalParams {
     Algebra algebra = Algebra::Quaternion;  // quaternion | hypercomplex | cquat | commutative
@@ -50,21 +49,81 @@ struct MarchParams {
     double deEpsilon = 0.1;           // de: stop when the estimate is below this many pixel footprints
 };
 
+enum class Preset { Studio, Paper };
+enum class Shadows { None, Hard, Soft };
+enum class Coloring { Flat, Potential, OrbitTrap, W };
+enum class Tone { None, Filmic };
+enum class Toggle { Off, On };
+
+/// One directional light. Directions are 4D world vectors toward the light: a component along
+/// the camera's limbo leaves the image's 3-space, so its shadow rays see parts of the 4D set
+/// the camera does not (README, "Light and material").
+struct LightParams {
+    Vec4 direction{-1, 1, 1, 0};  // toward the light, world 4D
+    Vec3 color{1, 1, 1};          // linear RGB
+    double intensity = 1;         // multiplies color
+    Toggle shadows = Toggle::On;  // whether it casts shadows (when shading.shadows is not none)
+};
+
+/// A gradient of three colour stops over a scalar v: s = offset + scale * v, clamped to [0, 1],
+/// low at 0, mid at 0.5, high at 1 (linear interpolation, linear RGB).
+struct PaletteParams {
+    Vec3 low{0.05, 0.18, 0.42};
+    Vec3 mid{0.85, 0.55, 0.3};
+    Vec3 high{0.97, 0.9, 0.72};
+    double offset = 0;
+    double scale = 1;
+};
+
+struct FogParams {
+    double density = 0;          // per scene unit beyond start; 0 = off
+    double start = 0;            // distance from the eye where fog begins
+    Vec3 color{0.5, 0.5, 0.55};  // linear RGB
+};
+
+struct BackgroundParams {
+    Vec3 top{0, 0, 0};     // colour of misses at the top of the image, linear RGB
+    Vec3 bottom{0, 0, 0};  // at the bottom (a vertical gradient in screen space)
+};
+
+/// Defaults here are the studio preset (see applyPreset, which also spells out the paper one).
 struct ShadingParams {
+    Preset preset = Preset::Studio;       // studio | paper: sets every key below, which then override it
     Normals normals = Normals::Gradient;  // zbuffer2 | zbuffer4 | zbuffer8 | gradient
-    Vec3 color{0.85, 0.55, 0.3};          // surface albedo
-    Vec3 background{0, 0, 0};             // colour of rays that miss
-    Vec4 light{-1, 1, 1, 0};              // 4D world direction toward the light
-    double ambient = 0.1;                 // light reaching every surface point
+    Vec3 color{0.85, 0.55, 0.3};          // surface albedo (flat colouring)
+    Coloring coloring = Coloring::Flat;   // flat | potential | orbit_trap | w
+    PaletteParams palette;                // colours for the non-flat colourings
+    Vec4 trap{0, 0, 0, 0};                // orbit_trap: the 4D point the orbit is measured against
+    BackgroundParams background;          // colour of rays that miss
+    LightParams light;                    // the key light
+    LightParams fill;                     // the fill light
+    Vec3 sky{1, 1, 1};                    // hemisphere ambient: light from the image's up direction
+    Vec3 ground{1, 1, 1};                 // and from below
+    double ambient = 0.1;                 // share of ambient light, 0..1 (diffuse gets 1 - ambient)
     double specular = 0.5;                // strength of the Phong highlight (paper section 5.2)
     double shininess = 32;                // Phong exponent
+    Vec3 specularColor{1, 1, 1};          // highlight colour, linear RGB
+    double metallic = 0;                  // 0..1: tints the highlight by the albedo
+    Shadows shadows = Shadows::None;      // none | hard | soft
+    double shadowSoftness = 2;            // soft: the light's angular radius, degrees
+    double ao = 0;                        // ambient occlusion strength, 0..1 (0 = off)
+    double aoRadius = 0.1;                // reach of the occlusion taps along the normal, scene units
+    FogParams fog;                        // depth cue
+    double exposure = 0;                  // stops (x 2^exposure before the tone curve)
+    Tone tone = Tone::None;               // none | filmic (highlights roll off instead of clipping)
+
+    ShadingParams() { applyPreset(Preset::Studio); }
+    struct NoPreset {};
+    explicit ShadingParams(NoPreset) {}  // the member initialisers only
+    /// Sets every shading key but normals to the preset's values.
+    void applyPreset(Preset p);
 };
 
 struct ImageParams {
     int width = 640;                   // pixels
     int height = 480;                  // pixels
     int samples = 16;                  // most samples per pixel (1 = one ray through each pixel centre)
-    Toggle adaptive = Toggle::On;    // true: only pixels whose 1-sample neighbourhood differs get more
+    Toggle adaptive = Toggle::On;      // true: only pixels whose 1-sample neighbourhood differs get more
     Filter filter = Filter::Gaussian;  // box | gaussian: how a pixel's samples are spread (render/sampling.h)
 };
 
@@ -83,10 +142,15 @@ inline constexpr std::array<std::string_view, 4> METHOD_NAMES{"fixed", "poststep
 inline constexpr std::array<std::string_view, 4> NORMALS_NAMES{"zbuffer2", "zbuffer4", "zbuffer8", "gradient"};
 inline constexpr std::array<std::string_view, 2> FILTER_NAMES{"box", "gaussian"};
 inline constexpr std::array<std::string_view, 2> TOGGLE_NAMES{"false", "true"};
+inline constexpr std::array<std::string_view, 2> PRESET_NAMES{"studio", "paper"};
+inline constexpr std::array<std::string_view, 3> SHADOWS_NAMES{"none", "hard", "soft"};
+inline constexpr std::array<std::string_view, 4> COLORING_NAMES{"flat", "potential", "orbit_trap", "w"};
+inline constexpr std::array<std::string_view, 2> TONE_NAMES{"none", "filmic"};
 
 const char* toString(Algebra a);
 const char* toString(Method m);
 const char* toString(Normals n);
 const char* toString(Filter f);
+const char* toString(Preset p);
 
 }  // namespace j4d
