@@ -243,6 +243,7 @@ TEST_CASE("every method renders every algebra", "[march]") {
             s.fractal.algebra = alg;
             s.march.method = m;
             s.march.zResolution = 300;
+            s.image.samples = 1;  // the brightest pixel, not one averaged with the background
             RenderStats st;
             Image img = render(s, {}, &st);
             INFO(toString(alg) << " / " << toString(m));

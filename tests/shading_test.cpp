@@ -61,6 +61,8 @@ TEST_CASE("shading: the paper preset is the paper's Lambert + Phong, bit for bit
     SceneDoc doc = loadSceneFile(test::sourcePath("examples/fig5.yaml"));
     Scene s = doc.scene;
     s.image = {96, 72};
+    s.image.samples = 1;                    // the centre rays only (look10: AA is the default)
+    s.shading.normals = Normals::ZBuffer4;  // the paper's normals (gradient is the default)
     REQUIRE(s.shading.preset == Preset::Paper);
     Image img = render(s);
     Camera cam = makeCamera(s.camera, 96, 72);

@@ -24,14 +24,8 @@ struct DepthPass {
     uint64_t hits = 0;
 };
 
-/// Depth of every pixel. fixed, poststep and hybrid go through the packet marcher (float,
-/// SIMD); de through the scalar reference (double).
-DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const RenderOptions& opt) {
-    // Every pixel's depth is written by its tile (in parallel), so nothing is cleared here.
-    out.resize(scene.image.width, scene.image.height);
-    DepthPass pass{out};
-    MarchSetup setup = makeMarchSetup(scene);
-    const bool packets = scene.march.method != Method::DE;
+/// The packet marcher's parameters for a frame (the centres and the refinement samples share them).
+PacketMarch makePacketMarch(const Scene& scene, const Camera& cam) {
     PacketMarch pm;
     pm.algebra = scene.fractal.algebra;
     for (int c = 0; c < 4; ++c) {
@@ -44,6 +38,18 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
     pm.postSteps = scene.march.method == Method::Fixed ? 0 : scene.march.postSteps;
     pm.skipByDE = scene.march.method == Method::Hybrid;
     pm.safety = float(scene.march.deSafety);
+    return pm;
+}
+
+/// Depth of every pixel. fixed, poststep and hybrid go through the packet marcher (float,
+/// SIMD); de through the scalar reference (double).
+DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const RenderOptions& opt) {
+    // Every pixel's depth is written by its tile (in parallel), so nothing is cleared here.
+    out.resize(scene.image.width, scene.image.height);
+    DepthPass pass{out};
+    MarchSetup setup = makeMarchSetup(scene);
+    const bool packets = scene.march.method != Method::DE;
+    const PacketMarch pm = makePacketMarch(scene, cam);
 
     std::atomic<uint64_t> iters{0}, hits{0};
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
@@ -197,28 +203,12 @@ struct Refiner {
           cam(c),
           ctx(sc),
           setup(makeMarchSetup(s)),
-          pm(packetMarch(s, c)),
+          pm(makePacketMarch(s, c)),
           img(im),
           refine(r),
           passes(withPasses),
           samples(s.image.samples),
           passCount(shadePassChannels().size()) {}
-
-    static PacketMarch packetMarch(const Scene& scene, const Camera& cam) {
-        PacketMarch pm;
-        pm.algebra = scene.fractal.algebra;
-        for (int c = 0; c < 4; ++c) {
-            pm.mu[c] = float(scene.fractal.mu[c]);
-            pm.origin[c] = float(cam.eye[c]);
-        }
-        pm.maxIterations = scene.fractal.maxIterations;
-        pm.bailout2 = float(scene.fractal.bailout * scene.fractal.bailout);
-        pm.zResolution = scene.march.zResolution;
-        pm.postSteps = scene.march.method == Method::Fixed ? 0 : scene.march.postSteps;
-        pm.skipByDE = scene.march.method == Method::Hybrid;
-        pm.safety = float(scene.march.deSafety);
-        return pm;
-    }
 
     /// One traced and shaded sample.
     struct Sample {
