@@ -43,6 +43,8 @@ struct Image {
     std::vector<std::string> auxNames;  // names of the extra channels (EXR style: "N.x", "diffuse.R")
     FloatBuffer aux;                    // auxNames.size() floats per pixel
 
+    std::vector<unsigned char> cut;  // 1 where the near clip cuts the set (the hit is at t = near)
+
     Image() = default;
     Image(int w, int h) { reset(w, h); }
 
@@ -54,6 +56,7 @@ struct Image {
         depth.assign(size_t(w) * h, std::numeric_limits<float>::infinity());
         auxNames.clear();
         aux.clear();
+        cut.assign(size_t(w) * h, 0);
     }
     /// Resizes without clearing, for a renderer that writes every pixel itself.
     void resize(int w, int h) {
@@ -62,6 +65,7 @@ struct Image {
         rgba.resize(size_t(w) * h * 4);
         depth.resize(size_t(w) * h);
         aux.resize(size_t(w) * h * auxNames.size());
+        cut.resize(size_t(w) * h);
     }
     /// Sets the extra channels (none: an empty list) and sizes their storage, without clearing.
     void setAux(const std::vector<std::string>& names) {

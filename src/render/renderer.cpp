@@ -36,9 +36,14 @@ PacketMarch makePacketMarch(const Scene& scene, const Camera& cam) {
     pm.bailout2 = float(scene.fractal.bailout * scene.fractal.bailout);
     pm.zResolution = scene.march.zResolution;
     pm.postSteps = scene.march.method == Method::Fixed ? 0 : scene.march.postSteps;
-    pm.skipByDE = scene.march.method == Method::Hybrid;
-    pm.safety = float(scene.march.deSafety);
+    pm.skipEmpty = scene.march.method == Method::Hybrid;
     return pm;
+}
+
+/// Whether a frame's rays go through the float packets: they decide escapes exactly up to
+/// PACKET_MAX_BAILOUT; beyond, and for de, the double reference marches.
+bool usePackets(const Scene& scene) {
+    return scene.march.method != Method::DE && scene.fractal.bailout <= PACKET_MAX_BAILOUT;
 }
 
 /// Depth of every pixel. fixed, poststep and hybrid go through the packet marcher (float,
@@ -48,14 +53,16 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
     out.resize(scene.image.width, scene.image.height);
     DepthPass pass{out};
     MarchSetup setup = makeMarchSetup(scene);
-    const bool packets = scene.march.method != Method::DE;
+    const bool packets = usePackets(scene);
     const PacketMarch pm = makePacketMarch(scene, cam);
 
     std::atomic<uint64_t> iters{0}, hits{0};
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t localIters = 0, localHits = 0;
-        for (int y = y0; y < y1; ++y)
+        for (int y = y0; y < y1; ++y) {
             std::fill_n(&pass.img.depth[pass.img.index(x0, y)], x1 - x0, std::numeric_limits<float>::infinity());
+            std::fill_n(&pass.img.cut[pass.img.index(x0, y)], x1 - x0, 0);
+        }
         if (!packets) {
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {
@@ -64,6 +71,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                     if (h.hit) {
                         ++localHits;
                         pass.img.depth[pass.img.index(x, y)] = float(h.t);
+                        pass.img.cut[pass.img.index(x, y)] = h.cut;
                     }
                 }
         } else {
@@ -73,6 +81,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                 ts[MAXRAYS];
             alignas(64) float cx[MAXBLOCKS], cy[MAXBLOCKS], cz[MAXBLOCKS], cw[MAXBLOCKS], spread[MAXBLOCKS],
                 c0[MAXBLOCKS], c1[MAXBLOCKS], cOut[MAXBLOCKS];
+            uint8_t cut[MAXRAYS];
             int px[MAXRAYS], py[MAXRAYS], blockOf[MAXRAYS];
             size_t n = 0, blocks = 0;
             for (int by = y0; by < y1; by += 4)
@@ -102,16 +111,17 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                     ++blocks;
                 }
             const float* tStart = nullptr;
-            if (pm.skipByDE && blocks) {
+            if (pm.skipEmpty && blocks) {
                 localIters += coneStart(pm, blocks, cx, cy, cz, cw, spread, c0, c1, cOut);
                 for (size_t i = 0; i < n; ++i) ts[i] = cOut[blockOf[i]];
                 tStart = ts;
             }
-            localIters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th);
+            localIters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th, cut);
             for (size_t i = 0; i < n; ++i)
                 if (std::isfinite(th[i])) {
                     ++localHits;
                     pass.img.depth[pass.img.index(px[i], py[i])] = th[i];
+                    pass.img.cut[pass.img.index(px[i], py[i])] = cut[i];
                 }
         }
         iters += localIters;
@@ -214,6 +224,7 @@ struct Refiner {
     struct Sample {
         Vec4 dir;
         double t = INFINITY;  // +inf: missed
+        bool cut = false;     // hit at t = near where the near clip cuts the set
         Vec3 color{0};
         Vec4 normal{0}, point{0};
     };
@@ -228,13 +239,15 @@ struct Refiner {
         alignas(64) float cx[MAXRAYS], cy[MAXRAYS], cz[MAXRAYS], cw[MAXRAYS], spread[MAXRAYS], c0[MAXRAYS], c1[MAXRAYS],
             cOut[MAXRAYS];
         int slotOf[MAXRAYS], coneOf[MAXRAYS];
+        uint8_t cut[MAXRAYS];
         uint64_t iters = 0;
-        if (scene.march.method == Method::DE) {
+        if (!usePackets(scene)) {
             for (int i = 0; i < count; ++i) {
                 Sample& sm = smp[slots[i]];
                 RayHit h = marchRay(setup, cam.eye, sm.dir);
                 iters += h.iterations;
                 sm.t = h.hit ? h.t : INFINITY;
+                sm.cut = h.hit && h.cut;
             }
         } else {
             // Rays that can meet the set; the rays of one pixel form one cone block.
@@ -253,6 +266,7 @@ struct Refiner {
             for (int i = 0; i < count; ++i) {
                 Sample& sm = smp[slots[i]];
                 sm.t = INFINITY;
+                sm.cut = false;
                 if (blockOfSlot[slots[i]] != block) {
                     closeBlock();
                     block = blockOfSlot[slots[i]];
@@ -272,14 +286,14 @@ struct Refiner {
             closeBlock();
             if (n) {
                 const float* tStart = nullptr;
-                if (pm.skipByDE) {
+                if (pm.skipEmpty) {
                     iters += coneStart(pm, blocks, cx, cy, cz, cw, spread, c0, c1, cOut);
                     for (size_t i = 0; i < n; ++i) ts[i] = cOut[coneOf[i]];
                     tStart = ts;
                 }
-                iters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th);
+                iters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th, cut);
                 for (size_t i = 0; i < n; ++i)
-                    if (std::isfinite(th[i])) smp[slotOf[i]].t = th[i];
+                    if (std::isfinite(th[i])) smp[slotOf[i]].t = th[i], smp[slotOf[i]].cut = cut[i];
             }
         }
         // The hits are shaded in one batch (shadow rays and AO taps go through SIMD packets).
@@ -299,7 +313,8 @@ struct Refiner {
             in.dir = sm.dir;
             in.t = sm.t;
             in.footprint = sm.t * 2.0 * cam.tanHalfFov / cam.height;
-            in.normal = gradientNormal(scene.fractal, cam, in.point, sm.dir, 0.5 * in.footprint, iters);
+            in.normal = sm.cut ? -cam.forward  // the near clip's normal, as for the centres
+                               : gradientNormal(scene.fractal, cam, in.point, sm.dir, 0.5 * in.footprint, iters);
             sm.normal = in.normal, sm.point = in.point;
             hitSlot[hits++] = slots[i];
         }
@@ -453,7 +468,9 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                 in.dir = dir;
                 in.t = t;
                 in.footprint = t * 2.0 * cam.tanHalfFov / cam.height;
-                if (normals == Normals::Gradient) {
+                if (img.cut[img.index(x, y)]) {
+                    in.normal = -cam.forward;  // the near clip cuts the set open: the clip's normal
+                } else if (normals == Normals::Gradient) {
                     double h = 0.5 * in.footprint;
                     in.normal = gradientNormal(scene.fractal, cam, in.point, dir, h, localIters);
                 } else {

@@ -1,3 +1,5 @@
+// julia4d render: one still (or one pixel's march with --pixel).
+
 #include "cli/commands.h"
 
 #include <algorithm>
@@ -8,6 +10,7 @@
 
 #include "core/error.h"
 #include "io/image_io.h"
+#include "io/temp_file.h"
 #include "render/march.h"
 #include "render/renderer.h"
 #include "scene/params.h"
@@ -15,12 +18,11 @@
 
 namespace j4d::cli {
 
-std::atomic<bool> g_interrupted{false};
-
 static void printPixelTrace(const Scene& scene, const std::string& spec) {
     int x = -1, y = -1;
-    if (std::sscanf(spec.c_str(), "%d,%d", &x, &y) != 2 || x < 0 || y < 0 || x >= scene.image.width ||
-        y >= scene.image.height)
+    int used = 0;
+    if (std::sscanf(spec.c_str(), "%d,%d%n", &x, &y, &used) != 2 || size_t(used) != spec.size() || x < 0 || y < 0 ||
+        x >= scene.image.width || y >= scene.image.height)
         throw InputError(CMDLINE, "--pixel", "expected x,y inside the image, got \"" + spec + "\"");
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
     MarchSetup setup = makeMarchSetup(scene);
@@ -61,9 +63,13 @@ int renderCommand(const RenderArgs& a) {
         doc.locs["image.height"] = {"command line (--height)", 0, 0};
     }
     doc.validate();
-    if (!isImagePath(a.output))
-        throw InputError(CMDLINE, "--output",
-                         "unknown image extension in \"" + a.output + "\" (use .png, .tif, .exr or .jpg)");
+    if (!isImagePath(a.output) && a.output != "-")
+        throw InputError(
+            CMDLINE, "--output",
+            "unknown image extension in \"" + a.output + "\" (use .png, .tif, .exr or .jpg, or - for a PNG on stdout)");
+    checkOutputPath(a.output, "--output");
+    if (!a.statsFile.empty()) checkOutputPath(a.statsFile, "--stats");
+    if (a.output == "-" && a.statsFile == "-") throw InputError(CMDLINE, "--stats", "the image already goes to stdout");
     if (!a.pixel.empty()) {
         printPixelTrace(doc.scene, a.pixel);
         return 0;
@@ -76,31 +82,6 @@ int renderCommand(const RenderArgs& a) {
     Image img = render(doc.scene, opt, &stats);
     writeImage(img, a.output);
     if (!a.statsFile.empty()) writeFileAtomic(a.statsFile, statsJson(stats, doc.scene));
-    return 0;
-}
-
-int keysCommand() {
-    // A Markdown table, so the README's can be regenerated: julia4d keys > table.md
-    Scene defaults;
-    std::cout << "| key | default | meaning |\n|---|---|---|\n";
-    for (const auto& p : sceneParams()) {
-        std::string value;
-        if (p.kind == ParamKind::Enum)
-            value = getEnum(defaults, p);
-        else if (isAuto(defaults, p))
-            value = "auto";
-        else {
-            auto v = getNumeric(defaults, ParamTarget{&p, -1, p.path});
-            for (size_t i = 0; i < v.size(); ++i) value += (i ? ", " : "") + fmt::format("{}", v[i]);
-            if (v.size() > 1) value = "[" + value + "]";
-        }
-        std::string doc = p.doc;
-        if (p.kind == ParamKind::Enum) {
-            doc += ":";
-            for (const auto& c : p.choices) doc += " `" + c + "`";
-        }
-        std::cout << fmt::format("| `{}` | `{}` | {} |\n", p.path, value, doc);
-    }
     return 0;
 }
 
