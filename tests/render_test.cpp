@@ -470,7 +470,7 @@ TEST_CASE("the eye inside the set: hits at near, flagged as cuts, shaded with th
     Scene s = sceneFrom(
         "fractal: {mu: [0, 0, 0, 0]}\n"
         "camera: {position: [0, 0, 0.5, 0]}\n"
-        "shading: {specular: 0}\n"
+        "shading: {preset: paper, specular: 0}\n"
         "image: {width: 20, height: 16}\n");
     CHECK(eyeInsideSet(s));
     CHECK_FALSE(eyeInsideSet(fig5()));

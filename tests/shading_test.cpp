@@ -197,7 +197,7 @@ TEST_CASE("the studio look is the same on every SIMD target and for any batch", 
     }
 }
 
-TEST_CASE("misses show the background gradient exactly; fog fades hits to its colour", "[shading]") {
+TEST_CASE("misses show the background gradient exactly, fog fades hits to its colour", "[shading]") {
     Scene s = dusty(40, 30);
     s.shading.background = {{0.2, 0.3, 0.4}, {0.0, 0.05, 0.1}};
     Image img = render(s);
