@@ -218,7 +218,7 @@ TEST_CASE("misses show the background gradient exactly, fog fades hits to its co
     Image foggy = render(s);
     int hits = 0;
     for (size_t i = 0; i < foggy.depth.size(); ++i)
-        if (std::isfinite(foggy.depth[i])) {
+        if (foggy.rgba[i * 4 + 3] == 1.0f) {  // fully covered (silhouette pixels mix in the background)
             ++hits;
             CHECK(foggy.rgba[i * 4] == Approx(0.7));
             CHECK(foggy.rgba[i * 4 + 2] == Approx(0.9));
