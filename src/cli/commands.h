@@ -32,10 +32,16 @@ void checkVideoFlags(const std::string& output, const VideoOptions& o);
 /// The encoder flags animate and encode share.
 struct VideoFlags {
     std::string codec, preset, pixFmt;
+    std::string audioCodec;  // the soundtrack's, when the timeline has `audio:`
+    bool noAudio = false;    // a silent video even when the timeline has `audio:`
     int crf = -1;
     long bitrate = 0;
 };
 VideoOptions videoOptions(const VideoFlags& f, double fps);
+/// The timeline's soundtrack for a video whose first frame is `firstFrame` (none without
+/// `audio:` or with --no-audio); checks --audio-codec against the container (cli/soundtrack.cpp).
+SoundtrackOptions soundtrackFor(const struct Timeline& tl, const VideoFlags& f, const std::string& output,
+                                int firstFrame);
 
 struct RenderArgs {
     std::string scene;

@@ -10,8 +10,10 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "io/audio_decode.h"
 #include "io/frame_sequence.h"
 #include "io/temp_file.h"
+#include "timeline/audio_track.h"
 
 using namespace j4d;
 
@@ -54,6 +56,9 @@ static void addVideoFlags(CLI::App* cmd, cli::VideoFlags& v) {
     cmd->add_option("--bitrate", v.bitrate, "target bitrate in bits per second (instead of CRF)")
         ->check(CLI::Range(1L, 10'000'000'000L));
     cmd->add_option("--pix-fmt", v.pixFmt, "yuv420p (default), yuv444p, yuv420p10le, ...");
+    cmd->add_option("--audio-codec", v.audioCodec,
+                    "soundtrack codec: aac (.mp4 .mov default), opus (.webm .mkv default), vorbis, flac, pcm");
+    cmd->add_flag("--no-audio", v.noAudio, "leave the timeline's soundtrack out of the video");
 }
 
 int main(int argc, char** argv) {
@@ -164,6 +169,7 @@ int main(int argc, char** argv) {
         return 2;
     }
 
+    setAudioDecoder(decodeAudioMono);  // `audio: FILE` in timelines
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     try {

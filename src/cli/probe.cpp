@@ -7,6 +7,7 @@
 #include "cli/commands.h"
 #include "core/error.h"
 #include "core/progress.h"
+#include "io/audio_decode.h"
 #include "io/frame_sequence.h"
 #include "io/image_io.h"
 #include "io/video.h"
@@ -27,6 +28,11 @@ int probeCommand(const std::string& video) {
         "title: \"{}\"\ncomment: \"{}\"\n",
         video, v.codec, v.width, v.height, v.frames, v.fpsNum, v.fpsDen, v.duration, v.pixFmt, v.colorPrimaries,
         v.colorTransfer, v.colorSpace, v.colorRange, v.title, v.comment);
+    AudioStreamInfo au = probeAudio(video);
+    if (au.present)
+        std::cout << fmt::format(
+            "audio_codec: {}\naudio_rate: {}\naudio_channels: {}\naudio_start: {}\naudio_duration: {}\n", au.codec,
+            au.rate, au.channels, au.firstSampleTime, au.duration());
     return 0;
 }
 
