@@ -11,6 +11,8 @@ packages=(
   slurmctld slurmd slurm-client munge parallel
   # julia4d studio: its HTTP server, and the browser test (headless Chromium driven by selenium)
   libcpp-httplib-dev chromium chromium-driver python3-selenium
+  # the side-by-side timing against Mandelbulber2 (scripts/compare-mandelbulber.sh)
+  mandelbulber2
 )
 missing=()
 for p in "${packages[@]}"; do

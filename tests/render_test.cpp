@@ -243,6 +243,7 @@ TEST_CASE("every method renders every algebra", "[march]") {
             s.fractal.algebra = alg;
             s.march.method = m;
             s.march.zResolution = 300;
+            s.image.samples = 1;  // the brightest pixel, not one averaged with the background
             RenderStats st;
             Image img = render(s, {}, &st);
             INFO(toString(alg) << " / " << toString(m));
@@ -296,7 +297,7 @@ TEST_CASE("every normal method lights the surface plausibly", "[render]") {
     // On the unit ball seen head-on, the brightest pixel faces the light (-1, 1, 1): upper left.
     Scene s = sceneFrom(
         "fractal: {mu: [0, 0, 0, 0], max_iterations: 12}\n"
-        "shading: {specular: 0}\nimage: {width: 48, height: 48}\n");
+        "shading: {preset: paper, specular: 0}\nimage: {width: 48, height: 48}\n");
     for (auto n : {Normals::ZBuffer2, Normals::ZBuffer4, Normals::ZBuffer8, Normals::Gradient}) {
         s.shading.normals = n;
         Image img = render(s);
@@ -469,7 +470,7 @@ TEST_CASE("the eye inside the set: hits at near, flagged as cuts, shaded with th
     Scene s = sceneFrom(
         "fractal: {mu: [0, 0, 0, 0]}\n"
         "camera: {position: [0, 0, 0.5, 0]}\n"
-        "shading: {specular: 0}\n"
+        "shading: {preset: paper, specular: 0}\n"
         "image: {width: 20, height: 16}\n");
     CHECK(eyeInsideSet(s));
     CHECK_FALSE(eyeInsideSet(fig5()));

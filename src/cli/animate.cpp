@@ -45,6 +45,7 @@ int animateCommand(const AnimateArgs& a) {
         throw InputError(CMDLINE, "--resume", "a video can only resume from kept frames: add --keep-frames DIR");
     if (!a.statsFile.empty()) checkOutputPath(a.statsFile, "--stats");
     if (video) checkOutputPath(a.output, "--output");
+    const bool passes = wantPasses(a.passes, video ? "" : a.output);
 
     Timeline tl = loadWithSets(a.timeline, a.sets);
     VideoOptions vo = videoOptions(a.video, tl.fps);
@@ -83,6 +84,7 @@ int animateCommand(const AnimateArgs& a) {
     AnimationOptions opt;
     opt.threads = a.threads;
     opt.preview = a.preview;
+    opt.passes = passes;
     opt.cancel = &g_interrupted;
     if (a.resume) opt.resumePattern = video ? keep : a.output;
     ProgressReporter progress(int(frames.size()), fs::path(a.timeline).stem().string(), a.quiet);

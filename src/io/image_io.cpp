@@ -37,6 +37,27 @@ bool isImagePath(const std::string& path) {
     return e == ".png" || e == ".tif" || e == ".tiff" || e == ".exr" || e == ".jpg" || e == ".jpeg";
 }
 
+/// The EXR layout: R G B A Z, then the image's extra channels (the compositing passes) under
+/// their names, interleaved per pixel into `floats`.
+static OIIO::ImageSpec exrChannels(const Image& img, std::vector<float>& floats) {
+    using namespace OIIO;
+    const size_t extra = img.auxChannels(), channels = 5 + extra, n = size_t(img.width) * img.height;
+    ImageSpec spec(img.width, img.height, int(channels), TypeDesc::FLOAT);
+    spec.channelnames = {"R", "G", "B", "A", "Z"};
+    for (const auto& name : img.auxNames) spec.channelnames.push_back(name);
+    spec.alpha_channel = 3;
+    spec.z_channel = 4;
+    spec.attribute("compression", "zip");
+    floats.resize(n * channels);
+    for (size_t i = 0; i < n; ++i) {
+        float* px = &floats[i * channels];
+        std::copy_n(&img.rgba[i * 4], 4, px);
+        px[4] = img.depth[i];
+        std::copy_n(&img.aux[i * extra], extra, px + 5);
+    }
+    return spec;
+}
+
 void writeImage(const Image& img, const std::string& path) {
     using namespace OIIO;
     // "-" is stdout, as PNG.
@@ -53,16 +74,7 @@ void writeImage(const Image& img, const std::string& path) {
     const void* data = nullptr;
     size_t n = size_t(img.width) * img.height;
     if (ext == ".exr") {
-        spec = ImageSpec(img.width, img.height, 5, TypeDesc::FLOAT);
-        spec.channelnames = {"R", "G", "B", "A", "Z"};
-        spec.alpha_channel = 3;
-        spec.z_channel = 4;
-        spec.attribute("compression", "zip");
-        floats.resize(n * 5);
-        for (size_t i = 0; i < n; ++i) {
-            std::copy_n(&img.rgba[i * 4], 4, &floats[i * 5]);
-            floats[i * 5 + 4] = img.depth[i];
-        }
+        spec = exrChannels(img, floats);
         data = floats.data();
     } else if (ext == ".tif" || ext == ".tiff") {
         spec = ImageSpec(img.width, img.height, 3, TypeDesc::UINT16);
@@ -123,10 +135,14 @@ std::unique_ptr<OIIO::ImageInput> openImage(const std::string& path) {
     auto in = OIIO::ImageInput::open(path);
     if (!in) throw RuntimeError(path + ": cannot read the image: " + firstLine(OIIO::geterror()));
     const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 ||
-        (long long)spec.width * spec.height > MAX_READ_PIXELS || spec.nchannels > 16)
-        throw RuntimeError(fmt::format("{}: {}x{} with {} channels is not an image julia4d reads (at most {} pixels)",
-                                       path, spec.width, spec.height, spec.nchannels, MAX_READ_PIXELS));
+    // Our own EXRs carry RGBAZ plus the compositing passes (22 channels and growing), so the
+    // channel cap is generous; the total stays within MAX_READ_PIXELS x 16 floats.
+    const long long pixels = (long long)spec.width * spec.height;
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || pixels > MAX_READ_PIXELS ||
+        spec.nchannels > 64 || pixels * spec.nchannels > MAX_READ_PIXELS * 16)
+        throw RuntimeError(fmt::format(
+            "{}: {}x{} with {} channels is not an image julia4d reads (at most {} pixels, 64 channels)", path,
+            spec.width, spec.height, spec.nchannels, MAX_READ_PIXELS));
     return in;
 }
 

@@ -169,6 +169,7 @@ AnimationStats renderAnimation(const Timeline& tl, const std::vector<int>& frame
             RenderStats st;
             RenderOptions opt;
             opt.threads = a.threads;
+            opt.passes = a.passes;
             {
                 std::lock_guard lock(spareMutex);
                 if (!spare.empty()) {
@@ -180,6 +181,7 @@ AnimationStats renderAnimation(const Timeline& tl, const std::vector<int>& frame
             job.seconds = since(t);
             stats.renderSeconds += job.seconds;
             stats.iterations += st.iterations;
+            stats.samples += st.samples;
             ++stats.rendered;
             if (!queue.push(std::move(job))) break;
         }
@@ -199,10 +201,10 @@ AnimationStats renderAnimation(const Timeline& tl, const std::vector<int>& frame
 std::string animationStatsJson(const AnimationStats& s) {
     return fmt::format(
         "{{\n  \"frames\": {},\n  \"rendered\": {},\n  \"resumed\": {},\n  \"rerendered\": {},\n  \"iterations\": {},\n"
-        "  \"render_seconds\": {:.6f},\n  \"write_seconds\": {:.6f},\n  \"seconds\": {:.6f},\n"
+        "  \"samples\": {},\n  \"render_seconds\": {:.6f},\n  \"write_seconds\": {:.6f},\n  \"seconds\": {:.6f},\n"
         "  \"width\": {},\n  \"height\": {},\n  \"interrupted\": {}\n}}\n",
-        s.frames, s.rendered, s.resumed, s.rerendered, s.iterations, s.renderSeconds, s.writeSeconds, s.seconds,
-        s.width, s.height, s.interrupted);
+        s.frames, s.rendered, s.resumed, s.rerendered, s.iterations, s.samples, s.renderSeconds, s.writeSeconds,
+        s.seconds, s.width, s.height, s.interrupted);
 }
 
 }  // namespace j4d

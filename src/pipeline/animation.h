@@ -32,6 +32,7 @@ void requireFixedFrameSize(const Timeline& tl);
 struct AnimationOptions {
     int threads = 0;  // 0 = every core
     bool preview = false;
+    bool passes = false;  // frames carry the compositing passes (for EXR sequences)
     /// Not empty: frames already in this pattern count as done if they are whole images of the
     /// animation's size (sequence: the output pattern; video: the kept frames). Others are
     /// rendered again, with a note.
@@ -46,6 +47,7 @@ struct AnimationStats {
     int resumed = 0;     // kept from an earlier run
     int rerendered = 0;  // found on disk but not whole or of another size
     uint64_t iterations = 0;
+    uint64_t samples = 0;  // rays traced: pixel centres plus antialiasing samples
     double renderSeconds = 0, writeSeconds = 0, seconds = 0;
     int width = 0, height = 0;  // of the first selected frame
     bool interrupted = false;

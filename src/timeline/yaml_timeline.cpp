@@ -120,6 +120,9 @@ Track parseTrack(const YAML::Node& keyNode, const YAML::Node& value, const std::
     t.target = *target;
     t.loc = locOf(file, keyNode);
     const std::string key = "tracks." + path;
+    if (target->param->path == "shading.preset")
+        throw InputError(t.loc, key,
+                         "a preset is applied when the file is read and cannot be animated; animate its keys instead");
     YAML::Node list = value;
     if (value.IsMap()) {  // {expr: ...}, {audio: ...} or {keys: [...], add: ...}
         list = detail::parseTrackForm(t, value, forms);
