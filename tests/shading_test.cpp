@@ -24,7 +24,8 @@ Scene sceneFrom(const std::string& yaml) {
 Scene dusty(int w = 200, int h = 150) {
     Scene s;
     s.fractal.mu = {-0.2, 0.8, 0, 0};
-    s.image = {w, h};
+    s.image.width = w, s.image.height = h;
+    s.image.samples = 1;  // pixel centres: the comparisons below are per pixel
     return s;
 }
 
@@ -60,7 +61,8 @@ TEST_CASE("shading: the paper preset is the paper's Lambert + Phong, bit for bit
     // formula of section 5.2 as julia4d had it before the presets.
     SceneDoc doc = loadSceneFile(test::sourcePath("examples/fig5.yaml"));
     Scene s = doc.scene;
-    s.image = {96, 72};
+    s.image.width = 96, s.image.height = 72;
+    s.image.samples = 1;  // the depth contract's rays only
     REQUIRE(s.shading.preset == Preset::Paper);
     Image img = render(s);
     Camera cam = makeCamera(s.camera, 96, 72);
@@ -179,7 +181,6 @@ TEST_CASE("the studio look is the same on every SIMD target and for any batch", 
             in.dir = glm::normalize(cam.ray(x, y));
             in.point = cam.eye + t * in.dir;
             in.t = t;
-            in.footprint = t * 2 * cam.tanHalfFov / 48;
             in.normal = -in.dir;
             batch.push_back(in);
         }

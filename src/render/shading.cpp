@@ -99,9 +99,13 @@ ShadingContext::ShadingContext(const Scene& s, const Camera& c)
 
 namespace {
 
-constexpr int AO_TAPS = 4;           // distance taps along the normal
-constexpr int SHADOW_STEPS = 96;     // sphere-tracing steps per shadow ray before it counts as lit
-constexpr double SHADOW_OFFSET = 2;  // shadow rays start this many pixel footprints off the surface
+constexpr int AO_TAPS = 4;        // distance taps along the normal
+constexpr int SHADOW_STEPS = 96;  // sphere-tracing steps per shadow ray before it counts as lit
+// Shadow rays start SHADOW_OFFSET t off the surface and step at least SHADOW_MIN_STEP t: angles,
+// not pixel footprints, so a sample's shadow does not depend on the image's resolution (about
+// 2 and 0.5 footprints of a 720p frame at a 40-degree field of view).
+constexpr double SHADOW_OFFSET = 2e-3;
+constexpr double SHADOW_MIN_STEP = 5e-4;
 
 /// Narkowicz's fit of the ACES filmic curve: a toe, a straight middle and a shoulder that rolls
 /// highlights off toward 1 instead of clipping them.
@@ -222,16 +226,16 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     for (int l = 0; l < 2; ++l) {
         const LightUse& L = lights[l];
         visibility[l].assign(n, 1.0);
-        if (sh.shadows == Shadows::None || L.p.shadows == Toggle::Off || !(L.p.intensity > 0)) continue;
+        if (sh.shadows == Shadows::None || L.p.shadows == Toggle::False || !(L.p.intensity > 0)) continue;
         lanes.clear();
         for (size_t i = 0; i < n; ++i) {
             if (!(glm::dot(in[i].normal, L.dir) > 0)) continue;
-            double off = SHADOW_OFFSET * in[i].footprint;
+            double off = SHADOW_OFFSET * in[i].t;
             Vec4 o = in[i].point + off * in[i].normal;
             lanes.push(o, i);
             lanes.a.push_back(float(sphereExit(o, L.dir, ctx.boundRadius)));
-            lanes.b.push_back(float(0.5 * in[i].footprint));  // smallest step
-            lanes.c.push_back(float(off));                    // penumbra bias
+            lanes.b.push_back(float(SHADOW_MIN_STEP * in[i].t));  // smallest step
+            lanes.c.push_back(float(off));                        // penumbra bias
         }
         lanes.ready();
         const float dir[4] = {float(L.dir.x), float(L.dir.y), float(L.dir.z), float(L.dir.w)};
@@ -285,7 +289,7 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
             double spec = diffuse > 0 ? std::pow(std::max(0.0, glm::dot(reflected, -s.dir)), sh.shininess) : 0.0;
             // Lights that cast no shadow get the occlusion instead (they light the creases too).
             double vis = visibility[l][i];
-            bool shadowed = sh.shadows != Shadows::None && L.p.shadows == Toggle::On;
+            bool shadowed = sh.shadows != Shadows::None && L.p.shadows == Toggle::True;
             if (!shadowed) vis = ao;
             lit += L.p.color * (L.p.intensity * diffuse * vis);
             shine += L.p.color * (L.p.intensity * spec * vis);

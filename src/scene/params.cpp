@@ -124,6 +124,17 @@ const std::vector<Entry>& entries() {
          J4D_FIELD(shading.tone)},
         {{"image.width", ParamKind::Integer, {}, "pixels"}, J4D_FIELD(image.width)},
         {{"image.height", ParamKind::Integer, {}, "pixels"}, J4D_FIELD(image.height)},
+        {{"image.samples",
+          ParamKind::Integer,
+          {},
+          "most samples per pixel (antialiasing); 1 = one ray through each pixel centre"},
+         J4D_FIELD(image.samples)},
+        {{"image.adaptive", ParamKind::Enum, TOGGLE_NAMES,
+          "refine only pixels whose neighbourhood differs in hit/miss, depth or colour"},
+         J4D_FIELD(image.adaptive)},
+        {{"image.filter", ParamKind::Enum, FILTER_NAMES,
+          "how a pixel's samples spread: a box over the pixel, or a Gaussian of sigma 0.35 px"},
+         J4D_FIELD(image.filter)},
     };
     return table;
 }
@@ -386,6 +397,7 @@ void validateScene(const Scene& s, const std::function<SourceLoc(const std::stri
                 if (x < 0) fail(p.path, fmt::format("{} is negative; colours are linear RGB, 0 or more", x));
     range("image.width", s.image.width, 1, 16384);
     range("image.height", s.image.height, 1, 16384);
+    range("image.samples", s.image.samples, 1, 256);
     if (double(s.image.width) * s.image.height > 100e6) fail("image.width", "the image has more than 100 megapixels");
     std::string key, why;
     if (!cameraProblem(s.camera, key, why)) return;

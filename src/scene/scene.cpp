@@ -10,6 +10,7 @@ const std::vector<std::string> PRESET_NAMES = {"studio", "paper"};
 const std::vector<std::string> SHADOWS_NAMES = {"none", "hard", "soft"};
 const std::vector<std::string> COLORING_NAMES = {"flat", "potential", "orbit_trap", "w"};
 const std::vector<std::string> TONE_NAMES = {"none", "filmic"};
+const std::vector<std::string> FILTER_NAMES = {"box", "gaussian"};
 const std::vector<std::string> TOGGLE_NAMES = {"false", "true"};
 
 const char* toString(Algebra a) {
@@ -26,18 +27,17 @@ const char* toString(Preset p) {
 }
 
 void ShadingParams::applyPreset(Preset p) {
-    Normals keep = normals;
     *this = ShadingParams(NoPreset{});
-    normals = keep;
     preset = p;
     if (p == Preset::Paper) {
         // Lambert + Phong with one white light on black (paper section 5.2): the look the
         // paper's figures were made with, and julia4d's output before the presets, bit for bit.
+        normals = Normals::ZBuffer4;  // eqs. 7-9
         color = {0.85, 0.55, 0.3};
         coloring = Coloring::Flat;
         background = {{0, 0, 0}, {0, 0, 0}};
-        light = {{-1, 1, 1, 0}, {1, 1, 1}, 1, Toggle::On};
-        fill = {{1, 0.3, 1, 0}, {1, 1, 1}, 0, Toggle::Off};
+        light = {{-1, 1, 1, 0}, {1, 1, 1}, 1, Toggle::True};
+        fill = {{1, 0.3, 1, 0}, {1, 1, 1}, 0, Toggle::False};
         sky = ground = {1, 1, 1};
         ambient = 0.1;
         specular = 0.5;
@@ -55,13 +55,14 @@ void ShadingParams::applyPreset(Preset p) {
     // right, a sky/ground hemisphere, ambient occlusion, metallic gold coloured by an orbit
     // trap, a dark blue gradient behind and a filmic curve. Tuned by eye on the default scene
     // against Mandelbulber2's gold (object luminance p5/p50/p95 = 7/117/205 of 255).
+    normals = Normals::Gradient;
     color = {0.85, 0.55, 0.3};
     coloring = Coloring::OrbitTrap;
     palette = {{0.3, 0.06, 0.02}, {0.8, 0.42, 0.1}, {0.98, 0.85, 0.55}, -1.2, 2};
     trap = {0, 0, 0, 0};
     background = {{0.03, 0.035, 0.06}, {0.002, 0.002, 0.004}};
-    light = {{-1, 1, 1, 0}, {1.0, 0.93, 0.82}, 1.0, Toggle::On};
-    fill = {{1, 0.2, 0.6, 0}, {0.5, 0.65, 1.0}, 0.25, Toggle::Off};
+    light = {{-1, 1, 1, 0}, {1.0, 0.93, 0.82}, 1.0, Toggle::True};
+    fill = {{1, 0.2, 0.6, 0}, {0.5, 0.65, 1.0}, 0.25, Toggle::False};
     sky = {0.55, 0.65, 0.9};
     ground = {0.3, 0.22, 0.18};
     ambient = 0.12;
@@ -76,6 +77,10 @@ void ShadingParams::applyPreset(Preset p) {
     fog = {0, 0, {0.03, 0.035, 0.06}};
     exposure = 0;
     tone = Tone::Filmic;
+}
+
+const char* toString(Filter f) {
+    return FILTER_NAMES.at(size_t(f)).c_str();
 }
 
 }  // namespace j4d

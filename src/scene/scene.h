@@ -13,6 +13,8 @@ namespace j4d {
 
 enum class Method { Fixed, PostStep, DE, Hybrid };
 enum class Normals { ZBuffer2, ZBuffer4, ZBuffer8, Gradient };
+enum class Filter { Box, Gaussian };
+enum class Toggle { False, True };  // a yes/no key (YAML true/false), an enum so it steps in tracks
 
 struct FractalParams {
     Algebra algebra = Algebra::Quaternion;  // quaternion | hypercomplex | cquat | commutative
@@ -51,16 +53,15 @@ enum class Preset { Studio, Paper };
 enum class Shadows { None, Hard, Soft };
 enum class Coloring { Flat, Potential, OrbitTrap, W };
 enum class Tone { None, Filmic };
-enum class Toggle { Off, On };
 
 /// One directional light. Directions are 4D world vectors toward the light: a component along
 /// the camera's limbo leaves the image's 3-space, so its shadow rays see parts of the 4D set
 /// the camera does not (README, "Light and material").
 struct LightParams {
-    Vec4 direction{-1, 1, 1, 0};  // toward the light, world 4D
-    Vec3 color{1, 1, 1};          // linear RGB
-    double intensity = 1;         // multiplies color
-    Toggle shadows = Toggle::On;  // whether it casts shadows (when shading.shadows is not none)
+    Vec4 direction{-1, 1, 1, 0};    // toward the light, world 4D
+    Vec3 color{1, 1, 1};            // linear RGB
+    double intensity = 1;           // multiplies color
+    Toggle shadows = Toggle::True;  // whether it casts shadows (when shading.shadows is not none)
 };
 
 /// A gradient of three colour stops over a scalar v: s = offset + scale * v, clamped to [0, 1],
@@ -87,7 +88,7 @@ struct BackgroundParams {
 /// Defaults here are the studio preset (see applyPreset, which also spells out the paper one).
 struct ShadingParams {
     Preset preset = Preset::Studio;       // studio | paper: sets every key below, which then override it
-    Normals normals = Normals::ZBuffer4;  // zbuffer2 | zbuffer4 | zbuffer8 | gradient
+    Normals normals = Normals::Gradient;  // zbuffer2 | zbuffer4 | zbuffer8 | gradient
     Vec3 color{0.85, 0.55, 0.3};          // surface albedo (flat colouring)
     Coloring coloring = Coloring::Flat;   // flat | potential | orbit_trap | w
     PaletteParams palette;                // colours for the non-flat colourings
@@ -113,13 +114,16 @@ struct ShadingParams {
     ShadingParams() { applyPreset(Preset::Studio); }
     struct NoPreset {};
     explicit ShadingParams(NoPreset) {}  // the member initialisers only
-    /// Sets every shading key but normals to the preset's values.
+    /// Sets every shading key to the preset's values.
     void applyPreset(Preset p);
 };
 
 struct ImageParams {
-    int width = 640;   // pixels
-    int height = 480;  // pixels
+    int width = 640;                   // pixels
+    int height = 480;                  // pixels
+    int samples = 16;                  // most samples per pixel (1 = one ray through each pixel centre)
+    Toggle adaptive = Toggle::True;    // true: only pixels whose 1-sample neighbourhood differs get more
+    Filter filter = Filter::Gaussian;  // box | gaussian: how a pixel's samples are spread (render/sampling.h)
 };
 
 struct Scene {
@@ -138,11 +142,13 @@ extern const std::vector<std::string> PRESET_NAMES;
 extern const std::vector<std::string> SHADOWS_NAMES;
 extern const std::vector<std::string> COLORING_NAMES;
 extern const std::vector<std::string> TONE_NAMES;
+extern const std::vector<std::string> FILTER_NAMES;
 extern const std::vector<std::string> TOGGLE_NAMES;
 
 const char* toString(Algebra a);
 const char* toString(Method m);
 const char* toString(Normals n);
 const char* toString(Preset p);
+const char* toString(Filter f);
 
 }  // namespace j4d
