@@ -52,7 +52,9 @@ template <class A, class D>
 FieldConst<hn::Vec<D>> fieldConst(D df, const FieldPacket& f) {
     return {{hn::Set(df, f.mu[0]), hn::Set(df, f.mu[1]), hn::Set(df, f.mu[2]), hn::Set(df, f.mu[3])},
             hn::Set(df, f.bailout * f.bailout),
-            hn::Set(df, float(4 * A::NORM_MUL_BOUND * A::NORM_MUL_BOUND)),  // (2C)^2
+            // |q'| grows by 2|q| a step: exact for quaternions, typical for the other algebras,
+            // whose bound 2C|q| (what the march needs) makes soft shadows and AO far too dark.
+            hn::Set(df, 4.0f),
             hn::Set(df, float(DE_RADIUS2)),
             hn::Set(df, std::log(f.bailout)),
             hn::Zero(df),
@@ -67,7 +69,7 @@ HWY_INLINE V newtonDistance(D df, const FieldConst<V>& c, Q4<V> q, M active, M& 
     const hn::RebindToSigned<D> di;
     const int total = c.n + EXTRA_ITERATIONS;
     V r2 = norm2(q), dr2 = c.one;
-    V r2Stop = r2, dr2Stop = dr2;
+    V r2Stop = r2, dr2Stop = dr2, r2Esc = c.one, dr2Esc = c.one;
     VI stopIter = hn::Set(di, total);
     M running = active, escaped = hn::FirstN(df, 0);
     for (int it = 1; it <= total; ++it) {
@@ -76,7 +78,10 @@ HWY_INLINE V newtonDistance(D df, const FieldConst<V>& c, Q4<V> q, M active, M& 
         r2 = norm2(q);
         M stop = hn::And(running, r2 > c.deR2);
         if (it <= c.n) {
-            escaped = hn::Or(escaped, hn::And(running, r2 > c.bail2));
+            const M now = hn::AndNot(escaped, hn::And(running, r2 > c.bail2));
+            r2Esc = hn::IfThenElse(now, r2, r2Esc);
+            dr2Esc = hn::IfThenElse(now, dr2, dr2Esc);
+            escaped = hn::Or(escaped, now);
             // Membership is decided at n: lanes still bounded are inside and stop there.
             if (it == c.n) stop = hn::Or(stop, hn::AndNot(escaped, running));
         }
@@ -97,8 +102,13 @@ HWY_INLINE V newtonDistance(D df, const FieldConst<V>& c, Q4<V> q, M active, M& 
     const V safeR2 = hn::IfThenElse(escaped, r2Stop, c.one);  // keeps the logarithm's input positive
     const V lnR = logPositive(df, safeR2) * hn::Set(df, 0.5f);
     const V d = (lnR - pow2 * c.lnBailout) * hn::Sqrt(safeR2 / dr2Stop);
+    // Where |q^2| < |q|^2 (the algebras with zero divisors) G can fall below G_s outside the
+    // set; there the Newton step toward the escape iteration's level set |q_k| = bailout stands in.
+    const V safeEsc = hn::IfThenElse(escaped, r2Esc, c.bail2);
+    const V dEsc = logPositive(df, safeEsc / c.bail2) * hn::Set(df, 0.5f) * hn::Sqrt(safeEsc / dr2Esc);
+    const V best = hn::IfThenElse(d > c.zero, d, dEsc);
     // NaN (0/0 at a critical point) and negative estimates count as 0: never a step forward.
-    return hn::IfThenElse(hn::And(escaped, d > c.zero), d, c.zero);
+    return hn::IfThenElse(hn::And(escaped, best > c.zero), best, c.zero);
 }
 
 template <class D>
