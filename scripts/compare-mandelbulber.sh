@@ -26,14 +26,20 @@ best() {  # best wall time of RUNS runs of the command, in seconds
 }
 
 scene="$here/examples/default.yaml"
+# The defaults (studio look, adaptive antialiasing up to 16 samples), then one sample a pixel.
 studio=$(best "$J4D" render "$scene" -o "$out/studio.png")
 paper=$(best "$J4D" render "$scene" --set shading.preset=paper -o "$out/paper.png")
-printf 'julia4d studio  1280x720  %.3f s\n' "$studio"
-printf 'julia4d paper   1280x720  %.3f s   (studio / paper = %.2f)\n' "$paper" "$(echo "$studio / $paper" | bc -l)"
+studio1=$(best "$J4D" render "$scene" --set image.samples=1 -o "$out/studio1.png")
+paper1=$(best "$J4D" render "$scene" --set shading.preset=paper --set image.samples=1 -o "$out/paper1.png")
+printf 'julia4d studio          1280x720  %.3f s\n' "$studio"
+printf 'julia4d paper           1280x720  %.3f s   (studio / paper = %.2f)\n' "$paper" "$(echo "$studio / $paper" | bc -l)"
+printf 'julia4d studio, 1 spp   1280x720  %.3f s\n' "$studio1"
+printf 'julia4d paper, 1 spp    1280x720  %.3f s   (studio / paper = %.2f)\n' "$paper1" "$(echo "$studio1 / $paper1" | bc -l)"
 if command -v mandelbulber2 >/dev/null; then
   mb=$(best mandelbulber2 --nogui --format png -r 1280x720 -O ambient_occlusion_enabled=true \
     -O shadows_enabled=true -o "$out/mb.png" "$FRACT")
-  printf 'mandelbulber2   1280x720  %.3f s   (mandelbulber2 / studio = %.1f)\n' "$mb" "$(echo "$mb / $studio" | bc -l)"
+  printf 'mandelbulber2           1280x720  %.3f s   (mandelbulber2 / studio = %.1f, / studio 1 spp = %.1f)\n' \
+    "$mb" "$(echo "$mb / $studio" | bc -l)" "$(echo "$mb / $studio1" | bc -l)"
 else
   echo "mandelbulber2 is not installed (apt-get install mandelbulber2)"
 fi
