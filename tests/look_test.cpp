@@ -52,8 +52,11 @@ double psnr(const Image& img, const std::vector<double>& ref) {
     return 10 * std::log10(double(n * 3) / se);
 }
 
-Scene defaultScene(int w, int h) {
+/// examples/default.yaml at w x h, in the paper look unless `studio`. (The studio look's shadow
+/// offsets are angles, not pixel footprints, so a 4x larger render is a reference for it too.)
+Scene defaultScene(int w, int h, bool studio = false) {
     Scene s = sceneFrom("fractal: {mu: [-0.2, 0.8, 0, 0]}\n");
+    if (!studio) s.shading.applyPreset(Preset::Paper);
     s.image.width = w;
     s.image.height = h;
     return s;
@@ -63,14 +66,23 @@ Scene defaultScene(int w, int h) {
 
 TEST_CASE("antialiasing: the full-size PSNR and iteration table (measurement)", "[.measure]") {
     // The issue's figure: 640x360 against a 2560x1440 1-spp render box-downsampled 4x.
-    Scene big = defaultScene(2560, 1440);
+    const bool studio = getenv("J4D_STUDIO") != nullptr;
+    Scene big = defaultScene(2560, 1440, studio);
     big.image.samples = 1;
     Image ref = render(big);
     std::vector<double> r = downsample(ref, 4);
-    Scene s = defaultScene(640, 360);
+    Scene s = defaultScene(640, 360, studio);
     s.image.samples = 1;
     RenderStats one;
     render(s, {}, &one);
+    {
+        Scene z = s;
+        z.shading.normals = Normals::ZBuffer4;
+        RenderStats st;
+        Image img = render(z, {}, &st);
+        WARN(fmt::format("1 spp zbuffer4: PSNR {:.2f} dB, iterations {} ({:.2f}x)", psnr(img, r), st.iterations,
+                         double(st.iterations) / one.iterations));
+    }
     for (Filter f : {Filter::Box, Filter::Gaussian})
         for (int n : {1, 4, 16}) {
             s.image.samples = n;
@@ -172,10 +184,11 @@ TEST_CASE("the ball: default normals are exact on silhouettes, P on the sphere, 
 TEST_CASE("antialiasing: 16 samples approach a 4x supersampled reference within the iteration budget", "[look][aa]") {
     // The issue's measurement: 640x360 against 2560x1440 at 1 spp, box-downsampled 4x (the
     // [.measure] case prints the whole table).
-    Scene big = defaultScene(2560, 1440);
+    // In the default (studio) look: shadows and AO must not depend on the resolution either.
+    Scene big = defaultScene(2560, 1440, true);
     big.image.samples = 1;
     std::vector<double> ref = downsample(render(big), 4);
-    Scene s = defaultScene(640, 360);
+    Scene s = defaultScene(640, 360, true);
     s.image.filter = Filter::Box;
     s.image.samples = 1;
     RenderStats one, sixteen;
@@ -214,14 +227,14 @@ TEST_CASE("antialiasing: image.samples 1 is the centre rays, and unrefined pixel
 }
 
 TEST_CASE("antialiasing: bit-identical across thread counts for every filter and method", "[look][aa]") {
-    Scene s = defaultScene(80, 45);
+    Scene s = defaultScene(80, 45, true);
     for (Method m : {Method::Hybrid, Method::DE})
         for (Filter f : {Filter::Box, Filter::Gaussian})
-            for (Toggle adaptive : {Toggle::True, Toggle::False}) {
+            for (Toggle adaptive : {Toggle::On, Toggle::Off}) {
                 s.march.method = m;
                 s.image.filter = f;
                 s.image.adaptive = adaptive;
-                s.image.samples = adaptive == Toggle::True ? 16 : 4;
+                s.image.samples = adaptive == Toggle::On ? 16 : 4;
                 RenderOptions o1, o2;
                 o1.threads = 1, o2.threads = 2;
                 o1.passes = o2.passes = true;
@@ -267,6 +280,8 @@ TEST_CASE("sample patterns: stratified, stage-ordered, and a pure function of th
 }
 
 TEST_CASE("compositing passes recombine to the beauty image", "[look][passes]") {
+    // The passes are scene-referred (before exposure, tone curve and fog), so they add up to the
+    // beauty exactly where those are off: the paper preset, here on a grey-blue background.
     Scene s = defaultScene(96, 54);
     // The paper look: beauty is then diffuse + specular (studio's tone curve and fog come after
     // the passes, which are scene-referred).
@@ -409,7 +424,7 @@ TEST_CASE("AA keys: validated, keyframeable, and --preview stays at one sample",
     CHECK(bad("image: {adaptive: maybe}\n").find("image.adaptive") != std::string::npos);
     Scene s = sceneFrom("image: {samples: 4, adaptive: false, filter: box}\n");
     CHECK(s.image.samples == 4);
-    CHECK(s.image.adaptive == Toggle::False);
+    CHECK(s.image.adaptive == Toggle::Off);
     CHECK(s.image.filter == Filter::Box);
     CHECK(Scene{}.image.samples == 16);
     CHECK(Scene{}.image.filter == Filter::Gaussian);

@@ -61,22 +61,17 @@ std::vector<BenchScene> benchScenes(bool quick) {
         s.scene.image.samples = 1;
         s.scene.shading.normals = Normals::ZBuffer4;
     }
-    // Today's defaults: gradient normals, then adaptive antialiasing (16 samples, both filters).
-    Scene e = a;
+    // The defaults (studio look, gradient normals), at 1 sample and with adaptive antialiasing.
+    Scene e = studio;
     e.shading.normals = Normals::Gradient;
     e.image.samples = 1;
-    v.push_back({"mu=(-0.2,0.8), gradient normals, 1 spp", e});
-    Scene f = a;
-    f.shading.normals = Normals::Gradient;
+    v.push_back({"studio, gradient normals, 1 spp", e});
+    Scene f = e;
     f.image.samples = 16;
     f.image.filter = Filter::Box;
-    v.push_back({"same, AA 16 spp adaptive, box", f});
+    v.push_back({"the same, AA 16 spp adaptive, box", f});
     f.image.filter = Filter::Gaussian;
-    v.push_back({"same, AA 16 spp adaptive, gaussian", f});
-    Scene g;  // everything at its default: the studio look, gradient normals, AA
-    g.fractal.mu = a.fractal.mu;
-    g.image.width = 1280, g.image.height = 720;
-    v.push_back({"the default: studio, gradient, AA 16 spp", g});
+    v.push_back({"the same, AA 16 gaussian (all defaults)", f});
     if (quick)
         for (auto& s : v) s.scene.image.width = 320, s.scene.image.height = 180;
     return v;

@@ -226,7 +226,7 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     for (int l = 0; l < 2; ++l) {
         const LightUse& L = lights[l];
         visibility[l].assign(n, 1.0);
-        if (sh.shadows == Shadows::None || L.p.shadows == Toggle::False || !(L.p.intensity > 0)) continue;
+        if (sh.shadows == Shadows::None || L.p.shadows == Toggle::Off || !(L.p.intensity > 0)) continue;
         lanes.clear();
         for (size_t i = 0; i < n; ++i) {
             if (!(glm::dot(in[i].normal, L.dir) > 0)) continue;
@@ -289,7 +289,7 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
             double spec = diffuse > 0 ? std::pow(std::max(0.0, glm::dot(reflected, -s.dir)), sh.shininess) : 0.0;
             // Lights that cast no shadow get the occlusion instead (they light the creases too).
             double vis = visibility[l][i];
-            bool shadowed = sh.shadows != Shadows::None && L.p.shadows == Toggle::True;
+            bool shadowed = sh.shadows != Shadows::None && L.p.shadows == Toggle::On;
             if (!shadowed) vis = ao;
             lit += L.p.color * (L.p.intensity * diffuse * vis);
             shine += L.p.color * (L.p.intensity * spec * vis);

@@ -1,29 +1,32 @@
 #include "scene/scene.h"
 
+#include "core/check.h"
+
 namespace j4d {
 
-// The one place the names are spelled; index = the enum's value.
-const std::vector<std::string> ALGEBRA_NAMES = {"quaternion", "hypercomplex", "cquat", "commutative"};
-const std::vector<std::string> METHOD_NAMES = {"fixed", "poststep", "de", "hybrid"};
-const std::vector<std::string> NORMALS_NAMES = {"zbuffer2", "zbuffer4", "zbuffer8", "gradient"};
-const std::vector<std::string> PRESET_NAMES = {"studio", "paper"};
-const std::vector<std::string> SHADOWS_NAMES = {"none", "hard", "soft"};
-const std::vector<std::string> COLORING_NAMES = {"flat", "potential", "orbit_trap", "w"};
-const std::vector<std::string> TONE_NAMES = {"none", "filmic"};
-const std::vector<std::string> FILTER_NAMES = {"box", "gaussian"};
-const std::vector<std::string> TOGGLE_NAMES = {"false", "true"};
+namespace {
+// The tables hold literals, so data() is a NUL-terminated C string.
+template <class E, size_t N>
+const char* nameOf(const std::array<std::string_view, N>& names, E e) {
+    J4D_CHECK(size_t(e) < N);
+    return names[size_t(e)].data();
+}
+}  // namespace
 
 const char* toString(Algebra a) {
-    return ALGEBRA_NAMES.at(size_t(a)).c_str();
+    return nameOf(ALGEBRA_NAMES, a);
 }
 const char* toString(Method m) {
-    return METHOD_NAMES.at(size_t(m)).c_str();
+    return nameOf(METHOD_NAMES, m);
 }
 const char* toString(Normals n) {
-    return NORMALS_NAMES.at(size_t(n)).c_str();
+    return nameOf(NORMALS_NAMES, n);
+}
+const char* toString(Filter f) {
+    return nameOf(FILTER_NAMES, f);
 }
 const char* toString(Preset p) {
-    return PRESET_NAMES.at(size_t(p)).c_str();
+    return nameOf(PRESET_NAMES, p);
 }
 
 void ShadingParams::applyPreset(Preset p) {
@@ -36,8 +39,8 @@ void ShadingParams::applyPreset(Preset p) {
         color = {0.85, 0.55, 0.3};
         coloring = Coloring::Flat;
         background = {{0, 0, 0}, {0, 0, 0}};
-        light = {{-1, 1, 1, 0}, {1, 1, 1}, 1, Toggle::True};
-        fill = {{1, 0.3, 1, 0}, {1, 1, 1}, 0, Toggle::False};
+        light = {{-1, 1, 1, 0}, {1, 1, 1}, 1, Toggle::On};
+        fill = {{1, 0.3, 1, 0}, {1, 1, 1}, 0, Toggle::Off};
         sky = ground = {1, 1, 1};
         ambient = 0.1;
         specular = 0.5;
@@ -61,8 +64,8 @@ void ShadingParams::applyPreset(Preset p) {
     palette = {{0.3, 0.06, 0.02}, {0.8, 0.42, 0.1}, {0.98, 0.85, 0.55}, -1.2, 2};
     trap = {0, 0, 0, 0};
     background = {{0.03, 0.035, 0.06}, {0.002, 0.002, 0.004}};
-    light = {{-1, 1, 1, 0}, {1.0, 0.93, 0.82}, 1.0, Toggle::True};
-    fill = {{1, 0.2, 0.6, 0}, {0.5, 0.65, 1.0}, 0.25, Toggle::False};
+    light = {{-1, 1, 1, 0}, {1.0, 0.93, 0.82}, 1.0, Toggle::On};
+    fill = {{1, 0.2, 0.6, 0}, {0.5, 0.65, 1.0}, 0.25, Toggle::Off};
     sky = {0.55, 0.65, 0.9};
     ground = {0.3, 0.22, 0.18};
     ambient = 0.12;
@@ -77,10 +80,6 @@ void ShadingParams::applyPreset(Preset p) {
     fog = {0, 0, {0.03, 0.035, 0.06}};
     exposure = 0;
     tone = Tone::Filmic;
-}
-
-const char* toString(Filter f) {
-    return FILTER_NAMES.at(size_t(f)).c_str();
 }
 
 }  // namespace j4d

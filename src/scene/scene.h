@@ -2,9 +2,10 @@
 // Plain value structs describing one frame. Defaults live here and nowhere else.
 // Units: lengths in scene units, angles in degrees, colours linear RGB in [0, 1].
 
+#include <array>
 #include <optional>
 #include <string>
-#include <vector>
+#include <string_view>
 
 #include "math/algebra.h"
 #include "math/vec4.h"
@@ -14,7 +15,6 @@ namespace j4d {
 enum class Method { Fixed, PostStep, DE, Hybrid };
 enum class Normals { ZBuffer2, ZBuffer4, ZBuffer8, Gradient };
 enum class Filter { Box, Gaussian };
-enum class Toggle { False, True };  // a yes/no key (YAML true/false), an enum so it steps in tracks
 
 struct FractalParams {
     Algebra algebra = Algebra::Quaternion;  // quaternion | hypercomplex | cquat | commutative
@@ -53,15 +53,16 @@ enum class Preset { Studio, Paper };
 enum class Shadows { None, Hard, Soft };
 enum class Coloring { Flat, Potential, OrbitTrap, W };
 enum class Tone { None, Filmic };
+enum class Toggle { Off, On };
 
 /// One directional light. Directions are 4D world vectors toward the light: a component along
 /// the camera's limbo leaves the image's 3-space, so its shadow rays see parts of the 4D set
 /// the camera does not (README, "Light and material").
 struct LightParams {
-    Vec4 direction{-1, 1, 1, 0};    // toward the light, world 4D
-    Vec3 color{1, 1, 1};            // linear RGB
-    double intensity = 1;           // multiplies color
-    Toggle shadows = Toggle::True;  // whether it casts shadows (when shading.shadows is not none)
+    Vec4 direction{-1, 1, 1, 0};  // toward the light, world 4D
+    Vec3 color{1, 1, 1};          // linear RGB
+    double intensity = 1;         // multiplies color
+    Toggle shadows = Toggle::On;  // whether it casts shadows (when shading.shadows is not none)
 };
 
 /// A gradient of three colour stops over a scalar v: s = offset + scale * v, clamped to [0, 1],
@@ -122,7 +123,7 @@ struct ImageParams {
     int width = 640;                   // pixels
     int height = 480;                  // pixels
     int samples = 16;                  // most samples per pixel (1 = one ray through each pixel centre)
-    Toggle adaptive = Toggle::True;    // true: only pixels whose 1-sample neighbourhood differs get more
+    Toggle adaptive = Toggle::On;      // true: only pixels whose 1-sample neighbourhood differs get more
     Filter filter = Filter::Gaussian;  // box | gaussian: how a pixel's samples are spread (render/sampling.h)
 };
 
@@ -135,20 +136,21 @@ struct Scene {
 };
 
 /// The YAML names of the choices, indexed by the enum's value (the key registry uses them too).
-extern const std::vector<std::string> ALGEBRA_NAMES;
-extern const std::vector<std::string> METHOD_NAMES;
-extern const std::vector<std::string> NORMALS_NAMES;
-extern const std::vector<std::string> PRESET_NAMES;
-extern const std::vector<std::string> SHADOWS_NAMES;
-extern const std::vector<std::string> COLORING_NAMES;
-extern const std::vector<std::string> TONE_NAMES;
-extern const std::vector<std::string> FILTER_NAMES;
-extern const std::vector<std::string> TOGGLE_NAMES;
+/// The one place the names are spelled.
+inline constexpr std::array<std::string_view, 4> ALGEBRA_NAMES{"quaternion", "hypercomplex", "cquat", "commutative"};
+inline constexpr std::array<std::string_view, 4> METHOD_NAMES{"fixed", "poststep", "de", "hybrid"};
+inline constexpr std::array<std::string_view, 4> NORMALS_NAMES{"zbuffer2", "zbuffer4", "zbuffer8", "gradient"};
+inline constexpr std::array<std::string_view, 2> FILTER_NAMES{"box", "gaussian"};
+inline constexpr std::array<std::string_view, 2> TOGGLE_NAMES{"false", "true"};
+inline constexpr std::array<std::string_view, 2> PRESET_NAMES{"studio", "paper"};
+inline constexpr std::array<std::string_view, 3> SHADOWS_NAMES{"none", "hard", "soft"};
+inline constexpr std::array<std::string_view, 4> COLORING_NAMES{"flat", "potential", "orbit_trap", "w"};
+inline constexpr std::array<std::string_view, 2> TONE_NAMES{"none", "filmic"};
 
 const char* toString(Algebra a);
 const char* toString(Method m);
 const char* toString(Normals n);
-const char* toString(Preset p);
 const char* toString(Filter f);
+const char* toString(Preset p);
 
 }  // namespace j4d
