@@ -52,8 +52,8 @@ double psnr(const Image& img, const std::vector<double>& ref) {
     return 10 * std::log10(double(n * 3) / se);
 }
 
-/// examples/default.yaml at w x h, in the paper look unless `studio`: the studio look's shadows
-/// depend on the pixel footprint (their ray offsets), so a 4x larger render is no reference for it.
+/// examples/default.yaml at w x h, in the paper look unless `studio`. (The studio look's shadow
+/// offsets are angles, not pixel footprints, so a 4x larger render is a reference for it too.)
 Scene defaultScene(int w, int h, bool studio = false) {
     Scene s = sceneFrom("fractal: {mu: [-0.2, 0.8, 0, 0]}\n");
     if (!studio) s.shading.applyPreset(Preset::Paper);
@@ -184,10 +184,11 @@ TEST_CASE("the ball: default normals are exact on silhouettes, P on the sphere, 
 TEST_CASE("antialiasing: 16 samples approach a 4x supersampled reference within the iteration budget", "[look][aa]") {
     // The issue's measurement: 640x360 against 2560x1440 at 1 spp, box-downsampled 4x (the
     // [.measure] case prints the whole table).
-    Scene big = defaultScene(2560, 1440);
+    // In the default (studio) look: shadows and AO must not depend on the resolution either.
+    Scene big = defaultScene(2560, 1440, true);
     big.image.samples = 1;
     std::vector<double> ref = downsample(render(big), 4);
-    Scene s = defaultScene(640, 360);
+    Scene s = defaultScene(640, 360, true);
     s.image.filter = Filter::Box;
     s.image.samples = 1;
     RenderStats one, sixteen;
@@ -282,7 +283,10 @@ TEST_CASE("compositing passes recombine to the beauty image", "[look][passes]") 
     // The passes are scene-referred (before exposure, tone curve and fog), so they add up to the
     // beauty exactly where those are off: the paper preset, here on a grey-blue background.
     Scene s = defaultScene(96, 54);
+    // The paper look: beauty is then diffuse + specular (studio's tone curve and fog come after
+    // the passes, which are scene-referred).
     s.shading.applyPreset(Preset::Paper);
+    s.shading.normals = Normals::Gradient;
     s.shading.background = {{0.1, 0.2, 0.3}, {0.1, 0.2, 0.3}};
     RenderOptions opt;
     opt.passes = true;

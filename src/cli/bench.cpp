@@ -36,9 +36,9 @@ std::vector<BenchScene> benchScenes(bool quick) {
     a.image = {1280, 720};
     a.shading.applyPreset(Preset::Paper);  // the rows before the presets measured this look
     v.push_back({"mu=(-0.2,0.8) n=8, hybrid z1000", a});
-    Scene studio = a;  // the same frame in the default look: shadows, AO, colouring
+    Scene studio = a;  // the same frame with the studio lighting: shadows, AO, colouring
     studio.shading.applyPreset(Preset::Studio);
-    v.push_back({"the same, studio look", studio});
+    v.push_back({"the same, studio lighting", studio});
     Scene b;  // paper figure 5 at a fine scan
     b.fractal.mu = {-0.803762, -0.40615, 0, 0};
     b.march.zResolution = 2000;
@@ -134,9 +134,9 @@ int benchCommand(const BenchArgs& a) {
     std::string tl = (dir / "anim.yaml").string();
     auto writeTimeline = [&](int frames) {
         writeFileAtomic(tl,
-                        fmt::format("fps: 30\nframes: {}\nfractal: {{mu: [-0.2, 0.8, 0, 0]}}\nshading: {{preset: "
-                                    "paper, normals: zbuffer4}}\n"
-                                    "image: {{width: 1280, height: 720, samples: 1}}\ntracks:\n  camera.rotate.xz:\n"
+                        fmt::format("fps: 30\nframes: {}\nfractal: {{mu: [-0.2, 0.8, 0, 0]}}\n"
+                                    "image: {{width: 1280, height: 720, samples: 1}}\nshading: {{preset: paper}}\n"
+                                    "tracks:\n  camera.rotate.xz:\n"
                                     "    - {{frame: 0, value: 0, interp: linear}}\n    - {{frame: {}, value: {}}}\n",
                                     frames, frames, frames));
     };

@@ -296,11 +296,10 @@ struct Refiner {
                     if (std::isfinite(th[i])) smp[slotOf[i]].t = th[i], smp[slotOf[i]].cut = cut[i];
             }
         }
-        // The hits are shaded in one batch (shadow rays and AO taps go through SIMD packets).
+        // The hits are shaded in one batch (shadow rays and AO taps in SIMD packets).
         ShadeInput inputs[MAXRAYS];
         ShadeResult results[MAXRAYS];
-        int hitSlot[MAXRAYS];
-        size_t hits = 0;
+        int hitSlot[MAXRAYS], hits = 0;
         for (int i = 0; i < count; ++i) {
             Sample& sm = smp[slots[i]];
             if (!std::isfinite(sm.t)) {
@@ -312,17 +311,18 @@ struct Refiner {
             in.point = cam.eye + sm.t * sm.dir;
             in.dir = sm.dir;
             in.t = sm.t;
-            in.footprint = sm.t * 2.0 * cam.tanHalfFov / cam.height;
+            double h = 0.5 * sm.t * 2.0 * cam.tanHalfFov / cam.height;  // half a pixel footprint
             in.normal = sm.cut ? -cam.forward  // the near clip's normal, as for the centres
-                               : gradientNormal(scene.fractal, cam, in.point, sm.dir, 0.5 * in.footprint, iters);
-            sm.normal = in.normal, sm.point = in.point;
+                               : gradientNormal(scene.fractal, cam, in.point, sm.dir, h, iters);
             hitSlot[hits++] = slots[i];
         }
-        if (hits) shadeHits(ctx, inputs, hits, results);
-        for (size_t i = 0; i < hits; ++i) {
-            iters += results[i].iterations;
-            smp[hitSlot[i]].color = results[i].color;
-            if (passes) writeShadePasses(results[i], pass + size_t(hitSlot[i]) * passCount);
+        shadeHits(ctx, inputs, size_t(hits), results);
+        for (int k = 0; k < hits; ++k) {
+            Sample& sm = smp[hitSlot[k]];
+            const ShadeResult& r = results[k];
+            iters += r.iterations;
+            sm.color = r.color, sm.normal = inputs[k].normal, sm.point = inputs[k].point;
+            if (passes) writeShadePasses(r, pass + size_t(hitSlot[k]) * passCount);
         }
         return iters;
     }
@@ -448,9 +448,9 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
         const TileRays rays(cam, x0, y0, x1, y1);
         // The tile's hits are shaded together (shadow rays and AO taps in SIMD packets).
         std::vector<ShadeInput> inputs;
-        std::vector<float*> targets;
-        std::vector<int> hitX, hitY;
+        std::vector<std::pair<int, int>> where;
         inputs.reserve(size_t(x1 - x0) * size_t(y1 - y0));
+        where.reserve(inputs.capacity());
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
                 float* px = img.pixel(x, y);
@@ -467,28 +467,27 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                 in.point = cam.eye + t * dir;
                 in.dir = dir;
                 in.t = t;
-                in.footprint = t * 2.0 * cam.tanHalfFov / cam.height;
                 if (img.cut[img.index(x, y)]) {
                     in.normal = -cam.forward;  // the near clip cuts the set open: the clip's normal
                 } else if (normals == Normals::Gradient) {
-                    double h = 0.5 * in.footprint;
+                    double h = 0.5 * t * 2.0 * cam.tanHalfFov / cam.height;  // half a pixel footprint
                     in.normal = gradientNormal(scene.fractal, cam, in.point, dir, h, localIters);
                 } else {
                     in.normal = cam.toWorld(depthNormal(img, cam, rays, x, y, normals));
                 }
                 inputs.push_back(in);
-                targets.push_back(px);
-                hitX.push_back(x), hitY.push_back(y);
+                where.push_back({x, y});
             }
         std::vector<ShadeResult> results(inputs.size());
         shadeHits(ctx, inputs.data(), inputs.size(), results.data());
         for (size_t i = 0; i < results.size(); ++i) {
             const ShadeResult& r = results[i];
-            float* px = targets[i];
+            auto [x, y] = where[i];
+            float* px = img.pixel(x, y);
             localIters += r.iterations;
             px[0] = float(r.color.r), px[1] = float(r.color.g), px[2] = float(r.color.b), px[3] = 1.0f;
             if (passes) {
-                float* aux = img.auxPixel(hitX[i], hitY[i]);
+                float* aux = img.auxPixel(x, y);
                 writeNP(aux, inputs[i].normal, inputs[i].point);
                 writeShadePasses(r, aux + NP_CHANNELS);
             }

@@ -54,11 +54,10 @@ struct ShadingContext {
 
 /// One surface sample to shade: where the ray hit and how the surface faces.
 struct ShadeInput {
-    Vec4 point;            // world hit point
-    Vec4 normal;           // unit world normal, facing the ray's origin
-    Vec4 dir;              // unit world ray direction
-    double t = 0;          // distance from the eye along dir
-    double footprint = 0;  // width of the sample's pixel at the hit, world units (shadow offsets)
+    Vec4 point;    // world hit point
+    Vec4 normal;   // unit world normal, facing the ray's origin
+    Vec4 dir;      // unit world ray direction
+    double t = 0;  // distance from the eye along dir
 };
 
 /// The colour of a sample and the components it is made of (the compositing passes). The

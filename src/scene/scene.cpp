@@ -30,13 +30,12 @@ const char* toString(Preset p) {
 }
 
 void ShadingParams::applyPreset(Preset p) {
-    Normals keep = normals;
     *this = ShadingParams(NoPreset{});
-    normals = keep;
     preset = p;
     if (p == Preset::Paper) {
         // Lambert + Phong with one white light on black (paper section 5.2): the look the
         // paper's figures were made with, and julia4d's output before the presets, bit for bit.
+        normals = Normals::ZBuffer4;  // eqs. 7-9
         color = {0.85, 0.55, 0.3};
         coloring = Coloring::Flat;
         background = {{0, 0, 0}, {0, 0, 0}};
@@ -59,6 +58,7 @@ void ShadingParams::applyPreset(Preset p) {
     // right, a sky/ground hemisphere, ambient occlusion, metallic gold coloured by an orbit
     // trap, a dark blue gradient behind and a filmic curve. Tuned by eye on the default scene
     // against Mandelbulber2's gold (object luminance p5/p50/p95 = 7/117/205 of 255).
+    normals = Normals::Gradient;
     color = {0.85, 0.55, 0.3};
     coloring = Coloring::OrbitTrap;
     palette = {{0.3, 0.06, 0.02}, {0.8, 0.42, 0.1}, {0.98, 0.85, 0.55}, -1.2, 2};

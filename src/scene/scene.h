@@ -115,7 +115,7 @@ struct ShadingParams {
     ShadingParams() { applyPreset(Preset::Studio); }
     struct NoPreset {};
     explicit ShadingParams(NoPreset) {}  // the member initialisers only
-    /// Sets every shading key but normals to the preset's values.
+    /// Sets every shading key to the preset's values.
     void applyPreset(Preset p);
 };
 
