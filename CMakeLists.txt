@@ -12,6 +12,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(JULIA4D_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(JULIA4D_WERROR "Treat warnings as errors" OFF)
 option(JULIA4D_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(JULIA4D_TSAN "Build with ThreadSanitizer" OFF)
+option(JULIA4D_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies ASan + UBSan)" OFF)
 
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
@@ -36,9 +38,24 @@ target_compile_options(julia4d_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 if(JULIA4D_WERROR)
   target_compile_options(julia4d_warnings INTERFACE -Werror)
 endif()
-if(JULIA4D_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+# Sanitizer builds (.ci/run): every undefined-behaviour report is fatal (-fno-sanitize-recover),
+# so a finding fails the test that triggers it instead of scrolling past.
+if(JULIA4D_SANITIZE AND JULIA4D_TSAN)
+  message(FATAL_ERROR "JULIA4D_SANITIZE and JULIA4D_TSAN cannot be combined")
+endif()
+if(JULIA4D_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "JULIA4D_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Coverage instrumentation for the library; the targets add -fsanitize=fuzzer (libFuzzer's main).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+elseif(JULIA4D_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+elseif(JULIA4D_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 file(GLOB J4D_LIB_SOURCES CONFIGURE_DEPENDS
@@ -78,4 +95,15 @@ if(JULIA4D_BUILD_TESTS)
   add_test(NAME slurm_e2e COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm_e2e.sh $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   add_test(NAME parallel_e2e COMMAND bash ${PROJECT_SOURCE_DIR}/tests/parallel_e2e.sh $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   set_tests_properties(slurm_e2e parallel_e2e PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150 RUN_SERIAL TRUE)
+endif()
+
+# libFuzzer targets: scene text, timeline text, --set overrides. Run them with .ci/run or
+# scripts/fuzz.sh; the seed corpora come from examples/ and timelines/ at run time.
+if(JULIA4D_FUZZ)
+  foreach(target scene timeline set)
+    add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE julia4d_lib julia4d_warnings ${J4D_YAML})
+    target_compile_definitions(fuzz_${target} PRIVATE J4D_FUZZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
 endif()

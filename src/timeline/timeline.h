@@ -40,6 +40,9 @@ struct Timeline {
 };
 
 Timeline loadTimeline(const std::string& path);
+/// Loads a timeline from YAML text; `path` names it in messages, and a `scene:` file is
+/// resolved relative to its folder (the fuzz targets use a virtual name).
+Timeline loadTimelineText(const std::string& text, const std::string& path);
 
 /// True if a YAML file looks like a timeline rather than a scene (has tracks, fps, duration...).
 bool looksLikeTimeline(const std::string& path);

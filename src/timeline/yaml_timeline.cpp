@@ -120,7 +120,10 @@ bool looksLikeTimeline(const std::string& path) {
 }
 
 Timeline loadTimeline(const std::string& path) {
-    std::string text = readFile(path, {path, 0, 0}, "");
+    return loadTimelineText(readFile(path, {path, 0, 0}, ""), path);
+}
+
+Timeline loadTimelineText(const std::string& text, const std::string& path) {
     const YAML::Node root = detail::parseYaml(text, path);
     if (!root.IsMap()) throw InputError({path, 1, 1}, "", "a timeline is a map of keys");
     Timeline tl;

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Runs one libFuzzer target for a bounded time: scripts/fuzz.sh BUILD_DIR TARGET SECONDS [WORK_DIR]
+# TARGET is scene, timeline or set. The corpus lives in WORK_DIR/corpus-TARGET (default
+# BUILD_DIR/fuzz-work), seeded from examples/*.yaml and timelines/*.yaml (or fuzz/seeds-set for
+# --set) on every run, so the seeds are never duplicated in git. Crash, timeout and OOM
+# reproducers are kept in WORK_DIR/artifacts-TARGET/; any of them fails the run (exit 1).
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+build="$1" target="$2" seconds="$3"
+work="${4:-$build/fuzz-work}"
+bin="$build/fuzz_$target"
+[[ -x "$bin" ]] || { echo "fuzz.sh: no $bin (configure with -DJULIA4D_FUZZ=ON)" >&2; exit 2; }
+corpus="$work/corpus-$target" artifacts="$work/artifacts-$target"
+mkdir -p "$corpus" "$artifacts"
+case "$target" in
+  scene) cp "$root"/examples/*.yaml "$corpus"/ ;;
+  timeline) cp "$root"/timelines/*.yaml "$root"/examples/*.yaml "$corpus"/ ;;
+  set) cp "$root"/fuzz/seeds-set/* "$corpus"/ ;;
+  *) echo "fuzz.sh: unknown target $target (scene, timeline, set)" >&2; exit 2 ;;
+esac
+# -timeout: one input may take at most 10 s; -rss_limit_mb bounds memory; leak detection stays
+# on (ASan's default in the fuzzer), and UBSan is fatal (-fno-sanitize-recover at build time).
+status=0
+"$bin" "$corpus" -dict="$root/fuzz/yaml.dict" -max_total_time="$seconds" -max_len=8192 \
+  -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/" \
+  >"$work/log-$target.txt" 2>&1 || status=$?
+tail -n 25 "$work/log-$target.txt"
+found=$(find "$artifacts" -type f | wc -l)
+echo "fuzz_$target: ${seconds}s, exit $status, corpus $(find "$corpus" -type f | wc -l) files, $found artifacts in $artifacts"
+if ((status != 0 || found != 0)); then exit 1; fi
