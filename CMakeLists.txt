@@ -95,6 +95,8 @@ if(JULIA4D_BUILD_TESTS)
   add_test(NAME slurm_e2e COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm_e2e.sh $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   add_test(NAME parallel_e2e COMMAND bash ${PROJECT_SOURCE_DIR}/tests/parallel_e2e.sh $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   set_tests_properties(slurm_e2e parallel_e2e PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150 RUN_SERIAL TRUE)
+  # The CI guards themselves (scripts/check-layering.sh, scripts/check-test-names.sh).
+  add_test(NAME ci_scripts COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ci_scripts_test.sh ${PROJECT_SOURCE_DIR})
 endif()
 
 # libFuzzer targets: scene text, timeline text, --set overrides. Run them with .ci/run or

@@ -9,6 +9,8 @@ packages=(
   libtbb-dev libfmt-dev libcli11-dev libhwy-dev catch2
   # the render-farm tests: a local SLURM cluster and GNU parallel
   slurmctld slurmd slurm-client munge parallel
+  # .ci/run's fuzz stage: clang and libFuzzer (the sanitizer runtimes come with gcc-12 and clang)
+  clang-14 libfuzzer-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

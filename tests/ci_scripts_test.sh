@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# ctest ci_scripts: the CI guards themselves (scripts/check-layering.sh and
+# scripts/check-test-names.sh) pass a clean input and catch each kind of violation.
+#   tests/ci_scripts_test.sh SOURCE_DIR
+set -uo pipefail
+root="$1"
+t="$(mktemp -d)"
+trap 'rm -rf "$t"' EXIT
+failures=0
+expect() {  # expect STATUS PATTERN -- command...: exit status and a line of its output
+  local want="$1" pattern="$2"; shift 3
+  local out status
+  out="$("$@" 2>&1)"; status=$?
+  if [[ $status != "$want" ]] || ! grep -qE -- "$pattern" <<<"$out"; then
+    echo "FAILED: $* (exit $status, wanted $want and /$pattern/):"; echo "$out"; failures=$((failures + 1))
+  fi
+}
+
+# A small tree that keeps every rule.
+mk() { mkdir -p "$(dirname "$t/$1")"; printf '%s\n' "$2" >>"$t/$1"; }
+tree() {
+  rm -rf "$t/src"
+  mk src/core/error.h '#pragma once'
+  mk src/math/vec4.h '#include "core/error.h"'
+  mk src/scene/scene.h '#include "math/vec4.h"'
+  mk src/fractal/julia.h '#include "scene/scene.h"'
+  mk src/render/march.cpp '#include "fractal/julia.h"'
+  mk src/render/march.cpp '#include "core/error.h"'
+  mk src/render/march.cpp '// YAML::Node is not used here (a comment)'
+  mk src/timeline/yaml_scene.cpp '#include <yaml-cpp/yaml.h>'
+  mk src/timeline/yaml_scene.cpp 'YAML::Node n;'
+  mk src/timeline/timeline.cpp '#include "scene/scene.h"'
+  mk src/io/image_io.cpp '#include <OpenImageIO/imageio.h>'
+  mk src/io/video.cpp '#include <libavcodec/avcodec.h>'
+  mk src/io/video.cpp 'AVFrame* f = av_frame_alloc();'
+  mk src/io/audio_decode.cpp 'SwsContext* s = sws_getContext(1);'
+  mk src/pipeline/animation.cpp '#include "render/march.h"'
+  mk src/pipeline/animation.cpp '#include "timeline/timeline.h"'
+  mk src/pipeline/animation.cpp '#include "io/video.h"'
+  mk src/studio/server.cpp '#include "pipeline/animation.h"'
+  mk src/cli/main.cpp '#include "studio/server.h"'
+  mk src/cli/main.cpp '#include <CLI/CLI.hpp>'
+}
+layering="$root/scripts/check-layering.sh"
+tree
+expect 0 'check-layering: ok' -- "$layering" "$t/src"
+
+tree; mk src/scene/params.cpp '#include "render/camera.h"'
+expect 1 'src/scene/params.cpp:1: module .scene. includes "render/camera.h"' -- "$layering" "$t/src"
+tree; mk src/io/frame_sink.h '#include "timeline/timeline.h"'
+expect 1 'src/io/frame_sink.h:1: module .io. includes' -- "$layering" "$t/src"
+tree; mk src/render/renderer.cpp '#include "pipeline/animation.h"'
+expect 1 'src/render/renderer.cpp:1: module .render.' -- "$layering" "$t/src"
+tree; mk src/pipeline/x.cpp '#include "studio/server.h"'
+expect 1 'src/pipeline/x.cpp:1: module .pipeline.' -- "$layering" "$t/src"
+tree; mk src/render/march.cpp '#include <yaml-cpp/yaml.h>'
+expect 1 'src/render/march.cpp:4: yaml-cpp outside' -- "$layering" "$t/src"
+tree; mk src/timeline/timeline.cpp 'YAML::Node n;'
+expect 1 'src/timeline/timeline.cpp:2: yaml-cpp outside' -- "$layering" "$t/src"
+tree; mk src/io/video.cpp 'OIIO::ImageBuf b;'
+expect 1 'src/io/video.cpp:3: OpenImageIO outside src/io/image_' -- "$layering" "$t/src"
+tree; mk src/core/image.cpp '#include <OpenImageIO/imageio.h>'
+expect 1 'src/core/image.cpp:1: OpenImageIO outside' -- "$layering" "$t/src"
+tree; mk src/io/image_io.cpp 'AVPacket* p;'
+expect 1 'src/io/image_io.cpp:2: libav outside' -- "$layering" "$t/src"
+tree; mk src/fractal/julia.h '#include <libswscale/swscale.h>'
+expect 1 'src/fractal/julia.h:2: libav outside' -- "$layering" "$t/src"
+tree; mk src/gizmo/a.cpp '#include "core/error.h"'
+expect 1 "unknown module 'gizmo'" -- "$layering" "$t/src"
+
+# Test names: a stand-in for julia4d_tests --list-test-names-only.
+names() { printf '#!/bin/sh\nprintf "%%s\\n" %s\n' "$*" >"$t/tests"; chmod +x "$t/tests"; }
+guard="$root/scripts/check-test-names.sh"
+names "'plain name: with (punctuation) and x.y=z'" "'another one'"
+expect 0 'ok \(2 test cases\)' -- "$guard" "$t/tests"
+names "'fine'" "'H.264 in MP4; BT.709 tags'"
+expect 1 'unsafe test name "H.264 in MP4; BT.709 tags"' -- "$guard" "$t/tests"
+for bad in 'a, b' 'a [b]' 'x]' 'ends in \' '~negated' '*wild' 'wild*'; do
+  names "'$bad'"
+  expect 1 'unsafe test name' -- "$guard" "$t/tests"
+done
+printf '#!/bin/sh\nexit 3\n' >"$t/tests"
+expect 1 'failed' -- "$guard" "$t/tests"
+printf '#!/bin/sh\n' >"$t/tests"
+expect 1 'lists no tests' -- "$guard" "$t/tests"
+
+((failures == 0)) && echo "ci_scripts: all checks behave" || exit 1
