@@ -1,12 +1,20 @@
 #!/usr/bin/env bash
-# Every Catch2 test name must survive catch_discover_tests: ctest runs each case as
-# `julia4d_tests "NAME"`, so a name with ';' is split into several CMake list entries, and ','
-# '[' ']' (test-spec syntax), a trailing '\', a leading '~' or a '*' at either end turn it into a
-# spec that matches some other set of tests or none at all, and an empty run "passes".
-#   scripts/check-test-names.sh path/to/julia4d_tests
+# Every Catch2 test name must survive catch_discover_tests: CatchAddTests.cmake splits the
+# listing into a CMake list and runs each case as `julia4d_tests "NAME"`, so a name with ';'
+# becomes several ctest entries that match nothing and "pass"; a trailing '\' escapes the
+# separator; a leading '~' negates the spec and a '*' at either end is a wildcard. ',' '[' and ']'
+# are test-spec syntax too; Catch2 2.13's CatchAddTests.cmake escapes them (so today's names with
+# commas do run), --strict rejects them as well, for a Catch2 whose discovery does not.
+#   scripts/check-test-names.sh [--strict] path/to/julia4d_tests
 set -uo pipefail
-bin="${1:?usage: check-test-names.sh path/to/julia4d_tests}"
-names="$("$bin" --list-test-names-only)" || { echo "check-test-names: $bin --list-test-names-only failed" >&2; exit 1; }
+strict=0
+if [[ ${1:-} == --strict ]]; then strict=1; shift; fi
+bin="${1:?usage: check-test-names.sh [--strict] path/to/julia4d_tests}"
+# Catch2 2.x exits with the number of tests listed (as CatchAddTests.cmake expects), so only a
+# signal (status 128 and up) or a failure to start is an error.
+names="$("$bin" --list-test-names-only)"
+status=$?
+if ((status >= 126)); then echo "check-test-names: $bin --list-test-names-only failed (exit $status)" >&2; exit 1; fi
 count=0 bad=0
 while IFS= read -r name; do
   [[ -n "$name" ]] || continue
@@ -14,12 +22,16 @@ while IFS= read -r name; do
   why=""
   case "$name" in
     *";"*) why="';' splits it into several ctest entries" ;;
-    *","*) why="',' makes it two test specs" ;;
-    *"["* | *"]"*) why="'[' or ']' is read as a tag" ;;
     *'\') why="a trailing '\\' escapes the list separator" ;;
     "~"*) why="a leading '~' negates the spec" ;;
     "*"* | *"*") why="a '*' at either end is a wildcard" ;;
   esac
+  if [[ -z "$why" && $strict == 1 ]]; then
+    case "$name" in
+      *","*) why="',' makes it two test specs (--strict)" ;;
+      *"["* | *"]"*) why="'[' or ']' is read as a tag (--strict)" ;;
+    esac
+  fi
   if [[ -n "$why" ]]; then
     echo "check-test-names: unsafe test name \"$name\": $why" >&2
     bad=$((bad + 1))

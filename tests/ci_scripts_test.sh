@@ -75,12 +75,21 @@ names "'plain name: with (punctuation) and x.y=z'" "'another one'"
 expect 0 'ok \(2 test cases\)' -- "$guard" "$t/tests"
 names "'fine'" "'H.264 in MP4; BT.709 tags'"
 expect 1 'unsafe test name "H.264 in MP4; BT.709 tags"' -- "$guard" "$t/tests"
-for bad in 'a, b' 'a [b]' 'x]' 'ends in \' '~negated' '*wild' 'wild*'; do
+for bad in 'a; b' 'ends in \' '~negated' '*wild' 'wild*'; do
   names "'$bad'"
   expect 1 'unsafe test name' -- "$guard" "$t/tests"
 done
-printf '#!/bin/sh\nexit 3\n' >"$t/tests"
-expect 1 'failed' -- "$guard" "$t/tests"
+# CatchAddTests.cmake escapes ',' '[' ']': accepted, but not with --strict.
+for strict in 'a, b' 'a [b]' 'x]'; do
+  names "'$strict'"
+  expect 0 'ok \(1 test cases\)' -- "$guard" "$t/tests"
+  expect 1 'unsafe test name.*--strict' -- "$guard" --strict "$t/tests"
+done
+printf '#!/bin/sh\necho "a; b"\nexit 2\n' >"$t/tests"  # Catch2 exits with the count
+expect 1 'unsafe test name "a; b"' -- "$guard" "$t/tests"
+printf '#!/bin/sh\necho fine\nkill -SEGV $$\n' >"$t/tests"
+expect 1 'failed \(exit 139\)' -- "$guard" "$t/tests"
+expect 1 'failed \(exit 127\)' -- "$guard" "$t/no-such-binary"
 printf '#!/bin/sh\n' >"$t/tests"
 expect 1 'lists no tests' -- "$guard" "$t/tests"
 
