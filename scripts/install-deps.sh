@@ -13,6 +13,8 @@ packages=(
   libcpp-httplib-dev chromium chromium-driver python3-selenium
   # the side-by-side timing against Mandelbulber2 (scripts/compare-mandelbulber.sh)
   mandelbulber2
+  # .ci/run's fuzz stage: clang and libFuzzer (the sanitizer runtimes come with gcc-12 and clang)
+  clang-14 libfuzzer-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -200,7 +200,10 @@ bool looksLikeTimeline(const std::string& path) {
 }
 
 Timeline loadTimeline(const std::string& path) {
-    std::string text = readInputFile(path);
+    return loadTimelineText(readInputFile(path), path);
+}
+
+Timeline loadTimelineText(const std::string& text, const std::string& path) {
     const YAML::Node root = detail::parseYaml(text, path);
     if (!root.IsMap())
         throw InputError(
