@@ -73,7 +73,7 @@ struct Image {
         aux.resize(size_t(width) * height * auxNames.size());
     }
     size_t auxChannels() const { return auxNames.size(); }
-    float* auxPixel(int x, int y) { return &aux[index(x, y) * auxNames.size()]; }
+    float* auxPixel(int x, int y) { return aux.data() + index(x, y) * auxNames.size(); }
 
     size_t index(int x, int y) const { return size_t(y) * width + x; }
     float* pixel(int x, int y) { return &rgba[index(x, y) * 4]; }

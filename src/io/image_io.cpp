@@ -53,7 +53,7 @@ static OIIO::ImageSpec exrChannels(const Image& img, std::vector<float>& floats)
         float* px = &floats[i * channels];
         std::copy_n(&img.rgba[i * 4], 4, px);
         px[4] = img.depth[i];
-        std::copy_n(&img.aux[i * extra], extra, px + 5);
+        if (extra) std::copy_n(img.aux.data() + i * extra, extra, px + 5);  // no passes: aux is empty
     }
     return spec;
 }
