@@ -8,16 +8,27 @@
 //   J4D_CHECK_EQ(value.size(), width);   // "check failed: value.size() == width (3 vs 4)"
 
 #include <fmt/format.h>
-#include <source_location>
 #include <stdexcept>
 #include <string>
 
 namespace j4d {
 
+/// Where a check sits in the source. SourceLocation would do, but clang 14 with GCC 12's
+/// libstdc++ (the fuzz build) lacks it; the builtins behind it exist in both compilers.
+struct SourceLocation {
+    const char* file = "";
+    unsigned line = 0;
+    const char* function = "";
+    static constexpr SourceLocation current(const char* file = __builtin_FILE(), unsigned line = __builtin_LINE(),
+                                            const char* function = __builtin_FUNCTION()) {
+        return SourceLocation{file, line, function};
+    }
+};
+
 /// A broken invariant (a programmer bug), distinct from InputError and RuntimeError.
 class InvariantError : public std::logic_error {
   public:
-    InvariantError(const std::string& condition, const std::string& values, const std::source_location& where);
+    InvariantError(const std::string& condition, const std::string& values, const SourceLocation& where);
     const std::string& condition() const { return m_condition; }
     const std::string& values() const { return m_values; }  // "3 vs 4" for _EQ, else ""
     const char* file() const { return m_file; }
@@ -31,7 +42,7 @@ class InvariantError : public std::logic_error {
 
 namespace detail {
 
-[[noreturn]] void checkFailed(const char* condition, const std::string& values, const std::source_location& where);
+[[noreturn]] void checkFailed(const char* condition, const std::string& values, const SourceLocation& where);
 
 template <class T>
 std::string checkValue(const T& v) {
@@ -48,7 +59,7 @@ std::string checkValue(const T& v) {
 #define J4D_CHECK(cond)                                                                        \
     do {                                                                                       \
         if (!(cond)) [[unlikely]]                                                              \
-            ::j4d::detail::checkFailed(#cond, std::string(), std::source_location::current()); \
+            ::j4d::detail::checkFailed(#cond, std::string(), ::j4d::SourceLocation::current()); \
     } while (0)
 
 #define J4D_CHECK_EQ(a, b)                                                                                            \
@@ -58,5 +69,5 @@ std::string checkValue(const T& v) {
         if (!(j4dCheckA_ == j4dCheckB_)) [[unlikely]]                                                                 \
             ::j4d::detail::checkFailed(                                                                               \
                 #a " == " #b, ::j4d::detail::checkValue(j4dCheckA_) + " vs " + ::j4d::detail::checkValue(j4dCheckB_), \
-                std::source_location::current());                                                                     \
+                ::j4d::SourceLocation::current());                                                                     \
     } while (0)

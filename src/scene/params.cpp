@@ -220,7 +220,7 @@ const Entry& entryOf(const ParamInfo& p) {
         for (const auto& e : entries()) {
             if (!kindMatches(e))
                 detail::checkFailed("the field's type matches its ParamKind", e.info.path,
-                                    std::source_location::current());
+                                    SourceLocation::current());
         }
         return true;
     }();
@@ -232,7 +232,7 @@ const Entry& entryOf(const ParamInfo& p) {
         return entries()[size_t(&p - infos.data())];
     for (const auto& e : entries())
         if (e.info.path == p.path) return e;
-    detail::checkFailed("the parameter is registered", p.path, std::source_location::current());
+    detail::checkFailed("the parameter is registered", p.path, SourceLocation::current());
 }
 
 /// The typed field of parameter p in s (the kind's type; a mismatch is a bug).
