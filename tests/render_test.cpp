@@ -510,3 +510,52 @@ TEST_CASE("the eye inside the set: hits at near, flagged as cuts, shaded with th
     for (auto c : img.cut) cuts += c;
     CHECK(cuts == 0);
 }
+
+TEST_CASE("the packet marcher's lane refill: a ray's result does not depend on its neighbours", "[march][simd]") {
+    // Lanes take the next ray as soon as theirs is done, so rays meet different lane-mates in a
+    // different order; each ray's hit and cut flag must stay bit for bit what it is alone.
+    Scene s = fig5(48, 32);
+    s.march.zResolution = 500;
+    s.march.nearPlane = 3.0;  // through the set's middle: some rays start inside it (cuts at near)
+    Camera cam = makeCamera(s.camera, 48, 32);
+    MarchSetup setup = makeMarchSetup(s);
+    PacketMarch pm;
+    pm.mu[0] = float(s.fractal.mu.x), pm.mu[1] = float(s.fractal.mu.y);
+    for (int c = 0; c < 4; ++c) pm.origin[c] = float(cam.eye[c]);
+    pm.zResolution = s.march.zResolution;
+    pm.bailout2 = float(s.fractal.bailout * s.fractal.bailout);
+    std::vector<float> dx, dy, dz, dw, t0, t1;
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 48; ++x) {
+            Vec4 d = cam.ray(x, y);
+            double a = 0, b = 0;
+            if (!rayInterval(setup, cam.eye, d, a, b)) continue;
+            dx.push_back(float(d.x)), dy.push_back(float(d.y)), dz.push_back(float(d.z)), dw.push_back(float(d.w));
+            t0.push_back(float(a)), t1.push_back(float(b));
+        }
+    const size_t n = dx.size();
+    REQUIRE(n > 500);
+    for (bool hybrid : {false, true}) {
+        pm.skipEmpty = hybrid;
+        std::vector<float> all(n), one(1);
+        std::vector<uint8_t> cutAll(n), cutOne(1);
+        const uint64_t itAll =
+            marchPacket(pm, n, dx.data(), dy.data(), dz.data(), dw.data(), t0.data(), t1.data(), nullptr, all.data(),
+                        cutAll.data());
+        uint64_t itOne = 0;
+        int differ = 0, hits = 0, cuts = 0;
+        for (size_t i = 0; i < n; ++i) {
+            itOne += marchPacket(pm, 1, &dx[i], &dy[i], &dz[i], &dw[i], &t0[i], &t1[i], nullptr, one.data(),
+                                 cutOne.data());
+            if (!(one[0] == all[i]) && !(std::isinf(one[0]) && std::isinf(all[i]))) ++differ;
+            if (cutOne[0] != cutAll[i]) ++differ;
+            hits += std::isfinite(all[i]);
+            cuts += cutAll[i];
+        }
+        INFO((hybrid ? "hybrid" : "poststep") << ": " << hits << " hits, " << cuts << " cuts");
+        CHECK(hits > 100);
+        CHECK(cuts > 10);
+        CHECK(differ == 0);
+        CHECK(itOne == itAll);  // iterations are counted per ray, so they add up alike
+    }
+}
