@@ -1,5 +1,6 @@
 // julia4d bench: fixed benchmark scenes, timed, beside the machine's own kernel rate and,
-// when asked, POV-Ray's julia_fractal on the same set.
+// when asked, POV-Ray's julia_fractal on the same set. --json keeps a run; --compare prints each
+// row's speed-up against a kept run, so every change is measured against the last.
 
 #include <algorithm>
 #include <chrono>
@@ -7,11 +8,15 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
 #include <thread>
 #include <unistd.h>
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "io/image_io.h"
 #include "render/march_simd.h"
 #include "render/renderer.h"
@@ -72,8 +77,13 @@ std::vector<BenchScene> benchScenes(bool quick) {
     v.push_back({"the same, AA 16 spp adaptive, box", f});
     f.image.filter = Filter::Gaussian;
     v.push_back({"the same, AA 16 gaussian (all defaults)", f});
-    if (quick)
+    if (quick) {
         for (auto& s : v) s.scene.image.width = 320, s.scene.image.height = 180;
+        return v;
+    }
+    Scene k = f;  // the defaults at 3840x2160
+    k.image = {3840, 2160};
+    v.push_back({"all defaults, 4K", k});
     return v;
 }
 
@@ -84,9 +94,41 @@ double runSeconds(const std::string& cmd) {
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+/// The rows of an earlier --json run, by name: seconds per frame.
+std::map<std::string, double> earlierRun(const std::string& file) {
+    std::map<std::string, double> out;
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(readInputFile(file, CMDLINE, "--compare"));
+        for (const auto& row : j.at("rows")) out[row.at("scene").get<std::string>()] = row.at("seconds").get<double>();
+        if (j.contains("animation"))
+            for (const auto& [name, v] : j.at("animation").items())
+                if (v.is_number()) out["animation: " + name] = v.get<double>();
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError(CMDLINE, "--compare", file + " is not a julia4d bench --json file (" + e.what() + ")");
+    }
+    return out;
+}
+
+/// " 1.23x" (old / new seconds: above 1 is faster now) or blanks when the row is new.
+std::string speedup(const std::map<std::string, double>& old, const std::string& name, double seconds) {
+    auto it = old.find(name);
+    if (it == old.end() || !(seconds > 0)) return "";
+    return fmt::format(" {:>7.2f}x", it->second / seconds);
+}
+
 }  // namespace
 
 int benchCommand(const BenchArgs& a) {
+    std::regex rows;
+    try {
+        rows = std::regex(a.rows.empty() ? ".*" : a.rows);
+    } catch (const std::regex_error& e) {
+        throw InputError(CMDLINE, "--rows", "not a regular expression: " + a.rows);
+    }
+    if (!a.json.empty()) checkOutputPath(a.json, "--json");
+    const std::map<std::string, double> old = a.compare.empty() ? std::map<std::string, double>{} : earlierRun(a.compare);
+    nlohmann::json report;
     int threads = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
     int repeats = a.quick ? 1 : std::max(1, a.repeats);
     std::cout << fmt::format("julia4d {} bench: {} thread(s), SIMD target {}\n", JULIA4D_VERSION, threads,
@@ -104,14 +146,22 @@ int benchCommand(const BenchArgs& a) {
     for (double r : rates) kernel += r;
     std::cout << fmt::format("kernel: branch-free q^2+mu in float, {:.2f} G iterations/s on {} thread(s)\n\n",
                              kernel / 1e9, threads);
+    report["version"] = JULIA4D_VERSION;
+    report["threads"] = threads;
+    report["simd"] = simdTarget();
+    report["kernel_iterations_per_second"] = kernel;
+    report["rows"] = nlohmann::json::array();
 
-    std::cout << fmt::format("{:<44} {:>9} {:>9} {:>8} {:>9} {:>8} {:>7} {:>6} {:>8}\n", "scene", "size", "s/frame",
-                             "Mrays/s", "Giter/s", "iter/px", "kernel", "spp", "refined");
+    // Mrays/s: primary samples (pixel centres and antialiasing); Msec/s: shadow rays and AO taps.
+    std::cout << fmt::format("{:<44} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>7} {:>6} {:>8}{}\n", "scene", "size",
+                             "s/frame", "Mrays/s", "Msec/s", "Giter/s", "iter/px", "kernel", "spp", "refined",
+                             old.empty() ? "" : fmt::format(" {:>8}", "speed-up"));
     RenderOptions opt;
     opt.threads = threads;
     opt.cancel = &g_interrupted;
     Image img;
     for (const auto& bs : benchScenes(a.quick)) {
+        if (!std::regex_search(bs.name, rows)) continue;
         RenderStats st, best;
         best.seconds = 1e30;
         renderInto(img, bs.scene, opt, &st);  // warm-up: first touch of the buffers
@@ -119,45 +169,70 @@ int benchCommand(const BenchArgs& a) {
             renderInto(img, bs.scene, opt, &st);
             if (st.seconds < best.seconds) best = st;
         }
-        double rate = double(best.iterations) / best.seconds;
-        std::cout << fmt::format("{:<44} {:>9} {:>9.4f} {:>8.1f} {:>9.2f} {:>8.1f} {:>6.0f}% {:>6.2f} {:>7.1f}%\n",
-                                 bs.name, fmt::format("{}x{}", best.width, best.height), best.seconds,
-                                 double(best.samples) / best.seconds / 1e6, rate / 1e9,
-                                 double(best.iterations) / double(best.rays), 100 * rate / kernel,
-                                 double(best.samples) / double(best.rays), 100.0 * best.refined / double(best.rays));
+        const double rate = double(best.iterations) / best.seconds;
+        std::cout << fmt::format(
+            "{:<44} {:>9} {:>9.4f} {:>8.1f} {:>8.1f} {:>9.2f} {:>8.1f} {:>6.0f}% {:>6.2f} {:>7.1f}%{}\n", bs.name,
+            fmt::format("{}x{}", best.width, best.height), best.seconds, double(best.samples) / best.seconds / 1e6,
+            double(best.secondary) / best.seconds / 1e6, rate / 1e9, double(best.iterations) / double(best.rays),
+            100 * rate / kernel, double(best.samples) / double(best.rays), 100.0 * best.refined / double(best.rays),
+            speedup(old, bs.name, best.seconds));
+        report["rows"].push_back({{"scene", bs.name},
+                                  {"width", best.width},
+                                  {"height", best.height},
+                                  {"seconds", best.seconds},
+                                  {"primary_rays", best.samples},
+                                  {"secondary_rays", best.secondary},
+                                  {"iterations", best.iterations},
+                                  {"iterations_per_pixel", double(best.iterations) / double(best.rays)},
+                                  {"kernel_fraction", rate / kernel},
+                                  {"samples_per_pixel", double(best.samples) / double(best.rays)},
+                                  {"refined_fraction", double(best.refined) / double(best.rays)}});
     }
+    auto finish = [&] {
+        if (!a.json.empty()) writeFileAtomic(a.json, report.dump(2) + "\n");
+        return 0;
+    };
 
-    if (a.quick) return 0;
+    if (a.quick || a.animationFrames == 0) return finish();
     // Whole animations through the real pipeline (render, PNG or H.264 on the writer thread).
     fs::path dir = fs::temp_directory_path() / ("julia4d-bench-" + std::to_string(::getpid()));
     fs::create_directories(dir);
     std::string tl = (dir / "anim.yaml").string();
-    auto writeTimeline = [&](int frames) {
-        writeFileAtomic(tl,
-                        fmt::format("fps: 30\nframes: {}\nfractal: {{mu: [-0.2, 0.8, 0, 0]}}\n"
-                                    "image: {{width: 1280, height: 720, samples: 1}}\nshading: {{preset: paper}}\n"
-                                    "tracks:\n  camera.rotate.xz:\n"
-                                    "    - {{frame: 0, value: 0, interp: linear}}\n    - {{frame: {}, value: {}}}\n",
-                                    frames, frames, frames));
+    // A turn about the set: in the paper's look (one sample, the look POV-Ray's row compares), or
+    // in the defaults (the studio look with antialiasing).
+    auto writeTimeline = [&](int frames, bool paper) {
+        writeFileAtomic(tl, fmt::format("fps: 30\nframes: {}\nfractal: {{mu: [-0.2, 0.8, 0, 0]}}\n"
+                                        "image: {{width: 1280, height: 720{}}}\n{}"
+                                        "tracks:\n  camera.rotate.xz:\n"
+                                        "    - {{frame: 0, value: 0, interp: linear}}\n    - {{frame: {}, value: {}}}\n",
+                                        frames, paper ? ", samples: 1" : "",
+                                        paper ? "shading: {preset: paper, normals: zbuffer4}\n" : "", frames, frames));
     };
     std::string self = fs::read_symlink("/proc/self/exe").string();
     std::string th = " --threads " + std::to_string(threads);
-    writeTimeline(10);
+    writeTimeline(10, true);
     double png10 = runSeconds(self + " animate " + tl + " -q" + th + " -o " + (dir / "f_%03d.png").string());
-    std::cout << fmt::format("\n10 frames 1280x720 to PNG:      {:7.2f} s ({:.3f} s a frame)\n", png10, png10 / 10);
-    writeTimeline(300);
-    // The same 300 frames rendered in-process with no output at all, to see what encoding adds.
+    std::cout << fmt::format("\n10 frames 1280x720, paper look, to PNG:  {:7.2f} s ({:.3f} s a frame){}\n", png10,
+                             png10 / 10, speedup(old, "animation: png10_paper", png10));
+    const int frames = a.animationFrames;
+    writeTimeline(frames, false);
+    // The same frames rendered in-process with no output at all, to see what encoding adds.
+    double renderOnly = 0;
     {
         Timeline anim = loadTimeline(tl);
         auto t = Clock::now();
         for (int f = 0; f < anim.frameCount; ++f) renderInto(img, anim.frameScene(f), opt);
-        double renderOnly = std::chrono::duration<double>(Clock::now() - t).count();
-        std::cout << fmt::format("300 frames 1280x720, render only:{:7.2f} s ({:.3f} s a frame)\n", renderOnly,
-                                 renderOnly / 300);
+        renderOnly = std::chrono::duration<double>(Clock::now() - t).count();
     }
-    double h264 = runSeconds(self + " animate " + tl + " -q" + th + " -o " + (dir / "a.mp4").string() + " --stats " +
-                             (dir / "a.json").string());
-    std::cout << fmt::format("300 frames 1280x720 to H.264:   {:7.2f} s ({:.3f} s a frame)\n", h264, h264 / 300);
+    std::cout << fmt::format("{} frames 1280x720, defaults, render only: {:7.2f} s ({:.3f} s a frame){}\n", frames,
+                             renderOnly, renderOnly / frames, speedup(old, "animation: render_only", renderOnly));
+    double h264 = runSeconds(self + " animate " + tl + " -q" + th + " -o " + (dir / "a.mp4").string());
+    const double share = (h264 - renderOnly) / h264;
+    std::cout << fmt::format("{} frames 1280x720, defaults, to H.264:    {:7.2f} s ({:.3f} s a frame){}; encoding "
+                             "and start-up add {:.1f}%\n",
+                             frames, h264, h264 / frames, speedup(old, "animation: h264", h264), 100 * share);
+    report["animation"] = {{"frames", frames},      {"png10_paper", png10},   {"render_only", renderOnly},
+                           {"h264", h264},          {"encoding_share", share}};
 
     if (!a.povray.empty()) {
         // POV-Ray 3.7's julia_fractal on the same set (bench/povray-julia.pov), same size and threads.
@@ -176,10 +251,12 @@ julia_fractal { <-0.2, 0.8, 0, 0> quaternion sqr max_iteration 8 precision 15 sl
         std::cout << fmt::format("POV-Ray julia_fractal, 1 frame:  {:7.2f} s (whole process)\n", one);
         std::cout << fmt::format("POV-Ray julia_fractal, 10 frames:{:7.2f} s; julia4d is {:.1f}x faster\n", ten,
                                  ten / png10);
+        report["animation"]["povray_1"] = one;
+        report["animation"]["povray_10"] = ten;
     }
     std::error_code ec;
     fs::remove_all(dir, ec);
-    return 0;
+    return finish();
 }
 
 }  // namespace j4d::cli

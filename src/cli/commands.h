@@ -103,7 +103,11 @@ struct BenchArgs {
     int threads = 0;
     int repeats = 3;
     bool quick = false;
-    std::string povray;  // path of the povray binary to compare against ("" = skip)
+    std::string povray;          // path of the povray binary to compare against ("" = skip)
+    std::string rows;            // only the scenes whose name matches this regex ("" = all)
+    std::string json;            // write the results here as JSON ("" = no)
+    std::string compare;         // an earlier --json file: print the ratio against it ("" = no)
+    int animationFrames = 300;   // frames of the animation rows (0 = skip them)
 };
 int benchCommand(const BenchArgs& a);
 

@@ -161,6 +161,11 @@ int main(int argc, char** argv) {
     bench->add_option("--repeats", b.repeats, "timed runs per scene (the best is reported)")->check(CLI::Range(1, 100));
     bench->add_flag("--quick", b.quick, "small images, one run (a smoke test)");
     bench->add_option("--povray", b.povray, "also time POV-Ray's julia_fractal (path to povray)");
+    bench->add_option("--rows", b.rows, "only the scenes whose name matches this regular expression");
+    bench->add_option("--json", b.json, "also write the results as JSON to this file");
+    bench->add_option("--compare", b.compare, "an earlier --json file: print each row's speed-up against it");
+    bench->add_option("--animation-frames", b.animationFrames, "frames of the animation rows (0 = skip them)")
+        ->check(CLI::Range(0, 3000));
 
     studio::StudioOptions st;
     auto* studio = cli::addStudioCommand(app, st);

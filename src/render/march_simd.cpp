@@ -21,6 +21,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 // The algebras again, compiled for this target (see math/algebra-inl.h).
 #include "math/algebra-inl.h"
+#include "render/lanes-inl.h"
 
 template <class V, class M, class VI>
 struct Orbit {
@@ -137,33 +138,6 @@ inline float* traceBuffer(int maxIterations, size_t lanes) {
     size_t need = (size_t(maxIterations) + 1) * lanes;
     if (buf.size() < need) buf.resize(need);
     return buf.data();
-}
-
-/// Loads lanes [base, base + lanes) of src; lanes past the end read 0.
-template <class D>
-HWY_INLINE hn::Vec<D> loadLanes(D df, const float* src, size_t base, size_t lanes) {
-    if (lanes == hn::Lanes(df)) return hn::LoadU(df, src + base);
-    alignas(64) float buf[64] = {};
-    for (size_t i = 0; i < lanes; ++i) buf[i] = src[base + i];
-    return hn::Load(df, buf);
-}
-
-/// Stores the first `lanes` lanes of v to dst + base.
-template <class D>
-HWY_INLINE void storeLanes(D df, hn::Vec<D> v, float* dst, size_t base, size_t lanes) {
-    alignas(64) float buf[64];
-    hn::Store(v, df, buf);
-    for (size_t i = 0; i < lanes; ++i) dst[base + i] = buf[i];
-}
-
-/// Sum of the first `lanes` lanes of an iteration counter.
-template <class DI>
-HWY_INLINE uint64_t sumLanes(DI di, hn::Vec<DI> v, size_t lanes) {
-    alignas(64) int32_t buf[64] = {};
-    hn::Store(v, di, buf);
-    uint64_t sum = 0;
-    for (size_t i = 0; i < lanes; ++i) sum += uint64_t(buf[i]);
-    return sum;
 }
 
 template <class A>

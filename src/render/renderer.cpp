@@ -231,8 +231,8 @@ struct Refiner {
 
     /// Traces and shades the samples at `slots` (indices into `smp`, whose dir is set); passes
     /// go to pass[slot * passCount ...]. Returns the applications of f spent.
-    uint64_t trace(const int* slots, int count, const int* blockOfSlot, const Vec4* axes, Sample* smp,
-                   float* pass) const {
+    uint64_t trace(const int* slots, int count, const int* blockOfSlot, const Vec4* axes, Sample* smp, float* pass,
+                   uint64_t& secondary) const {
         constexpr int MAXRAYS = 256;
         alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], ts[MAXRAYS],
             th[MAXRAYS];
@@ -300,6 +300,7 @@ struct Refiner {
         ShadeInput inputs[MAXRAYS];
         ShadeResult results[MAXRAYS];
         int hitSlot[MAXRAYS], hits = 0;
+        uint8_t needNormal[MAXRAYS];
         for (int i = 0; i < count; ++i) {
             Sample& sm = smp[slots[i]];
             if (!std::isfinite(sm.t)) {
@@ -311,16 +312,17 @@ struct Refiner {
             in.point = cam.eye + sm.t * sm.dir;
             in.dir = sm.dir;
             in.t = sm.t;
-            double h = 0.5 * sm.t * 2.0 * cam.tanHalfFov / cam.height;  // half a pixel footprint
-            in.normal = sm.cut ? -cam.forward  // the near clip's normal, as for the centres
-                               : gradientNormal(scene.fractal, cam, in.point, sm.dir, h, iters);
+            in.normal = -cam.forward;  // the near clip's normal where it cuts, as for the centres
+            needNormal[hits] = !sm.cut;
             hitSlot[hits++] = slots[i];
         }
+        gradientNormals(scene.fractal, cam, inputs, size_t(hits), needNormal, iters);
         shadeHits(ctx, inputs, size_t(hits), results);
         for (int k = 0; k < hits; ++k) {
             Sample& sm = smp[hitSlot[k]];
             const ShadeResult& r = results[k];
             iters += r.iterations;
+            secondary += r.secondary;
             sm.color = r.color, sm.normal = inputs[k].normal, sm.point = inputs[k].point;
             if (passes) writeShadePasses(r, pass + size_t(hitSlot[k]) * passCount);
         }
@@ -344,8 +346,8 @@ struct Refiner {
     }
 
     /// Refines the marked pixels of one tile; returns the applications of f spent and adds the
-    /// samples traced to `traced`.
-    uint64_t tile(int x0, int y0, int x1, int y1, uint64_t& traced) const {
+    /// samples traced to `traced`, the shadow rays and occlusion taps to `secondary`.
+    uint64_t tile(int x0, int y0, int x1, int y1, uint64_t& traced, uint64_t& secondary) const {
         constexpr int MAXRAYS = 256;
         const int S = samples, first = firstStage(S);
         const int perBatch = std::max(1, MAXRAYS / S);
@@ -370,7 +372,7 @@ struct Refiner {
                 }
                 taken[b] = first;
             }
-            iters += trace(slots, count, blockOfSlot, axes, smp, pass.data());
+            iters += trace(slots, count, blockOfSlot, axes, smp, pass.data(), secondary);
             if (first < S) {
                 count = 0;
                 for (int b = 0; b < batch; ++b) {
@@ -381,7 +383,7 @@ struct Refiner {
                     for (int s = first; s < S; ++s) slots[count++] = b * S + s;
                     taken[b] = S;
                 }
-                iters += trace(slots, count, blockOfSlot, axes, smp, pass.data());
+                iters += trace(slots, count, blockOfSlot, axes, smp, pass.data(), secondary);
             }
             for (int b = 0; b < batch; ++b) {
                 const int k = taken[b];
@@ -441,14 +443,15 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
     const Normals normals = scene.shading.normals;
     const bool passes = opt.passes;
     const size_t passCount = shadePassChannels().size();
-    std::atomic<uint64_t> shadeIters{0};
+    std::atomic<uint64_t> shadeIters{0}, secondary{0};
     // The centre samples: the depth contract's rays, shaded.
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
-        uint64_t localIters = 0;
+        uint64_t localIters = 0, localSecondary = 0;
         const TileRays rays(cam, x0, y0, x1, y1);
         // The tile's hits are shaded together (shadow rays and AO taps in SIMD packets).
         std::vector<ShadeInput> inputs;
         std::vector<std::pair<int, int>> where;
+        std::vector<uint8_t> needNormal;
         inputs.reserve(size_t(x1 - x0) * size_t(y1 - y0));
         where.reserve(inputs.capacity());
         for (int y = y0; y < y1; ++y)
@@ -467,17 +470,17 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                 in.point = cam.eye + t * dir;
                 in.dir = dir;
                 in.t = t;
-                if (img.cut[img.index(x, y)]) {
+                const bool cut = img.cut[img.index(x, y)];
+                if (cut)
                     in.normal = -cam.forward;  // the near clip cuts the set open: the clip's normal
-                } else if (normals == Normals::Gradient) {
-                    double h = 0.5 * t * 2.0 * cam.tanHalfFov / cam.height;  // half a pixel footprint
-                    in.normal = gradientNormal(scene.fractal, cam, in.point, dir, h, localIters);
-                } else {
+                else if (normals != Normals::Gradient)
                     in.normal = cam.toWorld(depthNormal(img, cam, rays, x, y, normals));
-                }
+                needNormal.push_back(!cut && normals == Normals::Gradient);
                 inputs.push_back(in);
                 where.push_back({x, y});
             }
+        if (normals == Normals::Gradient)
+            gradientNormals(scene.fractal, cam, inputs.data(), inputs.size(), needNormal.data(), localIters);
         std::vector<ShadeResult> results(inputs.size());
         shadeHits(ctx, inputs.data(), inputs.size(), results.data());
         for (size_t i = 0; i < results.size(); ++i) {
@@ -485,6 +488,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
             auto [x, y] = where[i];
             float* px = img.pixel(x, y);
             localIters += r.iterations;
+            localSecondary += r.secondary;
             px[0] = float(r.color.r), px[1] = float(r.color.g), px[2] = float(r.color.b), px[3] = 1.0f;
             if (passes) {
                 float* aux = img.auxPixel(x, y);
@@ -493,6 +497,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
             }
         }
         shadeIters += localIters;
+        secondary += localSecondary;
     });
     // More samples where the centres disagree with their neighbours (or everywhere).
     uint64_t refinedCount = 0;
@@ -518,15 +523,17 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
         refinedCount = marked;
         const Refiner refiner(scene, cam, ctx, img, refine, passes);
         forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
-            uint64_t n = 0;
-            shadeIters += refiner.tile(x0, y0, x1, y1, n);
+            uint64_t n = 0, sec = 0;
+            shadeIters += refiner.tile(x0, y0, x1, y1, n, sec);
             traced += n;
+            secondary += sec;
         });
     }
     if (stats) {
         *stats = makeStats(cam, pass, opt, shadeIters.load(), marchSeconds, secondsSince(start));
         stats->samples = stats->rays + traced.load();
         stats->refined = refinedCount;
+        stats->secondary = secondary.load();
     }
 }
 
@@ -535,12 +542,12 @@ std::string statsJson(const RenderStats& s, const Scene& scene) {
         "{{\n  \"width\": {},\n  \"height\": {},\n  \"rays\": {},\n  \"hits\": {},\n  \"iterations\": {},\n"
         "  \"march_iterations\": {},\n  \"iterations_per_pixel\": {:.3f},\n  \"seconds\": {:.6f},\n"
         "  \"march_seconds\": {:.6f},\n  \"samples\": {},\n  \"refined_fraction\": {:.6f},\n"
-        "  \"samples_per_pixel\": {:.3f},\n"
+        "  \"samples_per_pixel\": {:.3f},\n  \"secondary_rays\": {},\n"
         "  \"method\": \"{}\",\n  \"algebra\": \"{}\",\n  \"z_resolution\": {},\n  \"threads\": {}\n}}\n",
         s.width, s.height, s.rays, s.hits, s.iterations, s.marchIterations,
         s.rays ? double(s.iterations) / double(s.rays) : 0.0, s.seconds, s.marchSeconds, s.samples,
         s.rays ? double(s.refined) / double(s.rays) : 0.0, s.rays ? double(s.samples) / double(s.rays) : 0.0,
-        toString(scene.march.method), toString(scene.fractal.algebra), scene.march.zResolution, s.threads);
+        s.secondary, toString(scene.march.method), toString(scene.fractal.algebra), scene.march.zResolution, s.threads);
 }
 
 }  // namespace j4d

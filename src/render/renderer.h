@@ -29,6 +29,7 @@ struct RenderStats {
     uint64_t samples = 0;     // every ray traced: the centres plus the refinement samples
     uint64_t refined = 0;     // pixels that got image.samples more samples
     uint64_t hits = 0;        // pixel-centre rays that hit
+    uint64_t secondary = 0;   // shadow rays and occlusion taps (each a march or a distance query)
     uint64_t iterations = 0;  // applications of f, march and normals together (deterministic)
     uint64_t marchIterations = 0;
     double seconds = 0;       // wall time of render()

@@ -16,6 +16,7 @@ namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
 #include "math/algebra-inl.h"
+#include "render/lanes-inl.h"
 
 /// Orbits followed past the bailout stop here at the latest: from |q| just above a bailout of
 /// 4, six more squarings pass |q| = 1e4.
@@ -111,26 +112,40 @@ HWY_INLINE V newtonDistance(D df, const FieldConst<V>& c, Q4<V> q, M active, M& 
     return hn::IfThenElse(hn::And(escaped, best > c.zero), best, c.zero);
 }
 
-template <class D>
-HWY_INLINE hn::Vec<D> loadLanes(D df, const float* src, size_t base, size_t lanes) {
-    if (lanes == hn::Lanes(df)) return hn::LoadU(df, src + base);
-    alignas(64) float buf[64] = {};
-    for (size_t i = 0; i < lanes; ++i) buf[i] = src[base + i];
-    return hn::Load(df, buf);
-}
-
-template <class D>
-HWY_INLINE void storeLanes(D df, hn::Vec<D> v, float* dst, size_t base, size_t lanes) {
-    alignas(64) float buf[64];
-    hn::Store(v, df, buf);
-    for (size_t i = 0; i < lanes; ++i) dst[base + i] = buf[i];
-}
-
-template <class DI>
-HWY_INLINE void addLanes(DI di, hn::Vec<DI> v, uint32_t* dst, size_t base, size_t lanes) {
-    alignas(64) int32_t buf[64];
-    hn::Store(v, di, buf);
-    for (size_t i = 0; i < lanes; ++i) dst[base + i] += uint32_t(buf[i]);
+/// The potential ln|q_n| (fractal/julia.h: potential) in float: an orbit that passes
+/// |q|^2 = 1e18 at iteration k stops there and counts as 2^(n - k) ln|q_k| (ln|q|
+/// doubles per iteration out there), so nothing overflows; 2^(n - k) is capped at 2^100.
+template <class A>
+void FieldPotentialT(const FieldPacket& f, size_t count, const float* px, const float* py, const float* pz,
+                     const float* pw, float* g, uint32_t* iters) {
+    const hn::ScalableTag<float> df;
+    const hn::RebindToSigned<decltype(df)> di;
+    using V = hn::Vec<decltype(df)>;
+    const size_t N = hn::Lanes(df);
+    const auto c = fieldConst<A>(df, f);
+    const V stop2 = hn::Set(df, 1e18f), tiny = hn::Set(df, 1e-30f), half = hn::Set(df, 0.5f);
+    for (size_t base = 0; base < count; base += N) {
+        const size_t lanes = count - base < N ? count - base : N;
+        auto load = [&](const float* src) { return loadLanes(df, src, base, lanes); };
+        Q4<V> q{load(px), load(py), load(pz), load(pw)};
+        V r2 = c.one, r2Stop = c.one;
+        auto stopIter = hn::Set(di, c.n);
+        auto running = hn::FirstN(df, lanes);
+        for (int it = 1; it <= c.n; ++it) {
+            q = A::sqr(q) + c.mu;
+            r2 = norm2(q);
+            const auto stop = hn::And(running, r2 > stop2);
+            r2Stop = hn::IfThenElse(stop, r2, r2Stop);
+            stopIter = hn::IfThenElse(hn::RebindMask(di, stop), hn::Set(di, it), stopIter);
+            running = hn::AndNot(stop, running);
+            if (hn::AllFalse(df, running)) break;
+        }
+        r2Stop = hn::Max(hn::IfThenElse(running, r2, r2Stop), tiny);  // ln 0 would be -inf
+        auto e = hn::Min(hn::Sub(hn::Set(di, c.n), stopIter), hn::Set(di, 100));
+        const V scale = hn::BitCast(df, hn::ShiftLeft<23>(hn::Add(e, hn::Set(di, 127))));
+        storeLanes(df, logPositive(df, r2Stop) * half * scale, g, base, lanes);
+        addLanes(di, hn::IfThenElseZero(hn::RebindMask(di, hn::FirstN(df, lanes)), stopIter), iters, base, lanes);
+    }
 }
 
 template <class A>
@@ -201,6 +216,11 @@ void FieldDistance(const FieldPacket& f, size_t count, const float* px, const fl
     (withAlgebra)(f.algebra, [&](auto alg) { FieldDistanceT<decltype(alg)>(f, count, px, py, pz, pw, d, iters); });
 }
 
+void FieldPotential(const FieldPacket& f, size_t count, const float* px, const float* py, const float* pz,
+                    const float* pw, float* g, uint32_t* iters) {
+    (withAlgebra)(f.algebra, [&](auto alg) { FieldPotentialT<decltype(alg)>(f, count, px, py, pz, pw, g, iters); });
+}
+
 void ShadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
                 const float light[4], const float* t1, const float* minStep, const float* bias, float tanAngle,
                 int maxSteps, float* vis, uint32_t* iters) {
@@ -218,6 +238,12 @@ namespace j4d {
 
 HWY_EXPORT(FieldDistance);
 HWY_EXPORT(ShadowRays);
+HWY_EXPORT(FieldPotential);
+
+void fieldPotential(const FieldPacket& f, size_t count, const float* px, const float* py, const float* pz,
+                    const float* pw, float* g, uint32_t* iters) {
+    HWY_DYNAMIC_DISPATCH(FieldPotential)(f, count, px, py, pz, pw, g, iters);
+}
 
 void fieldDistance(const FieldPacket& f, size_t count, const float* px, const float* py, const float* pz,
                    const float* pw, float* d, uint32_t* iters) {

@@ -28,6 +28,12 @@ struct FieldPacket {
 void fieldDistance(const FieldPacket& f, size_t count, const float* px, const float* py, const float* pz,
                    const float* pw, float* d, uint32_t* iters);
 
+/// The potential ln|q_n| at `count` points (fractal/julia.h: potential, in float; orbits that
+/// pass |q| = 1e9 stop early and are rescaled), whose gradient gives the surface normal. Adds
+/// each lane's applications of f to iters[i].
+void fieldPotential(const FieldPacket& f, size_t count, const float* px, const float* py, const float* pz,
+                    const float* pw, float* g, uint32_t* iters);
+
 /// Visibility along `count` shadow rays o + t L, t in [0, t1[i]], for one unit direction L.
 /// Sphere-traced by the Newton estimate (steps of at least minStep[i]); a sample inside the set
 /// blocks the ray (0). tanAngle > 0 gives soft shadows: the penumbra estimate

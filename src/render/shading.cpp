@@ -72,20 +72,53 @@ Vec3 depthNormal(const Image& img, const Camera& cam, const TileRays& rays, int 
     return n;
 }
 
-/// Normal from the gradient of the field's potential, in world space, facing the ray's origin.
-Vec4 gradientNormal(const FractalParams& f, const Camera& cam, const Vec4& p, const Vec4& dir, double h,
-                    uint64_t& iters) {
-    Vec4 axes[3] = {cam.right, cam.up, cam.forward};
-    Vec4 g(0);
-    for (const Vec4& a : axes) {
-        double d = fieldPotential(f, p + h * a, &iters) - fieldPotential(f, p - h * a, &iters);
-        g += d * a;
+namespace {
+
+FieldPacket fieldPacket(const FractalParams& f) {
+    FieldPacket fp;
+    fp.algebra = f.algebra;
+    for (int c = 0; c < 4; ++c) fp.mu[c] = float(f.mu[c]);
+    fp.maxIterations = f.maxIterations;
+    fp.bailout = float(f.bailout);
+    return fp;
+}
+
+}  // namespace
+
+void gradientNormals(const FractalParams& f, const Camera& cam, ShadeInput* in, size_t n, const uint8_t* need,
+                     uint64_t& iters) {
+    const Vec4 axes[3] = {cam.right, cam.up, cam.forward};
+    // Six taps per sample, structure of arrays: +right, -right, +up, -up, +forward, -forward.
+    thread_local std::vector<float> x, y, z, w, g;
+    thread_local std::vector<uint32_t> its;
+    thread_local std::vector<size_t> owner;
+    x.clear(), y.clear(), z.clear(), w.clear(), owner.clear();
+    for (size_t i = 0; i < n; ++i) {
+        if (need && !need[i]) continue;
+        owner.push_back(i);
+        const double h = 0.5 * in[i].t * 2.0 * cam.tanHalfFov / cam.height;  // half a pixel footprint
+        for (const Vec4& a : axes)
+            for (double s : {h, -h}) {
+                const Vec4 q = in[i].point + s * a;
+                x.push_back(float(q.x)), y.push_back(float(q.y)), z.push_back(float(q.z)), w.push_back(float(q.w));
+            }
     }
-    double len = glm::length(g);
-    if (!(len > 0) || !std::isfinite(len)) return -dir;
-    g /= len;
-    if (glm::dot(g, dir) > 0) g = -g;
-    return g;
+    g.assign(x.size(), 0.0f);
+    its.assign(x.size(), 0);
+    fieldPotential(fieldPacket(f), x.size(), x.data(), y.data(), z.data(), w.data(), g.data(), its.data());
+    for (size_t k = 0; k < owner.size(); ++k) {
+        ShadeInput& s = in[owner[k]];
+        Vec4 grad(0);
+        for (int a = 0; a < 3; ++a) grad += double(g[6 * k + 2 * a] - g[6 * k + 2 * a + 1]) * axes[a];
+        for (int t = 0; t < 6; ++t) iters += its[6 * k + t];
+        const double len = glm::length(grad);
+        if (!(len > 0) || !std::isfinite(len)) {
+            s.normal = -s.dir;
+            continue;
+        }
+        grad /= len;
+        s.normal = glm::dot(grad, s.dir) > 0 ? -grad : grad;
+    }
 }
 
 ShadingContext::ShadingContext(const Scene& s, const Camera& c)
@@ -179,15 +212,6 @@ double sphereExit(const Vec4& o, const Vec4& d, double R) {
     return disc > 0 ? std::max(0.0, -b + std::sqrt(disc)) : 0.0;
 }
 
-FieldPacket fieldPacket(const FractalParams& f) {
-    FieldPacket fp;
-    fp.algebra = f.algebra;
-    for (int c = 0; c < 4; ++c) fp.mu[c] = float(f.mu[c]);
-    fp.maxIterations = f.maxIterations;
-    fp.bailout = float(f.bailout);
-    return fp;
-}
-
 /// Structure-of-arrays scratch for one batch's packets.
 struct Lanes {
     std::vector<float> x, y, z, w, a, b, c, out;
@@ -248,6 +272,7 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
             if (sh.shadows == Shadows::Soft) v = v * v * (3 - 2 * v);  // smoothstep: a softer edge
             visibility[l][i] = v;
             out[i].iterations += lanes.iters[k];
+            ++out[i].secondary;
         }
     }
 
@@ -268,6 +293,7 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
                 occ += std::clamp((h - double(lanes.out[k])) / h, 0.0, 1.0) / j;  // near taps weigh more
                 out[i].iterations += lanes.iters[k];
             }
+            out[i].secondary += AO_TAPS;
             occlusion[i] = 1.0 - sh.ao * std::min(1.0, occ / (1.0 + 0.5 + 1.0 / 3 + 0.25));
         }
     }

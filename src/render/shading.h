@@ -34,11 +34,6 @@ struct TileRays {
 /// Normal from the depth buffer, in camera space (right, up, forward), facing the camera.
 Vec3 depthNormal(const Image& img, const Camera& cam, const TileRays& rays, int x, int y, Normals mode);
 
-/// Normal from the gradient of the field's potential at world point p, facing the ray's
-/// origin; h is the central-difference step. Adds the iterations it spends to `iters`.
-Vec4 gradientNormal(const FractalParams& f, const Camera& cam, const Vec4& p, const Vec4& dir, double h,
-                    uint64_t& iters);
-
 /// What the lighting model needs of one frame, computed once (unit light directions, ...).
 struct ShadingContext {
     const Scene& scene;
@@ -60,6 +55,15 @@ struct ShadeInput {
     double t = 0;  // distance from the eye along dir
 };
 
+/// Gradient normals for many samples at once: for every i with need[i] (every i when need is
+/// null), in[i].normal = the gradient of the field's potential at in[i].point, by central
+/// differences of half a pixel footprint at in[i].t along the camera's right, up and forward
+/// axes, facing the ray's origin (-in[i].dir where the gradient vanishes). The six taps per
+/// sample go through SIMD packets (render/shade_simd.h); each normal depends on its own sample
+/// only. Adds the iterations spent to `iters`.
+void gradientNormals(const FractalParams& f, const Camera& cam, ShadeInput* in, size_t n, const uint8_t* need,
+                     uint64_t& iters);
+
 /// The colour of a sample and the components it is made of (the compositing passes). The
 /// passes are scene-referred (before exposure, tone curve and fog); the colour is display-
 /// referred linear RGB, ready for the pixel filter and the sRGB encoding.
@@ -71,6 +75,7 @@ struct ShadeResult {
     double ao = 1;            // ambient occlusion factor: 1 open, 0 fully occluded
     double fog = 0;           // share of the fog colour in the beauty, 0..1
     uint64_t iterations = 0;  // applications of f spent shading (shadow rays, AO, colouring)
+    uint32_t secondary = 0;   // shadow rays and occlusion taps traced for this sample
 };
 
 /// Shades one sample. Exactly shadeHits(ctx, &in, 1, &out).

@@ -1,0 +1,40 @@
+// Moving partial packets between arrays and SIMD vectors, shared by the packet kernels. Like
+// math/algebra-inl.h this file has no include guard on purpose: render/march_simd.cpp and
+// render/shade_simd.cpp include it inside each Highway target namespace (after
+// `namespace hn = hwy::HWY_NAMESPACE;`), so it is compiled once per instruction set. It must
+// not include anything itself.
+
+/// Loads lanes [base, base + lanes) of src; lanes past the end read 0.
+template <class D>
+HWY_INLINE hn::Vec<D> loadLanes(D df, const float* src, size_t base, size_t lanes) {
+    if (lanes == hn::Lanes(df)) return hn::LoadU(df, src + base);
+    alignas(64) float buf[64] = {};
+    for (size_t i = 0; i < lanes; ++i) buf[i] = src[base + i];
+    return hn::Load(df, buf);
+}
+
+/// Stores the first `lanes` lanes of v to dst + base.
+template <class D>
+HWY_INLINE void storeLanes(D df, hn::Vec<D> v, float* dst, size_t base, size_t lanes) {
+    alignas(64) float buf[64];
+    hn::Store(v, df, buf);
+    for (size_t i = 0; i < lanes; ++i) dst[base + i] = buf[i];
+}
+
+/// Adds the first `lanes` lanes of an iteration counter to dst + base.
+template <class DI>
+HWY_INLINE void addLanes(DI di, hn::Vec<DI> v, uint32_t* dst, size_t base, size_t lanes) {
+    alignas(64) int32_t buf[64];
+    hn::Store(v, di, buf);
+    for (size_t i = 0; i < lanes; ++i) dst[base + i] += uint32_t(buf[i]);
+}
+
+/// Sum of the first `lanes` lanes of an iteration counter.
+template <class DI>
+HWY_INLINE uint64_t sumLanes(DI di, hn::Vec<DI> v, size_t lanes) {
+    alignas(64) int32_t buf[64] = {};
+    hn::Store(v, di, buf);
+    uint64_t sum = 0;
+    for (size_t i = 0; i < lanes; ++i) sum += uint64_t(buf[i]);
+    return sum;
+}
