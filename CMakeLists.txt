@@ -23,6 +23,8 @@ find_package(TBB CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 find_package(hwy CONFIG REQUIRED)
+# julia4d bench --json / --compare
+find_package(nlohmann_json CONFIG REQUIRED)
 # Debian's OpenImageIOConfig.cmake points at a missing /usr/include/opencv4, so use pkg-config.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale libswresample)
@@ -88,7 +90,7 @@ target_link_libraries(julia4d_studio PUBLIC julia4d_lib PRIVATE julia4d_warnings
 
 file(GLOB J4D_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(julia4d ${J4D_CLI_SOURCES})
-target_link_libraries(julia4d PRIVATE julia4d_lib julia4d_warnings)
+target_link_libraries(julia4d PRIVATE julia4d_lib julia4d_warnings nlohmann_json::nlohmann_json)
 target_link_libraries(julia4d PRIVATE julia4d_studio)
 if(TARGET CLI11::CLI11)
   target_link_libraries(julia4d PRIVATE CLI11::CLI11)

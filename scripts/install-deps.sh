@@ -6,7 +6,7 @@ packages=(
   build-essential cmake pkg-config
   libglm-dev libyaml-cpp-dev libopenimageio-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libswresample-dev libmuparser-dev
-  libtbb-dev libfmt-dev libcli11-dev libhwy-dev catch2
+  libtbb-dev libfmt-dev libcli11-dev libhwy-dev nlohmann-json3-dev catch2
   # the render-farm tests: a local SLURM cluster and GNU parallel
   slurmctld slurmd slurm-client munge parallel
   # julia4d studio: its HTTP server, and the browser test (headless Chromium driven by selenium)

@@ -512,11 +512,13 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
         std::atomic<uint64_t> marked{0};
         forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
             uint64_t local = 0;
+            if (adaptive)
+                markRefinement(img, cam, x0, y0, x1, y1, refine.data());
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {
-                    Refine r = adaptive ? needsRefinement(img, cam, x, y) : Refine::Edge;
-                    refine[img.index(x, y)] = uint8_t(r);
-                    local += r != Refine::None;
+                    uint8_t& r = refine[img.index(x, y)];
+                    if (!adaptive) r = uint8_t(Refine::Edge);
+                    local += Refine(r) != Refine::None;
                 }
             marked += local;
         });

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace j4d {
 
@@ -82,7 +83,8 @@ void cmjSample(int s, int n, uint32_t p, double& u, double& v) {
 }
 
 double normalQuantile(double p) {
-    // Acklam's rational approximation (relative error below 1.2e-9), then one Halley step.
+    // Acklam's rational approximation: relative error below 1.2e-9, some 1e-10 pixels here (a
+    // Halley step to full precision cost 4% of a default frame, in erfc and exp).
     static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
                                1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
     static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
@@ -106,9 +108,7 @@ double normalQuantile(double p) {
         x = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
             ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
     }
-    double e = 0.5 * std::erfc(-x / std::sqrt(2.0)) - p;
-    double u = e * std::sqrt(2 * M_PI) * std::exp(x * x / 2);
-    return x - u / (1 + x * u / 2);
+    return x;
 }
 
 namespace {
@@ -152,13 +152,16 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out) {
     }
 }
 
-Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {
+namespace {
+
+/// needsRefinement with the display-encoded colour of pixel (x, y) given by enc(x, y, channel).
+template <class Enc>
+Refine refinement(const Image& img, const Camera& cam, int x, int y, const Enc& enc) {
     size_t i = img.index(x, y);
     float t = img.depth[i];
     bool hit = std::isfinite(t);
     double jump = REFINE_DEPTH_FOOTPRINTS * (hit ? t : 0) * 2.0 * cam.tanHalfFov / cam.height;
-    const float* c = &img.rgba[i * 4];
-    float enc[3] = {encoded(c[0]), encoded(c[1]), encoded(c[2])};
+    const float mine[3] = {enc(x, y, 0), enc(x, y, 1), enc(x, y, 2)};
     bool detail = false;
     for (int ny = std::max(0, y - 1); ny <= std::min(img.height - 1, y + 1); ++ny)
         for (int nx = std::max(0, x - 1); nx <= std::min(img.width - 1, x + 1); ++nx) {
@@ -167,11 +170,33 @@ Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {
             if (std::isfinite(tn) != hit) return Refine::Edge;
             if (detail) continue;
             if (hit && std::abs(double(tn) - double(t)) > jump) detail = true;
-            const float* cn = &img.rgba[j * 4];
             for (int k = 0; k < 3; ++k)
-                if (std::abs(encoded(cn[k]) - enc[k]) > float(REFINE_CONTRAST)) detail = true;
+                if (std::abs(enc(nx, ny, k) - mine[k]) > float(REFINE_CONTRAST)) detail = true;
         }
     return detail ? Refine::Detail : Refine::None;
+}
+
+}  // namespace
+
+Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {
+    return refinement(img, cam, x, y, [&](int px, int py, int k) { return encoded(img.pixel(px, py)[k]); });
+}
+
+void markRefinement(const Image& img, const Camera& cam, int x0, int y0, int x1, int y1, uint8_t* marks) {
+    // Each pixel's encoded colour is needed by up to nine pixels: encode the tile and its
+    // one-pixel border once.
+    const int bx0 = std::max(0, x0 - 1), by0 = std::max(0, y0 - 1);
+    const int bx1 = std::min(img.width, x1 + 1), by1 = std::min(img.height, y1 + 1);
+    const int side = bx1 - bx0;
+    thread_local std::vector<float> enc;
+    enc.resize(size_t(side) * size_t(by1 - by0) * 3);
+    for (int y = by0; y < by1; ++y)
+        for (int x = bx0; x < bx1; ++x)
+            for (int k = 0; k < 3; ++k)
+                enc[(size_t(y - by0) * side + size_t(x - bx0)) * 3 + k] = encoded(img.rgba[img.index(x, y) * 4 + k]);
+    auto lookup = [&](int x, int y, int k) { return enc[(size_t(y - by0) * side + size_t(x - bx0)) * 3 + k]; };
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) marks[img.index(x, y)] = uint8_t(refinement(img, cam, x, y, lookup));
 }
 
 }  // namespace j4d

@@ -65,4 +65,8 @@ constexpr double REFINE_CONTRAST = 0.1;          // colour difference to a neigh
 enum class Refine : uint8_t { None, Detail, Edge };
 Refine needsRefinement(const Image& img, const Camera& cam, int x, int y);
 
+/// needsRefinement for every pixel of the tile [x0, x1) x [y0, y1), written to marks[img.index(x, y)]
+/// as uint8_t(Refine); encodes each colour once instead of once per neighbour.
+void markRefinement(const Image& img, const Camera& cam, int x0, int y0, int x1, int y1, uint8_t* marks);
+
 }  // namespace j4d

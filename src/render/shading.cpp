@@ -242,9 +242,10 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
         const Vec4& dir;
     };
     const LightUse lights[2] = {{sh.light, ctx.light}, {sh.fill, ctx.fill}};
-    std::vector<double> visibility[2];
-    std::vector<double> occlusion;
-    Lanes lanes;
+    // Scratch kept per thread: a frame calls this once per tile and refinement batch.
+    thread_local std::vector<double> visibility[2];
+    thread_local std::vector<double> occlusion;
+    thread_local Lanes lanes;
 
     // Cast shadows: one packet of rays per light, for the samples that face it.
     for (int l = 0; l < 2; ++l) {
