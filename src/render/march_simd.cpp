@@ -140,6 +140,8 @@ inline float* traceBuffer(int maxIterations, size_t lanes) {
     return buf.data();
 }
 
+/// Cone chains with lane refill, like MarchPacketT: a lane whose chain has ended takes the next
+/// cone as soon as a lane idles, and each lane's arithmetic is its own cone's.
 template <class A>
 uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const float* ayp, const float* azp,
                     const float* awp, const float* spreadp, const float* t0p, const float* t1p, float* tOut) {
@@ -149,36 +151,70 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     using M = hn::Mask<decltype(df)>;
     const size_t N = hn::Lanes(df);
     const OrbitConst<V> c = orbitConst<A>(df, p);
-    const V zero = hn::Zero(df);
+    const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     float* trace = traceBuffer(p.maxIterations, N);
+
+    alignas(64) float lx[64], ly[64], lz[64], lw[64], ls[64], l0[64], l1[64], take[64], live[64], res[64];
+    int cone[64];
+    for (size_t i = 0; i < N; ++i) cone[i] = -1;
+    size_t next = 0;
+    Q4<V> axis{zero, zero, zero, zero};
+    V spread = zero, t1 = zero, t = zero, result = zero, steps = zero;
+    const V maxSteps = hn::Set(df, 256.0f);  // at most this many balls per chain
+    M active = hn::FirstN(df, 0);
+    auto iterCount = hn::Zero(di);
     uint64_t iterations = 0;
-    for (size_t base = 0; base < count; base += N) {
-        const size_t lanes = count - base < N ? count - base : N;
-        auto load = [&](const float* src) { return loadLanes(df, src, base, lanes); };
-        const Q4<V> axis{load(axp), load(ayp), load(azp), load(awp)};
-        const V spread = load(spreadp);
-        const V t1 = load(t1p);
-        V t = load(t0p), result = t;
-        M active = hn::FirstN(df, lanes);
-        auto iterCount = hn::Zero(di);
-        for (int step = 0; step < 256 && !hn::AllFalse(df, active); ++step) {
-            auto o = orbit<A, true>(df, c, c.at(t, axis), active, c.goOn2, iterCount, trace);
-            // Inside points have no empty ball (advance <= 0 ends the cone).
-            V d = certifiedSkip(df, c, o, trace, t1);
-            V width = t * spread;
-            V advance = d - width;
-            // The ball covers every ray of the block on [t - advance, t + advance].
-            const M covered = hn::And(active, advance > zero);
-            result = hn::IfThenElse(covered, t + advance, result);
-            // Go on while the ball is at least 1.25 times as wide as the cone (measured on
-            // examples/default.yaml, iterations: going on to 2x 89.0M, 1.25x 77.3M, 1.1x 75.8M).
-            const M onward = hn::And(covered, advance > width * hn::Set(df, 0.25f));
-            t = hn::IfThenElse(onward, t + advance, t);
-            active = hn::And(onward, t < t1);
+
+    auto refill = [&] {
+        iterations += sumLanes(di, iterCount, N);
+        iterCount = hn::Zero(di);
+        hn::Store(hn::IfThenElseZero(active, one), df, live);
+        hn::Store(hn::Min(result, t1), df, res);
+        bool fresh = false;
+        for (size_t i = 0; i < N; ++i) {
+            take[i] = 0;
+            if (live[i] != 0) continue;
+            if (cone[i] >= 0) tOut[cone[i]] = res[i], cone[i] = -1;
+            if (next < count) {
+                const size_t r = next++;
+                cone[i] = int(r);
+                lx[i] = axp[r], ly[i] = ayp[r], lz[i] = azp[r], lw[i] = awp[r];
+                ls[i] = spreadp[r], l0[i] = t0p[r], l1[i] = t1p[r];
+                take[i] = 1;
+                fresh = true;
+            }
         }
-        storeLanes(df, hn::Min(result, t1), tOut, base, lanes);
-        iterations += sumLanes(di, iterCount, lanes);
+        if (!fresh) return;
+        const M in = hn::Load(df, take) != zero;
+        axis = {hn::IfThenElse(in, hn::Load(df, lx), axis.r), hn::IfThenElse(in, hn::Load(df, ly), axis.i),
+                hn::IfThenElse(in, hn::Load(df, lz), axis.j), hn::IfThenElse(in, hn::Load(df, lw), axis.k)};
+        spread = hn::IfThenElse(in, hn::Load(df, ls), spread);
+        t1 = hn::IfThenElse(in, hn::Load(df, l1), t1);
+        t = hn::IfThenElse(in, hn::Load(df, l0), t);
+        result = hn::IfThenElse(in, t, result);
+        steps = hn::IfThenElse(in, zero, steps);
+        active = hn::Or(active, in);
+    };
+
+    for (;;) {
+        if (next < count && hn::CountTrue(df, active) < N) refill();
+        if (hn::AllFalse(df, active)) break;
+        auto o = orbit<A, true>(df, c, c.at(t, axis), active, c.goOn2, iterCount, trace);
+        // Inside points have no empty ball (advance <= 0 ends the cone).
+        V d = certifiedSkip(df, c, o, trace, t1);
+        V width = t * spread;
+        V advance = d - width;
+        // The ball covers every ray of the block on [t - advance, t + advance].
+        const M covered = hn::And(active, advance > zero);
+        result = hn::IfThenElse(covered, t + advance, result);
+        // Go on while the ball is at least 1.25 times as wide as the cone (measured on
+        // examples/default.yaml, iterations: going on to 2x 89.0M, 1.25x 77.3M, 1.1x 75.8M).
+        const M onward = hn::And(covered, advance > width * hn::Set(df, 0.25f));
+        t = hn::IfThenElse(onward, t + advance, t);
+        steps = steps + one;
+        active = hn::And(hn::And(onward, t < t1), steps < maxSteps);
     }
+    refill();  // writes the last cones out
     return iterations;
 }
 

@@ -167,6 +167,8 @@ void FieldDistanceT(const FieldPacket& f, size_t count, const float* px, const f
     }
 }
 
+/// Shadow rays with lane refill (as the packet marcher, render/march_simd.cpp): a lane whose
+/// ray is done takes the next one as soon as a lane idles; each lane's arithmetic is its own ray's.
 template <class A>
 void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
                  const float light[4], const float* t1p, const float* minStepp, const float* biasp, float tanAngle,
@@ -174,41 +176,85 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
     const hn::ScalableTag<float> df;
     const hn::RebindToSigned<decltype(df)> di;
     using V = hn::Vec<decltype(df)>;
+    using M = hn::Mask<decltype(df)>;
     const size_t N = hn::Lanes(df);
     const auto c = fieldConst<A>(df, f);
     const Q4<V> L{hn::Set(df, light[0]), hn::Set(df, light[1]), hn::Set(df, light[2]), hn::Set(df, light[3])};
     const V zero = c.zero, one = c.one, safety = hn::Set(df, 0.9f), tanA = hn::Set(df, tanAngle),
-            dark = hn::Set(df, 1e-3f);
+            dark = hn::Set(df, 1e-3f), stepCap = hn::Set(df, float(maxSteps));
     const bool soft = tanAngle > 0;
-    for (size_t base = 0; base < count; base += N) {
-        const size_t lanes = count - base < N ? count - base : N;
-        auto load = [&](const float* src) { return loadLanes(df, src, base, lanes); };
-        const Q4<V> o{load(ox), load(oy), load(oz), load(ow)};
-        const V t1 = load(t1p), minStep = load(minStepp), bias = load(biasp);
-        V t = zero, v = one;
-        auto active = hn::And(hn::FirstN(df, lanes), t < t1);
-        auto iterCount = hn::Zero(di);
-        for (int step = 0; step < maxSteps && !hn::AllFalse(df, active); ++step) {
-            const Q4<V> p{o.r + t * L.r, o.i + t * L.i, o.j + t * L.j, o.k + t * L.k};
-            hn::Mask<decltype(df)> inside;
-            const V d = newtonDistance<A>(df, c, p, active, inside, iterCount);
-            v = hn::IfThenElse(inside, zero, v);
-            active = hn::AndNot(inside, active);
-            if (soft) {
-                // Written with comparisons, not Min, so NaN is handled alike on every target.
-                const V pen = d / (tanA * (t + bias));
-                v = hn::IfThenElse(hn::And(active, pen < v), pen, v);
-                const auto black = hn::And(active, v < dark);
-                v = hn::IfThenElse(black, zero, v);
-                active = hn::AndNot(black, active);
+
+    alignas(64) float lx[64], ly[64], lz[64], lw[64], l1[64], lm[64], lb[64], take[64], live[64], res[64];
+    alignas(64) int32_t its[64];
+    int ray[64];
+    for (size_t i = 0; i < N; ++i) ray[i] = -1;
+    size_t next = 0;
+    Q4<V> o{zero, zero, zero, zero};
+    V t1 = zero, minStep = zero, bias = zero, t = zero, v = one, steps = zero;
+    M active = hn::FirstN(df, 0);
+    auto iterCount = hn::Zero(di);
+
+    auto refill = [&] {
+        hn::Store(hn::IfThenElseZero(active, one), df, live);
+        hn::Store(v, df, res);
+        hn::Store(iterCount, di, its);
+        bool fresh = false;
+        for (size_t i = 0; i < N; ++i) {
+            take[i] = 0;
+            if (live[i] != 0) continue;
+            if (ray[i] >= 0) {
+                vis[ray[i]] = res[i];
+                iters[ray[i]] += uint32_t(its[i]);
+                ray[i] = -1;
             }
-            const V stepLen = safety * d;
-            t = hn::IfThenElse(active, t + hn::IfThenElse(stepLen > minStep, stepLen, minStep), t);
-            active = hn::And(active, t < t1);
+            if (next < count) {
+                const size_t r = next++;
+                ray[i] = int(r);
+                lx[i] = ox[r], ly[i] = oy[r], lz[i] = oz[r], lw[i] = ow[r];
+                l1[i] = t1p[r], lm[i] = minStepp[r], lb[i] = biasp[r];
+                take[i] = 1;
+                fresh = true;
+            }
         }
-        storeLanes(df, v, vis, base, lanes);
-        addLanes(di, iterCount, iters, base, lanes);
+        if (!fresh) return;
+        const M in = hn::Load(df, take) != zero;
+        o = {hn::IfThenElse(in, hn::Load(df, lx), o.r), hn::IfThenElse(in, hn::Load(df, ly), o.i),
+             hn::IfThenElse(in, hn::Load(df, lz), o.j), hn::IfThenElse(in, hn::Load(df, lw), o.k)};
+        t1 = hn::IfThenElse(in, hn::Load(df, l1), t1);
+        minStep = hn::IfThenElse(in, hn::Load(df, lm), minStep);
+        bias = hn::IfThenElse(in, hn::Load(df, lb), bias);
+        t = hn::IfThenElse(in, zero, t);
+        v = hn::IfThenElse(in, one, v);
+        steps = hn::IfThenElse(in, zero, steps);
+        iterCount = hn::IfThenElse(hn::RebindMask(di, in), hn::Zero(di), iterCount);
+        active = hn::Or(active, hn::And(in, hn::And(t < t1, steps < stepCap)));
+    };
+
+    for (;;) {
+        if (next < count && hn::CountTrue(df, active) < N) refill();
+        if (hn::AllFalse(df, active)) {
+            if (next >= count) break;
+            continue;  // the rays just taken need no step (t1 <= 0 or no steps allowed)
+        }
+        const Q4<V> p{o.r + t * L.r, o.i + t * L.i, o.j + t * L.j, o.k + t * L.k};
+        M inside;
+        const V d = newtonDistance<A>(df, c, p, active, inside, iterCount);
+        v = hn::IfThenElse(inside, zero, v);
+        active = hn::AndNot(inside, active);
+        if (soft) {
+            // Written with comparisons, not Min, so NaN is handled alike on every target.
+            const V pen = d / (tanA * (t + bias));
+            v = hn::IfThenElse(hn::And(active, pen < v), pen, v);
+            const auto black = hn::And(active, v < dark);
+            v = hn::IfThenElse(black, zero, v);
+            active = hn::AndNot(black, active);
+        }
+        const V stepLen = safety * d;
+        t = hn::IfThenElse(active, t + hn::IfThenElse(stepLen > minStep, stepLen, minStep), t);
+        steps = steps + one;
+        active = hn::And(hn::And(active, t < t1), steps < stepCap);
     }
+    refill();  // writes the last rays out
 }
 
 void FieldDistance(const FieldPacket& f, size_t count, const float* px, const float* py, const float* pz,
