@@ -150,7 +150,7 @@ TEST_CASE("odd sizes are padded for 4:2:0 and bad codec choices are clear errors
     };
     CHECK(message("x.mp4", "mpeg9").find("unknown --codec \"mpeg9\"") != std::string::npos);
     CHECK(message("x.webm", "h264").find("cannot go into a .webm") != std::string::npos);
-    CHECK(message("x.mp4", "h264", "rgb48le").find("does not take --pix-fmt rgb48le") != std::string::npos);
+    CHECK(message("x.mp4", "h264", "rgb48le").find("--pix-fmt: codec h264 does not take rgb48le") != std::string::npos);
     // A failed writer leaves nothing behind.
     int files = 0;
     for (const auto& e : std::filesystem::directory_iterator(dir.path)) files += e.path().filename() != "odd.mp4";

@@ -112,6 +112,28 @@ bool isRgbFormat(AVPixelFormat f) {
     return d && (d->flags & AV_PIX_FMT_FLAG_RGB);
 }
 
+/// The pixel format frames are encoded in: `requested` (--pix-fmt), or the codec's usual one
+/// when it is empty. AV_PIX_FMT_NONE, with the reason in `why`, when the codec cannot take it.
+AVPixelFormat encodingPixFmt(const AVCodec* codec, const CodecChoice& choice, const std::string& requested,
+                             std::string& why) {
+    std::string name = requested;
+    if (name.empty())
+        name = choice.encoder == "prores_ks" ? "yuv422p10le" : choice.encoder == "ffv1" ? "bgr0" : "yuv420p";
+    const AVPixelFormat pix = av_get_pix_fmt(name.c_str());
+    if (pix == AV_PIX_FMT_NONE) {
+        why = "unknown pixel format \"" + name + "\"";
+        return pix;
+    }
+    if (!codec->pix_fmts) return pix;
+    std::string list;
+    for (const AVPixelFormat* p = codec->pix_fmts; *p != AV_PIX_FMT_NONE; ++p) {
+        if (*p == pix) return pix;
+        if (list.size() < 200) list += std::string(list.empty() ? "" : " ") + av_get_pix_fmt_name(*p);
+    }
+    why = "codec " + choice.user + " does not take " + name + " (it takes: " + list + ")";
+    return AV_PIX_FMT_NONE;
+}
+
 }  // namespace
 
 bool isVideoPath(const std::string& path) {
@@ -131,21 +153,8 @@ VideoOptionProblem checkVideoOptions(const std::string& path, const VideoOptions
     if (!codec)
         return {"--codec", "this FFmpeg has no " + choice.encoder + " encoder for " + choice.user +
                                "; choose another (h264, vp9, ffv1 ...)"};
-    std::string pixName = o.pixFmt;
-    if (pixName.empty())
-        pixName = choice.encoder == "prores_ks" ? "yuv422p10le" : choice.encoder == "ffv1" ? "bgr0" : "yuv420p";
-    AVPixelFormat pix = av_get_pix_fmt(pixName.c_str());
-    if (pix == AV_PIX_FMT_NONE) return {"--pix-fmt", "unknown pixel format \"" + pixName + "\""};
-    if (codec->pix_fmts) {
-        bool supported = false;
-        std::string list;
-        for (const AVPixelFormat* p = codec->pix_fmts; *p != AV_PIX_FMT_NONE; ++p) {
-            supported |= *p == pix;
-            if (list.size() < 200) list += std::string(list.empty() ? "" : " ") + av_get_pix_fmt_name(*p);
-        }
-        if (!supported)
-            return {"--pix-fmt", "codec " + choice.user + " does not take " + pixName + " (it takes: " + list + ")"};
-    }
+    std::string why;
+    if (encodingPixFmt(codec, choice, o.pixFmt, why) == AV_PIX_FMT_NONE) return {"--pix-fmt", why};
     bool x26x = choice.encoder == "libx264" || choice.encoder == "libx265";
     bool crfCodec =
         x26x || choice.encoder == "libvpx-vp9" || choice.encoder == "libaom-av1" || choice.encoder == "libsvtav1";
@@ -230,22 +239,9 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
         throw RuntimeError("this FFmpeg has no " + choice.encoder + " encoder for --codec " + choice.user +
                            "; choose another --codec (h264, vp9, ffv1 ...)");
 
-    std::string pixName = o.pixFmt;
-    if (pixName.empty())
-        pixName = choice.encoder == "prores_ks" ? "yuv422p10le" : choice.encoder == "ffv1" ? "bgr0" : "yuv420p";
-    AVPixelFormat pix = av_get_pix_fmt(pixName.c_str());
-    if (pix == AV_PIX_FMT_NONE) throw RuntimeError("unknown --pix-fmt \"" + pixName + "\"");
-    if (codec->pix_fmts) {
-        bool supported = false;
-        std::string list;
-        for (const AVPixelFormat* p = codec->pix_fmts; *p != AV_PIX_FMT_NONE; ++p) {
-            supported |= *p == pix;
-            if (list.size() < 200) list += std::string(list.empty() ? "" : " ") + av_get_pix_fmt_name(*p);
-        }
-        if (!supported)
-            throw RuntimeError("codec " + choice.user + " does not take --pix-fmt " + pixName + " (it takes: " + list +
-                               ")");
-    }
+    std::string why;
+    const AVPixelFormat pix = encodingPixFmt(codec, choice, o.pixFmt, why);
+    if (pix == AV_PIX_FMT_NONE) throw RuntimeError("--pix-fmt: " + why);
     m->encW = subsampled(pix) ? (width + 1) & ~1 : width;
     m->encH = subsampled(pix) ? (height + 1) & ~1 : height;
 
@@ -337,7 +333,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
     m->sws.reset(sws_getContext(m->encW, m->encH, AV_PIX_FMT_RGB24, m->encW, m->encH, pix,
                                 SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP, nullptr,
                                 nullptr, nullptr));
-    if (!m->sws) throw RuntimeError("libswscale cannot convert RGB to " + pixName);
+    if (!m->sws) throw RuntimeError("libswscale cannot convert RGB to " + std::string(av_get_pix_fmt_name(pix)));
     const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
     sws_setColorspaceDetails(m->sws.get(), bt709, 1, bt709, c->color_range == AVCOL_RANGE_JPEG ? 1 : 0, 0, 1 << 16,
                              1 << 16);
