@@ -53,29 +53,56 @@ struct OrbitConst {
 /// (values they no longer need, possibly inf or NaN) rather than being masked every step.
 /// With a trace (TRACE), |q_j|^2 (clamped to the largest float) is stored at trace[j * N] for
 /// j = 0 .. end, for the certificate's backward pass.
-template <class A, bool TRACE, class D, class V, class M, class VI>
-HWY_INLINE Orbit<V, M, VI> orbit(D df, const OrbitConst<V>& c, Q4<V> q, M active, V stop2, VI& iterCount,
-                                 float* trace) {
+///
+/// K independent packets go through the loop together: one orbit is a chain of dependent
+/// multiplications, so a single packet leaves the core waiting on latency (measured: 13.5 ns a
+/// packet-iteration alone, 6.1 ns with two chains interleaved). Each packet's lanes still see
+/// only their own arithmetic; a packet whose lanes have all stopped merely iterates on, masked,
+/// until the others stop too.
+template <int K, class A, bool TRACE, class D, class V, class M, class VI>
+HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M* active, const V* stop2,
+                       VI* iterCount, float* const* trace, Orbit<V, M, VI>* out) {
     const hn::RebindToSigned<D> di;
     const size_t N = hn::Lanes(df);
     const V big = hn::Set(df, std::numeric_limits<float>::max());
-    V r2 = norm2(q);
-    if constexpr (TRACE) hn::StoreU(r2, df, trace);
-    VI stopIter = hn::Set(di, c.maxIterations);
-    M running = active, escaped = hn::FirstN(df, 0);
+    Q4<V> q[K];
+    VI stopIter[K];
+    M running[K], escaped[K];
+    for (int h = 0; h < K; ++h) {
+        q[h] = start[h];
+        if constexpr (TRACE) hn::StoreU(norm2(q[h]), df, trace[h]);
+        stopIter[h] = hn::Set(di, c.maxIterations);
+        running[h] = active[h];
+        escaped[h] = hn::FirstN(df, 0);
+    }
     int it = 1;
     for (; it <= c.maxIterations; ++it) {
-        q = A::sqr(q) + c.mu;
-        r2 = norm2(q);
-        if constexpr (TRACE) hn::StoreU(hn::Min(r2, big), df, trace + size_t(it) * N);
-        escaped = hn::Or(escaped, hn::And(running, r2 > c.bail2));
-        const M stop = hn::And(running, r2 > stop2);
-        stopIter = hn::IfThenElse(hn::RebindMask(di, stop), hn::Set(di, it), stopIter);
-        running = hn::AndNot(stop, running);
-        if (hn::AllFalse(df, running)) break;
+        M any = hn::FirstN(df, 0);
+        for (int h = 0; h < K; ++h) {
+            q[h] = A::sqr(q[h]) + c.mu;
+            const V r2 = norm2(q[h]);
+            if constexpr (TRACE) hn::StoreU(hn::Min(r2, big), df, trace[h] + size_t(it) * N);
+            escaped[h] = hn::Or(escaped[h], hn::And(running[h], r2 > c.bail2));
+            const M stop = hn::And(running[h], r2 > stop2[h]);
+            stopIter[h] = hn::IfThenElse(hn::RebindMask(di, stop), hn::Set(di, it), stopIter[h]);
+            running[h] = hn::AndNot(stop, running[h]);
+            any = hn::Or(any, running[h]);
+        }
+        if (hn::AllFalse(df, any)) break;
     }
-    iterCount = hn::IfThenElse(hn::RebindMask(di, active), iterCount + stopIter, iterCount);
-    return {escaped, stopIter, it > c.maxIterations ? c.maxIterations : it};
+    for (int h = 0; h < K; ++h) {
+        iterCount[h] = hn::IfThenElse(hn::RebindMask(di, active[h]), iterCount[h] + stopIter[h], iterCount[h]);
+        out[h] = {escaped[h], stopIter[h], it > c.maxIterations ? c.maxIterations : it};
+    }
+}
+
+/// One packet's orbit (orbits with K = 1).
+template <class A, bool TRACE, class D, class V, class M, class VI>
+HWY_INLINE Orbit<V, M, VI> orbit(D df, const OrbitConst<V>& c, Q4<V> q, M active, V stop2, VI& iterCount,
+                                 float* trace) {
+    Orbit<V, M, VI> o;
+    orbits<1, A, TRACE>(df, c, &q, &active, &stop2, &iterCount, &trace, &o);
+    return o;
 }
 
 /// The certificate's backward step (fractal/julia.h: certBack), lane by lane, given a0 = sqrt(r2).
@@ -90,23 +117,39 @@ HWY_INLINE V certBack(const OrbitConst<V>& c, V rNext, V a0) {
 
 /// The backward pass over a traced orbit (fractal/julia.h: certifiedRadius), then the share
 /// other samples may use (certSkipRadius): 64 u (|o| + tFar) and 2^-16 relative less.
-/// 0 (or less) for lanes without a certificate.
-template <class D, class V, class M, class VI>
-HWY_INLINE V certifiedSkip(D df, const OrbitConst<V>& c, const Orbit<V, M, VI>& o, const float* trace, V tFar) {
+/// 0 (or less) for lanes without a certificate. K packets interleaved, as in orbits().
+template <int K, class D, class V, class M, class VI>
+HWY_INLINE void certifiedSkips(D df, const OrbitConst<V>& c, const Orbit<V, M, VI>* o, float* const* trace,
+                               const V* tFar, V* out) {
     const hn::RebindToSigned<D> di;
     const size_t N = hn::Lanes(df);
     const V zero = hn::Zero(df);
-    V r = zero;
-    for (int j = o.end; j >= 1; --j) {
-        const V a = hn::Sqrt(hn::LoadU(df, trace + size_t(j) * N));
-        const V direct = (a * c.lo - c.bEsc) * c.shrink;
-        const M valid = hn::RebindMask(df, o.last > hn::Set(di, j - 1));
-        r = hn::IfThenElse(valid, hn::Max(direct, certBack(c, r, a)), r);
+    V r[K];
+    int end = 0;
+    for (int h = 0; h < K; ++h) r[h] = zero, end = std::max(end, o[h].end);
+    for (int j = end; j >= 1; --j)
+        for (int h = 0; h < K; ++h) {
+            // Lanes past their own orbit's end are not valid, so j > o[h].end changes nothing.
+            const V a = hn::Sqrt(hn::LoadU(df, trace[h] + size_t(j) * N));
+            const V direct = (a * c.lo - c.bEsc) * c.shrink;
+            const M valid = hn::RebindMask(df, o[h].last > hn::Set(di, j - 1));
+            r[h] = hn::IfThenElse(valid, hn::Max(direct, certBack(c, r[h], a)), r[h]);
+        }
+    for (int h = 0; h < K; ++h) {
+        const V rh = certBack(c, r[h], hn::Sqrt(hn::LoadU(df, trace[h])));
+        const V usable = rh * hn::Set(df, float(1 - 1.0 / 65536)) -
+                         (c.originSlack + hn::Set(df, 64 * unitRoundoff<float>()) * tFar[h]);
+        out[h] = hn::IfThenElse(o[h].escaped, usable, zero);
     }
-    r = certBack(c, r, hn::Sqrt(hn::LoadU(df, trace)));
-    const V usable =
-        r * hn::Set(df, float(1 - 1.0 / 65536)) - (c.originSlack + hn::Set(df, 64 * unitRoundoff<float>()) * tFar);
-    return hn::IfThenElse(o.escaped, usable, zero);
+}
+
+/// One packet's certificate (certifiedSkips with K = 1).
+template <class D, class V, class M, class VI>
+HWY_INLINE V certifiedSkip(D df, const OrbitConst<V>& c, const Orbit<V, M, VI>& o, const float* trace, V tFar) {
+    float* tr = const_cast<float*>(trace);
+    V out;
+    certifiedSkips<1>(df, c, &o, &tr, &tFar, &out);
+    return out;
 }
 
 template <class A, class D>
@@ -218,11 +261,11 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     return iterations;
 }
 
-/// The packet marcher with lane refill: the rays stream through one packet of N lanes, and a
-/// lane whose ray is done takes the next ray as soon as a quarter of the lanes idle (instead of
-/// the whole packet waiting for its slowest ray). Each lane's arithmetic is its own ray's, in
-/// the same order as in a packet of its own, so which lane or packet a ray runs in never
-/// changes its result.
+/// The packet marcher with lane refill: the rays stream through STREAMS packets of N lanes, and
+/// a lane whose ray is done takes the next ray as soon as it idles (instead of the whole packet
+/// waiting for its slowest ray); the packets' orbits are interleaved (see orbits()). Each lane's
+/// arithmetic is its own ray's, in the same order as in a packet of its own, so which lane or
+/// packet a ray runs in never changes its result.
 template <class A>
 uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
                       const float* dw, const float* t0p, const float* t1p, const float* tStartp, float* tHit,
@@ -231,7 +274,9 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     const hn::RebindToSigned<decltype(df)> di;
     using V = hn::Vec<decltype(df)>;
     using M = hn::Mask<decltype(df)>;
+    using VI = hn::Vec<decltype(di)>;
     const size_t N = hn::Lanes(df);
+    constexpr int STREAMS = 2;
 
     const OrbitConst<V> c = orbitConst<A>(df, p);
     const V bail2 = c.bail2;
@@ -239,129 +284,175 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     const V zRes = hn::Set(df, float(p.zResolution));
     const V inf = hn::Set(df, std::numeric_limits<float>::infinity());
     const V postSteps = hn::Set(df, float(p.postSteps));
-    float* trace = p.skipEmpty ? traceBuffer(p.maxIterations, N) : nullptr;
+    float* traces = p.skipEmpty ? traceBuffer(p.maxIterations, N * STREAMS) : nullptr;
 
-    // The rays in the lanes: their inputs (lane arrays), and which ray each lane holds (-1: none).
-    alignas(64) float lx[64], ly[64], lz[64], lw[64], l0[64], l1[64], ls[64], buf[64], live[64];
-    int ray[64];
+    // One packet's rays: which ray each lane holds (-1: none), and per lane the direction, the
+    // interval, the grid step, grid index k, position t, post-step count m and step size, the
+    // result so far and the cut flag.
+    struct Stream {
+        int ray[64];
+        alignas(64) float lx[64], ly[64], lz[64], lw[64], l0[64], l1[64], ls[64];  // the lanes' ray inputs
+        float* trace;
+        Q4<V> dir;
+        V t0, t1, dt, k, t, m, step, result, cutLanes;
+        M post, active;  // lanes bisecting; lanes holding a ray that is not finished
+        VI iterCount;
+    };
+    Stream st[STREAMS];
+    for (int h = 0; h < STREAMS; ++h) {
+        Stream& S = st[h];
+        for (size_t i = 0; i < N; ++i) {
+            S.ray[i] = -1;
+            S.lx[i] = S.ly[i] = S.lz[i] = S.lw[i] = S.l0[i] = S.ls[i] = 0, S.l1[i] = 1;
+        }
+        S.trace = traces ? traces + size_t(h) * (size_t(p.maxIterations) + 1) * N : nullptr;
+        S.dir = {zero, zero, zero, zero};
+        S.t0 = S.t1 = S.k = S.t = S.m = S.step = S.cutLanes = zero;
+        S.dt = one;
+        S.result = inf;
+        S.post = S.active = hn::FirstN(df, 0);
+        S.iterCount = hn::Zero(di);
+    }
     size_t next = 0;
-    // Per-lane state: direction, interval, grid step, grid index k, position t, post-step count m
-    // and step size, the result so far and the cut flag.
-    Q4<V> dir{zero, zero, zero, zero};
-    V t0 = zero, t1 = zero, dt = one, k = zero, t = zero, m = zero, step = zero, result = inf, cutLanes = zero;
-    M post = hn::FirstN(df, 0);    // lanes bisecting
-    M active = hn::FirstN(df, 0);  // lanes holding a ray that is not finished
-    auto iterCount = hn::Zero(di);
     uint64_t iterations = 0;
-    for (size_t i = 0; i < N; ++i) ray[i] = -1;
 
     // Writes the finished lanes' results and gives idle lanes the next rays.
-    auto refill = [&] {
-        iterations += sumLanes(di, iterCount, N);  // keeps the 32-bit lane counters small
-        iterCount = hn::Zero(di);
-        hn::Store(hn::IfThenElseZero(active, one), df, live);
-        alignas(64) float res[64], cutv[64];
-        hn::Store(result, df, res);
-        hn::Store(cutLanes, df, cutv);
+    auto refill = [&](Stream& S) {
+        iterations += sumLanes(di, S.iterCount, N);  // keeps the 32-bit lane counters small
+        S.iterCount = hn::Zero(di);
+        alignas(64) float take[64], live[64], res[64], cutv[64];
+        hn::Store(hn::IfThenElseZero(S.active, one), df, live);
+        hn::Store(S.result, df, res);
+        hn::Store(S.cutLanes, df, cutv);
         bool fresh = false;
         for (size_t i = 0; i < N; ++i) {
-            buf[i] = 0;
+            take[i] = 0;
             if (live[i] != 0) continue;
-            if (ray[i] >= 0) {
-                tHit[ray[i]] = res[i];
-                if (cut) cut[ray[i]] = cutv[i] != 0;
-                ray[i] = -1;
+            if (S.ray[i] >= 0) {
+                tHit[S.ray[i]] = res[i];
+                if (cut) cut[S.ray[i]] = cutv[i] != 0;
+                S.ray[i] = -1;
             }
             if (next < count) {
                 const size_t r = next++;
-                ray[i] = int(r);
-                lx[i] = dx[r], ly[i] = dy[r], lz[i] = dz[r], lw[i] = dw[r];
-                l0[i] = t0p[r], l1[i] = t1p[r], ls[i] = tStartp ? tStartp[r] : 0.0f;
-                buf[i] = 1;
+                S.ray[i] = int(r);
+                S.lx[i] = dx[r], S.ly[i] = dy[r], S.lz[i] = dz[r], S.lw[i] = dw[r];
+                S.l0[i] = t0p[r], S.l1[i] = t1p[r], S.ls[i] = tStartp ? tStartp[r] : 0.0f;
+                take[i] = 1;
                 fresh = true;
             }
         }
         if (!fresh) return;
-        const M take = hn::Load(df, buf) != zero;
-        dir = {hn::IfThenElse(take, hn::Load(df, lx), dir.r), hn::IfThenElse(take, hn::Load(df, ly), dir.i),
-               hn::IfThenElse(take, hn::Load(df, lz), dir.j), hn::IfThenElse(take, hn::Load(df, lw), dir.k)};
-        const V n0 = hn::Load(df, l0), n1 = hn::Load(df, l1);
+        const M in = hn::Load(df, take) != zero;
+        S.dir = {hn::IfThenElse(in, hn::Load(df, S.lx), S.dir.r), hn::IfThenElse(in, hn::Load(df, S.ly), S.dir.i),
+                 hn::IfThenElse(in, hn::Load(df, S.lz), S.dir.j), hn::IfThenElse(in, hn::Load(df, S.lw), S.dir.k)};
+        const V n0 = hn::Load(df, S.l0), n1 = hn::Load(df, S.l1);
         const V ndt = (n1 - n0) / zRes;
         V nk = zero;
-        if (tStartp) nk = hn::Max(zero, hn::Ceil((hn::Load(df, ls) - n0) / ndt));
-        t0 = hn::IfThenElse(take, n0, t0);
-        t1 = hn::IfThenElse(take, n1, t1);
-        dt = hn::IfThenElse(take, ndt, dt);
-        k = hn::IfThenElse(take, nk, k);
-        t = hn::IfThenElse(take, n0 + nk * ndt, t);
-        m = hn::IfThenElse(take, zero, m);
-        step = hn::IfThenElse(take, zero, step);
-        result = hn::IfThenElse(take, inf, result);
-        cutLanes = hn::IfThenElse(take, zero, cutLanes);
-        post = hn::AndNot(take, post);
-        active = hn::Or(active, hn::AndNot(nk > zRes, take));
+        if (tStartp) nk = hn::Max(zero, hn::Ceil((hn::Load(df, S.ls) - n0) / ndt));
+        S.t0 = hn::IfThenElse(in, n0, S.t0);
+        S.t1 = hn::IfThenElse(in, n1, S.t1);
+        S.dt = hn::IfThenElse(in, ndt, S.dt);
+        S.k = hn::IfThenElse(in, nk, S.k);
+        S.t = hn::IfThenElse(in, n0 + nk * ndt, S.t);
+        S.m = hn::IfThenElse(in, zero, S.m);
+        S.step = hn::IfThenElse(in, zero, S.step);
+        S.result = hn::IfThenElse(in, inf, S.result);
+        S.cutLanes = hn::IfThenElse(in, zero, S.cutLanes);
+        S.post = hn::AndNot(in, S.post);
+        S.active = hn::Or(S.active, hn::AndNot(nk > zRes, in));
     };
 
-    const size_t refillAt = N - 1;  // refill as soon as a lane idles (measured: 87-90% of lane-steps busy, from 68-78%)
     for (;;) {
-        if (next < count && hn::CountTrue(df, active) <= refillAt) refill();
-        if (hn::AllFalse(df, active)) {
+        bool busy = false;
+        for (Stream& S : st) {
+            if (next < count && hn::CountTrue(df, S.active) < N) refill(S);
+            busy |= !hn::AllFalse(df, S.active);
+        }
+        if (!busy) {
             if (next >= count) break;
-            continue;  // every lane just took a ray that needs no sample (k > z_resolution)
+            continue;  // the rays just taken need no sample (k > z_resolution)
         }
         // One orbit per lane: membership (stop at the bailout) for bisecting lanes and for
         // the plain scan; membership plus the certificate's orbit (on past the escape) for
         // hybrid's scanning lanes.
-        M escaped;
-        V skip = one;
-        const M scan = hn::AndNot(post, active);
+        Q4<V> at[STREAMS];
+        M act[STREAMS];
+        V stop2[STREAMS], skip[STREAMS];
+        VI counts[STREAMS];
+        float* tr[STREAMS];
+        Orbit<V, M, VI> o[STREAMS];
+        for (int h = 0; h < STREAMS; ++h) {
+            at[h] = c.at(st[h].t, st[h].dir);
+            act[h] = st[h].active;
+            stop2[h] = p.skipEmpty ? hn::IfThenElse(st[h].post, bail2, c.goOn2) : bail2;
+            counts[h] = st[h].iterCount;
+            tr[h] = st[h].trace;
+            skip[h] = one;
+        }
         if (p.skipEmpty) {
-            auto o = orbit<A, true>(df, c, c.at(t, dir), active, hn::IfThenElse(post, bail2, c.goOn2), iterCount, trace);
-            escaped = o.escaped;
+            orbits<STREAMS, A, true>(df, c, at, act, stop2, counts, tr, o);
             // Samples k+1 .. k+skip-1 lie within (skip - 1) dt < x dt <= the usable radius.
             // Written so that inf skips everything and NaN nothing.
-            const V x = hn::AllFalse(df, hn::And(scan, escaped)) ? zero : certifiedSkip(df, c, o, trace, t1) / dt;
-            skip = hn::IfThenElse(x < zRes, hn::Max(one, hn::Ceil(x)), hn::IfThenElse(x >= zRes, zRes + one, one));
+            bool anyScanOut = false;
+            V t1s[STREAMS], radius[STREAMS];
+            for (int h = 0; h < STREAMS; ++h) {
+                anyScanOut |= !hn::AllFalse(df, hn::And(hn::AndNot(st[h].post, st[h].active), o[h].escaped));
+                t1s[h] = st[h].t1;
+            }
+            if (anyScanOut) {
+                certifiedSkips<STREAMS>(df, c, o, tr, t1s, radius);
+                for (int h = 0; h < STREAMS; ++h) {
+                    const V x = radius[h] / st[h].dt;
+                    skip[h] = hn::IfThenElse(x < zRes, hn::Max(one, hn::Ceil(x)),
+                                             hn::IfThenElse(x >= zRes, zRes + one, one));
+                }
+            }
         } else {
-            escaped = orbit<A, false>(df, c, c.at(t, dir), active, bail2, iterCount, nullptr).escaped;
+            orbits<STREAMS, A, false>(df, c, at, act, stop2, counts, tr, o);
         }
-        const M inside = hn::AndNot(escaped, active);
+        for (int h = 0; h < STREAMS; ++h) {
+            Stream& S = st[h];
+            S.iterCount = counts[h];
+            const M scan = hn::AndNot(S.post, S.active);
+            const M inside = hn::AndNot(o[h].escaped, S.active);
 
-        // Scanning lanes that found the set: start bisecting half a step back. At the first
-        // sample (k = 0, t = near) the near clip cuts the set: the hit is there, a cut.
-        const M hit = hn::And(scan, inside);
-        const M atNear = hn::And(hit, k == zero);
-        result = hn::IfThenElse(atNear, t0, result);
-        cutLanes = hn::IfThenElse(atNear, one, cutLanes);
-        active = hn::AndNot(atNear, active);
-        const M found = hn::AndNot(atNear, hit);
-        if (p.postSteps == 0) {
-            result = hn::IfThenElse(found, t, result);
-            active = hn::AndNot(found, active);
-        } else {
-            step = hn::IfThenElse(found, dt * half, step);
-            t = hn::IfThenElse(found, t - dt * half, t);
-            m = hn::IfThenElse(found, one, m);
-            post = hn::Or(post, found);
+            // Scanning lanes that found the set: start bisecting half a step back. At the first
+            // sample (k = 0, t = near) the near clip cuts the set: the hit is there, a cut.
+            const M hit = hn::And(scan, inside);
+            const M atNear = hn::And(hit, S.k == zero);
+            S.result = hn::IfThenElse(atNear, S.t0, S.result);
+            S.cutLanes = hn::IfThenElse(atNear, one, S.cutLanes);
+            S.active = hn::AndNot(atNear, S.active);
+            const M found = hn::AndNot(atNear, hit);
+            if (p.postSteps == 0) {
+                S.result = hn::IfThenElse(found, S.t, S.result);
+                S.active = hn::AndNot(found, S.active);
+            } else {
+                S.step = hn::IfThenElse(found, S.dt * half, S.step);
+                S.t = hn::IfThenElse(found, S.t - S.dt * half, S.t);
+                S.m = hn::IfThenElse(found, one, S.m);
+                S.post = hn::Or(S.post, found);
+            }
+
+            // Scanning lanes still outside: the next grid sample, or further by the certificate.
+            const M miss = hn::AndNot(inside, scan);
+            S.k = hn::IfThenElse(miss, S.k + skip[h], S.k);
+            S.t = hn::IfThenElse(miss, S.t0 + S.k * S.dt, S.t);
+            const M beyond = hn::And(miss, S.k > zRes);
+            S.active = hn::AndNot(beyond, S.active);
+
+            // Bisecting lanes (not the ones that just started): move by half the last step.
+            const M bisect = hn::AndNot(hit, hn::And(S.post, S.active));
+            S.step = hn::IfThenElse(bisect, S.step * half, S.step);
+            S.t = hn::IfThenElse(bisect, hn::IfThenElse(inside, S.t - S.step, S.t + S.step), S.t);
+            S.m = hn::IfThenElse(bisect, S.m + one, S.m);
+            const M finished = hn::And(hn::And(S.post, S.active), S.m >= postSteps);
+            S.result = hn::IfThenElse(finished, S.t, S.result);
+            S.active = hn::AndNot(finished, S.active);
         }
-
-        // Scanning lanes still outside: the next grid sample, or further by the certificate.
-        const M miss = hn::AndNot(inside, scan);
-        k = hn::IfThenElse(miss, k + skip, k);
-        t = hn::IfThenElse(miss, t0 + k * dt, t);
-        const M beyond = hn::And(miss, k > zRes);
-        active = hn::AndNot(beyond, active);
-
-        // Bisecting lanes (not the ones that just started): move by half the last step.
-        const M bisect = hn::AndNot(hit, hn::And(post, active));
-        step = hn::IfThenElse(bisect, step * half, step);
-        t = hn::IfThenElse(bisect, hn::IfThenElse(inside, t - step, t + step), t);
-        m = hn::IfThenElse(bisect, m + one, m);
-        const M finished = hn::And(hn::And(post, active), m >= postSteps);
-        result = hn::IfThenElse(finished, t, result);
-        active = hn::AndNot(finished, active);
     }
-    refill();  // writes the last rays out (nothing is left to take)
+    for (Stream& S : st) refill(S);  // writes the last rays out (nothing is left to take)
     return iterations;
 }
 
