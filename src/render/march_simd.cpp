@@ -183,8 +183,9 @@ inline float* traceBuffer(int maxIterations, size_t lanes) {
     return buf.data();
 }
 
-/// Cone chains with lane refill, like MarchPacketT: a lane whose chain has ended takes the next
-/// cone as soon as a lane idles, and each lane's arithmetic is its own cone's.
+/// Cone chains with lane refill and two packets in flight, like MarchPacketT: a lane whose
+/// chain has ended takes the next cone as soon as it idles, and each lane's arithmetic is its
+/// own cone's.
 template <class A>
 uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const float* ayp, const float* azp,
                     const float* awp, const float* spreadp, const float* t0p, const float* t1p, float* tOut) {
@@ -192,72 +193,112 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     const hn::RebindToSigned<decltype(df)> di;
     using V = hn::Vec<decltype(df)>;
     using M = hn::Mask<decltype(df)>;
+    using VI = hn::Vec<decltype(di)>;
     const size_t N = hn::Lanes(df);
+    constexpr int STREAMS = 2;
     const OrbitConst<V> c = orbitConst<A>(df, p);
     const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
-    float* trace = traceBuffer(p.maxIterations, N);
-
-    alignas(64) float lx[64], ly[64], lz[64], lw[64], ls[64], l0[64], l1[64], take[64], live[64], res[64];
-    int cone[64];
-    for (size_t i = 0; i < N; ++i) cone[i] = -1;
-    size_t next = 0;
-    Q4<V> axis{zero, zero, zero, zero};
-    V spread = zero, t1 = zero, t = zero, result = zero, steps = zero;
     const V maxSteps = hn::Set(df, 256.0f);  // at most this many balls per chain
-    M active = hn::FirstN(df, 0);
-    auto iterCount = hn::Zero(di);
+    float* traces = traceBuffer(p.maxIterations, N * STREAMS);
+
+    struct Stream {
+        int cone[64];
+        alignas(64) float lx[64], ly[64], lz[64], lw[64], ls[64], l0[64], l1[64];  // the lanes' cone inputs
+        float* trace;
+        Q4<V> axis;
+        V spread, t1, t, result, steps;
+        M active;
+        VI iterCount;
+    };
+    Stream st[STREAMS];
+    for (int h = 0; h < STREAMS; ++h) {
+        Stream& S = st[h];
+        for (size_t i = 0; i < N; ++i) {
+            S.cone[i] = -1;
+            S.lx[i] = S.ly[i] = S.lz[i] = S.lw[i] = S.ls[i] = S.l0[i] = S.l1[i] = 0;
+        }
+        S.trace = traces + size_t(h) * (size_t(p.maxIterations) + 1) * N;
+        S.axis = {zero, zero, zero, zero};
+        S.spread = S.t1 = S.t = S.result = S.steps = zero;
+        S.active = hn::FirstN(df, 0);
+        S.iterCount = hn::Zero(di);
+    }
+    size_t next = 0;
     uint64_t iterations = 0;
 
-    auto refill = [&] {
-        iterations += sumLanes(di, iterCount, N);
-        iterCount = hn::Zero(di);
-        hn::Store(hn::IfThenElseZero(active, one), df, live);
-        hn::Store(hn::Min(result, t1), df, res);
+    auto refill = [&](Stream& S) {
+        iterations += sumLanes(di, S.iterCount, N);
+        S.iterCount = hn::Zero(di);
+        alignas(64) float take[64], live[64], res[64];
+        hn::Store(hn::IfThenElseZero(S.active, one), df, live);
+        hn::Store(hn::Min(S.result, S.t1), df, res);
         bool fresh = false;
         for (size_t i = 0; i < N; ++i) {
             take[i] = 0;
             if (live[i] != 0) continue;
-            if (cone[i] >= 0) tOut[cone[i]] = res[i], cone[i] = -1;
+            if (S.cone[i] >= 0) tOut[S.cone[i]] = res[i], S.cone[i] = -1;
             if (next < count) {
                 const size_t r = next++;
-                cone[i] = int(r);
-                lx[i] = axp[r], ly[i] = ayp[r], lz[i] = azp[r], lw[i] = awp[r];
-                ls[i] = spreadp[r], l0[i] = t0p[r], l1[i] = t1p[r];
+                S.cone[i] = int(r);
+                S.lx[i] = axp[r], S.ly[i] = ayp[r], S.lz[i] = azp[r], S.lw[i] = awp[r];
+                S.ls[i] = spreadp[r], S.l0[i] = t0p[r], S.l1[i] = t1p[r];
                 take[i] = 1;
                 fresh = true;
             }
         }
         if (!fresh) return;
         const M in = hn::Load(df, take) != zero;
-        axis = {hn::IfThenElse(in, hn::Load(df, lx), axis.r), hn::IfThenElse(in, hn::Load(df, ly), axis.i),
-                hn::IfThenElse(in, hn::Load(df, lz), axis.j), hn::IfThenElse(in, hn::Load(df, lw), axis.k)};
-        spread = hn::IfThenElse(in, hn::Load(df, ls), spread);
-        t1 = hn::IfThenElse(in, hn::Load(df, l1), t1);
-        t = hn::IfThenElse(in, hn::Load(df, l0), t);
-        result = hn::IfThenElse(in, t, result);
-        steps = hn::IfThenElse(in, zero, steps);
-        active = hn::Or(active, in);
+        S.axis = {hn::IfThenElse(in, hn::Load(df, S.lx), S.axis.r), hn::IfThenElse(in, hn::Load(df, S.ly), S.axis.i),
+                  hn::IfThenElse(in, hn::Load(df, S.lz), S.axis.j), hn::IfThenElse(in, hn::Load(df, S.lw), S.axis.k)};
+        S.spread = hn::IfThenElse(in, hn::Load(df, S.ls), S.spread);
+        S.t1 = hn::IfThenElse(in, hn::Load(df, S.l1), S.t1);
+        S.t = hn::IfThenElse(in, hn::Load(df, S.l0), S.t);
+        S.result = hn::IfThenElse(in, S.t, S.result);
+        S.steps = hn::IfThenElse(in, zero, S.steps);
+        S.active = hn::Or(S.active, in);
     };
 
     for (;;) {
-        if (next < count && hn::CountTrue(df, active) < N) refill();
-        if (hn::AllFalse(df, active)) break;
-        auto o = orbit<A, true>(df, c, c.at(t, axis), active, c.goOn2, iterCount, trace);
+        bool busy = false;
+        for (Stream& S : st) {
+            if (next < count && hn::CountTrue(df, S.active) < N) refill(S);
+            busy |= !hn::AllFalse(df, S.active);
+        }
+        if (!busy) break;
+        Q4<V> at[STREAMS];
+        M act[STREAMS];
+        V stop2[STREAMS], t1s[STREAMS], d[STREAMS];
+        VI counts[STREAMS];
+        float* tr[STREAMS];
+        Orbit<V, M, VI> o[STREAMS];
+        for (int h = 0; h < STREAMS; ++h) {
+            at[h] = c.at(st[h].t, st[h].axis);
+            act[h] = st[h].active;
+            stop2[h] = c.goOn2;
+            counts[h] = st[h].iterCount;
+            tr[h] = st[h].trace;
+            t1s[h] = st[h].t1;
+        }
+        orbits<STREAMS, A, true>(df, c, at, act, stop2, counts, tr, o);
         // Inside points have no empty ball (advance <= 0 ends the cone).
-        V d = certifiedSkip(df, c, o, trace, t1);
-        V width = t * spread;
-        V advance = d - width;
-        // The ball covers every ray of the block on [t - advance, t + advance].
-        const M covered = hn::And(active, advance > zero);
-        result = hn::IfThenElse(covered, t + advance, result);
-        // Go on while the ball is at least 1.25 times as wide as the cone (measured on
-        // examples/default.yaml, iterations: going on to 2x 89.0M, 1.25x 77.3M, 1.1x 75.8M).
-        const M onward = hn::And(covered, advance > width * hn::Set(df, 0.25f));
-        t = hn::IfThenElse(onward, t + advance, t);
-        steps = steps + one;
-        active = hn::And(hn::And(onward, t < t1), steps < maxSteps);
+        certifiedSkips<STREAMS>(df, c, o, tr, t1s, d);
+        for (int h = 0; h < STREAMS; ++h) {
+            Stream& S = st[h];
+            S.iterCount = counts[h];
+            const V width = S.t * S.spread;
+            const V advance = d[h] - width;
+            // The ball covers every ray of the block on [t - advance, t + advance].
+            const M covered = hn::And(S.active, advance > zero);
+            S.result = hn::IfThenElse(covered, S.t + advance, S.result);
+            // Go on while the ball is at least 1.25 times as wide as the cone (measured on
+            // examples/default.yaml, iterations: going on to 2x 89.0M, 1.25x 77.3M, 1.1x 75.8M).
+            const M onward = hn::And(covered, advance > width * hn::Set(df, 0.25f));
+            S.t = hn::IfThenElse(onward, S.t + advance, S.t);
+            S.steps = S.steps + one;
+            S.active = hn::And(hn::And(onward, S.t < S.t1), S.steps < maxSteps);
+        }
     }
-    refill();  // writes the last cones out
+    for (Stream& S : st) refill(S);  // writes the last cones out
     return iterations;
 }
 

@@ -64,52 +64,76 @@ FieldConst<hn::Vec<D>> fieldConst(D df, const FieldPacket& f) {
 }
 
 /// The Newton distance at q for the lanes in `active` (0 where q is inside the set, which
-/// `inside` reports); adds the applications of f to iterCount.
-template <class A, class D, class V, class M, class VI>
-HWY_INLINE V newtonDistance(D df, const FieldConst<V>& c, Q4<V> q, M active, M& inside, VI& iterCount) {
+/// `inside` reports); adds the applications of f to iterCount. K packets at once, their orbits
+/// interleaved (one orbit is a latency-bound chain; see render/march_simd.cpp: orbits); each
+/// lane sees only its own arithmetic.
+template <int K, class A, class D, class V, class M, class VI>
+HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start, const M* active, M* inside,
+                                VI* iterCount, V* out) {
     const hn::RebindToSigned<D> di;
     const int total = c.n + EXTRA_ITERATIONS;
-    V r2 = norm2(q), dr2 = c.one;
-    V r2Stop = r2, dr2Stop = dr2, r2Esc = c.one, dr2Esc = c.one;
-    VI stopIter = hn::Set(di, total);
-    M running = active, escaped = hn::FirstN(df, 0);
-    for (int it = 1; it <= total; ++it) {
-        dr2 = dr2 * c.growth * r2;
-        q = A::sqr(q) + c.mu;
-        r2 = norm2(q);
-        M stop = hn::And(running, r2 > c.deR2);
-        if (it <= c.n) {
-            const M now = hn::AndNot(escaped, hn::And(running, r2 > c.bail2));
-            r2Esc = hn::IfThenElse(now, r2, r2Esc);
-            dr2Esc = hn::IfThenElse(now, dr2, dr2Esc);
-            escaped = hn::Or(escaped, now);
-            // Membership is decided at n: lanes still bounded are inside and stop there.
-            if (it == c.n) stop = hn::Or(stop, hn::AndNot(escaped, running));
-        }
-        r2Stop = hn::IfThenElse(stop, r2, r2Stop);
-        dr2Stop = hn::IfThenElse(stop, dr2, dr2Stop);
-        stopIter = hn::IfThenElse(hn::RebindMask(di, stop), hn::Set(di, it), stopIter);
-        running = hn::AndNot(stop, running);
-        if (hn::AllFalse(df, running)) break;
+    Q4<V> q[K];
+    V r2[K], dr2[K], r2Stop[K], dr2Stop[K], r2Esc[K], dr2Esc[K];
+    VI stopIter[K];
+    M running[K], escaped[K];
+    for (int h = 0; h < K; ++h) {
+        q[h] = start[h];
+        r2[h] = norm2(q[h]), dr2[h] = c.one;
+        r2Stop[h] = r2[h], dr2Stop[h] = dr2[h], r2Esc[h] = c.one, dr2Esc[h] = c.one;
+        stopIter[h] = hn::Set(di, total);
+        running[h] = active[h], escaped[h] = hn::FirstN(df, 0);
     }
-    r2Stop = hn::IfThenElse(running, r2, r2Stop);
-    dr2Stop = hn::IfThenElse(running, dr2, dr2Stop);
-    iterCount = hn::IfThenElse(hn::RebindMask(di, active), hn::Add(iterCount, stopIter), iterCount);
-    inside = hn::AndNot(escaped, active);
-    // G_s / 2^-m = 2^(m - n) ln(bailout), with 2^(m - n) built from its exponent bits.
-    auto e = hn::Sub(stopIter, hn::Set(di, c.n));
-    e = hn::Max(e, hn::Set(di, -126));
-    const V pow2 = hn::BitCast(df, hn::ShiftLeft<23>(hn::Add(e, hn::Set(di, 127))));
-    const V safeR2 = hn::IfThenElse(escaped, r2Stop, c.one);  // keeps the logarithm's input positive
-    const V lnR = logPositive(df, safeR2) * hn::Set(df, 0.5f);
-    const V d = (lnR - pow2 * c.lnBailout) * hn::Sqrt(safeR2 / dr2Stop);
-    // Where |q^2| < |q|^2 (the algebras with zero divisors) G can fall below G_s outside the
-    // set; there the Newton step toward the escape iteration's level set |q_k| = bailout stands in.
-    const V safeEsc = hn::IfThenElse(escaped, r2Esc, c.bail2);
-    const V dEsc = logPositive(df, safeEsc / c.bail2) * hn::Set(df, 0.5f) * hn::Sqrt(safeEsc / dr2Esc);
-    const V best = hn::IfThenElse(d > c.zero, d, dEsc);
-    // NaN (0/0 at a critical point) and negative estimates count as 0: never a step forward.
-    return hn::IfThenElse(hn::And(escaped, best > c.zero), best, c.zero);
+    for (int it = 1; it <= total; ++it) {
+        M any = hn::FirstN(df, 0);
+        for (int h = 0; h < K; ++h) {
+            dr2[h] = dr2[h] * c.growth * r2[h];
+            q[h] = A::sqr(q[h]) + c.mu;
+            r2[h] = norm2(q[h]);
+            M stop = hn::And(running[h], r2[h] > c.deR2);
+            if (it <= c.n) {
+                const M now = hn::AndNot(escaped[h], hn::And(running[h], r2[h] > c.bail2));
+                r2Esc[h] = hn::IfThenElse(now, r2[h], r2Esc[h]);
+                dr2Esc[h] = hn::IfThenElse(now, dr2[h], dr2Esc[h]);
+                escaped[h] = hn::Or(escaped[h], now);
+                // Membership is decided at n: lanes still bounded are inside and stop there.
+                if (it == c.n) stop = hn::Or(stop, hn::AndNot(escaped[h], running[h]));
+            }
+            r2Stop[h] = hn::IfThenElse(stop, r2[h], r2Stop[h]);
+            dr2Stop[h] = hn::IfThenElse(stop, dr2[h], dr2Stop[h]);
+            stopIter[h] = hn::IfThenElse(hn::RebindMask(di, stop), hn::Set(di, it), stopIter[h]);
+            running[h] = hn::AndNot(stop, running[h]);
+            any = hn::Or(any, running[h]);
+        }
+        if (hn::AllFalse(df, any)) break;
+    }
+    for (int h = 0; h < K; ++h) {
+        r2Stop[h] = hn::IfThenElse(running[h], r2[h], r2Stop[h]);
+        dr2Stop[h] = hn::IfThenElse(running[h], dr2[h], dr2Stop[h]);
+        iterCount[h] = hn::IfThenElse(hn::RebindMask(di, active[h]), hn::Add(iterCount[h], stopIter[h]), iterCount[h]);
+        inside[h] = hn::AndNot(escaped[h], active[h]);
+        // G_s / 2^-m = 2^(m - n) ln(bailout), with 2^(m - n) built from its exponent bits.
+        auto e = hn::Sub(stopIter[h], hn::Set(di, c.n));
+        e = hn::Max(e, hn::Set(di, -126));
+        const V pow2 = hn::BitCast(df, hn::ShiftLeft<23>(hn::Add(e, hn::Set(di, 127))));
+        const V safeR2 = hn::IfThenElse(escaped[h], r2Stop[h], c.one);  // keeps the logarithm's input positive
+        const V lnR = logPositive(df, safeR2) * hn::Set(df, 0.5f);
+        const V d = (lnR - pow2 * c.lnBailout) * hn::Sqrt(safeR2 / dr2Stop[h]);
+        // Where |q^2| < |q|^2 (the algebras with zero divisors) G can fall below G_s outside the
+        // set; there the Newton step toward the escape iteration's level set |q_k| = bailout stands in.
+        const V safeEsc = hn::IfThenElse(escaped[h], r2Esc[h], c.bail2);
+        const V dEsc = logPositive(df, safeEsc / c.bail2) * hn::Set(df, 0.5f) * hn::Sqrt(safeEsc / dr2Esc[h]);
+        const V best = hn::IfThenElse(d > c.zero, d, dEsc);
+        // NaN (0/0 at a critical point) and negative estimates count as 0: never a step forward.
+        out[h] = hn::IfThenElse(hn::And(escaped[h], best > c.zero), best, c.zero);
+    }
+}
+
+/// One packet's Newton distance (newtonDistances with K = 1).
+template <class A, class D, class V, class M, class VI>
+HWY_INLINE V newtonDistance(D df, const FieldConst<V>& c, Q4<V> q, M active, M& inside, VI& iterCount) {
+    V out;
+    newtonDistances<1, A>(df, c, &q, &active, &inside, &iterCount, &out);
+    return out;
 }
 
 /// The potential ln|q_n| (fractal/julia.h: potential) in float: an orbit that passes
@@ -121,30 +145,49 @@ void FieldPotentialT(const FieldPacket& f, size_t count, const float* px, const 
     const hn::ScalableTag<float> df;
     const hn::RebindToSigned<decltype(df)> di;
     using V = hn::Vec<decltype(df)>;
+    using M = hn::Mask<decltype(df)>;
+    using VI = hn::Vec<decltype(di)>;
     const size_t N = hn::Lanes(df);
+    constexpr int K = 2;  // packets in flight: their orbits interleave (latency, see march_simd.cpp)
     const auto c = fieldConst<A>(df, f);
     const V stop2 = hn::Set(df, 1e18f), tiny = hn::Set(df, 1e-30f), half = hn::Set(df, 0.5f);
-    for (size_t base = 0; base < count; base += N) {
-        const size_t lanes = count - base < N ? count - base : N;
-        auto load = [&](const float* src) { return loadLanes(df, src, base, lanes); };
-        Q4<V> q{load(px), load(py), load(pz), load(pw)};
-        V r2 = c.one, r2Stop = c.one;
-        auto stopIter = hn::Set(di, c.n);
-        auto running = hn::FirstN(df, lanes);
-        for (int it = 1; it <= c.n; ++it) {
-            q = A::sqr(q) + c.mu;
-            r2 = norm2(q);
-            const auto stop = hn::And(running, r2 > stop2);
-            r2Stop = hn::IfThenElse(stop, r2, r2Stop);
-            stopIter = hn::IfThenElse(hn::RebindMask(di, stop), hn::Set(di, it), stopIter);
-            running = hn::AndNot(stop, running);
-            if (hn::AllFalse(df, running)) break;
+    for (size_t base = 0; base < count; base += K * N) {
+        Q4<V> q[K];
+        V r2[K], r2Stop[K];
+        VI stopIter[K];
+        M running[K];
+        size_t lanes[K];
+        for (int h = 0; h < K; ++h) {
+            const size_t b = base + size_t(h) * N;
+            lanes[h] = b >= count ? 0 : std::min(N, count - b);
+            auto load = [&](const float* src) { return loadLanes(df, src, std::min(b, count), lanes[h]); };
+            q[h] = {load(px), load(py), load(pz), load(pw)};
+            r2[h] = r2Stop[h] = c.one;
+            stopIter[h] = hn::Set(di, c.n);
+            running[h] = hn::FirstN(df, lanes[h]);
         }
-        r2Stop = hn::Max(hn::IfThenElse(running, r2, r2Stop), tiny);  // ln 0 would be -inf
-        auto e = hn::Min(hn::Sub(hn::Set(di, c.n), stopIter), hn::Set(di, 100));
-        const V scale = hn::BitCast(df, hn::ShiftLeft<23>(hn::Add(e, hn::Set(di, 127))));
-        storeLanes(df, logPositive(df, r2Stop) * half * scale, g, base, lanes);
-        addLanes(di, hn::IfThenElseZero(hn::RebindMask(di, hn::FirstN(df, lanes)), stopIter), iters, base, lanes);
+        for (int it = 1; it <= c.n; ++it) {
+            M any = hn::FirstN(df, 0);
+            for (int h = 0; h < K; ++h) {
+                q[h] = A::sqr(q[h]) + c.mu;
+                r2[h] = norm2(q[h]);
+                const M stop = hn::And(running[h], r2[h] > stop2);
+                r2Stop[h] = hn::IfThenElse(stop, r2[h], r2Stop[h]);
+                stopIter[h] = hn::IfThenElse(hn::RebindMask(di, stop), hn::Set(di, it), stopIter[h]);
+                running[h] = hn::AndNot(stop, running[h]);
+                any = hn::Or(any, running[h]);
+            }
+            if (hn::AllFalse(df, any)) break;
+        }
+        for (int h = 0; h < K; ++h) {
+            if (!lanes[h]) continue;
+            const size_t b = base + size_t(h) * N;
+            const V r = hn::Max(hn::IfThenElse(running[h], r2[h], r2Stop[h]), tiny);  // ln 0 would be -inf
+            auto e = hn::Min(hn::Sub(hn::Set(di, c.n), stopIter[h]), hn::Set(di, 100));
+            const V scale = hn::BitCast(df, hn::ShiftLeft<23>(hn::Add(e, hn::Set(di, 127))));
+            storeLanes(df, logPositive(df, r) * half * scale, g, b, lanes[h]);
+            addLanes(di, stopIter[h], iters, b, lanes[h]);
+        }
     }
 }
 
@@ -153,22 +196,38 @@ void FieldDistanceT(const FieldPacket& f, size_t count, const float* px, const f
                     const float* pw, float* d, uint32_t* iters) {
     const hn::ScalableTag<float> df;
     const hn::RebindToSigned<decltype(df)> di;
+    using V = hn::Vec<decltype(df)>;
+    using M = hn::Mask<decltype(df)>;
+    using VI = hn::Vec<decltype(di)>;
     const size_t N = hn::Lanes(df);
+    constexpr int K = 2;  // packets in flight
     const auto c = fieldConst<A>(df, f);
-    for (size_t base = 0; base < count; base += N) {
-        const size_t lanes = count - base < N ? count - base : N;
-        auto load = [&](const float* src) { return loadLanes(df, src, base, lanes); };
-        Q4<hn::Vec<decltype(df)>> q{load(px), load(py), load(pz), load(pw)};
-        auto iterCount = hn::Zero(di);
-        hn::Mask<decltype(df)> inside;
-        auto dist = newtonDistance<A>(df, c, q, hn::FirstN(df, lanes), inside, iterCount);
-        storeLanes(df, dist, d, base, lanes);
-        addLanes(di, iterCount, iters, base, lanes);
+    for (size_t base = 0; base < count; base += K * N) {
+        Q4<V> q[K];
+        M active[K], inside[K];
+        VI iterCount[K];
+        V dist[K];
+        size_t lanes[K];
+        for (int h = 0; h < K; ++h) {
+            const size_t b = base + size_t(h) * N;
+            lanes[h] = b >= count ? 0 : std::min(N, count - b);
+            auto load = [&](const float* src) { return loadLanes(df, src, std::min(b, count), lanes[h]); };
+            q[h] = {load(px), load(py), load(pz), load(pw)};
+            active[h] = hn::FirstN(df, lanes[h]);
+            iterCount[h] = hn::Zero(di);
+        }
+        newtonDistances<K, A>(df, c, q, active, inside, iterCount, dist);
+        for (int h = 0; h < K; ++h) {
+            if (!lanes[h]) continue;
+            storeLanes(df, dist[h], d, base + size_t(h) * N, lanes[h]);
+            addLanes(di, iterCount[h], iters, base + size_t(h) * N, lanes[h]);
+        }
     }
 }
 
-/// Shadow rays with lane refill (as the packet marcher, render/march_simd.cpp): a lane whose
-/// ray is done takes the next one as soon as a lane idles; each lane's arithmetic is its own ray's.
+/// Shadow rays with lane refill and two packets in flight (as the packet marcher,
+/// render/march_simd.cpp): a lane whose ray is done takes the next one as soon as it idles;
+/// each lane's arithmetic is its own ray's.
 template <class A>
 void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
                  const float light[4], const float* t1p, const float* minStepp, const float* biasp, float tanAngle,
@@ -177,84 +236,116 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
     const hn::RebindToSigned<decltype(df)> di;
     using V = hn::Vec<decltype(df)>;
     using M = hn::Mask<decltype(df)>;
+    using VI = hn::Vec<decltype(di)>;
     const size_t N = hn::Lanes(df);
+    constexpr int STREAMS = 2;
     const auto c = fieldConst<A>(df, f);
     const Q4<V> L{hn::Set(df, light[0]), hn::Set(df, light[1]), hn::Set(df, light[2]), hn::Set(df, light[3])};
     const V zero = c.zero, one = c.one, safety = hn::Set(df, 0.9f), tanA = hn::Set(df, tanAngle),
             dark = hn::Set(df, 1e-3f), stepCap = hn::Set(df, float(maxSteps));
     const bool soft = tanAngle > 0;
 
-    alignas(64) float lx[64], ly[64], lz[64], lw[64], l1[64], lm[64], lb[64], take[64], live[64], res[64];
-    alignas(64) int32_t its[64];
-    int ray[64];
-    for (size_t i = 0; i < N; ++i) ray[i] = -1;
+    struct Stream {
+        int ray[64];
+        alignas(64) float lx[64], ly[64], lz[64], lw[64], l1[64], lm[64], lb[64];  // the lanes' ray inputs
+        Q4<V> o;
+        V t1, minStep, bias, t, v, steps;
+        M active;
+        VI iterCount;
+    };
+    Stream st[STREAMS];
+    for (Stream& S : st) {
+        for (size_t i = 0; i < N; ++i) {
+            S.ray[i] = -1;
+            S.lx[i] = S.ly[i] = S.lz[i] = S.lw[i] = S.l1[i] = S.lm[i] = S.lb[i] = 0;
+        }
+        S.o = {zero, zero, zero, zero};
+        S.t1 = S.minStep = S.bias = S.t = S.steps = zero;
+        S.v = one;
+        S.active = hn::FirstN(df, 0);
+        S.iterCount = hn::Zero(di);
+    }
     size_t next = 0;
-    Q4<V> o{zero, zero, zero, zero};
-    V t1 = zero, minStep = zero, bias = zero, t = zero, v = one, steps = zero;
-    M active = hn::FirstN(df, 0);
-    auto iterCount = hn::Zero(di);
 
-    auto refill = [&] {
-        hn::Store(hn::IfThenElseZero(active, one), df, live);
-        hn::Store(v, df, res);
-        hn::Store(iterCount, di, its);
+    auto refill = [&](Stream& S) {
+        alignas(64) float take[64], live[64], res[64];
+        alignas(64) int32_t its[64];
+        hn::Store(hn::IfThenElseZero(S.active, one), df, live);
+        hn::Store(S.v, df, res);
+        hn::Store(S.iterCount, di, its);
         bool fresh = false;
         for (size_t i = 0; i < N; ++i) {
             take[i] = 0;
             if (live[i] != 0) continue;
-            if (ray[i] >= 0) {
-                vis[ray[i]] = res[i];
-                iters[ray[i]] += uint32_t(its[i]);
-                ray[i] = -1;
+            if (S.ray[i] >= 0) {
+                vis[S.ray[i]] = res[i];
+                iters[S.ray[i]] += uint32_t(its[i]);
+                S.ray[i] = -1;
             }
             if (next < count) {
                 const size_t r = next++;
-                ray[i] = int(r);
-                lx[i] = ox[r], ly[i] = oy[r], lz[i] = oz[r], lw[i] = ow[r];
-                l1[i] = t1p[r], lm[i] = minStepp[r], lb[i] = biasp[r];
+                S.ray[i] = int(r);
+                S.lx[i] = ox[r], S.ly[i] = oy[r], S.lz[i] = oz[r], S.lw[i] = ow[r];
+                S.l1[i] = t1p[r], S.lm[i] = minStepp[r], S.lb[i] = biasp[r];
                 take[i] = 1;
                 fresh = true;
             }
         }
         if (!fresh) return;
         const M in = hn::Load(df, take) != zero;
-        o = {hn::IfThenElse(in, hn::Load(df, lx), o.r), hn::IfThenElse(in, hn::Load(df, ly), o.i),
-             hn::IfThenElse(in, hn::Load(df, lz), o.j), hn::IfThenElse(in, hn::Load(df, lw), o.k)};
-        t1 = hn::IfThenElse(in, hn::Load(df, l1), t1);
-        minStep = hn::IfThenElse(in, hn::Load(df, lm), minStep);
-        bias = hn::IfThenElse(in, hn::Load(df, lb), bias);
-        t = hn::IfThenElse(in, zero, t);
-        v = hn::IfThenElse(in, one, v);
-        steps = hn::IfThenElse(in, zero, steps);
-        iterCount = hn::IfThenElse(hn::RebindMask(di, in), hn::Zero(di), iterCount);
-        active = hn::Or(active, hn::And(in, hn::And(t < t1, steps < stepCap)));
+        S.o = {hn::IfThenElse(in, hn::Load(df, S.lx), S.o.r), hn::IfThenElse(in, hn::Load(df, S.ly), S.o.i),
+               hn::IfThenElse(in, hn::Load(df, S.lz), S.o.j), hn::IfThenElse(in, hn::Load(df, S.lw), S.o.k)};
+        S.t1 = hn::IfThenElse(in, hn::Load(df, S.l1), S.t1);
+        S.minStep = hn::IfThenElse(in, hn::Load(df, S.lm), S.minStep);
+        S.bias = hn::IfThenElse(in, hn::Load(df, S.lb), S.bias);
+        S.t = hn::IfThenElse(in, zero, S.t);
+        S.v = hn::IfThenElse(in, one, S.v);
+        S.steps = hn::IfThenElse(in, zero, S.steps);
+        S.iterCount = hn::IfThenElse(hn::RebindMask(di, in), hn::Zero(di), S.iterCount);
+        S.active = hn::Or(S.active, hn::And(in, hn::And(S.t < S.t1, S.steps < stepCap)));
     };
 
     for (;;) {
-        if (next < count && hn::CountTrue(df, active) < N) refill();
-        if (hn::AllFalse(df, active)) {
+        bool busy = false;
+        for (Stream& S : st) {
+            if (next < count && hn::CountTrue(df, S.active) < N) refill(S);
+            busy |= !hn::AllFalse(df, S.active);
+        }
+        if (!busy) {
             if (next >= count) break;
             continue;  // the rays just taken need no step (t1 <= 0 or no steps allowed)
         }
-        const Q4<V> p{o.r + t * L.r, o.i + t * L.i, o.j + t * L.j, o.k + t * L.k};
-        M inside;
-        const V d = newtonDistance<A>(df, c, p, active, inside, iterCount);
-        v = hn::IfThenElse(inside, zero, v);
-        active = hn::AndNot(inside, active);
-        if (soft) {
-            // Written with comparisons, not Min, so NaN is handled alike on every target.
-            const V pen = d / (tanA * (t + bias));
-            v = hn::IfThenElse(hn::And(active, pen < v), pen, v);
-            const auto black = hn::And(active, v < dark);
-            v = hn::IfThenElse(black, zero, v);
-            active = hn::AndNot(black, active);
+        Q4<V> p[STREAMS];
+        M act[STREAMS], inside[STREAMS];
+        VI counts[STREAMS];
+        V d[STREAMS];
+        for (int h = 0; h < STREAMS; ++h) {
+            const Stream& S = st[h];
+            p[h] = {S.o.r + S.t * L.r, S.o.i + S.t * L.i, S.o.j + S.t * L.j, S.o.k + S.t * L.k};
+            act[h] = S.active;
+            counts[h] = S.iterCount;
         }
-        const V stepLen = safety * d;
-        t = hn::IfThenElse(active, t + hn::IfThenElse(stepLen > minStep, stepLen, minStep), t);
-        steps = steps + one;
-        active = hn::And(hn::And(active, t < t1), steps < stepCap);
+        newtonDistances<STREAMS, A>(df, c, p, act, inside, counts, d);
+        for (int h = 0; h < STREAMS; ++h) {
+            Stream& S = st[h];
+            S.iterCount = counts[h];
+            S.v = hn::IfThenElse(inside[h], zero, S.v);
+            S.active = hn::AndNot(inside[h], S.active);
+            if (soft) {
+                // Written with comparisons, not Min, so NaN is handled alike on every target.
+                const V pen = d[h] / (tanA * (S.t + S.bias));
+                S.v = hn::IfThenElse(hn::And(S.active, pen < S.v), pen, S.v);
+                const auto black = hn::And(S.active, S.v < dark);
+                S.v = hn::IfThenElse(black, zero, S.v);
+                S.active = hn::AndNot(black, S.active);
+            }
+            const V stepLen = safety * d[h];
+            S.t = hn::IfThenElse(S.active, S.t + hn::IfThenElse(stepLen > S.minStep, stepLen, S.minStep), S.t);
+            S.steps = S.steps + one;
+            S.active = hn::And(hn::And(S.active, S.t < S.t1), S.steps < stepCap);
+        }
     }
-    refill();  // writes the last rays out
+    for (Stream& S : st) refill(S);  // writes the last rays out
 }
 
 void FieldDistance(const FieldPacket& f, size_t count, const float* px, const float* py, const float* pz,
