@@ -231,14 +231,12 @@ struct Refiner {
 
     /// Traces and shades the samples at `slots` (indices into `smp`, whose dir is set); passes
     /// go to pass[slot * passCount ...]. Returns the applications of f spent.
-    uint64_t trace(const int* slots, int count, const int* blockOfSlot, const Vec4* axes, Sample* smp, float* pass,
+    uint64_t trace(const int* slots, int count, const int* blockOfSlot, const float* coneOut, Sample* smp, float* pass,
                    uint64_t& secondary) const {
         constexpr int MAXRAYS = 256;
         alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], ts[MAXRAYS],
             th[MAXRAYS];
-        alignas(64) float cx[MAXRAYS], cy[MAXRAYS], cz[MAXRAYS], cw[MAXRAYS], spread[MAXRAYS], c0[MAXRAYS], c1[MAXRAYS],
-            cOut[MAXRAYS];
-        int slotOf[MAXRAYS], coneOf[MAXRAYS];
+        int slotOf[MAXRAYS];
         uint8_t cut[MAXRAYS];
         uint64_t iters = 0;
         if (!usePackets(scene)) {
@@ -250,48 +248,23 @@ struct Refiner {
                 sm.cut = h.hit && h.cut;
             }
         } else {
-            // Rays that can meet the set; the rays of one pixel form one cone block.
-            size_t n = 0, blocks = 0, blockStart = 0;
-            double widest = 0, lo = INFINITY, hi = 0;
-            int block = -1;
-            auto closeBlock = [&] {
-                if (block < 0 || n == blockStart) return;
-                const Vec4& axis = axes[block];
-                cx[blocks] = float(axis.x), cy[blocks] = float(axis.y), cz[blocks] = float(axis.z),
-                cw[blocks] = float(axis.w);
-                spread[blocks] = float(std::sqrt(std::max(widest, 0.0)) * (1 + 1e-6));
-                c0[blocks] = float(lo), c1[blocks] = float(hi);
-                ++blocks;
-            };
+            // Rays that can meet the set; each starts where its pixel's cone chain ended.
+            size_t n = 0;
             for (int i = 0; i < count; ++i) {
                 Sample& sm = smp[slots[i]];
                 sm.t = INFINITY;
                 sm.cut = false;
-                if (blockOfSlot[slots[i]] != block) {
-                    closeBlock();
-                    block = blockOfSlot[slots[i]];
-                    blockStart = n;
-                    widest = 0, lo = INFINITY, hi = 0;
-                }
                 const Vec4& d = sm.dir;
                 double a, e;
                 if (!rayInterval(setup, cam.eye, d, a, e)) continue;
                 dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
                 t0[n] = float(a), t1[n] = float(e);
-                slotOf[n] = slots[i], coneOf[n] = int(blocks);
-                widest = std::max(widest, 2.0 - 2.0 * glm::dot(d, axes[block]));
-                lo = std::min(lo, a), hi = std::max(hi, e);
+                if (coneOut) ts[n] = coneOut[blockOfSlot[slots[i]]];
+                slotOf[n] = slots[i];
                 ++n;
             }
-            closeBlock();
             if (n) {
-                const float* tStart = nullptr;
-                if (pm.skipEmpty) {
-                    iters += coneStart(pm, blocks, cx, cy, cz, cw, spread, c0, c1, cOut);
-                    for (size_t i = 0; i < n; ++i) ts[i] = cOut[coneOf[i]];
-                    tStart = ts;
-                }
-                iters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th, cut);
+                iters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, coneOut ? ts : nullptr, th, cut);
                 for (size_t i = 0; i < n; ++i)
                     if (std::isfinite(th[i])) smp[slotOf[i]].t = th[i], smp[slotOf[i]].cut = cut[i];
             }
@@ -355,6 +328,8 @@ struct Refiner {
         SampleOffset offsets[MAXRAYS];
         int slots[MAXRAYS], blockOfSlot[MAXRAYS], bx[MAXRAYS], by[MAXRAYS], taken[MAXRAYS];
         Vec4 axes[MAXRAYS];
+        alignas(64) float cx[MAXRAYS], cy[MAXRAYS], cz[MAXRAYS], cw[MAXRAYS], spread[MAXRAYS], c0[MAXRAYS], c1[MAXRAYS],
+            cOut[MAXRAYS];
         std::vector<float> pass(passes ? MAXRAYS * passCount : 0);
         uint64_t iters = 0;
 
@@ -372,7 +347,30 @@ struct Refiner {
                 }
                 taken[b] = first;
             }
-            iters += trace(slots, count, blockOfSlot, axes, smp, pass.data(), secondary);
+            // One cone per pixel around all of its samples, chained once for both stages.
+            const float* coneOut = nullptr;
+            if (pm.skipEmpty && usePackets(scene)) {
+                int cones = 0;
+                for (int b = 0; b < batch; ++b) {
+                    double widest = 0, lo = INFINITY, hi = 0;
+                    for (int s = 0; s < S; ++s) {
+                        const Vec4& d = smp[b * S + s].dir;
+                        double a, e;
+                        if (!rayInterval(setup, cam.eye, d, a, e)) continue;
+                        widest = std::max(widest, 2.0 - 2.0 * glm::dot(d, axes[b]));  // |d - axis|^2
+                        lo = std::min(lo, a), hi = std::max(hi, e);
+                    }
+                    if (!(hi > lo)) lo = hi = 0;  // no sample meets the set's sphere: nothing to chain
+                    cx[b] = float(axes[b].x), cy[b] = float(axes[b].y), cz[b] = float(axes[b].z),
+                    cw[b] = float(axes[b].w);
+                    spread[b] = float(std::sqrt(std::max(widest, 0.0)) * (1 + 1e-6));
+                    c0[b] = float(lo), c1[b] = float(hi);
+                    ++cones;
+                }
+                iters += coneStart(pm, size_t(cones), cx, cy, cz, cw, spread, c0, c1, cOut);
+                coneOut = cOut;
+            }
+            iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);
             if (first < S) {
                 count = 0;
                 for (int b = 0; b < batch; ++b) {
@@ -383,7 +381,7 @@ struct Refiner {
                     for (int s = first; s < S; ++s) slots[count++] = b * S + s;
                     taken[b] = S;
                 }
-                iters += trace(slots, count, blockOfSlot, axes, smp, pass.data(), secondary);
+                iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);
             }
             for (int b = 0; b < batch; ++b) {
                 const int k = taken[b];
