@@ -38,3 +38,21 @@ HWY_INLINE uint64_t sumLanes(DI di, hn::Vec<DI> v, size_t lanes) {
     for (size_t i = 0; i < lanes; ++i) sum += uint64_t(buf[i]);
     return sum;
 }
+
+/// The lanes of `mask` as bits (lane i = bit i); at most 64 lanes.
+template <class D>
+HWY_INLINE uint64_t maskBits(D d, hn::Mask<D> mask) {
+    uint8_t bytes[8] = {};
+    hn::StoreMaskBits(d, mask, bytes);
+    uint64_t bits = 0;
+    for (int i = 7; i >= 0; --i) bits = (bits << 8) | bytes[i];
+    return bits;
+}
+
+/// The mask whose lane i is bit i of `bits`.
+template <class D>
+HWY_INLINE hn::Mask<D> bitsMask(D d, uint64_t bits) {
+    uint8_t bytes[8];
+    for (int i = 0; i < 8; ++i) bytes[i] = uint8_t(bits >> (8 * i));
+    return hn::LoadMaskBits(d, bytes);
+}

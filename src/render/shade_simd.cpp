@@ -268,15 +268,14 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
     size_t next = 0;
 
     auto refill = [&](Stream& S) {
-        alignas(64) float take[64], live[64], res[64];
+        const uint64_t idle = maskBits(df, hn::Not(S.active)) & (N >= 64 ? ~0ull : (1ull << N) - 1);
+        alignas(64) float res[64];
         alignas(64) int32_t its[64];
-        hn::Store(hn::IfThenElseZero(S.active, one), df, live);
         hn::Store(S.v, df, res);
         hn::Store(S.iterCount, di, its);
-        bool fresh = false;
-        for (size_t i = 0; i < N; ++i) {
-            take[i] = 0;
-            if (live[i] != 0) continue;
+        uint64_t take = 0;
+        for (uint64_t b = idle; b; b &= b - 1) {
+            const int i = __builtin_ctzll(b);
             if (S.ray[i] >= 0) {
                 vis[S.ray[i]] = res[i];
                 iters[S.ray[i]] += uint32_t(its[i]);
@@ -287,12 +286,11 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
                 S.ray[i] = int(r);
                 S.lx[i] = ox[r], S.ly[i] = oy[r], S.lz[i] = oz[r], S.lw[i] = ow[r];
                 S.l1[i] = t1p[r], S.lm[i] = minStepp[r], S.lb[i] = biasp[r];
-                take[i] = 1;
-                fresh = true;
+                take |= 1ull << i;
             }
         }
-        if (!fresh) return;
-        const M in = hn::Load(df, take) != zero;
+        if (!take) return;
+        const M in = bitsMask(df, take);
         S.o = {hn::IfThenElse(in, hn::Load(df, S.lx), S.o.r), hn::IfThenElse(in, hn::Load(df, S.ly), S.o.i),
                hn::IfThenElse(in, hn::Load(df, S.lz), S.o.j), hn::IfThenElse(in, hn::Load(df, S.lw), S.o.k)};
         S.t1 = hn::IfThenElse(in, hn::Load(df, S.l1), S.t1);
