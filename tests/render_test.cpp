@@ -535,17 +535,20 @@ TEST_CASE("the packet marcher's lane refill: a ray's result does not depend on i
         }
     const size_t n = dx.size();
     REQUIRE(n > 500);
+    // Some rays are known to be empty up to part of their interval (as the cone pass says).
+    std::vector<float> ts(n);
+    for (size_t i = 0; i < n; ++i) ts[i] = i % 3 ? t0[i] : t0[i] + 0.2f * float(i % 5) * (t1[i] - t0[i]) / 5;
     for (bool hybrid : {false, true}) {
         pm.skipEmpty = hybrid;
         std::vector<float> all(n), one(1);
         std::vector<uint8_t> cutAll(n), cutOne(1);
         const uint64_t itAll =
-            marchPacket(pm, n, dx.data(), dy.data(), dz.data(), dw.data(), t0.data(), t1.data(), nullptr, all.data(),
+            marchPacket(pm, n, dx.data(), dy.data(), dz.data(), dw.data(), t0.data(), t1.data(), ts.data(), all.data(),
                         cutAll.data());
         uint64_t itOne = 0;
         int differ = 0, hits = 0, cuts = 0;
         for (size_t i = 0; i < n; ++i) {
-            itOne += marchPacket(pm, 1, &dx[i], &dy[i], &dz[i], &dw[i], &t0[i], &t1[i], nullptr, one.data(),
+            itOne += marchPacket(pm, 1, &dx[i], &dy[i], &dz[i], &dw[i], &t0[i], &t1[i], &ts[i], one.data(),
                                  cutOne.data());
             if (!(one[0] == all[i]) && !(std::isinf(one[0]) && std::isinf(all[i]))) ++differ;
             if (cutOne[0] != cutAll[i]) ++differ;
@@ -558,4 +561,50 @@ TEST_CASE("the packet marcher's lane refill: a ray's result does not depend on i
         CHECK(differ == 0);
         CHECK(itOne == itAll);  // iterations are counted per ray, so they add up alike
     }
+}
+
+TEST_CASE("cone chains: a cone's end does not depend on the other cones in the call", "[march][simd]") {
+    // Cones of 4x4 pixel blocks over the whole image, chained all at once and one at a time.
+    Scene s = fig5(64, 48);
+    Camera cam = makeCamera(s.camera, 64, 48);
+    MarchSetup setup = makeMarchSetup(s);
+    PacketMarch pm;
+    pm.mu[0] = float(s.fractal.mu.x), pm.mu[1] = float(s.fractal.mu.y);
+    for (int c = 0; c < 4; ++c) pm.origin[c] = float(cam.eye[c]);
+    pm.zResolution = s.march.zResolution;
+    pm.bailout2 = float(s.fractal.bailout * s.fractal.bailout);
+    pm.skipEmpty = true;
+    std::vector<float> ax, ay, az, aw, spread, c0, c1;
+    for (int by = 0; by < 48; by += 4)
+        for (int bx = 0; bx < 64; bx += 4) {
+            Vec4 axis = glm::normalize(cam.toWorld(cam.screen(bx + 1.5, by + 1.5)));
+            double widest = 0, lo = INFINITY, hi = 0;
+            for (int y = by; y < by + 4; ++y)
+                for (int x = bx; x < bx + 4; ++x) {
+                    Vec4 d = cam.ray(x, y);
+                    double a = 0, b = 0;
+                    if (!rayInterval(setup, cam.eye, d, a, b)) continue;
+                    widest = std::max(widest, 2.0 - 2.0 * glm::dot(d, axis));
+                    lo = std::min(lo, a), hi = std::max(hi, b);
+                }
+            if (!(hi > lo)) continue;
+            ax.push_back(float(axis.x)), ay.push_back(float(axis.y)), az.push_back(float(axis.z));
+            aw.push_back(float(axis.w)), spread.push_back(float(std::sqrt(widest) * (1 + 1e-6)));
+            c0.push_back(float(lo)), c1.push_back(float(hi));
+        }
+    const size_t n = ax.size();
+    REQUIRE(n > 40);
+    std::vector<float> all(n), one(1);
+    const uint64_t itAll = coneStart(pm, n, ax.data(), ay.data(), az.data(), aw.data(), spread.data(), c0.data(),
+                                     c1.data(), all.data());
+    uint64_t itOne = 0;
+    int differ = 0, advanced = 0;
+    for (size_t i = 0; i < n; ++i) {
+        itOne += coneStart(pm, 1, &ax[i], &ay[i], &az[i], &aw[i], &spread[i], &c0[i], &c1[i], one.data());
+        differ += !(one[0] == all[i]);
+        advanced += all[i] > c0[i];
+    }
+    CHECK(advanced > int(n) / 2);
+    CHECK(differ == 0);
+    CHECK(itOne == itAll);
 }

@@ -46,6 +46,16 @@ bool usePackets(const Scene& scene) {
     return scene.march.method != Method::DE && scene.fractal.bailout <= PACKET_MAX_BAILOUT;
 }
 
+/// The depth pass's tiles: 64 cone blocks and 1024 rays a call keep the packet marcher's lanes
+/// and its two packets in flight busy (a 16x16 tile has 16 cones: one packet, nothing to refill).
+constexpr int DEPTH_TILE = 32;
+
+/// The refinement pass's tiles and batches: a few percent of the pixels are refined, so small
+/// tiles would give the packets a handful of rays; 64x64 tiles and up to 1024 samples a batch
+/// (64 pixels at 16 samples) fill them.
+constexpr int REFINE_TILE = 64;
+constexpr int REFINE_BATCH = 1024;
+
 /// Depth of every pixel. fixed, poststep and hybrid go through the packet marcher (float,
 /// SIMD); de through the scalar reference (double).
 DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const RenderOptions& opt) {
@@ -76,7 +86,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                 }
         } else {
             // Rays that can meet the set, in 4x4 blocks so neighbouring lanes stay coherent.
-            constexpr int MAXRAYS = TILE * TILE, MAXBLOCKS = MAXRAYS / 16;
+            constexpr int MAXRAYS = DEPTH_TILE * DEPTH_TILE, MAXBLOCKS = MAXRAYS / 16;
             alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], th[MAXRAYS],
                 ts[MAXRAYS];
             alignas(64) float cx[MAXBLOCKS], cy[MAXBLOCKS], cz[MAXBLOCKS], cw[MAXBLOCKS], spread[MAXBLOCKS],
@@ -126,7 +136,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
         }
         iters += localIters;
         hits += localHits;
-    });
+    }, DEPTH_TILE);
     pass.iterations = iters;
     pass.hits = hits;
     return pass;
@@ -233,7 +243,7 @@ struct Refiner {
     /// go to pass[slot * passCount ...]. Returns the applications of f spent.
     uint64_t trace(const int* slots, int count, const int* blockOfSlot, const float* coneOut, Sample* smp, float* pass,
                    uint64_t& secondary) const {
-        constexpr int MAXRAYS = 256;
+        constexpr int MAXRAYS = REFINE_BATCH;
         alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], ts[MAXRAYS],
             th[MAXRAYS];
         int slotOf[MAXRAYS];
@@ -270,8 +280,9 @@ struct Refiner {
             }
         }
         // The hits are shaded in one batch (shadow rays and AO taps in SIMD packets).
-        ShadeInput inputs[MAXRAYS];
-        ShadeResult results[MAXRAYS];
+        // Kept per thread: a batch's inputs and results are some 200 KB, too much for a worker's stack.
+        thread_local std::vector<ShadeInput> inputs(MAXRAYS);
+        thread_local std::vector<ShadeResult> results(MAXRAYS);
         int hitSlot[MAXRAYS], hits = 0;
         uint8_t needNormal[MAXRAYS];
         for (int i = 0; i < count; ++i) {
@@ -289,8 +300,8 @@ struct Refiner {
             needNormal[hits] = !sm.cut;
             hitSlot[hits++] = slots[i];
         }
-        gradientNormals(scene.fractal, cam, inputs, size_t(hits), needNormal, iters);
-        shadeHits(ctx, inputs, size_t(hits), results);
+        gradientNormals(scene.fractal, cam, inputs.data(), size_t(hits), needNormal, iters);
+        shadeHits(ctx, inputs.data(), size_t(hits), results.data());
         for (int k = 0; k < hits; ++k) {
             Sample& sm = smp[hitSlot[k]];
             const ShadeResult& r = results[k];
@@ -321,10 +332,11 @@ struct Refiner {
     /// Refines the marked pixels of one tile; returns the applications of f spent and adds the
     /// samples traced to `traced`, the shadow rays and occlusion taps to `secondary`.
     uint64_t tile(int x0, int y0, int x1, int y1, uint64_t& traced, uint64_t& secondary) const {
-        constexpr int MAXRAYS = 256;
+        constexpr int MAXRAYS = REFINE_BATCH;
         const int S = samples, first = firstStage(S);
         const int perBatch = std::max(1, MAXRAYS / S);
-        Sample smp[MAXRAYS];
+        thread_local std::vector<Sample> samplesKept(MAXRAYS);  // some 150 KB: not on a worker's stack
+        Sample* smp = samplesKept.data();
         SampleOffset offsets[MAXRAYS];
         int slots[MAXRAYS], blockOfSlot[MAXRAYS], bx[MAXRAYS], by[MAXRAYS], taken[MAXRAYS];
         Vec4 axes[MAXRAYS];
@@ -527,7 +539,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
             shadeIters += refiner.tile(x0, y0, x1, y1, n, sec);
             traced += n;
             secondary += sec;
-        });
+        }, REFINE_TILE);
     }
     if (stats) {
         *stats = makeStats(cam, pass, opt, shadeIters.load(), marchSeconds, secondsSince(start));

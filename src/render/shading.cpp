@@ -246,6 +246,7 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     thread_local std::vector<double> visibility[2];
     thread_local std::vector<double> occlusion;
     thread_local Lanes lanes;
+    std::fill_n(out, n, ShadeResult{});  // the passes below add into their sample's result
 
     // Cast shadows: one packet of rays per light, for the samples that face it.
     for (int l = 0; l < 2; ++l) {

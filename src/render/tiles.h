@@ -29,10 +29,10 @@ namespace j4d {
 
 constexpr int TILE = 16;  // pixels per tile side: small enough to balance, big enough to amortise
 
-/// Runs fn(x0, y0, x1, y1) over tiles of at most TILE x TILE pixels on `threads` threads
-/// (0 = all cores). Throws Interrupted when `cancel` is set.
+/// Runs fn(x0, y0, x1, y1) over tiles of at most side x side pixels (TILE unless given) on
+/// `threads` threads (0 = all cores). Throws Interrupted when `cancel` is set.
 template <class Fn>
-void forTiles(int width, int height, int threads, const std::atomic<bool>* cancel, Fn&& fn) {
+void forTiles(int width, int height, int threads, const std::atomic<bool>* cancel, Fn&& fn, int side = TILE) {
     // More threads than TBB's workers (the cores) cannot run anyway; asking only earns a warning.
     int cores = tbb::this_task_arena::max_concurrency();
     int n = threads > 0 ? std::min(threads, cores) : cores;
@@ -43,7 +43,7 @@ void forTiles(int width, int height, int threads, const std::atomic<bool>* cance
 #endif
     arena.execute([&] {
         tbb::parallel_for(
-            tbb::blocked_range2d<int>(0, height, TILE, 0, width, TILE),
+            tbb::blocked_range2d<int>(0, height, side, 0, width, side),
             [&](const tbb::blocked_range2d<int>& r) {
 #ifdef J4D_TSAN_FORK_JOIN
                 __tsan_acquire(&fork);
@@ -54,7 +54,7 @@ void forTiles(int width, int height, int threads, const std::atomic<bool>* cance
                 __tsan_release(&join);
 #endif
             },
-            tbb::simple_partitioner());  // chunks never exceed TILE x TILE
+            tbb::simple_partitioner());  // chunks never exceed side x side
     });
 #ifdef J4D_TSAN_FORK_JOIN
     __tsan_acquire(&join);
