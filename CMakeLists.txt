@@ -60,18 +60,42 @@ elseif(JULIA4D_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
+# What every part of julia4d compiles against: src/ on the include path, the version, GLM, fmt.
+add_library(julia4d_headers INTERFACE)
+target_include_directories(julia4d_headers INTERFACE src)
+target_compile_definitions(julia4d_headers INTERFACE JULIA4D_VERSION="${PROJECT_VERSION}")
+target_link_libraries(julia4d_headers INTERFACE glm::glm fmt::fmt)
+
+# OpenImageIO and FFmpeg reach about 260 shared libraries, whose loading cost every process
+# 0.3-0.8 s, so they are kept out of the executables: the code that calls them is built into two
+# modules loaded on first use (src/io/modules.h), and the executables export their own symbols
+# (ENABLE_EXPORTS) for the modules' calls back into them.
+file(GLOB J4D_OIIO_MODULE_SOURCES CONFIGURE_DEPENDS src/io/image_oiio*.cpp)
+file(GLOB J4D_AV_MODULE_SOURCES CONFIGURE_DEPENDS src/io/av_*.cpp)
+
 file(GLOB J4D_LIB_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/math/*.cpp src/scene/*.cpp src/fractal/*.cpp
   src/render/*.cpp src/timeline/*.cpp src/io/*.cpp src/pipeline/*.cpp)
+list(REMOVE_ITEM J4D_LIB_SOURCES ${J4D_OIIO_MODULE_SOURCES} ${J4D_AV_MODULE_SOURCES})
 add_library(julia4d_lib STATIC ${J4D_LIB_SOURCES})
-target_include_directories(julia4d_lib PUBLIC src)
-target_compile_definitions(julia4d_lib PUBLIC JULIA4D_VERSION="${PROJECT_VERSION}")
 # No fused multiply-add contraction: the same frame must come out bit for bit on every machine
 # of a render farm, whatever instruction set Highway picks there (tests/render_test.cpp).
 target_compile_options(julia4d_lib PRIVATE -ffp-contract=off)
 target_link_libraries(julia4d_lib
-  PUBLIC glm::glm fmt::fmt TBB::tbb Threads::Threads
-  PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::OIIO PkgConfig::LIBAV PkgConfig::MUPARSER hwy::hwy)
+  PUBLIC julia4d_headers TBB::tbb Threads::Threads ${CMAKE_DL_LIBS}
+  PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::MUPARSER hwy::hwy)
+
+# The modules, written beside the executables (where src/io/modules.cpp looks for them). They
+# link no julia4d code: what they use of it (temporaries, atomic writes) they find in the
+# executable that loads them, so there is one registry of temporaries per process.
+add_library(julia4d_oiio MODULE ${J4D_OIIO_MODULE_SOURCES})
+target_link_libraries(julia4d_oiio PRIVATE julia4d_headers julia4d_warnings PkgConfig::OIIO)
+add_library(julia4d_av MODULE ${J4D_AV_MODULE_SOURCES})
+target_link_libraries(julia4d_av PRIVATE julia4d_headers julia4d_warnings PkgConfig::LIBAV)
+foreach(module julia4d_oiio julia4d_av)
+  target_compile_options(${module} PRIVATE -ffp-contract=off)
+  set_target_properties(${module} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endforeach()
 
 # The studio (src/studio/): an HTTP server and its page, whose files are embedded at build time.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
@@ -89,6 +113,8 @@ target_link_libraries(julia4d_studio PUBLIC julia4d_lib PRIVATE julia4d_warnings
 file(GLOB J4D_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(julia4d ${J4D_CLI_SOURCES})
 target_link_libraries(julia4d PRIVATE julia4d_lib julia4d_warnings)
+set_target_properties(julia4d PROPERTIES ENABLE_EXPORTS ON RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_dependencies(julia4d julia4d_oiio julia4d_av)
 target_link_libraries(julia4d PRIVATE julia4d_studio)
 if(TARGET CLI11::CLI11)
   target_link_libraries(julia4d PRIVATE CLI11::CLI11)
@@ -100,8 +126,9 @@ if(JULIA4D_BUILD_TESTS)
   include(Catch)
   file(GLOB J4D_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   add_executable(julia4d_tests ${J4D_TEST_SOURCES})
-  target_link_libraries(julia4d_tests PRIVATE julia4d_lib julia4d_warnings Catch2::Catch2
-    ${J4D_YAML} PkgConfig::OIIO PkgConfig::LIBAV)
+  # The tests reach images and video through the modules too (they sit beside julia4d_tests).
+  target_link_libraries(julia4d_tests PRIVATE julia4d_lib julia4d_warnings Catch2::Catch2 ${J4D_YAML})
+  set_target_properties(julia4d_tests PROPERTIES ENABLE_EXPORTS ON RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   target_compile_definitions(julia4d_tests PRIVATE
     J4D_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     J4D_BINARY="$<TARGET_FILE:julia4d>")

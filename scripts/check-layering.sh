@@ -3,8 +3,9 @@
 #   scripts/check-layering.sh [SRC_DIR]      (default: src/ of this checkout)
 # 1. Third-party walls: src/{core,math,scene,fractal,render} include no yaml-cpp, OpenImageIO or
 #    libav*/libsw*; yaml-cpp (include or YAML::) only in src/timeline/yaml_*; OpenImageIO only
-#    in src/io/image_*; libav*/libsw* (include, AV* types, av_/sws_ calls) only in
-#    src/io/video*, src/io/audio* and src/io/av_* (the shared RAII wrappers).
+#    in src/io/image_oiio* (the module libjulia4d_oiio.so); libav*/libsw* (include, AV* types,
+#    av_/sws_ calls) only in src/io/av_* (the module libjulia4d_av.so). The executables never
+#    link either library: they load the modules on first use (src/io/modules.h).
 # 2. The internal module DAG: core <- math <- scene <- fractal <- render; timeline -> scene;
 #    io -> core; pipeline -> {render, timeline, io}; studio -> pipeline; cli -> all. A module may
 #    include its own headers and those of any module it reaches along the arrows (so scene never
@@ -62,14 +63,14 @@ for f in "${files[@]}"; do
         "yaml-cpp outside src/timeline/yaml_*$([[ $core == 1 ]] && echo ' (the render core never sees it)')"
     done < <(matches "$yaml_re" "$f")
   fi
-  if [[ ! ( $m == io && $base == image_* ) ]]; then
+  if [[ ! ( $m == io && $base == image_oiio* ) ]]; then
     while IFS= read -r hit; do
-      [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "OpenImageIO outside src/io/image_*"
+      [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "OpenImageIO outside src/io/image_oiio* (the image module)"
     done < <(matches "$oiio_re" "$f")
   fi
-  if [[ ! ( $m == io && ( $base == video* || $base == audio* || $base == av_* ) ) ]]; then
+  if [[ ! ( $m == io && $base == av_* ) ]]; then
     while IFS= read -r hit; do
-      [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "libav outside src/io/video*, src/io/audio* and src/io/av_*"
+      [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "libav outside src/io/av_* (the video module)"
     done < <(matches "$av_re" "$f")
   fi
 done

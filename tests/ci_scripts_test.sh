@@ -30,10 +30,12 @@ tree() {
   mk src/timeline/yaml_scene.cpp '#include <yaml-cpp/yaml.h>'
   mk src/timeline/yaml_scene.cpp 'YAML::Node n;'
   mk src/timeline/timeline.cpp '#include "scene/scene.h"'
-  mk src/io/image_io.cpp '#include <OpenImageIO/imageio.h>'
-  mk src/io/video.cpp '#include <libavcodec/avcodec.h>'
-  mk src/io/video.cpp 'AVFrame* f = av_frame_alloc();'
-  mk src/io/audio_decode.cpp 'SwsContext* s = sws_getContext(1);'
+  mk src/io/image_oiio.cpp '#include <OpenImageIO/imageio.h>'
+  mk src/io/image_io.cpp '#include "io/image_module.h"'
+  mk src/io/av_video.cpp '#include <libavcodec/avcodec.h>'
+  mk src/io/av_video.cpp 'AVFrame* f = av_frame_alloc();'
+  mk src/io/av_audio_decode.cpp 'SwsContext* s = sws_getContext(1);'
+  mk src/io/video.cpp '#include "io/av_module.h"'
   mk src/pipeline/animation.cpp '#include "render/march.h"'
   mk src/pipeline/animation.cpp '#include "timeline/timeline.h"'
   mk src/pipeline/animation.cpp '#include "io/video.h"'
@@ -57,12 +59,19 @@ tree; mk src/render/march.cpp '#include <yaml-cpp/yaml.h>'
 expect 1 'src/render/march.cpp:4: yaml-cpp outside' -- "$layering" "$t/src"
 tree; mk src/timeline/timeline.cpp 'YAML::Node n;'
 expect 1 'src/timeline/timeline.cpp:2: yaml-cpp outside' -- "$layering" "$t/src"
-tree; mk src/io/video.cpp 'OIIO::ImageBuf b;'
-expect 1 'src/io/video.cpp:3: OpenImageIO outside src/io/image_' -- "$layering" "$t/src"
+tree; mk src/io/av_video.cpp 'OIIO::ImageBuf b;'
+expect 1 'src/io/av_video.cpp:3: OpenImageIO outside src/io/image_oiio' -- "$layering" "$t/src"
+# The executable's halves of the modules (they load them, src/io/modules.h) see neither library.
+tree; mk src/io/image_io.cpp '#include <OpenImageIO/imageio.h>'
+expect 1 'src/io/image_io.cpp:2: OpenImageIO outside src/io/image_oiio' -- "$layering" "$t/src"
+tree; mk src/io/video.cpp 'AVFrame* f;'
+expect 1 'src/io/video.cpp:2: libav outside src/io/av_' -- "$layering" "$t/src"
+tree; mk src/io/audio_mux.h 'struct AVFormatContext;'
+expect 1 'src/io/audio_mux.h:1: libav outside' -- "$layering" "$t/src"
 tree; mk src/core/image.cpp '#include <OpenImageIO/imageio.h>'
 expect 1 'src/core/image.cpp:1: OpenImageIO outside' -- "$layering" "$t/src"
-tree; mk src/io/image_io.cpp 'AVPacket* p;'
-expect 1 'src/io/image_io.cpp:2: libav outside' -- "$layering" "$t/src"
+tree; mk src/io/image_oiio.cpp 'AVPacket* p;'
+expect 1 'src/io/image_oiio.cpp:2: libav outside' -- "$layering" "$t/src"
 tree; mk src/fractal/julia.h '#include <libswscale/swscale.h>'
 expect 1 'src/fractal/julia.h:2: libav outside' -- "$layering" "$t/src"
 tree; mk src/gizmo/a.cpp '#include "core/error.h"'

@@ -53,6 +53,7 @@ int animateCommand(const AnimateArgs& a) {
         checkVideoFlags(a.output, vo);
         requireFixedFrameSize(tl);
     }
+    if (!video || !keep.empty()) requireImageModule();  // video: checkVideoFlags() loaded FFmpeg's
     std::vector<int> frames = selectFrames(tl.frameCount, a.frames, a.shard, CMDLINE);
     if (frames.empty()) {
         std::cerr << fmt::format("julia4d: note: shard {} of this {}-frame timeline has no frames; nothing to do\n",

@@ -43,6 +43,7 @@ int encodeCommand(const EncodeArgs& a) {
         provenance = fmt::format(" timeline {} hash {}", fs::path(a.timeline).filename().string(), tl.hashHex());
     }
     checkVideoFlags(a.output, videoOptions(a.video, fps));
+    requireImageModule();  // the frames are read through it
     if (a.timeline.empty() && !a.video.audioCodec.empty())
         throw InputError(CMDLINE, "--audio-codec", "a soundtrack comes from a timeline's audio: add --timeline T");
     // Find every file the pattern matches, then insist on an unbroken run of frame numbers.

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "io/audio_decode.h"
 #include "io/frame_sequence.h"
+#include "io/modules.h"
 #include "io/temp_file.h"
 #include "timeline/audio_track.h"
 
@@ -193,6 +194,9 @@ int main(int argc, char** argv) {
     } catch (const Interrupted&) {
         std::cerr << "julia4d: interrupted\n";
         return 130;
+    } catch (const ModuleError& e) {  // an installation problem: a module beside julia4d is missing
+        std::cerr << "julia4d: error: " << e.what() << "\n";
+        return 2;
     } catch (const std::exception& e) {
         std::cerr << "julia4d: error: " << e.what() << "\n";
         return 1;

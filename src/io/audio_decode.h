@@ -1,6 +1,6 @@
 #pragma once
-// Reading sound files with libavformat/libavcodec: any format FFmpeg reads (wav, flac, mp3,
-// ogg, opus, m4a ...), and the audio stream of a video.
+// Reading sound files with libavformat/libavcodec (in libjulia4d_av.so, io/modules.h): any
+// format FFmpeg reads (wav, flac, mp3, ogg, opus, m4a ...), and the audio stream of a video.
 
 #include <cstdint>
 #include <string>

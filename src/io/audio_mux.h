@@ -3,11 +3,10 @@
 // .mp4/.mov, Opus for .webm/.mkv, or --audio-codec) and interleaved with the video by
 // VideoWriter. The audio covers exactly [start, start + the video's duration) of the file: it
 // begins at the video's first frame and is cut, or padded with silence, at the video's end.
+// The encoder itself is in libjulia4d_av.so (io/av_soundtrack.h); the choices here need no libav.
 
-#include <memory>
 #include <string>
-
-struct AVFormatContext;
+#include <vector>
 
 namespace j4d {
 
@@ -20,22 +19,12 @@ struct SoundtrackOptions {
 /// "" if the codec can go into a container with this extension (".mp4"), else why not.
 std::string soundtrackCodecProblem(const std::string& ext, const std::string& codec);
 
-class SoundtrackEncoder {
-  public:
-    /// Opens the file and the encoder and adds the audio stream to `out` (before its header).
-    SoundtrackEncoder(AVFormatContext* out, const std::string& ext, const SoundtrackOptions& options);
-    ~SoundtrackEncoder();
-    SoundtrackEncoder(const SoundtrackEncoder&) = delete;
-    SoundtrackEncoder& operator=(const SoundtrackEncoder&) = delete;
+/// The codec a soundtrack in a file with this extension gets: `requested`, or the container's
+/// default when that is empty.
+std::string soundtrackCodec(const std::string& ext, const std::string& requested);
 
-    /// Encodes and writes (interleaved) the audio of the first `seconds` of the video.
-    void encodeUntil(double seconds);
-    /// Writes the rest, exactly `seconds` of audio in all, and flushes the encoder.
-    void finish(double seconds);
-
-  private:
-    struct Impl;
-    std::unique_ptr<Impl> m;
-};
+/// The libavcodec encoders that write `codec` ("opus": libopus, then FFmpeg's own), in the order
+/// tried; empty for an unknown codec.
+std::vector<std::string> soundtrackEncoders(const std::string& codec);
 
 }  // namespace j4d

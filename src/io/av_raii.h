@@ -1,6 +1,6 @@
 #pragma once
-// RAII owners and the error check for the libav objects of the audio code (io/audio_*.cpp).
-// Private to src/io.
+// RAII owners and the error check for the libav objects of the audio code (io/av_audio_*.cpp).
+// Private to libjulia4d_av.so.
 
 #include <memory>
 #include <string>

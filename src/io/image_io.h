@@ -14,6 +14,12 @@
 
 namespace j4d {
 
+/// Loads the module that reads and writes the pixels (libjulia4d_oiio.so, io/modules.h) if it is
+/// not loaded yet; throws ModuleError. Commands that will write images call it before they
+/// render, so a missing module shows at once; every function below that touches pixels loads
+/// it on first use anyway.
+void requireImageModule();
+
 /// True if writeImage() knows the extension of `path`.
 bool isImagePath(const std::string& path);
 

@@ -2,476 +2,72 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <vector>
 
-extern "C" {
-#include <libavcodec/avcodec.h>
-#include <libavformat/avformat.h>
-#include <libavutil/imgutils.h>
-#include <libavutil/opt.h>
-#include <libavutil/pixdesc.h>
-#include <libswscale/swscale.h>
-}
-
-#include "core/error.h"
+#include "io/av_module.h"
 #include "io/image_io.h"
 #include "io/temp_file.h"
 
 namespace j4d {
 
-namespace {
+// What libjulia4d_av.so calls back in the executable (`nm -D --undefined-only`). Naming them here
+// links them into every executable that can load the module, whatever else it uses.
+[[gnu::used]] static const void* const AV_MODULE_CALLBACKS[] = {
+    reinterpret_cast<const void*>(&isVideoPath),
+    reinterpret_cast<const void*>(&tempSibling),  // and ScopedTemporary, in the same file
+    reinterpret_cast<const void*>(&commitTemporary),
+    reinterpret_cast<const void*>(&syncFile),
+    reinterpret_cast<const void*>(&soundtrackCodec),
+    reinterpret_cast<const void*>(&soundtrackEncoders),
+    reinterpret_cast<const void*>(&soundtrackCodecProblem),
+};
 
-namespace fs = std::filesystem;
-
-// RAII for the libav objects.
-struct FormatCtxDeleter {
-    void operator()(AVFormatContext* f) const {
-        if (!f) return;
-        if (f->pb && !(f->oformat && (f->oformat->flags & AVFMT_NOFILE))) avio_closep(&f->pb);
-        avformat_free_context(f);
-    }
-};
-struct InputCtxDeleter {
-    void operator()(AVFormatContext* f) const { avformat_close_input(&f); }
-};
-struct CodecCtxDeleter {
-    void operator()(AVCodecContext* c) const { avcodec_free_context(&c); }
-};
-struct FrameDeleter {
-    void operator()(AVFrame* f) const { av_frame_free(&f); }
-};
-struct PacketDeleter {
-    void operator()(AVPacket* p) const { av_packet_free(&p); }
-};
-struct SwsDeleter {
-    void operator()(SwsContext* s) const { sws_freeContext(s); }
-};
-using FormatPtr = std::unique_ptr<AVFormatContext, FormatCtxDeleter>;
-using InputPtr = std::unique_ptr<AVFormatContext, InputCtxDeleter>;
-using CodecPtr = std::unique_ptr<AVCodecContext, CodecCtxDeleter>;
-using FramePtr = std::unique_ptr<AVFrame, FrameDeleter>;
-using PacketPtr = std::unique_ptr<AVPacket, PacketDeleter>;
-using SwsPtr = std::unique_ptr<SwsContext, SwsDeleter>;
-
-std::string avError(int err) {
-    char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
-    av_strerror(err, buf, sizeof buf);
-    return buf;
+// The encoding and decoding are FFmpeg's, in libjulia4d_av.so (io/av_video.cpp).
+const detail::AvModule& detail::avModule() {
+    static const auto& table =
+        reinterpret_cast<const AvModule&>(loadModule(AV_MODULE_FILE, AV_MODULE_ENTRY, "video and sound (FFmpeg)"));
+    return table;
 }
 
-/// Every libav call goes through here: a negative return becomes a one-line RuntimeError.
-int checkAv(int ret, const std::string& what) {
-    if (ret < 0) throw RuntimeError(what + ": " + avError(ret));
-    return ret;
+void requireVideoModule() {
+    detail::avModule();
 }
-
-std::string extOf(const std::string& path) {
-    std::string e = fs::path(path).extension().string();
-    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return e;
-}
-
-struct CodecChoice {
-    std::string user;     // the name the user gave (or the default)
-    std::string encoder;  // libavcodec encoder name
-};
-
-CodecChoice chooseCodec(const std::string& ext, const std::string& requested) {
-    std::string c = requested;
-    if (c.empty()) c = ext == ".webm" ? "vp9" : ext == ".mov" ? "prores" : "h264";
-    static const std::vector<std::pair<std::string, std::string>> table = {
-        {"h264", "libx264"},     {"x264", "libx264"},   {"h265", "libx265"},   {"hevc", "libx265"},
-        {"x265", "libx265"},     {"vp9", "libvpx-vp9"}, {"av1", "libaom-av1"}, {"svtav1", "libsvtav1"},
-        {"prores", "prores_ks"}, {"ffv1", "ffv1"}};
-    std::string encoder;
-    for (const auto& [name, enc] : table)
-        if (name == c || enc == c) encoder = enc;
-    if (encoder.empty()) throw RuntimeError("unknown --codec \"" + c + "\": use h264, h265, vp9, av1, prores or ffv1");
-    // Containers and the codecs they carry.
-    auto allowed = [&](std::initializer_list<const char*> encs) {
-        for (const char* e : encs)
-            if (encoder == e) return true;
-        return false;
-    };
-    bool ok = ext == ".mkv" ||
-              (ext == ".mp4" && allowed({"libx264", "libx265", "libaom-av1", "libsvtav1", "libvpx-vp9"})) ||
-              (ext == ".webm" && allowed({"libvpx-vp9", "libaom-av1", "libsvtav1"})) ||
-              (ext == ".mov" && allowed({"prores_ks", "libx264", "libx265"}));
-    if (!ok)
-        throw RuntimeError("codec " + c + " cannot go into a " + ext +
-                           " file: use .mkv, or h264/h265 in .mp4, vp9/av1 in .webm, prores in .mov");
-    return {c, encoder};
-}
-
-bool subsampled(AVPixelFormat f) {
-    const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(f);
-    return d && (d->log2_chroma_w > 0 || d->log2_chroma_h > 0);
-}
-bool isRgbFormat(AVPixelFormat f) {
-    const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(f);
-    return d && (d->flags & AV_PIX_FMT_FLAG_RGB);
-}
-
-}  // namespace
 
 bool isVideoPath(const std::string& path) {
-    std::string e = extOf(path);
+    std::string e = std::filesystem::path(path).extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     return e == ".mp4" || e == ".mkv" || e == ".webm" || e == ".mov";
 }
 
-VideoOptionProblem checkVideoOptions(const std::string& path, const VideoOptions& o) {
-    if (!isVideoPath(path)) return {"--output", "unknown video extension in \"" + path + "\" (.mp4 .mkv .webm .mov)"};
-    CodecChoice choice;
-    try {
-        choice = chooseCodec(extOf(path), o.codec);
-    } catch (const RuntimeError& e) {
-        return {"--codec", e.what()};
-    }
-    const AVCodec* codec = avcodec_find_encoder_by_name(choice.encoder.c_str());
-    if (!codec)
-        return {"--codec", "this FFmpeg has no " + choice.encoder + " encoder for " + choice.user +
-                               "; choose another (h264, vp9, ffv1 ...)"};
-    std::string pixName = o.pixFmt;
-    if (pixName.empty())
-        pixName = choice.encoder == "prores_ks" ? "yuv422p10le" : choice.encoder == "ffv1" ? "bgr0" : "yuv420p";
-    AVPixelFormat pix = av_get_pix_fmt(pixName.c_str());
-    if (pix == AV_PIX_FMT_NONE) return {"--pix-fmt", "unknown pixel format \"" + pixName + "\""};
-    if (codec->pix_fmts) {
-        bool supported = false;
-        std::string list;
-        for (const AVPixelFormat* p = codec->pix_fmts; *p != AV_PIX_FMT_NONE; ++p) {
-            supported |= *p == pix;
-            if (list.size() < 200) list += std::string(list.empty() ? "" : " ") + av_get_pix_fmt_name(*p);
-        }
-        if (!supported)
-            return {"--pix-fmt", "codec " + choice.user + " does not take " + pixName + " (it takes: " + list + ")"};
-    }
-    bool x26x = choice.encoder == "libx264" || choice.encoder == "libx265";
-    bool crfCodec =
-        x26x || choice.encoder == "libvpx-vp9" || choice.encoder == "libaom-av1" || choice.encoder == "libsvtav1";
-    if (o.crf >= 0) {
-        int maxCrf = x26x ? 51 : 63;
-        if (!crfCodec) return {"--crf", "does not apply to codec " + choice.user + " (use --bitrate, or none)"};
-        if (o.crf > maxCrf)
-            return {"--crf", std::to_string(o.crf) + " is out of range for " + choice.user + " (0-" +
-                                 std::to_string(maxCrf) + ")"};
-    }
-    if (o.crf < -1) return {"--crf", std::to_string(o.crf) + " is out of range"};
-    if (o.bitrate < 0) return {"--bitrate", "must be positive"};
-    if (!o.preset.empty()) {
-        if (x26x) {
-            static const char* presets[] = {"ultrafast", "superfast", "veryfast", "faster",   "fast",
-                                            "medium",    "slow",      "slower",   "veryslow", "placebo"};
-            bool known = false;
-            for (const char* p : presets) known |= o.preset == p;
-            if (!known)
-                return {"--preset", "\"" + o.preset +
-                                        "\" is not an x264/x265 preset (ultrafast superfast veryfast faster fast "
-                                        "medium slow slower veryslow placebo)"};
-        } else if (choice.encoder == "libvpx-vp9" || choice.encoder == "libaom-av1") {
-            bool number = o.preset.size() <= 2 && o.preset.find_first_not_of("-0123456789") == std::string::npos &&
-                          o.preset != "-" && std::abs(std::stoi(o.preset)) <= 8;
-            if (!number) return {"--preset", "for " + choice.user + " it is the cpu-used speed, a number -8..8"};
-        } else {
-            return {"--preset", "does not apply to codec " + choice.user};
-        }
-    }
-    if (!(o.fps > 0) || o.fps > 1000) return {"--fps", "must be above 0 and at most 1000"};
-    return {};
+VideoOptionProblem checkVideoOptions(const std::string& path, const VideoOptions& options) {
+    return detail::avModule().checkVideoOptions(path, options);
 }
 
-struct VideoWriter::Impl {
-    std::string path, tmp;
-    int width = 0, height = 0;  // input frame size
-    int encW = 0, encH = 0;     // encoded (padded) size
-    FormatPtr fmt;
-    CodecPtr enc;
-    AVStream* stream = nullptr;
-    FramePtr frame;
-    PacketPtr packet;
-    SwsPtr sws;
-    std::vector<uint8_t> padded;
-    int64_t count = 0;
-    bool finished = false;
-    std::string codecUser;
-    std::unique_ptr<ScopedTemporary> registered;
-    double fps = 30;
-    std::unique_ptr<SoundtrackEncoder> audio;  // after fmt: destroyed before it
+VideoWriter::VideoWriter(const std::string& path, int width, int height, const VideoOptions& options)
+    : m(detail::avModule().openVideo(path, width, height, options)) {}
 
-    void drain() {
-        for (;;) {
-            int r = avcodec_receive_packet(enc.get(), packet.get());
-            if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
-            checkAv(r, "encoding with " + codecUser);
-            av_packet_rescale_ts(packet.get(), enc->time_base, stream->time_base);
-            packet->stream_index = stream->index;
-            checkAv(av_interleaved_write_frame(fmt.get(), packet.get()), "writing " + tmp);
-        }
-    }
-};
-
-VideoWriter::VideoWriter(const std::string& path, int width, int height, const VideoOptions& o)
-    : m(std::make_unique<Impl>()) {
-    // libav's own chatter (x264's statistics) would drown the progress output; errors still
-    // reach the user through checkAv.
-    av_log_set_level(AV_LOG_ERROR);
-    m->path = path;
-    m->tmp = tempSibling(path);
-    m->registered = std::make_unique<ScopedTemporary>(m->tmp);
-    m->width = width;
-    m->height = height;
-    std::string ext = extOf(path);
-    if (!isVideoPath(path)) throw RuntimeError(path + ": unknown video extension (use .mp4, .mkv, .webm or .mov)");
-    CodecChoice choice = chooseCodec(ext, o.codec);
-    m->codecUser = choice.user;
-
-    const AVCodec* codec = avcodec_find_encoder_by_name(choice.encoder.c_str());
-    if (!codec)
-        throw RuntimeError("this FFmpeg has no " + choice.encoder + " encoder for --codec " + choice.user +
-                           "; choose another --codec (h264, vp9, ffv1 ...)");
-
-    std::string pixName = o.pixFmt;
-    if (pixName.empty())
-        pixName = choice.encoder == "prores_ks" ? "yuv422p10le" : choice.encoder == "ffv1" ? "bgr0" : "yuv420p";
-    AVPixelFormat pix = av_get_pix_fmt(pixName.c_str());
-    if (pix == AV_PIX_FMT_NONE) throw RuntimeError("unknown --pix-fmt \"" + pixName + "\"");
-    if (codec->pix_fmts) {
-        bool supported = false;
-        std::string list;
-        for (const AVPixelFormat* p = codec->pix_fmts; *p != AV_PIX_FMT_NONE; ++p) {
-            supported |= *p == pix;
-            if (list.size() < 200) list += std::string(list.empty() ? "" : " ") + av_get_pix_fmt_name(*p);
-        }
-        if (!supported)
-            throw RuntimeError("codec " + choice.user + " does not take --pix-fmt " + pixName + " (it takes: " + list +
-                               ")");
-    }
-    m->encW = subsampled(pix) ? (width + 1) & ~1 : width;
-    m->encH = subsampled(pix) ? (height + 1) & ~1 : height;
-
-    AVFormatContext* f = nullptr;
-    checkAv(avformat_alloc_output_context2(&f, nullptr, nullptr, m->tmp.c_str()), "choosing a container for " + path);
-    m->fmt.reset(f);
-
-    m->enc.reset(avcodec_alloc_context3(codec));
-    AVCodecContext* c = m->enc.get();
-    c->width = m->encW;
-    c->height = m->encH;
-    c->pix_fmt = pix;
-    AVRational rate = av_d2q(o.fps, 1000000);
-    c->time_base = av_inv_q(rate);
-    c->framerate = rate;
-    c->gop_size = std::max(1, int(o.fps * 2));
-    c->thread_count = 0;
-    if (isRgbFormat(pix)) {
-        c->colorspace = AVCOL_SPC_RGB;
-        c->color_range = AVCOL_RANGE_JPEG;
-    } else {
-        c->colorspace = AVCOL_SPC_BT709;
-        c->color_range = AVCOL_RANGE_MPEG;
-    }
-    c->color_primaries = AVCOL_PRI_BT709;
-    c->color_trc = AVCOL_TRC_BT709;
-    if (m->fmt->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-
-    bool x26x = choice.encoder == "libx264" || choice.encoder == "libx265";
-    if (o.bitrate > 0) {
-        c->bit_rate = o.bitrate;
-    } else if (x26x || choice.encoder == "libvpx-vp9" || choice.encoder == "libaom-av1" ||
-               choice.encoder == "libsvtav1") {
-        int crf = o.crf >= 0 ? o.crf : x26x ? 18 : 24;
-        if (choice.encoder == "libsvtav1")
-            av_opt_set_int(c->priv_data, "crf", crf, 0);
-        else
-            checkAv(av_opt_set_int(c->priv_data, "crf", crf, 0), "setting --crf for " + choice.user);
-        if (!x26x) c->bit_rate = 0;
-    } else if (o.crf >= 0) {
-        throw RuntimeError("--crf does not apply to codec " + choice.user + " (use --bitrate, or none)");
-    }
-    if (x26x) {
-        checkAv(av_opt_set(c->priv_data, "preset", o.preset.empty() ? "medium" : o.preset.c_str(), 0),
-                "setting --preset for " + choice.user);
-        if (choice.encoder == "libx265") av_opt_set(c->priv_data, "x265-params", "log-level=error", 0);
-    } else if (!o.preset.empty()) {
-        if (choice.encoder == "libvpx-vp9" || choice.encoder == "libaom-av1")
-            checkAv(av_opt_set(c->priv_data, "cpu-used", o.preset.c_str(), 0),
-                    "--preset for " + choice.user + " is its cpu-used speed (a number)");
-        else
-            throw RuntimeError("--preset does not apply to codec " + choice.user);
-    } else if (choice.encoder == "libvpx-vp9") {
-        av_opt_set(c->priv_data, "deadline", "good", 0);
-        av_opt_set_int(c->priv_data, "cpu-used", 4, 0);
-        av_opt_set_int(c->priv_data, "row-mt", 1, 0);
-    } else if (choice.encoder == "libaom-av1") {
-        av_opt_set_int(c->priv_data, "cpu-used", 6, 0);
-        av_opt_set_int(c->priv_data, "row-mt", 1, 0);
-    }
-    if (choice.encoder == "ffv1") av_opt_set_int(c->priv_data, "level", 3, 0);
-
-    checkAv(avcodec_open2(c, codec, nullptr), "opening encoder " + choice.encoder);
-    m->stream = avformat_new_stream(m->fmt.get(), nullptr);
-    if (!m->stream) throw RuntimeError("cannot add a video stream to " + path);
-    checkAv(avcodec_parameters_from_context(m->stream->codecpar, c), "copying codec parameters");
-    m->stream->time_base = c->time_base;
-    m->stream->avg_frame_rate = rate;
-    m->stream->r_frame_rate = rate;
-    if (!o.title.empty()) av_dict_set(&m->fmt->metadata, "title", o.title.c_str(), 0);
-    if (!o.comment.empty()) av_dict_set(&m->fmt->metadata, "comment", o.comment.c_str(), 0);
-    av_dict_set(&m->fmt->metadata, "encoder", "julia4d " JULIA4D_VERSION, 0);
-    m->fps = o.fps;
-    if (!o.audio.file.empty()) m->audio = std::make_unique<SoundtrackEncoder>(m->fmt.get(), ext, o.audio);
-
-    checkAv(avio_open(&m->fmt->pb, m->tmp.c_str(), AVIO_FLAG_WRITE), "creating " + m->tmp);
-    AVDictionary* opts = nullptr;
-    if (ext == ".mp4" || ext == ".mov") av_dict_set(&opts, "movflags", "+faststart", 0);
-    int r = avformat_write_header(m->fmt.get(), &opts);
-    av_dict_free(&opts);
-    checkAv(r, "writing the header of " + path);
-
-    m->frame.reset(av_frame_alloc());
-    m->frame->format = pix;
-    m->frame->width = m->encW;
-    m->frame->height = m->encH;
-    checkAv(av_frame_get_buffer(m->frame.get(), 0), "allocating a video frame");
-    m->packet.reset(av_packet_alloc());
-    m->sws.reset(sws_getContext(m->encW, m->encH, AV_PIX_FMT_RGB24, m->encW, m->encH, pix,
-                                SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP, nullptr,
-                                nullptr, nullptr));
-    if (!m->sws) throw RuntimeError("libswscale cannot convert RGB to " + pixName);
-    const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
-    sws_setColorspaceDetails(m->sws.get(), bt709, 1, bt709, c->color_range == AVCOL_RANGE_JPEG ? 1 : 0, 0, 1 << 16,
-                             1 << 16);
-}
-
-VideoWriter::~VideoWriter() {
-    if (m && !m->finished) {
-        m->fmt.reset();
-        std::error_code ec;
-        fs::remove(m->tmp, ec);
-    }
-}
+VideoWriter::~VideoWriter() = default;
 
 void VideoWriter::write(const uint8_t* rgb) {
-    const uint8_t* src = rgb;
-    int stride = m->width * 3;
-    if (m->encW != m->width || m->encH != m->height) {
-        // Pad by repeating the last column and row.
-        m->padded.resize(size_t(m->encW) * m->encH * 3);
-        for (int y = 0; y < m->encH; ++y) {
-            const uint8_t* row = rgb + size_t(std::min(y, m->height - 1)) * stride;
-            uint8_t* out = &m->padded[size_t(y) * m->encW * 3];
-            std::copy(row, row + stride, out);
-            if (m->encW > m->width) std::copy(row + stride - 3, row + stride, out + stride);
-        }
-        src = m->padded.data();
-        stride = m->encW * 3;
-    }
-    checkAv(av_frame_make_writable(m->frame.get()), "preparing a video frame");
-    const uint8_t* planes[1] = {src};
-    int strides[1] = {stride};
-    sws_scale(m->sws.get(), planes, strides, 0, m->encH, m->frame->data, m->frame->linesize);
-    m->frame->pts = m->count++;
-    checkAv(avcodec_send_frame(m->enc.get(), m->frame.get()), "encoding with " + m->codecUser);
-    m->drain();
-    if (m->audio) m->audio->encodeUntil(double(m->count) / m->fps);
+    m->write(rgb);
 }
-
 void VideoWriter::finish() {
-    if (m->finished) return;
-    checkAv(avcodec_send_frame(m->enc.get(), nullptr), "flushing " + m->codecUser);
-    m->drain();
-    if (m->audio) m->audio->finish(double(m->count) / m->fps);
-    checkAv(av_write_trailer(m->fmt.get()), "writing the trailer of " + m->path);
-    // avio_closep flushes the last buffer: a full disk may only show here.
-    checkAv(avio_closep(&m->fmt->pb), "writing " + m->path);
-    m->fmt.reset();
-    syncFile(m->tmp, m->path);
-    m->finished = true;
-    commitTemporary(m->tmp, m->path);
+    m->finish();
 }
-
 int64_t VideoWriter::framesWritten() const {
-    return m->count;
+    return m->framesWritten();
 }
 int VideoWriter::encodedWidth() const {
-    return m->encW;
+    return m->encodedWidth();
 }
 int VideoWriter::encodedHeight() const {
-    return m->encH;
+    return m->encodedHeight();
 }
 std::string VideoWriter::codecName() const {
-    return m->codecUser;
+    return m->codecName();
 }
 
 VideoInfo readVideo(const std::string& path, const std::function<void(int64_t, const uint8_t*, int, int)>& onFrame) {
-    AVFormatContext* raw = nullptr;
-    checkAv(avformat_open_input(&raw, path.c_str(), nullptr, nullptr), "opening " + path);
-    InputPtr in(raw);
-    checkAv(avformat_find_stream_info(in.get(), nullptr), "reading stream info of " + path);
-    const AVCodec* dec = nullptr;
-    int si = checkAv(av_find_best_stream(in.get(), AVMEDIA_TYPE_VIDEO, -1, -1, &dec, 0),
-                     "finding a video stream in " + path);
-    AVStream* st = in->streams[si];
-    CodecPtr ctx(avcodec_alloc_context3(dec));
-    checkAv(avcodec_parameters_to_context(ctx.get(), st->codecpar), "reading codec parameters");
-    checkAv(avcodec_open2(ctx.get(), dec, nullptr), "opening decoder");
-
-    VideoInfo info;
-    info.width = st->codecpar->width;
-    info.height = st->codecpar->height;
-    info.fpsNum = st->avg_frame_rate.num;
-    info.fpsDen = st->avg_frame_rate.den ? st->avg_frame_rate.den : 1;
-    info.fps = av_q2d(st->avg_frame_rate);
-    info.duration = in->duration > 0 ? double(in->duration) / AV_TIME_BASE : 0;
-    info.codec = dec->name;
-    const char* pf = av_get_pix_fmt_name(AVPixelFormat(st->codecpar->format));
-    info.pixFmt = pf ? pf : "";
-    auto name = [](const char* s) { return std::string(s ? s : ""); };
-    info.colorPrimaries = name(av_color_primaries_name(st->codecpar->color_primaries));
-    info.colorTransfer = name(av_color_transfer_name(st->codecpar->color_trc));
-    info.colorSpace = name(av_color_space_name(st->codecpar->color_space));
-    info.colorRange = name(av_color_range_name(st->codecpar->color_range));
-    if (auto* e = av_dict_get(in->metadata, "comment", nullptr, 0)) info.comment = e->value;
-    if (auto* e = av_dict_get(in->metadata, "title", nullptr, 0)) info.title = e->value;
-
-    PacketPtr pkt(av_packet_alloc());
-    FramePtr frame(av_frame_alloc());
-    SwsPtr sws;
-    std::vector<uint8_t> rgb;
-    auto receive = [&] {
-        for (;;) {
-            int r = avcodec_receive_frame(ctx.get(), frame.get());
-            if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
-            checkAv(r, "decoding " + path);
-            if (onFrame) {
-                if (!sws) {
-                    sws.reset(sws_getContext(frame->width, frame->height, AVPixelFormat(frame->format), frame->width,
-                                             frame->height, AV_PIX_FMT_RGB24,
-                                             SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT, nullptr, nullptr,
-                                             nullptr));
-                    const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
-                    sws_setColorspaceDetails(sws.get(), bt709, frame->color_range == AVCOL_RANGE_JPEG ? 1 : 0, bt709, 1,
-                                             0, 1 << 16, 1 << 16);
-                    rgb.resize(size_t(frame->width) * frame->height * 3);
-                }
-                uint8_t* planes[1] = {rgb.data()};
-                int strides[1] = {frame->width * 3};
-                sws_scale(sws.get(), frame->data, frame->linesize, 0, frame->height, planes, strides);
-                onFrame(info.frames, rgb.data(), frame->width, frame->height);
-            }
-            ++info.frames;
-        }
-    };
-    while (av_read_frame(in.get(), pkt.get()) >= 0) {
-        if (pkt->stream_index == si) {
-            checkAv(avcodec_send_packet(ctx.get(), pkt.get()), "decoding " + path);
-            receive();
-        }
-        av_packet_unref(pkt.get());
-    }
-    avcodec_send_packet(ctx.get(), nullptr);
-    receive();
-    return info;
+    return detail::avModule().readVideo(path, onFrame);
 }
 
 }  // namespace j4d

@@ -1,5 +1,6 @@
 #pragma once
-// Video encoding in-process with FFmpeg's libavcodec/libavformat/libswscale.
+// Video encoding in-process with FFmpeg's libavcodec/libavformat/libswscale, which live in the
+// module libjulia4d_av.so (io/modules.h), loaded by the first call that needs them.
 //
 // Container by extension: .mp4 .mkv .webm .mov. Codecs (--codec): h264 (libx264, the default
 // for .mp4/.mkv), h265 (libx265), vp9 (libvpx-vp9, default for .webm), av1 (libaom-av1),
@@ -20,6 +21,8 @@
 
 namespace j4d {
 
+class VideoEncoder;  // io/av_module.h
+
 struct VideoOptions {
     double fps = 30;
     std::string codec;    // "" = the container's default
@@ -31,6 +34,10 @@ struct VideoOptions {
     std::string comment;
     SoundtrackOptions audio;  // a soundtrack to mux in (io/audio_mux.h); file "" = silent
 };
+
+/// Loads libjulia4d_av.so (io/modules.h) if it is not loaded yet; throws ModuleError. Every
+/// function below except isVideoPath() loads it on first use anyway.
+void requireVideoModule();
 
 /// True if the extension names a video container this writer supports.
 bool isVideoPath(const std::string& path);
@@ -61,8 +68,7 @@ class VideoWriter {
     std::string codecName() const;
 
   private:
-    struct Impl;
-    std::unique_ptr<Impl> m;
+    std::unique_ptr<VideoEncoder> m;
 };
 
 /// What a video file holds, read back with libavformat/libavcodec (for tests and `encode`).

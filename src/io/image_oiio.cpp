@@ -1,0 +1,224 @@
+// libjulia4d_oiio.so: still images through OpenImageIO, loaded on first use (io/modules.h). The
+// contracts are in io/image_io.h and io/image_memory.h; the executable's io/image_io.cpp forwards
+// to the table at the end of this file and provides the atomic writes used here.
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "core/error.h"
+#include "io/image_module.h"
+#include "io/temp_file.h"
+
+namespace j4d {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string firstLine(std::string s) {
+    if (auto n = s.find('\n'); n != std::string::npos) s.resize(n);
+    return s;
+}
+
+std::string lowerExt(const std::string& path) {
+    std::string e = fs::path(path).extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return e;
+}
+
+/// The EXR layout: R G B A Z, then the image's extra channels (the compositing passes) under
+/// their names, interleaved per pixel into `floats`.
+OIIO::ImageSpec exrChannels(const Image& img, std::vector<float>& floats) {
+    using namespace OIIO;
+    const size_t extra = img.auxChannels(), channels = 5 + extra, n = size_t(img.width) * img.height;
+    ImageSpec spec(img.width, img.height, int(channels), TypeDesc::FLOAT);
+    spec.channelnames = {"R", "G", "B", "A", "Z"};
+    for (const auto& name : img.auxNames) spec.channelnames.push_back(name);
+    spec.alpha_channel = 3;
+    spec.z_channel = 4;
+    spec.attribute("compression", "zip");
+    floats.resize(n * channels);
+    for (size_t i = 0; i < n; ++i) {
+        float* px = &floats[i * channels];
+        std::copy_n(&img.rgba[i * 4], 4, px);
+        px[4] = img.depth[i];
+        if (extra) std::copy_n(img.aux.data() + i * extra, extra, px + 5);  // no passes: aux is empty
+    }
+    return spec;
+}
+
+void writeImage(const Image& img, const std::string& path) {
+    using namespace OIIO;
+    // "-" is stdout, as PNG.
+    const std::string named = path == "-" ? std::string("stdout.png") : path;
+    std::string ext = lowerExt(named);
+    if (!isImagePath(named)) throw RuntimeError(path + ": unknown image extension (use .png, .tif, .exr or .jpg)");
+    auto out = ImageOutput::create(named);
+    if (!out) throw RuntimeError(path + ": OpenImageIO has no writer for this format: " + geterror());
+
+    ImageSpec spec;
+    thread_local std::vector<unsigned char> bytes;  // kept: frame loops write one after another
+    std::vector<uint16_t> words;
+    std::vector<float> floats;
+    const void* data = nullptr;
+    size_t n = size_t(img.width) * img.height;
+    if (ext == ".exr") {
+        spec = exrChannels(img, floats);
+        data = floats.data();
+    } else if (ext == ".tif" || ext == ".tiff") {
+        spec = ImageSpec(img.width, img.height, 3, TypeDesc::UINT16);
+        spec.attribute("oiio:ColorSpace", "sRGB");
+        spec.attribute("compression", "zip");
+        words.resize(n * 3);
+        for (size_t i = 0; i < n; ++i)
+            for (int c = 0; c < 3; ++c) {
+                float v = std::clamp(img.rgba[i * 4 + c], 0.0f, 1.0f);
+                float s = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+                words[i * 3 + c] = uint16_t(std::lround(s * 65535.0f));
+            }
+        data = words.data();
+    } else {
+        spec = ImageSpec(img.width, img.height, 3, TypeDesc::UINT8);
+        spec.attribute("oiio:ColorSpace", "sRGB");
+        // zlib level 6 (the default) takes about twice as long as level 3 for 15% smaller files;
+        // frames come as fast as they render, so the cheaper level keeps the writer ahead.
+        spec.attribute("png:compressionLevel", 3);
+        toSrgb8(img, bytes);
+        data = bytes.data();
+    }
+    spec.attribute("Software", "julia4d " JULIA4D_VERSION);
+    // Encode into memory, then write the bytes with every call checked: OpenImageIO's PNG and
+    // JPEG writers do not report a full disk, and would leave a truncated file behind.
+    std::vector<unsigned char> encoded;
+    Filesystem::IOVecOutput proxy(encoded);
+    // (OpenImageIO 2.4's TIFF writer produces a broken file through a memory proxy: libtiff
+    // reports its own write errors, so TIFF goes to the temporary directly.)
+    bool inMemory = ext != ".tif" && ext != ".tiff" && out->supports("ioproxy") && out->set_ioproxy(&proxy);
+    if (inMemory) {
+        bool ok = out->open(named, spec) && out->write_image(spec.format, data) && out->close();
+        if (!ok) throw RuntimeError(path + ": cannot encode the image: " + out->geterror());
+        writeFileAtomic(path, encoded.data(), encoded.size());
+        return;
+    }
+    // No in-memory writer for this format: write the temporary directly, then check the file.
+    OutputTarget target = outputTarget(path);
+    if (target.inPlace) throw RuntimeError(path + ": this format can only be written to a regular file");
+    std::error_code dirError;
+    if (auto parent = fs::path(path).parent_path(); !parent.empty() && !fs::exists(parent))
+        fs::create_directories(parent, dirError);
+    if (dirError) throw RuntimeError(path + ": cannot create its folder: " + dirError.message());
+    std::string tmp = tempSibling(target.path);
+    ScopedTemporary registered(tmp);
+    bool ok = out->open(tmp, spec) && out->write_image(spec.format, data) && out->close();
+    if (!ok) {
+        std::string err = out->geterror();
+        ::unlink(tmp.c_str());
+        throw RuntimeError(path + ": cannot write the image: " + err);
+    }
+    commitTemporary(tmp, target.path);
+}
+
+std::unique_ptr<OIIO::ImageInput> openImage(const std::string& path) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw RuntimeError(path + ": cannot read the image: " + firstLine(OIIO::geterror()));
+    const OIIO::ImageSpec& spec = in->spec();
+    // Our own EXRs carry RGBAZ plus the compositing passes (22 channels and growing), so the
+    // channel cap is generous; the total stays within MAX_READ_PIXELS x 16 floats.
+    const long long pixels = (long long)spec.width * spec.height;
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || pixels > MAX_READ_PIXELS ||
+        spec.nchannels > 64 || pixels * spec.nchannels > MAX_READ_PIXELS * 16)
+        throw RuntimeError(fmt::format(
+            "{}: {}x{} with {} channels is not an image julia4d reads (at most {} pixels, 64 channels)", path,
+            spec.width, spec.height, spec.nchannels, MAX_READ_PIXELS));
+    return in;
+}
+
+LoadedImage readPixels(OIIO::ImageInput& in, const std::string& path) {
+    const OIIO::ImageSpec& spec = in.spec();
+    LoadedImage img;
+    img.width = spec.width;
+    img.height = spec.height;
+    img.channels = spec.nchannels;
+    img.names = spec.channelnames;
+    img.pixels.resize(size_t(spec.width) * spec.height * spec.nchannels);
+    if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
+        throw RuntimeError(path + ": cannot read the image: " + firstLine(in.geterror()));
+    // Some readers only warn about a damaged file; any pending error counts.
+    if (in.has_error()) throw RuntimeError(path + ": cannot read the image: " + firstLine(in.geterror()));
+    return img;
+}
+
+LoadedImage readImage(const std::string& path) {
+    auto in = openImage(path);
+    return readPixels(*in, path);
+}
+
+std::string checkImage(const std::string& path, int width, int height) {
+    try {
+        auto in = openImage(path);
+        if (in->spec().width != width || in->spec().height != height)
+            return fmt::format("it is {}x{}, the frames are {}x{}", in->spec().width, in->spec().height, width, height);
+        readPixels(*in, path);
+        return "";
+    } catch (const RuntimeError& e) {
+        std::string m = e.what();
+        if (m.rfind(path + ": ", 0) == 0) m = m.substr(path.size() + 2);
+        return m;
+    }
+}
+
+std::vector<uint8_t> loadRgb8(const std::string& path, int& w, int& h, int expectW, int expectH) {
+    auto in = openImage(path);
+    w = in->spec().width;
+    h = in->spec().height;
+    if (expectW > 0 && (w != expectW || h != expectH))
+        throw RuntimeError(fmt::format("{} is {}x{}, the other frames {}x{}", path, w, h, expectW, expectH));
+    LoadedImage li = readPixels(*in, path);
+    bool linear = lowerExt(path) == ".exr";
+    Image img(linear ? w : 0, linear ? h : 0);
+    std::vector<uint8_t> rgb(linear ? 0 : size_t(w) * h * 3);
+    for (size_t i = 0; i < size_t(w) * h; ++i)
+        for (int c = 0; c < 3; ++c) {
+            float v = li.pixels[i * li.channels + size_t(std::min(c, li.channels - 1))];
+            if (linear)
+                img.rgba[i * 4 + c] = v;
+            else
+                rgb[i * 3 + c] = uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+        }
+    return linear ? toSrgb8(img) : rgb;
+}
+
+/// The PNG of io/image_memory.h: the same pixels writeImage() puts in a .png file.
+std::vector<unsigned char> encodePng(const Image& img, int compression) {
+    using namespace OIIO;
+    std::vector<unsigned char> png;
+    Filesystem::IOVecOutput proxy(png);
+    auto out = ImageOutput::create("png");
+    if (!out) throw RuntimeError("OpenImageIO has no PNG writer: " + geterror());
+    ImageSpec spec(img.width, img.height, 3, TypeDesc::UINT8);
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    spec.attribute("png:compressionLevel", compression);
+    thread_local std::vector<unsigned char> bytes;
+    toSrgb8(img, bytes);
+    bool ok = out->set_ioproxy(&proxy) && out->open("memory.png", spec) &&
+              out->write_image(TypeDesc::UINT8, bytes.data()) && out->close();
+    if (!ok) throw RuntimeError("cannot encode a PNG in memory: " + out->geterror());
+    return png;
+}
+
+const detail::ImageModule TABLE = {
+    {MODULE_ABI, JULIA4D_VERSION}, writeImage, readImage, checkImage, loadRgb8, encodePng,
+};
+
+}  // namespace
+
+}  // namespace j4d
+
+extern "C" __attribute__((visibility("default"))) const j4d::ModuleHeader* julia4d_image_module() {
+    return &j4d::TABLE.header;
+}

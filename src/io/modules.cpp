@@ -1,0 +1,52 @@
+#include "io/modules.h"
+
+#include <cstdlib>
+#include <dlfcn.h>
+#include <filesystem>
+#include <fmt/format.h>
+#include <string_view>
+
+namespace j4d {
+
+std::string moduleDir() {
+    if (const char* dir = std::getenv("JULIA4D_MODULE_DIR"); dir && *dir) return dir;
+    std::error_code ec;
+    std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    return ec ? std::string(".") : exe.parent_path().string();
+}
+
+const ModuleHeader& loadModule(const char* file, const char* entry, const char* purpose) {
+    const std::string path = (std::filesystem::path(moduleDir()) / file).string();
+    const std::string hint = std::getenv("JULIA4D_MODULE_DIR") ? " (from $JULIA4D_MODULE_DIR)"
+                                                               : " (it belongs beside the julia4d executable, "
+                                                                 "or set JULIA4D_MODULE_DIR to its folder)";
+    auto fail = [&](std::string_view why) {
+        std::string w(why);
+        if (auto n = w.find('\n'); n != std::string::npos) w.resize(n);
+        return ModuleError(fmt::format("{} needs the module {}, which did not load{}: {}", purpose, path, hint,
+                                       escapeText(w)));
+    };
+    // RTLD_NOW: a symbol missing from this executable shows here, not halfway through a frame.
+    // RTLD_LOCAL: OpenImageIO's and FFmpeg's own symbols stay out of the global scope.
+    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+        const char* e = ::dlerror();
+        throw fail(e ? e : "unknown error");
+    }
+    using Entry = const ModuleHeader* (*)();
+    auto get = reinterpret_cast<Entry>(::dlsym(handle, entry));
+    if (!get) {
+        ::dlclose(handle);
+        throw fail(fmt::format("it has no {}() (not a julia4d module)", entry));
+    }
+    const ModuleHeader* table = get();
+    if (!table || table->abi != MODULE_ABI || std::string_view(table->version) != JULIA4D_VERSION) {
+        std::string built = table ? fmt::format("julia4d {} (module interface {})", table->version, table->abi) : "?";
+        ::dlclose(handle);
+        throw fail(fmt::format("it comes from {}, this is julia4d {} (module interface {})", built, JULIA4D_VERSION,
+                               MODULE_ABI));
+    }
+    return *table;  // never closed: the module's code and objects live until exit
+}
+
+}  // namespace j4d
