@@ -107,15 +107,26 @@ add_custom_command(
   DEPENDS ${J4D_STUDIO_WEB} ${PROJECT_SOURCE_DIR}/cmake/embed_assets.cmake
   COMMENT "Embedding the studio page" VERBATIM)
 file(GLOB J4D_STUDIO_SOURCES CONFIGURE_DEPENDS src/studio/*.cpp)
+file(GLOB J4D_STUDIO_MODULE_SOURCES CONFIGURE_DEPENDS src/studio/http_*.cpp)
+list(REMOVE_ITEM J4D_STUDIO_SOURCES ${J4D_STUDIO_MODULE_SOURCES})
 add_library(julia4d_studio STATIC ${J4D_STUDIO_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/studio_assets.cpp)
-target_link_libraries(julia4d_studio PUBLIC julia4d_lib PRIVATE julia4d_warnings PkgConfig::HTTPLIB)
+target_link_libraries(julia4d_studio PUBLIC julia4d_lib PRIVATE julia4d_warnings)
+# The HTTP server, a module too: cpp-httplib brings OpenSSL, zlib and brotli (5 ms per start).
+add_library(julia4d_studio_http MODULE ${J4D_STUDIO_MODULE_SOURCES})
+target_link_libraries(julia4d_studio_http PRIVATE julia4d_headers julia4d_warnings PkgConfig::HTTPLIB)
+set_target_properties(julia4d_studio_http PROPERTIES OUTPUT_NAME julia4d_studio
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 file(GLOB J4D_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(julia4d ${J4D_CLI_SOURCES})
 target_link_libraries(julia4d PRIVATE julia4d_lib julia4d_warnings)
 set_target_properties(julia4d PROPERTIES ENABLE_EXPORTS ON RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 add_dependencies(julia4d julia4d_oiio julia4d_av)
+# Whole: the studio module calls the session and the edits, which nothing else here uses (the
+# options come before the objects on the link line; the archive's second mention adds nothing).
 target_link_libraries(julia4d PRIVATE julia4d_studio)
+target_link_options(julia4d PRIVATE "LINKER:--whole-archive,$<TARGET_FILE:julia4d_studio>,--no-whole-archive")
+add_dependencies(julia4d julia4d_studio_http)
 if(TARGET CLI11::CLI11)
   target_link_libraries(julia4d PRIVATE CLI11::CLI11)
 endif()

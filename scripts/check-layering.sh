@@ -5,7 +5,8 @@
 #    libav*/libsw*; yaml-cpp (include or YAML::) only in src/timeline/yaml_*; OpenImageIO only
 #    in src/io/image_oiio* (the module libjulia4d_oiio.so); libav*/libsw* (include, AV* types,
 #    av_/sws_ calls) only in src/io/av_* (the module libjulia4d_av.so). The executables never
-#    link either library: they load the modules on first use (src/io/modules.h).
+#    link either library: they load the modules on first use (src/io/modules.h). cpp-httplib
+#    (include or httplib::) only in src/studio/http_* (the module libjulia4d_studio.so).
 # 2. The internal module DAG: core <- math <- scene <- fractal <- render; timeline -> scene;
 #    io -> core; pipeline -> {render, timeline, io}; studio -> pipeline; cli -> all. A module may
 #    include its own headers and those of any module it reaches along the arrows (so scene never
@@ -52,6 +53,7 @@ done
 # 1. Third-party walls.
 yaml_re='#[[:space:]]*include[[:space:]]*[<"]yaml-cpp/|YAML::'
 oiio_re='#[[:space:]]*include[[:space:]]*[<"]OpenImageIO/|\bOIIO(::|_[A-Z])|\bOIIO\b'
+http_re='#[[:space:]]*include[[:space:]]*[<"]httplib\.h[>"]|\bhttplib::'
 av_re='#[[:space:]]*include[[:space:]]*[<"]lib(av[a-z]*|sw[a-z]*)/|\bAV[A-Z][A-Za-z]+\b|\b(av|avcodec|avformat|avio|sws|swr)_[a-z_]+[[:space:]]*\('
 for f in "${files[@]}"; do
   rel="${f#"$src"/}"
@@ -67,6 +69,11 @@ for f in "${files[@]}"; do
     while IFS= read -r hit; do
       [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "OpenImageIO outside src/io/image_oiio* (the image module)"
     done < <(matches "$oiio_re" "$f")
+  fi
+  if [[ ! ( $m == studio && $base == http_* ) ]]; then
+    while IFS= read -r hit; do
+      [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "cpp-httplib outside src/studio/http_* (the studio module)"
+    done < <(matches "$http_re" "$f")
   fi
   if [[ ! ( $m == io && $base == av_* ) ]]; then
     while IFS= read -r hit; do

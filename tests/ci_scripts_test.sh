@@ -40,6 +40,8 @@ tree() {
   mk src/pipeline/animation.cpp '#include "timeline/timeline.h"'
   mk src/pipeline/animation.cpp '#include "io/video.h"'
   mk src/studio/server.cpp '#include "pipeline/animation.h"'
+  mk src/studio/http_server.cpp '#include <httplib.h>'
+  mk src/studio/http_server.cpp 'httplib::Server svr;'
   mk src/cli/main.cpp '#include "studio/server.h"'
   mk src/cli/main.cpp '#include <CLI/CLI.hpp>'
 }
@@ -74,6 +76,10 @@ tree; mk src/io/image_oiio.cpp 'AVPacket* p;'
 expect 1 'src/io/image_oiio.cpp:2: libav outside' -- "$layering" "$t/src"
 tree; mk src/fractal/julia.h '#include <libswscale/swscale.h>'
 expect 1 'src/fractal/julia.h:2: libav outside' -- "$layering" "$t/src"
+tree; mk src/studio/server.cpp '#include <httplib.h>'
+expect 1 'src/studio/server.cpp:2: cpp-httplib outside src/studio/http_' -- "$layering" "$t/src"
+tree; mk src/cli/main.cpp 'httplib::Client c;'
+expect 1 'src/cli/main.cpp:3: cpp-httplib outside' -- "$layering" "$t/src"
 tree; mk src/gizmo/a.cpp '#include "core/error.h"'
 expect 1 "unknown module 'gizmo'" -- "$layering" "$t/src"
 

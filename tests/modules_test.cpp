@@ -1,5 +1,5 @@
-// The modules (io/modules.h): OpenImageIO and FFmpeg are loaded only by the commands that read or
-// write images and video, from beside the executable or $JULIA4D_MODULE_DIR; a missing module is
+// The modules (io/modules.h): OpenImageIO, FFmpeg and the studio's HTTP server are loaded only by
+// the commands that read or write images and video, or serve the studio, from beside the executable or $JULIA4D_MODULE_DIR; a missing module is
 // one line and exit status 2, before anything is rendered or written.
 
 #include <catch2/catch.hpp>
@@ -62,6 +62,8 @@ TEST_CASE("commands that touch no images load neither OpenImageIO nor FFmpeg", "
         CHECK(linesWith(r.output, "libOpenImageIO").empty());
         CHECK(linesWith(r.output, "libavcodec").empty());
         CHECK(linesWith(r.output, "libavformat").empty());
+        CHECK(linesWith(r.output, "libcpp-httplib").empty());
+        CHECK(linesWith(r.output, "libssl").empty());
         CHECK(linesWith(r.output, "libjulia4d_").empty());
         // And they need no module at all.
         CHECK(runWithEnv("JULIA4D_MODULE_DIR=" + dir / "none", cmd).status == 0);

@@ -1,0 +1,301 @@
+// libjulia4d_studio.so: the studio's HTTP server (cpp-httplib, with OpenSSL, zlib and brotli
+// behind it), loaded by `julia4d studio` only (studio/server_module.h). The session, the edits
+// and the page's files it serves are the executable's.
+#include "studio/server_module.h"
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <httplib.h>
+#include <iostream>
+#include <thread>
+#include <unistd.h>
+
+#include "core/error.h"
+#include "studio/assets.h"
+#include "studio/edit_timeline.h"
+#include "studio/security.h"
+#include "studio/session.h"
+#include "timeline/scene_doc.h"
+
+namespace j4d::studio {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr size_t MAX_BODY = 64 * 1024;  // the largest body the page sends is ~2 KB of key=value lines
+
+std::vector<std::pair<std::string, std::string>> bodyLines(const std::string& body) {
+    std::vector<std::pair<std::string, std::string>> out;
+    size_t start = 0;
+    while (start < body.size()) {
+        size_t end = body.find('\n', start);
+        if (end == std::string::npos) end = body.size();
+        std::string line = body.substr(start, end - start);
+        start = end + 1;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (line.empty()) continue;
+        size_t eq = line.find('=');
+        if (eq == std::string::npos) throw InputError({"request", 0, 0}, line, "expected key=value");
+        out.emplace_back(line.substr(0, eq), line.substr(eq + 1));
+    }
+    return out;
+}
+
+std::string param(const httplib::Request& req, const char* name, bool required = true) {
+    if (!req.has_param(name)) {
+        if (required) throw InputError({"request", 0, 0}, name, "missing parameter");
+        return "";
+    }
+    return req.get_param_value(name);
+}
+
+double number(const httplib::Request& req, const char* name) {
+    std::string v = param(req, name);
+    try {
+        size_t used = 0;
+        double d = std::stod(v, &used);
+        if (used == v.size() && std::isfinite(d)) return d;
+    } catch (const std::exception&) {
+    }
+    throw InputError({"request", 0, 0}, name, "expected a number, got \"" + v + "\"");
+}
+
+std::string mimeOf(const fs::path& p) {
+    std::string e = p.extension().string();
+    if (e == ".mp4") return "video/mp4";
+    if (e == ".webm") return "video/webm";
+    if (e == ".mkv") return "video/x-matroska";
+    if (e == ".mov") return "video/quicktime";
+    if (e == ".png") return "image/png";
+    if (e == ".jpg" || e == ".jpeg") return "image/jpeg";
+    if (e == ".yaml" || e == ".yml") return "text/plain; charset=utf-8";
+    return "application/octet-stream";
+}
+
+/// Runs a handler; user errors become 400 (403 for refused paths) with a one-line message.
+template <class F>
+void guarded(httplib::Response& res, F&& f) {
+    try {
+        f();
+    } catch (const PathRefused& e) {
+        res.status = 403;
+        res.set_content(std::string("refused: ") + e.what() + "\n", "text/plain");
+    } catch (const InputError& e) {
+        res.status = 400;
+        res.set_content(std::string(e.what()) + "\n", "text/plain");
+    } catch (const std::exception& e) {
+        res.status = 500;
+        res.set_content(std::string("error: ") + e.what() + "\n", "text/plain");
+    }
+}
+
+}  // namespace
+
+int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
+    fs::path root = fs::current_path();
+    if (!o.file.empty()) {
+        if (!fs::is_regular_file(o.file)) throw InputError({o.file, 0, 0}, "", "no such file");
+        root = fs::canonical(o.file).parent_path();
+    }
+    char self[4096];
+    ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+    std::string exe = n > 0 ? std::string(self, size_t(n)) : "/proc/self/exe";
+    // A page that abandons a request closes its socket; writing the answer must not kill us.
+    std::signal(SIGPIPE, SIG_IGN);
+    Session session(root, o.file, exe, o.threads);
+    const std::string token = o.token.empty() ? makeToken() : o.token;
+
+    httplib::Server svr;
+    svr.set_payload_max_length(MAX_BODY);
+    svr.set_tcp_nodelay(true);  // no Nagle delay between a response's headers and its image
+    svr.set_read_timeout(10, 0);
+    svr.set_write_timeout(30, 0);
+    svr.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {
+        std::string given =
+            req.has_param("token") ? req.get_param_value("token") : req.get_header_value("X-Studio-Token");
+        if (tokenMatches(given, token)) return httplib::Server::HandlerResponse::Unhandled;
+        res.status = 403;
+        res.set_content("forbidden: this studio needs its token (open the URL julia4d studio printed)\n", "text/plain");
+        return httplib::Server::HandlerResponse::Handled;
+    });
+    svr.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
+        res.set_header("Cache-Control", "no-store");
+        res.set_header("X-Content-Type-Options", "nosniff");
+        res.set_header("Referrer-Policy", "no-referrer");
+        // Only this server's own files run in the page, and no other site may frame it.
+        res.set_header("Content-Security-Policy",
+                       "default-src 'self'; img-src 'self' blob: data:; frame-ancestors 'none'; base-uri 'none'");
+    });
+
+    auto serveAsset = [&](const std::string& name, httplib::Response& res) {
+        const Asset* a = findAsset(name);
+        if (!a) {
+            res.status = 404;
+            return;
+        }
+        std::string body(reinterpret_cast<const char*>(a->data), a->size);
+        if (name == "index.html")
+            for (size_t at = body.find("{{TOKEN}}"); at != std::string::npos; at = body.find("{{TOKEN}}", at))
+                body.replace(at, 9, token);
+        res.set_content(body, a->mime);
+    };
+    svr.Get("/", [&](const httplib::Request&, httplib::Response& res) { serveAsset("index.html", res); });
+    svr.Get("/studio.js", [&](const httplib::Request&, httplib::Response& res) { serveAsset("studio.js", res); });
+    svr.Get("/studio.css", [&](const httplib::Request&, httplib::Response& res) { serveAsset("studio.css", res); });
+
+    svr.Get("/api/state", [&](const httplib::Request&, httplib::Response& res) {
+        guarded(res, [&] { res.set_content(session.stateJson(), "application/json"); });
+    });
+    svr.Get("/api/scene", [&](const httplib::Request& req, httplib::Response& res) {
+        guarded(res, [&] { res.set_content(session.sceneJson(int(number(req, "frame"))), "application/json"); });
+    });
+    svr.Post("/api/render", [&](const httplib::Request& req, httplib::Response& res) {
+        guarded(res, [&] {
+            uint64_t gen = uint64_t(number(req, "gen"));
+            std::string quality = param(req, "quality");
+            if (quality != "draft" && quality != "full")
+                throw InputError({"request", 0, 0}, "quality", "expected draft or full");
+            Scene scene;
+            if (req.has_param("frame")) {
+                scene = session.frameScene(int(number(req, "frame")));
+            } else {
+                SceneDoc doc;
+                doc.file = "studio";
+                auto lines = bodyLines(req.body);
+                for (size_t i = 0; i < lines.size(); ++i)
+                    applyRequestLine(doc, lines[i].first, lines[i].second, int(i + 1));
+                doc.validate();
+                scene = doc.scene;
+            }
+            ViewImage v = session.renderView(gen, scene, quality == "draft");
+            if (v.stale) {
+                res.status = 204;
+                return;
+            }
+            const Camera& c = v.camera;
+            res.set_header("X-Gen", std::to_string(gen));
+            res.set_header("X-Render-Ms", fmt::format("{:.2f}", v.renderMs));
+            res.set_header("X-Encode-Ms", fmt::format("{:.2f}", v.encodeMs));
+            res.set_header("X-Iterations", std::to_string(v.iterations));
+            res.set_header("X-Size", fmt::format("{}x{}", v.width, v.height));
+            res.set_header("X-Camera",
+                           fmt::format("{{\"right\":[{},{},{},{}],\"up\":[{},{},{},{}],\"forward\":[{},{},{},{}]}}",
+                                       c.right.x, c.right.y, c.right.z, c.right.w, c.up.x, c.up.y, c.up.z, c.up.w,
+                                       c.forward.x, c.forward.y, c.forward.z, c.forward.w));
+            res.set_content(std::string(v.png.begin(), v.png.end()), "image/png");
+        });
+    });
+    auto stateReply = [&](httplib::Response& res) { res.set_content(session.stateJson(), "application/json"); };
+    svr.Post("/api/key", [&](const httplib::Request& req, httplib::Response& res) {
+        guarded(res, [&] {
+            session.setKeys(number(req, "frame"), bodyLines(req.body), parseInterpName(param(req, "interp")));
+            stateReply(res);
+        });
+    });
+    svr.Post("/api/key/delete", [&](const httplib::Request& req, httplib::Response& res) {
+        guarded(res, [&] {
+            session.deleteKeys(number(req, "frame"));
+            stateReply(res);
+        });
+    });
+    svr.Post("/api/key/move", [&](const httplib::Request& req, httplib::Response& res) {
+        guarded(res, [&] {
+            session.moveKeys(number(req, "from"), number(req, "to"));
+            stateReply(res);
+        });
+    });
+    svr.Post("/api/length", [&](const httplib::Request& req, httplib::Response& res) {
+        guarded(res, [&] {
+            double frames = number(req, "frames");
+            if (frames != std::floor(frames) || frames < 1 || frames > 1e7)
+                throw InputError({"request", 0, 0}, "frames", "expected a whole number >= 1");
+            session.setLength(number(req, "fps"), int(frames));
+            stateReply(res);
+        });
+    });
+    svr.Post("/api/save", [&](const httplib::Request& req, httplib::Response& res) {
+        guarded(res, [&] {
+            std::string saved = session.save(param(req, "path"));
+            res.set_content("{\"saved\":" + jsonString(saved) + "}", "application/json");
+        });
+    });
+    svr.Post("/api/open", [&](const httplib::Request& req, httplib::Response& res) {
+        guarded(res, [&] {
+            session.open(param(req, "path"));
+            stateReply(res);
+        });
+    });
+    svr.Post("/api/video", [&](const httplib::Request& req, httplib::Response& res) {
+        guarded(res, [&] {
+            int id = session.startVideo(param(req, "save"), param(req, "output"), param(req, "preview", false) == "1");
+            res.set_content(fmt::format("{{\"job\":{}}}", id), "application/json");
+        });
+    });
+    svr.Get("/api/jobs", [&](const httplib::Request&, httplib::Response& res) {
+        guarded(res, [&] { res.set_content(session.jobsJson(), "application/json"); });
+    });
+    svr.Get("/files", [&](const httplib::Request& req, httplib::Response& res) {
+        guarded(res, [&] {
+            fs::path full = resolveUnder(session.root(), param(req, "path"));
+            if (!fs::is_regular_file(full)) {
+                res.status = 404;
+                res.set_content("no such file\n", "text/plain");
+                return;
+            }
+            auto size = fs::file_size(full);
+            auto in = std::make_shared<std::ifstream>(full, std::ios::binary);
+            res.set_content_provider(size_t(size), mimeOf(full),
+                                     [in](size_t offset, size_t length, httplib::DataSink& sink) {
+                                         char buf[64 * 1024];
+                                         in->seekg(std::streamoff(offset));
+                                         in->read(buf, std::streamsize(std::min(length, sizeof buf)));
+                                         auto got = in->gcount();
+                                         if (got <= 0) return false;
+                                         sink.write(buf, size_t(got));
+                                         return true;
+                                     });
+        });
+    });
+
+    int port = o.port;
+    if (port == 0)
+        port = svr.bind_to_any_port(o.host);
+    else if (!svr.bind_to_port(o.host, port))
+        port = -1;
+    if (port < 0)
+        throw InputError(
+            {"command line", 0, 0}, "--port",
+            fmt::format(
+                "cannot listen on {}:{} (in use, or not an address of this machine; --port 0 takes any free port)",
+                o.host, o.port));
+    if (!isLoopback(o.host))
+        std::cerr << fmt::format(
+            "julia4d studio: warning: --host {} is not a loopback address: anyone who can reach this machine and "
+            "learns the token can read and write files in {}\n",
+            o.host, root.string());
+    std::string shown = o.host == "0.0.0.0" || o.host == "::" ? "127.0.0.1" : o.host;
+    std::cout << fmt::format("http://{}:{}/?token={}", shown.find(':') != std::string::npos ? "[" + shown + "]" : shown,
+                             port, token)
+              << std::endl;
+    std::cerr << fmt::format("julia4d studio: serving {} (Ctrl-C stops)\n", root.string());
+
+    std::thread server([&] { svr.listen_after_bind(); });
+    while (!stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    svr.stop();
+    server.join();
+    session.stopJobs();
+    std::cerr << "julia4d studio: stopped\n";
+    return 0;
+}
+
+}  // namespace j4d::studio
+
+extern "C" __attribute__((visibility("default"))) const j4d::ModuleHeader* julia4d_studio_module() {
+    static const j4d::studio::detail::StudioModule table = {{j4d::MODULE_ABI, JULIA4D_VERSION},
+                                                            j4d::studio::serveStudio};
+    return &table.header;
+}
