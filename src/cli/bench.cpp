@@ -2,11 +2,16 @@
 // when asked, POV-Ray's julia_fractal on the same set.
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
 
@@ -84,6 +89,41 @@ double runSeconds(const std::string& cmd) {
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+/// Milliseconds from starting `args` (output to /dev/null, no shell in between) to its exit.
+double spawnMs(const std::vector<std::string>& args) {
+    std::vector<char*> argv;
+    std::string line;
+    for (const auto& s : args) {
+        argv.push_back(const_cast<char*>(s.c_str()));
+        line += (line.empty() ? "" : " ") + s;
+    }
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t io;
+    posix_spawn_file_actions_init(&io);
+    posix_spawn_file_actions_addopen(&io, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&io, 2, "/dev/null", O_WRONLY, 0);
+    auto t = Clock::now();
+    pid_t pid = -1;
+    int err = ::posix_spawn(&pid, argv[0], &io, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&io);
+    if (err != 0) throw RuntimeError("cannot start " + line + ": " + std::strerror(err));
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    double ms = std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw RuntimeError("benchmark command failed: " + line);
+    return ms;
+}
+
+/// The median of 5 runs of `args`, after one to warm the page cache.
+double startupMs(const std::vector<std::string>& args) {
+    spawnMs(args);
+    std::vector<double> ms;
+    for (int i = 0; i < 5; ++i) ms.push_back(spawnMs(args));
+    std::sort(ms.begin(), ms.end());
+    return ms[2];
+}
+
 }  // namespace
 
 int benchCommand(const BenchArgs& a) {
@@ -127,10 +167,24 @@ int benchCommand(const BenchArgs& a) {
                                  double(best.samples) / double(best.rays), 100.0 * best.refined / double(best.rays));
     }
 
-    if (a.quick) return 0;
-    // Whole animations through the real pipeline (render, PNG or H.264 on the writer thread).
+    // Start-up of the commands that touch no images (OpenImageIO and FFmpeg stay unloaded: io/modules.h).
     fs::path dir = fs::temp_directory_path() / ("julia4d-bench-" + std::to_string(::getpid()));
     fs::create_directories(dir);
+    const std::string self = fs::read_symlink("/proc/self/exe").string();
+    {
+        std::string scene = (dir / "scene.yaml").string();
+        writeFileAtomic(scene, "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 1280, height: 720}\n");
+        double version = startupMs({self, "--version"}), validate = startupMs({self, "validate", scene});
+        std::cout << fmt::format("\nstart-up, whole process, median of 5: --version {:.1f} ms, validate SCENE {:.1f} ms\n",
+                                 version, validate);
+    }
+
+    std::error_code ec;
+    if (a.quick) {
+        fs::remove_all(dir, ec);
+        return 0;
+    }
+    // Whole animations through the real pipeline (render, PNG or H.264 on the writer thread).
     std::string tl = (dir / "anim.yaml").string();
     auto writeTimeline = [&](int frames) {
         writeFileAtomic(tl,
@@ -140,7 +194,6 @@ int benchCommand(const BenchArgs& a) {
                                     "    - {{frame: 0, value: 0, interp: linear}}\n    - {{frame: {}, value: {}}}\n",
                                     frames, frames, frames));
     };
-    std::string self = fs::read_symlink("/proc/self/exe").string();
     std::string th = " --threads " + std::to_string(threads);
     writeTimeline(10);
     double png10 = runSeconds(self + " animate " + tl + " -q" + th + " -o " + (dir / "f_%03d.png").string());
@@ -177,7 +230,6 @@ julia_fractal { <-0.2, 0.8, 0, 0> quaternion sqr max_iteration 8 precision 15 sl
         std::cout << fmt::format("POV-Ray julia_fractal, 10 frames:{:7.2f} s; julia4d is {:.1f}x faster\n", ten,
                                  ten / png10);
     }
-    std::error_code ec;
     fs::remove_all(dir, ec);
     return 0;
 }
