@@ -1,11 +1,12 @@
 #pragma once
-// The parts of julia4d that need OpenImageIO or FFmpeg live in two shared modules beside the
-// executable and are loaded on first use (dlopen), so that the commands which read and write no
-// images (--version, keys, validate, sample, render --pixel) never map those libraries: through
+// The parts of julia4d that need OpenImageIO, FFmpeg or cpp-httplib live in shared modules beside
+// the executable and are loaded on first use (dlopen), so that the commands which read and write
+// no images (--version, keys, validate, sample, render --pixel) never map those libraries: through
 // Debian's packages they reach about 260 shared objects, whose relocation and static constructors
-// cost 0.3-0.8 s at every process start.
-//   libjulia4d_oiio.so  still images: io/image_io.h (writeImage, readImage, ...), io/image_memory.h
-//   libjulia4d_av.so    video and sound: io/video.h, io/audio_decode.h
+// cost 0.35 s of CPU (0.5-0.8 s of wall time) at every process start.
+//   libjulia4d_oiio.so    still images: io/image_io.h (writeImage, readImage, ...), io/image_memory.h
+//   libjulia4d_av.so      video and sound: io/video.h, io/audio_decode.h
+//   libjulia4d_studio.so  the studio's HTTP server: studio/server.h (runStudio)
 // A module is looked for in $JULIA4D_MODULE_DIR when that is set, else in the folder of the
 // running executable (/proc/self/exe). It exports one C function returning a table of function
 // pointers (io/image_module.h, io/av_module.h) and calls back into the executable for the
