@@ -3,8 +3,10 @@
 #   scripts/check-layering.sh [SRC_DIR]      (default: src/ of this checkout)
 # 1. Third-party walls: src/{core,math,scene,fractal,render} include no yaml-cpp, OpenImageIO or
 #    libav*/libsw*; yaml-cpp (include or YAML::) only in src/timeline/yaml_*; OpenImageIO only
-#    in src/io/image_*; libav*/libsw* (include, AV* types, av_/sws_ calls) only in
-#    src/io/video*, src/io/audio* and src/io/av_* (the shared RAII wrappers).
+#    in src/io/image_oiio* (the module libjulia4d_oiio.so); libav*/libsw* (include, AV* types,
+#    av_/sws_ calls) only in src/io/av_* (the module libjulia4d_av.so). The executables never
+#    link either library: they load the modules on first use (src/io/modules.h). cpp-httplib
+#    (include or httplib::) only in src/studio/http_* (the module libjulia4d_studio.so).
 # 2. The internal module DAG: core <- math <- scene <- fractal <- render; timeline -> scene;
 #    io -> core; pipeline -> {render, timeline, io}; studio -> pipeline; cli -> all. A module may
 #    include its own headers and those of any module it reaches along the arrows (so scene never
@@ -51,6 +53,7 @@ done
 # 1. Third-party walls.
 yaml_re='#[[:space:]]*include[[:space:]]*[<"]yaml-cpp/|YAML::'
 oiio_re='#[[:space:]]*include[[:space:]]*[<"]OpenImageIO/|\bOIIO(::|_[A-Z])|\bOIIO\b'
+http_re='#[[:space:]]*include[[:space:]]*[<"]httplib\.h[>"]|\bhttplib::'
 av_re='#[[:space:]]*include[[:space:]]*[<"]lib(av[a-z]*|sw[a-z]*)/|\bAV[A-Z][A-Za-z]+\b|\b(av|avcodec|avformat|avio|sws|swr)_[a-z_]+[[:space:]]*\('
 for f in "${files[@]}"; do
   rel="${f#"$src"/}"
@@ -62,14 +65,19 @@ for f in "${files[@]}"; do
         "yaml-cpp outside src/timeline/yaml_*$([[ $core == 1 ]] && echo ' (the render core never sees it)')"
     done < <(matches "$yaml_re" "$f")
   fi
-  if [[ ! ( $m == io && $base == image_* ) ]]; then
+  if [[ ! ( $m == io && $base == image_oiio* ) ]]; then
     while IFS= read -r hit; do
-      [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "OpenImageIO outside src/io/image_*"
+      [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "OpenImageIO outside src/io/image_oiio* (the image module)"
     done < <(matches "$oiio_re" "$f")
   fi
-  if [[ ! ( $m == io && ( $base == video* || $base == audio* || $base == av_* ) ) ]]; then
+  if [[ ! ( $m == studio && $base == http_* ) ]]; then
     while IFS= read -r hit; do
-      [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "libav outside src/io/video*, src/io/audio* and src/io/av_*"
+      [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "cpp-httplib outside src/studio/http_* (the studio module)"
+    done < <(matches "$http_re" "$f")
+  fi
+  if [[ ! ( $m == io && $base == av_* ) ]]; then
+    while IFS= read -r hit; do
+      [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "libav outside src/io/av_* (the video module)"
     done < <(matches "$av_re" "$f")
   fi
 done
