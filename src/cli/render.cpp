@@ -28,15 +28,19 @@ static void printPixelTrace(const Scene& scene, const std::string& spec) {
     MarchSetup setup = makeMarchSetup(scene);
     Vec4 dir = cam.ray(x, y);
     double t0 = 0, t1 = 0;
-    bool meets = rayInterval(setup, cam.eye, dir, t0, t1);
+    uint8_t clipBy = CUT_NONE;
+    bool meets = rayInterval(setup, cam.eye, dir, t0, t1, clipBy);
     RayHit h = marchRay(setup, cam.eye, dir);
     std::cout << fmt::format("pixel: [{}, {}]\norigin: [{}, {}, {}, {}]\ndirection: [{}, {}, {}, {}]\n", x, y,
                              cam.eye.x, cam.eye.y, cam.eye.z, cam.eye.w, dir.x, dir.y, dir.z, dir.w);
     if (meets)
-        std::cout << fmt::format("interval: [{}, {}]\n", t0, t1);
+        std::cout << fmt::format("interval: [{}, {}]\nnear end: {}\n", t0, t1,
+                                 cutName(clipBy));
     else
         std::cout << "interval: none (the ray misses the bounding sphere)\n";
-    std::cout << fmt::format("hit: {}\ndepth: {}\niterations: {}\n", h.hit, h.t, h.iterations);
+    // cut: what cut the set open where the hit is the interval's first sample (near, plane1 ..), else none.
+    std::cout << fmt::format("hit: {}\ndepth: {}\ncut: {}\niterations: {}\n", h.hit, h.t, cutName(h.cut),
+                             h.iterations);
     if (h.hit) {
         Vec4 p = cam.eye + h.t * dir;
         std::cout << fmt::format("point: [{}, {}, {}, {}]\n", p.x, p.y, p.z, p.w);

@@ -66,7 +66,13 @@ double certifiedEmptyRadius(const FractalParams& f, const Vec4& p, bool* inside,
 }
 
 bool eyeInsideSet(const Scene& scene) {
-    return insideSet(scene.fractal, applyRotation(scene.camera).position);
+    const Vec4 eye = applyRotation(scene.camera).position;
+    // An eye on the removed side of a cut plane is not inside the set that is rendered.
+    for (const CutPlane& c : scene.cut.planes) {
+        const double len = glm::length(c.normal);
+        if (len > 0 && glm::dot(c.normal / len, eye) > c.offset) return false;
+    }
+    return insideSet(scene.fractal, eye);
 }
 
 }  // namespace j4d

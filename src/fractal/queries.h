@@ -47,7 +47,8 @@ double certifiedEmptyRadius(const FractalParams& f, const Vec4& p, bool* inside 
 
 /// True if the eye (camera.position after camera.rotate) lies inside the n-iteration set: the
 /// near clip then cuts the set open (rays whose first sample is inside are hits at t = near,
-/// flagged as cuts), which `validate` warns about.
+/// flagged as cuts), which `validate` warns about. An eye on the removed side of a cut plane
+/// (scene.cut) is not inside the rendered set.
 bool eyeInsideSet(const Scene& scene);
 
 }  // namespace j4d

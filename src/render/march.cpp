@@ -10,6 +10,7 @@ MarchSetup makeMarchSetup(const Scene& scene) {
     MarchSetup s;
     s.fractal = scene.fractal;
     s.march = scene.march;
+    s.cuts = makeCutSet(scene.cut);
     s.boundRadius = boundingRadius(scene.fractal);
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
     s.pixelAngle = 2.0 * cam.tanHalfFov / scene.image.height;
@@ -43,6 +44,8 @@ struct Marcher {
         }
         return t;
     }
+
+    uint8_t cutCode = CUT_NEAR;  // who set t0 (rayInterval)
 
     RayHit scan(double t0, double t1, bool bisect, bool skipEmpty) {
         const int z = s.march.zResolution;
@@ -90,18 +93,20 @@ struct Marcher {
         return miss();
     }
 
-    RayHit hitAt(double t) { return {t, true, false, iters}; }
-    RayHit cutAt(double t) { return {t, true, true, iters}; }
-    RayHit miss() { return {std::numeric_limits<double>::infinity(), false, false, iters}; }
+    RayHit hitAt(double t) { return {t, true, CUT_NONE, iters}; }
+    RayHit cutAt(double t) { return {t, true, cutCode, iters}; }
+    RayHit miss() { return {std::numeric_limits<double>::infinity(), false, CUT_NONE, iters}; }
 };
 
 }  // namespace
 
 RayHit marchRay(const MarchSetup& s, const Vec4& origin, const Vec4& dir) {
     double t0, t1;
-    if (!rayInterval(s, origin, dir, t0, t1)) return {};
+    uint8_t code;
+    if (!rayInterval(s, origin, dir, t0, t1, code)) return {};
     return withAlgebra(s.fractal.algebra, [&](auto alg) {
         Marcher<decltype(alg)> m{s, juliaConst(s.fractal), origin, dir};
+        m.cutCode = code;
         switch (s.march.method) {
             case Method::Fixed:
                 return m.scan(t0, t1, false, false);

@@ -16,6 +16,11 @@
 // exactly and flagged as a cut (the near clip cuts the set open; shading uses the clip's normal).
 // Depth is never below near.
 //
+// Cut planes (scene.cut) clip each ray's interval further to the kept side of every plane; the
+// grid (and the depth contract's samples) then spans the clipped interval. When a plane raised
+// near, a first-sample hit is that plane's cut face (its cap), flagged with the plane's code.
+// Without planes nothing changes.
+//
 // near/far "auto" clip each ray to a sphere that provably holds the whole set: every inside
 // point satisfies |q_1| <= bailout and |q^2| >= m |q|^2 (m = SQR_NORM_MIN), so
 // |q_0| <= sqrt((bailout + |mu|) / m).
@@ -27,6 +32,7 @@
 
 #include "fractal/queries.h"
 #include "render/camera.h"
+#include "render/cuts.h"
 #include "scene/scene.h"
 
 namespace j4d {
@@ -34,22 +40,25 @@ namespace j4d {
 struct RayHit {
     double t = std::numeric_limits<double>::infinity();  // +inf = miss
     bool hit = false;
-    bool cut = false;  // the first sample (at near) is inside: the near clip cuts the set
+    uint8_t cut = CUT_NONE;  // the first sample (at near) is inside: who cut the set there
     uint64_t iterations = 0;
 };
+
 
 /// Everything a ray march needs, prepared once per frame.
 struct MarchSetup {
     FractalParams fractal;
     MarchParams march;
+    CutSet cuts;             // the cut planes that are on
     double boundRadius = 0;  // radius of the sphere holding the set
     double pixelAngle = 0;   // pixel footprint per unit distance (for de_epsilon)
 };
 
 MarchSetup makeMarchSetup(const Scene& scene);
 
-/// The [near, far] interval a ray scans; false if the ray cannot meet the set.
-inline bool rayInterval(const MarchSetup& s, const Vec4& o, const Vec4& d, double& t0, double& t1) {
+/// The [near, far] interval a ray scans, clipped by the cut planes; false if the ray cannot meet
+/// the (kept part of the) set. code: CUT_NEAR, or the code of the plane that set t0.
+inline bool rayInterval(const MarchSetup& s, const Vec4& o, const Vec4& d, double& t0, double& t1, uint8_t& code) {
     bool autoNear = !s.march.nearPlane, autoFar = !s.march.farPlane;
     double sNear = 0, sFar = 0;
     if (autoNear || autoFar) {
@@ -65,8 +74,17 @@ inline bool rayInterval(const MarchSetup& s, const Vec4& o, const Vec4& d, doubl
     }
     t0 = autoNear ? sNear : *s.march.nearPlane;
     t1 = autoFar ? sFar : *s.march.farPlane;
+    code = CUT_NEAR;
+    if (s.cuts.count && !s.cuts.clip(o, d, t0, t1, code)) return false;
     return t1 > t0;
 }
+
+inline bool rayInterval(const MarchSetup& s, const Vec4& o, const Vec4& d, double& t0, double& t1) {
+    uint8_t code;
+    return rayInterval(s, o, d, t0, t1, code);
+}
+
+
 
 /// Marches one ray (any algebra, any method).
 RayHit marchRay(const MarchSetup& s, const Vec4& origin, const Vec4& dir);

@@ -71,7 +71,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                     if (h.hit) {
                         ++localHits;
                         pass.img.depth[pass.img.index(x, y)] = float(h.t);
-                        pass.img.cut[pass.img.index(x, y)] = h.cut;
+                        pass.img.cut[pass.img.index(x, y)] = h.cut;  // the code: near clip or plane
                     }
                 }
         } else {
@@ -81,7 +81,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                 ts[MAXRAYS];
             alignas(64) float cx[MAXBLOCKS], cy[MAXBLOCKS], cz[MAXBLOCKS], cw[MAXBLOCKS], spread[MAXBLOCKS],
                 c0[MAXBLOCKS], c1[MAXBLOCKS], cOut[MAXBLOCKS];
-            uint8_t cut[MAXRAYS];
+            uint8_t cut[MAXRAYS], clipBy[MAXRAYS];
             int px[MAXRAYS], py[MAXRAYS], blockOf[MAXRAYS];
             size_t n = 0, blocks = 0;
             for (int by = y0; by < y1; by += 4)
@@ -95,7 +95,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                         for (int x = bx; x < ex; ++x) {
                             Vec4 d = cam.ray(x, y);
                             double a, b;
-                            if (!rayInterval(setup, cam.eye, d, a, b)) continue;
+                            if (!rayInterval(setup, cam.eye, d, a, b, clipBy[n])) continue;
                             dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
                             t0[n] = float(a), t1[n] = float(b);
                             px[n] = x, py[n] = y, blockOf[n] = int(blocks);
@@ -121,7 +121,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                 if (std::isfinite(th[i])) {
                     ++localHits;
                     pass.img.depth[pass.img.index(px[i], py[i])] = th[i];
-                    pass.img.cut[pass.img.index(px[i], py[i])] = cut[i];
+                    pass.img.cut[pass.img.index(px[i], py[i])] = cut[i] ? clipBy[i] : CUT_NONE;
                 }
         }
         iters += localIters;
@@ -185,6 +185,12 @@ const std::vector<std::string>& passChannels() {
 
 namespace {
 
+/// The normal of a cut face: -forward for the near clip, the plane's unit normal (which faces
+/// the eye, since the plane raised the ray's near end) for a cut plane.
+Vec4 cutNormal(const CutSet& cuts, const Camera& cam, uint8_t code) {
+    return code == CUT_NEAR ? -cam.forward : cuts.capNormal(code);
+}
+
 constexpr int NP_CHANNELS = 8;  // N.x .. N.w, P.x .. P.w ahead of the shading passes in Image::aux
 
 void writeNP(float* aux, const Vec4& n, const Vec4& p) {
@@ -224,7 +230,7 @@ struct Refiner {
     struct Sample {
         Vec4 dir;
         double t = INFINITY;  // +inf: missed
-        bool cut = false;     // hit at t = near where the near clip cuts the set
+        uint8_t cut = CUT_NONE;  // hit at t = near: who cut the set there (render/march.h)
         Vec3 color{0};
         Vec4 normal{0}, point{0};
     };
@@ -239,7 +245,7 @@ struct Refiner {
         alignas(64) float cx[MAXRAYS], cy[MAXRAYS], cz[MAXRAYS], cw[MAXRAYS], spread[MAXRAYS], c0[MAXRAYS], c1[MAXRAYS],
             cOut[MAXRAYS];
         int slotOf[MAXRAYS], coneOf[MAXRAYS];
-        uint8_t cut[MAXRAYS];
+        uint8_t cut[MAXRAYS], clipBy[MAXRAYS];
         uint64_t iters = 0;
         if (!usePackets(scene)) {
             for (int i = 0; i < count; ++i) {
@@ -247,7 +253,7 @@ struct Refiner {
                 RayHit h = marchRay(setup, cam.eye, sm.dir);
                 iters += h.iterations;
                 sm.t = h.hit ? h.t : INFINITY;
-                sm.cut = h.hit && h.cut;
+                sm.cut = h.hit ? h.cut : CUT_NONE;
             }
         } else {
             // Rays that can meet the set; the rays of one pixel form one cone block.
@@ -266,7 +272,7 @@ struct Refiner {
             for (int i = 0; i < count; ++i) {
                 Sample& sm = smp[slots[i]];
                 sm.t = INFINITY;
-                sm.cut = false;
+                sm.cut = CUT_NONE;
                 if (blockOfSlot[slots[i]] != block) {
                     closeBlock();
                     block = blockOfSlot[slots[i]];
@@ -275,7 +281,7 @@ struct Refiner {
                 }
                 const Vec4& d = sm.dir;
                 double a, e;
-                if (!rayInterval(setup, cam.eye, d, a, e)) continue;
+                if (!rayInterval(setup, cam.eye, d, a, e, clipBy[n])) continue;
                 dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
                 t0[n] = float(a), t1[n] = float(e);
                 slotOf[n] = slots[i], coneOf[n] = int(blocks);
@@ -293,7 +299,7 @@ struct Refiner {
                 }
                 iters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th, cut);
                 for (size_t i = 0; i < n; ++i)
-                    if (std::isfinite(th[i])) smp[slotOf[i]].t = th[i], smp[slotOf[i]].cut = cut[i];
+                    if (std::isfinite(th[i])) smp[slotOf[i]].t = th[i], smp[slotOf[i]].cut = cut[i] ? clipBy[i] : CUT_NONE;
             }
         }
         // The hits are shaded in one batch (shadow rays and AO taps in SIMD packets).
@@ -312,7 +318,7 @@ struct Refiner {
             in.dir = sm.dir;
             in.t = sm.t;
             double h = 0.5 * sm.t * 2.0 * cam.tanHalfFov / cam.height;  // half a pixel footprint
-            in.normal = sm.cut ? -cam.forward  // the near clip's normal, as for the centres
+            in.normal = sm.cut ? cutNormal(setup.cuts, cam, sm.cut)  // as for the centres
                                : gradientNormal(scene.fractal, cam, in.point, sm.dir, h, iters);
             hitSlot[hits++] = slots[i];
         }
@@ -439,6 +445,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
     Image& img = pass.img;
     const ShadingContext ctx(scene, cam);
     const Normals normals = scene.shading.normals;
+    const CutSet cuts = makeCutSet(scene.cut);
     const bool passes = opt.passes;
     const size_t passCount = shadePassChannels().size();
     std::atomic<uint64_t> shadeIters{0};
@@ -467,8 +474,8 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                 in.point = cam.eye + t * dir;
                 in.dir = dir;
                 in.t = t;
-                if (img.cut[img.index(x, y)]) {
-                    in.normal = -cam.forward;  // the near clip cuts the set open: the clip's normal
+                if (uint8_t code = img.cut[img.index(x, y)]) {
+                    in.normal = cutNormal(cuts, cam, code);  // the cut face: the clip's or the plane's normal
                 } else if (normals == Normals::Gradient) {
                     double h = 0.5 * t * 2.0 * cam.tanHalfFov / cam.height;  // half a pixel footprint
                     in.normal = gradientNormal(scene.fractal, cam, in.point, dir, h, localIters);

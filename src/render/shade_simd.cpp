@@ -62,6 +62,19 @@ FieldConst<hn::Vec<D>> fieldConst(D df, const FieldPacket& f) {
             f.maxIterations};
 }
 
+/// d, or more where q lies on the removed side of a cut plane: the larger of d and the signed
+/// distance into the removed side (a lower bound on the distance to anything kept).
+template <class D, class V>
+HWY_INLINE V keptDistance(D df, const FieldPacket& f, const Q4<V>& q, V d) {
+    for (int k = 0; k < f.cutCount; ++k) {
+        const float* n = f.cutNormal[k];
+        const V s = hn::Set(df, n[0]) * q.r + hn::Set(df, n[1]) * q.i + hn::Set(df, n[2]) * q.j +
+                    hn::Set(df, n[3]) * q.k - hn::Set(df, f.cutOffset[k]);
+        d = hn::IfThenElse(s > d, s, d);  // a comparison, not Max: NaN alike on every target
+    }
+    return d;
+}
+
 /// The Newton distance at q for the lanes in `active` (0 where q is inside the set, which
 /// `inside` reports); adds the applications of f to iterCount.
 template <class A, class D, class V, class M, class VI>
@@ -147,6 +160,7 @@ void FieldDistanceT(const FieldPacket& f, size_t count, const float* px, const f
         auto iterCount = hn::Zero(di);
         hn::Mask<decltype(df)> inside;
         auto dist = newtonDistance<A>(df, c, q, hn::FirstN(df, lanes), inside, iterCount);
+        if (f.cutCount) dist = keptDistance(df, f, q, dist);
         storeLanes(df, dist, d, base, lanes);
         addLanes(di, iterCount, iters, base, lanes);
     }
@@ -176,7 +190,8 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
         for (int step = 0; step < maxSteps && !hn::AllFalse(df, active); ++step) {
             const Q4<V> p{o.r + t * L.r, o.i + t * L.i, o.j + t * L.j, o.k + t * L.k};
             hn::Mask<decltype(df)> inside;
-            const V d = newtonDistance<A>(df, c, p, active, inside, iterCount);
+            V d = newtonDistance<A>(df, c, p, active, inside, iterCount);
+            if (f.cutCount) d = keptDistance(df, f, p, d);  // the penumbra ignores the removed part
             v = hn::IfThenElse(inside, zero, v);
             active = hn::AndNot(inside, active);
             if (soft) {

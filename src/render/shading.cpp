@@ -95,7 +95,8 @@ ShadingContext::ShadingContext(const Scene& s, const Camera& c)
       fill(glm::normalize(s.shading.fill.direction)),
       boundRadius(boundingRadius(s.fractal)),
       tanSoft(s.shading.shadows == Shadows::Soft ? std::tan(s.shading.shadowSoftness * M_PI / 180) : 0.0),
-      exposureScale(std::exp2(s.shading.exposure)) {}
+      exposureScale(std::exp2(s.shading.exposure)),
+      cuts(makeCutSet(s.cut)) {}
 
 namespace {
 
@@ -179,12 +180,18 @@ double sphereExit(const Vec4& o, const Vec4& d, double R) {
     return disc > 0 ? std::max(0.0, -b + std::sqrt(disc)) : 0.0;
 }
 
-FieldPacket fieldPacket(const FractalParams& f) {
+FieldPacket fieldPacket(const FractalParams& f, const CutSet& cuts) {
     FieldPacket fp;
     fp.algebra = f.algebra;
     for (int c = 0; c < 4; ++c) fp.mu[c] = float(f.mu[c]);
     fp.maxIterations = f.maxIterations;
     fp.bailout = float(f.bailout);
+    // The removed side holds nothing: AO taps and penumbrae measure their distance to what is kept.
+    fp.cutCount = cuts.count;
+    for (int k = 0; k < cuts.count; ++k) {
+        for (int c = 0; c < 4; ++c) fp.cutNormal[k][c] = float(cuts.planes[size_t(k)].normal[c]);
+        fp.cutOffset[k] = float(cuts.planes[size_t(k)].offset);
+    }
     return fp;
 }
 
@@ -212,7 +219,7 @@ struct Lanes {
 
 void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeResult* out) {
     const ShadingParams& sh = ctx.scene.shading;
-    const FieldPacket fp = fieldPacket(ctx.scene.fractal);
+    const FieldPacket fp = fieldPacket(ctx.scene.fractal, ctx.cuts);
     struct LightUse {
         const LightParams& p;
         const Vec4& dir;
@@ -232,10 +239,21 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
             if (!(glm::dot(in[i].normal, L.dir) > 0)) continue;
             double off = SHADOW_OFFSET * in[i].t;
             Vec4 o = in[i].point + off * in[i].normal;
+            double tEnd = sphereExit(o, L.dir, ctx.boundRadius), bias = off;
+            if (ctx.cuts.count) {
+                // Only the kept part of the set casts shadows: the ray starts where it enters the
+                // kept side (the penumbra's distance still counts from o) and ends where it leaves.
+                double tBegin = 0;
+                uint8_t code;
+                if (!ctx.cuts.clip(o, L.dir, tBegin, tEnd, code)) continue;  // nothing kept on the way: lit
+                o += tBegin * L.dir;
+                tEnd -= tBegin;
+                bias += tBegin;
+            }
             lanes.push(o, i);
-            lanes.a.push_back(float(sphereExit(o, L.dir, ctx.boundRadius)));
+            lanes.a.push_back(float(tEnd));
             lanes.b.push_back(float(SHADOW_MIN_STEP * in[i].t));  // smallest step
-            lanes.c.push_back(float(off));                        // penumbra bias
+            lanes.c.push_back(float(bias));                       // penumbra bias
         }
         lanes.ready();
         const float dir[4] = {float(L.dir.x), float(L.dir.y), float(L.dir.z), float(L.dir.w)};

@@ -12,6 +12,7 @@
 
 #include "core/image.h"
 #include "render/camera.h"
+#include "render/cuts.h"
 #include "render/tiles.h"
 #include "scene/scene.h"
 
@@ -48,6 +49,7 @@ struct ShadingContext {
     double boundRadius;    // a sphere about the origin holding the whole set (shadow rays end there)
     double tanSoft;        // soft shadows: tangent of the light's angular radius; 0 = hard
     double exposureScale;  // 2^exposure
+    CutSet cuts;           // the cut planes: the removed side casts no shadow and occludes nothing
 
     ShadingContext(const Scene& s, const Camera& c);
 };

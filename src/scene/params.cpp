@@ -132,6 +132,18 @@ const std::vector<Entry>& entries() {
          J4D_FIELD(march.deMaxSteps)},
         {{"march.de_epsilon", ParamKind::Number, {}, "de: hit when the estimate is below this many pixel footprints"},
          J4D_FIELD(march.deEpsilon)},
+        {{"cut.plane1.normal", ParamKind::Vector4, XYZW, "cut plane 1: 4D normal toward the side it removes (any length; all zero = off)"},
+         J4D_FIELD(cut.planes[0].normal)},
+        {{"cut.plane1.offset", ParamKind::Number, {}, "cut plane 1: keeps the points p with dot(n, p) <= offset, n the unit normal (scene units)"},
+         J4D_FIELD(cut.planes[0].offset)},
+        {{"cut.plane2.normal", ParamKind::Vector4, XYZW, "cut plane 2: normal (see cut.plane1.normal)"},
+         J4D_FIELD(cut.planes[1].normal)},
+        {{"cut.plane2.offset", ParamKind::Number, {}, "cut plane 2: offset (see cut.plane1.offset)"},
+         J4D_FIELD(cut.planes[1].offset)},
+        {{"cut.plane3.normal", ParamKind::Vector4, XYZW, "cut plane 3: normal (see cut.plane1.normal)"},
+         J4D_FIELD(cut.planes[2].normal)},
+        {{"cut.plane3.offset", ParamKind::Number, {}, "cut plane 3: offset (see cut.plane1.offset)"},
+         J4D_FIELD(cut.planes[2].offset)},
         {{"shading.preset", ParamKind::Enum, PRESET_NAMES,
           "studio (shadows, AO, gradient background, filmic) or paper (section 5.2); keys set next to it override it"},
          J4D_FIELD(shading.preset)},
@@ -288,7 +300,7 @@ std::optional<ParamTarget> resolveParam(const std::string& path) {
     if (auto t = resolveFull(path)) return t;
     // Short forms: "mu" -> "fractal.mu", "fov" -> "camera.fov", when exactly one section has it.
     std::optional<ParamTarget> found;
-    for (const char* section : {"fractal.", "camera.", "march.", "shading.", "image."}) {
+    for (const char* section : {"fractal.", "camera.", "march.", "cut.", "shading.", "image."}) {
         if (auto t = resolveFull(section + path)) {
             if (found) return std::nullopt;
             found = t;
@@ -490,6 +502,12 @@ void validateScene(const Scene& s, const std::function<SourceLoc(const std::stri
     range("march.de_max_steps", s.march.deMaxSteps, 1, 1000000);
     if (s.march.deEpsilon <= 0) fail("march.de_epsilon", "must be positive");
     const ShadingParams& sh = s.shading;
+    for (int k = 0; k < CUT_PLANES; ++k) {
+        const CutPlane& c = s.cut.planes[size_t(k)];
+        const std::string key = fmt::format("cut.plane{}", k + 1);
+        for (int i = 0; i < 4; ++i) range(key + ".normal", c.normal[i], -MAX_COORDINATE, MAX_COORDINATE);
+        range(key + ".offset", c.offset, -MAX_COORDINATE, MAX_COORDINATE);
+    }
     range("shading.ambient", sh.ambient, 0, 1);
     range("shading.specular", sh.specular, 0, 10);
     range("shading.shininess", sh.shininess, 0, 10000);

@@ -127,8 +127,26 @@ struct ImageParams {
     Filter filter = Filter::Gaussian;  // box | gaussian: how a pixel's samples are spread (render/sampling.h)
 };
 
+/// One cut half-space: a 4D plane that cuts the set open (Quat's cut planes). The kept side is
+/// { p : dot(normal / |normal|, p) <= offset }, so the normal points into the removed side and
+/// offset is the plane's signed distance from the origin along the unit normal (scene units).
+/// A zero normal switches the plane off. Where a plane cuts the set, the cut face (the cap) is
+/// shaded with the plane's normal and coloured like the surface.
+struct CutPlane {
+    Vec4 normal{0, 0, 0, 0};  // toward the removed side, world 4D; any length (normalised); 0 = off
+    double offset = 0;        // signed distance of the plane from the origin along the unit normal
+};
+
+/// The cut planes, three fixed slots (cut.plane1 .. cut.plane3, each keyframeable). A point is
+/// rendered only when it is on the kept side of every plane that is on: each plane removes its side.
+inline constexpr int CUT_PLANES = 3;
+struct CutParams {
+    std::array<CutPlane, CUT_PLANES> planes;
+};
+
 struct Scene {
     FractalParams fractal;
+    CutParams cut;
     CameraParams camera;
     MarchParams march;
     ShadingParams shading;
