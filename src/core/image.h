@@ -43,7 +43,9 @@ struct Image {
     std::vector<std::string> auxNames;  // names of the extra channels (EXR style: "N.x", "diffuse.R")
     FloatBuffer aux;                    // auxNames.size() floats per pixel
 
-    std::vector<unsigned char> cut;  // 1 where the near clip cuts the set (the hit is at t = near)
+    // Where the pixel-centre hit is its ray's first sample (the set is cut open there): 0 no,
+    // 1 the near clip, 2 + k cut plane k + 1 (render/cuts.h: CUT_NEAR, cutPlaneCode).
+    std::vector<unsigned char> cut;
 
     Image() = default;
     Image(int w, int h) { reset(w, h); }

@@ -1,0 +1,319 @@
+// Cut planes (scene.cut): 4D half-spaces that cut the set open. Real renders of the mu = 0 set,
+// the ball |q| <= 4^(1/256) at n = 8, whose cut faces are known in closed form.
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/error.h"
+#include "fractal/queries.h"
+#include "render/camera.h"
+#include "render/cuts.h"
+#include "render/march.h"
+#include "render/renderer.h"
+#include "render/shading.h"
+#include "scene/params.h"
+#include "timeline/scene_doc.h"
+#include "timeline/timeline.h"
+#include "util.h"
+
+using namespace j4d;
+
+namespace {
+
+const double BALL = std::pow(4.0, 1.0 / 256);  // radius of the mu = 0, n = 8 set
+
+Scene ballScene(int w, int h) {
+    Scene s = loadSceneText("fractal: {mu: [0, 0, 0, 0]}\nshading: {preset: paper}\n", "test").scene;
+    s.image.width = w, s.image.height = h, s.image.samples = 1;
+    return s;
+}
+
+void setPlane(Scene& s, int slot, Vec4 normal, double offset) {
+    s.cut.planes[size_t(slot)] = {normal, offset};
+}
+
+/// Where the ray of pixel (x, y) meets the plane dot(n, p) = offset (n unit), in double.
+double planeT(const Camera& cam, int x, int y, const Vec4& n, double offset) {
+    Vec4 d = cam.ray(x, y);
+    return (offset - glm::dot(n, cam.eye)) / glm::dot(n, d);
+}
+
+constexpr size_t N_X = 0, SHADOW = 14, AO = 15;  // passChannels(): N.x .. N.w, P, diffuse, specular, shadow.Y, ao.Y
+
+}  // namespace
+
+TEST_CASE("cut: a plane through the ball's centre facing the camera leaves a flat disc", "[cut]") {
+    const int W = 48, H = 36;
+    for (Method m : {Method::Hybrid, Method::PostStep, Method::Fixed, Method::DE}) {
+        INFO(toString(m));
+        Scene s = ballScene(W, H);
+        s.march.method = m;
+        Image whole = renderDepth(s);
+        setPlane(s, 0, {0, 0, 2, 0}, 0);  // removes z > 0, the half facing the eye; any length
+        RenderOptions opt;
+        opt.passes = true;
+        RenderStats stats;
+        Image img = render(s, opt, &stats);
+        Camera cam = makeCamera(s.camera, W, H);
+        const Vec4 n(0, 0, 1, 0);
+        int hits = 0, disc = 0, wholeHits = 0, badDepth = 0, badNormal = 0, notCap = 0;
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                const size_t i = img.index(x, y);
+                wholeHits += std::isfinite(whole.depth[i]);
+                const double t = planeT(cam, x, y, n, 0);
+                const Vec4 p = cam.eye + t * cam.ray(x, y);
+                // Pixels whose disc point is clearly inside or outside the ball (not on its rim;
+                // de stops within de_epsilon footprints of J, the unit sphere, so its rim is wider).
+                const double r = glm::length(p);
+                if (std::abs(r - BALL) < (m == Method::DE ? 0.02 : 1e-3)) continue;
+                disc += r < BALL;
+                if (!std::isfinite(img.depth[i])) continue;
+                ++hits;
+                notCap += img.cut[i] != cutPlaneCode(0);
+                badDepth += img.depth[i] != Approx(t).epsilon(2e-7);  // float precision
+                const float* aux = img.auxPixel(x, y);
+                badNormal += aux[N_X] != 0 || aux[N_X + 1] != 0 || aux[N_X + 2] != 1 || aux[N_X + 3] != 0;
+            }
+        CHECK(disc > 200);
+        CHECK(hits == disc);
+        CHECK(notCap == 0);
+        CHECK(badDepth == 0);
+        CHECK(badNormal == 0);
+        // The disc is narrower than the ball's silhouette (atan(R/3) < asin(R/3)).
+        CHECK(int(stats.hits) < wholeHits);
+        CHECK(int(stats.hits) > wholeHits * 3 / 4);
+    }
+}
+
+TEST_CASE("cut: two planes cut a wedge; each cap carries its plane's code, depth and normal", "[cut]") {
+    const int W = 64, H = 48;
+    Scene s = ballScene(W, H);
+    const Vec4 a = glm::normalize(Vec4(1, 0, 1, 0)), b = glm::normalize(Vec4(-1, 0, 1, 0));
+    setPlane(s, 0, a, 0.1);
+    setPlane(s, 2, b, -0.2);  // slot 3: slots need not be filled in order
+    RenderOptions opt;
+    opt.passes = true;
+    Image img = render(s, opt);
+    Camera cam = makeCamera(s.camera, W, H);
+    int caps[2] = {0, 0}, wrong = 0, other = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const size_t i = img.index(x, y);
+            if (!std::isfinite(img.depth[i])) continue;
+            const uint8_t code = img.cut[i];
+            if (code != cutPlaneCode(0) && code != cutPlaneCode(2)) {
+                ++other;
+                continue;
+            }
+            const int k = code == cutPlaneCode(0) ? 0 : 1;
+            const Vec4& n = k == 0 ? a : b;
+            ++caps[k];
+            const float* aux = img.auxPixel(x, y);
+            wrong += img.depth[i] != Approx(planeT(cam, x, y, n, k == 0 ? 0.1 : -0.2)).epsilon(2e-7);
+            for (int c = 0; c < 4; ++c) wrong += aux[N_X + size_t(c)] != Approx(n[c]).margin(1e-6);
+            // The cap point is on the kept side of the other plane.
+            const Vec4 p = cam.eye + double(img.depth[i]) * cam.ray(x, y);
+            wrong += glm::dot(k == 0 ? b : a, p) > (k == 0 ? -0.2 : 0.1) + 1e-5;
+        }
+    CHECK(caps[0] > 100);
+    CHECK(caps[1] > 100);
+    CHECK(wrong == 0);
+    CHECK(other == 0);  // from (0, 0, 3, 0) the wedge shows only its two faces
+}
+
+TEST_CASE("cut: a plane that is off, or keeps the whole set, changes nothing bit for bit", "[cut]") {
+    Scene base;
+    base.fractal.mu = {-0.2, 0.8, 0, 0};
+    base.image.width = 64, base.image.height = 36;  // studio: soft shadows, AO, AA
+    RenderOptions opt;
+    opt.passes = true;
+    Image ref = render(base, opt);
+    Scene off = base;
+    setPlane(off, 1, {0, 0, 0, 0}, 0.4);  // zero normal: off, whatever the offset
+    Scene beyond = base;
+    setPlane(beyond, 0, {0.3, -0.2, 1, 0.1}, 50);  // far outside the bounding sphere
+    for (const Scene* s : {&off, &beyond}) {
+        Image img = render(*s, opt);
+        CHECK(img.rgba == ref.rgba);
+        CHECK(img.depth == ref.depth);
+        CHECK(img.aux == ref.aux);
+        CHECK(img.cut == ref.cut);
+    }
+}
+
+TEST_CASE("cut: the removed part casts no shadow and occludes nothing", "[cut][shading]") {
+    // Every cap point's shadow ray, and every AO tap, would start inside the removed half of the
+    // ball (the set goes on there), so without the cut they would be black and fully occluded.
+    const int W = 40, H = 30;
+    for (Shadows mode : {Shadows::Hard, Shadows::Soft}) {
+        INFO(int(mode));
+        Scene s = ballScene(W, H);
+        s.shading.shadows = mode;
+        s.shading.ao = 1;
+        s.shading.aoRadius = 0.2;
+        setPlane(s, 0, {0, 0, 1, 0}, 0);  // the light (-1, 1, 1, 0) faces the cap
+        RenderOptions opt;
+        opt.passes = true;
+        Image img = render(s, opt);
+        Camera cam = makeCamera(s.camera, W, H);
+        int caps = 0, shadowed = 0, occluded = 0, wouldBlock = 0;
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                const size_t i = img.index(x, y);
+                if (img.cut[i] != cutPlaneCode(0)) continue;
+                ++caps;
+                const float* aux = img.auxPixel(x, y);
+                shadowed += aux[SHADOW] != 1.0f;
+                occluded += aux[AO] < 0.999f;
+                const Vec4 p = cam.eye + double(img.depth[i]) * cam.ray(x, y);
+                const Vec4 first = p + 2e-3 * double(img.depth[i]) * Vec4(0, 0, 1, 0);  // the shadow ray's start
+                wouldBlock += insideSet(s.fractal, first);
+            }
+        CHECK(caps > 300);
+        CHECK(wouldBlock > caps * 9 / 10);  // the test has teeth
+        CHECK(shadowed == 0);
+        CHECK(occluded == 0);
+    }
+}
+
+TEST_CASE("cut: the default scene cut open is lit where the removed part shadowed it", "[cut][shading]") {
+    // The default set lit from the removed side: the part a plane cuts away shadowed parts of
+    // the rest. Cut it away and those shadows go; nothing kept gets darker.
+    struct Case {
+        Vec4 normal, light;
+    };
+    for (const Case& c : {Case{{1, 0, 0, 0}, {1, 0, 0, 0}}, Case{{0, -1, 0, 0}, {1, -1, 0, 0}}}) {
+        Scene s;
+        s.fractal.mu = {-0.2, 0.8, 0, 0};
+        s.image.width = 64, s.image.height = 36, s.image.samples = 1;
+        s.shading.shadows = Shadows::Hard;
+        s.shading.ao = 0;
+        s.shading.light.direction = c.light;
+        RenderOptions opt;
+        opt.passes = true;
+        Image whole = render(s, opt);
+        setPlane(s, 0, c.normal, 0.1);
+        Image cut = render(s, opt);
+        int lit = 0, darker = 0, compared = 0;
+        for (int y = 0; y < 36; ++y)
+            for (int x = 0; x < 64; ++x) {
+                const size_t i = cut.index(x, y);
+                if (cut.cut[i] || !std::isfinite(cut.depth[i]) || cut.depth[i] != whole.depth[i]) continue;
+                ++compared;  // the same surface point, kept
+                const float a = whole.auxPixel(x, y)[SHADOW], b = cut.auxPixel(x, y)[SHADOW];
+                lit += a < 0.5f && b == 1.0f;
+                darker += b < a;
+            }
+        CHECK(compared > 300);
+        CHECK(lit > 15);
+        CHECK(darker == 0);
+    }
+}
+
+TEST_CASE("cut: bit-identical across thread counts, with antialiasing and every method", "[cut]") {
+    Scene s;
+    s.fractal.mu = {-0.2, 0.8, 0, 0};
+    s.image.width = 72, s.image.height = 40;
+    setPlane(s, 0, {0.2, 0.1, 1, 0}, 0.05);
+    setPlane(s, 1, {0, 1, 0, 0.3}, 0.4);
+    for (Method m : {Method::Hybrid, Method::DE}) {
+        s.march.method = m;
+        RenderOptions o1, o2;
+        o1.threads = 1, o2.threads = 2;
+        o1.passes = o2.passes = true;
+        Image a = render(s, o1), b = render(s, o2);
+        INFO(toString(m));
+        CHECK(a.rgba == b.rgba);
+        CHECK(a.depth == b.depth);
+        CHECK(a.aux == b.aux);
+        CHECK(a.cut == b.cut);
+    }
+}
+
+TEST_CASE("cut: the scalar reference and the packets agree on caps", "[cut][march]") {
+    Scene s = ballScene(32, 24);
+    setPlane(s, 0, {0.3, 0, 1, 0}, 0.2);
+    Camera cam = makeCamera(s.camera, 32, 24);
+    const MarchSetup setup = makeMarchSetup(s);
+    Image img = renderDepth(s);
+    int caps = 0, differ = 0;
+    for (int y = 0; y < 24; ++y)
+        for (int x = 0; x < 32; ++x) {
+            RayHit h = marchRay(setup, cam.eye, cam.ray(x, y));  // what --pixel prints
+            const size_t i = img.index(x, y);
+            differ += h.hit != std::isfinite(img.depth[i]) || h.cut != img.cut[i];
+            if (h.cut) {
+                ++caps;
+                differ += float(h.t) != img.depth[i];
+            }
+        }
+    CHECK(caps > 100);
+    CHECK(differ == 0);
+}
+
+TEST_CASE("cut: an eye on the removed side is not inside the set", "[cut]") {
+    Scene s = ballScene(16, 12);
+    s.camera.position = {0, 0, 0.5, 0};
+    CHECK(eyeInsideSet(s));
+    setPlane(s, 0, {0, 0, 1, 0}, 0.2);  // removes z > 0.2, the eye with it
+    CHECK_FALSE(eyeInsideSet(s));
+    // The rays start at the plane: a cap, not the near clip.
+    Image img = renderDepth(s);
+    for (auto c : img.cut) CHECK(c == cutPlaneCode(0));
+    setPlane(s, 0, {0, 0, 1, 0}, 0.7);  // the eye is kept: inside again
+    CHECK(eyeInsideSet(s));
+}
+
+TEST_CASE("cut: keys are listed, keyframeable and validated", "[cut][registry]") {
+    for (const char* key : {"cut.plane1.normal", "cut.plane1.offset", "cut.plane2.normal", "cut.plane2.offset",
+                            "cut.plane3.normal", "cut.plane3.offset"}) {
+        INFO(key);
+        CHECK(resolveParam(key));
+    }
+    CHECK(resolveParam("cut.plane2.normal.w")->component == 3);
+    CHECK(resolveParam("plane1.offset")->param->path == "cut.plane1.offset");
+
+    Scene s = loadSceneText("cut:\n  plane1: {normal: [0, 0, 1, 0], offset: 0.25}\n", "cut.yaml").scene;
+    CHECK(s.cut.planes[0].normal == Vec4(0, 0, 1, 0));
+    CHECK(s.cut.planes[0].offset == 0.25);
+    CHECK(s.cut.planes[1].normal == Vec4(0, 0, 0, 0));
+    // sample's YAML loads back to the same planes.
+    Scene back = loadSceneText(sceneToYaml(s), "back").scene;
+    CHECK(back.cut.planes[0].normal == s.cut.planes[0].normal);
+    CHECK(back.cut.planes[0].offset == s.cut.planes[0].offset);
+
+    Timeline tl = loadTimelineText(
+        "fps: 10\nduration: 2\n"
+        "cut: {plane1: {normal: [0, 0, 1, 0]}}\n"
+        "tracks:\n"
+        "  cut.plane1.offset:\n"
+        "    - {time: 0, value: 1, interp: linear}\n"
+        "    - {time: 2, value: -1}\n"
+        "  cut.plane1.normal.x:\n"
+        "    - {time: 0, value: 0, interp: linear}\n"
+        "    - {time: 2, value: 1}\n",
+        "sweep.yaml");
+    CHECK(tl.evaluate(0).cut.planes[0].offset == Approx(1));
+    CHECK(tl.evaluate(10).cut.planes[0].offset == Approx(0));
+    CHECK(tl.evaluate(10).cut.planes[0].normal.x == Approx(0.5));
+    CHECK(tl.evaluate(10).cut.planes[0].normal.z == 1);
+
+    auto error = [](const std::string& yaml) {
+        try {
+            loadSceneText(yaml, "bad.yaml");
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    CHECK(error("cut:\n  plane1: {normal: [0, .nan, 1, 0]}\n") ==
+          "bad.yaml:2:24: error: cut.plane1.normal: expected a finite number, got \".nan\"");
+    CHECK(error("cut:\n  plane2:\n    offset: .inf\n") ==
+          "bad.yaml:3:13: error: cut.plane2.offset: expected a finite number, got \".inf\"");
+    CHECK(error("cut:\n  plane3: {offset: 2e6}\n") ==
+          "bad.yaml:2:20: error: cut.plane3.offset: 2000000 is out of range [-1000000, 1000000]");
+    CHECK(error("cut:\n  plane1: {normal: [0, 0, 1]}\n") ==
+          "bad.yaml:2:20: error: cut.plane1.normal: expected a list of 4 numbers, got a list of 3");
+    CHECK(error("cut:\n  plane4: {offset: 1}\n").find("bad.yaml:2:3: error: cut.plane4: unknown key (did you mean") == 0);
+}
