@@ -86,7 +86,7 @@ TEST_CASE("cut: a plane through the ball's centre facing the camera leaves a fla
     }
 }
 
-TEST_CASE("cut: two planes cut a wedge; each cap carries its plane's code, depth and normal", "[cut]") {
+TEST_CASE("cut: two planes cut a wedge, each cap carrying its plane's code, depth and normal", "[cut]") {
     const int W = 64, H = 48;
     Scene s = ballScene(W, H);
     const Vec4 a = glm::normalize(Vec4(1, 0, 1, 0)), b = glm::normalize(Vec4(-1, 0, 1, 0));
@@ -211,7 +211,7 @@ TEST_CASE("cut: the default scene cut open is lit where the removed part shadowe
     }
 }
 
-TEST_CASE("cut: bit-identical across thread counts, with antialiasing and every method", "[cut]") {
+TEST_CASE("cut: bit-identical across thread counts, with antialiasing, hybrid and de", "[cut]") {
     Scene s;
     s.fractal.mu = {-0.2, 0.8, 0, 0};
     s.image.width = 72, s.image.height = 40;
@@ -316,4 +316,30 @@ TEST_CASE("cut: keys are listed, keyframeable and validated", "[cut][registry]")
     CHECK(error("cut:\n  plane1: {normal: [0, 0, 1]}\n") ==
           "bad.yaml:2:20: error: cut.plane1.normal: expected a list of 4 numbers, got a list of 3");
     CHECK(error("cut:\n  plane4: {offset: 1}\n").find("bad.yaml:2:3: error: cut.plane4: unknown key (did you mean") == 0);
+}
+
+TEST_CASE("cut: render --pixel names the plane that cut the set, validate knows the eye is cut away", "[cut][cli]") {
+    test::TempDir dir("cut");
+    test::writeText(dir / "ball.yaml",
+                    "fractal: {mu: [0, 0, 0, 0]}\n"
+                    "cut: {plane2: {normal: [0, 0, 1, 0], offset: 0}}\n"
+                    "image: {width: 64, height: 48}\n");
+    auto r = test::runJulia("render " + (dir / "ball.yaml") + " -o " + (dir / "x.png") + " --pixel 32,24");
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    CHECK(r.output.find("near end: plane2\n") != std::string::npos);
+    CHECK(r.output.find("hit: true\n") != std::string::npos);
+    CHECK(r.output.find("cut: plane2\n") != std::string::npos);
+    r = test::runJulia("render " + (dir / "ball.yaml") + " -o " + (dir / "x.png") + " --pixel 0,0");
+    CHECK(r.output.find("cut: none\n") != std::string::npos);
+
+    // The eye at z = 0.5 is inside the ball unless a plane removes it.
+    test::writeText(dir / "in.yaml", "fractal: {mu: [0, 0, 0, 0]}\ncamera: {position: [0, 0, 0.5, 0]}\n");
+    test::writeText(dir / "cut-away.yaml",
+                    "fractal: {mu: [0, 0, 0, 0]}\ncamera: {position: [0, 0, 0.5, 0]}\n"
+                    "cut: {plane1: {normal: [0, 0, 1, 0], offset: 0.25}}\n");
+    CHECK(test::runJulia("validate " + (dir / "in.yaml")).output.find("warning") != std::string::npos);
+    r = test::runJulia("validate " + (dir / "cut-away.yaml"));
+    CHECK(r.status == 0);
+    CHECK(r.output.find("warning") == std::string::npos);
 }
