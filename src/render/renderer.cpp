@@ -237,8 +237,8 @@ struct Refiner {
 
     /// Traces and shades the samples at `slots` (indices into `smp`, whose dir is set); passes
     /// go to pass[slot * passCount ...]. Returns the applications of f spent.
-    uint64_t trace(const int* slots, int count, const int* blockOfSlot, const Vec4* axes, Sample* smp,
-                   float* pass) const {
+    uint64_t trace(const int* slots, int count, const int* blockOfSlot, const Vec4* axes, Sample* smp, float* pass,
+                   uint64_t& secondary) const {
         constexpr int MAXRAYS = 256;
         alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], ts[MAXRAYS],
             th[MAXRAYS];
@@ -306,6 +306,7 @@ struct Refiner {
         ShadeInput inputs[MAXRAYS];
         ShadeResult results[MAXRAYS];
         int hitSlot[MAXRAYS], hits = 0;
+        uint8_t needNormal[MAXRAYS];
         for (int i = 0; i < count; ++i) {
             Sample& sm = smp[slots[i]];
             if (!std::isfinite(sm.t)) {
@@ -317,16 +318,18 @@ struct Refiner {
             in.point = cam.eye + sm.t * sm.dir;
             in.dir = sm.dir;
             in.t = sm.t;
-            double h = 0.5 * sm.t * 2.0 * cam.tanHalfFov / cam.height;  // half a pixel footprint
-            in.normal = sm.cut ? cutNormal(setup.cuts, cam, sm.cut)  // as for the centres
-                               : gradientNormal(scene.fractal, cam, in.point, sm.dir, h, iters);
+            // The cut face's normal (the near clip's or the plane's) where it cuts, as for the centres.
+            in.normal = sm.cut ? cutNormal(setup.cuts, cam, sm.cut) : -cam.forward;
+            needNormal[hits] = !sm.cut;
             hitSlot[hits++] = slots[i];
         }
+        gradientNormals(scene.fractal, cam, inputs, size_t(hits), needNormal, iters);
         shadeHits(ctx, inputs, size_t(hits), results);
         for (int k = 0; k < hits; ++k) {
             Sample& sm = smp[hitSlot[k]];
             const ShadeResult& r = results[k];
             iters += r.iterations;
+            secondary += r.secondary;
             sm.color = r.color, sm.normal = inputs[k].normal, sm.point = inputs[k].point;
             if (passes) writeShadePasses(r, pass + size_t(hitSlot[k]) * passCount);
         }
@@ -350,8 +353,8 @@ struct Refiner {
     }
 
     /// Refines the marked pixels of one tile; returns the applications of f spent and adds the
-    /// samples traced to `traced`.
-    uint64_t tile(int x0, int y0, int x1, int y1, uint64_t& traced) const {
+    /// samples traced to `traced`, the shadow rays and occlusion taps to `secondary`.
+    uint64_t tile(int x0, int y0, int x1, int y1, uint64_t& traced, uint64_t& secondary) const {
         constexpr int MAXRAYS = 256;
         const int S = samples, first = firstStage(S);
         const int perBatch = std::max(1, MAXRAYS / S);
@@ -376,7 +379,7 @@ struct Refiner {
                 }
                 taken[b] = first;
             }
-            iters += trace(slots, count, blockOfSlot, axes, smp, pass.data());
+            iters += trace(slots, count, blockOfSlot, axes, smp, pass.data(), secondary);
             if (first < S) {
                 count = 0;
                 for (int b = 0; b < batch; ++b) {
@@ -387,7 +390,7 @@ struct Refiner {
                     for (int s = first; s < S; ++s) slots[count++] = b * S + s;
                     taken[b] = S;
                 }
-                iters += trace(slots, count, blockOfSlot, axes, smp, pass.data());
+                iters += trace(slots, count, blockOfSlot, axes, smp, pass.data(), secondary);
             }
             for (int b = 0; b < batch; ++b) {
                 const int k = taken[b];
@@ -448,14 +451,15 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
     const CutSet cuts = makeCutSet(scene.cut);
     const bool passes = opt.passes;
     const size_t passCount = shadePassChannels().size();
-    std::atomic<uint64_t> shadeIters{0};
+    std::atomic<uint64_t> shadeIters{0}, secondary{0};
     // The centre samples: the depth contract's rays, shaded.
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
-        uint64_t localIters = 0;
+        uint64_t localIters = 0, localSecondary = 0;
         const TileRays rays(cam, x0, y0, x1, y1);
         // The tile's hits are shaded together (shadow rays and AO taps in SIMD packets).
         std::vector<ShadeInput> inputs;
         std::vector<std::pair<int, int>> where;
+        std::vector<uint8_t> needNormal;
         inputs.reserve(size_t(x1 - x0) * size_t(y1 - y0));
         where.reserve(inputs.capacity());
         for (int y = y0; y < y1; ++y)
@@ -474,17 +478,17 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                 in.point = cam.eye + t * dir;
                 in.dir = dir;
                 in.t = t;
-                if (uint8_t code = img.cut[img.index(x, y)]) {
-                    in.normal = cutNormal(cuts, cam, code);  // the cut face: the clip's or the plane's normal
-                } else if (normals == Normals::Gradient) {
-                    double h = 0.5 * t * 2.0 * cam.tanHalfFov / cam.height;  // half a pixel footprint
-                    in.normal = gradientNormal(scene.fractal, cam, in.point, dir, h, localIters);
-                } else {
+                const uint8_t cut = img.cut[img.index(x, y)];
+                if (cut)
+                    in.normal = cutNormal(cuts, cam, cut);  // the cut face: the clip's or the plane's normal
+                else if (normals != Normals::Gradient)
                     in.normal = cam.toWorld(depthNormal(img, cam, rays, x, y, normals));
-                }
+                needNormal.push_back(!cut && normals == Normals::Gradient);
                 inputs.push_back(in);
                 where.push_back({x, y});
             }
+        if (normals == Normals::Gradient)
+            gradientNormals(scene.fractal, cam, inputs.data(), inputs.size(), needNormal.data(), localIters);
         std::vector<ShadeResult> results(inputs.size());
         shadeHits(ctx, inputs.data(), inputs.size(), results.data());
         for (size_t i = 0; i < results.size(); ++i) {
@@ -492,6 +496,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
             auto [x, y] = where[i];
             float* px = img.pixel(x, y);
             localIters += r.iterations;
+            localSecondary += r.secondary;
             px[0] = float(r.color.r), px[1] = float(r.color.g), px[2] = float(r.color.b), px[3] = 1.0f;
             if (passes) {
                 float* aux = img.auxPixel(x, y);
@@ -500,6 +505,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
             }
         }
         shadeIters += localIters;
+        secondary += localSecondary;
     });
     // More samples where the centres disagree with their neighbours (or everywhere).
     uint64_t refinedCount = 0;
@@ -514,26 +520,30 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
         std::atomic<uint64_t> marked{0};
         forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
             uint64_t local = 0;
+            if (adaptive)
+                markRefinement(img, cam, x0, y0, x1, y1, refine.data());
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {
-                    Refine r = adaptive ? needsRefinement(img, cam, x, y) : Refine::Edge;
-                    refine[img.index(x, y)] = uint8_t(r);
-                    local += r != Refine::None;
+                    uint8_t& r = refine[img.index(x, y)];
+                    if (!adaptive) r = uint8_t(Refine::Edge);
+                    local += Refine(r) != Refine::None;
                 }
             marked += local;
         });
         refinedCount = marked;
         const Refiner refiner(scene, cam, ctx, img, refine, passes);
         forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
-            uint64_t n = 0;
-            shadeIters += refiner.tile(x0, y0, x1, y1, n);
+            uint64_t n = 0, sec = 0;
+            shadeIters += refiner.tile(x0, y0, x1, y1, n, sec);
             traced += n;
+            secondary += sec;
         });
     }
     if (stats) {
         *stats = makeStats(cam, pass, opt, shadeIters.load(), marchSeconds, secondsSince(start));
         stats->samples = stats->rays + traced.load();
         stats->refined = refinedCount;
+        stats->secondary = secondary.load();
     }
 }
 
@@ -542,12 +552,12 @@ std::string statsJson(const RenderStats& s, const Scene& scene) {
         "{{\n  \"width\": {},\n  \"height\": {},\n  \"rays\": {},\n  \"hits\": {},\n  \"iterations\": {},\n"
         "  \"march_iterations\": {},\n  \"iterations_per_pixel\": {:.3f},\n  \"seconds\": {:.6f},\n"
         "  \"march_seconds\": {:.6f},\n  \"samples\": {},\n  \"refined_fraction\": {:.6f},\n"
-        "  \"samples_per_pixel\": {:.3f},\n"
+        "  \"samples_per_pixel\": {:.3f},\n  \"secondary_rays\": {},\n"
         "  \"method\": \"{}\",\n  \"algebra\": \"{}\",\n  \"z_resolution\": {},\n  \"threads\": {}\n}}\n",
         s.width, s.height, s.rays, s.hits, s.iterations, s.marchIterations,
         s.rays ? double(s.iterations) / double(s.rays) : 0.0, s.seconds, s.marchSeconds, s.samples,
         s.rays ? double(s.refined) / double(s.rays) : 0.0, s.rays ? double(s.samples) / double(s.rays) : 0.0,
-        toString(scene.march.method), toString(scene.fractal.algebra), scene.march.zResolution, s.threads);
+        s.secondary, toString(scene.march.method), toString(scene.fractal.algebra), scene.march.zResolution, s.threads);
 }
 
 }  // namespace j4d
