@@ -211,19 +211,21 @@ TEST_CASE("cut: the default scene cut open is lit where the removed part shadowe
     }
 }
 
-TEST_CASE("cut: bit-identical across thread counts, with antialiasing, hybrid and de", "[cut]") {
+TEST_CASE("cut: bit-identical across thread counts, with antialiasing, hybrid and de, each and overlap", "[cut]") {
     Scene s;
     s.fractal.mu = {-0.2, 0.8, 0, 0};
     s.image.width = 72, s.image.height = 40;
     setPlane(s, 0, {0.2, 0.1, 1, 0}, 0.05);
-    setPlane(s, 1, {0, 1, 0, 0.3}, 0.4);
+    setPlane(s, 1, {0, 1, 0, 0.3}, 0.1);
+    for (CutRemove mode : {CutRemove::Each, CutRemove::Overlap})
     for (Method m : {Method::Hybrid, Method::DE}) {
+        s.cut.remove = mode;
         s.march.method = m;
         RenderOptions o1, o2;
         o1.threads = 1, o2.threads = 2;
         o1.passes = o2.passes = true;
         Image a = render(s, o1), b = render(s, o2);
-        INFO(toString(m));
+        INFO(toString(m) << (mode == CutRemove::Overlap ? " overlap" : " each"));
         CHECK(a.rgba == b.rgba);
         CHECK(a.depth == b.depth);
         CHECK(a.aux == b.aux);
@@ -342,4 +344,147 @@ TEST_CASE("cut: render --pixel names the plane that cut the set, validate knows 
     r = test::runJulia("validate " + (dir / "cut-away.yaml"));
     CHECK(r.status == 0);
     CHECK(r.output.find("warning") == std::string::npos);
+}
+
+TEST_CASE("cut: kept spans of a ray, each and overlap", "[cut]") {
+    Scene s;
+    setPlane(s, 0, {1, 0, 0, 0}, 0);
+    setPlane(s, 2, {0, 2, 0, 0}, 0);  // slot 3, any length
+    const Vec4 o(-2, -1, 0, 0), d = glm::normalize(Vec4(1, 1, 0, 0));  // along the diagonal, through x, y > 0
+    KeptSpan spans[2];
+    CutSet each = makeCutSet(s.cut);
+    REQUIRE(each.keptSpans(o, d, 0, 10, CUT_NEAR, spans) == 1);  // up to y = 0 (x = 0 comes later)
+    CHECK(spans[0].t0 == 0);
+    CHECK(spans[0].t1 == Approx(std::sqrt(2.0)));
+    CHECK(spans[0].code == CUT_NEAR);
+    s.cut.remove = CutRemove::Overlap;  // only x > 0 and y > 0 goes: from x = 0 (t = 2 sqrt 2) on
+    CutSet overlap = makeCutSet(s.cut);
+    REQUIRE(overlap.keptSpans(o, d, 0, 10, CUT_NEAR, spans) == 1);
+    CHECK(spans[0].t1 == Approx(2 * std::sqrt(2.0)));
+    // Back the other way: out of the removed quadrant through x = 0 (plane1) at t = sqrt 2 ...
+    const Vec4 back(1, 2, 0, 0), dir = glm::normalize(Vec4(-1, -1, 0, 0));
+    REQUIRE(overlap.keptSpans(back, dir, 0, 10, CUT_NEAR, spans) == 1);
+    CHECK(spans[0].t0 == Approx(std::sqrt(2.0)));
+    CHECK(spans[0].code == cutPlaneCode(0));
+    // ... and across it: kept before, removed inside, kept after, whose start is the face it leaves by.
+    const Vec4 across(3, 1, 0, 0), left = Vec4(-1, 0, 0, 0);  // y = 1 > 0 all along: x decides
+    REQUIRE(overlap.keptSpans(Vec4(3, -1, 0, 0), glm::normalize(Vec4(-1, 1, 0, 0)), 0, 10, CUT_NEAR, spans) == 2);
+    CHECK(spans[0].t1 == Approx(std::sqrt(2.0)));  // (3, -1) -> y = 0 at t = sqrt 2
+    CHECK(spans[1].t0 == Approx(3 * std::sqrt(2.0)));  // x = 0 at t = 3 sqrt 2
+    CHECK(spans[1].code == cutPlaneCode(0));
+    REQUIRE(overlap.keptSpans(across, left, 0, 10, CUT_NEAR, spans) == 1);
+    CHECK(spans[0].t0 == 3);
+    CHECK(spans[0].code == cutPlaneCode(0));
+    // Parallel to a plane on its kept side: that plane removes nothing, so neither does the overlap.
+    REQUIRE(overlap.keptSpans(Vec4(3, -1, 0, 0), left, 0, 10, CUT_NEAR, spans) == 1);
+    CHECK(spans[0].t0 == 0);
+    CHECK(spans[0].t1 == 10);
+}
+
+TEST_CASE("cut: three planes with remove: overlap take an octant out of the ball", "[cut]") {
+    const int W = 64, H = 48;
+    Scene s = ballScene(W, H);
+    s.camera.position = {1.8, 1.4, 2.0, 0};  // inside the octant that goes, looking at the centre
+    s.cut.remove = CutRemove::Overlap;
+    const Vec4 axes[3] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}};
+    for (int k = 0; k < 3; ++k) setPlane(s, k, axes[k], 0);
+    RenderOptions opt;
+    opt.passes = true;
+    Camera cam = makeCamera(s.camera, W, H);
+    for (Method m : {Method::Hybrid, Method::PostStep, Method::DE}) {
+        INFO(toString(m));
+        s.march.method = m;
+        const MarchSetup setup = makeMarchSetup(s);
+        Image img = render(s, opt);
+        int caps[3] = {0, 0, 0}, wrong = 0, inOctant = 0, differ = 0, shadowed = 0;
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                const size_t i = img.index(x, y);
+                RayHit h = marchRay(setup, cam.eye, cam.ray(x, y));
+                differ += h.hit != std::isfinite(img.depth[i]) || h.cut != img.cut[i];
+                if (!std::isfinite(img.depth[i])) continue;
+                const Vec4 p = cam.eye + double(img.depth[i]) * cam.ray(x, y);
+                const uint8_t code = img.cut[i];
+                if (code < cutPlaneCode(0)) {
+                    inOctant += p.x > 1e-4 && p.y > 1e-4 && p.z > 1e-4;  // surface hits are kept
+                    continue;
+                }
+                const int k = code - cutPlaneCode(0);
+                ++caps[k];
+                wrong += img.depth[i] != Approx(planeT(cam, x, y, axes[k], 0)).epsilon(2e-7);
+                const float* aux = img.auxPixel(x, y);
+                for (int c = 0; c < 4; ++c) wrong += aux[N_X + size_t(c)] != float(axes[k][c]);
+                for (int c = 0; c < 3; ++c) wrong += p[c] < -1e-5;  // a wall of the octant
+                shadowed += aux[SHADOW] != 1.0f;  // the light (-1, 1, 1) cannot reach behind a wall
+            }
+        for (int k = 0; k < 3; ++k) CHECK(caps[k] > 80);
+        CHECK(wrong == 0);
+        CHECK(inOctant == 0);
+        CHECK(differ == 0);  // the scalar reference (what --pixel prints) agrees
+        CHECK(shadowed > 0);  // the walls shadow each other where the light grazes them
+    }
+}
+
+TEST_CASE("cut: with remove: overlap the removed octant casts no shadow and occludes nothing", "[cut][shading]") {
+    // The light comes from the removed octant: its cut faces are lit, and AO taps over a face, far
+    // from the other walls, find nothing.
+    const int W = 48, H = 36;
+    Scene s = ballScene(W, H);
+    s.camera.position = {1.8, 1.4, 2.0, 0};
+    s.cut.remove = CutRemove::Overlap;
+    s.shading.shadows = Shadows::Hard;
+    s.shading.light.direction = {1, 1.2, 0.8, 0};
+    s.shading.ao = 1;
+    s.shading.aoRadius = 0.1;
+    const Vec4 axes[3] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}};
+    for (int k = 0; k < 3; ++k) setPlane(s, k, axes[k], 0);
+    RenderOptions opt;
+    opt.passes = true;
+    Image img = render(s, opt);
+    Camera cam = makeCamera(s.camera, W, H);
+    int caps = 0, open = 0, shadowed = 0, occluded = 0, creases = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const size_t i = img.index(x, y);
+            if (img.cut[i] < cutPlaneCode(0)) continue;
+            ++caps;
+            const float* aux = img.auxPixel(x, y);
+            shadowed += aux[SHADOW] != 1.0f;
+            const Vec4 p = cam.eye + double(img.depth[i]) * cam.ray(x, y);
+            const int k = img.cut[i] - cutPlaneCode(0);
+            double wall = 10;  // distance to the nearest other wall
+            for (int c = 0; c < 3; ++c)
+                if (c != k) wall = std::min(wall, p[c]);
+            if (wall > 0.12) {
+                ++open;
+                occluded += aux[AO] < 0.999f;
+            } else if (wall < 0.03) {
+                creases += aux[AO] < 0.9f;  // near another wall the kept set does occlude
+            }
+        }
+    CHECK(caps > 500);
+    CHECK(open > 300);
+    CHECK(shadowed == 0);
+    CHECK(occluded == 0);
+    CHECK(creases > 10);
+}
+
+TEST_CASE("cut: remove: overlap removes the eye only where every plane removes it", "[cut]") {
+    Scene s = ballScene(16, 12);
+    s.camera.position = {0.3, 0.3, 0.3, 0};  // inside the ball
+    s.camera.target = {0, 0, 0, 0};
+    for (int k = 0; k < 3; ++k) setPlane(s, k, Vec4(k == 0, k == 1, k == 2, 0), 0);
+    CHECK_FALSE(eyeInsideSet(s));  // each: any plane removes it
+    s.cut.remove = CutRemove::Overlap;
+    CHECK_FALSE(eyeInsideSet(s));  // all three do
+    setPlane(s, 2, {0, 0, 1, 0}, 0.5);  // the third keeps it
+    CHECK(eyeInsideSet(s));
+    CHECK(resolveParam("cut.remove"));
+    try {
+        loadSceneText("cut: {remove: overlaps}\n", "bad.yaml");
+        FAIL("no error");
+    } catch (const InputError& e) {
+        CHECK(std::string(e.what()) ==
+              "bad.yaml:1:15: error: cut.remove: expected one of each overlap, got \"overlaps\" (did you mean overlap?)");
+    }
 }

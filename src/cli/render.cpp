@@ -27,17 +27,17 @@ static void printPixelTrace(const Scene& scene, const std::string& spec) {
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
     MarchSetup setup = makeMarchSetup(scene);
     Vec4 dir = cam.ray(x, y);
-    double t0 = 0, t1 = 0;
-    uint8_t clipBy = CUT_NONE;
-    bool meets = rayInterval(setup, cam.eye, dir, t0, t1, clipBy);
+    KeptSpan spans[2];
+    const int count = rayIntervals(setup, cam.eye, dir, spans);
     RayHit h = marchRay(setup, cam.eye, dir);
     std::cout << fmt::format("pixel: [{}, {}]\norigin: [{}, {}, {}, {}]\ndirection: [{}, {}, {}, {}]\n", x, y,
                              cam.eye.x, cam.eye.y, cam.eye.z, cam.eye.w, dir.x, dir.y, dir.z, dir.w);
-    if (meets)
-        std::cout << fmt::format("interval: [{}, {}]\nnear end: {}\n", t0, t1,
-                                 cutName(clipBy));
-    else
-        std::cout << "interval: none (the ray misses the bounding sphere)\n";
+    // The stretches scanned (two where cut.remove: overlap skips the removed region), and what set
+    // each one's start: the near clip ("near") or a cut plane ("plane1" ..).
+    for (int i = 0; i < count; ++i)
+        std::cout << fmt::format("{}: [{}, {}]\nnear end: {}\n", i ? "interval 2" : "interval", spans[i].t0,
+                                 spans[i].t1, cutName(spans[i].code));
+    if (!count) std::cout << "interval: none (the ray misses the bounding sphere or the kept side)\n";
     // cut: what cut the set open where the hit is the interval's first sample (near, plane1 ..), else none.
     std::cout << fmt::format("hit: {}\ndepth: {}\ncut: {}\niterations: {}\n", h.hit, h.t, cutName(h.cut),
                              h.iterations);

@@ -67,12 +67,17 @@ double certifiedEmptyRadius(const FractalParams& f, const Vec4& p, bool* inside,
 
 bool eyeInsideSet(const Scene& scene) {
     const Vec4 eye = applyRotation(scene.camera).position;
-    // An eye on the removed side of a cut plane is not inside the set that is rendered.
+    // An eye in the region the cut planes remove is not inside the set that is rendered: on the
+    // removed side of any plane (cut.remove: each) or of every plane that is on (overlap).
+    int on = 0, removedBy = 0;
     for (const CutPlane& c : scene.cut.planes) {
         const double len = glm::length(c.normal);
-        if (len > 0 && glm::dot(c.normal / len, eye) > c.offset) return false;
+        if (!(len > 0)) continue;
+        ++on;
+        removedBy += glm::dot(c.normal / len, eye) > c.offset;
     }
-    return insideSet(scene.fractal, eye);
+    const bool removed = scene.cut.remove == CutRemove::Overlap ? on > 0 && removedBy == on : removedBy > 0;
+    return !removed && insideSet(scene.fractal, eye);
 }
 
 }  // namespace j4d

@@ -12,6 +12,7 @@ CutSet makeCutSet(const CutParams& cut) {
         if (!(len > 0)) continue;
         c.planes[size_t(c.count++)] = {p.normal / len, p.offset, k};
     }
+    c.overlap = cut.remove == CutRemove::Overlap;
     return c;
 }
 

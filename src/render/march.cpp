@@ -101,23 +101,32 @@ struct Marcher {
 }  // namespace
 
 RayHit marchRay(const MarchSetup& s, const Vec4& origin, const Vec4& dir) {
-    double t0, t1;
-    uint8_t code;
-    if (!rayInterval(s, origin, dir, t0, t1, code)) return {};
+    KeptSpan spans[2];
+    const int count = rayIntervals(s, origin, dir, spans);
+    if (!count) return {};
     return withAlgebra(s.fractal.algebra, [&](auto alg) {
         Marcher<decltype(alg)> m{s, juliaConst(s.fractal), origin, dir};
-        m.cutCode = code;
-        switch (s.march.method) {
-            case Method::Fixed:
-                return m.scan(t0, t1, false, false);
-            case Method::PostStep:
-                return m.scan(t0, t1, true, false);
-            case Method::Hybrid:
-                return m.scan(t0, t1, true, true);
-            case Method::DE:
-                break;
+        RayHit h;
+        for (int i = 0; i < count; ++i) {  // the second stretch only where the first misses
+            m.cutCode = spans[i].code;
+            const double t0 = spans[i].t0, t1 = spans[i].t1;
+            switch (s.march.method) {
+                case Method::Fixed:
+                    h = m.scan(t0, t1, false, false);
+                    break;
+                case Method::PostStep:
+                    h = m.scan(t0, t1, true, false);
+                    break;
+                case Method::Hybrid:
+                    h = m.scan(t0, t1, true, true);
+                    break;
+                case Method::DE:
+                    h = m.sphereTrace(t0, t1);
+                    break;
+            }
+            if (h.hit) break;
         }
-        return m.sphereTrace(t0, t1);
+        return h;
     });
 }
 

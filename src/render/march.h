@@ -56,9 +56,11 @@ struct MarchSetup {
 
 MarchSetup makeMarchSetup(const Scene& scene);
 
-/// The [near, far] interval a ray scans, clipped by the cut planes; false if the ray cannot meet
-/// the (kept part of the) set. code: CUT_NEAR, or the code of the plane that set t0.
-inline bool rayInterval(const MarchSetup& s, const Vec4& o, const Vec4& d, double& t0, double& t1, uint8_t& code) {
+/// The stretches of [near, far] a ray scans, in order, after the cut planes (none: one; `each`:
+/// at most one; `overlap`: at most two, the second scanned only where the first misses). Returns
+/// how many (0 if the ray cannot meet the kept part of the set). Each span's grid is its own:
+/// t_k = t0 + k (t1 - t0) / z_resolution.
+inline int rayIntervals(const MarchSetup& s, const Vec4& o, const Vec4& d, KeptSpan out[2]) {
     bool autoNear = !s.march.nearPlane, autoFar = !s.march.farPlane;
     double sNear = 0, sFar = 0;
     if (autoNear || autoFar) {
@@ -66,25 +68,27 @@ inline bool rayInterval(const MarchSetup& s, const Vec4& o, const Vec4& d, doubl
         double b = glm::dot(o, d);
         double c = glm::dot(o, o) - s.boundRadius * s.boundRadius;
         double disc = b * b - c;
-        if (disc < 0) return false;
+        if (disc < 0) return 0;
         double sq = std::sqrt(disc);
         sNear = std::max(0.0, -b - sq);
         sFar = -b + sq;
-        if (sFar <= 0) return false;
+        if (sFar <= 0) return 0;
     }
-    t0 = autoNear ? sNear : *s.march.nearPlane;
-    t1 = autoFar ? sFar : *s.march.farPlane;
-    code = CUT_NEAR;
-    if (s.cuts.count && !s.cuts.clip(o, d, t0, t1, code)) return false;
-    return t1 > t0;
+    const double t0 = autoNear ? sNear : *s.march.nearPlane;
+    const double t1 = autoFar ? sFar : *s.march.farPlane;
+    if (!(t1 > t0)) return 0;
+    if (s.cuts.count) return s.cuts.keptSpans(o, d, t0, t1, CUT_NEAR, out);
+    out[0] = {t0, t1, CUT_NEAR};
+    return 1;
 }
 
+/// The first stretch a ray scans (rayIntervals); false if there is none.
 inline bool rayInterval(const MarchSetup& s, const Vec4& o, const Vec4& d, double& t0, double& t1) {
-    uint8_t code;
-    return rayInterval(s, o, d, t0, t1, code);
+    KeptSpan spans[2];
+    if (!rayIntervals(s, o, d, spans)) return false;
+    t0 = spans[0].t0, t1 = spans[0].t1;
+    return true;
 }
-
-
 
 /// Marches one ray (any algebra, any method).
 RayHit marchRay(const MarchSetup& s, const Vec4& origin, const Vec4& dir);

@@ -46,6 +46,35 @@ bool usePackets(const Scene& scene) {
     return scene.march.method != Method::DE && scene.fractal.bailout <= PACKET_MAX_BAILOUT;
 }
 
+/// The second kept stretches of rays (cut.remove: overlap, past the removed region), for the rays
+/// whose first stretch missed (tHit = +inf) and have one (has2[i]): marched through the packets
+/// on their own grid, without a cone start. A hit replaces tHit[i], cut[i] and clipBy[i].
+uint64_t marchSecondSpans(const PacketMarch& pm, size_t n, const float* dx, const float* dy, const float* dz,
+                          const float* dw, const KeptSpan* second, const uint8_t* has2, float* tHit, uint8_t* cut,
+                          uint8_t* clipBy) {
+    thread_local std::vector<float> x, y, z, w, a, b, t;
+    thread_local std::vector<uint8_t> c;
+    thread_local std::vector<size_t> owner;
+    x.clear(), y.clear(), z.clear(), w.clear(), a.clear(), b.clear(), owner.clear();
+    for (size_t i = 0; i < n; ++i) {
+        if (!has2[i] || std::isfinite(tHit[i])) continue;
+        x.push_back(dx[i]), y.push_back(dy[i]), z.push_back(dz[i]), w.push_back(dw[i]);
+        a.push_back(float(second[i].t0)), b.push_back(float(second[i].t1));
+        owner.push_back(i);
+    }
+    if (owner.empty()) return 0;
+    t.assign(owner.size(), 0.0f);
+    c.assign(owner.size(), 0);
+    uint64_t iters =
+        marchPacket(pm, owner.size(), x.data(), y.data(), z.data(), w.data(), a.data(), b.data(), nullptr, t.data(), c.data());
+    for (size_t k = 0; k < owner.size(); ++k) {
+        if (!std::isfinite(t[k])) continue;
+        const size_t i = owner[k];
+        tHit[i] = t[k], cut[i] = c[k], clipBy[i] = second[i].code;
+    }
+    return iters;
+}
+
 /// Depth of every pixel. fixed, poststep and hybrid go through the packet marcher (float,
 /// SIMD); de through the scalar reference (double).
 DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const RenderOptions& opt) {
@@ -81,7 +110,9 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                 ts[MAXRAYS];
             alignas(64) float cx[MAXBLOCKS], cy[MAXBLOCKS], cz[MAXBLOCKS], cw[MAXBLOCKS], spread[MAXBLOCKS],
                 c0[MAXBLOCKS], c1[MAXBLOCKS], cOut[MAXBLOCKS];
-            uint8_t cut[MAXRAYS], clipBy[MAXRAYS];
+            uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS];
+            KeptSpan second[MAXRAYS];  // cut.remove: overlap: the stretch past the removed region
+            bool anySecond = false;
             int px[MAXRAYS], py[MAXRAYS], blockOf[MAXRAYS];
             size_t n = 0, blocks = 0;
             for (int by = y0; by < y1; by += 4)
@@ -94,8 +125,13 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                     for (int y = by; y < ey; ++y)
                         for (int x = bx; x < ex; ++x) {
                             Vec4 d = cam.ray(x, y);
-                            double a, b;
-                            if (!rayInterval(setup, cam.eye, d, a, b, clipBy[n])) continue;
+                            KeptSpan spans[2];
+                            const int count = rayIntervals(setup, cam.eye, d, spans);
+                            if (!count) continue;
+                            const double a = spans[0].t0, b = spans[0].t1;
+                            clipBy[n] = spans[0].code;
+                            has2[n] = count > 1;
+                            if (count > 1) second[n] = spans[1], anySecond = true;
                             dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
                             t0[n] = float(a), t1[n] = float(b);
                             px[n] = x, py[n] = y, blockOf[n] = int(blocks);
@@ -117,6 +153,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                 tStart = ts;
             }
             localIters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th, cut);
+            if (anySecond) localIters += marchSecondSpans(pm, n, dx, dy, dz, dw, second, has2, th, cut, clipBy);
             for (size_t i = 0; i < n; ++i)
                 if (std::isfinite(th[i])) {
                     ++localHits;
@@ -245,7 +282,9 @@ struct Refiner {
         alignas(64) float cx[MAXRAYS], cy[MAXRAYS], cz[MAXRAYS], cw[MAXRAYS], spread[MAXRAYS], c0[MAXRAYS], c1[MAXRAYS],
             cOut[MAXRAYS];
         int slotOf[MAXRAYS], coneOf[MAXRAYS];
-        uint8_t cut[MAXRAYS], clipBy[MAXRAYS];
+        uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS];
+        KeptSpan second[MAXRAYS];  // cut.remove: overlap: the stretch past the removed region
+        bool anySecond = false;
         uint64_t iters = 0;
         if (!usePackets(scene)) {
             for (int i = 0; i < count; ++i) {
@@ -280,8 +319,13 @@ struct Refiner {
                     widest = 0, lo = INFINITY, hi = 0;
                 }
                 const Vec4& d = sm.dir;
-                double a, e;
-                if (!rayInterval(setup, cam.eye, d, a, e, clipBy[n])) continue;
+                KeptSpan spans[2];
+                const int spanCount = rayIntervals(setup, cam.eye, d, spans);
+                if (!spanCount) continue;
+                const double a = spans[0].t0, e = spans[0].t1;
+                clipBy[n] = spans[0].code;
+                has2[n] = spanCount > 1;
+                if (spanCount > 1) second[n] = spans[1], anySecond = true;
                 dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
                 t0[n] = float(a), t1[n] = float(e);
                 slotOf[n] = slots[i], coneOf[n] = int(blocks);
@@ -298,6 +342,7 @@ struct Refiner {
                     tStart = ts;
                 }
                 iters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th, cut);
+                if (anySecond) iters += marchSecondSpans(pm, n, dx, dy, dz, dw, second, has2, th, cut, clipBy);
                 for (size_t i = 0; i < n; ++i)
                     if (std::isfinite(th[i])) smp[slotOf[i]].t = th[i], smp[slotOf[i]].cut = cut[i] ? clipBy[i] : CUT_NONE;
             }

@@ -63,17 +63,20 @@ FieldConst<hn::Vec<D>> fieldConst(D df, const FieldPacket& f) {
             f.maxIterations};
 }
 
-/// d, or more where q lies on the removed side of a cut plane: the larger of d and the signed
-/// distance into the removed side (a lower bound on the distance to anything kept).
+/// d, or more where q lies in the removed region of the cut planes: the larger of d and q's
+/// distance into the removed region (a lower bound on its distance to anything kept). With
+/// `each` that is the largest s_k = dot(n_k, q) - offset_k, with `overlap` the smallest.
 template <class D, class V>
 HWY_INLINE V keptDistance(D df, const FieldPacket& f, const Q4<V>& q, V d) {
+    V into = hn::Zero(df);
     for (int k = 0; k < f.cutCount; ++k) {
         const float* n = f.cutNormal[k];
         const V s = hn::Set(df, n[0]) * q.r + hn::Set(df, n[1]) * q.i + hn::Set(df, n[2]) * q.j +
                     hn::Set(df, n[3]) * q.k - hn::Set(df, f.cutOffset[k]);
-        d = hn::IfThenElse(s > d, s, d);  // a comparison, not Max: NaN alike on every target
+        // Comparisons, not Max/Min: NaN alike on every target.
+        into = k == 0 ? s : hn::IfThenElse(f.cutOverlap ? s < into : s > into, s, into);
     }
-    return d;
+    return hn::IfThenElse(into > d, into, d);
 }
 
 /// The Newton distance at q for the lanes in `active` (0 where q is inside the set, which

@@ -21,10 +21,12 @@ struct FieldPacket {
     float mu[4] = {0, 0, 0, 0};
     int maxIterations = 8;
     float bailout = 4;
-    // Cut planes (render/cuts.h): distances are at least the signed distance into the removed
-    // side, max over the planes of dot(normal, p) - offset, so the removed part neither
-    // occludes nor darkens a penumbra. Shadow rays are clipped to the kept side by the caller.
+    // Cut planes (render/cuts.h): distances are at least the distance into the removed region,
+    // s_k = dot(normal_k, p) - offset_k: max_k s_k for cut.remove each, min_k s_k (where all are
+    // positive) for overlap, so the removed part neither occludes nor darkens a penumbra. Shadow
+    // rays are clipped to the kept side by the caller.
     int cutCount = 0;
+    bool cutOverlap = false;
     float cutNormal[3][4] = {};  // unit normals, toward the removed side
     float cutOffset[3] = {};
 };

@@ -88,6 +88,7 @@ FieldPacket fieldPacket(const FractalParams& f) {
 FieldPacket fieldPacket(const FractalParams& f, const CutSet& cuts) {
     FieldPacket fp = fieldPacket(f);
     fp.cutCount = cuts.count;
+    fp.cutOverlap = cuts.overlap;
     for (int k = 0; k < cuts.count; ++k) {
         for (int c = 0; c < 4; ++c) fp.cutNormal[k][c] = float(cuts.planes[size_t(k)].normal[c]);
         fp.cutOffset[k] = float(cuts.planes[size_t(k)].offset);
@@ -270,21 +271,25 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
             if (!(glm::dot(in[i].normal, L.dir) > 0)) continue;
             double off = SHADOW_OFFSET * in[i].t;
             Vec4 o = in[i].point + off * in[i].normal;
-            double tEnd = sphereExit(o, L.dir, ctx.boundRadius), bias = off;
-            if (ctx.cuts.count) {
-                // Only the kept part of the set casts shadows: the ray starts where it enters the
-                // kept side (the penumbra's distance still counts from o) and ends where it leaves.
-                double tBegin = 0;
-                uint8_t code;
-                if (!ctx.cuts.clip(o, L.dir, tBegin, tEnd, code)) continue;  // nothing kept on the way: lit
-                o += tBegin * L.dir;
-                tEnd -= tBegin;
-                bias += tBegin;
+            double tEnd = sphereExit(o, L.dir, ctx.boundRadius);
+            auto push = [&](const Vec4& start, double length, double bias) {
+                lanes.push(start, i);
+                lanes.a.push_back(float(length));
+                lanes.b.push_back(float(SHADOW_MIN_STEP * in[i].t));  // smallest step
+                lanes.c.push_back(float(bias));                       // penumbra bias
+            };
+            if (!ctx.cuts.count) {
+                push(o, tEnd, off);
+                continue;
             }
-            lanes.push(o, i);
-            lanes.a.push_back(float(tEnd));
-            lanes.b.push_back(float(SHADOW_MIN_STEP * in[i].t));  // smallest step
-            lanes.c.push_back(float(bias));                       // penumbra bias
+            // Only the kept part of the set casts shadows: each kept stretch of the ray (two where
+            // cut.remove: overlap skips the removed region) is its own lane, starting where it
+            // begins (the penumbra's distance still counts from o); the sample takes the darker.
+            KeptSpan spans[2];
+            // No stretch (nothing kept on the way, or nothing to march): lit.
+            const int count = tEnd > 0 ? ctx.cuts.keptSpans(o, L.dir, 0, tEnd, CUT_NEAR, spans) : 0;
+            for (int j = 0; j < count; ++j)
+                push(o + spans[j].t0 * L.dir, spans[j].t1 - spans[j].t0, off + spans[j].t0);
         }
         lanes.ready();
         const float dir[4] = {float(L.dir.x), float(L.dir.y), float(L.dir.z), float(L.dir.w)};
@@ -295,7 +300,9 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
             size_t i = lanes.owner[k];
             double v = lanes.out[k];
             if (sh.shadows == Shadows::Soft) v = v * v * (3 - 2 * v);  // smoothstep: a softer edge
-            visibility[l][i] = v;
+            // A second lane of the same sample (a second kept stretch): the darker of the two.
+            const bool again = k > 0 && lanes.owner[k - 1] == i;
+            visibility[l][i] = again ? std::min(visibility[l][i], v) : v;
             out[i].iterations += lanes.iters[k];
             ++out[i].secondary;
         }

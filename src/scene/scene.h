@@ -137,11 +137,16 @@ struct CutPlane {
     double offset = 0;        // signed distance of the plane from the origin along the unit normal
 };
 
-/// The cut planes, three fixed slots (cut.plane1 .. cut.plane3, each keyframeable). A point is
-/// rendered only when it is on the kept side of every plane that is on: each plane removes its side.
+/// How the planes that are on combine: `each` removes every plane's removed side (two planes leave
+/// a wedge, three a corner); `overlap` removes only the points on the removed side of every plane
+/// (three planes through the centre take out one octant).
+enum class CutRemove { Each, Overlap };
+
+/// The cut planes, three fixed slots (cut.plane1 .. cut.plane3, each keyframeable).
 inline constexpr int CUT_PLANES = 3;
 struct CutParams {
     std::array<CutPlane, CUT_PLANES> planes;
+    CutRemove remove = CutRemove::Each;  // each | overlap
 };
 
 struct Scene {
@@ -164,6 +169,7 @@ inline constexpr std::array<std::string_view, 2> PRESET_NAMES{"studio", "paper"}
 inline constexpr std::array<std::string_view, 3> SHADOWS_NAMES{"none", "hard", "soft"};
 inline constexpr std::array<std::string_view, 4> COLORING_NAMES{"flat", "potential", "orbit_trap", "w"};
 inline constexpr std::array<std::string_view, 2> TONE_NAMES{"none", "filmic"};
+inline constexpr std::array<std::string_view, 2> CUT_REMOVE_NAMES{"each", "overlap"};
 
 const char* toString(Algebra a);
 const char* toString(Method m);
