@@ -294,12 +294,17 @@ TEST_CASE("cut: keys are listed, keyframeable and validated", "[cut][registry]")
         "    - {time: 2, value: -1}\n"
         "  cut.plane1.normal.x:\n"
         "    - {time: 0, value: 0, interp: linear}\n"
-        "    - {time: 2, value: 1}\n",
+        "    - {time: 2, value: 1}\n"
+        "  cut.remove:\n"
+        "    - {time: 0, value: each}\n"
+        "    - {time: 1, value: overlap}\n",
         "sweep.yaml");
     CHECK(tl.evaluate(0).cut.planes[0].offset == Approx(1));
     CHECK(tl.evaluate(10).cut.planes[0].offset == Approx(0));
     CHECK(tl.evaluate(10).cut.planes[0].normal.x == Approx(0.5));
     CHECK(tl.evaluate(10).cut.planes[0].normal.z == 1);
+    CHECK(tl.evaluate(9).cut.remove == CutRemove::Each);
+    CHECK(tl.evaluate(10).cut.remove == CutRemove::Overlap);
 
     auto error = [](const std::string& yaml) {
         try {
