@@ -218,19 +218,19 @@ TEST_CASE("cut: bit-identical across thread counts, with antialiasing, hybrid an
     setPlane(s, 0, {0.2, 0.1, 1, 0}, 0.05);
     setPlane(s, 1, {0, 1, 0, 0.3}, 0.1);
     for (CutRemove mode : {CutRemove::Each, CutRemove::Overlap})
-    for (Method m : {Method::Hybrid, Method::DE}) {
-        s.cut.remove = mode;
-        s.march.method = m;
-        RenderOptions o1, o2;
-        o1.threads = 1, o2.threads = 2;
-        o1.passes = o2.passes = true;
-        Image a = render(s, o1), b = render(s, o2);
-        INFO(toString(m) << (mode == CutRemove::Overlap ? " overlap" : " each"));
-        CHECK(a.rgba == b.rgba);
-        CHECK(a.depth == b.depth);
-        CHECK(a.aux == b.aux);
-        CHECK(a.cut == b.cut);
-    }
+        for (Method m : {Method::Hybrid, Method::DE}) {
+            s.cut.remove = mode;
+            s.march.method = m;
+            RenderOptions o1, o2;
+            o1.threads = 1, o2.threads = 2;
+            o1.passes = o2.passes = true;
+            Image a = render(s, o1), b = render(s, o2);
+            INFO(toString(m) << (mode == CutRemove::Overlap ? " overlap" : " each"));
+            CHECK(a.rgba == b.rgba);
+            CHECK(a.depth == b.depth);
+            CHECK(a.aux == b.aux);
+            CHECK(a.cut == b.cut);
+        }
 }
 
 TEST_CASE("cut: the scalar reference and the packets agree on caps", "[cut][march]") {
@@ -322,7 +322,8 @@ TEST_CASE("cut: keys are listed, keyframeable and validated", "[cut][registry]")
           "bad.yaml:2:20: error: cut.plane3.offset: 2000000 is out of range [-1000000, 1000000]");
     CHECK(error("cut:\n  plane1: {normal: [0, 0, 1]}\n") ==
           "bad.yaml:2:20: error: cut.plane1.normal: expected a list of 4 numbers, got a list of 3");
-    CHECK(error("cut:\n  plane4: {offset: 1}\n").find("bad.yaml:2:3: error: cut.plane4: unknown key (did you mean") == 0);
+    CHECK(error("cut:\n  plane4: {offset: 1}\n").find("bad.yaml:2:3: error: cut.plane4: unknown key (did you mean") ==
+          0);
 }
 
 TEST_CASE("cut: render --pixel names the plane that cut the set, validate knows the eye is cut away", "[cut][cli]") {
@@ -354,7 +355,7 @@ TEST_CASE("cut: render --pixel names the plane that cut the set, validate knows 
 TEST_CASE("cut: kept spans of a ray, each and overlap", "[cut]") {
     Scene s;
     setPlane(s, 0, {1, 0, 0, 0}, 0);
-    setPlane(s, 2, {0, 2, 0, 0}, 0);  // slot 3, any length
+    setPlane(s, 2, {0, 2, 0, 0}, 0);                                   // slot 3, any length
     const Vec4 o(-2, -1, 0, 0), d = glm::normalize(Vec4(1, 1, 0, 0));  // along the diagonal, through x, y > 0
     KeptSpan spans[2];
     CutSet each = makeCutSet(s.cut);
@@ -374,7 +375,7 @@ TEST_CASE("cut: kept spans of a ray, each and overlap", "[cut]") {
     // ... and across it: kept before, removed inside, kept after, whose start is the face it leaves by.
     const Vec4 across(3, 1, 0, 0), left = Vec4(-1, 0, 0, 0);  // y = 1 > 0 all along: x decides
     REQUIRE(overlap.keptSpans(Vec4(3, -1, 0, 0), glm::normalize(Vec4(-1, 1, 0, 0)), 0, 10, CUT_NEAR, spans) == 2);
-    CHECK(spans[0].t1 == Approx(std::sqrt(2.0)));  // (3, -1) -> y = 0 at t = sqrt 2
+    CHECK(spans[0].t1 == Approx(std::sqrt(2.0)));      // (3, -1) -> y = 0 at t = sqrt 2
     CHECK(spans[1].t0 == Approx(3 * std::sqrt(2.0)));  // x = 0 at t = 3 sqrt 2
     CHECK(spans[1].code == cutPlaneCode(0));
     REQUIRE(overlap.keptSpans(across, left, 0, 10, CUT_NEAR, spans) == 1);
@@ -420,12 +421,12 @@ TEST_CASE("cut: three planes with remove: overlap take an octant out of the ball
                 const float* aux = img.auxPixel(x, y);
                 for (int c = 0; c < 4; ++c) wrong += aux[N_X + size_t(c)] != float(axes[k][c]);
                 for (int c = 0; c < 3; ++c) wrong += p[c] < -1e-5;  // a wall of the octant
-                shadowed += aux[SHADOW] != 1.0f;  // the light (-1, 1, 1) cannot reach behind a wall
+                shadowed += aux[SHADOW] != 1.0f;                    // the light (-1, 1, 1) cannot reach behind a wall
             }
         for (int k = 0; k < 3; ++k) CHECK(caps[k] > 80);
         CHECK(wrong == 0);
         CHECK(inOctant == 0);
-        CHECK(differ == 0);  // the scalar reference (what --pixel prints) agrees
+        CHECK(differ == 0);   // the scalar reference (what --pixel prints) agrees
         CHECK(shadowed > 0);  // the walls shadow each other where the light grazes them
     }
 }
@@ -481,7 +482,7 @@ TEST_CASE("cut: remove: overlap removes the eye only where every plane removes i
     for (int k = 0; k < 3; ++k) setPlane(s, k, Vec4(k == 0, k == 1, k == 2, 0), 0);
     CHECK_FALSE(eyeInsideSet(s));  // each: any plane removes it
     s.cut.remove = CutRemove::Overlap;
-    CHECK_FALSE(eyeInsideSet(s));  // all three do
+    CHECK_FALSE(eyeInsideSet(s));       // all three do
     setPlane(s, 2, {0, 0, 1, 0}, 0.5);  // the third keeps it
     CHECK(eyeInsideSet(s));
     CHECK(resolveParam("cut.remove"));
@@ -489,7 +490,8 @@ TEST_CASE("cut: remove: overlap removes the eye only where every plane removes i
         loadSceneText("cut: {remove: overlaps}\n", "bad.yaml");
         FAIL("no error");
     } catch (const InputError& e) {
-        CHECK(std::string(e.what()) ==
-              "bad.yaml:1:15: error: cut.remove: expected one of each overlap, got \"overlaps\" (did you mean overlap?)");
+        CHECK(
+            std::string(e.what()) ==
+            "bad.yaml:1:15: error: cut.remove: expected one of each overlap, got \"overlaps\" (did you mean overlap?)");
     }
 }

@@ -39,8 +39,7 @@ static void printPixelTrace(const Scene& scene, const std::string& spec) {
                                  spans[i].t1, cutName(spans[i].code));
     if (!count) std::cout << "interval: none (the ray misses the bounding sphere or the kept side)\n";
     // cut: what cut the set open where the hit is the interval's first sample (near, plane1 ..), else none.
-    std::cout << fmt::format("hit: {}\ndepth: {}\ncut: {}\niterations: {}\n", h.hit, h.t, cutName(h.cut),
-                             h.iterations);
+    std::cout << fmt::format("hit: {}\ndepth: {}\ncut: {}\niterations: {}\n", h.hit, h.t, cutName(h.cut), h.iterations);
     if (h.hit) {
         Vec4 p = cam.eye + h.t * dir;
         std::cout << fmt::format("point: [{}, {}, {}, {}]\n", p.x, p.y, p.z, p.w);

@@ -27,7 +27,9 @@ namespace j4d {
 /// 0 nothing (a surface hit), CUT_NEAR the near clip, cutPlaneCode(k) the plane in slot k (0-based).
 inline constexpr uint8_t CUT_NONE = 0;
 inline constexpr uint8_t CUT_NEAR = 1;
-constexpr uint8_t cutPlaneCode(int slot) { return uint8_t(2 + slot); }
+constexpr uint8_t cutPlaneCode(int slot) {
+    return uint8_t(2 + slot);
+}
 
 /// One stretch [t0, t1] of a ray that lies on the kept side; code: what set t0 (CUT_NEAR or a
 /// plane's cutPlaneCode), i.e. what cuts the set open where the stretch's first sample is inside.

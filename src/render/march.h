@@ -44,7 +44,6 @@ struct RayHit {
     uint64_t iterations = 0;
 };
 
-
 /// Everything a ray march needs, prepared once per frame.
 struct MarchSetup {
     FractalParams fractal;

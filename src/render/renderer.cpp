@@ -65,8 +65,8 @@ uint64_t marchSecondSpans(const PacketMarch& pm, size_t n, const float* dx, cons
     if (owner.empty()) return 0;
     t.assign(owner.size(), 0.0f);
     c.assign(owner.size(), 0);
-    uint64_t iters =
-        marchPacket(pm, owner.size(), x.data(), y.data(), z.data(), w.data(), a.data(), b.data(), nullptr, t.data(), c.data());
+    uint64_t iters = marchPacket(pm, owner.size(), x.data(), y.data(), z.data(), w.data(), a.data(), b.data(), nullptr,
+                                 t.data(), c.data());
     for (size_t k = 0; k < owner.size(); ++k) {
         if (!std::isfinite(t[k])) continue;
         const size_t i = owner[k];
@@ -344,7 +344,8 @@ struct Refiner {
                 iters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th, cut);
                 if (anySecond) iters += marchSecondSpans(pm, n, dx, dy, dz, dw, second, has2, th, cut, clipBy);
                 for (size_t i = 0; i < n; ++i)
-                    if (std::isfinite(th[i])) smp[slotOf[i]].t = th[i], smp[slotOf[i]].cut = cut[i] ? clipBy[i] : CUT_NONE;
+                    if (std::isfinite(th[i]))
+                        smp[slotOf[i]].t = th[i], smp[slotOf[i]].cut = cut[i] ? clipBy[i] : CUT_NONE;
             }
         }
         // The hits are shaded in one batch (shadow rays and AO taps in SIMD packets).

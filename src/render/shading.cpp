@@ -288,8 +288,7 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
             KeptSpan spans[2];
             // No stretch (nothing kept on the way, or nothing to march): lit.
             const int count = tEnd > 0 ? ctx.cuts.keptSpans(o, L.dir, 0, tEnd, CUT_NEAR, spans) : 0;
-            for (int j = 0; j < count; ++j)
-                push(o + spans[j].t0 * L.dir, spans[j].t1 - spans[j].t0, off + spans[j].t0);
+            for (int j = 0; j < count; ++j) push(o + spans[j].t0 * L.dir, spans[j].t1 - spans[j].t0, off + spans[j].t0);
         }
         lanes.ready();
         const float dir[4] = {float(L.dir.x), float(L.dir.y), float(L.dir.z), float(L.dir.w)};
