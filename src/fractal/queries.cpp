@@ -66,7 +66,18 @@ double certifiedEmptyRadius(const FractalParams& f, const Vec4& p, bool* inside,
 }
 
 bool eyeInsideSet(const Scene& scene) {
-    return insideSet(scene.fractal, applyRotation(scene.camera).position);
+    const Vec4 eye = applyRotation(scene.camera).position;
+    // An eye in the region the cut planes remove is not inside the set that is rendered: on the
+    // removed side of any plane (cut.remove: each) or of every plane that is on (overlap).
+    int on = 0, removedBy = 0;
+    for (const CutPlane& c : scene.cut.planes) {
+        const double len = glm::length(c.normal);
+        if (!(len > 0)) continue;
+        ++on;
+        removedBy += glm::dot(c.normal / len, eye) > c.offset;
+    }
+    const bool removed = scene.cut.remove == CutRemove::Overlap ? on > 0 && removedBy == on : removedBy > 0;
+    return !removed && insideSet(scene.fractal, eye);
 }
 
 }  // namespace j4d

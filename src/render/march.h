@@ -16,6 +16,11 @@
 // exactly and flagged as a cut (the near clip cuts the set open; shading uses the clip's normal).
 // Depth is never below near.
 //
+// Cut planes (scene.cut) clip each ray's interval further to the kept side of every plane; the
+// grid (and the depth contract's samples) then spans the clipped interval. When a plane raised
+// near, a first-sample hit is that plane's cut face (its cap), flagged with the plane's code.
+// Without planes nothing changes.
+//
 // near/far "auto" clip each ray to a sphere that provably holds the whole set: every inside
 // point satisfies |q_1| <= bailout and |q^2| >= m |q|^2 (m = SQR_NORM_MIN), so
 // |q_0| <= sqrt((bailout + |mu|) / m).
@@ -27,6 +32,7 @@
 
 #include "fractal/queries.h"
 #include "render/camera.h"
+#include "render/cuts.h"
 #include "scene/scene.h"
 
 namespace j4d {
@@ -34,7 +40,7 @@ namespace j4d {
 struct RayHit {
     double t = std::numeric_limits<double>::infinity();  // +inf = miss
     bool hit = false;
-    bool cut = false;  // the first sample (at near) is inside: the near clip cuts the set
+    uint8_t cut = CUT_NONE;  // the first sample (at near) is inside: who cut the set there
     uint64_t iterations = 0;
 };
 
@@ -42,14 +48,18 @@ struct RayHit {
 struct MarchSetup {
     FractalParams fractal;
     MarchParams march;
+    CutSet cuts;             // the cut planes that are on
     double boundRadius = 0;  // radius of the sphere holding the set
     double pixelAngle = 0;   // pixel footprint per unit distance (for de_epsilon)
 };
 
 MarchSetup makeMarchSetup(const Scene& scene);
 
-/// The [near, far] interval a ray scans; false if the ray cannot meet the set.
-inline bool rayInterval(const MarchSetup& s, const Vec4& o, const Vec4& d, double& t0, double& t1) {
+/// The stretches of [near, far] a ray scans, in order, after the cut planes (none: one; `each`:
+/// at most one; `overlap`: at most two, the second scanned only where the first misses). Returns
+/// how many (0 if the ray cannot meet the kept part of the set). Each span's grid is its own:
+/// t_k = t0 + k (t1 - t0) / z_resolution.
+inline int rayIntervals(const MarchSetup& s, const Vec4& o, const Vec4& d, KeptSpan out[2]) {
     bool autoNear = !s.march.nearPlane, autoFar = !s.march.farPlane;
     double sNear = 0, sFar = 0;
     if (autoNear || autoFar) {
@@ -57,15 +67,26 @@ inline bool rayInterval(const MarchSetup& s, const Vec4& o, const Vec4& d, doubl
         double b = glm::dot(o, d);
         double c = glm::dot(o, o) - s.boundRadius * s.boundRadius;
         double disc = b * b - c;
-        if (disc < 0) return false;
+        if (disc < 0) return 0;
         double sq = std::sqrt(disc);
         sNear = std::max(0.0, -b - sq);
         sFar = -b + sq;
-        if (sFar <= 0) return false;
+        if (sFar <= 0) return 0;
     }
-    t0 = autoNear ? sNear : *s.march.nearPlane;
-    t1 = autoFar ? sFar : *s.march.farPlane;
-    return t1 > t0;
+    const double t0 = autoNear ? sNear : *s.march.nearPlane;
+    const double t1 = autoFar ? sFar : *s.march.farPlane;
+    if (!(t1 > t0)) return 0;
+    if (s.cuts.count) return s.cuts.keptSpans(o, d, t0, t1, CUT_NEAR, out);
+    out[0] = {t0, t1, CUT_NEAR};
+    return 1;
+}
+
+/// The first stretch a ray scans (rayIntervals); false if there is none.
+inline bool rayInterval(const MarchSetup& s, const Vec4& o, const Vec4& d, double& t0, double& t1) {
+    KeptSpan spans[2];
+    if (!rayIntervals(s, o, d, spans)) return false;
+    t0 = spans[0].t0, t1 = spans[0].t1;
+    return true;
 }
 
 /// Marches one ray (any algebra, any method).

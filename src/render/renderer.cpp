@@ -46,6 +46,35 @@ bool usePackets(const Scene& scene) {
     return scene.march.method != Method::DE && scene.fractal.bailout <= PACKET_MAX_BAILOUT;
 }
 
+/// The second kept stretches of rays (cut.remove: overlap, past the removed region), for the rays
+/// whose first stretch missed (tHit = +inf) and have one (has2[i]): marched through the packets
+/// on their own grid, without a cone start. A hit replaces tHit[i], cut[i] and clipBy[i].
+uint64_t marchSecondSpans(const PacketMarch& pm, size_t n, const float* dx, const float* dy, const float* dz,
+                          const float* dw, const KeptSpan* second, const uint8_t* has2, float* tHit, uint8_t* cut,
+                          uint8_t* clipBy) {
+    thread_local std::vector<float> x, y, z, w, a, b, t;
+    thread_local std::vector<uint8_t> c;
+    thread_local std::vector<size_t> owner;
+    x.clear(), y.clear(), z.clear(), w.clear(), a.clear(), b.clear(), owner.clear();
+    for (size_t i = 0; i < n; ++i) {
+        if (!has2[i] || std::isfinite(tHit[i])) continue;
+        x.push_back(dx[i]), y.push_back(dy[i]), z.push_back(dz[i]), w.push_back(dw[i]);
+        a.push_back(float(second[i].t0)), b.push_back(float(second[i].t1));
+        owner.push_back(i);
+    }
+    if (owner.empty()) return 0;
+    t.assign(owner.size(), 0.0f);
+    c.assign(owner.size(), 0);
+    uint64_t iters = marchPacket(pm, owner.size(), x.data(), y.data(), z.data(), w.data(), a.data(), b.data(), nullptr,
+                                 t.data(), c.data());
+    for (size_t k = 0; k < owner.size(); ++k) {
+        if (!std::isfinite(t[k])) continue;
+        const size_t i = owner[k];
+        tHit[i] = t[k], cut[i] = c[k], clipBy[i] = second[i].code;
+    }
+    return iters;
+}
+
 /// The depth pass's tiles: 64 cone blocks and 1024 rays a call keep the packet marcher's lanes
 /// and its two packets in flight busy (a 16x16 tile has 16 cones: one packet, nothing to refill).
 constexpr int DEPTH_TILE = 32;
@@ -81,7 +110,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                     if (h.hit) {
                         ++localHits;
                         pass.img.depth[pass.img.index(x, y)] = float(h.t);
-                        pass.img.cut[pass.img.index(x, y)] = h.cut;
+                        pass.img.cut[pass.img.index(x, y)] = h.cut;  // the code: near clip or plane
                     }
                 }
         } else {
@@ -91,7 +120,9 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                 ts[MAXRAYS];
             alignas(64) float cx[MAXBLOCKS], cy[MAXBLOCKS], cz[MAXBLOCKS], cw[MAXBLOCKS], spread[MAXBLOCKS],
                 c0[MAXBLOCKS], c1[MAXBLOCKS], cOut[MAXBLOCKS];
-            uint8_t cut[MAXRAYS];
+            uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS];
+            KeptSpan second[MAXRAYS];  // cut.remove: overlap: the stretch past the removed region
+            bool anySecond = false;
             int px[MAXRAYS], py[MAXRAYS], blockOf[MAXRAYS];
             size_t n = 0, blocks = 0;
             for (int by = y0; by < y1; by += 4)
@@ -104,8 +135,13 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                     for (int y = by; y < ey; ++y)
                         for (int x = bx; x < ex; ++x) {
                             Vec4 d = cam.ray(x, y);
-                            double a, b;
-                            if (!rayInterval(setup, cam.eye, d, a, b)) continue;
+                            KeptSpan spans[2];
+                            const int count = rayIntervals(setup, cam.eye, d, spans);
+                            if (!count) continue;
+                            const double a = spans[0].t0, b = spans[0].t1;
+                            clipBy[n] = spans[0].code;
+                            has2[n] = count > 1;
+                            if (count > 1) second[n] = spans[1], anySecond = true;
                             dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
                             t0[n] = float(a), t1[n] = float(b);
                             px[n] = x, py[n] = y, blockOf[n] = int(blocks);
@@ -127,11 +163,12 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                 tStart = ts;
             }
             localIters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th, cut);
+            if (anySecond) localIters += marchSecondSpans(pm, n, dx, dy, dz, dw, second, has2, th, cut, clipBy);
             for (size_t i = 0; i < n; ++i)
                 if (std::isfinite(th[i])) {
                     ++localHits;
                     pass.img.depth[pass.img.index(px[i], py[i])] = th[i];
-                    pass.img.cut[pass.img.index(px[i], py[i])] = cut[i];
+                    pass.img.cut[pass.img.index(px[i], py[i])] = cut[i] ? clipBy[i] : CUT_NONE;
                 }
         }
         iters += localIters;
@@ -195,6 +232,12 @@ const std::vector<std::string>& passChannels() {
 
 namespace {
 
+/// The normal of a cut face: -forward for the near clip, the plane's unit normal (which faces
+/// the eye, since the plane raised the ray's near end) for a cut plane.
+Vec4 cutNormal(const CutSet& cuts, const Camera& cam, uint8_t code) {
+    return code == CUT_NEAR ? -cam.forward : cuts.capNormal(code);
+}
+
 constexpr int NP_CHANNELS = 8;  // N.x .. N.w, P.x .. P.w ahead of the shading passes in Image::aux
 
 void writeNP(float* aux, const Vec4& n, const Vec4& p) {
@@ -234,7 +277,7 @@ struct Refiner {
     struct Sample {
         Vec4 dir;
         double t = INFINITY;  // +inf: missed
-        bool cut = false;     // hit at t = near where the near clip cuts the set
+        uint8_t cut = CUT_NONE;  // hit at t = near: who cut the set there (render/march.h)
         Vec3 color{0};
         Vec4 normal{0}, point{0};
     };
@@ -247,7 +290,9 @@ struct Refiner {
         alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], ts[MAXRAYS],
             th[MAXRAYS];
         int slotOf[MAXRAYS];
-        uint8_t cut[MAXRAYS];
+        uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS];
+        KeptSpan second[MAXRAYS];  // cut.remove: overlap: the stretch past the removed region
+        bool anySecond = false;
         uint64_t iters = 0;
         if (!usePackets(scene)) {
             for (int i = 0; i < count; ++i) {
@@ -255,7 +300,7 @@ struct Refiner {
                 RayHit h = marchRay(setup, cam.eye, sm.dir);
                 iters += h.iterations;
                 sm.t = h.hit ? h.t : INFINITY;
-                sm.cut = h.hit && h.cut;
+                sm.cut = h.hit ? h.cut : CUT_NONE;
             }
         } else {
             // Rays that can meet the set; each starts where its pixel's cone chain ended.
@@ -263,10 +308,15 @@ struct Refiner {
             for (int i = 0; i < count; ++i) {
                 Sample& sm = smp[slots[i]];
                 sm.t = INFINITY;
-                sm.cut = false;
+                sm.cut = CUT_NONE;
                 const Vec4& d = sm.dir;
-                double a, e;
-                if (!rayInterval(setup, cam.eye, d, a, e)) continue;
+                KeptSpan spans[2];
+                const int spanCount = rayIntervals(setup, cam.eye, d, spans);
+                if (!spanCount) continue;
+                const double a = spans[0].t0, e = spans[0].t1;
+                clipBy[n] = spans[0].code;
+                has2[n] = spanCount > 1;
+                if (spanCount > 1) second[n] = spans[1], anySecond = true;
                 dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
                 t0[n] = float(a), t1[n] = float(e);
                 if (coneOut) ts[n] = coneOut[blockOfSlot[slots[i]]];
@@ -275,8 +325,10 @@ struct Refiner {
             }
             if (n) {
                 iters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, coneOut ? ts : nullptr, th, cut);
+                if (anySecond) iters += marchSecondSpans(pm, n, dx, dy, dz, dw, second, has2, th, cut, clipBy);
                 for (size_t i = 0; i < n; ++i)
-                    if (std::isfinite(th[i])) smp[slotOf[i]].t = th[i], smp[slotOf[i]].cut = cut[i];
+                    if (std::isfinite(th[i]))
+                        smp[slotOf[i]].t = th[i], smp[slotOf[i]].cut = cut[i] ? clipBy[i] : CUT_NONE;
             }
         }
         // The hits are shaded in one batch (shadow rays and AO taps in SIMD packets).
@@ -296,7 +348,8 @@ struct Refiner {
             in.point = cam.eye + sm.t * sm.dir;
             in.dir = sm.dir;
             in.t = sm.t;
-            in.normal = -cam.forward;  // the near clip's normal where it cuts, as for the centres
+            // The cut face's normal (the near clip's or the plane's) where it cuts, as for the centres.
+            in.normal = sm.cut ? cutNormal(setup.cuts, cam, sm.cut) : -cam.forward;
             needNormal[hits] = !sm.cut;
             hitSlot[hits++] = slots[i];
         }
@@ -451,6 +504,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
     Image& img = pass.img;
     const ShadingContext ctx(scene, cam);
     const Normals normals = scene.shading.normals;
+    const CutSet cuts = makeCutSet(scene.cut);
     const bool passes = opt.passes;
     const size_t passCount = shadePassChannels().size();
     std::atomic<uint64_t> shadeIters{0}, secondary{0};
@@ -480,9 +534,9 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                 in.point = cam.eye + t * dir;
                 in.dir = dir;
                 in.t = t;
-                const bool cut = img.cut[img.index(x, y)];
+                const uint8_t cut = img.cut[img.index(x, y)];
                 if (cut)
-                    in.normal = -cam.forward;  // the near clip cuts the set open: the clip's normal
+                    in.normal = cutNormal(cuts, cam, cut);  // the cut face: the clip's or the plane's normal
                 else if (normals != Normals::Gradient)
                     in.normal = cam.toWorld(depthNormal(img, cam, rays, x, y, normals));
                 needNormal.push_back(!cut && normals == Normals::Gradient);

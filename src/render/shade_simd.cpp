@@ -63,6 +63,22 @@ FieldConst<hn::Vec<D>> fieldConst(D df, const FieldPacket& f) {
             f.maxIterations};
 }
 
+/// d, or more where q lies in the removed region of the cut planes: the larger of d and q's
+/// distance into the removed region (a lower bound on its distance to anything kept). With
+/// `each` that is the largest s_k = dot(n_k, q) - offset_k, with `overlap` the smallest.
+template <class D, class V>
+HWY_INLINE V keptDistance(D df, const FieldPacket& f, const Q4<V>& q, V d) {
+    V into = hn::Zero(df);
+    for (int k = 0; k < f.cutCount; ++k) {
+        const float* n = f.cutNormal[k];
+        const V s = hn::Set(df, n[0]) * q.r + hn::Set(df, n[1]) * q.i + hn::Set(df, n[2]) * q.j +
+                    hn::Set(df, n[3]) * q.k - hn::Set(df, f.cutOffset[k]);
+        // Comparisons, not Max/Min: NaN alike on every target.
+        into = k == 0 ? s : hn::IfThenElse(f.cutOverlap ? s < into : s > into, s, into);
+    }
+    return hn::IfThenElse(into > d, into, d);
+}
+
 /// The Newton distance at q for the lanes in `active` (0 where q is inside the set, which
 /// `inside` reports); adds the applications of f to iterCount. K packets at once, their orbits
 /// interleaved (one orbit is a latency-bound chain; see render/march_simd.cpp: orbits); each
@@ -217,6 +233,8 @@ void FieldDistanceT(const FieldPacket& f, size_t count, const float* px, const f
             iterCount[h] = hn::Zero(di);
         }
         newtonDistances<K, A>(df, c, q, active, inside, iterCount, dist);
+        if (f.cutCount)
+            for (int h = 0; h < K; ++h) dist[h] = keptDistance(df, f, q[h], dist[h]);
         for (int h = 0; h < K; ++h) {
             if (!lanes[h]) continue;
             storeLanes(df, dist[h], d, base + size_t(h) * N, lanes[h]);
@@ -324,6 +342,8 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
             counts[h] = S.iterCount;
         }
         newtonDistances<STREAMS, A>(df, c, p, act, inside, counts, d);
+        if (f.cutCount)  // the penumbra ignores the removed part
+            for (int h = 0; h < STREAMS; ++h) d[h] = keptDistance(df, f, p[h], d[h]);
         for (int h = 0; h < STREAMS; ++h) {
             Stream& S = st[h];
             S.iterCount = counts[h];

@@ -83,6 +83,19 @@ FieldPacket fieldPacket(const FractalParams& f) {
     return fp;
 }
 
+/// The field with the frame's cut planes: the removed side holds nothing, so AO taps and
+/// penumbrae measure their distance to what is kept (normals do not need them).
+FieldPacket fieldPacket(const FractalParams& f, const CutSet& cuts) {
+    FieldPacket fp = fieldPacket(f);
+    fp.cutCount = cuts.count;
+    fp.cutOverlap = cuts.overlap;
+    for (int k = 0; k < cuts.count; ++k) {
+        for (int c = 0; c < 4; ++c) fp.cutNormal[k][c] = float(cuts.planes[size_t(k)].normal[c]);
+        fp.cutOffset[k] = float(cuts.planes[size_t(k)].offset);
+    }
+    return fp;
+}
+
 }  // namespace
 
 void gradientNormals(const FractalParams& f, const Camera& cam, ShadeInput* in, size_t n, const uint8_t* need,
@@ -128,7 +141,8 @@ ShadingContext::ShadingContext(const Scene& s, const Camera& c)
       fill(glm::normalize(s.shading.fill.direction)),
       boundRadius(boundingRadius(s.fractal)),
       tanSoft(s.shading.shadows == Shadows::Soft ? std::tan(s.shading.shadowSoftness * M_PI / 180) : 0.0),
-      exposureScale(std::exp2(s.shading.exposure)) {}
+      exposureScale(std::exp2(s.shading.exposure)),
+      cuts(makeCutSet(s.cut)) {}
 
 namespace {
 
@@ -236,7 +250,7 @@ struct Lanes {
 
 void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeResult* out) {
     const ShadingParams& sh = ctx.scene.shading;
-    const FieldPacket fp = fieldPacket(ctx.scene.fractal);
+    const FieldPacket fp = fieldPacket(ctx.scene.fractal, ctx.cuts);
     struct LightUse {
         const LightParams& p;
         const Vec4& dir;
@@ -258,10 +272,24 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
             if (!(glm::dot(in[i].normal, L.dir) > 0)) continue;
             double off = SHADOW_OFFSET * in[i].t;
             Vec4 o = in[i].point + off * in[i].normal;
-            lanes.push(o, i);
-            lanes.a.push_back(float(sphereExit(o, L.dir, ctx.boundRadius)));
-            lanes.b.push_back(float(SHADOW_MIN_STEP * in[i].t));  // smallest step
-            lanes.c.push_back(float(off));                        // penumbra bias
+            double tEnd = sphereExit(o, L.dir, ctx.boundRadius);
+            auto push = [&](const Vec4& start, double length, double bias) {
+                lanes.push(start, i);
+                lanes.a.push_back(float(length));
+                lanes.b.push_back(float(SHADOW_MIN_STEP * in[i].t));  // smallest step
+                lanes.c.push_back(float(bias));                       // penumbra bias
+            };
+            if (!ctx.cuts.count) {
+                push(o, tEnd, off);
+                continue;
+            }
+            // Only the kept part of the set casts shadows: each kept stretch of the ray (two where
+            // cut.remove: overlap skips the removed region) is its own lane, starting where it
+            // begins (the penumbra's distance still counts from o); the sample takes the darker.
+            KeptSpan spans[2];
+            // No stretch (nothing kept on the way, or nothing to march): lit.
+            const int count = tEnd > 0 ? ctx.cuts.keptSpans(o, L.dir, 0, tEnd, CUT_NEAR, spans) : 0;
+            for (int j = 0; j < count; ++j) push(o + spans[j].t0 * L.dir, spans[j].t1 - spans[j].t0, off + spans[j].t0);
         }
         lanes.ready();
         const float dir[4] = {float(L.dir.x), float(L.dir.y), float(L.dir.z), float(L.dir.w)};
@@ -272,7 +300,9 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
             size_t i = lanes.owner[k];
             double v = lanes.out[k];
             if (sh.shadows == Shadows::Soft) v = v * v * (3 - 2 * v);  // smoothstep: a softer edge
-            visibility[l][i] = v;
+            // A second lane of the same sample (a second kept stretch): the darker of the two.
+            const bool again = k > 0 && lanes.owner[k - 1] == i;
+            visibility[l][i] = again ? std::min(visibility[l][i], v) : v;
             out[i].iterations += lanes.iters[k];
             ++out[i].secondary;
         }

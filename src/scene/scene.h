@@ -127,8 +127,31 @@ struct ImageParams {
     Filter filter = Filter::Gaussian;  // box | gaussian: how a pixel's samples are spread (render/sampling.h)
 };
 
+/// One cut half-space: a 4D plane that cuts the set open (Quat's cut planes). The kept side is
+/// { p : dot(normal / |normal|, p) <= offset }, so the normal points into the removed side and
+/// offset is the plane's signed distance from the origin along the unit normal (scene units).
+/// A zero normal switches the plane off. Where a plane cuts the set, the cut face (the cap) is
+/// shaded with the plane's normal and coloured like the surface.
+struct CutPlane {
+    Vec4 normal{0, 0, 0, 0};  // toward the removed side, world 4D; any length (normalised); 0 = off
+    double offset = 0;        // signed distance of the plane from the origin along the unit normal
+};
+
+/// How the planes that are on combine: `each` removes every plane's removed side (two planes leave
+/// a wedge, three a corner); `overlap` removes only the points on the removed side of every plane
+/// (three planes through the centre take out one octant).
+enum class CutRemove { Each, Overlap };
+
+/// The cut planes, three fixed slots (cut.plane1 .. cut.plane3, each keyframeable).
+inline constexpr int CUT_PLANES = 3;
+struct CutParams {
+    std::array<CutPlane, CUT_PLANES> planes;
+    CutRemove remove = CutRemove::Each;  // each | overlap
+};
+
 struct Scene {
     FractalParams fractal;
+    CutParams cut;
     CameraParams camera;
     MarchParams march;
     ShadingParams shading;
@@ -146,6 +169,7 @@ inline constexpr std::array<std::string_view, 2> PRESET_NAMES{"studio", "paper"}
 inline constexpr std::array<std::string_view, 3> SHADOWS_NAMES{"none", "hard", "soft"};
 inline constexpr std::array<std::string_view, 4> COLORING_NAMES{"flat", "potential", "orbit_trap", "w"};
 inline constexpr std::array<std::string_view, 2> TONE_NAMES{"none", "filmic"};
+inline constexpr std::array<std::string_view, 2> CUT_REMOVE_NAMES{"each", "overlap"};
 
 const char* toString(Algebra a);
 const char* toString(Method m);
