@@ -35,14 +35,14 @@ const ModuleHeader& loadModule(const char* file, const char* entry, const char* 
     }
     using Entry = const ModuleHeader* (*)();
     auto get = reinterpret_cast<Entry>(::dlsym(handle, entry));
+    // A refused file is left open, as a loaded module is: closing it would run its libraries'
+    // destructors early and orphan what their constructors allocated (LeakSanitizer reports it).
     if (!get) {
-        ::dlclose(handle);
         throw fail(fmt::format("it has no {}() (not a julia4d module)", entry));
     }
     const ModuleHeader* table = get();
     if (!table || table->abi != MODULE_ABI || std::string_view(table->version) != JULIA4D_VERSION) {
         std::string built = table ? fmt::format("julia4d {} (module interface {})", table->version, table->abi) : "?";
-        ::dlclose(handle);
         throw fail(fmt::format("it comes from {}, this is julia4d {} (module interface {})", built, JULIA4D_VERSION,
                                MODULE_ABI));
     }
