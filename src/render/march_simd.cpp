@@ -315,7 +315,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     using M = hn::Mask<decltype(df)>;
     using VI = hn::Vec<decltype(di)>;
     const size_t N = hn::Lanes(df);
-    constexpr int STREAMS = 2;
+    constexpr int STREAMS = 4;  // packets in flight: 4 measured 5% faster a default frame than 2 (cones and shadow rays: no gain past 2)
 
     const OrbitConst<V> c = orbitConst<A>(df, p);
     const V bail2 = c.bail2;
