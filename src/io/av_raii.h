@@ -1,6 +1,6 @@
 #pragma once
-// RAII owners and the error check for the libav objects of the audio code (io/av_audio_*.cpp).
-// Private to libjulia4d_av.so.
+// RAII owners for the libav objects (io/av_*.cpp) and the audio code's error check. Private to
+// libjulia4d_av.so.
 
 #include <memory>
 #include <string>
@@ -10,12 +10,21 @@ extern "C" {
 #include <libavformat/avformat.h>
 #include <libavutil/audio_fifo.h>
 #include <libswresample/swresample.h>
+#include <libswscale/swscale.h>
 }
 
 #include "core/error.h"
 
 namespace j4d::detail {
 
+/// An output context: closes its file (unless the format has none), then frees it.
+struct AvOutputDeleter {
+    void operator()(AVFormatContext* f) const {
+        if (!f) return;
+        if (f->pb && !(f->oformat && (f->oformat->flags & AVFMT_NOFILE))) avio_closep(&f->pb);
+        avformat_free_context(f);
+    }
+};
 struct AvInputDeleter {
     void operator()(AVFormatContext* f) const { avformat_close_input(&f); }
 };
@@ -28,16 +37,21 @@ struct AvFrameDeleter {
 struct AvPacketDeleter {
     void operator()(AVPacket* p) const { av_packet_free(&p); }
 };
+struct SwsDeleter {
+    void operator()(SwsContext* s) const { sws_freeContext(s); }
+};
 struct SwrDeleter {
     void operator()(SwrContext* s) const { swr_free(&s); }
 };
 struct FifoDeleter {
     void operator()(AVAudioFifo* f) const { av_audio_fifo_free(f); }
 };
+using AvOutputPtr = std::unique_ptr<AVFormatContext, AvOutputDeleter>;
 using AvInputPtr = std::unique_ptr<AVFormatContext, AvInputDeleter>;
 using AvCodecPtr = std::unique_ptr<AVCodecContext, AvCodecDeleter>;
 using AvFramePtr = std::unique_ptr<AVFrame, AvFrameDeleter>;
 using AvPacketPtr = std::unique_ptr<AVPacket, AvPacketDeleter>;
+using SwsPtr = std::unique_ptr<SwsContext, SwsDeleter>;
 using SwrPtr = std::unique_ptr<SwrContext, SwrDeleter>;
 using FifoPtr = std::unique_ptr<AVAudioFifo, FifoDeleter>;
 

@@ -15,8 +15,9 @@ extern "C" {
 }
 
 #include "core/error.h"
-#include "io/image_io.h"
+#include "io/av_raii.h"
 #include "io/av_soundtrack.h"
+#include "io/image_io.h"
 #include "io/temp_file.h"
 
 namespace j4d {
@@ -25,35 +26,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// RAII for the libav objects.
-struct FormatCtxDeleter {
-    void operator()(AVFormatContext* f) const {
-        if (!f) return;
-        if (f->pb && !(f->oformat && (f->oformat->flags & AVFMT_NOFILE))) avio_closep(&f->pb);
-        avformat_free_context(f);
-    }
-};
-struct InputCtxDeleter {
-    void operator()(AVFormatContext* f) const { avformat_close_input(&f); }
-};
-struct CodecCtxDeleter {
-    void operator()(AVCodecContext* c) const { avcodec_free_context(&c); }
-};
-struct FrameDeleter {
-    void operator()(AVFrame* f) const { av_frame_free(&f); }
-};
-struct PacketDeleter {
-    void operator()(AVPacket* p) const { av_packet_free(&p); }
-};
-struct SwsDeleter {
-    void operator()(SwsContext* s) const { sws_freeContext(s); }
-};
-using FormatPtr = std::unique_ptr<AVFormatContext, FormatCtxDeleter>;
-using InputPtr = std::unique_ptr<AVFormatContext, InputCtxDeleter>;
-using CodecPtr = std::unique_ptr<AVCodecContext, CodecCtxDeleter>;
-using FramePtr = std::unique_ptr<AVFrame, FrameDeleter>;
-using PacketPtr = std::unique_ptr<AVPacket, PacketDeleter>;
-using SwsPtr = std::unique_ptr<SwsContext, SwsDeleter>;
+// RAII for the libav objects (io/av_raii.h).
+using FormatPtr = detail::AvOutputPtr;
+using InputPtr = detail::AvInputPtr;
+using CodecPtr = detail::AvCodecPtr;
+using FramePtr = detail::AvFramePtr;
+using PacketPtr = detail::AvPacketPtr;
+using SwsPtr = detail::SwsPtr;
 
 std::string avError(int err) {
     char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
