@@ -511,6 +511,20 @@ TEST_CASE("the eye inside the set: hits at near, flagged as cuts, shaded with th
     CHECK(cuts == 0);
 }
 
+namespace {
+
+/// The packet marcher's parameters for scene s seen by cam (quaternions).
+PacketMarch packetMarchOf(const Scene& s, const Camera& cam) {
+    PacketMarch pm;
+    for (int c = 0; c < 4; ++c) pm.mu[c] = float(s.fractal.mu[c]), pm.origin[c] = float(cam.eye[c]);
+    pm.maxIterations = s.fractal.maxIterations;
+    pm.zResolution = s.march.zResolution;
+    pm.bailout2 = float(s.fractal.bailout * s.fractal.bailout);
+    return pm;
+}
+
+}  // namespace
+
 TEST_CASE("the packet marcher's lane refill: a ray's result does not depend on its neighbours", "[march][simd]") {
     // Lanes take the next ray as soon as theirs is done, so rays meet different lane-mates in a
     // different order; each ray's hit and cut flag must stay bit for bit what it is alone.
@@ -519,11 +533,7 @@ TEST_CASE("the packet marcher's lane refill: a ray's result does not depend on i
     s.march.nearPlane = 3.0;  // through the set's middle: some rays start inside it (cuts at near)
     Camera cam = makeCamera(s.camera, 48, 32);
     MarchSetup setup = makeMarchSetup(s);
-    PacketMarch pm;
-    pm.mu[0] = float(s.fractal.mu.x), pm.mu[1] = float(s.fractal.mu.y);
-    for (int c = 0; c < 4; ++c) pm.origin[c] = float(cam.eye[c]);
-    pm.zResolution = s.march.zResolution;
-    pm.bailout2 = float(s.fractal.bailout * s.fractal.bailout);
+    PacketMarch pm = packetMarchOf(s, cam);
     std::vector<float> dx, dy, dz, dw, t0, t1;
     for (int y = 0; y < 32; ++y)
         for (int x = 0; x < 48; ++x) {
@@ -568,11 +578,7 @@ TEST_CASE("cone chains: a cone's end does not depend on the other cones in the c
     Scene s = fig5(64, 48);
     Camera cam = makeCamera(s.camera, 64, 48);
     MarchSetup setup = makeMarchSetup(s);
-    PacketMarch pm;
-    pm.mu[0] = float(s.fractal.mu.x), pm.mu[1] = float(s.fractal.mu.y);
-    for (int c = 0; c < 4; ++c) pm.origin[c] = float(cam.eye[c]);
-    pm.zResolution = s.march.zResolution;
-    pm.bailout2 = float(s.fractal.bailout * s.fractal.bailout);
+    PacketMarch pm = packetMarchOf(s, cam);
     pm.skipEmpty = true;
     std::vector<float> ax, ay, az, aw, spread, c0, c1;
     for (int by = 0; by < 48; by += 4)
