@@ -56,3 +56,30 @@ HWY_INLINE hn::Mask<D> bitsMask(D d, uint64_t bits) {
     for (int i = 0; i < 8; ++i) bytes[i] = uint8_t(bits >> (8 * i));
     return hn::LoadMaskBits(d, bytes);
 }
+
+/// The lanes of a packet not in `active`, as bits.
+template <class D>
+HWY_INLINE uint64_t idleLanes(D d, hn::Mask<D> active) {
+    const size_t n = hn::Lanes(d);
+    return maskBits(d, hn::Not(active)) & (n >= 64 ? ~0ull : (1ull << n) - 1);
+}
+
+/// Gives the idle lanes of a packet the next items of a stream (the kernels that refill lanes as
+/// their rays finish): for each lane in `idle`, done(lane, item) if it held an item (it then holds
+/// none), then take(lane, item) while items remain. held[lane] is the item a lane holds, -1 for
+/// none; next is the stream's next item. Returns the lanes that took an item, as bits.
+template <class Done, class Take>
+HWY_INLINE uint64_t refillLanes(uint64_t idle, int* held, size_t& next, size_t count, const Done& done,
+                                const Take& take) {
+    uint64_t took = 0;
+    for (uint64_t b = idle; b; b &= b - 1) {
+        const int i = __builtin_ctzll(b);
+        if (held[i] >= 0) done(i, size_t(held[i])), held[i] = -1;
+        if (next < count) {
+            held[i] = int(next);
+            take(i, next++);
+            took |= 1ull << i;
+        }
+    }
+    return took;
+}

@@ -229,21 +229,14 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     auto refill = [&](Stream& S) {
         iterations += sumLanes(di, S.iterCount, N);
         S.iterCount = hn::Zero(di);
-        const uint64_t idle = maskBits(df, hn::Not(S.active)) & (N >= 64 ? ~0ull : (1ull << N) - 1);
         alignas(64) float res[64];
         hn::Store(hn::Min(S.result, S.t1), df, res);
-        uint64_t take = 0;
-        for (uint64_t b = idle; b; b &= b - 1) {
-            const int i = __builtin_ctzll(b);
-            if (S.cone[i] >= 0) tOut[S.cone[i]] = res[i], S.cone[i] = -1;
-            if (next < count) {
-                const size_t r = next++;
-                S.cone[i] = int(r);
+        const uint64_t take = refillLanes(
+            idleLanes(df, S.active), S.cone, next, count, [&](int i, size_t r) { tOut[r] = res[i]; },
+            [&](int i, size_t r) {
                 S.lx[i] = axp[r], S.ly[i] = ayp[r], S.lz[i] = azp[r], S.lw[i] = awp[r];
                 S.ls[i] = spreadp[r], S.l0[i] = t0p[r], S.l1[i] = t1p[r];
-                take |= 1ull << i;
-            }
-        }
+            });
         if (!take) return;
         const M in = bitsMask(df, take);
         S.axis = {hn::IfThenElse(in, hn::Load(df, S.lx), S.axis.r), hn::IfThenElse(in, hn::Load(df, S.ly), S.axis.i),
@@ -359,26 +352,19 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     auto refill = [&](Stream& S) {
         iterations += sumLanes(di, S.iterCount, N);  // keeps the 32-bit lane counters small
         S.iterCount = hn::Zero(di);
-        const uint64_t idle = maskBits(df, hn::Not(S.active)) & (N >= 64 ? ~0ull : (1ull << N) - 1);
         alignas(64) float res[64], cutv[64];
         hn::Store(S.result, df, res);
         hn::Store(S.cutLanes, df, cutv);
-        uint64_t take = 0;
-        for (uint64_t b = idle; b; b &= b - 1) {
-            const int i = __builtin_ctzll(b);
-            if (S.ray[i] >= 0) {
-                tHit[S.ray[i]] = res[i];
-                if (cut) cut[S.ray[i]] = cutv[i] != 0;
-                S.ray[i] = -1;
-            }
-            if (next < count) {
-                const size_t r = next++;
-                S.ray[i] = int(r);
+        const uint64_t take = refillLanes(
+            idleLanes(df, S.active), S.ray, next, count,
+            [&](int i, size_t r) {
+                tHit[r] = res[i];
+                if (cut) cut[r] = cutv[i] != 0;
+            },
+            [&](int i, size_t r) {
                 S.lx[i] = dx[r], S.ly[i] = dy[r], S.lz[i] = dz[r], S.lw[i] = dw[r];
                 S.l0[i] = t0p[r], S.l1[i] = t1p[r], S.ls[i] = tStartp ? tStartp[r] : 0.0f;
-                take |= 1ull << i;
-            }
-        }
+            });
         if (!take) return;
         const M in = bitsMask(df, take);
         S.dir = {hn::IfThenElse(in, hn::Load(df, S.lx), S.dir.r), hn::IfThenElse(in, hn::Load(df, S.ly), S.dir.i),

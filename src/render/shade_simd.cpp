@@ -286,27 +286,20 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
     size_t next = 0;
 
     auto refill = [&](Stream& S) {
-        const uint64_t idle = maskBits(df, hn::Not(S.active)) & (N >= 64 ? ~0ull : (1ull << N) - 1);
         alignas(64) float res[64];
         alignas(64) int32_t its[64];
         hn::Store(S.v, df, res);
         hn::Store(S.iterCount, di, its);
-        uint64_t take = 0;
-        for (uint64_t b = idle; b; b &= b - 1) {
-            const int i = __builtin_ctzll(b);
-            if (S.ray[i] >= 0) {
-                vis[S.ray[i]] = res[i];
-                iters[S.ray[i]] += uint32_t(its[i]);
-                S.ray[i] = -1;
-            }
-            if (next < count) {
-                const size_t r = next++;
-                S.ray[i] = int(r);
+        const uint64_t take = refillLanes(
+            idleLanes(df, S.active), S.ray, next, count,
+            [&](int i, size_t r) {
+                vis[r] = res[i];
+                iters[r] += uint32_t(its[i]);
+            },
+            [&](int i, size_t r) {
                 S.lx[i] = ox[r], S.ly[i] = oy[r], S.lz[i] = oz[r], S.lw[i] = ow[r];
                 S.l1[i] = t1p[r], S.lm[i] = minStepp[r], S.lb[i] = biasp[r];
-                take |= 1ull << i;
-            }
-        }
+            });
         if (!take) return;
         const M in = bitsMask(df, take);
         S.o = {hn::IfThenElse(in, hn::Load(df, S.lx), S.o.r), hn::IfThenElse(in, hn::Load(df, S.ly), S.o.i),
