@@ -32,6 +32,11 @@ static std::string lowerExt(const std::string& path) {
     return e;
 }
 
+void setupImageLibrary() {
+    static const bool done = [] { return OIIO::attribute("threads", 1); }();
+    (void)done;
+}
+
 bool isImagePath(const std::string& path) {
     std::string e = lowerExt(path);
     return e == ".png" || e == ".tif" || e == ".tiff" || e == ".exr" || e == ".jpg" || e == ".jpeg";
@@ -64,6 +69,7 @@ void writeImage(const Image& img, const std::string& path) {
     const std::string named = path == "-" ? std::string("stdout.png") : path;
     std::string ext = lowerExt(named);
     if (!isImagePath(named)) throw RuntimeError(path + ": unknown image extension (use .png, .tif, .exr or .jpg)");
+    setupImageLibrary();
     auto out = ImageOutput::create(named);
     if (!out) throw RuntimeError(path + ": OpenImageIO has no writer for this format: " + geterror());
 
@@ -132,6 +138,7 @@ void writeImage(const Image& img, const std::string& path) {
 namespace {
 
 std::unique_ptr<OIIO::ImageInput> openImage(const std::string& path) {
+    setupImageLibrary();
     auto in = OIIO::ImageInput::open(path);
     if (!in) throw RuntimeError(path + ": cannot read the image: " + firstLine(OIIO::geterror()));
     const OIIO::ImageSpec& spec = in->spec();

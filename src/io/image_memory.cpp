@@ -4,12 +4,14 @@
 #include <OpenImageIO/imageio.h>
 
 #include "core/error.h"
+#include "io/image_io.h"
 
 namespace j4d {
 
 std::vector<unsigned char> encodePng(const Image& img, int compression) {
     using namespace OIIO;
     std::vector<unsigned char> png;
+    setupImageLibrary();
     Filesystem::IOVecOutput proxy(png);
     auto out = ImageOutput::create("png");
     if (!out) throw RuntimeError("OpenImageIO has no PNG writer: " + geterror());

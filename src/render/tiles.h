@@ -6,13 +6,21 @@
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <type_traits>
 
 #include "core/error.h"
 
-// Under ThreadSanitizer: oneTBB's libtbb.so is not instrumented, so TSan cannot see that a tile
-// task starts after parallel_for is called and ends before it returns, and it reports every
-// read of the caller's captured state. forTiles says so at the fork and at the join, through two
-// addresses, so that tiles are never ordered against each other: races between tiles stay visible.
+// Under ThreadSanitizer: oneTBB's libtbb.so is not instrumented, so TSan sees none of the
+// synchronisation by which a tile task is handed to a worker. It would report (1) every read of
+// the caller's captured state (the caller's writes before parallel_for are not ordered before
+// the tiles) and (2) every read a tile makes of its own task: TBB copies the body into each split
+// task on the thread that splits the range, and the worker that steals the task then reads those
+// captures. forTiles tells TSan about both: (1) a release at the fork and an acquire at the join,
+// through two addresses that tiles only acquire (fork) or only release (join), so no tile is
+// ordered against another through them; (2) TileBody's copy constructor releases the new copy's
+// address and every call acquires its own address first, which is exactly the handover TBB makes
+// through its task deque (the splitting thread's earlier work is ordered before the stolen task,
+// as with an instrumented TBB). Races between tiles that TBB does not order stay visible.
 #if defined(__SANITIZE_THREAD__)
 #define J4D_TSAN_FORK_JOIN 1
 #elif defined(__has_feature)
@@ -29,6 +37,48 @@ namespace j4d {
 
 constexpr int TILE = 16;  // pixels per tile side: small enough to balance, big enough to amortise
 
+namespace detail {
+
+inline void tsanRelease([[maybe_unused]] const void* addr) {
+#ifdef J4D_TSAN_FORK_JOIN
+    __tsan_release(const_cast<void*>(addr));
+#endif
+}
+
+inline void tsanAcquire([[maybe_unused]] const void* addr) {
+#ifdef J4D_TSAN_FORK_JOIN
+    __tsan_acquire(const_cast<void*>(addr));
+#endif
+}
+
+/// The parallel_for body: one tile, skipped once `cancel` is set. TBB copies it into every task
+/// it splits off; see the ThreadSanitizer note above for the copy constructor.
+template <class Fn>
+struct TileBody {
+    Fn* fn;
+    const std::atomic<bool>* cancel;
+    const char* fork;
+    const char* join;
+
+    TileBody(Fn* f, const std::atomic<bool>* c, const char* fk, const char* jn) : fn(f), cancel(c), fork(fk), join(jn) {
+        tsanRelease(this);
+    }
+    TileBody(const TileBody& o) : fn((tsanAcquire(&o), o.fn)), cancel(o.cancel), fork(o.fork), join(o.join) {
+        tsanRelease(this);
+    }
+    TileBody& operator=(const TileBody&) = delete;
+
+    void operator()(const tbb::blocked_range2d<int>& r) const {
+        tsanAcquire(this);
+        tsanAcquire(fork);
+        if (!(cancel && cancel->load(std::memory_order_relaxed)))
+            (*fn)(r.cols().begin(), r.rows().begin(), r.cols().end(), r.rows().end());
+        tsanRelease(join);
+    }
+};
+
+}  // namespace detail
+
 /// Runs fn(x0, y0, x1, y1) over tiles of at most TILE x TILE pixels on `threads` threads
 /// (0 = all cores). Throws Interrupted when `cancel` is set.
 template <class Fn>
@@ -37,28 +87,15 @@ void forTiles(int width, int height, int threads, const std::atomic<bool>* cance
     int cores = tbb::this_task_arena::max_concurrency();
     int n = threads > 0 ? std::min(threads, cores) : cores;
     tbb::task_arena arena(n);
-#ifdef J4D_TSAN_FORK_JOIN
-    char fork = 0, join = 0;
-    __tsan_release(&fork);
-#endif
+    char fork = 0, join = 0;  // addresses only (ThreadSanitizer's fork and join)
+    detail::tsanRelease(&fork);
+    using Body = detail::TileBody<std::remove_reference_t<Fn>>;
+    const Body body(&fn, cancel, &fork, &join);
     arena.execute([&] {
-        tbb::parallel_for(
-            tbb::blocked_range2d<int>(0, height, TILE, 0, width, TILE),
-            [&](const tbb::blocked_range2d<int>& r) {
-#ifdef J4D_TSAN_FORK_JOIN
-                __tsan_acquire(&fork);
-#endif
-                if (!(cancel && cancel->load(std::memory_order_relaxed)))
-                    fn(r.cols().begin(), r.rows().begin(), r.cols().end(), r.rows().end());
-#ifdef J4D_TSAN_FORK_JOIN
-                __tsan_release(&join);
-#endif
-            },
-            tbb::simple_partitioner());  // chunks never exceed TILE x TILE
+        // simple_partitioner: chunks never exceed TILE x TILE.
+        tbb::parallel_for(tbb::blocked_range2d<int>(0, height, TILE, 0, width, TILE), body, tbb::simple_partitioner());
     });
-#ifdef J4D_TSAN_FORK_JOIN
-    __tsan_acquire(&join);
-#endif
+    detail::tsanAcquire(&join);
     if (cancel && cancel->load()) throw Interrupted();
 }
 
