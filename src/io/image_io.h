@@ -17,11 +17,11 @@ namespace j4d {
 /// Sets OpenImageIO's process-wide options for julia4d, once (thread-safe; every reader and
 /// writer here calls it first). "threads" = 1: each call converts, compresses and decompresses
 /// on the calling thread. julia4d already runs its own threads (a frame is written while the
-/// next renders on all cores), which is the case OpenImageIO's documentation gives for 1; and
-/// OpenImageIO's pool synchronises in Debian's uninstrumented libOpenImageIO_Util, so its hand-offs
-/// read as data races under ThreadSanitizer (seen: the TIFF reader's parallel strip decoding).
-/// ImageInput/ImageOutput::threads(1) alone is not enough: the TIFF plugin uses the pool whatever
-/// those say.
+/// next renders on all cores), the case OpenImageIO's documentation gives for 1; and
+/// OpenImageIO's pool synchronises inside Debian's uninstrumented libOpenImageIO_Util, so its
+/// hand-offs read as data races under ThreadSanitizer (seen: the TIFF reader asking whether it
+/// runs in the pool, against a worker registering itself). Per-object threads(1) is not enough:
+/// the TIFF plugin consults the pool whatever ImageInput::threads() says.
 void setupImageLibrary();
 
 /// True if writeImage() knows the extension of `path`.
