@@ -20,6 +20,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// OpenImageIO's process-wide options for julia4d, set once (thread-safe) before every read and
+/// write here. "threads" = 1: each call converts, compresses and decompresses on the calling
+/// thread. julia4d already runs its own threads (a frame is written while the next renders on
+/// all cores), the case OpenImageIO's documentation gives for 1; and OpenImageIO's pool
+/// synchronises inside Debian's uninstrumented libOpenImageIO_Util, so its hand-offs read as data
+/// races under ThreadSanitizer (seen: the TIFF reader asking whether it runs in the pool, against
+/// a worker registering itself). Per-object threads(1) is not enough: the TIFF plugin consults
+/// the pool whatever ImageInput::threads() says.
+void setupImageLibrary() {
+    static const bool done = [] { return OIIO::attribute("threads", 1); }();
+    (void)done;
+}
+
 std::string firstLine(std::string s) {
     if (auto n = s.find('\n'); n != std::string::npos) s.resize(n);
     return s;
@@ -58,6 +71,7 @@ void writeImage(const Image& img, const std::string& path) {
     const std::string named = path == "-" ? std::string("stdout.png") : path;
     std::string ext = lowerExt(named);
     if (!isImagePath(named)) throw RuntimeError(path + ": unknown image extension (use .png, .tif, .exr or .jpg)");
+    setupImageLibrary();
     auto out = ImageOutput::create(named);
     if (!out) throw RuntimeError(path + ": OpenImageIO has no writer for this format: " + geterror());
 
@@ -124,6 +138,7 @@ void writeImage(const Image& img, const std::string& path) {
 }
 
 std::unique_ptr<OIIO::ImageInput> openImage(const std::string& path) {
+    setupImageLibrary();
     auto in = OIIO::ImageInput::open(path);
     if (!in) throw RuntimeError(path + ": cannot read the image: " + firstLine(OIIO::geterror()));
     const OIIO::ImageSpec& spec = in->spec();
@@ -197,6 +212,7 @@ std::vector<uint8_t> loadRgb8(const std::string& path, int& w, int& h, int expec
 std::vector<unsigned char> encodePng(const Image& img, int compression) {
     using namespace OIIO;
     std::vector<unsigned char> png;
+    setupImageLibrary();
     Filesystem::IOVecOutput proxy(png);
     auto out = ImageOutput::create("png");
     if (!out) throw RuntimeError("OpenImageIO has no PNG writer: " + geterror());
