@@ -562,7 +562,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
         }
         shadeIters += localIters;
         secondary += localSecondary;
-    });
+    }, SHADE_TILE);
     // More samples where the centres disagree with their neighbours (or everywhere).
     uint64_t refinedCount = 0;
     std::atomic<uint64_t> traced{0};

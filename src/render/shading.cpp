@@ -4,12 +4,14 @@
 #include <cmath>
 #include <vector>
 
+#include "core/check.h"
 #include "render/march.h"
 #include "render/shade_simd.h"
 
 namespace j4d {
 
 TileRays::TileRays(const Camera& cam, int tx0, int ty0, int tx1, int ty1) : x0(tx0 - 1), y0(ty0 - 1) {
+    J4D_CHECK(tx1 - tx0 <= SHADE_TILE && ty1 - ty0 <= SHADE_TILE);
     for (int y = y0; y <= ty1; ++y)
         for (int x = x0; x <= tx1; ++x) unit[(y - y0) * SIDE + (x - x0)] = glm::normalize(cam.screen(x, y));
 }

@@ -18,11 +18,11 @@
 
 namespace j4d {
 
-/// Unit camera-space ray directions of one tile and a one-pixel border around it, computed
-/// once: the depth-buffer normals look at each pixel's neighbours, which would otherwise
-/// normalise every direction five times.
+/// Unit camera-space ray directions of one tile (at most SHADE_TILE a side) and a one-pixel
+/// border around it, computed once: the depth-buffer normals look at each pixel's neighbours,
+/// which would otherwise normalise every direction five times.
 struct TileRays {
-    static constexpr int SIDE = TILE + 2;
+    static constexpr int SIDE = SHADE_TILE + 2;
     int x0 = 0, y0 = 0;
     Vec3 unit[SIDE * SIDE];
 

@@ -36,6 +36,9 @@ extern "C" void __tsan_release(void* addr);
 namespace j4d {
 
 constexpr int TILE = 16;  // pixels per tile side: small enough to balance, big enough to amortise
+/// The shading pass's tiles: a tile's hits are shaded in one batch, whose shadow rays, occlusion
+/// taps and gradient taps fill SIMD packets better in bigger batches.
+constexpr int SHADE_TILE = 32;
 
 namespace detail {
 
