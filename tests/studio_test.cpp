@@ -5,6 +5,8 @@
 #include <catch2/catch.hpp>
 #include <csignal>
 #include <filesystem>
+#include <future>
+#include <thread>
 #include <set>
 
 #include "core/error.h"
@@ -15,6 +17,7 @@
 #include "studio/assets.h"
 #include "studio/edit_timeline.h"
 #include "studio/security.h"
+#include "studio/server.h"
 #include "timeline/scene_doc.h"
 #include "studio/session.h"
 #include "timeline/timeline.h"
@@ -270,6 +273,27 @@ TEST_CASE("julia4d studio: bad input exits 2 with one line, a non-loopback host 
     CHECK(out.find("warning: --host 0.0.0.0 is not a loopback address") != std::string::npos);
     CHECK(out.find("julia4d studio: stopped") != std::string::npos);
     CHECK(status == 0);
+}
+
+TEST_CASE("julia4d studio stops when asked before its server has begun to listen", "[studio]") {
+    // A Ctrl-C right after the URL is printed: the stop is already set when the listening thread
+    // starts. This used to hang for good (cpp-httplib's stop() is a no-op until the loop runs).
+    test::TempDir dir("studio-early-stop");
+    test::writeText(dir / "t.yaml", "fps: 10\nframes: 2\nimage: {width: 32, height: 18}\n");
+    StudioOptions o;
+    o.file = dir / "t.yaml";
+    o.port = 0;
+    o.threads = 1;
+    o.token = "early";
+    for (int attempt = 0; attempt < 5; ++attempt) {
+        auto stop = std::make_shared<std::atomic<bool>>(true);
+        auto finished = std::make_shared<std::promise<int>>();
+        std::future<int> status = finished->get_future();
+        std::thread([o, stop, finished] { finished->set_value(runStudio(o, *stop)); }).detach();
+        // Detached so that a hang fails this test instead of hanging the whole run.
+        REQUIRE(status.wait_for(std::chrono::seconds(30)) == std::future_status::ready);
+        CHECK(status.get() == 0);
+    }
 }
 
 TEST_CASE("the page's files are embedded in the binary", "[studio]") {

@@ -283,8 +283,15 @@ int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
               << std::endl;
     std::cerr << fmt::format("julia4d studio: serving {} (Ctrl-C stops)\n", root.string());
 
-    std::thread server([&] { svr.listen_after_bind(); });
+    std::atomic<bool> listenReturned{false};
+    std::thread server([&] {
+        svr.listen_after_bind();
+        listenReturned = true;
+    });
     while (!stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    // cpp-httplib's stop() does nothing until the listening loop has started: a Ctrl-C that
+    // came right after the address was printed would otherwise leave the loop running for good.
+    while (!svr.is_running() && !listenReturned) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     svr.stop();
     server.join();
     session.stopJobs();
