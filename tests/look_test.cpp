@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 #include <fmt/format.h>
 
 #include "render/camera.h"
@@ -159,7 +160,7 @@ BallErrors ballErrors(const Scene& s) {
 }  // namespace
 
 TEST_CASE("the ball: default normals are exact on silhouettes, P on the sphere, N = P/|P|", "[look][normals]") {
-    for (const std::string cam : {std::string(), std::string(TILTED)}) {
+    for (const std::string& cam : {std::string(), std::string(TILTED)}) {
         Scene s = ballScene(cam, 96);
         BallErrors def = ballErrors(s);  // defaults: gradient normals, 16 samples
         INFO((cam.empty() ? "head-on" : "4D-tilted")
@@ -224,6 +225,60 @@ TEST_CASE("antialiasing: image.samples 1 is the centre rays, and unrefined pixel
     }
     CHECK(same > one.depth.size() / 2);  // the smooth inside and the empty outside
     CHECK(partial > 50);                 // coverage on the silhouette
+}
+
+TEST_CASE("antialiasing: markRefinement marks each pixel as needsRefinement does", "[look][aa]") {
+    // markRefinement finds the neighbourhood's extremes separably; needsRefinement compares the
+    // neighbours one by one. Random images put values on both sides of every threshold, and the
+    // tiles include the image's borders and corners and odd shapes.
+    Camera cam = makeCamera(Scene{}.camera, 37, 23);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> unit(0, 1);
+    for (int round = 0; round < 20; ++round) {
+        INFO("round " << round);
+        Image img(37, 23);
+        const float hitRate = round % 4 == 0 ? 1.0f : round % 4 == 1 ? 0.0f : 0.9f;
+        for (size_t i = 0; i < img.depth.size(); ++i) {
+            // Depths a few footprints apart (2.0 +- 0.03), colours a little apart or far apart.
+            if (unit(rng) < hitRate) img.depth[i] = 2.0f + 0.03f * (unit(rng) - 0.5f);
+            const float spread = round % 2 ? 0.02f : 1.0f;
+            for (int k = 0; k < 3; ++k) img.rgba[i * 4 + k] = 0.4f + spread * (unit(rng) - 0.5f);
+        }
+        std::vector<uint8_t> marks(img.depth.size(), 99);
+        const int tiles[][4] = {{0, 0, 37, 23}, {0, 0, 1, 1}, {36, 22, 37, 23}, {5, 0, 17, 9}, {30, 10, 37, 23},
+                                {1, 1, 2, 22}, {0, 7, 37, 8}};
+        int counts[3] = {0, 0, 0};
+        for (const auto& t : tiles) {
+            markRefinement(img, cam, t[0], t[1], t[2], t[3], marks.data());
+            for (int y = t[1]; y < t[3]; ++y)
+                for (int x = t[0]; x < t[2]; ++x) {
+                    INFO("pixel " << x << "," << y);
+                    Refine want = needsRefinement(img, cam, x, y);
+                    REQUIRE(int(marks[img.index(x, y)]) == int(want));
+                    ++counts[int(want)];
+                }
+        }
+        if (round == 2) CHECK(counts[int(Refine::Edge)] > 0);
+        if (round == 0) CHECK(counts[int(Refine::Detail)] > 0);
+        if (round == 1) CHECK(counts[int(Refine::None)] > 0);
+    }
+    // And a rendered frame, tile by tile as the renderer walks it.
+    Scene s = sceneFrom("fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 90, height: 60, samples: 1}\n");
+    Image img = render(s);
+    Camera c = makeCamera(s.camera, 90, 60);
+    std::vector<uint8_t> marks(img.depth.size(), 99);
+    int refined = 0;
+    for (int y0 = 0; y0 < 60; y0 += 32)
+        for (int x0 = 0; x0 < 90; x0 += 32)
+            markRefinement(img, c, x0, y0, std::min(90, x0 + 32), std::min(60, y0 + 32), marks.data());
+    for (int y = 0; y < 60; ++y)
+        for (int x = 0; x < 90; ++x) {
+            Refine want = needsRefinement(img, c, x, y);
+            REQUIRE(int(marks[img.index(x, y)]) == int(want));
+            refined += want != Refine::None;
+        }
+    CHECK(refined > 0);
+    CHECK(refined < 90 * 60 / 2);
 }
 
 TEST_CASE("antialiasing: bit-identical across thread counts for every filter and method", "[look][aa]") {

@@ -183,20 +183,93 @@ Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {
 }
 
 void markRefinement(const Image& img, const Camera& cam, int x0, int y0, int x1, int y1, uint8_t* marks) {
-    // Each pixel's encoded colour is needed by up to nine pixels: encode the tile and its
-    // one-pixel border once.
+    // needsRefinement asks whether any pixel of the 3x3 neighbourhood differs from the centre by
+    // more than a threshold. Subtraction and abs are monotone, so that is the same question asked
+    // of the neighbourhood's minimum and maximum: these are found separably (three across, then
+    // three down), over the tile and its one-pixel border, in flat arrays the compiler vectorises.
+    // The answers are exactly needsRefinement's (tests compare them pixel by pixel).
     const int bx0 = std::max(0, x0 - 1), by0 = std::max(0, y0 - 1);
     const int bx1 = std::min(img.width, x1 + 1), by1 = std::min(img.height, y1 + 1);
-    const int side = bx1 - bx0;
-    thread_local std::vector<float> enc;
-    enc.resize(size_t(side) * size_t(by1 - by0) * 3);
-    for (int y = by0; y < by1; ++y)
-        for (int x = bx0; x < bx1; ++x)
-            for (int k = 0; k < 3; ++k)
-                enc[(size_t(y - by0) * side + size_t(x - bx0)) * 3 + k] = encoded(img.rgba[img.index(x, y) * 4 + k]);
-    auto lookup = [&](int x, int y, int k) { return enc[(size_t(y - by0) * side + size_t(x - bx0)) * 3 + k]; };
-    for (int y = y0; y < y1; ++y)
-        for (int x = x0; x < x1; ++x) marks[img.index(x, y)] = uint8_t(refinement(img, cam, x, y, lookup));
+    const int side = bx1 - bx0, rows = by1 - by0, w = x1 - x0;
+    // Per quantity: encoded R, G, B and depth (maxima, then minima), and hits (a count).
+    constexpr int Q = 4;
+    thread_local std::vector<float> cell, rowMax, rowMin;
+    thread_local std::vector<uint8_t> cellHit, rowHits, rowCount;
+    cell.resize(size_t(side) * rows * Q);
+    cellHit.resize(size_t(side) * rows);
+    rowMax.resize(size_t(w) * rows * Q);
+    rowMin.resize(size_t(w) * rows * Q);
+    rowHits.resize(size_t(w) * rows);
+    rowCount.resize(size_t(w));
+    for (int y = by0; y < by1; ++y) {
+        float* c = &cell[size_t(y - by0) * side * Q];
+        uint8_t* h = &cellHit[size_t(y - by0) * side];
+        for (int x = bx0; x < bx1; ++x) {
+            const size_t i = img.index(x, y), j = size_t(x - bx0);
+            for (int k = 0; k < 3; ++k) c[size_t(k) * side + j] = encoded(img.rgba[i * 4 + k]);
+            c[3 * size_t(side) + j] = img.depth[i];
+            h[j] = std::isfinite(img.depth[i]);
+        }
+    }
+    // Across: the window of output column x is [max(bx0, x-1), min(bx1-1, x+1)].
+    for (int x = x0; x < x1; ++x)
+        rowCount[size_t(x - x0)] = uint8_t(std::min(bx1 - 1, x + 1) - std::max(bx0, x - 1) + 1);
+    for (int r = 0; r < rows; ++r) {
+        const uint8_t* h = &cellHit[size_t(r) * side];
+        uint8_t* hs = &rowHits[size_t(r) * w];
+        for (int x = x0; x < x1; ++x) {
+            const int a = std::max(bx0, x - 1) - bx0, b = std::min(bx1 - 1, x + 1) - bx0;
+            int n = 0;
+            for (int j = a; j <= b; ++j) n += h[j];
+            hs[x - x0] = uint8_t(n);
+        }
+        for (int q = 0; q < Q; ++q) {
+            const float* c = &cell[(size_t(r) * Q + size_t(q)) * side];
+            float* mx = &rowMax[(size_t(r) * Q + size_t(q)) * w];
+            float* mn = &rowMin[(size_t(r) * Q + size_t(q)) * w];
+            for (int x = x0; x < x1; ++x) {
+                const int a = std::max(bx0, x - 1) - bx0, b = std::min(bx1 - 1, x + 1) - bx0;
+                float hi = c[a], lo = c[a];
+                for (int j = a + 1; j <= b; ++j) hi = std::max(hi, c[j]), lo = std::min(lo, c[j]);
+                mx[x - x0] = hi;
+                mn[x - x0] = lo;
+            }
+        }
+    }
+    for (int y = y0; y < y1; ++y) {
+        const int ra = std::max(by0, y - 1) - by0, rb = std::min(by1 - 1, y + 1) - by0;
+        const float* self = &cell[size_t(y - by0) * side * Q];
+        for (int x = x0; x < x1; ++x) {
+            const size_t o = size_t(x - x0), j = size_t(x - bx0);
+            int hits = 0;
+            for (int r = ra; r <= rb; ++r) hits += rowHits[size_t(r) * w + o];
+            const int count = rowCount[o] * (rb - ra + 1);
+            Refine mark = Refine::None;
+            if (hits != 0 && hits != count) {
+                mark = Refine::Edge;
+            } else {
+                bool detail = false;
+                for (int q = 0; q < Q; ++q) {
+                    if (q == 3 && hits == 0) break;  // misses have no depth to compare
+                    float hi = rowMax[(size_t(ra) * Q + size_t(q)) * w + o];
+                    float lo = rowMin[(size_t(ra) * Q + size_t(q)) * w + o];
+                    for (int r = ra + 1; r <= rb; ++r) {
+                        hi = std::max(hi, rowMax[(size_t(r) * Q + size_t(q)) * w + o]);
+                        lo = std::min(lo, rowMin[(size_t(r) * Q + size_t(q)) * w + o]);
+                    }
+                    const float mine = self[size_t(q) * side + j];
+                    if (q < 3) {
+                        detail |= hi - mine > float(REFINE_CONTRAST) || mine - lo > float(REFINE_CONTRAST);
+                    } else {
+                        const double jump = REFINE_DEPTH_FOOTPRINTS * mine * 2.0 * cam.tanHalfFov / cam.height;
+                        detail |= double(hi) - double(mine) > jump || double(mine) - double(lo) > jump;
+                    }
+                }
+                if (detail) mark = Refine::Detail;
+            }
+            marks[img.index(x, y)] = uint8_t(mark);
+        }
+    }
 }
 
 }  // namespace j4d
