@@ -185,89 +185,84 @@ Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {
 void markRefinement(const Image& img, const Camera& cam, int x0, int y0, int x1, int y1, uint8_t* marks) {
     // needsRefinement asks whether any pixel of the 3x3 neighbourhood differs from the centre by
     // more than a threshold. Subtraction and abs are monotone, so that is the same question asked
-    // of the neighbourhood's minimum and maximum: these are found separably (three across, then
-    // three down), over the tile and its one-pixel border, in flat arrays the compiler vectorises.
-    // The answers are exactly needsRefinement's (tests compare them pixel by pixel).
-    const int bx0 = std::max(0, x0 - 1), by0 = std::max(0, y0 - 1);
-    const int bx1 = std::min(img.width, x1 + 1), by1 = std::min(img.height, y1 + 1);
-    const int side = bx1 - bx0, rows = by1 - by0, w = x1 - x0;
-    // Per quantity: encoded R, G, B and depth (maxima, then minima), and hits (a count).
-    constexpr int Q = 4;
-    thread_local std::vector<float> cell, rowMax, rowMin;
-    thread_local std::vector<uint8_t> cellHit, rowHits, rowCount;
-    cell.resize(size_t(side) * rows * Q);
-    cellHit.resize(size_t(side) * rows);
-    rowMax.resize(size_t(w) * rows * Q);
-    rowMin.resize(size_t(w) * rows * Q);
-    rowHits.resize(size_t(w) * rows);
-    rowCount.resize(size_t(w));
-    for (int y = by0; y < by1; ++y) {
-        float* c = &cell[size_t(y - by0) * side * Q];
-        uint8_t* h = &cellHit[size_t(y - by0) * side];
-        for (int x = bx0; x < bx1; ++x) {
-            const size_t i = img.index(x, y), j = size_t(x - bx0);
-            for (int k = 0; k < 3; ++k) c[size_t(k) * side + j] = encoded(img.rgba[i * 4 + k]);
-            c[3 * size_t(side) + j] = img.depth[i];
-            h[j] = std::isfinite(img.depth[i]);
+    // of the neighbourhood's minimum and maximum, and "some neighbour's hit differs from mine" is
+    // "the hits' minimum and maximum differ". Minima and maxima do not change when a pixel is
+    // counted twice, so the window is the tile and a one-pixel border, with the image's edge
+    // pixels repeated past the edge: then every pixel's neighbourhood is the same 3x3 shape, and
+    // the extremes are found separably (three across, then three down) in flat loops the compiler
+    // vectorises. The marks are exactly needsRefinement's (tests compare them pixel by pixel).
+    constexpr int Q = 5;  // the planes: encoded R, G, B, depth, hit (1 or 0)
+    const int w = x1 - x0, W = w + 2, H = y1 - y0 + 2;
+    thread_local std::vector<float> cell, across, hi, lo;
+    cell.resize(size_t(Q) * W * H);
+    across.resize(size_t(2) * Q * w * H);  // maxima, then minima, of each row's three
+    hi.resize(size_t(Q) * w);
+    lo.resize(size_t(Q) * w);
+    auto plane = [&](std::vector<float>& v, int q, int row, int stride) { return &v[(size_t(q) * H + row) * stride]; };
+    // The columns inside the image, c0 .. c1 of the window, are one contiguous run of each row.
+    const int c0 = x0 > 0 ? 0 : 1, c1 = x1 < img.width ? W : W - 1;
+    for (int r = 0; r < H; ++r) {
+        const int y = std::clamp(y0 - 1 + r, 0, img.height - 1);
+        const float* rgba = &img.rgba[img.index(x0 - 1 + c0, y) * 4];
+        const float* depth = &img.depth[img.index(x0 - 1 + c0, y)];
+        float *R = plane(cell, 0, r, W) + c0, *G = plane(cell, 1, r, W) + c0, *B = plane(cell, 2, r, W) + c0;
+        float *D = plane(cell, 3, r, W) + c0, *Hit = plane(cell, 4, r, W) + c0;
+        for (int j = 0; j < c1 - c0; ++j) {
+            R[j] = encoded(rgba[4 * j]);
+            G[j] = encoded(rgba[4 * j + 1]);
+            B[j] = encoded(rgba[4 * j + 2]);
+            D[j] = depth[j];
+            Hit[j] = std::isfinite(depth[j]) ? 1.0f : 0.0f;
+        }
+        for (int q = 0; q < Q; ++q) {  // past the image's left and right edges: the edge pixel again
+            float* p = plane(cell, q, r, W);
+            if (c0) p[0] = p[1];
+            if (c1 < W) p[W - 1] = p[W - 2];
         }
     }
-    // Across: the window of output column x is [max(bx0, x-1), min(bx1-1, x+1)].
-    for (int x = x0; x < x1; ++x)
-        rowCount[size_t(x - x0)] = uint8_t(std::min(bx1 - 1, x + 1) - std::max(bx0, x - 1) + 1);
-    for (int r = 0; r < rows; ++r) {
-        const uint8_t* h = &cellHit[size_t(r) * side];
-        uint8_t* hs = &rowHits[size_t(r) * w];
-        for (int x = x0; x < x1; ++x) {
-            const int a = std::max(bx0, x - 1) - bx0, b = std::min(bx1 - 1, x + 1) - bx0;
-            int n = 0;
-            for (int j = a; j <= b; ++j) n += h[j];
-            hs[x - x0] = uint8_t(n);
-        }
-        for (int q = 0; q < Q; ++q) {
-            const float* c = &cell[(size_t(r) * Q + size_t(q)) * side];
-            float* mx = &rowMax[(size_t(r) * Q + size_t(q)) * w];
-            float* mn = &rowMin[(size_t(r) * Q + size_t(q)) * w];
-            for (int x = x0; x < x1; ++x) {
-                const int a = std::max(bx0, x - 1) - bx0, b = std::min(bx1 - 1, x + 1) - bx0;
-                float hi = c[a], lo = c[a];
-                for (int j = a + 1; j <= b; ++j) hi = std::max(hi, c[j]), lo = std::min(lo, c[j]);
-                mx[x - x0] = hi;
-                mn[x - x0] = lo;
+    for (int q = 0; q < Q; ++q)
+        for (int r = 0; r < H; ++r) {
+            const float* c = plane(cell, q, r, W);
+            float* mx = &across[((size_t(q) * H) + r) * w];
+            float* mn = &across[((size_t(Q + q) * H) + r) * w];
+            for (int x = 0; x < w; ++x) {
+                mx[x] = std::max(std::max(c[x], c[x + 1]), c[x + 2]);
+                mn[x] = std::min(std::min(c[x], c[x + 1]), c[x + 2]);
             }
         }
-    }
     for (int y = y0; y < y1; ++y) {
-        const int ra = std::max(by0, y - 1) - by0, rb = std::min(by1 - 1, y + 1) - by0;
-        const float* self = &cell[size_t(y - by0) * side * Q];
-        for (int x = x0; x < x1; ++x) {
-            const size_t o = size_t(x - x0), j = size_t(x - bx0);
-            int hits = 0;
-            for (int r = ra; r <= rb; ++r) hits += rowHits[size_t(r) * w + o];
-            const int count = rowCount[o] * (rb - ra + 1);
+        const int r = y - y0;  // rows r .. r + 2 of the window
+        for (int q = 0; q < Q; ++q) {
+            const float* a = &across[((size_t(q) * H) + r) * w];
+            const float* b = &across[((size_t(Q + q) * H) + r) * w];
+            float* h = &hi[size_t(q) * w];
+            float* l = &lo[size_t(q) * w];
+            for (int x = 0; x < w; ++x) {
+                h[x] = std::max(std::max(a[x], a[x + w]), a[x + 2 * w]);
+                l[x] = std::min(std::min(b[x], b[x + w]), b[x + 2 * w]);
+            }
+        }
+        uint8_t* out = marks + img.index(x0, y);
+        for (int x = 0; x < w; ++x) {
             Refine mark = Refine::None;
-            if (hits != 0 && hits != count) {
+            if (hi[4 * size_t(w) + x] != lo[4 * size_t(w) + x]) {
                 mark = Refine::Edge;
             } else {
                 bool detail = false;
-                for (int q = 0; q < Q; ++q) {
-                    if (q == 3 && hits == 0) break;  // misses have no depth to compare
-                    float hi = rowMax[(size_t(ra) * Q + size_t(q)) * w + o];
-                    float lo = rowMin[(size_t(ra) * Q + size_t(q)) * w + o];
-                    for (int r = ra + 1; r <= rb; ++r) {
-                        hi = std::max(hi, rowMax[(size_t(r) * Q + size_t(q)) * w + o]);
-                        lo = std::min(lo, rowMin[(size_t(r) * Q + size_t(q)) * w + o]);
-                    }
-                    const float mine = self[size_t(q) * side + j];
-                    if (q < 3) {
-                        detail |= hi - mine > float(REFINE_CONTRAST) || mine - lo > float(REFINE_CONTRAST);
-                    } else {
-                        const double jump = REFINE_DEPTH_FOOTPRINTS * mine * 2.0 * cam.tanHalfFov / cam.height;
-                        detail |= double(hi) - double(mine) > jump || double(mine) - double(lo) > jump;
-                    }
+                for (int k = 0; k < 3; ++k) {
+                    const float mine = plane(cell, k, r + 1, W)[x + 1];
+                    detail |= hi[size_t(k) * w + x] - mine > float(REFINE_CONTRAST) ||
+                              mine - lo[size_t(k) * w + x] > float(REFINE_CONTRAST);
+                }
+                if (hi[4 * size_t(w) + x] > 0) {  // all hits: the depths too
+                    const float t = plane(cell, 3, r + 1, W)[x + 1];
+                    const double jump = REFINE_DEPTH_FOOTPRINTS * t * 2.0 * cam.tanHalfFov / cam.height;
+                    detail |= double(hi[3 * size_t(w) + x]) - double(t) > jump ||
+                              double(t) - double(lo[3 * size_t(w) + x]) > jump;
                 }
                 if (detail) mark = Refine::Detail;
             }
-            marks[img.index(x, y)] = uint8_t(mark);
+            out[x] = uint8_t(mark);
         }
     }
 }
