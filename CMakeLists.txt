@@ -83,9 +83,9 @@ add_library(julia4d_lib STATIC ${J4D_LIB_SOURCES})
 # No fused multiply-add contraction: the same frame must come out bit for bit on every machine
 # of a render farm, whatever instruction set Highway picks there (tests/render_test.cpp).
 target_compile_options(julia4d_lib PRIVATE -ffp-contract=off)
-# The refinement marks take the square root of every pixel's colour: without errno (which sqrt
-# of a clamped value never sets) those loops vectorise. The results are the same bits.
-set_source_files_properties(src/render/sampling.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# The refinement marks and the rows of primary rays take square roots: without errno (which sqrt
+# of a clamped value or a sum of squares never sets) those loops vectorise. Same bits.
+set_source_files_properties(src/render/sampling.cpp src/render/camera.cpp src/render/march.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(julia4d_lib
   PUBLIC julia4d_headers TBB::tbb Threads::Threads ${CMAKE_DL_LIBS}
   PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::MUPARSER hwy::hwy)

@@ -1,6 +1,8 @@
 // Camera conventions, membership, post-stepping, distance estimates, method agreement, threads.
 
 #include <catch2/catch.hpp>
+#include <utility>
+#include <vector>
 #include <cmath>
 #include <random>
 
@@ -27,6 +29,65 @@ Scene fig5(int w = 64, int h = 48) {
 }
 
 }  // namespace
+
+TEST_CASE("camera: rowRays gives ray(x, y)'s bits", "[camera]") {
+    CameraParams p;
+    p.position = {0.3, -1.2, 2.7, 0.9};
+    p.target = {0.1, 0.2, -0.3, 0.4};
+    p.fov = 37;
+    for (const auto& [w, h] : {std::pair{1280, 720}, {37, 23}, {1, 1}}) {
+        Camera c = makeCamera(p, w, h);
+        const size_t len = static_cast<size_t>(w);
+        std::vector<double> dx(len), dy(len), dz(len), dw(len);
+        for (int y : {0, h / 2, h - 1}) {
+            c.rowRays(0, y, w, dx.data(), dy.data(), dz.data(), dw.data());
+            for (int x = 0; x < w; ++x) {
+                INFO(w << "x" << h << " pixel " << x << "," << y);
+                const Vec4 d = c.ray(x, y);
+                REQUIRE(d.x == dx[size_t(x)]);
+                REQUIRE(d.y == dy[size_t(x)]);
+                REQUIRE(d.z == dz[size_t(x)]);
+                REQUIRE(d.w == dw[size_t(x)]);
+            }
+        }
+        c.rowRays(w / 2, 0, w - w / 2, dx.data(), dy.data(), dz.data(), dw.data());  // a row starting mid-image
+        CHECK(c.ray(w / 2, 0).x == dx[0]);
+    }
+}
+
+TEST_CASE("march: rowIntervals gives rayIntervals' bits where only the sphere clips", "[march]") {
+    Scene sc;
+    sc.fractal.mu = {-0.2, 0.8, 0, 0};
+    sc.camera.position = {0.3, -1.2, 2.7, 0.9};
+    sc.camera.fov = 70;  // wide: some rays miss the bounding sphere
+    const MarchSetup setup = makeMarchSetup(sc);
+    REQUIRE(sphereClipOnly(setup));
+    Camera c = makeCamera(sc.camera, 200, 120);
+    std::vector<double> dx(200), dy(200), dz(200), dw(200), t0(200), t1(200);
+    std::vector<uint8_t> ok(200);
+    int hits = 0, misses = 0;
+    for (int y = 0; y < 120; y += 7) {
+        c.rowRays(0, y, 200, dx.data(), dy.data(), dz.data(), dw.data());
+        rowIntervals(setup, c.eye, 200, dx.data(), dy.data(), dz.data(), dw.data(), t0.data(), t1.data(), ok.data());
+        for (int x = 0; x < 200; ++x) {
+            INFO("pixel " << x << "," << y);
+            KeptSpan spans[2];
+            const int count = rayIntervals(setup, c.eye, c.ray(x, y), spans);
+            REQUIRE(count == int(ok[size_t(x)]));
+            if (!count) {
+                ++misses;
+                continue;
+            }
+            ++hits;
+            REQUIRE(spans[0].t0 == t0[size_t(x)]);
+            REQUIRE(spans[0].t1 == t1[size_t(x)]);
+        }
+    }
+    CHECK(hits > 0);
+    CHECK(misses > 0);
+    sc.march.nearPlane = 0.5;
+    CHECK_FALSE(sphereClipOnly(makeMarchSetup(sc)));
+}
 
 TEST_CASE("camera: the default look-at frame", "[camera]") {
     CameraParams p;  // from (0,0,3,0) toward the origin, up +y, limbo +w

@@ -26,4 +26,20 @@ Camera makeCamera(const CameraParams& params, int width, int height) {
     return c;
 }
 
+void Camera::rowRays(int x0, int y, int n, double* dx, double* dy, double* dz, double* dw) const {
+    // screen(): (sx, sy, 1); toWorld(): (sx R + sy U) + 1 F, where 1 F is F exactly; normalize():
+    // v / |v| as glm computes it, v * (1 / sqrt((x^2 + y^2) + (z^2 + w^2))).
+    const double sy = (1.0 - (double(y) + 0.5) * yScale) * tanHalfFov;
+    const Vec4 base = sy * up;
+    for (int i = 0; i < n; ++i) {
+        const double sx = ((double(x0 + i) + 0.5) * xScale - 1.0) * aspectTan;
+        const double vx = sx * right.x + base.x + forward.x;
+        const double vy = sx * right.y + base.y + forward.y;
+        const double vz = sx * right.z + base.z + forward.z;
+        const double vw = sx * right.w + base.w + forward.w;
+        const double inv = 1.0 / std::sqrt((vx * vx + vy * vy) + (vz * vz + vw * vw));
+        dx[i] = vx * inv, dy[i] = vy * inv, dz[i] = vz * inv, dw[i] = vw * inv;
+    }
+}
+
 }  // namespace j4d

@@ -28,6 +28,9 @@ struct Camera {
     Vec4 ray(int px, int py) const { return glm::normalize(toWorld(screen(px, py))); }
     /// Maps camera-space (right, up, forward) coordinates to a world direction.
     Vec4 toWorld(const Vec3& c) const { return c.x * right + c.y * up + c.z * forward; }
+    /// ray(x, y) for x = x0 .. x0 + n - 1, as four arrays of components: the same operations in
+    /// the same order, so the same bits, in a loop the compiler vectorises.
+    void rowRays(int x0, int y, int n, double* dx, double* dy, double* dz, double* dw) const;
 };
 
 /// The frame for a camera (scene/camera_frame.h); the parameters must pass cameraProblem() first.

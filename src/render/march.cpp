@@ -6,6 +6,19 @@
 
 namespace j4d {
 
+void rowIntervals(const MarchSetup& s, const Vec4& o, int n, const double* dx, const double* dy, const double* dz,
+                  const double* dw, double* t0, double* t1, uint8_t* ok) {
+    const double c = glm::dot(o, o) - s.boundRadius * s.boundRadius;
+    for (int i = 0; i < n; ++i) {
+        const double b = (o.x * dx[i] + o.y * dy[i]) + (o.z * dz[i] + o.w * dw[i]);  // glm::dot's order
+        const double disc = b * b - c;
+        const double sq = std::sqrt(disc);  // NaN where disc < 0, and then not ok
+        const double sNear = std::max(0.0, -b - sq), sFar = -b + sq;
+        ok[i] = disc >= 0 && sFar > 0 && sFar > sNear;
+        t0[i] = sNear, t1[i] = sFar;
+    }
+}
+
 MarchSetup makeMarchSetup(const Scene& scene) {
     MarchSetup s;
     s.fractal = scene.fractal;

@@ -81,6 +81,16 @@ inline int rayIntervals(const MarchSetup& s, const Vec4& o, const Vec4& d, KeptS
     return 1;
 }
 
+/// Whether rayIntervals is only the sphere clip (near and far auto, no cut planes), which
+/// rowIntervals computes for many rays at once.
+inline bool sphereClipOnly(const MarchSetup& s) { return !s.march.nearPlane && !s.march.farPlane && !s.cuts.count; }
+
+/// rayIntervals for n rays from o (components in dx .. dw) where sphereClipOnly(s): ok[i] says
+/// whether ray i has a stretch, [t0[i], t1[i]] (code CUT_NEAR). The same operations as
+/// rayIntervals, so the same bits, in a loop the compiler vectorises.
+void rowIntervals(const MarchSetup& s, const Vec4& o, int n, const double* dx, const double* dy, const double* dz,
+                  const double* dw, double* t0, double* t1, uint8_t* ok);
+
 /// The first stretch a ray scans (rayIntervals); false if there is none.
 inline bool rayInterval(const MarchSetup& s, const Vec4& o, const Vec4& d, double& t0, double& t1) {
     KeptSpan spans[2];

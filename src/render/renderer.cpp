@@ -124,6 +124,19 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
             KeptSpan second[MAXRAYS];  // cut.remove: overlap: the stretch past the removed region
             bool anySecond = false;
             int px[MAXRAYS], py[MAXRAYS], blockOf[MAXRAYS];
+            // The tile's primary rays, a row at a time (Camera::rowRays: ray(x, y)'s bits).
+            // And their stretches, where those are just the sphere clip (rowIntervals: the same bits).
+            alignas(64) double rx[MAXRAYS], ry[MAXRAYS], rz[MAXRAYS], rw[MAXRAYS], r0[MAXRAYS], r1[MAXRAYS];
+            uint8_t rok[MAXRAYS];
+            const int tw = x1 - x0;
+            const bool sphereOnly = sphereClipOnly(setup);
+            for (int y = y0; y < y1; ++y) {
+                const size_t row = size_t(y - y0) * size_t(tw);
+                cam.rowRays(x0, y, tw, rx + row, ry + row, rz + row, rw + row);
+                if (sphereOnly)
+                    rowIntervals(setup, cam.eye, tw, rx + row, ry + row, rz + row, rw + row, r0 + row, r1 + row,
+                                 rok + row);
+            }
             size_t n = 0, blocks = 0;
             for (int by = y0; by < y1; by += 4)
                 for (int bx = x0; bx < x1; bx += 4) {
@@ -134,9 +147,14 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                     size_t first = n;
                     for (int y = by; y < ey; ++y)
                         for (int x = bx; x < ex; ++x) {
-                            Vec4 d = cam.ray(x, y);
+                            const size_t r = size_t(y - y0) * size_t(tw) + size_t(x - x0);
+                            const Vec4 d(rx[r], ry[r], rz[r], rw[r]);
                             KeptSpan spans[2];
-                            const int count = rayIntervals(setup, cam.eye, d, spans);
+                            int count = 0;
+                            if (!sphereOnly)
+                                count = rayIntervals(setup, cam.eye, d, spans);
+                            else if (rok[r])
+                                spans[0] = {r0[r], r1[r], CUT_NEAR}, count = 1;
                             if (!count) continue;
                             const double a = spans[0].t0, b = spans[0].t1;
                             clipBy[n] = spans[0].code;
