@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "core/check.h"
+
 namespace j4d {
 
 namespace {
@@ -71,15 +73,36 @@ float encoded(float v) {
 
 }  // namespace
 
+namespace {
+
+/// One pixel's n-sample pattern: the column and row permutations, which only depend on k mod m
+/// and k / m, are tabulated once instead of once per sample.
+struct CmjPattern {
+    static constexpr int MAX_SIDE = 32;  // image.samples <= 256: m <= 16, rows <= 18
+    int n, m, rows;
+    uint32_t p;
+    uint32_t column[MAX_SIDE], row[MAX_SIDE];
+
+    CmjPattern(int samples, uint32_t pattern)
+        : n(samples), m(std::max(1, int(std::sqrt(double(samples))))), rows((n + m - 1) / m), p(pattern) {
+        J4D_CHECK(m <= MAX_SIDE && rows <= MAX_SIDE);
+        for (int j = 0; j < m; ++j) column[j] = permute(uint32_t(j), uint32_t(m), p * 0x68bc21ebu);
+        for (int j = 0; j < rows; ++j) row[j] = permute(uint32_t(j), uint32_t(rows), p * 0x02e5be93u);
+    }
+    void sample(int s, double& u, double& v) const {
+        uint32_t k = permute(uint32_t(s), uint32_t(n), p * 0x51633e2du);
+        uint32_t sx = column[k % uint32_t(m)];
+        uint32_t sy = row[k / uint32_t(m)];
+        double jx = randUnit(k, p * 0x967a889bu), jy = randUnit(k, p * 0x368cc8b7u);
+        u = (sx + (sy + jx) / rows) / m;
+        v = (k + jy) / n;
+    }
+};
+
+}  // namespace
+
 void cmjSample(int s, int n, uint32_t p, double& u, double& v) {
-    int m = std::max(1, int(std::sqrt(double(n))));
-    int rows = (n + m - 1) / m;
-    uint32_t k = permute(uint32_t(s), uint32_t(n), p * 0x51633e2du);
-    uint32_t sx = permute(k % uint32_t(m), uint32_t(m), p * 0x68bc21ebu);
-    uint32_t sy = permute(k / uint32_t(m), uint32_t(rows), p * 0x02e5be93u);
-    double jx = randUnit(k, p * 0x967a889bu), jy = randUnit(k, p * 0x368cc8b7u);
-    u = (sx + (sy + jx) / rows) / m;
-    v = (k + jy) / n;
+    CmjPattern(n, p).sample(s, u, v);
 }
 
 double normalQuantile(double p) {
@@ -130,9 +153,10 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out) {
     int side;
     const bool quadrants = evenSquare(n, side);
     int filled[4] = {0, 0, 0, 0};
+    const CmjPattern cmj(n, pattern);
     for (int s = 0; s < n; ++s) {
         double u, v;
-        cmjSample(s, n, pattern, u, v);
+        cmj.sample(s, u, v);
         int slot = s;
         if (quadrants) {
             // The pattern has one sample in each of its side x side cells, so each quadrant holds
