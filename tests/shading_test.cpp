@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "core/error.h"
 #include "render/camera.h"
@@ -55,6 +57,59 @@ Darkening darkening(const Image& a, const Image& b, double threshold) {
 }
 
 }  // namespace
+
+TEST_CASE("colouring: surfaceColors in packets gives albedoAt's bits", "[shading][color]") {
+    // Points near and on the set (where orbits run long) and far out, for every algebra and
+    // every colouring; batch sizes that leave partial packets.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1.4, 1.4);
+    for (Algebra alg : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative})
+        for (Coloring col : {Coloring::Potential, Coloring::OrbitTrap, Coloring::W, Coloring::Flat}) {
+            Scene s;
+            s.fractal.algebra = alg;
+            s.fractal.mu = {-0.2, 0.8, 0.1, 0.05};
+            s.shading.coloring = col;
+            s.shading.trap = {0.1, -0.2, 0.3, 0};
+            // Hit points of a real render, then random points.
+            s.image = {48, 32};
+            s.image.samples = 1;
+            RenderOptions opt;
+            opt.passes = true;
+            Image img = render(s, opt);
+            std::vector<ShadeInput> in;
+            for (int y = 0; y < img.height; ++y)
+                for (int x = 0; x < img.width; ++x)
+                    if (img.pixel(x, y)[3] > 0) {
+                        const float* a = img.auxPixel(x, y);
+                        ShadeInput si;
+                        si.point = {a[4], a[5], a[6], a[7]};
+                        in.push_back(si);
+                    }
+            const size_t hits = in.size();
+            for (int k = 0; k < 61; ++k) {
+                ShadeInput si;
+                si.point = {u(rng), u(rng), u(rng), u(rng)};
+                in.push_back(si);
+            }
+            INFO("algebra " << int(alg) << " coloring " << int(col) << ", " << hits << " hit points");
+            CHECK(hits > 20);
+            std::vector<Vec3> got(in.size());
+            std::vector<uint64_t> iters(in.size(), 5);
+            surfaceColors(s, in.data(), in.size(), got.data(), iters.data());
+            uint64_t total = 0;
+            for (size_t i = 0; i < in.size(); ++i) {
+                uint64_t want = 5;
+                const Vec3 ref = albedoAt(s, in[i].point, want);
+                INFO("point " << i);
+                REQUIRE(got[i].r == ref.r);
+                REQUIRE(got[i].g == ref.g);
+                REQUIRE(got[i].b == ref.b);
+                REQUIRE(iters[i] == want);
+                total += want - 5;
+            }
+            if (col == Coloring::Potential || col == Coloring::OrbitTrap) CHECK(total > in.size());
+        }
+}
 
 TEST_CASE("shading: the paper preset is the paper's Lambert + Phong, bit for bit", "[shading]") {
     // Figure 5 as examples/fig5.yaml gives it, recomputed here from the depth buffer with the

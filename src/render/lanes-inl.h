@@ -6,17 +6,17 @@
 
 /// Loads lanes [base, base + lanes) of src; lanes past the end read 0.
 template <class D>
-HWY_INLINE hn::Vec<D> loadLanes(D df, const float* src, size_t base, size_t lanes) {
+HWY_INLINE hn::Vec<D> loadLanes(D df, const hn::TFromD<D>* src, size_t base, size_t lanes) {
     if (lanes == hn::Lanes(df)) return hn::LoadU(df, src + base);
-    alignas(64) float buf[64] = {};
+    alignas(64) hn::TFromD<D> buf[64] = {};
     for (size_t i = 0; i < lanes; ++i) buf[i] = src[base + i];
     return hn::Load(df, buf);
 }
 
 /// Stores the first `lanes` lanes of v to dst + base.
 template <class D>
-HWY_INLINE void storeLanes(D df, hn::Vec<D> v, float* dst, size_t base, size_t lanes) {
-    alignas(64) float buf[64];
+HWY_INLINE void storeLanes(D df, hn::Vec<D> v, hn::TFromD<D>* dst, size_t base, size_t lanes) {
+    alignas(64) hn::TFromD<D> buf[64];
     hn::Store(v, df, buf);
     for (size_t i = 0; i < lanes; ++i) dst[base + i] = buf[i];
 }
@@ -24,7 +24,7 @@ HWY_INLINE void storeLanes(D df, hn::Vec<D> v, float* dst, size_t base, size_t l
 /// Adds the first `lanes` lanes of an iteration counter to dst + base.
 template <class DI>
 HWY_INLINE void addLanes(DI di, hn::Vec<DI> v, uint32_t* dst, size_t base, size_t lanes) {
-    alignas(64) int32_t buf[64];
+    alignas(64) hn::TFromD<DI> buf[64];
     hn::Store(v, di, buf);
     for (size_t i = 0; i < lanes; ++i) dst[base + i] += uint32_t(buf[i]);
 }

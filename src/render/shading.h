@@ -66,6 +66,15 @@ struct ShadeInput {
 void gradientNormals(const FractalParams& f, const Camera& cam, ShadeInput* in, size_t n, const uint8_t* need,
                      uint64_t& iters);
 
+/// The surface colour at world point p (shading.coloring), one point at a time in double: the
+/// reference surfaceColors is checked against. Adds the applications of f to `iters`.
+Vec3 albedoAt(const Scene& scene, const Vec4& p, uint64_t& iters);
+
+/// albedoAt for n points at once, the orbits of potential and orbit_trap colouring in SIMD
+/// packets (render/shade_simd.h: colorOrbits), with the same bits. Adds each point's
+/// applications of f to iters[i].
+void surfaceColors(const Scene& scene, const ShadeInput* in, size_t n, Vec3* out, uint64_t* iters);
+
 /// The colour of a sample and the components it is made of (the compositing passes). The
 /// passes are scene-referred (before exposure, tone curve and fog); the colour is display-
 /// referred linear RGB, ready for the pixel filter and the sRGB encoding.
