@@ -85,6 +85,45 @@ constexpr int DEPTH_TILE = 32;
 constexpr int REFINE_TILE = 64;
 constexpr int REFINE_BATCH = 1024;
 
+/// Cones over the square groups of `side` pixels of one depth tile (the 4x4 blocks' parents):
+/// each cone's axis goes through its square's centre and its spread reaches the square's widest
+/// ray; chained before the blocks' cones, they start those past the empty space they share.
+struct ConeLevel {
+    static constexpr int MAX = DEPTH_TILE * DEPTH_TILE / 16;
+    int x0 = 0, y0 = 0, side = 1, cols = 1, count = 0;
+    Vec4 axis[MAX];
+    double widest[MAX], lo[MAX], hi[MAX];
+    alignas(64) float ax[MAX], ay[MAX], az[MAX], aw[MAX], spread[MAX], t0[MAX], t1[MAX], out[MAX];
+
+    void start(const Camera& cam, int tx0, int ty0, int tx1, int ty1, int squareSide) {
+        x0 = tx0, y0 = ty0, side = squareSide;
+        cols = (tx1 - tx0 + side - 1) / side;
+        count = cols * ((ty1 - ty0 + side - 1) / side);
+        for (int k = 0; k < count; ++k) {
+            const int gx = x0 + (k % cols) * side, gy = y0 + (k / cols) * side;
+            const int ex = std::min(gx + side, tx1), ey = std::min(gy + side, ty1);
+            axis[k] = glm::normalize(cam.toWorld(cam.screen(0.5 * (gx + ex - 1), 0.5 * (gy + ey - 1))));
+            widest[k] = 0, lo[k] = INFINITY, hi[k] = 0;
+        }
+    }
+    int of(int x, int y) const { return ((y - y0) / side) * cols + (x - x0) / side; }
+    /// Ray d of square k meets the set's sphere on [a, b].
+    void add(int k, const Vec4& d, double a, double b) {
+        widest[k] = std::max(widest[k], 2.0 - 2.0 * glm::dot(d, axis[k]));  // |d - axis|^2
+        lo[k] = std::min(lo[k], a), hi[k] = std::max(hi[k], b);
+    }
+    /// Chains every square's cone into out[]; returns f's applications.
+    uint64_t chain(const PacketMarch& pm) {
+        for (int k = 0; k < count; ++k) {
+            const bool any = hi[k] > lo[k];  // no ray meets the sphere, or nothing is left to chain
+            ax[k] = float(axis[k].x), ay[k] = float(axis[k].y), az[k] = float(axis[k].z), aw[k] = float(axis[k].w);
+            spread[k] = float(std::sqrt(std::max(widest[k], 0.0)) * (1 + 1e-6));
+            t0[k] = any ? float(lo[k]) : 0.0f, t1[k] = any ? float(hi[k]) : 0.0f;
+        }
+        return coneStart(pm, size_t(count), ax, ay, az, aw, spread, t0, t1, out);
+    }
+};
+
 /// Depth of every pixel. fixed, poststep and hybrid go through the packet marcher (float,
 /// SIMD); de through the scalar reference (double).
 DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const RenderOptions& opt) {
@@ -137,10 +176,18 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                     rowIntervals(setup, cam.eye, tw, rx + row, ry + row, rz + row, rw + row, r0 + row, r1 + row,
                                  rok + row);
             }
+            // Cones over 8x8 squares (four blocks each), chained first: each carries its blocks'
+            // cones past the empty space they share. March iterations of the default frame: 77.3M
+            // without, 74.2M with (4K: 456M, 402M); 16x16 squares 74.6M (406M), 32x32 74.9M
+            // (412M), 32x32 then 8x8 74.9M (419M).
+            ConeLevel squares;
+            squares.start(cam, x0, y0, x1, y1, 8);
+            int squareOf[MAXBLOCKS];
             size_t n = 0, blocks = 0;
             for (int by = y0; by < y1; by += 4)
                 for (int bx = x0; bx < x1; bx += 4) {
                     int ex = std::min(bx + 4, x1), ey = std::min(by + 4, y1);
+                    const int square = squares.of(bx, by);
                     // The cone around this block: axis through its centre, spread to its widest ray.
                     Vec4 axis = glm::normalize(cam.toWorld(cam.screen(0.5 * (bx + ex - 1), 0.5 * (by + ey - 1))));
                     double widest = 0, lo = INFINITY, hi = 0;
@@ -165,9 +212,11 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                             px[n] = x, py[n] = y, blockOf[n] = int(blocks);
                             widest = std::max(widest, 2.0 - 2.0 * glm::dot(d, axis));  // |d - axis|^2
                             lo = std::min(lo, a), hi = std::max(hi, b);
+                            squares.add(square, d, a, b);
                             ++n;
                         }
                     if (n == first) continue;
+                    squareOf[blocks] = square;
                     cx[blocks] = float(axis.x), cy[blocks] = float(axis.y), cz[blocks] = float(axis.z),
                     cw[blocks] = float(axis.w);
                     spread[blocks] = float(std::sqrt(std::max(widest, 0.0)) * (1 + 1e-6));
@@ -176,6 +225,13 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                 }
             const float* tStart = nullptr;
             if (pm.skipEmpty && blocks) {
+                if (blocks > 1) {
+                    localIters += squares.chain(pm);
+                    // Each block's chain starts where its square's ended (every ray of the block is
+                    // a ray of the square, empty before that).
+                    for (size_t b = 0; b < blocks; ++b)
+                        c0[b] = std::min(std::max(c0[b], squares.out[squareOf[b]]), c1[b]);
+                }
                 localIters += coneStart(pm, blocks, cx, cy, cz, cw, spread, c0, c1, cOut);
                 for (size_t i = 0; i < n; ++i) ts[i] = cOut[blockOf[i]];
                 tStart = ts;
