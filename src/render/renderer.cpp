@@ -1,6 +1,7 @@
 #include "render/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -582,6 +583,19 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
     const bool passes = opt.passes;
     const size_t passCount = shadePassChannels().size();
     std::atomic<uint64_t> shadeIters{0}, secondary{0};
+    // Refinement marks (more samples where the centres disagree with their neighbours). Kept per
+    // calling thread (frame loops render one frame after another); the tiles run on other
+    // threads, so they must see it through this reference, not by its name.
+    static thread_local std::vector<uint8_t> kept;
+    std::vector<uint8_t>& refine = kept;
+    const bool refining = scene.image.samples > 1, adaptive = scene.image.adaptive == Toggle::On;
+    if (refining) refine.resize(size_t(cam.width) * cam.height);
+    // A shading tile marks the pixels whose whole neighbourhood it holds, while its colours are in
+    // cache; the one-pixel ring along its inner edges waits until every tile is shaded.
+    auto interior = [&](int x0, int y0, int x1, int y1) {
+        return std::array<int, 4>{x0 ? x0 + 1 : 0, y0 ? y0 + 1 : 0, x1 < cam.width ? x1 - 1 : x1,
+                                  y1 < cam.height ? y1 - 1 : y1};
+    };
     // The centre samples: the depth contract's rays, shaded.
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t localIters = 0, localSecondary = 0;
@@ -634,24 +648,31 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                 writeShadePasses(r, aux + NP_CHANNELS);
             }
         }
+        if (refining && adaptive) {
+            const auto [ix0, iy0, ix1, iy1] = interior(x0, y0, x1, y1);
+            if (ix0 < ix1 && iy0 < iy1) markRefinement(img, cam, ix0, iy0, ix1, iy1, refine.data());
+        }
         shadeIters += localIters;
         secondary += localSecondary;
     }, SHADE_TILE);
     // More samples where the centres disagree with their neighbours (or everywhere).
     uint64_t refinedCount = 0;
     std::atomic<uint64_t> traced{0};
-    if (scene.image.samples > 1) {
-        // Kept per calling thread (frame loops render one frame after another); the tiles run on
-        // other threads, so they must see it through this reference, not by its name.
-        static thread_local std::vector<uint8_t> kept;
-        std::vector<uint8_t>& refine = kept;
-        refine.resize(size_t(cam.width) * cam.height);
-        const bool adaptive = scene.image.adaptive == Toggle::On;
+    if (refining) {
         std::atomic<uint64_t> marked{0};
+        // The same tiles as the shading pass (forTiles splits alike every time): their rings.
         forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
             uint64_t local = 0;
-            if (adaptive)
-                markRefinement(img, cam, x0, y0, x1, y1, refine.data());
+            if (adaptive) {
+                auto [ix0, iy0, ix1, iy1] = interior(x0, y0, x1, y1);
+                if (ix0 >= ix1 || iy0 >= iy1) ix0 = ix1 = x0, iy0 = iy1 = y0;  // no interior: all ring
+                if (y0 < iy0) markRefinement(img, cam, x0, y0, x1, iy0, refine.data());  // top rows
+                if (iy1 < y1) markRefinement(img, cam, x0, iy1, x1, y1, refine.data());  // bottom rows
+                if (iy0 < iy1) {
+                    if (x0 < ix0) markRefinement(img, cam, x0, iy0, ix0, iy1, refine.data());  // left
+                    if (ix1 < x1) markRefinement(img, cam, ix1, iy0, x1, iy1, refine.data());  // right
+                }
+            }
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {
                     uint8_t& r = refine[img.index(x, y)];
@@ -659,7 +680,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                     local += Refine(r) != Refine::None;
                 }
             marked += local;
-        });
+        }, SHADE_TILE);
         refinedCount = marked;
         const Refiner refiner(scene, cam, ctx, img, refine, passes);
         forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {

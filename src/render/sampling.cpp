@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "core/check.h"
@@ -68,7 +69,7 @@ uint32_t pixelHash(int x, int y) {
 
 // A display encoding close enough to sRGB for a contrast test (gamma 2; sqrt is cheap).
 float encoded(float v) {
-    return std::sqrt(std::clamp(v, 0.0f, 1.0f));
+    return std::sqrt(std::min(std::max(v, 0.0f), 1.0f));  // std::clamp's value, without branches
 }
 
 }  // namespace
@@ -206,6 +207,57 @@ Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {
     return refinement(img, cam, x, y, [&](int px, int py, int k) { return encoded(img.pixel(px, py)[k]); });
 }
 
+namespace {
+
+// markRefinement's loops, each over restrict-qualified rows so that they vectorise.
+void max3(const float* __restrict a, const float* __restrict b, const float* __restrict c, float* __restrict out,
+          int n) {
+    for (int x = 0; x < n; ++x) out[x] = std::max(std::max(a[x], b[x]), c[x]);
+}
+void min3(const float* __restrict a, const float* __restrict b, const float* __restrict c, float* __restrict out,
+          int n) {
+    for (int x = 0; x < n; ++x) out[x] = std::min(std::min(a[x], b[x]), c[x]);
+}
+void encodeRow(const float* __restrict rgba, const float* __restrict depth, int n, float* __restrict r,
+               float* __restrict g, float* __restrict b, float* __restrict d, float* __restrict hit) {
+    for (int j = 0; j < n; ++j) {
+        r[j] = encoded(rgba[4 * j]);
+        g[j] = encoded(rgba[4 * j + 1]);
+        b[j] = encoded(rgba[4 * j + 2]);
+    }
+    for (int j = 0; j < n; ++j) {
+        d[j] = depth[j];
+        hit[j] = std::abs(depth[j]) < std::numeric_limits<float>::infinity() ? 1.0f : 0.0f;  // isfinite
+    }
+}
+void extremes3(const float* a, const float* b, const float* c, float* hi, float* lo, int n) {
+    max3(a, b, c, hi, n);
+    min3(a, b, c, lo, n);
+}
+
+/// One row of marks from the neighbourhoods' extremes (hi, lo: planes R G B depth hit, n each)
+/// and the pixels' own encoded colours and depths; branch-free. Where a pixel's neighbourhood is
+/// all misses its depth is +inf and every depth comparison is false; where it is mixed the pixel
+/// is an edge whatever the rest says.
+void markRow(const float* __restrict hi, const float* __restrict lo, const float* __restrict r,
+             const float* __restrict g, const float* __restrict b, const float* __restrict depth, int n,
+             double footprints, double twoTan, int height, uint8_t* __restrict out) {
+    const float contrast = float(REFINE_CONTRAST);
+    for (int x = 0; x < n; ++x) {
+        const bool edge = hi[4 * n + x] != lo[4 * n + x];
+        bool detail = (hi[x] - r[x] > contrast) | (r[x] - lo[x] > contrast) | (hi[n + x] - g[x] > contrast) |
+                      (g[x] - lo[n + x] > contrast) | (hi[2 * n + x] - b[x] > contrast) |
+                      (b[x] - lo[2 * n + x] > contrast);
+        const float t = depth[x];
+        const double jump = footprints * t * twoTan / height;  // needsRefinement's order: (5 t) 2 tan / H
+        detail |= (double(hi[3 * n + x]) - double(t) > jump) | (double(t) - double(lo[3 * n + x]) > jump);
+        static_assert(int(Refine::None) == 0 && int(Refine::Detail) == 1 && int(Refine::Edge) == 2);
+        out[x] = uint8_t(2 * int(edge) + (int(detail) & int(!edge)));
+    }
+}
+
+}  // namespace
+
 void markRefinement(const Image& img, const Camera& cam, int x0, int y0, int x1, int y1, uint8_t* marks) {
     // needsRefinement asks whether any pixel of the 3x3 neighbourhood differs from the centre by
     // more than a threshold. Subtraction and abs are monotone, so that is the same question asked
@@ -215,6 +267,11 @@ void markRefinement(const Image& img, const Camera& cam, int x0, int y0, int x1,
     // pixels repeated past the edge: then every pixel's neighbourhood is the same 3x3 shape, and
     // the extremes are found separably (three across, then three down) in flat loops the compiler
     // vectorises. The marks are exactly needsRefinement's (tests compare them pixel by pixel).
+    if (x1 - x0 < 4) {  // a column or two (a tile's edges): the rows' set-up would cost more
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) marks[img.index(x, y)] = uint8_t(needsRefinement(img, cam, x, y));
+        return;
+    }
     constexpr int Q = 5;  // the planes: encoded R, G, B, depth, hit (1 or 0)
     const int w = x1 - x0, W = w + 2, H = y1 - y0 + 2;
     thread_local std::vector<float> cell, across, hi, lo;
@@ -231,13 +288,7 @@ void markRefinement(const Image& img, const Camera& cam, int x0, int y0, int x1,
         const float* depth = &img.depth[img.index(x0 - 1 + c0, y)];
         float *R = plane(cell, 0, r, W) + c0, *G = plane(cell, 1, r, W) + c0, *B = plane(cell, 2, r, W) + c0;
         float *D = plane(cell, 3, r, W) + c0, *Hit = plane(cell, 4, r, W) + c0;
-        for (int j = 0; j < c1 - c0; ++j) {
-            R[j] = encoded(rgba[4 * j]);
-            G[j] = encoded(rgba[4 * j + 1]);
-            B[j] = encoded(rgba[4 * j + 2]);
-            D[j] = depth[j];
-            Hit[j] = std::isfinite(depth[j]) ? 1.0f : 0.0f;
-        }
+        encodeRow(rgba, depth, c1 - c0, R, G, B, D, Hit);
         for (int q = 0; q < Q; ++q) {  // past the image's left and right edges: the edge pixel again
             float* p = plane(cell, q, r, W);
             if (c0) p[0] = p[1];
@@ -247,47 +298,20 @@ void markRefinement(const Image& img, const Camera& cam, int x0, int y0, int x1,
     for (int q = 0; q < Q; ++q)
         for (int r = 0; r < H; ++r) {
             const float* c = plane(cell, q, r, W);
-            float* mx = &across[((size_t(q) * H) + r) * w];
-            float* mn = &across[((size_t(Q + q) * H) + r) * w];
-            for (int x = 0; x < w; ++x) {
-                mx[x] = std::max(std::max(c[x], c[x + 1]), c[x + 2]);
-                mn[x] = std::min(std::min(c[x], c[x + 1]), c[x + 2]);
-            }
+            extremes3(c, c + 1, c + 2, &across[((size_t(q) * H) + r) * w], &across[((size_t(Q + q) * H) + r) * w], w);
         }
     for (int y = y0; y < y1; ++y) {
         const int r = y - y0;  // rows r .. r + 2 of the window
         for (int q = 0; q < Q; ++q) {
             const float* a = &across[((size_t(q) * H) + r) * w];
             const float* b = &across[((size_t(Q + q) * H) + r) * w];
-            float* h = &hi[size_t(q) * w];
-            float* l = &lo[size_t(q) * w];
-            for (int x = 0; x < w; ++x) {
-                h[x] = std::max(std::max(a[x], a[x + w]), a[x + 2 * w]);
-                l[x] = std::min(std::min(b[x], b[x + w]), b[x + 2 * w]);
-            }
+            max3(a, a + w, a + 2 * w, &hi[size_t(q) * w], w);
+            min3(b, b + w, b + 2 * w, &lo[size_t(q) * w], w);
         }
-        uint8_t* out = marks + img.index(x0, y);
-        for (int x = 0; x < w; ++x) {
-            Refine mark = Refine::None;
-            if (hi[4 * size_t(w) + x] != lo[4 * size_t(w) + x]) {
-                mark = Refine::Edge;
-            } else {
-                bool detail = false;
-                for (int k = 0; k < 3; ++k) {
-                    const float mine = plane(cell, k, r + 1, W)[x + 1];
-                    detail |= hi[size_t(k) * w + x] - mine > float(REFINE_CONTRAST) ||
-                              mine - lo[size_t(k) * w + x] > float(REFINE_CONTRAST);
-                }
-                if (hi[4 * size_t(w) + x] > 0) {  // all hits: the depths too
-                    const float t = plane(cell, 3, r + 1, W)[x + 1];
-                    const double jump = REFINE_DEPTH_FOOTPRINTS * t * 2.0 * cam.tanHalfFov / cam.height;
-                    detail |= double(hi[3 * size_t(w) + x]) - double(t) > jump ||
-                              double(t) - double(lo[3 * size_t(w) + x]) > jump;
-                }
-                if (detail) mark = Refine::Detail;
-            }
-            out[x] = uint8_t(mark);
-        }
+        const float* self = plane(cell, 0, r + 1, W) + 1;  // the row's own pixels, plane by plane
+        const size_t planeSize = size_t(W) * H;
+        markRow(hi.data(), lo.data(), self, self + planeSize, self + 2 * planeSize, self + 3 * planeSize, w,
+                REFINE_DEPTH_FOOTPRINTS, 2.0 * cam.tanHalfFov, cam.height, marks + img.index(x0, y));
     }
 }
 
