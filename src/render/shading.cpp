@@ -107,21 +107,25 @@ void gradientNormals(const FractalParams& f, const Camera& cam, ShadeInput* in, 
     thread_local std::vector<float> x, y, z, w, g;
     thread_local std::vector<uint32_t> its;
     thread_local std::vector<size_t> owner;
-    x.clear(), y.clear(), z.clear(), w.clear(), owner.clear();
+    for (auto* v : {&x, &y, &z, &w, &g})
+        if (v->size() < 6 * n) v->resize(6 * n);  // only grow: kept per thread
+    if (owner.size() < n) owner.resize(n);
+    size_t samples = 0, taps = 0;
     for (size_t i = 0; i < n; ++i) {
         if (need && !need[i]) continue;
-        owner.push_back(i);
+        owner[samples++] = i;
         const double h = 0.5 * in[i].t * 2.0 * cam.tanHalfFov / cam.height;  // half a pixel footprint
         for (const Vec4& a : axes)
             for (double s : {h, -h}) {
                 const Vec4 q = in[i].point + s * a;
-                x.push_back(float(q.x)), y.push_back(float(q.y)), z.push_back(float(q.z)), w.push_back(float(q.w));
+                x[taps] = float(q.x), y[taps] = float(q.y), z[taps] = float(q.z), w[taps] = float(q.w);
+                ++taps;
             }
     }
-    g.assign(x.size(), 0.0f);
-    its.assign(x.size(), 0);
-    fieldPotential(fieldPacket(f), x.size(), x.data(), y.data(), z.data(), w.data(), g.data(), its.data());
-    for (size_t k = 0; k < owner.size(); ++k) {
+    std::fill_n(g.begin(), taps, 0.0f);
+    its.assign(taps, 0);
+    fieldPotential(fieldPacket(f), taps, x.data(), y.data(), z.data(), w.data(), g.data(), its.data());
+    for (size_t k = 0; k < samples; ++k) {
         ShadeInput& s = in[owner[k]];
         Vec4 grad(0);
         for (int a = 0; a < 3; ++a) grad += double(g[6 * k + 2 * a] - g[6 * k + 2 * a + 1]) * axes[a];
@@ -181,23 +185,32 @@ double sphereExit(const Vec4& o, const Vec4& d, double R) {
     return disc > 0 ? std::max(0.0, -b + std::sqrt(disc)) : 0.0;
 }
 
-/// Structure-of-arrays scratch for one batch's packets.
+/// Structure-of-arrays scratch for one batch's packets: start(most) makes room for `most`
+/// lanes (the arrays only grow, kept per thread), push() fills the next one.
 struct Lanes {
     std::vector<float> x, y, z, w, a, b, c, out;
     std::vector<uint32_t> iters;
     std::vector<size_t> owner;
-    void clear() {
-        for (auto* v : {&x, &y, &z, &w, &a, &b, &c, &out}) v->clear();
-        iters.clear();
-        owner.clear();
+    size_t size = 0;
+    void start(size_t most) {
+        for (auto* v : {&x, &y, &z, &w, &a, &b, &c, &out})
+            if (v->size() < most) v->resize(most);
+        if (iters.size() < most) iters.resize(most);
+        if (owner.size() < most) owner.resize(most);
+        size = 0;
     }
     void push(const Vec4& p, size_t who) {
-        x.push_back(float(p.x)), y.push_back(float(p.y)), z.push_back(float(p.z)), w.push_back(float(p.w));
-        owner.push_back(who);
+        x[size] = float(p.x), y[size] = float(p.y), z[size] = float(p.z), w[size] = float(p.w);
+        owner[size++] = who;
+    }
+    /// A shadow ray's lane: its start, length, smallest step and penumbra bias.
+    void pushRay(const Vec4& p, size_t who, double length, double minStep, double bias) {
+        a[size] = float(length), b[size] = float(minStep), c[size] = float(bias);
+        push(p, who);
     }
     void ready() {
-        out.assign(x.size(), 0.0f);
-        iters.assign(x.size(), 0);
+        std::fill_n(out.begin(), size, 0.0f);
+        std::fill_n(iters.begin(), size, 0u);
     }
 };
 
@@ -302,17 +315,14 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
         const LightUse& L = lights[l];
         visibility[l].assign(n, 1.0);
         if (sh.shadows == Shadows::None || L.p.shadows == Toggle::Off || !(L.p.intensity > 0)) continue;
-        lanes.clear();
+        lanes.start(2 * n);  // at most two kept stretches a sample
         for (size_t i = 0; i < n; ++i) {
             if (!(glm::dot(in[i].normal, L.dir) > 0)) continue;
             double off = SHADOW_OFFSET * in[i].t;
             Vec4 o = in[i].point + off * in[i].normal;
             double tEnd = sphereExit(o, L.dir, ctx.boundRadius);
             auto push = [&](const Vec4& start, double length, double bias) {
-                lanes.push(start, i);
-                lanes.a.push_back(float(length));
-                lanes.b.push_back(float(SHADOW_MIN_STEP * in[i].t));  // smallest step
-                lanes.c.push_back(float(bias));                       // penumbra bias
+                lanes.pushRay(start, i, length, SHADOW_MIN_STEP * in[i].t, bias);
             };
             if (!ctx.cuts.count) {
                 push(o, tEnd, off);
@@ -328,10 +338,10 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
         }
         lanes.ready();
         const float dir[4] = {float(L.dir.x), float(L.dir.y), float(L.dir.z), float(L.dir.w)};
-        shadowRays(fp, lanes.x.size(), lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(), dir,
+        shadowRays(fp, lanes.size, lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(), dir,
                    lanes.a.data(), lanes.b.data(), lanes.c.data(), float(ctx.tanSoft), SHADOW_STEPS, lanes.out.data(),
                    lanes.iters.data());
-        for (size_t k = 0; k < lanes.owner.size(); ++k) {
+        for (size_t k = 0; k < lanes.size; ++k) {
             size_t i = lanes.owner[k];
             double v = lanes.out[k];
             if (sh.shadows == Shadows::Soft) v = v * v * (3 - 2 * v);  // smoothstep: a softer edge
@@ -346,11 +356,11 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     // Ambient occlusion: how much of each tap's distance along the normal the set takes away.
     occlusion.assign(n, 1.0);
     if (sh.ao > 0) {
-        lanes.clear();
+        lanes.start(n * AO_TAPS);
         for (size_t i = 0; i < n; ++i)
             for (int j = 1; j <= AO_TAPS; ++j) lanes.push(in[i].point + (sh.aoRadius * j / AO_TAPS) * in[i].normal, i);
         lanes.ready();
-        fieldDistance(fp, lanes.x.size(), lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(),
+        fieldDistance(fp, lanes.size, lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(),
                       lanes.out.data(), lanes.iters.data());
         for (size_t i = 0; i < n; ++i) {
             double occ = 0;
