@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/check.h"
 #include "core/error.h"
 #include "render/march.h"
 #include "render/march_simd.h"
@@ -100,6 +101,7 @@ struct ConeLevel {
         x0 = tx0, y0 = ty0, side = squareSide;
         cols = (tx1 - tx0 + side - 1) / side;
         count = cols * ((ty1 - ty0 + side - 1) / side);
+        J4D_CHECK(count <= MAX);
         for (int k = 0; k < count; ++k) {
             const int gx = x0 + (k % cols) * side, gy = y0 + (k / cols) * side;
             const int ex = std::min(gx + side, tx1), ey = std::min(gy + side, ty1);
@@ -472,6 +474,9 @@ struct Refiner {
             cOut[MAXRAYS];
         std::vector<float> pass(passes ? MAXRAYS * passCount : 0);
         uint64_t iters = 0;
+        static_assert((REFINE_TILE / 8) * (REFINE_TILE / 8) <= ConeLevel::MAX, "a refinement tile's 8x8 squares");
+        thread_local ConeLevel squares;  // some 5 KB
+        int squareOf[MAXRAYS];
 
         auto flush = [&](int batch) {
             int count = 0;
@@ -487,25 +492,36 @@ struct Refiner {
                 }
                 taken[b] = first;
             }
-            // One cone per pixel around all of its samples, chained once for both stages.
+            // One cone per pixel around all of its samples, chained once for both stages, after a
+            // cone per 8x8 square around the samples of the batch's pixels in it (as in the depth
+            // pass: each pixel's chain starts where its square's ended). Iterations of the default
+            // frame 303.3M -> 301.2M, at 4K 1611M -> 1584M (16x16 squares: 301.9M, 1595M).
             const float* coneOut = nullptr;
             if (pm.skipEmpty && usePackets(scene)) {
+                squares.start(cam, x0, y0, x1, y1, 8);
                 int cones = 0;
                 for (int b = 0; b < batch; ++b) {
                     double widest = 0, lo = INFINITY, hi = 0;
+                    const int square = squares.of(bx[b], by[b]);
                     for (int s = 0; s < S; ++s) {
                         const Vec4& d = smp[b * S + s].dir;
                         double a, e;
                         if (!rayInterval(setup, cam.eye, d, a, e)) continue;
                         widest = std::max(widest, 2.0 - 2.0 * glm::dot(d, axes[b]));  // |d - axis|^2
                         lo = std::min(lo, a), hi = std::max(hi, e);
+                        squares.add(square, d, a, e);
                     }
+                    squareOf[b] = square;
                     if (!(hi > lo)) lo = hi = 0;  // no sample meets the set's sphere: nothing to chain
                     cx[b] = float(axes[b].x), cy[b] = float(axes[b].y), cz[b] = float(axes[b].z),
                     cw[b] = float(axes[b].w);
                     spread[b] = float(std::sqrt(std::max(widest, 0.0)) * (1 + 1e-6));
                     c0[b] = float(lo), c1[b] = float(hi);
                     ++cones;
+                }
+                if (batch > 1) {
+                    iters += squares.chain(pm);
+                    for (int b = 0; b < batch; ++b) c0[b] = std::min(std::max(c0[b], squares.out[squareOf[b]]), c1[b]);
                 }
                 iters += coneStart(pm, size_t(cones), cx, cy, cz, cw, spread, c0, c1, cOut);
                 coneOut = cOut;
