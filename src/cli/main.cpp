@@ -1,5 +1,6 @@
 // julia4d: command-line front end. Parses flags and hands over to cli/commands.cpp.
 
+#include <oneapi/tbb/global_control.h>
 #include <CLI/CLI.hpp>
 #include <charconv>
 #include <cmath>
@@ -63,7 +64,7 @@ static void addVideoFlags(CLI::App* cmd, cli::VideoFlags& v) {
     cmd->add_flag("--no-audio", v.noAudio, "leave the timeline's soundtrack out of the video");
 }
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
     const CLI::Range THREADS(0, 1024);
     CLI::App app{"julia4d " JULIA4D_VERSION " - ray-traces 4D quaternion Julia sets and animates them"};
     app.require_subcommand(1);
@@ -207,4 +208,14 @@ int main(int argc, char** argv) {
         return 1;
     }
     return 0;
+}
+
+int main(int argc, char** argv) {
+    // TBB's worker threads are joined before the process exits (tbb::finalize), so none of them is
+    // still exiting while static destructors and LeakSanitizer's exit-time check run (its tracer
+    // can crash on a thread that is exiting at that moment).
+    tbb::task_scheduler_handle workers{tbb::attach{}};
+    const int status = run(argc, argv);
+    tbb::finalize(workers, std::nothrow);
+    return status;
 }
