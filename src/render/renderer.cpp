@@ -87,11 +87,14 @@ constexpr int DEPTH_TILE = 32;
 constexpr int REFINE_TILE = 64;
 constexpr int REFINE_BATCH = 1024;
 
-/// Cones over the square groups of `side` pixels of one depth tile (the 4x4 blocks' parents):
-/// each cone's axis goes through its square's centre and its spread reaches the square's widest
-/// ray; chained before the blocks' cones, they start those past the empty space they share.
+/// Cones over the square groups of `side` pixels of a tile: each cone's axis goes through its
+/// square's centre and its spread reaches the widest ray added to it; chained before the finer
+/// cones inside (the refinement's per-pixel cones), they start those past the empty space they
+/// share. (The depth pass tried them too, over its 4x4 blocks: 4% fewer march iterations at
+/// 720p and 12% at 4K, but 2-5% more time below 4K and 1% less at 4K, since a tile's 16 squares
+/// fill a single packet; not kept.)
 struct ConeLevel {
-    static constexpr int MAX = DEPTH_TILE * DEPTH_TILE / 16;
+    static constexpr int MAX = 64;
     int x0 = 0, y0 = 0, side = 1, cols = 1, count = 0;
     Vec4 axis[MAX];
     double widest[MAX], lo[MAX], hi[MAX];
@@ -179,18 +182,10 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                     rowIntervals(setup, cam.eye, tw, rx + row, ry + row, rz + row, rw + row, r0 + row, r1 + row,
                                  rok + row);
             }
-            // Cones over 8x8 squares (four blocks each), chained first: each carries its blocks'
-            // cones past the empty space they share. March iterations of the default frame: 77.3M
-            // without, 74.2M with (4K: 456M, 402M); 16x16 squares 74.6M (406M), 32x32 74.9M
-            // (412M), 32x32 then 8x8 74.9M (419M).
-            ConeLevel squares;
-            squares.start(cam, x0, y0, x1, y1, 8);
-            int squareOf[MAXBLOCKS];
             size_t n = 0, blocks = 0;
             for (int by = y0; by < y1; by += 4)
                 for (int bx = x0; bx < x1; bx += 4) {
                     int ex = std::min(bx + 4, x1), ey = std::min(by + 4, y1);
-                    const int square = squares.of(bx, by);
                     // The cone around this block: axis through its centre, spread to its widest ray.
                     Vec4 axis = glm::normalize(cam.toWorld(cam.screen(0.5 * (bx + ex - 1), 0.5 * (by + ey - 1))));
                     double widest = 0, lo = INFINITY, hi = 0;
@@ -215,11 +210,9 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                             px[n] = x, py[n] = y, blockOf[n] = int(blocks);
                             widest = std::max(widest, 2.0 - 2.0 * glm::dot(d, axis));  // |d - axis|^2
                             lo = std::min(lo, a), hi = std::max(hi, b);
-                            squares.add(square, d, a, b);
                             ++n;
                         }
                     if (n == first) continue;
-                    squareOf[blocks] = square;
                     cx[blocks] = float(axis.x), cy[blocks] = float(axis.y), cz[blocks] = float(axis.z),
                     cw[blocks] = float(axis.w);
                     spread[blocks] = float(std::sqrt(std::max(widest, 0.0)) * (1 + 1e-6));
@@ -228,13 +221,6 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                 }
             const float* tStart = nullptr;
             if (pm.skipEmpty && blocks) {
-                if (blocks > 1) {
-                    localIters += squares.chain(pm);
-                    // Each block's chain starts where its square's ended (every ray of the block is
-                    // a ray of the square, empty before that).
-                    for (size_t b = 0; b < blocks; ++b)
-                        c0[b] = std::min(std::max(c0[b], squares.out[squareOf[b]]), c1[b]);
-                }
                 localIters += coneStart(pm, blocks, cx, cy, cz, cw, spread, c0, c1, cOut);
                 for (size_t i = 0; i < n; ++i) ts[i] = cOut[blockOf[i]];
                 tStart = ts;
@@ -493,9 +479,10 @@ struct Refiner {
                 taken[b] = first;
             }
             // One cone per pixel around all of its samples, chained once for both stages, after a
-            // cone per 8x8 square around the samples of the batch's pixels in it (as in the depth
-            // pass: each pixel's chain starts where its square's ended). Iterations of the default
-            // frame 303.3M -> 301.2M, at 4K 1611M -> 1584M (16x16 squares: 301.9M, 1595M).
+            // cone per 8x8 square around the samples of the batch's pixels in it (ConeLevel: each
+            // pixel's chain starts where its square's ended). Iterations of the default
+            // frame -0.7%, at 4K -1.7%; render time at 1 thread -4% at 720p (16x16 squares: fewer
+            // iterations saved).
             const float* coneOut = nullptr;
             if (pm.skipEmpty && usePackets(scene)) {
                 squares.start(cam, x0, y0, x1, y1, 8);
