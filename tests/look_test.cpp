@@ -464,6 +464,30 @@ TEST_CASE("8-bit output is dithered: unbiased, within one step, deterministic, e
     CHECK(m2 == Approx(1.0 / 6).margin(0.01));  // the variance of a triangular distribution on (-1, 1)
 }
 
+TEST_CASE("8-bit output: toSrgb8's SIMD rows give the one-value-at-a-time bytes", "[look][dither]") {
+    // Widths that leave every remainder of a packet, values across the curve, on the table's bin
+    // edges and past both ends, and the odd ones (NaN, infinities, -0).
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(-0.1f, 1.1f);
+    const float odd[] = {0.0f, -0.0f, 1.0f, std::nextafter(1.0f, 0.0f), std::nextafter(0.0f, 1.0f), 1.0f / 4096,
+                         4095.0f / 4096, 0.0031308f, NAN, INFINITY, -INFINITY, 2.0f, -1.0f};
+    size_t checked = 0;
+    for (int w : {1, 3, 7, 15, 16, 17, 31, 33, 64, 1280}) {
+        Image img(w, 5);
+        for (size_t i = 0; i < img.rgba.size(); ++i) img.rgba[i] = rng() % 7 == 0 ? odd[rng() % std::size(odd)] : u(rng);
+        const auto bytes = toSrgb8(img);
+        for (int y = 0; y < img.height; ++y)
+            for (int x = 0; x < w; ++x)
+                for (int c = 0; c < 3; ++c) {
+                    const size_t i = img.index(x, y);
+                    INFO("width " << w << ", pixel " << x << "," << y << " channel " << c << ": " << img.rgba[i * 4 + c]);
+                    REQUIRE(int(bytes[i * 3 + c]) == int(ditheredSrgb8(img.rgba[i * 4 + c], x, y, c)));
+                    ++checked;
+                }
+    }
+    CHECK(checked > 20000);
+}
+
 TEST_CASE("AA keys: validated, keyframeable, and --preview stays at one sample", "[look][keys]") {
     auto bad = [](const std::string& yaml) {
         try {

@@ -6,6 +6,8 @@
 #include <new>
 #include <sys/mman.h>
 
+#include "core/srgb_simd.h"
+
 namespace j4d {
 
 void* allocateHuge(size_t bytes) {
@@ -112,17 +114,25 @@ void toSrgb8(const Image& img, std::vector<unsigned char>& out, bool dither) {
             for (int c = 0; c < 3; ++c) out[i * 3 + c] = table(img.rgba[i * 4 + c]);
         return;
     }
-    for (int y = 0; y < img.height; ++y)
-        for (int x = 0; x < img.width; ++x) {
+    for (int y = 0; y < img.height; ++y) {
+        // Whole packets in SIMD (the same bytes), the rest of the row one pixel at a time.
+        const size_t row = img.index(0, y);
+        const int done = detail::ditherRow(&img.rgba[row * 4], img.width, y, table.scaled, SrgbTable::BINS, &out[row * 3]);
+        for (int x = done; x < img.width; ++x) {
             size_t i = img.index(x, y);
             for (int c = 0; c < 3; ++c) out[i * 3 + c] = table.dithered(img.rgba[i * 4 + c], ditherOffset(x, y, c));
         }
+    }
 }
 
 std::vector<unsigned char> toSrgb8(const Image& img, bool dither) {
     std::vector<unsigned char> out;
     toSrgb8(img, out, dither);
     return out;
+}
+
+unsigned char ditheredSrgb8(float v, int x, int y, int c) {
+    return srgbTable().dithered(v, ditherOffset(x, y, c));
 }
 
 bool srgbTableMatchesCurve() {

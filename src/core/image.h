@@ -94,6 +94,10 @@ void toSrgb8(const Image& img, std::vector<unsigned char>& out, bool dither = tr
 /// The dither toSrgb8 adds to channel c of pixel (x, y), in LSB: triangular on (-1, 1).
 float ditherOffset(int x, int y, int c);
 
+/// One dithered byte as toSrgb8 makes it, for linear value v of channel c of pixel (x, y), one
+/// value at a time: the reference toSrgb8's SIMD rows are checked against (for the tests).
+unsigned char ditheredSrgb8(float v, int x, int y, int c);
+
 /// Self-check of the lookup table toSrgb8 uses against the exact curve (for the tests).
 bool srgbTableMatchesCurve();
 

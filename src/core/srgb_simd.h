@@ -1,0 +1,17 @@
+#pragma once
+// toSrgb8's dithered path in SIMD packets (Highway's runtime dispatch): the same operations as
+// the scalar code in the same order (no fused multiply-adds), so the same bytes on every
+// instruction set. core/image.cpp calls it; nothing else should.
+
+#include <cstddef>
+#include <cstdint>
+
+namespace j4d::detail {
+
+/// Row y of linear RGBA floats (rgba: 4 x width values) to dithered sRGB bytes (out: 3 x
+/// width), for x in [0, done), where `done` (returned) is the largest multiple of the packet
+/// width not above `width`; the caller encodes the rest one pixel at a time. `scaled` is the
+/// curve table (SrgbTable::scaled: 255 x the exact curve at each of bins + 2 bin edges).
+int ditherRow(const float* rgba, int width, int y, const float* scaled, int bins, unsigned char* out);
+
+}  // namespace j4d::detail
