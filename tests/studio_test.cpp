@@ -289,9 +289,12 @@ TEST_CASE("julia4d studio stops when asked before its server has begun to listen
         auto stop = std::make_shared<std::atomic<bool>>(true);
         auto finished = std::make_shared<std::promise<int>>();
         std::future<int> status = finished->get_future();
-        std::thread([o, stop, finished] { finished->set_value(runStudio(o, *stop)); }).detach();
-        // Detached so that a hang fails this test instead of hanging the whole run.
-        REQUIRE(status.wait_for(std::chrono::seconds(30)) == std::future_status::ready);
+        std::thread server([o, stop, finished] { finished->set_value(runStudio(o, *stop)); });
+        if (status.wait_for(std::chrono::seconds(30)) != std::future_status::ready) {
+            server.detach();  // a hang fails this test instead of hanging the whole run
+            FAIL("runStudio did not return within 30 s of a stop requested before it listened");
+        }
+        server.join();  // not left exiting while the process ends (LeakSanitizer's exit check)
         CHECK(status.get() == 0);
     }
 }
