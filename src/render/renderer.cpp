@@ -87,6 +87,15 @@ constexpr int DEPTH_TILE = 32;
 constexpr int REFINE_TILE = 64;
 constexpr int REFINE_BATCH = 1024;
 
+/// |d - axis|^2 for unit d and axis: how far ray d leans out of a cone around axis.
+double coneLean2(const Vec4& d, const Vec4& axis) {
+    return 2.0 - 2.0 * glm::dot(d, axis);
+}
+/// The cone spread (march_simd.h: coneStart) that covers rays leaning out by at most sqrt(widest).
+float coneSpread(double widest) {
+    return float(std::sqrt(std::max(widest, 0.0)) * (1 + 1e-6));
+}
+
 /// Cones over the square groups of `side` pixels of a tile: each cone's axis goes through its
 /// square's centre and its spread reaches the widest ray added to it; chained before the finer
 /// cones inside (the refinement's per-pixel cones), they start those past the empty space they
@@ -115,7 +124,7 @@ struct ConeLevel {
     int of(int x, int y) const { return ((y - y0) / side) * cols + (x - x0) / side; }
     /// Ray d of square k meets the set's sphere on [a, b].
     void add(int k, const Vec4& d, double a, double b) {
-        widest[k] = std::max(widest[k], 2.0 - 2.0 * glm::dot(d, axis[k]));  // |d - axis|^2
+        widest[k] = std::max(widest[k], coneLean2(d, axis[k]));
         lo[k] = std::min(lo[k], a), hi[k] = std::max(hi[k], b);
     }
     /// Chains every square's cone into out[]; returns f's applications.
@@ -123,7 +132,7 @@ struct ConeLevel {
         for (int k = 0; k < count; ++k) {
             const bool any = hi[k] > lo[k];  // no ray meets the sphere, or nothing is left to chain
             ax[k] = float(axis[k].x), ay[k] = float(axis[k].y), az[k] = float(axis[k].z), aw[k] = float(axis[k].w);
-            spread[k] = float(std::sqrt(std::max(widest[k], 0.0)) * (1 + 1e-6));
+            spread[k] = coneSpread(widest[k]);
             t0[k] = any ? float(lo[k]) : 0.0f, t1[k] = any ? float(hi[k]) : 0.0f;
         }
         return coneStart(pm, size_t(count), ax, ay, az, aw, spread, t0, t1, out);
@@ -208,14 +217,14 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                             dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
                             t0[n] = float(a), t1[n] = float(b);
                             px[n] = x, py[n] = y, blockOf[n] = int(blocks);
-                            widest = std::max(widest, 2.0 - 2.0 * glm::dot(d, axis));  // |d - axis|^2
+                            widest = std::max(widest, coneLean2(d, axis));
                             lo = std::min(lo, a), hi = std::max(hi, b);
                             ++n;
                         }
                     if (n == first) continue;
                     cx[blocks] = float(axis.x), cy[blocks] = float(axis.y), cz[blocks] = float(axis.z),
                     cw[blocks] = float(axis.w);
-                    spread[blocks] = float(std::sqrt(std::max(widest, 0.0)) * (1 + 1e-6));
+                    spread[blocks] = coneSpread(widest);
                     c0[blocks] = float(lo), c1[blocks] = float(hi);
                     ++blocks;
                 }
@@ -494,7 +503,7 @@ struct Refiner {
                         const Vec4& d = smp[b * S + s].dir;
                         double a, e;
                         if (!rayInterval(setup, cam.eye, d, a, e)) continue;
-                        widest = std::max(widest, 2.0 - 2.0 * glm::dot(d, axes[b]));  // |d - axis|^2
+                        widest = std::max(widest, coneLean2(d, axes[b]));
                         lo = std::min(lo, a), hi = std::max(hi, e);
                         squares.add(square, d, a, e);
                     }
@@ -502,7 +511,7 @@ struct Refiner {
                     if (!(hi > lo)) lo = hi = 0;  // no sample meets the set's sphere: nothing to chain
                     cx[b] = float(axes[b].x), cy[b] = float(axes[b].y), cz[b] = float(axes[b].z),
                     cw[b] = float(axes[b].w);
-                    spread[b] = float(std::sqrt(std::max(widest, 0.0)) * (1 + 1e-6));
+                    spread[b] = coneSpread(widest);
                     c0[b] = float(lo), c1[b] = float(hi);
                     ++cones;
                 }

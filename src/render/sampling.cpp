@@ -72,10 +72,6 @@ float encoded(float v) {
     return std::sqrt(std::min(std::max(v, 0.0f), 1.0f));  // std::clamp's value, without branches
 }
 
-}  // namespace
-
-namespace {
-
 /// One pixel's n-sample pattern: the column and row permutations, which only depend on k mod m
 /// and k / m, are tabulated once instead of once per sample.
 struct CmjPattern {
@@ -177,11 +173,8 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out) {
     }
 }
 
-namespace {
-
-/// needsRefinement with the display-encoded colour of pixel (x, y) given by enc(x, y, channel).
-template <class Enc>
-Refine refinement(const Image& img, const Camera& cam, int x, int y, const Enc& enc) {
+Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {
+    auto enc = [&](int px, int py, int k) { return encoded(img.pixel(px, py)[k]); };
     size_t i = img.index(x, y);
     float t = img.depth[i];
     bool hit = std::isfinite(t);
@@ -199,12 +192,6 @@ Refine refinement(const Image& img, const Camera& cam, int x, int y, const Enc& 
                 if (std::abs(enc(nx, ny, k) - mine[k]) > float(REFINE_CONTRAST)) detail = true;
         }
     return detail ? Refine::Detail : Refine::None;
-}
-
-}  // namespace
-
-Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {
-    return refinement(img, cam, x, y, [&](int px, int py, int k) { return encoded(img.pixel(px, py)[k]); });
 }
 
 namespace {
@@ -276,7 +263,7 @@ void markRefinement(const Image& img, const Camera& cam, int x0, int y0, int x1,
     const int w = x1 - x0, W = w + 2, H = y1 - y0 + 2;
     thread_local std::vector<float> cell, across, hi, lo;
     cell.resize(size_t(Q) * W * H);
-    across.resize(size_t(2) * Q * w * H);  // maxima, then minima, of each row's three
+    across.resize(size_t(2) * Q * w * H);  // planes 0..Q-1: maxima of each row's threes, Q..2Q-1: minima
     hi.resize(size_t(Q) * w);
     lo.resize(size_t(Q) * w);
     auto plane = [&](std::vector<float>& v, int q, int row, int stride) { return &v[(size_t(q) * H + row) * stride]; };
@@ -298,13 +285,13 @@ void markRefinement(const Image& img, const Camera& cam, int x0, int y0, int x1,
     for (int q = 0; q < Q; ++q)
         for (int r = 0; r < H; ++r) {
             const float* c = plane(cell, q, r, W);
-            extremes3(c, c + 1, c + 2, &across[((size_t(q) * H) + r) * w], &across[((size_t(Q + q) * H) + r) * w], w);
+            extremes3(c, c + 1, c + 2, plane(across, q, r, w), plane(across, Q + q, r, w), w);
         }
     for (int y = y0; y < y1; ++y) {
         const int r = y - y0;  // rows r .. r + 2 of the window
         for (int q = 0; q < Q; ++q) {
-            const float* a = &across[((size_t(q) * H) + r) * w];
-            const float* b = &across[((size_t(Q + q) * H) + r) * w];
+            const float* a = plane(across, q, r, w);
+            const float* b = plane(across, Q + q, r, w);
             max3(a, a + w, a + 2 * w, &hi[size_t(q) * w], w);
             min3(b, b + w, b + 2 * w, &lo[size_t(q) * w], w);
         }

@@ -418,9 +418,7 @@ void ColorOrbitsT(const ColorOrbit& f, size_t count, const double* px, const dou
             out = best;
         }
         storeLanes(dd, out, value, b, lanes);
-        alignas(64) int64_t n64[16];
-        hn::Store(counted, di, n64);
-        for (size_t i = 0; i < lanes; ++i) iters[b + i] += uint32_t(n64[i]);
+        addLanes(di, counted, iters, b, lanes);
     }
 }
 

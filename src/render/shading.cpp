@@ -268,7 +268,6 @@ Vec3 albedoAt(const Scene& scene, const Vec4& p, uint64_t& iters) {
     return sh.color;
 }
 
-
 void surfaceColors(const Scene& scene, const ShadeInput* in, size_t n, Vec3* out, uint64_t* iters) {
     const ShadingParams& sh = scene.shading;
     if (sh.coloring != Coloring::Potential && sh.coloring != Coloring::OrbitTrap) {
