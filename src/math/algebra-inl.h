@@ -17,6 +17,16 @@ template <class T>
 inline T norm2(const Q4<T>& a) {
     return a.r * a.r + a.i * a.i + a.j * a.j + a.k * a.k;
 }
+/// The squares of the components, which both norm2 and every algebra's sqr take.
+template <class T>
+inline Q4<T> squares(const Q4<T>& a) {
+    return {a.r * a.r, a.i * a.i, a.j * a.j, a.k * a.k};
+}
+/// norm2 from squares(a): the same sum in the same order, so the same bits.
+template <class T>
+inline T sumSquares(const Q4<T>& s) {
+    return s.r + s.i + s.j + s.k;
+}
 
 /// Hamilton's quaternions (eq. 3): i^2 = j^2 = k^2 = -1, ij = -ji = k, jk = -kj = i, ki = -ik = j.
 struct Quaternion {
@@ -27,6 +37,12 @@ struct Quaternion {
     static Q4<T> sqr(const Q4<T>& q) {
         T two_r = q.r + q.r;
         return {q.r * q.r - q.i * q.i - q.j * q.j - q.k * q.k, two_r * q.i, two_r * q.j, two_r * q.k};
+    }
+    /// sqr(q) given s = squares(q) (the orbit loops have them from the norm): the same bits.
+    template <class T>
+    static Q4<T> sqr(const Q4<T>& q, const Q4<T>& s) {
+        T two_r = q.r + q.r;
+        return {s.r - s.i - s.j - s.k, two_r * q.i, two_r * q.j, two_r * q.k};
     }
     template <class T>
     static Q4<T> mul(const Q4<T>& a, const Q4<T>& b) {
@@ -46,6 +62,11 @@ struct Hypercomplex {
         return {q.r * q.r - q.i * q.i - q.j * q.j + q.k * q.k, i + i, j + j, k + k};
     }
     template <class T>
+    static Q4<T> sqr(const Q4<T>& q, const Q4<T>& s) {
+        T i = q.r * q.i - q.j * q.k, j = q.r * q.j - q.i * q.k, k = q.r * q.k + q.i * q.j;
+        return {s.r - s.i - s.j + s.k, i + i, j + j, k + k};
+    }
+    template <class T>
     static Q4<T> mul(const Q4<T>& a, const Q4<T>& b) {
         return {a.r * b.r - a.i * b.i - a.j * b.j + a.k * b.k, a.r * b.i + a.i * b.r - a.j * b.k - a.k * b.j,
                 a.r * b.j + a.j * b.r - a.i * b.k - a.k * b.i, a.r * b.k + a.k * b.r + a.i * b.j + a.j * b.i};
@@ -63,6 +84,11 @@ struct CQuat {
         return {q.r * q.r - q.i * q.i + q.j * q.j + q.k * q.k, i + i, j + j, k + k};
     }
     template <class T>
+    static Q4<T> sqr(const Q4<T>& q, const Q4<T>& s) {
+        T i = q.r * q.i + q.j * q.k, j = q.r * q.j - q.i * q.k, k = q.r * q.k - q.i * q.j;
+        return {s.r - s.i + s.j + s.k, i + i, j + j, k + k};
+    }
+    template <class T>
     static Q4<T> mul(const Q4<T>& a, const Q4<T>& b) {
         return {a.r * b.r - a.i * b.i + a.j * b.j + a.k * b.k, a.r * b.i + a.i * b.r + a.j * b.k + a.k * b.j,
                 a.r * b.j + a.j * b.r - a.i * b.k - a.k * b.i, a.r * b.k + a.k * b.r - a.i * b.j - a.j * b.i};
@@ -78,6 +104,11 @@ struct Commutative {
     static Q4<T> sqr(const Q4<T>& q) {
         T i = q.r * q.i + q.j * q.k, j = q.r * q.j + q.i * q.k, k = q.r * q.k + q.i * q.j;
         return {q.r * q.r - q.i * q.i - q.j * q.j - q.k * q.k, i + i, j + j, k + k};
+    }
+    template <class T>
+    static Q4<T> sqr(const Q4<T>& q, const Q4<T>& s) {
+        T i = q.r * q.i + q.j * q.k, j = q.r * q.j + q.i * q.k, k = q.r * q.k + q.i * q.j;
+        return {s.r - s.i - s.j - s.k, i + i, j + j, k + k};
     }
     template <class T>
     static Q4<T> mul(const Q4<T>& a, const Q4<T>& b) {

@@ -65,12 +65,13 @@ HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M
     const hn::RebindToSigned<D> di;
     const size_t N = hn::Lanes(df);
     const V big = hn::Set(df, std::numeric_limits<float>::max());
-    Q4<V> q[K];
+    Q4<V> q[K], sq[K];  // sq: squares(q), shared by the norm and the next square
     VI stopIter[K];
     M running[K], escaped[K];
     for (int h = 0; h < K; ++h) {
         q[h] = start[h];
-        if constexpr (TRACE) hn::StoreU(norm2(q[h]), df, trace[h]);
+        sq[h] = squares(q[h]);
+        if constexpr (TRACE) hn::StoreU(sumSquares(sq[h]), df, trace[h]);
         stopIter[h] = hn::Set(di, c.maxIterations);
         running[h] = active[h];
         escaped[h] = hn::FirstN(df, 0);
@@ -79,8 +80,9 @@ HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M
     for (; it <= c.maxIterations; ++it) {
         M any = hn::FirstN(df, 0);
         for (int h = 0; h < K; ++h) {
-            q[h] = A::sqr(q[h]) + c.mu;
-            const V r2 = norm2(q[h]);
+            q[h] = A::sqr(q[h], sq[h]) + c.mu;
+            sq[h] = squares(q[h]);
+            const V r2 = sumSquares(sq[h]);
             if constexpr (TRACE) hn::StoreU(hn::Min(r2, big), df, trace[h] + size_t(it) * N);
             escaped[h] = hn::Or(escaped[h], hn::And(running[h], r2 > c.bail2));
             const M stop = hn::And(running[h], r2 > stop2[h]);

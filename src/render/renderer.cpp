@@ -594,6 +594,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
     const CutSet cuts = makeCutSet(scene.cut);
     const bool passes = opt.passes;
     const size_t passCount = shadePassChannels().size();
+    const bool flatBackground = scene.shading.background.top == scene.shading.background.bottom;  // missColor's own test
     std::atomic<uint64_t> shadeIters{0}, secondary{0};
     // Refinement marks (more samples where the centres disagree with their neighbours). Kept per
     // calling thread (frame loops render one frame after another); the tiles run on other
@@ -612,24 +613,26 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t localIters = 0, localSecondary = 0;
         const TileRays rays(cam, x0, y0, x1, y1);
-        // The tile's hits are shaded together (shadow rays and AO taps in SIMD packets).
-        std::vector<ShadeInput> inputs;
-        std::vector<std::pair<int, int>> where;
-        std::vector<uint8_t> needNormal;
-        inputs.reserve(size_t(x1 - x0) * size_t(y1 - y0));
-        where.reserve(inputs.capacity());
+        // The tile's hits are shaded together (shadow rays and AO taps in SIMD packets), from
+        // scratch kept per thread (a tile's inputs and results are some 250 KB).
+        thread_local std::vector<ShadeInput> inputs;
+        thread_local std::vector<std::pair<int, int>> where;
+        thread_local std::vector<uint8_t> needNormal;
+        thread_local std::vector<ShadeResult> results;
+        inputs.clear(), where.clear(), needNormal.clear();
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
                 float* px = img.pixel(x, y);
                 double t = img.depth[img.index(x, y)];
-                Vec4 dir = cam.toWorld(rays(x, y));
                 if (!std::isfinite(t)) {
-                    Vec3 bg = missColor(ctx, dir);
+                    // An even background needs no direction.
+                    Vec3 bg = flatBackground ? ctx.scene.shading.background.top : missColor(ctx, cam.toWorld(rays(x, y)));
                     px[0] = float(bg.r), px[1] = float(bg.g), px[2] = float(bg.b);
                     px[3] = 0.0f;
                     if (passes) std::fill_n(img.auxPixel(x, y), NP_CHANNELS + passCount, 0.0f);
                     continue;
                 }
+                Vec4 dir = cam.toWorld(rays(x, y));
                 ShadeInput in;
                 in.point = cam.eye + t * dir;
                 in.dir = dir;
@@ -645,9 +648,9 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
             }
         if (normals == Normals::Gradient)
             gradientNormals(scene.fractal, cam, inputs.data(), inputs.size(), needNormal.data(), localIters);
-        std::vector<ShadeResult> results(inputs.size());
+        results.resize(inputs.size());
         shadeHits(ctx, inputs.data(), inputs.size(), results.data());
-        for (size_t i = 0; i < results.size(); ++i) {
+        for (size_t i = 0; i < inputs.size(); ++i) {
             const ShadeResult& r = results[i];
             auto [x, y] = where[i];
             float* px = img.pixel(x, y);

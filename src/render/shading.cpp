@@ -12,8 +12,17 @@ namespace j4d {
 
 TileRays::TileRays(const Camera& cam, int tx0, int ty0, int tx1, int ty1) : x0(tx0 - 1), y0(ty0 - 1) {
     J4D_CHECK(tx1 - tx0 <= SHADE_TILE && ty1 - ty0 <= SHADE_TILE);
-    for (int y = y0; y <= ty1; ++y)
-        for (int x = x0; x <= tx1; ++x) unit[(y - y0) * SIDE + (x - x0)] = glm::normalize(cam.screen(x, y));
+    // glm::normalize(cam.screen(x, y)) term by term: v * (1 / sqrt((sx^2 + sy^2) + 1^2)), with
+    // the square roots in a loop of their own, which the compiler vectorises.
+    const int n = tx1 - x0 + 1;
+    double sx[SIDE], inv[SIDE];
+    for (int i = 0; i < n; ++i) sx[i] = cam.screen(x0 + i, 0).x;
+    for (int y = y0; y <= ty1; ++y) {
+        const double sy = cam.screen(0, y).y;
+        for (int i = 0; i < n; ++i) inv[i] = 1.0 / std::sqrt((sx[i] * sx[i] + sy * sy) + 1.0 * 1.0);
+        Vec3* row = unit + (y - y0) * SIDE;
+        for (int i = 0; i < n; ++i) row[i] = {sx[i] * inv[i], sy * inv[i], 1.0 * inv[i]};
+    }
 }
 
 /// Normal from the depth buffer, in camera space (right, up, forward), facing the camera.

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
-#include <tbb/blocked_range2d.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <type_traits>
@@ -63,27 +63,45 @@ struct TileBody {
     const char* fork;
     const char* join;
 
-    TileBody(Fn* f, const std::atomic<bool>* c, const char* fk, const char* jn) : fn(f), cancel(c), fork(fk), join(jn) {
+    int width, height, side, columns;  // the image and its grid of side x side tiles
+
+    TileBody(Fn* f, const std::atomic<bool>* c, const char* fk, const char* jn, int w, int h, int s)
+        : fn(f), cancel(c), fork(fk), join(jn), width(w), height(h), side(s), columns((w + s - 1) / s) {
         tsanRelease(this);
     }
-    TileBody(const TileBody& o) : fn((tsanAcquire(&o), o.fn)), cancel(o.cancel), fork(o.fork), join(o.join) {
+    TileBody(const TileBody& o)
+        : fn((tsanAcquire(&o), o.fn)),
+          cancel(o.cancel),
+          fork(o.fork),
+          join(o.join),
+          width(o.width),
+          height(o.height),
+          side(o.side),
+          columns(o.columns) {
         tsanRelease(this);
     }
     TileBody& operator=(const TileBody&) = delete;
 
-    void operator()(const tbb::blocked_range2d<int>& r) const {
+    /// Tiles r.begin() .. r.end() - 1 of the grid, row by row.
+    void operator()(const tbb::blocked_range<int>& r) const {
         tsanAcquire(this);
         tsanAcquire(fork);
-        if (!(cancel && cancel->load(std::memory_order_relaxed)))
-            (*fn)(r.cols().begin(), r.rows().begin(), r.cols().end(), r.rows().end());
+        for (int i = r.begin(); i != r.end(); ++i) {
+            if (cancel && cancel->load(std::memory_order_relaxed)) break;
+            const int x0 = (i % columns) * side, y0 = (i / columns) * side;
+            (*fn)(x0, y0, std::min(x0 + side, width), std::min(y0 + side, height));
+        }
         tsanRelease(join);
     }
 };
 
 }  // namespace detail
 
-/// Runs fn(x0, y0, x1, y1) over tiles of at most side x side pixels (TILE unless given) on
-/// `threads` threads (0 = all cores). Throws Interrupted when `cancel` is set.
+/// Runs fn(x0, y0, x1, y1) over the grid of side x side tiles (TILE unless given; the last
+/// column and row are what is left) on `threads` threads (0 = all cores). Throws Interrupted
+/// when `cancel` is set. The grid is fixed, so every pass over an image splits it alike.
+/// (Halving the image as blocked_range2d does gave tiles of 20 x 22 pixels at 1280x720 for
+/// side 32: less than half the rays a depth-pass call was sized for.)
 template <class Fn>
 void forTiles(int width, int height, int threads, const std::atomic<bool>* cancel, Fn&& fn, int side = TILE) {
     // More threads than TBB's workers (the cores) cannot run anyway; asking only earns a warning.
@@ -93,10 +111,11 @@ void forTiles(int width, int height, int threads, const std::atomic<bool>* cance
     char fork = 0, join = 0;  // addresses only (ThreadSanitizer's fork and join)
     detail::tsanRelease(&fork);
     using Body = detail::TileBody<std::remove_reference_t<Fn>>;
-    const Body body(&fn, cancel, &fork, &join);
+    const Body body(&fn, cancel, &fork, &join, width, height, side);
+    const int tiles = body.columns * ((height + side - 1) / side);
     arena.execute([&] {
-        // simple_partitioner: chunks never exceed side x side.
-        tbb::parallel_for(tbb::blocked_range2d<int>(0, height, side, 0, width, side), body, tbb::simple_partitioner());
+        // simple_partitioner with grain 1: one tile a task.
+        tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), body, tbb::simple_partitioner());
     });
     detail::tsanAcquire(&join);
     if (cancel && cancel->load()) throw Interrupted();
