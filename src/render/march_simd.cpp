@@ -185,9 +185,16 @@ inline float* traceBuffer(int maxIterations, size_t lanes) {
     return buf.data();
 }
 
+/// A packet of N lanes takes new work once fewer than this many lanes are busy: two idle lanes
+/// at 4 lanes or more (a refill costs some 40 vector operations whatever it takes: waiting for
+/// a second idle lane measured 6% faster a paper frame), else any idle lane.
+inline size_t refillThreshold(size_t N) {
+    return N >= 4 ? N - 1 : N;
+}
+
 /// Cone chains with lane refill and two packets in flight, like MarchPacketT: a lane whose
-/// chain has ended takes the next cone as soon as it idles, and each lane's arithmetic is its
-/// own cone's.
+/// chain has ended takes the next cone once the packet has a second idle lane (refillThreshold),
+/// and each lane's arithmetic is its own cone's.
 template <class A>
 uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const float* ayp, const float* azp,
                     const float* awp, const float* spreadp, const float* t0p, const float* t1p, float* tOut) {
@@ -202,6 +209,7 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const V maxSteps = hn::Set(df, 256.0f);  // at most this many balls per chain
     float* traces = traceBuffer(p.maxIterations, N * STREAMS);
+    const size_t refillBelow = refillThreshold(N);
 
     struct Stream {
         int cone[64];
@@ -254,7 +262,7 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     for (;;) {
         bool busy = false;
         for (Stream& S : st) {
-            if (next < count && hn::CountTrue(df, S.active) < N) refill(S);
+            if (next < count && hn::CountTrue(df, S.active) < refillBelow) refill(S);
             busy |= !hn::AllFalse(df, S.active);
         }
         if (!busy) break;
@@ -296,8 +304,8 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
 }
 
 /// The packet marcher with lane refill: the rays stream through STREAMS packets of N lanes, and
-/// a lane whose ray is done takes the next ray as soon as it idles (instead of the whole packet
-/// waiting for its slowest ray); the packets' orbits are interleaved (see orbits()). Each lane's
+/// a lane whose ray is done takes the next ray once its packet has a second idle lane
+/// (refillThreshold; instead of the whole packet waiting for its slowest ray); the packets' orbits are interleaved (see orbits()). Each lane's
 /// arithmetic is its own ray's, in the same order as in a packet of its own, so which lane or
 /// packet a ray runs in never changes its result.
 template <class A>
@@ -319,6 +327,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     const V inf = hn::Set(df, std::numeric_limits<float>::infinity());
     const V postSteps = hn::Set(df, float(p.postSteps));
     float* traces = p.skipEmpty ? traceBuffer(p.maxIterations, N * STREAMS) : nullptr;
+    const size_t refillBelow = refillThreshold(N);
 
     // One packet's rays: which ray each lane holds (-1: none), and per lane the direction, the
     // interval, the grid step, grid index k, position t, post-step count m and step size, the
@@ -391,7 +400,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     for (;;) {
         bool busy = false;
         for (Stream& S : st) {
-            if (next < count && hn::CountTrue(df, S.active) < N) refill(S);
+            if (next < count && hn::CountTrue(df, S.active) < refillBelow) refill(S);
             busy |= !hn::AllFalse(df, S.active);
         }
         if (!busy) {
