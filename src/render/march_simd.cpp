@@ -192,7 +192,7 @@ inline size_t refillThreshold(size_t N) {
     return N >= 4 ? N - 1 : N;
 }
 
-/// Cone chains with lane refill and two packets in flight, like MarchPacketT: a lane whose
+/// Cone chains with lane refill and four packets in flight, like MarchPacketT: a lane whose
 /// chain has ended takes the next cone once the packet has a second idle lane (refillThreshold),
 /// and each lane's arithmetic is its own cone's.
 template <class A>
@@ -204,7 +204,7 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     using M = hn::Mask<decltype(df)>;
     using VI = hn::Vec<decltype(di)>;
     const size_t N = hn::Lanes(df);
-    constexpr int STREAMS = 2;
+    constexpr int STREAMS = 4;  // with 16 lanes, a depth tile's 64 cones at once (2 measured 1-3% slower once tiles were whole)
     const OrbitConst<V> c = orbitConst<A>(df, p);
     const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const V maxSteps = hn::Set(df, 256.0f);  // at most this many balls per chain
@@ -318,7 +318,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     using M = hn::Mask<decltype(df)>;
     using VI = hn::Vec<decltype(di)>;
     const size_t N = hn::Lanes(df);
-    constexpr int STREAMS = 4;  // packets in flight: 4 measured 5% faster a default frame than 2 (cones and shadow rays: no gain past 2)
+    constexpr int STREAMS = 4;  // packets in flight: 4 measured 5% faster a default frame than 2 (shadow rays: no gain past 2)
 
     const OrbitConst<V> c = orbitConst<A>(df, p);
     const V bail2 = c.bail2;

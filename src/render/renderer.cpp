@@ -78,7 +78,7 @@ uint64_t marchSecondSpans(const PacketMarch& pm, size_t n, const float* dx, cons
 }
 
 /// The depth pass's tiles: 64 cone blocks and 1024 rays a call keep the packet marcher's lanes
-/// and its two packets in flight busy (a 16x16 tile has 16 cones: one packet, nothing to refill).
+/// and its packets in flight busy (a 16x16 tile has 16 cones: one packet, nothing to refill).
 constexpr int DEPTH_TILE = 32;
 
 /// The refinement pass's tiles and batches: a few percent of the pixels are refined, so small
