@@ -137,13 +137,27 @@ TEST_CASE("shading: the paper preset is the paper's Lambert + Phong, bit for bit
                 Vec4 dir = cam.toWorld(rays(x, y));
                 double diffuse = std::max(0.0, glm::dot(n, light));
                 Vec4 reflected = 2.0 * glm::dot(n, light) * n - light;
-                double spec = diffuse > 0 ? std::pow(std::max(0.0, glm::dot(reflected, -dir)), 32.0) : 0.0;
+                double spec = diffuse > 0 ? phongPower(std::max(0.0, glm::dot(reflected, -dir)), 32.0) : 0.0;
                 Vec3 c = Vec3(0.85, 0.55, 0.3) * (0.1 + (1.0 - 0.1) * diffuse) + Vec3(0.5 * spec);
                 same += px[0] == float(c.r) && px[1] == float(c.g) && px[2] == float(c.b) && px[3] == 1.0f;
             }
     });
     CHECK(hits > 1000);
     CHECK(same == 96 * 72);
+}
+
+TEST_CASE("shading: phongPower is std::pow to 1.5e-14, for whole and fractional exponents", "[shading]") {
+    int checked = 0;
+    for (double e : {1.0, 2.0, 7.0, 32.0, 40.0, 63.0, 64.0, 65.0, 1000.0, 0.5, 31.7})
+        for (double x : {0.0, 1e-300, 1e-5, 0.1, 0.5, 0.9, 0.999, 0.999999, 1.0}) {
+            const double want = std::pow(x, e), got = phongPower(x, e);
+            INFO("x = " << x << ", shininess = " << e << ": " << got << " vs " << want);
+            CHECK(std::abs(got - want) <= 1.5e-14 * want + 1e-300);
+            ++checked;
+        }
+    CHECK(checked == 99);
+    CHECK(phongPower(0.0, 32) == 0.0);
+    CHECK(phongPower(1.0, 32) == 1.0);
 }
 
 TEST_CASE("shadows: a light from the camera's direction casts almost none", "[shading][shadows]") {

@@ -304,6 +304,20 @@ void surfaceColors(const Scene& scene, const ShadeInput* in, size_t n, Vec3* out
     }
 }
 
+double phongPower(double x, double shininess) {
+    // A whole exponent up to 64 (the presets' 32 and 40) by squaring: each squaring at most
+    // doubles the relative error, so within 64 ulps (1.5e-14) of x^e, at a fraction of
+    // std::pow's cost (2.5% of a paper frame).
+    if (shininess >= 1 && shininess <= 64 && shininess == std::floor(shininess)) {
+        unsigned e = unsigned(shininess);
+        double result = 1, base = x;
+        for (; e; e >>= 1, base *= base)
+            if (e & 1) result *= base;
+        return result;
+    }
+    return std::pow(x, shininess);
+}
+
 void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeResult* out) {
     const ShadingParams& sh = ctx.scene.shading;
     const FieldPacket fp = fieldPacket(ctx.scene.fractal, ctx.cuts);
@@ -404,7 +418,7 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
             if (!(L.p.intensity > 0)) continue;
             double diffuse = std::max(0.0, glm::dot(nrm, L.dir));
             Vec4 reflected = 2.0 * glm::dot(nrm, L.dir) * nrm - L.dir;
-            double spec = diffuse > 0 ? std::pow(std::max(0.0, glm::dot(reflected, -s.dir)), sh.shininess) : 0.0;
+            double spec = diffuse > 0 ? phongPower(std::max(0.0, glm::dot(reflected, -s.dir)), sh.shininess) : 0.0;
             // Lights that cast no shadow get the occlusion instead (they light the creases too).
             double vis = visibility[l][i];
             bool shadowed = sh.shadows != Shadows::None && L.p.shadows == Toggle::On;

@@ -89,6 +89,10 @@ struct ShadeResult {
     uint32_t secondary = 0;   // shadow rays and occlusion taps traced for this sample
 };
 
+/// x^shininess for x in [0, 1], the highlight's falloff (paper section 5.2): by squaring for a
+/// whole exponent up to 64 (within 1.5e-14 relative of std::pow), else std::pow.
+double phongPower(double x, double shininess);
+
 /// Shades one sample. Exactly shadeHits(ctx, &in, 1, &out).
 ShadeResult shadeHit(const ShadingContext& ctx, const ShadeInput& in);
 
