@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "core/check.h"
+#include "core/clones.h"
 
 namespace j4d {
 
@@ -26,6 +27,7 @@ Camera makeCamera(const CameraParams& params, int width, int height) {
     return c;
 }
 
+J4D_VECTOR_CLONES
 void Camera::rowRays(int x0, int y, int n, double* dx, double* dy, double* dz, double* dw) const {
     // screen(): (sx, sy, 1); toWorld(): (sx R + sy U) + 1 F, where 1 F is F exactly; normalize():
     // v / |v| as glm computes it, v * (1 / sqrt((x^2 + y^2) + (z^2 + w^2))).

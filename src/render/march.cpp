@@ -4,19 +4,23 @@
 #include <cmath>
 #include <vector>
 
+#include "core/clones.h"
+
 namespace j4d {
 
+J4D_VECTOR_CLONES
 void rowIntervals(const MarchSetup& s, const Vec4& o, int n, const double* dx, const double* dy, const double* dz,
                   const double* dw, double* t0, double* t1, uint8_t* ok) {
     const double c = glm::dot(o, o) - s.boundRadius * s.boundRadius;
+    // Two loops: the first (doubles only) vectorises; mixed with the byte stores it did not.
+    const double ox = o.x, oy = o.y, oz = o.z, ow = o.w;  // t0, t1 might alias o
     for (int i = 0; i < n; ++i) {
-        const double b = (o.x * dx[i] + o.y * dy[i]) + (o.z * dz[i] + o.w * dw[i]);  // glm::dot's order
+        const double b = (ox * dx[i] + oy * dy[i]) + (oz * dz[i] + ow * dw[i]);  // glm::dot's order
         const double disc = b * b - c;
-        const double sq = std::sqrt(disc);  // NaN where disc < 0, and then not ok
-        const double sNear = std::max(0.0, -b - sq), sFar = -b + sq;
-        ok[i] = disc >= 0 && sFar > 0 && sFar > sNear;
-        t0[i] = sNear, t1[i] = sFar;
+        const double sq = std::sqrt(disc);  // NaN where disc < 0: then t1 is NaN, and not ok
+        t0[i] = std::max(0.0, -b - sq), t1[i] = -b + sq;
     }
+    for (int i = 0; i < n; ++i) ok[i] = (t1[i] > 0) & (t1[i] > t0[i]);
 }
 
 MarchSetup makeMarchSetup(const Scene& scene) {

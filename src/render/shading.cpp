@@ -5,21 +5,32 @@
 #include <vector>
 
 #include "core/check.h"
+#include "core/clones.h"
 #include "render/march.h"
 #include "render/shade_simd.h"
 
 namespace j4d {
 
+namespace {
+
+/// inv[i] = 1 / |(sx[i], sy, 1)|, as glm::normalize takes it: 1 / sqrt((sx^2 + sy^2) + 1^2).
+J4D_VECTOR_CLONES
+void inverseLengths(int n, const double* sx, double sy, double* inv) {
+    for (int i = 0; i < n; ++i) inv[i] = 1.0 / std::sqrt((sx[i] * sx[i] + sy * sy) + 1.0 * 1.0);
+}
+
+}  // namespace
+
 TileRays::TileRays(const Camera& cam, int tx0, int ty0, int tx1, int ty1) : x0(tx0 - 1), y0(ty0 - 1) {
     J4D_CHECK(tx1 - tx0 <= SHADE_TILE && ty1 - ty0 <= SHADE_TILE);
     // glm::normalize(cam.screen(x, y)) term by term: v * (1 / sqrt((sx^2 + sy^2) + 1^2)), with
-    // the square roots in a loop of their own, which the compiler vectorises.
+    // the square roots in a loop of their own, which the compiler vectorises (inverseLengths).
     const int n = tx1 - x0 + 1;
     double sx[SIDE], inv[SIDE];
     for (int i = 0; i < n; ++i) sx[i] = cam.screen(x0 + i, 0).x;
     for (int y = y0; y <= ty1; ++y) {
         const double sy = cam.screen(0, y).y;
-        for (int i = 0; i < n; ++i) inv[i] = 1.0 / std::sqrt((sx[i] * sx[i] + sy * sy) + 1.0 * 1.0);
+        inverseLengths(n, sx, sy, inv);
         Vec3* row = unit + (y - y0) * SIDE;
         for (int i = 0; i < n; ++i) row[i] = {sx[i] * inv[i], sy * inv[i], 1.0 * inv[i]};
     }
@@ -34,13 +45,13 @@ Vec3 depthNormal(const Image& img, const Camera& cam, const TileRays& rays, int 
     constexpr double MAX_SLOPE = 12.0;
     double t = img.depth[img.index(x, y)];
     Vec3 p = rays.hitPoint(x, y, t);
-    double footprint = t * 2.0 * cam.tanHalfFov / cam.height;
+    const double shelf = MAX_SLOPE * (t * (cam.yScale * cam.tanHalfFov));  // MAX_SLOPE pixel footprints at t
     auto at = [&](int dx, int dy, Vec3& q) {
         int nx = x + dx, ny = y + dy;
         if (nx < 0 || ny < 0 || nx >= img.width || ny >= img.height) return false;
         double tn = img.depth[img.index(nx, ny)];
-        if (!std::isfinite(tn) || std::abs(tn - t) > MAX_SLOPE * footprint * std::max(std::abs(dx), std::abs(dy)))
-            return false;
+        // !(<=) also refuses a neighbour that missed (tn = +inf).
+        if (!(std::abs(tn - t) <= shelf * std::max(std::abs(dx), std::abs(dy)))) return false;
         q = rays.hitPoint(nx, ny, tn);
         return true;
     };
@@ -78,7 +89,7 @@ Vec3 depthNormal(const Image& img, const Camera& cam, const TileRays& rays, int 
     Vec3 n = glm::cross(tx, ty);  // right x up = toward the camera (-forward)
     double len = glm::length(n);
     if (!(len > 0)) return {0, 0, -1};
-    n /= len;
+    n *= 1.0 / len;
     if (glm::dot(n, p) > 0) n = -n;
     return n;
 }
