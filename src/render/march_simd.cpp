@@ -291,9 +291,11 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
             // The ball covers every ray of the block on [t - advance, t + advance].
             const M covered = hn::And(S.active, advance > zero);
             S.result = hn::IfThenElse(covered, S.t + advance, S.result);
-            // Go on while the ball is at least 1.25 times as wide as the cone (measured on
-            // examples/default.yaml, iterations: going on to 2x 89.0M, 1.25x 77.3M, 1.1x 75.8M).
-            const M onward = hn::And(covered, advance > width * hn::Set(df, 0.25f));
+            // Go on while the ball is at least 1.125 times as wide as the cone (measured on
+            // examples/default.yaml, iterations: going on to 2x 89.0M, 1.25x 77.3M, 1.1x 75.8M;
+            // again with whole 32x32 tiles, a paper fig. 5 frame at 1.25x 66.4M, 1.125x 64.6M,
+            // 1.0625x 64.1M, and 16 spp defaults 304.4M, 301.9M, 302.3M).
+            const M onward = hn::And(covered, advance > width * hn::Set(df, 0.125f));
             S.t = hn::IfThenElse(onward, S.t + advance, S.t);
             S.steps = S.steps + one;
             S.active = hn::And(hn::And(onward, S.t < S.t1), S.steps < maxSteps);
