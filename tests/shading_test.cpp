@@ -111,6 +111,44 @@ TEST_CASE("colouring: surfaceColors in packets gives albedoAt's bits", "[shading
         }
 }
 
+TEST_CASE("shading: depthNormalsRow gives depthNormal's ZBuffer4 normals bit for bit", "[shading]") {
+    // Figure 5 small and off-centre, so the set meets the image's edges and has silhouettes,
+    // shelves and lone pixels; tiles of every shape (the last column and row are partial).
+    SceneDoc doc = loadSceneFile(test::sourcePath("examples/fig5.yaml"));
+    Scene s = doc.scene;
+    s.image.width = 101, s.image.height = 77;
+    s.image.samples = 1;
+    s.camera.target = {0.4, 0.3, 0, 0};
+    Image img = renderDepth(s);
+    Camera cam = makeCamera(s.camera, s.image.width, s.image.height);
+    int hits = 0, same = 0, edges = 0;
+    forTiles(img.width, img.height, 1, nullptr, [&](int x0, int y0, int x1, int y1) {
+        TileRays rays(cam, x0, y0, x1, y1);
+        for (int y = y0; y < y1; ++y) {
+            Vec3 row[SHADE_TILE];
+            depthNormalsRow(img, cam, rays, y, x0, x1, row);
+            for (int x = x0; x < x1; ++x) {
+                if (!std::isfinite(img.depth[img.index(x, y)])) continue;
+                ++hits;
+                const Vec3 want = depthNormal(img, cam, rays, x, y, Normals::ZBuffer4);
+                const Vec3& got = row[x - x0];
+                INFO("pixel " << x << ", " << y);
+                CHECK(got.x == want.x);
+                CHECK(got.y == want.y);
+                CHECK(got.z == want.z);
+                same += got == want;
+                // A neighbour off the image or missed: the one-sided and flat cases.
+                edges += x == 0 || y == 0 || x == img.width - 1 || y == img.height - 1 ||
+                         !std::isfinite(img.depth[img.index(std::min(x + 1, img.width - 1), y)]) ||
+                         !std::isfinite(img.depth[img.index(x, std::min(y + 1, img.height - 1))]);
+            }
+        }
+    });
+    CHECK(hits > 2000);
+    CHECK(edges > 50);
+    CHECK(same == hits);
+}
+
 TEST_CASE("shading: the paper preset is the paper's Lambert + Phong, bit for bit", "[shading]") {
     // Figure 5 as examples/fig5.yaml gives it, recomputed here from the depth buffer with the
     // formula of section 5.2 as julia4d had it before the presets.

@@ -620,7 +620,13 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
         thread_local std::vector<uint8_t> needNormal;
         thread_local std::vector<ShadeResult> results;
         inputs.clear(), where.clear(), needNormal.clear();
-        for (int y = y0; y < y1; ++y)
+        Vec3 rowNormals[SHADE_TILE];  // ZBuffer4: a row's depth normals at once (depthNormalsRow)
+        for (int y = y0; y < y1; ++y) {
+            if (normals == Normals::ZBuffer4) {
+                const float* d = &img.depth[img.index(x0, y)];
+                if (std::any_of(d, d + (x1 - x0), [](float v) { return std::isfinite(v); }))
+                    depthNormalsRow(img, cam, rays, y, x0, x1, rowNormals);
+            }
             for (int x = x0; x < x1; ++x) {
                 float* px = img.pixel(x, y);
                 double t = img.depth[img.index(x, y)];
@@ -640,12 +646,15 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                 const uint8_t cut = img.cut[img.index(x, y)];
                 if (cut)
                     in.normal = cutNormal(cuts, cam, cut);  // the cut face: the clip's or the plane's normal
+                else if (normals == Normals::ZBuffer4)
+                    in.normal = cam.toWorld(rowNormals[x - x0]);
                 else if (normals != Normals::Gradient)
                     in.normal = cam.toWorld(depthNormal(img, cam, rays, x, y, normals));
                 needNormal.push_back(!cut && normals == Normals::Gradient);
                 inputs.push_back(in);
                 where.push_back({x, y});
             }
+        }
         if (normals == Normals::Gradient)
             gradientNormals(scene.fractal, cam, inputs.data(), inputs.size(), needNormal.data(), localIters);
         results.resize(inputs.size());

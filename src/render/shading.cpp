@@ -96,6 +96,81 @@ Vec3 depthNormal(const Image& img, const Camera& cam, const TileRays& rays, int 
 
 namespace {
 
+/// The body of depthNormal for ZBuffer4 over n pixels of a row, without branches (the choices
+/// are selects), so the compiler vectorises it: d* are the depths of the pixels (C), their left
+/// (L), right (R), upper (U) and lower (D) neighbours (+inf off the image), u* their unit rays.
+J4D_VECTOR_CLONES
+void zbuffer4Row(int n, const float* __restrict dC, const float* __restrict dL, const float* __restrict dR,
+                 const float* __restrict dU, const float* __restrict dD, const Vec3* __restrict uC,
+                 const Vec3* __restrict uL, const Vec3* __restrict uR, const Vec3* __restrict uU,
+                 const Vec3* __restrict uD, double footprint, double* __restrict nx, double* __restrict ny,
+                 double* __restrict nz) {
+    constexpr double MAX_SLOPE = 12.0;  // depthNormal's
+    // Every value a select may take is computed before it: a select between computed values
+    // vectorises, an arithmetic operand taken only on one side would have to be speculated.
+    auto pick = [](bool a, bool b, double both, double onlyA, double onlyB, double neither) {
+        const double one = a ? onlyA : neither;
+        const double two = b ? both : onlyA;
+        const double three = b ? onlyB : one;
+        return a ? two : three;
+    };
+    for (int i = 0; i < n; ++i) {
+        const double t = dC[i];
+        const double px = t * uC[i].x, py = t * uC[i].y, pz = t * uC[i].z;
+        const double shelf = MAX_SLOPE * (t * footprint);
+        // The tangents from the neighbours on either side, as depthNormal's tangent(.., true):
+        // along +x (A right, B left) and along +y (A below, B above).
+        const double tR = dR[i], tL = dL[i], tD = dD[i], tU = dU[i];
+        const bool okR = std::abs(tR - t) <= shelf, okL = std::abs(tL - t) <= shelf;
+        const bool okD = std::abs(tD - t) <= shelf, okU = std::abs(tU - t) <= shelf;
+        const double rx = tR * uR[i].x, ry = tR * uR[i].y, rz = tR * uR[i].z;
+        const double lx = tL * uL[i].x, ly = tL * uL[i].y, lz = tL * uL[i].z;
+        const double dx = tD * uD[i].x, dy = tD * uD[i].y, dz = tD * uD[i].z;
+        const double ux = tU * uU[i].x, uy = tU * uU[i].y, uz = tU * uU[i].z;
+        const double txx = pick(okR, okL, (rx - lx) * 0.5, rx - px, px - lx, t * uR[i].x - px);
+        const double txy = pick(okR, okL, (ry - ly) * 0.5, ry - py, py - ly, t * uR[i].y - py);
+        const double txz = pick(okR, okL, (rz - lz) * 0.5, rz - pz, pz - lz, t * uR[i].z - pz);
+        const double tyx = -pick(okD, okU, (dx - ux) * 0.5, dx - px, px - ux, t * uD[i].x - px);
+        const double tyy = -pick(okD, okU, (dy - uy) * 0.5, dy - py, py - uy, t * uD[i].y - py);
+        const double tyz = -pick(okD, okU, (dz - uz) * 0.5, dz - pz, pz - uz, t * uD[i].z - pz);
+        // glm::cross, glm::length, n *= 1 / len, and the facing test.
+        const double cx = txy * tyz - tyy * txz, cy = txz * tyx - tyz * txx, cz = txx * tyy - tyx * txy;
+        const double len = std::sqrt(cx * cx + cy * cy + cz * cz);
+        const double inv = 1.0 / len;
+        const double mx = cx * inv, my = cy * inv, mz = cz * inv;
+        const double sign = mx * px + my * py + mz * pz > 0 ? -1.0 : 1.0;
+        const bool flat = !(len > 0);
+        const double sx = mx * sign, sy = my * sign, sz = mz * sign;
+        nx[i] = flat ? 0.0 : sx;
+        ny[i] = flat ? 0.0 : sy;
+        nz[i] = flat ? -1.0 : sz;
+    }
+}
+
+}  // namespace
+
+void depthNormalsRow(const Image& img, const Camera& cam, const TileRays& rays, int y, int x0, int x1, Vec3* out) {
+    const int n = x1 - x0;
+    J4D_CHECK(n >= 0 && n <= SHADE_TILE);
+    // The three rows' depths with one pixel either side, +inf off the image.
+    float rowsBuf[3][SHADE_TILE + 2];
+    for (int r = 0; r < 3; ++r) {
+        const int yy = y - 1 + r;
+        for (int i = 0; i < n + 2; ++i) {
+            const int xx = x0 - 1 + i;
+            rowsBuf[r][i] = yy < 0 || yy >= img.height || xx < 0 || xx >= img.width ? INFINITY
+                                                                                   : img.depth[img.index(xx, yy)];
+        }
+    }
+    double nx[SHADE_TILE], ny[SHADE_TILE], nz[SHADE_TILE];
+    const Vec3* uC = &rays(x0, y);
+    zbuffer4Row(n, rowsBuf[1] + 1, rowsBuf[1], rowsBuf[1] + 2, rowsBuf[0] + 1, rowsBuf[2] + 1, uC, uC - 1, uC + 1,
+                &rays(x0, y - 1), &rays(x0, y + 1), cam.yScale * cam.tanHalfFov, nx, ny, nz);
+    for (int i = 0; i < n; ++i) out[i] = {nx[i], ny[i], nz[i]};
+}
+
+namespace {
+
 FieldPacket fieldPacket(const FractalParams& f) {
     FieldPacket fp;
     fp.algebra = f.algebra;

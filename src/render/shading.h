@@ -35,6 +35,11 @@ struct TileRays {
 /// Normal from the depth buffer, in camera space (right, up, forward), facing the camera.
 Vec3 depthNormal(const Image& img, const Camera& cam, const TileRays& rays, int x, int y, Normals mode);
 
+/// depthNormal(img, cam, rays, x, y, Normals::ZBuffer4) for x = x0 .. x1 - 1 of row y (at most
+/// SHADE_TILE pixels, inside the tile of `rays`), bit for bit, in a loop the compiler vectorises.
+/// Pixels that missed get a value that means nothing.
+void depthNormalsRow(const Image& img, const Camera& cam, const TileRays& rays, int y, int x0, int x1, Vec3* out);
+
 /// What the lighting model needs of one frame, computed once (unit light directions, ...).
 struct ShadingContext {
     const Scene& scene;
