@@ -13,19 +13,20 @@ template <class T>
 inline Q4<T> operator+(const Q4<T>& a, const Q4<T>& b) {
     return {a.r + b.r, a.i + b.i, a.j + b.j, a.k + b.k};
 }
-template <class T>
-inline T norm2(const Q4<T>& a) {
-    return a.r * a.r + a.i * a.i + a.j * a.j + a.k * a.k;
-}
-/// The squares of the components, which both norm2 and every algebra's sqr take.
+/// The squares of the components, which both norm2 and every algebra's sqr take (the orbit
+/// loops compute them once an iteration for both).
 template <class T>
 inline Q4<T> squares(const Q4<T>& a) {
     return {a.r * a.r, a.i * a.i, a.j * a.j, a.k * a.k};
 }
-/// norm2 from squares(a): the same sum in the same order, so the same bits.
+/// norm2 from squares(a).
 template <class T>
 inline T sumSquares(const Q4<T>& s) {
     return s.r + s.i + s.j + s.k;
+}
+template <class T>
+inline T norm2(const Q4<T>& a) {
+    return sumSquares(squares(a));
 }
 
 /// Hamilton's quaternions (eq. 3): i^2 = j^2 = k^2 = -1, ij = -ji = k, jk = -kj = i, ki = -ik = j.
@@ -35,10 +36,9 @@ struct Quaternion {
     static constexpr double SQR_NORM_MIN = 1.0;
     template <class T>
     static Q4<T> sqr(const Q4<T>& q) {
-        T two_r = q.r + q.r;
-        return {q.r * q.r - q.i * q.i - q.j * q.j - q.k * q.k, two_r * q.i, two_r * q.j, two_r * q.k};
+        return sqr(q, squares(q));
     }
-    /// sqr(q) given s = squares(q) (the orbit loops have them from the norm): the same bits.
+    /// sqr(q) given s = squares(q) (the orbit loops have them from the norm).
     template <class T>
     static Q4<T> sqr(const Q4<T>& q, const Q4<T>& s) {
         T two_r = q.r + q.r;
@@ -58,8 +58,7 @@ struct Hypercomplex {
     static constexpr double SQR_NORM_MIN = 1.0;
     template <class T>
     static Q4<T> sqr(const Q4<T>& q) {
-        T i = q.r * q.i - q.j * q.k, j = q.r * q.j - q.i * q.k, k = q.r * q.k + q.i * q.j;
-        return {q.r * q.r - q.i * q.i - q.j * q.j + q.k * q.k, i + i, j + j, k + k};
+        return sqr(q, squares(q));
     }
     template <class T>
     static Q4<T> sqr(const Q4<T>& q, const Q4<T>& s) {
@@ -80,8 +79,7 @@ struct CQuat {
     static constexpr double SQR_NORM_MIN = 0.9519;    // measured inf 0.951926
     template <class T>
     static Q4<T> sqr(const Q4<T>& q) {
-        T i = q.r * q.i + q.j * q.k, j = q.r * q.j - q.i * q.k, k = q.r * q.k - q.i * q.j;
-        return {q.r * q.r - q.i * q.i + q.j * q.j + q.k * q.k, i + i, j + j, k + k};
+        return sqr(q, squares(q));
     }
     template <class T>
     static Q4<T> sqr(const Q4<T>& q, const Q4<T>& s) {
@@ -102,8 +100,7 @@ struct Commutative {
     static constexpr double SQR_NORM_MIN = 0.3491;    // measured inf 0.349155
     template <class T>
     static Q4<T> sqr(const Q4<T>& q) {
-        T i = q.r * q.i + q.j * q.k, j = q.r * q.j + q.i * q.k, k = q.r * q.k + q.i * q.j;
-        return {q.r * q.r - q.i * q.i - q.j * q.j - q.k * q.k, i + i, j + j, k + k};
+        return sqr(q, squares(q));
     }
     template <class T>
     static Q4<T> sqr(const Q4<T>& q, const Q4<T>& s) {

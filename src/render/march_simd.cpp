@@ -307,9 +307,9 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
 
 /// The packet marcher with lane refill: the rays stream through STREAMS packets of N lanes, and
 /// a lane whose ray is done takes the next ray once its packet has a second idle lane
-/// (refillThreshold; instead of the whole packet waiting for its slowest ray); the packets' orbits are interleaved (see orbits()). Each lane's
-/// arithmetic is its own ray's, in the same order as in a packet of its own, so which lane or
-/// packet a ray runs in never changes its result.
+/// (refillThreshold; instead of the whole packet waiting for its slowest ray); the packets'
+/// orbits are interleaved (see orbits()). Each lane's arithmetic is its own ray's, in the same
+/// order as in a packet of its own, so which lane or packet a ray runs in never changes its result.
 template <class A>
 uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
                       const float* dw, const float* t0p, const float* t1p, const float* tStartp, float* tHit,

@@ -13,6 +13,10 @@ namespace j4d {
 
 namespace {
 
+/// A depth-buffer neighbour further than this many pixel footprints (at the pixel's depth) from
+/// the pixel lies on another shelf and is not used for its normal.
+constexpr double MAX_SLOPE = 12.0;
+
 /// inv[i] = 1 / |(sx[i], sy, 1)|, as glm::normalize takes it: 1 / sqrt((sx^2 + sy^2) + 1^2).
 J4D_VECTOR_CLONES
 void inverseLengths(int n, const double* sx, double sy, double* inv) {
@@ -42,7 +46,6 @@ TileRays::TileRays(const Camera& cam, int tx0, int ty0, int tx1, int ty1) : x0(t
 /// that missed, or lies on another shelf (depth jump beyond MAX_SLOPE pixel footprints), is
 /// replaced by the one on the other side, or by a flat step.
 Vec3 depthNormal(const Image& img, const Camera& cam, const TileRays& rays, int x, int y, Normals mode) {
-    constexpr double MAX_SLOPE = 12.0;
     double t = img.depth[img.index(x, y)];
     Vec3 p = rays.hitPoint(x, y, t);
     const double shelf = MAX_SLOPE * (t * (cam.yScale * cam.tanHalfFov));  // MAX_SLOPE pixel footprints at t
@@ -105,7 +108,6 @@ void zbuffer4Row(int n, const float* __restrict dC, const float* __restrict dL, 
                  const Vec3* __restrict uL, const Vec3* __restrict uR, const Vec3* __restrict uU,
                  const Vec3* __restrict uD, double footprint, double* __restrict nx, double* __restrict ny,
                  double* __restrict nz) {
-    constexpr double MAX_SLOPE = 12.0;  // depthNormal's
     // Every value a select may take is computed before it: a select between computed values
     // vectorises, an arithmetic operand taken only on one side would have to be speculated.
     auto pick = [](bool a, bool b, double both, double onlyA, double onlyB, double neither) {
