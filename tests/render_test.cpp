@@ -462,6 +462,26 @@ TEST_CASE("hybrid is poststep sample for sample at high iteration depth", "[marc
             }
 }
 
+TEST_CASE("hybrid's relaxed steps keep poststep's depths at the paper's z-resolution", "[march][hybrid]") {
+    // Relaxed steps land past the certified samples and must step back wherever the landing
+    // sample's ball does not reach over the gap. At 320x180 and z = 2000 thousands of rays take
+    // such steps; a marcher that kept every landing sample put 2 of the 13710 quaternion hits
+    // too deep here (one grid step is enough to fail).
+    for (Algebra alg : {Algebra::Quaternion, Algebra::Hypercomplex}) {
+        Scene s = fig5(320, 180);
+        s.fractal.algebra = alg;
+        s.march.zResolution = 2000;
+        s.march.method = Method::PostStep;
+        RenderStats ps, hy;
+        Image a = renderDepth(s, {}, &ps);
+        s.march.method = Method::Hybrid;
+        Image b = renderDepth(s, {}, &hy);
+        INFO(toString(alg) << ": hits " << ps.hits << " vs " << hy.hits);
+        CHECK(ps.hits > 10000);
+        CHECK(depthDifferences(a, b) == 0);
+    }
+}
+
 TEST_CASE("hybrid is poststep sample for sample in the double reference", "[march][hybrid]") {
     for (Algebra alg : ALL_ALGEBRAS)
         for (int n : {8, 24}) {

@@ -192,6 +192,18 @@ inline size_t refillThreshold(size_t N) {
     return N >= 4 ? N - 1 : N;
 }
 
+/// Relaxed steps (over-relaxed sphere tracing, Keinert et al. 2014, with certificates for
+/// distances), in the cone chains and in hybrid's scan: a step goes RELAX times as far as the
+/// ball allows, and the landing counts only if its own ball reaches back over the gap; if not,
+/// the lane goes back to the end of what is certified and takes one plain step from there. The
+/// certificate is well under the distance to the set, so the jump usually holds. The depths are
+/// the same at every setting; the iterations of the depth pass, paper fig. 5 at 1280x720 / the 16
+/// spp defaults:
+/// - scan only: plain 64.6M / 75.5M, 1.2: 60.8M / 73.6M, 1.5: 57.4M / 71.1M, 1.6: 58.1M / 71.0M,
+///   2: 68.2M / 75.3M (relaxing only from 2 or 4 grid steps up, or never again after a miss, less);
+/// - cones as well (scan at 1.5): 1.25: 55.4M / 69.1M, 1.5: 54.2M / 67.8M, 2: 59.2M / 72.8M.
+constexpr float RELAX = 1.5f;
+
 /// Cone chains with lane refill and four packets in flight, like MarchPacketT: a lane whose
 /// chain has ended takes the next cone once the packet has a second idle lane (refillThreshold),
 /// and each lane's arithmetic is its own cone's.
@@ -208,6 +220,7 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     const OrbitConst<V> c = orbitConst<A>(df, p);
     const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const V maxSteps = hn::Set(df, 256.0f);  // at most this many balls per chain
+    const V relaxBy = hn::Set(df, RELAX);
     float* traces = traceBuffer(p.maxIterations, N * STREAMS);
     const size_t refillBelow = refillThreshold(N);
 
@@ -217,7 +230,7 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
         float* trace;
         Q4<V> axis;
         V spread, t1, t, result, steps;
-        M active;
+        M active, relax;  // relax: the next step may be a relaxed one (RELAX)
         VI iterCount;
     };
     Stream st[STREAMS];
@@ -230,7 +243,7 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
         S.trace = traces + size_t(h) * (size_t(p.maxIterations) + 1) * N;
         S.axis = {zero, zero, zero, zero};
         S.spread = S.t1 = S.t = S.result = S.steps = zero;
-        S.active = hn::FirstN(df, 0);
+        S.active = S.relax = hn::FirstN(df, 0);
         S.iterCount = hn::Zero(di);
     }
     size_t next = 0;
@@ -257,6 +270,7 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
         S.result = hn::IfThenElse(in, S.t, S.result);
         S.steps = hn::IfThenElse(in, zero, S.steps);
         S.active = hn::Or(S.active, in);
+        S.relax = hn::Or(S.relax, in);
     };
 
     for (;;) {
@@ -288,17 +302,24 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
             S.iterCount = counts[h];
             const V width = S.t * S.spread;
             const V advance = d[h] - width;
-            // The ball covers every ray of the block on [t - advance, t + advance].
-            const M covered = hn::And(S.active, advance > zero);
+            // The ball covers every ray of the block on [t - advance, t + advance]. A relaxed
+            // step landed past the chain's end (result): it counts only if its ball reaches back
+            // to there; if not, the chain goes back to its end and takes one plain step.
+            const M landed = hn::And(S.active, S.t > S.result);
+            const M back = hn::AndNot(hn::And(advance > zero, S.t - advance <= S.result), landed);
+            const M covered = hn::AndNot(back, hn::And(S.active, advance > zero));
             S.result = hn::IfThenElse(covered, S.t + advance, S.result);
             // Go on while the ball is at least 1.125 times as wide as the cone (measured on
             // examples/default.yaml, iterations: going on to 2x 89.0M, 1.25x 77.3M, 1.1x 75.8M;
             // again with whole 32x32 tiles, a paper fig. 5 frame at 1.25x 66.4M, 1.125x 64.6M,
             // 1.0625x 64.1M, and 16 spp defaults 304.4M, 301.9M, 302.3M).
             const M onward = hn::And(covered, advance > width * hn::Set(df, 0.125f));
-            S.t = hn::IfThenElse(onward, S.t + advance, S.t);
+            const V far = S.t + advance * relaxBy;
+            const V to = hn::IfThenElse(hn::And(S.relax, far < S.t1), far, S.t + advance);
+            S.t = hn::IfThenElse(onward, to, hn::IfThenElse(back, S.result, S.t));
+            S.relax = hn::AndNot(back, hn::Or(S.relax, onward));
             S.steps = S.steps + one;
-            S.active = hn::And(hn::And(onward, S.t < S.t1), S.steps < maxSteps);
+            S.active = hn::And(hn::And(hn::Or(onward, back), S.t < S.t1), S.steps < maxSteps);
         }
     }
     for (Stream& S : st) refill(S);  // writes the last cones out
@@ -330,6 +351,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     const V postSteps = hn::Set(df, float(p.postSteps));
     float* traces = p.skipEmpty ? traceBuffer(p.maxIterations, N * STREAMS) : nullptr;
     const size_t refillBelow = refillThreshold(N);
+    const V relaxBy = hn::Set(df, RELAX);
 
     // One packet's rays: which ray each lane holds (-1: none), and per lane the direction, the
     // interval, the grid step, grid index k, position t, post-step count m and step size, the
@@ -340,7 +362,9 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         float* trace;
         Q4<V> dir;
         V t0, t1, dt, k, t, m, step, result, cutLanes;
+        V cov;           // hybrid: grid samples 0 .. cov are known outside (cones, certificates)
         M post, active;  // lanes bisecting; lanes holding a ray that is not finished
+        M relax;         // hybrid: the lane may still step past its certificate (RELAX)
         VI iterCount;
     };
     Stream st[STREAMS];
@@ -352,10 +376,10 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         }
         S.trace = traces ? traces + size_t(h) * (size_t(p.maxIterations) + 1) * N : nullptr;
         S.dir = {zero, zero, zero, zero};
-        S.t0 = S.t1 = S.k = S.t = S.m = S.step = S.cutLanes = zero;
+        S.t0 = S.t1 = S.k = S.t = S.m = S.step = S.cutLanes = S.cov = zero;
         S.dt = one;
         S.result = inf;
-        S.post = S.active = hn::FirstN(df, 0);
+        S.post = S.active = S.relax = hn::FirstN(df, 0);
         S.iterCount = hn::Zero(di);
     }
     size_t next = 0;
@@ -390,6 +414,8 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         S.t1 = hn::IfThenElse(in, n1, S.t1);
         S.dt = hn::IfThenElse(in, ndt, S.dt);
         S.k = hn::IfThenElse(in, nk, S.k);
+        S.cov = hn::IfThenElse(in, nk - one, S.cov);
+        S.relax = hn::Or(S.relax, in);
         S.t = hn::IfThenElse(in, n0 + nk * ndt, S.t);
         S.m = hn::IfThenElse(in, zero, S.m);
         S.step = hn::IfThenElse(in, zero, S.step);
@@ -414,7 +440,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         // hybrid's scanning lanes.
         Q4<V> at[STREAMS];
         M act[STREAMS];
-        V stop2[STREAMS], skip[STREAMS];
+        V stop2[STREAMS], skip[STREAMS], reach[STREAMS];
         VI counts[STREAMS];
         float* tr[STREAMS];
         Orbit<V, M, VI> o[STREAMS];
@@ -424,7 +450,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             stop2[h] = p.skipEmpty ? hn::IfThenElse(st[h].post, bail2, c.goOn2) : bail2;
             counts[h] = st[h].iterCount;
             tr[h] = st[h].trace;
-            skip[h] = one;
+            skip[h] = reach[h] = one;
         }
         if (p.skipEmpty) {
             orbits<STREAMS, A, true>(df, c, at, act, stop2, counts, tr, o);
@@ -442,6 +468,12 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
                     const V x = radius[h] / st[h].dt;
                     skip[h] = hn::IfThenElse(x < zRes, hn::Max(one, hn::Ceil(x)),
                                              hn::IfThenElse(x >= zRes, zRes + one, one));
+                    // The relaxed step: RELAX times the certified one, where that is a whole
+                    // grid step or more and it stays on the grid.
+                    const V far = hn::Ceil(x * relaxBy);
+                    const M can = hn::And(hn::And(st[h].relax, x >= one),
+                                          hn::And(x < zRes, st[h].k + far <= zRes));
+                    reach[h] = hn::IfThenElse(can, far, skip[h]);
                 }
             }
         } else {
@@ -453,9 +485,17 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             const M scan = hn::AndNot(S.post, S.active);
             const M inside = hn::AndNot(o[h].escaped, S.active);
 
+            // Hybrid's relaxed steps: a sample reached past the last certified one counts only if
+            // its own ball reaches back over the gap (samples cov+1 .. k-1); if not, or if it is
+            // inside the set, the lane goes back to sample cov+1 and takes one plain step from there.
+            M back = hn::FirstN(df, 0);
+            if (p.skipEmpty)
+                back = hn::And(scan, hn::Or(hn::And(inside, S.k > S.cov + one),
+                                            hn::AndNot(inside, S.k - skip[h] > S.cov)));
+
             // Scanning lanes that found the set: start bisecting half a step back. At the first
             // sample (k = 0, t = near) the near clip cuts the set: the hit is there, a cut.
-            const M hit = hn::And(scan, inside);
+            const M hit = hn::AndNot(back, hn::And(scan, inside));
             const M atNear = hn::And(hit, S.k == zero);
             S.result = hn::IfThenElse(atNear, S.t0, S.result);
             S.cutLanes = hn::IfThenElse(atNear, one, S.cutLanes);
@@ -472,9 +512,15 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             }
 
             // Scanning lanes still outside: the next grid sample, or further by the certificate.
-            const M miss = hn::AndNot(inside, scan);
-            S.k = hn::IfThenElse(miss, S.k + skip[h], S.k);
-            S.t = hn::IfThenElse(miss, S.t0 + S.k * S.dt, S.t);
+            const M miss = hn::AndNot(back, hn::AndNot(inside, scan));
+            if (p.skipEmpty) {
+                S.cov = hn::IfThenElse(miss, S.k + skip[h] - one, S.cov);
+                S.k = hn::IfThenElse(miss, S.k + reach[h], hn::IfThenElse(back, S.cov + one, S.k));
+                S.relax = hn::AndNot(back, hn::Or(S.relax, miss));
+            } else {
+                S.k = hn::IfThenElse(miss, S.k + skip[h], S.k);
+            }
+            S.t = hn::IfThenElse(hn::Or(miss, back), S.t0 + S.k * S.dt, S.t);
             const M beyond = hn::And(miss, S.k > zRes);
             S.active = hn::AndNot(beyond, S.active);
 
