@@ -28,6 +28,29 @@ Scene fig5(int w = 64, int h = 48) {
     return s;
 }
 
+/// Pixels whose hit flag or depth differ between two depth buffers.
+int depthDifferences(const Image& a, const Image& b) {
+    int differ = 0;
+    for (size_t i = 0; i < a.depth.size(); ++i)
+        if (!(a.depth[i] == b.depth[i])) ++differ;
+    return differ;
+}
+
+/// The depth buffers of s marched by poststep and by hybrid (whatever method s names), with
+/// their stats.
+struct PostAndHybrid {
+    Image post, hybrid;
+    RenderStats ps, hy;
+};
+PostAndHybrid poststepAndHybrid(Scene s) {
+    PostAndHybrid r;
+    s.march.method = Method::PostStep;
+    r.post = renderDepth(s, {}, &r.ps);
+    s.march.method = Method::Hybrid;
+    r.hybrid = renderDepth(s, {}, &r.hy);
+    return r;
+}
+
 }  // namespace
 
 TEST_CASE("camera: rowRays gives ray(x, y)'s bits", "[camera]") {
@@ -277,11 +300,7 @@ TEST_CASE("hybrid finds poststep's surface at a fine z-resolution with far fewer
         Scene s = fig5(80, 60);
         s.fractal.algebra = alg;
         s.march.zResolution = 2000;
-        s.march.method = Method::PostStep;
-        RenderStats ps, hy;
-        Image a = renderDepth(s, {}, &ps);
-        s.march.method = Method::Hybrid;
-        Image b = renderDepth(s, {}, &hy);
+        const auto [a, b, ps, hy] = poststepAndHybrid(s);
         int differ = 0;
         for (size_t i = 0; i < a.depth.size(); ++i)
             if (!(a.depth[i] == b.depth[i] || std::abs(a.depth[i] - b.depth[i]) < 1e-5)) ++differ;
@@ -427,14 +446,6 @@ namespace {
 
 const Algebra ALL_ALGEBRAS[] = {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative};
 
-/// Pixels whose hit flag or depth differ between two depth buffers.
-int depthDifferences(const Image& a, const Image& b) {
-    int differ = 0;
-    for (size_t i = 0; i < a.depth.size(); ++i)
-        if (!(a.depth[i] == b.depth[i])) ++differ;
-    return differ;
-}
-
 }  // namespace
 
 TEST_CASE("hybrid is poststep sample for sample at high iteration depth", "[march][hybrid]") {
@@ -450,11 +461,7 @@ TEST_CASE("hybrid is poststep sample for sample at high iteration depth", "[marc
                 s.fractal.mu = mu;
                 s.fractal.maxIterations = n;
                 s.march.zResolution = 1000;
-                s.march.method = Method::PostStep;
-                RenderStats ps, hy;
-                Image a = renderDepth(s, {}, &ps);
-                s.march.method = Method::Hybrid;
-                Image b = renderDepth(s, {}, &hy);
+                const auto [a, b, ps, hy] = poststepAndHybrid(s);
                 INFO(toString(alg) << " mu " << mu.x << "," << mu.y << " n " << n << ": hits " << ps.hits << " vs "
                                    << hy.hits << ", iterations " << ps.iterations << " vs " << hy.iterations);
                 CHECK(depthDifferences(a, b) == 0);
@@ -471,11 +478,7 @@ TEST_CASE("hybrid's relaxed steps keep poststep's depths at the paper's z-resolu
         Scene s = fig5(320, 180);
         s.fractal.algebra = alg;
         s.march.zResolution = 2000;
-        s.march.method = Method::PostStep;
-        RenderStats ps, hy;
-        Image a = renderDepth(s, {}, &ps);
-        s.march.method = Method::Hybrid;
-        Image b = renderDepth(s, {}, &hy);
+        const auto [a, b, ps, hy] = poststepAndHybrid(s);
         INFO(toString(alg) << ": hits " << ps.hits << " vs " << hy.hits);
         CHECK(ps.hits > 10000);
         CHECK(depthDifferences(a, b) == 0);
