@@ -594,7 +594,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
     const CutSet cuts = makeCutSet(scene.cut);
     const bool passes = opt.passes;
     const size_t passCount = shadePassChannels().size();
-    const bool flatBackground = scene.shading.background.top == scene.shading.background.bottom;  // missColor's own test
+    const bool flatBackground = evenBackground(scene.shading);
     std::atomic<uint64_t> shadeIters{0}, secondary{0};
     // Refinement marks (more samples where the centres disagree with their neighbours). Kept per
     // calling thread (frame loops render one frame after another); the tiles run on other

@@ -561,7 +561,7 @@ void writeShadePasses(const ShadeResult& r, float* out) {
 Vec3 missColor(const ShadingContext& ctx, const Vec4& dir) {
     // A vertical gradient in screen space: bottom at the image's lower edge, top at its upper.
     const BackgroundParams& bg = ctx.scene.shading.background;
-    if (bg.top == bg.bottom) return bg.top;
+    if (evenBackground(ctx.scene.shading)) return bg.top;
     double fwd = glm::dot(dir, ctx.cam.forward);
     double y = fwd > 0 ? glm::dot(dir, ctx.cam.up) / (fwd * ctx.cam.tanHalfFov) : glm::dot(dir, ctx.cam.up);
     return glm::mix(bg.bottom, bg.top, std::clamp(0.5 + 0.5 * y, 0.0, 1.0));

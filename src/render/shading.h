@@ -119,4 +119,9 @@ void writeShadePasses(const ShadeResult& r, float* out);
 /// The colour of a ray that misses the set.
 Vec3 missColor(const ShadingContext& ctx, const Vec4& dir);
 
+/// Whether every miss has the background's top colour (missColor then ignores the direction).
+inline bool evenBackground(const ShadingParams& sh) {
+    return sh.background.top == sh.background.bottom;
+}
+
 }  // namespace j4d
