@@ -5,7 +5,10 @@
 #include <vector>
 #include <cmath>
 #include <random>
+#include <array>
+#include <sstream>
 
+#include "fractal/queries.h"
 #include "render/camera.h"
 #include "render/march.h"
 #include "render/march_simd.h"
@@ -697,4 +700,116 @@ TEST_CASE("cone chains: a cone's end does not depend on the other cones in the c
     CHECK(advanced > int(n) / 2);
     CHECK(differ == 0);
     CHECK(itOne == itAll);
+}
+
+TEST_CASE("cone chains: no ray of a block meets the set before the chain's end", "[march][simd]") {
+    // What the depth pass relies on: every ray of a block is empty on [t0, tOut), so its own march
+    // may start at tOut. Checked directly, by membership in double at many points of the block's
+    // corner rays and the axis, for single rays and 4x4 blocks of the figure-5 set. Balls not
+    // shrunk by the cone's width fail it (the 4x4 blocks' corner rays meet the set).
+    for (int block : {1, 4}) {
+        Scene s = fig5(160, 120);
+        Camera cam = makeCamera(s.camera, 160, 120);
+        MarchSetup setup = makeMarchSetup(s);
+        PacketMarch pm = packetMarchOf(s, cam);
+        pm.skipEmpty = true;
+        std::vector<float> ax, ay, az, aw, spread, c0, c1;
+        std::vector<std::array<Vec4, 5>> rays;  // the block's four corner rays and the axis
+        for (int by = 0; by < 120; by += block)
+            for (int bx = 0; bx < 160; bx += block) {
+                const double mid = (block - 1) / 2.0;
+                Vec4 axis = glm::normalize(cam.toWorld(cam.screen(bx + mid, by + mid)));
+                double widest = 0, lo = INFINITY, hi = 0;
+                for (int y = by; y < by + block; ++y)
+                    for (int x = bx; x < bx + block; ++x) {
+                        Vec4 d = cam.ray(x, y);
+                        double a = 0, b = 0;
+                        if (!rayInterval(setup, cam.eye, d, a, b)) continue;
+                        widest = std::max(widest, 2.0 - 2.0 * glm::dot(d, axis));
+                        lo = std::min(lo, a), hi = std::max(hi, b);
+                    }
+                if (!(hi > lo)) continue;
+                const Vec4 axisF(float(axis.x), float(axis.y), float(axis.z), float(axis.w));
+                ax.push_back(float(axis.x)), ay.push_back(float(axis.y)), az.push_back(float(axis.z));
+                aw.push_back(float(axis.w)), spread.push_back(float(std::sqrt(widest) * (1 + 1e-6)));
+                c0.push_back(float(lo)), c1.push_back(float(hi));
+                const int e = block - 1;
+                rays.push_back({cam.ray(bx, by), cam.ray(bx + e, by), cam.ray(bx, by + e), cam.ray(bx + e, by + e), axisF});
+            }
+        const size_t n = ax.size();
+        REQUIRE(n > 500 / (block * block));
+        std::vector<float> out(n);
+        coneStart(pm, n, ax.data(), ay.data(), az.data(), aw.data(), spread.data(), c0.data(), c1.data(), out.data());
+        int advanced = 0, inside = 0;
+        double covered = 0, span = 0;
+        std::string firstInside;
+        for (size_t i = 0; i < n; ++i) {
+            advanced += out[i] > c0[i];
+            covered += double(out[i]) - c0[i];
+            span += double(c1[i]) - c0[i];
+            constexpr int STEPS = 400;
+            for (int k = 0; k < STEPS && !inside; ++k) {
+                const double t = c0[i] + (double(out[i]) - c0[i]) * k / STEPS;
+                for (const Vec4& d : rays[i])
+                    if (insideSet(s.fractal, cam.eye + t * d)) {
+                        std::ostringstream m;
+                        m << "cone " << i << ": inside at t = " << t << " of [" << c0[i] << ", " << out[i] << ")";
+                        firstInside = m.str();
+                        ++inside;
+                        break;
+                    }
+            }
+        }
+        INFO(block << "x" << block << ": " << n << " cones, " << advanced << " advanced, " << covered / span
+                   << " of their intervals covered; " << firstInside);
+        CHECK(advanced > int(n) / 2);
+        CHECK(covered > 0.3 * span);
+        CHECK(inside == 0);
+    }
+}
+
+TEST_CASE("cone chains end before the ball of mu = 0, ray by ray", "[march][simd]") {
+    // For mu = 0 the n-iteration set is the ball |q| <= bailout^(2^-n), so where each ray enters
+    // it is known exactly. Near the surface the certificate is nearly tight (0.79 of the distance
+    // at 0.001, 0.2-0.3 further out), so balls 1.3 times too large fail this. Removing the relaxed
+    // steps' back-check does not: a 1.5x step past a ball of under 0.8 of the distance cannot
+    // cross a convex set, and no scene here has slivers thin enough.
+    Scene s;
+    s.fractal.mu = {0, 0, 0, 0};
+    s.image = {200, 150};
+    Camera cam = makeCamera(s.camera, 200, 150);
+    MarchSetup setup = makeMarchSetup(s);
+    PacketMarch pm = packetMarchOf(s, cam);
+    pm.skipEmpty = true;
+    const double R = std::pow(s.fractal.bailout, std::ldexp(1.0, -s.fractal.maxIterations));
+    std::vector<float> ax, ay, az, aw, spread, c0, c1;
+    std::vector<double> entry;  // where the ray meets the ball (+inf: never)
+    for (int y = 0; y < 150; ++y)
+        for (int x = 0; x < 200; ++x) {
+            const Vec4 d = cam.ray(x, y);
+            double a = 0, b = 0;
+            if (!rayInterval(setup, cam.eye, d, a, b)) continue;
+            const Vec4 f(float(d.x), float(d.y), float(d.z), float(d.w));
+            ax.push_back(f.x), ay.push_back(f.y), az.push_back(f.z), aw.push_back(f.w);
+            spread.push_back(0), c0.push_back(float(a)), c1.push_back(float(b));
+            const double half = glm::dot(cam.eye, f) / glm::dot(f, f);  // |eye + t f|^2 = R^2
+            const double disc = half * half - (glm::dot(cam.eye, cam.eye) - R * R) / glm::dot(f, f);
+            entry.push_back(disc >= 0 ? -half - std::sqrt(disc) : INFINITY);
+        }
+    const size_t n = ax.size();
+    REQUIRE(n > 10000);
+    std::vector<float> out(n);
+    coneStart(pm, n, ax.data(), ay.data(), az.data(), aw.data(), spread.data(), c0.data(), c1.data(), out.data());
+    int hitting = 0, close = 0, past = 0;
+    for (size_t i = 0; i < n; ++i) {
+        if (std::isfinite(entry[i])) {
+            ++hitting;
+            close += out[i] > entry[i] - 0.05;
+        }
+        past += double(out[i]) > std::min(entry[i], double(c1[i])) * (1 + 1e-6);
+    }
+    INFO(n << " rays, " << hitting << " meet the ball, " << close << " chains end within 0.05 of it");
+    CHECK(hitting > 3000);
+    CHECK(close > hitting / 2);
+    CHECK(past == 0);
 }
