@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
+#include <vector>
 #include <fmt/format.h>
 
 #include "render/camera.h"
@@ -332,6 +333,29 @@ TEST_CASE("sample patterns: stratified, stage-ordered, and a pure function of th
     }
     CHECK(std::sqrt(sum2 / n) == Approx(GAUSSIAN_SIGMA).epsilon(0.03));
     CHECK(normalQuantile(0.975) == Approx(1.959964).margin(1e-6));
+    // ... and each Gaussian offset is the box offset's coordinate through normalQuantile
+    // (pixelSamples takes the central quantiles in a vectorised loop, the tails one by one), for
+    // patterns of every size up to 256. The box offset u - 0.5 gives u back exactly for u >= 0.25
+    // (Sterbenz), so there the bits must be the same; below, to within u's rounding.
+    std::vector<SampleOffset> box(256), gauss(256);
+    int upperTail = 0, exact = 0;
+    for (int count : {1, 4, 9, 16, 36, 100, 256})
+        for (int p = 0; p < 60; ++p) {
+            pixelSamples(p, 3 * p + 1, count, Filter::Box, box.data());
+            pixelSamples(p, 3 * p + 1, count, Filter::Gaussian, gauss.data());
+            for (int s = 0; s < count; ++s)
+                for (auto [off, g] : {std::pair{box[s].dx, gauss[s].dx}, std::pair{box[s].dy, gauss[s].dy}}) {
+                    const double u = std::clamp(off + 0.5, 1e-4, 1 - 1e-4);
+                    if (u >= 0.25) {
+                        ++exact;
+                        upperTail += u > 1 - 0.02425;
+                        REQUIRE(g == GAUSSIAN_SIGMA * normalQuantile(u));
+                    } else {
+                        REQUIRE(g == Approx(GAUSSIAN_SIGMA * normalQuantile(u)).margin(1e-12));
+                    }
+                }
+        }
+    CHECK(upperTail > exact / 100);  // the tail's branch too
 }
 
 TEST_CASE("compositing passes recombine to the beauty image", "[look][passes]") {

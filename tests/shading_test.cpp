@@ -10,6 +10,7 @@
 #include "render/camera.h"
 #include "render/march_simd.h"
 #include "render/renderer.h"
+#include "render/shade_simd.h"
 #include "render/shading.h"
 #include "timeline/scene_doc.h"
 #include "util.h"
@@ -210,6 +211,60 @@ TEST_CASE("shadows: a light from the camera's direction casts almost none", "[sh
     INFO(d.darker << " of " << d.hits << " hit pixels darker");
     CHECK(d.hits > 3000);
     CHECK(d.darker <= d.hits / 100);
+}
+
+TEST_CASE("shadows: relaxed steps shadow the rays that plain steps shadow", "[shading][shadows]") {
+    // Shadow rays from just before the default set's visible surface toward a side light, marched
+    // with plain steps (relax 1) and with SHADOW_RELAX: the same rays blocked for hard shadows, the
+    // same penumbra to within a few thousandths, in fewer iterations.
+    Scene s = dusty(160, 120);
+    const Image depth = renderDepth(s);
+    const Camera cam = makeCamera(s.camera, 160, 120);
+    FieldPacket fp;
+    for (int c = 0; c < 4; ++c) fp.mu[c] = float(s.fractal.mu[c]);
+    fp.maxIterations = s.fractal.maxIterations;
+    fp.bailout = float(s.fractal.bailout);
+    const Vec4 L = glm::normalize(Vec4(-1, 1, 1, 0.25));
+    const float light[4] = {float(L.x), float(L.y), float(L.z), float(L.w)};
+    std::vector<float> x, y, z, w, t1, minStep, bias;
+    for (int py = 0; py < 120; ++py)
+        for (int px = 0; px < 160; ++px) {
+            const double t = depth.depth[depth.index(px, py)];
+            if (!std::isfinite(t)) continue;
+            const Vec4 d = cam.ray(px, py);
+            const Vec4 o = cam.eye + (t * (1 - 2e-3)) * d;  // a little before the hit
+            const double b = glm::dot(o, L), c = glm::dot(o, o) - 4.0;  // out to |p| = 2
+            x.push_back(float(o.x)), y.push_back(float(o.y)), z.push_back(float(o.z)), w.push_back(float(o.w));
+            t1.push_back(float(-b + std::sqrt(b * b - c)));
+            minStep.push_back(float(5e-4 * t)), bias.push_back(float(2e-3 * t));
+        }
+    const size_t n = x.size();
+    REQUIRE(n > 3000);
+    for (float tanAngle : {0.0f, float(std::tan(3 * M_PI / 180))}) {
+        std::vector<float> plain(n), relaxed(n);
+        std::vector<uint32_t> plainIters(n, 0), relaxedIters(n, 0);
+        shadowRays(fp, n, x.data(), y.data(), z.data(), w.data(), light, t1.data(), minStep.data(), bias.data(),
+                   tanAngle, 96, 1.0f, plain.data(), plainIters.data());
+        shadowRays(fp, n, x.data(), y.data(), z.data(), w.data(), light, t1.data(), minStep.data(), bias.data(),
+                   tanAngle, 96, SHADOW_RELAX, relaxed.data(), relaxedIters.data());
+        size_t blocked = 0, lit = 0, differ = 0;
+        double diff = 0;
+        uint64_t itPlain = 0, itRelaxed = 0;
+        for (size_t i = 0; i < n; ++i) {
+            blocked += plain[i] == 0, lit += plain[i] == 1;
+            differ += (plain[i] == 0) != (relaxed[i] == 0);
+            diff += std::abs(double(plain[i]) - relaxed[i]);
+            itPlain += plainIters[i], itRelaxed += relaxedIters[i];
+        }
+        INFO("tan " << tanAngle << ": " << n << " rays, " << blocked << " blocked, " << lit << " lit, " << differ
+                    << " blocked by one only; mean difference " << diff / n << "; iterations " << itPlain << " -> "
+                    << itRelaxed);
+        CHECK(blocked > n / 10);
+        CHECK(differ <= n / 500);
+        CHECK(diff / n < 0.003);
+        CHECK(double(itRelaxed) < 0.9 * double(itPlain));
+        if (tanAngle == 0) CHECK(lit > n / 10);
+    }
 }
 
 TEST_CASE("shadows: a side light darkens a share of the set", "[shading][shadows]") {

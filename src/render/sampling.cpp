@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/check.h"
+#include "core/clones.h"
 
 namespace j4d {
 
@@ -102,33 +103,46 @@ void cmjSample(int s, int n, uint32_t p, double& u, double& v) {
     CmjPattern(n, p).sample(s, u, v);
 }
 
+namespace {
+
+// Acklam's rational approximation: relative error below 1.2e-9, some 1e-10 pixels here (a Halley
+// step to full precision cost 4% of a default frame, in erfc and exp). The central region's
+// coefficients, and the tails' (p < QUANTILE_TAIL or p > 1 - QUANTILE_TAIL).
+constexpr double QA[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
+                         1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
+constexpr double QB[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                         6.680131188771972e+01, -1.328068155288572e+01};
+constexpr double QC[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                         -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
+constexpr double QD[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+                         3.754408661907416e+00};
+constexpr double QUANTILE_TAIL = 0.02425;
+
+inline double centralQuantile(double p) {
+    const double q = p - 0.5, r = q * q;
+    return (((((QA[0] * r + QA[1]) * r + QA[2]) * r + QA[3]) * r + QA[4]) * r + QA[5]) * q /
+           (((((QB[0] * r + QB[1]) * r + QB[2]) * r + QB[3]) * r + QB[4]) * r + 1);
+}
+
+inline double tailQuantile(double p) {
+    const bool low = p < QUANTILE_TAIL;
+    const double q = std::sqrt(-2 * std::log(low ? p : 1 - p));
+    const double x = (((((QC[0] * q + QC[1]) * q + QC[2]) * q + QC[3]) * q + QC[4]) * q + QC[5]) /
+                     ((((QD[0] * q + QD[1]) * q + QD[2]) * q + QD[3]) * q + 1);
+    return low ? x : -x;
+}
+
+/// GAUSSIAN_SIGMA * centralQuantile for n values, in a loop the compiler vectorises (the same
+/// operations per value, so normalQuantile's bits); the tails are fixed up by the caller.
+J4D_VECTOR_CLONES
+void centralQuantiles(const double* __restrict p, double* __restrict out, int n) {
+    for (int i = 0; i < n; ++i) out[i] = GAUSSIAN_SIGMA * centralQuantile(p[i]);
+}
+
+}  // namespace
+
 double normalQuantile(double p) {
-    // Acklam's rational approximation: relative error below 1.2e-9, some 1e-10 pixels here (a
-    // Halley step to full precision cost 4% of a default frame, in erfc and exp).
-    static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
-                               1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
-    static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                               6.680131188771972e+01, -1.328068155288572e+01};
-    static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
-                               -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
-    static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
-                               3.754408661907416e+00};
-    const double lo = 0.02425;
-    double x;
-    if (p < lo) {
-        double q = std::sqrt(-2 * std::log(p));
-        x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
-            ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
-    } else if (p <= 1 - lo) {
-        double q = p - 0.5, r = q * q;
-        x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
-            (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
-    } else {
-        double q = std::sqrt(-2 * std::log(1 - p));
-        x = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
-            ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
-    }
-    return x;
+    return p < QUANTILE_TAIL || p > 1 - QUANTILE_TAIL ? tailQuantile(p) : centralQuantile(p);
 }
 
 namespace {
@@ -151,26 +165,41 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out) {
     const bool quadrants = evenSquare(n, side);
     int filled[4] = {0, 0, 0, 0};
     const CmjPattern cmj(n, pattern);
+    auto sample = [&](int s, double& u, double& v) {
+        cmj.sample(s, u, v);
+        if (!quadrants) return s;
+        // The pattern has one sample in each of its side x side cells, so each quadrant holds
+        // n / 4: the j-th sample of quadrant q goes to 4j + q.
+        int q = (u >= 0.5) + 2 * (v >= 0.5);
+        return 4 * filled[q]++ + q;
+    };
+    if (filter == Filter::Box) {
+        for (int s = 0; s < n; ++s) {
+            double u, v;
+            const int slot = sample(s, u, v);
+            out[slot] = {u - 0.5, v - 0.5};
+        }
+        return;
+    }
+    // The Gaussian's quantiles of the coordinates, u's then v's, in one vectorised loop.
+    constexpr int MAX = 2 * 256;  // image.samples <= 256
+    J4D_CHECK(2 * n <= MAX);
+    // Per thread: zeroing a stack copy on each call (for GCC's -Wmaybe-uninitialized) was 8% of
+    // this function.
+    thread_local double uv[MAX], at[MAX];
+    int slotOf[MAX / 2];
     for (int s = 0; s < n; ++s) {
         double u, v;
-        cmj.sample(s, u, v);
-        int slot = s;
-        if (quadrants) {
-            // The pattern has one sample in each of its side x side cells, so each quadrant holds
-            // n / 4: the j-th sample of quadrant q goes to 4j + q.
-            int q = (u >= 0.5) + 2 * (v >= 0.5);
-            slot = 4 * filled[q]++ + q;
-        }
-        if (filter == Filter::Box) {
-            out[slot] = {u - 0.5, v - 0.5};
-            continue;
-        }
+        slotOf[s] = sample(s, u, v);
         // Keep the tails finite: at most 3.7 sigma from the centre.
         constexpr double EDGE = 1e-4;
-        u = std::clamp(u, EDGE, 1 - EDGE);
-        v = std::clamp(v, EDGE, 1 - EDGE);
-        out[slot] = {GAUSSIAN_SIGMA * normalQuantile(u), GAUSSIAN_SIGMA * normalQuantile(v)};
+        uv[s] = std::clamp(u, EDGE, 1 - EDGE);
+        uv[n + s] = std::clamp(v, EDGE, 1 - EDGE);
     }
+    centralQuantiles(uv, at, 2 * n);
+    for (int i = 0; i < 2 * n; ++i)
+        if (uv[i] < QUANTILE_TAIL || uv[i] > 1 - QUANTILE_TAIL) at[i] = GAUSSIAN_SIGMA * tailQuantile(uv[i]);
+    for (int s = 0; s < n; ++s) out[slotOf[s]] = {at[s], at[n + s]};
 }
 
 Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {

@@ -249,7 +249,7 @@ void FieldDistanceT(const FieldPacket& f, size_t count, const float* px, const f
 template <class A>
 void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
                  const float light[4], const float* t1p, const float* minStepp, const float* biasp, float tanAngle,
-                 int maxSteps, float* vis, uint32_t* iters) {
+                 int maxSteps, float relax, float* vis, uint32_t* iters) {
     const hn::ScalableTag<float> df;
     const hn::RebindToSigned<decltype(df)> di;
     using V = hn::Vec<decltype(df)>;
@@ -260,7 +260,7 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
     const auto c = fieldConst<A>(df, f);
     const Q4<V> L{hn::Set(df, light[0]), hn::Set(df, light[1]), hn::Set(df, light[2]), hn::Set(df, light[3])};
     const V zero = c.zero, one = c.one, safety = hn::Set(df, 0.9f), tanA = hn::Set(df, tanAngle),
-            dark = hn::Set(df, 1e-3f), stepCap = hn::Set(df, float(maxSteps));
+            dark = hn::Set(df, 1e-3f), stepCap = hn::Set(df, float(maxSteps)), relaxBy = hn::Set(df, relax);
     const bool soft = tanAngle > 0;
 
     struct Stream {
@@ -268,7 +268,8 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
         alignas(64) float lx[64], ly[64], lz[64], lw[64], l1[64], lm[64], lb[64];  // the lanes' ray inputs
         Q4<V> o;
         V t1, minStep, bias, t, v, steps;
-        M active;
+        V prev, last;  // the previous sample's safe radius and the step that left it
+        M active, relax;
         VI iterCount;
     };
     Stream st[STREAMS];
@@ -278,9 +279,9 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
             S.lx[i] = S.ly[i] = S.lz[i] = S.lw[i] = S.l1[i] = S.lm[i] = S.lb[i] = 0;
         }
         S.o = {zero, zero, zero, zero};
-        S.t1 = S.minStep = S.bias = S.t = S.steps = zero;
+        S.t1 = S.minStep = S.bias = S.t = S.steps = S.prev = S.last = zero;
         S.v = one;
-        S.active = hn::FirstN(df, 0);
+        S.active = S.relax = hn::FirstN(df, 0);
         S.iterCount = hn::Zero(di);
     }
     size_t next = 0;
@@ -310,6 +311,9 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
         S.t = hn::IfThenElse(in, zero, S.t);
         S.v = hn::IfThenElse(in, one, S.v);
         S.steps = hn::IfThenElse(in, zero, S.steps);
+        S.prev = hn::IfThenElse(in, zero, S.prev);
+        S.last = hn::IfThenElse(in, zero, S.last);
+        S.relax = hn::AndNot(in, S.relax);
         S.iterCount = hn::IfThenElse(hn::RebindMask(di, in), hn::Zero(di), S.iterCount);
         S.active = hn::Or(S.active, hn::And(in, hn::And(S.t < S.t1, S.steps < stepCap)));
     };
@@ -350,8 +354,23 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
                 S.v = hn::IfThenElse(black, zero, S.v);
                 S.active = hn::AndNot(black, S.active);
             }
-            const V stepLen = safety * d[h];
-            S.t = hn::IfThenElse(S.active, S.t + hn::IfThenElse(stepLen > S.minStep, stepLen, S.minStep), S.t);
+            const V safe = safety * d[h];
+            // Relaxed steps (as the cone chains', render/march_simd.cpp): `relax` times the safe
+            // step, where that is more than the least step and lands before t1 (so no stretch
+            // before t1 goes unsampled). A relaxed step that left a gap (the landing's ball and
+            // the last one's do not meet) goes back: one plain step from the last sample, then
+            // relaxed ones again. The landing still counts in the penumbra and as a blocker.
+            const M gap = hn::And(S.relax, S.prev + safe < S.last);
+            const V from = hn::IfThenElse(gap, S.t - S.last, S.t);
+            const V r = hn::IfThenElse(gap, S.prev, safe);
+            const V plain = hn::IfThenElse(r > S.minStep, r, S.minStep);
+            const V far = r * relaxBy;
+            const M go = hn::AndNot(gap, hn::And(far > S.minStep, from + far < S.t1));
+            const V step = hn::IfThenElse(go, far, plain);
+            S.t = hn::IfThenElse(S.active, from + step, S.t);
+            S.prev = hn::IfThenElse(S.active, r, S.prev);
+            S.last = hn::IfThenElse(S.active, step, S.last);
+            S.relax = hn::Or(hn::And(S.active, go), hn::AndNot(S.active, S.relax));
             S.steps = S.steps + one;
             S.active = hn::And(hn::And(S.active, S.t < S.t1), S.steps < stepCap);
         }
@@ -439,9 +458,10 @@ void FieldPotential(const FieldPacket& f, size_t count, const float* px, const f
 
 void ShadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
                 const float light[4], const float* t1, const float* minStep, const float* bias, float tanAngle,
-                int maxSteps, float* vis, uint32_t* iters) {
+                int maxSteps, float relax, float* vis, uint32_t* iters) {
     (withAlgebra)(f.algebra, [&](auto alg) {
-        ShadowRaysT<decltype(alg)>(f, count, ox, oy, oz, ow, light, t1, minStep, bias, tanAngle, maxSteps, vis, iters);
+        ShadowRaysT<decltype(alg)>(f, count, ox, oy, oz, ow, light, t1, minStep, bias, tanAngle, maxSteps, relax, vis,
+                                   iters);
     });
 }
 
@@ -474,9 +494,9 @@ void fieldDistance(const FieldPacket& f, size_t count, const float* px, const fl
 
 void shadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
                 const float light[4], const float* t1, const float* minStep, const float* bias, float tanAngle,
-                int maxSteps, float* vis, uint32_t* iters) {
+                int maxSteps, float relax, float* vis, uint32_t* iters) {
     HWY_DYNAMIC_DISPATCH(ShadowRays)
-    (f, count, ox, oy, oz, ow, light, t1, minStep, bias, tanAngle, maxSteps, vis, iters);
+    (f, count, ox, oy, oz, ow, light, t1, minStep, bias, tanAngle, maxSteps, relax, vis, iters);
 }
 
 }  // namespace j4d

@@ -64,9 +64,16 @@ void colorOrbits(const ColorOrbit& f, size_t count, const double* px, const doub
 /// Sphere-traced by the Newton estimate (steps of at least minStep[i]); a sample inside the set
 /// blocks the ray (0). tanAngle > 0 gives soft shadows: the penumbra estimate
 /// min(d / (tanAngle (t + bias[i]))) clamped to [0, 1]; tanAngle = 0 gives 0 or 1.
-/// Adds each lane's applications of f to iters[i].
+/// Steps go `relax` (>= 1) times as far as the estimate allows where the balls still meet (see
+/// SHADOW_RELAX). Adds each lane's applications of f to iters[i].
 void shadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
                 const float light[4], const float* t1, const float* minStep, const float* bias, float tanAngle,
-                int maxSteps, float* vis, uint32_t* iters);
+                int maxSteps, float relax, float* vis, uint32_t* iters);
+
+/// The shadow rays' relaxed steps (over-relaxed sphere tracing, Keinert et al. 2014). The 16 spp
+/// defaults at 1280x720, all iterations: plain 283.9M, 1.25: 271.0M, 1.5: 263.6M (1 thread 5%
+/// faster), 1.75: 261.4M, 2: 269.1M; against plain, 1.5 is 71.9 dB PSNR, 0.05% of pixels more
+/// than 1/255 off, along penumbra edges (without the gap check 70.7 dB, and at 2 49 dB).
+constexpr float SHADOW_RELAX = 1.5f;
 
 }  // namespace j4d
