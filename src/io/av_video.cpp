@@ -281,8 +281,12 @@ Encoder::Encoder(const std::string& path, int width, int height, const VideoOpti
         throw RuntimeError("--crf does not apply to codec " + choice.user + " (use --bitrate, or none)");
     }
     if (x26x) {
-        checkAv(av_opt_set(c->priv_data, "preset", o.preset.empty() ? "medium" : o.preset.c_str(), 0),
-                "setting --preset for " + choice.user);
+        // x264's default is fast rather than its own medium: against medium on 100 frames of the
+        // defaults at 1280x720, CRF 18, the same PSNR (49.02 against 49.04 dB, SSIM 0.99526 both)
+        // for 2.4% more bits, and some 40% less encoder CPU, which the renderer shares the cores
+        // with: 17.95 s against 18.3 s for the whole animation, 16.4 s without writing.
+        const char* preset = !o.preset.empty() ? o.preset.c_str() : choice.encoder == "libx264" ? "fast" : "medium";
+        checkAv(av_opt_set(c->priv_data, "preset", preset, 0), "setting --preset for " + choice.user);
         if (choice.encoder == "libx265") av_opt_set(c->priv_data, "x265-params", "log-level=error", 0);
     } else if (!o.preset.empty()) {
         if (choice.encoder == "libvpx-vp9" || choice.encoder == "libaom-av1")
