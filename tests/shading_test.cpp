@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "fractal/queries.h"
 #include "render/camera.h"
 #include "render/march_simd.h"
 #include "render/renderer.h"
@@ -215,8 +216,9 @@ TEST_CASE("shadows: a light from the camera's direction casts almost none", "[sh
 
 TEST_CASE("shadows: relaxed steps shadow the rays that plain steps shadow", "[shading][shadows]") {
     // Shadow rays from just before the default set's visible surface toward a side light, marched
-    // with plain steps (relax 1) and with SHADOW_RELAX: the same rays blocked for hard shadows, the
-    // same penumbra to within a few thousandths, in fewer iterations.
+    // with plain steps (relax 1) and with SHADOW_RELAX: the same rays blocked for hard shadows as
+    // membership every 0.001 along the ray finds, the same penumbra to within a few thousandths,
+    // in fewer iterations.
     Scene s = dusty(160, 120);
     const Image depth = renderDepth(s);
     const Camera cam = makeCamera(s.camera, 160, 120);
@@ -233,6 +235,7 @@ TEST_CASE("shadows: relaxed steps shadow the rays that plain steps shadow", "[sh
             if (!std::isfinite(t)) continue;
             const Vec4 d = cam.ray(px, py);
             const Vec4 o = cam.eye + (t * (1 - 2e-3)) * d;  // a little before the hit
+            if (insideSet(s.fractal, o)) continue;
             const double b = glm::dot(o, L), c = glm::dot(o, o) - 4.0;  // out to |p| = 2
             x.push_back(float(o.x)), y.push_back(float(o.y)), z.push_back(float(o.z)), w.push_back(float(o.w));
             t1.push_back(float(-b + std::sqrt(b * b - c)));
@@ -240,6 +243,12 @@ TEST_CASE("shadows: relaxed steps shadow the rays that plain steps shadow", "[sh
         }
     const size_t n = x.size();
     REQUIRE(n > 3000);
+    std::vector<bool> blockedTruly(n);
+    for (size_t i = 0; i < n; ++i) {
+        const Vec4 o(x[i], y[i], z[i], w[i]);
+        for (double t = 1e-4; t < t1[i] && !blockedTruly[i]; t += 1e-3)
+            blockedTruly[i] = insideSet(s.fractal, o + t * L);
+    }
     for (float tanAngle : {0.0f, float(std::tan(3 * M_PI / 180))}) {
         std::vector<float> plain(n), relaxed(n);
         std::vector<uint32_t> plainIters(n, 0), relaxedIters(n, 0);
@@ -247,23 +256,27 @@ TEST_CASE("shadows: relaxed steps shadow the rays that plain steps shadow", "[sh
                    tanAngle, 96, 1.0f, plain.data(), plainIters.data());
         shadowRays(fp, n, x.data(), y.data(), z.data(), w.data(), light, t1.data(), minStep.data(), bias.data(),
                    tanAngle, 96, SHADOW_RELAX, relaxed.data(), relaxedIters.data());
-        size_t blocked = 0, lit = 0, differ = 0;
+        size_t blocked = 0, lit = 0, differ = 0, wrong = 0;
         double diff = 0;
         uint64_t itPlain = 0, itRelaxed = 0;
         for (size_t i = 0; i < n; ++i) {
             blocked += plain[i] == 0, lit += plain[i] == 1;
             differ += (plain[i] == 0) != (relaxed[i] == 0);
+            wrong += (relaxed[i] == 0) != blockedTruly[i];
             diff += std::abs(double(plain[i]) - relaxed[i]);
             itPlain += plainIters[i], itRelaxed += relaxedIters[i];
         }
         INFO("tan " << tanAngle << ": " << n << " rays, " << blocked << " blocked, " << lit << " lit, " << differ
-                    << " blocked by one only; mean difference " << diff / n << "; iterations " << itPlain << " -> "
-                    << itRelaxed);
+                    << " blocked by one only, " << wrong << " relaxed against membership; mean difference " << diff / n
+                    << "; iterations " << itPlain << " -> " << itRelaxed);
         CHECK(blocked > n / 10);
         CHECK(differ <= n / 500);
         CHECK(diff / n < 0.003);
         CHECK(double(itRelaxed) < 0.9 * double(itPlain));
-        if (tanAngle == 0) CHECK(lit > n / 10);
+        if (tanAngle == 0) {
+            CHECK(lit > n / 10);
+            CHECK(wrong <= n / 1000);
+        }
     }
 }
 

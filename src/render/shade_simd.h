@@ -76,4 +76,13 @@ void shadowRays(const FieldPacket& f, size_t count, const float* ox, const float
 /// than 1/255 off, along penumbra edges (without the gap check 70.7 dB, and at 2 49 dB).
 constexpr float SHADOW_RELAX = 1.5f;
 
+/// Relaxed steps for the quaternions only, where |ab| = |a||b| backs the estimate. Hard shadows
+/// of 160x120 frames of three sets against membership every 0.001 along each ray: wrong rays,
+/// plain / relaxed, quaternion 2 / 0 of 20804, hypercomplex 616 / 1367 of 17738, complexified
+/// quaternions 286 / 492 of 20018 (their zero divisors break the estimate), commutative 127 / 102
+/// of 20754. The other algebras keep plain steps (relax 1: the same bits as before relaxing).
+inline float shadowRelax(Algebra a) {
+    return a == Algebra::Quaternion ? SHADOW_RELAX : 1.0f;
+}
+
 }  // namespace j4d
