@@ -30,6 +30,7 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale libswresample)
 # Expression tracks (timeline/expr.cpp) evaluate formulas with muparser.
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 
 if(TARGET yaml-cpp::yaml-cpp)
   set(J4D_YAML yaml-cpp::yaml-cpp)
@@ -88,7 +89,7 @@ target_compile_options(julia4d_lib PRIVATE -ffp-contract=off)
 set_source_files_properties(src/render/sampling.cpp src/render/camera.cpp src/render/march.cpp src/render/shading.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(julia4d_lib
   PUBLIC julia4d_headers TBB::tbb Threads::Threads ${CMAKE_DL_LIBS}
-  PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::MUPARSER hwy::hwy)
+  PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::MUPARSER PkgConfig::PNG hwy::hwy)
 
 # The modules, written beside the executables (where src/io/modules.cpp looks for them). They
 # link no julia4d code: what they use of it (temporaries, atomic writes) they find in the

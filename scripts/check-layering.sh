@@ -6,7 +6,8 @@
 #    in src/io/image_oiio* (the module libjulia4d_oiio.so); libav*/libsw* (include, AV* types,
 #    av_/sws_ calls) only in src/io/av_* (the module libjulia4d_av.so). The executables never
 #    link either library: they load the modules on first use (src/io/modules.h). cpp-httplib
-#    (include or httplib::) only in src/studio/http_* (the module libjulia4d_studio.so).
+#    (include or httplib::) only in src/studio/http_* (the module libjulia4d_studio.so). libpng
+#    (include, png_ calls) only in src/io/png_* (PNG is written in the executable).
 # 2. The internal module DAG: core <- math <- scene <- fractal <- render; timeline -> scene;
 #    io -> core; pipeline -> {render, timeline, io}; studio -> pipeline; cli -> all. A module may
 #    include its own headers and those of any module it reaches along the arrows (so scene never
@@ -54,6 +55,7 @@ done
 yaml_re='#[[:space:]]*include[[:space:]]*[<"]yaml-cpp/|YAML::'
 oiio_re='#[[:space:]]*include[[:space:]]*[<"]OpenImageIO/|\bOIIO(::|_[A-Z])|\bOIIO\b'
 http_re='#[[:space:]]*include[[:space:]]*[<"]httplib\.h[>"]|\bhttplib::'
+png_re='#[[:space:]]*include[[:space:]]*[<"](lib)?png\.h[>"]|\bpng_[A-Za-z0-9_]+[[:space:]]*\('
 av_re='#[[:space:]]*include[[:space:]]*[<"]lib(av[a-z]*|sw[a-z]*)/|\bAV[A-Z][A-Za-z]+\b|\b(av|avcodec|avformat|avio|sws|swr)_[a-z_]+[[:space:]]*\('
 for f in "${files[@]}"; do
   rel="${f#"$src"/}"
@@ -74,6 +76,11 @@ for f in "${files[@]}"; do
     while IFS= read -r hit; do
       [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "cpp-httplib outside src/studio/http_* (the studio module)"
     done < <(matches "$http_re" "$f")
+  fi
+  if [[ ! ( $m == io && $base == png_* ) ]]; then
+    while IFS= read -r hit; do
+      [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "libpng outside src/io/png_* (the PNG writer)"
+    done < <(matches "$png_re" "$f")
   fi
   if [[ ! ( $m == io && $base == av_* ) ]]; then
     while IFS= read -r hit; do

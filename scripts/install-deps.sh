@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
-  libglm-dev libyaml-cpp-dev libopenimageio-dev
+  libglm-dev libyaml-cpp-dev libopenimageio-dev libpng-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libswresample-dev libmuparser-dev
   libtbb-dev libfmt-dev libcli11-dev libhwy-dev nlohmann-json3-dev catch2
   # the render-farm tests: a local SLURM cluster and GNU parallel

@@ -43,6 +43,8 @@ tree() {
   mk src/studio/http_server.cpp '#include <httplib.h>'
   mk src/studio/http_server.cpp 'httplib::Server svr;'
   mk src/cli/main.cpp '#include "studio/server.h"'
+  mk src/io/png_write.cpp '#include <png.h>'
+  mk src/io/png_write.cpp 'png_write_info(png, info);'
   mk src/cli/main.cpp '#include <CLI/CLI.hpp>'
 }
 layering="$root/scripts/check-layering.sh"
@@ -80,6 +82,10 @@ tree; mk src/studio/server.cpp '#include <httplib.h>'
 expect 1 'src/studio/server.cpp:2: cpp-httplib outside src/studio/http_' -- "$layering" "$t/src"
 tree; mk src/cli/main.cpp 'httplib::Client c;'
 expect 1 'src/cli/main.cpp:3: cpp-httplib outside' -- "$layering" "$t/src"
+tree; mk src/io/image_io.cpp 'png_set_IHDR(p, i, 1, 1, 8, 2, 0, 0, 0);'
+expect 1 'src/io/image_io.cpp:2: libpng outside src/io/png_' -- "$layering" "$t/src"
+tree; mk src/render/shading.cpp '#include <png.h>'
+expect 1 'src/render/shading.cpp:1: libpng outside' -- "$layering" "$t/src"
 tree; mk src/gizmo/a.cpp '#include "core/error.h"'
 expect 1 "unknown module 'gizmo'" -- "$layering" "$t/src"
 

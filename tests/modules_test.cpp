@@ -1,6 +1,7 @@
 // The modules (io/modules.h): OpenImageIO, FFmpeg and the studio's HTTP server are loaded only by
-// the commands that read or write images and video, or serve the studio, from beside the executable or $JULIA4D_MODULE_DIR; a missing module is
-// one line and exit status 2, before anything is rendered or written.
+// the commands that read images, write images other than PNG (libpng, in the executable) or
+// video, or serve the studio, from beside the executable or $JULIA4D_MODULE_DIR; a missing
+// module is one line and exit status 2, before anything is rendered or written.
 
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -71,15 +72,31 @@ TEST_CASE("commands that touch no images load neither OpenImageIO nor FFmpeg", "
     CHECK_FALSE(fs::exists(dir / "unused.png"));
 }
 
-TEST_CASE("a command that writes an image loads the image module and only that one", "[modules][cli]") {
+TEST_CASE("PNG is written without the image module, other formats load it and only it", "[modules][cli]") {
     test::TempDir dir("withmod");
-    auto r = runWithEnv("LD_DEBUG=files", "render " + test::sourcePath("examples/default.yaml") + " -o " +
-                                              dir / "a.png" + " --width 32 --height 18");
+    const std::string scene = test::sourcePath("examples/default.yaml");
+    // PNG (a still, a frame sequence, the contact sheet) is libpng in the executable.
+    for (const std::string& cmd :
+         {"render " + scene + " -o " + dir / "a.png" + " --width 32 --height 18",
+          "animate " + test::sourcePath("timelines/flyby.yaml") + " -o " + dir / "f_%03d.png" + " --preview --frames 0-1",
+          "sheet " + test::sourcePath("timelines/flyby.yaml") + " -o " + dir / "s.png" + " --count 2 --thumb-width 32"}) {
+        INFO(cmd);
+        auto r = runWithEnv("LD_DEBUG=files", cmd);
+        REQUIRE(r.status == 0);
+        CHECK_FALSE(linesWith(r.output, "libpng16").empty());
+        CHECK(linesWith(r.output, "libjulia4d_").empty());
+        CHECK(linesWith(r.output, "libOpenImageIO").empty());
+        // And needs no module at all.
+        CHECK(runWithEnv("JULIA4D_MODULE_DIR=" + dir / "none", cmd).status == 0);
+    }
+    CHECK(fs::file_size(dir / "a.png") > 0);
+    CHECK(fs::file_size(dir / "f_001.png") > 0);
+    auto r = runWithEnv("LD_DEBUG=files", "render " + scene + " -o " + dir / "a.exr" + " --width 32 --height 18");
     REQUIRE(r.status == 0);
     CHECK_FALSE(linesWith(r.output, "libjulia4d_oiio.so").empty());
     CHECK_FALSE(linesWith(r.output, "libOpenImageIO").empty());
     CHECK(linesWith(r.output, "libjulia4d_av.so").empty());  // (Debian's OpenImageIO itself links libav*)
-    CHECK(fs::file_size(dir / "a.png") > 0);
+    CHECK(fs::file_size(dir / "a.exr") > 0);
 }
 
 TEST_CASE("a missing module is one line and exit 2 before anything is rendered or written", "[modules][cli][errors]") {
@@ -89,13 +106,13 @@ TEST_CASE("a missing module is one line and exit 2 before anything is rendered o
     const std::string scene = test::sourcePath("examples/default.yaml");
     const std::string timeline = test::sourcePath("timelines/flyby.yaml");
 
-    auto r = runWithEnv(env, "render " + scene + " -o " + dir / "a.png" + " --width 32 --height 18");
+    auto r = runWithEnv(env, "render " + scene + " -o " + dir / "a.exr" + " --width 32 --height 18");
     CHECK(r.status == 2);
     CHECK(lineCount(r.output) == 1);
     CHECK(r.output.rfind("julia4d: error: ", 0) == 0);
     CHECK(r.output.find(dir / "empty/libjulia4d_oiio.so") != std::string::npos);
     CHECK(r.output.find("JULIA4D_MODULE_DIR") != std::string::npos);
-    CHECK_FALSE(fs::exists(dir / "a.png"));
+    CHECK_FALSE(fs::exists(dir / "a.exr"));
 
     r = runWithEnv(env, "animate " + timeline + " -o " + dir / "v.mp4" + " --preview --frames 0-1");
     CHECK(r.status == 2);
@@ -103,18 +120,23 @@ TEST_CASE("a missing module is one line and exit 2 before anything is rendered o
     CHECK(r.output.find("libjulia4d_av.so") != std::string::npos);
     CHECK_FALSE(fs::exists(dir / "v.mp4"));
 
-    r = runWithEnv(env, "animate " + timeline + " -o " + dir / "f_%03d.png" + " --preview --frames 0-1");
+    r = runWithEnv(env, "animate " + timeline + " -o " + dir / "f_%03d.tif" + " --preview --frames 0-1");
+    CHECK(r.status == 2);
+    CHECK(r.output.find("libjulia4d_oiio.so") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir / "f_000.tif"));
+    // --resume reads frames back, PNG ones too, through the module.
+    r = runWithEnv(env, "animate " + timeline + " -o " + dir / "f_%03d.png" + " --preview --frames 0-1 --resume");
     CHECK(r.status == 2);
     CHECK(r.output.find("libjulia4d_oiio.so") != std::string::npos);
     CHECK_FALSE(fs::exists(dir / "f_000.png"));
 
     // A file under the module's name that is not a julia4d module (here the other module).
     fs::create_symlink(fs::path(J4D_BINARY).parent_path() / "libjulia4d_av.so", dir / "empty/libjulia4d_oiio.so");
-    r = runWithEnv(env, "render " + scene + " -o " + dir / "a.png" + " --width 32 --height 18");
+    r = runWithEnv(env, "render " + scene + " -o " + dir / "a.exr" + " --width 32 --height 18");
     CHECK(r.status == 2);
     CHECK(lineCount(r.output) == 1);
     CHECK(r.output.find("julia4d_image_module") != std::string::npos);
-    CHECK_FALSE(fs::exists(dir / "a.png"));
+    CHECK_FALSE(fs::exists(dir / "a.exr"));
 }
 
 TEST_CASE("JULIA4D_MODULE_DIR points julia4d at modules in another folder", "[modules][cli]") {
@@ -123,9 +145,9 @@ TEST_CASE("JULIA4D_MODULE_DIR points julia4d at modules in another folder", "[mo
     const fs::path built = fs::path(J4D_BINARY).parent_path();
     for (const char* m : {"libjulia4d_oiio.so", "libjulia4d_av.so"}) fs::copy_file(built / m, dir.path / "mods" / m);
     auto r = runWithEnv("JULIA4D_MODULE_DIR=" + dir / "mods" + " LD_DEBUG=files",
-                        "render " + test::sourcePath("examples/default.yaml") + " -o " + dir / "a.png" +
+                        "render " + test::sourcePath("examples/default.yaml") + " -o " + dir / "a.exr" +
                             " --width 32 --height 18");
     REQUIRE(r.status == 0);
     CHECK_FALSE(linesWith(r.output, dir / "mods" + "/libjulia4d_oiio.so").empty());
-    CHECK(fs::file_size(dir / "a.png") > 0);
+    CHECK(fs::file_size(dir / "a.exr") > 0);
 }

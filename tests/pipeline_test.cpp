@@ -8,6 +8,8 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <thread>
+#include <random>
+#include <fmt/format.h>
 
 #include "core/bounded_queue.h"
 #include "core/error.h"
@@ -394,6 +396,27 @@ Image noise(int w, int h) {
 }
 
 }  // namespace
+
+TEST_CASE("PNG written with libpng decodes to toSrgb8's bytes, tagged sRGB, at any size", "[pipeline][io]") {
+    test::TempDir dir("png");
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> unit(-0.1f, 1.2f);  // out of range too: clamped
+    for (auto [w, h] : {std::pair{1, 1}, {3, 2}, {1000, 1}, {1, 700}, {257, 129}}) {
+        Image img(w, h);
+        for (float& v : img.rgba) v = unit(rng);  // noise: the worst case for deflate's buffer
+        const std::vector<unsigned char> want = toSrgb8(img);
+        const std::string file = dir / fmt::format("n{}x{}.png", w, h);
+        writeImage(img, file);
+        int rw = 0, rh = 0;
+        INFO(w << "x" << h);
+        CHECK(loadRgb8(file, rw, rh, w, h) == want);
+        CHECK(rw == w);
+        CHECK(rh == h);
+        const std::string bytes = test::readText(file);
+        CHECK(bytes.find("sRGB") != std::string::npos);
+        CHECK(bytes.find(std::string("Software\0julia4d ", 17)) != std::string::npos);
+    }
+}
 
 TEST_CASE("a full disk fails every write loudly and leaves nothing", "[pipeline][io]") {
     test::TempDir dir("pfull");

@@ -53,7 +53,11 @@ int animateCommand(const AnimateArgs& a) {
         checkVideoFlags(a.output, vo);
         requireFixedFrameSize(tl);
     }
-    if (!video || !keep.empty()) requireImageModule();  // video: checkVideoFlags() loaded FFmpeg's
+    // PNG frames (--keep-frames' too) are written in the executable; other formats, and reading
+    // frames back for --resume, go through the image module (a video: checkVideoFlags() loaded
+    // FFmpeg's).
+    if (a.resume) requireImageModule();
+    if (!video) requireImageWriter(a.output);
     std::vector<int> frames = selectFrames(tl.frameCount, a.frames, a.shard, CMDLINE);
     if (frames.empty()) {
         std::cerr << fmt::format("julia4d: note: shard {} of this {}-frame timeline has no frames; nothing to do\n",

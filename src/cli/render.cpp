@@ -77,7 +77,7 @@ int renderCommand(const RenderArgs& a) {
         printPixelTrace(doc.scene, a.pixel);
         return 0;
     }
-    requireImageModule();  // before the render, not after it
+    requireImageWriter(a.output);  // before the render, not after it
     RenderStats stats;
     RenderOptions opt;
     opt.threads = a.threads;

@@ -59,7 +59,7 @@ int sheetCommand(const SheetArgs& a) {
         throw InputError(CMDLINE, "--output",
                          "unknown image extension in \"" + a.output + "\" (or - for a PNG on stdout)");
     checkOutputPath(a.output, "--output");
-    requireImageModule();
+    requireImageWriter(a.output);
     Timeline tl = loadWithSets(a.timeline, {});
     int count = std::min(a.count, tl.frameCount);
     const Scene& base = tl.base.scene;

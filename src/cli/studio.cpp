@@ -18,7 +18,6 @@ CLI::App* addStudioCommand(CLI::App& app, studio::StudioOptions& o) {
 int studioCommand(const studio::StudioOptions& o) {
     if (o.port < 0 || o.port > 65535) throw InputError(CMDLINE, "--port", "expected 0-65535");
     if (o.host.empty()) throw InputError(CMDLINE, "--host", "expected an address");
-    requireImageModule();  // the page's views are PNGs
     return studio::runStudio(o, g_interrupted);
 }
 

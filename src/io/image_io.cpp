@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "io/image_module.h"
+#include "io/png_write.h"
 #include "io/temp_file.h"
 
 namespace j4d {
@@ -50,8 +51,22 @@ void requireImageModule() {
     detail::imageModule();
 }
 
+static bool pngInProcess(const std::string& path) {
+    return path == "-" || lowerExt(path) == ".png";
+}
+
+void requireImageWriter(const std::string& path) {
+    if (!pngInProcess(path)) requireImageModule();
+}
+
 void writeImage(const Image& img, const std::string& path) {
-    detail::imageModule().writeImage(img, path);
+    if (!pngInProcess(path)) return detail::imageModule().writeImage(img, path);
+    thread_local std::vector<unsigned char> bytes;  // kept: frame loops write one after another
+    toSrgb8(img, bytes);
+    // zlib level 6 (the default) takes about twice as long as level 3 for 15% smaller files;
+    // frames come as fast as they render, so the cheaper level keeps the writer ahead.
+    const std::vector<unsigned char> png = detail::encodePngRgb8(bytes.data(), img.width, img.height, 3);
+    writeFileAtomic(path, png.data(), png.size());
 }
 
 LoadedImage readImage(const std::string& path) {

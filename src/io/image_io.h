@@ -20,6 +20,10 @@ namespace j4d {
 /// it on first use anyway.
 void requireImageModule();
 
+/// requireImageModule() where writing `path` needs it: PNG (and "-", a PNG on stdout) is written
+/// with libpng in the executable (io/png_write.h), every other format through the module.
+void requireImageWriter(const std::string& path);
+
 /// True if writeImage() knows the extension of `path`.
 bool isImagePath(const std::string& path);
 

@@ -1,11 +1,13 @@
 #include "io/image_memory.h"
 
-#include "io/image_module.h"
+#include "io/png_write.h"
 
 namespace j4d {
 
 std::vector<unsigned char> encodePng(const Image& img, int compression) {
-    return detail::imageModule().encodePng(img, compression);
+    thread_local std::vector<unsigned char> bytes;
+    toSrgb8(img, bytes);
+    return detail::encodePngRgb8(bytes.data(), img.width, img.height, compression);
 }
 
 }  // namespace j4d

@@ -1,6 +1,7 @@
 #pragma once
-// The table libjulia4d_oiio.so exports (io/modules.h): the OpenImageIO half of io/image_io.h and
-// io/image_memory.h. The functions there forward to it; see those headers for the contracts.
+// The table libjulia4d_oiio.so exports (io/modules.h): the OpenImageIO half of io/image_io.h
+// (every format but PNG, which io/png_write.h writes, and all reading). The functions there
+// forward to it; see that header for the contracts.
 // Private to src/io.
 
 #include <cstdint>
@@ -19,7 +20,6 @@ struct ImageModule {
     LoadedImage (*readImage)(const std::string& path);
     std::string (*checkImage)(const std::string& path, int width, int height);
     std::vector<uint8_t> (*loadRgb8)(const std::string& path, int& width, int& height, int expectW, int expectH);
-    std::vector<unsigned char> (*encodePng)(const Image& img, int compression);
 };
 
 inline constexpr const char* IMAGE_MODULE_FILE = "libjulia4d_oiio.so";

@@ -1,0 +1,66 @@
+#include "io/png_write.h"
+
+#include <png.h>
+
+#include <string>
+
+#include "core/error.h"
+
+namespace j4d::detail {
+
+namespace {
+
+/// Where libpng's output goes: a buffer reserved beforehand, so that a write never allocates
+/// (an exception must not cross libpng's C frames; a full buffer is a libpng error instead).
+struct Sink {
+    std::vector<unsigned char>* out;
+};
+
+void appendBytes(png_structp png, png_bytep data, png_size_t length) {
+    auto* sink = static_cast<Sink*>(png_get_io_ptr(png));
+    if (sink->out->capacity() - sink->out->size() < length) png_error(png, "the encoded image outgrew its buffer");
+    sink->out->insert(sink->out->end(), data, data + length);
+}
+
+void noFlush(png_structp) {}
+
+}  // namespace
+
+std::vector<unsigned char> encodePngRgb8(const uint8_t* rgb, int width, int height, int compression) {
+    std::vector<unsigned char> out;
+    // Stored rows with a filter byte each, deflate's stored-block overhead (5 bytes in 16 KB) and
+    // the chunks around them: even incompressible pixels fit.
+    const size_t raw = (size_t(width) * 3 + 1) * size_t(height);
+    out.reserve(raw + raw / 1000 + 65536);
+    std::vector<png_const_bytep> rows(static_cast<size_t>(height));
+    for (int y = 0; y < height; ++y) rows[size_t(y)] = rgb + size_t(y) * size_t(width) * 3;
+    static const std::string software = "julia4d " JULIA4D_VERSION;
+    png_text text{};
+    text.compression = PNG_TEXT_COMPRESSION_NONE;
+    text.key = const_cast<char*>("Software");
+    text.text = const_cast<char*>(software.c_str());
+    Sink sink{&out};
+
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    if (!png) throw RuntimeError("cannot start libpng's encoder");
+    png_infop info = png_create_info_struct(png);
+    // Only plain data lives between here and the longjmp back: libpng's errors land here.
+    if (!info || setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        throw RuntimeError("libpng could not encode a " + std::to_string(width) + "x" + std::to_string(height) +
+                           " image");
+    }
+    png_set_write_fn(png, &sink, appendBytes, noFlush);
+    png_set_compression_level(png, compression);
+    png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    png_set_text(png, info, &text, 1);
+    png_write_info(png, info);
+    png_write_rows(png, const_cast<png_bytepp>(rows.data()), png_uint_32(height));
+    png_write_end(png, info);
+    png_destroy_write_struct(&png, &info);
+    return out;
+}
+
+}  // namespace j4d::detail
