@@ -76,10 +76,11 @@ TEST_CASE("PNG is written without the image module, other formats load it and on
     test::TempDir dir("withmod");
     const std::string scene = test::sourcePath("examples/default.yaml");
     // PNG (a still, a frame sequence, the contact sheet) is libpng in the executable.
-    for (const std::string& cmd :
-         {"render " + scene + " -o " + dir / "a.png" + " --width 32 --height 18",
-          "animate " + test::sourcePath("timelines/flyby.yaml") + " -o " + dir / "f_%03d.png" + " --preview --frames 0-1",
-          "sheet " + test::sourcePath("timelines/flyby.yaml") + " -o " + dir / "s.png" + " --count 2 --thumb-width 32"}) {
+    for (const std::string& cmd : {"render " + scene + " -o " + dir / "a.png" + " --width 32 --height 18",
+                                   "animate " + test::sourcePath("timelines/flyby.yaml") + " -o " + dir / "f_%03d.png" +
+                                       " --preview --frames 0-1",
+                                   "sheet " + test::sourcePath("timelines/flyby.yaml") + " -o " + dir / "s.png" +
+                                       " --count 2 --thumb-width 32"}) {
         INFO(cmd);
         auto r = runWithEnv("LD_DEBUG=files", cmd);
         REQUIRE(r.status == 0);

@@ -734,7 +734,8 @@ TEST_CASE("cone chains: no ray of a block meets the set before the chain's end",
                 aw.push_back(float(axis.w)), spread.push_back(float(std::sqrt(widest) * (1 + 1e-6)));
                 c0.push_back(float(lo)), c1.push_back(float(hi));
                 const int e = block - 1;
-                rays.push_back({cam.ray(bx, by), cam.ray(bx + e, by), cam.ray(bx, by + e), cam.ray(bx + e, by + e), axisF});
+                rays.push_back(
+                    {cam.ray(bx, by), cam.ray(bx + e, by), cam.ray(bx, by + e), cam.ray(bx + e, by + e), axisF});
             }
         const size_t n = ax.size();
         REQUIRE(n > 500 / (block * block));
