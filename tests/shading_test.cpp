@@ -253,9 +253,9 @@ TEST_CASE("shadows: relaxed steps shadow the rays that plain steps shadow", "[sh
         std::vector<float> plain(n), relaxed(n);
         std::vector<uint32_t> plainIters(n, 0), relaxedIters(n, 0);
         shadowRays(fp, n, x.data(), y.data(), z.data(), w.data(), light, t1.data(), minStep.data(), bias.data(),
-                   tanAngle, 96, 1.0f, plain.data(), plainIters.data());
+                   tanAngle, 96, 0.9f, 1.0f, plain.data(), plainIters.data());
         shadowRays(fp, n, x.data(), y.data(), z.data(), w.data(), light, t1.data(), minStep.data(), bias.data(),
-                   tanAngle, 96, SHADOW_RELAX, relaxed.data(), relaxedIters.data());
+                   tanAngle, 96, shadowSafety(Algebra::Quaternion), SHADOW_RELAX, relaxed.data(), relaxedIters.data());
         size_t blocked = 0, lit = 0, differ = 0, wrong = 0;
         double diff = 0;
         uint64_t itPlain = 0, itRelaxed = 0;
@@ -277,6 +277,57 @@ TEST_CASE("shadows: relaxed steps shadow the rays that plain steps shadow", "[sh
             CHECK(lit > n / 10);
             CHECK(wrong <= n / 1000);
         }
+    }
+}
+
+TEST_CASE("shadows: shorter steps keep the occluders where zero divisors break the estimate", "[shading][shadows]") {
+    // Hard shadows of the hypercomplex and cquat sets against membership every 0.001 along each
+    // ray: with the quaternions' 0.9 of the estimate, rays step over occluders (5.9% and 3.7% of
+    // them here); with shadowSafety's share far fewer do.
+    for (Algebra alg : {Algebra::Hypercomplex, Algebra::CQuat}) {
+        Scene s = dusty(160, 120);
+        s.fractal.algebra = alg;
+        const Image depth = renderDepth(s);
+        const Camera cam = makeCamera(s.camera, 160, 120);
+        FieldPacket fp;
+        fp.algebra = alg;
+        for (int c = 0; c < 4; ++c) fp.mu[c] = float(s.fractal.mu[c]);
+        fp.maxIterations = s.fractal.maxIterations;
+        fp.bailout = float(s.fractal.bailout);
+        const Vec4 L = glm::normalize(Vec4(-1, 1, 1, 0.25));
+        const float light[4] = {float(L.x), float(L.y), float(L.z), float(L.w)};
+        std::vector<float> x, y, z, w, t1, minStep, bias;
+        std::vector<bool> blockedTruly;
+        for (int py = 0; py < 120; ++py)
+            for (int px = 0; px < 160; ++px) {
+                const double t = depth.depth[depth.index(px, py)];
+                if (!std::isfinite(t)) continue;
+                const Vec4 o = cam.eye + (t * (1 - 2e-3)) * cam.ray(px, py);
+                if (insideSet(s.fractal, o)) continue;
+                const double b = glm::dot(o, L), c = glm::dot(o, o) - 4.0;
+                const double end = -b + std::sqrt(b * b - c);
+                bool blocked = false;
+                for (double u = 1e-4; u < end && !blocked; u += 1e-3) blocked = insideSet(s.fractal, o + u * L);
+                x.push_back(float(o.x)), y.push_back(float(o.y)), z.push_back(float(o.z)), w.push_back(float(o.w));
+                t1.push_back(float(end)), minStep.push_back(float(5e-4 * t)), bias.push_back(float(2e-3 * t));
+                blockedTruly.push_back(blocked);
+            }
+        const size_t n = x.size();
+        REQUIRE(n > 3000);
+        auto wrongAt = [&](float safety) {
+            std::vector<float> vis(n);
+            std::vector<uint32_t> iters(n, 0);
+            shadowRays(fp, n, x.data(), y.data(), z.data(), w.data(), light, t1.data(), minStep.data(), bias.data(),
+                       0.0f, 96, safety, shadowRelax(alg), vis.data(), iters.data());
+            size_t wrong = 0;
+            for (size_t i = 0; i < n; ++i) wrong += (vis[i] == 0) != blockedTruly[i];
+            return wrong;
+        };
+        const size_t before = wrongAt(0.9f), now = wrongAt(shadowSafety(alg));
+        INFO(int(alg) << ": " << n << " rays, wrong at 0.9: " << before << ", at " << shadowSafety(alg) << ": " << now);
+        CHECK(before > n / 40);
+        CHECK(now <= n / 50);
+        CHECK(now * 3 < before);
     }
 }
 

@@ -249,7 +249,7 @@ void FieldDistanceT(const FieldPacket& f, size_t count, const float* px, const f
 template <class A>
 void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
                  const float light[4], const float* t1p, const float* minStepp, const float* biasp, float tanAngle,
-                 int maxSteps, float relax, float* vis, uint32_t* iters) {
+                 int maxSteps, float safeShare, float relax, float* vis, uint32_t* iters) {
     const hn::ScalableTag<float> df;
     const hn::RebindToSigned<decltype(df)> di;
     using V = hn::Vec<decltype(df)>;
@@ -259,7 +259,7 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
     constexpr int STREAMS = 2;
     const auto c = fieldConst<A>(df, f);
     const Q4<V> L{hn::Set(df, light[0]), hn::Set(df, light[1]), hn::Set(df, light[2]), hn::Set(df, light[3])};
-    const V zero = c.zero, one = c.one, safety = hn::Set(df, 0.9f), tanA = hn::Set(df, tanAngle),
+    const V zero = c.zero, one = c.one, safety = hn::Set(df, safeShare), tanA = hn::Set(df, tanAngle),
             dark = hn::Set(df, 1e-3f), stepCap = hn::Set(df, float(maxSteps)), relaxBy = hn::Set(df, relax);
     const bool soft = tanAngle > 0;
 
@@ -458,10 +458,10 @@ void FieldPotential(const FieldPacket& f, size_t count, const float* px, const f
 
 void ShadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
                 const float light[4], const float* t1, const float* minStep, const float* bias, float tanAngle,
-                int maxSteps, float relax, float* vis, uint32_t* iters) {
+                int maxSteps, float safety, float relax, float* vis, uint32_t* iters) {
     (withAlgebra)(f.algebra, [&](auto alg) {
-        ShadowRaysT<decltype(alg)>(f, count, ox, oy, oz, ow, light, t1, minStep, bias, tanAngle, maxSteps, relax, vis,
-                                   iters);
+        ShadowRaysT<decltype(alg)>(f, count, ox, oy, oz, ow, light, t1, minStep, bias, tanAngle, maxSteps, safety,
+                                   relax, vis, iters);
     });
 }
 
@@ -494,9 +494,9 @@ void fieldDistance(const FieldPacket& f, size_t count, const float* px, const fl
 
 void shadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
                 const float light[4], const float* t1, const float* minStep, const float* bias, float tanAngle,
-                int maxSteps, float relax, float* vis, uint32_t* iters) {
+                int maxSteps, float safety, float relax, float* vis, uint32_t* iters) {
     HWY_DYNAMIC_DISPATCH(ShadowRays)
-    (f, count, ox, oy, oz, ow, light, t1, minStep, bias, tanAngle, maxSteps, relax, vis, iters);
+    (f, count, ox, oy, oz, ow, light, t1, minStep, bias, tanAngle, maxSteps, safety, relax, vis, iters);
 }
 
 }  // namespace j4d

@@ -64,11 +64,12 @@ void colorOrbits(const ColorOrbit& f, size_t count, const double* px, const doub
 /// Sphere-traced by the Newton estimate (steps of at least minStep[i]); a sample inside the set
 /// blocks the ray (0). tanAngle > 0 gives soft shadows: the penumbra estimate
 /// min(d / (tanAngle (t + bias[i]))) clamped to [0, 1]; tanAngle = 0 gives 0 or 1.
-/// Steps go `relax` (>= 1) times as far as the estimate allows where the balls still meet (see
-/// SHADOW_RELAX). Adds each lane's applications of f to iters[i].
+/// A safe step is `safety` times the estimate (shadowSafety); steps go `relax` (>= 1) times as
+/// far as that where the balls still meet (shadowRelax). Adds each lane's applications of f to
+/// iters[i].
 void shadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
                 const float light[4], const float* t1, const float* minStep, const float* bias, float tanAngle,
-                int maxSteps, float relax, float* vis, uint32_t* iters);
+                int maxSteps, float safety, float relax, float* vis, uint32_t* iters);
 
 /// The shadow rays' relaxed steps (over-relaxed sphere tracing, Keinert et al. 2014). The 16 spp
 /// defaults at 1280x720, all iterations: plain 283.9M, 1.25: 271.0M, 1.5: 263.6M (1 thread 5%
@@ -83,6 +84,16 @@ constexpr float SHADOW_RELAX = 1.5f;
 /// of 20754. The other algebras keep plain steps (relax 1: the same bits as before relaxing).
 inline float shadowRelax(Algebra a) {
     return a == Algebra::Quaternion ? SHADOW_RELAX : 1.0f;
+}
+
+/// The share of the Newton estimate a shadow ray's step trusts. Where zero divisors make the
+/// estimate overshoot (hypercomplex, complexified quaternions), rays stepped over occluders:
+/// against membership as above, wrong rays at 0.9 / 0.6 / 0.4 / 0.25: hypercomplex 616 / 394 /
+/// 136 / 57, cquat 286 / 94 / 8 / 23; the studio frames of both lose their speckled shadow
+/// edges at 0.4, for at most 2% more iterations. Quaternions and the commutative algebra keep 0.9
+/// (commutative: 127 / 137 / 220 / 391, smaller steps are worse there).
+inline float shadowSafety(Algebra a) {
+    return a == Algebra::Hypercomplex || a == Algebra::CQuat ? 0.4f : 0.9f;
 }
 
 }  // namespace j4d
