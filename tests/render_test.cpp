@@ -610,6 +610,39 @@ PacketMarch packetMarchOf(const Scene& s, const Camera& cam) {
     return pm;
 }
 
+/// Cones of block x block pixel blocks over cam's whole image, as coneStart takes them: the axis
+/// through the block's centre, the spread of its rays about it and the union of their intervals;
+/// blocks whose rays all miss the set's sphere are left out.
+struct BlockCones {
+    std::vector<float> ax, ay, az, aw, spread, c0, c1;
+    std::vector<std::array<int, 2>> corner;  // each cone's block: its top-left pixel
+    size_t size() const { return ax.size(); }
+};
+
+BlockCones blockCones(const Camera& cam, const MarchSetup& setup, int block) {
+    BlockCones c;
+    for (int by = 0; by < cam.height; by += block)
+        for (int bx = 0; bx < cam.width; bx += block) {
+            const double mid = (block - 1) / 2.0;
+            Vec4 axis = glm::normalize(cam.toWorld(cam.screen(bx + mid, by + mid)));
+            double widest = 0, lo = INFINITY, hi = 0;
+            for (int y = by; y < by + block; ++y)
+                for (int x = bx; x < bx + block; ++x) {
+                    Vec4 d = cam.ray(x, y);
+                    double a = 0, b = 0;
+                    if (!rayInterval(setup, cam.eye, d, a, b)) continue;
+                    widest = std::max(widest, 2.0 - 2.0 * glm::dot(d, axis));
+                    lo = std::min(lo, a), hi = std::max(hi, b);
+                }
+            if (!(hi > lo)) continue;
+            c.ax.push_back(float(axis.x)), c.ay.push_back(float(axis.y)), c.az.push_back(float(axis.z));
+            c.aw.push_back(float(axis.w)), c.spread.push_back(float(std::sqrt(widest) * (1 + 1e-6)));
+            c.c0.push_back(float(lo)), c.c1.push_back(float(hi));
+            c.corner.push_back({bx, by});
+        }
+    return c;
+}
+
 }  // namespace
 
 TEST_CASE("the packet marcher's lane refill: a ray's result does not depend on its neighbours", "[march][simd]") {
@@ -667,24 +700,8 @@ TEST_CASE("cone chains: a cone's end does not depend on the other cones in the c
     MarchSetup setup = makeMarchSetup(s);
     PacketMarch pm = packetMarchOf(s, cam);
     pm.skipEmpty = true;
-    std::vector<float> ax, ay, az, aw, spread, c0, c1;
-    for (int by = 0; by < 48; by += 4)
-        for (int bx = 0; bx < 64; bx += 4) {
-            Vec4 axis = glm::normalize(cam.toWorld(cam.screen(bx + 1.5, by + 1.5)));
-            double widest = 0, lo = INFINITY, hi = 0;
-            for (int y = by; y < by + 4; ++y)
-                for (int x = bx; x < bx + 4; ++x) {
-                    Vec4 d = cam.ray(x, y);
-                    double a = 0, b = 0;
-                    if (!rayInterval(setup, cam.eye, d, a, b)) continue;
-                    widest = std::max(widest, 2.0 - 2.0 * glm::dot(d, axis));
-                    lo = std::min(lo, a), hi = std::max(hi, b);
-                }
-            if (!(hi > lo)) continue;
-            ax.push_back(float(axis.x)), ay.push_back(float(axis.y)), az.push_back(float(axis.z));
-            aw.push_back(float(axis.w)), spread.push_back(float(std::sqrt(widest) * (1 + 1e-6)));
-            c0.push_back(float(lo)), c1.push_back(float(hi));
-        }
+    BlockCones cones = blockCones(cam, setup, 4);
+    auto& [ax, ay, az, aw, spread, c0, c1, corner] = cones;
     const size_t n = ax.size();
     REQUIRE(n > 40);
     std::vector<float> all(n), one(1);
@@ -713,30 +730,15 @@ TEST_CASE("cone chains: no ray of a block meets the set before the chain's end",
         MarchSetup setup = makeMarchSetup(s);
         PacketMarch pm = packetMarchOf(s, cam);
         pm.skipEmpty = true;
-        std::vector<float> ax, ay, az, aw, spread, c0, c1;
-        std::vector<std::array<Vec4, 5>> rays;  // the block's four corner rays and the axis
-        for (int by = 0; by < 120; by += block)
-            for (int bx = 0; bx < 160; bx += block) {
-                const double mid = (block - 1) / 2.0;
-                Vec4 axis = glm::normalize(cam.toWorld(cam.screen(bx + mid, by + mid)));
-                double widest = 0, lo = INFINITY, hi = 0;
-                for (int y = by; y < by + block; ++y)
-                    for (int x = bx; x < bx + block; ++x) {
-                        Vec4 d = cam.ray(x, y);
-                        double a = 0, b = 0;
-                        if (!rayInterval(setup, cam.eye, d, a, b)) continue;
-                        widest = std::max(widest, 2.0 - 2.0 * glm::dot(d, axis));
-                        lo = std::min(lo, a), hi = std::max(hi, b);
-                    }
-                if (!(hi > lo)) continue;
-                const Vec4 axisF(float(axis.x), float(axis.y), float(axis.z), float(axis.w));
-                ax.push_back(float(axis.x)), ay.push_back(float(axis.y)), az.push_back(float(axis.z));
-                aw.push_back(float(axis.w)), spread.push_back(float(std::sqrt(widest) * (1 + 1e-6)));
-                c0.push_back(float(lo)), c1.push_back(float(hi));
-                const int e = block - 1;
-                rays.push_back(
-                    {cam.ray(bx, by), cam.ray(bx + e, by), cam.ray(bx, by + e), cam.ray(bx + e, by + e), axisF});
-            }
+        const BlockCones cones = blockCones(cam, setup, block);
+        const auto& [ax, ay, az, aw, spread, c0, c1, corner] = cones;
+        std::vector<std::array<Vec4, 5>> rays;  // each block's four corner rays and its axis
+        for (size_t i = 0; i < cones.size(); ++i) {
+            const auto [bx, by] = corner[i];
+            const int e = block - 1;
+            rays.push_back({cam.ray(bx, by), cam.ray(bx + e, by), cam.ray(bx, by + e), cam.ray(bx + e, by + e),
+                            Vec4(ax[i], ay[i], az[i], aw[i])});
+        }
         const size_t n = ax.size();
         REQUIRE(n > 500 / (block * block));
         std::vector<float> out(n);

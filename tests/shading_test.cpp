@@ -214,57 +214,79 @@ TEST_CASE("shadows: a light from the camera's direction casts almost none", "[sh
     CHECK(d.darker <= d.hits / 100);
 }
 
+namespace {
+
+/// Shadow rays from just before each visible hit of s (160x120) toward a side light, with the
+/// shading pass's least step and penumbra bias, and whether membership every 0.001 along each
+/// ray finds the set (the ground truth for hard shadows).
+struct ShadowProbe {
+    FieldPacket fp;
+    Vec4 L = glm::normalize(Vec4(-1, 1, 1, 0.25));
+    std::vector<float> x, y, z, w, t1, minStep, bias;
+    std::vector<bool> blockedTruly;
+
+    explicit ShadowProbe(const Scene& s) {
+        fp.algebra = s.fractal.algebra;
+        for (int c = 0; c < 4; ++c) fp.mu[c] = float(s.fractal.mu[c]);
+        fp.maxIterations = s.fractal.maxIterations;
+        fp.bailout = float(s.fractal.bailout);
+        const Image depth = renderDepth(s);
+        const Camera cam = makeCamera(s.camera, s.image.width, s.image.height);
+        for (int py = 0; py < s.image.height; ++py)
+            for (int px = 0; px < s.image.width; ++px) {
+                const double t = depth.depth[depth.index(px, py)];
+                if (!std::isfinite(t)) continue;
+                const Vec4 o = cam.eye + (t * (1 - 2e-3)) * cam.ray(px, py);  // a little before the hit
+                if (insideSet(s.fractal, o)) continue;
+                const double b = glm::dot(o, L), c = glm::dot(o, o) - 4.0;  // out to |p| = 2
+                x.push_back(float(o.x)), y.push_back(float(o.y)), z.push_back(float(o.z)), w.push_back(float(o.w));
+                t1.push_back(float(-b + std::sqrt(b * b - c)));
+                minStep.push_back(float(5e-4 * t)), bias.push_back(float(2e-3 * t));
+            }
+        blockedTruly.resize(size());
+        for (size_t i = 0; i < size(); ++i) {
+            const Vec4 o(x[i], y[i], z[i], w[i]);
+            bool blocked = false;
+            for (double t = 1e-4; t < t1[i] && !blocked; t += 1e-3) blocked = insideSet(s.fractal, o + t * L);
+            blockedTruly[i] = blocked;
+        }
+    }
+    size_t size() const { return x.size(); }
+
+    /// Each ray's visibility (shadowRays), and their applications of f added to `iterations`.
+    std::vector<float> visibility(float tanAngle, float safety, float relax, uint64_t& iterations) const {
+        const float light[4] = {float(L.x), float(L.y), float(L.z), float(L.w)};
+        std::vector<float> vis(size());
+        std::vector<uint32_t> iters(size(), 0);
+        shadowRays(fp, size(), x.data(), y.data(), z.data(), w.data(), light, t1.data(), minStep.data(), bias.data(),
+                   tanAngle, 96, safety, relax, vis.data(), iters.data());
+        for (uint32_t k : iters) iterations += k;
+        return vis;
+    }
+};
+
+}  // namespace
+
 TEST_CASE("shadows: relaxed steps shadow the rays that plain steps shadow", "[shading][shadows]") {
     // Shadow rays from just before the default set's visible surface toward a side light, marched
     // with plain steps (relax 1) and with SHADOW_RELAX: the same rays blocked for hard shadows as
     // membership every 0.001 along the ray finds, the same penumbra to within a few thousandths,
     // in fewer iterations.
-    Scene s = dusty(160, 120);
-    const Image depth = renderDepth(s);
-    const Camera cam = makeCamera(s.camera, 160, 120);
-    FieldPacket fp;
-    for (int c = 0; c < 4; ++c) fp.mu[c] = float(s.fractal.mu[c]);
-    fp.maxIterations = s.fractal.maxIterations;
-    fp.bailout = float(s.fractal.bailout);
-    const Vec4 L = glm::normalize(Vec4(-1, 1, 1, 0.25));
-    const float light[4] = {float(L.x), float(L.y), float(L.z), float(L.w)};
-    std::vector<float> x, y, z, w, t1, minStep, bias;
-    for (int py = 0; py < 120; ++py)
-        for (int px = 0; px < 160; ++px) {
-            const double t = depth.depth[depth.index(px, py)];
-            if (!std::isfinite(t)) continue;
-            const Vec4 d = cam.ray(px, py);
-            const Vec4 o = cam.eye + (t * (1 - 2e-3)) * d;  // a little before the hit
-            if (insideSet(s.fractal, o)) continue;
-            const double b = glm::dot(o, L), c = glm::dot(o, o) - 4.0;  // out to |p| = 2
-            x.push_back(float(o.x)), y.push_back(float(o.y)), z.push_back(float(o.z)), w.push_back(float(o.w));
-            t1.push_back(float(-b + std::sqrt(b * b - c)));
-            minStep.push_back(float(5e-4 * t)), bias.push_back(float(2e-3 * t));
-        }
-    const size_t n = x.size();
+    const ShadowProbe probe(dusty(160, 120));
+    const size_t n = probe.size();
     REQUIRE(n > 3000);
-    std::vector<bool> blockedTruly(n);
-    for (size_t i = 0; i < n; ++i) {
-        const Vec4 o(x[i], y[i], z[i], w[i]);
-        for (double t = 1e-4; t < t1[i] && !blockedTruly[i]; t += 1e-3)
-            blockedTruly[i] = insideSet(s.fractal, o + t * L);
-    }
     for (float tanAngle : {0.0f, float(std::tan(3 * M_PI / 180))}) {
-        std::vector<float> plain(n), relaxed(n);
-        std::vector<uint32_t> plainIters(n, 0), relaxedIters(n, 0);
-        shadowRays(fp, n, x.data(), y.data(), z.data(), w.data(), light, t1.data(), minStep.data(), bias.data(),
-                   tanAngle, 96, 0.9f, 1.0f, plain.data(), plainIters.data());
-        shadowRays(fp, n, x.data(), y.data(), z.data(), w.data(), light, t1.data(), minStep.data(), bias.data(),
-                   tanAngle, 96, shadowSafety(Algebra::Quaternion), SHADOW_RELAX, relaxed.data(), relaxedIters.data());
+        uint64_t itPlain = 0, itRelaxed = 0;
+        const std::vector<float> plain = probe.visibility(tanAngle, 0.9f, 1.0f, itPlain);
+        const std::vector<float> relaxed =
+            probe.visibility(tanAngle, shadowSafety(Algebra::Quaternion), SHADOW_RELAX, itRelaxed);
         size_t blocked = 0, lit = 0, differ = 0, wrong = 0;
         double diff = 0;
-        uint64_t itPlain = 0, itRelaxed = 0;
         for (size_t i = 0; i < n; ++i) {
             blocked += plain[i] == 0, lit += plain[i] == 1;
             differ += (plain[i] == 0) != (relaxed[i] == 0);
-            wrong += (relaxed[i] == 0) != blockedTruly[i];
+            wrong += (relaxed[i] == 0) != probe.blockedTruly[i];
             diff += std::abs(double(plain[i]) - relaxed[i]);
-            itPlain += plainIters[i], itRelaxed += relaxedIters[i];
         }
         INFO("tan " << tanAngle << ": " << n << " rays, " << blocked << " blocked, " << lit << " lit, " << differ
                     << " blocked by one only, " << wrong << " relaxed against membership; mean difference " << diff / n
@@ -287,40 +309,14 @@ TEST_CASE("shadows: shorter steps keep the occluders where zero divisors break t
     for (Algebra alg : {Algebra::Hypercomplex, Algebra::CQuat}) {
         Scene s = dusty(160, 120);
         s.fractal.algebra = alg;
-        const Image depth = renderDepth(s);
-        const Camera cam = makeCamera(s.camera, 160, 120);
-        FieldPacket fp;
-        fp.algebra = alg;
-        for (int c = 0; c < 4; ++c) fp.mu[c] = float(s.fractal.mu[c]);
-        fp.maxIterations = s.fractal.maxIterations;
-        fp.bailout = float(s.fractal.bailout);
-        const Vec4 L = glm::normalize(Vec4(-1, 1, 1, 0.25));
-        const float light[4] = {float(L.x), float(L.y), float(L.z), float(L.w)};
-        std::vector<float> x, y, z, w, t1, minStep, bias;
-        std::vector<bool> blockedTruly;
-        for (int py = 0; py < 120; ++py)
-            for (int px = 0; px < 160; ++px) {
-                const double t = depth.depth[depth.index(px, py)];
-                if (!std::isfinite(t)) continue;
-                const Vec4 o = cam.eye + (t * (1 - 2e-3)) * cam.ray(px, py);
-                if (insideSet(s.fractal, o)) continue;
-                const double b = glm::dot(o, L), c = glm::dot(o, o) - 4.0;
-                const double end = -b + std::sqrt(b * b - c);
-                bool blocked = false;
-                for (double u = 1e-4; u < end && !blocked; u += 1e-3) blocked = insideSet(s.fractal, o + u * L);
-                x.push_back(float(o.x)), y.push_back(float(o.y)), z.push_back(float(o.z)), w.push_back(float(o.w));
-                t1.push_back(float(end)), minStep.push_back(float(5e-4 * t)), bias.push_back(float(2e-3 * t));
-                blockedTruly.push_back(blocked);
-            }
-        const size_t n = x.size();
+        const ShadowProbe probe(s);
+        const size_t n = probe.size();
         REQUIRE(n > 3000);
         auto wrongAt = [&](float safety) {
-            std::vector<float> vis(n);
-            std::vector<uint32_t> iters(n, 0);
-            shadowRays(fp, n, x.data(), y.data(), z.data(), w.data(), light, t1.data(), minStep.data(), bias.data(),
-                       0.0f, 96, safety, shadowRelax(alg), vis.data(), iters.data());
+            uint64_t iterations = 0;
+            const std::vector<float> vis = probe.visibility(0.0f, safety, shadowRelax(alg), iterations);
             size_t wrong = 0;
-            for (size_t i = 0; i < n; ++i) wrong += (vis[i] == 0) != blockedTruly[i];
+            for (size_t i = 0; i < n; ++i) wrong += (vis[i] == 0) != probe.blockedTruly[i];
             return wrong;
         };
         const size_t before = wrongAt(0.9f), now = wrongAt(shadowSafety(alg));
