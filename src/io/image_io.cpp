@@ -14,7 +14,7 @@
 
 #include "core/error.h"
 #include "io/image_module.h"
-#include "io/png_write.h"
+#include "io/image_memory.h"
 #include "io/temp_file.h"
 
 namespace j4d {
@@ -61,11 +61,9 @@ void requireImageWriter(const std::string& path) {
 
 void writeImage(const Image& img, const std::string& path) {
     if (!pngInProcess(path)) return detail::imageModule().writeImage(img, path);
-    thread_local std::vector<unsigned char> bytes;  // kept: frame loops write one after another
-    toSrgb8(img, bytes);
     // zlib level 6 (the default) takes about twice as long as level 3 for 15% smaller files;
     // frames come as fast as they render, so the cheaper level keeps the writer ahead.
-    const std::vector<unsigned char> png = detail::encodePngRgb8(bytes.data(), img.width, img.height, 3);
+    const std::vector<unsigned char> png = encodePng(img, 3);
     writeFileAtomic(path, png.data(), png.size());
 }
 

@@ -5,7 +5,7 @@
 namespace j4d {
 
 std::vector<unsigned char> encodePng(const Image& img, int compression) {
-    thread_local std::vector<unsigned char> bytes;
+    thread_local std::vector<unsigned char> bytes;  // kept: frame loops write one after another
     toSrgb8(img, bytes);
     return detail::encodePngRgb8(bytes.data(), img.width, img.height, compression);
 }

@@ -1,5 +1,5 @@
 #pragma once
-// Still images encoded in memory (no file), for the studio's live view.
+// Still images encoded in memory: the studio's live view, and what writeImage puts in a .png.
 
 #include <vector>
 

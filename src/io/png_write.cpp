@@ -10,16 +10,12 @@ namespace j4d::detail {
 
 namespace {
 
-/// Where libpng's output goes: a buffer reserved beforehand, so that a write never allocates
-/// (an exception must not cross libpng's C frames; a full buffer is a libpng error instead).
-struct Sink {
-    std::vector<unsigned char>* out;
-};
-
+/// libpng's output goes to a buffer reserved beforehand, so that a write never allocates (an
+/// exception must not cross libpng's C frames; a full buffer is a libpng error instead).
 void appendBytes(png_structp png, png_bytep data, png_size_t length) {
-    auto* sink = static_cast<Sink*>(png_get_io_ptr(png));
-    if (sink->out->capacity() - sink->out->size() < length) png_error(png, "the encoded image outgrew its buffer");
-    sink->out->insert(sink->out->end(), data, data + length);
+    auto* out = static_cast<std::vector<unsigned char>*>(png_get_io_ptr(png));
+    if (out->capacity() - out->size() < length) png_error(png, "the encoded image outgrew its buffer");
+    out->insert(out->end(), data, data + length);
 }
 
 void noFlush(png_structp) {}
@@ -39,7 +35,6 @@ std::vector<unsigned char> encodePngRgb8(const uint8_t* rgb, int width, int heig
     text.compression = PNG_TEXT_COMPRESSION_NONE;
     text.key = const_cast<char*>("Software");
     text.text = const_cast<char*>(software.c_str());
-    Sink sink{&out};
 
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     if (!png) throw RuntimeError("cannot start libpng's encoder");
@@ -50,7 +45,7 @@ std::vector<unsigned char> encodePngRgb8(const uint8_t* rgb, int width, int heig
         throw RuntimeError("libpng could not encode a " + std::to_string(width) + "x" + std::to_string(height) +
                            " image");
     }
-    png_set_write_fn(png, &sink, appendBytes, noFlush);
+    png_set_write_fn(png, &out, appendBytes, noFlush);
     png_set_compression_level(png, compression);
     png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
