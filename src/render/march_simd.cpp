@@ -51,8 +51,10 @@ struct OrbitConst {
 /// The escape test (|q|^2 > bail2) comes before the stop test and stop2 >= bail2, so a lane
 /// never stops without its escape being decided. Lanes that have stopped keep iterating
 /// (values they no longer need, possibly inf or NaN) rather than being masked every step.
-/// With a trace (TRACE), |q_j|^2 (clamped to the largest float) is stored at trace[j * N] for
-/// j = 0 .. end, for the certificate's backward pass.
+/// With a trace (TRACE), sqrt(|q_j|^2) (|q_j|^2 clamped to the largest float) is stored at
+/// trace[j * N] for j = 0 .. end, for the certificate's backward pass: the same bits as taking
+/// the root there, but here the roots are off the orbit's chain of dependent operations, while
+/// in the backward pass they were on its critical path beside certBack's own root.
 ///
 /// K independent packets go through the loop together: one orbit is a chain of dependent
 /// multiplications, so a single packet leaves the core waiting on latency (measured: 13.5 ns a
@@ -71,7 +73,7 @@ HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M
     for (int h = 0; h < K; ++h) {
         q[h] = start[h];
         sq[h] = squares(q[h]);
-        if constexpr (TRACE) hn::StoreU(sumSquares(sq[h]), df, trace[h]);
+        if constexpr (TRACE) hn::StoreU(hn::Sqrt(hn::Min(sumSquares(sq[h]), big)), df, trace[h]);
         stopIter[h] = hn::Set(di, c.maxIterations);
         running[h] = active[h];
         escaped[h] = hn::FirstN(df, 0);
@@ -83,7 +85,7 @@ HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M
             q[h] = A::sqr(q[h], sq[h]) + c.mu;
             sq[h] = squares(q[h]);
             const V r2 = sumSquares(sq[h]);
-            if constexpr (TRACE) hn::StoreU(hn::Min(r2, big), df, trace[h] + size_t(it) * N);
+            if constexpr (TRACE) hn::StoreU(hn::Sqrt(hn::Min(r2, big)), df, trace[h] + size_t(it) * N);
             escaped[h] = hn::Or(escaped[h], hn::And(running[h], r2 > c.bail2));
             const M stop = hn::And(running[h], r2 > stop2[h]);
             stopIter[h] = hn::IfThenElse(hn::RebindMask(di, stop), hn::Set(di, it), stopIter[h]);
@@ -117,7 +119,7 @@ HWY_INLINE V certBack(const OrbitConst<V>& c, V rNext, V a0) {
     return hn::IfThenElse(num > zero, (root - a) * c.shrink - c.slack * root, zero);
 }
 
-/// The backward pass over a traced orbit (fractal/julia.h: certifiedRadius), then the share
+/// The backward pass over a traced orbit of norms (fractal/julia.h: certifiedRadius), then the share
 /// other samples may use (certSkipRadius): 64 u (|o| + tFar) and 2^-16 relative less.
 /// 0 (or less) for lanes without a certificate. K packets interleaved, as in orbits().
 template <int K, class D, class V, class M, class VI>
@@ -132,13 +134,13 @@ HWY_INLINE void certifiedSkips(D df, const OrbitConst<V>& c, const Orbit<V, M, V
     for (int j = end; j >= 1; --j)
         for (int h = 0; h < K; ++h) {
             // Lanes past their own orbit's end are not valid, so j > o[h].end changes nothing.
-            const V a = hn::Sqrt(hn::LoadU(df, trace[h] + size_t(j) * N));
+            const V a = hn::LoadU(df, trace[h] + size_t(j) * N);
             const V direct = (a * c.lo - c.bEsc) * c.shrink;
             const M valid = hn::RebindMask(df, o[h].last > hn::Set(di, j - 1));
             r[h] = hn::IfThenElse(valid, hn::Max(direct, certBack(c, r[h], a)), r[h]);
         }
     for (int h = 0; h < K; ++h) {
-        const V rh = certBack(c, r[h], hn::Sqrt(hn::LoadU(df, trace[h])));
+        const V rh = certBack(c, r[h], hn::LoadU(df, trace[h]));
         const V usable = rh * hn::Set(df, float(1 - 1.0 / 65536)) -
                          (c.originSlack + hn::Set(df, 64 * unitRoundoff<float>()) * tFar[h]);
         out[h] = hn::IfThenElse(o[h].escaped, usable, zero);
@@ -362,6 +364,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         float* trace;
         Q4<V> dir;
         V t0, t1, dt, k, t, m, step, result, cutLanes;
+        V perDt;         // hybrid: (1 - 2^-20) / dt, rounded: grid steps per unit of radius, never over
         V cov;           // hybrid: grid samples 0 .. cov are known outside (cones, certificates)
         M post, active;  // lanes bisecting; lanes holding a ray that is not finished
         M relax;         // hybrid: the lane may still step past its certificate (RELAX)
@@ -377,7 +380,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         S.trace = traces ? traces + size_t(h) * (size_t(p.maxIterations) + 1) * N : nullptr;
         S.dir = {zero, zero, zero, zero};
         S.t0 = S.t1 = S.k = S.t = S.m = S.step = S.cutLanes = S.cov = zero;
-        S.dt = one;
+        S.dt = S.perDt = one;
         S.result = inf;
         S.post = S.active = S.relax = hn::FirstN(df, 0);
         S.iterCount = hn::Zero(di);
@@ -413,6 +416,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         S.t0 = hn::IfThenElse(in, n0, S.t0);
         S.t1 = hn::IfThenElse(in, n1, S.t1);
         S.dt = hn::IfThenElse(in, ndt, S.dt);
+        if (p.skipEmpty) S.perDt = hn::IfThenElse(in, hn::Set(df, float(1 - 1.0 / (1 << 20))) / ndt, S.perDt);
         S.k = hn::IfThenElse(in, nk, S.k);
         S.cov = hn::IfThenElse(in, nk - one, S.cov);
         S.relax = hn::Or(S.relax, in);
@@ -465,7 +469,9 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             if (anyScanOut) {
                 certifiedSkips<STREAMS>(df, c, o, tr, t1s, radius);
                 for (int h = 0; h < STREAMS; ++h) {
-                    const V x = radius[h] / st[h].dt;
+                    // x: the radius in grid steps. A product with the lane's perDt, not a
+                    // division a sample: its rounding (a few u) is inside perDt's 2^-20.
+                    const V x = radius[h] * st[h].perDt;
                     skip[h] = hn::IfThenElse(x < zRes, hn::Max(one, hn::Ceil(x)),
                                              hn::IfThenElse(x >= zRes, zRes + one, one));
                     // The relaxed step: RELAX times the certified one, where that is a whole
