@@ -175,7 +175,10 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
             alignas(64) float cx[MAXBLOCKS], cy[MAXBLOCKS], cz[MAXBLOCKS], cw[MAXBLOCKS], spread[MAXBLOCKS],
                 c0[MAXBLOCKS], c1[MAXBLOCKS], cOut[MAXBLOCKS];
             uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS];
-            KeptSpan second[MAXRAYS];  // cut.remove: overlap: the stretch past the removed region
+            // cut.remove: overlap: the stretch past the removed region (thread_local: the spans'
+            // initialisers cleared 24 KB a tile where no cut asked for them)
+            thread_local std::vector<KeptSpan> secondSpans(MAXRAYS);
+            KeptSpan* second = secondSpans.data();
             bool anySecond = false;
             int px[MAXRAYS], py[MAXRAYS], blockOf[MAXRAYS];
             // The tile's primary rays, a row at a time (Camera::rowRays: ray(x, y)'s bits).
@@ -203,17 +206,19 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                         for (int x = bx; x < ex; ++x) {
                             const size_t r = size_t(y - y0) * size_t(tw) + size_t(x - x0);
                             const Vec4 d(rx[r], ry[r], rz[r], rw[r]);
-                            KeptSpan spans[2];
-                            int count = 0;
-                            if (!sphereOnly)
-                                count = rayIntervals(setup, cam.eye, d, spans);
-                            else if (rok[r])
-                                spans[0] = {r0[r], r1[r], CUT_NEAR}, count = 1;
-                            if (!count) continue;
-                            const double a = spans[0].t0, b = spans[0].t1;
-                            clipBy[n] = spans[0].code;
-                            has2[n] = count > 1;
-                            if (count > 1) second[n] = spans[1], anySecond = true;
+                            double a, b;  // the first stretch, and who cut its near end
+                            uint8_t code = CUT_NEAR, two = 0;
+                            if (sphereOnly) {  // the sphere's (rowIntervals), or none
+                                if (!rok[r]) continue;
+                                a = r0[r], b = r1[r];
+                            } else {
+                                KeptSpan spans[2];
+                                const int count = rayIntervals(setup, cam.eye, d, spans);
+                                if (!count) continue;
+                                a = spans[0].t0, b = spans[0].t1, code = spans[0].code;
+                                if (count > 1) second[n] = spans[1], two = 1, anySecond = true;
+                            }
+                            clipBy[n] = code, has2[n] = two;
                             dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
                             t0[n] = float(a), t1[n] = float(b);
                             px[n] = x, py[n] = y, blockOf[n] = int(blocks);
