@@ -328,6 +328,66 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     return iterations;
 }
 
+/// A ray whose scan found the set: its bisection starts at t and moves by step / 2 first.
+struct Bisection {
+    int ray;
+    float t, step;
+};
+
+/// The post-steps of the rays whose scan found the set, K packets of N lanes at a time: post -
+/// 1 orbits a ray, each halving the step and moving toward the surface (back where the point is
+/// inside, on where it is outside); the hit is where the last move lands. Every lane takes the
+/// same number of steps, so a packet's lanes all stay busy, and the scan's packets keep none of
+/// this state. Each lane's arithmetic is its own ray's. Returns f's applications.
+template <class A, int K, class D, class V>
+uint64_t bisect(D df, const OrbitConst<V>& c, int post, const std::vector<Bisection>& hits, const float* dx,
+                const float* dy, const float* dz, const float* dw, float* tHit) {
+    using M = hn::Mask<D>;
+    const hn::RebindToSigned<D> di;
+    using VI = hn::Vec<decltype(di)>;
+    const size_t N = hn::Lanes(df), n = hits.size();
+    const V half = hn::Set(df, 0.5f);
+    uint64_t iterations = 0;
+    for (size_t base = 0; base < n; base += N * K) {
+        Q4<V> dir[K];
+        V t[K], step[K], stop2[K];
+        M active[K];
+        VI counts[K];
+        float* none[K] = {};
+        for (int h = 0; h < K; ++h) {
+            alignas(64) float lx[64] = {}, ly[64] = {}, lz[64] = {}, lw[64] = {}, lt[64] = {}, ls[64] = {};
+            const size_t from = std::min(n, base + size_t(h) * N), lanes = std::min(N, n - from);
+            for (size_t i = 0; i < lanes; ++i) {
+                const Bisection& b = hits[from + i];
+                lx[i] = dx[b.ray], ly[i] = dy[b.ray], lz[i] = dz[b.ray], lw[i] = dw[b.ray];
+                lt[i] = b.t, ls[i] = b.step;
+            }
+            dir[h] = {hn::Load(df, lx), hn::Load(df, ly), hn::Load(df, lz), hn::Load(df, lw)};
+            t[h] = hn::Load(df, lt), step[h] = hn::Load(df, ls), stop2[h] = c.bail2;
+            active[h] = hn::FirstN(df, lanes);
+            counts[h] = hn::Zero(di);
+        }
+        for (int m = 1; m < post; ++m) {
+            Q4<V> at[K];
+            Orbit<V, M, VI> o[K];
+            for (int h = 0; h < K; ++h) at[h] = c.at(t[h], dir[h]);
+            orbits<K, A, false>(df, c, at, active, stop2, counts, none, o);
+            for (int h = 0; h < K; ++h) {
+                step[h] = step[h] * half;
+                t[h] = hn::IfThenElse(o[h].escaped, t[h] + step[h], t[h] - step[h]);
+            }
+        }
+        for (int h = 0; h < K; ++h) {
+            alignas(64) float out[64];
+            hn::Store(t[h], df, out);
+            const size_t from = std::min(n, base + size_t(h) * N), lanes = std::min(N, n - from);
+            for (size_t i = 0; i < lanes; ++i) tHit[hits[from + i].ray] = out[i];
+            iterations += sumLanes(di, counts[h], N);
+        }
+    }
+    return iterations;
+}
+
 /// The packet marcher with lane refill: the rays stream through STREAMS packets of N lanes, and
 /// a lane whose ray is done takes the next ray once its packet has a second idle lane
 /// (refillThreshold; instead of the whole packet waiting for its slowest ray); the packets'
@@ -350,23 +410,21 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     const V one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f), zero = hn::Zero(df);
     const V zRes = hn::Set(df, float(p.zResolution));
     const V inf = hn::Set(df, std::numeric_limits<float>::infinity());
-    const V postSteps = hn::Set(df, float(p.postSteps));
     float* traces = p.skipEmpty ? traceBuffer(p.maxIterations, N * STREAMS) : nullptr;
     const size_t refillBelow = refillThreshold(N);
     const V relaxBy = hn::Set(df, RELAX);
 
     // One packet's rays: which ray each lane holds (-1: none), and per lane the direction, the
-    // interval, the grid step, grid index k, position t, post-step count m and step size, the
-    // result so far and the cut flag.
+    // interval, the grid step, grid index k, position t, the result so far and the cut flag.
     struct Stream {
         int ray[64];
         alignas(64) float lx[64], ly[64], lz[64], lw[64], l0[64], l1[64], ls[64];  // the lanes' ray inputs
         float* trace;
         Q4<V> dir;
-        V t0, t1, dt, k, t, m, step, result, cutLanes;
+        V t0, t1, dt, k, t, result, cutLanes;
         V perDt;         // hybrid: (1 - 2^-20) / dt, rounded: grid steps per unit of radius, never over
         V cov;           // hybrid: grid samples 0 .. cov are known outside (cones, certificates)
-        M post, active;  // lanes bisecting; lanes holding a ray that is not finished
+        M active;        // lanes holding a ray whose scan is not finished
         M relax;         // hybrid: the lane may still step past its certificate (RELAX)
         VI iterCount;
     };
@@ -379,14 +437,18 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         }
         S.trace = traces ? traces + size_t(h) * (size_t(p.maxIterations) + 1) * N : nullptr;
         S.dir = {zero, zero, zero, zero};
-        S.t0 = S.t1 = S.k = S.t = S.m = S.step = S.cutLanes = S.cov = zero;
+        S.t0 = S.t1 = S.k = S.t = S.cutLanes = S.cov = zero;
         S.dt = S.perDt = one;
         S.result = inf;
-        S.post = S.active = S.relax = hn::FirstN(df, 0);
+        S.active = S.relax = hn::FirstN(df, 0);
         S.iterCount = hn::Zero(di);
     }
     size_t next = 0;
     uint64_t iterations = 0;
+
+    // The rays whose scan found the set, bisected after the scan (bisect()).
+    thread_local std::vector<Bisection> found_;
+    found_.clear();
 
     // Writes the finished lanes' results and gives idle lanes the next rays.
     auto refill = [&](Stream& S) {
@@ -421,11 +483,8 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         S.cov = hn::IfThenElse(in, nk - one, S.cov);
         S.relax = hn::Or(S.relax, in);
         S.t = hn::IfThenElse(in, n0 + nk * ndt, S.t);
-        S.m = hn::IfThenElse(in, zero, S.m);
-        S.step = hn::IfThenElse(in, zero, S.step);
         S.result = hn::IfThenElse(in, inf, S.result);
         S.cutLanes = hn::IfThenElse(in, zero, S.cutLanes);
-        S.post = hn::AndNot(in, S.post);
         S.active = hn::Or(S.active, hn::AndNot(nk > zRes, in));
     };
 
@@ -439,9 +498,8 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             if (next >= count) break;
             continue;  // the rays just taken need no sample (k > z_resolution)
         }
-        // One orbit per lane: membership (stop at the bailout) for bisecting lanes and for
-        // the plain scan; membership plus the certificate's orbit (on past the escape) for
-        // hybrid's scanning lanes.
+        // One orbit per lane: membership (stop at the bailout) for the plain scan; membership
+        // plus the certificate's orbit (on past the escape) for hybrid's.
         Q4<V> at[STREAMS];
         M act[STREAMS];
         V stop2[STREAMS], skip[STREAMS], reach[STREAMS];
@@ -451,7 +509,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         for (int h = 0; h < STREAMS; ++h) {
             at[h] = c.at(st[h].t, st[h].dir);
             act[h] = st[h].active;
-            stop2[h] = p.skipEmpty ? hn::IfThenElse(st[h].post, bail2, c.goOn2) : bail2;
+            stop2[h] = p.skipEmpty ? c.goOn2 : bail2;
             counts[h] = st[h].iterCount;
             tr[h] = st[h].trace;
             skip[h] = reach[h] = one;
@@ -463,7 +521,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             bool anyScanOut = false;
             V t1s[STREAMS], radius[STREAMS];
             for (int h = 0; h < STREAMS; ++h) {
-                anyScanOut |= !hn::AllFalse(df, hn::And(hn::AndNot(st[h].post, st[h].active), o[h].escaped));
+                anyScanOut |= !hn::AllFalse(df, hn::And(st[h].active, o[h].escaped));
                 t1s[h] = st[h].t1;
             }
             if (anyScanOut) {
@@ -488,7 +546,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         for (int h = 0; h < STREAMS; ++h) {
             Stream& S = st[h];
             S.iterCount = counts[h];
-            const M scan = hn::AndNot(S.post, S.active);
+            const M scan = S.active;
             const M inside = hn::AndNot(o[h].escaped, S.active);
 
             // Hybrid's relaxed steps: a sample reached past the last certified one counts only if
@@ -499,8 +557,9 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
                 back = hn::And(scan, hn::Or(hn::And(inside, S.k > S.cov + one),
                                             hn::AndNot(inside, S.k - skip[h] > S.cov)));
 
-            // Scanning lanes that found the set: start bisecting half a step back. At the first
-            // sample (k = 0, t = near) the near clip cuts the set: the hit is there, a cut.
+            // Scanning lanes that found the set: their bisection starts half a step back (and
+            // is bisect()'s, below). At the first sample (k = 0, t = near) the near clip cuts
+            // the set: the hit is there, a cut.
             const M hit = hn::AndNot(back, hn::And(scan, inside));
             const M atNear = hn::And(hit, S.k == zero);
             S.result = hn::IfThenElse(atNear, S.t0, S.result);
@@ -509,13 +568,17 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             const M found = hn::AndNot(atNear, hit);
             if (p.postSteps == 0) {
                 S.result = hn::IfThenElse(found, S.t, S.result);
-                S.active = hn::AndNot(found, S.active);
-            } else {
-                S.step = hn::IfThenElse(found, S.dt * half, S.step);
-                S.t = hn::IfThenElse(found, S.t - S.dt * half, S.t);
-                S.m = hn::IfThenElse(found, one, S.m);
-                S.post = hn::Or(S.post, found);
+            } else if (!hn::AllFalse(df, found)) {
+                alignas(64) float from[64], by[64];
+                const V step = S.dt * half;
+                hn::Store(S.t - step, df, from);
+                hn::Store(step, df, by);
+                for (uint64_t b = maskBits(df, found); b; b &= b - 1) {
+                    const int i = __builtin_ctzll(b);
+                    found_.push_back({S.ray[i], from[i], by[i]});
+                }
             }
+            S.active = hn::AndNot(found, S.active);
 
             // Scanning lanes still outside: the next grid sample, or further by the certificate.
             const M miss = hn::AndNot(back, hn::AndNot(inside, scan));
@@ -529,18 +592,10 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             S.t = hn::IfThenElse(hn::Or(miss, back), S.t0 + S.k * S.dt, S.t);
             const M beyond = hn::And(miss, S.k > zRes);
             S.active = hn::AndNot(beyond, S.active);
-
-            // Bisecting lanes (not the ones that just started): move by half the last step.
-            const M bisect = hn::AndNot(hit, hn::And(S.post, S.active));
-            S.step = hn::IfThenElse(bisect, S.step * half, S.step);
-            S.t = hn::IfThenElse(bisect, hn::IfThenElse(inside, S.t - S.step, S.t + S.step), S.t);
-            S.m = hn::IfThenElse(bisect, S.m + one, S.m);
-            const M finished = hn::And(hn::And(S.post, S.active), S.m >= postSteps);
-            S.result = hn::IfThenElse(finished, S.t, S.result);
-            S.active = hn::AndNot(finished, S.active);
         }
     }
     for (Stream& S : st) refill(S);  // writes the last rays out (nothing is left to take)
+    if (!found_.empty()) iterations += bisect<A, STREAMS>(df, c, p.postSteps, found_, dx, dy, dz, dw, tHit);
     return iterations;
 }
 
