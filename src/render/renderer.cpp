@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "core/check.h"
@@ -77,9 +78,26 @@ uint64_t marchSecondSpans(const PacketMarch& pm, size_t n, const float* dx, cons
     return iters;
 }
 
-/// The depth pass's tiles: 64 cone blocks and 1024 rays a call keep the packet marcher's lanes
-/// and its packets in flight busy (a 16x16 tile has 16 cones: one packet, nothing to refill).
-constexpr int DEPTH_TILE = 32;
+/// The depth pass's tiles: 256 cone blocks and 4096 rays a call keep the cone chains' and the
+/// packet marcher's lanes and packets in flight busy. (A 32x32 tile's 64 cones filled the four
+/// packets of 16 lanes exactly, so a lane whose chain ended early idled until the last one
+/// did: callgrind at 1280x720 on AVX2, paper fig. 5, the cone pass 138.7M -> 121.4M
+/// instructions and the frame 1.9% fewer; a 16x16 tile has 16 cones: one packet, nothing to
+/// refill.)
+constexpr int DEPTH_TILE = 64;
+
+/// One depth tile's rays, stretches and cone blocks (traceDepth), kept per thread.
+struct DepthTileScratch {
+    static constexpr int MAXRAYS = DEPTH_TILE * DEPTH_TILE, MAXBLOCKS = MAXRAYS / 16;
+    alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], th[MAXRAYS],
+        ts[MAXRAYS];
+    alignas(64) float cx[MAXBLOCKS], cy[MAXBLOCKS], cz[MAXBLOCKS], cw[MAXBLOCKS], spread[MAXBLOCKS], c0[MAXBLOCKS],
+        c1[MAXBLOCKS], cOut[MAXBLOCKS];
+    alignas(64) double rx[MAXRAYS], ry[MAXRAYS], rz[MAXRAYS], rw[MAXRAYS], r0[MAXRAYS], r1[MAXRAYS];
+    uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS], rok[MAXRAYS];
+    int px[MAXRAYS], py[MAXRAYS], blockOf[MAXRAYS];
+    KeptSpan second[MAXRAYS];
+};
 
 /// The refinement pass's tiles and batches: a few percent of the pixels are refined, so small
 /// tiles would give the packets a handful of rays; 64x64 tiles and up to 1024 samples a batch
@@ -169,22 +187,20 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                 }
         } else {
             // Rays that can meet the set, in 4x4 blocks so neighbouring lanes stay coherent.
-            constexpr int MAXRAYS = DEPTH_TILE * DEPTH_TILE, MAXBLOCKS = MAXRAYS / 16;
-            alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], th[MAXRAYS],
-                ts[MAXRAYS];
-            alignas(64) float cx[MAXBLOCKS], cy[MAXBLOCKS], cz[MAXBLOCKS], cw[MAXBLOCKS], spread[MAXBLOCKS],
-                c0[MAXBLOCKS], c1[MAXBLOCKS], cOut[MAXBLOCKS];
-            uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS];
-            // cut.remove: overlap: the stretch past the removed region (thread_local: the spans'
-            // initialisers cleared 24 KB a tile where no cut asked for them)
-            thread_local std::vector<KeptSpan> secondSpans(MAXRAYS);
-            KeptSpan* second = secondSpans.data();
+            // The tile's arrays (some 400 KB) are kept per thread, off the stack.
+            thread_local std::unique_ptr<DepthTileScratch> kept;
+            if (!kept) kept = std::make_unique<DepthTileScratch>();
+            DepthTileScratch& k = *kept;
+            float *dx = k.dx, *dy = k.dy, *dz = k.dz, *dw = k.dw, *t0 = k.t0, *t1 = k.t1, *th = k.th, *ts = k.ts;
+            float *cx = k.cx, *cy = k.cy, *cz = k.cz, *cw = k.cw, *spread = k.spread, *c0 = k.c0, *c1 = k.c1,
+                  *cOut = k.cOut;
+            uint8_t *cut = k.cut, *clipBy = k.clipBy, *has2 = k.has2, *rok = k.rok;
+            KeptSpan* second = k.second;  // cut.remove: overlap: the stretch past the removed region
             bool anySecond = false;
-            int px[MAXRAYS], py[MAXRAYS], blockOf[MAXRAYS];
+            int *px = k.px, *py = k.py, *blockOf = k.blockOf;
             // The tile's primary rays, a row at a time (Camera::rowRays: ray(x, y)'s bits).
             // And their stretches, where those are just the sphere clip (rowIntervals: the same bits).
-            alignas(64) double rx[MAXRAYS], ry[MAXRAYS], rz[MAXRAYS], rw[MAXRAYS], r0[MAXRAYS], r1[MAXRAYS];
-            uint8_t rok[MAXRAYS];
+            double *rx = k.rx, *ry = k.ry, *rz = k.rz, *rw = k.rw, *r0 = k.r0, *r1 = k.r1;
             const int tw = x1 - x0;
             const bool sphereOnly = sphereClipOnly(setup);
             for (int y = y0; y < y1; ++y) {
