@@ -433,3 +433,31 @@ TEST_CASE("validate warns, at the key that moves the eye, about frames with the 
     CHECK(r.output.find("tl.yaml:5:3: warning: camera.position: the eye is inside the set in frames 13-19;") !=
           std::string::npos);
 }
+
+TEST_CASE("bench measures the rows asked for and --compare reads its own JSON back", "[cli][bench]") {
+    test::TempDir dir("bench");
+    const std::string json = dir / "run.json", rows = " --quick --threads 1 --rows 'fig. 5, hybrid'";
+    auto r = runJulia("bench" + rows + " --json " + json);
+    REQUIRE(r.status == 0);
+    CHECK(r.output.find("paper fig. 5, hybrid z2000") != std::string::npos);
+    CHECK(r.output.find("poststep") == std::string::npos);  // only the rows that match
+    const std::string text = test::readText(json);
+    std::smatch m;
+    REQUIRE(std::regex_search(text, m, std::regex("\"kernel_iterations_per_second\": ([0-9.e+]+)")));
+    CHECK(std::stod(m[1]) > 1e8);
+    // The row's share of the kernel rate: its iterations per second over the machine's.
+    REQUIRE(std::regex_search(text, m, std::regex("\"kernel_fraction\": ([0-9.e+-]+)")));
+    CHECK(std::stod(m[1]) > 0);
+    CHECK(std::stod(m[1]) < 1);
+    REQUIRE(std::regex_search(text, m, std::regex("\"iterations\": ([0-9]+)")));
+    CHECK(std::stoull(m[1]) > 0);
+    // Against the kept run: the row's speed-up (old seconds / new seconds) at the end of its line.
+    auto again = runJulia("bench" + rows + " --compare " + json);
+    REQUIRE(again.status == 0);
+    CHECK(std::regex_search(again.output, std::regex("paper fig\\. 5, hybrid z2000 [^\\n]* [0-9]+\\.[0-9]{2}x\\n")));
+    // A file that is no bench report: exit 2, naming the flag.
+    test::writeText(dir / "other.json", "{\"rows\": 3}\n");
+    auto bad = runJulia("bench" + rows + " --compare " + (dir / "other.json"));
+    CHECK(bad.status == 2);
+    CHECK(bad.output.find("--compare") != std::string::npos);
+}

@@ -174,32 +174,31 @@ int benchCommand(const BenchArgs& a) {
     std::cout << fmt::format("julia4d {} bench: {} thread(s), SIMD target {}\n", JULIA4D_VERSION, threads,
                              simdTarget());
 
-    // The machine's own rate for the bare kernel, on every thread at once.
-    std::vector<double> rates(static_cast<size_t>(threads), 0.0);
-    {
-        std::vector<std::thread> pool;
-        for (int t = 0; t < threads; ++t)
-            pool.emplace_back([&, t] { rates[size_t(t)] = kernelRate(a.quick ? 0.05 : 0.3); });
-        for (auto& t : pool) t.join();
-    }
+    // The machine's own rate for the bare kernel, on every thread at once: taken before the
+    // scenes and again after each, and the best kept, as each scene keeps its best frame (on a
+    // shared machine a single measurement may fall in another tenant's busy second, which made
+    // every share look larger).
     double kernel = 0;
-    for (double r : rates) kernel += r;
-    std::cout << fmt::format("kernel: branch-free q^2+mu in float, {:.2f} G iterations/s on {} thread(s)\n\n",
-                             kernel / 1e9, threads);
+    auto measureKernel = [&](double seconds) {
+        std::vector<double> rates(static_cast<size_t>(threads), 0.0);
+        std::vector<std::thread> pool;
+        for (int t = 0; t < threads; ++t) pool.emplace_back([&, t] { rates[size_t(t)] = kernelRate(seconds); });
+        for (auto& t : pool) t.join();
+        double sum = 0;
+        for (double r : rates) sum += r;
+        kernel = std::max(kernel, sum);
+    };
+    measureKernel(a.quick ? 0.05 : 0.3);
     report["version"] = JULIA4D_VERSION;
     report["threads"] = threads;
     report["simd"] = simdTarget();
-    report["kernel_iterations_per_second"] = kernel;
     report["rows"] = nlohmann::json::array();
 
-    // Mrays/s: primary samples (pixel centres and antialiasing); Msec/s: shadow rays and AO taps.
-    std::cout << fmt::format("{:<44} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>7} {:>6} {:>8}{}\n", "scene", "size",
-                             "s/frame", "Mrays/s", "Msec/s", "Giter/s", "iter/px", "kernel", "spp", "refined",
-                             old.empty() ? "" : fmt::format(" {:>8}", "speed-up"));
     RenderOptions opt;
     opt.threads = threads;
     opt.cancel = &g_interrupted;
     Image img;
+    std::vector<std::pair<std::string, RenderStats>> measured;
     for (const auto& bs : benchScenes(a.quick)) {
         if (!std::regex_search(bs.name, rows)) continue;
         RenderStats st, best;
@@ -209,14 +208,25 @@ int benchCommand(const BenchArgs& a) {
             renderInto(img, bs.scene, opt, &st);
             if (st.seconds < best.seconds) best = st;
         }
+        measured.push_back({bs.name, best});
+        if (!a.quick) measureKernel(0.1);
+    }
+    std::cout << fmt::format("kernel: branch-free q^2+mu in float, {:.2f} G iterations/s on {} thread(s) (best of {})\n\n",
+                             kernel / 1e9, threads, a.quick ? 1 : measured.size() + 1);
+    report["kernel_iterations_per_second"] = kernel;
+    // Mrays/s: primary samples (pixel centres and antialiasing); Msec/s: shadow rays and AO taps.
+    std::cout << fmt::format("{:<44} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>7} {:>6} {:>8}{}\n", "scene", "size",
+                             "s/frame", "Mrays/s", "Msec/s", "Giter/s", "iter/px", "kernel", "spp", "refined",
+                             old.empty() ? "" : fmt::format(" {:>8}", "speed-up"));
+    for (const auto& [name, best] : measured) {
         const double rate = double(best.iterations) / best.seconds;
         std::cout << fmt::format(
-            "{:<44} {:>9} {:>9.4f} {:>8.1f} {:>8.1f} {:>9.2f} {:>8.1f} {:>6.0f}% {:>6.2f} {:>7.1f}%{}\n", bs.name,
+            "{:<44} {:>9} {:>9.4f} {:>8.1f} {:>8.1f} {:>9.2f} {:>8.1f} {:>6.0f}% {:>6.2f} {:>7.1f}%{}\n", name,
             fmt::format("{}x{}", best.width, best.height), best.seconds, double(best.samples) / best.seconds / 1e6,
             double(best.secondary) / best.seconds / 1e6, rate / 1e9, double(best.iterations) / double(best.rays),
             100 * rate / kernel, double(best.samples) / double(best.rays), 100.0 * best.refined / double(best.rays),
-            speedup(old, bs.name, best.seconds));
-        report["rows"].push_back({{"scene", bs.name},
+            speedup(old, name, best.seconds));
+        report["rows"].push_back({{"scene", name},
                                   {"width", best.width},
                                   {"height", best.height},
                                   {"seconds", best.seconds},
