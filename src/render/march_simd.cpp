@@ -5,9 +5,11 @@
 
 #include <hwy/highway.h>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <tuple>
 #include <vector>
 
 #include "fractal/julia.h"  // CertConst, CERT_GO_ON
@@ -156,6 +158,82 @@ HWY_INLINE V certifiedSkip(D df, const OrbitConst<V>& c, const Orbit<V, M, VI>& 
     return out;
 }
 
+/// orbits() and certifiedSkips() for the first k (1 to 4) of the packets: a draining march
+/// (drainLanes) runs only the packets that still hold busy lanes.
+template <class A, bool TRACE, class D, class V, class M, class VI>
+HWY_INLINE void orbitsOf(int k, D df, const OrbitConst<V>& c, const Q4<V>* start, const M* active, const V* stop2,
+                         VI* iterCount, float* const* trace, Orbit<V, M, VI>* out) {
+    switch (k) {
+        case 1: return orbits<1, A, TRACE>(df, c, start, active, stop2, iterCount, trace, out);
+        case 2: return orbits<2, A, TRACE>(df, c, start, active, stop2, iterCount, trace, out);
+        case 3: return orbits<3, A, TRACE>(df, c, start, active, stop2, iterCount, trace, out);
+        default: return orbits<4, A, TRACE>(df, c, start, active, stop2, iterCount, trace, out);
+    }
+}
+template <class D, class V, class M, class VI>
+HWY_INLINE void certifiedSkipsOf(int k, D df, const OrbitConst<V>& c, const Orbit<V, M, VI>* o, float* const* trace,
+                                 const V* tFar, V* out) {
+    switch (k) {
+        case 1: return certifiedSkips<1>(df, c, o, trace, tFar, out);
+        case 2: return certifiedSkips<2>(df, c, o, trace, tFar, out);
+        case 3: return certifiedSkips<3>(df, c, o, trace, tFar, out);
+        default: return certifiedSkips<4>(df, c, o, trace, tFar, out);
+    }
+}
+
+/// Once a march has nothing left to take, it drains: its busy lanes are moved into as few
+/// packets as hold them, and only those packets run (an orbit loop costs the same for one busy
+/// lane or sixteen). The cone chains use it: their lengths vary widely, and draining, two thirds
+/// of their lane-iterations idled (the defaults at 1280x720, AVX-512). The rays' marcher does
+/// not: its batches are longer and its drains shorter, and on AVX2 moving lanes cost more
+/// instructions than it saved (callgrind, the defaults at 640x360). A lane's state (`fields` of its
+/// packet, its relax bit and the item it holds, `ray`) moves whole, so an item's arithmetic is
+/// the same in whichever lane it ends. The finished lanes are written out first (`refill`,
+/// which takes nothing now). Returns how many packets, from the first, hold busy lanes; the
+/// others are left empty.
+template <int STREAMS, class D, class Stream, class Refill, class Fields>
+HWY_INLINE int drainLanes(D df, Stream* st, const Refill& refill, const Fields& fields) {
+    const size_t N = hn::Lanes(df);
+    uint64_t bits[STREAMS];
+    size_t total = 0;
+    int last = 0;
+    for (int h = 0; h < STREAMS; ++h) {
+        bits[h] = maskBits(df, st[h].active);
+        total += size_t(__builtin_popcountll(bits[h]));
+        if (bits[h]) last = h + 1;
+    }
+    const int need = int((total + N - 1) / N);
+    if (need >= last) return last;
+    for (int h = 0; h < STREAMS; ++h) refill(st[h]);
+    constexpr size_t FIELDS = std::tuple_size<decltype(fields(st[0]))>::value;
+    alignas(64) float v[STREAMS][FIELDS][64];
+    uint64_t relax[STREAMS];
+    for (int h = 0; h < last; ++h) {
+        const auto f = fields(st[h]);
+        for (size_t m = 0; m < FIELDS; ++m) hn::Store(*f[m], df, v[h][m]);
+        relax[h] = maskBits(df, st[h].relax);
+    }
+    const uint64_t all = N >= 64 ? ~0ull : (1ull << N) - 1;
+    int g = 0;
+    for (int h = need; h < last; ++h)
+        for (uint64_t b = bits[h]; b; b &= b - 1) {
+            const int i = __builtin_ctzll(b);
+            while (!(~bits[g] & all)) ++g;  // the first packet with a free lane (there is one)
+            const int j = __builtin_ctzll(~bits[g] & all);
+            for (size_t m = 0; m < FIELDS; ++m) v[g][m][j] = v[h][m][i];
+            relax[g] = (relax[g] & ~(1ull << j)) | (((relax[h] >> i) & 1) << j);
+            st[g].ray[j] = st[h].ray[i], st[h].ray[i] = -1;
+            bits[g] |= 1ull << j;
+        }
+    for (int h = 0; h < last; ++h) {
+        const auto f = fields(st[h]);
+        for (size_t m = 0; m < FIELDS; ++m) *f[m] = hn::Load(df, v[h][m]);
+        st[h].active = bitsMask(df, h < need ? bits[h] : 0);
+        st[h].relax = bitsMask(df, relax[h]);
+    }
+    return need;
+}
+
 template <class A, class D>
 OrbitConst<hn::Vec<D>> orbitConst(D df, const PacketMarch& p) {
     const ::j4d::Q4<float> mu{p.mu[0], p.mu[1], p.mu[2], p.mu[3]};
@@ -219,6 +297,7 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     using VI = hn::Vec<decltype(di)>;
     const size_t N = hn::Lanes(df);
     constexpr int STREAMS = 4;  // with 16 lanes, a depth tile's 64 cones at once (2 measured 1-3% slower once tiles were whole)
+    static_assert(STREAMS <= 4, "orbitsOf and certifiedSkipsOf dispatch up to 4 packets");
     const OrbitConst<V> c = orbitConst<A>(df, p);
     const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const V maxSteps = hn::Set(df, 256.0f);  // at most this many balls per chain
@@ -227,7 +306,7 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     const size_t refillBelow = refillThreshold(N);
 
     struct Stream {
-        int cone[64];
+        int ray[64];  // the cone each lane holds (-1: none)
         alignas(64) float lx[64], ly[64], lz[64], lw[64], ls[64], l0[64], l1[64];  // the lanes' cone inputs
         float* trace;
         Q4<V> axis;
@@ -239,7 +318,7 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     for (int h = 0; h < STREAMS; ++h) {
         Stream& S = st[h];
         for (size_t i = 0; i < N; ++i) {
-            S.cone[i] = -1;
+            S.ray[i] = -1;
             S.lx[i] = S.ly[i] = S.lz[i] = S.lw[i] = S.ls[i] = S.l0[i] = S.l1[i] = 0;
         }
         S.trace = traces + size_t(h) * (size_t(p.maxIterations) + 1) * N;
@@ -257,7 +336,7 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
         alignas(64) float res[64];
         hn::Store(hn::Min(S.result, S.t1), df, res);
         const uint64_t take = refillLanes(
-            idleLanes(df, S.active), S.cone, next, count, [&](int i, size_t r) { tOut[r] = res[i]; },
+            idleLanes(df, S.active), S.ray, next, count, [&](int i, size_t r) { tOut[r] = res[i]; },
             [&](int i, size_t r) {
                 S.lx[i] = axp[r], S.ly[i] = ayp[r], S.lz[i] = azp[r], S.lw[i] = awp[r];
                 S.ls[i] = spreadp[r], S.l0[i] = t0p[r], S.l1[i] = t1p[r];
@@ -282,13 +361,18 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
             busy |= !hn::AllFalse(df, S.active);
         }
         if (!busy) break;
+        // Packets 0 .. used - 1 hold busy lanes (drainLanes, once no cone is left to take).
+        const int used = next < count ? STREAMS : drainLanes<STREAMS>(df, st, refill, [](Stream& S) {
+            return std::array<V*, 9>{&S.axis.r, &S.axis.i, &S.axis.j, &S.axis.k, &S.spread,
+                                     &S.t1, &S.t, &S.result, &S.steps};
+        });
         Q4<V> at[STREAMS];
         M act[STREAMS];
         V stop2[STREAMS], t1s[STREAMS], d[STREAMS];
         VI counts[STREAMS];
         float* tr[STREAMS];
         Orbit<V, M, VI> o[STREAMS];
-        for (int h = 0; h < STREAMS; ++h) {
+        for (int h = 0; h < used; ++h) {
             at[h] = c.at(st[h].t, st[h].axis);
             act[h] = st[h].active;
             stop2[h] = c.goOn2;
@@ -296,10 +380,10 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
             tr[h] = st[h].trace;
             t1s[h] = st[h].t1;
         }
-        orbits<STREAMS, A, true>(df, c, at, act, stop2, counts, tr, o);
+        orbitsOf<A, true>(used, df, c, at, act, stop2, counts, tr, o);
         // Inside points have no empty ball (advance <= 0 ends the cone).
-        certifiedSkips<STREAMS>(df, c, o, tr, t1s, d);
-        for (int h = 0; h < STREAMS; ++h) {
+        certifiedSkipsOf(used, df, c, o, tr, t1s, d);
+        for (int h = 0; h < used; ++h) {
             Stream& S = st[h];
             S.iterCount = counts[h];
             const V width = S.t * S.spread;
@@ -487,6 +571,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         S.cutLanes = hn::IfThenElse(in, zero, S.cutLanes);
         S.active = hn::Or(S.active, hn::AndNot(nk > zRes, in));
     };
+
 
     for (;;) {
         bool busy = false;
