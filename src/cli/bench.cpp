@@ -211,8 +211,9 @@ int benchCommand(const BenchArgs& a) {
         measured.push_back({bs.name, best});
         if (!a.quick) measureKernel(0.1);
     }
-    std::cout << fmt::format("kernel: branch-free q^2+mu in float, {:.2f} G iterations/s on {} thread(s) (best of {})\n\n",
-                             kernel / 1e9, threads, a.quick ? 1 : measured.size() + 1);
+    std::cout << fmt::format(
+        "kernel: branch-free q^2+mu in float, {:.2f} G iterations/s on {} thread(s) (best of {})\n\n", kernel / 1e9,
+        threads, a.quick ? 1 : measured.size() + 1);
     report["kernel_iterations_per_second"] = kernel;
     // Mrays/s: primary samples (pixel centres and antialiasing); Msec/s: shadow rays and AO taps.
     std::cout << fmt::format("{:<44} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>7} {:>6} {:>8}{}\n", "scene", "size",
