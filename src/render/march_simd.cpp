@@ -159,10 +159,13 @@ HWY_INLINE V certifiedSkip(D df, const OrbitConst<V>& c, const Orbit<V, M, VI>& 
 }
 
 /// orbits() and certifiedSkips() for the first k (1 to 4) of the packets: a draining march
-/// (drainLanes) runs only the packets that still hold busy lanes.
+/// (drainLanes) runs only the packets that still hold busy lanes. Not inlined: inlining the four
+/// loops into each cone chain, per algebra and per target, took the fuzz build (clang, ASan) 565 s
+/// and 2.5 GB for this file, against 231 s and 1.2 GB as calls. A call per chain step costs no
+/// measurable time (callgrind, the defaults at 640x360: 0.2% more instructions).
 template <class A, bool TRACE, class D, class V, class M, class VI>
-HWY_INLINE void orbitsOf(int k, D df, const OrbitConst<V>& c, const Q4<V>* start, const M* active, const V* stop2,
-                         VI* iterCount, float* const* trace, Orbit<V, M, VI>* out) {
+HWY_NOINLINE void orbitsOf(int k, D df, const OrbitConst<V>& c, const Q4<V>* start, const M* active, const V* stop2,
+                           VI* iterCount, float* const* trace, Orbit<V, M, VI>* out) {
     switch (k) {
         case 1: return orbits<1, A, TRACE>(df, c, start, active, stop2, iterCount, trace, out);
         case 2: return orbits<2, A, TRACE>(df, c, start, active, stop2, iterCount, trace, out);
@@ -171,8 +174,8 @@ HWY_INLINE void orbitsOf(int k, D df, const OrbitConst<V>& c, const Q4<V>* start
     }
 }
 template <class D, class V, class M, class VI>
-HWY_INLINE void certifiedSkipsOf(int k, D df, const OrbitConst<V>& c, const Orbit<V, M, VI>* o, float* const* trace,
-                                 const V* tFar, V* out) {
+HWY_NOINLINE void certifiedSkipsOf(int k, D df, const OrbitConst<V>& c, const Orbit<V, M, VI>* o, float* const* trace,
+                                   const V* tFar, V* out) {
     switch (k) {
         case 1: return certifiedSkips<1>(df, c, o, trace, tFar, out);
         case 2: return certifiedSkips<2>(df, c, o, trace, tFar, out);
