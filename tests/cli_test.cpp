@@ -314,8 +314,8 @@ TEST_CASE("resume after a kill completes the animation with nothing lost", "[cli
     std::string tl = dir / "tl.yaml";
     test::writeText(
         tl,
-        "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 160, height: 120}\nfps: 10\nframes: 120\n"
-        "tracks:\n  camera.rotate.xz:\n    - {frame: 0, value: 0, interp: linear}\n    - {frame: 120, value: 90}\n");
+        "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 160, height: 120, samples: 4}\nfps: 10\nframes: 60\n"
+        "tracks:\n  camera.rotate.xz:\n    - {frame: 0, value: 0, interp: linear}\n    - {frame: 60, value: 90}\n");
     REQUIRE(runJulia("animate " + tl + " -q -o " + (dir / "ref/f_%03d.png")).status == 0);
     // Start a run, kill it hard once some frames are there.
     pid_t pid = test::spawnJulia({"animate", tl, "-q", "--threads", "1", "-o", dir / "out/f_%03d.png"}, dir / "log");
@@ -337,13 +337,13 @@ TEST_CASE("resume after a kill completes the animation with nothing lost", "[cli
             CHECK(readImage(e.path().string()).width == 160);
         }
     CHECK(before >= 5);
-    CHECK(before < 120);
+    CHECK(before < 60);
     auto r = runJulia("animate " + tl + " --resume -o " + (dir / "out/f_%03d.png") + " --stats " + (dir / "st.json"));
     REQUIRE(r.status == 0);
     std::string st = test::readText(dir / "st.json");
-    CHECK(st.find("\"rendered\": " + std::to_string(120 - before)) != std::string::npos);
+    CHECK(st.find("\"rendered\": " + std::to_string(60 - before)) != std::string::npos);
     CHECK(tempFiles(dir / "out") == 0);  // what the killed run had half-written is gone
-    for (int f = 0; f < 120; ++f) {
+    for (int f = 0; f < 60; ++f) {
         char name[32];
         std::snprintf(name, sizeof name, "f_%03d.png", f);
         CHECK(sameFiles(dir / ("ref/" + std::string(name)), dir / ("out/" + std::string(name))));
