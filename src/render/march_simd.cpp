@@ -441,17 +441,18 @@ uint64_t bisect(D df, const OrbitConst<V>& c, int post, const std::vector<Bisect
         M active[K];
         VI counts[K];
         float* none[K] = {};
+        size_t from[K], lanes[K];  // packet h holds hits[from[h] ..] in its first lanes[h] lanes
         for (int h = 0; h < K; ++h) {
             alignas(64) float lx[64] = {}, ly[64] = {}, lz[64] = {}, lw[64] = {}, lt[64] = {}, ls[64] = {};
-            const size_t from = std::min(n, base + size_t(h) * N), lanes = std::min(N, n - from);
-            for (size_t i = 0; i < lanes; ++i) {
-                const Bisection& b = hits[from + i];
+            from[h] = std::min(n, base + size_t(h) * N), lanes[h] = std::min(N, n - from[h]);
+            for (size_t i = 0; i < lanes[h]; ++i) {
+                const Bisection& b = hits[from[h] + i];
                 lx[i] = dx[b.ray], ly[i] = dy[b.ray], lz[i] = dz[b.ray], lw[i] = dw[b.ray];
                 lt[i] = b.t, ls[i] = b.step;
             }
             dir[h] = {hn::Load(df, lx), hn::Load(df, ly), hn::Load(df, lz), hn::Load(df, lw)};
             t[h] = hn::Load(df, lt), step[h] = hn::Load(df, ls), stop2[h] = c.bail2;
-            active[h] = hn::FirstN(df, lanes);
+            active[h] = hn::FirstN(df, lanes[h]);
             counts[h] = hn::Zero(di);
         }
         for (int m = 1; m < post; ++m) {
@@ -467,8 +468,7 @@ uint64_t bisect(D df, const OrbitConst<V>& c, int post, const std::vector<Bisect
         for (int h = 0; h < K; ++h) {
             alignas(64) float out[64];
             hn::Store(t[h], df, out);
-            const size_t from = std::min(n, base + size_t(h) * N), lanes = std::min(N, n - from);
-            for (size_t i = 0; i < lanes; ++i) tHit[hits[from + i].ray] = out[i];
+            for (size_t i = 0; i < lanes[h]; ++i) tHit[hits[from[h] + i].ray] = out[i];
             iterations += sumLanes(di, counts[h], N);
         }
     }
@@ -574,7 +574,6 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         S.cutLanes = hn::IfThenElse(in, zero, S.cutLanes);
         S.active = hn::Or(S.active, hn::AndNot(nk > zRes, in));
     };
-
 
     for (;;) {
         bool busy = false;

@@ -86,19 +86,6 @@ uint64_t marchSecondSpans(const PacketMarch& pm, size_t n, const float* dx, cons
 /// refill.)
 constexpr int DEPTH_TILE = 64;
 
-/// One depth tile's rays, stretches and cone blocks (traceDepth), kept per thread.
-struct DepthTileScratch {
-    static constexpr int MAXRAYS = DEPTH_TILE * DEPTH_TILE, MAXBLOCKS = MAXRAYS / 16;
-    alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], th[MAXRAYS],
-        ts[MAXRAYS];
-    alignas(64) float cx[MAXBLOCKS], cy[MAXBLOCKS], cz[MAXBLOCKS], cw[MAXBLOCKS], spread[MAXBLOCKS], c0[MAXBLOCKS],
-        c1[MAXBLOCKS], cOut[MAXBLOCKS];
-    alignas(64) double rx[MAXRAYS], ry[MAXRAYS], rz[MAXRAYS], rw[MAXRAYS], r0[MAXRAYS], r1[MAXRAYS];
-    uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS], rok[MAXRAYS];
-    int px[MAXRAYS], py[MAXRAYS], blockOf[MAXRAYS];
-    KeptSpan second[MAXRAYS];
-};
-
 /// The refinement pass's tiles and batches: a few percent of the pixels are refined, so small
 /// tiles would give the packets a handful of rays; 64x64 tiles and up to 1024 samples a batch
 /// (64 pixels at 16 samples) fill them.
@@ -113,6 +100,99 @@ double coneLean2(const Vec4& d, const Vec4& axis) {
 float coneSpread(double widest) {
     return float(std::sqrt(std::max(widest, 0.0)) * (1 + 1e-6));
 }
+
+/// One depth tile's rays, stretches and cone blocks (traceDepth), kept per thread: the rays that
+/// can meet the set, packed in 4x4 blocks so neighbouring lanes stay coherent, one cone a block.
+struct DepthTileScratch {
+    static constexpr int MAXRAYS = DEPTH_TILE * DEPTH_TILE, MAXBLOCKS = MAXRAYS / 16;
+    // The packed rays: direction, first stretch, depth found, where the cones start them.
+    alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], th[MAXRAYS],
+        ts[MAXRAYS];
+    // The blocks' cones: axis, spread, interval, and where the set may begin.
+    alignas(64) float cx[MAXBLOCKS], cy[MAXBLOCKS], cz[MAXBLOCKS], cw[MAXBLOCKS], spread[MAXBLOCKS], c0[MAXBLOCKS],
+        c1[MAXBLOCKS], cOut[MAXBLOCKS];
+    // The tile's primary rays, a row at a time (Camera::rowRays: ray(x, y)'s bits), and their
+    // stretches where those are just the sphere clip (rowIntervals: the same bits; rok: one).
+    alignas(64) double rx[MAXRAYS], ry[MAXRAYS], rz[MAXRAYS], rw[MAXRAYS], r0[MAXRAYS], r1[MAXRAYS];
+    uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS], rok[MAXRAYS];
+    int px[MAXRAYS], py[MAXRAYS], blockOf[MAXRAYS];
+    KeptSpan second[MAXRAYS];  // cut.remove: overlap: the stretch past the removed region (has2)
+    size_t n = 0, blocks = 0;  // packed rays and cones
+
+    /// Packs the rays of tile [x0, x1) x [y0, y1) and marches them; returns f's applications.
+    uint64_t march(const Camera& cam, const MarchSetup& setup, const PacketMarch& pm, int x0, int y0, int x1,
+                   int y1) {
+        const int tw = x1 - x0;
+        const bool sphereOnly = sphereClipOnly(setup);
+        for (int y = y0; y < y1; ++y) {
+            const size_t row = size_t(y - y0) * size_t(tw);
+            cam.rowRays(x0, y, tw, rx + row, ry + row, rz + row, rw + row);
+            if (sphereOnly)
+                rowIntervals(setup, cam.eye, tw, rx + row, ry + row, rz + row, rw + row, r0 + row, r1 + row,
+                             rok + row);
+        }
+        bool anySecond = false;
+        n = 0, blocks = 0;
+        for (int by = y0; by < y1; by += 4)
+            for (int bx = x0; bx < x1; bx += 4) {
+                int ex = std::min(bx + 4, x1), ey = std::min(by + 4, y1);
+                // The cone around this block: axis through its centre, spread to its widest ray.
+                Vec4 axis = glm::normalize(cam.toWorld(cam.screen(0.5 * (bx + ex - 1), 0.5 * (by + ey - 1))));
+                double widest = 0, lo = INFINITY, hi = 0;
+                size_t first = n;
+                for (int y = by; y < ey; ++y)
+                    for (int x = bx; x < ex; ++x) {
+                        const size_t r = size_t(y - y0) * size_t(tw) + size_t(x - x0);
+                        const Vec4 d(rx[r], ry[r], rz[r], rw[r]);
+                        double a, b;  // the first stretch, and who cut its near end
+                        uint8_t code = CUT_NEAR, two = 0;
+                        if (sphereOnly) {  // the sphere's (rowIntervals), or none
+                            if (!rok[r]) continue;
+                            a = r0[r], b = r1[r];
+                        } else {
+                            KeptSpan spans[2];
+                            const int count = rayIntervals(setup, cam.eye, d, spans);
+                            if (!count) continue;
+                            a = spans[0].t0, b = spans[0].t1, code = spans[0].code;
+                            if (count > 1) second[n] = spans[1], two = 1, anySecond = true;
+                        }
+                        clipBy[n] = code, has2[n] = two;
+                        dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
+                        t0[n] = float(a), t1[n] = float(b);
+                        px[n] = x, py[n] = y, blockOf[n] = int(blocks);
+                        widest = std::max(widest, coneLean2(d, axis));
+                        lo = std::min(lo, a), hi = std::max(hi, b);
+                        ++n;
+                    }
+                if (n == first) continue;
+                cx[blocks] = float(axis.x), cy[blocks] = float(axis.y), cz[blocks] = float(axis.z),
+                cw[blocks] = float(axis.w);
+                spread[blocks] = coneSpread(widest);
+                c0[blocks] = float(lo), c1[blocks] = float(hi);
+                ++blocks;
+            }
+        uint64_t iterations = 0;
+        const float* tStart = nullptr;
+        if (pm.skipEmpty && blocks) {
+            iterations += coneStart(pm, blocks, cx, cy, cz, cw, spread, c0, c1, cOut);
+            for (size_t i = 0; i < n; ++i) ts[i] = cOut[blockOf[i]];
+            tStart = ts;
+        }
+        iterations += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th, cut);
+        if (anySecond) iterations += marchSecondSpans(pm, n, dx, dy, dz, dw, second, has2, th, cut, clipBy);
+        return iterations;
+    }
+
+    /// The hits of the last march() into img's depth and cut buffers, counted into hits.
+    void write(Image& img, uint64_t& hits) const {
+        for (size_t i = 0; i < n; ++i)
+            if (std::isfinite(th[i])) {
+                ++hits;
+                img.depth[img.index(px[i], py[i])] = th[i];
+                img.cut[img.index(px[i], py[i])] = cut[i] ? clipBy[i] : CUT_NONE;
+            }
+    }
+};
 
 /// Cones over the square groups of `side` pixels of a tile: each cone's axis goes through its
 /// square's centre and its spread reaches the widest ray added to it; chained before the finer
@@ -186,83 +266,10 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                     }
                 }
         } else {
-            // Rays that can meet the set, in 4x4 blocks so neighbouring lanes stay coherent.
-            // The tile's arrays (some 400 KB) are kept per thread, off the stack.
-            thread_local std::unique_ptr<DepthTileScratch> kept;
+            thread_local std::unique_ptr<DepthTileScratch> kept;  // some 400 KB: off the stack
             if (!kept) kept = std::make_unique<DepthTileScratch>();
-            DepthTileScratch& k = *kept;
-            float *dx = k.dx, *dy = k.dy, *dz = k.dz, *dw = k.dw, *t0 = k.t0, *t1 = k.t1, *th = k.th, *ts = k.ts;
-            float *cx = k.cx, *cy = k.cy, *cz = k.cz, *cw = k.cw, *spread = k.spread, *c0 = k.c0, *c1 = k.c1,
-                  *cOut = k.cOut;
-            uint8_t *cut = k.cut, *clipBy = k.clipBy, *has2 = k.has2, *rok = k.rok;
-            KeptSpan* second = k.second;  // cut.remove: overlap: the stretch past the removed region
-            bool anySecond = false;
-            int *px = k.px, *py = k.py, *blockOf = k.blockOf;
-            // The tile's primary rays, a row at a time (Camera::rowRays: ray(x, y)'s bits).
-            // And their stretches, where those are just the sphere clip (rowIntervals: the same bits).
-            double *rx = k.rx, *ry = k.ry, *rz = k.rz, *rw = k.rw, *r0 = k.r0, *r1 = k.r1;
-            const int tw = x1 - x0;
-            const bool sphereOnly = sphereClipOnly(setup);
-            for (int y = y0; y < y1; ++y) {
-                const size_t row = size_t(y - y0) * size_t(tw);
-                cam.rowRays(x0, y, tw, rx + row, ry + row, rz + row, rw + row);
-                if (sphereOnly)
-                    rowIntervals(setup, cam.eye, tw, rx + row, ry + row, rz + row, rw + row, r0 + row, r1 + row,
-                                 rok + row);
-            }
-            size_t n = 0, blocks = 0;
-            for (int by = y0; by < y1; by += 4)
-                for (int bx = x0; bx < x1; bx += 4) {
-                    int ex = std::min(bx + 4, x1), ey = std::min(by + 4, y1);
-                    // The cone around this block: axis through its centre, spread to its widest ray.
-                    Vec4 axis = glm::normalize(cam.toWorld(cam.screen(0.5 * (bx + ex - 1), 0.5 * (by + ey - 1))));
-                    double widest = 0, lo = INFINITY, hi = 0;
-                    size_t first = n;
-                    for (int y = by; y < ey; ++y)
-                        for (int x = bx; x < ex; ++x) {
-                            const size_t r = size_t(y - y0) * size_t(tw) + size_t(x - x0);
-                            const Vec4 d(rx[r], ry[r], rz[r], rw[r]);
-                            double a, b;  // the first stretch, and who cut its near end
-                            uint8_t code = CUT_NEAR, two = 0;
-                            if (sphereOnly) {  // the sphere's (rowIntervals), or none
-                                if (!rok[r]) continue;
-                                a = r0[r], b = r1[r];
-                            } else {
-                                KeptSpan spans[2];
-                                const int count = rayIntervals(setup, cam.eye, d, spans);
-                                if (!count) continue;
-                                a = spans[0].t0, b = spans[0].t1, code = spans[0].code;
-                                if (count > 1) second[n] = spans[1], two = 1, anySecond = true;
-                            }
-                            clipBy[n] = code, has2[n] = two;
-                            dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
-                            t0[n] = float(a), t1[n] = float(b);
-                            px[n] = x, py[n] = y, blockOf[n] = int(blocks);
-                            widest = std::max(widest, coneLean2(d, axis));
-                            lo = std::min(lo, a), hi = std::max(hi, b);
-                            ++n;
-                        }
-                    if (n == first) continue;
-                    cx[blocks] = float(axis.x), cy[blocks] = float(axis.y), cz[blocks] = float(axis.z),
-                    cw[blocks] = float(axis.w);
-                    spread[blocks] = coneSpread(widest);
-                    c0[blocks] = float(lo), c1[blocks] = float(hi);
-                    ++blocks;
-                }
-            const float* tStart = nullptr;
-            if (pm.skipEmpty && blocks) {
-                localIters += coneStart(pm, blocks, cx, cy, cz, cw, spread, c0, c1, cOut);
-                for (size_t i = 0; i < n; ++i) ts[i] = cOut[blockOf[i]];
-                tStart = ts;
-            }
-            localIters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th, cut);
-            if (anySecond) localIters += marchSecondSpans(pm, n, dx, dy, dz, dw, second, has2, th, cut, clipBy);
-            for (size_t i = 0; i < n; ++i)
-                if (std::isfinite(th[i])) {
-                    ++localHits;
-                    pass.img.depth[pass.img.index(px[i], py[i])] = th[i];
-                    pass.img.cut[pass.img.index(px[i], py[i])] = cut[i] ? clipBy[i] : CUT_NONE;
-                }
+            localIters += kept->march(cam, setup, pm, x0, y0, x1, y1);
+            kept->write(pass.img, localHits);
         }
         iters += localIters;
         hits += localHits;
