@@ -391,7 +391,10 @@ struct Refiner {
             th[MAXRAYS];
         int slotOf[MAXRAYS];
         uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS];
-        KeptSpan second[MAXRAYS];  // cut.remove: overlap: the stretch past the removed region
+        // cut.remove: overlap: the stretch past the removed region. Kept per thread: KeptSpan's
+        // default initialisers would clear 24 KB a batch, cut or not.
+        thread_local std::vector<KeptSpan> seconds(MAXRAYS);
+        KeptSpan* second = seconds.data();
         bool anySecond = false;
         uint64_t iters = 0;
         if (!usePackets(scene)) {
