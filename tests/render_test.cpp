@@ -431,7 +431,8 @@ TEST_CASE("every SIMD instruction set gives bit-identical depths", "[march][simd
     Scene s = fig5(64, 48);
     s.march.zResolution = 600;
     auto targets = simdTargets();
-    REQUIRE(targets.size() >= 2);  // at least one SIMD target and Highway's scalar fallback
+    REQUIRE(targets.size() >= 2);  // Release: every SIMD target and Highway's scalar fallback;
+                                   // the sanitizer builds (-march=x86-64-v2): SSE4 and up
     for (auto m : {Method::PostStep, Method::Hybrid}) {
         s.march.method = m;
         Image best = renderDepth(s);
