@@ -117,11 +117,11 @@ struct DepthTileScratch {
     uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS], rok[MAXRAYS];
     int px[MAXRAYS], py[MAXRAYS], blockOf[MAXRAYS];
     KeptSpan second[MAXRAYS];  // cut.remove: overlap: the stretch past the removed region (has2)
-    size_t n = 0, blocks = 0;  // packed rays and cones
 
-    /// Packs the rays of tile [x0, x1) x [y0, y1) and marches them; returns f's applications.
-    uint64_t march(const Camera& cam, const MarchSetup& setup, const PacketMarch& pm, int x0, int y0, int x1,
-                   int y1) {
+    /// Packs the rays of tile [x0, x1) x [y0, y1), marches them and writes their hits into img's
+    /// depth and cut buffers, counted into hits; returns f's applications.
+    uint64_t march(const Camera& cam, const MarchSetup& setup, const PacketMarch& pm, int x0, int y0, int x1, int y1,
+                   Image& img, uint64_t& hits) {
         const int tw = x1 - x0;
         const bool sphereOnly = sphereClipOnly(setup);
         for (int y = y0; y < y1; ++y) {
@@ -132,7 +132,7 @@ struct DepthTileScratch {
                              rok + row);
         }
         bool anySecond = false;
-        n = 0, blocks = 0;
+        size_t n = 0, blocks = 0;  // packed rays and cones
         for (int by = y0; by < y1; by += 4)
             for (int bx = x0; bx < x1; bx += 4) {
                 int ex = std::min(bx + 4, x1), ey = std::min(by + 4, y1);
@@ -180,17 +180,13 @@ struct DepthTileScratch {
         }
         iterations += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th, cut);
         if (anySecond) iterations += marchSecondSpans(pm, n, dx, dy, dz, dw, second, has2, th, cut, clipBy);
-        return iterations;
-    }
-
-    /// The hits of the last march() into img's depth and cut buffers, counted into hits.
-    void write(Image& img, uint64_t& hits) const {
         for (size_t i = 0; i < n; ++i)
             if (std::isfinite(th[i])) {
                 ++hits;
                 img.depth[img.index(px[i], py[i])] = th[i];
                 img.cut[img.index(px[i], py[i])] = cut[i] ? clipBy[i] : CUT_NONE;
             }
+        return iterations;
     }
 };
 
@@ -268,8 +264,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
         } else {
             thread_local std::unique_ptr<DepthTileScratch> kept;  // some 400 KB: off the stack
             if (!kept) kept = std::make_unique<DepthTileScratch>();
-            localIters += kept->march(cam, setup, pm, x0, y0, x1, y1);
-            kept->write(pass.img, localHits);
+            localIters += kept->march(cam, setup, pm, x0, y0, x1, y1, pass.img, localHits);
         }
         iters += localIters;
         hits += localHits;
