@@ -50,9 +50,10 @@ struct OrbitConst {
 };
 
 /// Iterates f for the lanes in `active` until |q|^2 > stop2 or n iterations; counts them.
-/// The escape test (|q|^2 > bail2) comes before the stop test and stop2 >= bail2, so a lane
+/// The escape test (|q|^2 > bail2) is taken with the stop test and stop2 >= bail2, so a lane
 /// never stops without its escape being decided. Lanes that have stopped keep iterating
-/// (values they no longer need, possibly inf or NaN) rather than being masked every step.
+/// (values they no longer need, possibly inf or NaN) rather than being masked every step; their
+/// escape was already recorded, and lanes that were never active are masked out at the end.
 /// With a trace (TRACE), sqrt(|q_j|^2) (|q_j|^2 clamped to the largest float) is stored at
 /// trace[j * N] for j = 0 .. end, for the certificate's backward pass: the same bits as taking
 /// the root there, but here the roots are off the orbit's chain of dependent operations, while
@@ -63,42 +64,47 @@ struct OrbitConst {
 /// packet-iteration alone, 6.1 ns with two chains interleaved). Each packet's lanes still see
 /// only their own arithmetic; a packet whose lanes have all stopped merely iterates on, masked,
 /// until the others stop too.
+///
+/// The loop is turned so that only q_j is carried from one pass to the next: each pass squares
+/// the components of q_j, takes the norm's tests for j, then forms q_{j+1} (left unused when
+/// the loop ends there). Carrying the squares as well (the form before) kept 9 vectors a packet
+/// live, 36 for four packets: more than AVX-512's 32 registers, so they went through the stack.
 template <int K, class A, bool TRACE, class D, class V, class M, class VI>
-HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M* active, const V* stop2,
-                       VI* iterCount, float* const* trace, Orbit<V, M, VI>* out) {
+HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M* active, V stop2, VI* iterCount,
+                       float* const* trace, Orbit<V, M, VI>* out) {
     const hn::RebindToSigned<D> di;
     const size_t N = hn::Lanes(df);
     const V big = hn::Set(df, std::numeric_limits<float>::max());
-    Q4<V> q[K], sq[K];  // sq: squares(q), shared by the norm and the next square
-    VI stopIter[K];
+    const VI oneI = hn::Set(di, 1);
+    Q4<V> q[K];
+    VI steps[K];  // per lane: the iterations taken while running (its stop index, or n)
     M running[K], escaped[K];
     for (int h = 0; h < K; ++h) {
-        q[h] = start[h];
-        sq[h] = squares(q[h]);
-        if constexpr (TRACE) hn::StoreU(hn::Sqrt(hn::Min(sumSquares(sq[h]), big)), df, trace[h]);
-        stopIter[h] = hn::Set(di, c.maxIterations);
+        const Q4<V> sq = squares(start[h]);
+        if constexpr (TRACE) hn::StoreU(hn::Sqrt(hn::Min(sumSquares(sq), big)), df, trace[h]);
+        q[h] = A::sqr(start[h], sq) + c.mu;
+        steps[h] = hn::Zero(di);
         running[h] = active[h];
         escaped[h] = hn::FirstN(df, 0);
     }
     int it = 1;
-    for (; it <= c.maxIterations; ++it) {
+    for (;; ++it) {
         M any = hn::FirstN(df, 0);
         for (int h = 0; h < K; ++h) {
-            q[h] = A::sqr(q[h], sq[h]) + c.mu;
-            sq[h] = squares(q[h]);
-            const V r2 = sumSquares(sq[h]);
+            const Q4<V> sq = squares(q[h]);
+            const V r2 = sumSquares(sq);
             if constexpr (TRACE) hn::StoreU(hn::Sqrt(hn::Min(r2, big)), df, trace[h] + size_t(it) * N);
-            escaped[h] = hn::Or(escaped[h], hn::And(running[h], r2 > c.bail2));
-            const M stop = hn::And(running[h], r2 > stop2[h]);
-            stopIter[h] = hn::IfThenElse(hn::RebindMask(di, stop), hn::Set(di, it), stopIter[h]);
-            running[h] = hn::AndNot(stop, running[h]);
+            escaped[h] = hn::Or(escaped[h], r2 > c.bail2);
+            steps[h] = hn::IfThenElse(hn::RebindMask(di, running[h]), steps[h] + oneI, steps[h]);
+            running[h] = hn::AndNot(r2 > stop2, running[h]);
             any = hn::Or(any, running[h]);
+            q[h] = A::sqr(q[h], sq) + c.mu;  // q_{it+1}: unused if the loop ends here
         }
-        if (hn::AllFalse(df, any)) break;
+        if (it >= c.maxIterations || hn::AllFalse(df, any)) break;
     }
     for (int h = 0; h < K; ++h) {
-        iterCount[h] = hn::IfThenElse(hn::RebindMask(di, active[h]), iterCount[h] + stopIter[h], iterCount[h]);
-        out[h] = {escaped[h], stopIter[h], it > c.maxIterations ? c.maxIterations : it};
+        iterCount[h] = iterCount[h] + steps[h];
+        out[h] = {hn::And(escaped[h], active[h]), steps[h], it};
     }
 }
 
@@ -107,17 +113,20 @@ template <class A, bool TRACE, class D, class V, class M, class VI>
 HWY_INLINE Orbit<V, M, VI> orbit(D df, const OrbitConst<V>& c, Q4<V> q, M active, V stop2, VI& iterCount,
                                  float* trace) {
     Orbit<V, M, VI> o;
-    orbits<1, A, TRACE>(df, c, &q, &active, &stop2, &iterCount, &trace, &o);
+    orbits<1, A, TRACE>(df, c, &q, &active, stop2, &iterCount, &trace, &o);
     return o;
 }
 
 /// The certificate's backward step (fractal/julia.h: certBack), lane by lane, given a0 = sqrt(r2).
+/// Where num <= 0 the step gives 0 whatever the root is, so the root's argument needs no clamp
+/// (it may be negative there, and the root NaN, unused): one operation less on the chain of
+/// dependent ones from step to step, which the backward pass waits on.
 template <class V>
 HWY_INLINE V certBack(const OrbitConst<V>& c, V rNext, V a0) {
     const V zero = hn::Zero(hn::DFromV<V>());
     const V a = a0 * c.hi;
     const V num = rNext - c.twoGamma * (a * a + c.muNorm);
-    const V root = hn::Sqrt(a * a + hn::Max(num, zero) * c.invCG);
+    const V root = hn::Sqrt(a * a + num * c.invCG);
     return hn::IfThenElse(num > zero, (root - a) * c.shrink - c.slack * root, zero);
 }
 
@@ -164,7 +173,7 @@ HWY_INLINE V certifiedSkip(D df, const OrbitConst<V>& c, const Orbit<V, M, VI>& 
 /// and 2.5 GB for this file, against 231 s and 1.2 GB as calls. A call per chain step costs no
 /// measurable time (callgrind, the defaults at 640x360: 0.2% more instructions).
 template <class A, bool TRACE, class D, class V, class M, class VI>
-HWY_NOINLINE void orbitsOf(int k, D df, const OrbitConst<V>& c, const Q4<V>* start, const M* active, const V* stop2,
+HWY_NOINLINE void orbitsOf(int k, D df, const OrbitConst<V>& c, const Q4<V>* start, const M* active, V stop2,
                            VI* iterCount, float* const* trace, Orbit<V, M, VI>* out) {
     switch (k) {
         case 1: return orbits<1, A, TRACE>(df, c, start, active, stop2, iterCount, trace, out);
@@ -371,19 +380,18 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
         });
         Q4<V> at[STREAMS];
         M act[STREAMS];
-        V stop2[STREAMS], t1s[STREAMS], d[STREAMS];
+        V t1s[STREAMS], d[STREAMS];
         VI counts[STREAMS];
         float* tr[STREAMS];
         Orbit<V, M, VI> o[STREAMS];
         for (int h = 0; h < used; ++h) {
             at[h] = c.at(st[h].t, st[h].axis);
             act[h] = st[h].active;
-            stop2[h] = c.goOn2;
             counts[h] = st[h].iterCount;
             tr[h] = st[h].trace;
             t1s[h] = st[h].t1;
         }
-        orbitsOf<A, true>(used, df, c, at, act, stop2, counts, tr, o);
+        orbitsOf<A, true>(used, df, c, at, act, c.goOn2, counts, tr, o);
         // Inside points have no empty ball (advance <= 0 ends the cone).
         certifiedSkipsOf(used, df, c, o, tr, t1s, d);
         for (int h = 0; h < used; ++h) {
@@ -437,7 +445,7 @@ uint64_t bisect(D df, const OrbitConst<V>& c, int post, const std::vector<Bisect
     uint64_t iterations = 0;
     for (size_t base = 0; base < n; base += N * K) {
         Q4<V> dir[K];
-        V t[K], step[K], stop2[K];
+        V t[K], step[K];
         M active[K];
         VI counts[K];
         float* none[K] = {};
@@ -451,7 +459,7 @@ uint64_t bisect(D df, const OrbitConst<V>& c, int post, const std::vector<Bisect
                 lt[i] = b.t, ls[i] = b.step;
             }
             dir[h] = {hn::Load(df, lx), hn::Load(df, ly), hn::Load(df, lz), hn::Load(df, lw)};
-            t[h] = hn::Load(df, lt), step[h] = hn::Load(df, ls), stop2[h] = c.bail2;
+            t[h] = hn::Load(df, lt), step[h] = hn::Load(df, ls);
             active[h] = hn::FirstN(df, lanes[h]);
             counts[h] = hn::Zero(di);
         }
@@ -459,7 +467,7 @@ uint64_t bisect(D df, const OrbitConst<V>& c, int post, const std::vector<Bisect
             Q4<V> at[K];
             Orbit<V, M, VI> o[K];
             for (int h = 0; h < K; ++h) at[h] = c.at(t[h], dir[h]);
-            orbits<K, A, false>(df, c, at, active, stop2, counts, none, o);
+            orbits<K, A, false>(df, c, at, active, c.bail2, counts, none, o);
             for (int h = 0; h < K; ++h) {
                 step[h] = step[h] * half;
                 t[h] = hn::IfThenElse(o[h].escaped, t[h] + step[h], t[h] - step[h]);
@@ -589,20 +597,19 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         // plus the certificate's orbit (on past the escape) for hybrid's.
         Q4<V> at[STREAMS];
         M act[STREAMS];
-        V stop2[STREAMS], skip[STREAMS], reach[STREAMS];
+        V skip[STREAMS], reach[STREAMS];
         VI counts[STREAMS];
         float* tr[STREAMS];
         Orbit<V, M, VI> o[STREAMS];
         for (int h = 0; h < STREAMS; ++h) {
             at[h] = c.at(st[h].t, st[h].dir);
             act[h] = st[h].active;
-            stop2[h] = p.skipEmpty ? c.goOn2 : bail2;
             counts[h] = st[h].iterCount;
             tr[h] = st[h].trace;
             skip[h] = reach[h] = one;
         }
         if (p.skipEmpty) {
-            orbits<STREAMS, A, true>(df, c, at, act, stop2, counts, tr, o);
+            orbits<STREAMS, A, true>(df, c, at, act, c.goOn2, counts, tr, o);
             // Samples k+1 .. k+skip-1 lie within (skip - 1) dt < x dt <= the usable radius.
             // Written so that inf skips everything and NaN nothing.
             bool anyScanOut = false;
@@ -628,7 +635,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
                 }
             }
         } else {
-            orbits<STREAMS, A, false>(df, c, at, act, stop2, counts, tr, o);
+            orbits<STREAMS, A, false>(df, c, at, act, bail2, counts, tr, o);
         }
         for (int h = 0; h < STREAMS; ++h) {
             Stream& S = st[h];
