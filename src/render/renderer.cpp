@@ -4,12 +4,15 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fmt/format.h>
 #include <limits>
 #include <memory>
 #include <vector>
 
 #include "core/check.h"
+#include "core/clones.h"
 #include "core/error.h"
 #include "render/march.h"
 #include "render/march_simd.h"
@@ -20,6 +23,20 @@
 namespace j4d {
 
 namespace {
+
+/// Whether any of d[0 .. n) is finite (a hit in a depth row): one pass with no early exit, which
+/// the compiler vectorises (std::any_of's early exit kept it a loop of branches: 1.4% of a paper
+/// frame).
+J4D_VECTOR_CLONES
+bool anyFinite(const float* d, int n) {
+    uint32_t any = 0;
+    for (int i = 0; i < n; ++i) {
+        uint32_t bits;
+        std::memcpy(&bits, d + i, sizeof bits);
+        any |= uint32_t((bits & 0x7f800000u) != 0x7f800000u);  // exponent not all ones: finite
+    }
+    return any != 0;
+}
 
 struct DepthPass {
     Image& img;
@@ -650,7 +667,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
         for (int y = y0; y < y1; ++y) {
             if (normals == Normals::ZBuffer4) {
                 const float* d = &img.depth[img.index(x0, y)];
-                if (std::any_of(d, d + (x1 - x0), [](float v) { return std::isfinite(v); }))
+                if (anyFinite(d, x1 - x0))
                     depthNormalsRow(img, cam, rays, y, x0, x1, rowNormals);
             }
             for (int x = x0; x < x1; ++x) {
