@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -97,6 +98,15 @@ double runSeconds(const std::string& cmd) {
     int rc = std::system(cmd.c_str());
     if (rc != 0) throw RuntimeError("benchmark command failed: " + cmd);
     return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+/// CPU seconds (user and system) used so far by this process (RUSAGE_SELF) or by its waited-for
+/// children (RUSAGE_CHILDREN): unlike wall time, time the machine gave to others does not count.
+double cpuSeconds(int who) {
+    rusage u{};
+    getrusage(who, &u);
+    auto sec = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+    return sec(u.ru_utime) + sec(u.ru_stime);
 }
 
 /// The rows of an earlier --json run, by name: seconds per frame.
@@ -282,23 +292,40 @@ int benchCommand(const BenchArgs& a) {
                              png10 / 10, speedup(old, "animation: png10_paper", png10));
     const int frames = a.animationFrames;
     writeTimeline(frames, false);
-    // The same frames rendered in-process with no output at all, to see what encoding adds.
-    double renderOnly = 0;
-    {
-        Timeline anim = loadTimeline(tl);
+    // The same frames rendered in-process with no output at all, to see what encoding adds: once
+    // before the H.264 run and once after, so that a machine getting faster or slower over the
+    // minutes (shared machines do) moves both sides alike. CPU time is taken too: the time the
+    // machine gave to others does not count in it.
+    Timeline anim = loadTimeline(tl);
+    auto renderAll = [&](double& cpu) {
+        const double c0 = cpuSeconds(RUSAGE_SELF);
         auto t = Clock::now();
         for (int f = 0; f < anim.frameCount; ++f) renderInto(img, anim.frameScene(f), opt);
-        renderOnly = std::chrono::duration<double>(Clock::now() - t).count();
-    }
-    std::cout << fmt::format("{} frames 1280x720, defaults, render only: {:7.2f} s ({:.3f} s a frame){}\n", frames,
-                             renderOnly, renderOnly / frames, speedup(old, "animation: render_only", renderOnly));
+        cpu += cpuSeconds(RUSAGE_SELF) - c0;
+        return std::chrono::duration<double>(Clock::now() - t).count();
+    };
+    double renderCpu = 0;
+    const double before = renderAll(renderCpu);
+    const double c0 = cpuSeconds(RUSAGE_CHILDREN);
     double h264 = runSeconds(self + " animate " + tl + " -q" + th + " -o " + (dir / "a.mp4").string());
-    const double share = (h264 - renderOnly) / h264;
+    const double h264Cpu = cpuSeconds(RUSAGE_CHILDREN) - c0;
+    const double after = renderAll(renderCpu);
+    const double renderOnly = 0.5 * (before + after);
+    renderCpu *= 0.5;
+    std::cout << fmt::format("{} frames 1280x720, defaults, render only: {:7.2f} s ({:.3f} s a frame; {:.2f} and {:.2f} s, "
+                             "before and after the H.264 run){}\n",
+                             frames, renderOnly, renderOnly / frames, before, after,
+                             speedup(old, "animation: render_only", renderOnly));
+    const double share = (h264 - renderOnly) / h264, cpuShare = (h264Cpu - renderCpu) / h264Cpu;
     std::cout << fmt::format("{} frames 1280x720, defaults, to H.264:    {:7.2f} s ({:.3f} s a frame){}; encoding "
                              "and start-up add {:.1f}%\n",
                              frames, h264, h264 / frames, speedup(old, "animation: h264", h264), 100 * share);
-    report["animation"] = {{"frames", frames},      {"png10_paper", png10},   {"render_only", renderOnly},
-                           {"h264", h264},          {"encoding_share", share}};
+    std::cout << fmt::format("  CPU time: render only {:.2f} s, to H.264 {:.2f} s; encoding and start-up take {:.1f}% "
+                             "of the CPU\n",
+                             renderCpu, h264Cpu, 100 * cpuShare);
+    report["animation"] = {{"frames", frames},        {"png10_paper", png10},        {"render_only", renderOnly},
+                           {"h264", h264},            {"encoding_share", share},     {"render_only_cpu", renderCpu},
+                           {"h264_cpu", h264Cpu},     {"encoding_cpu_share", cpuShare}};
 
     if (!a.povray.empty()) {
         // POV-Ray 3.7's julia_fractal on the same set (bench/povray-julia.pov), same size and threads.
