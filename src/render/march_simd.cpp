@@ -501,7 +501,6 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     constexpr int STREAMS = 4;  // packets in flight: 4 measured 5% faster a default frame than 2 (shadow rays: no gain past 2)
 
     const OrbitConst<V> c = orbitConst<A>(df, p);
-    const V bail2 = c.bail2;
     const V one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f), zero = hn::Zero(df);
     const V zRes = hn::Set(df, float(p.zResolution));
     const V inf = hn::Set(df, std::numeric_limits<float>::infinity());
@@ -635,7 +634,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
                 }
             }
         } else {
-            orbits<STREAMS, A, false>(df, c, at, act, bail2, counts, tr, o);
+            orbits<STREAMS, A, false>(df, c, at, act, c.bail2, counts, tr, o);
         }
         for (int h = 0; h < STREAMS; ++h) {
             Stream& S = st[h];
