@@ -297,24 +297,24 @@ int benchCommand(const BenchArgs& a) {
     // minutes (shared machines do) moves both sides alike. CPU time is taken too: the time the
     // machine gave to others does not count in it.
     Timeline anim = loadTimeline(tl);
-    auto renderAll = [&](double& cpu) {
+    struct Timed {
+        double wall, cpu;
+    };
+    auto renderAll = [&] {
         const double c0 = cpuSeconds(RUSAGE_SELF);
         auto t = Clock::now();
         for (int f = 0; f < anim.frameCount; ++f) renderInto(img, anim.frameScene(f), opt);
-        cpu += cpuSeconds(RUSAGE_SELF) - c0;
-        return std::chrono::duration<double>(Clock::now() - t).count();
+        return Timed{std::chrono::duration<double>(Clock::now() - t).count(), cpuSeconds(RUSAGE_SELF) - c0};
     };
-    double renderCpu = 0;
-    const double before = renderAll(renderCpu);
+    const Timed before = renderAll();
     const double c0 = cpuSeconds(RUSAGE_CHILDREN);
     double h264 = runSeconds(self + " animate " + tl + " -q" + th + " -o " + (dir / "a.mp4").string());
     const double h264Cpu = cpuSeconds(RUSAGE_CHILDREN) - c0;
-    const double after = renderAll(renderCpu);
-    const double renderOnly = 0.5 * (before + after);
-    renderCpu *= 0.5;
+    const Timed after = renderAll();
+    const double renderOnly = 0.5 * (before.wall + after.wall), renderCpu = 0.5 * (before.cpu + after.cpu);
     std::cout << fmt::format("{} frames 1280x720, defaults, render only: {:7.2f} s ({:.3f} s a frame; {:.2f} and {:.2f} s, "
                              "before and after the H.264 run){}\n",
-                             frames, renderOnly, renderOnly / frames, before, after,
+                             frames, renderOnly, renderOnly / frames, before.wall, after.wall,
                              speedup(old, "animation: render_only", renderOnly));
     const double share = (h264 - renderOnly) / h264, cpuShare = (h264Cpu - renderCpu) / h264Cpu;
     std::cout << fmt::format("{} frames 1280x720, defaults, to H.264:    {:7.2f} s ({:.3f} s a frame){}; encoding "
