@@ -221,11 +221,11 @@ namespace {
 /// ray finds the set (the ground truth for hard shadows).
 struct ShadowProbe {
     FieldPacket fp;
-    Vec4 L = glm::normalize(Vec4(-1, 1, 1, 0.25));
+    Vec4 L;
     std::vector<float> x, y, z, w, t1, minStep, bias;
     std::vector<bool> blockedTruly;
 
-    explicit ShadowProbe(const Scene& s) {
+    explicit ShadowProbe(const Scene& s, const Vec4& light = {-1, 1, 1, 0.25}) : L(glm::normalize(light)) {
         fp.algebra = s.fractal.algebra;
         for (int c = 0; c < 4; ++c) fp.mu[c] = float(s.fractal.mu[c]);
         fp.maxIterations = s.fractal.maxIterations;
@@ -304,27 +304,32 @@ TEST_CASE("shadows: relaxed steps shadow the rays that plain steps shadow", "[sh
 
 TEST_CASE("shadows: shorter steps keep the occluders where zero divisors break the estimate", "[shading][shadows]") {
     // Hard shadows of the hypercomplex and cquat sets against membership every 0.001 along each
-    // ray: with the quaternions' 0.9 of the estimate, rays step over occluders (5.9% and 3.7% of
-    // them here); with shadowSafety's share far fewer do.
-    for (Algebra alg : {Algebra::Hypercomplex, Algebra::CQuat}) {
-        Scene s = dusty(160, 120);
-        s.fractal.algebra = alg;
-        const ShadowProbe probe(s);
-        const size_t n = probe.size();
-        REQUIRE(n > 3000);
-        auto wrongAt = [&](float safety) {
-            uint64_t iterations = 0;
-            const std::vector<float> vis = probe.visibility(0.0f, safety, shadowRelax(alg), iterations);
-            size_t wrong = 0;
-            for (size_t i = 0; i < n; ++i) wrong += (vis[i] == 0) != probe.blockedTruly[i];
-            return wrong;
-        };
-        const size_t before = wrongAt(0.9f), now = wrongAt(shadowSafety(alg));
-        INFO(int(alg) << ": " << n << " rays, wrong at 0.9: " << before << ", at " << shadowSafety(alg) << ": " << now);
-        CHECK(before > n / 40);
-        CHECK(now <= n / 50);
-        CHECK(now * 3 < before);
-    }
+    // ray, toward a side light and toward the presets' key light: with the quaternions' 0.9 of
+    // the estimate, rays step over occluders (5.9% and 3.7% of them toward the side light, 7% and
+    // 2% toward the key light); with shadowSafety's share under 1% do (hypercomplex at 0.4 missed
+    // 1.6% and 2.3%: the lit patches inside its studio frames' shadows).
+    const Vec4 lights[2] = {{-1, 1, 1, 0.25}, {-1, 1, 1, 0}};
+    for (Algebra alg : {Algebra::Hypercomplex, Algebra::CQuat})
+        for (const Vec4& light : lights) {
+            Scene s = dusty(160, 120);
+            s.fractal.algebra = alg;
+            const ShadowProbe probe(s, light);
+            const size_t n = probe.size();
+            REQUIRE(n > 3000);
+            auto wrongAt = [&](float safety) {
+                uint64_t iterations = 0;
+                const std::vector<float> vis = probe.visibility(0.0f, safety, shadowRelax(alg), iterations);
+                size_t wrong = 0;
+                for (size_t i = 0; i < n; ++i) wrong += (vis[i] == 0) != probe.blockedTruly[i];
+                return wrong;
+            };
+            const size_t before = wrongAt(0.9f), now = wrongAt(shadowSafety(alg));
+            INFO(int(alg) << ", light w " << light.w << ": " << n << " rays, wrong at 0.9: " << before << ", at "
+                          << shadowSafety(alg) << ": " << now);
+            CHECK(before > n / 70);
+            CHECK(now <= n / 100);
+            CHECK(now * 3 < before);
+        }
 }
 
 TEST_CASE("shadows: a side light darkens a share of the set", "[shading][shadows]") {

@@ -54,7 +54,7 @@ struct ColorOrbit {
     double mu[4] = {0, 0, 0, 0};
     int maxIterations = 8;
     double bailout = 4;
-    double radius2 = 0;             // potential: where the orbit stops (fractal/julia.h DE_RADIUS2)
+    double radius2 = 0;            // potential: where the orbit stops (fractal/julia.h DE_RADIUS2)
     const double* trap = nullptr;  // orbit trap: the trap point (4 values); null = potential
 };
 void colorOrbits(const ColorOrbit& f, size_t count, const double* px, const double* py, const double* pz,
@@ -87,13 +87,18 @@ inline float shadowRelax(Algebra a) {
 }
 
 /// The share of the Newton estimate a shadow ray's step trusts. Where zero divisors make the
-/// estimate overshoot (hypercomplex, complexified quaternions), rays stepped over occluders:
-/// against membership as above, wrong rays at 0.9 / 0.6 / 0.4 / 0.25: hypercomplex 616 / 394 /
-/// 136 / 57, cquat 286 / 94 / 8 / 23; the studio frames of both lose their speckled shadow
-/// edges at 0.4, for at most 2% more iterations. Quaternions and the commutative algebra keep 0.9
-/// (commutative: 127 / 137 / 220 / 391, smaller steps are worse there).
+/// estimate overshoot (hypercomplex, complexified quaternions), rays step over occluders. Hard
+/// shadows toward the default set's key light (-1, 1, 1, 0), 320x180, against membership every
+/// 0.001 along each ray (tests/shading_test.cpp: ShadowProbe), wrong rays at 0.9 / 0.4 / 0.3 /
+/// 0.2 / 0.15: hypercomplex 7.3% / 2.4% / 1.1% / 0.06% / 0.02% for 1, 1.7, 2.2, 3.1 and 3.9 times
+/// the iterations; cquat 1.8% / 0.03% / 0.01% / 0.02%. At 0.4 the hypercomplex studio frames
+/// showed lit patches where the set stood between the surface and the light (beside speckled
+/// islands of shadow); at 0.2 the shadow is whole, for 3% more iterations a default frame.
+/// Quaternions and the commutative algebra keep 0.9 (quaternion 0.02% wrong; commutative, from
+/// an earlier count of 160x120: 0.9 / 0.6 / 0.4 / 0.25 wrong 127 / 137 / 220 / 391 rays,
+/// smaller steps are worse there).
 inline float shadowSafety(Algebra a) {
-    return a == Algebra::Hypercomplex || a == Algebra::CQuat ? 0.4f : 0.9f;
+    return a == Algebra::Hypercomplex ? 0.2f : a == Algebra::CQuat ? 0.4f : 0.9f;
 }
 
 }  // namespace j4d
