@@ -434,6 +434,33 @@ TEST_CASE("validate warns, at the key that moves the eye, about frames with the 
           std::string::npos);
 }
 
+TEST_CASE("bench --ab times two builds in turn, row by row", "[cli][bench]") {
+    // The build against itself: the same rows on both sides, the same work (iterations).
+    test::TempDir dir("bench-ab");
+    const std::string json = dir / "ab.json", rows = " --quick --threads 1 --rows 'fig. 5, hybrid'";
+    auto r = runJulia("bench" + rows + " --ab " + J4D_BINARY + " --rounds 2 --json " + json);
+    REQUIRE(r.status == 0);
+    CHECK(r.output.find("2 rounds, 1 thread(s)") != std::string::npos);
+    CHECK(std::regex_search(r.output, std::regex("paper fig\\. 5, hybrid z2000 +[0-9.]+ +[0-9.]+ +[0-9.]+x +[0-9.]+x "
+                                                 "\\([0-9.]+-[0-9.]+x\\) +same\\n")));
+    CHECK(r.output.find("poststep") == std::string::npos);
+    const std::string text = test::readText(json);
+    CHECK(text.find("\"rounds\": 2") != std::string::npos);
+    CHECK(text.find("\"same_work\": true") != std::string::npos);
+    std::smatch m;
+    REQUIRE(std::regex_search(text, m, std::regex("\"other_seconds\": ([0-9.e+-]+)")));
+    CHECK(std::stod(m[1]) > 0);
+    // No such program: exit 2, naming the flag. A program that writes no report: a failure, not 0.
+    auto missing = runJulia("bench" + rows + " --ab " + (dir / "nothing"));
+    CHECK(missing.status == 2);
+    CHECK(missing.output.find("--ab") != std::string::npos);
+    auto other = runJulia("bench" + rows + " --ab /bin/true --rounds 1");
+    CHECK(other.status == 1);
+    CHECK(other.output.find("wrote no report") != std::string::npos);
+    // --rounds means nothing without --ab.
+    CHECK(runJulia("bench" + rows + " --rounds 2").status == 2);
+}
+
 TEST_CASE("bench measures the rows asked for and --compare reads its own JSON back", "[cli][bench]") {
     test::TempDir dir("bench");
     const std::string json = dir / "run.json", rows = " --quick --threads 1 --rows 'fig. 5, hybrid'";

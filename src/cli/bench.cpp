@@ -1,6 +1,7 @@
 // julia4d bench: fixed benchmark scenes, timed, beside the machine's own kernel rate and,
 // when asked, POV-Ray's julia_fractal on the same set. --json keeps a run; --compare prints each
-// row's speed-up against a kept run, so every change is measured against the last.
+// row's speed-up against a kept run, so every change is measured against the last; --ab times
+// this build and another one in turn, for machines whose speed drifts between two runs.
 
 #include <algorithm>
 #include <cerrno>
@@ -167,6 +168,118 @@ double startupMs(const std::vector<std::string>& args) {
     return ms[2];
 }
 
+/// One build's scene rows from a child `bench --json` run: seconds a frame and iterations.
+struct AbRow {
+    double seconds;
+    uint64_t iterations;
+};
+
+std::map<std::string, AbRow> abSide(const std::string& exe, const BenchArgs& a, const std::string& json) {
+    std::vector<std::string> args = {exe, "bench", "--threads", std::to_string(a.threads), "--repeats",
+                                     std::to_string(a.repeats), "--animation-frames", "0", "--json", json};
+    if (!a.rows.empty()) args.insert(args.end(), {"--rows", a.rows});
+    if (a.quick) args.push_back("--quick");
+    std::error_code ec;
+    fs::remove(json, ec);  // a report left from the round before must not stand in for this one
+    spawnMs(args);         // throws where it fails
+    if (!fs::exists(json)) throw RuntimeError(exe + " bench --json wrote no report (is it julia4d?)");
+    std::map<std::string, AbRow> out;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(readInputFile(json, CMDLINE, "--ab"));
+        for (const auto& row : j.at("rows"))
+            out[row.at("scene").get<std::string>()] = {row.at("seconds").get<double>(),
+                                                       row.at("iterations").get<uint64_t>()};
+    } catch (const nlohmann::json::exception& e) {
+        throw RuntimeError(exe + " bench --json wrote no scene rows (" + e.what() + ")");
+    }
+    return out;
+}
+
+/// --ab OTHER: both builds' bench (as child processes, with the same flags) `rounds` times in
+/// turn, the first of each round alternating, so that each row's two sides are timed in the
+/// same minutes: on a shared machine the speed drifts by more than most changes between two
+/// whole runs. Each side keeps its best frame of every row; the speed-up is OTHER's best over
+/// this build's (above 1: this build is faster), beside the median and range of the rounds' own
+/// ratios, and whether both did the same work (the same iterations).
+int abCommand(const BenchArgs& a) {
+    if (::access(a.ab.c_str(), X_OK) != 0)
+        throw InputError(CMDLINE, "--ab", a.ab + ": not an executable file (" + std::strerror(errno) + ")");
+    const std::string self = fs::read_symlink("/proc/self/exe").string();
+    const int threads = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    BenchArgs child = a;
+    child.threads = threads;
+    const fs::path dir = fs::temp_directory_path() / ("julia4d-ab-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    struct RemoveDir {  // also where a side fails
+        fs::path dir;
+        ~RemoveDir() {
+            std::error_code ec;
+            fs::remove_all(dir, ec);
+        }
+    } removeDir{dir};
+    std::cout << fmt::format("julia4d {} bench --ab {}: {} rounds, {} thread(s), the best of {} frame(s) a round\n",
+                             JULIA4D_VERSION, a.ab, a.rounds, threads, a.quick ? 1 : std::max(1, a.repeats));
+    std::vector<std::string> order;  // the rows in this build's order
+    std::map<std::string, std::vector<AbRow>> mine, theirs;
+    for (int r = 0; r < a.rounds; ++r) {
+        for (int side = 0; side < 2; ++side) {
+            const bool me = (side == 0) == (r % 2 == 0);
+            const auto rows = abSide(me ? self : a.ab, child, (dir / "side.json").string());
+            for (const auto& [name, row] : rows) {
+                if (me && r == 0) order.push_back(name);
+                (me ? mine : theirs)[name].push_back(row);
+            }
+        }
+        if (::isatty(2)) std::cerr << fmt::format("round {} of {} done\r", r + 1, a.rounds) << std::flush;
+    }
+    if (::isatty(2)) std::cerr << "\n";
+    // Rows in the bench's order; rows only the other build has come last.
+    std::vector<std::string> names = order;
+    for (const auto& [name, _] : theirs)
+        if (!mine.count(name)) names.push_back(name);
+    std::cout << fmt::format("\n{:<44} {:>10} {:>10} {:>9} {:>22} {:>8}\n", "scene", "this s", "other s", "speed-up",
+                             "rounds: median (range)", "work");
+    nlohmann::json report = {{"ab", a.ab}, {"rounds", a.rounds}, {"threads", threads}, {"rows", nlohmann::json::array()}};
+    auto best = [](const std::vector<AbRow>& v) {
+        double s = 1e30;
+        for (const AbRow& x : v) s = std::min(s, x.seconds);
+        return s;
+    };
+    for (const auto& name : names) {
+        const auto m = mine.find(name), t = theirs.find(name);
+        if (m == mine.end() || t == theirs.end()) {
+            const double s = best(m != mine.end() ? m->second : t->second);
+            std::cout << fmt::format("{:<44} {:>10} {:>10} {:>9} {:>22} {:>8}\n", name,
+                                     m != mine.end() ? fmt::format("{:.4f}", s) : "-",
+                                     t != theirs.end() ? fmt::format("{:.4f}", s) : "-", "", "", "");
+            continue;
+        }
+        std::vector<double> ratios;
+        bool same = true;
+        for (size_t i = 0; i < std::min(m->second.size(), t->second.size()); ++i) {
+            ratios.push_back(t->second[i].seconds / m->second[i].seconds);
+            same = same && t->second[i].iterations == m->second[i].iterations;
+        }
+        std::sort(ratios.begin(), ratios.end());
+        const double mineBest = best(m->second), theirBest = best(t->second), median = ratios[ratios.size() / 2];
+        std::cout << fmt::format("{:<44} {:>10.4f} {:>10.4f} {:>8.2f}x {:>7.2f}x ({:.2f}-{:.2f}x) {:>8}\n", name,
+                                 mineBest, theirBest, theirBest / mineBest, median, ratios.front(), ratios.back(),
+                                 same ? "same" : "differs");
+        report["rows"].push_back({{"scene", name},
+                                  {"seconds", mineBest},
+                                  {"other_seconds", theirBest},
+                                  {"speedup", theirBest / mineBest},
+                                  {"round_ratio_median", median},
+                                  {"round_ratio_min", ratios.front()},
+                                  {"round_ratio_max", ratios.back()},
+                                  {"iterations", m->second.front().iterations},
+                                  {"other_iterations", t->second.front().iterations},
+                                  {"same_work", same}});
+    }
+    if (!a.json.empty()) writeFileAtomic(a.json, report.dump(2) + "\n");
+    return 0;
+}
+
 }  // namespace
 
 int benchCommand(const BenchArgs& a) {
@@ -177,6 +290,7 @@ int benchCommand(const BenchArgs& a) {
         throw InputError(CMDLINE, "--rows", "not a regular expression: " + a.rows);
     }
     if (!a.json.empty()) checkOutputPath(a.json, "--json");
+    if (!a.ab.empty()) return abCommand(a);
     const std::map<std::string, double> old = a.compare.empty() ? std::map<std::string, double>{} : earlierRun(a.compare);
     nlohmann::json report;
     int threads = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));

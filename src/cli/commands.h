@@ -108,6 +108,8 @@ struct BenchArgs {
     std::string json;            // write the results here as JSON ("" = no)
     std::string compare;         // an earlier --json file: print the ratio against it ("" = no)
     int animationFrames = 300;   // frames of the animation rows (0 = skip them)
+    std::string ab;              // another julia4d binary: time both, row by row, interleaved ("" = no)
+    int rounds = 5;              // --ab: rounds of both sides
 };
 int benchCommand(const BenchArgs& a);
 

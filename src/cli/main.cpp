@@ -168,6 +168,13 @@ static int run(int argc, char** argv) {
     bench->add_option("--compare", b.compare, "an earlier --json file: print each row's speed-up against it");
     bench->add_option("--animation-frames", b.animationFrames, "frames of the animation rows (0 = skip them)")
         ->check(CLI::Range(0, 3000));
+    auto* ab = bench->add_option("--ab", b.ab,
+                                 "another julia4d binary: both run the scene rows in turn, --rounds times; "
+                                 "prints each row's speed-up of this build over it");
+    bench->add_option("--rounds", b.rounds, "--ab: rounds of both builds (each keeps its best)")
+        ->check(CLI::Range(1, 100))
+        ->needs(ab);
+    ab->excludes(bench->get_option("--compare"))->excludes(bench->get_option("--povray"));
 
     studio::StudioOptions st;
     auto* studio = cli::addStudioCommand(app, st);
