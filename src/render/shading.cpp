@@ -261,8 +261,7 @@ constexpr double SHADOW_MIN_STEP = 5e-4;
 /// highlights off toward 1 instead of clipping them.
 double filmic(double x) {
     x = std::max(0.0, x);
-    const double y = x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14);
-    return y < 0.0 ? 0.0 : (1.0 < y ? 1.0 : y);  // std::clamp(y, 0, 1), as selects that vectorise
+    return std::clamp(x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
 }
 
 Vec3 paletteColor(const PaletteParams& p, double v) {
@@ -407,189 +406,6 @@ double phongPower(double x, double shininess) {
     return std::pow(x, shininess);
 }
 
-namespace {
-
-// The lighting of shadeHits in structure-of-arrays form: a column of n doubles per quantity and
-// plain loops over them, which the compiler vectorises (8 samples an instruction with AVX-512).
-// Each loop does, sample by sample, the operations of the per-sample formulas in their order
-// (glm's dot is (x x' + y y') + (z z' + w w'), its mix x (1 - a) + y a), and the library is
-// built without contraction, so the bits are those of one sample at a time. Written so because
-// the per-sample form, with its AoS vectors and branches, was 7.6% of a paper frame.
-
-/// For one light L: dif = max(0, n . L), and x = max(0, r . v) for the reflected light
-/// r = 2 (n . L) n - L and v = -dir (the Phong term's base).
-J4D_VECTOR_CLONES
-void facing(size_t n, const double* __restrict nx, const double* __restrict ny, const double* __restrict nz,
-            const double* __restrict nw, const double* __restrict vx, const double* __restrict vy,
-            const double* __restrict vz, const double* __restrict vw, double lx, double ly, double lz, double lw,
-            double* __restrict dif, double* __restrict x) {
-    for (size_t i = 0; i < n; ++i) {
-        const double d = (nx[i] * lx + ny[i] * ly) + (nz[i] * lz + nw[i] * lw);
-        dif[i] = std::max(0.0, d);
-        const double s = 2.0 * d;
-        const double rx = s * nx[i] - lx, ry = s * ny[i] - ly, rz = s * nz[i] - lz, rw = s * nw[i] - lw;
-        x[i] = std::max(0.0, (rx * vx[i] + ry * vy[i]) + (rz * vz[i] + rw * vw[i]));
-    }
-}
-
-/// out = phongPower(x, shininess) for every sample: phongPower's squarings, a loop each.
-J4D_VECTOR_CLONES
-void phongPowers(size_t n, double shininess, const double* __restrict x, double* __restrict out,
-                 double* __restrict base) {
-    if (!(shininess >= 1 && shininess <= 64 && shininess == std::floor(shininess))) {
-        for (size_t i = 0; i < n; ++i) out[i] = phongPower(x[i], shininess);
-        return;
-    }
-    for (size_t i = 0; i < n; ++i) out[i] = 1, base[i] = x[i];
-    for (unsigned e = unsigned(shininess); e; e >>= 1) {
-        if (e & 1)
-            for (size_t i = 0; i < n; ++i) out[i] *= base[i];
-        for (size_t i = 0; i < n; ++i) base[i] *= base[i];
-    }
-}
-
-/// One light's share: lit += colour (intensity dif vis), shine += colour (intensity spec vis),
-/// spec being the Phong power where the light faces the surface.
-J4D_VECTOR_CLONES
-void addLight(size_t n, double intensity, double cr, double cg, double cb, const double* __restrict dif,
-              const double* __restrict power, const double* __restrict vis, double* __restrict lr,
-              double* __restrict lg, double* __restrict lb, double* __restrict hr, double* __restrict hg,
-              double* __restrict hb) {
-    for (size_t i = 0; i < n; ++i) {
-        const double spec = dif[i] > 0 ? power[i] : 0.0;
-        const double kd = intensity * dif[i] * vis[i], ks = intensity * spec * vis[i];
-        lr[i] += cr * kd, lg[i] += cg * kd, lb[i] += cb * kd;
-        hr[i] += cr * ks, hg[i] += cg * ks, hb[i] += cb * ks;
-    }
-}
-
-/// The frame's constants of the surface's colour (everything after the lights).
-struct SurfaceTerms {
-    bool hemisphere;  // sky != ground: the ambient blends them by the normal's y
-    Vec3 sky, ground;
-    double ambient, direct;  // the ambient share and 1 - it
-    bool occluded;           // ao > 0: the ambient is scaled by the occlusion
-    bool metallic;
-    double metal;  // the metallic share, where metallic
-    Vec3 specColor;
-    double specular;
-    bool exposed;  // exposure != 0
-    double exposureScale;
-    bool filmic;
-};
-
-/// In place: lit becomes the diffuse pass and shine the specular one; c is the beauty before fog
-/// (amR, amG, amB: scratch). The frame's choices are taken outside the loops, one loop a stage:
-/// inside, they kept the compiler from vectorising.
-J4D_VECTOR_CLONES
-void surfaceTerms(const SurfaceTerms& k, size_t n, const double* __restrict ny, const double* __restrict ao,
-                  const double* __restrict ar, const double* __restrict ag, const double* __restrict ab,
-                  double* __restrict lr, double* __restrict lg, double* __restrict lb, double* __restrict hr,
-                  double* __restrict hg, double* __restrict hb, double* __restrict cr, double* __restrict cg,
-                  double* __restrict cb, double* __restrict amR, double* __restrict amG, double* __restrict amB) {
-    const double ambient = k.ambient, direct = k.direct, metal = k.metal, metalKeep = 1.0 - k.metal;
-    const double specular = k.specular, scale = k.exposureScale;
-    const Vec3 sky = k.sky, ground = k.ground, sc = k.specColor;
-    if (k.hemisphere) {
-        for (size_t i = 0; i < n; ++i) {
-            const double up = 0.5 + 0.5 * ny[i];  // world +y is the sky
-            const double down = 1.0 - up;
-            amR[i] = ambient * (ground.r * down + sky.r * up);
-            amG[i] = ambient * (ground.g * down + sky.g * up);
-            amB[i] = ambient * (ground.b * down + sky.b * up);
-        }
-    } else {
-        for (size_t i = 0; i < n; ++i) amR[i] = ambient * sky.r, amG[i] = ambient * sky.g, amB[i] = ambient * sky.b;
-    }
-    if (k.occluded)
-        for (size_t i = 0; i < n; ++i) amR[i] *= ao[i], amG[i] *= ao[i], amB[i] *= ao[i];
-    for (size_t i = 0; i < n; ++i) {
-        lr[i] = ar[i] * (amR[i] + direct * lr[i]);
-        lg[i] = ag[i] * (amG[i] + direct * lg[i]);
-        lb[i] = ab[i] * (amB[i] + direct * lb[i]);
-    }
-    if (k.metallic) {
-        for (size_t i = 0; i < n; ++i) {
-            hr[i] = (sc.r * metalKeep + ar[i] * metal) * (specular * hr[i]);
-            hg[i] = (sc.g * metalKeep + ag[i] * metal) * (specular * hg[i]);
-            hb[i] = (sc.b * metalKeep + ab[i] * metal) * (specular * hb[i]);
-        }
-    } else {
-        for (size_t i = 0; i < n; ++i)
-            hr[i] = sc.r * (specular * hr[i]), hg[i] = sc.g * (specular * hg[i]), hb[i] = sc.b * (specular * hb[i]);
-    }
-    for (size_t i = 0; i < n; ++i) cr[i] = lr[i] + hr[i], cg[i] = lg[i] + hg[i], cb[i] = lb[i] + hb[i];
-    if (k.exposed)
-        for (size_t i = 0; i < n; ++i) cr[i] *= scale, cg[i] *= scale, cb[i] *= scale;
-    if (k.filmic)
-        for (size_t i = 0; i < n; ++i) cr[i] = filmic(cr[i]), cg[i] = filmic(cg[i]), cb[i] = filmic(cb[i]);
-}
-
-/// Lambert plus Phong in 4D (paper section 5.2), summed over the key and fill lights, with a
-/// hemisphere ambient, tone curve and fog: fills out[i]'s colour and passes from the sample, its
-/// albedo, its lights' visibility and its occlusion. With the paper preset every extra factor
-/// is exactly 1 or 0.
-void lightSamples(const ShadingContext& ctx, const ShadeInput* in, size_t n, const Vec3* albedo,
-                  const std::vector<double>* visibility, const double* occlusion, ShadeResult* out) {
-    const ShadingParams& sh = ctx.scene.shading;
-    enum { NX, NY, NZ, NW, VX, VY, VZ, VW, AO, AR, AG, AB, LR, LG, LB, HR, HG, HB, DIF, X, POW, BASE, CR, CG, CB, COLS };
-    thread_local std::vector<double> columns;
-    if (columns.size() < size_t(COLS) * n) columns.resize(size_t(COLS) * n);
-    double* col[COLS];
-    for (int c = 0; c < COLS; ++c) col[c] = columns.data() + size_t(c) * n;
-    for (int c = LR; c <= HB; ++c) std::fill_n(col[c], n, 0.0);  // the sums over the lights
-    for (size_t i = 0; i < n; ++i) {
-        const Vec4& nrm = in[i].normal;
-        const Vec4 v = -in[i].dir;
-        col[NX][i] = nrm.x, col[NY][i] = nrm.y, col[NZ][i] = nrm.z, col[NW][i] = nrm.w;
-        col[VX][i] = v.x, col[VY][i] = v.y, col[VZ][i] = v.z, col[VW][i] = v.w;
-        col[AO][i] = occlusion[i];
-        col[AR][i] = albedo[i].r, col[AG][i] = albedo[i].g, col[AB][i] = albedo[i].b;
-    }
-    const LightParams* params[2] = {&sh.light, &sh.fill};
-    const Vec4* dirs[2] = {&ctx.light, &ctx.fill};
-    for (int l = 0; l < 2; ++l) {
-        const LightParams& L = *params[l];
-        if (!(L.intensity > 0)) continue;
-        const Vec4& d = *dirs[l];
-        facing(n, col[NX], col[NY], col[NZ], col[NW], col[VX], col[VY], col[VZ], col[VW], d.x, d.y, d.z, d.w,
-               col[DIF], col[X]);
-        phongPowers(n, sh.shininess, col[X], col[POW], col[BASE]);
-        // Lights that cast no shadow get the occlusion instead (they light the creases too).
-        const bool shadowed = sh.shadows != Shadows::None && L.shadows == Toggle::On;
-        addLight(n, L.intensity, L.color.r, L.color.g, L.color.b, col[DIF], col[POW],
-                 shadowed ? visibility[l].data() : col[AO], col[LR], col[LG], col[LB], col[HR], col[HG], col[HB]);
-        if (l == 0)
-            for (size_t i = 0; i < n; ++i) out[i].shadow = col[DIF][i] > 0 ? visibility[0][i] : 0.0;
-    }
-    SurfaceTerms k{};
-    k.hemisphere = sh.sky != sh.ground;
-    k.sky = sh.sky, k.ground = sh.ground;
-    k.ambient = sh.ambient, k.direct = 1.0 - sh.ambient;
-    k.occluded = sh.ao > 0;
-    k.metallic = sh.metallic > 0, k.metal = sh.metallic;
-    k.specColor = sh.specularColor, k.specular = sh.specular;
-    k.exposed = sh.exposure != 0, k.exposureScale = ctx.exposureScale;
-    k.filmic = sh.tone == Tone::Filmic;
-    surfaceTerms(k, n, col[NY], col[AO], col[AR], col[AG], col[AB], col[LR], col[LG], col[LB], col[HR], col[HG],
-                 col[HB], col[CR], col[CG], col[CB], col[DIF], col[X], col[POW]);
-    for (size_t i = 0; i < n; ++i) {
-        ShadeResult& r = out[i];
-        r.ao = occlusion[i];
-        r.diffuse = {col[LR][i], col[LG][i], col[LB][i]};
-        r.specular = {col[HR][i], col[HG][i], col[HB][i]};
-        Vec3 c{col[CR][i], col[CG][i], col[CB][i]};
-        if (sh.fog.density > 0) {
-            // After the tone curve: a fully fogged surface shows the fog colour exactly.
-            r.fog = 1.0 - std::exp(-sh.fog.density * std::max(0.0, in[i].t - sh.fog.start));
-            c = glm::mix(c, sh.fog.color, r.fog);
-        }
-        r.color = c;
-    }
-}
-
-}  // namespace
-
 void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeResult* out) {
     const ShadingParams& sh = ctx.scene.shading;
     const FieldPacket fp = fieldPacket(ctx.scene.fractal, ctx.cuts);
@@ -676,7 +492,50 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     surfaceColors(ctx.scene, in, n, albedos.data(), colorIters.data());
     for (size_t i = 0; i < n; ++i) out[i].iterations += colorIters[i];
 
-    lightSamples(ctx, in, n, albedos.data(), visibility, occlusion.data(), out);
+    for (size_t i = 0; i < n; ++i) {
+        // Lambert plus Phong in 4D (paper section 5.2), summed over the lights, with a
+        // hemisphere ambient. With the paper preset every extra factor is exactly 1 or 0.
+        const ShadeInput& s = in[i];
+        ShadeResult& r = out[i];
+        const Vec4& nrm = s.normal;
+        const Vec3& albedo = albedos[i];
+        Vec3 lit(0), shine(0);
+        double ao = occlusion[i];
+        for (int l = 0; l < 2; ++l) {
+            const LightUse& L = lights[l];
+            if (!(L.p.intensity > 0)) continue;
+            double diffuse = std::max(0.0, glm::dot(nrm, L.dir));
+            Vec4 reflected = 2.0 * glm::dot(nrm, L.dir) * nrm - L.dir;
+            double spec = diffuse > 0 ? phongPower(std::max(0.0, glm::dot(reflected, -s.dir)), sh.shininess) : 0.0;
+            // Lights that cast no shadow get the occlusion instead (they light the creases too).
+            double vis = visibility[l][i];
+            bool shadowed = sh.shadows != Shadows::None && L.p.shadows == Toggle::On;
+            if (!shadowed) vis = ao;
+            lit += L.p.color * (L.p.intensity * diffuse * vis);
+            shine += L.p.color * (L.p.intensity * spec * vis);
+            if (l == 0) r.shadow = diffuse > 0 ? visibility[0][i] : 0.0;
+        }
+        Vec3 ambient = sh.sky;
+        if (sh.sky != sh.ground) {
+            double up = 0.5 + 0.5 * nrm.y;  // world +y is the sky
+            ambient = glm::mix(sh.ground, sh.sky, up);
+        }
+        ambient = sh.ambient * ambient;
+        if (sh.ao > 0) ambient *= ao;
+        r.ao = ao;
+        r.diffuse = albedo * (ambient + (1.0 - sh.ambient) * lit);
+        Vec3 specColor = sh.metallic > 0 ? glm::mix(sh.specularColor, albedo, sh.metallic) : sh.specularColor;
+        r.specular = specColor * (sh.specular * shine);
+        Vec3 c = r.diffuse + r.specular;
+        if (sh.exposure != 0) c *= ctx.exposureScale;
+        if (sh.tone == Tone::Filmic) c = {filmic(c.r), filmic(c.g), filmic(c.b)};
+        if (sh.fog.density > 0) {
+            // After the tone curve: a fully fogged surface shows the fog colour exactly.
+            r.fog = 1.0 - std::exp(-sh.fog.density * std::max(0.0, s.t - sh.fog.start));
+            c = glm::mix(c, sh.fog.color, r.fog);
+        }
+        r.color = c;
+    }
 }
 
 ShadeResult shadeHit(const ShadingContext& ctx, const ShadeInput& in) {
