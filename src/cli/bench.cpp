@@ -174,7 +174,8 @@ struct AbRow {
     uint64_t iterations;
 };
 
-std::map<std::string, AbRow> abSide(const std::string& exe, const BenchArgs& a, const std::string& json) {
+/// The rows in the child's order.
+std::vector<std::pair<std::string, AbRow>> abSide(const std::string& exe, const BenchArgs& a, const std::string& json) {
     std::vector<std::string> args = {exe, "bench", "--threads", std::to_string(a.threads), "--repeats",
                                      std::to_string(a.repeats), "--animation-frames", "0", "--json", json};
     if (!a.rows.empty()) args.insert(args.end(), {"--rows", a.rows});
@@ -183,12 +184,12 @@ std::map<std::string, AbRow> abSide(const std::string& exe, const BenchArgs& a, 
     fs::remove(json, ec);  // a report left from the round before must not stand in for this one
     spawnMs(args);         // throws where it fails
     if (!fs::exists(json)) throw RuntimeError(exe + " bench --json wrote no report (is it julia4d?)");
-    std::map<std::string, AbRow> out;
+    std::vector<std::pair<std::string, AbRow>> out;
     try {
         const nlohmann::json j = nlohmann::json::parse(readInputFile(json, CMDLINE, "--ab"));
         for (const auto& row : j.at("rows"))
-            out[row.at("scene").get<std::string>()] = {row.at("seconds").get<double>(),
-                                                       row.at("iterations").get<uint64_t>()};
+            out.push_back({row.at("scene").get<std::string>(),
+                           {row.at("seconds").get<double>(), row.at("iterations").get<uint64_t>()}});
     } catch (const nlohmann::json::exception& e) {
         throw RuntimeError(exe + " bench --json wrote no scene rows (" + e.what() + ")");
     }
@@ -219,24 +220,20 @@ int abCommand(const BenchArgs& a) {
     } removeDir{dir};
     std::cout << fmt::format("julia4d {} bench --ab {}: {} rounds, {} thread(s), the best of {} frame(s) a round\n",
                              JULIA4D_VERSION, a.ab, a.rounds, threads, a.quick ? 1 : std::max(1, a.repeats));
-    std::vector<std::string> order;  // the rows in this build's order
+    std::vector<std::string> order;  // the rows in the bench's order (this build's, then the other's)
     std::map<std::string, std::vector<AbRow>> mine, theirs;
     for (int r = 0; r < a.rounds; ++r) {
         for (int side = 0; side < 2; ++side) {
             const bool me = (side == 0) == (r % 2 == 0);
             const auto rows = abSide(me ? self : a.ab, child, (dir / "side.json").string());
             for (const auto& [name, row] : rows) {
-                if (me && r == 0) order.push_back(name);
+                if (std::find(order.begin(), order.end(), name) == order.end()) order.push_back(name);
                 (me ? mine : theirs)[name].push_back(row);
             }
         }
         if (::isatty(2)) std::cerr << fmt::format("round {} of {} done\r", r + 1, a.rounds) << std::flush;
     }
     if (::isatty(2)) std::cerr << "\n";
-    // Rows in the bench's order; rows only the other build has come last.
-    std::vector<std::string> names = order;
-    for (const auto& [name, _] : theirs)
-        if (!mine.count(name)) names.push_back(name);
     std::cout << fmt::format("\n{:<44} {:>10} {:>10} {:>9} {:>22} {:>8}\n", "scene", "this s", "other s", "speed-up",
                              "rounds: median (range)", "work");
     nlohmann::json report = {{"ab", a.ab}, {"rounds", a.rounds}, {"threads", threads}, {"rows", nlohmann::json::array()}};
@@ -245,7 +242,7 @@ int abCommand(const BenchArgs& a) {
         for (const AbRow& x : v) s = std::min(s, x.seconds);
         return s;
     };
-    for (const auto& name : names) {
+    for (const auto& name : order) {
         const auto m = mine.find(name), t = theirs.find(name);
         if (m == mine.end() || t == theirs.end()) {
             const double s = best(m != mine.end() ? m->second : t->second);
