@@ -71,6 +71,14 @@ void shadowRays(const FieldPacket& f, size_t count, const float* ox, const float
                 const float light[4], const float* t1, const float* minStep, const float* bias, float tanAngle,
                 int maxSteps, float safety, float relax, float* vis, uint32_t* iters);
 
+/// Sphere-tracing steps a shadow ray may take before it counts as lit. Rays that graze the set
+/// take many short steps, and 96 had let some stop short of their occluders: hard shadows toward
+/// the default view's key light (-1, 1, 1, 0), 320x180, against membership every 0.001 along
+/// each ray, rays wrong at 96 / 256 / 1024 steps: commutative (safety 0.9) 3.2% / 1.7% / 1.7%,
+/// at 0.4 6.1% / 0.47% / 0.16% (so that smaller steps, which need more of them, had looked worse);
+/// quaternion 0.02% / 0% / 0%, for 1% more shadow iterations; hypercomplex (0.2) 0.06% at each.
+constexpr int SHADOW_STEPS = 256;
+
 /// The shadow rays' relaxed steps (over-relaxed sphere tracing, Keinert et al. 2014). The 16 spp
 /// defaults at 1280x720, all iterations: plain 283.9M, 1.25: 271.0M, 1.5: 263.6M (1 thread 5%
 /// faster), 1.75: 261.4M, 2: 269.1M; against plain, 1.5 is 71.9 dB PSNR, 0.05% of pixels more
@@ -94,11 +102,16 @@ inline float shadowRelax(Algebra a) {
 /// the iterations; cquat 1.8% / 0.03% / 0.01% / 0.02%. At 0.4 the hypercomplex studio frames
 /// showed lit patches where the set stood between the surface and the light (beside speckled
 /// islands of shadow); at 0.2 the shadow is whole, for 3% more iterations a default frame.
-/// Quaternions and the commutative algebra keep 0.9 (quaternion 0.02% wrong; commutative, from
-/// an earlier count of 160x120: 0.9 / 0.6 / 0.4 / 0.25 wrong 127 / 137 / 220 / 391 rays,
-/// smaller steps are worse there).
+/// The commutative algebra's estimate overshoots too, less: with SHADOW_STEPS, at 0.9 / 0.75 /
+/// 0.6 / 0.5 / 0.4, 1.7% / 1.4% / 0.67% / 0.49% / 0.47% wrong for 1, 1.17, 1.39, 1.61 and 1.9
+/// times the iterations: 0.6. Quaternions keep 0.9 (0% wrong).
 inline float shadowSafety(Algebra a) {
-    return a == Algebra::Hypercomplex ? 0.2f : a == Algebra::CQuat ? 0.4f : 0.9f;
+    switch (a) {
+        case Algebra::Hypercomplex: return 0.2f;
+        case Algebra::CQuat: return 0.4f;
+        case Algebra::Commutative: return 0.6f;
+        default: return 0.9f;
+    }
 }
 
 }  // namespace j4d

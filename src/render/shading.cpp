@@ -250,7 +250,6 @@ ShadingContext::ShadingContext(const Scene& s, const Camera& c)
 namespace {
 
 constexpr int AO_TAPS = 4;        // distance taps along the normal
-constexpr int SHADOW_STEPS = 96;  // sphere-tracing steps per shadow ray before it counts as lit
 // Shadow rays start SHADOW_OFFSET t off the surface and step at least SHADOW_MIN_STEP t: angles,
 // not pixel footprints, so a sample's shadow does not depend on the image's resolution (about
 // 2 and 0.5 footprints of a 720p frame at a 40-degree field of view).
