@@ -441,8 +441,8 @@ TEST_CASE("bench --ab times two builds in turn, row by row", "[cli][bench]") {
     auto r = runJulia("bench" + rows + " --ab " + J4D_BINARY + " --rounds 2 --json " + json);
     REQUIRE(r.status == 0);
     CHECK(r.output.find("2 rounds, 1 thread(s)") != std::string::npos);
-    CHECK(std::regex_search(r.output, std::regex("paper fig\\. 5, hybrid z2000 +[0-9.]+ +[0-9.]+ +[0-9.]+x +[0-9.]+x "
-                                                 "\\([0-9.]+-[0-9.]+x\\) +same\\n")));
+    CHECK(std::regex_search(r.output, std::regex("paper fig\\. 5, hybrid z2000 +[0-9.]+ +[0-9.]+ +[0-9.]+x +[0-9.]+-[0-9.]+x "
+                                                 "+[0-9.]+x +same\\n")));
     CHECK(r.output.find("poststep") == std::string::npos);
     const std::string text = test::readText(json);
     CHECK(text.find("\"rounds\": 2") != std::string::npos);

@@ -199,9 +199,11 @@ std::vector<std::pair<std::string, AbRow>> abSide(const std::string& exe, const 
 /// --ab OTHER: both builds' bench (as child processes, with the same flags) `rounds` times in
 /// turn, the first of each round alternating, so that each row's two sides are timed in the
 /// same minutes: on a shared machine the speed drifts by more than most changes between two
-/// whole runs. Each side keeps its best frame of every row; the speed-up is OTHER's best over
-/// this build's (above 1: this build is faster), beside the median and range of the rounds' own
-/// ratios, and whether both did the same work (the same iterations).
+/// whole runs. Each side keeps its best frame of a row in each round; a round's ratio is OTHER's
+/// over this build's (above 1: this build is faster), and the speed-up is the rounds' median,
+/// beside their range, the ratio of the two sides' best rounds, and whether both did the same
+/// work (the same iterations). The median is the figure to trust: the same build against itself
+/// on a busy machine gave best over best 0.89x-1.09x, the median 0.98x-1.04x.
 int abCommand(const BenchArgs& a) {
     if (::access(a.ab.c_str(), X_OK) != 0)
         throw InputError(CMDLINE, "--ab", a.ab + ": not an executable file (" + std::strerror(errno) + ")");
@@ -234,8 +236,8 @@ int abCommand(const BenchArgs& a) {
         if (::isatty(2)) std::cerr << fmt::format("round {} of {} done\r", r + 1, a.rounds) << std::flush;
     }
     if (::isatty(2)) std::cerr << "\n";
-    std::cout << fmt::format("\n{:<44} {:>10} {:>10} {:>9} {:>22} {:>8}\n", "scene", "this s", "other s", "speed-up",
-                             "rounds: median (range)", "work");
+    std::cout << fmt::format("\n{:<44} {:>10} {:>10} {:>9} {:>13} {:>10} {:>8}\n", "scene", "this s", "other s",
+                             "speed-up", "range", "best/best", "work");
     nlohmann::json report = {{"ab", a.ab}, {"rounds", a.rounds}, {"threads", threads}, {"rows", nlohmann::json::array()}};
     auto best = [](const std::vector<AbRow>& v) {
         double s = 1e30;
@@ -246,9 +248,8 @@ int abCommand(const BenchArgs& a) {
         const auto m = mine.find(name), t = theirs.find(name);
         if (m == mine.end() || t == theirs.end()) {
             const double s = best(m != mine.end() ? m->second : t->second);
-            std::cout << fmt::format("{:<44} {:>10} {:>10} {:>9} {:>22} {:>8}\n", name,
-                                     m != mine.end() ? fmt::format("{:.4f}", s) : "-",
-                                     t != theirs.end() ? fmt::format("{:.4f}", s) : "-", "", "", "");
+            std::cout << fmt::format("{:<44} {:>10} {:>10}\n", name, m != mine.end() ? fmt::format("{:.4f}", s) : "-",
+                                     t != theirs.end() ? fmt::format("{:.4f}", s) : "-");
             continue;
         }
         std::vector<double> ratios;
@@ -259,16 +260,16 @@ int abCommand(const BenchArgs& a) {
         }
         std::sort(ratios.begin(), ratios.end());
         const double mineBest = best(m->second), theirBest = best(t->second), median = ratios[ratios.size() / 2];
-        std::cout << fmt::format("{:<44} {:>10.4f} {:>10.4f} {:>8.2f}x {:>7.2f}x ({:.2f}-{:.2f}x) {:>8}\n", name,
-                                 mineBest, theirBest, theirBest / mineBest, median, ratios.front(), ratios.back(),
-                                 same ? "same" : "differs");
+        std::cout << fmt::format("{:<44} {:>10.4f} {:>10.4f} {:>8.2f}x {:>13} {:>9.2f}x {:>8}\n", name, mineBest,
+                                 theirBest, median, fmt::format("{:.2f}-{:.2f}x", ratios.front(), ratios.back()),
+                                 theirBest / mineBest, same ? "same" : "differs");
         report["rows"].push_back({{"scene", name},
                                   {"seconds", mineBest},
                                   {"other_seconds", theirBest},
-                                  {"speedup", theirBest / mineBest},
-                                  {"round_ratio_median", median},
+                                  {"speedup", median},
                                   {"round_ratio_min", ratios.front()},
                                   {"round_ratio_max", ratios.back()},
+                                  {"best_over_best", theirBest / mineBest},
                                   {"iterations", m->second.front().iterations},
                                   {"other_iterations", t->second.front().iterations},
                                   {"same_work", same}});
