@@ -254,13 +254,14 @@ struct ShadowProbe {
     size_t size() const { return x.size(); }
 
     /// Each ray's visibility (shadowRays), and their applications of f added to `iterations`.
+    /// maxSteps 0: the shading's (shadowSteps).
     std::vector<float> visibility(float tanAngle, float safety, float relax, uint64_t& iterations,
-                                  int maxSteps = SHADOW_STEPS) const {
+                                  int maxSteps = 0) const {
         const float light[4] = {float(L.x), float(L.y), float(L.z), float(L.w)};
         std::vector<float> vis(size());
         std::vector<uint32_t> iters(size(), 0);
         shadowRays(fp, size(), x.data(), y.data(), z.data(), w.data(), light, t1.data(), minStep.data(), bias.data(),
-                   tanAngle, maxSteps, safety, relax, vis.data(), iters.data());
+                   tanAngle, maxSteps ? maxSteps : shadowSteps(fp.algebra), safety, relax, vis.data(), iters.data());
         for (uint32_t k : iters) iterations += k;
         return vis;
     }
@@ -335,9 +336,9 @@ TEST_CASE("shadows: shorter steps keep the occluders where zero divisors break t
 
 TEST_CASE("shadows: grazing rays get the steps to reach their occluders", "[shading][shadows]") {
     // The commutative set's shadow rays against membership every 0.001 along each ray, toward a
-    // side light and toward the presets' key light: with SHADOW_STEPS steps and its share of the
-    // estimate, under 1% wrong; with the 96 steps of before, a ray that grazes the set runs out of
-    // steps before its occluder and counts as lit (4.2% wrong toward the key light).
+    // side light and toward the presets' key light: with its steps (shadowSteps) and its share of
+    // the estimate, under 1% wrong; with the 96 steps of before, a ray that grazes the set runs out
+    // of steps before its occluder and counts as lit (4.2% wrong toward the key light).
     const Vec4 lights[2] = {{-1, 1, 1, 0.25}, {-1, 1, 1, 0}};
     for (const Vec4& light : lights) {
         Scene s = dusty(160, 120);
@@ -353,9 +354,10 @@ TEST_CASE("shadows: grazing rays get the steps to reach their occluders", "[shad
             for (size_t i = 0; i < n; ++i) wrong += (vis[i] == 0) != probe.blockedTruly[i];
             return wrong;
         };
-        const size_t few = wrongWith(96), now = wrongWith(SHADOW_STEPS);
-        INFO("light w " << light.w << ": " << n << " rays, wrong with 96 steps: " << few << ", with " << SHADOW_STEPS
-                        << ": " << now);
+        const int steps = shadowSteps(Algebra::Commutative);
+        const size_t few = wrongWith(96), now = wrongWith(steps);
+        INFO("light w " << light.w << ": " << n << " rays, wrong with 96 steps: " << few << ", with " << steps << ": "
+                        << now);
         CHECK(now <= n / 100);
         CHECK(now * 3 < few);
     }

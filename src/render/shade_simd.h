@@ -72,12 +72,16 @@ void shadowRays(const FieldPacket& f, size_t count, const float* ox, const float
                 int maxSteps, float safety, float relax, float* vis, uint32_t* iters);
 
 /// Sphere-tracing steps a shadow ray may take before it counts as lit. Rays that graze the set
-/// take many short steps, and 96 had let some stop short of their occluders: hard shadows toward
+/// take many short steps, and 96 let some stop short of their occluders: hard shadows toward
 /// the default view's key light (-1, 1, 1, 0), 320x180, against membership every 0.001 along
 /// each ray, rays wrong at 96 / 256 / 1024 steps: commutative (safety 0.9) 3.2% / 1.7% / 1.7%,
-/// at 0.4 6.1% / 0.47% / 0.16% (so that smaller steps, which need more of them, had looked worse);
-/// quaternion 0.02% / 0% / 0%, for 1% more shadow iterations; hypercomplex (0.2) 0.06% at each.
-constexpr int SHADOW_STEPS = 256;
+/// at 0.4 6.1% / 0.47% / 0.16% (so that smaller steps, which need more of them, had looked
+/// worse); hypercomplex (0.2) 0.06% at each; quaternion 0.02% / 0% / 0%. The quaternions keep
+/// 96: 256 cost their studio frames 8% more shadow-ray time (perf, 1 spp defaults: the last long
+/// rays of a tile's batch run alone in their packets) for 4 rays in 16,636.
+inline int shadowSteps(Algebra a) {
+    return a == Algebra::Quaternion ? 96 : 256;
+}
 
 /// The shadow rays' relaxed steps (over-relaxed sphere tracing, Keinert et al. 2014). The 16 spp
 /// defaults at 1280x720, all iterations: plain 283.9M, 1.25: 271.0M, 1.5: 263.6M (1 thread 5%
@@ -102,7 +106,7 @@ inline float shadowRelax(Algebra a) {
 /// the iterations; cquat 1.8% / 0.03% / 0.01% / 0.02%. At 0.4 the hypercomplex studio frames
 /// showed lit patches where the set stood between the surface and the light (beside speckled
 /// islands of shadow); at 0.2 the shadow is whole, for 3% more iterations a default frame.
-/// The commutative algebra's estimate overshoots too, less: with SHADOW_STEPS, at 0.9 / 0.75 /
+/// The commutative algebra's estimate overshoots too, less: with shadowSteps, at 0.9 / 0.75 /
 /// 0.6 / 0.5 / 0.4, 1.7% / 1.4% / 0.67% / 0.49% / 0.47% wrong for 1, 1.17, 1.39, 1.61 and 1.9
 /// times the iterations: 0.6. Quaternions keep 0.9 (0% wrong).
 inline float shadowSafety(Algebra a) {

@@ -448,7 +448,7 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
         lanes.ready();
         const float dir[4] = {float(L.dir.x), float(L.dir.y), float(L.dir.z), float(L.dir.w)};
         shadowRays(fp, lanes.size, lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(), dir, lanes.a.data(),
-                   lanes.b.data(), lanes.c.data(), float(ctx.tanSoft), SHADOW_STEPS, shadowSafety(fp.algebra),
+                   lanes.b.data(), lanes.c.data(), float(ctx.tanSoft), shadowSteps(fp.algebra), shadowSafety(fp.algebra),
                    shadowRelax(fp.algebra), lanes.out.data(), lanes.iters.data());
         for (size_t k = 0; k < lanes.size; ++k) {
             size_t i = lanes.owner[k];
