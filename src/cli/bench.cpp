@@ -202,9 +202,9 @@ std::vector<std::pair<std::string, AbRow>> abSide(const std::string& exe, const 
 /// whole runs. Each side keeps its best frame of a row in each round; a round's ratio is OTHER's
 /// over this build's (above 1: this build is faster), and the speed-up is the rounds' median,
 /// beside their range, the ratio of the two sides' best rounds, and whether both did the same
-/// work (the same iterations). The median is the steadier figure: identical rendering code on a
-/// busy machine gave best over best 0.89x-1.09x, the 5-round medians 0.98x-1.04x (in another
-/// run up to 1.13x; 11 rounds: 0.99x).
+/// work (the same iterations). Neither figure is exact on a shared machine: identical rendering
+/// code gave, in 5 rounds, best over best 0.89x-1.09x and medians 0.98x-1.04x on a busy one,
+/// 1.01x-1.06x and 0.86x-1.05x on a quiet one (11 rounds: a median of 0.99x).
 int abCommand(const BenchArgs& a) {
     if (::access(a.ab.c_str(), X_OK) != 0)
         throw InputError(CMDLINE, "--ab", a.ab + ": not an executable file (" + std::strerror(errno) + ")");
