@@ -168,6 +168,27 @@ double startupMs(const std::vector<std::string>& args) {
     return ms[2];
 }
 
+/// The worker threads a bench runs on: --threads, or every core (0).
+int benchThreads(const BenchArgs& a) {
+    return a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+/// A scratch directory of this process under the temporary directory, removed with everything in
+/// it when the bench ends, also where it fails.
+struct ScratchDir {
+    fs::path path;
+    explicit ScratchDir(const std::string& prefix)
+        : path(fs::temp_directory_path() / (prefix + std::to_string(::getpid()))) {
+        fs::create_directories(path);
+    }
+    ~ScratchDir() {
+        std::error_code ec;
+        fs::remove_all(path, ec);
+    }
+    ScratchDir(const ScratchDir&) = delete;
+    ScratchDir& operator=(const ScratchDir&) = delete;
+};
+
 /// One build's scene rows from a child `bench --json` run: seconds a frame and iterations.
 struct AbRow {
     double seconds;
@@ -209,18 +230,11 @@ int abCommand(const BenchArgs& a) {
     if (::access(a.ab.c_str(), X_OK) != 0)
         throw InputError(CMDLINE, "--ab", a.ab + ": not an executable file (" + std::strerror(errno) + ")");
     const std::string self = fs::read_symlink("/proc/self/exe").string();
-    const int threads = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads = benchThreads(a);
     BenchArgs child = a;
     child.threads = threads;
-    const fs::path dir = fs::temp_directory_path() / ("julia4d-ab-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    struct RemoveDir {  // also where a side fails
-        fs::path dir;
-        ~RemoveDir() {
-            std::error_code ec;
-            fs::remove_all(dir, ec);
-        }
-    } removeDir{dir};
+    const ScratchDir scratch("julia4d-ab-");
+    const fs::path& dir = scratch.path;
     std::cout << fmt::format("julia4d {} bench --ab {}: {} rounds, {} thread(s), the best of {} frame(s) a round\n",
                              JULIA4D_VERSION, a.ab, a.rounds, threads, a.quick ? 1 : std::max(1, a.repeats));
     std::vector<std::string> order;  // the rows in the bench's order (this build's, then the other's)
@@ -292,7 +306,7 @@ int benchCommand(const BenchArgs& a) {
     if (!a.ab.empty()) return abCommand(a);
     const std::map<std::string, double> old = a.compare.empty() ? std::map<std::string, double>{} : earlierRun(a.compare);
     nlohmann::json report;
-    int threads = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    int threads = benchThreads(a);
     int repeats = a.quick ? 1 : std::max(1, a.repeats);
     std::cout << fmt::format("julia4d {} bench: {} thread(s), SIMD target {}\n", JULIA4D_VERSION, threads,
                              simdTarget());
@@ -368,8 +382,8 @@ int benchCommand(const BenchArgs& a) {
     };
 
     // Start-up of the commands that touch no images (OpenImageIO and FFmpeg stay unloaded: io/modules.h).
-    fs::path dir = fs::temp_directory_path() / ("julia4d-bench-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
+    const ScratchDir scratch("julia4d-bench-");
+    const fs::path& dir = scratch.path;
     const std::string self = fs::read_symlink("/proc/self/exe").string();
     double version = 0, validate = 0;
     {
@@ -381,11 +395,7 @@ int benchCommand(const BenchArgs& a) {
     }
 
     report["startup_ms"] = {{"version", version}, {"validate", validate}};
-    std::error_code ec;
-    if (a.quick || a.animationFrames == 0) {
-        fs::remove_all(dir, ec);
-        return finish();
-    }
+    if (a.quick || a.animationFrames == 0) return finish();
     // Whole animations through the real pipeline (render, PNG or H.264 on the writer thread).
     std::string tl = (dir / "anim.yaml").string();
     // A turn about the set: in the paper's look (one sample, the look POV-Ray's row compares), or
@@ -460,7 +470,6 @@ julia_fractal { <-0.2, 0.8, 0, 0> quaternion sqr max_iteration 8 precision 15 sl
         report["animation"]["povray_1"] = one;
         report["animation"]["povray_10"] = ten;
     }
-    fs::remove_all(dir, ec);
     return finish();
 }
 
