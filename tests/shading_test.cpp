@@ -265,6 +265,15 @@ struct ShadowProbe {
         for (uint32_t k : iters) iterations += k;
         return vis;
     }
+
+    /// How many hard shadow rays (visibility 0 or not) disagree with membership along the ray.
+    size_t wrongRays(float safety, float relax, int maxSteps = 0) const {
+        uint64_t iterations = 0;
+        const std::vector<float> vis = visibility(0.0f, safety, relax, iterations, maxSteps);
+        size_t wrong = 0;
+        for (size_t i = 0; i < size(); ++i) wrong += (vis[i] == 0) != blockedTruly[i];
+        return wrong;
+    }
 };
 
 }  // namespace
@@ -318,14 +327,8 @@ TEST_CASE("shadows: shorter steps keep the occluders where zero divisors break t
             const ShadowProbe probe(s, light);
             const size_t n = probe.size();
             REQUIRE(n > 3000);
-            auto wrongAt = [&](float safety) {
-                uint64_t iterations = 0;
-                const std::vector<float> vis = probe.visibility(0.0f, safety, shadowRelax(alg), iterations);
-                size_t wrong = 0;
-                for (size_t i = 0; i < n; ++i) wrong += (vis[i] == 0) != probe.blockedTruly[i];
-                return wrong;
-            };
-            const size_t before = wrongAt(0.9f), now = wrongAt(shadowSafety(alg));
+            const size_t before = probe.wrongRays(0.9f, shadowRelax(alg)),
+                         now = probe.wrongRays(shadowSafety(alg), shadowRelax(alg));
             INFO(int(alg) << ", light w " << light.w << ": " << n << " rays, wrong at 0.9: " << before << ", at "
                           << shadowSafety(alg) << ": " << now);
             CHECK(before > n / 70);
@@ -346,16 +349,10 @@ TEST_CASE("shadows: grazing rays get the steps to reach their occluders", "[shad
         const ShadowProbe probe(s, light);
         const size_t n = probe.size();
         REQUIRE(n > 3000);
-        auto wrongWith = [&](int steps) {
-            uint64_t iterations = 0;
-            const std::vector<float> vis =
-                probe.visibility(0.0f, shadowSafety(Algebra::Commutative), shadowRelax(Algebra::Commutative), iterations, steps);
-            size_t wrong = 0;
-            for (size_t i = 0; i < n; ++i) wrong += (vis[i] == 0) != probe.blockedTruly[i];
-            return wrong;
-        };
-        const int steps = shadowSteps(Algebra::Commutative);
-        const size_t few = wrongWith(96), now = wrongWith(steps);
+        const Algebra alg = Algebra::Commutative;
+        const int steps = shadowSteps(alg);
+        const size_t few = probe.wrongRays(shadowSafety(alg), shadowRelax(alg), 96),
+                     now = probe.wrongRays(shadowSafety(alg), shadowRelax(alg), steps);
         INFO("light w " << light.w << ": " << n << " rays, wrong with 96 steps: " << few << ", with " << steps << ": "
                         << now);
         CHECK(now <= n / 100);
