@@ -2,6 +2,7 @@
 // The physics checks compare real renders of the same scene with one feature on and off.
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -225,11 +226,8 @@ struct ShadowProbe {
     std::vector<float> x, y, z, w, t1, minStep, bias;
     std::vector<bool> blockedTruly;
 
-    explicit ShadowProbe(const Scene& s, const Vec4& light = {-1, 1, 1, 0.25}) : L(glm::normalize(light)) {
-        fp.algebra = s.fractal.algebra;
-        for (int c = 0; c < 4; ++c) fp.mu[c] = float(s.fractal.mu[c]);
-        fp.maxIterations = s.fractal.maxIterations;
-        fp.bailout = float(s.fractal.bailout);
+    explicit ShadowProbe(const Scene& s, const Vec4& light = {-1, 1, 1, 0.25})
+        : fp(fieldPacket(s.fractal)), L(glm::normalize(light)) {
         const Image depth = renderDepth(s);
         const Camera cam = makeCamera(s.camera, s.image.width, s.image.height);
         for (int py = 0; py < s.image.height; ++py)
@@ -404,14 +402,67 @@ TEST_CASE("shadows and AO leave a convex ball alone", "[shading][shadows][ao]") 
 }
 
 TEST_CASE("AO darkens the creases of the default scene", "[shading][ao]") {
-    Scene s = dusty();
-    s.shading.shadows = Shadows::None;
-    s.shading.ao = 0;
-    Image open = render(s);
-    s.shading.ao = 0.8;
-    Darkening d = darkening(open, render(s), 4);
-    INFO(d.darker << " of " << d.hits << " hit pixels darker by more than 4/255");
-    CHECK(d.darker >= d.hits / 10);
+    for (Algebra a : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+        Scene s = dusty();
+        s.fractal.algebra = a;
+        s.shading.shadows = Shadows::None;
+        s.shading.ao = 0;
+        Image open = render(s);
+        s.shading.ao = 0.8;
+        Darkening d = darkening(open, render(s), 4);
+        INFO(toString(a) << ": " << d.darker << " of " << d.hits << " hit pixels darker by more than 4/255");
+        CHECK(d.darker >= d.hits / 10);
+    }
+}
+
+TEST_CASE("AO and penumbrae take the set's distance in every algebra", "[shading][ao][shadows]") {
+    // The shading distance (fieldDistance: AO, and the penumbra of soft shadows) at points 0.02
+    // before the visible hits, against the smallest ball about each point that holds an inside
+    // sample (radii 1.2 times apart, 1500 samples each): an upper bound on the distance. The
+    // median of bound / estimate must lie between 0.5 and 3: quaternions 1.7, hypercomplex 1.6,
+    // cquat 1.4, commutative 0.66. With |q'| grown by 2|q| a step in every algebra it was 0.12
+    // for hypercomplex numbers and 0.22 for cquat (AO and penumbrae saw their set 5-8 times too
+    // far off: AO changed their frames by 0.1%).
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> gauss;
+    std::uniform_real_distribution<double> unit(0, 1);
+    for (Algebra a : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+        Scene s = dusty(96, 54);
+        s.fractal.algebra = a;
+        const Image depth = renderDepth(s);
+        const Camera cam = makeCamera(s.camera, s.image.width, s.image.height);
+        std::vector<float> x, y, z, w;
+        for (int py = 1; py < s.image.height; py += 2)
+            for (int px = 1; px < s.image.width; px += 2) {
+                const double t = depth.depth[depth.index(px, py)];
+                if (!std::isfinite(t) || x.size() >= 60) continue;
+                const Vec4 p = cam.eye + (t - 0.02) * cam.ray(px, py);
+                x.push_back(float(p.x)), y.push_back(float(p.y)), z.push_back(float(p.z)), w.push_back(float(p.w));
+            }
+        REQUIRE(x.size() == 60);
+        std::vector<float> d(x.size());
+        std::vector<uint32_t> iters(x.size(), 0);
+        fieldDistance(fieldPacket(s.fractal), x.size(), x.data(), y.data(), z.data(), w.data(), d.data(), iters.data());
+        std::vector<double> ratio;
+        for (size_t i = 0; i < x.size(); ++i) {
+            if (!(d[i] > 0)) continue;
+            const Vec4 p(x[i], y[i], z[i], w[i]);
+            double ball = 0;
+            for (double r = 1e-4; r < 0.5 && !ball; r *= 1.2)
+                for (int k = 0; k < 1500 && !ball; ++k) {
+                    const Vec4 v = glm::normalize(Vec4(gauss(rng), gauss(rng), gauss(rng), gauss(rng))) *
+                                   (r * std::pow(unit(rng), 0.25));  // uniform in the 4-ball
+                    if (insideSet(s.fractal, p + v)) ball = r;
+                }
+            if (ball) ratio.push_back(ball / d[i]);
+        }
+        std::sort(ratio.begin(), ratio.end());
+        INFO(toString(a) << ": " << ratio.size() << " points, median of ball / estimate "
+                         << ratio[ratio.size() / 2]);
+        CHECK(ratio.size() >= 50);
+        CHECK(ratio[ratio.size() / 2] > 0.5);
+        CHECK(ratio[ratio.size() / 2] < 3.0);
+    }
 }
 
 TEST_CASE("the studio look is the same on every SIMD target and for any batch", "[shading][simd]") {

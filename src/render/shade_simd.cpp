@@ -45,17 +45,37 @@ HWY_INLINE V logPositive(D df, V x) {
 template <class V>
 struct FieldConst {
     Q4<V> mu;
-    V bail2, growth, deR2, lnBailout, zero, one;
+    V bail2, growth, shadeGrowth, deR2, lnBailout, zero, one;
     int n;
 };
+
+/// How much faster than 2|q| a step |q'| typically grows near the set, for the distances that
+/// shade (the penumbra of soft shadows, AO; newtonDistances' `shade`); the shadow rays' steps keep
+/// 2|q| and their per-algebra share (shadowSafety). Quaternions: 1 (|qh + hq| <= 2|q||h|, and
+/// close to it). The other algebras' bound C (NORM_MUL_BOUND, what the march needs) is far above
+/// the typical growth, and 1 is below it. Measured against brute-force distances (the smallest
+/// ball about the point that holds an inside sample, 3000 samples a radius, radii 1.15x apart) at
+/// points 0.005, 0.02 and 0.08 back along the rays of examples/default.yaml's hits, the median of
+/// brute force over estimate: quaternions 1.67, 1.63, 1.57; hypercomplex with 1 0.07, 0.12, 0.16
+/// (AO and penumbrae saw the set 6-14 times too far away: AO changed a frame by 0.1%), with 1.3
+/// 1.16, 1.60, 1.56; cquat with 1 0.15, 0.21, 0.31, with 1.2 1.11, 1.39, 1.61. The commutative
+/// algebra keeps 1 (0.66, 0.69, 0.79; 1.1 gives 1.8, but its spread is wide, and a larger g would
+/// darken more of the tenth of its points where the estimate is already 2-7 times short).
+template <class A>
+constexpr float shadeGrowth() {
+    if constexpr (A::ID == ::j4d::Algebra::Hypercomplex) return 1.3f;
+    if constexpr (A::ID == ::j4d::Algebra::CQuat) return 1.2f;
+    return 1.0f;
+}
 
 template <class A, class D>
 FieldConst<hn::Vec<D>> fieldConst(D df, const FieldPacket& f) {
     return {{hn::Set(df, f.mu[0]), hn::Set(df, f.mu[1]), hn::Set(df, f.mu[2]), hn::Set(df, f.mu[3])},
             hn::Set(df, f.bailout * f.bailout),
-            // |q'| grows by 2|q| a step: exact for quaternions, typical for the other algebras,
-            // whose bound 2C|q| (what the march needs) makes soft shadows and AO far too dark.
+            // |q'| grows by 2|q| a step: exact for quaternions; the other algebras' bound 2C|q|
+            // (what the march needs) would make the shadow rays' steps far too short.
             hn::Set(df, 4.0f),
+            hn::Set(df, 4 * shadeGrowth<A>() * shadeGrowth<A>()),
             hn::Set(df, float(DE_RADIUS2)),
             hn::Set(df, std::log(f.bailout)),
             hn::Zero(df),
@@ -82,20 +102,24 @@ HWY_INLINE V keptDistance(D df, const FieldPacket& f, const Q4<V>& q, V d) {
 /// The Newton distance at q for the lanes in `active` (0 where q is inside the set, which
 /// `inside` reports); adds the applications of f to iterCount. K packets at once, their orbits
 /// interleaved (one orbit is a latency-bound chain; see render/march_simd.cpp: orbits); each
-/// lane sees only its own arithmetic.
+/// lane sees only its own arithmetic. `shade` (may be null) receives the distance for shading,
+/// with |q'| grown by shadeGrowth (the same as `out` for quaternions and the commutative algebra).
 template <int K, class A, class D, class V, class M, class VI>
 HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start, const M* active, M* inside,
-                                VI* iterCount, V* out) {
+                                VI* iterCount, V* out, V* shade = nullptr) {
     const hn::RebindToSigned<D> di;
     const int total = c.n + EXTRA_ITERATIONS;
+    constexpr bool OWN_SHADE = shadeGrowth<A>() != 1.0f;  // `shade` needs a derivative of its own
     Q4<V> q[K];
     V r2[K], dr2[K], r2Stop[K], dr2Stop[K], r2Esc[K], dr2Esc[K];
+    V ds2[K], ds2Stop[K], ds2Esc[K];  // OWN_SHADE: |q'|^2 grown by shadeGrowth
     VI stopIter[K];
     M running[K], escaped[K];
     for (int h = 0; h < K; ++h) {
         q[h] = start[h];
         r2[h] = norm2(q[h]), dr2[h] = c.one;
         r2Stop[h] = r2[h], dr2Stop[h] = dr2[h], r2Esc[h] = c.one, dr2Esc[h] = c.one;
+        ds2[h] = ds2Stop[h] = ds2Esc[h] = c.one;
         stopIter[h] = hn::Set(di, total);
         running[h] = active[h], escaped[h] = hn::FirstN(df, 0);
     }
@@ -103,6 +127,7 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
         M any = hn::FirstN(df, 0);
         for (int h = 0; h < K; ++h) {
             dr2[h] = dr2[h] * c.growth * r2[h];
+            if constexpr (OWN_SHADE) ds2[h] = ds2[h] * c.shadeGrowth * r2[h];
             q[h] = A::sqr(q[h]) + c.mu;
             r2[h] = norm2(q[h]);
             M stop = hn::And(running[h], r2[h] > c.deR2);
@@ -110,12 +135,14 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
                 const M now = hn::AndNot(escaped[h], hn::And(running[h], r2[h] > c.bail2));
                 r2Esc[h] = hn::IfThenElse(now, r2[h], r2Esc[h]);
                 dr2Esc[h] = hn::IfThenElse(now, dr2[h], dr2Esc[h]);
+                if constexpr (OWN_SHADE) ds2Esc[h] = hn::IfThenElse(now, ds2[h], ds2Esc[h]);
                 escaped[h] = hn::Or(escaped[h], now);
                 // Membership is decided at n: lanes still bounded are inside and stop there.
                 if (it == c.n) stop = hn::Or(stop, hn::AndNot(escaped[h], running[h]));
             }
             r2Stop[h] = hn::IfThenElse(stop, r2[h], r2Stop[h]);
             dr2Stop[h] = hn::IfThenElse(stop, dr2[h], dr2Stop[h]);
+            if constexpr (OWN_SHADE) ds2Stop[h] = hn::IfThenElse(stop, ds2[h], ds2Stop[h]);
             stopIter[h] = hn::IfThenElse(hn::RebindMask(di, stop), hn::Set(di, it), stopIter[h]);
             running[h] = hn::AndNot(stop, running[h]);
             any = hn::Or(any, running[h]);
@@ -125,6 +152,7 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
     for (int h = 0; h < K; ++h) {
         r2Stop[h] = hn::IfThenElse(running[h], r2[h], r2Stop[h]);
         dr2Stop[h] = hn::IfThenElse(running[h], dr2[h], dr2Stop[h]);
+        ds2Stop[h] = hn::IfThenElse(running[h], ds2[h], ds2Stop[h]);
         iterCount[h] = hn::IfThenElse(hn::RebindMask(di, active[h]), hn::Add(iterCount[h], stopIter[h]), iterCount[h]);
         inside[h] = hn::AndNot(escaped[h], active[h]);
         // G_s / 2^-m = 2^(m - n) ln(bailout), with 2^(m - n) built from its exponent bits.
@@ -133,14 +161,26 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
         const V pow2 = hn::BitCast(df, hn::ShiftLeft<23>(hn::Add(e, hn::Set(di, 127))));
         const V safeR2 = hn::IfThenElse(escaped[h], r2Stop[h], c.one);  // keeps the logarithm's input positive
         const V lnR = logPositive(df, safeR2) * hn::Set(df, 0.5f);
-        const V d = (lnR - pow2 * c.lnBailout) * hn::Sqrt(safeR2 / dr2Stop[h]);
+        const V gap = lnR - pow2 * c.lnBailout;
+        const V d = gap * hn::Sqrt(safeR2 / dr2Stop[h]);
         // Where |q^2| < |q|^2 (the algebras with zero divisors) G can fall below G_s outside the
         // set; there the Newton step toward the escape iteration's level set |q_k| = bailout stands in.
         const V safeEsc = hn::IfThenElse(escaped[h], r2Esc[h], c.bail2);
-        const V dEsc = logPositive(df, safeEsc / c.bail2) * hn::Set(df, 0.5f) * hn::Sqrt(safeEsc / dr2Esc[h]);
-        const V best = hn::IfThenElse(d > c.zero, d, dEsc);
+        const V gapEsc = logPositive(df, safeEsc / c.bail2) * hn::Set(df, 0.5f);
+        const V dEsc = gapEsc * hn::Sqrt(safeEsc / dr2Esc[h]);
+        const M useD = d > c.zero;
+        const V best = hn::IfThenElse(useD, d, dEsc);
         // NaN (0/0 at a critical point) and negative estimates count as 0: never a step forward.
-        out[h] = hn::IfThenElse(hn::And(escaped[h], best > c.zero), best, c.zero);
+        const M positive = hn::And(escaped[h], best > c.zero);
+        out[h] = hn::IfThenElse(positive, best, c.zero);
+        if (!shade) continue;
+        if constexpr (OWN_SHADE) {
+            // The same choice of level set as `out`, its step with the shading derivative.
+            const V s = hn::IfThenElse(useD, gap * hn::Sqrt(safeR2 / ds2Stop[h]), gapEsc * hn::Sqrt(safeEsc / ds2Esc[h]));
+            shade[h] = hn::IfThenElse(positive, s, c.zero);
+        } else {
+            shade[h] = out[h];
+        }
     }
 }
 
@@ -232,7 +272,8 @@ void FieldDistanceT(const FieldPacket& f, size_t count, const float* px, const f
             active[h] = hn::FirstN(df, lanes[h]);
             iterCount[h] = hn::Zero(di);
         }
-        newtonDistances<K, A>(df, c, q, active, inside, iterCount, dist);
+        V stepDist[K];  // the shadow rays' distances: unused here
+        newtonDistances<K, A>(df, c, q, active, inside, iterCount, stepDist, dist);
         if (f.cutCount)
             for (int h = 0; h < K; ++h) dist[h] = keptDistance(df, f, q[h], dist[h]);
         for (int h = 0; h < K; ++h) {
@@ -331,16 +372,19 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
         Q4<V> p[STREAMS];
         M act[STREAMS], inside[STREAMS];
         VI counts[STREAMS];
-        V d[STREAMS];
+        V d[STREAMS], ds[STREAMS];  // the distance for the steps, and for the penumbra (shadeGrowth)
         for (int h = 0; h < STREAMS; ++h) {
             const Stream& S = st[h];
             p[h] = {S.o.r + S.t * L.r, S.o.i + S.t * L.i, S.o.j + S.t * L.j, S.o.k + S.t * L.k};
             act[h] = S.active;
             counts[h] = S.iterCount;
         }
-        newtonDistances<STREAMS, A>(df, c, p, act, inside, counts, d);
+        newtonDistances<STREAMS, A>(df, c, p, act, inside, counts, d, soft ? ds : nullptr);
         if (f.cutCount)  // the penumbra ignores the removed part
-            for (int h = 0; h < STREAMS; ++h) d[h] = keptDistance(df, f, p[h], d[h]);
+            for (int h = 0; h < STREAMS; ++h) {
+                d[h] = keptDistance(df, f, p[h], d[h]);
+                if (soft) ds[h] = keptDistance(df, f, p[h], ds[h]);
+            }
         for (int h = 0; h < STREAMS; ++h) {
             Stream& S = st[h];
             S.iterCount = counts[h];
@@ -348,7 +392,7 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
             S.active = hn::AndNot(inside[h], S.active);
             if (soft) {
                 // Written with comparisons, not Min, so NaN is handled alike on every target.
-                const V pen = d[h] / (tanA * (S.t + S.bias));
+                const V pen = ds[h] / (tanA * (S.t + S.bias));
                 S.v = hn::IfThenElse(hn::And(S.active, pen < S.v), pen, S.v);
                 const auto black = hn::And(S.active, S.v < dark);
                 S.v = hn::IfThenElse(black, zero, S.v);

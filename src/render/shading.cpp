@@ -171,8 +171,6 @@ void depthNormalsRow(const Image& img, const Camera& cam, const TileRays& rays, 
     for (int i = 0; i < n; ++i) out[i] = {nx[i], ny[i], nz[i]};
 }
 
-namespace {
-
 FieldPacket fieldPacket(const FractalParams& f) {
     FieldPacket fp;
     fp.algebra = f.algebra;
@@ -181,6 +179,8 @@ FieldPacket fieldPacket(const FractalParams& f) {
     fp.bailout = float(f.bailout);
     return fp;
 }
+
+namespace {
 
 /// The field with the frame's cut planes: the removed side holds nothing, so AO taps and
 /// penumbrae measure their distance to what is kept (normals do not need them).

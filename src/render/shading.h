@@ -18,6 +18,11 @@
 
 namespace j4d {
 
+struct FieldPacket;  // render/shade_simd.h
+
+/// The shading kernels' (render/shade_simd.h) view of a set, without cut planes.
+FieldPacket fieldPacket(const FractalParams& f);
+
 /// Unit camera-space ray directions of one tile (at most SHADE_TILE a side) and a one-pixel
 /// border around it, computed once: the depth-buffer normals look at each pixel's neighbours,
 /// which would otherwise normalise every direction five times.
