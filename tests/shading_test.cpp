@@ -420,7 +420,7 @@ TEST_CASE("AO and penumbrae take the set's distance in every algebra", "[shading
     // before the visible hits, against the smallest ball about each point that holds an inside
     // sample (radii 1.2 times apart, 1500 samples each): an upper bound on the distance. The
     // median of bound / estimate must lie between 0.5 and 3: quaternions 1.7, hypercomplex 1.6,
-    // cquat 1.4, commutative 0.66. With |q'| grown by 2|q| a step in every algebra it was 0.12
+    // cquat 1.25, commutative 0.65. With |q'| grown by 2|q| a step in every algebra it was 0.12
     // for hypercomplex numbers and 0.22 for cquat (AO and penumbrae saw their set 5-8 times too
     // far off: AO changed their frames by 0.1%).
     std::mt19937_64 rng(7);

@@ -58,9 +58,10 @@ struct FieldConst {
 /// points 0.005, 0.02 and 0.08 back along the rays of examples/default.yaml's hits, the median of
 /// brute force over estimate: quaternions 1.67, 1.63, 1.57; hypercomplex with 1 0.07, 0.12, 0.16
 /// (AO and penumbrae saw the set 6-14 times too far away: AO changed a frame by 0.1%), with 1.3
-/// 1.16, 1.60, 1.56; cquat with 1 0.15, 0.21, 0.31, with 1.2 1.11, 1.39, 1.61. The commutative
-/// algebra keeps 1 (0.66, 0.69, 0.79; 1.1 gives 1.8, but its spread is wide, and a larger g would
-/// darken more of the tenth of its points where the estimate is already 2-7 times short).
+/// 1.16, 1.60, 1.56; cquat with 1 0.15, 0.21, 0.31, with 1.2 1.11, 1.39, 1.61 (0.94, 1.16, 1.58
+/// with the larger of the two steps, newtonDistances). The commutative algebra keeps 1 (0.60,
+/// 0.69, 0.79; 1.1 gives 1.4-1.8, but its spread is wide: the tenth of its points where the
+/// estimate is shortest would go from 1.6-2.7 to 3.6-6.4 times short, darkening lit surfaces).
 template <class A>
 constexpr float shadeGrowth() {
     if constexpr (A::ID == ::j4d::Algebra::Hypercomplex) return 1.3f;
@@ -102,14 +103,15 @@ HWY_INLINE V keptDistance(D df, const FieldPacket& f, const Q4<V>& q, V d) {
 /// The Newton distance at q for the lanes in `active` (0 where q is inside the set, which
 /// `inside` reports); adds the applications of f to iterCount. K packets at once, their orbits
 /// interleaved (one orbit is a latency-bound chain; see render/march_simd.cpp: orbits); each
-/// lane sees only its own arithmetic. `shade` (may be null) receives the distance for shading,
-/// with |q'| grown by shadeGrowth (the same as `out` for quaternions and the commutative algebra).
+/// lane sees only its own arithmetic. `shade` (may be null) receives the distance for shading:
+/// |q'| grown by shadeGrowth, and the larger of the two level sets' steps (the same as `out` for
+/// quaternions).
 template <int K, class A, class D, class V, class M, class VI>
 HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start, const M* active, M* inside,
                                 VI* iterCount, V* out, V* shade = nullptr) {
     const hn::RebindToSigned<D> di;
     const int total = c.n + EXTRA_ITERATIONS;
-    constexpr bool OWN_SHADE = shadeGrowth<A>() != 1.0f;  // `shade` needs a derivative of its own
+    constexpr bool OWN_SHADE = A::ID != ::j4d::Algebra::Quaternion;  // `shade` differs from `out`
     Q4<V> q[K];
     V r2[K], dr2[K], r2Stop[K], dr2Stop[K], r2Esc[K], dr2Esc[K];
     V ds2[K], ds2Stop[K], ds2Esc[K];  // OWN_SHADE: |q'|^2 grown by shadeGrowth
@@ -175,8 +177,15 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
         out[h] = hn::IfThenElse(positive, best, c.zero);
         if (!shade) continue;
         if constexpr (OWN_SHADE) {
-            // The same choice of level set as `out`, its step with the shading derivative.
-            const V s = hn::IfThenElse(useD, gap * hn::Sqrt(safeR2 / ds2Stop[h]), gapEsc * hn::Sqrt(safeEsc / ds2Esc[h]));
+            // The larger of the two steps, with the shading derivative: the n-iteration set lies
+            // inside the escape iteration's (S_n within S_k for k <= n), so the distance to that
+            // one is a distance to S_n as well. Where squares shrink (cquat, commutative) G after
+            // the escape is a poor guide: along the commutative algebra's shadow rays the first
+            // step fell to 3e-6 where the second was 3e-3 and no inside sample lay within 0.02,
+            // which darkened lit surfaces (1/5 fewer such pixels in the default view with this).
+            const V sEsc = gapEsc * hn::Sqrt(safeEsc / ds2Esc[h]);
+            const V sG = gap * hn::Sqrt(safeR2 / ds2Stop[h]);
+            const V s = hn::IfThenElse(hn::And(useD, sG > sEsc), sG, sEsc);
             shade[h] = hn::IfThenElse(positive, s, c.zero);
         } else {
             shade[h] = out[h];
