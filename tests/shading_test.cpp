@@ -358,6 +358,31 @@ TEST_CASE("shadows: grazing rays get the steps to reach their occluders", "[shad
     }
 }
 
+TEST_CASE("shadows: soft shadows leave the light to rays that pass clear of the set", "[shading][shadows]") {
+    // Soft shadows (2 degrees, the presets') toward the key light of the default view: of the
+    // rays that membership every 0.001 along them finds clear, few come out darker than 0.6 (some
+    // pass within the penumbra of the set). Quaternions 4.6%, hypercomplex 2.4%, cquat 2.1%; with
+    // AO's distances (shadeGrowth) the penumbra would take the estimate's shortest values: 28%
+    // and 11%. The commutative algebra's estimate is too often short: 15% (kept from growing).
+    const float tan2 = float(std::tan(2 * M_PI / 180));
+    for (Algebra a : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+        Scene s = dusty(160, 120);
+        s.fractal.algebra = a;
+        const ShadowProbe probe(s, {-1, 1, 1, 0});
+        uint64_t iterations = 0;
+        const std::vector<float> vis = probe.visibility(tan2, shadowSafety(a), shadowRelax(a), iterations);
+        size_t clear = 0, dark = 0;
+        for (size_t i = 0; i < probe.size(); ++i) {
+            if (probe.blockedTruly[i]) continue;
+            ++clear;
+            dark += vis[i] < 0.6f;
+        }
+        INFO(toString(a) << ": " << dark << " of " << clear << " clear rays darker than 0.6");
+        CHECK(clear > 3000);
+        CHECK(dark <= clear / (a == Algebra::Commutative ? 5 : 16));
+    }
+}
+
 TEST_CASE("shadows: a side light darkens a share of the set", "[shading][shadows]") {
     Scene s = dusty();
     s.shading.ao = 0;
@@ -415,14 +440,14 @@ TEST_CASE("AO darkens the creases of the default scene", "[shading][ao]") {
     }
 }
 
-TEST_CASE("AO and penumbrae take the set's distance in every algebra", "[shading][ao][shadows]") {
-    // The shading distance (fieldDistance: AO, and the penumbra of soft shadows) at points 0.02
+TEST_CASE("AO takes the set's distance in every algebra", "[shading][ao]") {
+    // AO's distance (fieldDistance) at points 0.02
     // before the visible hits, against the smallest ball about each point that holds an inside
     // sample (radii 1.2 times apart, 1500 samples each): an upper bound on the distance. The
     // median of bound / estimate must lie between 0.5 and 3: quaternions 1.7, hypercomplex 1.6,
     // cquat 1.25, commutative 0.65. With |q'| grown by 2|q| a step in every algebra it was 0.12
-    // for hypercomplex numbers and 0.22 for cquat (AO and penumbrae saw their set 5-8 times too
-    // far off: AO changed their frames by 0.1%).
+    // for hypercomplex numbers and 0.22 for cquat (AO saw their set 5-8 times too far off and
+    // changed their frames by 0.1%).
     std::mt19937_64 rng(7);
     std::normal_distribution<double> gauss;
     std::uniform_real_distribution<double> unit(0, 1);

@@ -49,11 +49,14 @@ struct FieldConst {
     int n;
 };
 
-/// How much faster than 2|q| a step |q'| typically grows near the set, for the distances that
-/// shade (the penumbra of soft shadows, AO; newtonDistances' `shade`); the shadow rays' steps keep
-/// 2|q| and their per-algebra share (shadowSafety). Quaternions: 1 (|qh + hq| <= 2|q||h|, and
-/// close to it). The other algebras' bound C (NORM_MUL_BOUND, what the march needs) is far above
-/// the typical growth, and 1 is below it. Measured against brute-force distances (the smallest
+/// How much faster than 2|q| a step |q'| typically grows near the set, for AO's distances
+/// (newtonDistances' `shade` with AO_GROWTH). The shadow rays keep 2|q|: their steps take a
+/// per-algebra share of it (shadowSafety), and their penumbra the least estimate along the ray,
+/// which picks out its shortest values: with 1.3 and 1.2 there, 9 and 12 of some 100 lit samples
+/// of the default view whose light-ward ray met nothing came out darkened below 0.6 (0 and 1
+/// with 1). Quaternions: 1 (|qh + hq| <= 2|q||h|, and close to it). The other algebras' bound C
+/// (NORM_MUL_BOUND, what the march needs) is far above the typical growth, and 1 is below it.
+/// Measured against brute-force distances (the smallest
 /// ball about the point that holds an inside sample, 3000 samples a radius, radii 1.15x apart) at
 /// points 0.005, 0.02 and 0.08 back along the rays of examples/default.yaml's hits, the median of
 /// brute force over estimate: quaternions 1.67, 1.63, 1.57; hypercomplex with 1 0.07, 0.12, 0.16
@@ -104,17 +107,18 @@ HWY_INLINE V keptDistance(D df, const FieldPacket& f, const Q4<V>& q, V d) {
 /// `inside` reports); adds the applications of f to iterCount. K packets at once, their orbits
 /// interleaved (one orbit is a latency-bound chain; see render/march_simd.cpp: orbits); each
 /// lane sees only its own arithmetic. `shade` (may be null) receives the distance for shading:
-/// |q'| grown by shadeGrowth, and the larger of the two level sets' steps (the same as `out` for
-/// quaternions).
-template <int K, class A, class D, class V, class M, class VI>
+/// the larger of the two level sets' steps, with |q'| grown by shadeGrowth where AO_GROWTH (the
+/// same as `out` for quaternions).
+template <int K, class A, bool AO_GROWTH = false, class D, class V, class M, class VI>
 HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start, const M* active, M* inside,
                                 VI* iterCount, V* out, V* shade = nullptr) {
     const hn::RebindToSigned<D> di;
     const int total = c.n + EXTRA_ITERATIONS;
     constexpr bool OWN_SHADE = A::ID != ::j4d::Algebra::Quaternion;  // `shade` differs from `out`
+    constexpr bool OWN_GROWTH = OWN_SHADE && AO_GROWTH && shadeGrowth<A>() != 1.0f;  // ds2 is not dr2
     Q4<V> q[K];
     V r2[K], dr2[K], r2Stop[K], dr2Stop[K], r2Esc[K], dr2Esc[K];
-    V ds2[K], ds2Stop[K], ds2Esc[K];  // OWN_SHADE: |q'|^2 grown by shadeGrowth
+    V ds2[K], ds2Stop[K], ds2Esc[K];  // OWN_GROWTH: |q'|^2 grown by shadeGrowth
     VI stopIter[K];
     M running[K], escaped[K];
     for (int h = 0; h < K; ++h) {
@@ -129,7 +133,7 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
         M any = hn::FirstN(df, 0);
         for (int h = 0; h < K; ++h) {
             dr2[h] = dr2[h] * c.growth * r2[h];
-            if constexpr (OWN_SHADE) ds2[h] = ds2[h] * c.shadeGrowth * r2[h];
+            if constexpr (OWN_GROWTH) ds2[h] = ds2[h] * c.shadeGrowth * r2[h];
             q[h] = A::sqr(q[h]) + c.mu;
             r2[h] = norm2(q[h]);
             M stop = hn::And(running[h], r2[h] > c.deR2);
@@ -137,14 +141,14 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
                 const M now = hn::AndNot(escaped[h], hn::And(running[h], r2[h] > c.bail2));
                 r2Esc[h] = hn::IfThenElse(now, r2[h], r2Esc[h]);
                 dr2Esc[h] = hn::IfThenElse(now, dr2[h], dr2Esc[h]);
-                if constexpr (OWN_SHADE) ds2Esc[h] = hn::IfThenElse(now, ds2[h], ds2Esc[h]);
+                if constexpr (OWN_GROWTH) ds2Esc[h] = hn::IfThenElse(now, ds2[h], ds2Esc[h]);
                 escaped[h] = hn::Or(escaped[h], now);
                 // Membership is decided at n: lanes still bounded are inside and stop there.
                 if (it == c.n) stop = hn::Or(stop, hn::AndNot(escaped[h], running[h]));
             }
             r2Stop[h] = hn::IfThenElse(stop, r2[h], r2Stop[h]);
             dr2Stop[h] = hn::IfThenElse(stop, dr2[h], dr2Stop[h]);
-            if constexpr (OWN_SHADE) ds2Stop[h] = hn::IfThenElse(stop, ds2[h], ds2Stop[h]);
+            if constexpr (OWN_GROWTH) ds2Stop[h] = hn::IfThenElse(stop, ds2[h], ds2Stop[h]);
             stopIter[h] = hn::IfThenElse(hn::RebindMask(di, stop), hn::Set(di, it), stopIter[h]);
             running[h] = hn::AndNot(stop, running[h]);
             any = hn::Or(any, running[h]);
@@ -155,6 +159,7 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
         r2Stop[h] = hn::IfThenElse(running[h], r2[h], r2Stop[h]);
         dr2Stop[h] = hn::IfThenElse(running[h], dr2[h], dr2Stop[h]);
         ds2Stop[h] = hn::IfThenElse(running[h], ds2[h], ds2Stop[h]);
+        if constexpr (!OWN_GROWTH) ds2Stop[h] = dr2Stop[h], ds2Esc[h] = dr2Esc[h];
         iterCount[h] = hn::IfThenElse(hn::RebindMask(di, active[h]), hn::Add(iterCount[h], stopIter[h]), iterCount[h]);
         inside[h] = hn::AndNot(escaped[h], active[h]);
         // G_s / 2^-m = 2^(m - n) ln(bailout), with 2^(m - n) built from its exponent bits.
@@ -177,12 +182,13 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
         out[h] = hn::IfThenElse(positive, best, c.zero);
         if (!shade) continue;
         if constexpr (OWN_SHADE) {
-            // The larger of the two steps, with the shading derivative: the n-iteration set lies
-            // inside the escape iteration's (S_n within S_k for k <= n), so the distance to that
-            // one is a distance to S_n as well. Where squares shrink (cquat, commutative) G after
-            // the escape is a poor guide: along the commutative algebra's shadow rays the first
-            // step fell to 3e-6 where the second was 3e-3 and no inside sample lay within 0.02,
-            // which darkened lit surfaces (1/5 fewer such pixels in the default view with this).
+            // The larger of the two steps: the n-iteration set lies inside the escape iteration's
+            // (S_n within S_k for k <= n), so a point is at least as far from S_n as from S_k, and
+            // either step estimates a distance to S_n can only exceed. Where squares shrink
+            // (cquat, commutative) G after the escape is a poor guide: along the commutative
+            // algebra's shadow rays the first step fell to 3e-6 where the second was 3e-3 and no
+            // inside sample lay within 0.02, which darkened lit surfaces (1/5 fewer such pixels
+            // in the default view with this).
             const V sEsc = gapEsc * hn::Sqrt(safeEsc / ds2Esc[h]);
             const V sG = gap * hn::Sqrt(safeR2 / ds2Stop[h]);
             const V s = hn::IfThenElse(hn::And(useD, sG > sEsc), sG, sEsc);
@@ -282,7 +288,7 @@ void FieldDistanceT(const FieldPacket& f, size_t count, const float* px, const f
             iterCount[h] = hn::Zero(di);
         }
         V stepDist[K];  // the shadow rays' distances: unused here
-        newtonDistances<K, A>(df, c, q, active, inside, iterCount, stepDist, dist);
+        newtonDistances<K, A, true>(df, c, q, active, inside, iterCount, stepDist, dist);
         if (f.cutCount)
             for (int h = 0; h < K; ++h) dist[h] = keptDistance(df, f, q[h], dist[h]);
         for (int h = 0; h < K; ++h) {
@@ -381,7 +387,7 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
         Q4<V> p[STREAMS];
         M act[STREAMS], inside[STREAMS];
         VI counts[STREAMS];
-        V d[STREAMS], ds[STREAMS];  // the distance for the steps, and for the penumbra (shadeGrowth)
+        V d[STREAMS], ds[STREAMS];  // the distance for the steps, and for the penumbra
         for (int h = 0; h < STREAMS; ++h) {
             const Stream& S = st[h];
             p[h] = {S.o.r + S.t * L.r, S.o.i + S.t * L.i, S.o.j + S.t * L.j, S.o.k + S.t * L.k};

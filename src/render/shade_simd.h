@@ -32,8 +32,8 @@ struct FieldPacket {
 };
 
 /// Newton distance estimate to the n-iteration set at `count` points (structure of arrays), as
-/// shading takes it (AO; shade_simd.cpp: shadeGrowth); 0 where a point is inside. Adds each
-/// lane's applications of f to iters[i].
+/// AO takes it (shade_simd.cpp: shadeGrowth); 0 where a point is inside. Adds each lane's
+/// applications of f to iters[i].
 void fieldDistance(const FieldPacket& f, size_t count, const float* px, const float* py, const float* pz,
                    const float* pw, float* d, uint32_t* iters);
 
@@ -64,8 +64,8 @@ void colorOrbits(const ColorOrbit& f, size_t count, const double* px, const doub
 /// Visibility along `count` shadow rays o + t L, t in [0, t1[i]], for one unit direction L.
 /// Sphere-traced by the Newton estimate (steps of at least minStep[i]); a sample inside the set
 /// blocks the ray (0). tanAngle > 0 gives soft shadows: the penumbra estimate
-/// min(d / (tanAngle (t + bias[i]))) clamped to [0, 1], d as shading takes it (fieldDistance);
-/// tanAngle = 0 gives 0 or 1.
+/// min(d / (tanAngle (t + bias[i]))) clamped to [0, 1] (outside the quaternions d is the larger
+/// of two Newton steps: shade_simd.cpp, newtonDistances); tanAngle = 0 gives 0 or 1.
 /// A safe step is `safety` times the estimate (shadowSafety); steps go `relax` (>= 1) times as
 /// far as that where the balls still meet (shadowRelax). Adds each lane's applications of f to
 /// iters[i].
