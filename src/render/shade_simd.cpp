@@ -192,7 +192,7 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
             const V sEsc = gapEsc * hn::Sqrt(safeEsc / ds2Esc[h]);
             const V sG = gap * hn::Sqrt(safeR2 / ds2Stop[h]);
             const V s = hn::IfThenElse(hn::And(useD, sG > sEsc), sG, sEsc);
-            shade[h] = hn::IfThenElse(positive, s, c.zero);
+            shade[h] = hn::IfThenElse(hn::And(positive, s > c.zero), s, c.zero);  // NaN: 0, as `out`
         } else {
             shade[h] = out[h];
         }
