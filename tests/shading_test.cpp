@@ -493,12 +493,18 @@ TEST_CASE("AO takes the set's distance in every algebra", "[shading][ao]") {
 TEST_CASE("the studio look is the same on every SIMD target and for any batch", "[shading][simd]") {
     Scene s = dusty(64, 48);
     Image best = render(s);
-    for (int64_t t : simdTargets()) {
-        forceSimdTarget(t);
-        INFO("on " << simdTargetName(t));
-        CHECK(render(s).rgba == best.rgba);
+    // Every algebra: outside the quaternions AO and penumbrae take distances of their own.
+    for (Algebra a : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+        Scene sa = s;
+        sa.fractal.algebra = a;
+        const Image ref = a == Algebra::Quaternion ? best : render(sa);
+        for (int64_t t : simdTargets()) {
+            forceSimdTarget(t);
+            INFO(toString(a) << " on " << simdTargetName(t));
+            CHECK(render(sa).rgba == ref.rgba);
+        }
+        forceSimdTarget(0);
     }
-    forceSimdTarget(0);
 
     // One sample alone or among others: the same result, bit for bit.
     Camera cam = makeCamera(s.camera, 64, 48);
