@@ -199,12 +199,33 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
     }
 }
 
-/// One packet's Newton distance (newtonDistances with K = 1).
-template <class A, class D, class V, class M, class VI>
-HWY_INLINE V newtonDistance(D df, const FieldConst<V>& c, Q4<V> q, M active, M& inside, VI& iterCount) {
-    V out;
-    newtonDistances<1, A>(df, c, &q, &active, &inside, &iterCount, &out);
-    return out;
+/// Field queries at `count` points (structure of arrays), K packets of N lanes at a time:
+/// eval(q, lanes, value, counted) takes q[h], the points base + h N .. (lanes[h] of them; the
+/// lanes past the end read 0) and gives each lane's value and applications of f, which are
+/// stored to out and added to iters.
+template <int K, class D, class Eval>
+HWY_INLINE void fieldPackets(D df, size_t count, const float* px, const float* py, const float* pz, const float* pw,
+                             float* out, uint32_t* iters, const Eval& eval) {
+    const hn::RebindToSigned<D> di;
+    const size_t N = hn::Lanes(df);
+    for (size_t base = 0; base < count; base += K * N) {
+        Q4<hn::Vec<D>> q[K];
+        size_t lanes[K];
+        for (int h = 0; h < K; ++h) {
+            const size_t b = base + size_t(h) * N;
+            lanes[h] = b >= count ? 0 : std::min(N, count - b);
+            auto load = [&](const float* src) { return loadLanes(df, src, std::min(b, count), lanes[h]); };
+            q[h] = {load(px), load(py), load(pz), load(pw)};
+        }
+        hn::Vec<D> value[K];
+        hn::Vec<decltype(di)> counted[K];
+        eval(q, lanes, value, counted);
+        for (int h = 0; h < K; ++h) {
+            if (!lanes[h]) continue;
+            storeLanes(df, value[h], out, base + size_t(h) * N, lanes[h]);
+            addLanes(di, counted[h], iters, base + size_t(h) * N, lanes[h]);
+        }
+    }
 }
 
 /// The potential ln|q_n| (fractal/julia.h: potential) in float: an orbit that passes
@@ -218,21 +239,14 @@ void FieldPotentialT(const FieldPacket& f, size_t count, const float* px, const 
     using V = hn::Vec<decltype(df)>;
     using M = hn::Mask<decltype(df)>;
     using VI = hn::Vec<decltype(di)>;
-    const size_t N = hn::Lanes(df);
     constexpr int K = 2;  // packets in flight: their orbits interleave (latency, see march_simd.cpp)
     const auto c = fieldConst<A>(df, f);
     const V stop2 = hn::Set(df, 1e18f), tiny = hn::Set(df, 1e-30f), half = hn::Set(df, 0.5f);
-    for (size_t base = 0; base < count; base += K * N) {
-        Q4<V> q[K];
+    fieldPackets<K>(df, count, px, py, pz, pw, g, iters, [&](Q4<V>* q, const size_t* lanes, V* value, VI* counted) {
         V r2[K], r2Stop[K];
         VI stopIter[K];
         M running[K];
-        size_t lanes[K];
         for (int h = 0; h < K; ++h) {
-            const size_t b = base + size_t(h) * N;
-            lanes[h] = b >= count ? 0 : std::min(N, count - b);
-            auto load = [&](const float* src) { return loadLanes(df, src, std::min(b, count), lanes[h]); };
-            q[h] = {load(px), load(py), load(pz), load(pw)};
             r2[h] = r2Stop[h] = c.one;
             stopIter[h] = hn::Set(di, c.n);
             running[h] = hn::FirstN(df, lanes[h]);
@@ -251,15 +265,13 @@ void FieldPotentialT(const FieldPacket& f, size_t count, const float* px, const 
             if (hn::AllFalse(df, any)) break;
         }
         for (int h = 0; h < K; ++h) {
-            if (!lanes[h]) continue;
-            const size_t b = base + size_t(h) * N;
             const V r = hn::Max(hn::IfThenElse(running[h], r2[h], r2Stop[h]), tiny);  // ln 0 would be -inf
             auto e = hn::Min(hn::Sub(hn::Set(di, c.n), stopIter[h]), hn::Set(di, 100));
             const V scale = hn::BitCast(df, hn::ShiftLeft<23>(hn::Add(e, hn::Set(di, 127))));
-            storeLanes(df, logPositive(df, r) * half * scale, g, b, lanes[h]);
-            addLanes(di, stopIter[h], iters, b, lanes[h]);
+            value[h] = logPositive(df, r) * half * scale;
+            counted[h] = stopIter[h];
         }
-    }
+    });
 }
 
 template <class A>
@@ -270,33 +282,19 @@ void FieldDistanceT(const FieldPacket& f, size_t count, const float* px, const f
     using V = hn::Vec<decltype(df)>;
     using M = hn::Mask<decltype(df)>;
     using VI = hn::Vec<decltype(di)>;
-    const size_t N = hn::Lanes(df);
     constexpr int K = 2;  // packets in flight
     const auto c = fieldConst<A>(df, f);
-    for (size_t base = 0; base < count; base += K * N) {
-        Q4<V> q[K];
+    fieldPackets<K>(df, count, px, py, pz, pw, d, iters, [&](Q4<V>* q, const size_t* lanes, V* value, VI* counted) {
         M active[K], inside[K];
-        VI iterCount[K];
-        V dist[K];
-        size_t lanes[K];
         for (int h = 0; h < K; ++h) {
-            const size_t b = base + size_t(h) * N;
-            lanes[h] = b >= count ? 0 : std::min(N, count - b);
-            auto load = [&](const float* src) { return loadLanes(df, src, std::min(b, count), lanes[h]); };
-            q[h] = {load(px), load(py), load(pz), load(pw)};
             active[h] = hn::FirstN(df, lanes[h]);
-            iterCount[h] = hn::Zero(di);
+            counted[h] = hn::Zero(di);
         }
         V stepDist[K];  // the shadow rays' distances: unused here
-        newtonDistances<K, A, true>(df, c, q, active, inside, iterCount, stepDist, dist);
+        newtonDistances<K, A, true>(df, c, q, active, inside, counted, stepDist, value);
         if (f.cutCount)
-            for (int h = 0; h < K; ++h) dist[h] = keptDistance(df, f, q[h], dist[h]);
-        for (int h = 0; h < K; ++h) {
-            if (!lanes[h]) continue;
-            storeLanes(df, dist[h], d, base + size_t(h) * N, lanes[h]);
-            addLanes(di, iterCount[h], iters, base + size_t(h) * N, lanes[h]);
-        }
-    }
+            for (int h = 0; h < K; ++h) value[h] = keptDistance(df, f, q[h], value[h]);
+    });
 }
 
 /// Shadow rays with lane refill and two packets in flight (as the packet marcher,
