@@ -441,13 +441,12 @@ TEST_CASE("AO darkens the creases of the default scene", "[shading][ao]") {
 }
 
 TEST_CASE("AO takes the set's distance in every algebra", "[shading][ao]") {
-    // AO's distance (fieldDistance) at points 0.02
-    // before the visible hits, against the smallest ball about each point that holds an inside
-    // sample (radii 1.2 times apart, 1500 samples each): an upper bound on the distance. The
-    // median of bound / estimate must lie between 0.5 and 3: quaternions 1.7, hypercomplex 1.6,
-    // cquat 1.25, commutative 0.65. With |q'| grown by 2|q| a step in every algebra it was 0.12
-    // for hypercomplex numbers and 0.22 for cquat (AO saw their set 5-8 times too far off and
-    // changed their frames by 0.1%).
+    // AO's distance (fieldDistance) at points 0.02 before the visible hits, against the smallest
+    // ball about each point that holds an inside sample (radii 1.2 times apart, 1500 samples
+    // each): an upper bound on the distance. The median of bound / estimate must lie between 0.5
+    // and 3: quaternions 1.7, hypercomplex 1.6, cquat 1.25, commutative 0.65. With |q'| grown by
+    // 2|q| a step in every algebra it was 0.12 for hypercomplex numbers and 0.22 for cquat (AO
+    // saw their set 5-8 times too far off and changed their frames by 0.1%).
     std::mt19937_64 rng(7);
     std::normal_distribution<double> gauss;
     std::uniform_real_distribution<double> unit(0, 1);
@@ -482,9 +481,9 @@ TEST_CASE("AO takes the set's distance in every algebra", "[shading][ao]") {
             if (ball) ratio.push_back(ball / d[i]);
         }
         std::sort(ratio.begin(), ratio.end());
-        INFO(toString(a) << ": " << ratio.size() << " points, median of ball / estimate "
-                         << ratio[ratio.size() / 2]);
-        CHECK(ratio.size() >= 50);
+        INFO(toString(a) << ": " << ratio.size() << " points");
+        REQUIRE(ratio.size() >= 50);
+        INFO("median of ball / estimate " << ratio[ratio.size() / 2]);
         CHECK(ratio[ratio.size() / 2] > 0.5);
         CHECK(ratio[ratio.size() / 2] < 3.0);
     }
