@@ -84,6 +84,10 @@ std::vector<BenchScene> benchScenes(bool quick) {
     v.push_back({"the same, AA 16 spp adaptive, box", f});
     f.image.filter = Filter::Gaussian;
     v.push_back({"the same, AA 16 gaussian (all defaults)", f});
+    // Another algebra: its shadow rays take shorter steps (shadowSafety) and AO its own distances.
+    Scene h = e;
+    h.fractal.algebra = Algebra::Hypercomplex;
+    v.push_back({"hypercomplex, studio, 1 spp", h});
     if (quick) {
         for (auto& s : v) s.scene.image.width = 320, s.scene.image.height = 180;
         return v;
