@@ -158,8 +158,7 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
     for (int h = 0; h < K; ++h) {
         r2Stop[h] = hn::IfThenElse(running[h], r2[h], r2Stop[h]);
         dr2Stop[h] = hn::IfThenElse(running[h], dr2[h], dr2Stop[h]);
-        ds2Stop[h] = hn::IfThenElse(running[h], ds2[h], ds2Stop[h]);
-        if constexpr (!OWN_GROWTH) ds2Stop[h] = dr2Stop[h], ds2Esc[h] = dr2Esc[h];
+        if constexpr (OWN_GROWTH) ds2Stop[h] = hn::IfThenElse(running[h], ds2[h], ds2Stop[h]);
         iterCount[h] = hn::IfThenElse(hn::RebindMask(di, active[h]), hn::Add(iterCount[h], stopIter[h]), iterCount[h]);
         inside[h] = hn::AndNot(escaped[h], active[h]);
         // G_s / 2^-m = 2^(m - n) ln(bailout), with 2^(m - n) built from its exponent bits.
@@ -189,8 +188,12 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
             // algebra's shadow rays the first step fell to 3e-6 where the second was 3e-3 and no
             // inside sample lay within 0.02, which darkened lit surfaces (1/5 fewer such pixels
             // in the default view with this).
-            const V sEsc = gapEsc * hn::Sqrt(safeEsc / ds2Esc[h]);
-            const V sG = gap * hn::Sqrt(safeR2 / ds2Stop[h]);
+            // Without a growth of its own, the steps are `out`'s two.
+            V sEsc = dEsc, sG = d;
+            if constexpr (OWN_GROWTH) {
+                sEsc = gapEsc * hn::Sqrt(safeEsc / ds2Esc[h]);
+                sG = gap * hn::Sqrt(safeR2 / ds2Stop[h]);
+            }
             const V s = hn::IfThenElse(hn::And(useD, sG > sEsc), sG, sEsc);
             shade[h] = hn::IfThenElse(hn::And(positive, s > c.zero), s, c.zero);  // NaN: 0, as `out`
         } else {
