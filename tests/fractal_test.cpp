@@ -7,12 +7,11 @@
 
 #include "fractal/queries.h"
 #include "render/march_simd.h"
+#include "util.h"
 
 using namespace j4d;
 
 namespace {
-
-const Algebra ALGEBRAS[] = {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative};
 
 /// With mu = 0 and quaternions |q_k| = |p|^(2^k): the n-iteration set is the ball of radius
 /// bailout^(2^-n).
@@ -92,7 +91,7 @@ TEST_CASE("certified balls hold no inside point (double and float certificates)"
     std::mt19937_64 rng(2024);
     std::uniform_real_distribution<double> u(-1, 1);
     const Vec4 mus[] = {{-0.803762, -0.40615, 0, 0}, {-0.2, 0.8, 0, 0}, {-0.12, 0.74, 0.1, 0}, {0.28, 0.01, 0, 0}};
-    for (Algebra alg : ALGEBRAS)
+    for (Algebra alg : test::ALGEBRAS)
         for (const Vec4& mu : mus)
             for (int n : {8, 20, 32})
                 for (double bailout : {4.0, 1e5}) {

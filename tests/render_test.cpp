@@ -14,6 +14,7 @@
 #include "render/march_simd.h"
 #include "render/renderer.h"
 #include "timeline/scene_doc.h"
+#include "util.h"
 
 using namespace j4d;
 
@@ -214,7 +215,7 @@ TEST_CASE("membership of known points", "[fractal]") {
     CHECK_FALSE(insideSet(f, {0, 0, 0, 0}, &it));
     CHECK(it > 1);
     // Every algebra agrees on the real axis (they all square reals the same way).
-    for (auto a : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+    for (auto a : test::ALGEBRAS) {
         f.algebra = a;
         CHECK(insideSet(f, {-0.3, 0, 0, 0}) == insideSet(FractalParams{}, {-0.3, 0, 0, 0}));
     }
@@ -223,7 +224,7 @@ TEST_CASE("membership of known points", "[fractal]") {
 TEST_CASE("bounding sphere holds every inside point", "[fractal]") {
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> u(-3, 3);
-    for (auto a : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+    for (auto a : test::ALGEBRAS) {
         FractalParams f;
         f.algebra = a;
         f.mu = {-0.2, 0.8, 0.1, 0};
@@ -269,7 +270,7 @@ TEST_CASE("post-stepping halves its step and converges on the unit sphere", "[ma
 TEST_CASE("distance estimates never exceed the distance along the ray", "[march]") {
     // Brute force: the first inside point along each ray at a very fine step; every estimate at
     // a point before it must stay below the remaining distance.
-    for (auto alg : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+    for (auto alg : test::ALGEBRAS) {
         Scene s = fig5(24, 18);
         s.fractal.algebra = alg;
         if (alg != Algebra::Quaternion) s.fractal.mu = {-0.2, 0.8, 0, 0};
@@ -299,7 +300,7 @@ TEST_CASE("distance estimates never exceed the distance along the ray", "[march]
 }
 
 TEST_CASE("hybrid finds poststep's surface at a fine z-resolution with far fewer iterations", "[march]") {
-    for (auto alg : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+    for (auto alg : test::ALGEBRAS) {
         Scene s = fig5(80, 60);
         s.fractal.algebra = alg;
         s.march.zResolution = 2000;
@@ -320,7 +321,7 @@ TEST_CASE("hybrid finds poststep's surface at a fine z-resolution with far fewer
 }
 
 TEST_CASE("every method renders every algebra", "[march]") {
-    for (auto alg : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative})
+    for (auto alg : test::ALGEBRAS)
         for (auto m : {Method::Fixed, Method::PostStep, Method::DE, Method::Hybrid}) {
             Scene s = fig5(48, 36);
             s.fractal.algebra = alg;
@@ -397,7 +398,7 @@ TEST_CASE("every normal method lights the surface plausibly", "[render]") {
 }
 
 TEST_CASE("the SIMD packet marcher agrees with the scalar double-precision reference", "[march][simd]") {
-    for (auto alg : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative})
+    for (auto alg : test::ALGEBRAS)
         for (auto m : {Method::Fixed, Method::PostStep, Method::Hybrid}) {
             Scene s = fig5(64, 48);
             s.fractal.algebra = alg;
@@ -446,18 +447,13 @@ TEST_CASE("every SIMD instruction set gives bit-identical depths", "[march][simd
     }
 }
 
-namespace {
-
-const Algebra ALL_ALGEBRAS[] = {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative};
-
-}  // namespace
 
 TEST_CASE("hybrid is poststep sample for sample at high iteration depth", "[march][hybrid]") {
     // The level-set distance estimate hybrid used to skip by is not a lower bound at n = 20-32
     // (dust grains missed, hits too deep); the ball certificate is a proof, so hybrid's depth
     // buffer must equal poststep's bit for bit, through the float packets.
     const Vec4 mus[] = {{-0.803762, -0.40615, 0, 0}, {-0.2, 0.8, 0, 0}, {-0.12, 0.74, 0.1, 0}};
-    for (Algebra alg : ALL_ALGEBRAS)
+    for (Algebra alg : test::ALGEBRAS)
         for (const Vec4& mu : mus)
             for (int n : {20, 24, 32}) {
                 Scene s = fig5(48, 36);
@@ -490,7 +486,7 @@ TEST_CASE("hybrid's relaxed steps keep poststep's depths at the paper's z-resolu
 }
 
 TEST_CASE("hybrid is poststep sample for sample in the double reference", "[march][hybrid]") {
-    for (Algebra alg : ALL_ALGEBRAS)
+    for (Algebra alg : test::ALGEBRAS)
         for (int n : {8, 24}) {
             Scene s = fig5(24, 18);
             s.fractal.algebra = alg;

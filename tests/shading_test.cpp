@@ -66,7 +66,7 @@ TEST_CASE("colouring: surfaceColors in packets gives albedoAt's bits", "[shading
     // every colouring; batch sizes that leave partial packets.
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(-1.4, 1.4);
-    for (Algebra alg : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative})
+    for (Algebra alg : test::ALGEBRAS)
         for (Coloring col : {Coloring::Potential, Coloring::OrbitTrap, Coloring::W, Coloring::Flat}) {
             Scene s;
             s.fractal.algebra = alg;
@@ -365,7 +365,7 @@ TEST_CASE("shadows: soft shadows leave the light to rays that pass clear of the 
     // AO's distances (shadeGrowth) the penumbra would take the estimate's shortest values: 28%
     // and 11%. The commutative algebra's estimate is too often short: 15% (kept from growing).
     const float tan2 = float(std::tan(2 * M_PI / 180));
-    for (Algebra a : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+    for (Algebra a : test::ALGEBRAS) {
         Scene s = dusty(160, 120);
         s.fractal.algebra = a;
         const ShadowProbe probe(s, {-1, 1, 1, 0});
@@ -427,7 +427,7 @@ TEST_CASE("shadows and AO leave a convex ball alone", "[shading][shadows][ao]") 
 }
 
 TEST_CASE("AO darkens the creases of the default scene", "[shading][ao]") {
-    for (Algebra a : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+    for (Algebra a : test::ALGEBRAS) {
         Scene s = dusty();
         s.fractal.algebra = a;
         s.shading.shadows = Shadows::None;
@@ -450,7 +450,7 @@ TEST_CASE("AO takes the set's distance in every algebra", "[shading][ao]") {
     std::mt19937_64 rng(7);
     std::normal_distribution<double> gauss;
     std::uniform_real_distribution<double> unit(0, 1);
-    for (Algebra a : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+    for (Algebra a : test::ALGEBRAS) {
         Scene s = dusty(96, 54);
         s.fractal.algebra = a;
         const Image depth = renderDepth(s);
@@ -493,7 +493,7 @@ TEST_CASE("the studio look is the same on every SIMD target and for any batch", 
     Scene s = dusty(64, 48);
     Image best = render(s);
     // Every algebra: outside the quaternions AO and penumbrae take distances of their own.
-    for (Algebra a : {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative}) {
+    for (Algebra a : test::ALGEBRAS) {
         Scene sa = s;
         sa.fractal.algebra = a;
         const Image ref = a == Algebra::Quaternion ? best : render(sa);

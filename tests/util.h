@@ -14,9 +14,14 @@
 #include <thread>
 #include <vector>
 
+#include "math/algebra.h"
+
 namespace j4d::test {
 
 namespace fs = std::filesystem;
+
+/// Every algebra, for the tests that run in each.
+inline constexpr Algebra ALGEBRAS[] = {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative};
 
 /// A fresh folder removed at the end of the test.
 struct TempDir {
