@@ -87,11 +87,11 @@ FieldConst<hn::Vec<D>> fieldConst(D df, const FieldPacket& f) {
             f.maxIterations};
 }
 
-/// d, or more where q lies in the removed region of the cut planes: the larger of d and q's
-/// distance into the removed region (a lower bound on its distance to anything kept). With
-/// `each` that is the largest s_k = dot(n_k, q) - offset_k, with `overlap` the smallest.
+/// How far q lies in the removed region of the cut planes (a lower bound on its distance to
+/// anything kept; negative outside it). With `each` that is the largest s_k = dot(n_k, q) -
+/// offset_k, with `overlap` the smallest.
 template <class D, class V>
-HWY_INLINE V keptDistance(D df, const FieldPacket& f, const Q4<V>& q, V d) {
+HWY_INLINE V removedDepth(D df, const FieldPacket& f, const Q4<V>& q) {
     V into = hn::Zero(df);
     for (int k = 0; k < f.cutCount; ++k) {
         const float* n = f.cutNormal[k];
@@ -100,6 +100,12 @@ HWY_INLINE V keptDistance(D df, const FieldPacket& f, const Q4<V>& q, V d) {
         // Comparisons, not Max/Min: NaN alike on every target.
         into = k == 0 ? s : hn::IfThenElse(f.cutOverlap ? s < into : s > into, s, into);
     }
+    return into;
+}
+
+/// d, or more where the point lies in the removed region: the larger of d and its removedDepth.
+template <class V>
+HWY_INLINE V keptDistance(V into, V d) {
     return hn::IfThenElse(into > d, into, d);
 }
 
@@ -296,7 +302,7 @@ void FieldDistanceT(const FieldPacket& f, size_t count, const float* px, const f
         V stepDist[K];  // the shadow rays' distances: unused here
         newtonDistances<K, A, true>(df, c, q, active, inside, counted, stepDist, value);
         if (f.cutCount)
-            for (int h = 0; h < K; ++h) value[h] = keptDistance(df, f, q[h], value[h]);
+            for (int h = 0; h < K; ++h) value[h] = keptDistance(removedDepth(df, f, q[h]), value[h]);
     });
 }
 
@@ -398,8 +404,9 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
         newtonDistances<STREAMS, A>(df, c, p, act, inside, counts, d, soft ? ds : nullptr);
         if (f.cutCount)  // the penumbra ignores the removed part
             for (int h = 0; h < STREAMS; ++h) {
-                d[h] = keptDistance(df, f, p[h], d[h]);
-                if (soft) ds[h] = keptDistance(df, f, p[h], ds[h]);
+                const V into = removedDepth(df, f, p[h]);
+                d[h] = keptDistance(into, d[h]);
+                if (soft) ds[h] = keptDistance(into, ds[h]);
             }
         for (int h = 0; h < STREAMS; ++h) {
             Stream& S = st[h];
