@@ -19,14 +19,6 @@ double zeroMuRadius(const FractalParams& f) {
     return std::pow(f.bailout, std::pow(2.0, -f.maxIterations));
 }
 
-/// A uniformly random point of the 4-ball of radius r about c.
-Vec4 inBall(std::mt19937_64& rng, const Vec4& c, double r) {
-    std::normal_distribution<double> g;
-    std::uniform_real_distribution<double> u(0, 1);
-    Vec4 d(g(rng), g(rng), g(rng), g(rng));
-    return c + glm::normalize(d) * (r * std::pow(u(rng), 0.25));
-}
-
 /// A random point on the sphere of radius r about c (the ball's worst points).
 Vec4 onSphere(std::mt19937_64& rng, const Vec4& c, double r) {
     std::normal_distribution<double> g;
@@ -129,7 +121,7 @@ TEST_CASE("certified balls hold no inside point (double and float certificates)"
                     int violations = 0, checked = 0, floatCertified = 0;
                     for (size_t i = 0; i < centres.size(); ++i) {
                         for (int s = 0; s < 40; ++s) {
-                            Vec4 p = s % 2 ? inBall(rng, centres[i], radii[i])
+                            Vec4 p = s % 2 ? test::inBall(rng, centres[i], radii[i])
                                            : onSphere(rng, centres[i], radii[i] * (1 - 1e-12));
                             violations += insideSet(f, p);
                             ++checked;
@@ -139,7 +131,7 @@ TEST_CASE("certified balls hold no inside point (double and float certificates)"
                         // The float radius is about the float centre, for float and exact membership.
                         Vec4 fc(cx[i], cy[i], cz[i], cw[i]);
                         for (int s = 0; s < 40; ++s) {
-                            Vec4 p = s % 2 ? inBall(rng, fc, fr[i]) : onSphere(rng, fc, fr[i]);
+                            Vec4 p = s % 2 ? test::inBall(rng, fc, fr[i]) : onSphere(rng, fc, fr[i]);
                             Vec4 pf(float(p.x), float(p.y), float(p.z), float(p.w));
                             if (glm::length(pf - fc) <= fr[i]) violations += insideFloat(f, pf);
                             violations += insideSet(f, p);

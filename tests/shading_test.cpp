@@ -444,12 +444,10 @@ TEST_CASE("AO takes the set's distance in every algebra", "[shading][ao]") {
     // AO's distance (fieldDistance) at points 0.02 before the visible hits, against the smallest
     // ball about each point that holds an inside sample (radii 1.2 times apart, 1500 samples
     // each): an upper bound on the distance. The median of bound / estimate must lie between 0.5
-    // and 3: quaternions 1.7, hypercomplex 1.6, cquat 1.25, commutative 0.65. With |q'| grown by
+    // and 3: quaternions 1.7, hypercomplex 1.6, cquat 1.2, commutative 0.66. With |q'| grown by
     // 2|q| a step in every algebra it was 0.12 for hypercomplex numbers and 0.22 for cquat (AO
     // saw their set 5-8 times too far off and changed their frames by 0.1%).
     std::mt19937_64 rng(7);
-    std::normal_distribution<double> gauss;
-    std::uniform_real_distribution<double> unit(0, 1);
     for (Algebra a : test::ALGEBRAS) {
         Scene s = dusty(96, 54);
         s.fractal.algebra = a;
@@ -473,11 +471,8 @@ TEST_CASE("AO takes the set's distance in every algebra", "[shading][ao]") {
             const Vec4 p(x[i], y[i], z[i], w[i]);
             double ball = 0;
             for (double r = 1e-4; r < 0.5 && !ball; r *= 1.2)
-                for (int k = 0; k < 1500 && !ball; ++k) {
-                    const Vec4 v = glm::normalize(Vec4(gauss(rng), gauss(rng), gauss(rng), gauss(rng))) *
-                                   (r * std::pow(unit(rng), 0.25));  // uniform in the 4-ball
-                    if (insideSet(s.fractal, p + v)) ball = r;
-                }
+                for (int k = 0; k < 1500 && !ball; ++k)
+                    if (insideSet(s.fractal, test::inBall(rng, p, r))) ball = r;
             if (ball) ratio.push_back(ball / d[i]);
         }
         std::sort(ratio.begin(), ratio.end());

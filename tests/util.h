@@ -1,6 +1,7 @@
 #pragma once
 // Helpers for tests: temporary folders, running the julia4d binary, reading files.
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -11,14 +12,24 @@
 #include <unistd.h>
 #include <chrono>
 #include <functional>
+#include <random>
 #include <thread>
 #include <vector>
 
 #include "math/algebra.h"
+#include "math/vec4.h"
 
 namespace j4d::test {
 
 namespace fs = std::filesystem;
+
+/// A uniformly random point of the 4-ball of radius r about c.
+inline Vec4 inBall(std::mt19937_64& rng, const Vec4& c, double r) {
+    std::normal_distribution<double> g;
+    std::uniform_real_distribution<double> u(0, 1);
+    Vec4 d(g(rng), g(rng), g(rng), g(rng));
+    return c + glm::normalize(d) * (r * std::pow(u(rng), 0.25));
+}
 
 /// Every algebra, for the tests that run in each.
 inline constexpr Algebra ALGEBRAS[] = {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative};
