@@ -476,6 +476,10 @@ TEST_CASE("bench measures the rows asked for and --compare reads its own JSON ba
     REQUIRE(std::regex_search(text, m, std::regex("\"kernel_fraction\": ([0-9.e+-]+)")));
     CHECK(std::stod(m[1]) > 0);
     CHECK(std::stod(m[1]) < 1);
+    // The depth pass's share of the frame: a part of it, not all (the shading pass follows).
+    REQUIRE(std::regex_search(text, m, std::regex("\"depth_pass_fraction\": ([0-9.e+-]+)")));
+    CHECK(std::stod(m[1]) > 0);
+    CHECK(std::stod(m[1]) < 1);
     REQUIRE(std::regex_search(text, m, std::regex("\"iterations\": ([0-9]+)")));
     CHECK(std::stoull(m[1]) > 0);
     // Against the kept run: the row's speed-up (old seconds / new seconds) at the end of its line.

@@ -356,18 +356,19 @@ int benchCommand(const BenchArgs& a) {
         "kernel: branch-free q^2+mu in float, {:.2f} G iterations/s on {} thread(s) (best of {})\n\n", kernel / 1e9,
         threads, a.quick ? 1 : measured.size() + 1);
     report["kernel_iterations_per_second"] = kernel;
-    // Mrays/s: primary samples (pixel centres and antialiasing); Msec/s: shadow rays and AO taps.
-    std::cout << fmt::format("{:<44} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>7} {:>6} {:>8}{}\n", "scene", "size",
-                             "s/frame", "Mrays/s", "Msec/s", "Giter/s", "iter/px", "kernel", "spp", "refined",
+    // Mrays/s: primary samples (pixel centres and antialiasing); Msec/s: shadow rays and AO taps;
+    // depth: the share of the frame spent in the depth pass (the centres' march, before shading).
+    std::cout << fmt::format("{:<44} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>7} {:>6} {:>8} {:>6}{}\n", "scene", "size",
+                             "s/frame", "Mrays/s", "Msec/s", "Giter/s", "iter/px", "kernel", "spp", "refined", "depth",
                              old.empty() ? "" : fmt::format(" {:>8}", "speed-up"));
     for (const auto& [name, best] : measured) {
         const double rate = double(best.iterations) / best.seconds;
         std::cout << fmt::format(
-            "{:<44} {:>9} {:>9.4f} {:>8.1f} {:>8.1f} {:>9.2f} {:>8.1f} {:>6.0f}% {:>6.2f} {:>7.1f}%{}\n", name,
+            "{:<44} {:>9} {:>9.4f} {:>8.1f} {:>8.1f} {:>9.2f} {:>8.1f} {:>6.0f}% {:>6.2f} {:>7.1f}% {:>5.0f}%{}\n", name,
             fmt::format("{}x{}", best.width, best.height), best.seconds, double(best.samples) / best.seconds / 1e6,
             double(best.secondary) / best.seconds / 1e6, rate / 1e9, double(best.iterations) / double(best.rays),
             100 * rate / kernel, double(best.samples) / double(best.rays), 100.0 * best.refined / double(best.rays),
-            speedup(old, name, best.seconds));
+            100 * best.marchSeconds / best.seconds, speedup(old, name, best.seconds));
         report["rows"].push_back({{"scene", name},
                                   {"width", best.width},
                                   {"height", best.height},
@@ -378,7 +379,8 @@ int benchCommand(const BenchArgs& a) {
                                   {"iterations_per_pixel", double(best.iterations) / double(best.rays)},
                                   {"kernel_fraction", rate / kernel},
                                   {"samples_per_pixel", double(best.samples) / double(best.rays)},
-                                  {"refined_fraction", double(best.refined) / double(best.rays)}});
+                                  {"refined_fraction", double(best.refined) / double(best.rays)},
+                                  {"depth_pass_fraction", best.marchSeconds / best.seconds}});
     }
     auto finish = [&] {
         if (!a.json.empty()) writeFileAtomic(a.json, report.dump(2) + "\n");
