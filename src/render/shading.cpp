@@ -405,6 +405,166 @@ double phongPower(double x, double shininess) {
     return std::pow(x, shininess);
 }
 
+namespace {
+
+/// What lightSurfaces needs of a frame's shading parameters, taken apart into plain numbers.
+struct SurfaceLook {
+    struct Light {
+        bool on = false;        // intensity > 0
+        bool shadowed = false;  // casts shadows (else it takes the occlusion as its visibility)
+        double dir[4] = {}, color[3] = {}, intensity = 0;
+    } light[2];
+    double ambient, specular, shininess, metallic, exposureScale;
+    double sky[3], ground[3], specularColor[3], fogColor[3];
+    double fogDensity, fogStart;
+    bool gradientSky, ao, exposure, filmic, fog;
+    unsigned wholeShininess = 0;  // phongPower's whole exponent (1 to 64), or 0: std::pow
+
+    explicit SurfaceLook(const ShadingContext& ctx) {
+        const ShadingParams& sh = ctx.scene.shading;
+        const LightParams* params[2] = {&sh.light, &sh.fill};
+        const Vec4* dirs[2] = {&ctx.light, &ctx.fill};
+        for (int l = 0; l < 2; ++l) {
+            Light& L = light[l];
+            L.on = params[l]->intensity > 0;
+            L.shadowed = sh.shadows != Shadows::None && params[l]->shadows == Toggle::On;
+            for (int c = 0; c < 4; ++c) L.dir[c] = (*dirs[l])[c];
+            for (int c = 0; c < 3; ++c) L.color[c] = params[l]->color[c];
+            L.intensity = params[l]->intensity;
+        }
+        ambient = sh.ambient, specular = sh.specular, shininess = sh.shininess, metallic = sh.metallic;
+        exposureScale = ctx.exposureScale;
+        for (int c = 0; c < 3; ++c) {
+            sky[c] = sh.sky[c], ground[c] = sh.ground[c], specularColor[c] = sh.specularColor[c];
+            fogColor[c] = sh.fog.color[c];
+        }
+        fogDensity = sh.fog.density, fogStart = sh.fog.start;
+        gradientSky = sh.sky != sh.ground;
+        ao = sh.ao > 0, exposure = sh.exposure != 0, filmic = sh.tone == Tone::Filmic, fog = sh.fog.density > 0;
+        if (shininess >= 1 && shininess <= 64 && shininess == std::floor(shininess)) wholeShininess = unsigned(shininess);
+    }
+};
+
+/// The occlusion factor of n samples from their AO taps' distances to the set (dist: tap j's
+/// distance of sample i at (j - 1) n + i, tap j at j / AO_TAPS of the radius along the normal):
+/// each tap counts the share of its height the set takes away, near taps weighing more, and
+/// strength scales the whole. A loop per tap over the samples, which the compiler vectorises.
+J4D_VECTOR_CLONES
+void occlusionOf(size_t n, const float* dist, double radius, double strength, double* occlusion) {
+    std::fill_n(occlusion, n, 0.0);  // the sum of the taps' shares first
+    for (int j = 1; j <= AO_TAPS; ++j) {
+        const double h = radius * j / AO_TAPS, weight = j;
+        const float* d = dist + size_t(j - 1) * n;
+        for (size_t i = 0; i < n; ++i) occlusion[i] += std::clamp((h - double(d[i])) / h, 0.0, 1.0) / weight;
+    }
+    for (size_t i = 0; i < n; ++i)
+        occlusion[i] = 1.0 - strength * std::min(1.0, occlusion[i] / (1.0 + 0.5 + 1.0 / 3 + 0.25));
+}
+
+/// Samples lit a chunk at a time (stack arrays that stay in L1).
+constexpr int LIGHT_CHUNK = 64;
+
+/// Lambert plus Phong in 4D (paper section 5.2), summed over the lights, with a hemisphere
+/// ambient, the occlusion, exposure, the tone curve and fog, for samples in[0 .. n) (n at most
+/// LIGHT_CHUNK): their colours, diffuse and specular parts, key-light visibility and fog share
+/// into out (which holds ShadeResult{}'s values and the iterations so far). With the paper preset
+/// every extra factor is exactly 1 or 0. The same operations in the same order as one sample at a
+/// time with glm (its dot: (x x' + y y') + (z z' + w w'); mix(a, b, s): a (1 - s) + b s), in loops
+/// over the chunk's components that the compiler vectorises.
+J4D_VECTOR_CLONES
+void lightSurfaces(const SurfaceLook& p, int n, const ShadeInput* in, const Vec3* albedo, const double* vis0,
+                   const double* vis1, const double* occlusion, ShadeResult* out) {
+    constexpr int N = LIGHT_CHUNK;
+    // The chunk's samples in components (the loops below then read and write plain arrays).
+    double nx[N], ny[N], nz[N], nw[N], bx[N], by[N], bz[N], bw[N], al[3][N];  // b = -dir
+    for (int i = 0; i < n; ++i) {
+        nx[i] = in[i].normal.x, ny[i] = in[i].normal.y, nz[i] = in[i].normal.z, nw[i] = in[i].normal.w;
+        bx[i] = -in[i].dir.x, by[i] = -in[i].dir.y, bz[i] = -in[i].dir.z, bw[i] = -in[i].dir.w;
+        for (int k = 0; k < 3; ++k) al[k][i] = albedo[i][k];
+    }
+    double lit[3][N], shine[3][N], diffuse[N], x[N], spec[N], result[N], shadow[N];
+    for (int k = 0; k < 3; ++k) std::fill_n(lit[k], n, 0.0), std::fill_n(shine[k], n, 0.0);
+    for (int l = 0; l < 2; ++l) {
+        const SurfaceLook::Light& L = p.light[l];
+        if (!L.on) continue;
+        const double lx = L.dir[0], ly = L.dir[1], lz = L.dir[2], lw = L.dir[3];
+        for (int i = 0; i < n; ++i) {
+            const double d = (nx[i] * lx + ny[i] * ly) + (nz[i] * lz + nw[i] * lw);
+            diffuse[i] = std::max(0.0, d);
+            // reflected = 2 (n . L) n - L, against -dir.
+            const double k = 2.0 * d;
+            const double rx = k * nx[i] - lx, ry = k * ny[i] - ly, rz = k * nz[i] - lz, rw = k * nw[i] - lw;
+            x[i] = std::max(0.0, (rx * bx[i] + ry * by[i]) + (rz * bz[i] + rw * bw[i]));
+        }
+        // phongPower over the chunk: the whole exponent's squarings step by step, or std::pow.
+        if (p.wholeShininess) {
+            std::fill_n(result, n, 1.0);
+            for (unsigned e = p.wholeShininess; e; e >>= 1) {
+                if (e & 1)
+                    for (int i = 0; i < n; ++i) result[i] *= x[i];
+                for (int i = 0; i < n; ++i) x[i] *= x[i];
+            }
+        } else {
+            for (int i = 0; i < n; ++i) result[i] = std::pow(x[i], p.shininess);
+        }
+        const double* vis = l == 0 ? vis0 : vis1;
+        // Lights that cast no shadow get the occlusion instead (they light the creases too).
+        const double* v = L.shadowed ? vis : occlusion;
+        for (int i = 0; i < n; ++i) {
+            spec[i] = diffuse[i] > 0 ? result[i] : 0.0;
+            const double kd = L.intensity * diffuse[i] * v[i], ks = L.intensity * spec[i] * v[i];
+            for (int k = 0; k < 3; ++k) lit[k][i] += L.color[k] * kd, shine[k][i] += L.color[k] * ks;
+        }
+        if (l == 0)
+            for (int i = 0; i < n; ++i) shadow[i] = diffuse[i] > 0 ? vis0[i] : 0.0;
+    }
+    // Ambient, the parts, exposure and the tone curve. The choices are the look's, the same for
+    // every sample: each is taken once, outside the loops, so that every loop is plain arithmetic
+    // the compiler vectorises.
+    const double oneMinusAmbient = 1.0 - p.ambient;
+    double amb[N], dif[3][N], sp[3][N], c[3][N];
+    for (int k = 0; k < 3; ++k) {
+        const double ground = p.ground[k], sky = p.sky[k], specColor = p.specularColor[k];
+        if (p.gradientSky)
+            for (int i = 0; i < n; ++i) {
+                const double up = 0.5 + 0.5 * ny[i];  // world +y is the sky
+                amb[i] = p.ambient * (ground * (1 - up) + sky * up);
+            }
+        else
+            std::fill_n(amb, n, p.ambient * sky);
+        if (p.ao)
+            for (int i = 0; i < n; ++i) amb[i] *= occlusion[i];
+        for (int i = 0; i < n; ++i) dif[k][i] = al[k][i] * (amb[i] + oneMinusAmbient * lit[k][i]);
+        const double strength = p.specular;
+        if (p.metallic > 0) {
+            const double m = p.metallic, keep = 1 - p.metallic;
+            for (int i = 0; i < n; ++i) sp[k][i] = (specColor * keep + al[k][i] * m) * (strength * shine[k][i]);
+        } else {
+            for (int i = 0; i < n; ++i) sp[k][i] = specColor * (strength * shine[k][i]);
+        }
+        for (int i = 0; i < n; ++i) c[k][i] = dif[k][i] + sp[k][i];
+        if (p.exposure)
+            for (int i = 0; i < n; ++i) c[k][i] *= p.exposureScale;
+        if (p.filmic)
+            for (int i = 0; i < n; ++i) c[k][i] = filmic(c[k][i]);
+    }
+    for (int i = 0; i < n; ++i) {
+        ShadeResult& r = out[i];
+        if (p.light[0].on) r.shadow = shadow[i];
+        r.ao = occlusion[i];
+        if (p.fog) {
+            // After the tone curve: a fully fogged surface shows the fog colour exactly.
+            r.fog = 1.0 - std::exp(-p.fogDensity * std::max(0.0, in[i].t - p.fogStart));
+            for (int k = 0; k < 3; ++k) c[k][i] = c[k][i] * (1 - r.fog) + p.fogColor[k] * r.fog;
+        }
+        r.diffuse = {dif[0][i], dif[1][i], dif[2][i]};
+        r.specular = {sp[0][i], sp[1][i], sp[2][i]};
+        r.color = {c[0][i], c[1][i], c[2][i]};
+    }
+}
+
+}  // namespace
+
 void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeResult* out) {
     const ShadingParams& sh = ctx.scene.shading;
     const FieldPacket fp = fieldPacket(ctx.scene.fractal, ctx.cuts);
@@ -465,23 +625,18 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     // Ambient occlusion: how much of each tap's distance along the normal the set takes away.
     occlusion.assign(n, 1.0);
     if (sh.ao > 0) {
+        // Tap-major lanes: tap j of sample i is lane (j - 1) n + i, so occlusionOf reads each tap's
+        // distances as one run.
         lanes.start(n * AO_TAPS);
-        for (size_t i = 0; i < n; ++i)
-            for (int j = 1; j <= AO_TAPS; ++j) lanes.push(in[i].point + (sh.aoRadius * j / AO_TAPS) * in[i].normal, i);
+        for (int j = 1; j <= AO_TAPS; ++j)
+            for (size_t i = 0; i < n; ++i) lanes.push(in[i].point + (sh.aoRadius * j / AO_TAPS) * in[i].normal, i);
         lanes.ready();
         fieldDistance(fp, lanes.size, lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(),
                       lanes.out.data(), lanes.iters.data());
-        for (size_t i = 0; i < n; ++i) {
-            double occ = 0;
-            for (int j = 1; j <= AO_TAPS; ++j) {
-                size_t k = i * AO_TAPS + size_t(j - 1);
-                double h = sh.aoRadius * j / AO_TAPS;
-                occ += std::clamp((h - double(lanes.out[k])) / h, 0.0, 1.0) / j;  // near taps weigh more
-                out[i].iterations += lanes.iters[k];
-            }
-            out[i].secondary += AO_TAPS;
-            occlusion[i] = 1.0 - sh.ao * std::min(1.0, occ / (1.0 + 0.5 + 1.0 / 3 + 0.25));
-        }
+        occlusionOf(n, lanes.out.data(), sh.aoRadius, sh.ao, occlusion.data());
+        for (int j = 0; j < AO_TAPS; ++j)
+            for (size_t i = 0; i < n; ++i) out[i].iterations += lanes.iters[size_t(j) * n + i];
+        for (size_t i = 0; i < n; ++i) out[i].secondary += AO_TAPS;
     }
 
     thread_local std::vector<Vec3> albedos;
@@ -491,49 +646,11 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     surfaceColors(ctx.scene, in, n, albedos.data(), colorIters.data());
     for (size_t i = 0; i < n; ++i) out[i].iterations += colorIters[i];
 
-    for (size_t i = 0; i < n; ++i) {
-        // Lambert plus Phong in 4D (paper section 5.2), summed over the lights, with a
-        // hemisphere ambient. With the paper preset every extra factor is exactly 1 or 0.
-        const ShadeInput& s = in[i];
-        ShadeResult& r = out[i];
-        const Vec4& nrm = s.normal;
-        const Vec3& albedo = albedos[i];
-        Vec3 lit(0), shine(0);
-        double ao = occlusion[i];
-        for (int l = 0; l < 2; ++l) {
-            const LightUse& L = lights[l];
-            if (!(L.p.intensity > 0)) continue;
-            double diffuse = std::max(0.0, glm::dot(nrm, L.dir));
-            Vec4 reflected = 2.0 * glm::dot(nrm, L.dir) * nrm - L.dir;
-            double spec = diffuse > 0 ? phongPower(std::max(0.0, glm::dot(reflected, -s.dir)), sh.shininess) : 0.0;
-            // Lights that cast no shadow get the occlusion instead (they light the creases too).
-            double vis = visibility[l][i];
-            bool shadowed = sh.shadows != Shadows::None && L.p.shadows == Toggle::On;
-            if (!shadowed) vis = ao;
-            lit += L.p.color * (L.p.intensity * diffuse * vis);
-            shine += L.p.color * (L.p.intensity * spec * vis);
-            if (l == 0) r.shadow = diffuse > 0 ? visibility[0][i] : 0.0;
-        }
-        Vec3 ambient = sh.sky;
-        if (sh.sky != sh.ground) {
-            double up = 0.5 + 0.5 * nrm.y;  // world +y is the sky
-            ambient = glm::mix(sh.ground, sh.sky, up);
-        }
-        ambient = sh.ambient * ambient;
-        if (sh.ao > 0) ambient *= ao;
-        r.ao = ao;
-        r.diffuse = albedo * (ambient + (1.0 - sh.ambient) * lit);
-        Vec3 specColor = sh.metallic > 0 ? glm::mix(sh.specularColor, albedo, sh.metallic) : sh.specularColor;
-        r.specular = specColor * (sh.specular * shine);
-        Vec3 c = r.diffuse + r.specular;
-        if (sh.exposure != 0) c *= ctx.exposureScale;
-        if (sh.tone == Tone::Filmic) c = {filmic(c.r), filmic(c.g), filmic(c.b)};
-        if (sh.fog.density > 0) {
-            // After the tone curve: a fully fogged surface shows the fog colour exactly.
-            r.fog = 1.0 - std::exp(-sh.fog.density * std::max(0.0, s.t - sh.fog.start));
-            c = glm::mix(c, sh.fog.color, r.fog);
-        }
-        r.color = c;
+    const SurfaceLook look(ctx);
+    for (size_t i = 0; i < n; i += LIGHT_CHUNK) {
+        const int m = int(std::min(n - i, size_t(LIGHT_CHUNK)));
+        lightSurfaces(look, m, in + i, albedos.data() + i, visibility[0].data() + i, visibility[1].data() + i,
+                      occlusion.data() + i, out + i);
     }
 }
 
