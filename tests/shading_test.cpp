@@ -515,12 +515,15 @@ TEST_CASE("the studio look is the same on every SIMD target and for any batch", 
             in.normal = -in.dir;
             batch.push_back(in);
         }
-    REQUIRE(batch.size() > 20);
+    // More than one chunk of the surface lighting (64 samples), and AO taps in other lanes.
+    REQUIRE(batch.size() > 64);
     std::vector<ShadeResult> together(batch.size());
     shadeHits(ctx, batch.data(), batch.size(), together.data());
     for (size_t i = 0; i < batch.size(); i += 7) {
         ShadeResult alone = shadeHit(ctx, batch[i]);
         CHECK(alone.color == together[i].color);
+        CHECK(alone.diffuse == together[i].diffuse);
+        CHECK(alone.specular == together[i].specular);
         CHECK(alone.shadow == together[i].shadow);
         CHECK(alone.ao == together[i].ao);
         CHECK(alone.iterations == together[i].iterations);

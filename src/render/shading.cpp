@@ -391,12 +391,20 @@ void surfaceColors(const Scene& scene, const ShadeInput* in, size_t n, Vec3* out
     }
 }
 
+namespace {
+
+/// The exponent phongPower takes by squaring: shininess where it is a whole number from 1 to 64
+/// (the presets' 32 and 40), else 0 (std::pow).
+unsigned wholeShininess(double shininess) {
+    return shininess >= 1 && shininess <= 64 && shininess == std::floor(shininess) ? unsigned(shininess) : 0;
+}
+
+}  // namespace
+
 double phongPower(double x, double shininess) {
-    // A whole exponent up to 64 (the presets' 32 and 40) by squaring: each squaring at most
-    // doubles the relative error, so within 64 ulps (1.5e-14) of x^e, at a fraction of
-    // std::pow's cost (2.5% of a paper frame).
-    if (shininess >= 1 && shininess <= 64 && shininess == std::floor(shininess)) {
-        unsigned e = unsigned(shininess);
+    // A whole exponent by squaring: each squaring at most doubles the relative error, so within
+    // 64 ulps (1.5e-14) of x^e, at a fraction of std::pow's cost (2.5% of a paper frame).
+    if (unsigned e = wholeShininess(shininess)) {
         double result = 1, base = x;
         for (; e; e >>= 1, base *= base)
             if (e & 1) result *= base;
@@ -418,7 +426,7 @@ struct SurfaceLook {
     double sky[3], ground[3], specularColor[3], fogColor[3];
     double fogDensity, fogStart;
     bool gradientSky, ao, exposure, filmic, fog;
-    unsigned wholeShininess = 0;  // phongPower's whole exponent (1 to 64), or 0: std::pow
+    unsigned wholeExponent = 0;  // phongPower's whole exponent (wholeShininess), or 0: std::pow
 
     explicit SurfaceLook(const ShadingContext& ctx) {
         const ShadingParams& sh = ctx.scene.shading;
@@ -441,7 +449,7 @@ struct SurfaceLook {
         fogDensity = sh.fog.density, fogStart = sh.fog.start;
         gradientSky = sh.sky != sh.ground;
         ao = sh.ao > 0, exposure = sh.exposure != 0, filmic = sh.tone == Tone::Filmic, fog = sh.fog.density > 0;
-        if (shininess >= 1 && shininess <= 64 && shininess == std::floor(shininess)) wholeShininess = unsigned(shininess);
+        wholeExponent = wholeShininess(shininess);
     }
 };
 
@@ -497,9 +505,9 @@ void lightSurfaces(const SurfaceLook& p, int n, const ShadeInput* in, const Vec3
             x[i] = std::max(0.0, (rx * bx[i] + ry * by[i]) + (rz * bz[i] + rw * bw[i]));
         }
         // phongPower over the chunk: the whole exponent's squarings step by step, or std::pow.
-        if (p.wholeShininess) {
+        if (p.wholeExponent) {
             std::fill_n(result, n, 1.0);
-            for (unsigned e = p.wholeShininess; e; e >>= 1) {
+            for (unsigned e = p.wholeExponent; e; e >>= 1) {
                 if (e & 1)
                     for (int i = 0; i < n; ++i) result[i] *= x[i];
                 for (int i = 0; i < n; ++i) x[i] *= x[i];
