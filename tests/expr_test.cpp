@@ -14,7 +14,10 @@ namespace {
 std::string writeTimeline(const std::string& yaml) {
     static test::TempDir dir("expr");
     static int n = 0;
-    std::string path = dir / ("e" + std::to_string(n++) + ".yaml");
+    std::string name = "e";  // appended, not "e" + ...: GCC 12's -Wrestrict misfires on that
+    name += std::to_string(n++);
+    name += ".yaml";
+    std::string path = dir / name;
     test::writeText(path, yaml);
     return path;
 }

@@ -39,7 +39,10 @@ std::string numberJson(double v) {
 
 std::string vecJson(const std::vector<double>& v) {
     std::string s = "[";
-    for (size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + numberJson(v[i]);
+    for (size_t i = 0; i < v.size(); ++i) {
+        if (i) s += ',';
+        s += numberJson(v[i]);
+    }
     return s + "]";
 }
 
@@ -80,7 +83,8 @@ std::string sceneValuesJson(const Scene& s) {
     std::string out = "{";
     bool first = true;
     for (const auto& p : sceneParams()) {
-        out += (first ? "" : ",") + jsonString(p.path) + ":";
+        if (!first) out += ',';
+        out += jsonString(p.path) + ":";
         first = false;
         if (p.kind == ParamKind::Enum)
             out += jsonString(getEnum(s, p));
@@ -175,12 +179,13 @@ std::string Session::stateJson() {
     out += ",\"tracks\":[";
     for (size_t i = 0; i < m_edit.tracks.size(); ++i) {
         const EditTrack& t = m_edit.tracks[i];
-        out += (i ? "," : "") + std::string("{\"path\":") + jsonString(t.path) + ",\"keys\":[";
+        if (i) out += ',';
+        out += "{\"path\":" + jsonString(t.path) + ",\"keys\":[";
         for (size_t j = 0; j < t.keys.size(); ++j) {
             const EditKey& k = t.keys[j];
-            out += (j ? "," : "") +
-                   fmt::format("{{\"frame\":{},\"interp\":\"{}\",\"value\":", k.frame, toString(k.interp)) +
-                   (t.isEnum ? jsonString(k.choice) : vecJson(k.value)) + "}";
+            if (j) out += ',';
+            out += fmt::format("{{\"frame\":{},\"interp\":\"{}\",\"value\":", k.frame, toString(k.interp));
+            out += (t.isEnum ? jsonString(k.choice) : vecJson(k.value)) + "}";
         }
         out += "]}";
     }
@@ -188,14 +193,21 @@ std::string Session::stateJson() {
     out += ",\"params\":[";
     bool first = true;
     for (const auto& p : sceneParams()) {
-        out += (first ? "" : ",") + fmt::format("{{\"path\":{},\"kind\":\"{}\",\"doc\":{},\"choices\":[",
-                                                jsonString(p.path), kindName(p.kind), jsonString(p.doc));
+        if (!first) out += ',';
+        out += fmt::format("{{\"path\":{},\"kind\":\"{}\",\"doc\":{},\"choices\":[", jsonString(p.path),
+                           kindName(p.kind), jsonString(p.doc));
         first = false;
-        for (size_t i = 0; i < p.choices.size(); ++i) out += (i ? "," : "") + jsonString(p.choices[i]);
+        for (size_t i = 0; i < p.choices.size(); ++i) {
+            if (i) out += ',';
+            out += jsonString(p.choices[i]);
+        }
         out += "]}";
     }
     out += "],\"warnings\":[";
-    for (size_t i = 0; i < m_warnings.size(); ++i) out += (i ? "," : "") + jsonString(m_warnings[i]);
+    for (size_t i = 0; i < m_warnings.size(); ++i) {
+        if (i) out += ',';
+        out += jsonString(m_warnings[i]);
+    }
     return out + "]}";
 }
 
@@ -412,12 +424,12 @@ std::string Session::jobsJson() {
     std::string out = "[";
     bool first = true;
     for (const VideoJob& j : m_jobs) {
-        out += (first ? "" : ",") +
-               fmt::format(
-                   "{{\"id\":{},\"pid\":{},\"timeline\":{},\"output\":{},\"done\":{},\"total\":{},\"running\":{},"
-                   "\"exitCode\":{},\"lastLine\":{}}}",
-                   j.id, j.pid, jsonString(j.timeline), jsonString(j.output), j.done, j.total, j.running, j.exitCode,
-                   jsonString(j.lastLine));
+        if (!first) out += ',';
+        out += fmt::format(
+            "{{\"id\":{},\"pid\":{},\"timeline\":{},\"output\":{},\"done\":{},\"total\":{},\"running\":{},"
+            "\"exitCode\":{},\"lastLine\":{}}}",
+            j.id, j.pid, jsonString(j.timeline), jsonString(j.output), j.done, j.total, j.running, j.exitCode,
+            jsonString(j.lastLine));
         first = false;
     }
     return out + "]";
