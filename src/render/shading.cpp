@@ -415,41 +415,26 @@ double phongPower(double x, double shininess) {
 
 namespace {
 
-/// What lightSurfaces needs of a frame's shading parameters, taken apart into plain numbers.
+/// What lightSurfaces derives from a frame's shading parameters once, beside them.
 struct SurfaceLook {
-    struct Light {
-        bool on = false;        // intensity > 0
-        bool shadowed = false;  // casts shadows (else it takes the occlusion as its visibility)
-        double dir[4] = {}, color[3] = {}, intensity = 0;
-    } light[2];
-    double ambient, specular, shininess, metallic, exposureScale;
-    double sky[3], ground[3], specularColor[3], fogColor[3];
-    double fogDensity, fogStart;
-    bool gradientSky, ao, exposure, filmic, fog;
-    unsigned wholeExponent = 0;  // phongPower's whole exponent (wholeShininess), or 0: std::pow
+    const ShadingParams& sh;
+    const LightParams* light[2];  // the key light and the fill
+    const Vec4* dir[2];           // unit directions toward them
+    bool on[2];                   // intensity > 0
+    bool shadowed[2];             // casts shadows (else it takes the occlusion as its visibility)
+    double exposureScale;
+    unsigned wholeExponent;  // phongPower's whole exponent (wholeShininess), or 0: std::pow
 
-    explicit SurfaceLook(const ShadingContext& ctx) {
-        const ShadingParams& sh = ctx.scene.shading;
-        const LightParams* params[2] = {&sh.light, &sh.fill};
-        const Vec4* dirs[2] = {&ctx.light, &ctx.fill};
+    explicit SurfaceLook(const ShadingContext& ctx)
+        : sh(ctx.scene.shading),
+          light{&sh.light, &sh.fill},
+          dir{&ctx.light, &ctx.fill},
+          exposureScale(ctx.exposureScale),
+          wholeExponent(wholeShininess(sh.shininess)) {
         for (int l = 0; l < 2; ++l) {
-            Light& L = light[l];
-            L.on = params[l]->intensity > 0;
-            L.shadowed = sh.shadows != Shadows::None && params[l]->shadows == Toggle::On;
-            for (int c = 0; c < 4; ++c) L.dir[c] = (*dirs[l])[c];
-            for (int c = 0; c < 3; ++c) L.color[c] = params[l]->color[c];
-            L.intensity = params[l]->intensity;
+            on[l] = light[l]->intensity > 0;
+            shadowed[l] = sh.shadows != Shadows::None && light[l]->shadows == Toggle::On;
         }
-        ambient = sh.ambient, specular = sh.specular, shininess = sh.shininess, metallic = sh.metallic;
-        exposureScale = ctx.exposureScale;
-        for (int c = 0; c < 3; ++c) {
-            sky[c] = sh.sky[c], ground[c] = sh.ground[c], specularColor[c] = sh.specularColor[c];
-            fogColor[c] = sh.fog.color[c];
-        }
-        fogDensity = sh.fog.density, fogStart = sh.fog.start;
-        gradientSky = sh.sky != sh.ground;
-        ao = sh.ao > 0, exposure = sh.exposure != 0, filmic = sh.tone == Tone::Filmic, fog = sh.fog.density > 0;
-        wholeExponent = wholeShininess(shininess);
     }
 };
 
@@ -493,9 +478,10 @@ void lightSurfaces(const SurfaceLook& p, int n, const ShadeInput* in, const Vec3
     double lit[3][N], shine[3][N], diffuse[N], x[N], spec[N], result[N], shadow[N];
     for (int k = 0; k < 3; ++k) std::fill_n(lit[k], n, 0.0), std::fill_n(shine[k], n, 0.0);
     for (int l = 0; l < 2; ++l) {
-        const SurfaceLook::Light& L = p.light[l];
-        if (!L.on) continue;
-        const double lx = L.dir[0], ly = L.dir[1], lz = L.dir[2], lw = L.dir[3];
+        if (!p.on[l]) continue;
+        const LightParams& L = *p.light[l];
+        const double lx = p.dir[l]->x, ly = p.dir[l]->y, lz = p.dir[l]->z, lw = p.dir[l]->w;
+        const double color[3] = {L.color.r, L.color.g, L.color.b};
         for (int i = 0; i < n; ++i) {
             const double d = (nx[i] * lx + ny[i] * ly) + (nz[i] * lz + nw[i] * lw);
             diffuse[i] = std::max(0.0, d);
@@ -513,15 +499,14 @@ void lightSurfaces(const SurfaceLook& p, int n, const ShadeInput* in, const Vec3
                 for (int i = 0; i < n; ++i) x[i] *= x[i];
             }
         } else {
-            for (int i = 0; i < n; ++i) result[i] = std::pow(x[i], p.shininess);
+            for (int i = 0; i < n; ++i) result[i] = std::pow(x[i], p.sh.shininess);
         }
-        const double* vis = l == 0 ? vis0 : vis1;
         // Lights that cast no shadow get the occlusion instead (they light the creases too).
-        const double* v = L.shadowed ? vis : occlusion;
+        const double* v = !p.shadowed[l] ? occlusion : l == 0 ? vis0 : vis1;
         for (int i = 0; i < n; ++i) {
             spec[i] = diffuse[i] > 0 ? result[i] : 0.0;
             const double kd = L.intensity * diffuse[i] * v[i], ks = L.intensity * spec[i] * v[i];
-            for (int k = 0; k < 3; ++k) lit[k][i] += L.color[k] * kd, shine[k][i] += L.color[k] * ks;
+            for (int k = 0; k < 3; ++k) lit[k][i] += color[k] * kd, shine[k][i] += color[k] * ks;
         }
         if (l == 0)
             for (int i = 0; i < n; ++i) shadow[i] = diffuse[i] > 0 ? vis0[i] : 0.0;
@@ -529,41 +514,42 @@ void lightSurfaces(const SurfaceLook& p, int n, const ShadeInput* in, const Vec3
     // Ambient, the parts, exposure and the tone curve. The choices are the look's, the same for
     // every sample: each is taken once, outside the loops, so that every loop is plain arithmetic
     // the compiler vectorises.
-    const double oneMinusAmbient = 1.0 - p.ambient;
+    const ShadingParams& sh = p.sh;
+    const double ambient = sh.ambient, oneMinusAmbient = 1.0 - sh.ambient;
     double amb[N], dif[3][N], sp[3][N], c[3][N];
     for (int k = 0; k < 3; ++k) {
-        const double ground = p.ground[k], sky = p.sky[k], specColor = p.specularColor[k];
-        if (p.gradientSky)
+        const double ground = sh.ground[k], sky = sh.sky[k], specColor = sh.specularColor[k];
+        if (sh.sky != sh.ground)
             for (int i = 0; i < n; ++i) {
                 const double up = 0.5 + 0.5 * ny[i];  // world +y is the sky
-                amb[i] = p.ambient * (ground * (1 - up) + sky * up);
+                amb[i] = ambient * (ground * (1 - up) + sky * up);
             }
         else
-            std::fill_n(amb, n, p.ambient * sky);
-        if (p.ao)
+            std::fill_n(amb, n, ambient * sky);
+        if (sh.ao > 0)
             for (int i = 0; i < n; ++i) amb[i] *= occlusion[i];
         for (int i = 0; i < n; ++i) dif[k][i] = al[k][i] * (amb[i] + oneMinusAmbient * lit[k][i]);
-        const double strength = p.specular;
-        if (p.metallic > 0) {
-            const double m = p.metallic, keep = 1 - p.metallic;
+        const double strength = sh.specular;
+        if (sh.metallic > 0) {
+            const double m = sh.metallic, keep = 1 - sh.metallic;
             for (int i = 0; i < n; ++i) sp[k][i] = (specColor * keep + al[k][i] * m) * (strength * shine[k][i]);
         } else {
             for (int i = 0; i < n; ++i) sp[k][i] = specColor * (strength * shine[k][i]);
         }
         for (int i = 0; i < n; ++i) c[k][i] = dif[k][i] + sp[k][i];
-        if (p.exposure)
+        if (sh.exposure != 0)
             for (int i = 0; i < n; ++i) c[k][i] *= p.exposureScale;
-        if (p.filmic)
+        if (sh.tone == Tone::Filmic)
             for (int i = 0; i < n; ++i) c[k][i] = filmic(c[k][i]);
     }
     for (int i = 0; i < n; ++i) {
         ShadeResult& r = out[i];
-        if (p.light[0].on) r.shadow = shadow[i];
+        if (p.on[0]) r.shadow = shadow[i];
         r.ao = occlusion[i];
-        if (p.fog) {
+        if (sh.fog.density > 0) {
             // After the tone curve: a fully fogged surface shows the fog colour exactly.
-            r.fog = 1.0 - std::exp(-p.fogDensity * std::max(0.0, in[i].t - p.fogStart));
-            for (int k = 0; k < 3; ++k) c[k][i] = c[k][i] * (1 - r.fog) + p.fogColor[k] * r.fog;
+            r.fog = 1.0 - std::exp(-sh.fog.density * std::max(0.0, in[i].t - sh.fog.start));
+            for (int k = 0; k < 3; ++k) c[k][i] = c[k][i] * (1 - r.fog) + sh.fog.color[k] * r.fog;
         }
         r.diffuse = {dif[0][i], dif[1][i], dif[2][i]};
         r.specular = {sp[0][i], sp[1][i], sp[2][i]};
