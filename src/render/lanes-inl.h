@@ -39,9 +39,25 @@ HWY_INLINE uint64_t sumLanes(DI di, hn::Vec<DI> v, size_t lanes) {
     return sum;
 }
 
+/// Whether D's masks are AVX-512's 16-bit mask registers (a full 512-bit vector of 32-bit lanes):
+/// maskBits and bitsMask then move the register's bits directly. Through StoreMaskBits and
+/// LoadMaskBits they went through bytes in memory, and a load of bytes just stored separately
+/// cannot be forwarded from the store buffer: it waits for the stores to reach the cache.
+template <class D>
+constexpr bool maskIsK16() {
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+    return sizeof(hn::TFromD<D>) == 4 && hn::MaxLanes(D()) == 16;
+#else
+    return false;
+#endif
+}
+
 /// The lanes of `mask` as bits (lane i = bit i); at most 64 lanes.
 template <class D>
 HWY_INLINE uint64_t maskBits(D d, hn::Mask<D> mask) {
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+    if constexpr (maskIsK16<D>()) return uint64_t(static_cast<uint16_t>(mask.raw));
+#endif
     uint8_t bytes[8] = {};
     hn::StoreMaskBits(d, mask, bytes);
     uint64_t bits = 0;
@@ -52,6 +68,13 @@ HWY_INLINE uint64_t maskBits(D d, hn::Mask<D> mask) {
 /// The mask whose lane i is bit i of `bits`.
 template <class D>
 HWY_INLINE hn::Mask<D> bitsMask(D d, uint64_t bits) {
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+    if constexpr (maskIsK16<D>()) {
+        hn::Mask<D> m;
+        m.raw = static_cast<__mmask16>(bits);
+        return m;
+    }
+#endif
     uint8_t bytes[8];
     for (int i = 0; i < 8; ++i) bytes[i] = uint8_t(bits >> (8 * i));
     return hn::LoadMaskBits(d, bytes);
@@ -64,10 +87,28 @@ HWY_INLINE uint64_t idleLanes(D d, hn::Mask<D> active) {
     return maskBits(d, hn::Not(active)) & (n >= 64 ? ~0ull : (1ull << n) - 1);
 }
 
+/// `old` with the lanes of `take` (bits) replaced by src[0], src[1], ... in lane order, the lowest
+/// lane src[0]: the inputs of the items refillLanes just gave out. AVX-512 loads them with one
+/// masked expand; elsewhere they are placed through a buffer (whose load, right after single
+/// stores, waits for them to reach the cache: the stall the expand avoids).
+template <class D>
+HWY_INLINE hn::Vec<D> expandLanes(D d, uint64_t take, const hn::TFromD<D>* src, hn::Vec<D> old) {
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+    if constexpr (maskIsK16<D>() && hwy::IsSame<hn::TFromD<D>, float>())
+        return hn::Vec<D>{_mm512_mask_expandloadu_ps(old.raw, static_cast<__mmask16>(take), src)};
+#endif
+    alignas(64) hn::TFromD<D> buf[64];
+    hn::Store(old, d, buf);
+    size_t n = 0;
+    for (uint64_t b = take; b; b &= b - 1) buf[__builtin_ctzll(b)] = src[n++];
+    return hn::Load(d, buf);
+}
+
 /// Gives the idle lanes of a packet the next items of a stream (the kernels that refill lanes as
 /// their rays finish): for each lane in `idle`, done(lane, item) if it held an item (it then holds
 /// none), then take(lane, item) while items remain. held[lane] is the item a lane holds, -1 for
-/// none; next is the stream's next item. Returns the lanes that took an item, as bits.
+/// none; next is the stream's next item. Returns the lanes that took an item, as bits: they took
+/// consecutive items in lane order, the lowest lane the first (so expandLanes loads their inputs).
 template <class Done, class Take>
 HWY_INLINE uint64_t refillLanes(uint64_t idle, int* held, size_t& next, size_t count, const Done& done,
                                 const Take& take) {

@@ -78,15 +78,19 @@ HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M
     const VI oneI = hn::Set(di, 1);
     Q4<V> q[K];
     VI steps[K];  // per lane: the iterations taken while running (its stop index, or n)
-    M running[K], escaped[K];
+    V most[K];    // per lane: the largest |q_j|^2 of j = 1 .. it
     for (int h = 0; h < K; ++h) {
         const Q4<V> sq = squares(start[h]);
         if constexpr (TRACE) hn::StoreU(hn::Sqrt(hn::Min(sumSquares(sq), big)), df, trace[h]);
         q[h] = A::sqr(start[h], sq) + c.mu;
         steps[h] = hn::Zero(di);
-        running[h] = active[h];
-        escaped[h] = hn::FirstN(df, 0);
+        most[h] = hn::Zero(df);
     }
+    // A lane runs while none of its |q_j|^2 so far passed stop2, and it escaped if one passed
+    // bail2: both are read off the running maximum, two operations an iteration where the
+    // escape and running masks took four. (Max(r2, most) keeps most where r2 is NaN, as the
+    // masks ignored a NaN; a running lane's r2 is never NaN anyway: it follows |q|^2 <= stop2 <=
+    // 2e36, whose square's components and their squares are finite or +inf.)
     int it = 1;
     for (;; ++it) {
         M any = hn::FirstN(df, 0);
@@ -94,17 +98,17 @@ HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M
             const Q4<V> sq = squares(q[h]);
             const V r2 = sumSquares(sq);
             if constexpr (TRACE) hn::StoreU(hn::Sqrt(hn::Min(r2, big)), df, trace[h] + size_t(it) * N);
-            escaped[h] = hn::Or(escaped[h], r2 > c.bail2);
-            steps[h] = hn::IfThenElse(hn::RebindMask(di, running[h]), steps[h] + oneI, steps[h]);
-            running[h] = hn::AndNot(r2 > stop2, running[h]);
-            any = hn::Or(any, running[h]);
+            const M running = hn::And(active[h], most[h] <= stop2);
+            steps[h] = hn::IfThenElse(hn::RebindMask(di, running), steps[h] + oneI, steps[h]);
+            most[h] = hn::Max(r2, most[h]);
+            any = hn::Or(any, hn::And(active[h], most[h] <= stop2));
             q[h] = A::sqr(q[h], sq) + c.mu;  // q_{it+1}: unused if the loop ends here
         }
         if (it >= c.maxIterations || hn::AllFalse(df, any)) break;
     }
     for (int h = 0; h < K; ++h) {
         iterCount[h] = iterCount[h] + steps[h];
-        out[h] = {hn::And(escaped[h], active[h]), steps[h], it};
+        out[h] = {hn::And(most[h] > c.bail2, active[h]), steps[h], it};
     }
 }
 
@@ -319,7 +323,6 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
 
     struct Stream {
         int ray[64];  // the cone each lane holds (-1: none)
-        alignas(64) float lx[64], ly[64], lz[64], lw[64], ls[64], l0[64], l1[64];  // the lanes' cone inputs
         float* trace;
         Q4<V> axis;
         V spread, t1, t, result, steps;
@@ -329,10 +332,7 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     Stream st[STREAMS];
     for (int h = 0; h < STREAMS; ++h) {
         Stream& S = st[h];
-        for (size_t i = 0; i < N; ++i) {
-            S.ray[i] = -1;
-            S.lx[i] = S.ly[i] = S.lz[i] = S.lw[i] = S.ls[i] = S.l0[i] = S.l1[i] = 0;
-        }
+        for (size_t i = 0; i < N; ++i) S.ray[i] = -1;
         S.trace = traces + size_t(h) * (size_t(p.maxIterations) + 1) * N;
         S.axis = {zero, zero, zero, zero};
         S.spread = S.t1 = S.t = S.result = S.steps = zero;
@@ -347,19 +347,17 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
         S.iterCount = hn::Zero(di);
         alignas(64) float res[64];
         hn::Store(hn::Min(S.result, S.t1), df, res);
+        const size_t first = next;
         const uint64_t take = refillLanes(
             idleLanes(df, S.active), S.ray, next, count, [&](int i, size_t r) { tOut[r] = res[i]; },
-            [&](int i, size_t r) {
-                S.lx[i] = axp[r], S.ly[i] = ayp[r], S.lz[i] = azp[r], S.lw[i] = awp[r];
-                S.ls[i] = spreadp[r], S.l0[i] = t0p[r], S.l1[i] = t1p[r];
-            });
+            [](int, size_t) {});
         if (!take) return;
         const M in = bitsMask(df, take);
-        S.axis = {hn::IfThenElse(in, hn::Load(df, S.lx), S.axis.r), hn::IfThenElse(in, hn::Load(df, S.ly), S.axis.i),
-                  hn::IfThenElse(in, hn::Load(df, S.lz), S.axis.j), hn::IfThenElse(in, hn::Load(df, S.lw), S.axis.k)};
-        S.spread = hn::IfThenElse(in, hn::Load(df, S.ls), S.spread);
-        S.t1 = hn::IfThenElse(in, hn::Load(df, S.l1), S.t1);
-        S.t = hn::IfThenElse(in, hn::Load(df, S.l0), S.t);
+        S.axis = {expandLanes(df, take, axp + first, S.axis.r), expandLanes(df, take, ayp + first, S.axis.i),
+                  expandLanes(df, take, azp + first, S.axis.j), expandLanes(df, take, awp + first, S.axis.k)};
+        S.spread = expandLanes(df, take, spreadp + first, S.spread);
+        S.t1 = expandLanes(df, take, t1p + first, S.t1);
+        S.t = expandLanes(df, take, t0p + first, S.t);
         S.result = hn::IfThenElse(in, S.t, S.result);
         S.steps = hn::IfThenElse(in, zero, S.steps);
         S.active = hn::Or(S.active, in);
@@ -512,7 +510,6 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     // interval, the grid step, grid index k, position t, the result so far and the cut flag.
     struct Stream {
         int ray[64];
-        alignas(64) float lx[64], ly[64], lz[64], lw[64], l0[64], l1[64], ls[64];  // the lanes' ray inputs
         float* trace;
         Q4<V> dir;
         V t0, t1, dt, k, t, result, cutLanes;
@@ -525,10 +522,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     Stream st[STREAMS];
     for (int h = 0; h < STREAMS; ++h) {
         Stream& S = st[h];
-        for (size_t i = 0; i < N; ++i) {
-            S.ray[i] = -1;
-            S.lx[i] = S.ly[i] = S.lz[i] = S.lw[i] = S.l0[i] = S.ls[i] = 0, S.l1[i] = 1;
-        }
+        for (size_t i = 0; i < N; ++i) S.ray[i] = -1;
         S.trace = traces ? traces + size_t(h) * (size_t(p.maxIterations) + 1) * N : nullptr;
         S.dir = {zero, zero, zero, zero};
         S.t0 = S.t1 = S.k = S.t = S.cutLanes = S.cov = zero;
@@ -551,24 +545,22 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         alignas(64) float res[64], cutv[64];
         hn::Store(S.result, df, res);
         hn::Store(S.cutLanes, df, cutv);
+        const size_t first = next;
         const uint64_t take = refillLanes(
             idleLanes(df, S.active), S.ray, next, count,
             [&](int i, size_t r) {
                 tHit[r] = res[i];
                 if (cut) cut[r] = cutv[i] != 0;
             },
-            [&](int i, size_t r) {
-                S.lx[i] = dx[r], S.ly[i] = dy[r], S.lz[i] = dz[r], S.lw[i] = dw[r];
-                S.l0[i] = t0p[r], S.l1[i] = t1p[r], S.ls[i] = tStartp ? tStartp[r] : 0.0f;
-            });
+            [](int, size_t) {});
         if (!take) return;
         const M in = bitsMask(df, take);
-        S.dir = {hn::IfThenElse(in, hn::Load(df, S.lx), S.dir.r), hn::IfThenElse(in, hn::Load(df, S.ly), S.dir.i),
-                 hn::IfThenElse(in, hn::Load(df, S.lz), S.dir.j), hn::IfThenElse(in, hn::Load(df, S.lw), S.dir.k)};
-        const V n0 = hn::Load(df, S.l0), n1 = hn::Load(df, S.l1);
+        S.dir = {expandLanes(df, take, dx + first, S.dir.r), expandLanes(df, take, dy + first, S.dir.i),
+                 expandLanes(df, take, dz + first, S.dir.j), expandLanes(df, take, dw + first, S.dir.k)};
+        const V n0 = expandLanes(df, take, t0p + first, S.t0), n1 = expandLanes(df, take, t1p + first, S.t1);
         const V ndt = (n1 - n0) / zRes;
         V nk = zero;
-        if (tStartp) nk = hn::Max(zero, hn::Ceil((hn::Load(df, S.ls) - n0) / ndt));
+        if (tStartp) nk = hn::Max(zero, hn::Ceil((expandLanes(df, take, tStartp + first, n0) - n0) / ndt));
         S.t0 = hn::IfThenElse(in, n0, S.t0);
         S.t1 = hn::IfThenElse(in, n1, S.t1);
         S.dt = hn::IfThenElse(in, ndt, S.dt);
