@@ -421,10 +421,17 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     return iterations;
 }
 
-/// A ray whose scan found the set: its bisection starts at t and moves by step / 2 first.
-struct Bisection {
-    int ray;
-    float t, step;
+/// The rays whose scan found the set, in the order found: ray[i]'s bisection starts at t[i] and
+/// moves by step[i] / 2 first. Each array holds a whole packet past `n` (Compress stores whole
+/// packets), and a ray is found at most once, so `rays + lanes` entries always suffice.
+struct FoundRays {
+    std::vector<int32_t> ray;
+    std::vector<float> t, step;
+    size_t n = 0;
+    void start(size_t rays, size_t lanes) {
+        if (ray.size() < rays + lanes) ray.resize(rays + lanes), t.resize(rays + lanes), step.resize(rays + lanes);
+        n = 0;
+    }
 };
 
 /// The post-steps of the rays whose scan found the set, K packets of N lanes at a time: post -
@@ -433,12 +440,12 @@ struct Bisection {
 /// same number of steps, so a packet's lanes all stay busy, and the scan's packets keep none of
 /// this state. Each lane's arithmetic is its own ray's. Returns f's applications.
 template <class A, int K, class D, class V>
-uint64_t bisect(D df, const OrbitConst<V>& c, int post, const std::vector<Bisection>& hits, const float* dx,
-                const float* dy, const float* dz, const float* dw, float* tHit) {
+uint64_t bisect(D df, const OrbitConst<V>& c, int post, const FoundRays& hits, const float* dx, const float* dy,
+                const float* dz, const float* dw, float* tHit) {
     using M = hn::Mask<D>;
     const hn::RebindToSigned<D> di;
     using VI = hn::Vec<decltype(di)>;
-    const size_t N = hn::Lanes(df), n = hits.size();
+    const size_t N = hn::Lanes(df), n = hits.n;
     const V half = hn::Set(df, 0.5f);
     uint64_t iterations = 0;
     for (size_t base = 0; base < n; base += N * K) {
@@ -449,15 +456,13 @@ uint64_t bisect(D df, const OrbitConst<V>& c, int post, const std::vector<Bisect
         float* none[K] = {};
         size_t from[K], lanes[K];  // packet h holds hits[from[h] ..] in its first lanes[h] lanes
         for (int h = 0; h < K; ++h) {
-            alignas(64) float lx[64] = {}, ly[64] = {}, lz[64] = {}, lw[64] = {}, lt[64] = {}, ls[64] = {};
             from[h] = std::min(n, base + size_t(h) * N), lanes[h] = std::min(N, n - from[h]);
-            for (size_t i = 0; i < lanes[h]; ++i) {
-                const Bisection& b = hits[from[h] + i];
-                lx[i] = dx[b.ray], ly[i] = dy[b.ray], lz[i] = dz[b.ray], lw[i] = dw[b.ray];
-                lt[i] = b.t, ls[i] = b.step;
-            }
-            dir[h] = {hn::Load(df, lx), hn::Load(df, ly), hn::Load(df, lz), hn::Load(df, lw)};
-            t[h] = hn::Load(df, lt), step[h] = hn::Load(df, ls);
+            // Lanes past the last hit gather ray 0's direction and bisect it, unused.
+            const VI ray = loadLanes(di, hits.ray.data(), from[h], lanes[h]);
+            dir[h] = {hn::GatherIndex(df, dx, ray), hn::GatherIndex(df, dy, ray), hn::GatherIndex(df, dz, ray),
+                      hn::GatherIndex(df, dw, ray)};
+            t[h] = loadLanes(df, hits.t.data(), from[h], lanes[h]);
+            step[h] = loadLanes(df, hits.step.data(), from[h], lanes[h]);
             active[h] = hn::FirstN(df, lanes[h]);
             counts[h] = hn::Zero(di);
         }
@@ -474,7 +479,7 @@ uint64_t bisect(D df, const OrbitConst<V>& c, int post, const std::vector<Bisect
         for (int h = 0; h < K; ++h) {
             alignas(64) float out[64];
             hn::Store(t[h], df, out);
-            for (size_t i = 0; i < lanes[h]; ++i) tHit[hits[from[h] + i].ray] = out[i];
+            for (size_t i = 0; i < lanes[h]; ++i) tHit[hits.ray[from[h] + i]] = out[i];
             iterations += sumLanes(di, counts[h], N);
         }
     }
@@ -535,8 +540,8 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     uint64_t iterations = 0;
 
     // The rays whose scan found the set, bisected after the scan (bisect()).
-    thread_local std::vector<Bisection> found_;
-    found_.clear();
+    thread_local FoundRays found_;
+    found_.start(count, N);
 
     // Writes the finished lanes' results and gives idle lanes the next rays.
     auto refill = [&](Stream& S) {
@@ -654,14 +659,13 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             if (p.postSteps == 0) {
                 S.result = hn::IfThenElse(found, S.t, S.result);
             } else if (!hn::AllFalse(df, found)) {
-                alignas(64) float from[64], by[64];
+                // Appended packed, in lane order (register compresses, then whole stores).
                 const V step = S.dt * half;
-                hn::Store(S.t - step, df, from);
-                hn::Store(step, df, by);
-                for (uint64_t b = maskBits(df, found); b; b &= b - 1) {
-                    const int i = __builtin_ctzll(b);
-                    found_.push_back({S.ray[i], from[i], by[i]});
-                }
+                const size_t had = found_.n;
+                hn::StoreU(hn::Compress(S.t - step, found), df, found_.t.data() + had);
+                hn::StoreU(hn::Compress(step, found), df, found_.step.data() + had);
+                hn::StoreU(hn::Compress(hn::LoadU(di, S.ray), hn::RebindMask(di, found)), di, found_.ray.data() + had);
+                found_.n = had + hn::CountTrue(df, found);
             }
             S.active = hn::AndNot(found, S.active);
 
@@ -680,7 +684,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         }
     }
     for (Stream& S : st) refill(S);  // writes the last rays out (nothing is left to take)
-    if (!found_.empty()) iterations += bisect<A, STREAMS>(df, c, p.postSteps, found_, dx, dy, dz, dw, tHit);
+    if (found_.n) iterations += bisect<A, STREAMS>(df, c, p.postSteps, found_, dx, dy, dz, dw, tHit);
     return iterations;
 }
 
