@@ -131,6 +131,8 @@ struct DepthTileScratch {
     // The tile's primary rays, a row at a time (Camera::rowRays: ray(x, y)'s bits), and their
     // stretches where those are just the sphere clip (rowIntervals: the same bits; rok: one).
     alignas(64) double rx[MAXRAYS], ry[MAXRAYS], rz[MAXRAYS], rw[MAXRAYS], r0[MAXRAYS], r1[MAXRAYS];
+    // Every block's cone axis, and the widest lean of the blocks kept (coneSpread's argument).
+    double ax[MAXBLOCKS], ay[MAXBLOCKS], az[MAXBLOCKS], aw[MAXBLOCKS], wide[MAXBLOCKS];
     uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS], rok[MAXRAYS];
     int px[MAXRAYS], py[MAXRAYS], blockOf[MAXRAYS];
     KeptSpan second[MAXRAYS];  // cut.remove: overlap: the stretch past the removed region (has2)
@@ -148,13 +150,22 @@ struct DepthTileScratch {
                 rowIntervals(setup, cam.eye, tw, rx + row, ry + row, rz + row, rw + row, r0 + row, r1 + row,
                              rok + row);
         }
-        bool anySecond = false;
-        size_t n = 0, blocks = 0;  // packed rays and cones
+        // The cone around each block: axis through its centre, spread to its widest ray. The
+        // axes' and spreads' roots and divisions are taken in loops of their own, where they
+        // overlap, not one chain per block between its rays' work.
+        size_t all = 0;
         for (int by = y0; by < y1; by += 4)
-            for (int bx = x0; bx < x1; bx += 4) {
+            for (int bx = x0; bx < x1; bx += 4, ++all) {
+                const int ex = std::min(bx + 4, x1), ey = std::min(by + 4, y1);
+                const Vec4 a = glm::normalize(cam.toWorld(cam.screen(0.5 * (bx + ex - 1), 0.5 * (by + ey - 1))));
+                ax[all] = a.x, ay[all] = a.y, az[all] = a.z, aw[all] = a.w;
+            }
+        bool anySecond = false;
+        size_t n = 0, blocks = 0, blk = 0;  // packed rays, cones, and blocks so far
+        for (int by = y0; by < y1; by += 4)
+            for (int bx = x0; bx < x1; bx += 4, ++blk) {
                 int ex = std::min(bx + 4, x1), ey = std::min(by + 4, y1);
-                // The cone around this block: axis through its centre, spread to its widest ray.
-                Vec4 axis = glm::normalize(cam.toWorld(cam.screen(0.5 * (bx + ex - 1), 0.5 * (by + ey - 1))));
+                const Vec4 axis(ax[blk], ay[blk], az[blk], aw[blk]);
                 double widest = 0, lo = INFINITY, hi = 0;
                 size_t first = n;
                 for (int y = by; y < ey; ++y)
@@ -184,10 +195,11 @@ struct DepthTileScratch {
                 if (n == first) continue;
                 cx[blocks] = float(axis.x), cy[blocks] = float(axis.y), cz[blocks] = float(axis.z),
                 cw[blocks] = float(axis.w);
-                spread[blocks] = coneSpread(widest);
+                wide[blocks] = widest;
                 c0[blocks] = float(lo), c1[blocks] = float(hi);
                 ++blocks;
             }
+        for (size_t i = 0; i < blocks; ++i) spread[i] = coneSpread(wide[i]);
         uint64_t iterations = 0;
         const float* tStart = nullptr;
         if (pm.skipEmpty && blocks) {
