@@ -415,6 +415,12 @@ double phongPower(double x, double shininess) {
 
 namespace {
 
+/// Whether a light casts shadows (shadow rays are traced toward it); one that does not takes the
+/// occlusion as its visibility.
+bool castsShadows(const ShadingParams& sh, const LightParams& light) {
+    return sh.shadows != Shadows::None && light.shadows == Toggle::On;
+}
+
 /// What lightSurfaces derives from a frame's shading parameters once, beside them.
 struct SurfaceLook {
     const ShadingParams& sh;
@@ -433,7 +439,7 @@ struct SurfaceLook {
           wholeExponent(wholeShininess(sh.shininess)) {
         for (int l = 0; l < 2; ++l) {
             on[l] = light[l]->intensity > 0;
-            shadowed[l] = sh.shadows != Shadows::None && light[l]->shadows == Toggle::On;
+            shadowed[l] = castsShadows(sh, *light[l]);
         }
     }
 };
@@ -577,7 +583,7 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     for (int l = 0; l < 2; ++l) {
         const LightUse& L = lights[l];
         visibility[l].assign(n, 1.0);
-        if (sh.shadows == Shadows::None || L.p.shadows == Toggle::Off || !(L.p.intensity > 0)) continue;
+        if (!castsShadows(sh, L.p) || !(L.p.intensity > 0)) continue;
         lanes.start(2 * n);  // at most two kept stretches a sample
         for (size_t i = 0; i < n; ++i) {
             if (!(glm::dot(in[i].normal, L.dir) > 0)) continue;
