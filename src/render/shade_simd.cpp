@@ -328,7 +328,6 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
 
     struct Stream {
         int ray[64];
-        alignas(64) float lx[64], ly[64], lz[64], lw[64], l1[64], lm[64], lb[64];  // the lanes' ray inputs
         Q4<V> o;
         V t1, minStep, bias, t, v, steps;
         V prev, last;  // the previous sample's safe radius and the step that left it
@@ -337,10 +336,7 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
     };
     Stream st[STREAMS];
     for (Stream& S : st) {
-        for (size_t i = 0; i < N; ++i) {
-            S.ray[i] = -1;
-            S.lx[i] = S.ly[i] = S.lz[i] = S.lw[i] = S.l1[i] = S.lm[i] = S.lb[i] = 0;
-        }
+        for (size_t i = 0; i < N; ++i) S.ray[i] = -1;
         S.o = {zero, zero, zero, zero};
         S.t1 = S.minStep = S.bias = S.t = S.steps = S.prev = S.last = zero;
         S.v = one;
@@ -354,23 +350,21 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
         alignas(64) int32_t its[64];
         hn::Store(S.v, df, res);
         hn::Store(S.iterCount, di, its);
+        const size_t first = next;
         const uint64_t take = refillLanes(
             idleLanes(df, S.active), S.ray, next, count,
             [&](int i, size_t r) {
                 vis[r] = res[i];
                 iters[r] += uint32_t(its[i]);
             },
-            [&](int i, size_t r) {
-                S.lx[i] = ox[r], S.ly[i] = oy[r], S.lz[i] = oz[r], S.lw[i] = ow[r];
-                S.l1[i] = t1p[r], S.lm[i] = minStepp[r], S.lb[i] = biasp[r];
-            });
+            [](int, size_t) {});
         if (!take) return;
         const M in = bitsMask(df, take);
-        S.o = {hn::IfThenElse(in, hn::Load(df, S.lx), S.o.r), hn::IfThenElse(in, hn::Load(df, S.ly), S.o.i),
-               hn::IfThenElse(in, hn::Load(df, S.lz), S.o.j), hn::IfThenElse(in, hn::Load(df, S.lw), S.o.k)};
-        S.t1 = hn::IfThenElse(in, hn::Load(df, S.l1), S.t1);
-        S.minStep = hn::IfThenElse(in, hn::Load(df, S.lm), S.minStep);
-        S.bias = hn::IfThenElse(in, hn::Load(df, S.lb), S.bias);
+        S.o = {expandLanes(df, take, ox + first, S.o.r), expandLanes(df, take, oy + first, S.o.i),
+               expandLanes(df, take, oz + first, S.o.j), expandLanes(df, take, ow + first, S.o.k)};
+        S.t1 = expandLanes(df, take, t1p + first, S.t1);
+        S.minStep = expandLanes(df, take, minStepp + first, S.minStep);
+        S.bias = expandLanes(df, take, biasp + first, S.bias);
         S.t = hn::IfThenElse(in, zero, S.t);
         S.v = hn::IfThenElse(in, one, S.v);
         S.steps = hn::IfThenElse(in, zero, S.steps);
