@@ -106,19 +106,18 @@ HWY_INLINE hn::Vec<D> expandLanes(D d, uint64_t take, const hn::TFromD<D>* src, 
 
 /// Gives the idle lanes of a packet the next items of a stream (the kernels that refill lanes as
 /// their rays finish): for each lane in `idle`, done(lane, item) if it held an item (it then holds
-/// none), then take(lane, item) while items remain. held[lane] is the item a lane holds, -1 for
-/// none; next is the stream's next item. Returns the lanes that took an item, as bits: they took
-/// consecutive items in lane order, the lowest lane the first (so expandLanes loads their inputs).
-template <class Done, class Take>
-HWY_INLINE uint64_t refillLanes(uint64_t idle, int* held, size_t& next, size_t count, const Done& done,
-                                const Take& take) {
+/// none), then the lane takes the next item while items remain. held[lane] is the item a lane
+/// holds, -1 for none; next is the stream's next item. Returns the lanes that took an item, as
+/// bits: they took consecutive items in lane order, the lowest lane item `next` had on entry, so
+/// expandLanes loads their inputs from there.
+template <class Done>
+HWY_INLINE uint64_t refillLanes(uint64_t idle, int* held, size_t& next, size_t count, const Done& done) {
     uint64_t took = 0;
     for (uint64_t b = idle; b; b &= b - 1) {
         const int i = __builtin_ctzll(b);
         if (held[i] >= 0) done(i, size_t(held[i])), held[i] = -1;
         if (next < count) {
-            held[i] = int(next);
-            take(i, next++);
+            held[i] = int(next++);
             took |= 1ull << i;
         }
     }

@@ -348,9 +348,8 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
         alignas(64) float res[64];
         hn::Store(hn::Min(S.result, S.t1), df, res);
         const size_t first = next;
-        const uint64_t take = refillLanes(
-            idleLanes(df, S.active), S.ray, next, count, [&](int i, size_t r) { tOut[r] = res[i]; },
-            [](int, size_t) {});
+        const uint64_t take =
+            refillLanes(idleLanes(df, S.active), S.ray, next, count, [&](int i, size_t r) { tOut[r] = res[i]; });
         if (!take) return;
         const M in = bitsMask(df, take);
         S.axis = {expandLanes(df, take, axp + first, S.axis.r), expandLanes(df, take, ayp + first, S.axis.i),
@@ -551,13 +550,10 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         hn::Store(S.result, df, res);
         hn::Store(S.cutLanes, df, cutv);
         const size_t first = next;
-        const uint64_t take = refillLanes(
-            idleLanes(df, S.active), S.ray, next, count,
-            [&](int i, size_t r) {
-                tHit[r] = res[i];
-                if (cut) cut[r] = cutv[i] != 0;
-            },
-            [](int, size_t) {});
+        const uint64_t take = refillLanes(idleLanes(df, S.active), S.ray, next, count, [&](int i, size_t r) {
+            tHit[r] = res[i];
+            if (cut) cut[r] = cutv[i] != 0;
+        });
         if (!take) return;
         const M in = bitsMask(df, take);
         S.dir = {expandLanes(df, take, dx + first, S.dir.r), expandLanes(df, take, dy + first, S.dir.i),

@@ -351,13 +351,10 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
         hn::Store(S.v, df, res);
         hn::Store(S.iterCount, di, its);
         const size_t first = next;
-        const uint64_t take = refillLanes(
-            idleLanes(df, S.active), S.ray, next, count,
-            [&](int i, size_t r) {
-                vis[r] = res[i];
-                iters[r] += uint32_t(its[i]);
-            },
-            [](int, size_t) {});
+        const uint64_t take = refillLanes(idleLanes(df, S.active), S.ray, next, count, [&](int i, size_t r) {
+            vis[r] = res[i];
+            iters[r] += uint32_t(its[i]);
+        });
         if (!take) return;
         const M in = bitsMask(df, take);
         S.o = {expandLanes(df, take, ox + first, S.o.r), expandLanes(df, take, oy + first, S.o.i),
