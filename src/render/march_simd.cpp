@@ -485,6 +485,34 @@ uint64_t bisect(D df, const OrbitConst<V>& c, int post, const FoundRays& hits, c
     return iterations;
 }
 
+/// The rays' grids, set up in whole packets before the scan rather than at each refill (where a
+/// lane or two take new rays, and a packet's three divisions served them alone): per ray the
+/// grid step dt = (t1 - t0) / z, hybrid's grid steps per unit of radius (perDt), the first grid
+/// index k (0, or where the cone start lets the scan begin) and its position t0 + k dt. The same
+/// operations, lane by lane, as a refill took them. Each array holds a whole packet past the last
+/// ray.
+struct RayGrids {
+    std::vector<float> dt, perDt, k, t;
+    template <class D>
+    void set(D df, size_t count, float zResolution, const float* t0p, const float* t1p, const float* tStartp) {
+        const size_t N = hn::Lanes(df);
+        if (dt.size() < count + N) dt.resize(count + N), perDt.resize(count + N), k.resize(count + N), t.resize(count + N);
+        const auto zero = hn::Zero(df), zRes = hn::Set(df, zResolution);
+        const auto under = hn::Set(df, float(1 - 1.0 / (1 << 20)));
+        for (size_t base = 0; base < count; base += N) {
+            const size_t lanes = std::min(N, count - base);
+            const auto n0 = loadLanes(df, t0p, base, lanes), n1 = loadLanes(df, t1p, base, lanes);
+            const auto ndt = (n1 - n0) / zRes;
+            auto nk = zero;
+            if (tStartp) nk = hn::Max(zero, hn::Ceil((loadLanes(df, tStartp, base, lanes) - n0) / ndt));
+            hn::StoreU(ndt, df, dt.data() + base);
+            hn::StoreU(under / ndt, df, perDt.data() + base);
+            hn::StoreU(nk, df, k.data() + base);
+            hn::StoreU(n0 + nk * ndt, df, t.data() + base);
+        }
+    }
+};
+
 /// The packet marcher with lane refill: the rays stream through STREAMS packets of N lanes, and
 /// a lane whose ray is done takes the next ray once its packet has a second idle lane
 /// (refillThreshold; instead of the whole packet waiting for its slowest ray); the packets'
@@ -541,6 +569,8 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     // The rays whose scan found the set, bisected after the scan (bisect()).
     thread_local FoundRays found_;
     found_.start(count, N);
+    thread_local RayGrids grid_;
+    grid_.set(df, count, float(p.zResolution), t0p, t1p, tStartp);
 
     // Writes the finished lanes' results and gives idle lanes the next rays.
     auto refill = [&](Stream& S) {
@@ -558,21 +588,17 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         const M in = bitsMask(df, take);
         S.dir = {expandLanes(df, take, dx + first, S.dir.r), expandLanes(df, take, dy + first, S.dir.i),
                  expandLanes(df, take, dz + first, S.dir.j), expandLanes(df, take, dw + first, S.dir.k)};
-        const V n0 = expandLanes(df, take, t0p + first, S.t0), n1 = expandLanes(df, take, t1p + first, S.t1);
-        const V ndt = (n1 - n0) / zRes;
-        V nk = zero;
-        if (tStartp) nk = hn::Max(zero, hn::Ceil((expandLanes(df, take, tStartp + first, n0) - n0) / ndt));
-        S.t0 = hn::IfThenElse(in, n0, S.t0);
-        S.t1 = hn::IfThenElse(in, n1, S.t1);
-        S.dt = hn::IfThenElse(in, ndt, S.dt);
-        if (p.skipEmpty) S.perDt = hn::IfThenElse(in, hn::Set(df, float(1 - 1.0 / (1 << 20))) / ndt, S.perDt);
-        S.k = hn::IfThenElse(in, nk, S.k);
-        S.cov = hn::IfThenElse(in, nk - one, S.cov);
+        S.t0 = expandLanes(df, take, t0p + first, S.t0);
+        S.t1 = expandLanes(df, take, t1p + first, S.t1);
+        S.dt = expandLanes(df, take, grid_.dt.data() + first, S.dt);
+        if (p.skipEmpty) S.perDt = expandLanes(df, take, grid_.perDt.data() + first, S.perDt);
+        S.k = expandLanes(df, take, grid_.k.data() + first, S.k);
+        S.cov = hn::IfThenElse(in, S.k - one, S.cov);
         S.relax = hn::Or(S.relax, in);
-        S.t = hn::IfThenElse(in, n0 + nk * ndt, S.t);
+        S.t = expandLanes(df, take, grid_.t.data() + first, S.t);
         S.result = hn::IfThenElse(in, inf, S.result);
         S.cutLanes = hn::IfThenElse(in, zero, S.cutLanes);
-        S.active = hn::Or(S.active, hn::AndNot(nk > zRes, in));
+        S.active = hn::Or(S.active, hn::AndNot(S.k > zRes, in));
     };
 
     for (;;) {
