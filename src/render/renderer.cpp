@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "render/march.h"
 #include "render/march_simd.h"
+#include "render/pack_simd.h"
 #include "render/sampling.h"
 #include "render/shading.h"
 #include "render/tiles.h"
@@ -119,23 +120,26 @@ float coneSpread(double widest) {
 }
 
 /// One depth tile's rays, stretches and cone blocks (traceDepth), kept per thread: the rays that
-/// can meet the set, packed in 4x4 blocks so neighbouring lanes stay coherent, one cone a block.
+/// can meet the set, packed in 4x4 blocks so neighbouring lanes stay coherent, one cone a block
+/// (render/pack_simd.h: packTileRays).
 struct DepthTileScratch {
     static constexpr int MAXRAYS = DEPTH_TILE * DEPTH_TILE, MAXBLOCKS = MAXRAYS / 16;
+    static constexpr size_t RAYS = MAXRAYS + PACK_SLACK;
     // The packed rays: direction, first stretch, depth found, where the cones start them.
-    alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], th[MAXRAYS],
-        ts[MAXRAYS];
+    alignas(64) float dx[RAYS], dy[RAYS], dz[RAYS], dw[RAYS], t0[RAYS], t1[RAYS], th[RAYS], ts[RAYS];
     // The blocks' cones: axis, spread, interval, and where the set may begin.
     alignas(64) float cx[MAXBLOCKS], cy[MAXBLOCKS], cz[MAXBLOCKS], cw[MAXBLOCKS], spread[MAXBLOCKS], c0[MAXBLOCKS],
         c1[MAXBLOCKS], cOut[MAXBLOCKS];
     // The tile's primary rays, a row at a time (Camera::rowRays: ray(x, y)'s bits), and their
-    // stretches where those are just the sphere clip (rowIntervals: the same bits; rok: one).
-    alignas(64) double rx[MAXRAYS], ry[MAXRAYS], rz[MAXRAYS], rw[MAXRAYS], r0[MAXRAYS], r1[MAXRAYS];
+    // first stretches (rowIntervals where those are just the sphere clip: the same bits).
+    alignas(64) double rx[RAYS], ry[RAYS], rz[RAYS], rw[RAYS], r0[RAYS], r1[RAYS];
     // Every block's cone axis, and the widest lean of the blocks kept (coneSpread's argument).
     double ax[MAXBLOCKS], ay[MAXBLOCKS], az[MAXBLOCKS], aw[MAXBLOCKS], wide[MAXBLOCKS];
-    uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS], rok[MAXRAYS];
-    int px[MAXRAYS], py[MAXRAYS], blockOf[MAXRAYS];
-    KeptSpan second[MAXRAYS];  // cut.remove: overlap: the stretch past the removed region (has2)
+    uint8_t rok[RAYS], rcode[RAYS], rtwo[RAYS];  // per tile ray: a stretch; who cut its near end; a second
+    uint8_t cut[RAYS], clipBy[RAYS], has2[RAYS];  // per packed ray
+    int32_t px[RAYS], py[RAYS], blockStart[MAXBLOCKS + 1];
+    KeptSpan rsecond[MAXRAYS];  // cut.remove: overlap: the stretch past the removed region (rtwo)
+    KeptSpan second[MAXRAYS];   // the same for the packed rays (has2)
 
     /// Packs the rays of tile [x0, x1) x [y0, y1), marches them and writes their hits into img's
     /// depth and cut buffers, counted into hits; returns f's applications.
@@ -146,13 +150,22 @@ struct DepthTileScratch {
         for (int y = y0; y < y1; ++y) {
             const size_t row = size_t(y - y0) * size_t(tw);
             cam.rowRays(x0, y, tw, rx + row, ry + row, rz + row, rw + row);
-            if (sphereOnly)
+            if (sphereOnly) {
                 rowIntervals(setup, cam.eye, tw, rx + row, ry + row, rz + row, rw + row, r0 + row, r1 + row,
                              rok + row);
+                continue;
+            }
+            for (size_t r = row; r < row + size_t(tw); ++r) {
+                KeptSpan spans[2];
+                const int count = rayIntervals(setup, cam.eye, Vec4(rx[r], ry[r], rz[r], rw[r]), spans);
+                rok[r] = count > 0, rtwo[r] = count > 1;
+                if (!count) continue;
+                r0[r] = spans[0].t0, r1[r] = spans[0].t1, rcode[r] = spans[0].code;
+                if (count > 1) rsecond[r] = spans[1];
+            }
         }
-        // The cone around each block: axis through its centre, spread to its widest ray. The
-        // axes' and spreads' roots and divisions are taken in loops of their own, where they
-        // overlap, not one chain per block between its rays' work.
+        // The cone around each block: axis through its centre (its roots and divisions in a loop
+        // of their own, where they overlap), spread to its widest kept ray.
         size_t all = 0;
         for (int by = y0; by < y1; by += 4)
             for (int bx = x0; bx < x1; bx += 4, ++all) {
@@ -160,51 +173,30 @@ struct DepthTileScratch {
                 const Vec4 a = glm::normalize(cam.toWorld(cam.screen(0.5 * (bx + ex - 1), 0.5 * (by + ey - 1))));
                 ax[all] = a.x, ay[all] = a.y, az[all] = a.z, aw[all] = a.w;
             }
+        TileRayRows rows;
+        rows.x0 = x0, rows.y0 = y0, rows.x1 = x1, rows.y1 = y1;
+        rows.dx = rx, rows.dy = ry, rows.dz = rz, rows.dw = rw, rows.t0 = r0, rows.t1 = r1, rows.ok = rok;
+        rows.ax = ax, rows.ay = ay, rows.az = az, rows.aw = aw;
+        PackedRays packed{dx, dy, dz, dw, t0, t1, px, py, blockStart, cx, cy, cz, cw, c0, c1, wide};
+        packTileRays(rows, packed);
+        const size_t n = packed.rays, blocks = packed.blocks;
         bool anySecond = false;
-        size_t n = 0, blocks = 0, blk = 0;  // packed rays, cones, and blocks so far
-        for (int by = y0; by < y1; by += 4)
-            for (int bx = x0; bx < x1; bx += 4, ++blk) {
-                int ex = std::min(bx + 4, x1), ey = std::min(by + 4, y1);
-                const Vec4 axis(ax[blk], ay[blk], az[blk], aw[blk]);
-                double widest = 0, lo = INFINITY, hi = 0;
-                size_t first = n;
-                for (int y = by; y < ey; ++y)
-                    for (int x = bx; x < ex; ++x) {
-                        const size_t r = size_t(y - y0) * size_t(tw) + size_t(x - x0);
-                        const Vec4 d(rx[r], ry[r], rz[r], rw[r]);
-                        double a, b;  // the first stretch, and who cut its near end
-                        uint8_t code = CUT_NEAR, two = 0;
-                        if (sphereOnly) {  // the sphere's (rowIntervals), or none
-                            if (!rok[r]) continue;
-                            a = r0[r], b = r1[r];
-                        } else {
-                            KeptSpan spans[2];
-                            const int count = rayIntervals(setup, cam.eye, d, spans);
-                            if (!count) continue;
-                            a = spans[0].t0, b = spans[0].t1, code = spans[0].code;
-                            if (count > 1) second[n] = spans[1], two = 1, anySecond = true;
-                        }
-                        clipBy[n] = code, has2[n] = two;
-                        dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
-                        t0[n] = float(a), t1[n] = float(b);
-                        px[n] = x, py[n] = y, blockOf[n] = int(blocks);
-                        widest = std::max(widest, coneLean2(d, axis));
-                        lo = std::min(lo, a), hi = std::max(hi, b);
-                        ++n;
-                    }
-                if (n == first) continue;
-                cx[blocks] = float(axis.x), cy[blocks] = float(axis.y), cz[blocks] = float(axis.z),
-                cw[blocks] = float(axis.w);
-                wide[blocks] = widest;
-                c0[blocks] = float(lo), c1[blocks] = float(hi);
-                ++blocks;
+        if (sphereOnly) {
+            std::fill_n(clipBy, n, CUT_NEAR);
+            std::fill_n(has2, n, 0);
+        } else {
+            for (size_t i = 0; i < n; ++i) {
+                const size_t r = size_t(py[i] - y0) * size_t(tw) + size_t(px[i] - x0);
+                clipBy[i] = rcode[r], has2[i] = rtwo[r];
+                if (rtwo[r]) second[i] = rsecond[r], anySecond = true;
             }
+        }
         for (size_t i = 0; i < blocks; ++i) spread[i] = coneSpread(wide[i]);
         uint64_t iterations = 0;
         const float* tStart = nullptr;
         if (pm.skipEmpty && blocks) {
             iterations += coneStart(pm, blocks, cx, cy, cz, cw, spread, c0, c1, cOut);
-            for (size_t i = 0; i < n; ++i) ts[i] = cOut[blockOf[i]];
+            for (size_t b = 0; b < blocks; ++b) std::fill(ts + blockStart[b], ts + blockStart[b + 1], cOut[b]);
             tStart = ts;
         }
         iterations += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th, cut);
