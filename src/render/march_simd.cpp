@@ -28,8 +28,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 template <class V, class M, class VI>
 struct Orbit {
     M escaped;  // the orbit passed the bailout (the point is outside)
-    VI last;    // per lane: the last iteration whose |q|^2 is in the trace
-    int end;    // the last iteration any lane ran
+    int end;    // the last iteration any lane ran (the trace's last row)
 };
 
 template <class V>
@@ -57,7 +56,9 @@ struct OrbitConst {
 /// With a trace (TRACE), sqrt(|q_j|^2) (|q_j|^2 clamped to the largest float) is stored at
 /// trace[j * N] for j = 0 .. end, for the certificate's backward pass: the same bits as taking
 /// the root there, but here the roots are off the orbit's chain of dependent operations, while
-/// in the backward pass they were on its critical path beside certBack's own root.
+/// in the backward pass they were on its critical path beside certBack's own root. A lane that
+/// has stopped (or holds no ray) stores 0 from there on, which the backward pass passes over
+/// without a test of its own (certifiedSkips).
 ///
 /// K independent packets go through the loop together: one orbit is a chain of dependent
 /// multiplications, so a single packet leaves the core waiting on latency (measured: 13.5 ns a
@@ -79,36 +80,41 @@ HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M
     Q4<V> q[K];
     VI steps[K];  // per lane: the iterations taken while running (its stop index, or n)
     V most[K];    // per lane: the largest |q_j|^2 of j = 1 .. it
+    M run[K];     // the lanes still running: active, and no |q_j|^2 so far passed stop2
     for (int h = 0; h < K; ++h) {
         const Q4<V> sq = squares(start[h]);
         if constexpr (TRACE) hn::StoreU(hn::Sqrt(hn::Min(sumSquares(sq), big)), df, trace[h]);
         q[h] = A::sqr(start[h], sq) + c.mu;
         steps[h] = hn::Zero(di);
         most[h] = hn::Zero(df);
+        run[h] = active[h];
     }
-    // A lane runs while none of its |q_j|^2 so far passed stop2, and it escaped if one passed
-    // bail2: both are read off the running maximum, two operations an iteration where the
-    // escape and running masks took four. (Max(r2, most) keeps most where r2 is NaN, as the
-    // masks ignored a NaN; a running lane's r2 is never NaN anyway: it follows |q|^2 <= stop2 <=
-    // 2e36, whose square's components and their squares are finite or +inf.)
+    // A lane runs while none of its |q_j|^2 so far passed stop2: the mask is carried from one
+    // iteration to the next, one masked compare an iteration (it was read off the running
+    // maximum twice, before and after the update). It escaped if one passed bail2, which the
+    // running maximum gives at the end. (Max(r2, most) keeps most where r2 is NaN; a running
+    // lane's r2 is never NaN anyway: it follows |q|^2 <= stop2 <= 2e36, whose square's
+    // components and their squares are finite or +inf, so the compare on r2 agrees with one on
+    // the maximum.)
     int it = 1;
     for (;; ++it) {
         M any = hn::FirstN(df, 0);
         for (int h = 0; h < K; ++h) {
             const Q4<V> sq = squares(q[h]);
             const V r2 = sumSquares(sq);
-            if constexpr (TRACE) hn::StoreU(hn::Sqrt(hn::Min(r2, big)), df, trace[h] + size_t(it) * N);
-            const M running = hn::And(active[h], most[h] <= stop2);
-            steps[h] = hn::IfThenElse(hn::RebindMask(di, running), steps[h] + oneI, steps[h]);
+            if constexpr (TRACE)
+                hn::StoreU(hn::IfThenElseZero(run[h], hn::Sqrt(hn::Min(r2, big))), df, trace[h] + size_t(it) * N);
+            steps[h] = hn::IfThenElse(hn::RebindMask(di, run[h]), steps[h] + oneI, steps[h]);
             most[h] = hn::Max(r2, most[h]);
-            any = hn::Or(any, hn::And(active[h], most[h] <= stop2));
+            run[h] = hn::And(run[h], r2 <= stop2);
+            any = hn::Or(any, run[h]);
             q[h] = A::sqr(q[h], sq) + c.mu;  // q_{it+1}: unused if the loop ends here
         }
         if (it >= c.maxIterations || hn::AllFalse(df, any)) break;
     }
     for (int h = 0; h < K; ++h) {
         iterCount[h] = iterCount[h] + steps[h];
-        out[h] = {hn::And(most[h] > c.bail2, active[h]), steps[h], it};
+        out[h] = {hn::And(most[h] > c.bail2, active[h]), it};
     }
 }
 
@@ -140,7 +146,6 @@ HWY_INLINE V certBack(const OrbitConst<V>& c, V rNext, V a0) {
 template <int K, class D, class V, class M, class VI>
 HWY_INLINE void certifiedSkips(D df, const OrbitConst<V>& c, const Orbit<V, M, VI>* o, float* const* trace,
                                const V* tFar, V* out) {
-    const hn::RebindToSigned<D> di;
     const size_t N = hn::Lanes(df);
     const V zero = hn::Zero(df);
     V r[K];
@@ -148,11 +153,11 @@ HWY_INLINE void certifiedSkips(D df, const OrbitConst<V>& c, const Orbit<V, M, V
     for (int h = 0; h < K; ++h) r[h] = zero, end = std::max(end, o[h].end);
     for (int j = end; j >= 1; --j)
         for (int h = 0; h < K; ++h) {
-            // Lanes past their own orbit's end are not valid, so j > o[h].end changes nothing.
+            // Past a lane's own end (it stopped, or holds no ray) the trace is 0, which keeps r
+            // at 0: direct is negative, and certBack(0, 0) is 0.
             const V a = hn::LoadU(df, trace[h] + size_t(j) * N);
             const V direct = (a * c.lo - c.bEsc) * c.shrink;
-            const M valid = hn::RebindMask(df, o[h].last > hn::Set(di, j - 1));
-            r[h] = hn::IfThenElse(valid, hn::Max(direct, certBack(c, r[h], a)), r[h]);
+            r[h] = hn::Max(direct, certBack(c, r[h], a));
         }
     for (int h = 0; h < K; ++h) {
         const V rh = certBack(c, r[h], hn::LoadU(df, trace[h]));
