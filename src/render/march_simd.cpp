@@ -578,9 +578,15 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     grid_.set(df, count, float(p.zResolution), t0p, t1p, tStartp);
 
     // Writes the finished lanes' results and gives idle lanes the next rays.
+    // The lanes' 32-bit iteration counters are added up and cleared before they could overflow
+    // (a round adds at most n to a lane), and at the end: not at every refill.
+    const int roundsPerFlush = std::max(1, (1 << 30) / std::max(1, p.maxIterations));
+    int roundsLeft = roundsPerFlush;
+    auto flushCounts = [&] {
+        for (Stream& S : st) iterations += sumLanes(di, S.iterCount, N), S.iterCount = hn::Zero(di);
+        roundsLeft = roundsPerFlush;
+    };
     auto refill = [&](Stream& S) {
-        iterations += sumLanes(di, S.iterCount, N);  // keeps the 32-bit lane counters small
-        S.iterCount = hn::Zero(di);
         alignas(64) float res[64], cutv[64];
         hn::Store(S.result, df, res);
         hn::Store(S.cutLanes, df, cutv);
@@ -616,6 +622,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             if (next >= count) break;
             continue;  // the rays just taken need no sample (k > z_resolution)
         }
+        if (--roundsLeft == 0) flushCounts();
         // One orbit per lane: membership (stop at the bailout) for the plain scan; membership
         // plus the certificate's orbit (on past the escape) for hybrid's.
         Q4<V> at[STREAMS];
@@ -711,6 +718,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         }
     }
     for (Stream& S : st) refill(S);  // writes the last rays out (nothing is left to take)
+    flushCounts();
     if (found_.n) iterations += bisect<A, STREAMS>(df, c, p.postSteps, found_, dx, dy, dz, dw, tHit);
     return iterations;
 }
