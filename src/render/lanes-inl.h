@@ -104,6 +104,29 @@ HWY_INLINE hn::Vec<D> expandLanes(D d, uint64_t take, const hn::TFromD<D>* src, 
     return hn::Load(d, buf);
 }
 
+/// `old` with the lanes of `take` (bits) replaced by first, first + 1, ... in lane order: the
+/// items takeLanes just gave out.
+template <class DI>
+HWY_INLINE hn::Vec<DI> expandIota(DI di, uint64_t take, int32_t first, hn::Vec<DI> old) {
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+    if constexpr (maskIsK16<DI>())
+        return hn::Vec<DI>{_mm512_mask_expand_epi32(old.raw, static_cast<__mmask16>(take), hn::Iota(di, first).raw)};
+#endif
+    alignas(64) int32_t buf[64];
+    hn::Store(old, di, buf);
+    for (uint64_t b = take; b; b &= b - 1) buf[__builtin_ctzll(b)] = first++;
+    return hn::Load(di, buf);
+}
+
+/// The idle lanes (bits) that take the stream's next items, in lane order: all of them while
+/// items remain, else the lowest count - next. Advances next past the items taken.
+HWY_INLINE uint64_t takeLanes(uint64_t idle, size_t& next, size_t count) {
+    const size_t left = count - next;
+    while (size_t(__builtin_popcountll(idle)) > left) idle &= ~(1ull << (63 - __builtin_clzll(idle)));
+    next += size_t(__builtin_popcountll(idle));
+    return idle;
+}
+
 /// Gives the idle lanes of a packet the next items of a stream (the kernels that refill lanes as
 /// their rays finish): for each lane in `idle`, done(lane, item) if it held an item (it then holds
 /// none), then the lane takes the next item while items remain. held[lane] is the item a lane

@@ -538,18 +538,17 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     const OrbitConst<V> c = orbitConst<A>(df, p);
     const V one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f), zero = hn::Zero(df);
     const V zRes = hn::Set(df, float(p.zResolution));
-    const V inf = hn::Set(df, std::numeric_limits<float>::infinity());
     float* traces = p.skipEmpty ? traceBuffer(p.maxIterations, N * STREAMS) : nullptr;
     const size_t refillBelow = refillThreshold(N);
     const V relaxBy = hn::Set(df, RELAX);
 
-    // One packet's rays: which ray each lane holds (-1: none), and per lane the direction, the
-    // interval, the grid step, grid index k, position t, the result so far and the cut flag.
+    // One packet's rays: which ray each lane holds (lanes not active hold none), and per lane the
+    // direction, the interval, the grid step, grid index k and position t.
     struct Stream {
-        int ray[64];
+        VI ray;
         float* trace;
         Q4<V> dir;
-        V t0, t1, dt, k, t, result, cutLanes;
+        V t0, t1, dt, k, t;
         V perDt;         // hybrid: (1 - 2^-20) / dt, rounded: grid steps per unit of radius, never over
         V cov;           // hybrid: grid samples 0 .. cov are known outside (cones, certificates)
         M active;        // lanes holding a ray whose scan is not finished
@@ -559,25 +558,38 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     Stream st[STREAMS];
     for (int h = 0; h < STREAMS; ++h) {
         Stream& S = st[h];
-        for (size_t i = 0; i < N; ++i) S.ray[i] = -1;
+        S.ray = hn::Zero(di);
         S.trace = traces ? traces + size_t(h) * (size_t(p.maxIterations) + 1) * N : nullptr;
         S.dir = {zero, zero, zero, zero};
-        S.t0 = S.t1 = S.k = S.t = S.cutLanes = S.cov = zero;
+        S.t0 = S.t1 = S.k = S.t = S.cov = zero;
         S.dt = S.perDt = one;
-        S.result = inf;
         S.active = S.relax = hn::FirstN(df, 0);
         S.iterCount = hn::Zero(di);
     }
     size_t next = 0;
     uint64_t iterations = 0;
 
-    // The rays whose scan found the set, bisected after the scan (bisect()).
-    thread_local FoundRays found_;
+    // Every ray misses until its scan says otherwise: the hits are written as found (at the near
+    // clip, and every hit without post-steps) or by bisect(), so a lane that finishes writes nothing.
+    std::fill_n(tHit, count, std::numeric_limits<float>::infinity());
+    if (cut) std::fill_n(cut, count, uint8_t(0));
+    // The rays whose scan found the set, bisected after the scan (bisect()); and those whose hit
+    // is known when found (step: 1 for a cut at the near clip, else 0).
+    thread_local FoundRays found_, known_;
     found_.start(count, N);
+    known_.start(count, N);
     thread_local RayGrids grid_;
     grid_.set(df, count, float(p.zResolution), t0p, t1p, tStartp);
+    // Appends the lanes of `m` (their rays, t and step) to a list, packed in lane order (register
+    // compresses, then whole stores).
+    auto append = [&](FoundRays& to, const Stream& S, M m, V t, V step) {
+        const size_t had = to.n;
+        hn::StoreU(hn::Compress(t, m), df, to.t.data() + had);
+        hn::StoreU(hn::Compress(step, m), df, to.step.data() + had);
+        hn::StoreU(hn::Compress(S.ray, hn::RebindMask(di, m)), di, to.ray.data() + had);
+        to.n = had + hn::CountTrue(df, m);
+    };
 
-    // Writes the finished lanes' results and gives idle lanes the next rays.
     // The lanes' 32-bit iteration counters are added up and cleared before they could overflow
     // (a round adds at most n to a lane), and at the end: not at every refill.
     const int roundsPerFlush = std::max(1, (1 << 30) / std::max(1, p.maxIterations));
@@ -586,17 +598,13 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         for (Stream& S : st) iterations += sumLanes(di, S.iterCount, N), S.iterCount = hn::Zero(di);
         roundsLeft = roundsPerFlush;
     };
+    // Gives idle lanes the next rays, in lane order (takeLanes).
     auto refill = [&](Stream& S) {
-        alignas(64) float res[64], cutv[64];
-        hn::Store(S.result, df, res);
-        hn::Store(S.cutLanes, df, cutv);
         const size_t first = next;
-        const uint64_t take = refillLanes(idleLanes(df, S.active), S.ray, next, count, [&](int i, size_t r) {
-            tHit[r] = res[i];
-            if (cut) cut[r] = cutv[i] != 0;
-        });
+        const uint64_t take = takeLanes(idleLanes(df, S.active), next, count);
         if (!take) return;
         const M in = bitsMask(df, take);
+        S.ray = expandIota(di, take, int32_t(first), S.ray);
         S.dir = {expandLanes(df, take, dx + first, S.dir.r), expandLanes(df, take, dy + first, S.dir.i),
                  expandLanes(df, take, dz + first, S.dir.j), expandLanes(df, take, dw + first, S.dir.k)};
         S.t0 = expandLanes(df, take, t0p + first, S.t0);
@@ -607,8 +615,6 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         S.cov = hn::IfThenElse(in, S.k - one, S.cov);
         S.relax = hn::Or(S.relax, in);
         S.t = expandLanes(df, take, grid_.t.data() + first, S.t);
-        S.result = hn::IfThenElse(in, inf, S.result);
-        S.cutLanes = hn::IfThenElse(in, zero, S.cutLanes);
         S.active = hn::Or(S.active, hn::AndNot(S.k > zRes, in));
     };
 
@@ -686,20 +692,14 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             // the set: the hit is there, a cut.
             const M hit = hn::AndNot(back, hn::And(scan, inside));
             const M atNear = hn::And(hit, S.k == zero);
-            S.result = hn::IfThenElse(atNear, S.t0, S.result);
-            S.cutLanes = hn::IfThenElse(atNear, one, S.cutLanes);
+            if (!hn::AllFalse(df, atNear)) append(known_, S, atNear, S.t0, one);
             S.active = hn::AndNot(atNear, S.active);
             const M found = hn::AndNot(atNear, hit);
-            if (p.postSteps == 0) {
-                S.result = hn::IfThenElse(found, S.t, S.result);
-            } else if (!hn::AllFalse(df, found)) {
-                // Appended packed, in lane order (register compresses, then whole stores).
-                const V step = S.dt * half;
-                const size_t had = found_.n;
-                hn::StoreU(hn::Compress(S.t - step, found), df, found_.t.data() + had);
-                hn::StoreU(hn::Compress(step, found), df, found_.step.data() + had);
-                hn::StoreU(hn::Compress(hn::LoadU(di, S.ray), hn::RebindMask(di, found)), di, found_.ray.data() + had);
-                found_.n = had + hn::CountTrue(df, found);
+            if (!hn::AllFalse(df, found)) {
+                if (p.postSteps == 0)
+                    append(known_, S, found, S.t, zero);
+                else
+                    append(found_, S, found, S.t - S.dt * half, S.dt * half);
             }
             S.active = hn::AndNot(found, S.active);
 
@@ -717,8 +717,12 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             S.active = hn::AndNot(beyond, S.active);
         }
     }
-    for (Stream& S : st) refill(S);  // writes the last rays out (nothing is left to take)
     flushCounts();
+    for (size_t i = 0; i < known_.n; ++i) {
+        const size_t r = size_t(known_.ray[i]);
+        tHit[r] = known_.t[i];
+        if (cut) cut[r] = known_.step[i] != 0;
+    }
     if (found_.n) iterations += bisect<A, STREAMS>(df, c, p.postSteps, found_, dx, dy, dz, dw, tHit);
     return iterations;
 }
