@@ -202,6 +202,50 @@ HWY_NOINLINE void certifiedSkipsOf(int k, D df, const OrbitConst<V>& c, const Or
     }
 }
 
+/// Rays (or cones) with a value each, appended in the order found: ray[i] and t[i], and for
+/// the found rays, step[i] (bisect()'s first move is step[i] / 2). Each array holds a whole packet
+/// past `n` (the appends store whole packets), and an item is appended at most once, so `items
+/// + lanes` entries always suffice.
+struct RayList {
+    std::vector<int32_t> ray;
+    std::vector<float> t, step;
+    size_t n = 0;
+    void start(size_t items, size_t lanes) {
+        if (ray.size() < items + lanes) ray.resize(items + lanes), t.resize(items + lanes), step.resize(items + lanes);
+        n = 0;
+    }
+    /// Appends the lanes of m (their items, t and step), packed in lane order: register
+    /// compresses, then whole stores.
+    template <class D, class M, class V, class VI>
+    HWY_INLINE void add(D df, VI items, M m, V tv, V stepv) {
+        const hn::RebindToSigned<D> di;
+        hn::StoreU(hn::Compress(tv, m), df, t.data() + n);
+        hn::StoreU(hn::Compress(stepv, m), df, step.data() + n);
+        hn::StoreU(hn::Compress(items, hn::RebindMask(di, m)), di, ray.data() + n);
+        n += hn::CountTrue(df, m);
+    }
+};
+
+/// The packets' 32-bit lane counters of iterations (each packet's iterCount), added into
+/// `total` and cleared every 2^30 / n rounds, before they could overflow (a round adds at most
+/// n to a lane), and at the end (flush).
+template <class DI, class Stream, int K>
+struct CounterFlush {
+    DI di;
+    Stream* st;
+    uint64_t& total;
+    int perFlush, left;
+    CounterFlush(DI d, Stream* s, int maxIterations, uint64_t& t)
+        : di(d), st(s), total(t), perFlush(std::max(1, (1 << 30) / std::max(1, maxIterations))), left(perFlush) {}
+    void round() {
+        if (--left == 0) flush();
+    }
+    void flush() {
+        for (int h = 0; h < K; ++h) total += sumLanes(di, st[h].iterCount, hn::Lanes(di)), st[h].iterCount = hn::Zero(di);
+        left = perFlush;
+    }
+};
+
 /// Once a march has nothing left to take, it drains: its busy lanes are moved into as few
 /// packets as hold them, and only those packets run (an orbit loop costs the same for one busy
 /// lane or sixteen). The cone chains use it: their lengths vary widely, and draining, two thirds
@@ -425,26 +469,13 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     return iterations;
 }
 
-/// The rays whose scan found the set, in the order found: ray[i]'s bisection starts at t[i] and
-/// moves by step[i] / 2 first. Each array holds a whole packet past `n` (Compress stores whole
-/// packets), and a ray is found at most once, so `rays + lanes` entries always suffice.
-struct FoundRays {
-    std::vector<int32_t> ray;
-    std::vector<float> t, step;
-    size_t n = 0;
-    void start(size_t rays, size_t lanes) {
-        if (ray.size() < rays + lanes) ray.resize(rays + lanes), t.resize(rays + lanes), step.resize(rays + lanes);
-        n = 0;
-    }
-};
-
 /// The post-steps of the rays whose scan found the set, K packets of N lanes at a time: post -
 /// 1 orbits a ray, each halving the step and moving toward the surface (back where the point is
 /// inside, on where it is outside); the hit is where the last move lands. Every lane takes the
 /// same number of steps, so a packet's lanes all stay busy, and the scan's packets keep none of
 /// this state. Each lane's arithmetic is its own ray's. Returns f's applications.
 template <class A, int K, class D, class V>
-uint64_t bisect(D df, const OrbitConst<V>& c, int post, const FoundRays& hits, const float* dx, const float* dy,
+uint64_t bisect(D df, const OrbitConst<V>& c, int post, const RayList& hits, const float* dx, const float* dy,
                 const float* dz, const float* dw, float* tHit) {
     using M = hn::Mask<D>;
     const hn::RebindToSigned<D> di;
@@ -575,29 +606,12 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     if (cut) std::fill_n(cut, count, uint8_t(0));
     // The rays whose scan found the set, bisected after the scan (bisect()); and those whose hit
     // is known when found (step: 1 for a cut at the near clip, else 0).
-    thread_local FoundRays found_, known_;
+    thread_local RayList found_, known_;
     found_.start(count, N);
     known_.start(count, N);
     thread_local RayGrids grid_;
     grid_.set(df, count, float(p.zResolution), t0p, t1p, tStartp);
-    // Appends the lanes of `m` (their rays, t and step) to a list, packed in lane order (register
-    // compresses, then whole stores).
-    auto append = [&](FoundRays& to, const Stream& S, M m, V t, V step) {
-        const size_t had = to.n;
-        hn::StoreU(hn::Compress(t, m), df, to.t.data() + had);
-        hn::StoreU(hn::Compress(step, m), df, to.step.data() + had);
-        hn::StoreU(hn::Compress(S.ray, hn::RebindMask(di, m)), di, to.ray.data() + had);
-        to.n = had + hn::CountTrue(df, m);
-    };
-
-    // The lanes' 32-bit iteration counters are added up and cleared before they could overflow
-    // (a round adds at most n to a lane), and at the end: not at every refill.
-    const int roundsPerFlush = std::max(1, (1 << 30) / std::max(1, p.maxIterations));
-    int roundsLeft = roundsPerFlush;
-    auto flushCounts = [&] {
-        for (Stream& S : st) iterations += sumLanes(di, S.iterCount, N), S.iterCount = hn::Zero(di);
-        roundsLeft = roundsPerFlush;
-    };
+    CounterFlush<decltype(di), Stream, STREAMS> counts_(di, st, p.maxIterations, iterations);
     // Gives idle lanes the next rays, in lane order (takeLanes).
     auto refill = [&](Stream& S) {
         const size_t first = next;
@@ -628,7 +642,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             if (next >= count) break;
             continue;  // the rays just taken need no sample (k > z_resolution)
         }
-        if (--roundsLeft == 0) flushCounts();
+        counts_.round();
         // One orbit per lane: membership (stop at the bailout) for the plain scan; membership
         // plus the certificate's orbit (on past the escape) for hybrid's.
         Q4<V> at[STREAMS];
@@ -692,14 +706,14 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             // the set: the hit is there, a cut.
             const M hit = hn::AndNot(back, hn::And(scan, inside));
             const M atNear = hn::And(hit, S.k == zero);
-            if (!hn::AllFalse(df, atNear)) append(known_, S, atNear, S.t0, one);
+            if (!hn::AllFalse(df, atNear)) known_.add(df, S.ray, atNear, S.t0, one);
             S.active = hn::AndNot(atNear, S.active);
             const M found = hn::AndNot(atNear, hit);
             if (!hn::AllFalse(df, found)) {
                 if (p.postSteps == 0)
-                    append(known_, S, found, S.t, zero);
+                    known_.add(df, S.ray, found, S.t, zero);
                 else
-                    append(found_, S, found, S.t - S.dt * half, S.dt * half);
+                    found_.add(df, S.ray, found, S.t - S.dt * half, S.dt * half);
             }
             S.active = hn::AndNot(found, S.active);
 
@@ -717,7 +731,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             S.active = hn::AndNot(beyond, S.active);
         }
     }
-    flushCounts();
+    counts_.flush();
     for (size_t i = 0; i < known_.n; ++i) {
         const size_t r = size_t(known_.ray[i]);
         tHit[r] = known_.t[i];
