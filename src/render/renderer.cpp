@@ -656,9 +656,8 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
         return std::array<int, 4>{x0 ? x0 + 1 : 0, y0 ? y0 + 1 : 0, x1 < cam.width ? x1 - 1 : x1,
                                   y1 < cam.height ? y1 - 1 : y1};
     };
-    // The centre samples: the depth contract's rays, shaded.
-    forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
-        uint64_t localIters = 0, localSecondary = 0;
+    // The centre samples of a tile: the depth contract's rays, shaded.
+    auto shadeTile = [&](int x0, int y0, int x1, int y1, uint64_t& localIters, uint64_t& localSecondary) {
         const TileRays rays(cam, x0, y0, x1, y1);
         // The tile's hits are shaded together (shadow rays and AO taps in SIMD packets), from
         // scratch kept per thread (a tile's inputs and results are some 250 KB).
@@ -717,6 +716,22 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                 float* aux = img.auxPixel(x, y);
                 writeNP(aux, inputs[i].normal, inputs[i].point);
                 writeShadePasses(r, aux + NP_CHANNELS);
+            }
+        }
+    };
+    forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
+        uint64_t localIters = 0, localSecondary = 0;
+        // A tile of an even background alone (much of a frame's edges) needs no ray directions.
+        bool anyHit = !flatBackground;
+        for (int y = y0; y < y1 && !anyHit; ++y) anyHit = anyFinite(&img.depth[img.index(x0, y)], x1 - x0);
+        if (anyHit) {
+            shadeTile(x0, y0, x1, y1, localIters, localSecondary);
+        } else {
+            const Vec3 bg = ctx.scene.shading.background.top;
+            const float fill[4] = {float(bg.r), float(bg.g), float(bg.b), 0.0f};
+            for (int y = y0; y < y1; ++y) {
+                for (int x = x0; x < x1; ++x) std::copy_n(fill, 4, img.pixel(x, y));
+                if (passes) std::fill_n(img.auxPixel(x0, y), size_t(x1 - x0) * (NP_CHANNELS + passCount), 0.0f);
             }
         }
         if (refining && adaptive) {
