@@ -281,11 +281,14 @@ Encoder::Encoder(const std::string& path, int width, int height, const VideoOpti
         throw RuntimeError("--crf does not apply to codec " + choice.user + " (use --bitrate, or none)");
     }
     if (x26x) {
-        // x264's default is fast rather than its own medium: against medium on 100 frames of the
-        // defaults at 1280x720, CRF 18, the same PSNR (49.02 against 49.04 dB, SSIM 0.99526 both)
-        // for 2.4% more bits, and some 40% less encoder CPU, which the renderer shares the cores
-        // with: 17.95 s against 18.3 s for the whole animation, 16.4 s without writing.
-        const char* preset = !o.preset.empty() ? o.preset.c_str() : choice.encoder == "libx264" ? "fast" : "medium";
+        // x264's default is faster rather than its own medium, since the renderer shares the cores
+        // with it. Against medium on 100 frames of the defaults at 1280x720, CRF 18, fast gave the
+        // same PSNR (49.02 against 49.04 dB) for 2.4% more bits and some 40% less encoder CPU.
+        // Once the frames rendered in 0.12 s, fast added 10.5% to an animation's wall time; on
+        // 100 such frames (ffmpeg's psnr against an ffv1 copy; x264's CPU alone, 2 threads):
+        // fast 48.83 dB, 769 KB, 2.02 s; faster 48.40 dB, 699 KB, 1.63 s; veryfast 47.64 dB,
+        // 606 KB, 0.93 s.
+        const char* preset = !o.preset.empty() ? o.preset.c_str() : choice.encoder == "libx264" ? "faster" : "medium";
         checkAv(av_opt_set(c->priv_data, "preset", preset, 0), "setting --preset for " + choice.user);
         if (choice.encoder == "libx265") av_opt_set(c->priv_data, "x265-params", "log-level=error", 0);
     } else if (!o.preset.empty()) {
