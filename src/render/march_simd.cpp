@@ -241,7 +241,8 @@ struct CounterFlush {
         if (--left == 0) flush();
     }
     void flush() {
-        for (int h = 0; h < K; ++h) total += sumLanes(di, st[h].iterCount, hn::Lanes(di)), st[h].iterCount = hn::Zero(di);
+        for (int h = 0; h < K; ++h)
+            total += sumLanes(di, st[h].iterCount, hn::Lanes(di)), st[h].iterCount = hn::Zero(di);
         left = perFlush;
     }
 };
@@ -532,7 +533,8 @@ struct RayGrids {
     template <class D>
     void set(D df, size_t count, float zResolution, const float* t0p, const float* t1p, const float* tStartp) {
         const size_t N = hn::Lanes(df);
-        if (dt.size() < count + N) dt.resize(count + N), perDt.resize(count + N), k.resize(count + N), t.resize(count + N);
+        if (dt.size() < count + N)
+            dt.resize(count + N), perDt.resize(count + N), k.resize(count + N), t.resize(count + N);
         const auto zero = hn::Zero(df), zRes = hn::Set(df, zResolution);
         const auto under = hn::Set(df, float(1 - 1.0 / (1 << 20)));
         for (size_t base = 0; base < count; base += N) {

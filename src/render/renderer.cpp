@@ -135,7 +135,7 @@ struct DepthTileScratch {
     alignas(64) double rx[RAYS], ry[RAYS], rz[RAYS], rw[RAYS], r0[RAYS], r1[RAYS];
     // Every block's cone axis, and the widest lean of the blocks kept (coneSpread's argument).
     double ax[MAXBLOCKS], ay[MAXBLOCKS], az[MAXBLOCKS], aw[MAXBLOCKS], wide[MAXBLOCKS];
-    uint8_t rok[RAYS], rcode[RAYS], rtwo[RAYS];  // per tile ray: a stretch; who cut its near end; a second
+    uint8_t rok[RAYS], rcode[RAYS], rtwo[RAYS];   // per tile ray: a stretch; who cut its near end; a second
     uint8_t cut[RAYS], clipBy[RAYS], has2[RAYS];  // per packed ray
     int32_t px[RAYS], py[RAYS], blockStart[MAXBLOCKS + 1];
     KeptSpan rsecond[MAXRAYS];  // cut.remove: overlap: the stretch past the removed region (rtwo)

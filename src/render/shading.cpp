@@ -156,13 +156,14 @@ void depthNormalsRow(const Image& img, const Camera& cam, const TileRays& rays, 
     J4D_CHECK(n >= 0 && n <= SHADE_TILE);
     // The three rows' depths with one pixel either side, +inf off the image.
     float rowsBuf[3][SHADE_TILE + 2];
+    const int from = std::max(x0 - 1, 0), to = std::min(x1 + 1, img.width);  // on the image
     for (int r = 0; r < 3; ++r) {
         const int yy = y - 1 + r;
-        for (int i = 0; i < n + 2; ++i) {
-            const int xx = x0 - 1 + i;
-            rowsBuf[r][i] = yy < 0 || yy >= img.height || xx < 0 || xx >= img.width ? INFINITY
-                                                                                   : img.depth[img.index(xx, yy)];
-        }
+        float* row = rowsBuf[r];
+        std::fill_n(row, n + 2, INFINITY);
+        if (yy < 0 || yy >= img.height) continue;
+        const float* src = img.depth.data() + img.index(from, yy);
+        std::copy(src, src + (to - from), row + (from - (x0 - 1)));
     }
     double nx[SHADE_TILE], ny[SHADE_TILE], nz[SHADE_TILE];
     const Vec3* uC = &rays(x0, y);
