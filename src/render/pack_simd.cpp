@@ -15,7 +15,7 @@ namespace HWY_NAMESPACE {
 
 namespace hn = hwy::HWY_NAMESPACE;
 
-/// A block row's rays (up to 4, N a vector) at a time: the kept ones are compressed to the front
+/// A block row's rays, N (up to 4) at a time: the kept ones are compressed to the front
 /// and stored whole (the arrays' PACK_SLACK takes the lanes past them), and the block's lean and
 /// stretch are reduced lane-wise. The reductions are exact (max and min), so their order is free;
 /// each new value is Max's or Min's first operand, so a NaN there would be passed over as the
@@ -30,9 +30,9 @@ void PackTileRays(const TileRayRows& in, PackedRays& out) {
     const auto zero = hn::Zero(dd), two = hn::Set(dd, 2.0), inf = hn::Set(dd, INFINITY);
     const auto lane = hn::Iota(dd, 0.0);
     size_t n = 0, blocks = 0, blk = 0;
-    for (int by = in.y0; by < in.y1; by += 4)
-        for (int bx = in.x0; bx < in.x1; bx += 4, ++blk) {
-            const int ex = std::min(bx + 4, in.x1), ey = std::min(by + 4, in.y1);
+    for (int by = in.y0; by < in.y1; by += PACK_BLOCK)
+        for (int bx = in.x0; bx < in.x1; bx += PACK_BLOCK, ++blk) {
+            const int ex = std::min(bx + PACK_BLOCK, in.x1), ey = std::min(by + PACK_BLOCK, in.y1);
             const auto ax = hn::Set(dd, in.ax[blk]), ay = hn::Set(dd, in.ay[blk]), az = hn::Set(dd, in.az[blk]),
                        aw = hn::Set(dd, in.aw[blk]);
             auto wide = zero, lo = inf, hi = zero;

@@ -1,8 +1,8 @@
 #pragma once
 // Packing a depth tile's primary rays for the packet marcher, on the widest SIMD instruction set
 // (Highway's runtime dispatch, as in march_simd): the rays that meet the set's sphere are kept,
-// 4x4 pixel block by block so that neighbouring lanes stay coherent, and each block gets the cone
-// that covers its kept rays. The operations are the scalar code's, lane by lane and in its order
+// square pixel block by block (PACK_BLOCK) so that neighbouring lanes stay coherent, and each
+// block gets the cone that covers its kept rays. The operations are the scalar code's, lane by lane and in its order
 // (double, no fused multiply-adds), so every instruction set gives the same bits.
 
 #include <cstddef>
@@ -17,9 +17,13 @@ struct TileRayRows {
     const double *dx = nullptr, *dy = nullptr, *dz = nullptr, *dw = nullptr;  // unit directions
     const double *t0 = nullptr, *t1 = nullptr;  // the first stretch the ray scans, where ok[r]
     const uint8_t* ok = nullptr;                // nonzero: the ray has a stretch
-    // Each 4x4 block's cone axis (a unit vector), blocks row-major: (x1 - x0 + 3) / 4 a row.
+    // Each block's cone axis (a unit vector), blocks row-major: ceil((x1 - x0) / PACK_BLOCK) a row.
     const double *ax = nullptr, *ay = nullptr, *az = nullptr, *aw = nullptr;
 };
+
+/// A cone block's side in pixels (blocks are square; at the tile's right and bottom edges they may
+/// be cut short). 4 measured fastest: 8 took a paper-look frame 1.16 times as long, 2 1.14 times.
+constexpr int PACK_BLOCK = 4;
 
 /// Entries past the last one that TileRayRows' arrays hold, and PackedRays' arrays take.
 constexpr size_t PACK_SLACK = 4;

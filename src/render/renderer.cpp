@@ -120,10 +120,10 @@ float coneSpread(double widest) {
 }
 
 /// One depth tile's rays, stretches and cone blocks (traceDepth), kept per thread: the rays that
-/// can meet the set, packed in 4x4 blocks so neighbouring lanes stay coherent, one cone a block
-/// (render/pack_simd.h: packTileRays).
+/// can meet the set, packed in square blocks (PACK_BLOCK) so neighbouring lanes stay coherent,
+/// one cone a block (render/pack_simd.h: packTileRays).
 struct DepthTileScratch {
-    static constexpr int MAXRAYS = DEPTH_TILE * DEPTH_TILE, MAXBLOCKS = MAXRAYS / 16;
+    static constexpr int MAXRAYS = DEPTH_TILE * DEPTH_TILE, MAXBLOCKS = MAXRAYS / (PACK_BLOCK * PACK_BLOCK);
     static constexpr size_t RAYS = MAXRAYS + PACK_SLACK;
     // The packed rays: direction, first stretch, depth found, where the cones start them.
     alignas(64) float dx[RAYS], dy[RAYS], dz[RAYS], dw[RAYS], t0[RAYS], t1[RAYS], th[RAYS], ts[RAYS];
@@ -167,9 +167,9 @@ struct DepthTileScratch {
         // The cone around each block: axis through its centre (its roots and divisions in a loop
         // of their own, where they overlap), spread to its widest kept ray.
         size_t all = 0;
-        for (int by = y0; by < y1; by += 4)
-            for (int bx = x0; bx < x1; bx += 4, ++all) {
-                const int ex = std::min(bx + 4, x1), ey = std::min(by + 4, y1);
+        for (int by = y0; by < y1; by += PACK_BLOCK)
+            for (int bx = x0; bx < x1; bx += PACK_BLOCK, ++all) {
+                const int ex = std::min(bx + PACK_BLOCK, x1), ey = std::min(by + PACK_BLOCK, y1);
                 const Vec4 a = glm::normalize(cam.toWorld(cam.screen(0.5 * (bx + ex - 1), 0.5 * (by + ey - 1))));
                 ax[all] = a.x, ay[all] = a.y, az[all] = a.z, aw[all] = a.w;
             }
@@ -656,6 +656,13 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
         return std::array<int, 4>{x0 ? x0 + 1 : 0, y0 ? y0 + 1 : 0, x1 < cam.width ? x1 - 1 : x1,
                                   y1 < cam.height ? y1 - 1 : y1};
     };
+    // A pixel whose centre ray missed: the background, transparent, and no passes.
+    auto writeMiss = [&](int x, int y, const Vec3& bg) {
+        float* px = img.pixel(x, y);
+        px[0] = float(bg.r), px[1] = float(bg.g), px[2] = float(bg.b);
+        px[3] = 0.0f;
+        if (passes) std::fill_n(img.auxPixel(x, y), NP_CHANNELS + passCount, 0.0f);
+    };
     // The centre samples of a tile: the depth contract's rays, shaded.
     auto shadeTile = [&](int x0, int y0, int x1, int y1, uint64_t& localIters, uint64_t& localSecondary) {
         const TileRays rays(cam, x0, y0, x1, y1);
@@ -674,14 +681,12 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
                     depthNormalsRow(img, cam, rays, y, x0, x1, rowNormals);
             }
             for (int x = x0; x < x1; ++x) {
-                float* px = img.pixel(x, y);
                 double t = img.depth[img.index(x, y)];
                 if (!std::isfinite(t)) {
                     // An even background needs no direction.
-                    Vec3 bg = flatBackground ? ctx.scene.shading.background.top : missColor(ctx, cam.toWorld(rays(x, y)));
-                    px[0] = float(bg.r), px[1] = float(bg.g), px[2] = float(bg.b);
-                    px[3] = 0.0f;
-                    if (passes) std::fill_n(img.auxPixel(x, y), NP_CHANNELS + passCount, 0.0f);
+                    const Vec3 bg =
+                        flatBackground ? ctx.scene.shading.background.top : missColor(ctx, cam.toWorld(rays(x, y)));
+                    writeMiss(x, y, bg);
                     continue;
                 }
                 Vec4 dir = cam.toWorld(rays(x, y));
@@ -727,12 +732,8 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
         if (anyHit) {
             shadeTile(x0, y0, x1, y1, localIters, localSecondary);
         } else {
-            const Vec3 bg = ctx.scene.shading.background.top;
-            const float fill[4] = {float(bg.r), float(bg.g), float(bg.b), 0.0f};
-            for (int y = y0; y < y1; ++y) {
-                for (int x = x0; x < x1; ++x) std::copy_n(fill, 4, img.pixel(x, y));
-                if (passes) std::fill_n(img.auxPixel(x0, y), size_t(x1 - x0) * (NP_CHANNELS + passCount), 0.0f);
-            }
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) writeMiss(x, y, ctx.scene.shading.background.top);
         }
         if (refining && adaptive) {
             const auto [ix0, iy0, ix1, iy1] = interior(x0, y0, x1, y1);
