@@ -39,8 +39,9 @@ struct OrbitConst {
     int maxIterations;
     Q4<V> origin;   // the camera: every ray starts here
     V originSlack;  // 64 u |o|: part of the positional rounding allowance (certSkipRadius)
-    // The certificate's recursion constants (fractal/julia.h: CertConst).
-    V bEsc, twoGamma, invCG, muNorm, lo, hi, shrink, slack;
+    // The certificate's recursion constants (fractal/julia.h: CertConst); lo and hi here widen
+    // the traced norms' roots as rootBounds takes them, shrinkSlack is shrink - slack.
+    V bEsc, twoGamma, invCG, muNorm, lo, hi, shrink, shrinkSlack;
 
     /// The point at parameter t along direction d.
     Q4<V> at(V t, const Q4<V>& d) const {
@@ -53,12 +54,10 @@ struct OrbitConst {
 /// never stops without its escape being decided. Lanes that have stopped keep iterating
 /// (values they no longer need, possibly inf or NaN) rather than being masked every step; their
 /// escape was already recorded, and lanes that were never active are masked out at the end.
-/// With a trace (TRACE), sqrt(|q_j|^2) (|q_j|^2 clamped to the largest float) is stored at
-/// trace[j * N] for j = 0 .. end, for the certificate's backward pass: the same bits as taking
-/// the root there, but here the roots are off the orbit's chain of dependent operations, while
-/// in the backward pass they were on its critical path beside certBack's own root. A lane that
-/// has stopped (or holds no ray) stores 0 from there on, which the backward pass passes over
-/// without a test of its own (certifiedSkips).
+/// With a trace (TRACE), |q_j|^2 (clamped to the largest float) is stored at trace[j * N] for
+/// j = 0 .. end, for the certificate's backward pass, which bounds its roots (rootBounds). A
+/// lane that has stopped (or holds no ray) stores 0 from there on, which the backward pass
+/// passes over without a test of its own (certifiedSkips).
 ///
 /// K independent packets go through the loop together: one orbit is a chain of dependent
 /// multiplications, so a single packet leaves the core waiting on latency (measured: 13.5 ns a
@@ -83,7 +82,7 @@ HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M
     M run[K];     // the lanes still running: active, and no |q_j|^2 so far passed stop2
     for (int h = 0; h < K; ++h) {
         const Q4<V> sq = squares(start[h]);
-        if constexpr (TRACE) hn::StoreU(hn::Sqrt(hn::Min(sumSquares(sq), big)), df, trace[h]);
+        if constexpr (TRACE) hn::StoreU(hn::Min(sumSquares(sq), big), df, trace[h]);
         q[h] = A::sqr(start[h], sq) + c.mu;
         steps[h] = hn::Zero(di);
         most[h] = hn::Zero(df);
@@ -103,7 +102,7 @@ HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M
             const Q4<V> sq = squares(q[h]);
             const V r2 = sumSquares(sq);
             if constexpr (TRACE)
-                hn::StoreU(hn::IfThenElseZero(run[h], hn::Sqrt(hn::Min(r2, big))), df, trace[h] + size_t(it) * N);
+                hn::StoreU(hn::IfThenElseZero(run[h], hn::Min(r2, big)), df, trace[h] + size_t(it) * N);
             steps[h] = hn::IfThenElse(hn::RebindMask(di, run[h]), steps[h] + oneI, steps[h]);
             most[h] = hn::Max(r2, most[h]);
             run[h] = hn::And(run[h], r2 <= stop2);
@@ -127,17 +126,72 @@ HWY_INLINE Orbit<V, M, VI> orbit(D df, const OrbitConst<V>& c, Q4<V> q, M active
     return o;
 }
 
-/// The certificate's backward step (fractal/julia.h: certBack), lane by lane, given a0 = sqrt(r2).
-/// Where num <= 0 the step gives 0 whatever the root is, so the root's argument needs no clamp
-/// (it may be negative there, and the root NaN, unused): one operation less on the chain of
-/// dependent ones from step to step, which the backward pass waits on.
+/// The relative error bound of this target's reciprocal square root estimate
+/// (hn::ApproximateReciprocalSqrt) where its instruction documents one: vrsqrt14ps (AVX-512)
+/// is within 2^-14, rsqrtps (SSSE3 to AVX2) within 1.5 2^-12. 0 elsewhere, where the roots are
+/// taken exactly.
+constexpr double rootEstimateError() {
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+    return 1.0 / 16384;
+#elif HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_SSE4 || HWY_TARGET == HWY_SSSE3
+    return 1.5 / 4096;
+#else
+    return 0;
+#endif
+}
+
+/// Bounds on the root of a traced r2 = fl(|c_j|^2) >= 0, as the recursion takes them (fractal/
+/// julia.h): lo <= sqrt(r2) (1 - 8u) and hi >= sqrt(r2) (1 + 8u). From the estimate y of
+/// 1 / sqrt(x), x = fl(r2 + 2^-120) >= r2 (never 0 nor subnormal), with relative error e:
+/// fl(x y) >= sqrt(x) (1 - e) (1 - u) and fl(r2 y) <= sqrt(r2) (1 + e) (1 + u), widened by c.hi
+/// and c.lo (orbitConst). A square root costs this machine's divider 4.5 cycles a vector, the
+/// estimate and the multiplications a fraction of one; the backward pass's own roots stay exact.
 template <class V>
-HWY_INLINE V certBack(const OrbitConst<V>& c, V rNext, V a0) {
-    const V zero = hn::Zero(hn::DFromV<V>());
-    const V a = a0 * c.hi;
-    const V num = rNext - c.twoGamma * (a * a + c.muNorm);
-    const V root = hn::Sqrt(a * a + num * c.invCG);
-    return hn::IfThenElse(num > zero, (root - a) * c.shrink - c.slack * root, zero);
+HWY_INLINE void rootBounds(const OrbitConst<V>& c, V r2, V& lo, V& hi) {
+    if constexpr (rootEstimateError() > 0) {
+        const V x = r2 + hn::Set(hn::DFromV<V>(), 0x1p-120f);
+        const V y = hn::ApproximateReciprocalSqrt(x);
+        lo = r2 * y * c.lo;
+        hi = x * y * c.hi;
+    } else {
+        const V a = hn::Sqrt(r2);
+        lo = a * c.lo;
+        hi = a * c.hi;
+    }
+}
+
+/// What a backward step takes from the trace at j: nothing in it depends on the radius carried
+/// from step j + 1, so it is all off the pass's chain of dependent operations.
+template <class V>
+struct StepTerms {
+    V direct;  // the certificate at j alone: (a_lo - bEsc) shrink (certDirect)
+    V sub;     // 2 gamma (a_hi^2 + |mu|), the rounding the step must allow for
+    V base;    // a_hi^2 - sub / (C + gamma)
+    V as;      // a_hi shrink
+};
+
+template <class V>
+HWY_INLINE StepTerms<V> stepTerms(const OrbitConst<V>& c, V r2) {
+    V lo, hi;
+    rootBounds(c, r2, lo, hi);
+    const V aa = hi * hi;
+    const V sub = c.twoGamma * (aa + c.muNorm);
+    return {(lo - c.bEsc) * c.shrink, sub, hn::NegMulAdd(sub, c.invCG, aa), hi * c.shrink};
+}
+
+/// The certificate's backward step (fractal/julia.h: certBack) with the best of the later
+/// escapes so far in `otherwise`: max(otherwise, r) where the step has a radius r, else
+/// otherwise. r = sqrt(a^2 + s) - a, s = (rNext - sub) / (C + gamma), is taken as
+/// fl(root (shrink - slack) - fl(a shrink)), root = sqrt(fl(rNext / (C + gamma) + base)): one
+/// operation before the root and one after it, where certBack's form took two and three on the
+/// pass's chain. Besides what julia.h's analysis allows for, base's and fl(a shrink)'s own
+/// roundings are off by at most u a^2 and u a <= u root, inside the slack. Lanes without a
+/// radius (rNext <= sub, where the root may be NaN) keep `otherwise`, which may be negative: a
+/// lower bound all the same.
+template <class V>
+HWY_INLINE V backStep(const OrbitConst<V>& c, const StepTerms<V>& t, V rNext, V otherwise) {
+    const V root = hn::Sqrt(hn::MulAdd(rNext, c.invCG, t.base));
+    return hn::IfThenElse(rNext > t.sub, hn::Max(otherwise, hn::MulSub(root, c.shrinkSlack, t.as)), otherwise);
 }
 
 /// The backward pass over a traced orbit of norms (fractal/julia.h: certifiedRadius), then the share
@@ -154,13 +208,12 @@ HWY_INLINE void certifiedSkips(D df, const OrbitConst<V>& c, const Orbit<V, M, V
     for (int j = end; j >= 1; --j)
         for (int h = 0; h < K; ++h) {
             // Past a lane's own end (it stopped, or holds no ray) the trace is 0, which keeps r
-            // at 0: direct is negative, and certBack(0, 0) is 0.
-            const V a = hn::LoadU(df, trace[h] + size_t(j) * N);
-            const V direct = (a * c.lo - c.bEsc) * c.shrink;
-            r[h] = hn::Max(direct, certBack(c, r[h], a));
+            // at or below 0: direct is negative, and so is num.
+            const StepTerms<V> t = stepTerms(c, hn::LoadU(df, trace[h] + size_t(j) * N));
+            r[h] = backStep(c, t, r[h], t.direct);
         }
     for (int h = 0; h < K; ++h) {
-        const V rh = certBack(c, r[h], hn::LoadU(df, trace[h]));
+        const V rh = backStep(c, stepTerms(c, hn::LoadU(df, trace[h])), r[h], zero);
         const V usable = rh * hn::Set(df, float(1 - 1.0 / 65536)) -
                          (c.originSlack + hn::Set(df, 64 * unitRoundoff<float>()) * tFar[h]);
         out[h] = hn::IfThenElse(o[h].escaped, usable, zero);
@@ -307,6 +360,14 @@ OrbitConst<hn::Vec<D>> orbitConst(D df, const PacketMarch& p) {
     const float originNorm = std::sqrt(p.origin[0] * p.origin[0] + p.origin[1] * p.origin[1] +
                                        p.origin[2] * p.origin[2] + p.origin[3] * p.origin[3]);
     const double goOn2 = std::min(double(p.bailout2) * CERT_GO_ON, double(std::numeric_limits<float>::max()));
+    // rootBounds' widening: with the estimate's error e, (1 + 8u) / ((1 - e) (1 - u)^3) up and
+    // (1 - 8u) / ((1 + e) (1 + u)^3) down (more than its two roundings need); exact roots: 1 -+ 8u.
+    const double u = unitRoundoff<float>(), e = rootEstimateError();
+    float lo = k.lo, hi = k.hi;
+    if (e > 0) {
+        hi = std::nextafter(float((1 + 8 * u) / ((1 - e) * std::pow(1 - u, 3))), 2.0f);
+        lo = std::nextafter(float((1 - 8 * u) / ((1 + e) * std::pow(1 + u, 3))), 0.0f);
+    }
     return {{hn::Set(df, p.mu[0]), hn::Set(df, p.mu[1]), hn::Set(df, p.mu[2]), hn::Set(df, p.mu[3])},
             hn::Set(df, p.bailout2),
             hn::Set(df, float(goOn2)),
@@ -317,10 +378,10 @@ OrbitConst<hn::Vec<D>> orbitConst(D df, const PacketMarch& p) {
             hn::Set(df, k.twoGamma),
             hn::Set(df, k.invCG),
             hn::Set(df, k.muNorm),
-            hn::Set(df, k.lo),
-            hn::Set(df, k.hi),
+            hn::Set(df, lo),
+            hn::Set(df, hi),
             hn::Set(df, k.shrink),
-            hn::Set(df, k.slack)};
+            hn::Set(df, k.shrink - k.slack)};
 }
 
 /// Scratch for orbit traces: (n + 1) x lanes floats, one buffer per thread.
