@@ -83,6 +83,12 @@ TEST_CASE("certified balls hold no inside point (double and float certificates)"
     std::mt19937_64 rng(2024);
     std::uniform_real_distribution<double> u(-1, 1);
     const Vec4 mus[] = {{-0.803762, -0.40615, 0, 0}, {-0.2, 0.8, 0, 0}, {-0.12, 0.74, 0.1, 0}, {0.28, 0.01, 0, 0}};
+    // Every instruction set: the float certificate's roots come from each one's own
+    // reciprocal-root estimate (or exact roots), with their own error bounds.
+    const auto targets = simdTargets();
+    const int64_t target = GENERATE_COPY(from_range(targets));
+    forceSimdTarget(target);
+    INFO("SIMD target " << simdTargetName(target));
     for (Algebra alg : test::ALGEBRAS)
         for (const Vec4& mu : mus)
             for (int n : {8, 20, 32})
@@ -147,4 +153,5 @@ TEST_CASE("certified balls hold no inside point (double and float certificates)"
                     CHECK(floatCertified * 2 >= int(centres.size()));
                     CHECK(violations == 0);
                 }
+    forceSimdTarget(0);
 }
