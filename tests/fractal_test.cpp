@@ -92,7 +92,7 @@ TEST_CASE("certified balls hold no inside point (double and float certificates)"
     for (Algebra alg : test::ALGEBRAS)
         for (const Vec4& mu : mus)
             for (int n : {8, 20, 32})
-                for (double bailout : {4.0, 1e5}) {
+                for (double bailout : {4.0, 1e5, PACKET_MAX_BAILOUT}) {
                     FractalParams f;
                     f.algebra = alg;
                     f.mu = mu;
@@ -150,7 +150,14 @@ TEST_CASE("certified balls hold no inside point (double and float certificates)"
                                        << violations << " inside among " << checked << " points in " << centres.size()
                                        << " balls (" << floatCertified << " float)");
                     CHECK(centres.size() >= 10);
-                    CHECK(floatCertified * 2 >= int(centres.size()));
+                    // At the packets' largest bailout the float recursion's rounding terms (2 gamma
+                    // |c|^2, |c| near 1e18) leave a certificate to 5-40% of these near-set centres
+                    // (so it was before the roots were estimated, too); there the test is of the
+                    // soundness with norms clamped at 2^127.
+                    if (bailout < PACKET_MAX_BAILOUT)
+                        CHECK(floatCertified * 2 >= int(centres.size()));
+                    else
+                        CHECK(floatCertified >= 1);
                     CHECK(violations == 0);
                 }
     forceSimdTarget(0);

@@ -39,9 +39,12 @@ struct OrbitConst {
     int maxIterations;
     Q4<V> origin;   // the camera: every ray starts here
     V originSlack;  // 64 u |o|: part of the positional rounding allowance (certSkipRadius)
-    // The certificate's recursion constants (fractal/julia.h: CertConst); lo and hi here widen
-    // the traced norms' roots as rootBounds takes them, shrinkSlack is shrink - slack.
-    V bEsc, twoGamma, invCG, muNorm, lo, hi, shrink, shrinkSlack;
+    // The certificate's recursion (fractal/julia.h: CertConst) as stepTerms and backStep take
+    // it, each constant rounded the safe way (orbitConst).
+    V loShrink, bEscShrink;  // direct = fl(a' loShrink - bEscShrink): (a_lo - bEsc) shrink
+    V hi, shrink;            // a_hi = fl(a' hi), and a_hi shrink
+    V keep, lose;            // base = a_hi^2 keep - lose: a_hi^2 - 2 gamma (a_hi^2 + |mu|) / (C + gamma)
+    V invCG, shrinkSlack;    // 1 / (C + gamma), rounded down; shrink - slack
 
     /// The point at parameter t along direction d.
     Q4<V> at(V t, const Q4<V>& d) const {
@@ -54,10 +57,12 @@ struct OrbitConst {
 /// never stops without its escape being decided. Lanes that have stopped keep iterating
 /// (values they no longer need, possibly inf or NaN) rather than being masked every step; their
 /// escape was already recorded, and lanes that were never active are masked out at the end.
-/// With a trace (TRACE), |q_j|^2 (clamped to the largest float) is stored at trace[j * N] for
-/// j = 0 .. end, for the certificate's backward pass, which bounds its roots (rootBounds). A
-/// lane that has stopped (or holds no ray) stores 0 from there on, which the backward pass
-/// passes over without a test of its own (certifiedSkips).
+/// With a trace (TRACE), |q_j|^2 is stored at trace[j * N] for j = 0 .. end, for the
+/// certificate's backward pass (stepTerms), clamped to 2^127: then a_hi^2 stays finite there. A
+/// clamped norm (the value passed 2^127 > stop2) is only ever a lane's last, where a_lo is still a
+/// lower bound and no radius is carried in from a later step. A lane that has stopped (or holds
+/// no ray) stores 0 from there on, which the backward pass passes over without a test of its
+/// own (certifiedSkips).
 ///
 /// K independent packets go through the loop together: one orbit is a chain of dependent
 /// multiplications, so a single packet leaves the core waiting on latency (measured: 13.5 ns a
@@ -74,7 +79,7 @@ HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M
                        float* const* trace, Orbit<V, M, VI>* out) {
     const hn::RebindToSigned<D> di;
     const size_t N = hn::Lanes(df);
-    const V big = hn::Set(df, std::numeric_limits<float>::max());
+    const V big = hn::Set(df, 0x1p127f);  // stop2 <= 2e36 (PACKET_MAX_BAILOUT): see above
     const VI oneI = hn::Set(di, 1);
     Q4<V> q[K];
     VI steps[K];  // per lane: the iterations taken while running (its stop index, or n)
@@ -140,58 +145,51 @@ constexpr double rootEstimateError() {
 #endif
 }
 
-/// Bounds on the root of a traced r2 = fl(|c_j|^2) >= 0, as the recursion takes them (fractal/
-/// julia.h): lo <= sqrt(r2) (1 - 8u) and hi >= sqrt(r2) (1 + 8u). From the estimate y of
-/// 1 / sqrt(x), x = fl(r2 + 2^-120) >= r2 (never 0 nor subnormal), with relative error e:
-/// fl(x y) >= sqrt(x) (1 - e) (1 - u) and fl(r2 y) <= sqrt(r2) (1 + e) (1 + u), widened by c.hi
-/// and c.lo (orbitConst). A square root costs this machine's divider 4.5 cycles a vector, the
-/// estimate and the multiplications a fraction of one; the backward pass's own roots stay exact.
-template <class V>
-HWY_INLINE void rootBounds(const OrbitConst<V>& c, V r2, V& lo, V& hi) {
-    if constexpr (rootEstimateError() > 0) {
-        const V x = r2 + hn::Set(hn::DFromV<V>(), 0x1p-120f);
-        const V y = hn::ApproximateReciprocalSqrt(x);
-        lo = r2 * y * c.lo;
-        hi = x * y * c.hi;
-    } else {
-        const V a = hn::Sqrt(r2);
-        lo = a * c.lo;
-        hi = a * c.hi;
-    }
-}
-
-/// What a backward step takes from the trace at j: nothing in it depends on the radius carried
-/// from step j + 1, so it is all off the pass's chain of dependent operations.
+/// What a backward step takes from the trace at j, r2 = fl(|c_j|^2) >= 0: nothing in it depends
+/// on the radius carried from step j + 1, so it is all off the pass's chain of dependent
+/// operations. The recursion (fractal/julia.h) wants a_lo <= sqrt(r2) (1 - 8u) and a_hi >=
+/// sqrt(r2) (1 + 8u). They come from the estimate y of 1 / sqrt(x), x = fl(r2 + 2^-120) >= r2
+/// (never 0 nor subnormal), within e relatively: fl(r2 y) <= sqrt(r2) (1 + e) (1 + u) and fl(x y)
+/// >= sqrt(x) (1 - e) (1 - u), widened by orbitConst's factors; on targets without an estimate
+/// of known error, from fl(sqrt(r2)). A square root costs this machine's divider 4.5 cycles a
+/// vector, the estimate and the multiplications a fraction of one; the pass's own roots
+/// (backStep) stay exact.
 template <class V>
 struct StepTerms {
-    V direct;  // the certificate at j alone: (a_lo - bEsc) shrink (certDirect)
-    V sub;     // 2 gamma (a_hi^2 + |mu|), the rounding the step must allow for
-    V base;    // a_hi^2 - sub / (C + gamma)
+    V direct;  // the certificate at j alone: (a_lo - bEsc) shrink, rounded down (certDirect)
+    V base;    // a_hi^2 - 2 gamma (a_hi^2 + |mu|) / (C + gamma), rounded up by at most 2u a_hi^2
     V as;      // a_hi shrink
 };
 
 template <class V>
 HWY_INLINE StepTerms<V> stepTerms(const OrbitConst<V>& c, V r2) {
-    V lo, hi;
-    rootBounds(c, r2, lo, hi);
-    const V aa = hi * hi;
-    const V sub = c.twoGamma * (aa + c.muNorm);
-    return {(lo - c.bEsc) * c.shrink, sub, hn::NegMulAdd(sub, c.invCG, aa), hi * c.shrink};
+    V aLo, aHi;
+    if constexpr (rootEstimateError() > 0) {
+        const V x = r2 + hn::Set(hn::DFromV<V>(), 0x1p-120f);
+        const V y = hn::ApproximateReciprocalSqrt(x);
+        aLo = r2 * y;
+        aHi = x * y * c.hi;
+    } else {
+        aLo = hn::Sqrt(r2);
+        aHi = aLo * c.hi;
+    }
+    return {hn::MulSub(aLo, c.loShrink, c.bEscShrink), hn::MulSub(aHi * aHi, c.keep, c.lose), aHi * c.shrink};
 }
 
 /// The certificate's backward step (fractal/julia.h: certBack) with the best of the later
 /// escapes so far in `otherwise`: max(otherwise, r) where the step has a radius r, else
-/// otherwise. r = sqrt(a^2 + s) - a, s = (rNext - sub) / (C + gamma), is taken as
-/// fl(root (shrink - slack) - fl(a shrink)), root = sqrt(fl(rNext / (C + gamma) + base)): one
+/// otherwise. r = sqrt(a^2 + s) - a, s = (rNext - 2 gamma (a^2 + |mu|)) / (C + gamma), is taken
+/// as fl(root (shrink - slack) - fl(a shrink)), root = sqrt(fl(rNext / (C + gamma) + base)): one
 /// operation before the root and one after it, where certBack's form took two and three on the
 /// pass's chain. Besides what julia.h's analysis allows for, base's and fl(a shrink)'s own
-/// roundings are off by at most u a^2 and u a <= u root, inside the slack. Lanes without a
-/// radius (rNext <= sub, where the root may be NaN) keep `otherwise`, which may be negative: a
-/// lower bound all the same.
+/// roundings are off by at most 2u a^2 and u a <= u root, inside the slack. Where the root's
+/// argument is not positive there is no radius; and where it is but rNext was too small for one,
+/// the result is negative: a lower bound all the same, as `otherwise` may be.
 template <class V>
 HWY_INLINE V backStep(const OrbitConst<V>& c, const StepTerms<V>& t, V rNext, V otherwise) {
-    const V root = hn::Sqrt(hn::MulAdd(rNext, c.invCG, t.base));
-    return hn::IfThenElse(rNext > t.sub, hn::Max(otherwise, hn::MulSub(root, c.shrinkSlack, t.as)), otherwise);
+    const V x = hn::MulAdd(rNext, c.invCG, t.base);
+    const V r = hn::MulSub(hn::Sqrt(x), c.shrinkSlack, t.as);
+    return hn::IfThenElse(x > hn::Zero(hn::DFromV<V>()), hn::Max(otherwise, r), otherwise);
 }
 
 /// The backward pass over a traced orbit of norms (fractal/julia.h: certifiedRadius), then the share
@@ -360,27 +358,35 @@ OrbitConst<hn::Vec<D>> orbitConst(D df, const PacketMarch& p) {
     const float originNorm = std::sqrt(p.origin[0] * p.origin[0] + p.origin[1] * p.origin[1] +
                                        p.origin[2] * p.origin[2] + p.origin[3] * p.origin[3]);
     const double goOn2 = std::min(double(p.bailout2) * CERT_GO_ON, double(std::numeric_limits<float>::max()));
-    // rootBounds' widening: with the estimate's error e, (1 + 8u) / ((1 - e) (1 - u)^3) up and
-    // (1 - 8u) / ((1 + e) (1 + u)^3) down (more than its two roundings need); exact roots: 1 -+ 8u.
+    // stepTerms' factors, rounded the safe way: with the estimate's error e, a_hi = fl(fl(x y)
+    // hi) for hi >= (1 + 8u) / ((1 - e) (1 - u)^3), and a_lo's (1 - 8u) / ((1 + e) (1 + u)^3)
+    // (more than their roundings need); exact roots: 1 -+ 8u.
     const double u = unitRoundoff<float>(), e = rootEstimateError();
-    float lo = k.lo, hi = k.hi;
-    if (e > 0) {
-        hi = std::nextafter(float((1 + 8 * u) / ((1 - e) * std::pow(1 - u, 3))), 2.0f);
-        lo = std::nextafter(float((1 - 8 * u) / ((1 + e) * std::pow(1 + u, 3))), 0.0f);
-    }
+    const double lo = e > 0 ? (1 - 8 * u) / ((1 + e) * std::pow(1 + u, 3)) : 1 - 8 * u;
+    const double hi = e > 0 ? (1 + 8 * u) / ((1 - e) * std::pow(1 - u, 3)) : 1 + 8 * u;
+    const double cg = A::NORM_MUL_BOUND + 32 * u;  // C + gamma
+    const double shrink = k.shrink;
+    auto down = [](double x) {
+        const float f = float(x);
+        return double(f) > x ? std::nextafter(f, -HUGE_VALF) : f;
+    };
+    auto up = [](double x) {
+        const float f = float(x);
+        return double(f) < x ? std::nextafter(f, HUGE_VALF) : f;
+    };
     return {{hn::Set(df, p.mu[0]), hn::Set(df, p.mu[1]), hn::Set(df, p.mu[2]), hn::Set(df, p.mu[3])},
             hn::Set(df, p.bailout2),
             hn::Set(df, float(goOn2)),
             p.maxIterations,
             {hn::Set(df, p.origin[0]), hn::Set(df, p.origin[1]), hn::Set(df, p.origin[2]), hn::Set(df, p.origin[3])},
             hn::Set(df, 64 * unitRoundoff<float>() * originNorm * (1 + 1e-6f)),
-            hn::Set(df, k.bEsc),
-            hn::Set(df, k.twoGamma),
-            hn::Set(df, k.invCG),
-            hn::Set(df, k.muNorm),
-            hn::Set(df, lo),
-            hn::Set(df, hi),
+            hn::Set(df, down(lo * shrink)),
+            hn::Set(df, up(double(k.bEsc) * shrink)),
+            hn::Set(df, up(hi)),
             hn::Set(df, k.shrink),
+            hn::Set(df, down(1 - double(k.twoGamma) / cg)),
+            hn::Set(df, up(double(k.twoGamma) * k.muNorm / cg)),
+            hn::Set(df, k.invCG),
             hn::Set(df, k.shrink - k.slack)};
 }
 
