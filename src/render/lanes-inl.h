@@ -29,16 +29,6 @@ HWY_INLINE void addLanes(DI di, hn::Vec<DI> v, uint32_t* dst, size_t base, size_
     for (size_t i = 0; i < lanes; ++i) dst[base + i] += uint32_t(buf[i]);
 }
 
-/// Sum of the first `lanes` lanes of an iteration counter.
-template <class DI>
-HWY_INLINE uint64_t sumLanes(DI di, hn::Vec<DI> v, size_t lanes) {
-    alignas(64) int32_t buf[64] = {};
-    hn::Store(v, di, buf);
-    uint64_t sum = 0;
-    for (size_t i = 0; i < lanes; ++i) sum += uint64_t(buf[i]);
-    return sum;
-}
-
 /// Whether D's masks are AVX-512's 16-bit mask registers (a full 512-bit vector of 32-bit lanes):
 /// maskBits and bitsMask then move the register's bits directly. Through StoreMaskBits and
 /// LoadMaskBits they went through bytes in memory, and a load of bytes just stored separately

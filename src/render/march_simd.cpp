@@ -75,21 +75,17 @@ struct OrbitConst {
 /// the loop ends there). Carrying the squares as well (the form before) kept 9 vectors a packet
 /// live, 36 for four packets: more than AVX-512's 32 registers, so they went through the stack.
 template <int K, class A, bool TRACE, class D, class V, class M, class VI>
-HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M* active, V stop2, VI* iterCount,
+HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M* active, V stop2, uint64_t& iterations,
                        float* const* trace, Orbit<V, M, VI>* out) {
-    const hn::RebindToSigned<D> di;
     const size_t N = hn::Lanes(df);
     const V big = hn::Set(df, 0x1p127f);  // stop2 <= 2e36 (PACKET_MAX_BAILOUT): see above
-    const VI oneI = hn::Set(di, 1);
     Q4<V> q[K];
-    VI steps[K];  // per lane: the iterations taken while running (its stop index, or n)
     V most[K];    // per lane: the largest |q_j|^2 of j = 1 .. it
     M run[K];     // the lanes still running: active, and no |q_j|^2 so far passed stop2
     for (int h = 0; h < K; ++h) {
         const Q4<V> sq = squares(start[h]);
         if constexpr (TRACE) hn::StoreU(hn::Min(sumSquares(sq), big), df, trace[h]);
         q[h] = A::sqr(start[h], sq) + c.mu;
-        steps[h] = hn::Zero(di);
         most[h] = hn::Zero(df);
         run[h] = active[h];
     }
@@ -100,6 +96,10 @@ HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M
     // lane's r2 is never NaN anyway: it follows |q|^2 <= stop2 <= 2e36, whose square's
     // components and their squares are finite or +inf, so the compare on r2 agrees with one on
     // the maximum.)
+    // The iterations are counted as the running lanes' total (a mask's population, off the
+    // vector units): per-lane counters took a vector register a packet, and with four packets'
+    // orbits the loop had run out of registers.
+    size_t taken = 0;
     int it = 1;
     for (;; ++it) {
         M any = hn::FirstN(df, 0);
@@ -108,7 +108,7 @@ HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M
             const V r2 = sumSquares(sq);
             if constexpr (TRACE)
                 hn::StoreU(hn::IfThenElseZero(run[h], hn::Min(r2, big)), df, trace[h] + size_t(it) * N);
-            steps[h] = hn::IfThenElse(hn::RebindMask(di, run[h]), steps[h] + oneI, steps[h]);
+            taken += hn::CountTrue(df, run[h]);
             most[h] = hn::Max(r2, most[h]);
             run[h] = hn::And(run[h], r2 <= stop2);
             any = hn::Or(any, run[h]);
@@ -116,18 +116,16 @@ HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M
         }
         if (it >= c.maxIterations || hn::AllFalse(df, any)) break;
     }
-    for (int h = 0; h < K; ++h) {
-        iterCount[h] = iterCount[h] + steps[h];
-        out[h] = {hn::And(most[h] > c.bail2, active[h]), it};
-    }
+    iterations += taken;
+    for (int h = 0; h < K; ++h) out[h] = {hn::And(most[h] > c.bail2, active[h]), it};
 }
 
 /// One packet's orbit (orbits with K = 1).
-template <class A, bool TRACE, class D, class V, class M, class VI>
-HWY_INLINE Orbit<V, M, VI> orbit(D df, const OrbitConst<V>& c, Q4<V> q, M active, V stop2, VI& iterCount,
+template <class A, bool TRACE, class D, class V, class M, class VI = hn::Vec<hn::RebindToSigned<D>>>
+HWY_INLINE Orbit<V, M, VI> orbit(D df, const OrbitConst<V>& c, Q4<V> q, M active, V stop2, uint64_t& iterations,
                                  float* trace) {
     Orbit<V, M, VI> o;
-    orbits<1, A, TRACE>(df, c, &q, &active, stop2, &iterCount, &trace, &o);
+    orbits<1, A, TRACE>(df, c, &q, &active, stop2, iterations, &trace, &o);
     return o;
 }
 
@@ -234,12 +232,16 @@ HWY_INLINE V certifiedSkip(D df, const OrbitConst<V>& c, const Orbit<V, M, VI>& 
 /// measurable time (callgrind, the defaults at 640x360: 0.2% more instructions).
 template <class A, bool TRACE, class D, class V, class M, class VI>
 HWY_NOINLINE void orbitsOf(int k, D df, const OrbitConst<V>& c, const Q4<V>* start, const M* active, V stop2,
-                           VI* iterCount, float* const* trace, Orbit<V, M, VI>* out) {
+                           uint64_t& iterations, float* const* trace, Orbit<V, M, VI>* out) {
     switch (k) {
-        case 1: return orbits<1, A, TRACE>(df, c, start, active, stop2, iterCount, trace, out);
-        case 2: return orbits<2, A, TRACE>(df, c, start, active, stop2, iterCount, trace, out);
-        case 3: return orbits<3, A, TRACE>(df, c, start, active, stop2, iterCount, trace, out);
-        default: return orbits<4, A, TRACE>(df, c, start, active, stop2, iterCount, trace, out);
+        case 1:
+            return orbits<1, A, TRACE>(df, c, start, active, stop2, iterations, trace, out);
+        case 2:
+            return orbits<2, A, TRACE>(df, c, start, active, stop2, iterations, trace, out);
+        case 3:
+            return orbits<3, A, TRACE>(df, c, start, active, stop2, iterations, trace, out);
+        default:
+            return orbits<4, A, TRACE>(df, c, start, active, stop2, iterations, trace, out);
     }
 }
 template <class D, class V, class M, class VI>
@@ -274,27 +276,6 @@ struct RayList {
         hn::StoreU(hn::Compress(stepv, m), df, step.data() + n);
         hn::StoreU(hn::Compress(items, hn::RebindMask(di, m)), di, ray.data() + n);
         n += hn::CountTrue(df, m);
-    }
-};
-
-/// The packets' 32-bit lane counters of iterations (each packet's iterCount), added into
-/// `total` and cleared every 2^30 / n rounds, before they could overflow (a round adds at most
-/// n to a lane), and at the end (flush).
-template <class DI, class Stream, int K>
-struct CounterFlush {
-    DI di;
-    Stream* st;
-    uint64_t& total;
-    int perFlush, left;
-    CounterFlush(DI d, Stream* s, int maxIterations, uint64_t& t)
-        : di(d), st(s), total(t), perFlush(std::max(1, (1 << 30) / std::max(1, maxIterations))), left(perFlush) {}
-    void round() {
-        if (--left == 0) flush();
-    }
-    void flush() {
-        for (int h = 0; h < K; ++h)
-            total += sumLanes(di, st[h].iterCount, hn::Lanes(di)), st[h].iterCount = hn::Zero(di);
-        left = perFlush;
     }
 };
 
@@ -444,7 +425,6 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
         Q4<V> axis;
         V spread, t1, t, result, steps;
         M active, relax;  // relax: the next step may be a relaxed one (RELAX)
-        VI iterCount;
     };
     Stream st[STREAMS];
     for (int h = 0; h < STREAMS; ++h) {
@@ -454,14 +434,11 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
         S.axis = {zero, zero, zero, zero};
         S.spread = S.t1 = S.t = S.result = S.steps = zero;
         S.active = S.relax = hn::FirstN(df, 0);
-        S.iterCount = hn::Zero(di);
     }
     size_t next = 0;
     uint64_t iterations = 0;
 
     auto refill = [&](Stream& S) {
-        iterations += sumLanes(di, S.iterCount, N);
-        S.iterCount = hn::Zero(di);
         alignas(64) float res[64];
         hn::Store(hn::Min(S.result, S.t1), df, res);
         const size_t first = next;
@@ -495,22 +472,19 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
         Q4<V> at[STREAMS];
         M act[STREAMS];
         V t1s[STREAMS], d[STREAMS];
-        VI counts[STREAMS];
         float* tr[STREAMS];
         Orbit<V, M, VI> o[STREAMS];
         for (int h = 0; h < used; ++h) {
             at[h] = c.at(st[h].t, st[h].axis);
             act[h] = st[h].active;
-            counts[h] = st[h].iterCount;
             tr[h] = st[h].trace;
             t1s[h] = st[h].t1;
         }
-        orbitsOf<A, true>(used, df, c, at, act, c.goOn2, counts, tr, o);
+        orbitsOf<A, true>(used, df, c, at, act, c.goOn2, iterations, tr, o);
         // Inside points have no empty ball (advance <= 0 ends the cone).
         certifiedSkipsOf(used, df, c, o, tr, t1s, d);
         for (int h = 0; h < used; ++h) {
             Stream& S = st[h];
-            S.iterCount = counts[h];
             const V width = S.t * S.spread;
             const V advance = d[h] - width;
             // The ball covers every ray of the block on [t - advance, t + advance]. A relaxed
@@ -555,7 +529,6 @@ uint64_t bisect(D df, const OrbitConst<V>& c, int post, const RayList& hits, con
         Q4<V> dir[K];
         V t[K], step[K];
         M active[K];
-        VI counts[K];
         float* none[K] = {};
         size_t from[K], lanes[K];  // packet h holds hits[from[h] ..] in its first lanes[h] lanes
         for (int h = 0; h < K; ++h) {
@@ -567,13 +540,12 @@ uint64_t bisect(D df, const OrbitConst<V>& c, int post, const RayList& hits, con
             t[h] = loadLanes(df, hits.t.data(), from[h], lanes[h]);
             step[h] = loadLanes(df, hits.step.data(), from[h], lanes[h]);
             active[h] = hn::FirstN(df, lanes[h]);
-            counts[h] = hn::Zero(di);
         }
         for (int m = 1; m < post; ++m) {
             Q4<V> at[K];
             Orbit<V, M, VI> o[K];
             for (int h = 0; h < K; ++h) at[h] = c.at(t[h], dir[h]);
-            orbits<K, A, false>(df, c, at, active, c.bail2, counts, none, o);
+            orbits<K, A, false>(df, c, at, active, c.bail2, iterations, none, o);
             for (int h = 0; h < K; ++h) {
                 step[h] = step[h] * half;
                 t[h] = hn::IfThenElse(o[h].escaped, t[h] + step[h], t[h] - step[h]);
@@ -583,7 +555,6 @@ uint64_t bisect(D df, const OrbitConst<V>& c, int post, const RayList& hits, con
             alignas(64) float out[64];
             hn::Store(t[h], df, out);
             for (size_t i = 0; i < lanes[h]; ++i) tHit[hits.ray[from[h] + i]] = out[i];
-            iterations += sumLanes(di, counts[h], N);
         }
     }
     return iterations;
@@ -653,7 +624,6 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         V cov;           // hybrid: grid samples 0 .. cov are known outside (cones, certificates)
         M active;        // lanes holding a ray whose scan is not finished
         M relax;         // hybrid: the lane may still step past its certificate (RELAX)
-        VI iterCount;
     };
     Stream st[STREAMS];
     for (int h = 0; h < STREAMS; ++h) {
@@ -664,7 +634,6 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         S.t0 = S.t1 = S.k = S.t = S.cov = zero;
         S.dt = S.perDt = one;
         S.active = S.relax = hn::FirstN(df, 0);
-        S.iterCount = hn::Zero(di);
     }
     size_t next = 0;
     uint64_t iterations = 0;
@@ -680,7 +649,6 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     known_.start(count, N);
     thread_local RayGrids grid_;
     grid_.set(df, count, float(p.zResolution), t0p, t1p, tStartp);
-    CounterFlush<decltype(di), Stream, STREAMS> counts_(di, st, p.maxIterations, iterations);
     // Gives idle lanes the next rays, in lane order (takeLanes).
     auto refill = [&](Stream& S) {
         const size_t first = next;
@@ -711,24 +679,21 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             if (next >= count) break;
             continue;  // the rays just taken need no sample (k > z_resolution)
         }
-        counts_.round();
         // One orbit per lane: membership (stop at the bailout) for the plain scan; membership
         // plus the certificate's orbit (on past the escape) for hybrid's.
         Q4<V> at[STREAMS];
         M act[STREAMS];
         V skip[STREAMS], reach[STREAMS];
-        VI counts[STREAMS];
         float* tr[STREAMS];
         Orbit<V, M, VI> o[STREAMS];
         for (int h = 0; h < STREAMS; ++h) {
             at[h] = c.at(st[h].t, st[h].dir);
             act[h] = st[h].active;
-            counts[h] = st[h].iterCount;
             tr[h] = st[h].trace;
             skip[h] = reach[h] = one;
         }
         if (p.skipEmpty) {
-            orbits<STREAMS, A, true>(df, c, at, act, c.goOn2, counts, tr, o);
+            orbits<STREAMS, A, true>(df, c, at, act, c.goOn2, iterations, tr, o);
             // Samples k+1 .. k+skip-1 lie within (skip - 1) dt < x dt <= the usable radius.
             // Written so that inf skips everything and NaN nothing.
             bool anyScanOut = false;
@@ -754,11 +719,10 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
                 }
             }
         } else {
-            orbits<STREAMS, A, false>(df, c, at, act, c.bail2, counts, tr, o);
+            orbits<STREAMS, A, false>(df, c, at, act, c.bail2, iterations, tr, o);
         }
         for (int h = 0; h < STREAMS; ++h) {
             Stream& S = st[h];
-            S.iterCount = counts[h];
             const M scan = S.active;
             const M inside = hn::AndNot(o[h].escaped, S.active);
 
@@ -800,7 +764,6 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
             S.active = hn::AndNot(beyond, S.active);
         }
     }
-    counts_.flush();
     for (size_t i = 0; i < known_.n; ++i) {
         const size_t r = size_t(known_.ray[i]);
         tHit[r] = known_.t[i];
@@ -829,7 +792,6 @@ template <class A>
 void CertifyPointsT(const PacketMarch& pin, size_t count, const float* xp, const float* yp, const float* zp,
                     const float* wp, float* radius) {
     const hn::ScalableTag<float> df;
-    const hn::RebindToSigned<decltype(df)> di;
     using V = hn::Vec<decltype(df)>;
     const size_t N = hn::Lanes(df);
     PacketMarch p = pin;
@@ -840,9 +802,9 @@ void CertifyPointsT(const PacketMarch& pin, size_t count, const float* xp, const
         const size_t lanes = count - base < N ? count - base : N;
         auto load = [&](const float* src) { return loadLanes(df, src, base, lanes); };
         const Q4<V> pt{load(xp), load(yp), load(zp), load(wp)};
-        auto iterCount = hn::Zero(di);
+        uint64_t iterations = 0;  // not reported
         const V one = hn::Set(df, 1.0f);
-        auto o = orbit<A, true>(df, c, c.at(one, pt), hn::FirstN(df, lanes), c.goOn2, iterCount, trace);
+        auto o = orbit<A, true>(df, c, c.at(one, pt), hn::FirstN(df, lanes), c.goOn2, iterations, trace);
         storeLanes(df, certifiedSkip(df, c, o, trace, one), radius, base, lanes);
     }
 }
