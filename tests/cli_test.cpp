@@ -1,6 +1,7 @@
 // The julia4d binary end to end: scene errors, outputs, stats, shards, resume, sample.
 
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <csignal>
 #include <regex>
 #include <thread>
@@ -148,6 +149,15 @@ TEST_CASE("render writes PNG and EXR with depth and stats", "[cli]") {
     REQUIRE(runJulia("render " + scene + " -o " + (dir / "t1.png") + " --threads 1").status == 0);
     REQUIRE(runJulia("render " + scene + " -o " + (dir / "t2.png") + " --threads 2").status == 0);
     CHECK(sameFiles(dir / "t1.png", dir / "t2.png"));
+    // And the same bytes from run to run in the formats OpenImageIO writes, whose headers would
+    // otherwise carry the time of writing (EXR's capDate, TIFF's DateTime: to the second).
+    for (const char* ext : {".exr", ".tif"}) {
+        const std::string one = dir / (std::string("s1") + ext), two = dir / (std::string("s2") + ext);
+        REQUIRE(runJulia("render " + scene + " -o " + one).status == 0);
+        std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+        REQUIRE(runJulia("render " + scene + " -o " + two).status == 0);
+        CHECK(sameFiles(one, two));
+    }
 }
 
 TEST_CASE("shards end to end: an empty shard is a no-op and bad shards are refused", "[cli][animate]") {

@@ -106,6 +106,9 @@ void writeImage(const Image& img, const std::string& path) {
         data = bytes.data();
     }
     spec.attribute("Software", "julia4d " JULIA4D_VERSION);
+    // Unless given a date, OpenImageIO stamps EXR (capDate) and TIFF (DateTime) files with the
+    // time of writing: an empty one keeps a frame's file the same bytes from run to run.
+    spec.attribute("DateTime", "");
     // Encode into memory, then write the bytes with every call checked: OpenImageIO's PNG and
     // JPEG writers do not report a full disk, and would leave a truncated file behind.
     std::vector<unsigned char> encoded;
