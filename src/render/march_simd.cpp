@@ -204,7 +204,7 @@ HWY_INLINE void certifiedSkips(D df, const OrbitConst<V>& c, const Orbit<V, M, V
     for (int j = end; j >= 1; --j)
         for (int h = 0; h < K; ++h) {
             // Past a lane's own end (it stopped, or holds no ray) the trace is 0, which keeps r
-            // at or below 0: direct is negative, and so is num.
+            // below 0: direct is negative, and a step from r <= 0 gives r < 0 (backStep).
             const StepTerms<V> t = stepTerms(c, hn::LoadU(df, trace[h] + size_t(j) * N));
             r[h] = backStep(c, t, r[h], t.direct);
         }
