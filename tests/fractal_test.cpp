@@ -79,6 +79,22 @@ TEST_CASE("certificate: one step of ball arithmetic, inverted exactly", "[fracta
     }
 }
 
+TEST_CASE("the certificates' reciprocal-root estimates stay within the error they allow for", "[fractal][simd]") {
+    // The float certificate bounds |c| from the instruction set's estimate of 1 / sqrt, widened by
+    // its documented error (vrsqrt14ps: 2^-14; rsqrtps: 1.5 2^-12): on a machine whose estimate
+    // were coarser, certified balls could hold inside points. Every normal input is measured.
+    for (int64_t target : simdTargets()) {
+        forceSimdTarget(target);
+        const RootEstimate e = rootEstimate();
+        INFO(simdTargetName(target) << ": assumed " << e.assumed << ", measured " << e.measured);
+        CHECK(e.assumed >= 0);
+        CHECK(e.assumed < 1e-3);
+        CHECK(e.measured <= e.assumed);
+        if (e.assumed > 0) CHECK(e.measured > 0);  // it measured something
+    }
+    forceSimdTarget(0);
+}
+
 TEST_CASE("certified balls hold no inside point (double and float certificates)", "[fractal][simd]") {
     std::mt19937_64 rng(2024);
     std::uniform_real_distribution<double> u(-1, 1);

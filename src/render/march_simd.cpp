@@ -8,6 +8,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <tuple>
 #include <vector>
@@ -818,6 +820,26 @@ const char* TargetName() {
     return hwy::TargetName(HWY_TARGET);
 }
 
+RootEstimate RootEstimateError() {
+    const hn::ScalableTag<float> df;
+    const size_t N = hn::Lanes(df);
+    RootEstimate r{rootEstimateError(), 0};
+    if (!(r.assumed > 0)) return r;
+    // Every float in [1, 4): the estimate depends only on the mantissa and the exponent's parity,
+    // so these are all its cases for normal inputs (stepTerms never gives it another kind).
+    alignas(64) float x[64], y[64];
+    for (uint32_t bits = 0x3f800000u; bits < 0x40800000u; bits += uint32_t(N)) {
+        for (size_t i = 0; i < N; ++i) {
+            const uint32_t b = bits + uint32_t(i);
+            std::memcpy(&x[i], &b, sizeof b);
+        }
+        hn::Store(hn::ApproximateReciprocalSqrt(hn::Load(df, x)), df, y);
+        for (size_t i = 0; i < N; ++i)
+            r.measured = std::max(r.measured, std::abs(double(y[i]) * std::sqrt(double(x[i])) - 1));
+    }
+    return r;
+}
+
 double KernelRate(double seconds) {
     const hn::ScalableTag<float> df;
     using V = hn::Vec<decltype(df)>;
@@ -859,6 +881,11 @@ void certifyPoints(const PacketMarch& p, size_t count, const float* x, const flo
     HWY_DYNAMIC_DISPATCH(CertifyPoints)(p, count, x, y, z, w, radius);
 }
 HWY_EXPORT(KernelRate);
+HWY_EXPORT(RootEstimateError);
+
+RootEstimate rootEstimate() {
+    return HWY_DYNAMIC_DISPATCH(RootEstimateError)();
+}
 
 double kernelRate(double seconds) {
     return HWY_DYNAMIC_DISPATCH(KernelRate)(seconds);

@@ -55,6 +55,15 @@ uint64_t coneStart(const PacketMarch& p, size_t count, const float* ax, const fl
 void certifyPoints(const PacketMarch& p, size_t count, const float* x, const float* y, const float* z, const float* w,
                    float* radius);
 
+/// The certificate's reciprocal-root estimate on the instruction set marchPacket runs on here:
+/// the relative error the certificate allows for (0: it takes exact roots instead), and the
+/// largest this machine's instruction gives over every normal input. For the tests: the
+/// certificate is sound only where measured <= assumed.
+struct RootEstimate {
+    double assumed, measured;
+};
+RootEstimate rootEstimate();
+
 /// The machine's own rate for the bare kernel on one thread: q = q^2 + mu (quaternions, float,
 /// no bailout test, no masks) over independent SIMD packets, in applications of f per second.
 /// The benchmark compares the renderer's rate against it.
