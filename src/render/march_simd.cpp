@@ -27,7 +27,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 #include "math/algebra-inl.h"
 #include "render/lanes-inl.h"
 
-template <class V, class M, class VI>
+template <class M>
 struct Orbit {
     M escaped;  // the orbit passed the bailout (the point is outside)
     int end;    // the last iteration any lane ran (the trace's last row)
@@ -76,9 +76,9 @@ struct OrbitConst {
 /// the components of q_j, takes the norm's tests for j, then forms q_{j+1} (left unused when
 /// the loop ends there). Carrying the squares as well (the form before) kept 9 vectors a packet
 /// live, 36 for four packets: more than AVX-512's 32 registers, so they went through the stack.
-template <int K, class A, bool TRACE, class D, class V, class M, class VI>
+template <int K, class A, bool TRACE, class D, class V, class M>
 HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M* active, V stop2, uint64_t& iterations,
-                       float* const* trace, Orbit<V, M, VI>* out) {
+                       float* const* trace, Orbit<M>* out) {
     const size_t N = hn::Lanes(df);
     const V big = hn::Set(df, 0x1p127f);  // stop2 <= 2e36 (PACKET_MAX_BAILOUT): see above
     Q4<V> q[K];
@@ -123,10 +123,10 @@ HWY_INLINE void orbits(D df, const OrbitConst<V>& c, const Q4<V>* start, const M
 }
 
 /// One packet's orbit (orbits with K = 1).
-template <class A, bool TRACE, class D, class V, class M, class VI = hn::Vec<hn::RebindToSigned<D>>>
-HWY_INLINE Orbit<V, M, VI> orbit(D df, const OrbitConst<V>& c, Q4<V> q, M active, V stop2, uint64_t& iterations,
-                                 float* trace) {
-    Orbit<V, M, VI> o;
+template <class A, bool TRACE, class D, class V, class M>
+HWY_INLINE Orbit<M> orbit(D df, const OrbitConst<V>& c, Q4<V> q, M active, V stop2, uint64_t& iterations,
+                          float* trace) {
+    Orbit<M> o;
     orbits<1, A, TRACE>(df, c, &q, &active, stop2, iterations, &trace, &o);
     return o;
 }
@@ -195,9 +195,9 @@ HWY_INLINE V backStep(const OrbitConst<V>& c, const StepTerms<V>& t, V rNext, V 
 /// The backward pass over a traced orbit of norms (fractal/julia.h: certifiedRadius), then the share
 /// other samples may use (certSkipRadius): 64 u (|o| + tFar) and 2^-16 relative less.
 /// 0 (or less) for lanes without a certificate. K packets interleaved, as in orbits().
-template <int K, class D, class V, class M, class VI>
-HWY_INLINE void certifiedSkips(D df, const OrbitConst<V>& c, const Orbit<V, M, VI>* o, float* const* trace,
-                               const V* tFar, V* out) {
+template <int K, class D, class V, class M>
+HWY_INLINE void certifiedSkips(D df, const OrbitConst<V>& c, const Orbit<M>* o, float* const* trace, const V* tFar,
+                               V* out) {
     const size_t N = hn::Lanes(df);
     const V zero = hn::Zero(df);
     V r[K];
@@ -219,8 +219,8 @@ HWY_INLINE void certifiedSkips(D df, const OrbitConst<V>& c, const Orbit<V, M, V
 }
 
 /// One packet's certificate (certifiedSkips with K = 1).
-template <class D, class V, class M, class VI>
-HWY_INLINE V certifiedSkip(D df, const OrbitConst<V>& c, const Orbit<V, M, VI>& o, const float* trace, V tFar) {
+template <class D, class V, class M>
+HWY_INLINE V certifiedSkip(D df, const OrbitConst<V>& c, const Orbit<M>& o, const float* trace, V tFar) {
     float* tr = const_cast<float*>(trace);
     V out;
     certifiedSkips<1>(df, c, &o, &tr, &tFar, &out);
@@ -232,9 +232,9 @@ HWY_INLINE V certifiedSkip(D df, const OrbitConst<V>& c, const Orbit<V, M, VI>& 
 /// loops into each cone chain, per algebra and per target, took the fuzz build (clang, ASan) 565 s
 /// and 2.5 GB for this file, against 231 s and 1.2 GB as calls. A call per chain step costs no
 /// measurable time (callgrind, the defaults at 640x360: 0.2% more instructions).
-template <class A, bool TRACE, class D, class V, class M, class VI>
+template <class A, bool TRACE, class D, class V, class M>
 HWY_NOINLINE void orbitsOf(int k, D df, const OrbitConst<V>& c, const Q4<V>* start, const M* active, V stop2,
-                           uint64_t& iterations, float* const* trace, Orbit<V, M, VI>* out) {
+                           uint64_t& iterations, float* const* trace, Orbit<M>* out) {
     switch (k) {
         case 1:
             return orbits<1, A, TRACE>(df, c, start, active, stop2, iterations, trace, out);
@@ -246,8 +246,8 @@ HWY_NOINLINE void orbitsOf(int k, D df, const OrbitConst<V>& c, const Q4<V>* sta
             return orbits<4, A, TRACE>(df, c, start, active, stop2, iterations, trace, out);
     }
 }
-template <class D, class V, class M, class VI>
-HWY_NOINLINE void certifiedSkipsOf(int k, D df, const OrbitConst<V>& c, const Orbit<V, M, VI>* o, float* const* trace,
+template <class D, class V, class M>
+HWY_NOINLINE void certifiedSkipsOf(int k, D df, const OrbitConst<V>& c, const Orbit<M>* o, float* const* trace,
                                    const V* tFar, V* out) {
     switch (k) {
         case 1: return certifiedSkips<1>(df, c, o, trace, tFar, out);
@@ -407,10 +407,8 @@ template <class A>
 uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const float* ayp, const float* azp,
                     const float* awp, const float* spreadp, const float* t0p, const float* t1p, float* tOut) {
     const hn::ScalableTag<float> df;
-    const hn::RebindToSigned<decltype(df)> di;
     using V = hn::Vec<decltype(df)>;
     using M = hn::Mask<decltype(df)>;
-    using VI = hn::Vec<decltype(di)>;
     const size_t N = hn::Lanes(df);
     constexpr int STREAMS = 4;  // with 16 lanes, a depth tile's 64 cones at once (2 measured 1-3% slower once tiles were whole)
     static_assert(STREAMS <= 4, "orbitsOf and certifiedSkipsOf dispatch up to 4 packets");
@@ -475,7 +473,7 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
         M act[STREAMS];
         V t1s[STREAMS], d[STREAMS];
         float* tr[STREAMS];
-        Orbit<V, M, VI> o[STREAMS];
+        Orbit<M> o[STREAMS];
         for (int h = 0; h < used; ++h) {
             at[h] = c.at(st[h].t, st[h].axis);
             act[h] = st[h].active;
@@ -545,7 +543,7 @@ uint64_t bisect(D df, const OrbitConst<V>& c, int post, const RayList& hits, con
         }
         for (int m = 1; m < post; ++m) {
             Q4<V> at[K];
-            Orbit<V, M, VI> o[K];
+            Orbit<M> o[K];
             for (int h = 0; h < K; ++h) at[h] = c.at(t[h], dir[h]);
             orbits<K, A, false>(df, c, at, active, c.bail2, iterations, none, o);
             for (int h = 0; h < K; ++h) {
@@ -687,7 +685,7 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
         M act[STREAMS];
         V skip[STREAMS], reach[STREAMS];
         float* tr[STREAMS];
-        Orbit<V, M, VI> o[STREAMS];
+        Orbit<M> o[STREAMS];
         for (int h = 0; h < STREAMS; ++h) {
             at[h] = c.at(st[h].t, st[h].dir);
             act[h] = st[h].active;
@@ -820,7 +818,7 @@ const char* TargetName() {
     return hwy::TargetName(HWY_TARGET);
 }
 
-RootEstimate RootEstimateError() {
+RootEstimate MeasureRootEstimate() {
     const hn::ScalableTag<float> df;
     const size_t N = hn::Lanes(df);
     RootEstimate r{rootEstimateError(), 0};
@@ -881,10 +879,10 @@ void certifyPoints(const PacketMarch& p, size_t count, const float* x, const flo
     HWY_DYNAMIC_DISPATCH(CertifyPoints)(p, count, x, y, z, w, radius);
 }
 HWY_EXPORT(KernelRate);
-HWY_EXPORT(RootEstimateError);
+HWY_EXPORT(MeasureRootEstimate);
 
 RootEstimate rootEstimate() {
-    return HWY_DYNAMIC_DISPATCH(RootEstimateError)();
+    return HWY_DYNAMIC_DISPATCH(MeasureRootEstimate)();
 }
 
 double kernelRate(double seconds) {
