@@ -151,12 +151,13 @@ TEST_CASE("render writes PNG and EXR with depth and stats", "[cli]") {
     CHECK(sameFiles(dir / "t1.png", dir / "t2.png"));
     // And the same bytes from run to run in the formats OpenImageIO writes, whose headers would
     // otherwise carry the time of writing (EXR's capDate, TIFF's DateTime: to the second).
-    for (const char* ext : {".exr", ".tif"}) {
-        const std::string one = dir / (std::string("s1") + ext), two = dir / (std::string("s2") + ext);
-        REQUIRE(runJulia("render " + scene + " -o " + one).status == 0);
-        std::this_thread::sleep_for(std::chrono::milliseconds(1100));
-        REQUIRE(runJulia("render " + scene + " -o " + two).status == 0);
-        CHECK(sameFiles(one, two));
+    const char* stamped[] = {".exr", ".tif"};
+    for (const char* ext : stamped)
+        REQUIRE(runJulia("render " + scene + " -o " + (dir / (std::string("s1") + ext))).status == 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+    for (const char* ext : stamped) {
+        REQUIRE(runJulia("render " + scene + " -o " + (dir / (std::string("s2") + ext))).status == 0);
+        CHECK(sameFiles(dir / (std::string("s1") + ext), dir / (std::string("s2") + ext)));
     }
 }
 
