@@ -84,6 +84,10 @@ add_library(julia4d_lib STATIC ${J4D_LIB_SOURCES})
 # No fused multiply-add contraction: the same frame must come out bit for bit on every machine
 # of a render farm, whatever instruction set Highway picks there (tests/render_test.cpp).
 target_compile_options(julia4d_lib PRIVATE -ffp-contract=off)
+# Position-independent, for the Python module (a shared object) to link it too; without semantic
+# interposition the compiler still inlines and binds the library's own calls as in an executable.
+set_target_properties(julia4d_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(julia4d_lib PRIVATE -fno-semantic-interposition)
 # The refinement marks and the rows of primary rays take square roots: without errno (which sqrt
 # of a clamped value or a sum of squares never sets) those loops vectorise. Same bits.
 set_source_files_properties(src/render/sampling.cpp src/render/camera.cpp src/render/march.cpp src/render/shading.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
@@ -162,6 +166,12 @@ if(JULIA4D_BUILD_TESTS)
   set_tests_properties(studio_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 RUN_SERIAL TRUE)
   # The CI guards themselves (scripts/check-layering.sh, scripts/check-test-names.sh).
   add_test(NAME ci_scripts COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ci_scripts_test.sh ${PROJECT_SOURCE_DIR})
+endif()
+
+# The Python module (src/python/, docs/python.md), its tests among the others.
+option(JULIA4D_PYTHON "Build the Python module (import julia4d)" ON)
+if(JULIA4D_PYTHON)
+  include(cmake/python.cmake)
 endif()
 
 # libFuzzer targets: scene text, timeline text, --set overrides. Run them with .ci/run or

@@ -9,7 +9,8 @@
 #    (include or httplib::) only in src/studio/http_* (the module libjulia4d_studio.so). libpng
 #    (include, png_ calls) only in src/io/png_* (PNG is written in the executable).
 # 2. The internal module DAG: core <- math <- scene <- fractal <- render; timeline -> scene;
-#    io -> core; pipeline -> {render, timeline, io}; studio -> pipeline; cli -> all. A module may
+#    io -> core; pipeline -> {render, timeline, io}; studio -> pipeline; cli -> all; python (the
+#    Python module) -> all. A module may
 #    include its own headers and those of any module it reaches along the arrows (so scene never
 #    includes render). A directory under src/ that is not in the table below is an error too, so
 #    a new module gets its rule when it is added.
@@ -31,6 +32,7 @@ declare -A allowed=(
   [pipeline]="pipeline render fractal timeline scene math core io"
   [studio]="studio pipeline render fractal timeline scene math core io"
   [cli]="cli studio pipeline render fractal timeline scene math core io"
+  [python]="python cli studio pipeline render fractal timeline scene math core io"
 )
 
 fail=0

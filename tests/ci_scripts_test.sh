@@ -46,6 +46,8 @@ tree() {
   mk src/io/png_write.cpp '#include <png.h>'
   mk src/io/png_write.cpp 'png_write_info(png, info);'
   mk src/cli/main.cpp '#include <CLI/CLI.hpp>'
+  mk src/python/module.cpp '#include "cli/commands.h"'
+  mk src/python/module.cpp '#include "pipeline/animation.h"'
 }
 layering="$root/scripts/check-layering.sh"
 tree
@@ -59,6 +61,8 @@ tree; mk src/render/renderer.cpp '#include "pipeline/animation.h"'
 expect 1 'src/render/renderer.cpp:1: module .render.' -- "$layering" "$t/src"
 tree; mk src/pipeline/x.cpp '#include "studio/server.h"'
 expect 1 'src/pipeline/x.cpp:1: module .pipeline.' -- "$layering" "$t/src"
+tree; mk src/cli/x.cpp '#include "python/interruptible.h"'
+expect 1 'src/cli/x.cpp:1: module .cli. includes "python/interruptible.h"' -- "$layering" "$t/src"
 tree; mk src/render/march.cpp '#include <yaml-cpp/yaml.h>'
 expect 1 'src/render/march.cpp:4: yaml-cpp outside' -- "$layering" "$t/src"
 tree; mk src/timeline/timeline.cpp 'YAML::Node n;'

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
+#include <optional>
 
 #include "cli/commands.h"
 #include "core/error.h"
@@ -20,6 +21,10 @@ namespace j4d::cli {
 namespace fs = std::filesystem;
 
 int animateCommand(const AnimateArgs& a) {
+    return animateTimeline(a, [&] { return loadWithSets(a.timeline, a.sets); }, AnimateHooks{});
+}
+
+int animateTimeline(const AnimateArgs& a, const std::function<Timeline()>& load, const AnimateHooks& hooks) {
     // Every flag is checked before anything is created.
     if (a.output == "-")
         throw InputError(CMDLINE, "--output", "an animation cannot go to stdout: give a frame pattern or a video file");
@@ -47,7 +52,7 @@ int animateCommand(const AnimateArgs& a) {
     if (video) checkOutputPath(a.output, "--output");
     const bool passes = wantPasses(a.passes, video ? "" : a.output);
 
-    Timeline tl = loadWithSets(a.timeline, a.sets);
+    Timeline tl = load();
     VideoOptions vo = videoOptions(a.video, tl.fps);
     if (video) {
         checkVideoFlags(a.output, vo);
@@ -63,6 +68,7 @@ int animateCommand(const AnimateArgs& a) {
         std::cerr << fmt::format("julia4d: note: shard {} of this {}-frame timeline has no frames; nothing to do\n",
                                  a.shard, tl.frameCount);
         if (!a.statsFile.empty()) writeFileAtomic(a.statsFile, animationStatsJson(AnimationStats{}));
+        if (hooks.stats) *hooks.stats = AnimationStats{};
         return 0;
     }
 
@@ -90,12 +96,15 @@ int animateCommand(const AnimateArgs& a) {
     opt.threads = a.threads;
     opt.preview = a.preview;
     opt.passes = passes;
-    opt.cancel = &g_interrupted;
+    opt.cancel = hooks.cancel;
     if (a.resume) opt.resumePattern = video ? keep : a.output;
-    ProgressReporter progress(int(frames.size()), fs::path(a.timeline).stem().string(), a.quiet);
+    std::optional<ProgressReporter> own;
+    ProgressReporter& progress = hooks.progress ? hooks.progress(int(frames.size()))
+                                                : own.emplace(int(frames.size()), fs::path(a.timeline).stem().string(), a.quiet);
     AnimationStats st = renderAnimation(tl, frames, *sink, opt, progress);
     progress.done();
     if (!a.statsFile.empty()) writeFileAtomic(a.statsFile, animationStatsJson(st));
+    if (hooks.stats) *hooks.stats = st;
     if (st.interrupted) {
         std::cerr << fmt::format("julia4d: interrupted after {} of {} frames; {} holds every frame finished so far\n",
                                  st.rendered + st.resumed, frames.size(), a.output);

@@ -2,6 +2,7 @@
 // The subcommands; main() parses flags into these option structs and calls them.
 
 #include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,8 @@
 
 namespace j4d {
 struct Timeline;
+struct AnimationStats;
+class ProgressReporter;
 }
 
 namespace j4d::cli {
@@ -75,6 +78,17 @@ struct AnimateArgs {
 /// input error), and only EXR files carry them.
 bool wantPasses(const std::string& passes, const std::string& output);
 int animateCommand(const AnimateArgs& a);
+
+/// What an animation runs with besides its flags; the Python module (src/python/) gives its own.
+struct AnimateHooks {
+    const std::atomic<bool>* cancel = &g_interrupted;  // stop after the frame in hand when true
+    /// Unset: progress on stderr (none with --quiet). Else makes the reporter for that many
+    /// frames, which must outlive the call.
+    std::function<ProgressReporter&(int frames)> progress;
+    AnimationStats* stats = nullptr;  // filled in when given
+};
+/// animateCommand with the timeline from `load`, called after the output flags are checked.
+int animateTimeline(const AnimateArgs& a, const std::function<Timeline()>& load, const AnimateHooks& hooks);
 
 int validateCommand(const std::string& timeline);
 int sampleCommand(const std::string& timeline, int frame, bool preview);

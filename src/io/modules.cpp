@@ -8,8 +8,18 @@
 
 namespace j4d {
 
+namespace {
+std::string g_homeDir, g_homeName;  // set once, before any module loads
+}
+
+void setModuleHome(const std::string& dir, const std::string& name) {
+    g_homeDir = dir;
+    g_homeName = name;
+}
+
 std::string moduleDir() {
     if (const char* dir = std::getenv("JULIA4D_MODULE_DIR"); dir && *dir) return dir;
+    if (!g_homeDir.empty()) return g_homeDir;
     std::error_code ec;
     std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
     return ec ? std::string(".") : exe.parent_path().string();
@@ -18,8 +28,8 @@ std::string moduleDir() {
 const ModuleHeader& loadModule(const char* file, const char* entry, const char* purpose) {
     const std::string path = (std::filesystem::path(moduleDir()) / file).string();
     const std::string hint = std::getenv("JULIA4D_MODULE_DIR") ? " (from $JULIA4D_MODULE_DIR)"
-                                                               : " (it belongs beside the julia4d executable, "
-                                                                 "or set JULIA4D_MODULE_DIR to its folder)";
+                             : " (it belongs " + (g_homeName.empty() ? "beside the julia4d executable" : "in " + g_homeName) +
+                                   ", or set JULIA4D_MODULE_DIR to its folder)";
     auto fail = [&](std::string_view why) {
         std::string w(why);
         if (auto n = w.find('\n'); n != std::string::npos) w.resize(n);

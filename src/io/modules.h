@@ -34,8 +34,12 @@ struct ModuleHeader {
     const char* version;  // JULIA4D_VERSION of the module's build
 };
 
-/// The folder modules are loaded from: $JULIA4D_MODULE_DIR, else the executable's folder.
+/// The folder modules are loaded from: $JULIA4D_MODULE_DIR, else the one setModuleHome()
+/// gave, else the executable's folder.
 std::string moduleDir();
+/// For a host that is not a julia4d executable (the Python module): where its modules are, and
+/// the word for it in messages ("the julia4d Python package").
+void setModuleHome(const std::string& dir, const std::string& name);
 
 /// Opens `file` (e.g. "libjulia4d_oiio.so") in moduleDir() and returns the table its C function
 /// `entry` gives, after checking its header. `purpose` says what needs it ("writing images").
