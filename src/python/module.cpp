@@ -23,6 +23,7 @@
 #include "pipeline/animation.h"
 #include "python/interruptible.h"
 #include "render/renderer.h"
+#include "scene/param_ranges.h"
 #include "scene/params.h"
 #include "timeline/scene_doc.h"
 #include "timeline/timeline.h"
@@ -131,6 +132,11 @@ py::list keysList() {
         d["components"] = (p.kind == ParamKind::Vector3 || p.kind == ParamKind::Vector4)
                               ? py::cast(std::vector<std::string>(p.choices))
                               : py::none();
+        if (auto r = paramRange(p.path))
+            d["range"] = py::dict("min"_a = r->lo, "max"_a = r->hi, "min_exclusive"_a = r->loOpen,
+                                  "max_exclusive"_a = r->hiOpen);
+        else
+            d["range"] = py::none();
         out.append(d);
     }
     return out;
@@ -502,8 +508,9 @@ PYBIND11_MODULE(_julia4d, m) {
           "released while rendering; Ctrl-C stops it and raises KeyboardInterrupt.");
     m.def("keys", &keysList,
           "Every scene key, as `julia4d keys` lists them: dicts of name, type ('number', 'integer',\n"
-          "'vector3', 'vector4', 'enum', 'number_or_auto'), default, doc, choices (enums) and\n"
-          "components (vectors).");
+          "'vector3', 'vector4', 'enum', 'number_or_auto'), default, doc, choices (enums),\n"
+          "components (vectors) and range: the interval every component must lie in (min, max,\n"
+          "min_exclusive, max_exclusive; +-inf where unbounded), None where it only has to be finite.");
     m.def("animate", &animate, "timeline"_a, "path"_a, py::kw_only(), "frames"_a = py::none(), "shard"_a = py::none(),
           "progress"_a = py::none(), "preview"_a = false, "threads"_a = 0, "resume"_a = false, "passes"_a = true,
           "codec"_a = py::none(), "crf"_a = py::none(), "preset"_a = py::none(), "bitrate"_a = py::none(),

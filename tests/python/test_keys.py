@@ -54,5 +54,52 @@ class KeysTest(unittest.TestCase):
                     self.assertTrue(math.isfinite(value))
 
 
+    def test_ranges_are_the_checks(self):
+        # Each ranged key at each finite end of its interval, just inside an open end, and just
+        # past either end: validateScene() must take and refuse exactly those values.
+        inf = math.inf
+        ranged = 0
+        for k in julia4d.keys():
+            r = k["range"]
+            if r is None:
+                continue
+            ranged += 1
+            integer = k["type"] == "integer"
+            width = {"vector3": 3, "vector4": 4}.get(k["type"], 1)
+
+            def attempt(v):
+                s = julia4d.Scene()
+                value = [v] * width if width > 1 else (int(v) if integer else v)
+                try:
+                    s.set(k["name"], value)
+                    return None
+                except julia4d.InputError as e:
+                    return e
+
+            for end, exclusive, outward in ((r["min"], r["min_exclusive"], -1), (r["max"], r["max_exclusive"], 1)):
+                if math.isinf(end):
+                    continue
+                if integer:
+                    past, inside = end + outward, end - outward
+                else:
+                    past = math.nextafter(end, outward * inf)
+                    inside = math.nextafter(end, -outward * inf)
+                    if abs(past) < 1e-300:
+                        past = outward * 1e-9
+                    if abs(inside) < 1e-300:
+                        inside = -outward * 1e-9
+                e = attempt(past)
+                self.assertIsNotNone(e, f"{k['name']} = {past} was taken")
+                self.assertEqual(e.key, k["name"])
+                if exclusive:
+                    e = attempt(end)
+                    self.assertIsNotNone(e, f"{k['name']} = {end} was taken")
+                    self.assertEqual(e.key, k["name"])
+                    self.assertIsNone(attempt(inside), f"{k['name']} = {inside}")
+                else:
+                    self.assertIsNone(attempt(end), f"{k['name']} = {end}")
+        self.assertGreater(ranged, 40)
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -22,6 +22,12 @@ class InputError(ValueError):
 class Error(RuntimeError):
     """A failure outside the input (I/O, codec, a missing module)."""
 
+class KeyRange(TypedDict):
+    min: float
+    max: float
+    min_exclusive: bool
+    max_exclusive: bool
+
 class KeyInfo(TypedDict):
     name: str
     type: Literal["number", "integer", "vector3", "vector4", "enum", "number_or_auto"]
@@ -29,6 +35,7 @@ class KeyInfo(TypedDict):
     doc: str
     choices: Optional[List[str]]
     components: Optional[List[str]]
+    range: Optional[KeyRange]
 
 class Scene:
     """A scene: every key of `julia4d keys`, with where each value came from."""
