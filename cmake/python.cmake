@@ -17,8 +17,9 @@ find_package(pybind11 CONFIG REQUIRED)
 set(J4D_PY_DIR ${PROJECT_BINARY_DIR}/python/julia4d)
 file(GLOB J4D_PY_SOURCES CONFIGURE_DEPENDS src/python/*.cpp)
 # The command-line pieces animate() shares with `julia4d animate` (its checks, the video options,
-# the soundtrack), so both write the same files.
-pybind11_add_module(julia4d_python MODULE ${J4D_PY_SOURCES}
+# the soundtrack), so both write the same files. NO_EXTRAS: no link-time optimisation (the
+# library it links is built without it) and no stripping.
+pybind11_add_module(julia4d_python MODULE NO_EXTRAS ${J4D_PY_SOURCES}
   src/cli/animate.cpp src/cli/common.cpp src/cli/render.cpp src/cli/soundtrack.cpp)
 # Whole: the image and video modules call back into the extension (temporaries, atomic writes)
 # for functions that nothing in the extension itself needs to pull out of the archive.
