@@ -520,4 +520,5 @@ PYBIND11_MODULE(_julia4d, m) {
           "files and bytes. progress(done, total) is called after each frame. Ctrl-C finishes the frame\n"
           "in hand, keeps every whole frame (a video stays playable) and raises KeyboardInterrupt.\n"
           "Returns what `animate --stats` writes.");
+    for (const char* name : {"Scene", "Timeline", "Frame"}) m.attr(name).attr("__module__") = "julia4d";
 }

@@ -61,6 +61,24 @@ class AnimateTest(TempDirTest):
         with self.assertRaises(IndexError):
             timeline.sample(6)
 
+    def test_an_error_in_progress_stops_after_whole_frames(self):
+        tl = self.write("move.yaml", TIMELINE.replace("duration: 0.6", "duration: 4"))  # 40 frames
+
+        def progress(done, total):
+            if done == 2:
+                raise ValueError("enough")
+
+        with self.assertRaisesRegex(ValueError, "enough"):
+            julia4d.animate(tl, f"{self.tmp}/f_%d.png", progress=progress)
+        names = sorted(os.listdir(self.tmp))
+        frames = [n for n in names if n.startswith("f_")]
+        self.assertGreaterEqual(len(frames), 2)
+        self.assertLess(len(frames), 40)
+        self.assertEqual(names, sorted(frames + ["move.yaml"]))  # no temporaries
+        for n in frames:
+            _, pixels = read_image(f"{self.tmp}/{n}")
+            self.assertEqual(pixels.shape, (36, 64, 3))
+
     def test_a_dict_timeline(self):
         tl = julia4d.load_timeline({"fps": 5, "duration": 0.4, "image": {"width": 16, "height": 16, "samples": 1},
                                     "tracks": {"fractal.mu.i": [{"time": 0, "value": 0.7}, {"time": 0.4, "value": 0.8}]}})

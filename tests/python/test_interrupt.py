@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 import textwrap
+import time
 import unittest
 
 from common import TempDirTest, cli, read_image
@@ -34,6 +35,22 @@ CHILD = textwrap.dedent("""
 """)
 
 
+RENDER_CHILD = textwrap.dedent("""
+    import sys, time, julia4d
+    # About 20 minutes on one thread (its 192x108 version takes 13 s).
+    scene = julia4d.load_scene({"fractal": {"max_iterations": 50}, "march": {"z_resolution": 20000},
+                                "image": {"width": 1920, "height": 1080, "samples": 256}})
+    print("rendering", flush=True)
+    start = time.monotonic()
+    try:
+        julia4d.render(scene, threads=1)
+        print("finished", flush=True)
+    except KeyboardInterrupt:
+        print("KeyboardInterrupt after", time.monotonic() - start, flush=True)
+        sys.exit(3)
+""")
+
+
 class InterruptTest(TempDirTest):
     def interrupt(self, output):
         tl = self.write("long.yaml", TIMELINE)
@@ -56,6 +73,16 @@ class InterruptTest(TempDirTest):
         # Every frame finished is kept, and reported unless Ctrl-C landed in its callback.
         self.assertIn(kept, (reported, reported + 1))
         self.assertLess(kept, 40, "the animation ran to its end")
+
+    def test_ctrl_c_stops_a_render(self):
+        child = subprocess.Popen([sys.executable, "-c", RENDER_CHILD], stdout=subprocess.PIPE, text=True)
+        self.assertEqual(child.stdout.readline().strip(), "rendering")
+        time.sleep(0.5)
+        child.send_signal(signal.SIGINT)
+        out = child.stdout.read()
+        child.stdout.close()
+        self.assertEqual(child.wait(timeout=60), 3, out)
+        self.assertLess(float(out.split()[-1]), 20, out)
 
     def test_frames_kept_whole(self):
         os.mkdir(f"{self.tmp}/f")
