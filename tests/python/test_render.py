@@ -42,6 +42,10 @@ class RenderTest(TempDirTest):
                 compared += 1
         self.assertEqual(compared, len(names) - 5)
         self.assertEqual(set(frame.passes), {"N", "P", "diffuse", "specular", "shadow", "ao", "fog"})
+        # Saved from Python, the same file byte for byte.
+        frame.save(f"{self.tmp}/py.exr")
+        with open(exr, "rb") as a, open(f"{self.tmp}/py.exr", "rb") as b:
+            self.assertEqual(a.read(), b.read())
 
     def test_arrays_are_views_of_the_frame(self):
         scene = julia4d.load_scene({"image": {"width": 32, "height": 18}})
