@@ -7,8 +7,9 @@ packages=(
   libglm-dev libyaml-cpp-dev libopenimageio-dev libpng-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libswresample-dev libmuparser-dev
   libtbb-dev libfmt-dev libcli11-dev libhwy-dev nlohmann-json3-dev catch2
-  # the Python module (src/python/) and its tests (OpenImageIO's Python binding reads their EXRs)
-  python3-dev pybind11-dev python3-numpy python3-openimageio
+  # the Python module (src/python/) and its tests (OpenImageIO's Python binding reads their EXRs,
+  # IPython shows a frame as a notebook would)
+  python3-dev pybind11-dev python3-numpy python3-openimageio python3-ipython
   # the render-farm tests: a local SLURM cluster and GNU parallel
   slurmctld slurmd slurm-client munge parallel
   # julia4d studio: its HTTP server, and the browser test (headless Chromium driven by selenium)
