@@ -26,6 +26,17 @@ class ErrorTest(TempDirTest):
         self.assertEqual(r.stderr.strip(), str(e).replace("<dict>", path, 1))
         self.assertRegex(str(e), r"^<dict>:\d+:\d+: error: fractal\.max_iterations: 0 is out of range")
 
+    def test_a_timeline_dict_error_is_located_at_its_track(self):
+        timeline = {"fps": 10, "duration": 1, "image": {"width": 16, "height": 16},
+                    "tracks": {"camera.fov": [{"time": 0, "value": 40}, {"time": 1, "value": 500}]}}
+        with self.assertRaises(julia4d.InputError) as caught:
+            julia4d.load_timeline(timeline)
+        path = self.write("tl.yaml", json.dumps(timeline, indent=2))
+        r = cli("validate", path, check=False)
+        self.assertEqual(r.returncode, 2)
+        self.assertEqual(r.stderr.strip(), str(caught.exception).replace("<dict>", path, 1))
+        self.assertEqual(caught.exception.key, "camera.fov")
+
     def test_unknown_keys_and_wrong_types(self):
         with self.assertRaisesRegex(julia4d.InputError, r"fractal\.mue: unknown key"):
             julia4d.load_scene({"fractal": {"mue": 1}})
