@@ -214,11 +214,12 @@ TEST_CASE("audio: bad soundtracks and bands are input errors with their place", 
     };
     auto r = run("audio: missing.flac\nduration: audio\n");
     CHECK(r.status == 2);
-    CHECK_THAT(r.output, Catch::Contains("t.yaml:1:8: error: audio: cannot open"));
+    CHECK_THAT(r.output, Catch::Contains("t.yaml:1:8: error: audio: \"" + dir / "missing.flac" +
+                                         "\": cannot open: No such file or directory"));
     // Not files: refused before anything reads them (a device would never end).
     r = run("audio: /dev/zero\n");
     CHECK(r.status == 2);
-    CHECK_THAT(r.output, Catch::Contains("t.yaml:1:8: error: audio: \"/dev/zero\" is not a regular file"));
+    CHECK_THAT(r.output, Catch::Contains("t.yaml:1:8: error: audio: \"/dev/zero\": is a character device, not a sound file"));
     r = run("audio: .\n");
     CHECK(r.status == 2);
     r = run("fps: 10\naudio: noise.wav\n");

@@ -228,12 +228,12 @@ TEST_CASE("encode is bounded: a stray frame number far away is refused at once",
     writeImage(img, dir / "f_1.png");
     test::writeText(dir / "f_2000000000.png", "x");
     auto r = runJulia("encode '" + (dir / "f_%d.png") + "' -q -o " + (dir / "a.mp4"));
-    CHECK(r.status == 1);
-    CHECK(r.output.find("f_2000000000.png: frame numbers above 99999999 are not read") != std::string::npos);
+    CHECK(r.status == 2);  // bad input (issue 34: was 1)
+    CHECK(r.output.find("f_2000000000.png: error: frame numbers above 99999999 are not read") != std::string::npos);
     std::filesystem::remove(dir / "f_2000000000.png");
     writeImage(img, dir / "f_9000000.png");
     r = runJulia("encode '" + (dir / "f_%d.png") + "' -q -o " + (dir / "a.mp4"));
-    CHECK(r.status == 1);
+    CHECK(r.status == 2);
     CHECK(r.output.find("frames 0 to 9000000 are more than 1000000 frames") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(dir / "a.mp4"));
 }

@@ -118,14 +118,13 @@ TEST_CASE("a directory, a device or a huge file is refused, not read as an empty
     // Over the size limit: refused before parsing (a 5 MiB scalar would otherwise be parsed).
     std::string big = fileWith("big.yaml", std::string(5 << 20, 'a'));
     e = errorOf(big, true);
-    CHECK(e == big + ": error: is larger than 4 MiB, the limit for scene and timeline files");
-    // A pipe is a document (validate <(generator)); its size is capped while reading.
-    std::string fifo = dir() / "fifo";
-    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
-    std::thread writer([&] { std::ofstream(fifo) << "camera: {fov: 33}\n"; });
-    SceneDoc doc = loadSceneFile(fifo);
-    writer.join();
-    CHECK(doc.scene.camera.fov == 33);
+    CHECK(e == big + ": error: is larger than 4 MiB, the limit for a scene or timeline file");
+    // FIFOs are refused too, never waited on: reliability_test runs those under a timeout.
+    // A link to a device is what it points at.
+    std::string link = dir() / "zero.yaml";
+    REQUIRE(::symlink("/dev/zero", link.c_str()) == 0);
+    e = errorOf(link, true);
+    CHECK(e == link + ": error: is a character device, not a scene or timeline file");
 }
 
 TEST_CASE("binary content is not YAML and is not quoted", "[input][errors]") {

@@ -180,7 +180,7 @@ TEST_CASE("frame-path patterns: padding and bounds", "[pipeline][patterns]") {
     test::writeText(dir / ".f_2.tmp-host-1-0-0.png", "x");
     CHECK(scanSequence(dir / "f_%d.png") == std::vector<int>{0, 1, 3});
     test::writeText(dir / "f_2000000000.png", "x");
-    CHECK_THROWS_WITH(scanSequence(dir / "f_%d.png"), Catch::Contains("f_2000000000.png: frame numbers above"));
+    CHECK_THROWS_WITH(scanSequence(dir / "f_%d.png"), Catch::Contains("f_2000000000.png: error: frame numbers above"));
 }
 
 TEST_CASE("animation in-process: shards make the full sequence bit for bit", "[pipeline]") {

@@ -197,7 +197,7 @@ TEST_CASE("animate -o video then encode of a sequence - missing frames - bad fla
     std::filesystem::remove(dir / "kept/frame_00007.png");
     std::filesystem::remove(dir / "kept/frame_00008.png");
     r = runJulia("encode '" + (dir / "kept/frame_%05d.png") + "' -q -o " + (dir / "c.mp4"));
-    CHECK(r.status != 0);
+    CHECK(r.status == 2);  // a gap is bad input (issue 34: was 1)
     CHECK(r.output.find("2 frame(s) missing between 0 and 29: 7, 8") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(dir / "c.mp4"));
 

@@ -48,13 +48,14 @@ int encodeCommand(const EncodeArgs& a) {
         throw InputError(CMDLINE, "--audio-codec", "a soundtrack comes from a timeline's audio: add --timeline T");
     // Find every file the pattern matches, then insist on an unbroken run of frame numbers.
     std::vector<int> found = scanSequence(a.pattern);
-    if (found.empty()) throw RuntimeError("no frames match " + a.pattern);
+    // What the folder holds is the user's input: no frames, a gap or a stray number is exit 2.
+    if (found.empty()) throw InputError(CMDLINE, "pattern", "no frames match " + a.pattern);
     int first = expectFirst >= 0 ? expectFirst : found.front();
     int last = expectLast >= 0 ? expectLast : found.back();
-    if (last < first) throw RuntimeError(fmt::format("{}: no frames from {} on", a.pattern, first));
-    if (last - first + 1 > MAX_SEQUENCE_FRAMES)
-        throw RuntimeError(fmt::format("{}: frames {} to {} are more than {} frames (a stray file?)", a.pattern, first,
-                                       last, MAX_SEQUENCE_FRAMES));
+    if (last < first) throw InputError(CMDLINE, "pattern", fmt::format("{}: no frames from {} on", a.pattern, first));
+    if (last - first + 1 > MAX_FRAMES)
+        throw InputError(CMDLINE, "pattern", fmt::format("{}: frames {} to {} are more than {} frames (a stray file?)", a.pattern, first,
+                                       last, MAX_FRAMES));
     std::vector<int> missing;
     size_t k = 0;
     for (int f = first; f <= last; ++f) {
@@ -65,7 +66,8 @@ int encodeCommand(const EncodeArgs& a) {
         std::string list;
         for (size_t i = 0; i < missing.size() && i < 20; ++i) list += (i ? ", " : "") + std::to_string(missing[i]);
         if (missing.size() > 20) list += fmt::format(" and {} more", missing.size() - 20);
-        throw RuntimeError(
+        throw InputError(
+            CMDLINE, "pattern",
             fmt::format("{}: {} frame(s) missing between {} and {}: {}", a.pattern, missing.size(), first, last, list));
     }
     int w = 0, h = 0;

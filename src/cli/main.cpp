@@ -12,6 +12,7 @@
 #include "cli/commands.h"
 #include "cli/studio.h"
 #include "core/error.h"
+#include "core/log.h"
 #include "io/audio_decode.h"
 #include "io/frame_sequence.h"
 #include "io/modules.h"
@@ -69,6 +70,9 @@ static int run(int argc, char** argv) {
     CLI::App app{"julia4d " JULIA4D_VERSION " - ray-traces 4D quaternion Julia sets and animates them"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "julia4d " JULIA4D_VERSION);
+    bool verboseFlag = false;
+    app.add_flag("-v,--verbose", verboseFlag, "show what libav and OpenImageIO say (hidden by default)");
+    app.fallthrough();  // --verbose after the command's name too
 
     cli::RenderArgs r;
     auto* render = app.add_subcommand("render", "render one still image of a scene");
@@ -187,9 +191,25 @@ static int run(int argc, char** argv) {
         return 2;
     }
 
+    // A flag given an empty value (--shard "", --stats "") is a mistake, not the flag left out:
+    // the command would otherwise run as if it were absent.
+    for (const CLI::App* sub : app.get_subcommands())
+        for (const CLI::Option* o : sub->get_options()) {
+            if (o->count() == 0 || o->get_type_size_max() == 0) continue;  // absent, or a plain flag
+            for (const std::string& v : o->results())
+                if (v.empty()) {
+                    std::cerr << "command line: error: " << o->get_name() << ": expected a value, got an empty one\n";
+                    return 2;
+                }
+        }
+
+    setVerbose(verboseFlag);
     setAudioDecoder(decodeAudioMono);  // `audio: FILE` in timelines
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
+    // Past a file size limit (ulimit -f) a write fails with EFBIG and is reported as the I/O
+    // error it is (exit 1, one line, temporaries removed) instead of the signal killing us.
+    std::signal(SIGXFSZ, SIG_IGN);
     try {
         if (*render) return cli::renderCommand(r);
         if (*animate) return cli::animateCommand(an);

@@ -26,13 +26,22 @@ namespace {
 const uint8_t DIGITS[10][5] = {{7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7}, {5, 5, 7, 1, 1},
                                {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1}, {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}};
 
-void drawLabel(Image& img, int x0, int y0, const std::string& text, int scale) {
+/// Draws `text` at (x0, y0) on a darkened box, clipped to the rectangle [cx0, cx1) x [cy0, cy1)
+/// (the thumbnail it labels, itself inside the sheet): no pixel outside it is touched, whatever
+/// the label's size.
+void drawLabel(Image& img, int x0, int y0, const std::string& text, int scale, int cx0, int cy0, int cx1, int cy1) {
+    cx0 = std::max(cx0, 0);
+    cy0 = std::max(cy0, 0);
+    cx1 = std::min(cx1, img.width);
+    cy1 = std::min(cy1, img.height);
+    auto inside = [&](int x, int y) { return x >= cx0 && x < cx1 && y >= cy0 && y < cy1; };
     int w = int(text.size()) * 4 * scale + scale, h = 7 * scale;
-    for (int y = y0; y < y0 + h && y < img.height; ++y)
-        for (int x = x0; x < x0 + w && x < img.width; ++x) {
-            float* p = img.pixel(x, y);
-            for (int c = 0; c < 3; ++c) p[c] *= 0.25f;
-        }
+    for (int y = y0; y < y0 + h; ++y)
+        for (int x = x0; x < x0 + w; ++x)
+            if (inside(x, y)) {
+                float* p = img.pixel(x, y);
+                for (int c = 0; c < 3; ++c) p[c] *= 0.25f;
+            }
     for (size_t i = 0; i < text.size(); ++i) {
         int d = text[i] - '0';
         if (d < 0 || d > 9) continue;
@@ -43,7 +52,7 @@ void drawLabel(Image& img, int x0, int y0, const std::string& text, int scale) {
                         for (int sx = 0; sx < scale; ++sx) {
                             int x = x0 + scale + int(i) * 4 * scale + col * scale + sx,
                                 y = y0 + scale + row * scale + sy;
-                            if (x < img.width && y < img.height) {
+                            if (inside(x, y)) {
                                 float* p = img.pixel(x, y);
                                 p[0] = p[1] = p[2] = 1.0f;
                             }
@@ -86,9 +95,14 @@ int sheetCommand(const SheetArgs& a) {
         auto t = Clock::now();
         Image thumb = render(s, opt);
         int ox = gap + (i % cols) * (tw + gap), oy = gap + (i / cols) * (th + gap);
-        for (int y = 0; y < th; ++y)
-            for (int x = 0; x < tw; ++x) std::copy_n(thumb.pixel(x, y), 4, sheet.pixel(ox + x, oy + y));
-        drawLabel(sheet, ox, oy + th - 7 * std::max(2, tw / 120), std::to_string(frame), std::max(2, tw / 120));
+        // The thumbnail is the size asked for (s.image); the copy is clipped to both images anyway.
+        const int cw = std::min(thumb.width, tw), ch = std::min<long long>(thumb.height, th);
+        for (int y = 0; y < ch; ++y)
+            for (int x = 0; x < cw; ++x) std::copy_n(thumb.pixel(x, y), 4, sheet.pixel(ox + x, oy + y));
+        // The label sits at the thumbnail's bottom left; on a thumbnail shorter than the label,
+        // at its top, cut at its bottom edge.
+        const int scale = std::max(2, tw / 120), labelY = int(std::max<long long>(oy, oy + th - 7 * scale));
+        drawLabel(sheet, ox, labelY, std::to_string(frame), scale, ox, oy, ox + tw, int(oy + th));
         progress.frameDone(frame, std::chrono::duration<double>(Clock::now() - t).count());
     }
     writeImage(sheet, a.output);

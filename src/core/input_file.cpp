@@ -13,59 +13,123 @@ namespace {
 
 std::string kindOf(mode_t m) {
     if (S_ISDIR(m)) return "a directory";
+    if (S_ISFIFO(m)) return "a named pipe (FIFO)";
     if (S_ISCHR(m)) return "a character device";
     if (S_ISBLK(m)) return "a block device";
     if (S_ISSOCK(m)) return "a socket";
     return "not a regular file";
 }
 
-struct Fd {
-    int fd = -1;
-    ~Fd() {
-        if (fd >= 0) ::close(fd);
-    }
-};
+std::string sizeText(uintmax_t bytes) {
+    if (bytes >= (uintmax_t(1) << 30) && bytes % (uintmax_t(1) << 30) == 0)
+        return fmt::format("{} GiB", bytes >> 30);
+    return fmt::format("{} MiB", bytes >> 20);
+}
+
+// Stdin, read at most once per process.
+std::string stdinText;
+bool stdinRead = false;
+
+[[noreturn]] void fail(const std::string& path, const SourceLoc& from, const std::string& key,
+                       const std::string& what) {
+    const bool self = from.file == path && from.line == 0;
+    // Messages about a file named in another one say which file; about the input itself, not.
+    throw InputError(from, key, self ? what : "\"" + path + "\": " + what);
+}
 
 }  // namespace
 
-std::string readInputFile(const std::string& path, const SourceLoc& from, const std::string& key) {
+InputFile::InputFile(const std::string& path, const SourceLoc& from, const std::string& key,
+                     const std::string& what, uintmax_t maxBytes)
+    : m_path(path) {
     const bool self = from.file == path && from.line == 0;
-    // Messages about a file named in another one say which file; about the input itself, not.
-    auto fail = [&](const std::string& what) {
-        throw InputError(from, key, self ? what : "\"" + path + "\": " + what);
-    };
-    auto tooLarge = [&] {
-        fail(fmt::format("is larger than {} MiB, the limit for scene and timeline files", MAX_INPUT_BYTES >> 20));
-    };
+    auto notOne = [&](mode_t m) { fail(path, from, key, "is " + kindOf(m) + ", not " + what); };
+    // stat first (it follows links): a device or FIFO is refused before it is even opened.
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0) {
         if (self)
-            fail(errno == ENOENT ? "cannot open the file"
-                                 : std::string("cannot open the file: ") + std::strerror(errno));
-        fail(std::string("cannot open: ") + std::strerror(errno));
+            fail(path, from, key,
+                 errno == ENOENT ? "cannot open the file" : std::string("cannot open the file: ") + std::strerror(errno));
+        fail(path, from, key, std::string("cannot open: ") + std::strerror(errno));
     }
-    if (!S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode))
-        fail("is " + kindOf(st.st_mode) + ", not a scene or timeline file");
-    if (S_ISREG(st.st_mode) && uintmax_t(st.st_size) > MAX_INPUT_BYTES) tooLarge();
+    if (!S_ISREG(st.st_mode)) notOne(st.st_mode);
+    // O_NONBLOCK: had the path become a FIFO since the stat, the open returns at once.
+    m_fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (m_fd < 0)
+        fail(path, from, key, std::string(self ? "cannot open the file: " : "cannot open: ") + std::strerror(errno));
+    // What was opened is what counts.
+    if (::fstat(m_fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        ::close(m_fd);
+        m_fd = -1;
+        notOne(st.st_mode);
+    }
+    if (uintmax_t(st.st_size) > maxBytes) {
+        ::close(m_fd);
+        m_fd = -1;
+        fail(path, from, key, fmt::format("is larger than {}, the limit for {}", sizeText(maxBytes), what));
+    }
+    ::fcntl(m_fd, F_SETFL, ::fcntl(m_fd, F_GETFL) & ~O_NONBLOCK);
+    m_size = uintmax_t(st.st_size);
+}
 
-    Fd f;
-    f.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (f.fd < 0) fail(std::string(self ? "cannot open the file: " : "cannot open: ") + std::strerror(errno));
-    // The path may have changed between stat and open: check what was opened.
-    if (::fstat(f.fd, &st) != 0 || (!S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode)))
-        fail("is " + kindOf(st.st_mode) + ", not a scene or timeline file");
+InputFile::InputFile(const std::string& path, const std::string& what, uintmax_t maxBytes)
+    : InputFile(path, {path, 0, 0}, "", what, maxBytes) {}
 
-    std::string text;
-    char buf[65536];
+InputFile::InputFile(InputFile&& o) noexcept : m_path(std::move(o.m_path)), m_fd(o.m_fd), m_size(o.m_size) {
+    o.m_fd = -1;
+}
+
+InputFile::~InputFile() {
+    if (m_fd >= 0) ::close(m_fd);
+}
+
+size_t InputFile::read(void* buf, size_t n) {
     for (;;) {
-        ssize_t n = ::read(f.fd, buf, sizeof buf);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            fail(std::string("cannot read: ") + std::strerror(errno));
-        }
+        ssize_t got = ::read(m_fd, buf, n);
+        if (got >= 0) return size_t(got);
+        if (errno != EINTR) throw RuntimeError(m_path + ": cannot read: " + std::strerror(errno));
+    }
+}
+
+std::string InputFile::readAll() {
+    // At most the size it had when opened: a file that grows meanwhile is read as it was.
+    std::string text(size_t(m_size), '\0');
+    size_t have = 0;
+    while (have < text.size()) {
+        size_t n = read(text.data() + have, text.size() - have);
         if (n == 0) break;
-        if (text.size() + size_t(n) > MAX_INPUT_BYTES) tooLarge();
-        text.append(buf, size_t(n));
+        have += n;
+    }
+    text.resize(have);
+    return text;
+}
+
+void checkInputFile(const std::string& path, const SourceLoc& from, const std::string& key, const std::string& what,
+                    uintmax_t maxBytes) {
+    InputFile(path, from, key, what, maxBytes);
+}
+
+std::string readInputFile(const std::string& path, const SourceLoc& from, const std::string& key) {
+    std::string text;
+    if (path == "-") {
+        // Explicit stdin: read as it comes, capped, once (validate looks at a document twice:
+        // is it a timeline, then load it).
+        if (stdinRead) return stdinText;
+        char buf[65536];
+        for (;;) {
+            ssize_t n = ::read(0, buf, sizeof buf);
+            if (n < 0) {
+                if (errno == EINTR) continue;
+                fail(path, from, key, std::string("cannot read stdin: ") + std::strerror(errno));
+            }
+            if (n == 0) break;
+            if (text.size() + size_t(n) > MAX_INPUT_BYTES)
+                fail(path, from, key, "is larger than 4 MiB, the limit for a scene or timeline file");
+            text.append(buf, size_t(n));
+        }
+    } else {
+        InputFile f(path, from, key, "a scene or timeline file", MAX_INPUT_BYTES);
+        text = f.readAll();
     }
     // YAML is text: tab, line feed and carriage return are its only control characters.
     int line = 1;
@@ -73,7 +137,11 @@ std::string readInputFile(const std::string& path, const SourceLoc& from, const 
         auto c = static_cast<unsigned char>(text[i]);
         if (c == '\n') ++line;
         if ((c < 0x20 && c != '\n' && c != '\t' && c != '\r') || c == 0x7f)
-            fail(fmt::format("is not a YAML text file (control byte 0x{:02x} on line {})", c, line));
+            fail(path, from, key, fmt::format("is not a YAML text file (control byte 0x{:02x} on line {})", c, line));
+    }
+    if (path == "-") {
+        stdinRead = true;
+        stdinText = text;
     }
     return text;
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "core/input_file.h"
 #include "io/av_raii.h"
 
 namespace j4d {
@@ -11,11 +12,10 @@ namespace j4d {
 namespace detail {
 
 AudioInput::AudioInput(const std::string& path) {
-    AVFormatContext* raw = nullptr;
-    // "file:" keeps libavformat from reading the name as a protocol (http:, concat:, pipe: ...).
-    const std::string url = "file:" + path;
-    checkAudioAv(avformat_open_input(&raw, url.c_str(), nullptr, nullptr), "opening " + path);
-    fmt.reset(raw);
+    // Opened as every input is (never a protocol such as http: or pipe:, never a FIFO).
+    int err = 0;
+    fmt = openAvInput(path, "a sound file", MAX_AUDIO_BYTES, err);
+    checkAudioAv(err, "opening " + path);
     checkAudioAv(avformat_find_stream_info(fmt.get(), nullptr), "reading stream info of " + path);
     const AVCodec* codec = nullptr;
     stream = av_find_best_stream(fmt.get(), AVMEDIA_TYPE_AUDIO, -1, -1, &codec, 0);

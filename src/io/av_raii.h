@@ -25,8 +25,9 @@ struct AvOutputDeleter {
         avformat_free_context(f);
     }
 };
+/// An input context; one from openAvInput() also frees its AVIOContext and the file under it.
 struct AvInputDeleter {
-    void operator()(AVFormatContext* f) const { avformat_close_input(&f); }
+    void operator()(AVFormatContext* f) const;
 };
 struct AvCodecDeleter {
     void operator()(AVCodecContext* c) const { avcodec_free_context(&c); }
@@ -54,6 +55,14 @@ using AvPacketPtr = std::unique_ptr<AVPacket, AvPacketDeleter>;
 using SwsPtr = std::unique_ptr<SwsContext, SwsDeleter>;
 using SwrPtr = std::unique_ptr<SwrContext, SwrDeleter>;
 using FifoPtr = std::unique_ptr<AVAudioFifo, FifoDeleter>;
+
+/// Opens `path` for reading the way every input is opened (core/input_file.h: a regular file of at
+/// most `maxBytes`, never waited on; else an InputError naming it as `what`, e.g. "a sound
+/// file"), and libavformat on it through an AVIOContext over that descriptor. On a libav
+/// failure returns null with the error in `err`.
+AvInputPtr openAvInput(const std::string& path, const std::string& what, uintmax_t maxBytes, int& err);
+/// Frees an AVIOContext made by openAvInput() (its buffer and its file).
+void freeFileIo(AVIOContext* io);
 
 /// A negative libav return becomes a one-line RuntimeError: "what: reason".
 inline int checkAudioAv(int ret, const std::string& what) {

@@ -217,9 +217,8 @@ class Encoder final : public VideoEncoder {
 
 Encoder::Encoder(const std::string& path, int width, int height, const VideoOptions& o)
     : m(std::make_unique<Impl>()) {
-    // libav's own chatter (x264's statistics) would drown the progress output; errors still
-    // reach the user through checkAv.
-    av_log_set_level(AV_LOG_ERROR);
+    // libav's own chatter (x264's statistics) goes through julia4d's logger (io/av_module.cpp):
+    // shown only with --verbose; errors reach the user through checkAv.
     m->path = path;
     m->tmp = tempSibling(path);
     m->registered = std::make_unique<ScopedTemporary>(m->tmp);
@@ -408,9 +407,10 @@ std::unique_ptr<VideoEncoder> detail::avOpenVideo(const std::string& path, int w
 }
 
 VideoInfo detail::avReadVideo(const std::string& path, const VideoFrameFn& onFrame) {
-    AVFormatContext* raw = nullptr;
-    checkAv(avformat_open_input(&raw, path.c_str(), nullptr, nullptr), "opening " + path);
-    InputPtr in(raw);
+    // Opened as every input is (never a protocol such as http: or pipe:, never a FIFO).
+    int err = 0;
+    InputPtr in = detail::openAvInput(path, "a video file", UINTMAX_MAX, err);
+    checkAv(err, "opening " + path);
     checkAv(avformat_find_stream_info(in.get(), nullptr), "reading stream info of " + path);
     const AVCodec* dec = nullptr;
     int si = checkAv(av_find_best_stream(in.get(), AVMEDIA_TYPE_VIDEO, -1, -1, &dec, 0),

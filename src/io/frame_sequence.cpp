@@ -111,8 +111,8 @@ std::vector<int> scanSequence(const std::string& pattern) {
         if (name.empty() || name[0] == '.') continue;
         int f = p.match(name);
         if (f == -2)
-            throw RuntimeError(fmt::format("{}: frame numbers above {} are not read (is it a stray file?)",
-                                           (dir / name).string(), MAX_FRAME_NUMBER));
+            throw InputError({(dir / name).string(), 0, 0}, "",
+                             fmt::format("frame numbers above {} are not read (is it a stray file?)", MAX_FRAME_NUMBER));
         if (f >= 0) found.push_back(f);
     }
     if (ec) throw RuntimeError(dir.string() + ": cannot list the folder: " + ec.message());

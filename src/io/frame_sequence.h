@@ -4,16 +4,16 @@
 //
 // Bounds, so that no pattern or folder makes the work unbounded: the padding is at most
 // MAX_FRAME_PAD digits, frame numbers run 0..MAX_FRAME_NUMBER, and a sequence spans at most
-// MAX_SEQUENCE_FRAMES numbers (first to last).
+// MAX_FRAMES numbers (first to last) (core/frame_limits.h).
 
 #include <string>
 #include <vector>
 
+#include "core/frame_limits.h"
+
 namespace j4d {
 
 inline constexpr int MAX_FRAME_PAD = 9;
-inline constexpr int MAX_FRAME_NUMBER = 99'999'999;
-inline constexpr int MAX_SEQUENCE_FRAMES = 1'000'000;
 
 /// A parsed frame pattern: prefix + number (padded to `width` with `fill`) + suffix.
 struct FramePattern {

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "io/image_module.h"
 #include "io/image_memory.h"
 #include "io/temp_file.h"
@@ -67,15 +68,26 @@ void writeImage(const Image& img, const std::string& path) {
     writeFileAtomic(path, png.data(), png.size());
 }
 
+namespace {
+/// OpenImageIO opens the path itself (it picks its reader by the name): the path is checked
+/// the way every input is first, so a FIFO or a device is refused instead of waited on.
+void checkImageFile(const std::string& path) {
+    checkInputFile(path, {path, 0, 0}, "", "an image file", MAX_IMAGE_FILE_BYTES);
+}
+}  // namespace
+
 LoadedImage readImage(const std::string& path) {
+    checkImageFile(path);
     return detail::imageModule().readImage(path);
 }
 
 std::string checkImage(const std::string& path, int width, int height) {
+    checkImageFile(path);
     return detail::imageModule().checkImage(path, width, height);
 }
 
 std::vector<uint8_t> loadRgb8(const std::string& path, int& width, int& height, int expectW, int expectH) {
+    checkImageFile(path);
     return detail::imageModule().loadRgb8(path, width, height, expectW, expectH);
 }
 

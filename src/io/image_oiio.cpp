@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/log.h"
 #include "io/image_module.h"
 #include "io/temp_file.h"
 
@@ -33,7 +34,10 @@ void setupImageLibrary() {
     (void)done;
 }
 
+/// The first line of an OpenImageIO error, for julia4d's one-line message; the whole text goes
+/// to julia4d's logger (core/log.h: shown with --verbose).
 std::string firstLine(std::string s) {
+    logLibrary("OpenImageIO", s.empty() || s.back() == '\n' ? s : s + "\n");
     if (auto n = s.find('\n'); n != std::string::npos) s.resize(n);
     return s;
 }

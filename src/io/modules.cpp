@@ -6,7 +6,19 @@
 #include <fmt/format.h>
 #include <string_view>
 
+#include "core/input_file.h"
+#include "core/log.h"
+
 namespace j4d {
+
+// What the modules call back into that no executable need call itself: referenced here (kept by
+// `used`) so that the linker takes it from the static library into every executable that
+// loads a module, and ENABLE_EXPORTS exports it.
+[[gnu::used]] static const void* const MODULE_CALLBACKS[] = {
+    reinterpret_cast<const void*>(&logLibrary),
+    reinterpret_cast<const void*>(&verbose),
+    reinterpret_cast<const void*>(&checkInputFile),
+};
 
 std::string moduleDir() {
     if (const char* dir = std::getenv("JULIA4D_MODULE_DIR"); dir && *dir) return dir;

@@ -51,12 +51,12 @@ std::vector<int> selectFrames(int count, const std::string& range, const std::st
     if (!shard.empty()) {
         size_t slash = shard.find('/');
         index =
-            slash == std::string::npos ? -1 : parseCount(std::string_view(shard).substr(0, slash), MAX_SEQUENCE_FRAMES);
+            slash == std::string::npos ? -1 : parseCount(std::string_view(shard).substr(0, slash), MAX_FRAMES);
         n = slash == std::string::npos ? -1
-                                       : parseCount(std::string_view(shard).substr(slash + 1), MAX_SEQUENCE_FRAMES);
+                                       : parseCount(std::string_view(shard).substr(slash + 1), MAX_FRAMES);
         if (index < 0 || n < 1 || index >= n)
             throw InputError(where, "--shard",
-                             fmt::format("expected I/N with 0 <= I < N <= {}, got \"{}\"", MAX_SEQUENCE_FRAMES, shard));
+                             fmt::format("expected I/N with 0 <= I < N <= {}, got \"{}\"", MAX_FRAMES, shard));
     }
     std::vector<int> frames;
     // The first f >= first with f mod n = index, then every n-th.

@@ -19,7 +19,7 @@ namespace j4d {
 /// The frames of a `count`-frame timeline selected by `range` ("A-B" inclusive, or "N"; ""
 /// = all) and `shard` ("I/N": the frames f with f mod N = I; "" = all), in increasing order.
 /// An empty result is legal (a shard beyond a short timeline). Bad specs throw InputError at
-/// `where` with key "--frames" or "--shard"; numbers are bounded (N <= MAX_SEQUENCE_FRAMES).
+/// `where` with key "--frames" or "--shard"; numbers are bounded (N <= MAX_FRAMES).
 std::vector<int> selectFrames(int count, const std::string& range, const std::string& shard, const SourceLoc& where);
 
 /// The scene frame f renders (the --preview draft when `preview`), validated.

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "io/image_io.h"
 #include "io/image_memory.h"
 #include "render/renderer.h"
@@ -149,8 +150,7 @@ void Session::open(const std::string& rel) {
     if (!fs::is_regular_file(full)) throw InputError({rel, 0, 0}, "", "no such file in the folder");
     // The folder wall covers what the file pulls in: a timeline's base scene must lie inside too
     // (checked before the loader reads it, and again on what the loader did read).
-    std::ifstream in(full, std::ios::binary);
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string text = readInputFile(full.string(), {rel, 0, 0}, "");  // as every input is read
     std::string base = baseSceneReference(text);
     if (!base.empty() && !isInside(m_root, full.parent_path() / base))
         throw PathRefused("\"" + rel + "\" names the base scene \"" + base + "\" outside the folder " +

@@ -1,6 +1,7 @@
 #include "timeline/timeline.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
 
 #include "core/check.h"
@@ -16,7 +17,16 @@ Scene Timeline::evaluate(int frame) const {
             J4D_CHECK_EQ(t.enumValues.size(), t.keys.size());
             J4D_CHECK(setEnum(s, *t.target.param, t.enumValues[size_t(i)]));
         } else {
-            setNumeric(s, t.target, t.valueAt(frame, varsAt(frame)));
+            std::vector<double> v = t.valueAt(frame, varsAt(frame));
+            // An integer key holds what an int holds; a formula that drives it past that is
+            // reported with the value it gave, not the sentinel setNumeric() stores.
+            if (t.target.param->kind == ParamKind::Integer)
+                for (double x : v)
+                    if (!(std::abs(std::round(x)) < 2e9))
+                        throw InputError(t.loc, t.target.path,
+                                         fmt::format("{} is out of range at frame {} (t = {:.4g} s)", x, frame,
+                                                     frame / fps));
+            setNumeric(s, t.target, v);
         }
     }
     return s;

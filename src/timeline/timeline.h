@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/frame_limits.h"
 #include "math/interp.h"
 #include "scene/params.h"
 #include "timeline/audio_track.h"
@@ -39,7 +40,6 @@ struct Track {
 };
 
 /// Limits on a timeline, so that every input costs bounded time and memory.
-inline constexpr int MAX_FRAMES = 1000000;    // frames in one timeline (9 h 15 min at 30 fps)
 inline constexpr double MAX_FPS = 1000;       // frames per second
 inline constexpr double MAX_KEY_FRAME = 1e9;  // |frame| of a key (time * fps)
 

@@ -19,12 +19,9 @@ namespace fs = std::filesystem;
 using detail::describe;
 using detail::locOf;
 
-/// The largest soundtrack file read (a 3-hour 48 kHz stereo 16-bit WAV is about 2 GB).
-constexpr uintmax_t MAX_AUDIO_BYTES = uintmax_t(4) << 30;
-
 const std::set<std::string> TIMELINE_KEYS = {"scene", "fps", "duration", "frames", "tracks", "audio"};
 
-uint64_t fnv1a(const std::string& s, uint64_t h = 1469598103934665603ull) {
+uint64_t fnv1a(std::string_view s, uint64_t h = 1469598103934665603ull) {
     for (unsigned char c : s) {
         h ^= c;
         h *= 1099511628211ull;
@@ -241,19 +238,11 @@ Timeline loadTimelineText(const std::string& text, const std::string& path) {
         fs::path file = fs::path(path).parent_path() / a.Scalar();
         tl.audioFile = file.string();
         tl.audioLoc = locOf(path, a);
-        std::error_code ec;
-        if (!fs::exists(tl.audioFile, ec))
-            throw InputError(tl.audioLoc, "audio", "cannot open \"" + tl.audioFile + "\": no such file");
-        if (!fs::is_regular_file(tl.audioFile, ec))
-            throw InputError(tl.audioLoc, "audio", "\"" + tl.audioFile + "\" is not a regular file");
-        if (fs::file_size(tl.audioFile, ec) > MAX_AUDIO_BYTES)
-            throw InputError(tl.audioLoc, "audio", "\"" + tl.audioFile + "\" is larger than 4 GiB");
-        {  // hashed in pieces: a song can be large
-            std::ifstream in(tl.audioFile, std::ios::binary);
-            if (!in) throw InputError(tl.audioLoc, "audio", "cannot open \"" + tl.audioFile + "\"");
+        {  // checked as every input is (a regular file, never waited on), then hashed in pieces
+            InputFile in(tl.audioFile, tl.audioLoc, "audio", "a sound file", MAX_AUDIO_BYTES);
             std::string piece(1 << 16, '\0');
-            while (in.read(piece.data(), std::streamsize(piece.size())) || in.gcount() > 0)
-                tl.hash = fnv1a(piece.substr(0, size_t(in.gcount())), tl.hash);
+            for (size_t n; (n = in.read(piece.data(), piece.size())) > 0;)
+                tl.hash = fnv1a(std::string_view(piece).substr(0, n), tl.hash);
         }
         try {
             clip = decodeAudioWithInstalled(tl.audioFile);
@@ -279,11 +268,14 @@ Timeline loadTimelineText(const std::string& text, const std::string& path) {
             throw InputError(locOf(path, dur), "duration", "duration: audio needs a soundtrack (`audio: FILE`)");
         double d = fromAudio ? tl.audioDuration : detail::number(dur, path, "duration");
         if (d <= 0) throw InputError(locOf(path, dur), "duration", "must be positive");
-        if (d * tl.fps > MAX_FRAMES + 0.5)
+        // The count is rounded first and the limit applies to it: 1000.0005 s at 1000 fps rounds
+        // to 1,000,001 frames, one over.
+        const double n = std::max(1.0, std::round(d * tl.fps));
+        if (!(n <= MAX_FRAMES))
             throw InputError(locOf(path, dur), "duration",
-                             fmt::format("{} s at {} fps is {:.0f} frames, more than the limit of {}", d, tl.fps,
-                                         d * tl.fps, MAX_FRAMES));
-        tl.frameCount = std::max(1, int(std::lround(d * tl.fps)));
+                             fmt::format("{} s at {} fps is {:.0f} frames, more than the limit of {}", d, tl.fps, n,
+                                         MAX_FRAMES));
+        tl.frameCount = int(n);
     } else {
         tl.frameCount = 1;
     }

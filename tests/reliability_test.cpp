@@ -1,0 +1,293 @@
+// Issue 34 (reliability, round three), the inputs that broke a promise: labels on tiny
+// thumbnails, blank flags, limits off by one, encode's exit status, FIFOs and devices in place of
+// files, library noise, SIGXFSZ, outputs that collide with inputs, keys that do nothing.
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <sys/stat.h>
+
+#include "core/image.h"
+#include "io/image_io.h"
+#include "util.h"
+
+using namespace j4d;
+using test::runJulia;
+using test::runShell;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* TINY_TIMELINE =
+    "fractal: {mu: [-0.2, 0.8, 0, 0], max_iterations: 6}\nmarch: {z_resolution: 64}\n"
+    "image: {width: 32, height: 24}\nfps: 10\nframes: 3\n"
+    "tracks:\n  camera.fov: {keys: [{time: 0, value: 40}, {time: 0.2, value: 44}]}\n";
+
+/// Lines of `text` (a last line without '\n' counts).
+int lineCount(const std::string& text) {
+    int n = int(std::count(text.begin(), text.end(), '\n'));
+    return n + (!text.empty() && text.back() != '\n');
+}
+
+/// Files whose name holds ".tmp-" under `dir`, at any depth.
+int temporaries(const std::string& dir) {
+    int n = 0;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+        if (e.path().filename().string().find(".tmp-") != std::string::npos) ++n;
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("sheet: labels on thumbnails shorter than the label stay inside them", "[reliability][sheet]") {
+    // Issue 34 item 1: --thumb-width 8-16 gave thumbnails under 10 px tall, and the label started
+    // above the sheet's first row (heap corruption, exit 139).
+    test::TempDir dir("sheet-tiny");
+    std::string tl = dir / "t.yaml";
+    test::writeText(tl, TINY_TIMELINE);
+    for (int w : {8, 9, 12, 16}) {
+        for (const char* ext : {".png", ".jpg", ".exr"}) {
+            std::string out = dir / ("s" + std::to_string(w) + ext);
+            auto r = runJulia("sheet " + tl + " -o " + out + " --count 2 --thumb-width " + std::to_string(w));
+            INFO(w << ext << ": " << r.output);
+            REQUIRE(r.status == 0);
+            LoadedImage img = readImage(out);
+            CHECK(img.width == 2 * w + 3 * 4);
+            CHECK(img.height == std::max(8, int(std::lround(w * 24 / 32.0))) + 2 * 4);  // at least 8 pixels tall
+        }
+        auto r = runShell("{ " + std::string(J4D_BINARY) + " sheet " + tl + " -o - --count 2 --thumb-width " +
+                          std::to_string(w) + " > " + (dir / "stdout.png") + "; }");
+        INFO(r.output);
+        CHECK(r.status == 0);
+        CHECK(readImage(dir / "stdout.png").width == 2 * w + 3 * 4);
+    }
+    // The gap between thumbnails keeps the sheet's grey: no label reached over it.
+    LoadedImage img = readImage(dir / "s8.exr");
+    for (int y = 0; y < img.height; ++y)
+        for (int x : {0, 1, 2, 3, 12, 13, 14, 15}) CHECK(img.pixels[size_t(y * img.width + x) * img.channels] == Approx(0.18f));
+}
+
+TEST_CASE("every flag given an empty value is refused, naming the flag", "[reliability][cli]") {
+    // Issue 34 item 8: --shard "", --pixel "" ... ran as if the flag were absent (exit 0).
+    test::TempDir dir("empty-flags");
+    std::string tl = dir / "t.yaml", scene = dir / "s.yaml";
+    test::writeText(tl, TINY_TIMELINE);
+    test::writeText(scene, "image: {width: 16, height: 12}\nmarch: {z_resolution: 32}\n");
+    struct Case {
+        std::string args, flag;
+    };
+    std::vector<Case> cases = {
+        {"animate " + tl + " -q -o " + dir / "f_%03d.png" + " --shard ''", "--shard"},
+        {"animate " + tl + " -q -o " + dir / "f_%03d.png" + " --frames ''", "--frames"},
+        {"animate " + tl + " -q -o " + dir / "f_%03d.png" + " --stats ''", "--stats"},
+        {"animate " + tl + " -q -o " + dir / "v.mp4" + " --keep-frames ''", "--keep-frames"},
+        {"animate " + tl + " -q -o " + dir / "v.mp4" + " --audio-codec ''", "--audio-codec"},
+        {"animate " + tl + " -q -o " + dir / "v.mp4" + " --codec ''", "--codec"},
+        {"animate " + tl + " -q -o " + dir / "v.mp4" + " --pix-fmt ''", "--pix-fmt"},
+        {"render " + scene + " -o " + dir / "a.png" + " --pixel ''", "--pixel"},
+        {"render " + scene + " -o " + dir / "a.png" + " --stats ''", "--stats"},
+        {"render " + scene + " -o " + dir / "a.png" + " --set ''", "--set"},
+        {"render " + scene + " -o ''", "--output"},
+        {"render '' -o " + dir / "a.png", "scene"},
+        {"encode " + dir / "f_%03d.png" + " -o " + dir / "v.mp4" + " --timeline ''", "--timeline"},
+        {"bench --rows '' --quick", "--rows"},
+    };
+    for (const auto& c : cases) {
+        auto r = runJulia(c.args);
+        INFO(c.args << "\n" << r.output);
+        CHECK(r.status == 2);
+        CHECK(r.output == "command line: error: " + c.flag + ": expected a value, got an empty one\n");
+    }
+    CHECK(fs::is_empty(dir.path / "") == false);
+    CHECK_FALSE(fs::exists(dir / "a.png"));
+    CHECK_FALSE(fs::exists(dir / "v.mp4"));
+    CHECK_FALSE(fs::exists(dir / "f_000.png"));
+}
+
+TEST_CASE("a duration that rounds to one frame over the limit is refused", "[reliability][timeline]") {
+    // Issue 34 item 8: fps 1000 and duration 1000.0005 gave 1,000,001 frames.
+    test::TempDir dir("frame-cap");
+    std::string tl = dir / "t.yaml";
+    test::writeText(tl, "fps: 1000\nduration: 1000.0005\n");
+    auto r = runJulia("validate " + tl);
+    CHECK(r.status == 2);
+    CHECK(r.output == tl + ":2:11: error: duration: 1000.0005 s at 1000 fps is 1000001 frames, more than the limit of "
+                           "1000000\n");
+    test::writeText(tl, "fps: 1000\nduration: 1000.0004\nimage: {width: 16, height: 12}\n");
+    r = runJulia("validate " + tl);
+    CHECK(r.status == 0);
+    CHECK(r.output.find("1000000 frames") != std::string::npos);
+}
+
+TEST_CASE("an integer key driven far out of range by a formula is reported with its value", "[reliability][timeline]") {
+    // Issue 34 item 8: 1e300 was reported as "-1 is out of range".
+    test::TempDir dir("int-range");
+    std::string tl = dir / "t.yaml";
+    test::writeText(tl, "frames: 3\ntracks:\n  fractal.max_iterations: {expr: \"1e300\"}\n");
+    auto r = runJulia("validate " + tl);
+    CHECK(r.status == 2);
+    CHECK(r.output == tl + ":3:3: error: fractal.max_iterations: 1e+300 is out of range at frame 0 (t = 0 s)\n");
+}
+
+TEST_CASE("FIFOs, devices and links to them are refused as inputs, never waited on", "[reliability][input]") {
+    // Issue 34 item 4: validate FIFO, probe FIFO, a timeline whose scene: or audio: is a FIFO,
+    // animate --resume and encode over a FIFO or a /dev/zero link in place of a frame all hung
+    // (blocked in open, or reading /dev/zero without end). Every run is under `timeout`, so a
+    // hang fails the test instead of blocking it.
+    test::TempDir dir("fifo-inputs");
+    const std::string run = "timeout 20 " + std::string(J4D_BINARY) + " ";
+    std::string fifo = dir / "pipe.yaml", zero = dir / "zero.png";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    REQUIRE(::symlink("/dev/zero", zero.c_str()) == 0);
+    auto refused = [&](const std::string& args, const std::string& expect) {
+        auto r = runShell(run + args);
+        INFO(args << "\n" << r.output);
+        CHECK(r.status == 2);
+        CHECK(lineCount(r.output) == 1);
+        CHECK(r.output.find(expect) != std::string::npos);
+    };
+    refused("validate " + fifo, fifo + ": error: is a named pipe (FIFO), not a scene or timeline file");
+    refused("validate " + zero, zero + ": error: is a character device, not a scene or timeline file");
+    refused("render " + fifo + " -o " + dir / "a.png", "is a named pipe (FIFO)");
+    refused("probe " + fifo, fifo + ": error: is a named pipe (FIFO), not a video file");
+    refused("probe " + zero, zero + ": error: is a character device, not a video file");
+    test::writeText(dir / "scene-fifo.yaml", "scene: pipe.yaml\nframes: 2\n");
+    refused("validate " + dir / "scene-fifo.yaml", "scene-fifo.yaml:1:8: error: scene: \"" + fifo + "\": is a named pipe");
+    test::writeText(dir / "audio-fifo.yaml", "audio: pipe.yaml\nframes: 2\n");
+    refused("validate " + dir / "audio-fifo.yaml",
+            "audio-fifo.yaml:1:8: error: audio: \"" + fifo + "\": is a named pipe (FIFO), not a sound file");
+    test::writeText(dir / "audio-zero.yaml", "audio: zero.png\nframes: 2\n");
+    refused("validate " + dir / "audio-zero.yaml", "audio: \"" + zero + "\": is a character device, not a sound file");
+    CHECK(test::readText(dir / "scene-fifo.yaml").size() > 0);  // the inputs are untouched
+
+    // Frames: --resume over a FIFO and a /dev/zero link in place of frames.
+    std::string tl = dir / "t.yaml";
+    test::writeText(tl, TINY_TIMELINE);
+    fs::create_directories(dir / "seq");
+    REQUIRE(::mkfifo((dir / "seq/f_001.png").c_str(), 0600) == 0);
+    refused("animate " + tl + " -q --resume -o " + dir / "seq/f_%03d.png", "seq/f_001.png: error: is a named pipe");
+    fs::remove(dir / "seq/f_001.png");
+    REQUIRE(::symlink("/dev/zero", (dir / "seq/f_001.png").c_str()) == 0);
+    refused("animate " + tl + " -q --resume -o " + dir / "seq/f_%03d.png", "seq/f_001.png: error: is a character device");
+    fs::create_directories(dir / "kept");
+    REQUIRE(::mkfifo((dir / "kept/frame_00001.png").c_str(), 0600) == 0);
+    refused("animate " + tl + " -q --resume -o " + dir / "v.mkv" + " --codec ffv1 --keep-frames " + dir / "kept",
+            "kept/frame_00001.png: error: is a named pipe");
+    CHECK_FALSE(fs::exists(dir / "v.mkv"));
+    CHECK(temporaries(dir.path.string()) == 0);
+
+    // encode: the FIFO is the third frame, so the video was begun: its temporary goes too.
+    fs::create_directories(dir / "enc");
+    Image img(16, 16);
+    for (int f = 0; f < 2; ++f) writeImage(img, dir / ("enc/f_" + std::to_string(f) + ".png"));
+    REQUIRE(::mkfifo((dir / "enc/f_2.png").c_str(), 0600) == 0);
+    refused("encode " + dir / "enc/f_%d.png" + " -q -o " + dir / "e.mp4", "enc/f_2.png: error: is a named pipe (FIFO), not an image file");
+    fs::remove(dir / "enc/f_2.png");
+    REQUIRE(::symlink("/dev/zero", (dir / "enc/f_2.png").c_str()) == 0);
+    refused("encode " + dir / "enc/f_%d.png" + " -q -o " + dir / "e.mp4", "enc/f_2.png: error: is a character device");
+    CHECK_FALSE(fs::exists(dir / "e.mp4"));
+    CHECK(temporaries(dir.path.string()) == 0);
+}
+
+TEST_CASE("a scene or timeline comes from stdin only when given as -", "[reliability][input]") {
+    test::TempDir dir("stdin");
+    test::writeText(dir / "s.yaml", "image: {width: 16, height: 12}\nmarch: {z_resolution: 32}\n");
+    auto r = runShell("timeout 20 " + std::string(J4D_BINARY) + " validate - < " + dir / "s.yaml");
+    INFO(r.output);
+    CHECK(r.status == 0);
+    CHECK(r.output == "-: ok: scene, 16x12\n");
+    r = runShell("timeout 20 " + std::string(J4D_BINARY) + " render - -o " + dir / "a.png" + " < " + dir / "s.yaml");
+    CHECK(r.status == 0);
+    CHECK(readImage(dir / "a.png").width == 16);
+}
+
+namespace {
+
+/// A 16-bit mono WAV of `n` samples at 8 kHz whose header says it holds `claimedBytes` of data
+/// (by default what it holds).
+void writeWavClaiming(const std::string& path, int n, uint32_t claimedBytes = 0xffffffffu) {
+    std::string data;
+    for (int i = 0; i < n; ++i) {
+        auto v = int16_t(8000 * std::sin(i * 0.05));
+        data.append(reinterpret_cast<const char*>(&v), 2);
+    }
+    const uint32_t size = claimedBytes == 0xffffffffu ? uint32_t(data.size()) : claimedBytes;
+    auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+    auto u16 = [](uint16_t v) { return std::string(reinterpret_cast<const char*>(&v), 2); };
+    std::string h = "RIFF" + u32(36 + size) + "WAVEfmt " + u32(16) + u16(1) + u16(1) + u32(8000) + u32(16000) + u16(2) +
+                    u16(16) + "data" + u32(size);
+    test::writeText(path, h + data);
+}
+
+}  // namespace
+
+TEST_CASE("libav's messages are hidden unless --verbose: the located error is the only line", "[reliability][audio]") {
+    // Issue 34 item 5: a header-only WAV printed "[wav @ 0x...] Cannot check for SPDIF" before the
+    // located error; a damaged FLAC printed [flac @ ...] lines; a WAV whose header claims 4 GB
+    // passed with "[wav] Packet corrupt" on stderr.
+    test::TempDir dir("libav-noise");
+    writeWavClaiming(dir / "header-only.wav", 0);
+    writeWavClaiming(dir / "claims-4gb.wav", 8000, 0xffffff00u);
+    std::string flac = test::readText(test::sourcePath("timelines/music.flac"));
+    REQUIRE(flac.size() > 60000);
+    for (size_t i = 9000; i < 60000; i += 7) flac[i] = char(flac[i] ^ 0x5a);  // damaged frames, intact header
+    test::writeText(dir / "damaged.flac", flac);
+    auto validate = [&](const std::string& audio, const std::string& flags = "") {
+        std::string tl = dir / ("t-" + audio + ".yaml");
+        test::writeText(tl, "audio: " + audio + "\nduration: audio\nimage: {width: 16, height: 12}\n");
+        return runJulia("validate " + flags + tl);
+    };
+    auto r = validate("header-only.wav");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK(lineCount(r.output) == 1);
+    CHECK(r.output.rfind(dir / "t-header-only.wav.yaml:1:8: error: audio: ", 0) == 0);
+    for (const char* ok : {"claims-4gb.wav", "damaged.flac"}) {
+        r = validate(ok);
+        INFO(ok << ": " << r.output);
+        CHECK(r.status == 0);
+        CHECK(lineCount(r.output) == 1);  // the ok line alone
+        CHECK(r.output.find(" ok: timeline") != std::string::npos);
+        CHECK(r.output.find("[wav") == std::string::npos);
+        CHECK(r.output.find("[flac") == std::string::npos);
+    }
+    // --verbose shows them, through julia4d's logger.
+    r = validate("header-only.wav", "--verbose ");
+    CHECK(r.status == 2);
+    CHECK(r.output.find("julia4d: libav: [wav @ ") != std::string::npos);
+    r = validate("claims-4gb.wav", "--verbose ");
+    CHECK(r.status == 0);
+    CHECK(r.output.find("julia4d: libav: [wav @ ") != std::string::npos);
+}
+
+TEST_CASE("past the file size limit a write fails as an I/O error, not by SIGXFSZ", "[reliability][video]") {
+    // Issue 34 item 6: under `ulimit -f`, animate to PNG, MP4, FFV1 MKV or with --keep-frames died
+    // of SIGXFSZ (exit 153) without a word.
+    test::TempDir dir("sigxfsz");
+    std::string tl = dir / "t.yaml";
+    test::writeText(tl,
+                    "fractal: {mu: [-0.2, 0.8, 0, 0], max_iterations: 6}\nmarch: {z_resolution: 64}\n"
+                    "image: {width: 64, height: 48}\nfps: 10\nframes: 3\n");
+    struct Case {
+        std::string flags, output;
+    };
+    std::vector<Case> cases = {
+        {"-o " + dir / "f_%03d.png", dir / "f_000.png"},
+        {"-o " + dir / "v.mp4", dir / "v.mp4"},
+        {"-o " + dir / "v.mkv --codec ffv1", dir / "v.mkv"},
+        {"-o " + dir / "w.mp4 --keep-frames " + dir / "kept", dir / "w.mp4"},
+        {"-o " + dir / "g_%03d.exr", dir / "g_000.exr"},
+    };
+    for (const auto& c : cases) {
+        // A 1 KiB limit: every output here is larger.
+        auto r = runShell("bash -c 'ulimit -f 1; exec timeout 60 " + std::string(J4D_BINARY) + " animate " + tl +
+                          " -q " + c.flags + "'");
+        INFO(c.flags << "\n" << r.output);
+        CHECK(r.status == 1);
+        CHECK(lineCount(r.output) == 1);
+        CHECK(r.output.rfind("julia4d: error: ", 0) == 0);
+        CHECK(r.output.find("File too large") != std::string::npos);
+        CHECK_FALSE(fs::exists(c.output));
+        CHECK(temporaries(dir.path.string()) == 0);
+    }
+}
