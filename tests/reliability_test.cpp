@@ -291,3 +291,152 @@ TEST_CASE("past the file size limit a write fails as an I/O error, not by SIGXFS
         CHECK(temporaries(dir.path.string()) == 0);
     }
 }
+
+TEST_CASE("no output is written over an input or over another output", "[reliability][cli]") {
+    // Issue 34 item 7: these replaced the image, the video, a frame or the input timeline with
+    // the stats JSON (exit 0), and -o v.mp4 --keep-frames v.mp4 made a folder v.mp4/.
+    test::TempDir dir("collide");
+    std::string scene = dir / "x.yaml", tl = dir / "victim.yaml";
+    const std::string sceneText = "image: {width: 16, height: 12}\nmarch: {z_resolution: 32}\n";
+    const std::string tlText = sceneText + "frames: 2\n";
+    test::writeText(scene, sceneText);
+    test::writeText(tl, tlText);
+    REQUIRE(::link(scene.c_str(), (dir / "hard.png").c_str()) == 0);  // the scene under another name
+    REQUIRE(::link(tl.c_str(), (dir / "tl.png").c_str()) == 0);
+    Image img(16, 12);
+    fs::create_directories(dir / "frames");
+    for (int f = 0; f < 2; ++f) writeImage(img, dir / ("frames/f_" + std::to_string(f) + ".png"));
+    struct Case {
+        std::string args, expect;
+    };
+    std::vector<Case> cases = {
+        {"render " + scene + " -o " + dir / "x.png" + " --stats " + dir / "x.png",
+         "--stats: \"" + dir / "x.png" + "\" is --output " + dir / "x.png"},
+        {"render " + scene + " -o " + dir / "hard.png", "--output: \"" + dir / "hard.png" + "\" is the input scene"},
+        {"render " + scene + " -o " + dir / "y.png" + " --stats " + scene, "--stats: \"" + scene + "\" is the input scene"},
+        {"animate " + tl + " -q -o " + dir / "w.mp4" + " --stats " + dir / "w.mp4", "--stats: \"" + dir / "w.mp4" + "\" is --output"},
+        {"animate " + tl + " -q -o " + dir / "g_%03d.png" + " --stats " + dir / "g_001.png",
+         "--stats: \"" + dir / "g_001.png" + "\" is frame 1 of --output " + dir / "g_%03d.png"},
+        {"animate " + tl + " -q -o " + dir / "h_%03d.png" + " --stats " + tl, "--stats: \"" + tl + "\" is the input timeline"},
+        {"animate " + tl + " -q -o " + dir / "v.mp4" + " --keep-frames " + dir / "v.mp4",
+         "--keep-frames: \"" + dir / "v.mp4" + "\" is --output " + dir / "v.mp4"},
+        {"animate " + tl + " -q -o " + dir / "v.mp4" + " --keep-frames " + dir / "k" + " --stats " + dir / "k/frame_00000.png",
+         "--stats: \"" + dir / "k/frame_00000.png" + "\" is frame 0 of --keep-frames " + dir / "k"},
+        {"animate " + tl + " -q -o " + dir / "victim%d.png", ""},  // victim.yaml is no frame name: fine
+        {"sheet " + tl + " -o " + dir / "tl.png", "--output: \"" + dir / "tl.png" + "\" is the input timeline"},
+        {"encode " + dir / "frames/f_%d.png" + " -q -o " + dir / "e.mp4" + " --timeline " + dir / "e.mp4", ""},
+        {"bench --quick --rows nothing --compare " + scene + " --json " + scene, "--json: \"" + scene + "\" is the input --compare"},
+    };
+    for (const auto& c : cases) {
+        auto r = runJulia(c.args);
+        INFO(c.args << "\n" << r.output);
+        if (c.expect.empty()) {
+            CHECK(r.output.find("different files") == std::string::npos);
+            continue;
+        }
+        CHECK(r.status == 2);
+        CHECK(lineCount(r.output) == 1);
+        CHECK(r.output.rfind("command line: error: " + c.expect, 0) == 0);
+        CHECK(r.output.find("(outputs and inputs must all be different files)") != std::string::npos);
+    }
+    // Nothing was made or replaced.
+    CHECK(test::readText(scene) == sceneText);
+    CHECK(test::readText(tl) == tlText);
+    for (const char* made : {"x.png", "y.png", "w.mp4", "g_000.png", "h_000.png", "v.mp4", "k"})
+        CHECK_FALSE(fs::exists(dir / made));
+    // An encode's output that is one of its input frames' names.
+    fs::remove(dir / "frames/f_1.png");
+    auto r = runJulia("encode " + dir / "frames/f_%d.mkv" + " -q -o " + dir / "frames/f_1.mkv");
+    CHECK(r.status == 2);
+    CHECK(r.output.find("--output: \"" + dir / "frames/f_1.mkv" + "\" is frame 1 of the input frames") != std::string::npos);
+}
+
+TEST_CASE("keys that have no effect in the scene's configuration are warned about at the key", "[reliability][timeline]") {
+    // Issue 34 item 11: timelines/music.yaml animated shading.color.r under the default
+    // orbit_trap colouring (renders at 0.6 and 0.95 byte-identical) and validate said nothing.
+    test::TempDir dir("inert-keys");
+    std::string tl = dir / "t.yaml";
+    test::writeText(tl, "frames: 2\nimage: {width: 16, height: 12}\ntracks:\n  shading.color.r: {expr: \"0.5 + 0.1*t\"}\n");
+    auto r = runJulia("validate " + tl);
+    INFO(r.output);
+    CHECK(r.status == 0);
+    CHECK(r.output.find(tl + ":4:3: warning: shading.color: has no effect: shading.coloring is orbit_trap") !=
+          std::string::npos);
+    // Under flat colouring the same track counts, and is not warned about.
+    test::writeText(tl, "frames: 2\nimage: {width: 16, height: 12}\nshading: {coloring: flat}\ntracks:\n"
+                        "  shading.color.r: {expr: \"0.5 + 0.1*t\"}\n");
+    r = runJulia("validate " + tl);
+    CHECK(r.status == 0);
+    CHECK(r.output.find("warning") == std::string::npos);
+    // A scene: fog keys with no fog, a softness with hard shadows, a palette under flat colour, a
+    // filter with one sample; at load (render) as at validate, in the file's order.
+    std::string scene = dir / "s.yaml";
+    test::writeText(scene,
+                    "shading: {fog: {start: 2}, shadows: hard, shadow_softness: 3, coloring: flat, palette: {mid: [1, 0, 0]}}\n"
+                    "image: {width: 16, height: 12, samples: 1, filter: box}\nmarch: {z_resolution: 32}\n");
+    const std::string expect = scene + ":1:24: warning: shading.fog.start: has no effect: shading.fog.density is 0 (no fog)\n" +
+                               scene + ":1:60: warning: shading.shadow_softness: has no effect: shading.shadows is hard, not soft\n" +
+                               scene + ":1:94: warning: shading.palette.mid: has no effect: shading.coloring is flat, which uses shading.color\n" +
+                               scene + ":2:52: warning: image.filter: has no effect: image.samples is 1 (one ray per pixel)\n";
+    r = runJulia("validate " + scene);
+    CHECK(r.status == 0);
+    CHECK(r.output == expect + scene + ": ok: scene, 16x12\n");
+    r = runJulia("render " + scene + " -o " + dir / "s.png");
+    CHECK(r.status == 0);
+    CHECK(r.output == expect);
+    // The condition set on the command line counts: with fog, fog.start is no longer inert.
+    r = runJulia("render " + scene + " -o " + dir / "s.png --set shading.fog.density=0.1");
+    CHECK(r.output.find("fog.start") == std::string::npos);
+}
+
+TEST_CASE("timelines/music.yaml's colour track has an effect", "[reliability][timeline]") {
+    auto r = runJulia("validate " + test::sourcePath("timelines/music.yaml"));
+    INFO(r.output);
+    CHECK(r.status == 0);
+    CHECK(r.output.find("warning") == std::string::npos);
+    // Its bass track's two ends give different pictures.
+    test::TempDir dir("music-colour");
+    auto r1 = runJulia("sample " + test::sourcePath("timelines/music.yaml") + " --frame 0");
+    REQUIRE(r1.status == 0);
+    CHECK(r1.output.find("# tracks.shading.palette.mid.b: ") != std::string::npos);
+    for (const char* v : {"0.1", "0.45"}) {
+        auto s = runJulia("render " + test::sourcePath("examples/default.yaml") + " --width 48 --height 27 -o " +
+                          dir / (std::string(v) + ".png") + " --set shading.palette.mid.b=" + v);
+        REQUIRE(s.status == 0);
+    }
+    CHECK(test::readText(dir / "0.1.png") != test::readText(dir / "0.45.png"));
+}
+
+TEST_CASE("shading.background takes one colour on the command line as in a scene", "[reliability][cli]") {
+    // Issue 34 item 11: --set 'shading.background=[0,1,0]' was refused though the README lists a
+    // single colour as a form of that key.
+    test::TempDir dir("background");
+    std::string scene = dir / "s.yaml";
+    test::writeText(scene, "image: {width: 16, height: 12, samples: 1}\nmarch: {z_resolution: 32}\n"
+                           "camera: {position: [0, 0, 30, 0]}\nshading: {tone: none}\n");
+    auto r = runJulia("render " + scene + " -o " + dir / "a.exr --set 'shading.background=[0,1,0]'");
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    LoadedImage img = readImage(dir / "a.exr");
+    CHECK(img.pixels[0] == 0.0f);  // the top-left corner misses the set: the background
+    CHECK(img.pixels[1] == 1.0f);
+    CHECK(img.pixels[2] == 0.0f);
+    r = runJulia("render " + scene + " -o " + dir / "b.exr --set 'shading.background={top: [0,1,0], bottom: [0,1,0]}'");
+    REQUIRE(r.status == 0);
+    CHECK(readImage(dir / "b.exr").pixels == img.pixels);
+    r = runJulia("render " + scene + " -o " + dir / "c.exr --set 'shading.background=[0,1]'");
+    CHECK(r.status == 2);
+    CHECK(r.output.find("shading.background.top: expected a list of 3 numbers") != std::string::npos);
+}
+
+TEST_CASE("render of a timeline says it is one and what to do instead", "[reliability][cli]") {
+    // Issue 34 item 11: it said only "scene: unknown key".
+    test::TempDir dir("render-timeline");
+    auto r = runJulia("render " + test::sourcePath("timelines/flyby.yaml") + " -o " + dir / "a.png");
+    CHECK(r.status == 2);
+    CHECK(lineCount(r.output) == 1);
+    CHECK(r.output.find("flyby.yaml: error: is a timeline") != std::string::npos);
+    CHECK(r.output.find("julia4d sample FILE --frame N") != std::string::npos);
+    CHECK(r.output.find("julia4d animate FILE --frames N") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir / "a.png"));
+}

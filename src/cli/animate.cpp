@@ -48,6 +48,12 @@ int animateCommand(const AnimateArgs& a) {
     const bool passes = wantPasses(a.passes, video ? "" : a.output);
 
     Timeline tl = loadWithSets(a.timeline, a.sets);
+    // Before anything is made: no output over an input or over another output.
+    std::vector<NamedPath> paths = timelineInputs(tl, "timeline");
+    paths.push_back({"--output", a.output, video ? NamedPath::Output : NamedPath::Frames});
+    if (!a.keepFrames.empty()) paths.push_back({"--keep-frames", a.keepFrames, NamedPath::Folder});
+    paths.push_back({"--stats", a.statsFile, NamedPath::Output});
+    checkDistinctPaths(paths);
     VideoOptions vo = videoOptions(a.video, tl.fps);
     if (video) {
         checkVideoFlags(a.output, vo);

@@ -307,6 +307,10 @@ int benchCommand(const BenchArgs& a) {
         throw InputError(CMDLINE, "--rows", "not a regular expression: " + a.rows);
     }
     if (!a.json.empty()) checkOutputPath(a.json, "--json");
+    checkDistinctPaths({{"--compare", a.compare, NamedPath::Input},
+                        {"--ab", a.ab, NamedPath::Input},
+                        {"--povray", a.povray, NamedPath::Input},
+                        {"--json", a.json, NamedPath::Output}});
     if (!a.ab.empty()) return abCommand(a);
     const std::map<std::string, double> old = a.compare.empty() ? std::map<std::string, double>{} : earlierRun(a.compare);
     nlohmann::json report;

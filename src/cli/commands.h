@@ -29,6 +29,25 @@ FramePattern checkFramePattern(const std::string& pattern, const std::string& fl
 void checkOutputPath(const std::string& path, const std::string& flag);
 void checkVideoFlags(const std::string& output, const VideoOptions& o);
 
+/// A file a command reads or writes, for checkDistinctPaths(); `flag` names it in messages
+/// ("--stats", "timeline", "audio").
+struct NamedPath {
+    std::string flag, path;
+    enum Kind {
+        Input,        // a file read
+        InputFrames,  // a frame pattern read (encode)
+        Output,       // a file written
+        Frames,       // a frame pattern written: every name it spells
+        Folder,       // --keep-frames: the folder, and the frame_%05d.png names in it
+    } kind;
+};
+/// Exit 2 (InputError at the output's flag) when two outputs, or an output and an input, are one
+/// file: the same path, the same device and inode, or a file that is one of a pattern's frames.
+/// Commands call it before writing anything. "-" (stdout) and devices are never compared.
+void checkDistinctPaths(const std::vector<NamedPath>& paths);
+/// A loaded timeline's input files: itself (as `flag`), its scene: and its audio:.
+std::vector<NamedPath> timelineInputs(const Timeline& tl, const std::string& flag);
+
 /// The encoder flags animate and encode share.
 struct VideoFlags {
     std::string codec, preset, pixFmt;

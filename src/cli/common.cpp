@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "io/image_io.h"
+#include "timeline/inert_keys.h"
 #include "timeline/timeline.h"
 
 namespace j4d::cli {
@@ -14,6 +15,7 @@ Timeline loadWithSets(const std::string& file, const std::vector<std::string>& s
     Timeline tl = loadTimeline(file);
     for (const auto& w : tl.warnings) std::cerr << w << "\n";
     for (size_t i = 0; i < sets.size(); ++i) applyOverride(tl.base, sets[i], int(i + 1));
+    for (const auto& w : inertKeyWarnings(tl.base, tl.tracks)) std::cerr << w << "\n";
     tl.base.validate();
     tl.validateAllFrames();
     return tl;

@@ -34,14 +34,19 @@ int encodeCommand(const EncodeArgs& a) {
     int expectFirst = a.start, expectLast = -1;
     std::string provenance;
     SoundtrackOptions soundtrack;
+    std::vector<NamedPath> paths;  // checked before anything is written
     if (!a.timeline.empty()) {
         Timeline tl = loadTimeline(a.timeline);
+        paths = timelineInputs(tl, "--timeline");
         soundtrack = soundtrackFor(tl, a.video, a.output, 0);
         fps = tl.fps;
         expectFirst = 0;
         expectLast = tl.frameCount - 1;
         provenance = fmt::format(" timeline {} hash {}", fs::path(a.timeline).filename().string(), tl.hashHex());
     }
+    paths.push_back({"pattern", a.pattern, NamedPath::InputFrames});
+    paths.push_back({"--output", a.output, NamedPath::Output});
+    checkDistinctPaths(paths);
     checkVideoFlags(a.output, videoOptions(a.video, fps));
     requireImageModule();  // the frames are read through it
     if (a.timeline.empty() && !a.video.audioCodec.empty())

@@ -14,7 +14,9 @@
 #include "render/march.h"
 #include "render/renderer.h"
 #include "scene/params.h"
+#include "timeline/inert_keys.h"
 #include "timeline/scene_doc.h"
+#include "timeline/timeline.h"
 
 namespace j4d::cli {
 
@@ -55,8 +57,14 @@ bool wantPasses(const std::string& passes, const std::string& output) {
 }
 
 int renderCommand(const RenderArgs& a) {
+    if (a.scene != "-" && looksLikeTimeline(a.scene))
+        throw InputError({a.scene, 0, 0}, "",
+                         "is a timeline (it has scene:, fps:, frames:, duration:, tracks: or audio:), not a scene: render "
+                         "frame N with `julia4d animate FILE --frames N -o frame_%05d.png`, or print its scene with "
+                         "`julia4d sample FILE --frame N`");
     SceneDoc doc = loadSceneFile(a.scene);
     for (size_t i = 0; i < a.sets.size(); ++i) applyOverride(doc, a.sets[i], int(i + 1));
+    for (const auto& w : inertKeyWarnings(doc)) std::cerr << w << "\n";
     if (a.width != -1) {
         doc.scene.image.width = a.width;
         doc.locs["image.width"] = {"command line (--width)", 0, 0};
@@ -73,6 +81,9 @@ int renderCommand(const RenderArgs& a) {
     checkOutputPath(a.output, "--output");
     if (!a.statsFile.empty()) checkOutputPath(a.statsFile, "--stats");
     if (a.output == "-" && a.statsFile == "-") throw InputError(CMDLINE, "--stats", "the image already goes to stdout");
+    checkDistinctPaths({{"scene", a.scene, NamedPath::Input},
+                        {"--output", a.pixel.empty() ? a.output : "", NamedPath::Output},
+                        {"--stats", a.statsFile, NamedPath::Output}});
     if (!a.pixel.empty()) {
         printPixelTrace(doc.scene, a.pixel);
         return 0;

@@ -70,6 +70,9 @@ int sheetCommand(const SheetArgs& a) {
     checkOutputPath(a.output, "--output");
     requireImageWriter(a.output);
     Timeline tl = loadWithSets(a.timeline, {});
+    std::vector<NamedPath> paths = timelineInputs(tl, "timeline");
+    paths.push_back({"--output", a.output, NamedPath::Output});
+    checkDistinctPaths(paths);
     int count = std::min(a.count, tl.frameCount);
     const Scene& base = tl.base.scene;
     int tw = a.thumbWidth;

@@ -13,6 +13,7 @@
 #include "io/video.h"
 #include "pipeline/animation.h"
 #include "render/renderer.h"
+#include "timeline/inert_keys.h"
 #include "timeline/timeline.h"
 
 namespace j4d::cli {
@@ -58,6 +59,7 @@ int validateCommand(const std::string& file) {
                                  tl.fps, tl.tracks.size(), tl.base.scene.image.width, tl.base.scene.image.height);
     } else {
         SceneDoc doc = loadSceneFile(file);
+        for (const auto& w : inertKeyWarnings(doc)) std::cerr << w << "\n";
         if (eyeInsideSet(doc.scene)) warnEyeInside(doc.locOf("camera.position"), "");
         std::cout << fmt::format("{}: ok: scene, {}x{}\n", file, doc.scene.image.width, doc.scene.image.height);
     }

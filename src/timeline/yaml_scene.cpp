@@ -245,6 +245,28 @@ void applyOverride(SceneDoc& doc, const std::string& assignment, int index) {
     auto eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0) throw InputError({file, 1, 1}, assignment, "expected key.path=value");
     std::string key = assignment.substr(0, eq);
+    if (key == "shading.background") {
+        // The scene file's forms: one colour (top and bottom alike) or {top: .., bottom: ..}.
+        YAML::Node value = detail::parseYaml(assignment.substr(eq + 1), file);
+        YAML::Mark m = value.Mark();
+        SourceLoc loc{file, 1, (m.column >= 0 ? m.column : 0) + int(eq) + 2};
+        for (const char* end : {"top", "bottom"}) {
+            YAML::Node part = value.IsMap() ? value[end] : value;
+            if (!part) continue;
+            auto t = resolveParam(key + "." + end);
+            try {
+                detail::assignParam(doc.scene, *t, part, file);
+            } catch (const InputError& e) {
+                throw InputError(loc, e.key(), e.message());
+            }
+            doc.locs[t->path] = loc;
+        }
+        if (value.IsMap())
+            for (auto it = value.begin(); it != value.end(); ++it)
+                if (!it->first.IsScalar() || (it->first.Scalar() != "top" && it->first.Scalar() != "bottom"))
+                    throw InputError(loc, key, "expected one colour or {top: [r, g, b], bottom: [r, g, b]}");
+        return;
+    }
     auto target = resolveParam(key);
     if (!target) {
         std::string guess = didYouMean(key, allParamPaths());
