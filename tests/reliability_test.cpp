@@ -67,7 +67,7 @@ TEST_CASE("sheet: labels on thumbnails shorter than the label stay inside them",
         for (int x : {0, 1, 2, 3, 12, 13, 14, 15}) CHECK(img.pixels[size_t(y * img.width + x) * img.channels] == Approx(0.18f));
 }
 
-TEST_CASE("every flag given an empty value is refused, naming the flag", "[reliability][cli]") {
+TEST_CASE("every flag given an empty value is refused by name", "[reliability][cli]") {
     // Issue 34 item 8: --shard "", --pixel "" ... ran as if the flag were absent (exit 0).
     test::TempDir dir("empty-flags");
     std::string tl = dir / "t.yaml", scene = dir / "s.yaml";
@@ -129,7 +129,7 @@ TEST_CASE("an integer key driven far out of range by a formula is reported with 
     CHECK(r.output == tl + ":3:3: error: fractal.max_iterations: 1e+300 is out of range at frame 0 (t = 0 s)\n");
 }
 
-TEST_CASE("FIFOs, devices and links to them are refused as inputs, never waited on", "[reliability][input]") {
+TEST_CASE("FIFOs and devices and links to them are refused as inputs and never waited on", "[reliability][input]") {
     // Issue 34 item 4: validate FIFO, probe FIFO, a timeline whose scene: or audio: is a FIFO,
     // animate --resume and encode over a FIFO or a /dev/zero link in place of a frame all hung
     // (blocked in open, or reading /dev/zero without end). Every run is under `timeout`, so a
@@ -260,7 +260,7 @@ TEST_CASE("libav's messages are hidden unless --verbose: the located error is th
     CHECK(r.output.find("julia4d: libav: [wav @ ") != std::string::npos);
 }
 
-TEST_CASE("past the file size limit a write fails as an I/O error, not by SIGXFSZ", "[reliability][video]") {
+TEST_CASE("past the file size limit a write fails as an I/O error and not by SIGXFSZ", "[reliability][video]") {
     // Issue 34 item 6: under `ulimit -f`, animate to PNG, MP4, FFV1 MKV or with --keep-frames died
     // of SIGXFSZ (exit 153) without a word.
     test::TempDir dir("sigxfsz");
@@ -439,4 +439,28 @@ TEST_CASE("render of a timeline says it is one and what to do instead", "[reliab
     CHECK(r.output.find("julia4d sample FILE --frame N") != std::string::npos);
     CHECK(r.output.find("julia4d animate FILE --frames N") != std::string::npos);
     CHECK_FALSE(fs::exists(dir / "a.png"));
+}
+
+TEST_CASE("a damaged frame read back gives one line of julia4d's and no libpng message before it", "[reliability][video]") {
+    // Issue 34 item 5, the image side: OpenImageIO let libpng print "libpng error: IDAT: Read
+    // error: hit end of file" on stderr before julia4d's note (resume) or error (encode).
+    test::TempDir dir("png-noise");
+    std::string tl = dir / "t.yaml";
+    test::writeText(tl, TINY_TIMELINE);
+    auto r = runJulia("animate " + tl + " -q -o " + dir / "f_%03d.png");
+    REQUIRE(r.status == 0);
+    const std::string whole = test::readText(dir / "f_001.png");
+    test::writeText(dir / "f_001.png", whole.substr(0, 300));  // cut inside its pixels
+    r = runJulia("animate " + tl + " -q --resume -o " + dir / "f_%03d.png");
+    INFO(r.output);
+    CHECK(r.status == 0);
+    CHECK(r.output.rfind("julia4d: note: rendering frame 1 again: " + dir / "f_001.png: ", 0) == 0);
+    CHECK(lineCount(r.output) == 1);
+    CHECK(test::readText(dir / "f_001.png") == whole);  // rendered again, the same bytes
+    test::writeText(dir / "f_001.png", whole.substr(0, 300));
+    r = runJulia("encode " + dir / "f_%03d.png" + " -q -o " + dir / "e.mp4");
+    CHECK(r.status == 1);
+    CHECK(lineCount(r.output) == 1);
+    CHECK(r.output.rfind("julia4d: error: " + dir / "f_001.png: cannot read the image: ", 0) == 0);
+    CHECK_FALSE(fs::exists(dir / "e.mp4"));
 }

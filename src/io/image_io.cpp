@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <optional>
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
@@ -16,6 +17,7 @@
 #include "core/input_file.h"
 #include "io/image_module.h"
 #include "io/image_memory.h"
+#include "io/png_read.h"
 #include "io/temp_file.h"
 
 namespace j4d {
@@ -69,25 +71,46 @@ void writeImage(const Image& img, const std::string& path) {
 }
 
 namespace {
-/// OpenImageIO opens the path itself (it picks its reader by the name): the path is checked
-/// the way every input is first, so a FIFO or a device is refused instead of waited on.
-void checkImageFile(const std::string& path) {
-    checkInputFile(path, {path, 0, 0}, "", "an image file", MAX_IMAGE_FILE_BYTES);
+/// The path checked the way every input is opened, so a FIFO or a device is refused instead of
+/// waited on; then a PNG is read here (io/png_read.h), anything else by OpenImageIO, which opens
+/// the checked path itself (it picks its reader by the name).
+InputFile openImageFile(const std::string& path) {
+    return InputFile(path, {path, 0, 0}, "", "an image file", MAX_IMAGE_FILE_BYTES);
+}
+
+/// An 8-bit PNG decoded here, or nothing (another format, or a 16-bit PNG: OpenImageIO's).
+std::optional<detail::PngRgb8> readPngHere(InputFile& file, int expectW, int expectH) {
+    if (lowerExt(file.path()) != ".png" || file.size() > MAX_READ_PIXELS * 8) return std::nullopt;
+    detail::PngRgb8 png = detail::decodePngRgb8(file.readAll(), expectW, expectH);
+    if (!png.decoded) return std::nullopt;
+    return png;
 }
 }  // namespace
 
 LoadedImage readImage(const std::string& path) {
-    checkImageFile(path);
+    openImageFile(path);
     return detail::imageModule().readImage(path);
 }
 
 std::string checkImage(const std::string& path, int width, int height) {
-    checkImageFile(path);
+    InputFile file = openImageFile(path);
+    if (auto png = readPngHere(file, width, height)) return png->error;
     return detail::imageModule().checkImage(path, width, height);
 }
 
 std::vector<uint8_t> loadRgb8(const std::string& path, int& width, int& height, int expectW, int expectH) {
-    checkImageFile(path);
+    InputFile file = openImageFile(path);
+    if (auto png = readPngHere(file, expectW, expectH)) {
+        if (!png->error.empty()) {
+            if (png->width > 0 && expectW > 0 && png->rgb.empty() && (png->width != expectW || png->height != expectH))
+                throw RuntimeError(
+                    fmt::format("{} is {}x{}, the other frames {}x{}", path, png->width, png->height, expectW, expectH));
+            throw RuntimeError(path + ": cannot read the image: " + png->error);
+        }
+        width = png->width;
+        height = png->height;
+        return std::move(png->rgb);
+    }
     return detail::imageModule().loadRgb8(path, width, height, expectW, expectH);
 }
 

@@ -1,0 +1,45 @@
+#include "io/png_read.h"
+
+#include <cstring>
+#include <fmt/format.h>
+#include <png.h>
+
+namespace j4d::detail {
+
+PngRgb8 decodePngRgb8(const std::string& bytes, int expectW, int expectH) {
+    PngRgb8 out;
+    png_image image;
+    std::memset(&image, 0, sizeof image);
+    image.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) {
+        out.decoded = true;
+        out.error = image.message[0] ? image.message : "not a PNG file";
+        return out;
+    }
+    struct Free {
+        png_image* p;
+        ~Free() { png_image_free(p); }
+    } release{&image};
+    if (image.format & PNG_FORMAT_FLAG_LINEAR) return out;  // 16 bits a channel: OpenImageIO's
+    out.decoded = true;
+    out.width = int(image.width);
+    out.height = int(image.height);
+    if (expectW > 0 && (out.width != expectW || out.height != expectH)) {
+        out.error = fmt::format("it is {}x{}, the frames are {}x{}", out.width, out.height, expectW, expectH);
+        return out;
+    }
+    // RGBA, then the alpha dropped: 8-bit sRGB output is not premultiplied, so the colours are
+    // the file's own (as OpenImageIO reads them).
+    image.format = PNG_FORMAT_RGBA;
+    std::vector<uint8_t> rgba(PNG_IMAGE_SIZE(image));
+    if (!png_image_finish_read(&image, nullptr, rgba.data(), 0, nullptr)) {
+        out.error = image.message[0] ? image.message : "cannot decode the pixels";
+        return out;
+    }
+    const size_t n = size_t(out.width) * size_t(out.height);
+    out.rgb.resize(n * 3);
+    for (size_t i = 0; i < n; ++i) std::memcpy(&out.rgb[i * 3], &rgba[i * 4], 3);
+    return out;
+}
+
+}  // namespace j4d::detail
