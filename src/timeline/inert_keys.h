@@ -8,10 +8,9 @@
 #include <vector>
 
 #include "timeline/scene_doc.h"
+#include "timeline/timeline.h"
 
 namespace j4d {
-
-struct Track;
 
 /// "file:line:col: warning: key: has no effect: why" for every key the document sets (or a
 /// track drives) that the scene's configuration ignores. A rule whose condition is itself
