@@ -384,6 +384,18 @@ TEST_CASE("keys that have no effect in the scene's configuration are warned abou
     r = runJulia("render " + scene + " -o " + dir / "s.png");
     CHECK(r.status == 0);
     CHECK(r.output == expect);
+    // The march: distance-estimate keys outside de, bisection steps under fixed.
+    test::writeText(scene, "march: {method: fixed, post_steps: 4, de_safety: 0.5}\n");
+    r = runJulia("validate " + scene);
+    CHECK(r.output.find(scene + ":1:36: warning: march.post_steps: has no effect: march.method is fixed") != std::string::npos);
+    CHECK(r.output.find(scene + ":1:50: warning: march.de_safety: has no effect: march.method is fixed; only de") !=
+          std::string::npos);
+    test::writeText(scene, "march: {method: de, de_safety: 0.5}\n");
+    r = runJulia("validate " + scene);
+    CHECK(r.output.find("warning") == std::string::npos);
+    test::writeText(scene,
+                    "shading: {fog: {start: 2}, shadows: hard, shadow_softness: 3, coloring: flat, palette: {mid: [1, 0, 0]}}\n"
+                    "image: {width: 16, height: 12, samples: 1, filter: box}\nmarch: {z_resolution: 32}\n");
     // The condition set on the command line counts: with fog, fog.start is no longer inert.
     r = runJulia("render " + scene + " -o " + dir / "s.png --set shading.fog.density=0.1");
     CHECK(r.output.find("fog.start") == std::string::npos);

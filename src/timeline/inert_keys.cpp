@@ -71,6 +71,20 @@ const std::vector<Rule>& rules() {
          {"shading.specular"},
          [](const Scene& s) { return s.shading.specular == 0; },
          [](const Scene&) { return std::string("shading.specular is 0 (no highlight)"); }},
+        {{"march.de_safety", "march.de_max_steps", "march.de_epsilon"},
+         {"march.method"},
+         [](const Scene& s) { return s.march.method != Method::DE; },
+         [](const Scene& s) {
+             return fmt::format("march.method is {}; only de steps by the distance estimate",
+                                METHOD_NAMES[size_t(s.march.method)]);
+         }},
+        {{"march.post_steps"},
+         {"march.method"},
+         [](const Scene& s) { return s.march.method == Method::Fixed || s.march.method == Method::DE; },
+         [](const Scene& s) {
+             return fmt::format("march.method is {}; only poststep and hybrid bisect",
+                                METHOD_NAMES[size_t(s.march.method)]);
+         }},
         {{"image.adaptive", "image.filter"},
          {"image.samples"},
          [](const Scene& s) { return s.image.samples == 1; },
