@@ -75,11 +75,15 @@ target_link_libraries(julia4d_headers INTERFACE glm::glm fmt::fmt)
 # (ENABLE_EXPORTS) for the modules' calls back into them.
 file(GLOB J4D_OIIO_MODULE_SOURCES CONFIGURE_DEPENDS src/io/image_oiio*.cpp)
 file(GLOB J4D_AV_MODULE_SOURCES CONFIGURE_DEPENDS src/io/av_*.cpp)
+# OpenVDB (julia4d mesh, .vdb volumes) reaches 18 shared libraries: a module too.
+file(GLOB J4D_VDB_MODULE_SOURCES CONFIGURE_DEPENDS src/io/vdb_*.cpp)
+find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h REQUIRED)
+find_library(OPENVDB_LIBRARY openvdb REQUIRED)
 
 file(GLOB J4D_LIB_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/math/*.cpp src/scene/*.cpp src/fractal/*.cpp
   src/render/*.cpp src/timeline/*.cpp src/io/*.cpp src/pipeline/*.cpp)
-list(REMOVE_ITEM J4D_LIB_SOURCES ${J4D_OIIO_MODULE_SOURCES} ${J4D_AV_MODULE_SOURCES})
+list(REMOVE_ITEM J4D_LIB_SOURCES ${J4D_OIIO_MODULE_SOURCES} ${J4D_AV_MODULE_SOURCES} ${J4D_VDB_MODULE_SOURCES})
 add_library(julia4d_lib STATIC ${J4D_LIB_SOURCES})
 # No fused multiply-add contraction: the same frame must come out bit for bit on every machine
 # of a render farm, whatever instruction set Highway picks there (tests/render_test.cpp).
@@ -98,7 +102,10 @@ add_library(julia4d_oiio MODULE ${J4D_OIIO_MODULE_SOURCES})
 target_link_libraries(julia4d_oiio PRIVATE julia4d_headers julia4d_warnings PkgConfig::OIIO)
 add_library(julia4d_av MODULE ${J4D_AV_MODULE_SOURCES})
 target_link_libraries(julia4d_av PRIVATE julia4d_headers julia4d_warnings PkgConfig::LIBAV)
-foreach(module julia4d_oiio julia4d_av)
+add_library(julia4d_vdb MODULE ${J4D_VDB_MODULE_SOURCES})
+target_include_directories(julia4d_vdb SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
+target_link_libraries(julia4d_vdb PRIVATE julia4d_headers julia4d_warnings ${OPENVDB_LIBRARY} TBB::tbb)
+foreach(module julia4d_oiio julia4d_av julia4d_vdb)
   target_compile_options(${module} PRIVATE -ffp-contract=off)
   set_target_properties(${module} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endforeach()
@@ -127,7 +134,7 @@ file(GLOB J4D_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(julia4d ${J4D_CLI_SOURCES})
 target_link_libraries(julia4d PRIVATE julia4d_lib julia4d_warnings nlohmann_json::nlohmann_json)
 set_target_properties(julia4d PROPERTIES ENABLE_EXPORTS ON RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-add_dependencies(julia4d julia4d_oiio julia4d_av)
+add_dependencies(julia4d julia4d_oiio julia4d_av julia4d_vdb)
 # Whole: the studio module calls the session and the edits, which nothing else here uses (the
 # options come before the objects on the link line; the archive's second mention adds nothing).
 target_link_libraries(julia4d PRIVATE julia4d_studio)

@@ -7,7 +7,8 @@
 #    av_/sws_ calls) only in src/io/av_* (the module libjulia4d_av.so). The executables never
 #    link either library: they load the modules on first use (src/io/modules.h). cpp-httplib
 #    (include or httplib::) only in src/studio/http_* (the module libjulia4d_studio.so). libpng
-#    (include, png_ calls) only in src/io/png_* (PNG is written in the executable).
+#    (include, png_ calls) only in src/io/png_* (PNG is written in the executable). OpenVDB
+#    (include or openvdb::) only in src/io/vdb_* (the module libjulia4d_vdb.so).
 # 2. The internal module DAG: core <- math <- scene <- fractal <- render; timeline -> scene;
 #    io -> core; pipeline -> {render, timeline, io}; studio -> pipeline; cli -> all. A module may
 #    include its own headers and those of any module it reaches along the arrows (so scene never
@@ -57,6 +58,7 @@ oiio_re='#[[:space:]]*include[[:space:]]*[<"]OpenImageIO/|\bOIIO(::|_[A-Z])|\bOI
 http_re='#[[:space:]]*include[[:space:]]*[<"]httplib\.h[>"]|\bhttplib::'
 png_re='#[[:space:]]*include[[:space:]]*[<"](lib)?png\.h[>"]|\bpng_[A-Za-z0-9_]+[[:space:]]*\('
 av_re='#[[:space:]]*include[[:space:]]*[<"]lib(av[a-z]*|sw[a-z]*)/|\bAV[A-Z][A-Za-z]+\b|\b(av|avcodec|avformat|avio|sws|swr)_[a-z_]+[[:space:]]*\('
+vdb_re='#[[:space:]]*include[[:space:]]*[<"]openvdb/|\bopenvdb::'
 for f in "${files[@]}"; do
   rel="${f#"$src"/}"
   m="${rel%%/*}" base="${rel#*/}"
@@ -86,6 +88,11 @@ for f in "${files[@]}"; do
     while IFS= read -r hit; do
       [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "libav outside src/io/av_* (the video module)"
     done < <(matches "$av_re" "$f")
+  fi
+  if [[ ! ( $m == io && $base == vdb_* ) ]]; then
+    while IFS= read -r hit; do
+      [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "OpenVDB outside src/io/vdb_* (the volume module)"
+    done < <(matches "$vdb_re" "$f")
   fi
 done
 

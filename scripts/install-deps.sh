@@ -11,6 +11,8 @@ packages=(
   slurmctld slurmd slurm-client munge parallel
   # julia4d studio: its HTTP server, and the browser test (headless Chromium driven by selenium)
   libcpp-httplib-dev chromium chromium-driver python3-selenium
+  # julia4d mesh / .vdb volumes (OpenVDB's headers need Boost's), and Blender as their reader in the tests
+  libopenvdb-dev libboost-dev blender
   # the side-by-side timing against Mandelbulber2 (scripts/compare-mandelbulber.sh)
   mandelbulber2
   # .ci/run's fuzz stage: clang and libFuzzer (the sanitizer runtimes come with gcc-12 and clang)

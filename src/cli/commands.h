@@ -76,6 +76,20 @@ struct AnimateArgs {
 bool wantPasses(const std::string& passes, const std::string& output);
 int animateCommand(const AnimateArgs& a);
 
+struct MeshArgs {
+    std::string scene;
+    std::string output;          // .ply .obj .stl (a mesh) or .vdb (a volume)
+    std::vector<std::string> sets;
+    int resolution = 256;        // voxels along the longest side of the set's box
+    double sizeMm = 0;           // > 0: scale the mesh to this many millimetres
+    double minIsland = 0;        // drop parts below this fraction of the largest part's volume
+    bool noColors = false;
+    std::string grids = "both";  // .vdb: sdf | density | both
+    int threads = 0;
+    bool quiet = false;
+};
+int meshCommand(const MeshArgs& a);
+
 int validateCommand(const std::string& timeline);
 int sampleCommand(const std::string& timeline, int frame, bool preview);
 

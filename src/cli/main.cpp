@@ -47,7 +47,7 @@ static std::string cliMessage(const CLI::ParseError& e) {
     else if (std::regex_match(m, g, unexpected))
         m = g[1].str() + ": not expected here (see --help)";
     else if (m == "A subcommand is required")
-        m = "command: expected one of render animate validate sample sheet encode probe keys bench";
+        m = "command: expected one of render animate mesh validate sample sheet encode probe keys bench";
     return "command line: error: " + m;
 }
 
@@ -100,6 +100,22 @@ static int run(int argc, char** argv) {
     addVideoFlags(animate, an.video);
     animate->add_option("--passes", an.passes, "EXR frames: all (N, P and the shading passes) or none");
     animate->add_option("--keep-frames", an.keepFrames, "also write the frames as PNG into this folder");
+
+    cli::MeshArgs me;
+    auto* mesh = app.add_subcommand("mesh", "mesh the set's 3D slice (.ply .obj .stl) or write it as a volume (.vdb)");
+    mesh->add_option("scene", me.scene, "scene file (YAML)")->required();
+    mesh->add_option("-o,--output", me.output, "output: .ply, .obj, .stl or .vdb")->required();
+    mesh->add_option("--resolution", me.resolution, "voxels along the longest side of the set's box (16-4096)")
+        ->check(CLI::Range(16, 4096));
+    mesh->add_option("--size-mm", me.sizeMm, "scale the mesh so its longest side is this many mm (0.1-100000)")
+        ->check(CLI::Range(0.1, 100000.0));
+    mesh->add_option("--min-island", me.minIsland, "drop parts below this fraction of the largest part's volume (0-1)")
+        ->check(CLI::Range(0.0, 1.0));
+    mesh->add_flag("--no-colors", me.noColors, "no vertex colours");
+    mesh->add_option("--grids", me.grids, ".vdb: sdf (level set \"surface\"), density (fog) or both");
+    mesh->add_option("--set", me.sets, "override a key: key.path=value (repeatable)")->take_all();
+    mesh->add_option("--threads", me.threads, "worker threads (0 = all cores)")->check(THREADS);
+    mesh->add_flag("-q,--quiet", me.quiet, "no progress output");
 
     std::string validateFile;
     auto* validate = app.add_subcommand("validate", "check a timeline (or scene) without rendering");
@@ -194,6 +210,7 @@ static int run(int argc, char** argv) {
         if (*render) return cli::renderCommand(r);
         if (*animate) return cli::animateCommand(an);
         if (*validate) return cli::validateCommand(validateFile);
+        if (*mesh) return cli::meshCommand(me);
         if (*sample) return cli::sampleCommand(sampleFile, sampleFrame, samplePreview);
         if (*sheet) return cli::sheetCommand(sh);
         if (*encode) return cli::encodeCommand(en);
