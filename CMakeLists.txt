@@ -167,6 +167,11 @@ if(JULIA4D_BUILD_TESTS)
   add_test(NAME studio_browser COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/studio_browser.py
            $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   set_tests_properties(studio_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 RUN_SERIAL TRUE)
+  # Blender 3.4 headless as the reader of julia4d mesh's PLY/OBJ/STL/VDB and of the EXR passes
+  # (exit 77 = skipped where Blender is missing).
+  add_test(NAME blender_export COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/blender_export.py
+           $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(blender_export PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
   # The CI guards themselves (scripts/check-layering.sh, scripts/check-test-names.sh).
   add_test(NAME ci_scripts COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ci_scripts_test.sh ${PROJECT_SOURCE_DIR})
 endif()
