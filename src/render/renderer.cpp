@@ -629,7 +629,15 @@ struct Refiner {
 
 }  // namespace
 
-void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, RenderStats* stats) {
+void renderInto(Image& out, const Scene& given, const RenderOptions& opt, RenderStats* stats) {
+    // image.background: transparent renders the misses as 0, so each pixel's RGB is its hits'
+    // colour times its coverage A: premultiplied, with no background to add under an "over".
+    Scene clear;
+    if (given.image.background == ImageBackground::Transparent) {
+        clear = given;
+        clear.shading.background = BackgroundParams{{0, 0, 0}, {0, 0, 0}};
+    }
+    const Scene& scene = given.image.background == ImageBackground::Transparent ? clear : given;
     auto start = std::chrono::steady_clock::now();
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
     out.setAux(opt.passes ? passChannels() : std::vector<std::string>{});

@@ -228,6 +228,9 @@ const std::vector<Entry>& entries() {
         {{"image.filter", ParamKind::Enum, FILTER_NAMES,
           "how a pixel's samples spread: a box over the pixel, or a Gaussian of sigma 0.35 px"},
          J4D_FIELD(image.filter)},
+        {{"image.background", ParamKind::Enum, IMAGE_BACKGROUND_NAMES,
+          "opaque: misses show shading.background; transparent: they are 0, RGB premultiplied by A (compositing)"},
+         J4D_FIELD(image.background)},
     };
     return table;
 }

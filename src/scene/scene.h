@@ -119,12 +119,17 @@ struct ShadingParams {
     void applyPreset(Preset p);
 };
 
+/// image.background: opaque shows shading.background where rays miss; transparent leaves it out,
+/// so RGB is premultiplied by the coverage A (OpenEXR's associated alpha) for an "over" in a compositor.
+enum class ImageBackground { Opaque, Transparent };
+
 struct ImageParams {
     int width = 640;                   // pixels
     int height = 480;                  // pixels
     int samples = 16;                  // most samples per pixel (1 = one ray through each pixel centre)
     Toggle adaptive = Toggle::On;      // true: only pixels whose 1-sample neighbourhood differs get more
     Filter filter = Filter::Gaussian;  // box | gaussian: how a pixel's samples are spread (render/sampling.h)
+    ImageBackground background = ImageBackground::Opaque;  // transparent: misses are 0 (premultiplied RGBA)
 };
 
 /// One cut half-space: a 4D plane that cuts the set open (Quat's cut planes). The kept side is
@@ -164,6 +169,7 @@ inline constexpr std::array<std::string_view, 4> ALGEBRA_NAMES{"quaternion", "hy
 inline constexpr std::array<std::string_view, 4> METHOD_NAMES{"fixed", "poststep", "de", "hybrid"};
 inline constexpr std::array<std::string_view, 4> NORMALS_NAMES{"zbuffer2", "zbuffer4", "zbuffer8", "gradient"};
 inline constexpr std::array<std::string_view, 2> FILTER_NAMES{"box", "gaussian"};
+inline constexpr std::array<std::string_view, 2> IMAGE_BACKGROUND_NAMES{"opaque", "transparent"};
 inline constexpr std::array<std::string_view, 2> TOGGLE_NAMES{"false", "true"};
 inline constexpr std::array<std::string_view, 2> PRESET_NAMES{"studio", "paper"};
 inline constexpr std::array<std::string_view, 3> SHADOWS_NAMES{"none", "hard", "soft"};
