@@ -129,10 +129,10 @@ TEST_CASE("mesh: mu = 0 gives a ball of the analytic radius and area in every sl
             const double d = std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]);
             lo = std::min(lo, d), hi = std::max(hi, d);
         }
-        CHECK(lo > r - 0.1 * m.stats.voxelSize);
-        CHECK(hi < r + 0.1 * m.stats.voxelSize);
-        CHECK(std::abs(m.meshStats.volume / (4.0 / 3 * std::numbers::pi * r * r * r) - 1) < 0.005);
-        CHECK(std::abs(m.meshStats.area / (4 * std::numbers::pi * r * r) - 1) < 0.01);
+        CHECK(lo > r - 0.02 * m.stats.voxelSize);
+        CHECK(hi < r + 0.02 * m.stats.voxelSize);
+        CHECK(std::abs(m.meshStats.volume / (4.0 / 3 * std::numbers::pi * r * r * r) - 1) < 0.002);
+        CHECK(std::abs(m.meshStats.area / (4 * std::numbers::pi * r * r) - 1) < 0.002);
     }
 }
 
@@ -140,12 +140,14 @@ TEST_CASE("mesh: parts below --min-island go, --size-mm scales, every part stays
     const double h = 0.1;
     LevelSet level(h, {0, 0, 0}, 3);
     fillBalls(level, h, {{2, 2, 2, 1.2}, {4.2, 4.2, 4.2, 0.4}}, 6);
-    const Scene s;
+    const Scene s;  // not the balls' field: no normals or vertices from it
     MeshStats all, kept;
-    TriangleMesh both = sliceMesh(level, s, {}, all);
+    MeshOptions plain;
+    plain.project = false;
+    TriangleMesh both = sliceMesh(level, s, plain, all);
     CHECK(all.parts == 2);
     CHECK(badEdges(both) == 0);
-    MeshOptions mo;
+    MeshOptions mo = plain;
     mo.minIsland = 0.1;  // the small ball holds (0.4 / 1.2)^3 = 3.7% of the large one's volume
     mo.sizeMm = 50;
     mo.colors = false;

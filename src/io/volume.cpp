@@ -13,7 +13,7 @@ const detail::VdbModule& vdbModule() {
 }  // namespace
 
 LevelSet::LevelSet(double voxelSize, const std::array<double, 3>& origin, double bandVoxels)
-    : m_grid(vdbModule().create(voxelSize, origin, bandVoxels)) {}
+    : m_grid(vdbModule().create(voxelSize, origin, bandVoxels)), m_voxelSize(voxelSize) {}
 
 LevelSet::~LevelSet() {
     vdbModule().destroy(m_grid);

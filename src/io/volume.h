@@ -57,9 +57,11 @@ class LevelSet {
     void writeVdb(const std::string& path, const VdbGrids& grids) const;
     /// Bytes the grid holds now.
     size_t memoryBytes() const;
+    double voxelSize() const { return m_voxelSize; }
 
   private:
     detail::LevelSetGrid* m_grid;
+    double m_voxelSize;
 };
 
 }  // namespace j4d

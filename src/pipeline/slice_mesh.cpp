@@ -339,6 +339,53 @@ TriangleMesh sliceMesh(const LevelSet& levelSet, const Scene& scene, const MeshO
     std::vector<uint32_t>().swap(parent);
     std::vector<double>().swap(partVolume);
 
+    // Normals: the gradient of the smooth field the renderer's gradient normals use
+    // (fieldPotential), taken within the slice by central differences a quarter voxel apart; the
+    // sum of the adjacent faces' area vectors where that gradient is degenerate or disagrees
+    // with the faces (more than 90 degrees).
+    std::vector<Vec3> acc(m.vertexCount(), Vec3(0));
+    for (size_t t = 0; t < m.triangleCount(); ++t) {
+        const Vec3 cr = faceCross(m, t);
+        for (int k = 0; k < 3; ++k) acc[m.triangles[t * 3 + size_t(k)]] += cr;
+    }
+    m.normals.resize(m.positions.size());
+    {
+        const SliceFrame fr = sliceFrame(scene);
+        const double eps = 0.25 * levelSet.voxelSize();
+        const CutSet cuts = makeCutSet(scene.cut);
+        tbb::task_arena arena(arenaThreads(opt.threads));
+        arena.execute([&] {
+            tbb::parallel_for(size_t(0), m.vertexCount(), [&](size_t v) {
+                const double x = m.positions[v * 3], y = m.positions[v * 3 + 1], z = m.positions[v * 3 + 2];
+                // On a cut face the plane is the surface: the faces' normal.
+                bool onCap = false;
+                if (cuts.count) {
+                    bool in = false, removed = false;
+                    const Vec4 p = fr.point(x, y, z);
+                    onCap = cutDistance(cuts, fr, p, removed) > boundaryDistance(scene.fractal, p, in);
+                }
+                auto g = [&](double a, double b, double c) { return fieldPotential(scene.fractal, fr.point(a, b, c)); };
+                Vec3 grad(g(x + eps, y, z) - g(x - eps, y, z), g(x, y + eps, z) - g(x, y - eps, z),
+                          g(x, y, z + eps) - g(x, y, z - eps));
+                const double len = glm::length(grad), faceLen = glm::length(acc[v]);
+                Vec3 nn = faceLen > 0 ? acc[v] / faceLen : Vec3(0, 0, 1);
+                if (!onCap && std::isfinite(len) && len > 0 && glm::dot(grad, nn) > 0) {
+                    nn = grad / len;
+                    // The vertex onto the surface: one step of the signed estimate along the
+                    // normal, at most half a voxel (the mesher's vertex averages the crossings of
+                    // its voxel's edges, which leaves voxel-sized ripples on curved surfaces).
+                    if (opt.project) {
+                        bool in = false;
+                        const double dist = boundaryDistance(scene.fractal, fr.point(x, y, z), in);
+                        const double step = std::clamp(dist, -0.5 * levelSet.voxelSize(), 0.5 * levelSet.voxelSize());
+                        for (int c = 0; c < 3; ++c) m.positions[v * 3 + size_t(c)] = float(m.positions[v * 3 + size_t(c)] - step * nn[c]);
+                    }
+                }
+                for (int c = 0; c < 3; ++c) m.normals[v * 3 + size_t(c)] = float(nn[c]);
+            });
+        });
+    }
+
     // Colours: the surface colour the renderer gives that point (shading.coloring), as sRGB.
     if (opt.colors) {
         const SliceFrame fr = sliceFrame(scene);
@@ -362,19 +409,6 @@ TriangleMesh sliceMesh(const LevelSet& levelSet, const Scene& scene, const MeshO
         const double ext = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
         const float s = float(opt.sizeMm / ext);
         for (float& p : m.positions) p *= s;
-    }
-
-    // Normals: the sum of the adjacent faces' area vectors.
-    std::vector<Vec3> acc(m.vertexCount(), Vec3(0));
-    for (size_t t = 0; t < m.triangleCount(); ++t) {
-        const Vec3 cr = faceCross(m, t);
-        for (int k = 0; k < 3; ++k) acc[m.triangles[t * 3 + size_t(k)]] += cr;
-    }
-    m.normals.resize(m.positions.size());
-    for (size_t v = 0; v < acc.size(); ++v) {
-        const double len = glm::length(acc[v]);
-        const Vec3 nn = len > 0 ? acc[v] / len : Vec3(0, 0, 1);
-        for (int c = 0; c < 3; ++c) m.normals[v * 3 + size_t(c)] = float(nn[c]);
     }
 
     st.volume = meshVolume(m);

@@ -62,6 +62,7 @@ struct MeshOptions {
     bool colors = true;     // vertex colours: shading.coloring's albedo, sRGB
     double sizeMm = 0;      // > 0: scale so the longest side of the mesh's box is this (millimetres)
     double minIsland = 0;   // drop connected parts whose volume is below this fraction of the largest's
+    bool project = true;    // move each vertex onto the scene's surface (at most half a voxel)
     int threads = 0;
 };
 
@@ -70,8 +71,9 @@ struct MeshStats {
     double volume = 0, area = 0;  // after removal and scaling
 };
 
-/// Meshes a sampled slice: the level set's triangles, small parts removed, area-weighted vertex
-/// normals, colours, scaling.
+/// Meshes a sampled slice of `scene`: the level set's triangles, small parts removed, normals
+/// from the field's gradient (the faces' where that fails), vertices moved onto the surface,
+/// colours, scaling.
 TriangleMesh sliceMesh(const LevelSet& levelSet, const Scene& scene, const MeshOptions& opt, MeshStats& stats);
 
 /// Enclosed volume (divergence theorem) and surface area of a triangle mesh.
