@@ -250,3 +250,24 @@ TEST_CASE("mesh flags: one line, exit 2, nothing written", "[mesh][cli][errors]"
         CHECK_FALSE(std::filesystem::exists(dir / "v.vdb"));
     }
 }
+
+TEST_CASE("mesh: a cut plane's cap closes the slice", "[mesh][cut]") {
+    // cut.plane1 removes dot(n, p) > 0.3 (n = z): the cap is flat, the mesh still closed.
+    const Scene s = sceneFrom("fractal: {mu: [-0.2, 0.8, 0, 0]}\ncut:\n  plane1: {normal: [0, 0, 1, 0], offset: 0.3}\n");
+    Sampled r = sampleAndMesh(s, 80);
+    CHECK(badEdges(r.mesh) == 0);
+    const double voxelVolume = double(r.stats.insideVoxels) * std::pow(r.stats.voxelSize, 3);
+    CHECK(std::abs(r.meshStats.volume / voxelVolume - 1) < 0.03);
+    // In world coordinates: nothing beyond the plane, and a cap on it.
+    const SliceFrame fr = sliceFrame(s);
+    double highest = -1e9;
+    size_t onCap = 0;
+    for (size_t v = 0; v < r.mesh.vertexCount(); ++v) {
+        const float* p = &r.mesh.positions[v * 3];
+        const double z = fr.point(p[0], p[1], p[2]).z;
+        highest = std::max(highest, z);
+        onCap += std::abs(z - 0.3) < 1e-3 * r.stats.voxelSize + 1e-6;
+    }
+    CHECK(highest < 0.3 + 0.01 * r.stats.voxelSize);
+    CHECK(onCap > 100);
+}
