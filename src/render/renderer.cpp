@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/check.h"
@@ -632,12 +633,12 @@ struct Refiner {
 void renderInto(Image& out, const Scene& given, const RenderOptions& opt, RenderStats* stats) {
     // image.background: transparent renders the misses as 0, so each pixel's RGB is its hits'
     // colour times its coverage A: premultiplied, with no background to add under an "over".
-    Scene clear;
+    std::optional<Scene> clear;
     if (given.image.background == ImageBackground::Transparent) {
         clear = given;
-        clear.shading.background = BackgroundParams{{0, 0, 0}, {0, 0, 0}};
+        clear->shading.background = BackgroundParams{{0, 0, 0}, {0, 0, 0}};
     }
-    const Scene& scene = given.image.background == ImageBackground::Transparent ? clear : given;
+    const Scene& scene = clear ? *clear : given;
     auto start = std::chrono::steady_clock::now();
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
     out.setAux(opt.passes ? passChannels() : std::vector<std::string>{});
