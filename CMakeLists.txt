@@ -105,6 +105,12 @@ target_link_libraries(julia4d_av PRIVATE julia4d_headers julia4d_warnings PkgCon
 add_library(julia4d_vdb MODULE ${J4D_VDB_MODULE_SOURCES})
 target_include_directories(julia4d_vdb SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
 target_link_libraries(julia4d_vdb PRIVATE julia4d_headers julia4d_warnings ${OPENVDB_LIBRARY} TBB::tbb)
+# Under ThreadSanitizer the OpenVDB module stays uninstrumented, as libopenvdb itself is: its
+# templates (volume-to-mesh, the fog conversion) run on oneTBB, whose hand-overs TSan cannot see
+# (render/tiles.h), and instrumented they would read as races inside OpenVDB.
+if(JULIA4D_TSAN)
+  target_compile_options(julia4d_vdb PRIVATE -fno-sanitize=thread)
+endif()
 foreach(module julia4d_oiio julia4d_av julia4d_vdb)
   target_compile_options(${module} PRIVATE -ffp-contract=off)
   set_target_properties(${module} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -271,3 +271,28 @@ TEST_CASE("mesh: a cut plane's cap closes the slice", "[mesh][cut]") {
     CHECK(highest < 0.3 + 0.01 * r.stats.voxelSize);
     CHECK(onCap > 100);
 }
+
+TEST_CASE("mesh: the same mesh on any number of threads", "[mesh]") {
+    const Scene s = sceneFrom("fractal: {mu: [-0.2, 0.8, 0, 0]}\n");
+    TriangleMesh first;
+    for (int threads : {1, 3}) {
+        SliceOptions so;
+        so.resolution = 64;
+        so.threads = threads;
+        SliceStats st;
+        auto level = sampleSlice(s, so, st);
+        REQUIRE(level);
+        MeshOptions mo;
+        mo.threads = threads;
+        MeshStats ms;
+        TriangleMesh m = sliceMesh(*level, s, mo, ms);
+        if (threads == 1) {
+            first = std::move(m);
+            continue;
+        }
+        CHECK(m.positions == first.positions);
+        CHECK(m.normals == first.normals);
+        CHECK(m.colors == first.colors);
+        CHECK(m.triangles == first.triangles);
+    }
+}

@@ -1,7 +1,5 @@
 #include "pipeline/slice_mesh.h"
 
-#include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/task_arena.h>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -14,6 +12,7 @@
 #include "fractal/queries.h"
 #include "render/cuts.h"
 #include "render/shading.h"
+#include "render/tiles.h"
 #include "scene/camera_frame.h"
 
 namespace j4d {
@@ -23,8 +22,13 @@ namespace {
 constexpr int B = LEVEL_SET_BLOCK;
 constexpr int COARSE_CELLS = 64;  // per side of the certificate pass that finds the box
 
-int arenaThreads(int threads) {
-    return threads > 0 ? threads : tbb::task_arena::automatic;
+/// fn(i) for i = 0 .. n-1, `chunk` at a time, on the renderer's parallel idiom (render/tiles.h:
+/// forTiles, which also tells ThreadSanitizer about TBB's hand-overs).
+template <class Fn>
+void forEach(int n, int chunk, int threads, Fn&& fn) {
+    forTiles(n, 1, threads, nullptr, [&](int x0, int, int x1, int) {
+        for (int i = x0; i < x1; ++i) fn(i);
+    }, chunk);
 }
 
 /// The signed in-slice distance to what scene.cut keeps (positive on the removed side), and
@@ -94,7 +98,6 @@ std::unique_ptr<LevelSet> sampleSlice(const Scene& scene, const SliceOptions& op
     const SliceFrame fr = sliceFrame(scene);
     const FractalParams& f = scene.fractal;
     const CutSet cuts = makeCutSet(scene.cut);
-    tbb::task_arena arena(arenaThreads(opt.threads));
 
     // 1. The box: coarse cells of the slice of the bounding ball that no certificate empties.
     const double bound = boundingRadius(f), off = glm::length(fr.centre);
@@ -103,19 +106,17 @@ std::unique_ptr<LevelSet> sampleSlice(const Scene& scene, const SliceOptions& op
     const double cellHalfDiag = cell * std::sqrt(3.0) / 2;
     std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
     std::mutex boxMutex;
-    arena.execute([&] {
-        tbb::parallel_for(0, COARSE_CELLS, [&](int k) {
-            std::array<double, 3> l{1e300, 1e300, 1e300}, h{-1e300, -1e300, -1e300};
-            for (int j = 0; j < COARSE_CELLS; ++j)
-                for (int i = 0; i < COARSE_CELLS; ++i) {
-                    const double c[3] = {-rho + (i + 0.5) * cell, -rho + (j + 0.5) * cell, -rho + (k + 0.5) * cell};
-                    if (std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) > rho + cellHalfDiag) continue;
-                    if (certifiedEmptyRadius(f, fr.point(c[0], c[1], c[2])) > cellHalfDiag) continue;
-                    for (int a = 0; a < 3; ++a) l[a] = std::min(l[a], c[a] - cell / 2), h[a] = std::max(h[a], c[a] + cell / 2);
-                }
-            std::lock_guard lock(boxMutex);
-            for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], l[a]), hi[a] = std::max(hi[a], h[a]);
-        });
+    forEach(COARSE_CELLS, 1, opt.threads, [&](int k) {
+        std::array<double, 3> l{1e300, 1e300, 1e300}, h{-1e300, -1e300, -1e300};
+        for (int j = 0; j < COARSE_CELLS; ++j)
+            for (int i = 0; i < COARSE_CELLS; ++i) {
+                const double c[3] = {-rho + (i + 0.5) * cell, -rho + (j + 0.5) * cell, -rho + (k + 0.5) * cell};
+                if (std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) > rho + cellHalfDiag) continue;
+                if (certifiedEmptyRadius(f, fr.point(c[0], c[1], c[2])) > cellHalfDiag) continue;
+                for (int a = 0; a < 3; ++a) l[a] = std::min(l[a], c[a] - cell / 2), h[a] = std::max(h[a], c[a] + cell / 2);
+            }
+        std::lock_guard lock(boxMutex);
+        for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], l[a]), hi[a] = std::max(hi[a], h[a]);
     });
     if (lo[0] > hi[0]) return nullptr;
     st.boxLo = lo;
@@ -152,7 +153,7 @@ std::unique_ptr<LevelSet> sampleSlice(const Scene& scene, const SliceOptions& op
     // Membership of layers j0 .. LAYERS-1 of slab bz, chunk by chunk (B x B columns).
     auto fillLayers = [&](int bz, int j0) {
         const int z0 = B * bz - 1 + j0, z1 = B * bz - 1 + LAYERS;  // [z0, z1)
-        tbb::parallel_for(0, nb[0] * nb[1], [&](int c) {
+        forEach(nb[0] * nb[1], 4, opt.threads, [&](int c) {
             const int bx = c % nb[0], by = c / nb[0];
             const int x0 = bx * B, y0 = by * B;
             for (int j = j0; j < LAYERS; ++j)
@@ -189,38 +190,36 @@ std::unique_ptr<LevelSet> sampleSlice(const Scene& scene, const SliceOptions& op
     std::vector<Block> blocks(size_t(nb[0] * nb[1]));
     for (int bz = 0; bz < nb[2]; ++bz) {
         if (opt.cancel && opt.cancel->load()) throw Interrupted();
-        arena.execute([&] {
-            if (bz == 0) {
-                fillLayers(0, 0);
-            } else {
-                std::copy(window.begin() + std::ptrdiff_t(B * layerSize), window.end(), window.begin());
-                fillLayers(bz, 2);
-            }
-            tbb::parallel_for(0, nb[0] * nb[1], [&](int c) {
-                const int bx = c % nb[0], by = c / nb[0];
-                Block& blk = blocks[size_t(c)];
-                blk.values.clear();
-                bool anyIn = false, anyOut = false;
-                for (int j = 0; j < LAYERS && !(anyIn && anyOut); ++j)
-                    for (int y = by * B - 1; y <= by * B + B; ++y)
-                        for (int x = bx * B - 1; x <= bx * B + B; ++x) (in(j, x, y) ? anyIn : anyOut) = true;
-                blk.kind = !anyIn ? Block::Outside : !anyOut ? Block::Inside : Block::Mixed;
-                if (blk.kind != Block::Mixed) return;
-                blk.values.resize(size_t(B) * B * B);
-                for (int x = 0; x < B; ++x)
-                    for (int y = 0; y < B; ++y)
-                        for (int z = 0; z < B; ++z) {
-                            const int gx = bx * B + x, gy = by * B + y, gz = bz * B + z;
-                            float v = band;
-                            if (gx < n[0] && gy < n[1] && gz < n[2]) {
-                                double d = 0;
-                                const bool inside = insideSliceWith(scene, cuts, fr, worldAt(gx, gy, gz), &d);
-                                v = std::clamp(float(d), -band, band);
-                                v = inside ? std::min(v, -tiny) : std::max(v, tiny);
-                            }
-                            blk.values[size_t(blockOffset(x, y, z))] = v;
+        if (bz == 0) {
+            fillLayers(0, 0);
+        } else {
+            std::copy(window.begin() + std::ptrdiff_t(B * layerSize), window.end(), window.begin());
+            fillLayers(bz, 2);
+        }
+        forEach(nb[0] * nb[1], 4, opt.threads, [&](int c) {
+            const int bx = c % nb[0], by = c / nb[0];
+            Block& blk = blocks[size_t(c)];
+            blk.values.clear();
+            bool anyIn = false, anyOut = false;
+            for (int j = 0; j < LAYERS && !(anyIn && anyOut); ++j)
+                for (int y = by * B - 1; y <= by * B + B; ++y)
+                    for (int x = bx * B - 1; x <= bx * B + B; ++x) (in(j, x, y) ? anyIn : anyOut) = true;
+            blk.kind = !anyIn ? Block::Outside : !anyOut ? Block::Inside : Block::Mixed;
+            if (blk.kind != Block::Mixed) return;
+            blk.values.resize(size_t(B) * B * B);
+            for (int x = 0; x < B; ++x)
+                for (int y = 0; y < B; ++y)
+                    for (int z = 0; z < B; ++z) {
+                        const int gx = bx * B + x, gy = by * B + y, gz = bz * B + z;
+                        float v = band;
+                        if (gx < n[0] && gy < n[1] && gz < n[2]) {
+                            double d = 0;
+                            const bool inside = insideSliceWith(scene, cuts, fr, worldAt(gx, gy, gz), &d);
+                            v = std::clamp(float(d), -band, band);
+                            v = inside ? std::min(v, -tiny) : std::max(v, tiny);
                         }
-            });
+                        blk.values[size_t(blockOffset(x, y, z))] = v;
+                    }
         });
         for (int c = 0; c < nb[0] * nb[1]; ++c) {
             const int x = (c % nb[0]) * B, y = (c / nb[0]) * B, z = bz * B;
@@ -353,36 +352,34 @@ TriangleMesh sliceMesh(const LevelSet& levelSet, const Scene& scene, const MeshO
         const SliceFrame fr = sliceFrame(scene);
         const double eps = 0.25 * levelSet.voxelSize();
         const CutSet cuts = makeCutSet(scene.cut);
-        tbb::task_arena arena(arenaThreads(opt.threads));
-        arena.execute([&] {
-            tbb::parallel_for(size_t(0), m.vertexCount(), [&](size_t v) {
-                const double x = m.positions[v * 3], y = m.positions[v * 3 + 1], z = m.positions[v * 3 + 2];
-                // On a cut face the plane is the surface: the faces' normal.
-                bool onCap = false;
-                if (cuts.count) {
-                    bool in = false, removed = false;
-                    const Vec4 p = fr.point(x, y, z);
-                    onCap = cutDistance(cuts, fr, p, removed) > boundaryDistance(scene.fractal, p, in);
+        forEach(int(m.vertexCount()), 4096, opt.threads, [&](int vi) {
+            const size_t v = size_t(vi);
+            const double x = m.positions[v * 3], y = m.positions[v * 3 + 1], z = m.positions[v * 3 + 2];
+            // On a cut face the plane is the surface: the faces' normal.
+            bool onCap = false;
+            if (cuts.count) {
+                bool in = false, removed = false;
+                const Vec4 p = fr.point(x, y, z);
+                onCap = cutDistance(cuts, fr, p, removed) > boundaryDistance(scene.fractal, p, in);
+            }
+            auto g = [&](double a, double b, double c) { return fieldPotential(scene.fractal, fr.point(a, b, c)); };
+            Vec3 grad(g(x + eps, y, z) - g(x - eps, y, z), g(x, y + eps, z) - g(x, y - eps, z),
+                      g(x, y, z + eps) - g(x, y, z - eps));
+            const double len = glm::length(grad), faceLen = glm::length(acc[v]);
+            Vec3 nn = faceLen > 0 ? acc[v] / faceLen : Vec3(0, 0, 1);
+            if (!onCap && std::isfinite(len) && len > 0 && glm::dot(grad, nn) > 0) {
+                nn = grad / len;
+                // The vertex onto the surface: one step of the signed estimate along the
+                // normal, at most half a voxel (the mesher's vertex averages the crossings of
+                // its voxel's edges, which leaves voxel-sized ripples on curved surfaces).
+                if (opt.project) {
+                    bool in = false;
+                    const double dist = boundaryDistance(scene.fractal, fr.point(x, y, z), in);
+                    const double step = std::clamp(dist, -0.5 * levelSet.voxelSize(), 0.5 * levelSet.voxelSize());
+                    for (int c = 0; c < 3; ++c) m.positions[v * 3 + size_t(c)] = float(m.positions[v * 3 + size_t(c)] - step * nn[c]);
                 }
-                auto g = [&](double a, double b, double c) { return fieldPotential(scene.fractal, fr.point(a, b, c)); };
-                Vec3 grad(g(x + eps, y, z) - g(x - eps, y, z), g(x, y + eps, z) - g(x, y - eps, z),
-                          g(x, y, z + eps) - g(x, y, z - eps));
-                const double len = glm::length(grad), faceLen = glm::length(acc[v]);
-                Vec3 nn = faceLen > 0 ? acc[v] / faceLen : Vec3(0, 0, 1);
-                if (!onCap && std::isfinite(len) && len > 0 && glm::dot(grad, nn) > 0) {
-                    nn = grad / len;
-                    // The vertex onto the surface: one step of the signed estimate along the
-                    // normal, at most half a voxel (the mesher's vertex averages the crossings of
-                    // its voxel's edges, which leaves voxel-sized ripples on curved surfaces).
-                    if (opt.project) {
-                        bool in = false;
-                        const double dist = boundaryDistance(scene.fractal, fr.point(x, y, z), in);
-                        const double step = std::clamp(dist, -0.5 * levelSet.voxelSize(), 0.5 * levelSet.voxelSize());
-                        for (int c = 0; c < 3; ++c) m.positions[v * 3 + size_t(c)] = float(m.positions[v * 3 + size_t(c)] - step * nn[c]);
-                    }
-                }
-                for (int c = 0; c < 3; ++c) m.normals[v * 3 + size_t(c)] = float(nn[c]);
-            });
+            }
+            for (int c = 0; c < 3; ++c) m.normals[v * 3 + size_t(c)] = float(nn[c]);
         });
     }
 
@@ -390,14 +387,12 @@ TriangleMesh sliceMesh(const LevelSet& levelSet, const Scene& scene, const MeshO
     if (opt.colors) {
         const SliceFrame fr = sliceFrame(scene);
         m.colors.resize(m.positions.size());
-        tbb::task_arena arena(arenaThreads(opt.threads));
-        arena.execute([&] {
-            tbb::parallel_for(size_t(0), m.vertexCount(), [&](size_t v) {
-                uint64_t iters = 0;
-                const Vec4 p = fr.point(m.positions[v * 3], m.positions[v * 3 + 1], m.positions[v * 3 + 2]);
-                const Vec3 c = albedoAt(scene, p, iters);
-                for (int k = 0; k < 3; ++k) m.colors[v * 3 + size_t(k)] = uint8_t(std::lround(linearToSrgb(c[k]) * 255));
-            });
+        forEach(int(m.vertexCount()), 4096, opt.threads, [&](int vi) {
+            const size_t v = size_t(vi);
+            uint64_t iters = 0;
+            const Vec4 p = fr.point(m.positions[v * 3], m.positions[v * 3 + 1], m.positions[v * 3 + 2]);
+            const Vec3 c = albedoAt(scene, p, iters);
+            for (int k = 0; k < 3; ++k) m.colors[v * 3 + size_t(k)] = uint8_t(std::lround(linearToSrgb(c[k]) * 255));
         });
     }
     // Scale for printing: the longest side of the box becomes sizeMm.
