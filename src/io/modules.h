@@ -7,6 +7,7 @@
 //   libjulia4d_oiio.so    still images: io/image_io.h (writeImage, readImage, ...), io/image_memory.h
 //   libjulia4d_av.so      video and sound: io/video.h, io/audio_decode.h
 //   libjulia4d_studio.so  the studio's HTTP server: studio/server.h (runStudio)
+//   libjulia4d_vdb.so     OpenVDB level sets, meshing and .vdb files: io/volume.h (julia4d mesh)
 // A module is looked for in $JULIA4D_MODULE_DIR when that is set, else in the folder of the
 // running executable (/proc/self/exe). It exports one C function returning a table of function
 // pointers (io/image_module.h, io/av_module.h) and calls back into the executable for the
