@@ -11,6 +11,7 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <fmt/format.h>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -39,7 +40,18 @@ using Clock = std::chrono::steady_clock;
 struct BenchScene {
     std::string name;
     Scene scene;
+    std::function<Scene(double)> sceneAt = {};  // a timeline's motion around the frame (motion blur)
 };
+
+/// The scene turned about the target in the x-z plane by `degrees` per frame: an orbit's frame
+/// and its motion (the issue's: 90 degrees in 30 frames).
+std::function<Scene(double)> orbit(const Scene& s, double degrees) {
+    return [s, degrees](double dt) {
+        Scene o = s;
+        o.camera.rotate.xz += degrees * dt;
+        return o;
+    };
+}
 
 std::vector<BenchScene> benchScenes(bool quick) {
     std::vector<BenchScene> v;
@@ -88,6 +100,15 @@ std::vector<BenchScene> benchScenes(bool quick) {
     Scene h = e;
     h.fractal.algebra = Algebra::Hypercomplex;
     v.push_back({"hypercomplex, studio, 1 spp", h});
+    // Motion blur and depth of field on the defaults (render/blur.h): against the row "the same,
+    // AA 16 gaussian (all defaults)", which is the orbit's frame with the shutter closed.
+    Scene m = f;
+    m.camera.shutter = 0.5;
+    v.push_back({"defaults, orbit 3 deg/frame, shutter 0.5", m, orbit(m, 3)});
+    Scene l = f;  // focused on the set's near side: its far half blurs (circles of 2-6 px)
+    l.camera.aperture = 0.03;
+    l.camera.focusDistance = 2.3;
+    v.push_back({"defaults, depth of field (far half)", l});
     if (quick) {
         for (auto& s : v) s.scene.image.width = 320, s.scene.image.height = 180;
         return v;
@@ -344,6 +365,7 @@ int benchCommand(const BenchArgs& a) {
         if (!std::regex_search(bs.name, rows)) continue;
         RenderStats st, best;
         best.seconds = 1e30;
+        opt.sceneAt = bs.sceneAt;
         renderInto(img, bs.scene, opt, &st);  // warm-up: first touch of the buffers
         for (int r = 0; r < repeats; ++r) {
             renderInto(img, bs.scene, opt, &st);

@@ -52,6 +52,7 @@ struct RenderArgs {
     std::string statsFile;
     std::string pixel;           // "x,y": print the march trace of one pixel
     std::string passes = "all";  // EXR channels besides R G B A Z: all | none
+    int frame = -1;              // a timeline's frame (-1: a scene file, or frame 0 of a timeline)
 };
 int renderCommand(const RenderArgs& a);
 

@@ -80,6 +80,8 @@ static int run(int argc, char** argv) {
     render->add_option("--threads", r.threads, "worker threads (0 = all cores)")->check(THREADS);
     render->add_option("--stats", r.statsFile, "write render statistics as JSON");
     render->add_option("--pixel", r.pixel, "print the march of one pixel, given as x,y");
+    render->add_option("--frame", r.frame, "of a timeline: the frame to render, with its motion blur (default 0)")
+        ->check(CLI::NonNegativeNumber);
     render->add_option("--passes", r.passes, "EXR: all (N, P and the shading passes besides RGBAZ) or none");
 
     cli::AnimateArgs an;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
+#include <optional>
 
 #include "core/error.h"
 #include "io/image_io.h"
@@ -14,7 +15,9 @@
 #include "render/march.h"
 #include "render/renderer.h"
 #include "scene/params.h"
+#include "pipeline/animation.h"
 #include "timeline/scene_doc.h"
+#include "timeline/timeline.h"
 
 namespace j4d::cli {
 
@@ -55,8 +58,25 @@ bool wantPasses(const std::string& passes, const std::string& output) {
 }
 
 int renderCommand(const RenderArgs& a) {
-    SceneDoc doc = loadSceneFile(a.scene);
-    for (size_t i = 0; i < a.sets.size(); ++i) applyOverride(doc, a.sets[i], int(i + 1));
+    // A timeline's frame renders as `animate` renders it: the scene at the frame, and the
+    // timeline around it for motion blur and motion vectors.
+    std::optional<Timeline> tl;
+    SceneDoc doc;
+    if (looksLikeTimeline(a.scene)) {
+        tl = loadWithSets(a.scene, a.sets);
+        const int frame = std::max(0, a.frame);
+        if (frame >= tl->frameCount)
+            throw InputError(CMDLINE, "--frame",
+                             fmt::format("{} is outside the timeline's frames 0-{}", frame, tl->frameCount - 1));
+        if (a.width != -1) tl->base.scene.image.width = a.width;
+        if (a.height != -1) tl->base.scene.image.height = a.height;
+        doc = tl->base;
+        doc.scene = tl->frameScene(frame);
+    } else {
+        if (a.frame >= 0) throw InputError(CMDLINE, "--frame", "needs a timeline; \"" + a.scene + "\" is a scene");
+        doc = loadSceneFile(a.scene);
+    }
+    for (size_t i = 0; i < (tl ? 0 : a.sets.size()); ++i) applyOverride(doc, a.sets[i], int(i + 1));
     if (a.width != -1) {
         doc.scene.image.width = a.width;
         doc.locs["image.width"] = {"command line (--width)", 0, 0};
@@ -83,6 +103,7 @@ int renderCommand(const RenderArgs& a) {
     opt.threads = a.threads;
     opt.passes = wantPasses(a.passes, a.output);
     opt.cancel = &g_interrupted;
+    if (tl) opt.sceneAt = animationSceneAt(*tl, std::max(0, a.frame), false);
     Image img = render(doc.scene, opt, &stats);
     writeImage(img, a.output);
     if (!a.statsFile.empty()) writeFileAtomic(a.statsFile, statsJson(stats, doc.scene));

@@ -7,6 +7,7 @@ namespace j4d {
 
 using Vec4 = glm::dvec4;
 using Vec3 = glm::dvec3;
+using Vec2 = glm::dvec2;
 
 /// The vector orthogonal to a, b and c (paper section 4); its length is the 3-volume they span.
 Vec4 cross4(const Vec4& a, const Vec4& b, const Vec4& c);

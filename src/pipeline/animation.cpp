@@ -69,6 +69,13 @@ Scene animationFrameScene(const Timeline& tl, int frame, bool preview) {
     return preview ? previewScene(tl.frameScene(frame)) : tl.frameScene(frame);
 }
 
+std::function<Scene(double)> animationSceneAt(const Timeline& tl, int frame, bool preview) {
+    return [&tl, frame, preview](double offset) {
+        Scene s = tl.frameScene(double(frame) + offset);
+        return preview ? previewScene(s) : s;
+    };
+}
+
 void requireFixedFrameSize(const Timeline& tl) {
     for (const Track& t : tl.tracks) {
         const std::string& p = t.target.path;
@@ -170,6 +177,7 @@ AnimationStats renderAnimation(const Timeline& tl, const std::vector<int>& frame
             RenderOptions opt;
             opt.threads = a.threads;
             opt.passes = a.passes;
+            opt.sceneAt = animationSceneAt(tl, f, a.preview);
             {
                 std::lock_guard lock(spareMutex);
                 if (!spare.empty()) {

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,10 @@ std::vector<int> selectFrames(int count, const std::string& range, const std::st
 
 /// The scene frame f renders (the --preview draft when `preview`), validated.
 Scene animationFrameScene(const Timeline& tl, int frame, bool preview);
+
+/// The scene at frame f plus an offset in frames (RenderOptions::sceneAt: motion blur's sub-frame
+/// times, the motion vectors' neighbouring frames), validated; `tl` must outlive it.
+std::function<Scene(double)> animationSceneAt(const Timeline& tl, int frame, bool preview);
 
 /// A video has one frame size: throws InputError at the first track that drives
 /// image.width or image.height (the track's file:line:column).

@@ -14,6 +14,8 @@
 #include "core/check.h"
 #include "core/clones.h"
 #include "core/error.h"
+#include "render/blur.h"
+#include "render/lens.h"
 #include "render/march.h"
 #include "render/march_simd.h"
 #include "render/pack_simd.h"
@@ -109,6 +111,9 @@ constexpr int DEPTH_TILE = 64;
 /// (64 pixels at 16 samples) fill them.
 constexpr int REFINE_TILE = 64;
 constexpr int REFINE_BATCH = 1024;
+/// A blurred frame's batches are larger: their samples split over the blur slots' packets (one
+/// per slot), which 1024 samples left a few rays each (the orbit's blurred frame -24% time).
+constexpr int BLUR_BATCH = 4096;
 
 /// |d - axis|^2 for unit d and axis: how far ray d leans out of a cone around axis.
 double coneLean2(const Vec4& d, const Vec4& axis) {
@@ -346,7 +351,34 @@ const std::vector<std::string>& passChannels() {
     return names;
 }
 
+const std::vector<std::string>& motionVectorChannels() {
+    static const std::vector<std::string> names = {"Vector.X", "Vector.Y", "Vector.Z", "Vector.W"};
+    return names;
+}
+
 namespace {
+
+/// The motion vectors (motionVectorChannels) into aux channels [at, at + 4) of every pixel: where
+/// the cameras of the previous and the next frame see its nearest hit (P, written by then).
+void writeMotionVectors(Image& img, const Scene& scene, const Camera& cam, const std::function<Scene(double)>& at,
+                        size_t channel) {
+    const Camera prev = makeCamera(at(-1).camera, cam.width, cam.height);
+    const Camera next = makeCamera(at(1).camera, cam.width, cam.height);
+    (void)scene;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            float* aux = img.auxPixel(x, y) + channel;
+            std::fill_n(aux, 4, 0.0f);
+            if (!std::isfinite(img.depth[img.index(x, y)])) continue;
+            const float* p = img.auxPixel(x, y) + 4;  // P.x .. P.w
+            const Vec4 point(p[0], p[1], p[2], p[3]);
+            double hx, hy, ax, ay, bx, by;
+            if (!projectPoint(cam, point, hx, hy)) continue;
+            // Blender's raster y runs up the image; ours runs down the rows.
+            if (projectPoint(prev, point, ax, ay)) aux[0] = float(hx - ax), aux[1] = float(ay - hy);
+            if (projectPoint(next, point, bx, by)) aux[2] = float(bx - hx), aux[3] = float(hy - by);
+        }
+}
 
 /// The normal of a cut face: -forward for the near clip, the plane's unit normal (which faces
 /// the eye, since the plane raised the ray's near end) for a cut plane.
@@ -375,9 +407,20 @@ struct Refiner {
     const bool passes;
     const int samples;
     const size_t passCount;
+    /// What a group of samples shares: the frame's (view 0) or a blur slot's (view 1 + slot).
+    struct View {
+        const Scene* scene;
+        const Camera* cam;
+        const ShadingContext* ctx;
+        const MarchSetup* setup;
+        PacketMarch pm;
+    };
+    std::vector<View> views;
+    const BlurFrame* blur = nullptr;
+    const uint8_t* blurred = nullptr;  // per pixel: 1 = its samples take the blur slots
 
     Refiner(const Scene& s, const Camera& c, const ShadingContext& sc, Image& im, const std::vector<uint8_t>& r,
-            bool withPasses)
+            bool withPasses, const BlurFrame* blurFrame = nullptr, const uint8_t* blurMarks = nullptr)
         : scene(s),
           cam(c),
           ctx(sc),
@@ -387,11 +430,19 @@ struct Refiner {
           refine(r),
           passes(withPasses),
           samples(s.image.samples),
-          passCount(shadePassChannels().size()) {}
+          passCount(shadePassChannels().size()) {
+        views.push_back({&scene, &cam, &ctx, &setup, pm});
+        if (blurFrame && blurFrame->active() && blurMarks) {
+            blur = blurFrame, blurred = blurMarks;
+            for (const auto& v : blur->views)
+                views.push_back({&v->scene, &v->cam, v->ctx.get(), &v->setup, makePacketMarch(v->scene, v->cam)});
+        }
+    }
 
     /// One traced and shaded sample.
     struct Sample {
         Vec4 dir;
+        uint8_t view = 0;  // into views
         double t = INFINITY;  // +inf: missed
         uint8_t cut = CUT_NONE;  // hit at t = near: who cut the set there (render/march.h)
         Vec3 color{0};
@@ -402,7 +453,32 @@ struct Refiner {
     /// go to pass[slot * passCount ...]. Returns the applications of f spent.
     uint64_t trace(const int* slots, int count, const int* blockOfSlot, const float* coneOut, Sample* smp, float* pass,
                    uint64_t& secondary) const {
-        constexpr int MAXRAYS = REFINE_BATCH;
+        if (views.size() == 1) return traceView(views[0], slots, count, blockOfSlot, coneOut, smp, pass, secondary);
+        // The samples by view (a counting sort keeps each view's in order): one packet run each.
+        constexpr int V = BLUR_SLOTS + 1;
+        int start[V + 1] = {};
+        int order[BLUR_BATCH];
+        for (int i = 0; i < count; ++i) ++start[smp[slots[i]].view + 1];
+        for (int v = 0; v < V; ++v) start[v + 1] += start[v];
+        int fill[V];
+        std::copy_n(start, V, fill);
+        for (int i = 0; i < count; ++i) order[fill[smp[slots[i]].view]++] = slots[i];
+        uint64_t iters = 0;
+        for (int v = 0; v < V; ++v)
+            if (start[v + 1] > start[v])
+                iters += traceView(views[size_t(v)], order + start[v], start[v + 1] - start[v], blockOfSlot,
+                                   v == 0 ? coneOut : nullptr, smp, pass, secondary, v > 0);
+        return iters;
+    }
+
+    /// trace() for samples of one view.
+    /// With groupCone, one cone around all the samples (a blur slot's, from its own eye) starts them.
+    uint64_t traceView(const View& view, const int* slots, int count, const int* blockOfSlot, const float* coneOut,
+                       Sample* smp, float* pass, uint64_t& secondary, bool groupCone = false) const {
+        constexpr int MAXRAYS = BLUR_BATCH;
+        const Camera& vcam = *view.cam;
+        const MarchSetup& vsetup = *view.setup;
+        const ShadingContext& vctx = *view.ctx;
         alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], ts[MAXRAYS],
             th[MAXRAYS];
         int slotOf[MAXRAYS];
@@ -413,10 +489,10 @@ struct Refiner {
         KeptSpan* second = seconds.data();
         bool anySecond = false;
         uint64_t iters = 0;
-        if (!usePackets(scene)) {
+        if (!usePackets(*view.scene)) {
             for (int i = 0; i < count; ++i) {
                 Sample& sm = smp[slots[i]];
-                RayHit h = marchRay(setup, cam.eye, sm.dir);
+                RayHit h = marchRay(vsetup, vcam.eye, sm.dir);
                 iters += h.iterations;
                 sm.t = h.hit ? h.t : INFINITY;
                 sm.cut = h.hit ? h.cut : CUT_NONE;
@@ -430,7 +506,7 @@ struct Refiner {
                 sm.cut = CUT_NONE;
                 const Vec4& d = sm.dir;
                 KeptSpan spans[2];
-                const int spanCount = rayIntervals(setup, cam.eye, d, spans);
+                const int spanCount = rayIntervals(vsetup, vcam.eye, d, spans);
                 if (!spanCount) continue;
                 const double a = spans[0].t0, e = spans[0].t1;
                 clipBy[n] = spans[0].code;
@@ -442,9 +518,28 @@ struct Refiner {
                 slotOf[n] = slots[i];
                 ++n;
             }
+            if (n && groupCone && view.pm.skipEmpty) {
+                // A blur slot's samples of a batch (an 8x8 square's pixels, tile() orders them so)
+                // share its eye: one cone around them (some 16 rays at 16 samples a pixel).
+                Vec4 sum(0);
+                double lo = INFINITY, hi = 0, widest = 0;
+                for (size_t i = 0; i < n; ++i) {
+                    sum += Vec4(dx[i], dy[i], dz[i], dw[i]);
+                    lo = std::min(lo, double(t0[i])), hi = std::max(hi, double(t1[i]));
+                }
+                const Vec4 axis = glm::normalize(sum);
+                for (size_t i = 0; i < n; ++i)
+                    widest = std::max(widest, coneLean2(Vec4(dx[i], dy[i], dz[i], dw[i]), axis));
+                alignas(64) float ax[1] = {float(axis.x)}, ay[1] = {float(axis.y)}, az[1] = {float(axis.z)},
+                                  aw[1] = {float(axis.w)}, sp[1] = {coneSpread(widest + 1e-6)}, a0[1] = {float(lo)},
+                                  a1[1] = {float(hi)}, out[1];
+                iters += coneStart(view.pm, 1, ax, ay, az, aw, sp, a0, a1, out);
+                std::fill_n(ts, n, out[0]);
+                coneOut = ts;  // not null: ts is filled
+            }
             if (n) {
-                iters += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, coneOut ? ts : nullptr, th, cut);
-                if (anySecond) iters += marchSecondSpans(pm, n, dx, dy, dz, dw, second, has2, th, cut, clipBy);
+                iters += marchPacket(view.pm, n, dx, dy, dz, dw, t0, t1, coneOut ? ts : nullptr, th, cut);
+                if (anySecond) iters += marchSecondSpans(view.pm, n, dx, dy, dz, dw, second, has2, th, cut, clipBy);
                 for (size_t i = 0; i < n; ++i)
                     if (std::isfinite(th[i]))
                         smp[slotOf[i]].t = th[i], smp[slotOf[i]].cut = cut[i] ? clipBy[i] : CUT_NONE;
@@ -459,21 +554,21 @@ struct Refiner {
         for (int i = 0; i < count; ++i) {
             Sample& sm = smp[slots[i]];
             if (!std::isfinite(sm.t)) {
-                sm.color = missColor(ctx, sm.dir);
+                sm.color = missColor(vctx, sm.dir);
                 if (passes) std::fill_n(pass + size_t(slots[i]) * passCount, passCount, 0.0f);
                 continue;
             }
             ShadeInput& in = inputs[hits];
-            in.point = cam.eye + sm.t * sm.dir;
+            in.point = vcam.eye + sm.t * sm.dir;
             in.dir = sm.dir;
             in.t = sm.t;
             // The cut face's normal (the near clip's or the plane's) where it cuts, as for the centres.
-            in.normal = sm.cut ? cutNormal(setup.cuts, cam, sm.cut) : -cam.forward;
+            in.normal = sm.cut ? cutNormal(vsetup.cuts, vcam, sm.cut) : -vcam.forward;
             needNormal[hits] = !sm.cut;
             hitSlot[hits++] = slots[i];
         }
-        gradientNormals(scene.fractal, cam, inputs.data(), size_t(hits), needNormal, iters);
-        shadeHits(ctx, inputs.data(), size_t(hits), results.data());
+        gradientNormals(view.scene->fractal, vcam, inputs.data(), size_t(hits), needNormal, iters);
+        shadeHits(vctx, inputs.data(), size_t(hits), results.data());
         for (int k = 0; k < hits; ++k) {
             Sample& sm = smp[hitSlot[k]];
             const ShadeResult& r = results[k];
@@ -504,9 +599,9 @@ struct Refiner {
     /// Refines the marked pixels of one tile; returns the applications of f spent and adds the
     /// samples traced to `traced`, the shadow rays and occlusion taps to `secondary`.
     uint64_t tile(int x0, int y0, int x1, int y1, uint64_t& traced, uint64_t& secondary) const {
-        constexpr int MAXRAYS = REFINE_BATCH;
+        constexpr int MAXRAYS = BLUR_BATCH;
         const int S = samples, first = firstStage(S);
-        const int perBatch = std::max(1, MAXRAYS / S);
+        const int perBatch = std::max(1, (blur ? BLUR_BATCH : REFINE_BATCH) / S);
         thread_local std::vector<Sample> samplesKept(MAXRAYS);  // some 150 KB: not on a worker's stack
         Sample* smp = samplesKept.data();
         SampleOffset offsets[MAXRAYS];
@@ -519,16 +614,26 @@ struct Refiner {
         static_assert((REFINE_TILE / 8) * (REFINE_TILE / 8) <= ConeLevel::MAX, "a refinement tile's 8x8 squares");
         thread_local ConeLevel squares;  // some 5 KB
         int squareOf[MAXRAYS];
+        bool blurPx[MAXRAYS];
 
         auto flush = [&](int batch) {
             int count = 0;
             for (int b = 0; b < batch; ++b) {
                 axes[b] = glm::normalize(cam.toWorld(cam.screen(bx[b], by[b])));
                 pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S);
+                blurPx[b] = blurred && blurred[img.index(bx[b], by[b])];
                 for (int s = 0; s < S; ++s) {
                     const int slot = b * S + s;
                     const SampleOffset& o = offsets[slot];
-                    smp[slot].dir = glm::normalize(cam.toWorld(cam.screen(bx[b] + o.dx, by[b] + o.dy)));
+                    if (blurPx[b]) {
+                        // Its own time and lens point: the slot's scene and camera (render/lens.h).
+                        const int k = blurSlot(bx[b], by[b], s, S);
+                        smp[slot].view = uint8_t(1 + k);
+                        smp[slot].dir = blurRay(*blur->views[size_t(k)], bx[b] + o.dx, by[b] + o.dy);
+                    } else {
+                        smp[slot].view = 0;
+                        smp[slot].dir = glm::normalize(cam.toWorld(cam.screen(bx[b] + o.dx, by[b] + o.dy)));
+                    }
                     blockOfSlot[slot] = b;
                     if (s < first) slots[count++] = slot;
                 }
@@ -546,7 +651,8 @@ struct Refiner {
                 for (int b = 0; b < batch; ++b) {
                     double widest = 0, lo = INFINITY, hi = 0;
                     const int square = squares.of(bx[b], by[b]);
-                    for (int s = 0; s < S; ++s) {
+                    // A blurred pixel's rays start elsewhere than the frame's eye: no cone for it.
+                    for (int s = 0; s < (blurPx[b] ? 0 : S); ++s) {
                         const Vec4& d = smp[b * S + s].dir;
                         double a, e;
                         if (!rayInterval(setup, cam.eye, d, a, e)) continue;
@@ -616,12 +722,21 @@ struct Refiner {
         };
 
         int batch = 0;
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) {
-                if (!refine[img.index(x, y)]) continue;
-                bx[batch] = x, by[batch] = y;
-                if (++batch == perBatch) flush(batch), batch = 0;
-            }
+        auto add = [&](int x, int y) {
+            if (!refine[img.index(x, y)]) return;
+            bx[batch] = x, by[batch] = y;
+            if (++batch == perBatch) flush(batch), batch = 0;
+        };
+        if (blur) {
+            // 8x8 squares in turn: a batch's samples of one blur slot then lie close together.
+            for (int sy = y0; sy < y1; sy += 8)
+                for (int sx = x0; sx < x1; sx += 8)
+                    for (int y = sy; y < std::min(y1, sy + 8); ++y)
+                        for (int x = sx; x < std::min(x1, sx + 8); ++x) add(x, y);
+        } else {
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) add(x, y);
+        }
         if (batch) flush(batch);
         return iters;
     }
@@ -632,7 +747,13 @@ struct Refiner {
 void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, RenderStats* stats) {
     auto start = std::chrono::steady_clock::now();
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
-    out.setAux(opt.passes ? passChannels() : std::vector<std::string>{});
+    if (opt.passes && opt.sceneAt) {
+        std::vector<std::string> names = passChannels();
+        for (const auto& n : motionVectorChannels()) names.push_back(n);
+        out.setAux(names);
+    } else {
+        out.setAux(opt.passes ? passChannels() : std::vector<std::string>{});
+    }
     DepthPass pass = traceDepth(out, scene, cam, opt);
     double marchSeconds = secondsSince(start);
     Image& img = pass.img;
@@ -743,7 +864,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
         secondary += localSecondary;
     }, SHADE_TILE);
     // More samples where the centres disagree with their neighbours (or everywhere).
-    uint64_t refinedCount = 0;
+    uint64_t refinedCount = 0, blurIters = 0;
     std::atomic<uint64_t> traced{0};
     if (refining) {
         std::atomic<uint64_t> marked{0};
@@ -769,7 +890,34 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
             marked += local;
         }, SHADE_TILE);
         refinedCount = marked;
-        const Refiner refiner(scene, cam, ctx, img, refine, passes);
+        // Motion blur and depth of field: the pixels whose samples spread over the shutter and
+        // the lens take the blur slots' scenes and cameras (render/blur.h).
+        BlurFrame blur;
+        if ((scene.camera.shutter > 0 && opt.sceneAt) || scene.camera.aperture > 0)
+            blur = makeBlurFrame(scene, cam, opt.sceneAt, img);
+        thread_local std::vector<uint8_t> blurMarks;
+        if (blur.active()) {
+            thread_local Image d0, d1;  // the depth passes at the first and the last slot time
+            Camera c0 = cam, c1 = cam;
+            if (blur.motion) {
+                const Scene& s0 = blur.views.front()->scene;
+                const Scene& s1 = blur.views.back()->scene;
+                c0 = makeCamera(s0.camera, cam.width, cam.height);
+                c1 = makeCamera(s1.camera, cam.width, cam.height);
+                blurIters += traceDepth(d0, s0, c0, opt).iterations;
+                blurIters += traceDepth(d1, s1, c1, opt).iterations;
+            }
+            markBlur(blur, cam, img, blur.motion ? &d0 : nullptr, c0, blur.motion ? &d1 : nullptr, c1, refine,
+                     blurMarks);
+            uint64_t count = 0;
+            for (size_t i = 0; i < blurMarks.size(); ++i) {
+                if (!adaptive) blurMarks[i] = uint8_t(Refine::Edge);
+                refine[i] = std::max(refine[i], blurMarks[i]);
+                count += refine[i] != uint8_t(Refine::None);
+            }
+            refinedCount = count;
+        }
+        const Refiner refiner(scene, cam, ctx, img, refine, passes, &blur, blur.active() ? blurMarks.data() : nullptr);
         forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
             uint64_t n = 0, sec = 0;
             shadeIters += refiner.tile(x0, y0, x1, y1, n, sec);
@@ -777,8 +925,9 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& opt, Render
             secondary += sec;
         }, REFINE_TILE);
     }
+    if (passes && opt.sceneAt) writeMotionVectors(img, scene, cam, opt.sceneAt, NP_CHANNELS + passCount);
     if (stats) {
-        *stats = makeStats(cam, pass, opt, shadeIters.load(), marchSeconds, secondsSince(start));
+        *stats = makeStats(cam, pass, opt, shadeIters.load() + blurIters, marchSeconds, secondsSince(start));
         stats->samples = stats->rays + traced.load();
         stats->refined = refinedCount;
         stats->secondary = secondary.load();

@@ -14,6 +14,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,11 +42,20 @@ struct RenderOptions {
     int threads = 0;                            // 0 = every core
     const std::atomic<bool>* cancel = nullptr;  // when set and true, render() throws Interrupted
     bool passes = false;                        // also fill Image::aux with passChannels()
+    /// The scene at the frame's time plus an offset in frames (a timeline's frame; empty for a
+    /// still). With it, camera.shutter blurs by the scene's motion (render/blur.h), and the
+    /// passes also carry motionVectorChannels().
+    std::function<Scene(double)> sceneAt = {};
 };
 
 /// The compositing channels render() writes into Image::aux with RenderOptions::passes:
 /// N.x N.y N.z N.w, P.x P.y P.z P.w, then shadePassChannels().
 const std::vector<std::string>& passChannels();
+
+/// Motion vectors, after passChannels() when RenderOptions::sceneAt is set: Blender's 4-channel
+/// Vector pass, in pixels with +y up: (X, Y) = the nearest hit's screen position here minus in
+/// the previous frame, (Z, W) = in the next frame minus here (the camera's motion; 0 on misses).
+const std::vector<std::string>& motionVectorChannels();
 
 Image render(const Scene& scene, const RenderOptions& options = {}, RenderStats* stats = nullptr);
 

@@ -25,7 +25,7 @@ struct EnumField {
 };
 
 using FieldRef =
-    std::variant<Field<double>, Field<int>, Field<std::optional<double>>, Field<Vec3>, Field<Vec4>, EnumField>;
+    std::variant<Field<double>, Field<int>, Field<std::optional<double>>, Field<Vec3>, Field<Vec4>, EnumField, Field<Vec2>>;
 
 /// Wraps a capture-less lambda `Scene& -> T&` into the FieldRef alternative for T.
 template <class F>
@@ -64,6 +64,10 @@ struct KindField<ParamKind::Vector3> {
     using type = Field<Vec3>;
 };
 template <>
+struct KindField<ParamKind::Vector2> {
+    using type = Field<Vec2>;
+};
+template <>
 struct KindField<ParamKind::Vector4> {
     using type = Field<Vec4>;
 };
@@ -84,6 +88,8 @@ bool kindMatches(const Entry& e) {
             return std::holds_alternative<KindField<ParamKind::Vector3>::type>(e.ref) && e.info.choices.size() == 3;
         case ParamKind::Vector4:
             return std::holds_alternative<KindField<ParamKind::Vector4>::type>(e.ref) && e.info.choices.size() == 4;
+        case ParamKind::Vector2:
+            return std::holds_alternative<KindField<ParamKind::Vector2>::type>(e.ref) && e.info.choices.size() == 2;
         case ParamKind::Enum:
             return std::holds_alternative<KindField<ParamKind::Enum>::type>(e.ref) && !e.info.choices.empty();
     }
@@ -93,6 +99,7 @@ bool kindMatches(const Entry& e) {
 constexpr std::array<std::string_view, 4> XYZW{"x", "y", "z", "w"};
 constexpr std::array<std::string_view, 4> RIJK{"r", "i", "j", "k"};
 constexpr std::array<std::string_view, 3> RGB{"r", "g", "b"};
+constexpr std::array<std::string_view, 2> XY{"x", "y"};
 
 #define J4D_FIELD(expr) makeField([](Scene & s) -> auto& { return s.expr; })
 
@@ -118,6 +125,24 @@ const std::vector<Entry>& entries() {
         {{"camera.rotate.yz", ParamKind::Number, {}, "same, y-z plane"}, J4D_FIELD(camera.rotate.yz)},
         {{"camera.rotate.yw", ParamKind::Number, {}, "same, y-w plane"}, J4D_FIELD(camera.rotate.yw)},
         {{"camera.rotate.zw", ParamKind::Number, {}, "same, z-w plane"}, J4D_FIELD(camera.rotate.zw)},
+        {{"camera.shutter", ParamKind::Number, {},
+          "motion blur: fraction of the frame interval the shutter is open, 0..1 (0 = off, 0.5 = 180 degrees)"},
+         J4D_FIELD(camera.shutter)},
+        {{"camera.shutter_position", ParamKind::Enum, SHUTTER_POSITION_NAMES,
+          "where the open shutter lies: centred on the frame's time, opening or closing at it"},
+         J4D_FIELD(camera.shutterPosition)},
+        {{"camera.aperture", ParamKind::Number, {}, "depth of field: lens radius, scene units (0 = pinhole)"},
+         J4D_FIELD(camera.aperture)},
+        {{"camera.focus_distance", ParamKind::NumberOrAuto, {},
+          "distance in focus along the view direction, or auto (the target's distance)"},
+         J4D_FIELD(camera.focusDistance)},
+        {{"camera.focus_pixel", ParamKind::Vector2, XY,
+          "focus on this pixel's centre hit, each frame (negative = off: focus_distance)"},
+         J4D_FIELD(camera.focusPixel)},
+        {{"camera.bokeh_blades", ParamKind::Integer, {}, "sides of the aperture polygon (0 = round, else 3..16)"},
+         J4D_FIELD(camera.bokehBlades)},
+        {{"camera.bokeh_rotation", ParamKind::Number, {}, "turn of the aperture polygon, degrees"},
+         J4D_FIELD(camera.bokehRotation)},
         {{"march.method", ParamKind::Enum, METHOD_NAMES, "how rays find the surface"}, J4D_FIELD(march.method)},
         {{"march.z_resolution", ParamKind::Integer, {}, "samples between near and far"}, J4D_FIELD(march.zResolution)},
         {{"march.post_steps", ParamKind::Integer, {}, "bisection steps after the first inside sample"},
@@ -328,6 +353,8 @@ std::vector<std::string> allParamPaths() {
 
 int numericWidth(ParamKind kind) {
     switch (kind) {
+        case ParamKind::Vector2:
+            return 2;
         case ParamKind::Vector3:
             return 3;
         case ParamKind::Vector4:
@@ -369,6 +396,11 @@ std::vector<double> getNumeric(const Scene& s, const ParamTarget& t) {
             v = {x[0], x[1], x[2], x[3]};
             break;
         }
+        case ParamKind::Vector2: {
+            const Vec2& x = fieldOf<ParamKind::Vector2>(s, p);
+            v = {x[0], x[1]};
+            break;
+        }
         case ParamKind::Enum:
             J4D_CHECK(!"getNumeric on a choice key");
     }
@@ -406,6 +438,9 @@ void setNumeric(Scene& s, const ParamTarget& t, const std::vector<double>& value
             break;
         case ParamKind::Vector4:
             fieldOf<ParamKind::Vector4>(s, p) = Vec4(v[0], v[1], v[2], v[3]);
+            break;
+        case ParamKind::Vector2:
+            fieldOf<ParamKind::Vector2>(s, p) = Vec2(v[0], v[1]);
             break;
         case ParamKind::Enum:
             J4D_CHECK(!"setNumeric on a choice key");
@@ -499,6 +534,11 @@ void validateScene(const Scene& s, const std::function<SourceLoc(const std::stri
         range("camera.target", s.camera.target[c], -MAX_COORDINATE, MAX_COORDINATE);
     }
     if (s.camera.fov <= 0 || s.camera.fov >= 180) fail("camera.fov", "must be between 0 and 180 degrees (exclusive)");
+    range("camera.shutter", s.camera.shutter, 0, 1);
+    range("camera.aperture", s.camera.aperture, 0, MAX_COORDINATE);
+    if (s.camera.focusDistance && *s.camera.focusDistance <= 0) fail("camera.focus_distance", "must be positive");
+    if (s.camera.bokehBlades != 0) range("camera.bokeh_blades", s.camera.bokehBlades, 3, 16);
+    range("camera.bokeh_rotation", s.camera.bokehRotation, -1e6, 1e6);
     range("march.z_resolution", s.march.zResolution, 1, 10000000);
     range("march.post_steps", s.march.postSteps, 0, 60);
     if (s.march.nearPlane && *s.march.nearPlane < 0) fail("march.near", "must not be negative");
@@ -537,6 +577,10 @@ void validateScene(const Scene& s, const std::function<SourceLoc(const std::stri
     range("image.height", s.image.height, 1, 16384);
     range("image.samples", s.image.samples, 1, 256);
     if (double(s.image.width) * s.image.height > 100e6) fail("image.width", "the image has more than 100 megapixels");
+    if (const Vec2 f = s.camera.focusPixel; (f.x >= 0 || f.y >= 0) && !(f.x >= 0 && f.x < s.image.width &&
+                                                                     f.y >= 0 && f.y < s.image.height))
+        fail("camera.focus_pixel", fmt::format("[{}, {}] is outside the {}x{} image (negative = off)", f.x, f.y,
+                                               s.image.width, s.image.height));
     std::string key, why;
     if (!cameraProblem(s.camera, key, why)) return;
     fail(key, why);

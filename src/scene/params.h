@@ -13,7 +13,7 @@
 
 namespace j4d {
 
-enum class ParamKind { Number, Integer, Vector3, Vector4, Enum, NumberOrAuto };
+enum class ParamKind { Number, Integer, Vector3, Vector4, Enum, NumberOrAuto, Vector2 };
 
 /// The names an Enum key accepts (index = the enum's value) or a vector's component names. Built
 /// from the constexpr name tables (ALGEBRA_NAMES, XYZW, ...) or a brace list; {} for none.
@@ -48,7 +48,7 @@ std::optional<ParamTarget> resolveParam(const std::string& path);
 /// Key paths a user could have meant, for did-you-mean.
 std::vector<std::string> allParamPaths();
 
-/// Number of doubles in a numeric parameter's value (1, 3 or 4); 0 for enums.
+/// Number of doubles in a numeric parameter's value (1, 2, 3 or 4); 0 for enums.
 int numericWidth(ParamKind kind);
 /// Width of the target: 1 for a component, else numericWidth.
 int targetWidth(const ParamTarget& t);

@@ -29,6 +29,9 @@ struct CameraRotation {
     double xy = 0, xz = 0, xw = 0, yz = 0, yw = 0, zw = 0;
 };
 
+/// Where the open shutter lies around the frame's time (render/lens.h).
+enum class ShutterPosition { Centred, Opening, Closing };
+
 struct CameraParams {
     Vec4 position{0, 0, 3, 0};  // eye point in 4D (x, y, z, w)
     Vec4 target{0, 0, 0, 0};    // point looked at
@@ -36,6 +39,14 @@ struct CameraParams {
     Vec4 limbo{0, 0, 0, 1};     // the image space is perpendicular to it (paper section 4)
     double fov = 40;            // vertical field of view, degrees
     CameraRotation rotate;      // animation helper: turns position, up and limbo about the target
+    // Motion blur and depth of field (render/lens.h); the defaults are a pinhole with no shutter.
+    double shutter = 0;                                         // fraction of a frame interval open; 0 = off
+    ShutterPosition shutterPosition = ShutterPosition::Centred; // centred | opening | closing
+    double aperture = 0;                                        // lens radius, scene units; 0 = pinhole
+    std::optional<double> focusDistance;  // along forward, scene units; empty = auto (|target - position|)
+    Vec2 focusPixel{-1, -1};              // [x, y]: focus on this pixel's centre hit; negative = off
+    int bokehBlades = 0;                  // aperture polygon's sides; 0 = round
+    double bokehRotation = 0;             // the polygon's turn, degrees
 };
 
 struct MarchParams {
@@ -170,6 +181,7 @@ inline constexpr std::array<std::string_view, 3> SHADOWS_NAMES{"none", "hard", "
 inline constexpr std::array<std::string_view, 4> COLORING_NAMES{"flat", "potential", "orbit_trap", "w"};
 inline constexpr std::array<std::string_view, 2> TONE_NAMES{"none", "filmic"};
 inline constexpr std::array<std::string_view, 2> CUT_REMOVE_NAMES{"each", "overlap"};
+inline constexpr std::array<std::string_view, 3> SHUTTER_POSITION_NAMES{"centred", "opening", "closing"};
 
 const char* toString(Algebra a);
 const char* toString(Method m);

@@ -56,6 +56,8 @@ const char* kindName(ParamKind k) {
             return "vector3";
         case ParamKind::Vector4:
             return "vector4";
+        case ParamKind::Vector2:
+            return "vector2";
         case ParamKind::Enum:
             return "enum";
         case ParamKind::NumberOrAuto:

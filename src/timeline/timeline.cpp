@@ -8,7 +8,7 @@
 
 namespace j4d {
 
-Scene Timeline::evaluate(int frame) const {
+Scene Timeline::evaluate(double frame) const {
     Scene s = base.scene;
     for (const Track& t : tracks) {
         if (t.target.param->kind == ParamKind::Enum) {
@@ -22,7 +22,7 @@ Scene Timeline::evaluate(int frame) const {
     return s;
 }
 
-Scene Timeline::frameScene(int frame) const {
+Scene Timeline::frameScene(double frame) const {
     Scene s = evaluate(frame);
     auto locOf = [&](const std::string& key) -> SourceLoc {
         // The track that drives this key (or a component of it), else the base scene's location.
@@ -37,7 +37,7 @@ Scene Timeline::frameScene(int frame) const {
         validateScene(s, locOf);
     } catch (const InputError& e) {
         throw InputError(e.loc(), e.key(),
-                         fmt::format("{} at frame {} (t = {:.4g} s)", e.message(), frame, frame / fps));
+                         fmt::format("{} at frame {:g} (t = {:.4g} s)", e.message(), frame, frame / fps));
     }
     return s;
 }
@@ -46,8 +46,8 @@ void Timeline::validateAllFrames() const {
     for (int f = 0; f < frameCount; ++f) frameScene(f);
 }
 
-ExprVars Timeline::varsAt(int frame) const {
-    return {frame / fps, double(frame), frameCount / fps, fps};
+ExprVars Timeline::varsAt(double frame) const {
+    return {frame / fps, frame, frameCount / fps, fps};
 }
 
 std::string Timeline::hashHex() const {

@@ -35,7 +35,9 @@ struct Track {
 
     /// The value at a frame: keys interpolated, the formula or the envelope, plus add. Throws
     /// InputError at the formula when it is not finite there.
-    std::vector<double> valueAt(int frame, const ExprVars& vars) const;
+    std::vector<double> valueAt(int frame, const ExprVars& vars) const { return valueAt(double(frame), vars); }
+    /// The same between frames (motion blur's sub-frame times): an envelope is linear between frames.
+    std::vector<double> valueAt(double frame, const ExprVars& vars) const;
 };
 
 /// Limits on a timeline, so that every input costs bounded time and memory.
@@ -57,12 +59,16 @@ struct Timeline {
     double audioDuration = 0;  // seconds of decoded audio
 
     /// What formulas see at frame f: t = f / fps, f, T = frameCount / fps, fps.
-    ExprVars varsAt(int frame) const;
+    ExprVars varsAt(int frame) const { return varsAt(double(frame)); }
+    ExprVars varsAt(double frame) const;
 
     /// The scene of frame f (not validated).
-    Scene evaluate(int frame) const;
+    Scene evaluate(int frame) const { return evaluate(double(frame)); }
+    /// The scene at a time between frames (in frames; motion blur samples the shutter with it).
+    Scene evaluate(double frame) const;
     /// evaluate() plus validation; a bad frame is reported at the track that drives the key.
-    Scene frameScene(int frame) const;
+    Scene frameScene(int frame) const { return frameScene(double(frame)); }
+    Scene frameScene(double frame) const;
     /// Checks every frame (cheap: no rendering). Throws InputError.
     void validateAllFrames() const;
     std::string hashHex() const;

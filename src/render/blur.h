@@ -1,0 +1,84 @@
+#pragma once
+// A blurred frame's setup (render/lens.h has the pattern): the scenes and cameras of its sample
+// slots, and which pixels need their samples spread over the shutter and the lens.
+//
+// The centre samples stay the depth contract's pinhole rays at the frame's time (the fast depth
+// pass); what the shutter and the lens change is decided from them and from two more depth
+// passes, at the first and the last slot time:
+//  - motion: a pixel whose 3x3 neighbourhood changes between hit and miss over those three
+//    passes is an edge (all its samples); one whose own depths differ is detail (it may stop
+//    after its first stage, when those samples agree with its centre); around the edges, every
+//    pixel within the block's largest screen motion over the shutter is an edge too (what
+//    a thin part sweeps over). A pixel whose three depths are the same bits keeps the closed
+//    shutter's samples, so what does not move renders as with the shutter closed.
+//  - lens: a hit whose circle of confusion is half a pixel or more is detail; around the
+//    blocks holding silhouettes (the spatial refinement's edge marks), every pixel within the
+//    block's largest circle is an edge (an out-of-focus silhouette spreads that far). Edges
+//    inside the set (depth jumps) are left to the detail pixels' first stage.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "core/image.h"
+#include "render/camera.h"
+#include "render/lens.h"
+#include "render/march.h"
+#include "render/shading.h"
+#include "scene/scene.h"
+
+namespace j4d {
+
+/// One sample slot: the scene at its time, its camera (the eye moved to its lens point) and what
+/// marching and shading it need.
+struct BlurView {
+    Scene scene;
+    Camera cam;  // eye on the lens; the other axes as at the slot's time
+    Vec2 shift{0, 0};  // camera-space screen offset of its rays: lens point / focus distance
+    MarchSetup setup;
+    std::unique_ptr<ShadingContext> ctx;
+};
+
+struct BlurFrame {
+    bool motion = false, lens = false;      // what blurs this frame
+    std::vector<BlurSlot> slots;            // BLUR_SLOTS of them when either
+    std::vector<std::unique_ptr<BlurView>> views;
+    double focus = 0;                       // the frame's focus distance (lens)
+    bool active() const { return motion || lens; }
+};
+
+/// The scene at the frame's time plus an offset in frames (RenderOptions::sceneAt).
+using SceneAt = std::function<Scene(double)>;
+
+/// Whether two scenes have the same value for every key (bit for bit).
+bool sameScene(const Scene& a, const Scene& b);
+
+/// The frame's focus distance along forward: the pixel camera.focus_pixel names (its centre hit
+/// in `centre`, the frame's depth pass) when on and hit, else camera.focus_distance, else
+/// |target - position|.
+double focusDistance(const Scene& scene, const Camera& cam, const Image& centre);
+
+/// The slots of a frame (nothing active with shutter 0 or no sceneAt and aperture 0, or where
+/// the scene does not change over the shutter and the aperture is 0).
+BlurFrame makeBlurFrame(const Scene& scene, const Camera& cam, const SceneAt& sceneAt, const Image& centre);
+
+/// The camera-space direction of slot view v's ray through image point (px, py) (pixel units,
+/// 0.5 = the first pixel's centre... as Camera::screen takes them), unit length, in world space.
+inline Vec4 blurRay(const BlurView& v, double px, double py) {
+    const Vec3 s = v.cam.screen(px, py);
+    return glm::normalize(v.cam.toWorld(Vec3(s.x - v.shift.x, s.y - v.shift.y, s.z)));
+}
+
+/// Pixel coordinates (as Camera::screen's px, py) where camera c sees world point p; false
+/// behind the eye.
+bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py);
+
+/// Marks the pixels whose samples spread over the shutter and the lens, as uint8_t(Refine)
+/// into marks (every pixel written): `centre` is the frame's depth pass, `spatial` the
+/// antialiasing marks; d0, d1 the depth passes at the first and the last slot (motion), seen
+/// through pinhole cameras c0, c1.
+void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& c0,
+              const Image* d1, const Camera& c1, const std::vector<uint8_t>& spatial, std::vector<uint8_t>& marks);
+
+}  // namespace j4d
