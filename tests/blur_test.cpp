@@ -182,7 +182,7 @@ TEST_CASE("motion blur and depth of field: frames are bit-identical for any thre
     CHECK_FALSE(sameBits(x.rgba, render(closed).rgba));
 }
 
-TEST_CASE("motion blur: shards, reruns and a still of the frame give the same bits", "[blur][cli]") {
+TEST_CASE("motion blur: shards and reruns and a still of the frame give the same bits", "[blur][cli]") {
     test::TempDir dir("blur-shards");
     test::writeText(dir / "tl.yaml",
                     "fps: 30\nduration: 0.2\nfractal: {mu: [-0.2, 0.7, 0, 0]}\n"

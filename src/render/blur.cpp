@@ -139,7 +139,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 else if (moved)
                     m = uint8_t(Refine::Detail);
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
-                if (edge || Refine(spatial[i]) == Refine::Edge) edgy[b] = 1;
+                if (edge) edgy[b] = 1;
                 if (hit(centre, i)) {
                     // How far the centre's hit point moves on screen over the shutter.
                     const Vec4 p = cam.eye + double(centre.depth[i]) * cam.ray(x, y);
@@ -151,7 +151,9 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
         for (int by = 0; by < bh; ++by)
             for (int bx = 0; bx < bw; ++bx) {
                 const size_t b = size_t(by) * size_t(bw) + size_t(bx);
-                if (edgy[b] && reach[b] > 0.5) growBlock(marks, w, h, bx, by, reach[b] + 1, Refine::Edge);
+                // A part seen at both ends of half the shutter (reach) passed at most reach / 2
+                // from one of them in between.
+                if (edgy[b] && reach[b] > 1) growBlock(marks, w, h, bx, by, reach[b] / 2 + 1, Refine::Edge);
             }
     }
     if (blur.lens) {

@@ -8,8 +8,8 @@
 //  - motion: a pixel whose 3x3 neighbourhood changes between hit and miss over those three
 //    passes is an edge (all its samples); one whose own depths differ is detail (it may stop
 //    after its first stage, when those samples agree with its centre); around the edges, every
-//    pixel within the block's largest screen motion over the shutter is an edge too (what
-//    a thin part sweeps over). A pixel whose three depths are the same bits keeps the closed
+//    pixel within half the block's largest screen motion over half the shutter is an edge too
+//    (where a thin part seen at both ends of that half passed in between). A pixel whose three depths are the same bits keeps the closed
 //    shutter's samples, so what does not move renders as with the shutter closed.
 //  - lens: a hit whose circle of confusion is half a pixel or more is detail; around the
 //    blocks holding silhouettes (the spatial refinement's edge marks), every pixel within the

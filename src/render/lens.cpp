@@ -57,14 +57,16 @@ int blurSlot(int x, int y, int s, int S) {
     int j;
     if (S % 4 == 0) {
         const int q = S / 4;
-        j = int((uint32_t(s) + h) % 4u) * q + int((uint32_t(s / 4) + (h >> 8)) % uint32_t(q));
+        // Quarters in the order 0 2 1 3: the first two samples lie in opposite halves.
+        constexpr uint32_t ORDER[4] = {0, 2, 1, 3};
+        j = int((ORDER[s % 4] + h) % 4u) * q + int((uint32_t(s / 4) + (h >> 8)) % uint32_t(q));
     } else {
         j = int((uint32_t(s) + h) % uint32_t(S));
     }
-    // Stratum j holds slots [j K / S, (j + 1) K / S); the offset in it is the 8x8 square's, so
-    // that a square's pixels share S slots (the renderer's packets of one slot fill up) while
-    // neighbouring squares take the others.
-    const uint32_t sq = mix(uint32_t(x / 8) * 0x9e3779b1u ^ uint32_t(y / 8) * 0x85ebca77u ^ 0x27d4eb2fu);
+    // Stratum j holds slots [j K / S, (j + 1) K / S); the offset in it is the 64x64 block's, so
+    // that a block's pixels share S slots (the renderer's packets of one slot fill up: a
+    // different offset per 8x8 square left them 8 rays at 720p) while other blocks take the others.
+    const uint32_t sq = mix(uint32_t(x / 64) * 0x9e3779b1u ^ uint32_t(y / 64) * 0x85ebca77u ^ 0x27d4eb2fu);
     const uint32_t off = sq % uint32_t(BLUR_SLOTS);
     return int((uint64_t(j) * BLUR_SLOTS + off) / uint64_t(S)) % BLUR_SLOTS;
 }

@@ -8,10 +8,11 @@
 // bokeh polygon). The renderer evaluates the scene once per slot time and builds one camera per
 // slot, so every sample of a slot shares its scene, its ray origin and its packets. Sample s of
 // pixel (x, y) takes the slot blurSlot(x, y, s, S): the pixel's S samples fall in S different
-// strata of the slots (and the first stage's four in the four quarters of the shutter), chosen
+// strata of the slots (the first two in opposite halves of the shutter, the first four in its
+// four quarters), chosen
 // by a hash of (x, y) alone, so frames are bit-identical across threads, shards and reruns. The
-// pixels of an 8x8 square share one offset into the strata, so they use S of the slots between
-// them (the renderer traces a square's samples of one slot as one packet).
+// pixels of a 64x64 block share one offset into the strata, so they use S of the slots between
+// them (the renderer traces a batch's samples of one slot as one packet).
 //
 // The thin lens (pbrt's, in the camera's right/up plane of its 4D frame): a ray through screen
 // point s = (sx, sy, 1) from lens point L = aperture (lx, ly) meets the plane at focus distance

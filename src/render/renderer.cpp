@@ -442,7 +442,8 @@ struct Refiner {
     /// One traced and shaded sample.
     struct Sample {
         Vec4 dir;
-        uint8_t view = 0;  // into views
+        uint8_t view = 0;   // into views
+        uint8_t square = 0;  // the pixel's 8x8 square in its tile (blur slots' cones)
         double t = INFINITY;  // +inf: missed
         uint8_t cut = CUT_NONE;  // hit at t = near: who cut the set there (render/march.h)
         Vec3 color{0};
@@ -519,22 +520,36 @@ struct Refiner {
                 ++n;
             }
             if (n && groupCone && view.pm.skipEmpty) {
-                // A blur slot's samples of a batch (an 8x8 square's pixels, tile() orders them so)
-                // share its eye: one cone around them (some 16 rays at 16 samples a pixel).
-                Vec4 sum(0);
-                double lo = INFINITY, hi = 0, widest = 0;
+                // A blur slot's samples share its eye: one cone around those of each 8x8 square
+                // (a square's pixels share their slots, render/lens.h), all chained at once.
+                constexpr int SQUARES = (REFINE_TILE / 8) * (REFINE_TILE / 8);
+                Vec4 sum[SQUARES];
+                double lo[SQUARES], hi[SQUARES], widest[SQUARES];
+                int coneOf[SQUARES], cones = 0;
+                std::fill_n(coneOf, SQUARES, -1);
                 for (size_t i = 0; i < n; ++i) {
-                    sum += Vec4(dx[i], dy[i], dz[i], dw[i]);
-                    lo = std::min(lo, double(t0[i])), hi = std::max(hi, double(t1[i]));
+                    const int q = smp[slotOf[i]].square;
+                    if (coneOf[q] < 0) coneOf[q] = cones, sum[q] = Vec4(0), lo[q] = INFINITY, hi[q] = 0, widest[q] = 0, ++cones;
+                    sum[q] += Vec4(dx[i], dy[i], dz[i], dw[i]);
+                    lo[q] = std::min(lo[q], double(t0[i])), hi[q] = std::max(hi[q], double(t1[i]));
                 }
-                const Vec4 axis = glm::normalize(sum);
-                for (size_t i = 0; i < n; ++i)
-                    widest = std::max(widest, coneLean2(Vec4(dx[i], dy[i], dz[i], dw[i]), axis));
-                alignas(64) float ax[1] = {float(axis.x)}, ay[1] = {float(axis.y)}, az[1] = {float(axis.z)},
-                                  aw[1] = {float(axis.w)}, sp[1] = {coneSpread(widest + 1e-6)}, a0[1] = {float(lo)},
-                                  a1[1] = {float(hi)}, out[1];
-                iters += coneStart(view.pm, 1, ax, ay, az, aw, sp, a0, a1, out);
-                std::fill_n(ts, n, out[0]);
+                for (int q = 0; q < SQUARES; ++q)
+                    if (coneOf[q] >= 0) sum[q] = glm::normalize(sum[q]);
+                for (size_t i = 0; i < n; ++i) {
+                    const int q = smp[slotOf[i]].square;
+                    widest[q] = std::max(widest[q], coneLean2(Vec4(dx[i], dy[i], dz[i], dw[i]), sum[q]));
+                }
+                alignas(64) float ax[SQUARES], ay[SQUARES], az[SQUARES], aw[SQUARES], sp[SQUARES], a0[SQUARES],
+                    a1[SQUARES], out[SQUARES];
+                for (int q = 0; q < SQUARES; ++q) {
+                    const int c = coneOf[q];
+                    if (c < 0) continue;
+                    ax[c] = float(sum[q].x), ay[c] = float(sum[q].y), az[c] = float(sum[q].z), aw[c] = float(sum[q].w);
+                    sp[c] = coneSpread(widest[q] + 1e-6);  // the float directions' rounding
+                    a0[c] = float(lo[q]), a1[c] = float(hi[q]);
+                }
+                iters += coneStart(view.pm, size_t(cones), ax, ay, az, aw, sp, a0, a1, out);
+                for (size_t i = 0; i < n; ++i) ts[i] = out[coneOf[smp[slotOf[i]].square]];
                 coneOut = ts;  // not null: ts is filled
             }
             if (n) {
@@ -582,12 +597,14 @@ struct Refiner {
 
     /// Whether the first-stage samples [0, k) of a pixel and its centre (colour c, depth t)
     /// disagree (the sense of needsRefinement within the pixel).
-    bool disagree(const Sample* smp, int k, const float* c, float t) const {
+    /// A blurred pixel's samples see the surface at other times and from other eyes, where its
+    /// depth moves by itself: they compare hit or miss and colour only (`depth` false).
+    bool disagree(const Sample* smp, int k, const float* c, float t, bool depth = true) const {
         const bool hit = std::isfinite(t);
         const double jump = REFINE_DEPTH_FOOTPRINTS * (hit ? t : 0) * 2.0 * cam.tanHalfFov / cam.height;
         for (int s = 0; s < k; ++s) {
             if (std::isfinite(smp[s].t) != hit) return true;
-            if (hit && std::abs(smp[s].t - t) > jump) return true;
+            if (depth && hit && std::abs(smp[s].t - t) > jump) return true;
             for (int ch = 0; ch < 3; ++ch)
                 if (std::abs(std::sqrt(std::clamp(float(smp[s].color[ch]), 0.0f, 1.0f)) -
                              std::sqrt(std::clamp(c[ch], 0.0f, 1.0f))) > float(REFINE_CONTRAST))
@@ -622,6 +639,14 @@ struct Refiner {
                 axes[b] = glm::normalize(cam.toWorld(cam.screen(bx[b], by[b])));
                 pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S);
                 blurPx[b] = blurred && blurred[img.index(bx[b], by[b])];
+                // A motion-blurred detail pixel's first stage is two samples, in opposite halves
+                // of the shutter (render/lens.h): where they agree with the centre, the surface
+                // moves smoothly under it and they are its value (the orbit's blurred frame -21%
+                // iterations against four). A lens spreads in two dimensions: four, as for detail.
+                const int k0 = blurPx[b] && first == 4 && !blur->lens &&
+                                       Refine(refine[img.index(bx[b], by[b])]) == Refine::Detail
+                                   ? 2
+                                   : first;
                 for (int s = 0; s < S; ++s) {
                     const int slot = b * S + s;
                     const SampleOffset& o = offsets[slot];
@@ -629,15 +654,16 @@ struct Refiner {
                         // Its own time and lens point: the slot's scene and camera (render/lens.h).
                         const int k = blurSlot(bx[b], by[b], s, S);
                         smp[slot].view = uint8_t(1 + k);
+                        smp[slot].square = uint8_t(((by[b] - y0) / 8) * (REFINE_TILE / 8) + (bx[b] - x0) / 8);
                         smp[slot].dir = blurRay(*blur->views[size_t(k)], bx[b] + o.dx, by[b] + o.dy);
                     } else {
                         smp[slot].view = 0;
                         smp[slot].dir = glm::normalize(cam.toWorld(cam.screen(bx[b] + o.dx, by[b] + o.dy)));
                     }
                     blockOfSlot[slot] = b;
-                    if (s < first) slots[count++] = slot;
+                    if (s < k0) slots[count++] = slot;
                 }
-                taken[b] = first;
+                taken[b] = k0;
             }
             // One cone per pixel around all of its samples, chained once for both stages, after a
             // cone per 8x8 square around the samples of the batch's pixels in it (ConeLevel: each
@@ -681,9 +707,9 @@ struct Refiner {
                 for (int b = 0; b < batch; ++b) {
                     const size_t i = img.index(bx[b], by[b]);
                     if (Refine(refine[i]) == Refine::Detail &&
-                        !disagree(smp + b * S, first, &img.rgba[i * 4], img.depth[i]))
+                        !disagree(smp + b * S, taken[b], &img.rgba[i * 4], img.depth[i], !blurPx[b]))
                         continue;
-                    for (int s = first; s < S; ++s) slots[count++] = b * S + s;
+                    for (int s = taken[b]; s < S; ++s) slots[count++] = b * S + s;
                     taken[b] = S;
                 }
                 iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);
