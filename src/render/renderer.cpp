@@ -465,21 +465,25 @@ struct Refiner {
         std::copy_n(start, V, fill);
         for (int i = 0; i < count; ++i) order[fill[smp[slots[i]].view]++] = slots[i];
         uint64_t iters = 0;
+        // Through a lens alone the slots differ only in their eyes (the scene and the camera's
+        // axes are the frame's), so their hits are shaded together, in full packets.
+        const bool lensOnly = !blur->motion;
         for (int v = 0; v < V; ++v)
             if (start[v + 1] > start[v])
                 iters += traceView(views[size_t(v)], order + start[v], start[v + 1] - start[v], blockOfSlot,
-                                   v == 0 ? coneOut : nullptr, smp, pass, secondary, v > 0);
+                                   v == 0 ? coneOut : nullptr, smp, pass, secondary, v > 0, !lensOnly);
+        if (lensOnly) iters += shadeView(views[0], order, count, smp, pass, secondary);
         return iters;
     }
 
     /// trace() for samples of one view.
     /// With groupCone, one cone around all the samples (a blur slot's, from its own eye) starts them.
     uint64_t traceView(const View& view, const int* slots, int count, const int* blockOfSlot, const float* coneOut,
-                       Sample* smp, float* pass, uint64_t& secondary, bool groupCone = false) const {
+                       Sample* smp, float* pass, uint64_t& secondary, bool groupCone = false,
+                       bool shade = true) const {
         constexpr int MAXRAYS = BLUR_BATCH;
         const Camera& vcam = *view.cam;
         const MarchSetup& vsetup = *view.setup;
-        const ShadingContext& vctx = *view.ctx;
         alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], ts[MAXRAYS],
             th[MAXRAYS];
         int slotOf[MAXRAYS];
@@ -560,6 +564,19 @@ struct Refiner {
                         smp[slotOf[i]].t = th[i], smp[slotOf[i]].cut = cut[i] ? clipBy[i] : CUT_NONE;
             }
         }
+        if (!shade) return iters;
+        return iters + shadeView(view, slots, count, smp, pass, secondary);
+    }
+
+    /// Shades the traced samples at `slots` with view's scene and camera axes (each hit at its
+    /// own view's eye + t dir). Returns the applications of f spent.
+    uint64_t shadeView(const View& view, const int* slots, int count, Sample* smp, float* pass,
+                       uint64_t& secondary) const {
+        constexpr int MAXRAYS = BLUR_BATCH;
+        const Camera& vcam = *view.cam;
+        const MarchSetup& vsetup = *view.setup;
+        const ShadingContext& vctx = *view.ctx;
+        uint64_t iters = 0;
         // The hits are shaded in one batch (shadow rays and AO taps in SIMD packets).
         // Kept per thread: a batch's inputs and results are some 200 KB, too much for a worker's stack.
         thread_local std::vector<ShadeInput> inputs(MAXRAYS);
@@ -574,7 +591,7 @@ struct Refiner {
                 continue;
             }
             ShadeInput& in = inputs[hits];
-            in.point = vcam.eye + sm.t * sm.dir;
+            in.point = views[sm.view].cam->eye + sm.t * sm.dir;
             in.dir = sm.dir;
             in.t = sm.t;
             // The cut face's normal (the near clip's or the plane's) where it cuts, as for the centres.
