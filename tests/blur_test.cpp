@@ -157,9 +157,9 @@ TEST_CASE("motion blur: a mu morph blurs only where the set moves", "[blur][moti
             differ += d, still += !m, differStill += d && !m;
         }
     INFO(differ << " pixels differ, " << differStill << " of them where the set stays; " << still << " stay");
-    CHECK(differ > 500);          // the morph blurs
-    CHECK(still > w * h / 4);     // much of the frame does not move
-    CHECK(differStill == 0);      // and that renders as with the shutter closed
+    CHECK(differ > 500);       // the morph blurs
+    CHECK(still > w * h / 4);  // much of the frame does not move
+    CHECK(differStill == 0);   // and that renders as with the shutter closed
 }
 
 TEST_CASE("motion blur and depth of field: frames are bit-identical for any thread count", "[blur]") {
@@ -190,7 +190,8 @@ TEST_CASE("motion blur: shards and reruns and a still of the frame give the same
                     "image: {width: 96, height: 54}\n"
                     "tracks:\n  camera.rotate.xz: [{time: 0, value: 0, interp: linear}, {time: 0.2, value: 20}]\n");
     REQUIRE(runJulia("animate " + dir / "tl.yaml" + " -o " + dir / "all/f_%03d.png").status == 0);
-    REQUIRE(runJulia("animate " + dir / "tl.yaml" + " -o " + dir / "s1/f_%03d.png --shard 1/2 --threads 1").status == 0);
+    REQUIRE(runJulia("animate " + dir / "tl.yaml" + " -o " + dir / "s1/f_%03d.png --shard 1/2 --threads 1").status ==
+            0);
     REQUIRE(runJulia("render " + dir / "tl.yaml" + " --frame 3 -o " + dir / "still.png --threads 2").status == 0);
     for (const char* f : {"f_001.png", "f_003.png", "f_005.png"}) {
         INFO(f);
@@ -250,7 +251,9 @@ TEST_CASE("motion vectors: the EXR's Vector pass is the camera's motion in pixel
     opt.sceneAt = sliding(s, speed);
     Image img = render(s, opt);
     const auto& names = img.auxNames;
-    auto channel = [&](const std::string& n) { return size_t(std::find(names.begin(), names.end(), n) - names.begin()); };
+    auto channel = [&](const std::string& n) {
+        return size_t(std::find(names.begin(), names.end(), n) - names.begin());
+    };
     REQUIRE(channel("Vector.W") < names.size());
     REQUIRE(channel("Vector.X") + 3 == channel("Vector.W"));
     // The ball's front point (depth 2) moves left as the camera moves right: by speed / 2 in
@@ -280,7 +283,8 @@ TEST_CASE("lens: the slots' pattern", "[blur][lens]") {
     s.camera.shutter = 0.5;
     s.camera.aperture = 1;
     // Centred, opening and closing shutters: the slot times fill their interval evenly.
-    for (auto [pos, lo] : {std::pair{ShutterPosition::Centred, -0.25}, {ShutterPosition::Opening, 0.0},
+    for (auto [pos, lo] : {std::pair{ShutterPosition::Centred, -0.25},
+                           {ShutterPosition::Opening, 0.0},
                            {ShutterPosition::Closing, -0.5}}) {
         s.camera.shutterPosition = pos;
         const auto slots = blurSlots(s.camera, true, true);

@@ -119,7 +119,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
     marks.assign(size_t(w) * h, uint8_t(Refine::None));
     const int bw = (w + BLOCK - 1) / BLOCK, bh = (h + BLOCK - 1) / BLOCK;
     std::vector<double> reach(size_t(bw) * bh, 0.0);  // per block: motion or circle, pixels
-    std::vector<uint8_t> edgy(size_t(bw) * bh, 0);     // per block: holds an edge
+    std::vector<uint8_t> edgy(size_t(bw) * bh, 0);    // per block: holds an edge
     auto hit = [](const Image& im, size_t i) { return std::isfinite(im.depth[i]); };
     if (blur.motion && d0 && d1) {
         for (int y = 0; y < h; ++y)
@@ -131,8 +131,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                         const size_t j = centre.index(u, v);
                         edge = hit(*d0, j) != hit(centre, j) || hit(*d1, j) != hit(centre, j);
                     }
-                const bool moved =
-                    !sameBits(d0->depth[i], centre.depth[i]) || !sameBits(d1->depth[i], centre.depth[i]);
+                const bool moved = !sameBits(d0->depth[i], centre.depth[i]) || !sameBits(d1->depth[i], centre.depth[i]);
                 uint8_t& m = marks[i];
                 if (edge)
                     m = uint8_t(Refine::Edge);
@@ -165,10 +164,10 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
                 const size_t i = centre.index(x, y);
-                const double z = hit(centre, i) ? double(centre.depth[i]) * glm::dot(cam.ray(x, y), cam.forward)
-                                                : INFINITY;
-                const double coc = std::isfinite(z) ? cocPixels(aperture, blur.focus, z, cam.tanHalfFov, h)
-                                                    : aperture * far;
+                const double z =
+                    hit(centre, i) ? double(centre.depth[i]) * glm::dot(cam.ray(x, y), cam.forward) : INFINITY;
+                const double coc =
+                    std::isfinite(z) ? cocPixels(aperture, blur.focus, z, cam.tanHalfFov, h) : aperture * far;
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
                 reach[b] = std::max(reach[b], coc);
                 if (Refine(spatial[i]) == Refine::Edge) edgy[b] = 1;  // a silhouette (hit/miss)

@@ -9,8 +9,8 @@
 //    passes is an edge (all its samples); one whose own depths differ is detail (it may stop
 //    after its first stage, when those samples agree with its centre); around the edges, every
 //    pixel within half the block's largest screen motion over half the shutter is an edge too
-//    (where a thin part seen at both ends of that half passed in between). A pixel whose three depths are the same bits keeps the closed
-//    shutter's samples, so what does not move renders as with the shutter closed.
+//    (where a thin part seen at both ends of that half passed in between). A pixel whose three depths are the same bits
+//    keeps the closed shutter's samples, so what does not move renders as with the shutter closed.
 //  - lens: a hit whose circle of confusion is half a pixel or more is detail; around the
 //    blocks holding silhouettes (the spatial refinement's edge marks), every pixel within the
 //    block's largest circle is an edge (an out-of-focus silhouette spreads that far). Edges
@@ -34,17 +34,17 @@ namespace j4d {
 /// marching and shading it need.
 struct BlurView {
     Scene scene;
-    Camera cam;  // eye on the lens; the other axes as at the slot's time
+    Camera cam;        // eye on the lens; the other axes as at the slot's time
     Vec2 shift{0, 0};  // camera-space screen offset of its rays: lens point / focus distance
     MarchSetup setup;
     std::unique_ptr<ShadingContext> ctx;
 };
 
 struct BlurFrame {
-    bool motion = false, lens = false;      // what blurs this frame
-    std::vector<BlurSlot> slots;            // BLUR_SLOTS of them when either
+    bool motion = false, lens = false;  // what blurs this frame
+    std::vector<BlurSlot> slots;        // BLUR_SLOTS of them when either
     std::vector<std::unique_ptr<BlurView>> views;
-    double focus = 0;                       // the frame's focus distance (lens)
+    double focus = 0;  // the frame's focus distance (lens)
     bool active() const { return motion || lens; }
 };
 

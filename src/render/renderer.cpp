@@ -533,7 +533,10 @@ struct Refiner {
                 std::fill_n(coneOf, SQUARES, -1);
                 for (size_t i = 0; i < n; ++i) {
                     const int q = smp[slotOf[i]].square;
-                    if (coneOf[q] < 0) coneOf[q] = cones, sum[q] = Vec4(0), lo[q] = INFINITY, hi[q] = 0, widest[q] = 0, ++cones;
+                    if (coneOf[q] < 0) {
+                        coneOf[q] = cones++;
+                        sum[q] = Vec4(0), lo[q] = INFINITY, hi[q] = 0, widest[q] = 0;
+                    }
                     sum[q] += Vec4(dx[i], dy[i], dz[i], dw[i]);
                     lo[q] = std::min(lo[q], double(t0[i])), hi[q] = std::max(hi[q], double(t1[i]));
                 }

@@ -25,7 +25,8 @@ struct EnumField {
 };
 
 using FieldRef =
-    std::variant<Field<double>, Field<int>, Field<std::optional<double>>, Field<Vec3>, Field<Vec4>, EnumField, Field<Vec2>>;
+    std::variant<Field<double>, Field<int>, Field<std::optional<double>>, Field<Vec3>, Field<Vec4>, EnumField,
+                 Field<Vec2>>;
 
 /// Wraps a capture-less lambda `Scene& -> T&` into the FieldRef alternative for T.
 template <class F>
