@@ -113,6 +113,7 @@ const char* kindName(ParamKind k) {
         case ParamKind::Integer: return "integer";
         case ParamKind::Vector3: return "vector3";
         case ParamKind::Vector4: return "vector4";
+        case ParamKind::Vector2: return "vector2";
         case ParamKind::Enum: return "enum";
         case ParamKind::NumberOrAuto: return "number_or_auto";
     }
@@ -129,7 +130,7 @@ py::list keysList() {
         d["default"] = getKey(defaults, p.path);
         d["doc"] = p.doc;
         d["choices"] = p.kind == ParamKind::Enum ? py::cast(std::vector<std::string>(p.choices)) : py::none();
-        d["components"] = (p.kind == ParamKind::Vector3 || p.kind == ParamKind::Vector4)
+        d["components"] = (p.kind == ParamKind::Vector2 || p.kind == ParamKind::Vector3 || p.kind == ParamKind::Vector4)
                               ? py::cast(std::vector<std::string>(p.choices))
                               : py::none();
         if (auto r = paramRange(p.path))

@@ -40,7 +40,7 @@ class KeysTest(unittest.TestCase):
             elif default == "auto":
                 self.assertEqual(t, "number_or_auto")
                 self.assertIsNone(k["default"])
-            elif t in ("vector3", "vector4"):
+            elif t in ("vector2", "vector3", "vector4"):
                 self.assertEqual(len(k["components"]), int(t[-1]))
                 self.assertEqual(k["default"], as_numbers(default), name)
             else:
@@ -65,7 +65,7 @@ class KeysTest(unittest.TestCase):
                 continue
             ranged += 1
             integer = k["type"] == "integer"
-            width = {"vector3": 3, "vector4": 4}.get(k["type"], 1)
+            width = {"vector2": 2, "vector3": 3, "vector4": 4}.get(k["type"], 1)
 
             def attempt(v):
                 s = julia4d.Scene()

@@ -30,7 +30,7 @@ class KeyRange(TypedDict):
 
 class KeyInfo(TypedDict):
     name: str
-    type: Literal["number", "integer", "vector3", "vector4", "enum", "number_or_auto"]
+    type: Literal["number", "integer", "vector2", "vector3", "vector4", "enum", "number_or_auto"]
     default: Any
     doc: str
     choices: Optional[List[str]]
