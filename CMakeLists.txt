@@ -160,6 +160,10 @@ if(JULIA4D_BUILD_TESTS)
   add_test(NAME studio_browser COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/studio_browser.py
            $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   set_tests_properties(studio_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 RUN_SERIAL TRUE)
+  # The default H.264 keeps the background gradient (scripts/measure-banding.py on a real clip).
+  add_test(NAME video_banding COMMAND bash ${PROJECT_SOURCE_DIR}/tests/banding_test.sh $<TARGET_FILE:julia4d>
+           ${PROJECT_SOURCE_DIR})
+  set_tests_properties(video_banding PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
   # The CI guards themselves (scripts/check-layering.sh, scripts/check-test-names.sh).
   add_test(NAME ci_scripts COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ci_scripts_test.sh ${PROJECT_SOURCE_DIR})
 endif()

@@ -11,6 +11,8 @@ packages=(
   slurmctld slurmd slurm-client munge parallel
   # julia4d studio: its HTTP server, and the browser test (headless Chromium driven by selenium)
   libcpp-httplib-dev chromium chromium-driver python3-selenium
+  # the video banding test and scripts/measure-banding.py (decoding with the ffmpeg program)
+  ffmpeg python3-numpy
   # the side-by-side timing against Mandelbulber2 (scripts/compare-mandelbulber.sh)
   mandelbulber2
   # .ci/run's fuzz stage: clang and libFuzzer (the sanitizer runtimes come with gcc-12 and clang)

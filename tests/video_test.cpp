@@ -297,3 +297,67 @@ TEST_CASE("encoder options are checked before anything is created", "[video]") {
     CHECK(problem("a.mp4", "", -1, "", "", -5) == "--bitrate: must be positive");
     CHECK(problem("a.avi", "", -1, "").rfind("--output: unknown video extension", 0) == 0);
 }
+
+TEST_CASE("--quality master writes 10-bit or lossless streams - web is the dithered 8-bit H.264", "[video]") {
+    test::TempDir dir("quality");
+    // The default look: the studio's dark gradient background, which 8-bit video bands.
+    std::vector<Image> frames;
+    for (int i = 0; i < 3; ++i) {
+        Scene s;
+        s.fractal.mu = {-0.2, 0.8, 0, 0};
+        s.image = {96, 64};
+        s.march.zResolution = 200;
+        s.camera.rotate.xz = 4.0 * i;
+        frames.push_back(render(s));
+    }
+    auto write = [&](const std::string& path, const VideoOptions& o, double minPsnr = 27) {
+        VideoSink sink(path, 96, 64, o);
+        for (size_t i = 0; i < frames.size(); ++i) sink.write(int(i), frames[i]);
+        sink.finish();
+        double worst = INFINITY;
+        VideoInfo info = readVideo(path, [&](int64_t i, const uint8_t* rgb, int, int) {
+            std::vector<uint8_t> ref = toSrgb8(frames.at(size_t(i)), false);
+            worst = std::min(worst, psnr(rgb, ref.data(), ref.size()));
+        });
+        CHECK(info.frames == 3);
+        CHECK(worst > minPsnr);  // 4:2:0 on a 96x64 fractal, against the undithered frame
+        return info;
+    };
+    VideoOptions master;
+    master.quality = "master";
+    VideoInfo hevc = write(dir / "m.mp4", master);
+    CHECK(hevc.codec == "hevc");
+    CHECK(hevc.pixFmt == "yuv420p10le");
+    VideoInfo prores = write(dir / "m.mov", master);
+    CHECK(prores.codec == "prores");
+    CHECK(prores.pixFmt.rfind("yuv444p1", 0) == 0);  // 4444: FFmpeg's decoder gives 12 bits
+    master.codec = "ffv1";
+    VideoInfo ffv1 = write(dir / "m.mkv", master, 50);  // 16-bit RGB, lossless
+    CHECK(ffv1.pixFmt == "gbrp16le");
+    // web (the default, also by name): 8-bit H.264, the same bytes every time.
+    VideoOptions web;
+    VideoInfo h264 = write(dir / "w1.mp4", web);
+    CHECK(h264.codec == "h264");
+    CHECK(h264.pixFmt == "yuv420p");
+    web.quality = "web";
+    write(dir / "w2.mp4", web);
+    CHECK(test::readText(dir / "w1.mp4") == test::readText(dir / "w2.mp4"));
+
+    // Bad values are flag errors, before anything is created.
+    VideoOptions bad;
+    bad.quality = "best";
+    VideoOptionProblem p = checkVideoOptions(dir / "x.mp4", bad);
+    CHECK(p.flag == "--quality");
+    CHECK(p.message.rfind("\"best\" is not a quality: web", 0) == 0);
+    bad.quality = "master";
+    bad.pixFmt = "yuv420p";
+    p = checkVideoOptions(dir / "x.mp4", bad);
+    CHECK(p.flag + ": " + p.message == "--quality: master is 10 bits or more, and --pix-fmt yuv420p has 8");
+    std::string tl = dir / "tl.yaml";
+    test::writeText(tl, "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 32, height: 24}\nframes: 2\n");
+    auto r = runJulia("animate " + tl + " -q -o " + (dir / "new/q.mp4") + " --quality best");
+    CHECK(r.status == 2);
+    CHECK(r.output.rfind("command line: error: --quality: \"best\" is not a quality", 0) == 0);
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+    CHECK_FALSE(std::filesystem::exists(dir / "new"));
+}

@@ -32,6 +32,7 @@ void checkVideoFlags(const std::string& output, const VideoOptions& o);
 /// The encoder flags animate and encode share.
 struct VideoFlags {
     std::string codec, preset, pixFmt;
+    std::string quality;     // web (default) | master
     std::string audioCodec;  // the soundtrack's, when the timeline has `audio:`
     bool noAudio = false;    // a silent video even when the timeline has `audio:`
     int crf = -1;

@@ -26,6 +26,7 @@ VideoOptions videoOptions(const VideoFlags& f, double fps) {
     o.preset = f.preset;
     o.bitrate = f.bitrate;
     o.pixFmt = f.pixFmt;
+    o.quality = f.quality;
     o.fps = fps;
     return o;
 }

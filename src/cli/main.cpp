@@ -59,6 +59,9 @@ static void addVideoFlags(CLI::App* cmd, cli::VideoFlags& v) {
     cmd->add_option("--bitrate", v.bitrate, "target bitrate in bits per second (instead of CRF)")
         ->check(CLI::Range(1L, 10'000'000'000L));
     cmd->add_option("--pix-fmt", v.pixFmt, "yuv420p (default), yuv444p, yuv420p10le, ...");
+    cmd->add_option("--quality", v.quality,
+                    "web (default: 8-bit H.264 tuned for smooth gradients) or master (10-bit H.265, ProRes 4444 "
+                    "in .mov, 16-bit FFV1)");
     cmd->add_option("--audio-codec", v.audioCodec,
                     "soundtrack codec: aac (.mp4 .mov default), opus (.webm .mkv default), vorbis, flac, pcm");
     cmd->add_flag("--no-audio", v.noAudio, "leave the timeline's soundtrack out of the video");

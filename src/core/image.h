@@ -3,6 +3,7 @@
 // optionally more float channels per pixel (the compositing passes: normal, position, ...).
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <string>
@@ -90,6 +91,10 @@ struct Image {
 std::vector<unsigned char> toSrgb8(const Image& img, bool dither = true);
 /// The same into a buffer the caller keeps, so a frame loop does not fault in fresh pages.
 void toSrgb8(const Image& img, std::vector<unsigned char>& out, bool dither = true);
+
+/// 16-bit sRGB (RGB, 3 words a pixel), not dithered: 65535 x the curve, within 0.005 of an 8-bit
+/// step. For video, which dithers after its own conversion to YUV (io/av_dither.h).
+void toSrgb16(const Image& img, std::vector<uint16_t>& out);
 
 /// The dither toSrgb8 adds to channel c of pixel (x, y), in LSB: triangular on (-1, 1).
 float ditherOffset(int x, int y, int c);

@@ -20,6 +20,8 @@ class VideoEncoder {
   public:
     virtual ~VideoEncoder() = default;
     virtual void write(const uint8_t* rgb) = 0;
+    virtual void write16(const uint16_t* rgb) = 0;
+    virtual bool takesDeepFrames() const = 0;
     virtual void finish() = 0;
     virtual int64_t framesWritten() const = 0;
     virtual int encodedWidth() const = 0;

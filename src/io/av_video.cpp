@@ -15,6 +15,7 @@ extern "C" {
 }
 
 #include "core/error.h"
+#include "io/av_dither.h"
 #include "io/av_raii.h"
 #include "io/av_soundtrack.h"
 #include "io/image_io.h"
@@ -57,9 +58,24 @@ struct CodecChoice {
     std::string encoder;  // libavcodec encoder name
 };
 
-CodecChoice chooseCodec(const std::string& ext, const std::string& requested) {
+// --quality web, the default: 8-bit H.264 4:2:0 that keeps the dark background gradient.
+// Measured on a 30-frame 1280x720 orbit of the defaults (scripts/measure-banding.py, docs/video.md).
+// aq-mode 3 (variance AQ biased to dark blocks) at strength 1.75 lowers the quantiser where the
+// background is flat and dark, so the dither is coded rather than smoothed away; CRF 17 (not 18)
+// gives the set back what the stronger AQ takes from textured blocks (43.9 against 44.4 dB at 18).
+constexpr const char* WEB_X264 = "aq-mode=3:aq-strength=1.75";
+constexpr int WEB_X264_CRF = 17;
+constexpr double WEB_DITHER_LUMA = 1.5, WEB_DITHER_CHROMA = 1.5;  // code values (io/av_dither.h)
+
+bool isMaster(const VideoOptions& o) {
+    return o.quality == "master";
+}
+
+CodecChoice chooseCodec(const std::string& ext, const std::string& requested, bool master) {
     std::string c = requested;
-    if (c.empty()) c = ext == ".webm" ? "vp9" : ext == ".mov" ? "prores" : "h264";
+    // --quality master: the container's 10-bit choice for editing and archiving (H.265 Main10
+    // where web gets H.264).
+    if (c.empty()) c = ext == ".webm" ? "vp9" : ext == ".mov" ? "prores" : master ? "h265" : "h264";
     static const std::vector<std::pair<std::string, std::string>> table = {
         {"h264", "libx264"},     {"x264", "libx264"},   {"h265", "libx265"},   {"hevc", "libx265"},
         {"x265", "libx265"},     {"vp9", "libvpx-vp9"}, {"av1", "libaom-av1"}, {"svtav1", "libsvtav1"},
@@ -92,12 +108,32 @@ bool isRgbFormat(AVPixelFormat f) {
     const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(f);
     return d && (d->flags & AV_PIX_FMT_FLAG_RGB);
 }
+int bitDepth(AVPixelFormat f) {
+    const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(f);
+    return d ? d->comp[0].depth : 0;
+}
+
+/// For an 8-bit planar Y, Cb, Cr format (yuv420p, yuv422p, yuv444p): its 16-bit counterpart,
+/// which libswscale converts the 16-bit RGB into before av_dither rounds it. NONE otherwise.
+AVPixelFormat deepYuv(AVPixelFormat f) {
+    const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(f);
+    if (!d || isRgbFormat(f) || d->nb_components != 3 || d->comp[0].depth != 8 || !(d->flags & AV_PIX_FMT_FLAG_PLANAR))
+        return AV_PIX_FMT_NONE;
+    for (int i = 0; i < 3; ++i)
+        if (d->comp[i].plane != i) return AV_PIX_FMT_NONE;
+    if (d->log2_chroma_w == 1 && d->log2_chroma_h == 1) return AV_PIX_FMT_YUV420P16;
+    if (d->log2_chroma_w == 1 && d->log2_chroma_h == 0) return AV_PIX_FMT_YUV422P16;
+    if (d->log2_chroma_w == 0 && d->log2_chroma_h == 0) return AV_PIX_FMT_YUV444P16;
+    return AV_PIX_FMT_NONE;
+}
 
 /// The pixel format frames are encoded in: `requested` (--pix-fmt), or the codec's usual one
 /// when it is empty. AV_PIX_FMT_NONE, with the reason in `why`, when the codec cannot take it.
 AVPixelFormat encodingPixFmt(const AVCodec* codec, const CodecChoice& choice, const std::string& requested,
-                             std::string& why) {
+                             bool master, std::string& why) {
     std::string name = requested;
+    if (name.empty() && master)  // ProRes 4444, 16-bit RGB for FFV1, else 10-bit 4:2:0
+        name = choice.encoder == "prores_ks" ? "yuv444p10le" : choice.encoder == "ffv1" ? "gbrp16le" : "yuv420p10le";
     if (name.empty())
         name = choice.encoder == "prores_ks" ? "yuv422p10le" : choice.encoder == "ffv1" ? "bgr0" : "yuv420p";
     const AVPixelFormat pix = av_get_pix_fmt(name.c_str());
@@ -119,9 +155,13 @@ AVPixelFormat encodingPixFmt(const AVCodec* codec, const CodecChoice& choice, co
 
 VideoOptionProblem detail::avCheckVideoOptions(const std::string& path, const VideoOptions& o) {
     if (!isVideoPath(path)) return {"--output", "unknown video extension in \"" + path + "\" (.mp4 .mkv .webm .mov)"};
+    if (!o.quality.empty() && o.quality != "web" && !isMaster(o))
+        return {"--quality", "\"" + o.quality +
+                                 "\" is not a quality: web (8-bit H.264 that plays everywhere, the default) or master "
+                                 "(10-bit or lossless, for editing and archiving)"};
     CodecChoice choice;
     try {
-        choice = chooseCodec(extOf(path), o.codec);
+        choice = chooseCodec(extOf(path), o.codec, isMaster(o));
     } catch (const RuntimeError& e) {
         return {"--codec", e.what()};
     }
@@ -130,7 +170,11 @@ VideoOptionProblem detail::avCheckVideoOptions(const std::string& path, const Vi
         return {"--codec", "this FFmpeg has no " + choice.encoder + " encoder for " + choice.user +
                                "; choose another (h264, vp9, ffv1 ...)"};
     std::string why;
-    if (encodingPixFmt(codec, choice, o.pixFmt, why) == AV_PIX_FMT_NONE) return {"--pix-fmt", why};
+    const AVPixelFormat pix = encodingPixFmt(codec, choice, o.pixFmt, isMaster(o), why);
+    if (pix == AV_PIX_FMT_NONE) return {"--pix-fmt", why};
+    if (isMaster(o) && bitDepth(pix) < 10)
+        return {"--quality", "master is 10 bits or more, and --pix-fmt " + o.pixFmt + " has " +
+                                 std::to_string(bitDepth(pix))};
     bool x26x = choice.encoder == "libx264" || choice.encoder == "libx265";
     bool crfCodec =
         x26x || choice.encoder == "libvpx-vp9" || choice.encoder == "libaom-av1" || choice.encoder == "libsvtav1";
@@ -177,13 +221,27 @@ struct Impl {
     FramePtr frame;
     PacketPtr packet;
     SwsPtr sws;
+    // YUV formats take 16-bit RGB (8-bit input is widened); 8-bit YUV is converted into `deep`
+    // (its 16-bit counterpart) and rounded by av_dither. 8-bit RGB (FFV1's bgr0) takes the
+    // dithered bytes as they are, so frames round-trip exactly.
+    bool deepInput = false;
+    FramePtr deep;
+    std::vector<detail::PlaneDither> dither;
     std::vector<uint8_t> padded;
+    std::vector<uint16_t> padded16, widened;
     int64_t count = 0;
     bool finished = false;
     std::string codecUser;
     std::unique_ptr<ScopedTemporary> registered;
     double fps = 30;
     std::unique_ptr<detail::SoundtrackEncoder> audio;  // after fmt: destroyed before it
+
+    void send() {
+        frame->pts = count++;
+        checkAv(avcodec_send_frame(enc.get(), frame.get()), "encoding with " + codecUser);
+        drain();
+        if (audio) audio->encodeUntil(double(count) / fps);
+    }
 
     void drain() {
         for (;;) {
@@ -203,6 +261,8 @@ class Encoder final : public VideoEncoder {
     Encoder(const std::string& path, int width, int height, const VideoOptions& o);
     ~Encoder() override;
     void write(const uint8_t* rgb) override;
+    void write16(const uint16_t* rgb) override;
+    bool takesDeepFrames() const override;
     void finish() override;
     int64_t framesWritten() const override;
     int encodedWidth() const override;
@@ -227,7 +287,7 @@ Encoder::Encoder(const std::string& path, int width, int height, const VideoOpti
     m->height = height;
     std::string ext = extOf(path);
     if (!isVideoPath(path)) throw RuntimeError(path + ": unknown video extension (use .mp4, .mkv, .webm or .mov)");
-    CodecChoice choice = chooseCodec(ext, o.codec);
+    CodecChoice choice = chooseCodec(ext, o.codec, isMaster(o));
     m->codecUser = choice.user;
 
     const AVCodec* codec = avcodec_find_encoder_by_name(choice.encoder.c_str());
@@ -236,7 +296,7 @@ Encoder::Encoder(const std::string& path, int width, int height, const VideoOpti
                            "; choose another --codec (h264, vp9, ffv1 ...)");
 
     std::string why;
-    const AVPixelFormat pix = encodingPixFmt(codec, choice, o.pixFmt, why);
+    const AVPixelFormat pix = encodingPixFmt(codec, choice, o.pixFmt, isMaster(o), why);
     if (pix == AV_PIX_FMT_NONE) throw RuntimeError("--pix-fmt: " + why);
     m->encW = subsampled(pix) ? (width + 1) & ~1 : width;
     m->encH = subsampled(pix) ? (height + 1) & ~1 : height;
@@ -271,7 +331,8 @@ Encoder::Encoder(const std::string& path, int width, int height, const VideoOpti
         c->bit_rate = o.bitrate;
     } else if (x26x || choice.encoder == "libvpx-vp9" || choice.encoder == "libaom-av1" ||
                choice.encoder == "libsvtav1") {
-        int crf = o.crf >= 0 ? o.crf : x26x ? 18 : 24;
+        const bool web264 = choice.encoder == "libx264" && bitDepth(pix) == 8;
+        int crf = o.crf >= 0 ? o.crf : web264 ? WEB_X264_CRF : x26x ? 18 : 24;
         if (choice.encoder == "libsvtav1")
             av_opt_set_int(c->priv_data, "crf", crf, 0);
         else
@@ -291,6 +352,8 @@ Encoder::Encoder(const std::string& path, int width, int height, const VideoOpti
         const char* preset = !o.preset.empty() ? o.preset.c_str() : choice.encoder == "libx264" ? "faster" : "medium";
         checkAv(av_opt_set(c->priv_data, "preset", preset, 0), "setting --preset for " + choice.user);
         if (choice.encoder == "libx265") av_opt_set(c->priv_data, "x265-params", "log-level=error", 0);
+        if (choice.encoder == "libx264" && bitDepth(pix) == 8)
+            checkAv(av_opt_set(c->priv_data, "x264-params", WEB_X264, 0), "setting x264's parameters");
     } else if (!o.preset.empty()) {
         if (choice.encoder == "libvpx-vp9" || choice.encoder == "libaom-av1")
             checkAv(av_opt_set(c->priv_data, "cpu-used", o.preset.c_str(), 0),
@@ -306,6 +369,7 @@ Encoder::Encoder(const std::string& path, int width, int height, const VideoOpti
         av_opt_set_int(c->priv_data, "row-mt", 1, 0);
     }
     if (choice.encoder == "ffv1") av_opt_set_int(c->priv_data, "level", 3, 0);
+    if (choice.encoder == "libvpx-vp9" && bitDepth(pix) > 8) av_opt_set_int(c->priv_data, "profile", 2, 0);
 
     checkAv(avcodec_open2(c, codec, nullptr), "opening encoder " + choice.encoder);
     m->stream = avformat_new_stream(m->fmt.get(), nullptr);
@@ -333,7 +397,26 @@ Encoder::Encoder(const std::string& path, int width, int height, const VideoOpti
     m->frame->height = m->encH;
     checkAv(av_frame_get_buffer(m->frame.get(), 0), "allocating a video frame");
     m->packet.reset(av_packet_alloc());
-    m->sws.reset(sws_getContext(m->encW, m->encH, AV_PIX_FMT_RGB24, m->encW, m->encH, pix,
+    m->deepInput = !(isRgbFormat(pix) && bitDepth(pix) == 8);
+    AVPixelFormat converted = pix;
+    if (const AVPixelFormat d = deepYuv(pix); d != AV_PIX_FMT_NONE) {
+        converted = d;
+        m->deep.reset(av_frame_alloc());
+        m->deep->format = d;
+        m->deep->width = m->encW;
+        m->deep->height = m->encH;
+        checkAv(av_frame_get_buffer(m->deep.get(), 0), "allocating a video frame");
+        const AVPixFmtDescriptor* desc = av_pix_fmt_desc_get(pix);
+        for (int p = 0; p < 3; ++p) {
+            const int w = p ? AV_CEIL_RSHIFT(m->encW, desc->log2_chroma_w) : m->encW;
+            const int h = p ? AV_CEIL_RSHIFT(m->encH, desc->log2_chroma_h) : m->encH;
+            const bool limited = c->color_range != AVCOL_RANGE_JPEG;
+            m->dither.emplace_back(w, h, p, p ? WEB_DITHER_CHROMA : WEB_DITHER_LUMA, limited ? 16 : 0,
+                                   limited ? (p ? 240 : 235) : 255);
+        }
+    }
+    const AVPixelFormat input = m->deepInput ? AV_PIX_FMT_RGB48 : AV_PIX_FMT_RGB24;
+    m->sws.reset(sws_getContext(m->encW, m->encH, input, m->encW, m->encH, converted,
                                 SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP, nullptr,
                                 nullptr, nullptr));
     if (!m->sws) throw RuntimeError("libswscale cannot convert RGB to " + std::string(av_get_pix_fmt_name(pix)));
@@ -350,29 +433,69 @@ Encoder::~Encoder() {
     }
 }
 
-void Encoder::write(const uint8_t* rgb) {
-    const uint8_t* src = rgb;
-    int stride = m->width * 3;
-    if (m->encW != m->width || m->encH != m->height) {
-        // Pad by repeating the last column and row.
-        m->padded.resize(size_t(m->encW) * m->encH * 3);
-        for (int y = 0; y < m->encH; ++y) {
-            const uint8_t* row = rgb + size_t(std::min(y, m->height - 1)) * stride;
-            uint8_t* out = &m->padded[size_t(y) * m->encW * 3];
-            std::copy(row, row + stride, out);
-            if (m->encW > m->width) std::copy(row + stride - 3, row + stride, out + stride);
-        }
-        src = m->padded.data();
-        stride = m->encW * 3;
+namespace {
+
+/// `rgb` (width x height pixels of 3 samples) padded to encW x encH by repeating the last column
+/// and row, into `out`; or `rgb` itself where no padding is needed.
+template <class T>
+const T* padFrame(const T* rgb, int width, int height, int encW, int encH, std::vector<T>& out) {
+    if (encW == width && encH == height) return rgb;
+    const int stride = width * 3;
+    out.resize(size_t(encW) * encH * 3);
+    for (int y = 0; y < encH; ++y) {
+        const T* row = rgb + size_t(std::min(y, height - 1)) * stride;
+        T* o = &out[size_t(y) * encW * 3];
+        std::copy(row, row + stride, o);
+        if (encW > width) std::copy(row + stride - 3, row + stride, o + stride);
     }
+    return out.data();
+}
+
+}  // namespace
+
+void Encoder::write(const uint8_t* rgb) {
+    if (m->deepInput) {
+        // 8-bit frames (a kept or assembled sequence) into the 16-bit path: 257 x v is v / 255.
+        m->widened.resize(size_t(m->width) * m->height * 3);
+        std::transform(rgb, rgb + m->widened.size(), m->widened.begin(), [](uint8_t v) { return uint16_t(v * 257); });
+        write16(m->widened.data());
+        return;
+    }
+    const uint8_t* src = padFrame(rgb, m->width, m->height, m->encW, m->encH, m->padded);
     checkAv(av_frame_make_writable(m->frame.get()), "preparing a video frame");
     const uint8_t* planes[1] = {src};
-    int strides[1] = {stride};
+    int strides[1] = {m->encW * 3};
     sws_scale(m->sws.get(), planes, strides, 0, m->encH, m->frame->data, m->frame->linesize);
-    m->frame->pts = m->count++;
-    checkAv(avcodec_send_frame(m->enc.get(), m->frame.get()), "encoding with " + m->codecUser);
-    m->drain();
-    if (m->audio) m->audio->encodeUntil(double(m->count) / m->fps);
+    m->send();
+}
+
+void Encoder::write16(const uint16_t* rgb) {
+    if (!m->deepInput) {
+        // An 8-bit RGB stream takes the renderer's dithered bytes (takesDeepFrames() is false);
+        // 16-bit frames given anyway are rounded.
+        std::vector<uint8_t> bytes(size_t(m->width) * m->height * 3);
+        std::transform(rgb, rgb + bytes.size(), bytes.begin(),
+                       [](uint16_t v) { return uint8_t((uint32_t(v) * 255 + 32767) / 65535); });
+        write(bytes.data());
+        return;
+    }
+    const uint16_t* src = padFrame(rgb, m->width, m->height, m->encW, m->encH, m->padded16);
+    checkAv(av_frame_make_writable(m->frame.get()), "preparing a video frame");
+    const uint8_t* planes[1] = {reinterpret_cast<const uint8_t*>(src)};
+    int strides[1] = {m->encW * 6};
+    if (m->deep) {
+        sws_scale(m->sws.get(), planes, strides, 0, m->encH, m->deep->data, m->deep->linesize);
+        for (int p = 0; p < 3; ++p)
+            m->dither[p].apply(reinterpret_cast<const uint16_t*>(m->deep->data[p]), m->deep->linesize[p] / 2,
+                               m->frame->data[p], m->frame->linesize[p]);
+    } else {
+        sws_scale(m->sws.get(), planes, strides, 0, m->encH, m->frame->data, m->frame->linesize);
+    }
+    m->send();
+}
+
+bool Encoder::takesDeepFrames() const {
+    return m->deepInput;
 }
 
 void Encoder::finish() {
@@ -454,8 +577,9 @@ VideoInfo detail::avReadVideo(const std::string& path, const VideoFrameFn& onFra
                                              SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT, nullptr, nullptr,
                                              nullptr));
                     const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
-                    sws_setColorspaceDetails(sws.get(), bt709, frame->color_range == AVCOL_RANGE_JPEG ? 1 : 0, bt709, 1,
-                                             0, 1 << 16, 1 << 16);
+                    // RGB (FFV1) is full range whatever its tag says.
+                    const bool full = frame->color_range == AVCOL_RANGE_JPEG || isRgbFormat(AVPixelFormat(frame->format));
+                    sws_setColorspaceDetails(sws.get(), bt709, full ? 1 : 0, bt709, 1, 0, 1 << 16, 1 << 16);
                     rgb.resize(size_t(frame->width) * frame->height * 3);
                 }
                 uint8_t* planes[1] = {rgb.data()};

@@ -29,8 +29,13 @@ void VideoSink::write(int index, const Image& img) {
         throw RuntimeError(fmt::format("frame {} is {}x{}, the video {}x{}: a video has one frame size", index,
                                        img.width, img.height, m_width, m_height));
     if (!m_keep.empty()) writeImage(img, framePath(m_keep, index));
-    toSrgb8(img, m_rgb);
-    m_writer.write(m_rgb.data());
+    if (m_writer.takesDeepFrames()) {
+        toSrgb16(img, m_rgb16);
+        m_writer.write16(m_rgb16.data());
+    } else {
+        toSrgb8(img, m_rgb);
+        m_writer.write(m_rgb.data());
+    }
 }
 
 void VideoSink::writeExisting(int index, const std::vector<uint8_t>& rgb) {

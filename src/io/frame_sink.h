@@ -55,6 +55,7 @@ class VideoSink : public FrameSink {
     VideoWriter m_writer;
     std::string m_keep;
     std::vector<unsigned char> m_rgb;
+    std::vector<uint16_t> m_rgb16;  // for YUV streams, which dither after their own conversion
 };
 
 }  // namespace j4d

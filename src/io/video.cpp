@@ -50,6 +50,12 @@ VideoWriter::~VideoWriter() = default;
 void VideoWriter::write(const uint8_t* rgb) {
     m->write(rgb);
 }
+void VideoWriter::write16(const uint16_t* rgb) {
+    m->write16(rgb);
+}
+bool VideoWriter::takesDeepFrames() const {
+    return m->takesDeepFrames();
+}
 void VideoWriter::finish() {
     m->finish();
 }

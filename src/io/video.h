@@ -4,9 +4,12 @@
 //
 // Container by extension: .mp4 .mkv .webm .mov. Codecs (--codec): h264 (libx264, the default
 // for .mp4/.mkv), h265 (libx265), vp9 (libvpx-vp9, default for .webm), av1 (libaom-av1),
-// prores (prores_ks, default for .mov), ffv1 (lossless; .mkv). Frames arrive as 8-bit sRGB RGB
-// and are converted with BT.709 matrices; streams are tagged BT.709 (primaries, transfer,
-// matrix) with limited range, or as full-range RGB for ffv1, which keeps the frames bit-exact.
+// prores (prores_ks, default for .mov), ffv1 (lossless; .mkv). Frames arrive as 16-bit sRGB
+// (or 8-bit, widened) and are converted with BT.709 matrices; 8-bit YUV is dithered after that
+// conversion (io/av_dither.h). Streams are tagged BT.709 (primaries, transfer, matrix) with
+// limited range, or as full-range RGB for ffv1, which takes the renderer's dithered 8-bit frames
+// and keeps them bit-exact. Quality "web" (the default) is 8-bit H.264 tuned for smooth
+// gradients; "master" 10-bit or better (H.265 Main10, ProRes 4444, VP9 profile 2, 16-bit FFV1).
 // Subsampled formats (yuv420p) need even sizes: an odd width or height is padded by one
 // repeated edge column or row.
 // The file is written under a temporary name and renamed by finish(); a writer destroyed
@@ -26,10 +29,12 @@ class VideoEncoder;  // io/av_module.h
 struct VideoOptions {
     double fps = 30;
     std::string codec;    // "" = the container's default
-    int crf = -1;         // -1 = codec default (h264/h265: 18, vp9/av1: 24)
+    int crf = -1;         // -1 = codec default (8-bit h264: 17, h265: 18, vp9/av1: 24)
     std::string preset;   // "" = faster (x264), medium (x265)
     int64_t bitrate = 0;  // bits per second; 0 = constant quality (CRF)
-    std::string pixFmt;   // "" = yuv420p (prores: yuv422p10le, ffv1: bgr0)
+    std::string pixFmt;   // "" = yuv420p (prores: yuv422p10le, ffv1: bgr0); see quality
+    std::string quality;  // "" or "web"; "master": h265 by default, 10-bit (prores: yuv444p10le,
+                          // ffv1: gbrp16le, others yuv420p10le)
     std::string title;    // container metadata
     std::string comment;
     SoundtrackOptions audio;  // a soundtrack to mux in (io/audio_mux.h); file "" = silent
@@ -59,6 +64,11 @@ class VideoWriter {
 
     /// Encodes one frame: width * height * 3 bytes of sRGB RGB, rows top to bottom.
     void write(const uint8_t* rgb);
+    /// The same from 16-bit sRGB, undithered: what YUV streams want (takesDeepFrames()).
+    void write16(const uint16_t* rgb);
+    /// True when write16() is the better input (YUV streams); false for 8-bit RGB (ffv1's bgr0),
+    /// which takes the renderer's dithered bytes through write().
+    bool takesDeepFrames() const;
     /// Flushes the encoder, writes the trailer and renames the file into place.
     void finish();
     int64_t framesWritten() const;
