@@ -1,4 +1,4 @@
-// libjulia4d_av.so: the YUV dither of 8-bit video (io/av_dither.h).
+// libjulia4d_av.so: the RGB to YUV conversion and dither of 8-bit video (io/av_dither.h).
 #include "io/av_dither.h"
 
 #include <algorithm>
@@ -18,27 +18,82 @@ int32_t yuvDitherOffset(int x, int y, int plane) {
     return int32_t(r2 >> 16) + int32_t(ign >> 32) - 65536;
 }
 
-PlaneDither::PlaneDither(int width, int height, int plane, double amplitude, int lo, int hi)
-    : m_width(width), m_height(height), m_lo(lo), m_hi(hi), m_offset(size_t(width) * height) {
-    // In 1/256 code value; integer arithmetic, so every machine makes the same table.
-    const int64_t amp = std::lround(amplitude * 256);
-    for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x)
-            m_offset[size_t(y) * width + x] = int16_t(128 + (int64_t(yuvDitherOffset(x, y, plane)) * amp >> 16));
+YuvDither::YuvDither(int width, int height, int log2W, int log2H, bool limited, double amplitudeLuma,
+                     double amplitudeChroma)
+    : m_width(width),
+      m_height(height),
+      m_log2W(log2W),
+      m_log2H(log2H),
+      m_chromaW((width + (1 << log2W) - 1) >> log2W),
+      m_chromaH((height + (1 << log2H) - 1) >> log2H),
+      m_limited(limited) {
+    for (int p = 0; p < 3; ++p) {
+        const int w = p ? m_chromaW : width, h = p ? m_chromaH : height;
+        const double amp = (p ? amplitudeChroma : amplitudeLuma) / 65536.0;
+        m_noise[p].resize(size_t(w) * h);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) m_noise[p][size_t(y) * w + x] = float(0.5 + amp * yuvDitherOffset(x, y, p));
+    }
 }
 
-void PlaneDither::apply(const uint16_t* in, int inStride, uint8_t* out, int outStride) const {
-    const int32_t lo16 = m_lo << 8, hi16 = m_hi << 8;
-    for (int y = 0; y < m_height; ++y) {
-        const uint16_t* s = in + size_t(y) * inStride;
-        const int16_t* d = &m_offset[size_t(y) * m_width];
-        uint8_t* o = out + size_t(y) * outStride;
-        for (int x = 0; x < m_width; ++x) {
-            const int32_t v = s[x];
-            const int32_t e = v == lo16 ? m_lo : v == hi16 ? m_hi : (v + d[x]) >> 8;
-            o[x] = uint8_t(std::clamp(e, m_lo, m_hi));
+namespace {
+
+constexpr float KR = 0.2126f, KB = 0.0722f, KG = 1.0f - KR - KB;  // BT.709
+
+/// The chroma planes for blocks of BW x BH pixels (the frame's size is a multiple of them:
+/// the encoder pads 4:2:0 and 4:2:2 frames to even sizes).
+template <int BW, int BH>
+void chromaRows(const uint16_t* rgb, int width, int chromaW, int chromaH, float cs, float lo, float hi,
+                const std::vector<float>& nb, const std::vector<float>& nr, uint8_t* ob, int sb, uint8_t* orr,
+                int sr) {
+    constexpr float inv = 1.0f / float(BW * BH);
+    for (int cy = 0; cy < chromaH; ++cy) {
+        const float* nbr = &nb[size_t(cy) * chromaW];
+        const float* nrr = &nr[size_t(cy) * chromaW];
+        uint8_t* b8 = ob + size_t(cy) * sb;
+        uint8_t* r8 = orr + size_t(cy) * sr;
+        for (int cx = 0; cx < chromaW; ++cx) {
+            float r = 0, g = 0, b = 0;
+            bool grey = true;
+            for (int dy = 0; dy < BH; ++dy) {
+                const uint16_t* p = rgb + (size_t(cy * BH + dy) * width + size_t(cx) * BW) * 3;
+                for (int dx = 0; dx < BW; ++dx, p += 3) {
+                    r += float(p[0]);
+                    g += float(p[1]);
+                    b += float(p[2]);
+                    grey &= p[0] == p[1] && p[1] == p[2];
+                }
+            }
+            const float luma = KR * r + KG * g + KB * b;
+            // The noise includes the rounding half, and every value is positive: int() floors.
+            const float vb = grey ? 128.5f : 128.0f + cs * inv * (b - luma) * (0.5f / (1.0f - KB)) + nbr[cx];
+            const float vr = grey ? 128.5f : 128.0f + cs * inv * (r - luma) * (0.5f / (1.0f - KR)) + nrr[cx];
+            b8[cx] = uint8_t(std::clamp(float(int(vb)), lo, hi));
+            r8[cx] = uint8_t(std::clamp(float(int(vr)), lo, hi));
         }
     }
+}
+
+}  // namespace
+
+void YuvDither::convert(const uint16_t* rgb, uint8_t* const planes[3], const int strides[3]) const {
+    // BT.709 on the sRGB values (the matrix video applies to gamma-encoded RGB).
+    const float ys = (m_limited ? 219.0f : 255.0f) / 65535.0f, cs = (m_limited ? 224.0f : 255.0f) / 65535.0f;
+    const float lo = m_limited ? 16.0f : 0.0f, yMax = m_limited ? 235.0f : 255.0f, cMax = m_limited ? 240.0f : 255.0f;
+    for (int y = 0; y < m_height; ++y) {
+        const uint16_t* s = rgb + size_t(y) * m_width * 3;
+        const float* n = &m_noise[0][size_t(y) * m_width];
+        uint8_t* o = planes[0] + size_t(y) * strides[0];
+        for (int x = 0; x < m_width; ++x) {
+            const uint32_t r = s[3 * x], g = s[3 * x + 1], b = s[3 * x + 2];
+            float v = lo + ys * (KR * float(r) + KG * float(g) + KB * float(b)) + n[x];
+            v = (r | g | b) == 0 ? lo : (r & g & b) == 65535 ? yMax : v;  // black and white stay exact
+            o[x] = uint8_t(std::clamp(float(int(v)), lo, yMax));
+        }
+    }
+    const auto rows = m_log2W ? (m_log2H ? chromaRows<2, 2> : chromaRows<2, 1>) : (m_log2H ? chromaRows<1, 2> : chromaRows<1, 1>);
+    rows(rgb, m_width, m_chromaW, m_chromaH, cs, lo, cMax, m_noise[1], m_noise[2], planes[1], strides[1], planes[2],
+         strides[2]);
 }
 
 }  // namespace j4d::detail

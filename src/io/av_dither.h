@@ -1,12 +1,13 @@
 #pragma once
-// The dither of 8-bit YUV video (io/video.h). Frames reach the encoder as 16-bit sRGB; libswscale
-// converts them to 16-bit YUV, and each plane is rounded to 8 bits here with triangular noise
-// added in the YUV code values themselves. Dithering the RGB bytes instead (as stills are) leaves
-// the luma only a quarter of an LSB of noise after the matrix, and the chroma half of that after
-// 4:2:0 averaging: x264 quantises it away and the dark background bands. The pattern is a
-// function of (x, y, plane) only, the same in every frame: a still background stays still,
-// P-frames skip it, and an I-frame codes the same pixels again instead of a new pattern.
-// Private to the module.
+// The RGB to YUV conversion and dither of 8-bit YUV video (io/video.h). Frames reach the
+// encoder as 16-bit sRGB; each is converted here with the BT.709 matrix in float, and every
+// plane is rounded to 8 bits with triangular noise added in the YUV code values themselves.
+// Dithering the RGB bytes instead (as stills are) leaves the luma only a quarter of an LSB of
+// noise after the matrix, and the chroma half of that after 4:2:0 averaging: x264 quantises it
+// away and the dark background bands. The pattern is a function of (x, y, plane) only, the same
+// in every frame: a still background stays still, P-frames skip it, and an I-frame codes the
+// same pixels again instead of a new pattern. (libswscale's 16-bit RGB to YUV takes 20-28 ms a
+// 720p frame on this machine, this 6 ms, libswscale's 8-bit path 3-4 ms.) Private to the module.
 
 #include <cstdint>
 #include <vector>
@@ -17,21 +18,22 @@ namespace j4d::detail {
 /// 1/65536 of a code value: the sum of two low-discrepancy 16-bit fractions, less one.
 int32_t yuvDitherOffset(int x, int y, int plane);
 
-/// One plane's dither, made once for the frame size: 16-bit samples (256 x the 8-bit code value,
-/// as libswscale's 16-bit YUV holds them) to 8-bit ones, with `amplitude` code values of noise
-/// (the triangle's half width). Results stay within [lo, hi], the legal range of limited-range
-/// video (16-235 luma, 16-240 chroma), and a sample exactly at lo or hi (black, white) stays exact.
-class PlaneDither {
+/// Converts frames of one size to planar 8-bit Y, Cb, Cr with chroma subsampled by 2^log2W
+/// across and 2^log2H down (0 or 1; the size a multiple of the block), as the box average of
+/// the sRGB values (so chroma is sited at the block's centre), limited range (16-235, 16-240) or full, with `amplitude` code values of noise (the
+/// triangle's half width) in every plane. Black and white stay exact, as does the chroma of a
+/// grey block.
+class YuvDither {
   public:
-    PlaneDither(int width, int height, int plane, double amplitude, int lo, int hi);
-    /// Strides in samples (in) and bytes (out).
-    void apply(const uint16_t* in, int inStride, uint8_t* out, int outStride) const;
-    int width() const { return m_width; }
-    int height() const { return m_height; }
+    YuvDither(int width, int height, int log2W, int log2H, bool limited, double amplitudeLuma,
+              double amplitudeChroma);
+    /// rgb: width x height pixels of 3 16-bit sRGB samples; planes and strides (bytes) as in an AVFrame.
+    void convert(const uint16_t* rgb, uint8_t* const planes[3], const int strides[3]) const;
 
   private:
-    int m_width = 0, m_height = 0, m_lo = 0, m_hi = 255;
-    std::vector<int16_t> m_offset;  // the noise plus the rounding half, in 1/256 code value
+    int m_width, m_height, m_log2W, m_log2H, m_chromaW, m_chromaH;
+    bool m_limited;
+    std::vector<float> m_noise[3];  // per plane, in code values, plus the rounding half
 };
 
 }  // namespace j4d::detail

@@ -61,10 +61,11 @@ struct CodecChoice {
 // --quality web, the default: 8-bit H.264 4:2:0 that keeps the dark background gradient.
 // Measured on a 30-frame 1280x720 orbit of the defaults (scripts/measure-banding.py, docs/video.md).
 // aq-mode 3 (variance AQ biased to dark blocks) at strength 1.75 lowers the quantiser where the
-// background is flat and dark, so the dither is coded rather than smoothed away; CRF 17 (not 18)
-// gives the set back what the stronger AQ takes from textured blocks (43.9 against 44.4 dB at 18).
+// background is flat and dark, so the dither is coded rather than smoothed away; CRF 16 (not 18)
+// gives the set back what the stronger AQ takes from its textured blocks (the set's luma PSNR:
+// 44.3 dB, as before; 43.8 at CRF 17), for 2.3 times the bits.
 constexpr const char* WEB_X264 = "aq-mode=3:aq-strength=1.75";
-constexpr int WEB_X264_CRF = 17;
+constexpr int WEB_X264_CRF = 16;
 constexpr double WEB_DITHER_LUMA = 1.5, WEB_DITHER_CHROMA = 1.5;  // code values (io/av_dither.h)
 
 bool isMaster(const VideoOptions& o) {
@@ -113,18 +114,15 @@ int bitDepth(AVPixelFormat f) {
     return d ? d->comp[0].depth : 0;
 }
 
-/// For an 8-bit planar Y, Cb, Cr format (yuv420p, yuv422p, yuv444p): its 16-bit counterpart,
-/// which libswscale converts the 16-bit RGB into before av_dither rounds it. NONE otherwise.
-AVPixelFormat deepYuv(AVPixelFormat f) {
+/// True for the 8-bit planar Y, Cb, Cr formats (yuv420p, yuv422p, yuv444p, ...) that av_dither
+/// converts to itself; the others go through libswscale.
+bool ditheredYuv(AVPixelFormat f) {
     const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(f);
     if (!d || isRgbFormat(f) || d->nb_components != 3 || d->comp[0].depth != 8 || !(d->flags & AV_PIX_FMT_FLAG_PLANAR))
-        return AV_PIX_FMT_NONE;
+        return false;
     for (int i = 0; i < 3; ++i)
-        if (d->comp[i].plane != i) return AV_PIX_FMT_NONE;
-    if (d->log2_chroma_w == 1 && d->log2_chroma_h == 1) return AV_PIX_FMT_YUV420P16;
-    if (d->log2_chroma_w == 1 && d->log2_chroma_h == 0) return AV_PIX_FMT_YUV422P16;
-    if (d->log2_chroma_w == 0 && d->log2_chroma_h == 0) return AV_PIX_FMT_YUV444P16;
-    return AV_PIX_FMT_NONE;
+        if (d->comp[i].plane != i || d->comp[i].step != 1) return false;
+    return d->log2_chroma_w <= 1 && d->log2_chroma_h <= 1;
 }
 
 /// The pixel format frames are encoded in: `requested` (--pix-fmt), or the codec's usual one
@@ -221,12 +219,11 @@ struct Impl {
     FramePtr frame;
     PacketPtr packet;
     SwsPtr sws;
-    // YUV formats take 16-bit RGB (8-bit input is widened); 8-bit YUV is converted into `deep`
-    // (its 16-bit counterpart) and rounded by av_dither. 8-bit RGB (FFV1's bgr0) takes the
-    // dithered bytes as they are, so frames round-trip exactly.
+    // YUV formats take 16-bit RGB (8-bit input is widened); 8-bit YUV is converted and dithered
+    // by av_dither, the rest by libswscale. 8-bit RGB (FFV1's bgr0) takes the dithered bytes as
+    // they are, so frames round-trip exactly.
     bool deepInput = false;
-    FramePtr deep;
-    std::vector<detail::PlaneDither> dither;
+    std::unique_ptr<detail::YuvDither> dither;
     std::vector<uint8_t> padded;
     std::vector<uint16_t> padded16, widened;
     int64_t count = 0;
@@ -323,6 +320,8 @@ Encoder::Encoder(const std::string& path, int width, int height, const VideoOpti
         c->color_range = AVCOL_RANGE_MPEG;
     }
     c->color_primaries = AVCOL_PRI_BT709;
+    // av_dither averages each chroma block, which sites chroma at its centre.
+    if (ditheredYuv(pix) && subsampled(pix)) c->chroma_sample_location = AVCHROMA_LOC_CENTER;
     c->color_trc = AVCOL_TRC_BT709;
     if (m->fmt->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
 
@@ -398,25 +397,15 @@ Encoder::Encoder(const std::string& path, int width, int height, const VideoOpti
     checkAv(av_frame_get_buffer(m->frame.get(), 0), "allocating a video frame");
     m->packet.reset(av_packet_alloc());
     m->deepInput = !(isRgbFormat(pix) && bitDepth(pix) == 8);
-    AVPixelFormat converted = pix;
-    if (const AVPixelFormat d = deepYuv(pix); d != AV_PIX_FMT_NONE) {
-        converted = d;
-        m->deep.reset(av_frame_alloc());
-        m->deep->format = d;
-        m->deep->width = m->encW;
-        m->deep->height = m->encH;
-        checkAv(av_frame_get_buffer(m->deep.get(), 0), "allocating a video frame");
+    if (ditheredYuv(pix)) {
         const AVPixFmtDescriptor* desc = av_pix_fmt_desc_get(pix);
-        for (int p = 0; p < 3; ++p) {
-            const int w = p ? AV_CEIL_RSHIFT(m->encW, desc->log2_chroma_w) : m->encW;
-            const int h = p ? AV_CEIL_RSHIFT(m->encH, desc->log2_chroma_h) : m->encH;
-            const bool limited = c->color_range != AVCOL_RANGE_JPEG;
-            m->dither.emplace_back(w, h, p, p ? WEB_DITHER_CHROMA : WEB_DITHER_LUMA, limited ? 16 : 0,
-                                   limited ? (p ? 240 : 235) : 255);
-        }
+        m->dither = std::make_unique<detail::YuvDither>(m->encW, m->encH, desc->log2_chroma_w, desc->log2_chroma_h,
+                                                        c->color_range != AVCOL_RANGE_JPEG, WEB_DITHER_LUMA,
+                                                        WEB_DITHER_CHROMA);
+        return;
     }
     const AVPixelFormat input = m->deepInput ? AV_PIX_FMT_RGB48 : AV_PIX_FMT_RGB24;
-    m->sws.reset(sws_getContext(m->encW, m->encH, input, m->encW, m->encH, converted,
+    m->sws.reset(sws_getContext(m->encW, m->encH, input, m->encW, m->encH, pix,
                                 SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP, nullptr,
                                 nullptr, nullptr));
     if (!m->sws) throw RuntimeError("libswscale cannot convert RGB to " + std::string(av_get_pix_fmt_name(pix)));
@@ -483,11 +472,8 @@ void Encoder::write16(const uint16_t* rgb) {
     checkAv(av_frame_make_writable(m->frame.get()), "preparing a video frame");
     const uint8_t* planes[1] = {reinterpret_cast<const uint8_t*>(src)};
     int strides[1] = {m->encW * 6};
-    if (m->deep) {
-        sws_scale(m->sws.get(), planes, strides, 0, m->encH, m->deep->data, m->deep->linesize);
-        for (int p = 0; p < 3; ++p)
-            m->dither[p].apply(reinterpret_cast<const uint16_t*>(m->deep->data[p]), m->deep->linesize[p] / 2,
-                               m->frame->data[p], m->frame->linesize[p]);
+    if (m->dither) {
+        m->dither->convert(src, m->frame->data, m->frame->linesize);
     } else {
         sws_scale(m->sws.get(), planes, strides, 0, m->encH, m->frame->data, m->frame->linesize);
     }

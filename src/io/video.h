@@ -29,7 +29,7 @@ class VideoEncoder;  // io/av_module.h
 struct VideoOptions {
     double fps = 30;
     std::string codec;    // "" = the container's default
-    int crf = -1;         // -1 = codec default (8-bit h264: 17, h265: 18, vp9/av1: 24)
+    int crf = -1;         // -1 = codec default (8-bit h264: 16, h265: 18, vp9/av1: 24)
     std::string preset;   // "" = faster (x264), medium (x265)
     int64_t bitrate = 0;  // bits per second; 0 = constant quality (CRF)
     std::string pixFmt;   // "" = yuv420p (prores: yuv422p10le, ffv1: bgr0); see quality
