@@ -153,11 +153,12 @@ def measure(video, alpha_pattern):
 def stretched_crop(video, spec, out):
     """A crop of one decoded frame, contrast stretched to the full range, 4x nearest neighbour."""
     x, y, w, h, frame = (int(v) for v in spec.split(","))
-    vf = (f"select=eq(n\\,{frame}),crop={w}:{h}:{x}:{y},format=rgb24,"
+    # 16-bit RGB, so a 10-bit stream's steps are not those of an 8-bit conversion.
+    vf = (f"select=eq(n\\,{frame}),crop={w}:{h}:{x}:{y},format=rgb48le,"
           f"scale={4 * w}:{4 * h}:flags=neighbor")
     raw = subprocess.run(["ffmpeg", "-v", "error", "-i", video, "-vf", vf, "-frames:v", "1", "-f", "rawvideo",
-                          "-pix_fmt", "rgb24", "-"], check=True, capture_output=True).stdout
-    img = np.frombuffer(raw, dtype=np.uint8).reshape(4 * h, 4 * w, 3).astype(np.float64)
+                          "-pix_fmt", "rgb48le", "-"], check=True, capture_output=True).stdout
+    img = np.frombuffer(raw, dtype=np.uint16).reshape(4 * h, 4 * w, 3).astype(np.float64) / 257
     lo, hi = np.percentile(img, 1), np.percentile(img, 99)
     img = np.clip((img - lo) * 255 / max(1.0, hi - lo), 0, 255).astype(np.uint8)
     subprocess.run(["ffmpeg", "-v", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{4 * w}x{4 * h}",
