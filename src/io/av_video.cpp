@@ -63,7 +63,7 @@ struct CodecChoice {
 // aq-mode 3 (variance AQ biased to dark blocks) at strength 1.75 lowers the quantiser where the
 // background is flat and dark, so the dither is coded rather than smoothed away; CRF 16 (not 18)
 // gives the set back what the stronger AQ takes from its textured blocks (the set's luma PSNR:
-// 44.3 dB, as before; 43.8 at CRF 17), for 2.3 times the bits.
+// 44.5 dB, 44.4 before; 43.8 at CRF 17), for 2.3 times the bits.
 constexpr const char* WEB_X264 = "aq-mode=3:aq-strength=1.75";
 constexpr int WEB_X264_CRF = 16;
 constexpr double WEB_DITHER_LUMA = 1.5, WEB_DITHER_CHROMA = 1.5;  // code values (io/av_dither.h)
