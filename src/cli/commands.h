@@ -54,6 +54,7 @@ std::vector<NamedPath> timelineInputs(const Timeline& tl, const std::string& fla
 /// The encoder flags animate and encode share.
 struct VideoFlags {
     std::string codec, preset, pixFmt;
+    std::string quality;     // web (default) | master
     std::string audioCodec;  // the soundtrack's, when the timeline has `audio:`
     bool noAudio = false;    // a silent video even when the timeline has `audio:`
     int crf = -1;
