@@ -27,7 +27,7 @@ class ModuleError : public RuntimeError {
 };
 
 /// Bumped whenever a module table changes; a module built with another value is refused.
-inline constexpr int MODULE_ABI = 1;
+inline constexpr int MODULE_ABI = 2;
 
 /// Every module table starts with this header.
 struct ModuleHeader {
