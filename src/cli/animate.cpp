@@ -59,6 +59,7 @@ int animateCommand(const AnimateArgs& a) {
     if (a.resume) requireImageModule();
     if (!video) requireImageWriter(a.output);
     std::vector<int> frames = selectFrames(tl.frameCount, a.frames, a.shard, CMDLINE);
+    tl.validateFrames(frames);  // what is rendered, before anything is written
     if (frames.empty()) {
         std::cerr << fmt::format("julia4d: note: shard {} of this {}-frame timeline has no frames; nothing to do\n",
                                  a.shard, tl.frameCount);
@@ -91,6 +92,7 @@ int animateCommand(const AnimateArgs& a) {
     opt.preview = a.preview;
     opt.passes = passes;
     opt.cancel = &g_interrupted;
+    opt.cancelFrame = &g_interruptFrame;
     if (a.resume) opt.resumePattern = video ? keep : a.output;
     ProgressReporter progress(int(frames.size()), fs::path(a.timeline).stem().string(), a.quiet);
     AnimationStats st = renderAnimation(tl, frames, *sink, opt, progress);

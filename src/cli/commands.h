@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "io/frame_sequence.h"
 #include "io/video.h"
 
@@ -18,10 +19,11 @@ namespace j4d::cli {
 /// Where errors in command-line flags are reported: "command line: error: --frames: ...".
 inline const SourceLoc CMDLINE{"command line", 0, 0};
 
-/// Set by SIGINT/SIGTERM; long-running commands stop cleanly when it is true.
-extern std::atomic<bool> g_interrupted;
+/// Set by SIGINT/SIGTERM; long-running commands stop cleanly when it is true (core/interrupt.h).
+inline std::atomic<bool>& g_interrupted = g_interruptRequested;
 
-/// Loads a timeline, prints its warnings, applies --set overrides and validates every frame.
+/// Loads a timeline, prints its warnings, applies --set overrides and validates the base scene;
+/// each command then validates the frames it renders (Timeline::validateFrames, frameScene).
 Timeline loadWithSets(const std::string& file, const std::vector<std::string>& sets);
 
 /// Command-line checks that throw InputError(CMDLINE, flag, ...) before anything is created.

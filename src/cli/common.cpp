@@ -8,14 +8,11 @@
 
 namespace j4d::cli {
 
-std::atomic<bool> g_interrupted{false};
-
 Timeline loadWithSets(const std::string& file, const std::vector<std::string>& sets) {
     Timeline tl = loadTimeline(file);
     for (const auto& w : tl.warnings) std::cerr << w << "\n";
     for (size_t i = 0; i < sets.size(); ++i) applyOverride(tl.base, sets[i], int(i + 1));
     tl.base.validate();
-    tl.validateAllFrames();
     return tl;
 }
 

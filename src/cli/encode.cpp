@@ -88,7 +88,10 @@ int encodeCommand(const EncodeArgs& a) {
         sink.writeRgb(rgb.data());
         progress.frameDone(f, std::chrono::duration<double>(Clock::now() - t).count());
     }
-    sink.finish();
+    {
+        OrderlyStop orderly;  // the frames so far make a playable video (core/interrupt.h)
+        sink.finish();
+    }
     progress.done();
     if (g_interrupted) {
         std::cerr << fmt::format("julia4d: interrupted; {} holds {} frames\n", a.output, sink.framesWritten());

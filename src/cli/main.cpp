@@ -20,11 +20,11 @@
 
 using namespace j4d;
 
-// The first SIGINT/SIGTERM asks the run to stop after the frame in hand (a video stays
-// playable); a second one aborts at once: the temporaries being written are removed, so
-// nothing half-written is left under any name, and the status is 130.
+// The first SIGINT/SIGTERM asks the run to stop (core/interrupt.h: the loops see the flag, the
+// watchdog bounds the wait; a video stays playable); a second one aborts at once: the temporaries
+// being written are removed, so nothing half-written is left under any name, and the status is 130.
 static void onSignal(int) {
-    if (cli::g_interrupted.exchange(true)) {
+    if (!requestInterrupt()) {
         removeRegisteredTemporaries();
         static const char msg[] = "julia4d: aborted\n";
         [[maybe_unused]] auto n = ::write(2, msg, sizeof msg - 1);
@@ -188,6 +188,7 @@ static int run(int argc, char** argv) {
     }
 
     setAudioDecoder(decodeAudioMono);  // `audio: FILE` in timelines
+    startInterruptWatchdog(removeRegisteredTemporaries);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     try {

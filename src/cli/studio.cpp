@@ -18,6 +18,8 @@ CLI::App* addStudioCommand(CLI::App& app, studio::StudioOptions& o) {
 int studioCommand(const studio::StudioOptions& o) {
     if (o.port < 0 || o.port > 65535) throw InputError(CMDLINE, "--port", "expected 0-65535");
     if (o.host.empty()) throw InputError(CMDLINE, "--host", "expected an address");
+    // The studio stops by itself on the flag (its jobs close their videos): no watchdog exit.
+    OrderlyStop orderly;
     return studio::runStudio(o, g_interrupted);
 }
 

@@ -43,9 +43,18 @@ void warnEyeInside(const SourceLoc& loc, const std::string& where) {
 int validateCommand(const std::string& file) {
     if (looksLikeTimeline(file)) {
         Timeline tl = loadWithSets(file, {});
+        // Every frame, in parallel (results as in order); progress on long timelines.
+        std::vector<int> all(size_t(tl.frameCount));
+        for (int f = 0; f < tl.frameCount; ++f) all[size_t(f)] = f;
+        std::vector<char> eyeInside(all.size(), 0);
+        tl.validateFrames(
+            all, [&](size_t i, const Scene& s) { eyeInside[i] = eyeInsideSet(s); },
+            [&](size_t done, size_t total) {
+                std::cerr << fmt::format("validate: {} of {} frames checked\n", done, total);
+            });
         std::vector<int> inside;
-        for (int f = 0; f < tl.frameCount; ++f)
-            if (eyeInsideSet(tl.evaluate(f))) inside.push_back(f);
+        for (size_t i = 0; i < all.size(); ++i)
+            if (eyeInside[i]) inside.push_back(all[i]);
         if (!inside.empty()) {
             // At the track that moves the eye, if one does (the last one wins, as in evaluate()).
             SourceLoc loc = tl.base.locOf("camera.position");

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "core/interrupt.h"
 #include "io/av_raii.h"
 
 namespace j4d {
@@ -32,6 +33,7 @@ AudioInput::AudioInput(const std::string& path) {
 
 bool AudioInput::next(AVFrame* frame, const std::string& path) {
     for (;;) {
+        checkInterrupt();
         int r = avcodec_receive_frame(dec.get(), frame);
         if (r == 0) return true;
         if (r == AVERROR_EOF) return false;

@@ -15,6 +15,7 @@ extern "C" {
 }
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "io/av_raii.h"
 #include "io/av_soundtrack.h"
 #include "io/image_io.h"
@@ -467,6 +468,7 @@ VideoInfo detail::avReadVideo(const std::string& path, const VideoFrameFn& onFra
         }
     };
     while (av_read_frame(in.get(), pkt.get()) >= 0) {
+        checkInterrupt();
         if (pkt->stream_index == si) {
             checkAv(avcodec_send_packet(ctx.get(), pkt.get()), "decoding " + path);
             receive();

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 
 namespace j4d {
 
@@ -107,6 +108,7 @@ std::vector<int> scanSequence(const std::string& pattern) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) return found;
     for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+        checkInterrupt();
         std::string name = it->path().filename().string();
         if (name.empty() || name[0] == '.') continue;
         int f = p.match(name);

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "core/bounded_queue.h"
+#include "core/interrupt.h"
 #include "io/image_io.h"
 #include "render/renderer.h"
 
@@ -170,6 +171,7 @@ AnimationStats renderAnimation(const Timeline& tl, const std::vector<int>& frame
             RenderOptions opt;
             opt.threads = a.threads;
             opt.passes = a.passes;
+            opt.cancel = a.cancelFrame;
             {
                 std::lock_guard lock(spareMutex);
                 if (!spare.empty()) {
@@ -177,7 +179,13 @@ AnimationStats renderAnimation(const Timeline& tl, const std::vector<int>& frame
                     spare.pop_back();
                 }
             }
-            renderInto(job.img, animationFrameScene(tl, f, a.preview), opt, &st);
+            try {
+                renderInto(job.img, animationFrameScene(tl, f, a.preview), opt, &st);
+            } catch (const Interrupted&) {
+                if (!(a.cancelFrame && a.cancelFrame->load())) throw;
+                stats.interrupted = true;
+                break;
+            }
             job.seconds = since(t);
             stats.renderSeconds += job.seconds;
             stats.iterations += st.iterations;
@@ -192,7 +200,12 @@ AnimationStats renderAnimation(const Timeline& tl, const std::vector<int>& frame
     writer.join();
     if (writerError) std::rethrow_exception(writerError);
     if (renderError) std::rethrow_exception(renderError);
-    sink.finish();
+    {
+        // What is whole is written out (a video's encoder flush and trailer) before the
+        // interrupt's watchdog may end the process.
+        OrderlyStop orderly;
+        sink.finish();
+    }
     stats.writeSeconds = writeSeconds;
     stats.seconds = since(start);
     return stats;

@@ -38,6 +38,9 @@ struct AnimationOptions {
     /// rendered again, with a note.
     std::string resumePattern;
     const std::atomic<bool>* cancel = nullptr;  // when true, stop after the frame in hand
+    /// When true, the frame in hand stops too (it is not kept); the frames before it are
+    /// finished into the sink as on `cancel`.
+    const std::atomic<bool>* cancelFrame = nullptr;
     std::FILE* notes = nullptr;                 // where notes go (nullptr: stderr)
 };
 

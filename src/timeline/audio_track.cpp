@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 
 namespace j4d {
 
@@ -105,6 +106,7 @@ std::vector<std::vector<double>> bandEnvelopes(const AudioClip& clip, double fps
     std::vector<std::vector<double>> level(bands.size(), std::vector<double>(size_t(songFrames)));
     double peakAll = 0;
     for (int f = 0; f < songFrames; ++f) {
+        checkInterrupt();
         int64_t centre = int64_t(std::llround(f / fps * clip.rate));
         for (int i = 0; i < n; ++i) {
             int64_t s = centre - half + i;

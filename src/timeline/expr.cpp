@@ -1,6 +1,8 @@
 #include "timeline/expr.h"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <mutex>
@@ -71,21 +73,21 @@ double valueNoise(double x) {
     return a + (b - a) * s;
 }
 
-struct Expr::Impl {
-    std::string text;
-    mu::Parser parser;
-    mutable std::mutex mutex;
-    double t = 0, f = 0, T = 0, fps = 30;
-};
+namespace {
 
-Expr::Expr(const std::string& text) : m(std::make_unique<Impl>()) {
-    m->text = text;
-    try {
-        mu::Parser& p = m->parser;
-        p.DefineVar("t", &m->t);
-        p.DefineVar("f", &m->f);
-        p.DefineVar("T", &m->T);
-        p.DefineVar("fps", &m->fps);
+/// One muparser instance with its own variables: an instance is not safe to evaluate from two
+/// threads at once, so an Expr keeps a few (one per thread evaluating it at the same moment).
+struct Instance {
+    std::mutex mutex;
+    mu::Parser parser;
+    double t = 0, f = 0, T = 0, fps = 30;
+
+    explicit Instance(const std::string& text) {
+        mu::Parser& p = parser;
+        p.DefineVar("t", &t);
+        p.DefineVar("f", &f);
+        p.DefineVar("T", &T);
+        p.DefineVar("fps", &fps);
         p.DefineConst("pi", M_PI);
         p.DefineConst("e", M_E);
         p.DefineFun("clamp", clampFn);
@@ -100,9 +102,29 @@ Expr::Expr(const std::string& text) : m(std::make_unique<Impl>()) {
         p.DefineFun("atan2", atan2Fn);
         p.DefineFun("noise", noiseFn);
         p.DefineOprt("%", modFn, mu::prMUL_DIV, mu::oaLEFT, true);
-        if (text.find_first_not_of(" \t") == std::string::npos) throw ExprError(0, "empty expression");
         p.SetExpr(text);
         p.Eval();  // muparser parses lazily: surface syntax errors now
+    }
+};
+
+constexpr size_t INSTANCES = 16;  // more threads than this wait for one
+
+}  // namespace
+
+struct Expr::Impl {
+    std::string text;
+    std::array<std::atomic<Instance*>, INSTANCES> instances{};
+    std::mutex grow;  // creating an instance
+    ~Impl() {
+        for (auto& i : instances) delete i.load();
+    }
+};
+
+Expr::Expr(const std::string& text) : m(std::make_unique<Impl>()) {
+    m->text = text;
+    try {
+        if (text.find_first_not_of(" \t") == std::string::npos) throw ExprError(0, "empty expression");
+        m->instances[0] = new Instance(text);
     } catch (const mu::Parser::exception_type& e) {
         int pos = e.GetPos();
         pos = std::clamp(pos, 0, int(text.size()));
@@ -120,13 +142,35 @@ Expr::Expr(const std::string& text) : m(std::make_unique<Impl>()) {
 Expr::~Expr() = default;
 
 double Expr::eval(const ExprVars& v) const {
-    std::lock_guard lock(m->mutex);
-    m->t = v.t;
-    m->f = v.f;
-    m->T = v.T;
-    m->fps = v.fps;
+    // The first free instance, a new one when all are busy, or (all INSTANCES busy) the first.
+    Instance* in = nullptr;
+    for (size_t i = 0; i < INSTANCES && !in; ++i) {
+        Instance* c = m->instances[i].load(std::memory_order_acquire);
+        if (!c) {
+            std::lock_guard lock(m->grow);
+            c = m->instances[i].load();
+            if (!c) {
+                try {
+                    c = new Instance(m->text);  // parsed once already: cannot fail
+                } catch (const mu::Parser::exception_type&) {
+                    return std::nan("");
+                }
+                m->instances[i].store(c, std::memory_order_release);
+            }
+        }
+        if (c->mutex.try_lock()) in = c;
+    }
+    if (!in) {
+        in = m->instances[0].load();
+        in->mutex.lock();
+    }
+    std::lock_guard lock(in->mutex, std::adopt_lock);
+    in->t = v.t;
+    in->f = v.f;
+    in->T = v.T;
+    in->fps = v.fps;
     try {
-        return m->parser.Eval();
+        return in->parser.Eval();
     } catch (const mu::Parser::exception_type&) {
         return std::nan("");
     }

@@ -1,10 +1,15 @@
 #include "timeline/timeline.h"
 
 #include <algorithm>
+#include <atomic>
 #include <fmt/format.h>
+#include <mutex>
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
 
 #include "core/check.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 
 namespace j4d {
 
@@ -43,7 +48,42 @@ Scene Timeline::frameScene(int frame) const {
 }
 
 void Timeline::validateAllFrames() const {
-    for (int f = 0; f < frameCount; ++f) frameScene(f);
+    std::vector<int> all(size_t(std::max(0, frameCount)));
+    for (int f = 0; f < frameCount; ++f) all[size_t(f)] = f;
+    validateFrames(all);
+}
+
+void Timeline::validateFrames(const std::vector<int>& frames,
+                              const std::function<void(size_t, const Scene&)>& perFrame,
+                              const std::function<void(size_t, size_t)>& progress) const {
+    const size_t n = frames.size();
+    // Tenths of a long list, one after the other (progress in order); each in parallel.
+    const size_t blocks = n >= PROGRESS_FRAMES ? 10 : 1;
+    std::atomic<size_t> firstBad{n};  // the index of the first bad frame found so far
+    std::mutex badMutex;
+    std::exception_ptr badError;
+    for (size_t b = 0; b < blocks && firstBad.load() == n; ++b) {
+        const size_t lo = n * b / blocks, hi = n * (b + 1) / blocks;
+        tbb::parallel_for(tbb::blocked_range<size_t>(lo, hi, 64), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t i = r.begin(); i < r.end(); ++i) {
+                checkInterrupt();
+                if (i > firstBad.load(std::memory_order_relaxed)) return;  // a frame before it failed
+                try {
+                    Scene s = frameScene(frames[i]);
+                    if (perFrame) perFrame(i, s);
+                } catch (const InputError&) {
+                    std::lock_guard lock(badMutex);
+                    if (i < firstBad.load()) {
+                        firstBad = i;
+                        badError = std::current_exception();
+                    }
+                    return;
+                }
+            }
+        });
+        if (progress && blocks > 1 && firstBad.load() == n) progress(hi, n);
+    }
+    if (badError) std::rethrow_exception(badError);
 }
 
 ExprVars Timeline::varsAt(int frame) const {

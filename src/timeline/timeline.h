@@ -4,6 +4,7 @@
 // round(duration * fps) frames, so the end time itself is not rendered (loops join seamlessly).
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,6 +43,11 @@ struct Track {
 inline constexpr int MAX_FRAMES = 1000000;    // frames in one timeline (9 h 15 min at 30 fps)
 inline constexpr double MAX_FPS = 1000;       // frames per second
 inline constexpr double MAX_KEY_FRAME = 1e9;  // |frame| of a key (time * fps)
+// Formula work per frame is capped by the formulas' text (evaluation costs at most a few tens of
+// nanoseconds a character), so validating the longest timeline takes minutes, not hours.
+inline constexpr size_t MAX_FORMULA_CHARS = 2000;            // one formula
+inline constexpr size_t MAX_TIMELINE_FORMULA_CHARS = 16000;  // every formula of a timeline together
+inline constexpr size_t PROGRESS_FRAMES = 100000;            // validateFrames reports progress from here
 
 struct Timeline {
     std::string file;
@@ -65,6 +71,14 @@ struct Timeline {
     Scene frameScene(int frame) const;
     /// Checks every frame (cheap: no rendering). Throws InputError.
     void validateAllFrames() const;
+    /// Checks `frames` (increasing) in parallel, with TBB: the error thrown is the one of the
+    /// first bad frame in the list, as a loop in order would throw it. perFrame(i, scene), if
+    /// given, sees each valid frame's scene (concurrently, each i once); progress(done, total),
+    /// if given, is called in order after each tenth of a list of PROGRESS_FRAMES or more
+    /// frames. Checks for the interrupt (core/interrupt.h) at every frame.
+    void validateFrames(const std::vector<int>& frames,
+                        const std::function<void(size_t index, const Scene& scene)>& perFrame = {},
+                        const std::function<void(size_t done, size_t total)>& progress = {}) const;
     std::string hashHex() const;
 };
 

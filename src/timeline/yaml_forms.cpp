@@ -30,6 +30,10 @@ std::shared_ptr<const Expr> parseExpr(const YAML::Node& n, const TrackFormContex
     if (!n.IsScalar())
         throw InputError(locOf(ctx.file, n), key,
                          "expected a formula such as \"20*sin(2*pi*t/8)\", got " + describe(n));
+    if (n.Scalar().size() > MAX_FORMULA_CHARS)
+        throw InputError(locOf(ctx.file, n), key,
+                         fmt::format("a formula may hold at most {} characters, this one has {}", MAX_FORMULA_CHARS,
+                                     n.Scalar().size()));
     try {
         return std::make_shared<const Expr>(n.Scalar());
     } catch (const ExprError& e) {

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "core/input_file.h"
 #include "timeline/timeline.h"
@@ -303,6 +304,33 @@ Timeline loadTimelineText(const std::string& text, const std::string& path) {
         }
         tl.tracks = std::move(whole);
         for (auto& t : parts) tl.tracks.push_back(std::move(t));
+    }
+    // The formulas' work per frame, capped as a whole (timeline.h): reported at the formula
+    // that goes over, in the file's order.
+    struct Formula {
+        SourceLoc loc;
+        std::string key;
+        size_t chars;
+    };
+    std::vector<Formula> formulas;
+    for (const Track& t : tl.tracks)
+        for (int form = 0; form < 2; ++form) {
+            const auto& list = form ? t.add : t.expr;
+            const auto& locs = form ? t.addLocs : t.exprLocs;
+            for (size_t i = 0; i < list.size(); ++i)
+                formulas.push_back({i < locs.size() ? locs[i] : t.loc, "tracks." + t.target.path, list[i]->text().size()});
+        }
+    std::stable_sort(formulas.begin(), formulas.end(), [](const Formula& a, const Formula& b) {
+        return std::tie(a.loc.line, a.loc.column) < std::tie(b.loc.line, b.loc.column);
+    });
+    size_t formulaChars = 0;
+    for (const Formula& f : formulas) {
+        formulaChars += f.chars;
+        if (formulaChars > MAX_TIMELINE_FORMULA_CHARS)
+            throw InputError(f.loc, f.key,
+                             fmt::format("the timeline's formulas hold more than {} characters together (the cap on "
+                                         "formula work per frame)",
+                                         MAX_TIMELINE_FORMULA_CHARS));
     }
     std::vector<AudioBand> bands;
     for (const Track& t : tl.tracks)
