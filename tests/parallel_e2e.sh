@@ -42,4 +42,18 @@ fi
 rm "$tmp/out/frames/frame_00019.png"
 msg=$("$julia4d" encode "$tmp/out/frames/frame_%05d.png" --timeline "$tmp/par.yaml" -q -o "$tmp/gap.mp4" 2>&1) || true
 [[ $msg == *"2 frame(s) missing between 0 and 19: 11, 19"* ]] || fail "encode missed the last frame: $msg"
+# Any file name: spaces, quotes, $(...) and a newline in the timeline's and the output's paths
+# reach julia4d as they are, and no part of them runs as a command (GNU parallel's default is to
+# hand the composed line to a shell).
+hostile="$tmp/q \$(touch PWNED) \"d\" 'e' \`touch PWNED2\`"$'\n'"f; touch PWNED3"
+mkdir -p "$hostile"
+cp "$tmp/par.yaml" "$hostile/t \$(touch PWNED4).yaml"
+out=$(cd "$tmp" && JULIA4D=$julia4d "$src/examples/parallel.sh" "$hostile/t \$(touch PWNED4).yaml" "$hostile/o 'u' t" 2 \
+      -- --will-cite) || fail "parallel.sh failed on names with quotes, \$(...) and a newline"
+[[ -z $(find "$tmp" -name 'PWNED*') ]] || fail "a file name ran as a command: $(find "$tmp" -name 'PWNED*')"
+[[ $out == "$hostile/o 'u' t/t \$(touch PWNED4).mp4" ]] || fail "parallel.sh printed $out"
+for f in "$tmp"/ref/*.png; do
+  cmp -s "$f" "$hostile/o 'u' t/frames/$(basename "$f")" || fail "$(basename "$f") differs under the hostile name"
+done
+"$julia4d" probe "$out" | grep -q '^frames: 20$' || fail "the video under the hostile name lacks frames"
 echo "1 passed, 0 failed"

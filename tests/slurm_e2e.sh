@@ -185,4 +185,28 @@ resumed=$(echo "$stats" | grep -o '"resumed": [0-9]*' | grep -o '[0-9]*$')
 [[ $resumed == "$before" ]] || fail "resumed task skipped $resumed frames but $before were on disk"
 check_result "$tmp/out2"
 note "re-ran task 1 with --resume: rendered $rendered, kept $resumed; video of 36 frames, frames bit-identical"
+
+# 3. Any file name: spaces, quotes, $(...), backquotes and a newline in the timeline's and the
+# output folder's paths reach julia4d as they are, and no part of them runs in the job scripts.
+hostile="$tmp/q \$(touch PWNED) \"d\" 'e' \`touch PWNED2\`"$'\n'"f; touch PWNED3"
+mkdir -p "$hostile"
+cat > "$hostile/t \$(touch PWNED4).yaml" <<TL
+fps: 12
+frames: 6
+fractal: {mu: [-0.2, 0.8, 0, 0]}
+image: {width: 64, height: 48}
+TL
+"$julia4d" animate "$hostile/t \$(touch PWNED4).yaml" --quiet -o "$tmp/ref3/frame_%05d.png"
+mapfile -t ids < <(cd "$tmp" && JULIA4D=$julia4d JULIA4D_THREADS=1 "$src/examples/slurm.sh" \
+                   "$hostile/t \$(touch PWNED4).yaml" "$hostile/o 'u' t" 2 -- --job-name=j4d-farm)
+[[ ${#ids[@]} == 2 ]] || fail "slurm.sh printed ${ids[*]} for the hostile names"
+wait_jobs "${ids[@]}"
+require_completed "${ids[0]}"
+require_completed "${ids[1]}"
+[[ -z $(find "$tmp" -name 'PWNED*') ]] || fail "a file name ran as a command: $(find "$tmp" -name 'PWNED*')"
+for f in "$tmp"/ref3/frame_*.png; do
+  cmp -s "$f" "$hostile/o 'u' t/frames/$(basename "$f")" || fail "$(basename "$f") differs under the hostile name"
+done
+"$julia4d" probe "$hostile/o 'u' t/t \$(touch PWNED4).mp4" | grep -q '^frames: 6$' || fail "no whole video under the hostile name"
+note "names with quotes, \$(...), backquotes and a newline: both jobs completed, nothing ran"
 echo "1 passed, 0 failed"
