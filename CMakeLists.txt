@@ -164,13 +164,21 @@ if(JULIA4D_BUILD_TESTS)
   add_test(NAME ci_scripts COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ci_scripts_test.sh ${PROJECT_SOURCE_DIR})
 endif()
 
-# libFuzzer targets: scene text, timeline text, --set overrides. Run them with .ci/run or
-# scripts/fuzz.sh; the seed corpora come from examples/ and timelines/ at run time.
+# libFuzzer targets: scene text, timeline text, --set overrides, the studio's requests, audio
+# files, frames read back. Run them with .ci/run or scripts/fuzz.sh; the seed corpora come from
+# examples/, timelines/ and fuzz/seeds-* at run time.
 if(JULIA4D_FUZZ)
-  foreach(target scene timeline set)
+  foreach(target scene timeline set studio audio image)
     add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
     target_link_libraries(fuzz_${target} PRIVATE julia4d_lib julia4d_warnings ${J4D_YAML})
     target_compile_definitions(fuzz_${target} PRIVATE J4D_FUZZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   endforeach()
+  # The studio's routes are the module's source, built in; audio and images load the modules
+  # (beside the target, which exports what they call back, as julia4d does).
+  target_sources(fuzz_studio PRIVATE src/studio/http_server.cpp)
+  target_link_libraries(fuzz_studio PRIVATE julia4d_studio PkgConfig::HTTPLIB)
+  set_target_properties(fuzz_audio fuzz_image PROPERTIES ENABLE_EXPORTS ON)
+  add_dependencies(fuzz_audio julia4d_av)
+  add_dependencies(fuzz_image julia4d_oiio)
 endif()

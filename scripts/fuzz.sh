@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Runs one libFuzzer target for a bounded time: scripts/fuzz.sh BUILD_DIR TARGET SECONDS [WORK_DIR]
-# TARGET is scene, timeline or set. The corpus lives in WORK_DIR/corpus-TARGET (default
-# BUILD_DIR/fuzz-work), seeded from examples/*.yaml and timelines/*.yaml (or fuzz/seeds-set for
-# --set) on every run, so the seeds are never duplicated in git. Crash, timeout and OOM
+# TARGET is scene, timeline, set, studio, audio or image. The corpus lives in
+# WORK_DIR/corpus-TARGET (default BUILD_DIR/fuzz-work), seeded from examples/*.yaml and
+# timelines/*.yaml (or fuzz/seeds-TARGET for the others: requests, sound files, images) on every
+# run, so the seeds are never duplicated in git. Crash, timeout and OOM
 # reproducers are kept in WORK_DIR/artifacts-TARGET/; any of them fails the run (exit 1).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -15,13 +16,22 @@ mkdir -p "$corpus" "$artifacts"
 case "$target" in
   scene) cp "$root"/examples/*.yaml "$corpus"/ ;;
   timeline) cp "$root"/timelines/*.yaml "$root"/examples/*.yaml "$corpus"/ ;;
-  set) cp "$root"/fuzz/seeds-set/* "$corpus"/ ;;
-  *) echo "fuzz.sh: unknown target $target (scene, timeline, set)" >&2; exit 2 ;;
+  set|studio|audio|image) cp "$root"/fuzz/seeds-"$target"/* "$corpus"/ ;;
+  *) echo "fuzz.sh: unknown target $target (scene, timeline, set, studio, audio, image)" >&2; exit 2 ;;
+esac
+# The YAML dictionary for YAML inputs, the HTTP one for requests; binary formats go without.
+dict=()
+case "$target" in
+  scene|timeline|set) dict=(-dict="$root/fuzz/yaml.dict") ;;
+  studio) dict=(-dict="$root/fuzz/http.dict") ;;
 esac
 # -timeout: one input may take at most 10 s; -rss_limit_mb bounds memory; leak detection stays
 # on (ASan's default in the fuzzer), and UBSan is fatal (-fno-sanitize-recover at build time).
+# scripts/lsan.supp: the third-party leaks the ASan stage also ignores (OpenImageIO keeps a failed
+# read's message in per-thread storage: fuzz_image meets it on every damaged image).
+export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 status=0
-"$bin" "$corpus" -dict="$root/fuzz/yaml.dict" -max_total_time="$seconds" -max_len=8192 \
+"$bin" "$corpus" "${dict[@]}" -max_total_time="$seconds" -max_len=8192 \
   -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/" \
   >"$work/log-$target.txt" 2>&1 || status=$?
 tail -n 25 "$work/log-$target.txt"

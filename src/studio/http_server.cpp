@@ -2,6 +2,7 @@
 // behind it), loaded by `julia4d studio` only (studio/server_module.h). The session, the edits
 // and the page's files it serves are the executable's.
 #include "studio/server_module.h"
+#include "studio/http_routes.h"
 
 #include <chrono>
 #include <csignal>
@@ -95,26 +96,12 @@ void guarded(httplib::Response& res, F&& f) {
 
 }  // namespace
 
-int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
-    fs::path root = fs::current_path();
-    if (!o.file.empty()) {
-        if (!fs::is_regular_file(o.file)) throw InputError({o.file, 0, 0}, "", "no such file");
-        root = fs::canonical(o.file).parent_path();
-    }
-    char self[4096];
-    ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
-    std::string exe = n > 0 ? std::string(self, size_t(n)) : "/proc/self/exe";
-    // A page that abandons a request closes its socket; writing the answer must not kill us.
-    std::signal(SIGPIPE, SIG_IGN);
-    Session session(root, o.file, exe, o.threads);
-    const std::string token = o.token.empty() ? makeToken() : o.token;
-
-    httplib::Server svr;
+void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& token) {
     svr.set_payload_max_length(MAX_BODY);
     svr.set_tcp_nodelay(true);  // no Nagle delay between a response's headers and its image
     svr.set_read_timeout(10, 0);
     svr.set_write_timeout(30, 0);
-    svr.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {
+    svr.set_pre_routing_handler([token](const httplib::Request& req, httplib::Response& res) {
         std::string given =
             req.has_param("token") ? req.get_param_value("token") : req.get_header_value("X-Studio-Token");
         if (tokenMatches(given, token)) return httplib::Server::HandlerResponse::Unhandled;
@@ -131,7 +118,7 @@ int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
                        "default-src 'self'; img-src 'self' blob: data:; frame-ancestors 'none'; base-uri 'none'");
     });
 
-    auto serveAsset = [&](const std::string& name, httplib::Response& res) {
+    auto serveAsset = [token](const std::string& name, httplib::Response& res) {
         const Asset* a = findAsset(name);
         if (!a) {
             res.status = 404;
@@ -143,17 +130,17 @@ int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
                 body.replace(at, 9, token);
         res.set_content(body, a->mime);
     };
-    svr.Get("/", [&](const httplib::Request&, httplib::Response& res) { serveAsset("index.html", res); });
-    svr.Get("/studio.js", [&](const httplib::Request&, httplib::Response& res) { serveAsset("studio.js", res); });
-    svr.Get("/studio.css", [&](const httplib::Request&, httplib::Response& res) { serveAsset("studio.css", res); });
+    for (const char* name : {"index.html", "studio.js", "studio.css"})
+        svr.Get(name == std::string("index.html") ? "/" : std::string("/") + name,
+                [serveAsset, name](const httplib::Request&, httplib::Response& res) { serveAsset(name, res); });
 
-    svr.Get("/api/state", [&](const httplib::Request&, httplib::Response& res) {
+    svr.Get("/api/state", [&session](const httplib::Request&, httplib::Response& res) {
         guarded(res, [&] { res.set_content(session.stateJson(), "application/json"); });
     });
-    svr.Get("/api/scene", [&](const httplib::Request& req, httplib::Response& res) {
+    svr.Get("/api/scene", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] { res.set_content(session.sceneJson(int(number(req, "frame"))), "application/json"); });
     });
-    svr.Post("/api/render", [&](const httplib::Request& req, httplib::Response& res) {
+    svr.Post("/api/render", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
             uint64_t gen = uint64_t(number(req, "gen"));
             std::string quality = param(req, "quality");
@@ -189,26 +176,26 @@ int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
             res.set_content(std::string(v.png.begin(), v.png.end()), "image/png");
         });
     });
-    auto stateReply = [&](httplib::Response& res) { res.set_content(session.stateJson(), "application/json"); };
-    svr.Post("/api/key", [&](const httplib::Request& req, httplib::Response& res) {
+    auto stateReply = [&session](httplib::Response& res) { res.set_content(session.stateJson(), "application/json"); };
+    svr.Post("/api/key", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
             session.setKeys(number(req, "frame"), bodyLines(req.body), parseInterpName(param(req, "interp")));
             stateReply(res);
         });
     });
-    svr.Post("/api/key/delete", [&](const httplib::Request& req, httplib::Response& res) {
+    svr.Post("/api/key/delete", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
             session.deleteKeys(number(req, "frame"));
             stateReply(res);
         });
     });
-    svr.Post("/api/key/move", [&](const httplib::Request& req, httplib::Response& res) {
+    svr.Post("/api/key/move", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
             session.moveKeys(number(req, "from"), number(req, "to"));
             stateReply(res);
         });
     });
-    svr.Post("/api/length", [&](const httplib::Request& req, httplib::Response& res) {
+    svr.Post("/api/length", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
             double frames = number(req, "frames");
             if (frames != std::floor(frames) || frames < 1 || frames > 1e7)
@@ -217,28 +204,28 @@ int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
             stateReply(res);
         });
     });
-    svr.Post("/api/save", [&](const httplib::Request& req, httplib::Response& res) {
+    svr.Post("/api/save", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
             std::string saved = session.save(param(req, "path"));
             res.set_content("{\"saved\":" + jsonString(saved) + "}", "application/json");
         });
     });
-    svr.Post("/api/open", [&](const httplib::Request& req, httplib::Response& res) {
+    svr.Post("/api/open", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
             session.open(param(req, "path"));
             stateReply(res);
         });
     });
-    svr.Post("/api/video", [&](const httplib::Request& req, httplib::Response& res) {
+    svr.Post("/api/video", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
             int id = session.startVideo(param(req, "save"), param(req, "output"), param(req, "preview", false) == "1");
             res.set_content(fmt::format("{{\"job\":{}}}", id), "application/json");
         });
     });
-    svr.Get("/api/jobs", [&](const httplib::Request&, httplib::Response& res) {
+    svr.Get("/api/jobs", [&session](const httplib::Request&, httplib::Response& res) {
         guarded(res, [&] { res.set_content(session.jobsJson(), "application/json"); });
     });
-    svr.Get("/files", [&](const httplib::Request& req, httplib::Response& res) {
+    svr.Get("/files", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
             fs::path full = resolveUnder(session.root(), param(req, "path"));
             if (!fs::is_regular_file(full)) {
@@ -260,6 +247,25 @@ int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
                                      });
         });
     });
+
+}
+
+int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
+    fs::path root = fs::current_path();
+    if (!o.file.empty()) {
+        if (!fs::is_regular_file(o.file)) throw InputError({o.file, 0, 0}, "", "no such file");
+        root = fs::canonical(o.file).parent_path();
+    }
+    char self[4096];
+    ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+    std::string exe = n > 0 ? std::string(self, size_t(n)) : "/proc/self/exe";
+    // A page that abandons a request closes its socket; writing the answer must not kill us.
+    std::signal(SIGPIPE, SIG_IGN);
+    Session session(root, o.file, exe, o.threads);
+    const std::string token = o.token.empty() ? makeToken() : o.token;
+
+    httplib::Server svr;
+    addStudioRoutes(svr, session, token);
 
     int port = o.port;
     if (port == 0)

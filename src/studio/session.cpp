@@ -257,6 +257,7 @@ ViewImage Session::renderView(uint64_t gen, const Scene& scene, bool draft) {
         }
     } release{this, &cancel};
     Scene s = draft ? previewScene(scene) : scene;
+    if (limitView) s = limitView(s);
     RenderOptions opt;
     opt.threads = m_threads;
     opt.cancel = &cancel;

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <list>
 #include <memory>
 #include <mutex>
@@ -64,6 +65,9 @@ class Session {
     /// Renders for the live view. Requests carry a generation: a newer one cancels the render
     /// of an older one, and an older one arriving late is answered stale without rendering.
     ViewImage renderView(uint64_t generation, const Scene& scene, bool draft);
+    /// When set, applied to every view's scene before it renders (fuzz/fuzz_studio.cpp keeps
+    /// the renders tiny with it).
+    std::function<Scene(const Scene&)> limitView;
 
     void setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values, Interp interp);
     void deleteKeys(double frame);

@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "core/input_file.h"
+#include "core/interrupt.h"
 #include "timeline/timeline.h"
 #include "timeline/yaml_forms.h"
 #include "timeline/yaml_util.h"
@@ -293,6 +294,7 @@ Timeline loadTimelineText(const std::string& text, const std::string& path) {
         std::vector<Track> whole, parts;
         detail::TrackFormContext forms{path, &text, clip.rate};
         for (auto& [k, v] : detail::mapEntries(tracks, path, "tracks")) {
+            checkInterrupt();
             Track t = parseTrack(k, v, path, tl.fps, forms);
             for (const auto& other : whole)
                 if (other.target.path == t.target.path)

@@ -1,0 +1,16 @@
+#pragma once
+// The studio's routes (studio/server.h lists them) on a cpp-httplib server: serveStudio() adds
+// them to the server it listens with, and fuzz/fuzz_studio.cpp to one it feeds requests to
+// in-process.
+
+#include <httplib.h>
+#include <string>
+
+namespace j4d::studio {
+
+class Session;
+
+/// Every route, answering for `session`; requests without `token` are answered 403.
+void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& token);
+
+}  // namespace j4d::studio
