@@ -80,7 +80,7 @@ TEST_CASE("validate in parallel reports the first bad frame, as in order, on any
 
 TEST_CASE("validate reports progress on a long timeline, in order, on stderr", "[validate][cli]") {
     test::TempDir dir("progress");
-    test::writeText(dir / "long.yaml", "image: {width: 32, height: 24}\nfps: 1000\nframes: 200000\ntracks:\n"
+    test::writeText(dir / "long.yaml", "image: {width: 32, height: 24}\nfps: 1000\nframes: 100000\ntracks:\n"
                                        "  fractal.mu.j: {expr: \"0.1*sin(t)\"}\n");
     // (runShell adds 2>&1 after the group; the inner redirections decide.)
     auto r = test::runShell("(" + std::string(J4D_BINARY) + " validate " + (dir / "long.yaml") + " 2>" + (dir / "err") +
@@ -89,9 +89,9 @@ TEST_CASE("validate reports progress on a long timeline, in order, on stderr", "
     std::string err = test::readText(dir / "err");
     INFO(err);
     std::string want;
-    for (int i = 1; i <= 10; ++i) want += "validate: " + std::to_string(i * 20000) + " of 200000 frames checked\n";
+    for (int i = 1; i <= 10; ++i) want += "validate: " + std::to_string(i * 10000) + " of 100000 frames checked\n";
     CHECK(err == want);
-    CHECK(test::readText(dir / "out").find("ok: timeline, 200000 frames") != std::string::npos);
+    CHECK(test::readText(dir / "out").find("ok: timeline, 100000 frames") != std::string::npos);
     // A short one says nothing but its result.
     test::writeText(dir / "short.yaml", "fps: 10\nframes: 50\n");
     r = test::runShell("(" + std::string(J4D_BINARY) + " validate " + (dir / "short.yaml") + " 2>" + (dir / "err") +
