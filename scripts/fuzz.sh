@@ -25,14 +25,15 @@ case "$target" in
   scene|timeline|set) dict=(-dict="$root/fuzz/yaml.dict") ;;
   studio) dict=(-dict="$root/fuzz/http.dict") ;;
 esac
-# -timeout: one input may take at most 10 s; -rss_limit_mb bounds memory; leak detection stays
+# -timeout: one input may take at most 10 s (J4D_FUZZ_TIMEOUT: more for a long run at low
+# priority on a busy machine, where a starved process overruns it without being slow); -rss_limit_mb bounds memory; leak detection stays
 # on (ASan's default in the fuzzer), and UBSan is fatal (-fno-sanitize-recover at build time).
 # scripts/lsan.supp: the third-party leaks the ASan stage also ignores (OpenImageIO keeps a failed
 # read's message in per-thread storage: fuzz_image meets it on every damaged image).
 export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 status=0
 "$bin" "$corpus" "${dict[@]}" -max_total_time="$seconds" -max_len=8192 \
-  -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/" \
+  -timeout="${J4D_FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/" \
   >"$work/log-$target.txt" 2>&1 || status=$?
 tail -n 25 "$work/log-$target.txt"
 found=$(find "$artifacts" -type f | wc -l)
