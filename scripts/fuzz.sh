@@ -33,7 +33,7 @@ esac
 export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 status=0
 "$bin" "$corpus" "${dict[@]}" -max_total_time="$seconds" -max_len=8192 \
-  -timeout="${J4D_FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/" \
+  -timeout="${J4D_FUZZ_TIMEOUT:-10}" -report_slow_units="${J4D_FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/" \
   >"$work/log-$target.txt" 2>&1 || status=$?
 tail -n 25 "$work/log-$target.txt"
 found=$(find "$artifacts" -type f | wc -l)

@@ -227,7 +227,7 @@ def cases():
         "formula division by zero": "frames: 3\ntracks:\n  camera.fov: {expr: \"40/(f-1)\"}\n",
         "formula out of range": "frames: 3\ntracks:\n  camera.fov: {expr: \"1e300\"}\n",
         "formula integer huge": "frames: 3\ntracks:\n  fractal.max_iterations: {expr: \"1e300\"}\n",
-        "formula over its cap": "frames: 3\ntracks:\n  camera.fov: {expr: \"" + "+".join(["t"] * 1100) + "\"}\n",
+        "formula over its cap": "frames: 3\ntracks:\n  camera.fov: {expr: \"40+0.0001*(" + "+".join(["t"] * 1000) + ")\"}\n",
         "formulas over the total cap": "frames: 3\ntracks:\n" + "".join(
             "  %s: {expr: \"0.0001*(%s)\"}\n" % (k, "+".join(["t"] * 990)) for k in
             ["fractal.mu.i", "fractal.mu.j", "fractal.mu.k", "camera.rotate.xw", "camera.rotate.yw",

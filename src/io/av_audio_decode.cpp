@@ -2,6 +2,7 @@
 #include "io/av_impl.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <vector>
 
 #include "core/interrupt.h"
@@ -93,9 +94,15 @@ AudioClip detail::avDecodeAudioMono(const std::string& path) {
     AudioClip clip;
     clip.rate = in.dec->sample_rate;
     const AVStream* st = in.fmt->streams[in.stream];
-    if (st->duration > 0 && clip.rate > 0)  // a hint only: the decoded count decides
-        clip.samples.reserve(size_t(
-            std::min<double>(double(st->duration) * av_q2d(st->time_base) * clip.rate + 4096, 48000.0 * 3600 * 3)));
+    // The header's duration is a hint only (the decoded count decides), and a damaged or hostile
+    // one may claim hours: the reservation is also held to 64 samples a byte of the file (more
+    // than any codec here gives), so a 304-byte FLAC claiming 12 days no longer reserves 2 GB
+    // (fuzz_audio found it: 12 s an input under ASan).
+    std::error_code ec;
+    const double bytes = double(std::filesystem::file_size(path, ec));
+    if (st->duration > 0 && clip.rate > 0 && !ec)
+        clip.samples.reserve(size_t(std::min({double(st->duration) * av_q2d(st->time_base) * clip.rate + 4096,
+                                              48000.0 * 3600 * 3, 64 * bytes + 4096})));
     detail::AvFramePtr frame(av_frame_alloc());
     // Bounded: an hour at 192 kHz is 2.8 GB of floats; refuse more than 3 hours of samples at 48 kHz.
     const size_t limit = size_t(48000) * 3600 * 3;
