@@ -7,6 +7,7 @@
 #include <chrono>
 #include <csignal>
 #include <fstream>
+#include <sstream>
 
 #include "util.h"
 
@@ -28,6 +29,15 @@ Stopped signalDuring(const std::vector<std::string>& args, const test::TempDir& 
                      double limit = 6) {
     const std::string log = dir / "log";
     pid_t pid = test::spawnJulia(args, log);
+    // From when julia4d catches the signal (its handler installed: /proc/PID/status's SigCgt),
+    // so a slow start (a sanitizer build, a busy machine) does not meet the default action.
+    auto catches = [&] {
+        std::istringstream status(test::readText("/proc/" + std::to_string(pid) + "/status"));
+        for (std::string line; std::getline(status, line);)
+            if (line.rfind("SigCgt:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> (sig - 1)) & 1;
+        return 0ull;
+    };
+    REQUIRE(test::waitUntil([&] { return catches() != 0; }, 30000));
     std::this_thread::sleep_for(std::chrono::milliseconds(delayMs));
     Stopped s;
     REQUIRE(::waitpid(pid, nullptr, WNOHANG) == 0);  // still in its long phase
