@@ -70,6 +70,7 @@ int animateTimeline(const AnimateArgs& a, const std::function<Timeline()>& load,
     if (a.resume) requireImageModule();
     if (!video) requireImageWriter(a.output);
     std::vector<int> frames = selectFrames(tl.frameCount, a.frames, a.shard, CMDLINE);
+    tl.validateFrames(frames);  // what is rendered, before anything is written
     if (frames.empty()) {
         std::cerr << fmt::format("julia4d: note: shard {} of this {}-frame timeline has no frames; nothing to do\n",
                                  a.shard, tl.frameCount);
@@ -103,6 +104,8 @@ int animateTimeline(const AnimateArgs& a, const std::function<Timeline()>& load,
     opt.preview = a.preview;
     opt.passes = passes;
     opt.cancel = hooks.cancel;
+    // The frame in hand is cut off only by the signal's watchdog, never by a caller's own flag.
+    opt.cancelFrame = hooks.cancel == &g_interrupted ? &g_interruptFrame : nullptr;
     if (a.resume) opt.resumePattern = video ? keep : a.output;
     std::optional<ProgressReporter> own;
     ProgressReporter& progress = hooks.progress ? hooks.progress(int(frames.size()))
