@@ -28,8 +28,13 @@ void VideoSink::write(int index, const Image& img) {
     if (img.width != m_width || img.height != m_height)
         throw RuntimeError(fmt::format("frame {} is {}x{}, the video {}x{}: a video has one frame size", index,
                                        img.width, img.height, m_width, m_height));
-    if (!m_keep.empty()) writeImage(img, framePath(m_keep, index));
-    if (m_writer.takesDeepFrames()) {
+    if (!m_keep.empty()) {
+        // The video takes the kept frame's own bytes, so that a run resumed from kept frames
+        // encodes what an uninterrupted one does (a kept PNG holds only the 8-bit sRGB).
+        writeImage(img, framePath(m_keep, index));
+        toSrgb8(img, m_rgb);
+        m_writer.write(m_rgb.data());
+    } else if (m_writer.takesDeepFrames()) {
         toSrgb16(img, m_rgb16);
         m_writer.write16(m_rgb16.data());
     } else {
