@@ -20,7 +20,7 @@ file(GLOB J4D_PY_SOURCES CONFIGURE_DEPENDS src/python/*.cpp)
 # the soundtrack), so both write the same files. NO_EXTRAS: no link-time optimisation (the
 # library it links is built without it) and no stripping.
 pybind11_add_module(julia4d_python MODULE NO_EXTRAS ${J4D_PY_SOURCES}
-  src/cli/animate.cpp src/cli/common.cpp src/cli/render.cpp src/cli/soundtrack.cpp)
+  src/cli/animate.cpp src/cli/common.cpp src/cli/outputs.cpp src/cli/render.cpp src/cli/soundtrack.cpp)
 # Whole: the image and video modules call back into the extension (temporaries, atomic writes)
 # for functions that nothing in the extension itself needs to pull out of the archive.
 target_link_libraries(julia4d_python PRIVATE julia4d_headers julia4d_warnings

@@ -2,9 +2,10 @@
 # Every Catch2 test name must survive catch_discover_tests: CatchAddTests.cmake splits the
 # listing into a CMake list and runs each case as `julia4d_tests "NAME"`, so a name with ';'
 # becomes several ctest entries that match nothing and "pass"; a trailing '\' escapes the
-# separator; a leading '~' negates the spec and a '*' at either end is a wildcard. ',' '[' and ']'
-# are test-spec syntax too; Catch2 2.13's CatchAddTests.cmake escapes them (so today's names with
-# commas do run), --strict rejects them as well, for a Catch2 whose discovery does not.
+# separator; a leading '-' is read as an option; a leading '~' negates the spec and a '*' at
+# either end is a wildcard. ',' '[' and ']' are test-spec syntax too; Catch2 2.13's
+# CatchAddTests.cmake escapes them (so today's names with commas do run), --strict rejects them
+# as well, for a Catch2 whose discovery does not.
 #   scripts/check-test-names.sh [--strict] path/to/julia4d_tests
 set -uo pipefail
 strict=0
@@ -23,6 +24,7 @@ while IFS= read -r name; do
     *";"*) why="';' splits it into several ctest entries" ;;
     *'\') why="a trailing '\\' escapes the list separator" ;;
     "~"*) why="a leading '~' negates the spec" ;;
+    "-"*) why="a leading '-' makes it an option (Catch2: Unrecognised token)" ;;
     "*"* | *"*") why="a '*' at either end is a wildcard" ;;
   esac
   if [[ -z "$why" && $strict == 1 ]]; then

@@ -15,32 +15,11 @@
 
 using namespace j4d;
 using test::runJulia;
+using test::writeWav;
 
 namespace {
 
 const double RATE = 44100;
-
-/// Writes 16-bit PCM as a RIFF WAV, by hand; `channels` interleaved.
-void writeWav(const std::string& path, const std::vector<double>& mono, int channels = 2, int rate = 44100) {
-    std::ofstream out(path, std::ios::binary);
-    auto u32 = [&](uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
-    auto u16 = [&](uint16_t v) { out.write(reinterpret_cast<const char*>(&v), 2); };
-    uint32_t data = uint32_t(mono.size() * channels * 2);
-    out.write("RIFF", 4);
-    u32(36 + data);
-    out.write("WAVEfmt ", 8);
-    u32(16);
-    u16(1);
-    u16(uint16_t(channels));
-    u32(uint32_t(rate));
-    u32(uint32_t(rate * channels * 2));
-    u16(uint16_t(channels * 2));
-    u16(16);
-    out.write("data", 4);
-    u32(data);
-    for (double v : mono)
-        for (int c = 0; c < channels; ++c) u16(uint16_t(int16_t(std::lround(std::clamp(v, -1.0, 1.0) * 32767))));
-}
 
 /// Silence, then a 100 Hz tone from exactly 1.0 s, then a 2 kHz tone added from exactly 2.0 s;
 /// each tone fades in over 5 ms (a raised cosine) so its onset is not a broadband click.

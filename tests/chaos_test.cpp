@@ -23,23 +23,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 void writeTone(const std::string& path, int rate, double seconds) {
-    std::ofstream out(path, std::ios::binary);
-    auto u32 = [&](uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
-    auto u16 = [&](uint16_t v) { out.write(reinterpret_cast<const char*>(&v), 2); };
-    const uint32_t n = uint32_t(rate * seconds), data = n * 2;
-    out.write("RIFF", 4);
-    u32(36 + data);
-    out.write("WAVEfmt ", 8);
-    u32(16);
-    u16(1);
-    u16(1);
-    u32(uint32_t(rate));
-    u32(uint32_t(rate * 2));
-    u16(2);
-    u16(16);
-    out.write("data", 4);
-    u32(data);
-    for (uint32_t i = 0; i < n; ++i) u16(uint16_t(int16_t(6000 * std::sin(2 * M_PI * 330 * i / rate))));
+    test::writeWav(path, test::sineWave(330, 6000.0 / 32767, rate, seconds), 1, rate);
 }
 
 /// Every decoded frame's RGB bytes, in order.

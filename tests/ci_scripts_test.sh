@@ -100,7 +100,7 @@ names "'plain name: with (punctuation) and x.y=z'" "'another one'"
 expect 0 'ok \(2 test cases\)' -- "$guard" "$t/tests"
 names "'fine'" "'H.264 in MP4; BT.709 tags'"
 expect 1 'unsafe test name "H.264 in MP4; BT.709 tags"' -- "$guard" "$t/tests"
-for bad in 'a; b' 'ends in \' '~negated' '*wild' 'wild*'; do
+for bad in 'a; b' 'ends in \' '~negated' '--looks-like-a-flag' '*wild' 'wild*'; do
   names "'$bad'"
   expect 1 'unsafe test name' -- "$guard" "$t/tests"
 done

@@ -75,27 +75,7 @@ std::string formulaTimeline(const test::TempDir& dir) {
 /// bands: the analysis (one spectrum per frame) takes seconds.
 std::string audioTimeline(const test::TempDir& dir) {
     const int rate = 8000, seconds = 600;
-    {
-        std::ofstream out(dir / "long.wav", std::ios::binary);
-        auto u32 = [&](uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
-        auto u16 = [&](uint16_t v) { out.write(reinterpret_cast<const char*>(&v), 2); };
-        const uint32_t data = uint32_t(rate * seconds * 2);
-        out.write("RIFF", 4);
-        u32(36 + data);
-        out.write("WAVEfmt ", 8);
-        u32(16);
-        u16(1);
-        u16(1);
-        u32(rate);
-        u32(rate * 2);
-        u16(2);
-        u16(16);
-        out.write("data", 4);
-        u32(data);
-        std::vector<int16_t> pcm(size_t(rate) * seconds);
-        for (size_t i = 0; i < pcm.size(); ++i) pcm[i] = int16_t(8000 * std::sin(2 * M_PI * 220 * double(i) / rate));
-        out.write(reinterpret_cast<const char*>(pcm.data()), std::streamsize(pcm.size() * 2));
-    }
+    test::writeWav(dir / "long.wav", test::sineWave(220, 8000.0 / 32767, rate, seconds), 1, rate);
     std::string tl = dir / "music.yaml";
     test::writeText(tl, "image: {width: 64, height: 48}\naudio: long.wav\nfps: 1000\nduration: audio\ntracks:\n"
                         "  fractal.mu.j: {audio: {band: [100, 400], range: [0, 0.2]}}\n"

@@ -206,17 +206,9 @@ namespace {
 /// A 16-bit mono WAV of `n` samples at 8 kHz whose header says it holds `claimedBytes` of data
 /// (by default what it holds).
 void writeWavClaiming(const std::string& path, int n, uint32_t claimedBytes = 0xffffffffu) {
-    std::string data;
-    for (int i = 0; i < n; ++i) {
-        auto v = int16_t(8000 * std::sin(i * 0.05));
-        data.append(reinterpret_cast<const char*>(&v), 2);
-    }
-    const uint32_t size = claimedBytes == 0xffffffffu ? uint32_t(data.size()) : claimedBytes;
-    auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
-    auto u16 = [](uint16_t v) { return std::string(reinterpret_cast<const char*>(&v), 2); };
-    std::string h = "RIFF" + u32(36 + size) + "WAVEfmt " + u32(16) + u16(1) + u16(1) + u32(8000) + u32(16000) + u16(2) +
-                    u16(16) + "data" + u32(size);
-    test::writeText(path, h + data);
+    std::vector<double> mono(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) mono[size_t(i)] = 8000.0 / 32767 * std::sin(i * 0.05);
+    test::writeWav(path, mono, 1, 8000, claimedBytes);
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 #pragma once
 // Helpers for tests: temporary folders, running the julia4d binary, reading files.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -125,6 +127,40 @@ inline std::string readText(const std::string& path) {
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
+}
+
+/// Writes 16-bit PCM as a RIFF WAV: each of `mono` (in [-1, 1]) repeated on `channels`
+/// interleaved channels. The header claims `claimedBytes` of data when given (a lying header),
+/// else what the file holds.
+inline void writeWav(const std::string& path, const std::vector<double>& mono, int channels = 2, int rate = 44100,
+                     uint32_t claimedBytes = 0xffffffffu) {
+    std::ofstream out(path, std::ios::binary);
+    auto u32 = [&](uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
+    auto u16 = [&](uint16_t v) { out.write(reinterpret_cast<const char*>(&v), 2); };
+    const uint32_t held = uint32_t(mono.size() * size_t(channels) * 2);
+    const uint32_t data = claimedBytes == 0xffffffffu ? held : claimedBytes;
+    out.write("RIFF", 4);
+    u32(36 + data);
+    out.write("WAVEfmt ", 8);
+    u32(16);
+    u16(1);
+    u16(uint16_t(channels));
+    u32(uint32_t(rate));
+    u32(uint32_t(rate * channels * 2));
+    u16(uint16_t(channels * 2));
+    u16(16);
+    out.write("data", 4);
+    u32(data);
+    for (double v : mono)
+        for (int c = 0; c < channels; ++c)
+            u16(uint16_t(int16_t(std::lround(std::max(-1.0, std::min(1.0, v)) * 32767))));
+}
+
+/// `seconds` of a sine of `hz` at amplitude `amp`, sampled at `rate`.
+inline std::vector<double> sineWave(double hz, double amp, int rate, double seconds) {
+    std::vector<double> s(size_t(rate * seconds));
+    for (size_t i = 0; i < s.size(); ++i) s[i] = amp * std::sin(2 * M_PI * hz * double(i) / rate);
+    return s;
 }
 
 inline void writeText(const std::string& path, const std::string& text) {

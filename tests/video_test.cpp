@@ -298,7 +298,7 @@ TEST_CASE("encoder options are checked before anything is created", "[video]") {
     CHECK(problem("a.avi", "", -1, "").rfind("--output: unknown video extension", 0) == 0);
 }
 
-TEST_CASE("--quality master writes 10-bit or lossless streams - web is the dithered 8-bit H.264", "[video]") {
+TEST_CASE("video --quality master writes 10-bit or lossless streams - web is the dithered 8-bit H.264", "[video]") {
     test::TempDir dir("quality");
     // The default look: the studio's dark gradient background, which 8-bit video bands.
     std::vector<Image> frames;

@@ -9,15 +9,6 @@ namespace j4d {
 
 namespace {
 
-uint32_t mix(uint32_t h) {
-    h ^= h >> 16;
-    h *= 0x7feb352du;
-    h ^= h >> 15;
-    h *= 0x846ca68bu;
-    h ^= h >> 16;
-    return h;
-}
-
 constexpr double PI = 3.14159265358979323846;
 
 }  // namespace
@@ -51,7 +42,7 @@ std::vector<BlurSlot> blurSlots(const CameraParams& c, bool motion, bool lens) {
 }
 
 int blurSlot(int x, int y, int s, int S) {
-    const uint32_t h = mix(uint32_t(x) * 0x2c1b3c6du ^ uint32_t(y) * 0x297a2d39u ^ 0x9e3779b9u);
+    const uint32_t h = hashMix(uint32_t(x) * 0x2c1b3c6du ^ uint32_t(y) * 0x297a2d39u ^ 0x9e3779b9u);
     // The stratum j of [0, S): with S a multiple of 4, sample s's quarter is (s + h) mod 4 (the
     // first stage's four samples cover the four quarters) and its place in it rotates by h too.
     int j;
@@ -66,7 +57,7 @@ int blurSlot(int x, int y, int s, int S) {
     // Stratum j holds slots [j K / S, (j + 1) K / S); the offset in it is the 64x64 block's, so
     // that a block's pixels share S slots (the renderer's packets of one slot fill up: a
     // different offset per 8x8 square left them 8 rays at 720p) while other blocks take the others.
-    const uint32_t sq = mix(uint32_t(x / 64) * 0x9e3779b1u ^ uint32_t(y / 64) * 0x85ebca77u ^ 0x27d4eb2fu);
+    const uint32_t sq = hashMix(uint32_t(x / 64) * 0x9e3779b1u ^ uint32_t(y / 64) * 0x85ebca77u ^ 0x27d4eb2fu);
     const uint32_t off = sq % uint32_t(BLUR_SLOTS);
     return int((uint64_t(j) * BLUR_SLOTS + off) / uint64_t(S)) % BLUR_SLOTS;
 }

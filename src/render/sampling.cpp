@@ -10,6 +10,15 @@
 
 namespace j4d {
 
+uint32_t hashMix(uint32_t h) {
+    h ^= h >> 16;
+    h *= 0x7feb352du;
+    h ^= h >> 15;
+    h *= 0x846ca68bu;
+    h ^= h >> 16;
+    return h;
+}
+
 namespace {
 
 // Kensler, "Correlated Multi-Jittered Sampling" (Pixar tech memo 13-01, 2013): a permutation of
@@ -59,13 +68,7 @@ double randUnit(uint32_t i, uint32_t p) {
 }
 
 uint32_t pixelHash(int x, int y) {
-    uint32_t h = uint32_t(x) * 0x8da6b343u ^ uint32_t(y) * 0xd8163841u;
-    h ^= h >> 16;
-    h *= 0x7feb352du;
-    h ^= h >> 15;
-    h *= 0x846ca68bu;
-    h ^= h >> 16;
-    return h;
+    return hashMix(uint32_t(x) * 0x8da6b343u ^ uint32_t(y) * 0xd8163841u);
 }
 
 // A display encoding close enough to sRGB for a contrast test (gamma 2; sqrt is cheap).
