@@ -266,7 +266,9 @@ def cases():
             def setup(w, make=make, ext=ext):
                 make(os.path.join(w, "a" + ext))
                 timeline(SCENE + "audio: a%s\nfps: 10\nframes: 3\n" % ext)(w)
-            exit = (0,) if name == "silence" else (2,)
+            # A WAV whose header claims more than it holds (as streamed WAVs do) is read as far as
+            # it goes, as ffmpeg and sox read it, and libav's complaint stays hidden.
+            exit = (0,) if name in ("silence", "wav claiming 4 GB") else (2,)
             cs.append(Case("audio %s%s: validate" % (name, ext), ["validate", "@/t.yaml"], exit=exit, setup=setup))
             cs.append(Case("audio %s%s: animate to mp4" % (name, ext), ["animate", "@/t.yaml", "-q", "-o", "@/v.mp4"],
                            exit=exit, setup=setup, absent=() if exit == (0,) else ("v.mp4",)))
