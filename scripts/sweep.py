@@ -333,7 +333,7 @@ def cases():
             ("encode reading a long soundtrack", ["encode", "@/f_%03d.png", "--timeline", "@/t.yaml", "-o", "@/v.mp4"],
              long_audio),
             ("render a heavy still", ["render", "@/s.yaml", "-o", "@/o.png", "--threads", "1"],
-             timeline(heavy, "s.yaml")),
+             timeline("image: {width: 3840, height: 2160, samples: 64}\nmarch: {z_resolution: 4000}\n", "s.yaml")),
             ("animate a heavy video", ["animate", "@/t.yaml", "-q", "--threads", "1", "-o", "@/v.mp4"],
              timeline(heavy + "fps: 10\nframes: 20\n")),
         ]:

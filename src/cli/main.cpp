@@ -233,17 +233,25 @@ static int run(int argc, char** argv) {
     // error it is (exit 1, one line, temporaries removed) instead of the signal killing us.
     std::signal(SIGXFSZ, SIG_IGN);
     try {
-        if (*render) return cli::renderCommand(r);
-        if (*animate) return cli::animateCommand(an);
-        if (*validate) return cli::validateCommand(validateFile);
-        if (*mesh) return cli::meshCommand(me);
-        if (*sample) return cli::sampleCommand(sampleFile, sampleFrame, samplePreview);
-        if (*sheet) return cli::sheetCommand(sh);
-        if (*encode) return cli::encodeCommand(en);
-        if (*bench) return cli::benchCommand(b);
-        if (*probe) return cli::probeCommand(probeFile);
-        if (*keys) return cli::keysCommand();
-        if (*studio) return cli::studioCommand(st);
+        if (*studio) return cli::studioCommand(st);  // a signal is how the studio is stopped
+        auto run = [&]() -> int {
+            if (*render) return cli::renderCommand(r);
+            if (*animate) return cli::animateCommand(an);
+            if (*validate) return cli::validateCommand(validateFile);
+            if (*mesh) return cli::meshCommand(me);
+            if (*sample) return cli::sampleCommand(sampleFile, sampleFrame, samplePreview);
+            if (*sheet) return cli::sheetCommand(sh);
+            if (*encode) return cli::encodeCommand(en);
+            if (*bench) return cli::benchCommand(b);
+            if (*probe) return cli::probeCommand(probeFile);
+            if (*keys) return cli::keysCommand();
+            return 0;
+        };
+        const int status = run();
+        // A signal after the last check (while the output was written, say): what was written
+        // is whole, but the run was asked to stop and says so.
+        if (status == 0 && interruptRequested()) throw Interrupted();
+        return status;
     } catch (const InputError& e) {
         std::cerr << e.what() << "\n";
         return 2;
