@@ -17,7 +17,7 @@ packages=(
   # julia4d mesh / .vdb volumes (OpenVDB's headers need Boost's), and Blender as their reader in the tests
   libopenvdb-dev libboost-dev blender
   # the video banding test and scripts/measure-banding.py (decoding with the ffmpeg program)
-  ffmpeg python3-numpy
+  ffmpeg
   # the side-by-side timing against Mandelbulber2 (scripts/compare-mandelbulber.sh)
   mandelbulber2
   # .ci/run's fuzz stage: clang and libFuzzer (the sanitizer runtimes come with gcc-12 and clang)
