@@ -58,8 +58,15 @@ Stopped signalDuring(const std::vector<std::string>& args, const test::TempDir& 
     return s;
 }
 
-// The promise is one second; the margin covers a loaded machine and the sanitizer builds.
+// The promise is one second; the margin covers a loaded machine and ASan. Under ThreadSanitizer
+// the process's own exit takes seconds (its shadow memory and report pass, after the watchdog's
+// _exit at 0.9 s: 3.7 s for sheet's million frames), so there the bound only tells a stop from a
+// hang; the exit status and what is left on disk are checked the same.
+#if defined(__SANITIZE_THREAD__)
+constexpr double BOUND = 10;
+#else
 constexpr double BOUND = 1.5;
+#endif
 
 /// A million frames whose scene comes from formulas: validating them takes seconds.
 std::string formulaTimeline(const test::TempDir& dir) {

@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "core/error.h"
+#include "core/tsan.h"
 
 // Under ThreadSanitizer: oneTBB's libtbb.so is not instrumented, so TSan sees none of the
 // synchronisation by which a tile task is handed to a worker. It would report (1) every read of
@@ -21,17 +22,6 @@
 // address and every call acquires its own address first, which is exactly the handover TBB makes
 // through its task deque (the splitting thread's earlier work is ordered before the stolen task,
 // as with an instrumented TBB). Races between tiles that TBB does not order stay visible.
-#if defined(__SANITIZE_THREAD__)
-#define J4D_TSAN_FORK_JOIN 1
-#elif defined(__has_feature)
-#if __has_feature(thread_sanitizer)
-#define J4D_TSAN_FORK_JOIN 1
-#endif
-#endif
-#ifdef J4D_TSAN_FORK_JOIN
-extern "C" void __tsan_acquire(void* addr);
-extern "C" void __tsan_release(void* addr);
-#endif
 
 namespace j4d {
 
@@ -41,18 +31,6 @@ constexpr int TILE = 16;  // pixels per tile side: small enough to balance, big 
 constexpr int SHADE_TILE = 32;
 
 namespace detail {
-
-inline void tsanRelease([[maybe_unused]] const void* addr) {
-#ifdef J4D_TSAN_FORK_JOIN
-    __tsan_release(const_cast<void*>(addr));
-#endif
-}
-
-inline void tsanAcquire([[maybe_unused]] const void* addr) {
-#ifdef J4D_TSAN_FORK_JOIN
-    __tsan_acquire(const_cast<void*>(addr));
-#endif
-}
 
 /// The parallel_for body: one tile, skipped once `cancel` is set. TBB copies it into every task
 /// it splits off; see the ThreadSanitizer note above for the copy constructor.

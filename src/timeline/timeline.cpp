@@ -5,10 +5,9 @@
 #include <atomic>
 #include <fmt/format.h>
 #include <mutex>
-#include <oneapi/tbb/blocked_range.h>
-#include <oneapi/tbb/parallel_for.h>
 
 #include "core/check.h"
+#include "core/parallel.h"
 #include "core/error.h"
 #include "core/interrupt.h"
 
@@ -74,8 +73,8 @@ void Timeline::validateFrames(const std::vector<int>& frames,
     std::exception_ptr badError;
     for (size_t b = 0; b < blocks && firstBad.load() == n; ++b) {
         const size_t lo = n * b / blocks, hi = n * (b + 1) / blocks;
-        tbb::parallel_for(tbb::blocked_range<size_t>(lo, hi, 64), [&](const tbb::blocked_range<size_t>& r) {
-            for (size_t i = r.begin(); i < r.end(); ++i) {
+        parallelRanges(lo, hi, 64, [&](size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i) {
                 checkInterrupt();
                 if (i > firstBad.load(std::memory_order_relaxed)) return;  // a frame before it failed
                 try {
