@@ -43,7 +43,7 @@ struct RangeBody {
 
 }  // namespace detail
 
-/// Runs fn(begin, end) over pieces of [lo, hi) of at least `grain` indices, on TBB's threads.
+/// Runs fn(begin, end) over pieces of [lo, hi) of at most `grain` indices, on TBB's threads.
 /// An exception from fn cancels the rest and is rethrown here once every piece has stopped.
 template <class Fn>
 void parallelRanges(size_t lo, size_t hi, size_t grain, Fn&& fn) {
@@ -55,7 +55,9 @@ void parallelRanges(size_t lo, size_t hi, size_t grain, Fn&& fn) {
         const char* join;
         ~Joined() { detail::tsanAcquire(join); }
     } joined{&join};
-    tbb::parallel_for(tbb::blocked_range<size_t>(lo, hi, grain), body);
+    // simple_partitioner (pieces of `grain`, as forTiles takes tiles): the auto partitioner's
+    // stealing check reads a counter TBB sets in its uninstrumented library (a TSan report).
+    tbb::parallel_for(tbb::blocked_range<size_t>(lo, hi, grain), body, tbb::simple_partitioner());
 }
 
 }  // namespace j4d

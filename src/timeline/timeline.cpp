@@ -73,7 +73,7 @@ void Timeline::validateFrames(const std::vector<int>& frames,
     std::exception_ptr badError;
     for (size_t b = 0; b < blocks && firstBad.load() == n; ++b) {
         const size_t lo = n * b / blocks, hi = n * (b + 1) / blocks;
-        parallelRanges(lo, hi, 64, [&](size_t begin, size_t end) {
+        parallelRanges(lo, hi, 256, [&](size_t begin, size_t end) {
             for (size_t i = begin; i < end; ++i) {
                 checkInterrupt();
                 if (i > firstBad.load(std::memory_order_relaxed)) return;  // a frame before it failed
