@@ -25,7 +25,7 @@ bool requestInterrupt() noexcept {
 }
 
 void startInterruptWatchdog(void (*beforeExit)()) {
-    if (g_watchdog.exchange(true)) return;
+    if (g_watchdog.load()) return;  // main starts it once, before any other thread
     ::sem_init(&g_wake, 0, 0);
     std::thread([beforeExit] {
         while (::sem_wait(&g_wake) != 0) {
@@ -41,6 +41,10 @@ void startInterruptWatchdog(void (*beforeExit)()) {
         [[maybe_unused]] auto n = ::write(2, msg, sizeof msg - 1);
         ::_exit(130);
     }).detach();
+    // Only now may requestInterrupt post: the semaphore is ready. A signal that came before
+    // found no watchdog, so it is posted here.
+    g_watchdog = true;
+    if (g_interruptRequested.load()) ::sem_post(&g_wake);
 }
 
 OrderlyStop::OrderlyStop() {
