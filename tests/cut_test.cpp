@@ -14,6 +14,7 @@
 #include "scene/params.h"
 #include "timeline/scene_doc.h"
 #include "timeline/timeline.h"
+#include "timeline/yaml_writer.h"
 #include "util.h"
 
 using namespace j4d;

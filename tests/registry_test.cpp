@@ -8,6 +8,11 @@
 #include "core/error.h"
 #include "scene/camera_frame.h"
 #include "scene/params.h"
+#include "scene/validate.h"
+#include "timeline/scene_doc.h"
+#include "timeline/yaml_writer.h"
+#include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include "util.h"
 
@@ -86,6 +91,69 @@ TEST_CASE("registry: every key reads and writes its own field, typed", "[scene][
             }
         CHECK(changed <= 1);
     }
+}
+
+TEST_CASE("registry: each row's range is what validation checks, with its message", "[scene][registry]") {
+    // The messages of validateScene() from before the ranges moved into the rows (924286a).
+    auto message = [](const std::string& yaml) {
+        try {
+            loadSceneText(yaml, "s.yaml");
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("ok");
+    };
+    const std::pair<const char*, const char*> cases[] = {
+        {"fractal: {max_iterations: 0}\n", "s.yaml:1:27: error: fractal.max_iterations: 0 is out of range [1, 100000]"},
+        {"fractal: {bailout: 0}\n", "s.yaml:1:20: error: fractal.bailout: must be positive"},
+        {"fractal: {bailout: 1e200}\n", "s.yaml:1:20: error: fractal.bailout: 1e+200 is out of range [0, 1e+100]"},
+        {"camera: {fov: 180}\n", "s.yaml:1:15: error: camera.fov: must be between 0 and 180 degrees (exclusive)"},
+        {"camera: {shutter: 2}\n", "s.yaml:1:19: error: camera.shutter: 2 is out of range [0, 1]"},
+        {"camera: {focus_distance: 0}\n", "s.yaml:1:26: error: camera.focus_distance: must be positive"},
+        {"camera: {bokeh_blades: 2}\n", "s.yaml:1:24: error: camera.bokeh_blades: 2 is out of range [3, 16]"},
+        {"march: {near: -1}\n", "s.yaml:1:15: error: march.near: must not be negative"},
+        {"march: {far: 0}\n", "s.yaml:1:14: error: march.far: must be positive"},
+        {"march: {near: 3, far: -2}\n", "s.yaml:1:23: error: march.far: must be greater than march.near"},
+        {"march: {de_safety: 1.5}\n", "s.yaml:1:20: error: march.de_safety: must be in (0, 1]"},
+        {"cut: {plane3: {normal: [0, 0, 3e6, 0]}}\n",
+         "s.yaml:1:24: error: cut.plane3.normal: 3000000 is out of range [-1000000, 1000000]"},
+        {"shading: {fog: {start: -1}}\n", "s.yaml:1:24: error: shading.fog.start: must not be negative"},
+        {"shading: {palette: {mid: [-1, 0, 0]}}\n",
+         "s.yaml:1:26: error: shading.palette.mid: -1 is negative; colours are linear RGB, 0 or more"},
+        {"image: {width: 12000, height: 12000}\n", "s.yaml:1:16: error: image.width: the image has more than 100 megapixels"},
+    };
+    for (const auto& [yaml, expected] : cases) CHECK(message(yaml) == expected);
+    // Every colour key carries the colour range, and the ends of every range are accepted.
+    for (const auto& p : sceneParams()) {
+        INFO(p.path);
+        if (p.kind == ParamKind::Vector3) CHECK((p.range && p.range->lo == 0 && std::isinf(p.range->hi)));
+        if (!p.range || p.kind == ParamKind::Enum) continue;
+        for (double end : {p.range->lo, p.range->hi}) {
+            const bool open = end == p.range->lo ? p.range->loOpen : p.range->hiOpen;
+            if (std::isinf(end) || open) continue;
+            Scene s;
+            std::vector<double> v(size_t(numericWidth(p.kind)), end);
+            setNumeric(s, ParamTarget{&p, -1, p.path}, v);
+            if (p.path == "march.near") s.march.farPlane.reset();
+            CHECK_NOTHROW(validateScene(s, [](const std::string&) { return SourceLoc{"s", 1, 1}; }));
+        }
+    }
+}
+
+TEST_CASE("yaml writer: nested maps, lists and numbers that read back exactly", "[timeline][registry]") {
+    YamlWriter w;
+    w.comment("a comment");
+    w.entry("fps", "30");
+    w.beginMap("tracks");
+    w.beginMap("fractal.mu");
+    w.item(yamlFlowMap({{"frame", yamlNumber(0)}, {"value", yamlList({0.1, -1e100, 3})}}));
+    w.endMap();
+    w.endMap();
+    w.entry("frames", yamlNumber(1e6));
+    CHECK(w.text() == "# a comment\nfps: 30\ntracks:\n  fractal.mu:\n    - {frame: 0, value: [0.1, -1e+100, 3]}\n"
+                      "frames: 1000000\n");
+    for (double x : {0.1, 1.0 / 3, 5e-324, 1.7976931348623157e308, -0.0})
+        CHECK(std::strtod(yamlNumber(x).c_str(), nullptr) == x);
 }
 
 TEST_CASE("registry: a width mismatch or a numeric write to a choice is an invariant failure", "[scene][check]") {

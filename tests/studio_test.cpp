@@ -21,6 +21,7 @@
 #include "timeline/scene_doc.h"
 #include "studio/session.h"
 #include "timeline/timeline.h"
+#include "timeline/yaml_writer.h"
 #include "util.h"
 
 using namespace j4d;

@@ -5,6 +5,7 @@
 
 #include "scene/params.h"
 #include "timeline/timeline.h"
+#include "timeline/yaml_writer.h"
 #include "util.h"
 
 using namespace j4d;

@@ -13,6 +13,7 @@
 #include "pipeline/animation.h"
 #include "render/renderer.h"
 #include "timeline/timeline.h"
+#include "timeline/yaml_writer.h"
 
 namespace j4d::cli {
 

@@ -23,10 +23,10 @@
 #include "pipeline/animation.h"
 #include "python/interruptible.h"
 #include "render/renderer.h"
-#include "scene/param_ranges.h"
 #include "scene/params.h"
 #include "timeline/scene_doc.h"
 #include "timeline/timeline.h"
+#include "timeline/yaml_writer.h"
 
 namespace py = pybind11;
 using namespace py::literals;
@@ -133,7 +133,7 @@ py::list keysList() {
         d["components"] = (p.kind == ParamKind::Vector2 || p.kind == ParamKind::Vector3 || p.kind == ParamKind::Vector4)
                               ? py::cast(std::vector<std::string>(p.choices))
                               : py::none();
-        if (auto r = paramRange(p.path))
+        if (const auto& r = p.range)
             d["range"] = py::dict("min"_a = r->lo, "max"_a = r->hi, "min_exclusive"_a = r->loOpen,
                                   "max_exclusive"_a = r->hiOpen);
         else

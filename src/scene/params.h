@@ -3,7 +3,6 @@
 // YAML loader, --set, timeline tracks, `julia4d sample` and the did-you-mean suggestions.
 
 #include <array>
-#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -24,11 +23,27 @@ struct Choices : std::vector<std::string> {
     Choices(const std::array<std::string_view, N>& names) : std::vector<std::string>(names.begin(), names.end()) {}
 };
 
+/// Limits the render core is exact up to (an orbit's |q|^2 past the bailout stays finite in
+/// double; coordinates stay far from float's limits in ray setup).
+inline constexpr double MAX_BAILOUT = 1e100;
+inline constexpr double MAX_COORDINATE = 1e6;  // |component| of fractal.mu, camera.position, ...
+
+/// The interval every component of a numeric key must lie in; validateScene() checks it and the
+/// Python module's keys() lists it.
+struct ParamRange {
+    double lo, hi;                        // +-inf where unbounded
+    bool loOpen = false, hiOpen = false;  // the end itself is refused
+    /// The message for a value outside ({} = the value); null: "v is out of range [lo, hi]",
+    /// or "must be positive" / "must not be negative" for (0, hi] and [0, inf).
+    const char* message = nullptr;
+};
+
 struct ParamInfo {
     std::string path;  // full key path, e.g. "camera.position"
     ParamKind kind;
-    Choices choices;  // Enum: accepted names; vectors: component names
-    std::string doc;  // one line for the README and `julia4d keys`
+    Choices choices;                                 // Enum: accepted names; vectors: component names
+    std::string doc;                                 // one line for the README and `julia4d keys`
+    std::optional<ParamRange> range = std::nullopt;  // none: any finite value (or an enum)
 };
 
 /// Every scene key, in the order `sample` writes them.
@@ -61,17 +76,5 @@ void setAuto(Scene& s, const ParamInfo& p);
 std::string getEnum(const Scene& s, const ParamInfo& p);
 /// Returns false when the name is not one of p.choices.
 bool setEnum(Scene& s, const ParamInfo& p, const std::string& name);
-
-/// The whole scene as YAML that loads back to the same Scene bit for bit.
-std::string sceneToYaml(const Scene& s);
-
-/// Limits validateScene() enforces beyond each key's own range: the render core is exact up to
-/// them (an orbit's |q|^2 past the bailout stays finite in double; coordinates stay far from
-/// float's limits in ray setup).
-inline constexpr double MAX_BAILOUT = 1e100;
-inline constexpr double MAX_COORDINATE = 1e6;  // |component| of fractal.mu, camera.position, camera.target
-
-/// Checks every value of a Scene; throws InputError at locOf(key) for the first bad one.
-void validateScene(const Scene& s, const std::function<struct SourceLoc(const std::string&)>& locOf);
 
 }  // namespace j4d

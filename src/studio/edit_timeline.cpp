@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "scene/params.h"
 #include "timeline/scene_doc.h"
+#include "timeline/yaml_writer.h"
 
 namespace j4d::studio {
 

@@ -10,6 +10,7 @@
 #include "core/parallel.h"
 #include "core/error.h"
 #include "core/interrupt.h"
+#include "scene/validate.h"
 
 namespace j4d {
 

@@ -6,6 +6,7 @@
 
 #include "core/input_file.h"
 #include "scene/params.h"
+#include "scene/validate.h"
 #include "timeline/scene_doc.h"
 #include "timeline/yaml_util.h"
 
