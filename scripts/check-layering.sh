@@ -15,6 +15,10 @@
 #    include its own headers and those of any module it reaches along the arrows (so scene never
 #    includes render). A directory under src/ that is not in the table below is an error too, so
 #    a new module gets its rule when it is added.
+# 3. Inside render: the renderer's private headers (render/depth_pass.h, refiner.h, render_stats.h,
+#    pixel_passes.h) are included only by src/render files; the per-target kernel parts
+#    (render/*-inl.h, which have no include guard and expect a Highway target namespace) only by a
+#    file compiled per instruction set (one that includes hwy/foreach_target.h).
 # Prints every violation as file:line: message and exits 1 if there is any.
 set -uo pipefail
 src="${1:-$(cd "$(dirname "$0")/.." && pwd)/src}"
@@ -113,6 +117,25 @@ for f in "${files[@]}"; do
     [[ " ${allowed[$m]} " == *" $target "* ]] ||
       violation "$f:$line" "module '$m' includes \"$inc\": $m may include only ${allowed[$m]// /, } (../shared/style.md section 6)"
   done < <(matches '#[[:space:]]*include[[:space:]]*"[^"]+"' "$f")
+done
+
+# 3. The render module's private headers and per-target parts.
+private_re='#[[:space:]]*include[[:space:]]*"render/(depth_pass|refiner|render_stats|pixel_passes)\.h"'
+inl_re='#[[:space:]]*include[[:space:]]*"render/[A-Za-z0-9_]+-inl\.h"'
+for f in "${files[@]}"; do
+  rel="${f#"$src"/}"
+  m="${rel%%/*}"
+  if [[ $m != render ]]; then
+    while IFS= read -r hit; do
+      [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" "a render-private header outside src/render"
+    done < <(matches "$private_re" "$f")
+  fi
+  if ! grep -qE '#[[:space:]]*include[[:space:]]*<hwy/foreach_target\.h>' "$f"; then
+    while IFS= read -r hit; do
+      [[ -n "$hit" ]] && violation "${hit%%:*}:$(cut -d: -f2 <<<"$hit")" \
+        "a per-target render/*-inl.h outside a Highway per-target file (hwy/foreach_target.h)"
+    done < <(matches "$inl_re" "$f")
+  fi
 done
 
 if ((fail)); then

@@ -57,6 +57,14 @@ tree; mk src/scene/params.cpp '#include "render/camera.h"'
 expect 1 'src/scene/params.cpp:1: module .scene. includes "render/camera.h"' -- "$layering" "$t/src"
 tree; mk src/io/frame_sink.h '#include "timeline/timeline.h"'
 expect 1 'src/io/frame_sink.h:1: module .io. includes' -- "$layering" "$t/src"
+tree; mk src/cli/render.cpp '#include "render/depth_pass.h"'
+expect 1 'src/cli/render.cpp:1: a render-private header outside src/render' -- "$layering" "$t/src"
+tree; mk src/render/depth_pass.cpp '#include "render/orbit-inl.h"'
+expect 1 'src/render/depth_pass.cpp:1: a per-target render/\*-inl.h outside' -- "$layering" "$t/src"
+tree; mk src/render/cone_simd.cpp '#include <hwy/foreach_target.h>'
+mk src/render/cone_simd.cpp '#include "render/orbit-inl.h"'
+mk src/render/renderer.cpp '#include "render/depth_pass.h"'
+expect 0 'check-layering: ok' -- "$layering" "$t/src"
 tree; mk src/render/renderer.cpp '#include "pipeline/animation.h"'
 expect 1 'src/render/renderer.cpp:1: module .render.' -- "$layering" "$t/src"
 tree; mk src/pipeline/x.cpp '#include "studio/server.h"'

@@ -10,10 +10,11 @@
 #include "core/error.h"
 #include "fractal/queries.h"
 #include "render/camera.h"
+#include "render/field_simd.h"
 #include "render/march_simd.h"
 #include "render/renderer.h"
-#include "render/shade_simd.h"
 #include "render/shading.h"
+#include "render/shadow_simd.h"
 #include "timeline/scene_doc.h"
 #include "util.h"
 

@@ -1,7 +1,7 @@
 // The algebras' formulas, shared by the scalar code and every SIMD target. This file has no
-// include guard on purpose: math/algebra.h includes it inside namespace j4d, and
-// render/march_simd.cpp once more inside each Highway target namespace, so the same formulas
-// are compiled with each instruction set. It must not include anything itself; it expects
+// include guard on purpose: math/algebra.h includes it inside namespace j4d, and the packet
+// kernels (render/*_simd.cpp) once more inside each Highway target namespace, so the same
+// formulas are compiled with each instruction set. It must not include anything itself; it expects
 // the enum j4d::Algebra to be visible.
 
 template <class T>

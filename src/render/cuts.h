@@ -10,7 +10,7 @@
 // need nothing new: where a cut plane set a stretch's start and its first sample is inside, the
 // hit is the plane's cut face (its cap), shaded with the plane's normal. Shadow rays are clipped
 // the same way and ambient occlusion taps and penumbrae take the distance into the removed region
-// into account (render/shading.cpp, render/shade_simd.h), so the removed part neither shadows nor
+// into account (render/lighting.cpp, render/field_simd.h), so the removed part neither shadows nor
 // occludes.
 
 #include <algorithm>

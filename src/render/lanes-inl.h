@@ -1,6 +1,6 @@
 // Moving partial packets between arrays and SIMD vectors, shared by the packet kernels. Like
-// math/algebra-inl.h this file has no include guard on purpose: render/march_simd.cpp and
-// render/shade_simd.cpp include it inside each Highway target namespace (after
+// math/algebra-inl.h this file has no include guard on purpose: the packet kernels
+// (render/*_simd.cpp) include it inside each Highway target namespace (after
 // `namespace hn = hwy::HWY_NAMESPACE;`), so it is compiled once per instruction set. It must
 // not include anything itself.
 

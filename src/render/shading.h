@@ -18,9 +18,9 @@
 
 namespace j4d {
 
-struct FieldPacket;  // render/shade_simd.h
+struct FieldPacket;  // render/field_simd.h
 
-/// The shading kernels' (render/shade_simd.h) view of a set, without cut planes.
+/// The shading kernels' (render/field_simd.h, shadow_simd.h) view of a set, without cut planes.
 FieldPacket fieldPacket(const FractalParams& f);
 
 /// Unit camera-space ray directions of one tile (at most SHADE_TILE a side) and a one-pixel
@@ -71,7 +71,7 @@ struct ShadeInput {
 /// null), in[i].normal = the gradient of the field's potential at in[i].point, by central
 /// differences of half a pixel footprint at in[i].t along the camera's right, up and forward
 /// axes, facing the ray's origin (-in[i].dir where the gradient vanishes). The six taps per
-/// sample go through SIMD packets (render/shade_simd.h); each normal depends on its own sample
+/// sample go through SIMD packets (render/field_simd.h); each normal depends on its own sample
 /// only. Adds the iterations spent to `iters`.
 void gradientNormals(const FractalParams& f, const Camera& cam, ShadeInput* in, size_t n, const uint8_t* need,
                      uint64_t& iters);
@@ -81,7 +81,7 @@ void gradientNormals(const FractalParams& f, const Camera& cam, ShadeInput* in, 
 Vec3 albedoAt(const Scene& scene, const Vec4& p, uint64_t& iters);
 
 /// albedoAt for n points at once, the orbits of potential and orbit_trap colouring in SIMD
-/// packets (render/shade_simd.h: colorOrbits), with the same bits. Adds each point's
+/// packets (render/color_orbit_simd.h: colorOrbits), with the same bits. Adds each point's
 /// applications of f to iters[i].
 void surfaceColors(const Scene& scene, const ShadeInput* in, size_t n, Vec3* out, uint64_t* iters);
 

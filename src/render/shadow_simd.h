@@ -1,71 +1,17 @@
 #pragma once
-// Packet kernels for the lighting: shadow rays and distance taps (ambient occlusion), in float
-// on the widest SIMD instruction set (Highway's runtime dispatch, as in march_simd).
-//
-// The distance is the Newton estimate of the smooth potential G = 2^-m ln|q_m| (the orbit is
-// followed past the bailout, up to |q| = 1e4): d = (G - G_s) / |grad G|, where G_s = 2^-n ln(bailout)
-// is G's value on the n-iteration set's surface. Membership (the depth contract's test) decides
-// what is inside. Each lane depends on its own inputs only, and only +, -, *, /, sqrt and bit
-// operations are used (the logarithm is a polynomial of our own), so results are bit-identical
-// on every instruction set and whatever other samples share a packet.
+// Shadow rays: sphere-traced by the field's Newton distance (render/field_simd.h), in float SIMD
+// packets with lane refill.
 
-#include <cstddef>
-#include <cstdint>
 
-#include "math/algebra.h"
+#include "render/field_simd.h"
 
 namespace j4d {
-
-struct FieldPacket {
-    Algebra algebra = Algebra::Quaternion;
-    float mu[4] = {0, 0, 0, 0};
-    int maxIterations = 8;
-    float bailout = 4;
-    // Cut planes (render/cuts.h): distances are at least the distance into the removed region,
-    // s_k = dot(normal_k, p) - offset_k: max_k s_k for cut.remove each, min_k s_k (where all are
-    // positive) for overlap, so the removed part neither occludes nor darkens a penumbra. Shadow
-    // rays are clipped to the kept side by the caller.
-    int cutCount = 0;
-    bool cutOverlap = false;
-    float cutNormal[3][4] = {};  // unit normals, toward the removed side
-    float cutOffset[3] = {};
-};
-
-/// Newton distance estimate to the n-iteration set at `count` points (structure of arrays), as
-/// AO takes it (shade_simd.cpp: shadeGrowth); 0 where a point is inside. Adds each lane's
-/// applications of f to iters[i].
-void fieldDistance(const FieldPacket& f, size_t count, const float* px, const float* py, const float* pz,
-                   const float* pw, float* d, uint32_t* iters);
-
-/// The potential ln|q_n| at `count` points (fractal/julia.h: potential, in float; orbits that
-/// pass |q| = 1e9 stop early and are rescaled), whose gradient gives the surface normal. Adds
-/// each lane's applications of f to iters[i].
-void fieldPotential(const FieldPacket& f, size_t count, const float* px, const float* py, const float* pz,
-                    const float* pw, float* g, uint32_t* iters);
-
-/// What the surface colour of `coloring` potential or orbit_trap takes from each of `count`
-/// points (structure of arrays), in double, with the scalar code's operations in its order, so
-/// the same bits on every instruction set (shading.cpp: albedoAt is the reference):
-/// - potential (trap null): the Newton distance |q_m| ln|q_m| / |q'_m| to J, the orbit followed
-///   to |q|^2 = radius2 or n + 12 iterations; 0 where |q_m| <= 1;
-/// - orbit trap: the orbit's closest approach to `trap` over q_0 .. q_n, until |q| > bailout.
-/// Adds each lane's applications of f to iters[i].
-struct ColorOrbit {
-    Algebra algebra = Algebra::Quaternion;
-    double mu[4] = {0, 0, 0, 0};
-    int maxIterations = 8;
-    double bailout = 4;
-    double radius2 = 0;            // potential: where the orbit stops (fractal/julia.h DE_RADIUS2)
-    const double* trap = nullptr;  // orbit trap: the trap point (4 values); null = potential
-};
-void colorOrbits(const ColorOrbit& f, size_t count, const double* px, const double* py, const double* pz,
-                 const double* pw, double* value, uint32_t* iters);
 
 /// Visibility along `count` shadow rays o + t L, t in [0, t1[i]], for one unit direction L.
 /// Sphere-traced by the Newton estimate (steps of at least minStep[i]); a sample inside the set
 /// blocks the ray (0). tanAngle > 0 gives soft shadows: the penumbra estimate
 /// min(d / (tanAngle (t + bias[i]))) clamped to [0, 1] (outside the quaternions d is the larger
-/// of two Newton steps: shade_simd.cpp, newtonDistances); tanAngle = 0 gives 0 or 1.
+/// of two Newton steps: field-inl.h: newtonDistances); tanAngle = 0 gives 0 or 1.
 /// A safe step is `safety` times the estimate (shadowSafety); steps go `relax` (>= 1) times as
 /// far as that where the balls still meet (shadowRelax). Adds each lane's applications of f to
 /// iters[i].

@@ -1,0 +1,110 @@
+// Surface colour (the albedo): flat, palettes over the position, the potential or an orbit trap
+// (render/color_orbit_simd.h); a function of the point alone.
+#include "render/shading.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/check.h"
+#include "render/color_orbit_simd.h"
+#include "render/march.h"
+
+namespace j4d {
+
+namespace {
+
+Vec3 paletteColor(const PaletteParams& p, double v) {
+    double s = std::clamp(p.offset + p.scale * v, 0.0, 1.0);
+    if (!std::isfinite(s)) s = 0;
+    return s < 0.5 ? glm::mix(p.low, p.mid, 2 * s) : glm::mix(p.mid, p.high, 2 * s - 1);
+}
+
+/// The palette colour of what colorOrbits gives for potential (a distance, on a log scale) or
+/// orbit_trap (a distance) colouring.
+Vec3 orbitColor(const ShadingParams& sh, double value) {
+    return paletteColor(sh.palette, sh.coloring == Coloring::Potential ? std::log10(std::max(value, 1e-12)) : value);
+}
+
+}  // namespace
+
+// A function of the point alone, so the colour cannot flicker under antialiasing or camera moves.
+Vec3 albedoAt(const Scene& scene, const Vec4& p, uint64_t& iters) {
+    const ShadingParams& sh = scene.shading;
+    const FractalParams& f = scene.fractal;
+    switch (sh.coloring) {
+        case Coloring::Flat:
+            return sh.color;
+        case Coloring::W:
+            return paletteColor(sh.palette, p.w);
+        case Coloring::Potential: {
+            // The potential's Newton distance from the hit to the limit set J, G / |grad G| =
+            // |q_m| ln|q_m| / |q'_m|, with the orbit followed past n to |q| = 1e4 (log scale):
+            // thin tips and creases lie close to J, round bulbs far from it.
+            double d = withAlgebra(f.algebra, [&](auto alg) {
+                using A = decltype(alg);
+                Q4<double> q = toQ(p), mu = toQ(f.mu);
+                double dr = 1, r2 = norm2(q);
+                for (int k = 1; k <= f.maxIterations + 12 && r2 <= DE_RADIUS2; ++k) {
+                    dr *= 2 * A::NORM_MUL_BOUND * std::sqrt(r2);
+                    q = A::sqr(q) + mu;
+                    r2 = norm2(q);
+                    ++iters;
+                }
+                double r = std::sqrt(r2);
+                return r > 1 ? r * std::log(r) / dr : 0.0;
+            });
+            return orbitColor(sh, d);
+        }
+        case Coloring::OrbitTrap: {
+            // The orbit's closest approach to the trap point, over q_0 .. q_n (until it escapes).
+            double m = withAlgebra(f.algebra, [&](auto alg) {
+                using A = decltype(alg);
+                Q4<double> q = toQ(p), mu = toQ(f.mu), trap = toQ(sh.trap);
+                auto dist = [&](const Q4<double>& a) {
+                    Q4<double> d{a.r - trap.r, a.i - trap.i, a.j - trap.j, a.k - trap.k};
+                    return std::sqrt(norm2(d));
+                };
+                double best = dist(q), b2 = f.bailout * f.bailout;
+                for (int k = 1; k <= f.maxIterations; ++k) {
+                    q = A::sqr(q) + mu;
+                    ++iters;
+                    if (norm2(q) > b2) break;
+                    best = std::min(best, dist(q));
+                }
+                return best;
+            });
+            return orbitColor(sh, m);
+        }
+    }
+    return sh.color;
+}
+
+void surfaceColors(const Scene& scene, const ShadeInput* in, size_t n, Vec3* out, uint64_t* iters) {
+    const ShadingParams& sh = scene.shading;
+    if (sh.coloring != Coloring::Potential && sh.coloring != Coloring::OrbitTrap) {
+        for (size_t i = 0; i < n; ++i) out[i] = albedoAt(scene, in[i].point, iters[i]);
+        return;
+    }
+    const FractalParams& f = scene.fractal;
+    ColorOrbit co;
+    co.algebra = f.algebra;
+    for (int c = 0; c < 4; ++c) co.mu[c] = f.mu[c];
+    co.maxIterations = f.maxIterations;
+    co.bailout = f.bailout;
+    co.radius2 = DE_RADIUS2;
+    const double trap[4] = {sh.trap.x, sh.trap.y, sh.trap.z, sh.trap.w};
+    if (sh.coloring == Coloring::OrbitTrap) co.trap = trap;
+    thread_local std::vector<double> x, y, z, w, value;
+    thread_local std::vector<uint32_t> counts;
+    for (auto* v : {&x, &y, &z, &w, &value}) v->resize(n);
+    counts.assign(n, 0);
+    for (size_t i = 0; i < n; ++i) x[i] = in[i].point.x, y[i] = in[i].point.y, z[i] = in[i].point.z, w[i] = in[i].point.w;
+    colorOrbits(co, n, x.data(), y.data(), z.data(), w.data(), value.data(), counts.data());
+    for (size_t i = 0; i < n; ++i) {
+        out[i] = orbitColor(sh, value[i]);
+        iters[i] += counts[i];
+    }
+}
+
+}  // namespace j4d
