@@ -20,6 +20,7 @@
 #include "render/march.h"
 #include "render/march_simd.h"
 #include "render/pack_simd.h"
+#include "render/precision.h"
 #include "render/sampling.h"
 #include "render/shading.h"
 #include "render/tiles.h"
@@ -199,6 +200,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
     MarchSetup setup = makeMarchSetup(scene);
     const bool packets = usePackets(scene);
     const PacketMarch pm = makePacketMarch(scene, cam);
+    const HitPrecision precision = hitPrecision(scene, cam, setup);
 
     std::atomic<uint64_t> iters{0}, hits{0};
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
@@ -212,6 +214,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                 for (int x = x0; x < x1; ++x) {
                     RayHit h = marchRay(setup, cam.eye, cam.ray(x, y));
                     localIters += h.iterations;
+                    h = closeUpHit(precision, setup, cam.eye, cam.ray(x, y), h.t, h.cut, localIters);
                     if (h.hit) {
                         ++localHits;
                         pass.img.depth[pass.img.index(x, y)] = float(h.t);
@@ -222,6 +225,17 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
             thread_local std::unique_ptr<DepthTileScratch> kept;  // some 400 KB: off the stack
             if (!kept) kept = std::make_unique<DepthTileScratch>();
             localIters += kept->march(cam, setup, pm, x0, y0, x1, y1, pass.img, localHits);
+            // Close-ups: the hits whose pixel the float packets do not resolve, again in double.
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) {
+                    const size_t i = pass.img.index(x, y);
+                    if (!precision.remarch(pass.img.depth[i])) continue;
+                    const RayHit h =
+                        closeUpHit(precision, setup, cam.eye, cam.ray(x, y), pass.img.depth[i], pass.img.cut[i], localIters);
+                    if (!h.hit) --localHits;
+                    pass.img.depth[i] = h.hit ? float(h.t) : std::numeric_limits<float>::infinity();
+                    pass.img.cut[i] = h.hit ? h.cut : CUT_NONE;
+                }
         }
         iters += localIters;
         hits += localHits;

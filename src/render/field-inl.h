@@ -102,15 +102,14 @@ HWY_INLINE V keptDistance(V into, V d) {
 /// `inside` reports); adds the applications of f to iterCount. K packets at once, their orbits
 /// interleaved (one orbit is a latency-bound chain; see render/orbit-inl.h: orbits); each
 /// lane sees only its own arithmetic. `shade` (may be null) receives the distance for shading:
-/// the larger of the two level sets' steps, with |q'| grown by shadeGrowth where AO_GROWTH (the
-/// same as `out` for quaternions).
+/// the larger of the two level sets' steps (`out` takes the first where it is positive), with
+/// |q'| grown by shadeGrowth where AO_GROWTH.
 template <int K, class A, bool AO_GROWTH = false, class D, class V, class M, class VI>
 HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start, const M* active, M* inside,
                                 VI* iterCount, V* out, V* shade = nullptr) {
     const hn::RebindToSigned<D> di;
     const int total = c.n + EXTRA_ITERATIONS;
-    constexpr bool OWN_SHADE = A::ID != ::j4d::Algebra::Quaternion;  // `shade` differs from `out`
-    constexpr bool OWN_GROWTH = OWN_SHADE && AO_GROWTH && shadeGrowth<A>() != 1.0f;  // ds2 is not dr2
+    constexpr bool OWN_GROWTH = AO_GROWTH && shadeGrowth<A>() != 1.0f;  // ds2 is not dr2
     Q4<V> q[K];
     V r2[K], dr2[K], r2Stop[K], dr2Stop[K], r2Esc[K], dr2Esc[K];
     V ds2[K], ds2Stop[K], ds2Esc[K];  // OWN_GROWTH: |q'|^2 grown by shadeGrowth
@@ -175,25 +174,25 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
         const M positive = hn::And(escaped[h], best > c.zero);
         out[h] = hn::IfThenElse(positive, best, c.zero);
         if (!shade) continue;
-        if constexpr (OWN_SHADE) {
-            // The larger of the two steps: the n-iteration set lies inside the escape iteration's
-            // (S_n within S_k for k <= n), so a point is at least as far from S_n as from S_k, and
-            // either step estimates a distance to S_n can only exceed. Where squares shrink
-            // (cquat, commutative) G after the escape is a poor guide: along the commutative
-            // algebra's shadow rays the first step fell to 3e-6 where the second was 3e-3 and no
-            // inside sample lay within 0.02, which darkened lit surfaces (1/5 fewer such pixels
-            // in the default view with this).
-            // Without a growth of its own, the steps are `out`'s two.
-            V sEsc = dEsc, sG = d;
-            if constexpr (OWN_GROWTH) {
-                sEsc = gapEsc * hn::Sqrt(safeEsc / ds2Esc[h]);
-                sG = gap * hn::Sqrt(safeR2 / ds2Stop[h]);
-            }
-            const V s = hn::IfThenElse(hn::And(useD, sG > sEsc), sG, sEsc);
-            shade[h] = hn::IfThenElse(hn::And(positive, s > c.zero), s, c.zero);  // NaN: 0, as `out`
-        } else {
-            shade[h] = out[h];
+        // The larger of the two steps: the n-iteration set lies inside the escape iteration's
+        // (S_n within S_k for k <= n), so a point is at least as far from S_n as from S_k, and
+        // either step estimates a distance to S_n can only exceed. Where squares shrink
+        // (cquat, commutative) G after the escape is a poor guide: along the commutative
+        // algebra's shadow rays the first step fell to 3e-6 where the second was 3e-3 and no
+        // inside sample lay within 0.02, which darkened lit surfaces (1/5 fewer such pixels
+        // in the default view with this). The quaternions need it too: G on the surface is not
+        // G_s (it differs by the later iterations' ln|1 + mu / q^2|), so the level set G = G_s
+        // runs outside the set, and close up soft shadows grazed it (the flight of
+        // docs/detail.md: 1.7e-6 where the set lay 4.4e-4 away, 2.4e-4 by the second step, the
+        // one toward |q_n| = bailout when k = n, the surface's own equation).
+        // Without a growth of its own, the steps are `out`'s two.
+        V sEsc = dEsc, sG = d;
+        if constexpr (OWN_GROWTH) {
+            sEsc = gapEsc * hn::Sqrt(safeEsc / ds2Esc[h]);
+            sG = gap * hn::Sqrt(safeR2 / ds2Stop[h]);
         }
+        const V s = hn::IfThenElse(hn::And(useD, sG > sEsc), sG, sEsc);
+        shade[h] = hn::IfThenElse(hn::And(positive, s > c.zero), s, c.zero);  // NaN: 0, as `out`
     }
 }
 

@@ -10,6 +10,7 @@
 #include "core/clones.h"
 #include "render/field_simd.h"
 #include "render/march.h"
+#include "render/precision.h"
 #include "render/shadow_simd.h"
 
 namespace j4d {
@@ -39,16 +40,26 @@ ShadingContext::ShadingContext(const Scene& s, const Camera& c)
       boundRadius(boundingRadius(s.fractal)),
       tanSoft(s.shading.shadows == Shadows::Soft ? std::tan(s.shading.shadowSoftness * M_PI / 180) : 0.0),
       exposureScale(std::exp2(s.shading.exposure)),
-      cuts(makeCutSet(s.cut)) {}
+      cuts(makeCutSet(s.cut)),
+      precision(hitPrecision(s, c, makeMarchSetup(s))) {}
 
 namespace {
 
 constexpr int AO_TAPS = 4;        // distance taps along the normal
 // Shadow rays start SHADOW_OFFSET t off the surface and step at least SHADOW_MIN_STEP t: angles,
 // not pixel footprints, so a sample's shadow does not depend on the image's resolution (about
-// 2 and 0.5 footprints of a 720p frame at a 40-degree field of view).
+// 2 and 0.5 footprints of a 720p frame at a 40-degree field of view). Close up the start goes
+// further where the hit's own error needs it (shadowOffset).
 constexpr double SHADOW_OFFSET = 2e-3;
 constexpr double SHADOW_MIN_STEP = 5e-4;
+
+/// The least offset a shadow ray starts at: twice the most the hit lies from its crossing (the
+/// march's depth bracket, render/precision.h) plus the float rounding of the hit and of the
+/// shadow kernel's coordinates, so that no start lies inside the surface it leaves. Below
+/// SHADOW_OFFSET t except in close-ups (docs/detail.md).
+double shadowOffset(const ShadingContext& ctx, const ShadeInput& in) {
+    return 2 * ctx.precision.hitBracket(in.t) + 0x1p-20 * (ctx.precision.eyeNorm + in.t);
+}
 
 /// Narkowicz's fit of the ACES filmic curve: a toe, a straight middle and a shoulder that rolls
 /// highlights off toward 1 instead of clipping them.
@@ -290,7 +301,7 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
         lanes.start(2 * n);  // at most two kept stretches a sample
         for (size_t i = 0; i < n; ++i) {
             if (!(glm::dot(in[i].normal, L.dir) > 0)) continue;
-            double off = SHADOW_OFFSET * in[i].t;
+            double off = std::max(SHADOW_OFFSET * in[i].t, shadowOffset(ctx, in[i]));
             Vec4 o = in[i].point + off * in[i].normal;
             double tEnd = sphereExit(o, L.dir, ctx.boundRadius);
             auto push = [&](const Vec4& start, double length, double bias) {

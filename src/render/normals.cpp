@@ -9,6 +9,7 @@
 #include "core/check.h"
 #include "core/clones.h"
 #include "render/field_simd.h"
+#include "render/precision.h"
 
 namespace j4d {
 
@@ -195,6 +196,10 @@ void gradientNormals(const FractalParams& f, const Camera& cam, ShadeInput* in, 
     size_t samples = 0, taps = 0;
     for (size_t i = 0; i < n; ++i) {
         if (need && !need[i]) continue;
+        if (doubleGradient(in[i], cam)) {  // close-ups: float taps would not resolve half a footprint
+            gradientNormalDouble(f, cam, in[i], iters);
+            continue;
+        }
         owner[samples++] = i;
         const double h = 0.5 * in[i].t * 2.0 * cam.tanHalfFov / cam.height;  // half a pixel footprint
         for (const Vec4& a : axes)

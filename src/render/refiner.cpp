@@ -18,6 +18,7 @@
 #include "render/blur.h"
 #include "render/lens.h"
 #include "render/march.h"
+#include "render/precision.h"
 #include "render/march_simd.h"
 #include "render/pack_simd.h"
 #include "render/sampling.h"
@@ -256,6 +257,15 @@ struct Refiner {
                     if (std::isfinite(th[i]))
                         smp[slotOf[i]].t = th[i], smp[slotOf[i]].cut = cut[i] ? clipBy[i] : CUT_NONE;
             }
+        }
+        // Close-ups: the hits whose pixel the float packets (or the grid) do not resolve, again in double.
+        const HitPrecision precision = hitPrecision(*view.scene, vcam, vsetup);
+        for (int i = 0; i < count; ++i) {
+            Sample& sm = smp[slots[i]];
+            if (!precision.remarch(sm.t)) continue;
+            const RayHit h = closeUpHit(precision, vsetup, vcam.eye, sm.dir, sm.t, sm.cut, iters);
+            sm.t = h.hit ? h.t : INFINITY;
+            sm.cut = h.hit ? h.cut : CUT_NONE;
         }
         if (!shade) return iters;
         return iters + shadeView(view, slots, count, smp, pass, secondary);

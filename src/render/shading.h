@@ -13,6 +13,7 @@
 #include "core/image.h"
 #include "render/camera.h"
 #include "render/cuts.h"
+#include "render/precision.h"
 #include "render/tiles.h"
 #include "scene/scene.h"
 
@@ -55,6 +56,7 @@ struct ShadingContext {
     double tanSoft;        // soft shadows: tangent of the light's angular radius; 0 = hard
     double exposureScale;  // 2^exposure
     CutSet cuts;           // the cut planes: the removed side casts no shadow and occludes nothing
+    HitPrecision precision;  // what the hits are known to within: shadow rays start past it
 
     ShadingContext(const Scene& s, const Camera& c);
 };

@@ -10,8 +10,8 @@ namespace j4d {
 /// Visibility along `count` shadow rays o + t L, t in [0, t1[i]], for one unit direction L.
 /// Sphere-traced by the Newton estimate (steps of at least minStep[i]); a sample inside the set
 /// blocks the ray (0). tanAngle > 0 gives soft shadows: the penumbra estimate
-/// min(d / (tanAngle (t + bias[i]))) clamped to [0, 1] (outside the quaternions d is the larger
-/// of two Newton steps: field-inl.h: newtonDistances); tanAngle = 0 gives 0 or 1.
+/// min(d / (tanAngle (t + bias[i]))) clamped to [0, 1] (d the larger of two Newton steps,
+/// field-inl.h: newtonDistances); tanAngle = 0 gives 0 or 1.
 /// A safe step is `safety` times the estimate (shadowSafety); steps go `relax` (>= 1) times as
 /// far as that where the balls still meet (shadowRelax). Adds each lane's applications of f to
 /// iters[i].

@@ -1,0 +1,118 @@
+#include "render/precision.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "fractal/julia.h"
+#include "fractal/queries.h"
+#include "render/depth_pass.h"
+#include "render/shading.h"
+
+namespace j4d {
+
+double HitPrecision::hitBracket(double t) const {
+    if (!bisects) return bracket;
+    // A hit marched again has post steps down to a quarter of its footprint, as far as
+    // MAX_POST_STEPS reaches.
+    const double finest = std::ldexp(bracket, -(MAX_POST_STEPS - postSteps));
+    return std::min(bracket, std::max(0.25 * footprint(t), finest));
+}
+
+bool HitPrecision::remarch(double t) const {
+    if (!std::isfinite(t)) return false;
+    const double w = footprint(t);
+    return (packets && w < FLOAT_FOOTPRINT * (eyeNorm + t)) || (bisects && w < 4 * bracket);
+}
+
+int HitPrecision::postStepsAt(double t, double bracket0) const {
+    const double w = footprint(t);
+    if (!(w > 0)) return MAX_POST_STEPS;
+    const double need = std::ceil(std::log2(4 * bracket0 / w));
+    return int(std::clamp(need, double(postSteps), double(MAX_POST_STEPS)));
+}
+
+HitPrecision hitPrecision(const Scene& scene, const Camera& cam, const MarchSetup& setup) {
+    HitPrecision hp;
+    hp.pixelAngle = setup.pixelAngle;
+    hp.eyeNorm = glm::length(cam.eye);
+    hp.bisects = scene.march.method == Method::PostStep || scene.march.method == Method::Hybrid;
+    hp.postSteps = hp.bisects ? scene.march.postSteps : 0;
+    hp.packets = usePackets(scene);
+    // The longest interval a ray scans (render/march.h: rayIntervals): the set's sphere clips
+    // auto ends, cut planes only shorten it. A lens or motion blur moves the eye by far less
+    // than the factor 2 the shadow offset keeps (shading.cpp).
+    const MarchParams& m = scene.march;
+    const double R = setup.boundRadius;
+    double length = 2 * R;
+    if (m.nearPlane || m.farPlane) {
+        const double far = m.farPlane ? *m.farPlane : hp.eyeNorm + R;
+        const double near = m.nearPlane ? *m.nearPlane : 0.0;
+        length = std::max(0.0, far - near);
+    }
+    hp.bracket = std::ldexp(length / m.zResolution, -hp.postSteps);
+    return hp;
+}
+
+RayHit closeUpHit(const HitPrecision& hp, const MarchSetup& setup, const Vec4& eye, const Vec4& dir, double packetHit,
+                  uint8_t packetCut, uint64_t& iterations) {
+    RayHit h;
+    if (std::isfinite(packetHit)) h.t = packetHit, h.hit = true, h.cut = packetCut;
+    if (!hp.remarch(packetHit)) return h;
+    // The ray's own z-step: that of the stretch the hit lies in.
+    KeptSpan spans[2];
+    const int count = rayIntervals(setup, eye, dir, spans);
+    if (!count) return h;
+    const KeptSpan& span = count > 1 && packetHit >= spans[1].t0 ? spans[1] : spans[0];
+    const double dt = (span.t1 - span.t0) / setup.march.zResolution;
+    const int steps = hp.bisects ? hp.postStepsAt(packetHit, dt) : 0;
+    if (hp.packets && hp.footprint(packetHit) < FLOAT_FOOTPRINT * (hp.eyeNorm + packetHit)) {
+        // Float coordinates do not resolve the pixel: the whole ray again in double.
+        MarchSetup fine = setup;
+        if (hp.bisects) fine.march.postSteps = steps;
+        RayHit d = marchRay(fine, eye, dir);
+        iterations += d.iterations;
+        d.iterations = 0;
+        return d;
+    }
+    // Only the depth bracket is too coarse: post-stepping goes on from where it stopped (the
+    // last of the postSteps moves is not tested, eq. 11), in double, to `steps` moves. A cut
+    // (a first sample inside, at t0 exactly) is not bisected.
+    if (h.cut != CUT_NONE || steps <= hp.postSteps) return h;
+    const JuliaConst<double> c = juliaConst(setup.fractal);
+    double t = packetHit, step = std::ldexp(dt, -hp.postSteps);
+    withAlgebra(setup.fractal.algebra, [&](auto alg) {
+        using A = decltype(alg);
+        bool in = escapeIteration<A>(toQ(eye + t * dir), c, iterations) == 0;
+        for (int m = hp.postSteps; m < steps; ++m) {
+            step *= 0.5;
+            t += in ? -step : step;
+            if (m + 1 < steps) in = escapeIteration<A>(toQ(eye + t * dir), c, iterations) == 0;
+        }
+        return 0;
+    });
+    h.t = t;
+    return h;
+}
+
+bool doubleGradient(const ShadeInput& in, const Camera& cam) {
+    const double h = 0.5 * in.t * 2.0 * cam.tanHalfFov / cam.height;  // gradientNormals' tap distance
+    return h < 0x1p-16 * glm::length(in.point);
+}
+
+void gradientNormalDouble(const FractalParams& f, const Camera& cam, ShadeInput& in, uint64_t& iterations) {
+    const Vec4 axes[3] = {cam.right, cam.up, cam.forward};
+    const double h = 0.5 * in.t * 2.0 * cam.tanHalfFov / cam.height;
+    Vec4 grad(0);
+    for (const Vec4& a : axes)
+        grad += (fieldPotential(f, in.point + h * a, &iterations) - fieldPotential(f, in.point - h * a, &iterations)) * a;
+    const double len = glm::length(grad);
+    if (!(len > 0) || !std::isfinite(len)) {
+        in.normal = -in.dir;
+        return;
+    }
+    grad /= len;
+    in.normal = glm::dot(grad, in.dir) > 0 ? -grad : grad;
+}
+
+}  // namespace j4d

@@ -1,0 +1,197 @@
+// Close-ups: secondary rays (shadow rays, AO taps, normals) that hold at any distance from the
+// surface, and frames of a flight toward the surface that do not shimmer.
+
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "core/image.h"
+#include "fractal/queries.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+
+using namespace j4d;
+
+namespace {
+
+/// 8-bit sRGB luma of pixel i (dithered as the PNG writer does: the dither is a function of the
+/// pixel, the same in every frame).
+double luma(const std::vector<unsigned char>& px, size_t i) {
+    return 0.2126 * px[i * 3] + 0.7152 * px[i * 3 + 1] + 0.0722 * px[i * 3 + 2];
+}
+
+/// Where the ray from (0, 0, 3, 0) toward the origin first enters the set: a scan of 1e-3 steps
+/// and 60 bisections, in double (the depth contract's membership).
+double firstCrossingZ(const FractalParams& f) {
+    double z = 3;
+    while (z > 0 && !insideSet(f, {0, 0, z, 0})) z -= 1e-3;
+    double out = z + 1e-3, in = z;
+    for (int k = 0; k < 60; ++k) {
+        const double m = 0.5 * (out + in);
+        (insideSet(f, {0, 0, m, 0}) ? in : out) = m;
+    }
+    return out;
+}
+
+/// The flight: along the centre ray of mu = (-0.125, 0.744, 0, 0), default look,
+/// 320x180, the camera `distance` units above the surface it looks at.
+Scene flightFrame(double distance) {
+    Scene s;
+    s.fractal.mu = {-0.125, 0.744, 0, 0};
+    s.image.width = 320, s.image.height = 180;
+    static const double surface = firstCrossingZ(s.fractal);
+    s.camera.position = {0, 0, surface + distance, 0};
+    return s;
+}
+
+/// The share of pixels that flicker over frames[first .. first + 5): their frame-to-frame luma
+/// change flips its sign three or more times among the changes larger than 6/255.
+double flickerShare(const std::vector<std::vector<unsigned char>>& frames, size_t first) {
+    const size_t pixels = frames[first].size() / 3;
+    size_t flicker = 0;
+    for (size_t i = 0; i < pixels; ++i) {
+        int flips = 0, lastSign = 0;
+        for (size_t f = first; f + 1 < first + 5; ++f) {
+            const double change = luma(frames[f + 1], i) - luma(frames[f], i);
+            if (std::abs(change) <= 6) continue;
+            const int sign = change > 0 ? 1 : -1;
+            if (lastSign && sign != lastSign) ++flips;
+            lastSign = sign;
+        }
+        flicker += flips >= 3;
+    }
+    return double(flicker) / double(pixels);
+}
+
+/// Mean absolute second difference of 8-bit luma (no dither) along rows and columns: about 0 on
+/// a smooth shading ramp, large where neighbouring pixels disagree (float noise, stripes).
+double roughness(const Image& img) {
+    const auto px = toSrgb8(img, false);
+    const int w = img.width, h = img.height;
+    double sum = 0;
+    size_t count = 0;
+    auto at = [&](int x, int y) { return luma(px, size_t(y) * size_t(w) + size_t(x)); };
+    for (int y = 1; y + 1 < h; ++y)
+        for (int x = 1; x + 1 < w; ++x) {
+            sum += std::abs(at(x - 1, y) + at(x + 1, y) - 2 * at(x, y)) + std::abs(at(x, y - 1) + at(x, y + 1) - 2 * at(x, y));
+            count += 2;
+        }
+    return sum / double(count);
+}
+
+}  // namespace
+
+TEST_CASE("close-up: shadows and AO leave the mu = 0 ball alone from 0.001 units", "[closeup][shadows][ao]") {
+    // The ball |p| <= 4^(2^-12) (mu = 0, n = 12) seen from 0.001 units above it: lit by the key
+    // light (n . L = 0.58), convex, so no shadow ray is blocked and no AO tap is occluded.
+    Scene s;
+    s.fractal.mu = {0, 0, 0, 0};
+    s.fractal.maxIterations = 12;
+    s.camera.position = {0, 0, std::pow(4.0, std::pow(2.0, -12)) + 1e-3, 0};
+    s.image.width = 320, s.image.height = 180;
+    s.shading.shadows = Shadows::None;
+    s.shading.ao = 0;
+    const Image plain = render(s);
+    const auto base = toSrgb8(plain);
+    for (Shadows mode : {Shadows::None, Shadows::Hard, Shadows::Soft})
+        for (double ao : {0.0, 0.8}) {
+            s.shading.shadows = mode;
+            s.shading.ao = ao;
+            const Image img = render(s);
+            const auto px = toSrgb8(img);
+            size_t hits = 0, darker = 0;
+            for (size_t i = 0; i < img.depth.size(); ++i) {
+                if (!std::isfinite(img.depth[i])) continue;
+                ++hits;
+                darker += luma(base, i) - luma(px, i) > 1;
+            }
+            INFO("shadows " << int(mode) << ", ao " << ao << ": " << darker << " of " << hits
+                            << " pixels darker by more than 1/255");
+            CHECK(hits == img.depth.size());
+            CHECK(darker == 0);
+        }
+}
+
+TEST_CASE("close-up: a flight toward the surface does not shimmer", "[closeup][shadows]") {
+    // The last frames of the flight, 2 units to 0.008 units in 120 frames (4.5% closer
+    // each), where every frame nearer than 0.03 used to fill with rings and speckles: no more
+    // than 0.1% of the pixels flip the sign of their frame-to-frame change three times over 5
+    // consecutive frames (changes above 6/255).
+    const int frames = 120, from = 111;  // frames 111 .. 119: 0.0117 .. 0.008 units
+    std::vector<std::vector<unsigned char>> shots;
+    for (int k = from; k < frames; ++k) {
+        const double distance = 2.0 * std::pow(0.008 / 2.0, double(k) / (frames - 1));
+        shots.push_back(toSrgb8(render(flightFrame(distance))));
+    }
+    double worst = 0;
+    for (size_t first = 0; first + 5 <= shots.size(); ++first) worst = std::max(worst, flickerShare(shots, first));
+    INFO("worst share of flickering pixels over 5 frames: " << worst);
+    CHECK(worst <= 0.001);
+}
+
+TEST_CASE("close-up: a footprint of 7e-8 units shades smoothly", "[closeup][precision]") {
+    // A point of the default scene's surface (the hit of pixel (250, 150) of its 640x360 view),
+    // seen from 0.0003 units back toward that view's eye through a 1.25-degree lens at 160x90:
+    // a pixel spans 7e-8 units, about the float spacing of coordinates near 0.7. The surface
+    // is smooth at this scale, so neighbouring pixels shade alike; float normals and hits
+    // filled the frame with noise and diagonal bands.
+    Scene s;
+    s.fractal.mu = {-0.2, 0.8, 0, 0};
+    const Vec4 target(-0.32376622012555584, 0.13742594954969636, 0.6961544141599263, 0);
+    s.camera.target = target;
+    s.camera.position = target + 3e-4 * glm::normalize(Vec4(0, 0, 3, 0) - target);
+    s.camera.fov = 1.25;
+    s.image.width = 160, s.image.height = 90;
+    const double footprint = 3e-4 * 2 * std::tan(1.25 / 2 * M_PI / 180) / 90;
+    REQUIRE(footprint < 1e-7);
+    for (bool lit : {false, true}) {
+        if (!lit) s.shading.shadows = Shadows::None, s.shading.ao = 0;
+        else s.shading.shadows = Shadows::Soft, s.shading.ao = 0.8;
+        const Image img = render(s);
+        size_t hits = 0;
+        for (float t : img.depth) hits += std::isfinite(t);
+        const double r = roughness(img);
+        INFO((lit ? "shadows and AO" : "no shadows, no AO") << ": roughness " << r << " (8-bit luma), " << hits << " hits");
+        CHECK(hits == img.depth.size());
+        CHECK(r < 0.5);
+    }
+}
+
+TEST_CASE("close-up: hits lie within a quarter of their footprint, hybrid still poststep's", "[closeup][precision]") {
+    // The close-up above (footprint 7e-8, where a z-step of 1000 and 10 post steps bracket a hit
+    // to 4.4e-6 along its ray): every hit has the surface within a quarter of its footprint,
+    // outside before and inside after (membership in double, the depth contract's), and hybrid's
+    // depth buffer is poststep's bit for bit.
+    Scene s;
+    s.fractal.mu = {-0.2, 0.8, 0, 0};
+    const Vec4 target(-0.32376622012555584, 0.13742594954969636, 0.6961544141599263, 0);
+    s.camera.target = target;
+    s.camera.position = target + 3e-4 * glm::normalize(Vec4(0, 0, 3, 0) - target);
+    s.camera.fov = 1.25;
+    s.image.width = 48, s.image.height = 27;
+    s.march.method = Method::Hybrid;
+    const Image hybrid = renderDepth(s);
+    s.march.method = Method::PostStep;
+    const Image poststep = renderDepth(s);
+    const Camera cam = makeCamera(s.camera, s.image.width, s.image.height);
+    size_t hits = 0, bracketed = 0, same = 0;
+    for (int y = 0; y < s.image.height; ++y)
+        for (int x = 0; x < s.image.width; ++x) {
+            const size_t i = hybrid.index(x, y);
+            same += std::memcmp(&hybrid.depth[i], &poststep.depth[i], sizeof(float)) == 0;
+            const double t = hybrid.depth[i];
+            if (!std::isfinite(t)) continue;
+            ++hits;
+            const double quarter = 0.25 * t * 2 * cam.tanHalfFov / s.image.height;
+            const Vec4 d = cam.ray(x, y);
+            bracketed += !insideSet(s.fractal, cam.eye + (t - quarter) * d) && insideSet(s.fractal, cam.eye + (t + quarter) * d);
+        }
+    INFO(hits << " hits, " << bracketed << " with the surface within a quarter footprint, " << same
+              << " of " << hybrid.depth.size() << " depths the same in hybrid and poststep");
+    CHECK(hits == hybrid.depth.size());
+    CHECK(bracketed == hits);
+    CHECK(same == hybrid.depth.size());
+}
