@@ -11,6 +11,7 @@
 #include "fractal/queries.h"
 #include "render/camera.h"
 #include "render/renderer.h"
+#include "render/simd_target.h"
 #include "scene/scene.h"
 
 using namespace j4d;
@@ -194,4 +195,18 @@ TEST_CASE("close-up: hits lie within a quarter of their footprint, hybrid still 
     CHECK(hits == hybrid.depth.size());
     CHECK(bracketed == hits);
     CHECK(same == hybrid.depth.size());
+    // The refinement is the ray's own: the same frame, shaded, on every instruction set and
+    // thread count.
+    s.march.method = Method::Hybrid;
+    RenderOptions one;
+    one.threads = 1;
+    const Image reference = render(s, one);
+    for (int64_t target : simdTargets()) {
+        forceSimdTarget(target);
+        const Image img = render(s);
+        forceSimdTarget(0);
+        INFO("target " << simdTargetName(target));
+        CHECK(img.rgba == reference.rgba);
+        CHECK(std::memcmp(img.depth.data(), reference.depth.data(), img.depth.size() * sizeof(float)) == 0);
+    }
 }
