@@ -50,7 +50,8 @@ HitPrecision hitPrecision(const Scene& scene, const Camera& cam, const MarchSetu
         const double near = m.nearPlane ? *m.nearPlane : 0.0;
         length = std::max(0.0, far - near);
     }
-    hp.bracket = std::ldexp(length / m.zResolution, -hp.postSteps);
+    // de stops by its own epsilon, off the grid: it keeps the shadow offset it had (0.002 t).
+    hp.bracket = m.method == Method::DE ? 0.0 : std::ldexp(length / m.zResolution, -hp.postSteps);
     return hp;
 }
 

@@ -19,7 +19,7 @@ struct ShadeInput;  // render/shading.h
 struct HitPrecision {
     double pixelAngle = 0;  // a pixel's footprint per unit distance, 2 tan(fov/2) / height
     double eyeNorm = 0;     // |eye|: float coordinates along a ray are spaced about u (|eye| + t)
-    double bracket = 0;     // the most a packet hit lies from its crossing along the ray: L / z / 2^P
+    double bracket = 0;     // the most a grid hit lies from its crossing along the ray: L / z / 2^P (de: 0)
     bool bisects = false;   // poststep or hybrid: the bracket halves with every post step
     int postSteps = 0;
     bool packets = false;   // the frame marches in float packets (else in double already)
