@@ -117,20 +117,22 @@ TEST_CASE("close-up: shadows and AO leave the mu = 0 ball alone from 0.001 units
 }
 
 TEST_CASE("close-up: a flight toward the surface does not shimmer", "[closeup][shadows]") {
-    // The last frames of the issue's flight, 2 units to 0.008 units in 120 frames (4.5% closer
+    // Two stretches of the issue's flight, 2 units to 0.008 units in 120 frames (4.5% closer
     // each), where every frame nearer than 0.03 used to fill with rings and speckles: no more
     // than 0.1% of the pixels flip the sign of their frame-to-frame change three times over 5
-    // consecutive frames (changes above 6/255).
-    const int frames = 120, from = 111;  // frames 111 .. 119: 0.0117 .. 0.008 units
-    std::vector<std::vector<unsigned char>> shots;
-    for (int k = from; k < frames; ++k) {
-        const double distance = 2.0 * std::pow(0.008 / 2.0, double(k) / (frames - 1));
-        shots.push_back(toSrgb8(render(flightFrame(distance))));
+    // consecutive frames (changes above 6/255). Before: 5.9% and 2.3% at worst.
+    const int frames = 120;
+    for (int from : {88, 111}) {  // frames 88 .. 96: 0.035 .. 0.024 units; 111 .. 119: 0.0117 .. 0.008
+        std::vector<std::vector<unsigned char>> shots;
+        for (int k = from; k < from + 9; ++k) {
+            const double distance = 2.0 * std::pow(0.008 / 2.0, double(k) / (frames - 1));
+            shots.push_back(toSrgb8(render(flightFrame(distance))));
+        }
+        double worst = 0;
+        for (size_t first = 0; first + 5 <= shots.size(); ++first) worst = std::max(worst, flickerShare(shots, first));
+        INFO("frames " << from << " to " << from + 8 << ": worst share of flickering pixels over 5 frames " << worst);
+        CHECK(worst <= 0.001);
     }
-    double worst = 0;
-    for (size_t first = 0; first + 5 <= shots.size(); ++first) worst = std::max(worst, flickerShare(shots, first));
-    INFO("worst share of flickering pixels over 5 frames: " << worst);
-    CHECK(worst <= 0.001);
 }
 
 TEST_CASE("close-up: a footprint of 7e-8 units shades smoothly", "[closeup][precision]") {
