@@ -29,7 +29,8 @@ int HitPrecision::postStepsAt(double t, double bracket0) const {
     const double w = footprint(t);
     if (!(w > 0)) return MAX_POST_STEPS;
     const double need = std::ceil(std::log2(4 * bracket0 / w));
-    return int(std::clamp(need, double(postSteps), double(MAX_POST_STEPS)));
+    if (!(need > postSteps)) return postSteps;  // NaN too
+    return need < MAX_POST_STEPS ? int(need) : MAX_POST_STEPS;
 }
 
 HitPrecision hitPrecision(const Scene& scene, const Camera& cam, const MarchSetup& setup) {
