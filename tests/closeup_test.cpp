@@ -13,6 +13,8 @@
 #include "render/renderer.h"
 #include "render/simd_target.h"
 #include "scene/scene.h"
+#include "timeline/yaml_writer.h"
+#include "util.h"
 
 using namespace j4d;
 
@@ -197,6 +199,17 @@ TEST_CASE("close-up: hits lie within a quarter of their footprint, hybrid still 
     CHECK(hits == hybrid.depth.size());
     CHECK(bracketed == hits);
     CHECK(same == hybrid.depth.size());
+    // `render --pixel` reports the depth the frame has.
+    test::TempDir dir("closeup");
+    {
+        std::ofstream(dir / "c.yaml") << sceneToYaml(s);
+    }
+    const test::RunResult r = test::runJulia("render " + dir / "c.yaml" + " --pixel 24,13 -o " + dir / "x.png");
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    const size_t at = r.output.find("depth: ");
+    REQUIRE(at != std::string::npos);
+    CHECK(float(std::stod(r.output.substr(at + 7))) == poststep.depth[poststep.index(24, 13)]);
     // The refinement is the ray's own: the same frame, shaded, on every instruction set and
     // thread count.
     s.march.method = Method::Hybrid;

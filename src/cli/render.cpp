@@ -13,6 +13,7 @@
 #include "io/image_io.h"
 #include "io/temp_file.h"
 #include "render/march.h"
+#include "render/precision.h"
 #include "render/renderer.h"
 #include "scene/params.h"
 #include "pipeline/animation.h"
@@ -34,6 +35,11 @@ static void printPixelTrace(const Scene& scene, const std::string& spec) {
     KeptSpan spans[2];
     const int count = rayIntervals(setup, cam.eye, dir, spans);
     RayHit h = marchRay(setup, cam.eye, dir);
+    // Close-ups refine the hit as the frame does (render/precision.h).
+    uint64_t more = 0;
+    const uint64_t marched = h.iterations;
+    h = closeUpHit(hitPrecision(scene, cam, setup), setup, cam.eye, dir, h.t, h.cut, more);
+    h.iterations = marched + more;
     std::cout << fmt::format("pixel: [{}, {}]\norigin: [{}, {}, {}, {}]\ndirection: [{}, {}, {}, {}]\n", x, y,
                              cam.eye.x, cam.eye.y, cam.eye.z, cam.eye.w, dir.x, dir.y, dir.z, dir.w);
     // The stretches scanned (two where cut.remove: overlap skips the removed region), and what set
