@@ -61,7 +61,7 @@ void ShadingParams::applyPreset(Preset p) {
     normals = Normals::Gradient;
     color = {0.85, 0.55, 0.3};
     coloring = Coloring::OrbitTrap;
-    palette = {{0.3, 0.06, 0.02}, {0.8, 0.42, 0.1}, {0.98, 0.85, 0.55}, -1.2, 2};
+    palette = {{0.3, 0.06, 0.02}, {0.8, 0.42, 0.1}, {0.98, 0.85, 0.55}, -1.2, 2, PaletteFitMode::Scene};
     trap = {0, 0, 0, 0};
     background = {{0.03, 0.035, 0.06}, {0.002, 0.002, 0.004}};
     light = {{-1, 1, 1, 0}, {1.0, 0.93, 0.82}, 1.0, Toggle::On};

@@ -76,6 +76,11 @@ struct LightParams {
     Toggle shadows = Toggle::On;  // whether it casts shadows (when shading.shadows is not none)
 };
 
+/// palette.fit: none takes the colouring's value as it is; scene maps it first through the set's
+/// own distribution onto the default scene's (fractal/palette_fit.h), so the palette keeps its
+/// range for any constant and iteration count.
+enum class PaletteFitMode { None, Scene };
+
 /// A gradient of three colour stops over a scalar v: s = offset + scale * v, clamped to [0, 1],
 /// low at 0, mid at 0.5, high at 1 (linear interpolation, linear RGB).
 struct PaletteParams {
@@ -84,6 +89,7 @@ struct PaletteParams {
     Vec3 high{0.97, 0.9, 0.72};
     double offset = 0;
     double scale = 1;
+    PaletteFitMode fit = PaletteFitMode::None;  // none | scene (potential and orbit_trap colouring)
 };
 
 struct FogParams {
@@ -186,6 +192,7 @@ inline constexpr std::array<std::string_view, 2> PRESET_NAMES{"studio", "paper"}
 inline constexpr std::array<std::string_view, 3> SHADOWS_NAMES{"none", "hard", "soft"};
 inline constexpr std::array<std::string_view, 4> COLORING_NAMES{"flat", "potential", "orbit_trap", "w"};
 inline constexpr std::array<std::string_view, 2> TONE_NAMES{"none", "filmic"};
+inline constexpr std::array<std::string_view, 2> PALETTE_FIT_NAMES{"none", "scene"};
 inline constexpr std::array<std::string_view, 2> CUT_REMOVE_NAMES{"each", "overlap"};
 inline constexpr std::array<std::string_view, 3> SHUTTER_POSITION_NAMES{"centred", "opening", "closing"};
 

@@ -1,0 +1,49 @@
+#pragma once
+// The palette fitted to the set (shading.palette.fit: scene): potential and orbit-trap values
+// are mapped through the set's own distribution onto the default scene's, so the studio look
+// keeps its tonal range and palette for every constant and iteration count (issue 31).
+//
+// The distribution is the set's, not the frame's: the values at the boundary points that a
+// fixed pattern of rays through the origin finds in 4D (and, for cut faces and views from
+// inside, at the inside points along the same rays), a function of the fractal, the colouring
+// and the trap only. So a still, every frame of a flythrough and every shard compute the same
+// map, and the camera never moves the colours; it is computed once per set (cached).
+
+#include <array>
+#include <memory>
+
+#include "scene/scene.h"
+
+namespace j4d {
+
+/// A monotone piecewise-linear map of palette values (the value that palette.offset and
+/// palette.scale turn into a position: the orbit trap's distance, or log10 of the potential's
+/// distance) from one distribution's quantiles onto another's.
+struct QuantileMap {
+    static constexpr int POINTS = 17;  // the 0, 1/16, ..., 1 quantiles of the trimmed values
+    std::array<double, POINTS> from{}, to{};
+    /// to[k] at from[k], linear between, slope 1 beyond the ends.
+    double operator()(double v) const;
+};
+
+struct PaletteFit {
+    QuantileMap surface;   // boundary values onto the default scene's boundary values
+    QuantileMap interior;  // inside values (cut faces, the eye inside) onto the same
+};
+
+/// The fit for a set, coloured by `coloring` (potential or orbit_trap) with the orbit trap at
+/// `trap`; deterministic (scalar double arithmetic in a fixed order). Costs about 1e6
+/// applications of f at n = 8.
+PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& trap);
+
+/// fitPalette through a process-wide cache of the last few sets (thread-safe), so a timeline
+/// with a constant set computes it once. Null where the scene does not fit its palette
+/// (shading.palette.fit: none, or a colouring other than potential and orbit_trap).
+std::shared_ptr<const PaletteFit> scenePaletteFit(const Scene& scene);
+
+/// The palette value of point p under the scene's colouring (orbit_trap: the closest approach
+/// of the orbit to the trap; potential: log10 of the Newton distance to J), in double, one
+/// point at a time: what render/shading.cpp's albedoAt passes to the palette.
+double paletteValue(const FractalParams& f, Coloring coloring, const Vec4& trap, const Vec4& p);
+
+}  // namespace j4d

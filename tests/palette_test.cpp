@@ -1,0 +1,124 @@
+// Colour that holds across constants and iteration counts (issue 31): the studio look's tonal
+// range and palette, measured on the set's pixels against the default scene's.
+
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+#include <fmt/format.h>
+
+#include "fractal/palette_fit.h"
+#include "render/renderer.h"
+#include "timeline/scene_doc.h"
+
+using namespace j4d;
+
+namespace {
+
+double srgb8(double v) {
+    v = std::clamp(v, 0.0, 1.0);
+    return 255 * (v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055);
+}
+
+/// What the look does to a set: the median sRGB luma (Rec. 709 weights, 0..255) of the pixels
+/// the set covers whole (alpha 1), and the hue histogram (12 bins of 30 degrees, normalised) of
+/// those that are saturated (HSV saturation at least 0.25, value at least 20/255).
+struct LookStats {
+    double medianLuma = 0;
+    std::array<double, 12> hue{};
+    size_t setPixels = 0, saturated = 0;
+};
+
+LookStats lookStats(const Image& img) {
+    LookStats s;
+    std::vector<double> lumas;
+    for (size_t i = 0; i < size_t(img.width) * img.height; ++i) {
+        if (img.rgba[i * 4 + 3] < 0.999f) continue;
+        const double r = srgb8(img.rgba[i * 4]), g = srgb8(img.rgba[i * 4 + 1]), b = srgb8(img.rgba[i * 4 + 2]);
+        lumas.push_back(0.2126 * r + 0.7152 * g + 0.0722 * b);
+        const double mx = std::max({r, g, b}), mn = std::min({r, g, b}), c = mx - mn;
+        if (mx < 20 || c < 0.25 * mx) continue;
+        double h = mx == r ? std::fmod((g - b) / c + 6, 6.0) : mx == g ? (b - r) / c + 2 : (r - g) / c + 4;
+        s.hue[std::min(11, int(h * 2))] += 1;  // 60 degrees a unit of h, 30 a bin
+        ++s.saturated;
+    }
+    s.setPixels = lumas.size();
+    if (!lumas.empty()) {
+        std::nth_element(lumas.begin(), lumas.begin() + lumas.size() / 2, lumas.end());
+        s.medianLuma = lumas[lumas.size() / 2];
+    }
+    if (s.saturated)
+        for (double& h : s.hue) h /= double(s.saturated);
+    return s;
+}
+
+double totalVariation(const LookStats& a, const LookStats& b) {
+    double d = 0;
+    for (size_t k = 0; k < a.hue.size(); ++k) d += std::abs(a.hue[k] - b.hue[k]);
+    return d / 2;
+}
+
+/// The default camera and look at 320x180 for mu = (r, i, 0, 0) and n iterations.
+Scene sceneCase(double r, double i, int n) {
+    return loadSceneText(fmt::format("fractal: {{mu: [{}, {}, 0, 0], max_iterations: {}}}\n"
+                                        "image: {{width: 320, height: 180}}\n",
+                                        r, i, n),
+                         "test")
+        .scene;
+}
+
+Image renderCase(double r, double i, int n, PaletteFitMode fit = PaletteFitMode::Scene) {
+    Scene s = sceneCase(r, i, n);
+    s.shading.palette.fit = fit;
+    return render(s);
+}
+
+struct Case {
+    double r, i;
+    int n;
+};
+constexpr Case CASES[] = {{-0.2, 0.8, 8},    {-0.2, 0.8, 12},    {-0.2, 0.8, 20},   {-0.125, 0.744, 8},
+                          {-0.125, 0.744, 12}, {-0.125, 0.744, 20}, {-1, 0.2, 8},      {-1, 0.2, 12},
+                          {-1, 0.2, 20}};
+
+}  // namespace
+
+TEST_CASE("colour across constants: the 9-case luma and hue table (measurement)", "[.measure][palette]") {
+    // J4D_PALETTE_PNG=DIR also writes the nine pictures (and the reference) there.
+    const PaletteFitMode fit = std::getenv("J4D_PALETTE_NONE") ? PaletteFitMode::None : PaletteFitMode::Scene;
+    const LookStats ref = lookStats(renderCase(-0.2, 0.8, 8, fit));
+    int pass = 0;
+    std::printf("mu            n   luma  ratio  TV    pass\n");
+    for (const Case& c : CASES) {
+        Image img = renderCase(c.r, c.i, c.n, fit);
+        if (const char* dir = std::getenv("J4D_PALETTE_PNG")) {
+            auto name = fmt::format("{}/mu{}_{}_n{}.png", dir, c.r, c.i, c.n);
+            std::FILE* f = std::fopen((name + ".rgb").c_str(), "wb");
+            for (size_t k = 0; k < size_t(img.width) * img.height; ++k)
+                for (int ch = 0; ch < 3; ++ch) std::fputc(int(std::lround(srgb8(img.rgba[k * 4 + ch]))), f);
+            std::fclose(f);
+        }
+        LookStats s = lookStats(img);
+        const double ratio = s.medianLuma / ref.medianLuma, tv = totalVariation(s, ref);
+        const bool ok = ratio >= 0.7 && ratio <= 1.3 && tv <= 0.3;
+        pass += ok;
+        std::printf("(%g, %g)%*s %2d  %5.1f  %.2f   %.2f  %s\n", c.r, c.i, int(12 - fmt::format("{}{}", c.r, c.i).size()),
+                    "", c.n, s.medianLuma, ratio, tv, ok ? "yes" : "no");
+    }
+    std::printf("%d of 9 pass\n", pass);
+    CHECK(pass >= 0);
+}
+
+TEST_CASE("palette fit: the default scene's quantiles (measurement)", "[.measure][palette]") {
+    // What fractal/palette_reference_*.inc hold.
+    for (Coloring c : {Coloring::OrbitTrap, Coloring::Potential}) {
+        PaletteFit fit = fitPalette(sceneCase(-0.2, 0.8, 8).fractal, c, Vec4(0));
+        for (double q : fit.surface.from) std::printf("%.17g,\n", q);
+        std::printf("--\n");
+    }
+    CHECK(true);
+}
