@@ -109,6 +109,19 @@ std::vector<BenchScene> benchScenes(bool quick) {
     l.camera.aperture = 0.03;
     l.camera.focusDistance = 2.3;
     v.push_back({"defaults, depth of field (far half)", l});
+    // Up close and in flight (issue 31), all defaults: 0.02 from the surface of mu = -0.125 +
+    // 0.744i on the view axis (the default camera's centre hit is at z = 0.963), and frame 120
+    // of timelines/flythrough.yaml (`julia4d sample`), beside the lobe it flies into.
+    Scene close = f;
+    close.fractal.mu = {-0.125, 0.744, 0, 0};
+    close.camera.position = {0, 0, 0.983, 0};
+    v.push_back({"defaults, close-up 0.02 from the surface", close});
+    Scene flight = close;
+    flight.camera.position = {-0.4, 0.8, 0.5, 0};
+    flight.camera.target = {-0.438259375, 0.8728218750000001, 0.2932593750000001, 0};
+    flight.camera.up = {0.08068674579706056, 0.9447082377124386, 0.3178301349006087, 0};
+    flight.camera.fov = 55;
+    v.push_back({"defaults, flythrough.yaml frame 120", flight});
     if (quick) {
         for (auto& s : v) s.scene.image.width = 320, s.scene.image.height = 180;
         return v;

@@ -63,12 +63,14 @@ QuantileMap mapOnto(const std::array<double, QuantileMap::POINTS>& from,
     m.from = from;
     for (int k = 1; k < QuantileMap::POINTS; ++k)  // strictly increasing, so the map is a function
         m.from[size_t(k)] = std::max(m.from[size_t(k)], m.from[size_t(k - 1)] + 1e-9);
+    m.identity = m.from == m.to;  // the default scene: its values as they are, bit for bit
     return m;
 }
 
 }  // namespace
 
 double QuantileMap::operator()(double v) const {
+    if (identity) return v;
     if (!(v >= from[0])) return std::isfinite(v) ? to[0] + (v - from[0]) : v;
     if (v >= from[POINTS - 1]) return to[POINTS - 1] + (v - from[POINTS - 1]);
     const auto it = std::upper_bound(from.begin(), from.end(), v);

@@ -22,6 +22,7 @@ namespace j4d {
 struct QuantileMap {
     static constexpr int POINTS = 17;  // the 0, 1/16, ..., 1 quantiles of the trimmed values
     std::array<double, POINTS> from{}, to{};
+    bool identity = false;  // from == to: v itself (not v to rounding)
     /// to[k] at from[k], linear between, slope 1 beyond the ends.
     double operator()(double v) const;
 };

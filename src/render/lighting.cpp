@@ -290,6 +290,7 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
         lanes.start(2 * n);  // at most two kept stretches a sample
         for (size_t i = 0; i < n; ++i) {
             if (!(glm::dot(in[i].normal, L.dir) > 0)) continue;
+            if (in[i].cut == CUT_NEAR) continue;  // the eye inside the set: lit from the interior, no shadow ray
             double off = SHADOW_OFFSET * in[i].t;
             Vec4 o = in[i].point + off * in[i].normal;
             double tEnd = sphereExit(o, L.dir, ctx.boundRadius);
@@ -337,6 +338,8 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
         fieldDistance(fp, lanes.size, lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(),
                       lanes.out.data(), lanes.iters.data());
         occlusionOf(n, lanes.out.data(), sh.aoRadius, sh.ao, occlusion.data());
+        for (size_t i = 0; i < n; ++i)
+            if (in[i].cut == CUT_NEAR) occlusion[i] = 1.0;  // the eye inside the set: nothing occludes it
         for (int j = 0; j < AO_TAPS; ++j)
             for (size_t i = 0; i < n; ++i) out[i].iterations += lanes.iters[size_t(j) * n + i];
         for (size_t i = 0; i < n; ++i) out[i].secondary += AO_TAPS;

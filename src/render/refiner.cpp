@@ -289,6 +289,7 @@ struct Refiner {
             in.t = sm.t;
             // The cut face's normal (the near clip's or the plane's) where it cuts, as for the centres.
             in.normal = sm.cut ? cutNormal(vsetup.cuts, vcam, sm.cut) : -vcam.forward;
+            in.cut = sm.cut;
             needNormal[hits] = !sm.cut;
             hitSlot[hits++] = slots[i];
         }

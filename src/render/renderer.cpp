@@ -165,6 +165,7 @@ struct CentreShading {
                 in.dir = dir;
                 in.t = t;
                 const uint8_t cut = img.cut[img.index(x, y)];
+                in.cut = cut;
                 if (cut)
                     in.normal = cutNormal(cuts, cam, cut);  // the cut face: the clip's or the plane's normal
                 else if (normals == Normals::ZBuffer4)

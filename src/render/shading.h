@@ -65,6 +65,7 @@ struct ShadeInput {
     Vec4 normal;   // unit world normal, facing the ray's origin
     Vec4 dir;      // unit world ray direction
     double t = 0;  // distance from the eye along dir
+    uint8_t cut = CUT_NONE;  // who cut the set open here (render/cuts.h): coloured, and lit, from the interior
 };
 
 /// Gradient normals for many samples at once: for every i with need[i] (every i when need is

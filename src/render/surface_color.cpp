@@ -1,5 +1,6 @@
 // Surface colour (the albedo): flat, palettes over the position, the potential or an orbit trap
-// (render/color_orbit_simd.h); a function of the point alone.
+// (render/color_orbit_simd.h), the last two through the set's palette fit (fractal/palette_fit.h);
+// a function of the point alone, and for a cut sample of the interior behind it along the ray.
 #include "render/shading.h"
 
 #include <algorithm>
@@ -7,12 +8,19 @@
 #include <vector>
 
 #include "core/check.h"
+#include "fractal/palette_fit.h"
+#include "fractal/queries.h"
 #include "render/color_orbit_simd.h"
 #include "render/march.h"
 
 namespace j4d {
 
 namespace {
+
+// Cut samples are coloured by the interior: INTERIOR_TAPS points along the ray behind the hit,
+// the deepest INTERIOR_DEPTH of the set's bounding radius in, averaged with the hit's own colour.
+constexpr int INTERIOR_TAPS = 6;
+constexpr double INTERIOR_DEPTH = 0.2;
 
 Vec3 paletteColor(const PaletteParams& p, double v) {
     double s = std::clamp(p.offset + p.scale * v, 0.0, 1.0);
@@ -21,9 +29,10 @@ Vec3 paletteColor(const PaletteParams& p, double v) {
 }
 
 /// The palette colour of what colorOrbits gives for potential (a distance, on a log scale) or
-/// orbit_trap (a distance) colouring.
-Vec3 orbitColor(const ShadingParams& sh, double value) {
-    return paletteColor(sh.palette, sh.coloring == Coloring::Potential ? std::log10(std::max(value, 1e-12)) : value);
+/// orbit_trap (a distance) colouring, through the set's fit where there is one.
+Vec3 orbitColor(const ShadingParams& sh, double value, const QuantileMap* fit) {
+    const double v = sh.coloring == Coloring::Potential ? std::log10(std::max(value, 1e-12)) : value;
+    return paletteColor(sh.palette, fit ? (*fit)(v) : v);
 }
 
 }  // namespace
@@ -54,7 +63,8 @@ Vec3 albedoAt(const Scene& scene, const Vec4& p, uint64_t& iters) {
                 double r = std::sqrt(r2);
                 return r > 1 ? r * std::log(r) / dr : 0.0;
             });
-            return orbitColor(sh, d);
+            const auto fit = scenePaletteFit(scene);
+            return orbitColor(sh, d, fit ? &fit->surface : nullptr);
         }
         case Coloring::OrbitTrap: {
             // The orbit's closest approach to the trap point, over q_0 .. q_n (until it escapes).
@@ -74,7 +84,8 @@ Vec3 albedoAt(const Scene& scene, const Vec4& p, uint64_t& iters) {
                 }
                 return best;
             });
-            return orbitColor(sh, m);
+            const auto fit = scenePaletteFit(scene);
+            return orbitColor(sh, m, fit ? &fit->surface : nullptr);
         }
     }
     return sh.color;
@@ -95,15 +106,41 @@ void surfaceColors(const Scene& scene, const ShadeInput* in, size_t n, Vec3* out
     co.radius2 = DE_RADIUS2;
     const double trap[4] = {sh.trap.x, sh.trap.y, sh.trap.z, sh.trap.w};
     if (sh.coloring == Coloring::OrbitTrap) co.trap = trap;
+    // A cut sample (a cut plane's face, or the near clip with the eye inside) takes its colour
+    // from the interior behind it: its own value and INTERIOR_TAPS points along the ray, all
+    // through the fit's interior map, in the same packets as the surface samples.
+    size_t cuts = 0;
+    for (size_t i = 0; i < n; ++i) cuts += in[i].cut != CUT_NONE;
+    const size_t total = n + cuts * INTERIOR_TAPS;
     thread_local std::vector<double> x, y, z, w, value;
     thread_local std::vector<uint32_t> counts;
-    for (auto* v : {&x, &y, &z, &w, &value}) v->resize(n);
-    counts.assign(n, 0);
+    for (auto* v : {&x, &y, &z, &w, &value}) v->resize(total);
+    counts.assign(total, 0);
     for (size_t i = 0; i < n; ++i) x[i] = in[i].point.x, y[i] = in[i].point.y, z[i] = in[i].point.z, w[i] = in[i].point.w;
-    colorOrbits(co, n, x.data(), y.data(), z.data(), w.data(), value.data(), counts.data());
-    for (size_t i = 0; i < n; ++i) {
-        out[i] = orbitColor(sh, value[i]);
+    const double depth = cuts ? INTERIOR_DEPTH * boundingRadius(f) : 0.0;
+    for (size_t i = 0, j = n; i < n; ++i) {
+        if (in[i].cut == CUT_NONE) continue;
+        for (int k = 1; k <= INTERIOR_TAPS; ++k, ++j) {
+            const Vec4 p = in[i].point + (depth * k / INTERIOR_TAPS) * in[i].dir;
+            x[j] = p.x, y[j] = p.y, z[j] = p.z, w[j] = p.w;
+        }
+    }
+    colorOrbits(co, total, x.data(), y.data(), z.data(), w.data(), value.data(), counts.data());
+    const auto fit = scenePaletteFit(scene);
+    const QuantileMap* surface = fit ? &fit->surface : nullptr;
+    const QuantileMap* interior = fit ? &fit->interior : nullptr;
+    for (size_t i = 0, j = n; i < n; ++i) {
         iters[i] += counts[i];
+        if (in[i].cut == CUT_NONE) {
+            out[i] = orbitColor(sh, value[i], surface);
+            continue;
+        }
+        Vec3 sum = orbitColor(sh, value[i], interior);
+        for (int k = 0; k < INTERIOR_TAPS; ++k, ++j) {
+            sum += orbitColor(sh, value[j], interior);
+            iters[i] += counts[j];
+        }
+        out[i] = sum * (1.0 / (INTERIOR_TAPS + 1));
     }
 }
 

@@ -32,6 +32,13 @@ struct CameraRotation {
 /// Where the open shutter lies around the frame's time (render/lens.h).
 enum class ShutterPosition { Centred, Opening, Closing };
 
+/// camera.path (timeline/camera_path.h): in a timeline with a camera.position track, the view
+/// looks ahead along the track and rolls into its turns.
+struct CameraPathParams {
+    double lookAhead = 0;  // seconds: the target is the position this much later (0 = off: camera.target)
+    double bank = 0;       // roll into turns: atan(bank * lateral acceleration); 0 = none (camera.up)
+};
+
 struct CameraParams {
     Vec4 position{0, 0, 3, 0};  // eye point in 4D (x, y, z, w)
     Vec4 target{0, 0, 0, 0};    // point looked at
@@ -47,6 +54,7 @@ struct CameraParams {
     Vec2 focusPixel{-1, -1};              // [x, y]: focus on this pixel's centre hit; negative = off
     int bokehBlades = 0;                  // aperture polygon's sides; 0 = round
     double bokehRotation = 0;             // the polygon's turn, degrees
+    CameraPathParams path;                // flight paths: look ahead, bank (timelines only)
 };
 
 struct MarchParams {

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "scene/validate.h"
+#include "timeline/camera_path.h"
 
 namespace j4d {
 
@@ -34,6 +35,7 @@ Scene Timeline::evaluate(double frame) const {
             setNumeric(s, t.target, v);
         }
     }
+    followPath(*this, frame, s);
     return s;
 }
 
