@@ -158,6 +158,23 @@ TEST_CASE("palette fit: the default scene maps onto itself", "[palette]") {
     CHECK(!deep.surface.identity);
 }
 
+TEST_CASE("palette fit: a set whose values barely vary keeps them as they are", "[palette]") {
+    // mu = 0 is the unit ball: every boundary orbit stays on |q| = 1, so its trap values are 1 up
+    // to rounding. A plain quantile map would spread that rounding over the whole palette (the
+    // ball came out speckled); the map turns into the identity instead, so the ball renders as
+    // it did without the fit.
+    const PaletteFit fit = fitPalette(sceneCase(0, 0, 8).fractal, Coloring::OrbitTrap, Vec4(0));
+    for (double v : {0.999999, 1.0, 1.000001}) CHECK(fit.surface(v) == Approx(v).margin(1e-6));
+    Scene ball = sceneCase(0, 0, 8);
+    ball.image.width = 96, ball.image.height = 54;
+    Image a = render(ball);
+    ball.shading.palette.fit = PaletteFitMode::None;
+    Image b = render(ball);
+    size_t differ = 0;
+    for (size_t i = 0; i < a.rgba.size(); ++i) differ += std::abs(a.rgba[i] - b.rgba[i]) > 1e-4f;
+    CHECK(differ == 0);
+}
+
 TEST_CASE("interior colour: a view from inside the set is lit and shows structure", "[palette][cut]") {
     // The eye inside mu = (-0.125, 0.744): every ray starts inside (a near-clip cut). Before, every
     // pixel was the same near-black (18, 3, 1): the colour of the eye point, in its own shadow.

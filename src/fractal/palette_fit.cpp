@@ -17,6 +17,8 @@ constexpr int STEPS = 160;       // samples along each ray across the bounding s
 constexpr int BISECTIONS = 24;   // refine each ray's first inside sample onto the boundary
 constexpr int INTERIOR_TAPS = 4; // inside samples per ray past the boundary, for the interior map
 constexpr double TRIM = 0.02;    // share of the values cut off at either end before the quantiles
+constexpr double MAX_SLOPE = 24;    // the map stretches no stretch of values more than this
+constexpr double MIN_SPREAD = 0.25; // below this share of the reference's spread, toward the identity
 
 /// The default scene's (mu = -0.2 + 0.8i, n = 8, quaternions, the origin as trap) boundary and
 /// interior quantiles, which every fitted set is mapped onto: what fitPalette measures for it
@@ -54,16 +56,30 @@ std::array<double, QuantileMap::POINTS> quantiles(std::vector<double> v) {
     return q;
 }
 
-/// A map whose source quantiles are `from`, onto `to`; an empty or flat distribution maps by
-/// the identity shifted onto to's median.
+/// A map whose source quantiles are `from`, onto `to`, that never stretches a stretch of values
+/// by more than MAX_SLOPE (the targets are rebuilt outward from the median with the stretch
+/// capped), and that turns into the identity as the source's spread falls below MIN_SPREAD of the
+/// target's: a set whose values barely vary (the mu = 0 ball: all 1 up to rounding) keeps them
+/// as they are instead of spreading its rounding noise over the whole palette.
 QuantileMap mapOnto(const std::array<double, QuantileMap::POINTS>& from,
                     const std::array<double, QuantileMap::POINTS>& to) {
+    constexpr int N = QuantileMap::POINTS, M = N / 2;
     QuantileMap m;
-    m.to = to;
     m.from = from;
-    for (int k = 1; k < QuantileMap::POINTS; ++k)  // strictly increasing, so the map is a function
+    m.to = to;
+    if (from == to) {  // the default scene: its values as they are, bit for bit
+        m.identity = true;
+        return m;
+    }
+    for (int k = 1; k < N; ++k)  // strictly increasing, so the map is a function
         m.from[size_t(k)] = std::max(m.from[size_t(k)], m.from[size_t(k - 1)] + 1e-9);
-    m.identity = m.from == m.to;  // the default scene: its values as they are, bit for bit
+    auto step = [&](int k) {  // target step from quantile k to k + 1, capped
+        return std::min(to[size_t(k + 1)] - to[size_t(k)], MAX_SLOPE * (m.from[size_t(k + 1)] - m.from[size_t(k)]));
+    };
+    for (int k = M + 1; k < N; ++k) m.to[size_t(k)] = m.to[size_t(k - 1)] + step(k - 1);
+    for (int k = M - 1; k >= 0; --k) m.to[size_t(k)] = m.to[size_t(k + 1)] - step(k);
+    const double w = std::clamp((m.from[N - 1] - m.from[0]) / (MIN_SPREAD * (to[N - 1] - to[0])), 0.0, 1.0);
+    for (int k = 0; k < N; ++k) m.to[size_t(k)] = w * m.to[size_t(k)] + (1 - w) * m.from[size_t(k)];
     return m;
 }
 
