@@ -5,6 +5,7 @@
 #include <mutex>
 #include <vector>
 
+#include "core/parallel.h"
 #include "fractal/queries.h"
 #include "math/algebra-inl.h"
 
@@ -126,30 +127,37 @@ double paletteValue(const FractalParams& f, Coloring coloring, const Vec4& trapP
 
 PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& trap) {
     const double R = boundingRadius(f);
+    // Each ray's boundary value (NaN: a miss) and inside values (NaN: none), found in parallel
+    // and gathered in the rays' order, so the quantiles do not depend on the threads.
+    std::vector<double> rays(RAYS, NAN), inside(size_t(RAYS) * INTERIOR_TAPS, NAN);
+    parallelRanges(0, RAYS, 32, [&](size_t begin, size_t end) {
+        for (size_t j = begin; j < end; ++j) {
+            // The ray from R d to -R d: its first inside sample, bisected onto the boundary.
+            const Vec4 d = direction(int(j));
+            const double step = 2 * R / STEPS;
+            int first = -1;
+            for (int s = 0; s <= STEPS && first < 0; ++s)
+                if (insideSet(f, (R - s * step) * d)) first = s;
+            if (first <= 0) continue;  // a miss (or a bounding sphere inside the set: not for a set)
+            double out = R - (first - 1) * step, in = R - first * step;
+            for (int b = 0; b < BISECTIONS; ++b) {
+                const double mid = 0.5 * (out + in);
+                (insideSet(f, mid * d) ? in : out) = mid;
+            }
+            rays[j] = paletteValue(f, coloring, trap, in * d);
+            // Inside samples past the boundary, up to the ray's next exit, for the interior map.
+            for (int s = first, taps = 0; s <= STEPS && taps < INTERIOR_TAPS; ++s) {
+                const Vec4 p = (R - s * step) * d;
+                if (!insideSet(f, p)) break;
+                if ((s - first) % 2 == 0) inside[j * INTERIOR_TAPS + size_t(taps++)] = paletteValue(f, coloring, trap, p);
+            }
+        }
+    });
     std::vector<double> surface, interior;
-    surface.reserve(RAYS);
-    interior.reserve(RAYS * INTERIOR_TAPS);
-    for (int j = 0; j < RAYS; ++j) {
-        // The ray from R d to -R d: its first inside sample, bisected onto the boundary.
-        const Vec4 d = direction(j);
-        const double step = 2 * R / STEPS;
-        int first = -1;
-        for (int s = 0; s <= STEPS && first < 0; ++s)
-            if (insideSet(f, (R - s * step) * d)) first = s;
-        if (first <= 0) continue;  // a miss (or a bounding sphere inside the set: not for a set)
-        double out = R - (first - 1) * step, in = R - first * step;
-        for (int b = 0; b < BISECTIONS; ++b) {
-            const double mid = 0.5 * (out + in);
-            (insideSet(f, mid * d) ? in : out) = mid;
-        }
-        surface.push_back(paletteValue(f, coloring, trap, in * d));
-        // Inside samples past the boundary, up to the ray's next exit, for the interior map.
-        for (int s = first, taps = 0; s <= STEPS && taps < INTERIOR_TAPS; ++s) {
-            const Vec4 p = (R - s * step) * d;
-            if (!insideSet(f, p)) break;
-            if ((s - first) % 2 == 0) interior.push_back(paletteValue(f, coloring, trap, p)), ++taps;
-        }
-    }
+    for (double v : rays)
+        if (!std::isnan(v)) surface.push_back(v);
+    for (double v : inside)
+        if (!std::isnan(v)) interior.push_back(v);
     const auto& reference = coloring == Coloring::Potential ? REFERENCE_POTENTIAL : REFERENCE_TRAP;
     PaletteFit fit;
     fit.surface = mapOnto(quantiles(surface), reference);
