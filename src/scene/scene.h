@@ -32,6 +32,13 @@ struct CameraRotation {
 /// Where the open shutter lies around the frame's time (render/lens.h).
 enum class ShutterPosition { Centred, Opening, Closing };
 
+/// camera.path (timeline/camera_path.h): in a timeline with a camera.position track, the view
+/// looks ahead along the track and rolls into its turns.
+struct CameraPathParams {
+    double lookAhead = 0;  // seconds: the target is the position this much later (0 = off: camera.target)
+    double bank = 0;       // roll into turns: atan(bank * lateral acceleration); 0 = none (camera.up)
+};
+
 struct CameraParams {
     Vec4 position{0, 0, 3, 0};  // eye point in 4D (x, y, z, w)
     Vec4 target{0, 0, 0, 0};    // point looked at
@@ -47,6 +54,7 @@ struct CameraParams {
     Vec2 focusPixel{-1, -1};              // [x, y]: focus on this pixel's centre hit; negative = off
     int bokehBlades = 0;                  // aperture polygon's sides; 0 = round
     double bokehRotation = 0;             // the polygon's turn, degrees
+    CameraPathParams path;                // flight paths: look ahead, bank (timelines only)
 };
 
 struct MarchParams {
@@ -76,6 +84,11 @@ struct LightParams {
     Toggle shadows = Toggle::On;  // whether it casts shadows (when shading.shadows is not none)
 };
 
+/// palette.fit: none takes the colouring's value as it is; scene maps it first through the set's
+/// own distribution onto the default scene's (fractal/palette_fit.h), so the palette keeps its
+/// range for any constant and iteration count.
+enum class PaletteFitMode { None, Scene };
+
 /// A gradient of three colour stops over a scalar v: s = offset + scale * v, clamped to [0, 1],
 /// low at 0, mid at 0.5, high at 1 (linear interpolation, linear RGB).
 struct PaletteParams {
@@ -84,6 +97,7 @@ struct PaletteParams {
     Vec3 high{0.97, 0.9, 0.72};
     double offset = 0;
     double scale = 1;
+    PaletteFitMode fit = PaletteFitMode::None;  // none | scene (potential and orbit_trap colouring)
 };
 
 struct FogParams {
@@ -186,6 +200,7 @@ inline constexpr std::array<std::string_view, 2> PRESET_NAMES{"studio", "paper"}
 inline constexpr std::array<std::string_view, 3> SHADOWS_NAMES{"none", "hard", "soft"};
 inline constexpr std::array<std::string_view, 4> COLORING_NAMES{"flat", "potential", "orbit_trap", "w"};
 inline constexpr std::array<std::string_view, 2> TONE_NAMES{"none", "filmic"};
+inline constexpr std::array<std::string_view, 2> PALETTE_FIT_NAMES{"none", "scene"};
 inline constexpr std::array<std::string_view, 2> CUT_REMOVE_NAMES{"each", "overlap"};
 inline constexpr std::array<std::string_view, 3> SHUTTER_POSITION_NAMES{"centred", "opening", "closing"};
 
