@@ -187,7 +187,7 @@ if(JULIA4D_BUILD_TESTS)
            ${PROJECT_SOURCE_DIR})
   set_tests_properties(video_banding PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
   # The CI guards themselves (scripts/check-layering.sh, scripts/check-test-names.sh).
-  add_test(NAME ci_scripts COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ci_scripts_test.sh ${PROJECT_SOURCE_DIR})
+  add_test(NAME ci_scripts COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ci_scripts_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:julia4d_tests>)
 endif()
 
 # The Python module (src/python/, docs/python.md), its tests among the others.

@@ -46,7 +46,7 @@ std::vector<GoldenScene> loadGolden(const std::string& path) {
 
 void checkGolden(const std::string& path) {
     auto scenes = loadGolden(path);
-    REQUIRE(scenes.size() >= 4);
+    REQUIRE(!scenes.empty());
     for (size_t i = 0; i < scenes.size(); ++i) {
         const auto& g = scenes[i];
         INFO("golden scene " << i << ":\n" << g.yaml);
@@ -68,14 +68,16 @@ void checkGolden(const std::string& path) {
 }  // namespace
 
 TEST_CASE("golden depths: the shipped copy of the contract", "[golden]") {
-    checkGolden(test::sourcePath("tests/data/golden-depth.yaml"));
-}
-
-TEST_CASE("golden depths: the contract in ../shared when present", "[golden]") {
-    std::string shared = test::sourcePath("../shared/contract/golden-depth.yaml");
-    if (!std::filesystem::exists(shared)) {
-        WARN("no ../shared/contract/golden-depth.yaml beside the checkout; the shipped copy is checked instead");
-        return;
+    // tests/data/golden-depth.yaml is the contract's copy (../shared/contract/ holds the
+    // original), so the test needs nothing outside the checkout. Four scenes of 8 depths each: a
+    // truncated or misparsed copy fails here instead of checking less.
+    const std::string path = test::sourcePath("tests/data/golden-depth.yaml");
+    REQUIRE(std::filesystem::exists(path));
+    auto scenes = loadGolden(path);
+    REQUIRE(scenes.size() == 4);
+    for (const auto& g : scenes) {
+        CHECK(g.hits > 0);
+        CHECK(g.depths.size() == 8);
     }
-    checkGolden(shared);
+    checkGolden(path);
 }

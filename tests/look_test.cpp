@@ -13,14 +13,12 @@
 #include "core/error.h"
 #include "timeline/scene_doc.h"
 #include "timeline/timeline.h"
+#include "util.h"
 
 using namespace j4d;
+using test::sceneFrom;
 
 namespace {
-
-Scene sceneFrom(const std::string& yaml) {
-    return loadSceneText(yaml, "test").scene;
-}
 
 double srgb(double v) {
     v = std::clamp(v, 0.0, 1.0);
@@ -66,35 +64,50 @@ Scene defaultScene(int w, int h, bool studio = false) {
 
 }  // namespace
 
-TEST_CASE("antialiasing: the full-size PSNR and iteration table (measurement)", "[.measure]") {
-    // The issue's figure: 640x360 against a 2560x1440 1-spp render box-downsampled 4x.
-    const bool studio = getenv("J4D_STUDIO") != nullptr;
-    Scene big = defaultScene(2560, 1440, studio);
+TEST_CASE("antialiasing in the paper look: more samples come closer to a supersampled reference, either filter",
+          "[look][aa]") {
+    // 320x180 against a 1280x720 1-spp render box-downsampled 4x; J4D_AA_FULL=1 makes it the
+    // table's 640x360 against 2560x1440 (docs/rendering.md; `-s` prints each row). One sample is
+    // the centre ray whatever the filter; 4 and 16 adaptive samples each come closer, refining a
+    // minority of the pixels, and the paper's depth-buffer normals stay behind gradient normals.
+    const int w = std::getenv("J4D_AA_FULL") ? 640 : 320, h = w * 9 / 16;
+    Scene big = defaultScene(4 * w, 4 * h);
     big.image.samples = 1;
-    Image ref = render(big);
-    std::vector<double> r = downsample(ref, 4);
-    Scene s = defaultScene(640, 360, studio);
+    const std::vector<double> ref = downsample(render(big), 4);
+    Scene s = defaultScene(w, h);
     s.image.samples = 1;
     RenderStats one;
-    render(s, {}, &one);
+    const double p1 = psnr(render(s, {}, &one), ref);
     {
-        Scene z = s;
-        z.shading.normals = Normals::ZBuffer4;
-        RenderStats st;
-        Image img = render(z, {}, &st);
-        WARN(fmt::format("1 spp zbuffer4: PSNR {:.2f} dB, iterations {} ({:.2f}x)", psnr(img, r), st.iterations,
-                         double(st.iterations) / one.iterations));
+        Scene g = s;
+        g.shading.normals = Normals::Gradient;
+        const double pg = psnr(render(g), ref);
+        INFO("1 spp: zbuffer4 " << p1 << " dB, gradient " << pg << " dB");
+        CHECK(s.shading.normals == Normals::ZBuffer4);
+        CHECK(pg > p1);
     }
-    for (Filter f : {Filter::Box, Filter::Gaussian})
+    for (Filter f : {Filter::Box, Filter::Gaussian}) {
+        s.image.filter = f;
+        double last = 0;
         for (int n : {1, 4, 16}) {
             s.image.samples = n;
-            s.image.filter = f;
             RenderStats st;
-            Image img = render(s, {}, &st);
-            WARN(fmt::format("{} spp {}: PSNR {:.2f} dB, iterations {} ({:.2f}x), samples {}, refined {:.2f}%", n,
-                             toString(f), psnr(img, r), st.iterations, double(st.iterations) / one.iterations,
-                             st.samples, 100.0 * st.refined / st.rays));
+            const double p = psnr(render(s, {}, &st), ref);
+            INFO(n << " spp " << toString(f) << ": PSNR " << p << " dB, iterations " << st.iterations << " ("
+                   << double(st.iterations) / one.iterations << "x), samples " << st.samples << ", refined "
+                   << 100.0 * st.refined / st.rays << "%");
+            if (n == 1) {
+                CHECK(p == p1);
+                CHECK(st.iterations == one.iterations);
+            } else {
+                CHECK(p > last + (n == 4 ? 5 : 1.5));  // +8 and +2.5 to +3 dB here
+                CHECK(st.refined > 0);
+                CHECK(st.refined < st.rays / 2);
+                CHECK(st.iterations <= 5.5 * one.iterations);  // 2.8-2.9x at 640x360
+            }
+            last = p;
         }
+    }
 }
 
 namespace {
@@ -184,8 +197,7 @@ TEST_CASE("the ball: default normals are exact on silhouettes, P on the sphere, 
 }
 
 TEST_CASE("antialiasing: 16 samples approach a 4x supersampled reference within the iteration budget", "[look][aa]") {
-    // The issue's measurement: 640x360 against 2560x1440 at 1 spp, box-downsampled 4x (the
-    // [.measure] case prints the whole table).
+    // The issue's measurement: 640x360 against 2560x1440 at 1 spp, box-downsampled 4x.
     // In the default (studio) look: shadows and AO must not depend on the resolution either.
     Scene big = defaultScene(2560, 1440, true);
     big.image.samples = 1;

@@ -18,13 +18,10 @@
 #include "util.h"
 
 using namespace j4d;
+using test::sceneFrom;
 using test::runJulia;
 
 namespace {
-
-Scene sceneFrom(const std::string& yaml) {
-    return loadSceneText(yaml, "mesh.yaml").scene;
-}
 
 struct Sampled {
     std::unique_ptr<LevelSet> level;

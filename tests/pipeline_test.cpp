@@ -497,11 +497,3 @@ TEST_CASE("progress is counted from two threads at once", "[pipeline][progress]"
     a.join();
     CHECK(p.framesDone() == 2000);
 }
-
-TEST_CASE("test names hold no semicolon or bracket so ctest runs every case", "[pipeline][docs]") {
-    for (const auto& tc : Catch::getRegistryHub().getTestCaseRegistry().getAllTests()) {
-        INFO(tc.name);
-        CHECK(tc.name.find(';') == std::string::npos);
-        CHECK(tc.name.find('[') == std::string::npos);
-    }
-}

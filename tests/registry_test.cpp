@@ -109,23 +109,6 @@ TEST_CASE("the choice names are the constexpr tables, and toString agrees", "[sc
     CHECK(resolveParam("march.method")->param->choices == Choices(METHOD_NAMES));
 }
 
-TEST_CASE("scene/ includes nothing from render/ (the scene->render cycle is gone)", "[scene][layering]") {
-    std::regex include(R"(#\s*include\s*[<"](render|io|cli|timeline)/)");
-    int files = 0;
-    for (const auto& e : std::filesystem::directory_iterator(test::sourcePath("src/scene"))) {
-        std::ifstream in(e.path());
-        std::string line;
-        int n = 0;
-        while (std::getline(in, line)) {
-            ++n;
-            INFO(e.path().string() << ":" << n << ": " << line);
-            CHECK_FALSE(std::regex_search(line, include));
-        }
-        ++files;
-    }
-    CHECK(files >= 6);
-}
-
 TEST_CASE("camera frame: validation and the render camera share one construction", "[scene][camera]") {
     CameraParams p;
     p.position = {1, 2, 3, 0.5};

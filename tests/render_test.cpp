@@ -17,12 +17,9 @@
 #include "util.h"
 
 using namespace j4d;
+using test::sceneFrom;
 
 namespace {
-
-Scene sceneFrom(const std::string& yaml) {
-    return loadSceneText(yaml, "test").scene;
-}
 
 /// The figure-5 set seen from (0, 0, 3, 0), small.
 Scene fig5(int w = 64, int h = 48) {

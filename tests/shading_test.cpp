@@ -18,12 +18,9 @@
 #include "util.h"
 
 using namespace j4d;
+using test::sceneFrom;
 
 namespace {
-
-Scene sceneFrom(const std::string& yaml) {
-    return loadSceneText(yaml, "test").scene;
-}
 
 /// The default scene's set (mu = -0.2 + 0.8i) from (0, 0, 3, 0).
 Scene dusty(int w = 200, int h = 150) {
@@ -608,15 +605,21 @@ TEST_CASE("shading keys are validated with their location", "[shading][errors]")
 }
 
 TEST_CASE("colourings are functions of the hit point", "[shading]") {
-    // Each colouring gives the same colour to a point whatever ray reaches it; here: the same
-    // frame twice, and each non-flat colouring differs from flat somewhere.
+    // Each colouring gives a point its colour whatever else is rendered: one thread walking the
+    // tiles in order and three taking them as they come give the same bytes (state kept across
+    // pixels or per thread would differ), and each non-flat colouring differs from flat (w's with the camera
+    // tilted, so its frame is another one).
     Scene s = dusty(48, 36);
     s.shading.coloring = Coloring::Flat;
     Image flat = render(s);
+    RenderOptions one, three;
+    one.threads = 1;
+    three.threads = 3;
     for (auto c : {Coloring::Potential, Coloring::OrbitTrap, Coloring::W}) {
+        INFO("colouring " << int(c));
         s.shading.coloring = c;
         if (c == Coloring::W) s.camera.target.w = 0.3;  // rays tilt into w
-        Image a = render(s), b = render(s);
+        Image a = render(s, one), b = render(s, three);
         CHECK(a.rgba == b.rgba);
         if (c != Coloring::W) CHECK(a.rgba != flat.rgba);
     }

@@ -1,5 +1,6 @@
 #pragma once
-// Helpers for tests: temporary folders, running the julia4d binary, reading files.
+// Helpers shared by the tests: scenes from YAML text, temporary folders, running the julia4d
+// binary, reading and writing files.
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,6 +22,8 @@
 
 #include "math/algebra.h"
 #include "math/vec4.h"
+#include "scene/scene.h"
+#include "timeline/scene_doc.h"
 
 namespace j4d::test {
 
@@ -36,20 +40,26 @@ inline Vec4 inBall(std::mt19937_64& rng, const Vec4& c, double r) {
 /// Every algebra, for the tests that run in each.
 inline constexpr Algebra ALGEBRAS[] = {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative};
 
-/// A fresh folder removed at the end of the test.
+/// The scene a YAML text describes, read as a scene file named `name` would be.
+inline Scene sceneFrom(const std::string& yaml, const std::string& name = "test") {
+    return loadSceneText(yaml, name).scene;
+}
+
+/// A fresh folder, made by mkdtemp (a unique name that no other process or run can hold), and
+/// removed at the end of the test.
 struct TempDir {
     fs::path path;
     explicit TempDir(const std::string& tag = "t") {
-        static int counter = 0;
-        path = fs::temp_directory_path() /
-               ("julia4d-test-" + tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-        fs::remove_all(path);
-        fs::create_directories(path);
+        std::string pattern = (fs::temp_directory_path() / ("julia4d-test-" + tag + "-XXXXXX")).string();
+        if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp " + pattern + " failed");
+        path = pattern;
     }
     ~TempDir() {
         std::error_code ec;
         fs::remove_all(path, ec);
     }
+    TempDir(const TempDir&) = delete;
+    TempDir& operator=(const TempDir&) = delete;
     std::string operator/(const std::string& name) const { return (path / name).string(); }
 };
 
