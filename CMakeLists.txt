@@ -86,7 +86,7 @@ file(GLOB J4D_LIB_SOURCES CONFIGURE_DEPENDS
 list(REMOVE_ITEM J4D_LIB_SOURCES ${J4D_OIIO_MODULE_SOURCES} ${J4D_AV_MODULE_SOURCES} ${J4D_VDB_MODULE_SOURCES})
 add_library(julia4d_lib STATIC ${J4D_LIB_SOURCES})
 # No fused multiply-add contraction: the same frame must come out bit for bit on every machine
-# of a render farm, whatever instruction set Highway picks there (tests/render_test.cpp).
+# of a render farm, whatever instruction set Highway picks there (tests/render/render_test.cpp).
 target_compile_options(julia4d_lib PRIVATE -ffp-contract=off)
 # Position-independent, for the Python module (a shared object) to link it too; without semantic
 # interposition the compiler still inlines and binds the library's own calls as in an executable.
@@ -158,8 +158,10 @@ if(JULIA4D_BUILD_TESTS)
   find_package(Catch2 REQUIRED)
   include(CTest)
   include(Catch)
-  file(GLOB J4D_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+  # tests/MODULE/*_test.cpp mirror src/MODULE; tests/main.cpp and the shared tests/util.h on top.
+  file(GLOB_RECURSE J4D_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   add_executable(julia4d_tests ${J4D_TEST_SOURCES})
+  target_include_directories(julia4d_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   # The tests reach images and video through the modules too (they sit beside julia4d_tests).
   target_link_libraries(julia4d_tests PRIVATE julia4d_lib julia4d_warnings Catch2::Catch2 ${J4D_YAML})
   set_target_properties(julia4d_tests PROPERTIES ENABLE_EXPORTS ON RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -169,25 +171,28 @@ if(JULIA4D_BUILD_TESTS)
   add_dependencies(julia4d_tests julia4d)
   catch_discover_tests(julia4d_tests)
   # Render-farm tests: a real local SLURM cluster, and GNU parallel (exit 77 = skipped, loudly).
-  add_test(NAME slurm_e2e COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm_e2e.sh $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
-  add_test(NAME parallel_e2e COMMAND bash ${PROJECT_SOURCE_DIR}/tests/parallel_e2e.sh $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
+  add_test(NAME slurm_e2e COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/slurm_e2e.sh $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
+  add_test(NAME parallel_e2e COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/parallel_e2e.sh $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   set_tests_properties(slurm_e2e parallel_e2e PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150 RUN_SERIAL TRUE)
   # The studio in a real headless Chromium (exit 77 = skipped where Chromium is missing).
   target_link_libraries(julia4d_tests PRIVATE julia4d_studio)
-  add_test(NAME studio_browser COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/studio_browser.py
+  add_test(NAME studio_browser COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/studio/studio_browser.py
            $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   set_tests_properties(studio_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 RUN_SERIAL TRUE)
   # Blender 3.4 headless as the reader of julia4d mesh's PLY/OBJ/STL/VDB and of the EXR passes
   # (exit 77 = skipped where Blender is missing).
-  add_test(NAME blender_export COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/blender_export.py
+  add_test(NAME blender_export COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/pipeline/blender_export.py
            $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   set_tests_properties(blender_export PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
   # The default H.264 keeps the background gradient (scripts/measure-banding.py on a real clip).
-  add_test(NAME video_banding COMMAND bash ${PROJECT_SOURCE_DIR}/tests/banding_test.sh $<TARGET_FILE:julia4d>
+  add_test(NAME video_banding COMMAND bash ${PROJECT_SOURCE_DIR}/tests/io/banding_test.sh $<TARGET_FILE:julia4d>
            ${PROJECT_SOURCE_DIR})
   set_tests_properties(video_banding PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
-  # The CI guards themselves (scripts/check-layering.sh, scripts/check-test-names.sh).
-  add_test(NAME ci_scripts COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ci_scripts_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:julia4d_tests>)
+  # The CI guards themselves (scripts/check-layering.sh, scripts/check-test-names.sh), and the
+  # guards on this checkout, so a plain ctest holds the module walls and the test names as CI does.
+  add_test(NAME ci_scripts COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ci_scripts_test.sh ${PROJECT_SOURCE_DIR})
+  add_test(NAME layering COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layering.sh ${PROJECT_SOURCE_DIR}/src)
+  add_test(NAME test_names COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-test-names.sh $<TARGET_FILE:julia4d_tests>)
 endif()
 
 # The Python module (src/python/, docs/python.md), its tests among the others.

@@ -4,8 +4,9 @@
 # becomes several ctest entries that match nothing and "pass"; a trailing '\' escapes the
 # separator; a leading '-' is read as an option; a leading '~' negates the spec and a '*' at
 # either end is a wildcard. ',' '[' and ']' are test-spec syntax too; Catch2 2.13's
-# CatchAddTests.cmake escapes them (so today's names with commas do run), --strict rejects them
-# as well, for a Catch2 whose discovery does not.
+# CatchAddTests.cmake escapes them (so today's names with commas do run), but a bracket also
+# reads as a tag when a name is typed as a spec by hand, so '[' and ']' are refused; --strict
+# refuses ',' as well, for a Catch2 whose discovery does not escape it.
 #   scripts/check-test-names.sh [--strict] path/to/julia4d_tests
 set -uo pipefail
 strict=0
@@ -26,11 +27,11 @@ while IFS= read -r name; do
     "~"*) why="a leading '~' negates the spec" ;;
     "-"*) why="a leading '-' makes it an option (Catch2: Unrecognised token)" ;;
     "*"* | *"*") why="a '*' at either end is a wildcard" ;;
+    *"["* | *"]"*) why="'[' or ']' is read as a tag" ;;
   esac
   if [[ -z "$why" && $strict == 1 ]]; then
     case "$name" in
       *","*) why="',' makes it two test specs (--strict)" ;;
-      *"["* | *"]"*) why="'[' or ']' is read as a tag (--strict)" ;;
     esac
   fi
   if [[ -n "$why" ]]; then

@@ -2,7 +2,7 @@
 """Size figures of the code base, as Markdown: files, lines and comment share per module (each
 folder of src/ and of tests/), the largest source files, and the README's length.
 
-    scripts/code-stats.py [REV] [--top N]
+    scripts/code-stats.py [REV] [--top N] [--file PATH]...
 
 REV (a commit, tag or branch; default: the work tree) is read through git, so two revisions are
 compared from one checkout: `scripts/code-stats.py 924286a` and `scripts/code-stats.py HEAD`.
@@ -82,6 +82,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("rev", nargs="?", default=None)
     ap.add_argument("--top", type=int, default=12)
+    ap.add_argument("--file", action="append", default=[], help="also give this file's lines and comment share")
     args = ap.parse_args()
     root = repo_root()
     files = list_files(root, args.rev)
@@ -131,6 +132,13 @@ def main():
         print(f"| `{f}` | {n} | {100.0 * c / nonblank:.1f}% |" if nonblank else f"| `{f}` | {n} | - |")
     over = [(n, f) for n, f, _, _ in largest if n > 500 and f.startswith("src/")]
     print(f"\nsrc/ files over 500 lines: {len(over)}" + (": " + ", ".join(f"`{f}` ({n})" for n, f in sorted(over, reverse=True)) if over else ""))
+    for f in args.file:
+        text = read(root, args.rev, f) if f in files else None
+        if text is None:
+            print(f"\n`{f}`: not in {label}")
+            continue
+        n, b, c = count(text)
+        print(f"\n`{f}`: {n} lines, comment share {100.0 * c / max(1, n - b):.1f}%")
     readme = read(root, args.rev, "README.md")
     if readme is not None:
         print(f"\nREADME.md: {len(readme.splitlines())} lines")

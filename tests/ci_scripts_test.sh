@@ -1,12 +1,10 @@
 #!/usr/bin/env bash
 # ctest ci_scripts: the CI guards themselves (scripts/check-layering.sh and
-# scripts/check-test-names.sh) pass a clean input and catch each kind of violation, and pass on
-# this checkout's sources and test binary (so a plain ctest run holds the walls and the test
-# names as CI's stages do).
-#   tests/ci_scripts_test.sh SOURCE_DIR [path/to/julia4d_tests]
+# scripts/check-test-names.sh) pass a clean input and catch each kind of violation. ctest runs
+# both on this checkout too (the layering and test_names entries in CMakeLists.txt).
+#   tests/ci_scripts_test.sh SOURCE_DIR
 set -uo pipefail
 root="$1"
-tests_bin="${2:-}"
 t="$(mktemp -d)"
 trap 'rm -rf "$t"' EXIT
 failures=0
@@ -107,8 +105,13 @@ for bad in 'a; b' 'ends in \' '~negated' '--looks-like-a-flag' '*wild' 'wild*'; 
   names "'$bad'"
   expect 1 'unsafe test name' -- "$guard" "$t/tests"
 done
-# CatchAddTests.cmake escapes ',' '[' ']': accepted, but not with --strict.
-for strict in 'a, b' 'a [b]' 'x]'; do
+# A bracket reads as a tag: refused (the suite's names hold none).
+for bad in 'a [b]' 'x]'; do
+  names "'$bad'"
+  expect 1 "unsafe test name .*read as a tag" -- "$guard" "$t/tests"
+done
+# CatchAddTests.cmake escapes ',': accepted, but not with --strict.
+for strict in 'a, b'; do
   names "'$strict'"
   expect 0 'ok \(1 test cases\)' -- "$guard" "$t/tests"
   expect 1 'unsafe test name.*--strict' -- "$guard" --strict "$t/tests"
@@ -120,16 +123,5 @@ expect 1 'failed \(exit 139\)' -- "$guard" "$t/tests"
 expect 1 'failed \(exit 127\)' -- "$guard" "$t/no-such-binary"
 printf '#!/bin/sh\n' >"$t/tests"
 expect 1 'lists no tests' -- "$guard" "$t/tests"
-
-# This checkout: its modules keep their walls (scene/ includes nothing from render/, io, cli or
-# timeline, and so on), and every test name survives catch_discover_tests and holds no bracket.
-expect 0 'check-layering: ok' -- "$layering" "$root/src"
-if [[ -n "$tests_bin" ]]; then
-  expect 0 'check-test-names: ok \([0-9]+ test cases\)' -- "$guard" "$tests_bin"
-  bracketed="$("$tests_bin" --list-test-names-only | grep -E '[][]')"
-  if [[ -n "$bracketed" ]]; then
-    echo "FAILED: test names with a bracket (read as a tag by a test spec):"; echo "$bracketed"; failures=$((failures + 1))
-  fi
-fi
 
 ((failures == 0)) && echo "ci_scripts: all checks behave" || exit 1

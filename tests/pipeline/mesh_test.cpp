@@ -1,5 +1,5 @@
 // julia4d mesh: the slice's level set and mesh (pipeline/slice_mesh.h), the mesh formats
-// (io/mesh.h) and the command's flags. Blender reads the same files in tests/blender_export.py.
+// (io/mesh.h) and the command's flags. Blender reads the same files in tests/pipeline/blender_export.py.
 
 #include <catch2/catch.hpp>
 #include <atomic>

@@ -1,6 +1,6 @@
 // The studio's parts in-process: the folder wall, the token, the timeline it edits and writes
 // (round trip through the real loader, bit for bit), key editing, the in-memory PNG, and the
-// session's render slot. The page itself is tested in Chromium by tests/studio_browser.py.
+// session's render slot. The page itself is tested in Chromium by tests/studio/studio_browser.py.
 
 #include <catch2/catch.hpp>
 #include <csignal>

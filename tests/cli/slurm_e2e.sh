@@ -5,7 +5,7 @@
 # the frames are bit-identical to a one-process run, then cancels one array task part-way,
 # re-runs only that task with --resume, and checks again.
 #
-#   tests/slurm_e2e.sh JULIA4D_BINARY SOURCE_DIR
+#   tests/cli/slurm_e2e.sh JULIA4D_BINARY SOURCE_DIR
 #
 # Exit 77 (ctest: skipped) when the SLURM or munge programs are missing; .ci/run installs them.
 set -euo pipefail

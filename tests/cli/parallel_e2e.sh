@@ -2,7 +2,7 @@
 # examples/parallel.sh end to end on this machine: shards through GNU parallel, then encode;
 # the frames must be bit-identical to a one-process run, and a re-run after deleting frames
 # must render only those.
-#   tests/parallel_e2e.sh JULIA4D_BINARY SOURCE_DIR
+#   tests/cli/parallel_e2e.sh JULIA4D_BINARY SOURCE_DIR
 set -euo pipefail
 julia4d=$(realpath "$1")
 src=$(realpath "$2")

@@ -4,7 +4,7 @@
 # I-frame breathing), measured on the real encoder's output decoded by ffmpeg (the old settings,
 # x264's defaults on RGB-dithered frames, give a median flat run of 50 px and more); and
 # --quality master gives a 10-bit H.265 stream.
-#   tests/banding_test.sh JULIA4D SOURCE_DIR
+#   tests/io/banding_test.sh JULIA4D SOURCE_DIR
 # 320x180 keeps the gradient's code values (the background spans the same range at any size);
 # 10 fps puts an I-frame at frame 20 (the keyframe interval is two seconds).
 set -euo pipefail
