@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # ctest ci_scripts: the CI guards themselves (scripts/check-layering.sh and
-# scripts/check-test-names.sh) pass a clean input and catch each kind of violation.
+# scripts/check-test-names.sh) pass a clean input and catch each kind of violation. ctest runs
+# both on this checkout too (the layering and test_names entries in CMakeLists.txt).
 #   tests/ci_scripts_test.sh SOURCE_DIR
 set -uo pipefail
 root="$1"
@@ -112,8 +113,13 @@ for bad in 'a; b' 'ends in \' '~negated' '--looks-like-a-flag' '*wild' 'wild*'; 
   names "'$bad'"
   expect 1 'unsafe test name' -- "$guard" "$t/tests"
 done
-# CatchAddTests.cmake escapes ',' '[' ']': accepted, but not with --strict.
-for strict in 'a, b' 'a [b]' 'x]'; do
+# A bracket reads as a tag: refused (the suite's names hold none).
+for bad in 'a [b]' 'x]'; do
+  names "'$bad'"
+  expect 1 "unsafe test name .*read as a tag" -- "$guard" "$t/tests"
+done
+# CatchAddTests.cmake escapes ',': accepted, but not with --strict.
+for strict in 'a, b'; do
   names "'$strict'"
   expect 0 'ok \(1 test cases\)' -- "$guard" "$t/tests"
   expect 1 'unsafe test name.*--strict' -- "$guard" --strict "$t/tests"

@@ -1,5 +1,5 @@
 // julia4d mesh: the slice's level set and mesh (pipeline/slice_mesh.h), the mesh formats
-// (io/mesh.h) and the command's flags. Blender reads the same files in tests/blender_export.py.
+// (io/mesh.h) and the command's flags. Blender reads the same files in tests/pipeline/blender_export.py.
 
 #include <catch2/catch.hpp>
 #include <atomic>
@@ -18,13 +18,10 @@
 #include "util.h"
 
 using namespace j4d;
+using test::sceneFrom;
 using test::runJulia;
 
 namespace {
-
-Scene sceneFrom(const std::string& yaml) {
-    return loadSceneText(yaml, "mesh.yaml").scene;
-}
 
 struct Sampled {
     std::unique_ptr<LevelSet> level;
