@@ -97,38 +97,40 @@ struct BackgroundParams {
     Vec3 bottom{0, 0, 0};  // at the bottom (a vertical gradient in screen space)
 };
 
-/// Defaults here are the studio preset (see applyPreset, which also spells out the paper one).
+/// The shading keys. The member initialisers are the defaults and the studio preset, the one place
+/// either is spelled; the paper preset is shadingPreset(Preset::Paper), in scene.cpp.
 struct ShadingParams {
-    Preset preset = Preset::Studio;       // studio | paper: sets every key below, which then override it
-    Normals normals = Normals::Gradient;  // zbuffer2 | zbuffer4 | zbuffer8 | gradient
-    Vec3 color{0.85, 0.55, 0.3};          // surface albedo (flat colouring)
-    Coloring coloring = Coloring::Flat;   // flat | potential | orbit_trap | w
-    PaletteParams palette;                // colours for the non-flat colourings
-    Vec4 trap{0, 0, 0, 0};                // orbit_trap: the 4D point the orbit is measured against
-    BackgroundParams background;          // colour of rays that miss
-    LightParams light;                    // the key light
-    LightParams fill;                     // the fill light
-    Vec3 sky{1, 1, 1};                    // hemisphere ambient: light from the image's up direction
-    Vec3 ground{1, 1, 1};                 // and from below
-    double ambient = 0.1;                 // share of ambient light, 0..1 (diffuse gets 1 - ambient)
-    double specular = 0.5;                // strength of the Phong highlight (paper section 5.2)
-    double shininess = 32;                // Phong exponent
-    Vec3 specularColor{1, 1, 1};          // highlight colour, linear RGB
-    double metallic = 0;                  // 0..1: tints the highlight by the albedo
-    Shadows shadows = Shadows::None;      // none | hard | soft
-    double shadowSoftness = 2;            // soft: the light's angular radius, degrees
-    double ao = 0;                        // ambient occlusion strength, 0..1 (0 = off)
-    double aoRadius = 0.1;                // reach of the occlusion taps along the normal, scene units
-    FogParams fog;                        // depth cue
-    double exposure = 0;                  // stops (x 2^exposure before the tone curve)
-    Tone tone = Tone::None;               // none | filmic (highlights roll off instead of clipping)
+    Preset preset = Preset::Studio;           // studio | paper: sets every key below, which then override it
+    Normals normals = Normals::Gradient;      // zbuffer2 | zbuffer4 | zbuffer8 | gradient
+    Vec3 color{0.85, 0.55, 0.3};              // surface albedo (flat colouring), linear RGB
+    Coloring coloring = Coloring::OrbitTrap;  // flat | potential | orbit_trap | w
+    PaletteParams palette{{0.3, 0.06, 0.02}, {0.8, 0.42, 0.1}, {0.98, 0.85, 0.55}, -1.2, 2};  // non-flat colourings
+    Vec4 trap{0, 0, 0, 0};  // orbit_trap: the 4D point the orbit is measured against
+    BackgroundParams background{{0.03, 0.035, 0.06}, {0.002, 0.002, 0.004}};  // colour of rays that miss
+    LightParams light{{-1, 1, 1, 0}, {1.0, 0.93, 0.82}, 1.0, Toggle::On};     // the key light
+    LightParams fill{{1, 0.2, 0.6, 0}, {0.5, 0.65, 1.0}, 0.25, Toggle::Off};  // the fill light
+    Vec3 sky{0.55, 0.65, 0.9};                 // hemisphere ambient: light from the image's up direction
+    Vec3 ground{0.3, 0.22, 0.18};              // and from below
+    double ambient = 0.12;                     // share of ambient light, 0..1 (diffuse gets 1 - ambient)
+    double specular = 1;                       // strength of the Phong highlight (paper section 5.2)
+    double shininess = 40;                     // Phong exponent
+    Vec3 specularColor{1, 1, 1};               // highlight colour, linear RGB
+    double metallic = 0.7;                     // 0..1: tints the highlight by the albedo
+    Shadows shadows = Shadows::Soft;           // none | hard | soft
+    double shadowSoftness = 2;                 // soft: the light's angular radius, degrees
+    double ao = 0.8;                           // ambient occlusion strength, 0..1 (0 = off)
+    double aoRadius = 0.1;                     // reach of the occlusion taps along the normal, scene units
+    FogParams fog{0, 0, {0.03, 0.035, 0.06}};  // depth cue
+    double exposure = 0;                       // stops (x 2^exposure before the tone curve)
+    Tone tone = Tone::Filmic;                  // none | filmic (highlights roll off instead of clipping)
 
-    ShadingParams() { applyPreset(Preset::Studio); }
-    struct NoPreset {};
-    explicit ShadingParams(NoPreset) {}  // the member initialisers only
-    /// Sets every shading key to the preset's values.
+    /// Sets every shading key to the preset's values: *this = shadingPreset(p).
     void applyPreset(Preset p);
 };
+
+/// Every shading key's value in a preset: studio is ShadingParams{}; paper is Lambert + Phong
+/// with one white light on black (paper section 5.2).
+const ShadingParams& shadingPreset(Preset p);
 
 /// image.background: opaque shows shading.background where rays miss; transparent leaves it out,
 /// so RGB is premultiplied by the coverage A (OpenEXR's associated alpha) for an "over" in a compositor.
