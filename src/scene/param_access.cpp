@@ -27,7 +27,7 @@ const Entry& entryOf(const ParamInfo& p) {
 template <ParamKind K>
 auto& fieldOf(const Scene& s, const ParamInfo& p) {
     J4D_CHECK(p.kind == K);
-    const auto* f = std::get_if<typename KindField<K>::type>(&entryOf(p).ref);
+    const auto* f = std::get_if<KindField<K>>(&entryOf(p).ref);
     J4D_CHECK(f != nullptr);
     return (*f)(const_cast<Scene&>(s));
 }

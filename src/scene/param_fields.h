@@ -19,8 +19,21 @@ struct EnumField {
     void (*set)(Scene&, int) = nullptr;
 };
 
-using FieldRef = std::variant<Field<double>, Field<int>, Field<std::optional<double>>, Field<Vec3>, Field<Vec4>,
-                              EnumField, Field<Vec2>>;
+/// One alternative a ParamKind, in the enum's order: the index of a row's FieldRef is its kind.
+using FieldRef = std::variant<Field<double>, Field<int>, Field<Vec3>, Field<Vec4>, EnumField,
+                              Field<std::optional<double>>, Field<Vec2>>;
+
+/// The type a kind's field must have.
+template <ParamKind K>
+using KindField = std::variant_alternative_t<size_t(K), FieldRef>;
+static_assert(std::is_same_v<KindField<ParamKind::Number>, Field<double>> &&
+                  std::is_same_v<KindField<ParamKind::Integer>, Field<int>> &&
+                  std::is_same_v<KindField<ParamKind::Vector3>, Field<Vec3>> &&
+                  std::is_same_v<KindField<ParamKind::Vector4>, Field<Vec4>> &&
+                  std::is_same_v<KindField<ParamKind::Enum>, EnumField> &&
+                  std::is_same_v<KindField<ParamKind::NumberOrAuto>, Field<std::optional<double>>> &&
+                  std::is_same_v<KindField<ParamKind::Vector2>, Field<Vec2>>,
+              "FieldRef's alternatives follow ParamKind's order");
 
 /// Wraps a capture-less lambda `Scene& -> T&` into the FieldRef alternative for T.
 template <class F>
@@ -37,38 +50,6 @@ FieldRef makeField(F) {
 struct Entry {
     ParamInfo info;
     FieldRef ref;
-};
-
-// The type a kind's field must have.
-template <ParamKind K>
-struct KindField;
-template <>
-struct KindField<ParamKind::Number> {
-    using type = Field<double>;
-};
-template <>
-struct KindField<ParamKind::Integer> {
-    using type = Field<int>;
-};
-template <>
-struct KindField<ParamKind::NumberOrAuto> {
-    using type = Field<std::optional<double>>;
-};
-template <>
-struct KindField<ParamKind::Vector3> {
-    using type = Field<Vec3>;
-};
-template <>
-struct KindField<ParamKind::Vector2> {
-    using type = Field<Vec2>;
-};
-template <>
-struct KindField<ParamKind::Vector4> {
-    using type = Field<Vec4>;
-};
-template <>
-struct KindField<ParamKind::Enum> {
-    using type = EnumField;
 };
 
 /// Every row of the registry, in the order of sceneParams(); the field types are checked against

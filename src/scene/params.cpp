@@ -12,23 +12,10 @@ namespace detail {
 namespace {
 
 bool kindMatches(const Entry& e) {
-    switch (e.info.kind) {
-        case ParamKind::Number:
-            return std::holds_alternative<KindField<ParamKind::Number>::type>(e.ref);
-        case ParamKind::Integer:
-            return std::holds_alternative<KindField<ParamKind::Integer>::type>(e.ref);
-        case ParamKind::NumberOrAuto:
-            return std::holds_alternative<KindField<ParamKind::NumberOrAuto>::type>(e.ref);
-        case ParamKind::Vector3:
-            return std::holds_alternative<KindField<ParamKind::Vector3>::type>(e.ref) && e.info.choices.size() == 3;
-        case ParamKind::Vector4:
-            return std::holds_alternative<KindField<ParamKind::Vector4>::type>(e.ref) && e.info.choices.size() == 4;
-        case ParamKind::Vector2:
-            return std::holds_alternative<KindField<ParamKind::Vector2>::type>(e.ref) && e.info.choices.size() == 2;
-        case ParamKind::Enum:
-            return std::holds_alternative<KindField<ParamKind::Enum>::type>(e.ref) && !e.info.choices.empty();
-    }
-    return false;
+    const int width = numericWidth(e.info.kind);
+    const size_t choices = e.info.choices.size();
+    return e.ref.index() == size_t(e.info.kind) &&
+           (e.info.kind == ParamKind::Enum ? choices > 0 : width < 2 || choices == size_t(width));
 }
 
 /// A field whose type does not fit its kind, a vector without component names or a colour without
