@@ -6,7 +6,9 @@
 #include <regex>
 #include <thread>
 
+#include "core/error.h"
 #include "core/image.h"
+#include "core/process.h"
 #include "io/image_io.h"
 #include "util.h"
 
@@ -502,4 +504,17 @@ TEST_CASE("bench measures the rows asked for and --compare reads its own JSON ba
     auto bad = runJulia("bench" + rows + " --compare " + (dir / "other.json"));
     CHECK(bad.status == 2);
     CHECK(bad.output.find("--compare") != std::string::npos);
+}
+
+TEST_CASE("the spawn helper passes each argument as it is, and reports status, signals and failures", "[cli][process]") {
+    // A word with a space and both quotes reaches the child as one argument: no shell between.
+    const std::string odd = "a b'c\"d $HOME";
+    CHECK(runProcess({"/bin/sh", "-c", "test \"$1\" = 'a b'\"'\"'c\"d $HOME' && test $# = 1", "sh", odd}) == 0);
+    CHECK(runProcess({"/bin/sh", "-c", "exit 3"}) == 3);
+    CHECK(runProcess({"/bin/sh", "-c", "kill -9 $$"}) == 128 + 9);
+    CHECK(runProcess({"sh", "-c", "exit 0"}) == 0);  // found in PATH
+    CHECK(runProcess({"/bin/sh", "-c", "echo out; echo err >&2"}, {.nullOutput = true, .nullErrors = true}) == 0);
+    CHECK_THROWS_WITH(runProcess({"/no/such/program", "x"}),
+                      Catch::Contains("cannot start /no/such/program x: No such file or directory"));
+    CHECK(commandLine({"a", "b c"}) == "a b c");
 }
