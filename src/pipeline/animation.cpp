@@ -2,9 +2,11 @@
 
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "core/bounded_queue.h"
@@ -220,12 +222,20 @@ AnimationStats renderAnimation(const Timeline& tl, const std::vector<int>& frame
 }
 
 std::string animationStatsJson(const AnimationStats& s) {
-    return fmt::format(
-        "{{\n  \"frames\": {},\n  \"rendered\": {},\n  \"resumed\": {},\n  \"rerendered\": {},\n  \"iterations\": {},\n"
-        "  \"samples\": {},\n  \"render_seconds\": {:.6f},\n  \"write_seconds\": {:.6f},\n  \"seconds\": {:.6f},\n"
-        "  \"width\": {},\n  \"height\": {},\n  \"interrupted\": {}\n}}\n",
-        s.frames, s.rendered, s.resumed, s.rerendered, s.iterations, s.samples, s.renderSeconds, s.writeSeconds,
-        s.seconds, s.width, s.height, s.interrupted);
+    auto micro = [](double seconds) { return std::round(seconds * 1e6) / 1e6; };
+    const nlohmann::ordered_json j = {{"frames", s.frames},
+                                      {"rendered", s.rendered},
+                                      {"resumed", s.resumed},
+                                      {"rerendered", s.rerendered},
+                                      {"iterations", s.iterations},
+                                      {"samples", s.samples},
+                                      {"render_seconds", micro(s.renderSeconds)},
+                                      {"write_seconds", micro(s.writeSeconds)},
+                                      {"seconds", micro(s.seconds)},
+                                      {"width", s.width},
+                                      {"height", s.height},
+                                      {"interrupted", s.interrupted}};
+    return j.dump(2) + "\n";
 }
 
 }  // namespace j4d
