@@ -69,9 +69,33 @@ TEST_CASE("audio: a WAV decodes to its samples, channels averaged", "[audio]") {
     CHECK_THROWS_AS(decodeAudioMono(dir / "junk.wav"), RuntimeError);
 }
 
+TEST_CASE("the timeline loader decodes a soundtrack with the decoder it is given, and only then", "[audio][timeline]") {
+    test::TempDir dir("decoder");
+    const std::string file = reactiveTimeline(dir);
+    // No decoder: refused at the audio key, as a bad input.
+    try {
+        loadTimeline(file);
+        FAIL("a soundtrack loaded without a decoder");
+    } catch (const InputError& e) {
+        CHECK_THAT(e.what(), Catch::Contains("error: audio: cannot decode") && Catch::Contains("no audio decoder"));
+    }
+    // Another decoder is the one used: a second of silence at 8 kHz.
+    std::vector<std::string> asked;
+    const Timeline tl = loadTimeline(file, [&](const std::string& path) {
+        asked.push_back(path);
+        AudioClip c;
+        c.rate = 8000;
+        c.samples.assign(8000, 0.0f);
+        return c;
+    });
+    REQUIRE(asked.size() == 1);
+    CHECK(asked[0] == tl.audioFile);
+    CHECK(tl.audioDuration == 1.0);
+}
+
 TEST_CASE("audio tracks: each band rises when its tone starts, a band between stays low", "[audio][timeline]") {
     test::TempDir dir("bands");
-    Timeline tl = loadTimeline(reactiveTimeline(dir));
+    Timeline tl = loadTimeline(reactiveTimeline(dir), decodeAudioMono);
     const double fps = 25, attack = 0.05, hi = 0.3;
     REQUIRE(tl.frameCount == 75);  // duration: audio, 3 s
     CHECK(tl.audioDuration == Approx(3.0));

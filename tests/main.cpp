@@ -2,12 +2,6 @@
 #include <catch2/catch.hpp>
 #include <oneapi/tbb/global_control.h>
 
-#include "io/audio_decode.h"
-#include "timeline/audio_track.h"
-
-// Timelines with `audio:` decode through libav, as in the program (cli/main.cpp).
-static const bool g_audioDecoderInstalled = (j4d::setAudioDecoder(j4d::decodeAudioMono), true);
-
 // TBB's worker threads are joined before the process exits, so none of them is still exiting
 // while LeakSanitizer's exit-time check runs (its tracer can crash on such a thread: seen as
 // "Tracer caught signal 11" after a test case had passed).

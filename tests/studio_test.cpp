@@ -10,6 +10,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "io/audio_decode.h"
 #include "io/image_io.h"
 #include "io/image_memory.h"
 #include "render/renderer.h"
@@ -106,7 +107,7 @@ TEST_CASE("every shipped timeline survives the studio's YAML round trip bit for 
     for (const auto& e : fs::directory_iterator(test::sourcePath("timelines"))) {
         if (e.path().extension() != ".yaml") continue;
         INFO(e.path().string());
-        Timeline original = loadTimeline(e.path().string());
+        Timeline original = loadTimeline(e.path().string(), decodeAudioMono);
         bool formulas = !original.audioFile.empty();
         for (const Track& t : original.tracks) formulas |= !t.expr.empty() || !t.add.empty() || t.isAudio;
         if (formulas) {

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "io/audio_decode.h"
 #include "math/interp.h"
 #include "scene/camera_frame.h"
 #include "timeline/timeline.h"
@@ -204,7 +205,7 @@ TEST_CASE("every shipped timeline loads and every frame validates", "[timeline]"
     for (const auto& entry : std::filesystem::directory_iterator(test::sourcePath("timelines"))) {
         if (entry.path().extension() != ".yaml") continue;
         INFO(entry.path());
-        Timeline tl = loadTimeline(entry.path().string());
+        Timeline tl = loadTimeline(entry.path().string(), decodeAudioMono);
         CHECK_NOTHROW(tl.validateAllFrames());
         CHECK(tl.frameCount > 1);
         CHECK(!tl.tracks.empty());

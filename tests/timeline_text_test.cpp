@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 
+#include "io/audio_decode.h"
 #include "scene/params.h"
 #include "timeline/timeline.h"
 #include "timeline/yaml_writer.h"
@@ -17,8 +18,8 @@ TEST_CASE("loadTimelineText of a file's text is loadTimeline of the file", "[tim
         if (e.path().extension() != ".yaml") continue;
         const std::string path = e.path().string();
         INFO(path);
-        const Timeline a = loadTimeline(path);
-        const Timeline b = loadTimelineText(readText(path), path);
+        const Timeline a = loadTimeline(path, decodeAudioMono);
+        const Timeline b = loadTimelineText(readText(path), path, decodeAudioMono);
         CHECK(b.file == a.file);
         CHECK(b.hash == a.hash);
         CHECK(b.fps == a.fps);

@@ -33,7 +33,7 @@ int animateTimeline(const AnimateArgs& a, const std::function<Timeline()>& load,
         throw InputError(
             CMDLINE, "--output",
             "\"" + a.output +
-                "\" is neither a video (.mp4 .mkv .webm .mov) nor a frame pattern like frames/frame_%05d.png");
+                "\" is neither a video (" + videoExtensionList() + ") nor a frame pattern like frames/frame_%05d.png");
     if (!video) {
         checkFramePattern(a.output, "--output");
         if (!isImagePath(a.output))

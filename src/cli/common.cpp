@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <iostream>
 
+#include "io/audio_decode.h"
 #include "io/image_io.h"
 #include "timeline/inert_keys.h"
 #include "timeline/timeline.h"
@@ -10,7 +11,7 @@
 namespace j4d::cli {
 
 Timeline loadWithSets(const std::string& file, const std::vector<std::string>& sets) {
-    Timeline tl = loadTimeline(file);
+    Timeline tl = loadTimeline(file, decodeAudioMono);
     for (const auto& w : tl.warnings) std::cerr << w << "\n";
     for (size_t i = 0; i < sets.size(); ++i) applyOverride(tl.base, sets[i], int(i + 1));
     for (const auto& w : inertKeyWarnings(tl.base, tl.tracks)) std::cerr << w << "\n";

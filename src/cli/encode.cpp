@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "core/error.h"
 #include "core/progress.h"
+#include "io/audio_decode.h"
 #include "io/frame_sequence.h"
 #include "io/image_io.h"
 #include "io/temp_file.h"
@@ -28,7 +29,8 @@ int encodeCommand(const EncodeArgs& a) {
     if (fs::path(pattern.prefix).parent_path() != fs::path(a.pattern).parent_path())
         throw InputError(CMDLINE, "pattern", "the frame number must be in the file name");
     if (!isVideoPath(a.output))
-        throw InputError(CMDLINE, "--output", "unknown video extension in \"" + a.output + "\" (.mp4 .mkv .webm .mov)");
+        throw InputError(CMDLINE, "--output",
+                         "unknown video extension in \"" + a.output + "\" (" + videoExtensionList() + ")");
     checkOutputPath(a.output, "--output");
     double fps = a.fps;
     int expectFirst = a.start, expectLast = -1;
@@ -36,7 +38,7 @@ int encodeCommand(const EncodeArgs& a) {
     SoundtrackOptions soundtrack;
     std::vector<NamedPath> paths;  // checked before anything is written
     if (!a.timeline.empty()) {
-        Timeline tl = loadTimeline(a.timeline);
+        Timeline tl = loadTimeline(a.timeline, decodeAudioMono);
         paths = timelineInputs(tl, "--timeline");
         soundtrack = soundtrackFor(tl, a.video, a.output, 0);
         fps = tl.fps;

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <csignal>
+#include <fmt/format.h>
 #include <iostream>
 #include <regex>
 #include <unistd.h>
@@ -13,11 +14,10 @@
 #include "cli/studio.h"
 #include "core/error.h"
 #include "core/log.h"
-#include "io/audio_decode.h"
 #include "io/frame_sequence.h"
 #include "io/modules.h"
 #include "io/temp_file.h"
-#include "timeline/audio_track.h"
+#include "io/video.h"
 
 using namespace j4d;
 
@@ -96,7 +96,7 @@ static int run(int argc, char** argv) {
     animate->add_option("timeline", an.timeline, "timeline file (YAML)")->required();
     animate
         ->add_option("-o,--output", an.output,
-                     "frames pattern (frames/f_%05d.png, .exr, .tif) or a video (.mp4 .mkv .webm .mov)")
+                     "frames pattern (frames/f_%05d.png, .exr, .tif) or a video (" + videoExtensionList() + ")")
         ->required();
     animate->add_option("--frames", an.frames, "only frames A-B (inclusive)");
     animate->add_option("--shard", an.shard, "only frames f with f mod N = I, given as I/N");
@@ -163,14 +163,13 @@ static int run(int argc, char** argv) {
             };
             bool ok = number(v.substr(0, slash), num) &&
                       (slash == std::string::npos || number(v.substr(slash + 1), den)) && den > 0;
-            if (!ok || !(num / den > 0) || num / den > 1000)
-                throw CLI::ValidationError("--fps",
-                                           "expected a rate above 0 and at most 1000 (30, 29.97 or "
-                                           "30000/1001), got \"" +
-                                               v + "\"");
+            if (!ok || !(num / den > 0) || num / den > MAX_FPS)
+                throw CLI::ValidationError("--fps", fmt::format("expected a rate above 0 and at most {} (30, 29.97 or "
+                                                                "30000/1001), got \"{}\"",
+                                                                MAX_FPS, v));
             en.fps = num / den;
         },
-        "frames per second, above 0 and at most 1000 (a rational like 30000/1001 is fine)");
+        fmt::format("frames per second, above 0 and at most {} (a rational like 30000/1001 is fine)", MAX_FPS));
     encode->add_option("--start", en.start, "number of the first frame")->check(CLI::Range(0, MAX_FRAME_NUMBER));
     addVideoFlags(encode, en.video);
     encode->add_flag("-q,--quiet", en.quiet, "no progress output");
@@ -225,7 +224,6 @@ static int run(int argc, char** argv) {
         }
 
     setVerbose(verboseFlag);
-    setAudioDecoder(decodeAudioMono);  // `audio: FILE` in timelines
     startInterruptWatchdog(removeRegisteredTemporaries);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);

@@ -9,5 +9,7 @@ namespace j4d {
 inline constexpr int MAX_FRAMES = 1'000'000;
 /// The largest frame number a file name or --frames/--start may hold.
 inline constexpr int MAX_FRAME_NUMBER = 99'999'999;
+/// The highest frame rate of a timeline or an encoded sequence, frames per second.
+inline constexpr double MAX_FPS = 1000;
 
 }  // namespace j4d

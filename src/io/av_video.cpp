@@ -153,7 +153,8 @@ AVPixelFormat encodingPixFmt(const AVCodec* codec, const CodecChoice& choice, co
 }  // namespace
 
 VideoOptionProblem detail::avCheckVideoOptions(const std::string& path, const VideoOptions& o) {
-    if (!isVideoPath(path)) return {"--output", "unknown video extension in \"" + path + "\" (.mp4 .mkv .webm .mov)"};
+    if (!isVideoPath(path))
+        return {"--output", "unknown video extension in \"" + path + "\" (" + videoExtensionList() + ")"};
     if (!o.quality.empty() && o.quality != "web" && !isMaster(o))
         return {"--quality", "\"" + o.quality +
                                  "\" is not a quality: web (8-bit H.264 that plays everywhere, the default) or master "

@@ -35,7 +35,7 @@ void requireVideoModule() {
 bool isVideoPath(const std::string& path) {
     std::string e = std::filesystem::path(path).extension().string();
     std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return e == ".mp4" || e == ".mkv" || e == ".webm" || e == ".mov";
+    return std::find(VIDEO_EXTENSIONS.begin(), VIDEO_EXTENSIONS.end(), e) != VIDEO_EXTENSIONS.end();
 }
 
 VideoOptionProblem checkVideoOptions(const std::string& path, const VideoOptions& options) {

@@ -15,10 +15,12 @@
 // The file is written under a temporary name and renamed by finish(); a writer destroyed
 // without finish() (an error) removes it, so no broken file ever appears under the final name.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "io/audio_mux.h"
 
@@ -44,7 +46,17 @@ struct VideoOptions {
 /// function below except isVideoPath() loads it on first use anyway.
 void requireVideoModule();
 
-/// True if the extension names a video container this writer supports.
+/// The containers a video is written in, by file extension: the one list.
+inline constexpr std::array<std::string_view, 4> VIDEO_EXTENSIONS{".mp4", ".mkv", ".webm", ".mov"};
+
+/// ".mp4 .mkv .webm .mov", for messages and help.
+inline std::string videoExtensionList() {
+    std::string s;
+    for (std::string_view e : VIDEO_EXTENSIONS) (s += s.empty() ? "" : " ") += e;
+    return s;
+}
+
+/// True if the extension (in any case) is one of VIDEO_EXTENSIONS.
 bool isVideoPath(const std::string& path);
 
 /// What is wrong with encoder options for a video at `path`, checked without creating

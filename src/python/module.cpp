@@ -17,6 +17,7 @@
 #include "cli/commands.h"
 #include "core/error.h"
 #include "core/progress.h"
+#include "io/audio_decode.h"
 #include "io/image_io.h"
 #include "io/image_memory.h"
 #include "io/modules.h"
@@ -159,9 +160,9 @@ PyScene loadScene(const py::handle& source) {
 PyTimeline loadTimelineFrom(const py::handle& source) {
     PyTimeline t;
     if (py::isinstance<py::dict>(source)) {
-        t.tl = loadTimelineText(dictText(source), "<dict>");
+        t.tl = loadTimelineText(dictText(source), "<dict>", decodeAudioMono);
     } else if (isPath(source)) {
-        t.tl = loadTimeline(pathOf(source));
+        t.tl = loadTimeline(pathOf(source), decodeAudioMono);
     } else {
         throw py::type_error("load_timeline() takes a path or a dict");
     }

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "io/audio_decode.h"
 #include "scene/params.h"
 #include "timeline/scene_doc.h"
 #include "timeline/yaml_writer.h"
@@ -211,7 +212,7 @@ Timeline compileTimeline(const std::string& yaml, const std::string& name) {
     }
     const std::string path = "/proc/self/fd/" + std::to_string(fd);
     try {
-        Timeline tl = loadTimeline(path);
+        Timeline tl = loadTimeline(path, decodeAudioMono);
         tl.validateAllFrames();
         tl.file = name;
         return tl;

@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/input_file.h"
+#include "io/audio_decode.h"
 #include "io/image_io.h"
 #include "io/image_memory.h"
 #include "render/renderer.h"
@@ -127,7 +128,7 @@ void Session::load(const std::string& path, bool walled) {
     std::string saveName;
     std::vector<std::string> warnings;
     if (looksLikeTimeline(path)) {
-        Timeline tl = loadTimeline(path);
+        Timeline tl = loadTimeline(path, decodeAudioMono);
         if (walled && !tl.base.file.empty() && !isInside(m_root, tl.base.file))
             throw PathRefused("\"" + relative(full) + "\" uses a base scene outside the folder");
         tl.validateAllFrames();

@@ -59,16 +59,6 @@ class Fft {
 // full-spectrum level when its peak is quieter (-26 dB): an empty band stays near 0.
 constexpr double FLOOR = 0.05;
 
-// Function-local statics: the program may install a decoder from another static initialiser.
-std::mutex& decoderMutex() {
-    static std::mutex m;
-    return m;
-}
-AudioDecoder& installedDecoder() {
-    static AudioDecoder d;
-    return d;
-}
-
 }  // namespace
 
 int analysisWindow(int rate) {
@@ -145,21 +135,6 @@ std::vector<std::vector<double>> bandEnvelopes(const AudioClip& clip, double fps
             out[b][size_t(f)] = std::clamp(lv[size_t(f)] / denom, 0.0, 1.0);
     }
     return out;
-}
-
-void setAudioDecoder(AudioDecoder decoder) {
-    std::lock_guard lock(decoderMutex());
-    installedDecoder() = std::move(decoder);
-}
-
-AudioClip decodeAudioWithInstalled(const std::string& path) {
-    AudioDecoder d;
-    {
-        std::lock_guard lock(decoderMutex());
-        d = installedDecoder();
-    }
-    if (!d) throw RuntimeError("no audio decoder is installed to read " + path);
-    return d(path);
 }
 
 }  // namespace j4d

@@ -34,11 +34,9 @@ std::vector<std::vector<double>> bandEnvelopes(const AudioClip& clip, double fps
 /// Samples per analysis window at a sample rate (a power of two, about 46 ms).
 int analysisWindow(int rate);
 
-/// The decoder the timeline loader uses for `audio: FILE` (io/audio_decode.h provides the libav
-/// one; the program installs it at start-up). It throws RuntimeError when a file cannot be read.
+/// What the timeline loader decodes `audio: FILE` with, passed in by its caller (the program and
+/// the studio pass io/audio_decode.h's decodeAudioMono). It throws RuntimeError when a file
+/// cannot be read.
 using AudioDecoder = std::function<AudioClip(const std::string& path)>;
-void setAudioDecoder(AudioDecoder decoder);
-/// Decodes through the installed decoder; RuntimeError when none is installed.
-AudioClip decodeAudioWithInstalled(const std::string& path);
 
 }  // namespace j4d

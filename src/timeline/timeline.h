@@ -43,7 +43,6 @@ struct Track {
 };
 
 /// Limits on a timeline, so that every input costs bounded time and memory.
-inline constexpr double MAX_FPS = 1000;       // frames per second
 inline constexpr double MAX_KEY_FRAME = 1e9;  // |frame| of a key (time * fps)
 // Formula work per frame is capped by the formulas' text (evaluation costs at most a few tens of
 // nanoseconds a character), so validating the longest timeline takes minutes, not hours.
@@ -88,10 +87,12 @@ struct Timeline {
     std::string hashHex() const;
 };
 
-Timeline loadTimeline(const std::string& path);
+/// Loads a timeline file. `audio: FILE` is decoded with decodeAudio; without one, a timeline
+/// with a soundtrack is refused at its `audio:` key.
+Timeline loadTimeline(const std::string& path, const AudioDecoder& decodeAudio = {});
 /// Loads a timeline from YAML text; `path` names it in messages, and a `scene:` file is
 /// resolved relative to its folder (the fuzz targets use a virtual name).
-Timeline loadTimelineText(const std::string& text, const std::string& path);
+Timeline loadTimelineText(const std::string& text, const std::string& path, const AudioDecoder& decodeAudio = {});
 
 /// True if a YAML file looks like a timeline rather than a scene (has tracks, fps, duration...).
 bool looksLikeTimeline(const std::string& path);

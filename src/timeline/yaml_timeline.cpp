@@ -198,11 +198,11 @@ bool looksLikeTimeline(const std::string& path) {
     return false;
 }
 
-Timeline loadTimeline(const std::string& path) {
-    return loadTimelineText(readInputFile(path), path);
+Timeline loadTimeline(const std::string& path, const AudioDecoder& decodeAudio) {
+    return loadTimelineText(readInputFile(path), path, decodeAudio);
 }
 
-Timeline loadTimelineText(const std::string& text, const std::string& path) {
+Timeline loadTimelineText(const std::string& text, const std::string& path, const AudioDecoder& decodeAudio) {
     const YAML::Node root = detail::parseYaml(text, path);
     if (!root.IsMap())
         throw InputError(
@@ -247,7 +247,8 @@ Timeline loadTimelineText(const std::string& text, const std::string& path) {
                 tl.hash = fnv1a(std::string_view(piece).substr(0, n), tl.hash);
         }
         try {
-            clip = decodeAudioWithInstalled(tl.audioFile);
+            if (!decodeAudio) throw RuntimeError("no audio decoder is installed to read " + tl.audioFile);
+            clip = decodeAudio(tl.audioFile);
         } catch (const RuntimeError& e) {
             throw InputError(tl.audioLoc, "audio", std::string("cannot decode \"") + tl.audioFile + "\": " + e.what());
         }
