@@ -416,14 +416,33 @@ TEST_CASE("the README's key table is what julia4d keys prints", "[cli][docs]") {
     CHECK(n > 30);
 }
 
-TEST_CASE("render --pixel prints one ray's march", "[cli]") {
-    auto r = runJulia("render " + test::sourcePath("examples/fig5.yaml") + " -o /tmp/unused.png --pixel 320,240");
+TEST_CASE("render --pixel prints one ray's march with no -o, and with -o writes the image too", "[cli]") {
+    test::TempDir dir("pixel");
+    const std::string fig5 = test::sourcePath("examples/fig5.yaml");
+    auto r = runJulia("render " + fig5 + " --pixel 320,240");
     REQUIRE(r.status == 0);
     CHECK(r.output.find("pixel: [320, 240]") != std::string::npos);
     CHECK(r.output.find("hit: true") != std::string::npos);
     CHECK(r.output.find("iterations: ") != std::string::npos);
-    CHECK_FALSE(std::filesystem::exists("/tmp/unused.png"));
-    CHECK(runJulia("render " + test::sourcePath("examples/fig5.yaml") + " -o x.png --pixel 999,1").status == 2);
+    CHECK(runJulia("render " + fig5 + " --pixel 999,1").status == 2);
+    // -o as well: the trace, and the image it names (it used to be demanded and then not written).
+    r = runJulia("render " + fig5 + " --width 64 --height 48 --pixel 32,24 -o " + (dir / "a.png"));
+    REQUIRE(r.status == 0);
+    CHECK(r.output.find("pixel: [32, 24]") != std::string::npos);
+    CHECK(std::filesystem::file_size(dir / "a.png") > 100);
+    r = runJulia("render " + fig5 + " --pixel 32,24 -o -");
+    CHECK(r.status == 2);
+    CHECK(r.output.find("command line: error: --pixel: ") != std::string::npos);
+    // Neither: -o is required, as before.
+    r = runJulia("render " + fig5);
+    CHECK(r.status == 2);
+    CHECK(r.output.find("command line: error: --output: is required") != std::string::npos);
+}
+
+TEST_CASE("studio's --threads is checked like every command's", "[cli]") {
+    auto r = runJulia("studio --threads 5000");
+    CHECK(r.status == 2);
+    CHECK(r.output.find("command line: error: --threads: ") != std::string::npos);
 }
 
 TEST_CASE("validate warns, at the key that moves the eye, about frames with the eye inside the set", "[cli]") {

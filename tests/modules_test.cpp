@@ -52,7 +52,7 @@ TEST_CASE("commands that touch no images load neither OpenImageIO nor FFmpeg", "
         "validate " + scene,
         "validate " + timeline,
         "sample " + timeline + " --frame 3",
-        "render " + scene + " -o " + dir / "unused.png" + " --pixel 10,10",
+        "render " + scene + " --pixel 10,10",
     };
     for (const auto& cmd : commands) {
         INFO(cmd);

@@ -80,13 +80,13 @@ static int run(int argc, char** argv) {
     cli::RenderArgs r;
     auto* render = app.add_subcommand("render", "render one still image of a scene");
     render->add_option("scene", r.scene, "scene file (YAML)")->required();
-    render->add_option("-o,--output", r.output, "output image: .png, .tif, .exr or .jpg")->required();
+    render->add_option("-o,--output", r.output, "output image: .png, .tif, .exr or .jpg (not needed with --pixel)");
     render->add_option("--width", r.width, "override image.width (1-16384)")->check(CLI::Range(1, 16384));
     render->add_option("--height", r.height, "override image.height (1-16384)")->check(CLI::Range(1, 16384));
     render->add_option("--set", r.sets, "override a key: key.path=value (repeatable)")->take_all();
     render->add_option("--threads", r.threads, "worker threads (0 = all cores)")->check(THREADS);
     render->add_option("--stats", r.statsFile, "write render statistics as JSON");
-    render->add_option("--pixel", r.pixel, "print the march of one pixel, given as x,y");
+    render->add_option("--pixel", r.pixel, "print the march of one pixel, given as x,y (and write -o if given)");
     render->add_option("--frame", r.frame, "of a timeline: the frame to render, with its motion blur (default 0)")
         ->check(CLI::NonNegativeNumber);
     render->add_option("--passes", r.passes, "EXR: all (N, P and the shading passes besides RGBAZ) or none");
@@ -201,7 +201,11 @@ static int run(int argc, char** argv) {
     ab->excludes(bench->get_option("--compare"))->excludes(bench->get_option("--povray"));
 
     studio::StudioOptions st;
-    auto* studio = cli::addStudioCommand(app, st);
+    auto* studio = app.add_subcommand("studio", "explore a timeline or scene in the browser and keyframe it live");
+    studio->add_option("file", st.file, "timeline or scene file (YAML); none = a new timeline in this folder");
+    studio->add_option("--port", st.port, "TCP port (0 = any free one)");
+    studio->add_option("--host", st.host, "address to listen on (default 127.0.0.1; others print a warning)");
+    studio->add_option("--threads", st.threads, "render threads (0 = all cores)")->check(THREADS);
 
     try {
         app.parse(argc, argv);

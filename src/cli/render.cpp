@@ -94,6 +94,15 @@ int renderCommand(const RenderArgs& a) {
         doc.locs["image.height"] = {"command line (--height)", 0, 0};
     }
     doc.validate();
+    // --pixel prints a trace; -o is needed only without it (and with it, the image is written too).
+    if (a.output.empty()) {
+        if (a.pixel.empty()) throw InputError(CMDLINE, "--output", "is required");
+        if (!a.statsFile.empty()) throw InputError(CMDLINE, "--stats", "needs -o: --pixel alone renders no image");
+        printPixelTrace(doc.scene, a.pixel);
+        return 0;
+    }
+    if (!a.pixel.empty() && a.output == "-")
+        throw InputError(CMDLINE, "--pixel", "prints its trace on stdout, where -o - sends the image");
     if (!isImagePath(a.output) && a.output != "-")
         throw InputError(
             CMDLINE, "--output",
@@ -102,13 +111,10 @@ int renderCommand(const RenderArgs& a) {
     if (!a.statsFile.empty()) checkOutputPath(a.statsFile, "--stats");
     if (a.output == "-" && a.statsFile == "-") throw InputError(CMDLINE, "--stats", "the image already goes to stdout");
     checkDistinctPaths({{"scene", a.scene, NamedPath::Input},
-                        {"--output", a.pixel.empty() ? a.output : "", NamedPath::Output},
+                        {"--output", a.output, NamedPath::Output},
                         {"--stats", a.statsFile, NamedPath::Output}});
-    if (!a.pixel.empty()) {
-        printPixelTrace(doc.scene, a.pixel);
-        return 0;
-    }
     requireImageWriter(a.output);  // before the render, not after it
+    if (!a.pixel.empty()) printPixelTrace(doc.scene, a.pixel);
     RenderStats stats;
     RenderOptions opt;
     opt.threads = a.threads;

@@ -1,14 +1,11 @@
 #pragma once
-// `julia4d studio`: flags and the command (the server lives in src/studio/).
-
-#include <CLI/CLI.hpp>
+// `julia4d studio`: the command (its flags are declared in cli/main.cpp with the others'; the
+// server lives in src/studio/).
 
 #include "studio/server.h"
 
 namespace j4d::cli {
 
-/// Adds the studio subcommand, parsing into `o`.
-CLI::App* addStudioCommand(CLI::App& app, studio::StudioOptions& o);
 int studioCommand(const studio::StudioOptions& o);
 
 }  // namespace j4d::cli
