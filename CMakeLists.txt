@@ -97,7 +97,7 @@ target_compile_options(julia4d_lib PRIVATE -fno-semantic-interposition)
 set_source_files_properties(src/render/sampling.cpp src/render/camera.cpp src/render/march.cpp src/render/normals.cpp src/render/surface_color.cpp src/render/lighting.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(julia4d_lib
   PUBLIC julia4d_headers TBB::tbb Threads::Threads ${CMAKE_DL_LIBS}
-  PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::MUPARSER PkgConfig::PNG hwy::hwy)
+  PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::MUPARSER PkgConfig::PNG hwy::hwy nlohmann_json::nlohmann_json)
 
 # The modules, written beside the executables (where src/io/modules.cpp looks for them). They
 # link no julia4d code: what they use of it (temporaries, atomic writes) they find in the
@@ -150,6 +150,10 @@ add_dependencies(julia4d julia4d_oiio julia4d_av julia4d_vdb)
 target_link_libraries(julia4d PRIVATE julia4d_studio)
 target_link_options(julia4d PRIVATE "LINKER:--whole-archive,$<TARGET_FILE:julia4d_studio>,--no-whole-archive")
 add_dependencies(julia4d julia4d_studio_http)
+# bench --povray renders bench/povray-julia.pov, embedded so the bench needs no source tree.
+file(READ ${PROJECT_SOURCE_DIR}/bench/povray-julia.pov J4D_POVRAY_SCENE)
+configure_file(cmake/povray_scene.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/povray_scene.h @ONLY)
+target_include_directories(julia4d PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 if(TARGET CLI11::CLI11)
   target_link_libraries(julia4d PRIVATE CLI11::CLI11)
 endif()

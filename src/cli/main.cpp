@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <csignal>
+#include <fmt/format.h>
 #include <iostream>
 #include <regex>
 #include <unistd.h>
@@ -13,11 +14,10 @@
 #include "cli/studio.h"
 #include "core/error.h"
 #include "core/log.h"
-#include "io/audio_decode.h"
 #include "io/frame_sequence.h"
 #include "io/modules.h"
 #include "io/temp_file.h"
-#include "timeline/audio_track.h"
+#include "io/video.h"
 
 using namespace j4d;
 
@@ -80,13 +80,13 @@ static int run(int argc, char** argv) {
     cli::RenderArgs r;
     auto* render = app.add_subcommand("render", "render one still image of a scene");
     render->add_option("scene", r.scene, "scene file (YAML)")->required();
-    render->add_option("-o,--output", r.output, "output image: .png, .tif, .exr or .jpg")->required();
+    render->add_option("-o,--output", r.output, "output image: .png, .tif, .exr or .jpg (not needed with --pixel)");
     render->add_option("--width", r.width, "override image.width (1-16384)")->check(CLI::Range(1, 16384));
     render->add_option("--height", r.height, "override image.height (1-16384)")->check(CLI::Range(1, 16384));
     render->add_option("--set", r.sets, "override a key: key.path=value (repeatable)")->take_all();
     render->add_option("--threads", r.threads, "worker threads (0 = all cores)")->check(THREADS);
     render->add_option("--stats", r.statsFile, "write render statistics as JSON");
-    render->add_option("--pixel", r.pixel, "print the march of one pixel, given as x,y");
+    render->add_option("--pixel", r.pixel, "print the march of one pixel, given as x,y (and write -o if given)");
     render->add_option("--frame", r.frame, "of a timeline: the frame to render, with its motion blur (default 0)")
         ->check(CLI::NonNegativeNumber);
     render->add_option("--passes", r.passes, "EXR: all (N, P and the shading passes besides RGBAZ) or none");
@@ -96,7 +96,7 @@ static int run(int argc, char** argv) {
     animate->add_option("timeline", an.timeline, "timeline file (YAML)")->required();
     animate
         ->add_option("-o,--output", an.output,
-                     "frames pattern (frames/f_%05d.png, .exr, .tif) or a video (.mp4 .mkv .webm .mov)")
+                     "frames pattern (frames/f_%05d.png, .exr, .tif) or a video (" + videoExtensionList() + ")")
         ->required();
     animate->add_option("--frames", an.frames, "only frames A-B (inclusive)");
     animate->add_option("--shard", an.shard, "only frames f with f mod N = I, given as I/N");
@@ -163,14 +163,13 @@ static int run(int argc, char** argv) {
             };
             bool ok = number(v.substr(0, slash), num) &&
                       (slash == std::string::npos || number(v.substr(slash + 1), den)) && den > 0;
-            if (!ok || !(num / den > 0) || num / den > 1000)
-                throw CLI::ValidationError("--fps",
-                                           "expected a rate above 0 and at most 1000 (30, 29.97 or "
-                                           "30000/1001), got \"" +
-                                               v + "\"");
+            if (!ok || !(num / den > 0) || num / den > MAX_FPS)
+                throw CLI::ValidationError("--fps", fmt::format("expected a rate above 0 and at most {} (30, 29.97 or "
+                                                                "30000/1001), got \"{}\"",
+                                                                MAX_FPS, v));
             en.fps = num / den;
         },
-        "frames per second, above 0 and at most 1000 (a rational like 30000/1001 is fine)");
+        fmt::format("frames per second, above 0 and at most {} (a rational like 30000/1001 is fine)", MAX_FPS));
     encode->add_option("--start", en.start, "number of the first frame")->check(CLI::Range(0, MAX_FRAME_NUMBER));
     addVideoFlags(encode, en.video);
     encode->add_flag("-q,--quiet", en.quiet, "no progress output");
@@ -202,7 +201,11 @@ static int run(int argc, char** argv) {
     ab->excludes(bench->get_option("--compare"))->excludes(bench->get_option("--povray"));
 
     studio::StudioOptions st;
-    auto* studio = cli::addStudioCommand(app, st);
+    auto* studio = app.add_subcommand("studio", "explore a timeline or scene in the browser and keyframe it live");
+    studio->add_option("file", st.file, "timeline or scene file (YAML); none = a new timeline in this folder");
+    studio->add_option("--port", st.port, "TCP port (0 = any free one)");
+    studio->add_option("--host", st.host, "address to listen on (default 127.0.0.1; others print a warning)");
+    studio->add_option("--threads", st.threads, "render threads (0 = all cores)")->check(THREADS);
 
     try {
         app.parse(argc, argv);
@@ -225,7 +228,6 @@ static int run(int argc, char** argv) {
         }
 
     setVerbose(verboseFlag);
-    setAudioDecoder(decodeAudioMono);  // `audio: FILE` in timelines
     startInterruptWatchdog(removeRegisteredTemporaries);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);

@@ -6,7 +6,9 @@
 #include <regex>
 #include <thread>
 
+#include "core/error.h"
 #include "core/image.h"
+#include "core/process.h"
 #include "io/image_io.h"
 #include "util.h"
 
@@ -441,18 +443,33 @@ TEST_CASE("the README's ten-line timeline is valid, and its still and timeline c
     CHECK(readImage(dir / "default.png").width == 64);
 }
 
-TEST_CASE("render --pixel prints one ray's march", "[cli]") {
+TEST_CASE("render --pixel prints one ray's march with no -o, and with -o writes the image too", "[cli]") {
     test::TempDir dir("pixel");
-    const std::string unused = dir / "unused.png";
-    auto r = runJulia("render " + test::sourcePath("examples/fig5.yaml") + " -o " + unused + " --pixel 320,240");
+    const std::string fig5 = test::sourcePath("examples/fig5.yaml");
+    auto r = runJulia("render " + fig5 + " --pixel 320,240");
     REQUIRE(r.status == 0);
     CHECK(r.output.find("pixel: [320, 240]") != std::string::npos);
     CHECK(r.output.find("hit: true") != std::string::npos);
     CHECK(r.output.find("iterations: ") != std::string::npos);
-    CHECK_FALSE(std::filesystem::exists(unused));
-    CHECK(runJulia("render " + test::sourcePath("examples/fig5.yaml") + " -o " + (dir / "x.png") + " --pixel 999,1")
-              .status == 2);
-    CHECK_FALSE(std::filesystem::exists(dir / "x.png"));
+    CHECK(runJulia("render " + fig5 + " --pixel 999,1").status == 2);
+    // -o as well: the trace, and the image it names (it used to be demanded and then not written).
+    r = runJulia("render " + fig5 + " --width 64 --height 48 --pixel 32,24 -o " + (dir / "a.png"));
+    REQUIRE(r.status == 0);
+    CHECK(r.output.find("pixel: [32, 24]") != std::string::npos);
+    CHECK(std::filesystem::file_size(dir / "a.png") > 100);
+    r = runJulia("render " + fig5 + " --pixel 32,24 -o -");
+    CHECK(r.status == 2);
+    CHECK(r.output.find("command line: error: --pixel: ") != std::string::npos);
+    // Neither: -o is required, as before.
+    r = runJulia("render " + fig5);
+    CHECK(r.status == 2);
+    CHECK(r.output.find("command line: error: --output: is required") != std::string::npos);
+}
+
+TEST_CASE("studio's --threads is checked like every command's", "[cli]") {
+    auto r = runJulia("studio --threads 5000");
+    CHECK(r.status == 2);
+    CHECK(r.output.find("command line: error: --threads: ") != std::string::npos);
 }
 
 TEST_CASE("validate warns, at the key that moves the eye, about frames with the eye inside the set", "[cli]") {
@@ -533,4 +550,17 @@ TEST_CASE("bench measures the rows asked for and --compare reads its own JSON ba
     auto bad = runJulia("bench" + rows + " --compare " + (dir / "other.json"));
     CHECK(bad.status == 2);
     CHECK(bad.output.find("--compare") != std::string::npos);
+}
+
+TEST_CASE("the spawn helper passes each argument as it is, and reports status, signals and failures", "[cli][process]") {
+    // A word with a space and both quotes reaches the child as one argument: no shell between.
+    const std::string odd = "a b'c\"d $HOME";
+    CHECK(runProcess({"/bin/sh", "-c", "test \"$1\" = 'a b'\"'\"'c\"d $HOME' && test $# = 1", "sh", odd}) == 0);
+    CHECK(runProcess({"/bin/sh", "-c", "exit 3"}) == 3);
+    CHECK(runProcess({"/bin/sh", "-c", "kill -9 $$"}) == 128 + 9);
+    CHECK(runProcess({"sh", "-c", "exit 0"}) == 0);  // found in PATH
+    CHECK(runProcess({"/bin/sh", "-c", "echo out; echo err >&2"}, {.nullOutput = true, .nullErrors = true}) == 0);
+    CHECK_THROWS_WITH(runProcess({"/no/such/program", "x"}),
+                      Catch::Contains("cannot start /no/such/program x: No such file or directory"));
+    CHECK(commandLine({"a", "b c"}) == "a b c");
 }
