@@ -97,7 +97,7 @@ target_compile_options(julia4d_lib PRIVATE -fno-semantic-interposition)
 set_source_files_properties(src/render/sampling.cpp src/render/camera.cpp src/render/march.cpp src/render/normals.cpp src/render/surface_color.cpp src/render/lighting.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(julia4d_lib
   PUBLIC julia4d_headers TBB::tbb Threads::Threads ${CMAKE_DL_LIBS}
-  PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::MUPARSER PkgConfig::PNG hwy::hwy)
+  PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::MUPARSER PkgConfig::PNG hwy::hwy nlohmann_json::nlohmann_json)
 
 # The modules, written beside the executables (where src/io/modules.cpp looks for them). They
 # link no julia4d code: what they use of it (temporaries, atomic writes) they find in the

@@ -20,6 +20,13 @@ using namespace j4d;
 
 namespace {
 
+/// The depth pass's cut codes per pixel (render/cuts.h), which core::Image does not carry.
+std::vector<uint8_t> cutCodes(const Scene& s, const RenderOptions& opt = {}) {
+    std::vector<uint8_t> codes;
+    renderDepth(s, opt, nullptr, &codes);
+    return codes;
+}
+
 const double BALL = std::pow(4.0, 1.0 / 256);  // radius of the mu = 0, n = 8 set
 
 Scene ballScene(int w, int h) {
@@ -54,6 +61,7 @@ TEST_CASE("cut: a plane through the ball's centre facing the camera leaves a fla
         opt.passes = true;
         RenderStats stats;
         Image img = render(s, opt, &stats);
+        const std::vector<uint8_t> imgCuts = cutCodes(s, opt);
         Camera cam = makeCamera(s.camera, W, H);
         const Vec4 n(0, 0, 1, 0);
         int hits = 0, disc = 0, wholeHits = 0, badDepth = 0, badNormal = 0, notCap = 0;
@@ -70,7 +78,7 @@ TEST_CASE("cut: a plane through the ball's centre facing the camera leaves a fla
                 disc += r < BALL;
                 if (!std::isfinite(img.depth[i])) continue;
                 ++hits;
-                notCap += img.cut[i] != cutPlaneCode(0);
+                notCap += imgCuts[i] != cutPlaneCode(0);
                 badDepth += img.depth[i] != Approx(t).epsilon(2e-7);  // float precision
                 const float* aux = img.auxPixel(x, y);
                 badNormal += aux[N_X] != 0 || aux[N_X + 1] != 0 || aux[N_X + 2] != 1 || aux[N_X + 3] != 0;
@@ -95,13 +103,14 @@ TEST_CASE("cut: two planes cut a wedge, each cap carrying its plane's code, dept
     RenderOptions opt;
     opt.passes = true;
     Image img = render(s, opt);
+    const std::vector<uint8_t> imgCuts = cutCodes(s, opt);
     Camera cam = makeCamera(s.camera, W, H);
     int caps[2] = {0, 0}, wrong = 0, other = 0;
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
             const size_t i = img.index(x, y);
             if (!std::isfinite(img.depth[i])) continue;
-            const uint8_t code = img.cut[i];
+            const uint8_t code = imgCuts[i];
             if (code != cutPlaneCode(0) && code != cutPlaneCode(2)) {
                 ++other;
                 continue;
@@ -129,16 +138,18 @@ TEST_CASE("cut: a plane that is off, or keeps the whole set, changes nothing bit
     RenderOptions opt;
     opt.passes = true;
     Image ref = render(base, opt);
+    const std::vector<uint8_t> refCuts = cutCodes(base, opt);
     Scene off = base;
     setPlane(off, 1, {0, 0, 0, 0}, 0.4);  // zero normal: off, whatever the offset
     Scene beyond = base;
     setPlane(beyond, 0, {0.3, -0.2, 1, 0.1}, 50);  // far outside the bounding sphere
     for (const Scene* s : {&off, &beyond}) {
         Image img = render(*s, opt);
+        const std::vector<uint8_t> imgCuts = cutCodes(*s, opt);
         CHECK(img.rgba == ref.rgba);
         CHECK(img.depth == ref.depth);
         CHECK(img.aux == ref.aux);
-        CHECK(img.cut == ref.cut);
+        CHECK(imgCuts == refCuts);
     }
 }
 
@@ -156,12 +167,13 @@ TEST_CASE("cut: the removed part casts no shadow and occludes nothing", "[cut][s
         RenderOptions opt;
         opt.passes = true;
         Image img = render(s, opt);
+        const std::vector<uint8_t> imgCuts = cutCodes(s, opt);
         Camera cam = makeCamera(s.camera, W, H);
         int caps = 0, shadowed = 0, occluded = 0, wouldBlock = 0;
         for (int y = 0; y < H; ++y)
             for (int x = 0; x < W; ++x) {
                 const size_t i = img.index(x, y);
-                if (img.cut[i] != cutPlaneCode(0)) continue;
+                if (imgCuts[i] != cutPlaneCode(0)) continue;
                 ++caps;
                 const float* aux = img.auxPixel(x, y);
                 shadowed += aux[SHADOW] != 1.0f;
@@ -195,11 +207,12 @@ TEST_CASE("cut: the default scene cut open is lit where the removed part shadowe
         Image whole = render(s, opt);
         setPlane(s, 0, c.normal, 0.1);
         Image cut = render(s, opt);
+        const std::vector<uint8_t> cutCuts = cutCodes(s, opt);
         int lit = 0, darker = 0, compared = 0;
         for (int y = 0; y < 36; ++y)
             for (int x = 0; x < 64; ++x) {
                 const size_t i = cut.index(x, y);
-                if (cut.cut[i] || !std::isfinite(cut.depth[i]) || cut.depth[i] != whole.depth[i]) continue;
+                if (cutCuts[i] || !std::isfinite(cut.depth[i]) || cut.depth[i] != whole.depth[i]) continue;
                 ++compared;  // the same surface point, kept
                 const float a = whole.auxPixel(x, y)[SHADOW], b = cut.auxPixel(x, y)[SHADOW];
                 lit += a < 0.5f && b == 1.0f;
@@ -225,11 +238,12 @@ TEST_CASE("cut: bit-identical across thread counts, with antialiasing, hybrid an
             o1.threads = 1, o2.threads = 2;
             o1.passes = o2.passes = true;
             Image a = render(s, o1), b = render(s, o2);
+            const std::vector<uint8_t> aCuts = cutCodes(s, o1), bCuts = cutCodes(s, o2);
             INFO(toString(m) << (mode == CutRemove::Overlap ? " overlap" : " each"));
             CHECK(a.rgba == b.rgba);
             CHECK(a.depth == b.depth);
             CHECK(a.aux == b.aux);
-            CHECK(a.cut == b.cut);
+            CHECK(aCuts == bCuts);
         }
 }
 
@@ -239,12 +253,13 @@ TEST_CASE("cut: the scalar reference and the packets agree on caps", "[cut][marc
     Camera cam = makeCamera(s.camera, 32, 24);
     const MarchSetup setup = makeMarchSetup(s);
     Image img = renderDepth(s);
+    const std::vector<uint8_t> imgCuts = cutCodes(s);
     int caps = 0, differ = 0;
     for (int y = 0; y < 24; ++y)
         for (int x = 0; x < 32; ++x) {
             RayHit h = marchRay(setup, cam.eye, cam.ray(x, y));  // what --pixel prints
             const size_t i = img.index(x, y);
-            differ += h.hit != std::isfinite(img.depth[i]) || h.cut != img.cut[i];
+            differ += h.hit != std::isfinite(img.depth[i]) || h.cut != imgCuts[i];
             if (h.cut) {
                 ++caps;
                 differ += float(h.t) != img.depth[i];
@@ -261,8 +276,8 @@ TEST_CASE("cut: an eye on the removed side is not inside the set", "[cut]") {
     setPlane(s, 0, {0, 0, 1, 0}, 0.2);  // removes z > 0.2, the eye with it
     CHECK_FALSE(eyeInsideSet(s));
     // The rays start at the plane: a cap, not the near clip.
-    Image img = renderDepth(s);
-    for (auto c : img.cut) CHECK(c == cutPlaneCode(0));
+    const std::vector<uint8_t> imgCuts = cutCodes(s);
+    for (auto c : imgCuts) CHECK(c == cutPlaneCode(0));
     setPlane(s, 0, {0, 0, 1, 0}, 0.7);  // the eye is kept: inside again
     CHECK(eyeInsideSet(s));
 }
@@ -402,15 +417,16 @@ TEST_CASE("cut: three planes with remove: overlap take an octant out of the ball
         s.march.method = m;
         const MarchSetup setup = makeMarchSetup(s);
         Image img = render(s, opt);
+        const std::vector<uint8_t> imgCuts = cutCodes(s, opt);
         int caps[3] = {0, 0, 0}, wrong = 0, inOctant = 0, differ = 0, shadowed = 0;
         for (int y = 0; y < H; ++y)
             for (int x = 0; x < W; ++x) {
                 const size_t i = img.index(x, y);
                 RayHit h = marchRay(setup, cam.eye, cam.ray(x, y));
-                differ += h.hit != std::isfinite(img.depth[i]) || h.cut != img.cut[i];
+                differ += h.hit != std::isfinite(img.depth[i]) || h.cut != imgCuts[i];
                 if (!std::isfinite(img.depth[i])) continue;
                 const Vec4 p = cam.eye + double(img.depth[i]) * cam.ray(x, y);
-                const uint8_t code = img.cut[i];
+                const uint8_t code = imgCuts[i];
                 if (code < cutPlaneCode(0)) {
                     inOctant += p.x > 1e-4 && p.y > 1e-4 && p.z > 1e-4;  // surface hits are kept
                     continue;
@@ -447,17 +463,18 @@ TEST_CASE("cut: with remove: overlap the removed octant casts no shadow and occl
     RenderOptions opt;
     opt.passes = true;
     Image img = render(s, opt);
+    const std::vector<uint8_t> imgCuts = cutCodes(s, opt);
     Camera cam = makeCamera(s.camera, W, H);
     int caps = 0, open = 0, shadowed = 0, occluded = 0, creases = 0;
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
             const size_t i = img.index(x, y);
-            if (img.cut[i] < cutPlaneCode(0)) continue;
+            if (imgCuts[i] < cutPlaneCode(0)) continue;
             ++caps;
             const float* aux = img.auxPixel(x, y);
             shadowed += aux[SHADOW] != 1.0f;
             const Vec4 p = cam.eye + double(img.depth[i]) * cam.ray(x, y);
-            const int k = img.cut[i] - cutPlaneCode(0);
+            const int k = imgCuts[i] - cutPlaneCode(0);
             double wall = 10;  // distance to the nearest other wall
             for (int c = 0; c < 3; ++c)
                 if (c != k) wall = std::min(wall, p[c]);

@@ -6,7 +6,9 @@
 #include <random>
 
 #include "fractal/queries.h"
+#include "render/cert_probe.h"
 #include "render/march_simd.h"
+#include "render/simd_target.h"
 #include "util.h"
 
 using namespace j4d;

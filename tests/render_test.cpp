@@ -11,8 +11,10 @@
 #include "fractal/queries.h"
 #include "render/camera.h"
 #include "render/march.h"
+#include "render/cone_simd.h"
 #include "render/march_simd.h"
 #include "render/renderer.h"
+#include "render/simd_target.h"
 #include "timeline/scene_doc.h"
 #include "util.h"
 
@@ -567,10 +569,12 @@ TEST_CASE("the eye inside the set: hits at near, flagged as cuts, shaded with th
             const float expectNear = nearPlane >= 0 ? float(nearPlane) : 0.0f;
             INFO(toString(m) << ", near " << expectNear);
             Image img = render(s);
+            std::vector<uint8_t> cutCodes;
+            renderDepth(s, {}, nullptr, &cutCodes);
             int wrong = 0, notCut = 0;
             for (size_t i = 0; i < img.depth.size(); ++i) {
                 wrong += img.depth[i] != expectNear;
-                notCut += !img.cut[i];
+                notCut += !cutCodes[i];
             }
             CHECK(wrong == 0);
             CHECK(notCut == 0);
@@ -589,9 +593,10 @@ TEST_CASE("the eye inside the set: hits at near, flagged as cuts, shaded with th
         }
     // Outside the set nothing is cut, though the set fills most of the picture.
     Scene out = fig5(32, 24);
-    Image img = renderDepth(out);
+    std::vector<uint8_t> cutCodes;
+    renderDepth(out, {}, nullptr, &cutCodes);
     int cuts = 0;
-    for (auto c : img.cut) cuts += c;
+    for (auto c : cutCodes) cuts += c;
     CHECK(cuts == 0);
 }
 
@@ -670,13 +675,13 @@ TEST_CASE("the packet marcher's lane refill: a ray's result does not depend on i
         std::vector<float> all(n), one(1);
         std::vector<uint8_t> cutAll(n), cutOne(1);
         const uint64_t itAll =
-            marchPacket(pm, n, dx.data(), dy.data(), dz.data(), dw.data(), t0.data(), t1.data(), ts.data(), all.data(),
-                        cutAll.data());
+            marchPacket(pm, RayBatch{n, dx.data(), dy.data(), dz.data(), dw.data(), t0.data(), t1.data(), ts.data(), all.data(),
+                        cutAll.data()});
         uint64_t itOne = 0;
         int differ = 0, hits = 0, cuts = 0;
         for (size_t i = 0; i < n; ++i) {
-            itOne += marchPacket(pm, 1, &dx[i], &dy[i], &dz[i], &dw[i], &t0[i], &t1[i], &ts[i], one.data(),
-                                 cutOne.data());
+            itOne += marchPacket(pm, RayBatch{1, &dx[i], &dy[i], &dz[i], &dw[i], &t0[i], &t1[i], &ts[i], one.data(),
+                                 cutOne.data()});
             if (!(one[0] == all[i]) && !(std::isinf(one[0]) && std::isinf(all[i]))) ++differ;
             if (cutOne[0] != cutAll[i]) ++differ;
             hits += std::isfinite(all[i]);
@@ -702,12 +707,12 @@ TEST_CASE("cone chains: a cone's end does not depend on the other cones in the c
     const size_t n = ax.size();
     REQUIRE(n > 40);
     std::vector<float> all(n), one(1);
-    const uint64_t itAll = coneStart(pm, n, ax.data(), ay.data(), az.data(), aw.data(), spread.data(), c0.data(),
-                                     c1.data(), all.data());
+    const uint64_t itAll = coneStart(pm, ConeBatch{n, ax.data(), ay.data(), az.data(), aw.data(), spread.data(), c0.data(),
+                                     c1.data(), all.data()});
     uint64_t itOne = 0;
     int differ = 0, advanced = 0;
     for (size_t i = 0; i < n; ++i) {
-        itOne += coneStart(pm, 1, &ax[i], &ay[i], &az[i], &aw[i], &spread[i], &c0[i], &c1[i], one.data());
+        itOne += coneStart(pm, ConeBatch{1, &ax[i], &ay[i], &az[i], &aw[i], &spread[i], &c0[i], &c1[i], one.data()});
         differ += !(one[0] == all[i]);
         advanced += all[i] > c0[i];
     }
@@ -739,7 +744,7 @@ TEST_CASE("cone chains: no ray of a block meets the set before the chain's end",
         const size_t n = ax.size();
         REQUIRE(n > 500 / (block * block));
         std::vector<float> out(n);
-        coneStart(pm, n, ax.data(), ay.data(), az.data(), aw.data(), spread.data(), c0.data(), c1.data(), out.data());
+        coneStart(pm, ConeBatch{n, ax.data(), ay.data(), az.data(), aw.data(), spread.data(), c0.data(), c1.data(), out.data()});
         int advanced = 0, inside = 0;
         double covered = 0, span = 0;
         std::string firstInside;
@@ -799,7 +804,7 @@ TEST_CASE("cone chains end before the ball of mu = 0, ray by ray", "[march][simd
     const size_t n = ax.size();
     REQUIRE(n > 10000);
     std::vector<float> out(n);
-    coneStart(pm, n, ax.data(), ay.data(), az.data(), aw.data(), spread.data(), c0.data(), c1.data(), out.data());
+    coneStart(pm, ConeBatch{n, ax.data(), ay.data(), az.data(), aw.data(), spread.data(), c0.data(), c1.data(), out.data()});
     int hitting = 0, close = 0, past = 0;
     for (size_t i = 0; i < n; ++i) {
         if (std::isfinite(entry[i])) {

@@ -15,6 +15,7 @@
 #include "render/renderer.h"
 #include "render/shading.h"
 #include "render/shadow_simd.h"
+#include "render/simd_target.h"
 #include "timeline/scene_doc.h"
 #include "util.h"
 
@@ -256,11 +257,12 @@ struct ShadowProbe {
     /// maxSteps 0: the shading's (shadowSteps).
     std::vector<float> visibility(float tanAngle, float safety, float relax, uint64_t& iterations,
                                   int maxSteps = 0) const {
-        const float light[4] = {float(L.x), float(L.y), float(L.z), float(L.w)};
+        const ShadowLight light{{float(L.x), float(L.y), float(L.z), float(L.w)}, tanAngle,
+                                maxSteps ? maxSteps : shadowSteps(fp.algebra), safety, relax};
         std::vector<float> vis(size());
         std::vector<uint32_t> iters(size(), 0);
-        shadowRays(fp, size(), x.data(), y.data(), z.data(), w.data(), light, t1.data(), minStep.data(), bias.data(),
-                   tanAngle, maxSteps ? maxSteps : shadowSteps(fp.algebra), safety, relax, vis.data(), iters.data());
+        shadowRays(fp, light, ShadowBatch{size(), x.data(), y.data(), z.data(), w.data(), t1.data(), minStep.data(),
+                                          bias.data(), vis.data(), iters.data()});
         for (uint32_t k : iters) iterations += k;
         return vis;
     }

@@ -26,8 +26,9 @@
 #include "core/error.h"
 #include "core/input_file.h"
 #include "io/image_io.h"
-#include "render/march_simd.h"
+#include "render/kernel_rate.h"
 #include "render/renderer.h"
+#include "render/simd_target.h"
 #include "timeline/timeline.h"
 
 namespace j4d::cli {

@@ -44,10 +44,6 @@ struct Image {
     std::vector<std::string> auxNames;  // names of the extra channels (EXR style: "N.x", "diffuse.R")
     FloatBuffer aux;                    // auxNames.size() floats per pixel
 
-    // Where the pixel-centre hit is its ray's first sample (the set is cut open there): 0 no,
-    // 1 the near clip, 2 + k cut plane k + 1 (render/cuts.h: CUT_NEAR, cutPlaneCode).
-    std::vector<unsigned char> cut;
-
     Image() = default;
     Image(int w, int h) { reset(w, h); }
 
@@ -59,7 +55,6 @@ struct Image {
         depth.assign(size_t(w) * h, std::numeric_limits<float>::infinity());
         auxNames.clear();
         aux.clear();
-        cut.assign(size_t(w) * h, 0);
     }
     /// Resizes without clearing, for a renderer that writes every pixel itself.
     void resize(int w, int h) {
@@ -68,7 +63,6 @@ struct Image {
         rgba.resize(size_t(w) * h * 4);
         depth.resize(size_t(w) * h);
         aux.resize(size_t(w) * h * auxNames.size());
-        cut.resize(size_t(w) * h);
     }
     /// Sets the extra channels (none: an empty list) and sizes their storage, without clearing.
     void setAux(const std::vector<std::string>& names) {

@@ -26,9 +26,8 @@ constexpr double rootEstimateError() {
 /// sqrt(r2) (1 + 8u). They come from the estimate y of 1 / sqrt(x), x = fl(r2 + 2^-120) >= r2
 /// (never 0 nor subnormal), within e relatively: fl(r2 y) <= sqrt(r2) (1 + e) (1 + u) and fl(x y)
 /// >= sqrt(x) (1 - e) (1 - u), widened by orbitConst's factors; on targets without an estimate
-/// of known error, from fl(sqrt(r2)). A square root costs this machine's divider 4.5 cycles a
-/// vector, the estimate and the multiplications a fraction of one; the pass's own roots
-/// (backStep) stay exact.
+/// of known error, from fl(sqrt(r2)). The estimate costs a fraction of a square root
+/// (docs/render-tuning.md); the pass's own roots (backStep) stay exact.
 template <class V>
 struct StepTerms {
     V direct;  // the certificate at j alone: (a_lo - bEsc) shrink, rounded down (certDirect)
@@ -146,9 +145,5 @@ OrbitConst<hn::Vec<D>> orbitConst(D df, const PacketMarch& p) {
 /// ball allows, and the landing counts only if its own ball reaches back over the gap; if not,
 /// the lane goes back to the end of what is certified and takes one plain step from there. The
 /// certificate is well under the distance to the set, so the jump usually holds. The depths are
-/// the same at every setting; the iterations of the depth pass, paper fig. 5 at 1280x720 / the 16
-/// spp defaults:
-/// - scan only: plain 64.6M / 75.5M, 1.2: 60.8M / 73.6M, 1.5: 57.4M / 71.1M, 1.6: 58.1M / 71.0M,
-///   2: 68.2M / 75.3M (relaxing only from 2 or 4 grid steps up, or never again after a miss, less);
-/// - cones as well (scan at 1.5): 1.25: 55.4M / 69.1M, 1.5: 54.2M / 67.8M, 2: 59.2M / 72.8M.
+/// the same at every setting; 1.5 takes the fewest iterations (docs/render-tuning.md: RELAX).
 constexpr float RELAX = 1.5f;

@@ -29,10 +29,9 @@ namespace hn = hwy::HWY_NAMESPACE;
 #include "render/lane_refill-inl.h"
 
 /// orbits() and certifiedSkips() for the first k (1 to 4) of the packets: a draining march
-/// (drainLanes) runs only the packets that still hold busy lanes. Not inlined: inlining the four
-/// loops into each cone chain, per algebra and per target, took the fuzz build (clang, ASan) 565 s
-/// and 2.5 GB for this file, against 231 s and 1.2 GB as calls. A call per chain step costs no
-/// measurable time (callgrind, the defaults at 640x360: 0.2% more instructions).
+/// (drainLanes) runs only the packets that still hold busy lanes. Not inlined: inlined into each
+/// cone chain, per algebra and per target, they took the sanitizer builds twice the time and
+/// memory, and a call per chain step costs nothing measurable (docs/render-tuning.md).
 template <class A, bool TRACE, class D, class V, class M>
 HWY_NOINLINE void orbitsOf(int k, D df, const OrbitConst<V>& c, const Q4<V>* start, const M* active, V stop2,
                            uint64_t& iterations, float* const* trace, Orbit<M>* out) {
@@ -62,8 +61,11 @@ HWY_NOINLINE void certifiedSkipsOf(int k, D df, const OrbitConst<V>& c, const Or
 /// chain has ended takes the next cone once the packet has a second idle lane (refillThreshold),
 /// and each lane's arithmetic is its own cone's.
 template <class A>
-uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const float* ayp, const float* azp,
-                    const float* awp, const float* spreadp, const float* t0p, const float* t1p, float* tOut) {
+uint64_t ConeStartT(const PacketMarch& p, const ConeBatch& cones) {
+    const size_t count = cones.count;
+    const float *axp = cones.ax, *ayp = cones.ay, *azp = cones.az, *awp = cones.aw;
+    const float *spreadp = cones.spread, *t0p = cones.t0, *t1p = cones.t1;
+    float* tOut = cones.tOut;
     const hn::ScalableTag<float> df;
     using V = hn::Vec<decltype(df)>;
     using M = hn::Mask<decltype(df)>;
@@ -147,10 +149,7 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
             const M back = hn::AndNot(hn::And(advance > zero, S.t - advance <= S.result), landed);
             const M covered = hn::AndNot(back, hn::And(S.active, advance > zero));
             S.result = hn::IfThenElse(covered, S.t + advance, S.result);
-            // Go on while the ball is at least 1.125 times as wide as the cone (measured on
-            // examples/default.yaml, iterations: going on to 2x 89.0M, 1.25x 77.3M, 1.1x 75.8M;
-            // again with whole 32x32 tiles, a paper fig. 5 frame at 1.25x 66.4M, 1.125x 64.6M,
-            // 1.0625x 64.1M, and 16 spp defaults 304.4M, 301.9M, 302.3M).
+            // Go on while the ball is at least 1.125 times as wide as the cone (docs/render-tuning.md).
             const M onward = hn::And(covered, advance > width * hn::Set(df, 0.125f));
             const V far = S.t + advance * relaxBy;
             const V to = hn::IfThenElse(hn::And(S.relax, far < S.t1), far, S.t + advance);
@@ -164,10 +163,9 @@ uint64_t ConeStartT(const PacketMarch& p, size_t count, const float* axp, const 
     return iterations;
 }
 
-uint64_t ConeStart(const PacketMarch& p, size_t count, const float* ax, const float* ay, const float* az,
-                   const float* aw, const float* spread, const float* t0, const float* t1, float* tOut) {
+uint64_t ConeStart(const PacketMarch& p, const ConeBatch& cones) {
     return (withAlgebra)(p.algebra, [&](auto alg) {  // parenthesised: this target's types, not ADL's
-        return ConeStartT<decltype(alg)>(p, count, ax, ay, az, aw, spread, t0, t1, tOut);
+        return ConeStartT<decltype(alg)>(p, cones);
     });
 }
 
@@ -180,9 +178,8 @@ namespace j4d {
 
 HWY_EXPORT(ConeStart);
 
-uint64_t coneStart(const PacketMarch& p, size_t count, const float* ax, const float* ay, const float* az,
-                   const float* aw, const float* spread, const float* t0, const float* t1, float* tOut) {
-    return HWY_DYNAMIC_DISPATCH(ConeStart)(p, count, ax, ay, az, aw, spread, t0, t1, tOut);
+uint64_t coneStart(const PacketMarch& p, const ConeBatch& cones) {
+    return HWY_DYNAMIC_DISPATCH(ConeStart)(p, cones);
 }
 
 }  // namespace j4d

@@ -16,6 +16,7 @@
 #include "core/clones.h"
 #include "core/error.h"
 #include "render/blur.h"
+#include "render/cone_simd.h"
 #include "render/lens.h"
 #include "render/march.h"
 #include "render/march_simd.h"
@@ -67,8 +68,8 @@ uint64_t marchSecondSpans(const PacketMarch& pm, size_t n, const float* dx, cons
     if (owner.empty()) return 0;
     t.assign(owner.size(), 0.0f);
     c.assign(owner.size(), 0);
-    uint64_t iters = marchPacket(pm, owner.size(), x.data(), y.data(), z.data(), w.data(), a.data(), b.data(), nullptr,
-                                 t.data(), c.data());
+    uint64_t iters = marchPacket(pm, RayBatch{owner.size(), x.data(), y.data(), z.data(), w.data(), a.data(), b.data(), nullptr,
+                                 t.data(), c.data()});
     for (size_t k = 0; k < owner.size(); ++k) {
         if (!std::isfinite(t[k])) continue;
         const size_t i = owner[k];
@@ -89,11 +90,8 @@ float coneSpread(double widest) {
 namespace {
 
 /// The depth pass's tiles: 256 cone blocks and 4096 rays a call keep the cone chains' and the
-/// packet marcher's lanes and packets in flight busy. (A 32x32 tile's 64 cones filled the four
-/// packets of 16 lanes exactly, so a lane whose chain ended early idled until the last one
-/// did: callgrind at 1280x720 on AVX2, paper fig. 5, the cone pass 138.7M -> 121.4M
-/// instructions and the frame 1.9% fewer; a 16x16 tile has 16 cones: one packet, nothing to
-/// refill.)
+/// packet marcher's lanes and packets in flight busy (smaller tiles left lanes idle:
+/// docs/render-tuning.md).
 constexpr int DEPTH_TILE = 64;
 
 /// One depth tile's rays, stretches and cone blocks (traceDepth), kept per thread: the rays that
@@ -121,7 +119,7 @@ struct DepthTileScratch {
     /// Packs the rays of tile [x0, x1) x [y0, y1), marches them and writes their hits into img's
     /// depth and cut buffers, counted into hits; returns f's applications.
     uint64_t march(const Camera& cam, const MarchSetup& setup, const PacketMarch& pm, int x0, int y0, int x1, int y1,
-                   Image& img, uint64_t& hits) {
+                   Image& img, std::vector<uint8_t>& codes, uint64_t& hits) {
         const int tw = x1 - x0;
         const bool sphereOnly = sphereClipOnly(setup);
         for (int y = y0; y < y1; ++y) {
@@ -172,17 +170,17 @@ struct DepthTileScratch {
         uint64_t iterations = 0;
         const float* tStart = nullptr;
         if (pm.skipEmpty && blocks) {
-            iterations += coneStart(pm, blocks, cx, cy, cz, cw, spread, c0, c1, cOut);
+            iterations += coneStart(pm, ConeBatch{blocks, cx, cy, cz, cw, spread, c0, c1, cOut});
             for (size_t b = 0; b < blocks; ++b) std::fill(ts + blockStart[b], ts + blockStart[b + 1], cOut[b]);
             tStart = ts;
         }
-        iterations += marchPacket(pm, n, dx, dy, dz, dw, t0, t1, tStart, th, cut);
+        iterations += marchPacket(pm, RayBatch{n, dx, dy, dz, dw, t0, t1, tStart, th, cut});
         if (anySecond) iterations += marchSecondSpans(pm, n, dx, dy, dz, dw, second, has2, th, cut, clipBy);
         for (size_t i = 0; i < n; ++i)
             if (std::isfinite(th[i])) {
                 ++hits;
                 img.depth[img.index(px[i], py[i])] = th[i];
-                img.cut[img.index(px[i], py[i])] = cut[i] ? clipBy[i] : CUT_NONE;
+                codes[img.index(px[i], py[i])] = cut[i] ? clipBy[i] : CUT_NONE;
             }
         return iterations;
     }
@@ -192,10 +190,12 @@ struct DepthTileScratch {
 
 /// Depth of every pixel. fixed, poststep and hybrid go through the packet marcher (float,
 /// SIMD); de through the scalar reference (double).
-DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const RenderOptions& opt) {
+DepthPass traceDepth(Image& out, std::vector<uint8_t>& cut, const Scene& scene, const Camera& cam,
+                     const RenderOptions& opt) {
     // Every pixel's depth is written by its tile (in parallel), so nothing is cleared here.
     out.resize(scene.image.width, scene.image.height);
-    DepthPass pass{out};
+    cut.resize(size_t(scene.image.width) * scene.image.height);
+    DepthPass pass{out, cut};
     MarchSetup setup = makeMarchSetup(scene);
     const bool packets = usePackets(scene);
     const PacketMarch pm = makePacketMarch(scene, cam);
@@ -205,7 +205,7 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
         uint64_t localIters = 0, localHits = 0;
         for (int y = y0; y < y1; ++y) {
             std::fill_n(&pass.img.depth[pass.img.index(x0, y)], x1 - x0, std::numeric_limits<float>::infinity());
-            std::fill_n(&pass.img.cut[pass.img.index(x0, y)], x1 - x0, 0);
+            std::fill_n(&pass.cut[pass.img.index(x0, y)], x1 - x0, 0);
         }
         if (!packets) {
             for (int y = y0; y < y1; ++y)
@@ -215,13 +215,13 @@ DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const Re
                     if (h.hit) {
                         ++localHits;
                         pass.img.depth[pass.img.index(x, y)] = float(h.t);
-                        pass.img.cut[pass.img.index(x, y)] = h.cut;  // the code: near clip or plane
+                        pass.cut[pass.img.index(x, y)] = h.cut;  // the code: near clip or plane
                     }
                 }
         } else {
             thread_local std::unique_ptr<DepthTileScratch> kept;  // some 400 KB: off the stack
             if (!kept) kept = std::make_unique<DepthTileScratch>();
-            localIters += kept->march(cam, setup, pm, x0, y0, x1, y1, pass.img, localHits);
+            localIters += kept->march(cam, setup, pm, x0, y0, x1, y1, pass.img, pass.cut, localHits);
         }
         iters += localIters;
         hits += localHits;

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "core/image.h"
 #include "render/camera.h"
@@ -15,8 +16,12 @@
 
 namespace j4d {
 
+/// A frame's depth pass: the depths in img.depth and, per pixel, where the centre's hit is its
+/// ray's first sample (the set cut open there) the cut's code in `cut` (render/cuts.h: 0 none,
+/// CUT_NEAR, cutPlaneCode): render-private, so it stays out of core::Image and the sinks.
 struct DepthPass {
     Image& img;
+    std::vector<uint8_t>& cut;
     uint64_t iterations = 0;
     uint64_t hits = 0;
 };
@@ -42,6 +47,7 @@ float coneSpread(double widest);
 
 /// Depth of every pixel. fixed, poststep and hybrid go through the packet marcher (float,
 /// SIMD); de through the scalar reference (double).
-DepthPass traceDepth(Image& out, const Scene& scene, const Camera& cam, const RenderOptions& opt);
+DepthPass traceDepth(Image& out, std::vector<uint8_t>& cut, const Scene& scene, const Camera& cam,
+                     const RenderOptions& opt);
 
 }  // namespace j4d

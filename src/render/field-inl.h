@@ -41,19 +41,8 @@ struct FieldConst {
 /// How much faster than 2|q| a step |q'| typically grows near the set, for AO's distances
 /// (newtonDistances' `shade` with AO_GROWTH). Quaternions: 1 (|qh + hq| <= 2|q||h|, and close
 /// to it). The other algebras' bound C (NORM_MUL_BOUND, what the march needs) is far above the
-/// typical growth, and 1 is below it. Measured against brute-force distances (the smallest ball
-/// about the point that holds an inside sample, 3000 samples a radius, radii 1.15x apart) at
-/// points 0.005, 0.02 and 0.08 back along the rays of examples/default.yaml's hits, the median
-/// of brute force over estimate: quaternions 1.67, 1.63, 1.57; hypercomplex with 1 0.07, 0.12,
-/// 0.16 (AO saw the set 6-14 times too far away and changed a frame by 0.1%), with 1.3 1.16,
-/// 1.60, 1.56; cquat with 1 0.15, 0.21, 0.31, with 1.2 1.11, 1.39, 1.61 (0.94, 1.16, 1.58 with
-/// the larger of the two steps, newtonDistances). The commutative algebra keeps 1 (0.60, 0.69,
-/// 0.79; 1.1 gives 1.4-1.8, but its spread is wide: the tenth of its points where the estimate
-/// is shortest would go from 1.6-2.7 to 3.6-6.4 times short).
-/// The shadow rays keep 2|q|: their steps take a per-algebra share of it (shadowSafety), and
-/// their penumbra the least estimate along the ray, which picks out its shortest values. With
-/// 1.3 and 1.2 there, 9 and 12 of some 100 lit samples of the default view whose light-ward ray
-/// met nothing came out darker than 0.6 (none with 1).
+/// typical growth, and 1 is below it: their factors were fitted to brute-force distances; the
+/// shadow rays keep 2|q| (docs/render-tuning.md: AO growth).
 template <class A>
 constexpr float shadeGrowth() {
     if constexpr (A::ID == ::j4d::Algebra::Hypercomplex) return 1.3f;

@@ -309,10 +309,11 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
             for (int j = 0; j < count; ++j) push(o + spans[j].t0 * L.dir, spans[j].t1 - spans[j].t0, off + spans[j].t0);
         }
         lanes.ready();
-        const float dir[4] = {float(L.dir.x), float(L.dir.y), float(L.dir.z), float(L.dir.w)};
-        shadowRays(fp, lanes.size, lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(), dir, lanes.a.data(),
-                   lanes.b.data(), lanes.c.data(), float(ctx.tanSoft), shadowSteps(fp.algebra), shadowSafety(fp.algebra),
-                   shadowRelax(fp.algebra), lanes.out.data(), lanes.iters.data());
+        const ShadowLight light{{float(L.dir.x), float(L.dir.y), float(L.dir.z), float(L.dir.w)}, float(ctx.tanSoft),
+                                shadowSteps(fp.algebra), shadowSafety(fp.algebra), shadowRelax(fp.algebra)};
+        shadowRays(fp, light,
+                   ShadowBatch{lanes.size, lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(), lanes.a.data(),
+                               lanes.b.data(), lanes.c.data(), lanes.out.data(), lanes.iters.data()});
         for (size_t k = 0; k < lanes.size; ++k) {
             size_t i = lanes.owner[k];
             double v = lanes.out[k];

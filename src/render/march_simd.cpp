@@ -136,9 +136,12 @@ struct RayGrids {
 /// orbits are interleaved (see orbits()). Each lane's arithmetic is its own ray's, in the same
 /// order as in a packet of its own, so which lane or packet a ray runs in never changes its result.
 template <class A>
-uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
-                      const float* dw, const float* t0p, const float* t1p, const float* tStartp, float* tHit,
-                      uint8_t* cut) {
+uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
+    const size_t count = rays.count;
+    const float *dx = rays.dx, *dy = rays.dy, *dz = rays.dz, *dw = rays.dw;
+    const float *t0p = rays.t0, *t1p = rays.t1, *tStartp = rays.tStart;
+    float* tHit = rays.tHit;
+    uint8_t* cut = rays.cut;
     const hn::ScalableTag<float> df;
     const hn::RebindToSigned<decltype(df)> di;
     using V = hn::Vec<decltype(df)>;
@@ -309,11 +312,9 @@ uint64_t MarchPacketT(const PacketMarch& p, size_t count, const float* dx, const
     return iterations;
 }
 
-uint64_t MarchPacket(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
-                     const float* dw, const float* t0, const float* t1, const float* tStart, float* tHit,
-                     uint8_t* cut) {
+uint64_t MarchPacket(const PacketMarch& p, const RayBatch& rays) {
     return (withAlgebra)(p.algebra, [&](auto alg) {  // parenthesised: this target's types, not ADL's
-        return MarchPacketT<decltype(alg)>(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit, cut);
+        return MarchPacketT<decltype(alg)>(p, rays);
     });
 }
 
@@ -326,10 +327,8 @@ namespace j4d {
 
 HWY_EXPORT(MarchPacket);
 
-uint64_t marchPacket(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
-                     const float* dw, const float* t0, const float* t1, const float* tStart, float* tHit,
-                     uint8_t* cut) {
-    return HWY_DYNAMIC_DISPATCH(MarchPacket)(p, count, dx, dy, dz, dw, t0, t1, tStart, tHit, cut);
+uint64_t marchPacket(const PacketMarch& p, const RayBatch& rays) {
+    return HWY_DYNAMIC_DISPATCH(MarchPacket)(p, rays);
 }
 
 }  // namespace j4d

@@ -12,21 +12,25 @@
 #include <cstdint>
 
 #include "render/packet_march.h"
-// src/cli/bench.cpp and the tests still reach the probes and the target control through this header.
-#include "render/cert_probe.h"
-#include "render/cone_simd.h"
-#include "render/kernel_rate.h"
-#include "render/simd_target.h"
 
 namespace j4d {
+
+/// A batch of rays for the marcher, structure of arrays: ray i has the direction (dx, dy, dz,
+/// dw)[i] from the eye and the interval [t0[i], t1[i]]; tStart (may be null) and the outputs
+/// tHit and cut (may be null) are as marchPacket says.
+struct RayBatch {
+    size_t count = 0;
+    const float *dx = nullptr, *dy = nullptr, *dz = nullptr, *dw = nullptr;
+    const float *t0 = nullptr, *t1 = nullptr, *tStart = nullptr;
+    float* tHit = nullptr;
+    uint8_t* cut = nullptr;
+};
 
 /// Marches `count` rays given as structure-of-arrays directions and [t0, t1] intervals.
 /// tStart (may be null) is, per ray, a parameter before which the ray is known to be empty
 /// (from coneStart); the scan then begins at the first grid sample at or after it.
 /// Writes the hit parameter (or +inf) to tHit and returns the number of applications of f.
 /// cut (may be null) receives 1 where the hit is the first sample, at t0 (a cut by the near clip).
-uint64_t marchPacket(const PacketMarch& p, size_t count, const float* dx, const float* dy, const float* dz,
-                     const float* dw, const float* t0, const float* t1, const float* tStart, float* tHit,
-                     uint8_t* cut = nullptr);
+uint64_t marchPacket(const PacketMarch& p, const RayBatch& rays);
 
 }  // namespace j4d

@@ -45,10 +45,10 @@ struct OrbitConst {
 /// own (certifiedSkips).
 ///
 /// K independent packets go through the loop together: one orbit is a chain of dependent
-/// multiplications, so a single packet leaves the core waiting on latency (measured: 13.5 ns a
-/// packet-iteration alone, 6.1 ns with two chains interleaved). Each packet's lanes still see
-/// only their own arithmetic; a packet whose lanes have all stopped merely iterates on, masked,
-/// until the others stop too.
+/// multiplications, so a single packet leaves the core waiting on latency (two chains
+/// interleaved halve the time a packet-iteration: docs/render-tuning.md). Each packet's lanes
+/// still see only their own arithmetic; a packet whose lanes have all stopped merely iterates
+/// on, masked, until the others stop too.
 ///
 /// The loop is turned so that only q_j is carried from one pass to the next: each pass squares
 /// the components of q_j, takes the norm's tests for j, then forms q_{j+1} (left unused when

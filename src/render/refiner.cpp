@@ -16,6 +16,7 @@
 #include "core/clones.h"
 #include "core/error.h"
 #include "render/blur.h"
+#include "render/cone_simd.h"
 #include "render/lens.h"
 #include "render/march.h"
 #include "render/march_simd.h"
@@ -36,15 +37,13 @@ namespace {
 constexpr int REFINE_TILE = 64;
 constexpr int REFINE_BATCH = 1024;
 /// A blurred frame's batches are larger: their samples split over the blur slots' packets (one
-/// per slot), which 1024 samples left a few rays each (the orbit's blurred frame -24% time).
+/// per slot), which 1024 samples left a few rays each.
 constexpr int BLUR_BATCH = 4096;
 
 /// Cones over the square groups of `side` pixels of a tile: each cone's axis goes through its
 /// square's centre and its spread reaches the widest ray added to it; chained before the finer
 /// cones inside (the refinement's per-pixel cones), they start those past the empty space they
-/// share. (The depth pass tried them too, over its 4x4 blocks: 4% fewer march iterations at
-/// 720p and 12% at 4K, but 2-5% more time below 4K and 1% less at 4K, since a tile's 16 squares
-/// fill a single packet; not kept.)
+/// share. (The depth pass tried them too and did not keep them: docs/render-tuning.md.)
 struct ConeLevel {
     static constexpr int MAX = 64;
     int x0 = 0, y0 = 0, side = 1, cols = 1, count = 0;
@@ -78,7 +77,7 @@ struct ConeLevel {
             spread[k] = coneSpread(widest[k]);
             t0[k] = any ? float(lo[k]) : 0.0f, t1[k] = any ? float(hi[k]) : 0.0f;
         }
-        return coneStart(pm, size_t(count), ax, ay, az, aw, spread, t0, t1, out);
+        return coneStart(pm, ConeBatch{size_t(count), ax, ay, az, aw, spread, t0, t1, out});
     }
 };
 
@@ -245,12 +244,12 @@ struct Refiner {
                     sp[c] = coneSpread(widest[q] + 1e-6);  // the float directions' rounding
                     a0[c] = float(lo[q]), a1[c] = float(hi[q]);
                 }
-                iters += coneStart(view.pm, size_t(cones), ax, ay, az, aw, sp, a0, a1, out);
+                iters += coneStart(view.pm, ConeBatch{size_t(cones), ax, ay, az, aw, sp, a0, a1, out});
                 for (size_t i = 0; i < n; ++i) ts[i] = out[coneOf[smp[slotOf[i]].square]];
                 coneOut = ts;  // not null: ts is filled
             }
             if (n) {
-                iters += marchPacket(view.pm, n, dx, dy, dz, dw, t0, t1, coneOut ? ts : nullptr, th, cut);
+                iters += marchPacket(view.pm, RayBatch{n, dx, dy, dz, dw, t0, t1, coneOut ? ts : nullptr, th, cut});
                 if (anySecond) iters += marchSecondSpans(view.pm, n, dx, dy, dz, dw, second, has2, th, cut, clipBy);
                 for (size_t i = 0; i < n; ++i)
                     if (std::isfinite(th[i]))
@@ -377,9 +376,7 @@ struct Refiner {
             }
             // One cone per pixel around all of its samples, chained once for both stages, after a
             // cone per 8x8 square around the samples of the batch's pixels in it (ConeLevel: each
-            // pixel's chain starts where its square's ended). Iterations of the default
-            // frame -0.7%, at 4K -1.7%; render time at 1 thread -4% at 720p (16x16 squares: fewer
-            // iterations saved).
+            // pixel's chain starts where its square's ended; docs/render-tuning.md).
             const float* coneOut = nullptr;
             if (pm.skipEmpty && usePackets(scene)) {
                 squares.start(cam, x0, y0, x1, y1, 8);
@@ -408,7 +405,7 @@ struct Refiner {
                     iters += squares.chain(pm);
                     for (int b = 0; b < batch; ++b) c0[b] = std::min(std::max(c0[b], squares.out[squareOf[b]]), c1[b]);
                 }
-                iters += coneStart(pm, size_t(cones), cx, cy, cz, cw, spread, c0, c1, cOut);
+                iters += coneStart(pm, ConeBatch{size_t(cones), cx, cy, cz, cw, spread, c0, c1, cOut});
                 coneOut = cOut;
             }
             iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);

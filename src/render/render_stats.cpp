@@ -1,6 +1,7 @@
 #include "render/render_stats.h"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace j4d {
@@ -25,17 +26,36 @@ RenderStats makeStats(const Camera& cam, const DepthPass& pass, const RenderOpti
     return s;
 }
 
+namespace {
+
+/// x as fmt's "{:.Nf}" prints it, read back: the JSON keeps the values the fixed-point text gave.
+double fixed(double x, int digits) {
+    return std::stod(fmt::format("{:.{}f}", x, digits));
+}
+
+}  // namespace
+
 std::string statsJson(const RenderStats& s, const Scene& scene) {
-    return fmt::format(
-        "{{\n  \"width\": {},\n  \"height\": {},\n  \"rays\": {},\n  \"hits\": {},\n  \"iterations\": {},\n"
-        "  \"march_iterations\": {},\n  \"iterations_per_pixel\": {:.3f},\n  \"seconds\": {:.6f},\n"
-        "  \"march_seconds\": {:.6f},\n  \"samples\": {},\n  \"refined_fraction\": {:.6f},\n"
-        "  \"samples_per_pixel\": {:.3f},\n  \"secondary_rays\": {},\n"
-        "  \"method\": \"{}\",\n  \"algebra\": \"{}\",\n  \"z_resolution\": {},\n  \"threads\": {}\n}}\n",
-        s.width, s.height, s.rays, s.hits, s.iterations, s.marchIterations,
-        s.rays ? double(s.iterations) / double(s.rays) : 0.0, s.seconds, s.marchSeconds, s.samples,
-        s.rays ? double(s.refined) / double(s.rays) : 0.0, s.rays ? double(s.samples) / double(s.rays) : 0.0,
-        s.secondary, toString(scene.march.method), toString(scene.fractal.algebra), scene.march.zResolution, s.threads);
+    const double rays = double(s.rays);
+    nlohmann::ordered_json j;
+    j["width"] = s.width;
+    j["height"] = s.height;
+    j["rays"] = s.rays;
+    j["hits"] = s.hits;
+    j["iterations"] = s.iterations;
+    j["march_iterations"] = s.marchIterations;
+    j["iterations_per_pixel"] = fixed(s.rays ? double(s.iterations) / rays : 0.0, 3);
+    j["seconds"] = fixed(s.seconds, 6);
+    j["march_seconds"] = fixed(s.marchSeconds, 6);
+    j["samples"] = s.samples;
+    j["refined_fraction"] = fixed(s.rays ? double(s.refined) / rays : 0.0, 6);
+    j["samples_per_pixel"] = fixed(s.rays ? double(s.samples) / rays : 0.0, 3);
+    j["secondary_rays"] = s.secondary;
+    j["method"] = toString(scene.march.method);
+    j["algebra"] = toString(scene.fractal.algebra);
+    j["z_resolution"] = scene.march.zResolution;
+    j["threads"] = s.threads;
+    return j.dump(2) + "\n";
 }
 
 }  // namespace j4d

@@ -48,11 +48,12 @@ bool anyFinite(const float* d, int n) {
 
 }  // namespace
 
-Image renderDepth(const Scene& scene, const RenderOptions& opt, RenderStats* stats) {
+Image renderDepth(const Scene& scene, const RenderOptions& opt, RenderStats* stats, std::vector<uint8_t>* cuts) {
     auto start = std::chrono::steady_clock::now();
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
     Image img;
-    DepthPass pass = traceDepth(img, scene, cam, opt);
+    std::vector<uint8_t> own;
+    DepthPass pass = traceDepth(img, cuts ? *cuts : own, scene, cam, opt);
     double seconds = secondsSince(start);
     if (stats) *stats = makeStats(cam, pass, opt, 0, seconds, seconds);
     for (size_t i = 0; i < img.depth.size(); ++i) {
@@ -116,6 +117,7 @@ std::array<int, 4> interior(const Camera& cam, int x0, int y0, int x1, int y1) {
 /// The centre samples of a frame, shaded a tile at a time: what renderInto's shading pass holds.
 struct CentreShading {
     Image& img;
+    const std::vector<uint8_t>& cutCodes;  // the depth pass's (DepthPass::cut)
     const Scene& scene;
     const Camera& cam;
     const ShadingContext& ctx;
@@ -164,7 +166,7 @@ struct CentreShading {
                 in.point = cam.eye + t * dir;
                 in.dir = dir;
                 in.t = t;
-                const uint8_t cut = img.cut[img.index(x, y)];
+                const uint8_t cut = cutCodes[img.index(x, y)];
                 if (cut)
                     in.normal = cutNormal(cuts, cam, cut);  // the cut face: the clip's or the plane's normal
                 else if (normals == Normals::ZBuffer4)
@@ -253,7 +255,9 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
     } else {
         out.setAux(opt.passes ? passChannels() : std::vector<std::string>{});
     }
-    DepthPass pass = traceDepth(out, scene, cam, opt);
+    // The cut codes of the centres, kept per calling thread as `refine` below is.
+    static thread_local std::vector<uint8_t> keptCut;
+    DepthPass pass = traceDepth(out, keptCut, scene, cam, opt);
     double marchSeconds = secondsSince(start);
     Image& img = pass.img;
     const ShadingContext ctx(scene, cam);
@@ -270,7 +274,7 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
     std::vector<uint8_t>& refine = kept;
     const bool refining = scene.image.samples > 1, adaptive = scene.image.adaptive == Toggle::On;
     if (refining) refine.resize(size_t(cam.width) * cam.height);
-    const CentreShading shading{img, scene, cam, ctx, normals, cuts, passes, passCount, flatBackground};
+    const CentreShading shading{img, pass.cut, scene, cam, ctx, normals, cuts, passes, passCount, flatBackground};
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t localIters = 0, localSecondary = 0;
         shading.tile(x0, y0, x1, y1, localIters, localSecondary);
@@ -299,14 +303,15 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
         thread_local std::vector<uint8_t> blurMarks;
         if (blur.active()) {
             thread_local Image d0, d1;  // the depth passes at the first and the last slot time
+            thread_local std::vector<uint8_t> cut0, cut1;
             Camera c0 = cam, c1 = cam;
             if (blur.motion) {
                 const Scene& s0 = blur.views.front()->scene;
                 const Scene& s1 = blur.views.back()->scene;
                 c0 = makeCamera(s0.camera, cam.width, cam.height);
                 c1 = makeCamera(s1.camera, cam.width, cam.height);
-                blurIters += traceDepth(d0, s0, c0, opt).iterations;
-                blurIters += traceDepth(d1, s1, c1, opt).iterations;
+                blurIters += traceDepth(d0, cut0, s0, c0, opt).iterations;
+                blurIters += traceDepth(d1, cut1, s1, c1, opt).iterations;
             }
             markBlur(blur, cam, img, blur.motion ? &d0 : nullptr, c0, blur.motion ? &d1 : nullptr, c1, refine,
                      blurMarks);

@@ -27,9 +27,15 @@ namespace hn = hwy::HWY_NAMESPACE;
 /// render/march_simd.cpp, render/lane_refill-inl.h): a lane whose ray is done takes the next one as soon as it idles;
 /// each lane's arithmetic is its own ray's.
 template <class A>
-void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
-                 const float light[4], const float* t1p, const float* minStepp, const float* biasp, float tanAngle,
-                 int maxSteps, float safeShare, float relax, float* vis, uint32_t* iters) {
+void ShadowRaysT(const FieldPacket& f, const ShadowLight& sl, const ShadowBatch& rays) {
+    const size_t count = rays.count;
+    const float *ox = rays.ox, *oy = rays.oy, *oz = rays.oz, *ow = rays.ow;
+    const float *t1p = rays.t1, *minStepp = rays.minStep, *biasp = rays.bias;
+    float* vis = rays.vis;
+    uint32_t* iters = rays.iters;
+    const float* light = sl.dir;
+    const float tanAngle = sl.tanAngle, safeShare = sl.safety, relax = sl.relax;
+    const int maxSteps = sl.maxSteps;
     const hn::ScalableTag<float> df;
     const hn::RebindToSigned<decltype(df)> di;
     using V = hn::Vec<decltype(df)>;
@@ -148,13 +154,8 @@ void ShadowRaysT(const FieldPacket& f, size_t count, const float* ox, const floa
     for (Stream& S : st) refill(S);  // writes the last rays out
 }
 
-void ShadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
-                const float light[4], const float* t1, const float* minStep, const float* bias, float tanAngle,
-                int maxSteps, float safety, float relax, float* vis, uint32_t* iters) {
-    (withAlgebra)(f.algebra, [&](auto alg) {
-        ShadowRaysT<decltype(alg)>(f, count, ox, oy, oz, ow, light, t1, minStep, bias, tanAngle, maxSteps, safety,
-                                   relax, vis, iters);
-    });
+void ShadowRays(const FieldPacket& f, const ShadowLight& light, const ShadowBatch& rays) {
+    (withAlgebra)(f.algebra, [&](auto alg) { ShadowRaysT<decltype(alg)>(f, light, rays); });
 }
 
 }  // namespace HWY_NAMESPACE
@@ -166,11 +167,8 @@ namespace j4d {
 
 HWY_EXPORT(ShadowRays);
 
-void shadowRays(const FieldPacket& f, size_t count, const float* ox, const float* oy, const float* oz, const float* ow,
-                const float light[4], const float* t1, const float* minStep, const float* bias, float tanAngle,
-                int maxSteps, float safety, float relax, float* vis, uint32_t* iters) {
-    HWY_DYNAMIC_DISPATCH(ShadowRays)
-    (f, count, ox, oy, oz, ow, light, t1, minStep, bias, tanAngle, maxSteps, safety, relax, vis, iters);
+void shadowRays(const FieldPacket& f, const ShadowLight& light, const ShadowBatch& rays) {
+    HWY_DYNAMIC_DISPATCH(ShadowRays)(f, light, rays);
 }
 
 }  // namespace j4d

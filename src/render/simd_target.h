@@ -13,9 +13,9 @@ const char* simdTarget();
 
 /// The instruction sets (Highway target bits) this machine can run, best first.
 std::vector<int64_t> simdTargets();
-/// Makes every Highway kernel of the process (the marcher, the cone chains and the shading
-/// kernels: Highway's one chosen target) use only the given target, for tests and benchmarks; 0
-/// restores the best.
+/// Makes every Highway kernel of the process use only the given target (Highway has one chosen
+/// target: the marcher, the cone chains, the shading kernels and the other src/*/*_simd.cpp
+/// alike), for tests and benchmarks; 0 restores the best.
 void forceSimdTarget(int64_t target);
 /// Highway's name of a target bit.
 std::string simdTargetName(int64_t target);
