@@ -20,8 +20,9 @@
 #include "core/process.h"
 #include "io/image_io.h"
 #include "povray_scene.h"
-#include "render/march_simd.h"
+#include "render/kernel_rate.h"
 #include "render/renderer.h"
+#include "render/simd_target.h"
 #include "timeline/timeline.h"
 
 namespace j4d::cli {

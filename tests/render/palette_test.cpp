@@ -183,9 +183,12 @@ TEST_CASE("interior colour: a view from inside the set is lit and shows structur
     s.camera.target = {0.2, -0.6, 0, 0};
     s.image.width = 160, s.image.height = 90;
     Image img = render(s);
+    std::vector<uint8_t> cuts;
+    renderDepth(s, {}, nullptr, &cuts);
+    REQUIRE(cuts.size() == size_t(img.width) * img.height);
     std::vector<double> lumas;
     for (size_t i = 0; i < size_t(img.width) * img.height; ++i) {
-        REQUIRE(img.cut[i] != 0);  // the eye is inside: every pixel is a near-clip cut
+        REQUIRE(cuts[i] != 0);  // the eye is inside: every pixel is a near-clip cut
         lumas.push_back(0.2126 * srgb8(img.rgba[i * 4]) + 0.7152 * srgb8(img.rgba[i * 4 + 1]) +
                         0.0722 * srgb8(img.rgba[i * 4 + 2]));
     }
