@@ -1,4 +1,5 @@
-// libjulia4d_av.so: video encoding and decoding (io/video.h).
+// libjulia4d_av.so: video encoding and decoding (io/video.h). Over 500 lines because the encoder
+// and the reader share this file's codec and pixel-format helpers, which stay private to it.
 #include "io/av_impl.h"
 
 #include <algorithm>

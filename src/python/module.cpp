@@ -1,7 +1,8 @@
 // The Python module `julia4d` (docs/python.md): scenes and timelines from files or dicts, keys
 // set by name through the registry `--set` uses, renders as NumPy arrays over the frame's own
 // buffers, and animations through the pipeline `julia4d animate` runs (cli/animate.cpp), with
-// the GIL released and Ctrl-C raised as KeyboardInterrupt after the frame in hand.
+// the GIL released and Ctrl-C raised as KeyboardInterrupt after the frame in hand. Over 500
+// lines because pybind11 defines a module in one PYBIND11_MODULE block.
 
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
