@@ -177,6 +177,9 @@ if(JULIA4D_BUILD_TESTS)
   add_test(NAME studio_browser COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/studio_browser.py
            $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   set_tests_properties(studio_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 RUN_SERIAL TRUE)
+  add_test(NAME studio_keys_browser COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/studio_keys_browser.py
+           $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(studio_keys_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 RUN_SERIAL TRUE)
   # Blender 3.4 headless as the reader of julia4d mesh's PLY/OBJ/STL/VDB and of the EXR passes
   # (exit 77 = skipped where Blender is missing).
   add_test(NAME blender_export COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/blender_export.py

@@ -109,7 +109,7 @@ TEST_CASE("every shipped timeline survives the studio's YAML round trip bit for 
         bool formulas = !original.audioFile.empty();
         for (const Track& t : original.tracks) formulas |= !t.expr.empty() || !t.add.empty() || t.isAudio;
         if (formulas) {
-            // Not editable yet: refused with a clear error rather than losing tracks on save.
+            // Without the file's text there is nowhere to keep them (studio_edit_test.cpp opens them with it).
             CHECK_THROWS_AS(EditTimeline::fromTimeline(original), InputError);
             continue;
         }
@@ -239,7 +239,7 @@ TEST_CASE("the session renders timeline frames exactly and answers stale request
     ViewImage draft = session.renderView(5, session.frameScene(4), true);  // same generation: allowed
     REQUIRE_FALSE(draft.stale);
     CHECK(draft.width == previewScene(tl.frameScene(4)).image.width);
-    CHECK(session.renderView(4, session.frameScene(4), false).stale);  // older than the latest
+    CHECK_THROWS_AS(session.renderView(4, session.frameScene(4), false), InputError);  // older than the latest
 
     session.setKeys(3, {{"camera.rotate.xw", "10"}}, Interp::Linear);
     CHECK(session.frameScene(3).camera.rotate.xw == 10);

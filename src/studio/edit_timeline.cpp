@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <fmt/format.h>
 #include <sstream>
-#include <sys/mman.h>
-#include <unistd.h>
 
 #include "core/error.h"
 #include "scene/params.h"
+#include "studio/source_patch.h"
 #include "timeline/scene_doc.h"
 
 namespace j4d::studio {
@@ -50,15 +49,17 @@ Interp parseInterpName(const std::string& name) {
     throw InputError(STUDIO, "interp", "unknown interp \"" + name + "\": use step, linear, smooth, ease or bezier");
 }
 
-EditTimeline EditTimeline::fromTimeline(const Timeline& tl) {
-    if (!tl.audioFile.empty())
-        throw InputError(tl.audioLoc, "audio",
-                         "the studio cannot edit a timeline with a soundtrack yet (saving would lose it)");
-    for (const Track& t : tl.tracks)
-        if (!t.expr.empty() || !t.add.empty() || t.isAudio)
-            throw InputError(t.loc, "tracks." + t.target.path,
-                             "the studio cannot edit formula or audio tracks yet (saving would lose them)");
+EditTimeline EditTimeline::fromTimeline(const Timeline& tl, std::string source) {
+    if (source.empty()) {
+        if (!tl.audioFile.empty())
+            throw InputError(tl.audioLoc, "audio", "a soundtrack needs the timeline's text to be kept on saving");
+        for (const Track& t : tl.tracks)
+            if (!t.expr.empty() || !t.add.empty() || t.isAudio)
+                throw InputError(t.loc, "tracks." + t.target.path,
+                                 "formula and audio tracks need the timeline's text to be kept on saving");
+    }
     EditTimeline e;
+    e.source = std::move(source);
     e.base = tl.base.scene;
     e.fps = tl.fps;
     e.fpsNum = tl.fpsNum;
@@ -68,6 +69,7 @@ EditTimeline EditTimeline::fromTimeline(const Timeline& tl) {
         EditTrack et;
         et.path = t.target.path;
         et.isEnum = t.target.param->kind == ParamKind::Enum;
+        et.driven = !t.expr.empty() || !t.add.empty() || t.isAudio;
         for (size_t i = 0; i < t.keys.size(); ++i) {
             const Keyframe& k = t.keys[i];
             EditKey ek{
@@ -88,7 +90,21 @@ EditTimeline EditTimeline::fromScene(const Scene& s, double fps, int frames) {
     return e;
 }
 
+std::string trackKeysYaml(const EditTrack& t, int indent) {
+    const std::string pad(size_t(indent), ' ');
+    std::string out;
+    for (const EditKey& k : t.keys) {
+        out += pad + fmt::format("- {{frame: {}, value: {}, interp: {}", k.frame, t.isEnum ? k.choice : numbers(k.value),
+                                 toString(t.isEnum ? Interp::Step : k.interp));
+        if (!k.out.empty()) out += ", out: " + numbers(k.out);
+        if (!k.in.empty()) out += ", in: " + numbers(k.in);
+        out += "}\n";
+    }
+    return out;
+}
+
 std::string EditTimeline::toYaml() const {
+    if (!source.empty()) return patchSource(*this);
     std::ostringstream out;
     out << "# julia4d studio timeline: the base scene, then tracks of keys placed by frame\n";
     if (fpsNum > 0)
@@ -98,22 +114,15 @@ std::string EditTimeline::toYaml() const {
     out << fmt::format("frames: {}\n", frames);
     out << sceneToYaml(base);
     if (!tracks.empty()) out << "tracks:\n";
-    for (const EditTrack& t : tracks) {
-        out << "  " << t.path << ":\n";
-        for (const EditKey& k : t.keys) {
-            out << fmt::format("    - {{frame: {}, value: {}, interp: {}", k.frame,
-                               t.isEnum ? k.choice : numbers(k.value), toString(t.isEnum ? Interp::Step : k.interp));
-            if (!k.out.empty()) out << ", out: " << numbers(k.out);
-            if (!k.in.empty()) out << ", in: " << numbers(k.in);
-            out << "}\n";
-        }
-    }
+    for (const EditTrack& t : tracks) out << "  " << t.path << ":\n" << trackKeysYaml(t, 4);
     return out.str();
 }
 
-void EditTimeline::setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values,
-                           Interp interp) {
+std::vector<std::string> EditTimeline::setKeys(double frame,
+                                               const std::vector<std::pair<std::string, std::string>>& values,
+                                               Interp interp, const std::function<Scene(double)>& before) {
     if (!(frame >= 0) || frame > 1e7) throw InputError(STUDIO, "frame", fmt::format("{} is not a frame", frame));
+    std::vector<std::string> skipped;
     // Parse every value first (the registry checks paths, widths and choices), then apply all.
     std::vector<EditTrack> staged;
     SceneDoc probe;
@@ -137,12 +146,37 @@ void EditTimeline::setKeys(double frame, const std::vector<std::pair<std::string
         t.keys.push_back(std::move(k));
         staged.push_back(std::move(t));
     }
+    // The frames keyed so far, and the scenes there before this edit (for pinning new tracks).
+    const std::vector<double> keyed = keyFrames();
+    std::vector<Scene> beforeScenes;
+    if (before)
+        for (double f : keyed) beforeScenes.push_back(before(f));
     for (EditTrack& s : staged) {
         auto it = std::find_if(tracks.begin(), tracks.end(), [&](const EditTrack& t) { return t.path == s.path; });
+        if (it != tracks.end() && it->driven) {
+            skipped.push_back(s.path);
+            continue;
+        }
         if (it == tracks.end()) {
+            // A new track holds its one value at every frame; pinned at the frames keyed so far,
+            // those frames keep what they showed.
+            s.edited = true;
+            auto target = resolveParam(s.path);
+            for (size_t i = 0; i < keyed.size() && before; ++i) {
+                if (keyed[i] == frame) continue;
+                EditKey pin = s.keys[0];
+                pin.frame = keyed[i];
+                if (s.isEnum)
+                    pin.choice = getEnum(beforeScenes[i], *target->param);
+                else
+                    pin.value = getNumeric(beforeScenes[i], *target);
+                s.keys.push_back(std::move(pin));
+            }
+            std::sort(s.keys.begin(), s.keys.end(), [](const EditKey& a, const EditKey& b) { return a.frame < b.frame; });
             tracks.push_back(std::move(s));
             continue;
         }
+        it->edited = true;
         EditKey& k = s.keys[0];
         auto pos = std::lower_bound(it->keys.begin(), it->keys.end(), frame,
                                     [](const EditKey& a, double f) { return a.frame < f; });
@@ -151,16 +185,19 @@ void EditTimeline::setKeys(double frame, const std::vector<std::pair<std::string
         else
             it->keys.insert(pos, std::move(k));
     }
+    return skipped;
 }
 
 bool EditTimeline::deleteKeys(double frame) {
     bool any = false;
     for (EditTrack& t : tracks) {
         auto n = t.keys.size();
+        if (t.driven) continue;
         std::erase_if(t.keys, [&](const EditKey& k) { return k.frame == frame; });
+        t.edited |= t.keys.size() != n;
         any |= t.keys.size() != n;
     }
-    std::erase_if(tracks, [](const EditTrack& t) { return t.keys.empty(); });
+    std::erase_if(tracks, [](const EditTrack& t) { return t.keys.empty() && !t.driven; });
     return any;
 }
 
@@ -169,6 +206,7 @@ bool EditTimeline::moveKeys(double from, double to) {
     if (from == to) return true;
     bool any = false;
     for (const EditTrack& t : tracks) {
+        if (t.driven) continue;
         bool hasFrom = false, hasTo = false;
         for (const EditKey& k : t.keys) {
             hasFrom |= k.frame == from;
@@ -179,8 +217,9 @@ bool EditTimeline::moveKeys(double from, double to) {
         any |= hasFrom;
     }
     for (EditTrack& t : tracks) {
+        if (t.driven) continue;
         for (EditKey& k : t.keys)
-            if (k.frame == from) k.frame = to;
+            if (k.frame == from) k.frame = to, t.edited = true;
         std::sort(t.keys.begin(), t.keys.end(), [](const EditKey& a, const EditKey& b) { return a.frame < b.frame; });
     }
     return any;
@@ -195,22 +234,10 @@ std::vector<double> EditTimeline::keyFrames() const {
     return f;
 }
 
-Timeline compileTimeline(const std::string& yaml, const std::string& name) {
-    // An anonymous in-memory file: the loader reads a path, and nothing reaches the disk.
-    int fd = ::memfd_create("julia4d-studio", MFD_CLOEXEC);
-    if (fd < 0) throw RuntimeError("memfd_create failed");
-    struct Closer {
-        int fd;
-        ~Closer() { ::close(fd); }
-    } closer{fd};
-    for (size_t done = 0; done < yaml.size();) {
-        ssize_t n = ::write(fd, yaml.data() + done, yaml.size() - done);
-        if (n <= 0) throw RuntimeError("cannot write the in-memory timeline");
-        done += size_t(n);
-    }
-    const std::string path = "/proc/self/fd/" + std::to_string(fd);
+Timeline compileTimeline(const std::string& yaml, const std::string& name, const std::string& home) {
+    const std::string path = home.empty() ? name : home;
     try {
-        Timeline tl = loadTimeline(path);
+        Timeline tl = loadTimelineText(yaml, path);
         tl.validateAllFrames();
         tl.file = name;
         return tl;

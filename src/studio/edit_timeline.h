@@ -1,10 +1,12 @@
 #pragma once
 // The timeline the studio edits: a base scene, the frame rate and length, and tracks of keys,
-// all as plain values. toYaml() writes the documented timeline format (every base-scene key
-// inline, keys placed by frame, numbers in shortest round-trip form), and compile() loads that
-// text with the real loader, so what the studio renders is what `julia4d animate` renders from
-// the saved file, bit for bit.
+// all as plain values, plus the text of the file they came from. toYaml() patches that text
+// where something was edited (studio/source_patch.h: comments, order and layout elsewhere are
+// kept, formula and audio tracks too) or, for a new timeline, writes the documented format;
+// compileTimeline() loads the text with the real loader, so what the studio renders is what
+// `julia4d animate` renders from the saved file, bit for bit.
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,6 +30,8 @@ struct EditTrack {
     std::string path;  // canonical key path, e.g. "camera.position" or "fractal.mu.i"
     bool isEnum = false;
     std::vector<EditKey> keys;  // sorted by frame, no two at the same frame
+    bool driven = false;        // a formula, audio envelope or `add` drives it: kept as written, not keyed here
+    bool edited = false;        // changed since the text was read: written afresh on save
 };
 
 struct EditTimeline {
@@ -36,10 +40,15 @@ struct EditTimeline {
     int fpsNum = 0, fpsDen = 1;  // the exact rate as loaded (30000/1001); 0 = write fps as a number
     int frames = 90;
     std::vector<EditTrack> tracks;
+    std::string source;         // the file's text ("" for a new timeline): what saves patch
+    bool lengthEdited = false;  // fps or frames changed since the text was read
+    std::string home;           // the file the text lives in (its scene: and audio: are relative to it); "" = none
+    uint64_t version = 0;       // which edit this is (the session numbers them; undo returns to one)
 
-    /// Throws InputError for what the studio cannot edit and would lose on saving: formula,
-    /// `add` and audio tracks, and a soundtrack.
-    static EditTimeline fromTimeline(const Timeline& tl);
+    /// `source` is the text tl was loaded from: its formula and audio tracks are kept as written.
+    /// Without it (a timeline built in memory) a timeline with formula, `add` or audio tracks or
+    /// a soundtrack throws InputError: there is no text to keep them in.
+    static EditTimeline fromTimeline(const Timeline& tl, std::string source = "");
     /// A scene file opened in the studio: no tracks yet, `frames` long.
     static EditTimeline fromScene(const Scene& s, double fps = 30, int frames = 90);
 
@@ -49,7 +58,11 @@ struct EditTimeline {
     /// Sets (or replaces) a key at `frame` on each path, creating tracks as needed. Values are
     /// YAML text as --set takes them ("[0, 0, 3, 0]", "0.5", "hybrid"); enum keys always step.
     /// Throws InputError (located at "studio") for an unknown path or a bad value.
-    void setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values, Interp interp);
+    /// Keys on driven tracks are skipped (their paths are returned). With `before` (the scene
+    /// at a frame before this edit), a track that this call creates also gets a key at every
+    /// frame that already held one, with the value it had there: nothing keyed earlier moves.
+    std::vector<std::string> setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values,
+                                     Interp interp, const std::function<Scene(double)>& before = {});
     /// Removes every key at `frame` (tracks left without keys go too); false if there was none.
     bool deleteKeys(double frame);
     /// Moves every key at `from` to `to`; throws InputError if a key already sits at `to`.
@@ -58,13 +71,16 @@ struct EditTimeline {
     std::vector<double> keyFrames() const;
 };
 
+/// A track's keys as YAML block-sequence lines, `indent` spaces in: one flow map a key.
+std::string trackKeysYaml(const EditTrack& t, int indent);
+
 /// applyOverride() of "key=value" given as line `line` of a request body: errors are located at
 /// "request:LINE:COLUMN" (the column counts in that line), not at a --set option.
 void applyRequestLine(SceneDoc& doc, const std::string& key, const std::string& value, int line);
 
-/// Loads text with loadTimeline() (from an in-memory file, nothing is written to disk) and
-/// checks every frame; errors name `name` instead of the in-memory file.
-Timeline compileTimeline(const std::string& yaml, const std::string& name);
+/// Loads text with loadTimelineText() and checks every frame. `home` is where the text lives
+/// (its `scene:` and `audio:` are relative to its folder; "" = `name`); errors name `name`.
+Timeline compileTimeline(const std::string& yaml, const std::string& name, const std::string& home = "");
 
 /// Interp from its YAML name; throws InputError for an unknown one.
 Interp parseInterpName(const std::string& name);

@@ -142,7 +142,14 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
     });
     svr.Post("/api/render", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
-            uint64_t gen = uint64_t(number(req, "gen"));
+            // Each page load names itself (a random id) and counts its requests from 1.
+            const double g = number(req, "gen");
+            if (g != std::floor(g) || g < 1 || g > 9007199254740992.0)
+                throw InputError({"request", 0, 0}, "gen", "expected a whole number from 1");
+            const uint64_t gen = uint64_t(g);
+            const std::string client = param(req, "client", false);
+            if (client.size() > 64 || client.find_first_not_of("0123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ-_") != std::string::npos)
+                throw InputError({"request", 0, 0}, "client", "expected up to 64 letters, digits, - or _");
             std::string quality = param(req, "quality");
             if (quality != "draft" && quality != "full")
                 throw InputError({"request", 0, 0}, "quality", "expected draft or full");
@@ -158,7 +165,7 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
                 doc.validate();
                 scene = doc.scene;
             }
-            ViewImage v = session.renderView(gen, scene, quality == "draft");
+            ViewImage v = session.renderView(client, gen, scene, quality == "draft");
             if (v.stale) {
                 res.status = 204;
                 return;
@@ -179,8 +186,12 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
     auto stateReply = [&session](httplib::Response& res) { res.set_content(session.stateJson(), "application/json"); };
     svr.Post("/api/key", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
-            session.setKeys(number(req, "frame"), bodyLines(req.body), parseInterpName(param(req, "interp")));
-            stateReply(res);
+            auto skipped = session.setKeys(number(req, "frame"), bodyLines(req.body), parseInterpName(param(req, "interp")));
+            std::string state = session.stateJson();
+            state.pop_back();
+            state += ",\"skipped\":[";
+            for (size_t i = 0; i < skipped.size(); ++i) state += (i ? "," : "") + jsonString(skipped[i]);
+            res.set_content(state + "]}", "application/json");
         });
     });
     svr.Post("/api/key/delete", [=, &session](const httplib::Request& req, httplib::Response& res) {
@@ -204,8 +215,26 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
             stateReply(res);
         });
     });
+    svr.Post("/api/undo", [=, &session](const httplib::Request&, httplib::Response& res) {
+        guarded(res, [&] {
+            if (!session.undo()) throw InputError({"request", 0, 0}, "undo", "nothing to undo");
+            stateReply(res);
+        });
+    });
+    svr.Post("/api/redo", [=, &session](const httplib::Request&, httplib::Response& res) {
+        guarded(res, [&] {
+            if (!session.redo()) throw InputError({"request", 0, 0}, "redo", "nothing to redo");
+            stateReply(res);
+        });
+    });
     svr.Post("/api/save", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
+            // Another existing file is overwritten only when the page says so (after asking).
+            if (param(req, "overwrite", false) != "1" && session.wouldOverwrite(param(req, "path"))) {
+                res.status = 409;
+                res.set_content("\"" + param(req, "path") + "\" exists: overwrite it?\n", "text/plain");
+                return;
+            }
             std::string saved = session.save(param(req, "path"));
             res.set_content("{\"saved\":" + jsonString(saved) + "}", "application/json");
         });

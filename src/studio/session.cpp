@@ -19,6 +19,7 @@
 #include "render/renderer.h"
 #include "scene/params.h"
 #include "studio/security.h"
+#include "studio/source_patch.h"
 #include "timeline/scene_doc.h"
 
 extern char** environ;
@@ -127,12 +128,14 @@ void Session::load(const std::string& path, bool walled) {
     std::string saveName;
     std::vector<std::string> warnings;
     if (looksLikeTimeline(path)) {
-        Timeline tl = loadTimeline(path);
+        const std::string text = readInputFile(path);
+        Timeline tl = loadTimelineText(text, path);
         if (walled && !tl.base.file.empty() && !isInside(m_root, tl.base.file))
             throw PathRefused("\"" + relative(full) + "\" uses a base scene outside the folder");
         tl.validateAllFrames();
         warnings = tl.warnings;
-        next = EditTimeline::fromTimeline(tl);
+        next = EditTimeline::fromTimeline(tl, text);
+        next.home = full.string();
         saveName = relative(full);
     } else {
         SceneDoc doc = loadSceneFile(path);
@@ -145,6 +148,9 @@ void Session::load(const std::string& path, bool walled) {
     m_opened = relative(full);
     m_saveName = saveName;
     m_warnings = warnings;
+    m_undo.clear();
+    m_redo.clear();
+    m_savedVersion = m_edit.version = ++m_versions;
 }
 
 void Session::open(const std::string& rel) {
@@ -166,10 +172,54 @@ void Session::recompile(EditTimeline next) {
         std::lock_guard lock(m_mutex);
         name = m_saveName.empty() ? "studio" : m_saveName;
     }
-    auto tl = std::make_shared<const Timeline>(compileTimeline(next.toYaml(), name));
+    auto tl = std::make_shared<const Timeline>(compileTimeline(next.toYaml(), name, next.home));
     std::lock_guard lock(m_mutex);
     m_edit = std::move(next);
     m_compiled = std::move(tl);
+}
+
+void Session::commit(EditTimeline next) {
+    EditTimeline previous;
+    {
+        std::lock_guard lock(m_mutex);
+        previous = m_edit;
+        next.version = ++m_versions;
+    }
+    recompile(std::move(next));
+    std::lock_guard lock(m_mutex);
+    m_undo.push_back(std::move(previous));
+    if (m_undo.size() > 200) m_undo.pop_front();
+    m_redo.clear();
+}
+
+bool Session::undo() {
+    EditTimeline back, current;
+    {
+        std::lock_guard lock(m_mutex);
+        if (m_undo.empty()) return false;
+        back = m_undo.back();
+        current = m_edit;
+    }
+    recompile(back);
+    std::lock_guard lock(m_mutex);
+    m_undo.pop_back();
+    m_redo.push_back(std::move(current));
+    return true;
+}
+
+bool Session::redo() {
+    EditTimeline forward, current;
+    {
+        std::lock_guard lock(m_mutex);
+        if (m_redo.empty()) return false;
+        forward = m_redo.back();
+        current = m_edit;
+    }
+    recompile(forward);
+    std::lock_guard lock(m_mutex);
+    m_redo.pop_back();
+    m_undo.push_back(std::move(current));
+    return true;
 }
 
 std::string Session::stateJson() {
@@ -178,11 +228,13 @@ std::string Session::stateJson() {
     out += "\"file\":" + jsonString(m_opened) + ",\"save\":" + jsonString(m_saveName) +
            ",\"folder\":" + jsonString(m_root.string());
     out += fmt::format(",\"fps\":{},\"frames\":{}", m_edit.fps, m_edit.frames);
+    out += fmt::format(",\"dirty\":{},\"canUndo\":{},\"canRedo\":{},\"version\":{}",
+                       m_edit.version != m_savedVersion, !m_undo.empty(), !m_redo.empty(), m_edit.version);
     out += ",\"tracks\":[";
     for (size_t i = 0; i < m_edit.tracks.size(); ++i) {
         const EditTrack& t = m_edit.tracks[i];
         if (i) out += ',';
-        out += "{\"path\":" + jsonString(t.path) + ",\"keys\":[";
+        out += "{\"path\":" + jsonString(t.path) + fmt::format(",\"driven\":{}", t.driven) + ",\"keys\":[";
         for (size_t j = 0; j < t.keys.size(); ++j) {
             const EditKey& k = t.keys[j];
             if (j) out += ',';
@@ -229,26 +281,37 @@ std::string Session::sceneJson(int frame) {
     return fmt::format("{{\"frame\":{},\"values\":{}}}", frame, sceneValuesJson(frameScene(frame)));
 }
 
-ViewImage Session::renderView(uint64_t gen, const Scene& scene, bool draft) {
+ViewImage Session::renderView(const std::string& client, uint64_t gen, const Scene& scene, bool draft) {
     ViewImage v;
     {
         std::lock_guard lock(m_genMutex);
-        if (gen < m_latestGen) {
-            v.stale = true;
-            return v;
+        auto it = m_clients.find(client);
+        if (it == m_clients.end()) {
+            if (m_clients.size() >= 256) {  // forget the client seen longest ago
+                auto oldest = std::min_element(m_clients.begin(), m_clients.end(),
+                                               [](const auto& a, const auto& b) { return a.second.used < b.second.used; });
+                m_clients.erase(oldest);
+            }
+            it = m_clients.emplace(client, Client{}).first;
         }
-        m_latestGen = gen;
-        if (m_currentCancel) m_currentCancel->store(true);
+        if (gen < it->second.latest)
+            throw InputError({"request", 0, 0}, "gen",
+                             fmt::format("stale counter {}: this page already sent {}", gen, it->second.latest));
+        it->second.latest = gen;
+        it->second.used = ++m_clientUses;
+        if (m_currentCancel && m_currentClient == client) m_currentCancel->store(true);
     }
     std::lock_guard renderLock(m_renderMutex);
     std::atomic<bool> cancel{false};
     {
         std::lock_guard lock(m_genMutex);
-        if (gen < m_latestGen) {
+        auto it = m_clients.find(client);
+        if (it != m_clients.end() && gen < it->second.latest) {
             v.stale = true;
             return v;
         }
         m_currentCancel = &cancel;
+        m_currentClient = client;
     }
     struct Release {
         Session* s;
@@ -283,14 +346,18 @@ ViewImage Session::renderView(uint64_t gen, const Scene& scene, bool draft) {
     return v;
 }
 
-void Session::setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values, Interp interp) {
+std::vector<std::string> Session::setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values,
+                                          Interp interp) {
     EditTimeline next;
+    std::shared_ptr<const Timeline> before;
     {
         std::lock_guard lock(m_mutex);
         next = m_edit;
+        before = m_compiled;
     }
-    next.setKeys(frame, values, interp);
-    recompile(std::move(next));
+    auto skipped = next.setKeys(frame, values, interp, [&](double f) { return before->evaluate(f); });
+    commit(std::move(next));
+    return skipped;
 }
 
 void Session::deleteKeys(double frame) {
@@ -300,7 +367,7 @@ void Session::deleteKeys(double frame) {
         next = m_edit;
     }
     if (!next.deleteKeys(frame)) throw InputError({"studio", 0, 0}, "frame", fmt::format("no key at frame {}", frame));
-    recompile(std::move(next));
+    commit(std::move(next));
 }
 
 void Session::moveKeys(double from, double to) {
@@ -310,7 +377,7 @@ void Session::moveKeys(double from, double to) {
         next = m_edit;
     }
     if (!next.moveKeys(from, to)) throw InputError({"studio", 0, 0}, "frame", fmt::format("no key at frame {}", from));
-    recompile(std::move(next));
+    commit(std::move(next));
 }
 
 void Session::setLength(double fps, int frames) {
@@ -321,10 +388,17 @@ void Session::setLength(double fps, int frames) {
         std::lock_guard lock(m_mutex);
         next = m_edit;
     }
-    if (fps != next.fps) next.fpsNum = 0;  // a rate typed on the page is written as typed
+    if (fps == next.fps && frames == next.frames) return;
+    if (fps != next.fps) {
+        next.fpsNum = 0;  // a rate typed on the page is written as typed
+        // Keys the file placed in seconds would move with the rate: they are written in frames.
+        for (EditTrack& t : next.tracks)
+            if (!t.driven) t.edited = true;
+    }
     next.fps = fps;
     next.frames = frames;
-    recompile(std::move(next));
+    next.lengthEdited = true;
+    commit(std::move(next));
 }
 
 std::string Session::save(const std::string& rel) {
@@ -333,15 +407,34 @@ std::string Session::save(const std::string& rel) {
     if (ext != ".yaml" && ext != ".yml") throw InputError({rel, 0, 0}, "save", "a timeline is saved as .yaml or .yml");
     if (!fs::is_directory(full.parent_path()))
         throw InputError({rel, 0, 0}, "save", "no such folder inside " + m_root.string());
-    std::string yaml;
+    EditTimeline saved;
     {
         std::lock_guard lock(m_mutex);
-        yaml = m_edit.toYaml();
+        saved = m_edit;
     }
+    std::string yaml = saved.toYaml();
+    if (!saved.home.empty()) yaml = relocateReferences(yaml, fs::path(saved.home).parent_path(), full.parent_path());
     writeFileAtomic(full.string(), yaml);
+    // The saved text is what later saves patch (the same edits, so undo still steps back).
+    if (!saved.source.empty() || !saved.home.empty()) {
+        saved.source = yaml;
+        saved.home = full.string();
+        saved.lengthEdited = false;
+        for (EditTrack& t : saved.tracks) t.edited = false;
+    }
     std::lock_guard lock(m_mutex);
+    if (m_edit.version == saved.version) m_edit = std::move(saved);
+    m_savedVersion = m_edit.version;
     m_saveName = relative(full);
+    m_opened = m_saveName;
     return m_saveName;
+}
+
+bool Session::wouldOverwrite(const std::string& rel) {
+    fs::path full = resolveUnder(m_root, rel);
+    if (!fs::exists(full)) return false;
+    std::lock_guard lock(m_mutex);
+    return relative(full) != m_saveName && relative(full) != m_opened;
 }
 
 int Session::startVideo(const std::string& saveAs, const std::string& output, bool preview) {

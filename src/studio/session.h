@@ -7,7 +7,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <deque>
 #include <list>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -62,18 +64,34 @@ class Session {
     /// The scene of timeline frame `frame`, exactly what `julia4d sample --frame` gives.
     Scene frameScene(int frame);
 
-    /// Renders for the live view. Requests carry a generation: a newer one cancels the render
-    /// of an older one, and an older one arriving late is answered stale without rendering.
-    ViewImage renderView(uint64_t generation, const Scene& scene, bool draft);
+    /// Renders for the live view. Each page load is a client with its own counter: a newer
+    /// request of a client cancels the render of its older one (another client's render is
+    /// waited for, not cancelled), one superseded while it waited is answered stale without
+    /// rendering, and one older than the client's latest when it arrives is refused
+    /// (InputError): a reload or a second tab starts its own count and draws at once.
+    ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, bool draft);
+    ViewImage renderView(uint64_t generation, const Scene& scene, bool draft) {
+        return renderView("", generation, scene, draft);
+    }
     /// When set, applied to every view's scene before it renders (fuzz/fuzz_studio.cpp keeps
     /// the renders tiny with it).
     std::function<Scene(const Scene&)> limitView;
 
-    void setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values, Interp interp);
+    /// Keys `values` at `frame`; a track this creates is pinned at the frames keyed before
+    /// (EditTimeline::setKeys), so they keep what they showed. Returns the paths skipped
+    /// because a formula or audio track drives them.
+    std::vector<std::string> setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values,
+                                     Interp interp);
     void deleteKeys(double frame);
     void moveKeys(double from, double to);
     void setLength(double fps, int frames);
+    /// Steps back / forward through the edits (saves do not clear them); false at either end.
+    bool undo();
+    bool redo();
 
+    /// True if `relative` names an existing file other than the one this timeline was last
+    /// opened from or saved to (the page confirms before overwriting it).
+    bool wouldOverwrite(const std::string& relative);
     /// Writes the timeline YAML to `relative` (atomically) and makes it the save name.
     std::string save(const std::string& relative);
     /// Saves, then runs `animate` on the saved file into `output`, in the background.
@@ -87,6 +105,7 @@ class Session {
     /// (The file named on the command line may use a base scene anywhere, like animate.)
     void load(const std::string& path, bool walled);
     void recompile(EditTimeline next);  // throws and keeps the old state when next is invalid
+    void commit(EditTimeline next);     // recompile() as a new edit that undo can step back from
     std::string relative(const std::filesystem::path& full) const;
 
     std::filesystem::path m_root;
@@ -98,10 +117,18 @@ class Session {
     EditTimeline m_edit;
     std::shared_ptr<const Timeline> m_compiled;
     std::vector<std::string> m_warnings;
+    std::deque<EditTimeline> m_undo, m_redo;
+    uint64_t m_versions = 0, m_savedVersion = 0;
 
     std::mutex m_renderMutex;  // one render at a time: both cores go to the newest view
     std::mutex m_genMutex;
-    uint64_t m_latestGen = 0;
+    struct Client {
+        uint64_t latest = 0;  // the newest counter this client sent
+        uint64_t used = 0;    // when it was last seen, to forget the oldest of many
+    };
+    std::map<std::string, Client> m_clients;
+    uint64_t m_clientUses = 0;
+    std::string m_currentClient;  // whose render runs now, and how to cancel it
     std::atomic<bool>* m_currentCancel = nullptr;
 
     std::mutex m_jobsMutex;

@@ -4,6 +4,9 @@
 
 const TOKEN = document.body.dataset.token;
 const $ = (id) => document.getElementById(id);
+// Each page load is its own client with its own request counter: a reload or a second tab
+// draws at once instead of waiting for a counter the server saw from another page.
+const CLIENT = Array.from(crypto.getRandomValues(new Uint8Array(12)), (b) => b.toString(16).padStart(2, "0")).join("");
 
 const studio = {
   state: null,       // /api/state: file names, fps, frames, tracks, key frames, key registry
@@ -29,22 +32,34 @@ const studio = {
   lastStats: {},
   playing: false,
   fields: [],        // [{path, component, inputs}] refreshed from values
+  undo: [],          // [{server, before, after}]: view snapshots around each edit (server: a timeline edit too)
+  redo: [],
+  client: CLIENT,
 };
 window.studio = studio;
 
 async function api(path, options = {}) {
   const headers = Object.assign({ "X-Studio-Token": TOKEN }, options.headers || {});
   const res = await fetch(path, Object.assign({}, options, { headers }));
-  if (!res.ok && res.status !== 204) {
+  if (!res.ok && res.status !== 204 && !(options.allow || []).includes(res.status)) {
     const text = (await res.text()).trim();
-    throw new Error(text || res.status + " " + res.statusText);
+    const err = new Error(text || res.status + " " + res.statusText);
+    err.status = res.status;
+    throw err;
   }
+  if (res.ok) clearError();  // an old error goes once something succeeds
   return res;
+}
+
+function clearError() {
+  const m = $("message");
+  if (m.className === "error") message("", false);
 }
 
 function message(text, isError) {
   const m = $("message");
   m.textContent = text;
+  m.title = text;
   m.className = isError ? "error" : "";
 }
 
@@ -93,11 +108,17 @@ function showStats() {
 }
 
 async function fetchView(gen, quality, signal) {
-  const query = `gen=${gen}&quality=${quality}` + (studio.fromFrame ? `&frame=${studio.frame}` : "");
-  const res = await api("/api/render?" + query, {
-    method: "POST", body: studio.fromFrame ? "" : sceneLines(), signal,
-    headers: { "Content-Type": "text/plain" },
-  });
+  const query = `client=${CLIENT}&gen=${gen}&quality=${quality}` + (studio.fromFrame ? `&frame=${studio.frame}` : "");
+  let res;
+  try {
+    res = await api("/api/render?" + query, {
+      method: "POST", body: studio.fromFrame ? "" : sceneLines(), signal,
+      headers: { "Content-Type": "text/plain" },
+    });
+  } catch (e) {
+    if (e.status === 400 && /stale counter/.test(e.message)) return null;  // overtaken on the way
+    throw e;
+  }
   if (res.status === 204) return null;  // a newer view superseded this one
   const cam = res.headers.get("X-Camera");
   if (cam) studio.camera = JSON.parse(cam);
@@ -209,25 +230,39 @@ function syncFields() {
     const v = getValue(f.path, f.component);
     for (const input of f.inputs) {
       if (document.activeElement === input) continue;
+      if (input.type === "range" && f.span) centre(input, v, f.span);
       input.value = input.type === "range" || input.tagName === "SELECT" ? v : fmtNum(v);
     }
     if (f.row) f.row.classList.toggle("touched", studio.touched.has(f.path));
   }
 }
 
-function onEdit(path, component, raw, isNumber) {
+/// A change typed or chosen in a field; `inGesture`: part of a slider drag (one undo step for
+/// the whole drag, begun by beginEdit()).
+function onEdit(path, component, raw, isNumber, inGesture) {
   let v = raw;
   if (isNumber) {
+    if (String(raw).trim() === "") return;
     v = Number(raw);
     if (!Number.isFinite(v)) return;
   }
+  if (!inGesture) beginEdit();
   setValue(path, component, v);
+  if (!inGesture) endEdit();
   syncFields();
   refresh();
 }
 
-/// A labelled slider + number field for a number or one component of a vector.
-function slider(parent, label, path, component, min, max, step) {
+/// A fine slider covers value ± span around where it was let go (not the whole range): the
+/// mu sliders move about 0.0015 a pixel instead of 0.024.
+function centre(range, v, span) {
+  range.min = String(v - span);
+  range.max = String(v + span);
+}
+
+/// A labelled slider + number field for a number or one component of a vector; with `span`,
+/// a fine slider (centre()).
+function slider(parent, label, path, component, min, max, step, span) {
   const row = document.createElement("div");
   row.className = "ctl";
   row.innerHTML = `<label title="${path}${component === undefined ? "" : "." + componentNames(path)[component]}">${label}</label>`;
@@ -236,11 +271,16 @@ function slider(parent, label, path, component, min, max, step) {
   const num = document.createElement("input");
   Object.assign(num, { type: "number", step });
   num.dataset.key = path + (component === undefined ? "" : "." + componentNames(path)[component]);
-  range.addEventListener("input", () => onEdit(path, component, range.value, true));
+  range.addEventListener("pointerdown", () => beginEdit());
+  range.addEventListener("input", () => onEdit(path, component, range.value, true, true));
+  range.addEventListener("change", () => {
+    endEdit();
+    if (span) centre(range, Number(range.value), span);
+  });
   num.addEventListener("change", () => onEdit(path, component, num.value, true));
   row.append(range, num);
   parent.append(row);
-  studio.fields.push({ path, component, inputs: [range, num], row });
+  studio.fields.push({ path, component, inputs: [range, num], row, span });
 }
 
 function choice(parent, label, path) {
@@ -299,7 +339,7 @@ function buildControls() {
   for (const p of ["xy", "xz", "xw", "yz", "yw", "zw"]) number(cam, "rotate " + p, "camera.rotate." + p, 1);
   const c = $("controls");
   c.innerHTML = "";
-  ["r", "i", "j", "k"].forEach((n, i) => slider(c, "mu." + n, "fractal.mu", i, -1.5, 1.5, 0.001));
+  ["r", "i", "j", "k"].forEach((n, i) => slider(c, "mu." + n, "fractal.mu", i, -1.5, 1.5, 0.0001, 0.1));
   slider(c, "max iterations", "fractal.max_iterations", undefined, 1, 32, 1);
   choice(c, "algebra", "fractal.algebra");
   choice(c, "method", "march.method");
@@ -359,6 +399,7 @@ function setupCanvas() {
     }
     canvas.classList.add("dragging");
     stopPlaying();
+    beginEdit();
   });
   canvas.addEventListener("pointermove", (ev) => {
     if (!last) return;
@@ -373,6 +414,7 @@ function setupCanvas() {
     refresh(t0);
   });
   const end = () => {
+    if (last) endEdit();
     last = null;
     canvas.classList.remove("dragging");
   };
@@ -381,6 +423,10 @@ function setupCanvas() {
   canvas.addEventListener("wheel", (ev) => {
     ev.preventDefault();
     const t0 = performance.now();
+    // A run of wheel steps is one undo step.
+    if (!studio.wheelTimer) beginEdit();
+    clearTimeout(studio.wheelTimer);
+    studio.wheelTimer = setTimeout(() => { studio.wheelTimer = null; endEdit(); }, 400);
     dolly(ev.deltaY);
     syncFields();
     refresh(t0);
@@ -397,6 +443,9 @@ function showTimeline() {
   $("fps").value = st.fps;
   $("frames").value = st.frames;
   $("file").textContent = (st.file || "(new timeline)") + " in " + st.folder;
+  $("unsaved").hidden = !st.dirty;
+  document.title = (st.dirty ? "* " : "") + "julia4d studio";
+  document.body.dataset.dirty = st.dirty ? "1" : "0";
   if (!$("saveName").value) $("saveName").value = st.save;
   if (!$("videoName").value) $("videoName").value = st.save.replace(/\.ya?ml$/, "") + ".mp4";
   const marks = $("marks");
@@ -407,6 +456,7 @@ function showTimeline() {
     m.style.left = (st.frames > 1 ? (100 * Math.min(f, st.frames - 1)) / (st.frames - 1) : 0) + "%";
     m.title = "key at frame " + f;
     m.dataset.frame = f;
+    m.addEventListener("click", () => gotoFrame(Math.min(f, st.frames - 1)).catch(fail));
     marks.append(m);
   }
   $("tracks").textContent = st.tracks
@@ -436,71 +486,207 @@ async function gotoFrame(f) {
   await refresh();
 }
 
-/// The keys "add key" captures: the camera, mu, every touched key and every animated one.
-function capturedKeys() {
-  const paths = new Set(["camera.position", "camera.target", "camera.up", "camera.limbo", "camera.fov", "fractal.mu"]);
-  for (const p of ["xy", "xz", "xw", "yz", "yw", "zw"]) {
-    const k = "camera.rotate." + p;
-    if (studio.values[k] !== 0 || studio.touched.has(k)) paths.add(k);
-  }
-  for (const p of studio.touched) paths.add(p);
+// ---- keying sets (as in Blender): "Add key" keys every key of the chosen set ----
+
+const KEYING_SETS = {
+  camera: (p) => p.startsWith("camera."),
+  fractal: (p) => p.startsWith("fractal."),
+  look: (p) => !/^(camera|fractal|march|image|render)\./.test(p),
+  "camera+fractal": (p) => p.startsWith("camera.") || p.startsWith("fractal."),
+  animated: () => false,  // only the keys that already have tracks
+};
+
+/// A value the timeline can key: a number, numbers, or one of an enum's choices ("auto" cannot).
+function keyable(path) {
+  const p = studio.params[path], v = studio.values[path];
+  if (!p || path === "shading.preset" || v === undefined) return false;
+  if (p.kind === "enum") return p.choices.includes(v);
+  return typeof v === "number" || Array.isArray(v);
+}
+
+function trackDriven(path) {
+  return studio.state.tracks.some((t) => t.path === path && t.driven);
+}
+
+/// The key=value lines "Add key" sends: every key of the set, untouched ones included, every
+/// touched key (so the saved frame is what the page shows), and the component tracks of those
+/// keys (they override the whole key). "animated" keys every track that exists. The server
+/// pins a track it creates at the frames keyed before, so they keep what they showed.
+function keyingLines() {
+  const set = $("keyingSet").value, inSet = KEYING_SETS[set] || KEYING_SETS.camera;
+  const paths = new Set();
+  for (const p of Object.keys(studio.values)) if (inSet(p) && keyable(p)) paths.add(p);
+  for (const p of studio.touched) if (keyable(p)) paths.add(p);
   const lines = [];
   for (const p of paths) lines.push(p + "=" + valueText(studio.values[p]));
   for (const t of studio.state.tracks) {
-    if (paths.has(t.path)) continue;
+    if (paths.has(t.path) || t.driven) continue;
     if (studio.values[t.path] !== undefined) {
-      lines.push(t.path + "=" + valueText(studio.values[t.path]));
+      if (set === "animated") lines.push(t.path + "=" + valueText(studio.values[t.path]));
       continue;
     }
     const dot = t.path.lastIndexOf(".");
     const whole = t.path.slice(0, dot), comp = componentNames(whole).indexOf(t.path.slice(dot + 1));
-    if (comp >= 0 && !paths.has(whole)) lines.push(t.path + "=" + valueText(studio.values[whole][comp]));
+    if (comp >= 0 && (set === "animated" || paths.has(whole)))
+      lines.push(t.path + "=" + valueText(studio.values[whole][comp]));
   }
   return lines.join("\n") + "\n";
 }
 
+// ---- undo and redo: snapshots of the view around each edit ----
+
+function snapshot() {
+  return {
+    values: JSON.parse(JSON.stringify(studio.values)), touched: [...studio.touched],
+    fromFrame: studio.fromFrame, frame: studio.frame,
+  };
+}
+
+async function restore(snap) {
+  studio.touched = new Set(snap.touched);
+  if (snap.fromFrame) return gotoFrame(snap.frame);
+  studio.frame = snap.frame;
+  $("scrub").value = String(snap.frame);
+  $("frame").value = String(snap.frame);
+  studio.values = JSON.parse(JSON.stringify(snap.values));
+  studio.fromFrame = false;
+  syncFields();
+  return refresh();
+}
+
+/// beginEdit() before a change of the view's values, endEdit() after: one undo step.
+function beginEdit() {
+  if (!studio.editBefore) studio.editBefore = snapshot();
+}
+
+function endEdit() {
+  const before = studio.editBefore;
+  studio.editBefore = null;
+  if (!before || JSON.stringify(before.values) === JSON.stringify(studio.values)) return;
+  pushUndo({ server: false, before, after: snapshot() });
+}
+
+function pushUndo(entry) {
+  studio.undo.push(entry);
+  if (studio.undo.length > 200) studio.undo.shift();
+  studio.redo = [];
+  showUndo();
+}
+
+/// Runs a timeline edit on the server as one undo step (the view around it is restored too).
+async function timelineEdit(request) {
+  const before = snapshot();
+  const res = await request();
+  await loadState(await res.json());
+  return (after) => pushUndo({ server: true, before, after: after || snapshot() });
+}
+
+async function undo() {
+  const e = studio.undo.pop();
+  if (!e) return message("nothing to undo");
+  try {
+    if (e.server) await loadState(await (await api("/api/undo", { method: "POST" })).json());
+  } catch (err) {
+    studio.undo.push(e);
+    throw err;
+  }
+  studio.redo.push(e);
+  showUndo();
+  await restore(e.before);
+  message("undone");
+}
+
+async function redo() {
+  const e = studio.redo.pop();
+  if (!e) return message("nothing to redo");
+  try {
+    if (e.server) await loadState(await (await api("/api/redo", { method: "POST" })).json());
+  } catch (err) {
+    studio.redo.push(e);
+    throw err;
+  }
+  studio.undo.push(e);
+  showUndo();
+  await restore(e.after);
+  message("redone");
+}
+
+function showUndo() {
+  $("undo").disabled = !studio.undo.length;
+  $("redo").disabled = !studio.redo.length;
+}
+
+// ---- keys ----
+
+/// The key the key buttons act on at the scrubber's frame: one there, or on the last frame a
+/// key past the end (w-sweep's 180 is drawn at 179).
+function keyAtFrame(f) {
+  const keys = studio.state.keyFrames;
+  if (keys.includes(f)) return f;
+  const near = keys.filter((k) => Math.round(k) === f || (f === studio.state.frames - 1 && k > f));
+  return near.length ? near[near.length - 1] : null;
+}
+
 async function addKey() {
   const f = studio.frame;
-  const res = await api(`/api/key?frame=${f}&interp=${$("interp").value}`, {
-    method: "POST", body: capturedKeys(), headers: { "Content-Type": "text/plain" },
-  });
-  await loadState(await res.json());
-  message(`key at frame ${f}`);
+  const commit = await timelineEdit(() => api(`/api/key?frame=${f}&interp=${$("interp").value}`, {
+    method: "POST", body: keyingLines(), headers: { "Content-Type": "text/plain" },
+  }));
+  commit();
+  const skipped = studio.state.skipped || [];
+  message(`key at frame ${f}` + (skipped.length ? ` (not keyed, driven by a formula or audio: ${skipped.join(", ")})` : ""));
 }
 
 async function deleteKey() {
-  const res = await api(`/api/key/delete?frame=${studio.frame}`, { method: "POST" });
-  await loadState(await res.json());
-  message(`deleted the keys at frame ${studio.frame}`);
+  const k = keyAtFrame(studio.frame);
+  if (k === null) return message(`no key at frame ${studio.frame}`, true);
+  const commit = await timelineEdit(() => api(`/api/key/delete?frame=${k}`, { method: "POST" }));
   await gotoFrame(studio.frame);
+  commit();
+  message(`deleted the keys at frame ${k}`);
 }
 
 async function moveKey() {
-  const to = Number($("moveTo").value);
-  const res = await api(`/api/key/move?from=${studio.frame}&to=${to}`, { method: "POST" });
-  await loadState(await res.json());
-  message(`moved the keys at frame ${studio.frame} to ${to}`);
+  const raw = $("moveTo").value.trim();
+  const to = Number(raw);
+  if (raw === "" || !Number.isInteger(to) || to < 0) return message("Move key to: type the frame to move the key to", true);
+  const k = keyAtFrame(studio.frame);
+  if (k === null) return message(`no key at frame ${studio.frame}`, true);
+  const commit = await timelineEdit(() => api(`/api/key/move?from=${k}&to=${to}`, { method: "POST" }));
   await gotoFrame(to);
+  commit();
+  message(`moved the keys at frame ${k} to ${to}`);
 }
 
 async function setLength() {
-  const res = await api(`/api/length?fps=${$("fps").value}&frames=${$("frames").value}`, { method: "POST" });
-  await loadState(await res.json());
+  const commit = await timelineEdit(() => api(`/api/length?fps=${$("fps").value}&frames=${$("frames").value}`, { method: "POST" }));
   await gotoFrame(Math.min(studio.frame, studio.state.frames - 1));
+  commit();
 }
 
+/// Saves; another existing file is overwritten only after the user says so.
 async function save() {
-  const res = await api("/api/save?path=" + encodeURIComponent($("saveName").value), { method: "POST" });
+  const name = $("saveName").value;
+  let res = await api("/api/save?path=" + encodeURIComponent(name), { method: "POST", allow: [409] });
+  if (res.status === 409) {
+    if (!window.confirm(`${name} exists. Overwrite it?`)) return message("not saved");
+    res = await api("/api/save?overwrite=1&path=" + encodeURIComponent(name), { method: "POST" });
+  }
   const j = await res.json();
+  await loadState();
   message("saved " + j.saved);
   document.body.dataset.saved = j.saved;
 }
 
 async function openFile() {
   const res = await api("/api/open?path=" + encodeURIComponent($("openName").value), { method: "POST" });
+  if (studio.state.dirty && !window.confirm("The timeline has unsaved changes. Open another file anyway?")) return;
   $("saveName").value = "";
   $("videoName").value = "";
   studio.touched.clear();
+  studio.undo = [];
+  studio.redo = [];
+  showUndo();
   await loadState(await res.json());
   await gotoFrame(0);
 }
@@ -572,6 +758,7 @@ async function renderVideo() {
   const q = "save=" + encodeURIComponent($("saveName").value) + "&output=" + encodeURIComponent($("videoName").value) +
     ($("videoPreview").checked ? "&preview=1" : "");
   await api("/api/video?" + q, { method: "POST" });
+  await loadState();
   message("saved " + $("saveName").value + "; rendering " + $("videoName").value + " in the background");
   await pollJobs();
 }
@@ -582,8 +769,45 @@ function on(id, ev, f) {
   $(id).addEventListener(ev, (e) => Promise.resolve(f(e)).catch(fail));
 }
 
+// ---- keyboard shortcuts ----
+
+const SHORTCUTS = "Space play/pause · ←/→ a frame (Shift: 10) · Home/End · I add key · Delete delete key · " +
+  "Ctrl+Z undo · Ctrl+Shift+Z redo · Ctrl+S save";
+
+function onKey(ev) {
+  const typing = ev.target.closest && ev.target.closest("input:not([type=range]):not([type=radio]):not([type=checkbox]), select, textarea");
+  const ctrl = ev.ctrlKey || ev.metaKey;
+  const k = ev.key;
+  let act = null;
+  if (typing && !(ctrl && (k === "s" || k === "S"))) return;  // a field's own keys (its text's undo too)
+  if (ctrl && (k === "z" || k === "Z")) act = ev.shiftKey ? redo : undo;
+  else if (ctrl && (k === "y" || k === "Y")) act = redo;
+  else if (ctrl && (k === "s" || k === "S")) act = save;
+  else if (ctrl || ev.altKey) return;
+  else if (k === " ") act = play;
+  else if (k === "ArrowLeft" || k === "ArrowRight") {
+    const step = (k === "ArrowLeft" ? -1 : 1) * (ev.shiftKey ? 10 : 1);
+    act = () => { stopPlaying(); return gotoFrame(studio.frame + step); };
+  } else if (k === "Home") act = () => { stopPlaying(); return gotoFrame(0); };
+  else if (k === "End") act = () => { stopPlaying(); return gotoFrame(studio.state.frames - 1); };
+  else if (k === "i" || k === "I") act = addKey;
+  else if (k === "Delete" || k === "Backspace") act = deleteKey;
+  if (!act) return;
+  ev.preventDefault();
+  Promise.resolve(act()).catch(fail);
+}
+
 async function main() {
   await loadState();
+  showUndo();
+  document.addEventListener("keydown", onKey);
+  $("shortcuts").title = SHORTCUTS;
+  // Leaving with unsaved timeline edits asks first (the browser's own prompt).
+  window.addEventListener("beforeunload", (ev) => {
+    if (!studio.state || !studio.state.dirty) return;
+    ev.preventDefault();
+    ev.returnValue = "";
+  });
   buildControls();
   setupCanvas();
   on("scrub", "input", () => gotoFrame(Number($("scrub").value)));
@@ -595,6 +819,8 @@ async function main() {
   on("save", "click", save);
   on("open", "click", openFile);
   on("play", "click", play);
+  on("undo", "click", undo);
+  on("redo", "click", redo);
   on("video", "click", renderVideo);
   await gotoFrame(0);
   await pollJobs();

@@ -1,0 +1,241 @@
+#include "studio/source_patch.h"
+
+#include <algorithm>
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "core/error.h"
+#include "scene/params.h"
+#include "studio/edit_timeline.h"
+#include "studio/session.h"
+
+namespace j4d::studio {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The text as lines with their byte offsets, and the questions patching asks of them.
+struct Lines {
+    const std::string& text;
+    std::vector<size_t> start;  // start[i] = offset of line i; start.back() = text.size()
+
+    explicit Lines(const std::string& t) : text(t) {
+        start.push_back(0);
+        for (size_t i = 0; i < t.size(); ++i)
+            if (t[i] == '\n') start.push_back(i + 1);
+        if (start.back() != t.size()) start.push_back(t.size());
+    }
+    int count() const { return int(start.size()) - 1; }
+    size_t at(int line) const { return start[size_t(std::min(line, count()))]; }
+    std::string_view line(int i) const {
+        std::string_view v(text.data() + start[size_t(i)], start[size_t(i) + 1] - start[size_t(i)]);
+        while (!v.empty() && (v.back() == '\n' || v.back() == '\r')) v.remove_suffix(1);
+        return v;
+    }
+    int indent(int i) const {
+        auto v = line(i);
+        int n = 0;
+        while (n < int(v.size()) && v[size_t(n)] == ' ') ++n;
+        return n;
+    }
+    bool blankOrComment(int i) const {
+        auto v = line(i);
+        size_t n = v.find_first_not_of(' ');
+        return n == std::string_view::npos || v[n] == '#';
+    }
+    /// The byte range of a block-mapping entry whose key starts line keyLine at column keyCol:
+    /// the key's line and every deeper line after it, up to its last content line (comments
+    /// after that belong to what follows).
+    std::pair<size_t, size_t> entry(int keyLine, int keyCol) const {
+        int last = keyLine;
+        for (int l = keyLine + 1; l < count(); ++l) {
+            if (blankOrComment(l)) continue;
+            if (indent(l) <= keyCol) break;
+            last = l;
+        }
+        return {at(keyLine), at(last + 1)};
+    }
+    /// The end of the scalar that starts at (line, col): a quoted one at its closing quote,
+    /// a plain one before a comment or the line's end.
+    size_t scalarEnd(int lineNo, int col) const {
+        auto v = line(lineNo);
+        size_t i = size_t(col);
+        if (i < v.size() && (v[i] == '"' || v[i] == '\'')) {
+            char q = v[i];
+            for (size_t j = i + 1; j < v.size(); ++j) {
+                if (q == '"' && v[j] == '\\') {
+                    ++j;
+                    continue;
+                }
+                if (v[j] == q) {
+                    if (q == '\'' && j + 1 < v.size() && v[j + 1] == '\'') {
+                        ++j;
+                        continue;
+                    }
+                    return start[size_t(lineNo)] + j + 1;
+                }
+            }
+            return start[size_t(lineNo)] + v.size();
+        }
+        size_t end = v.size();
+        for (size_t j = i; j + 1 < v.size(); ++j)
+            if (v[j] == ' ' && v[j + 1] == '#') {
+                end = j;
+                break;
+            }
+        while (end > i && v[end - 1] == ' ') --end;
+        return start[size_t(lineNo)] + end;
+    }
+};
+
+struct Edit {
+    size_t begin, end;
+    std::string text;
+};
+
+std::string apply(const std::string& text, std::vector<Edit> edits) {
+    std::stable_sort(edits.begin(), edits.end(), [](const Edit& a, const Edit& b) { return a.begin < b.begin; });
+    std::string out;
+    size_t at = 0;
+    for (const Edit& e : edits) {
+        out.append(text, at, e.begin - at);
+        out += e.text;
+        at = e.end;
+    }
+    out.append(text, at, std::string::npos);
+    return out;
+}
+
+/// The top-level entry named `name`: its key and value nodes (null nodes when absent).
+std::pair<YAML::Node, YAML::Node> topEntry(const YAML::Node& root, const std::string& name) {
+    for (auto it = root.begin(); it != root.end(); ++it)
+        if (it->first.IsScalar() && it->first.Scalar() == name) return {it->first, it->second};
+    return {YAML::Node(YAML::NodeType::Undefined), YAML::Node(YAML::NodeType::Undefined)};
+}
+
+std::string fpsText(const EditTimeline& e) {
+    if (e.fpsNum > 0) return e.fpsDen == 1 ? fmt::format("{}", e.fpsNum) : fmt::format("{}/{}", e.fpsNum, e.fpsDen);
+    return fmt::format("{}", e.fps);
+}
+
+std::string trackText(const EditTrack& t, const std::string& name, int indent) {
+    return std::string(size_t(indent), ' ') + name + ":\n" + trackKeysYaml(t, indent + 2);
+}
+
+}  // namespace
+
+std::string patchSource(const EditTimeline& e) {
+    const std::string& text = e.source;
+    const Lines lines(text);
+    const YAML::Node root = YAML::Load(text);
+    std::vector<Edit> edits;
+
+    // The line where new top-level entries go: before the first one (after the file's header).
+    size_t firstEntry = text.size();
+    for (auto it = root.begin(); it != root.end(); ++it)
+        firstEntry = std::min(firstEntry, lines.at(it->first.Mark().line));
+
+    if (e.lengthEdited) {
+        auto [fpsKey, fps] = topEntry(root, "fps");
+        if (fps && fps.IsScalar())
+            edits.push_back({lines.at(fps.Mark().line) + size_t(fps.Mark().column),
+                             lines.scalarEnd(fps.Mark().line, fps.Mark().column), fpsText(e)});
+        else
+            edits.push_back({firstEntry, firstEntry, "fps: " + fpsText(e) + "\n"});
+        auto [framesKey, frames] = topEntry(root, "frames");
+        auto [durKey, dur] = topEntry(root, "duration");
+        if (frames && frames.IsScalar())
+            edits.push_back({lines.at(frames.Mark().line) + size_t(frames.Mark().column),
+                             lines.scalarEnd(frames.Mark().line, frames.Mark().column), fmt::format("{}", e.frames)});
+        else if (dur && dur.IsScalar())
+            edits.push_back({lines.at(durKey.Mark().line) + size_t(durKey.Mark().column),
+                             lines.scalarEnd(dur.Mark().line, dur.Mark().column), fmt::format("frames: {}", e.frames)});
+        else
+            edits.push_back({firstEntry, firstEntry, fmt::format("frames: {}\n", e.frames)});
+    }
+
+    // The tracks as the file has them: canonical path -> (key as written, byte range).
+    auto [tracksKey, tracks] = topEntry(root, "tracks");
+    std::vector<std::string> inFile;
+    size_t appendAt = text.size();
+    int trackIndent = 2;
+    bool block = tracksKey && (!tracks || tracks.IsNull() ||
+                               (tracks.IsMap() && tracks.Style() == YAML::EmitterStyle::Block && tracks.size() > 0));
+    if (block && tracks && tracks.IsMap()) {
+        for (auto it = tracks.begin(); it != tracks.end(); ++it) {
+            const YAML::Mark m = it->first.Mark();
+            if (lines.indent(m.line) != m.column) block = false;
+        }
+    }
+    if (block && e.tracks.empty()) {
+        // Every track deleted: `tracks:` goes too (an empty one is not a list of tracks).
+        auto [begin, end] = lines.entry(tracksKey.Mark().line, tracksKey.Mark().column);
+        edits.push_back({begin, end, ""});
+    } else if (block) {
+        appendAt = lines.at(tracksKey.Mark().line + 1);
+        if (tracks && tracks.IsMap()) {
+            for (auto it = tracks.begin(); it != tracks.end(); ++it) {
+                const YAML::Mark m = it->first.Mark();
+                auto [begin, end] = lines.entry(m.line, m.column);
+                trackIndent = m.column;
+                appendAt = end;
+                auto target = resolveParam(it->first.Scalar());
+                const std::string path = target ? target->path : it->first.Scalar();
+                inFile.push_back(path);
+                auto t = std::find_if(e.tracks.begin(), e.tracks.end(), [&](const EditTrack& x) { return x.path == path; });
+                if (t == e.tracks.end())
+                    edits.push_back({begin, end, ""});
+                else if (t->edited)
+                    edits.push_back({begin, end, trackText(*t, it->first.Scalar(), m.column)});
+            }
+        }
+    }
+    std::string added;
+    for (const EditTrack& t : e.tracks)
+        if (std::find(inFile.begin(), inFile.end(), t.path) == inFile.end())
+            added += trackText(t, t.path, trackIndent);
+    if (!tracksKey) {
+        if (!added.empty()) {
+            std::string section = text.empty() || text.back() == '\n' ? "" : "\n";
+            section += "tracks:\n";
+            section += added;
+            edits.push_back({text.size(), text.size(), std::move(section)});
+        }
+    } else if (block) {
+        if (!added.empty() && !e.tracks.empty()) {
+            if (appendAt == text.size() && !text.empty() && text.back() != '\n') added = "\n" + added;
+            edits.push_back({appendAt, appendAt, added});
+        }
+    } else {
+        // `tracks: {...}` in flow style: the whole entry is written afresh, in block style.
+        for (const EditTrack& t : e.tracks)
+            if (t.driven)
+                throw RuntimeError("cannot save: the file writes its tracks in flow style ({...}) and has formula or "
+                                   "audio tracks; write them in block style to edit it in the studio");
+        auto [begin, end] = lines.entry(tracksKey.Mark().line, tracksKey.Mark().column);
+        std::string all = "tracks:\n";
+        for (const EditTrack& t : e.tracks) all += trackText(t, t.path, 2);
+        edits.push_back({begin, end, e.tracks.empty() ? "" : all});
+    }
+    return apply(text, std::move(edits));
+}
+
+std::string relocateReferences(const std::string& text, const fs::path& fromDir, const fs::path& toDir) {
+    if (fs::weakly_canonical(fromDir) == fs::weakly_canonical(toDir)) return text;
+    const Lines lines(text);
+    const YAML::Node root = YAML::Load(text);
+    std::vector<Edit> edits;
+    for (const char* name : {"scene", "audio"}) {
+        auto [key, value] = topEntry(root, name);
+        if (!value || !value.IsScalar() || value.Scalar().empty()) continue;
+        fs::path file = fs::path(value.Scalar());
+        if (file.is_relative()) file = fromDir / file;
+        std::string moved = fs::relative(fs::weakly_canonical(file), fs::weakly_canonical(toDir)).string();
+        edits.push_back({lines.at(value.Mark().line) + size_t(value.Mark().column),
+                         lines.scalarEnd(value.Mark().line, value.Mark().column), jsonString(moved)});
+    }
+    return apply(text, std::move(edits));
+}
+
+}  // namespace j4d::studio
