@@ -42,6 +42,22 @@ camera: {position: [0, 0, 3, 0], fov: 40}
 image: {width: 320, height: 180}
 """
 
+SHOT_TIMELINE = """# the figure-5 set, turned once around it and into w
+fps: 30
+frames: 60
+fractal: {mu: [-0.803762, -0.40615, 0, 0], max_iterations: 8}
+camera: {position: [0, 0.4, 3, 0], target: [0, 0, 0, 0], fov: 40}
+image: {width: 640, height: 360}
+tracks:
+  camera.rotate.xz:
+    - {frame: 0, value: 0, interp: smooth}
+    - {frame: 30, value: 40}
+    - {frame: 59, value: 80}
+  camera.rotate.xw:
+    - {frame: 0, value: 0, interp: linear}
+    - {frame: 59, value: -30}
+"""
+
 
 def main():
     if len(sys.argv) != 3:
@@ -358,7 +374,14 @@ def main():
 
         shot = os.environ.get("J4D_STUDIO_SCREENSHOT")
         if shot:
+            # A timeline worth looking at, opened from the page, keyed and scrubbed.
+            with open(os.path.join(folder, "flight.yaml"), "w") as f:
+                f.write(SHOT_TIMELINE)
+            set_id("openName", "flight.yaml")
+            driver.find_element(By.ID, "open").click()
+            wait("studio.state.file === 'flight.yaml'", "the screenshot's timeline")
             goto(20)
+            drag(30, 10)
             js("message('')")
             driver.save_screenshot(shot)
             print("screenshot:", shot)

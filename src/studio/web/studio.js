@@ -460,7 +460,8 @@ function showTimeline() {
     marks.append(m);
   }
   $("tracks").textContent = st.tracks
-    .map((t) => t.path + ": " + t.keys.map((k) => `${k.frame}(${k.interp})`).join(" "))
+    .map((t) => t.path + ": " + (t.driven && !t.keys.length ? "(formula or audio, kept as written)" :
+      t.keys.map((k) => `${k.frame}(${k.interp})`).join(" ") + (t.driven ? " + formula" : "")))
     .join("\n");
   for (const w of st.warnings) message(w, false);
 }
