@@ -63,7 +63,7 @@ def main():
     if len(sys.argv) != 3:
         print(__doc__)
         return 2
-    exe = os.path.abspath(sys.argv[1])
+    exe, source = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
     chromium = shutil.which("chromium") or shutil.which("chromium-browser")
     driver_bin = shutil.which("chromedriver") or (
         "/usr/bin/chromedriver" if os.path.exists("/usr/bin/chromedriver") else None
@@ -371,6 +371,31 @@ def main():
         before = js("return studio.gen")
         drag(-20, 0)
         check(js("return studio.drawnFull") > before, "the first tab still draws after the second one did")
+
+        # ---- a timeline with a soundtrack, formula and audio tracks opens, is keyed, saves them ----
+        for name in ("music.yaml", "music.flac"):
+            shutil.copy(os.path.join(source, "timelines", name), folder)
+        set_id("openName", "music.yaml")
+        driver.find_element(By.ID, "open").click()
+        wait("studio.state.file === 'music.yaml' && !studio.pumping", "music.yaml to open")
+        settled()
+        check(js("return document.getElementById('message').className") != "error" and
+              js("return studio.state.tracks.filter((t) => t.driven).length") == 6,
+              "a timeline with a soundtrack and formula and audio tracks opens (its 6 driven tracks listed)")
+        goto(60)
+        js("document.getElementById('keyingSet').value = 'camera'")
+        driver.find_element(By.ID, "addKey").click()
+        wait("studio.state.keyFrames.includes(60)", "the key at 60")
+        check("camera.fov" in js("return document.getElementById('message').textContent"),
+              "the key skips the audio-driven fov and says so")
+        set_id("saveName", "music-keyed.yaml")
+        driver.find_element(By.ID, "save").click()
+        wait("document.body.dataset.saved === 'music-keyed.yaml'", "the save")
+        saved = open(os.path.join(folder, "music-keyed.yaml")).read()
+        original = open(os.path.join(folder, "music.yaml")).read()
+        kept = [line for line in original.splitlines(True) if "expr:" in line or "audio" in line or "add:" in line]
+        check(len(kept) >= 6 and all(line in saved for line in kept),
+              "the save keeps the soundtrack and the formula and audio tracks as written (%d lines)" % len(kept))
 
         shot = os.environ.get("J4D_STUDIO_SCREENSHOT")
         if shot:

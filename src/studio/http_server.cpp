@@ -148,7 +148,8 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
                 throw InputError({"request", 0, 0}, "gen", "expected a whole number from 1");
             const uint64_t gen = uint64_t(g);
             const std::string client = param(req, "client", false);
-            if (client.size() > 64 || client.find_first_not_of("0123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ-_") != std::string::npos)
+            static const char* const ID_CHARS = "0123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ-_";
+            if (client.size() > 64 || client.find_first_not_of(ID_CHARS) != std::string::npos)
                 throw InputError({"request", 0, 0}, "client", "expected up to 64 letters, digits, - or _");
             std::string quality = param(req, "quality");
             if (quality != "draft" && quality != "full")
