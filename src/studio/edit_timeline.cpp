@@ -8,6 +8,7 @@
 #include "scene/params.h"
 #include "studio/source_patch.h"
 #include "timeline/scene_doc.h"
+#include "timeline/yaml_writer.h"
 
 namespace j4d::studio {
 
