@@ -17,6 +17,7 @@
 #include "studio/edit_timeline.h"
 #include "studio/session.h"
 #include "timeline/timeline.h"
+#include "timeline/yaml_writer.h"
 #include "util.h"
 
 using namespace j4d;

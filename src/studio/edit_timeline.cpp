@@ -16,11 +16,9 @@ namespace {
 
 const SourceLoc STUDIO{"studio", 0, 0};
 
+/// One number, or a flow list of them, through the one YAML writer.
 std::string numbers(const std::vector<double>& v) {
-    if (v.size() == 1) return fmt::format("{}", v[0]);
-    std::string s = "[";
-    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt::format("{}", v[i]);
-    return s + "]";
+    return v.size() == 1 ? yamlNumber(v[0]) : yamlList(v);
 }
 
 /// Replaces every occurrence of `from` in s with `to`.
@@ -95,11 +93,13 @@ std::string trackKeysYaml(const EditTrack& t, int indent) {
     const std::string pad(size_t(indent), ' ');
     std::string out;
     for (const EditKey& k : t.keys) {
-        out += pad + fmt::format("- {{frame: {}, value: {}, interp: {}", k.frame, t.isEnum ? k.choice : numbers(k.value),
-                                 toString(t.isEnum ? Interp::Step : k.interp));
-        if (!k.out.empty()) out += ", out: " + numbers(k.out);
-        if (!k.in.empty()) out += ", in: " + numbers(k.in);
-        out += "}\n";
+        std::vector<std::pair<std::string, std::string>> fields = {
+            {"frame", yamlNumber(k.frame)},
+            {"value", t.isEnum ? k.choice : numbers(k.value)},
+            {"interp", toString(t.isEnum ? Interp::Step : k.interp)}};
+        if (!k.out.empty()) fields.emplace_back("out", numbers(k.out));
+        if (!k.in.empty()) fields.emplace_back("in", numbers(k.in));
+        out += pad + "- " + yamlFlowMap(fields) + "\n";
     }
     return out;
 }

@@ -187,11 +187,15 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
     auto stateReply = [&session](httplib::Response& res) { res.set_content(session.stateJson(), "application/json"); };
     svr.Post("/api/key", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
-            auto skipped = session.setKeys(number(req, "frame"), bodyLines(req.body), parseInterpName(param(req, "interp")));
+            auto skipped =
+                session.setKeys(number(req, "frame"), bodyLines(req.body), parseInterpName(param(req, "interp")));
             std::string state = session.stateJson();
             state.pop_back();
             state += ",\"skipped\":[";
-            for (size_t i = 0; i < skipped.size(); ++i) state += (i ? "," : "") + jsonString(skipped[i]);
+            for (size_t i = 0; i < skipped.size(); ++i) {
+                if (i) state += ',';
+                state += jsonString(skipped[i]);
+            }
             res.set_content(state + "]}", "application/json");
         });
     });

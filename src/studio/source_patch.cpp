@@ -8,6 +8,7 @@
 #include "scene/params.h"
 #include "studio/edit_timeline.h"
 #include "studio/session.h"
+#include "timeline/yaml_writer.h"
 
 namespace j4d::studio {
 
@@ -116,7 +117,7 @@ std::pair<YAML::Node, YAML::Node> topEntry(const YAML::Node& root, const std::st
 
 std::string fpsText(const EditTimeline& e) {
     if (e.fpsNum > 0) return e.fpsDen == 1 ? fmt::format("{}", e.fpsNum) : fmt::format("{}/{}", e.fpsNum, e.fpsDen);
-    return fmt::format("{}", e.fps);
+    return yamlNumber(e.fps);
 }
 
 std::string trackText(const EditTrack& t, const std::string& name, int indent) {
