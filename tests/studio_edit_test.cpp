@@ -59,7 +59,7 @@ std::vector<std::string> commentLines(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("Add key on an untouched camera keeps frame 0; a new track is pinned at the frames keyed before",
+TEST_CASE("Add key on an untouched camera keeps frame 0 and a new track is pinned at the frames keyed before",
           "[studio]") {
     test::TempDir dir("studio-keys");
     test::writeText(dir / "t.yaml", "fps: 30\nframes: 60\nfractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 48, height: 27}\n");
@@ -87,7 +87,7 @@ TEST_CASE("Add key on an untouched camera keeps frame 0; a new track is pinned a
     CHECK(compileTimeline(e.toYaml(), "t.yaml").frameScene(0).camera.fov == 30);
 }
 
-TEST_CASE("each page load has its own render counter; a stale or bad one does not poison the session", "[studio]") {
+TEST_CASE("each page load has its own render counter and a stale or bad one does not poison the session", "[studio]") {
     test::TempDir dir("studio-clients");
     test::writeText(dir / "t.yaml", "fps: 10\nframes: 4\nimage: {width: 32, height: 18}\n");
     Session session(dir.path, dir / "t.yaml", J4D_BINARY, 1);
