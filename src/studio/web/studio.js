@@ -576,9 +576,11 @@ function pushUndo(entry) {
 
 /// Runs a timeline edit on the server as one undo step (the view around it is restored too).
 async function timelineEdit(request) {
-  const before = snapshot();
+  const before = snapshot(), version = studio.state.version;
   const res = await request();
   await loadState(await res.json());
+  // No step when the server changed nothing (the same length set again).
+  if (studio.state.version === version) return () => {};
   return (after) => pushUndo({ server: true, before, after: after || snapshot() });
 }
 
