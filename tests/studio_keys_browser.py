@@ -4,8 +4,8 @@
 Usage: studio_keys_browser.py JULIA4D_BINARY SOURCE_DIR
 
 Checks, against the real server and the real page at 1280x720:
-  - keying sets: key at 0 with the camera untouched, drag, key at 30, key at 59, save: frames 0
-    and 30 of the saved file, rendered by `julia4d render` of `julia4d sample`, equal the views
+  - keying sets: key at 0 with the camera untouched, drag, key at 30, key at 59, save: frames 0,
+    30 and 59 of the saved file, rendered by `julia4d render` of `julia4d sample`, equal the views
     keyed there byte for byte; the file's comments survive the save;
   - reload and a second tab draw at once; a bad (gen=-1) or stale counter is refused with 400
     and the page still draws;
@@ -219,6 +219,7 @@ def main():
         driver.find_element(By.ID, "addKey").click()
         wait("studio.state.keyFrames.join() === '0,30'", "the key at 30")
         goto(59)
+        _, _, view59 = canvas_rgb()
         driver.find_element(By.ID, "addKey").click()
         wait("studio.state.keyFrames.join() === '0,30,59'", "the key at 59")
         set_id("saveName", "keyed.yaml")
@@ -227,7 +228,7 @@ def main():
         text = open(os.path.join(folder, "keyed.yaml")).read()
         check("# the keys browser test's timeline: a comment the studio must keep\n" in text and "fps: 30   # the rate\n" in text
               and "# the constant" in text, "the save keeps the file's comments and layout")
-        for frame, view in [(0, view0), (30, view30)]:
+        for frame, view in [(0, view0), (30, view30), (59, view59)]:
             w, h, ref = render_saved("keyed.yaml", frame)
             diff = sum(1 for a, b in zip(view, ref) if a != b)
             check((w, h) == (320, 180) and diff == 0 and len(view) == len(ref),
