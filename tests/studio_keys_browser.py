@@ -334,6 +334,23 @@ def main():
         wait("document.getElementById('message').textContent === 'not saved'", "the refusal")
         check(open(os.path.join(folder, "other.yaml")).read() == "# someone else's file\n", "declined: the other file is untouched")
         check(js("return document.body.dataset.dirty") == "1", "the page knows its edits are unsaved")
+        # "Render video" saves first: over another file it asks too.
+        set_id("videoName", "v.mp4")
+        driver.find_element(By.ID, "video").click()
+        alert = None
+        end = time.time() + 10
+        while time.time() < end and alert is None:
+            try:
+                alert = driver.switch_to.alert
+                alert_text = alert.text
+            except NoAlertPresentException:
+                alert = None
+                time.sleep(0.05)
+        check(alert is not None and "other.yaml" in alert_text, "Render video saving over another file asks first")
+        alert.dismiss()
+        wait("document.getElementById('message').textContent === 'not saved, no video'", "the refusal")
+        check(open(os.path.join(folder, "other.yaml")).read() == "# someone else's file\n" and
+              not os.path.exists(os.path.join(folder, "v.mp4")), "declined: no save, no video")
 
         # ChromeDriver accepts a beforeunload prompt by itself on navigation, so the page's handler
         # is asked directly: it cancels the unload (the browser then asks) while edits are unsaved.

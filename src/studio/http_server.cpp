@@ -94,6 +94,15 @@ void guarded(httplib::Response& res, F&& f) {
     }
 }
 
+/// 409: the page asks the user, then sends overwrite=1.
+void askOverwrite(httplib::Response& res, const std::string& name) {
+    std::string text = "\"";
+    text += name;
+    text += "\" exists: overwrite it?\n";
+    res.status = 409;
+    res.set_content(text, "text/plain");
+}
+
 }  // namespace
 
 void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& token) {
@@ -236,8 +245,7 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
         guarded(res, [&] {
             // Another existing file is overwritten only when the page says so (after asking).
             if (param(req, "overwrite", false) != "1" && session.wouldOverwrite(param(req, "path"))) {
-                res.status = 409;
-                res.set_content("\"" + param(req, "path") + "\" exists: overwrite it?\n", "text/plain");
+                askOverwrite(res, param(req, "path"));
                 return;
             }
             std::string saved = session.save(param(req, "path"));
@@ -252,6 +260,11 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
     });
     svr.Post("/api/video", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
+            // The video saves first: over another existing file only when the page says so.
+            if (param(req, "overwrite", false) != "1" && session.wouldOverwrite(param(req, "save"))) {
+                askOverwrite(res, param(req, "save"));
+                return;
+            }
             int id = session.startVideo(param(req, "save"), param(req, "output"), param(req, "preview", false) == "1");
             res.set_content(fmt::format("{{\"job\":{}}}", id), "application/json");
         });

@@ -760,7 +760,11 @@ async function pollJobs() {
 async function renderVideo() {
   const q = "save=" + encodeURIComponent($("saveName").value) + "&output=" + encodeURIComponent($("videoName").value) +
     ($("videoPreview").checked ? "&preview=1" : "");
-  await api("/api/video?" + q, { method: "POST" });
+  const res = await api("/api/video?" + q, { method: "POST", allow: [409] });
+  if (res.status === 409) {
+    if (!window.confirm(`${$("saveName").value} exists. Overwrite it?`)) return message("not saved, no video");
+    await api("/api/video?overwrite=1&" + q, { method: "POST" });
+  }
   await loadState();
   message("saved " + $("saveName").value + "; rendering " + $("videoName").value + " in the background");
   await pollJobs();
