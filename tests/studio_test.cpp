@@ -105,14 +105,8 @@ TEST_CASE("every shipped timeline survives the studio's YAML round trip bit for 
     for (const auto& e : fs::directory_iterator(test::sourcePath("timelines"))) {
         if (e.path().extension() != ".yaml") continue;
         INFO(e.path().string());
+        // Formula, add and audio tracks and the soundtrack too (music.yaml): they are kept.
         Timeline original = loadTimeline(e.path().string());
-        bool formulas = !original.audioFile.empty();
-        for (const Track& t : original.tracks) formulas |= !t.expr.empty() || !t.add.empty() || t.isAudio;
-        if (formulas) {
-            // Not editable yet: refused with a clear error rather than losing tracks on save.
-            CHECK_THROWS_AS(EditTimeline::fromTimeline(original), InputError);
-            continue;
-        }
         EditTimeline edit = EditTimeline::fromTimeline(original);
         std::string yaml = edit.toYaml();
         Timeline compiled = compileTimeline(yaml, "studio.yaml");

@@ -1,6 +1,8 @@
 #include "studio/edit_timeline.h"
 
 #include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <fmt/format.h>
 #include <sstream>
 #include <sys/mman.h>
@@ -30,6 +32,28 @@ std::string replaceAll(std::string s, const std::string& from, const std::string
     return s;
 }
 
+/// A formula as a YAML double-quoted scalar.
+std::string quoted(const std::string& s) {
+    std::string out = "\"";
+    for (unsigned char c : s) {
+        if (c == '"' || c == '\\')
+            out += '\\', out += char(c);
+        else if (c < 0x20 || c == 0x7f)
+            out += fmt::format("\\x{:02x}", c);
+        else
+            out += char(c);
+    }
+    return out + "\"";
+}
+
+/// One formula, or a list of them (one per component of a vector key).
+std::string formulas(const std::vector<std::string>& f, bool list) {
+    if (!list) return quoted(f[0]);
+    std::string s = "[";
+    for (size_t i = 0; i < f.size(); ++i) s += (i ? ", " : "") + quoted(f[i]);
+    return s + "]";
+}
+
 }  // namespace
 
 void applyRequestLine(SceneDoc& doc, const std::string& key, const std::string& value, int line) {
@@ -51,14 +75,8 @@ Interp parseInterpName(const std::string& name) {
 }
 
 EditTimeline EditTimeline::fromTimeline(const Timeline& tl) {
-    if (!tl.audioFile.empty())
-        throw InputError(tl.audioLoc, "audio",
-                         "the studio cannot edit a timeline with a soundtrack yet (saving would lose it)");
-    for (const Track& t : tl.tracks)
-        if (!t.expr.empty() || !t.add.empty() || t.isAudio)
-            throw InputError(t.loc, "tracks." + t.target.path,
-                             "the studio cannot edit formula or audio tracks yet (saving would lose them)");
     EditTimeline e;
+    if (!tl.audioFile.empty()) e.audio = std::filesystem::absolute(tl.audioFile).lexically_normal().string();
     e.base = tl.base.scene;
     e.fps = tl.fps;
     e.fpsNum = tl.fpsNum;
@@ -75,6 +93,12 @@ EditTimeline EditTimeline::fromTimeline(const Timeline& tl) {
                 k.out};
             et.keys.push_back(std::move(ek));
         }
+        for (const auto& x : t.expr) et.expr.push_back(x->text());
+        for (const auto& x : t.add) et.add.push_back(x->text());
+        et.isAudio = t.isAudio;
+        et.band = t.band;
+        et.audioLo = t.audioLo;
+        et.audioHi = t.audioHi;
         e.tracks.push_back(std::move(et));
     }
     return e;
@@ -88,7 +112,7 @@ EditTimeline EditTimeline::fromScene(const Scene& s, double fps, int frames) {
     return e;
 }
 
-std::string EditTimeline::toYaml() const {
+std::string EditTimeline::toYaml(const std::string& audioAs) const {
     std::ostringstream out;
     out << "# julia4d studio timeline: the base scene, then tracks of keys placed by frame\n";
     if (fpsNum > 0)
@@ -96,12 +120,37 @@ std::string EditTimeline::toYaml() const {
     else
         out << fmt::format("fps: {}\n", fps);
     out << fmt::format("frames: {}\n", frames);
+    if (!audio.empty()) {
+        // Plain when it is a plain path, as a user writes it; quoted otherwise.
+        const std::string name = audioAs.empty() ? audio : audioAs;
+        const bool plain = std::all_of(name.begin(), name.end(), [](char c) {
+            return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '/' || c == '_' || c == '-';
+        });
+        out << "audio: " << (plain && name[0] != '-' ? name : quoted(name)) << "\n";
+    }
     out << sceneToYaml(base);
     if (!tracks.empty()) out << "tracks:\n";
     for (const EditTrack& t : tracks) {
+        // A whole vector key takes a list of formulas; a number or one component takes one.
+        const auto target = resolveParam(t.path);
+        const bool list = target && targetWidth(*target) > 1;
+        const std::string add = t.add.empty() ? "" : ", add: " + formulas(t.add, list);
+        if (!t.expr.empty()) {
+            out << "  " << t.path << ": {expr: " << formulas(t.expr, list) << add << "}\n";
+            continue;
+        }
+        if (t.isAudio) {
+            out << "  " << t.path
+                << fmt::format(": {{audio: {{band: [{}, {}], attack: {}, release: {}, range: [{}, {}]}}{}}}\n",
+                               t.band.lo, t.band.hi, t.band.attack, t.band.release, numbers(t.audioLo),
+                               numbers(t.audioHi), add);
+            continue;
+        }
         out << "  " << t.path << ":\n";
+        if (!t.add.empty()) out << "    add: " << formulas(t.add, list) << "\n    keys:\n";
+        const char* indent = t.add.empty() ? "    " : "      ";
         for (const EditKey& k : t.keys) {
-            out << fmt::format("    - {{frame: {}, value: {}, interp: {}", k.frame,
+            out << indent << fmt::format("- {{frame: {}, value: {}, interp: {}", k.frame,
                                t.isEnum ? k.choice : numbers(k.value), toString(t.isEnum ? Interp::Step : k.interp));
             if (!k.out.empty()) out << ", out: " << numbers(k.out);
             if (!k.in.empty()) out << ", in: " << numbers(k.in);
@@ -143,6 +192,7 @@ void EditTimeline::setKeys(double frame, const std::vector<std::pair<std::string
             tracks.push_back(std::move(s));
             continue;
         }
+        if (!it->keyed()) continue;  // its formula or the soundtrack drives it
         EditKey& k = s.keys[0];
         auto pos = std::lower_bound(it->keys.begin(), it->keys.end(), frame,
                                     [](const EditKey& a, double f) { return a.frame < f; });
@@ -160,7 +210,7 @@ bool EditTimeline::deleteKeys(double frame) {
         std::erase_if(t.keys, [&](const EditKey& k) { return k.frame == frame; });
         any |= t.keys.size() != n;
     }
-    std::erase_if(tracks, [](const EditTrack& t) { return t.keys.empty(); });
+    std::erase_if(tracks, [](const EditTrack& t) { return t.keys.empty() && t.keyed(); });
     return any;
 }
 

@@ -11,6 +11,7 @@
 
 #include "math/interp.h"
 #include "scene/scene.h"
+#include "timeline/audio_track.h"
 #include "timeline/scene_doc.h"
 #include "timeline/timeline.h"
 
@@ -28,6 +29,15 @@ struct EditTrack {
     std::string path;  // canonical key path, e.g. "camera.position" or "fractal.mu.i"
     bool isEnum = false;
     std::vector<EditKey> keys;  // sorted by frame, no two at the same frame
+    // The other track forms (the timeline format's `expr`, `audio` and `add`), kept as text and
+    // numbers so that saving writes them back: a formula track has no keys.
+    std::vector<std::string> expr;  // one formula per component: the value is the formula
+    std::vector<std::string> add;   // formulas added to the value of any form
+    bool isAudio = false;           // the value follows a band of the soundtrack
+    AudioBand band;
+    std::vector<double> audioLo, audioHi;  // the range the band's 0..1 maps to
+    /// Keys can be set on it (not a formula or audio track).
+    bool keyed() const { return expr.empty() && !isAudio; }
 };
 
 struct EditTimeline {
@@ -36,21 +46,23 @@ struct EditTimeline {
     int fpsNum = 0, fpsDen = 1;  // the exact rate as loaded (30000/1001); 0 = write fps as a number
     int frames = 90;
     std::vector<EditTrack> tracks;
+    std::string audio;  // the soundtrack (`audio:`), an absolute path; "" = none
 
-    /// Throws InputError for what the studio cannot edit and would lose on saving: formula,
-    /// `add` and audio tracks, and a soundtrack.
+    /// Every track form and the soundtrack are kept (formula text as written).
     static EditTimeline fromTimeline(const Timeline& tl);
     /// A scene file opened in the studio: no tracks yet, `frames` long.
     static EditTimeline fromScene(const Scene& s, double fps = 30, int frames = 90);
 
-    /// The timeline as YAML in the documented format.
-    std::string toYaml() const;
+    /// The timeline as YAML in the documented format; `audioAs` is written as `audio:` (the
+    /// soundtrack's path relative to where the file goes; "" = the absolute `audio`).
+    std::string toYaml(const std::string& audioAs = "") const;
 
     /// Sets (or replaces) a key at `frame` on each path, creating tracks as needed. Values are
     /// YAML text as --set takes them ("[0, 0, 3, 0]", "0.5", "hybrid"); enum keys always step.
     /// Throws InputError (located at "studio") for an unknown path or a bad value.
     void setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values, Interp interp);
-    /// Removes every key at `frame` (tracks left without keys go too); false if there was none.
+    /// Formula and audio tracks take no keys: setKeys() leaves them as they are.
+    /// Removes every key at `frame` (keyed tracks left without keys go too); false if there was none.
     bool deleteKeys(double frame);
     /// Moves every key at `from` to `to`; throws InputError if a key already sits at `to`.
     bool moveKeys(double from, double to);

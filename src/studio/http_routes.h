@@ -13,4 +13,8 @@ class Session;
 /// Every route, answering for `session`; requests without `token` are answered 403.
 void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& token);
 
+/// The graph editor's, look panel's and track forms' routes (studio/http_editor.cpp); called by
+/// addStudioRoutes, behind its token check.
+void addEditorRoutes(httplib::Server& svr, Session& session);
+
 }  // namespace j4d::studio

@@ -247,7 +247,7 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
                                      });
         });
     });
-
+    addEditorRoutes(svr, session);
 }
 
 int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {

@@ -130,6 +130,8 @@ void Session::load(const std::string& path, bool walled) {
         Timeline tl = loadTimeline(path);
         if (walled && !tl.base.file.empty() && !isInside(m_root, tl.base.file))
             throw PathRefused("\"" + relative(full) + "\" uses a base scene outside the folder");
+        if (walled && !tl.audioFile.empty() && !isInside(m_root, tl.audioFile))
+            throw PathRefused("\"" + relative(full) + "\" uses a soundtrack outside the folder");
         tl.validateAllFrames();
         warnings = tl.warnings;
         next = EditTimeline::fromTimeline(tl);
@@ -336,7 +338,8 @@ std::string Session::save(const std::string& rel) {
     std::string yaml;
     {
         std::lock_guard lock(m_mutex);
-        yaml = m_edit.toYaml();
+        // The soundtrack is written relative to the saved file, as a user would write it.
+        yaml = m_edit.toYaml(m_edit.audio.empty() ? "" : fs::relative(m_edit.audio, full.parent_path()).string());
     }
     writeFileAtomic(full.string(), yaml);
     std::lock_guard lock(m_mutex);

@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/audio.h"
 #include "render/camera.h"
 #include "scene/scene.h"
 #include "studio/edit_timeline.h"
@@ -82,6 +83,19 @@ class Session {
     /// Asks running jobs to stop (SIGINT: they finish the frame and close the video) and waits.
     void stopJobs();
 
+    // The graph editor, the look panel and the track forms (studio/session_editor.cpp).
+    /// Applies `change` to a copy of the timeline and makes it current (it throws, and the old
+    /// timeline stays, when the change or the result is invalid).
+    void edit(const std::function<void(EditTimeline&)>& change);
+    /// Every track in full: keys with their bezier controls, formulas, audio bands.
+    std::string tracksJson();
+    /// Each numeric track's value at every frame, as the compiled timeline evaluates it.
+    std::string curvesJson();
+    /// The soundtrack's waveform (min and max per frame) and each audio track's envelope.
+    std::string audioJson();
+    /// The soundtrack's absolute path ("" = none).
+    std::string soundtrack();
+
   private:
     /// walled: the file came from a request, so what it references must be inside the folder.
     /// (The file named on the command line may use a base scene anywhere, like animate.)
@@ -98,6 +112,8 @@ class Session {
     EditTimeline m_edit;
     std::shared_ptr<const Timeline> m_compiled;
     std::vector<std::string> m_warnings;
+    std::shared_ptr<const AudioClip> m_clip;  // the soundtrack, decoded for its waveform
+    std::string m_clipFile;
 
     std::mutex m_renderMutex;  // one render at a time: both cores go to the newest view
     std::mutex m_genMutex;

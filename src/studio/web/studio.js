@@ -32,6 +32,15 @@ const studio = {
 };
 window.studio = studio;
 
+// The page's other parts (graph.js, look_panel.js, tracks.js, loaded first) register functions
+// in window.studioHooks: controls (after the controls are built), timeline (the state changed),
+// frame (the scrubber moved), play (playback started or stopped); nextFrame(f) picks the frame
+// playback shows next (the soundtrack's clock when there is one).
+const hooks = window.studioHooks || {};
+async function hook(name, ...args) {
+  for (const f of hooks[name] || []) await f(...args);
+}
+
 async function api(path, options = {}) {
   const headers = Object.assign({ "X-Studio-Token": TOKEN }, options.headers || {});
   const res = await fetch(path, Object.assign({}, options, { headers }));
@@ -409,9 +418,7 @@ function showTimeline() {
     m.dataset.frame = f;
     marks.append(m);
   }
-  $("tracks").textContent = st.tracks
-    .map((t) => t.path + ": " + t.keys.map((k) => `${k.frame}(${k.interp})`).join(" "))
-    .join("\n");
+  hook("timeline", st).catch(fail);
   for (const w of st.warnings) message(w, false);
 }
 
@@ -433,6 +440,7 @@ async function gotoFrame(f) {
   studio.values = scene.values;
   studio.fromFrame = true;
   syncFields();
+  hook("frame", f).catch(fail);
   await refresh();
 }
 
@@ -518,9 +526,10 @@ async function play() {
   $("play").textContent = "■";
   studio.fromFrame = true;
   let f = studio.frame;
+  await hook("play", true);
   while (studio.playing) {
     const t = performance.now();
-    f = (f + 1) % studio.state.frames;
+    f = hooks.nextFrame ? hooks.nextFrame(f) : (f + 1) % studio.state.frames;
     studio.frame = f;
     $("scrub").value = String(f);
     $("frame").value = String(f);
@@ -537,6 +546,7 @@ async function play() {
     if (wait > 0) await new Promise((r) => setTimeout(r, wait));
   }
   stopPlaying();
+  await hook("play", false);
   await gotoFrame(studio.frame);
   document.body.dataset.playing = "0";
 }
@@ -585,6 +595,7 @@ function on(id, ev, f) {
 async function main() {
   await loadState();
   buildControls();
+  await hook("controls");
   setupCanvas();
   on("scrub", "input", () => gotoFrame(Number($("scrub").value)));
   on("frame", "change", () => gotoFrame(Number($("frame").value)));
