@@ -148,6 +148,7 @@ TEST_CASE("a timeline with a soundtrack and an audio track is kept on saving", "
     CHECK(test::readText(dir / "sub/copy.yaml").find("audio: ../music.flac\n") != std::string::npos);
     auto j = nlohmann::json::parse(s.audioJson());
     CHECK(j["duration"].get<double>() == Approx(8.0).margin(0.05));
-    CHECK(j["waveMax"].size() == size_t(a.frameCount));
+    CHECK(j["waveMax"].size() == 800);  // 4 pieces a frame, at least 800
+    CHECK(j["waveSeconds"].get<double>() * 800 == Approx(a.frameCount / a.fps));
     CHECK(j["envelopes"]["fractal.mu.j"]["envelope"].size() == size_t(a.frameCount));
 }

@@ -274,10 +274,15 @@ def main():
         # ---- the audio track over the waveform and envelope ----
         wait("document.querySelector('[data-audio-track=\"fractal.mu.j\"]')?.dataset.drawn !== undefined", "the audio track")
         audio = js("return tracksView.audio")
-        check(abs(audio["duration"] - 2.0) < 1e-9 and audio["waveFrames"] == list(range(FRAMES)),
-              "the soundtrack's waveform, a min and max per frame (%.3f s)" % audio["duration"])
-        check(audio["waveMax"][3] > 0.5 and audio["waveMax"][8] == 0 and audio["waveMax"][13] > 0.5,
-              "the waveform shows the bursts at frames 2-4 and 12-14, silence at 8")
+        dt = audio["waveSeconds"]
+        check(abs(audio["duration"] - 2.0) < 1e-9 and abs(len(audio["waveMax"]) * dt - FRAMES / FPS) < 1e-9,
+              "the soundtrack's waveform, a min and max over %d pieces of %.4f s" % (len(audio["waveMax"]), dt))
+
+        def peak(t0, t1):
+            return max(audio["waveMax"][int(t0 / dt + 1e-9):int(t1 / dt + 1e-9)])
+        check(peak(0.21, 0.49) > 0.6 and peak(0.51, 1.19) == 0 and peak(1.21, 1.49) > 0.6 and peak(1.51, 2.0) == 0,
+              "the waveform shows the bursts at 0.2-0.5 s and 1.2-1.5 s and silence between")
+        check(audio["envFrames"] == list(range(FRAMES)), "an envelope value per frame")
         env = audio["envelopes"]["fractal.mu.j"]["envelope"]
         mu = js("return graph.curves['fractal.mu.j'][0]")
         for f in (3, 8, 13):

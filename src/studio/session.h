@@ -91,7 +91,7 @@ class Session {
     std::string tracksJson();
     /// Each numeric track's value at every frame, as the compiled timeline evaluates it.
     std::string curvesJson();
-    /// The soundtrack's waveform (min and max per frame) and each audio track's envelope.
+    /// The soundtrack's waveform (min and max over short pieces) and each audio track's envelope.
     std::string audioJson();
     /// The soundtrack's absolute path ("" = none).
     std::string soundtrack();

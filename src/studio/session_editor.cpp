@@ -148,23 +148,26 @@ std::string Session::audioJson() {
     out["audio"] = fs::path(file).filename().string();
     out["duration"] = clip->duration();
     out["rate"] = clip->rate;
-    // The waveform as min and max per frame of the timeline (frame f covers [f, f+1) / fps).
-    const std::vector<int> frames = sampleFrames(std::max(0, tl->frameCount - 1));
+    // The waveform as min and max over equal pieces of the timeline's time (finer than its
+    // frames: a 20-frame timeline still shows the sound's shape).
+    const double seconds = tl->frameCount / tl->fps;
+    const int pieces = std::clamp(tl->frameCount * 4, 800, MAX_SAMPLES);
+    const double dt = seconds / pieces;
     auto lo = nlohmann::json::array(), hi = nlohmann::json::array();
     const size_t n = clip->samples.size();
-    for (size_t i = 0; i < frames.size(); ++i) {
-        const double t0 = frames[i] / tl->fps;
-        const double t1 = (i + 1 < frames.size() ? frames[i + 1] : frames[i] + 1) / tl->fps;
-        size_t a = std::min(n, size_t(std::max(0.0, t0 * clip->rate)));
-        size_t b = std::min(n, size_t(std::max(0.0, t1 * clip->rate)));
+    for (int i = 0; i < pieces; ++i) {
+        size_t a = std::min(n, size_t(i * dt * clip->rate)), b = std::min(n, size_t((i + 1) * dt * clip->rate));
         float mn = 0, mx = 0;
-        for (size_t s = a; s < b; ++s) mn = std::min(mn, clip->samples[s]), mx = std::max(mx, clip->samples[s]);
+        for (size_t k = a; k < b; ++k) mn = std::min(mn, clip->samples[k]), mx = std::max(mx, clip->samples[k]);
         lo.push_back(mn);
         hi.push_back(mx);
     }
-    out["waveFrames"] = frames;
+    out["waveSeconds"] = dt;  // each piece's length
     out["waveMin"] = std::move(lo);
     out["waveMax"] = std::move(hi);
+    // Each audio track's envelope (0..1) at the frames sampled.
+    const std::vector<int> frames = sampleFrames(std::max(0, tl->frameCount - 1));
+    out["envFrames"] = frames;
     nlohmann::json env = nlohmann::json::object();
     for (const Track& t : tl->tracks)
         if (t.isAudio) {

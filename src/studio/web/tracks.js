@@ -153,16 +153,17 @@
     const curves = window.graph ? window.graph.curves : {};
     for (const { track, canvas } of tracks.audioTracks) {
       const ctx = canvas.getContext("2d");
-      const w = canvas.width, h = canvas.height, n = a.waveFrames.length;
+      const w = canvas.width, h = canvas.height, n = a.waveMin.length;
       const last = Math.max(1, a.frames - 1);
       const x = (f) => (f / last) * (w - 1);
       ctx.fillStyle = "#111317";
       ctx.fillRect(0, 0, w, h);
-      // the waveform, min to max per frame
+      // the waveform, min to max over each piece of time
       ctx.fillStyle = "#3b4452";
       for (let i = 0; i < n; i++) {
         const y0 = h / 2 - (a.waveMax[i] * h) / 2, y1 = h / 2 - (a.waveMin[i] * h) / 2;
-        ctx.fillRect(x(a.waveFrames[i]), y0, Math.max(1, w / n), Math.max(1, y1 - y0));
+        const x0 = x(i * a.waveSeconds * a.fps), x1 = x((i + 1) * a.waveSeconds * a.fps);
+        ctx.fillRect(Math.floor(x0), y0, Math.max(1, Math.ceil(x1) - Math.floor(x0)), Math.max(1, y1 - y0));
       }
       // the band's envelope, 0..1
       const env = a.envelopes[track.path];
@@ -170,7 +171,7 @@
         ctx.strokeStyle = "#f0b030";
         ctx.lineWidth = 1.5;
         ctx.beginPath();
-        env.envelope.forEach((e, i) => (i ? ctx.lineTo : ctx.moveTo).call(ctx, x(a.waveFrames[i]), h - 2 - e * (h - 4)));
+        env.envelope.forEach((e, i) => (i ? ctx.lineTo : ctx.moveTo).call(ctx, x(a.envFrames[i]), h - 2 - e * (h - 4)));
         ctx.stroke();
       }
       // the track's value (range low to high) as the timeline evaluates it, where added
