@@ -302,21 +302,25 @@ def main():
         # The docs' picture, on request only (a test run leaves the tree clean).
         shot = os.environ.get("J4D_STUDIO_GRAPH_SCREENSHOT")
         if shot:
+            driver.set_window_size(1400, 1240)
             js("document.querySelector('#look details[data-group=\"shading\"]').open = true;"
                "document.getElementById('graphShow').value = 'all';"
                "document.getElementById('graphShow').dispatchEvent(new Event('change'));"
                "window.scrollTo(0, 0)")
+            before = js("return studio.gen")
             set_input("#frame", 14)
-            settle()
+            wait("studio.gen > %d && studio.drawnFull === studio.gen && !studio.pumping" % before, "frame 14")
             driver.save_screenshot(shot)
             print("screenshot:", shot)
+            driver.set_window_size(1400, 900)
 
         # ---- the soundtrack plays in sync with the timeline ----
         wait("document.getElementById('soundtrack').readyState >= 1", "the soundtrack to load")
         check(abs(js("return document.getElementById('soundtrack').duration") - 2.0) < 0.01,
               "the page's audio element holds the soundtrack (2 s)")
+        before = js("return studio.gen")
         set_input("#frame", 0)
-        settle()
+        wait("studio.gen > %d && studio.drawnFull === studio.gen && !studio.pumping" % before, "frame 0")
         driver.find_element(By.ID, "play").click()
         wait("studio.playing && document.getElementById('soundtrack').currentTime > 0.6", "the sound to play", timeout=20)
         drift = js("""const a = document.getElementById('soundtrack');

@@ -12,6 +12,7 @@
 //   POST /api/key/delete?frame=F, /api/key/move?from=A&to=B, /api/length?fps=R&frames=N
 //   POST /api/save?path=P, /api/open?path=P, /api/video?save=P&output=V[&preview=1]
 //   GET  /api/jobs, /files?path=P  (a finished video; paths stay inside the folder)
+//   and the graph editor's, look panel's and track forms' routes (studio/http_editor.cpp)
 
 #include <atomic>
 #include <string>

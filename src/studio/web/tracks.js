@@ -11,6 +11,7 @@
   const $ = (id) => document.getElementById(id);
 
   function fmt(v) {
+    if (Array.isArray(v) && v.length === 1) return fmtNum(v[0]);
     if (Array.isArray(v)) return "[" + v.map((x) => fmtNum(x)).join(", ") + "]";
     return fmtNum(v);
   }
