@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
-#include "scene/param_ranges.h"
 #include "scene/params.h"
 #include "timeline/expr.h"
 #include "timeline/timeline.h"
@@ -137,7 +136,7 @@ std::string registryJson() {
             auto v = getNumeric(defaults, ParamTarget{&p, -1, p.path});
             j["default"] = v.size() == 1 ? finiteOrNull(v[0]) : nlohmann::json(v);
         }
-        if (auto r = paramRange(p.path))
+        if (const auto& r = p.range)
             j["range"] = {{"lo", finiteOrNull(r->lo)}, {"hi", finiteOrNull(r->hi)}, {"loOpen", r->loOpen},
                           {"hiOpen", r->hiOpen}};
         else
