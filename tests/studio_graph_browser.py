@@ -299,6 +299,16 @@ def main():
                     return [wave, env];""")
         check(pix[0] > 200 and pix[1] > 50, "the track's canvas shows the waveform and the envelope (%s pixels)" % pix)
 
+        # ---- bezier for new keys ----
+        before = js("return Number(document.body.dataset.graphDrawn)")
+        js("document.getElementById('interp').value = 'bezier'")
+        driver.find_element(By.ID, "addKey").click()
+        wait("Number(document.body.dataset.graphDrawn) > %d" % before, "the graph after Add key")
+        key0 = track("camera.fov")["keys"][0]
+        check(key0["frame"] == 0 and key0["interp"] == "bezier", "Add key with bezier keys bezier (%s)" % key0)
+        check(track("camera.rotate.xw")["form"] == "expr" and track("fractal.mu.j")["form"] == "audio",
+              "Add key leaves the formula and audio tracks as they are")
+
         # The docs' picture, on request only (a test run leaves the tree clean).
         shot = os.environ.get("J4D_STUDIO_GRAPH_SCREENSHOT")
         if shot:
