@@ -155,7 +155,7 @@ TEST_CASE("saving every shipped timeline, with comments added, keeps its text an
         edit.setKeys(0, {{"shading.ambient", fmt::format("{}", s0.shading.ambient)}}, Interp::Linear);
         std::string rekeyed;
         for (EditTrack& t : edit.tracks)
-            if (!t.driven && !t.isEnum && t.path != "shading.ambient" && rekeyed.empty()) {
+            if (!t.driven() && !t.isEnum && t.path != "shading.ambient" && rekeyed.empty()) {
                 t.edited = true;
                 rekeyed = t.path;
             }
@@ -199,7 +199,7 @@ TEST_CASE("a timeline with a soundtrack, formula and audio tracks opens, is keye
     for (const char* kept : {"  camera.rotate.xw: {expr: \"360*t/T\"}\n", "    add: \"0.015*sin(2*pi*2*t)\"\n",
                              "duration: audio                # the song's length: 8 s, 240 frames\n"})
         CHECK(saved.find(kept) != std::string::npos);
-    CHECK(saved.find("audio: \"../music.flac\"") != std::string::npos);
+    CHECK(saved.find("audio: ../music.flac\n") != std::string::npos);  // relocated, plain as written
     CHECK(saved.find("  camera.position:\n    - {frame: 0, value: [0, 0, 3.2, 0], interp: linear}\n") !=
           std::string::npos);
     Timeline a = loadTimeline(dir / "music.yaml"), b = loadTimeline(dir / "sub/keyed.yaml");

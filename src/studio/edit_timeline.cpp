@@ -1,6 +1,8 @@
 #include "studio/edit_timeline.h"
 
 #include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <fmt/format.h>
 #include <sstream>
 
@@ -28,7 +30,35 @@ std::string replaceAll(std::string s, const std::string& from, const std::string
     return s;
 }
 
+/// One formula, or a list of them (one per component of a vector key).
+std::string formulas(const std::vector<std::string>& f, bool list) {
+    if (!list) return yamlQuoted(f[0]);
+    std::string s = "[";
+    for (size_t i = 0; i < f.size(); ++i) s += (i ? ", " : "") + yamlQuoted(f[i]);
+    return s + "]";
+}
+
 }  // namespace
+
+std::string yamlQuoted(const std::string& s) {
+    std::string out = "\"";
+    for (unsigned char c : s) {
+        if (c == '"' || c == '\\')
+            out += '\\', out += char(c);
+        else if (c < 0x20 || c == 0x7f)
+            out += fmt::format("\\x{:02x}", c);
+        else
+            out += char(c);
+    }
+    return out + "\"";
+}
+
+std::string yamlPathText(const std::string& s) {
+    const bool plain = !s.empty() && s[0] != '-' && std::all_of(s.begin(), s.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '/' || c == '_' || c == '-';
+    });
+    return plain ? s : yamlQuoted(s);
+}
 
 void applyRequestLine(SceneDoc& doc, const std::string& key, const std::string& value, int line) {
     try {
@@ -49,16 +79,9 @@ Interp parseInterpName(const std::string& name) {
 }
 
 EditTimeline EditTimeline::fromTimeline(const Timeline& tl, std::string source) {
-    if (source.empty()) {
-        if (!tl.audioFile.empty())
-            throw InputError(tl.audioLoc, "audio", "a soundtrack needs the timeline's text to be kept on saving");
-        for (const Track& t : tl.tracks)
-            if (!t.expr.empty() || !t.add.empty() || t.isAudio)
-                throw InputError(t.loc, "tracks." + t.target.path,
-                                 "formula and audio tracks need the timeline's text to be kept on saving");
-    }
     EditTimeline e;
     e.source = std::move(source);
+    if (!tl.audioFile.empty()) e.audio = std::filesystem::absolute(tl.audioFile).lexically_normal().string();
     e.base = tl.base.scene;
     e.fps = tl.fps;
     e.fpsNum = tl.fpsNum;
@@ -68,7 +91,12 @@ EditTimeline EditTimeline::fromTimeline(const Timeline& tl, std::string source) 
         EditTrack et;
         et.path = t.target.path;
         et.isEnum = t.target.param->kind == ParamKind::Enum;
-        et.driven = !t.expr.empty() || !t.add.empty() || t.isAudio;
+        for (const auto& x : t.expr) et.expr.push_back(x->text());
+        for (const auto& x : t.add) et.add.push_back(x->text());
+        et.isAudio = t.isAudio;
+        et.band = t.band;
+        et.audioLo = t.audioLo;
+        et.audioHi = t.audioHi;
         for (size_t i = 0; i < t.keys.size(); ++i) {
             const Keyframe& k = t.keys[i];
             EditKey ek{
@@ -104,7 +132,24 @@ std::string trackKeysYaml(const EditTrack& t, int indent) {
     return out;
 }
 
-std::string EditTimeline::toYaml() const {
+std::string trackYaml(const EditTrack& t, const std::string& name, int indent) {
+    const std::string pad(size_t(indent), ' ');
+    // A whole vector key takes a list of formulas; a number or one component takes one.
+    const auto target = resolveParam(t.path);
+    const bool list = target && targetWidth(*target) > 1;
+    const std::string add = t.add.empty() ? "" : ", add: " + formulas(t.add, list);
+    if (!t.expr.empty()) return pad + name + ": {expr: " + formulas(t.expr, list) + add + "}\n";
+    if (t.isAudio)
+        return pad + name +
+               fmt::format(": {{audio: {{band: [{}, {}], attack: {}, release: {}, range: [{}, {}]}}{}}}\n",
+                           yamlNumber(t.band.lo), yamlNumber(t.band.hi), yamlNumber(t.band.attack),
+                           yamlNumber(t.band.release), numbers(t.audioLo), numbers(t.audioHi), add);
+    if (t.add.empty()) return pad + name + ":\n" + trackKeysYaml(t, indent + 2);
+    return pad + name + ":\n" + pad + "  add: " + formulas(t.add, list) + "\n" + pad + "  keys:\n" +
+           trackKeysYaml(t, indent + 4);
+}
+
+std::string EditTimeline::toYaml(const std::string& audioAs) const {
     if (!source.empty()) return patchSource(*this);
     std::ostringstream out;
     out << "# julia4d studio timeline: the base scene, then tracks of keys placed by frame\n";
@@ -113,9 +158,10 @@ std::string EditTimeline::toYaml() const {
     else
         out << fmt::format("fps: {}\n", fps);
     out << fmt::format("frames: {}\n", frames);
+    if (!audio.empty()) out << "audio: " << yamlPathText(audioAs.empty() ? audio : audioAs) << "\n";
     out << sceneToYaml(base);
     if (!tracks.empty()) out << "tracks:\n";
-    for (const EditTrack& t : tracks) out << "  " << t.path << ":\n" << trackKeysYaml(t, 4);
+    for (const EditTrack& t : tracks) out << trackYaml(t, t.path, 2);
     return out.str();
 }
 
@@ -154,7 +200,7 @@ std::vector<std::string> EditTimeline::setKeys(double frame,
         for (double f : keyed) beforeScenes.push_back(before(f));
     for (EditTrack& s : staged) {
         auto it = std::find_if(tracks.begin(), tracks.end(), [&](const EditTrack& t) { return t.path == s.path; });
-        if (it != tracks.end() && it->driven) {
+        if (it != tracks.end() && it->driven()) {
             skipped.push_back(s.path);
             continue;
         }
@@ -193,12 +239,12 @@ bool EditTimeline::deleteKeys(double frame) {
     bool any = false;
     for (EditTrack& t : tracks) {
         auto n = t.keys.size();
-        if (t.driven) continue;
+        if (t.driven()) continue;
         std::erase_if(t.keys, [&](const EditKey& k) { return k.frame == frame; });
         t.edited |= t.keys.size() != n;
         any |= t.keys.size() != n;
     }
-    std::erase_if(tracks, [](const EditTrack& t) { return t.keys.empty() && !t.driven; });
+    std::erase_if(tracks, [](const EditTrack& t) { return t.keys.empty() && !t.driven(); });
     return any;
 }
 
@@ -207,7 +253,7 @@ bool EditTimeline::moveKeys(double from, double to) {
     if (from == to) return true;
     bool any = false;
     for (const EditTrack& t : tracks) {
-        if (t.driven) continue;
+        if (t.driven()) continue;
         bool hasFrom = false, hasTo = false;
         for (const EditKey& k : t.keys) {
             hasFrom |= k.frame == from;
@@ -218,7 +264,7 @@ bool EditTimeline::moveKeys(double from, double to) {
         any |= hasFrom;
     }
     for (EditTrack& t : tracks) {
-        if (t.driven) continue;
+        if (t.driven()) continue;
         for (EditKey& k : t.keys)
             if (k.frame == from) k.frame = to, t.edited = true;
         std::sort(t.keys.begin(), t.keys.end(), [](const EditKey& a, const EditKey& b) { return a.frame < b.frame; });

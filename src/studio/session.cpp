@@ -132,6 +132,8 @@ void Session::load(const std::string& path, bool walled) {
         Timeline tl = loadTimelineText(text, path);
         if (walled && !tl.base.file.empty() && !isInside(m_root, tl.base.file))
             throw PathRefused("\"" + relative(full) + "\" uses a base scene outside the folder");
+        if (walled && !tl.audioFile.empty() && !isInside(m_root, tl.audioFile))
+            throw PathRefused("\"" + relative(full) + "\" uses a soundtrack outside the folder");
         tl.validateAllFrames();
         warnings = tl.warnings;
         next = EditTimeline::fromTimeline(tl, text);
@@ -234,7 +236,7 @@ std::string Session::stateJson() {
     for (size_t i = 0; i < m_edit.tracks.size(); ++i) {
         const EditTrack& t = m_edit.tracks[i];
         if (i) out += ',';
-        out += "{\"path\":" + jsonString(t.path) + fmt::format(",\"driven\":{}", t.driven) + ",\"keys\":[";
+        out += "{\"path\":" + jsonString(t.path) + fmt::format(",\"driven\":{}", t.driven()) + ",\"keys\":[";
         for (size_t j = 0; j < t.keys.size(); ++j) {
             const EditKey& k = t.keys[j];
             if (j) out += ',';
@@ -393,7 +395,7 @@ void Session::setLength(double fps, int frames) {
         next.fpsNum = 0;  // a rate typed on the page is written as typed
         // Keys the file placed in seconds would move with the rate: they are written in frames.
         for (EditTrack& t : next.tracks)
-            if (!t.driven) t.edited = true;
+            if (!t.keys.empty()) t.edited = true;
     }
     next.fps = fps;
     next.frames = frames;
@@ -412,7 +414,10 @@ std::string Session::save(const std::string& rel) {
         std::lock_guard lock(m_mutex);
         saved = m_edit;
     }
-    std::string yaml = saved.toYaml();
+    // A new timeline's soundtrack is written relative to the saved file, as a user would write it
+    // (a patched file's own `audio:` is relative to its folder: relocated below, with `scene:`).
+    std::string yaml =
+        saved.toYaml(saved.audio.empty() ? "" : fs::relative(saved.audio, full.parent_path()).string());
     if (!saved.home.empty()) yaml = relocateReferences(yaml, fs::path(saved.home).parent_path(), full.parent_path());
     writeFileAtomic(full.string(), yaml);
     // The saved text is what later saves patch (the same edits, so undo still steps back).

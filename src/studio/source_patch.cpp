@@ -7,7 +7,6 @@
 #include "core/error.h"
 #include "scene/params.h"
 #include "studio/edit_timeline.h"
-#include "studio/session.h"
 #include "timeline/yaml_writer.h"
 
 namespace j4d::studio {
@@ -120,10 +119,6 @@ std::string fpsText(const EditTimeline& e) {
     return yamlNumber(e.fps);
 }
 
-std::string trackText(const EditTrack& t, const std::string& name, int indent) {
-    return std::string(size_t(indent), ' ') + name + ":\n" + trackKeysYaml(t, indent + 2);
-}
-
 }  // namespace
 
 std::string patchSource(const EditTimeline& e) {
@@ -188,14 +183,14 @@ std::string patchSource(const EditTimeline& e) {
                 if (t == e.tracks.end())
                     edits.push_back({begin, end, ""});
                 else if (t->edited)
-                    edits.push_back({begin, end, trackText(*t, it->first.Scalar(), m.column)});
+                    edits.push_back({begin, end, trackYaml(*t, it->first.Scalar(), m.column)});
             }
         }
     }
     std::string added;
     for (const EditTrack& t : e.tracks)
         if (std::find(inFile.begin(), inFile.end(), t.path) == inFile.end())
-            added += trackText(t, t.path, trackIndent);
+            added += trackYaml(t, t.path, trackIndent);
     if (!tracksKey) {
         if (!added.empty()) {
             std::string section = text.empty() || text.back() == '\n' ? "" : "\n";
@@ -209,14 +204,11 @@ std::string patchSource(const EditTimeline& e) {
             edits.push_back({appendAt, appendAt, added});
         }
     } else {
-        // `tracks: {...}` in flow style: the whole entry is written afresh, in block style.
-        for (const EditTrack& t : e.tracks)
-            if (t.driven)
-                throw RuntimeError("cannot save: the file writes its tracks in flow style ({...}) and has formula or "
-                                   "audio tracks; write them in block style to edit it in the studio");
+        // `tracks: {...}` in flow style: the whole entry is written afresh, in block style
+        // (formula and audio tracks too, their formulas as written).
         auto [begin, end] = lines.entry(tracksKey.Mark().line, tracksKey.Mark().column);
         std::string all = "tracks:\n";
-        for (const EditTrack& t : e.tracks) all += trackText(t, t.path, 2);
+        for (const EditTrack& t : e.tracks) all += trackYaml(t, t.path, 2);
         edits.push_back({begin, end, e.tracks.empty() ? "" : all});
     }
     return apply(text, std::move(edits));
@@ -234,7 +226,7 @@ std::string relocateReferences(const std::string& text, const fs::path& fromDir,
         if (file.is_relative()) file = fromDir / file;
         std::string moved = fs::relative(fs::weakly_canonical(file), fs::weakly_canonical(toDir)).string();
         edits.push_back({lines.at(value.Mark().line) + size_t(value.Mark().column),
-                         lines.scalarEnd(value.Mark().line, value.Mark().column), jsonString(moved)});
+                         lines.scalarEnd(value.Mark().line, value.Mark().column), yamlPathText(moved)});
     }
     return apply(text, std::move(edits));
 }

@@ -14,8 +14,8 @@ struct EditTimeline;
 /// e.source with e's edits written in: a track marked edited is written afresh in its place (its
 /// key as spelled in the file kept), a track no longer in e is removed, a new one is appended to
 /// `tracks:` (created at the end when the file has none), and fps / frames (replacing a
-/// `duration:`) are patched when e.lengthEdited. Throws RuntimeError when the file's `tracks:`
-/// is written in a form these edits cannot be placed in (flow style with formula tracks).
+/// `duration:`) are patched when e.lengthEdited. A `tracks:` written in flow style is written
+/// afresh in block style.
 std::string patchSource(const EditTimeline& e);
 
 /// `text` with its top-level `scene:` and `audio:` file names rewritten for a file in `toDir`

@@ -38,6 +38,15 @@ const studio = {
 };
 window.studio = studio;
 
+// The page's other parts (graph.js, look_panel.js, tracks.js, loaded first) register functions
+// in window.studioHooks: controls (after the controls are built), timeline (the state changed),
+// frame (the scrubber moved), play (playback started or stopped); nextFrame(f) picks the frame
+// playback shows next (the soundtrack's clock when there is one).
+const hooks = window.studioHooks || {};
+async function hook(name, ...args) {
+  for (const f of hooks[name] || []) await f(...args);
+}
+
 async function api(path, options = {}) {
   const headers = Object.assign({ "X-Studio-Token": TOKEN }, options.headers || {});
   const res = await fetch(path, Object.assign({}, options, { headers }));
@@ -459,10 +468,7 @@ function showTimeline() {
     m.addEventListener("click", () => gotoFrame(Math.min(f, st.frames - 1)).catch(fail));
     marks.append(m);
   }
-  $("tracks").textContent = st.tracks
-    .map((t) => t.path + ": " + (t.driven && !t.keys.length ? "(formula or audio, kept as written)" :
-      t.keys.map((k) => `${k.frame}(${k.interp})`).join(" ") + (t.driven ? " + formula" : "")))
-    .join("\n");
+  hook("timeline", st).catch(fail);
   for (const w of st.warnings) message(w, false);
 }
 
@@ -484,6 +490,7 @@ async function gotoFrame(f) {
   studio.values = scene.values;
   studio.fromFrame = true;
   syncFields();
+  hook("frame", f).catch(fail);
   await refresh();
 }
 
@@ -582,6 +589,19 @@ async function timelineEdit(request) {
   // No step when the server changed nothing (the same length set again).
   if (studio.state.version === version) return () => {};
   return (after) => pushUndo({ server: true, before, after: after || snapshot() });
+}
+
+/// A timeline edit sent by another part of the page (graph.js, tracks.js): `request` returns the
+/// response; when it succeeded the state and the frame are loaded again and, when the timeline
+/// changed, it is one undo step, as the key buttons' edits are.
+async function recordedEdit(request) {
+  const before = snapshot(), version = studio.state.version;
+  const res = await request();
+  if (!res.ok) return res;
+  await loadState();
+  await gotoFrame(studio.frame);
+  if (studio.state.version !== version) pushUndo({ server: true, before, after: snapshot() });
+  return res;
 }
 
 async function undo() {
@@ -707,9 +727,10 @@ async function play() {
   $("play").textContent = "■";
   studio.fromFrame = true;
   let f = studio.frame;
+  await hook("play", true);
   while (studio.playing) {
     const t = performance.now();
-    f = (f + 1) % studio.state.frames;
+    f = hooks.nextFrame ? hooks.nextFrame(f) : (f + 1) % studio.state.frames;
     studio.frame = f;
     $("scrub").value = String(f);
     $("frame").value = String(f);
@@ -726,6 +747,7 @@ async function play() {
     if (wait > 0) await new Promise((r) => setTimeout(r, wait));
   }
   stopPlaying();
+  await hook("play", false);
   await gotoFrame(studio.frame);
   document.body.dataset.playing = "0";
 }
@@ -816,6 +838,7 @@ async function main() {
     ev.returnValue = "";
   });
   buildControls();
+  await hook("controls");
   setupCanvas();
   on("scrub", "input", () => gotoFrame(Number($("scrub").value)));
   on("frame", "change", () => gotoFrame(Number($("frame").value)));
