@@ -133,7 +133,7 @@ file(GLOB J4D_STUDIO_SOURCES CONFIGURE_DEPENDS src/studio/*.cpp)
 file(GLOB J4D_STUDIO_MODULE_SOURCES CONFIGURE_DEPENDS src/studio/http_*.cpp)
 list(REMOVE_ITEM J4D_STUDIO_SOURCES ${J4D_STUDIO_MODULE_SOURCES})
 add_library(julia4d_studio STATIC ${J4D_STUDIO_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/studio_assets.cpp)
-target_link_libraries(julia4d_studio PUBLIC julia4d_lib PRIVATE julia4d_warnings)
+target_link_libraries(julia4d_studio PUBLIC julia4d_lib PRIVATE julia4d_warnings nlohmann_json::nlohmann_json)
 # The HTTP server, a module too: cpp-httplib brings OpenSSL, zlib and brotli (5 ms per start).
 add_library(julia4d_studio_http MODULE ${J4D_STUDIO_MODULE_SOURCES})
 target_link_libraries(julia4d_studio_http PRIVATE julia4d_headers julia4d_warnings PkgConfig::HTTPLIB)
@@ -173,10 +173,13 @@ if(JULIA4D_BUILD_TESTS)
   add_test(NAME parallel_e2e COMMAND bash ${PROJECT_SOURCE_DIR}/tests/parallel_e2e.sh $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   set_tests_properties(slurm_e2e parallel_e2e PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150 RUN_SERIAL TRUE)
   # The studio in a real headless Chromium (exit 77 = skipped where Chromium is missing).
-  target_link_libraries(julia4d_tests PRIVATE julia4d_studio)
+  target_link_libraries(julia4d_tests PRIVATE julia4d_studio nlohmann_json::nlohmann_json)
   add_test(NAME studio_browser COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/studio_browser.py
            $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   set_tests_properties(studio_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 RUN_SERIAL TRUE)
+  # The studio's server as an attacker tries it: raw sockets against the real server (about 10 s).
+  add_test(NAME studio_security COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/studio_security.py $<TARGET_FILE:julia4d>)
+  set_tests_properties(studio_security PROPERTIES TIMEOUT 180)
   # Blender 3.4 headless as the reader of julia4d mesh's PLY/OBJ/STL/VDB and of the EXR passes
   # (exit 77 = skipped where Blender is missing).
   add_test(NAME blender_export COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/blender_export.py
@@ -208,7 +211,7 @@ if(JULIA4D_FUZZ)
   endforeach()
   # The studio's routes are the module's source, built in; audio and images load the modules
   # (beside the target, which exports what they call back, as julia4d does).
-  target_sources(fuzz_studio PRIVATE src/studio/http_server.cpp)
+  target_sources(fuzz_studio PRIVATE src/studio/http_server.cpp src/studio/http_guard.cpp)
   target_link_libraries(fuzz_studio PRIVATE julia4d_studio PkgConfig::HTTPLIB)
   set_target_properties(fuzz_audio fuzz_image PROPERTIES ENABLE_EXPORTS ON)
   add_dependencies(fuzz_audio julia4d_av)

@@ -71,7 +71,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     studio::Session session(folder(), "", "/bin/true", 1);
     session.limitView = [](const Scene& s) { return fuzz::tiny(s); };
     InProcessServer svr;
-    studio::addStudioRoutes(svr, session, "fuzztoken");
+    studio::addStudioRoutes(svr, session, studio::Access{"fuzztoken", "127.0.0.1", 8080});
     BytesStream in(data, size);
     svr.handle(in);
     return 0;

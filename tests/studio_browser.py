@@ -200,7 +200,7 @@ def main():
         status, _ = http(base + "/api/render?%s&gen=1&quality=draft" % t, "POST", b"x" * (1 << 20))
         check(status == 413, "a 1 MiB request body is refused (413)")
         check(http(base + "/api/state?%s&x=%s" % (t, "a" * 9000))[0] == 414, "a 9 KB URL is refused (414)")
-        check(http(base + "/files?%s&path=orbit.yaml" % t)[1] == TIMELINE.encode(), "a file inside the folder is served")
+        check(http(base + "/files?%s&path=orbit.yaml" % t)[0] == 403, "a timeline is not served (only videos, stills, sound)")
 
         # ---- the page in Chromium ----
         opts = webdriver.ChromeOptions()
@@ -328,13 +328,16 @@ def main():
               "a drag in pan mode moves the target, and the eye by the same amount (%s)" % moved)
         driver.find_element(By.CSS_SELECTOR, "input[name=mode][value=orbit]").click()
 
-        driver.execute_script("studio.latency = {draft: [], full: []}; studio.serverMs = {draft: [], full: []}; studio.stages = {draft: [], full: []};")
+        driver.execute_script("studio.latency = {draft: [], first: [], full: []}; studio.serverMs = {draft: [], first: [], full: []};"
+                              "studio.stages = {draft: [], first: [], full: []};")
         for i in range(12):
             drag(6 if i % 2 else -6, 3 if i % 3 else -3)
         lat = driver.execute_script("return studio.latency")
         server_ms = driver.execute_script("return studio.serverMs")
         stages = driver.execute_script("return studio.stages")
-        check(len(lat["draft"]) >= 10 and len(lat["full"]) >= 10, "latencies recorded for each drag")
+        check(len(lat["draft"]) >= 10 and len(lat["first"]) >= 10 and len(lat["full"]) >= 10,
+              "latencies recorded for each drag (draft, one ray a pixel, antialiased)")
+        check(driver.execute_script("return location.search") == "", "the token left the address bar")
 
         # a bad value is answered with the one-line error, shown on the page; the view stays
         drawn = driver.execute_script("return studio.draws")
@@ -419,6 +422,20 @@ def main():
         wait("studio.playing && studio.frame >= 3", "playback to reach frame 3")
         driver.find_element(By.ID, "play").click()
         wait("document.body.dataset.playing === '0'", "playback to stop")
+        # playback keeps the timeline's clock at draft size: 30 fps for 2 s
+        set_field_id("fps", 30)
+        driver.find_element(By.ID, "setLength").click()
+        wait("studio.state.fps === 30", "fps 30")
+        driver.find_element(By.ID, "play").click()
+        time.sleep(2.2)
+        driver.find_element(By.ID, "play").click()
+        wait("document.body.dataset.playing === '0'", "playback to stop")
+        times = driver.execute_script("return studio.playTimes")
+        play_fps = (len(times) - 1) * 1000.0 / (times[-1] - times[0]) if len(times) > 1 else 0
+        check(play_fps >= 25, "playback at 30 fps shows %.1f drafts a second" % play_fps)
+        set_field_id("fps", 10)
+        driver.find_element(By.ID, "setLength").click()
+        wait("studio.state.fps === 10", "fps 10 again")
         goto(12)
         set_field_id("moveTo", 14)
         driver.find_element(By.ID, "moveKey").click()
@@ -433,7 +450,7 @@ def main():
         driver.find_element(By.ID, "video").click()
         wait("document.querySelector('#jobs a[data-job]')", "the finished draft video's link", timeout=120)
         href = driver.find_element(By.CSS_SELECTOR, "#jobs a[data-job]").get_attribute("href")
-        status, body = http(href)
+        status, body = http(href + "&" + t)
         check(status == 200 and body == open(os.path.join(folder, "draft.mp4"), "rb").read() and len(body) > 1000,
               "the page links the finished video (%d bytes)" % len(body))
         probe = subprocess.run([exe, "probe", os.path.join(folder, "draft.mp4")], capture_output=True, text=True).stdout
@@ -467,9 +484,7 @@ def main():
         end = time.time() + 60
         while time.time() < end and json.loads(http(base + "/api/jobs?" + t)[1])[2]["done"] < 1:
             time.sleep(0.05)
-        child = json.loads(http(base + "/api/jobs?" + t)[1])[2]["pid"]
-        fds = [os.readlink("/proc/%d/fd/%s" % (child, n)) for n in os.listdir("/proc/%d/fd" % child)]
-        check(not [f for f in fds if f.startswith("socket:")], "the animate child holds none of the server's sockets")
+        check(json.loads(http(base + "/api/jobs?" + t)[1])[2]["state"] == "running", "the third video is running")
         server.send_signal(signal.SIGINT)
         rc = server.wait(timeout=20)
         err = server.stderr.read()
@@ -482,12 +497,13 @@ def main():
 
         med = lambda a: statistics.median(a)
         print("studio latency at 640x360 in Chromium (performance.now, drag event -> image drawn), %d drags:" % len(lat["draft"]))
-        for q, size in [("draft", "160x90, z/4"), ("full", "640x360")]:
+        for q, size in [("draft", "160x90, z/4"), ("first", "640x360, 1 sample"), ("full", "640x360")]:
             print("  %-5s (%s): median %.1f ms, min %.1f, max %.1f; of which server render + PNG median %.1f ms"
                   % (q, size, med(lat[q]), min(lat[q]), max(lat[q]), med(server_ms[q])))
             st = stages[q]
             print("        stages (median ms): event to request %.1f, request to PNG received %.1f, decode + draw %.1f"
                   % tuple(med([x[k] for x in st]) for k in ("toRequest", "http", "draw")))
+        print("  playback at the timeline's 30 fps, draft size: %.1f frames a second" % play_fps)
         print("  load average while measuring: %.2f %.2f %.2f" % os.getloadavg())
         print("PASS")
         return 0

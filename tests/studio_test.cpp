@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <future>
 #include <thread>
+#include <nlohmann/json.hpp>
 #include <set>
+#include <sys/stat.h>
 
 #include "core/error.h"
 #include "io/image_io.h"
@@ -16,6 +18,7 @@
 #include "scene/params.h"
 #include "studio/assets.h"
 #include "studio/edit_timeline.h"
+#include "studio/request_guard.h"
 #include "studio/security.h"
 #include "studio/server.h"
 #include "timeline/scene_doc.h"
@@ -235,7 +238,13 @@ TEST_CASE("the session renders timeline frames exactly and answers stale request
     ViewImage full = session.renderView(5, session.frameScene(4), false);
     REQUIRE_FALSE(full.stale);
     CHECK(full.width == 64);
-    CHECK(full.png == encodePng(render(tl.frameScene(4))));
+    CHECK(full.png == encodePng(render(tl.frameScene(4)), 0));
+    Scene one = tl.frameScene(4);
+    one.image.samples = 1;
+    ViewImage first = session.renderView(5, session.frameScene(4), Session::Quality::First);
+    REQUIRE_FALSE(first.stale);
+    CHECK(first.png == encodePng(render(one), 0));  // the full frame's first step: one ray a pixel
+    CHECK(first.png != full.png);
     ViewImage draft = session.renderView(5, session.frameScene(4), true);  // same generation: allowed
     REQUIRE_FALSE(draft.stale);
     CHECK(draft.width == previewScene(tl.frameScene(4)).image.width);
@@ -247,7 +256,7 @@ TEST_CASE("the session renders timeline frames exactly and answers stale request
     CHECK(session.save("saved.yaml") == "saved.yaml");
     requireSameFrames(loadTimeline(dir / "saved.yaml"), compileTimeline(test::readText(dir / "saved.yaml"), "x"));
     CHECK_THROWS_AS(session.save("saved.txt"), InputError);
-    CHECK(session.stateJson().find("\"keyFrames\":[0,3,9]") != std::string::npos);
+    CHECK(nlohmann::json::parse(session.stateJson())["keyFrames"] == nlohmann::json::parse("[0, 3, 9]"));
 }
 
 TEST_CASE("julia4d studio: bad input exits 2 with one line, a non-loopback host warns, SIGINT stops it", "[studio]") {
@@ -300,7 +309,7 @@ TEST_CASE("julia4d studio stops when asked before its server has begun to listen
 }
 
 TEST_CASE("the page's files are embedded in the binary", "[studio]") {
-    for (const char* name : {"index.html", "studio.js", "studio.css"}) {
+    for (const char* name : {"index.html", "studio.js", "studio.css", "jobs.js"}) {
         INFO(name);
         const Asset* a = findAsset(name);
         REQUIRE(a != nullptr);
@@ -314,12 +323,6 @@ TEST_CASE("the page's files are embedded in the binary", "[studio]") {
 }
 
 TEST_CASE("a timeline opened from the page may not pull a base scene from outside the folder", "[studio]") {
-    CHECK(baseSceneReference("fps: 30\nscene: ../examples/fig6.yaml   # the base\n") == "../examples/fig6.yaml");
-    CHECK(baseSceneReference("scene: \"a b.yaml\"\n") == "a b.yaml");
-    CHECK(baseSceneReference("scene: 'x.yaml'\r\nfps: 3\n") == "x.yaml");
-    CHECK(baseSceneReference("fps: 30\ntracks: {}\n") == "");
-    CHECK(baseSceneReference("  scene: nested.yaml\n") == "");  // not top level
-
     test::TempDir dir("studio-base");
     fs::create_directories(dir.path / "root");
     test::writeText(dir / "outside.yaml", "camera: {fov: 33}\n");
@@ -367,4 +370,106 @@ TEST_CASE("an exact frame rate ratio survives the round trip", "[studio]") {
     CHECK(back.fpsNum == 30000);
     CHECK(back.fpsDen == 1001);
     requireSameFrames(original, back);
+}
+
+TEST_CASE("the studio answers only to its own Host, and only its own page may write", "[studio]") {
+    for (const char* ok : {"127.0.0.1:8080", "localhost:8080", "LOCALHOST", "[::1]:8080", "localhost.", "127.0.0.1"})
+        CHECK(hostAllowed(ok, "127.0.0.1", "127.0.0.1"));
+    for (const char* bad : {"evil.example", "evil.example:8080", "127.0.0.1.evil.example", "localhost.evil", "",
+                            "[::1", "localhost:80x", "127.0.0.2:8080"})
+        CHECK_FALSE(hostAllowed(bad, "127.0.0.1", "127.0.0.1"));
+    CHECK(hostAllowed("192.168.1.5:8080", "0.0.0.0", "192.168.1.5"));  // the address it came in on
+    CHECK(hostAllowed("192.168.1.5:8080", "0.0.0.0", "::ffff:192.168.1.5"));
+    CHECK_FALSE(hostAllowed("0.0.0.0:8080", "0.0.0.0", "192.168.1.5"));
+    CHECK(hostAllowed("studio.lan:8080", "studio.lan", "192.168.1.5"));
+
+    const std::string host = "127.0.0.1:8080";
+    CHECK(crossSiteRefusal("POST", "/api/save", host, "", "") == "");  // curl, scripts: the token decides
+    CHECK(crossSiteRefusal("POST", "/api/save", host, "http://127.0.0.1:8080", "same-origin") == "");
+    CHECK(crossSiteRefusal("POST", "/api/save", host, "http://evil.example", "") != "");
+    CHECK(crossSiteRefusal("POST", "/api/save", host, "http://127.0.0.1:9999", "") != "");  // another port
+    CHECK(crossSiteRefusal("POST", "/api/save", host, "null", "") != "");
+    CHECK(crossSiteRefusal("POST", "/api/save", host, "", "cross-site") != "");
+    CHECK(crossSiteRefusal("POST", "/api/save", host, "", "same-site") != "");
+    CHECK(crossSiteRefusal("GET", "/", host, "", "cross-site") == "");  // a link to the page
+    CHECK(crossSiteRefusal("GET", "/api/state", host, "", "cross-site") != "");
+    CHECK(crossSiteRefusal("GET", "/files", host, "", "same-site") != "");
+    CHECK(crossSiteRefusal("GET", "/api/state", host, "", "same-origin") == "");
+
+    CHECK(tokenCookie(8080, "abc") == "julia4d_studio_8080=abc; Path=/; HttpOnly; SameSite=Strict");
+    CHECK(cookieValue("a=1; julia4d_studio_8080=abc; b=2", "julia4d_studio_8080") == "abc");
+    CHECK(cookieValue("julia4d_studio_8080=abc", "julia4d_studio_8080") == "abc");
+    CHECK(cookieValue("xjulia4d_studio_8080=abc", "julia4d_studio_8080") == "");
+    CHECK(cookieValue("julia4d_studio_9090=abc", "julia4d_studio_8080") == "");
+}
+
+TEST_CASE("the studio serves no hidden file and only the kinds its page shows", "[studio]") {
+    test::TempDir dir("studio-serve");
+    fs::create_directories(dir.path / ".ssh");
+    fs::create_directories(dir.path / "clips");
+    test::writeText(dir / ".ssh/id_rsa", "key");
+    test::writeText(dir / "clips/a.mp4", "x");
+    test::writeText(dir / "notes.txt", "x");
+    fs::create_symlink(dir.path / ".ssh" / "id_rsa", dir.path / "key.png");
+    CHECK(resolveServable(dir.path, "clips/a.mp4") == fs::canonical(dir.path) / "clips" / "a.mp4");
+    CHECK(resolveServable(dir.path, "clips/A.PNG").filename() == "A.PNG");  // need not exist (404 later)
+    for (const char* bad : {".ssh/id_rsa", "./.ssh/id_rsa", ".env.mp4", "clips/.a.mp4", "notes.txt", "t.yaml", "key.png"}) {
+        INFO(bad);
+        CHECK_THROWS_AS(resolveServable(dir.path, bad), PathRefused);
+    }
+}
+
+TEST_CASE("a page's timeline is walled in on its parsed scene: and audio:, FIFOs included", "[studio]") {
+    test::TempDir dir("studio-wall");
+    fs::create_directories(dir.path / "root");
+    test::writeText(dir / "outside.yaml", "camera: {fov: 33}\n");
+    test::writeText(dir / "secret.txt", "SECRET");
+    REQUIRE(::mkfifo((dir / "fifo.yaml").c_str(), 0600) == 0);
+    REQUIRE(::mkfifo((dir / "root/inner.yaml").c_str(), 0600) == 0);
+    test::writeText(dir / "root/start.yaml", "fps: 10\nframes: 2\n");
+    const std::vector<std::string> outside = {
+        "\"scene\": ../outside.yaml\n", "\"scene\": ../missing.yaml\n", "'scene': ../fifo.yaml\n",
+        "{scene: " + (dir / "outside.yaml") + "}\n", "audio: ../secret.txt\n", "\"audio\": ../nothing.wav\n",
+        "scene: ./.hidden.yaml\n"};
+    Session session(dir.path / "root", dir / "root/start.yaml", J4D_BINARY, 1);
+    std::set<std::string> messages;
+    for (size_t i = 0; i < outside.size(); ++i) {
+        std::string name = "t" + std::to_string(i) + ".yaml";
+        test::writeText(dir / ("root/" + name), outside[i] + "fps: 10\nframes: 2\n");
+        INFO(outside[i]);
+        auto t0 = std::chrono::steady_clock::now();
+        try {
+            session.open(name);
+            FAIL("opened");
+        } catch (const PathRefused& e) {
+            std::string m = e.what();
+            m.replace(m.find(name), name.size(), "T");
+            messages.insert(m.substr(m.find(": ", m.find("T")) + 2));  // after file:line:col
+        }
+        CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(1));
+    }
+    // One message whether the outside file exists, is missing, or is a FIFO (per key).
+    CHECK(messages.size() == 2);
+    CHECK(session.frameScene(0).camera.fov == 40);  // still the file opened before
+    test::writeText(dir / "root/f.yaml", "scene: inner.yaml\nfps: 10\nframes: 2\n");
+    auto t0 = std::chrono::steady_clock::now();
+    CHECK_THROWS_WITH(session.open("f.yaml"), Catch::Contains("named pipe"));  // refused, not waited on
+    CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(1));
+}
+
+TEST_CASE("the studio's JSON is valid for any file name and value", "[studio]") {
+    test::TempDir dir("studio-json");
+    const std::string odd = "caf\xe9 \"q\"\t.yaml";  // Latin-1, a quote, a tab
+    test::writeText(dir / odd, "fps: 10\nframes: 3\ncamera: {fov: 41}\n");
+    Session session(dir.path, dir / odd, J4D_BINARY, 1);
+    nlohmann::json state = nlohmann::json::parse(session.stateJson());
+    CHECK(state["frames"] == 3);
+    CHECK(state["file"].get<std::string>().find("caf") == 0);
+    nlohmann::json scene = nlohmann::json::parse(session.sceneJson(1));
+    CHECK(scene["values"]["camera.fov"] == 41);
+    CHECK(nlohmann::json::parse(session.jobsJson()).empty());
+    Camera c = makeCamera(session.frameScene(0).camera, 64, 36);
+    nlohmann::json cam = nlohmann::json::parse(cameraJson(c));
+    CHECK(cam["forward"].size() == 4);
+    CHECK(cam["right"][0] == c.right.x);
 }

@@ -3,6 +3,7 @@
 #include "cli/commands.h"
 #include "core/error.h"
 #include "io/image_io.h"
+#include "timeline/timeline.h"
 
 namespace j4d::cli {
 
@@ -15,9 +16,24 @@ CLI::App* addStudioCommand(CLI::App& app, studio::StudioOptions& o) {
     return cmd;
 }
 
-int studioCommand(const studio::StudioOptions& o) {
-    if (o.port < 0 || o.port > 65535) throw InputError(CMDLINE, "--port", "expected 0-65535");
-    if (o.host.empty()) throw InputError(CMDLINE, "--host", "expected an address");
+int studioCommand(const studio::StudioOptions& options) {
+    if (options.port < 0 || options.port > 65535) throw InputError(CMDLINE, "--port", "expected 0-65535");
+    if (options.host.empty()) throw InputError(CMDLINE, "--host", "expected an address");
+    studio::StudioOptions o = options;
+    // "Render video" is `julia4d animate` in-process: the same checks, pipeline and encoder.
+    o.renderVideo = [](const studio::VideoJobSpec& job, const std::atomic<bool>& cancel,
+                       const std::function<ProgressReporter&(int)>& progress) {
+        AnimateArgs a;
+        a.timeline = job.timeline;
+        a.output = job.output;
+        a.preview = job.preview;
+        a.threads = job.threads;
+        a.quiet = true;
+        AnimateHooks hooks;
+        hooks.cancel = &cancel;
+        hooks.progress = progress;
+        return animateTimeline(a, [&] { return loadTimeline(job.timeline); }, hooks);
+    };
     // The studio stops by itself on the flag (its jobs close their videos): no watchdog exit.
     OrderlyStop orderly;
     return studio::runStudio(o, g_interrupted);

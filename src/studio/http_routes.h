@@ -10,7 +10,16 @@ namespace j4d::studio {
 
 class Session;
 
-/// Every route, answering for `session`; requests without `token` are answered 403.
-void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& token);
+/// Who may talk to the server: the token, the address it is bound to and its port.
+struct Access {
+    std::string token;
+    std::string host = "127.0.0.1";
+    int port = 8080;
+};
+
+/// Every route, answering for `session`. Before any route: a Host that does not name this
+/// server is answered 421, a request without the token (query, X-Studio-Token header or the
+/// cookie) 403, a cross-site write 403 (studio/request_guard.h).
+void addStudioRoutes(httplib::Server& svr, Session& session, const Access& access);
 
 }  // namespace j4d::studio

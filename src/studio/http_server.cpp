@@ -17,6 +17,8 @@
 #include "core/error.h"
 #include "studio/assets.h"
 #include "studio/edit_timeline.h"
+#include "studio/http_guard.h"
+#include "studio/request_guard.h"
 #include "studio/security.h"
 #include "studio/session.h"
 #include "timeline/scene_doc.h"
@@ -96,18 +98,33 @@ void guarded(httplib::Response& res, F&& f) {
 
 }  // namespace
 
-void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& token) {
+void addStudioRoutes(httplib::Server& svr, Session& session, const Access& access) {
     svr.set_payload_max_length(MAX_BODY);
     svr.set_tcp_nodelay(true);  // no Nagle delay between a response's headers and its image
     svr.set_read_timeout(10, 0);
-    svr.set_write_timeout(30, 0);
-    svr.set_pre_routing_handler([token](const httplib::Request& req, httplib::Response& res) {
+    svr.set_write_timeout(10, 0);
+    svr.set_pre_routing_handler([access](const httplib::Request& req, httplib::Response& res) {
+        auto refuse = [&](int status, const std::string& why) {
+            res.status = status;
+            res.set_content(why + "\n", "text/plain");
+            return httplib::Server::HandlerResponse::Handled;
+        };
+        const std::string host = req.get_header_value("Host");
+        if (!hostAllowed(host, access.host, req.local_addr))
+            return refuse(421, "misdirected: this studio answers to localhost, 127.0.0.1 and [::1] only");
+        const std::string cookie = cookieValue(req.get_header_value("Cookie"), tokenCookieName(access.port));
         std::string given =
             req.has_param("token") ? req.get_param_value("token") : req.get_header_value("X-Studio-Token");
-        if (tokenMatches(given, token)) return httplib::Server::HandlerResponse::Unhandled;
-        res.status = 403;
-        res.set_content("forbidden: this studio needs its token (open the URL julia4d studio printed)\n", "text/plain");
-        return httplib::Server::HandlerResponse::Handled;
+        const bool inCookie = given.empty() && tokenMatches(cookie, access.token);
+        if (!inCookie && !tokenMatches(given, access.token))
+            return refuse(403, "forbidden: this studio needs its token (open the URL julia4d studio printed)");
+        std::string why = crossSiteRefusal(req.method, req.path, host, req.get_header_value("Origin"),
+                                           req.get_header_value("Sec-Fetch-Site"));
+        if (!why.empty()) return refuse(403, "forbidden: " + why);
+        // The page's first load moves the token into a cookie the page's scripts cannot read;
+        // the page then drops it from the address bar.
+        if (!inCookie && req.path == "/") res.set_header("Set-Cookie", tokenCookie(access.port, access.token));
+        return httplib::Server::HandlerResponse::Unhandled;
     });
     svr.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
         res.set_header("Cache-Control", "no-store");
@@ -118,19 +135,15 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
                        "default-src 'self'; img-src 'self' blob: data:; frame-ancestors 'none'; base-uri 'none'");
     });
 
-    auto serveAsset = [token](const std::string& name, httplib::Response& res) {
+    auto serveAsset = [](const std::string& name, httplib::Response& res) {
         const Asset* a = findAsset(name);
         if (!a) {
             res.status = 404;
             return;
         }
-        std::string body(reinterpret_cast<const char*>(a->data), a->size);
-        if (name == "index.html")
-            for (size_t at = body.find("{{TOKEN}}"); at != std::string::npos; at = body.find("{{TOKEN}}", at))
-                body.replace(at, 9, token);
-        res.set_content(body, a->mime);
+        res.set_content(std::string(reinterpret_cast<const char*>(a->data), a->size), a->mime);
     };
-    for (const char* name : {"index.html", "studio.js", "studio.css"})
+    for (const char* name : {"index.html", "studio.js", "studio.css", "jobs.js"})
         svr.Get(name == std::string("index.html") ? "/" : std::string("/") + name,
                 [serveAsset, name](const httplib::Request&, httplib::Response& res) { serveAsset(name, res); });
 
@@ -144,8 +157,8 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
         guarded(res, [&] {
             uint64_t gen = uint64_t(number(req, "gen"));
             std::string quality = param(req, "quality");
-            if (quality != "draft" && quality != "full")
-                throw InputError({"request", 0, 0}, "quality", "expected draft or full");
+            if (quality != "draft" && quality != "first" && quality != "full")
+                throw InputError({"request", 0, 0}, "quality", "expected draft, first or full");
             Scene scene;
             if (req.has_param("frame")) {
                 scene = session.frameScene(int(number(req, "frame")));
@@ -158,21 +171,20 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
                 doc.validate();
                 scene = doc.scene;
             }
-            ViewImage v = session.renderView(gen, scene, quality == "draft");
+            ViewImage v = session.renderView(gen, scene,
+                                             quality == "draft"   ? Session::Quality::Draft
+                                             : quality == "first" ? Session::Quality::First
+                                                                  : Session::Quality::Full);
             if (v.stale) {
                 res.status = 204;
                 return;
             }
-            const Camera& c = v.camera;
             res.set_header("X-Gen", std::to_string(gen));
             res.set_header("X-Render-Ms", fmt::format("{:.2f}", v.renderMs));
             res.set_header("X-Encode-Ms", fmt::format("{:.2f}", v.encodeMs));
             res.set_header("X-Iterations", std::to_string(v.iterations));
             res.set_header("X-Size", fmt::format("{}x{}", v.width, v.height));
-            res.set_header("X-Camera",
-                           fmt::format("{{\"right\":[{},{},{},{}],\"up\":[{},{},{},{}],\"forward\":[{},{},{},{}]}}",
-                                       c.right.x, c.right.y, c.right.z, c.right.w, c.up.x, c.up.y, c.up.z, c.up.w,
-                                       c.forward.x, c.forward.y, c.forward.z, c.forward.w));
+            res.set_header("X-Camera", cameraJson(v.camera));
             res.set_content(std::string(v.png.begin(), v.png.end()), "image/png");
         });
     });
@@ -222,12 +234,18 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
             res.set_content(fmt::format("{{\"job\":{}}}", id), "application/json");
         });
     });
+    svr.Post("/api/video/cancel", [=, &session](const httplib::Request& req, httplib::Response& res) {
+        guarded(res, [&] {
+            session.cancelVideo(int(number(req, "job")));
+            res.set_content(session.jobsJson(), "application/json");
+        });
+    });
     svr.Get("/api/jobs", [&session](const httplib::Request&, httplib::Response& res) {
         guarded(res, [&] { res.set_content(session.jobsJson(), "application/json"); });
     });
     svr.Get("/files", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
-            fs::path full = resolveUnder(session.root(), param(req, "path"));
+            fs::path full = resolveServable(session.root(), param(req, "path"));
             if (!fs::is_regular_file(full)) {
                 res.status = 404;
                 res.set_content("no such file\n", "text/plain");
@@ -262,10 +280,10 @@ int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
     // A page that abandons a request closes its socket; writing the answer must not kill us.
     std::signal(SIGPIPE, SIG_IGN);
     Session session(root, o.file, exe, o.threads);
+    session.setVideoRenderer(o.renderVideo);
     const std::string token = o.token.empty() ? makeToken() : o.token;
 
-    httplib::Server svr;
-    addStudioRoutes(svr, session, token);
+    GuardedServer svr;
 
     int port = o.port;
     if (port == 0)
@@ -278,6 +296,8 @@ int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
             fmt::format(
                 "cannot listen on {}:{} (in use, or not an address of this machine; --port 0 takes any free port)",
                 o.host, o.port));
+    svr.widenBacklog();
+    addStudioRoutes(svr, session, Access{token, o.host, port});
     if (!isLoopback(o.host))
         std::cerr << fmt::format(
             "julia4d studio: warning: --host {} is not a loopback address: anyone who can reach this machine and "
@@ -300,6 +320,7 @@ int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
     while (!svr.is_running() && !listenReturned) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     svr.stop();
     server.join();
+    svr.shutdownConnections();
     session.stopJobs();
     std::cerr << "julia4d studio: stopped\n";
     return 0;

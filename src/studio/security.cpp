@@ -2,7 +2,8 @@
 
 #include <fmt/format.h>
 #include <random>
-#include <regex>
+#include <algorithm>
+#include <set>
 
 namespace j4d::studio {
 
@@ -57,14 +58,41 @@ bool isInside(const fs::path& root, const fs::path& p) {
     return !ec && inside(base, full);
 }
 
-std::string baseSceneReference(const std::string& text) {
-    static const std::regex line(R"re(^scene:[ \t]*(?:"([^"]*)"|'([^']*)'|([^#\r\n]*?))[ \t]*(?:#.*)?\r?$)re",
-                                 std::regex::multiline);
-    std::smatch m;
-    if (!std::regex_search(text, m, line)) return "";
-    for (int i = 1; i <= 3; ++i)
-        if (m[i].matched) return m[i].str();
-    return "";
+bool hasHiddenPart(const fs::path& p) {
+    for (const auto& part : p) {
+        const std::string s = part.string();
+        if (s.size() > 1 && s[0] == '.' && s != "..") return true;
+    }
+    return false;
+}
+
+fs::path resolveServable(const fs::path& root, const std::string& relative) {
+    fs::path full = resolveUnder(root, relative);
+    if (hasHiddenPart(fs::path(relative)) || hasHiddenPart(fs::relative(full, fs::canonical(root))))
+        throw PathRefused("\"" + relative + "\": hidden files and folders are not served");
+    static const std::set<std::string> kinds = {".mp4", ".webm", ".mkv", ".mov", ".png", ".jpg", ".jpeg",
+                                                ".wav", ".mp3", ".flac", ".ogg", ".opus", ".m4a"};
+    std::string ext = full.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (!kinds.count(ext))
+        throw PathRefused("\"" + relative + "\": the studio serves videos, images and sound only");
+    return full;
+}
+
+void checkReference(const fs::path& root, const std::string& path, const SourceLoc& at, const std::string& key) {
+    std::error_code ec;
+    fs::path base = fs::canonical(root, ec);
+    // Lexically first (no file is touched for a path that leaves the folder by its name), then
+    // with the links resolved; either way the same words.
+    fs::path lexical = fs::path(path).lexically_normal();
+    bool ok = !ec && inside(base, lexical) && isInside(base, lexical);
+    if (ok) {
+        fs::path full = fs::weakly_canonical(lexical, ec);
+        ok = !ec && !hasHiddenPart(fs::relative(full, base, ec)) && !ec;
+    }
+    if (!ok)
+        throw PathRefused(fmt::format("{}: {}: refused: the studio opens only files inside its folder (and no hidden ones)",
+                                      at.str(), key));
 }
 
 bool isLoopback(const std::string& addr) {

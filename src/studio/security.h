@@ -3,7 +3,10 @@
 // keeps every file the server reads or writes inside the opened file's folder.
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
+
+#include "core/error.h"
 
 namespace j4d::studio {
 
@@ -21,14 +24,24 @@ std::filesystem::path resolveUnder(const std::filesystem::path& root, const std:
 /// True if p (which need not exist) lies inside root once symlinks are resolved.
 bool isInside(const std::filesystem::path& root, const std::filesystem::path& p);
 
-/// The base scene a timeline file names in a top-level `scene:` line ("" if none), found without
-/// parsing YAML, so the path can be checked before the loader reads that file.
-std::string baseSceneReference(const std::string& timelineText);
-
 /// resolveUnder() refused the path; the server answers 403.
 struct PathRefused : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
+
+/// True if a component of p is hidden (".ssh", ".env", ".git": a name starting with a dot).
+bool hasHiddenPart(const std::filesystem::path& p);
+
+/// The file /files may send for `relative`: resolveUnder's checks, no hidden file or folder on
+/// the way (also after symlinks), and only the kinds the page shows: videos, stills, sound.
+/// Throws PathRefused otherwise.
+std::filesystem::path resolveServable(const std::filesystem::path& root, const std::string& relative);
+
+/// The wall for a file a page's timeline names (`scene:`, `audio:`; timeline.h's
+/// FileReferenceCheck): inside root and not hidden, or PathRefused, with one message that is
+/// the same whether or not a file outside exists.
+void checkReference(const std::filesystem::path& root, const std::string& path, const SourceLoc& at,
+                    const std::string& key);
 
 /// True if addr is a loopback address or name (127.0.0.0/8, ::1, localhost).
 bool isLoopback(const std::string& addr);

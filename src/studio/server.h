@@ -11,10 +11,14 @@
 //   POST /api/key?frame=F&interp=I  body "key=value" lines: set keys at frame F
 //   POST /api/key/delete?frame=F, /api/key/move?from=A&to=B, /api/length?fps=R&frames=N
 //   POST /api/save?path=P, /api/open?path=P, /api/video?save=P&output=V[&preview=1]
+//   POST /api/video/cancel?job=N    cancel a queued or running video job
 //   GET  /api/jobs, /files?path=P  (a finished video; paths stay inside the folder)
+// Security: docs/studio-security.md.
 
 #include <atomic>
 #include <string>
+
+#include "studio/video_jobs.h"
 
 namespace j4d::studio {
 
@@ -24,6 +28,7 @@ struct StudioOptions {
     int port = 8080;  // 0 = any free port
     int threads = 0;
     std::string token;  // "" = a fresh random one
+    VideoRenderer renderVideo;  // "Render video" (the CLI gives animate's pipeline)
 };
 
 /// Serves until `stop` becomes true, then stops the jobs and returns 0. Prints the page's URL

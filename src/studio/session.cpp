@@ -1,15 +1,12 @@
 #include "studio/session.h"
 
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <fcntl.h>
 #include <fstream>
 #include <iterator>
 #include <fmt/format.h>
-#include <regex>
-#include <spawn.h>
-#include <sys/wait.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include "core/error.h"
@@ -20,8 +17,6 @@
 #include "scene/params.h"
 #include "studio/security.h"
 #include "timeline/scene_doc.h"
-
-extern char** environ;
 
 namespace j4d::studio {
 
@@ -34,17 +29,20 @@ double msSince(Clock::time_point t) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
-std::string numberJson(double v) {
-    return std::isfinite(v) ? fmt::format("{}", v) : "null";
+/// A number for the page: JSON has no NaN or infinity, so those are null.
+nlohmann::json numberJson(double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-std::string vecJson(const std::vector<double>& v) {
-    std::string s = "[";
-    for (size_t i = 0; i < v.size(); ++i) {
-        if (i) s += ',';
-        s += numberJson(v[i]);
-    }
-    return s + "]";
+nlohmann::json vecJson(const std::vector<double>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (double x : v) a.push_back(numberJson(x));
+    return a;
+}
+
+/// Text for the page, invalid UTF-8 replaced rather than thrown on.
+std::string dump(const nlohmann::json& j) {
+    return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 const char* kindName(ParamKind k) {
@@ -70,35 +68,31 @@ const char* kindName(ParamKind k) {
 }  // namespace
 
 std::string jsonString(const std::string& s) {
-    std::string out = "\"";
-    for (unsigned char c : s) {
-        if (c == '"' || c == '\\')
-            out += '\\', out += char(c);
-        else if (c < 0x20)
-            out += fmt::format("\\u{:04x}", c);
-        else
-            out += char(c);
+    return dump(nlohmann::json(s));
+}
+
+nlohmann::json sceneValues(const Scene& s) {
+    nlohmann::json out = nlohmann::json::object();
+    for (const auto& p : sceneParams()) {
+        if (p.kind == ParamKind::Enum)
+            out[p.path] = getEnum(s, p);
+        else if (isAuto(s, p))
+            out[p.path] = "auto";
+        else {
+            auto v = getNumeric(s, ParamTarget{&p, -1, p.path});
+            out[p.path] = v.size() == 1 ? numberJson(v[0]) : vecJson(v);
+        }
     }
-    return out + "\"";
+    return out;
 }
 
 std::string sceneValuesJson(const Scene& s) {
-    std::string out = "{";
-    bool first = true;
-    for (const auto& p : sceneParams()) {
-        if (!first) out += ',';
-        out += jsonString(p.path) + ":";
-        first = false;
-        if (p.kind == ParamKind::Enum)
-            out += jsonString(getEnum(s, p));
-        else if (isAuto(s, p))
-            out += "\"auto\"";
-        else {
-            auto v = getNumeric(s, ParamTarget{&p, -1, p.path});
-            out += v.size() == 1 ? numberJson(v[0]) : vecJson(v);
-        }
-    }
-    return out + "}";
+    return dump(sceneValues(s));
+}
+
+std::string cameraJson(const Camera& c) {
+    auto v = [](const Vec4& a) { return vecJson({a.x, a.y, a.z, a.w}); };
+    return dump({{"right", v(c.right)}, {"up", v(c.up)}, {"forward", v(c.forward)}});
 }
 
 Session::Session(fs::path root, const std::string& file, std::string exe, int threads)
@@ -127,7 +121,12 @@ void Session::load(const std::string& path, bool walled) {
     std::string saveName;
     std::vector<std::string> warnings;
     if (looksLikeTimeline(path)) {
-        Timeline tl = loadTimeline(path);
+        // A page's file is walled in on the parsed `scene:` and `audio:`, before either is opened.
+        Timeline tl = walled ? loadTimeline(path,
+                                            [this](const std::string& p, const SourceLoc& at, const std::string& key) {
+                                                checkReference(m_root, p, at, key);
+                                            })
+                             : loadTimeline(path);
         if (walled && !tl.base.file.empty() && !isInside(m_root, tl.base.file))
             throw PathRefused("\"" + relative(full) + "\" uses a base scene outside the folder");
         tl.validateAllFrames();
@@ -149,14 +148,11 @@ void Session::load(const std::string& path, bool walled) {
 
 void Session::open(const std::string& rel) {
     fs::path full = resolveUnder(m_root, rel);
+    if (hasHiddenPart(fs::path(rel)) || hasHiddenPart(fs::relative(full, m_root)))
+        throw PathRefused("\"" + rel + "\": hidden files and folders are not opened");
     if (!fs::is_regular_file(full)) throw InputError({rel, 0, 0}, "", "no such file in the folder");
-    // The folder wall covers what the file pulls in: a timeline's base scene must lie inside too
-    // (checked before the loader reads it, and again on what the loader did read).
-    std::string text = readInputFile(full.string(), {rel, 0, 0}, "");  // as every input is read
-    std::string base = baseSceneReference(text);
-    if (!base.empty() && !isInside(m_root, full.parent_path() / base))
-        throw PathRefused("\"" + rel + "\" names the base scene \"" + base + "\" outside the folder " +
-                          m_root.string());
+    // The folder wall covers what the file pulls in: load() checks a timeline's base scene and
+    // soundtrack on the parsed values, before the loader opens them.
     load(full.string(), true);
 }
 
@@ -174,43 +170,28 @@ void Session::recompile(EditTimeline next) {
 
 std::string Session::stateJson() {
     std::lock_guard lock(m_mutex);
-    std::string out = "{";
-    out += "\"file\":" + jsonString(m_opened) + ",\"save\":" + jsonString(m_saveName) +
-           ",\"folder\":" + jsonString(m_root.string());
-    out += fmt::format(",\"fps\":{},\"frames\":{}", m_edit.fps, m_edit.frames);
-    out += ",\"tracks\":[";
-    for (size_t i = 0; i < m_edit.tracks.size(); ++i) {
-        const EditTrack& t = m_edit.tracks[i];
-        if (i) out += ',';
-        out += "{\"path\":" + jsonString(t.path) + ",\"keys\":[";
-        for (size_t j = 0; j < t.keys.size(); ++j) {
-            const EditKey& k = t.keys[j];
-            if (j) out += ',';
-            out += fmt::format("{{\"frame\":{},\"interp\":\"{}\",\"value\":", k.frame, toString(k.interp));
-            out += (t.isEnum ? jsonString(k.choice) : vecJson(k.value)) + "}";
-        }
-        out += "]}";
+    nlohmann::json tracks = nlohmann::json::array();
+    for (const EditTrack& t : m_edit.tracks) {
+        nlohmann::json keys = nlohmann::json::array();
+        for (const EditKey& k : t.keys)
+            keys.push_back({{"frame", k.frame},
+                            {"interp", toString(k.interp)},
+                            {"value", t.isEnum ? nlohmann::json(k.choice) : vecJson(k.value)}});
+        tracks.push_back({{"path", t.path}, {"keys", std::move(keys)}});
     }
-    out += "],\"keyFrames\":" + vecJson(m_edit.keyFrames());
-    out += ",\"params\":[";
-    bool first = true;
-    for (const auto& p : sceneParams()) {
-        if (!first) out += ',';
-        out += fmt::format("{{\"path\":{},\"kind\":\"{}\",\"doc\":{},\"choices\":[", jsonString(p.path),
-                           kindName(p.kind), jsonString(p.doc));
-        first = false;
-        for (size_t i = 0; i < p.choices.size(); ++i) {
-            if (i) out += ',';
-            out += jsonString(p.choices[i]);
-        }
-        out += "]}";
-    }
-    out += "],\"warnings\":[";
-    for (size_t i = 0; i < m_warnings.size(); ++i) {
-        if (i) out += ',';
-        out += jsonString(m_warnings[i]);
-    }
-    return out + "]}";
+    nlohmann::json params = nlohmann::json::array();
+    for (const auto& p : sceneParams())
+        params.push_back({{"path", p.path}, {"kind", kindName(p.kind)}, {"doc", p.doc}, {"choices", p.choices}});
+    nlohmann::json out = {{"file", m_opened},
+                          {"save", m_saveName},
+                          {"folder", m_root.string()},
+                          {"fps", m_edit.fps},
+                          {"frames", m_edit.frames},
+                          {"tracks", std::move(tracks)},
+                          {"keyFrames", vecJson(m_edit.keyFrames())},
+                          {"params", std::move(params)},
+                          {"warnings", m_warnings}};
+    return dump(out);
 }
 
 Scene Session::frameScene(int frame) {
@@ -226,10 +207,14 @@ Scene Session::frameScene(int frame) {
 }
 
 std::string Session::sceneJson(int frame) {
-    return fmt::format("{{\"frame\":{},\"values\":{}}}", frame, sceneValuesJson(frameScene(frame)));
+    return dump({{"frame", frame}, {"values", sceneValues(frameScene(frame))}});
 }
 
 ViewImage Session::renderView(uint64_t gen, const Scene& scene, bool draft) {
+    return renderView(gen, scene, draft ? Quality::Draft : Quality::Full);
+}
+
+ViewImage Session::renderView(uint64_t gen, const Scene& scene, Quality quality) {
     ViewImage v;
     {
         std::lock_guard lock(m_genMutex);
@@ -258,7 +243,8 @@ ViewImage Session::renderView(uint64_t gen, const Scene& scene, bool draft) {
             if (s->m_currentCancel == c) s->m_currentCancel = nullptr;
         }
     } release{this, &cancel};
-    Scene s = draft ? previewScene(scene) : scene;
+    Scene s = quality == Quality::Draft ? previewScene(scene) : scene;
+    if (quality == Quality::First) s.image.samples = 1;
     if (limitView) s = limitView(s);
     RenderOptions opt;
     opt.threads = m_threads;
@@ -274,7 +260,9 @@ ViewImage Session::renderView(uint64_t gen, const Scene& scene, bool draft) {
     }
     v.renderMs = msSince(t);
     t = Clock::now();
-    v.png = encodePng(img);
+    // Stored, unfiltered PNG: on loopback the bytes cost less than deflating them (and the
+    // page decodes it in about a millisecond).
+    v.png = encodePng(img, 0);
     v.encodeMs = msSince(t);
     v.width = img.width;
     v.height = img.height;
@@ -329,6 +317,8 @@ void Session::setLength(double fps, int frames) {
 
 std::string Session::save(const std::string& rel) {
     fs::path full = resolveUnder(m_root, rel);
+    if (hasHiddenPart(fs::path(rel)) || hasHiddenPart(fs::relative(full, m_root)))
+        throw PathRefused("\"" + rel + "\": hidden files and folders are not written");
     std::string ext = full.extension().string();
     if (ext != ".yaml" && ext != ".yml") throw InputError({rel, 0, 0}, "save", "a timeline is saved as .yaml or .yml");
     if (!fs::is_directory(full.parent_path()))
@@ -346,107 +336,32 @@ std::string Session::save(const std::string& rel) {
 
 int Session::startVideo(const std::string& saveAs, const std::string& output, bool preview) {
     fs::path out = resolveUnder(m_root, output);
+    if (hasHiddenPart(fs::path(output)) || hasHiddenPart(fs::relative(out, m_root)))
+        throw PathRefused("\"" + output + "\": hidden files and folders are not written");
     std::string ext = out.extension().string();
     if (ext != ".mp4" && ext != ".mkv" && ext != ".webm" && ext != ".mov")
         throw InputError({output, 0, 0}, "output", "a video is .mp4, .mkv, .webm or .mov");
+    if (!m_videos.hasRenderer()) throw RuntimeError("this studio cannot render videos");
     std::string saved = save(saveAs);
     int total = 0;
     {
         std::lock_guard lock(m_mutex);
         total = m_edit.frames;
     }
+    VideoJobSpec spec{(m_root / saved).string(), out.string(), preview, m_threads};
+    return m_videos.add(spec, saved, relative(out), total);
+}
 
-    int fds[2];
-    if (::pipe2(fds, O_CLOEXEC) != 0) throw RuntimeError("pipe failed");
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_adddup2(&actions, fds[1], 2);
-    // Nothing else: the server's sockets (httplib does not mark them close-on-exec) would
-    // otherwise live on in the child, holding the port and the page's connections.
-    posix_spawn_file_actions_addclosefrom_np(&actions, 3);
-    std::string timelinePath = (m_root / saved).string(), outPath = out.string();
-    std::vector<std::string> args = {
-        m_exe, "animate", timelinePath, "-o", outPath, "--threads", std::to_string(m_threads)};
-    if (preview) args.push_back("--preview");
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    // The server ignores SIGPIPE; the child gets the default back (ignored signals survive exec).
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    sigset_t defaults;
-    sigemptyset(&defaults);
-    sigaddset(&defaults, SIGPIPE);
-    posix_spawnattr_setsigdefault(&attr, &defaults);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
-    pid_t pid = -1;
-    int rc = posix_spawn(&pid, m_exe.c_str(), &actions, &attr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    posix_spawnattr_destroy(&attr);
-    ::close(fds[1]);
-    if (rc != 0) {
-        ::close(fds[0]);
-        throw RuntimeError(fmt::format("cannot start {}: {}", m_exe, std::strerror(rc)));
-    }
-
-    std::lock_guard lock(m_jobsMutex);
-    VideoJob& job = m_jobs.emplace_back();
-    job.id = int(m_jobs.size());
-    job.timeline = saved;
-    job.output = relative(out);
-    job.pid = pid;
-    job.total = total;
-    int readFd = fds[0];
-    m_jobThreads.emplace_back([this, &job, readFd, pid] {
-        // animate prints one plain line per frame when stderr is not a terminal.
-        static const std::regex progress(R"(frame \d+ done \((\d+)/(\d+))");
-        FILE* f = ::fdopen(readFd, "r");
-        char buf[4096];
-        while (f && std::fgets(buf, sizeof buf, f)) {
-            std::string line(buf);
-            while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
-            std::smatch m;
-            std::lock_guard jl(m_jobsMutex);
-            if (std::regex_search(line, m, progress)) job.done = std::stoi(m[1]), job.total = std::stoi(m[2]);
-            if (!line.empty()) job.lastLine = line;
-        }
-        if (f) std::fclose(f);
-        int status = 0;
-        ::waitpid(pid, &status, 0);
-        std::lock_guard jl(m_jobsMutex);
-        job.running = false;
-        job.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    });
-    return job.id;
+void Session::cancelVideo(int id) {
+    if (!m_videos.cancel(id)) throw InputError({"studio", 0, 0}, "job", fmt::format("no queued or running job {}", id));
 }
 
 std::string Session::jobsJson() {
-    std::lock_guard lock(m_jobsMutex);
-    std::string out = "[";
-    bool first = true;
-    for (const VideoJob& j : m_jobs) {
-        if (!first) out += ',';
-        out += fmt::format(
-            "{{\"id\":{},\"pid\":{},\"timeline\":{},\"output\":{},\"done\":{},\"total\":{},\"running\":{},"
-            "\"exitCode\":{},\"lastLine\":{}}}",
-            j.id, j.pid, jsonString(j.timeline), jsonString(j.output), j.done, j.total, j.running, j.exitCode,
-            jsonString(j.lastLine));
-        first = false;
-    }
-    return out + "]";
+    return m_videos.json();
 }
 
 void Session::stopJobs() {
-    std::vector<std::thread> threads;
-    {
-        std::lock_guard lock(m_jobsMutex);
-        for (const VideoJob& j : m_jobs)
-            if (j.running) ::kill(j.pid, SIGINT);
-        threads.swap(m_jobThreads);
-    }
-    for (auto& t : threads) t.join();
+    m_videos.stop();
 }
 
 }  // namespace j4d::studio

@@ -17,6 +17,7 @@
 #include "render/camera.h"
 #include "scene/scene.h"
 #include "studio/edit_timeline.h"
+#include "studio/video_jobs.h"
 #include "timeline/timeline.h"
 
 namespace j4d::studio {
@@ -29,17 +30,6 @@ struct ViewImage {
     double renderMs = 0, encodeMs = 0;
     uint64_t iterations = 0;
     Camera camera;  // the frame the rays used (after camera.rotate), for panning on the page
-};
-
-/// A background `julia4d animate` of the saved timeline.
-struct VideoJob {
-    int id = 0;
-    std::string timeline, output;  // relative to the folder
-    int pid = -1;
-    int done = 0, total = 0;
-    bool running = true;
-    int exitCode = -1;
-    std::string lastLine;  // the child's latest progress or error line
 };
 
 class Session {
@@ -65,6 +55,9 @@ class Session {
     /// Renders for the live view. Requests carry a generation: a newer one cancels the render
     /// of an older one, and an older one arriving late is answered stale without rendering.
     ViewImage renderView(uint64_t generation, const Scene& scene, bool draft);
+    /// The view in steps: Draft (previewScene), First (full size, one ray a pixel), Full.
+    enum class Quality { Draft, First, Full };
+    ViewImage renderView(uint64_t generation, const Scene& scene, Quality quality);
     /// When set, applied to every view's scene before it renders (fuzz/fuzz_studio.cpp keeps
     /// the renders tiny with it).
     std::function<Scene(const Scene&)> limitView;
@@ -76,10 +69,15 @@ class Session {
 
     /// Writes the timeline YAML to `relative` (atomically) and makes it the save name.
     std::string save(const std::string& relative);
-    /// Saves, then runs `animate` on the saved file into `output`, in the background.
+    /// How videos are rendered (the CLI gives animate's pipeline); unset, "Render video" fails.
+    void setVideoRenderer(VideoRenderer r) { m_videos.setRenderer(std::move(r)); }
+    /// Saves, then queues a render of the saved file into `output` (one job runs at a time).
     int startVideo(const std::string& saveAs, const std::string& output, bool preview);
+    /// Cancels a queued or running video job (a running one closes a playable video).
+    void cancelVideo(int id);
     std::string jobsJson();
-    /// Asks running jobs to stop (SIGINT: they finish the frame and close the video) and waits.
+    /// Cancels the running job (it finishes the frame in hand and closes the video), drops the
+    /// queued ones, and waits.
     void stopJobs();
 
   private:
@@ -104,14 +102,14 @@ class Session {
     uint64_t m_latestGen = 0;
     std::atomic<bool>* m_currentCancel = nullptr;
 
-    std::mutex m_jobsMutex;
-    std::list<VideoJob> m_jobs;
-    std::vector<std::thread> m_jobThreads;
+    VideoQueue m_videos;
 };
 
-/// Writes a string as a JSON string literal (quotes and escapes).
+/// A string as a JSON string literal (nlohmann_json: quotes, escapes, invalid UTF-8 replaced).
 std::string jsonString(const std::string& s);
 /// Every scene key's value as a JSON object: numbers, arrays, "auto", or choice names.
 std::string sceneValuesJson(const Scene& s);
+/// The camera frame the page pans with: {"right": [x,y,z,w], "up": [...], "forward": [...]}.
+std::string cameraJson(const Camera& c);
 
 }  // namespace j4d::studio

@@ -88,10 +88,15 @@ struct Timeline {
     std::string hashHex() const;
 };
 
-Timeline loadTimeline(const std::string& path);
+/// Called with each file a timeline names (its `scene:` and `audio:`, resolved against the
+/// timeline's folder) before that file is opened; it throws to refuse the file. The studio walls
+/// a page's files in with it, on the parsed value (so no quoting or layout gets around it).
+using FileReferenceCheck = std::function<void(const std::string& path, const SourceLoc& at, const std::string& key)>;
+
+Timeline loadTimeline(const std::string& path, const FileReferenceCheck& check = {});
 /// Loads a timeline from YAML text; `path` names it in messages, and a `scene:` file is
 /// resolved relative to its folder (the fuzz targets use a virtual name).
-Timeline loadTimelineText(const std::string& text, const std::string& path);
+Timeline loadTimelineText(const std::string& text, const std::string& path, const FileReferenceCheck& check = {});
 
 /// True if a YAML file looks like a timeline rather than a scene (has tracks, fps, duration...).
 bool looksLikeTimeline(const std::string& path);

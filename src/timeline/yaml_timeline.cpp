@@ -198,11 +198,11 @@ bool looksLikeTimeline(const std::string& path) {
     return false;
 }
 
-Timeline loadTimeline(const std::string& path) {
-    return loadTimelineText(readInputFile(path), path);
+Timeline loadTimeline(const std::string& path, const FileReferenceCheck& check) {
+    return loadTimelineText(readInputFile(path), path, check);
 }
 
-Timeline loadTimelineText(const std::string& text, const std::string& path) {
+Timeline loadTimelineText(const std::string& text, const std::string& path, const FileReferenceCheck& check) {
     const YAML::Node root = detail::parseYaml(text, path);
     if (!root.IsMap())
         throw InputError(
@@ -217,6 +217,7 @@ Timeline loadTimelineText(const std::string& text, const std::string& path) {
         if (!sc.IsScalar()) throw InputError(locOf(path, sc), "scene", "expected a file name, got " + describe(sc));
         fs::path base = fs::path(path).parent_path() / sc.Scalar();
         if (sc.Scalar().empty()) throw InputError(locOf(path, sc), "scene", "expected a file name, got nothing");
+        if (check) check(base.string(), locOf(path, sc), "scene");
         std::string baseText = readInputFile(base.string(), locOf(path, sc), "scene");
         tl.hash = fnv1a(baseText, tl.hash);
         tl.base = loadSceneText(baseText, base.string());  // the text just hashed, read once
@@ -240,6 +241,7 @@ Timeline loadTimelineText(const std::string& text, const std::string& path) {
         fs::path file = fs::path(path).parent_path() / a.Scalar();
         tl.audioFile = file.string();
         tl.audioLoc = locOf(path, a);
+        if (check) check(tl.audioFile, tl.audioLoc, "audio");
         {  // checked as every input is (a regular file, never waited on), then hashed in pieces
             InputFile in(tl.audioFile, tl.audioLoc, "audio", "a sound file", MAX_AUDIO_BYTES);
             std::string piece(1 << 16, '\0');

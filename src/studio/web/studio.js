@@ -1,8 +1,10 @@
 // julia4d studio: the live view, the controls and the timeline editor. Plain JavaScript, no
-// build step; the server embeds this file. Every request carries the session token.
+// build step; the server embeds this file. The session token came in the address once: the
+// server moved it into an HttpOnly cookie that every request carries, and it leaves the address
+// bar (and the history) here.
 "use strict";
 
-const TOKEN = document.body.dataset.token;
+if (new URLSearchParams(location.search).has("token")) history.replaceState(null, "", location.pathname);
 const $ = (id) => document.getElementById(id);
 
 const studio = {
@@ -23,9 +25,10 @@ const studio = {
   draftController: null,
   draftStart: 0,
   pendingInteraction: null,  // {gen, t0}: a drag or wheel whose latency is measured
-  latency: { draft: [], full: [] },  // ms from the interaction to the image on the canvas
-  serverMs: { draft: [], full: [] }, // the server's render + PNG ms for those images
-  stages: { draft: [], full: [] },   // {toRequest, http, draw} ms of those images
+  latency: { draft: [], first: [], full: [] },  // ms from the interaction to the image on the canvas
+  serverMs: { draft: [], first: [], full: [] }, // the server's render + PNG ms for those images
+  stages: { draft: [], first: [], full: [] },   // {toRequest, http, draw} ms of those images
+  playTimes: [],     // performance.now() of each frame drawn while playing
   lastStats: {},
   playing: false,
   fields: [],        // [{path, component, inputs}] refreshed from values
@@ -33,8 +36,7 @@ const studio = {
 window.studio = studio;
 
 async function api(path, options = {}) {
-  const headers = Object.assign({ "X-Studio-Token": TOKEN }, options.headers || {});
-  const res = await fetch(path, Object.assign({}, options, { headers }));
+  const res = await fetch(path, Object.assign({ credentials: "same-origin" }, options));
   if (!res.ok && res.status !== 204) {
     const text = (await res.text()).trim();
     throw new Error(text || res.status + " " + res.statusText);
@@ -88,7 +90,8 @@ function showStats() {
   const part = (k) => (s[k] ? `${k} ${s[k].render} ms + png ${s[k].encode} ms (${s[k].size})` : "");
   const lat = studio.latency;
   const last = (a) => (a.length ? a[a.length - 1].toFixed(1) + " ms" : "–");
-  $("stats").textContent = [part("draft"), part("full"), `drag→draft ${last(lat.draft)}, →full ${last(lat.full)}`]
+  $("stats").textContent = [part("draft"), part("first"), part("full"),
+    `drag→draft ${last(lat.draft)}, →1 sample ${last(lat.first)}, →full ${last(lat.full)}`]
     .filter((x) => x).join(" | ");
 }
 
@@ -150,23 +153,27 @@ async function pump() {
       let tBlob = performance.now();
       if (draft && (await drawBlob(draft, gen, false))) record("draft", t0, tRequest, tBlob);
       showStats();
-      if (studio.pending) continue;
-      const controller = new AbortController();
-      studio.fullController = controller;
-      tRequest = performance.now();
-      let full = null;
-      try {
-        full = await fetchView(gen, "full", controller.signal);
-      } catch (e) {
-        if (e.name !== "AbortError") throw e;
+      // The full frame comes in two steps: one ray a pixel first, then antialiased.
+      const steps = Number(studio.values["image.samples"]) > 1 ? ["first", "full"] : ["full"];
+      for (const quality of steps) {
+        if (studio.pending) break;
+        const controller = new AbortController();
+        studio.fullController = controller;
+        tRequest = performance.now();
+        let full = null;
+        try {
+          full = await fetchView(gen, quality, controller.signal);
+        } catch (e) {
+          if (e.name !== "AbortError") throw e;
+        }
+        studio.fullController = null;
+        tBlob = performance.now();
+        if (full && !studio.pending && (await drawBlob(full, gen, true))) {
+          record(quality, t0, tRequest, tBlob);
+          if (quality === "full") document.body.dataset.renderedGen = String(gen);
+        }
+        showStats();
       }
-      studio.fullController = null;
-      tBlob = performance.now();
-      if (full && !studio.pending && (await drawBlob(full, gen, true))) {
-        record("full", t0, tRequest, tBlob);
-        document.body.dataset.renderedGen = String(gen);
-      }
-      showStats();
     }
   } catch (e) {
     studio.pending = null;
@@ -518,8 +525,10 @@ async function play() {
   $("play").textContent = "■";
   studio.fromFrame = true;
   let f = studio.frame;
-  while (studio.playing) {
-    const t = performance.now();
+  // Frames are due on the timeline's clock (start + n / fps), so a slow one does not slow the rest.
+  const start = performance.now();
+  studio.playTimes = [];
+  for (let n = 1; studio.playing; n++) {
     f = (f + 1) % studio.state.frames;
     studio.frame = f;
     $("scrub").value = String(f);
@@ -527,53 +536,18 @@ async function play() {
     const gen = ++studio.gen;
     try {
       const blob = await fetchView(gen, "draft", undefined);
-      if (blob) await drawBlob(blob, gen, false);
+      if (blob && (await drawBlob(blob, gen, false))) studio.playTimes.push(performance.now());
       showStats();
     } catch (e) {
       fail(e);
       break;
     }
-    const wait = 1000 / studio.state.fps - (performance.now() - t);
+    const wait = start + (n * 1000) / studio.state.fps - performance.now();
     if (wait > 0) await new Promise((r) => setTimeout(r, wait));
   }
   stopPlaying();
   await gotoFrame(studio.frame);
   document.body.dataset.playing = "0";
-}
-
-// ---- video jobs ----
-
-let jobsTimer = null;
-
-async function pollJobs() {
-  const jobs = await (await api("/api/jobs")).json();
-  const box = $("jobs");
-  box.innerHTML = "";
-  let running = false;
-  for (const j of jobs) {
-    const div = document.createElement("div");
-    div.className = "job";
-    const href = "/files?path=" + encodeURIComponent(j.output) + "&token=" + TOKEN;
-    if (j.running) {
-      running = true;
-      div.innerHTML = `${j.output}: <progress max="${j.total}" value="${j.done}"></progress> ${j.done}/${j.total}`;
-    } else if (j.exitCode === 0) {
-      div.innerHTML = `<a href="${href}" target="_blank" data-job="${j.id}">${j.output}</a> done (${j.total} frames)`;
-    } else {
-      div.textContent = `${j.output}: failed (exit ${j.exitCode}) ${j.lastLine}`;
-    }
-    box.append(div);
-  }
-  clearTimeout(jobsTimer);
-  if (running) jobsTimer = setTimeout(() => pollJobs().catch(fail), 500);
-}
-
-async function renderVideo() {
-  const q = "save=" + encodeURIComponent($("saveName").value) + "&output=" + encodeURIComponent($("videoName").value) +
-    ($("videoPreview").checked ? "&preview=1" : "");
-  await api("/api/video?" + q, { method: "POST" });
-  message("saved " + $("saveName").value + "; rendering " + $("videoName").value + " in the background");
-  await pollJobs();
 }
 
 // ---- start ----
@@ -595,9 +569,7 @@ async function main() {
   on("save", "click", save);
   on("open", "click", openFile);
   on("play", "click", play);
-  on("video", "click", renderVideo);
   await gotoFrame(0);
-  await pollJobs();
   document.body.dataset.ready = "1";
 }
 
