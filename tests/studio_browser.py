@@ -336,7 +336,7 @@ def main():
         server_ms = driver.execute_script("return studio.serverMs")
         stages = driver.execute_script("return studio.stages")
         check(len(lat["draft"]) >= 10 and len(lat["first"]) >= 10 and len(lat["full"]) >= 10,
-              "latencies recorded for each drag (draft, one ray a pixel, antialiased)")
+              "latencies recorded for each drag (draft, one ray a pixel, antialiased) %s" % {k: len(v) for k, v in lat.items()})
         check(driver.execute_script("return location.search") == "", "the token left the address bar")
 
         # a bad value is answered with the one-line error, shown on the page; the view stays

@@ -22,6 +22,7 @@ hostile requests are sent as written); every case is reported, and the run fails
 import json
 import os
 import re
+import signal
 import socket
 import subprocess
 import sys
@@ -49,12 +50,15 @@ tracks:
 
 class Server:
     def __init__(self, exe, folder):
-        self.proc = subprocess.Popen([exe, "studio", "start.yaml", "--port", "0", "--threads", "2"], cwd=folder,
-                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        # stderr to a file (a sanitizer's report is read from it at the end, and never fills a pipe)
+        self.err = os.path.join(os.path.dirname(folder), "server.err")
+        with open(self.err, "w") as err:
+            self.proc = subprocess.Popen([exe, "studio", "start.yaml", "--port", "0", "--threads", "2"], cwd=folder,
+                                         stdout=subprocess.PIPE, stderr=err, text=True)
         url = self.proc.stdout.readline().strip()
         m = re.match(r"^http://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]{32})$", url)
         if not m:
-            raise RuntimeError("no URL from the studio: %r %s" % (url, self.proc.stderr.read()))
+            raise RuntimeError("no URL from the studio: %r %s" % (url, open(self.err).read()))
         self.port, self.token = int(m.group(1)), m.group(2)
 
     def connect(self):
@@ -88,12 +92,16 @@ class Server:
         return 0
 
     def stop(self):
-        self.proc.terminate()
+        """Stops the server as Ctrl-C does; returns what a sanitizer reported ("" if nothing)."""
+        self.proc.send_signal(signal.SIGINT)
         try:
-            self.proc.wait(timeout=30)
+            self.proc.wait(timeout=60)
         except subprocess.TimeoutExpired:
             self.proc.kill()
             self.proc.wait()
+            return "the server did not stop within 60 s of SIGINT"
+        err = open(self.err, errors="replace").read()
+        return err if "Sanitizer" in err or "runtime error:" in err else ""
 
 
 def read_response(s):
@@ -391,7 +399,11 @@ def main():
                 print("FAILED: %s: %s: %s" % (case.__name__, type(e).__name__, e))
                 failed.append(case.__name__)
             finally:
-                srv.stop()
+                report = srv.stop()
+                if report:
+                    print("FAILED: %s: the server reported:\n%s" % (case.__name__, report[-4000:]))
+                    if case.__name__ not in failed:
+                        failed.append(case.__name__)
     if failed:
         print("%d of %d cases failed: %s" % (len(failed), len(CASES), " ".join(failed)))
         return 1

@@ -10,6 +10,7 @@
 #include <map>
 #include <mutex>
 #include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <poll.h>
 #include <string>
 #include <sys/socket.h>
@@ -166,21 +167,33 @@ struct GuardedServer::Impl {
     ConnectionLimits lim;
     int wake[2] = {-1, -1};
 
+    /// A worker thread; an idle one waits on its own condition for a connection.
+    struct Worker {
+        std::condition_variable wake;
+        std::unique_ptr<Conn> job;
+        std::thread thread;
+    };
+
     std::mutex mutex;  // guards everything below
-    std::condition_variable workReady;
     bool stopping = false;
+    // The most recently idle worker takes the next request: a page's requests one after another
+    // keep landing on one warm thread (a cold one spent ~20 ms more on its first render).
+    std::vector<Worker*> idle;
     std::map<std::string, int> perPeer;
     int open = 0;
     std::vector<std::unique_ptr<Conn>> incoming;  // to the loop
-    std::deque<std::unique_ptr<Conn>> ready;      // to the workers
+    std::deque<std::unique_ptr<Conn>> ready;      // to the workers, when none is idle
 
     std::thread loop;
-    std::vector<std::thread> workers;
+    std::vector<std::unique_ptr<Worker>> workers;
 
     Impl(GuardedServer& s, ConnectionLimits l) : server(s), lim(l) {
         if (::pipe2(wake, O_CLOEXEC | O_NONBLOCK) != 0) throw std::runtime_error("pipe2 failed");
         loop = std::thread([this] { pollLoop(); });
-        for (int i = 0; i < lim.workers; ++i) workers.emplace_back([this] { work(); });
+        for (int i = 0; i < lim.workers; ++i) {
+            Worker* w = workers.emplace_back(std::make_unique<Worker>()).get();
+            w->thread = std::thread([this, w] { work(*w); });
+        }
     }
 
     void poke() {
@@ -237,9 +250,7 @@ struct GuardedServer::Impl {
             // A connection back from a worker may already hold its next request.
             for (auto& c : arrived) {
                 if (advance(*c)) {
-                    std::lock_guard lock(mutex);
-                    ready.push_back(std::move(c));
-                    workReady.notify_one();
+                    dispatch(std::move(c));
                 } else {
                     conns.push_back(std::move(c));
                 }
@@ -275,9 +286,7 @@ struct GuardedServer::Impl {
                     continue;
                 }
                 if (grew && advance(*c)) {
-                    std::lock_guard lock(mutex);
-                    ready.push_back(std::move(c));
-                    workReady.notify_one();
+                    dispatch(std::move(c));
                     continue;
                 }
                 if (now >= c->deadline) {
@@ -295,15 +304,34 @@ struct GuardedServer::Impl {
         for (auto& c : conns) close(std::move(c));
     }
 
-    void work() {
+    void dispatch(std::unique_ptr<Conn> c) {
+        std::lock_guard lock(mutex);
+        if (idle.empty()) {
+            ready.push_back(std::move(c));
+            return;
+        }
+        Worker* w = idle.back();
+        idle.pop_back();
+        w->job = std::move(c);
+        w->wake.notify_one();
+    }
+
+    void work(Worker& self) {
         for (;;) {
             std::unique_ptr<Conn> c;
             {
                 std::unique_lock lock(mutex);
-                workReady.wait(lock, [&] { return stopping || !ready.empty(); });
+                if (!stopping && ready.empty()) {
+                    idle.push_back(&self);
+                    self.wake.wait(lock, [&] { return stopping || self.job; });
+                }
                 if (stopping) return;
-                c = std::move(ready.front());
-                ready.pop_front();
+                if (self.job) {
+                    c = std::move(self.job);
+                } else {
+                    c = std::move(ready.front());
+                    ready.pop_front();
+                }
             }
             bool closed = false;
             bool ok;
@@ -334,6 +362,9 @@ struct GuardedServer::Impl {
     }
 
     void admit(int fd) {
+        // No Nagle delay between a response's headers and its image (40 ms with delayed ACKs).
+        int one = 1;
+        ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
         auto c = std::make_unique<Conn>();
         c->fd = fd;
         c->peer = peerOf(fd);
@@ -364,20 +395,26 @@ struct GuardedServer::Impl {
             if (stopping && !loop.joinable()) return;
             stopping = true;
         }
-        workReady.notify_all();
+        {
+            std::lock_guard lock(mutex);
+            for (auto& w : workers) w->wake.notify_one();
+        }
         poke();
         if (loop.joinable()) loop.join();
         for (auto& w : workers)
-            if (w.joinable()) w.join();
-        workers.clear();
+            if (w->thread.joinable()) w->thread.join();
         std::vector<std::unique_ptr<Conn>> rest;
         {
             std::lock_guard lock(mutex);
             for (auto& c : incoming) rest.push_back(std::move(c));
             for (auto& c : ready) rest.push_back(std::move(c));
+            for (auto& w : workers)
+                if (w->job) rest.push_back(std::move(w->job));
             incoming.clear();
             ready.clear();
+            idle.clear();
         }
+        workers.clear();
         for (auto& c : rest) close(std::move(c));
         ::close(wake[0]);
         ::close(wake[1]);

@@ -68,7 +68,9 @@ function sceneLines() {
 
 // ---- rendering ----
 
-async function drawBlob(blob, gen, full) {
+/// full: a full-size image; final: the antialiased one (the first step, one ray a pixel, is
+/// full-size but not final).
+async function drawBlob(blob, gen, full, final = full) {
   const bmp = await createImageBitmap(blob, { colorSpaceConversion: "none", premultiplyAlpha: "none" });
   if (gen < studio.drawnGen || (gen === studio.drawnGen && studio.drawnFull === gen && !full)) return false;
   const canvas = $("canvas");
@@ -81,7 +83,7 @@ async function drawBlob(blob, gen, full) {
   ctx.drawImage(bmp, 0, 0, canvas.width, canvas.height);
   studio.drawnGen = gen;
   studio.draws++;
-  if (full) studio.drawnFull = gen;
+  if (final) studio.drawnFull = gen;
   return true;
 }
 
@@ -168,7 +170,7 @@ async function pump() {
         }
         studio.fullController = null;
         tBlob = performance.now();
-        if (full && !studio.pending && (await drawBlob(full, gen, true))) {
+        if (full && !studio.pending && (await drawBlob(full, gen, true, quality === "full"))) {
           record(quality, t0, tRequest, tBlob);
           if (quality === "full") document.body.dataset.renderedGen = String(gen);
         }
