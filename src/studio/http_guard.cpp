@@ -31,6 +31,7 @@ struct Conn {
     size_t requestBytes = 0;  // > 0: buf begins with a whole request of this many bytes
     bool started = false;     // a byte of the current request has come
     bool draining = false;    // answered a refusal: what still comes is read and dropped
+    bool continued = false;   // sent "100 Continue" for the current request
     Clock::time_point deadline;
 };
 
@@ -83,6 +84,7 @@ struct Verdict {
     int status = 0;
     const char* reason = "";
     std::string why;
+    bool expectsContinue = false;  // Expect: 100-continue, its body still to come
 };
 
 Verdict judge(const std::string& buf, const ConnectionLimits& lim) {
@@ -105,6 +107,7 @@ Verdict judge(const std::string& buf, const ConnectionLimits& lim) {
         std::string value = line.substr(colon + 1);
         while (!value.empty() && (value.front() == ' ' || value.front() == '\t')) value.erase(0, 1);
         while (!value.empty() && (value.back() == ' ' || value.back() == '\t')) value.pop_back();
+        if (name == "expect" && lowerAscii(value) == "100-continue") v.expectsContinue = true;
         if (name == "transfer-encoding")
             return {0, 411, "Length Required", "refused: send the body with a Content-Length"};
         if (name == "content-length") {
@@ -116,7 +119,7 @@ Verdict judge(const std::string& buf, const ConnectionLimits& lim) {
                         "refused: the body is larger than " + std::to_string(lim.maxBodyBytes >> 10) + " KiB"};
         }
     }
-    if (buf.size() >= headEnd + 4 + body) v.bytes = headEnd + 4 + body;
+    if (buf.size() >= headEnd + 4 + body) v.bytes = headEnd + 4 + body, v.expectsContinue = false;
     return v;
 }
 
@@ -232,6 +235,12 @@ struct GuardedServer::Impl {
             refuse(c, v);
             return false;
         }
+        if (v.expectsContinue && !c.continued) {
+            // The body waits for this (curl sends it after a second otherwise).
+            static const char cont[] = "HTTP/1.1 100 Continue\r\n\r\n";
+            (void)::send(c.fd, cont, sizeof cont - 1, MSG_DONTWAIT | MSG_NOSIGNAL);
+            c.continued = true;
+        }
         c.requestBytes = v.bytes;
         return v.bytes > 0;
     }
@@ -343,6 +352,7 @@ struct GuardedServer::Impl {
             c->buf.erase(0, c->requestBytes);
             c->requestBytes = 0;
             c->started = false;
+            c->continued = false;
             c->deadline = Clock::now() + std::chrono::milliseconds(lim.idleMs);
             bool stop;
             {

@@ -1,13 +1,17 @@
 #pragma once
 // `julia4d studio`: the HTTP server behind the page. Every request must carry the session token
-// (?token=... or an X-Studio-Token header), or it is answered 403.
+// (?token=..., an X-Studio-Token header, or the cookie the first load sets), or it is answered
+// 403; docs/studio-security.md lists the other checks.
 //
 //   GET  /                          the page (index.html, studio.js, studio.css are embedded)
 //   GET  /api/state                 file names, fps, frames, tracks, key frames, the key registry
 //   GET  /api/scene?frame=N         every key's value at frame N
-//   POST /api/render?gen=G&quality=draft|full[&frame=N]
-//                                   a PNG of frame N, or (no frame) of the scene the body's
-//                                   "key=value" lines describe; 204 when a newer gen superseded it
+//   POST /api/render?gen=G&quality=draft|first|full[&frame=N]
+//                                   a PNG (stored, unfiltered) of frame N, or (no frame) of the
+//                                   scene the body's "key=value" lines describe: draft = the
+//                                   --preview draft, first = full size at one ray a pixel (the
+//                                   full frame's first step), full = antialiased; 204 when a
+//                                   newer gen superseded it
 //   POST /api/key?frame=F&interp=I  body "key=value" lines: set keys at frame F
 //   POST /api/key/delete?frame=F, /api/key/move?from=A&to=B, /api/length?fps=R&frames=N
 //   POST /api/save?path=P, /api/open?path=P, /api/video?save=P&output=V[&preview=1]
