@@ -173,7 +173,7 @@ if(JULIA4D_BUILD_TESTS)
   add_test(NAME parallel_e2e COMMAND bash ${PROJECT_SOURCE_DIR}/tests/parallel_e2e.sh $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   set_tests_properties(slurm_e2e parallel_e2e PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150 RUN_SERIAL TRUE)
   # The studio in a real headless Chromium (exit 77 = skipped where Chromium is missing).
-  target_link_libraries(julia4d_tests PRIVATE julia4d_studio)
+  target_link_libraries(julia4d_tests PRIVATE julia4d_studio nlohmann_json::nlohmann_json)
   add_test(NAME studio_browser COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/studio_browser.py
            $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   set_tests_properties(studio_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 RUN_SERIAL TRUE)
@@ -184,6 +184,9 @@ if(JULIA4D_BUILD_TESTS)
   add_test(NAME studio_graph_browser COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/studio_graph_browser.py
            $<TARGET_FILE:julia4d> ${PROJECT_SOURCE_DIR})
   set_tests_properties(studio_graph_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE)
+  # The studio's server as an attacker tries it: raw sockets against the real server (about 10 s).
+  add_test(NAME studio_security COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/studio_security.py $<TARGET_FILE:julia4d>)
+  set_tests_properties(studio_security PROPERTIES TIMEOUT 180)
   # Blender 3.4 headless as the reader of julia4d mesh's PLY/OBJ/STL/VDB and of the EXR passes
   # (exit 77 = skipped where Blender is missing).
   add_test(NAME blender_export COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/blender_export.py

@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/error.h"
@@ -106,24 +107,24 @@ TEST_CASE("undo and redo step through the edits, across a save, and know what is
     test::TempDir dir("studio-undo");
     test::writeText(dir / "t.yaml", "fps: 10\nframes: 20\nimage: {width: 32, height: 18}\n");
     Session session(dir.path, dir / "t.yaml", J4D_BINARY, 1);
-    auto state = [&] { return session.stateJson(); };
-    CHECK(state().find("\"dirty\":false,\"canUndo\":false,\"canRedo\":false") != std::string::npos);
+    auto state = [&] { return nlohmann::json::parse(session.stateJson()); };
+    CHECK((state()["dirty"] == false && state()["canUndo"] == false && state()["canRedo"] == false));
     session.setKeys(0, {{"camera.fov", "40"}}, Interp::Linear);
     session.setKeys(10, {{"camera.fov", "20"}}, Interp::Linear);
     CHECK(session.frameScene(5).camera.fov == 30);
-    CHECK(state().find("\"dirty\":true,\"canUndo\":true") != std::string::npos);
+    CHECK((state()["dirty"] == true && state()["canUndo"] == true));
     session.save("t.yaml");
-    CHECK(state().find("\"dirty\":false") != std::string::npos);
+    CHECK(state()["dirty"] == false);
     REQUIRE(session.undo());  // across the save
     CHECK(session.frameScene(5).camera.fov == 40);
-    CHECK(state().find("\"dirty\":true") != std::string::npos);
+    CHECK(state()["dirty"] == true);
     REQUIRE(session.redo());
     CHECK(session.frameScene(5).camera.fov == 30);
-    CHECK(state().find("\"dirty\":false") != std::string::npos);
+    CHECK(state()["dirty"] == false);
     REQUIRE(session.undo());
     REQUIRE(session.undo());
     CHECK_FALSE(session.undo());
-    CHECK(state().find("\"keyFrames\":[]") != std::string::npos);
+    CHECK(state()["keyFrames"].empty());
     session.setKeys(3, {{"camera.fov", "50"}}, Interp::Linear);  // a new edit drops the redo steps
     CHECK_FALSE(session.redo());
     // Another existing file is not overwritten without asking; the one opened is.

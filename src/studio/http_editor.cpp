@@ -20,6 +20,7 @@
 #include "core/error.h"
 #include "studio/assets.h"
 #include "studio/edit_timeline.h"
+#include "studio/security.h"
 #include "studio/session.h"
 #include "studio/track_edits.h"
 
@@ -99,6 +100,9 @@ void answer(httplib::Response& res, F&& f) {
     } catch (const InputError& e) {
         res.status = 400;
         res.set_content(std::string(e.what()) + "\n", "text/plain");
+    } catch (const PathRefused& e) {
+        res.status = 403;
+        res.set_content(std::string("forbidden: ") + e.what() + "\n", "text/plain");
     } catch (const std::exception& e) {
         res.status = 500;
         res.set_content(std::string("error: ") + e.what() + "\n", "text/plain");
@@ -183,10 +187,16 @@ void addEditorRoutes(httplib::Server& svr, Session& session) {
     svr.Get("/api/audio", [&session](const httplib::Request&, httplib::Response& res) {
         answer(res, [&] { res.set_content(session.audioJson(), "application/json"); });
     });
-    // The timeline's own soundtrack only (a request-opened timeline's lies inside the folder).
+    // The timeline's own soundtrack only, behind /files' wall: inside the folder, no hidden file
+    // or folder on the way, a kind of sound (403 otherwise; a request-opened timeline's
+    // soundtrack was checked so before the loader opened it).
     svr.Get("/api/audio/file", [&session](const httplib::Request&, httplib::Response& res) {
         answer(res, [&] {
-            const std::string file = session.soundtrack();
+            std::string file = session.soundtrack();
+            if (!file.empty())
+                file = resolveServable(session.root(),
+                                       fs::relative(fs::weakly_canonical(file), fs::canonical(session.root())).string())
+                           .string();
             if (file.empty() || !fs::is_regular_file(file)) {  // never open a FIFO: it would block
                 res.status = 404;
                 res.set_content("no soundtrack\n", "text/plain");

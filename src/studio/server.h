@@ -1,21 +1,29 @@
 #pragma once
 // `julia4d studio`: the HTTP server behind the page. Every request must carry the session token
-// (?token=... or an X-Studio-Token header), or it is answered 403.
+// (?token=..., an X-Studio-Token header, or the cookie the first load sets), or it is answered
+// 403; docs/studio-security.md lists the other checks.
 //
 //   GET  /                          the page (index.html, studio.js, studio.css are embedded)
 //   GET  /api/state                 file names, fps, frames, tracks, key frames, the key registry
 //   GET  /api/scene?frame=N         every key's value at frame N
-//   POST /api/render?gen=G&quality=draft|full[&frame=N]
-//                                   a PNG of frame N, or (no frame) of the scene the body's
-//                                   "key=value" lines describe; 204 when a newer gen superseded it
+//   POST /api/render?gen=G&quality=draft|first|full[&frame=N]
+//                                   a PNG (stored, unfiltered) of frame N, or (no frame) of the
+//                                   scene the body's "key=value" lines describe: draft = the
+//                                   --preview draft, first = full size at one ray a pixel (the
+//                                   full frame's first step), full = antialiased; 204 when a
+//                                   newer gen superseded it
 //   POST /api/key?frame=F&interp=I  body "key=value" lines: set keys at frame F
 //   POST /api/key/delete?frame=F, /api/key/move?from=A&to=B, /api/length?fps=R&frames=N
 //   POST /api/save?path=P, /api/open?path=P, /api/video?save=P&output=V[&preview=1]
+//   POST /api/video/cancel?job=N    cancel a queued or running video job
 //   GET  /api/jobs, /files?path=P  (a finished video; paths stay inside the folder)
 //   and the graph editor's, look panel's and track forms' routes (studio/http_editor.cpp)
+// Security: docs/studio-security.md.
 
 #include <atomic>
 #include <string>
+
+#include "studio/video_jobs.h"
 
 namespace j4d::studio {
 
@@ -25,6 +33,7 @@ struct StudioOptions {
     int port = 8080;  // 0 = any free port
     int threads = 0;
     std::string token;  // "" = a fresh random one
+    VideoRenderer renderVideo;  // "Render video" (the CLI gives animate's pipeline)
 };
 
 /// Serves until `stop` becomes true, then stops the jobs and returns 0. Prints the page's URL

@@ -20,6 +20,7 @@
 #include "render/camera.h"
 #include "scene/scene.h"
 #include "studio/edit_timeline.h"
+#include "studio/video_jobs.h"
 #include "timeline/timeline.h"
 
 namespace j4d::studio {
@@ -32,17 +33,6 @@ struct ViewImage {
     double renderMs = 0, encodeMs = 0;
     uint64_t iterations = 0;
     Camera camera;  // the frame the rays used (after camera.rotate), for panning on the page
-};
-
-/// A background `julia4d animate` of the saved timeline.
-struct VideoJob {
-    int id = 0;
-    std::string timeline, output;  // relative to the folder
-    int pid = -1;
-    int done = 0, total = 0;
-    bool running = true;
-    int exitCode = -1;
-    std::string lastLine;  // the child's latest progress or error line
 };
 
 class Session {
@@ -70,7 +60,15 @@ class Session {
     /// waited for, not cancelled), one superseded while it waited is answered stale without
     /// rendering, and one older than the client's latest when it arrives is refused
     /// (InputError): a reload or a second tab starts its own count and draws at once.
-    ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, bool draft);
+    /// The view comes in steps: Draft (previewScene), First (full size, one ray a pixel), Full.
+    enum class Quality { Draft, First, Full };
+    ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, Quality quality);
+    ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, bool draft) {
+        return renderView(client, generation, scene, draft ? Quality::Draft : Quality::Full);
+    }
+    ViewImage renderView(uint64_t generation, const Scene& scene, Quality quality) {
+        return renderView("", generation, scene, quality);
+    }
     ViewImage renderView(uint64_t generation, const Scene& scene, bool draft) {
         return renderView("", generation, scene, draft);
     }
@@ -95,10 +93,15 @@ class Session {
     bool wouldOverwrite(const std::string& relative);
     /// Writes the timeline YAML to `relative` (atomically) and makes it the save name.
     std::string save(const std::string& relative);
-    /// Saves, then runs `animate` on the saved file into `output`, in the background.
+    /// How videos are rendered (the CLI gives animate's pipeline); unset, "Render video" fails.
+    void setVideoRenderer(VideoRenderer r) { m_videos.setRenderer(std::move(r)); }
+    /// Saves, then queues a render of the saved file into `output` (one job runs at a time).
     int startVideo(const std::string& saveAs, const std::string& output, bool preview);
+    /// Cancels a queued or running video job (a running one closes a playable video).
+    void cancelVideo(int id);
     std::string jobsJson();
-    /// Asks running jobs to stop (SIGINT: they finish the frame and close the video) and waits.
+    /// Cancels the running job (it finishes the frame in hand and closes the video), drops the
+    /// queued ones, and waits.
     void stopJobs();
 
     // The graph editor, the look panel and the track forms (studio/session_editor.cpp).
@@ -147,14 +150,14 @@ class Session {
     std::string m_currentClient;  // whose render runs now, and how to cancel it
     std::atomic<bool>* m_currentCancel = nullptr;
 
-    std::mutex m_jobsMutex;
-    std::list<VideoJob> m_jobs;
-    std::vector<std::thread> m_jobThreads;
+    VideoQueue m_videos;
 };
 
-/// Writes a string as a JSON string literal (quotes and escapes).
+/// A string as a JSON string literal (nlohmann_json: quotes, escapes, invalid UTF-8 replaced).
 std::string jsonString(const std::string& s);
 /// Every scene key's value as a JSON object: numbers, arrays, "auto", or choice names.
 std::string sceneValuesJson(const Scene& s);
+/// The camera frame the page pans with: {"right": [x,y,z,w], "up": [...], "forward": [...]}.
+std::string cameraJson(const Camera& c);
 
 }  // namespace j4d::studio

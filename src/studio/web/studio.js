@@ -1,8 +1,10 @@
 // julia4d studio: the live view, the controls and the timeline editor. Plain JavaScript, no
-// build step; the server embeds this file. Every request carries the session token.
+// build step; the server embeds this file. The session token came in the address once: the
+// server moved it into an HttpOnly cookie that every request carries, and it leaves the address
+// bar (and the history) here.
 "use strict";
 
-const TOKEN = document.body.dataset.token;
+if (new URLSearchParams(location.search).has("token")) history.replaceState(null, "", location.pathname);
 const $ = (id) => document.getElementById(id);
 // Each page load is its own client with its own request counter: a reload or a second tab
 // draws at once instead of waiting for a counter the server saw from another page.
@@ -26,9 +28,10 @@ const studio = {
   draftController: null,
   draftStart: 0,
   pendingInteraction: null,  // {gen, t0}: a drag or wheel whose latency is measured
-  latency: { draft: [], full: [] },  // ms from the interaction to the image on the canvas
-  serverMs: { draft: [], full: [] }, // the server's render + PNG ms for those images
-  stages: { draft: [], full: [] },   // {toRequest, http, draw} ms of those images
+  latency: { draft: [], first: [], full: [] },  // ms from the interaction to the image on the canvas
+  serverMs: { draft: [], first: [], full: [] }, // the server's render + PNG ms for those images
+  stages: { draft: [], first: [], full: [] },   // {toRequest, http, draw} ms of those images
+  playTimes: [],     // performance.now() of each frame drawn while playing
   lastStats: {},
   playing: false,
   fields: [],        // [{path, component, inputs}] refreshed from values
@@ -48,8 +51,7 @@ async function hook(name, ...args) {
 }
 
 async function api(path, options = {}) {
-  const headers = Object.assign({ "X-Studio-Token": TOKEN }, options.headers || {});
-  const res = await fetch(path, Object.assign({}, options, { headers }));
+  const res = await fetch(path, Object.assign({ credentials: "same-origin" }, options));
   if (!res.ok && res.status !== 204 && !(options.allow || []).includes(res.status)) {
     const text = (await res.text()).trim();
     const err = new Error(text || res.status + " " + res.statusText);
@@ -90,7 +92,9 @@ function sceneLines() {
 
 // ---- rendering ----
 
-async function drawBlob(blob, gen, full) {
+/// full: a full-size image; final: the antialiased one (the first step, one ray a pixel, is
+/// full-size but not final).
+async function drawBlob(blob, gen, full, final = full) {
   const bmp = await createImageBitmap(blob, { colorSpaceConversion: "none", premultiplyAlpha: "none" });
   if (gen < studio.drawnGen || (gen === studio.drawnGen && studio.drawnFull === gen && !full)) return false;
   const canvas = $("canvas");
@@ -103,7 +107,7 @@ async function drawBlob(blob, gen, full) {
   ctx.drawImage(bmp, 0, 0, canvas.width, canvas.height);
   studio.drawnGen = gen;
   studio.draws++;
-  if (full) studio.drawnFull = gen;
+  if (final) studio.drawnFull = gen;
   return true;
 }
 
@@ -112,7 +116,8 @@ function showStats() {
   const part = (k) => (s[k] ? `${k} ${s[k].render} ms + png ${s[k].encode} ms (${s[k].size})` : "");
   const lat = studio.latency;
   const last = (a) => (a.length ? a[a.length - 1].toFixed(1) + " ms" : "–");
-  $("stats").textContent = [part("draft"), part("full"), `drag→draft ${last(lat.draft)}, →full ${last(lat.full)}`]
+  $("stats").textContent = [part("draft"), part("first"), part("full"),
+    `drag→draft ${last(lat.draft)}, →1 sample ${last(lat.first)}, →full ${last(lat.full)}`]
     .filter((x) => x).join(" | ");
 }
 
@@ -180,23 +185,27 @@ async function pump() {
       let tBlob = performance.now();
       if (draft && (await drawBlob(draft, gen, false))) record("draft", t0, tRequest, tBlob);
       showStats();
-      if (studio.pending) continue;
-      const controller = new AbortController();
-      studio.fullController = controller;
-      tRequest = performance.now();
-      let full = null;
-      try {
-        full = await fetchView(gen, "full", controller.signal);
-      } catch (e) {
-        if (e.name !== "AbortError") throw e;
+      // The full frame comes in two steps: one ray a pixel first, then antialiased.
+      const steps = Number(studio.values["image.samples"]) > 1 ? ["first", "full"] : ["full"];
+      for (const quality of steps) {
+        if (studio.pending) break;
+        const controller = new AbortController();
+        studio.fullController = controller;
+        tRequest = performance.now();
+        let full = null;
+        try {
+          full = await fetchView(gen, quality, controller.signal);
+        } catch (e) {
+          if (e.name !== "AbortError") throw e;
+        }
+        studio.fullController = null;
+        tBlob = performance.now();
+        if (full && !studio.pending && (await drawBlob(full, gen, true, quality === "full"))) {
+          record(quality, t0, tRequest, tBlob);
+          if (quality === "full") document.body.dataset.renderedGen = String(gen);
+        }
+        showStats();
       }
-      studio.fullController = null;
-      tBlob = performance.now();
-      if (full && !studio.pending && (await drawBlob(full, gen, true))) {
-        record("full", t0, tRequest, tBlob);
-        document.body.dataset.renderedGen = String(gen);
-      }
-      showStats();
     }
   } catch (e) {
     studio.pending = null;
@@ -728,8 +737,11 @@ async function play() {
   studio.fromFrame = true;
   let f = studio.frame;
   await hook("play", true);
-  while (studio.playing) {
-    const t = performance.now();
+  // Frames are due on the timeline's clock (start + n / fps), so a slow one does not slow the
+  // rest; with a soundtrack, tracks.js's nextFrame picks the frame the sound has reached.
+  const start = performance.now();
+  studio.playTimes = [];
+  for (let n = 1; studio.playing; n++) {
     f = hooks.nextFrame ? hooks.nextFrame(f) : (f + 1) % studio.state.frames;
     studio.frame = f;
     $("scrub").value = String(f);
@@ -737,13 +749,13 @@ async function play() {
     const gen = ++studio.gen;
     try {
       const blob = await fetchView(gen, "draft", undefined);
-      if (blob) await drawBlob(blob, gen, false);
+      if (blob && (await drawBlob(blob, gen, false))) studio.playTimes.push(performance.now());
       showStats();
     } catch (e) {
       fail(e);
       break;
     }
-    const wait = 1000 / studio.state.fps - (performance.now() - t);
+    const wait = start + (n * 1000) / studio.state.fps - performance.now();
     if (wait > 0) await new Promise((r) => setTimeout(r, wait));
   }
   stopPlaying();
@@ -752,45 +764,7 @@ async function play() {
   document.body.dataset.playing = "0";
 }
 
-// ---- video jobs ----
-
-let jobsTimer = null;
-
-async function pollJobs() {
-  const jobs = await (await api("/api/jobs")).json();
-  const box = $("jobs");
-  box.innerHTML = "";
-  let running = false;
-  for (const j of jobs) {
-    const div = document.createElement("div");
-    div.className = "job";
-    const href = "/files?path=" + encodeURIComponent(j.output) + "&token=" + TOKEN;
-    if (j.running) {
-      running = true;
-      div.innerHTML = `${j.output}: <progress max="${j.total}" value="${j.done}"></progress> ${j.done}/${j.total}`;
-    } else if (j.exitCode === 0) {
-      div.innerHTML = `<a href="${href}" target="_blank" data-job="${j.id}">${j.output}</a> done (${j.total} frames)`;
-    } else {
-      div.textContent = `${j.output}: failed (exit ${j.exitCode}) ${j.lastLine}`;
-    }
-    box.append(div);
-  }
-  clearTimeout(jobsTimer);
-  if (running) jobsTimer = setTimeout(() => pollJobs().catch(fail), 500);
-}
-
-async function renderVideo() {
-  const q = "save=" + encodeURIComponent($("saveName").value) + "&output=" + encodeURIComponent($("videoName").value) +
-    ($("videoPreview").checked ? "&preview=1" : "");
-  const res = await api("/api/video?" + q, { method: "POST", allow: [409] });
-  if (res.status === 409) {
-    if (!window.confirm(`${$("saveName").value} exists. Overwrite it?`)) return message("not saved, no video");
-    await api("/api/video?overwrite=1&" + q, { method: "POST" });
-  }
-  await loadState();
-  message("saved " + $("saveName").value + "; rendering " + $("videoName").value + " in the background");
-  await pollJobs();
-}
+// ---- video jobs: web/jobs.js ----
 
 // ---- start ----
 
@@ -851,9 +825,7 @@ async function main() {
   on("play", "click", play);
   on("undo", "click", undo);
   on("redo", "click", redo);
-  on("video", "click", renderVideo);
   await gotoFrame(0);
-  await pollJobs();
   document.body.dataset.ready = "1";
 }
 

@@ -27,8 +27,8 @@
   async function setFormulas(path, form, formulas, inputs, errorBox) {
     errorBox.textContent = "";
     const res = await recordedEdit(() => fetch(`/api/formula?path=${encodeURIComponent(path)}&form=${form}`, {
-      method: "POST", body: formulas.join("\n") + "\n",
-      headers: { "X-Studio-Token": TOKEN, "Content-Type": "text/plain" },
+      method: "POST", body: formulas.join("\n") + "\n", credentials: "same-origin",
+      headers: { "Content-Type": "text/plain" },
     }));
     if (!res.ok) {
       const text = await res.text();
@@ -204,7 +204,7 @@
     }
     tracks.audio = await (await api("/api/audio")).json();
     if (el.dataset.file !== name) {
-      el.src = "/api/audio/file?token=" + TOKEN + "&v=" + encodeURIComponent(name);
+      el.src = "/api/audio/file?v=" + encodeURIComponent(name);
       el.dataset.file = name;
     }
   }
