@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
 #include "scene/params.h"
 #include "studio/edit_timeline.h"
+#include "timeline/yaml_outline.h"
 #include "timeline/yaml_writer.h"
 
 namespace j4d::studio {
@@ -107,11 +107,11 @@ std::string apply(const std::string& text, std::vector<Edit> edits) {
     return out;
 }
 
-/// The top-level entry named `name`: its key and value nodes (null nodes when absent).
-std::pair<YAML::Node, YAML::Node> topEntry(const YAML::Node& root, const std::string& name) {
-    for (auto it = root.begin(); it != root.end(); ++it)
-        if (it->first.IsScalar() && it->first.Scalar() == name) return {it->first, it->second};
-    return {YAML::Node(YAML::NodeType::Undefined), YAML::Node(YAML::NodeType::Undefined)};
+/// The top-level entry named `name`, or null.
+const YamlEntry* topEntry(const std::vector<YamlEntry>& root, const std::string& name) {
+    for (const YamlEntry& e : root)
+        if (e.keyIsScalar && e.key == name) return &e;
+    return nullptr;
 }
 
 std::string fpsText(const EditTimeline& e) {
@@ -124,74 +124,66 @@ std::string fpsText(const EditTimeline& e) {
 std::string patchSource(const EditTimeline& e) {
     const std::string& text = e.source;
     const Lines lines(text);
-    const YAML::Node root = YAML::Load(text);
+    const std::vector<YamlEntry> root = yamlOutline(text);
     std::vector<Edit> edits;
+    auto valueStart = [&](const YamlEntry& x) { return lines.at(x.valueAt.line) + size_t(x.valueAt.column); };
+    auto valueEnd = [&](const YamlEntry& x) { return lines.scalarEnd(x.valueAt.line, x.valueAt.column); };
 
     // The line where new top-level entries go: before the first one (after the file's header).
     size_t firstEntry = text.size();
-    for (auto it = root.begin(); it != root.end(); ++it)
-        firstEntry = std::min(firstEntry, lines.at(it->first.Mark().line));
+    for (const YamlEntry& x : root) firstEntry = std::min(firstEntry, lines.at(x.keyAt.line));
 
     if (e.lengthEdited) {
-        auto [fpsKey, fps] = topEntry(root, "fps");
-        if (fps && fps.IsScalar())
-            edits.push_back({lines.at(fps.Mark().line) + size_t(fps.Mark().column),
-                             lines.scalarEnd(fps.Mark().line, fps.Mark().column), fpsText(e)});
+        const YamlEntry* fps = topEntry(root, "fps");
+        if (fps && fps->isScalar)
+            edits.push_back({valueStart(*fps), valueEnd(*fps), fpsText(e)});
         else
             edits.push_back({firstEntry, firstEntry, "fps: " + fpsText(e) + "\n"});
-        auto [framesKey, frames] = topEntry(root, "frames");
-        auto [durKey, dur] = topEntry(root, "duration");
-        if (frames && frames.IsScalar())
-            edits.push_back({lines.at(frames.Mark().line) + size_t(frames.Mark().column),
-                             lines.scalarEnd(frames.Mark().line, frames.Mark().column), fmt::format("{}", e.frames)});
-        else if (dur && dur.IsScalar())
-            edits.push_back({lines.at(durKey.Mark().line) + size_t(durKey.Mark().column),
-                             lines.scalarEnd(dur.Mark().line, dur.Mark().column), fmt::format("frames: {}", e.frames)});
+        const YamlEntry* frames = topEntry(root, "frames");
+        const YamlEntry* dur = topEntry(root, "duration");
+        if (frames && frames->isScalar)
+            edits.push_back({valueStart(*frames), valueEnd(*frames), fmt::format("{}", e.frames)});
+        else if (dur && dur->isScalar)
+            edits.push_back({lines.at(dur->keyAt.line) + size_t(dur->keyAt.column), valueEnd(*dur),
+                             fmt::format("frames: {}", e.frames)});
         else
             edits.push_back({firstEntry, firstEntry, fmt::format("frames: {}\n", e.frames)});
     }
 
     // The tracks as the file has them: canonical path -> (key as written, byte range).
-    auto [tracksKey, tracks] = topEntry(root, "tracks");
+    const YamlEntry* tracks = topEntry(root, "tracks");
     std::vector<std::string> inFile;
     size_t appendAt = text.size();
     int trackIndent = 2;
-    bool block = tracksKey && (!tracks || tracks.IsNull() ||
-                               (tracks.IsMap() && tracks.Style() == YAML::EmitterStyle::Block && tracks.size() > 0));
-    if (block && tracks && tracks.IsMap()) {
-        for (auto it = tracks.begin(); it != tracks.end(); ++it) {
-            const YAML::Mark m = it->first.Mark();
-            if (lines.indent(m.line) != m.column) block = false;
-        }
-    }
+    bool block = tracks && (tracks->isNull || (tracks->isMap && tracks->isBlock && !tracks->entries.empty()));
+    if (block && tracks->isMap)
+        for (const YamlEntry& x : tracks->entries)
+            if (lines.indent(x.keyAt.line) != x.keyAt.column) block = false;
     if (block && e.tracks.empty()) {
         // Every track deleted: `tracks:` goes too (an empty one is not a list of tracks).
-        auto [begin, end] = lines.entry(tracksKey.Mark().line, tracksKey.Mark().column);
+        auto [begin, end] = lines.entry(tracks->keyAt.line, tracks->keyAt.column);
         edits.push_back({begin, end, ""});
     } else if (block) {
-        appendAt = lines.at(tracksKey.Mark().line + 1);
-        if (tracks && tracks.IsMap()) {
-            for (auto it = tracks.begin(); it != tracks.end(); ++it) {
-                const YAML::Mark m = it->first.Mark();
-                auto [begin, end] = lines.entry(m.line, m.column);
-                trackIndent = m.column;
-                appendAt = end;
-                auto target = resolveParam(it->first.Scalar());
-                const std::string path = target ? target->path : it->first.Scalar();
-                inFile.push_back(path);
-                auto t = std::find_if(e.tracks.begin(), e.tracks.end(), [&](const EditTrack& x) { return x.path == path; });
-                if (t == e.tracks.end())
-                    edits.push_back({begin, end, ""});
-                else if (t->edited)
-                    edits.push_back({begin, end, trackYaml(*t, it->first.Scalar(), m.column)});
-            }
+        appendAt = lines.at(tracks->keyAt.line + 1);
+        for (const YamlEntry& x : tracks->entries) {
+            auto [begin, end] = lines.entry(x.keyAt.line, x.keyAt.column);
+            trackIndent = x.keyAt.column;
+            appendAt = end;
+            auto target = resolveParam(x.key);
+            const std::string path = target ? target->path : x.key;
+            inFile.push_back(path);
+            auto t = std::find_if(e.tracks.begin(), e.tracks.end(), [&](const EditTrack& y) { return y.path == path; });
+            if (t == e.tracks.end())
+                edits.push_back({begin, end, ""});
+            else if (t->edited)
+                edits.push_back({begin, end, trackYaml(*t, x.key, x.keyAt.column)});
         }
     }
     std::string added;
     for (const EditTrack& t : e.tracks)
         if (std::find(inFile.begin(), inFile.end(), t.path) == inFile.end())
             added += trackYaml(t, t.path, trackIndent);
-    if (!tracksKey) {
+    if (!tracks) {
         if (!added.empty()) {
             std::string section = text.empty() || text.back() == '\n' ? "" : "\n";
             section += "tracks:\n";
@@ -206,7 +198,7 @@ std::string patchSource(const EditTimeline& e) {
     } else {
         // `tracks: {...}` in flow style: the whole entry is written afresh, in block style
         // (formula and audio tracks too, their formulas as written).
-        auto [begin, end] = lines.entry(tracksKey.Mark().line, tracksKey.Mark().column);
+        auto [begin, end] = lines.entry(tracks->keyAt.line, tracks->keyAt.column);
         std::string all = "tracks:\n";
         for (const EditTrack& t : e.tracks) all += trackYaml(t, t.path, 2);
         edits.push_back({begin, end, e.tracks.empty() ? "" : all});
@@ -217,16 +209,16 @@ std::string patchSource(const EditTimeline& e) {
 std::string relocateReferences(const std::string& text, const fs::path& fromDir, const fs::path& toDir) {
     if (fs::weakly_canonical(fromDir) == fs::weakly_canonical(toDir)) return text;
     const Lines lines(text);
-    const YAML::Node root = YAML::Load(text);
+    const std::vector<YamlEntry> root = yamlOutline(text);
     std::vector<Edit> edits;
     for (const char* name : {"scene", "audio"}) {
-        auto [key, value] = topEntry(root, name);
-        if (!value || !value.IsScalar() || value.Scalar().empty()) continue;
-        fs::path file = fs::path(value.Scalar());
+        const YamlEntry* value = topEntry(root, name);
+        if (!value || !value->isScalar || value->scalar.empty()) continue;
+        fs::path file = fs::path(value->scalar);
         if (file.is_relative()) file = fromDir / file;
         std::string moved = fs::relative(fs::weakly_canonical(file), fs::weakly_canonical(toDir)).string();
-        edits.push_back({lines.at(value.Mark().line) + size_t(value.Mark().column),
-                         lines.scalarEnd(value.Mark().line, value.Mark().column), yamlPathText(moved)});
+        edits.push_back({lines.at(value->valueAt.line) + size_t(value->valueAt.column),
+                         lines.scalarEnd(value->valueAt.line, value->valueAt.column), yamlPathText(moved)});
     }
     return apply(text, std::move(edits));
 }
