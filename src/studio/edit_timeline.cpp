@@ -1,14 +1,15 @@
 #include "studio/edit_timeline.h"
 
 #include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <fmt/format.h>
 #include <sstream>
-#include <sys/mman.h>
-#include <unistd.h>
 
 #include "core/error.h"
 #include "io/audio_decode.h"
 #include "scene/params.h"
+#include "studio/source_patch.h"
 #include "timeline/scene_doc.h"
 #include "timeline/yaml_writer.h"
 
@@ -18,11 +19,9 @@ namespace {
 
 const SourceLoc STUDIO{"studio", 0, 0};
 
+/// One number, or a flow list of them, through the one YAML writer.
 std::string numbers(const std::vector<double>& v) {
-    if (v.size() == 1) return fmt::format("{}", v[0]);
-    std::string s = "[";
-    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt::format("{}", v[i]);
-    return s + "]";
+    return v.size() == 1 ? yamlNumber(v[0]) : yamlList(v);
 }
 
 /// Replaces every occurrence of `from` in s with `to`.
@@ -32,7 +31,35 @@ std::string replaceAll(std::string s, const std::string& from, const std::string
     return s;
 }
 
+/// One formula, or a list of them (one per component of a vector key).
+std::string formulas(const std::vector<std::string>& f, bool list) {
+    if (!list) return yamlQuoted(f[0]);
+    std::string s = "[";
+    for (size_t i = 0; i < f.size(); ++i) s += (i ? ", " : "") + yamlQuoted(f[i]);
+    return s + "]";
+}
+
 }  // namespace
+
+std::string yamlQuoted(const std::string& s) {
+    std::string out = "\"";
+    for (unsigned char c : s) {
+        if (c == '"' || c == '\\')
+            out += '\\', out += char(c);
+        else if (c < 0x20 || c == 0x7f)
+            out += fmt::format("\\x{:02x}", c);
+        else
+            out += char(c);
+    }
+    return out + "\"";
+}
+
+std::string yamlPathText(const std::string& s) {
+    const bool plain = !s.empty() && s[0] != '-' && std::all_of(s.begin(), s.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '/' || c == '_' || c == '-';
+    });
+    return plain ? s : yamlQuoted(s);
+}
 
 void applyRequestLine(SceneDoc& doc, const std::string& key, const std::string& value, int line) {
     try {
@@ -52,15 +79,10 @@ Interp parseInterpName(const std::string& name) {
     throw InputError(STUDIO, "interp", "unknown interp \"" + name + "\": use step, linear, smooth, ease or bezier");
 }
 
-EditTimeline EditTimeline::fromTimeline(const Timeline& tl) {
-    if (!tl.audioFile.empty())
-        throw InputError(tl.audioLoc, "audio",
-                         "the studio cannot edit a timeline with a soundtrack yet (saving would lose it)");
-    for (const Track& t : tl.tracks)
-        if (!t.expr.empty() || !t.add.empty() || t.isAudio)
-            throw InputError(t.loc, "tracks." + t.target.path,
-                             "the studio cannot edit formula or audio tracks yet (saving would lose them)");
+EditTimeline EditTimeline::fromTimeline(const Timeline& tl, std::string source) {
     EditTimeline e;
+    e.source = std::move(source);
+    if (!tl.audioFile.empty()) e.audio = std::filesystem::absolute(tl.audioFile).lexically_normal().string();
     e.base = tl.base.scene;
     e.fps = tl.fps;
     e.fpsNum = tl.fpsNum;
@@ -70,6 +92,12 @@ EditTimeline EditTimeline::fromTimeline(const Timeline& tl) {
         EditTrack et;
         et.path = t.target.path;
         et.isEnum = t.target.param->kind == ParamKind::Enum;
+        for (const auto& x : t.expr) et.expr.push_back(x->text());
+        for (const auto& x : t.add) et.add.push_back(x->text());
+        et.isAudio = t.isAudio;
+        et.band = t.band;
+        et.audioLo = t.audioLo;
+        et.audioHi = t.audioHi;
         for (size_t i = 0; i < t.keys.size(); ++i) {
             const Keyframe& k = t.keys[i];
             EditKey ek{
@@ -90,7 +118,40 @@ EditTimeline EditTimeline::fromScene(const Scene& s, double fps, int frames) {
     return e;
 }
 
-std::string EditTimeline::toYaml() const {
+std::string trackKeysYaml(const EditTrack& t, int indent) {
+    const std::string pad(size_t(indent), ' ');
+    std::string out;
+    for (const EditKey& k : t.keys) {
+        std::vector<std::pair<std::string, std::string>> fields = {
+            {"frame", yamlNumber(k.frame)},
+            {"value", t.isEnum ? k.choice : numbers(k.value)},
+            {"interp", toString(t.isEnum ? Interp::Step : k.interp)}};
+        if (!k.out.empty()) fields.emplace_back("out", numbers(k.out));
+        if (!k.in.empty()) fields.emplace_back("in", numbers(k.in));
+        out += pad + "- " + yamlFlowMap(fields) + "\n";
+    }
+    return out;
+}
+
+std::string trackYaml(const EditTrack& t, const std::string& name, int indent) {
+    const std::string pad(size_t(indent), ' ');
+    // A whole vector key takes a list of formulas; a number or one component takes one.
+    const auto target = resolveParam(t.path);
+    const bool list = target && targetWidth(*target) > 1;
+    const std::string add = t.add.empty() ? "" : ", add: " + formulas(t.add, list);
+    if (!t.expr.empty()) return pad + name + ": {expr: " + formulas(t.expr, list) + add + "}\n";
+    if (t.isAudio)
+        return pad + name +
+               fmt::format(": {{audio: {{band: [{}, {}], attack: {}, release: {}, range: [{}, {}]}}{}}}\n",
+                           yamlNumber(t.band.lo), yamlNumber(t.band.hi), yamlNumber(t.band.attack),
+                           yamlNumber(t.band.release), numbers(t.audioLo), numbers(t.audioHi), add);
+    if (t.add.empty()) return pad + name + ":\n" + trackKeysYaml(t, indent + 2);
+    return pad + name + ":\n" + pad + "  add: " + formulas(t.add, list) + "\n" + pad + "  keys:\n" +
+           trackKeysYaml(t, indent + 4);
+}
+
+std::string EditTimeline::toYaml(const std::string& audioAs) const {
+    if (!source.empty()) return patchSource(*this);
     std::ostringstream out;
     out << "# julia4d studio timeline: the base scene, then tracks of keys placed by frame\n";
     if (fpsNum > 0)
@@ -98,24 +159,18 @@ std::string EditTimeline::toYaml() const {
     else
         out << fmt::format("fps: {}\n", fps);
     out << fmt::format("frames: {}\n", frames);
+    if (!audio.empty()) out << "audio: " << yamlPathText(audioAs.empty() ? audio : audioAs) << "\n";
     out << sceneToYaml(base);
     if (!tracks.empty()) out << "tracks:\n";
-    for (const EditTrack& t : tracks) {
-        out << "  " << t.path << ":\n";
-        for (const EditKey& k : t.keys) {
-            out << fmt::format("    - {{frame: {}, value: {}, interp: {}", k.frame,
-                               t.isEnum ? k.choice : numbers(k.value), toString(t.isEnum ? Interp::Step : k.interp));
-            if (!k.out.empty()) out << ", out: " << numbers(k.out);
-            if (!k.in.empty()) out << ", in: " << numbers(k.in);
-            out << "}\n";
-        }
-    }
+    for (const EditTrack& t : tracks) out << trackYaml(t, t.path, 2);
     return out.str();
 }
 
-void EditTimeline::setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values,
-                           Interp interp) {
+std::vector<std::string> EditTimeline::setKeys(double frame,
+                                               const std::vector<std::pair<std::string, std::string>>& values,
+                                               Interp interp, const std::function<Scene(double)>& before) {
     if (!(frame >= 0) || frame > 1e7) throw InputError(STUDIO, "frame", fmt::format("{} is not a frame", frame));
+    std::vector<std::string> skipped;
     // Parse every value first (the registry checks paths, widths and choices), then apply all.
     std::vector<EditTrack> staged;
     SceneDoc probe;
@@ -139,12 +194,37 @@ void EditTimeline::setKeys(double frame, const std::vector<std::pair<std::string
         t.keys.push_back(std::move(k));
         staged.push_back(std::move(t));
     }
+    // The frames keyed so far, and the scenes there before this edit (for pinning new tracks).
+    const std::vector<double> keyed = keyFrames();
+    std::vector<Scene> beforeScenes;
+    if (before)
+        for (double f : keyed) beforeScenes.push_back(before(f));
     for (EditTrack& s : staged) {
         auto it = std::find_if(tracks.begin(), tracks.end(), [&](const EditTrack& t) { return t.path == s.path; });
+        if (it != tracks.end() && it->driven()) {
+            skipped.push_back(s.path);
+            continue;
+        }
         if (it == tracks.end()) {
+            // A new track holds its one value at every frame; pinned at the frames keyed so far,
+            // those frames keep what they showed.
+            s.edited = true;
+            auto target = resolveParam(s.path);
+            for (size_t i = 0; i < keyed.size() && before; ++i) {
+                if (keyed[i] == frame) continue;
+                EditKey pin = s.keys[0];
+                pin.frame = keyed[i];
+                if (s.isEnum)
+                    pin.choice = getEnum(beforeScenes[i], *target->param);
+                else
+                    pin.value = getNumeric(beforeScenes[i], *target);
+                s.keys.push_back(std::move(pin));
+            }
+            std::sort(s.keys.begin(), s.keys.end(), [](const EditKey& a, const EditKey& b) { return a.frame < b.frame; });
             tracks.push_back(std::move(s));
             continue;
         }
+        it->edited = true;
         EditKey& k = s.keys[0];
         auto pos = std::lower_bound(it->keys.begin(), it->keys.end(), frame,
                                     [](const EditKey& a, double f) { return a.frame < f; });
@@ -153,16 +233,19 @@ void EditTimeline::setKeys(double frame, const std::vector<std::pair<std::string
         else
             it->keys.insert(pos, std::move(k));
     }
+    return skipped;
 }
 
 bool EditTimeline::deleteKeys(double frame) {
     bool any = false;
     for (EditTrack& t : tracks) {
         auto n = t.keys.size();
+        if (t.driven()) continue;
         std::erase_if(t.keys, [&](const EditKey& k) { return k.frame == frame; });
+        t.edited |= t.keys.size() != n;
         any |= t.keys.size() != n;
     }
-    std::erase_if(tracks, [](const EditTrack& t) { return t.keys.empty(); });
+    std::erase_if(tracks, [](const EditTrack& t) { return t.keys.empty() && !t.driven(); });
     return any;
 }
 
@@ -171,6 +254,7 @@ bool EditTimeline::moveKeys(double from, double to) {
     if (from == to) return true;
     bool any = false;
     for (const EditTrack& t : tracks) {
+        if (t.driven()) continue;
         bool hasFrom = false, hasTo = false;
         for (const EditKey& k : t.keys) {
             hasFrom |= k.frame == from;
@@ -181,8 +265,9 @@ bool EditTimeline::moveKeys(double from, double to) {
         any |= hasFrom;
     }
     for (EditTrack& t : tracks) {
+        if (t.driven()) continue;
         for (EditKey& k : t.keys)
-            if (k.frame == from) k.frame = to;
+            if (k.frame == from) k.frame = to, t.edited = true;
         std::sort(t.keys.begin(), t.keys.end(), [](const EditKey& a, const EditKey& b) { return a.frame < b.frame; });
     }
     return any;
@@ -197,22 +282,10 @@ std::vector<double> EditTimeline::keyFrames() const {
     return f;
 }
 
-Timeline compileTimeline(const std::string& yaml, const std::string& name) {
-    // An anonymous in-memory file: the loader reads a path, and nothing reaches the disk.
-    int fd = ::memfd_create("julia4d-studio", MFD_CLOEXEC);
-    if (fd < 0) throw RuntimeError("memfd_create failed");
-    struct Closer {
-        int fd;
-        ~Closer() { ::close(fd); }
-    } closer{fd};
-    for (size_t done = 0; done < yaml.size();) {
-        ssize_t n = ::write(fd, yaml.data() + done, yaml.size() - done);
-        if (n <= 0) throw RuntimeError("cannot write the in-memory timeline");
-        done += size_t(n);
-    }
-    const std::string path = "/proc/self/fd/" + std::to_string(fd);
+Timeline compileTimeline(const std::string& yaml, const std::string& name, const std::string& home) {
+    const std::string path = home.empty() ? name : home;
     try {
-        Timeline tl = loadTimeline(path, decodeAudioMono);
+        Timeline tl = loadTimelineText(yaml, path, decodeAudioMono);
         tl.validateAllFrames();
         tl.file = name;
         return tl;

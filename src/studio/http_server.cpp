@@ -17,6 +17,8 @@
 #include "core/error.h"
 #include "studio/assets.h"
 #include "studio/edit_timeline.h"
+#include "studio/http_guard.h"
+#include "studio/request_guard.h"
 #include "studio/security.h"
 #include "studio/session.h"
 #include "timeline/scene_doc.h"
@@ -94,20 +96,44 @@ void guarded(httplib::Response& res, F&& f) {
     }
 }
 
+/// 409: the page asks the user, then sends overwrite=1.
+void askOverwrite(httplib::Response& res, const std::string& name) {
+    std::string text = "\"";
+    text += name;
+    text += "\" exists: overwrite it?\n";
+    res.status = 409;
+    res.set_content(text, "text/plain");
+}
+
 }  // namespace
 
-void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& token) {
+void addStudioRoutes(httplib::Server& svr, Session& session, const Access& access) {
     svr.set_payload_max_length(MAX_BODY);
     svr.set_tcp_nodelay(true);  // no Nagle delay between a response's headers and its image
     svr.set_read_timeout(10, 0);
-    svr.set_write_timeout(30, 0);
-    svr.set_pre_routing_handler([token](const httplib::Request& req, httplib::Response& res) {
+    svr.set_write_timeout(10, 0);
+    svr.set_pre_routing_handler([access](const httplib::Request& req, httplib::Response& res) {
+        auto refuse = [&](int status, const std::string& why) {
+            res.status = status;
+            res.set_content(why + "\n", "text/plain");
+            return httplib::Server::HandlerResponse::Handled;
+        };
+        const std::string host = req.get_header_value("Host");
+        if (!hostAllowed(host, access.host, req.local_addr))
+            return refuse(421, "misdirected: this studio answers to localhost, 127.0.0.1 and [::1] only");
+        const std::string cookie = cookieValue(req.get_header_value("Cookie"), tokenCookieName(access.port));
         std::string given =
             req.has_param("token") ? req.get_param_value("token") : req.get_header_value("X-Studio-Token");
-        if (tokenMatches(given, token)) return httplib::Server::HandlerResponse::Unhandled;
-        res.status = 403;
-        res.set_content("forbidden: this studio needs its token (open the URL julia4d studio printed)\n", "text/plain");
-        return httplib::Server::HandlerResponse::Handled;
+        const bool inCookie = given.empty() && tokenMatches(cookie, access.token);
+        if (!inCookie && !tokenMatches(given, access.token))
+            return refuse(403, "forbidden: this studio needs its token (open the URL julia4d studio printed)");
+        std::string why = crossSiteRefusal(req.method, req.path, host, req.get_header_value("Origin"),
+                                           req.get_header_value("Sec-Fetch-Site"));
+        if (!why.empty()) return refuse(403, "forbidden: " + why);
+        // The page's first load moves the token into a cookie the page's scripts cannot read;
+        // the page then drops it from the address bar.
+        if (!inCookie && req.path == "/") res.set_header("Set-Cookie", tokenCookie(access.port, access.token));
+        return httplib::Server::HandlerResponse::Unhandled;
     });
     svr.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
         res.set_header("Cache-Control", "no-store");
@@ -118,19 +144,15 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
                        "default-src 'self'; img-src 'self' blob: data:; frame-ancestors 'none'; base-uri 'none'");
     });
 
-    auto serveAsset = [token](const std::string& name, httplib::Response& res) {
+    auto serveAsset = [](const std::string& name, httplib::Response& res) {
         const Asset* a = findAsset(name);
         if (!a) {
             res.status = 404;
             return;
         }
-        std::string body(reinterpret_cast<const char*>(a->data), a->size);
-        if (name == "index.html")
-            for (size_t at = body.find("{{TOKEN}}"); at != std::string::npos; at = body.find("{{TOKEN}}", at))
-                body.replace(at, 9, token);
-        res.set_content(body, a->mime);
+        res.set_content(std::string(reinterpret_cast<const char*>(a->data), a->size), a->mime);
     };
-    for (const char* name : {"index.html", "studio.js", "studio.css"})
+    for (const char* name : {"index.html", "studio.js", "studio.css", "jobs.js"})
         svr.Get(name == std::string("index.html") ? "/" : std::string("/") + name,
                 [serveAsset, name](const httplib::Request&, httplib::Response& res) { serveAsset(name, res); });
 
@@ -142,10 +164,18 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
     });
     svr.Post("/api/render", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
-            uint64_t gen = uint64_t(number(req, "gen"));
+            // Each page load names itself (a random id) and counts its requests from 1.
+            const double g = number(req, "gen");
+            if (g != std::floor(g) || g < 1 || g > 9007199254740992.0)
+                throw InputError({"request", 0, 0}, "gen", "expected a whole number from 1");
+            const uint64_t gen = uint64_t(g);
+            const std::string client = param(req, "client", false);
+            static const char* const ID_CHARS = "0123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ-_";
+            if (client.size() > 64 || client.find_first_not_of(ID_CHARS) != std::string::npos)
+                throw InputError({"request", 0, 0}, "client", "expected up to 64 letters, digits, - or _");
             std::string quality = param(req, "quality");
-            if (quality != "draft" && quality != "full")
-                throw InputError({"request", 0, 0}, "quality", "expected draft or full");
+            if (quality != "draft" && quality != "first" && quality != "full")
+                throw InputError({"request", 0, 0}, "quality", "expected draft, first or full");
             Scene scene;
             if (req.has_param("frame")) {
                 scene = session.frameScene(int(number(req, "frame")));
@@ -158,29 +188,36 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
                 doc.validate();
                 scene = doc.scene;
             }
-            ViewImage v = session.renderView(gen, scene, quality == "draft");
+            ViewImage v = session.renderView(client, gen, scene,
+                                             quality == "draft"   ? Session::Quality::Draft
+                                             : quality == "first" ? Session::Quality::First
+                                                                  : Session::Quality::Full);
             if (v.stale) {
                 res.status = 204;
                 return;
             }
-            const Camera& c = v.camera;
             res.set_header("X-Gen", std::to_string(gen));
             res.set_header("X-Render-Ms", fmt::format("{:.2f}", v.renderMs));
             res.set_header("X-Encode-Ms", fmt::format("{:.2f}", v.encodeMs));
             res.set_header("X-Iterations", std::to_string(v.iterations));
             res.set_header("X-Size", fmt::format("{}x{}", v.width, v.height));
-            res.set_header("X-Camera",
-                           fmt::format("{{\"right\":[{},{},{},{}],\"up\":[{},{},{},{}],\"forward\":[{},{},{},{}]}}",
-                                       c.right.x, c.right.y, c.right.z, c.right.w, c.up.x, c.up.y, c.up.z, c.up.w,
-                                       c.forward.x, c.forward.y, c.forward.z, c.forward.w));
+            res.set_header("X-Camera", cameraJson(v.camera));
             res.set_content(std::string(v.png.begin(), v.png.end()), "image/png");
         });
     });
     auto stateReply = [&session](httplib::Response& res) { res.set_content(session.stateJson(), "application/json"); };
     svr.Post("/api/key", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
-            session.setKeys(number(req, "frame"), bodyLines(req.body), parseInterpName(param(req, "interp")));
-            stateReply(res);
+            auto skipped =
+                session.setKeys(number(req, "frame"), bodyLines(req.body), parseInterpName(param(req, "interp")));
+            std::string state = session.stateJson();
+            state.pop_back();
+            state += ",\"skipped\":[";
+            for (size_t i = 0; i < skipped.size(); ++i) {
+                if (i) state += ',';
+                state += jsonString(skipped[i]);
+            }
+            res.set_content(state + "]}", "application/json");
         });
     });
     svr.Post("/api/key/delete", [=, &session](const httplib::Request& req, httplib::Response& res) {
@@ -204,8 +241,25 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
             stateReply(res);
         });
     });
+    svr.Post("/api/undo", [=, &session](const httplib::Request&, httplib::Response& res) {
+        guarded(res, [&] {
+            if (!session.undo()) throw InputError({"request", 0, 0}, "undo", "nothing to undo");
+            stateReply(res);
+        });
+    });
+    svr.Post("/api/redo", [=, &session](const httplib::Request&, httplib::Response& res) {
+        guarded(res, [&] {
+            if (!session.redo()) throw InputError({"request", 0, 0}, "redo", "nothing to redo");
+            stateReply(res);
+        });
+    });
     svr.Post("/api/save", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
+            // Another existing file is overwritten only when the page says so (after asking).
+            if (param(req, "overwrite", false) != "1" && session.wouldOverwrite(param(req, "path"))) {
+                askOverwrite(res, param(req, "path"));
+                return;
+            }
             std::string saved = session.save(param(req, "path"));
             res.set_content("{\"saved\":" + jsonString(saved) + "}", "application/json");
         });
@@ -218,8 +272,19 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
     });
     svr.Post("/api/video", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
+            // The video saves first: over another existing file only when the page says so.
+            if (param(req, "overwrite", false) != "1" && session.wouldOverwrite(param(req, "save"))) {
+                askOverwrite(res, param(req, "save"));
+                return;
+            }
             int id = session.startVideo(param(req, "save"), param(req, "output"), param(req, "preview", false) == "1");
             res.set_content(fmt::format("{{\"job\":{}}}", id), "application/json");
+        });
+    });
+    svr.Post("/api/video/cancel", [=, &session](const httplib::Request& req, httplib::Response& res) {
+        guarded(res, [&] {
+            session.cancelVideo(int(number(req, "job")));
+            res.set_content(session.jobsJson(), "application/json");
         });
     });
     svr.Get("/api/jobs", [&session](const httplib::Request&, httplib::Response& res) {
@@ -227,7 +292,7 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
     });
     svr.Get("/files", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
-            fs::path full = resolveUnder(session.root(), param(req, "path"));
+            fs::path full = resolveServable(session.root(), param(req, "path"));
             if (!fs::is_regular_file(full)) {
                 res.status = 404;
                 res.set_content("no such file\n", "text/plain");
@@ -247,7 +312,7 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const std::string& 
                                      });
         });
     });
-
+    addEditorRoutes(svr, session);
 }
 
 int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
@@ -262,10 +327,10 @@ int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
     // A page that abandons a request closes its socket; writing the answer must not kill us.
     std::signal(SIGPIPE, SIG_IGN);
     Session session(root, o.file, exe, o.threads);
+    session.setVideoRenderer(o.renderVideo);
     const std::string token = o.token.empty() ? makeToken() : o.token;
 
-    httplib::Server svr;
-    addStudioRoutes(svr, session, token);
+    GuardedServer svr;
 
     int port = o.port;
     if (port == 0)
@@ -278,6 +343,8 @@ int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
             fmt::format(
                 "cannot listen on {}:{} (in use, or not an address of this machine; --port 0 takes any free port)",
                 o.host, o.port));
+    svr.widenBacklog();
+    addStudioRoutes(svr, session, Access{token, o.host, port});
     if (!isLoopback(o.host))
         std::cerr << fmt::format(
             "julia4d studio: warning: --host {} is not a loopback address: anyone who can reach this machine and "
@@ -300,6 +367,7 @@ int serveStudio(const StudioOptions& o, const std::atomic<bool>& stop) {
     while (!svr.is_running() && !listenReturned) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     svr.stop();
     server.join();
+    svr.shutdownConnections();
     session.stopJobs();
     std::cerr << "julia4d studio: stopped\n";
     return 0;

@@ -7,16 +7,20 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <deque>
 #include <list>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "core/audio.h"
 #include "render/camera.h"
 #include "scene/scene.h"
 #include "studio/edit_timeline.h"
+#include "studio/video_jobs.h"
 #include "timeline/timeline.h"
 
 namespace j4d::studio {
@@ -29,17 +33,6 @@ struct ViewImage {
     double renderMs = 0, encodeMs = 0;
     uint64_t iterations = 0;
     Camera camera;  // the frame the rays used (after camera.rotate), for panning on the page
-};
-
-/// A background `julia4d animate` of the saved timeline.
-struct VideoJob {
-    int id = 0;
-    std::string timeline, output;  // relative to the folder
-    int pid = -1;
-    int done = 0, total = 0;
-    bool running = true;
-    int exitCode = -1;
-    std::string lastLine;  // the child's latest progress or error line
 };
 
 class Session {
@@ -62,31 +55,74 @@ class Session {
     /// The scene of timeline frame `frame`, exactly what `julia4d sample --frame` gives.
     Scene frameScene(int frame);
 
-    /// Renders for the live view. Requests carry a generation: a newer one cancels the render
-    /// of an older one, and an older one arriving late is answered stale without rendering.
-    ViewImage renderView(uint64_t generation, const Scene& scene, bool draft);
+    /// Renders for the live view. Each page load is a client with its own counter: a newer
+    /// request of a client cancels the render of its older one (another client's render is
+    /// waited for, not cancelled), one superseded while it waited is answered stale without
+    /// rendering, and one older than the client's latest when it arrives is refused
+    /// (InputError): a reload or a second tab starts its own count and draws at once.
+    /// The view comes in steps: Draft (previewScene), First (full size, one ray a pixel), Full.
+    enum class Quality { Draft, First, Full };
+    ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, Quality quality);
+    ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, bool draft) {
+        return renderView(client, generation, scene, draft ? Quality::Draft : Quality::Full);
+    }
+    ViewImage renderView(uint64_t generation, const Scene& scene, Quality quality) {
+        return renderView("", generation, scene, quality);
+    }
+    ViewImage renderView(uint64_t generation, const Scene& scene, bool draft) {
+        return renderView("", generation, scene, draft);
+    }
     /// When set, applied to every view's scene before it renders (fuzz/fuzz_studio.cpp keeps
     /// the renders tiny with it).
     std::function<Scene(const Scene&)> limitView;
 
-    void setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values, Interp interp);
+    /// Keys `values` at `frame`; a track this creates is pinned at the frames keyed before
+    /// (EditTimeline::setKeys), so they keep what they showed. Returns the paths skipped
+    /// because a formula or audio track drives them.
+    std::vector<std::string> setKeys(double frame, const std::vector<std::pair<std::string, std::string>>& values,
+                                     Interp interp);
     void deleteKeys(double frame);
     void moveKeys(double from, double to);
     void setLength(double fps, int frames);
+    /// Steps back / forward through the edits (saves do not clear them); false at either end.
+    bool undo();
+    bool redo();
 
+    /// True if `relative` names an existing file other than the one this timeline was last
+    /// opened from or saved to (the page confirms before overwriting it).
+    bool wouldOverwrite(const std::string& relative);
     /// Writes the timeline YAML to `relative` (atomically) and makes it the save name.
     std::string save(const std::string& relative);
-    /// Saves, then runs `animate` on the saved file into `output`, in the background.
+    /// How videos are rendered (the CLI gives animate's pipeline); unset, "Render video" fails.
+    void setVideoRenderer(VideoRenderer r) { m_videos.setRenderer(std::move(r)); }
+    /// Saves, then queues a render of the saved file into `output` (one job runs at a time).
     int startVideo(const std::string& saveAs, const std::string& output, bool preview);
+    /// Cancels a queued or running video job (a running one closes a playable video).
+    void cancelVideo(int id);
     std::string jobsJson();
-    /// Asks running jobs to stop (SIGINT: they finish the frame and close the video) and waits.
+    /// Cancels the running job (it finishes the frame in hand and closes the video), drops the
+    /// queued ones, and waits.
     void stopJobs();
+
+    // The graph editor, the look panel and the track forms (studio/session_editor.cpp).
+    /// Applies `change` to a copy of the timeline and makes it current as one undo step (it
+    /// throws, and the old timeline stays, when the change or the result is invalid).
+    void edit(const std::function<void(EditTimeline&)>& change);
+    /// Every track in full: keys with their bezier controls, formulas, audio bands.
+    std::string tracksJson();
+    /// Each numeric track's value at every frame, as the compiled timeline evaluates it.
+    std::string curvesJson();
+    /// The soundtrack's waveform (min and max over short pieces) and each audio track's envelope.
+    std::string audioJson();
+    /// The soundtrack's absolute path ("" = none).
+    std::string soundtrack();
 
   private:
     /// walled: the file came from a request, so what it references must be inside the folder.
     /// (The file named on the command line may use a base scene anywhere, like animate.)
     void load(const std::string& path, bool walled);
     void recompile(EditTimeline next);  // throws and keeps the old state when next is invalid
+    void commit(EditTimeline next);     // recompile() as a new edit that undo can step back from
     std::string relative(const std::filesystem::path& full) const;
 
     std::filesystem::path m_root;
@@ -98,20 +134,30 @@ class Session {
     EditTimeline m_edit;
     std::shared_ptr<const Timeline> m_compiled;
     std::vector<std::string> m_warnings;
+    std::deque<EditTimeline> m_undo, m_redo;
+    uint64_t m_versions = 0, m_savedVersion = 0;
+    std::shared_ptr<const AudioClip> m_clip;  // the soundtrack, decoded for its waveform
+    std::string m_clipFile;
 
     std::mutex m_renderMutex;  // one render at a time: both cores go to the newest view
     std::mutex m_genMutex;
-    uint64_t m_latestGen = 0;
+    struct Client {
+        uint64_t latest = 0;  // the newest counter this client sent
+        uint64_t used = 0;    // when it was last seen, to forget the oldest of many
+    };
+    std::map<std::string, Client> m_clients;
+    uint64_t m_clientUses = 0;
+    std::string m_currentClient;  // whose render runs now, and how to cancel it
     std::atomic<bool>* m_currentCancel = nullptr;
 
-    std::mutex m_jobsMutex;
-    std::list<VideoJob> m_jobs;
-    std::vector<std::thread> m_jobThreads;
+    VideoQueue m_videos;
 };
 
-/// Writes a string as a JSON string literal (quotes and escapes).
+/// A string as a JSON string literal (nlohmann_json: quotes, escapes, invalid UTF-8 replaced).
 std::string jsonString(const std::string& s);
 /// Every scene key's value as a JSON object: numbers, arrays, "auto", or choice names.
 std::string sceneValuesJson(const Scene& s);
+/// The camera frame the page pans with: {"right": [x,y,z,w], "up": [...], "forward": [...]}.
+std::string cameraJson(const Camera& c);
 
 }  // namespace j4d::studio

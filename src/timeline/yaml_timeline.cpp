@@ -198,11 +198,12 @@ bool looksLikeTimeline(const std::string& path) {
     return false;
 }
 
-Timeline loadTimeline(const std::string& path, const AudioDecoder& decodeAudio) {
-    return loadTimelineText(readInputFile(path), path, decodeAudio);
+Timeline loadTimeline(const std::string& path, const AudioDecoder& decodeAudio, const FileReferenceCheck& check) {
+    return loadTimelineText(readInputFile(path), path, decodeAudio, check);
 }
 
-Timeline loadTimelineText(const std::string& text, const std::string& path, const AudioDecoder& decodeAudio) {
+Timeline loadTimelineText(const std::string& text, const std::string& path, const AudioDecoder& decodeAudio,
+                          const FileReferenceCheck& check) {
     const YAML::Node root = detail::parseYaml(text, path);
     if (!root.IsMap())
         throw InputError(
@@ -217,6 +218,7 @@ Timeline loadTimelineText(const std::string& text, const std::string& path, cons
         if (!sc.IsScalar()) throw InputError(locOf(path, sc), "scene", "expected a file name, got " + describe(sc));
         fs::path base = fs::path(path).parent_path() / sc.Scalar();
         if (sc.Scalar().empty()) throw InputError(locOf(path, sc), "scene", "expected a file name, got nothing");
+        if (check) check(base.string(), locOf(path, sc), "scene");
         std::string baseText = readInputFile(base.string(), locOf(path, sc), "scene");
         tl.hash = fnv1a(baseText, tl.hash);
         tl.base = loadSceneText(baseText, base.string());  // the text just hashed, read once
@@ -240,6 +242,7 @@ Timeline loadTimelineText(const std::string& text, const std::string& path, cons
         fs::path file = fs::path(path).parent_path() / a.Scalar();
         tl.audioFile = file.string();
         tl.audioLoc = locOf(path, a);
+        if (check) check(tl.audioFile, tl.audioLoc, "audio");
         {  // checked as every input is (a regular file, never waited on), then hashed in pieces
             InputFile in(tl.audioFile, tl.audioLoc, "audio", "a sound file", MAX_AUDIO_BYTES);
             std::string piece(1 << 16, '\0');
