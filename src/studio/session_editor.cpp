@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "io/audio_decode.h"
 #include "scene/params.h"
 #include "studio/session.h"
 
@@ -140,7 +141,7 @@ std::string Session::audioJson() {
         return out.dump();
     }
     if (!clip) {  // decoded once per soundtrack (the loader keeps only the envelopes)
-        clip = std::make_shared<const AudioClip>(decodeAudioWithInstalled(file));
+        clip = std::make_shared<const AudioClip>(decodeAudioMono(file));
         std::lock_guard lock(m_mutex);
         m_clip = clip;
         m_clipFile = file;
