@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/frame_limits.h"
 #include "io/audio_decode.h"
 #include "scene/params.h"
 #include "studio/source_patch.h"
@@ -169,7 +170,7 @@ std::string EditTimeline::toYaml(const std::string& audioAs) const {
 std::vector<std::string> EditTimeline::setKeys(double frame,
                                                const std::vector<std::pair<std::string, std::string>>& values,
                                                Interp interp, const std::function<Scene(double)>& before) {
-    if (!(frame >= 0) || frame > 1e7) throw InputError(STUDIO, "frame", fmt::format("{} is not a frame", frame));
+    if (!(frame >= 0) || frame > MAX_FRAME_NUMBER) throw InputError(STUDIO, "frame", fmt::format("{} is not a frame", frame));
     std::vector<std::string> skipped;
     // Parse every value first (the registry checks paths, widths and choices), then apply all.
     std::vector<EditTrack> staged;
@@ -250,7 +251,7 @@ bool EditTimeline::deleteKeys(double frame) {
 }
 
 bool EditTimeline::moveKeys(double from, double to) {
-    if (!(to >= 0) || to > 1e7) throw InputError(STUDIO, "frame", fmt::format("{} is not a frame", to));
+    if (!(to >= 0) || to > MAX_FRAME_NUMBER) throw InputError(STUDIO, "frame", fmt::format("{} is not a frame", to));
     if (from == to) return true;
     bool any = false;
     for (const EditTrack& t : tracks) {

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/frame_limits.h"
 #include "studio/assets.h"
 #include "studio/edit_timeline.h"
 #include "studio/http_guard.h"
@@ -235,7 +236,7 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const Access& acces
     svr.Post("/api/length", [=, &session](const httplib::Request& req, httplib::Response& res) {
         guarded(res, [&] {
             double frames = number(req, "frames");
-            if (frames != std::floor(frames) || frames < 1 || frames > 1e7)
+            if (frames != std::floor(frames) || frames < 1 || frames > MAX_FRAMES)
                 throw InputError({"request", 0, 0}, "frames", "expected a whole number >= 1");
             session.setLength(number(req, "fps"), int(frames));
             stateReply(res);

@@ -10,10 +10,12 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/frame_limits.h"
 #include "core/input_file.h"
 #include "io/audio_decode.h"
 #include "io/image_io.h"
 #include "io/image_memory.h"
+#include "io/video.h"
 #include "render/renderer.h"
 #include "scene/params.h"
 #include "studio/security.h"
@@ -370,8 +372,9 @@ void Session::moveKeys(double from, double to) {
 }
 
 void Session::setLength(double fps, int frames) {
-    if (!(fps > 0) || fps > 1000) throw InputError({"studio", 0, 0}, "fps", "must be in (0, 1000]");
-    if (frames < 1 || frames > 10000000) throw InputError({"studio", 0, 0}, "frames", "expected a whole number >= 1");
+    if (!(fps > 0) || fps > MAX_FPS) throw InputError({"studio", 0, 0}, "fps", fmt::format("must be in (0, {}]", MAX_FPS));
+    if (frames < 1 || frames > MAX_FRAMES)
+        throw InputError({"studio", 0, 0}, "frames", fmt::format("expected a whole number from 1 to {}", MAX_FRAMES));
     EditTimeline next;
     {
         std::lock_guard lock(m_mutex);
@@ -436,8 +439,8 @@ int Session::startVideo(const std::string& saveAs, const std::string& output, bo
     if (hasHiddenPart(fs::path(output)) || hasHiddenPart(fs::relative(out, m_root)))
         throw PathRefused("\"" + output + "\": hidden files and folders are not written");
     std::string ext = out.extension().string();
-    if (ext != ".mp4" && ext != ".mkv" && ext != ".webm" && ext != ".mov")
-        throw InputError({output, 0, 0}, "output", "a video is .mp4, .mkv, .webm or .mov");
+    if (!isVideoPath(output))
+        throw InputError({output, 0, 0}, "output", "a video is one of " + videoExtensionList());
     if (!m_videos.hasRenderer()) throw RuntimeError("this studio cannot render videos");
     std::string saved = save(saveAs);
     int total = 0;

@@ -156,10 +156,12 @@ TEST_CASE("saving every shipped timeline, with comments added, keeps its text an
         const Scene s0 = original.frameScene(0);
         edit.setKeys(0, {{"shading.ambient", fmt::format("{}", s0.shading.ambient)}}, Interp::Linear);
         std::string rekeyed;
+        size_t rekeyedLines = 0;  // the track's lines in the file: its name and one a key
         for (EditTrack& t : edit.tracks)
             if (!t.driven() && !t.isEnum && t.path != "shading.ambient" && rekeyed.empty()) {
                 t.edited = true;
                 rekeyed = t.path;
+                rekeyedLines = 1 + t.keys.size();
             }
         const std::string patched = edit.toYaml();
         CHECK(patched != text);
@@ -172,7 +174,7 @@ TEST_CASE("saving every shipped timeline, with comments added, keeps its text an
             return std::find(before.begin(), before.end(), a) < std::find(before.begin(), before.end(), b);
         }));
         // Comments lost: only those inside the re-keyed track.
-        CHECK(before.size() - after.size() <= (rekeyed.empty() ? 0 : 8));
+        CHECK(before.size() - after.size() <= rekeyedLines);
         CHECK(patched.find("# the rate, commented") != std::string::npos);
 
         // The length: fps and frames patched in place (a duration becomes frames).
