@@ -153,7 +153,7 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const Access& acces
         }
         res.set_content(std::string(reinterpret_cast<const char*>(a->data), a->size), a->mime);
     };
-    for (const char* name : {"index.html", "studio.js", "studio.css", "jobs.js"})
+    for (const char* name : {"index.html", "studio.js", "studio.css", "jobs.js", "canvas.js", "keying.js", "undo.js", "shortcuts.js"})
         svr.Get(name == std::string("index.html") ? "/" : std::string("/") + name,
                 [serveAsset, name](const httplib::Request&, httplib::Response& res) { serveAsset(name, res); });
 

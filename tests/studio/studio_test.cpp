@@ -305,7 +305,7 @@ TEST_CASE("julia4d studio stops when asked before its server has begun to listen
 }
 
 TEST_CASE("the page's files are embedded in the binary", "[studio]") {
-    for (const char* name : {"index.html", "studio.js", "studio.css", "jobs.js"}) {
+    for (const char* name : {"index.html", "studio.js", "studio.css", "jobs.js", "canvas.js", "keying.js", "undo.js", "shortcuts.js"}) {
         INFO(name);
         const Asset* a = findAsset(name);
         REQUIRE(a != nullptr);

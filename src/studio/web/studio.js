@@ -1,7 +1,7 @@
-// julia4d studio: the live view, the controls and the timeline editor. Plain JavaScript, no
-// build step; the server embeds this file. The session token came in the address once: the
-// server moved it into an HttpOnly cookie that every request carries, and it leaves the address
-// bar (and the history) here.
+// julia4d studio: the live view, the controls and the timeline editor (over 500 lines: the state
+// every other script hooks into, and its start-up). Plain JavaScript, no build step; the server
+// embeds this file. The session token came in the address once: the server moved it into an
+// HttpOnly cookie that every request carries, and it leaves the address bar (and the history) here.
 "use strict";
 
 if (new URLSearchParams(location.search).has("token")) history.replaceState(null, "", location.pathname);
@@ -368,89 +368,6 @@ function buildControls() {
   slider(c, "shininess", "shading.shininess", undefined, 1, 128, 1);
 }
 
-// ---- interaction on the canvas ----
-
-function dragPlanes(ev) {
-  if (ev.shiftKey) return ["xw", "yw"];
-  if (ev.altKey) return ["zw", "xy"];
-  return $("planes").value.split(",");
-}
-
-function sub(a, b) { return a.map((x, i) => x - b[i]); }
-function add(a, b) { return a.map((x, i) => x + b[i]); }
-function scale(a, s) { return a.map((x) => x * s); }
-function norm(a) { return Math.hypot(...a); }
-
-function orbit(dx, dy, ev) {
-  const [h, v] = dragPlanes(ev);
-  const degPerPx = 0.4;
-  setValue("camera.rotate." + h, undefined, studio.values["camera.rotate." + h] + dx * degPerPx);
-  setValue("camera.rotate." + v, undefined, studio.values["camera.rotate." + v] + dy * degPerPx);
-}
-
-function pan(dx, dy) {
-  if (!studio.camera) return;
-  const pos = studio.values["camera.position"], tgt = studio.values["camera.target"];
-  const canvas = $("canvas");
-  const px = canvas.getBoundingClientRect().height || canvas.height;
-  const unitsPerPx = (2 * norm(sub(pos, tgt)) * Math.tan((studio.values["camera.fov"] * Math.PI) / 360)) / px;
-  const d = add(scale(studio.camera.right, -dx * unitsPerPx), scale(studio.camera.up, dy * unitsPerPx));
-  setValue("camera.position", undefined, add(pos, d));
-  setValue("camera.target", undefined, add(tgt, d));
-}
-
-function dolly(deltaY) {
-  const pos = studio.values["camera.position"], tgt = studio.values["camera.target"];
-  const f = Math.exp(deltaY * 0.001);
-  setValue("camera.position", undefined, add(tgt, scale(sub(pos, tgt), f)));
-}
-
-function setupCanvas() {
-  const canvas = $("canvas");
-  let last = null;
-  canvas.addEventListener("pointerdown", (ev) => {
-    last = { x: ev.clientX, y: ev.clientY };
-    try {
-      canvas.setPointerCapture(ev.pointerId);
-    } catch (e) {
-      // a synthetic pointer (tests) cannot be captured
-    }
-    canvas.classList.add("dragging");
-    stopPlaying();
-    beginEdit();
-  });
-  canvas.addEventListener("pointermove", (ev) => {
-    if (!last) return;
-    const t0 = performance.now();
-    const dx = ev.clientX - last.x, dy = ev.clientY - last.y;
-    if (!dx && !dy) return;
-    last = { x: ev.clientX, y: ev.clientY };
-    const mode = document.querySelector("input[name=mode]:checked").value;
-    if (mode === "pan") pan(dx, dy);
-    else orbit(dx, dy, ev);
-    syncFields();
-    refresh(t0);
-  });
-  const end = () => {
-    if (last) endEdit();
-    last = null;
-    canvas.classList.remove("dragging");
-  };
-  canvas.addEventListener("pointerup", end);
-  canvas.addEventListener("pointercancel", end);
-  canvas.addEventListener("wheel", (ev) => {
-    ev.preventDefault();
-    const t0 = performance.now();
-    // A run of wheel steps is one undo step.
-    if (!studio.wheelTimer) beginEdit();
-    clearTimeout(studio.wheelTimer);
-    studio.wheelTimer = setTimeout(() => { studio.wheelTimer = null; endEdit(); }, 400);
-    dolly(ev.deltaY);
-    syncFields();
-    refresh(t0);
-  }, { passive: false });
-}
-
 // ---- timeline ----
 
 function showTimeline() {
@@ -501,151 +418,6 @@ async function gotoFrame(f) {
   syncFields();
   hook("frame", f).catch(fail);
   await refresh();
-}
-
-// ---- keying sets (as in Blender): "Add key" keys every key of the chosen set ----
-
-const KEYING_SETS = {
-  camera: (p) => p.startsWith("camera."),
-  fractal: (p) => p.startsWith("fractal."),
-  look: (p) => !/^(camera|fractal|march|image|render)\./.test(p),
-  "camera+fractal": (p) => p.startsWith("camera.") || p.startsWith("fractal."),
-  animated: () => false,  // only the keys that already have tracks
-};
-
-/// A value the timeline can key: a number, numbers, or one of an enum's choices ("auto" cannot).
-function keyable(path) {
-  const p = studio.params[path], v = studio.values[path];
-  if (!p || path === "shading.preset" || v === undefined) return false;
-  if (p.kind === "enum") return p.choices.includes(v);
-  return typeof v === "number" || Array.isArray(v);
-}
-
-function trackDriven(path) {
-  return studio.state.tracks.some((t) => t.path === path && t.driven);
-}
-
-/// The key=value lines "Add key" sends: every key of the set, untouched ones included, every
-/// touched key (so the saved frame is what the page shows), and the component tracks of those
-/// keys (they override the whole key). "animated" keys every track that exists. The server
-/// pins a track it creates at the frames keyed before, so they keep what they showed.
-function keyingLines() {
-  const set = $("keyingSet").value, inSet = KEYING_SETS[set] || KEYING_SETS.camera;
-  const paths = new Set();
-  for (const p of Object.keys(studio.values)) if (inSet(p) && keyable(p)) paths.add(p);
-  for (const p of studio.touched) if (keyable(p)) paths.add(p);
-  const lines = [];
-  for (const p of paths) lines.push(p + "=" + valueText(studio.values[p]));
-  for (const t of studio.state.tracks) {
-    if (paths.has(t.path) || t.driven) continue;
-    if (studio.values[t.path] !== undefined) {
-      if (set === "animated") lines.push(t.path + "=" + valueText(studio.values[t.path]));
-      continue;
-    }
-    const dot = t.path.lastIndexOf(".");
-    const whole = t.path.slice(0, dot), comp = componentNames(whole).indexOf(t.path.slice(dot + 1));
-    if (comp >= 0 && (set === "animated" || paths.has(whole)))
-      lines.push(t.path + "=" + valueText(studio.values[whole][comp]));
-  }
-  return lines.join("\n") + "\n";
-}
-
-// ---- undo and redo: snapshots of the view around each edit ----
-
-function snapshot() {
-  return {
-    values: JSON.parse(JSON.stringify(studio.values)), touched: [...studio.touched],
-    fromFrame: studio.fromFrame, frame: studio.frame,
-  };
-}
-
-async function restore(snap) {
-  studio.touched = new Set(snap.touched);
-  if (snap.fromFrame) return gotoFrame(snap.frame);
-  studio.frame = snap.frame;
-  $("scrub").value = String(snap.frame);
-  $("frame").value = String(snap.frame);
-  studio.values = JSON.parse(JSON.stringify(snap.values));
-  studio.fromFrame = false;
-  syncFields();
-  return refresh();
-}
-
-/// beginEdit() before a change of the view's values, endEdit() after: one undo step.
-function beginEdit() {
-  if (!studio.editBefore) studio.editBefore = snapshot();
-}
-
-function endEdit() {
-  const before = studio.editBefore;
-  studio.editBefore = null;
-  if (!before || JSON.stringify(before.values) === JSON.stringify(studio.values)) return;
-  pushUndo({ server: false, before, after: snapshot() });
-}
-
-function pushUndo(entry) {
-  studio.undo.push(entry);
-  if (studio.undo.length > 200) studio.undo.shift();
-  studio.redo = [];
-  showUndo();
-}
-
-/// Runs a timeline edit on the server as one undo step (the view around it is restored too).
-async function timelineEdit(request) {
-  const before = snapshot(), version = studio.state.version;
-  const res = await request();
-  await loadState(await res.json());
-  // No step when the server changed nothing (the same length set again).
-  if (studio.state.version === version) return () => {};
-  return (after) => pushUndo({ server: true, before, after: after || snapshot() });
-}
-
-/// A timeline edit sent by another part of the page (graph.js, tracks.js): `request` returns the
-/// response; when it succeeded the state and the frame are loaded again and, when the timeline
-/// changed, it is one undo step, as the key buttons' edits are.
-async function recordedEdit(request) {
-  const before = snapshot(), version = studio.state.version;
-  const res = await request();
-  if (!res.ok) return res;
-  await loadState();
-  await gotoFrame(studio.frame);
-  if (studio.state.version !== version) pushUndo({ server: true, before, after: snapshot() });
-  return res;
-}
-
-async function undo() {
-  const e = studio.undo.pop();
-  if (!e) return message("nothing to undo");
-  try {
-    if (e.server) await loadState(await (await api("/api/undo", { method: "POST" })).json());
-  } catch (err) {
-    studio.undo.push(e);
-    throw err;
-  }
-  studio.redo.push(e);
-  showUndo();
-  await restore(e.before);
-  message("undone");
-}
-
-async function redo() {
-  const e = studio.redo.pop();
-  if (!e) return message("nothing to redo");
-  try {
-    if (e.server) await loadState(await (await api("/api/redo", { method: "POST" })).json());
-  } catch (err) {
-    studio.redo.push(e);
-    throw err;
-  }
-  studio.undo.push(e);
-  showUndo();
-  await restore(e.after);
-  message("redone");
-}
-
-function showUndo() {
-  $("undo").disabled = !studio.undo.length;
-  $("redo").disabled = !studio.redo.length;
 }
 
 // ---- keys ----
@@ -770,34 +542,6 @@ async function play() {
 
 function on(id, ev, f) {
   $(id).addEventListener(ev, (e) => Promise.resolve(f(e)).catch(fail));
-}
-
-// ---- keyboard shortcuts ----
-
-const SHORTCUTS = "Space play/pause · ←/→ a frame (Shift: 10) · Home/End · I add key · Delete delete key · " +
-  "Ctrl+Z undo · Ctrl+Shift+Z redo · Ctrl+S save";
-
-function onKey(ev) {
-  const typing = ev.target.closest && ev.target.closest("input:not([type=range]):not([type=radio]):not([type=checkbox]), select, textarea");
-  const ctrl = ev.ctrlKey || ev.metaKey;
-  const k = ev.key;
-  let act = null;
-  if (typing && !(ctrl && (k === "s" || k === "S"))) return;  // a field's own keys (its text's undo too)
-  if (ctrl && (k === "z" || k === "Z")) act = ev.shiftKey ? redo : undo;
-  else if (ctrl && (k === "y" || k === "Y")) act = redo;
-  else if (ctrl && (k === "s" || k === "S")) act = save;
-  else if (ctrl || ev.altKey) return;
-  else if (k === " ") act = play;
-  else if (k === "ArrowLeft" || k === "ArrowRight") {
-    const step = (k === "ArrowLeft" ? -1 : 1) * (ev.shiftKey ? 10 : 1);
-    act = () => { stopPlaying(); return gotoFrame(studio.frame + step); };
-  } else if (k === "Home") act = () => { stopPlaying(); return gotoFrame(0); };
-  else if (k === "End") act = () => { stopPlaying(); return gotoFrame(studio.state.frames - 1); };
-  else if (k === "i" || k === "I") act = addKey;
-  else if (k === "Delete" || k === "Backspace") act = deleteKey;
-  if (!act) return;
-  ev.preventDefault();
-  Promise.resolve(act()).catch(fail);
 }
 
 async function main() {
