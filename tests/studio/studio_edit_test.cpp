@@ -20,22 +20,15 @@
 #include "studio/session.h"
 #include "timeline/timeline.h"
 #include "timeline/yaml_writer.h"
+#include "studio/same_frames.h"
 #include "util.h"
 
 using namespace j4d;
 using namespace j4d::studio;
 namespace fs = std::filesystem;
+using test::requireSameFrames;
 
 namespace {
-
-void requireSameFrames(const Timeline& a, const Timeline& b) {
-    REQUIRE(a.frameCount == b.frameCount);
-    REQUIRE(a.fps == b.fps);
-    for (int f = 0; f < a.frameCount; ++f) {
-        INFO("frame " << f);
-        REQUIRE(sceneToYaml(a.frameScene(f)) == sceneToYaml(b.frameScene(f)));
-    }
-}
 
 /// The text with a comment line after every line and one at the end of the first `fps:` line.
 std::string withComments(const std::string& text) {

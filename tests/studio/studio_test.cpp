@@ -26,24 +26,15 @@
 #include "studio/session.h"
 #include "timeline/timeline.h"
 #include "timeline/yaml_writer.h"
+#include "studio/same_frames.h"
 #include "util.h"
 
 using namespace j4d;
 using namespace j4d::studio;
 namespace fs = std::filesystem;
+using test::requireSameFrames;
 
 namespace {
-
-/// Every frame of two timelines gives the same scene, bit for bit (sceneToYaml prints shortest
-/// round-trip numbers, so equal text means equal doubles).
-void requireSameFrames(const Timeline& a, const Timeline& b) {
-    REQUIRE(a.frameCount == b.frameCount);
-    REQUIRE(a.fps == b.fps);
-    for (int f = 0; f < a.frameCount; ++f) {
-        INFO("frame " << f);
-        REQUIRE(sceneToYaml(a.frameScene(f)) == sceneToYaml(b.frameScene(f)));
-    }
-}
 
 }  // namespace
 
