@@ -12,11 +12,12 @@ std::vector<YamlEntry> entriesOf(const YAML::Node& map, int depth) {
     std::vector<YamlEntry> out;
     if (!map.IsMap()) return out;
     for (auto it = map.begin(); it != map.end(); ++it) {
+        // Copies: yaml-cpp's iterator hands out a temporary pair, so a reference into it dangles.
+        const YAML::Node k = it->first, v = it->second;
         YamlEntry e;
-        e.keyIsScalar = it->first.IsScalar();
-        if (e.keyIsScalar) e.key = it->first.Scalar();
-        e.keyAt = {it->first.Mark().line, it->first.Mark().column};
-        const YAML::Node& v = it->second;
+        e.keyIsScalar = k.IsScalar();
+        if (e.keyIsScalar) e.key = k.Scalar();
+        e.keyAt = {k.Mark().line, k.Mark().column};
         e.valueAt = {v.Mark().line, v.Mark().column};
         e.isNull = v.IsNull();
         e.isScalar = v.IsScalar();
