@@ -7,6 +7,7 @@
 #include "render/renderer.h"
 #include "scene/params.h"
 #include "timeline/scene_doc.h"
+#include "timeline/yaml_writer.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     using namespace j4d;

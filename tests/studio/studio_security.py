@@ -172,7 +172,8 @@ def case_cookie(srv, folder):
     pair = c.split(";")[0]
     status, _, _, _ = srv.request("GET", "/api/state", headers={"Cookie": pair}, token=False)
     assert status == 200, "the API with the cookie alone: %d" % status
-    status, _, _, _ = srv.request("GET", "/api/state", headers={"Cookie": pair[:-1] + "0"}, token=False)
+    wrong = pair[:-1] + ("1" if pair[-1] == "0" else "0")  # the token with its last digit changed
+    status, _, _, _ = srv.request("GET", "/api/state", headers={"Cookie": wrong}, token=False)
     assert status == 403, "a wrong cookie: %d" % status
 
 
