@@ -166,16 +166,6 @@ function record(quality, t0, tRequest, tBlob) {
   studio.stages[quality].push({ toRequest: tRequest - t0, http: tBlob - tRequest, draw: now - tBlob });
 }
 
-/// Starts fetching one step of the full frame; refresh() aborts it through studio.fullController.
-function askStep(gen, quality) {
-  const controller = new AbortController();
-  studio.fullController = controller;
-  const tRequest = performance.now();
-  const blob = fetchView(gen, quality, controller.signal);
-  blob.catch(() => {});  // awaited later; an abort must not be reported as unhandled meanwhile
-  return { quality, controller, tRequest, blob };
-}
-
 async function pump() {
   try {
     while (studio.pending) {
@@ -193,36 +183,28 @@ async function pump() {
       }
       studio.draftController = null;
       let tBlob = performance.now();
-      // The full frame comes in two steps: one ray a pixel first, then antialiased. Each step is
-      // asked for as soon as the one before has arrived, so the server renders it while the page
-      // decodes and draws the image in hand.
-      const steps = Number(studio.values["image.samples"]) > 1 ? ["first", "full"] : ["full"];
-      let next = draft && !studio.pending ? askStep(gen, steps[0]) : null;
       if (draft && (await drawBlob(draft, gen, false))) record("draft", t0, tRequest, tBlob);
       showStats();
-      if (!next && !studio.pending) next = askStep(gen, steps[0]);  // the draft was overtaken
-      for (let i = 0; next && i < steps.length; ++i) {
-        const step = next;
-        next = null;
+      // The full frame comes in two steps: one ray a pixel first, then antialiased.
+      const steps = Number(studio.values["image.samples"]) > 1 ? ["first", "full"] : ["full"];
+      for (const quality of steps) {
+        if (studio.pending) break;
+        const controller = new AbortController();
+        studio.fullController = controller;
+        tRequest = performance.now();
         let full = null;
         try {
-          full = await step.blob;
+          full = await fetchView(gen, quality, controller.signal);
         } catch (e) {
           if (e.name !== "AbortError") throw e;
         }
-        if (studio.fullController === step.controller) studio.fullController = null;
+        studio.fullController = null;
         tBlob = performance.now();
-        if (studio.pending) break;
-        if (full && i + 1 < steps.length) next = askStep(gen, steps[i + 1]);
-        if (full && (await drawBlob(full, gen, true, step.quality === "full"))) {
-          record(step.quality, t0, step.tRequest, tBlob);
-          if (step.quality === "full") document.body.dataset.renderedGen = String(gen);
+        if (full && !studio.pending && (await drawBlob(full, gen, true, quality === "full"))) {
+          record(quality, t0, tRequest, tBlob);
+          if (quality === "full") document.body.dataset.renderedGen = String(gen);
         }
         showStats();
-      }
-      if (next && studio.fullController === next.controller) {  // a newer view came meanwhile
-        next.controller.abort();
-        studio.fullController = null;
       }
     }
   } catch (e) {
