@@ -135,22 +135,59 @@ return [c.width, c.height, btoa(s)];
 """
 
 
-def main():
-    if len(sys.argv) != 3:
-        print(__doc__)
-        return 2
-    exe, source = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+def browser_binaries():
+    """(chromium, chromedriver) when they and selenium are installed, else None (the test skips)."""
     chromium = shutil.which("chromium") or shutil.which("chromium-browser")
     driver_bin = shutil.which("chromedriver") or (
         "/usr/bin/chromedriver" if os.path.exists("/usr/bin/chromedriver") else None
     )
     if not chromium or not driver_bin or not find_selenium():
         print("SKIPPED: needs chromium, chromium-driver and python3-selenium (scripts/install-deps.sh)")
+        return None
+    return chromium, driver_bin
+
+
+def start_chrome(binaries, size, extra_args=(), capabilities=None):
+    """Headless Chromium at `size` (w, h) in sRGB at scale 1, with the given capabilities."""
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = binaries[0]
+    for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+              "--window-size=%d,%d" % size, "--force-device-scale-factor=1", "--force-color-profile=srgb",
+              *extra_args]:
+        opts.add_argument(a)
+    for k, v in (capabilities or {}).items():
+        opts.set_capability(k, v)
+    driver = webdriver.Chrome(service=Service(binaries[1]), options=opts)
+    driver.set_script_timeout(60)
+    return driver
+
+
+def shut_down(driver, server, work):
+    """Closes the browser, stops the studio and removes the test's folder."""
+    if driver is not None:
+        try:
+            driver.quit()
+        except Exception:
+            pass
+    if server.poll() is None:
+        server.kill()
+        server.wait()
+    shutil.rmtree(work, ignore_errors=True)
+
+
+def main():
+    if len(sys.argv) != 3:
+        print(__doc__)
+        return 2
+    exe, source = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+    binaries = browser_binaries()
+    if binaries is None:
         return SKIP
     import base64
 
-    from selenium import webdriver
-    from selenium.webdriver.chrome.service import Service
     from selenium.webdriver.common.action_chains import ActionChains
     from selenium.webdriver.common.by import By
 
@@ -203,14 +240,7 @@ def main():
         check(http(base + "/files?%s&path=orbit.yaml" % t)[0] == 403, "a timeline is not served (only videos, stills, sound)")
 
         # ---- the page in Chromium ----
-        opts = webdriver.ChromeOptions()
-        opts.binary_location = chromium
-        for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-                  "--window-size=1400,900", "--force-device-scale-factor=1", "--force-color-profile=srgb"]:
-            opts.add_argument(a)
-        opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-        driver = webdriver.Chrome(service=Service(driver_bin), options=opts)
-        driver.set_script_timeout(60)
+        driver = start_chrome(binaries, (1400, 900), capabilities={"goog:loggingPrefs": {"browser": "ALL"}})
         driver.get(url)
 
         def wait(cond_js, what, timeout=60):
@@ -512,12 +542,7 @@ def main():
         print("FAIL:", e)
         return 1
     finally:
-        if driver is not None:
-            driver.quit()
-        if server.poll() is None:
-            server.kill()
-            server.wait()
-        shutil.rmtree(work, ignore_errors=True)
+        shut_down(driver, server, work)
 
 
 if __name__ == "__main__":

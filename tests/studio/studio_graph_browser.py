@@ -29,7 +29,8 @@ import time
 import wave
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from studio_browser import JS_CANVAS_RGB, SKIP, Failure, check, find_selenium, png_rgb  # noqa: E402
+from studio_browser import (JS_CANVAS_RGB, SKIP, Failure, browser_binaries, check, png_rgb,  # noqa: E402
+                            shut_down, start_chrome)
 
 FPS, FRAMES, RATE = 10, 20, 22050
 TIMELINE = """# the graph editor test's timeline
@@ -67,14 +68,9 @@ def main():
         print(__doc__)
         return 2
     exe = os.path.abspath(sys.argv[1])
-    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
-    driver_bin = shutil.which("chromedriver") or (
-        "/usr/bin/chromedriver" if os.path.exists("/usr/bin/chromedriver") else None)
-    if not chromium or not driver_bin or not find_selenium():
-        print("SKIPPED: needs chromium, chromium-driver and python3-selenium (scripts/install-deps.sh)")
+    binaries = browser_binaries()
+    if binaries is None:
         return SKIP
-    from selenium import webdriver
-    from selenium.webdriver.chrome.service import Service
     from selenium.webdriver.common.actions.action_builder import ActionBuilder
     from selenium.webdriver.common.by import By
 
@@ -94,15 +90,8 @@ def main():
               "the studio opens a timeline with a soundtrack and an audio track (%r; %s)"
               % (url, "" if url else server.stderr.read().strip()))
 
-        opts = webdriver.ChromeOptions()
-        opts.binary_location = chromium
-        for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-                  "--window-size=1400,900", "--force-device-scale-factor=1", "--force-color-profile=srgb",
-                  "--autoplay-policy=no-user-gesture-required"]:
-            opts.add_argument(a)
-        opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-        driver = webdriver.Chrome(service=Service(driver_bin), options=opts)
-        driver.set_script_timeout(60)
+        driver = start_chrome(binaries, (1400, 900), ["--autoplay-policy=no-user-gesture-required"],
+                              {"goog:loggingPrefs": {"browser": "ALL"}})
         driver.get(url)
 
         def js(code, *args):
@@ -351,12 +340,7 @@ def main():
         print("FAIL:", e)
         return 1
     finally:
-        if driver is not None:
-            driver.quit()
-        if server.poll() is None:
-            server.kill()
-            server.wait()
-        shutil.rmtree(work, ignore_errors=True)
+        shut_down(driver, server, work)
 
 
 if __name__ == "__main__":

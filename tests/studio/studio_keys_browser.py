@@ -64,16 +64,10 @@ def main():
         print(__doc__)
         return 2
     exe, source = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
-    driver_bin = shutil.which("chromedriver") or (
-        "/usr/bin/chromedriver" if os.path.exists("/usr/bin/chromedriver") else None
-    )
-    if not chromium or not driver_bin or not harness.find_selenium():
-        print("SKIPPED: needs chromium, chromium-driver and python3-selenium (scripts/install-deps.sh)")
+    binaries = harness.browser_binaries()
+    if binaries is None:
         return harness.SKIP
-    from selenium import webdriver
     from selenium.common.exceptions import NoAlertPresentException
-    from selenium.webdriver.chrome.service import Service
     from selenium.webdriver.common.action_chains import ActionChains
     from selenium.webdriver.common.by import By
     from selenium.webdriver.common.keys import Keys
@@ -95,14 +89,7 @@ def main():
         base, token = m.group(1), m.group(2)
         t = "token=" + token
 
-        opts = webdriver.ChromeOptions()
-        opts.binary_location = chromium
-        for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-                  "--window-size=1280,720", "--force-device-scale-factor=1", "--force-color-profile=srgb"]:
-            opts.add_argument(a)
-        opts.set_capability("unhandledPromptBehavior", "ignore")
-        driver = webdriver.Chrome(service=Service(driver_bin), options=opts)
-        driver.set_script_timeout(60)
+        driver = harness.start_chrome(binaries, (1280, 720), capabilities={"unhandledPromptBehavior": "ignore"})
         driver.get(url)
         # The page's inner size is 1280x720 (the headless window counts its own frame in).
         dw, dh = driver.execute_script("return [outerWidth - innerWidth, outerHeight - innerHeight]")
@@ -434,15 +421,7 @@ def main():
         print("FAIL:", e)
         return 1
     finally:
-        if driver is not None:
-            try:
-                driver.quit()
-            except Exception:
-                pass
-        if server.poll() is None:
-            server.kill()
-            server.wait()
-        shutil.rmtree(work, ignore_errors=True)
+        harness.shut_down(driver, server, work)
 
 
 if __name__ == "__main__":
