@@ -221,7 +221,7 @@ def case_fifo_scene(srv, folder):
     open(os.path.join(folder, "f3.yaml"), "w").write("scene: inner.yaml\nfps: 10\nframes: 2\n")
     a, b, c = open_file(srv, "f1.yaml"), open_file(srv, "f2.yaml"), open_file(srv, "f3.yaml")
     assert a[0] == 403 and a[2] < 1, "an outside FIFO: %s" % (a,)
-    assert a[1].replace("f1", "f") == b[1].replace("f2", "f"), "the FIFO is told apart: %r vs %r" % (a[1], b[1])
+    assert a[1].replace("/f1.yaml:", "/f.yaml:") == b[1].replace("/f2.yaml:", "/f.yaml:"), "the FIFO is told apart: %r vs %r" % (a[1], b[1])
     assert c[0] in (400, 403) and c[2] < 1 and "pipe" in c[1], "a FIFO inside the folder: %s" % (c,)
 
 
@@ -234,7 +234,7 @@ def case_outside_audio(srv, folder):
                                                      os.path.join(outside, "secret.txt"))
     a, b, c = open_file(srv, "a1.yaml"), open_file(srv, "a2.yaml"), open_file(srv, "a3.yaml")
     assert a[0] == 403 and b[0] == 403 and c[0] == 403, "audio outside: %s / %s / %s" % (a, b, c)
-    assert a[1].replace("a1", "a") == b[1].replace("a2", "a"), "audio: %r vs %r" % (a[1], b[1])
+    assert a[1].replace("/a1.yaml:", "/a.yaml:") == b[1].replace("/a2.yaml:", "/a.yaml:"), "audio: %r vs %r" % (a[1], b[1])
 
 
 def case_slow_clients(srv, folder):
