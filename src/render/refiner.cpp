@@ -33,10 +33,11 @@ namespace j4d {
 namespace {
 
 /// The refinement pass's tiles and batches: a few percent of the pixels are refined, so small
-/// tiles would give the packets a handful of rays; 64x64 tiles and up to 1024 samples a batch
-/// (64 pixels at 16 samples) fill them.
+/// tiles would give the packets a handful of rays; 64x64 tiles and up to 4096 samples a batch
+/// (256 pixels at 16 samples: most tiles' marked pixels in one batch, so each stage's march and
+/// shading runs once a tile, docs/performance.md) fill them.
 constexpr int REFINE_TILE = 64;
-constexpr int REFINE_BATCH = 1024;
+constexpr int REFINE_BATCH = 4096;
 /// A blurred frame's batches are larger: their samples split over the blur slots' packets (one
 /// per slot), which 1024 samples left a few rays each.
 constexpr int BLUR_BATCH = 4096;
@@ -341,7 +342,9 @@ struct Refiner {
         const int perBatch = std::max(1, (blur ? BLUR_BATCH : REFINE_BATCH) / S);
         thread_local std::vector<Sample> samplesKept(MAXRAYS);  // some 150 KB: not on a worker's stack
         Sample* smp = samplesKept.data();
-        SampleOffset offsets[MAXRAYS];
+        // Per thread: SampleOffset's default initialisers made this 64 KB array a memset a tile.
+        thread_local std::vector<SampleOffset> offsetsKept(MAXRAYS);
+        SampleOffset* offsets = offsetsKept.data();
         int slots[MAXRAYS], blockOfSlot[MAXRAYS], bx[MAXRAYS], by[MAXRAYS], taken[MAXRAYS];
         Vec4 axes[MAXRAYS];
         alignas(64) float cx[MAXRAYS], cy[MAXRAYS], cz[MAXRAYS], cw[MAXRAYS], spread[MAXRAYS], c0[MAXRAYS], c1[MAXRAYS],
