@@ -20,6 +20,8 @@ packages=(
   ffmpeg
   # the side-by-side timing against Mandelbulber2 (scripts/compare-mandelbulber.sh)
   mandelbulber2
+  # julia4d bench --povray /usr/bin/povray: POV-Ray's julia_fractal beside the scene rows
+  povray
   # .ci/run's fuzz stage: clang and libFuzzer (the sanitizer runtimes come with gcc-12 and clang)
   clang-14 libfuzzer-14-dev
 )
