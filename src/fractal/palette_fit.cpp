@@ -125,6 +125,51 @@ double paletteValue(const FractalParams& f, Coloring coloring, const Vec4& trapP
     });
 }
 
+namespace {
+
+/// The ray from R d to -R d: the index of its first inside sample (-1 or 0: a
+/// miss, or a bounding sphere inside the set, which no set has) and that sample bisected onto
+/// the boundary (its inside end, a distance along d from the origin) into `in`.
+int rayBoundary(const FractalParams& f, double R, const Vec4& d, double& in) {
+    const double step = 2 * R / STEPS;
+    int first = -1;
+    for (int s = 0; s <= STEPS && first < 0; ++s)
+        if (insideSet(f, (R - s * step) * d)) first = s;
+    if (first <= 0) return first;
+    double out = R - (first - 1) * step;
+    in = R - first * step;
+    for (int b = 0; b < BISECTIONS; ++b) {
+        const double mid = 0.5 * (out + in);
+        (insideSet(f, mid * d) ? in : out) = mid;
+    }
+    return first;
+}
+
+}  // namespace
+
+/// The j-th of RAYS directions in the section w = 0: a Fibonacci lattice on the 2-sphere.
+Vec4 sectionDirection(int j) {
+    const double z = 1 - (2 * j + 1) / double(RAYS), r = std::sqrt(1 - z * z);
+    const double phi = M_PI * (3 - std::sqrt(5.0)) * j;  // the golden angle
+    return {r * std::cos(phi), r * std::sin(phi), z, 0};
+}
+
+std::vector<Vec4> boundaryPoints(const FractalParams& f, bool section) {
+    const double R = boundingRadius(f);
+    std::vector<Vec4> points(RAYS, Vec4(NAN));
+    parallelRanges(0, RAYS, 32, [&](size_t begin, size_t end) {
+        for (size_t j = begin; j < end; ++j) {
+            const Vec4 d = section ? sectionDirection(int(j)) : direction(int(j));
+            double in = 0;
+            if (rayBoundary(f, R, d, in) > 0) points[j] = in * d;
+        }
+    });
+    std::vector<Vec4> found;
+    for (const Vec4& p : points)
+        if (!std::isnan(p.x)) found.push_back(p);
+    return found;
+}
+
 PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& trap) {
     const double R = boundingRadius(f);
     // Each ray's boundary value (NaN: a miss) and inside values (NaN: none), found in parallel
@@ -132,18 +177,11 @@ PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& tra
     std::vector<double> rays(RAYS, NAN), inside(size_t(RAYS) * INTERIOR_TAPS, NAN);
     parallelRanges(0, RAYS, 32, [&](size_t begin, size_t end) {
         for (size_t j = begin; j < end; ++j) {
-            // The ray from R d to -R d: its first inside sample, bisected onto the boundary.
             const Vec4 d = direction(int(j));
             const double step = 2 * R / STEPS;
-            int first = -1;
-            for (int s = 0; s <= STEPS && first < 0; ++s)
-                if (insideSet(f, (R - s * step) * d)) first = s;
-            if (first <= 0) continue;  // a miss (or a bounding sphere inside the set: not for a set)
-            double out = R - (first - 1) * step, in = R - first * step;
-            for (int b = 0; b < BISECTIONS; ++b) {
-                const double mid = 0.5 * (out + in);
-                (insideSet(f, mid * d) ? in : out) = mid;
-            }
+            double in = 0;
+            const int first = rayBoundary(f, R, d, in);
+            if (first <= 0) continue;
             rays[j] = paletteValue(f, coloring, trap, in * d);
             // Inside samples past the boundary, up to the ray's next exit, for the interior map.
             for (int s = first, taps = 0; s <= STEPS && taps < INTERIOR_TAPS; ++s) {

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <memory>
+#include <vector>
 
 #include "scene/scene.h"
 
@@ -36,6 +37,12 @@ struct PaletteFit {
 /// `trap`; deterministic (scalar double arithmetic in a fixed order). Costs about 1e6
 /// applications of f at n = 8.
 PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& trap);
+
+/// The boundary points of the set that the fit's fixed rays find, in the rays' order (each
+/// ray's first inside sample bisected onto the boundary; a ray that misses gives none). With
+/// `section`, the rays are as many directions in the 3D section w = 0 (a Fibonacci lattice on
+/// its 2-sphere) instead of the 3-sphere's: fractal/light_fit.h measures the light there.
+std::vector<Vec4> boundaryPoints(const FractalParams& f, bool section = false);
 
 /// fitPalette through a process-wide cache of the last few sets (thread-safe), so a timeline
 /// with a constant set computes it once. Null where the scene does not fit its palette

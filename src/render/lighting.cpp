@@ -41,7 +41,8 @@ ShadingContext::ShadingContext(const Scene& s, const Camera& c)
       tanSoft(s.shading.shadows == Shadows::Soft ? std::tan(s.shading.shadowSoftness * M_PI / 180) : 0.0),
       exposureScale(std::exp2(s.shading.exposure)),
       cuts(makeCutSet(s.cut)),
-      precision(hitPrecision(s, c, makeMarchSetup(s))) {}
+      precision(hitPrecision(s, c, makeMarchSetup(s))),
+      lightFill(sceneLightFill(s)) {}
 
 namespace {
 
@@ -356,6 +357,9 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
             for (size_t i = 0; i < n; ++i) out[i].iterations += lanes.iters[size_t(j) * n + i];
         for (size_t i = 0; i < n; ++i) out[i].secondary += AO_TAPS;
     }
+
+    // The light a set of deep folds loses beyond the default scene's, given back (light_fit.h).
+    if (!ctx.lightFill.none()) applyLightFill(ctx.lightFill, n, visibility[0].data(), visibility[1].data(), occlusion.data());
 
     thread_local std::vector<Vec3> albedos;
     thread_local std::vector<uint64_t> colorIters;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/image.h"
+#include "fractal/light_fit.h"
 #include "render/camera.h"
 #include "render/cuts.h"
 #include "render/precision.h"
@@ -57,6 +58,7 @@ struct ShadingContext {
     double exposureScale;  // 2^exposure
     CutSet cuts;           // the cut planes: the removed side casts no shadow and occludes nothing
     HitPrecision precision;  // what the hits are known to within: shadow rays start past it
+    LightFill lightFill;     // the set's light fit (fractal/light_fit.h): none for the default scene
 
     ShadingContext(const Scene& s, const Camera& c);
 };

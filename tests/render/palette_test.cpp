@@ -11,6 +11,7 @@
 #include <vector>
 #include <fmt/format.h>
 
+#include "fractal/light_fit.h"
 #include "fractal/palette_fit.h"
 #include "render/renderer.h"
 #include "timeline/scene_doc.h"
@@ -114,31 +115,47 @@ TEST_CASE("colour across constants: the 9-case luma and hue table (measurement)"
 }
 
 TEST_CASE("colour across constants: the studio look keeps its luma and hues for every mu and n", "[palette]") {
-    // The table: each case's median luma within 0.7x-1.3x of the default scene's and its
-    // hue histogram within a total-variation distance of 0.3. Without the fit (palette.fit: none)
-    // 2 of the 9 pass. mu = (-1, 0.2) at n = 20 keeps its palette (TV 0.12) but its thin, deep
-    // folds lose light to soft shadows and AO (0.62x; with both off 0.85x): its luma is checked
-    // with them off, which is what the palette controls.
+    // The table, in the default look (soft shadows and AO on): each case's median luma
+    // within 0.7x-1.3x of the default scene's and its hue histogram within a total-variation
+    // distance of 0.3. Without the fits (palette.fit: none) 2 of the 9 pass; with the palette fit
+    // alone 8 (mu = (-1, 0.2) at n = 20, whose deep folds shadow each other, gave 0.62x); with the
+    // light fit too (fractal/light_fit.h) all 9.
     const LookStats ref = lookStats(renderCase(-0.2, 0.8, 8));
     for (const Case& c : CASES) {
         INFO("mu = (" << c.r << ", " << c.i << "), n = " << c.n);
         const LookStats s = lookStats(renderCase(c.r, c.i, c.n));
         CHECK(totalVariation(s, ref) <= 0.3);
-        if (c.r == -1 && c.n == 20) continue;
         CHECK(s.medianLuma >= 0.7 * ref.medianLuma);
         CHECK(s.medianLuma <= 1.3 * ref.medianLuma);
     }
-    // The palette's own tonal range: shadows and AO off, every case within the bounds.
-    auto unlit = [](const Case& c) {
-        Scene s = sceneCase(c.r, c.i, c.n);
-        s.shading.shadows = Shadows::None;
-        s.shading.ao = 0;
-        return lookStats(render(s));
-    };
-    const LookStats refUnlit = unlit({-0.2, 0.8, 8});
-    const LookStats deep = unlit({-1, 0.2, 20});
-    CHECK(deep.medianLuma >= 0.7 * refUnlit.medianLuma);
-    CHECK(deep.medianLuma <= 1.3 * refUnlit.medianLuma);
+}
+
+TEST_CASE("light fit: a set of deep folds gets back the light it loses beyond the default scene's", "[palette]") {
+    // The default set is not measured and gets no fill (its frames are as before, bit for bit);
+    // mu = (-1, 0.2) at n = 20 keeps less occlusion light than the default set, and the fill
+    // brings its mean back to the default set's exactly.
+    Scene def = sceneCase(-0.2, 0.8, 8);
+    CHECK(sceneLightFill(def).none());
+    Scene deep = sceneCase(-1, 0.2, 20);
+    const LightKept set = measureLight(deep.fractal, deep.shading), reference = measureLight(def.fractal, def.shading);
+    INFO("key " << set.key << " / " << reference.key << ", occlusion " << set.occlusion << " / " << reference.occlusion);
+    CHECK(set.occlusion < reference.occlusion - 0.1);
+    const LightFill fill = sceneLightFill(deep);
+    CHECK(fill.occlusion > 0.1);
+    CHECK(fill.occlusion == Approx(lightFill(set, reference).occlusion));
+    CHECK(set.occlusion + fill.occlusion * (1 - set.occlusion) == Approx(reference.occlusion));
+    // A set that keeps more light than the default one is left alone (the fill only gives back).
+    CHECK(lightFill(reference, set).occlusion == 0);
+    // Measured once per set: again the same bits (and from the cache).
+    CHECK(sceneLightFill(deep).occlusion == fill.occlusion);
+    CHECK(measureLight(deep.fractal, deep.shading).occlusion == set.occlusion);
+    // Off with the palette fit, and where nothing occludes.
+    deep.shading.palette.fit = PaletteFitMode::None;
+    CHECK(sceneLightFill(deep).none());
+    deep.shading.palette.fit = PaletteFitMode::Scene;
+    deep.shading.shadows = Shadows::None;
+    deep.shading.ao = 0;
+    CHECK(sceneLightFill(deep).none());
 }
 
 TEST_CASE("palette fit: the default scene maps onto itself", "[palette]") {

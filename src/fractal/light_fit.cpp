@@ -1,0 +1,156 @@
+#include "fractal/light_fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <vector>
+
+#include "core/parallel.h"
+#include "fractal/palette_fit.h"
+#include "fractal/queries.h"
+
+namespace j4d {
+
+namespace {
+
+// In units of the set's bounding radius R: the normals' central-difference step, the shadow
+// ray's start off the surface and its least step (about what the renderer uses for the default
+// camera, 3 units away: shading's SHADOW_OFFSET and SHADOW_MIN_STEP of t).
+constexpr double NORMAL_STEP = 1e-5;
+constexpr double SHADOW_START = 3e-3;
+constexpr double SHADOW_MIN_STEP = 7e-4;
+constexpr int SHADOW_STEPS = 160;    // then it counts as lit, as the renderer's rays do
+constexpr double SHADOW_SAFETY = 0.9;
+constexpr int AO_TAPS = 4;           // as render/lighting.cpp's occlusion
+
+/// The default scene's set, which every set's light is measured against.
+FractalParams referenceSet() {
+    FractalParams f;
+    f.algebra = Algebra::Quaternion;
+    f.mu = {-0.2, 0.8, 0, 0};
+    f.maxIterations = 8;
+    f.bailout = 4;
+    return f;
+}
+
+bool sameSet(const FractalParams& a, const FractalParams& b) {
+    return a.algebra == b.algebra && a.mu == b.mu && a.maxIterations == b.maxIterations && a.bailout == b.bailout;
+}
+
+bool keyCastsShadows(const ShadingParams& sh) {
+    return sh.shadows != Shadows::None && sh.light.shadows == Toggle::On && sh.light.intensity > 0;
+}
+
+/// Parameter where the ray o + t d (|d| = 1) leaves the sphere of radius R about the origin.
+double sphereExit(const Vec4& o, const Vec4& d, double R) {
+    const double b = glm::dot(o, d), c = glm::dot(o, o) - R * R, disc = b * b - c;
+    return disc > 0 ? std::max(0.0, -b + std::sqrt(disc)) : 0.0;
+}
+
+/// The key light's visibility from p along the unit L: 0 where a sample lands inside the set;
+/// soft shadows take the penumbra estimate min d / (tan (t + start)) and smooth its edge as the
+/// renderer does (render/lighting.cpp).
+double keyVisibility(const FractalParams& f, const Vec4& p, const Vec4& L, double R, double tanSoft, double start) {
+    const double end = sphereExit(p, L, R);
+    double t = 0, v = 1;
+    for (int s = 0; s < SHADOW_STEPS && t < end; ++s) {
+        const double d = distanceEstimate(f, p + t * L, DEForm::Level);
+        if (!(d > 0)) return 0;
+        if (tanSoft > 0) v = std::min(v, d / (tanSoft * (t + start)));
+        t += std::max(SHADOW_SAFETY * d, SHADOW_MIN_STEP * R);
+    }
+    v = std::clamp(v, 0.0, 1.0);
+    return tanSoft > 0 ? v * v * (3 - 2 * v) : v;
+}
+
+}  // namespace
+
+LightKept measureLight(const FractalParams& f, const ShadingParams& sh) {
+    const std::vector<Vec4> points = boundaryPoints(f, true);
+    const double R = boundingRadius(f);
+    const Vec4 L = glm::normalize(sh.light.direction);
+    const bool shadows = keyCastsShadows(sh);
+    const double tanSoft = sh.shadows == Shadows::Soft ? std::tan(sh.shadowSoftness * M_PI / 180) : 0.0;
+    // Per point: the Lambert weight, the weighted visibility and the occlusion factor, gathered
+    // in the points' order so that the sums do not depend on the threads.
+    std::vector<double> weight(points.size(), 0), lit(points.size(), 0), occl(points.size(), 1);
+    parallelRanges(0, points.size(), 16, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            const Vec4& p = points[i];
+            Vec4 g(0);
+            const double h = NORMAL_STEP * R;
+            for (int c = 0; c < 4; ++c) {
+                Vec4 e(0);
+                e[c] = h;
+                g[c] = fieldPotential(f, p + e) - fieldPotential(f, p - e);
+            }
+            if (!(glm::length(g) > 0)) continue;
+            const Vec4 n = glm::normalize(g);
+            const double facing = glm::dot(n, L);
+            if (facing > 0) {
+                weight[i] = facing;
+                const double start = SHADOW_START * R;
+                lit[i] = facing * (shadows ? keyVisibility(f, p + start * n, L, R, tanSoft, start) : 1.0);
+            }
+            if (sh.ao > 0) {
+                double sum = 0;
+                for (int j = 1; j <= AO_TAPS; ++j) {
+                    const double tap = sh.aoRadius * j / AO_TAPS;
+                    const double d = distanceEstimate(f, p + tap * n, DEForm::Level);
+                    sum += std::clamp((tap - d) / tap, 0.0, 1.0) / j;
+                }
+                occl[i] = 1.0 - sh.ao * std::min(1.0, sum / (1.0 + 0.5 + 1.0 / 3 + 0.25));
+            }
+        }
+    });
+    double w = 0, l = 0, o = 0;
+    for (size_t i = 0; i < points.size(); ++i) w += weight[i], l += lit[i], o += occl[i];
+    LightKept k;
+    if (w > 0) k.key = l / w;
+    if (!points.empty()) k.occlusion = o / double(points.size());
+    return k;
+}
+
+LightFill lightFill(const LightKept& set, const LightKept& reference) {
+    auto share = [](double s, double r) { return s < r && s < 1 ? (r - s) / (1 - s) : 0.0; };
+    return {share(set.key, reference.key), share(set.occlusion, reference.occlusion)};
+}
+
+LightFill sceneLightFill(const Scene& scene) {
+    const ShadingParams& sh = scene.shading;
+    if (sh.palette.fit != PaletteFitMode::Scene) return {};
+    if (!keyCastsShadows(sh) && !(sh.ao > 0)) return {};
+    const FractalParams reference = referenceSet();
+    if (sameSet(scene.fractal, reference)) return {};
+    // Cached per set and lighting (the reference's too): the most recent last.
+    struct Entry {
+        FractalParams f;
+        Vec4 light;
+        Shadows shadows;
+        bool keyShadows;
+        double softness, ao, aoRadius;
+        LightKept kept;
+    };
+    static std::mutex mutex;
+    static std::vector<Entry> cache;
+    auto kept = [&](const FractalParams& f) {
+        auto same = [&](const Entry& e) {
+            return sameSet(e.f, f) && e.light == sh.light.direction && e.shadows == sh.shadows &&
+                   e.keyShadows == keyCastsShadows(sh) && e.softness == sh.shadowSoftness && e.ao == sh.ao &&
+                   e.aoRadius == sh.aoRadius;
+        };
+        {
+            std::lock_guard lock(mutex);
+            for (const Entry& e : cache)
+                if (same(e)) return e.kept;
+        }
+        const LightKept k = measureLight(f, sh);
+        std::lock_guard lock(mutex);
+        cache.push_back({f, sh.light.direction, sh.shadows, keyCastsShadows(sh), sh.shadowSoftness, sh.ao, sh.aoRadius, k});
+        if (cache.size() > 16) cache.erase(cache.begin());
+        return k;
+    };
+    return lightFill(kept(scene.fractal), kept(reference));
+}
+
+}  // namespace j4d
