@@ -117,6 +117,24 @@ std::vector<std::string> inertKeyWarnings(const SceneDoc& doc, const std::vector
             found.emplace_back(loc, fmt::format("{}: warning: {}: has no effect: {}", loc.str(), key, r.why(doc.scene)));
         }
     }
+    // camera.path flies along the camera.position track: without one it does nothing
+    // (timeline/camera_path.h). A path key counts where it is on (non-default) or a track drives it.
+    if (!driven("camera.position")) {
+        const CameraPathParams& path = doc.scene.camera.path;
+        for (const auto& [key, on] : {std::pair<std::string, bool>{"camera.path.look_ahead", path.lookAhead != 0},
+                                      std::pair<std::string, bool>{"camera.path.bank", path.bank != 0}}) {
+            SourceLoc loc;
+            if (const Track* t = driven(key))
+                loc = t->loc;
+            else if (auto it = doc.locs.find(key); on && it != doc.locs.end())
+                loc = it->second;
+            else
+                continue;
+            found.emplace_back(loc, fmt::format("{}: warning: {}: has no effect: there is no camera.position track "
+                                                "(the path is that track's keys)",
+                                                loc.str(), key));
+        }
+    }
     // In the order of the file.
     std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
         return std::tie(a.first.file, a.first.line, a.first.column) < std::tie(b.first.file, b.first.line, b.first.column);

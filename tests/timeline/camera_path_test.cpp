@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "scene/camera_frame.h"
 #include "timeline/timeline.h"
+#include "util.h"
 
 using namespace j4d;
 
@@ -69,4 +70,39 @@ TEST_CASE("camera.path: bad values are located errors", "[timeline][path]") {
         CHECK(what.find("flight.yaml:3:") != std::string::npos);
         CHECK(what.find("camera.path.look_ahead") != std::string::npos);
     }
+}
+
+TEST_CASE("camera.path: validate warns where the path keys are set without a camera.position track",
+          "[timeline][path][cli]") {
+    // The path is the camera.position track; without one look_ahead and bank do nothing, which
+    // validate (and every load) says at the key: file:line:column.
+    test::TempDir dir("path-warn");
+    const std::string tl = dir / "t.yaml";
+    test::writeText(tl, "frames: 2\nimage: {width: 16, height: 12}\ncamera:\n  path: {look_ahead: 0.5, bank: 0.1}\n"
+                        "tracks:\n  camera.target.x: {expr: \"0.1*t\"}\n");
+    auto r = test::runJulia("validate " + tl);
+    INFO(r.output);
+    CHECK(r.status == 0);
+    CHECK(r.output.find(tl + ":4:22: warning: camera.path.look_ahead: has no effect: there is no camera.position track") !=
+          std::string::npos);
+    CHECK(r.output.find(tl + ":4:33: warning: camera.path.bank: has no effect: there is no camera.position track") !=
+          std::string::npos);
+    // A track on a path key counts as setting it; a key left at its default (0, off) says nothing.
+    test::writeText(tl, "frames: 2\nimage: {width: 16, height: 12}\ncamera: {path: {bank: 0}}\n"
+                        "tracks:\n  camera.path.look_ahead: {expr: \"0.2 + 0.1*t\"}\n");
+    r = test::runJulia("validate " + tl);
+    CHECK(r.status == 0);
+    CHECK(r.output.find(tl + ":5:3: warning: camera.path.look_ahead: has no effect") != std::string::npos);
+    CHECK(r.output.find("camera.path.bank") == std::string::npos);
+    // With a camera.position track (even of one component) the keys act: no warning.
+    test::writeText(tl, "frames: 2\nimage: {width: 16, height: 12}\ncamera: {path: {look_ahead: 0.5, bank: 0.1}}\n"
+                        "tracks:\n  camera.position.x: {expr: \"0.1*t\"}\n");
+    r = test::runJulia("validate " + tl);
+    CHECK(r.status == 0);
+    CHECK(r.output.find("warning") == std::string::npos);
+    // A scene has no tracks: the keys never act there.
+    const std::string scene = dir / "s.yaml";
+    test::writeText(scene, "image: {width: 16, height: 12}\ncamera: {path: {bank: 0.1}}\n");
+    r = test::runJulia("validate " + scene);
+    CHECK(r.output.find(scene + ":2:23: warning: camera.path.bank: has no effect") != std::string::npos);
 }
