@@ -22,6 +22,7 @@ constexpr double SHADOW_MIN_STEP = 7e-4;
 constexpr int SHADOW_STEPS = 160;    // then it counts as lit, as the renderer's rays do
 constexpr double SHADOW_SAFETY = 0.9;
 constexpr int AO_TAPS = 4;           // as render/lighting.cpp's occlusion
+constexpr int LINES = 2048;          // of the fit's lines, in the section w = 0
 
 /// The default scene's set, which every set's light is measured against.
 FractalParams referenceSet() {
@@ -66,7 +67,7 @@ double keyVisibility(const FractalParams& f, const Vec4& p, const Vec4& L, doubl
 }  // namespace
 
 LightKept measureLight(const FractalParams& f, const ShadingParams& sh) {
-    const std::vector<Vec4> points = boundaryPoints(f, true);
+    const std::vector<BoundarySample> points = boundaryPoints(f, true, LINES);
     const double R = boundingRadius(f);
     const Vec4 L = glm::normalize(sh.light.direction);
     const bool shadows = keyCastsShadows(sh);
@@ -76,7 +77,8 @@ LightKept measureLight(const FractalParams& f, const ShadingParams& sh) {
     std::vector<double> weight(points.size(), 0), lit(points.size(), 0), occl(points.size(), 1);
     parallelRanges(0, points.size(), 16, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
-            const Vec4& p = points[i];
+            const Vec4& p = points[i].point;
+            const double mass = points[i].weight;
             Vec4 g(0);
             const double h = NORMAL_STEP * R;
             for (int c = 0; c < 4; ++c) {
@@ -88,9 +90,9 @@ LightKept measureLight(const FractalParams& f, const ShadingParams& sh) {
             const Vec4 n = glm::normalize(g);
             const double facing = glm::dot(n, L);
             if (facing > 0) {
-                weight[i] = facing;
+                weight[i] = mass * facing;
                 const double start = SHADOW_START * R;
-                lit[i] = facing * (shadows ? keyVisibility(f, p + start * n, L, R, tanSoft, start) : 1.0);
+                lit[i] = mass * facing * (shadows ? keyVisibility(f, p + start * n, L, R, tanSoft, start) : 1.0);
             }
             if (sh.ao > 0) {
                 double sum = 0;
@@ -103,11 +105,12 @@ LightKept measureLight(const FractalParams& f, const ShadingParams& sh) {
             }
         }
     });
-    double w = 0, l = 0, o = 0;
-    for (size_t i = 0; i < points.size(); ++i) w += weight[i], l += lit[i], o += occl[i];
+    double w = 0, l = 0, o = 0, m = 0;
+    for (size_t i = 0; i < points.size(); ++i)
+        w += weight[i], l += lit[i], o += points[i].weight * occl[i], m += points[i].weight;
     LightKept k;
     if (w > 0) k.key = l / w;
-    if (!points.empty()) k.occlusion = o / double(points.size());
+    if (m > 0) k.occlusion = o / m;
     return k;
 }
 

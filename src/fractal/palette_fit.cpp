@@ -13,10 +13,10 @@ namespace j4d {
 
 namespace {
 
-constexpr int RAYS = 1024;       // directions through the origin, a fixed pattern on the 3-sphere
-constexpr int STEPS = 160;       // samples along each ray across the bounding sphere
-constexpr int BISECTIONS = 24;   // refine each ray's first inside sample onto the boundary
-constexpr int INTERIOR_TAPS = 4; // inside samples per ray past the boundary, for the interior map
+constexpr int RAYS = 16384;      // lines (fitLine): a fixed pattern of directions and offsets
+constexpr int STEPS = 160;       // samples across the bounding sphere's diameter (a line's step)
+constexpr int BISECTIONS = 24;   // refine each entry into the set (and exit) onto the boundary
+constexpr int INTERIOR_TAPS = 4; // inside samples per line past its first entry, for the interior map
 constexpr double TRIM = 0.02;    // share of the values cut off at either end before the quantiles
 constexpr double MAX_SLOPE = 24;    // the map stretches no stretch of values more than this
 constexpr double MIN_SPREAD = 0.25; // below this share of the reference's spread, toward the identity
@@ -127,79 +127,177 @@ double paletteValue(const FractalParams& f, Coloring coloring, const Vec4& trapP
 
 namespace {
 
-/// The ray from R d to -R d: the index of its first inside sample (-1 or 0: a
-/// miss, or a bounding sphere inside the set, which no set has) and that sample bisected onto
-/// the boundary (its inside end, a distance along d from the origin) into `in`.
-int rayBoundary(const FractalParams& f, double R, const Vec4& d, double& in) {
-    const double step = 2 * R / STEPS;
-    int first = -1;
-    for (int s = 0; s <= STEPS && first < 0; ++s)
-        if (insideSet(f, (R - s * step) * d)) first = s;
-    if (first <= 0) return first;
-    double out = R - (first - 1) * step;
-    in = R - first * step;
-    for (int b = 0; b < BISECTIONS; ++b) {
-        const double mid = 0.5 * (out + in);
-        (insideSet(f, mid * d) ? in : out) = mid;
-    }
-    return first;
+/// The radical inverse of j in base b (Halton's sequence), in [0, 1).
+double radicalInverse(int j, int b) {
+    double x = 0, scale = 1.0 / b;
+    for (; j > 0; j /= b, scale /= b) x += (j % b) * scale;
+    return x;
 }
 
-}  // namespace
+/// One of the fit's lines: o + a d for a from h down to -h, the chord of the bounding sphere.
+/// Line j has direction j of the pattern and an offset from the origin uniform over the ball
+/// of radius R orthogonal to it (Halton bases 2, 3, 5): isotropic uniform lines, whose entries
+/// into the set sample its boundary uniformly by area (Crofton). Lines all through the origin
+/// sampled the set's centre on every line: where the centre pinches off (a morph of mu, when the
+/// orbit of 0 escapes within n) every line lost a hit at once and the fit stepped.
+struct Line {
+    Vec4 o, d;
+    double h;
+};
 
-/// The j-th of RAYS directions in the section w = 0: a Fibonacci lattice on the 2-sphere.
-Vec4 sectionDirection(int j) {
-    const double z = 1 - (2 * j + 1) / double(RAYS), r = std::sqrt(1 - z * z);
+/// The j-th of `count` directions in the section w = 0: a Fibonacci lattice on the 2-sphere.
+Vec4 sectionDirection(int j, int count) {
+    const double z = 1 - (2 * j + 1) / double(count), r = std::sqrt(1 - z * z);
     const double phi = M_PI * (3 - std::sqrt(5.0)) * j;  // the golden angle
     return {r * std::cos(phi), r * std::sin(phi), z, 0};
 }
 
-std::vector<Vec4> boundaryPoints(const FractalParams& f, bool section) {
-    const double R = boundingRadius(f);
-    std::vector<Vec4> points(RAYS, Vec4(NAN));
-    parallelRanges(0, RAYS, 32, [&](size_t begin, size_t end) {
-        for (size_t j = begin; j < end; ++j) {
-            const Vec4 d = section ? sectionDirection(int(j)) : direction(int(j));
-            double in = 0;
-            if (rayBoundary(f, R, d, in) > 0) points[j] = in * d;
+Line fitLine(int j, double R, bool section, int count = RAYS) {
+    Line l;
+    const double u1 = radicalInverse(j + 1, 2), u2 = radicalInverse(j + 1, 3), u3 = radicalInverse(j + 1, 5);
+    if (!section) {
+        const Vec4 d = direction(j);
+        // d i, d j, d k (quaternion products): an orthonormal basis of the space orthogonal to d.
+        const Vec4 e1{-d.y, d.x, d.w, -d.z}, e2{-d.z, -d.w, d.x, d.y}, e3{-d.w, d.z, -d.y, d.x};
+        const double r = R * std::cbrt(u1), z = 1 - 2 * u2, s = std::sqrt(std::max(0.0, 1 - z * z)), phi = 2 * M_PI * u3;
+        l.d = d;
+        l.o = r * (s * std::cos(phi) * e1 + s * std::sin(phi) * e2 + z * e3);
+    } else {
+        const Vec4 d = sectionDirection(j, count);
+        const Vec3 d3{d.x, d.y, d.z};
+        const Vec3 a = glm::normalize(glm::cross(d3, std::abs(d.z) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0}));
+        const Vec3 b = glm::cross(d3, a);
+        const double r = R * std::sqrt(u1), phi = 2 * M_PI * u2;
+        const Vec3 o = r * (std::cos(phi) * a + std::sin(phi) * b);
+        l.d = d;
+        l.o = {o.x, o.y, o.z, 0};
+    }
+    l.h = std::sqrt(std::max(0.0, R * R - glm::dot(l.o, l.o)));
+    return l;
+}
+
+/// Where a line enters the set: each entry's parameter a (an outside sample followed by an
+/// inside one, bisected onto the boundary: its inside end) and the chord the line then runs
+/// inside (to the next exit, bisected too) as a share of FULL_CHORD of the bounding radius, at
+/// most 1: a piece of the set that thins away gives samples whose weight goes to 0 with its
+/// thickness, so the fit does not step as it vanishes.
+struct Entry {
+    double at, weight;
+    int sample;  // the index of its first inside sample
+};
+constexpr double FULL_CHORD = 0.2;
+
+std::vector<Entry> lineEntries(const FractalParams& f, double R, const Line& l) {
+    const double step = 2 * R / STEPS;
+    const int samples = int(std::ceil(2 * l.h / step));
+    auto at = [&](double a) { return l.o + a * l.d; };
+    auto bisect = [&](double out, double in) {  // returns the inside end
+        for (int b = 0; b < BISECTIONS; ++b) {
+            const double mid = 0.5 * (out + in);
+            (insideSet(f, at(mid)) ? in : out) = mid;
         }
+        return in;
+    };
+    std::vector<Entry> entries;
+    bool was = false;  // the line starts on the bounding sphere, outside the set
+    for (int s = 1, start = -1; s <= samples + 1; ++s) {
+        const bool is = s <= samples && insideSet(f, at(l.h - s * step));
+        if (is && !was) {
+            entries.push_back({bisect(l.h - (s - 1) * step, l.h - s * step), 0, s});
+            start = s;
+        } else if (!is && was && start > 0) {
+            const double exit = s <= samples ? bisect(l.h - s * step, l.h - (s - 1) * step) : -l.h;
+            entries.back().weight = std::min(1.0, (entries.back().at - exit) / (FULL_CHORD * R));
+        }
+        was = is;
+    }
+    // What a view along the line sees: each piece hides what lies behind it by its weight, so a
+    // thick piece in front hides the rest and a thin one lets the next show through in part.
+    double open = 1;
+    for (Entry& e : entries) {
+        const double w = e.weight;
+        e.weight *= open;
+        open *= 1 - w;
+    }
+    return entries;
+}
+
+/// The sorted values' quantiles 0, 1/16, ..., 1 by weight after trimming TRIM of the whole
+/// weight at either end (each value holds its weight over an interval of the cumulative weight,
+/// centred on it).
+std::array<double, QuantileMap::POINTS> weightedQuantiles(std::vector<std::pair<double, double>> v) {
+    std::array<double, QuantileMap::POINTS> q{};
+    double total = 0;
+    for (const auto& e : v) total += e.second;
+    if (v.empty() || !(total > 0)) return q;
+    std::sort(v.begin(), v.end());
+    // The value at cumulative weight c: linear between the centres of neighbouring values.
+    std::vector<double> centre(v.size());
+    double sum = 0;
+    for (size_t i = 0; i < v.size(); ++i) centre[i] = sum + 0.5 * v[i].second, sum += v[i].second;
+    for (int k = 0; k < QuantileMap::POINTS; ++k) {
+        const double c = total * (TRIM + (1 - 2 * TRIM) * k / (QuantileMap::POINTS - 1));
+        const size_t i = size_t(std::upper_bound(centre.begin(), centre.end(), c) - centre.begin());
+        if (i == 0) q[size_t(k)] = v.front().first;
+        else if (i == v.size()) q[size_t(k)] = v.back().first;
+        else {
+            const double u = (c - centre[i - 1]) / (centre[i] - centre[i - 1]);
+            q[size_t(k)] = v[i - 1].first + u * (v[i].first - v[i - 1].first);
+        }
+    }
+    return q;
+}
+
+}  // namespace
+
+std::vector<BoundarySample> boundaryPoints(const FractalParams& f, bool section, int lines) {
+    const double R = boundingRadius(f);
+    lines = std::clamp(lines, 1, RAYS);
+    std::vector<std::vector<Entry>> found(size_t(lines), std::vector<Entry>{});
+    parallelRanges(0, size_t(lines), 32, [&](size_t begin, size_t end) {
+        for (size_t j = begin; j < end; ++j) found[j] = lineEntries(f, R, fitLine(int(j), R, section, lines));
     });
-    std::vector<Vec4> found;
-    for (const Vec4& p : points)
-        if (!std::isnan(p.x)) found.push_back(p);
-    return found;
+    std::vector<BoundarySample> samples;
+    for (int j = 0; j < lines; ++j) {
+        const Line l = fitLine(j, R, section, lines);
+        for (const Entry& e : found[size_t(j)])
+            if (e.weight > 0) samples.push_back({l.o + e.at * l.d, e.weight});
+    }
+    return samples;
 }
 
 PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& trap) {
     const double R = boundingRadius(f);
     // Each ray's boundary value (NaN: a miss) and inside values (NaN: none), found in parallel
     // and gathered in the rays' order, so the quantiles do not depend on the threads.
-    std::vector<double> rays(RAYS, NAN), inside(size_t(RAYS) * INTERIOR_TAPS, NAN);
+    std::vector<std::vector<std::pair<double, double>>> rays(RAYS);  // (value, weight) of each entry
+    std::vector<double> inside(size_t(RAYS) * INTERIOR_TAPS, NAN);
     parallelRanges(0, RAYS, 32, [&](size_t begin, size_t end) {
         for (size_t j = begin; j < end; ++j) {
-            const Vec4 d = direction(int(j));
+            const Line l = fitLine(int(j), R, false);
             const double step = 2 * R / STEPS;
-            double in = 0;
-            const int first = rayBoundary(f, R, d, in);
-            if (first <= 0) continue;
-            rays[j] = paletteValue(f, coloring, trap, in * d);
-            // Inside samples past the boundary, up to the ray's next exit, for the interior map.
-            for (int s = first, taps = 0; s <= STEPS && taps < INTERIOR_TAPS; ++s) {
-                const Vec4 p = (R - s * step) * d;
+            const std::vector<Entry> entries = lineEntries(f, R, l);
+            for (const Entry& e : entries)
+                if (e.weight > 0) rays[j].push_back({paletteValue(f, coloring, trap, l.o + e.at * l.d), e.weight});
+            if (entries.empty()) continue;
+            // Inside samples past the first entry, up to the line's next exit, for the interior map.
+            const int first = entries.front().sample;
+            for (int s = first, taps = 0; l.h - s * step > -l.h && taps < INTERIOR_TAPS; ++s) {
+                const Vec4 p = l.o + (l.h - s * step) * l.d;
                 if (!insideSet(f, p)) break;
                 if ((s - first) % 2 == 0) inside[j * INTERIOR_TAPS + size_t(taps++)] = paletteValue(f, coloring, trap, p);
             }
         }
     });
-    std::vector<double> surface, interior;
-    for (double v : rays)
-        if (!std::isnan(v)) surface.push_back(v);
+    std::vector<std::pair<double, double>> surface;
+    std::vector<double> interior;
+    for (const auto& r : rays) surface.insert(surface.end(), r.begin(), r.end());
     for (double v : inside)
         if (!std::isnan(v)) interior.push_back(v);
     const auto& reference = coloring == Coloring::Potential ? REFERENCE_POTENTIAL : REFERENCE_TRAP;
     PaletteFit fit;
-    fit.surface = mapOnto(quantiles(surface), reference);
-    fit.interior = mapOnto(quantiles(interior.empty() ? surface : interior), reference);
+    fit.surface = mapOnto(weightedQuantiles(surface), reference);
+    fit.interior = mapOnto(interior.empty() ? weightedQuantiles(surface) : quantiles(interior), reference);
     return fit;
 }
 

@@ -3,10 +3,10 @@
 // are mapped through the set's own distribution onto the default scene's, so the studio look
 // keeps its tonal range and palette for every constant and iteration count (issue 31).
 //
-// The distribution is the set's, not the frame's: the values at the boundary points that a
-// fixed pattern of rays through the origin finds in 4D (and, for cut faces and views from
-// inside, at the inside points along the same rays), a function of the fractal, the colouring
-// and the trap only. So a still, every frame of a flythrough and every shard compute the same
+// The distribution is the set's, not the frame's: the values where a fixed pattern of lines in
+// 4D (isotropic uniform lines through the bounding sphere) enters the set, each weighted by how
+// much of it a view along the line sees (and, for cut faces and views from inside, the inside
+// points along the same lines), a function of the fractal, the colouring and the trap only. So a still, every frame of a flythrough and every shard compute the same
 // map, and the camera never moves the colours; it is computed once per set (cached).
 
 #include <array>
@@ -38,11 +38,20 @@ struct PaletteFit {
 /// applications of f at n = 8.
 PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& trap);
 
-/// The boundary points of the set that the fit's fixed rays find, in the rays' order (each
-/// ray's first inside sample bisected onto the boundary; a ray that misses gives none). With
-/// `section`, the rays are as many directions in the 3D section w = 0 (a Fibonacci lattice on
-/// its 2-sphere) instead of the 3-sphere's: fractal/light_fit.h measures the light there.
-std::vector<Vec4> boundaryPoints(const FractalParams& f, bool section = false);
+/// A point where one of the fit's lines enters the set, with its weight: the chord the line then
+/// runs inside as a share of 0.2 of the bounding radius, at most 1 (thin pieces weigh little, so
+/// the fit changes continuously as they thin away), times what the pieces in front leave open.
+struct BoundarySample {
+    Vec4 point;
+    double weight;
+};
+
+/// Every point where the first `lines` of the fit's fixed lines (16384; each through the bounding
+/// sphere) enter the set, in the lines' order, each bisected onto the boundary, weighted by how
+/// much of it a view along the line sees (a piece in front hides it by its own weight). With
+/// `section`, the lines lie in the 3D section w = 0 (directions a Fibonacci lattice on its
+/// 2-sphere) instead of 4D: fractal/light_fit.h measures the light there.
+std::vector<BoundarySample> boundaryPoints(const FractalParams& f, bool section = false, int lines = 16384);
 
 /// fitPalette through a process-wide cache of the last few sets (thread-safe), so a timeline
 /// with a constant set computes it once. Null where the scene does not fit its palette

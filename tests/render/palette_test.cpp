@@ -225,3 +225,24 @@ TEST_CASE("palette fit: the default scene's quantiles (measurement)", "[.measure
     }
     SUCCEED();
 }
+
+TEST_CASE("palette fit: the map changes smoothly along a morph of mu", "[palette]") {
+    // The map is the set's (per distinct mu), so it must follow the set smoothly: along 30 steps
+    // of mu from (-0.2, 0.8) to (-1, 0.2) at n = 12, its second difference at three palette values
+    // stays small. With lines all through the origin (the fit before) the map stepped where the
+    // set's centre pinched off (the orbit of 0 escaping within n): second differences of 0.13
+    // (a 26-level step of the frame's median luma between two frames).
+    const std::array<double, 3> values = {0.3, 0.5, 0.7};
+    std::vector<std::array<double, 3>> maps;
+    for (int k = 0; k < 30; ++k) {
+        const double u = k / 29.0;
+        const PaletteFit fit = fitPalette(sceneCase(-0.2 - 0.8 * u, 0.8 - 0.6 * u, 12).fractal, Coloring::OrbitTrap, Vec4(0));
+        maps.push_back({fit.surface(values[0]), fit.surface(values[1]), fit.surface(values[2])});
+    }
+    double worst = 0;
+    for (size_t k = 1; k + 1 < maps.size(); ++k)
+        for (size_t v = 0; v < values.size(); ++v)
+            worst = std::max(worst, std::abs(maps[k + 1][v] - 2 * maps[k][v] + maps[k - 1][v]));
+    INFO("largest second difference " << worst);
+    CHECK(worst < 0.08);
+}
