@@ -23,6 +23,10 @@ constexpr int SHADOW_STEPS = 160;    // then it counts as lit, as the renderer's
 constexpr double SHADOW_SAFETY = 0.9;
 constexpr int AO_TAPS = 4;           // as render/lighting.cpp's occlusion
 constexpr int LINES = 2048;          // of the fit's lines, in the section w = 0
+// The share of the light a set loses beyond the default set's that the fill gives back: what
+// one bounce off the folds returns, about the palette's mean albedo (the whole of it flattened
+// the deep sets' shading: mu = (-0.2, 0.8) at n = 20 came out 1.07x the default scene's luma).
+constexpr double BOUNCE = 0.5;
 
 /// The default scene's set, which every set's light is measured against.
 FractalParams referenceSet() {
@@ -115,7 +119,7 @@ LightKept measureLight(const FractalParams& f, const ShadingParams& sh) {
 }
 
 LightFill lightFill(const LightKept& set, const LightKept& reference) {
-    auto share = [](double s, double r) { return s < r && s < 1 ? (r - s) / (1 - s) : 0.0; };
+    auto share = [](double s, double r) { return s < r && s < 1 ? BOUNCE * (r - s) / (1 - s) : 0.0; };
     return {share(set.key, reference.key), share(set.occlusion, reference.occlusion)};
 }
 

@@ -4,7 +4,7 @@
 // take far more of its light than they take of the default scene's, and the studio look turned
 // dark where the palette alone would not (issue 31). Shadow rays and occlusion treat the set as
 // black, yet thin bright folds light each other (the bounce light they leave out); the fit gives
-// back to such a set the share of light it loses beyond what the default scene loses.
+// back to such a set half the light it loses beyond what the default scene loses.
 //
 // Like the palette fit it is a function of the set and the lighting only, measured once per set
 // at the palette fit's boundary points (fractal/palette_fit.h: boundaryPoints), never of the
@@ -36,9 +36,9 @@ struct LightKept {
 /// sphere-traced toward the key light, the four occlusion taps along the normal.
 LightKept measureLight(const FractalParams& f, const ShadingParams& sh);
 
-/// The fill that brings what `set` keeps up to what `reference` keeps: per term,
-/// (reference - set) / (1 - set) where the set keeps less, else 0; the set's mean visibility
-/// after the fill is the reference's.
+/// The fill that gives back half of what `set` loses beyond `reference` (one bounce off folds
+/// of albedo about 0.5): per term, 0.5 (reference - set) / (1 - set) where the set keeps less,
+/// else 0; the set's mean visibility after the fill is halfway to the reference's.
 LightFill lightFill(const LightKept& set, const LightKept& reference);
 
 /// The scene's fill against the default scene's set (mu = -0.2 + 0.8i, n = 8, quaternions,

@@ -133,7 +133,7 @@ TEST_CASE("colour across constants: the studio look keeps its luma and hues for 
 TEST_CASE("light fit: a set of deep folds gets back the light it loses beyond the default scene's", "[palette]") {
     // The default set is not measured and gets no fill (its frames are as before, bit for bit);
     // mu = (-1, 0.2) at n = 20 keeps less occlusion light than the default set, and the fill
-    // brings its mean back to the default set's exactly.
+    // brings its mean halfway back to the default set's.
     Scene def = sceneCase(-0.2, 0.8, 8);
     CHECK(sceneLightFill(def).none());
     Scene deep = sceneCase(-1, 0.2, 20);
@@ -141,9 +141,9 @@ TEST_CASE("light fit: a set of deep folds gets back the light it loses beyond th
     INFO("key " << set.key << " / " << reference.key << ", occlusion " << set.occlusion << " / " << reference.occlusion);
     CHECK(set.occlusion < reference.occlusion - 0.1);
     const LightFill fill = sceneLightFill(deep);
-    CHECK(fill.occlusion > 0.1);
+    CHECK(fill.occlusion > 0.05);
     CHECK(fill.occlusion == Approx(lightFill(set, reference).occlusion));
-    CHECK(set.occlusion + fill.occlusion * (1 - set.occlusion) == Approx(reference.occlusion));
+    CHECK(set.occlusion + fill.occlusion * (1 - set.occlusion) == Approx(0.5 * (set.occlusion + reference.occlusion)));
     // A set that keeps more light than the default one is left alone (the fill only gives back).
     CHECK(lightFill(reference, set).occlusion == 0);
     // Measured once per set: again the same bits (and from the cache).
