@@ -126,6 +126,7 @@ LightFill lightFill(const LightKept& set, const LightKept& reference) {
 LightFill sceneLightFill(const Scene& scene) {
     const ShadingParams& sh = scene.shading;
     if (sh.palette.fit != PaletteFitMode::Scene) return {};
+    if (sh.coloring != Coloring::Potential && sh.coloring != Coloring::OrbitTrap) return {};  // as the palette fit
     if (!keyCastsShadows(sh) && !(sh.ao > 0)) return {};
     const FractalParams reference = referenceSet();
     if (sameSet(scene.fractal, reference)) return {};

@@ -43,8 +43,9 @@ LightFill lightFill(const LightKept& set, const LightKept& reference);
 
 /// The scene's fill against the default scene's set (mu = -0.2 + 0.8i, n = 8, quaternions,
 /// bailout 4) under the scene's own lighting, through a process-wide cache (thread-safe). None
-/// where the scene does not fit (shading.palette.fit: none), where nothing occludes (no shadows
-/// and no AO) and for the default set itself, so its frames are bit-identical to before.
+/// where the scene's palette is not fitted (shading.palette.fit: none, or a colouring other
+/// than potential and orbit_trap), where nothing occludes (no shadows and no AO) and for the
+/// default set itself, so its frames are bit-identical to before.
 LightFill sceneLightFill(const Scene& scene);
 
 /// Applies the fill to n samples' key and fill visibility and occlusion factors.

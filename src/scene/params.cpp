@@ -192,7 +192,7 @@ const std::vector<Entry>& paramEntries() {
          J4D_FIELD(shading.palette.offset)},
         {{"shading.palette.scale", ParamKind::Number, {}, "see palette.offset"}, J4D_FIELD(shading.palette.scale)},
         {{"shading.palette.fit", ParamKind::Enum, PALETTE_FIT_NAMES,
-          "scene: potential and orbit-trap values mapped through the set's own distribution first (none: as they are)"},
+          "scene: potential and orbit-trap values mapped through the set's own distribution first, and a set of deep folds given back half the light its shadows and AO take beyond the default set's (none: as they are)"},
          J4D_FIELD(shading.palette.fit)},
         {{"shading.trap", ParamKind::Vector4, XYZW, "orbit_trap: 4D point the orbit's closest approach is measured to"},
          J4D_FIELD(shading.trap)},
