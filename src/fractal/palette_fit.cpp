@@ -268,8 +268,8 @@ std::vector<BoundarySample> boundaryPoints(const FractalParams& f, bool section,
 
 PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& trap) {
     const double R = boundingRadius(f);
-    // Each ray's boundary value (NaN: a miss) and inside values (NaN: none), found in parallel
-    // and gathered in the rays' order, so the quantiles do not depend on the threads.
+    // Each line's entries (value and weight) and inside values (NaN: none), found in parallel and
+    // gathered in the lines' order, so the quantiles do not depend on the threads.
     std::vector<std::vector<std::pair<double, double>>> rays(RAYS);  // (value, weight) of each entry
     std::vector<double> inside(size_t(RAYS) * INTERIOR_TAPS, NAN);
     parallelRanges(0, RAYS, 32, [&](size_t begin, size_t end) {
