@@ -177,9 +177,12 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const Access& acces
             std::string quality = param(req, "quality");
             if (quality != "draft" && quality != "first" && quality != "full")
                 throw InputError({"request", 0, 0}, "quality", "expected draft, first or full");
-            Scene scene;
+            const Session::Quality q = quality == "draft"   ? Session::Quality::Draft
+                                       : quality == "first" ? Session::Quality::First
+                                                            : Session::Quality::Full;
+            ViewImage v;
             if (req.has_param("frame")) {
-                scene = session.frameScene(int(number(req, "frame")));
+                v = session.renderFrame(client, gen, int(number(req, "frame")), q);  // motion blur included
             } else {
                 SceneDoc doc;
                 doc.file = "studio";
@@ -187,12 +190,8 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const Access& acces
                 for (size_t i = 0; i < lines.size(); ++i)
                     applyRequestLine(doc, lines[i].first, lines[i].second, int(i + 1));
                 doc.validate();
-                scene = doc.scene;
+                v = session.renderView(client, gen, doc.scene, q);  // not a timeline frame: no shutter
             }
-            ViewImage v = session.renderView(client, gen, scene,
-                                             quality == "draft"   ? Session::Quality::Draft
-                                             : quality == "first" ? Session::Quality::First
-                                                                  : Session::Quality::Full);
             if (v.stale) {
                 res.status = 204;
                 return;

@@ -254,6 +254,10 @@ std::string Session::stateJson() {
 }
 
 Scene Session::frameScene(int frame) {
+    return compiledFrame(frame)->frameScene(frame);
+}
+
+std::shared_ptr<const Timeline> Session::compiledFrame(int frame) {
     std::shared_ptr<const Timeline> tl;
     {
         std::lock_guard lock(m_mutex);
@@ -262,14 +266,22 @@ Scene Session::frameScene(int frame) {
     if (frame < 0 || frame >= tl->frameCount)
         throw InputError({"studio", 0, 0}, "frame",
                          fmt::format("{} is outside the timeline's frames 0-{}", frame, tl->frameCount - 1));
-    return tl->frameScene(frame);
+    return tl;
+}
+
+ViewImage Session::renderFrame(const std::string& client, uint64_t gen, int frame, Quality quality) {
+    // One compiled timeline for the frame and its shutter (an edit may replace m_compiled meanwhile).
+    std::shared_ptr<const Timeline> tl = compiledFrame(frame);
+    return renderView(client, gen, tl->frameScene(frame), quality,
+                      [tl, frame](double offset) { return tl->frameScene(double(frame) + offset); });
 }
 
 std::string Session::sceneJson(int frame) {
     return dump({{"frame", frame}, {"values", sceneValues(frameScene(frame))}});
 }
 
-ViewImage Session::renderView(const std::string& client, uint64_t gen, const Scene& scene, Quality quality) {
+ViewImage Session::renderView(const std::string& client, uint64_t gen, const Scene& scene, Quality quality,
+                              std::function<Scene(double)> sceneAt) {
     ViewImage v;
     {
         std::lock_guard lock(m_genMutex);
@@ -315,6 +327,8 @@ ViewImage Session::renderView(const std::string& client, uint64_t gen, const Sce
     RenderOptions opt;
     opt.threads = m_threads;
     opt.cancel = &cancel;
+    if (quality == Quality::Full && sceneAt) opt.sceneAt = sceneAt;  // motion blur: the shutter's scenes
+    if (opt.sceneAt && limitView) opt.sceneAt = [this, &sceneAt](double dt) { return limitView(sceneAt(dt)); };
     RenderStats st;
     auto t = Clock::now();
     Image img;

@@ -62,7 +62,13 @@ class Session {
     /// (InputError): a reload or a second tab starts its own count and draws at once.
     /// The view comes in steps: Draft (previewScene), First (full size, one ray a pixel), Full.
     enum class Quality { Draft, First, Full };
-    ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, Quality quality);
+    /// `sceneAt` (the scene at an offset in frames, RenderOptions::sceneAt) opens the Full
+    /// view's shutter: camera.shutter blurs it as `render TIMELINE --frame` does.
+    ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, Quality quality,
+                         std::function<Scene(double)> sceneAt = {});
+    /// renderView of timeline frame `frame`, motion blur included: the same bits as `julia4d
+    /// render TIMELINE --frame N` at Full quality.
+    ViewImage renderFrame(const std::string& client, uint64_t generation, int frame, Quality quality);
     ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, bool draft) {
         return renderView(client, generation, scene, draft ? Quality::Draft : Quality::Full);
     }
@@ -118,6 +124,7 @@ class Session {
     std::string soundtrack();
 
   private:
+    std::shared_ptr<const Timeline> compiledFrame(int frame);  // the compiled timeline; throws when frame is outside it
     /// walled: the file came from a request, so what it references must be inside the folder.
     /// (The file named on the command line may use a base scene anywhere, like animate.)
     void load(const std::string& path, bool walled);

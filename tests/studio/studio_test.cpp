@@ -246,6 +246,28 @@ TEST_CASE("the session renders timeline frames exactly and answers stale request
     CHECK(nlohmann::json::parse(session.stateJson())["keyFrames"] == nlohmann::json::parse("[0, 3, 9]"));
 }
 
+TEST_CASE("the studio's full view of a timeline frame is motion-blurred as render --frame blurs it", "[studio][blur]") {
+    test::TempDir dir("studio-shutter");
+    test::writeText(dir / "t.yaml",
+                    "fps: 10\nframes: 10\nfractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 64, height: 36}\n"
+                    "camera: {shutter: 0.5}\n"
+                    "tracks:\n  camera.rotate.xz:\n    - {frame: 0, value: 0}\n    - {frame: 9, value: 90}\n");
+    Session session(dir.path, dir / "t.yaml", J4D_BINARY, 2);
+    ViewImage full = session.renderFrame("page", 1, 4, Session::Quality::Full);
+    REQUIRE_FALSE(full.stale);
+    test::writeText(dir / "view.png", std::string(full.png.begin(), full.png.end()));
+    REQUIRE(test::runJulia("render " + (dir / "t.yaml") + " --frame 4 --threads 1 -o " + (dir / "cli.png")).status == 0);
+    const LoadedImage view = readImage(dir / "view.png"), cli = readImage(dir / "cli.png");
+    REQUIRE(view.width == cli.width);
+    CHECK(view.pixels == cli.pixels);  // the CLI's bits, motion blur included
+    // ... and the shutter is open: the frame's scene alone renders sharp.
+    Timeline tl = loadTimeline(dir / "t.yaml", decodeAudioMono);
+    CHECK(full.png != encodePng(render(tl.frameScene(4)), 0));
+    // The earlier steps stay unblurred (First has one ray a pixel; Draft is the preview).
+    const ViewImage first = session.renderFrame("page", 2, 4, Session::Quality::First);
+    CHECK(first.png == session.renderView("page", 3, tl.frameScene(4), Session::Quality::First).png);
+}
+
 TEST_CASE("julia4d studio: bad input exits 2 with one line, a non-loopback host warns, SIGINT stops it", "[studio]") {
     test::TempDir dir("studio-cli");
     auto r = test::runJulia("studio " + (dir / "missing.yaml"));
