@@ -18,15 +18,28 @@ bool sameBits(float a, float b) {
     return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
-/// Marks every pixel of block (bx, by) grown by r pixels at least `level`.
-void growBlock(std::vector<uint8_t>& marks, int w, int h, int bx, int by, double r, Refine level) {
-    const int g = int(std::ceil(r));
-    const int x0 = std::max(0, bx * BLOCK - g), x1 = std::min(w, (bx + 1) * BLOCK + g);
-    const int y0 = std::max(0, by * BLOCK - g), y1 = std::min(h, (by + 1) * BLOCK + g);
-    for (int y = y0; y < y1; ++y)
-        for (int x = x0; x < x1; ++x) {
-            uint8_t& m = marks[size_t(y) * size_t(w) + size_t(x)];
-            m = std::max(m, uint8_t(level));
+/// Marks every pixel within r pixels of pixel (cx, cy) (a disc) at least `level`.
+void growPixel(std::vector<uint8_t>& marks, int w, int h, int cx, int cy, double r, Refine level) {
+    const int g = int(r);
+    for (int y = std::max(0, cy - g); y <= std::min(h - 1, cy + g); ++y) {
+        const int dy = y - cy, half = int(std::sqrt(r * r - double(dy * dy)));
+        uint8_t* row = marks.data() + size_t(y) * size_t(w);
+        for (int x = std::max(0, cx - half); x <= std::min(w - 1, cx + half); ++x) row[x] = std::max(row[x], uint8_t(level));
+    }
+}
+
+/// The growth around edges: every pixel within grow(reach of its block) of an edge pixel (edge[i]
+/// set) becomes `level` (none where grow gives 0 or less). Discs around the edge pixels
+/// themselves: a whole 8x8 block grown by its reach marked up to twice as many, away from it.
+template <class Grow>
+void growEdges(std::vector<uint8_t>& marks, const std::vector<uint8_t>& edge, const std::vector<double>& reach, int w,
+               int h, Grow grow) {
+    const int bw = (w + BLOCK - 1) / BLOCK;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (!edge[size_t(y) * size_t(w) + size_t(x)]) continue;
+            const double r = grow(reach[size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK)]);
+            if (r > 0) growPixel(marks, w, h, x, y, r, Refine::Edge);
         }
 }
 
@@ -119,7 +132,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
     marks.assign(size_t(w) * h, uint8_t(Refine::None));
     const int bw = (w + BLOCK - 1) / BLOCK, bh = (h + BLOCK - 1) / BLOCK;
     std::vector<double> reach(size_t(bw) * bh, 0.0);  // per block: motion or circle, pixels
-    std::vector<uint8_t> edgy(size_t(bw) * bh, 0);    // per block: holds an edge
+    std::vector<uint8_t> edges(size_t(w) * h, 0);     // per pixel: an edge the growth starts from
     auto hit = [](const Image& im, size_t i) { return std::isfinite(im.depth[i]); };
     if (blur.motion && d0 && d1) {
         for (int y = 0; y < h; ++y)
@@ -138,7 +151,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 else if (moved)
                     m = uint8_t(Refine::Detail);
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
-                if (edge) edgy[b] = 1;
+                edges[i] = edge;
                 if (hit(centre, i)) {
                     // How far the centre's hit point moves on screen over the shutter.
                     const Vec4 p = cam.eye + double(centre.depth[i]) * cam.ray(x, y);
@@ -147,18 +160,12 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                         reach[b] = std::max({reach[b], std::hypot(ax - x, ay - y), std::hypot(bx - x, by - y)});
                 }
             }
-        for (int by = 0; by < bh; ++by)
-            for (int bx = 0; bx < bw; ++bx) {
-                const size_t b = size_t(by) * size_t(bw) + size_t(bx);
-                // A part seen at both ends of half the shutter (reach) passed at most reach / 2
-                // from one of them in between.
-                if (edgy[b] && reach[b] > 1) growBlock(marks, w, h, bx, by, reach[b] / 2 + 1, Refine::Edge);
-            }
+        // A part seen at both ends of half the shutter (reach) passed at most reach / 2 from one
+        // of them in between.
+        growEdges(marks, edges, reach, w, h, [](double r) { return r > 1 ? r / 2 + 1 : 0; });
     }
     if (blur.lens) {
         std::fill(reach.begin(), reach.end(), 0.0);
-        std::fill(edgy.begin(), edgy.end(), 0);
-        const double far = cocPixels(1, blur.focus, INFINITY, cam.tanHalfFov, h);  // per unit aperture
         double aperture = 0;
         for (const auto& v : blur.views) aperture = std::max(aperture, v->scene.camera.aperture);
         for (int y = 0; y < h; ++y)
@@ -166,20 +173,19 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 const size_t i = centre.index(x, y);
                 const double z =
                     hit(centre, i) ? double(centre.depth[i]) * glm::dot(cam.ray(x, y), cam.forward) : INFINITY;
-                const double coc =
-                    std::isfinite(z) ? cocPixels(aperture, blur.focus, z, cam.tanHalfFov, h) : aperture * far;
+                edges[i] = Refine(spatial[i]) == Refine::Edge;  // a silhouette (hit/miss)
+                // A miss's own lens rays see the background, which depends on the direction alone
+                // and varies slowly: only the growth around edges below brings it samples. Nor
+                // does the background's circle spread a silhouette: a lens ray from beside it
+                // meets the surface within the surface's own circle (the reach is the hits').
+                if (!std::isfinite(z)) continue;
+                const double coc = cocPixels(aperture, blur.focus, z, cam.tanHalfFov, h);
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
                 reach[b] = std::max(reach[b], coc);
-                if (Refine(spatial[i]) == Refine::Edge) edgy[b] = 1;  // a silhouette (hit/miss)
-                // A miss's own lens rays see the background, which depends on the direction alone
-                // and varies slowly: only the growth around edges below brings it samples.
-                if (coc >= 0.5 && std::isfinite(z)) marks[i] = std::max(marks[i], uint8_t(Refine::Detail));
+                if (coc >= 0.5) marks[i] = std::max(marks[i], uint8_t(Refine::Detail));
             }
-        for (int by = 0; by < bh; ++by)
-            for (int bx = 0; bx < bw; ++bx) {
-                const size_t b = size_t(by) * size_t(bw) + size_t(bx);
-                if (edgy[b] && reach[b] >= 0.5) growBlock(marks, w, h, bx, by, reach[b] + 1, Refine::Edge);
-            }
+        // An out-of-focus silhouette spreads as far as the largest circle near it.
+        growEdges(marks, edges, reach, w, h, [](double r) { return r >= 0.5 ? r + 1 : 0; });
     }
 }
 

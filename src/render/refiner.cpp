@@ -96,6 +96,7 @@ struct Refiner {
     const std::vector<uint8_t>& refine;
     const bool passes;
     const int samples;
+    const bool adaptive;  // image.adaptive: a pixel may stop before all its samples
     const size_t passCount;
     /// What a group of samples shares: the frame's (view 0) or a blur slot's (view 1 + slot).
     struct View {
@@ -120,6 +121,7 @@ struct Refiner {
           refine(r),
           passes(withPasses),
           samples(s.image.samples),
+          adaptive(s.image.adaptive == Toggle::On),
           passCount(shadePassChannels().size()) {
         views.push_back({&scene, &cam, &ctx, &setup, pm});
         if (blurFrame && blurFrame->active() && blurMarks) {
@@ -333,6 +335,26 @@ struct Refiner {
         return false;
     }
 
+    /// Whether a blurred pixel's first n samples (n even) have settled: all hit or all miss (a
+    /// pixel that an edge crosses in time or on the lens takes all its samples), and the means of
+    /// the halves [0, n/2) and [n/2, n), each stratified over the shutter's quarters (render/lens.h),
+    /// within BLUR_SETTLED of each other in every display-encoded (gamma 2) channel. A function
+    /// of the pixel's own samples only, so the frames stay the same bits however they are split.
+    static bool settled(const Sample* smp, int n) {
+        const int h = n / 2;
+        const bool hit = std::isfinite(smp[0].t);
+        Vec3 a(0), b(0);
+        for (int s = 0; s < n; ++s) {
+            if (std::isfinite(smp[s].t) != hit) return false;
+            (s < h ? a : b) += smp[s].color;
+        }
+        a /= double(h), b /= double(n - h);
+        auto enc = [](double v) { return std::sqrt(std::clamp(v, 0.0, 1.0)); };
+        for (int ch = 0; ch < 3; ++ch)
+            if (std::abs(enc(a[ch]) - enc(b[ch])) > BLUR_SETTLED) return false;
+        return true;
+    }
+
     /// Refines the marked pixels of one tile; returns the applications of f spent and adds the
     /// samples traced to `traced`, the shadow rays and occlusion taps to `secondary`.
     uint64_t tile(int x0, int y0, int x1, int y1, uint64_t& traced, uint64_t& secondary) const {
@@ -353,6 +375,14 @@ struct Refiner {
         int squareOf[MAXRAYS];
         bool blurPx[MAXRAYS];
 
+        // Sample s of batch pixel b through its blur slot: the slot's scene, eye and lens shift.
+        auto blurDir = [&](int b, int s) {
+            const int slot = b * S + s, k = blurSlot(bx[b], by[b], s, S);
+            const SampleOffset& o = offsets[slot];
+            smp[slot].view = uint8_t(1 + k);
+            smp[slot].square = uint8_t(((by[b] - y0) / 8) * (REFINE_TILE / 8) + (bx[b] - x0) / 8);
+            smp[slot].dir = blurRay(*blur->views[size_t(k)], bx[b] + o.dx, by[b] + o.dy);
+        };
         auto flush = [&](int batch) {
             int count = 0;
             for (int b = 0; b < batch; ++b) {
@@ -371,11 +401,9 @@ struct Refiner {
                     const int slot = b * S + s;
                     const SampleOffset& o = offsets[slot];
                     if (blurPx[b]) {
-                        // Its own time and lens point: the slot's scene and camera (render/lens.h).
-                        const int k = blurSlot(bx[b], by[b], s, S);
-                        smp[slot].view = uint8_t(1 + k);
-                        smp[slot].square = uint8_t(((by[b] - y0) / 8) * (REFINE_TILE / 8) + (bx[b] - x0) / 8);
-                        smp[slot].dir = blurRay(*blur->views[size_t(k)], bx[b] + o.dx, by[b] + o.dy);
+                        // Its own time and lens point: the slot's scene and camera (render/lens.h);
+                        // its direction when it is traced (blurDir), as most stop early.
+                        if (s < k0) blurDir(b, s);
                     } else {
                         smp[slot].view = 0;
                         smp[slot].dir = glm::normalize(cam.toWorld(cam.screen(bx[b] + o.dx, by[b] + o.dy)));
@@ -420,18 +448,42 @@ struct Refiner {
                 coneOut = cOut;
             }
             iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);
-            if (first < S) {
+            // The later stages. A pixel off the blur slots takes the rest after a first stage
+            // that disagrees with its centre (an edge always does). A blurred one doubles its
+            // samples (to 8, 16 ... S) while they have not settled: a detail pixel's first stage
+            // compared with its centre, every later stage half with half (settled), edges' too:
+            // most of the band around a moving or out-of-focus silhouette never sees it.
+            bool open = first < S;
+            for (bool firstStage = true; open; firstStage = false) {
                 count = 0;
+                open = false;
                 for (int b = 0; b < batch; ++b) {
+                    const int n = taken[b];
+                    if (n >= S) continue;
                     const size_t i = img.index(bx[b], by[b]);
-                    if (Refine(refine[i]) == Refine::Detail &&
-                        !disagree(smp + b * S, taken[b], &img.rgba[i * 4], img.depth[i], !blurPx[b]))
+                    const Sample* own = smp + b * S;
+                    const bool detail = Refine(refine[i]) == Refine::Detail;
+                    if (firstStage) {
+                        if (detail && !disagree(own, n, &img.rgba[i * 4], img.depth[i], !blurPx[b])) {
+                            taken[b] = S + n;  // stopped at n (decoded below)
+                            continue;
+                        }
+                    } else if (settled(own, n)) {
+                        taken[b] = S + n;
                         continue;
-                    for (int s = taken[b]; s < S; ++s) slots[count++] = b * S + s;
-                    taken[b] = S;
+                    }
+                    const int next = blurPx[b] && adaptive ? std::min(S, std::max(8, 2 * n)) : S;
+                    for (int s = n; s < next; ++s) {
+                        if (blurPx[b]) blurDir(b, s);
+                        slots[count++] = b * S + s;
+                    }
+                    taken[b] = next;
+                    open = open || next < S;
                 }
-                iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);
+                if (count) iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);
             }
+            for (int b = 0; b < batch; ++b)
+                if (taken[b] > S) taken[b] -= S;
             for (int b = 0; b < batch; ++b) {
                 const int k = taken[b];
                 traced += uint64_t(k);
