@@ -387,7 +387,6 @@ struct Refiner {
             int count = 0;
             for (int b = 0; b < batch; ++b) {
                 axes[b] = glm::normalize(cam.toWorld(cam.screen(bx[b], by[b])));
-                pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S);
                 blurPx[b] = blurred && blurred[img.index(bx[b], by[b])];
                 // A motion-blurred detail pixel's first stage is two samples, in opposite halves
                 // of the shutter (render/lens.h): where they agree with the centre, the surface
@@ -397,6 +396,8 @@ struct Refiner {
                                        Refine(refine[img.index(bx[b], by[b])]) == Refine::Detail
                                    ? 2
                                    : first;
+                // A blurred pixel's positions for its first stage only (its cone needs no others).
+                pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S, blurPx[b] ? k0 : S);
                 for (int s = 0; s < S; ++s) {
                     const int slot = b * S + s;
                     const SampleOffset& o = offsets[slot];
@@ -472,7 +473,11 @@ struct Refiner {
                         taken[b] = S + n;
                         continue;
                     }
-                    const int next = blurPx[b] && adaptive ? std::min(S, std::max(8, 2 * n)) : S;
+                    if (blurPx[b] && firstStage) pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S);
+                    // Stages between in a frame through a lens only: in motion they cost more in
+                    // packets (fewer rays each) than they saved (the orbit's frame 1.44 s of CPU
+                    // against 1.34 s with 10% fewer iterations).
+                    const int next = blurPx[b] && adaptive && blur->lens ? std::min(S, std::max(8, 2 * n)) : S;
                     for (int s = n; s < next; ++s) {
                         if (blurPx[b]) blurDir(b, s);
                         slots[count++] = b * S + s;

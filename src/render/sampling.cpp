@@ -162,7 +162,8 @@ int firstStage(int n) {
     return n > 4 && evenSquare(n, side) ? 4 : n;
 }
 
-void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out) {
+void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int count) {
+    if (count < 0 || count > n) count = n;
     const uint32_t pattern = pixelHash(x, y);
     int side;
     const bool quadrants = evenSquare(n, side);
@@ -180,7 +181,7 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out) {
         for (int s = 0; s < n; ++s) {
             double u, v;
             const int slot = sample(s, u, v);
-            out[slot] = {u - 0.5, v - 0.5};
+            if (slot < count) out[slot] = {u - 0.5, v - 0.5};
         }
         return;
     }
@@ -190,19 +191,23 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out) {
     // Per thread: zeroing a stack copy on each call (for GCC's -Wmaybe-uninitialized) was 8% of
     // this function.
     thread_local double uv[MAX], at[MAX];
-    int slotOf[MAX / 2];
+    // Only the samples wanted (slots below count): the quantiles are the same per value.
+    int slotOf[MAX / 2], kept = 0;
     for (int s = 0; s < n; ++s) {
         double u, v;
-        slotOf[s] = sample(s, u, v);
+        const int slot = sample(s, u, v);
+        if (slot >= count) continue;
+        slotOf[kept] = slot;
         // Keep the tails finite: at most 3.7 sigma from the centre.
         constexpr double EDGE = 1e-4;
-        uv[s] = std::clamp(u, EDGE, 1 - EDGE);
-        uv[n + s] = std::clamp(v, EDGE, 1 - EDGE);
+        uv[kept] = std::clamp(u, EDGE, 1 - EDGE);
+        uv[count + kept] = std::clamp(v, EDGE, 1 - EDGE);
+        ++kept;
     }
-    centralQuantiles(uv, at, 2 * n);
-    for (int i = 0; i < 2 * n; ++i)
+    centralQuantiles(uv, at, 2 * count);
+    for (int i = 0; i < 2 * count; ++i)
         if (uv[i] < QUANTILE_TAIL || uv[i] > 1 - QUANTILE_TAIL) at[i] = GAUSSIAN_SIGMA * tailQuantile(uv[i]);
-    for (int s = 0; s < n; ++s) out[slotOf[s]] = {at[s], at[n + s]};
+    for (int s = 0; s < count; ++s) out[slotOf[s]] = {at[s], at[count + s]};
 }
 
 Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {

@@ -336,6 +336,18 @@ TEST_CASE("sample patterns: stratified, stage-ordered, and a pure function of th
         }
     CHECK(firstStage(16) == 4);
     CHECK(firstStage(9) == 9);
+    // A first stage alone (a blurred pixel's) has the same bits as the whole pattern's first samples.
+    for (Filter f : {Filter::Box, Filter::Gaussian})
+        for (int k : {2, 4, 8})
+            for (int p = 0; p < 50; ++p) {
+                SampleOffset part[16];
+                pixelSamples(p, 2 * p + 5, 16, f, a);
+                pixelSamples(p, 2 * p + 5, 16, f, part, k);
+                for (int s = 0; s < k; ++s) {
+                    REQUIRE(part[s].dx == a[s].dx);
+                    REQUIRE(part[s].dy == a[s].dy);
+                }
+            }
     // The Gaussian warp: offsets spread with sigma GAUSSIAN_SIGMA.
     double sum2 = 0;
     int n = 0;
