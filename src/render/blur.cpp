@@ -43,10 +43,40 @@ void growEdges(std::vector<uint8_t>& marks, const std::vector<uint8_t>& edge, co
         }
 }
 
+/// Whether, the camera alone moving, pixel (x, y) sees over the shutter what the centre image
+/// shows along its path: at time t it sees about what the centre shows at (x, y) - m(t), where
+/// m is its hit point's screen motion ((ax, ay) at the first slot, (bx, by) at the last). That
+/// holds on one surface: the pixel's depths at the first and the last slot (d0, d1) and the
+/// centre's along the path stay within REFINE_DEPTH_FOOTPRINTS footprints a pixel of motion of
+/// its own (another surface sliding over it, as at a fold's rim, shows as a jump). When the
+/// centre image there (both ends and half-way) is also within BLUR_PATH_CONTRAST of the pixel in
+/// every gamma-2 channel, its blurred value is its centre's to about that.
+bool evenPath(const Image& centre, const Image& d0, const Image& d1, const Camera& cam, int x, int y, double ax,
+              double ay, double bx, double by) {
+    const size_t i = centre.index(x, y);
+    const double t = centre.depth[i];
+    const double jump = REFINE_DEPTH_FOOTPRINTS * t * 2.0 * cam.tanHalfFov / cam.height *
+                        std::max(1.0, std::max(std::hypot(ax, ay), std::hypot(bx, by)));
+    if (!(std::abs(d0.depth[i] - t) <= jump && std::abs(d1.depth[i] - t) <= jump)) return false;  // NaN-safe: misses fail
+    const float* own = centre.pixel(x, y);
+    auto enc = [](float v) { return std::sqrt(std::clamp(v, 0.0f, 1.0f)); };
+    for (const double k : {1.0, 0.5})
+        for (const auto [mx, my] : {std::pair{ax, ay}, std::pair{bx, by}}) {
+            const int u = int(std::lround(x - k * mx)), v = int(std::lround(y - k * my));
+            if (u < 0 || v < 0 || u >= centre.width || v >= centre.height) return false;
+            if (!(std::abs(centre.depth[centre.index(u, v)] - t) <= jump)) return false;
+            const float* c = centre.pixel(u, v);
+            for (int ch = 0; ch < 3; ++ch)
+                if (std::abs(enc(c[ch]) - enc(own[ch])) > float(BLUR_PATH_CONTRAST)) return false;
+        }
+    return true;
+}
+
 }  // namespace
 
-bool sameScene(const Scene& a, const Scene& b) {
+bool sameScene(const Scene& a, const Scene& b, bool butCamera) {
     for (const ParamInfo& p : sceneParams()) {
+        if (butCamera && p.path.compare(0, 7, "camera.") == 0) continue;
         if (p.kind == ParamKind::Enum) {
             if (getEnum(a, p) != getEnum(b, p)) return false;
             continue;
@@ -88,6 +118,10 @@ BlurFrame makeBlurFrame(const Scene& scene, const Camera& cam, const SceneAt& sc
         lens = lens || scenes.back().camera.aperture > 0;
     }
     b.motion = moves, b.lens = lens;
+    if (moves) {
+        b.cameraOnly = true;
+        for (size_t k = 0; k < scenes.size() && b.cameraOnly; ++k) b.cameraOnly = sameScene(scenes[k], scene, true);
+    }
     if (!b.active()) {
         b.slots.clear();
         return b;
@@ -146,19 +180,29 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                     }
                 const bool moved = !sameBits(d0->depth[i], centre.depth[i]) || !sameBits(d1->depth[i], centre.depth[i]);
                 uint8_t& m = marks[i];
-                if (edge)
-                    m = uint8_t(Refine::Edge);
-                else if (moved)
-                    m = uint8_t(Refine::Detail);
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
                 edges[i] = edge;
+                bool still = false;  // the image it sweeps over is even: it keeps its centre
                 if (hit(centre, i)) {
                     // How far the centre's hit point moves on screen over the shutter.
                     const Vec4 p = cam.eye + double(centre.depth[i]) * cam.ray(x, y);
                     double ax, ay, bx, by;
-                    if (projectPoint(first, p, ax, ay) && projectPoint(last, p, bx, by))
+                    if (projectPoint(first, p, ax, ay) && projectPoint(last, p, bx, by)) {
                         reach[b] = std::max({reach[b], std::hypot(ax - x, ay - y), std::hypot(bx - x, by - y)});
+                        if (moved && !edge && blur.cameraOnly) still = evenPath(centre, *d0, *d1, cam, x, y, ax - x, ay - y, bx - x, by - y);
+                    }
                 }
+                bool slid = false;  // another surface slides over it (a depth jump over the shutter)
+                if (moved && !edge && !still && hit(centre, i)) {
+                    const double t = centre.depth[i];
+                    const double jump = 2 * REFINE_DEPTH_FOOTPRINTS * t * 2.0 * cam.tanHalfFov / h *
+                                        std::max(1.0, reach[b]);
+                    slid = !(std::abs(d0->depth[i] - t) <= jump && std::abs(d1->depth[i] - t) <= jump);
+                }
+                if (edge || slid)
+                    m = uint8_t(Refine::Edge);
+                else if (moved && !still)
+                    m = uint8_t(Refine::Detail);
             }
         // A part seen at both ends of half the shutter (reach) passed at most reach / 2 from one
         // of them in between.

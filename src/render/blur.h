@@ -6,15 +6,18 @@
 // pass); what the shutter and the lens change is decided from them and from two more depth
 // passes, at the first and the last slot time:
 //  - motion: a pixel whose 3x3 neighbourhood changes between hit and miss over those three
-//    passes is an edge (all its samples); one whose own depths differ is detail (it may stop
-//    after its first stage, when those samples agree with its centre); around the edges, every
-//    pixel within half the block's largest screen motion over half the shutter is an edge too
-//    (where a thin part seen at both ends of that half passed in between). A pixel whose three depths are the same bits
-//    keeps the closed shutter's samples, so what does not move renders as with the shutter closed.
+//    passes is an edge (all its samples), and so is one whose own depth jumps (another surface
+//    slides over it, as at a fold's rim); one whose own depths differ otherwise is detail (it may
+//    stop after its first stage, when those samples agree with its centre), unless the camera
+//    alone moves and the centre image along its screen path is even (evenPath in blur.cpp): then
+//    it keeps its centre. Around the edges, every pixel within half the block's largest screen
+//    motion over half the shutter of an edge pixel is an edge too (where a thin part seen at both
+//    ends of that half passed in between). A pixel whose three depths are the same bits keeps the
+//    closed shutter's samples, so what does not move renders as with the shutter closed.
 //  - lens: a hit whose circle of confusion is half a pixel or more is detail; around the
-//    blocks holding silhouettes (the spatial refinement's edge marks), every pixel within the
-//    block's largest circle is an edge (an out-of-focus silhouette spreads that far). Edges
-//    inside the set (depth jumps) are left to the detail pixels' first stage.
+//    silhouette pixels (the spatial refinement's edge marks), every pixel within the largest
+//    circle of the hits of their 8x8 block is an edge (an out-of-focus silhouette spreads that
+//    far). Edges inside the set (depth jumps) are left to the detail pixels' first stage.
 
 #include <cstdint>
 #include <functional>
@@ -42,6 +45,7 @@ struct BlurView {
 
 struct BlurFrame {
     bool motion = false, lens = false;  // what blurs this frame
+    bool cameraOnly = false;            // motion: only camera.* keys change over the shutter
     std::vector<BlurSlot> slots;        // BLUR_SLOTS of them when either
     std::vector<std::unique_ptr<BlurView>> views;
     double focus = 0;  // the frame's focus distance (lens)
@@ -51,8 +55,9 @@ struct BlurFrame {
 /// The scene at the frame's time plus an offset in frames (RenderOptions::sceneAt).
 using SceneAt = std::function<Scene(double)>;
 
-/// Whether two scenes have the same value for every key (bit for bit).
-bool sameScene(const Scene& a, const Scene& b);
+/// Whether two scenes have the same value for every key (bit for bit); with `butCamera`, for
+/// every key outside camera.*.
+bool sameScene(const Scene& a, const Scene& b, bool butCamera = false);
 
 /// The frame's focus distance along forward: the pixel camera.focus_pixel names (its centre hit
 /// in `centre`, the frame's depth pass) when on and hit, else camera.focus_distance, else

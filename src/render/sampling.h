@@ -62,6 +62,9 @@ constexpr double REFINE_CONTRAST = 0.1;          // colour difference to a neigh
 /// A blurred pixel stops doubling its samples when the means of their halves differ by at most
 /// this in every gamma-2 encoded channel (and all hit or all miss): Refiner::settled.
 constexpr double BLUR_SETTLED = 0.03;
+/// A motion-blurred pixel keeps its centre when the centre image along its screen path (the
+/// camera alone moving) is within this of it in every gamma-2 channel (render/blur.cpp, evenPath).
+constexpr double BLUR_PATH_CONTRAST = 0.03;
 
 /// Whether pixel (x, y) of the 1-sample pass (depth and colour in img) needs more samples:
 /// some pixel of its 3x3 neighbourhood differs from it in hit/miss, in depth by more than
