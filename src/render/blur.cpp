@@ -43,33 +43,53 @@ void growEdges(std::vector<uint8_t>& marks, const std::vector<uint8_t>& edge, co
         }
 }
 
+/// A pixel's depth footprint (render/sampling.h's jump) times `pixels` of motion or blur: how
+/// far its depth may move while it stays on its surface.
+double surfaceJump(const Camera& cam, double t, double pixels) {
+    return REFINE_DEPTH_FOOTPRINTS * t * 2.0 * cam.tanHalfFov / cam.height * std::max(1.0, pixels);
+}
+
+/// Whether the centre image at (x, y) + each of the n offsets is on pixel (x, y)'s surface (its
+/// depth within `jump`; misses fail) and within BLUR_PATH_CONTRAST of it in every gamma-2 channel.
+bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* offsets, int n, double jump) {
+    const double t = centre.depth[centre.index(x, y)];
+    const float* own = centre.pixel(x, y);
+    auto enc = [](float v) { return std::sqrt(std::clamp(v, 0.0f, 1.0f)); };
+    for (int k = 0; k < n; ++k) {
+        const int u = int(std::lround(x + offsets[k].first)), v = int(std::lround(y + offsets[k].second));
+        if (u < 0 || v < 0 || u >= centre.width || v >= centre.height) return false;
+        if (!(std::abs(centre.depth[centre.index(u, v)] - t) <= jump)) return false;
+        const float* c = centre.pixel(u, v);
+        for (int ch = 0; ch < 3; ++ch)
+            if (std::abs(enc(c[ch]) - enc(own[ch])) > float(BLUR_PATH_CONTRAST)) return false;
+    }
+    return true;
+}
+
 /// Whether, the camera alone moving, pixel (x, y) sees over the shutter what the centre image
 /// shows along its path: at time t it sees about what the centre shows at (x, y) - m(t), where
 /// m is its hit point's screen motion ((ax, ay) at the first slot, (bx, by) at the last). That
 /// holds on one surface: the pixel's depths at the first and the last slot (d0, d1) and the
-/// centre's along the path stay within REFINE_DEPTH_FOOTPRINTS footprints a pixel of motion of
-/// its own (another surface sliding over it, as at a fold's rim, shows as a jump). When the
-/// centre image there (both ends and half-way) is also within BLUR_PATH_CONTRAST of the pixel in
-/// every gamma-2 channel, its blurred value is its centre's to about that.
+/// centre's along the path stay within surfaceJump of its own (another surface sliding over
+/// it, as at a fold's rim, shows as a jump). When the centre image there (both ends and
+/// half-way) is also even (evenAt), its blurred value is its centre's to about that.
 bool evenPath(const Image& centre, const Image& d0, const Image& d1, const Camera& cam, int x, int y, double ax,
               double ay, double bx, double by) {
     const size_t i = centre.index(x, y);
     const double t = centre.depth[i];
-    const double jump = REFINE_DEPTH_FOOTPRINTS * t * 2.0 * cam.tanHalfFov / cam.height *
-                        std::max(1.0, std::max(std::hypot(ax, ay), std::hypot(bx, by)));
+    const double jump = surfaceJump(cam, t, std::max(std::hypot(ax, ay), std::hypot(bx, by)));
     if (!(std::abs(d0.depth[i] - t) <= jump && std::abs(d1.depth[i] - t) <= jump)) return false;  // NaN-safe: misses fail
-    const float* own = centre.pixel(x, y);
-    auto enc = [](float v) { return std::sqrt(std::clamp(v, 0.0f, 1.0f)); };
-    for (const double k : {1.0, 0.5})
-        for (const auto [mx, my] : {std::pair{ax, ay}, std::pair{bx, by}}) {
-            const int u = int(std::lround(x - k * mx)), v = int(std::lround(y - k * my));
-            if (u < 0 || v < 0 || u >= centre.width || v >= centre.height) return false;
-            if (!(std::abs(centre.depth[centre.index(u, v)] - t) <= jump)) return false;
-            const float* c = centre.pixel(u, v);
-            for (int ch = 0; ch < 3; ++ch)
-                if (std::abs(enc(c[ch]) - enc(own[ch])) > float(BLUR_PATH_CONTRAST)) return false;
-        }
-    return true;
+    const std::pair<double, double> path[4] = {{-ax, -ay}, {-bx, -by}, {-0.5 * ax, -0.5 * ay}, {-0.5 * bx, -0.5 * by}};
+    return evenAt(centre, x, y, path, 4, jump);
+}
+
+/// Whether pixel (x, y), a hit blurred by the lens over a circle of `coc` pixels, sees about
+/// its centre: its lens rays meet its surface within that circle, so where the centre image
+/// over it (the rim, 8 points) is even (evenAt), so is their mean.
+bool evenDisc(const Image& centre, const Camera& cam, int x, int y, double coc) {
+    const double d = coc * std::sqrt(0.5);
+    const std::pair<double, double> rim[8] = {{coc, 0}, {-coc, 0}, {0, coc}, {0, -coc}, {d, d}, {-d, d}, {d, -d}, {-d, -d}};
+    return evenAt(centre, x, y, rim, 8, surfaceJump(cam, centre.depth[centre.index(x, y)], coc));
 }
 
 }  // namespace
@@ -195,8 +215,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 bool slid = false;  // another surface slides over it (a depth jump over the shutter)
                 if (moved && !edge && !still && hit(centre, i)) {
                     const double t = centre.depth[i];
-                    const double jump = 2 * REFINE_DEPTH_FOOTPRINTS * t * 2.0 * cam.tanHalfFov / h *
-                                        std::max(1.0, reach[b]);
+                    const double jump = 2 * surfaceJump(cam, t, reach[b]);
                     slid = !(std::abs(d0->depth[i] - t) <= jump && std::abs(d1->depth[i] - t) <= jump);
                 }
                 if (edge || slid)
@@ -226,7 +245,8 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 const double coc = cocPixels(aperture, blur.focus, z, cam.tanHalfFov, h);
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
                 reach[b] = std::max(reach[b], coc);
-                if (coc >= 0.5) marks[i] = std::max(marks[i], uint8_t(Refine::Detail));
+                if (coc >= 0.5 && !evenDisc(centre, cam, x, y, coc))
+                    marks[i] = std::max(marks[i], uint8_t(Refine::Detail));
             }
         // An out-of-focus silhouette spreads as far as the largest circle near it.
         growEdges(marks, edges, reach, w, h, [](double r) { return r >= 0.5 ? r + 1 : 0; });
