@@ -334,3 +334,41 @@ TEST_CASE("motion blur and depth of field keys are validated", "[blur][cli]") {
     fails("camera: {focus_pixel: [700, 10]}\n", "camera.focus_pixel");
     fails("camera: {shutter_position: middle}\n", "camera.shutter_position");
 }
+
+TEST_CASE("motion blur and depth of field: the adaptive frame is close to every pixel at all its samples",
+          "[blur][adaptive]") {
+    // The default set at 320x180: an orbit (the camera alone moves, so the even-path marks keep
+    // centres) and a lens blurring its far half (the even-circle marks), each against the same
+    // frame with image.adaptive off (every pixel all 16 samples through the blur slots).
+    Scene s;
+    s.fractal.mu = {-0.2, 0.8, 0, 0};
+    s.image.width = 320;
+    s.image.height = 180;
+    auto compare = [](const Scene& scene, const RenderOptions& opt, double minDb) {
+        Scene all = scene;
+        all.image.adaptive = Toggle::Off;
+        RenderStats a, b;
+        const Image adaptive = render(scene, opt, &a), full = render(all, opt, &b);
+        const double db = psnr(adaptive.rgba, full.rgba);
+        INFO(db << " dB; samples " << a.samples << " against " << b.samples);
+        CHECK(db >= minDb);
+        CHECK(a.samples * 3 < b.samples);  // and far fewer samples
+    };
+    SECTION("orbit, shutter 0.5") {
+        Scene m = s;
+        m.camera.shutter = 0.5;
+        RenderOptions opt;
+        opt.sceneAt = [m](double dt) {
+            Scene o = m;
+            o.camera.rotate.xz += 12 * dt;  // some 3-12 px a frame, as 3 degrees at 1280x720
+            return o;
+        };
+        compare(m, opt, 36);  // 37.7 dB measured (gamma 2): the fold rims' two-sample stops
+    }
+    SECTION("depth of field, far half") {
+        Scene l = s;
+        l.camera.aperture = 0.12;  // circles of 2-6 px over the far half, as 0.03 at 1280x720
+        l.camera.focusDistance = 2.3;
+        compare(l, RenderOptions{}, 40);  // 42.6 dB measured
+    }
+}
