@@ -237,6 +237,14 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 const double z =
                     hit(centre, i) ? double(centre.depth[i]) * glm::dot(cam.ray(x, y), cam.forward) : INFINITY;
                 edges[i] = Refine(spatial[i]) == Refine::Edge;  // a silhouette (hit/miss)
+                if (!edges[i] && hit(centre, i)) {
+                    // ... or a rim inside the set (a depth jump to a neighbour): the nearer side's
+                    // circle spreads over the farther one.
+                    const double t = centre.depth[i], jump = surfaceJump(cam, t, 1);
+                    for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1) && !edges[i]; ++v)
+                        for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1); ++u)
+                            if (centre.depth[centre.index(u, v)] < t - jump) edges[i] = 1;
+                }
                 // A miss's own lens rays see the background, which depends on the direction alone
                 // and varies slowly: only the growth around edges below brings it samples. Nor
                 // does the background's circle spread a silhouette: a lens ray from beside it

@@ -96,7 +96,6 @@ struct Refiner {
     const std::vector<uint8_t>& refine;
     const bool passes;
     const int samples;
-    const bool adaptive;  // image.adaptive: a pixel may stop before all its samples
     const size_t passCount;
     /// What a group of samples shares: the frame's (view 0) or a blur slot's (view 1 + slot).
     struct View {
@@ -121,7 +120,6 @@ struct Refiner {
           refine(r),
           passes(withPasses),
           samples(s.image.samples),
-          adaptive(s.image.adaptive == Toggle::On),
           passCount(shadePassChannels().size()) {
         views.push_back({&scene, &cam, &ctx, &setup, pm});
         if (blurFrame && blurFrame->active() && blurMarks) {
@@ -335,26 +333,6 @@ struct Refiner {
         return false;
     }
 
-    /// Whether a blurred pixel's first n samples (n even) have settled: all hit or all miss (a
-    /// pixel that an edge crosses in time or on the lens takes all its samples), and the means of
-    /// the halves [0, n/2) and [n/2, n), each stratified over the shutter's quarters (render/lens.h),
-    /// within BLUR_SETTLED of each other in every display-encoded (gamma 2) channel. A function
-    /// of the pixel's own samples only, so the frames stay the same bits however they are split.
-    static bool settled(const Sample* smp, int n) {
-        const int h = n / 2;
-        const bool hit = std::isfinite(smp[0].t);
-        Vec3 a(0), b(0);
-        for (int s = 0; s < n; ++s) {
-            if (std::isfinite(smp[s].t) != hit) return false;
-            (s < h ? a : b) += smp[s].color;
-        }
-        a /= double(h), b /= double(n - h);
-        auto enc = [](double v) { return std::sqrt(std::clamp(v, 0.0, 1.0)); };
-        for (int ch = 0; ch < 3; ++ch)
-            if (std::abs(enc(a[ch]) - enc(b[ch])) > BLUR_SETTLED) return false;
-        return true;
-    }
-
     /// Refines the marked pixels of one tile; returns the applications of f spent and adds the
     /// samples traced to `traced`, the shadow rays and occlusion taps to `secondary`.
     uint64_t tile(int x0, int y0, int x1, int y1, uint64_t& traced, uint64_t& secondary) const {
@@ -449,46 +427,22 @@ struct Refiner {
                 coneOut = cOut;
             }
             iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);
-            // The later stages. A pixel off the blur slots takes the rest after a first stage
-            // that disagrees with its centre (an edge always does). A blurred one doubles its
-            // samples (to 8, 16 ... S) while they have not settled: a detail pixel's first stage
-            // compared with its centre, every later stage half with half (settled), edges' too:
-            // most of the band around a moving or out-of-focus silhouette never sees it.
-            bool open = first < S;
-            for (bool firstStage = true; open; firstStage = false) {
+            if (first < S) {
                 count = 0;
-                open = false;
                 for (int b = 0; b < batch; ++b) {
-                    const int n = taken[b];
-                    if (n >= S) continue;
                     const size_t i = img.index(bx[b], by[b]);
-                    const Sample* own = smp + b * S;
-                    const bool detail = Refine(refine[i]) == Refine::Detail;
-                    if (firstStage) {
-                        if (detail && !disagree(own, n, &img.rgba[i * 4], img.depth[i], !blurPx[b])) {
-                            taken[b] = S + n;  // stopped at n (decoded below)
-                            continue;
-                        }
-                    } else if (settled(own, n)) {
-                        taken[b] = S + n;
+                    if (Refine(refine[i]) == Refine::Detail &&
+                        !disagree(smp + b * S, taken[b], &img.rgba[i * 4], img.depth[i], !blurPx[b]))
                         continue;
-                    }
-                    if (blurPx[b] && firstStage) pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S);
-                    // Stages between in a frame through a lens only: in motion they cost more in
-                    // packets (fewer rays each) than they saved (the orbit's frame 1.44 s of CPU
-                    // against 1.34 s with 10% fewer iterations).
-                    const int next = blurPx[b] && adaptive && blur->lens ? std::min(S, std::max(8, 2 * n)) : S;
-                    for (int s = n; s < next; ++s) {
+                    if (blurPx[b]) pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S);
+                    for (int s = taken[b]; s < S; ++s) {
                         if (blurPx[b]) blurDir(b, s);
                         slots[count++] = b * S + s;
                     }
-                    taken[b] = next;
-                    open = open || next < S;
+                    taken[b] = S;
                 }
-                if (count) iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);
+                iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);
             }
-            for (int b = 0; b < batch; ++b)
-                if (taken[b] > S) taken[b] -= S;
             for (int b = 0; b < batch; ++b) {
                 const int k = taken[b];
                 traced += uint64_t(k);

@@ -59,9 +59,6 @@ double normalQuantile(double p);
 /// depths within REFINE_DEPTH_FOOTPRINTS footprints, colours within REFINE_CONTRAST).
 constexpr double REFINE_DEPTH_FOOTPRINTS = 5.0;  // depth jump to a neighbour, in pixel footprints
 constexpr double REFINE_CONTRAST = 0.1;          // colour difference to a neighbour, gamma-2 encoded 0..1
-/// A blurred pixel stops doubling its samples when the means of their halves differ by at most
-/// this in every gamma-2 encoded channel (and all hit or all miss): Refiner::settled.
-constexpr double BLUR_SETTLED = 0.03;
 /// A motion-blurred pixel keeps its centre when the centre image along its screen path (the
 /// camera alone moving) is within this of it in every gamma-2 channel (render/blur.cpp, evenPath).
 constexpr double BLUR_PATH_CONTRAST = 0.03;

@@ -369,6 +369,6 @@ TEST_CASE("motion blur and depth of field: the adaptive frame is close to every 
         Scene l = s;
         l.camera.aperture = 0.12;  // circles of 2-6 px over the far half, as 0.03 at 1280x720
         l.camera.focusDistance = 2.3;
-        compare(l, RenderOptions{}, 40);  // 42.6 dB measured
+        compare(l, RenderOptions{}, 45);  // 49.3 dB measured
     }
 }
