@@ -29,17 +29,33 @@ void growPixel(std::vector<uint8_t>& marks, int w, int h, int cx, int cy, double
 }
 
 /// The growth around edges: every pixel within grow(reach of its block) of an edge pixel (edge[i]
-/// set) becomes `level` (none where grow gives 0 or less). Discs around the edge pixels
-/// themselves: a whole 8x8 block grown by its reach marked up to twice as many, away from it.
+/// set) becomes an edge (none where grow gives 0 or less). Discs around the edge pixels
+/// themselves: a whole 8x8 block grown by its reach marked up to twice as many, away from them.
+/// Beyond a block's size of growth the discs' union is about that square, which costs less to
+/// paint once than the discs one by one (a wide lens: circles of tens of pixels).
 template <class Grow>
 void growEdges(std::vector<uint8_t>& marks, const std::vector<uint8_t>& edge, const std::vector<double>& reach, int w,
                int h, Grow grow) {
-    const int bw = (w + BLOCK - 1) / BLOCK;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            if (!edge[size_t(y) * size_t(w) + size_t(x)]) continue;
-            const double r = grow(reach[size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK)]);
-            if (r > 0) growPixel(marks, w, h, x, y, r, Refine::Edge);
+    const int bw = (w + BLOCK - 1) / BLOCK, bh = (h + BLOCK - 1) / BLOCK;
+    for (int by = 0; by < bh; ++by)
+        for (int bx = 0; bx < bw; ++bx) {
+            const double r = std::min(grow(reach[size_t(by) * size_t(bw) + size_t(bx)]), double(w + h));
+            if (!(r > 0)) continue;
+            const int x0 = bx * BLOCK, y0 = by * BLOCK, x1 = std::min(w, x0 + BLOCK), y1 = std::min(h, y0 + BLOCK);
+            bool any = false;
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) {
+                    if (!edge[size_t(y) * size_t(w) + size_t(x)]) continue;
+                    any = true;
+                    if (r <= BLOCK) growPixel(marks, w, h, x, y, r, Refine::Edge);
+                }
+            if (!any || r <= BLOCK) continue;
+            const int g = int(std::ceil(r));
+            for (int y = std::max(0, y0 - g); y < std::min(h, y1 + g); ++y)
+                for (int x = std::max(0, x0 - g); x < std::min(w, x1 + g); ++x) {
+                    uint8_t& m = marks[size_t(y) * size_t(w) + size_t(x)];
+                    m = std::max(m, uint8_t(Refine::Edge));
+                }
         }
 }
 
