@@ -179,6 +179,11 @@ BlurFrame makeBlurFrame(const Scene& scene, const Camera& cam, const SceneAt& sc
             v->cam.eye += l.x * v->cam.right + l.y * v->cam.up;
             v->shift = l / f;
         }
+        // The even-path marks need a rigid motion in the frame's 3-space: a turn through w or a
+        // move along it changes the slice seen, the set morphing as under a mu track.
+        if (b.cameraOnly && !(std::abs(glm::dot(v->cam.limbo, cam.limbo)) > 1 - 1e-12 &&
+                              std::abs(glm::dot(v->cam.eye - cam.eye, cam.limbo)) < 1e-12))
+            b.cameraOnly = false;
         v->setup = makeMarchSetup(v->scene);
         v->ctx = std::make_unique<ShadingContext>(v->scene, v->cam);
         b.views.push_back(std::move(v));

@@ -45,7 +45,7 @@ struct BlurView {
 
 struct BlurFrame {
     bool motion = false, lens = false;  // what blurs this frame
-    bool cameraOnly = false;            // motion: only camera.* keys change over the shutter
+    bool cameraOnly = false;  // motion: only camera.* keys change, and the camera's 3-space stays (no turn through w)
     std::vector<BlurSlot> slots;        // BLUR_SLOTS of them when either
     std::vector<std::unique_ptr<BlurView>> views;
     double focus = 0;  // the frame's focus distance (lens)
