@@ -224,19 +224,21 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
                 edges[i] = edge;
                 bool still = false;  // the image it sweeps over is even: it keeps its centre
+                double motion = 0;   // its own hit point's screen motion, pixels
                 if (hit(centre, i)) {
                     // How far the centre's hit point moves on screen over the shutter.
                     const Vec4 p = cam.eye + double(centre.depth[i]) * cam.ray(x, y);
                     double ax, ay, bx, by;
                     if (projectPoint(first, p, ax, ay) && projectPoint(last, p, bx, by)) {
-                        reach[b] = std::max({reach[b], std::hypot(ax - x, ay - y), std::hypot(bx - x, by - y)});
+                        motion = std::max(std::hypot(ax - x, ay - y), std::hypot(bx - x, by - y));
+                        reach[b] = std::max(reach[b], motion);
                         if (moved && !edge && blur.cameraOnly) still = evenPath(centre, *d0, *d1, cam, x, y, ax - x, ay - y, bx - x, by - y);
                     }
                 }
                 bool slid = false;  // another surface slides over it (a depth jump over the shutter)
                 if (moved && !edge && !still && hit(centre, i)) {
                     const double t = centre.depth[i];
-                    const double jump = 2 * surfaceJump(cam, t, reach[b]);
+                    const double jump = 2 * surfaceJump(cam, t, motion);
                     slid = !(std::abs(d0->depth[i] - t) <= jump && std::abs(d1->depth[i] - t) <= jump);
                 }
                 if (edge || slid)
