@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "render/sampling.h"
+#include "render/tiles.h"
 #include "scene/params.h"
 
 namespace j4d {
@@ -18,13 +19,14 @@ bool sameBits(float a, float b) {
     return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
-/// Marks every pixel within r pixels of pixel (cx, cy) (a disc) at least `level`.
-void growPixel(std::vector<uint8_t>& marks, int w, int h, int cx, int cy, double r, Refine level) {
+/// Marks every pixel within r pixels of a pixel of row cy's run [cx0, cx1] (the union of their
+/// discs) at least `level`.
+void growRun(std::vector<uint8_t>& marks, int w, int h, int cx0, int cx1, int cy, double r, Refine level) {
     const int g = int(r);
     for (int y = std::max(0, cy - g); y <= std::min(h - 1, cy + g); ++y) {
         const int dy = y - cy, half = int(std::sqrt(r * r - double(dy * dy)));
         uint8_t* row = marks.data() + size_t(y) * size_t(w);
-        for (int x = std::max(0, cx - half); x <= std::min(w - 1, cx + half); ++x) row[x] = std::max(row[x], uint8_t(level));
+        for (int x = std::max(0, cx0 - half); x <= std::min(w - 1, cx1 + half); ++x) row[x] = std::max(row[x], uint8_t(level));
     }
 }
 
@@ -47,7 +49,10 @@ void growEdges(std::vector<uint8_t>& marks, const std::vector<uint8_t>& edge, co
                 for (int x = x0; x < x1; ++x) {
                     if (!edge[size_t(y) * size_t(w) + size_t(x)]) continue;
                     any = true;
-                    if (r <= BLOCK) growPixel(marks, w, h, x, y, r, Refine::Edge);
+                    int end = x;  // a run of edge pixels in the row: one span a row for all their discs
+                    while (end + 1 < x1 && edge[size_t(y) * size_t(w) + size_t(end + 1)]) ++end;
+                    if (r <= BLOCK) growRun(marks, w, h, x, end, y, r, Refine::Edge);
+                    x = end;
                 }
             if (!any || r <= BLOCK) continue;
             const int g = int(std::ceil(r));
@@ -202,16 +207,22 @@ bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py) {
 }
 
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& first,
-              const Image* d1, const Camera& last, const std::vector<uint8_t>& spatial, std::vector<uint8_t>& marks) {
+              const Image* d1, const Camera& last, const std::vector<uint8_t>& spatial, std::vector<uint8_t>& marks,
+              int threads, const std::atomic<bool>* cancel) {
     const int w = cam.width, h = cam.height;
     marks.assign(size_t(w) * h, uint8_t(Refine::None));
     const int bw = (w + BLOCK - 1) / BLOCK, bh = (h + BLOCK - 1) / BLOCK;
     std::vector<double> reach(size_t(bw) * bh, 0.0);  // per block: motion or circle, pixels
     std::vector<uint8_t> edges(size_t(w) * h, 0);     // per pixel: an edge the growth starts from
     auto hit = [](const Image& im, size_t i) { return std::isfinite(im.depth[i]); };
+    // The per-pixel marks in tiles of whole 8x8 blocks (each block's reach has one writer); the
+    // growth after, which crosses tiles, in turn.
+    constexpr int MARK_TILE = 64;
+    static_assert(MARK_TILE % BLOCK == 0, "a tile holds whole blocks");
     if (blur.motion && d0 && d1) {
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
+        forTiles(w, h, threads, cancel, [&](int tx0, int ty0, int tx1, int ty1) {
+        for (int y = ty0; y < ty1; ++y)
+            for (int x = tx0; x < tx1; ++x) {
                 const size_t i = centre.index(x, y);
                 bool edge = false;
                 for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1) && !edge; ++v)
@@ -246,6 +257,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 else if (moved && !still)
                     m = uint8_t(Refine::Detail);
             }
+        }, MARK_TILE);
         // A part seen at both ends of half the shutter (reach) passed at most reach / 2 from one
         // of them in between.
         growEdges(marks, edges, reach, w, h, [](double r) { return r > 1 ? r / 2 + 1 : 0; });
@@ -254,8 +266,9 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
         std::fill(reach.begin(), reach.end(), 0.0);
         double aperture = 0;
         for (const auto& v : blur.views) aperture = std::max(aperture, v->scene.camera.aperture);
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
+        forTiles(w, h, threads, cancel, [&](int tx0, int ty0, int tx1, int ty1) {
+        for (int y = ty0; y < ty1; ++y)
+            for (int x = tx0; x < tx1; ++x) {
                 const size_t i = centre.index(x, y);
                 const double z =
                     hit(centre, i) ? double(centre.depth[i]) * glm::dot(cam.ray(x, y), cam.forward) : INFINITY;
@@ -279,6 +292,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 if (coc >= 0.5 && !evenDisc(centre, cam, x, y, coc))
                     marks[i] = std::max(marks[i], uint8_t(Refine::Detail));
             }
+        }, MARK_TILE);
         // An out-of-focus silhouette spreads as far as the largest circle near it.
         growEdges(marks, edges, reach, w, h, [](double r) { return r >= 0.5 ? r + 1 : 0; });
     }

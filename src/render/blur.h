@@ -19,6 +19,7 @@
 //    circle of the hits of their 8x8 block is an edge (an out-of-focus silhouette spreads that
 //    far). Edges inside the set (depth jumps) are left to the detail pixels' first stage.
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -82,8 +83,9 @@ bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py);
 /// Marks the pixels whose samples spread over the shutter and the lens, as uint8_t(Refine)
 /// into marks (every pixel written): `centre` is the frame's depth pass, `spatial` the
 /// antialiasing marks; d0, d1 the depth passes at the first and the last slot (motion), seen
-/// through pinhole cameras c0, c1.
+/// through pinhole cameras c0, c1. On `threads` (RenderOptions::threads), stopped by `cancel`.
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& c0,
-              const Image* d1, const Camera& c1, const std::vector<uint8_t>& spatial, std::vector<uint8_t>& marks);
+              const Image* d1, const Camera& c1, const std::vector<uint8_t>& spatial, std::vector<uint8_t>& marks,
+              int threads, const std::atomic<bool>* cancel);
 
 }  // namespace j4d

@@ -315,7 +315,7 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
                 blurIters += traceDepth(d1, cut1, s1, c1, opt).iterations;
             }
             markBlur(blur, cam, img, blur.motion ? &d0 : nullptr, c0, blur.motion ? &d1 : nullptr, c1, refine,
-                     blurMarks);
+                     blurMarks, opt.threads, opt.cancel);
             uint64_t count = 0;
             for (size_t i = 0; i < blurMarks.size(); ++i) {
                 if (!adaptive) blurMarks[i] = uint8_t(Refine::Edge);
