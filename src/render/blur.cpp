@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "render/sampling.h"
+#include "render/tiles.h"
 #include "scene/params.h"
 
 namespace j4d {
@@ -18,22 +19,105 @@ bool sameBits(float a, float b) {
     return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
-/// Marks every pixel of block (bx, by) grown by r pixels at least `level`.
-void growBlock(std::vector<uint8_t>& marks, int w, int h, int bx, int by, double r, Refine level) {
-    const int g = int(std::ceil(r));
-    const int x0 = std::max(0, bx * BLOCK - g), x1 = std::min(w, (bx + 1) * BLOCK + g);
-    const int y0 = std::max(0, by * BLOCK - g), y1 = std::min(h, (by + 1) * BLOCK + g);
-    for (int y = y0; y < y1; ++y)
-        for (int x = x0; x < x1; ++x) {
-            uint8_t& m = marks[size_t(y) * size_t(w) + size_t(x)];
-            m = std::max(m, uint8_t(level));
+/// Marks every pixel within r pixels of a pixel of row cy's run [cx0, cx1] (the union of their
+/// discs) at least `level`.
+void growRun(std::vector<uint8_t>& marks, int w, int h, int cx0, int cx1, int cy, double r, Refine level) {
+    const int g = int(r);
+    for (int y = std::max(0, cy - g); y <= std::min(h - 1, cy + g); ++y) {
+        const int dy = y - cy, half = int(std::sqrt(r * r - double(dy * dy)));
+        uint8_t* row = marks.data() + size_t(y) * size_t(w);
+        for (int x = std::max(0, cx0 - half); x <= std::min(w - 1, cx1 + half); ++x) row[x] = std::max(row[x], uint8_t(level));
+    }
+}
+
+/// The growth around edges: every pixel within grow(reach of its block) of an edge pixel (edge[i]
+/// set) becomes an edge (none where grow gives 0 or less). Discs around the edge pixels
+/// themselves: a whole 8x8 block grown by its reach marked up to twice as many, away from them.
+/// Beyond a block's size of growth the discs' union is about that square, which costs less to
+/// paint once than the discs one by one (a wide lens: circles of tens of pixels).
+template <class Grow>
+void growEdges(std::vector<uint8_t>& marks, const std::vector<uint8_t>& edge, const std::vector<double>& reach, int w,
+               int h, Grow grow) {
+    const int bw = (w + BLOCK - 1) / BLOCK, bh = (h + BLOCK - 1) / BLOCK;
+    for (int by = 0; by < bh; ++by)
+        for (int bx = 0; bx < bw; ++bx) {
+            const double r = std::min(grow(reach[size_t(by) * size_t(bw) + size_t(bx)]), double(w + h));
+            if (!(r > 0)) continue;
+            const int x0 = bx * BLOCK, y0 = by * BLOCK, x1 = std::min(w, x0 + BLOCK), y1 = std::min(h, y0 + BLOCK);
+            bool any = false;
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) {
+                    if (!edge[size_t(y) * size_t(w) + size_t(x)]) continue;
+                    any = true;
+                    int end = x;  // a run of edge pixels in the row: one span a row for all their discs
+                    while (end + 1 < x1 && edge[size_t(y) * size_t(w) + size_t(end + 1)]) ++end;
+                    if (r <= BLOCK) growRun(marks, w, h, x, end, y, r, Refine::Edge);
+                    x = end;
+                }
+            if (!any || r <= BLOCK) continue;
+            const int g = int(std::ceil(r));
+            for (int y = std::max(0, y0 - g); y < std::min(h, y1 + g); ++y)
+                for (int x = std::max(0, x0 - g); x < std::min(w, x1 + g); ++x) {
+                    uint8_t& m = marks[size_t(y) * size_t(w) + size_t(x)];
+                    m = std::max(m, uint8_t(Refine::Edge));
+                }
         }
+}
+
+/// A pixel's depth footprint (render/sampling.h's jump) times `pixels` of motion or blur: how
+/// far its depth may move while it stays on its surface.
+double surfaceJump(const Camera& cam, double t, double pixels) {
+    return REFINE_DEPTH_FOOTPRINTS * t * 2.0 * cam.tanHalfFov / cam.height * std::max(1.0, pixels);
+}
+
+/// Whether the centre image at (x, y) + each of the n offsets is on pixel (x, y)'s surface (its
+/// depth within `jump`; misses fail) and within BLUR_PATH_CONTRAST of it in every gamma-2 channel.
+bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* offsets, int n, double jump) {
+    const double t = centre.depth[centre.index(x, y)];
+    const float* own = centre.pixel(x, y);
+    auto enc = [](float v) { return std::sqrt(std::clamp(v, 0.0f, 1.0f)); };
+    for (int k = 0; k < n; ++k) {
+        const int u = int(std::lround(x + offsets[k].first)), v = int(std::lround(y + offsets[k].second));
+        if (u < 0 || v < 0 || u >= centre.width || v >= centre.height) return false;
+        if (!(std::abs(centre.depth[centre.index(u, v)] - t) <= jump)) return false;
+        const float* c = centre.pixel(u, v);
+        for (int ch = 0; ch < 3; ++ch)
+            if (std::abs(enc(c[ch]) - enc(own[ch])) > float(BLUR_PATH_CONTRAST)) return false;
+    }
+    return true;
+}
+
+/// Whether, the camera alone moving, pixel (x, y) sees over the shutter what the centre image
+/// shows along its path: at time t it sees about what the centre shows at (x, y) - m(t), where
+/// m is its hit point's screen motion ((ax, ay) at the first slot, (bx, by) at the last). That
+/// holds on one surface: the pixel's depths at the first and the last slot (d0, d1) and the
+/// centre's along the path stay within surfaceJump of its own (another surface sliding over
+/// it, as at a fold's rim, shows as a jump). When the centre image there (both ends and
+/// half-way) is also even (evenAt), its blurred value is its centre's to about that.
+bool evenPath(const Image& centre, const Image& d0, const Image& d1, const Camera& cam, int x, int y, double ax,
+              double ay, double bx, double by) {
+    const size_t i = centre.index(x, y);
+    const double t = centre.depth[i];
+    const double jump = surfaceJump(cam, t, std::max(std::hypot(ax, ay), std::hypot(bx, by)));
+    if (!(std::abs(d0.depth[i] - t) <= jump && std::abs(d1.depth[i] - t) <= jump)) return false;  // NaN-safe: misses fail
+    const std::pair<double, double> path[4] = {{-ax, -ay}, {-bx, -by}, {-0.5 * ax, -0.5 * ay}, {-0.5 * bx, -0.5 * by}};
+    return evenAt(centre, x, y, path, 4, jump);
+}
+
+/// Whether pixel (x, y), a hit blurred by the lens over a circle of `coc` pixels, sees about
+/// its centre: its lens rays meet its surface within that circle, so where the centre image
+/// over it (the rim, 8 points) is even (evenAt), so is their mean.
+bool evenDisc(const Image& centre, const Camera& cam, int x, int y, double coc) {
+    const double d = coc * std::sqrt(0.5);
+    const std::pair<double, double> rim[8] = {{coc, 0}, {-coc, 0}, {0, coc}, {0, -coc}, {d, d}, {-d, d}, {d, -d}, {-d, -d}};
+    return evenAt(centre, x, y, rim, 8, surfaceJump(cam, centre.depth[centre.index(x, y)], coc));
 }
 
 }  // namespace
 
-bool sameScene(const Scene& a, const Scene& b) {
+bool sameScene(const Scene& a, const Scene& b, bool butCamera) {
     for (const ParamInfo& p : sceneParams()) {
+        if (butCamera && p.path.compare(0, 7, "camera.") == 0) continue;
         if (p.kind == ParamKind::Enum) {
             if (getEnum(a, p) != getEnum(b, p)) return false;
             continue;
@@ -75,6 +159,10 @@ BlurFrame makeBlurFrame(const Scene& scene, const Camera& cam, const SceneAt& sc
         lens = lens || scenes.back().camera.aperture > 0;
     }
     b.motion = moves, b.lens = lens;
+    if (moves) {
+        b.cameraOnly = true;
+        for (size_t k = 0; k < scenes.size() && b.cameraOnly; ++k) b.cameraOnly = sameScene(scenes[k], scene, true);
+    }
     if (!b.active()) {
         b.slots.clear();
         return b;
@@ -96,6 +184,11 @@ BlurFrame makeBlurFrame(const Scene& scene, const Camera& cam, const SceneAt& sc
             v->cam.eye += l.x * v->cam.right + l.y * v->cam.up;
             v->shift = l / f;
         }
+        // The even-path marks need a rigid motion in the frame's 3-space: a turn through w or a
+        // move along it changes the slice seen, the set morphing as under a mu track.
+        if (b.cameraOnly && !(std::abs(glm::dot(v->cam.limbo, cam.limbo)) > 1 - 1e-12 &&
+                              std::abs(glm::dot(v->cam.eye - cam.eye, cam.limbo)) < 1e-12))
+            b.cameraOnly = false;
         v->setup = makeMarchSetup(v->scene);
         v->ctx = std::make_unique<ShadingContext>(v->scene, v->cam);
         b.views.push_back(std::move(v));
@@ -114,16 +207,22 @@ bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py) {
 }
 
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& first,
-              const Image* d1, const Camera& last, const std::vector<uint8_t>& spatial, std::vector<uint8_t>& marks) {
+              const Image* d1, const Camera& last, const std::vector<uint8_t>& spatial, std::vector<uint8_t>& marks,
+              int threads, const std::atomic<bool>* cancel) {
     const int w = cam.width, h = cam.height;
     marks.assign(size_t(w) * h, uint8_t(Refine::None));
     const int bw = (w + BLOCK - 1) / BLOCK, bh = (h + BLOCK - 1) / BLOCK;
     std::vector<double> reach(size_t(bw) * bh, 0.0);  // per block: motion or circle, pixels
-    std::vector<uint8_t> edgy(size_t(bw) * bh, 0);    // per block: holds an edge
+    std::vector<uint8_t> edges(size_t(w) * h, 0);     // per pixel: an edge the growth starts from
     auto hit = [](const Image& im, size_t i) { return std::isfinite(im.depth[i]); };
+    // The per-pixel marks in tiles of whole 8x8 blocks (each block's reach has one writer); the
+    // growth after, which crosses tiles, in turn.
+    constexpr int MARK_TILE = 64;
+    static_assert(MARK_TILE % BLOCK == 0, "a tile holds whole blocks");
     if (blur.motion && d0 && d1) {
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
+        forTiles(w, h, threads, cancel, [&](int tx0, int ty0, int tx1, int ty1) {
+        for (int y = ty0; y < ty1; ++y)
+            for (int x = tx0; x < tx1; ++x) {
                 const size_t i = centre.index(x, y);
                 bool edge = false;
                 for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1) && !edge; ++v)
@@ -133,53 +232,69 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                     }
                 const bool moved = !sameBits(d0->depth[i], centre.depth[i]) || !sameBits(d1->depth[i], centre.depth[i]);
                 uint8_t& m = marks[i];
-                if (edge)
-                    m = uint8_t(Refine::Edge);
-                else if (moved)
-                    m = uint8_t(Refine::Detail);
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
-                if (edge) edgy[b] = 1;
+                edges[i] = edge;
+                bool still = false;  // the image it sweeps over is even: it keeps its centre
+                double motion = 0;   // its own hit point's screen motion, pixels
                 if (hit(centre, i)) {
                     // How far the centre's hit point moves on screen over the shutter.
                     const Vec4 p = cam.eye + double(centre.depth[i]) * cam.ray(x, y);
                     double ax, ay, bx, by;
-                    if (projectPoint(first, p, ax, ay) && projectPoint(last, p, bx, by))
-                        reach[b] = std::max({reach[b], std::hypot(ax - x, ay - y), std::hypot(bx - x, by - y)});
+                    if (projectPoint(first, p, ax, ay) && projectPoint(last, p, bx, by)) {
+                        motion = std::max(std::hypot(ax - x, ay - y), std::hypot(bx - x, by - y));
+                        reach[b] = std::max(reach[b], motion);
+                        if (moved && !edge && blur.cameraOnly) still = evenPath(centre, *d0, *d1, cam, x, y, ax - x, ay - y, bx - x, by - y);
+                    }
                 }
+                bool slid = false;  // another surface slides over it (a depth jump over the shutter)
+                if (moved && !edge && !still && hit(centre, i)) {
+                    const double t = centre.depth[i];
+                    const double jump = 2 * surfaceJump(cam, t, motion);
+                    slid = !(std::abs(d0->depth[i] - t) <= jump && std::abs(d1->depth[i] - t) <= jump);
+                }
+                if (edge || slid)
+                    m = uint8_t(Refine::Edge);
+                else if (moved && !still)
+                    m = uint8_t(Refine::Detail);
             }
-        for (int by = 0; by < bh; ++by)
-            for (int bx = 0; bx < bw; ++bx) {
-                const size_t b = size_t(by) * size_t(bw) + size_t(bx);
-                // A part seen at both ends of half the shutter (reach) passed at most reach / 2
-                // from one of them in between.
-                if (edgy[b] && reach[b] > 1) growBlock(marks, w, h, bx, by, reach[b] / 2 + 1, Refine::Edge);
-            }
+        }, MARK_TILE);
+        // A part seen at both ends of half the shutter (reach) passed at most reach / 2 from one
+        // of them in between.
+        growEdges(marks, edges, reach, w, h, [](double r) { return r > 1 ? r / 2 + 1 : 0; });
     }
     if (blur.lens) {
         std::fill(reach.begin(), reach.end(), 0.0);
-        std::fill(edgy.begin(), edgy.end(), 0);
-        const double far = cocPixels(1, blur.focus, INFINITY, cam.tanHalfFov, h);  // per unit aperture
         double aperture = 0;
         for (const auto& v : blur.views) aperture = std::max(aperture, v->scene.camera.aperture);
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
+        forTiles(w, h, threads, cancel, [&](int tx0, int ty0, int tx1, int ty1) {
+        for (int y = ty0; y < ty1; ++y)
+            for (int x = tx0; x < tx1; ++x) {
                 const size_t i = centre.index(x, y);
                 const double z =
                     hit(centre, i) ? double(centre.depth[i]) * glm::dot(cam.ray(x, y), cam.forward) : INFINITY;
-                const double coc =
-                    std::isfinite(z) ? cocPixels(aperture, blur.focus, z, cam.tanHalfFov, h) : aperture * far;
+                edges[i] = Refine(spatial[i]) == Refine::Edge;  // a silhouette (hit/miss)
+                if (!edges[i] && hit(centre, i)) {
+                    // ... or a rim inside the set (a depth jump to a neighbour): the nearer side's
+                    // circle spreads over the farther one.
+                    const double t = centre.depth[i], jump = surfaceJump(cam, t, 1);
+                    for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1) && !edges[i]; ++v)
+                        for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1); ++u)
+                            if (centre.depth[centre.index(u, v)] < t - jump) edges[i] = 1;
+                }
+                // A miss's own lens rays see the background, which depends on the direction alone
+                // and varies slowly: only the growth around edges below brings it samples. Nor
+                // does the background's circle spread a silhouette: a lens ray from beside it
+                // meets the surface within the surface's own circle (the reach is the hits').
+                if (!std::isfinite(z)) continue;
+                const double coc = cocPixels(aperture, blur.focus, z, cam.tanHalfFov, h);
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
                 reach[b] = std::max(reach[b], coc);
-                if (Refine(spatial[i]) == Refine::Edge) edgy[b] = 1;  // a silhouette (hit/miss)
-                // A miss's own lens rays see the background, which depends on the direction alone
-                // and varies slowly: only the growth around edges below brings it samples.
-                if (coc >= 0.5 && std::isfinite(z)) marks[i] = std::max(marks[i], uint8_t(Refine::Detail));
+                if (coc >= 0.5 && !evenDisc(centre, cam, x, y, coc))
+                    marks[i] = std::max(marks[i], uint8_t(Refine::Detail));
             }
-        for (int by = 0; by < bh; ++by)
-            for (int bx = 0; bx < bw; ++bx) {
-                const size_t b = size_t(by) * size_t(bw) + size_t(bx);
-                if (edgy[b] && reach[b] >= 0.5) growBlock(marks, w, h, bx, by, reach[b] + 1, Refine::Edge);
-            }
+        }, MARK_TILE);
+        // An out-of-focus silhouette spreads as far as the largest circle near it.
+        growEdges(marks, edges, reach, w, h, [](double r) { return r >= 0.5 ? r + 1 : 0; });
     }
 }
 

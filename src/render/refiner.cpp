@@ -356,11 +356,18 @@ struct Refiner {
         int squareOf[MAXRAYS];
         bool blurPx[MAXRAYS];
 
+        // Sample s of batch pixel b through its blur slot: the slot's scene, eye and lens shift.
+        auto blurDir = [&](int b, int s) {
+            const int slot = b * S + s, k = blurSlot(bx[b], by[b], s, S);
+            const SampleOffset& o = offsets[slot];
+            smp[slot].view = uint8_t(1 + k);
+            smp[slot].square = uint8_t(((by[b] - y0) / 8) * (REFINE_TILE / 8) + (bx[b] - x0) / 8);
+            smp[slot].dir = blurRay(*blur->views[size_t(k)], bx[b] + o.dx, by[b] + o.dy);
+        };
         auto flush = [&](int batch) {
             int count = 0;
             for (int b = 0; b < batch; ++b) {
                 axes[b] = glm::normalize(cam.toWorld(cam.screen(bx[b], by[b])));
-                pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S);
                 blurPx[b] = blurred && blurred[img.index(bx[b], by[b])];
                 // A motion-blurred detail pixel's first stage is two samples, in opposite halves
                 // of the shutter (render/lens.h): where they agree with the centre, the surface
@@ -370,15 +377,15 @@ struct Refiner {
                                        Refine(refine[img.index(bx[b], by[b])]) == Refine::Detail
                                    ? 2
                                    : first;
+                // A blurred pixel's positions for its first stage only (its cone needs no others).
+                pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S, blurPx[b] ? k0 : S);
                 for (int s = 0; s < S; ++s) {
                     const int slot = b * S + s;
                     const SampleOffset& o = offsets[slot];
                     if (blurPx[b]) {
-                        // Its own time and lens point: the slot's scene and camera (render/lens.h).
-                        const int k = blurSlot(bx[b], by[b], s, S);
-                        smp[slot].view = uint8_t(1 + k);
-                        smp[slot].square = uint8_t(((by[b] - y0) / 8) * (REFINE_TILE / 8) + (bx[b] - x0) / 8);
-                        smp[slot].dir = blurRay(*blur->views[size_t(k)], bx[b] + o.dx, by[b] + o.dy);
+                        // Its own time and lens point: the slot's scene and camera (render/lens.h);
+                        // its direction when it is traced (blurDir), as most stop early.
+                        if (s < k0) blurDir(b, s);
                     } else {
                         smp[slot].view = 0;
                         smp[slot].dir = glm::normalize(cam.toWorld(cam.screen(bx[b] + o.dx, by[b] + o.dy)));
@@ -430,7 +437,11 @@ struct Refiner {
                     if (Refine(refine[i]) == Refine::Detail &&
                         !disagree(smp + b * S, taken[b], &img.rgba[i * 4], img.depth[i], !blurPx[b]))
                         continue;
-                    for (int s = taken[b]; s < S; ++s) slots[count++] = b * S + s;
+                    if (blurPx[b]) pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S);
+                    for (int s = taken[b]; s < S; ++s) {
+                        if (blurPx[b]) blurDir(b, s);
+                        slots[count++] = b * S + s;
+                    }
                     taken[b] = S;
                 }
                 iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);

@@ -37,8 +37,9 @@ struct SampleOffset {
 /// The n samples of pixel (x, y) under the filter, into out[0 .. n), in stage order: when n is
 /// the square of an even number (4, 16, 36, 64 ...) every run of four consecutive samples holds
 /// one sample of each quadrant of the pattern, so the first stage (firstStage(n) samples) is
-/// itself stratified 2x2.
-void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out);
+/// itself stratified 2x2. With count in [0, n), only out[0 .. count) (the same values: a
+/// blurred pixel's first stage, most of which stop there).
+void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int count = -1);
 
 /// How many samples a refined pixel takes before deciding whether it needs all n: 4 when n
 /// is the square of an even number above 4, else n (one stage).
@@ -58,6 +59,9 @@ double normalQuantile(double p);
 /// depths within REFINE_DEPTH_FOOTPRINTS footprints, colours within REFINE_CONTRAST).
 constexpr double REFINE_DEPTH_FOOTPRINTS = 5.0;  // depth jump to a neighbour, in pixel footprints
 constexpr double REFINE_CONTRAST = 0.1;          // colour difference to a neighbour, gamma-2 encoded 0..1
+/// A motion-blurred pixel keeps its centre when the centre image along its screen path (the
+/// camera alone moving) is within this of it in every gamma-2 channel (render/blur.cpp, evenPath).
+constexpr double BLUR_PATH_CONTRAST = 0.03;
 
 /// Whether pixel (x, y) of the 1-sample pass (depth and colour in img) needs more samples:
 /// some pixel of its 3x3 neighbourhood differs from it in hit/miss, in depth by more than
