@@ -191,7 +191,7 @@ std::shared_ptr<const PaletteFit> scenePaletteFit(const Scene& scene) {
     auto fit = std::make_shared<const PaletteFit>(fitPalette(f, sh.coloring, trap));
     std::lock_guard lock(mutex);
     cache.push_back({f, sh.coloring, trap, fit});
-    if (cache.size() > 8) cache.erase(cache.begin());
+    if (cache.size() > 40) cache.erase(cache.begin());  // fractal.detail: pixel takes a fit a level
     return fit;
 }
 

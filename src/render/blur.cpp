@@ -83,6 +83,7 @@ BlurFrame makeBlurFrame(const Scene& scene, const Camera& cam, const SceneAt& sc
         for (BlurSlot& s : b.slots) s.time = 0;
     b.focus = focusDistance(scene, cam, centre);
     const bool pixelFocus = c.focusPixel.x >= 0 && c.focusPixel.y >= 0;
+    const double nearest = nearestDepth(centre.depth);  // the slots shade the frame's set (fractal.detail)
     for (size_t k = 0; k < b.slots.size(); ++k) {
         auto v = std::make_unique<BlurView>();
         v->scene = b.motion ? std::move(scenes[k]) : scene;
@@ -97,7 +98,7 @@ BlurFrame makeBlurFrame(const Scene& scene, const Camera& cam, const SceneAt& sc
             v->shift = l / f;
         }
         v->setup = makeMarchSetup(v->scene);
-        v->ctx = std::make_unique<ShadingContext>(v->scene, v->cam);
+        v->ctx = std::make_unique<ShadingContext>(v->scene, v->cam, nearest);
         b.views.push_back(std::move(v));
     }
     return b;

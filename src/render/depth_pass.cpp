@@ -41,6 +41,16 @@ PacketMarch makePacketMarch(const Scene& scene, const Camera& cam) {
     pm.zResolution = scene.march.zResolution;
     pm.postSteps = scene.march.method == Method::Fixed ? 0 : scene.march.postSteps;
     pm.skipEmpty = scene.march.method == Method::Hybrid;
+    const DetailLevel d = frameDetail(scene, cam.eye, 2.0 * cam.tanHalfFov / cam.height);
+    if (d.on) {
+        pm.detail = true;
+        pm.maxIterations = d.certIterations;
+        pm.detailN = float(d.n), pm.detailLn = float(d.ln), pm.detailS = float(d.s), pm.detailLo = float(d.lo);
+        pm.detailHi = float(d.hi), pm.detailLb = float(d.lb), pm.detailLmax = float(d.lmax);
+        pm.levelIterations = d.levelIterations;
+        pm.zResolution = d.samples;
+        pm.detailTMin = float(d.tMin);
+    }
     return pm;
 }
 

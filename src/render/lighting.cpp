@@ -32,7 +32,7 @@ FieldPacket fieldPacket(const FractalParams& f, const CutSet& cuts) {
 
 }  // namespace
 
-ShadingContext::ShadingContext(const Scene& s, const Camera& c)
+ShadingContext::ShadingContext(const Scene& s, const Camera& c, double nearest)
     : scene(s),
       cam(c),
       light(glm::normalize(s.shading.light.direction)),
@@ -41,7 +41,9 @@ ShadingContext::ShadingContext(const Scene& s, const Camera& c)
       tanSoft(s.shading.shadows == Shadows::Soft ? std::tan(s.shading.shadowSoftness * M_PI / 180) : 0.0),
       exposureScale(std::exp2(s.shading.exposure)),
       cuts(makeCutSet(s.cut)),
-      precision(hitPrecision(s, c, makeMarchSetup(s))) {}
+      precision(hitPrecision(s, c, makeMarchSetup(s))),
+      shade(shadingFractal(s, 2.0 * c.tanHalfFov / c.height, nearest)),
+      detail(frameDetail(s, c.eye, 2.0 * c.tanHalfFov / c.height)) {}
 
 namespace {
 
@@ -281,7 +283,7 @@ void lightSurfaces(const SurfaceLook& p, int n, const ShadeInput* in, const Vec3
 
 void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeResult* out) {
     const ShadingParams& sh = ctx.scene.shading;
-    const FieldPacket fp = fieldPacket(ctx.scene.fractal, ctx.cuts);
+    const FieldPacket fp = fieldPacket(ctx.shade, ctx.cuts);
     struct LightUse {
         const LightParams& p;
         const Vec4& dir;

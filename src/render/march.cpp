@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "core/clones.h"
@@ -31,7 +32,14 @@ MarchSetup makeMarchSetup(const Scene& scene) {
     s.boundRadius = boundingRadius(scene.fractal);
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
     s.pixelAngle = 2.0 * cam.tanHalfFov / scene.image.height;
+    s.detail = frameDetail(scene, cam.eye, s.pixelAngle);
     return s;
+}
+
+DetailLevel frameDetail(const Scene& scene, const Vec4& eye, double pixelAngle) {
+    const double tFar = scene.march.farPlane ? *scene.march.farPlane
+                                             : glm::length(eye) + boundingRadius(scene.fractal);
+    return detailLevel(scene.fractal, pixelAngle, tFar + scene.camera.aperture, scene.march.zResolution);
 }
 
 namespace {
@@ -43,10 +51,14 @@ struct Marcher {
     Vec4 o, d;
     uint64_t iters = 0;
     CertConst<double> cert = certConst(s.fractal);
-    std::vector<double> orbit = std::vector<double>(size_t(s.fractal.maxIterations) + 1);
+    // detail: pixel: membership is at each sample's level; a certificate at t proves escapes
+    // within floor(nu(2t)) iterations and is used out to t, where every level is at least that.
+    JuliaConst<double> certC = c;
+    std::vector<double> orbit = std::vector<double>(size_t(std::max(s.detail.levelIterations, c.maxIterations)) + 1);
 
     bool inside(double t) {
         Vec4 p = o + t * d;
+        if (s.detail.on) return insideAtLevel<A>(toQ(p), c, s.detail, s.detail.level(t), iters);
         return escapeIteration<A>(toQ(p), c, iters) == 0;
     }
 
@@ -65,24 +77,38 @@ struct Marcher {
     uint8_t cutCode = CUT_NEAR;  // who set t0 (rayInterval)
 
     RayHit scan(double t0, double t1, bool bisect, bool skipEmpty) {
-        const int z = s.march.zResolution;
-        const double dt = (t1 - t0) / z;
+        // detail: pixel samples at t_k = E(u0 + k du) (fractal/detail.h), else at t0 + k dt.
+        const bool pixel = s.detail.on;
+        const int z = pixel ? s.detail.samples : s.march.zResolution;
+        const double u0 = pixel ? detailLog2(std::max(t0, s.detail.tMin)) : t0;
+        const double dt = ((pixel ? detailLog2(t1) : t1) - u0) / z;
         const double originNorm = glm::length(o);
         for (int k = 0; k <= z;) {
-            double t = t0 + k * dt;
+            const double u = u0 + k * dt;
+            double t = pixel ? detailExp2(u) : u;
             int next = k + 1;
             bool in;
             if (skipEmpty) {
-                double r = ballCertificate<A>(toQ(o + t * d), c, cert, orbit.data(), in, iters);
-                // Samples k+1 .. k+skip-1 lie within (skip - 1) dt < x dt <= the usable radius.
-                double x = certSkipRadius(r, originNorm, t1) / dt;
+                if (pixel) certC.maxIterations = int(std::floor(s.detail.level(2 * t)));
+                double r = ballCertificate<A>(toQ(o + t * d), certC, cert, orbit.data(), in, iters);
+                if (pixel) {
+                    if (in) r = 0, in = inside(t);  // no escape within floor(nu(2t)): the level decides
+                    r = std::min(r, t);
+                }
+                // Samples k+1 .. k+skip-1 lie within (skip - 1) dt < x dt <= the usable radius. On
+                // the pixel grid a radius r covers r / (t + r) of u (E's slope is at most E), less
+                // the rounding of u (2^-16 t).
+                const double usable = certSkipRadius(r, originNorm, t1);
+                double x = pixel ? (usable - 0x1p-16 * t) / ((t + usable) * dt) : usable / dt;
                 if (x > 1) next = x >= double(z + 1 - k) ? z + 1 : k + int(std::ceil(x));
             } else {
                 in = inside(t);
             }
             if (in) {
                 if (k == 0) return cutAt(t0);
-                return hitAt(bisect ? postStep(t, dt) : t);
+                // The bisection starts half the spacing back (eq. 11); on the pixel grid the
+                // spacing is t - E(u - du).
+                return hitAt(bisect ? postStep(t, pixel ? t - detailExp2(u - dt) : dt) : t);
             }
             k = next;
         }
@@ -116,6 +142,22 @@ struct Marcher {
 };
 
 }  // namespace
+
+FractalParams shadingFractal(const Scene& scene, double pixelAngle, double nearest) {
+    FractalParams f = scene.fractal;
+    if (f.detail != Detail::Pixel) return f;
+    const DetailLevel d = detailLevel(f, pixelAngle, 1.0);
+    f.detail = Detail::Fixed;
+    const double t = std::isfinite(nearest) ? nearest : 1.0;
+    f.maxIterations = std::min(int(std::floor(d.level(t))) + 1, d.levelIterations);
+    return f;
+}
+
+double nearestDepth(const FloatBuffer& depth) {
+    float least = std::numeric_limits<float>::infinity();
+    for (float t : depth) least = std::min(least, t);  // NaN-free: depths are finite or +inf
+    return least;
+}
 
 RayHit marchRay(const MarchSetup& s, const Vec4& origin, const Vec4& dir) {
     KeptSpan spans[2];

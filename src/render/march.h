@@ -29,7 +29,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
+#include "fractal/detail.h"
+#include "core/image.h"
 #include "fractal/queries.h"
 #include "render/camera.h"
 #include "render/cuts.h"
@@ -51,9 +54,23 @@ struct MarchSetup {
     CutSet cuts;             // the cut planes that are on
     double boundRadius = 0;  // radius of the sphere holding the set
     double pixelAngle = 0;   // pixel footprint per unit distance (for de_epsilon)
+    DetailLevel detail;      // fractal.detail: pixel: the level along the rays (off: fixed)
 };
 
 MarchSetup makeMarchSetup(const Scene& scene);
+
+/// fractal.detail's level for a frame seen from `eye` (fractal/detail.h: detailLevel): the
+/// farthest t any of its rays reaches is far, or |eye| + the set's radius, plus the lens.
+DetailLevel frameDetail(const Scene& scene, const Vec4& eye, double pixelAngle);
+
+/// The set that shadow rays, AO taps and gradient normals see: the scene's own under fixed; under
+/// pixel the fixed set of floor(nu(nearest)) + 2 iterations, inside every hit's set at or past
+/// `nearest` (the frame's nearest hit), so no secondary ray meets its own surface
+/// (docs/detail.md).
+FractalParams shadingFractal(const Scene& scene, double pixelAngle, double nearest);
+
+/// The least finite depth of a depth buffer (+inf if none).
+double nearestDepth(const FloatBuffer& depth);
 
 /// The stretches of [near, far] a ray scans, in order, after the cut planes (none: one; `each`:
 /// at most one; `overlap`: at most two, the second scanned only where the first misses). Returns

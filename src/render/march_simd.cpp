@@ -13,7 +13,8 @@
 #include <tuple>
 #include <vector>
 
-#include "fractal/julia.h"  // CertConst, CERT_GO_ON
+#include "fractal/detail.h"  // DETAIL_LOG2_FLOOR
+#include "fractal/julia.h"   // CertConst, CERT_GO_ON
 #include "render/march_simd.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -27,6 +28,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 #include "render/orbit-inl.h"
 #include "render/certificate-inl.h"
 #include "render/lane_refill-inl.h"
+#include "render/level-inl.h"
 
 /// Rays (or cones) with a value each, appended in the order found: ray[i] and t[i], and for
 /// the found rays, step[i] (bisect()'s first move is step[i] / 2). Each array holds a whole packet
@@ -58,8 +60,8 @@ struct RayList {
 /// same number of steps, so a packet's lanes all stay busy, and the scan's packets keep none of
 /// this state. Each lane's arithmetic is its own ray's. Returns f's applications.
 template <class A, int K, class D, class V>
-uint64_t bisect(D df, const OrbitConst<V>& c, int post, const RayList& hits, const float* dx, const float* dy,
-                const float* dz, const float* dw, float* tHit) {
+uint64_t bisect(D df, const OrbitConst<V>& c, const LevelConst<V>* level, int post, const RayList& hits,
+                const float* dx, const float* dy, const float* dz, const float* dw, float* tHit) {
     using M = hn::Mask<D>;
     const hn::RebindToSigned<D> di;
     using VI = hn::Vec<decltype(di)>;
@@ -86,7 +88,13 @@ uint64_t bisect(D df, const OrbitConst<V>& c, int post, const RayList& hits, con
             Q4<V> at[K];
             Orbit<M> o[K];
             for (int h = 0; h < K; ++h) at[h] = c.at(t[h], dir[h]);
-            orbits<K, A, false>(df, c, at, active, c.bail2, iterations, none, o);
+            if (level) {
+                M outside[K];
+                levelOrbits<K, A>(df, c, *level, at, t, active, iterations, outside);
+                for (int h = 0; h < K; ++h) o[h].escaped = outside[h];
+            } else {
+                orbits<K, A, false>(df, c, at, active, c.bail2, iterations, none, o);
+            }
             for (int h = 0; h < K; ++h) {
                 step[h] = step[h] * half;
                 t[h] = hn::IfThenElse(o[h].escaped, t[h] + step[h], t[h] - step[h]);
@@ -107,21 +115,32 @@ uint64_t bisect(D df, const OrbitConst<V>& c, int post, const RayList& hits, con
 /// index k (0, or where the cone start lets the scan begin) and its position t0 + k dt. The same
 /// operations, lane by lane, as a refill took them. Each array holds a whole packet past the last
 /// ray.
+///
+/// detail: pixel (p.detail) grids are uniform in u = L(t) (fractal/detail.h): u0, du and the
+/// position u stand where t0, dt and t do, and a sample lies at t = E(u).
 struct RayGrids {
-    std::vector<float> dt, perDt, k, t;
+    std::vector<float> u0, dt, perDt, k, t;
     template <class D>
-    void set(D df, size_t count, float zResolution, const float* t0p, const float* t1p, const float* tStartp) {
+    void set(D df, size_t count, const PacketMarch& p, const float* t0p, const float* t1p, const float* tStartp) {
         const size_t N = hn::Lanes(df);
         if (dt.size() < count + N)
-            dt.resize(count + N), perDt.resize(count + N), k.resize(count + N), t.resize(count + N);
-        const auto zero = hn::Zero(df), zRes = hn::Set(df, zResolution);
+            u0.resize(count + N), dt.resize(count + N), perDt.resize(count + N), k.resize(count + N),
+                t.resize(count + N);
+        const auto zero = hn::Zero(df), zRes = hn::Set(df, float(p.zResolution));
         const auto under = hn::Set(df, float(1 - 1.0 / (1 << 20)));
+        const auto tMin = hn::Set(df, p.detailTMin), floor = hn::Set(df, float(DETAIL_LOG2_FLOOR));
         for (size_t base = 0; base < count; base += N) {
             const size_t lanes = std::min(N, count - base);
-            const auto n0 = loadLanes(df, t0p, base, lanes), n1 = loadLanes(df, t1p, base, lanes);
+            auto n0 = loadLanes(df, t0p, base, lanes), n1 = loadLanes(df, t1p, base, lanes);
+            if (p.detail) n0 = detailLog2V(df, hn::Max(n0, tMin), floor), n1 = detailLog2V(df, n1, floor);
             const auto ndt = (n1 - n0) / zRes;
             auto nk = zero;
-            if (tStartp) nk = hn::Max(zero, hn::Ceil((loadLanes(df, tStartp, base, lanes) - n0) / ndt));
+            if (tStartp) {
+                auto start = loadLanes(df, tStartp, base, lanes);
+                if (p.detail) start = detailLog2V(df, hn::Max(start, tMin), floor);
+                nk = hn::Max(zero, hn::Ceil((start - n0) / ndt));
+            }
+            hn::StoreU(n0, df, u0.data() + base);
             hn::StoreU(ndt, df, dt.data() + base);
             hn::StoreU(under / ndt, df, perDt.data() + base);
             hn::StoreU(nk, df, k.data() + base);
@@ -151,9 +170,16 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
     constexpr int STREAMS = 4;  // packets in flight: 4 measured 5% faster a default frame than 2 (shadow rays: no gain past 2)
 
     const OrbitConst<V> c = orbitConst<A>(df, p);
+    const LevelConst<V> lv = levelConst(df, p);
+    const LevelConst<V>* level = p.detail ? &lv : nullptr;
     const V one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f), zero = hn::Zero(df);
     const V zRes = hn::Set(df, float(p.zResolution));
-    float* traces = p.skipEmpty ? traceBuffer(p.maxIterations, N * STREAMS) : nullptr;
+    // detail: pixel: hybrid's traced orbits go to the deepest level (cutTrace); p.maxIterations
+    // is the cones' depth there.
+    const int traced = p.detail ? p.levelIterations : p.maxIterations;
+    OrbitConst<V> deep = c;
+    deep.maxIterations = traced;
+    float* traces = p.skipEmpty ? traceBuffer(traced, N * STREAMS) : nullptr;
     const size_t refillBelow = refillThreshold(N);
     const V relaxBy = hn::Set(df, RELAX);
 
@@ -173,7 +199,7 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
     for (int h = 0; h < STREAMS; ++h) {
         Stream& S = st[h];
         S.ray = hn::Zero(di);
-        S.trace = traces ? traces + size_t(h) * (size_t(p.maxIterations) + 1) * N : nullptr;
+        S.trace = traces ? traces + size_t(h) * (size_t(traced) + 1) * N : nullptr;
         S.dir = {zero, zero, zero, zero};
         S.t0 = S.t1 = S.k = S.t = S.cov = zero;
         S.dt = S.perDt = one;
@@ -192,7 +218,11 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
     found_.start(count, N);
     known_.start(count, N);
     thread_local RayGrids grid_;
-    grid_.set(df, count, float(p.zResolution), t0p, t1p, tStartp);
+    grid_.set(df, count, p, t0p, t1p, tStartp);
+    const bool pixel = p.detail;
+    // The sample at grid position t: E(t) on the pixel grid.
+    auto sampleAt = [&](V t) { return pixel ? detailExp2V(df, t) : t; };
+    const V pixelSlack = hn::Set(df, 0x1p-16f);
     // Gives idle lanes the next rays, in lane order (takeLanes).
     auto refill = [&](Stream& S) {
         const size_t first = next;
@@ -202,7 +232,7 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
         S.ray = expandIota(di, take, int32_t(first), S.ray);
         S.dir = {expandLanes(df, take, dx + first, S.dir.r), expandLanes(df, take, dy + first, S.dir.i),
                  expandLanes(df, take, dz + first, S.dir.j), expandLanes(df, take, dw + first, S.dir.k)};
-        S.t0 = expandLanes(df, take, t0p + first, S.t0);
+        S.t0 = expandLanes(df, take, (pixel ? grid_.u0.data() : t0p) + first, S.t0);
         S.t1 = expandLanes(df, take, t1p + first, S.t1);
         S.dt = expandLanes(df, take, grid_.dt.data() + first, S.dt);
         if (p.skipEmpty) S.perDt = expandLanes(df, take, grid_.perDt.data() + first, S.perDt);
@@ -222,17 +252,20 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
         // plus the certificate's orbit (on past the escape) for hybrid's.
         Q4<V> at[STREAMS];
         M act[STREAMS];
-        V skip[STREAMS], reach[STREAMS];
+        V skip[STREAMS], reach[STREAMS], ts[STREAMS];
         float* tr[STREAMS];
         Orbit<M> o[STREAMS];
         for (int h = 0; h < STREAMS; ++h) {
-            at[h] = c.at(st[h].t, st[h].dir);
+            ts[h] = sampleAt(st[h].t);
+            at[h] = c.at(ts[h], st[h].dir);
             act[h] = st[h].active;
             tr[h] = st[h].trace;
             skip[h] = reach[h] = one;
         }
         if (p.skipEmpty) {
-            orbits<STREAMS, A, true>(df, c, at, act, c.goOn2, iterations, tr, o);
+            orbits<STREAMS, A, true>(df, deep, at, act, c.goOn2, iterations, tr, o);
+            if (pixel)
+                for (int h = 0; h < STREAMS; ++h) o[h].escaped = cutTrace(df, c, lv, ts[h], act[h], o[h].end, tr[h]);
             // Samples k+1 .. k+skip-1 lie within (skip - 1) dt < x dt <= the usable radius.
             // Written so that inf skips everything and NaN nothing.
             bool anyScanOut = false;
@@ -246,7 +279,11 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
                 for (int h = 0; h < STREAMS; ++h) {
                     // x: the radius in grid steps. A product with the lane's perDt, not a
                     // division a sample: its rounding (a few u) is inside perDt's 2^-20.
-                    const V x = radius[h] * st[h].perDt;
+                    // On the pixel grid a radius r covers r / (t + r) of u (E's slope is at most
+                    // E), less the rounding of u (2^-16 t).
+                    // The pixel grid's certificates hold out to t (cutTrace).
+                    const V rad = pixel ? hn::Min(radius[h], ts[h]) : radius[h];
+                    const V x = pixel ? (rad - pixelSlack * ts[h]) * st[h].perDt / (ts[h] + rad) : rad * st[h].perDt;
                     skip[h] = hn::IfThenElse(x < zRes, hn::Max(one, hn::Ceil(x)),
                                              hn::IfThenElse(x >= zRes, zRes + one, one));
                     // The relaxed step: RELAX times the certified one, where that is a whole
@@ -257,6 +294,23 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
                     reach[h] = hn::IfThenElse(can, far, skip[h]);
                 }
             }
+            if (level) {
+                // detail: pixel: an escape within floor(nu(2t)) iterations (cutTrace) is an escape
+                // at the sample's level, with its certificate. The lanes that did not escape
+                // there are decided at their own level, and those outside skip nothing.
+                M undecided[STREAMS], outside[STREAMS];
+                for (int h = 0; h < STREAMS; ++h) undecided[h] = hn::AndNot(o[h].escaped, st[h].active);
+                levelOrbits<STREAMS, A>(df, c, lv, at, ts, undecided, iterations, outside);
+                for (int h = 0; h < STREAMS; ++h) {
+                    o[h].escaped = hn::Or(o[h].escaped, outside[h]);
+                    skip[h] = hn::IfThenElse(outside[h], one, skip[h]);
+                    reach[h] = hn::IfThenElse(outside[h], one, reach[h]);
+                }
+            }
+        } else if (level) {
+            M outside[STREAMS];
+            levelOrbits<STREAMS, A>(df, c, lv, at, ts, act, iterations, outside);
+            for (int h = 0; h < STREAMS; ++h) o[h].escaped = outside[h];
         } else {
             orbits<STREAMS, A, false>(df, c, at, act, c.bail2, iterations, tr, o);
         }
@@ -282,10 +336,12 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
             S.active = hn::AndNot(atNear, S.active);
             const M found = hn::AndNot(atNear, hit);
             if (!hn::AllFalse(df, found)) {
+                // The sample's spacing back to the one before: dt, or E(u) - E(u - du).
+                const V spacing = pixel ? ts[h] - detailExp2V(df, S.t - S.dt) : S.dt;
                 if (p.postSteps == 0)
-                    known_.add(df, S.ray, found, S.t, zero);
+                    known_.add(df, S.ray, found, ts[h], zero);
                 else
-                    found_.add(df, S.ray, found, S.t - S.dt * half, S.dt * half);
+                    found_.add(df, S.ray, found, ts[h] - spacing * half, spacing * half);
             }
             S.active = hn::AndNot(found, S.active);
 
@@ -305,10 +361,10 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
     }
     for (size_t i = 0; i < known_.n; ++i) {
         const size_t r = size_t(known_.ray[i]);
-        tHit[r] = known_.t[i];
+        tHit[r] = pixel && known_.step[i] != 0 ? t0p[r] : known_.t[i];  // a cut: at t0 itself
         if (cut) cut[r] = known_.step[i] != 0;
     }
-    if (found_.n) iterations += bisect<A, STREAMS>(df, c, p.postSteps, found_, dx, dy, dz, dw, tHit);
+    if (found_.n) iterations += bisect<A, STREAMS>(df, c, level, p.postSteps, found_, dx, dy, dz, dw, tHit);
     return iterations;
 }
 

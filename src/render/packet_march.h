@@ -15,6 +15,12 @@ struct PacketMarch {
     int zResolution = 250;
     int postSteps = 10;
     bool skipEmpty = false;  // hybrid: skip samples in certified empty balls
+    // fractal.detail: pixel (fractal/detail.h): membership at the level nu(t) of each sample;
+    // maxIterations is then the certificates' depth (DetailLevel::certIterations).
+    bool detail = false;
+    float detailN = 0, detailLn = 0, detailS = 0, detailLo = 1, detailHi = 1, detailLb = 0, detailLmax = 0;
+    int levelIterations = 0;
+    float detailTMin = 0;  // the pixel grid (fractal/detail.h); zResolution is its samples
 };
 
 /// The largest bailout the float packets decide exactly: bailout^2 (and the certificate's

@@ -12,6 +12,7 @@
 namespace j4d {
 
 double HitPrecision::hitBracket(double t) const {
+    if (relBracket > 0) return relBracket * t;  // far below a quarter footprint (docs/detail.md)
     if (!bisects) return bracket;
     // A hit marched again has post steps down to a quarter of its footprint, as far as
     // MAX_POST_STEPS reaches.
@@ -22,7 +23,7 @@ double HitPrecision::hitBracket(double t) const {
 bool HitPrecision::remarch(double t) const {
     if (!std::isfinite(t)) return false;
     const double w = footprint(t);
-    return (packets && w < FLOAT_FOOTPRINT * (eyeNorm + t)) || (bisects && w < 4 * bracket);
+    return (packets && w < FLOAT_FOOTPRINT * (eyeNorm + t)) || (bisects && relBracket == 0 && w < 4 * bracket);
 }
 
 int HitPrecision::postStepsAt(double t, double bracket0) const {
@@ -53,6 +54,8 @@ HitPrecision hitPrecision(const Scene& scene, const Camera& cam, const MarchSetu
     }
     // de stops by its own epsilon, off the grid: it keeps the shadow offset it had (0.002 t).
     hp.bracket = m.method == Method::DE ? 0.0 : std::ldexp(length / m.zResolution, -hp.postSteps);
+    // detail: pixel: the grid's spacing is at most step t (fractal/detail.h); fixed takes no post steps.
+    if (setup.detail.on && m.method != Method::DE) hp.relBracket = std::ldexp(setup.detail.step, -hp.postSteps);
     return hp;
 }
 
@@ -66,7 +69,7 @@ RayHit closeUpHit(const HitPrecision& hp, const MarchSetup& setup, const Vec4& e
     const int count = rayIntervals(setup, eye, dir, spans);
     if (!count) return h;
     const KeptSpan& span = count > 1 && packetHit >= spans[1].t0 ? spans[1] : spans[0];
-    const double dt = (span.t1 - span.t0) / setup.march.zResolution;
+    const double dt = setup.detail.on ? setup.detail.step * packetHit : (span.t1 - span.t0) / setup.march.zResolution;
     const int steps = hp.bisects ? hp.postStepsAt(packetHit, dt) : 0;
     if (hp.packets && hp.footprint(packetHit) < FLOAT_FOOTPRINT * (hp.eyeNorm + packetHit)) {
         // Float coordinates do not resolve the pixel: the whole ray again in double.
@@ -85,11 +88,16 @@ RayHit closeUpHit(const HitPrecision& hp, const MarchSetup& setup, const Vec4& e
     double t = packetHit, step = std::ldexp(dt, -hp.postSteps);
     withAlgebra(setup.fractal.algebra, [&](auto alg) {
         using A = decltype(alg);
-        bool in = escapeIteration<A>(toQ(eye + t * dir), c, iterations) == 0;
+        const DetailLevel& d = setup.detail;
+        auto inside = [&](double at) {
+            const Q4<double> q = toQ(eye + at * dir);
+            return d.on ? insideAtLevel<A>(q, c, d, d.level(at), iterations) : escapeIteration<A>(q, c, iterations) == 0;
+        };
+        bool in = inside(t);
         for (int m = hp.postSteps; m < steps; ++m) {
             step *= 0.5;
             t += in ? -step : step;
-            if (m + 1 < steps) in = escapeIteration<A>(toQ(eye + t * dir), c, iterations) == 0;
+            if (m + 1 < steps) in = inside(t);
         }
         return 0;
     });

@@ -23,6 +23,7 @@ struct HitPrecision {
     bool bisects = false;   // poststep or hybrid: the bracket halves with every post step
     int postSteps = 0;
     bool packets = false;   // the frame marches in float packets (else in double already)
+    double relBracket = 0;  // fractal.detail: pixel: the bracket is relBracket t (the grid's spacing / 2^P)
 
     double footprint(double t) const { return pixelAngle * t; }
     /// The most a hit at t (after closeUpHit) lies from its crossing, along the ray.

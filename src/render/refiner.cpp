@@ -302,8 +302,7 @@ struct Refiner {
             needNormal[hits] = !sm.cut;
             hitSlot[hits++] = slots[i];
         }
-        gradientNormals(view.scene->fractal, vcam, inputs.data(), size_t(hits), needNormal, iters);
-        shadeHits(vctx, inputs.data(), size_t(hits), results.data());
+        shadeAtLevels(vctx, vcam, inputs.data(), size_t(hits), needNormal, true, results.data(), iters);
         for (int k = 0; k < hits; ++k) {
             Sample& sm = smp[hitSlot[k]];
             const ShadeResult& r = results[k];

@@ -179,10 +179,9 @@ struct CentreShading {
                 where.push_back({x, y});
             }
         }
-        if (normals == Normals::Gradient)
-            gradientNormals(scene.fractal, cam, inputs.data(), inputs.size(), needNormal.data(), localIters);
         results.resize(inputs.size());
-        shadeHits(ctx, inputs.data(), inputs.size(), results.data());
+        shadeAtLevels(ctx, cam, inputs.data(), inputs.size(), needNormal.data(), normals == Normals::Gradient,
+                      results.data(), localIters);
         for (size_t i = 0; i < inputs.size(); ++i) {
             const ShadeResult& r = results[i];
             auto [x, y] = where[i];
@@ -261,7 +260,7 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
     DepthPass pass = traceDepth(out, keptCut, scene, cam, opt);
     double marchSeconds = secondsSince(start);
     Image& img = pass.img;
-    const ShadingContext ctx(scene, cam);
+    const ShadingContext ctx(scene, cam, nearestDepth(img.depth));
     const Normals normals = scene.shading.normals;
     const CutSet cuts = makeCutSet(scene.cut);
     const bool passes = opt.passes;

@@ -57,8 +57,11 @@ struct ShadingContext {
     double exposureScale;  // 2^exposure
     CutSet cuts;           // the cut planes: the removed side casts no shadow and occludes nothing
     HitPrecision precision;  // what the hits are known to within: shadow rays start past it
+    FractalParams shade;     // the set shadows, AO and gradient normals see (render/march.h: shadingFractal)
+    DetailLevel detail;      // fractal.detail: pixel: the levels (shadeAtLevels)
 
-    ShadingContext(const Scene& s, const Camera& c);
+    /// nearest: the frame's nearest hit (fractal.detail: pixel; render/march.h: shadingFractal).
+    ShadingContext(const Scene& s, const Camera& c, double nearest = 0);
 };
 
 /// One surface sample to shade: where the ray hit and how the surface faces.
@@ -113,6 +116,12 @@ ShadeResult shadeHit(const ShadingContext& ctx, const ShadeInput& in);
 /// together, which is several times faster than one at a time. out[i] depends on in[i] only
 /// (bit for bit, whatever else is in the batch), so any grouping gives the same frame.
 void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeResult* out);
+
+/// Gradient normals where `gradient` and need[i] (gradientNormals), then shadeHits. Under
+/// fractal.detail: pixel the hits go in groups of one level each: a hit at t sees the fixed set
+/// of m = floor(nu(t)) + 1 iterations, inside its own S(nu(t)) (render/detail_shading.cpp).
+void shadeAtLevels(const ShadingContext& ctx, const Camera& cam, ShadeInput* in, size_t n, const uint8_t* need,
+                   bool gradient, ShadeResult* out, uint64_t& iters);
 
 /// The compositing passes a ShadeResult carries besides the beauty colour, as EXR channel names
 /// in the Nuke/Blender layer convention ("diffuse.R", "shadow.Y", ...), in a fixed order. The

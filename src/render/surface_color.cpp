@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/check.h"
+#include "fractal/detail.h"
 #include "fractal/palette_fit.h"
 #include "fractal/queries.h"
 #include "render/color_orbit_simd.h"
@@ -33,6 +34,31 @@ Vec3 paletteColor(const PaletteParams& p, double v) {
 Vec3 orbitColor(const ShadingParams& sh, double value, const QuantileMap* fit) {
     const double v = sh.coloring == Coloring::Potential ? std::log10(std::max(value, 1e-12)) : value;
     return paletteColor(sh.palette, fit ? (*fit)(v) : v);
+}
+
+/// The palette fit of the scene's set at m iterations (fractal.detail: pixel's levels).
+/// Kept per thread, for the levels of the last frames (the fits themselves are computed once,
+/// fractal/palette_fit.h).
+std::shared_ptr<const PaletteFit> levelFit(const Scene& scene, int m) {
+    struct Kept {
+        FractalParams f;
+        Coloring coloring;
+        Vec4 trap;
+        std::shared_ptr<const PaletteFit> fit;
+    };
+    thread_local std::vector<Kept> kept;
+    const FractalParams& f = scene.fractal;
+    const ShadingParams& sh = scene.shading;
+    for (const Kept& k : kept)
+        if (k.f.maxIterations == m && k.f.algebra == f.algebra && k.f.mu == f.mu && k.f.bailout == f.bailout &&
+            k.coloring == sh.coloring && k.trap == sh.trap)
+            return k.fit;
+    Scene s = scene;
+    s.fractal.maxIterations = m;
+    s.fractal.detail = Detail::Fixed;
+    if (kept.size() >= 40) kept.erase(kept.begin());
+    kept.push_back({s.fractal, sh.coloring, sh.trap, scenePaletteFit(s)});
+    return kept.back().fit;
 }
 
 }  // namespace
@@ -101,8 +127,14 @@ void surfaceColors(const Scene& scene, const ShadeInput* in, size_t n, Vec3* out
     ColorOrbit co;
     co.algebra = f.algebra;
     for (int c = 0; c < 4; ++c) co.mu[c] = f.mu[c];
-    co.maxIterations = f.maxIterations;
+    // fractal.detail: pixel: the orbit goes as deep as the levels do, and a hit at level nu takes
+    // the fits of the sets at floor(nu) and floor(nu) + 1 iterations, blended by nu's fraction, so
+    // that a close-up's surface spreads over the palette as the whole set's does at n.
+    const bool pixel = f.detail == Detail::Pixel;
+    co.maxIterations = pixel ? f.maxIterations + DETAIL_HEADROOM : f.maxIterations;
     co.bailout = f.bailout;
+    const DetailLevel level =
+        detailLevel(f, 2 * std::tan(scene.camera.fov * M_PI / 360) / scene.image.height, boundingRadius(f));
     co.radius2 = DE_RADIUS2;
     const double trap[4] = {sh.trap.x, sh.trap.y, sh.trap.z, sh.trap.w};
     if (sh.coloring == Coloring::OrbitTrap) co.trap = trap;
@@ -131,6 +163,12 @@ void surfaceColors(const Scene& scene, const ShadeInput* in, size_t n, Vec3* out
     const QuantileMap* interior = fit ? &fit->interior : nullptr;
     for (size_t i = 0, j = n; i < n; ++i) {
         iters[i] += counts[i];
+        if (in[i].cut == CUT_NONE && pixel && fit) {
+            const double nu = level.level(in[i].t), whole = std::floor(nu);
+            const auto a = levelFit(scene, int(whole)), b = levelFit(scene, int(whole) + 1);
+            out[i] = glm::mix(orbitColor(sh, value[i], &a->surface), orbitColor(sh, value[i], &b->surface), nu - whole);
+            continue;
+        }
         if (in[i].cut == CUT_NONE) {
             out[i] = orbitColor(sh, value[i], surface);
             continue;

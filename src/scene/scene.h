@@ -16,11 +16,17 @@ enum class Method { Fixed, PostStep, DE, Hybrid };
 enum class Normals { ZBuffer2, ZBuffer4, ZBuffer8, Gradient };
 enum class Filter { Box, Gaussian };
 
+/// fractal.detail (docs/detail.md): fixed iterates n times everywhere (the paper's membership);
+/// pixel takes a real iteration level that follows the pixel footprint along each ray.
+enum class Detail { Fixed, Pixel };
+
 struct FractalParams {
     Algebra algebra = Algebra::Quaternion;  // quaternion | hypercomplex | cquat | commutative
     Vec4 mu{-0.803762, -0.40615, 0, 0};     // the constant, components (1, i, j, k)
     int maxIterations = 8;                  // n: iterations of f before a point counts as inside
     double bailout = 4.0;                   // a point escapes once |q_k| > bailout
+    Detail detail = Detail::Fixed;          // fixed | pixel
+    double detailStrength = 1;              // pixel: levels gained per halving of the footprint
 };
 
 /// Rotations applied to the whole camera frame about the target, in degrees, in the order
@@ -203,6 +209,7 @@ inline constexpr std::array<std::string_view, 3> SHADOWS_NAMES{"none", "hard", "
 inline constexpr std::array<std::string_view, 4> COLORING_NAMES{"flat", "potential", "orbit_trap", "w"};
 inline constexpr std::array<std::string_view, 2> TONE_NAMES{"none", "filmic"};
 inline constexpr std::array<std::string_view, 2> PALETTE_FIT_NAMES{"none", "scene"};
+inline constexpr std::array<std::string_view, 2> DETAIL_NAMES{"fixed", "pixel"};
 inline constexpr std::array<std::string_view, 2> CUT_REMOVE_NAMES{"each", "overlap"};
 inline constexpr std::array<std::string_view, 3> SHUTTER_POSITION_NAMES{"centred", "opening", "closing"};
 
