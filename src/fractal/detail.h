@@ -34,6 +34,10 @@ constexpr double DETAIL_FOOTPRINT = 3 * 2 * 0.36397023426620234 / 720;
 /// halving takes farther out: the flight's structure showed at 2.4 (3 flickered on 1.7% of the
 /// pixels, 1 stayed one flat field; docs/detail.md).
 constexpr double DETAIL_NEAR = 1.4;
+/// Hybrid's certificates on the pixel grid prove escapes within floor(nu(DETAIL_CERT_REACH t))
+/// iterations and are used out to t / 4 (the margin covers float's rounding of the positions):
+/// at 2 (out to t) the shell between that level and the sample's took 15 times fixed's march.
+constexpr double DETAIL_CERT_REACH = 1.3;
 /// The most levels above n a close-up takes (the cost of one sample grows with its level).
 constexpr int DETAIL_HEADROOM = 20;
 

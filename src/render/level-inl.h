@@ -49,14 +49,14 @@ HWY_INLINE V levelAt(D df, const LevelConst<V>& lv, V t) {
 }
 
 /// Hybrid's certificates on the pixel grid: a traced orbit (render/orbit-inl.h, run to
-/// levelIterations) cut after iteration floor(nu(2t)) per lane, so that the backward pass proves
-/// escapes within that many iterations only: every point of a ball of radius t or less about the
-/// sample (its skips are capped there) has a level of at least nu(2t). Returns the active lanes
+/// levelIterations) cut after iteration floor(nu(1.3 t)) per lane, so that the backward pass
+/// proves escapes within that many iterations only: every sample a skip of t / 4 or less passes
+/// (the skips are capped there) has a level of at least nu(1.3 t). Returns the active lanes
 /// that escape within it (outside at their own level, with their certificate).
 template <class D, class V, class M>
 HWY_INLINE M cutTrace(D df, const OrbitConst<V>& c, const LevelConst<V>& lv, V t, M active, int end, float* trace) {
     const size_t N = hn::Lanes(df);
-    const V depth = hn::Floor(levelAt(df, lv, hn::Add(t, t)));
+    const V depth = hn::Floor(levelAt(df, lv, hn::Mul(t, hn::Set(df, float(DETAIL_CERT_REACH)))));
     M early = hn::FirstN(df, 0);
     for (int j = 1; j <= end; ++j) {
         const V r2 = hn::LoadU(df, trace + size_t(j) * N);

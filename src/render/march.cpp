@@ -52,7 +52,8 @@ struct Marcher {
     uint64_t iters = 0;
     CertConst<double> cert = certConst(s.fractal);
     // detail: pixel: membership is at each sample's level; a certificate at t proves escapes
-    // within floor(nu(2t)) iterations and is used out to t, where every level is at least that.
+    // within floor(nu(1.3 t)) iterations and is used out to t / 4, where every level is at least
+    // that (fractal/detail.h: DETAIL_CERT_REACH).
     JuliaConst<double> certC = c;
     std::vector<double> orbit = std::vector<double>(size_t(std::max(s.detail.levelIterations, c.maxIterations)) + 1);
 
@@ -89,11 +90,11 @@ struct Marcher {
             int next = k + 1;
             bool in;
             if (skipEmpty) {
-                if (pixel) certC.maxIterations = int(std::floor(s.detail.level(2 * t)));
+                if (pixel) certC.maxIterations = int(std::floor(s.detail.level(DETAIL_CERT_REACH * t)));
                 double r = ballCertificate<A>(toQ(o + t * d), certC, cert, orbit.data(), in, iters);
                 if (pixel) {
-                    if (in) r = 0, in = inside(t);  // no escape within floor(nu(2t)): the level decides
-                    r = std::min(r, t);
+                    if (in) r = 0, in = inside(t);  // no escape within that depth: the level decides
+                    r = std::min(r, 0.25 * t);
                 }
                 // Samples k+1 .. k+skip-1 lie within (skip - 1) dt < x dt <= the usable radius. On
                 // the pixel grid a radius r covers r / (t + r) of u (E's slope is at most E), less

@@ -222,7 +222,7 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
     const bool pixel = p.detail;
     // The sample at grid position t: E(t) on the pixel grid.
     auto sampleAt = [&](V t) { return pixel ? detailExp2V(df, t) : t; };
-    const V pixelSlack = hn::Set(df, 0x1p-16f);
+    const V pixelSlack = hn::Set(df, 0x1p-16f), quarter = hn::Set(df, 0.25f);
     // Gives idle lanes the next rays, in lane order (takeLanes).
     auto refill = [&](Stream& S) {
         const size_t first = next;
@@ -281,8 +281,8 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
                     // division a sample: its rounding (a few u) is inside perDt's 2^-20.
                     // On the pixel grid a radius r covers r / (t + r) of u (E's slope is at most
                     // E), less the rounding of u (2^-16 t).
-                    // The pixel grid's certificates hold out to t (cutTrace).
-                    const V rad = pixel ? hn::Min(radius[h], ts[h]) : radius[h];
+                    // The pixel grid's certificates hold out to t / 4 (cutTrace).
+                    const V rad = pixel ? hn::Min(radius[h], ts[h] * quarter) : radius[h];
                     const V x = pixel ? (rad - pixelSlack * ts[h]) * st[h].perDt / (ts[h] + rad) : rad * st[h].perDt;
                     skip[h] = hn::IfThenElse(x < zRes, hn::Max(one, hn::Ceil(x)),
                                              hn::IfThenElse(x >= zRes, zRes + one, one));

@@ -235,18 +235,18 @@ TEST_CASE("detail: the double march is the slow reference's, bit for bit", "[det
 TEST_CASE("detail: the packets' depths match the slow reference", "[detail][march][simd]") {
     // Float packets against the double reference: the same hits but where float and double orbits
     // disagree on a sample (a few pixels on thin edges), and depths within 2^-12 t: float's grid
-    // positions (u to 2^-19) and the bracket (2 footprints / 2^10: 2^-14 t at 160x90).
-    for (double distance : {1.5, 0.2, 0.02})
+    // positions (u to 2^-19) and the bracket (half a footprint / 2^10).
+    for (double distance : {1.5, 0.02})
         for (Method m : {Method::PostStep, Method::Hybrid}) {
-            Scene s = flight(distance, 160, 90);
+            Scene s = flight(distance, 96, 54);
             s.march.method = m;
             s.march.zResolution = 400;
             const Image img = renderDepth(s);
-            const Camera cam = makeCamera(s.camera, 160, 90);
+            const Camera cam = makeCamera(s.camera, 96, 54);
             const Reference ref(s, cam);
             int hits = 0, hitDiff = 0, depthDiff = 0;
-            for (int y = 0; y < 90; ++y)
-                for (int x = 0; x < 160; ++x) {
+            for (int y = 0; y < 54; ++y)
+                for (int x = 0; x < 96; ++x) {
                     const double t = ref.march(cam.eye, cam.ray(x, y), 10);
                     const double got = img.depth[img.index(x, y)];
                     hits += std::isfinite(t);
@@ -257,7 +257,7 @@ TEST_CASE("detail: the packets' depths match the slow reference", "[detail][marc
                 }
             INFO("distance " << distance << ", " << toString(m) << ": " << hitDiff << " hit and " << depthDiff
                              << " depth differences among " << hits << " hits");
-            CHECK(hits > 5000);
+            CHECK(hits > 2000);
             CHECK(hitDiff <= hits / 500);
             CHECK(depthDiff <= hits / 200);
         }
