@@ -89,6 +89,9 @@ std::vector<BenchScene> benchScenes(bool quick) {
     flight.camera.up = {0.08068674579706056, 0.9447082377124386, 0.3178301349006087, 0};
     flight.camera.fov = 55;
     v.push_back({"defaults, flythrough.yaml frame 120", flight});
+    Scene detail = close;  // the same close-up with detail that follows the pixel (docs/detail.md)
+    detail.fractal.detail = Detail::Pixel;
+    v.push_back({"defaults, close-up 0.02, detail: pixel", detail});
     if (quick) {
         for (auto& s : v) s.scene.image.width = 320, s.scene.image.height = 180;
         return v;
