@@ -49,20 +49,32 @@ HWY_INLINE V levelAt(D df, const LevelConst<V>& lv, V t) {
 }
 
 /// Hybrid's certificates on the pixel grid: a traced orbit (render/orbit-inl.h, run to
-/// levelIterations) cut after iteration floor(nu(1.3 t)) per lane, so that the backward pass
-/// proves escapes within that many iterations only: every sample a skip of t / 4 or less passes
-/// (the skips are capped there) has a level of at least nu(1.3 t). Returns the active lanes
-/// that escape within it (outside at their own level, with their certificate).
+/// levelIterations) cut per lane after iteration K + 1, K = floor(nu(1.3 t)), so that the
+/// backward pass proves what holds at every sample a skip of t / 4 or less passes (the skips are
+/// capped there), whose levels are at least nu(1.3 t): an escape past the bailout within K
+/// iterations, or past sqrt(B) at K + 1, B = E(lambda(f)) for nu(1.3 t)'s fraction f (the level
+/// test's threshold there, which no nearer sample's exceeds). The backward pass takes the
+/// bailout everywhere, so |q_{K+1}|^2 goes in scaled by bailout^2 / B (rounded down, B up): its
+/// direct certificate is then sqrt(bailout^2 / B) times the one the threshold allows, smaller
+/// and so sound. Returns the active lanes that escape past the bailout within K (outside at
+/// their own level, whatever it is).
 template <class D, class V, class M>
 HWY_INLINE M cutTrace(D df, const OrbitConst<V>& c, const LevelConst<V>& lv, V t, M active, int end, float* trace) {
     const size_t N = hn::Lanes(df);
-    const V depth = hn::Floor(levelAt(df, lv, hn::Mul(t, hn::Set(df, float(DETAIL_CERT_REACH)))));
+    const V nu = levelAt(df, lv, hn::Mul(t, hn::Set(df, float(DETAIL_CERT_REACH))));
+    const V depth = hn::Floor(nu);
+    const V lambda = hn::Add(lv.lmax, hn::Mul(hn::Sub(lv.lb, lv.lmax), hn::Sub(nu, depth)));
+    const V threshold = hn::Mul(detailExp2V(df, lambda), hn::Set(df, float(1 + 0x1p-16)));
+    const V scale = hn::Mul(hn::Div(c.bail2, threshold), hn::Set(df, float(1 - 0x1p-20)));
+    const V last = hn::Add(depth, hn::Set(df, 1.0f));
     M early = hn::FirstN(df, 0);
     for (int j = 1; j <= end; ++j) {
+        const V at = hn::Set(df, float(j));
         const V r2 = hn::LoadU(df, trace + size_t(j) * N);
-        const M keep = hn::Le(hn::Set(df, float(j)), depth);
+        const M keep = hn::Le(at, depth);
         early = hn::Or(early, hn::And(keep, hn::Gt(r2, c.bail2)));
-        hn::StoreU(hn::IfThenElseZero(keep, r2), df, trace + size_t(j) * N);
+        const V kept = hn::IfThenElse(hn::Eq(at, last), hn::Mul(r2, scale), hn::IfThenElseZero(keep, r2));
+        hn::StoreU(kept, df, trace + size_t(j) * N);
     }
     return hn::And(early, active);
 }

@@ -266,6 +266,15 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
             orbits<STREAMS, A, true>(df, deep, at, act, c.goOn2, iterations, tr, o);
             if (pixel)
                 for (int h = 0; h < STREAMS; ++h) o[h].escaped = cutTrace(df, c, lv, ts[h], act[h], o[h].end, tr[h]);
+            if (level) {
+                // detail: pixel: an escape within floor(nu(1.3 t)) iterations (cutTrace) is an
+                // escape at the sample's level. The lanes that did not escape there are decided
+                // at their own level; those outside take the certificate cutTrace left them.
+                M undecided[STREAMS], outside[STREAMS];
+                for (int h = 0; h < STREAMS; ++h) undecided[h] = hn::AndNot(o[h].escaped, st[h].active);
+                levelOrbits<STREAMS, A>(df, c, lv, at, ts, undecided, iterations, outside);
+                for (int h = 0; h < STREAMS; ++h) o[h].escaped = hn::Or(o[h].escaped, outside[h]);
+            }
             // Samples k+1 .. k+skip-1 lie within (skip - 1) dt < x dt <= the usable radius.
             // Written so that inf skips everything and NaN nothing.
             bool anyScanOut = false;
@@ -292,19 +301,6 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
                     const M can = hn::And(hn::And(st[h].relax, x >= one),
                                           hn::And(x < zRes, st[h].k + far <= zRes));
                     reach[h] = hn::IfThenElse(can, far, skip[h]);
-                }
-            }
-            if (level) {
-                // detail: pixel: an escape within floor(nu(2t)) iterations (cutTrace) is an escape
-                // at the sample's level, with its certificate. The lanes that did not escape
-                // there are decided at their own level, and those outside skip nothing.
-                M undecided[STREAMS], outside[STREAMS];
-                for (int h = 0; h < STREAMS; ++h) undecided[h] = hn::AndNot(o[h].escaped, st[h].active);
-                levelOrbits<STREAMS, A>(df, c, lv, at, ts, undecided, iterations, outside);
-                for (int h = 0; h < STREAMS; ++h) {
-                    o[h].escaped = hn::Or(o[h].escaped, outside[h]);
-                    skip[h] = hn::IfThenElse(outside[h], one, skip[h]);
-                    reach[h] = hn::IfThenElse(outside[h], one, reach[h]);
                 }
             }
         } else if (level) {

@@ -267,7 +267,7 @@ TEST_CASE("detail: hybrid is poststep sample for sample at every level", "[detai
     // The certificates iterate the frame's least level: sound at every level a skip passes.
     for (auto alg : test::ALGEBRAS)
         for (int n : {8, 20}) {
-            Scene s = flight(0.05, 96, 54);
+            Scene s = flight(n == 8 ? 1.5 : 0.05, 96, 54);
             s.fractal.algebra = alg;
             s.fractal.maxIterations = n;
             s.march.method = Method::PostStep;
