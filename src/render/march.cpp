@@ -51,10 +51,7 @@ struct Marcher {
     Vec4 o, d;
     uint64_t iters = 0;
     CertConst<double> cert = certConst(s.fractal);
-    // detail: pixel: membership is at each sample's level; a certificate at t proves escapes
-    // within floor(nu(1.3 t)) iterations and is used out to t / 4, where every level is at least
-    // that (fractal/detail.h: DETAIL_CERT_REACH).
-    JuliaConst<double> certC = c;
+    // detail: pixel: membership is at each sample's level; certificates as pixelCertificate says.
     std::vector<double> orbit = std::vector<double>(size_t(std::max(s.detail.levelIterations, c.maxIterations)) + 1);
 
     bool inside(double t) {
@@ -90,12 +87,7 @@ struct Marcher {
             int next = k + 1;
             bool in;
             if (skipEmpty) {
-                if (pixel) certC.maxIterations = int(std::floor(s.detail.level(DETAIL_CERT_REACH * t)));
-                double r = ballCertificate<A>(toQ(o + t * d), certC, cert, orbit.data(), in, iters);
-                if (pixel) {
-                    if (in) r = 0, in = inside(t);  // no escape within that depth: the level decides
-                    r = std::min(r, 0.25 * t);
-                }
+                double r = pixel ? pixelCertificate(t, in) : ballCertificate<A>(toQ(o + t * d), c, cert, orbit.data(), in, iters);
                 // Samples k+1 .. k+skip-1 lie within (skip - 1) dt < x dt <= the usable radius. On
                 // the pixel grid a radius r covers r / (t + r) of u (E's slope is at most E), less
                 // the rounding of u (2^-16 t).
@@ -114,6 +106,38 @@ struct Marcher {
             k = next;
         }
         return miss();
+    }
+
+    // The pixel grid's certificate at t (render/level-inl.h: cutTrace, in double): the orbit to
+    // K + 1, K = floor(nu(1.3 t)), step K + 1 scaled by bailout^2 / B; the radius is used out to
+    // t / 4. `in` receives the membership at t's level.
+    double pixelCertificate(double t, bool& in) {
+        const DetailLevel& dl = s.detail;
+        const double nu = dl.level(DETAIL_CERT_REACH * t), whole = std::floor(nu);
+        const int K = int(whole);
+        const double lambda = dl.lmax + (dl.lb - dl.lmax) * (nu - whole);
+        const double scale = c.bailout2 / (detailExp2(lambda) * (1 + 0x1p-40)) * (1 - 0x1p-40);
+        const double stop2 = c.bailout2 * CERT_GO_ON;
+        Q4<double> q = toQ(o + t * d);
+        orbit[0] = norm2(q);
+        bool escaped = false;
+        int last = 0;
+        for (int j = 1; j <= K + 1; ++j) {
+            q = A::sqr(q) + c.mu;
+            const double r2 = std::min(norm2(q), std::numeric_limits<double>::max());
+            last = j;
+            if (j == K + 1) {
+                orbit[j] = r2 * scale;
+                break;
+            }
+            orbit[j] = r2;
+            if (r2 > c.bailout2) escaped = true;
+            if (escaped && !(r2 <= stop2)) break;
+        }
+        iters += uint64_t(last);
+        in = escaped ? false : inside(t);
+        if (in) return 0;
+        return std::min(certifiedRadius(cert, orbit.data(), last), 0.25 * t);
     }
 
     RayHit sphereTrace(double t0, double t1) {

@@ -280,6 +280,14 @@ TEST_CASE("detail: hybrid is poststep sample for sample at every level", "[detai
             INFO(toString(alg) << ", n = " << n << ": " << hits << " hits");
             CHECK(hits > 500);
             CHECK(hybrid.depth == post.depth);
+            // The double march too (close-ups below float's footprint, --pixel), on a few rows.
+            const Camera cam = makeCamera(s.camera, 96, 54);
+            MarchSetup hs = makeMarchSetup(s), ps = hs;
+            ps.march.method = Method::PostStep;
+            int differ = 0;
+            for (int y = 20; y < 34; y += 2)
+                for (int x = 0; x < 96; x += 2) differ += !(marchRay(hs, cam.eye, cam.ray(x, y)).t == marchRay(ps, cam.eye, cam.ray(x, y)).t);
+            CHECK(differ == 0);
         }
 }
 
