@@ -116,4 +116,3 @@ inline float* traceBuffer(int maxIterations, size_t lanes) {
     if (buf.size() < need) buf.resize(need);
     return buf.data();
 }
-
