@@ -32,7 +32,7 @@ FieldPacket fieldPacket(const FractalParams& f, const CutSet& cuts) {
 
 }  // namespace
 
-ShadingContext::ShadingContext(const Scene& s, const Camera& c)
+ShadingContext::ShadingContext(const Scene& s, const Camera& c, double nearest)
     : scene(s),
       cam(c),
       light(glm::normalize(s.shading.light.direction)),
@@ -42,7 +42,9 @@ ShadingContext::ShadingContext(const Scene& s, const Camera& c)
       exposureScale(std::exp2(s.shading.exposure)),
       cuts(makeCutSet(s.cut)),
       precision(hitPrecision(s, c, makeMarchSetup(s))),
-      lightFill(sceneLightFill(s)) {}
+      lightFill(sceneLightFill(s)),
+      shade(shadingFractal(s, 2.0 * c.tanHalfFov / c.height, nearest)),
+      detail(frameDetail(s, c.eye, 2.0 * c.tanHalfFov / c.height)) {}
 
 namespace {
 
@@ -282,7 +284,7 @@ void lightSurfaces(const SurfaceLook& p, int n, const ShadeInput* in, const Vec3
 
 void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeResult* out) {
     const ShadingParams& sh = ctx.scene.shading;
-    const FieldPacket fp = fieldPacket(ctx.scene.fractal, ctx.cuts);
+    const FieldPacket fp = fieldPacket(ctx.shade, ctx.cuts);
     struct LightUse {
         const LightParams& p;
         const Vec4& dir;
