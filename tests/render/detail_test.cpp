@@ -316,7 +316,8 @@ TEST_CASE("detail: every SIMD target and thread count gives the same frame", "[d
 TEST_CASE("detail: the flight reveals structure and does not flicker", "[detail][closeup]") {
     // The issue's flight, 2 units to 0.008 units from the surface in 120 frames, at 320x180 with
     // detail: pixel: the last frames resolve finer structure (fixed's are one flat field, luma
-    // deviation 1.9) and it holds still from frame to frame: under 0.1% flickering pixels
+    // deviation 1.2; the bound is over 3x that, with room for the light fit's fill, which took
+    // pixel's 8.3 to 6.2 on the merge) and it holds still from frame to frame: under 0.1% flickering pixels
     // (docs/detail.md has the whole flight's figures).
     const int frames = 120;
     auto frame = [&](int k) {
@@ -333,7 +334,7 @@ TEST_CASE("detail: the flight reveals structure and does not flicker", "[detail]
         if (from == 111) {
             const double dev = lumaDeviation(shots.back());
             INFO("luma deviation of frame 119: " << dev);
-            CHECK(dev > 6);
+            CHECK(dev > 4);
         }
     }
 }
