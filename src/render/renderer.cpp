@@ -286,6 +286,7 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
         shadeIters += localIters;
         secondary += localSecondary;
     }, SHADE_TILE);
+    if (refining && opt.onCentre) opt.onCentre(img);
     // More samples where the centres disagree with their neighbours (or everywhere).
     uint64_t refinedCount = 0, blurIters = 0;
     std::atomic<uint64_t> traced{0};

@@ -46,6 +46,10 @@ struct RenderOptions {
     /// still). With it, camera.shutter blurs by the scene's motion (render/blur.h), and the
     /// passes also carry motionVectorChannels().
     std::function<Scene(double)> sceneAt = {};
+    /// With image.samples > 1, called (on the calling thread) once the centre rays are shaded and
+    /// before any pixel is refined: `centre` is then what render() gives at image.samples 1, so
+    /// a caller can show it while the antialiased frame goes on (the studio's first step).
+    std::function<void(const Image& centre)> onCentre = {};
 };
 
 /// The compositing channels render() writes into Image::aux with RenderOptions::passes:

@@ -97,6 +97,48 @@ void guarded(httplib::Response& res, F&& f) {
     }
 }
 
+/// One image of a streamed answer: a line of JSON (its step, size, timings, camera and byte
+/// count), then the PNG's bytes.
+std::string stepPart(const char* step, const ViewImage& v) {
+    std::string part = fmt::format(
+        "{{\"step\":\"{}\",\"bytes\":{},\"size\":\"{}x{}\",\"renderMs\":{:.2f},\"encodeMs\":{:.2f},"
+        "\"iterations\":{},\"camera\":{}}}\n",
+        step, v.png.size(), v.width, v.height, v.renderMs, v.encodeMs, v.iterations, cameraJson(v.camera));
+    part.append(v.png.begin(), v.png.end());
+    return part;
+}
+
+/// quality=steps: the full frame in its two steps, one render and one answer. The counter is
+/// checked before the headers go out (a stale one is still a 400); the render runs as the body
+/// is written: the one-ray-a-pixel image as soon as the render's centre pass is shaded, then
+/// the antialiased one. A view superseded on the way ends the body early (nothing, or the first
+/// step only), and a page gone away cancels the render at the first step.
+void streamSteps(httplib::Response& res, Session& session, const std::string& client, uint64_t gen,
+                 const Scene& scene) {
+    session.claimView(client, gen);
+    res.set_header("X-Gen", std::to_string(gen));
+    res.set_chunked_content_provider(
+        "application/octet-stream", [&session, client, gen, scene](size_t, httplib::DataSink& sink) {
+            try {
+                ViewImage v = session.renderView(client, gen, scene, Session::Quality::Full, [&](const ViewImage& f) {
+                    std::string part = stepPart("first", f);
+                    if (!sink.write(part.data(), part.size())) throw Interrupted();
+                });
+                if (!v.stale) {
+                    std::string part = stepPart("full", v);
+                    if (!sink.write(part.data(), part.size())) return false;
+                }
+            } catch (const InputError&) {
+                // superseded between the headers and the render: an empty answer, as stale
+            } catch (const std::exception& e) {
+                std::string part = "{\"error\":" + jsonString(std::string("error: ") + e.what()) + "}\n";
+                sink.write(part.data(), part.size());
+            }
+            sink.done();
+            return true;
+        });
+}
+
 /// 409: the page asks the user, then sends overwrite=1.
 void askOverwrite(httplib::Response& res, const std::string& name) {
     std::string text = "\"";
@@ -175,8 +217,8 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const Access& acces
             if (client.size() > 64 || client.find_first_not_of(ID_CHARS) != std::string::npos)
                 throw InputError({"request", 0, 0}, "client", "expected up to 64 letters, digits, - or _");
             std::string quality = param(req, "quality");
-            if (quality != "draft" && quality != "first" && quality != "full")
-                throw InputError({"request", 0, 0}, "quality", "expected draft, first or full");
+            if (quality != "draft" && quality != "first" && quality != "full" && quality != "steps")
+                throw InputError({"request", 0, 0}, "quality", "expected draft, first, full or steps");
             Scene scene;
             if (req.has_param("frame")) {
                 scene = session.frameScene(int(number(req, "frame")));
@@ -188,6 +230,10 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const Access& acces
                     applyRequestLine(doc, lines[i].first, lines[i].second, int(i + 1));
                 doc.validate();
                 scene = doc.scene;
+            }
+            if (quality == "steps") {
+                streamSteps(res, session, client, gen, scene);
+                return;
             }
             ViewImage v = session.renderView(client, gen, scene,
                                              quality == "draft"   ? Session::Quality::Draft

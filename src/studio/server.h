@@ -6,12 +6,15 @@
 //   GET  /                          the page (index.html, studio.js, studio.css are embedded)
 //   GET  /api/state                 file names, fps, frames, tracks, key frames, the key registry
 //   GET  /api/scene?frame=N         every key's value at frame N
-//   POST /api/render?gen=G&quality=draft|first|full[&frame=N]
+//   POST /api/render?gen=G&quality=draft|first|full|steps[&frame=N]
 //                                   a PNG (stored, unfiltered) of frame N, or (no frame) of the
 //                                   scene the body's "key=value" lines describe: draft = the
 //                                   --preview draft, first = full size at one ray a pixel (the
 //                                   full frame's first step), full = antialiased; 204 when a
-//                                   newer gen superseded it
+//                                   newer gen superseded it. steps = first and full from one
+//                                   render, streamed: per image a line of JSON ({"step", "bytes",
+//                                   "size", "renderMs", "encodeMs", "iterations", "camera"}) and
+//                                   its PNG; superseded, the answer ends early
 //   POST /api/key?frame=F&interp=I  body "key=value" lines: set keys at frame F
 //   POST /api/key/delete?frame=F, /api/key/move?from=A&to=B, /api/length?fps=R&frames=N
 //   POST /api/save?path=P, /api/open?path=P, /api/video?save=P&output=V[&preview=1]

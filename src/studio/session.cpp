@@ -269,26 +269,29 @@ std::string Session::sceneJson(int frame) {
     return dump({{"frame", frame}, {"values", sceneValues(frameScene(frame))}});
 }
 
-ViewImage Session::renderView(const std::string& client, uint64_t gen, const Scene& scene, Quality quality) {
-    ViewImage v;
-    {
-        std::lock_guard lock(m_genMutex);
-        auto it = m_clients.find(client);
-        if (it == m_clients.end()) {
-            if (m_clients.size() >= 256) {  // forget the client seen longest ago
-                auto oldest = std::min_element(m_clients.begin(), m_clients.end(),
-                                               [](const auto& a, const auto& b) { return a.second.used < b.second.used; });
-                m_clients.erase(oldest);
-            }
-            it = m_clients.emplace(client, Client{}).first;
+void Session::claimView(const std::string& client, uint64_t gen) {
+    std::lock_guard lock(m_genMutex);
+    auto it = m_clients.find(client);
+    if (it == m_clients.end()) {
+        if (m_clients.size() >= 256) {  // forget the client seen longest ago
+            auto oldest = std::min_element(m_clients.begin(), m_clients.end(),
+                                           [](const auto& a, const auto& b) { return a.second.used < b.second.used; });
+            m_clients.erase(oldest);
         }
-        if (gen < it->second.latest)
-            throw InputError({"request", 0, 0}, "gen",
-                             fmt::format("stale counter {}: this page already sent {}", gen, it->second.latest));
-        it->second.latest = gen;
-        it->second.used = ++m_clientUses;
-        if (m_currentCancel && m_currentClient == client) m_currentCancel->store(true);
+        it = m_clients.emplace(client, Client{}).first;
     }
+    if (gen < it->second.latest)
+        throw InputError({"request", 0, 0}, "gen",
+                         fmt::format("stale counter {}: this page already sent {}", gen, it->second.latest));
+    it->second.latest = gen;
+    it->second.used = ++m_clientUses;
+    if (m_currentCancel && m_currentClient == client) m_currentCancel->store(true);
+}
+
+ViewImage Session::renderView(const std::string& client, uint64_t gen, const Scene& scene, Quality quality,
+                              const StepFn& first) {
+    ViewImage v;
+    claimView(client, gen);
     std::lock_guard renderLock(m_renderMutex);
     std::atomic<bool> cancel{false};
     {
@@ -316,7 +319,22 @@ ViewImage Session::renderView(const std::string& client, uint64_t gen, const Sce
     opt.threads = m_threads;
     opt.cancel = &cancel;
     RenderStats st;
+    const Camera camera = makeCamera(s.camera, s.image.width, s.image.height);
     auto t = Clock::now();
+    double stepMs = 0;  // spent handing the first step over, not rendering
+    if (first && quality == Quality::Full)
+        opt.onCentre = [&](const Image& centre) {
+            auto handed = Clock::now();
+            ViewImage f;
+            f.renderMs = msSince(t);
+            f.png = encodePng(centre, 0);
+            f.encodeMs = msSince(handed);
+            f.width = centre.width;
+            f.height = centre.height;
+            f.camera = camera;
+            first(f);
+            stepMs = msSince(handed);
+        };
     Image img;
     try {
         img = render(s, opt, &st);
@@ -324,7 +342,7 @@ ViewImage Session::renderView(const std::string& client, uint64_t gen, const Sce
         v.stale = true;
         return v;
     }
-    v.renderMs = msSince(t);
+    v.renderMs = msSince(t) - stepMs;
     t = Clock::now();
     // Stored, unfiltered PNG: on loopback the bytes cost less than deflating them (and the
     // page decodes it in about a millisecond).
@@ -333,7 +351,7 @@ ViewImage Session::renderView(const std::string& client, uint64_t gen, const Sce
     v.width = img.width;
     v.height = img.height;
     v.iterations = st.iterations;
-    v.camera = makeCamera(s.camera, s.image.width, s.image.height);
+    v.camera = camera;
     return v;
 }
 

@@ -62,7 +62,18 @@ class Session {
     /// (InputError): a reload or a second tab starts its own count and draws at once.
     /// The view comes in steps: Draft (previewScene), First (full size, one ray a pixel), Full.
     enum class Quality { Draft, First, Full };
-    ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, Quality quality);
+    /// With `first`, a Full view with image.samples > 1 hands over its first step as soon as
+    /// its own centre pass is shaded (what First gives), and then goes on to the antialiased
+    /// image in the same render: the one-ray-a-pixel pass is not traced twice. `first` runs on
+    /// the rendering thread, the render waiting; an Interrupted it throws cancels the render.
+    using StepFn = std::function<void(const ViewImage&)>;
+    ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, Quality quality,
+                         const StepFn& first = {});
+    /// renderView's first half, which never waits: refuses a counter older than the client's
+    /// latest (InputError), makes it the latest and cancels the client's render in progress.
+    /// A streamed answer calls it before its headers go out; renderView's own call then changes
+    /// nothing, unless a newer request came meanwhile.
+    void claimView(const std::string& client, uint64_t generation);
     ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, bool draft) {
         return renderView(client, generation, scene, draft ? Quality::Draft : Quality::Full);
     }

@@ -115,6 +115,17 @@ def http(url, method="GET", body=None):
         return e.code, e.read()
 
 
+def split_steps(body):
+    """The images of a quality=steps answer: [(head, png)], each a line of JSON and its bytes."""
+    parts = []
+    while body:
+        nl = body.index(b"\n")
+        head = json.loads(body[:nl])
+        parts.append((head, body[nl + 1 : nl + 1 + head["bytes"]]))
+        body = body[nl + 1 + head["bytes"] :]
+    return parts
+
+
 TIMELINE = """# the studio browser test's timeline
 fps: 10
 frames: 20
@@ -238,6 +249,17 @@ def main():
         check(status == 413, "a 1 MiB request body is refused (413)")
         check(http(base + "/api/state?%s&x=%s" % (t, "a" * 9000))[0] == 414, "a 9 KB URL is refused (414)")
         check(http(base + "/files?%s&path=orbit.yaml" % t)[0] == 403, "a timeline is not served (only videos, stills, sound)")
+
+        # ---- the full frame in steps: one render streams the one-sample image, then the antialiased one ----
+        render = base + "/api/render?%s&client=steps&frame=3&gen=%d&quality=%s"
+        _, first = http(render % (t, 1, "first"), "POST", b"")
+        _, full = http(render % (t, 2, "full"), "POST", b"")
+        status, body = http(render % (t, 3, "steps"), "POST", b"")
+        parts = split_steps(body)
+        check(status == 200 and [head["step"] for head, _ in parts] == ["first", "full"]
+              and parts[0][1] == first and parts[1][1] == full and first != full,
+              "quality=steps streams the one-sample view, then the antialiased one, each the PNG its own quality gives")
+        check(http(render % (t, 2, "steps"), "POST", b"")[0] == 400, "a stale counter is refused before the stream starts (400)")
 
         # ---- the page in Chromium ----
         driver = start_chrome(binaries, (1400, 900), capabilities={"goog:loggingPrefs": {"browser": "ALL"}})

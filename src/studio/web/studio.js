@@ -142,6 +142,56 @@ async function fetchView(gen, quality, signal) {
   return res.blob();
 }
 
+/// The full frame's two steps in one streamed answer (quality=steps): each image is a line of
+/// JSON (step, bytes, timings, camera) and then its PNG's bytes. onImage(head, blob) runs as
+/// each arrives; the antialiased image comes from the same render as the first step, whose
+/// one-ray-a-pixel pass it goes on from. Ends early (without an error) when superseded.
+async function fetchSteps(gen, signal, onImage) {
+  const query = `client=${CLIENT}&gen=${gen}&quality=steps` + (studio.fromFrame ? `&frame=${studio.frame}` : "");
+  let res;
+  try {
+    res = await api("/api/render?" + query, {
+      method: "POST", body: studio.fromFrame ? "" : sceneLines(), signal,
+      headers: { "Content-Type": "text/plain" },
+    });
+  } catch (e) {
+    if (e.status === 400 && /stale counter/.test(e.message)) return;  // overtaken on the way
+    throw e;
+  }
+  if (res.status === 204) return;
+  const reader = res.body.getReader();
+  let line = [], head = null, png = null, got = 0;
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done) return;
+    for (let i = 0; i < value.length;) {
+      if (!head) {
+        const nl = value.indexOf(10, i);
+        line.push(value.subarray(i, nl < 0 ? value.length : nl));
+        if (nl < 0) break;
+        i = nl + 1;
+        const text = new Uint8Array(line.reduce((n, a) => n + a.length, 0));
+        line.reduce((at, a) => (text.set(a, at), at + a.length), 0);
+        head = JSON.parse(new TextDecoder().decode(text));
+        line = [];
+        if (head.error) throw new Error(head.error);
+        png = new Uint8Array(head.bytes);
+        got = 0;
+      }
+      const n = Math.min(png.length - got, value.length - i);
+      png.set(value.subarray(i, i + n), got);
+      got += n;
+      i += n;
+      if (got === png.length) {
+        if (head.camera) studio.camera = head.camera;
+        studio.lastStats[head.step] = { render: head.renderMs, encode: head.encodeMs, size: head.size };
+        onImage(head, new Blob([png], { type: "image/png" }));
+        head = null;
+      }
+    }
+  }
+}
+
 const DRAFT_PATIENCE_MS = 250;  // a draft slower than this is abandoned for a newer view
 
 /// Asks for the view to be redrawn: a draft first, then the full frame. A draft in flight is
@@ -185,27 +235,35 @@ async function pump() {
       let tBlob = performance.now();
       if (draft && (await drawBlob(draft, gen, false))) record("draft", t0, tRequest, tBlob);
       showStats();
-      // The full frame comes in two steps: one ray a pixel first, then antialiased.
-      const steps = Number(studio.values["image.samples"]) > 1 ? ["first", "full"] : ["full"];
-      for (const quality of steps) {
-        if (studio.pending) break;
-        const controller = new AbortController();
-        studio.fullController = controller;
-        tRequest = performance.now();
-        let full = null;
-        try {
-          full = await fetchView(gen, quality, controller.signal);
-        } catch (e) {
-          if (e.name !== "AbortError") throw e;
-        }
-        studio.fullController = null;
-        tBlob = performance.now();
-        if (full && !studio.pending && (await drawBlob(full, gen, true, quality === "full"))) {
-          record(quality, t0, tRequest, tBlob);
+      // The full frame comes in two steps, one ray a pixel first, then antialiased: one render
+      // on the server, streamed in one answer, each image drawn as it arrives.
+      if (studio.pending) continue;
+      const controller = new AbortController();
+      studio.fullController = controller;
+      const tFull = performance.now();
+      let drawn = Promise.resolve();
+      const show = async (quality, blob, tGot) => {
+        if (!studio.pending && (await drawBlob(blob, gen, true, quality === "full"))) {
+          record(quality, t0, tFull, tGot);
           if (quality === "full") document.body.dataset.renderedGen = String(gen);
         }
         showStats();
+      };
+      try {
+        if (Number(studio.values["image.samples"]) > 1) {
+          await fetchSteps(gen, controller.signal, (head, blob) => {
+            const tGot = performance.now();
+            drawn = drawn.then(() => show(head.step, blob, tGot));
+          });
+        } else {
+          const full = await fetchView(gen, "full", controller.signal);
+          if (full) drawn = show("full", full, performance.now());
+        }
+      } catch (e) {
+        if (e.name !== "AbortError") throw e;
       }
+      studio.fullController = null;
+      await drawn;
     }
   } catch (e) {
     studio.pending = null;

@@ -1,0 +1,50 @@
+// The studio's full frame in steps from one render (Session::renderView with a first-step
+// callback, what /api/render?quality=steps streams): the first step is the one-ray-a-pixel
+// view, the second the antialiased one, and the centre pass is traced once, not twice.
+
+#include <catch2/catch.hpp>
+
+#include "core/error.h"
+#include "studio/session.h"
+#include "util.h"
+
+using namespace j4d;
+using namespace j4d::studio;
+
+TEST_CASE("a full view in steps hands over the one-sample view and renders its centre pass once", "[studio]") {
+    test::TempDir dir("studio-steps");
+    test::writeText(dir / "t.yaml",
+                    "fps: 10\nframes: 10\nfractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 64, height: 36, samples: 4}\n"
+                    "tracks:\n  camera.rotate.xw:\n    - {frame: 0, value: 0}\n    - {frame: 9, value: 90}\n");
+    Session session(dir.path, dir / "t.yaml", J4D_BINARY, 2);
+    const Scene scene = session.frameScene(4);
+    const ViewImage first = session.renderView("page", 1, scene, Session::Quality::First);
+    const ViewImage full = session.renderView("page", 2, scene, Session::Quality::Full);
+
+    std::vector<ViewImage> steps;
+    const ViewImage last = session.renderView("page", 3, scene, Session::Quality::Full,
+                                              [&](const ViewImage& step) { steps.push_back(step); });
+    REQUIRE_FALSE(last.stale);
+    REQUIRE(steps.size() == 1);
+    CHECK(steps[0].png == first.png);
+    CHECK(steps[0].width == 64);
+    CHECK(steps[0].height == 36);
+    CHECK(last.png == full.png);
+    CHECK(first.png != full.png);
+    // One render: what a full view alone costs, against both views one after the other before.
+    CHECK(last.iterations == full.iterations);
+    CHECK(last.iterations < first.iterations + full.iterations);
+
+    // A step handed to a page that went away stops the render there; the view is stale.
+    const ViewImage gone = session.renderView("page", 4, scene, Session::Quality::Full,
+                                              [](const ViewImage&) { throw Interrupted(); });
+    CHECK(gone.stale);
+    // The counter is claimed before the answer starts: an older one is refused then, and a
+    // claimed one may render afterwards (a stream's render starts after its headers went out).
+    CHECK_THROWS_AS(session.claimView("page", 3), InputError);
+    session.claimView("page", 5);
+    CHECK_FALSE(session.renderView("page", 5, scene, Session::Quality::Draft).stale);
+    // Another page's counter is its own.
+    session.claimView("other", 1);
+    CHECK_THROWS_AS(session.renderView("page", 4, scene, Session::Quality::Full), InputError);
+}
