@@ -5,6 +5,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <algorithm>
 #include <deque>
 #include <fcntl.h>
 #include <map>
@@ -13,6 +14,7 @@
 #include <netinet/tcp.h>
 #include <poll.h>
 #include <string>
+#include <sys/eventfd.h>
 #include <sys/socket.h>
 #include <thread>
 #include <unistd.h>
@@ -170,11 +172,13 @@ struct GuardedServer::Impl {
     ConnectionLimits lim;
     int wake[2] = {-1, -1};
 
-    /// A worker thread; an idle one waits on its own condition for a connection.
+    /// A worker thread; an idle one waits on its own condition for a connection, a lingering one
+    /// on the connection it answered and on `preempt` (an eventfd).
     struct Worker {
         std::condition_variable wake;
         std::unique_ptr<Conn> job;
         std::thread thread;
+        int preempt = -1;
     };
 
     std::mutex mutex;  // guards everything below
@@ -182,6 +186,7 @@ struct GuardedServer::Impl {
     // The most recently idle worker takes the next request: a page's requests one after another
     // keep landing on one warm thread (a cold one spent ~20 ms more on its first render).
     std::vector<Worker*> idle;
+    std::vector<Worker*> lingering;  // waiting on the connection they answered
     std::map<std::string, int> perPeer;
     int open = 0;
     std::vector<std::unique_ptr<Conn>> incoming;  // to the loop
@@ -195,6 +200,8 @@ struct GuardedServer::Impl {
         loop = std::thread([this] { pollLoop(); });
         for (int i = 0; i < lim.workers; ++i) {
             Worker* w = workers.emplace_back(std::make_unique<Worker>()).get();
+            w->preempt = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+            if (w->preempt < 0) throw std::runtime_error("eventfd failed");
             w->thread = std::thread([this, w] { work(*w); });
         }
     }
@@ -313,10 +320,20 @@ struct GuardedServer::Impl {
         for (auto& c : conns) close(std::move(c));
     }
 
+    static void signal(int fd) {
+        uint64_t one = 1;
+        (void)!::write(fd, &one, sizeof one);
+    }
+
     void dispatch(std::unique_ptr<Conn> c) {
         std::lock_guard lock(mutex);
         if (idle.empty()) {
             ready.push_back(std::move(c));
+            // A worker lingering on a quiet connection gives it back and takes this one.
+            if (!lingering.empty()) {
+                signal(lingering.back()->preempt);
+                lingering.pop_back();
+            }
             return;
         }
         Worker* w = idle.back();
@@ -325,10 +342,73 @@ struct GuardedServer::Impl {
         w->wake.notify_one();
     }
 
-    void work(Worker& self) {
+    /// After answering on `c` (kept alive): waits on it for its next request, which the page
+    /// often sends at once, and returns it when whole; otherwise gives it back to the loop (after
+    /// lingerMs, when another request waits for a worker, or when a refusal drains it) or closes
+    /// it, and returns null. Bytes are judged as the loop judges them (advance).
+    std::unique_ptr<Conn> linger(Worker& self, std::unique_ptr<Conn> c) {
+        if (advance(*c)) return c;  // already here (pipelined)
+        uint64_t drained;
+        while (::read(self.preempt, &drained, sizeof drained) > 0) {
+        }
+        {
+            std::lock_guard lock(mutex);
+            if (c->draining || stopping || !ready.empty() || lim.lingerMs <= 0)
+                incoming.push_back(std::move(c));
+            else
+                lingering.push_back(&self);
+        }
+        if (!c) {
+            poke();
+            return nullptr;
+        }
+        const auto until = std::min(c->deadline, Clock::now() + std::chrono::milliseconds(lim.lingerMs));
+        bool whole = false, gone = false;
+        char chunk[16384];
         for (;;) {
-            std::unique_ptr<Conn> c;
-            {
+            auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
+            if (ms < 0) break;
+            pollfd p[2] = {{c->fd, POLLIN, 0}, {self.preempt, POLLIN, 0}};
+            int n = ::poll(p, 2, int(ms) + 1);
+            if (n < 0 && errno != EINTR) break;
+            if (n <= 0) continue;
+            if (p[1].revents) break;  // preempted, or stopping
+            if (p[0].revents & (POLLIN | POLLHUP | POLLERR)) {
+                ssize_t got = ::recv(c->fd, chunk, sizeof chunk, MSG_DONTWAIT);
+                if (got == 0 || (got < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) {
+                    gone = true;
+                    break;
+                }
+                if (got > 0) {
+                    c->buf.append(chunk, size_t(got));
+                    if (advance(*c)) {
+                        whole = true;
+                        break;
+                    }
+                    if (c->draining) break;
+                }
+            }
+        }
+        bool stop;
+        {
+            std::lock_guard lock(mutex);
+            lingering.erase(std::remove(lingering.begin(), lingering.end(), &self), lingering.end());
+            stop = stopping;
+            if (!whole && !gone && !stop) incoming.push_back(std::move(c));
+        }
+        if (gone || stop) {
+            close(std::move(c));
+            return nullptr;
+        }
+        if (whole) return c;
+        poke();
+        return nullptr;
+    }
+
+    void work(Worker& self) {
+        std::unique_ptr<Conn> c;  // a request in hand, from linger()
+        for (;;) {
+            if (!c) {
                 std::unique_lock lock(mutex);
                 if (!stopping && ready.empty()) {
                     idle.push_back(&self);
@@ -363,11 +443,7 @@ struct GuardedServer::Impl {
                 close(std::move(c));
                 continue;
             }
-            {
-                std::lock_guard lock(mutex);
-                incoming.push_back(std::move(c));
-            }
-            poke();
+            c = linger(self, std::move(c));
         }
     }
 
@@ -407,7 +483,10 @@ struct GuardedServer::Impl {
         }
         {
             std::lock_guard lock(mutex);
-            for (auto& w : workers) w->wake.notify_one();
+            for (auto& w : workers) {
+                w->wake.notify_one();
+                signal(w->preempt);
+            }
         }
         poke();
         if (loop.joinable()) loop.join();
@@ -424,6 +503,7 @@ struct GuardedServer::Impl {
             ready.clear();
             idle.clear();
         }
+        for (auto& w : workers) ::close(w->preempt);
         workers.clear();
         for (auto& c : rest) close(std::move(c));
         ::close(wake[0]);

@@ -5,7 +5,10 @@
 // every few seconds held every worker, and 32 MB of headers were buffered whole. Here a request
 // (head and body) is read by the loop under a deadline and byte bounds, and only a whole request
 // reaches a worker, so a slow or huge client costs one socket, never a worker. Each limit is
-// answered at once with its status: 431, 413, 408, 411, 503.
+// answered at once with its status: 431, 413, 408, 411, 503. The worker that answered a request
+// waits on that connection for its next one a while (a page's draft is followed at once by its
+// full frame), which spares the hand-off through the loop; it gives the connection back as soon
+// as another request waits for a worker.
 
 #include <httplib.h>
 #include <memory>
@@ -20,6 +23,7 @@ struct ConnectionLimits {
     int workers = 8;                  // threads answering whole requests
     int requestMs = 10000;            // from a request's first byte to its last (408)
     int idleMs = 5000;                // a kept-alive connection waiting for its next request
+    int lingerMs = 2000;              // the worker that answered waits this long for the next one
 };
 
 class GuardedServer : public httplib::Server {

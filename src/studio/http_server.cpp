@@ -100,11 +100,13 @@ void guarded(httplib::Response& res, F&& f) {
 /// One image of a streamed answer: a line of JSON (its step, size, timings, camera and byte
 /// count), then the PNG's bytes.
 std::string stepPart(const char* step, const ViewImage& v) {
+    const auto& bytes = v.rgba.empty() ? v.png : v.rgba;
     std::string part = fmt::format(
-        "{{\"step\":\"{}\",\"bytes\":{},\"size\":\"{}x{}\",\"renderMs\":{:.2f},\"encodeMs\":{:.2f},"
-        "\"iterations\":{},\"camera\":{}}}\n",
-        step, v.png.size(), v.width, v.height, v.renderMs, v.encodeMs, v.iterations, cameraJson(v.camera));
-    part.append(v.png.begin(), v.png.end());
+        "{{\"step\":\"{}\",\"format\":\"{}\",\"bytes\":{},\"size\":\"{}x{}\",\"renderMs\":{:.2f},"
+        "\"encodeMs\":{:.2f},\"iterations\":{},\"camera\":{}}}\n",
+        step, v.rgba.empty() ? "png" : "rgba", bytes.size(), v.width, v.height, v.renderMs, v.encodeMs,
+        v.iterations, cameraJson(v.camera));
+    part.append(bytes.begin(), bytes.end());
     return part;
 }
 
@@ -114,16 +116,17 @@ std::string stepPart(const char* step, const ViewImage& v) {
 /// the antialiased one. A view superseded on the way ends the body early (nothing, or the first
 /// step only), and a page gone away cancels the render at the first step.
 void streamSteps(httplib::Response& res, Session& session, const std::string& client, uint64_t gen,
-                 const Scene& scene) {
+                 const Scene& scene, Session::Encoding encoding) {
     session.claimView(client, gen);
     res.set_header("X-Gen", std::to_string(gen));
     res.set_chunked_content_provider(
-        "application/octet-stream", [&session, client, gen, scene](size_t, httplib::DataSink& sink) {
+        "application/octet-stream", [&session, client, gen, scene, encoding](size_t, httplib::DataSink& sink) {
             try {
-                ViewImage v = session.renderView(client, gen, scene, Session::Quality::Full, [&](const ViewImage& f) {
+                auto first = [&](const ViewImage& f) {
                     std::string part = stepPart("first", f);
                     if (!sink.write(part.data(), part.size())) throw Interrupted();
-                });
+                };
+                ViewImage v = session.renderView(client, gen, scene, Session::Quality::Full, first, encoding);
                 if (!v.stale) {
                     std::string part = stepPart("full", v);
                     if (!sink.write(part.data(), part.size())) return false;
@@ -231,8 +234,12 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const Access& acces
                 doc.validate();
                 scene = doc.scene;
             }
+            const std::string format = param(req, "format", false);
+            if (!format.empty() && format != "png" && format != "rgba")
+                throw InputError({"request", 0, 0}, "format", "expected png or rgba");
             if (quality == "steps") {
-                streamSteps(res, session, client, gen, scene);
+                streamSteps(res, session, client, gen, scene,
+                            format == "rgba" ? Session::Encoding::Rgba : Session::Encoding::Png);
                 return;
             }
             ViewImage v = session.renderView(client, gen, scene,

@@ -69,6 +69,23 @@ const char* kindName(ParamKind k) {
     return "number";
 }
 
+/// The image's bytes for the page. A PNG is stored, unfiltered: on loopback the bytes cost less
+/// than deflating them. The raw pixels are the PNG's bytes (the same dithered sRGB) with alpha.
+void encodeView(const Image& img, Session::Encoding encoding, ViewImage& v) {
+    if (encoding == Session::Encoding::Png) {
+        v.png = encodePng(img, 0);
+        return;
+    }
+    thread_local std::vector<unsigned char> rgb;
+    toSrgb8(img, rgb);
+    const size_t n = size_t(img.width) * size_t(img.height);
+    v.rgba.resize(n * 4);
+    for (size_t i = 0; i < n; ++i) {
+        std::copy_n(&rgb[i * 3], 3, &v.rgba[i * 4]);
+        v.rgba[i * 4 + 3] = 255;
+    }
+}
+
 }  // namespace
 
 std::string jsonString(const std::string& s) {
@@ -289,7 +306,7 @@ void Session::claimView(const std::string& client, uint64_t gen) {
 }
 
 ViewImage Session::renderView(const std::string& client, uint64_t gen, const Scene& scene, Quality quality,
-                              const StepFn& first) {
+                              const StepFn& first, Encoding encoding) {
     ViewImage v;
     claimView(client, gen);
     std::lock_guard renderLock(m_renderMutex);
@@ -327,7 +344,7 @@ ViewImage Session::renderView(const std::string& client, uint64_t gen, const Sce
             auto handed = Clock::now();
             ViewImage f;
             f.renderMs = msSince(t);
-            f.png = encodePng(centre, 0);
+            encodeView(centre, encoding, f);
             f.encodeMs = msSince(handed);
             f.width = centre.width;
             f.height = centre.height;
@@ -344,9 +361,7 @@ ViewImage Session::renderView(const std::string& client, uint64_t gen, const Sce
     }
     v.renderMs = msSince(t) - stepMs;
     t = Clock::now();
-    // Stored, unfiltered PNG: on loopback the bytes cost less than deflating them (and the
-    // page decodes it in about a millisecond).
-    v.png = encodePng(img, 0);
+    encodeView(img, encoding, v);
     v.encodeMs = msSince(t);
     v.width = img.width;
     v.height = img.height;

@@ -28,7 +28,8 @@ namespace j4d::studio {
 /// One rendered view for the page.
 struct ViewImage {
     bool stale = false;  // a newer request superseded it (nothing rendered or sent)
-    std::vector<unsigned char> png;
+    std::vector<unsigned char> png;   // a stored PNG, or (Encoding::Rgba) the bytes below
+    std::vector<unsigned char> rgba;  // 8-bit sRGB as the PNG holds it, alpha 255: the canvas's own pixels
     int width = 0, height = 0;
     double renderMs = 0, encodeMs = 0;
     uint64_t iterations = 0;
@@ -67,8 +68,11 @@ class Session {
     /// image in the same render: the one-ray-a-pixel pass is not traced twice. `first` runs on
     /// the rendering thread, the render waiting; an Interrupted it throws cancels the render.
     using StepFn = std::function<void(const ViewImage&)>;
+    /// Png: a stored PNG (createImageBitmap decodes it); Rgba: the pixels themselves, which the
+    /// page puts on the canvas with no decode and no blob (putImageData).
+    enum class Encoding { Png, Rgba };
     ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, Quality quality,
-                         const StepFn& first = {});
+                         const StepFn& first = {}, Encoding encoding = Encoding::Png);
     /// renderView's first half, which never waits: refuses a counter older than the client's
     /// latest (InputError), makes it the latest and cancels the client's render in progress.
     /// A streamed answer calls it before its headers go out; renderView's own call then changes

@@ -260,6 +260,16 @@ def main():
               and parts[0][1] == first and parts[1][1] == full and first != full,
               "quality=steps streams the one-sample view, then the antialiased one, each the PNG its own quality gives")
         check(http(render % (t, 2, "steps"), "POST", b"")[0] == 400, "a stale counter is refused before the stream starts (400)")
+        status, body = http(render % (t, 4, "steps") + "&format=rgba", "POST", b"")
+        raw = split_steps(body)
+        for (head, pixels), (_, png) in zip(raw, parts):
+            with open(os.path.join(work, "step.png"), "wb") as f:
+                f.write(png)
+            w, h, rgb = png_rgb(os.path.join(work, "step.png"))
+            check(head["format"] == "rgba" and head["size"] == "%dx%d" % (w, h) and pixels[3::4] == b"\xff" * (w * h)
+                  and bytes(b for i, b in enumerate(pixels) if i % 4 != 3) == rgb,
+                  "format=rgba streams the %s step's own pixels: the PNG's bytes, opaque" % head["step"])
+        check(len(raw) == 2, "format=rgba streams both steps")
 
         # ---- the page in Chromium ----
         driver = start_chrome(binaries, (1400, 900), capabilities={"goog:loggingPrefs": {"browser": "ALL"}})

@@ -13,7 +13,8 @@ hostile requests are sent as written); every case is reported, and the run fails
   - a timeline's quoted `"scene":` to an outside file or an outside FIFO, and `audio:` outside,
     are refused on the parsed value with one message that does not tell whether the file exists;
     a FIFO inside the folder is refused at once, not waited on;
-  - 16 slow connections (a header line every 0.3 s) do not delay a real request past 1 s;
+  - 16 slow connections (a header line every 0.3 s) do not delay a real request past 1 s, nor do
+    12 kept-alive connections whose workers linger on them for their next request;
   - 4 connections of 32 MB headers get 431 and the server does not grow by their size;
   - Content-Length: 10^12 gets 413 within 1 s; more than 32 connections from one address: 503;
   - a second video job waits in the queue while the first runs, and both can be cancelled;
@@ -273,6 +274,33 @@ def case_slow_clients(srv, folder):
             s.close()
 
 
+def case_lingering_workers(srv, folder):
+    # The worker that answered a kept-alive connection waits on it for its next request (2 s);
+    # 12 such connections (more than the 8 workers) must not keep a new one waiting for a worker.
+    socks = []
+    try:
+        worst = 0
+        for _ in range(12):
+            t0 = time.monotonic()
+            s = srv.connect()
+            s.sendall(("GET /api/state?token=%s HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n" % srv.token).encode())
+            assert read_response(s)[0] == 200, "a kept-alive request"
+            worst = max(worst, time.monotonic() - t0)
+            socks.append(s)
+        for _ in range(3):
+            status, _, _, dt = srv.request("GET", "/api/state")
+            assert status == 200, "a request beside 12 lingering connections: %d" % status
+            worst = max(worst, dt)
+        assert worst < 1.0, "a request beside 12 lingering connections took %.2f s" % worst
+        # and a lingering connection still answers its own next request
+        socks[-1].sendall(("GET /api/state?token=%s HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n" % srv.token).encode())
+        assert read_response(socks[-1])[0] == 200, "the next request on a lingering connection"
+        print("  a request beside 12 lingering connections: %.0f ms at worst" % (worst * 1000))
+    finally:
+        for s in socks:
+            s.close()
+
+
 def case_huge_headers(srv, folder):
     before = srv.rss_kb()
     line = b"X-Pad: " + b"a" * 8000 + b"\r\n"
@@ -422,7 +450,7 @@ def case_editor_endpoints(srv, folder):
 
 
 CASES = [case_foreign_host, case_foreign_origin, case_cookie, case_dotfiles, case_quoted_scene, case_fifo_scene,
-         case_outside_audio, case_slow_clients, case_huge_headers, case_content_length, case_connection_cap,
+         case_outside_audio, case_slow_clients, case_lingering_workers, case_huge_headers, case_content_length, case_connection_cap,
          case_video_queue, case_editor_endpoints]
 
 

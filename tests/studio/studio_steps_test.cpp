@@ -5,6 +5,8 @@
 #include <catch2/catch.hpp>
 
 #include "core/error.h"
+#include "io/image_memory.h"
+#include "render/renderer.h"
 #include "studio/session.h"
 #include "util.h"
 
@@ -34,6 +36,25 @@ TEST_CASE("a full view in steps hands over the one-sample view and renders its c
     // One render: what a full view alone costs, against both views one after the other before.
     CHECK(last.iterations == full.iterations);
     CHECK(last.iterations < first.iterations + full.iterations);
+
+    // The raw pixels (what the page puts on its canvas) are the PNG's bytes with alpha 255.
+    std::vector<ViewImage> raw;
+    const ViewImage rawLast = session.renderView(
+        "page", 3, scene, Session::Quality::Full, [&](const ViewImage& step) { raw.push_back(step); },
+        Session::Encoding::Rgba);
+    REQUIRE(raw.size() == 1);
+    Scene one = scene;
+    one.image.samples = 1;
+    for (const auto& [view, image] : {std::pair{raw[0], render(one)}, std::pair{rawLast, render(scene)}}) {
+        REQUIRE(view.png.empty());
+        const std::vector<unsigned char> rgb = toSrgb8(image);
+        REQUIRE(view.rgba.size() == rgb.size() / 3 * 4);
+        bool same = true;
+        for (size_t i = 0; i < rgb.size() / 3; ++i)
+            same = same && std::equal(&rgb[i * 3], &rgb[i * 3 + 3], &view.rgba[i * 4]) && view.rgba[i * 4 + 3] == 255;
+        CHECK(same);
+    }
+    CHECK(encodePng(render(one), 0) == first.png);
 
     // A step handed to a page that went away stops the render there; the view is stale.
     const ViewImage gone = session.renderView("page", 4, scene, Session::Quality::Full,

@@ -142,12 +142,29 @@ async function fetchView(gen, quality, signal) {
   return res.blob();
 }
 
-/// The full frame's two steps in one streamed answer (quality=steps): each image is a line of
-/// JSON (step, bytes, timings, camera) and then its PNG's bytes. onImage(head, blob) runs as
-/// each arrives; the antialiased image comes from the same render as the first step, whose
-/// one-ray-a-pixel pass it goes on from. Ends early (without an error) when superseded.
+/// Puts a full-size image's own pixels (RGBA, from a steps answer) on the canvas: no decode, no
+/// blob. Same rules as drawBlob.
+function drawPixels(head, bytes, gen, final) {
+  if (gen < studio.drawnGen || (gen === studio.drawnGen && studio.drawnFull === gen)) return false;
+  const [w, h] = head.size.split("x").map(Number);
+  const canvas = $("canvas");
+  if (canvas.width !== w || canvas.height !== h) {
+    canvas.width = w;
+    canvas.height = h;
+  }
+  canvas.getContext("2d", { alpha: false }).putImageData(new ImageData(new Uint8ClampedArray(bytes.buffer), w, h), 0, 0);
+  studio.drawnGen = gen;
+  studio.draws++;
+  if (final) studio.drawnFull = gen;
+  return true;
+}
+
+/// The full frame's two steps in one streamed answer (quality=steps, format=rgba): each image is
+/// a line of JSON (step, format, bytes, size, timings, camera) and then its pixels. onImage(head,
+/// bytes) runs as each arrives; the antialiased image comes from the same render as the first
+/// step, whose one-ray-a-pixel pass it goes on from. Ends early (no error) when superseded.
 async function fetchSteps(gen, signal, onImage) {
-  const query = `client=${CLIENT}&gen=${gen}&quality=steps` + (studio.fromFrame ? `&frame=${studio.frame}` : "");
+  const query = `client=${CLIENT}&gen=${gen}&quality=steps&format=rgba` + (studio.fromFrame ? `&frame=${studio.frame}` : "");
   let res;
   try {
     res = await api("/api/render?" + query, {
@@ -185,7 +202,7 @@ async function fetchSteps(gen, signal, onImage) {
       if (got === png.length) {
         if (head.camera) studio.camera = head.camera;
         studio.lastStats[head.step] = { render: head.renderMs, encode: head.encodeMs, size: head.size };
-        onImage(head, new Blob([png], { type: "image/png" }));
+        onImage(head, png);
         head = null;
       }
     }
@@ -241,29 +258,26 @@ async function pump() {
       const controller = new AbortController();
       studio.fullController = controller;
       const tFull = performance.now();
-      let drawn = Promise.resolve();
-      const show = async (quality, blob, tGot) => {
-        if (!studio.pending && (await drawBlob(blob, gen, true, quality === "full"))) {
-          record(quality, t0, tFull, tGot);
-          if (quality === "full") document.body.dataset.renderedGen = String(gen);
-        }
+      const shown = (quality, tGot) => {
+        record(quality, t0, tFull, tGot);
+        if (quality === "full") document.body.dataset.renderedGen = String(gen);
         showStats();
       };
       try {
         if (Number(studio.values["image.samples"]) > 1) {
-          await fetchSteps(gen, controller.signal, (head, blob) => {
+          await fetchSteps(gen, controller.signal, (head, bytes) => {
             const tGot = performance.now();
-            drawn = drawn.then(() => show(head.step, blob, tGot));
+            if (!studio.pending && drawPixels(head, bytes, gen, head.step === "full")) shown(head.step, tGot);
           });
         } else {
           const full = await fetchView(gen, "full", controller.signal);
-          if (full) drawn = show("full", full, performance.now());
+          const tGot = performance.now();
+          if (full && !studio.pending && (await drawBlob(full, gen, true))) shown("full", tGot);
         }
       } catch (e) {
         if (e.name !== "AbortError") throw e;
       }
       studio.fullController = null;
-      await drawn;
     }
   } catch (e) {
     studio.pending = null;
