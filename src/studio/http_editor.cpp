@@ -3,7 +3,8 @@
 //   GET  /api/registry                 every scene key: kind, components or choices, default, range
 //   GET  /api/tracks                   every track in full (keys with bezier controls, formulas, bands)
 //   GET  /api/curves                   each numeric track's value at every frame, as rendered
-//   POST /api/key/edit?path=P&frame=F  body "frame=", "value=", "interp=", "in=", "out=" lines
+//   POST /api/key/edit?path=P&frame=F  body "frame=", "value=", "interp=", "in=", "out=" lines,
+//                                      or "delete=1" (that key alone; a track's last takes the track)
 //   POST /api/formula?path=P&form=expr|add   body: one formula a line, one per component;
 //                                      a syntax error is 400 {"error", "component", "column"}
 //   POST /api/track/delete?path=P
@@ -159,8 +160,10 @@ void addEditorRoutes(httplib::Server& svr, Session& session) {
                     c.in = toNumbers(v, k);
                 else if (k == "out")
                     c.out = toNumbers(v, k);
+                else if (k == "delete" && v == "1")
+                    c.remove = true;
                 else
-                    throw InputError(REQUEST, k, "expected frame, value, interp, in or out");
+                    throw InputError(REQUEST, k, "expected frame, value, interp, in, out or delete=1");
             }
             session.edit([&](EditTimeline& e) { editKey(e, path, frame, c); });
             res.set_content(session.tracksJson(), "application/json");

@@ -42,6 +42,14 @@ void editKey(EditTimeline& e, const std::string& path, double frame, const KeyCh
     const std::string key = "tracks." + t.path;
     auto k = std::find_if(t.keys.begin(), t.keys.end(), [&](const EditKey& x) { return x.frame == frame; });
     if (k == t.keys.end()) throw InputError(STUDIO, key, fmt::format("no key at frame {}", frame));
+    if (c.remove) {
+        if (c.frame || c.value || c.interp || c.in || c.out)
+            throw InputError(STUDIO, key, "a deleted key cannot also be changed");
+        t.keys.erase(k);
+        t.edited = true;
+        if (t.keys.empty() && t.add.empty()) e.tracks.erase(e.tracks.begin() + (&t - e.tracks.data()));
+        return;
+    }
     if (t.isEnum && (c.value || c.interp || c.in || c.out))
         throw InputError(STUDIO, key, "a choice's keys only step: only their frame can change");
     const size_t width = k->value.size();

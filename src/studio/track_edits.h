@@ -18,11 +18,13 @@ struct KeyChange {
     std::optional<std::vector<double>> value;  // the whole value (every component)
     std::optional<Interp> interp;
     std::optional<std::vector<double>> in, out;  // bezier controls; an empty vector = the default
+    bool remove = false;                         // delete the key (alone: nothing else may change)
 };
 
 /// Changes the key at `frame` of the track `path`. Throws InputError (located at "studio") when
 /// there is no such key or track, the track is a choice (only its frame moves), a value has the
-/// wrong width, or the new frame holds another key of the track.
+/// wrong width, or the new frame holds another key of the track. Removing a track's last key
+/// removes the track (the key goes back to the base scene's value).
 void editKey(EditTimeline& e, const std::string& path, double frame, const KeyChange& change);
 
 /// A formula's syntax error: `component` is the formula's index (0 for a number), `column` the

@@ -153,3 +153,25 @@ TEST_CASE("a timeline with a soundtrack and an audio track is kept on saving", "
     CHECK(j["waveSeconds"].get<double>() * 800 == Approx(a.frameCount / a.fps));
     CHECK(j["envelopes"]["fractal.mu.j"]["envelope"].size() == size_t(a.frameCount));
 }
+
+TEST_CASE("editKey deletes one key of one track, and a track's last key takes the track", "[studio]") {
+    test::TempDir dir("studio-delete-key");
+    test::writeText(dir / "t.yaml", KEYED);
+    EditTimeline e = EditTimeline::fromTimeline(loadTimeline(dir / "t.yaml", decodeAudioMono));
+    KeyChange del;
+    del.remove = true;
+    editKey(e, "camera.fov", 10, del);
+    Timeline tl = compileTimeline(e.toYaml(), "t.yaml");
+    CHECK(fovAt(tl, 10) == Approx(40 + (45 - 40) * 10.0 / 19).epsilon(1e-12));  // linear from 0 to 19 now
+    // The other track keeps its key at the same frame's neighbours; camera.position is untouched.
+    CHECK(tl.frameScene(19).camera.position.y == 1);
+    CHECK_THROWS_AS(editKey(e, "camera.fov", 10, del), InputError);  // gone
+    KeyChange both = del;
+    both.value = std::vector<double>{1};
+    CHECK_THROWS_AS(editKey(e, "camera.fov", 0, both), InputError);
+    editKey(e, "camera.position", 0, del);
+    editKey(e, "camera.position", 19, del);
+    CHECK(std::none_of(e.tracks.begin(), e.tracks.end(), [](const EditTrack& t) { return t.path == "camera.position"; }));
+    tl = compileTimeline(e.toYaml(), "t.yaml");
+    CHECK(tl.frameScene(19).camera.position.z == Scene{}.camera.position.z);
+}

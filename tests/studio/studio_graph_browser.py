@@ -185,6 +185,24 @@ def main():
               "`julia4d sample --frame 14` of the saved file has the dragged value %r" % dragged)
         settle()
 
+        # ---- the selected key deleted alone, then undone ----
+        keys_of = lambda: {t["path"]: [k["frame"] for k in t.get("keys", [])] for t in js("return graph.tracks")}
+        before_delete = keys_of()
+        before = js("return Number(document.body.dataset.graphDrawn)")
+        driver.find_element(By.CSS_SELECTOR, '[data-graph="delete"]').click()
+        wait("Number(document.body.dataset.graphDrawn) > %d" % before, "the graph after the key's delete")
+        after_delete = keys_of()
+        check(after_delete["camera.fov"] == [0, 19] and
+              all(after_delete[p] == f for p, f in before_delete.items() if p != "camera.fov"),
+              "the graph's delete takes the selected fov key at 14 and no other key (%s)" % after_delete)
+        check(sampled_number(sample(save("deleted.yaml"), 14), "camera", "fov") != dragged,
+              "the saved timeline no longer holds the deleted key's value at frame 14")
+        before = js("return Number(document.body.dataset.graphDrawn)")
+        js("undo()")
+        wait("Number(document.body.dataset.graphDrawn) > %d" % before, "the graph after undo")
+        check(keys_of() == before_delete, "undo brings the deleted key back")
+        settle()
+
         # ---- the look panel, from the key registry ----
         registry = js("return look.registry.map((p) => p.path)")
         keys_out = subprocess.run([exe, "keys"], capture_output=True, text=True, check=True).stdout

@@ -318,6 +318,14 @@
     for (const h of handles(t, i))
       field(h.which, fmtNum(control(t, i, sel.c, h.which)), h.which,
         (v) => send(t.path, k.frame, [h.which + "=" + valueText(controlVector(t, i, h.which, sel.c, v))]));
+    // This key of this track only ("Delete key" under the view takes every key at the frame).
+    const del = Object.assign(document.createElement("button"), { textContent: "delete key", title: `delete the ${t.path} key at frame ${k.frame}` });
+    del.dataset.graph = "delete";
+    del.addEventListener("click", () => {
+      graph.selected = null;
+      send(t.path, k.frame, ["delete=1"]).then(() => message(`deleted the ${t.path} key at frame ${k.frame}`)).catch(fail);
+    });
+    box.append(del);
   }
 
   async function refreshGraph() {
