@@ -5,6 +5,7 @@
 //   GET  /api/curves                   each numeric track's value at every frame, as rendered
 //   POST /api/key/edit?path=P&frame=F  body "frame=", "value=", "interp=", "in=", "out=" lines,
 //                                      or "delete=1" (that key alone; a track's last takes the track)
+//   POST /api/audio/track?path=P       body "band=[lo, hi]", "attack=", "release=", "lo=", "hi=" lines
 //   POST /api/formula?path=P&form=expr|add   body: one formula a line, one per component;
 //                                      a syntax error is 400 {"error", "component", "column"}
 //   POST /api/track/delete?path=P
@@ -166,6 +167,31 @@ void addEditorRoutes(httplib::Server& svr, Session& session) {
                     throw InputError(REQUEST, k, "expected frame, value, interp, in, out or delete=1");
             }
             session.edit([&](EditTimeline& e) { editKey(e, path, frame, c); });
+            res.set_content(session.tracksJson(), "application/json");
+        });
+    });
+    svr.Post("/api/audio/track", [&session](const httplib::Request& req, httplib::Response& res) {
+        answer(res, [&] {
+            const std::string path = param(req, "path");
+            AudioChange c;
+            for (const std::string& line : lines(req.body)) {
+                size_t eq = line.find('=');
+                if (eq == std::string::npos) throw InputError(REQUEST, line, "expected field=value");
+                std::string k = line.substr(0, eq), v = line.substr(eq + 1);
+                if (k == "band")
+                    c.band = toNumbers(v, k);
+                else if (k == "attack")
+                    c.attack = toNumber(v, k);
+                else if (k == "release")
+                    c.release = toNumber(v, k);
+                else if (k == "lo")
+                    c.lo = toNumbers(v, k);
+                else if (k == "hi")
+                    c.hi = toNumbers(v, k);
+                else
+                    throw InputError(REQUEST, k, "expected band, attack, release, lo or hi");
+            }
+            session.edit([&](EditTimeline& e) { editAudio(e, path, c); });
             res.set_content(session.tracksJson(), "application/json");
         });
     });

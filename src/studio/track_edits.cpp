@@ -71,6 +71,23 @@ void editKey(EditTimeline& e, const std::string& path, double frame, const KeyCh
     std::sort(t.keys.begin(), t.keys.end(), [](const EditKey& a, const EditKey& b) { return a.frame < b.frame; });
 }
 
+void editAudio(EditTimeline& e, const std::string& path, const AudioChange& c) {
+    EditTrack& t = trackOf(e, path);
+    const std::string key = "tracks." + t.path + ".audio";
+    if (!t.isAudio) throw InputError(STUDIO, "tracks." + t.path, "not an audio track");
+    if (c.band) checkWidth(*c.band, 2, key + ".band");
+    for (const auto* d : {&c.attack, &c.release})
+        if (*d && !std::isfinite(**d)) throw InputError(STUDIO, key + (d == &c.attack ? ".attack" : ".release"), "expected seconds");
+    if (c.lo) checkWidth(*c.lo, t.audioLo.size(), key + ".range");
+    if (c.hi) checkWidth(*c.hi, t.audioHi.size(), key + ".range");
+    if (c.band) t.band.lo = (*c.band)[0], t.band.hi = (*c.band)[1];
+    if (c.attack) t.band.attack = *c.attack;
+    if (c.release) t.band.release = *c.release;
+    if (c.lo) t.audioLo = *c.lo;
+    if (c.hi) t.audioHi = *c.hi;
+    t.edited = true;  // written afresh on save
+}
+
 void setFormulas(EditTimeline& e, const std::string& path, const std::string& form,
                  const std::vector<std::string>& formulas) {
     auto target = resolveParam(path);

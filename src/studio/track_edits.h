@@ -27,6 +27,19 @@ struct KeyChange {
 /// removes the track (the key goes back to the base scene's value).
 void editKey(EditTimeline& e, const std::string& path, double frame, const KeyChange& change);
 
+/// What changes on an audio track; unset fields stay.
+struct AudioChange {
+    std::optional<std::vector<double>> band;    // [low, high] in Hz
+    std::optional<double> attack, release;      // seconds
+    std::optional<std::vector<double>> lo, hi;  // what the band's 0 and 1 map to (every component)
+};
+
+/// Changes the audio track `path`: its band, attack, release and range. Throws InputError when
+/// it is not an audio track or a value has the wrong width; the loader (the session's
+/// recompile) judges the rest as it judges a file: the band under the soundtrack's Nyquist
+/// frequency, the seconds in [0, 60].
+void editAudio(EditTimeline& e, const std::string& path, const AudioChange& change);
+
 /// A formula's syntax error: `component` is the formula's index (0 for a number), `column` the
 /// 1-based character of the bad token in it.
 struct FormulaError : std::runtime_error {

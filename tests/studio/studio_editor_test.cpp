@@ -175,3 +175,43 @@ TEST_CASE("editKey deletes one key of one track, and a track's last key takes th
     tl = compileTimeline(e.toYaml(), "t.yaml");
     CHECK(tl.frameScene(19).camera.position.z == Scene{}.camera.position.z);
 }
+
+TEST_CASE("editAudio sets an audio track's band, attack, release and range; the loader judges them", "[studio]") {
+    test::TempDir dir("studio-edit-audio");
+    fs::copy_file(test::sourcePath("timelines/music.flac"), dir / "music.flac");
+    test::writeText(dir / "song.yaml",
+                    "audio: music.flac\nfps: 10\nframes: 40\nimage: {width: 32, height: 18}\ntracks:\n"
+                    "  fractal.mu.j: {audio: {band: [30, 90], attack: 0.02, release: 0.2, range: [0, 0.18]}}\n"
+                    "  camera.fov:\n    - {frame: 0, value: 40}\n    - {frame: 9, value: 50}\n");
+    Session s(dir.path, dir / "song.yaml", "julia4d", 1);
+    AudioChange c;
+    c.band = std::vector<double>{200, 2000};
+    c.release = 0.5;
+    c.hi = std::vector<double>{0.3};
+    s.edit([&](EditTimeline& e) { editAudio(e, "fractal.mu.j", c); });
+    s.save("edited.yaml");
+    const std::string text = test::readText(dir / "edited.yaml");
+    CHECK(text.find("fractal.mu.j: {audio: {band: [200, 2000], attack: 0.02, release: 0.5, range: [0, 0.3]}}") !=
+          std::string::npos);
+    // The saved file is what the session renders, and the new band moves the value.
+    Timeline saved = loadTimeline(dir / "edited.yaml", decodeAudioMono);
+    Timeline old = loadTimeline(dir / "song.yaml", decodeAudioMono);
+    bool moved = false;
+    for (int f = 0; f < 40; f += 3) {
+        CHECK(saved.frameScene(f).fractal.mu.z == s.frameScene(f).fractal.mu.z);
+        moved = moved || saved.frameScene(f).fractal.mu.z != old.frameScene(f).fractal.mu.z;
+    }
+    CHECK(moved);
+    // Refused, and the timeline stays: a band past Nyquist or backwards (the loader), a range of
+    // the wrong width, a keyed track.
+    AudioChange bad;
+    bad.band = std::vector<double>{90, 30};
+    CHECK_THROWS_AS(s.edit([&](EditTimeline& e) { editAudio(e, "fractal.mu.j", bad); }), InputError);
+    bad.band = std::vector<double>{30000, 40000};
+    CHECK_THROWS_AS(s.edit([&](EditTimeline& e) { editAudio(e, "fractal.mu.j", bad); }), InputError);
+    AudioChange wide;
+    wide.lo = std::vector<double>{0, 1};
+    CHECK_THROWS_AS(s.edit([&](EditTimeline& e) { editAudio(e, "fractal.mu.j", wide); }), InputError);
+    CHECK(s.frameScene(9).fractal.mu.z == saved.frameScene(9).fractal.mu.z);
+    CHECK_THROWS_AS(s.edit([&](EditTimeline& e) { editAudio(e, "camera.fov", c); }), InputError);
+}

@@ -306,6 +306,25 @@ def main():
                     return [wave, env];""")
         check(pix[0] > 200 and pix[1] > 50, "the track's canvas shows the waveform and the envelope (%s pixels)" % pix)
 
+        # ---- the audio track's band and range typed on the page ----
+        before = js("return Number(document.body.dataset.graphDrawn)")
+        set_input('[data-audio-field="fractal.mu.j:to"]', "150", event="input")
+        js("document.querySelectorAll('[data-audio-field=\"fractal.mu.j:to\"]')[1].value = '0.2'")
+        driver.find_element(By.CSS_SELECTOR, '[data-set-audio="fractal.mu.j"]').click()
+        wait("Number(document.body.dataset.graphDrawn) > %d" % before, "the graph after the band was set")
+        band = track("fractal.mu.j")["audio"]
+        check(band["band"] == [60, 150] and band["range"] == [[0], [0.2]],
+              "the audio track's band and range are set from the page (%s)" % band)
+        saved = save("band.yaml")
+        text = open(saved).read()
+        check("fractal.mu.j: {audio: {band: [60, 150], attack: 0.01, release: 0.1, range: [0, 0.2]}}" in text,
+              "the saved timeline holds the new band and range")
+        mu = js("return graph.curves['fractal.mu.j'][0]")
+        for f in (3, 13):
+            want = sampled_number(sample(saved, f), "fractal", "mu")[2]
+            check(mu[f] == want, "frame %d: the graph shows the new band's value %r, as `julia4d sample` gives" % (f, want))
+        settle()
+
         # ---- bezier for new keys ----
         before = js("return Number(document.body.dataset.graphDrawn)")
         js("document.getElementById('interp').value = 'bezier'")

@@ -82,6 +82,39 @@
     parent.append(wrap, err);
   }
 
+  /// An audio track's band (Hz), attack and release (s) and range (what the band's 0 and 1 map
+  /// to, a component each), typed and set as one undo step; the loader judges them on the server.
+  function audioEditor(parent, t) {
+    const a = t.audio;
+    const wrap = document.createElement("div");
+    wrap.className = "formulas";
+    const list = (v) => [].concat(v).map((x) => String(x)).join(", ");
+    const field = (name, value, size) => {
+      const inp = Object.assign(document.createElement("input"), { value, size, spellcheck: false });
+      inp.dataset.audioField = t.path + ":" + name;
+      wrap.append(span(name + " "), inp, " ");
+      return inp;
+    };
+    const lo = field("band", a.band[0], 5), hi = field("to", a.band[1], 5);
+    wrap.append(span("Hz "));
+    const attack = field("attack", a.attack, 4), release = field("release", a.release, 4);
+    const rlo = field("range", list(a.range[0]), 12), rhi = field("to", list(a.range[1]), 12);
+    const b = Object.assign(document.createElement("button"), { textContent: "Set" });
+    b.dataset.setAudio = t.path;
+    const apply = () => (async () => {
+      const lines = [`band=[${lo.value}, ${hi.value}]`, "attack=" + attack.value, "release=" + release.value,
+        `lo=[${rlo.value}]`, `hi=[${rhi.value}]`];
+      await recordedEdit(() => api("/api/audio/track?path=" + encodeURIComponent(t.path), {
+        method: "POST", body: lines.join("\n") + "\n", headers: { "Content-Type": "text/plain" },
+      }));
+      message(`${t.path}: audio band set`);
+    })().catch(fail);
+    b.addEventListener("click", apply);
+    for (const i of [lo, hi, attack, release, rlo, rhi]) i.addEventListener("keydown", (ev) => { if (ev.key === "Enter") apply(); });
+    wrap.append(b);
+    parent.append(wrap);
+  }
+
   function removeButton(t) {
     const b = Object.assign(document.createElement("button"), { textContent: "×", title: "remove the track " + t.path });
     b.className = "small";
@@ -116,8 +149,7 @@
         formulaEditor(r, t, "expr");
         formulaEditor(r, t, "add");
       } else if (t.form === "audio") {
-        const a = t.audio;
-        r.append(span(`band ${a.band[0]}-${a.band[1]} Hz, attack ${a.attack} s, release ${a.release} s, range ${fmt(a.range[0])} to ${fmt(a.range[1])}`));
+        audioEditor(r, t);
         const cv = Object.assign(document.createElement("canvas"), { width: 760, height: 64 });
         cv.className = "audiotrack";
         cv.dataset.audioTrack = t.path;
