@@ -176,7 +176,7 @@ TEST_CASE("editKey deletes one key of one track, and a track's last key takes th
     CHECK(tl.frameScene(19).camera.position.z == Scene{}.camera.position.z);
 }
 
-TEST_CASE("editAudio sets an audio track's band, attack, release and range; the loader judges them", "[studio]") {
+TEST_CASE("editAudio sets an audio track's band, attack, release and range, which the loader judges", "[studio]") {
     test::TempDir dir("studio-edit-audio");
     fs::copy_file(test::sourcePath("timelines/music.flac"), dir / "music.flac");
     test::writeText(dir / "song.yaml",
