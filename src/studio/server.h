@@ -14,7 +14,8 @@
 //                                   newer gen superseded it. steps = first and full from one
 //                                   render, streamed: per image a line of JSON ({"step", "bytes",
 //                                   "size", "renderMs", "encodeMs", "iterations", "camera"}) and
-//                                   its PNG; superseded, the answer ends early
+//                                   its PNG, or with &format=rgba its RGBA bytes (what the page
+//                                   puts on its canvas); superseded, the answer ends early
 //   POST /api/key?frame=F&interp=I  body "key=value" lines: set keys at frame F
 //   POST /api/key/delete?frame=F, /api/key/move?from=A&to=B, /api/length?fps=R&frames=N
 //   POST /api/save?path=P, /api/open?path=P, /api/video?save=P&output=V[&preview=1]
