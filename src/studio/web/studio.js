@@ -113,7 +113,7 @@ async function drawBlob(blob, gen, full, final = full) {
 
 function showStats() {
   const s = studio.lastStats;
-  const part = (k) => (s[k] ? `${k} ${s[k].render} ms + png ${s[k].encode} ms (${s[k].size})` : "");
+  const part = (k) => (s[k] ? `${k} ${s[k].render} ms + ${s[k].format || "png"} ${s[k].encode} ms (${s[k].size})` : "");
   const lat = studio.latency;
   const last = (a) => (a.length ? a[a.length - 1].toFixed(1) + " ms" : "–");
   $("stats").textContent = [part("draft"), part("first"), part("full"),
@@ -201,7 +201,7 @@ async function fetchSteps(gen, signal, onImage) {
       i += n;
       if (got === png.length) {
         if (head.camera) studio.camera = head.camera;
-        studio.lastStats[head.step] = { render: head.renderMs, encode: head.encodeMs, size: head.size };
+        studio.lastStats[head.step] = { render: head.renderMs, encode: head.encodeMs, size: head.size, format: head.format };
         onImage(head, png);
         head = null;
       }
