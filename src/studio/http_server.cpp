@@ -116,17 +116,17 @@ std::string stepPart(const char* step, const ViewImage& v) {
 /// the antialiased one. A view superseded on the way ends the body early (nothing, or the first
 /// step only), and a page gone away cancels the render at the first step.
 void streamSteps(httplib::Response& res, Session& session, const std::string& client, uint64_t gen,
-                 const Scene& scene, Session::Encoding encoding) {
+                 const Scene& scene, Session::Encoding encoding, int waitMs) {
     session.claimView(client, gen);
     res.set_header("X-Gen", std::to_string(gen));
     res.set_chunked_content_provider(
-        "application/octet-stream", [&session, client, gen, scene, encoding](size_t, httplib::DataSink& sink) {
+        "application/octet-stream", [&session, client, gen, scene, encoding, waitMs](size_t, httplib::DataSink& sink) {
             try {
                 auto first = [&](const ViewImage& f) {
                     std::string part = stepPart("first", f);
                     if (!sink.write(part.data(), part.size())) throw Interrupted();
                 };
-                ViewImage v = session.renderView(client, gen, scene, Session::Quality::Full, first, encoding);
+                ViewImage v = session.renderView(client, gen, scene, Session::Quality::Full, first, encoding, waitMs);
                 if (!v.stale) {
                     std::string part = stepPart("full", v);
                     if (!sink.write(part.data(), part.size())) return false;
@@ -238,8 +238,11 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const Access& acces
             if (!format.empty() && format != "png" && format != "rgba")
                 throw InputError({"request", 0, 0}, "format", "expected png or rgba");
             if (quality == "steps") {
+                // wait=1: the refinement waits (up to 250 ms) for /api/render/continue, which the
+                // page sends once it has drawn the first step.
                 streamSteps(res, session, client, gen, scene,
-                            format == "rgba" ? Session::Encoding::Rgba : Session::Encoding::Png);
+                            format == "rgba" ? Session::Encoding::Rgba : Session::Encoding::Png,
+                            param(req, "wait", false) == "1" ? 250 : 0);
                 return;
             }
             ViewImage v = session.renderView(client, gen, scene,
@@ -257,6 +260,15 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const Access& acces
             res.set_header("X-Size", fmt::format("{}x{}", v.width, v.height));
             res.set_header("X-Camera", cameraJson(v.camera));
             res.set_content(std::string(v.png.begin(), v.png.end()), "image/png");
+        });
+    });
+    svr.Post("/api/render/continue", [=, &session](const httplib::Request& req, httplib::Response& res) {
+        guarded(res, [&] {
+            const double g = number(req, "gen");
+            if (g != std::floor(g) || g < 1 || g > 9007199254740992.0)
+                throw InputError({"request", 0, 0}, "gen", "expected a whole number from 1");
+            session.continueView(param(req, "client", false), uint64_t(g));
+            res.status = 204;
         });
     });
     auto stateReply = [&session](httplib::Response& res) { res.set_content(session.stateJson(), "application/json"); };

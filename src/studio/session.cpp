@@ -302,11 +302,24 @@ void Session::claimView(const std::string& client, uint64_t gen) {
                          fmt::format("stale counter {}: this page already sent {}", gen, it->second.latest));
     it->second.latest = gen;
     it->second.used = ++m_clientUses;
-    if (m_currentCancel && m_currentClient == client) m_currentCancel->store(true);
+    if (m_currentCancel && m_currentClient == client) {
+        m_currentCancel->store(true);
+        m_stepWake.notify_all();  // a render waiting for the page's go stops waiting
+    }
+}
+
+bool Session::continueView(const std::string& client, uint64_t gen) {
+    std::lock_guard lock(m_genMutex);
+    auto it = m_clients.find(client);
+    if (it == m_clients.end() || it->second.latest != gen) return false;
+    m_goClient = client;
+    m_goGen = gen;
+    m_stepWake.notify_all();
+    return true;
 }
 
 ViewImage Session::renderView(const std::string& client, uint64_t gen, const Scene& scene, Quality quality,
-                              const StepFn& first, Encoding encoding) {
+                              const StepFn& first, Encoding encoding, int waitMs) {
     ViewImage v;
     claimView(client, gen);
     std::lock_guard renderLock(m_renderMutex);
@@ -350,6 +363,12 @@ ViewImage Session::renderView(const std::string& client, uint64_t gen, const Sce
             f.height = centre.height;
             f.camera = camera;
             first(f);
+            if (waitMs > 0) {
+                std::unique_lock lock(m_genMutex);
+                m_stepWake.wait_for(lock, std::chrono::milliseconds(waitMs), [&] {
+                    return cancel.load() || (m_goClient == client && m_goGen == gen);
+                });
+            }
             stepMs = msSince(handed);
         };
     Image img;

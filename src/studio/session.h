@@ -4,6 +4,7 @@
 // background `animate` jobs. Every method is safe to call from the server's threads.
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -71,8 +72,15 @@ class Session {
     /// Png: a stored PNG (createImageBitmap decodes it); Rgba: the pixels themselves, which the
     /// page puts on the canvas with no decode and no blob (putImageData).
     enum class Encoding { Png, Rgba };
+    /// waitMs > 0: after handing the first step over, the refinement waits (at most that long)
+    /// for continueView of this client and counter, so that the page receives and draws the
+    /// first step with both cores instead of sharing them with the render; a newer request of
+    /// the client ends the wait (and cancels the render).
     ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, Quality quality,
-                         const StepFn& first = {}, Encoding encoding = Encoding::Png);
+                         const StepFn& first = {}, Encoding encoding = Encoding::Png, int waitMs = 0);
+    /// The page has drawn the first step of `generation`: its render goes on. False when no render
+    /// of that client and counter waits (it is cancelled, done, or not there yet: then it does not wait).
+    bool continueView(const std::string& client, uint64_t generation);
     /// renderView's first half, which never waits: refuses a counter older than the client's
     /// latest (InputError), makes it the latest and cancels the client's render in progress.
     /// A streamed answer calls it before its headers go out; renderView's own call then changes
@@ -164,6 +172,11 @@ class Session {
     uint64_t m_clientUses = 0;
     std::string m_currentClient;  // whose render runs now, and how to cancel it
     std::atomic<bool>* m_currentCancel = nullptr;
+    // The first step's hand-over (guarded by m_genMutex): whose render waits, and whether the
+    // page said go; continueView for a render not yet waiting is kept, so it does not wait.
+    std::condition_variable m_stepWake;
+    std::string m_goClient;
+    uint64_t m_goGen = 0;
 
     VideoQueue m_videos;
 };

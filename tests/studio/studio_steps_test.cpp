@@ -2,7 +2,10 @@
 // callback, what /api/render?quality=steps streams): the first step is the one-ray-a-pixel
 // view, the second the antialiased one, and the centre pass is traced once, not twice.
 
+#include <atomic>
 #include <catch2/catch.hpp>
+#include <chrono>
+#include <thread>
 
 #include "core/error.h"
 #include "io/image_memory.h"
@@ -68,4 +71,38 @@ TEST_CASE("a full view in steps hands over the one-sample view and renders its c
     // Another page's counter is its own.
     session.claimView("other", 1);
     CHECK_THROWS_AS(session.renderView("page", 4, scene, Session::Quality::Full), InputError);
+}
+
+TEST_CASE("the refinement waits for the page's go after the first step, and a newer request ends the wait", "[studio]") {
+    using Clock = std::chrono::steady_clock;
+    auto seconds = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+    test::TempDir dir("studio-steps-wait");
+    test::writeText(dir / "t.yaml", "fps: 10\nframes: 4\nfractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 32, height: 18, samples: 4}\n");
+    Session session(dir.path, dir / "t.yaml", J4D_BINARY, 2);
+    const Scene scene = session.frameScene(1);
+    // The go given as the step is handed over (before the wait): the render goes straight on.
+    auto t = Clock::now();
+    ViewImage v = session.renderView("page", 1, scene, Session::Quality::Full,
+                                     [&](const ViewImage&) { CHECK(session.continueView("page", 1)); },
+                                     Session::Encoding::Png, 20000);
+    CHECK_FALSE(v.stale);
+    CHECK(seconds(t) < 10);
+    // No go: it waits its bound, then finishes the frame.
+    t = Clock::now();
+    v = session.renderView("page", 2, scene, Session::Quality::Full, [](const ViewImage&) {}, Session::Encoding::Png, 300);
+    CHECK_FALSE(v.stale);
+    CHECK(seconds(t) >= 0.3);
+    CHECK_FALSE(session.continueView("page", 1));  // an older counter's go is refused
+    // A newer request of the page ends the wait and cancels the render.
+    std::atomic<bool> handed{false};
+    std::thread newer([&] {
+        while (!handed) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        session.claimView("page", 4);
+    });
+    t = Clock::now();
+    v = session.renderView("page", 3, scene, Session::Quality::Full, [&](const ViewImage&) { handed = true; },
+                           Session::Encoding::Png, 20000);
+    newer.join();
+    CHECK(v.stale);
+    CHECK(seconds(t) < 10);
 }

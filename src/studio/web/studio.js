@@ -164,7 +164,7 @@ function drawPixels(head, bytes, gen, final) {
 /// bytes) runs as each arrives; the antialiased image comes from the same render as the first
 /// step, whose one-ray-a-pixel pass it goes on from. Ends early (no error) when superseded.
 async function fetchSteps(gen, signal, onImage) {
-  const query = `client=${CLIENT}&gen=${gen}&quality=steps&format=rgba` + (studio.fromFrame ? `&frame=${studio.frame}` : "");
+  const query = `client=${CLIENT}&gen=${gen}&quality=steps&format=rgba&wait=1` + (studio.fromFrame ? `&frame=${studio.frame}` : "");
   let res;
   try {
     res = await api("/api/render?" + query, {
@@ -268,6 +268,9 @@ async function pump() {
           await fetchSteps(gen, controller.signal, (head, bytes) => {
             const tGot = performance.now();
             if (!studio.pending && drawPixels(head, bytes, gen, head.step === "full")) shown(head.step, tGot);
+            // The refinement waits for this (up to 250 ms), so the first step had both cores.
+            if (head.step === "first")
+              fetch(`/api/render/continue?client=${CLIENT}&gen=${gen}`, { method: "POST", credentials: "same-origin" }).catch(() => {});
           });
         } else {
           const full = await fetchView(gen, "full", controller.signal);
