@@ -15,7 +15,9 @@
 //                                   render, streamed: per image a line of JSON ({"step", "bytes",
 //                                   "size", "renderMs", "encodeMs", "iterations", "camera"}) and
 //                                   its PNG, or with &format=rgba its RGBA bytes (what the page
-//                                   puts on its canvas); superseded, the answer ends early
+//                                   puts on its canvas); superseded, the answer ends early.
+//                                   &wait=1: the refinement waits (up to 250 ms) for
+//   POST /api/render/continue?gen=G     which the page sends once it has drawn the first step
 //   POST /api/key?frame=F&interp=I  body "key=value" lines: set keys at frame F
 //   POST /api/key/delete?frame=F, /api/key/move?from=A&to=B, /api/length?fps=R&frames=N
 //   POST /api/save?path=P, /api/open?path=P, /api/video?save=P&output=V[&preview=1]
