@@ -12,6 +12,7 @@
 #include <httplib.h>
 #include <iostream>
 #include <thread>
+#include <tuple>
 #include <unistd.h>
 
 #include "core/error.h"
@@ -97,6 +98,51 @@ void guarded(httplib::Response& res, F&& f) {
     }
 }
 
+/// One image of a streamed answer: a line of JSON (its step, size, timings, camera and byte
+/// count), then the PNG's bytes.
+std::string stepPart(const char* step, const ViewImage& v) {
+    const auto& bytes = v.rgba.empty() ? v.png : v.rgba;
+    std::string part = fmt::format(
+        "{{\"step\":\"{}\",\"format\":\"{}\",\"bytes\":{},\"size\":\"{}x{}\",\"renderMs\":{:.2f},"
+        "\"encodeMs\":{:.2f},\"iterations\":{},\"camera\":{}}}\n",
+        step, v.rgba.empty() ? "png" : "rgba", bytes.size(), v.width, v.height, v.renderMs, v.encodeMs,
+        v.iterations, cameraJson(v.camera));
+    part.append(bytes.begin(), bytes.end());
+    return part;
+}
+
+/// quality=steps: the full frame in its two steps, one render and one answer. The counter is
+/// checked before the headers go out (a stale one is still a 400); the render runs as the body
+/// is written: the one-ray-a-pixel image as soon as the render's centre pass is shaded, then
+/// the antialiased one. A view superseded on the way ends the body early (nothing, or the first
+/// step only), and a page gone away cancels the render at the first step.
+void streamSteps(httplib::Response& res, Session& session, const std::string& client, uint64_t gen,
+                 const Scene& scene, const Session::SceneAt& sceneAt, Session::Encoding encoding, int waitMs) {
+    session.claimView(client, gen);
+    res.set_header("X-Gen", std::to_string(gen));
+    res.set_chunked_content_provider(
+        "application/octet-stream", [&session, client, gen, scene, sceneAt, encoding, waitMs](size_t, httplib::DataSink& sink) {
+            try {
+                auto first = [&](const ViewImage& f) {
+                    std::string part = stepPart("first", f);
+                    if (!sink.write(part.data(), part.size())) throw Interrupted();
+                };
+                ViewImage v = session.renderView(client, gen, scene, Session::Quality::Full, first, encoding, waitMs, sceneAt);
+                if (!v.stale) {
+                    std::string part = stepPart("full", v);
+                    if (!sink.write(part.data(), part.size())) return false;
+                }
+            } catch (const InputError&) {
+                // superseded between the headers and the render: an empty answer, as stale
+            } catch (const std::exception& e) {
+                std::string part = "{\"error\":" + jsonString(std::string("error: ") + e.what()) + "}\n";
+                sink.write(part.data(), part.size());
+            }
+            sink.done();
+            return true;
+        });
+}
+
 /// 409: the page asks the user, then sends overwrite=1.
 void askOverwrite(httplib::Response& res, const std::string& name) {
     std::string text = "\"";
@@ -175,14 +221,12 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const Access& acces
             if (client.size() > 64 || client.find_first_not_of(ID_CHARS) != std::string::npos)
                 throw InputError({"request", 0, 0}, "client", "expected up to 64 letters, digits, - or _");
             std::string quality = param(req, "quality");
-            if (quality != "draft" && quality != "first" && quality != "full")
-                throw InputError({"request", 0, 0}, "quality", "expected draft, first or full");
-            const Session::Quality q = quality == "draft"   ? Session::Quality::Draft
-                                       : quality == "first" ? Session::Quality::First
-                                                            : Session::Quality::Full;
-            ViewImage v;
+            if (quality != "draft" && quality != "first" && quality != "full" && quality != "steps")
+                throw InputError({"request", 0, 0}, "quality", "expected draft, first, full or steps");
+            Scene scene;
+            Session::SceneAt sceneAt;  // a timeline frame's shutter; an edited view has none
             if (req.has_param("frame")) {
-                v = session.renderFrame(client, gen, int(number(req, "frame")), q);  // motion blur included
+                std::tie(scene, sceneAt) = session.frameScenes(int(number(req, "frame")));
             } else {
                 SceneDoc doc;
                 doc.file = "studio";
@@ -190,8 +234,24 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const Access& acces
                 for (size_t i = 0; i < lines.size(); ++i)
                     applyRequestLine(doc, lines[i].first, lines[i].second, int(i + 1));
                 doc.validate();
-                v = session.renderView(client, gen, doc.scene, q);  // not a timeline frame: no shutter
+                scene = doc.scene;
             }
+            const std::string format = param(req, "format", false);
+            if (!format.empty() && format != "png" && format != "rgba")
+                throw InputError({"request", 0, 0}, "format", "expected png or rgba");
+            if (quality == "steps") {
+                // wait=1: the refinement waits (up to 250 ms) for /api/render/continue, which the
+                // page sends once it has drawn the first step.
+                streamSteps(res, session, client, gen, scene, sceneAt,
+                            format == "rgba" ? Session::Encoding::Rgba : Session::Encoding::Png,
+                            param(req, "wait", false) == "1" ? 250 : 0);
+                return;
+            }
+            ViewImage v = session.renderView(client, gen, scene,
+                                             quality == "draft"   ? Session::Quality::Draft
+                                             : quality == "first" ? Session::Quality::First
+                                                                  : Session::Quality::Full,
+                                             {}, Session::Encoding::Png, 0, sceneAt);
             if (v.stale) {
                 res.status = 204;
                 return;
@@ -203,6 +263,15 @@ void addStudioRoutes(httplib::Server& svr, Session& session, const Access& acces
             res.set_header("X-Size", fmt::format("{}x{}", v.width, v.height));
             res.set_header("X-Camera", cameraJson(v.camera));
             res.set_content(std::string(v.png.begin(), v.png.end()), "image/png");
+        });
+    });
+    svr.Post("/api/render/continue", [=, &session](const httplib::Request& req, httplib::Response& res) {
+        guarded(res, [&] {
+            const double g = number(req, "gen");
+            if (g != std::floor(g) || g < 1 || g > 9007199254740992.0)
+                throw InputError({"request", 0, 0}, "gen", "expected a whole number from 1");
+            session.continueView(param(req, "client", false), uint64_t(g));
+            res.status = 204;
         });
     });
     auto stateReply = [&session](httplib::Response& res) { res.set_content(session.stateJson(), "application/json"); };

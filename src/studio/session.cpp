@@ -69,6 +69,23 @@ const char* kindName(ParamKind k) {
     return "number";
 }
 
+/// The image's bytes for the page. A PNG is stored, unfiltered: on loopback the bytes cost less
+/// than deflating them. The raw pixels are the PNG's bytes (the same dithered sRGB) with alpha.
+void encodeView(const Image& img, Session::Encoding encoding, ViewImage& v) {
+    if (encoding == Session::Encoding::Png) {
+        v.png = encodePng(img, 0);
+        return;
+    }
+    thread_local std::vector<unsigned char> rgb;
+    toSrgb8(img, rgb);
+    const size_t n = size_t(img.width) * size_t(img.height);
+    v.rgba.resize(n * 4);
+    for (size_t i = 0; i < n; ++i) {
+        std::copy_n(&rgb[i * 3], 3, &v.rgba[i * 4]);
+        v.rgba[i * 4 + 3] = 255;
+    }
+}
+
 }  // namespace
 
 std::string jsonString(const std::string& s) {
@@ -269,38 +286,57 @@ std::shared_ptr<const Timeline> Session::compiledFrame(int frame) {
     return tl;
 }
 
-ViewImage Session::renderFrame(const std::string& client, uint64_t gen, int frame, Quality quality) {
+std::pair<Scene, Session::SceneAt> Session::frameScenes(int frame) {
     // One compiled timeline for the frame and its shutter (an edit may replace m_compiled meanwhile).
     std::shared_ptr<const Timeline> tl = compiledFrame(frame);
-    return renderView(client, gen, tl->frameScene(frame), quality,
-                      [tl, frame](double offset) { return tl->frameScene(double(frame) + offset); });
+    return {tl->frameScene(frame), [tl, frame](double offset) { return tl->frameScene(double(frame) + offset); }};
+}
+
+ViewImage Session::renderFrame(const std::string& client, uint64_t gen, int frame, Quality quality) {
+    auto [scene, sceneAt] = frameScenes(frame);
+    return renderView(client, gen, scene, quality, {}, Encoding::Png, 0, sceneAt);
 }
 
 std::string Session::sceneJson(int frame) {
     return dump({{"frame", frame}, {"values", sceneValues(frameScene(frame))}});
 }
 
-ViewImage Session::renderView(const std::string& client, uint64_t gen, const Scene& scene, Quality quality,
-                              std::function<Scene(double)> sceneAt) {
-    ViewImage v;
-    {
-        std::lock_guard lock(m_genMutex);
-        auto it = m_clients.find(client);
-        if (it == m_clients.end()) {
-            if (m_clients.size() >= 256) {  // forget the client seen longest ago
-                auto oldest = std::min_element(m_clients.begin(), m_clients.end(),
-                                               [](const auto& a, const auto& b) { return a.second.used < b.second.used; });
-                m_clients.erase(oldest);
-            }
-            it = m_clients.emplace(client, Client{}).first;
+void Session::claimView(const std::string& client, uint64_t gen) {
+    std::lock_guard lock(m_genMutex);
+    auto it = m_clients.find(client);
+    if (it == m_clients.end()) {
+        if (m_clients.size() >= 256) {  // forget the client seen longest ago
+            auto oldest = std::min_element(m_clients.begin(), m_clients.end(),
+                                           [](const auto& a, const auto& b) { return a.second.used < b.second.used; });
+            m_clients.erase(oldest);
         }
-        if (gen < it->second.latest)
-            throw InputError({"request", 0, 0}, "gen",
-                             fmt::format("stale counter {}: this page already sent {}", gen, it->second.latest));
-        it->second.latest = gen;
-        it->second.used = ++m_clientUses;
-        if (m_currentCancel && m_currentClient == client) m_currentCancel->store(true);
+        it = m_clients.emplace(client, Client{}).first;
     }
+    if (gen < it->second.latest)
+        throw InputError({"request", 0, 0}, "gen",
+                         fmt::format("stale counter {}: this page already sent {}", gen, it->second.latest));
+    it->second.latest = gen;
+    it->second.used = ++m_clientUses;
+    if (m_currentCancel && m_currentClient == client) {
+        m_currentCancel->store(true);
+        m_stepWake.notify_all();  // a render waiting for the page's go stops waiting
+    }
+}
+
+bool Session::continueView(const std::string& client, uint64_t gen) {
+    std::lock_guard lock(m_genMutex);
+    auto it = m_clients.find(client);
+    if (it == m_clients.end() || it->second.latest != gen) return false;
+    m_goClient = client;
+    m_goGen = gen;
+    m_stepWake.notify_all();
+    return true;
+}
+
+ViewImage Session::renderView(const std::string& client, uint64_t gen, const Scene& scene, Quality quality,
+                              const StepFn& first, Encoding encoding, int waitMs, SceneAt sceneAt) {
+    ViewImage v;
+    claimView(client, gen);
     std::lock_guard renderLock(m_renderMutex);
     std::atomic<bool> cancel{false};
     {
@@ -330,7 +366,28 @@ ViewImage Session::renderView(const std::string& client, uint64_t gen, const Sce
     if (quality == Quality::Full && sceneAt) opt.sceneAt = sceneAt;  // motion blur: the shutter's scenes
     if (opt.sceneAt && limitView) opt.sceneAt = [this, &sceneAt](double dt) { return limitView(sceneAt(dt)); };
     RenderStats st;
+    const Camera camera = makeCamera(s.camera, s.image.width, s.image.height);
     auto t = Clock::now();
+    double stepMs = 0;  // spent handing the first step over, not rendering
+    if (first && quality == Quality::Full)
+        opt.onCentre = [&](const Image& centre) {
+            auto handed = Clock::now();
+            ViewImage f;
+            f.renderMs = msSince(t);
+            encodeView(centre, encoding, f);
+            f.encodeMs = msSince(handed);
+            f.width = centre.width;
+            f.height = centre.height;
+            f.camera = camera;
+            first(f);
+            if (waitMs > 0) {
+                std::unique_lock lock(m_genMutex);
+                m_stepWake.wait_for(lock, std::chrono::milliseconds(waitMs), [&] {
+                    return cancel.load() || (m_goClient == client && m_goGen == gen);
+                });
+            }
+            stepMs = msSince(handed);
+        };
     Image img;
     try {
         img = render(s, opt, &st);
@@ -338,16 +395,14 @@ ViewImage Session::renderView(const std::string& client, uint64_t gen, const Sce
         v.stale = true;
         return v;
     }
-    v.renderMs = msSince(t);
+    v.renderMs = msSince(t) - stepMs;
     t = Clock::now();
-    // Stored, unfiltered PNG: on loopback the bytes cost less than deflating them (and the
-    // page decodes it in about a millisecond).
-    v.png = encodePng(img, 0);
+    encodeView(img, encoding, v);
     v.encodeMs = msSince(t);
     v.width = img.width;
     v.height = img.height;
     v.iterations = st.iterations;
-    v.camera = makeCamera(s.camera, s.image.width, s.image.height);
+    v.camera = camera;
     return v;
 }
 

@@ -4,6 +4,7 @@
 // background `animate` jobs. Every method is safe to call from the server's threads.
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -28,7 +29,8 @@ namespace j4d::studio {
 /// One rendered view for the page.
 struct ViewImage {
     bool stale = false;  // a newer request superseded it (nothing rendered or sent)
-    std::vector<unsigned char> png;
+    std::vector<unsigned char> png;   // a stored PNG, or (Encoding::Rgba) the bytes below
+    std::vector<unsigned char> rgba;  // 8-bit sRGB as the PNG holds it, alpha 255: the canvas's own pixels
     int width = 0, height = 0;
     double renderMs = 0, encodeMs = 0;
     uint64_t iterations = 0;
@@ -62,13 +64,37 @@ class Session {
     /// (InputError): a reload or a second tab starts its own count and draws at once.
     /// The view comes in steps: Draft (previewScene), First (full size, one ray a pixel), Full.
     enum class Quality { Draft, First, Full };
-    /// `sceneAt` (the scene at an offset in frames, RenderOptions::sceneAt) opens the Full
-    /// view's shutter: camera.shutter blurs it as `render TIMELINE --frame` does.
+    /// With `first`, a Full view with image.samples > 1 hands over its first step as soon as
+    /// its own centre pass is shaded (what First gives), and then goes on to the antialiased
+    /// image in the same render: the one-ray-a-pixel pass is not traced twice. `first` runs on
+    /// the rendering thread, the render waiting; an Interrupted it throws cancels the render.
+    using StepFn = std::function<void(const ViewImage&)>;
+    /// Png: a stored PNG (createImageBitmap decodes it); Rgba: the pixels themselves, which the
+    /// page puts on the canvas with no decode and no blob (putImageData).
+    enum class Encoding { Png, Rgba };
+    /// The scene at an offset in frames (RenderOptions::sceneAt): it opens the Full view's
+    /// shutter, so camera.shutter blurs it as `render TIMELINE --frame` does.
+    using SceneAt = std::function<Scene(double)>;
+    /// waitMs > 0: after handing the first step over, the refinement waits (at most that long)
+    /// for continueView of this client and counter, so that the page receives and draws the
+    /// first step with both cores instead of sharing them with the render; a newer request of
+    /// the client ends the wait (and cancels the render).
     ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, Quality quality,
-                         std::function<Scene(double)> sceneAt = {});
+                         const StepFn& first = {}, Encoding encoding = Encoding::Png, int waitMs = 0,
+                         SceneAt sceneAt = {});
+    /// Timeline frame `frame` and its shutter's scenes, from one compiled timeline.
+    std::pair<Scene, SceneAt> frameScenes(int frame);
     /// renderView of timeline frame `frame`, motion blur included: the same bits as `julia4d
     /// render TIMELINE --frame N` at Full quality.
     ViewImage renderFrame(const std::string& client, uint64_t generation, int frame, Quality quality);
+    /// The page has drawn the first step of `generation`: its render goes on. False when no render
+    /// of that client and counter waits (it is cancelled, done, or not there yet: then it does not wait).
+    bool continueView(const std::string& client, uint64_t generation);
+    /// renderView's first half, which never waits: refuses a counter older than the client's
+    /// latest (InputError), makes it the latest and cancels the client's render in progress.
+    /// A streamed answer calls it before its headers go out; renderView's own call then changes
+    /// nothing, unless a newer request came meanwhile.
+    void claimView(const std::string& client, uint64_t generation);
     ViewImage renderView(const std::string& client, uint64_t generation, const Scene& scene, bool draft) {
         return renderView(client, generation, scene, draft ? Quality::Draft : Quality::Full);
     }
@@ -156,6 +182,11 @@ class Session {
     uint64_t m_clientUses = 0;
     std::string m_currentClient;  // whose render runs now, and how to cancel it
     std::atomic<bool>* m_currentCancel = nullptr;
+    // The first step's hand-over (guarded by m_genMutex): whose render waits, and whether the
+    // page said go; continueView for a render not yet waiting is kept, so it does not wait.
+    std::condition_variable m_stepWake;
+    std::string m_goClient;
+    uint64_t m_goGen = 0;
 
     VideoQueue m_videos;
 };

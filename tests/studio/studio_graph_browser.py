@@ -185,6 +185,24 @@ def main():
               "`julia4d sample --frame 14` of the saved file has the dragged value %r" % dragged)
         settle()
 
+        # ---- the selected key deleted alone, then undone ----
+        keys_of = lambda: {t["path"]: [k["frame"] for k in t.get("keys", [])] for t in js("return graph.tracks")}
+        before_delete = keys_of()
+        before = js("return Number(document.body.dataset.graphDrawn)")
+        driver.find_element(By.CSS_SELECTOR, '[data-graph="delete"]').click()
+        wait("Number(document.body.dataset.graphDrawn) > %d" % before, "the graph after the key's delete")
+        after_delete = keys_of()
+        check(after_delete["camera.fov"] == [0, 19] and
+              all(after_delete[p] == f for p, f in before_delete.items() if p != "camera.fov"),
+              "the graph's delete takes the selected fov key at 14 and no other key (%s)" % after_delete)
+        check(sampled_number(sample(save("deleted.yaml"), 14), "camera", "fov") != dragged,
+              "the saved timeline no longer holds the deleted key's value at frame 14")
+        before = js("return Number(document.body.dataset.graphDrawn)")
+        js("undo()")
+        wait("Number(document.body.dataset.graphDrawn) > %d" % before, "the graph after undo")
+        check(keys_of() == before_delete, "undo brings the deleted key back")
+        settle()
+
         # ---- the look panel, from the key registry ----
         registry = js("return look.registry.map((p) => p.path)")
         keys_out = subprocess.run([exe, "keys"], capture_output=True, text=True, check=True).stdout
@@ -287,6 +305,25 @@ def main():
                     }
                     return [wave, env];""")
         check(pix[0] > 200 and pix[1] > 50, "the track's canvas shows the waveform and the envelope (%s pixels)" % pix)
+
+        # ---- the audio track's band and range typed on the page ----
+        before = js("return Number(document.body.dataset.graphDrawn)")
+        set_input('[data-audio-field="fractal.mu.j:to"]', "150", event="input")
+        js("document.querySelectorAll('[data-audio-field=\"fractal.mu.j:to\"]')[1].value = '0.2'")
+        driver.find_element(By.CSS_SELECTOR, '[data-set-audio="fractal.mu.j"]').click()
+        wait("Number(document.body.dataset.graphDrawn) > %d" % before, "the graph after the band was set")
+        band = track("fractal.mu.j")["audio"]
+        check(band["band"] == [60, 150] and band["range"] == [[0], [0.2]],
+              "the audio track's band and range are set from the page (%s)" % band)
+        saved = save("band.yaml")
+        text = open(saved).read()
+        check("fractal.mu.j: {audio: {band: [60, 150], attack: 0.01, release: 0.1, range: [0, 0.2]}}" in text,
+              "the saved timeline holds the new band and range")
+        mu = js("return graph.curves['fractal.mu.j'][0]")
+        for f in (3, 13):
+            want = sampled_number(sample(saved, f), "fractal", "mu")[2]
+            check(mu[f] == want, "frame %d: the graph shows the new band's value %r, as `julia4d sample` gives" % (f, want))
+        settle()
 
         # ---- bezier for new keys ----
         before = js("return Number(document.body.dataset.graphDrawn)")

@@ -113,7 +113,7 @@ async function drawBlob(blob, gen, full, final = full) {
 
 function showStats() {
   const s = studio.lastStats;
-  const part = (k) => (s[k] ? `${k} ${s[k].render} ms + png ${s[k].encode} ms (${s[k].size})` : "");
+  const part = (k) => (s[k] ? `${k} ${s[k].render} ms + ${s[k].format || "png"} ${s[k].encode} ms (${s[k].size})` : "");
   const lat = studio.latency;
   const last = (a) => (a.length ? a[a.length - 1].toFixed(1) + " ms" : "–");
   $("stats").textContent = [part("draft"), part("first"), part("full"),
@@ -140,6 +140,73 @@ async function fetchView(gen, quality, signal) {
     render: res.headers.get("X-Render-Ms"), encode: res.headers.get("X-Encode-Ms"), size: res.headers.get("X-Size"),
   };
   return res.blob();
+}
+
+/// Puts a full-size image's own pixels (RGBA, from a steps answer) on the canvas: no decode, no
+/// blob. Same rules as drawBlob.
+function drawPixels(head, bytes, gen, final) {
+  if (gen < studio.drawnGen || (gen === studio.drawnGen && studio.drawnFull === gen)) return false;
+  const [w, h] = head.size.split("x").map(Number);
+  const canvas = $("canvas");
+  if (canvas.width !== w || canvas.height !== h) {
+    canvas.width = w;
+    canvas.height = h;
+  }
+  canvas.getContext("2d", { alpha: false }).putImageData(new ImageData(new Uint8ClampedArray(bytes.buffer), w, h), 0, 0);
+  studio.drawnGen = gen;
+  studio.draws++;
+  if (final) studio.drawnFull = gen;
+  return true;
+}
+
+/// The full frame's two steps in one streamed answer (quality=steps, format=rgba): each image is
+/// a line of JSON (step, format, bytes, size, timings, camera) and then its pixels. onImage(head,
+/// bytes) runs as each arrives; the antialiased image comes from the same render as the first
+/// step, whose one-ray-a-pixel pass it goes on from. Ends early (no error) when superseded.
+async function fetchSteps(gen, signal, onImage) {
+  const query = `client=${CLIENT}&gen=${gen}&quality=steps&format=rgba&wait=1` + (studio.fromFrame ? `&frame=${studio.frame}` : "");
+  let res;
+  try {
+    res = await api("/api/render?" + query, {
+      method: "POST", body: studio.fromFrame ? "" : sceneLines(), signal,
+      headers: { "Content-Type": "text/plain" },
+    });
+  } catch (e) {
+    if (e.status === 400 && /stale counter/.test(e.message)) return;  // overtaken on the way
+    throw e;
+  }
+  if (res.status === 204) return;
+  const reader = res.body.getReader();
+  let line = [], head = null, png = null, got = 0;
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done) return;
+    for (let i = 0; i < value.length;) {
+      if (!head) {
+        const nl = value.indexOf(10, i);
+        line.push(value.subarray(i, nl < 0 ? value.length : nl));
+        if (nl < 0) break;
+        i = nl + 1;
+        const text = new Uint8Array(line.reduce((n, a) => n + a.length, 0));
+        line.reduce((at, a) => (text.set(a, at), at + a.length), 0);
+        head = JSON.parse(new TextDecoder().decode(text));
+        line = [];
+        if (head.error) throw new Error(head.error);
+        png = new Uint8Array(head.bytes);
+        got = 0;
+      }
+      const n = Math.min(png.length - got, value.length - i);
+      png.set(value.subarray(i, i + n), got);
+      got += n;
+      i += n;
+      if (got === png.length) {
+        if (head.camera) studio.camera = head.camera;
+        studio.lastStats[head.step] = { render: head.renderMs, encode: head.encodeMs, size: head.size, format: head.format };
+        onImage(head, png);
+        head = null;
+      }
+    }
+  }
 }
 
 const DRAFT_PATIENCE_MS = 250;  // a draft slower than this is abandoned for a newer view
@@ -185,27 +252,35 @@ async function pump() {
       let tBlob = performance.now();
       if (draft && (await drawBlob(draft, gen, false))) record("draft", t0, tRequest, tBlob);
       showStats();
-      // The full frame comes in two steps: one ray a pixel first, then antialiased.
-      const steps = Number(studio.values["image.samples"]) > 1 ? ["first", "full"] : ["full"];
-      for (const quality of steps) {
-        if (studio.pending) break;
-        const controller = new AbortController();
-        studio.fullController = controller;
-        tRequest = performance.now();
-        let full = null;
-        try {
-          full = await fetchView(gen, quality, controller.signal);
-        } catch (e) {
-          if (e.name !== "AbortError") throw e;
-        }
-        studio.fullController = null;
-        tBlob = performance.now();
-        if (full && !studio.pending && (await drawBlob(full, gen, true, quality === "full"))) {
-          record(quality, t0, tRequest, tBlob);
-          if (quality === "full") document.body.dataset.renderedGen = String(gen);
-        }
+      // The full frame comes in two steps, one ray a pixel first, then antialiased: one render
+      // on the server, streamed in one answer, each image drawn as it arrives.
+      if (studio.pending) continue;
+      const controller = new AbortController();
+      studio.fullController = controller;
+      const tFull = performance.now();
+      const shown = (quality, tGot) => {
+        record(quality, t0, tFull, tGot);
+        if (quality === "full") document.body.dataset.renderedGen = String(gen);
         showStats();
+      };
+      try {
+        if (Number(studio.values["image.samples"]) > 1) {
+          await fetchSteps(gen, controller.signal, (head, bytes) => {
+            const tGot = performance.now();
+            if (!studio.pending && drawPixels(head, bytes, gen, head.step === "full")) shown(head.step, tGot);
+            // The refinement waits for this (up to 250 ms), so the first step had both cores.
+            if (head.step === "first")
+              fetch(`/api/render/continue?client=${CLIENT}&gen=${gen}`, { method: "POST", credentials: "same-origin" }).catch(() => {});
+          });
+        } else {
+          const full = await fetchView(gen, "full", controller.signal);
+          const tGot = performance.now();
+          if (full && !studio.pending && (await drawBlob(full, gen, true))) shown("full", tGot);
+        }
+      } catch (e) {
+        if (e.name !== "AbortError") throw e;
       }
+      studio.fullController = null;
     }
   } catch (e) {
     studio.pending = null;
