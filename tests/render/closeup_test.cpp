@@ -14,17 +14,14 @@
 #include "render/simd_target.h"
 #include "scene/scene.h"
 #include "timeline/yaml_writer.h"
+#include "flicker.h"
 #include "util.h"
 
 using namespace j4d;
+using j4d::test::flickerShare;
+using j4d::test::luma;
 
 namespace {
-
-/// 8-bit sRGB luma of pixel i (dithered as the PNG writer does: the dither is a function of the
-/// pixel, the same in every frame).
-double luma(const std::vector<unsigned char>& px, size_t i) {
-    return 0.2126 * px[i * 3] + 0.7152 * px[i * 3 + 1] + 0.0722 * px[i * 3 + 2];
-}
 
 /// Where the ray from (0, 0, 3, 0) toward the origin first enters the set: a scan of 1e-3 steps
 /// and 60 bisections, in double (the depth contract's membership).
@@ -48,25 +45,6 @@ Scene flightFrame(double distance) {
     static const double surface = firstCrossingZ(s.fractal);
     s.camera.position = {0, 0, surface + distance, 0};
     return s;
-}
-
-/// The share of pixels that flicker over frames[first .. first + 5): their frame-to-frame luma
-/// change flips its sign three or more times among the changes larger than 6/255.
-double flickerShare(const std::vector<std::vector<unsigned char>>& frames, size_t first) {
-    const size_t pixels = frames[first].size() / 3;
-    size_t flicker = 0;
-    for (size_t i = 0; i < pixels; ++i) {
-        int flips = 0, lastSign = 0;
-        for (size_t f = first; f + 1 < first + 5; ++f) {
-            const double change = luma(frames[f + 1], i) - luma(frames[f], i);
-            if (std::abs(change) <= 6) continue;
-            const int sign = change > 0 ? 1 : -1;
-            if (lastSign && sign != lastSign) ++flips;
-            lastSign = sign;
-        }
-        flicker += flips >= 3;
-    }
-    return double(flicker) / double(pixels);
 }
 
 /// Mean absolute second difference of 8-bit luma (no dither) along rows and columns: about 0 on

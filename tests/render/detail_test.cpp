@@ -16,9 +16,12 @@
 #include "render/renderer.h"
 #include "render/simd_target.h"
 #include "scene/scene.h"
+#include "flicker.h"
 #include "util.h"
 
 using namespace j4d;
+using j4d::test::flickerShare;
+using j4d::test::luma;
 
 namespace {
 
@@ -135,29 +138,6 @@ Scene flight(double distance, int w, int h) {
     }();
     s.camera.position = {0, 0, surface + distance, 0};
     return s;
-}
-
-double luma(const std::vector<unsigned char>& px, size_t i) {
-    return 0.2126 * px[i * 3] + 0.7152 * px[i * 3 + 1] + 0.0722 * px[i * 3 + 2];
-}
-
-/// The share of pixels that flip the sign of their frame-to-frame luma change (> 6/255) three or
-/// more times over frames[first .. first + 5) (tests/render/closeup_test.cpp's measure).
-double flickerShare(const std::vector<std::vector<unsigned char>>& frames, size_t first) {
-    const size_t pixels = frames[first].size() / 3;
-    size_t flicker = 0;
-    for (size_t i = 0; i < pixels; ++i) {
-        int flips = 0, lastSign = 0;
-        for (size_t f = first; f + 1 < first + 5; ++f) {
-            const double change = luma(frames[f + 1], i) - luma(frames[f], i);
-            if (std::abs(change) <= 6) continue;
-            const int sign = change > 0 ? 1 : -1;
-            if (lastSign && sign != lastSign) ++flips;
-            lastSign = sign;
-        }
-        flicker += flips >= 3;
-    }
-    return double(flicker) / double(pixels);
 }
 
 double lumaDeviation(const std::vector<unsigned char>& px) {

@@ -121,11 +121,12 @@ function showStats() {
     .filter((x) => x).join(" | ");
 }
 
-async function fetchView(gen, quality, signal) {
-  const query = `client=${CLIENT}&gen=${gen}&quality=${quality}` + (studio.fromFrame ? `&frame=${studio.frame}` : "");
-  let res;
+/// POSTs a render of the view (the timeline frame's, or the edited scene's lines) with `params`;
+/// null when the page's counter was overtaken on the way (400 stale counter).
+async function postRender(gen, params, signal) {
+  const query = `client=${CLIENT}&gen=${gen}&${params}` + (studio.fromFrame ? `&frame=${studio.frame}` : "");
   try {
-    res = await api("/api/render?" + query, {
+    return await api("/api/render?" + query, {
       method: "POST", body: studio.fromFrame ? "" : sceneLines(), signal,
       headers: { "Content-Type": "text/plain" },
     });
@@ -133,7 +134,11 @@ async function fetchView(gen, quality, signal) {
     if (e.status === 400 && /stale counter/.test(e.message)) return null;  // overtaken on the way
     throw e;
   }
-  if (res.status === 204) return null;  // a newer view superseded this one
+}
+
+async function fetchView(gen, quality, signal) {
+  const res = await postRender(gen, `quality=${quality}`, signal);
+  if (!res || res.status === 204) return null;  // a newer view superseded this one
   const cam = res.headers.get("X-Camera");
   if (cam) studio.camera = JSON.parse(cam);
   studio.lastStats[quality] = {
@@ -164,18 +169,8 @@ function drawPixels(head, bytes, gen, final) {
 /// bytes) runs as each arrives; the antialiased image comes from the same render as the first
 /// step, whose one-ray-a-pixel pass it goes on from. Ends early (no error) when superseded.
 async function fetchSteps(gen, signal, onImage) {
-  const query = `client=${CLIENT}&gen=${gen}&quality=steps&format=rgba&wait=1` + (studio.fromFrame ? `&frame=${studio.frame}` : "");
-  let res;
-  try {
-    res = await api("/api/render?" + query, {
-      method: "POST", body: studio.fromFrame ? "" : sceneLines(), signal,
-      headers: { "Content-Type": "text/plain" },
-    });
-  } catch (e) {
-    if (e.status === 400 && /stale counter/.test(e.message)) return;  // overtaken on the way
-    throw e;
-  }
-  if (res.status === 204) return;
+  const res = await postRender(gen, "quality=steps&format=rgba&wait=1", signal);
+  if (!res || res.status === 204) return;
   const reader = res.body.getReader();
   let line = [], head = null, png = null, got = 0;
   for (;;) {
