@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "core/input_file.h"
+#include "io/exr_header.h"
 #include "io/image_module.h"
 #include "io/image_memory.h"
 #include "io/png_read.h"
@@ -78,6 +79,14 @@ InputFile openImageFile(const std::string& path) {
     return InputFile(path, {path, 0, 0}, "", "an image file", MAX_IMAGE_FILE_BYTES);
 }
 
+/// What is wrong with an EXR's header (io/exr_header.h), with the path, before OpenImageIO's
+/// OpenEXR reads it; empty for a sound header and for other formats.
+std::string exrProblem(InputFile& file) {
+    if (lowerExt(file.path()) != ".exr") return "";
+    const std::string problem = detail::exrHeaderProblem(file);
+    return problem.empty() ? "" : file.path() + ": " + problem;
+}
+
 /// An 8-bit PNG decoded here, or nothing (another format, or a 16-bit PNG: OpenImageIO's).
 std::optional<detail::PngRgb8> readPngHere(InputFile& file, int expectW, int expectH) {
     if (lowerExt(file.path()) != ".png" || file.size() > MAX_READ_PIXELS * 8) return std::nullopt;
@@ -88,13 +97,15 @@ std::optional<detail::PngRgb8> readPngHere(InputFile& file, int expectW, int exp
 }  // namespace
 
 LoadedImage readImage(const std::string& path) {
-    openImageFile(path);
+    InputFile file = openImageFile(path);
+    if (std::string problem = exrProblem(file); !problem.empty()) throw RuntimeError(problem);
     return detail::imageModule().readImage(path);
 }
 
 std::string checkImage(const std::string& path, int width, int height) {
     InputFile file = openImageFile(path);
     if (auto png = readPngHere(file, width, height)) return png->error;
+    if (std::string problem = exrProblem(file); !problem.empty()) return problem;
     return detail::imageModule().checkImage(path, width, height);
 }
 
@@ -111,6 +122,7 @@ std::vector<uint8_t> loadRgb8(const std::string& path, int& width, int& height, 
         height = png->height;
         return std::move(png->rgb);
     }
+    if (std::string problem = exrProblem(file); !problem.empty()) throw RuntimeError(problem);
     return detail::imageModule().loadRgb8(path, width, height, expectW, expectH);
 }
 

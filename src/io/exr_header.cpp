@@ -1,0 +1,92 @@
+#include "io/exr_header.h"
+
+#include <cstdint>
+#include <fmt/format.h>
+#include <vector>
+
+namespace j4d::detail {
+
+namespace {
+
+/// Sequential reads from the file's start, counting what is left.
+struct Reader {
+    InputFile& file;
+    uint64_t left;
+    bool ok = true;
+
+    bool bytes(void* out, size_t n) {
+        if (!ok || n > left || file.read(out, n) != n) return ok = false;
+        left -= n;
+        return true;
+    }
+    bool skip(uint64_t n) {
+        char buf[4096];
+        while (ok && n > 0) {
+            const size_t k = size_t(std::min<uint64_t>(n, sizeof buf));
+            bytes(buf, k);
+            n -= k;
+        }
+        return ok;
+    }
+    bool u32(uint32_t& v) {
+        unsigned char b[4];
+        if (!bytes(b, 4)) return false;
+        v = uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24;
+        return true;
+    }
+    /// A NUL-terminated name of at most `max` characters.
+    bool name(std::string& s, size_t max) {
+        s.clear();
+        for (char c; bytes(&c, 1);) {
+            if (c == 0) return true;
+            if (s.size() == max) return ok = false;
+            s += c;
+        }
+        return false;
+    }
+};
+
+}  // namespace
+
+std::string exrHeaderProblem(InputFile& file) {
+    Reader in{file, uint64_t(file.size())};
+    uint32_t magic = 0, version = 0;
+    if (!in.u32(magic) || magic != 20000630u) return "not an OpenEXR file (no magic number)";
+    if (!in.u32(version)) return "the OpenEXR header ends early";
+    const bool multipart = version & 0x1000;
+    const size_t maxName = (version & 0x400) ? 255 : 31;
+    for (int header = 0;; ++header) {
+        int attributes = 0;
+        for (std::string name, type;; ++attributes) {
+            if (!in.name(name, maxName)) return "the OpenEXR header ends early or has an overlong name";
+            if (name.empty()) break;
+            uint32_t size = 0;
+            if (!in.name(type, maxName) || !in.u32(size)) return fmt::format("the OpenEXR attribute {} ends early", name);
+            if (size > in.left)
+                return fmt::format("the OpenEXR attribute {} claims {} bytes, {} are left in the file", name, size,
+                                   in.left);
+            if (type == "preview") {
+                uint32_t w = 0, h = 0;
+                if (size < 8 || !in.u32(w) || !in.u32(h) || uint64_t(w) * h * 4 != size - 8)
+                    return fmt::format("the OpenEXR preview {} does not match its size", name);
+                in.skip(size - 8);
+            } else if (type == "stringvector") {
+                for (uint64_t used = 0; used < size;) {
+                    uint32_t n = 0;
+                    if (size - used < 4 || !in.u32(n) || n > size - used - 4)
+                        return fmt::format("the OpenEXR string vector {} does not match its size", name);
+                    in.skip(n);
+                    used += 4 + uint64_t(n);
+                }
+            } else {
+                in.skip(size);
+            }
+            if (!in.ok) return fmt::format("the OpenEXR attribute {} ends early", name);
+        }
+        // A single-part file has one header; a multipart file's list ends with an empty one.
+        if (!multipart || attributes == 0) break;
+    }
+    return "";
+}
+
+}  // namespace j4d::detail
