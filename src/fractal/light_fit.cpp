@@ -38,10 +38,6 @@ FractalParams referenceSet() {
     return f;
 }
 
-bool sameSet(const FractalParams& a, const FractalParams& b) {
-    return a.algebra == b.algebra && a.mu == b.mu && a.maxIterations == b.maxIterations && a.bailout == b.bailout;
-}
-
 bool keyCastsShadows(const ShadingParams& sh) {
     return sh.shadows != Shadows::None && sh.light.shadows == Toggle::On && sh.light.intensity > 0;
 }

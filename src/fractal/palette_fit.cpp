@@ -301,6 +301,10 @@ PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& tra
     return fit;
 }
 
+bool sameSet(const FractalParams& a, const FractalParams& b) {
+    return a.algebra == b.algebra && a.mu == b.mu && a.maxIterations == b.maxIterations && a.bailout == b.bailout;
+}
+
 std::shared_ptr<const PaletteFit> scenePaletteFit(const Scene& scene) {
     const ShadingParams& sh = scene.shading;
     if (sh.palette.fit != PaletteFitMode::Scene) return nullptr;
@@ -316,8 +320,7 @@ std::shared_ptr<const PaletteFit> scenePaletteFit(const Scene& scene) {
     const FractalParams& f = scene.fractal;
     const Vec4 trap = sh.coloring == Coloring::OrbitTrap ? sh.trap : Vec4(0);
     auto same = [&](const Entry& e) {
-        return e.f.algebra == f.algebra && e.f.mu == f.mu && e.f.maxIterations == f.maxIterations &&
-               e.f.bailout == f.bailout && e.coloring == sh.coloring && e.trap == trap;
+        return sameSet(e.f, f) && e.coloring == sh.coloring && e.trap == trap;
     };
     {
         std::lock_guard lock(mutex);

@@ -58,6 +58,10 @@ std::vector<BoundarySample> boundaryPoints(const FractalParams& f, bool section 
 /// (shading.palette.fit: none, or a colouring other than potential and orbit_trap).
 std::shared_ptr<const PaletteFit> scenePaletteFit(const Scene& scene);
 
+/// Whether a and b are the same set for the set's fits (palette and light): the same algebra,
+/// mu, iteration count and bailout.
+bool sameSet(const FractalParams& a, const FractalParams& b);
+
 /// The palette value of point p under the scene's colouring (orbit_trap: the closest approach
 /// of the orbit to the trap; potential: log10 of the Newton distance to J), in double, one
 /// point at a time: what render/shading.cpp's albedoAt passes to the palette.
