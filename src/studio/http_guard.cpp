@@ -228,6 +228,18 @@ struct GuardedServer::Impl {
         c.deadline = Clock::now() + std::chrono::milliseconds(2000);
     }
 
+    /// One read from c's socket: Gone where the peer closed or failed, Grew where bytes were kept
+    /// (none are while the connection drains a refusal), else Nothing.
+    enum class Read { Nothing, Grew, Gone };
+    static Read readSome(Conn& c) {
+        char chunk[16384];
+        const ssize_t got = ::recv(c.fd, chunk, sizeof chunk, MSG_DONTWAIT);
+        if (got == 0 || (got < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) return Read::Gone;
+        if (got <= 0 || c.draining) return Read::Nothing;
+        c.buf.append(chunk, size_t(got));
+        return Read::Grew;
+    }
+
     /// After bytes came (or a connection returned from a worker): hand a whole request on.
     /// False if the connection stays in the loop.
     bool advance(Conn& c) {
@@ -289,14 +301,8 @@ struct GuardedServer::Impl {
             for (size_t i = 0; i < conns.size(); ++i) {
                 std::unique_ptr<Conn>& c = conns[i];
                 const short ev = fds[i + 1].revents;
-                bool gone = false, grew = false;
-                if (ev & (POLLIN | POLLHUP | POLLERR)) {
-                    ssize_t got = ::recv(c->fd, chunk, sizeof chunk, MSG_DONTWAIT);
-                    if (got == 0 || (got < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR))
-                        gone = true;
-                    else if (got > 0 && !c->draining)
-                        c->buf.append(chunk, size_t(got)), grew = true;
-                }
+                const Read r = (ev & (POLLIN | POLLHUP | POLLERR)) ? readSome(*c) : Read::Nothing;
+                const bool gone = r == Read::Gone, grew = r == Read::Grew;
                 if (gone) {
                     close(std::move(c));
                     continue;
@@ -364,7 +370,6 @@ struct GuardedServer::Impl {
         }
         const auto until = std::min(c->deadline, Clock::now() + std::chrono::milliseconds(lim.lingerMs));
         bool whole = false, gone = false;
-        char chunk[16384];
         for (;;) {
             auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
             if (ms < 0) break;
@@ -374,13 +379,12 @@ struct GuardedServer::Impl {
             if (n <= 0) continue;
             if (p[1].revents) break;  // preempted, or stopping
             if (p[0].revents & (POLLIN | POLLHUP | POLLERR)) {
-                ssize_t got = ::recv(c->fd, chunk, sizeof chunk, MSG_DONTWAIT);
-                if (got == 0 || (got < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) {
+                const Read r = readSome(*c);  // c is not draining here: a refusal ends the wait below
+                if (r == Read::Gone) {
                     gone = true;
                     break;
                 }
-                if (got > 0) {
-                    c->buf.append(chunk, size_t(got));
+                if (r == Read::Grew) {
                     if (advance(*c)) {
                         whole = true;
                         break;
