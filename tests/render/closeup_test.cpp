@@ -100,7 +100,9 @@ TEST_CASE("close-up: a flight toward the surface does not shimmer", "[closeup][s
     // Two stretches of the issue's flight, 2 units to 0.008 units in 120 frames (4.5% closer
     // each), where every frame nearer than 0.03 used to fill with rings and speckles: no more
     // than 0.1% of the pixels flip the sign of their frame-to-frame change three times over 5
-    // consecutive frames (changes above 6/255). Before: 5.9% and 2.3% at worst.
+    // consecutive frames (changes above 6/255). Before: 5.9% and 2.3% at worst. The far frames
+    // (0-37) flicker in the picture itself, stacked sheets moving half their spacing a frame (a
+    // supersampled reference flickers as much): docs/flight-flicker.md.
     const int frames = 120;
     for (int from : {88, 111}) {  // frames 88 .. 96: 0.035 .. 0.024 units; 111 .. 119: 0.0117 .. 0.008
         std::vector<std::vector<unsigned char>> shots;
