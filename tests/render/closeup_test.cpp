@@ -117,6 +117,27 @@ TEST_CASE("close-up: a flight toward the surface does not shimmer", "[closeup][s
     }
 }
 
+TEST_CASE("close-up: the whole flight, 2 to 0.008 units in 180 frames, holds still", "[closeup][flight]") {
+    // The issue's flicker bound over every 5-frame window of the flight, at 3% closer a frame:
+    // the pace at which its far frames' stacked sheets move under half their spacing a frame
+    // (docs/flight-flicker.md; at 4.5% a frame a supersampled reference flickers as much as we
+    // do). This also holds the close frames' rings and speckles (2-6% of the pixels) out.
+    const int frames = 180;
+    std::vector<std::vector<unsigned char>> shots;
+    for (int k = 0; k < frames; ++k)
+        shots.push_back(toSrgb8(render(flightFrame(2.0 * std::pow(0.008 / 2.0, double(k) / (frames - 1))))));
+    double worst = 0;
+    size_t worstAt = 0, over = 0;
+    for (size_t first = 0; first + 5 <= shots.size(); ++first) {
+        const double share = flickerShare(shots, first);
+        over += share > 0.001;
+        if (share > worst) worst = share, worstAt = first;
+    }
+    INFO("worst window: frames " << worstAt << " to " << worstAt + 4 << ", " << worst * 100 << "% of the pixels; "
+                                 << over << " windows over 0.1%");
+    CHECK(over == 0);
+}
+
 TEST_CASE("close-up: a footprint of 7e-8 units shades smoothly", "[closeup][precision]") {
     // A point of the default scene's surface (the hit of pixel (250, 150) of its 640x360 view),
     // seen from 0.0003 units back toward that view's eye through a 1.25-degree lens at 160x90:
