@@ -10,8 +10,8 @@ or more times (tests/flicker.h), the worst window and how many windows exceed 0.
                             [--keep DIR] [--check]
 
 --first/--last render only frames K.. of the FRAMES-frame flight (its far stretch: --last 40).
---check exits 1 when a window exceeds 0.1%. docs/flythrough.md ("How fast a flight may
-approach") has what the measure shows. Standard library only (PNGs read with palette-table.py's
+--check exits 1 when a window exceeds 0.1%. docs/flight-flicker.md ("What takes it out")
+has what the measure shows. Standard library only (PNGs read with palette-table.py's
 reader)."""
 import argparse
 import importlib.util
