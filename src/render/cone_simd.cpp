@@ -75,7 +75,7 @@ uint64_t ConeStartT(const PacketMarch& p, const ConeBatch& cones) {
     const OrbitConst<V> c = orbitConst<A>(df, p);
     const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const V maxSteps = hn::Set(df, 256.0f);  // at most this many balls per chain
-    const V relaxBy = hn::Set(df, RELAX), goOn = hn::Set(df, cones.onward);
+    const V relaxBy = hn::Set(df, RELAX);
     float* traces = traceBuffer(p.maxIterations, N * STREAMS);
     const size_t refillBelow = refillThreshold(N);
 
@@ -149,8 +149,8 @@ uint64_t ConeStartT(const PacketMarch& p, const ConeBatch& cones) {
             const M back = hn::AndNot(hn::And(advance > zero, S.t - advance <= S.result), landed);
             const M covered = hn::AndNot(back, hn::And(S.active, advance > zero));
             S.result = hn::IfThenElse(covered, S.t + advance, S.result);
-            // Go on while the ball is at least 1 + onward times as wide as the cone (docs/render-tuning.md).
-            const M onward = hn::And(covered, advance > width * goOn);
+            // Go on while the ball is at least 1.125 times as wide as the cone (docs/render-tuning.md).
+            const M onward = hn::And(covered, advance > width * hn::Set(df, 0.125f));
             const V far = S.t + advance * relaxBy;
             const V to = hn::IfThenElse(hn::And(S.relax, far < S.t1), far, S.t + advance);
             S.t = hn::IfThenElse(onward, to, hn::IfThenElse(back, S.result, S.t));

@@ -16,10 +16,6 @@ struct ConeBatch {
     const float *ax = nullptr, *ay = nullptr, *az = nullptr, *aw = nullptr;
     const float *spread = nullptr, *t0 = nullptr, *t1 = nullptr;
     float* tOut = nullptr;
-    /// A chain goes on while its last ball reached past the cone's width by more than `onward`
-    /// times that width: 1/8 where the chain is the rays' only start (docs/render-tuning.md);
-    /// more where finer cones or the rays' own march go on from its end (render/refiner.cpp).
-    float onward = 0.125f;
 };
 
 /// Cone marching for blocks of neighbouring rays. Each cone has a unit axis and a spread

@@ -98,34 +98,12 @@ float coneSpread(double widest) {
     return float(std::sqrt(std::max(widest, 0.0)) * (1 + 1e-6));
 }
 
-size_t DepthCones::block(int x, int y) const {
-    return size_t(y / PACK_BLOCK) * size_t(cols) + size_t(x / PACK_BLOCK);
-}
-
-Vec4 DepthCones::axis(const Camera& cam, int x, int y) const {
-    // DepthTileScratch::march's axis: depth tiles start at multiples of PACK_BLOCK, so a block
-    // ends at the next multiple or at the frame's edge.
-    const int bx = x - x % PACK_BLOCK, by = y - y % PACK_BLOCK;
-    const int ex = std::min(bx + PACK_BLOCK, width), ey = std::min(by + PACK_BLOCK, height);
-    return glm::normalize(cam.toWorld(cam.screen(0.5 * (bx + ex - 1), 0.5 * (by + ey - 1))));
-}
-
-float DepthCones::start(const Camera& cam, int x, int y, const Vec4* d, int n, double begin) const {
-    const size_t k = block(x, y);
-    if (!(wide[k] >= 0) || !(double(lo[k]) <= begin)) return 0.0f;
-    const Vec4 a = axis(cam, x, y);
-    for (int i = 0; i < n; ++i)
-        if (!(coneLean2(d[i], a) <= wide[k])) return 0.0f;
-    return out[k];
-}
-
 namespace {
 
 /// The depth pass's tiles: 256 cone blocks and 4096 rays a call keep the cone chains' and the
 /// packet marcher's lanes and packets in flight busy (smaller tiles left lanes idle:
 /// docs/render-tuning.md).
 constexpr int DEPTH_TILE = 64;
-static_assert(DEPTH_TILE % PACK_BLOCK == 0, "DepthCones: blocks start at multiples of PACK_BLOCK");
 
 /// One depth tile's rays, stretches and cone blocks (traceDepth), kept per thread: the rays that
 /// can meet the set, packed in square blocks (PACK_BLOCK) so neighbouring lanes stay coherent,
@@ -152,7 +130,7 @@ struct DepthTileScratch {
     /// Packs the rays of tile [x0, x1) x [y0, y1), marches them and writes their hits into img's
     /// depth and cut buffers, counted into hits; returns f's applications.
     uint64_t march(const Camera& cam, const MarchSetup& setup, const PacketMarch& pm, int x0, int y0, int x1, int y1,
-                   Image& img, std::vector<uint8_t>& codes, uint64_t& hits, DepthCones* kept) {
+                   Image& img, std::vector<uint8_t>& codes, uint64_t& hits) {
         const int tw = x1 - x0;
         const bool sphereOnly = sphereClipOnly(setup);
         for (int y = y0; y < y1; ++y) {
@@ -206,11 +184,6 @@ struct DepthTileScratch {
             iterations += coneStart(pm, ConeBatch{blocks, cx, cy, cz, cw, spread, c0, c1, cOut});
             for (size_t b = 0; b < blocks; ++b) std::fill(ts + blockStart[b], ts + blockStart[b + 1], cOut[b]);
             tStart = ts;
-            if (kept)
-                for (size_t b = 0; b < blocks; ++b) {
-                    const size_t k = kept->block(px[blockStart[b]], py[blockStart[b]]);
-                    kept->wide[k] = wide[b], kept->lo[k] = c0[b], kept->out[k] = cOut[b];
-                }
         }
         iterations += marchPacket(pm, RayBatch{n, dx, dy, dz, dw, t0, t1, tStart, th, cut});
         if (anySecond) iterations += marchSecondSpans(pm, n, dx, dy, dz, dw, second, has2, th, cut, clipBy);
@@ -229,7 +202,7 @@ struct DepthTileScratch {
 /// Depth of every pixel. fixed, poststep and hybrid go through the packet marcher (float,
 /// SIMD); de through the scalar reference (double).
 DepthPass traceDepth(Image& out, std::vector<uint8_t>& cut, const Scene& scene, const Camera& cam,
-                     const RenderOptions& opt, DepthCones* cones) {
+                     const RenderOptions& opt) {
     // Every pixel's depth is written by its tile (in parallel), so nothing is cleared here.
     out.resize(scene.image.width, scene.image.height);
     cut.resize(size_t(scene.image.width) * scene.image.height);
@@ -240,14 +213,6 @@ DepthPass traceDepth(Image& out, std::vector<uint8_t>& cut, const Scene& scene, 
     const HitPrecision precision = hitPrecision(scene, cam, setup);
 
     std::atomic<uint64_t> iters{0}, hits{0};
-    if (cones) {
-        // Each tile writes its own blocks; those without a cone keep wide < 0.
-        cones->cols = (cam.width + PACK_BLOCK - 1) / PACK_BLOCK, cones->width = cam.width, cones->height = cam.height;
-        const size_t blocks = size_t(cones->cols) * size_t((cam.height + PACK_BLOCK - 1) / PACK_BLOCK);
-        cones->wide.assign(blocks, -1.0);
-        cones->lo.resize(blocks), cones->out.resize(blocks);
-        if (!packets || !pm.skipEmpty) cones = nullptr;
-    }
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t localIters = 0, localHits = 0;
         for (int y = y0; y < y1; ++y) {
@@ -269,7 +234,7 @@ DepthPass traceDepth(Image& out, std::vector<uint8_t>& cut, const Scene& scene, 
         } else {
             thread_local std::unique_ptr<DepthTileScratch> kept;  // some 400 KB: off the stack
             if (!kept) kept = std::make_unique<DepthTileScratch>();
-            localIters += kept->march(cam, setup, pm, x0, y0, x1, y1, pass.img, pass.cut, localHits, cones);
+            localIters += kept->march(cam, setup, pm, x0, y0, x1, y1, pass.img, pass.cut, localHits);
             // Close-ups: the hits whose pixel the float packets do not resolve, again in double.
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {

@@ -26,29 +26,6 @@ struct DepthPass {
     uint64_t hits = 0;
 };
 
-/// The depth pass's cone chains, kept for the refinement (render/refiner.cpp): per PACK_BLOCK x
-/// PACK_BLOCK block of the frame (row-major, `cols` a row; blocks at the right and bottom edges
-/// cut short as the depth tiles cut them), the widest lean (coneLean2) about the block's axis
-/// that its cone covered, and the stretch [lo, out] its chain proved empty. Every ray from the
-/// eye that leans out of the axis by at most `wide` is empty there: the chain's balls, shrunk by
-/// the cone's width, hold for any ray inside the cone, not only for the block's centre rays
-/// (render/cone_simd.h). wide < 0: the block had no cone (no centre ray met the set's sphere, or
-/// the method is not hybrid).
-struct DepthCones {
-    int cols = 0, width = 0, height = 0;
-    std::vector<double> wide;
-    std::vector<float> lo, out;
-    /// The block of pixel (x, y).
-    size_t block(int x, int y) const;
-    /// The axis of pixel (x, y)'s block, with the depth pass's bits.
-    Vec4 axis(const Camera& cam, int x, int y) const;
-    /// Where rays d[0 .. n) from the eye near pixel (x, y), whose stretches in the set's sphere
-    /// begin at `begin` or later, are proved empty to by the cone of (x, y)'s block: its out
-    /// where every one of them lies in the cone (leans out of its axis by at most wide) and
-    /// begin is not before the cone's lo, else 0 (nothing proved).
-    float start(const Camera& cam, int x, int y, const Vec4* d, int n, double begin) const;
-};
-
 /// The packet marcher's parameters for a frame (the centres and the refinement samples share them).
 PacketMarch makePacketMarch(const Scene& scene, const Camera& cam);
 
@@ -70,8 +47,7 @@ float coneSpread(double widest);
 
 /// Depth of every pixel. fixed, poststep and hybrid go through the packet marcher (float,
 /// SIMD); de through the scalar reference (double).
-/// With `cones`, also the depth pass's cone chains (DepthCones; left empty where there are none).
 DepthPass traceDepth(Image& out, std::vector<uint8_t>& cut, const Scene& scene, const Camera& cam,
-                     const RenderOptions& opt, DepthCones* cones = nullptr);
+                     const RenderOptions& opt);
 
 }  // namespace j4d

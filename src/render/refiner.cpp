@@ -38,13 +38,6 @@ namespace {
 /// shading runs once a tile, docs/performance.md) fill them.
 constexpr int REFINE_TILE = 64;
 constexpr int REFINE_BATCH = 4096;
-/// A refined pixel's later samples start from a cone around each quadrant of them, chained from
-/// the pixel's cone; these chains stop once their balls reach less than this share of the cone's
-/// width past it (ConeBatch::onward): the samples' own marches take the rest for fewer
-/// iterations (docs/performance.md: at the other chains' 0.125 the default frame took 0.3% more
-/// iterations than without them, at 1 1.4% fewer). Not under fractal.detail: pixel, where they
-/// cost more than they saved.
-constexpr float QUADRANT_ONWARD = 1.0f;
 /// A blurred frame's batches are larger: their samples split over the blur slots' packets (one
 /// per slot), which 1024 samples left a few rays each.
 constexpr int BLUR_BATCH = 4096;
@@ -116,12 +109,9 @@ struct Refiner {
     std::vector<View> views;
     const BlurFrame* blur = nullptr;
     const uint8_t* blurred = nullptr;  // per pixel: 1 = its samples take the blur slots
-    const DepthCones* depthCones;      // the depth pass's (may be null)
-    const bool quadrantCones;          // RenderOptions::refineCones
 
     Refiner(const Scene& s, const Camera& c, const ShadingContext& sc, Image& im, const std::vector<uint8_t>& r,
-            bool withPasses, const BlurFrame* blurFrame, const uint8_t* blurMarks, const DepthCones* cones,
-            bool quadrants)
+            bool withPasses, const BlurFrame* blurFrame = nullptr, const uint8_t* blurMarks = nullptr)
         : scene(s),
           cam(c),
           ctx(sc),
@@ -131,9 +121,7 @@ struct Refiner {
           refine(r),
           passes(withPasses),
           samples(s.image.samples),
-          passCount(shadePassChannels().size()),
-          depthCones(cones && !cones->wide.empty() ? cones : nullptr),
-          quadrantCones(quadrants) {
+          passCount(shadePassChannels().size()) {
         views.push_back({&scene, &cam, &ctx, &setup, pm});
         if (blurFrame && blurFrame->active() && blurMarks) {
             blur = blurFrame, blurred = blurMarks;
@@ -365,7 +353,6 @@ struct Refiner {
         static_assert((REFINE_TILE / 8) * (REFINE_TILE / 8) <= ConeLevel::MAX, "a refinement tile's 8x8 squares");
         thread_local ConeLevel squares;  // some 5 KB
         int squareOf[MAXRAYS];
-        float seed[MAXRAYS];  // per batch pixel: where the depth pass's cone proved its samples empty to
         bool blurPx[MAXRAYS];
 
         // Sample s of batch pixel b through its blur slot: the slot's scene, eye and lens shift.
@@ -375,47 +362,6 @@ struct Refiner {
             smp[slot].view = uint8_t(1 + k);
             smp[slot].square = uint8_t(((by[b] - y0) / 8) * (REFINE_TILE / 8) + (bx[b] - x0) / 8);
             smp[slot].dir = blurRay(*blur->views[size_t(k)], bx[b] + o.dx, by[b] + o.dy);
-        };
-        // Where the depth pass's cone of pixel (x, y)'s block proved the pixel's samples (slots
-        // from, from + S) empty to, or 0 (DepthCones::start). Its chain holds for every ray that
-        // leans out of the block's axis by no more than the cone covered, over [lo, out]: it
-        // applies when every sample does (a sample that misses the set's sphere is tested too,
-        // which only ever refuses) and no sample's stretch begins before the cone's lo (the
-        // pixel's lo is the least of its samples' starts). Past its start a sample's grid is
-        // scanned as before, so the first grid sample inside, and the hit, are the same.
-        Vec4 dirs[MAXRAYS / 16];
-        static_assert(MAXRAYS / 16 >= 256, "image.samples <= 256");
-        auto depthStart = [&](int from, int x, int y, double lo) {
-            if (!depthCones) return 0.0f;
-            for (int s = 0; s < S; ++s) dirs[s] = smp[from + s].dir;
-            return depthCones->start(cam, x, y, dirs, S, lo);
-        };
-        // Cones around each quadrant of batch pixel b's later samples (slots 4j + q, j >= 1, are
-        // quadrant q's: render/sampling.h), into cone slots at..at+3, chained from where the
-        // pixel's cone ended (cOut[b]): every ray of a quadrant is one of the pixel's, whose cone
-        // proved them all empty from the least of their starts to cOut[b], and the quadrant's
-        // chain goes on from there. Their samples' blockOfSlot points to them. Returns the cones.
-        auto quadrantCones4 = [&](int b, int at) {
-            for (int q = 0; q < 4; ++q) {
-                Vec4 sum(0);
-                for (int s = first + q; s < S; s += 4) sum += smp[b * S + s].dir;
-                const Vec4 axis = glm::normalize(sum);
-                double widest = 0, lo = INFINITY, hi = 0;
-                for (int s = first + q; s < S; s += 4) {
-                    const Vec4& d = smp[b * S + s].dir;
-                    blockOfSlot[b * S + s] = at + q;
-                    double a, e;
-                    if (!rayInterval(setup, cam.eye, d, a, e)) continue;
-                    widest = std::max(widest, coneLean2(d, axis));
-                    lo = std::min(lo, a), hi = std::max(hi, e);
-                }
-                if (!(hi > lo)) lo = hi = 0;  // no sample meets the set's sphere: nothing to chain
-                const int k = at + q;
-                cx[k] = float(axis.x), cy[k] = float(axis.y), cz[k] = float(axis.z), cw[k] = float(axis.w);
-                spread[k] = coneSpread(widest);
-                c0[k] = std::min(std::max(float(lo), cOut[b]), float(hi)), c1[k] = float(hi);
-            }
-            return 4;
         };
         auto flush = [&](int batch) {
             int count = 0;
@@ -468,7 +414,6 @@ struct Refiner {
                         squares.add(square, d, a, e);
                     }
                     squareOf[b] = square;
-                    seed[b] = hi > lo && !blurPx[b] ? depthStart(b * S, bx[b], by[b], lo) : 0.0f;
                     if (!(hi > lo)) lo = hi = 0;  // no sample meets the set's sphere: nothing to chain
                     cx[b] = float(axes[b].x), cy[b] = float(axes[b].y), cz[b] = float(axes[b].z),
                     cw[b] = float(axes[b].w);
@@ -478,16 +423,14 @@ struct Refiner {
                 }
                 if (batch > 1) {
                     iters += squares.chain(pm);
-                    for (int b = 0; b < batch; ++b) c0[b] = std::max(c0[b], squares.out[squareOf[b]]);
+                    for (int b = 0; b < batch; ++b) c0[b] = std::min(std::max(c0[b], squares.out[squareOf[b]]), c1[b]);
                 }
-                for (int b = 0; b < batch; ++b) c0[b] = std::min(std::max(c0[b], seed[b]), c1[b]);
                 iters += coneStart(pm, ConeBatch{size_t(cones), cx, cy, cz, cw, spread, c0, c1, cOut});
                 coneOut = cOut;
             }
             iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);
             if (first < S) {
                 count = 0;
-                int quadrants = 0;  // cones, after the batch's pixel cones in c*[] and cOut[]
                 for (int b = 0; b < batch; ++b) {
                     const size_t i = img.index(bx[b], by[b]);
                     if (Refine(refine[i]) == Refine::Detail &&
@@ -498,13 +441,8 @@ struct Refiner {
                         if (blurPx[b]) blurDir(b, s);
                         slots[count++] = b * S + s;
                     }
-                    if (coneOut && quadrantCones && !pm.detail && !blurPx[b]) quadrants += quadrantCones4(b, batch + quadrants);
                     taken[b] = S;
                 }
-                if (quadrants)
-                    iters += coneStart(pm, ConeBatch{size_t(quadrants), cx + batch, cy + batch, cz + batch, cw + batch,
-                                                     spread + batch, c0 + batch, c1 + batch, cOut + batch,
-                                                     QUADRANT_ONWARD});
                 iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);
             }
             for (int b = 0; b < batch; ++b) {
@@ -565,8 +503,8 @@ struct Refiner {
 
 RefineCounts refinePixels(const Scene& scene, const Camera& cam, const ShadingContext& ctx, Image& img,
                           const std::vector<uint8_t>& refine, bool passes, const BlurFrame* blur,
-                          const uint8_t* blurMarks, const RenderOptions& opt, const DepthCones* cones) {
-    const Refiner refiner(scene, cam, ctx, img, refine, passes, blur, blurMarks, cones, opt.refineCones);
+                          const uint8_t* blurMarks, const RenderOptions& opt) {
+    const Refiner refiner(scene, cam, ctx, img, refine, passes, blur, blurMarks);
     std::atomic<uint64_t> shadeIters{0}, traced{0}, secondary{0};
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t n = 0, sec = 0;

@@ -8,7 +8,6 @@
 #include "core/image.h"
 #include "render/blur.h"
 #include "render/camera.h"
-#include "render/depth_pass.h"
 #include "render/renderer.h"
 #include "render/shading.h"
 #include "scene/scene.h"
@@ -27,11 +26,8 @@ struct RefineCounts {
 /// between pixel centres). Only marked pixels are written, so tiles never race.
 /// With blurMarks (per pixel, 1 = its samples take the blur slots) and an active blur frame, the
 /// marked pixels' samples spread over the shutter and the lens (render/blur.h).
-/// With `cones` (the frame's depth pass's, render/depth_pass.h), a pixel's samples that lie in
-/// its depth block's cone start past that cone's chain; with opt.refineCones, a refined pixel's
-/// later samples also start from a cone around each quadrant of them.
 RefineCounts refinePixels(const Scene& scene, const Camera& cam, const ShadingContext& ctx, Image& img,
                           const std::vector<uint8_t>& refine, bool passes, const BlurFrame* blur,
-                          const uint8_t* blurMarks, const RenderOptions& opt, const DepthCones* cones = nullptr);
+                          const uint8_t* blurMarks, const RenderOptions& opt);
 
 }  // namespace j4d

@@ -257,10 +257,7 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
     }
     // The cut codes of the centres, kept per calling thread as `refine` below is.
     static thread_local std::vector<uint8_t> keptCut;
-    // The depth pass's cones, for the refinement's samples (render/depth_pass.h: DepthCones).
-    static thread_local DepthCones keptCones;
-    const bool shareCones = scene.image.samples > 1 && opt.refineCones;
-    DepthPass pass = traceDepth(out, keptCut, scene, cam, opt, shareCones ? &keptCones : nullptr);
+    DepthPass pass = traceDepth(out, keptCut, scene, cam, opt);
     double marchSeconds = secondsSince(start);
     Image& img = pass.img;
     const ShadingContext ctx(scene, cam, nearestDepth(img.depth));
@@ -328,8 +325,7 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
             refinedCount = count;
         }
         const RefineCounts r = refinePixels(scene, cam, ctx, img, refine, passes, &blur,
-                                            blur.active() ? blurMarks.data() : nullptr, opt,
-                                            shareCones ? &keptCones : nullptr);
+                                            blur.active() ? blurMarks.data() : nullptr, opt);
         shadeIters += r.iterations;
         traced += r.traced;
         secondary += r.secondary;

@@ -50,10 +50,6 @@ struct RenderOptions {
     /// before any pixel is refined: `centre` is then what render() gives at image.samples 1, so
     /// a caller can show it while the antialiased frame goes on (the studio's first step).
     std::function<void(const Image& centre)> onCentre = {};
-    /// The refinement's samples start from the depth pass's cones and from cones around each
-    /// quadrant of a pixel's samples (render/refiner.cpp): the same bits, fewer iterations.
-    /// false only for the tests that check so.
-    bool refineCones = true;
 };
 
 /// The compositing channels render() writes into Image::aux with RenderOptions::passes:
