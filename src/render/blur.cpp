@@ -15,29 +15,42 @@ namespace {
 /// 8x8 blocks: the unit of the marks' dilation (a block's largest motion or circle of confusion).
 constexpr int BLOCK = 8;
 
+/// |(x, y)|: screen motions of a few pixels, where std::hypot's care for overflow costs 1% of a
+/// blurred frame.
+double length(double x, double y) {
+    return std::sqrt(x * x + y * y);
+}
+
 bool sameBits(float a, float b) {
     return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
+/// Raises mark m to v (a level with or without BLUR_GUARD): a higher level wins, and at the
+/// same level a mark without the guard flag (it needs all its samples) wins over one with it.
+inline void raise(uint8_t& m, uint8_t v) {
+    const uint8_t a = blurLevel(m), b = blurLevel(v);
+    if (a < b || (a == b && !(v & BLUR_GUARD))) m = v;
+}
+
 /// Marks every pixel within r pixels of a pixel of row cy's run [cx0, cx1] (the union of their
 /// discs) at least `level`.
-void growRun(std::vector<uint8_t>& marks, int w, int h, int cx0, int cx1, int cy, double r, Refine level) {
+void growRun(std::vector<uint8_t>& marks, int w, int h, int cx0, int cx1, int cy, double r, uint8_t level) {
     const int g = int(r);
     for (int y = std::max(0, cy - g); y <= std::min(h - 1, cy + g); ++y) {
         const int dy = y - cy, half = int(std::sqrt(r * r - double(dy * dy)));
         uint8_t* row = marks.data() + size_t(y) * size_t(w);
-        for (int x = std::max(0, cx0 - half); x <= std::min(w - 1, cx1 + half); ++x) row[x] = std::max(row[x], uint8_t(level));
+        for (int x = std::max(0, cx0 - half); x <= std::min(w - 1, cx1 + half); ++x) raise(row[x], level);
     }
 }
 
 /// The growth around edges: every pixel within grow(reach of its block) of an edge pixel (edge[i]
-/// set) becomes an edge (none where grow gives 0 or less). Discs around the edge pixels
+/// set) becomes an edge, marked `level` (none where grow gives 0 or less). Discs around the edge pixels
 /// themselves: a whole 8x8 block grown by its reach marked up to twice as many, away from them.
 /// Beyond a block's size of growth the discs' union is about that square, which costs less to
 /// paint once than the discs one by one (a wide lens: circles of tens of pixels).
 template <class Grow>
 void growEdges(std::vector<uint8_t>& marks, const std::vector<uint8_t>& edge, const std::vector<double>& reach, int w,
-               int h, Grow grow) {
+               int h, Grow grow, uint8_t level = uint8_t(Refine::Edge)) {
     const int bw = (w + BLOCK - 1) / BLOCK, bh = (h + BLOCK - 1) / BLOCK;
     for (int by = 0; by < bh; ++by)
         for (int bx = 0; bx < bw; ++bx) {
@@ -51,15 +64,14 @@ void growEdges(std::vector<uint8_t>& marks, const std::vector<uint8_t>& edge, co
                     any = true;
                     int end = x;  // a run of edge pixels in the row: one span a row for all their discs
                     while (end + 1 < x1 && edge[size_t(y) * size_t(w) + size_t(end + 1)]) ++end;
-                    if (r <= BLOCK) growRun(marks, w, h, x, end, y, r, Refine::Edge);
+                    if (r <= BLOCK) growRun(marks, w, h, x, end, y, r, level);
                     x = end;
                 }
             if (!any || r <= BLOCK) continue;
             const int g = int(std::ceil(r));
             for (int y = std::max(0, y0 - g); y < std::min(h, y1 + g); ++y)
                 for (int x = std::max(0, x0 - g); x < std::min(w, x1 + g); ++x) {
-                    uint8_t& m = marks[size_t(y) * size_t(w) + size_t(x)];
-                    m = std::max(m, uint8_t(Refine::Edge));
+                    raise(marks[size_t(y) * size_t(w) + size_t(x)], level);
                 }
         }
 }
@@ -98,7 +110,7 @@ bool evenPath(const Image& centre, const Image& d0, const Image& d1, const Camer
               double ay, double bx, double by) {
     const size_t i = centre.index(x, y);
     const double t = centre.depth[i];
-    const double jump = surfaceJump(cam, t, std::max(std::hypot(ax, ay), std::hypot(bx, by)));
+    const double jump = surfaceJump(cam, t, std::max(length(ax, ay), length(bx, by)));
     if (!(std::abs(d0.depth[i] - t) <= jump && std::abs(d1.depth[i] - t) <= jump)) return false;  // NaN-safe: misses fail
     const std::pair<double, double> path[4] = {{-ax, -ay}, {-bx, -by}, {-0.5 * ax, -0.5 * ay}, {-0.5 * bx, -0.5 * by}};
     return evenAt(centre, x, y, path, 4, jump);
@@ -221,16 +233,25 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
     constexpr int MARK_TILE = 64;
     static_assert(MARK_TILE % BLOCK == 0, "a tile holds whole blocks");
     if (blur.motion && d0 && d1) {
+        // Per pixel, whether it changes between hit and miss over the three passes: the 3x3 test
+        // then reads bytes.
+        std::vector<uint8_t> flips(size_t(w) * h);
+        forTiles(w, h, threads, cancel, [&](int tx0, int ty0, int tx1, int ty1) {
+            for (int y = ty0; y < ty1; ++y)
+                for (int x = tx0; x < tx1; ++x) {
+                    const size_t j = centre.index(x, y);
+                    flips[j] = hit(*d0, j) != hit(centre, j) || hit(*d1, j) != hit(centre, j);
+                }
+        }, MARK_TILE);
         forTiles(w, h, threads, cancel, [&](int tx0, int ty0, int tx1, int ty1) {
         for (int y = ty0; y < ty1; ++y)
             for (int x = tx0; x < tx1; ++x) {
                 const size_t i = centre.index(x, y);
                 bool edge = false;
-                for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1) && !edge; ++v)
-                    for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1) && !edge; ++u) {
-                        const size_t j = centre.index(u, v);
-                        edge = hit(*d0, j) != hit(centre, j) || hit(*d1, j) != hit(centre, j);
-                    }
+                for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1) && !edge; ++v) {
+                    const uint8_t* row = flips.data() + size_t(v) * size_t(w);
+                    for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1); ++u) edge = edge || row[u];
+                }
                 const bool moved = !sameBits(d0->depth[i], centre.depth[i]) || !sameBits(d1->depth[i], centre.depth[i]);
                 uint8_t& m = marks[i];
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
@@ -242,7 +263,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                     const Vec4 p = cam.eye + double(centre.depth[i]) * cam.ray(x, y);
                     double ax, ay, bx, by;
                     if (projectPoint(first, p, ax, ay) && projectPoint(last, p, bx, by)) {
-                        motion = std::max(std::hypot(ax - x, ay - y), std::hypot(bx - x, by - y));
+                        motion = std::max(length(ax - x, ay - y), length(bx - x, by - y));
                         reach[b] = std::max(reach[b], motion);
                         if (moved && !edge && blur.cameraOnly) still = evenPath(centre, *d0, *d1, cam, x, y, ax - x, ay - y, bx - x, by - y);
                     }
@@ -260,8 +281,11 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
             }
         }, MARK_TILE);
         // A part seen at both ends of half the shutter (reach) passed at most reach / 2 from one
-        // of them in between.
-        growEdges(marks, edges, reach, w, h, [](double r) { return r > 1 ? r / 2 + 1 : 0; });
+        // of them in between. Such a part crosses the pixel for a share of the shutter, which its
+        // first stage (one sample in each quarter) sees where it is not thinner than that: the
+        // guard band goes on to all its samples only where they disagree with its centre.
+        growEdges(marks, edges, reach, w, h, [](double r) { return r > 1 ? r / 2 + 1 : 0; },
+                  uint8_t(Refine::Edge) | BLUR_GUARD);
     }
     if (blur.lens) {
         std::fill(reach.begin(), reach.end(), 0.0);

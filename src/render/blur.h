@@ -8,11 +8,12 @@
 //  - motion: a pixel whose 3x3 neighbourhood changes between hit and miss over those three
 //    passes is an edge (all its samples), and so is one whose own depth jumps (another surface
 //    slides over it, as at a fold's rim); one whose own depths differ otherwise is detail (it may
-//    stop after its first stage, when those samples agree with its centre), unless the camera
-//    alone moves and the centre image along its screen path is even (evenPath in blur.cpp): then
-//    it keeps its centre. Around the edges, every pixel within half the block's largest screen
-//    motion over half the shutter of an edge pixel is an edge too (where a thin part seen at both
-//    ends of that half passed in between). A pixel whose three depths are the same bits keeps the
+//    stop after its first stage, when those samples agree with its centre, and takes half its
+//    samples otherwise), unless the camera alone moves and the centre image along its screen
+//    path is even (evenPath in blur.cpp): then it keeps its centre. Around the edges, every
+//    pixel within half the block's largest screen motion over half the shutter of an edge pixel
+//    is a guard-band edge (where a thin part seen at both ends of that half passed in between:
+//    its first stage, and all its samples where they disagree with its centre). A pixel whose three depths are the same bits keeps the
 //    closed shutter's samples, so what does not move renders as with the shutter closed.
 //  - lens: a hit whose circle of confusion is half a pixel or more is detail; around the
 //    silhouette pixels (the spatial refinement's edge marks), every pixel within the largest
@@ -60,6 +61,16 @@ using SceneAt = std::function<Scene(double)>;
 /// every key outside camera.*.
 bool sameScene(const Scene& a, const Scene& b, bool butCamera = false);
 
+/// A flag of markBlur's marks beside their uint8_t(Refine): an edge only by the growth around the
+/// motion's edges (the guard band, where a thin part may pass between the depth passes). It takes
+/// its first stage and goes on to all its samples only where those disagree with its centre.
+constexpr uint8_t BLUR_GUARD = 0x80;
+
+/// The uint8_t(Refine) of a mark of markBlur's.
+inline uint8_t blurLevel(uint8_t mark) {
+    return uint8_t(mark & ~BLUR_GUARD);
+}
+
 /// The frame's focus distance along forward: the pixel camera.focus_pixel names (its centre hit
 /// in `centre`, the frame's depth pass) when on and hit, else camera.focus_distance, else
 /// |target - position|.
@@ -80,9 +91,9 @@ inline Vec4 blurRay(const BlurView& v, double px, double py) {
 /// behind the eye.
 bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py);
 
-/// Marks the pixels whose samples spread over the shutter and the lens, as uint8_t(Refine)
-/// into marks (every pixel written): `centre` is the frame's depth pass, `spatial` the
-/// antialiasing marks; d0, d1 the depth passes at the first and the last slot (motion), seen
+/// Marks the pixels whose samples spread over the shutter and the lens, as uint8_t(Refine) (with
+/// BLUR_GUARD on the guard band's edges) into marks (every pixel written): `centre` is the
+/// frame's depth pass, `spatial` the antialiasing marks; d0, d1 the depth passes at the first and the last slot (motion), seen
 /// through pinhole cameras c0, c1. On `threads` (RenderOptions::threads), stopped by `cancel`.
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& c0,
               const Image* d1, const Camera& c1, const std::vector<uint8_t>& spatial, std::vector<uint8_t>& marks,

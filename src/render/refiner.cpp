@@ -42,6 +42,14 @@ constexpr int REFINE_BATCH = 4096;
 /// per slot), which 1024 samples left a few rays each.
 constexpr int BLUR_BATCH = 4096;
 
+/// The samples a motion-blurred detail pixel takes when its first two disagree with its centre:
+/// half of image.samples (a multiple of 8), two in each quarter of the shutter. Not an edge, it
+/// sees one surface move under it, whose colour along its path half the time strata follow
+/// (docs/motion-blur.md: -8% of the orbit's iterations for 0.3 dB).
+int motionDetail(int S) {
+    return S >= 8 && S % 8 == 0 ? S / 2 : S;
+}
+
 /// Cones over the square groups of `side` pixels of a tile: each cone's axis goes through its
 /// square's centre and its spread reaches the widest ray added to it; chained before the finer
 /// cones inside (the refinement's per-pixel cones), they start those past the empty space they
@@ -108,7 +116,7 @@ struct Refiner {
     };
     std::vector<View> views;
     const BlurFrame* blur = nullptr;
-    const uint8_t* blurred = nullptr;  // per pixel: 1 = its samples take the blur slots
+    const uint8_t* blurred = nullptr;  // per pixel: markBlur's mark, not 0 = its samples take the blur slots
 
     Refiner(const Scene& s, const Camera& c, const ShadingContext& sc, Image& im, const std::vector<uint8_t>& r,
             bool withPasses, const BlurFrame* blurFrame = nullptr, const uint8_t* blurMarks = nullptr)
@@ -353,7 +361,7 @@ struct Refiner {
         static_assert((REFINE_TILE / 8) * (REFINE_TILE / 8) <= ConeLevel::MAX, "a refinement tile's 8x8 squares");
         thread_local ConeLevel squares;  // some 5 KB
         int squareOf[MAXRAYS];
-        bool blurPx[MAXRAYS];
+        bool blurPx[MAXRAYS], guard[MAXRAYS];
 
         // Sample s of batch pixel b through its blur slot: the slot's scene, eye and lens shift.
         auto blurDir = [&](int b, int s) {
@@ -372,10 +380,15 @@ struct Refiner {
                 // of the shutter (render/lens.h): where they agree with the centre, the surface
                 // moves smoothly under it and they are its value (the orbit's blurred frame -21%
                 // iterations against four). A lens spreads in two dimensions: four, as for detail.
-                const int k0 = blurPx[b] && first == 4 && !blur->lens &&
-                                       Refine(refine[img.index(bx[b], by[b])]) == Refine::Detail
-                                   ? 2
-                                   : first;
+                const size_t i = img.index(bx[b], by[b]);
+                const Refine mark = Refine(refine[i]);
+                int k0 = blurPx[b] && first == 4 && !blur->lens && mark == Refine::Detail ? 2 : first;
+                // A blurred edge takes all its samples whatever its first stage shows: in one go
+                // (one set of positions, fuller packets, one shading pass). One in the guard band
+                // around the edges (render/blur.h: BLUR_GUARD) takes the first stage and goes on
+                // where it disagrees.
+                guard[b] = blurPx[b] && (blurred[i] & BLUR_GUARD);
+                if (blurPx[b] && mark == Refine::Edge && !guard[b]) k0 = S;
                 // A blurred pixel's positions for its first stage only (its cone needs no others).
                 pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S, blurPx[b] ? k0 : S);
                 for (int s = 0; s < S; ++s) {
@@ -433,15 +446,18 @@ struct Refiner {
                 count = 0;
                 for (int b = 0; b < batch; ++b) {
                     const size_t i = img.index(bx[b], by[b]);
-                    if (Refine(refine[i]) == Refine::Detail &&
+                    if (taken[b] == S) continue;
+                    const bool detail = Refine(refine[i]) == Refine::Detail;
+                    if ((detail || guard[b]) &&
                         !disagree(smp + b * S, taken[b], &img.rgba[i * 4], img.depth[i], !blurPx[b]))
                         continue;
-                    if (blurPx[b]) pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S);
-                    for (int s = taken[b]; s < S; ++s) {
+                    const int all = blurPx[b] && detail && !blur->lens ? motionDetail(S) : S;
+                    if (blurPx[b]) pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S, all);
+                    for (int s = taken[b]; s < all; ++s) {
                         if (blurPx[b]) blurDir(b, s);
                         slots[count++] = b * S + s;
                     }
-                    taken[b] = S;
+                    taken[b] = all;
                 }
                 iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);
             }

@@ -319,7 +319,9 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
             uint64_t count = 0;
             for (size_t i = 0; i < blurMarks.size(); ++i) {
                 if (!adaptive) blurMarks[i] = uint8_t(Refine::Edge);
-                refine[i] = std::max(refine[i], blurMarks[i]);
+                // An edge of the frame's own (the antialiasing's) is no guard band's.
+                if (refine[i] == uint8_t(Refine::Edge)) blurMarks[i] = blurLevel(blurMarks[i]);
+                refine[i] = std::max(refine[i], blurLevel(blurMarks[i]));
                 count += refine[i] != uint8_t(Refine::None);
             }
             refinedCount = count;

@@ -90,8 +90,15 @@ struct CmjPattern {
         for (int j = 0; j < m; ++j) column[j] = permute(uint32_t(j), uint32_t(m), p * 0x68bc21ebu);
         for (int j = 0; j < rows; ++j) row[j] = permute(uint32_t(j), uint32_t(rows), p * 0x02e5be93u);
     }
-    void sample(int s, double& u, double& v) const {
-        uint32_t k = permute(uint32_t(s), uint32_t(n), p * 0x51633e2du);
+    void sample(int s, double& u, double& v) const { at(cell(s), u, v); }
+    /// The cell sample s falls in (row-major over the m columns).
+    uint32_t cell(int s) const { return permute(uint32_t(s), uint32_t(n), p * 0x51633e2du); }
+    /// The quadrant of cell k's sample, (u >= 0.5) + 2 (v >= 0.5), from the integers alone: with
+    /// n = m * m and m even, u's half is its column's and v's its row's (the jitter stays inside).
+    int quadrant(uint32_t k) const {
+        return (column[k % uint32_t(m)] >= uint32_t(m / 2)) + 2 * (k >= uint32_t(n / 2));
+    }
+    void at(uint32_t k, double& u, double& v) const {
         uint32_t sx = column[k % uint32_t(m)];
         uint32_t sy = row[k / uint32_t(m)];
         double jx = randUnit(k, p * 0x967a889bu), jy = randUnit(k, p * 0x368cc8b7u);
@@ -169,19 +176,24 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int cou
     const bool quadrants = evenSquare(n, side);
     int filled[4] = {0, 0, 0, 0};
     const CmjPattern cmj(n, pattern);
-    auto sample = [&](int s, double& u, double& v) {
-        cmj.sample(s, u, v);
+    // The slot of sample s (in cell k): the pattern has one sample in each of its side x side
+    // cells, so each quadrant holds n / 4: the j-th sample of quadrant q goes to 4j + q. Only
+    // the slots below count get their jittered position (at), found in sample order until all are.
+    auto slotOf = [&](int s, uint32_t k) {
         if (!quadrants) return s;
-        // The pattern has one sample in each of its side x side cells, so each quadrant holds
-        // n / 4: the j-th sample of quadrant q goes to 4j + q.
-        int q = (u >= 0.5) + 2 * (v >= 0.5);
+        const int q = cmj.quadrant(k);
         return 4 * filled[q]++ + q;
     };
+    const int last = quadrants ? n : count;  // without quadrants sample s is slot s
     if (filter == Filter::Box) {
-        for (int s = 0; s < n; ++s) {
+        for (int s = 0, done = 0; s < last && done < count; ++s) {
+            const uint32_t k = cmj.cell(s);
+            const int slot = slotOf(s, k);
+            if (slot >= count) continue;
             double u, v;
-            const int slot = sample(s, u, v);
-            if (slot < count) out[slot] = {u - 0.5, v - 0.5};
+            cmj.at(k, u, v);
+            out[slot] = {u - 0.5, v - 0.5};
+            ++done;
         }
         return;
     }
@@ -192,12 +204,14 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int cou
     // this function.
     thread_local double uv[MAX], at[MAX];
     // Only the samples wanted (slots below count): the quantiles are the same per value.
-    int slotOf[MAX / 2], kept = 0;
-    for (int s = 0; s < n; ++s) {
-        double u, v;
-        const int slot = sample(s, u, v);
+    int keptSlot[MAX / 2], kept = 0;
+    for (int s = 0; s < last && kept < count; ++s) {
+        const uint32_t k = cmj.cell(s);
+        const int slot = slotOf(s, k);
         if (slot >= count) continue;
-        slotOf[kept] = slot;
+        double u, v;
+        cmj.at(k, u, v);
+        keptSlot[kept] = slot;
         // Keep the tails finite: at most 3.7 sigma from the centre.
         constexpr double EDGE = 1e-4;
         uv[kept] = std::clamp(u, EDGE, 1 - EDGE);
@@ -207,7 +221,7 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int cou
     centralQuantiles(uv, at, 2 * count);
     for (int i = 0; i < 2 * count; ++i)
         if (uv[i] < QUANTILE_TAIL || uv[i] > 1 - QUANTILE_TAIL) at[i] = GAUSSIAN_SIGMA * tailQuantile(uv[i]);
-    for (int s = 0; s < count; ++s) out[slotOf[s]] = {at[s], at[count + s]};
+    for (int s = 0; s < count; ++s) out[keptSlot[s]] = {at[s], at[count + s]};
 }
 
 Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {
