@@ -83,8 +83,10 @@ double surfaceJump(const Camera& cam, double t, double pixels) {
 }
 
 /// Whether the centre image at (x, y) + each of the n offsets is on pixel (x, y)'s surface (its
-/// depth within `jump`; misses fail) and within BLUR_PATH_CONTRAST of it in every gamma-2 channel.
-bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* offsets, int n, double jump) {
+/// depth within `jump`; misses fail) and within `contrast` of it in every gamma-2 channel. With
+/// `mean`, adds weights[k] times the colour at offset k to it.
+bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* offsets, int n, double jump,
+            double contrast, const double* weights = nullptr, float* mean = nullptr) {
     const double t = centre.depth[centre.index(x, y)];
     const float* own = centre.pixel(x, y);
     auto enc = [](float v) { return std::sqrt(std::clamp(v, 0.0f, 1.0f)); };
@@ -94,7 +96,9 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
         if (!(std::abs(centre.depth[centre.index(u, v)] - t) <= jump)) return false;
         const float* c = centre.pixel(u, v);
         for (int ch = 0; ch < 3; ++ch)
-            if (std::abs(enc(c[ch]) - enc(own[ch])) > float(BLUR_PATH_CONTRAST)) return false;
+            if (std::abs(enc(c[ch]) - enc(own[ch])) > float(contrast)) return false;
+        if (mean)
+            for (int ch = 0; ch < 3; ++ch) mean[ch] += float(weights[k] * c[ch]);
     }
     return true;
 }
@@ -105,15 +109,21 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
 /// holds on one surface: the pixel's depths at the first and the last slot (d0, d1) and the
 /// centre's along the path stay within surfaceJump of its own (another surface sliding over
 /// it, as at a fold's rim, shows as a jump). When the centre image there (both ends and
-/// half-way) is also even (evenAt), its blurred value is its centre's to about that.
+/// half-way) is also even (evenAt, within BLUR_PATH_CONTRAST), its blurred value is the mean of
+/// the centre image along the path, written to mean[0 .. 3) (linear RGB).
 bool evenPath(const Image& centre, const Image& d0, const Image& d1, const Camera& cam, int x, int y, double ax,
-              double ay, double bx, double by) {
+              double ay, double bx, double by, float* mean) {
     const size_t i = centre.index(x, y);
     const double t = centre.depth[i];
     const double jump = surfaceJump(cam, t, std::max(length(ax, ay), length(bx, by)));
     if (!(std::abs(d0.depth[i] - t) <= jump && std::abs(d1.depth[i] - t) <= jump)) return false;  // NaN-safe: misses fail
+    // Both ends, both halves and the pixel itself: five instants equally spaced over the
+    // shutter (the motion is about linear in it), weighed as the trapezoid rule does.
     const std::pair<double, double> path[4] = {{-ax, -ay}, {-bx, -by}, {-0.5 * ax, -0.5 * ay}, {-0.5 * bx, -0.5 * by}};
-    return evenAt(centre, x, y, path, 4, jump);
+    const double weights[4] = {0.125, 0.125, 0.25, 0.25};
+    const float* own = centre.pixel(x, y);
+    for (int ch = 0; ch < 3; ++ch) mean[ch] = 0.25f * own[ch];
+    return evenAt(centre, x, y, path, 4, jump, BLUR_PATH_CONTRAST, weights, mean);
 }
 
 /// Whether pixel (x, y), a hit blurred by the lens over a circle of `coc` pixels, sees about
@@ -122,7 +132,7 @@ bool evenPath(const Image& centre, const Image& d0, const Image& d1, const Camer
 bool evenDisc(const Image& centre, const Camera& cam, int x, int y, double coc) {
     const double d = coc * std::sqrt(0.5);
     const std::pair<double, double> rim[8] = {{coc, 0}, {-coc, 0}, {0, coc}, {0, -coc}, {d, d}, {-d, d}, {d, -d}, {-d, -d}};
-    return evenAt(centre, x, y, rim, 8, surfaceJump(cam, centre.depth[centre.index(x, y)], coc));
+    return evenAt(centre, x, y, rim, 8, surfaceJump(cam, centre.depth[centre.index(x, y)], coc), BLUR_DISC_CONTRAST);
 }
 
 }  // namespace
@@ -221,9 +231,10 @@ bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py) {
 
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& first,
               const Image* d1, const Camera& last, const std::vector<uint8_t>& spatial, std::vector<uint8_t>& marks,
-              int threads, const std::atomic<bool>* cancel) {
+              std::vector<float>& gathered, int threads, const std::atomic<bool>* cancel) {
     const int w = cam.width, h = cam.height;
     marks.assign(size_t(w) * h, uint8_t(Refine::None));
+    gathered.resize(size_t(w) * h * 3);
     const int bw = (w + BLOCK - 1) / BLOCK, bh = (h + BLOCK - 1) / BLOCK;
     std::vector<double> reach(size_t(bw) * bh, 0.0);  // per block: motion or circle, pixels
     std::vector<uint8_t> edges(size_t(w) * h, 0);     // per pixel: an edge the growth starts from
@@ -256,7 +267,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 uint8_t& m = marks[i];
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
                 edges[i] = edge;
-                bool still = false;  // the image it sweeps over is even: it keeps its centre
+                bool still = false;  // the image it sweeps over is even: it takes that image's mean
                 double motion = 0;   // its own hit point's screen motion, pixels
                 if (hit(centre, i)) {
                     // How far the centre's hit point moves on screen over the shutter.
@@ -265,7 +276,8 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                     if (projectPoint(first, p, ax, ay) && projectPoint(last, p, bx, by)) {
                         motion = std::max(length(ax - x, ay - y), length(bx - x, by - y));
                         reach[b] = std::max(reach[b], motion);
-                        if (moved && !edge && blur.cameraOnly) still = evenPath(centre, *d0, *d1, cam, x, y, ax - x, ay - y, bx - x, by - y);
+                        if (moved && !edge && blur.cameraOnly)
+                            still = evenPath(centre, *d0, *d1, cam, x, y, ax - x, ay - y, bx - x, by - y, &gathered[i * 3]);
                     }
                 }
                 bool slid = false;  // another surface slides over it (a depth jump over the shutter)
@@ -278,6 +290,8 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                     m = uint8_t(Refine::Edge);
                 else if (moved && !still)
                     m = uint8_t(Refine::Detail);
+                else if (still)
+                    m = BLUR_GATHERED;
             }
         }, MARK_TILE);
         // A part seen at both ends of half the shutter (reach) passed at most reach / 2 from one
@@ -315,7 +329,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
                 reach[b] = std::max(reach[b], coc);
                 if (coc >= 0.5 && !evenDisc(centre, cam, x, y, coc))
-                    marks[i] = std::max(marks[i], uint8_t(Refine::Detail));
+                    raise(marks[i], uint8_t(Refine::Detail));
             }
         }, MARK_TILE);
         // An out-of-focus silhouette spreads as far as the largest circle near it.

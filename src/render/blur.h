@@ -66,9 +66,14 @@ bool sameScene(const Scene& a, const Scene& b, bool butCamera = false);
 /// its first stage and goes on to all its samples only where those disagree with its centre.
 constexpr uint8_t BLUR_GUARD = 0x80;
 
+/// A flag of markBlur's marks on a pixel that moves over an even stretch of the centre image
+/// (level None): its colour is the mean of the centre image along its path (markBlur's
+/// `gathered`).
+constexpr uint8_t BLUR_GATHERED = 0x40;
+
 /// The uint8_t(Refine) of a mark of markBlur's.
 inline uint8_t blurLevel(uint8_t mark) {
-    return uint8_t(mark & ~BLUR_GUARD);
+    return uint8_t(mark & ~(BLUR_GUARD | BLUR_GATHERED));
 }
 
 /// The frame's focus distance along forward: the pixel camera.focus_pixel names (its centre hit
@@ -97,6 +102,6 @@ bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py);
 /// through pinhole cameras c0, c1. On `threads` (RenderOptions::threads), stopped by `cancel`.
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& c0,
               const Image* d1, const Camera& c1, const std::vector<uint8_t>& spatial, std::vector<uint8_t>& marks,
-              int threads, const std::atomic<bool>* cancel);
+              std::vector<float>& gathered, int threads, const std::atomic<bool>* cancel);
 
 }  // namespace j4d

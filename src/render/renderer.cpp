@@ -314,11 +314,17 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
                 blurIters += traceDepth(d0, cut0, s0, c0, opt).iterations;
                 blurIters += traceDepth(d1, cut1, s1, c1, opt).iterations;
             }
+            thread_local std::vector<float> gathered;
             markBlur(blur, cam, img, blur.motion ? &d0 : nullptr, c0, blur.motion ? &d1 : nullptr, c1, refine,
-                     blurMarks, opt.threads, opt.cancel);
+                     blurMarks, gathered, opt.threads, opt.cancel);
             uint64_t count = 0;
             for (size_t i = 0; i < blurMarks.size(); ++i) {
                 if (!adaptive) blurMarks[i] = uint8_t(Refine::Edge);
+                // A pixel moving over an even stretch of the centre image: that stretch's mean.
+                if (blurMarks[i] == BLUR_GATHERED) {
+                    std::copy_n(&gathered[i * 3], 3, &img.rgba[i * 4]);
+                    blurMarks[i] = uint8_t(Refine::None);
+                }
                 // An edge of the frame's own (the antialiasing's) is no guard band's.
                 if (refine[i] == uint8_t(Refine::Edge)) blurMarks[i] = blurLevel(blurMarks[i]);
                 refine[i] = std::max(refine[i], blurLevel(blurMarks[i]));

@@ -59,9 +59,13 @@ double normalQuantile(double p);
 /// depths within REFINE_DEPTH_FOOTPRINTS footprints, colours within REFINE_CONTRAST).
 constexpr double REFINE_DEPTH_FOOTPRINTS = 5.0;  // depth jump to a neighbour, in pixel footprints
 constexpr double REFINE_CONTRAST = 0.1;          // colour difference to a neighbour, gamma-2 encoded 0..1
-/// A motion-blurred pixel keeps its centre when the centre image along its screen path (the
-/// camera alone moving) is within this of it in every gamma-2 channel (render/blur.cpp, evenPath).
-constexpr double BLUR_PATH_CONTRAST = 0.03;
+/// A motion-blurred pixel takes the mean of the centre image along its screen path (the camera
+/// alone moving, render/blur.cpp: evenPath) when that image there is within this of it in every
+/// gamma-2 channel: the refinement's own contrast (0.03 kept the centre, 2-sample stops left grain).
+constexpr double BLUR_PATH_CONTRAST = REFINE_CONTRAST;
+/// A pixel blurred by the lens keeps its centre when the centre image over its circle of
+/// confusion is within this of it (render/blur.cpp, evenDisc).
+constexpr double BLUR_DISC_CONTRAST = 0.03;
 
 /// Whether pixel (x, y) of the 1-sample pass (depth and colour in img) needs more samples:
 /// some pixel of its 3x3 neighbourhood differs from it in hit/miss, in depth by more than
