@@ -110,9 +110,11 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
 /// centre's along the path stay within surfaceJump of its own (another surface sliding over
 /// it, as at a fold's rim, shows as a jump). When the centre image there (both ends and
 /// half-way) is also even (evenAt, within BLUR_PATH_CONTRAST), its blurred value is the mean of
-/// the centre image along the path, written to mean[0 .. 3) (linear RGB).
+/// the centre image along the path, written to mean[0 .. 3) (linear RGB). `uneven` is set where
+/// its own depths stay on its surface but the image along the path is not even (a shading edge or
+/// a fold crossing it): it needs its samples.
 bool evenPath(const Image& centre, const Image& d0, const Image& d1, const Camera& cam, int x, int y, double ax,
-              double ay, double bx, double by, float* mean) {
+              double ay, double bx, double by, float* mean, bool& uneven) {
     const size_t i = centre.index(x, y);
     const double t = centre.depth[i];
     const double jump = surfaceJump(cam, t, std::max(length(ax, ay), length(bx, by)));
@@ -123,7 +125,8 @@ bool evenPath(const Image& centre, const Image& d0, const Image& d1, const Camer
     const double weights[4] = {0.125, 0.125, 0.25, 0.25};
     const float* own = centre.pixel(x, y);
     for (int ch = 0; ch < 3; ++ch) mean[ch] = 0.25f * own[ch];
-    return evenAt(centre, x, y, path, 4, jump, BLUR_PATH_CONTRAST, weights, mean);
+    uneven = !evenAt(centre, x, y, path, 4, jump, BLUR_PATH_CONTRAST, weights, mean);
+    return !uneven;
 }
 
 /// Whether pixel (x, y), a hit blurred by the lens over a circle of `coc` pixels, sees about
@@ -268,6 +271,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
                 edges[i] = edge;
                 bool still = false;  // the image it sweeps over is even: it takes that image's mean
+                bool uneven = false;  // on its surface at both ends, over an uneven image (evenPath)
                 double motion = 0;   // its own hit point's screen motion, pixels
                 if (hit(centre, i)) {
                     // How far the centre's hit point moves on screen over the shutter.
@@ -277,7 +281,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                         motion = std::max(length(ax - x, ay - y), length(bx - x, by - y));
                         reach[b] = std::max(reach[b], motion);
                         if (moved && !edge && blur.cameraOnly)
-                            still = evenPath(centre, *d0, *d1, cam, x, y, ax - x, ay - y, bx - x, by - y, &gathered[i * 3]);
+                            still = evenPath(centre, *d0, *d1, cam, x, y, ax - x, ay - y, bx - x, by - y, &gathered[i * 3], uneven);
                     }
                 }
                 bool slid = false;  // another surface slides over it (a depth jump over the shutter)
@@ -289,7 +293,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 if (edge || slid)
                     m = uint8_t(Refine::Edge);
                 else if (moved && !still)
-                    m = uint8_t(Refine::Detail);
+                    m = uint8_t(Refine::Detail) | (uneven ? BLUR_UNEVEN : 0);
                 else if (still)
                     m = BLUR_GATHERED;
             }

@@ -71,9 +71,15 @@ constexpr uint8_t BLUR_GUARD = 0x80;
 /// `gathered`).
 constexpr uint8_t BLUR_GATHERED = 0x40;
 
+/// A flag of markBlur's marks on a detail pixel whose depths at both ends of the shutter are on
+/// its surface while the centre image along its path is not even (evenPath): it takes half its
+/// samples at once (a first stage of two agreeing with its centre left shading edges and fold
+/// rims as jagged as the centre image: the orbit's frame 44.7 against 48.5 dB).
+constexpr uint8_t BLUR_UNEVEN = 0x20;
+
 /// The uint8_t(Refine) of a mark of markBlur's.
 inline uint8_t blurLevel(uint8_t mark) {
-    return uint8_t(mark & ~(BLUR_GUARD | BLUR_GATHERED));
+    return uint8_t(mark & ~(BLUR_GUARD | BLUR_GATHERED | BLUR_UNEVEN));
 }
 
 /// The frame's focus distance along forward: the pixel camera.focus_pixel names (its centre hit

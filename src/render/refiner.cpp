@@ -361,7 +361,7 @@ struct Refiner {
         static_assert((REFINE_TILE / 8) * (REFINE_TILE / 8) <= ConeLevel::MAX, "a refinement tile's 8x8 squares");
         thread_local ConeLevel squares;  // some 5 KB
         int squareOf[MAXRAYS];
-        bool blurPx[MAXRAYS], guard[MAXRAYS];
+        bool blurPx[MAXRAYS], guard[MAXRAYS], whole[MAXRAYS];  // whole: no second stage
 
         // Sample s of batch pixel b through its blur slot: the slot's scene, eye and lens shift.
         auto blurDir = [&](int b, int s) {
@@ -389,6 +389,10 @@ struct Refiner {
                 // where it disagrees.
                 guard[b] = blurPx[b] && (blurred[i] & BLUR_GUARD);
                 if (blurPx[b] && mark == Refine::Edge && !guard[b]) k0 = S;
+                // One over an uneven stretch of the image (BLUR_UNEVEN) takes half its samples at once.
+                const bool uneven = blurPx[b] && mark == Refine::Detail && !blur->lens && (blurred[i] & BLUR_UNEVEN);
+                if (uneven) k0 = motionDetail(S);
+                whole[b] = k0 == S || uneven;
                 // A blurred pixel's positions for its first stage only (its cone needs no others).
                 pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S, blurPx[b] ? k0 : S);
                 for (int s = 0; s < S; ++s) {
@@ -446,7 +450,7 @@ struct Refiner {
                 count = 0;
                 for (int b = 0; b < batch; ++b) {
                     const size_t i = img.index(bx[b], by[b]);
-                    if (taken[b] == S) continue;
+                    if (whole[b]) continue;
                     const bool detail = Refine(refine[i]) == Refine::Detail;
                     if ((detail || guard[b]) &&
                         !disagree(smp + b * S, taken[b], &img.rgba[i * 4], img.depth[i], !blurPx[b]))
