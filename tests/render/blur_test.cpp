@@ -337,8 +337,8 @@ TEST_CASE("motion blur and depth of field keys are validated", "[blur][cli]") {
 
 TEST_CASE("motion blur and depth of field: the adaptive frame is close to every pixel at all its samples",
           "[blur][adaptive]") {
-    // The default set at 320x180: an orbit (the camera alone moves, so the even-path marks keep
-    // centres) and a lens blurring its far half (the even-circle marks), each against the same
+    // The default set at 320x180: an orbit (the camera alone moves, so the even-path marks take
+    // the centre image's mean along the paths) and a lens blurring its far half (the even-circle marks), each against the same
     // frame with image.adaptive off (every pixel all 16 samples through the blur slots).
     Scene s;
     s.fractal.mu = {-0.2, 0.8, 0, 0};
@@ -363,7 +363,9 @@ TEST_CASE("motion blur and depth of field: the adaptive frame is close to every 
             o.camera.rotate.xz += 12 * dt;  // some 3-12 px a frame, as 3 degrees at 1280x720
             return o;
         };
-        compare(m, opt, 36);  // 37.7 dB measured (gamma 2): the fold rims' two-sample stops
+        // 42.9 dB measured (gamma 2); 39.9 while a detail pixel over an uneven stretch of the
+        // image (a shading edge, a fold) stopped after two samples agreeing with its centre.
+        compare(m, opt, 41.5);
     }
     SECTION("depth of field, far half") {
         Scene l = s;
