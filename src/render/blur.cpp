@@ -103,6 +103,13 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
     return true;
 }
 
+/// What the centre image says of a pixel's path over the shutter (evenPath).
+enum class Path {
+    Even,     // on its surface, over an even image: it takes that image's mean
+    Uneven,   // on its surface at both ends, over an uneven image (a shading edge, a fold crossing it)
+    Stepped,  // its own depth at an end steps off its surface (by less than a slide)
+};
+
 /// Whether, the camera alone moving, pixel (x, y) sees over the shutter what the centre image
 /// shows along its path: at time t it sees about what the centre shows at (x, y) - m(t), where
 /// m is its hit point's screen motion ((ax, ay) at the first slot, (bx, by) at the last). That
@@ -110,23 +117,20 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
 /// centre's along the path stay within surfaceJump of its own (another surface sliding over
 /// it, as at a fold's rim, shows as a jump). When the centre image there (both ends and
 /// half-way) is also even (evenAt, within BLUR_PATH_CONTRAST), its blurred value is the mean of
-/// the centre image along the path, written to mean[0 .. 3) (linear RGB). `uneven` is set where
-/// its own depths stay on its surface but the image along the path is not even (a shading edge or
-/// a fold crossing it): it needs its samples.
-bool evenPath(const Image& centre, const Image& d0, const Image& d1, const Camera& cam, int x, int y, double ax,
-              double ay, double bx, double by, float* mean, bool& uneven) {
+/// the centre image along the path, written to mean[0 .. 3) (linear RGB).
+Path evenPath(const Image& centre, const Image& d0, const Image& d1, const Camera& cam, int x, int y, double ax,
+              double ay, double bx, double by, float* mean) {
     const size_t i = centre.index(x, y);
     const double t = centre.depth[i];
     const double jump = surfaceJump(cam, t, std::max(length(ax, ay), length(bx, by)));
-    if (!(std::abs(d0.depth[i] - t) <= jump && std::abs(d1.depth[i] - t) <= jump)) return false;  // NaN-safe: misses fail
+    if (!(std::abs(d0.depth[i] - t) <= jump && std::abs(d1.depth[i] - t) <= jump)) return Path::Stepped;  // NaN-safe
     // Both ends, both halves and the pixel itself: five instants equally spaced over the
     // shutter (the motion is about linear in it), weighed as the trapezoid rule does.
     const std::pair<double, double> path[4] = {{-ax, -ay}, {-bx, -by}, {-0.5 * ax, -0.5 * ay}, {-0.5 * bx, -0.5 * by}};
     const double weights[4] = {0.125, 0.125, 0.25, 0.25};
     const float* own = centre.pixel(x, y);
     for (int ch = 0; ch < 3; ++ch) mean[ch] = 0.25f * own[ch];
-    uneven = !evenAt(centre, x, y, path, 4, jump, BLUR_PATH_CONTRAST, weights, mean);
-    return !uneven;
+    return evenAt(centre, x, y, path, 4, jump, BLUR_PATH_CONTRAST, weights, mean) ? Path::Even : Path::Uneven;
 }
 
 /// Whether pixel (x, y), a hit blurred by the lens over a circle of `coc` pixels, sees about
@@ -271,7 +275,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
                 edges[i] = edge;
                 bool still = false;  // the image it sweeps over is even: it takes that image's mean
-                bool uneven = false;  // on its surface at both ends, over an uneven image (evenPath)
+                uint8_t flag = 0;    // a detail pixel's BLUR_UNEVEN or BLUR_STEPPED (evenPath)
                 double motion = 0;   // its own hit point's screen motion, pixels
                 if (hit(centre, i)) {
                     // How far the centre's hit point moves on screen over the shutter.
@@ -280,8 +284,12 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                     if (projectPoint(first, p, ax, ay) && projectPoint(last, p, bx, by)) {
                         motion = std::max(length(ax - x, ay - y), length(bx - x, by - y));
                         reach[b] = std::max(reach[b], motion);
-                        if (moved && !edge && blur.cameraOnly)
-                            still = evenPath(centre, *d0, *d1, cam, x, y, ax - x, ay - y, bx - x, by - y, &gathered[i * 3], uneven);
+                        if (moved && !edge && blur.cameraOnly) {
+                            const Path path = evenPath(centre, *d0, *d1, cam, x, y, ax - x, ay - y, bx - x, by - y,
+                                                       &gathered[i * 3]);
+                            still = path == Path::Even;
+                            flag = path == Path::Uneven ? BLUR_UNEVEN : path == Path::Stepped ? BLUR_STEPPED : 0;
+                        }
                     }
                 }
                 bool slid = false;  // another surface slides over it (a depth jump over the shutter)
@@ -293,7 +301,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 if (edge || slid)
                     m = uint8_t(Refine::Edge);
                 else if (moved && !still)
-                    m = uint8_t(Refine::Detail) | (uneven ? BLUR_UNEVEN : 0);
+                    m = uint8_t(Refine::Detail) | flag;
                 else if (still)
                     m = BLUR_GATHERED;
             }

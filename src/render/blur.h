@@ -77,9 +77,15 @@ constexpr uint8_t BLUR_GATHERED = 0x40;
 /// rims as jagged as the centre image: the orbit's frame 44.7 against 48.5 dB).
 constexpr uint8_t BLUR_UNEVEN = 0x20;
 
+/// A flag of markBlur's marks on a detail pixel whose own depth at an end of the shutter steps
+/// off its surface, by less than a slide (an edge): its first stage is one sample in each quarter
+/// of the shutter, and where they disagree with its centre it takes half its samples (its first
+/// stage of two left fold rims jagged: the orbit's frame 48.5 against 50.3 dB).
+constexpr uint8_t BLUR_STEPPED = 0x10;
+
 /// The uint8_t(Refine) of a mark of markBlur's.
 inline uint8_t blurLevel(uint8_t mark) {
-    return uint8_t(mark & ~(BLUR_GUARD | BLUR_GATHERED | BLUR_UNEVEN));
+    return uint8_t(mark & ~(BLUR_GUARD | BLUR_GATHERED | BLUR_UNEVEN | BLUR_STEPPED));
 }
 
 /// The frame's focus distance along forward: the pixel camera.focus_pixel names (its centre hit

@@ -392,6 +392,8 @@ struct Refiner {
                 // One over an uneven stretch of the image (BLUR_UNEVEN) takes half its samples at once.
                 const bool uneven = blurPx[b] && mark == Refine::Detail && !blur->lens && (blurred[i] & BLUR_UNEVEN);
                 if (uneven) k0 = motionDetail(S);
+                // One whose depth steps off its surface (BLUR_STEPPED): one in each quarter first.
+                if (blurPx[b] && mark == Refine::Detail && !blur->lens && (blurred[i] & BLUR_STEPPED)) k0 = first;
                 whole[b] = k0 == S || uneven;
                 // A blurred pixel's positions for its first stage only (its cone needs no others).
                 pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S, blurPx[b] ? k0 : S);
