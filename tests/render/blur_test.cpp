@@ -363,9 +363,9 @@ TEST_CASE("motion blur and depth of field: the adaptive frame is close to every 
             o.camera.rotate.xz += 12 * dt;  // some 3-12 px a frame, as 3 degrees at 1280x720
             return o;
         };
-        // 42.9 dB measured (gamma 2); 39.9 while a detail pixel over an uneven stretch of the
+        // 44.2 dB measured (gamma 2); 39.9 while a detail pixel over an uneven stretch of the
         // image (a shading edge, a fold) stopped after two samples agreeing with its centre.
-        compare(m, opt, 41.5);
+        compare(m, opt, 42.5);
     }
     SECTION("depth of field, far half") {
         Scene l = s;
