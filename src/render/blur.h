@@ -10,11 +10,13 @@
 //    slides over it, as at a fold's rim); one whose own depths differ otherwise is detail (it may
 //    stop after its first stage, when those samples agree with its centre, and takes half its
 //    samples otherwise), unless the camera alone moves and the centre image along its screen
-//    path is even (evenPath in blur.cpp): then it keeps its centre. Around the edges, every
+//    path is even (evenPath in blur.cpp): then it takes that image's mean along the path (where
+//    the path is uneven or its depth steps: BLUR_UNEVEN, BLUR_STEPPED). Around the edges, every
 //    pixel within half the block's largest screen motion over half the shutter of an edge pixel
 //    is a guard-band edge (where a thin part seen at both ends of that half passed in between:
-//    its first stage, and all its samples where they disagree with its centre). A pixel whose three depths are the same bits keeps the
-//    closed shutter's samples, so what does not move renders as with the shutter closed.
+//    its first stage, and all its samples where they disagree with its centre). A pixel whose
+//    three depths are the same bits keeps the closed shutter's samples, so what does not move
+//    renders as with the shutter closed.
 //  - lens: a hit whose circle of confusion is half a pixel or more is detail; around the
 //    silhouette pixels (the spatial refinement's edge marks), every pixel within the largest
 //    circle of the hits of their 8x8 block is an edge (an out-of-focus silhouette spreads that
