@@ -15,29 +15,42 @@ namespace {
 /// 8x8 blocks: the unit of the marks' dilation (a block's largest motion or circle of confusion).
 constexpr int BLOCK = 8;
 
+/// |(x, y)|: screen motions of a few pixels, where std::hypot's care for overflow costs 1% of a
+/// blurred frame.
+double length(double x, double y) {
+    return std::sqrt(x * x + y * y);
+}
+
 bool sameBits(float a, float b) {
     return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
+/// Raises mark m to v (a level with or without BLUR_GUARD): a higher level wins, and at the
+/// same level a mark without the guard flag (it needs all its samples) wins over one with it.
+inline void raise(uint8_t& m, uint8_t v) {
+    const uint8_t a = blurLevel(m), b = blurLevel(v);
+    if (a < b || (a == b && !(v & BLUR_GUARD))) m = v;
+}
+
 /// Marks every pixel within r pixels of a pixel of row cy's run [cx0, cx1] (the union of their
 /// discs) at least `level`.
-void growRun(std::vector<uint8_t>& marks, int w, int h, int cx0, int cx1, int cy, double r, Refine level) {
+void growRun(std::vector<uint8_t>& marks, int w, int h, int cx0, int cx1, int cy, double r, uint8_t level) {
     const int g = int(r);
     for (int y = std::max(0, cy - g); y <= std::min(h - 1, cy + g); ++y) {
         const int dy = y - cy, half = int(std::sqrt(r * r - double(dy * dy)));
         uint8_t* row = marks.data() + size_t(y) * size_t(w);
-        for (int x = std::max(0, cx0 - half); x <= std::min(w - 1, cx1 + half); ++x) row[x] = std::max(row[x], uint8_t(level));
+        for (int x = std::max(0, cx0 - half); x <= std::min(w - 1, cx1 + half); ++x) raise(row[x], level);
     }
 }
 
 /// The growth around edges: every pixel within grow(reach of its block) of an edge pixel (edge[i]
-/// set) becomes an edge (none where grow gives 0 or less). Discs around the edge pixels
+/// set) becomes an edge, marked `level` (none where grow gives 0 or less). Discs around the edge pixels
 /// themselves: a whole 8x8 block grown by its reach marked up to twice as many, away from them.
 /// Beyond a block's size of growth the discs' union is about that square, which costs less to
 /// paint once than the discs one by one (a wide lens: circles of tens of pixels).
 template <class Grow>
 void growEdges(std::vector<uint8_t>& marks, const std::vector<uint8_t>& edge, const std::vector<double>& reach, int w,
-               int h, Grow grow) {
+               int h, Grow grow, uint8_t level = uint8_t(Refine::Edge)) {
     const int bw = (w + BLOCK - 1) / BLOCK, bh = (h + BLOCK - 1) / BLOCK;
     for (int by = 0; by < bh; ++by)
         for (int bx = 0; bx < bw; ++bx) {
@@ -51,15 +64,14 @@ void growEdges(std::vector<uint8_t>& marks, const std::vector<uint8_t>& edge, co
                     any = true;
                     int end = x;  // a run of edge pixels in the row: one span a row for all their discs
                     while (end + 1 < x1 && edge[size_t(y) * size_t(w) + size_t(end + 1)]) ++end;
-                    if (r <= BLOCK) growRun(marks, w, h, x, end, y, r, Refine::Edge);
+                    if (r <= BLOCK) growRun(marks, w, h, x, end, y, r, level);
                     x = end;
                 }
             if (!any || r <= BLOCK) continue;
             const int g = int(std::ceil(r));
             for (int y = std::max(0, y0 - g); y < std::min(h, y1 + g); ++y)
                 for (int x = std::max(0, x0 - g); x < std::min(w, x1 + g); ++x) {
-                    uint8_t& m = marks[size_t(y) * size_t(w) + size_t(x)];
-                    m = std::max(m, uint8_t(Refine::Edge));
+                    raise(marks[size_t(y) * size_t(w) + size_t(x)], level);
                 }
         }
 }
@@ -71,8 +83,10 @@ double surfaceJump(const Camera& cam, double t, double pixels) {
 }
 
 /// Whether the centre image at (x, y) + each of the n offsets is on pixel (x, y)'s surface (its
-/// depth within `jump`; misses fail) and within BLUR_PATH_CONTRAST of it in every gamma-2 channel.
-bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* offsets, int n, double jump) {
+/// depth within `jump`; misses fail) and within `contrast` of it in every gamma-2 channel. With
+/// `mean`, adds weights[k] times the colour at offset k to it.
+bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* offsets, int n, double jump,
+            double contrast, const double* weights = nullptr, float* mean = nullptr) {
     const double t = centre.depth[centre.index(x, y)];
     const float* own = centre.pixel(x, y);
     auto enc = [](float v) { return std::sqrt(std::clamp(v, 0.0f, 1.0f)); };
@@ -82,10 +96,19 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
         if (!(std::abs(centre.depth[centre.index(u, v)] - t) <= jump)) return false;
         const float* c = centre.pixel(u, v);
         for (int ch = 0; ch < 3; ++ch)
-            if (std::abs(enc(c[ch]) - enc(own[ch])) > float(BLUR_PATH_CONTRAST)) return false;
+            if (std::abs(enc(c[ch]) - enc(own[ch])) > float(contrast)) return false;
+        if (mean)
+            for (int ch = 0; ch < 3; ++ch) mean[ch] += float(weights[k] * c[ch]);
     }
     return true;
 }
+
+/// What the centre image says of a pixel's path over the shutter (evenPath).
+enum class Path {
+    Even,     // on its surface, over an even image: it takes that image's mean
+    Uneven,   // on its surface at both ends, over an uneven image (a shading edge, a fold crossing it)
+    Stepped,  // its own depth at an end steps off its surface (by less than a slide)
+};
 
 /// Whether, the camera alone moving, pixel (x, y) sees over the shutter what the centre image
 /// shows along its path: at time t it sees about what the centre shows at (x, y) - m(t), where
@@ -93,15 +116,21 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
 /// holds on one surface: the pixel's depths at the first and the last slot (d0, d1) and the
 /// centre's along the path stay within surfaceJump of its own (another surface sliding over
 /// it, as at a fold's rim, shows as a jump). When the centre image there (both ends and
-/// half-way) is also even (evenAt), its blurred value is its centre's to about that.
-bool evenPath(const Image& centre, const Image& d0, const Image& d1, const Camera& cam, int x, int y, double ax,
-              double ay, double bx, double by) {
+/// half-way) is also even (evenAt, within BLUR_PATH_CONTRAST), its blurred value is the mean of
+/// the centre image along the path, written to mean[0 .. 3) (linear RGB).
+Path evenPath(const Image& centre, const Image& d0, const Image& d1, const Camera& cam, int x, int y, double ax,
+              double ay, double bx, double by, float* mean) {
     const size_t i = centre.index(x, y);
     const double t = centre.depth[i];
-    const double jump = surfaceJump(cam, t, std::max(std::hypot(ax, ay), std::hypot(bx, by)));
-    if (!(std::abs(d0.depth[i] - t) <= jump && std::abs(d1.depth[i] - t) <= jump)) return false;  // NaN-safe: misses fail
+    const double jump = surfaceJump(cam, t, std::max(length(ax, ay), length(bx, by)));
+    if (!(std::abs(d0.depth[i] - t) <= jump && std::abs(d1.depth[i] - t) <= jump)) return Path::Stepped;  // NaN-safe
+    // Both ends, both halves and the pixel itself: five instants equally spaced over the
+    // shutter (the motion is about linear in it), weighed as the trapezoid rule does.
     const std::pair<double, double> path[4] = {{-ax, -ay}, {-bx, -by}, {-0.5 * ax, -0.5 * ay}, {-0.5 * bx, -0.5 * by}};
-    return evenAt(centre, x, y, path, 4, jump);
+    const double weights[4] = {0.125, 0.125, 0.25, 0.25};
+    const float* own = centre.pixel(x, y);
+    for (int ch = 0; ch < 3; ++ch) mean[ch] = 0.25f * own[ch];
+    return evenAt(centre, x, y, path, 4, jump, BLUR_PATH_CONTRAST, weights, mean) ? Path::Even : Path::Uneven;
 }
 
 /// Whether pixel (x, y), a hit blurred by the lens over a circle of `coc` pixels, sees about
@@ -110,7 +139,7 @@ bool evenPath(const Image& centre, const Image& d0, const Image& d1, const Camer
 bool evenDisc(const Image& centre, const Camera& cam, int x, int y, double coc) {
     const double d = coc * std::sqrt(0.5);
     const std::pair<double, double> rim[8] = {{coc, 0}, {-coc, 0}, {0, coc}, {0, -coc}, {d, d}, {-d, d}, {d, -d}, {-d, -d}};
-    return evenAt(centre, x, y, rim, 8, surfaceJump(cam, centre.depth[centre.index(x, y)], coc));
+    return evenAt(centre, x, y, rim, 8, surfaceJump(cam, centre.depth[centre.index(x, y)], coc), BLUR_DISC_CONTRAST);
 }
 
 }  // namespace
@@ -209,9 +238,10 @@ bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py) {
 
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& first,
               const Image* d1, const Camera& last, const std::vector<uint8_t>& spatial, std::vector<uint8_t>& marks,
-              int threads, const std::atomic<bool>* cancel) {
+              std::vector<float>& gathered, int threads, const std::atomic<bool>* cancel) {
     const int w = cam.width, h = cam.height;
     marks.assign(size_t(w) * h, uint8_t(Refine::None));
+    gathered.resize(size_t(w) * h * 3);
     const int bw = (w + BLOCK - 1) / BLOCK, bh = (h + BLOCK - 1) / BLOCK;
     std::vector<double> reach(size_t(bw) * bh, 0.0);  // per block: motion or circle, pixels
     std::vector<uint8_t> edges(size_t(w) * h, 0);     // per pixel: an edge the growth starts from
@@ -221,30 +251,45 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
     constexpr int MARK_TILE = 64;
     static_assert(MARK_TILE % BLOCK == 0, "a tile holds whole blocks");
     if (blur.motion && d0 && d1) {
+        // Per pixel, whether it changes between hit and miss over the three passes: the 3x3 test
+        // then reads bytes.
+        std::vector<uint8_t> flips(size_t(w) * h);
+        forTiles(w, h, threads, cancel, [&](int tx0, int ty0, int tx1, int ty1) {
+            for (int y = ty0; y < ty1; ++y)
+                for (int x = tx0; x < tx1; ++x) {
+                    const size_t j = centre.index(x, y);
+                    flips[j] = hit(*d0, j) != hit(centre, j) || hit(*d1, j) != hit(centre, j);
+                }
+        }, MARK_TILE);
         forTiles(w, h, threads, cancel, [&](int tx0, int ty0, int tx1, int ty1) {
         for (int y = ty0; y < ty1; ++y)
             for (int x = tx0; x < tx1; ++x) {
                 const size_t i = centre.index(x, y);
                 bool edge = false;
-                for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1) && !edge; ++v)
-                    for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1) && !edge; ++u) {
-                        const size_t j = centre.index(u, v);
-                        edge = hit(*d0, j) != hit(centre, j) || hit(*d1, j) != hit(centre, j);
-                    }
+                for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1) && !edge; ++v) {
+                    const uint8_t* row = flips.data() + size_t(v) * size_t(w);
+                    for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1); ++u) edge = edge || row[u];
+                }
                 const bool moved = !sameBits(d0->depth[i], centre.depth[i]) || !sameBits(d1->depth[i], centre.depth[i]);
                 uint8_t& m = marks[i];
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
                 edges[i] = edge;
-                bool still = false;  // the image it sweeps over is even: it keeps its centre
+                bool still = false;  // the image it sweeps over is even: it takes that image's mean
+                uint8_t flag = 0;    // a detail pixel's BLUR_UNEVEN or BLUR_STEPPED (evenPath)
                 double motion = 0;   // its own hit point's screen motion, pixels
                 if (hit(centre, i)) {
                     // How far the centre's hit point moves on screen over the shutter.
                     const Vec4 p = cam.eye + double(centre.depth[i]) * cam.ray(x, y);
                     double ax, ay, bx, by;
                     if (projectPoint(first, p, ax, ay) && projectPoint(last, p, bx, by)) {
-                        motion = std::max(std::hypot(ax - x, ay - y), std::hypot(bx - x, by - y));
+                        motion = std::max(length(ax - x, ay - y), length(bx - x, by - y));
                         reach[b] = std::max(reach[b], motion);
-                        if (moved && !edge && blur.cameraOnly) still = evenPath(centre, *d0, *d1, cam, x, y, ax - x, ay - y, bx - x, by - y);
+                        if (moved && !edge && blur.cameraOnly) {
+                            const Path path = evenPath(centre, *d0, *d1, cam, x, y, ax - x, ay - y, bx - x, by - y,
+                                                       &gathered[i * 3]);
+                            still = path == Path::Even;
+                            flag = path == Path::Uneven ? BLUR_UNEVEN : path == Path::Stepped ? BLUR_STEPPED : 0;
+                        }
                     }
                 }
                 bool slid = false;  // another surface slides over it (a depth jump over the shutter)
@@ -256,12 +301,17 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 if (edge || slid)
                     m = uint8_t(Refine::Edge);
                 else if (moved && !still)
-                    m = uint8_t(Refine::Detail);
+                    m = uint8_t(Refine::Detail) | flag;
+                else if (still)
+                    m = BLUR_GATHERED;
             }
         }, MARK_TILE);
         // A part seen at both ends of half the shutter (reach) passed at most reach / 2 from one
-        // of them in between.
-        growEdges(marks, edges, reach, w, h, [](double r) { return r > 1 ? r / 2 + 1 : 0; });
+        // of them in between. Such a part crosses the pixel for a share of the shutter, which its
+        // first stage (one sample in each quarter) sees where it is not thinner than that: the
+        // guard band goes on to all its samples only where they disagree with its centre.
+        growEdges(marks, edges, reach, w, h, [](double r) { return r > 1 ? r / 2 + 1 : 0; },
+                  uint8_t(Refine::Edge) | BLUR_GUARD);
     }
     if (blur.lens) {
         std::fill(reach.begin(), reach.end(), 0.0);
@@ -291,7 +341,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
                 reach[b] = std::max(reach[b], coc);
                 if (coc >= 0.5 && !evenDisc(centre, cam, x, y, coc))
-                    marks[i] = std::max(marks[i], uint8_t(Refine::Detail));
+                    raise(marks[i], uint8_t(Refine::Detail));
             }
         }, MARK_TILE);
         // An out-of-focus silhouette spreads as far as the largest circle near it.

@@ -8,12 +8,15 @@
 //  - motion: a pixel whose 3x3 neighbourhood changes between hit and miss over those three
 //    passes is an edge (all its samples), and so is one whose own depth jumps (another surface
 //    slides over it, as at a fold's rim); one whose own depths differ otherwise is detail (it may
-//    stop after its first stage, when those samples agree with its centre), unless the camera
-//    alone moves and the centre image along its screen path is even (evenPath in blur.cpp): then
-//    it keeps its centre. Around the edges, every pixel within half the block's largest screen
-//    motion over half the shutter of an edge pixel is an edge too (where a thin part seen at both
-//    ends of that half passed in between). A pixel whose three depths are the same bits keeps the
-//    closed shutter's samples, so what does not move renders as with the shutter closed.
+//    stop after its first stage, when those samples agree with its centre, and takes half its
+//    samples otherwise), unless the camera alone moves and the centre image along its screen
+//    path is even (evenPath in blur.cpp): then it takes that image's mean along the path (where
+//    the path is uneven or its depth steps: BLUR_UNEVEN, BLUR_STEPPED). Around the edges, every
+//    pixel within half the block's largest screen motion over half the shutter of an edge pixel
+//    is a guard-band edge (where a thin part seen at both ends of that half passed in between:
+//    its first stage, and all its samples where they disagree with its centre). A pixel whose
+//    three depths are the same bits keeps the closed shutter's samples, so what does not move
+//    renders as with the shutter closed.
 //  - lens: a hit whose circle of confusion is half a pixel or more is detail; around the
 //    silhouette pixels (the spatial refinement's edge marks), every pixel within the largest
 //    circle of the hits of their 8x8 block is an edge (an out-of-focus silhouette spreads that
@@ -60,6 +63,33 @@ using SceneAt = std::function<Scene(double)>;
 /// every key outside camera.*.
 bool sameScene(const Scene& a, const Scene& b, bool butCamera = false);
 
+/// A flag of markBlur's marks beside their uint8_t(Refine): an edge only by the growth around the
+/// motion's edges (the guard band, where a thin part may pass between the depth passes). It takes
+/// its first stage and goes on to all its samples only where those disagree with its centre.
+constexpr uint8_t BLUR_GUARD = 0x80;
+
+/// A flag of markBlur's marks on a pixel that moves over an even stretch of the centre image
+/// (level None): its colour is the mean of the centre image along its path (markBlur's
+/// `gathered`).
+constexpr uint8_t BLUR_GATHERED = 0x40;
+
+/// A flag of markBlur's marks on a detail pixel whose depths at both ends of the shutter are on
+/// its surface while the centre image along its path is not even (evenPath): it takes half its
+/// samples at once (a first stage of two agreeing with its centre left shading edges and fold
+/// rims as jagged as the centre image: the orbit's frame 44.7 against 48.5 dB).
+constexpr uint8_t BLUR_UNEVEN = 0x20;
+
+/// A flag of markBlur's marks on a detail pixel whose own depth at an end of the shutter steps
+/// off its surface, by less than a slide (an edge): its first stage is one sample in each quarter
+/// of the shutter, and where they disagree with its centre it takes half its samples (its first
+/// stage of two left fold rims jagged: the orbit's frame 48.5 against 50.3 dB).
+constexpr uint8_t BLUR_STEPPED = 0x10;
+
+/// The uint8_t(Refine) of a mark of markBlur's.
+inline uint8_t blurLevel(uint8_t mark) {
+    return uint8_t(mark & ~(BLUR_GUARD | BLUR_GATHERED | BLUR_UNEVEN | BLUR_STEPPED));
+}
+
 /// The frame's focus distance along forward: the pixel camera.focus_pixel names (its centre hit
 /// in `centre`, the frame's depth pass) when on and hit, else camera.focus_distance, else
 /// |target - position|.
@@ -80,12 +110,12 @@ inline Vec4 blurRay(const BlurView& v, double px, double py) {
 /// behind the eye.
 bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py);
 
-/// Marks the pixels whose samples spread over the shutter and the lens, as uint8_t(Refine)
-/// into marks (every pixel written): `centre` is the frame's depth pass, `spatial` the
-/// antialiasing marks; d0, d1 the depth passes at the first and the last slot (motion), seen
+/// Marks the pixels whose samples spread over the shutter and the lens, as uint8_t(Refine) (with
+/// BLUR_GUARD on the guard band's edges) into marks (every pixel written): `centre` is the
+/// frame's depth pass, `spatial` the antialiasing marks; d0, d1 the depth passes at the first and the last slot (motion), seen
 /// through pinhole cameras c0, c1. On `threads` (RenderOptions::threads), stopped by `cancel`.
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& c0,
               const Image* d1, const Camera& c1, const std::vector<uint8_t>& spatial, std::vector<uint8_t>& marks,
-              int threads, const std::atomic<bool>* cancel);
+              std::vector<float>& gathered, int threads, const std::atomic<bool>* cancel);
 
 }  // namespace j4d
