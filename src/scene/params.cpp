@@ -89,8 +89,9 @@ const std::vector<Entry>& paramEntries() {
         {{"camera.shutter",
           ParamKind::Number,
           {},
-          "motion blur: fraction of the frame interval the shutter is open, 0..1 (0 = off, 0.5 = 180 degrees)",
-          ParamRange{0, 1}},
+          "motion blur: frame intervals the shutter is open, 0..2 (0 = off, 0.5 = 180 degrees; over 1 it "
+          "overlaps the neighbouring frames', a filter in time that stills a flight's fast far detail)",
+          ParamRange{0, 2}},
          J4D_FIELD(camera.shutter)},
         {{"camera.shutter_position", ParamKind::Enum, SHUTTER_POSITION_NAMES,
           "where the open shutter lies: centred on the frame's time, opening or closing at it"},

@@ -326,8 +326,8 @@ TEST_CASE("motion blur and depth of field keys are validated", "[blur][cli]") {
         CHECK(r.output.find(key) != std::string::npos);
         CHECK_FALSE(std::filesystem::exists(dir / "x.png"));
     };
-    fails("camera: {shutter: 1.5}\n", "s.yaml:1:");
-    fails("camera: {shutter: 1.5}\n", "camera.shutter");
+    fails("camera: {shutter: 2.5}\n", "s.yaml:1:");
+    fails("camera: {shutter: 2.5}\n", "camera.shutter");
     fails("camera: {aperture: -1}\n", "camera.aperture");
     fails("camera: {focus_distance: 0}\n", "camera.focus_distance");
     fails("camera: {bokeh_blades: 2}\n", "camera.bokeh_blades");

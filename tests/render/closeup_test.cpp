@@ -138,6 +138,36 @@ TEST_CASE("close-up: the whole flight, 2 to 0.008 units in 180 frames, holds sti
     CHECK(over == 0);
 }
 
+TEST_CASE("close-up: a 720-degree shutter stills the flight's far frames at 4.5% closer a frame", "[closeup][flight][blur]") {
+    // At 120 frames the far frames' stacked sheets move half their spacing a frame and flicker in
+    // the picture itself (docs/flight-flicker.md); a one-frame shutter keeps 2/pi of that swing,
+    // one two frame intervals wide (camera.shutter: 2) has a zero there.
+    const int frames = 120;
+    auto distanceAt = [&](double k) { return 2.0 * std::pow(0.008 / 2.0, k / (frames - 1)); };
+    auto worstOver = [&](double shutter) {
+        std::vector<std::vector<unsigned char>> shots;
+        for (int k = 9; k < 18; ++k) {  // frames 9 .. 17 hold the sharp flight's worst windows
+            Scene s = flightFrame(distanceAt(k));
+            s.camera.shutter = shutter;
+            const double z = s.camera.position.z - distanceAt(k);
+            RenderOptions opt;
+            opt.sceneAt = [&, s, k, z](double dt) {
+                Scene at = s;
+                at.camera.position.z = z + distanceAt(k + dt);
+                return at;
+            };
+            shots.push_back(toSrgb8(render(s, opt)));
+        }
+        double worst = 0;
+        for (size_t first = 0; first + 5 <= shots.size(); ++first) worst = std::max(worst, flickerShare(shots, first));
+        return worst;
+    };
+    const double sharp = worstOver(0), still = worstOver(2);
+    INFO("worst share of flickering pixels over 5 of frames 9-17: sharp " << sharp * 100 << "%, shutter 2 " << still * 100 << "%");
+    CHECK(sharp > 0.002);
+    CHECK(still <= 0.001);
+}
+
 TEST_CASE("close-up: a footprint of 7e-8 units shades smoothly", "[closeup][precision]") {
     // A point of the default scene's surface (the hit of pixel (250, 150) of its 640x360 view),
     // seen from 0.0003 units back toward that view's eye through a 1.25-degree lens at 160x90:

@@ -108,7 +108,7 @@ TEST_CASE("registry: each row's range is what validation checks, with its messag
         {"fractal: {bailout: 0}\n", "s.yaml:1:20: error: fractal.bailout: must be positive"},
         {"fractal: {bailout: 1e200}\n", "s.yaml:1:20: error: fractal.bailout: 1e+200 is out of range [0, 1e+100]"},
         {"camera: {fov: 180}\n", "s.yaml:1:15: error: camera.fov: must be between 0 and 180 degrees (exclusive)"},
-        {"camera: {shutter: 2}\n", "s.yaml:1:19: error: camera.shutter: 2 is out of range [0, 1]"},
+        {"camera: {shutter: 2.5}\n", "s.yaml:1:19: error: camera.shutter: 2.5 is out of range [0, 2]"},
         {"camera: {focus_distance: 0}\n", "s.yaml:1:26: error: camera.focus_distance: must be positive"},
         {"camera: {bokeh_blades: 2}\n", "s.yaml:1:24: error: camera.bokeh_blades: 2 is out of range [3, 16]"},
         {"march: {near: -1}\n", "s.yaml:1:15: error: march.near: must not be negative"},
