@@ -305,6 +305,11 @@ def main():
         check(per_px <= 0.002, "a mu slider moves %.4f a pixel (at most 0.002)" % per_px)
 
         # ---- confirm before overwriting; the unsaved-changes prompt ----
+        # Every text the message line shows, recorded as it is set: a later message (a state's
+        # warning, a render's) may replace the refusal before a poll sees it on a loaded machine.
+        js("""window.__messages = []; new MutationObserver(() => window.__messages.push(
+              document.getElementById('message').textContent)).observe(document.getElementById('message'),
+              {childList: true, characterData: true, subtree: true});""")
         set_id("saveName", "other.yaml")
         driver.find_element(By.ID, "save").click()
         alert = None
@@ -318,7 +323,7 @@ def main():
                 time.sleep(0.05)
         check(alert is not None and "other.yaml" in alert_text, "saving over another file asks first")
         alert.dismiss()
-        wait("document.getElementById('message').textContent === 'not saved'", "the refusal")
+        wait("window.__messages.includes('not saved')", "the refusal")
         check(open(os.path.join(folder, "other.yaml")).read() == "# someone else's file\n", "declined: the other file is untouched")
         check(js("return document.body.dataset.dirty") == "1", "the page knows its edits are unsaved")
         # "Render video" saves first: over another file it asks too.
@@ -335,7 +340,7 @@ def main():
                 time.sleep(0.05)
         check(alert is not None and "other.yaml" in alert_text, "Render video saving over another file asks first")
         alert.dismiss()
-        wait("document.getElementById('message').textContent === 'not saved, no video'", "the refusal")
+        wait("window.__messages.includes('not saved, no video')", "the refusal")
         check(open(os.path.join(folder, "other.yaml")).read() == "# someone else's file\n" and
               not os.path.exists(os.path.join(folder, "v.mp4")), "declined: no save, no video")
 
