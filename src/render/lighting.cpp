@@ -177,6 +177,16 @@ void occlusionOf(size_t n, const float* dist, double radius, double strength, do
         occlusion[i] = 1.0 - strength * std::min(1.0, occlusion[i] / (1.0 + 0.5 + 1.0 / 3 + 0.25));
 }
 
+/// A light's direction for the view from inside the set (the eye inside: near-clip cut samples),
+/// where the set hides every light: its direction across the image (L less its part along the
+/// view axis F), raised toward the eye by INSIDE_RAISE, so the interior is lit from the light's
+/// side of the image and from the front whatever side of the image plane the light is on (a
+/// light straight along the view axis becomes a headlight, -F).
+constexpr double INSIDE_RAISE = 0.7;
+Vec4 insideLight(const Vec4& light, const Vec4& F) {
+    return glm::normalize(light - (glm::dot(light, F) + INSIDE_RAISE) * F);
+}
+
 /// Samples lit a chunk at a time (stack arrays that stay in L1).
 constexpr int LIGHT_CHUNK = 64;
 
@@ -367,14 +377,35 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     thread_local std::vector<uint64_t> colorIters;
     albedos.resize(n);
     colorIters.assign(n, 0);
-    surfaceColors(ctx.scene, in, n, albedos.data(), colorIters.data());
-    for (size_t i = 0; i < n; ++i) out[i].iterations += colorIters[i];
+    thread_local std::vector<ShadeInput> relief;  // cut samples: lit with their interior's relief
+    thread_local std::vector<CutLook> cutLook;
+    relief.assign(in, in + n);
+    cutLook.resize(n);
+    for (size_t i = 0; i < n; ++i) cutLook[i] = {in[i].normal, 1.0};
+    surfaceColors(ctx.scene, in, n, albedos.data(), colorIters.data(), ReliefAxes{{ctx.cam.right, ctx.cam.up}},
+                  cutLook.data());
+    for (size_t i = 0; i < n; ++i) out[i].iterations += colorIters[i], relief[i].normal = cutLook[i].normal;
 
+    // With the eye inside the set, the lights come from their side of the image, turned toward
+    // the eye (insideLight), and what the interior leaves open shows the background.
     const SurfaceLook look(ctx);
-    for (size_t i = 0; i < n; i += LIGHT_CHUNK) {
-        const int m = int(std::min(n - i, size_t(LIGHT_CHUNK)));
-        lightSurfaces(look, m, in + i, albedos.data() + i, visibility[0].data() + i, visibility[1].data() + i,
-                      occlusion.data() + i, out + i);
+    SurfaceLook inside(ctx);
+    const bool palette = sh.coloring == Coloring::Potential || sh.coloring == Coloring::OrbitTrap;
+    const Vec4 turned[2] = {insideLight(ctx.light, ctx.cam.forward), insideLight(ctx.fill, ctx.cam.forward)};
+    inside.dir[0] = &turned[0], inside.dir[1] = &turned[1];
+    for (size_t i = 0; i < n;) {  // runs of samples with one look, a chunk at most
+        const bool near = palette && in[i].cut == CUT_NEAR;
+        size_t m = 1;
+        while (m < size_t(LIGHT_CHUNK) && i + m < n && (palette && in[i + m].cut == CUT_NEAR) == near) ++m;
+        lightSurfaces(near ? inside : look, int(m), relief.data() + i, albedos.data() + i, visibility[0].data() + i,
+                      visibility[1].data() + i, occlusion.data() + i, out + i);
+        if (near)
+            for (size_t k = i; k < i + m; ++k) {
+                const double c = cutLook[k].cover;
+                out[k].color = c * out[k].color + (1 - c) * missColor(ctx, in[k].dir);
+                out[k].diffuse *= c, out[k].specular *= c;
+            }
+        i += m;
     }
 }
 

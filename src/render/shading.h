@@ -88,10 +88,28 @@ void gradientNormals(const FractalParams& f, const Camera& cam, ShadeInput* in, 
 /// reference surfaceColors is checked against. Adds the applications of f to `iters`.
 Vec3 albedoAt(const Scene& scene, const Vec4& p, uint64_t& iters);
 
+/// The image's right and up axes (world, unit): the directions a cut sample's relief is measured in.
+struct ReliefAxes {
+    Vec4 axis[2] = {Vec4(0), Vec4(0)};
+};
+
+/// How a cut sample's light sees the interior behind it (surfaceColors).
+struct CutLook {
+    Vec4 normal{0};  // the normal its light takes: -dir tilted by the interior's relief
+    double cover = 1;  // the share of the ray the interior covers; the rest shows the background
+};
+
 /// albedoAt for n points at once, the orbits of potential and orbit_trap colouring in SIMD
 /// packets (render/color_orbit_simd.h: colorOrbits), with the same bits. Adds each point's
 /// applications of f to iters[i].
-void surfaceColors(const Scene& scene, const ShadeInput* in, size_t n, Vec3* out, uint64_t* iters);
+/// Cut samples (in[i].cut) are coloured from the interior behind them instead: taps along the
+/// ray, front to back, each inside the set covering shading.interior.opacity of the rest (taps
+/// in gaps none), through the fit's interior map. Where `look` is given, look[i] says how their
+/// light sees it: the normal, -dir tilted by the slope of the interior's palette position across
+/// `axes` (shading.interior.relief), and for the near clip (the eye inside) the share the
+/// interior covers (a cut plane's face covers all). docs/flythrough.md.
+void surfaceColors(const Scene& scene, const ShadeInput* in, size_t n, Vec3* out, uint64_t* iters,
+                   const ReliefAxes& axes = {}, CutLook* look = nullptr);
 
 /// The colour of a sample and the components it is made of (the compositing passes). The
 /// passes are scene-referred (before exposure, tone curve and fog); the colour is display-

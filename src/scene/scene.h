@@ -112,6 +112,13 @@ struct FogParams {
     Vec3 color{0.5, 0.5, 0.55};  // linear RGB
 };
 
+/// What cut samples (cut faces, the eye inside the set) show of the interior (render/shading.h:
+/// surfaceColors, docs/flythrough.md).
+struct InteriorParams {
+    double opacity = 0.75;  // share of what lies behind that a stretch of the ray inside the set covers, 0..1
+    double relief = 0.3;   // how far the interior's palette slope tilts the normal; 0 = flat
+};
+
 struct BackgroundParams {
     Vec3 top{0, 0, 0};     // colour of misses at the top of the image, linear RGB
     Vec3 bottom{0, 0, 0};  // at the bottom (a vertical gradient in screen space)
@@ -143,6 +150,7 @@ struct ShadingParams {
     FogParams fog{0, 0, {0.03, 0.035, 0.06}};  // depth cue
     double exposure = 0;                       // stops (x 2^exposure before the tone curve)
     Tone tone = Tone::Filmic;                  // none | filmic (highlights roll off instead of clipping)
+    InteriorParams interior;                   // cut faces and the eye inside: the interior's colour and relief
 
     /// Sets every shading key to the preset's values: *this = shadingPreset(p).
     void applyPreset(Preset p);
