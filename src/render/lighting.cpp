@@ -377,14 +377,22 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     thread_local std::vector<uint64_t> colorIters;
     albedos.resize(n);
     colorIters.assign(n, 0);
-    thread_local std::vector<ShadeInput> relief;  // cut samples: lit with their interior's relief
+    // Cut samples are lit with their interior's relief (surfaceColors): a copy of the batch
+    // with those normals, where there is one.
+    thread_local std::vector<ShadeInput> relief;
     thread_local std::vector<CutLook> cutLook;
-    relief.assign(in, in + n);
-    cutLook.resize(n);
-    for (size_t i = 0; i < n; ++i) cutLook[i] = {in[i].normal, 1.0};
+    const bool anyCut = std::any_of(in, in + n, [](const ShadeInput& s) { return s.cut != CUT_NONE; });
+    cutLook.resize(anyCut ? n : 0);
+    for (size_t i = 0; i < cutLook.size(); ++i) cutLook[i] = {in[i].normal, 1.0};
     surfaceColors(ctx.scene, in, n, albedos.data(), colorIters.data(), ReliefAxes{{ctx.cam.right, ctx.cam.up}},
-                  cutLook.data());
-    for (size_t i = 0; i < n; ++i) out[i].iterations += colorIters[i], relief[i].normal = cutLook[i].normal;
+                  anyCut ? cutLook.data() : nullptr);
+    for (size_t i = 0; i < n; ++i) out[i].iterations += colorIters[i];
+    const ShadeInput* lit = in;
+    if (anyCut) {
+        relief.assign(in, in + n);
+        for (size_t i = 0; i < n; ++i) relief[i].normal = cutLook[i].normal;
+        lit = relief.data();
+    }
 
     // With the eye inside the set, the lights come from their side of the image, turned toward
     // the eye (insideLight), and what the interior leaves open shows the background.
@@ -397,7 +405,7 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
         const bool near = palette && in[i].cut == CUT_NEAR;
         size_t m = 1;
         while (m < size_t(LIGHT_CHUNK) && i + m < n && (palette && in[i + m].cut == CUT_NEAR) == near) ++m;
-        lightSurfaces(near ? inside : look, int(m), relief.data() + i, albedos.data() + i, visibility[0].data() + i,
+        lightSurfaces(near ? inside : look, int(m), lit + i, albedos.data() + i, visibility[0].data() + i,
                       visibility[1].data() + i, occlusion.data() + i, out + i);
         if (near)
             for (size_t k = i; k < i + m; ++k) {
