@@ -21,7 +21,8 @@ namespace {
 
 // Cut samples are coloured by the interior: INTERIOR_TAPS points along the ray behind the hit,
 // evenly spaced INTERIOR_DEPTH of the set's bounding radius deep, composited front to back.
-constexpr int INTERIOR_TAPS = 6;
+constexpr int INTERIOR_TAPS = 24;
+constexpr int OPACITY_TAPS = 6;  // shading.interior.opacity: what a sixth of the depth covers
 constexpr double INTERIOR_DEPTH = 0.2;
 constexpr int CROSSING_STEPS = 5;  // bisections of a stretch's crossing of the boundary (1/32 of it)
 constexpr size_t RELIEF_TAPS = 4;  // the relief's slope: two points along the image's right, two along its up
@@ -235,7 +236,8 @@ void surfaceColors(const Scene& scene, const ShadeInput* in, size_t n, Vec3* out
     // A whole stretch inside covers `opacity` of what lies behind it (Beer-Lambert: a part of it
     // covers in proportion to the log).
     const double opacity = std::clamp(sh.interior.opacity, 0.0, 1.0);
-    const double density = opacity < 1 ? -std::log1p(-opacity) : std::numeric_limits<double>::infinity();
+    const double density = opacity < 1 ? -std::log1p(-opacity) * OPACITY_TAPS / INTERIOR_TAPS
+                                       : std::numeric_limits<double>::infinity();
     for (size_t i = 0, c = 0; i < n; ++i) {
         iters[i] += counts[i];
         if (in[i].cut == CUT_NONE && pixel && fit) {

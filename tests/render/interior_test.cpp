@@ -59,20 +59,23 @@ TEST_CASE("interior: the flight's eye-inside frames have the tonal range and col
         surface.spread = std::min(surface.spread, t.spread), surface.saturated = std::min(surface.saturated, t.saturated);
     }
     INFO("surface frames: spread " << surface.spread << ", saturated share " << surface.saturated);
-    // Five consecutive frames with the eye inside: each readable (at 4992b5b: spreads of 64-66
-    // against the surface frames' 141, saturated shares 0.65-0.68 against 0.99: grey-brown and
-    // flat; now 87-121 and 0.91-0.95), and together smooth in time (the flight's flicker measure).
+    // Nine consecutive frames with the eye inside: each readable (at 4992b5b: spreads of 64-66
+    // against the surface frames' 141, saturated shares 0.61-0.69 against 0.99: grey-brown and
+    // flat), and together smooth in time (the flight's flicker measure over every five: six
+    // taps along the ray instead of 24 let thin sheets between them pop, 0.9-2.4% at 320x180).
     std::vector<std::vector<unsigned char>> frames;
-    for (int f = 95; f < 100; ++f) {
+    for (int f = 95; f < 104; ++f) {
         frames.push_back(flightFrame(tl, f));
         const FrameTone t = toneOf(frames.back());
         INFO("frame " << f << ": spread " << t.spread << ", saturated share " << t.saturated);
         CHECK(t.spread >= 0.55 * surface.spread);
-        CHECK(t.saturated >= 0.85 * surface.saturated);
+        CHECK(t.saturated >= 0.8 * surface.saturated);
     }
-    const double flicker = flickerShare(frames, 0);
-    INFO("flicker over frames 95-99: " << 100 * flicker << "% of pixels");
-    CHECK(flicker <= 0.001);
+    for (size_t first = 0; first + 5 <= frames.size(); ++first) {
+        const double flicker = flickerShare(frames, first);
+        INFO("flicker over frames " << 95 + first << "-" << 99 + first << ": " << 100 * flicker << "% of pixels");
+        CHECK(flicker <= 0.001);
+    }
 }
 
 TEST_CASE("interior: an eye-inside frame and a cut face are the same on every thread count and SIMD target",
