@@ -105,7 +105,8 @@ target_link_libraries(julia4d_lib
 add_library(julia4d_oiio MODULE ${J4D_OIIO_MODULE_SOURCES})
 target_link_libraries(julia4d_oiio PRIVATE julia4d_headers julia4d_warnings PkgConfig::OIIO)
 add_library(julia4d_av MODULE ${J4D_AV_MODULE_SOURCES})
-target_link_libraries(julia4d_av PRIVATE julia4d_headers julia4d_warnings PkgConfig::LIBAV)
+# hwy: the RGB to YUV conversion in SIMD packets (io/av_dither.cpp).
+target_link_libraries(julia4d_av PRIVATE julia4d_headers julia4d_warnings PkgConfig::LIBAV hwy::hwy)
 add_library(julia4d_vdb MODULE ${J4D_VDB_MODULE_SOURCES})
 target_include_directories(julia4d_vdb SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
 target_link_libraries(julia4d_vdb PRIVATE julia4d_headers julia4d_warnings ${OPENVDB_LIBRARY} TBB::tbb)

@@ -127,14 +127,19 @@ void toSrgb8(const Image& img, std::vector<unsigned char>& out, bool dither) {
 
 void toSrgb16(const Image& img, std::vector<uint16_t>& out) {
     const SrgbTable& table = srgbTable();
-    const size_t n = size_t(img.width) * img.height;
-    out.resize(n * 3);
-    for (size_t i = 0; i < n; ++i)
-        for (int c = 0; c < 3; ++c) {
-            const float v = img.rgba[i * 4 + c];
-            // 257 x the 8-bit value is the 16-bit one (255 -> 65535).
-            out[i * 3 + c] = !(v > 0.0f) ? 0 : v >= 1.0f ? 65535 : uint16_t(table.encoded(v) * 257.0f + 0.5f);
-        }
+    out.resize(size_t(img.width) * img.height * 3);
+    for (int y = 0; y < img.height; ++y) {
+        // Whole packets in SIMD (the same words), the rest of the row one pixel at a time.
+        const size_t row = img.index(0, y);
+        const int done = detail::srgb16Row(&img.rgba[row * 4], img.width, table.scaled, SrgbTable::BINS, &out[row * 3]);
+        for (size_t i = row + size_t(done); i < row + size_t(img.width); ++i)
+            for (int c = 0; c < 3; ++c) out[i * 3 + c] = srgb16(img.rgba[i * 4 + c]);
+    }
+}
+
+uint16_t srgb16(float v) {
+    // 257 x the 8-bit value is the 16-bit one (255 -> 65535).
+    return !(v > 0.0f) ? 0 : v >= 1.0f ? 65535 : uint16_t(srgbTable().encoded(v) * 257.0f + 0.5f);
 }
 
 std::vector<unsigned char> toSrgb8(const Image& img, bool dither) {

@@ -90,6 +90,10 @@ void toSrgb8(const Image& img, std::vector<unsigned char>& out, bool dither = tr
 /// step. For video, which dithers after its own conversion to YUV (io/av_dither.h).
 void toSrgb16(const Image& img, std::vector<uint16_t>& out);
 
+/// One 16-bit word as toSrgb16 makes it, for linear value v: the reference toSrgb16's SIMD rows
+/// are checked against (for the tests).
+uint16_t srgb16(float v);
+
 /// The dither toSrgb8 adds to channel c of pixel (x, y), in LSB: triangular on (-1, 1).
 float ditherOffset(int x, int y, int c);
 

@@ -60,6 +60,38 @@ int DitherRow(const float* rgba, int width, int y, const float* scaled, int bins
     return done;
 }
 
+int Srgb16Row(const float* rgba, int width, const float* scaled, int bins, uint16_t* out) {
+    const hn::ScalableTag<float> df;
+    const hn::RebindToSigned<decltype(df)> di;
+    const hn::Rebind<uint16_t, decltype(df)> d16;
+    const int N = int(hn::Lanes(df));
+    const int done = width / N * N;
+    const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f), w16 = hn::Set(df, 257.0f);
+    const auto binsF = hn::Set(df, float(bins));
+    const auto lastBin = hn::Set(di, bins);
+    const auto top = hn::Set(di, 65535);
+    for (int x = 0; x < done; x += N) {
+        hn::Vec<decltype(df)> ch[4];
+        hn::LoadInterleaved4(df, rgba + size_t(x) * 4, ch[0], ch[1], ch[2], ch[3]);
+        hn::Vec<decltype(d16)> words[3];
+        for (int c = 0; c < 3; ++c) {
+            // SrgbTable::encoded(v) x 257 + 0.5, truncated, as toSrgb16's scalar code
+            const auto v = ch[c];
+            const auto inside = hn::And(v > zero, v < one);  // else 0 (also NaN) or 65535
+            const auto f = hn::Mul(v, binsF);
+            const auto bin = hn::Min(hn::Max(hn::ConvertTo(di, hn::IfThenElse(inside, f, zero)), hn::Zero(di)), lastBin);
+            const auto s0 = hn::GatherIndex(df, scaled, bin);
+            const auto s1 = hn::GatherIndex(df, scaled + 1, bin);
+            const auto enc = hn::Add(s0, hn::Mul(hn::Sub(f, hn::ConvertTo(df, bin)), hn::Sub(s1, s0)));
+            const auto e = hn::ConvertTo(di, hn::Add(hn::Mul(enc, w16), half));
+            const auto word = hn::IfThenElse(hn::RebindMask(di, inside), e, hn::IfThenElseZero(hn::RebindMask(di, v >= one), top));
+            words[c] = hn::DemoteTo(d16, word);
+        }
+        hn::StoreInterleaved3(words[0], words[1], words[2], d16, out + size_t(x) * 3);
+    }
+    return done;
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace j4d::detail
 HWY_AFTER_NAMESPACE();
@@ -68,9 +100,14 @@ HWY_AFTER_NAMESPACE();
 namespace j4d::detail {
 
 HWY_EXPORT(DitherRow);
+HWY_EXPORT(Srgb16Row);
 
 int ditherRow(const float* rgba, int width, int y, const float* scaled, int bins, unsigned char* out) {
     return HWY_DYNAMIC_DISPATCH(DitherRow)(rgba, width, y, scaled, bins, out);
+}
+
+int srgb16Row(const float* rgba, int width, const float* scaled, int bins, uint16_t* out) {
+    return HWY_DYNAMIC_DISPATCH(Srgb16Row)(rgba, width, scaled, bins, out);
 }
 
 }  // namespace j4d::detail

@@ -1,5 +1,5 @@
 #pragma once
-// toSrgb8's dithered path in SIMD packets (Highway's runtime dispatch): the same operations as
+// toSrgb8's dithered path and toSrgb16 in SIMD packets (Highway's runtime dispatch): the same operations as
 // the scalar code in the same order (no fused multiply-adds), so the same bytes on every
 // instruction set. core/image.cpp calls it; nothing else should.
 
@@ -13,5 +13,9 @@ namespace j4d::detail {
 /// width not above `width`; the caller encodes the rest one pixel at a time. `scaled` is the
 /// curve table (SrgbTable::scaled: 255 x the exact curve at each of bins + 2 bin edges).
 int ditherRow(const float* rgba, int width, int y, const float* scaled, int bins, unsigned char* out);
+
+/// toSrgb16's row the same way: linear RGBA floats to undithered 16-bit sRGB (out: 3 x width
+/// words) for x in [0, done), the same words as the scalar code.
+int srgb16Row(const float* rgba, int width, const float* scaled, int bins, uint16_t* out);
 
 }  // namespace j4d::detail

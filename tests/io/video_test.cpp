@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 #include <csignal>
 #include <thread>
 
@@ -360,4 +361,35 @@ TEST_CASE("video --quality master writes 10-bit or lossless streams - web is the
     CHECK(r.output.rfind("command line: error: --quality: \"best\" is not a quality", 0) == 0);
     CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
     CHECK_FALSE(std::filesystem::exists(dir / "new"));
+}
+
+TEST_CASE("video input: toSrgb16's SIMD rows give the one-value-at-a-time words, on the sRGB curve", "[video]") {
+    // YUV streams take 16-bit sRGB (VideoSink); widths that leave every remainder of a packet,
+    // values across the curve, on the table's bin edges and past both ends, and the odd ones.
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-0.1f, 1.1f);
+    const float odd[] = {0.0f, -0.0f, 1.0f, std::nextafter(1.0f, 0.0f), std::nextafter(0.0f, 1.0f), 1.0f / 4096,
+                         4095.0f / 4096, 0.0031308f, NAN, INFINITY, -INFINITY, 2.0f, -1.0f};
+    size_t checked = 0;
+    std::vector<uint16_t> words;
+    for (int w : {1, 3, 7, 15, 16, 17, 31, 33, 64, 1280}) {
+        Image img(w, 5);
+        for (size_t i = 0; i < img.rgba.size(); ++i) img.rgba[i] = rng() % 7 == 0 ? odd[rng() % std::size(odd)] : u(rng);
+        toSrgb16(img, words);
+        REQUIRE(words.size() == size_t(w) * 5 * 3);
+        for (size_t i = 0; i < size_t(w) * 5; ++i)
+            for (int c = 0; c < 3; ++c) {
+                const float v = img.rgba[i * 4 + c];
+                INFO("width " << w << ", pixel " << i << " channel " << c << ": " << v);
+                REQUIRE(int(words[i * 3 + c]) == int(srgb16(v)));
+                ++checked;
+            }
+    }
+    CHECK(checked > 20000);
+    // The words follow the curve within 0.005 of an 8-bit step (plus the rounding).
+    for (int i = 0; i <= 100000; ++i) {
+        const double v = i / 100000.0;
+        const double exact = 65535 * (v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055);
+        REQUIRE(std::abs(srgb16(float(v)) - exact) < 0.005 * 257 + 0.5);
+    }
 }
