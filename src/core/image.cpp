@@ -42,6 +42,7 @@ struct SrgbTable {
     unsigned char start[BINS + 1];
     float next[256];         // next[k]: smallest v with encodeSrgb(v) > k (inf for 255)
     float scaled[BINS + 2];  // 255 x the exact curve at each bin edge, for the dithered path
+    alignas(8) float pairs[2 * (BINS + 1)];  // scaled[i], scaled[i + 1]: a bin's edges side by side
 
     SrgbTable() {
         for (int k = 0; k < 256; ++k) {
@@ -62,6 +63,7 @@ struct SrgbTable {
             double v = std::min(1.0, double(i) / BINS);
             scaled[i] = float(255.0 * (v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055));
         }
+        for (int i = 0; i <= BINS; ++i) pairs[2 * i] = scaled[i], pairs[2 * i + 1] = scaled[i + 1];
     }
 
     /// The encoded value in LSB (0..255) by linear interpolation between bin edges: within
@@ -131,7 +133,7 @@ void toSrgb16(const Image& img, std::vector<uint16_t>& out) {
     for (int y = 0; y < img.height; ++y) {
         // Whole packets in SIMD (the same words), the rest of the row one pixel at a time.
         const size_t row = img.index(0, y);
-        const int done = detail::srgb16Row(&img.rgba[row * 4], img.width, table.scaled, SrgbTable::BINS, &out[row * 3]);
+        const int done = detail::srgb16Row(&img.rgba[row * 4], img.width, table.pairs, SrgbTable::BINS, &out[row * 3]);
         for (size_t i = row + size_t(done); i < row + size_t(img.width); ++i)
             for (int c = 0; c < 3; ++c) out[i * 3 + c] = srgb16(img.rgba[i * 4 + c]);
     }

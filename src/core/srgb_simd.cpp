@@ -60,7 +60,7 @@ int DitherRow(const float* rgba, int width, int y, const float* scaled, int bins
     return done;
 }
 
-int Srgb16Row(const float* rgba, int width, const float* scaled, int bins, uint16_t* out) {
+int Srgb16Row(const float* rgba, int width, const float* pairs, int bins, uint16_t* out) {
     const hn::ScalableTag<float> df;
     const hn::RebindToSigned<decltype(df)> di;
     const hn::Rebind<uint16_t, decltype(df)> d16;
@@ -80,8 +80,20 @@ int Srgb16Row(const float* rgba, int width, const float* scaled, int bins, uint1
             const auto inside = hn::And(v > zero, v < one);  // else 0 (also NaN) or 65535
             const auto f = hn::Mul(v, binsF);
             const auto bin = hn::Min(hn::Max(hn::ConvertTo(di, hn::IfThenElse(inside, f, zero)), hn::Zero(di)), lastBin);
-            const auto s0 = hn::GatherIndex(df, scaled, bin);
-            const auto s1 = hn::GatherIndex(df, scaled + 1, bin);
+#if HWY_TARGET == HWY_SCALAR
+            const auto s0 = hn::GatherIndex(df, pairs, hn::Add(bin, bin));
+            const auto s1 = hn::GatherIndex(df, pairs + 1, hn::Add(bin, bin));
+#else
+            // A bin's two edges in one 64-bit gather: half the elements of two 32-bit gathers,
+            // which cost by the element (the gathers were most of this loop).
+            const hn::Repartition<uint64_t, decltype(df)> d64;
+            const hn::RebindToSigned<decltype(d64)> di64;
+            const hn::Half<decltype(di)> dh;
+            const uint64_t* table = reinterpret_cast<const uint64_t*>(pairs);
+            const auto lo = hn::BitCast(df, hn::GatherIndex(d64, table, hn::PromoteTo(di64, hn::LowerHalf(dh, bin))));
+            const auto hi = hn::BitCast(df, hn::GatherIndex(d64, table, hn::PromoteTo(di64, hn::UpperHalf(dh, bin))));
+            const auto s0 = hn::ConcatEven(df, hi, lo), s1 = hn::ConcatOdd(df, hi, lo);
+#endif
             const auto enc = hn::Add(s0, hn::Mul(hn::Sub(f, hn::ConvertTo(df, bin)), hn::Sub(s1, s0)));
             const auto e = hn::ConvertTo(di, hn::Add(hn::Mul(enc, w16), half));
             const auto word = hn::IfThenElse(hn::RebindMask(di, inside), e, hn::IfThenElseZero(hn::RebindMask(di, v >= one), top));
@@ -106,8 +118,8 @@ int ditherRow(const float* rgba, int width, int y, const float* scaled, int bins
     return HWY_DYNAMIC_DISPATCH(DitherRow)(rgba, width, y, scaled, bins, out);
 }
 
-int srgb16Row(const float* rgba, int width, const float* scaled, int bins, uint16_t* out) {
-    return HWY_DYNAMIC_DISPATCH(Srgb16Row)(rgba, width, scaled, bins, out);
+int srgb16Row(const float* rgba, int width, const float* pairs, int bins, uint16_t* out) {
+    return HWY_DYNAMIC_DISPATCH(Srgb16Row)(rgba, width, pairs, bins, out);
 }
 
 }  // namespace j4d::detail

@@ -15,7 +15,8 @@ namespace j4d::detail {
 int ditherRow(const float* rgba, int width, int y, const float* scaled, int bins, unsigned char* out);
 
 /// toSrgb16's row the same way: linear RGBA floats to undithered 16-bit sRGB (out: 3 x width
-/// words) for x in [0, done), the same words as the scalar code.
-int srgb16Row(const float* rgba, int width, const float* scaled, int bins, uint16_t* out);
+/// words) for x in [0, done), the same words as the scalar code. `pairs` holds each bin's two
+/// edges side by side (SrgbTable::pairs: scaled[i], scaled[i + 1] for i in [0, bins]), 8-byte aligned.
+int srgb16Row(const float* rgba, int width, const float* pairs, int bins, uint16_t* out);
 
 }  // namespace j4d::detail

@@ -11,6 +11,7 @@
 #include "io/image_io.h"
 #include "io/video.h"
 #include "render/renderer.h"
+#include "render/simd_target.h"
 #include "timeline/scene_doc.h"
 #include "util.h"
 
@@ -363,7 +364,47 @@ TEST_CASE("video --quality master writes 10-bit or lossless streams - web is the
     CHECK_FALSE(std::filesystem::exists(dir / "new"));
 }
 
-TEST_CASE("video input: toSrgb16's SIMD rows give the one-value-at-a-time words, on the sRGB curve", "[video]") {
+TEST_CASE("video input: 8-bit YUV frames (av_dither's SIMD rows) are the same on every instruction set", "[video]") {
+    // The default look at an odd size (every packet leaves a remainder, and 4:2:0 pads a row and
+    // a column), with black, white and grey blocks, through FFV1 so that the YUV comes back whole.
+    test::TempDir dir("yuv-targets");
+    Scene s;
+    s.fractal.mu = {-0.2, 0.8, 0, 0};
+    s.image = {93, 37};
+    s.march.zResolution = 200;
+    Image img = render(s);
+    for (int y = 0; y < 6; ++y)
+        for (int x = 0; x < 40; ++x) {
+            float* p = img.pixel(x, y);
+            const float v = x < 10 ? 0.0f : x < 20 ? 1.0f : x < 30 ? 0.25f : 0.5f + 0.01f * float(y);
+            p[0] = p[1] = p[2] = v;
+        }
+    for (const char* pix : {"yuv420p", "yuv444p"}) {
+        VideoOptions o;
+        o.codec = "ffv1";
+        o.pixFmt = pix;
+        std::vector<std::vector<uint8_t>> decoded;
+        const auto targets = simdTargets();
+        for (int64_t target : targets) {
+            const std::string path = dir / (std::string(pix) + "_" + simdTargetName(target) + ".mkv");
+            forceSimdTarget(target);
+            {
+                VideoSink sink(path, 93, 37, o);
+                sink.write(0, img);
+                sink.finish();
+            }
+            forceSimdTarget(0);
+            readVideo(path, [&](int64_t, const uint8_t* rgb, int w, int h) { decoded.emplace_back(rgb, rgb + w * h * 3); });
+        }
+        REQUIRE(decoded.size() == targets.size());
+        for (size_t i = 0; i < targets.size(); ++i) {
+            INFO(pix << " on " << simdTargetName(targets[i]) << " against " << simdTargetName(targets.back()));
+            CHECK(decoded[i] == decoded.back());
+        }
+    }
+}
+
+TEST_CASE("video input: toSrgb16's SIMD rows give the one-value-at-a-time words on the sRGB curve", "[video]") {
     // YUV streams take 16-bit sRGB (VideoSink); widths that leave every remainder of a packet,
     // values across the curve, on the table's bin edges and past both ends, and the odd ones.
     std::mt19937 rng(5);
@@ -372,19 +413,22 @@ TEST_CASE("video input: toSrgb16's SIMD rows give the one-value-at-a-time words,
                          4095.0f / 4096, 0.0031308f, NAN, INFINITY, -INFINITY, 2.0f, -1.0f};
     size_t checked = 0;
     std::vector<uint16_t> words;
-    for (int w : {1, 3, 7, 15, 16, 17, 31, 33, 64, 1280}) {
-        Image img(w, 5);
-        for (size_t i = 0; i < img.rgba.size(); ++i) img.rgba[i] = rng() % 7 == 0 ? odd[rng() % std::size(odd)] : u(rng);
-        toSrgb16(img, words);
-        REQUIRE(words.size() == size_t(w) * 5 * 3);
-        for (size_t i = 0; i < size_t(w) * 5; ++i)
-            for (int c = 0; c < 3; ++c) {
-                const float v = img.rgba[i * 4 + c];
-                INFO("width " << w << ", pixel " << i << " channel " << c << ": " << v);
-                REQUIRE(int(words[i * 3 + c]) == int(srgb16(v)));
-                ++checked;
-            }
-    }
+    for (int64_t target : simdTargets())
+        for (int w : {1, 3, 7, 15, 16, 17, 31, 33, 64, 1280}) {
+            Image img(w, 5);
+            for (size_t i = 0; i < img.rgba.size(); ++i) img.rgba[i] = rng() % 7 == 0 ? odd[rng() % std::size(odd)] : u(rng);
+            forceSimdTarget(target);
+            toSrgb16(img, words);
+            forceSimdTarget(0);
+            REQUIRE(words.size() == size_t(w) * 5 * 3);
+            for (size_t i = 0; i < size_t(w) * 5; ++i)
+                for (int c = 0; c < 3; ++c) {
+                    const float v = img.rgba[i * 4 + c];
+                    INFO(simdTargetName(target) << ", width " << w << ", pixel " << i << " channel " << c << ": " << v);
+                    REQUIRE(int(words[i * 3 + c]) == int(srgb16(v)));
+                    ++checked;
+                }
+        }
     CHECK(checked > 20000);
     // The words follow the curve within 0.005 of an 8-bit step (plus the rounding).
     for (int i = 0; i <= 100000; ++i) {
