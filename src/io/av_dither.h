@@ -7,7 +7,8 @@
 // away and the dark background bands. The pattern is a function of (x, y, plane) only, the same
 // in every frame: a still background stays still, P-frames skip it, and an I-frame codes the
 // same pixels again instead of a new pattern. (libswscale's 16-bit RGB to YUV takes 20-28 ms a
-// 720p frame on this machine, this 6 ms, libswscale's 8-bit path 3-4 ms.) Private to the module.
+// 720p frame on this machine, this 6 ms as scalar code and 0.9 ms in its SIMD rows, libswscale's
+// 8-bit path 3-4 ms.) Private to the module.
 
 #include <cstdint>
 #include <vector>

@@ -67,6 +67,10 @@ struct CodecChoice {
 // gives the set back what the stronger AQ takes from its textured blocks (the set's luma PSNR:
 // 44.5 dB, 44.4 before; 43.8 at CRF 17), for 2.3 times the bits.
 constexpr const char* WEB_X264 = "aq-mode=3:aq-strength=1.75";
+// With the default preset (faster), subpixel refinement 2 rather than faster's 4: a fifth less of
+// x264's CPU for 0.2 dB of the set's luma PSNR and 1.5% fewer bits, the background's figures the
+// same (docs/video.md, "Cost"). A --preset of the user's keeps its own.
+constexpr const char* WEB_X264_DEFAULT_PRESET = "aq-mode=3:aq-strength=1.75:subme=2";
 constexpr int WEB_X264_CRF = 16;
 constexpr double WEB_DITHER_LUMA = 1.5, WEB_DITHER_CHROMA = 1.5;  // code values (io/av_dither.h)
 
@@ -354,7 +358,8 @@ Encoder::Encoder(const std::string& path, int width, int height, const VideoOpti
         checkAv(av_opt_set(c->priv_data, "preset", preset, 0), "setting --preset for " + choice.user);
         if (choice.encoder == "libx265") av_opt_set(c->priv_data, "x265-params", "log-level=error", 0);
         if (choice.encoder == "libx264" && bitDepth(pix) == 8)
-            checkAv(av_opt_set(c->priv_data, "x264-params", WEB_X264, 0), "setting x264's parameters");
+            checkAv(av_opt_set(c->priv_data, "x264-params", o.preset.empty() ? WEB_X264_DEFAULT_PRESET : WEB_X264, 0),
+                    "setting x264's parameters");
     } else if (!o.preset.empty()) {
         if (choice.encoder == "libvpx-vp9" || choice.encoder == "libaom-av1")
             checkAv(av_opt_set(c->priv_data, "cpu-used", o.preset.c_str(), 0),
