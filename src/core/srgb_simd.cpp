@@ -79,7 +79,8 @@ int Srgb16Row(const float* rgba, int width, const float* pairs, int bins, uint16
             const auto v = ch[c];
             const auto inside = hn::And(v > zero, v < one);  // else 0 (also NaN) or 65535
             const auto f = hn::Mul(v, binsF);
-            const auto bin = hn::Min(hn::Max(hn::ConvertTo(di, hn::IfThenElse(inside, f, zero)), hn::Zero(di)), lastBin);
+            const auto bin =
+                hn::Min(hn::Max(hn::ConvertTo(di, hn::IfThenElse(inside, f, zero)), hn::Zero(di)), lastBin);
 #if HWY_TARGET == HWY_SCALAR
             const auto s0 = hn::GatherIndex(df, pairs, hn::Add(bin, bin));
             const auto s1 = hn::GatherIndex(df, pairs + 1, hn::Add(bin, bin));
@@ -96,7 +97,8 @@ int Srgb16Row(const float* rgba, int width, const float* pairs, int bins, uint16
 #endif
             const auto enc = hn::Add(s0, hn::Mul(hn::Sub(f, hn::ConvertTo(df, bin)), hn::Sub(s1, s0)));
             const auto e = hn::ConvertTo(di, hn::Add(hn::Mul(enc, w16), half));
-            const auto word = hn::IfThenElse(hn::RebindMask(di, inside), e, hn::IfThenElseZero(hn::RebindMask(di, v >= one), top));
+            const auto word =
+                hn::IfThenElse(hn::RebindMask(di, inside), e, hn::IfThenElseZero(hn::RebindMask(di, v >= one), top));
             words[c] = hn::DemoteTo(d16, word);
         }
         hn::StoreInterleaved3(words[0], words[1], words[2], d16, out + size_t(x) * 3);

@@ -192,7 +192,8 @@ void YuvDither::convert(const uint16_t* rgb, uint8_t* const planes[3], const int
             o[x] = uint8_t(std::clamp(float(int(v)), lo, yMax));
         }
     }
-    const auto row = m_log2W ? (m_log2H ? chromaRow<2, 2> : chromaRow<2, 1>) : (m_log2H ? chromaRow<1, 2> : chromaRow<1, 1>);
+    const auto row =
+        m_log2W ? (m_log2H ? chromaRow<2, 2> : chromaRow<2, 1>) : (m_log2H ? chromaRow<1, 2> : chromaRow<1, 1>);
     for (int cy = 0; cy < m_chromaH; ++cy) {
         const float* nb = &m_noise[1][size_t(cy) * m_chromaW];
         const float* nr = &m_noise[2][size_t(cy) * m_chromaW];

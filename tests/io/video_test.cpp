@@ -394,7 +394,8 @@ TEST_CASE("video input: 8-bit YUV frames (av_dither's SIMD rows) are the same on
                 sink.finish();
             }
             forceSimdTarget(0);
-            readVideo(path, [&](int64_t, const uint8_t* rgb, int w, int h) { decoded.emplace_back(rgb, rgb + w * h * 3); });
+            readVideo(path,
+                      [&](int64_t, const uint8_t* rgb, int w, int h) { decoded.emplace_back(rgb, rgb + w * h * 3); });
         }
         REQUIRE(decoded.size() == targets.size());
         for (size_t i = 0; i < targets.size(); ++i) {
@@ -416,7 +417,8 @@ TEST_CASE("video input: toSrgb16's SIMD rows give the one-value-at-a-time words 
     for (int64_t target : simdTargets())
         for (int w : {1, 3, 7, 15, 16, 17, 31, 33, 64, 1280}) {
             Image img(w, 5);
-            for (size_t i = 0; i < img.rgba.size(); ++i) img.rgba[i] = rng() % 7 == 0 ? odd[rng() % std::size(odd)] : u(rng);
+            for (size_t i = 0; i < img.rgba.size(); ++i)
+                img.rgba[i] = rng() % 7 == 0 ? odd[rng() % std::size(odd)] : u(rng);
             forceSimdTarget(target);
             toSrgb16(img, words);
             forceSimdTarget(0);
