@@ -42,6 +42,7 @@ struct SrgbTable {
     unsigned char start[BINS + 1];
     float next[256];         // next[k]: smallest v with encodeSrgb(v) > k (inf for 255)
     float scaled[BINS + 2];  // 255 x the exact curve at each bin edge, for the dithered path
+    alignas(8) float pairs[2 * (BINS + 1)];  // scaled[i], scaled[i + 1]: a bin's edges side by side
 
     SrgbTable() {
         for (int k = 0; k < 256; ++k) {
@@ -62,6 +63,7 @@ struct SrgbTable {
             double v = std::min(1.0, double(i) / BINS);
             scaled[i] = float(255.0 * (v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055));
         }
+        for (int i = 0; i <= BINS; ++i) pairs[2 * i] = scaled[i], pairs[2 * i + 1] = scaled[i + 1];
     }
 
     /// The encoded value in LSB (0..255) by linear interpolation between bin edges: within
@@ -127,14 +129,19 @@ void toSrgb8(const Image& img, std::vector<unsigned char>& out, bool dither) {
 
 void toSrgb16(const Image& img, std::vector<uint16_t>& out) {
     const SrgbTable& table = srgbTable();
-    const size_t n = size_t(img.width) * img.height;
-    out.resize(n * 3);
-    for (size_t i = 0; i < n; ++i)
-        for (int c = 0; c < 3; ++c) {
-            const float v = img.rgba[i * 4 + c];
-            // 257 x the 8-bit value is the 16-bit one (255 -> 65535).
-            out[i * 3 + c] = !(v > 0.0f) ? 0 : v >= 1.0f ? 65535 : uint16_t(table.encoded(v) * 257.0f + 0.5f);
-        }
+    out.resize(size_t(img.width) * img.height * 3);
+    for (int y = 0; y < img.height; ++y) {
+        // Whole packets in SIMD (the same words), the rest of the row one pixel at a time.
+        const size_t row = img.index(0, y);
+        const int done = detail::srgb16Row(&img.rgba[row * 4], img.width, table.pairs, SrgbTable::BINS, &out[row * 3]);
+        for (size_t i = row + size_t(done); i < row + size_t(img.width); ++i)
+            for (int c = 0; c < 3; ++c) out[i * 3 + c] = srgb16(img.rgba[i * 4 + c]);
+    }
+}
+
+uint16_t srgb16(float v) {
+    // 257 x the 8-bit value is the 16-bit one (255 -> 65535).
+    return !(v > 0.0f) ? 0 : v >= 1.0f ? 65535 : uint16_t(srgbTable().encoded(v) * 257.0f + 0.5f);
 }
 
 std::vector<unsigned char> toSrgb8(const Image& img, bool dither) {
