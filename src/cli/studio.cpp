@@ -29,8 +29,7 @@ int studioCommand(const studio::StudioOptions& options) {
     // The studio stops by itself on the flag (its jobs close their videos) and exits with its own
     // status: the watchdog must never end it, not even between its return and the process's exit
     // (a stop that outlasted EXIT_BOUND_MS would otherwise race main's 0 with the watchdog's 130).
-    static const auto* const orderly = new OrderlyStop;
-    (void)orderly;
+    holdOrderlyStopUntilExit();
     return studio::runStudio(o, g_interrupted);
 }
 

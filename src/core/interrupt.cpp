@@ -54,4 +54,8 @@ OrderlyStop::~OrderlyStop() {
     --g_orderly;
 }
 
+void holdOrderlyStopUntilExit() {
+    ++g_orderly;
+}
+
 }  // namespace j4d

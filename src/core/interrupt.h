@@ -48,4 +48,8 @@ class OrderlyStop {
     OrderlyStop& operator=(const OrderlyStop&) = delete;
 };
 
+/// Holds the watchdog off until the process exits, for a run that stops by itself and returns
+/// its own status (the studio): no moment between its return and the exit is left to the race.
+void holdOrderlyStopUntilExit();
+
 }  // namespace j4d
