@@ -13,6 +13,7 @@
 #include "render/renderer.h"
 #include "render/simd_target.h"
 #include "timeline/scene_doc.h"
+#include "curve_values.h"
 #include "util.h"
 
 using namespace j4d;
@@ -409,16 +410,11 @@ TEST_CASE("video input: toSrgb16's SIMD rows give the one-value-at-a-time words 
     // YUV streams take 16-bit sRGB (VideoSink); widths that leave every remainder of a packet,
     // values across the curve, on the table's bin edges and past both ends, and the odd ones.
     std::mt19937 rng(5);
-    std::uniform_real_distribution<float> u(-0.1f, 1.1f);
-    const float odd[] = {0.0f, -0.0f, 1.0f, std::nextafter(1.0f, 0.0f), std::nextafter(0.0f, 1.0f), 1.0f / 4096,
-                         4095.0f / 4096, 0.0031308f, NAN, INFINITY, -INFINITY, 2.0f, -1.0f};
     size_t checked = 0;
     std::vector<uint16_t> words;
     for (int64_t target : simdTargets())
         for (int w : {1, 3, 7, 15, 16, 17, 31, 33, 64, 1280}) {
-            Image img(w, 5);
-            for (size_t i = 0; i < img.rgba.size(); ++i)
-                img.rgba[i] = rng() % 7 == 0 ? odd[rng() % std::size(odd)] : u(rng);
+            const Image img = j4d::test::curveValuesImage(w, 5, rng);
             forceSimdTarget(target);
             toSrgb16(img, words);
             forceSimdTarget(0);

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "timeline/scene_doc.h"
 #include "timeline/timeline.h"
+#include "curve_values.h"
 #include "util.h"
 
 using namespace j4d;
@@ -516,13 +517,9 @@ TEST_CASE("8-bit output: toSrgb8's SIMD rows give the one-value-at-a-time bytes"
     // Widths that leave every remainder of a packet, values across the curve, on the table's bin
     // edges and past both ends, and the odd ones (NaN, infinities, -0).
     std::mt19937 rng(3);
-    std::uniform_real_distribution<float> u(-0.1f, 1.1f);
-    const float odd[] = {0.0f, -0.0f, 1.0f, std::nextafter(1.0f, 0.0f), std::nextafter(0.0f, 1.0f), 1.0f / 4096,
-                         4095.0f / 4096, 0.0031308f, NAN, INFINITY, -INFINITY, 2.0f, -1.0f};
     size_t checked = 0;
     for (int w : {1, 3, 7, 15, 16, 17, 31, 33, 64, 1280}) {
-        Image img(w, 5);
-        for (size_t i = 0; i < img.rgba.size(); ++i) img.rgba[i] = rng() % 7 == 0 ? odd[rng() % std::size(odd)] : u(rng);
+        const Image img = j4d::test::curveValuesImage(w, 5, rng);
         const auto bytes = toSrgb8(img);
         for (int y = 0; y < img.height; ++y)
             for (int x = 0; x < w; ++x)
