@@ -9,6 +9,7 @@
 #include "core/check.h"
 #include "core/clones.h"
 #include "render/field_simd.h"
+#include "render/light_simd.h"
 #include "render/march.h"
 #include "render/precision.h"
 #include "render/shadow_simd.h"
@@ -62,13 +63,6 @@ constexpr double SHADOW_MIN_STEP = 5e-4;
 /// SHADOW_OFFSET t except in close-ups (docs/detail.md).
 double shadowOffset(const ShadingContext& ctx, const ShadeInput& in) {
     return 2 * ctx.precision.hitBracket(in.t) + 0x1p-20 * (ctx.precision.eyeNorm + in.t);
-}
-
-/// Narkowicz's fit of the ACES filmic curve: a toe, a straight middle and a shoulder that rolls
-/// highlights off toward 1 instead of clipping them.
-double filmic(double x) {
-    x = std::max(0.0, x);
-    return std::clamp(x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
 }
 
 /// Parameter where the ray o + t d (|d| = 1) leaves the sphere of radius R about the origin.
@@ -138,43 +132,35 @@ bool castsShadows(const ShadingParams& sh, const LightParams& light) {
     return sh.shadows != Shadows::None && light.shadows == Toggle::On;
 }
 
-/// What lightSurfaces derives from a frame's shading parameters once, beside them.
-struct SurfaceLook {
-    const ShadingParams& sh;
-    const LightParams* light[2];  // the key light and the fill
-    const Vec4* dir[2];           // unit directions toward them
-    bool on[2];                   // intensity > 0
-    bool shadowed[2];             // casts shadows (else it takes the occlusion as its visibility)
-    double exposureScale;
-    unsigned wholeExponent;  // phongPower's whole exponent (wholeShininess), or 0: std::pow
-
-    explicit SurfaceLook(const ShadingContext& ctx)
-        : sh(ctx.scene.shading),
-          light{&sh.light, &sh.fill},
-          dir{&ctx.light, &ctx.fill},
-          exposureScale(ctx.exposureScale),
-          wholeExponent(wholeShininess(sh.shininess)) {
-        for (int l = 0; l < 2; ++l) {
-            on[l] = light[l]->intensity > 0;
-            shadowed[l] = castsShadows(sh, *light[l]);
-        }
+/// The float lighting kernel's view of a frame's look (render/light_simd.h), with the unit
+/// directions toward the key light and the fill.
+LightLook lightLook(const ShadingContext& ctx, const Vec4& key, const Vec4& fill) {
+    const ShadingParams& sh = ctx.scene.shading;
+    LightLook p;
+    const LightParams* lights[2] = {&sh.light, &sh.fill};
+    const Vec4* dirs[2] = {&key, &fill};
+    for (int l = 0; l < 2; ++l) {
+        LightLook::Light& L = p.light[l];
+        L.on = lights[l]->intensity > 0;
+        L.shadowed = castsShadows(sh, *lights[l]);
+        for (int c = 0; c < 4; ++c) L.dir[c] = float((*dirs[l])[c]);
+        for (int c = 0; c < 3; ++c) L.color[c] = float(lights[l]->color[c]);
+        L.intensity = float(lights[l]->intensity);
     }
-};
-
-/// The occlusion factor of n samples from their AO taps' distances to the set (dist: tap j's
-/// distance of sample i at (j - 1) n + i, tap j at j / AO_TAPS of the radius along the normal):
-/// each tap counts the share of its height the set takes away, near taps weighing more, and
-/// strength scales the whole. A loop per tap over the samples, which the compiler vectorises.
-J4D_VECTOR_CLONES
-void occlusionOf(size_t n, const float* dist, double radius, double strength, double* occlusion) {
-    std::fill_n(occlusion, n, 0.0);  // the sum of the taps' shares first
-    for (int j = 1; j <= AO_TAPS; ++j) {
-        const double h = radius * j / AO_TAPS, weight = j;
-        const float* d = dist + size_t(j - 1) * n;
-        for (size_t i = 0; i < n; ++i) occlusion[i] += std::clamp((h - double(d[i])) / h, 0.0, 1.0) / weight;
+    p.ambient = float(sh.ambient), p.oneMinusAmbient = float(1.0 - sh.ambient);
+    p.hemisphere = sh.sky != sh.ground;
+    for (int c = 0; c < 3; ++c) {
+        p.sky[c] = float(sh.sky[c]), p.ground[c] = float(sh.ground[c]);
+        p.specularColor[c] = float(sh.specularColor[c]), p.fogColor[c] = float(sh.fog.color[c]);
     }
-    for (size_t i = 0; i < n; ++i)
-        occlusion[i] = 1.0 - strength * std::min(1.0, occlusion[i] / (1.0 + 0.5 + 1.0 / 3 + 0.25));
+    p.ao = sh.ao > 0;
+    p.specular = float(sh.specular);
+    p.metallic = sh.metallic > 0, p.metal = float(sh.metallic), p.keep = float(1.0 - sh.metallic);
+    p.exposure = sh.exposure != 0, p.exposureScale = float(ctx.exposureScale);
+    p.filmic = sh.tone == Tone::Filmic;
+    p.wholeExponent = wholeShininess(sh.shininess), p.shininess = float(sh.shininess);
+    p.fog = sh.fog.density > 0;
+    return p;
 }
 
 /// A light's direction for the view from inside the set (the eye inside: near-clip cut samples),
@@ -192,101 +178,42 @@ constexpr int LIGHT_CHUNK = 64;
 
 /// Lambert plus Phong in 4D (paper section 5.2), summed over the lights, with a hemisphere
 /// ambient, the occlusion, exposure, the tone curve and fog, for samples in[0 .. n) (n at most
-/// LIGHT_CHUNK): their colours, diffuse and specular parts, key-light visibility and fog share
-/// into out (which holds ShadeResult{}'s values and the iterations so far). With the paper preset
-/// every extra factor is exactly 1 or 0. The same operations in the same order as one sample at a
-/// time with glm (its dot: (x x' + y y') + (z z' + w w'); mix(a, b, s): a (1 - s) + b s), in loops
-/// over the chunk's components that the compiler vectorises.
-J4D_VECTOR_CLONES
-void lightSurfaces(const SurfaceLook& p, int n, const ShadeInput* in, const Vec3* albedo, const double* vis0,
-                   const double* vis1, const double* occlusion, ShadeResult* out) {
+/// LIGHT_CHUNK), in float lanes (render/light_simd.h: lightSamples): their colours, diffuse and
+/// specular parts, key-light visibility, occlusion and fog share into out (which holds
+/// ShadeResult{}'s values and the iterations so far). With the paper preset every extra factor
+/// is exactly 1 or 0.
+void lightSurfaces(const LightLook& look, const FogParams& fogParams, int n, const ShadeInput* in, const Vec3* albedo,
+                   const double* vis0, const double* vis1, const double* occlusion, ShadeResult* out) {
     constexpr int N = LIGHT_CHUNK;
-    // The chunk's samples in components (the loops below then read and write plain arrays).
-    double nx[N], ny[N], nz[N], nw[N], bx[N], by[N], bz[N], bw[N], al[3][N];  // b = -dir
+    // The chunk's samples in float components.
+    float nx[N], ny[N], nz[N], nw[N], dx[N], dy[N], dz[N], dw[N], al[3][N], v0[N], v1[N], occ[N], fog[N];
     for (int i = 0; i < n; ++i) {
-        nx[i] = in[i].normal.x, ny[i] = in[i].normal.y, nz[i] = in[i].normal.z, nw[i] = in[i].normal.w;
-        bx[i] = -in[i].dir.x, by[i] = -in[i].dir.y, bz[i] = -in[i].dir.z, bw[i] = -in[i].dir.w;
-        for (int k = 0; k < 3; ++k) al[k][i] = albedo[i][k];
+        nx[i] = float(in[i].normal.x), ny[i] = float(in[i].normal.y), nz[i] = float(in[i].normal.z),
+        nw[i] = float(in[i].normal.w);
+        dx[i] = float(in[i].dir.x), dy[i] = float(in[i].dir.y), dz[i] = float(in[i].dir.z), dw[i] = float(in[i].dir.w);
+        for (int k = 0; k < 3; ++k) al[k][i] = float(albedo[i][k]);
+        v0[i] = float(vis0[i]), v1[i] = float(vis1[i]), occ[i] = float(occlusion[i]);
     }
-    double lit[3][N], shine[3][N], diffuse[N], x[N], spec[N], result[N], shadow[N];
-    for (int k = 0; k < 3; ++k) std::fill_n(lit[k], n, 0.0), std::fill_n(shine[k], n, 0.0);
-    for (int l = 0; l < 2; ++l) {
-        if (!p.on[l]) continue;
-        const LightParams& L = *p.light[l];
-        const double lx = p.dir[l]->x, ly = p.dir[l]->y, lz = p.dir[l]->z, lw = p.dir[l]->w;
-        const double color[3] = {L.color.r, L.color.g, L.color.b};
+    if (look.fog)
         for (int i = 0; i < n; ++i) {
-            const double d = (nx[i] * lx + ny[i] * ly) + (nz[i] * lz + nw[i] * lw);
-            diffuse[i] = std::max(0.0, d);
-            // reflected = 2 (n . L) n - L, against -dir.
-            const double k = 2.0 * d;
-            const double rx = k * nx[i] - lx, ry = k * ny[i] - ly, rz = k * nz[i] - lz, rw = k * nw[i] - lw;
-            x[i] = std::max(0.0, (rx * bx[i] + ry * by[i]) + (rz * bz[i] + rw * bw[i]));
+            // The share of the fog colour, once a sample in double (std::exp).
+            out[i].fog = 1.0 - std::exp(-fogParams.density * std::max(0.0, in[i].t - fogParams.start));
+            fog[i] = float(out[i].fog);
         }
-        // phongPower over the chunk: the whole exponent's squarings step by step, or std::pow.
-        if (p.wholeExponent) {
-            std::fill_n(result, n, 1.0);
-            for (unsigned e = p.wholeExponent; e; e >>= 1) {
-                if (e & 1)
-                    for (int i = 0; i < n; ++i) result[i] *= x[i];
-                for (int i = 0; i < n; ++i) x[i] *= x[i];
-            }
-        } else {
-            for (int i = 0; i < n; ++i) result[i] = std::pow(x[i], p.sh.shininess);
-        }
-        // Lights that cast no shadow get the occlusion instead (they light the creases too).
-        const double* v = !p.shadowed[l] ? occlusion : l == 0 ? vis0 : vis1;
-        for (int i = 0; i < n; ++i) {
-            spec[i] = diffuse[i] > 0 ? result[i] : 0.0;
-            const double kd = L.intensity * diffuse[i] * v[i], ks = L.intensity * spec[i] * v[i];
-            for (int k = 0; k < 3; ++k) lit[k][i] += color[k] * kd, shine[k][i] += color[k] * ks;
-        }
-        if (l == 0)
-            for (int i = 0; i < n; ++i) shadow[i] = diffuse[i] > 0 ? vis0[i] : 0.0;
-    }
-    // Ambient, the parts, exposure and the tone curve. The choices are the look's, the same for
-    // every sample: each is taken once, outside the loops, so that every loop is plain arithmetic
-    // the compiler vectorises.
-    const ShadingParams& sh = p.sh;
-    const double ambient = sh.ambient, oneMinusAmbient = 1.0 - sh.ambient;
-    double amb[N], dif[3][N], sp[3][N], c[3][N];
-    for (int k = 0; k < 3; ++k) {
-        const double ground = sh.ground[k], sky = sh.sky[k], specColor = sh.specularColor[k];
-        if (sh.sky != sh.ground)
-            for (int i = 0; i < n; ++i) {
-                const double up = 0.5 + 0.5 * ny[i];  // world +y is the sky
-                amb[i] = ambient * (ground * (1 - up) + sky * up);
-            }
-        else
-            std::fill_n(amb, n, ambient * sky);
-        if (sh.ao > 0)
-            for (int i = 0; i < n; ++i) amb[i] *= occlusion[i];
-        for (int i = 0; i < n; ++i) dif[k][i] = al[k][i] * (amb[i] + oneMinusAmbient * lit[k][i]);
-        const double strength = sh.specular;
-        if (sh.metallic > 0) {
-            const double m = sh.metallic, keep = 1 - sh.metallic;
-            for (int i = 0; i < n; ++i) sp[k][i] = (specColor * keep + al[k][i] * m) * (strength * shine[k][i]);
-        } else {
-            for (int i = 0; i < n; ++i) sp[k][i] = specColor * (strength * shine[k][i]);
-        }
-        for (int i = 0; i < n; ++i) c[k][i] = dif[k][i] + sp[k][i];
-        if (sh.exposure != 0)
-            for (int i = 0; i < n; ++i) c[k][i] *= p.exposureScale;
-        if (sh.tone == Tone::Filmic)
-            for (int i = 0; i < n; ++i) c[k][i] = filmic(c[k][i]);
-    }
+    float color[3][N], dif[3][N], sp[3][N], shadow[N];
+    LightBatch b;
+    b.count = size_t(n);
+    b.nx = nx, b.ny = ny, b.nz = nz, b.nw = nw, b.dx = dx, b.dy = dy, b.dz = dz, b.dw = dw;
+    b.vis[0] = v0, b.vis[1] = v1, b.occlusion = occ, b.fog = fog, b.shadow = shadow;
+    for (int k = 0; k < 3; ++k) b.albedo[k] = al[k], b.color[k] = color[k], b.diffuse[k] = dif[k], b.specular[k] = sp[k];
+    lightSamples(look, b);
     for (int i = 0; i < n; ++i) {
         ShadeResult& r = out[i];
-        if (p.on[0]) r.shadow = shadow[i];
-        r.ao = occlusion[i];
-        if (sh.fog.density > 0) {
-            // After the tone curve: a fully fogged surface shows the fog colour exactly.
-            r.fog = 1.0 - std::exp(-sh.fog.density * std::max(0.0, in[i].t - sh.fog.start));
-            for (int k = 0; k < 3; ++k) c[k][i] = c[k][i] * (1 - r.fog) + sh.fog.color[k] * r.fog;
-        }
+        r.shadow = shadow[i];
+        r.ao = occ[i];
         r.diffuse = {dif[0][i], dif[1][i], dif[2][i]};
         r.specular = {sp[0][i], sp[1][i], sp[2][i]};
-        r.color = {c[0][i], c[1][i], c[2][i]};
+        r.color = {color[0][i], color[1][i], color[2][i]};
     }
 }
 
@@ -354,15 +281,18 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     // Ambient occlusion: how much of each tap's distance along the normal the set takes away.
     occlusion.assign(n, 1.0);
     if (sh.ao > 0) {
-        // Tap-major lanes: tap j of sample i is lane (j - 1) n + i, so occlusionOf reads each tap's
-        // distances as one run.
+        // Tap-major lanes: tap j of sample i is lane (j - 1) n + i, so occlusionLanes reads each
+        // tap's distances as one run.
         lanes.start(n * AO_TAPS);
         for (int j = 1; j <= AO_TAPS; ++j)
             for (size_t i = 0; i < n; ++i) lanes.push(in[i].point + (sh.aoRadius * j / AO_TAPS) * in[i].normal, i);
         lanes.ready();
         fieldDistance(fp, lanes.size, lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(),
                       lanes.out.data(), lanes.iters.data());
-        occlusionOf(n, lanes.out.data(), sh.aoRadius, sh.ao, occlusion.data());
+        thread_local std::vector<float> occlusionF;
+        occlusionF.resize(n);
+        occlusionLanes(n, AO_TAPS, lanes.out.data(), float(sh.aoRadius), float(sh.ao), occlusionF.data());
+        std::copy_n(occlusionF.begin(), n, occlusion.begin());
         for (size_t i = 0; i < n; ++i)
             if (in[i].cut == CUT_NEAR) occlusion[i] = 1.0;  // the eye inside the set: nothing occludes it
         for (int j = 0; j < AO_TAPS; ++j)
@@ -396,16 +326,16 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
 
     // With the eye inside the set, the lights come from their side of the image, turned toward
     // the eye (insideLight), and what the interior leaves open shows the background.
-    const SurfaceLook look(ctx);
-    SurfaceLook inside(ctx);
     const bool palette = sh.coloring == Coloring::Potential || sh.coloring == Coloring::OrbitTrap;
-    const Vec4 turned[2] = {insideLight(ctx.light, ctx.cam.forward), insideLight(ctx.fill, ctx.cam.forward)};
-    inside.dir[0] = &turned[0], inside.dir[1] = &turned[1];
+    const LightLook look = lightLook(ctx, ctx.light, ctx.fill);
+    const LightLook inside = anyCut && palette ? lightLook(ctx, insideLight(ctx.light, ctx.cam.forward),
+                                                           insideLight(ctx.fill, ctx.cam.forward))
+                                               : look;
     for (size_t i = 0; i < n;) {  // runs of samples with one look, a chunk at most
         const bool near = palette && in[i].cut == CUT_NEAR;
         size_t m = 1;
         while (m < size_t(LIGHT_CHUNK) && i + m < n && (palette && in[i + m].cut == CUT_NEAR) == near) ++m;
-        lightSurfaces(near ? inside : look, int(m), lit + i, albedos.data() + i, visibility[0].data() + i,
+        lightSurfaces(near ? inside : look, sh.fog, int(m), lit + i, albedos.data() + i, visibility[0].data() + i,
                       visibility[1].data() + i, occlusion.data() + i, out + i);
         if (near)
             for (size_t k = i; k < i + m; ++k) {
@@ -437,13 +367,22 @@ void writeShadePasses(const ShadeResult& r, float* out) {
     out[8] = float(r.fog);
 }
 
-Vec3 missColor(const ShadingContext& ctx, const Vec4& dir) {
+void missColors(const ShadingContext& ctx, size_t n, const float* up, const float* forward, float* r, float* g,
+                float* b) {
     // A vertical gradient in screen space: bottom at the image's lower edge, top at its upper.
     const BackgroundParams& bg = ctx.scene.shading.background;
-    if (evenBackground(ctx.scene.shading)) return bg.top;
-    double fwd = glm::dot(dir, ctx.cam.forward);
-    double y = fwd > 0 ? glm::dot(dir, ctx.cam.up) / (fwd * ctx.cam.tanHalfFov) : glm::dot(dir, ctx.cam.up);
-    return glm::mix(bg.bottom, bg.top, std::clamp(0.5 + 0.5 * y, 0.0, 1.0));
+    BackgroundLook look;
+    for (int c = 0; c < 3; ++c) look.top[c] = float(bg.top[c]), look.bottom[c] = float(bg.bottom[c]);
+    look.tanHalfFov = float(ctx.cam.tanHalfFov);
+    backgroundLanes(look, n, up, forward, r, g, b);
+}
+
+Vec3 missColor(const ShadingContext& ctx, const Vec4& dir) {
+    if (evenBackground(ctx.scene.shading)) return ctx.scene.shading.background.top;
+    const float up = float(glm::dot(dir, ctx.cam.up)), forward = float(glm::dot(dir, ctx.cam.forward));
+    float r, g, b;
+    missColors(ctx, 1, &up, &forward, &r, &g, &b);
+    return {r, g, b};
 }
 
 }  // namespace j4d

@@ -128,9 +128,9 @@ struct CentreShading {
     const bool flatBackground;
 
     /// A pixel whose centre ray missed: the background, transparent, and no passes.
-    void writeMiss(int x, int y, const Vec3& bg) const {
+    void writeMiss(int x, int y, float r, float g, float b) const {
         float* px = img.pixel(x, y);
-        px[0] = float(bg.r), px[1] = float(bg.g), px[2] = float(bg.b);
+        px[0] = r, px[1] = g, px[2] = b;
         px[3] = 0.0f;
         if (passes) std::fill_n(img.auxPixel(x, y), NP_CHANNELS + passCount, 0.0f);
     }
@@ -152,13 +152,15 @@ struct CentreShading {
                 if (anyFinite(d, x1 - x0))
                     depthNormalsRow(img, cam, rays, y, x0, x1, rowNormals);
             }
+            // The row's misses: their camera-space directions' up and forward components, for
+            // the background in float lanes (missColors) once the row is through.
+            int missX[SHADE_TILE], misses = 0;
+            float up[SHADE_TILE], forward[SHADE_TILE];
             for (int x = x0; x < x1; ++x) {
                 double t = img.depth[img.index(x, y)];
                 if (!std::isfinite(t)) {
-                    // An even background needs no direction.
-                    const Vec3 bg =
-                        flatBackground ? ctx.scene.shading.background.top : missColor(ctx, cam.toWorld(rays(x, y)));
-                    writeMiss(x, y, bg);
+                    const Vec3& ray = rays(x, y);
+                    missX[misses] = x, up[misses] = float(ray.y), forward[misses++] = float(ray.z);
                     continue;
                 }
                 Vec4 dir = cam.toWorld(rays(x, y));
@@ -177,6 +179,14 @@ struct CentreShading {
                 needNormal.push_back(!cut && normals == Normals::Gradient);
                 inputs.push_back(in);
                 where.push_back({x, y});
+            }
+            if (flatBackground) {  // an even background needs no direction
+                const Vec3& top = ctx.scene.shading.background.top;
+                for (int k = 0; k < misses; ++k) writeMiss(missX[k], y, float(top.r), float(top.g), float(top.b));
+            } else if (misses) {
+                float r[SHADE_TILE], g[SHADE_TILE], b[SHADE_TILE];
+                missColors(ctx, size_t(misses), up, forward, r, g, b);
+                for (int k = 0; k < misses; ++k) writeMiss(missX[k], y, r[k], g[k], b[k]);
             }
         }
         results.resize(inputs.size());
@@ -206,7 +216,10 @@ struct CentreShading {
             shadeTile(x0, y0, x1, y1, localIters, localSecondary);
         } else {
             for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) writeMiss(x, y, ctx.scene.shading.background.top);
+                for (int x = x0; x < x1; ++x) {
+                    const Vec3& top = ctx.scene.shading.background.top;
+                    writeMiss(x, y, float(top.r), float(top.g), float(top.b));
+                }
         }
     }
 };

@@ -153,8 +153,15 @@ const std::vector<std::string>& shadePassChannels();
 /// Writes r's passes into out[0 .. shadePassChannels().size()), in the order of the names.
 void writeShadePasses(const ShadeResult& r, float* out);
 
-/// The colour of a ray that misses the set.
+/// The colour of a ray that misses the set: missColors of its components along the camera's up
+/// and forward axes.
 Vec3 missColor(const ShadingContext& ctx, const Vec4& dir);
+
+/// The background of n missed rays at once, in float lanes (render/light_simd.h:
+/// backgroundLanes), from their unit directions' components along the camera's up and forward
+/// axes (camera space y and z): the colours into r, g, b.
+void missColors(const ShadingContext& ctx, size_t n, const float* up, const float* forward, float* r, float* g,
+                float* b);
 
 /// Whether every miss has the background's top colour (missColor then ignores the direction).
 inline bool evenBackground(const ShadingParams& sh) {

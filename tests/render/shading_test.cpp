@@ -153,7 +153,7 @@ TEST_CASE("shading: depthNormalsRow gives depthNormal's ZBuffer4 normals bit for
 
 TEST_CASE("shading: the paper preset is the paper's Lambert + Phong, bit for bit", "[shading]") {
     // Figure 5 as examples/fig5.yaml gives it, recomputed here from the depth buffer with the
-    // formula of section 5.2 as julia4d had it before the presets.
+    // formula of section 5.2 as julia4d had it before the presets (in float since issue 36).
     SceneDoc doc = loadSceneFile(test::sourcePath("examples/fig5.yaml"));
     Scene s = doc.scene;
     s.image.width = 96, s.image.height = 72;
@@ -173,13 +173,19 @@ TEST_CASE("shading: the paper preset is the paper's Lambert + Phong, bit for bit
                     continue;
                 }
                 ++hits;
-                Vec4 n = cam.toWorld(depthNormal(img, cam, rays, x, y, Normals::ZBuffer4));
-                Vec4 dir = cam.toWorld(rays(x, y));
-                double diffuse = std::max(0.0, glm::dot(n, light));
-                Vec4 reflected = 2.0 * glm::dot(n, light) * n - light;
-                double spec = diffuse > 0 ? phongPower(std::max(0.0, glm::dot(reflected, -dir)), 32.0) : 0.0;
-                Vec3 c = Vec3(0.85, 0.55, 0.3) * (0.1 + (1.0 - 0.1) * diffuse) + Vec3(0.5 * spec);
-                same += px[0] == float(c.r) && px[1] == float(c.g) && px[2] == float(c.b) && px[3] == 1.0f;
+                // In float, as the lighting computes since issue 36 (render/light_simd.h), with
+                // its dot product's order ((x x' + y y') + (z z' + w w')) and x^32 by squaring.
+                const glm::vec4 n(cam.toWorld(depthNormal(img, cam, rays, x, y, Normals::ZBuffer4)));
+                const glm::vec4 back = -glm::vec4(cam.toWorld(rays(x, y))), l(light);
+                auto dot = [](const glm::vec4& a, const glm::vec4& b) {
+                    return (a.x * b.x + a.y * b.y) + (a.z * b.z + a.w * b.w);
+                };
+                const float d = dot(n, l), diffuse = std::max(0.0f, d);
+                float shine = std::max(0.0f, dot((d + d) * n - l, back));
+                for (int k = 0; k < 5; ++k) shine = shine * shine;  // ^32
+                const float spec = diffuse > 0 ? shine : 0.0f;
+                const glm::vec3 c = glm::vec3(0.85, 0.55, 0.3) * (0.1f + float(1.0 - 0.1) * diffuse) + 0.5f * spec;
+                same += px[0] == c.r && px[1] == c.g && px[2] == c.b && px[3] == 1.0f;
             }
     });
     CHECK(hits > 1000);
