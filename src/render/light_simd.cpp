@@ -18,6 +18,15 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 #include "render/lanes-inl.h"
 
+/// storeLanes, with a whole vector stored directly.
+template <class D>
+HWY_INLINE void storeRow(D df, hn::Vec<D> v, float* dst, size_t base, size_t lanes) {
+    if (lanes == hn::Lanes(df))
+        hn::StoreU(v, df, dst + base);
+    else
+        storeLanes(df, v, dst, base, lanes);
+}
+
 /// Lanes [base, base + lanes) of the batch: every operation lane by lane, a multiply and an add
 /// always apart (no MulAdd), in the order the scalar double code had them.
 template <class D>
@@ -88,11 +97,11 @@ HWY_INLINE void lightLanes(D df, const LightLook& p, const LightBatch& b, size_t
         }
         // After the tone curve: a fully fogged surface shows the fog colour exactly.
         if (p.fog) col = col * (one - fog) + hn::Set(df, p.fogColor[c]) * fog;
-        storeLanes(df, dif, b.diffuse[c], base, lanes);
-        storeLanes(df, sp, b.specular[c], base, lanes);
-        storeLanes(df, col, b.color[c], base, lanes);
+        storeRow(df, dif, b.diffuse[c], base, lanes);
+        storeRow(df, sp, b.specular[c], base, lanes);
+        storeRow(df, col, b.color[c], base, lanes);
     }
-    storeLanes(df, shadow, b.shadow, base, lanes);
+    storeRow(df, shadow, b.shadow, base, lanes);
 }
 
 void LightSamples(const LightLook& look, const LightBatch& b) {
@@ -117,7 +126,7 @@ void OcclusionLanes(size_t count, int taps, const float* dist, float radius, flo
             const V d = loadLanes(df, dist + size_t(j - 1) * count, i, lanes);
             sum = sum + hn::Min(one, hn::Max(zero, (h - d) / h)) / weight;
         }
-        storeLanes(df, one - strengthV * hn::Min(one, sum / mostV), occlusion, i, lanes);
+        storeRow(df, one - strengthV * hn::Min(one, sum / mostV), occlusion, i, lanes);
     }
 }
 
@@ -135,7 +144,7 @@ void BackgroundLanes(const BackgroundLook& look, size_t count, const float* up, 
         const V y = hn::IfThenElse(f > zero, u / (f * tanHalf), u);
         const V s = hn::Min(one, hn::Max(zero, half + half * y));
         for (int c = 0; c < 3; ++c)
-            storeLanes(df, hn::Set(df, look.bottom[c]) * (one - s) + hn::Set(df, look.top[c]) * s, out[c], i, lanes);
+            storeRow(df, hn::Set(df, look.bottom[c]) * (one - s) + hn::Set(df, look.top[c]) * s, out[c], i, lanes);
     }
 }
 

@@ -178,22 +178,20 @@ constexpr int LIGHT_CHUNK = 64;
 
 /// Lambert plus Phong in 4D (paper section 5.2), summed over the lights, with a hemisphere
 /// ambient, the occlusion, exposure, the tone curve and fog, for samples in[0 .. n) (n at most
-/// LIGHT_CHUNK), in float lanes (render/light_simd.h: lightSamples): their colours, diffuse and
+/// LIGHT_CHUNK; their normals and directions in float rows nrm and dir, t in in), in float lanes
+/// (render/light_simd.h: lightSamples): their colours, diffuse and
 /// specular parts, key-light visibility, occlusion and fog share into out (which holds
 /// ShadeResult{}'s values and the iterations so far). With the paper preset every extra factor
 /// is exactly 1 or 0.
-void lightSurfaces(const LightLook& look, const FogParams& fogParams, int n, const ShadeInput* in, const Vec3* albedo,
-                   const double* vis0, const double* vis1, const double* occlusion, ShadeResult* out) {
+void lightSurfaces(const LightLook& look, const FogParams& fogParams, int n, const float* const nrm[4],
+                   const float* const dir[4], const ShadeInput* in, const Vec3* albedo, const double* vis0,
+                   const double* vis1, const double* occlusion, ShadeResult* out) {
     constexpr int N = LIGHT_CHUNK;
-    // The chunk's samples in float components.
-    float nx[N], ny[N], nz[N], nw[N], dx[N], dy[N], dz[N], dw[N], al[3][N], v0[N], v1[N], occ[N], fog[N];
-    for (int i = 0; i < n; ++i) {
-        nx[i] = float(in[i].normal.x), ny[i] = float(in[i].normal.y), nz[i] = float(in[i].normal.z),
-        nw[i] = float(in[i].normal.w);
-        dx[i] = float(in[i].dir.x), dy[i] = float(in[i].dir.y), dz[i] = float(in[i].dir.z), dw[i] = float(in[i].dir.w);
+    // The chunk's albedos, visibilities and occlusion in float rows.
+    float al[3][N], v0[N], v1[N], occ[N], fog[N];
+    for (int i = 0; i < n; ++i)
         for (int k = 0; k < 3; ++k) al[k][i] = float(albedo[i][k]);
-        v0[i] = float(vis0[i]), v1[i] = float(vis1[i]), occ[i] = float(occlusion[i]);
-    }
+    for (int i = 0; i < n; ++i) v0[i] = float(vis0[i]), v1[i] = float(vis1[i]), occ[i] = float(occlusion[i]);
     if (look.fog)
         for (int i = 0; i < n; ++i) {
             // The share of the fog colour, once a sample in double (std::exp).
@@ -203,7 +201,7 @@ void lightSurfaces(const LightLook& look, const FogParams& fogParams, int n, con
     float color[3][N], dif[3][N], sp[3][N], shadow[N];
     LightBatch b;
     b.count = size_t(n);
-    b.nx = nx, b.ny = ny, b.nz = nz, b.nw = nw, b.dx = dx, b.dy = dy, b.dz = dz, b.dw = dw;
+    b.nx = nrm[0], b.ny = nrm[1], b.nz = nrm[2], b.nw = nrm[3], b.dx = dir[0], b.dy = dir[1], b.dz = dir[2], b.dw = dir[3];
     b.vis[0] = v0, b.vis[1] = v1, b.occlusion = occ, b.fog = fog, b.shadow = shadow;
     for (int k = 0; k < 3; ++k) b.albedo[k] = al[k], b.color[k] = color[k], b.diffuse[k] = dif[k], b.specular[k] = sp[k];
     lightSamples(look, b);
@@ -232,6 +230,18 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     thread_local std::vector<double> occlusion;
     thread_local Lanes lanes;
     std::fill_n(out, n, ShadeResult{});  // the passes below add into their sample's result
+    // The samples' points, normals and directions in float rows, for the AO taps and the lighting.
+    thread_local std::vector<float> rows[12];
+    for (auto& r : rows)
+        if (r.size() < n) r.resize(n);
+    float* const point[4] = {rows[0].data(), rows[1].data(), rows[2].data(), rows[3].data()};
+    float* const normal[4] = {rows[4].data(), rows[5].data(), rows[6].data(), rows[7].data()};
+    float* const direction[4] = {rows[8].data(), rows[9].data(), rows[10].data(), rows[11].data()};
+    for (size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 4; ++c) {
+            point[c][i] = float(in[i].point[c]), normal[c][i] = float(in[i].normal[c]);
+            direction[c][i] = float(in[i].dir[c]);
+        }
 
     // Cast shadows: one packet of rays per light, for the samples that face it.
     for (int l = 0; l < 2; ++l) {
@@ -284,8 +294,15 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
         // Tap-major lanes: tap j of sample i is lane (j - 1) n + i, so occlusionLanes reads each
         // tap's distances as one run.
         lanes.start(n * AO_TAPS);
-        for (int j = 1; j <= AO_TAPS; ++j)
-            for (size_t i = 0; i < n; ++i) lanes.push(in[i].point + (sh.aoRadius * j / AO_TAPS) * in[i].normal, i);
+        float* const tap[4] = {lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data()};
+        for (int j = 1; j <= AO_TAPS; ++j) {
+            const float h = float(sh.aoRadius * j / AO_TAPS);  // in float: lane setup, not a hit
+            for (int c = 0; c < 4; ++c) {
+                float* t = tap[c] + size_t(j - 1) * n;
+                for (size_t i = 0; i < n; ++i) t[i] = point[c][i] + h * normal[c][i];
+            }
+        }
+        lanes.size = n * AO_TAPS;
         lanes.ready();
         fieldDistance(fp, lanes.size, lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(),
                       lanes.out.data(), lanes.iters.data());
@@ -307,9 +324,8 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     thread_local std::vector<uint64_t> colorIters;
     albedos.resize(n);
     colorIters.assign(n, 0);
-    // Cut samples are lit with their interior's relief (surfaceColors): a copy of the batch
-    // with those normals, where there is one.
-    thread_local std::vector<ShadeInput> relief;
+    // Cut samples are lit with their interior's relief (surfaceColors): those normals in the
+    // lighting's rows, where there is one.
     thread_local std::vector<CutLook> cutLook;
     const bool anyCut = std::any_of(in, in + n, [](const ShadeInput& s) { return s.cut != CUT_NONE; });
     cutLook.resize(anyCut ? n : 0);
@@ -317,12 +333,9 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     surfaceColors(ctx.scene, in, n, albedos.data(), colorIters.data(), ReliefAxes{{ctx.cam.right, ctx.cam.up}},
                   anyCut ? cutLook.data() : nullptr);
     for (size_t i = 0; i < n; ++i) out[i].iterations += colorIters[i];
-    const ShadeInput* lit = in;
-    if (anyCut) {
-        relief.assign(in, in + n);
-        for (size_t i = 0; i < n; ++i) relief[i].normal = cutLook[i].normal;
-        lit = relief.data();
-    }
+    if (anyCut)
+        for (size_t i = 0; i < n; ++i)
+            for (int c = 0; c < 4; ++c) normal[c][i] = float(cutLook[i].normal[c]);
 
     // With the eye inside the set, the lights come from their side of the image, turned toward
     // the eye (insideLight), and what the interior leaves open shows the background.
@@ -335,8 +348,10 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
         const bool near = palette && in[i].cut == CUT_NEAR;
         size_t m = 1;
         while (m < size_t(LIGHT_CHUNK) && i + m < n && (palette && in[i + m].cut == CUT_NEAR) == near) ++m;
-        lightSurfaces(near ? inside : look, sh.fog, int(m), lit + i, albedos.data() + i, visibility[0].data() + i,
-                      visibility[1].data() + i, occlusion.data() + i, out + i);
+        const float* const nrm[4] = {normal[0] + i, normal[1] + i, normal[2] + i, normal[3] + i};
+        const float* const dir[4] = {direction[0] + i, direction[1] + i, direction[2] + i, direction[3] + i};
+        lightSurfaces(near ? inside : look, sh.fog, int(m), nrm, dir, in + i, albedos.data() + i,
+                      visibility[0].data() + i, visibility[1].data() + i, occlusion.data() + i, out + i);
         if (near)
             for (size_t k = i; k < i + m; ++k) {
                 const double c = cutLook[k].cover;
