@@ -196,7 +196,7 @@ void gradientNormals(const FractalParams& f, const Camera& cam, ShadeInput* in, 
     size_t samples = 0, taps = 0;
     for (size_t i = 0; i < n; ++i) {
         if (need && !need[i]) continue;
-        if (doubleGradient(in[i], cam)) {  // close-ups: float taps would not resolve half a footprint
+        if (doubleGradient(in[i].t, in[i].point, cam)) {  // close-ups: float taps would not resolve half a footprint
             gradientNormalDouble(f, cam, in[i], iters);
             continue;
         }

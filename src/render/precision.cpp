@@ -105,11 +105,6 @@ RayHit closeUpHit(const HitPrecision& hp, const MarchSetup& setup, const Vec4& e
     return h;
 }
 
-bool doubleGradient(const ShadeInput& in, const Camera& cam) {
-    const double h = 0.5 * in.t * 2.0 * cam.tanHalfFov / cam.height;  // gradientNormals' tap distance
-    return h < 0x1p-16 * glm::length(in.point);
-}
-
 void gradientNormalDouble(const FractalParams& f, const Camera& cam, ShadeInput& in, uint64_t& iterations) {
     const Vec4 axes[3] = {cam.right, cam.up, cam.forward};
     const double h = 0.5 * in.t * 2.0 * cam.tanHalfFov / cam.height;

@@ -54,7 +54,11 @@ RayHit closeUpHit(const HitPrecision& hp, const MarchSetup& setup, const Vec4& e
 
 /// Gradient normals need double where their taps, half a footprint apart, are fewer than 2^8
 /// float spacings of the point's coordinates (a direction error above 2^-8 rad).
-bool doubleGradient(const ShadeInput& in, const Camera& cam);
+/// For a hit at t along its ray, at `point`; inline: gradientNormals asks it of every sample.
+inline bool doubleGradient(double t, const Vec4& point, const Camera& cam) {
+    const double h = 0.5 * t * 2.0 * cam.tanHalfFov / cam.height;  // gradientNormals' tap distance
+    return h < 0x1p-16 * glm::length(point);
+}
 
 /// gradientNormals' normal for one sample (render/shading.h), with the potential in double.
 void gradientNormalDouble(const FractalParams& f, const Camera& cam, ShadeInput& in, uint64_t& iterations);
