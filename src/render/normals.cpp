@@ -183,40 +183,62 @@ FieldPacket fieldPacket(const FractalParams& f) {
     return fp;
 }
 
+namespace {
+
+/// The six taps of `samples` samples in tap-major rows, tap 2a + s (s = 0: +h, 1: -h along axis
+/// a) of sample k at (2a + s) samples + k: p + (+-h) a in double (the operations of one sample's
+/// glm expression), rounded to float, in loops the compiler vectorises.
+J4D_VECTOR_CLONES
+void gradientTaps(size_t samples, const double* const p[4], const double* h, const Vec4 axes[3], float* const out[4]) {
+    for (int a = 0; a < 3; ++a)
+        for (int s = 0; s < 2; ++s)
+            for (int c = 0; c < 4; ++c) {
+                float* o = out[c] + size_t(2 * a + s) * samples;
+                const double ac = axes[a][c], sign = s ? -1.0 : 1.0;
+                for (size_t k = 0; k < samples; ++k) o[k] = float(p[c][k] + (sign * h[k]) * ac);
+            }
+}
+
+}  // namespace
+
 void gradientNormals(const FractalParams& f, const Camera& cam, ShadeInput* in, size_t n, const uint8_t* need,
                      uint64_t& iters) {
     const Vec4 axes[3] = {cam.right, cam.up, cam.forward};
-    // Six taps per sample, structure of arrays: +right, -right, +up, -up, +forward, -forward.
+    // Six taps per sample, structure of arrays, tap-major: +right, -right, +up, -up, +forward,
+    // -forward, each a run of the samples.
     thread_local std::vector<float> x, y, z, w, g;
     thread_local std::vector<uint32_t> its;
     thread_local std::vector<size_t> owner;
+    thread_local std::vector<double> rows[5];  // the samples' points and tap distances
     for (auto* v : {&x, &y, &z, &w, &g})
         if (v->size() < 6 * n) v->resize(6 * n);  // only grow: kept per thread
     if (owner.size() < n) owner.resize(n);
-    size_t samples = 0, taps = 0;
+    for (auto& r : rows)
+        if (r.size() < n) r.resize(n);
+    size_t samples = 0;
     for (size_t i = 0; i < n; ++i) {
         if (need && !need[i]) continue;
         if (doubleGradient(in[i].t, in[i].point, cam)) {  // close-ups: float taps would not resolve half a footprint
             gradientNormalDouble(f, cam, in[i], iters);
             continue;
         }
+        for (int c = 0; c < 4; ++c) rows[c][samples] = in[i].point[c];
+        rows[4][samples] = 0.5 * in[i].t * 2.0 * cam.tanHalfFov / cam.height;  // half a pixel footprint
         owner[samples++] = i;
-        const double h = 0.5 * in[i].t * 2.0 * cam.tanHalfFov / cam.height;  // half a pixel footprint
-        for (const Vec4& a : axes)
-            for (double s : {h, -h}) {
-                const Vec4 q = in[i].point + s * a;
-                x[taps] = float(q.x), y[taps] = float(q.y), z[taps] = float(q.z), w[taps] = float(q.w);
-                ++taps;
-            }
     }
+    const size_t taps = 6 * samples;
+    const double* const p[4] = {rows[0].data(), rows[1].data(), rows[2].data(), rows[3].data()};
+    float* const out[4] = {x.data(), y.data(), z.data(), w.data()};
+    gradientTaps(samples, p, rows[4].data(), axes, out);
     std::fill_n(g.begin(), taps, 0.0f);
     its.assign(taps, 0);
     fieldPotential(fieldPacket(f), taps, x.data(), y.data(), z.data(), w.data(), g.data(), its.data());
     for (size_t k = 0; k < samples; ++k) {
         ShadeInput& s = in[owner[k]];
         Vec4 grad(0);
-        for (int a = 0; a < 3; ++a) grad += double(g[6 * k + 2 * a] - g[6 * k + 2 * a + 1]) * axes[a];
-        for (int t = 0; t < 6; ++t) iters += its[6 * k + t];
+        for (int a = 0; a < 3; ++a)
+            grad += double(g[size_t(2 * a) * samples + k] - g[size_t(2 * a + 1) * samples + k]) * axes[a];
+        for (int t = 0; t < 6; ++t) iters += its[size_t(t) * samples + k];
         const double len = glm::length(grad);
         if (!(len > 0) || !std::isfinite(len)) {
             s.normal = -s.dir;
