@@ -238,10 +238,10 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     float* const normal[4] = {rows[4].data(), rows[5].data(), rows[6].data(), rows[7].data()};
     float* const direction[4] = {rows[8].data(), rows[9].data(), rows[10].data(), rows[11].data()};
     for (size_t i = 0; i < n; ++i)
-        for (int c = 0; c < 4; ++c) {
-            point[c][i] = float(in[i].point[c]), normal[c][i] = float(in[i].normal[c]);
-            direction[c][i] = float(in[i].dir[c]);
-        }
+        for (int c = 0; c < 4; ++c) normal[c][i] = float(in[i].normal[c]), direction[c][i] = float(in[i].dir[c]);
+    if (sh.ao > 0)  // the points only for the AO taps
+        for (size_t i = 0; i < n; ++i)
+            for (int c = 0; c < 4; ++c) point[c][i] = float(in[i].point[c]);
 
     // Cast shadows: one packet of rays per light, for the samples that face it.
     for (int l = 0; l < 2; ++l) {
