@@ -84,8 +84,9 @@ HWY_INLINE void lightLanes(D df, const LightLook& p, const LightBatch& b, size_t
         const V albedo = load(b.albedo[c]);
         const V dif = albedo * (amb + oneMinusAmbient * lit[c]);
         const V specColor = hn::Set(df, p.specularColor[c]);
-        const V sp = p.metallic ? (specColor * hn::Set(df, p.keep) + albedo * hn::Set(df, p.metal)) * (strength * shine[c])
-                                : specColor * (strength * shine[c]);
+        const V highlight = strength * shine[c];
+        const V sp = p.metallic ? (specColor * hn::Set(df, p.keep) + albedo * hn::Set(df, p.metal)) * highlight
+                                : specColor * highlight;
         V col = dif + sp;
         if (p.exposure) col = col * hn::Set(df, p.exposureScale);
         if (p.filmic) {
@@ -135,7 +136,8 @@ void BackgroundLanes(const BackgroundLook& look, size_t count, const float* up, 
     const hn::ScalableTag<float> df;
     using V = hn::Vec<decltype(df)>;
     const size_t N = hn::Lanes(df);
-    const V zero = hn::Zero(df), one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f), tanHalf = hn::Set(df, look.tanHalfFov);
+    const V zero = hn::Zero(df), one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f);
+    const V tanHalf = hn::Set(df, look.tanHalfFov);
     float* out[3] = {r, g, b};
     for (size_t i = 0; i < count; i += N) {
         const size_t lanes = count - i < N ? count - i : N;

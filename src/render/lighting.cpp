@@ -201,9 +201,11 @@ void lightSurfaces(const LightLook& look, const FogParams& fogParams, int n, con
     float color[3][N], dif[3][N], sp[3][N], shadow[N];
     LightBatch b;
     b.count = size_t(n);
-    b.nx = nrm[0], b.ny = nrm[1], b.nz = nrm[2], b.nw = nrm[3], b.dx = dir[0], b.dy = dir[1], b.dz = dir[2], b.dw = dir[3];
+    b.nx = nrm[0], b.ny = nrm[1], b.nz = nrm[2], b.nw = nrm[3];
+    b.dx = dir[0], b.dy = dir[1], b.dz = dir[2], b.dw = dir[3];
     b.vis[0] = v0, b.vis[1] = v1, b.occlusion = occ, b.fog = fog, b.shadow = shadow;
-    for (int k = 0; k < 3; ++k) b.albedo[k] = al[k], b.color[k] = color[k], b.diffuse[k] = dif[k], b.specular[k] = sp[k];
+    for (int k = 0; k < 3; ++k)
+        b.albedo[k] = al[k], b.color[k] = color[k], b.diffuse[k] = dif[k], b.specular[k] = sp[k];
     lightSamples(look, b);
     for (int i = 0; i < n; ++i) {
         ShadeResult& r = out[i];

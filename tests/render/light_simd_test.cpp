@@ -188,7 +188,8 @@ TEST_CASE("float lighting: lightSamples, occlusionLanes and backgroundLanes are 
     CHECK(lit > int(targets.size()) * 20);  // highlights seen, not only dark samples
 }
 
-TEST_CASE("float lighting: the same frames on every SIMD target and thread count, studio and paper", "[shading][simd]") {
+TEST_CASE("float lighting: the same frames on every SIMD target and thread count, studio and paper",
+          "[shading][simd]") {
     // The studio look with fog, a metallic highlight of a shininess that is no whole number and
     // the gradient background; the paper look. Four adaptive samples a pixel: the refinement's
     // hits and misses go through the kernels too. The passes as well as the colours.
