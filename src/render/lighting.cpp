@@ -179,19 +179,20 @@ constexpr int LIGHT_CHUNK = 64;
 /// Lambert plus Phong in 4D (paper section 5.2), summed over the lights, with a hemisphere
 /// ambient, the occlusion, exposure, the tone curve and fog, for samples in[0 .. n) (n at most
 /// LIGHT_CHUNK; their normals and directions in float rows nrm and dir, t in in), in float lanes
-/// (render/light_simd.h: lightSamples): their colours, diffuse and
-/// specular parts, key-light visibility, occlusion and fog share into out (which holds
-/// ShadeResult{}'s values and the iterations so far). With the paper preset every extra factor
-/// is exactly 1 or 0.
+/// (render/light_simd.h: lightSamples): every field of out, the colours, diffuse and specular
+/// parts, key-light visibility, occlusion, fog share, and the applications of f and secondary
+/// rays spent (spent, traced). With the paper preset every extra factor is exactly 1 or 0.
 void lightSurfaces(const LightLook& look, const FogParams& fogParams, int n, const float* const nrm[4],
                    const float* const dir[4], const ShadeInput* in, const Vec3* albedo, const double* vis0,
-                   const double* vis1, const double* occlusion, ShadeResult* out) {
+                   const double* vis1, const double* occlusion, const uint64_t* spent, const uint32_t* traced,
+                   ShadeResult* out) {
     constexpr int N = LIGHT_CHUNK;
     // The chunk's albedos, visibilities and occlusion in float rows.
     float al[3][N], v0[N], v1[N], occ[N], fog[N];
     for (int i = 0; i < n; ++i)
         for (int k = 0; k < 3; ++k) al[k][i] = float(albedo[i][k]);
     for (int i = 0; i < n; ++i) v0[i] = float(vis0[i]), v1[i] = float(vis1[i]), occ[i] = float(occlusion[i]);
+    for (int i = 0; i < n; ++i) out[i].fog = 0, fog[i] = 0;
     if (look.fog)
         for (int i = 0; i < n; ++i) {
             // The share of the fog colour, once a sample in double (std::exp).
@@ -214,6 +215,7 @@ void lightSurfaces(const LightLook& look, const FogParams& fogParams, int n, con
         r.diffuse = {dif[0][i], dif[1][i], dif[2][i]};
         r.specular = {sp[0][i], sp[1][i], sp[2][i]};
         r.color = {color[0][i], color[1][i], color[2][i]};
+        r.iterations = spent[i], r.secondary = traced[i];
     }
 }
 
@@ -231,7 +233,10 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     thread_local std::vector<double> visibility[2];
     thread_local std::vector<double> occlusion;
     thread_local Lanes lanes;
-    std::fill_n(out, n, ShadeResult{});  // the passes below add into their sample's result
+    // What each sample spends, added up in rows and written to its result once, with its colour.
+    thread_local std::vector<uint64_t> spent;
+    thread_local std::vector<uint32_t> traced;
+    spent.assign(n, 0), traced.assign(n, 0);
     // The samples' points, normals and directions in float rows, for the AO taps and the lighting.
     thread_local std::vector<float> rows[12];
     for (auto& r : rows)
@@ -285,8 +290,8 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
             // A second lane of the same sample (a second kept stretch): the darker of the two.
             const bool again = k > 0 && lanes.owner[k - 1] == i;
             visibility[l][i] = again ? std::min(visibility[l][i], v) : v;
-            out[i].iterations += lanes.iters[k];
-            ++out[i].secondary;
+            spent[i] += lanes.iters[k];
+            ++traced[i];
         }
     }
 
@@ -315,8 +320,8 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
         for (size_t i = 0; i < n; ++i)
             if (in[i].cut == CUT_NEAR) occlusion[i] = 1.0;  // the eye inside the set: nothing occludes it
         for (int j = 0; j < AO_TAPS; ++j)
-            for (size_t i = 0; i < n; ++i) out[i].iterations += lanes.iters[size_t(j) * n + i];
-        for (size_t i = 0; i < n; ++i) out[i].secondary += AO_TAPS;
+            for (size_t i = 0; i < n; ++i) spent[i] += lanes.iters[size_t(j) * n + i];
+        for (size_t i = 0; i < n; ++i) traced[i] += AO_TAPS;
     }
 
     // The light a set of deep folds loses beyond the default scene's, given back (light_fit.h).
@@ -334,7 +339,7 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     for (size_t i = 0; i < cutLook.size(); ++i) cutLook[i] = {in[i].normal, 1.0};
     surfaceColors(ctx.scene, in, n, albedos.data(), colorIters.data(), ReliefAxes{{ctx.cam.right, ctx.cam.up}},
                   anyCut ? cutLook.data() : nullptr);
-    for (size_t i = 0; i < n; ++i) out[i].iterations += colorIters[i];
+    for (size_t i = 0; i < n; ++i) spent[i] += colorIters[i];
     if (anyCut)
         for (size_t i = 0; i < n; ++i)
             for (int c = 0; c < 4; ++c) normal[c][i] = float(cutLook[i].normal[c]);
@@ -353,7 +358,8 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
         const float* const nrm[4] = {normal[0] + i, normal[1] + i, normal[2] + i, normal[3] + i};
         const float* const dir[4] = {direction[0] + i, direction[1] + i, direction[2] + i, direction[3] + i};
         lightSurfaces(near ? inside : look, sh.fog, int(m), nrm, dir, in + i, albedos.data() + i,
-                      visibility[0].data() + i, visibility[1].data() + i, occlusion.data() + i, out + i);
+                      visibility[0].data() + i, visibility[1].data() + i, occlusion.data() + i, spent.data() + i,
+                      traced.data() + i, out + i);
         if (near)
             for (size_t k = i; k < i + m; ++k) {
                 const double c = cutLook[k].cover;
