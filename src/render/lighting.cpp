@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "core/check.h"
-#include "core/clones.h"
 #include "render/field_simd.h"
 #include "render/light_simd.h"
 #include "render/march.h"
