@@ -95,12 +95,17 @@ HWY_INLINE hn::Vec<D> expandLanes(D d, uint64_t take, const hn::TFromD<D>* src, 
 }
 
 /// `old` with the lanes of `take` (bits) replaced by first, first + 1, ... in lane order: the
-/// items takeLanes just gave out.
+/// items takeLanes just gave out. On AVX-512 the lanes 0 .. 15 are a constant plus first in a
+/// register: hn::Iota stores its lanes one by one and loads them as a vector, a load that
+/// cannot be forwarded from the stores (docs/performance.md: the lane refill's ray numbers).
 template <class DI>
 HWY_INLINE hn::Vec<DI> expandIota(DI di, uint64_t take, int32_t first, hn::Vec<DI> old) {
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-    if constexpr (maskIsK16<DI>())
-        return hn::Vec<DI>{_mm512_mask_expand_epi32(old.raw, static_cast<__mmask16>(take), hn::Iota(di, first).raw)};
+    if constexpr (maskIsK16<DI>()) {
+        const __m512i items = _mm512_add_epi32(_mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0),
+                                               _mm512_set1_epi32(first));
+        return hn::Vec<DI>{_mm512_mask_expand_epi32(old.raw, static_cast<__mmask16>(take), items)};
+    }
 #endif
     alignas(64) int32_t buf[64];
     hn::Store(old, di, buf);
