@@ -112,7 +112,13 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
         stopIter[h] = hn::Set(di, total);
         running[h] = active[h], escaped[h] = hn::FirstN(df, 0);
     }
-    for (int it = 1; it <= total; ++it) {
+    // One iteration of every packet; returns whether any lane still runs. ESCAPE: the iterations
+    // 1 .. n, which also take the escape tests; past n only the stop test is left, and the escape
+    // state is not touched (two loops rather than a test an iteration: fewer vectors live in the
+    // second, which kept the first's spilled to the stack). The same operations on every lane.
+    auto step = [&](auto escapeTag, int it) HWY_ATTR {
+        constexpr bool ESCAPE = decltype(escapeTag)::value;
+        const VI itv = hn::Set(di, it);
         M any = hn::FirstN(df, 0);
         for (int h = 0; h < K; ++h) {
             dr2[h] = dr2[h] * c.growth * r2[h];
@@ -120,7 +126,7 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
             q[h] = A::sqr(q[h]) + c.mu;
             r2[h] = norm2(q[h]);
             M stop = hn::And(running[h], r2[h] > c.deR2);
-            if (it <= c.n) {
+            if constexpr (ESCAPE) {
                 const M now = hn::AndNot(escaped[h], hn::And(running[h], r2[h] > c.bail2));
                 r2Esc[h] = hn::IfThenElse(now, r2[h], r2Esc[h]);
                 dr2Esc[h] = hn::IfThenElse(now, dr2[h], dr2Esc[h]);
@@ -132,12 +138,15 @@ HWY_INLINE void newtonDistances(D df, const FieldConst<V>& c, const Q4<V>* start
             r2Stop[h] = hn::IfThenElse(stop, r2[h], r2Stop[h]);
             dr2Stop[h] = hn::IfThenElse(stop, dr2[h], dr2Stop[h]);
             if constexpr (OWN_GROWTH) ds2Stop[h] = hn::IfThenElse(stop, ds2[h], ds2Stop[h]);
-            stopIter[h] = hn::IfThenElse(hn::RebindMask(di, stop), hn::Set(di, it), stopIter[h]);
+            stopIter[h] = hn::IfThenElse(hn::RebindMask(di, stop), itv, stopIter[h]);
             running[h] = hn::AndNot(stop, running[h]);
             any = hn::Or(any, running[h]);
         }
-        if (hn::AllFalse(df, any)) break;
-    }
+        return !hn::AllFalse(df, any);
+    };
+    bool more = true;
+    for (int it = 1; more && it <= std::min(c.n, total); ++it) more = step(std::true_type(), it);
+    for (int it = c.n + 1; more && it <= total; ++it) more = step(std::false_type(), it);
     for (int h = 0; h < K; ++h) {
         r2Stop[h] = hn::IfThenElse(running[h], r2[h], r2Stop[h]);
         dr2Stop[h] = hn::IfThenElse(running[h], dr2[h], dr2Stop[h]);
