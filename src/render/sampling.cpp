@@ -71,9 +71,47 @@ uint32_t pixelHash(int x, int y) {
     return hashMix(uint32_t(x) * 0x8da6b343u ^ uint32_t(y) * 0xd8163841u);
 }
 
+/// permute(s, l, p) for s = 0 .. count-1 where l is a power of two, in one loop the compiler
+/// vectorises: the masked value is then always below l, so permute's loop runs once, and its
+/// (i + p) % l is (i + p) & (l - 1). The same integer operations, so the same cells.
+J4D_VECTOR_CLONES
+void permutePow2(uint32_t l, uint32_t p, uint32_t* __restrict out, int count) {
+    const uint32_t w = l - 1;
+    for (int s = 0; s < count; ++s) {
+        uint32_t i = uint32_t(s);
+        i ^= p;
+        i *= 0xe170893d;
+        i ^= p >> 16;
+        i ^= (i & w) >> 4;
+        i ^= p >> 8;
+        i *= 0x0929eb3f;
+        i ^= p >> 23;
+        i ^= (i & w) >> 1;
+        i *= 1 | p >> 27;
+        i *= 0x6935fa69;
+        i ^= (i & w) >> 11;
+        i *= 0x74dcb303;
+        i ^= (i & w) >> 2;
+        i *= 0x9e501cc3;
+        i ^= (i & w) >> 2;
+        i *= 0xc860a3df;
+        i &= w;
+        i ^= i >> 5;
+        out[s] = (i + p) & w;
+    }
+}
+
 // A display encoding close enough to sRGB for a contrast test (gamma 2; sqrt is cheap).
 float encoded(float v) {
     return std::sqrt(std::min(std::max(v, 0.0f), 1.0f));  // std::clamp's value, without branches
+}
+
+/// permute(j, l, p) for j = 0 .. l-1.
+inline void permutations(uint32_t l, uint32_t p, uint32_t* out) {
+    if ((l & (l - 1)) == 0)
+        permutePow2(l, p, out, int(l));
+    else
+        for (uint32_t j = 0; j < l; ++j) out[j] = permute(j, l, p);
 }
 
 /// One pixel's n-sample pattern: the column and row permutations, which only depend on k mod m
@@ -87,17 +125,12 @@ struct CmjPattern {
     CmjPattern(int samples, uint32_t pattern)
         : n(samples), m(std::max(1, int(std::sqrt(double(samples))))), rows((n + m - 1) / m), p(pattern) {
         J4D_CHECK(m <= MAX_SIDE && rows <= MAX_SIDE);
-        for (int j = 0; j < m; ++j) column[j] = permute(uint32_t(j), uint32_t(m), p * 0x68bc21ebu);
-        for (int j = 0; j < rows; ++j) row[j] = permute(uint32_t(j), uint32_t(rows), p * 0x02e5be93u);
+        permutations(uint32_t(m), p * 0x68bc21ebu, column);
+        permutations(uint32_t(rows), p * 0x02e5be93u, row);
     }
     void sample(int s, double& u, double& v) const { at(cell(s), u, v); }
     /// The cell sample s falls in (row-major over the m columns).
     uint32_t cell(int s) const { return permute(uint32_t(s), uint32_t(n), p * 0x51633e2du); }
-    /// The quadrant of cell k's sample, (u >= 0.5) + 2 (v >= 0.5), from the integers alone: with
-    /// n = m * m and m even, u's half is its column's and v's its row's (the jitter stays inside).
-    int quadrant(uint32_t k) const {
-        return (column[k % uint32_t(m)] >= uint32_t(m / 2)) + 2 * (k >= uint32_t(n / 2));
-    }
     void at(uint32_t k, double& u, double& v) const {
         uint32_t sx = column[k % uint32_t(m)];
         uint32_t sy = row[k / uint32_t(m)];
@@ -112,6 +145,24 @@ struct CmjPattern {
 void cmjSample(int s, int n, uint32_t p, double& u, double& v) {
     CmjPattern(n, p).sample(s, u, v);
 }
+
+namespace {
+
+/// CmjPattern::at for `count` cells k[i] whose column and row permutations are sx[i] and sy[i],
+/// in one loop the compiler vectorises: randUnit's integer steps and at's double operations
+/// (+ and / round alike at every width, and the conversions are exact), so at's bits.
+J4D_VECTOR_CLONES
+void cmjPositions(const uint32_t* __restrict k, const uint32_t* __restrict sx, const uint32_t* __restrict sy,
+                  int count, uint32_t px, uint32_t py, double m, double rows, double n, double* __restrict u,
+                  double* __restrict v) {
+    for (int c = 0; c < count; ++c) {
+        const double jx = randUnit(k[c], px), jy = randUnit(k[c], py);
+        u[c] = (double(sx[c]) + (double(sy[c]) + jx) / rows) / m;
+        v[c] = (double(k[c]) + jy) / n;
+    }
+}
+
+}  // namespace
 
 namespace {
 
@@ -174,49 +225,59 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int cou
     const uint32_t pattern = pixelHash(x, y);
     int side;
     const bool quadrants = evenSquare(n, side);
-    int filled[4] = {0, 0, 0, 0};
     const CmjPattern cmj(n, pattern);
+    constexpr int MAX = 256;  // image.samples <= 256
+    J4D_CHECK(n <= MAX);
+    const int last = quadrants ? n : count;  // without quadrants sample s is slot s
+    // The cells of samples 0 .. last-1 (CmjPattern::cell), in one vectorised loop where n is a
+    // power of two (4, 16, 64, 256).
+    uint32_t cells[MAX];
+    const uint32_t cellPattern = cmj.p * 0x51633e2du;
+    if ((n & (n - 1)) == 0)
+        permutePow2(uint32_t(n), cellPattern, cells, last);
+    else
+        for (int s = 0; s < last; ++s) cells[s] = permute(uint32_t(s), uint32_t(n), cellPattern);
+    // Each cell's column and row permutations (CmjPattern::at's column[k % m] and row[k / m]).
+    const int m = cmj.m;
+    uint32_t colOf[MAX], rowOf[MAX];
+    for (int r = 0, k = 0; r < cmj.rows; ++r)
+        for (int c = 0; c < m && k < n; ++c, ++k) colOf[k] = cmj.column[c], rowOf[k] = cmj.row[r];
     // The slot of sample s (in cell k): the pattern has one sample in each of its side x side
     // cells, so each quadrant holds n / 4: the j-th sample of quadrant q goes to 4j + q. Only
-    // the slots below count get their jittered position (at), found in sample order until all are.
-    auto slotOf = [&](int s, uint32_t k) {
-        if (!quadrants) return s;
-        const int q = cmj.quadrant(k);
-        return 4 * filled[q]++ + q;
-    };
-    const int last = quadrants ? n : count;  // without quadrants sample s is slot s
-    if (filter == Filter::Box) {
-        for (int s = 0, done = 0; s < last && done < count; ++s) {
-            const uint32_t k = cmj.cell(s);
-            const int slot = slotOf(s, k);
-            if (slot >= count) continue;
-            double u, v;
-            cmj.at(k, u, v);
-            out[slot] = {u - 0.5, v - 0.5};
-            ++done;
+    // the slots below count get their jittered position, found in sample order until all are.
+    int filled[4] = {0, 0, 0, 0};
+    int keptSlot[MAX], kept = 0;
+    uint32_t keptCell[MAX], keptCol[MAX], keptRow[MAX];
+    for (int s = 0; s < last && kept < count; ++s) {
+        const uint32_t k = cells[s];
+        int slot = s;
+        if (quadrants) {
+            // The quadrant of cell k's sample, (u >= 0.5) + 2 (v >= 0.5), from the integers
+            // alone: with n = m * m and m even, u's half is its column's and v's its row's (the
+            // jitter stays inside).
+            const int q = (colOf[k] >= uint32_t(m / 2)) + 2 * (k >= uint32_t(n / 2));
+            slot = 4 * filled[q]++ + q;
         }
+        if (slot >= count) continue;
+        keptSlot[kept] = slot, keptCell[kept] = k, keptCol[kept] = colOf[k], keptRow[kept] = rowOf[k];
+        ++kept;
+    }
+    double u[MAX], v[MAX];
+    cmjPositions(keptCell, keptCol, keptRow, kept, cmj.p * 0x967a889bu, cmj.p * 0x368cc8b7u, double(m),
+                 double(cmj.rows), double(n), u, v);
+    if (filter == Filter::Box) {
+        for (int i = 0; i < kept; ++i) out[keptSlot[i]] = {u[i] - 0.5, v[i] - 0.5};
         return;
     }
     // The Gaussian's quantiles of the coordinates, u's then v's, in one vectorised loop.
-    constexpr int MAX = 2 * 256;  // image.samples <= 256
-    J4D_CHECK(2 * n <= MAX);
     // Per thread: zeroing a stack copy on each call (for GCC's -Wmaybe-uninitialized) was 8% of
     // this function.
-    thread_local double uv[MAX], at[MAX];
-    // Only the samples wanted (slots below count): the quantiles are the same per value.
-    int keptSlot[MAX / 2], kept = 0;
-    for (int s = 0; s < last && kept < count; ++s) {
-        const uint32_t k = cmj.cell(s);
-        const int slot = slotOf(s, k);
-        if (slot >= count) continue;
-        double u, v;
-        cmj.at(k, u, v);
-        keptSlot[kept] = slot;
+    thread_local double uv[2 * MAX], at[2 * MAX];
+    for (int i = 0; i < kept; ++i) {
         // Keep the tails finite: at most 3.7 sigma from the centre.
         constexpr double EDGE = 1e-4;
-        uv[kept] = std::clamp(u, EDGE, 1 - EDGE);
-        uv[count + kept] = std::clamp(v, EDGE, 1 - EDGE);
-        ++kept;
+        uv[i] = std::clamp(u[i], EDGE, 1 - EDGE);
+        uv[count + i] = std::clamp(v[i], EDGE, 1 - EDGE);
     }
     centralQuantiles(uv, at, 2 * count);
     for (int i = 0; i < 2 * count; ++i)
