@@ -308,15 +308,19 @@ Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {
 
 namespace {
 
-// markRefinement's loops, each over restrict-qualified rows so that they vectorise.
+// markRefinement's loops, each over restrict-qualified rows so that they vectorise, and built
+// for each instruction set (J4D_VECTOR_CLONES: the same bits at every width).
+J4D_VECTOR_CLONES
 void max3(const float* __restrict a, const float* __restrict b, const float* __restrict c, float* __restrict out,
           int n) {
     for (int x = 0; x < n; ++x) out[x] = std::max(std::max(a[x], b[x]), c[x]);
 }
+J4D_VECTOR_CLONES
 void min3(const float* __restrict a, const float* __restrict b, const float* __restrict c, float* __restrict out,
           int n) {
     for (int x = 0; x < n; ++x) out[x] = std::min(std::min(a[x], b[x]), c[x]);
 }
+J4D_VECTOR_CLONES
 void encodeRow(const float* __restrict rgba, const float* __restrict depth, int n, float* __restrict r,
                float* __restrict g, float* __restrict b, float* __restrict d, float* __restrict hit) {
     for (int j = 0; j < n; ++j) {
@@ -334,22 +338,23 @@ void extremes3(const float* a, const float* b, const float* c, float* hi, float*
     min3(a, b, c, lo, n);
 }
 
-/// One row of marks from the neighbourhoods' extremes (hi, lo: planes R G B depth hit, n each)
+/// One row of marks from the neighbourhoods' extremes (hi, lo: planes R G B depth hit, ps apart)
 /// and the pixels' own encoded colours and depths; branch-free. Where a pixel's neighbourhood is
 /// all misses its depth is +inf and every depth comparison is false; where it is mixed the pixel
 /// is an edge whatever the rest says.
-void markRow(const float* __restrict hi, const float* __restrict lo, const float* __restrict r,
+J4D_VECTOR_CLONES
+void markRow(const float* __restrict hi, const float* __restrict lo, size_t ps, const float* __restrict r,
              const float* __restrict g, const float* __restrict b, const float* __restrict depth, int n,
              double footprints, double twoTan, int height, uint8_t* __restrict out) {
     const float contrast = float(REFINE_CONTRAST);
     for (int x = 0; x < n; ++x) {
-        const bool edge = hi[4 * n + x] != lo[4 * n + x];
-        bool detail = (hi[x] - r[x] > contrast) | (r[x] - lo[x] > contrast) | (hi[n + x] - g[x] > contrast) |
-                      (g[x] - lo[n + x] > contrast) | (hi[2 * n + x] - b[x] > contrast) |
-                      (b[x] - lo[2 * n + x] > contrast);
+        const bool edge = hi[4 * ps + x] != lo[4 * ps + x];
+        bool detail = (hi[x] - r[x] > contrast) | (r[x] - lo[x] > contrast) | (hi[ps + x] - g[x] > contrast) |
+                      (g[x] - lo[ps + x] > contrast) | (hi[2 * ps + x] - b[x] > contrast) |
+                      (b[x] - lo[2 * ps + x] > contrast);
         const float t = depth[x];
         const double jump = footprints * t * twoTan / height;  // needsRefinement's order: (5 t) 2 tan / H
-        detail |= (double(hi[3 * n + x]) - double(t) > jump) | (double(t) - double(lo[3 * n + x]) > jump);
+        detail |= (double(hi[3 * ps + x]) - double(t) > jump) | (double(t) - double(lo[3 * ps + x]) > jump);
         static_assert(int(Refine::None) == 0 && int(Refine::Detail) == 1 && int(Refine::Edge) == 2);
         out[x] = uint8_t(2 * int(edge) + (int(detail) & int(!edge)));
     }
@@ -366,51 +371,46 @@ void markRefinement(const Image& img, const Camera& cam, int x0, int y0, int x1,
     // pixels repeated past the edge: then every pixel's neighbourhood is the same 3x3 shape, and
     // the extremes are found separably (three across, then three down) in flat loops the compiler
     // vectorises. The marks are exactly needsRefinement's (tests compare them pixel by pixel).
-    if (x1 - x0 < 4) {  // a column or two (a tile's edges): the rows' set-up would cost more
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) marks[img.index(x, y)] = uint8_t(needsRefinement(img, cam, x, y));
-        return;
-    }
     constexpr int Q = 5;  // the planes: encoded R, G, B, depth, hit (1 or 0)
-    const int w = x1 - x0, W = w + 2, H = y1 - y0 + 2;
+    const int w = x1 - x0, h = y1 - y0, W = w + 2, H = h + 2;
+    // Each plane's passes run over the whole window at once, its rows W apart (a row's threes
+    // across at r W + x, x < w; the columns past w mix two rows and are never read): ten calls
+    // a tile, not ten a row, which for a shading tile's 30-pixel rows and its ring's sides of
+    // one pixel cost more than the loops.
     thread_local std::vector<float> cell, across, hi, lo;
-    cell.resize(size_t(Q) * W * H);
-    across.resize(size_t(2) * Q * w * H);  // planes 0..Q-1: maxima of each row's threes, Q..2Q-1: minima
-    hi.resize(size_t(Q) * w);
-    lo.resize(size_t(Q) * w);
-    auto plane = [&](std::vector<float>& v, int q, int row, int stride) { return &v[(size_t(q) * H + row) * stride]; };
+    const size_t planeSize = size_t(W) * H, outSize = size_t(W) * h;
+    cell.resize(Q * planeSize);
+    across.resize(2 * Q * planeSize);  // planes 0..Q-1: maxima of each row's threes, Q..2Q-1: minima
+    hi.resize(Q * outSize);
+    lo.resize(Q * outSize);
     // The columns inside the image, c0 .. c1 of the window, are one contiguous run of each row.
     const int c0 = x0 > 0 ? 0 : 1, c1 = x1 < img.width ? W : W - 1;
     for (int r = 0; r < H; ++r) {
         const int y = std::clamp(y0 - 1 + r, 0, img.height - 1);
         const float* rgba = &img.rgba[img.index(x0 - 1 + c0, y) * 4];
         const float* depth = &img.depth[img.index(x0 - 1 + c0, y)];
-        float *R = plane(cell, 0, r, W) + c0, *G = plane(cell, 1, r, W) + c0, *B = plane(cell, 2, r, W) + c0;
-        float *D = plane(cell, 3, r, W) + c0, *Hit = plane(cell, 4, r, W) + c0;
-        encodeRow(rgba, depth, c1 - c0, R, G, B, D, Hit);
+        float* row = &cell[size_t(r) * W + c0];
+        encodeRow(rgba, depth, c1 - c0, row, row + planeSize, row + 2 * planeSize, row + 3 * planeSize,
+                  row + 4 * planeSize);
         for (int q = 0; q < Q; ++q) {  // past the image's left and right edges: the edge pixel again
-            float* p = plane(cell, q, r, W);
+            float* p = &cell[q * planeSize + size_t(r) * W];
             if (c0) p[0] = p[1];
             if (c1 < W) p[W - 1] = p[W - 2];
         }
     }
-    for (int q = 0; q < Q; ++q)
-        for (int r = 0; r < H; ++r) {
-            const float* c = plane(cell, q, r, W);
-            extremes3(c, c + 1, c + 2, plane(across, q, r, w), plane(across, Q + q, r, w), w);
-        }
-    for (int y = y0; y < y1; ++y) {
-        const int r = y - y0;  // rows r .. r + 2 of the window
-        for (int q = 0; q < Q; ++q) {
-            const float* a = plane(across, q, r, w);
-            const float* b = plane(across, Q + q, r, w);
-            max3(a, a + w, a + 2 * w, &hi[size_t(q) * w], w);
-            min3(b, b + w, b + 2 * w, &lo[size_t(q) * w], w);
-        }
-        const float* self = plane(cell, 0, r + 1, W) + 1;  // the row's own pixels, plane by plane
-        const size_t planeSize = size_t(W) * H;
-        markRow(hi.data(), lo.data(), self, self + planeSize, self + 2 * planeSize, self + 3 * planeSize, w,
-                REFINE_DEPTH_FOOTPRINTS, 2.0 * cam.tanHalfFov, cam.height, marks + img.index(x0, y));
+    const int acrossN = int(planeSize) - 2, downN = (h - 1) * W + w;  // through the last used entry
+    for (int q = 0; q < Q; ++q) {
+        const float* c = &cell[q * planeSize];
+        float *aHi = &across[q * planeSize], *aLo = &across[(Q + q) * planeSize];
+        extremes3(c, c + 1, c + 2, aHi, aLo, acrossN);
+        max3(aHi, aHi + W, aHi + 2 * W, &hi[q * outSize], downN);
+        min3(aLo, aLo + W, aLo + 2 * W, &lo[q * outSize], downN);
+    }
+    for (int r = 0; r < h; ++r) {
+        const float* self = &cell[size_t(r + 1) * W + 1];  // the row's own pixels, plane by plane
+        markRow(&hi[size_t(r) * W], &lo[size_t(r) * W], outSize, self, self + planeSize, self + 2 * planeSize,
+                self + 3 * planeSize, w, REFINE_DEPTH_FOOTPRINTS, 2.0 * cam.tanHalfFov, cam.height,
+                marks + img.index(x0, y0 + r));
     }
 }
 

@@ -260,7 +260,7 @@ TEST_CASE("antialiasing: markRefinement marks each pixel as needsRefinement does
         }
         std::vector<uint8_t> marks(img.depth.size(), 99);
         const int tiles[][4] = {{0, 0, 37, 23}, {0, 0, 1, 1}, {36, 22, 37, 23}, {5, 0, 17, 9}, {30, 10, 37, 23},
-                                {1, 1, 2, 22}, {0, 7, 37, 8}};
+                                {1, 1, 2, 22}, {0, 7, 37, 8}, {35, 0, 37, 23}, {0, 2, 3, 21}, {20, 5, 23, 6}};
         int counts[3] = {0, 0, 0};
         for (const auto& t : tiles) {
             markRefinement(img, cam, t[0], t[1], t[2], t[3], marks.data());
