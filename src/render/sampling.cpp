@@ -152,8 +152,8 @@ namespace {
 /// in one loop the compiler vectorises: randUnit's integer steps and at's double operations
 /// (+ and / round alike at every width, and the conversions are exact), so at's bits.
 J4D_VECTOR_CLONES
-void cmjPositions(const uint32_t* __restrict k, const uint32_t* __restrict sx, const uint32_t* __restrict sy,
-                  int count, uint32_t px, uint32_t py, double m, double rows, double n, double* __restrict u,
+void cmjPositions(const uint32_t* __restrict k, const uint32_t* __restrict sx, const uint32_t* __restrict sy, int count,
+                  uint32_t px, uint32_t py, double m, double rows, double n, double* __restrict u,
                   double* __restrict v) {
     for (int c = 0; c < count; ++c) {
         const double jx = randUnit(k[c], px), jy = randUnit(k[c], py);
