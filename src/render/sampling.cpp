@@ -71,9 +71,47 @@ uint32_t pixelHash(int x, int y) {
     return hashMix(uint32_t(x) * 0x8da6b343u ^ uint32_t(y) * 0xd8163841u);
 }
 
+/// permute(s, l, p) for s = 0 .. count-1 where l is a power of two, in one loop the compiler
+/// vectorises: the masked value is then always below l, so permute's loop runs once, and its
+/// (i + p) % l is (i + p) & (l - 1). The same integer operations, so the same cells.
+J4D_VECTOR_CLONES
+void permutePow2(uint32_t l, uint32_t p, uint32_t* __restrict out, int count) {
+    const uint32_t w = l - 1;
+    for (int s = 0; s < count; ++s) {
+        uint32_t i = uint32_t(s);
+        i ^= p;
+        i *= 0xe170893d;
+        i ^= p >> 16;
+        i ^= (i & w) >> 4;
+        i ^= p >> 8;
+        i *= 0x0929eb3f;
+        i ^= p >> 23;
+        i ^= (i & w) >> 1;
+        i *= 1 | p >> 27;
+        i *= 0x6935fa69;
+        i ^= (i & w) >> 11;
+        i *= 0x74dcb303;
+        i ^= (i & w) >> 2;
+        i *= 0x9e501cc3;
+        i ^= (i & w) >> 2;
+        i *= 0xc860a3df;
+        i &= w;
+        i ^= i >> 5;
+        out[s] = (i + p) & w;
+    }
+}
+
 // A display encoding close enough to sRGB for a contrast test (gamma 2; sqrt is cheap).
 float encoded(float v) {
     return std::sqrt(std::min(std::max(v, 0.0f), 1.0f));  // std::clamp's value, without branches
+}
+
+/// permute(j, l, p) for j = 0 .. l-1.
+inline void permutations(uint32_t l, uint32_t p, uint32_t* out) {
+    if ((l & (l - 1)) == 0)
+        permutePow2(l, p, out, int(l));
+    else
+        for (uint32_t j = 0; j < l; ++j) out[j] = permute(j, l, p);
 }
 
 /// One pixel's n-sample pattern: the column and row permutations, which only depend on k mod m
@@ -87,17 +125,12 @@ struct CmjPattern {
     CmjPattern(int samples, uint32_t pattern)
         : n(samples), m(std::max(1, int(std::sqrt(double(samples))))), rows((n + m - 1) / m), p(pattern) {
         J4D_CHECK(m <= MAX_SIDE && rows <= MAX_SIDE);
-        for (int j = 0; j < m; ++j) column[j] = permute(uint32_t(j), uint32_t(m), p * 0x68bc21ebu);
-        for (int j = 0; j < rows; ++j) row[j] = permute(uint32_t(j), uint32_t(rows), p * 0x02e5be93u);
+        permutations(uint32_t(m), p * 0x68bc21ebu, column);
+        permutations(uint32_t(rows), p * 0x02e5be93u, row);
     }
     void sample(int s, double& u, double& v) const { at(cell(s), u, v); }
     /// The cell sample s falls in (row-major over the m columns).
     uint32_t cell(int s) const { return permute(uint32_t(s), uint32_t(n), p * 0x51633e2du); }
-    /// The quadrant of cell k's sample, (u >= 0.5) + 2 (v >= 0.5), from the integers alone: with
-    /// n = m * m and m even, u's half is its column's and v's its row's (the jitter stays inside).
-    int quadrant(uint32_t k) const {
-        return (column[k % uint32_t(m)] >= uint32_t(m / 2)) + 2 * (k >= uint32_t(n / 2));
-    }
     void at(uint32_t k, double& u, double& v) const {
         uint32_t sx = column[k % uint32_t(m)];
         uint32_t sy = row[k / uint32_t(m)];
@@ -112,6 +145,24 @@ struct CmjPattern {
 void cmjSample(int s, int n, uint32_t p, double& u, double& v) {
     CmjPattern(n, p).sample(s, u, v);
 }
+
+namespace {
+
+/// CmjPattern::at for `count` cells k[i] whose column and row permutations are sx[i] and sy[i],
+/// in one loop the compiler vectorises: randUnit's integer steps and at's double operations
+/// (+ and / round alike at every width, and the conversions are exact), so at's bits.
+J4D_VECTOR_CLONES
+void cmjPositions(const uint32_t* __restrict k, const uint32_t* __restrict sx, const uint32_t* __restrict sy, int count,
+                  uint32_t px, uint32_t py, double m, double rows, double n, double* __restrict u,
+                  double* __restrict v) {
+    for (int c = 0; c < count; ++c) {
+        const double jx = randUnit(k[c], px), jy = randUnit(k[c], py);
+        u[c] = (double(sx[c]) + (double(sy[c]) + jx) / rows) / m;
+        v[c] = (double(k[c]) + jy) / n;
+    }
+}
+
+}  // namespace
 
 namespace {
 
@@ -174,49 +225,59 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int cou
     const uint32_t pattern = pixelHash(x, y);
     int side;
     const bool quadrants = evenSquare(n, side);
-    int filled[4] = {0, 0, 0, 0};
     const CmjPattern cmj(n, pattern);
+    constexpr int MAX = 256;  // image.samples <= 256
+    J4D_CHECK(n <= MAX);
+    const int last = quadrants ? n : count;  // without quadrants sample s is slot s
+    // The cells of samples 0 .. last-1 (CmjPattern::cell), in one vectorised loop where n is a
+    // power of two (4, 16, 64, 256).
+    uint32_t cells[MAX];
+    const uint32_t cellPattern = cmj.p * 0x51633e2du;
+    if ((n & (n - 1)) == 0)
+        permutePow2(uint32_t(n), cellPattern, cells, last);
+    else
+        for (int s = 0; s < last; ++s) cells[s] = permute(uint32_t(s), uint32_t(n), cellPattern);
+    // Each cell's column and row permutations (CmjPattern::at's column[k % m] and row[k / m]).
+    const int m = cmj.m;
+    uint32_t colOf[MAX], rowOf[MAX];
+    for (int r = 0, k = 0; r < cmj.rows; ++r)
+        for (int c = 0; c < m && k < n; ++c, ++k) colOf[k] = cmj.column[c], rowOf[k] = cmj.row[r];
     // The slot of sample s (in cell k): the pattern has one sample in each of its side x side
     // cells, so each quadrant holds n / 4: the j-th sample of quadrant q goes to 4j + q. Only
-    // the slots below count get their jittered position (at), found in sample order until all are.
-    auto slotOf = [&](int s, uint32_t k) {
-        if (!quadrants) return s;
-        const int q = cmj.quadrant(k);
-        return 4 * filled[q]++ + q;
-    };
-    const int last = quadrants ? n : count;  // without quadrants sample s is slot s
-    if (filter == Filter::Box) {
-        for (int s = 0, done = 0; s < last && done < count; ++s) {
-            const uint32_t k = cmj.cell(s);
-            const int slot = slotOf(s, k);
-            if (slot >= count) continue;
-            double u, v;
-            cmj.at(k, u, v);
-            out[slot] = {u - 0.5, v - 0.5};
-            ++done;
+    // the slots below count get their jittered position, found in sample order until all are.
+    int filled[4] = {0, 0, 0, 0};
+    int keptSlot[MAX], kept = 0;
+    uint32_t keptCell[MAX], keptCol[MAX], keptRow[MAX];
+    for (int s = 0; s < last && kept < count; ++s) {
+        const uint32_t k = cells[s];
+        int slot = s;
+        if (quadrants) {
+            // The quadrant of cell k's sample, (u >= 0.5) + 2 (v >= 0.5), from the integers
+            // alone: with n = m * m and m even, u's half is its column's and v's its row's (the
+            // jitter stays inside).
+            const int q = (colOf[k] >= uint32_t(m / 2)) + 2 * (k >= uint32_t(n / 2));
+            slot = 4 * filled[q]++ + q;
         }
+        if (slot >= count) continue;
+        keptSlot[kept] = slot, keptCell[kept] = k, keptCol[kept] = colOf[k], keptRow[kept] = rowOf[k];
+        ++kept;
+    }
+    double u[MAX], v[MAX];
+    cmjPositions(keptCell, keptCol, keptRow, kept, cmj.p * 0x967a889bu, cmj.p * 0x368cc8b7u, double(m),
+                 double(cmj.rows), double(n), u, v);
+    if (filter == Filter::Box) {
+        for (int i = 0; i < kept; ++i) out[keptSlot[i]] = {u[i] - 0.5, v[i] - 0.5};
         return;
     }
     // The Gaussian's quantiles of the coordinates, u's then v's, in one vectorised loop.
-    constexpr int MAX = 2 * 256;  // image.samples <= 256
-    J4D_CHECK(2 * n <= MAX);
     // Per thread: zeroing a stack copy on each call (for GCC's -Wmaybe-uninitialized) was 8% of
     // this function.
-    thread_local double uv[MAX], at[MAX];
-    // Only the samples wanted (slots below count): the quantiles are the same per value.
-    int keptSlot[MAX / 2], kept = 0;
-    for (int s = 0; s < last && kept < count; ++s) {
-        const uint32_t k = cmj.cell(s);
-        const int slot = slotOf(s, k);
-        if (slot >= count) continue;
-        double u, v;
-        cmj.at(k, u, v);
-        keptSlot[kept] = slot;
+    thread_local double uv[2 * MAX], at[2 * MAX];
+    for (int i = 0; i < kept; ++i) {
         // Keep the tails finite: at most 3.7 sigma from the centre.
         constexpr double EDGE = 1e-4;
-        uv[kept] = std::clamp(u, EDGE, 1 - EDGE);
-        uv[count + kept] = std::clamp(v, EDGE, 1 - EDGE);
-        ++kept;
+        uv[i] = std::clamp(u[i], EDGE, 1 - EDGE);
+        uv[count + i] = std::clamp(v[i], EDGE, 1 - EDGE);
     }
     centralQuantiles(uv, at, 2 * count);
     for (int i = 0; i < 2 * count; ++i)
@@ -247,15 +308,19 @@ Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {
 
 namespace {
 
-// markRefinement's loops, each over restrict-qualified rows so that they vectorise.
+// markRefinement's loops, each over restrict-qualified rows so that they vectorise, and built
+// for each instruction set (J4D_VECTOR_CLONES: the same bits at every width).
+J4D_VECTOR_CLONES
 void max3(const float* __restrict a, const float* __restrict b, const float* __restrict c, float* __restrict out,
           int n) {
     for (int x = 0; x < n; ++x) out[x] = std::max(std::max(a[x], b[x]), c[x]);
 }
+J4D_VECTOR_CLONES
 void min3(const float* __restrict a, const float* __restrict b, const float* __restrict c, float* __restrict out,
           int n) {
     for (int x = 0; x < n; ++x) out[x] = std::min(std::min(a[x], b[x]), c[x]);
 }
+J4D_VECTOR_CLONES
 void encodeRow(const float* __restrict rgba, const float* __restrict depth, int n, float* __restrict r,
                float* __restrict g, float* __restrict b, float* __restrict d, float* __restrict hit) {
     for (int j = 0; j < n; ++j) {
@@ -273,22 +338,23 @@ void extremes3(const float* a, const float* b, const float* c, float* hi, float*
     min3(a, b, c, lo, n);
 }
 
-/// One row of marks from the neighbourhoods' extremes (hi, lo: planes R G B depth hit, n each)
+/// One row of marks from the neighbourhoods' extremes (hi, lo: planes R G B depth hit, ps apart)
 /// and the pixels' own encoded colours and depths; branch-free. Where a pixel's neighbourhood is
 /// all misses its depth is +inf and every depth comparison is false; where it is mixed the pixel
 /// is an edge whatever the rest says.
-void markRow(const float* __restrict hi, const float* __restrict lo, const float* __restrict r,
+J4D_VECTOR_CLONES
+void markRow(const float* __restrict hi, const float* __restrict lo, size_t ps, const float* __restrict r,
              const float* __restrict g, const float* __restrict b, const float* __restrict depth, int n,
              double footprints, double twoTan, int height, uint8_t* __restrict out) {
     const float contrast = float(REFINE_CONTRAST);
     for (int x = 0; x < n; ++x) {
-        const bool edge = hi[4 * n + x] != lo[4 * n + x];
-        bool detail = (hi[x] - r[x] > contrast) | (r[x] - lo[x] > contrast) | (hi[n + x] - g[x] > contrast) |
-                      (g[x] - lo[n + x] > contrast) | (hi[2 * n + x] - b[x] > contrast) |
-                      (b[x] - lo[2 * n + x] > contrast);
+        const bool edge = hi[4 * ps + x] != lo[4 * ps + x];
+        bool detail = (hi[x] - r[x] > contrast) | (r[x] - lo[x] > contrast) | (hi[ps + x] - g[x] > contrast) |
+                      (g[x] - lo[ps + x] > contrast) | (hi[2 * ps + x] - b[x] > contrast) |
+                      (b[x] - lo[2 * ps + x] > contrast);
         const float t = depth[x];
         const double jump = footprints * t * twoTan / height;  // needsRefinement's order: (5 t) 2 tan / H
-        detail |= (double(hi[3 * n + x]) - double(t) > jump) | (double(t) - double(lo[3 * n + x]) > jump);
+        detail |= (double(hi[3 * ps + x]) - double(t) > jump) | (double(t) - double(lo[3 * ps + x]) > jump);
         static_assert(int(Refine::None) == 0 && int(Refine::Detail) == 1 && int(Refine::Edge) == 2);
         out[x] = uint8_t(2 * int(edge) + (int(detail) & int(!edge)));
     }
@@ -305,51 +371,46 @@ void markRefinement(const Image& img, const Camera& cam, int x0, int y0, int x1,
     // pixels repeated past the edge: then every pixel's neighbourhood is the same 3x3 shape, and
     // the extremes are found separably (three across, then three down) in flat loops the compiler
     // vectorises. The marks are exactly needsRefinement's (tests compare them pixel by pixel).
-    if (x1 - x0 < 4) {  // a column or two (a tile's edges): the rows' set-up would cost more
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) marks[img.index(x, y)] = uint8_t(needsRefinement(img, cam, x, y));
-        return;
-    }
     constexpr int Q = 5;  // the planes: encoded R, G, B, depth, hit (1 or 0)
-    const int w = x1 - x0, W = w + 2, H = y1 - y0 + 2;
+    const int w = x1 - x0, h = y1 - y0, W = w + 2, H = h + 2;
+    // Each plane's passes run over the whole window at once, its rows W apart (a row's threes
+    // across at r W + x, x < w; the columns past w mix two rows and are never read): ten calls
+    // a tile, not ten a row, which for a shading tile's 30-pixel rows and its ring's sides of
+    // one pixel cost more than the loops.
     thread_local std::vector<float> cell, across, hi, lo;
-    cell.resize(size_t(Q) * W * H);
-    across.resize(size_t(2) * Q * w * H);  // planes 0..Q-1: maxima of each row's threes, Q..2Q-1: minima
-    hi.resize(size_t(Q) * w);
-    lo.resize(size_t(Q) * w);
-    auto plane = [&](std::vector<float>& v, int q, int row, int stride) { return &v[(size_t(q) * H + row) * stride]; };
+    const size_t planeSize = size_t(W) * H, outSize = size_t(W) * h;
+    cell.resize(Q * planeSize);
+    across.resize(2 * Q * planeSize);  // planes 0..Q-1: maxima of each row's threes, Q..2Q-1: minima
+    hi.resize(Q * outSize);
+    lo.resize(Q * outSize);
     // The columns inside the image, c0 .. c1 of the window, are one contiguous run of each row.
     const int c0 = x0 > 0 ? 0 : 1, c1 = x1 < img.width ? W : W - 1;
     for (int r = 0; r < H; ++r) {
         const int y = std::clamp(y0 - 1 + r, 0, img.height - 1);
         const float* rgba = &img.rgba[img.index(x0 - 1 + c0, y) * 4];
         const float* depth = &img.depth[img.index(x0 - 1 + c0, y)];
-        float *R = plane(cell, 0, r, W) + c0, *G = plane(cell, 1, r, W) + c0, *B = plane(cell, 2, r, W) + c0;
-        float *D = plane(cell, 3, r, W) + c0, *Hit = plane(cell, 4, r, W) + c0;
-        encodeRow(rgba, depth, c1 - c0, R, G, B, D, Hit);
+        float* row = &cell[size_t(r) * W + c0];
+        encodeRow(rgba, depth, c1 - c0, row, row + planeSize, row + 2 * planeSize, row + 3 * planeSize,
+                  row + 4 * planeSize);
         for (int q = 0; q < Q; ++q) {  // past the image's left and right edges: the edge pixel again
-            float* p = plane(cell, q, r, W);
+            float* p = &cell[q * planeSize + size_t(r) * W];
             if (c0) p[0] = p[1];
             if (c1 < W) p[W - 1] = p[W - 2];
         }
     }
-    for (int q = 0; q < Q; ++q)
-        for (int r = 0; r < H; ++r) {
-            const float* c = plane(cell, q, r, W);
-            extremes3(c, c + 1, c + 2, plane(across, q, r, w), plane(across, Q + q, r, w), w);
-        }
-    for (int y = y0; y < y1; ++y) {
-        const int r = y - y0;  // rows r .. r + 2 of the window
-        for (int q = 0; q < Q; ++q) {
-            const float* a = plane(across, q, r, w);
-            const float* b = plane(across, Q + q, r, w);
-            max3(a, a + w, a + 2 * w, &hi[size_t(q) * w], w);
-            min3(b, b + w, b + 2 * w, &lo[size_t(q) * w], w);
-        }
-        const float* self = plane(cell, 0, r + 1, W) + 1;  // the row's own pixels, plane by plane
-        const size_t planeSize = size_t(W) * H;
-        markRow(hi.data(), lo.data(), self, self + planeSize, self + 2 * planeSize, self + 3 * planeSize, w,
-                REFINE_DEPTH_FOOTPRINTS, 2.0 * cam.tanHalfFov, cam.height, marks + img.index(x0, y));
+    const int acrossN = int(planeSize) - 2, downN = (h - 1) * W + w;  // through the last used entry
+    for (int q = 0; q < Q; ++q) {
+        const float* c = &cell[q * planeSize];
+        float *aHi = &across[q * planeSize], *aLo = &across[(Q + q) * planeSize];
+        extremes3(c, c + 1, c + 2, aHi, aLo, acrossN);
+        max3(aHi, aHi + W, aHi + 2 * W, &hi[q * outSize], downN);
+        min3(aLo, aLo + W, aLo + 2 * W, &lo[q * outSize], downN);
+    }
+    for (int r = 0; r < h; ++r) {
+        const float* self = &cell[size_t(r + 1) * W + 1];  // the row's own pixels, plane by plane
+        markRow(&hi[size_t(r) * W], &lo[size_t(r) * W], outSize, self, self + planeSize, self + 2 * planeSize,
+                self + 3 * planeSize, w, REFINE_DEPTH_FOOTPRINTS, 2.0 * cam.tanHalfFov, cam.height,
+                marks + img.index(x0, y0 + r));
     }
 }
 
