@@ -65,9 +65,8 @@ void requireImageWriter(const std::string& path) {
 
 void writeImage(const Image& img, const std::string& path) {
     if (!pngInProcess(path)) return detail::imageModule().writeImage(img, path);
-    // zlib level 6 (the default) takes about twice as long as level 3 for 15% smaller files;
-    // frames come as fast as they render, so the cheaper level keeps the writer ahead.
-    const std::vector<unsigned char> png = encodePng(img, 3);
+    // Frames come as fast as they render: the cheap compression keeps the writer ahead.
+    const std::vector<unsigned char> png = encodePng(img, PNG_FILE_COMPRESSION);
     writeFileAtomic(path, png.data(), png.size());
 }
 

@@ -101,11 +101,9 @@ void writeImage(const Image& img, const std::string& path) {
             }
         data = words.data();
     } else {
+        // JPEG here (the executable writes PNG itself, io/png_write.h).
         spec = ImageSpec(img.width, img.height, 3, TypeDesc::UINT8);
         spec.attribute("oiio:ColorSpace", "sRGB");
-        // zlib level 6 (the default) takes about twice as long as level 3 for 15% smaller files;
-        // frames come as fast as they render, so the cheaper level keeps the writer ahead.
-        spec.attribute("png:compressionLevel", 3);
         toSrgb8(img, bytes);
         data = bytes.data();
     }

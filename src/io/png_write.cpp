@@ -1,10 +1,12 @@
 #include "io/png_write.h"
 
 #include <png.h>
+#include <zlib.h>
 
 #include <string>
 
 #include "core/error.h"
+#include "io/image_memory.h"
 
 namespace j4d::detail {
 
@@ -46,9 +48,16 @@ std::vector<unsigned char> encodePngRgb8(const uint8_t* rgb, int width, int heig
                            " image");
     }
     png_set_write_fn(png, &out, appendBytes, noFlush);
-    png_set_compression_level(png, compression);
-    // Level 0 stores the rows: filtering them would only cost time.
-    if (compression == 0) png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+    if (compression == PNG_FILE_COMPRESSION) {
+        // Z_RLE looks for matches only one byte back (any level but 0 runs the same code).
+        png_set_compression_level(png, 1);
+        png_set_compression_strategy(png, Z_RLE);
+        png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+    } else {
+        png_set_compression_level(png, compression);
+        // Level 0 stores the rows: filtering them would only cost time.
+        if (compression == 0) png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+    }
     png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
