@@ -108,23 +108,23 @@ float ditherOffset(int x, int y, int c) {
     return float(int(h & 0xffffu) - int(h >> 16)) * (1.0f / 65536.0f);
 }
 
-void toSrgb8(const Image& img, std::vector<unsigned char>& out, bool dither) {
+void toSrgb8Row(const Image& img, int y, unsigned char* out, bool dither) {
     const SrgbTable& table = srgbTable();
-    out.resize(size_t(img.width) * img.height * 3);
+    const float* rgba = img.rgba.data() + img.index(0, y) * 4;
     if (!dither) {
-        for (size_t i = 0, n = size_t(img.width) * img.height; i < n; ++i)
-            for (int c = 0; c < 3; ++c) out[i * 3 + c] = table(img.rgba[i * 4 + c]);
+        for (int x = 0; x < img.width; ++x)
+            for (int c = 0; c < 3; ++c) out[x * 3 + c] = table(rgba[x * 4 + c]);
         return;
     }
-    for (int y = 0; y < img.height; ++y) {
-        // Whole packets in SIMD (the same bytes), the rest of the row one pixel at a time.
-        const size_t row = img.index(0, y);
-        const int done = detail::ditherRow(&img.rgba[row * 4], img.width, y, table.scaled, SrgbTable::BINS, &out[row * 3]);
-        for (int x = done; x < img.width; ++x) {
-            size_t i = img.index(x, y);
-            for (int c = 0; c < 3; ++c) out[i * 3 + c] = table.dithered(img.rgba[i * 4 + c], ditherOffset(x, y, c));
-        }
-    }
+    // Whole packets in SIMD (the same bytes), the rest of the row one pixel at a time.
+    const int done = detail::ditherRow(rgba, img.width, y, table.scaled, SrgbTable::BINS, out);
+    for (int x = done; x < img.width; ++x)
+        for (int c = 0; c < 3; ++c) out[x * 3 + c] = table.dithered(rgba[x * 4 + c], ditherOffset(x, y, c));
+}
+
+void toSrgb8(const Image& img, std::vector<unsigned char>& out, bool dither) {
+    out.resize(size_t(img.width) * img.height * 3);
+    for (int y = 0; y < img.height; ++y) toSrgb8Row(img, y, out.data() + img.index(0, y) * 3, dither);
 }
 
 void toSrgb16(const Image& img, std::vector<uint16_t>& out) {

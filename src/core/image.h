@@ -85,6 +85,9 @@ struct Image {
 std::vector<unsigned char> toSrgb8(const Image& img, bool dither = true);
 /// The same into a buffer the caller keeps, so a frame loop does not fault in fresh pages.
 void toSrgb8(const Image& img, std::vector<unsigned char>& out, bool dither = true);
+/// Row y of toSrgb8's bytes (3 x width) into `out`: a writer that takes rows (PNG) needs no
+/// whole-frame copy.
+void toSrgb8Row(const Image& img, int y, unsigned char* out, bool dither = true);
 
 /// 16-bit sRGB (RGB, 3 words a pixel), not dithered: 65535 x the curve, within 0.005 of an 8-bit
 /// step. For video, which dithers after its own conversion to YUV (io/av_dither.h).

@@ -5,9 +5,8 @@
 namespace j4d {
 
 std::vector<unsigned char> encodePng(const Image& img, int compression) {
-    thread_local std::vector<unsigned char> bytes;  // kept: frame loops write one after another
-    toSrgb8(img, bytes);
-    return detail::encodePngRgb8(bytes.data(), img.width, img.height, compression);
+    return detail::encodePngRgb8(img.width, img.height, compression,
+                                 [&img](int y, uint8_t* out) { toSrgb8Row(img, y, out); });
 }
 
 }  // namespace j4d

@@ -24,14 +24,15 @@ void noFlush(png_structp) {}
 
 }  // namespace
 
-std::vector<unsigned char> encodePngRgb8(const uint8_t* rgb, int width, int height, int compression) {
+std::vector<unsigned char> encodePngRgb8(int width, int height, int compression,
+                                         const std::function<void(int y, uint8_t* out)>& row) {
     std::vector<unsigned char> out;
     // Stored rows with a filter byte each, deflate's stored-block overhead (5 bytes in 16 KB) and
     // the chunks around them: even incompressible pixels fit.
     const size_t raw = (size_t(width) * 3 + 1) * size_t(height);
     out.reserve(raw + raw / 1000 + 65536);
-    std::vector<png_const_bytep> rows(static_cast<size_t>(height));
-    for (int y = 0; y < height; ++y) rows[size_t(y)] = rgb + size_t(y) * size_t(width) * 3;
+    thread_local std::vector<uint8_t> line;  // kept: frame loops write one after another
+    line.resize(size_t(width) * 3);
     static const std::string software = "julia4d " JULIA4D_VERSION;
     png_text text{};
     text.compression = PNG_TEXT_COMPRESSION_NONE;
@@ -63,7 +64,10 @@ std::vector<unsigned char> encodePngRgb8(const uint8_t* rgb, int width, int heig
     png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
     png_set_text(png, info, &text, 1);
     png_write_info(png, info);
-    png_write_rows(png, const_cast<png_bytepp>(rows.data()), png_uint_32(height));
+    for (int y = 0; y < height; ++y) {
+        row(y, line.data());
+        png_write_row(png, line.data());
+    }
     png_write_end(png, info);
     png_destroy_write_struct(&png, &info);
     return out;

@@ -4,14 +4,17 @@
 // Private to src/io.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace j4d::detail {
 
-/// `rgb` (width x height, rows top to bottom, 3 bytes a pixel) as a PNG in memory, at zlib level
-/// `compression` (0-9: 0 stores the rows) with libpng's adaptive filters, or as
+/// A PNG in memory of width x height 8-bit RGB pixels whose row y (3 x width bytes, rows top to
+/// bottom) `row(y, out)` writes into out, one row after another (no whole-frame copy is made), at
+/// zlib level `compression` (0-9: 0 stores the rows) with libpng's adaptive filters, or as
 /// PNG_FILE_COMPRESSION (io/image_memory.h) says; tagged sRGB (with the matching gAMA and cHRM)
-/// and Software "julia4d VERSION". Throws RuntimeError if libpng fails.
-std::vector<unsigned char> encodePngRgb8(const uint8_t* rgb, int width, int height, int compression);
+/// and Software "julia4d VERSION". `row` must not throw. Throws RuntimeError if libpng fails.
+std::vector<unsigned char> encodePngRgb8(int width, int height, int compression,
+                                         const std::function<void(int y, uint8_t* out)>& row);
 
 }  // namespace j4d::detail
