@@ -72,6 +72,16 @@ TEST_CASE("commands that touch no images load neither OpenImageIO nor FFmpeg", "
     CHECK_FALSE(fs::exists(dir / "unused.png"));
 }
 
+TEST_CASE("libhwy's load-time timer calibration is the executable's own and measures nothing", "[modules][cli]") {
+    // cli/hwy_calibration.cpp: the dynamic loader reports each symbol it binds, and whose it is.
+    auto r = runWithEnv("LD_DEBUG=bindings", "--version");
+    REQUIRE(r.status == 0);
+    const auto bound = linesWith(r.output, "_ZN3hwy8platform15TimerResolutionEv");
+    REQUIRE(bound.size() == 1);
+    CHECK(bound[0].find("libhwy") != std::string::npos);
+    CHECK(bound[0].find("to " + std::string(J4D_BINARY)) != std::string::npos);
+}
+
 TEST_CASE("PNG is written without the image module, other formats load it and only it", "[modules][cli]") {
     test::TempDir dir("withmod");
     const std::string scene = test::sourcePath("examples/default.yaml");
