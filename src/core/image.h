@@ -7,12 +7,16 @@
 #include <cstdlib>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace j4d {
 
 /// An allocator that asks the kernel for transparent huge pages on big blocks: first touching
-/// a fresh 720p frame buffer costs tens of milliseconds in 4 KiB page faults otherwise.
+/// a fresh 720p frame buffer costs tens of milliseconds in 4 KiB page faults otherwise. Its
+/// vectors' resize() leaves new elements uninitialised (default-initialised, as `new float[n]`):
+/// the renderer writes every pixel itself, and a memset of a fresh frame only faulted its pages
+/// in before the tiles wrote them (on one thread, where the tiles run on all).
 template <class T>
 struct HugePageAllocator {
     using value_type = T;
@@ -21,6 +25,14 @@ struct HugePageAllocator {
     HugePageAllocator(const HugePageAllocator<U>&) {}
     T* allocate(size_t n);
     void deallocate(T* p, size_t) { std::free(p); }
+    template <class U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
     template <class U>
     bool operator==(const HugePageAllocator<U>&) const {
         return true;

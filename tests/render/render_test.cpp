@@ -7,6 +7,8 @@
 #include <random>
 #include <array>
 #include <sstream>
+#include <cstring>
+#include <algorithm>
 
 #include "fractal/queries.h"
 #include "render/camera.h"
@@ -373,6 +375,44 @@ TEST_CASE("output is bit-identical for any thread count", "[render]") {
         Image two = render(s, {2});
         CHECK(one.rgba == two.rgba);
         CHECK(one.depth == two.depth);
+    }
+}
+
+TEST_CASE("a frame rendered into a used buffer is the frame rendered into a fresh one", "[render]") {
+    // renderInto resizes without clearing (core/image.h: FloatBuffer's new elements are left
+    // uninitialised), so every pixel of every channel must be written: a buffer full of NaN, of
+    // the same size and of a larger one, gives the fresh frame's bits. The defaults (antialiasing)
+    // with the compositing passes and the motion vectors, and the paper's look.
+    Scene s = sceneFrom("fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 64, height: 48}\n");
+    Scene paper = sceneFrom("fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 64, height: 48, samples: 1}\n"
+                            "shading: {preset: paper, normals: zbuffer4}\n");
+    RenderOptions withPasses;
+    withPasses.passes = true;
+    withPasses.sceneAt = [&](double offset) {
+        Scene t = s;
+        t.camera.rotate.xz = 2 * offset;
+        return t;
+    };
+    for (const auto& [scene, opt] : {std::pair{s, withPasses}, std::pair{paper, RenderOptions{}}}) {
+        Image fresh;
+        renderInto(fresh, scene, opt);
+        REQUIRE(fresh.rgba.size() == 64 * 48 * 4);
+        for (int w : {64, 96}) {
+            Image used;
+            used.setAux(fresh.auxNames);
+            used.resize(w, 48);
+            std::fill(used.rgba.begin(), used.rgba.end(), NAN);
+            std::fill(used.depth.begin(), used.depth.end(), NAN);
+            std::fill(used.aux.begin(), used.aux.end(), NAN);
+            renderInto(used, scene, opt);
+            INFO(w << " wide before");
+            CHECK(used.width == 64);
+            CHECK(used.auxNames == fresh.auxNames);
+            CHECK(std::memcmp(used.rgba.data(), fresh.rgba.data(), fresh.rgba.size() * sizeof(float)) == 0);
+            CHECK(std::memcmp(used.depth.data(), fresh.depth.data(), fresh.depth.size() * sizeof(float)) == 0);
+            REQUIRE(used.aux.size() == fresh.aux.size());
+            CHECK(std::memcmp(used.aux.data(), fresh.aux.data(), fresh.aux.size() * sizeof(float)) == 0);
+        }
     }
 }
 
