@@ -176,8 +176,7 @@ TEST_CASE("palette fit: the default scene maps onto itself", "[palette]") {
 }
 
 TEST_CASE("palette fit: the default scene's tables are its measurement, bit for bit", "[palette]") {
-    // scenePaletteFit takes the default scene's fit from fractal/palette_reference_*.inc. A change
-    // to the fit changes them: the "(measurement)" case below prints what they must hold.
+    // scenePaletteFit takes the default scene's fit from fractal/palette_reference_*.inc.
     const FractalParams def = sceneCase(-0.2, 0.8, 8).fractal;
     for (Coloring c : {Coloring::OrbitTrap, Coloring::Potential}) {
         const PaletteFit measured = fitPalette(def, c, Vec4(0)), table = referenceFit(c);
