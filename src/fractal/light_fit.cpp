@@ -28,6 +28,15 @@ constexpr int LINES = 2048;          // of the fit's lines, in the section w = 0
 // the deep sets' shading: mu = (-0.2, 0.8) at n = 20 came out 1.07x the default scene's luma).
 constexpr double BOUNCE = 0.5;
 
+/// The default scene's set, which every set's light is measured against.
+FractalParams referenceSet() {
+    FractalParams f;
+    f.algebra = Algebra::Quaternion;
+    f.mu = {-0.2, 0.8, 0, 0};
+    f.maxIterations = 8;
+    f.bailout = 4;
+    return f;
+}
 
 bool keyCastsShadows(const ShadingParams& sh) {
     return sh.shadows != Shadows::None && sh.light.shadows == Toggle::On && sh.light.intensity > 0;

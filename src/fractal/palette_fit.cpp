@@ -321,17 +321,13 @@ PaletteFit referenceFit(Coloring coloring) {
     return fit;
 }
 
-FractalParams referenceSet() {
-    FractalParams f;
-    f.algebra = Algebra::Quaternion;
-    f.mu = {-0.2, 0.8, 0, 0};
-    f.maxIterations = 8;
-    f.bailout = 4;
-    return f;
-}
-
 bool isReferenceSet(const FractalParams& f, const Vec4& trap) {
-    return sameSet(f, referenceSet()) && trap == Vec4(0);
+    FractalParams reference;
+    reference.algebra = Algebra::Quaternion;
+    reference.mu = {-0.2, 0.8, 0, 0};
+    reference.maxIterations = 8;
+    reference.bailout = 4;
+    return sameSet(f, reference) && trap == Vec4(0);
 }
 
 bool sameSet(const FractalParams& a, const FractalParams& b) {

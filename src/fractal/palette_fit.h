@@ -53,13 +53,9 @@ struct BoundarySample {
 /// 2-sphere) instead of 4D: fractal/light_fit.h measures the light there.
 std::vector<BoundarySample> boundaryPoints(const FractalParams& f, bool section = false, int lines = 16384);
 
-/// The default scene's set (quaternions, mu = (-0.2, 0.8, 0, 0), n = 8, bailout 4), which both
-/// fits map every set onto (fractal/light_fit.h measures its light against this one's).
-FractalParams referenceSet();
-
-/// fitPalette's result for referenceSet() and the trap at the origin, from tables
-/// (fractal/palette_reference_*.inc) instead of the measurement; isReferenceSet says whether a
-/// set and trap are that one.
+/// fitPalette's result for the default scene's set (quaternions, mu = (-0.2, 0.8, 0, 0), n = 8,
+/// bailout 4) and the trap at the origin, from tables (fractal/palette_reference_*.inc) instead
+/// of the measurement; isReferenceSet says whether a set and trap are that one.
 PaletteFit referenceFit(Coloring coloring);
 bool isReferenceSet(const FractalParams& f, const Vec4& trap);
 
