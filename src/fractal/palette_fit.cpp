@@ -30,15 +30,6 @@ constexpr std::array<double, QuantileMap::POINTS> REFERENCE_TRAP = {
 constexpr std::array<double, QuantileMap::POINTS> REFERENCE_POTENTIAL = {
 #include "fractal/palette_reference_potential.inc"
 };
-/// The default scene's interior maps (from, then to: what fitPalette computes for it; the same
-/// test checks them), so that scenePaletteFit need not measure the set every process renders
-/// first and most: 22 ms of CPU, 7% of a single-frame `render` of examples/default.yaml.
-constexpr std::array<double, 2 * QuantileMap::POINTS> REFERENCE_INTERIOR_TRAP = {
-#include "fractal/palette_reference_interior_trap.inc"
-};
-constexpr std::array<double, 2 * QuantileMap::POINTS> REFERENCE_INTERIOR_POTENTIAL = {
-#include "fractal/palette_reference_interior_potential.inc"
-};
 
 /// The j-th of RAYS directions on the 3-sphere: an R3 low-discrepancy point (Roberts' sequence)
 /// through Shoemake's uniform map of the unit cube onto unit quaternions.
@@ -310,26 +301,6 @@ PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& tra
     return fit;
 }
 
-PaletteFit referenceFit(Coloring coloring) {
-    const bool potential = coloring == Coloring::Potential;
-    const auto& reference = potential ? REFERENCE_POTENTIAL : REFERENCE_TRAP;
-    const auto& interior = potential ? REFERENCE_INTERIOR_POTENTIAL : REFERENCE_INTERIOR_TRAP;
-    PaletteFit fit;
-    fit.surface = mapOnto(reference, reference);
-    std::copy_n(interior.begin(), QuantileMap::POINTS, fit.interior.from.begin());
-    std::copy_n(interior.begin() + QuantileMap::POINTS, QuantileMap::POINTS, fit.interior.to.begin());
-    return fit;
-}
-
-bool isReferenceSet(const FractalParams& f, const Vec4& trap) {
-    FractalParams reference;
-    reference.algebra = Algebra::Quaternion;
-    reference.mu = {-0.2, 0.8, 0, 0};
-    reference.maxIterations = 8;
-    reference.bailout = 4;
-    return sameSet(f, reference) && trap == Vec4(0);
-}
-
 bool sameSet(const FractalParams& a, const FractalParams& b) {
     return a.algebra == b.algebra && a.mu == b.mu && a.maxIterations == b.maxIterations && a.bailout == b.bailout;
 }
@@ -356,8 +327,7 @@ std::shared_ptr<const PaletteFit> scenePaletteFit(const Scene& scene) {
         for (const Entry& e : cache)
             if (same(e)) return e.fit;
     }
-    auto fit = std::make_shared<const PaletteFit>(isReferenceSet(f, trap) ? referenceFit(sh.coloring)
-                                                                           : fitPalette(f, sh.coloring, trap));
+    auto fit = std::make_shared<const PaletteFit>(fitPalette(f, sh.coloring, trap));
     std::lock_guard lock(mutex);
     cache.push_back({f, sh.coloring, trap, fit});
     if (cache.size() > 40) cache.erase(cache.begin());  // fractal.detail: pixel takes a fit a level

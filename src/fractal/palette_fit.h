@@ -53,14 +53,8 @@ struct BoundarySample {
 /// 2-sphere) instead of 4D: fractal/light_fit.h measures the light there.
 std::vector<BoundarySample> boundaryPoints(const FractalParams& f, bool section = false, int lines = 16384);
 
-/// fitPalette's result for the default scene's set (quaternions, mu = (-0.2, 0.8, 0, 0), n = 8,
-/// bailout 4) and the trap at the origin, from tables (fractal/palette_reference_*.inc) instead
-/// of the measurement; isReferenceSet says whether a set and trap are that one.
-PaletteFit referenceFit(Coloring coloring);
-bool isReferenceSet(const FractalParams& f, const Vec4& trap);
-
 /// fitPalette through a process-wide cache of the last few sets (thread-safe), so a timeline
-/// with a constant set computes it once; the default scene's from referenceFit. Null where the scene does not fit its palette
+/// with a constant set computes it once. Null where the scene does not fit its palette
 /// (shading.palette.fit: none, or a colouring other than potential and orbit_trap).
 std::shared_ptr<const PaletteFit> scenePaletteFit(const Scene& scene);
 

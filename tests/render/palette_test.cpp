@@ -175,31 +175,6 @@ TEST_CASE("palette fit: the default scene maps onto itself", "[palette]") {
     CHECK(!deep.surface.identity);
 }
 
-TEST_CASE("palette fit: the default scene's tables are its measurement, bit for bit", "[palette]") {
-    // scenePaletteFit takes the default scene's fit from fractal/palette_reference_*.inc.
-    const FractalParams def = sceneCase(-0.2, 0.8, 8).fractal;
-    for (Coloring c : {Coloring::OrbitTrap, Coloring::Potential}) {
-        const PaletteFit measured = fitPalette(def, c, Vec4(0)), table = referenceFit(c);
-        for (auto [a, b] : {std::pair{&measured.surface, &table.surface}, {&measured.interior, &table.interior}}) {
-            CHECK(a->from == b->from);
-            CHECK(a->to == b->to);
-            CHECK(a->identity == b->identity);
-        }
-        CHECK(isReferenceSet(def, Vec4(0)));
-    }
-    // Any other set, algebra or trap is measured.
-    FractalParams other = def;
-    CHECK_FALSE(isReferenceSet(def, Vec4(0.1, 0, 0, 0)));
-    other.maxIterations = 9;
-    CHECK_FALSE(isReferenceSet(other, Vec4(0)));
-    other = def, other.mu.y = 0.8000001;
-    CHECK_FALSE(isReferenceSet(other, Vec4(0)));
-    other = def, other.algebra = Algebra::Hypercomplex;
-    CHECK_FALSE(isReferenceSet(other, Vec4(0)));
-    other = def, other.bailout = 16;
-    CHECK_FALSE(isReferenceSet(other, Vec4(0)));
-}
-
 TEST_CASE("palette fit: a set whose values barely vary keeps them as they are", "[palette]") {
     // mu = 0 is the unit ball: every boundary orbit stays on |q| = 1, so its trap values are 1 up
     // to rounding. A plain quantile map would spread that rounding over the whole palette (the
@@ -242,14 +217,10 @@ TEST_CASE("interior colour: a view from inside the set is lit and shows structur
 }
 
 TEST_CASE("palette fit: the default scene's quantiles (measurement)", "[.measure][palette]") {
-    // What fractal/palette_reference_*.inc hold: the boundary's quantiles, then the interior's
-    // map, from and to (fractal/palette_reference_interior_*.inc).
+    // What fractal/palette_reference_*.inc hold.
     for (Coloring c : {Coloring::OrbitTrap, Coloring::Potential}) {
         PaletteFit fit = fitPalette(sceneCase(-0.2, 0.8, 8).fractal, c, Vec4(0));
         for (double q : fit.surface.from) std::printf("%.17g,\n", q);
-        std::printf("--\n");
-        for (const auto& half : {fit.interior.from, fit.interior.to})
-            for (double q : half) std::printf("%.17g,\n", q);
         std::printf("--\n");
     }
     SUCCEED();
