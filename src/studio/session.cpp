@@ -76,13 +76,16 @@ void encodeView(const Image& img, Session::Encoding encoding, ViewImage& v) {
         v.png = encodePng(img, 0);
         return;
     }
-    thread_local std::vector<unsigned char> rgb;
-    toSrgb8(img, rgb);
+    // The RGB bytes straight into the answer's buffer, spread to RGBA in place from the last
+    // pixel back (pixel i moves from 3i to 4i, never over a pixel still to move).
     const size_t n = size_t(img.width) * size_t(img.height);
+    v.rgba.reserve(n * 4);
+    toSrgb8(img, v.rgba);
     v.rgba.resize(n * 4);
-    for (size_t i = 0; i < n; ++i) {
-        std::copy_n(&rgb[i * 3], 3, &v.rgba[i * 4]);
-        v.rgba[i * 4 + 3] = 255;
+    unsigned char* p = v.rgba.data();
+    for (size_t i = n; i-- > 0;) {
+        const unsigned char r = p[i * 3], g = p[i * 3 + 1], b = p[i * 3 + 2];
+        p[i * 4] = r, p[i * 4 + 1] = g, p[i * 4 + 2] = b, p[i * 4 + 3] = 255;
     }
 }
 
