@@ -247,11 +247,11 @@ TEST_CASE("close-up: hits lie within a quarter of their footprint, hybrid still 
     RenderOptions one;
     one.threads = 1;
     const Image reference = render(s, one);
-    for (int64_t target : simdTargets()) {
-        forceSimdTarget(target);
+    for (int64_t isa : simdTargets()) {
+        forceSimdTarget(isa);
         const Image img = render(s);
         forceSimdTarget(0);
-        INFO("target " << simdTargetName(target));
+        INFO("target " << simdTargetName(isa));
         CHECK(img.rgba == reference.rgba);
         CHECK(std::memcmp(img.depth.data(), reference.depth.data(), img.depth.size() * sizeof(float)) == 0);
     }

@@ -49,7 +49,7 @@ struct Reference {
     int n;
     double b2, ln, strength, hi, lb, lmax;
     double boundR;
-    double tMin, du;  // the pixel grid: t_k = E(u0 + k du'), samples of at most du apart in u
+    double tMin;  // the pixel grid starts here: t_k = E(u0 + k du), its samples at most du apart in u
     int samples;
 
     Reference(const Scene& s, const Camera& cam) {
