@@ -23,6 +23,30 @@ namespace {
 
 // Kensler, "Correlated Multi-Jittered Sampling" (Pixar tech memo 13-01, 2013): a permutation of
 // [0, l) chosen by p, and a hashed float in [0, 1).
+/// One round of Kensler's hash over the bits under w (w + 1 a power of two at least l): a
+/// permutation of [0, w], which permute repeats until the value falls below l.
+inline uint32_t permuteRound(uint32_t i, uint32_t w, uint32_t p) {
+    i ^= p;
+    i *= 0xe170893d;
+    i ^= p >> 16;
+    i ^= (i & w) >> 4;
+    i ^= p >> 8;
+    i *= 0x0929eb3f;
+    i ^= p >> 23;
+    i ^= (i & w) >> 1;
+    i *= 1 | p >> 27;
+    i *= 0x6935fa69;
+    i ^= (i & w) >> 11;
+    i *= 0x74dcb303;
+    i ^= (i & w) >> 2;
+    i *= 0x9e501cc3;
+    i ^= (i & w) >> 2;
+    i *= 0xc860a3df;
+    i &= w;
+    i ^= i >> 5;
+    return i;
+}
+
 uint32_t permute(uint32_t i, uint32_t l, uint32_t p) {
     uint32_t w = l - 1;
     w |= w >> 1;
@@ -31,24 +55,7 @@ uint32_t permute(uint32_t i, uint32_t l, uint32_t p) {
     w |= w >> 8;
     w |= w >> 16;
     do {
-        i ^= p;
-        i *= 0xe170893d;
-        i ^= p >> 16;
-        i ^= (i & w) >> 4;
-        i ^= p >> 8;
-        i *= 0x0929eb3f;
-        i ^= p >> 23;
-        i ^= (i & w) >> 1;
-        i *= 1 | p >> 27;
-        i *= 0x6935fa69;
-        i ^= (i & w) >> 11;
-        i *= 0x74dcb303;
-        i ^= (i & w) >> 2;
-        i *= 0x9e501cc3;
-        i ^= (i & w) >> 2;
-        i *= 0xc860a3df;
-        i &= w;
-        i ^= i >> 5;
+        i = permuteRound(i, w, p);
     } while (i >= l);
     return (i + p) % l;
 }
@@ -79,24 +86,7 @@ void permutePow2(uint32_t l, uint32_t p, uint32_t* __restrict out, int count) {
     const uint32_t w = l - 1;
     for (int s = 0; s < count; ++s) {
         uint32_t i = uint32_t(s);
-        i ^= p;
-        i *= 0xe170893d;
-        i ^= p >> 16;
-        i ^= (i & w) >> 4;
-        i ^= p >> 8;
-        i *= 0x0929eb3f;
-        i ^= p >> 23;
-        i ^= (i & w) >> 1;
-        i *= 1 | p >> 27;
-        i *= 0x6935fa69;
-        i ^= (i & w) >> 11;
-        i *= 0x74dcb303;
-        i ^= (i & w) >> 2;
-        i *= 0x9e501cc3;
-        i ^= (i & w) >> 2;
-        i *= 0xc860a3df;
-        i &= w;
-        i ^= i >> 5;
+        i = permuteRound(i, w, p);
         out[s] = (i + p) & w;
     }
 }
