@@ -393,6 +393,10 @@ TEST_CASE("a frame rendered into a used buffer is the frame rendered into a fres
         t.camera.rotate.xz = 2 * offset;
         return t;
     };
+    // Bit for bit (NaN and -0 included); an empty buffer's data() may be null, which memcmp must not see.
+    auto sameBits = [](const FloatBuffer& a, const FloatBuffer& b) {
+        return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
+    };
     for (const auto& [scene, opt] : {std::pair{s, withPasses}, std::pair{paper, RenderOptions{}}}) {
         Image fresh;
         renderInto(fresh, scene, opt);
@@ -408,10 +412,9 @@ TEST_CASE("a frame rendered into a used buffer is the frame rendered into a fres
             INFO(w << " wide before");
             CHECK(used.width == 64);
             CHECK(used.auxNames == fresh.auxNames);
-            CHECK(std::memcmp(used.rgba.data(), fresh.rgba.data(), fresh.rgba.size() * sizeof(float)) == 0);
-            CHECK(std::memcmp(used.depth.data(), fresh.depth.data(), fresh.depth.size() * sizeof(float)) == 0);
-            REQUIRE(used.aux.size() == fresh.aux.size());
-            CHECK(std::memcmp(used.aux.data(), fresh.aux.data(), fresh.aux.size() * sizeof(float)) == 0);
+            CHECK(sameBits(used.rgba, fresh.rgba));
+            CHECK(sameBits(used.depth, fresh.depth));
+            CHECK(sameBits(used.aux, fresh.aux));  // the paper look has none: both empty
         }
     }
 }
