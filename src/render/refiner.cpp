@@ -348,12 +348,14 @@ struct Refiner {
     bool disagree(const Sample* smp, int k, const float* c, float t, bool depth = true) const {
         const bool hit = std::isfinite(t);
         const double jump = REFINE_DEPTH_FOOTPRINTS * (hit ? t : 0) * 2.0 * cam.tanHalfFov / cam.height;
+        float centre[3];  // the centre's colour in the comparison's perceptual scale, once
+        for (int ch = 0; ch < 3; ++ch) centre[ch] = std::sqrt(std::clamp(c[ch], 0.0f, 1.0f));
         for (int s = 0; s < k; ++s) {
             if (std::isfinite(smp[s].t) != hit) return true;
             if (depth && hit && std::abs(smp[s].t - t) > jump) return true;
             for (int ch = 0; ch < 3; ++ch)
-                if (std::abs(std::sqrt(std::clamp(float(smp[s].color[ch]), 0.0f, 1.0f)) -
-                             std::sqrt(std::clamp(c[ch], 0.0f, 1.0f))) > float(REFINE_CONTRAST))
+                if (std::abs(std::sqrt(std::clamp(float(smp[s].color[ch]), 0.0f, 1.0f)) - centre[ch]) >
+                    float(REFINE_CONTRAST))
                     return true;
         }
         return false;
