@@ -392,19 +392,37 @@ void writeShadePasses(const ShadeResult& r, float* out) {
 void missColors(const ShadingContext& ctx, size_t n, const float* up, const float* forward, float* r, float* g,
                 float* b) {
     // A vertical gradient in screen space: bottom at the image's lower edge, top at its upper.
+    // An even one is its top colour wherever the ray goes.
     const BackgroundParams& bg = ctx.scene.shading.background;
+    if (evenBackground(ctx.scene.shading)) {
+        std::fill_n(r, n, float(bg.top.r)), std::fill_n(g, n, float(bg.top.g)), std::fill_n(b, n, float(bg.top.b));
+        return;
+    }
     BackgroundLook look;
     for (int c = 0; c < 3; ++c) look.top[c] = float(bg.top[c]), look.bottom[c] = float(bg.bottom[c]);
     look.tanHalfFov = float(ctx.cam.tanHalfFov);
     backgroundLanes(look, n, up, forward, r, g, b);
 }
 
+void missColors(const ShadingContext& ctx, size_t n, const float* up, const float* forward, Vec3* out) {
+    if (evenBackground(ctx.scene.shading)) {  // the top colour itself, not its float
+        std::fill_n(out, n, ctx.scene.shading.background.top);
+        return;
+    }
+    constexpr size_t CHUNK = 64;  // the float lanes' colours on the stack
+    for (size_t i = 0; i < n; i += CHUNK) {
+        const size_t m = std::min(CHUNK, n - i);
+        float r[CHUNK], g[CHUNK], b[CHUNK];
+        missColors(ctx, m, up + i, forward + i, r, g, b);
+        for (size_t k = 0; k < m; ++k) out[i + k] = Vec3(r[k], g[k], b[k]);
+    }
+}
+
 Vec3 missColor(const ShadingContext& ctx, const Vec4& dir) {
-    if (evenBackground(ctx.scene.shading)) return ctx.scene.shading.background.top;
     const float up = float(glm::dot(dir, ctx.cam.up)), forward = float(glm::dot(dir, ctx.cam.forward));
-    float r, g, b;
-    missColors(ctx, 1, &up, &forward, &r, &g, &b);
-    return {r, g, b};
+    Vec3 c;
+    missColors(ctx, 1, &up, &forward, &c);
+    return c;
 }
 
 }  // namespace j4d

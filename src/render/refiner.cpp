@@ -299,17 +299,12 @@ struct Refiner {
         thread_local std::vector<float> missUp(MAXRAYS), missForward(MAXRAYS);
         thread_local std::vector<int> missSlot(MAXRAYS);
         int misses = 0;
-        const bool evenBg = evenBackground(vctx.scene.shading);
         for (int i = 0; i < count; ++i) {
             Sample& sm = smp[slots[i]];
             if (!std::isfinite(sm.t)) {
-                if (evenBg) {
-                    sm.color = vctx.scene.shading.background.top;
-                } else {
-                    missUp[size_t(misses)] = float(glm::dot(sm.dir, vctx.cam.up));
-                    missForward[size_t(misses)] = float(glm::dot(sm.dir, vctx.cam.forward));
-                    missSlot[size_t(misses++)] = slots[i];
-                }
+                missUp[size_t(misses)] = float(glm::dot(sm.dir, vctx.cam.up));
+                missForward[size_t(misses)] = float(glm::dot(sm.dir, vctx.cam.forward));
+                missSlot[size_t(misses++)] = slots[i];
                 if (passes) std::fill_n(pass + size_t(slots[i]) * passCount, passCount, 0.0f);
                 continue;
             }
@@ -324,10 +319,9 @@ struct Refiner {
             hitSlot[hits++] = slots[i];
         }
         if (misses) {
-            thread_local std::vector<float> bg(3 * size_t(MAXRAYS));
-            float *r = bg.data(), *g = r + misses, *b = g + misses;
-            missColors(vctx, size_t(misses), missUp.data(), missForward.data(), r, g, b);
-            for (int k = 0; k < misses; ++k) smp[missSlot[size_t(k)]].color = Vec3(r[k], g[k], b[k]);
+            thread_local std::vector<Vec3> bg(MAXRAYS);
+            missColors(vctx, size_t(misses), missUp.data(), missForward.data(), bg.data());
+            for (int k = 0; k < misses; ++k) smp[missSlot[size_t(k)]].color = bg[size_t(k)];
         }
         shadeAtLevels(vctx, vcam, inputs.data(), size_t(hits), needNormal, true, results.data(), iters);
         for (int k = 0; k < hits; ++k) {

@@ -180,10 +180,7 @@ struct CentreShading {
                 inputs.push_back(in);
                 where.push_back({x, y});
             }
-            if (flatBackground) {  // an even background needs no direction
-                const Vec3& top = ctx.scene.shading.background.top;
-                for (int k = 0; k < misses; ++k) writeMiss(missX[k], y, float(top.r), float(top.g), float(top.b));
-            } else if (misses) {
+            if (misses) {
                 float r[SHADE_TILE], g[SHADE_TILE], b[SHADE_TILE];
                 missColors(ctx, size_t(misses), up, forward, r, g, b);
                 for (int k = 0; k < misses; ++k) writeMiss(missX[k], y, r[k], g[k], b[k]);
@@ -214,12 +211,12 @@ struct CentreShading {
         for (int y = y0; y < y1 && !anyHit; ++y) anyHit = anyFinite(&img.depth[img.index(x0, y)], x1 - x0);
         if (anyHit) {
             shadeTile(x0, y0, x1, y1, localIters, localSecondary);
-        } else {
+        } else {  // every miss has the one colour missColors gives whatever the direction
+            const float any = 0;
+            float r, g, b;
+            missColors(ctx, 1, &any, &any, &r, &g, &b);
             for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) {
-                    const Vec3& top = ctx.scene.shading.background.top;
-                    writeMiss(x, y, float(top.r), float(top.g), float(top.b));
-                }
+                for (int x = x0; x < x1; ++x) writeMiss(x, y, r, g, b);
         }
     }
 };

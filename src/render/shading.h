@@ -159,11 +159,16 @@ Vec3 missColor(const ShadingContext& ctx, const Vec4& dir);
 
 /// The background of n missed rays at once, in float lanes (render/light_simd.h:
 /// backgroundLanes), from their unit directions' components along the camera's up and forward
-/// axes (camera space y and z): the colours into r, g, b.
+/// axes (camera space y and z): the colours into r, g, b. An even background (evenBackground)
+/// is its top colour in float whatever the direction.
 void missColors(const ShadingContext& ctx, size_t n, const float* up, const float* forward, float* r, float* g,
                 float* b);
 
-/// Whether every miss has the background's top colour (missColor then ignores the direction).
+/// The same colours in double, for callers that keep them so (the refiner's samples): an even
+/// background's top colour exactly, a gradient's float lanes widened.
+void missColors(const ShadingContext& ctx, size_t n, const float* up, const float* forward, Vec3* out);
+
+/// Whether every miss has the background's top colour (missColors then ignores the direction).
 inline bool evenBackground(const ShadingParams& sh) {
     return sh.background.top == sh.background.bottom;
 }
