@@ -11,15 +11,6 @@
 
 namespace j4d {
 
-double HitPrecision::hitBracket(double t) const {
-    if (relBracket > 0) return relBracket * t;  // far below a quarter footprint (docs/detail.md)
-    if (!bisects) return bracket;
-    // A hit marched again has post steps down to a quarter of its footprint, as far as
-    // MAX_POST_STEPS reaches.
-    const double finest = std::ldexp(bracket, -(MAX_POST_STEPS - postSteps));
-    return std::min(bracket, std::max(0.25 * footprint(t), finest));
-}
-
 bool HitPrecision::remarch(double t) const {
     if (!std::isfinite(t)) return false;
     const double w = footprint(t);

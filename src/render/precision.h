@@ -5,6 +5,8 @@
 // only act where a pixel's footprint falls below the march's depth bracket or below what float
 // coordinates resolve.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "render/camera.h"
@@ -43,6 +45,16 @@ constexpr double FLOAT_FOOTPRINT = 0x1p-20;
 
 /// Post steps a close-up hit takes at most (double resolves 2^-52 of t).
 constexpr int MAX_POST_STEPS = 44;
+
+// Inline: every shadow ray's start asks it (lighting.cpp: shadowOffset).
+inline double HitPrecision::hitBracket(double t) const {
+    if (relBracket > 0) return relBracket * t;  // far below a quarter footprint (docs/detail.md)
+    if (!bisects) return bracket;
+    // A hit marched again has post steps down to a quarter of its footprint, as far as
+    // MAX_POST_STEPS reaches.
+    const double finest = std::ldexp(bracket, -(MAX_POST_STEPS - postSteps));
+    return std::min(bracket, std::max(0.25 * footprint(t), finest));
+}
 
 HitPrecision hitPrecision(const Scene& scene, const Camera& cam, const MarchSetup& setup);
 
