@@ -47,6 +47,9 @@ T* HugePageAllocator<T>::allocate(size_t n) {
 }
 
 using FloatBuffer = std::vector<float, HugePageAllocator<float>>;
+/// A byte a pixel (the depth pass's cut codes, the refinement marks), left unwritten by resize()
+/// as FloatBuffer's floats are: the passes write every pixel's byte themselves.
+using ByteBuffer = std::vector<uint8_t, HugePageAllocator<uint8_t>>;
 
 struct Image {
     int width = 0;

@@ -237,7 +237,7 @@ bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py) {
 }
 
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& first,
-              const Image* d1, const Camera& last, const std::vector<uint8_t>& spatial, std::vector<uint8_t>& marks,
+              const Image* d1, const Camera& last, const ByteBuffer& spatial, std::vector<uint8_t>& marks,
               std::vector<float>& gathered, int threads, const std::atomic<bool>* cancel) {
     const int w = cam.width, h = cam.height;
     marks.assign(size_t(w) * h, uint8_t(Refine::None));

@@ -115,7 +115,7 @@ bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py);
 /// frame's depth pass, `spatial` the antialiasing marks; d0, d1 the depth passes at the first and the last slot (motion), seen
 /// through pinhole cameras c0, c1. On `threads` (RenderOptions::threads), stopped by `cancel`.
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& c0,
-              const Image* d1, const Camera& c1, const std::vector<uint8_t>& spatial, std::vector<uint8_t>& marks,
+              const Image* d1, const Camera& c1, const ByteBuffer& spatial, std::vector<uint8_t>& marks,
               std::vector<float>& gathered, int threads, const std::atomic<bool>* cancel);
 
 }  // namespace j4d

@@ -130,7 +130,7 @@ struct DepthTileScratch {
     /// Packs the rays of tile [x0, x1) x [y0, y1), marches them and writes their hits into img's
     /// depth and cut buffers, counted into hits; returns f's applications.
     uint64_t march(const Camera& cam, const MarchSetup& setup, const PacketMarch& pm, int x0, int y0, int x1, int y1,
-                   Image& img, std::vector<uint8_t>& codes, uint64_t& hits) {
+                   Image& img, ByteBuffer& codes, uint64_t& hits) {
         const int tw = x1 - x0;
         const bool sphereOnly = sphereClipOnly(setup);
         for (int y = y0; y < y1; ++y) {
@@ -201,7 +201,7 @@ struct DepthTileScratch {
 
 /// Depth of every pixel. fixed, poststep and hybrid go through the packet marcher (float,
 /// SIMD); de through the scalar reference (double).
-DepthPass traceDepth(Image& out, std::vector<uint8_t>& cut, const Scene& scene, const Camera& cam,
+DepthPass traceDepth(Image& out, ByteBuffer& cut, const Scene& scene, const Camera& cam,
                      const RenderOptions& opt) {
     // Every pixel's depth is written by its tile (in parallel), so nothing is cleared here.
     out.resize(scene.image.width, scene.image.height);

@@ -21,7 +21,7 @@ namespace j4d {
 /// CUT_NEAR, cutPlaneCode): render-private, so it stays out of core::Image and the sinks.
 struct DepthPass {
     Image& img;
-    std::vector<uint8_t>& cut;
+    ByteBuffer& cut;
     uint64_t iterations = 0;
     uint64_t hits = 0;
 };
@@ -47,7 +47,7 @@ float coneSpread(double widest);
 
 /// Depth of every pixel. fixed, poststep and hybrid go through the packet marcher (float,
 /// SIMD); de through the scalar reference (double).
-DepthPass traceDepth(Image& out, std::vector<uint8_t>& cut, const Scene& scene, const Camera& cam,
+DepthPass traceDepth(Image& out, ByteBuffer& cut, const Scene& scene, const Camera& cam,
                      const RenderOptions& opt);
 
 }  // namespace j4d

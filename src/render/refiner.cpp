@@ -102,7 +102,7 @@ struct Refiner {
     const MarchSetup setup;
     PacketMarch pm;
     Image& img;
-    const std::vector<uint8_t>& refine;
+    const ByteBuffer& refine;
     const bool passes;
     const int samples;
     const size_t passCount;
@@ -118,7 +118,7 @@ struct Refiner {
     const BlurFrame* blur = nullptr;
     const uint8_t* blurred = nullptr;  // per pixel: markBlur's mark, not 0 = its samples take the blur slots
 
-    Refiner(const Scene& s, const Camera& c, const ShadingContext& sc, Image& im, const std::vector<uint8_t>& r,
+    Refiner(const Scene& s, const Camera& c, const ShadingContext& sc, Image& im, const ByteBuffer& r,
             bool withPasses, const BlurFrame* blurFrame = nullptr, const uint8_t* blurMarks = nullptr)
         : scene(s),
           cam(c),
@@ -538,7 +538,7 @@ struct Refiner {
 }  // namespace
 
 RefineCounts refinePixels(const Scene& scene, const Camera& cam, const ShadingContext& ctx, Image& img,
-                          const std::vector<uint8_t>& refine, bool passes, const BlurFrame* blur,
+                          const ByteBuffer& refine, bool passes, const BlurFrame* blur,
                           const uint8_t* blurMarks, const RenderOptions& opt) {
     const Refiner refiner(scene, cam, ctx, img, refine, passes, blur, blurMarks);
     std::atomic<uint64_t> shadeIters{0}, traced{0}, secondary{0};

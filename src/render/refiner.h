@@ -27,7 +27,7 @@ struct RefineCounts {
 /// With blurMarks (per pixel, 1 = its samples take the blur slots) and an active blur frame, the
 /// marked pixels' samples spread over the shutter and the lens (render/blur.h).
 RefineCounts refinePixels(const Scene& scene, const Camera& cam, const ShadingContext& ctx, Image& img,
-                          const std::vector<uint8_t>& refine, bool passes, const BlurFrame* blur,
+                          const ByteBuffer& refine, bool passes, const BlurFrame* blur,
                           const uint8_t* blurMarks, const RenderOptions& opt);
 
 }  // namespace j4d

@@ -48,11 +48,11 @@ bool anyFinite(const float* d, int n) {
 
 }  // namespace
 
-Image renderDepth(const Scene& scene, const RenderOptions& opt, RenderStats* stats, std::vector<uint8_t>* cuts) {
+Image renderDepth(const Scene& scene, const RenderOptions& opt, RenderStats* stats, ByteBuffer* cuts) {
     auto start = std::chrono::steady_clock::now();
     Camera cam = makeCamera(scene.camera, scene.image.width, scene.image.height);
     Image img;
-    std::vector<uint8_t> own;
+    ByteBuffer own;
     DepthPass pass = traceDepth(img, cuts ? *cuts : own, scene, cam, opt);
     double seconds = secondsSince(start);
     if (stats) *stats = makeStats(cam, pass, opt, 0, seconds, seconds);
@@ -117,7 +117,7 @@ std::array<int, 4> interior(const Camera& cam, int x0, int y0, int x1, int y1) {
 /// The centre samples of a frame, shaded a tile at a time: what renderInto's shading pass holds.
 struct CentreShading {
     Image& img;
-    const std::vector<uint8_t>& cutCodes;  // the depth pass's (DepthPass::cut)
+    const ByteBuffer& cutCodes;  // the depth pass's (DepthPass::cut)
     const Scene& scene;
     const Camera& cam;
     const ShadingContext& ctx;
@@ -223,7 +223,7 @@ struct CentreShading {
 
 /// The refinement marks of one shading tile's ring (its interior was marked as it was shaded),
 /// or, without adaptive sampling, every pixel of it; returns how many of its pixels are marked.
-uint64_t markRing(Image& img, const Camera& cam, bool adaptive, std::vector<uint8_t>& refine, int x0, int y0, int x1,
+uint64_t markRing(Image& img, const Camera& cam, bool adaptive, ByteBuffer& refine, int x0, int y0, int x1,
                   int y1) {
     uint64_t local = 0;
     if (adaptive) {
@@ -266,7 +266,7 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
         out.setAux(opt.passes ? passChannels() : std::vector<std::string>{});
     }
     // The cut codes of the centres, kept per calling thread as `refine` below is.
-    static thread_local std::vector<uint8_t> keptCut;
+    static thread_local ByteBuffer keptCut;
     DepthPass pass = traceDepth(out, keptCut, scene, cam, opt);
     double marchSeconds = secondsSince(start);
     Image& img = pass.img;
@@ -280,8 +280,8 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
     // Refinement marks (more samples where the centres disagree with their neighbours). Kept per
     // calling thread (frame loops render one frame after another); the tiles run on other
     // threads, so they must see it through this reference, not by its name.
-    static thread_local std::vector<uint8_t> kept;
-    std::vector<uint8_t>& refine = kept;
+    static thread_local ByteBuffer kept;
+    ByteBuffer& refine = kept;
     const bool refining = scene.image.samples > 1, adaptive = scene.image.adaptive == Toggle::On;
     if (refining) refine.resize(size_t(cam.width) * cam.height);
     const CentreShading shading{img, pass.cut, scene, cam, ctx, normals, cuts, passes, passCount, flatBackground};
@@ -314,7 +314,7 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
         thread_local std::vector<uint8_t> blurMarks;
         if (blur.active()) {
             thread_local Image d0, d1;  // the depth passes at the first and the last slot time
-            thread_local std::vector<uint8_t> cut0, cut1;
+            thread_local ByteBuffer cut0, cut1;
             Camera c0 = cam, c1 = cam;
             if (blur.motion) {
                 const Scene& s0 = blur.views.front()->scene;

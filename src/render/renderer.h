@@ -69,7 +69,7 @@ void renderInto(Image& out, const Scene& scene, const RenderOptions& options = {
 /// Only the depth buffer (no shading); what the golden depth contract checks. With `cuts`, also
 /// each pixel's cut code (render/cuts.h: 0 where the centre's hit is not a cut face).
 Image renderDepth(const Scene& scene, const RenderOptions& options = {}, RenderStats* stats = nullptr,
-                  std::vector<uint8_t>* cuts = nullptr);
+                  ByteBuffer* cuts = nullptr);
 
 /// Writes stats as a JSON object.
 std::string statsJson(const RenderStats& s, const Scene& scene);

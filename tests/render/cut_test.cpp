@@ -23,9 +23,9 @@ namespace {
 
 /// The depth pass's cut codes per pixel (render/cuts.h), which core::Image does not carry.
 std::vector<uint8_t> cutCodes(const Scene& s, const RenderOptions& opt = {}) {
-    std::vector<uint8_t> codes;
+    ByteBuffer codes;
     renderDepth(s, opt, nullptr, &codes);
-    return codes;
+    return {codes.begin(), codes.end()};
 }
 
 const double BALL = std::pow(4.0, 1.0 / 256);  // radius of the mu = 0, n = 8 set

@@ -200,7 +200,7 @@ TEST_CASE("interior colour: a view from inside the set is lit and shows structur
     s.camera.target = {0.2, -0.6, 0, 0};
     s.image.width = 160, s.image.height = 90;
     Image img = render(s);
-    std::vector<uint8_t> cuts;
+    ByteBuffer cuts;
     renderDepth(s, {}, nullptr, &cuts);
     REQUIRE(cuts.size() == size_t(img.width) * img.height);
     std::vector<double> lumas;

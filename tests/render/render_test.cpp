@@ -609,7 +609,7 @@ TEST_CASE("the eye inside the set: hits at near, flagged as cuts, shaded with th
             const float expectNear = nearPlane >= 0 ? float(nearPlane) : 0.0f;
             INFO(toString(m) << ", near " << expectNear);
             Image img = render(s);
-            std::vector<uint8_t> cutCodes;
+            ByteBuffer cutCodes;
             renderDepth(s, {}, nullptr, &cutCodes);
             int wrong = 0, notCut = 0;
             for (size_t i = 0; i < img.depth.size(); ++i) {
@@ -633,7 +633,7 @@ TEST_CASE("the eye inside the set: hits at near, flagged as cuts, shaded with th
         }
     // Outside the set nothing is cut, though the set fills most of the picture.
     Scene out = fig5(32, 24);
-    std::vector<uint8_t> cutCodes;
+    ByteBuffer cutCodes;
     renderDepth(out, {}, nullptr, &cutCodes);
     int cuts = 0;
     for (auto c : cutCodes) cuts += c;
