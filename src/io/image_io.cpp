@@ -66,7 +66,7 @@ void requireImageWriter(const std::string& path) {
 void writeImage(const Image& img, const std::string& path) {
     if (!pngInProcess(path)) return detail::imageModule().writeImage(img, path);
     // Frames come as fast as they render: the cheap compression keeps the writer ahead.
-    const std::vector<unsigned char> png = encodePng(img, PNG_FILE_COMPRESSION);
+    const std::vector<unsigned char> png = encodePng(img, PngCompression::file());
     writeFileAtomic(path, png.data(), png.size());
 }
 

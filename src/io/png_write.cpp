@@ -24,7 +24,7 @@ void noFlush(png_structp) {}
 
 }  // namespace
 
-std::vector<unsigned char> encodePngRgb8(int width, int height, int compression,
+std::vector<unsigned char> encodePngRgb8(int width, int height, PngCompression compression,
                                          const std::function<void(int y, uint8_t* out)>& row) {
     std::vector<unsigned char> out;
     // Stored rows with a filter byte each, deflate's stored-block overhead (5 bytes in 16 KB) and
@@ -49,15 +49,14 @@ std::vector<unsigned char> encodePngRgb8(int width, int height, int compression,
                            " image");
     }
     png_set_write_fn(png, &out, appendBytes, noFlush);
-    if (compression == PNG_FILE_COMPRESSION) {
+    png_set_compression_level(png, compression.level);
+    if (compression.runLength) {
         // Z_RLE looks for matches only one byte back (any level but 0 runs the same code).
-        png_set_compression_level(png, 1);
         png_set_compression_strategy(png, Z_RLE);
         png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
-    } else {
-        png_set_compression_level(png, compression);
+    } else if (compression.level == 0) {
         // Level 0 stores the rows: filtering them would only cost time.
-        if (compression == 0) png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+        png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
     }
     png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);

@@ -7,14 +7,15 @@
 #include <functional>
 #include <vector>
 
+#include "io/image_memory.h"
+
 namespace j4d::detail {
 
 /// A PNG in memory of width x height 8-bit RGB pixels whose row y (3 x width bytes, rows top to
-/// bottom) `row(y, out)` writes into out, one row after another (no whole-frame copy is made), at
-/// zlib level `compression` (0-9: 0 stores the rows) with libpng's adaptive filters, or as
-/// PNG_FILE_COMPRESSION (io/image_memory.h) says; tagged sRGB (with the matching gAMA and cHRM)
-/// and Software "julia4d VERSION". `row` must not throw. Throws RuntimeError if libpng fails.
-std::vector<unsigned char> encodePngRgb8(int width, int height, int compression,
+/// bottom) `row(y, out)` writes into out, one row after another (no whole-frame copy is made),
+/// compressed as `compression` (io/image_memory.h) says; tagged sRGB (with the matching gAMA and
+/// cHRM) and Software "julia4d VERSION". `row` must not throw. Throws RuntimeError if libpng fails.
+std::vector<unsigned char> encodePngRgb8(int width, int height, PngCompression compression,
                                          const std::function<void(int y, uint8_t* out)>& row);
 
 }  // namespace j4d::detail

@@ -317,7 +317,7 @@ py::dict animate(const py::object& timeline, const py::object& path, const py::o
 }
 
 py::bytes pngBytes(const PyFrame& f) {
-    std::vector<unsigned char> png = encodePng(f.image, 6);
+    std::vector<unsigned char> png = encodePng(f.image, PngCompression::zlib(6));
     return py::bytes(reinterpret_cast<const char*>(png.data()), png.size());
 }
 

@@ -73,7 +73,7 @@ const char* kindName(ParamKind k) {
 /// than deflating them. The raw pixels are the PNG's bytes (the same dithered sRGB) with alpha.
 void encodeView(const Image& img, Session::Encoding encoding, ViewImage& v) {
     if (encoding == Session::Encoding::Png) {
-        v.png = encodePng(img, 0);
+        v.png = encodePng(img, PngCompression::zlib(0));
         return;
     }
     // The RGB bytes straight into the answer's buffer, spread to RGBA in place from the last

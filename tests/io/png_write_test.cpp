@@ -54,7 +54,7 @@ TEST_CASE("PNG files are run-length deflated, no larger than zlib level 3 with a
     const std::string file = dir / "frame.png";
     writeImage(img, file);
     const std::string bytes = test::readText(file);
-    const std::vector<unsigned char> level3 = encodePng(img, 3);
+    const std::vector<unsigned char> level3 = encodePng(img, PngCompression::zlib(3));
     // zlib writes FLEVEL 0 ("fastest") for its run-length strategy, 1 for levels 2-5.
     const auto [cmf, flg] = zlibHeader(bytes);
     CHECK(cmf % 16 == 8);  // deflate

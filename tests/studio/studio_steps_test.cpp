@@ -57,7 +57,7 @@ TEST_CASE("a full view in steps hands over the one-sample view and renders its c
             same = same && std::equal(&rgb[i * 3], &rgb[i * 3 + 3], &view.rgba[i * 4]) && view.rgba[i * 4 + 3] == 255;
         CHECK(same);
     }
-    CHECK(encodePng(render(one), 0) == first.png);
+    CHECK(encodePng(render(one), PngCompression::zlib(0)) == first.png);
 
     // A step handed to a page that went away stops the render there; the view is stale.
     const ViewImage gone = session.renderView("page", 4, scene, Session::Quality::Full,

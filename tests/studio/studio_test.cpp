@@ -225,12 +225,12 @@ TEST_CASE("the session renders timeline frames exactly and answers stale request
     ViewImage full = session.renderView(5, session.frameScene(4), false);
     REQUIRE_FALSE(full.stale);
     CHECK(full.width == 64);
-    CHECK(full.png == encodePng(render(tl.frameScene(4)), 0));
+    CHECK(full.png == encodePng(render(tl.frameScene(4)), PngCompression::zlib(0)));
     Scene one = tl.frameScene(4);
     one.image.samples = 1;
     ViewImage first = session.renderView(5, session.frameScene(4), Session::Quality::First);
     REQUIRE_FALSE(first.stale);
-    CHECK(first.png == encodePng(render(one), 0));  // the full frame's first step: one ray a pixel
+    CHECK(first.png == encodePng(render(one), PngCompression::zlib(0)));  // the full frame's first step: one ray a pixel
     CHECK(first.png != full.png);
     ViewImage draft = session.renderView(5, session.frameScene(4), true);  // same generation: allowed
     REQUIRE_FALSE(draft.stale);
@@ -262,7 +262,7 @@ TEST_CASE("the studio's full view of a timeline frame is motion-blurred as rende
     CHECK(view.pixels == cli.pixels);  // the CLI's bits, motion blur included
     // ... and the shutter is open: the frame's scene alone renders sharp.
     Timeline tl = loadTimeline(dir / "t.yaml", decodeAudioMono);
-    CHECK(full.png != encodePng(render(tl.frameScene(4)), 0));
+    CHECK(full.png != encodePng(render(tl.frameScene(4)), PngCompression::zlib(0)));
     // The earlier steps stay unblurred (First has one ray a pixel; Draft is the preview).
     const ViewImage first = session.renderFrame("page", 2, 4, Session::Quality::First);
     CHECK(first.png == session.renderView("page", 3, tl.frameScene(4), Session::Quality::First).png);
