@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <optional>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -74,16 +73,6 @@ struct TileBody {
     }
 };
 
-/// The arena of n threads that this thread's passes run on: made once per calling thread and
-/// thread count, not once per pass (a frame runs several passes, the studio many frames). Each
-/// calling thread has its own, as when every pass made one.
-inline tbb::task_arena& tileArena(int n) {
-    thread_local int made = 0;
-    thread_local std::optional<tbb::task_arena> arena;
-    if (made != n) arena.emplace(n), made = n;
-    return *arena;
-}
-
 }  // namespace detail
 
 /// Runs fn(x0, y0, x1, y1) over the grid of side x side tiles (TILE unless given; the last
@@ -96,7 +85,9 @@ void forTiles(int width, int height, int threads, const std::atomic<bool>* cance
     // More threads than TBB's workers (the cores) cannot run anyway; asking only earns a warning.
     int cores = tbb::this_task_arena::max_concurrency();
     int n = threads > 0 ? std::min(threads, cores) : cores;
-    tbb::task_arena& arena = detail::tileArena(n);
+    // An arena a pass, on purpose: its end lets the workers go to sleep, where a kept arena
+    // (or the implicit one) keeps them spinning between passes (docs/performance.md, round five).
+    tbb::task_arena arena(n);
     char fork = 0, join = 0;  // addresses only (ThreadSanitizer's fork and join)
     detail::tsanRelease(&fork);
     using Body = detail::TileBody<std::remove_reference_t<Fn>>;
