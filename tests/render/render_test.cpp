@@ -8,6 +8,7 @@
 #include <array>
 #include <sstream>
 #include <cstring>
+#include <thread>
 #include <algorithm>
 
 #include "fractal/queries.h"
@@ -375,6 +376,30 @@ TEST_CASE("output is bit-identical for any thread count", "[render]") {
         Image two = render(s, {2});
         CHECK(one.rgba == two.rgba);
         CHECK(one.depth == two.depth);
+    }
+}
+
+TEST_CASE("a frame after another on the same thread is the frame rendered on a fresh one", "[render]") {
+    // The refinement marks and the cut codes are kept per calling thread and resized without
+    // clearing (core/image.h: ByteBuffer), so every entry must be written each frame: a frame
+    // after one that marked every pixel (adaptive off) and cut the set gives the bits a fresh
+    // thread gives, whose buffers start as the kernel's zero pages.
+    Scene before = sceneFrom("fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 64, height: 48, samples: 4, adaptive: false}\n"
+                             "cut: {plane1: {normal: [0, 0, 1, 0], offset: -0.2}}\n");
+    Scene plain = sceneFrom("fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 64, height: 48, samples: 4}\n");
+    Scene cut = sceneFrom("fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 64, height: 48, samples: 4}\n"
+                          "cut: {plane1: {normal: [-0.1, 0.15, 1, 0], offset: 0.5}}\n");
+    for (const Scene& after : {plain, cut}) {
+        Image fresh, reused;
+        std::thread([&] { renderInto(fresh, after, {}); }).join();
+        std::thread([&] {
+            Image first;
+            renderInto(first, before, {});
+            renderInto(reused, after, {});
+        }).join();
+        REQUIRE(fresh.rgba.size() == 64 * 48 * 4);
+        CHECK(std::memcmp(reused.rgba.data(), fresh.rgba.data(), fresh.rgba.size() * sizeof(float)) == 0);
+        CHECK(std::memcmp(reused.depth.data(), fresh.depth.data(), fresh.depth.size() * sizeof(float)) == 0);
     }
 }
 
