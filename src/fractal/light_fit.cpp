@@ -6,10 +6,13 @@
 #include <vector>
 
 #include "core/parallel.h"
+#include "fractal/fit_simd.h"
 #include "fractal/palette_fit.h"
 #include "fractal/queries.h"
 
 namespace j4d {
+
+#include "fractal/occlusion-inl.h"
 
 namespace {
 
@@ -64,10 +67,121 @@ double keyVisibility(const FractalParams& f, const Vec4& p, const Vec4& L, doubl
     return tanSoft > 0 ? v * v * (3 - 2 * v) : v;
 }
 
+struct ScalarOps {
+    double set(double x) const { return x; }
+    double min(double a, double b) const { return std::min(a, b); }
+    double max(double a, double b) const { return std::max(a, b); }
+};
+
+/// The same points' terms as measureLight's scalar loop, for points [begin, end), with every
+/// query in SIMD lanes (fractal/fit_simd.h): the normals' eight field samples of each point in
+/// one batch, the shadow rays marched side by side (a step of every ray still going a batch),
+/// the occlusion taps in one batch. The arithmetic around the queries is the scalar loop's.
+void lightLanes(const FractalParams& f, const ShadingParams& sh, const std::vector<BoundarySample>& points,
+                size_t begin, size_t end, double R, const Vec4& L, bool shadows, double tanSoft,
+                std::vector<double>& weight, std::vector<double>& lit, std::vector<double>& occl) {
+    const size_t count = end - begin;
+    const double h = NORMAL_STEP * R, start = SHADOW_START * R;
+    PointRows batch;
+    for (size_t i = begin; i < end; ++i)
+        for (int c = 0; c < 4; ++c) {
+            Vec4 e(0);
+            e[c] = h;
+            batch.push(points[i].point + e);
+            batch.push(points[i].point - e);
+        }
+    std::vector<double> field(batch.size());
+    potentialLanes(f, batch, field.data());
+    struct Ray {
+        size_t i;
+        Vec4 o;
+        double end, t = 0, v = 1;
+        int steps = 0;
+        bool going = true, dark = false;
+    };
+    std::vector<Ray> rays;
+    std::vector<Vec4> normal(count);
+    std::vector<uint8_t> valid(count, 0);
+    for (size_t i = begin; i < end; ++i) {
+        const Vec4& p = points[i].point;
+        const double mass = points[i].weight;
+        Vec4 g(0);
+        for (int c = 0; c < 4; ++c) g[c] = field[8 * (i - begin) + size_t(2 * c)] - field[8 * (i - begin) + size_t(2 * c + 1)];
+        if (!(glm::length(g) > 0)) continue;
+        const Vec4 n = glm::normalize(g);
+        normal[i - begin] = n;
+        valid[i - begin] = 1;
+        const double facing = glm::dot(n, L);
+        if (facing > 0) {
+            weight[i] = mass * facing;
+            if (shadows) {
+                Ray r;
+                r.i = i;
+                r.o = p + start * n;
+                r.end = sphereExit(r.o, L, R);
+                rays.push_back(r);
+            } else
+                lit[i] = mass * facing * 1.0;
+        }
+    }
+    // keyVisibility, every ray a step a batch.
+    std::vector<double> dist;
+    std::vector<size_t> live;
+    for (;;) {
+        batch.clear();
+        live.clear();
+        for (size_t k = 0; k < rays.size(); ++k) {
+            Ray& r = rays[k];
+            if (!r.going) continue;
+            if (!(r.steps < SHADOW_STEPS && r.t < r.end)) {
+                r.going = false;
+                continue;
+            }
+            live.push_back(k);
+            batch.push(r.o + r.t * L);
+        }
+        if (live.empty()) break;
+        dist.resize(batch.size());
+        distanceLanes(f, batch, dist.data());
+        for (size_t b = 0; b < live.size(); ++b) {
+            Ray& r = rays[live[b]];
+            const double d = dist[b];
+            if (!(d > 0)) {
+                r.dark = true, r.going = false;
+                continue;
+            }
+            if (tanSoft > 0) r.v = std::min(r.v, d / (tanSoft * (r.t + start)));
+            r.t += std::max(SHADOW_SAFETY * d, SHADOW_MIN_STEP * R);
+            ++r.steps;
+        }
+    }
+    for (const Ray& r : rays) {
+        double v = 0;
+        if (!r.dark) {
+            v = std::clamp(r.v, 0.0, 1.0);
+            v = tanSoft > 0 ? v * v * (3 - 2 * v) : v;
+        }
+        const double facing = glm::dot(normal[r.i - begin], L);
+        lit[r.i] = points[r.i].weight * facing * v;
+    }
+    if (!(sh.ao > 0)) return;
+    batch.clear();
+    for (size_t i = begin; i < end; ++i)
+        if (valid[i - begin])
+            for (int j = 1; j <= AO_TAPS; ++j) batch.push(points[i].point + aoTapHeight(sh.aoRadius, j, AO_TAPS) * normal[i - begin]);
+    dist.resize(batch.size());
+    distanceLanes(f, batch, dist.data());
+    for (size_t i = begin, k = 0; i < end; ++i)
+        if (valid[i - begin]) {
+            occl[i] = aoFactor<double, double>(ScalarOps{}, AO_TAPS, sh.aoRadius, sh.ao, [&](int j) { return dist[k + size_t(j - 1)]; });
+            k += AO_TAPS;
+        }
+}
+
 }  // namespace
 
-LightKept measureLight(const FractalParams& f, const ShadingParams& sh) {
-    const std::vector<BoundarySample> points = boundaryPoints(f, true, LINES);
+LightKept measureLight(const FractalParams& f, const ShadingParams& sh, FitPath path) {
+    const std::vector<BoundarySample> points = boundaryPoints(f, true, LINES, path);
     const double R = boundingRadius(f);
     const Vec4 L = glm::normalize(sh.light.direction);
     const bool shadows = keyCastsShadows(sh);
@@ -76,6 +190,10 @@ LightKept measureLight(const FractalParams& f, const ShadingParams& sh) {
     // in the points' order so that the sums do not depend on the threads.
     std::vector<double> weight(points.size(), 0), lit(points.size(), 0), occl(points.size(), 1);
     parallelRanges(0, points.size(), 16, [&](size_t begin, size_t end) {
+        if (path == FitPath::Lanes) {
+            lightLanes(f, sh, points, begin, end, R, L, shadows, tanSoft, weight, lit, occl);
+            return;
+        }
         for (size_t i = begin; i < end; ++i) {
             const Vec4& p = points[i].point;
             const double mass = points[i].weight;
@@ -94,15 +212,10 @@ LightKept measureLight(const FractalParams& f, const ShadingParams& sh) {
                 const double start = SHADOW_START * R;
                 lit[i] = mass * facing * (shadows ? keyVisibility(f, p + start * n, L, R, tanSoft, start) : 1.0);
             }
-            if (sh.ao > 0) {
-                double sum = 0;
-                for (int j = 1; j <= AO_TAPS; ++j) {
-                    const double tap = sh.aoRadius * j / AO_TAPS;
-                    const double d = distanceEstimate(f, p + tap * n, DEForm::Level);
-                    sum += std::clamp((tap - d) / tap, 0.0, 1.0) / j;
-                }
-                occl[i] = 1.0 - sh.ao * std::min(1.0, sum / (1.0 + 0.5 + 1.0 / 3 + 0.25));
-            }
+            if (sh.ao > 0)
+                occl[i] = aoFactor<double, double>(ScalarOps{}, AO_TAPS, sh.aoRadius, sh.ao, [&](int j) {
+                    return distanceEstimate(f, p + aoTapHeight(sh.aoRadius, j, AO_TAPS) * n, DEForm::Level);
+                });
         }
     });
     double w = 0, l = 0, o = 0, m = 0;

@@ -12,6 +12,7 @@
 
 #include <memory>
 
+#include "fractal/palette_fit.h"  // FitPath
 #include "scene/scene.h"
 
 namespace j4d {
@@ -34,7 +35,7 @@ struct LightKept {
 /// light's direction, shading.shadows and shadow_softness, ao and ao_radius), in scalar double
 /// arithmetic in a fixed order (deterministic): gradient normals of the field, a shadow ray
 /// sphere-traced toward the key light, the four occlusion taps along the normal.
-LightKept measureLight(const FractalParams& f, const ShadingParams& sh);
+LightKept measureLight(const FractalParams& f, const ShadingParams& sh, FitPath path = FitPath::Lanes);
 
 /// The fill that gives back half of what `set` loses beyond `reference` (one bounce off folds
 /// of albedo about 0.5): per term, 0.5 (reference - set) / (1 - set) where the set keeps less,

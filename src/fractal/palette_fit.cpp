@@ -1,11 +1,14 @@
 #include "fractal/palette_fit.h"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 #include <vector>
 
 #include "core/parallel.h"
+#include "fractal/fit_simd.h"
 #include "fractal/queries.h"
 #include "math/algebra-inl.h"
 
@@ -152,26 +155,56 @@ Vec4 sectionDirection(int j, int count) {
     return {r * std::cos(phi), r * std::sin(phi), z, 0};
 }
 
-Line fitLine(int j, double R, bool section, int count = RAYS) {
-    Line l;
+/// What of a line does not depend on the bounding radius R: its direction d and its offset
+/// o = (R c) u (c the radius' share, cbrt or sqrt of a Halton value, u a unit vector), so the
+/// line is the same double arithmetic whether the shape is computed afresh or kept.
+struct LineShape {
+    Vec4 d, u;
+    double c;
+};
+
+LineShape lineShape(int j, bool section, int count) {
+    LineShape l;
     const double u1 = radicalInverse(j + 1, 2), u2 = radicalInverse(j + 1, 3), u3 = radicalInverse(j + 1, 5);
     if (!section) {
         const Vec4 d = direction(j);
         // d i, d j, d k (quaternion products): an orthonormal basis of the space orthogonal to d.
         const Vec4 e1{-d.y, d.x, d.w, -d.z}, e2{-d.z, -d.w, d.x, d.y}, e3{-d.w, d.z, -d.y, d.x};
-        const double r = R * std::cbrt(u1), z = 1 - 2 * u2, s = std::sqrt(std::max(0.0, 1 - z * z)), phi = 2 * M_PI * u3;
+        const double z = 1 - 2 * u2, s = std::sqrt(std::max(0.0, 1 - z * z)), phi = 2 * M_PI * u3;
         l.d = d;
-        l.o = r * (s * std::cos(phi) * e1 + s * std::sin(phi) * e2 + z * e3);
+        l.c = std::cbrt(u1);
+        l.u = s * std::cos(phi) * e1 + s * std::sin(phi) * e2 + z * e3;
     } else {
         const Vec4 d = sectionDirection(j, count);
         const Vec3 d3{d.x, d.y, d.z};
         const Vec3 a = glm::normalize(glm::cross(d3, std::abs(d.z) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0}));
         const Vec3 b = glm::cross(d3, a);
-        const double r = R * std::sqrt(u1), phi = 2 * M_PI * u2;
-        const Vec3 o = r * (std::cos(phi) * a + std::sin(phi) * b);
+        const double phi = 2 * M_PI * u2;
+        const Vec3 u = std::cos(phi) * a + std::sin(phi) * b;
         l.d = d;
-        l.o = {o.x, o.y, o.z, 0};
+        l.c = std::sqrt(u1);
+        l.u = {u.x, u.y, u.z, 0};
     }
+    return l;
+}
+
+/// The shapes of the `count` lines (16384 in 4D, or in the section w = 0), computed once a
+/// process: a mu morph fits a new set every frame, over the same lines.
+const std::vector<LineShape>& lineShapes(bool section, int count) {
+    static std::mutex mutex;
+    static std::map<std::pair<bool, int>, std::vector<LineShape>> kept;
+    std::lock_guard lock(mutex);
+    std::vector<LineShape>& v = kept[{section, count}];
+    if (v.empty())
+        for (int j = 0; j < count; ++j) v.push_back(lineShape(j, section, count));
+    return v;
+}
+
+Line fitLine(const LineShape& shape, double R) {
+    Line l;
+    const double r = R * shape.c;
+    l.d = shape.d;
+    l.o = r * shape.u;
     l.h = std::sqrt(std::max(0.0, R * R - glm::dot(l.o, l.o)));
     return l;
 }
@@ -186,6 +219,18 @@ struct Entry {
     int sample;  // the index of its first inside sample
 };
 constexpr double FULL_CHORD = 0.2;
+
+/// What the pieces in front leave open of each entry: each piece hides what lies behind it by
+/// its weight, so a thick piece in front hides the rest and a thin one lets the next show
+/// through in part.
+void occludeEntries(std::vector<Entry>& entries) {
+    double open = 1;
+    for (Entry& e : entries) {
+        const double w = e.weight;
+        e.weight *= open;
+        open *= 1 - w;
+    }
+}
 
 std::vector<Entry> lineEntries(const FractalParams& f, double R, const Line& l) {
     const double step = 2 * R / STEPS;
@@ -211,15 +256,65 @@ std::vector<Entry> lineEntries(const FractalParams& f, double R, const Line& l) 
         }
         was = is;
     }
-    // What a view along the line sees: each piece hides what lies behind it by its weight, so a
-    // thick piece in front hides the rest and a thin one lets the next show through in part.
-    double open = 1;
-    for (Entry& e : entries) {
-        const double w = e.weight;
-        e.weight *= open;
-        open *= 1 - w;
-    }
+    occludeEntries(entries);  // what a view along the line sees
     return entries;
+}
+
+/// lineEntries of a run of lines at once, their queries in SIMD lanes: every line's scan
+/// samples in one batch, then the entries' and exits' bisections side by side, a step of each
+/// a batch. The points and the arithmetic on them are lineEntries', so are the entries.
+/// `inside` receives each line's scan memberships (sample s at inside[l][s - 1]).
+void runEntries(const FractalParams& f, double R, const std::vector<Line>& lines, std::vector<std::vector<Entry>>& out,
+                std::vector<std::vector<uint8_t>>* inside = nullptr) {
+    const double step = 2 * R / STEPS;
+    const size_t count = lines.size();
+    std::vector<LineScan> scans(count);
+    size_t total = 0;
+    for (size_t j = 0; j < count; ++j) {
+        const Line& l = lines[j];
+        scans[j] = {l.o, l.d, l.h, total, int(std::ceil(2 * l.h / step))};
+        total += size_t(scans[j].samples);
+    }
+    std::vector<uint8_t> is(total);
+    scanLanes(f, scans, step, is.data());
+    // The bisections, side by side; the inside end is the result.
+    Bisections jobs;
+    struct Piece {
+        int entry, exit;  // job indices; exit -1: the line leaves at -h
+    };
+    std::vector<Piece> pieces;
+    out.assign(count, {});
+    for (size_t j = 0; j < count; ++j) {
+        const Line& l = lines[j];
+        const int samples = scans[j].samples;
+        const uint8_t* in = is.data() + scans[j].first;
+        // lineEntries' walk over the samples, from one change of membership to the next (the
+        // flags are 0 or 1, so memchr finds the next sample of the other kind).
+        for (int s = 1; s <= samples;) {
+            const void* enter = std::memchr(in + (s - 1), 1, size_t(samples - s + 1));
+            if (!enter) break;
+            s = int(static_cast<const uint8_t*>(enter) - in) + 1;  // the first inside sample
+            pieces.push_back({int(jobs.size()), -1});
+            jobs.push(l.o, l.d, l.h - (s - 1) * step, l.h - s * step);
+            out[j].push_back({0, 0, s});
+            const void* leave = std::memchr(in + s, 0, size_t(samples - s));
+            if (!leave) break;  // inside to the end: the exit is -h
+            s = int(static_cast<const uint8_t*>(leave) - in) + 1;  // the first outside sample again
+            pieces.back().exit = int(jobs.size());
+            jobs.push(l.o, l.d, l.h - s * step, l.h - (s - 1) * step);
+        }
+        if (inside) (*inside)[j].assign(in, in + samples);
+    }
+    bisectLanes(f, jobs, BISECTIONS);
+    for (size_t j = 0, p = 0; j < count; ++j) {
+        for (Entry& e : out[j]) {
+            const Piece& pc = pieces[p++];
+            e.at = jobs.in[size_t(pc.entry)];
+            const double exit = pc.exit >= 0 ? jobs.in[size_t(pc.exit)] : -lines[j].h;
+            e.weight = std::min(1.0, (e.at - exit) / (FULL_CHORD * R));
+        }
+        occludeEntries(out[j]);
+    }
 }
 
 /// The sorted values' quantiles 0, 1/16, ..., 1 by weight after trimming TRIM of the whole
@@ -250,41 +345,60 @@ std::array<double, QuantileMap::POINTS> weightedQuantiles(std::vector<std::pair<
 
 }  // namespace
 
-std::vector<BoundarySample> boundaryPoints(const FractalParams& f, bool section, int lines) {
+std::vector<BoundarySample> boundaryPoints(const FractalParams& f, bool section, int lines, FitPath path) {
     const double R = boundingRadius(f);
     lines = std::clamp(lines, 1, RAYS);
     std::vector<std::vector<Entry>> found(size_t(lines), std::vector<Entry>{});
+    const std::vector<LineShape>& shapes = lineShapes(section, section ? lines : RAYS);  // 4D: the first `lines`
     parallelRanges(0, size_t(lines), 32, [&](size_t begin, size_t end) {
-        for (size_t j = begin; j < end; ++j) found[j] = lineEntries(f, R, fitLine(int(j), R, section, lines));
+        if (path == FitPath::Scalar) {
+            for (size_t j = begin; j < end; ++j) found[j] = lineEntries(f, R, fitLine(shapes[j], R));
+            return;
+        }
+        std::vector<Line> run;
+        for (size_t j = begin; j < end; ++j) run.push_back(fitLine(shapes[j], R));
+        std::vector<std::vector<Entry>> entries;
+        runEntries(f, R, run, entries);
+        for (size_t j = begin; j < end; ++j) found[j] = std::move(entries[j - begin]);
     });
     std::vector<BoundarySample> samples;
     for (int j = 0; j < lines; ++j) {
-        const Line l = fitLine(j, R, section, lines);
+        const Line l = fitLine(shapes[size_t(j)], R);
         for (const Entry& e : found[size_t(j)])
             if (e.weight > 0) samples.push_back({l.o + e.at * l.d, e.weight});
     }
     return samples;
 }
 
-PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& trap) {
+PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& trap, FitPath path) {
     const double R = boundingRadius(f);
     // Each line's entries (value and weight) and inside values (NaN: none), found in parallel and
     // gathered in the lines' order, so the quantiles do not depend on the threads.
     std::vector<std::vector<std::pair<double, double>>> rays(RAYS);  // (value, weight) of each entry
     std::vector<double> inside(size_t(RAYS) * INTERIOR_TAPS, NAN);
+    const std::vector<LineShape>& shapes = lineShapes(false, RAYS);
     parallelRanges(0, RAYS, 32, [&](size_t begin, size_t end) {
+        std::vector<Line> run;
+        std::vector<std::vector<Entry>> found;
+        std::vector<std::vector<uint8_t>> scan(end - begin);  // the lanes' scan memberships
+        if (path == FitPath::Lanes) {
+            for (size_t j = begin; j < end; ++j) run.push_back(fitLine(shapes[j], R));
+            runEntries(f, R, run, found, &scan);
+        }
         for (size_t j = begin; j < end; ++j) {
-            const Line l = fitLine(int(j), R, false);
+            const Line l = path == FitPath::Lanes ? run[j - begin] : fitLine(shapes[j], R);
             const double step = 2 * R / STEPS;
-            const std::vector<Entry> entries = lineEntries(f, R, l);
+            const std::vector<Entry> entries = path == FitPath::Lanes ? std::move(found[j - begin]) : lineEntries(f, R, l);
             for (const Entry& e : entries)
                 if (e.weight > 0) rays[j].push_back({paletteValue(f, coloring, trap, l.o + e.at * l.d), e.weight});
             if (entries.empty()) continue;
-            // Inside samples past the first entry, up to the line's next exit, for the interior map.
+            // Inside samples past the first entry, up to the line's next exit, for the interior map
+            // (the scan's own samples: the lanes have their membership).
+            const std::vector<uint8_t>& known = scan[j - begin];
             const int first = entries.front().sample;
             for (int s = first, taps = 0; l.h - s * step > -l.h && taps < INTERIOR_TAPS; ++s) {
                 const Vec4 p = l.o + (l.h - s * step) * l.d;
-                if (!insideSet(f, p)) break;
+                if (!(size_t(s) <= known.size() ? known[size_t(s - 1)] != 0 : insideSet(f, p))) break;
                 if ((s - first) % 2 == 0) inside[j * INTERIOR_TAPS + size_t(taps++)] = paletteValue(f, coloring, trap, p);
             }
         }

@@ -33,10 +33,15 @@ struct PaletteFit {
     QuantileMap interior;  // inside values (cut faces, the eye inside) onto the same
 };
 
+/// How the fits query the set: in double SIMD lanes, batches of their lines' samples and their
+/// entries' bisections side by side (fractal/fit_simd.h), or one point at a time (the reference
+/// the tests hold the lanes to: the same values bit for bit).
+enum class FitPath { Lanes, Scalar };
+
 /// The fit for a set, coloured by `coloring` (potential or orbit_trap) with the orbit trap at
 /// `trap`; deterministic (scalar double arithmetic in a fixed order). Costs about 1e6
 /// applications of f at n = 8.
-PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& trap);
+PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& trap, FitPath path = FitPath::Lanes);
 
 /// A point where one of the fit's lines enters the set, with its weight: the chord the line then
 /// runs inside as a share of 0.2 of the bounding radius, at most 1 (thin pieces weigh little, so
@@ -51,7 +56,8 @@ struct BoundarySample {
 /// much of it a view along the line sees (a piece in front hides it by its own weight). With
 /// `section`, the lines lie in the 3D section w = 0 (directions a Fibonacci lattice on its
 /// 2-sphere) instead of 4D: fractal/light_fit.h measures the light there.
-std::vector<BoundarySample> boundaryPoints(const FractalParams& f, bool section = false, int lines = 16384);
+std::vector<BoundarySample> boundaryPoints(const FractalParams& f, bool section = false, int lines = 16384,
+                                           FitPath path = FitPath::Lanes);
 
 /// fitPalette through a process-wide cache of the last few sets (thread-safe), so a timeline
 /// with a constant set computes it once. Null where the scene does not fit its palette

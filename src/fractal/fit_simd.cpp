@@ -1,0 +1,251 @@
+// The fits' point queries in double lanes (fractal/fit_simd.h).
+// Highway compiles this file once per instruction set (foreach_target re-includes it).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "fractal/fit_simd.cpp"
+#include <hwy/foreach_target.h>  // must come before highway.h
+
+#include <hwy/highway.h>
+#include <cmath>
+#include <cstdint>
+
+#include "fractal/fit_simd.h"
+#include "fractal/julia.h"  // DE_RADIUS2
+
+HWY_BEFORE_NAMESPACE();
+namespace j4d {
+namespace HWY_NAMESPACE {
+
+namespace hn = hwy::HWY_NAMESPACE;
+
+#include "math/algebra-inl.h"
+
+using DD = hn::ScalableTag<double>;
+using V = hn::Vec<DD>;
+using M = hn::Mask<DD>;
+
+/// Points [i, i + lanes) of p; lanes past the end are 0.
+HWY_INLINE Q4<V> loadPoints(DD d, const PointRows& p, size_t i, size_t lanes) {
+    if (lanes == hn::Lanes(d))
+        return {hn::LoadU(d, p.x.data() + i), hn::LoadU(d, p.y.data() + i), hn::LoadU(d, p.z.data() + i),
+                hn::LoadU(d, p.w.data() + i)};
+    alignas(64) double b[4][8] = {};
+    for (size_t l = 0; l < lanes; ++l) b[0][l] = p.x[i + l], b[1][l] = p.y[i + l], b[2][l] = p.z[i + l], b[3][l] = p.w[i + l];
+    return {hn::Load(d, b[0]), hn::Load(d, b[1]), hn::Load(d, b[2]), hn::Load(d, b[3])};
+}
+
+HWY_INLINE Q4<V> muOf(DD d, const FractalParams& f) {
+    return {hn::Set(d, f.mu.x), hn::Set(d, f.mu.y), hn::Set(d, f.mu.z), hn::Set(d, f.mu.w)};
+}
+
+/// The lanes past `lanes`: done from the start.
+HWY_INLINE M pastEnd(DD d, size_t lanes) {
+    return hn::Not(hn::FirstN(d, lanes));
+}
+
+/// Which lanes of q escape within n (escapeIteration, fractal/julia.h, not 0), `escaped` the
+/// lanes taken as escaped already; escaped lanes iterate on until every lane has.
+template <class A>
+HWY_INLINE M escapes(DD d, Q4<V> q, const Q4<V>& mu, V b2, int n, M escaped) {
+    for (int k = 1; k <= n; ++k) {
+        q = A::sqr(q) + mu;
+        escaped = hn::Or(escaped, norm2(q) > b2);
+        if (hn::AllTrue(d, escaped)) break;
+    }
+    return escaped;
+}
+
+/// Stores the lanes of `escaped` below `lanes` as inside flags: 1 where not escaped.
+HWY_INLINE void storeInside(DD d, M escaped, uint8_t* inside, size_t lanes) {
+    alignas(64) double out[8];
+    hn::Store(hn::IfThenElseZero(escaped, hn::Set(d, 1.0)), d, out);
+    for (size_t l = 0; l < lanes; ++l) inside[l] = out[l] == 0;
+}
+
+template <class A>
+void ScanT(const FractalParams& f, const std::vector<LineScan>& lines, double step, uint8_t* inside) {
+    const DD d;
+    const size_t N = hn::Lanes(d);
+    const Q4<V> mu = muOf(d, f);
+    const V b2 = hn::Set(d, f.bailout * f.bailout), stepV = hn::Set(d, step);
+    alignas(64) double iota[8];
+    for (size_t l = 0; l < 8; ++l) iota[l] = double(l);
+    const V lane = hn::Load(d, iota);
+    for (const LineScan& l : lines) {
+        const V h = hn::Set(d, l.h);
+        const Q4<V> o{hn::Set(d, l.o.x), hn::Set(d, l.o.y), hn::Set(d, l.o.z), hn::Set(d, l.o.w)},
+            dir{hn::Set(d, l.d.x), hn::Set(d, l.d.y), hn::Set(d, l.d.z), hn::Set(d, l.d.w)};
+        for (int s = 1; s <= l.samples; s += int(N)) {
+            const size_t lanes = size_t(l.samples - s + 1) < N ? size_t(l.samples - s + 1) : N;
+            const V a = h - (hn::Set(d, double(s)) + lane) * stepV;  // l.h - s step, s exact
+            const Q4<V> q{o.r + a * dir.r, o.i + a * dir.i, o.j + a * dir.j, o.k + a * dir.k};
+            storeInside(d, escapes<A>(d, q, mu, b2, f.maxIterations, pastEnd(d, lanes)), inside + l.first + size_t(s - 1),
+                        lanes);
+        }
+    }
+}
+
+template <class A>
+void BisectT(const FractalParams& f, Bisections& b, int rounds) {
+    const DD d;
+    const size_t N = hn::Lanes(d);
+    const Q4<V> mu = muOf(d, f);
+    const V b2 = hn::Set(d, f.bailout * f.bailout), half = hn::Set(d, 0.5);
+    alignas(64) double buf[10][8];
+    for (size_t i = 0; i < b.size(); i += N) {
+        const size_t lanes = b.size() - i < N ? b.size() - i : N;
+        double* rows[10] = {b.ox.data(), b.oy.data(), b.oz.data(), b.ow.data(), b.dx.data(),
+                            b.dy.data(), b.dz.data(), b.dw.data(), b.out.data(), b.in.data()};
+        V v[10];
+        for (int r = 0; r < 10; ++r) {
+            for (size_t l = 0; l < N; ++l) buf[r][l] = l < lanes ? rows[r][i + l] : 0.0;
+            v[r] = hn::Load(d, buf[r]);
+        }
+        const Q4<V> o{v[0], v[1], v[2], v[3]}, dir{v[4], v[5], v[6], v[7]};
+        V out = v[8], in = v[9];
+        for (int k = 0; k < rounds; ++k) {
+            const V mid = half * (out + in);
+            const Q4<V> q{o.r + mid * dir.r, o.i + mid * dir.i, o.j + mid * dir.j, o.k + mid * dir.k};
+            const M esc = escapes<A>(d, q, mu, b2, f.maxIterations, pastEnd(d, lanes));
+            out = hn::IfThenElse(esc, mid, out);
+            in = hn::IfThenElse(esc, in, mid);
+        }
+        hn::Store(out, d, buf[8]);
+        hn::Store(in, d, buf[9]);
+        for (size_t l = 0; l < lanes; ++l) b.out[i + l] = buf[8][l], b.in[i + l] = buf[9][l];
+    }
+}
+
+/// escapeIteration (fractal/julia.h) == 0.
+template <class A>
+void InsideT(const FractalParams& f, const PointRows& p, uint8_t* inside) {
+    const DD d;
+    const size_t N = hn::Lanes(d);
+    const Q4<V> mu = muOf(d, f);
+    const V b2 = hn::Set(d, f.bailout * f.bailout);
+    for (size_t i = 0; i < p.size(); i += N) {
+        const size_t lanes = p.size() - i < N ? p.size() - i : N;
+        storeInside(d, escapes<A>(d, loadPoints(d, p, i, lanes), mu, b2, f.maxIterations, pastEnd(d, lanes)), inside + i,
+                    lanes);
+    }
+}
+
+/// distanceEstimate<A, DEForm::Level> (fractal/julia.h): a lane's dr and r2 stop where its
+/// scalar loop breaks; r ln(r / bailout) / (2 dr) lane by lane.
+template <class A>
+void DistanceT(const FractalParams& f, const PointRows& p, double* dist) {
+    const DD d;
+    const size_t N = hn::Lanes(d);
+    const Q4<V> mu = muOf(d, f);
+    const V b2 = hn::Set(d, f.bailout * f.bailout), far2 = hn::Set(d, DE_RADIUS2),
+            twoC = hn::Set(d, 2 * A::NORM_MUL_BOUND), one = hn::Set(d, 1.0);
+    alignas(64) double dr8[8], r28[8], esc8[8];
+    for (size_t i = 0; i < p.size(); i += N) {
+        const size_t lanes = p.size() - i < N ? p.size() - i : N;
+        Q4<V> q = loadPoints(d, p, i, lanes);
+        V dr = one, r2 = norm2(q);
+        M done = pastEnd(d, lanes), escaped = hn::FirstN(d, 0);
+        for (int k = 1; k <= f.maxIterations; ++k) {
+            const V ndr = dr * (twoC * hn::Sqrt(r2));
+            q = A::sqr(q) + mu;
+            const V nr2 = norm2(q);
+            dr = hn::IfThenElse(done, dr, ndr);
+            r2 = hn::IfThenElse(done, r2, nr2);
+            escaped = hn::Or(escaped, hn::AndNot(done, nr2 > b2));
+            done = hn::Or(done, hn::And(escaped, r2 > far2));
+            if (hn::AllTrue(d, done)) break;
+        }
+        hn::Store(dr, d, dr8);
+        hn::Store(r2, d, r28);
+        hn::Store(hn::IfThenElseZero(escaped, one), d, esc8);
+        for (size_t l = 0; l < lanes; ++l) {
+            if (esc8[l] == 0) {
+                dist[i + l] = 0;
+                continue;
+            }
+            const double r = std::sqrt(r28[l]);
+            dist[i + l] = r * std::log(r / f.bailout) / (2.0 * dr8[l]);
+        }
+    }
+}
+
+/// potential<A> (fractal/julia.h): a lane keeps its |q|^2 and the iteration where it passed
+/// 1e100; the logarithm and the rescaling lane by lane.
+template <class A>
+void PotentialT(const FractalParams& f, const PointRows& p, double* value) {
+    const DD d;
+    const size_t N = hn::Lanes(d);
+    const Q4<V> mu = muOf(d, f);
+    const V huge = hn::Set(d, 1e100), zero = hn::Zero(d);
+    alignas(64) double r28[8], at8[8];
+    for (size_t i = 0; i < p.size(); i += N) {
+        const size_t lanes = p.size() - i < N ? p.size() - i : N;
+        Q4<V> q = loadPoints(d, p, i, lanes);
+        V r2 = norm2(q), at = zero;  // at: the iteration that passed 1e100, 0 for none
+        M done = pastEnd(d, lanes);
+        for (int k = 1; k <= f.maxIterations; ++k) {
+            q = A::sqr(q) + mu;
+            const V nr2 = norm2(q);
+            r2 = hn::IfThenElse(done, r2, nr2);
+            const M passed = hn::AndNot(done, nr2 > huge);
+            at = hn::IfThenElse(passed, hn::Set(d, double(k)), at);
+            done = hn::Or(done, passed);
+            if (hn::AllTrue(d, done)) break;
+        }
+        hn::Store(r2, d, r28);
+        hn::Store(at, d, at8);
+        for (size_t l = 0; l < lanes; ++l) {
+            double scale = 1;
+            if (at8[l] > 0)
+                for (int m = int(at8[l]); m < f.maxIterations; ++m) scale *= 2;
+            value[i + l] = 0.5 * std::log(r28[l]) * scale;
+        }
+    }
+}
+
+void ScanLanes(const FractalParams& f, const std::vector<LineScan>& lines, double step, uint8_t* inside) {
+    HWY_NAMESPACE::withAlgebra(f.algebra, [&](auto alg) { ScanT<decltype(alg)>(f, lines, step, inside); });
+}
+void BisectLanes(const FractalParams& f, Bisections& b, int rounds) {
+    HWY_NAMESPACE::withAlgebra(f.algebra, [&](auto alg) { BisectT<decltype(alg)>(f, b, rounds); });
+}
+void InsideLanes(const FractalParams& f, const PointRows& p, uint8_t* inside) {
+    HWY_NAMESPACE::withAlgebra(f.algebra, [&](auto alg) { InsideT<decltype(alg)>(f, p, inside); });
+}
+void DistanceLanes(const FractalParams& f, const PointRows& p, double* dist) {
+    HWY_NAMESPACE::withAlgebra(f.algebra, [&](auto alg) { DistanceT<decltype(alg)>(f, p, dist); });
+}
+void PotentialLanes(const FractalParams& f, const PointRows& p, double* value) {
+    HWY_NAMESPACE::withAlgebra(f.algebra, [&](auto alg) { PotentialT<decltype(alg)>(f, p, value); });
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace j4d
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace j4d {
+
+HWY_EXPORT(ScanLanes);
+HWY_EXPORT(BisectLanes);
+HWY_EXPORT(InsideLanes);
+HWY_EXPORT(DistanceLanes);
+HWY_EXPORT(PotentialLanes);
+
+void scanLanes(const FractalParams& f, const std::vector<LineScan>& lines, double step, uint8_t* inside) {
+    HWY_DYNAMIC_DISPATCH(ScanLanes)(f, lines, step, inside);
+}
+void bisectLanes(const FractalParams& f, Bisections& b, int rounds) {
+    HWY_DYNAMIC_DISPATCH(BisectLanes)(f, b, rounds);
+}
+void insideLanes(const FractalParams& f, const PointRows& p, uint8_t* inside) {
+    HWY_DYNAMIC_DISPATCH(InsideLanes)(f, p, inside);
+}
+void distanceLanes(const FractalParams& f, const PointRows& p, double* dist) {
+    HWY_DYNAMIC_DISPATCH(DistanceLanes)(f, p, dist);
+}
+void potentialLanes(const FractalParams& f, const PointRows& p, double* value) {
+    HWY_DYNAMIC_DISPATCH(PotentialLanes)(f, p, value);
+}
+
+}  // namespace j4d
+#endif
