@@ -17,6 +17,7 @@ namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
 #include "render/lanes-inl.h"
+#include "fractal/occlusion-inl.h"
 
 /// storeLanes, with a whole vector stored directly.
 template <class D>
@@ -114,20 +115,18 @@ void LightSamples(const LightLook& look, const LightBatch& b) {
 void OcclusionLanes(size_t count, int taps, const float* dist, float radius, float strength, float* occlusion) {
     const hn::ScalableTag<float> df;
     using V = hn::Vec<decltype(df)>;
+    struct Ops {
+        hn::ScalableTag<float> d;
+        V set(float x) const { return hn::Set(d, x); }
+        V min(V a, V b) const { return hn::Min(a, b); }
+        V max(V a, V b) const { return hn::Max(a, b); }
+    } op;
     const size_t N = hn::Lanes(df);
-    const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
-    float most = 0;  // the sum's largest value: every tap fully taken
-    for (int j = 1; j <= taps; ++j) most += 1.0f / float(j);
-    const V mostV = hn::Set(df, most), strengthV = hn::Set(df, strength);
     for (size_t i = 0; i < count; i += N) {
         const size_t lanes = count - i < N ? count - i : N;
-        V sum = zero;
-        for (int j = 1; j <= taps; ++j) {
-            const V h = hn::Set(df, radius * float(j) / float(taps)), weight = hn::Set(df, float(j));
-            const V d = loadLanes(df, dist + size_t(j - 1) * count, i, lanes);
-            sum = sum + hn::Min(one, hn::Max(zero, (h - d) / h)) / weight;
-        }
-        storeRow(df, one - strengthV * hn::Min(one, sum / mostV), occlusion, i, lanes);
+        const V occ = aoFactor<float, V>(op, taps, radius, strength,
+                                         [&](int j) { return loadLanes(df, dist + size_t(j - 1) * count, i, lanes); });
+        storeRow(df, occ, occlusion, i, lanes);
     }
 }
 
