@@ -157,7 +157,7 @@ int benchCommand(const BenchArgs& a) {
         opt.sceneAt = bs.sceneAt;
         renderInto(img, bs.scene, opt, &st);  // warm-up: first touch of the buffers
         for (int r = 0; r < repeats; ++r) {
-            renderInto(img, bs.scene, opt, &st);
+            renderInto(img, bs.repeat ? bs.repeat(r + 1) : bs.scene, opt, &st);
             if (st.seconds < best.seconds) best = st;
         }
         measured.push_back({bs.name, best});

@@ -16,6 +16,7 @@ struct BenchScene {
     std::string name;
     Scene scene;
     std::function<Scene(double)> sceneAt = {};  // a timeline's motion around the frame (motion blur)
+    std::function<Scene(int)> repeat = {};      // repeat r's scene (r >= 1; a new set each: a mu morph)
 };
 
 /// The benchmark scenes, in the order the bench times them; quick: small images, no 4K row.

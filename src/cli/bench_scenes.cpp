@@ -92,13 +92,26 @@ std::vector<BenchScene> benchScenes(bool quick) {
     Scene detail = close;  // the same close-up with detail that follows the pixel (docs/detail.md)
     detail.fractal.detail = Detail::Pixel;
     v.push_back({"defaults, close-up 0.02, detail: pixel", detail});
+    // A mu morph: the defaults at 320x180 with a new set every repeat (mu steps by (-0.01, -0.02,
+    // 0.01, 0) from the default's), so the set's fits (palette and light, measured once a set)
+    // are in the row as they are in every frame of a morph.
+    Scene morph = f;
+    morph.image = {320, 180};
+    BenchScene morphRow{"defaults 320x180, mu morph: a set a frame", morph};
+    morphRow.repeat = [morph](int r) {
+        Scene s = morph;
+        s.fractal.mu = {-0.2 - 0.01 * r, 0.8 - 0.02 * r, 0.01 * r, 0};
+        return s;
+    };
     if (quick) {
         for (auto& s : v) s.scene.image.width = 320, s.scene.image.height = 180;
+        v.push_back(morphRow);
         return v;
     }
     Scene k = f;  // the defaults at 3840x2160
     k.image = {3840, 2160};
     v.push_back({"all defaults, 4K", k});
+    v.push_back(morphRow);
     return v;
 }
 
