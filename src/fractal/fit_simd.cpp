@@ -5,6 +5,7 @@
 #include <hwy/foreach_target.h>  // must come before highway.h
 
 #include <hwy/highway.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -54,6 +55,21 @@ HWY_INLINE M escapes(DD d, Q4<V> q, const Q4<V>& mu, V b2, int n, M escaped) {
     return escaped;
 }
 
+/// escapes for C packets at once: one packet's iterations are a chain of dependent operations,
+/// so C independent chains keep the FP units busy (the lanes' arithmetic is unchanged).
+template <class A, int C>
+HWY_INLINE void escapesC(DD d, Q4<V>* q, const Q4<V>& mu, V b2, int n, M* escaped) {
+    for (int k = 1; k <= n; ++k) {
+        bool all = true;
+        for (int c = 0; c < C; ++c) {
+            q[c] = A::sqr(q[c]) + mu;
+            escaped[c] = hn::Or(escaped[c], norm2(q[c]) > b2);
+            all = all && hn::AllTrue(d, escaped[c]);
+        }
+        if (all) break;
+    }
+}
+
 /// Stores the lanes of `escaped` below `lanes` as inside flags: 1 where not escaped.
 HWY_INLINE void storeInside(DD d, M escaped, uint8_t* inside, size_t lanes) {
     alignas(64) double out[8];
@@ -61,10 +77,12 @@ HWY_INLINE void storeInside(DD d, M escaped, uint8_t* inside, size_t lanes) {
     for (size_t l = 0; l < lanes; ++l) inside[l] = out[l] == 0;
 }
 
+constexpr int CHAINS = 2;  // packets in flight (ScanT, BisectT)
+
 template <class A>
 void ScanT(const FractalParams& f, const std::vector<LineScan>& lines, double step, uint8_t* inside) {
     const DD d;
-    const size_t N = hn::Lanes(d);
+    const int N = int(hn::Lanes(d));
     const Q4<V> mu = muOf(d, f);
     const V b2 = hn::Set(d, f.bailout * f.bailout), stepV = hn::Set(d, step);
     alignas(64) double iota[8];
@@ -74,12 +92,20 @@ void ScanT(const FractalParams& f, const std::vector<LineScan>& lines, double st
         const V h = hn::Set(d, l.h);
         const Q4<V> o{hn::Set(d, l.o.x), hn::Set(d, l.o.y), hn::Set(d, l.o.z), hn::Set(d, l.o.w)},
             dir{hn::Set(d, l.d.x), hn::Set(d, l.d.y), hn::Set(d, l.d.z), hn::Set(d, l.d.w)};
-        for (int s = 1; s <= l.samples; s += int(N)) {
-            const size_t lanes = size_t(l.samples - s + 1) < N ? size_t(l.samples - s + 1) : N;
-            const V a = h - (hn::Set(d, double(s)) + lane) * stepV;  // l.h - s step, s exact
-            const Q4<V> q{o.r + a * dir.r, o.i + a * dir.i, o.j + a * dir.j, o.k + a * dir.k};
-            storeInside(d, escapes<A>(d, q, mu, b2, f.maxIterations, pastEnd(d, lanes)), inside + l.first + size_t(s - 1),
-                        lanes);
+        for (int s0 = 1; s0 <= l.samples; s0 += CHAINS * N) {
+            Q4<V> q[CHAINS];
+            M esc[CHAINS];
+            for (int c = 0; c < CHAINS; ++c) {
+                const int s = s0 + c * N, left = l.samples - s + 1;
+                const V a = h - (hn::Set(d, double(s)) + lane) * stepV;  // l.h - s step, s exact
+                q[c] = {o.r + a * dir.r, o.i + a * dir.i, o.j + a * dir.j, o.k + a * dir.k};
+                esc[c] = pastEnd(d, size_t(std::max(0, std::min(left, N))));
+            }
+            escapesC<A, CHAINS>(d, q, mu, b2, f.maxIterations, esc);
+            for (int c = 0; c < CHAINS; ++c) {
+                const int s = s0 + c * N, left = l.samples - s + 1;
+                if (left > 0) storeInside(d, esc[c], inside + l.first + size_t(s - 1), size_t(std::min(left, N)));
+            }
         }
     }
 }
@@ -91,27 +117,45 @@ void BisectT(const FractalParams& f, Bisections& b, int rounds) {
     const Q4<V> mu = muOf(d, f);
     const V b2 = hn::Set(d, f.bailout * f.bailout), half = hn::Set(d, 0.5);
     alignas(64) double buf[10][8];
-    for (size_t i = 0; i < b.size(); i += N) {
-        const size_t lanes = b.size() - i < N ? b.size() - i : N;
-        double* rows[10] = {b.ox.data(), b.oy.data(), b.oz.data(), b.ow.data(), b.dx.data(),
-                            b.dy.data(), b.dz.data(), b.dw.data(), b.out.data(), b.in.data()};
-        V v[10];
-        for (int r = 0; r < 10; ++r) {
-            for (size_t l = 0; l < N; ++l) buf[r][l] = l < lanes ? rows[r][i + l] : 0.0;
-            v[r] = hn::Load(d, buf[r]);
+    double* rows[10] = {b.ox.data(), b.oy.data(), b.oz.data(), b.ow.data(), b.dx.data(),
+                        b.dy.data(), b.dz.data(), b.dw.data(), b.out.data(), b.in.data()};
+    for (size_t i0 = 0; i0 < b.size(); i0 += CHAINS * N) {
+        Q4<V> o[CHAINS], dir[CHAINS];
+        V out[CHAINS], in[CHAINS];
+        M past[CHAINS];
+        for (int c = 0; c < CHAINS; ++c) {
+            const size_t i = i0 + size_t(c) * N, lanes = i >= b.size() ? 0 : std::min(b.size() - i, N);
+            V v[10];
+            for (int r = 0; r < 10; ++r) {
+                for (size_t l = 0; l < N; ++l) buf[r][l] = l < lanes ? rows[r][i + l] : 0.0;
+                v[r] = hn::Load(d, buf[r]);
+            }
+            o[c] = {v[0], v[1], v[2], v[3]}, dir[c] = {v[4], v[5], v[6], v[7]};
+            out[c] = v[8], in[c] = v[9];
+            past[c] = pastEnd(d, lanes);
         }
-        const Q4<V> o{v[0], v[1], v[2], v[3]}, dir{v[4], v[5], v[6], v[7]};
-        V out = v[8], in = v[9];
         for (int k = 0; k < rounds; ++k) {
-            const V mid = half * (out + in);
-            const Q4<V> q{o.r + mid * dir.r, o.i + mid * dir.i, o.j + mid * dir.j, o.k + mid * dir.k};
-            const M esc = escapes<A>(d, q, mu, b2, f.maxIterations, pastEnd(d, lanes));
-            out = hn::IfThenElse(esc, mid, out);
-            in = hn::IfThenElse(esc, in, mid);
+            Q4<V> q[CHAINS];
+            M esc[CHAINS];
+            V mid[CHAINS];
+            for (int c = 0; c < CHAINS; ++c) {
+                mid[c] = half * (out[c] + in[c]);
+                q[c] = {o[c].r + mid[c] * dir[c].r, o[c].i + mid[c] * dir[c].i, o[c].j + mid[c] * dir[c].j,
+                        o[c].k + mid[c] * dir[c].k};
+                esc[c] = past[c];
+            }
+            escapesC<A, CHAINS>(d, q, mu, b2, f.maxIterations, esc);
+            for (int c = 0; c < CHAINS; ++c) {
+                out[c] = hn::IfThenElse(esc[c], mid[c], out[c]);
+                in[c] = hn::IfThenElse(esc[c], in[c], mid[c]);
+            }
         }
-        hn::Store(out, d, buf[8]);
-        hn::Store(in, d, buf[9]);
-        for (size_t l = 0; l < lanes; ++l) b.out[i + l] = buf[8][l], b.in[i + l] = buf[9][l];
+        for (int c = 0; c < CHAINS; ++c) {
+            const size_t i = i0 + size_t(c) * N, lanes = i >= b.size() ? 0 : std::min(b.size() - i, N);
+            hn::Store(out[c], d, buf[8]);
+            hn::Store(in[c], d, buf[9]);
+            for (size_t l = 0; l < lanes; ++l) b.out[i + l] = buf[8][l], b.in[i + l] = buf[9][l];
+        }
     }
 }
 
