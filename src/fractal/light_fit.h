@@ -32,9 +32,10 @@ struct LightKept {
 };
 
 /// Measures LightKept at the boundary points of the set `f` under the lighting of `sh` (the key
-/// light's direction, shading.shadows and shadow_softness, ao and ao_radius), in scalar double
-/// arithmetic in a fixed order (deterministic): gradient normals of the field, a shadow ray
-/// sphere-traced toward the key light, the four occlusion taps along the normal.
+/// light's direction, shading.shadows and shadow_softness, ao and ao_radius), in double
+/// arithmetic in a fixed order (deterministic; `path` gives the same bits either way): gradient
+/// normals of the field, a shadow ray sphere-traced toward the key light, the four occlusion taps
+/// along the normal.
 LightKept measureLight(const FractalParams& f, const ShadingParams& sh, FitPath path = FitPath::Lanes);
 
 /// The fill that gives back half of what `set` loses beyond `reference` (one bounce off folds

@@ -1,5 +1,5 @@
 // The ambient occlusion's weighting of its taps, in one place for the light fit (fractal/
-// light_fit.cpp, scalar double) and the renderer's occlusion kernel (render/light_simd.cpp,
+// light_fit.cpp, in double) and the renderer's occlusion kernel (render/light_simd.cpp,
 // float lanes). Like math/algebra-inl.h this file has no include guard on purpose: light_fit.cpp
 // includes it in namespace j4d and render/light_simd.cpp once more inside each Highway target
 // namespace. It must not include anything itself.

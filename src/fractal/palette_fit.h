@@ -39,8 +39,8 @@ struct PaletteFit {
 enum class FitPath { Lanes, Scalar };
 
 /// The fit for a set, coloured by `coloring` (potential or orbit_trap) with the orbit trap at
-/// `trap`; deterministic (scalar double arithmetic in a fixed order). Costs about 1e6
-/// applications of f at n = 8.
+/// `trap`; deterministic (double arithmetic in a fixed order; `path` gives the same bits either
+/// way). Costs about 1e6 applications of f at n = 8.
 PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& trap, FitPath path = FitPath::Lanes);
 
 /// A point where one of the fit's lines enters the set, with its weight: the chord the line then
