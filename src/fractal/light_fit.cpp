@@ -121,7 +121,7 @@ void lightLanes(const FractalParams& f, const ShadingParams& sh, const std::vect
                 r.end = sphereExit(r.o, L, R);
                 rays.push_back(r);
             } else
-                lit[i] = mass * facing * 1.0;
+                lit[i] = mass * facing * 1.0;  // the scalar loop's product, a visibility of 1
         }
     }
     // keyVisibility, every ray a step a batch.

@@ -1,9 +1,9 @@
 #include "fractal/palette_fit.h"
 
 #include <algorithm>
-#include <map>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <mutex>
 #include <vector>
 
@@ -260,9 +260,10 @@ std::vector<Entry> lineEntries(const FractalParams& f, double R, const Line& l) 
     return entries;
 }
 
-/// lineEntries of a run of lines at once, their queries in SIMD lanes: every line's scan
-/// samples in one batch, then the entries' and exits' bisections side by side, a step of each
-/// a batch. The points and the arithmetic on them are lineEntries', so are the entries.
+/// lineEntries of a run of lines at once, their queries in SIMD lanes (fractal/fit_simd.h):
+/// every line's scan samples in one batch, then the entries' and exits' bisections side by
+/// side, a bisection a lane. The points and the arithmetic on them are lineEntries', so are the
+/// entries.
 /// `inside` receives each line's scan memberships (sample s at inside[l][s - 1]).
 void runEntries(const FractalParams& f, double R, const std::vector<Line>& lines, std::vector<std::vector<Entry>>& out,
                 std::vector<std::vector<uint8_t>>* inside = nullptr) {
