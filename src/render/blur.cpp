@@ -79,7 +79,7 @@ void growEdges(std::vector<uint8_t>& marks, const std::vector<uint8_t>& edge, co
 /// A pixel's depth footprint (render/sampling.h's jump) times `pixels` of motion or blur: how
 /// far its depth may move while it stays on its surface.
 double surfaceJump(const Camera& cam, double t, double pixels) {
-    return REFINE_DEPTH_FOOTPRINTS * t * 2.0 * cam.tanHalfFov / cam.height * std::max(1.0, pixels);
+    return BLUR_DEPTH_FOOTPRINTS * t * 2.0 * cam.tanHalfFov / cam.height * std::max(1.0, pixels);
 }
 
 /// Whether the centre image at (x, y) + each of the n offsets is on pixel (x, y)'s surface (its

@@ -282,18 +282,20 @@ Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {
     bool hit = std::isfinite(t);
     double jump = REFINE_DEPTH_FOOTPRINTS * (hit ? t : 0) * 2.0 * cam.tanHalfFov / cam.height;
     const float mine[3] = {enc(x, y, 0), enc(x, y, 1), enc(x, y, 2)};
-    bool detail = false;
+    bool detail = false, edge = false;
     for (int ny = std::max(0, y - 1); ny <= std::min(img.height - 1, y + 1); ++ny)
         for (int nx = std::max(0, x - 1); nx <= std::min(img.width - 1, x + 1); ++nx) {
             size_t j = img.index(nx, ny);
             float tn = img.depth[j];
             if (std::isfinite(tn) != hit) return Refine::Edge;
-            if (detail) continue;
+            for (int k = 0; k < 3; ++k) {
+                const float step = std::abs(enc(nx, ny, k) - mine[k]);
+                edge |= step > float(REFINE_STRONG);
+                detail |= step > float(REFINE_CONTRAST);
+            }
             if (hit && std::abs(double(tn) - double(t)) > jump) detail = true;
-            for (int k = 0; k < 3; ++k)
-                if (std::abs(enc(nx, ny, k) - mine[k]) > float(REFINE_CONTRAST)) detail = true;
         }
-    return detail ? Refine::Detail : Refine::None;
+    return edge ? Refine::Edge : detail ? Refine::Detail : Refine::None;
 }
 
 namespace {
@@ -336,7 +338,7 @@ J4D_VECTOR_CLONES
 void markRow(const float* __restrict hi, const float* __restrict lo, size_t ps, const float* __restrict r,
              const float* __restrict g, const float* __restrict b, const float* __restrict depth, int n,
              double footprints, double twoTan, int height, uint8_t* __restrict out) {
-    const float contrast = float(REFINE_CONTRAST);
+    const float contrast = float(REFINE_CONTRAST), strong = float(REFINE_STRONG);
     for (int x = 0; x < n; ++x) {
         const bool edge = hi[4 * ps + x] != lo[4 * ps + x];
         bool detail = (hi[x] - r[x] > contrast) | (r[x] - lo[x] > contrast) | (hi[ps + x] - g[x] > contrast) |
@@ -345,8 +347,12 @@ void markRow(const float* __restrict hi, const float* __restrict lo, size_t ps, 
         const float t = depth[x];
         const double jump = footprints * t * twoTan / height;  // needsRefinement's order: (5 t) 2 tan / H
         detail |= (double(hi[3 * ps + x]) - double(t) > jump) | (double(t) - double(lo[3 * ps + x]) > jump);
+        const bool steep = (hi[x] - r[x] > strong) | (r[x] - lo[x] > strong) | (hi[ps + x] - g[x] > strong) |
+                           (g[x] - lo[ps + x] > strong) | (hi[2 * ps + x] - b[x] > strong) |
+                           (b[x] - lo[2 * ps + x] > strong);
+        const bool all = edge | steep;
         static_assert(int(Refine::None) == 0 && int(Refine::Detail) == 1 && int(Refine::Edge) == 2);
-        out[x] = uint8_t(2 * int(edge) + (int(detail) & int(!edge)));
+        out[x] = uint8_t(2 * int(all) + (int(detail) & int(!all)));
     }
 }
 

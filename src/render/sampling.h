@@ -56,13 +56,21 @@ double normalQuantile(double p);
 
 /// Thresholds of the adaptive refinement (see needsRefinement). A refined pixel stops after its
 /// first stage when those samples and its centre agree in the same sense (all hit or all miss,
-/// depths within REFINE_DEPTH_FOOTPRINTS footprints, colours within REFINE_CONTRAST).
-constexpr double REFINE_DEPTH_FOOTPRINTS = 5.0;  // depth jump to a neighbour, in pixel footprints
-constexpr double REFINE_CONTRAST = 0.1;          // colour difference to a neighbour, gamma-2 encoded 0..1
+/// depths within REFINE_DEPTH_FOOTPRINTS footprints, colours within REFINE_CONTRAST). The values
+/// come from a study against 64-sample frames (docs/performance.md: "The adaptive criterion").
+constexpr double REFINE_DEPTH_FOOTPRINTS = 10.0;  // depth jump to a neighbour, in pixel footprints
+constexpr double REFINE_CONTRAST = 0.13;          // colour difference to a neighbour, gamma-2 encoded 0..1
+/// A neighbour this far off in a gamma-2 channel makes a pixel an Edge, which takes all its
+/// samples: a sub-pixel lit sliver beside a dark step can escape all four first-stage samples,
+/// which then agree with the centre and stop (a staircase along lit rims).
+constexpr double REFINE_STRONG = 0.3;
 /// A motion-blurred pixel takes the mean of the centre image along its screen path (the camera
 /// alone moving, render/blur.cpp: evenPath) when that image there is within this of it in every
-/// gamma-2 channel: the refinement's own contrast (0.03 kept the centre, 2-sample stops left grain).
-constexpr double BLUR_PATH_CONTRAST = REFINE_CONTRAST;
+/// gamma-2 channel (0.03 kept the centre, 2-sample stops left grain).
+constexpr double BLUR_PATH_CONTRAST = 0.1;
+/// How far a blurred pixel's depth may move, in footprints, while it stays on its surface
+/// (render/blur.cpp: surfaceJump).
+constexpr double BLUR_DEPTH_FOOTPRINTS = 5.0;
 /// A pixel blurred by the lens keeps its centre when the centre image over its circle of
 /// confusion is within this of it (render/blur.cpp, evenDisc).
 constexpr double BLUR_DISC_CONTRAST = 0.03;
@@ -71,8 +79,8 @@ constexpr double BLUR_DISC_CONTRAST = 0.03;
 /// some pixel of its 3x3 neighbourhood differs from it in hit/miss, in depth by more than
 /// REFINE_DEPTH_FOOTPRINTS footprints, or in any display-encoded (gamma 2) colour channel by more than
 /// REFINE_CONTRAST.
-/// Edge (hit/miss differs) pixels always take all their samples; Detail pixels (depth or colour
-/// only) may stop after the first stage.
+/// Edge pixels (hit/miss differs, or a channel by more than REFINE_STRONG) always take all their
+/// samples; Detail pixels (depth or colour only) may stop after the first stage.
 enum class Refine : uint8_t { None, Detail, Edge };
 Refine needsRefinement(const Image& img, const Camera& cam, int x, int y);
 

@@ -255,7 +255,7 @@ TEST_CASE("antialiasing: markRefinement marks each pixel as needsRefinement does
         for (size_t i = 0; i < img.depth.size(); ++i) {
             // Depths a few footprints apart (2.0 +- 0.03), colours a little apart or far apart.
             if (unit(rng) < hitRate) img.depth[i] = 2.0f + 0.03f * (unit(rng) - 0.5f);
-            const float spread = round % 2 ? 0.02f : 1.0f;
+            const float spread = round % 2 ? 0.02f : 0.45f;  // 0.45: steps on both sides of REFINE_STRONG
             for (int k = 0; k < 3; ++k) img.rgba[i * 4 + k] = 0.4f + spread * (unit(rng) - 0.5f);
         }
         std::vector<uint8_t> marks(img.depth.size(), 99);
@@ -274,6 +274,7 @@ TEST_CASE("antialiasing: markRefinement marks each pixel as needsRefinement does
         }
         if (round == 2) CHECK(counts[int(Refine::Edge)] > 0);
         if (round == 0) CHECK(counts[int(Refine::Detail)] > 0);
+        if (round == 0) CHECK(counts[int(Refine::Edge)] > 0);  // all hits: only steep steps make edges
         if (round == 1) CHECK(counts[int(Refine::None)] > 0);
     }
     // And a rendered frame, tile by tile as the renderer walks it.
