@@ -43,20 +43,10 @@ HWY_INLINE M pastEnd(DD d, size_t lanes) {
     return hn::Not(hn::FirstN(d, lanes));
 }
 
-/// Which lanes of q escape within n (escapeIteration, fractal/julia.h, not 0), `escaped` the
-/// lanes taken as escaped already; escaped lanes iterate on until every lane has.
-template <class A>
-HWY_INLINE M escapes(DD d, Q4<V> q, const Q4<V>& mu, V b2, int n, M escaped) {
-    for (int k = 1; k <= n; ++k) {
-        q = A::sqr(q) + mu;
-        escaped = hn::Or(escaped, norm2(q) > b2);
-        if (hn::AllTrue(d, escaped)) break;
-    }
-    return escaped;
-}
-
-/// escapes for C packets at once: one packet's iterations are a chain of dependent operations,
-/// so C independent chains keep the FP units busy (the lanes' arithmetic is unchanged).
+/// Which lanes of C packets q escape within n (escapeIteration, fractal/julia.h, not 0), `escaped`
+/// the lanes taken as escaped already; escaped lanes iterate on until every lane has. One
+/// packet's iterations are a chain of dependent operations, so C independent chains keep the FP
+/// units busy (the lanes' arithmetic is unchanged).
 template <class A, int C>
 HWY_INLINE void escapesC(DD d, Q4<V>* q, const Q4<V>& mu, V b2, int n, M* escaped) {
     for (int k = 1; k <= n; ++k) {
@@ -168,8 +158,10 @@ void InsideT(const FractalParams& f, const PointRows& p, uint8_t* inside) {
     const V b2 = hn::Set(d, f.bailout * f.bailout);
     for (size_t i = 0; i < p.size(); i += N) {
         const size_t lanes = p.size() - i < N ? p.size() - i : N;
-        storeInside(d, escapes<A>(d, loadPoints(d, p, i, lanes), mu, b2, f.maxIterations, pastEnd(d, lanes)), inside + i,
-                    lanes);
+        Q4<V> q = loadPoints(d, p, i, lanes);
+        M escaped = pastEnd(d, lanes);
+        escapesC<A, 1>(d, &q, mu, b2, f.maxIterations, &escaped);
+        storeInside(d, escaped, inside + i, lanes);
     }
 }
 

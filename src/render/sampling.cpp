@@ -340,17 +340,17 @@ void markRow(const float* __restrict hi, const float* __restrict lo, size_t ps, 
              double footprints, double twoTan, int height, uint8_t* __restrict out) {
     const float contrast = float(REFINE_CONTRAST), strong = float(REFINE_STRONG);
     for (int x = 0; x < n; ++x) {
+        // Whether some neighbour is more than `by` off the pixel in a colour channel.
+        auto steps = [&](float by) {
+            return (hi[x] - r[x] > by) | (r[x] - lo[x] > by) | (hi[ps + x] - g[x] > by) | (g[x] - lo[ps + x] > by) |
+                   (hi[2 * ps + x] - b[x] > by) | (b[x] - lo[2 * ps + x] > by);
+        };
         const bool edge = hi[4 * ps + x] != lo[4 * ps + x];
-        bool detail = (hi[x] - r[x] > contrast) | (r[x] - lo[x] > contrast) | (hi[ps + x] - g[x] > contrast) |
-                      (g[x] - lo[ps + x] > contrast) | (hi[2 * ps + x] - b[x] > contrast) |
-                      (b[x] - lo[2 * ps + x] > contrast);
+        bool detail = steps(contrast);
         const float t = depth[x];
         const double jump = footprints * t * twoTan / height;  // needsRefinement's order: (5 t) 2 tan / H
         detail |= (double(hi[3 * ps + x]) - double(t) > jump) | (double(t) - double(lo[3 * ps + x]) > jump);
-        const bool steep = (hi[x] - r[x] > strong) | (r[x] - lo[x] > strong) | (hi[ps + x] - g[x] > strong) |
-                           (g[x] - lo[ps + x] > strong) | (hi[2 * ps + x] - b[x] > strong) |
-                           (b[x] - lo[2 * ps + x] > strong);
-        const bool all = edge | steep;
+        const bool all = edge | steps(strong);
         static_assert(int(Refine::None) == 0 && int(Refine::Detail) == 1 && int(Refine::Edge) == 2);
         out[x] = uint8_t(2 * int(all) + (int(detail) & int(!all)));
     }
