@@ -287,10 +287,11 @@ TEST_CASE("a full disk makes animate fail and leaves no frame under its final na
 TEST_CASE("a second Ctrl-C aborts at once and leaves nothing half-written", "[cli][animate]") {
     test::TempDir dir("twice");
     std::string tl = dir / "tl.yaml";
-    // Slow frames (about a second each on one thread), so the first Ctrl-C alone would wait.
+    // Slow frames (seconds each on one thread: every pixel at 16 samples), so the first Ctrl-C
+    // alone would wait for the frame in hand and the second one finds the run still going.
     test::writeText(tl,
-                    "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 640, height: 480}\nmarch: {z_resolution: 4000}\n"
-                    "fps: 10\nframes: 50\n");
+                    "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 1280, height: 960, adaptive: false}\n"
+                    "march: {z_resolution: 4000}\nfps: 10\nframes: 50\n");
     pid_t pid = test::spawnJulia({"animate", tl, "--threads", "1", "-o", dir / "out/f_%03d.png"}, dir / "log");
     REQUIRE(
         test::waitUntil([&] { return test::readText(dir / "log").find("frame 0 done") != std::string::npos; }, 60000));
@@ -304,7 +305,7 @@ TEST_CASE("a second Ctrl-C aborts at once and leaves nothing half-written", "[cl
     CHECK(log.find("julia4d: aborted") != std::string::npos);
     CHECK(tempFiles(dir / "out") == 0);
     for (const auto& e : std::filesystem::directory_iterator(dir / "out"))
-        CHECK(readImage(e.path().string()).width == 640);
+        CHECK(readImage(e.path().string()).width == 1280);
 }
 
 TEST_CASE("a video refuses a timeline that changes the image size", "[cli][animate]") {

@@ -143,7 +143,11 @@ TEST_CASE("SIGINT stops sheet of a million-frame timeline within a second, exit 
 
 TEST_CASE("SIGTERM stops render within a second, exit 130, no image", "[interrupt][cli]") {
     test::TempDir dir("int-render");
-    test::writeText(dir / "s.yaml", "image: {width: 1600, height: 1200, samples: 16}\nmarch: {z_resolution: 4000}\n");
+    // Every pixel at 16 samples (adaptive off): seconds on one thread even on a fast machine, so the
+    // signal lands in the render, not after it (adaptive, this frame took 0.5 s and CI's machine
+    // finished it, image written, before the signal).
+    test::writeText(dir / "s.yaml",
+                    "image: {width: 2400, height: 1800, samples: 16, adaptive: false}\nmarch: {z_resolution: 4000}\n");
     Stopped s = signalDuring({"render", dir / "s.yaml", "-o", dir / "r.png", "--threads", "1"}, dir, 400, SIGTERM);
     requireStoppedPromptly(s);
     CHECK_FALSE(std::filesystem::exists(dir / "r.png"));

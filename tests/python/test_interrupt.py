@@ -15,7 +15,7 @@ from common import TempDirTest, cli, read_image
 TIMELINE = """fps: 10
 duration: 4
 fractal: {mu: [-0.2, 0.8, 0, 0]}
-image: {width: 160, height: 90}
+image: {width: 320, height: 180}
 tracks:
   camera.rotate.xw:
     - {time: 0, value: 0, interp: linear}
@@ -93,7 +93,7 @@ class InterruptTest(TempDirTest):
         self.assertEqual(names, [f"f_{i:03d}.png" for i in range(len(names))])
         for n in names:
             _, pixels = read_image(f"{self.tmp}/f/{n}")
-            self.assertEqual(pixels.shape, (90, 160, 3))
+            self.assertEqual(pixels.shape, (180, 320, 3))
 
     def test_a_video_stays_playable(self):
         done = self.interrupt(f"{self.tmp}/v.mp4")
