@@ -287,11 +287,13 @@ TEST_CASE("a full disk makes animate fail and leaves no frame under its final na
 TEST_CASE("a second Ctrl-C aborts at once and leaves nothing half-written", "[cli][animate]") {
     test::TempDir dir("twice");
     std::string tl = dir / "tl.yaml";
-    // Slow frames (seconds each on one thread: every pixel at 16 samples), so the first Ctrl-C
-    // alone would wait for the frame in hand and the second one finds the run still going.
+    // A quick first frame (1 sample a pixel: fractions of a second, seconds under the sanitizers),
+    // then slow ones (every pixel at 64 samples: ten seconds each on one thread), so the first
+    // Ctrl-C alone would wait for the frame in hand and the second one finds the run still going.
     test::writeText(tl,
                     "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 1280, height: 960, adaptive: false}\n"
-                    "march: {z_resolution: 4000}\nfps: 10\nframes: 50\n");
+                    "march: {z_resolution: 4000}\nfps: 10\nframes: 50\ntracks:\n  image.samples:\n"
+                    "    - {frame: 0, value: 1, interp: step}\n    - {frame: 1, value: 64}\n");
     pid_t pid = test::spawnJulia({"animate", tl, "--threads", "1", "-o", dir / "out/f_%03d.png"}, dir / "log");
     REQUIRE(
         test::waitUntil([&] { return test::readText(dir / "log").find("frame 0 done") != std::string::npos; }, 60000));
