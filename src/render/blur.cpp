@@ -134,12 +134,18 @@ Path evenPath(const Image& centre, const Image& d0, const Image& d1, const Camer
 }
 
 /// Whether pixel (x, y), a hit blurred by the lens over a circle of `coc` pixels, sees about
-/// its centre: its lens rays meet its surface within that circle, so where the centre image
-/// over it (the rim, 8 points) is even (evenAt), so is their mean.
-bool evenDisc(const Image& centre, const Camera& cam, int x, int y, double coc) {
+/// the centre image over that circle: its lens rays meet its surface within it, so where the
+/// centre image there (the rim, 8 points) is on its surface and even (evenAt), their mean is
+/// that image's mean over the disc, written to mean[0 .. 3) (linear RGB): half the pixel itself,
+/// half the rim (a disc's mean, exact for a quadratic image).
+bool evenDisc(const Image& centre, const Camera& cam, int x, int y, double coc, float* mean) {
     const double d = coc * std::sqrt(0.5);
     const std::pair<double, double> rim[8] = {{coc, 0}, {-coc, 0}, {0, coc}, {0, -coc}, {d, d}, {-d, d}, {d, -d}, {-d, -d}};
-    return evenAt(centre, x, y, rim, 8, surfaceJump(cam, centre.depth[centre.index(x, y)], coc), BLUR_DISC_CONTRAST);
+    const double weights[8] = {0.0625, 0.0625, 0.0625, 0.0625, 0.0625, 0.0625, 0.0625, 0.0625};
+    const float* own = centre.pixel(x, y);
+    for (int ch = 0; ch < 3; ++ch) mean[ch] = 0.5f * own[ch];
+    return evenAt(centre, x, y, rim, 8, surfaceJump(cam, centre.depth[centre.index(x, y)], coc), BLUR_DISC_CONTRAST,
+                  weights, mean);
 }
 
 }  // namespace
@@ -340,8 +346,16 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 const double coc = cocPixels(aperture, blur.focus, z, cam.tanHalfFov, h);
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
                 reach[b] = std::max(reach[b], coc);
-                if (coc >= 0.5 && !evenDisc(centre, cam, x, y, coc))
+                if (!(coc >= 0.5)) continue;
+                // Over an even disc it takes the disc's mean (where the shutter is closed: a
+                // moving pixel's own mark and mean are the motion's).
+                float mean[3];
+                if (!evenDisc(centre, cam, x, y, coc, mean))
                     raise(marks[i], uint8_t(Refine::Detail));
+                else if (!blur.motion && marks[i] == uint8_t(Refine::None)) {
+                    marks[i] = BLUR_GATHERED;
+                    std::copy_n(mean, 3, &gathered[i * 3]);
+                }
             }
         }, MARK_TILE);
         // An out-of-focus silhouette spreads as far as the largest circle near it.

@@ -17,7 +17,9 @@
 //    its first stage, and all its samples where they disagree with its centre). A pixel whose
 //    three depths are the same bits keeps the closed shutter's samples, so what does not move
 //    renders as with the shutter closed.
-//  - lens: a hit whose circle of confusion is half a pixel or more is detail; around the
+//  - lens: a hit whose circle of confusion is half a pixel or more is detail, unless the centre
+//    image over that circle is on its surface and even (evenDisc in blur.cpp): then, with the
+//    shutter closed, it takes that image's mean over the circle (BLUR_GATHERED); around the
 //    silhouette pixels (the spatial refinement's edge marks), every pixel within the largest
 //    circle of the hits of their 8x8 block is an edge (an out-of-focus silhouette spreads that
 //    far). Edges inside the set (depth jumps) are left to the detail pixels' first stage.
@@ -68,9 +70,9 @@ bool sameScene(const Scene& a, const Scene& b, bool butCamera = false);
 /// its first stage and goes on to all its samples only where those disagree with its centre.
 constexpr uint8_t BLUR_GUARD = 0x80;
 
-/// A flag of markBlur's marks on a pixel that moves over an even stretch of the centre image
-/// (level None): its colour is the mean of the centre image along its path (markBlur's
-/// `gathered`).
+/// A flag of markBlur's marks on a pixel that moves over an even stretch of the centre image, or
+/// whose circle of confusion covers one (level None): its colour is the mean of the centre image
+/// along its path or over its circle (markBlur's `gathered`).
 constexpr uint8_t BLUR_GATHERED = 0x40;
 
 /// A flag of markBlur's marks on a detail pixel whose depths at both ends of the shutter are on

@@ -71,9 +71,11 @@ constexpr double BLUR_PATH_CONTRAST = 0.1;
 /// How far a blurred pixel's depth may move, in footprints, while it stays on its surface
 /// (render/blur.cpp: surfaceJump).
 constexpr double BLUR_DEPTH_FOOTPRINTS = 5.0;
-/// A pixel blurred by the lens keeps its centre when the centre image over its circle of
-/// confusion is within this of it (render/blur.cpp, evenDisc).
-constexpr double BLUR_DISC_CONTRAST = 0.03;
+/// A pixel blurred by the lens takes the mean of the centre image over its circle of confusion
+/// when that image there is on its surface and within this of it in every gamma-2 channel
+/// (render/blur.cpp: evenDisc). Studied against 64-sample frames (docs/performance.md: "The blur
+/// paths' criterion"): 0.03, keeping the centre, left the 4-sample stops' grain; 0.3 took more error.
+constexpr double BLUR_DISC_CONTRAST = 0.16;
 
 /// Whether pixel (x, y) of the 1-sample pass (depth and colour in img) needs more samples:
 /// some pixel of its 3x3 neighbourhood differs from it in hit/miss, in depth by more than
