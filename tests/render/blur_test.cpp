@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 
 #include "io/image_io.h"
 #include "render/camera.h"
 #include "render/lens.h"
 #include "render/renderer.h"
+#include "render/sampling.h"
 #include "scene/params.h"
 #include "timeline/timeline.h"
 #include "util.h"
@@ -241,6 +243,70 @@ TEST_CASE("depth of field: an edge out of focus spreads by the thin lens's circl
     Scene pixel = near;
     pixel.camera.focusPixel = {80, 80};
     CHECK(sigmaOf(pixel) < blurred * 0.5);
+}
+
+TEST_CASE("depth of field: a pixel over an even circle takes the centre image's mean over it", "[blur][lens]") {
+    // The ball's lit face out of focus (circles of some 2 px): away from its silhouette (whose
+    // growth brings samples) the shading is smooth, so the centre image over each pixel's circle
+    // is on its surface and even, and the pixel is that image's mean over the circle: half the
+    // pixel itself, half its 8 rim points (render/blur.cpp: evenDisc), not its centre.
+    Scene s = ball();
+    s.camera.aperture = 0.08;
+    s.camera.focusDistance = 1.2;  // in front of the face (its front point at depth 2)
+    const Camera cam = makeCamera(s.camera, s.image.width, s.image.height);
+    Image centre;
+    RenderOptions opt;
+    opt.onCentre = [&](const Image& c) { centre = c; };
+    const Image img = render(s, opt);
+    REQUIRE(centre.width == img.width);
+    int checked = 0, moved = 0, far = 0, wrong = 0;
+    std::string first;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            const double t = centre.depth[centre.index(x, y)];
+            if (!std::isfinite(t)) continue;
+            const double z = t * glm::dot(cam.ray(x, y), cam.forward);
+            const double coc = cocPixels(0.08, 1.2, z, cam.tanHalfFov, img.height);
+            // Only pixels whose whole window of 2 coc + 6 px is on the ball (no silhouette growth).
+            const int g = int(std::ceil(coc)) + 3;
+            bool inside = coc >= 0.5 && x - g >= 0 && y - g >= 0 && x + g < img.width && y + g < img.height;
+            for (int v = y - g; inside && v <= y + g; ++v)
+                for (int u = x - g; inside && u <= x + g; ++u) inside = std::isfinite(centre.depth[centre.index(u, v)]);
+            if (!inside) continue;
+            ++far;
+            const double d = coc * std::sqrt(0.5);
+            const double rim[8][2] = {{coc, 0}, {-coc, 0}, {0, coc}, {0, -coc}, {d, d}, {-d, d}, {d, -d}, {-d, -d}};
+            const float* own = centre.pixel(x, y);
+            // Even: the rim on the pixel's surface (its depth within BLUR_DEPTH_FOOTPRINTS footprints
+            // a pixel of the circle) and within 0.1 of its colour in gamma 2 (the rule's is wider).
+            const double jump = BLUR_DEPTH_FOOTPRINTS * t * 2.0 * cam.tanHalfFov / cam.height * std::max(1.0, coc);
+            bool even = true;
+            double mean[3] = {0.5 * own[0], 0.5 * own[1], 0.5 * own[2]};
+            for (const auto& o : rim) {
+                const int u = int(std::lround(x + o[0])), v = int(std::lround(y + o[1]));
+                even = even && std::abs(centre.depth[centre.index(u, v)] - t) <= 0.5 * jump;
+                const float* c = centre.pixel(u, v);
+                for (int ch = 0; ch < 3; ++ch) {
+                    mean[ch] += c[ch] / 16.0;
+                    even = even && std::abs(std::sqrt(std::clamp(c[ch], 0.0f, 1.0f)) -
+                                            std::sqrt(std::clamp(own[ch], 0.0f, 1.0f))) <= 0.1f;
+                }
+            }
+            if (!even) continue;
+            ++checked;
+            const float* got = img.pixel(x, y);
+            bool same = true;
+            for (int ch = 0; ch < 3; ++ch) same = same && std::abs(got[ch] - mean[ch]) <= 1e-5 * std::abs(mean[ch]) + 1e-7;
+            if (!same && wrong++ == 0)
+                first = std::to_string(x) + "," + std::to_string(y) + ": " + std::to_string(got[0]) + " against the mean " +
+                        std::to_string(mean[0]) + ", its centre " + std::to_string(own[0]);
+            moved += std::abs(mean[0] - own[0]) > 1e-4 * own[0];
+        }
+    INFO(far << " pixels away from the silhouette, " << checked << " over an even circle, " << moved
+             << " whose mean differs from the centre; " << wrong << " not the mean, the first " << first);
+    CHECK(wrong == 0);
+    CHECK(checked > far / 2);
+    CHECK(moved > checked / 2);
 }
 
 TEST_CASE("motion vectors: the EXR's Vector pass is the camera's motion in pixels", "[blur][passes]") {
