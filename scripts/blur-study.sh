@@ -8,7 +8,7 @@
 #   scripts/blur-study.sh perf BINARY NAME ['ENV ...']# its CPU time: perf stat -r 5, 1 thread
 #
 # A variant is the environment read by a build with scripts/blur-variants.patch applied
-# (J4D_BPATH, J4D_BDEPTH, J4D_BDISC, J4D_BDISC_MEAN, J4D_BSLID: see the patch's
+# (J4D_BPATH, J4D_BDEPTH, J4D_BDISC, J4D_BDISC_MEAN, J4D_BSLID, ...: see the patch's
 # blur_variant_local.h); a plain build is the current criterion whatever the environment. Rows:
 # scene, name, iterations (exact), pixels taking samples (%), samples a pixel, then
 # scripts/refine-error.py's PSNR, largest error, 99.9th percentile, pixels off by more than
