@@ -246,7 +246,7 @@ TEST_CASE("depth of field: an edge out of focus spreads by the thin lens's circl
 }
 
 TEST_CASE("depth of field: a pixel over an even circle takes the centre image's mean over it", "[blur][lens]") {
-    // The ball's lit face out of focus (circles of some 2 px): away from its silhouette (whose
+    // The ball's lit face out of focus (circles of some 3-4 px): away from its silhouette (whose
     // growth brings samples) the shading is smooth, so the centre image over each pixel's circle
     // is on its surface and even, and the pixel is that image's mean over the circle: half the
     // pixel itself, half its 8 rim points (render/blur.cpp: evenDisc), not its centre.
