@@ -55,36 +55,6 @@ args() {
     *) echo "unknown scene $1" >&2; exit 2 ;;
   esac
 }
-if [ $# -lt 2 ]; then sed -n 2,15p "$0"; exit 2; fi
-mode=$1 bin=$2
-case $mode in
-  ref)
-    for s in $scenes; do
-      # shellcheck disable=SC2046
-      nice "$bin" render $(args "$s") --set image.samples=64 --set image.adaptive=false -o "$dir/ref-$s.png" \
-        --stats "$dir/ref-$s.json" --threads 0
-    done ;;
-  run)
-    name=$3 envs=${4:-}
-    for s in $scenes; do
-      out=$dir/v-$name-$s
-      # shellcheck disable=SC2046,SC2086
-      env $envs nice "$bin" render $(args "$s") ${EXTRA:-} -o "$out.png" --stats "$out.json" --threads 0
-      err=$(/usr/bin/python3 scripts/refine-error.py "$dir/ref-$s.png" "$out.png" | tail -1 | cut -f2-)
-      /usr/bin/python3 - "$s" "$name" "$out.json" "$err" <<'PY'
-import json, sys
-s, n, f, err = sys.argv[1:]
-j = json.load(open(f))
-print(f"{s}\t{n}\t{j['iterations']}\t{100 * j['refined_fraction']:.2f}\t{j['samples_per_pixel']:.3f}\t{err}")
-PY
-    done ;;
-  perf)
-    name=$3 envs=${4:-}
-    for s in $scenes; do
-      # shellcheck disable=SC2046,SC2086
-      ms=$(env $envs perf stat -r 5 -e task-clock -x, "$bin" render $(args "$s") ${EXTRA:-} -o "$dir/perf.png" --threads 1 2>&1 >/dev/null |
-           grep task-clock | cut -d, -f1,4)
-      echo -e "$s\t$name\t$ms"
-    done ;;
-  *) sed -n 2,15p "$0"; exit 2 ;;
-esac
+row=pixel
+# shellcheck source=scripts/study-driver.sh
+source scripts/study-driver.sh "$@"
