@@ -6,6 +6,7 @@
 // resumed from kept frames differ from an uninterrupted run's although its input is the same
 // (identical at --crf 0 and with ffv1), so lossy frames may differ by a few levels.
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <csignal>
@@ -51,9 +52,16 @@ TEST_CASE("chaos: 50 SIGKILLs at seeded moments, each resumed, give the uninterr
                     "fractal: {mu: [-0.2, 0.8, 0, 0]}\nimage: {width: 32, height: 24}\naudio: tone.wav\nfps: 24\n"
                     "duration: audio\ntracks:\n  camera.rotate.xz:\n    - {frame: 0, value: 0, interp: linear}\n"
                     "    - {frame: 12, value: 45}\n");
-    auto t0 = Clock::now();
-    REQUIRE(test::waitChild(test::spawnJulia(animateArgs(dir, tl, "ref", false), dir / "ref.log")) == 0);
-    const double refSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    // The run's wall time is the shortest of three uninterrupted runs: one slowed by a busy moment
+    // (a build beside the suite) would put most kills after the runs' ends.
+    double refSeconds = 1e9;
+    for (const char* sub : {"ref", "time1", "time2"}) {
+        auto t0 = Clock::now();
+        REQUIRE(test::waitChild(test::spawnJulia(animateArgs(dir, tl, sub, false), dir / (std::string(sub) + ".log"))) ==
+                0);
+        refSeconds = std::min(refSeconds, std::chrono::duration<double>(Clock::now() - t0).count());
+        if (std::string(sub) != "ref") std::filesystem::remove_all(dir / sub);
+    }
     const auto refFrames = decodedFrames(dir / "ref/v.mp4");
     REQUIRE(refFrames.size() == 12);
     const AudioStreamInfo refAudio = probeAudio(dir / "ref/v.mp4");
