@@ -78,7 +78,8 @@ class RenderTest(TempDirTest):
         self.assertTrue(np.array_equal(a, b))
 
     def test_render_releases_the_gil(self):
-        scene = julia4d.load_scene({"image": {"width": 640, "height": 360, "samples": 16}})
+        # Long enough on a fast machine to tell (640x360 took 0.05 s here, the bound below).
+        scene = julia4d.load_scene({"image": {"width": 1280, "height": 720, "samples": 16}})
         done = threading.Event()
         frames = []
 
@@ -98,7 +99,7 @@ class RenderTest(TempDirTest):
         # With the GIL held for the whole render this thread would not run until it ended.
         self.assertGreater(elapsed, 0.05, "the render was too quick to tell")
         self.assertGreater(ticks, 10)
-        self.assertEqual(frames[0].width, 640)
+        self.assertEqual(frames[0].width, 1280)
 
 
 if __name__ == "__main__":
