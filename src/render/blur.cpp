@@ -90,13 +90,14 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
     const double t = centre.depth[centre.index(x, y)];
     const float* own = centre.pixel(x, y);
     auto enc = [](float v) { return std::sqrt(std::clamp(v, 0.0f, 1.0f)); };
+    const float ownEnc[3] = {enc(own[0]), enc(own[1]), enc(own[2])};  // once, not once an offset
     for (int k = 0; k < n; ++k) {
         const int u = int(std::lround(x + offsets[k].first)), v = int(std::lround(y + offsets[k].second));
         if (u < 0 || v < 0 || u >= centre.width || v >= centre.height) return false;
         if (!(std::abs(centre.depth[centre.index(u, v)] - t) <= jump)) return false;
         const float* c = centre.pixel(u, v);
         for (int ch = 0; ch < 3; ++ch)
-            if (std::abs(enc(c[ch]) - enc(own[ch])) > float(contrast)) return false;
+            if (std::abs(enc(c[ch]) - ownEnc[ch]) > float(contrast)) return false;
         if (mean)
             for (int ch = 0; ch < 3; ++ch) mean[ch] += float(weights[k] * c[ch]);
     }
@@ -246,20 +247,33 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
               const Image* d1, const Camera& last, const ByteBuffer& spatial, std::vector<uint8_t>& marks,
               std::vector<float>& gathered, int threads, const std::atomic<bool>* cancel) {
     const int w = cam.width, h = cam.height;
-    marks.assign(size_t(w) * h, uint8_t(Refine::None));
+    // The motion's marks and both passes' edges write every pixel: no clearing before them.
+    const bool moving = blur.motion && d0 && d1;
+    if (moving)
+        marks.resize(size_t(w) * h);
+    else
+        marks.assign(size_t(w) * h, uint8_t(Refine::None));
     gathered.resize(size_t(w) * h * 3);
     const int bw = (w + BLOCK - 1) / BLOCK, bh = (h + BLOCK - 1) / BLOCK;
-    std::vector<double> reach(size_t(bw) * bh, 0.0);  // per block: motion or circle, pixels
-    std::vector<uint8_t> edges(size_t(w) * h, 0);     // per pixel: an edge the growth starts from
+    // Per frame buffers kept per calling thread (frame loops mark one frame after another): fresh
+    // ones each frame cost their pages' first touch. The tiles run on other threads, so they see
+    // them through these references, not by their names.
+    static thread_local std::vector<double> keptReach;
+    static thread_local std::vector<uint8_t> keptEdges, keptFlips;
+    std::vector<double>& reach = keptReach;    // per block: motion or circle, pixels
+    std::vector<uint8_t>& edges = keptEdges;   // per pixel: an edge the growth starts from
+    reach.assign(size_t(bw) * bh, 0.0);
+    edges.resize(size_t(w) * h);
     auto hit = [](const Image& im, size_t i) { return std::isfinite(im.depth[i]); };
     // The per-pixel marks in tiles of whole 8x8 blocks (each block's reach has one writer); the
     // growth after, which crosses tiles, in turn.
     constexpr int MARK_TILE = 64;
     static_assert(MARK_TILE % BLOCK == 0, "a tile holds whole blocks");
-    if (blur.motion && d0 && d1) {
+    if (moving) {
         // Per pixel, whether it changes between hit and miss over the three passes: the 3x3 test
         // then reads bytes.
-        std::vector<uint8_t> flips(size_t(w) * h);
+        std::vector<uint8_t>& flips = keptFlips;
+        flips.resize(size_t(w) * h);  // every pixel written below
         forTiles(w, h, threads, cancel, [&](int tx0, int ty0, int tx1, int ty1) {
             for (int y = ty0; y < ty1; ++y)
                 for (int x = tx0; x < tx1; ++x) {
@@ -268,14 +282,22 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 }
         }, MARK_TILE);
         forTiles(w, h, threads, cancel, [&](int tx0, int ty0, int tx1, int ty1) {
-        for (int y = ty0; y < ty1; ++y)
+        // A row's flips over its 3 rows (column[x - tx0 + 1] for x in [tx0 - 1, tx1]), then the 3x3
+        // test reads three of those; the tile row's ray directions at once (rowRays: ray(x, y)'s bits).
+        uint8_t column[MARK_TILE + 2];
+        alignas(64) double rx[MARK_TILE], ry[MARK_TILE], rz[MARK_TILE], rw[MARK_TILE];
+        const int cx0 = std::max(0, tx0 - 1), cx1 = std::min(w - 1, tx1);
+        for (int y = ty0; y < ty1; ++y) {
+            std::fill_n(column, MARK_TILE + 2, uint8_t(0));
+            for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1); ++v) {
+                const uint8_t* row = flips.data() + size_t(v) * size_t(w);
+                for (int u = cx0; u <= cx1; ++u) column[u - tx0 + 1] |= row[u];
+            }
+            cam.rowRays(tx0, y, tx1 - tx0, rx, ry, rz, rw);
             for (int x = tx0; x < tx1; ++x) {
                 const size_t i = centre.index(x, y);
-                bool edge = false;
-                for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1) && !edge; ++v) {
-                    const uint8_t* row = flips.data() + size_t(v) * size_t(w);
-                    for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1); ++u) edge = edge || row[u];
-                }
+                const int c = x - tx0 + 1;
+                const bool edge = (column[c - 1] | column[c] | column[c + 1]) != 0;
                 const bool moved = !sameBits(d0->depth[i], centre.depth[i]) || !sameBits(d1->depth[i], centre.depth[i]);
                 uint8_t& m = marks[i];
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
@@ -285,7 +307,8 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 double motion = 0;   // its own hit point's screen motion, pixels
                 if (hit(centre, i)) {
                     // How far the centre's hit point moves on screen over the shutter.
-                    const Vec4 p = cam.eye + double(centre.depth[i]) * cam.ray(x, y);
+                    const int k = x - tx0;
+                    const Vec4 p = cam.eye + double(centre.depth[i]) * Vec4(rx[k], ry[k], rz[k], rw[k]);
                     double ax, ay, bx, by;
                     if (projectPoint(first, p, ax, ay) && projectPoint(last, p, bx, by)) {
                         motion = std::max(length(ax - x, ay - y), length(bx - x, by - y));
@@ -310,7 +333,10 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                     m = uint8_t(Refine::Detail) | flag;
                 else if (still)
                     m = BLUR_GATHERED;
+                else
+                    m = uint8_t(Refine::None);
             }
+        }
         }, MARK_TILE);
         // A part seen at both ends of half the shutter (reach) passed at most reach / 2 from one
         // of them in between. Such a part crosses the pixel for a share of the shutter, which its
