@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 #include <vector>
 
+#include "io/image_io.h"
+
 namespace j4d::detail {
 
 namespace {
@@ -70,6 +72,17 @@ std::string exrHeaderProblem(InputFile& file) {
                 if (size < 8 || !in.u32(w) || !in.u32(h) || uint64_t(w) * h * 4 != size - 8)
                     return fmt::format("the OpenEXR preview {} does not match its size", name);
                 in.skip(size - 8);
+            } else if (type == "box2i" && (name == "dataWindow" || name == "displayWindow") && size == 16) {
+                // OpenEXR sizes its line and tile buffers from these windows when it opens the
+                // file: a 650-byte file claiming 3866628x769 took 9 s under ASan to be refused
+                // after that (found by fuzz/fuzz_image.cpp). The same cap as every image read.
+                uint32_t v[4] = {};
+                for (auto& x : v)
+                    if (!in.u32(x)) return fmt::format("the OpenEXR attribute {} ends early", name);
+                const int64_t w = int64_t(int32_t(v[2])) - int32_t(v[0]) + 1, h = int64_t(int32_t(v[3])) - int32_t(v[1]) + 1;
+                if (w <= 0 || h <= 0 || w > MAX_READ_PIXELS || h > MAX_READ_PIXELS || w * h > MAX_READ_PIXELS)
+                    return fmt::format("the OpenEXR {} is {}x{}, not an image julia4d reads (at most {} pixels)", name,
+                                       w, h, MAX_READ_PIXELS);
             } else if (type == "stringvector") {
                 for (uint64_t used = 0; used < size;) {
                     uint32_t n = 0;

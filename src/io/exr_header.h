@@ -8,7 +8,8 @@ namespace j4d::detail {
 
 /// Empty when every attribute of every header of `file` (read from its start) fits in what is
 /// left of the file, and the counts OpenEXR allocates from inside an attribute (a preview's width
-/// x height, a string vector's lengths) fit in that attribute; otherwise what is wrong, in a few
+/// x height, a string vector's lengths) fit in that attribute, and its data and display windows
+/// within MAX_READ_PIXELS (OpenEXR sizes its buffers from them); otherwise what is wrong, in a few
 /// words. OpenEXR 3.1 allocates an attribute's declared size before it reads the bytes, so a
 /// 341-byte file that claims a 2 GB string took 2 GB (found by fuzz/fuzz_image.cpp).
 std::string exrHeaderProblem(InputFile& file);
