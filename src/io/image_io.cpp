@@ -78,17 +78,36 @@ InputFile openImageFile(const std::string& path) {
     return InputFile(path, {path, 0, 0}, "", "an image file", MAX_IMAGE_FILE_BYTES);
 }
 
-/// What is wrong with an EXR's header (io/exr_header.h), with the path, before OpenImageIO's
-/// OpenEXR reads it; empty for a sound header and for other formats.
-std::string exrProblem(InputFile& file) {
-    if (lowerExt(file.path()) != ".exr") return "";
-    const std::string problem = detail::exrHeaderProblem(file);
+/// What a file's first bytes say it is, whatever its name: OpenImageIO falls back to reading a
+/// file by its content when the name's reader refuses it, so a PNG or an EXR under another
+/// name meets the same libraries (fuzz_image found a PNG named .jpg whose 1.9 GB chunk libpng
+/// allocated). Read from a fresh open, so `file`'s own reads start at its beginning.
+enum class Content { Png, Exr, Other };
+Content contentOf(const InputFile& file) {
+    InputFile head = openImageFile(file.path());
+    unsigned char b[8] = {};
+    size_t n = 0;
+    for (size_t got = 1; n < sizeof b && got > 0; n += got) got = head.read(b + n, sizeof b - n);
+    static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}, exr[4] = {0x76, 0x2f, 0x31, 0x01};
+    if (n == 8 && std::memcmp(b, png, 8) == 0) return Content::Png;
+    if (n >= 4 && std::memcmp(b, exr, 4) == 0) return Content::Exr;
+    return Content::Other;
+}
+
+/// What is wrong with an EXR's header (io/exr_header.h), or a PNG's chunk lengths
+/// (io/png_read.h), with the path, before OpenImageIO's OpenEXR or libpng reads them; empty for
+/// a sound header and for other formats.
+std::string headerProblem(InputFile& file, Content content) {
+    std::string problem;
+    if (content == Content::Exr) problem = detail::exrHeaderProblem(file);
+    if (content == Content::Png && file.size() <= uintmax_t(MAX_READ_PIXELS) * 8)
+        if (const char* why = detail::pngChunkProblem(file.readAll())) problem = why;
     return problem.empty() ? "" : file.path() + ": " + problem;
 }
 
 /// An 8-bit PNG decoded here, or nothing (another format, or a 16-bit PNG: OpenImageIO's).
-std::optional<detail::PngRgb8> readPngHere(InputFile& file, int expectW, int expectH) {
-    if (lowerExt(file.path()) != ".png" || file.size() > MAX_READ_PIXELS * 8) return std::nullopt;
+std::optional<detail::PngRgb8> readPngHere(InputFile& file, Content content, int expectW, int expectH) {
+    if (content != Content::Png || file.size() > uintmax_t(MAX_READ_PIXELS) * 8) return std::nullopt;
     detail::PngRgb8 png = detail::decodePngRgb8(file.readAll(), expectW, expectH);
     if (!png.decoded) return std::nullopt;
     return png;
@@ -97,20 +116,23 @@ std::optional<detail::PngRgb8> readPngHere(InputFile& file, int expectW, int exp
 
 LoadedImage readImage(const std::string& path) {
     InputFile file = openImageFile(path);
-    if (std::string problem = exrProblem(file); !problem.empty()) throw RuntimeError(problem);
+    if (std::string problem = headerProblem(file, contentOf(file)); !problem.empty()) throw RuntimeError(problem);
     return detail::imageModule().readImage(path);
 }
 
 std::string checkImage(const std::string& path, int width, int height) {
     InputFile file = openImageFile(path);
-    if (auto png = readPngHere(file, width, height)) return png->error;
-    if (std::string problem = exrProblem(file); !problem.empty()) return problem;
+    const Content content = contentOf(file);
+    if (auto png = readPngHere(file, content, width, height)) return png->error;
+    if (content != Content::Png)  // a 16-bit PNG's chunks were checked by readPngHere
+        if (std::string problem = headerProblem(file, content); !problem.empty()) return problem;
     return detail::imageModule().checkImage(path, width, height);
 }
 
 std::vector<uint8_t> loadRgb8(const std::string& path, int& width, int& height, int expectW, int expectH) {
     InputFile file = openImageFile(path);
-    if (auto png = readPngHere(file, expectW, expectH)) {
+    const Content content = contentOf(file);
+    if (auto png = readPngHere(file, content, expectW, expectH)) {
         if (!png->error.empty()) {
             if (png->width > 0 && expectW > 0 && png->rgb.empty() && (png->width != expectW || png->height != expectH))
                 throw RuntimeError(
@@ -121,7 +143,8 @@ std::vector<uint8_t> loadRgb8(const std::string& path, int& width, int& height, 
         height = png->height;
         return std::move(png->rgb);
     }
-    if (std::string problem = exrProblem(file); !problem.empty()) throw RuntimeError(problem);
+    if (content != Content::Png)  // a 16-bit PNG's chunks were checked by readPngHere
+        if (std::string problem = headerProblem(file, content); !problem.empty()) throw RuntimeError(problem);
     return detail::imageModule().loadRgb8(path, width, height, expectW, expectH);
 }
 

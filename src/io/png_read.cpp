@@ -6,12 +6,7 @@
 
 namespace j4d::detail {
 
-namespace {
-
-/// The first chunk whose length runs past the end of the file, if any: libpng allocates a
-/// chunk's claimed length before it reads it (a 225-byte file claiming a 1.9 GB tEXt chunk took
-/// 1.9 GB), and a chunk longer than what is left cannot be whole anyway.
-const char* chunkPastEnd(const std::string& bytes) {
+const char* pngChunkProblem(const std::string& bytes) {
     size_t at = 8;  // past the signature
     while (at + 8 <= bytes.size()) {
         const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + at);
@@ -23,12 +18,10 @@ const char* chunkPastEnd(const std::string& bytes) {
     return nullptr;  // too short for another chunk: libpng says what is missing
 }
 
-}  // namespace
-
 PngRgb8 decodePngRgb8(const std::string& bytes, int expectW, int expectH) {
     PngRgb8 out;
     if (bytes.size() >= 8 && png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) == 0) {
-        if (const char* why = chunkPastEnd(bytes)) {
+        if (const char* why = pngChunkProblem(bytes)) {
             out.decoded = true;
             out.error = why;
             return out;

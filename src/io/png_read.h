@@ -17,6 +17,11 @@ struct PngRgb8 {
     std::vector<uint8_t> rgb;  // width x height x 3 (alpha dropped, grey repeated); empty on error
 };
 
+/// Why the PNG file held in `bytes` cannot be whole, or nullptr: its first chunk whose length
+/// runs past the end of the file. libpng allocates a chunk's claimed length before it reads it
+/// (a 225-byte file claiming a 1.9 GB tEXt chunk took 1.9 GB).
+const char* pngChunkProblem(const std::string& bytes);
+
 /// Decodes the PNG file held in `bytes`. With expectW > 0, a file of another size is an error
 /// stated from its header ("it is 32x24, the frames are 64x48"), before any pixel is decoded.
 PngRgb8 decodePngRgb8(const std::string& bytes, int expectW = 0, int expectH = 0);

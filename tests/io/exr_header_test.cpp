@@ -1,4 +1,5 @@
-// An EXR whose header claims more than its file holds is refused before OpenEXR reads it.
+// An EXR or PNG whose header claims more than its file holds, or more pixels than julia4d reads,
+// is refused before OpenEXR or libpng reads it, whatever the file's name.
 
 #include <catch2/catch.hpp>
 #include <fstream>
@@ -71,4 +72,41 @@ TEST_CASE("an EXR whose data window is over the pixel cap is refused before Open
     std::ofstream(bad, std::ios::binary) << bytes;
     CHECK(checkImage(bad, 4, 3).find("dataWindow is -4x769") != std::string::npos);
     CHECK(checkImage(good, 4, 3).empty());
+}
+
+TEST_CASE("a PNG or an EXR under another name is checked as what its bytes say it is", "[io][exr][png]") {
+    // OpenImageIO reads a file by its content when the name's reader refuses it: fuzz_image found
+    // a PNG named .jpg whose tEXt chunk claims 1.9 GB, which libpng allocated.
+    test::TempDir dir("image-content");
+    const std::string png = (dir.path / "f.png").string(), exr = (dir.path / "f.exr").string();
+    writeImage(Image(4, 4), png);
+    writeImage(Image(4, 4), exr);
+    auto bytesOf = [](const std::string& path) {
+        std::ifstream in(path, std::ios::binary);
+        return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    };
+    std::string p = bytesOf(png);
+    const size_t text = p.find("tEXt");
+    REQUIRE(text != std::string::npos);
+    p[text - 4] = '\x7f', p[text - 3] = '\0', p[text - 2] = '\0', p[text - 1] = '\0';  // its length: 2 GB
+    const std::string asJpg = (dir.path / "png.jpg").string();
+    std::ofstream(asJpg, std::ios::binary) << p;
+    CHECK(checkImage(asJpg, 4, 4).find("a chunk runs past the end of the file") != std::string::npos);
+    CHECK_THROWS_WITH(readImage(asJpg), Catch::Contains("a chunk runs past the end of the file"));
+    int w = 0, h = 0;
+    CHECK_THROWS_WITH(loadRgb8(asJpg, w, h, 4, 4), Catch::Contains("a chunk runs past the end of the file"));
+
+    std::string e = bytesOf(exr);
+    const std::string key = std::string("dataWindow") + '\0' + "box2i" + '\0';
+    const size_t at = e.find(key);
+    REQUIRE(at != std::string::npos);
+    const size_t box = at + key.size() + 4;
+    e[box + 11] = '\x3b';  // xMax 3 -> 989855747: over the pixel cap
+    const std::string asTif = (dir.path / "exr.tif").string();
+    std::ofstream(asTif, std::ios::binary) << e;
+    CHECK(checkImage(asTif, 4, 4).find("the OpenEXR dataWindow is 989855748x4") != std::string::npos);
+    CHECK_THROWS_WITH(readImage(asTif), Catch::Contains("the OpenEXR dataWindow"));
+    // Named right, the same files read whole.
+    CHECK(checkImage(png, 4, 4).empty());
+    CHECK(readImage(exr).width == 4);
 }
