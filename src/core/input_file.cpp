@@ -91,6 +91,20 @@ size_t InputFile::read(void* buf, size_t n) {
     }
 }
 
+size_t InputFile::peek(void* buf, size_t n) {
+    size_t have = 0;
+    while (have < n) {
+        ssize_t got = ::pread(m_fd, static_cast<char*>(buf) + have, n - have, off_t(have));
+        if (got == 0) break;
+        if (got < 0) {
+            if (errno == EINTR) continue;
+            throw RuntimeError(m_path + ": cannot read: " + std::strerror(errno));
+        }
+        have += size_t(got);
+    }
+    return have;
+}
+
 std::string InputFile::readAll() {
     // At most the size it had when opened: a file that grows meanwhile is read as it was.
     std::string text(size_t(m_size), '\0');

@@ -42,6 +42,9 @@ class InputFile {
     size_t read(void* buf, size_t n);
     /// The whole file, at most the size it was opened with.
     std::string readAll();
+    /// Up to `n` bytes from the file's start (fewer only at its end), leaving read()'s position
+    /// where it is: what a reader sniffs before it reads.
+    size_t peek(void* buf, size_t n);
 
   private:
     std::string m_path;

@@ -53,7 +53,7 @@ struct Reader {
 std::string exrHeaderProblem(InputFile& file) {
     Reader in{file, uint64_t(file.size())};
     uint32_t magic = 0, version = 0;
-    if (!in.u32(magic) || magic != 20000630u) return "not an OpenEXR file (no magic number)";
+    if (!in.u32(magic) || magic != EXR_MAGIC) return "not an OpenEXR file (no magic number)";
     if (!in.u32(version)) return "the OpenEXR header ends early";
     const bool multipart = version & 0x1000;
     const size_t maxName = (version & 0x400) ? 255 : 31;

@@ -81,16 +81,13 @@ InputFile openImageFile(const std::string& path) {
 /// What a file's first bytes say it is, whatever its name: OpenImageIO falls back to reading a
 /// file by its content when the name's reader refuses it, so a PNG or an EXR under another
 /// name meets the same libraries (fuzz_image found a PNG named .jpg whose 1.9 GB chunk libpng
-/// allocated). Read from a fresh open, so `file`'s own reads start at its beginning.
+/// allocated).
 enum class Content { Png, Exr, Other };
-Content contentOf(const InputFile& file) {
-    InputFile head = openImageFile(file.path());
-    unsigned char b[8] = {};
-    size_t n = 0;
-    for (size_t got = 1; n < sizeof b && got > 0; n += got) got = head.read(b + n, sizeof b - n);
-    static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}, exr[4] = {0x76, 0x2f, 0x31, 0x01};
-    if (n == 8 && std::memcmp(b, png, 8) == 0) return Content::Png;
-    if (n >= 4 && std::memcmp(b, exr, 4) == 0) return Content::Exr;
+Content contentOf(InputFile& file) {
+    unsigned char head[8] = {};
+    const size_t n = file.peek(head, sizeof head);
+    if (detail::isPngSignature(head, n)) return Content::Png;
+    if (detail::isExrMagic(head, n)) return Content::Exr;
     return Content::Other;
 }
 
@@ -105,12 +102,20 @@ std::string headerProblem(InputFile& file, Content content) {
     return problem.empty() ? "" : file.path() + ": " + problem;
 }
 
-/// An 8-bit PNG decoded here, or nothing (another format, or a 16-bit PNG: OpenImageIO's).
-std::optional<detail::PngRgb8> readPngHere(InputFile& file, Content content, int expectW, int expectH) {
-    if (content != Content::Png || file.size() > uintmax_t(MAX_READ_PIXELS) * 8) return std::nullopt;
+/// A frame file taken as far as OpenImageIO: an 8-bit PNG decoded here (`png`, its chunks
+/// checked as it is decoded), else what is wrong with the file's header (`problem`, with the
+/// path; empty when OpenImageIO may read it, a 16-bit PNG among them).
+struct FrameFile {
+    std::optional<detail::PngRgb8> png;
+    std::string problem;
+};
+FrameFile openFrame(InputFile& file, int expectW, int expectH) {
+    const Content content = contentOf(file);
+    if (content != Content::Png) return {std::nullopt, headerProblem(file, content)};
+    if (file.size() > uintmax_t(MAX_READ_PIXELS) * 8) return {};
     detail::PngRgb8 png = detail::decodePngRgb8(file.readAll(), expectW, expectH);
-    if (!png.decoded) return std::nullopt;
-    return png;
+    if (!png.decoded) return {};
+    return {std::move(png), ""};
 }
 }  // namespace
 
@@ -122,17 +127,16 @@ LoadedImage readImage(const std::string& path) {
 
 std::string checkImage(const std::string& path, int width, int height) {
     InputFile file = openImageFile(path);
-    const Content content = contentOf(file);
-    if (auto png = readPngHere(file, content, width, height)) return png->error;
-    if (content != Content::Png)  // a 16-bit PNG's chunks were checked by readPngHere
-        if (std::string problem = headerProblem(file, content); !problem.empty()) return problem;
+    FrameFile frame = openFrame(file, width, height);
+    if (frame.png) return frame.png->error;
+    if (!frame.problem.empty()) return frame.problem;
     return detail::imageModule().checkImage(path, width, height);
 }
 
 std::vector<uint8_t> loadRgb8(const std::string& path, int& width, int& height, int expectW, int expectH) {
     InputFile file = openImageFile(path);
-    const Content content = contentOf(file);
-    if (auto png = readPngHere(file, content, expectW, expectH)) {
+    FrameFile frame = openFrame(file, expectW, expectH);
+    if (auto& png = frame.png) {
         if (!png->error.empty()) {
             if (png->width > 0 && expectW > 0 && png->rgb.empty() && (png->width != expectW || png->height != expectH))
                 throw RuntimeError(
@@ -143,8 +147,7 @@ std::vector<uint8_t> loadRgb8(const std::string& path, int& width, int& height, 
         height = png->height;
         return std::move(png->rgb);
     }
-    if (content != Content::Png)  // a 16-bit PNG's chunks were checked by readPngHere
-        if (std::string problem = headerProblem(file, content); !problem.empty()) throw RuntimeError(problem);
+    if (!frame.problem.empty()) throw RuntimeError(frame.problem);
     return detail::imageModule().loadRgb8(path, width, height, expectW, expectH);
 }
 

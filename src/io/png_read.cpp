@@ -6,6 +6,10 @@
 
 namespace j4d::detail {
 
+bool isPngSignature(const void* head, size_t n) {
+    return n >= 8 && png_sig_cmp(static_cast<png_const_bytep>(head), 0, 8) == 0;
+}
+
 const char* pngChunkProblem(const std::string& bytes) {
     size_t at = 8;  // past the signature
     while (at + 8 <= bytes.size()) {
@@ -20,7 +24,7 @@ const char* pngChunkProblem(const std::string& bytes) {
 
 PngRgb8 decodePngRgb8(const std::string& bytes, int expectW, int expectH) {
     PngRgb8 out;
-    if (bytes.size() >= 8 && png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) == 0) {
+    if (isPngSignature(bytes.data(), bytes.size())) {
         if (const char* why = pngChunkProblem(bytes)) {
             out.decoded = true;
             out.error = why;

@@ -4,6 +4,7 @@
 // print "libpng error: ..." on stderr before julia4d's own line (libpng's simplified API
 // keeps its messages in its result). Private to src/io.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -16,6 +17,9 @@ struct PngRgb8 {
     int width = 0, height = 0;
     std::vector<uint8_t> rgb;  // width x height x 3 (alpha dropped, grey repeated); empty on error
 };
+
+/// Whether `head` (n bytes of a file's start) is PNG's 8-byte signature.
+bool isPngSignature(const void* head, size_t n);
 
 /// Why the PNG file held in `bytes` cannot be whole, or nullptr: its first chunk whose length
 /// runs past the end of the file. libpng allocates a chunk's claimed length before it reads it
