@@ -77,8 +77,23 @@ int encodeCommand(const EncodeArgs& a) {
             CMDLINE, "pattern",
             fmt::format("{}: {} frame(s) missing between {} and {}: {}", a.pattern, missing.size(), first, last, list));
     }
+    // The frames are the user's input: one that cannot be decoded, or of another size, is exit 2
+    // at its path; a read error stays an I/O failure.
+    auto loadFrame = [&](int f, int& fw, int& fh, int expectW, int expectH) {
+        const std::string path = pattern.path(f);
+        try {
+            return loadRgb8(path, fw, fh, expectW, expectH);
+        } catch (const BadFileContent& e) {
+            std::string why = e.what();
+            if (why.rfind(path + ": ", 0) == 0)
+                why.erase(0, path.size() + 2);
+            else if (why.rfind(path + " ", 0) == 0)
+                why.erase(0, path.size() + 1);
+            throw InputError(SourceLoc{path, 0, 0}, "pattern", why);
+        }
+    };
     int w = 0, h = 0;
-    std::vector<uint8_t> rgb = loadRgb8(pattern.path(first), w, h);
+    std::vector<uint8_t> rgb = loadFrame(first, w, h, 0, 0);
     VideoOptions o = videoOptions(a.video, fps);
     o.audio = soundtrack;
     o.title = fs::path(a.output).stem().string();
@@ -92,7 +107,7 @@ int encodeCommand(const EncodeArgs& a) {
         auto t = Clock::now();
         if (f != first) {
             int fw = 0, fh = 0;
-            rgb = loadRgb8(pattern.path(f), fw, fh, w, h);
+            rgb = loadFrame(f, fw, fh, w, h);
         }
         sink.writeRgb(rgb.data());
         progress.frameDone(f, std::chrono::duration<double>(Clock::now() - t).count());

@@ -40,6 +40,14 @@ class RuntimeError : public std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+/// A file whose bytes are not what it is read as (a damaged image, a frame of another size): a
+/// RuntimeError where julia4d wrote the file (resume renders such a frame again), and bad input
+/// where the user gave it (encode's frames: cli/encode.cpp).
+class BadFileContent : public RuntimeError {
+  public:
+    using RuntimeError::RuntimeError;
+};
+
 /// Thrown when SIGINT/SIGTERM asked the run to stop; main() exits with status 130.
 class Interrupted : public std::runtime_error {
   public:

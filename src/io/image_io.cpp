@@ -121,7 +121,7 @@ FrameFile openFrame(InputFile& file, int expectW, int expectH) {
 
 LoadedImage readImage(const std::string& path) {
     InputFile file = openImageFile(path);
-    if (std::string problem = headerProblem(file, contentOf(file)); !problem.empty()) throw RuntimeError(problem);
+    if (std::string problem = headerProblem(file, contentOf(file)); !problem.empty()) throw BadFileContent(problem);
     return detail::imageModule().readImage(path);
 }
 
@@ -139,15 +139,15 @@ std::vector<uint8_t> loadRgb8(const std::string& path, int& width, int& height, 
     if (auto& png = frame.png) {
         if (!png->error.empty()) {
             if (png->width > 0 && expectW > 0 && png->rgb.empty() && (png->width != expectW || png->height != expectH))
-                throw RuntimeError(
+                throw BadFileContent(
                     fmt::format("{} is {}x{}, the other frames {}x{}", path, png->width, png->height, expectW, expectH));
-            throw RuntimeError(path + ": cannot read the image: " + png->error);
+            throw BadFileContent(path + ": cannot read the image: " + png->error);
         }
         width = png->width;
         height = png->height;
         return std::move(png->rgb);
     }
-    if (!frame.problem.empty()) throw RuntimeError(frame.problem);
+    if (!frame.problem.empty()) throw BadFileContent(frame.problem);
     return detail::imageModule().loadRgb8(path, width, height, expectW, expectH);
 }
 

@@ -61,8 +61,9 @@ void syncFile(const std::string& file, const std::string& what);
 std::string checkImage(const std::string& path, int width, int height);
 
 /// 8-bit sRGB RGB pixels of an image file (PNG/TIFF/JPEG as stored, EXR converted from
-/// linear). Throws RuntimeError if it cannot be read, or if its size is not expectW x expectH
-/// (when those are positive) - checked on the header, before any pixel is read.
+/// linear). Throws BadFileContent if it cannot be decoded, or if its size is not expectW x
+/// expectH (when those are positive) - checked on the header, before any pixel is read; a
+/// RuntimeError if it cannot be read at all.
 std::vector<uint8_t> loadRgb8(const std::string& path, int& width, int& height, int expectW = 0, int expectH = 0);
 
 /// The largest image readImage() reads (pixels), so no header makes it allocate without bound.

@@ -462,9 +462,20 @@ TEST_CASE("a damaged frame read back gives one line of julia4d's and no libpng m
     CHECK(lineCount(r.output) == 1);
     CHECK(test::readText(dir / "f_001.png") == whole);  // rendered again, the same bytes
     test::writeText(dir / "f_001.png", whole.substr(0, 300));
+    // To encode, the frames are the user's input: a damaged one is bad input, exit 2 at its path.
     r = runJulia("encode " + dir / "f_%03d.png" + " -q -o " + dir / "e.mp4");
-    CHECK(r.status == 1);
+    CHECK(r.status == 2);
     CHECK(lineCount(r.output) == 1);
-    CHECK(r.output.rfind("julia4d: error: " + dir / "f_001.png: cannot read the image: ", 0) == 0);
+    CHECK(r.output.rfind(dir / "f_001.png: error: pattern: cannot read the image: ", 0) == 0);
+    CHECK_FALSE(fs::exists(dir / "e.mp4"));
+    // So is a frame of another size, found from its header.
+    test::writeText(dir / "f_001.png", whole);
+    test::writeText(dir / "s.yaml", "fractal: {max_iterations: 6}\nmarch: {z_resolution: 64}\nimage: {width: 32, height: 18}\n");
+    REQUIRE(runJulia("render " + dir / "s.yaml" + " -o " + dir / "f_002.png").status == 0);
+    r = runJulia("encode " + dir / "f_%03d.png" + " -q -o " + dir / "e.mp4");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK(lineCount(r.output) == 1);
+    CHECK(r.output.find(dir / "f_002.png: error: pattern: is 32x18, the other frames ") == 0);
     CHECK_FALSE(fs::exists(dir / "e.mp4"));
 }
