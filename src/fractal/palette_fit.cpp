@@ -100,32 +100,8 @@ double QuantileMap::operator()(double v) const {
 }
 
 double paletteValue(const FractalParams& f, Coloring coloring, const Vec4& trapPoint, const Vec4& p) {
-    return withAlgebra(f.algebra, [&](auto alg) {
-        using A = decltype(alg);
-        Q4<double> q = toQ(p), mu = toQ(f.mu);
-        if (coloring == Coloring::Potential) {
-            double dr = 1, r2 = norm2(q);
-            for (int k = 1; k <= f.maxIterations + 12 && r2 <= DE_RADIUS2; ++k) {
-                dr *= 2 * A::NORM_MUL_BOUND * std::sqrt(r2);
-                q = A::sqr(q) + mu;
-                r2 = norm2(q);
-            }
-            const double r = std::sqrt(r2);
-            return std::log10(std::max(r > 1 ? r * std::log(r) / dr : 0.0, 1e-12));
-        }
-        const Q4<double> trap = toQ(trapPoint);
-        auto dist = [&](const Q4<double>& a) {
-            Q4<double> d{a.r - trap.r, a.i - trap.i, a.j - trap.j, a.k - trap.k};
-            return std::sqrt(norm2(d));
-        };
-        double best = dist(q), b2 = f.bailout * f.bailout;
-        for (int k = 1; k <= f.maxIterations; ++k) {
-            q = A::sqr(q) + mu;
-            if (norm2(q) > b2) break;
-            best = std::min(best, dist(q));
-        }
-        return best;
-    });
+    if (coloring == Coloring::Potential) return std::log10(std::max(potentialDistance(f, p), 1e-12));
+    return trapDistance(f, trapPoint, p);
 }
 
 namespace {

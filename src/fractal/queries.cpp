@@ -1,5 +1,6 @@
 #include "fractal/queries.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -44,6 +45,47 @@ double smoothPotential(const FractalParams& f, const Vec4& p, uint64_t* iteratio
     return counted(iterations, [&](uint64_t& it) {
         return withAlgebra(f.algebra,
                            [&](auto alg) { return smoothPotential<decltype(alg)>(toQ(p), juliaConst(f), it); });
+    });
+}
+
+double potentialDistance(const FractalParams& f, const Vec4& p, uint64_t* iterations) {
+    return counted(iterations, [&](uint64_t& it) {
+        return withAlgebra(f.algebra, [&](auto alg) {
+            using A = decltype(alg);
+            Q4<double> q = toQ(p);
+            const Q4<double> mu = toQ(f.mu);
+            double dr = 1, r2 = norm2(q);
+            for (int k = 1; k <= f.maxIterations + 12 && r2 <= DE_RADIUS2; ++k) {
+                dr *= 2 * A::NORM_MUL_BOUND * std::sqrt(r2);
+                q = A::sqr(q) + mu;
+                r2 = norm2(q);
+                ++it;
+            }
+            const double r = std::sqrt(r2);
+            return r > 1 ? r * std::log(r) / dr : 0.0;
+        });
+    });
+}
+
+double trapDistance(const FractalParams& f, const Vec4& trapPoint, const Vec4& p, uint64_t* iterations) {
+    return counted(iterations, [&](uint64_t& it) {
+        return withAlgebra(f.algebra, [&](auto alg) {
+            using A = decltype(alg);
+            Q4<double> q = toQ(p);
+            const Q4<double> mu = toQ(f.mu), trap = toQ(trapPoint);
+            auto dist = [&](const Q4<double>& a) {
+                Q4<double> d{a.r - trap.r, a.i - trap.i, a.j - trap.j, a.k - trap.k};
+                return std::sqrt(norm2(d));
+            };
+            double best = dist(q), b2 = f.bailout * f.bailout;
+            for (int k = 1; k <= f.maxIterations; ++k) {
+                q = A::sqr(q) + mu;
+                ++it;
+                if (norm2(q) > b2) break;
+                best = std::min(best, dist(q));
+            }
+            return best;
+        });
     });
 }
 

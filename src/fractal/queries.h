@@ -34,6 +34,13 @@ double fieldPotential(const FractalParams& f, const Vec4& p, uint64_t* iteration
 /// The smooth potential G = 2^-m ln|q_m|, iterated past the bailout (fractal/julia.h); 0 inside.
 double smoothPotential(const FractalParams& f, const Vec4& p, uint64_t* iterations = nullptr);
 
+/// The colourings' measures (shading.coloring), adding their applications of f to `iterations`:
+/// the potential's Newton distance from p to the limit set J, G / |grad G| = |q_m| ln|q_m| /
+/// |q'_m|, with the orbit followed past n to |q|^2 = DE_RADIUS2 (at most n + 12 steps; 0 where
+/// |q_m| <= 1); and the orbit's closest approach to `trap` over q_0 .. q_n, until it escapes.
+double potentialDistance(const FractalParams& f, const Vec4& p, uint64_t* iterations = nullptr);
+double trapDistance(const FractalParams& f, const Vec4& trap, const Vec4& p, uint64_t* iterations = nullptr);
+
 /// Radius of a sphere about the origin that contains the whole n-iteration set: every inside
 /// point has |q_1| <= bailout, and |q^2| >= m |q|^2 (m = SQR_NORM_MIN), so
 /// |q_0| <= sqrt((bailout + |mu|) / m).

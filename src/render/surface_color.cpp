@@ -82,43 +82,13 @@ Vec3 albedoAt(const Scene& scene, const Vec4& p, uint64_t& iters) {
         case Coloring::W:
             return paletteColor(sh.palette, p.w);
         case Coloring::Potential: {
-            // The potential's Newton distance from the hit to the limit set J, G / |grad G| =
-            // |q_m| ln|q_m| / |q'_m|, with the orbit followed past n to |q| = 1e4 (log scale):
-            // thin tips and creases lie close to J, round bulbs far from it.
-            double d = withAlgebra(f.algebra, [&](auto alg) {
-                using A = decltype(alg);
-                Q4<double> q = toQ(p), mu = toQ(f.mu);
-                double dr = 1, r2 = norm2(q);
-                for (int k = 1; k <= f.maxIterations + 12 && r2 <= DE_RADIUS2; ++k) {
-                    dr *= 2 * A::NORM_MUL_BOUND * std::sqrt(r2);
-                    q = A::sqr(q) + mu;
-                    r2 = norm2(q);
-                    ++iters;
-                }
-                double r = std::sqrt(r2);
-                return r > 1 ? r * std::log(r) / dr : 0.0;
-            });
+            // The Newton distance to J (log scale): thin tips and creases lie close, round bulbs far.
+            const double d = potentialDistance(f, p, &iters);
             const auto fit = scenePaletteFit(scene);
             return orbitColor(sh, d, fit ? &fit->surface : nullptr);
         }
         case Coloring::OrbitTrap: {
-            // The orbit's closest approach to the trap point, over q_0 .. q_n (until it escapes).
-            double m = withAlgebra(f.algebra, [&](auto alg) {
-                using A = decltype(alg);
-                Q4<double> q = toQ(p), mu = toQ(f.mu), trap = toQ(sh.trap);
-                auto dist = [&](const Q4<double>& a) {
-                    Q4<double> d{a.r - trap.r, a.i - trap.i, a.j - trap.j, a.k - trap.k};
-                    return std::sqrt(norm2(d));
-                };
-                double best = dist(q), b2 = f.bailout * f.bailout;
-                for (int k = 1; k <= f.maxIterations; ++k) {
-                    q = A::sqr(q) + mu;
-                    ++iters;
-                    if (norm2(q) > b2) break;
-                    best = std::min(best, dist(q));
-                }
-                return best;
-            });
+            const double m = trapDistance(f, sh.trap, p, &iters);
             const auto fit = scenePaletteFit(scene);
             return orbitColor(sh, m, fit ? &fit->surface : nullptr);
         }
