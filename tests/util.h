@@ -68,20 +68,6 @@ struct RunResult {
     std::string output;  // stdout and stderr together
 };
 
-/// Runs `julia4d ARGS` through the shell, capturing output.
-inline RunResult runJulia(const std::string& args) {
-    std::string cmd = std::string(J4D_BINARY) + " " + args + " 2>&1";
-    RunResult r;
-    FILE* p = ::popen(cmd.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-    int st = ::pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    return r;
-}
-
 /// Runs a shell command line as it is (no julia4d prefix), capturing output.
 inline RunResult runShell(const std::string& cmd) {
     RunResult r;
@@ -93,6 +79,11 @@ inline RunResult runShell(const std::string& cmd) {
     int st = ::pclose(p);
     r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
     return r;
+}
+
+/// Runs `julia4d ARGS` through the shell, capturing output.
+inline RunResult runJulia(const std::string& args) {
+    return runShell(std::string(J4D_BINARY) + " " + args);
 }
 
 /// Starts `julia4d ARGS...` as a child process (output to `log`); returns its pid.
