@@ -45,8 +45,11 @@ static std::string cliMessage(const CLI::ParseError& e) {
         m = g[1].str() + ": expected a number in its range, got \"" + g[2].str() + "\"";
     else if (std::regex_match(m, g, required))
         m = g[1].str() + ": is required";
-    else if (std::regex_match(m, g, unexpected))
-        m = g[1].str() + ": not expected here (see --help)";
+    else if (std::regex_match(m, g, unexpected)) {
+        // CLI11 lists the extras last first ("2 --bar 1 --foo"): name the first one given.
+        const std::string extras = g[1].str();
+        m = extras.substr(extras.find_last_of(' ') + 1) + ": not expected here (see --help)";
+    }
     else if (m == "A subcommand is required")
         m = "command: expected one of render animate mesh validate sample sheet encode probe keys bench";
     return "command line: error: " + m;

@@ -211,6 +211,8 @@ TEST_CASE("command-line errors: one shape and exit 2 and nothing created", "[cli
         {"render " + scene + " --pixel 1,1, -o " + out + "/a.png", "--pixel: expected x,y"},
         {"render " + scene, "--output: is required"},
         {"render " + scene + " -o " + out + "/a.png --bogus", "--bogus: not expected"},
+        // the first extra named, as it was given, not CLI11's list of them last first
+        {"animate " + tl + " -o " + out + "/a.mp4 --width 640 --height 360", "--width: not expected here (see --help)\n"},
     };
     for (const auto& c : cases) {
         INFO(c.args);
