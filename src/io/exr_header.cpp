@@ -48,6 +48,22 @@ struct Reader {
     }
 };
 
+/// The bytes OpenEXR 3.1 reads for a value of a known fixed-size type, whatever the attribute's
+/// declared size says (TypedAttribute::readValueFrom reads the type's own fields); 0 for the
+/// types it reads by the declared size (string, stringvector, floatvector, preview, idmanifest,
+/// and unknown types kept opaque) and for chlist, whose list ends with an empty name.
+uint32_t fixedValueBytes(const std::string& type) {
+    static const std::pair<const char*, uint32_t> FIXED[] = {
+        {"box2i", 16}, {"box2f", 16}, {"compression", 1}, {"lineOrder", 1}, {"envmap", 1}, {"deepImageState", 1},
+        {"int", 4}, {"float", 4}, {"double", 8}, {"rational", 8}, {"timecode", 8}, {"keycode", 28},
+        {"chromaticities", 32}, {"tiledesc", 9}, {"v2i", 8}, {"v2f", 8}, {"v2d", 16}, {"v3i", 12}, {"v3f", 12},
+        {"v3d", 24}, {"m33f", 36}, {"m33d", 72}, {"m44f", 64}, {"m44d", 128},
+    };
+    for (const auto& [name, bytes] : FIXED)
+        if (type == name) return bytes;
+    return 0;
+}
+
 }  // namespace
 
 std::string exrHeaderProblem(InputFile& file) {
@@ -67,7 +83,24 @@ std::string exrHeaderProblem(InputFile& file) {
             if (size > in.left)
                 return fmt::format("the OpenEXR attribute {} claims {} bytes, {} are left in the file", name, size,
                                    in.left);
-            if (type == "preview") {
+            // OpenEXR goes on where its reader of the type stops, not where the declared size
+            // ends: where the two differ, its next attribute is not ours, and a size it then reads
+            // from the middle of a value is allocated unchecked (a 757-byte file whose chlist
+            // claimed 91 bytes led it to a 242 MB attribute: found by fuzz/fuzz_image.cpp).
+            if (const uint32_t fixed = fixedValueBytes(type); fixed != 0 && size != fixed)
+                return fmt::format("the OpenEXR attribute {} is {} bytes, its type {} is {}", name, size, type, fixed);
+            if (type == "chlist") {
+                uint64_t used = 0;
+                for (std::string channel;;) {
+                    if (!in.name(channel, 255)) return fmt::format("the OpenEXR channel list {} ends early", name);
+                    used += channel.size() + 1;
+                    if (channel.empty()) break;
+                    if (!in.skip(16)) return fmt::format("the OpenEXR channel list {} ends early", name);
+                    used += 16;
+                }
+                if (used != size)
+                    return fmt::format("the OpenEXR channel list {} is {} bytes, its attribute says {}", name, used, size);
+            } else if (type == "preview") {
                 uint32_t w = 0, h = 0;
                 if (size < 8 || !in.u32(w) || !in.u32(h) || uint64_t(w) * h * 4 != size - 8)
                     return fmt::format("the OpenEXR preview {} does not match its size", name);

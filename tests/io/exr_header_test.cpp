@@ -74,6 +74,41 @@ TEST_CASE("an EXR whose data window is over the pixel cap is refused before Open
     CHECK(checkImage(good, 4, 3).empty());
 }
 
+TEST_CASE("an EXR attribute whose size is not what OpenEXR reads for its type is refused", "[io][exr]") {
+    // OpenEXR reads a channel list up to its empty name and a fixed-size value by its type, not
+    // by the declared size, and goes on from there: a size that disagrees puts its next
+    // attribute somewhere else than the check saw (fuzz_image: a 757-byte file led it to a 242 MB
+    // attribute).
+    test::TempDir dir("exr-sizes");
+    const std::string good = (dir.path / "good.exr").string(), bad = (dir.path / "bad.exr").string();
+    writeImage(Image(4, 3), good);
+    REQUIRE(checkImage(good, 4, 3).empty());
+    std::ifstream in(good, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    auto withSize = [&](const std::string& nameAndType, int delta) {
+        std::string b = bytes;
+        const size_t at = b.find(nameAndType);
+        REQUIRE(at != std::string::npos);
+        const size_t field = at + nameAndType.size();
+        uint32_t v = 0;
+        for (int k = 0; k < 4; ++k) v |= uint32_t(uint8_t(b[field + k])) << (8 * k);
+        v = uint32_t(int64_t(v) + delta);
+        for (int k = 0; k < 4; ++k) b[field + k] = char((v >> (8 * k)) & 0xff);
+        std::ofstream(bad, std::ios::binary) << b;
+    };
+    withSize(std::string("channels") + '\0' + "chlist" + '\0', -8);
+    std::string problem = checkImage(bad, 4, 3);
+    INFO(problem);
+    CHECK(problem.find("bad.exr: the OpenEXR channel list channels is ") != std::string::npos);
+    int w = 0, h = 0;
+    CHECK_THROWS_AS(loadRgb8(bad, w, h, 4, 3), RuntimeError);
+    withSize(std::string("dataWindow") + '\0' + "box2i" + '\0', 4);
+    problem = checkImage(bad, 4, 3);
+    CHECK(problem.find("bad.exr: the OpenEXR attribute dataWindow is 20 bytes, its type box2i is 16") !=
+          std::string::npos);
+    CHECK(checkImage(good, 4, 3).empty());
+}
+
 TEST_CASE("a PNG or an EXR under another name is checked as what its bytes say it is", "[io][exr][png]") {
     // OpenImageIO reads a file by its content when the name's reader refuses it: fuzz_image found
     // a PNG named .jpg whose tEXt chunk claims 1.9 GB, which libpng allocated.
