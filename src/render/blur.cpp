@@ -83,23 +83,43 @@ double surfaceJump(const Camera& cam, double t, double pixels) {
 }
 
 /// Whether the centre image at (x, y) + each of the n offsets is on pixel (x, y)'s surface (its
-/// depth within `jump`; misses fail) and within `contrast` of it in every gamma-2 channel. With
-/// `mean`, adds weights[k] times the colour at offset k to it.
+/// depth within `jump`; misses fail) and within `contrast` of it in every gamma-2 channel, read at
+/// the nearest pixel. With `mean`, adds weights[k] times the colour at offset k to it: the
+/// nearest pixel's, or with `bilinear` the 4 pixels' around the offset where all are on the
+/// surface.
 bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* offsets, int n, double jump,
-            double contrast, const double* weights = nullptr, float* mean = nullptr) {
+            double contrast, const double* weights = nullptr, float* mean = nullptr, bool bilinear = false) {
     const double t = centre.depth[centre.index(x, y)];
     const float* own = centre.pixel(x, y);
     auto enc = [](float v) { return std::sqrt(std::clamp(v, 0.0f, 1.0f)); };
+    auto onSurface = [&](int u, int v) {
+        return u >= 0 && v >= 0 && u < centre.width && v < centre.height &&
+               std::abs(centre.depth[centre.index(u, v)] - t) <= jump;  // NaN-safe
+    };
     const float ownEnc[3] = {enc(own[0]), enc(own[1]), enc(own[2])};  // once, not once an offset
     for (int k = 0; k < n; ++k) {
         const int u = int(std::lround(x + offsets[k].first)), v = int(std::lround(y + offsets[k].second));
-        if (u < 0 || v < 0 || u >= centre.width || v >= centre.height) return false;
-        if (!(std::abs(centre.depth[centre.index(u, v)] - t) <= jump)) return false;
+        if (!onSurface(u, v)) return false;
         const float* c = centre.pixel(u, v);
         for (int ch = 0; ch < 3; ++ch)
             if (std::abs(enc(c[ch]) - ownEnc[ch]) > float(contrast)) return false;
-        if (mean)
+    }
+    // The mean only once all are even: a pixel that fails reads no more than its test.
+    for (int k = 0; mean && k < n; ++k) {
+        const double fx = x + offsets[k].first, fy = y + offsets[k].second;
+        const int u0 = int(std::floor(fx)), v0 = int(std::floor(fy));
+        if (bilinear && onSurface(u0, v0) && onSurface(u0 + 1, v0) && onSurface(u0, v0 + 1) &&
+            onSurface(u0 + 1, v0 + 1)) {
+            const double ax = fx - u0, ay = fy - v0;
+            const float *c00 = centre.pixel(u0, v0), *c10 = centre.pixel(u0 + 1, v0);
+            const float *c01 = centre.pixel(u0, v0 + 1), *c11 = centre.pixel(u0 + 1, v0 + 1);
+            for (int ch = 0; ch < 3; ++ch)
+                mean[ch] += float(weights[k] * ((1 - ay) * ((1 - ax) * c00[ch] + ax * c10[ch]) +
+                                                ay * ((1 - ax) * c01[ch] + ax * c11[ch])));
+        } else {
+            const float* c = centre.pixel(int(std::lround(fx)), int(std::lround(fy)));
             for (int ch = 0; ch < 3; ++ch) mean[ch] += float(weights[k] * c[ch]);
+        }
     }
     return true;
 }
@@ -136,17 +156,19 @@ Path evenPath(const Image& centre, const Image& d0, const Image& d1, const Camer
 
 /// Whether pixel (x, y), a hit blurred by the lens over a circle of `coc` pixels, sees about
 /// the centre image over that circle: its lens rays meet its surface within it, so where the
-/// centre image there (the rim, 8 points) is on its surface and even (evenAt), their mean is
-/// that image's mean over the disc, written to mean[0 .. 3) (linear RGB): half the pixel itself,
-/// half the rim (a disc's mean, exact for a quadratic image).
+/// centre image there (a ring of 8 points at 3/4 of its radius) is on its surface and even
+/// (evenAt), their mean is that image's mean over the disc, written to mean[0 .. 3) (linear RGB):
+/// a ninth each to the pixel itself and the ring's points, read bilinearly (a disc's mean, exact
+/// for a quadratic image: 8/9 (3/4)^2 = 1/2; half the pixel and a rim at the circle gave a thin
+/// crease through the pixel half its weight).
 bool evenDisc(const Image& centre, const Camera& cam, int x, int y, double coc, float* mean) {
-    const double d = coc * std::sqrt(0.5);
-    const std::pair<double, double> rim[8] = {{coc, 0}, {-coc, 0}, {0, coc}, {0, -coc}, {d, d}, {-d, d}, {d, -d}, {-d, -d}};
-    const double weights[8] = {0.0625, 0.0625, 0.0625, 0.0625, 0.0625, 0.0625, 0.0625, 0.0625};
+    const double r = 0.75 * coc, d = r * std::sqrt(0.5);
+    const std::pair<double, double> ring[8] = {{r, 0}, {-r, 0}, {0, r}, {0, -r}, {d, d}, {-d, d}, {d, -d}, {-d, -d}};
+    const double weights[8] = {1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9};
     const float* own = centre.pixel(x, y);
-    for (int ch = 0; ch < 3; ++ch) mean[ch] = 0.5f * own[ch];
-    return evenAt(centre, x, y, rim, 8, surfaceJump(cam, centre.depth[centre.index(x, y)], coc), BLUR_DISC_CONTRAST,
-                  weights, mean);
+    for (int ch = 0; ch < 3; ++ch) mean[ch] = float(1.0 / 9) * own[ch];
+    return evenAt(centre, x, y, ring, 8, surfaceJump(cam, centre.depth[centre.index(x, y)], coc), BLUR_DISC_CONTRAST,
+                  weights, mean, true);
 }
 
 }  // namespace

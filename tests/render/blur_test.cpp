@@ -248,8 +248,9 @@ TEST_CASE("depth of field: an edge out of focus spreads by the thin lens's circl
 TEST_CASE("depth of field: a pixel over an even circle takes the centre image's mean over it", "[blur][lens]") {
     // The ball's lit face out of focus (circles of some 3-4 px): away from its silhouette (whose
     // growth brings samples) the shading is smooth, so the centre image over each pixel's circle
-    // is on its surface and even, and the pixel is that image's mean over the circle: half the
-    // pixel itself, half its 8 rim points (render/blur.cpp: evenDisc), not its centre.
+    // is on its surface and even, and the pixel is that image's mean over the circle: a ninth
+    // each to the pixel itself and 8 points at 3/4 of the circle's radius, read bilinearly
+    // (render/blur.cpp: evenDisc), not its centre.
     Scene s = ball();
     s.camera.aperture = 0.08;
     s.camera.focusDistance = 1.2;  // in front of the face (its front point at depth 2)
@@ -274,20 +275,29 @@ TEST_CASE("depth of field: a pixel over an even circle takes the centre image's 
                 for (int u = x - g; inside && u <= x + g; ++u) inside = std::isfinite(centre.depth[centre.index(u, v)]);
             if (!inside) continue;
             ++far;
-            const double d = coc * std::sqrt(0.5);
-            const double rim[8][2] = {{coc, 0}, {-coc, 0}, {0, coc}, {0, -coc}, {d, d}, {-d, d}, {d, -d}, {-d, -d}};
+            const double r = 0.75 * coc, d = r * std::sqrt(0.5);
+            const double ring[8][2] = {{r, 0}, {-r, 0}, {0, r}, {0, -r}, {d, d}, {-d, d}, {d, -d}, {-d, -d}};
             const float* own = centre.pixel(x, y);
-            // Even: the rim on the pixel's surface (its depth within BLUR_DEPTH_FOOTPRINTS footprints
-            // a pixel of the circle) and within 0.1 of its colour in gamma 2 (the rule's is wider).
+            // Even: the ring (its nearest pixels and the 4 around each point) on the pixel's surface
+            // (its depth within BLUR_DEPTH_FOOTPRINTS footprints a pixel of the circle) and its
+            // nearest pixels within 0.1 of its colour in gamma 2 (the rule's is wider).
             const double jump = BLUR_DEPTH_FOOTPRINTS * t * 2.0 * cam.tanHalfFov / cam.height * std::max(1.0, coc);
+            auto near = [&](int u, int v) { return std::abs(centre.depth[centre.index(u, v)] - t) <= 0.5 * jump; };
             bool even = true;
-            double mean[3] = {0.5 * own[0], 0.5 * own[1], 0.5 * own[2]};
-            for (const auto& o : rim) {
-                const int u = int(std::lround(x + o[0])), v = int(std::lround(y + o[1]));
-                even = even && std::abs(centre.depth[centre.index(u, v)] - t) <= 0.5 * jump;
+            double mean[3] = {own[0] / 9.0, own[1] / 9.0, own[2] / 9.0};
+            for (const auto& o : ring) {
+                const double fx = x + o[0], fy = y + o[1];
+                const int u = int(std::lround(fx)), v = int(std::lround(fy));
+                const int u0 = int(std::floor(fx)), v0 = int(std::floor(fy));
+                even =
+                    even && near(u, v) && near(u0, v0) && near(u0 + 1, v0) && near(u0, v0 + 1) && near(u0 + 1, v0 + 1);
+                const double ax = fx - u0, ay = fy - v0;
                 const float* c = centre.pixel(u, v);
+                auto at = [&](int du, int dv, int ch) { return double(centre.pixel(u0 + du, v0 + dv)[ch]); };
                 for (int ch = 0; ch < 3; ++ch) {
-                    mean[ch] += c[ch] / 16.0;
+                    const double b = (1 - ay) * ((1 - ax) * at(0, 0, ch) + ax * at(1, 0, ch)) +
+                                     ay * ((1 - ax) * at(0, 1, ch) + ax * at(1, 1, ch));
+                    mean[ch] += b / 9.0;
                     even = even && std::abs(std::sqrt(std::clamp(c[ch], 0.0f, 1.0f)) -
                                             std::sqrt(std::clamp(own[ch], 0.0f, 1.0f))) <= 0.1f;
                 }
