@@ -159,8 +159,7 @@ Path evenPath(const Image& centre, const Image& d0, const Image& d1, const Camer
 /// centre image there (a ring of 8 points at 3/4 of its radius) is on its surface and even
 /// (evenAt), their mean is that image's mean over the disc, written to mean[0 .. 3) (linear RGB):
 /// a ninth each to the pixel itself and the ring's points, read bilinearly (a disc's mean, exact
-/// for a quadratic image: 8/9 (3/4)^2 = 1/2; half the pixel and a rim at the circle gave a thin
-/// crease through the pixel half its weight).
+/// for a quadratic image: 8/9 (3/4)^2 = 1/2, with little weight on a thin crease through the pixel).
 bool evenDisc(const Image& centre, const Camera& cam, int x, int y, double coc, float* mean) {
     const double r = 0.75 * coc, d = r * std::sqrt(0.5);
     const std::pair<double, double> ring[8] = {{r, 0}, {-r, 0}, {0, r}, {0, -r}, {d, d}, {-d, d}, {d, -d}, {-d, -d}};
