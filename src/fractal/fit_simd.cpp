@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "fractal/fit_simd.h"
 #include "fractal/julia.h"  // DE_RADIUS2
@@ -60,44 +61,86 @@ HWY_INLINE void escapesC(DD d, Q4<V>* q, const Q4<V>& mu, V b2, int n, M* escape
     }
 }
 
-/// Stores the lanes of `escaped` below `lanes` as inside flags: 1 where not escaped.
+/// Byte l of INSIDE_BYTES[b] is 1 where bit l of b is 0: eight lanes' escape bits as their inside
+/// flags, written with one store.
+struct InsideBytes {
+    uint64_t v[256];
+    constexpr InsideBytes() : v() {
+        for (int b = 0; b < 256; ++b)
+            for (int l = 0; l < 8; ++l)
+                if (!((b >> l) & 1)) v[b] |= uint64_t(1) << (8 * l);
+    }
+};
+constexpr InsideBytes INSIDE_BYTES;
+
+/// Stores the lanes of `escaped` below `lanes` as inside flags: 1 where not escaped. `inside`
+/// has room for a whole packet's flags (eight bytes) whatever `lanes` is.
 HWY_INLINE void storeInside(DD d, M escaped, uint8_t* inside, size_t lanes) {
-    alignas(64) double out[8];
-    hn::Store(hn::IfThenElseZero(escaped, hn::Set(d, 1.0)), d, out);
-    for (size_t l = 0; l < lanes; ++l) inside[l] = out[l] == 0;
+    uint8_t bits[8] = {};
+    hn::StoreMaskBits(d, escaped, bits);  // at most 8 lanes of doubles: one byte
+    const uint64_t flags = INSIDE_BYTES.v[bits[0]];
+    if (lanes == 8) std::memcpy(inside, &flags, 8);
+    else std::memcpy(inside, &flags, lanes);
 }
 
 constexpr int CHAINS = 2;  // packets in flight (ScanT, BisectT)
 
+/// The scan's samples, every line's in turn, as one stream: each line's starting points are made
+/// a packet at a time (the same operations as before, one line a packet) into a buffer, and the
+/// buffer's points are iterated CHAINS packets at a time whatever lines they belong to, so no
+/// packet idles past a line's last sample. A sample's membership goes to inside[its stream
+/// index], which is l.first + s - 1 (the lines' samples are consecutive).
 template <class A>
 void ScanT(const FractalParams& f, const std::vector<LineScan>& lines, double step, uint8_t* inside) {
     const DD d;
-    const int N = int(hn::Lanes(d));
+    constexpr size_t MAXN = 8;  // doubles in the widest vector
+    const size_t N = hn::Lanes(d), G = CHAINS * N;
     const Q4<V> mu = muOf(d, f);
     const V b2 = hn::Set(d, f.bailout * f.bailout), stepV = hn::Set(d, step);
-    alignas(64) double iota[8];
-    for (size_t l = 0; l < 8; ++l) iota[l] = double(l);
+    alignas(64) double iota[MAXN];
+    for (size_t l = 0; l < MAXN; ++l) iota[l] = double(l);
     const V lane = hn::Load(d, iota);
+    constexpr size_t CAP = 512;                            // points kept before they are iterated
+    alignas(64) double px[CAP + MAXN], py[CAP + MAXN], pz[CAP + MAXN], pw[CAP + MAXN];
+    uint8_t flags[CHAINS * MAXN + 8];
+    size_t filled = 0, base = lines.empty() ? 0 : lines.front().first;  // base: the stream index of px[0]
+    // Iterates the buffer's points [0, count) in groups of CHAINS packets; lanes past count idle.
+    auto run = [&](size_t count) {
+        for (size_t i0 = 0; i0 < count; i0 += G) {
+            Q4<V> q[CHAINS];
+            M esc[CHAINS];
+            for (int c = 0; c < CHAINS; ++c) {
+                const size_t i = i0 + size_t(c) * N;
+                q[c] = {hn::Load(d, px + i), hn::Load(d, py + i), hn::Load(d, pz + i), hn::Load(d, pw + i)};
+                esc[c] = pastEnd(d, i >= count ? 0 : std::min(count - i, N));
+            }
+            escapesC<A, CHAINS>(d, q, mu, b2, f.maxIterations, esc);
+            for (int c = 0; c < CHAINS; ++c) storeInside(d, esc[c], flags + size_t(c) * N, N);
+            std::memcpy(inside + base + i0, flags, std::min(G, count - i0));
+        }
+    };
     for (const LineScan& l : lines) {
         const V h = hn::Set(d, l.h);
         const Q4<V> o{hn::Set(d, l.o.x), hn::Set(d, l.o.y), hn::Set(d, l.o.z), hn::Set(d, l.o.w)},
             dir{hn::Set(d, l.d.x), hn::Set(d, l.d.y), hn::Set(d, l.d.z), hn::Set(d, l.d.w)};
-        for (int s0 = 1; s0 <= l.samples; s0 += CHAINS * N) {
-            Q4<V> q[CHAINS];
-            M esc[CHAINS];
-            for (int c = 0; c < CHAINS; ++c) {
-                const int s = s0 + c * N, left = l.samples - s + 1;
-                const V a = h - (hn::Set(d, double(s)) + lane) * stepV;  // l.h - s step, s exact
-                q[c] = {o.r + a * dir.r, o.i + a * dir.i, o.j + a * dir.j, o.k + a * dir.k};
-                esc[c] = pastEnd(d, size_t(std::max(0, std::min(left, N))));
-            }
-            escapesC<A, CHAINS>(d, q, mu, b2, f.maxIterations, esc);
-            for (int c = 0; c < CHAINS; ++c) {
-                const int s = s0 + c * N, left = l.samples - s + 1;
-                if (left > 0) storeInside(d, esc[c], inside + l.first + size_t(s - 1), size_t(std::min(left, N)));
+        for (int s = 1; s <= l.samples; s += int(N)) {
+            const V a = h - (hn::Set(d, double(s)) + lane) * stepV;  // l.h - s step, s exact
+            hn::StoreU(o.r + a * dir.r, d, px + filled);  // lanes past the line's end are
+            hn::StoreU(o.i + a * dir.i, d, py + filled);  // overwritten by the next line's
+            hn::StoreU(o.j + a * dir.j, d, pz + filled);
+            hn::StoreU(o.k + a * dir.k, d, pw + filled);
+            filled += std::min(size_t(l.samples - s + 1), N);
+            if (filled + N > CAP) {  // iterate the whole groups; the rest moves to the front
+                const size_t done = filled / G * G;
+                run(done);
+                for (size_t k = done; k < filled; ++k)
+                    px[k - done] = px[k], py[k - done] = py[k], pz[k - done] = pz[k], pw[k - done] = pw[k];
+                filled -= done, base += done;
             }
         }
     }
+    for (size_t k = filled; k < (filled + G - 1) / G * G; ++k) px[k] = py[k] = pz[k] = pw[k] = 0;  // idle lanes
+    run(filled);
 }
 
 template <class A>
@@ -117,6 +160,10 @@ void BisectT(const FractalParams& f, Bisections& b, int rounds) {
             const size_t i = i0 + size_t(c) * N, lanes = i >= b.size() ? 0 : std::min(b.size() - i, N);
             V v[10];
             for (int r = 0; r < 10; ++r) {
+                if (lanes == N) {
+                    v[r] = hn::LoadU(d, rows[r] + i);
+                    continue;
+                }
                 for (size_t l = 0; l < N; ++l) buf[r][l] = l < lanes ? rows[r][i + l] : 0.0;
                 v[r] = hn::Load(d, buf[r]);
             }
@@ -142,6 +189,11 @@ void BisectT(const FractalParams& f, Bisections& b, int rounds) {
         }
         for (int c = 0; c < CHAINS; ++c) {
             const size_t i = i0 + size_t(c) * N, lanes = i >= b.size() ? 0 : std::min(b.size() - i, N);
+            if (lanes == N) {
+                hn::StoreU(out[c], d, b.out.data() + i);
+                hn::StoreU(in[c], d, b.in.data() + i);
+                continue;
+            }
             hn::Store(out[c], d, buf[8]);
             hn::Store(in[c], d, buf[9]);
             for (size_t l = 0; l < lanes; ++l) b.out[i + l] = buf[8][l], b.in[i + l] = buf[9][l];

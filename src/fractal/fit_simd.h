@@ -35,7 +35,8 @@ struct LineScan {
     int samples;
 };
 
-/// inside[l.first + s - 1] = insideSet(f, l.o + (l.h - s step) l.d) for each line's samples.
+/// inside[l.first + s - 1] = insideSet(f, l.o + (l.h - s step) l.d) for each line's samples. The
+/// lines' samples are consecutive: each line's `first` is the one before's first plus samples.
 void scanLanes(const FractalParams& f, const std::vector<LineScan>& lines, double step, uint8_t* inside);
 
 /// Bisections onto the set's boundary along lines o + a d, one a lane: `rounds` times
