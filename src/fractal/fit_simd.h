@@ -44,6 +44,9 @@ void scanLanes(const FractalParams& f, const std::vector<LineScan>& lines, doubl
 struct Bisections {
     std::vector<double> ox, oy, oz, ow, dx, dy, dz, dw, out, in;
     size_t size() const { return out.size(); }
+    void clear() {
+        for (std::vector<double>* v : {&ox, &oy, &oz, &ow, &dx, &dy, &dz, &dw, &out, &in}) v->clear();
+    }
     void push(const Vec4& o, const Vec4& d, double outside, double inside) {
         ox.push_back(o.x), oy.push_back(o.y), oz.push_back(o.z), ow.push_back(o.w);
         dx.push_back(d.x), dy.push_back(d.y), dz.push_back(d.z), dw.push_back(d.w);

@@ -240,26 +240,40 @@ std::vector<Entry> lineEntries(const FractalParams& f, double R, const Line& l) 
 /// every line's scan samples in one batch, then the entries' and exits' bisections side by
 /// side, a bisection a lane. The points and the arithmetic on them are lineEntries', so are the
 /// entries.
-/// `inside` receives each line's scan memberships (sample s at inside[l][s - 1]).
+/// `inside` receives each line's scan memberships (sample s at inside[l].first[s - 1], of
+/// inside[l].second samples), valid until this thread's next call: its rows are kept per thread
+/// (a fit makes hundreds of runs; growing them afresh each time was a tenth of its time).
 void runEntries(const FractalParams& f, double R, const std::vector<Line>& lines, std::vector<std::vector<Entry>>& out,
-                std::vector<std::vector<uint8_t>>* inside = nullptr) {
+                std::vector<std::pair<const uint8_t*, int>>* inside = nullptr) {
+    struct Piece {
+        int entry, exit;  // job indices; exit -1: the line leaves at -h
+    };
+    struct Rows {
+        std::vector<LineScan> scans;
+        std::vector<uint8_t> is;
+        Bisections jobs;
+        std::vector<Piece> pieces;
+    };
+    thread_local Rows rows;
     const double step = 2 * R / STEPS;
     const size_t count = lines.size();
-    std::vector<LineScan> scans(count);
+    std::vector<LineScan>& scans = rows.scans;
+    scans.resize(count);
     size_t total = 0;
     for (size_t j = 0; j < count; ++j) {
         const Line& l = lines[j];
         scans[j] = {l.o, l.d, l.h, total, int(std::ceil(2 * l.h / step))};
         total += size_t(scans[j].samples);
     }
-    std::vector<uint8_t> is(total);
+    std::vector<uint8_t>& is = rows.is;
+    is.resize(total);
     scanLanes(f, scans, step, is.data());
     // The bisections, side by side; the inside end is the result.
-    Bisections jobs;
-    struct Piece {
-        int entry, exit;  // job indices; exit -1: the line leaves at -h
-    };
-    std::vector<Piece> pieces;
+    Bisections& jobs = rows.jobs;
+    std::vector<Piece>& pieces = rows.pieces;
+    jobs.clear();
+    pieces.clear();
+    if (inside) inside->resize(count);
     out.assign(count, {});
     for (size_t j = 0; j < count; ++j) {
         const Line& l = lines[j];
@@ -280,7 +294,7 @@ void runEntries(const FractalParams& f, double R, const std::vector<Line>& lines
             pieces.back().exit = int(jobs.size());
             jobs.push(l.o, l.d, l.h - s * step, l.h - (s - 1) * step);
         }
-        if (inside) (*inside)[j].assign(in, in + samples);
+        if (inside) (*inside)[j] = {in, samples};
     }
     bisectLanes(f, jobs, BISECTIONS);
     for (size_t j = 0, p = 0; j < count; ++j) {
@@ -357,7 +371,7 @@ PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& tra
     parallelRanges(0, RAYS, 32, [&](size_t begin, size_t end) {
         std::vector<Line> run;
         std::vector<std::vector<Entry>> found;
-        std::vector<std::vector<uint8_t>> scan(end - begin);  // the lanes' scan memberships
+        std::vector<std::pair<const uint8_t*, int>> scan(end - begin);  // the lanes' scan memberships
         if (path == FitPath::Lanes) {
             for (size_t j = begin; j < end; ++j) run.push_back(fitLine(shapes[j], R));
             runEntries(f, R, run, found, &scan);
@@ -371,11 +385,11 @@ PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& tra
             if (entries.empty()) continue;
             // Inside samples past the first entry, up to the line's next exit, for the interior map
             // (the scan's own samples: the lanes have their membership).
-            const std::vector<uint8_t>& known = scan[j - begin];
+            const auto [known, scanned] = scan[j - begin];
             const int first = entries.front().sample;
             for (int s = first, taps = 0; l.h - s * step > -l.h && taps < INTERIOR_TAPS; ++s) {
                 const Vec4 p = l.o + (l.h - s * step) * l.d;
-                if (!(size_t(s) <= known.size() ? known[size_t(s - 1)] != 0 : insideSet(f, p))) break;
+                if (!(s <= scanned ? known[s - 1] != 0 : insideSet(f, p))) break;
                 if ((s - first) % 2 == 0) inside[j * INTERIOR_TAPS + size_t(taps++)] = paletteValue(f, coloring, trap, p);
             }
         }
