@@ -270,7 +270,10 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
     DepthPass pass = traceDepth(out, keptCut, scene, cam, opt);
     double marchSeconds = secondsSince(start);
     Image& img = pass.img;
-    const ShadingContext ctx(scene, cam, nearestDepth(img.depth));
+    // The light fill's fit (fractal/light_fit.h) runs here, on the render's threads.
+    std::optional<ShadingContext> context;
+    onThreads(opt.threads, [&] { context.emplace(scene, cam, nearestDepth(img.depth)); });
+    const ShadingContext& ctx = *context;
     const Normals normals = scene.shading.normals;
     const CutSet cuts = makeCutSet(scene.cut);
     const bool passes = opt.passes;
@@ -310,7 +313,7 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
         // the lens take the blur slots' scenes and cameras (render/blur.h).
         BlurFrame blur;
         if ((scene.camera.shutter > 0 && opt.sceneAt) || scene.camera.aperture > 0)
-            blur = makeBlurFrame(scene, cam, opt.sceneAt, img);
+            onThreads(opt.threads, [&] { blur = makeBlurFrame(scene, cam, opt.sceneAt, img); });
         thread_local std::vector<uint8_t> blurMarks;
         if (blur.active()) {
             thread_local Image d0, d1;  // the depth passes at the first and the last slot time

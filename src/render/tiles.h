@@ -101,4 +101,18 @@ void forTiles(int width, int height, int threads, const std::atomic<bool>* cance
     if (cancel && cancel->load()) throw Interrupted();
 }
 
+/// Runs fn on at most `threads` threads (0 = all cores), as forTiles counts them: the parallel
+/// loops it makes outside any tile (the set's fits, core/parallel.h) then take no more cores than
+/// the tiles do. At every core it runs fn as it is, in the implicit arena.
+template <class Fn>
+void onThreads(int threads, Fn&& fn) {
+    const int cores = tbb::this_task_arena::max_concurrency();
+    if (threads <= 0 || threads >= cores) {
+        fn();
+        return;
+    }
+    tbb::task_arena arena(threads);
+    arena.execute(fn);
+}
+
 }  // namespace j4d

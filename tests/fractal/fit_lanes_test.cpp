@@ -9,14 +9,17 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <thread>
 #include <vector>
 #include <fmt/format.h>
 
+#include "core/parallel.h"
 #include "fractal/fit_simd.h"
 #include "fractal/light_fit.h"
 #include "fractal/palette_fit.h"
 #include "fractal/queries.h"
 #include "render/simd_target.h"
+#include "render/tiles.h"
 #include "timeline/scene_doc.h"
 
 using namespace j4d;
@@ -158,4 +161,36 @@ TEST_CASE("fit lanes: the fits' time, scalar and in lanes (measurement)", "[.mea
                         path == FitPath::Scalar ? "scalar" : "lanes ", 1e3 * palette, 1e3 * light);
         }
     }
+}
+
+TEST_CASE("fit lanes: a render's thread count bounds the fits' threads but not their bits",
+          "[fit][threads]") {
+    // parallelRanges under onThreads(1) (render/tiles.h, as the renderer runs the light fill's
+    // fit): every piece on the calling thread.
+    const std::thread::id caller = std::this_thread::get_id();
+    std::vector<std::thread::id> ran(256);
+    onThreads(1, [&] {
+        parallelRanges(0, ran.size(), 1, [&](size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i) {
+                volatile double x = 0;
+                for (int k = 0; k < 20000; ++k) x = x + 1;  // long enough that a free worker would steal
+                ran[i] = std::this_thread::get_id();
+            }
+        });
+    });
+    CHECK(std::count(ran.begin(), ran.end(), caller) == long(ran.size()));
+    // The fits on one thread and on all: the same bits.
+    const Scene s = setCase("quaternion", -0.21, 0.78, 8);
+    const LightKept all = measureLight(s.fractal, s.shading);
+    const PaletteFit fitAll = fitPalette(s.fractal, Coloring::OrbitTrap, Vec4(0));
+    LightKept one;
+    PaletteFit fitOne;
+    onThreads(1, [&] {
+        one = measureLight(s.fractal, s.shading);
+        fitOne = fitPalette(s.fractal, Coloring::OrbitTrap, Vec4(0));
+    });
+    CHECK(sameBits(one.key, all.key));
+    CHECK(sameBits(one.occlusion, all.occlusion));
+    CHECK(sameMap(fitOne.surface, fitAll.surface));
+    CHECK(sameMap(fitOne.interior, fitAll.interior));
 }
