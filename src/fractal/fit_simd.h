@@ -35,7 +35,8 @@ struct LineScan {
     int samples;
 };
 
-/// inside[l.first + s - 1] = insideSet(f, l.o + (l.h - s step) l.d) for each line's samples.
+/// inside[l.first + s - 1] = insideSet(f, l.o + (l.h - s step) l.d) for each line's samples. The
+/// lines' samples are consecutive: each line's `first` is the one before's first plus samples.
 void scanLanes(const FractalParams& f, const std::vector<LineScan>& lines, double step, uint8_t* inside);
 
 /// Bisections onto the set's boundary along lines o + a d, one a lane: `rounds` times
@@ -43,6 +44,9 @@ void scanLanes(const FractalParams& f, const std::vector<LineScan>& lines, doubl
 struct Bisections {
     std::vector<double> ox, oy, oz, ow, dx, dy, dz, dw, out, in;
     size_t size() const { return out.size(); }
+    void clear() {
+        for (std::vector<double>* v : {&ox, &oy, &oz, &ow, &dx, &dy, &dz, &dw, &out, &in}) v->clear();
+    }
     void push(const Vec4& o, const Vec4& d, double outside, double inside) {
         ox.push_back(o.x), oy.push_back(o.y), oz.push_back(o.z), ow.push_back(o.w);
         dx.push_back(d.x), dy.push_back(d.y), dz.push_back(d.z), dw.push_back(d.w);
