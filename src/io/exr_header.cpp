@@ -105,7 +105,7 @@ std::string exrHeaderProblem(InputFile& file) {
                 if (size < 8 || !in.u32(w) || !in.u32(h) || uint64_t(w) * h * 4 != size - 8)
                     return fmt::format("the OpenEXR preview {} does not match its size", name);
                 in.skip(size - 8);
-            } else if (type == "box2i" && (name == "dataWindow" || name == "displayWindow") && size == 16) {
+            } else if (type == "box2i" && (name == "dataWindow" || name == "displayWindow")) {  // 16 bytes: checked above
                 // OpenEXR sizes its line and tile buffers from these windows when it opens the
                 // file: a 650-byte file claiming 3866628x769 took 9 s under ASan to be refused
                 // after that (found by fuzz/fuzz_image.cpp). The same cap as every image read.
