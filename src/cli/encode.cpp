@@ -84,12 +84,7 @@ int encodeCommand(const EncodeArgs& a) {
         try {
             return loadRgb8(path, fw, fh, expectW, expectH);
         } catch (const BadFileContent& e) {
-            std::string why = e.what();
-            if (why.rfind(path + ": ", 0) == 0)
-                why.erase(0, path.size() + 2);
-            else if (why.rfind(path + " ", 0) == 0)
-                why.erase(0, path.size() + 1);
-            throw InputError(SourceLoc{path, 0, 0}, "pattern", why);
+            throw InputError(SourceLoc{e.path(), 0, 0}, "pattern", e.reason());
         }
     };
     int w = 0, h = 0;

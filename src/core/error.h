@@ -45,7 +45,13 @@ class RuntimeError : public std::runtime_error {
 /// where the user gave it (encode's frames: cli/encode.cpp).
 class BadFileContent : public RuntimeError {
   public:
-    using RuntimeError::RuntimeError;
+    BadFileContent(std::string path, std::string reason)
+        : RuntimeError(path + ": " + reason), m_path(std::move(path)), m_reason(std::move(reason)) {}
+    const std::string& path() const { return m_path; }
+    const std::string& reason() const { return m_reason; }  // what is wrong, without the path
+
+  private:
+    std::string m_path, m_reason;
 };
 
 /// Thrown when SIGINT/SIGTERM asked the run to stop; main() exits with status 130.

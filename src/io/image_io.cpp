@@ -92,19 +92,18 @@ Content contentOf(InputFile& file) {
 }
 
 /// What is wrong with an EXR's header (io/exr_header.h), or a PNG's chunk lengths
-/// (io/png_read.h), with the path, before OpenImageIO's OpenEXR or libpng reads them; empty for
+/// (io/png_read.h), before OpenImageIO's OpenEXR or libpng reads them; empty for
 /// a sound header and for other formats.
 std::string headerProblem(InputFile& file, Content content) {
     std::string problem;
     if (content == Content::Exr) problem = detail::exrHeaderProblem(file);
     if (content == Content::Png && file.size() <= uintmax_t(MAX_READ_PIXELS) * 8)
         if (const char* why = detail::pngChunkProblem(file.readAll())) problem = why;
-    return problem.empty() ? "" : file.path() + ": " + problem;
+    return problem;
 }
 
 /// A frame file taken as far as OpenImageIO: an 8-bit PNG decoded here (`png`, its chunks
-/// checked as it is decoded), else what is wrong with the file's header (`problem`, with the
-/// path; empty when OpenImageIO may read it, a 16-bit PNG among them).
+/// checked as it is decoded), else what is wrong with the file's header (`problem`; empty when OpenImageIO may read it, a 16-bit PNG among them).
 struct FrameFile {
     std::optional<detail::PngRgb8> png;
     std::string problem;
@@ -121,7 +120,8 @@ FrameFile openFrame(InputFile& file, int expectW, int expectH) {
 
 LoadedImage readImage(const std::string& path) {
     InputFile file = openImageFile(path);
-    if (std::string problem = headerProblem(file, contentOf(file)); !problem.empty()) throw BadFileContent(problem);
+    if (std::string problem = headerProblem(file, contentOf(file)); !problem.empty())
+        throw BadFileContent(path, problem);
     return detail::imageModule().readImage(path);
 }
 
@@ -138,16 +138,15 @@ std::vector<uint8_t> loadRgb8(const std::string& path, int& width, int& height, 
     FrameFile frame = openFrame(file, expectW, expectH);
     if (auto& png = frame.png) {
         if (!png->error.empty()) {
-            if (png->width > 0 && expectW > 0 && png->rgb.empty() && (png->width != expectW || png->height != expectH))
-                throw BadFileContent(
-                    fmt::format("{} is {}x{}, the other frames {}x{}", path, png->width, png->height, expectW, expectH));
-            throw BadFileContent(path + ": cannot read the image: " + png->error);
+            if (png->width > 0 && expectW > 0 && (png->width != expectW || png->height != expectH))
+                throw BadFileContent(path, png->error);  // frameSizeProblem's
+            throw BadFileContent(path, "cannot read the image: " + png->error);
         }
         width = png->width;
         height = png->height;
         return std::move(png->rgb);
     }
-    if (!frame.problem.empty()) throw BadFileContent(frame.problem);
+    if (!frame.problem.empty()) throw BadFileContent(path, frame.problem);
     return detail::imageModule().loadRgb8(path, width, height, expectW, expectH);
 }
 

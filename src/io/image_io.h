@@ -69,4 +69,10 @@ std::vector<uint8_t> loadRgb8(const std::string& path, int& width, int& height, 
 /// The largest image readImage() reads (pixels), so no header makes it allocate without bound.
 inline constexpr long long MAX_READ_PIXELS = 100'000'000;
 
+/// Why a frame is refused for its size, in every reader's words alike (a BadFileContent's reason).
+inline std::string frameSizeProblem(int width, int height, int expectW, int expectH) {
+    return "it is " + std::to_string(width) + "x" + std::to_string(height) + ", the frames are " +
+           std::to_string(expectW) + "x" + std::to_string(expectH);
+}
+
 }  // namespace j4d

@@ -145,16 +145,16 @@ void writeImage(const Image& img, const std::string& path) {
 std::unique_ptr<OIIO::ImageInput> openImage(const std::string& path) {
     setupImageLibrary();
     auto in = OIIO::ImageInput::open(path);
-    if (!in) throw BadFileContent(path + ": cannot read the image: " + firstLine(OIIO::geterror()));
+    if (!in) throw BadFileContent(path, "cannot read the image: " + firstLine(OIIO::geterror()));
     const OIIO::ImageSpec& spec = in->spec();
     // Our own EXRs carry RGBAZ plus the compositing passes (22 channels and growing), so the
     // channel cap is generous; the total stays within MAX_READ_PIXELS x 16 floats.
     const long long pixels = (long long)spec.width * spec.height;
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || pixels > MAX_READ_PIXELS ||
         spec.nchannels > 64 || pixels * spec.nchannels > MAX_READ_PIXELS * 16)
-        throw BadFileContent(fmt::format(
-            "{}: {}x{} with {} channels is not an image julia4d reads (at most {} pixels, 64 channels)", path,
-            spec.width, spec.height, spec.nchannels, MAX_READ_PIXELS));
+        throw BadFileContent(path, fmt::format("{}x{} with {} channels is not an image julia4d reads (at most {} "
+                                               "pixels, 64 channels)",
+                                               spec.width, spec.height, spec.nchannels, MAX_READ_PIXELS));
     return in;
 }
 
@@ -167,9 +167,9 @@ LoadedImage readPixels(OIIO::ImageInput& in, const std::string& path) {
     img.names = spec.channelnames;
     img.pixels.resize(size_t(spec.width) * spec.height * spec.nchannels);
     if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
-        throw BadFileContent(path + ": cannot read the image: " + firstLine(in.geterror()));
+        throw BadFileContent(path, "cannot read the image: " + firstLine(in.geterror()));
     // Some readers only warn about a damaged file; any pending error counts.
-    if (in.has_error()) throw BadFileContent(path + ": cannot read the image: " + firstLine(in.geterror()));
+    if (in.has_error()) throw BadFileContent(path, "cannot read the image: " + firstLine(in.geterror()));
     return img;
 }
 
@@ -182,13 +182,11 @@ std::string checkImage(const std::string& path, int width, int height) {
     try {
         auto in = openImage(path);
         if (in->spec().width != width || in->spec().height != height)
-            return fmt::format("it is {}x{}, the frames are {}x{}", in->spec().width, in->spec().height, width, height);
+            return frameSizeProblem(in->spec().width, in->spec().height, width, height);
         readPixels(*in, path);
         return "";
-    } catch (const RuntimeError& e) {
-        std::string m = e.what();
-        if (m.rfind(path + ": ", 0) == 0) m = m.substr(path.size() + 2);
-        return m;
+    } catch (const BadFileContent& e) {
+        return e.reason();
     }
 }
 
@@ -197,7 +195,7 @@ std::vector<uint8_t> loadRgb8(const std::string& path, int& w, int& h, int expec
     w = in->spec().width;
     h = in->spec().height;
     if (expectW > 0 && (w != expectW || h != expectH))
-        throw BadFileContent(fmt::format("{} is {}x{}, the other frames {}x{}", path, w, h, expectW, expectH));
+        throw BadFileContent(path, frameSizeProblem(w, h, expectW, expectH));
     LoadedImage li = readPixels(*in, path);
     bool linear = lowerExt(path) == ".exr";
     Image img(linear ? w : 0, linear ? h : 0);

@@ -26,8 +26,9 @@ class ModuleError : public RuntimeError {
     using RuntimeError::RuntimeError;
 };
 
-/// Bumped whenever a module table changes; a module built with another value is refused.
-inline constexpr int MODULE_ABI = 2;
+/// Bumped whenever a module table, or an error a module throws (core/error.h), changes; a module
+/// built with another value is refused.
+inline constexpr int MODULE_ABI = 3;
 
 /// Every module table starts with this header.
 struct ModuleHeader {

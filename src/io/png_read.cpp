@@ -1,5 +1,7 @@
 #include "io/png_read.h"
 
+#include "io/image_io.h"
+
 #include <cstring>
 #include <fmt/format.h>
 #include <png.h>
@@ -48,7 +50,7 @@ PngRgb8 decodePngRgb8(const std::string& bytes, int expectW, int expectH) {
     out.width = int(image.width);
     out.height = int(image.height);
     if (expectW > 0 && (out.width != expectW || out.height != expectH)) {
-        out.error = fmt::format("it is {}x{}, the frames are {}x{}", out.width, out.height, expectW, expectH);
+        out.error = frameSizeProblem(out.width, out.height, expectW, expectH);
         return out;
     }
     // RGBA, then the alpha dropped: 8-bit sRGB output is not premultiplied, so the colours are

@@ -445,6 +445,37 @@ TEST_CASE("render of a timeline says it is one and what to do instead", "[reliab
     CHECK_FALSE(fs::exists(dir / "a.png"));
 }
 
+TEST_CASE("a frame read back whose EXR header is damaged is named once, in resume's note and encode's error", "[reliability][exr]") {
+    // The header check's reason used to carry the path, and resume put the path before it again.
+    test::TempDir dir("exr-named-once");
+    std::string tl = dir / "t.yaml";
+    test::writeText(tl, TINY_TIMELINE);
+    auto r = runJulia("animate " + tl + " -q -o " + dir / "f_%03d.exr");
+    REQUIRE(r.status == 0);
+    const std::string path = dir / "f_001.exr", whole = test::readText(path);
+    test::writeText(path, whole.substr(0, 40));  // the magic, then a header cut short
+    auto count = [](const std::string& text, const std::string& what) {
+        size_t n = 0;
+        for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+        return n;
+    };
+    r = runJulia("animate " + tl + " -q --resume -o " + dir / "f_%03d.exr");
+    INFO(r.output);
+    CHECK(r.status == 0);
+    CHECK(r.output.rfind("julia4d: note: rendering frame 1 again: " + path + ": ", 0) == 0);
+    CHECK(count(r.output, path) == 1);
+    CHECK(lineCount(r.output) == 1);
+    CHECK(test::readText(path).size() == whole.size());  // rendered again, whole
+    test::writeText(path, whole.substr(0, 40));
+    r = runJulia("encode " + dir / "f_%03d.exr" + " -q -o " + dir / "e.mp4");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK(r.output.rfind(path + ": error: pattern: ", 0) == 0);
+    CHECK(count(r.output, path) == 1);
+    CHECK(lineCount(r.output) == 1);
+    CHECK_FALSE(fs::exists(dir / "e.mp4"));
+}
+
 TEST_CASE("a damaged frame read back gives one line of julia4d's and no libpng message before it", "[reliability][video]") {
     // Issue 34 item 5, the image side: OpenImageIO let libpng print "libpng error: IDAT: Read
     // error: hit end of file" on stderr before julia4d's note (resume) or error (encode).
@@ -476,6 +507,6 @@ TEST_CASE("a damaged frame read back gives one line of julia4d's and no libpng m
     INFO(r.output);
     CHECK(r.status == 2);
     CHECK(lineCount(r.output) == 1);
-    CHECK(r.output.find(dir / "f_002.png: error: pattern: is 32x18, the other frames ") == 0);
+    CHECK(r.output.find(dir / "f_002.png: error: pattern: it is 32x18, the frames are ") == 0);
     CHECK_FALSE(fs::exists(dir / "e.mp4"));
 }

@@ -33,7 +33,7 @@ TEST_CASE("an EXR attribute that claims more bytes than its file holds is refuse
 
     const std::string problem = checkImage(bad, 4, 3);
     INFO(problem);
-    CHECK(problem.find("bad.exr: the OpenEXR attribute") != std::string::npos);
+    CHECK(problem.rfind("the OpenEXR attribute", 0) == 0);  // why, without the path
     CHECK(problem.find("claims 2130706432 bytes") != std::string::npos);
     int w = 0, h = 0;
     CHECK_THROWS_AS(loadRgb8(bad, w, h, 4, 3), RuntimeError);
@@ -62,8 +62,7 @@ TEST_CASE("an EXR whose data window is over the pixel cap is refused before Open
     std::ofstream(bad, std::ios::binary) << bytes;
     const std::string problem = checkImage(bad, 4, 3);
     INFO(problem);
-    CHECK(problem.find("bad.exr: the OpenEXR dataWindow is 3866628x769, not an image julia4d reads") !=
-          std::string::npos);
+    CHECK(problem.rfind("the OpenEXR dataWindow is 3866628x769, not an image julia4d reads", 0) == 0);
     int w = 0, h = 0;
     CHECK_THROWS_AS(loadRgb8(bad, w, h, 4, 3), RuntimeError);
     CHECK_THROWS_AS(readImage(bad), RuntimeError);
@@ -99,13 +98,12 @@ TEST_CASE("an EXR attribute whose size is not what OpenEXR reads for its type is
     withSize(std::string("channels") + '\0' + "chlist" + '\0', -8);
     std::string problem = checkImage(bad, 4, 3);
     INFO(problem);
-    CHECK(problem.find("bad.exr: the OpenEXR channel list channels is ") != std::string::npos);
+    CHECK(problem.rfind("the OpenEXR channel list channels is ", 0) == 0);  // why, without the path
     int w = 0, h = 0;
     CHECK_THROWS_AS(loadRgb8(bad, w, h, 4, 3), RuntimeError);
     withSize(std::string("dataWindow") + '\0' + "box2i" + '\0', 4);
     problem = checkImage(bad, 4, 3);
-    CHECK(problem.find("bad.exr: the OpenEXR attribute dataWindow is 20 bytes, its type box2i is 16") !=
-          std::string::npos);
+    CHECK(problem.rfind("the OpenEXR attribute dataWindow is 20 bytes, its type box2i is 16", 0) == 0);
     CHECK(checkImage(good, 4, 3).empty());
 }
 
