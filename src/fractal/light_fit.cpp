@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 #include <vector>
 
+#include "core/once_cache.h"
 #include "core/parallel.h"
 #include "fractal/fit_simd.h"
 #include "fractal/palette_fit.h"
@@ -240,32 +240,21 @@ LightFill sceneLightFill(const Scene& scene) {
     const FractalParams reference = referenceSet();
     if (sameSet(scene.fractal, reference)) return {};
     // Cached per set and lighting (the reference's too): the most recent last.
-    struct Entry {
+    struct Key {
         FractalParams f;
         Vec4 light;
         Shadows shadows;
         bool keyShadows;
         double softness, ao, aoRadius;
-        LightKept kept;
     };
-    static std::mutex mutex;
-    static std::vector<Entry> cache;
+    static OnceCache<Key, LightKept> cache(16);
     auto kept = [&](const FractalParams& f) {
-        auto same = [&](const Entry& e) {
-            return sameSet(e.f, f) && e.light == sh.light.direction && e.shadows == sh.shadows &&
-                   e.keyShadows == keyCastsShadows(sh) && e.softness == sh.shadowSoftness && e.ao == sh.ao &&
-                   e.aoRadius == sh.aoRadius;
+        const Key key{f, sh.light.direction, sh.shadows, keyCastsShadows(sh), sh.shadowSoftness, sh.ao, sh.aoRadius};
+        auto same = [](const Key& a, const Key& b) {
+            return sameSet(a.f, b.f) && a.light == b.light && a.shadows == b.shadows && a.keyShadows == b.keyShadows &&
+                   a.softness == b.softness && a.ao == b.ao && a.aoRadius == b.aoRadius;
         };
-        {
-            std::lock_guard lock(mutex);
-            for (const Entry& e : cache)
-                if (same(e)) return e.kept;
-        }
-        const LightKept k = measureLight(f, sh);
-        std::lock_guard lock(mutex);
-        cache.push_back({f, sh.light.direction, sh.shadows, keyCastsShadows(sh), sh.shadowSoftness, sh.ao, sh.aoRadius, k});
-        if (cache.size() > 16) cache.erase(cache.begin());
-        return k;
+        return *cache.get(key, same, [&] { return measureLight(f, sh); });
     };
     return lightFill(kept(scene.fractal), kept(reference));
 }

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <vector>
 
+#include "core/once_cache.h"
 #include "core/parallel.h"
 #include "fractal/fit_simd.h"
 #include "fractal/queries.h"
@@ -414,29 +415,16 @@ std::shared_ptr<const PaletteFit> scenePaletteFit(const Scene& scene) {
     const ShadingParams& sh = scene.shading;
     if (sh.palette.fit != PaletteFitMode::Scene) return nullptr;
     if (sh.coloring != Coloring::Potential && sh.coloring != Coloring::OrbitTrap) return nullptr;
-    struct Entry {
+    struct Key {
         FractalParams f;
         Coloring coloring;
         Vec4 trap;
-        std::shared_ptr<const PaletteFit> fit;
     };
-    static std::mutex mutex;
-    static std::vector<Entry> cache;  // the most recent last
-    const FractalParams& f = scene.fractal;
-    const Vec4 trap = sh.coloring == Coloring::OrbitTrap ? sh.trap : Vec4(0);
-    auto same = [&](const Entry& e) {
-        return sameSet(e.f, f) && e.coloring == sh.coloring && e.trap == trap;
-    };
-    {
-        std::lock_guard lock(mutex);
-        for (const Entry& e : cache)
-            if (same(e)) return e.fit;
-    }
-    auto fit = std::make_shared<const PaletteFit>(fitPalette(f, sh.coloring, trap));
-    std::lock_guard lock(mutex);
-    cache.push_back({f, sh.coloring, trap, fit});
-    if (cache.size() > 40) cache.erase(cache.begin());  // fractal.detail: pixel takes a fit a level
-    return fit;
+    static OnceCache<Key, PaletteFit> cache(40);  // fractal.detail: pixel takes a fit a level
+    const Key key{scene.fractal, sh.coloring, sh.coloring == Coloring::OrbitTrap ? sh.trap : Vec4(0)};
+    return cache.get(
+        key, [](const Key& a, const Key& b) { return sameSet(a.f, b.f) && a.coloring == b.coloring && a.trap == b.trap; },
+        [&] { return fitPalette(key.f, key.coloring, key.trap); });
 }
 
 }  // namespace j4d

@@ -194,3 +194,15 @@ TEST_CASE("fit lanes: a render's thread count bounds the fits' threads but not t
     CHECK(sameMap(fitOne.surface, fitAll.surface));
     CHECK(sameMap(fitOne.interior, fitAll.interior));
 }
+
+TEST_CASE("fit lanes: tiles that ask at once for a new set's palette fit share one fit", "[fit][threads]") {
+    // The fit used to be computed outside the cache's lock, so two tiles arriving together each
+    // computed it (fractal.detail: pixel did so on most frames of the flight).
+    const Scene s = setCase("quaternion", -0.2137, 0.7731, 9);  // a set no other case fits
+    std::vector<std::shared_ptr<const PaletteFit>> got(16);
+    parallelRanges(0, got.size(), 1, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) got[i] = scenePaletteFit(s);
+    });
+    REQUIRE(got[0]);
+    for (const auto& f : got) CHECK(f == got[0]);
+}
