@@ -149,18 +149,33 @@ int benchCommand(const BenchArgs& a) {
     opt.threads = threads;
     opt.cancel = &g_interrupted;
     Image img;
-    std::vector<std::pair<std::string, RenderStats>> measured;
+    struct Measured {
+        std::string name;
+        RenderStats best;  // a row of one scene: its fastest repeat; of a scene per repeat: their sum
+        int frames = 1;    // frames summed in `best`
+    };
+    std::vector<Measured> measured;
     for (const auto& bs : benchScenes(a.quick)) {
         if (!std::regex_search(bs.name, rows)) continue;
         RenderStats st, best;
-        best.seconds = 1e30;
+        best.seconds = bs.repeat ? 0 : 1e30;
         opt.sceneAt = bs.sceneAt;
         renderInto(img, bs.scene, opt, &st);  // warm-up: first touch of the buffers
         for (int r = 0; r < repeats; ++r) {
             renderInto(img, bs.repeat ? bs.repeat(r + 1) : bs.scene, opt, &st);
-            if (st.seconds < best.seconds) best = st;
+            if (bs.repeat) {
+                // Every build renders the same sets, so the sum's iterations compare exactly; the
+                // fastest repeat would be the cheapest set, maybe another one on each side.
+                best.width = st.width, best.height = st.height, best.threads = st.threads;
+                best.rays += st.rays, best.samples += st.samples, best.refined += st.refined;
+                best.hits += st.hits, best.secondary += st.secondary, best.iterations += st.iterations;
+                best.marchIterations += st.marchIterations;
+                best.seconds += st.seconds, best.marchSeconds += st.marchSeconds;
+            } else if (st.seconds < best.seconds) {
+                best = st;
+            }
         }
-        measured.push_back({bs.name, best});
+        measured.push_back({bs.name, best, bs.repeat ? repeats : 1});
         if (!a.quick) measureKernel(0.1);
     }
     std::cout << fmt::format(
@@ -172,19 +187,20 @@ int benchCommand(const BenchArgs& a) {
     std::cout << fmt::format("{:<44} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>7} {:>6} {:>8} {:>6}{}\n", "scene", "size",
                              "s/frame", "Mrays/s", "Msec/s", "Giter/s", "iter/px", "kernel", "spp", "refined", "depth",
                              old.empty() ? "" : fmt::format(" {:>8}", "speed-up"));
-    for (const auto& [name, best] : measured) {
-        const double rate = double(best.iterations) / best.seconds;
+    for (const auto& [name, best, frames] : measured) {
+        const double rate = double(best.iterations) / best.seconds, perFrame = best.seconds / frames;
         std::cout << fmt::format(
             "{:<44} {:>9} {:>9.4f} {:>8.1f} {:>8.1f} {:>9.2f} {:>8.1f} {:>6.0f}% {:>6.2f} {:>7.1f}% {:>5.0f}%{}\n",
-            name, fmt::format("{}x{}", best.width, best.height), best.seconds,
+            name, fmt::format("{}x{}", best.width, best.height), perFrame,
             double(best.samples) / best.seconds / 1e6, double(best.secondary) / best.seconds / 1e6, rate / 1e9,
             double(best.iterations) / double(best.rays), 100 * rate / kernel, double(best.samples) / double(best.rays),
             100.0 * best.refined / double(best.rays), 100 * best.marchSeconds / best.seconds,
-            speedup(old, name, best.seconds));
+            speedup(old, name, perFrame));
         report["rows"].push_back({{"scene", name},
                                   {"width", best.width},
                                   {"height", best.height},
-                                  {"seconds", best.seconds},
+                                  {"seconds", perFrame},
+                                  {"frames", frames},
                                   {"primary_rays", best.samples},
                                   {"secondary_rays", best.secondary},
                                   {"iterations", best.iterations},
