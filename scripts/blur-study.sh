@@ -52,6 +52,9 @@ args() {
     dof720) echo "examples/default.yaml --set camera.aperture=0.03 --set camera.focus_distance=2.3" ;;
     # held out: the fog look through a lens focused on the set's near side
     foglens) echo "examples/studio-fog.yaml --width 640 --height 360 --set camera.aperture=0.04 --set camera.focus_distance=2.4" ;;
+    # held out: the defaults at mu (-1, 0.2) and 20 iterations (a detailed set) through a lens
+    # focused on its near side: the grain of round eight (issue 36)
+    lens20) echo "examples/default.yaml --width 640 --height 360 --set fractal.mu.r=-1 --set fractal.mu.i=0.2 --set fractal.max_iterations=20 --set camera.aperture=0.04 --set camera.focus_distance=2.4" ;;
     *) echo "unknown scene $1" >&2; exit 2 ;;
   esac
 }

@@ -266,7 +266,8 @@ bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py) {
 
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& first,
               const Image* d1, const Camera& last, const ByteBuffer& spatial, std::vector<uint8_t>& marks,
-              std::vector<float>& gathered, int threads, const std::atomic<bool>* cancel) {
+              std::vector<float>& gathered, int threads, const std::atomic<bool>* cancel,
+              std::vector<float>* circles) {
     const int w = cam.width, h = cam.height;
     // The motion's marks and both passes' edges write every pixel: no clearing before them.
     const bool moving = blur.motion && d0 && d1;
@@ -367,6 +368,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                   uint8_t(Refine::Edge) | BLUR_GUARD);
     }
     if (blur.lens) {
+        if (circles) circles->resize(size_t(w) * h);
         std::fill(reach.begin(), reach.end(), 0.0);
         double aperture = 0;
         for (const auto& v : blur.views) aperture = std::max(aperture, v->scene.camera.aperture);
@@ -389,8 +391,9 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 // and varies slowly: only the growth around edges below brings it samples. Nor
                 // does the background's circle spread a silhouette: a lens ray from beside it
                 // meets the surface within the surface's own circle (the reach is the hits').
-                if (!std::isfinite(z)) continue;
                 const double coc = cocPixels(aperture, blur.focus, z, cam.tanHalfFov, h);
+                if (circles) (*circles)[i] = float(coc);
+                if (!std::isfinite(z)) continue;
                 const size_t b = size_t(y / BLOCK) * size_t(bw) + size_t(x / BLOCK);
                 reach[b] = std::max(reach[b], coc);
                 if (!(coc >= 0.5)) continue;

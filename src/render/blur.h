@@ -115,9 +115,11 @@ bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py);
 /// Marks the pixels whose samples spread over the shutter and the lens, as uint8_t(Refine) (with
 /// BLUR_GUARD on the guard band's edges) into marks (every pixel written): `centre` is the
 /// frame's depth pass, `spatial` the antialiasing marks; d0, d1 the depth passes at the first and the last slot (motion), seen
-/// through pinhole cameras c0, c1. On `threads` (RenderOptions::threads), stopped by `cancel`.
+/// through pinhole cameras c0, c1. On `threads` (RenderOptions::threads), stopped by `cancel`. With
+/// `circles` and a lens, every pixel's circle of confusion in pixels (a miss's at infinite depth).
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& c0,
               const Image* d1, const Camera& c1, const ByteBuffer& spatial, std::vector<uint8_t>& marks,
-              std::vector<float>& gathered, int threads, const std::atomic<bool>* cancel);
+              std::vector<float>& gathered, int threads, const std::atomic<bool>* cancel,
+              std::vector<float>* circles = nullptr);
 
 }  // namespace j4d

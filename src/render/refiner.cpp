@@ -117,6 +117,7 @@ struct Refiner {
     std::vector<View> views;
     const BlurFrame* blur = nullptr;
     const uint8_t* blurred = nullptr;  // per pixel: markBlur's mark, not 0 = its samples take the blur slots
+    float* meanVariance = nullptr;  // per pixel: a blurred pixel's variance of its samples' mean (refinePixels)
 
     Refiner(const Scene& s, const Camera& c, const ShadingContext& sc, Image& im, const ByteBuffer& r,
             bool withPasses, const BlurFrame* blurFrame = nullptr, const uint8_t* blurMarks = nullptr)
@@ -497,6 +498,14 @@ struct Refiner {
                 float* px = img.pixel(bx[b], by[b]);
                 const double inv = 1.0 / k;
                 px[0] = float(color.r * inv), px[1] = float(color.g * inv), px[2] = float(color.b * inv);
+                if (meanVariance && blurPx[b] && k > 1) {
+                    double sq = 0;  // the samples' squared distances from their mean
+                    for (int s = 0; s < k; ++s) {
+                        const Vec3 d = smp[b * S + s].color - color * inv;
+                        sq += d.r * d.r + d.g * d.g + d.b * d.b;
+                    }
+                    meanVariance[img.index(bx[b], by[b])] = float(sq / (double(k - 1) * k));
+                }
                 px[3] = float(hits * inv);
                 img.depth[img.index(bx[b], by[b])] = nearest ? float(nearest->t) : INFINITY;
                 if (passes) {
@@ -539,8 +548,9 @@ struct Refiner {
 
 RefineCounts refinePixels(const Scene& scene, const Camera& cam, const ShadingContext& ctx, Image& img,
                           const ByteBuffer& refine, bool passes, const BlurFrame* blur,
-                          const uint8_t* blurMarks, const RenderOptions& opt) {
-    const Refiner refiner(scene, cam, ctx, img, refine, passes, blur, blurMarks);
+                          const uint8_t* blurMarks, const RenderOptions& opt, float* spread) {
+    Refiner refiner(scene, cam, ctx, img, refine, passes, blur, blurMarks);
+    refiner.meanVariance = spread;
     std::atomic<uint64_t> shadeIters{0}, traced{0}, secondary{0};
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t n = 0, sec = 0;

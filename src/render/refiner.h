@@ -25,9 +25,10 @@ struct RefineCounts {
 /// form one cone block) and shaded with gradient normals (depth-buffer normals do not exist
 /// between pixel centres). Only marked pixels are written, so tiles never race.
 /// With blurMarks (per pixel, 1 = its samples take the blur slots) and an active blur frame, the
-/// marked pixels' samples spread over the shutter and the lens (render/blur.h).
+/// marked pixels' samples spread over the shutter and the lens (render/blur.h); with `spread`, a
+/// blurred pixel's variance of its samples' mean (linear RGB, summed) goes to spread[pixel].
 RefineCounts refinePixels(const Scene& scene, const Camera& cam, const ShadingContext& ctx, Image& img,
                           const ByteBuffer& refine, bool passes, const BlurFrame* blur,
-                          const uint8_t* blurMarks, const RenderOptions& opt);
+                          const uint8_t* blurMarks, const RenderOptions& opt, float* spread = nullptr);
 
 }  // namespace j4d

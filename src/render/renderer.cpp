@@ -18,6 +18,7 @@
 #include "render/blur.h"
 #include "render/depth_pass.h"
 #include "render/lens.h"
+#include "render/lens_grain.h"
 #include "render/march.h"
 #include "render/march_simd.h"
 #include "render/pack_simd.h"
@@ -315,6 +316,10 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
         if ((scene.camera.shutter > 0 && opt.sceneAt) || scene.camera.aperture > 0)
             onThreads(opt.threads, [&] { blur = makeBlurFrame(scene, cam, opt.sceneAt, img); });
         thread_local std::vector<uint8_t> blurMarks;
+        // Through a lens alone, the out-of-focus pixels' grain (render/lens_grain.h): their circles
+        // (markBlur's) and their samples' spread.
+        const bool grain = blur.lens && !blur.motion && adaptive;
+        thread_local std::vector<float> circles, spread;
         if (blur.active()) {
             thread_local Image d0, d1;  // the depth passes at the first and the last slot time
             thread_local ByteBuffer cut0, cut1;
@@ -329,7 +334,7 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
             }
             thread_local std::vector<float> gathered;
             markBlur(blur, cam, img, blur.motion ? &d0 : nullptr, c0, blur.motion ? &d1 : nullptr, c1, refine,
-                     blurMarks, gathered, opt.threads, opt.cancel);
+                     blurMarks, gathered, opt.threads, opt.cancel, grain ? &circles : nullptr);
             uint64_t count = 0;
             for (size_t i = 0; i < blurMarks.size(); ++i) {
                 if (!adaptive) blurMarks[i] = uint8_t(Refine::Edge);
@@ -345,8 +350,11 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
             }
             refinedCount = count;
         }
+        if (grain) spread.resize(img.depth.size());  // written where a pixel takes lens samples
         const RefineCounts r = refinePixels(scene, cam, ctx, img, refine, passes, &blur,
-                                            blur.active() ? blurMarks.data() : nullptr, opt);
+                                            blur.active() ? blurMarks.data() : nullptr, opt,
+                                            grain ? spread.data() : nullptr);
+        if (grain) shrinkLensGrain(img, circles, spread, refine.data(), blurMarks.data(), opt.threads, opt.cancel);
         shadeIters += r.iterations;
         traced += r.traced;
         secondary += r.secondary;

@@ -450,3 +450,27 @@ TEST_CASE("motion blur and depth of field: the adaptive frame is close to every 
         compare(l, RenderOptions{}, 45);  // 49.3 dB measured
     }
 }
+
+TEST_CASE("depth of field: a detailed set's out-of-focus grain is pulled toward its neighbours' mean",
+          "[blur][lens]") {
+    // The grain of round eight (render/lens_grain.h): mu (-1, 0.2) at 20 iterations, whose
+    // surface has detail finer than a pixel, through a lens focused on its near side (circles of
+    // 1-4 px over its far lobes), against the same frame at 64 samples a pixel with adaptive off.
+    // Each out-of-focus pixel's 16 samples scatter about its circle's mean; pulling a pixel
+    // toward its neighbours by the share of the difference its samples' spread explains takes
+    // that scatter, not the detail.
+    Scene s;
+    s.fractal.mu = {-1, 0.2, 0, 0};
+    s.fractal.maxIterations = 20;
+    s.image.width = 320;
+    s.image.height = 180;
+    s.camera.aperture = 0.08;  // as 0.04 at 640x360
+    s.camera.focusDistance = 2.4;
+    Scene ref = s;
+    ref.image.samples = 64;
+    ref.image.adaptive = Toggle::Off;
+    const Image frame = render(s), reference = render(ref);
+    const double db = psnr(frame.rgba, reference.rgba);
+    INFO(db << " dB against 64 samples a pixel");
+    CHECK(db >= 36.0);  // 36.34 measured; 35.58 while each pixel kept its samples' mean
+}
