@@ -2,10 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "render/tiles.h"
 
 namespace j4d {
+
+namespace {
+
+/// Whether the 8 marks from m on are all 0 (no refinement, so no lens samples), in one load.
+inline bool noneMarked(const uint8_t* m) {
+    uint64_t word;
+    std::memcpy(&word, m, sizeof word);
+    return word == 0;
+}
+
+}  // namespace
 
 void shrinkLensGrain(Image& img, const std::vector<float>& coc, const std::vector<float>& spread, const uint8_t* refine,
                      const uint8_t* blurMarks, int threads, const std::atomic<bool>* cancel) {
@@ -20,21 +32,30 @@ void shrinkLensGrain(Image& img, const std::vector<float>& coc, const std::vecto
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
                 const size_t i = img.index(x, y);
+                if (x + 8 <= x1 && noneMarked(refine + i)) {  // most pixels take no samples
+                    x += 7;
+                    continue;
+                }
                 const float* own = &img.rgba[i * 4];
                 float* out = &pulled[i * 4];
                 if (!refine[i] || !blurMarks[i]) continue;  // no lens samples
                 std::copy_n(own, 4, out);
                 if (!(coc[i] >= GRAIN_MIN_COC)) continue;
+                // The 8 neighbours row by row (tent weights: 2 beside, 1 across), those inside
+                // the image with a circle as wide.
+                constexpr int DU[8] = {-1, 0, 1, -1, 1, -1, 0, 1}, DV[8] = {-1, -1, -1, 0, 0, 1, 1, 1};
+                constexpr double WEIGHT[8] = {1, 2, 1, 2, 2, 1, 2, 1};
+                const bool inside = x > 0 && y > 0 && x + 1 < w && y + 1 < h;
                 double mean[4] = {0, 0, 0, 0}, weight = 0;
-                for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1); ++v)
-                    for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1); ++u) {
-                        const size_t j = img.index(u, v);
-                        if ((u == x && v == y) || !(coc[j] >= GRAIN_MIN_COC)) continue;
-                        const double wt =
-                            double(2 - std::abs(u - x)) * double(2 - std::abs(v - y));  // 2 beside, 1 across
-                        for (int c = 0; c < 4; ++c) mean[c] += wt * img.rgba[j * 4 + c];
-                        weight += wt;
-                    }
+                for (int k = 0; k < 8; ++k) {
+                    const int u = x + DU[k], v = y + DV[k];
+                    if (!inside && (u < 0 || v < 0 || u >= w || v >= h)) continue;
+                    const size_t j = img.index(u, v);
+                    if (!(coc[j] >= GRAIN_MIN_COC)) continue;
+                    const float* n = &img.rgba[j * 4];
+                    for (int c = 0; c < 4; ++c) mean[c] += WEIGHT[k] * n[c];
+                    weight += WEIGHT[k];
+                }
                 if (!(weight > 0)) continue;
                 double d2 = 0;
                 for (int c = 0; c < 4; ++c) mean[c] /= weight;
@@ -43,13 +64,15 @@ void shrinkLensGrain(Image& img, const std::vector<float>& coc, const std::vecto
                 for (int c = 0; c < 4; ++c) out[c] = float(own[c] + pull * (mean[c] - own[c]));
             }
     });
-    forTiles(w, h, threads, cancel, [&](int x0, int y0, int x1, int y1) {
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) {
-                const size_t i = img.index(x, y);
-                if (refine[i] && blurMarks[i]) std::copy_n(&pulled[i * 4], 4, &img.rgba[i * 4]);
-            }
-    });
+    // The write-back in the calling thread: a pass's arena costs more than these copies.
+    const size_t n = size_t(w) * size_t(h);
+    for (size_t i = 0; i < n; ++i) {
+        if (i + 8 <= n && noneMarked(refine + i)) {
+            i += 7;
+            continue;
+        }
+        if (refine[i] && blurMarks[i]) std::copy_n(&pulled[i * 4], 4, &img.rgba[i * 4]);
+    }
 }
 
 }  // namespace j4d
