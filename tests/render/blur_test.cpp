@@ -469,8 +469,12 @@ TEST_CASE("depth of field: a detailed set's out-of-focus grain is pulled toward 
     Scene ref = s;
     ref.image.samples = 64;
     ref.image.adaptive = Toggle::Off;
-    const Image frame = render(s), reference = render(ref);
+    RenderOptions one, two;
+    one.threads = 1, two.threads = 2;
+    const Image frame = render(s, two), reference = render(ref);
     const double db = psnr(frame.rgba, reference.rgba);
     INFO(db << " dB against 64 samples a pixel");
     CHECK(db >= 36.0);  // 36.34 measured; 35.58 while each pixel kept its samples' mean
+    // The pull reads only the frame's own samples: the same bits on any number of threads.
+    CHECK(sameBits(frame.rgba, render(s, one).rgba));
 }
