@@ -498,13 +498,15 @@ struct Refiner {
                 float* px = img.pixel(bx[b], by[b]);
                 const double inv = 1.0 / k;
                 px[0] = float(color.r * inv), px[1] = float(color.g * inv), px[2] = float(color.b * inv);
-                if (meanVariance && blurPx[b] && k > 1) {
+                if (meanVariance && blurPx[b]) {
                     double sq = 0;  // the samples' squared distances from their mean
                     for (int s = 0; s < k; ++s) {
                         const Vec3 d = smp[b * S + s].color - color * inv;
                         sq += d.r * d.r + d.g * d.g + d.b * d.b;
                     }
-                    meanVariance[img.index(bx[b], by[b])] = float(sq / (double(k - 1) * k));
+                    // Written for every such pixel (one sample: no spread), so none keeps an
+                    // earlier frame's value.
+                    meanVariance[img.index(bx[b], by[b])] = k > 1 ? float(sq / (double(k - 1) * k)) : 0.0f;
                 }
                 px[3] = float(hits * inv);
                 img.depth[img.index(bx[b], by[b])] = nearest ? float(nearest->t) : INFINITY;
