@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
+#include "render/pixel_passes.h"
 #include "render/sampling.h"
+#include "render/shading.h"
 #include "render/tiles.h"
 #include "scene/params.h"
 
@@ -86,9 +89,10 @@ double surfaceJump(const Camera& cam, double t, double pixels) {
 /// depth within `jump`; misses fail) and within `contrast` of it in every gamma-2 channel, read at
 /// the nearest pixel. With `mean`, adds weights[k] times the colour at offset k to it: the
 /// nearest pixel's, or with `bilinear` the 4 pixels' around the offset where all are on the
-/// surface.
+/// surface; and into mean[3 ..) the first `passes` shading passes alike (gatherChannels).
 bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* offsets, int n, double jump,
-            double contrast, const double* weights = nullptr, float* mean = nullptr, bool bilinear = false) {
+            double contrast, const double* weights = nullptr, float* mean = nullptr, bool bilinear = false,
+            int passes = 0) {
     const double t = centre.depth[centre.index(x, y)];
     const float* own = centre.pixel(x, y);
     auto enc = [](float v) { return std::sqrt(std::clamp(v, 0.0f, 1.0f)); };
@@ -105,6 +109,7 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
             if (std::abs(enc(c[ch]) - ownEnc[ch]) > float(contrast)) return false;
     }
     // The mean only once all are even: a pixel that fails reads no more than its test.
+    auto passesAt = [&](int u, int v) { return centre.aux.data() + centre.index(u, v) * centre.auxChannels() + NP_CHANNELS; };
     for (int k = 0; mean && k < n; ++k) {
         const double fx = x + offsets[k].first, fy = y + offsets[k].second;
         const int u0 = int(std::floor(fx)), v0 = int(std::floor(fy));
@@ -116,9 +121,21 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
             for (int ch = 0; ch < 3; ++ch)
                 mean[ch] += float(weights[k] * ((1 - ay) * ((1 - ax) * c00[ch] + ax * c10[ch]) +
                                                 ay * ((1 - ax) * c01[ch] + ax * c11[ch])));
+            if (passes > 0) {
+                const float *p00 = passesAt(u0, v0), *p10 = passesAt(u0 + 1, v0);
+                const float *p01 = passesAt(u0, v0 + 1), *p11 = passesAt(u0 + 1, v0 + 1);
+                for (int ch = 0; ch < passes; ++ch)
+                    mean[3 + ch] += float(weights[k] * ((1 - ay) * ((1 - ax) * p00[ch] + ax * p10[ch]) +
+                                                        ay * ((1 - ax) * p01[ch] + ax * p11[ch])));
+            }
         } else {
-            const float* c = centre.pixel(int(std::lround(fx)), int(std::lround(fy)));
+            const int u = int(std::lround(fx)), v = int(std::lround(fy));
+            const float* c = centre.pixel(u, v);
             for (int ch = 0; ch < 3; ++ch) mean[ch] += float(weights[k] * c[ch]);
+            if (passes > 0) {
+                const float* p = passesAt(u, v);
+                for (int ch = 0; ch < passes; ++ch) mean[3 + ch] += float(weights[k] * p[ch]);
+            }
         }
     }
     return true;
@@ -138,9 +155,10 @@ enum class Path {
 /// centre's along the path stay within surfaceJump of its own (another surface sliding over
 /// it, as at a fold's rim, shows as a jump). When the centre image there (both ends and
 /// half-way) is also even (evenAt, within BLUR_PATH_CONTRAST), its blurred value is the mean of
-/// the centre image along the path, written to mean[0 .. 3) (linear RGB).
+/// the centre image along the path, written to mean[0 .. 3) (linear RGB), and its first `passes`
+/// shading passes to mean[3 ..).
 Path evenPath(const Image& centre, const Image& d0, const Image& d1, const Camera& cam, int x, int y, double ax,
-              double ay, double bx, double by, float* mean) {
+              double ay, double bx, double by, float* mean, int passes) {
     const size_t i = centre.index(x, y);
     const double t = centre.depth[i];
     const double jump = surfaceJump(cam, t, std::max(length(ax, ay), length(bx, by)));
@@ -151,23 +169,28 @@ Path evenPath(const Image& centre, const Image& d0, const Image& d1, const Camer
     const double weights[4] = {0.125, 0.125, 0.25, 0.25};
     const float* own = centre.pixel(x, y);
     for (int ch = 0; ch < 3; ++ch) mean[ch] = 0.25f * own[ch];
-    return evenAt(centre, x, y, path, 4, jump, BLUR_PATH_CONTRAST, weights, mean) ? Path::Even : Path::Uneven;
+    for (int ch = 0; ch < passes; ++ch) mean[3 + ch] = 0.25f * centre.aux[centre.index(x, y) * centre.auxChannels() + NP_CHANNELS + ch];
+    return evenAt(centre, x, y, path, 4, jump, BLUR_PATH_CONTRAST, weights, mean, false, passes) ? Path::Even
+                                                                                                  : Path::Uneven;
 }
 
 /// Whether pixel (x, y), a hit blurred by the lens over a circle of `coc` pixels, sees about
 /// the centre image over that circle: its lens rays meet its surface within it, so where the
 /// centre image there (a ring of 8 points at 3/4 of its radius) is on its surface and even
-/// (evenAt), their mean is that image's mean over the disc, written to mean[0 .. 3) (linear RGB):
+/// (evenAt), their mean is that image's mean over the disc, written to mean[0 .. 3) (linear RGB;
+/// its first `passes` shading passes to mean[3 ..)):
 /// a ninth each to the pixel itself and the ring's points, read bilinearly (a disc's mean, exact
 /// for a quadratic image: 8/9 (3/4)^2 = 1/2, with little weight on a thin crease through the pixel).
-bool evenDisc(const Image& centre, const Camera& cam, int x, int y, double coc, float* mean) {
+bool evenDisc(const Image& centre, const Camera& cam, int x, int y, double coc, float* mean, int passes) {
     const double r = 0.75 * coc, d = r * std::sqrt(0.5);
     const std::pair<double, double> ring[8] = {{r, 0}, {-r, 0}, {0, r}, {0, -r}, {d, d}, {-d, d}, {d, -d}, {-d, -d}};
     const double weights[8] = {1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9};
     const float* own = centre.pixel(x, y);
     for (int ch = 0; ch < 3; ++ch) mean[ch] = float(1.0 / 9) * own[ch];
+    for (int ch = 0; ch < passes; ++ch)
+        mean[3 + ch] = float(1.0 / 9) * centre.aux[centre.index(x, y) * centre.auxChannels() + NP_CHANNELS + ch];
     return evenAt(centre, x, y, ring, 8, surfaceJump(cam, centre.depth[centre.index(x, y)], coc), BLUR_DISC_CONTRAST,
-                  weights, mean, true);
+                  weights, mean, true, passes);
 }
 
 }  // namespace
@@ -264,6 +287,13 @@ bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py) {
     return true;
 }
 
+int gatheredPasses(const Image& centre) {
+    const size_t n = shadePassChannels().size();
+    static_assert(MAX_GATHERED_PASSES >= 9, "diffuse.RGB, specular.RGB, shadow, ao, fog");
+    if (n > size_t(MAX_GATHERED_PASSES)) throw std::logic_error("more shading passes than a gathered mean holds");
+    return centre.auxChannels() >= NP_CHANNELS + n ? int(n) : 0;
+}
+
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& first,
               const Image* d1, const Camera& last, const ByteBuffer& spatial, std::vector<uint8_t>& marks,
               std::vector<float>& gathered, int threads, const std::atomic<bool>* cancel,
@@ -275,7 +305,8 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
         marks.resize(size_t(w) * h);
     else
         marks.assign(size_t(w) * h, uint8_t(Refine::None));
-    gathered.resize(size_t(w) * h * 3);
+    const int passes = gatheredPasses(centre), stride = 3 + passes;
+    gathered.resize(size_t(w) * h * size_t(stride));
     const int bw = (w + BLOCK - 1) / BLOCK, bh = (h + BLOCK - 1) / BLOCK;
     // Per frame buffers kept per calling thread (frame loops mark one frame after another): fresh
     // ones each frame cost their pages' first touch. The tiles run on other threads, so they see
@@ -337,7 +368,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                         reach[b] = std::max(reach[b], motion);
                         if (moved && !edge && blur.cameraOnly) {
                             const Path path = evenPath(centre, *d0, *d1, cam, x, y, ax - x, ay - y, bx - x, by - y,
-                                                       &gathered[i * 3]);
+                                                       &gathered[i * size_t(stride)], passes);
                             still = path == Path::Even;
                             flag = path == Path::Uneven ? BLUR_UNEVEN : path == Path::Stepped ? BLUR_STEPPED : 0;
                         }
@@ -399,12 +430,12 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                 if (!(coc >= 0.5)) continue;
                 // Over an even disc it takes the disc's mean (where the shutter is closed: a
                 // moving pixel's own mark and mean are the motion's).
-                float mean[3];
-                if (!evenDisc(centre, cam, x, y, coc, mean))
+                float mean[3 + MAX_GATHERED_PASSES];
+                if (!evenDisc(centre, cam, x, y, coc, mean, passes))
                     raise(marks[i], uint8_t(Refine::Detail));
                 else if (!blur.motion && marks[i] == uint8_t(Refine::None)) {
                     marks[i] = BLUR_GATHERED;
-                    std::copy_n(mean, 3, &gathered[i * 3]);
+                    std::copy_n(mean, stride, &gathered[i * size_t(stride)]);
                 }
             }
         }, MARK_TILE);

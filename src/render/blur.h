@@ -112,11 +112,20 @@ inline Vec4 blurRay(const BlurView& v, double px, double py) {
 /// behind the eye.
 bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py);
 
+/// The shading passes a gathered pixel's mean carries after its linear RGB (markBlur's `gathered`:
+/// 3 + this many floats a pixel): all of shadePassChannels() when `centre` has them in its aux
+/// channels (after N and P), else none.
+int gatheredPasses(const Image& centre);
+/// The most shading passes a gathered mean carries.
+constexpr int MAX_GATHERED_PASSES = 16;
+
 /// Marks the pixels whose samples spread over the shutter and the lens, as uint8_t(Refine) (with
 /// BLUR_GUARD on the guard band's edges) into marks (every pixel written): `centre` is the
 /// frame's depth pass, `spatial` the antialiasing marks; d0, d1 the depth passes at the first and the last slot (motion), seen
 /// through pinhole cameras c0, c1. On `threads` (RenderOptions::threads), stopped by `cancel`. With
 /// `circles` and a lens, every pixel's circle of confusion in pixels (a miss's at infinite depth).
+/// A BLUR_GATHERED pixel's mean goes to gathered[i * (3 + gatheredPasses(centre)) ..): its linear
+/// RGB, then its shading passes.
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& c0,
               const Image* d1, const Camera& c1, const ByteBuffer& spatial, std::vector<uint8_t>& marks,
               std::vector<float>& gathered, int threads, const std::atomic<bool>* cancel,

@@ -24,8 +24,9 @@ constexpr double GRAIN_PULL = 0.5;
 /// with a circle of GRAIN_MIN_COC or more (coc: markBlur's circles) toward the tent-weighted mean
 /// of its 8 neighbours with such circles, by GRAIN_PULL times min(1, spread[i] / d^2): spread[i]
 /// the variance of its samples' mean (linear RGB summed over the channels, refinePixels's), d^2
-/// its squared distance (RGB) from that mean. RGBA alike, from the samples' means of all of them;
-/// on `threads` (RenderOptions::threads), stopped by `cancel`.
+/// its squared distance (RGB) from that mean. RGBA alike, from the samples' means of all of them,
+/// and the image's shading passes (Image::aux after N and P) by the same pull; on `threads`
+/// (RenderOptions::threads), stopped by `cancel`.
 void shrinkLensGrain(Image& img, const std::vector<float>& coc, const std::vector<float>& spread, const uint8_t* refine,
                      const uint8_t* blurMarks, int threads, const std::atomic<bool>* cancel);
 

@@ -336,11 +336,15 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
             markBlur(blur, cam, img, blur.motion ? &d0 : nullptr, c0, blur.motion ? &d1 : nullptr, c1, refine,
                      blurMarks, gathered, opt.threads, opt.cancel, grain ? &circles : nullptr);
             uint64_t count = 0;
+            const size_t gatheredPassCount = size_t(gatheredPasses(img)), stride = 3 + gatheredPassCount;
             for (size_t i = 0; i < blurMarks.size(); ++i) {
                 if (!adaptive) blurMarks[i] = uint8_t(Refine::Edge);
-                // A pixel moving over an even stretch of the centre image: that stretch's mean.
+                // A pixel moving over an even stretch of the centre image: that stretch's mean,
+                // its shading passes too (so that they still add up to its colour).
                 if (blurMarks[i] == BLUR_GATHERED) {
-                    std::copy_n(&gathered[i * 3], 3, &img.rgba[i * 4]);
+                    std::copy_n(&gathered[i * stride], 3, &img.rgba[i * 4]);
+                    std::copy_n(&gathered[i * stride + 3], gatheredPassCount,
+                                img.aux.data() + i * img.auxChannels() + NP_CHANNELS);
                     blurMarks[i] = uint8_t(Refine::None);
                 }
                 // An edge of the frame's own (the antialiasing's) is no guard band's.

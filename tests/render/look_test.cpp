@@ -393,12 +393,31 @@ TEST_CASE("compositing passes recombine to the beauty image", "[look][passes]") 
     s.shading.applyPreset(Preset::Paper);
     s.shading.normals = Normals::Gradient;
     s.shading.background = {{0.1, 0.2, 0.3}, {0.1, 0.2, 0.3}};
-    RenderOptions opt;
-    opt.passes = true;
-    for (int samples : {1, 16}) {
-        s.image.samples = samples;
+    // Then through a lens and over an open shutter: the out-of-focus pixels that take the mean
+    // of the centre image over their circle, or along their path, take their passes' mean too,
+    // and those pulled toward their neighbours (render/lens_grain.h) their passes alike.
+    struct Case {
+        int samples;
+        double aperture, shutter;
+        const char* what;
+    };
+    for (const Case& k : {Case{1, 0, 0, "1 sample"}, Case{16, 0, 0, "16 samples"},
+                          Case{16, 0.3, 0, "16 samples through a lens"}, Case{16, 0, 0.5, "16 samples, shutter 0.5"}}) {
+        s.image.samples = k.samples;
+        s.camera.aperture = k.aperture;  // 0.3: circles of 1-5 px
+        s.camera.focusDistance = 2.0;
+        s.camera.shutter = k.shutter;
+        RenderOptions opt;
+        opt.passes = true;
+        if (k.shutter > 0)
+            opt.sceneAt = [s](double dt) {
+                Scene o = s;
+                o.camera.rotate.xz += 12 * dt;  // the camera alone moves: paths over even stretches
+                return o;
+            };
         Image img = render(s, opt);
-        REQUIRE(img.auxNames == passChannels());
+        REQUIRE(img.auxNames.size() >= passChannels().size());
+        REQUIRE(std::equal(passChannels().begin(), passChannels().end(), img.auxNames.begin()));
         REQUIRE(img.auxNames[0] == "N.x");
         REQUIRE(img.auxNames[7] == "P.w");
         const auto& names = img.auxNames;
@@ -415,10 +434,11 @@ TEST_CASE("compositing passes recombine to the beauty image", "[look][passes]") 
                     worst = std::max(worst, std::abs(sum - px[c]));
                 }
             }
-        INFO(samples << " samples: worst recombination error " << worst);
+        INFO(k.what << ": worst recombination error " << worst);
         CHECK(worst < 1e-5);
     }
     // Without passes there are no extra channels.
+    s.camera.aperture = 0, s.camera.shutter = 0;
     Image plain = render(s);
     CHECK(plain.auxChannels() == 0);
     CHECK(plain.aux.empty());
