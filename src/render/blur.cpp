@@ -89,7 +89,7 @@ double surfaceJump(const Camera& cam, double t, double pixels) {
 /// depth within `jump`; misses fail) and within `contrast` of it in every gamma-2 channel, read at
 /// the nearest pixel. With `mean`, adds weights[k] times the colour at offset k to it: the
 /// nearest pixel's, or with `bilinear` the 4 pixels' around the offset where all are on the
-/// surface; and into mean[3 ..) the first `passes` shading passes alike (gatherChannels).
+/// surface; and into mean[3 ..) the first `passes` shading passes alike (shadePassesOf).
 bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* offsets, int n, double jump,
             double contrast, const double* weights = nullptr, float* mean = nullptr, bool bilinear = false,
             int passes = 0) {
@@ -109,7 +109,7 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
             if (std::abs(enc(c[ch]) - ownEnc[ch]) > float(contrast)) return false;
     }
     // The mean only once all are even: a pixel that fails reads no more than its test.
-    auto passesAt = [&](int u, int v) { return centre.aux.data() + centre.index(u, v) * centre.auxChannels() + NP_CHANNELS; };
+    auto passesAt = [&](int u, int v) { return shadePassesOf(centre, centre.index(u, v)); };
     for (int k = 0; mean && k < n; ++k) {
         const double fx = x + offsets[k].first, fy = y + offsets[k].second;
         const int u0 = int(std::floor(fx)), v0 = int(std::floor(fy));
@@ -169,7 +169,7 @@ Path evenPath(const Image& centre, const Image& d0, const Image& d1, const Camer
     const double weights[4] = {0.125, 0.125, 0.25, 0.25};
     const float* own = centre.pixel(x, y);
     for (int ch = 0; ch < 3; ++ch) mean[ch] = 0.25f * own[ch];
-    for (int ch = 0; ch < passes; ++ch) mean[3 + ch] = 0.25f * centre.aux[centre.index(x, y) * centre.auxChannels() + NP_CHANNELS + ch];
+    for (int ch = 0; ch < passes; ++ch) mean[3 + ch] = 0.25f * shadePassesOf(centre, i)[ch];
     return evenAt(centre, x, y, path, 4, jump, BLUR_PATH_CONTRAST, weights, mean, false, passes) ? Path::Even
                                                                                                   : Path::Uneven;
 }
@@ -187,8 +187,7 @@ bool evenDisc(const Image& centre, const Camera& cam, int x, int y, double coc, 
     const double weights[8] = {1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9};
     const float* own = centre.pixel(x, y);
     for (int ch = 0; ch < 3; ++ch) mean[ch] = float(1.0 / 9) * own[ch];
-    for (int ch = 0; ch < passes; ++ch)
-        mean[3 + ch] = float(1.0 / 9) * centre.aux[centre.index(x, y) * centre.auxChannels() + NP_CHANNELS + ch];
+    for (int ch = 0; ch < passes; ++ch) mean[3 + ch] = float(1.0 / 9) * shadePassesOf(centre, centre.index(x, y))[ch];
     return evenAt(centre, x, y, ring, 8, surfaceJump(cam, centre.depth[centre.index(x, y)], coc), BLUR_DISC_CONTRAST,
                   weights, mean, true, passes);
 }
@@ -288,10 +287,10 @@ bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py) {
 }
 
 int gatheredPasses(const Image& centre) {
-    const size_t n = shadePassChannels().size();
     static_assert(MAX_GATHERED_PASSES >= 9, "diffuse.RGB, specular.RGB, shadow, ao, fog");
-    if (n > size_t(MAX_GATHERED_PASSES)) throw std::logic_error("more shading passes than a gathered mean holds");
-    return centre.auxChannels() >= NP_CHANNELS + n ? int(n) : 0;
+    if (shadePassChannels().size() > size_t(MAX_GATHERED_PASSES))
+        throw std::logic_error("more shading passes than a gathered mean holds");
+    return shadePassCount(centre);
 }
 
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& first,

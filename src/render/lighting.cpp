@@ -10,6 +10,7 @@
 #include "render/field_simd.h"
 #include "render/light_simd.h"
 #include "render/march.h"
+#include "render/pixel_passes.h"
 #include "render/precision.h"
 #include "render/shadow_simd.h"
 
@@ -379,6 +380,11 @@ const std::vector<std::string>& shadePassChannels() {
     static const std::vector<std::string> names = {"diffuse.R",  "diffuse.G", "diffuse.B", "specular.R", "specular.G",
                                                    "specular.B", "shadow.Y",  "ao.Y",      "fog.Y"};
     return names;
+}
+
+int shadePassCount(const Image& img) {
+    const size_t n = shadePassChannels().size();
+    return img.auxChannels() >= NP_CHANNELS + n ? int(n) : 0;
 }
 
 void writeShadePasses(const ShadeResult& r, float* out) {

@@ -343,8 +343,7 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
                 // its shading passes too (so that they still add up to its colour).
                 if (blurMarks[i] == BLUR_GATHERED) {
                     std::copy_n(&gathered[i * stride], 3, &img.rgba[i * 4]);
-                    std::copy_n(&gathered[i * stride + 3], gatheredPassCount,
-                                img.aux.data() + i * img.auxChannels() + NP_CHANNELS);
+                    std::copy_n(&gathered[i * stride + 3], gatheredPassCount, shadePassesOf(img, i));
                     blurMarks[i] = uint8_t(Refine::None);
                 }
                 // An edge of the frame's own (the antialiasing's) is no guard band's.
