@@ -5,7 +5,6 @@
 #include <cstring>
 
 #include "render/pixel_passes.h"
-#include "render/shading.h"
 #include "render/tiles.h"
 
 namespace j4d {
@@ -26,16 +25,18 @@ void shrinkLensGrain(Image& img, const std::vector<float>& coc, const std::vecto
     const int w = img.width, h = img.height;
     // The shading passes, when the image has them, are pulled alike, so that they still add up to
     // the beauty (docs/rendering.md, "Compositing passes").
-    const size_t auxN = img.auxChannels(), passN = shadePassChannels().size();
-    const bool passes = auxN >= NP_CHANNELS + passN;
+    const size_t passN = size_t(shadePassCount(img));
+    const bool passes = passN > 0;
     // The pulled values first, then written back: every pixel's neighbours are their samples'
     // means whichever tile runs first. Kept per calling thread; only the pulled pixels' entries
     // are touched.
     static thread_local std::vector<float> kept, keptPasses;
     kept.resize(img.rgba.size());
     if (passes) keptPasses.resize(size_t(w) * size_t(h) * passN);
+    // The tiles run on other threads: they must reach these through references, not by their
+    // names (which would be each worker's own, empty, thread_local).
     std::vector<float>& pulled = kept;
-    auto passesOf = [&](size_t i) { return img.aux.data() + i * auxN + NP_CHANNELS; };
+    std::vector<float>& pulledPasses = keptPasses;
     forTiles(w, h, threads, cancel, [&](int x0, int y0, int x1, int y1) {
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
@@ -48,7 +49,7 @@ void shrinkLensGrain(Image& img, const std::vector<float>& coc, const std::vecto
                 const float* own = &img.rgba[i * 4];
                 float* out = &pulled[i * 4];
                 std::copy_n(own, 4, out);
-                if (passes) std::copy_n(passesOf(i), passN, &keptPasses[i * passN]);
+                if (passes) std::copy_n(shadePassesOf(img, i), passN, &pulledPasses[i * passN]);
                 if (!(coc[i] >= GRAIN_MIN_COC)) continue;
                 // The 8 neighbours row by row (tent weights: 2 beside, 1 across), those inside
                 // the image with a circle as wide.
@@ -75,11 +76,11 @@ void shrinkLensGrain(Image& img, const std::vector<float>& coc, const std::vecto
                 const double pull = GRAIN_PULL * (d2 > 0 ? std::min(1.0, double(spread[i]) / d2) : 1.0);
                 for (int c = 0; c < 4; ++c) out[c] = float(own[c] + pull * (mean[c] - own[c]));
                 if (passes) {
-                    const float* ownPasses = passesOf(i);
-                    float* outPasses = &keptPasses[i * passN];
+                    const float* ownPasses = shadePassesOf(img, i);
+                    float* outPasses = &pulledPasses[i * passN];
                     for (size_t c = 0; c < passN; ++c) {
                         double m = 0;
-                        for (int k = 0; k < count; ++k) m += nearWeight[k] * passesOf(near[k])[c];
+                        for (int k = 0; k < count; ++k) m += nearWeight[k] * shadePassesOf(img, near[k])[c];
                         outPasses[c] = float(ownPasses[c] + pull * (m / weight - ownPasses[c]));
                     }
                 }
@@ -94,7 +95,7 @@ void shrinkLensGrain(Image& img, const std::vector<float>& coc, const std::vecto
         }
         if (!refine[i] || !blurMarks[i]) continue;
         std::copy_n(&pulled[i * 4], 4, &img.rgba[i * 4]);
-        if (passes) std::copy_n(&keptPasses[i * passN], passN, passesOf(i));
+        if (passes) std::copy_n(&pulledPasses[i * passN], passN, shadePassesOf(img, i));
     }
 }
 

@@ -404,7 +404,10 @@ TEST_CASE("compositing passes recombine to the beauty image", "[look][passes]") 
     for (const Case& k : {Case{1, 0, 0, "1 sample"}, Case{16, 0, 0, "16 samples"},
                           Case{16, 0.3, 0, "16 samples through a lens"}, Case{16, 0, 0.5, "16 samples, shutter 0.5"}}) {
         s.image.samples = k.samples;
-        s.camera.aperture = k.aperture;  // 0.3: circles of 1-5 px
+        // The blurred frames larger: enough tiles that TBB's workers take some of every pass.
+        s.image.width = k.aperture > 0 || k.shutter > 0 ? 320 : 96;
+        s.image.height = k.aperture > 0 || k.shutter > 0 ? 180 : 54;
+        s.camera.aperture = k.aperture;  // 0.3: circles of 1-5 px at 96x54
         s.camera.focusDistance = 2.0;
         s.camera.shutter = k.shutter;
         RenderOptions opt;
