@@ -181,6 +181,10 @@ Path evenPath(const Image& centre, const Image& d0, const Image& d1, const Camer
 /// its first `passes` shading passes to mean[3 ..)):
 /// a ninth each to the pixel itself and the ring's points, read bilinearly (a disc's mean, exact
 /// for a quadratic image: 8/9 (3/4)^2 = 1/2, with little weight on a thin crease through the pixel).
+/// Under 4/3 px the ring's nearest pixels lie in the 3x3 whose colours the antialiasing's marks
+/// already held within REFINE_CONTRAST (< BLUR_DISC_CONTRAST) of the pixel's: there the test adds
+/// only its depth check to a pixel those marks left unrefined (under 2/3 px the ring rounds to the
+/// pixel itself).
 bool evenDisc(const Image& centre, const Camera& cam, int x, int y, double coc, float* mean, int passes) {
     const double r = 0.75 * coc, d = r * std::sqrt(0.5);
     const std::pair<double, double> ring[8] = {{r, 0}, {-r, 0}, {0, r}, {0, -r}, {d, d}, {-d, d}, {d, -d}, {-d, -d}};
