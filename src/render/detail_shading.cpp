@@ -11,10 +11,10 @@
 namespace j4d {
 
 void shadeAtLevels(const ShadingContext& ctx, const Camera& cam, ShadeInput* in, size_t n, const uint8_t* need,
-                   bool gradient, ShadeResult* out, uint64_t& iters) {
+                   bool gradient, ShadeResult* out, uint64_t& iters, const ShadowNeighbours* lattice) {
     if (!ctx.detail.on) {
         if (gradient) gradientNormals(ctx.shade, cam, in, n, need, iters);
-        shadeHits(ctx, in, n, out);
+        shadeHits(ctx, in, n, out, lattice);
         return;
     }
     // floor(nu) + 1 >= nu: the set S_m lies inside S(nu), so no shadow ray, AO tap or normal

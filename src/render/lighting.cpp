@@ -221,7 +221,8 @@ void lightSurfaces(const LightLook& look, const FogParams& fogParams, int n, con
 
 }  // namespace
 
-void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeResult* out) {
+void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeResult* out,
+               const ShadowNeighbours* lattice) {
     const ShadingParams& sh = ctx.scene.shading;
     const FieldPacket fp = fieldPacket(ctx.shade, ctx.cuts);
     struct LightUse {
@@ -233,6 +234,8 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
     thread_local std::vector<double> visibility[2];
     thread_local std::vector<double> occlusion;
     thread_local Lanes lanes;
+    // Whether a sample traced its own shadow rays toward the light at hand (the lattice's rule).
+    thread_local std::vector<uint8_t> shadowTraced;
     // What each sample spends, added up in rows and written to its result once, with its colour.
     thread_local std::vector<uint64_t> spent;
     thread_local std::vector<uint32_t> traced;
@@ -250,15 +253,19 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
         for (size_t i = 0; i < n; ++i)
             for (int c = 0; c < 4; ++c) point[c][i] = float(in[i].point[c]);
 
-    // Cast shadows: one packet of rays per light, for the samples that face it.
+    // Cast shadows: packets of rays per light, for the samples that face it; with a lattice, the
+    // lattice first, then the samples between whose neighbours do not settle their visibility.
+    const double footprint = 2.0 * ctx.cam.tanHalfFov / ctx.cam.height;
     for (int l = 0; l < 2; ++l) {
         const LightUse& L = lights[l];
         visibility[l].assign(n, 1.0);
         if (!castsShadows(sh, L.p) || !(L.p.intensity > 0)) continue;
-        lanes.start(2 * n);  // at most two kept stretches a sample
-        for (size_t i = 0; i < n; ++i) {
-            if (!(glm::dot(in[i].normal, L.dir) > 0)) continue;
-            if (in[i].cut == CUT_NEAR) continue;  // the eye inside the set: lit from the interior, no shadow ray
+        shadowTraced.assign(n, 0);
+        auto casts = [&](size_t i) { return glm::dot(in[i].normal, L.dir) > 0 && in[i].cut == CUT_NONE; };
+        auto pushSample = [&](size_t i) {
+            if (!(glm::dot(in[i].normal, L.dir) > 0)) return;
+            if (in[i].cut == CUT_NEAR) return;  // the eye inside the set: lit from the interior, no shadow ray
+            shadowTraced[i] = 1;
             double off = std::max(SHADOW_OFFSET * in[i].t, shadowOffset(ctx, in[i]));
             Vec4 o = in[i].point + off * in[i].normal;
             double tEnd = sphereExit(o, L.dir, ctx.boundRadius);
@@ -267,7 +274,7 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
             };
             if (!ctx.cuts.count) {
                 push(o, tEnd, off);
-                continue;
+                return;
             }
             // Only the kept part of the set casts shadows: each kept stretch of the ray (two where
             // cut.remove: overlap skips the removed region) is its own lane, starting where it
@@ -276,23 +283,40 @@ void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeR
             // No stretch (nothing kept on the way, or nothing to march): lit.
             const int count = tEnd > 0 ? ctx.cuts.keptSpans(o, L.dir, 0, tEnd, CUT_NEAR, spans) : 0;
             for (int j = 0; j < count; ++j) push(o + spans[j].t0 * L.dir, spans[j].t1 - spans[j].t0, off + spans[j].t0);
+        };
+        auto trace = [&]() {
+            lanes.ready();
+            const ShadowLight light{{float(L.dir.x), float(L.dir.y), float(L.dir.z), float(L.dir.w)},
+                                    float(ctx.tanSoft), shadowSteps(fp.algebra), shadowSafety(fp.algebra),
+                                    shadowRelax(fp.algebra)};
+            shadowRays(fp, light,
+                       ShadowBatch{lanes.size, lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(),
+                                   lanes.a.data(), lanes.b.data(), lanes.c.data(), lanes.out.data(), lanes.iters.data()});
+            for (size_t k = 0; k < lanes.size; ++k) {
+                size_t i = lanes.owner[k];
+                double v = lanes.out[k];
+                if (sh.shadows == Shadows::Soft) v = v * v * (3 - 2 * v);  // smoothstep: a softer edge
+                // A second lane of the same sample (a second kept stretch): the darker of the two.
+                const bool again = k > 0 && lanes.owner[k - 1] == i;
+                visibility[l][i] = again ? std::min(visibility[l][i], v) : v;
+                spent[i] += lanes.iters[k];
+                ++traced[i];
+            }
+        };
+        lanes.start(2 * n);  // at most two kept stretches a sample
+        for (size_t i = 0; i < n; ++i)
+            if (!lattice || !lattice[i].count) pushSample(i);
+        trace();
+        if (!lattice) continue;
+        lanes.start(2 * n);
+        for (size_t i = 0; i < n; ++i) {
+            const ShadowNeighbours& nb = lattice[i];
+            if (!nb.count) continue;  // traced with the lattice
+            if (!casts(i) ||
+                !settleBetween(in, i, nb, visibility[l].data(), shadowTraced.data(), footprint, visibility[l][i]))
+                pushSample(i);
         }
-        lanes.ready();
-        const ShadowLight light{{float(L.dir.x), float(L.dir.y), float(L.dir.z), float(L.dir.w)}, float(ctx.tanSoft),
-                                shadowSteps(fp.algebra), shadowSafety(fp.algebra), shadowRelax(fp.algebra)};
-        shadowRays(fp, light,
-                   ShadowBatch{lanes.size, lanes.x.data(), lanes.y.data(), lanes.z.data(), lanes.w.data(), lanes.a.data(),
-                               lanes.b.data(), lanes.c.data(), lanes.out.data(), lanes.iters.data()});
-        for (size_t k = 0; k < lanes.size; ++k) {
-            size_t i = lanes.owner[k];
-            double v = lanes.out[k];
-            if (sh.shadows == Shadows::Soft) v = v * v * (3 - 2 * v);  // smoothstep: a softer edge
-            // A second lane of the same sample (a second kept stretch): the darker of the two.
-            const bool again = k > 0 && lanes.owner[k - 1] == i;
-            visibility[l][i] = again ? std::min(visibility[l][i], v) : v;
-            spent[i] += lanes.iters[k];
-            ++traced[i];
-        }
+        trace();
     }
 
     // Ambient occlusion: how much of each tap's distance along the normal the set takes away.

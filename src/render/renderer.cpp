@@ -127,6 +127,7 @@ struct CentreShading {
     const bool passes;
     const size_t passCount;
     const bool flatBackground;
+    const bool latticeShadows;  // the shadow lattice (render/shadow_lattice.h); off: every centre traces
 
     /// A pixel whose centre ray missed: the background, transparent, and no passes.
     void writeMiss(int x, int y, float r, float g, float b) const {
@@ -188,8 +189,11 @@ struct CentreShading {
             }
         }
         results.resize(inputs.size());
+        thread_local std::vector<ShadowNeighbours> lattice;
+        lattice.resize(inputs.size());
+        if (latticeShadows) shadowLattice(where.data(), where.size(), x0, y0, x1, y1, lattice.data());
         shadeAtLevels(ctx, cam, inputs.data(), inputs.size(), needNormal.data(), normals == Normals::Gradient,
-                      results.data(), localIters);
+                      results.data(), localIters, latticeShadows ? lattice.data() : nullptr);
         for (size_t i = 0; i < inputs.size(); ++i) {
             const ShadeResult& r = results[i];
             auto [x, y] = where[i];
@@ -288,7 +292,8 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
     ByteBuffer& refine = kept;
     const bool refining = scene.image.samples > 1, adaptive = scene.image.adaptive == Toggle::On;
     if (refining) refine.resize(size_t(cam.width) * cam.height);
-    const CentreShading shading{img, pass.cut, scene, cam, ctx, normals, cuts, passes, passCount, flatBackground};
+    const CentreShading shading{img, pass.cut, scene, cam, ctx, normals, cuts, passes, passCount, flatBackground,
+                                !opt.fullRateShadows};
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t localIters = 0, localSecondary = 0;
         shading.tile(x0, y0, x1, y1, localIters, localSecondary);

@@ -50,6 +50,9 @@ struct RenderOptions {
     /// before any pixel is refined: `centre` is then what render() gives at image.samples 1, so
     /// a caller can show it while the antialiased frame goes on (the studio's first step).
     std::function<void(const Image& centre)> onCentre = {};
+    /// Every centre traces its own shadow rays, without the shadow lattice (render/shadow_lattice.h):
+    /// the full-rate frame the lattice's tests compare against.
+    bool fullRateShadows = false;
 };
 
 /// The compositing channels render() writes into Image::aux with RenderOptions::passes:

@@ -15,6 +15,7 @@
 #include "render/camera.h"
 #include "render/cuts.h"
 #include "render/precision.h"
+#include "render/shadow_lattice.h"
 #include "render/tiles.h"
 #include "scene/scene.h"
 
@@ -133,15 +134,21 @@ double phongPower(double x, double shininess);
 ShadeResult shadeHit(const ShadingContext& ctx, const ShadeInput& in);
 
 /// Shades n samples at once: their shadow rays and occlusion taps go through SIMD packets
-/// together, which is several times faster than one at a time. out[i] depends on in[i] only
-/// (bit for bit, whatever else is in the batch), so any grouping gives the same frame.
-void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeResult* out);
+/// together, which is several times faster than one at a time. Without `lattice`, out[i] depends
+/// on in[i] only (bit for bit, whatever else is in the batch), so any grouping gives the same
+/// frame. With it (the centres of one tile: render/shadow_lattice.h), the lattice points trace
+/// first, and a sample between them that settleBetween settles takes its neighbours' mean
+/// visibility instead of tracing: its result then depends on those neighbours too.
+void shadeHits(const ShadingContext& ctx, const ShadeInput* in, size_t n, ShadeResult* out,
+               const ShadowNeighbours* lattice = nullptr);
 
 /// Gradient normals where `gradient` and need[i] (gradientNormals), then shadeHits. Under
 /// fractal.detail: pixel the hits go in groups of one level each: a hit at t sees the fixed set
 /// of m = floor(nu(t)) + 1 iterations, inside its own S(nu(t)) (render/detail_shading.cpp).
+/// `lattice` (the centres of one tile) goes to shadeHits where the detail is fixed; under
+/// fractal.detail: pixel every sample traces its own shadow rays.
 void shadeAtLevels(const ShadingContext& ctx, const Camera& cam, ShadeInput* in, size_t n, const uint8_t* need,
-                   bool gradient, ShadeResult* out, uint64_t& iters);
+                   bool gradient, ShadeResult* out, uint64_t& iters, const ShadowNeighbours* lattice = nullptr);
 
 /// The compositing passes a ShadeResult carries besides the beauty colour, as EXR channel names
 /// in the Nuke/Blender layer convention ("diffuse.R", "shadow.Y", ...), in a fixed order. The
