@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -358,7 +359,9 @@ struct Refiner {
 
     /// Refines the marked pixels of one tile; returns the applications of f spent and adds the
     /// samples traced to `traced`, the shadow rays and occlusion taps to `secondary`.
-    uint64_t tile(int x0, int y0, int x1, int y1, uint64_t& traced, uint64_t& secondary) const {
+    /// With `moved`, the tile's pixels that moved more than movedContrast from their centre.
+    uint64_t tile(int x0, int y0, int x1, int y1, uint64_t& traced, uint64_t& secondary,
+                  std::vector<MovedPixel>* moved = nullptr, double movedContrast = 0) const {
         constexpr int MAXRAYS = BLUR_BATCH;
         const int S = samples, first = firstStage(S);
         const int perBatch = std::max(1, (blur ? BLUR_BATCH : REFINE_BATCH) / S);
@@ -497,6 +500,27 @@ struct Refiner {
                 }
                 float* px = img.pixel(bx[b], by[b]);
                 const double inv = 1.0 / k;
+                if (moved && !blurPx[b]) {
+                    // The centre's colour is still px's: how far the mean and each sample end from it.
+                    float centre[3];
+                    for (int ch = 0; ch < 3; ++ch) centre[ch] = std::sqrt(std::clamp(px[ch], 0.0f, 1.0f));
+                    bool far = false;
+                    for (int ch = 0; ch < 3; ++ch)
+                        far |= std::abs(std::sqrt(std::clamp(float(color[ch] * inv), 0.0f, 1.0f)) - centre[ch]) >
+                               float(movedContrast);
+                    if (far) {
+                        double wx = 0, wy = 0, w = 0;
+                        for (int s = 0; s < k; ++s) {
+                            float off = 0;
+                            for (int ch = 0; ch < 3; ++ch)
+                                off = std::max(off, std::abs(std::sqrt(std::clamp(float(smp[b * S + s].color[ch]),
+                                                                                  0.0f, 1.0f)) - centre[ch]));
+                            wx += off * offsets[b * S + s].dx, wy += off * offsets[b * S + s].dy, w += off;
+                        }
+                        moved->push_back({uint32_t(img.index(bx[b], by[b])), float(w > 0 ? wx / w : 0),
+                                          float(w > 0 ? wy / w : 0)});
+                    }
+                }
                 px[0] = float(color.r * inv), px[1] = float(color.g * inv), px[2] = float(color.b * inv);
                 if (meanVariance && blurPx[b]) {
                     double sq = 0;  // the samples' squared distances from their mean
@@ -550,17 +574,46 @@ struct Refiner {
 
 RefineCounts refinePixels(const Scene& scene, const Camera& cam, const ShadingContext& ctx, Image& img,
                           const ByteBuffer& refine, bool passes, const BlurFrame* blur,
-                          const uint8_t* blurMarks, const RenderOptions& opt, float* spread) {
+                          const uint8_t* blurMarks, const RenderOptions& opt, float* spread,
+                          std::vector<MovedPixel>* moved, double movedContrast) {
     Refiner refiner(scene, cam, ctx, img, refine, passes, blur, blurMarks);
     refiner.meanVariance = spread;
     std::atomic<uint64_t> shadeIters{0}, traced{0}, secondary{0};
+    std::mutex movedLock;
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t n = 0, sec = 0;
-        shadeIters += refiner.tile(x0, y0, x1, y1, n, sec);
+        thread_local std::vector<MovedPixel> local;
+        local.clear();
+        shadeIters += refiner.tile(x0, y0, x1, y1, n, sec, moved ? &local : nullptr, movedContrast);
+        if (moved && !local.empty()) {
+            std::lock_guard<std::mutex> hold(movedLock);
+            moved->insert(moved->end(), local.begin(), local.end());
+        }
         traced += n;
         secondary += sec;
     }, REFINE_TILE);
     return {shadeIters.load(), traced.load(), secondary.load()};
+}
+
+RefineCounts refineFew(const Scene& scene, const Camera& cam, const ShadingContext& ctx, Image& img,
+                       const ByteBuffer& refine, const std::vector<uint32_t>& pixels, bool passes,
+                       std::vector<MovedPixel>* moved, double movedContrast) {
+    Refiner refiner(scene, cam, ctx, img, refine, passes);
+    const int columns = (cam.width + REFINE_TILE - 1) / REFINE_TILE;
+    std::vector<int> tiles;
+    tiles.reserve(pixels.size());
+    for (uint32_t i : pixels)
+        tiles.push_back(int(i / uint32_t(cam.width)) / REFINE_TILE * columns + int(i % uint32_t(cam.width)) / REFINE_TILE);
+    std::sort(tiles.begin(), tiles.end());
+    tiles.erase(std::unique(tiles.begin(), tiles.end()), tiles.end());
+    RefineCounts total;
+    for (int t : tiles) {
+        const int x0 = (t % columns) * REFINE_TILE, y0 = (t / columns) * REFINE_TILE;
+        total.iterations += refiner.tile(x0, y0, std::min(x0 + REFINE_TILE, cam.width),
+                                         std::min(y0 + REFINE_TILE, cam.height), total.traced, total.secondary,
+                                         moved, movedContrast);
+    }
+    return total;
 }
 
 }  // namespace j4d

@@ -16,6 +16,7 @@
 #include "core/clones.h"
 #include "core/error.h"
 #include "render/blur.h"
+#include "render/cascade.h"
 #include "render/depth_pass.h"
 #include "render/lens.h"
 #include "render/lens_grain.h"
@@ -316,6 +317,9 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
         if ((scene.camera.shutter > 0 && opt.sceneAt) || scene.camera.aperture > 0)
             onThreads(opt.threads, [&] { blur = makeBlurFrame(scene, cam, opt.sceneAt, img); });
         thread_local std::vector<uint8_t> blurMarks;
+        // The gathered pixels (a blurred pixel's mean of the centre image), where no cascade goes.
+        thread_local ByteBuffer gatheredKept;
+        gatheredKept.clear();
         // Through a lens alone, the out-of-focus pixels' grain (render/lens_grain.h): their circles
         // (markBlur's) and their samples' spread.
         const bool grain = blur.lens && !blur.motion && adaptive;
@@ -336,12 +340,14 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
             markBlur(blur, cam, img, blur.motion ? &d0 : nullptr, c0, blur.motion ? &d1 : nullptr, c1, refine,
                      blurMarks, gathered, opt.threads, opt.cancel, grain ? &circles : nullptr);
             uint64_t count = 0;
+            gatheredKept.assign(blurMarks.size(), 0);
             const size_t gatheredPassCount = size_t(gatheredPasses(img)), stride = 3 + gatheredPassCount;
             for (size_t i = 0; i < blurMarks.size(); ++i) {
                 if (!adaptive) blurMarks[i] = uint8_t(Refine::Edge);
                 // A pixel moving over an even stretch of the centre image: that stretch's mean,
                 // its shading passes too (so that they still add up to its colour).
                 if (blurMarks[i] == BLUR_GATHERED) {
+                    gatheredKept[i] = 1;
                     std::copy_n(&gathered[i * stride], 3, &img.rgba[i * 4]);
                     std::copy_n(&gathered[i * stride + 3], gatheredPassCount, shadePassesOf(img, i));
                     blurMarks[i] = uint8_t(Refine::None);
@@ -354,9 +360,20 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
             refinedCount = count;
         }
         if (grain) spread.resize(img.depth.size());  // written where a pixel takes lens samples
-        const RefineCounts r = refinePixels(scene, cam, ctx, img, refine, passes, &blur,
-                                            blur.active() ? blurMarks.data() : nullptr, opt,
-                                            grain ? spread.data() : nullptr);
+        // The refinement's cascade (render/cascade.h): adaptive frames only (the others refine all).
+        const bool cascade = adaptive;
+        std::vector<MovedPixel> moved;
+        RefineCounts r = refinePixels(scene, cam, ctx, img, refine, passes, &blur,
+                                      blur.active() ? blurMarks.data() : nullptr, opt,
+                                      grain ? spread.data() : nullptr, cascade ? &moved : nullptr, CASCADE_CONTRAST);
+        if (cascade) {
+            uint64_t cascaded = 0;
+            const RefineCounts c = refineCascade(scene, cam, ctx, img, refine,
+                                                 gatheredKept.empty() ? nullptr : gatheredKept.data(),
+                                                 std::move(moved), passes, opt, cascaded);
+            r.iterations += c.iterations, r.traced += c.traced, r.secondary += c.secondary;
+            refinedCount += cascaded;
+        }
         if (grain) shrinkLensGrain(img, circles, spread, refine.data(), blurMarks.data(), opt.threads, opt.cancel);
         shadeIters += r.iterations;
         traced += r.traced;

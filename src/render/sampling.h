@@ -5,7 +5,8 @@
 // image.samples = S > 1 a pixel is then refined: it gets S new stratified samples and its value
 // becomes their plain average (the centre sample is dropped). With image.adaptive only pixels
 // whose 3x3 neighbourhood in the 1-sample pass differs in hit/miss, jumps in depth by more than
-// a few pixel footprints, or differs strongly in colour are refined; the others keep the centre.
+// a few pixel footprints, or differs strongly in colour are refined; the others keep the centre,
+// unless a refined neighbour's samples found something its centre missed (render/cascade.h).
 //
 // Sample positions are Kensler's correlated multi-jittered pattern (stratified in 2D and in each
 // axis for any S), seeded by a hash of the pixel's (x, y) alone: never of the frame, the tile or
