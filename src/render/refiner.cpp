@@ -582,8 +582,7 @@ RefineCounts refinePixels(const Scene& scene, const Camera& cam, const ShadingCo
     std::mutex movedLock;
     forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
         uint64_t n = 0, sec = 0;
-        thread_local std::vector<MovedPixel> local;
-        local.clear();
+        std::vector<MovedPixel> local;  // allocates only where a pixel moved
         shadeIters += refiner.tile(x0, y0, x1, y1, n, sec, moved ? &local : nullptr, movedContrast);
         if (moved && !local.empty()) {
             std::lock_guard<std::mutex> hold(movedLock);
