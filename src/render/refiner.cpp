@@ -500,17 +500,23 @@ struct Refiner {
                 }
                 float* px = img.pixel(bx[b], by[b]);
                 const double inv = 1.0 / k;
-                if (moved && !blurPx[b]) {
-                    // The centre's colour is still px's: how far the mean and each sample end from it.
+                if (moved && !blurPx[b] && hits > 0 && std::isfinite(img.depth[img.index(bx[b], by[b])])) {
+                    // The centre's colour is still px's: how far the hit samples' mean and each hit
+                    // sample end from it. Hits only, and a hit centre: the background (0 where
+                    // image.background is transparent) decides nothing, so both frames cascade alike.
                     float centre[3];
                     for (int ch = 0; ch < 3; ++ch) centre[ch] = std::sqrt(std::clamp(px[ch], 0.0f, 1.0f));
+                    Vec3 hitColor(0);
+                    for (int s = 0; s < k; ++s)
+                        if (std::isfinite(smp[b * S + s].t)) hitColor += smp[b * S + s].color;
                     bool far = false;
                     for (int ch = 0; ch < 3; ++ch)
-                        far |= std::abs(std::sqrt(std::clamp(float(color[ch] * inv), 0.0f, 1.0f)) - centre[ch]) >
+                        far |= std::abs(std::sqrt(std::clamp(float(hitColor[ch] / hits), 0.0f, 1.0f)) - centre[ch]) >
                                float(movedContrast);
                     if (far) {
                         double wx = 0, wy = 0, w = 0;
                         for (int s = 0; s < k; ++s) {
+                            if (!std::isfinite(smp[b * S + s].t)) continue;
                             float off = 0;
                             for (int ch = 0; ch < 3; ++ch)
                                 off = std::max(off, std::abs(std::sqrt(std::clamp(float(smp[b * S + s].color[ch]),

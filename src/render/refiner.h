@@ -35,9 +35,9 @@ struct MovedPixel {
 /// With blurMarks (per pixel, 1 = its samples take the blur slots) and an active blur frame, the
 /// marked pixels' samples spread over the shutter and the lens (render/blur.h); with `spread`, a
 /// blurred pixel's variance of its samples' mean (linear RGB, summed) goes to spread[pixel].
-/// With `moved`, every refined pixel not through the blur slots whose mean ends more than
-/// `movedContrast` (gamma-2) from its centre sample in a channel is appended to it, in no fixed
-/// order.
+/// With `moved`, every refined pixel not through the blur slots whose centre is a hit and whose
+/// hit samples' mean ends more than `movedContrast` (gamma-2) from its centre sample in a channel
+/// is appended to it, in no fixed order (the background's colour decides nothing).
 RefineCounts refinePixels(const Scene& scene, const Camera& cam, const ShadingContext& ctx, Image& img,
                           const ByteBuffer& refine, bool passes, const BlurFrame* blur,
                           const uint8_t* blurMarks, const RenderOptions& opt, float* spread = nullptr,
