@@ -37,6 +37,12 @@ inline Vec4 inBall(std::mt19937_64& rng, const Vec4& c, double r) {
     return c + glm::normalize(d) * (r * std::pow(u(rng), 0.25));
 }
 
+/// A linear value as sRGB encodes it (0..1), for errors measured as a viewer sees them.
+inline double srgb(double v) {
+    v = std::clamp(v, 0.0, 1.0);
+    return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+}
+
 /// Every algebra, for the tests that run in each.
 inline constexpr Algebra ALGEBRAS[] = {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative};
 

@@ -11,13 +11,9 @@
 
 using namespace j4d;
 using test::sceneFrom;
+using test::srgb;
 
 namespace {
-
-double srgb(double v) {
-    v = std::clamp(v, 0.0, 1.0);
-    return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
-}
 
 /// The largest sRGB channel difference of a and b over columns [x0, x1) and rows [y0, y1).
 double largestError(const Image& a, const Image& b, int x0, int x1, int y0, int y1) {

@@ -18,13 +18,9 @@
 
 using namespace j4d;
 using test::sceneFrom;
+using test::srgb;
 
 namespace {
-
-double srgb(double v) {
-    v = std::clamp(v, 0.0, 1.0);
-    return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
-}
 
 /// Box-downsamples linear RGB by k in each direction.
 std::vector<double> downsample(const Image& img, int k) {
