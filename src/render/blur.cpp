@@ -95,18 +95,17 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
             int passes = 0) {
     const double t = centre.depth[centre.index(x, y)];
     const float* own = centre.pixel(x, y);
-    auto enc = [](float v) { return std::sqrt(std::clamp(v, 0.0f, 1.0f)); };
     auto onSurface = [&](int u, int v) {
         return u >= 0 && v >= 0 && u < centre.width && v < centre.height &&
                std::abs(centre.depth[centre.index(u, v)] - t) <= jump;  // NaN-safe
     };
-    const float ownEnc[3] = {enc(own[0]), enc(own[1]), enc(own[2])};  // once, not once an offset
+    const float ownEnc[3] = {gamma2(own[0]), gamma2(own[1]), gamma2(own[2])};  // once, not once an offset
     for (int k = 0; k < n; ++k) {
         const int u = int(std::lround(x + offsets[k].first)), v = int(std::lround(y + offsets[k].second));
         if (!onSurface(u, v)) return false;
         const float* c = centre.pixel(u, v);
         for (int ch = 0; ch < 3; ++ch)
-            if (std::abs(enc(c[ch]) - ownEnc[ch]) > float(contrast)) return false;
+            if (std::abs(gamma2(c[ch]) - ownEnc[ch]) > float(contrast)) return false;
     }
     // The mean only once all are even: a pixel that fails reads no more than its test.
     auto passesAt = [&](int u, int v) { return shadePassesOf(centre, centre.index(u, v)); };

@@ -52,7 +52,7 @@ RefineCounts refineCascade(const Scene& scene, const Camera& cam, const ShadingC
                                    ? refineFew(scene, cam, ctx, img, marks, marked, passes, &moved, CASCADE_CONTRAST)
                                    : refinePixels(scene, cam, ctx, img, marks, passes, nullptr, nullptr, opt, nullptr,
                                                   &moved, CASCADE_CONTRAST);
-        total.iterations += r.iterations, total.traced += r.traced, total.secondary += r.secondary;
+        total += r;
         for (uint32_t q : marked) marks[q] = 0, done[q] = 1;  // (Clear resets both)
     }
     return total;

@@ -345,16 +345,37 @@ struct Refiner {
         const bool hit = std::isfinite(t);
         const double jump = REFINE_DEPTH_FOOTPRINTS * (hit ? t : 0) * 2.0 * cam.tanHalfFov / cam.height;
         float centre[3];  // the centre's colour in the comparison's perceptual scale, once
-        for (int ch = 0; ch < 3; ++ch) centre[ch] = std::sqrt(std::clamp(c[ch], 0.0f, 1.0f));
+        for (int ch = 0; ch < 3; ++ch) centre[ch] = gamma2(c[ch]);
         for (int s = 0; s < k; ++s) {
             if (std::isfinite(smp[s].t) != hit) return true;
             if (depth && hit && std::abs(smp[s].t - t) > jump) return true;
             for (int ch = 0; ch < 3; ++ch)
-                if (std::abs(std::sqrt(std::clamp(float(smp[s].color[ch]), 0.0f, 1.0f)) - centre[ch]) >
-                    float(REFINE_CONTRAST))
-                    return true;
+                if (std::abs(gamma2(float(smp[s].color[ch])) - centre[ch]) > float(REFINE_CONTRAST)) return true;
         }
         return false;
+    }
+
+    /// The cascade's test of a refined pixel (render/cascade.h), its centre colour `px` and its k
+    /// samples smp/offsets, `hitMean` the mean of its `hits` > 0 hit samples: whether that mean
+    /// ends more than movedContrast (gamma-2, in a channel) from the centre; then `out` gets the
+    /// hits' mean offset, each weighted by how far it ends from the centre (where the unseen
+    /// feature lies). Hits only, from a hit centre: the background (0 where image.background is
+    /// transparent) decides nothing, so both frames cascade alike.
+    static bool movedFrom(const float* px, const Vec3& hitMean, const Sample* smp, const SampleOffset* offsets,
+                          int k, double movedContrast, MovedPixel& out) {
+        const float centre[3] = {gamma2(px[0]), gamma2(px[1]), gamma2(px[2])};
+        bool far = false;
+        for (int ch = 0; ch < 3; ++ch) far |= std::abs(gamma2(float(hitMean[ch])) - centre[ch]) > float(movedContrast);
+        if (!far) return false;
+        double wx = 0, wy = 0, w = 0;
+        for (int s = 0; s < k; ++s) {
+            if (!std::isfinite(smp[s].t)) continue;
+            float off = 0;
+            for (int ch = 0; ch < 3; ++ch) off = std::max(off, std::abs(gamma2(float(smp[s].color[ch])) - centre[ch]));
+            wx += off * offsets[s].dx, wy += off * offsets[s].dy, w += off;
+        }
+        out.dx = float(w > 0 ? wx / w : 0), out.dy = float(w > 0 ? wy / w : 0);
+        return true;
     }
 
     /// Refines the marked pixels of one tile; returns the applications of f spent and adds the
@@ -488,45 +509,25 @@ struct Refiner {
             for (int b = 0; b < batch; ++b) {
                 const int k = taken[b];
                 traced += uint64_t(k);
-                Vec3 color(0);
+                Vec3 color(0), hitColor(0);  // all samples' sum, the hits'
                 int hits = 0;
                 const Sample* nearest = nullptr;
                 for (int s = 0; s < k; ++s) {
                     const Sample& sm = smp[b * S + s];
                     color += sm.color;
                     if (!std::isfinite(sm.t)) continue;
+                    hitColor += sm.color;
                     ++hits;
                     if (!nearest || sm.t < nearest->t) nearest = &sm;
                 }
                 float* px = img.pixel(bx[b], by[b]);
                 const double inv = 1.0 / k;
-                if (moved && !blurPx[b] && hits > 0 && std::isfinite(img.depth[img.index(bx[b], by[b])])) {
-                    // The centre's colour is still px's: how far the hit samples' mean and each hit
-                    // sample end from it. Hits only, and a hit centre: the background (0 where
-                    // image.background is transparent) decides nothing, so both frames cascade alike.
-                    float centre[3];
-                    for (int ch = 0; ch < 3; ++ch) centre[ch] = std::sqrt(std::clamp(px[ch], 0.0f, 1.0f));
-                    Vec3 hitColor(0);
-                    for (int s = 0; s < k; ++s)
-                        if (std::isfinite(smp[b * S + s].t)) hitColor += smp[b * S + s].color;
-                    bool far = false;
-                    for (int ch = 0; ch < 3; ++ch)
-                        far |= std::abs(std::sqrt(std::clamp(float(hitColor[ch] / hits), 0.0f, 1.0f)) - centre[ch]) >
-                               float(movedContrast);
-                    if (far) {
-                        double wx = 0, wy = 0, w = 0;
-                        for (int s = 0; s < k; ++s) {
-                            if (!std::isfinite(smp[b * S + s].t)) continue;
-                            float off = 0;
-                            for (int ch = 0; ch < 3; ++ch)
-                                off = std::max(off, std::abs(std::sqrt(std::clamp(float(smp[b * S + s].color[ch]),
-                                                                                  0.0f, 1.0f)) - centre[ch]));
-                            wx += off * offsets[b * S + s].dx, wy += off * offsets[b * S + s].dy, w += off;
-                        }
-                        moved->push_back({uint32_t(img.index(bx[b], by[b])), float(w > 0 ? wx / w : 0),
-                                          float(w > 0 ? wy / w : 0)});
-                    }
-                }
+                const size_t at = img.index(bx[b], by[b]);
+                MovedPixel m{uint32_t(at), 0, 0};
+                // The centre's colour is still px's.
+                if (moved && !blurPx[b] && hits > 0 && std::isfinite(img.depth[at]) &&
+                    movedFrom(px, hitColor / double(hits), smp + b * S, offsets + b * S, k, movedContrast, m))
+                    moved->push_back(m);
                 px[0] = float(color.r * inv), px[1] = float(color.g * inv), px[2] = float(color.b * inv);
                 if (meanVariance && blurPx[b]) {
                     double sq = 0;  // the samples' squared distances from their mean

@@ -18,6 +18,10 @@ namespace j4d {
 /// taps.
 struct RefineCounts {
     uint64_t iterations = 0, traced = 0, secondary = 0;
+    RefineCounts& operator+=(const RefineCounts& o) {
+        iterations += o.iterations, traced += o.traced, secondary += o.secondary;
+        return *this;
+    }
 };
 
 /// A refined pixel whose samples' mean ended far from its centre sample (the cascade's source,

@@ -376,7 +376,7 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
             const RefineCounts c = refineCascade(scene, cam, ctx, img, refine,
                                                  gatheredKept.empty() ? nullptr : gatheredKept.data(),
                                                  std::move(moved), passes, opt, cascaded);
-            r.iterations += c.iterations, r.traced += c.traced, r.secondary += c.secondary;
+            r += c;
             refinedCount += cascaded;
         }
         if (grain) shrinkLensGrain(img, circles, spread, refine.data(), blurMarks.data(), opt.threads, opt.cancel);

@@ -91,11 +91,6 @@ void permutePow2(uint32_t l, uint32_t p, uint32_t* __restrict out, int count) {
     }
 }
 
-// A display encoding close enough to sRGB for a contrast test (gamma 2; sqrt is cheap).
-float encoded(float v) {
-    return std::sqrt(std::min(std::max(v, 0.0f), 1.0f));  // std::clamp's value, without branches
-}
-
 /// permute(j, l, p) for j = 0 .. l-1.
 inline void permutations(uint32_t l, uint32_t p, uint32_t* out) {
     if ((l & (l - 1)) == 0)
@@ -276,7 +271,7 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int cou
 }
 
 Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {
-    auto enc = [&](int px, int py, int k) { return encoded(img.pixel(px, py)[k]); };
+    auto enc = [&](int px, int py, int k) { return gamma2(img.pixel(px, py)[k]); };
     size_t i = img.index(x, y);
     float t = img.depth[i];
     bool hit = std::isfinite(t);
@@ -316,9 +311,9 @@ J4D_VECTOR_CLONES
 void encodeRow(const float* __restrict rgba, const float* __restrict depth, int n, float* __restrict r,
                float* __restrict g, float* __restrict b, float* __restrict d, float* __restrict hit) {
     for (int j = 0; j < n; ++j) {
-        r[j] = encoded(rgba[4 * j]);
-        g[j] = encoded(rgba[4 * j + 1]);
-        b[j] = encoded(rgba[4 * j + 2]);
+        r[j] = gamma2(rgba[4 * j]);
+        g[j] = gamma2(rgba[4 * j + 1]);
+        b[j] = gamma2(rgba[4 * j + 2]);
     }
     for (int j = 0; j < n; ++j) {
         d[j] = depth[j];

@@ -20,6 +20,8 @@
 // average is a Gaussian-weighted estimate whose support reaches about a pixel into the
 // neighbours' area (that is what suppresses flicker in motion more than a box).
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "core/image.h"
@@ -54,6 +56,10 @@ void cmjSample(int s, int n, uint32_t pattern, double& u, double& v);
 
 /// The standard normal quantile (inverse CDF) of p in (0, 1).
 double normalQuantile(double p);
+
+/// A display encoding close enough to sRGB for the contrast tests (gamma 2: sqrt is cheap); the
+/// clamp written as min and max, without branches. The scale of every *_CONTRAST below.
+inline float gamma2(float v) { return std::sqrt(std::min(std::max(v, 0.0f), 1.0f)); }
 
 /// Thresholds of the adaptive refinement (see needsRefinement). A refined pixel stops after its
 /// first stage when those samples and its centre agree in the same sense (all hit or all miss,
