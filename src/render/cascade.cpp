@@ -49,7 +49,7 @@ RefineCounts refineCascade(const Scene& scene, const Camera& cam, const ShadingC
         cascaded += marked.size();
         moved.clear();
         const RefineCounts r = marked.size() <= CASCADE_FEW
-                                   ? refineFew(scene, cam, ctx, img, marks, marked, passes, &moved, CASCADE_CONTRAST)
+                                   ? refineFew(scene, cam, ctx, img, marks, marked, passes, &moved, CASCADE_CONTRAST, opt.cancel)
                                    : refinePixels(scene, cam, ctx, img, marks, passes, nullptr, nullptr, opt, nullptr,
                                                   &moved, CASCADE_CONTRAST);
         total += r;

@@ -603,7 +603,7 @@ RefineCounts refinePixels(const Scene& scene, const Camera& cam, const ShadingCo
 
 RefineCounts refineFew(const Scene& scene, const Camera& cam, const ShadingContext& ctx, Image& img,
                        const ByteBuffer& refine, const std::vector<uint32_t>& pixels, bool passes,
-                       std::vector<MovedPixel>* moved, double movedContrast) {
+                       std::vector<MovedPixel>* moved, double movedContrast, const std::atomic<bool>* cancel) {
     Refiner refiner(scene, cam, ctx, img, refine, passes);
     const int columns = (cam.width + REFINE_TILE - 1) / REFINE_TILE;
     std::vector<int> tiles;
@@ -614,6 +614,7 @@ RefineCounts refineFew(const Scene& scene, const Camera& cam, const ShadingConte
     tiles.erase(std::unique(tiles.begin(), tiles.end()), tiles.end());
     RefineCounts total;
     for (int t : tiles) {
+        if (cancel && cancel->load(std::memory_order_relaxed)) throw Interrupted();
         const int x0 = (t % columns) * REFINE_TILE, y0 = (t / columns) * REFINE_TILE;
         total.iterations += refiner.tile(x0, y0, std::min(x0 + REFINE_TILE, cam.width),
                                          std::min(y0 + REFINE_TILE, cam.height), total.traced, total.secondary,

@@ -50,8 +50,9 @@ RefineCounts refinePixels(const Scene& scene, const Camera& cam, const ShadingCo
 /// refinePixels (no blur, no spread) for few marked pixels, `pixels` their indices: only the
 /// refinement tiles that hold them, one after another on the calling thread (a pass over the
 /// frame's tiles on the threads costs more than a handful of pixels' samples). The same frame.
+/// Throws Interrupted between tiles once `cancel` is set, as forTiles does.
 RefineCounts refineFew(const Scene& scene, const Camera& cam, const ShadingContext& ctx, Image& img,
                        const ByteBuffer& refine, const std::vector<uint32_t>& pixels, bool passes,
-                       std::vector<MovedPixel>* moved, double movedContrast);
+                       std::vector<MovedPixel>* moved, double movedContrast, const std::atomic<bool>* cancel);
 
 }  // namespace j4d
