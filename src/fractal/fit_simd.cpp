@@ -257,13 +257,13 @@ void DistanceT(const FractalParams& f, const PointRows& p, double* dist) {
 }
 
 /// potential<A> (fractal/julia.h): a lane keeps its |q|^2 and the iteration where it passed
-/// 1e100; the logarithm and the rescaling lane by lane.
+/// 1e100; the logarithm and the rescaling lane by lane (potentialAt).
 template <class A>
-void PotentialT(const FractalParams& f, const PointRows& p, double* value) {
+void PotentialT(const FractalParams& f, const PointRows& p, double* value, uint64_t* iterations) {
     const DD d;
     const size_t N = hn::Lanes(d);
     const Q4<V> mu = muOf(d, f);
-    const V huge = hn::Set(d, 1e100), zero = hn::Zero(d);
+    const V huge = hn::Set(d, POTENTIAL_STOP_R2), zero = hn::Zero(d);
     alignas(64) double r28[8], at8[8];
     for (size_t i = 0; i < p.size(); i += N) {
         const size_t lanes = p.size() - i < N ? p.size() - i : N;
@@ -281,12 +281,13 @@ void PotentialT(const FractalParams& f, const PointRows& p, double* value) {
         }
         hn::Store(r2, d, r28);
         hn::Store(at, d, at8);
+        uint64_t spent = 0;
         for (size_t l = 0; l < lanes; ++l) {
-            double scale = 1;
-            if (at8[l] > 0)
-                for (int m = int(at8[l]); m < f.maxIterations; ++m) scale *= 2;
-            value[i + l] = 0.5 * std::log(r28[l]) * scale;
+            const int k = at8[l] > 0 ? int(at8[l]) : f.maxIterations;
+            value[i + l] = potentialAt(r28[l], k, f.maxIterations);
+            spent += uint64_t(k);
         }
+        if (iterations) *iterations += spent;
     }
 }
 
@@ -302,8 +303,8 @@ void InsideLanes(const FractalParams& f, const PointRows& p, uint8_t* inside) {
 void DistanceLanes(const FractalParams& f, const PointRows& p, double* dist) {
     HWY_NAMESPACE::withAlgebra(f.algebra, [&](auto alg) { DistanceT<decltype(alg)>(f, p, dist); });
 }
-void PotentialLanes(const FractalParams& f, const PointRows& p, double* value) {
-    HWY_NAMESPACE::withAlgebra(f.algebra, [&](auto alg) { PotentialT<decltype(alg)>(f, p, value); });
+void PotentialLanes(const FractalParams& f, const PointRows& p, double* value, uint64_t* iterations) {
+    HWY_NAMESPACE::withAlgebra(f.algebra, [&](auto alg) { PotentialT<decltype(alg)>(f, p, value, iterations); });
 }
 
 }  // namespace HWY_NAMESPACE
@@ -331,8 +332,8 @@ void insideLanes(const FractalParams& f, const PointRows& p, uint8_t* inside) {
 void distanceLanes(const FractalParams& f, const PointRows& p, double* dist) {
     HWY_DYNAMIC_DISPATCH(DistanceLanes)(f, p, dist);
 }
-void potentialLanes(const FractalParams& f, const PointRows& p, double* value) {
-    HWY_DYNAMIC_DISPATCH(PotentialLanes)(f, p, value);
+void potentialLanes(const FractalParams& f, const PointRows& p, double* value, uint64_t* iterations) {
+    HWY_DYNAMIC_DISPATCH(PotentialLanes)(f, p, value, iterations);
 }
 
 }  // namespace j4d

@@ -1,7 +1,8 @@
 #pragma once
 // The set's fits' point queries (fractal/palette_fit.h, fractal/light_fit.h) in double SIMD
 // lanes, a batch of points at a time (Highway's runtime dispatch, as the marcher): membership,
-// the level-set distance estimate and the field of the gradient normals.
+// the level-set distance estimate and the field of the gradient normals (also the close-up's
+// double-precision normals, render/precision.h).
 //
 // Each lane takes its own point through the operations of the scalar forms in fractal/julia.h
 // in the same order (+, -, *, / and exact square roots, never a fused multiply-add; the
@@ -61,7 +62,8 @@ void insideLanes(const FractalParams& f, const PointRows& p, uint8_t* inside);
 /// dist[i] = distanceEstimate(f, p_i, DEForm::Level).
 void distanceLanes(const FractalParams& f, const PointRows& p, double* dist);
 
-/// value[i] = fieldPotential(f, p_i).
-void potentialLanes(const FractalParams& f, const PointRows& p, double* value);
+/// value[i] = fieldPotential(f, p_i), adding the applications of f to `iterations` (if given):
+/// the light fit's field and the close-up's double gradient normals (render/normals.cpp).
+void potentialLanes(const FractalParams& f, const PointRows& p, double* value, uint64_t* iterations = nullptr);
 
 }  // namespace j4d

@@ -77,22 +77,33 @@ inline T distanceEstimate(Q4<T> q, const JuliaConst<T>& c, uint64_t& iterations)
     return r * std::log(r / c.bailout) / (T(2) * dr);
 }
 
+/// |q|^2 past which potential stops iterating.
+constexpr double POTENTIAL_STOP_R2 = 1e100;
+
+/// potential's value from the orbit's |q_k|^2 where it stopped at iteration k of n (k = n: not
+/// stopped): 2^(n - k) ln|q_k| (ln|q| doubles per iteration out there). The double packets
+/// (render/field_simd.h: fieldPotentialDouble) finish their lanes with it too.
+template <class T>
+inline T potentialAt(T r2, int k, int n) {
+    T scale = T(1);
+    for (int m = k; m < n; ++m) scale *= T(2);
+    return T(0.5) * std::log(r2) * scale;
+}
+
 /// A smooth scalar field whose level set near the surface is the n-iteration set's boundary:
 /// ln|q_n| (rescaled when the orbit is stopped early to stay finite). Used for gradient normals.
 template <class A, class T>
 inline T potential(Q4<T> q, const JuliaConst<T>& c, uint64_t& iterations) {
-    T scale = T(1);
     for (int k = 1; k <= c.maxIterations; ++k) {
         q = A::sqr(q) + c.mu;
         T r2 = norm2(q);
-        if (r2 > T(1e100)) {
+        if (r2 > T(POTENTIAL_STOP_R2)) {
             iterations += uint64_t(k);
-            for (int m = k; m < c.maxIterations; ++m) scale *= T(2);
-            return T(0.5) * std::log(r2) * scale;
+            return potentialAt(r2, k, c.maxIterations);
         }
     }
     iterations += uint64_t(c.maxIterations);
-    return T(0.5) * std::log(norm2(q));
+    return potentialAt(norm2(q), c.maxIterations, c.maxIterations);
 }
 
 /// |q|^2 past which smoothPotential stops iterating (|q| = 1e30).

@@ -208,7 +208,7 @@ void gradientNormals(const FractalParams& f, const Camera& cam, ShadeInput* in, 
     // -forward, each a run of the samples.
     thread_local std::vector<float> x, y, z, w, g;
     thread_local std::vector<uint32_t> its;
-    thread_local std::vector<size_t> owner;
+    thread_local std::vector<size_t> owner, closeUps;
     thread_local std::vector<double> rows[5];  // the samples' points and tap distances
     for (auto* v : {&x, &y, &z, &w, &g})
         if (v->size() < 6 * n) v->resize(6 * n);  // only grow: kept per thread
@@ -216,16 +216,18 @@ void gradientNormals(const FractalParams& f, const Camera& cam, ShadeInput* in, 
     for (auto& r : rows)
         if (r.size() < n) r.resize(n);
     size_t samples = 0;
+    closeUps.clear();
     for (size_t i = 0; i < n; ++i) {
         if (need && !need[i]) continue;
         if (doubleGradient(in[i].t, in[i].point, cam)) {  // close-ups: float taps would not resolve half a footprint
-            gradientNormalDouble(f, cam, in[i], iters);
+            closeUps.push_back(i);
             continue;
         }
         for (int c = 0; c < 4; ++c) rows[c][samples] = in[i].point[c];
         rows[4][samples] = 0.5 * in[i].t * 2.0 * cam.tanHalfFov / cam.height;  // half a pixel footprint
         owner[samples++] = i;
     }
+    gradientNormalsDouble(f, cam, in, closeUps.data(), closeUps.size(), iters);
     const size_t taps = 6 * samples;
     const double* const p[4] = {rows[0].data(), rows[1].data(), rows[2].data(), rows[3].data()};
     float* const out[4] = {x.data(), y.data(), z.data(), w.data()};

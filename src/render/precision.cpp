@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
+#include "fractal/fit_simd.h"
 #include "fractal/julia.h"
 #include "fractal/queries.h"
 #include "render/depth_pass.h"
@@ -96,12 +98,20 @@ RayHit closeUpHit(const HitPrecision& hp, const MarchSetup& setup, const Vec4& e
     return h;
 }
 
-void gradientNormalDouble(const FractalParams& f, const Camera& cam, ShadeInput& in, uint64_t& iterations) {
+namespace {
+
+/// A sample's six taps, half a footprint along +right, -right, +up, -up, +forward, -forward.
+void doubleTaps(const Camera& cam, const ShadeInput& in, Vec4 taps[6]) {
     const Vec4 axes[3] = {cam.right, cam.up, cam.forward};
     const double h = 0.5 * in.t * 2.0 * cam.tanHalfFov / cam.height;
+    for (int a = 0; a < 3; ++a) taps[2 * a] = in.point + h * axes[a], taps[2 * a + 1] = in.point - h * axes[a];
+}
+
+/// The normal from the six taps' potentials g (doubleTaps' order), facing the ray's origin.
+void normalFromTaps(const Camera& cam, ShadeInput& in, const double* g) {
+    const Vec4 axes[3] = {cam.right, cam.up, cam.forward};
     Vec4 grad(0);
-    for (const Vec4& a : axes)
-        grad += (fieldPotential(f, in.point + h * a, &iterations) - fieldPotential(f, in.point - h * a, &iterations)) * a;
+    for (int a = 0; a < 3; ++a) grad += (g[2 * a] - g[2 * a + 1]) * axes[a];
     const double len = glm::length(grad);
     if (!(len > 0) || !std::isfinite(len)) {
         in.normal = -in.dir;
@@ -109,6 +119,32 @@ void gradientNormalDouble(const FractalParams& f, const Camera& cam, ShadeInput&
     }
     grad /= len;
     in.normal = glm::dot(grad, in.dir) > 0 ? -grad : grad;
+}
+
+}  // namespace
+
+void gradientNormalDouble(const FractalParams& f, const Camera& cam, ShadeInput& in, uint64_t& iterations) {
+    Vec4 taps[6];
+    doubleTaps(cam, in, taps);
+    double g[6];
+    for (int t = 0; t < 6; ++t) g[t] = fieldPotential(f, taps[t], &iterations);
+    normalFromTaps(cam, in, g);
+}
+
+void gradientNormalsDouble(const FractalParams& f, const Camera& cam, ShadeInput* in, const size_t* which,
+                           size_t count, uint64_t& iterations) {
+    if (!count) return;
+    thread_local PointRows rows;  // sample k's taps at 6k .. 6k + 5; only grows, kept per thread
+    thread_local std::vector<double> g;
+    rows.resize(6 * count);
+    if (g.size() < 6 * count) g.resize(6 * count);
+    for (size_t k = 0; k < count; ++k) {
+        Vec4 taps[6];
+        doubleTaps(cam, in[which[k]], taps);
+        for (int t = 0; t < 6; ++t) rows.set(6 * k + size_t(t), taps[t]);
+    }
+    potentialLanes(f, rows, g.data(), &iterations);
+    for (size_t k = 0; k < count; ++k) normalFromTaps(cam, in[which[k]], g.data() + 6 * k);
 }
 
 }  // namespace j4d

@@ -72,7 +72,13 @@ inline bool doubleGradient(double t, const Vec4& point, const Camera& cam) {
     return h < 0x1p-16 * glm::length(point);
 }
 
-/// gradientNormals' normal for one sample (render/shading.h), with the potential in double.
+/// gradientNormals' normal for one sample (render/shading.h), with the potential in double: the
+/// scalar form, which gradientNormalsDouble's lanes give bit for bit.
 void gradientNormalDouble(const FractalParams& f, const Camera& cam, ShadeInput& in, uint64_t& iterations);
+
+/// gradientNormalDouble for the samples in[which[0]], ..., in[which[count - 1]]: their six taps
+/// each go through double SIMD lanes (fractal/fit_simd.h: potentialLanes) together.
+void gradientNormalsDouble(const FractalParams& f, const Camera& cam, ShadeInput* in, const size_t* which,
+                           size_t count, uint64_t& iterations);
 
 }  // namespace j4d

@@ -94,15 +94,17 @@ TEST_CASE("fit lanes: membership, distance and field the scalar queries' bits on
             INFO("algebra " << int(f.algebra) << " on " << simdTargetName(t));
             insideLanes(f, p, in.data());
             distanceLanes(f, p, d.data());
-            potentialLanes(f, p, v.data());
+            uint64_t potentialIters = 0, scalarIters = 0;
+            potentialLanes(f, p, v.data(), &potentialIters);
             for (size_t k = 0; k < p.size(); ++k) {
                 const Vec4 q(p.x[k], p.y[k], p.z[k], p.w[k]);
                 REQUIRE(bool(in[k]) == insideSet(f, q));
                 REQUIRE(sameBits(d[k], distanceEstimate(f, q, DEForm::Level)));
-                REQUIRE(sameBits(v[k], fieldPotential(f, q)));
+                REQUIRE(sameBits(v[k], fieldPotential(f, q, &scalarIters)));
                 inside += in[k];
                 ++checked;
             }
+            CHECK(potentialIters == scalarIters);  // the close-up normals' --stats (render/precision.h)
         }
         forceSimdTarget(0);
         CHECK(inside > 0);  // both sides of the boundary are in the batch

@@ -10,7 +10,9 @@
 #include "core/image.h"
 #include "fractal/queries.h"
 #include "render/camera.h"
+#include "render/precision.h"
 #include "render/renderer.h"
+#include "render/shading.h"
 #include "render/simd_target.h"
 #include "scene/scene.h"
 #include "timeline/yaml_writer.h"
@@ -254,5 +256,65 @@ TEST_CASE("close-up: hits lie within a quarter of their footprint, hybrid still 
         INFO("target " << simdTargetName(isa));
         CHECK(img.rgba == reference.rgba);
         CHECK(std::memcmp(img.depth.data(), reference.depth.data(), img.depth.size() * sizeof(float)) == 0);
+    }
+}
+
+TEST_CASE("close-up: the double gradient normals in lanes are the scalar ones bit for bit, on every target",
+          "[closeup][normals][precision][simd]") {
+    // Samples 0.001 to 0.02 units along the rays of a 1280x720 close-up (double taps) mixed with
+    // samples 1 to 2 units along (float taps), some not asked for: each asked-for close-up normal
+    // must be gradientNormalDouble's, one sample at a time, and the iterations its sum.
+    Scene s = flightFrame(0.02);
+    const Camera cam = makeCamera(s.camera, 1280, 720);
+    const Algebra algebras[] = {Algebra::Quaternion, Algebra::Hypercomplex, Algebra::CQuat, Algebra::Commutative};
+    std::vector<ShadeInput> samples;
+    std::vector<uint8_t> need;
+    uint32_t seed = 12345;
+    auto next = [&] { return (seed = seed * 1664525u + 1013904223u) >> 8; };
+    for (int k = 0; k < 301; ++k) {
+        ShadeInput in;
+        in.dir = cam.ray(int(next() % 1280), int(next() % 720));
+        const double u = double(next() % 4096) / 4096;
+        in.t = k % 5 == 4 ? 1 + u : 0.001 + 0.019 * u;
+        in.point = cam.eye + in.t * in.dir;
+        in.normal = Vec4(7);
+        samples.push_back(in);
+        need.push_back(k % 7 != 3);
+    }
+    size_t closeUps = 0;
+    for (size_t i = 0; i < samples.size(); ++i) closeUps += need[i] && doubleGradient(samples[i].t, samples[i].point, cam);
+    REQUIRE(closeUps > 200);
+    REQUIRE(closeUps % 4 != 0);  // a partial packet at the end on every lane count
+    const std::vector<int64_t> targets = simdTargets();
+    for (Algebra a : algebras) {
+        FractalParams f = s.fractal;
+        f.algebra = a;
+        std::vector<ShadeInput> want = samples;
+        uint64_t wantIters = 0;
+        for (size_t i = 0; i < want.size(); ++i)
+            if (need[i] && doubleGradient(want[i].t, want[i].point, cam)) gradientNormalDouble(f, cam, want[i], wantIters);
+        std::vector<uint8_t> onlyCloseUps(need.size());
+        for (size_t i = 0; i < need.size(); ++i) onlyCloseUps[i] = need[i] && doubleGradient(samples[i].t, samples[i].point, cam);
+        for (int64_t t : targets) {
+            forceSimdTarget(t);
+            INFO("algebra " << int(a) << " on " << simdTargetName(t));
+            std::vector<ShadeInput> got = samples;
+            uint64_t iters = 0;
+            gradientNormals(f, cam, got.data(), got.size(), need.data(), iters);
+            size_t checked = 0;
+            for (size_t i = 0; i < got.size(); ++i) {
+                INFO("sample " << i);
+                if (!need[i]) REQUIRE(got[i].normal == Vec4(7));
+                if (!onlyCloseUps[i]) continue;
+                REQUIRE(got[i].normal == want[i].normal);
+                ++checked;
+            }
+            CHECK(checked == closeUps);
+            std::vector<ShadeInput> again = samples;
+            uint64_t closeIters = 0;
+            gradientNormals(f, cam, again.data(), again.size(), onlyCloseUps.data(), closeIters);
+            CHECK(closeIters == wantIters);
+        }
+        forceSimdTarget(0);
     }
 }
