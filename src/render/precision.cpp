@@ -131,8 +131,8 @@ void gradientNormalDouble(const FractalParams& f, const Camera& cam, ShadeInput&
     normalFromTaps(cam, in, g);
 }
 
-void gradientNormalsDouble(const FractalParams& f, const Camera& cam, ShadeInput* in, const size_t* which,
-                           size_t count, uint64_t& iterations) {
+void gradientNormalsDouble(const FractalParams& f, const Camera& cam, ShadeInput* in, const size_t* which, size_t count,
+                           uint64_t& iterations) {
     if (!count) return;
     thread_local PointRows rows;  // sample k's taps at 6k .. 6k + 5; only grows, kept per thread
     thread_local std::vector<double> g;

@@ -78,7 +78,7 @@ void gradientNormalDouble(const FractalParams& f, const Camera& cam, ShadeInput&
 
 /// gradientNormalDouble for the samples in[which[0]], ..., in[which[count - 1]]: their six taps
 /// each go through double SIMD lanes (fractal/fit_simd.h: potentialLanes) together.
-void gradientNormalsDouble(const FractalParams& f, const Camera& cam, ShadeInput* in, const size_t* which,
-                           size_t count, uint64_t& iterations);
+void gradientNormalsDouble(const FractalParams& f, const Camera& cam, ShadeInput* in, const size_t* which, size_t count,
+                           uint64_t& iterations);
 
 }  // namespace j4d

@@ -281,8 +281,12 @@ TEST_CASE("close-up: the double gradient normals in lanes are the scalar ones bi
         samples.push_back(in);
         need.push_back(k % 7 != 3);
     }
+    std::vector<uint8_t> onlyCloseUps(need.size());
     size_t closeUps = 0;
-    for (size_t i = 0; i < samples.size(); ++i) closeUps += need[i] && doubleGradient(samples[i].t, samples[i].point, cam);
+    for (size_t i = 0; i < need.size(); ++i) {
+        onlyCloseUps[i] = need[i] && doubleGradient(samples[i].t, samples[i].point, cam);
+        closeUps += onlyCloseUps[i];
+    }
     REQUIRE(closeUps > 200);
     REQUIRE(closeUps % 4 != 0);  // a partial packet at the end on every lane count
     const std::vector<int64_t> targets = simdTargets();
@@ -292,9 +296,7 @@ TEST_CASE("close-up: the double gradient normals in lanes are the scalar ones bi
         std::vector<ShadeInput> want = samples;
         uint64_t wantIters = 0;
         for (size_t i = 0; i < want.size(); ++i)
-            if (need[i] && doubleGradient(want[i].t, want[i].point, cam)) gradientNormalDouble(f, cam, want[i], wantIters);
-        std::vector<uint8_t> onlyCloseUps(need.size());
-        for (size_t i = 0; i < need.size(); ++i) onlyCloseUps[i] = need[i] && doubleGradient(samples[i].t, samples[i].point, cam);
+            if (onlyCloseUps[i]) gradientNormalDouble(f, cam, want[i], wantIters);
         for (int64_t t : targets) {
             forceSimdTarget(t);
             INFO("algebra " << int(a) << " on " << simdTargetName(t));
@@ -306,7 +308,7 @@ TEST_CASE("close-up: the double gradient normals in lanes are the scalar ones bi
                 INFO("sample " << i);
                 if (!need[i]) REQUIRE(got[i].normal == Vec4(7));
                 if (!onlyCloseUps[i]) continue;
-                REQUIRE(got[i].normal == want[i].normal);
+                REQUIRE(std::memcmp(&got[i].normal, &want[i].normal, sizeof(Vec4)) == 0);  // bits: -0 too
                 ++checked;
             }
             CHECK(checked == closeUps);
