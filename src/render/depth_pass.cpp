@@ -89,10 +89,6 @@ uint64_t marchSecondSpans(const PacketMarch& pm, size_t n, const float* dx, cons
     return iters;
 }
 
-/// |d - axis|^2 for unit d and axis: how far ray d leans out of a cone around axis.
-double coneLean2(const Vec4& d, const Vec4& axis) {
-    return 2.0 - 2.0 * glm::dot(d, axis);
-}
 /// The cone spread (march_simd.h: coneStart) that covers rays leaning out by at most sqrt(widest).
 float coneSpread(double widest) {
     return float(std::sqrt(std::max(widest, 0.0)) * (1 + 1e-6));

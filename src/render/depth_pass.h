@@ -41,7 +41,10 @@ uint64_t marchSecondSpans(const PacketMarch& pm, size_t n, const float* dx, cons
                           uint8_t* clipBy);
 
 /// |d - axis|^2 for unit d and axis: how far ray d leans out of a cone around axis.
-double coneLean2(const Vec4& d, const Vec4& axis);
+/// Inline: the refinement asks it twice a sample.
+inline double coneLean2(const Vec4& d, const Vec4& axis) {
+    return 2.0 - 2.0 * glm::dot(d, axis);
+}
 /// The cone spread (march_simd.h: coneStart) that covers rays leaning out by at most sqrt(widest).
 float coneSpread(double widest);
 

@@ -13,12 +13,6 @@
 
 namespace j4d {
 
-bool HitPrecision::remarch(double t) const {
-    if (!std::isfinite(t)) return false;
-    const double w = footprint(t);
-    return (packets && w < FLOAT_FOOTPRINT * (eyeNorm + t)) || (bisects && relBracket == 0 && w < 4 * bracket);
-}
-
 int HitPrecision::postStepsAt(double t, double bracket0) const {
     const double w = footprint(t);
     if (!(w > 0)) return MAX_POST_STEPS;

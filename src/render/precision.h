@@ -33,7 +33,7 @@ struct HitPrecision {
     /// Whether the hit at t, marched in float packets, is marched again in double (closeUpHit):
     /// its footprint is below float's resolution there, or (poststep, hybrid) below four times
     /// the depth bracket.
-    bool remarch(double t) const;
+    bool remarch(double t) const;  // inline below: every traced sample asks it
     /// The post steps that bring a bracket of `bracket0` (one z-step) below a quarter of the
     /// footprint at t: at least postSteps, at most MAX_POST_STEPS.
     int postStepsAt(double t, double bracket0) const;
@@ -45,6 +45,12 @@ constexpr double FLOAT_FOOTPRINT = 0x1p-20;
 
 /// Post steps a close-up hit takes at most (double resolves 2^-52 of t).
 constexpr int MAX_POST_STEPS = 44;
+
+inline bool HitPrecision::remarch(double t) const {
+    if (!std::isfinite(t)) return false;
+    const double w = footprint(t);
+    return (packets && w < FLOAT_FOOTPRINT * (eyeNorm + t)) || (bisects && relBracket == 0 && w < 4 * bracket);
+}
 
 // Inline: every shadow ray's start asks it (lighting.cpp: shadowOffset).
 inline double HitPrecision::hitBracket(double t) const {

@@ -51,6 +51,31 @@ int motionDetail(int S) {
     return S >= 8 && S % 8 == 0 ? S / 2 : S;
 }
 
+/// The unit directions of pixel (x, y)'s n samples at offsets o (in components dx .. dw):
+/// normalize(cam.toWorld(cam.screen(x + o.dx, y + o.dy))) with the same operations in the same
+/// order (Camera::rowRays), so the same bits, in a loop the compiler vectorises.
+void sampleRays(const Camera& cam, int x, int y, const SampleOffset* o, int n, double* dx, double* dy, double* dz,
+                double* dw) {
+    const Vec4 r = cam.right, u = cam.up, f = cam.forward;
+    for (int s = 0; s < n; ++s) {
+        const double sx = (((x + o[s].dx) + 0.5) * cam.xScale - 1.0) * cam.aspectTan;
+        const double sy = (1.0 - ((y + o[s].dy) + 0.5) * cam.yScale) * cam.tanHalfFov;
+        const double vx = (sx * r.x + sy * u.x) + f.x, vy = (sx * r.y + sy * u.y) + f.y;
+        const double vz = (sx * r.z + sy * u.z) + f.z, vw = (sx * r.w + sy * u.w) + f.w;
+        const double inv = 1.0 / std::sqrt((vx * vx + vy * vy) + (vz * vz + vw * vw));
+        dx[s] = vx * inv, dy[s] = vy * inv, dz[s] = vz * inv, dw[s] = vw * inv;
+    }
+}
+
+/// The frame's (view 0) samples' stretches where rayIntervals is the sphere clip alone
+/// (sphereClipOnly): per slot, whether it has one, [t0, t1] (code CUT_NEAR); computed with the
+/// directions (rowIntervals) for both the cones and the packets.
+struct KnownSpans {
+    const double* t0;
+    const double* t1;
+    const uint8_t* ok;
+};
+
 /// Cones over the square groups of `side` pixels of a tile: each cone's axis goes through its
 /// square's centre and its spread reaches the widest ray added to it; chained before the finer
 /// cones inside (the refinement's per-pixel cones), they start those past the empty space they
@@ -153,9 +178,11 @@ struct Refiner {
 
     /// Traces and shades the samples at `slots` (indices into `smp`, whose dir is set); passes
     /// go to pass[slot * passCount ...]. Returns the applications of f spent.
+    /// With `known`, view 0's samples' stretches (KnownSpans).
     uint64_t trace(const int* slots, int count, const int* blockOfSlot, const float* coneOut, Sample* smp, float* pass,
-                   uint64_t& secondary) const {
-        if (views.size() == 1) return traceView(views[0], slots, count, blockOfSlot, coneOut, smp, pass, secondary);
+                   uint64_t& secondary, const KnownSpans* known) const {
+        if (views.size() == 1)
+            return traceView(views[0], slots, count, blockOfSlot, coneOut, smp, pass, secondary, false, true, known);
         // The samples by view (a counting sort keeps each view's in order): one packet run each.
         constexpr int V = BLUR_SLOTS + 1;
         int start[V + 1] = {};
@@ -172,16 +199,18 @@ struct Refiner {
         for (int v = 0; v < V; ++v)
             if (start[v + 1] > start[v])
                 iters += traceView(views[size_t(v)], order + start[v], start[v + 1] - start[v], blockOfSlot,
-                                   v == 0 ? coneOut : nullptr, smp, pass, secondary, v > 0, !lensOnly);
+                                   v == 0 ? coneOut : nullptr, smp, pass, secondary, v > 0, !lensOnly,
+                                   v == 0 ? known : nullptr);
         if (lensOnly) iters += shadeView(views[0], order, count, smp, pass, secondary);
         return iters;
     }
 
     /// trace() for samples of one view.
     /// With groupCone, one cone around all the samples (a blur slot's, from its own eye) starts them.
+    /// With `known` (view 0 only), the samples' stretches come from it instead of rayIntervals.
     uint64_t traceView(const View& view, const int* slots, int count, const int* blockOfSlot, const float* coneOut,
-                       Sample* smp, float* pass, uint64_t& secondary, bool groupCone = false,
-                       bool shade = true) const {
+                       Sample* smp, float* pass, uint64_t& secondary, bool groupCone = false, bool shade = true,
+                       const KnownSpans* known = nullptr) const {
         constexpr int MAXRAYS = BLUR_BATCH;
         const Camera& vcam = *view.cam;
         const MarchSetup& vsetup = *view.setup;
@@ -211,13 +240,20 @@ struct Refiner {
                 sm.t = INFINITY;
                 sm.cut = CUT_NONE;
                 const Vec4& d = sm.dir;
-                KeptSpan spans[2];
-                const int spanCount = rayIntervals(vsetup, vcam.eye, d, spans);
-                if (!spanCount) continue;
-                const double a = spans[0].t0, e = spans[0].t1;
-                clipBy[n] = spans[0].code;
-                has2[n] = spanCount > 1;
-                if (spanCount > 1) second[n] = spans[1], anySecond = true;
+                double a, e;
+                if (known) {
+                    if (!known->ok[slots[i]]) continue;
+                    a = known->t0[slots[i]], e = known->t1[slots[i]];
+                    clipBy[n] = CUT_NEAR, has2[n] = 0;
+                } else {
+                    KeptSpan spans[2];
+                    const int spanCount = rayIntervals(vsetup, vcam.eye, d, spans);
+                    if (!spanCount) continue;
+                    a = spans[0].t0, e = spans[0].t1;
+                    clipBy[n] = spans[0].code;
+                    has2[n] = spanCount > 1;
+                    if (spanCount > 1) second[n] = spans[1], anySecond = true;
+                }
                 dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
                 t0[n] = float(a), t1[n] = float(e);
                 if (coneOut) ts[n] = coneOut[blockOfSlot[slots[i]]];
@@ -401,6 +437,15 @@ struct Refiner {
         thread_local ConeLevel squares;  // some 5 KB
         int squareOf[MAXRAYS];
         bool blurPx[MAXRAYS], guard[MAXRAYS], whole[MAXRAYS];  // whole: no second stage
+        // The frame's samples' directions in components and their stretches (KnownSpans), per slot.
+        thread_local std::vector<double> rayKept(size_t(MAXRAYS) * 6);
+        double *rx = rayKept.data(), *ry = rx + MAXRAYS, *rz = ry + MAXRAYS, *rw = rz + MAXRAYS, *spanT0 = rw + MAXRAYS,
+               *spanT1 = spanT0 + MAXRAYS;
+        thread_local std::vector<uint8_t> spanOkKept(MAXRAYS);
+        uint8_t* spanOk = spanOkKept.data();
+        const bool sphereOnly = sphereClipOnly(setup);
+        const KnownSpans knownSpans{spanT0, spanT1, spanOk};
+        const KnownSpans* known = sphereOnly ? &knownSpans : nullptr;
 
         // Sample s of batch pixel b through its blur slot: the slot's scene, eye and lens shift.
         auto blurDir = [&](int b, int s) {
@@ -436,16 +481,22 @@ struct Refiner {
                 whole[b] = k0 == S || uneven;
                 // A blurred pixel's positions for its first stage only (its cone needs no others).
                 pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S, blurPx[b] ? k0 : S);
+                const int at = b * S;
+                if (!blurPx[b]) {
+                    sampleRays(cam, bx[b], by[b], offsets + at, S, rx + at, ry + at, rz + at, rw + at);
+                    if (sphereOnly)
+                        rowIntervals(setup, cam.eye, S, rx + at, ry + at, rz + at, rw + at, spanT0 + at, spanT1 + at,
+                                     spanOk + at);
+                }
                 for (int s = 0; s < S; ++s) {
                     const int slot = b * S + s;
-                    const SampleOffset& o = offsets[slot];
                     if (blurPx[b]) {
                         // Its own time and lens point: the slot's scene and camera (render/lens.h);
                         // its direction when it is traced (blurDir), as most stop early.
                         if (s < k0) blurDir(b, s);
                     } else {
                         smp[slot].view = 0;
-                        smp[slot].dir = glm::normalize(cam.toWorld(cam.screen(bx[b] + o.dx, by[b] + o.dy)));
+                        smp[slot].dir = Vec4(rx[slot], ry[slot], rz[slot], rw[slot]);
                     }
                     blockOfSlot[slot] = b;
                     if (s < k0) slots[count++] = slot;
@@ -464,9 +515,15 @@ struct Refiner {
                     const int square = squares.of(bx[b], by[b]);
                     // A blurred pixel's rays start elsewhere than the frame's eye: no cone for it.
                     for (int s = 0; s < (blurPx[b] ? 0 : S); ++s) {
-                        const Vec4& d = smp[b * S + s].dir;
+                        const int slot = b * S + s;
+                        const Vec4& d = smp[slot].dir;
                         double a, e;
-                        if (!rayInterval(setup, cam.eye, d, a, e)) continue;
+                        if (known) {
+                            if (!spanOk[slot]) continue;
+                            a = spanT0[slot], e = spanT1[slot];
+                        } else if (!rayInterval(setup, cam.eye, d, a, e)) {
+                            continue;
+                        }
                         widest = std::max(widest, coneLean2(d, axes[b]));
                         lo = std::min(lo, a), hi = std::max(hi, e);
                         squares.add(square, d, a, e);
@@ -486,7 +543,7 @@ struct Refiner {
                 iters += coneStart(pm, ConeBatch{size_t(cones), cx, cy, cz, cw, spread, c0, c1, cOut});
                 coneOut = cOut;
             }
-            iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);
+            iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary, known);
             if (first < S) {
                 count = 0;
                 for (int b = 0; b < batch; ++b) {
@@ -504,7 +561,7 @@ struct Refiner {
                     }
                     taken[b] = all;
                 }
-                iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary);
+                iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary, known);
             }
             for (int b = 0; b < batch; ++b) {
                 const int k = taken[b];
