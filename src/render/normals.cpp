@@ -232,7 +232,7 @@ void gradientNormals(const FractalParams& f, const Camera& cam, ShadeInput* in, 
     const double* const p[4] = {rows[0].data(), rows[1].data(), rows[2].data(), rows[3].data()};
     float* const out[4] = {x.data(), y.data(), z.data(), w.data()};
     gradientTaps(samples, p, rows[4].data(), axes, out);
-    std::fill_n(g.begin(), taps, 0.0f);
+    // fieldPotential stores every tap's potential (no clearing of g) and adds to its counts.
     its.assign(taps, 0);
     fieldPotential(fieldPacket(f), taps, x.data(), y.data(), z.data(), w.data(), g.data(), its.data());
     for (size_t k = 0; k < samples; ++k) {

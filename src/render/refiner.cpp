@@ -54,14 +54,20 @@ int motionDetail(int S) {
 /// The unit directions of pixel (x, y)'s n samples at offsets o (in components dx .. dw):
 /// normalize(cam.toWorld(cam.screen(x + o.dx, y + o.dy))) with the same operations in the same
 /// order (Camera::rowRays), so the same bits, in a loop the compiler vectorises.
-void sampleRays(const Camera& cam, int x, int y, const SampleOffset* o, int n, double* dx, double* dy, double* dz,
-                double* dw) {
-    const Vec4 r = cam.right, u = cam.up, f = cam.forward;
+J4D_VECTOR_CLONES
+void sampleRays(const Camera& cam, int x, int y, const SampleOffset* __restrict o, int n, double* __restrict dx,
+                double* __restrict dy, double* __restrict dz, double* __restrict dw) {
+    // The camera's numbers in locals: the stores through dx .. dw cannot change them.
+    const double rx = cam.right.x, ry = cam.right.y, rz = cam.right.z, rw = cam.right.w;
+    const double ux = cam.up.x, uy = cam.up.y, uz = cam.up.z, uw = cam.up.w;
+    const double fx = cam.forward.x, fy = cam.forward.y, fz = cam.forward.z, fw = cam.forward.w;
+    const double xScale = cam.xScale, yScale = cam.yScale, aspectTan = cam.aspectTan, tanHalfFov = cam.tanHalfFov;
+    const double px = x, py = y;
     for (int s = 0; s < n; ++s) {
-        const double sx = (((x + o[s].dx) + 0.5) * cam.xScale - 1.0) * cam.aspectTan;
-        const double sy = (1.0 - ((y + o[s].dy) + 0.5) * cam.yScale) * cam.tanHalfFov;
-        const double vx = (sx * r.x + sy * u.x) + f.x, vy = (sx * r.y + sy * u.y) + f.y;
-        const double vz = (sx * r.z + sy * u.z) + f.z, vw = (sx * r.w + sy * u.w) + f.w;
+        const double sx = (((px + o[s].dx) + 0.5) * xScale - 1.0) * aspectTan;
+        const double sy = (1.0 - ((py + o[s].dy) + 0.5) * yScale) * tanHalfFov;
+        const double vx = (sx * rx + sy * ux) + fx, vy = (sx * ry + sy * uy) + fy;
+        const double vz = (sx * rz + sy * uz) + fz, vw = (sx * rw + sy * uw) + fw;
         const double inv = 1.0 / std::sqrt((vx * vx + vy * vy) + (vz * vz + vw * vw));
         dx[s] = vx * inv, dy[s] = vy * inv, dz[s] = vz * inv, dw[s] = vw * inv;
     }
