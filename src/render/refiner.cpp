@@ -111,6 +111,12 @@ struct ConeLevel {
         widest[k] = std::max(widest[k], coneLean2(d, axis[k]));
         lo[k] = std::min(lo[k], a), hi[k] = std::max(hi[k], b);
     }
+    /// add() for rays of square k whose leans reach at most `lean` and whose stretches span [a, b]
+    /// (max and min: the same numbers in any order).
+    void merge(int k, double lean, double a, double b) {
+        widest[k] = std::max(widest[k], lean);
+        lo[k] = std::min(lo[k], a), hi[k] = std::max(hi[k], b);
+    }
     /// Chains every square's cone into out[]; returns f's applications.
     uint64_t chain(const PacketMarch& pm) {
         for (int k = 0; k < count; ++k) {
@@ -488,12 +494,7 @@ struct Refiner {
                 // A blurred pixel's positions for its first stage only (its cone needs no others).
                 pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S, blurPx[b] ? k0 : S);
                 const int at = b * S;
-                if (!blurPx[b]) {
-                    sampleRays(cam, bx[b], by[b], offsets + at, S, rx + at, ry + at, rz + at, rw + at);
-                    if (sphereOnly)
-                        rowIntervals(setup, cam.eye, S, rx + at, ry + at, rz + at, rw + at, spanT0 + at, spanT1 + at,
-                                     spanOk + at);
-                }
+                if (!blurPx[b]) sampleRays(cam, bx[b], by[b], offsets + at, S, rx + at, ry + at, rz + at, rw + at);
                 for (int s = 0; s < S; ++s) {
                     const int slot = b * S + s;
                     if (blurPx[b]) {
@@ -509,6 +510,8 @@ struct Refiner {
                 }
                 taken[b] = k0;
             }
+            // The frame's samples' stretches in one call (a blurred pixel's slots get numbers no one reads).
+            if (sphereOnly) rowIntervals(setup, cam.eye, batch * S, rx, ry, rz, rw, spanT0, spanT1, spanOk);
             // One cone per pixel around all of its samples, chained once for both stages, after a
             // cone per 8x8 square around the samples of the batch's pixels in it (ConeLevel: each
             // pixel's chain starts where its square's ended; docs/render-tuning.md).
@@ -520,16 +523,27 @@ struct Refiner {
                     double widest = 0, lo = INFINITY, hi = 0;
                     const int square = squares.of(bx[b], by[b]);
                     // A blurred pixel's rays start elsewhere than the frame's eye: no cone for it.
-                    for (int s = 0; s < (blurPx[b] ? 0 : S); ++s) {
-                        const int slot = b * S + s;
-                        const Vec4& d = smp[slot].dir;
-                        double a, e;
-                        if (known) {
-                            if (!spanOk[slot]) continue;
-                            a = spanT0[slot], e = spanT1[slot];
-                        } else if (!rayInterval(setup, cam.eye, d, a, e)) {
-                            continue;
+                    if (known && !blurPx[b]) {
+                        // The same maxima and minima from the rows, in registers (squares.add's
+                        // through memory held each sample up): the square's share merged once.
+                        const int at = b * S;
+                        const Vec4 p = axes[b], q = squares.axis[square];
+                        double squareWidest = 0;
+                        for (int s = at; s < at + S; ++s) {
+                            if (!spanOk[s]) continue;
+                            // coneLean2 (glm::dot's order) to the pixel's axis and to the square's.
+                            const double dp = (rx[s] * p.x + ry[s] * p.y) + (rz[s] * p.z + rw[s] * p.w);
+                            const double dq = (rx[s] * q.x + ry[s] * q.y) + (rz[s] * q.z + rw[s] * q.w);
+                            widest = std::max(widest, 2.0 - 2.0 * dp);
+                            squareWidest = std::max(squareWidest, 2.0 - 2.0 * dq);
+                            lo = std::min(lo, spanT0[s]), hi = std::max(hi, spanT1[s]);
                         }
+                        squares.merge(square, squareWidest, lo, hi);
+                    }
+                    for (int s = 0; s < (blurPx[b] || known ? 0 : S); ++s) {
+                        const Vec4& d = smp[b * S + s].dir;
+                        double a, e;
+                        if (!rayInterval(setup, cam.eye, d, a, e)) continue;
                         widest = std::max(widest, coneLean2(d, axes[b]));
                         lo = std::min(lo, a), hi = std::max(hi, e);
                         squares.add(square, d, a, e);
