@@ -45,7 +45,7 @@ void PackTileRays(const TileRayRows& in, PackedRays& out) {
                     const auto vx = hn::LoadU(dd, in.dx + r), vy = hn::LoadU(dd, in.dy + r),
                                vz = hn::LoadU(dd, in.dz + r), vw = hn::LoadU(dd, in.dw + r);
                     const auto a = hn::LoadU(dd, in.t0 + r), b = hn::LoadU(dd, in.t1 + r);
-                    // depth_pass.cpp's coneLean2: 2 - 2 glm::dot(d, axis), glm's order.
+                    // depth_pass.h's coneLean2: 2 - 2 glm::dot(d, axis), glm's order.
                     const auto lean = two - two * ((vx * ax + vy * ay) + (vz * az + vw * aw));
                     wide = hn::Max(hn::IfThenElse(keep, lean, zero), wide);
                     lo = hn::Min(hn::IfThenElse(keep, a, inf), lo);
