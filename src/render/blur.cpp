@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "math/round.h"
 #include "render/pixel_passes.h"
 #include "render/sampling.h"
 #include "render/shading.h"
@@ -93,33 +94,42 @@ double surfaceJump(const Camera& cam, double t, double pixels) {
 bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* offsets, int n, double jump,
             double contrast, const double* weights = nullptr, float* mean = nullptr, bool bilinear = false,
             int passes = 0) {
-    const double t = centre.depth[centre.index(x, y)];
+    constexpr int MAX_OFFSETS = 8;  // evenDisc's ring
+    if (n > MAX_OFFSETS) throw std::logic_error("evenAt: more offsets than it holds");
+    const int w = centre.width, h = centre.height;
+    const float* depth = centre.depth.data();
+    const double t = depth[centre.index(x, y)];
     const float* own = centre.pixel(x, y);
-    auto onSurface = [&](int u, int v) {
-        return u >= 0 && v >= 0 && u < centre.width && v < centre.height &&
-               std::abs(centre.depth[centre.index(u, v)] - t) <= jump;  // NaN-safe
-    };
+    auto near = [&](size_t i) { return std::abs(depth[i] - t) <= jump; };      // NaN-safe
     const float ownEnc[3] = {gamma2(own[0]), gamma2(own[1]), gamma2(own[2])};  // once, not once an offset
+    int us[MAX_OFFSETS], vs[MAX_OFFSETS];  // the offsets' nearest pixels, for the mean's fallback
     for (int k = 0; k < n; ++k) {
-        const int u = int(std::lround(x + offsets[k].first)), v = int(std::lround(y + offsets[k].second));
-        if (!onSurface(u, v)) return false;
+        const int u = int(roundToLong(x + offsets[k].first)), v = int(roundToLong(y + offsets[k].second));
+        if (!(u >= 0 && v >= 0 && u < w && v < h && near(centre.index(u, v)))) return false;
         const float* c = centre.pixel(u, v);
         for (int ch = 0; ch < 3; ++ch)
             if (std::abs(gamma2(c[ch]) - ownEnc[ch]) > float(contrast)) return false;
+        us[k] = u, vs[k] = v;
     }
     // The mean only once all are even: a pixel that fails reads no more than its test.
+    if (!mean) return true;
     auto passesAt = [&](int u, int v) { return shadePassesOf(centre, centre.index(u, v)); };
-    for (int k = 0; mean && k < n; ++k) {
+    float sum[3] = {mean[0], mean[1], mean[2]};  // in registers: mean might alias the image's floats
+    for (int k = 0; k < n; ++k) {
         const double fx = x + offsets[k].first, fy = y + offsets[k].second;
-        const int u0 = int(std::floor(fx)), v0 = int(std::floor(fy));
-        if (bilinear && onSurface(u0, v0) && onSurface(u0 + 1, v0) && onSurface(u0, v0 + 1) &&
-            onSurface(u0 + 1, v0 + 1)) {
+        // Their nearest pixels are in the image (above), so a truncation corrected below finds the floor.
+        const int tx = int(fx), ty = int(fy);
+        const int u0 = tx - int(fx < tx), v0 = ty - int(fy < ty);
+        // All 4 pixels around the offset on the surface: the bounds first, then the depths at once.
+        const size_t i00 = centre.index(std::max(u0, 0), std::max(v0, 0));
+        const bool inside = bilinear && u0 >= 0 && v0 >= 0 && u0 + 1 < w && v0 + 1 < h;
+        if (inside && (near(i00) & near(i00 + 1) & near(i00 + size_t(w)) & near(i00 + size_t(w) + 1))) {
             const double ax = fx - u0, ay = fy - v0;
             const float *c00 = centre.pixel(u0, v0), *c10 = centre.pixel(u0 + 1, v0);
             const float *c01 = centre.pixel(u0, v0 + 1), *c11 = centre.pixel(u0 + 1, v0 + 1);
             for (int ch = 0; ch < 3; ++ch)
-                mean[ch] += float(weights[k] * ((1 - ay) * ((1 - ax) * c00[ch] + ax * c10[ch]) +
-                                                ay * ((1 - ax) * c01[ch] + ax * c11[ch])));
+                sum[ch] += float(weights[k] * ((1 - ay) * ((1 - ax) * c00[ch] + ax * c10[ch]) +
+                                               ay * ((1 - ax) * c01[ch] + ax * c11[ch])));
             if (passes > 0) {
                 const float *p00 = passesAt(u0, v0), *p10 = passesAt(u0 + 1, v0);
                 const float *p01 = passesAt(u0, v0 + 1), *p11 = passesAt(u0 + 1, v0 + 1);
@@ -128,15 +138,16 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
                                                         ay * ((1 - ax) * p01[ch] + ax * p11[ch])));
             }
         } else {
-            const int u = int(std::lround(fx)), v = int(std::lround(fy));
+            const int u = us[k], v = vs[k];
             const float* c = centre.pixel(u, v);
-            for (int ch = 0; ch < 3; ++ch) mean[ch] += float(weights[k] * c[ch]);
+            for (int ch = 0; ch < 3; ++ch) sum[ch] += float(weights[k] * c[ch]);
             if (passes > 0) {
                 const float* p = passesAt(u, v);
                 for (int ch = 0; ch < passes; ++ch) mean[3 + ch] += float(weights[k] * p[ch]);
             }
         }
     }
+    std::copy_n(sum, 3, mean);
     return true;
 }
 
