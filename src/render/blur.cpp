@@ -309,8 +309,7 @@ int gatheredPasses(const Image& centre) {
 
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& first,
               const Image* d1, const Camera& last, const ByteBuffer& spatial, std::vector<uint8_t>& marks,
-              std::vector<float>& gathered, int threads, const std::atomic<bool>* cancel,
-              std::vector<float>* circles) {
+              FloatBuffer& gathered, int threads, const std::atomic<bool>* cancel, std::vector<float>* circles) {
     const int w = cam.width, h = cam.height;
     // The motion's marks and both passes' edges write every pixel: no clearing before them.
     const bool moving = blur.motion && d0 && d1;

@@ -125,10 +125,10 @@ constexpr int MAX_GATHERED_PASSES = 16;
 /// through pinhole cameras c0, c1. On `threads` (RenderOptions::threads), stopped by `cancel`. With
 /// `circles` and a lens, every pixel's circle of confusion in pixels (a miss's at infinite depth).
 /// A BLUR_GATHERED pixel's mean goes to gathered[i * (3 + gatheredPasses(centre)) ..): its linear
-/// RGB, then its shading passes.
+/// RGB, then its shading passes (the other pixels' entries are left unwritten, and unread).
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& c0,
               const Image* d1, const Camera& c1, const ByteBuffer& spatial, std::vector<uint8_t>& marks,
-              std::vector<float>& gathered, int threads, const std::atomic<bool>* cancel,
+              FloatBuffer& gathered, int threads, const std::atomic<bool>* cancel,
               std::vector<float>* circles = nullptr);
 
 }  // namespace j4d

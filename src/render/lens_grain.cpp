@@ -29,14 +29,14 @@ void shrinkLensGrain(Image& img, const std::vector<float>& coc, const std::vecto
     const bool passes = passN > 0;
     // The pulled values first, then written back: every pixel's neighbours are their samples'
     // means whichever tile runs first. Kept per calling thread; only the pulled pixels' entries
-    // are touched.
-    static thread_local std::vector<float> kept, keptPasses;
+    // are touched (FloatBuffers: a first resize leaves them unwritten, not zeroed).
+    static thread_local FloatBuffer kept, keptPasses;
     kept.resize(img.rgba.size());
     if (passes) keptPasses.resize(size_t(w) * size_t(h) * passN);
     // The tiles run on other threads: they must reach these through references, not by their
     // names (which would be each worker's own, empty, thread_local).
-    std::vector<float>& pulled = kept;
-    std::vector<float>& pulledPasses = keptPasses;
+    FloatBuffer& pulled = kept;
+    FloatBuffer& pulledPasses = keptPasses;
     forTiles(w, h, threads, cancel, [&](int x0, int y0, int x1, int y1) {
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {

@@ -341,7 +341,7 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
                 blurIters += traceDepth(d0, cut0, s0, c0, opt).iterations;
                 blurIters += traceDepth(d1, cut1, s1, c1, opt).iterations;
             }
-            thread_local std::vector<float> gathered;
+            thread_local FloatBuffer gathered;  // written, and read, only at the gathered pixels
             markBlur(blur, cam, img, blur.motion ? &d0 : nullptr, c0, blur.motion ? &d1 : nullptr, c1, refine,
                      blurMarks, gathered, opt.threads, opt.cancel, grain ? &circles : nullptr);
             uint64_t count = 0;
