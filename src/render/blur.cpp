@@ -127,9 +127,12 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
             const double ax = fx - u0, ay = fy - v0;
             const float *c00 = centre.pixel(u0, v0), *c10 = centre.pixel(u0 + 1, v0);
             const float *c01 = centre.pixel(u0, v0 + 1), *c11 = centre.pixel(u0 + 1, v0 + 1);
-            for (int ch = 0; ch < 3; ++ch)
-                sum[ch] += float(weights[k] * ((1 - ay) * ((1 - ax) * c00[ch] + ax * c10[ch]) +
-                                               ay * ((1 - ax) * c01[ch] + ax * c11[ch])));
+            // All 4 channels, alpha's dropped: whole vectors for the compiler, the same RGB bits.
+            double lerp[4];
+            for (int ch = 0; ch < 4; ++ch)
+                lerp[ch] = weights[k] *
+                           ((1 - ay) * ((1 - ax) * c00[ch] + ax * c10[ch]) + ay * ((1 - ax) * c01[ch] + ax * c11[ch]));
+            for (int ch = 0; ch < 3; ++ch) sum[ch] += float(lerp[ch]);
             if (passes > 0) {
                 const float *p00 = passesAt(u0, v0), *p10 = passesAt(u0 + 1, v0);
                 const float *p01 = passesAt(u0, v0 + 1), *p11 = passesAt(u0 + 1, v0 + 1);
@@ -309,7 +312,7 @@ int gatheredPasses(const Image& centre) {
 
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& first,
               const Image* d1, const Camera& last, const ByteBuffer& spatial, std::vector<uint8_t>& marks,
-              FloatBuffer& gathered, int threads, const std::atomic<bool>* cancel, std::vector<float>* circles) {
+              FloatBuffer& gathered, int threads, const std::atomic<bool>* cancel, FloatBuffer* circles) {
     const int w = cam.width, h = cam.height;
     // The motion's marks and both passes' edges write every pixel: no clearing before them.
     const bool moving = blur.motion && d0 && d1;
@@ -416,11 +419,15 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
         double aperture = 0;
         for (const auto& v : blur.views) aperture = std::max(aperture, v->scene.camera.aperture);
         forTiles(w, h, threads, cancel, [&](int tx0, int ty0, int tx1, int ty1) {
-        for (int y = ty0; y < ty1; ++y)
+        alignas(64) double rx[MARK_TILE], ry[MARK_TILE], rz[MARK_TILE], rw[MARK_TILE];  // rowRays: ray(x, y)'s bits
+        for (int y = ty0; y < ty1; ++y) {
+            cam.rowRays(tx0, y, tx1 - tx0, rx, ry, rz, rw);
             for (int x = tx0; x < tx1; ++x) {
                 const size_t i = centre.index(x, y);
-                const double z =
-                    hit(centre, i) ? double(centre.depth[i]) * glm::dot(cam.ray(x, y), cam.forward) : INFINITY;
+                const int k = x - tx0;
+                const double z = hit(centre, i) ? double(centre.depth[i]) *
+                                                      glm::dot(Vec4(rx[k], ry[k], rz[k], rw[k]), cam.forward)
+                                                : INFINITY;
                 edges[i] = Refine(spatial[i]) == Refine::Edge;  // a silhouette (hit/miss)
                 if (!edges[i] && hit(centre, i)) {
                     // ... or a rim inside the set (a depth jump to a neighbour): the nearer side's
@@ -450,6 +457,7 @@ void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, con
                     std::copy_n(mean, stride, &gathered[i * size_t(stride)]);
                 }
             }
+        }
         }, MARK_TILE);
         // An out-of-focus silhouette spreads as far as the largest circle near it.
         growEdges(marks, edges, reach, w, h, [](double r) { return r >= 0.5 ? r + 1 : 0; });

@@ -129,6 +129,6 @@ constexpr int MAX_GATHERED_PASSES = 16;
 void markBlur(const BlurFrame& blur, const Camera& cam, const Image& centre, const Image* d0, const Camera& c0,
               const Image* d1, const Camera& c1, const ByteBuffer& spatial, std::vector<uint8_t>& marks,
               FloatBuffer& gathered, int threads, const std::atomic<bool>* cancel,
-              std::vector<float>* circles = nullptr);
+              FloatBuffer* circles = nullptr);
 
 }  // namespace j4d

@@ -20,7 +20,7 @@ inline bool noneMarked(const uint8_t* m) {
 
 }  // namespace
 
-void shrinkLensGrain(Image& img, const std::vector<float>& coc, const std::vector<float>& spread, const uint8_t* refine,
+void shrinkLensGrain(Image& img, const FloatBuffer& coc, const std::vector<float>& spread, const uint8_t* refine,
                      const uint8_t* blurMarks, int threads, const std::atomic<bool>* cancel) {
     const int w = img.width, h = img.height;
     // The shading passes, when the image has them, are pulled alike, so that they still add up to

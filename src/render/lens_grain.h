@@ -27,7 +27,7 @@ constexpr double GRAIN_PULL = 0.5;
 /// its squared distance (RGB) from that mean. RGBA alike, from the samples' means of all of them,
 /// and the image's shading passes (Image::aux after N and P) by the same pull; on `threads`
 /// (RenderOptions::threads), stopped by `cancel`.
-void shrinkLensGrain(Image& img, const std::vector<float>& coc, const std::vector<float>& spread, const uint8_t* refine,
+void shrinkLensGrain(Image& img, const FloatBuffer& coc, const std::vector<float>& spread, const uint8_t* refine,
                      const uint8_t* blurMarks, int threads, const std::atomic<bool>* cancel);
 
 }  // namespace j4d

@@ -328,7 +328,8 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
         // Through a lens alone, the out-of-focus pixels' grain (render/lens_grain.h): their circles
         // (markBlur's) and their samples' spread.
         const bool grain = blur.lens && !blur.motion && adaptive;
-        thread_local std::vector<float> circles, spread;
+        thread_local FloatBuffer circles;  // every pixel written (markBlur)
+        thread_local std::vector<float> spread;
         if (blur.active()) {
             thread_local Image d0, d1;  // the depth passes at the first and the last slot time
             thread_local ByteBuffer cut0, cut1;
