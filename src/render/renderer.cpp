@@ -328,7 +328,8 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
         // Through a lens alone, the out-of-focus pixels' grain (render/lens_grain.h): their circles
         // (markBlur's) and their samples' spread.
         const bool grain = blur.lens && !blur.motion && adaptive;
-        thread_local std::vector<float> circles, spread;
+        thread_local FloatBuffer circles;  // every pixel written (markBlur)
+        thread_local std::vector<float> spread;
         if (blur.active()) {
             thread_local Image d0, d1;  // the depth passes at the first and the last slot time
             thread_local ByteBuffer cut0, cut1;
@@ -341,7 +342,7 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
                 blurIters += traceDepth(d0, cut0, s0, c0, opt).iterations;
                 blurIters += traceDepth(d1, cut1, s1, c1, opt).iterations;
             }
-            thread_local std::vector<float> gathered;
+            thread_local FloatBuffer gathered;  // written, and read, only at the gathered pixels
             markBlur(blur, cam, img, blur.motion ? &d0 : nullptr, c0, blur.motion ? &d1 : nullptr, c1, refine,
                      blurMarks, gathered, opt.threads, opt.cancel, grain ? &circles : nullptr);
             uint64_t count = 0;
