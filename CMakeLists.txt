@@ -94,8 +94,8 @@ set_target_properties(julia4d_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(julia4d_lib PRIVATE -fno-semantic-interposition)
 # The refinement marks and the rows of primary rays take square roots: without errno (which sqrt
 # of a clamped value or a sum of squares never sets) those loops vectorise (the refinement's sample
-# rays too). Same bits.
-set_source_files_properties(src/render/sampling.cpp src/render/camera.cpp src/render/refiner.cpp src/render/march.cpp src/render/normals.cpp src/render/surface_color.cpp src/render/lighting.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# rays and the close-up's double normals too). Same bits.
+set_source_files_properties(src/render/sampling.cpp src/render/camera.cpp src/render/refiner.cpp src/render/march.cpp src/render/normals.cpp src/render/precision.cpp src/render/surface_color.cpp src/render/lighting.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(julia4d_lib
   PUBLIC julia4d_headers TBB::tbb Threads::Threads ${CMAKE_DL_LIBS}
   PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::MUPARSER PkgConfig::PNG hwy::hwy nlohmann_json::nlohmann_json)

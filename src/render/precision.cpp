@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/clones.h"
 #include "fractal/fit_simd.h"
 #include "fractal/julia.h"
 #include "fractal/queries.h"
@@ -125,20 +126,93 @@ void gradientNormalDouble(const FractalParams& f, const Camera& cam, ShadeInput&
     normalFromTaps(cam, in, g);
 }
 
+namespace {
+
+/// The close-up samples' rows (structure of arrays), kept per thread: their points, tap
+/// distances and directions in, the normals out.
+struct CloseUpRows {
+    std::vector<double> p[4], h, d[4], n[4], g;
+    PointRows taps;
+    void resize(size_t count) {
+        for (std::vector<double>* v : {&p[0], &p[1], &p[2], &p[3], &h, &d[0], &d[1], &d[2], &d[3], &n[0], &n[1],
+                                       &n[2], &n[3]})
+            if (v->size() < count) v->resize(count);  // only grow
+        if (g.size() < 6 * count) g.resize(6 * count);
+    }
+};
+
+/// doubleTaps for `count` samples into tap-major rows: tap 2a + s of sample k at (2a + s) count + k,
+/// p + h a (s = 0) and p - h a (s = 1), the operations of doubleTaps' glm expressions.
+J4D_VECTOR_CLONES
+void tapRows(size_t count, const double* const p[4], const double* h, const Vec4 axes[3], double* const out[4]) {
+    for (int a = 0; a < 3; ++a)
+        for (int c = 0; c < 4; ++c) {
+            const double ac = axes[a][c];
+            double* plus = out[c] + size_t(2 * a) * count;
+            double* minus = plus + count;
+            for (size_t k = 0; k < count; ++k) plus[k] = p[c][k] + h[k] * ac;
+            for (size_t k = 0; k < count; ++k) minus[k] = p[c][k] - h[k] * ac;
+        }
+}
+
+/// normalFromTaps for `count` samples, their potentials g tap-major (tapRows' order), without
+/// branches: the glm operations term by term ((0 + d0 a0) + d1 a1) + d2 a2, length
+/// sqrt((x^2 + y^2) + (z^2 + w^2)), grad / len, and the choices as selects; glm's -v is 0 - v
+/// (+0 where v is +0).
+J4D_VECTOR_CLONES
+void normalRows(size_t count, const double* __restrict g, const Vec4 axes[3], const double* __restrict dx,
+                const double* __restrict dy, const double* __restrict dz, const double* __restrict dw,
+                double* __restrict nx, double* __restrict ny, double* __restrict nz, double* __restrict nw) {
+    const double *g0 = g, *g1 = g + count, *g2 = g + 2 * count, *g3 = g + 3 * count, *g4 = g + 4 * count,
+                 *g5 = g + 5 * count;
+    const Vec4 a0 = axes[0], a1 = axes[1], a2 = axes[2];
+    for (size_t k = 0; k < count; ++k) {
+        const double e0 = g0[k] - g1[k], e1 = g2[k] - g3[k], e2 = g4[k] - g5[k];
+        const double x = ((0.0 + e0 * a0.x) + e1 * a1.x) + e2 * a2.x;
+        const double y = ((0.0 + e0 * a0.y) + e1 * a1.y) + e2 * a2.y;
+        const double z = ((0.0 + e0 * a0.z) + e1 * a1.z) + e2 * a2.z;
+        const double w = ((0.0 + e0 * a0.w) + e1 * a1.w) + e2 * a2.w;
+        const double len = std::sqrt((x * x + y * y) + (z * z + w * w));
+        // Neither !(len > 0) nor !isfinite(len): len in (0, max], as two selects (&& would branch).
+        const bool positive = len > 0, finite = len <= std::numeric_limits<double>::max();
+        const double ux = x / len, uy = y / len, uz = z / len, uw = w / len;
+        const bool away = (ux * dx[k] + uy * dy[k]) + (uz * dz[k] + uw * dw[k]) > 0;
+        const double fx = away ? 0.0 - ux : ux, fy = away ? 0.0 - uy : uy;
+        const double fz = away ? 0.0 - uz : uz, fw = away ? 0.0 - uw : uw;
+        const double bx = 0.0 - dx[k], ox = finite ? fx : bx;
+        nx[k] = positive ? ox : bx;
+        const double by = 0.0 - dy[k], oy = finite ? fy : by;
+        ny[k] = positive ? oy : by;
+        const double bz = 0.0 - dz[k], oz = finite ? fz : bz;
+        nz[k] = positive ? oz : bz;
+        const double bw = 0.0 - dw[k], ow = finite ? fw : bw;
+        nw[k] = positive ? ow : bw;
+    }
+}
+
+}  // namespace
+
 void gradientNormalsDouble(const FractalParams& f, const Camera& cam, ShadeInput* in, const size_t* which, size_t count,
                            uint64_t& iterations) {
     if (!count) return;
-    thread_local PointRows rows;  // sample k's taps at 6k .. 6k + 5; only grows, kept per thread
-    thread_local std::vector<double> g;
-    rows.resize(6 * count);
-    if (g.size() < 6 * count) g.resize(6 * count);
+    thread_local CloseUpRows rows;
+    rows.resize(count);
+    rows.taps.resize(6 * count);
     for (size_t k = 0; k < count; ++k) {
-        Vec4 taps[6];
-        doubleTaps(cam, in[which[k]], taps);
-        for (int t = 0; t < 6; ++t) rows.set(6 * k + size_t(t), taps[t]);
+        const ShadeInput& s = in[which[k]];
+        for (int c = 0; c < 4; ++c) rows.p[c][k] = s.point[c], rows.d[c][k] = s.dir[c];
+        rows.h[k] = 0.5 * s.t * 2.0 * cam.tanHalfFov / cam.height;  // doubleTaps' h
     }
-    potentialLanes(f, rows, g.data(), &iterations);
-    for (size_t k = 0; k < count; ++k) normalFromTaps(cam, in[which[k]], g.data() + 6 * k);
+    const Vec4 axes[3] = {cam.right, cam.up, cam.forward};
+    const double* const p[4] = {rows.p[0].data(), rows.p[1].data(), rows.p[2].data(), rows.p[3].data()};
+    double* const out[4] = {rows.taps.x.data(), rows.taps.y.data(), rows.taps.z.data(), rows.taps.w.data()};
+    tapRows(count, p, rows.h.data(), axes, out);
+    // Each lane's potential is its own point's (fit_simd.h): the taps' order does not change them.
+    potentialLanes(f, rows.taps, rows.g.data(), &iterations);
+    const double* const d[4] = {rows.d[0].data(), rows.d[1].data(), rows.d[2].data(), rows.d[3].data()};
+    double* const n[4] = {rows.n[0].data(), rows.n[1].data(), rows.n[2].data(), rows.n[3].data()};
+    normalRows(count, rows.g.data(), axes, d[0], d[1], d[2], d[3], n[0], n[1], n[2], n[3]);
+    for (size_t k = 0; k < count; ++k) in[which[k]].normal = Vec4(n[0][k], n[1][k], n[2][k], n[3][k]);
 }
 
 }  // namespace j4d
