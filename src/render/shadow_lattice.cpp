@@ -24,19 +24,22 @@ void shadowLattice(const std::pair<int, int>* where, size_t n, int x0, int y0, i
         nb = ShadowNeighbours{};
         const bool oddX = x & 1, oddY = y & 1;
         if (!oddX && !oddY) continue;  // a lattice point
-        int32_t idx[4];
+        // The neighbours in scalars, stored one by one: copying a local array of them out read
+        // four 4-byte stores back as wider loads, which stalled on store forwarding (perf annotate).
+        int32_t i0, i1, i2 = 0, i3 = 0;
         int count = 2;
         if (oddX && oddY) {
-            idx[0] = index(x - 1, y - 1), idx[1] = index(x + 1, y - 1);
-            idx[2] = index(x - 1, y + 1), idx[3] = index(x + 1, y + 1);
+            i0 = index(x - 1, y - 1), i1 = index(x + 1, y - 1);
+            i2 = index(x - 1, y + 1), i3 = index(x + 1, y + 1);
             count = 4;
         } else if (oddX) {
-            idx[0] = index(x - 1, y), idx[1] = index(x + 1, y);
+            i0 = index(x - 1, y), i1 = index(x + 1, y);
         } else {
-            idx[0] = index(x, y - 1), idx[1] = index(x, y + 1);
+            i0 = index(x, y - 1), i1 = index(x, y + 1);
         }
-        if (std::any_of(idx, idx + count, [](int32_t k) { return k < 0; })) continue;  // traces its own
-        std::copy_n(idx, count, nb.index);
+        if ((i0 | i1 | i2 | i3) < 0) continue;  // traces its own
+        nb.index[0] = i0, nb.index[1] = i1;
+        if (count == 4) nb.index[2] = i2, nb.index[3] = i3;
         nb.count = count;
     }
 }
