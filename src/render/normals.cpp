@@ -224,7 +224,7 @@ void gradientNormals(const FractalParams& f, const Camera& cam, ShadeInput* in, 
             continue;
         }
         for (int c = 0; c < 4; ++c) rows[c][samples] = in[i].point[c];
-        rows[4][samples] = 0.5 * in[i].t * 2.0 * cam.tanHalfFov / cam.height;  // half a pixel footprint
+        rows[4][samples] = gradientTapDistance(in[i].t, cam);
         owner[samples++] = i;
     }
     gradientNormalsDouble(f, cam, in, closeUps.data(), closeUps.size(), iters);

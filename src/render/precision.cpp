@@ -98,7 +98,7 @@ namespace {
 /// A sample's six taps, half a footprint along +right, -right, +up, -up, +forward, -forward.
 void doubleTaps(const Camera& cam, const ShadeInput& in, Vec4 taps[6]) {
     const Vec4 axes[3] = {cam.right, cam.up, cam.forward};
-    const double h = 0.5 * in.t * 2.0 * cam.tanHalfFov / cam.height;
+    const double h = gradientTapDistance(in.t, cam);
     for (int a = 0; a < 3; ++a) taps[2 * a] = in.point + h * axes[a], taps[2 * a + 1] = in.point - h * axes[a];
 }
 
@@ -201,7 +201,7 @@ void gradientNormalsDouble(const FractalParams& f, const Camera& cam, ShadeInput
     for (size_t k = 0; k < count; ++k) {
         const ShadeInput& s = in[which[k]];
         for (int c = 0; c < 4; ++c) rows.p[c][k] = s.point[c], rows.d[c][k] = s.dir[c];
-        rows.h[k] = 0.5 * s.t * 2.0 * cam.tanHalfFov / cam.height;  // doubleTaps' h
+        rows.h[k] = gradientTapDistance(s.t, cam);
     }
     const Vec4 axes[3] = {cam.right, cam.up, cam.forward};
     const double* const p[4] = {rows.p[0].data(), rows.p[1].data(), rows.p[2].data(), rows.p[3].data()};

@@ -70,12 +70,17 @@ HitPrecision hitPrecision(const Scene& scene, const Camera& cam, const MarchSetu
 RayHit closeUpHit(const HitPrecision& hp, const MarchSetup& setup, const Vec4& eye, const Vec4& dir, double packetHit,
                   uint8_t packetCut, uint64_t& iterations);
 
+/// The gradient normals' tap distance for a hit at t along its ray: half a pixel footprint there
+/// (render/normals.cpp's float taps and the double ones below alike).
+inline double gradientTapDistance(double t, const Camera& cam) {
+    return 0.5 * t * 2.0 * cam.tanHalfFov / cam.height;
+}
+
 /// Gradient normals need double where their taps, half a footprint apart, are fewer than 2^8
 /// float spacings of the point's coordinates (a direction error above 2^-8 rad).
 /// For a hit at t along its ray, at `point`; inline: gradientNormals asks it of every sample.
 inline bool doubleGradient(double t, const Vec4& point, const Camera& cam) {
-    const double h = 0.5 * t * 2.0 * cam.tanHalfFov / cam.height;  // gradientNormals' tap distance
-    return h < 0x1p-16 * glm::length(point);
+    return gradientTapDistance(t, cam) < 0x1p-16 * glm::length(point);
 }
 
 /// gradientNormals' normal for one sample (render/shading.h), with the potential in double: the
