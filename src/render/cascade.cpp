@@ -48,10 +48,11 @@ RefineCounts refineCascade(const Scene& scene, const Camera& cam, const ShadingC
         all.insert(all.end(), marked.begin(), marked.end());
         cascaded += marked.size();
         moved.clear();
-        const RefineCounts r = marked.size() <= CASCADE_FEW
-                                   ? refineFew(scene, cam, ctx, img, marks, marked, passes, &moved, CASCADE_CONTRAST, opt.cancel)
-                                   : refinePixels(scene, cam, ctx, img, marks, passes, nullptr, nullptr, opt, nullptr,
-                                                  &moved, CASCADE_CONTRAST);
+        const RefineCounts r =
+            marked.size() <= CASCADE_FEW
+                ? refineFew(scene, cam, ctx, img, marks, marked, passes, &moved, CASCADE_CONTRAST, opt.cancel)
+                : refinePixels(scene, cam, ctx, img, marks, passes, nullptr, nullptr, opt, nullptr, &moved,
+                               CASCADE_CONTRAST);
         total += r;
         for (uint32_t q : marked) marks[q] = 0, done[q] = 1;  // (Clear resets both)
     }
