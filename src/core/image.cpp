@@ -3,26 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <new>
-#include <sys/mman.h>
 
 #include "core/srgb_simd.h"
 
 namespace j4d {
-
-void* allocateHuge(size_t bytes) {
-    constexpr size_t HUGE_PAGE = size_t(1) << 21;
-    void* p = nullptr;
-    if (bytes >= HUGE_PAGE) {
-        size_t rounded = (bytes + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
-        p = std::aligned_alloc(HUGE_PAGE, rounded);
-        if (p) ::madvise(p, rounded, MADV_HUGEPAGE);
-    } else {
-        p = std::malloc(bytes ? bytes : 1);
-    }
-    if (!p) throw std::bad_alloc();
-    return p;
-}
 
 static unsigned char encodeSrgb(float v) {
     v = std::clamp(v, 0.0f, 1.0f);

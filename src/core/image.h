@@ -4,47 +4,13 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <limits>
 #include <string>
-#include <utility>
 #include <vector>
 
+#include "core/huge_pages.h"
+
 namespace j4d {
-
-/// An allocator that asks the kernel for transparent huge pages on big blocks: first touching
-/// a fresh 720p frame buffer costs tens of milliseconds in 4 KiB page faults otherwise. Its
-/// vectors' resize() leaves new elements uninitialised (default-initialised, as `new float[n]`):
-/// the renderer writes every pixel itself, and a memset of a fresh frame only faulted its pages
-/// in before the tiles wrote them (on one thread, where the tiles run on all).
-template <class T>
-struct HugePageAllocator {
-    using value_type = T;
-    HugePageAllocator() = default;
-    template <class U>
-    HugePageAllocator(const HugePageAllocator<U>&) {}
-    T* allocate(size_t n);
-    void deallocate(T* p, size_t) { std::free(p); }
-    template <class U>
-    void construct(U* p) noexcept {
-        ::new (static_cast<void*>(p)) U;
-    }
-    template <class U, class... Args>
-    void construct(U* p, Args&&... args) {
-        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-    }
-    template <class U>
-    bool operator==(const HugePageAllocator<U>&) const {
-        return true;
-    }
-};
-
-void* allocateHuge(size_t bytes);
-
-template <class T>
-T* HugePageAllocator<T>::allocate(size_t n) {
-    return static_cast<T*>(allocateHuge(n * sizeof(T)));
-}
 
 using FloatBuffer = std::vector<float, HugePageAllocator<float>>;
 /// A byte a pixel (the depth pass's cut codes, the refinement marks), left unwritten by resize()

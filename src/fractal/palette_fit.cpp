@@ -7,6 +7,7 @@
 #include <mutex>
 #include <vector>
 
+#include "core/huge_pages.h"
 #include "core/once_cache.h"
 #include "core/parallel.h"
 #include "fractal/fit_simd.h"
@@ -165,16 +166,26 @@ LineShape lineShape(int j, bool section, int count) {
     return l;
 }
 
+using LineShapes = std::vector<LineShape, HugePageAllocator<LineShape>>;  // 1.2 MB in 4D
+
 /// The shapes of the `count` lines (16384 in 4D, or in the section w = 0), computed once a
-/// process: a mu morph fits a new set every frame, over the same lines.
-const std::vector<LineShape>& lineShapes(bool section, int count) {
+/// process: a mu morph fits a new set every frame, over the same lines. They are computed in
+/// parallel (each line's shape is its own arithmetic) and outside the lock, so no thread holds it
+/// while it waits for its loop; two threads that miss at once both compute the same shapes.
+const LineShapes& lineShapes(bool section, int count) {
     static std::mutex mutex;
-    static std::map<std::pair<bool, int>, std::vector<LineShape>> kept;
+    static std::map<std::pair<bool, int>, LineShapes> kept;
+    {
+        std::lock_guard lock(mutex);
+        const auto it = kept.find({section, count});
+        if (it != kept.end()) return it->second;
+    }
+    LineShapes v(static_cast<size_t>(count));
+    parallelRanges(0, size_t(count), 512, [&](size_t begin, size_t end) {
+        for (size_t j = begin; j < end; ++j) v[j] = lineShape(int(j), section, count);
+    });
     std::lock_guard lock(mutex);
-    std::vector<LineShape>& v = kept[{section, count}];
-    if (v.empty())
-        for (int j = 0; j < count; ++j) v.push_back(lineShape(j, section, count));
-    return v;
+    return kept.try_emplace({section, count}, std::move(v)).first->second;
 }
 
 Line fitLine(const LineShape& shape, double R) {
@@ -341,7 +352,7 @@ std::vector<BoundarySample> boundaryPoints(const FractalParams& f, bool section,
     const double R = boundingRadius(f);
     lines = std::clamp(lines, 1, RAYS);
     std::vector<std::vector<Entry>> found(size_t(lines), std::vector<Entry>{});
-    const std::vector<LineShape>& shapes = lineShapes(section, section ? lines : RAYS);  // 4D: the first `lines`
+    const LineShapes& shapes = lineShapes(section, section ? lines : RAYS);  // 4D: the first `lines`
     parallelRanges(0, size_t(lines), 32, [&](size_t begin, size_t end) {
         if (path == FitPath::Scalar) {
             for (size_t j = begin; j < end; ++j) found[j] = lineEntries(f, R, fitLine(shapes[j], R));
@@ -367,8 +378,8 @@ PaletteFit fitPalette(const FractalParams& f, Coloring coloring, const Vec4& tra
     // Each line's entries (value and weight) and inside values (NaN: none), found in parallel and
     // gathered in the lines' order, so the quantiles do not depend on the threads.
     std::vector<std::vector<std::pair<double, double>>> rays(RAYS);  // (value, weight) of each entry
-    std::vector<double> inside(size_t(RAYS) * INTERIOR_TAPS, NAN);
-    const std::vector<LineShape>& shapes = lineShapes(false, RAYS);
+    std::vector<double, HugePageAllocator<double>> inside(size_t(RAYS) * INTERIOR_TAPS, NAN);  // 512 KB
+    const LineShapes& shapes = lineShapes(false, RAYS);
     parallelRanges(0, RAYS, 32, [&](size_t begin, size_t end) {
         std::vector<Line> run;
         std::vector<std::vector<Entry>> found;

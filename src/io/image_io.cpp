@@ -41,7 +41,8 @@ bool isImagePath(const std::string& path) {
 [[gnu::used]] static const void* const IMAGE_MODULE_CALLBACKS[] = {
     reinterpret_cast<const void*>(&tempSibling),  // and ScopedTemporary, in the same file
     reinterpret_cast<const void*>(&commitTemporary),
-    reinterpret_cast<const void*>(&allocateHuge),  // toSrgb8's object file
+    reinterpret_cast<const void*>(&allocateHuge),  // core/huge_pages.cpp
+    reinterpret_cast<const void*>(static_cast<void (*)(const Image&, std::vector<unsigned char>&, bool)>(&toSrgb8)),
 };
 
 // The pixels themselves go through OpenImageIO in libjulia4d_oiio.so (io/image_oiio.cpp).

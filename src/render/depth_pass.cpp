@@ -15,6 +15,7 @@
 #include "core/check.h"
 #include "core/clones.h"
 #include "core/error.h"
+#include "core/huge_pages.h"
 #include "render/blur.h"
 #include "render/cone_simd.h"
 #include "render/lens.h"
@@ -228,9 +229,8 @@ DepthPass traceDepth(Image& out, ByteBuffer& cut, const Scene& scene, const Came
                     }
                 }
         } else {
-            thread_local std::unique_ptr<DepthTileScratch> kept;  // some 400 KB: off the stack
-            if (!kept) kept = std::make_unique<DepthTileScratch>();
-            localIters += kept->march(cam, setup, pm, x0, y0, x1, y1, pass.img, pass.cut, localHits);
+            DepthTileScratch& kept = threadScratch<DepthTileScratch>();  // some 530 KB: off the stack
+            localIters += kept.march(cam, setup, pm, x0, y0, x1, y1, pass.img, pass.cut, localHits);
             // Close-ups: the hits whose pixel the float packets do not resolve, again in double.
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {

@@ -16,6 +16,7 @@
 #include "core/check.h"
 #include "core/clones.h"
 #include "core/error.h"
+#include "core/huge_pages.h"
 #include "render/blur.h"
 #include "render/cone_simd.h"
 #include "render/lens.h"
@@ -188,6 +189,19 @@ struct Refiner {
         Vec4 normal{0}, point{0};
     };
 
+    /// A thread's batch scratch, some 1.8 MB in one huge page (core/huge_pages.h: threadScratch),
+    /// too much for a worker's stack: tile()'s samples, their offsets, directions and stretches,
+    /// and shadeView()'s hits' inputs and results.
+    struct BatchScratch {
+        Sample samples[BLUR_BATCH];
+        SampleOffset offsets[BLUR_BATCH];
+        double rays[size_t(BLUR_BATCH) * 6];
+        uint8_t spanOk[BLUR_BATCH];
+        ShadeInput inputs[BLUR_BATCH];
+        ShadeResult results[BLUR_BATCH];
+    };
+    static_assert(sizeof(BatchScratch) <= size_t(2) << 20, "one huge page");
+
     /// Traces and shades the samples at `slots` (indices into `smp`, whose dir is set); passes
     /// go to pass[slot * passCount ...]. Returns the applications of f spent.
     /// With `known`, view 0's samples' stretches (KnownSpans).
@@ -339,9 +353,9 @@ struct Refiner {
         const ShadingContext& vctx = *view.ctx;
         uint64_t iters = 0;
         // The hits are shaded in one batch (shadow rays and AO taps in SIMD packets).
-        // Kept per thread: a batch's inputs and results are some 200 KB, too much for a worker's stack.
-        thread_local std::vector<ShadeInput> inputs(MAXRAYS);
-        thread_local std::vector<ShadeResult> results(MAXRAYS);
+        BatchScratch& scratch = threadScratch<BatchScratch>();
+        ShadeInput* inputs = scratch.inputs;
+        ShadeResult* results = scratch.results;
         int hitSlot[MAXRAYS], hits = 0;
         uint8_t needNormal[MAXRAYS];
         // The misses' directions along the view's up and forward axes, for the background in float
@@ -373,7 +387,7 @@ struct Refiner {
             missColors(vctx, size_t(misses), missUp.data(), missForward.data(), bg.data());
             for (int k = 0; k < misses; ++k) smp[missSlot[size_t(k)]].color = bg[size_t(k)];
         }
-        shadeAtLevels(vctx, vcam, inputs.data(), size_t(hits), needNormal, true, results.data(), iters);
+        shadeAtLevels(vctx, vcam, inputs, size_t(hits), needNormal, true, results, iters);
         for (int k = 0; k < hits; ++k) {
             Sample& sm = smp[hitSlot[k]];
             const ShadeResult& r = results[k];
@@ -434,11 +448,9 @@ struct Refiner {
         constexpr int MAXRAYS = BLUR_BATCH;
         const int S = samples, first = firstStage(S);
         const int perBatch = std::max(1, (blur ? BLUR_BATCH : REFINE_BATCH) / S);
-        thread_local std::vector<Sample> samplesKept(MAXRAYS);  // some 150 KB: not on a worker's stack
-        Sample* smp = samplesKept.data();
-        // Per thread: SampleOffset's default initialisers made this 64 KB array a memset a tile.
-        thread_local std::vector<SampleOffset> offsetsKept(MAXRAYS);
-        SampleOffset* offsets = offsetsKept.data();
+        BatchScratch& scratch = threadScratch<BatchScratch>();
+        Sample* smp = scratch.samples;
+        SampleOffset* offsets = scratch.offsets;
         int slots[MAXRAYS], blockOfSlot[MAXRAYS], bx[MAXRAYS], by[MAXRAYS], taken[MAXRAYS];
         Vec4 axes[MAXRAYS];
         alignas(64) float cx[MAXRAYS], cy[MAXRAYS], cz[MAXRAYS], cw[MAXRAYS], spread[MAXRAYS], c0[MAXRAYS], c1[MAXRAYS],
@@ -450,11 +462,9 @@ struct Refiner {
         int squareOf[MAXRAYS];
         bool blurPx[MAXRAYS], guard[MAXRAYS], whole[MAXRAYS];  // whole: no second stage
         // The frame's samples' directions in components and their stretches (KnownSpans), per slot.
-        thread_local std::vector<double> rayKept(size_t(MAXRAYS) * 6);
-        double *rx = rayKept.data(), *ry = rx + MAXRAYS, *rz = ry + MAXRAYS, *rw = rz + MAXRAYS, *spanT0 = rw + MAXRAYS,
+        double *rx = scratch.rays, *ry = rx + MAXRAYS, *rz = ry + MAXRAYS, *rw = rz + MAXRAYS, *spanT0 = rw + MAXRAYS,
                *spanT1 = spanT0 + MAXRAYS;
-        thread_local std::vector<uint8_t> spanOkKept(MAXRAYS);
-        uint8_t* spanOk = spanOkKept.data();
+        uint8_t* spanOk = scratch.spanOk;
         const bool sphereOnly = sphereClipOnly(setup);
         const KnownSpans knownSpans{spanT0, spanT1, spanOk};
         const KnownSpans* known = sphereOnly ? &knownSpans : nullptr;

@@ -15,6 +15,7 @@
 #include "core/check.h"
 #include "core/clones.h"
 #include "core/error.h"
+#include "fractal/palette_fit.h"
 #include "render/blur.h"
 #include "render/cascade.h"
 #include "render/depth_pass.h"
@@ -276,9 +277,15 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
     DepthPass pass = traceDepth(out, keptCut, scene, cam, opt);
     double marchSeconds = secondsSince(start);
     Image& img = pass.img;
-    // The light fill's fit (fractal/light_fit.h) runs here, on the render's threads.
+    // The light fill's fit (fractal/light_fit.h) runs here, on the render's threads, and so does
+    // the set's palette fit where a hit will need it: the first tile to colour a hit computed it
+    // while the other tiles' threads waited for it (a process's first frame; later frames find it
+    // kept). The fit is the same bits on any number of threads.
     std::optional<ShadingContext> context;
-    onThreads(opt.threads, [&] { context.emplace(scene, cam, nearestDepth(img.depth)); });
+    onThreads(opt.threads, [&] {
+        if (pass.hits) scenePaletteFit(scene);
+        context.emplace(scene, cam, nearestDepth(img.depth));
+    });
     const ShadingContext& ctx = *context;
     const Normals normals = scene.shading.normals;
     const CutSet cuts = makeCutSet(scene.cut);
