@@ -112,20 +112,18 @@ uint64_t bisect(D df, const OrbitConst<V>& c, const LevelConst<V>* level, int po
 /// The rays' grids, set up in whole packets before the scan rather than at each refill (where a
 /// lane or two take new rays, and a packet's three divisions served them alone): per ray the
 /// grid step dt = (t1 - t0) / z, hybrid's grid steps per unit of radius (perDt), the first grid
-/// index k (0, or where the cone start lets the scan begin) and its position t0 + k dt. The same
-/// operations, lane by lane, as a refill took them. Each array holds a whole packet past the last
-/// ray.
+/// index k (0, or where the cone start lets the scan begin). The same operations, lane by lane, as
+/// a refill took them. Each array holds a whole packet past the last ray.
 ///
 /// detail: pixel (p.detail) grids are uniform in u = L(t) (fractal/detail.h): u0, du and the
 /// position u stand where t0, dt and t do, and a sample lies at t = E(u).
 struct RayGrids {
-    std::vector<float> u0, dt, perDt, k, t;
+    std::vector<float> u0, dt, perDt, k;
     template <class D>
     void set(D df, size_t count, const PacketMarch& p, const float* t0p, const float* t1p, const float* tStartp) {
         const size_t N = hn::Lanes(df);
         if (dt.size() < count + N)
-            u0.resize(count + N), dt.resize(count + N), perDt.resize(count + N), k.resize(count + N),
-                t.resize(count + N);
+            u0.resize(count + N), dt.resize(count + N), perDt.resize(count + N), k.resize(count + N);
         const auto zero = hn::Zero(df), zRes = hn::Set(df, float(p.zResolution));
         const auto under = hn::Set(df, float(1 - 1.0 / (1 << 20)));
         const auto tMin = hn::Set(df, p.detailTMin), floor = hn::Set(df, float(DETAIL_LOG2_FLOOR));
@@ -144,7 +142,6 @@ struct RayGrids {
             hn::StoreU(ndt, df, dt.data() + base);
             hn::StoreU(under / ndt, df, perDt.data() + base);
             hn::StoreU(nk, df, k.data() + base);
-            hn::StoreU(n0 + nk * ndt, df, t.data() + base);
         }
     }
 };
@@ -184,12 +181,13 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
     const V relaxBy = hn::Set(df, RELAX);
 
     // One packet's rays: which ray each lane holds (lanes not active hold none), and per lane the
-    // direction, the interval, the grid step, grid index k and position t.
+    // direction, the interval, the grid step and grid index k. The sample's grid position is
+    // t0 + k dt, taken where it is needed (a vector less to keep, to refill and to update).
     struct Stream {
         VI ray;
         float* trace;
         Q4<V> dir;
-        V t0, t1, dt, k, t;
+        V t0, t1, dt, k;
         V perDt;         // hybrid: (1 - 2^-20) / dt, rounded: grid steps per unit of radius, never over
         V cov;           // hybrid: grid samples 0 .. cov are known outside (cones, certificates)
         M active;        // lanes holding a ray whose scan is not finished
@@ -201,7 +199,7 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
         S.ray = hn::Zero(di);
         S.trace = traces ? traces + size_t(h) * (size_t(traced) + 1) * N : nullptr;
         S.dir = {zero, zero, zero, zero};
-        S.t0 = S.t1 = S.k = S.t = S.cov = zero;
+        S.t0 = S.t1 = S.k = S.cov = zero;
         S.dt = S.perDt = one;
         S.active = S.relax = hn::FirstN(df, 0);
     }
@@ -239,7 +237,6 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
         S.k = expandLanes(df, take, grid_.k.data() + first, S.k);
         S.cov = hn::IfThenElse(in, S.k - one, S.cov);
         S.relax = hn::Or(S.relax, in);
-        S.t = expandLanes(df, take, grid_.t.data() + first, S.t);
         S.active = hn::Or(S.active, hn::AndNot(S.k > zRes, in));
     };
 
@@ -256,7 +253,7 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
         float* tr[STREAMS];
         Orbit<M> o[STREAMS];
         for (int h = 0; h < STREAMS; ++h) {
-            ts[h] = sampleAt(st[h].t);
+            ts[h] = sampleAt(st[h].t0 + st[h].k * st[h].dt);
             at[h] = c.at(ts[h], st[h].dir);
             act[h] = st[h].active;
             tr[h] = st[h].trace;
@@ -333,7 +330,7 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
             const M found = hn::AndNot(atNear, hit);
             if (!hn::AllFalse(df, found)) {
                 // The sample's spacing back to the one before: dt, or E(u) - E(u - du).
-                const V spacing = pixel ? ts[h] - detailExp2V(df, S.t - S.dt) : S.dt;
+                const V spacing = pixel ? ts[h] - detailExp2V(df, S.t0 + S.k * S.dt - S.dt) : S.dt;
                 if (p.postSteps == 0)
                     known_.add(df, S.ray, found, ts[h], zero);
                 else
@@ -350,7 +347,6 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
             } else {
                 S.k = hn::IfThenElse(miss, S.k + skip[h], S.k);
             }
-            S.t = hn::IfThenElse(hn::Or(miss, back), S.t0 + S.k * S.dt, S.t);
             const M beyond = hn::And(miss, S.k > zRes);
             S.active = hn::AndNot(beyond, S.active);
         }
