@@ -19,6 +19,7 @@
 #include "io/image_module.h"
 #include "io/image_memory.h"
 #include "io/png_read.h"
+#include "io/png_write.h"
 #include "io/temp_file.h"
 
 namespace j4d {
@@ -67,7 +68,10 @@ void requireImageWriter(const std::string& path) {
 void writeImage(const Image& img, const std::string& path) {
     if (!pngInProcess(path)) return detail::imageModule().writeImage(img, path);
     // Frames come as fast as they render: the cheap compression keeps the writer ahead.
-    const std::vector<unsigned char> png = encodePng(img, PngCompression::file());
+    // On huge pages: the encoded frame is written once and freed.
+    detail::HugeBytes png;
+    detail::encodePngRgb8(png, img.width, img.height, PngCompression::file(),
+                          [&img](int y, uint8_t* out) { toSrgb8Row(img, y, out); });
     writeFileAtomic(path, png.data(), png.size());
 }
 

@@ -14,19 +14,19 @@ namespace {
 
 /// libpng's output goes to a buffer reserved beforehand, so that a write never allocates (an
 /// exception must not cross libpng's C frames; a full buffer is a libpng error instead).
+template <class Bytes>
 void appendBytes(png_structp png, png_bytep data, png_size_t length) {
-    auto* out = static_cast<std::vector<unsigned char>*>(png_get_io_ptr(png));
+    auto* out = static_cast<Bytes*>(png_get_io_ptr(png));
     if (out->capacity() - out->size() < length) png_error(png, "the encoded image outgrew its buffer");
     out->insert(out->end(), data, data + length);
 }
 
 void noFlush(png_structp) {}
 
-}  // namespace
-
-std::vector<unsigned char> encodePngRgb8(int width, int height, PngCompression compression,
-                                         const std::function<void(int y, uint8_t* out)>& row) {
-    std::vector<unsigned char> out;
+template <class Bytes>
+void encodeInto(Bytes& out, int width, int height, PngCompression compression,
+                const std::function<void(int y, uint8_t* out)>& row) {
+    out.clear();
     // Stored rows with a filter byte each, deflate's stored-block overhead (5 bytes in 16 KB) and
     // the chunks around them: even incompressible pixels fit.
     const size_t raw = (size_t(width) * 3 + 1) * size_t(height);
@@ -48,7 +48,7 @@ std::vector<unsigned char> encodePngRgb8(int width, int height, PngCompression c
         throw RuntimeError("libpng could not encode a " + std::to_string(width) + "x" + std::to_string(height) +
                            " image");
     }
-    png_set_write_fn(png, &out, appendBytes, noFlush);
+    png_set_write_fn(png, &out, appendBytes<Bytes>, noFlush);
     png_set_compression_level(png, compression.level);
     if (compression.runLength) {
         // Z_RLE looks for matches only one byte back (any level but 0 runs the same code).
@@ -69,7 +69,20 @@ std::vector<unsigned char> encodePngRgb8(int width, int height, PngCompression c
     }
     png_write_end(png, info);
     png_destroy_write_struct(&png, &info);
+}
+
+}  // namespace
+
+std::vector<unsigned char> encodePngRgb8(int width, int height, PngCompression compression,
+                                         const std::function<void(int y, uint8_t* out)>& row) {
+    std::vector<unsigned char> out;
+    encodeInto(out, width, height, compression, row);
     return out;
+}
+
+void encodePngRgb8(HugeBytes& out, int width, int height, PngCompression compression,
+                   const std::function<void(int y, uint8_t* out)>& row) {
+    encodeInto(out, width, height, compression, row);
 }
 
 }  // namespace j4d::detail

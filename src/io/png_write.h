@@ -7,6 +7,7 @@
 #include <functional>
 #include <vector>
 
+#include "core/huge_pages.h"
 #include "io/image_memory.h"
 
 namespace j4d::detail {
@@ -17,5 +18,13 @@ namespace j4d::detail {
 /// cHRM) and Software "julia4d VERSION". `row` must not throw. Throws RuntimeError if libpng fails.
 std::vector<unsigned char> encodePngRgb8(int width, int height, PngCompression compression,
                                          const std::function<void(int y, uint8_t* out)>& row);
+
+/// Bytes on transparent huge pages (core/huge_pages.h): a 720p PNG's megabyte took some 260
+/// fresh 4 KiB pages in a std::vector, one fault each, where a huge page takes one.
+using HugeBytes = std::vector<unsigned char, HugePageAllocator<unsigned char>>;
+
+/// The same PNG into `out` (its bytes replaced; a kept buffer is reused).
+void encodePngRgb8(HugeBytes& out, int width, int height, PngCompression compression,
+                   const std::function<void(int y, uint8_t* out)>& row);
 
 }  // namespace j4d::detail
