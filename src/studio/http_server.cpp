@@ -4,6 +4,7 @@
 #include "studio/server_module.h"
 #include "studio/http_routes.h"
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -99,16 +100,21 @@ void guarded(httplib::Response& res, F&& f) {
 }
 
 /// One image of a streamed answer: a line of JSON (its step, size, timings, camera and byte
-/// count), then the PNG's bytes.
-std::string stepPart(const char* step, const ViewImage& v) {
+/// count), then the image's bytes, handed over in slices: a whole image in one write would be
+/// copied into a fresh buffer of its size, mapped and faulted in anew every request.
+bool writeStep(httplib::DataSink& sink, const char* step, const ViewImage& v) {
     const auto& bytes = v.rgba.empty() ? v.png : v.rgba;
-    std::string part = fmt::format(
+    const std::string head = fmt::format(
         "{{\"step\":\"{}\",\"format\":\"{}\",\"bytes\":{},\"size\":\"{}x{}\",\"renderMs\":{:.2f},"
         "\"encodeMs\":{:.2f},\"iterations\":{},\"camera\":{}}}\n",
         step, v.rgba.empty() ? "png" : "rgba", bytes.size(), v.width, v.height, v.renderMs, v.encodeMs,
         v.iterations, cameraJson(v.camera));
-    part.append(bytes.begin(), bytes.end());
-    return part;
+    if (!sink.write(head.data(), head.size())) return false;
+    constexpr size_t SLICE = size_t(64) << 10;  // under glibc's smallest mmap threshold
+    for (size_t i = 0; i < bytes.size(); i += SLICE)
+        if (!sink.write(reinterpret_cast<const char*>(bytes.data()) + i, std::min(SLICE, bytes.size() - i)))
+            return false;
+    return true;
 }
 
 /// quality=steps: the full frame in its two steps, one render and one answer. The counter is
@@ -124,13 +130,11 @@ void streamSteps(httplib::Response& res, Session& session, const std::string& cl
         "application/octet-stream", [&session, client, gen, scene, sceneAt, encoding, waitMs](size_t, httplib::DataSink& sink) {
             try {
                 auto first = [&](const ViewImage& f) {
-                    std::string part = stepPart("first", f);
-                    if (!sink.write(part.data(), part.size())) throw Interrupted();
+                    if (!writeStep(sink, "first", f)) throw Interrupted();
                 };
                 ViewImage v = session.renderView(client, gen, scene, Session::Quality::Full, first, encoding, waitMs, sceneAt);
                 if (!v.stale) {
-                    std::string part = stepPart("full", v);
-                    if (!sink.write(part.data(), part.size())) return false;
+                    if (!writeStep(sink, "full", v)) return false;
                 }
             } catch (const InputError&) {
                 // superseded between the headers and the render: an empty answer, as stale
