@@ -12,7 +12,7 @@ step's encodeMs), the client's wall time from request to last byte, and what the
 spent a request (/proc: minor page faults and CPU time, user + system), at 640x360 on
 studio_browser.py's timeline (the default scene). A measurement, not a test (it asserts nothing).
 """
-import http.client, json, os, shutil, statistics, subprocess, sys, tempfile, time, urllib.parse
+import http.client, json, os, select, shutil, statistics, subprocess, sys, tempfile, time, urllib.parse
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import studio_browser as sb
@@ -28,12 +28,20 @@ def value_text(v):  # as the page writes a value (studio.js valueText)
 
 
 def measure(exe, folder, n):
+    err = tempfile.TemporaryFile(mode="w+")
     srv = subprocess.Popen([exe, "studio", "orbit.yaml", "--port", "0"], cwd=folder, stdout=subprocess.PIPE,
-                           stderr=subprocess.DEVNULL, text=True)
+                           stderr=err, text=True)
     try:
-        url = urllib.parse.urlparse(srv.stdout.readline().strip())
-        token = urllib.parse.parse_qs(url.query)["token"][0]
-        c = http.client.HTTPConnection(url.hostname, url.port)
+        # The server's first line is its page's address; a server that dies or says nothing in
+        # 30 s is reported with what it wrote, never waited on for ever.
+        line = srv.stdout.readline() if select.select([srv.stdout], [], [], 30)[0] else ""
+        token = urllib.parse.parse_qs(urllib.parse.urlparse(line.strip()).query).get("token")
+        if not token:
+            err.seek(0)
+            raise RuntimeError("%s studio gave no address: %s" % (exe, err.read().strip()[-500:] or "(no output)"))
+        url = urllib.parse.urlparse(line.strip())
+        token = token[0]
+        c = http.client.HTTPConnection(url.hostname, url.port, timeout=120)
         head = {"X-Studio-Token": token, "Host": "127.0.0.1:%d" % url.port, "Content-Type": "text/plain"}
         c.request("GET", "/api/scene?frame=0", headers=head)
         values = json.loads(c.getresponse().read())["values"]
