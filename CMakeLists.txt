@@ -95,7 +95,7 @@ target_compile_options(julia4d_lib PRIVATE -fno-semantic-interposition)
 # The refinement marks and the rows of primary rays take square roots: without errno (which sqrt
 # of a clamped value or a sum of squares never sets) those loops vectorise (the refinement's sample
 # rays and the close-up's double normals too). Same bits.
-set_source_files_properties(src/render/sampling.cpp src/render/camera.cpp src/render/refiner.cpp src/render/march.cpp src/render/normals.cpp src/render/precision.cpp src/render/surface_color.cpp src/render/lighting.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(src/render/sampling.cpp src/render/camera.cpp src/render/refiner.cpp src/render/march.cpp src/render/normals.cpp src/render/precision.cpp src/render/surface_color.cpp src/render/lighting.cpp src/render/blur.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(julia4d_lib
   PUBLIC julia4d_headers TBB::tbb Threads::Threads ${CMAKE_DL_LIBS}
   PRIVATE julia4d_warnings ${J4D_YAML} PkgConfig::MUPARSER PkgConfig::PNG hwy::hwy nlohmann_json::nlohmann_json)

@@ -103,14 +103,26 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
     auto near = [&](size_t i) { return std::abs(depth[i] - t) <= jump; };      // NaN-safe
     const float ownEnc[3] = {gamma2(own[0]), gamma2(own[1]), gamma2(own[2])};  // once, not once an offset
     int us[MAX_OFFSETS], vs[MAX_OFFSETS];  // the offsets' nearest pixels, for the mean's fallback
+    // The test's conditions for all offsets at once (one branch for the bounds, one for the rest):
+    // a conjunction of comparisons without side effects gives the same answer in any order.
+    bool inside = true;
     for (int k = 0; k < n; ++k) {
         const int u = int(roundToLong(x + offsets[k].first)), v = int(roundToLong(y + offsets[k].second));
-        if (!(u >= 0 && v >= 0 && u < w && v < h && near(centre.index(u, v)))) return false;
-        const float* c = centre.pixel(u, v);
-        for (int ch = 0; ch < 3; ++ch)
-            if (std::abs(gamma2(c[ch]) - ownEnc[ch]) > float(contrast)) return false;
+        inside &= (u >= 0) & (v >= 0) & (u < w) & (v < h);
         us[k] = u, vs[k] = v;
     }
+    if (!inside) return false;
+    bool even = true;
+    float enc[3][MAX_OFFSETS];  // channel-major: the square roots in whole vectors (past n: its own)
+    for (int ch = 0; ch < 3; ++ch) std::fill_n(enc[ch] + n, MAX_OFFSETS - n, own[ch]);
+    for (int k = 0; k < n; ++k) {
+        const size_t i = centre.index(us[k], vs[k]);
+        even &= near(i);
+        for (int ch = 0; ch < 3; ++ch) enc[ch][k] = centre.rgba[i * 4 + size_t(ch)];
+    }
+    for (int ch = 0; ch < 3; ++ch)
+        for (int k = 0; k < MAX_OFFSETS; ++k) even &= !(std::abs(gamma2(enc[ch][k]) - ownEnc[ch]) > float(contrast));
+    if (!even) return false;
     // The mean only once all are even: a pixel that fails reads no more than its test.
     if (!mean) return true;
     auto passesAt = [&](int u, int v) { return shadePassesOf(centre, centre.index(u, v)); };
@@ -122,8 +134,8 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
         const int u0 = tx - int(fx < tx), v0 = ty - int(fy < ty);
         // All 4 pixels around the offset on the surface: the bounds first, then the depths at once.
         const size_t i00 = centre.index(std::max(u0, 0), std::max(v0, 0));
-        const bool inside = bilinear && u0 >= 0 && v0 >= 0 && u0 + 1 < w && v0 + 1 < h;
-        if (inside && (near(i00) & near(i00 + 1) & near(i00 + size_t(w)) & near(i00 + size_t(w) + 1))) {
+        const bool around = bilinear && u0 >= 0 && v0 >= 0 && u0 + 1 < w && v0 + 1 < h;
+        if (around && (near(i00) & near(i00 + 1) & near(i00 + size_t(w)) & near(i00 + size_t(w) + 1))) {
             const double ax = fx - u0, ay = fy - v0;
             const float *c00 = centre.pixel(u0, v0), *c10 = centre.pixel(u0 + 1, v0);
             const float *c01 = centre.pixel(u0, v0 + 1), *c11 = centre.pixel(u0 + 1, v0 + 1);

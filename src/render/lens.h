@@ -20,10 +20,12 @@
 // s - (L / f, 0). A point at depth z along forward then lands aperture |1/z - 1/f| |l| away
 // (in screen units) from the pinhole's image: the circle of confusion (cocPixels).
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "math/vec4.h"
+#include "render/sampling.h"
 #include "scene/scene.h"
 
 namespace j4d {
@@ -44,7 +46,26 @@ double shutterOpen(const CameraParams& c);
 std::vector<BlurSlot> blurSlots(const CameraParams& c, bool motion, bool lens);
 
 /// The slot of sample s (0 .. S) of pixel (x, y).
-int blurSlot(int x, int y, int s, int S);
+inline int blurSlot(int x, int y, int s, int S) {
+    const uint32_t h = hashMix(uint32_t(x) * 0x2c1b3c6du ^ uint32_t(y) * 0x297a2d39u ^ 0x9e3779b9u);
+    // The stratum j of [0, S): with S a multiple of 4, sample s's quarter is (s + h) mod 4 (the
+    // first stage's four samples cover the four quarters) and its place in it rotates by h too.
+    int j;
+    if (S % 4 == 0) {
+        const int q = S / 4;
+        // Quarters in the order 0 2 1 3: the first two samples lie in opposite halves.
+        constexpr uint32_t ORDER[4] = {0, 2, 1, 3};
+        j = int((ORDER[s % 4] + h) % 4u) * q + int((uint32_t(s / 4) + (h >> 8)) % uint32_t(q));
+    } else {
+        j = int((uint32_t(s) + h) % uint32_t(S));
+    }
+    // Stratum j holds slots [j K / S, (j + 1) K / S); the offset in it is the 64x64 block's, so
+    // that a block's pixels share S slots (the renderer's packets of one slot fill up: a
+    // different offset per 8x8 square left them 8 rays at 720p) while other blocks take the others.
+    const uint32_t sq = hashMix(uint32_t(x / 64) * 0x9e3779b1u ^ uint32_t(y / 64) * 0x85ebca77u ^ 0x27d4eb2fu);
+    const uint32_t off = sq % uint32_t(BLUR_SLOTS);
+    return int((uint64_t(j) * BLUR_SLOTS + off) / uint64_t(S)) % BLUR_SLOTS;
+}
 
 /// A point of the unit square onto the unit disc (Shirley's concentric map) or, with blades >= 3,
 /// uniformly onto the regular polygon inscribed in it, turned by rotation degrees.
@@ -52,6 +73,9 @@ Vec2 lensPoint(double u, double v, int blades, double rotation);
 
 /// The circle of confusion's radius in pixels of a point at depth z along forward (z > 0), for
 /// a lens of radius aperture focused at f, in an image of `height` rows and tan(fov/2).
-double cocPixels(double aperture, double focus, double z, double tanHalfFov, int height);
+/// Inline: markBlur takes one a pixel.
+inline double cocPixels(double aperture, double focus, double z, double tanHalfFov, int height) {
+    return aperture * std::abs(1 / z - 1 / focus) * height / (2 * tanHalfFov);
+}
 
 }  // namespace j4d

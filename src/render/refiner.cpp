@@ -259,6 +259,21 @@ struct Refiner {
                 sm.cut = h.hit ? h.cut : CUT_NONE;
             }
         } else {
+            // A blur slot's stretches, where they are the sphere clip alone, in one rowIntervals
+            // call from its eye (rayIntervals' bits), indexed as `slots`.
+            thread_local std::vector<double> viewRays(size_t(MAXRAYS) * 6);
+            thread_local std::vector<uint8_t> viewOk(MAXRAYS);
+            const bool rowSpans = !known && sphereClipOnly(vsetup);
+            double* vt0 = viewRays.data() + size_t(MAXRAYS) * 4;
+            double* vt1 = vt0 + MAXRAYS;
+            if (rowSpans) {
+                double *vx = viewRays.data(), *vy = vx + MAXRAYS, *vz = vy + MAXRAYS, *vw = vz + MAXRAYS;
+                for (int i = 0; i < count; ++i) {
+                    const Vec4& d = smp[slots[i]].dir;
+                    vx[i] = d.x, vy[i] = d.y, vz[i] = d.z, vw[i] = d.w;
+                }
+                rowIntervals(vsetup, vcam.eye, count, vx, vy, vz, vw, vt0, vt1, viewOk.data());
+            }
             // Rays that can meet the set; each starts where its pixel's cone chain ended.
             size_t n = 0;
             for (int i = 0; i < count; ++i) {
@@ -270,6 +285,10 @@ struct Refiner {
                 if (known) {
                     if (!known->ok[slots[i]]) continue;
                     a = known->t0[slots[i]], e = known->t1[slots[i]];
+                    clipBy[n] = CUT_NEAR, has2[n] = 0;
+                } else if (rowSpans) {
+                    if (!viewOk[size_t(i)]) continue;
+                    a = vt0[i], e = vt1[i];
                     clipBy[n] = CUT_NEAR, has2[n] = 0;
                 } else {
                     KeptSpan spans[2];

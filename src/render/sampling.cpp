@@ -10,15 +10,6 @@
 
 namespace j4d {
 
-uint32_t hashMix(uint32_t h) {
-    h ^= h >> 16;
-    h *= 0x7feb352du;
-    h ^= h >> 15;
-    h *= 0x846ca68bu;
-    h ^= h >> 16;
-    return h;
-}
-
 namespace {
 
 // Kensler, "Correlated Multi-Jittered Sampling" (Pixar tech memo 13-01, 2013): a permutation of

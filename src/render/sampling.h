@@ -48,8 +48,16 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int cou
 /// is the square of an even number above 4, else n (one stage).
 int firstStage(int n);
 
-/// A 32-bit integer hash finaliser (a bijection; good avalanche): the patterns' seeds.
-uint32_t hashMix(uint32_t h);
+/// A 32-bit integer hash finaliser (a bijection; good avalanche): the patterns' seeds. Inline:
+/// blurSlot takes two a sample.
+inline uint32_t hashMix(uint32_t h) {
+    h ^= h >> 16;
+    h *= 0x7feb352du;
+    h ^= h >> 15;
+    h *= 0x846ca68bu;
+    h ^= h >> 16;
+    return h;
+}
 
 /// A point of [0, 1)^2: sample s of n of Kensler's correlated multi-jittered pattern `pattern`.
 void cmjSample(int s, int n, uint32_t pattern, double& u, double& v);
