@@ -74,6 +74,18 @@ void sampleRays(const Camera& cam, int x, int y, const SampleOffset* __restrict 
     }
 }
 
+/// glm::normalize of n directions in place (components in dx .. dw): v * (1 / sqrt((x^2 + y^2)
+/// + (z^2 + w^2))), the same operations in the same order, so the same bits, in a loop the
+/// compiler vectorises (the blur slots' sample rays: one dependent sqrt and division a sample).
+J4D_VECTOR_CLONES
+void normalizeRows(int n, double* __restrict dx, double* __restrict dy, double* __restrict dz, double* __restrict dw) {
+    for (int i = 0; i < n; ++i) {
+        const double vx = dx[i], vy = dy[i], vz = dz[i], vw = dw[i];
+        const double inv = 1.0 / std::sqrt((vx * vx + vy * vy) + (vz * vz + vw * vw));
+        dx[i] = vx * inv, dy[i] = vy * inv, dz[i] = vz * inv, dw[i] = vw * inv;
+    }
+}
+
 /// The frame's (view 0) samples' stretches where rayIntervals is the sphere clip alone
 /// (sphereClipOnly): per slot, whether it has one, [t0, t1] (code CUT_NEAR); computed with the
 /// directions (rowIntervals) for both the cones and the packets.
@@ -489,12 +501,24 @@ struct Refiner {
         const KnownSpans* known = sphereOnly ? &knownSpans : nullptr;
 
         // Sample s of batch pixel b through its blur slot: the slot's scene, eye and lens shift.
+        // Its direction before normalisation goes to the pending rows; normalizePending, before
+        // a trace, gives the slots blurRay's directions in one vectorised loop.
+        thread_local std::vector<double> pendingRows(size_t(MAXRAYS) * 4);
+        double *nx = pendingRows.data(), *ny = nx + MAXRAYS, *nz = ny + MAXRAYS, *nw = nz + MAXRAYS;
+        int pendingSlot[MAXRAYS], pending = 0;
         auto blurDir = [&](int b, int s) {
             const int slot = b * S + s, k = blurSlot(bx[b], by[b], s, S);
             const SampleOffset& o = offsets[slot];
             smp[slot].view = uint8_t(1 + k);
             smp[slot].square = uint8_t(((by[b] - y0) / 8) * (REFINE_TILE / 8) + (bx[b] - x0) / 8);
-            smp[slot].dir = blurRay(*blur->views[size_t(k)], bx[b] + o.dx, by[b] + o.dy);
+            const Vec4 v = blurRayToWorld(*blur->views[size_t(k)], bx[b] + o.dx, by[b] + o.dy);
+            nx[pending] = v.x, ny[pending] = v.y, nz[pending] = v.z, nw[pending] = v.w;
+            pendingSlot[pending++] = slot;
+        };
+        auto normalizePending = [&] {
+            normalizeRows(pending, nx, ny, nz, nw);
+            for (int i = 0; i < pending; ++i) smp[pendingSlot[i]].dir = Vec4(nx[i], ny[i], nz[i], nw[i]);
+            pending = 0;
         };
         auto flush = [&](int batch) {
             int count = 0;
@@ -592,6 +616,7 @@ struct Refiner {
                 iters += coneStart(pm, ConeBatch{size_t(cones), cx, cy, cz, cw, spread, c0, c1, cOut});
                 coneOut = cOut;
             }
+            normalizePending();
             iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary, known);
             if (first < S) {
                 count = 0;
@@ -610,6 +635,7 @@ struct Refiner {
                     }
                     taken[b] = all;
                 }
+                normalizePending();
                 iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary, known);
             }
             for (int b = 0; b < batch; ++b) {
