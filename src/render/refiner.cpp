@@ -74,6 +74,18 @@ void sampleRays(const Camera& cam, int x, int y, const SampleOffset* __restrict 
     }
 }
 
+/// glm::normalize of n directions in place (components in dx .. dw): v * (1 / sqrt((x^2 + y^2)
+/// + (z^2 + w^2))), the same operations in the same order, so the same bits, in a loop the
+/// compiler vectorises (the blur slots' sample rays: one dependent sqrt and division a sample).
+J4D_VECTOR_CLONES
+void normalizeRows(int n, double* __restrict dx, double* __restrict dy, double* __restrict dz, double* __restrict dw) {
+    for (int i = 0; i < n; ++i) {
+        const double vx = dx[i], vy = dy[i], vz = dz[i], vw = dw[i];
+        const double inv = 1.0 / std::sqrt((vx * vx + vy * vy) + (vz * vz + vw * vw));
+        dx[i] = vx * inv, dy[i] = vy * inv, dz[i] = vz * inv, dw[i] = vw * inv;
+    }
+}
+
 /// The frame's (view 0) samples' stretches where rayIntervals is the sphere clip alone
 /// (sphereClipOnly): per slot, whether it has one, [t0, t1] (code CUT_NEAR); computed with the
 /// directions (rowIntervals) for both the cones and the packets.
@@ -259,6 +271,21 @@ struct Refiner {
                 sm.cut = h.hit ? h.cut : CUT_NONE;
             }
         } else {
+            // A blur slot's stretches, where they are the sphere clip alone, in one rowIntervals
+            // call from its eye (rayIntervals' bits), indexed as `slots`.
+            thread_local std::vector<double> viewRays(size_t(MAXRAYS) * 6);
+            thread_local std::vector<uint8_t> viewOk(MAXRAYS);
+            const bool rowSpans = !known && sphereClipOnly(vsetup);
+            double* vt0 = viewRays.data() + size_t(MAXRAYS) * 4;
+            double* vt1 = vt0 + MAXRAYS;
+            if (rowSpans) {
+                double *vx = viewRays.data(), *vy = vx + MAXRAYS, *vz = vy + MAXRAYS, *vw = vz + MAXRAYS;
+                for (int i = 0; i < count; ++i) {
+                    const Vec4& d = smp[slots[i]].dir;
+                    vx[i] = d.x, vy[i] = d.y, vz[i] = d.z, vw[i] = d.w;
+                }
+                rowIntervals(vsetup, vcam.eye, count, vx, vy, vz, vw, vt0, vt1, viewOk.data());
+            }
             // Rays that can meet the set; each starts where its pixel's cone chain ended.
             size_t n = 0;
             for (int i = 0; i < count; ++i) {
@@ -270,6 +297,10 @@ struct Refiner {
                 if (known) {
                     if (!known->ok[slots[i]]) continue;
                     a = known->t0[slots[i]], e = known->t1[slots[i]];
+                    clipBy[n] = CUT_NEAR, has2[n] = 0;
+                } else if (rowSpans) {
+                    if (!viewOk[size_t(i)]) continue;
+                    a = vt0[i], e = vt1[i];
                     clipBy[n] = CUT_NEAR, has2[n] = 0;
                 } else {
                     KeptSpan spans[2];
@@ -470,12 +501,24 @@ struct Refiner {
         const KnownSpans* known = sphereOnly ? &knownSpans : nullptr;
 
         // Sample s of batch pixel b through its blur slot: the slot's scene, eye and lens shift.
+        // Its direction before normalisation goes to the pending rows; normalizePending, before
+        // a trace, gives the slots blurRay's directions in one vectorised loop.
+        thread_local std::vector<double> pendingRows(size_t(MAXRAYS) * 4);
+        double *nx = pendingRows.data(), *ny = nx + MAXRAYS, *nz = ny + MAXRAYS, *nw = nz + MAXRAYS;
+        int pendingSlot[MAXRAYS], pending = 0;
         auto blurDir = [&](int b, int s) {
             const int slot = b * S + s, k = blurSlot(bx[b], by[b], s, S);
             const SampleOffset& o = offsets[slot];
             smp[slot].view = uint8_t(1 + k);
             smp[slot].square = uint8_t(((by[b] - y0) / 8) * (REFINE_TILE / 8) + (bx[b] - x0) / 8);
-            smp[slot].dir = blurRay(*blur->views[size_t(k)], bx[b] + o.dx, by[b] + o.dy);
+            const Vec4 v = blurRayToWorld(*blur->views[size_t(k)], bx[b] + o.dx, by[b] + o.dy);
+            nx[pending] = v.x, ny[pending] = v.y, nz[pending] = v.z, nw[pending] = v.w;
+            pendingSlot[pending++] = slot;
+        };
+        auto normalizePending = [&] {
+            normalizeRows(pending, nx, ny, nz, nw);
+            for (int i = 0; i < pending; ++i) smp[pendingSlot[i]].dir = Vec4(nx[i], ny[i], nz[i], nw[i]);
+            pending = 0;
         };
         auto flush = [&](int batch) {
             int count = 0;
@@ -573,6 +616,7 @@ struct Refiner {
                 iters += coneStart(pm, ConeBatch{size_t(cones), cx, cy, cz, cw, spread, c0, c1, cOut});
                 coneOut = cOut;
             }
+            normalizePending();
             iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary, known);
             if (first < S) {
                 count = 0;
@@ -591,6 +635,7 @@ struct Refiner {
                     }
                     taken[b] = all;
                 }
+                normalizePending();
                 iters += trace(slots, count, blockOfSlot, coneOut, smp, pass.data(), secondary, known);
             }
             for (int b = 0; b < batch; ++b) {
