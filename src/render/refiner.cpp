@@ -41,8 +41,14 @@ namespace {
 constexpr int REFINE_TILE = 64;
 constexpr int REFINE_BATCH = 4096;
 /// A blurred frame's batches are larger: their samples split over the blur slots' packets (one
-/// per slot), which 1024 samples left a few rays each.
-constexpr int BLUR_BATCH = 4096;
+/// per slot), which 1024 samples left a few rays each. Its cones stay those of CONE_BATCH
+/// samples' groups (a cone around more rays is wider and starts them earlier), so a ray's march
+/// and its iterations are those of a CONE_BATCH batch.
+constexpr int BLUR_BATCH = 8192;
+constexpr int CONE_BATCH = 4096;
+/// The 8x8 squares of a refinement tile, and the cone groups a blurred batch holds.
+constexpr int TILE_SQUARES = (REFINE_TILE / 8) * (REFINE_TILE / 8);
+constexpr int CONE_GROUPS = BLUR_BATCH / CONE_BATCH;
 
 /// The samples a motion-blurred detail pixel takes when its first two disagree with its centre:
 /// half of image.samples (a multiple of 8), two in each quarter of the shutter. Not an edge, it
@@ -194,25 +200,52 @@ struct Refiner {
     struct Sample {
         Vec4 dir;
         uint8_t view = 0;   // into views
-        uint8_t square = 0;  // the pixel's 8x8 square in its tile (blur slots' cones)
+        uint16_t square = 0;  // the pixel's cone group and 8x8 square in its tile (blur slots' cones)
         double t = INFINITY;  // +inf: missed
         uint8_t cut = CUT_NONE;  // hit at t = near: who cut the set there (render/march.h)
         Vec3 color{0};
         Vec4 normal{0}, point{0};
     };
 
-    /// A thread's batch scratch, some 1.8 MB in one huge page (core/huge_pages.h: threadScratch),
-    /// too much for a worker's stack: tile()'s samples, their offsets, directions and stretches,
-    /// and shadeView()'s hits' inputs and results.
+    /// A thread's batch scratch for N samples (core/huge_pages.h: threadScratch), too much for a
+    /// worker's stack: tile()'s samples, their offsets, directions and stretches, and
+    /// shadeView()'s hits' inputs and results. Some 1.8 MB in one huge page at REFINE_BATCH; a
+    /// blurred frame's larger one is its own, so a sharp frame touches no more memory.
+    template <int N>
     struct BatchScratch {
-        Sample samples[BLUR_BATCH];
-        SampleOffset offsets[BLUR_BATCH];
-        double rays[size_t(BLUR_BATCH) * 6];
-        uint8_t spanOk[BLUR_BATCH];
-        ShadeInput inputs[BLUR_BATCH];
-        ShadeResult results[BLUR_BATCH];
+        Sample samples[N];
+        SampleOffset offsets[N];
+        double rays[size_t(N) * 6];
+        uint8_t spanOk[N];
+        ShadeInput inputs[N];
+        ShadeResult results[N];
     };
-    static_assert(sizeof(BatchScratch) <= size_t(2) << 20, "one huge page");
+    static_assert(sizeof(BatchScratch<REFINE_BATCH>) <= size_t(2) << 20, "one huge page");
+    /// This frame's batch scratch: its arrays and their length.
+    struct ScratchRef {
+        int cap;
+        Sample* samples;
+        SampleOffset* offsets;
+        double* rays;
+        uint8_t* spanOk;
+        ShadeInput* inputs;
+        ShadeResult* results;
+    };
+    template <int N>
+    static ScratchRef scratchOf() {
+        BatchScratch<N>& s = threadScratch<BatchScratch<N>>();
+        return {N, s.samples, s.offsets, s.rays, s.spanOk, s.inputs, s.results};
+    }
+    ScratchRef scratch() const { return blur ? scratchOf<BLUR_BATCH>() : scratchOf<REFINE_BATCH>(); }
+    /// A batch's most samples.
+    int capacity() const { return blur ? BLUR_BATCH : REFINE_BATCH; }
+    /// A thread's kept vector `v` of at least n elements (grown, never shrunk, so a sharp frame's
+    /// threads touch no more than its batches need).
+    template <class T>
+    static T* atLeast(std::vector<T>& v, size_t n) {
+        if (v.size() < n) v.resize(n);
+        return v.data();
+    }
 
     /// Traces and shades the samples at `slots` (indices into `smp`, whose dir is set); passes
     /// go to pass[slot * passCount ...]. Returns the applications of f spent.
@@ -250,6 +283,7 @@ struct Refiner {
                        Sample* smp, float* pass, uint64_t& secondary, bool groupCone = false, bool shade = true,
                        const KnownSpans* known = nullptr) const {
         constexpr int MAXRAYS = BLUR_BATCH;
+        const size_t cap = size_t(capacity());
         const Camera& vcam = *view.cam;
         const MarchSetup& vsetup = *view.setup;
         alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], ts[MAXRAYS],
@@ -258,8 +292,8 @@ struct Refiner {
         uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS];
         // cut.remove: overlap: the stretch past the removed region. Kept per thread: KeptSpan's
         // default initialisers would clear 24 KB a batch, cut or not.
-        thread_local std::vector<KeptSpan> seconds(MAXRAYS);
-        KeptSpan* second = seconds.data();
+        thread_local std::vector<KeptSpan> seconds;
+        KeptSpan* second = atLeast(seconds, cap);
         bool anySecond = false;
         uint64_t iters = 0;
         if (!usePackets(*view.scene)) {
@@ -273,18 +307,20 @@ struct Refiner {
         } else {
             // A blur slot's stretches, where they are the sphere clip alone, in one rowIntervals
             // call from its eye (rayIntervals' bits), indexed as `slots`.
-            thread_local std::vector<double> viewRays(size_t(MAXRAYS) * 6);
-            thread_local std::vector<uint8_t> viewOk(MAXRAYS);
+            thread_local std::vector<double> viewRays;
+            thread_local std::vector<uint8_t> viewOks;
+            double* vx = atLeast(viewRays, cap * 6);
+            uint8_t* viewOk = atLeast(viewOks, cap);
             const bool rowSpans = !known && sphereClipOnly(vsetup);
-            double* vt0 = viewRays.data() + size_t(MAXRAYS) * 4;
-            double* vt1 = vt0 + MAXRAYS;
+            double* vt0 = vx + cap * 4;
+            double* vt1 = vt0 + cap;
             if (rowSpans) {
-                double *vx = viewRays.data(), *vy = vx + MAXRAYS, *vz = vy + MAXRAYS, *vw = vz + MAXRAYS;
+                double *vy = vx + cap, *vz = vy + cap, *vw = vz + cap;
                 for (int i = 0; i < count; ++i) {
                     const Vec4& d = smp[slots[i]].dir;
                     vx[i] = d.x, vy[i] = d.y, vz[i] = d.z, vw[i] = d.w;
                 }
-                rowIntervals(vsetup, vcam.eye, count, vx, vy, vz, vw, vt0, vt1, viewOk.data());
+                rowIntervals(vsetup, vcam.eye, count, vx, vy, vz, vw, vt0, vt1, viewOk);
             }
             // Rays that can meet the set; each starts where its pixel's cone chain ended.
             size_t n = 0;
@@ -299,7 +335,7 @@ struct Refiner {
                     a = known->t0[slots[i]], e = known->t1[slots[i]];
                     clipBy[n] = CUT_NEAR, has2[n] = 0;
                 } else if (rowSpans) {
-                    if (!viewOk[size_t(i)]) continue;
+                    if (!viewOk[i]) continue;
                     a = vt0[i], e = vt1[i];
                     clipBy[n] = CUT_NEAR, has2[n] = 0;
                 } else {
@@ -320,7 +356,7 @@ struct Refiner {
             if (n && groupCone && view.pm.skipEmpty) {
                 // A blur slot's samples share its eye: one cone around those of each 8x8 square
                 // (a square's pixels share their slots, render/lens.h), all chained at once.
-                constexpr int SQUARES = (REFINE_TILE / 8) * (REFINE_TILE / 8);
+                constexpr int SQUARES = TILE_SQUARES * CONE_GROUPS;
                 Vec4 sum[SQUARES];
                 double lo[SQUARES], hi[SQUARES], widest[SQUARES];
                 int coneOf[SQUARES], cones = 0;
@@ -384,15 +420,19 @@ struct Refiner {
         const ShadingContext& vctx = *view.ctx;
         uint64_t iters = 0;
         // The hits are shaded in one batch (shadow rays and AO taps in SIMD packets).
-        BatchScratch& scratch = threadScratch<BatchScratch>();
-        ShadeInput* inputs = scratch.inputs;
-        ShadeResult* results = scratch.results;
+        const ScratchRef sc = scratch();
+        ShadeInput* inputs = sc.inputs;
+        ShadeResult* results = sc.results;
         int hitSlot[MAXRAYS], hits = 0;
         uint8_t needNormal[MAXRAYS];
         // The misses' directions along the view's up and forward axes, for the background in float
         // lanes (missColors) after the loop.
-        thread_local std::vector<float> missUp(MAXRAYS), missForward(MAXRAYS);
-        thread_local std::vector<int> missSlot(MAXRAYS);
+        thread_local std::vector<float> missUps, missForwards;
+        thread_local std::vector<int> missSlots;
+        const size_t cap = size_t(capacity());
+        float* missUp = atLeast(missUps, cap);
+        float* missForward = atLeast(missForwards, cap);
+        int* missSlot = atLeast(missSlots, cap);
         int misses = 0;
         for (int i = 0; i < count; ++i) {
             Sample& sm = smp[slots[i]];
@@ -414,8 +454,9 @@ struct Refiner {
             hitSlot[hits++] = slots[i];
         }
         if (misses) {
-            thread_local std::vector<Vec3> bg(MAXRAYS);
-            missColors(vctx, size_t(misses), missUp.data(), missForward.data(), bg.data());
+            thread_local std::vector<Vec3> bgs;
+            Vec3* bg = atLeast(bgs, cap);
+            missColors(vctx, size_t(misses), missUp, missForward, bg);
             for (int k = 0; k < misses; ++k) smp[missSlot[size_t(k)]].color = bg[size_t(k)];
         }
         shadeAtLevels(vctx, vcam, inputs, size_t(hits), needNormal, true, results, iters);
@@ -479,23 +520,26 @@ struct Refiner {
         constexpr int MAXRAYS = BLUR_BATCH;
         const int S = samples, first = firstStage(S);
         const int perBatch = std::max(1, (blur ? BLUR_BATCH : REFINE_BATCH) / S);
-        BatchScratch& scratch = threadScratch<BatchScratch>();
-        Sample* smp = scratch.samples;
-        SampleOffset* offsets = scratch.offsets;
+        // A cone group's pixels (the whole batch's without blur slots).
+        const int perGroup = blur ? std::max(1, CONE_BATCH / S) : perBatch;
+        const ScratchRef sc = scratch();
+        J4D_CHECK(perBatch * S <= sc.cap);
+        Sample* smp = sc.samples;
+        SampleOffset* offsets = sc.offsets;
         int slots[MAXRAYS], blockOfSlot[MAXRAYS], bx[MAXRAYS], by[MAXRAYS], taken[MAXRAYS];
         Vec4 axes[MAXRAYS];
         alignas(64) float cx[MAXRAYS], cy[MAXRAYS], cz[MAXRAYS], cw[MAXRAYS], spread[MAXRAYS], c0[MAXRAYS], c1[MAXRAYS],
             cOut[MAXRAYS];
-        std::vector<float> pass(passes ? MAXRAYS * passCount : 0);
+        std::vector<float> pass(passes ? size_t(perBatch * S) * passCount : 0);
         uint64_t iters = 0;
         static_assert((REFINE_TILE / 8) * (REFINE_TILE / 8) <= ConeLevel::MAX, "a refinement tile's 8x8 squares");
         thread_local ConeLevel squares;  // some 5 KB
         int squareOf[MAXRAYS];
         bool blurPx[MAXRAYS], guard[MAXRAYS], whole[MAXRAYS];  // whole: no second stage
         // The frame's samples' directions in components and their stretches (KnownSpans), per slot.
-        double *rx = scratch.rays, *ry = rx + MAXRAYS, *rz = ry + MAXRAYS, *rw = rz + MAXRAYS, *spanT0 = rw + MAXRAYS,
-               *spanT1 = spanT0 + MAXRAYS;
-        uint8_t* spanOk = scratch.spanOk;
+        const int cap = sc.cap;
+        double *rx = sc.rays, *ry = rx + cap, *rz = ry + cap, *rw = rz + cap, *spanT0 = rw + cap, *spanT1 = spanT0 + cap;
+        uint8_t* spanOk = sc.spanOk;
         const bool sphereOnly = sphereClipOnly(setup);
         const KnownSpans knownSpans{spanT0, spanT1, spanOk};
         const KnownSpans* known = sphereOnly ? &knownSpans : nullptr;
@@ -503,14 +547,15 @@ struct Refiner {
         // Sample s of batch pixel b through its blur slot: the slot's scene, eye and lens shift.
         // Its direction before normalisation goes to the pending rows; normalizePending, before
         // a trace, gives the slots blurRay's directions in one vectorised loop.
-        thread_local std::vector<double> pendingRows(size_t(MAXRAYS) * 4);
-        double *nx = pendingRows.data(), *ny = nx + MAXRAYS, *nz = ny + MAXRAYS, *nw = nz + MAXRAYS;
+        thread_local std::vector<double> pendingRows;
+        double *nx = atLeast(pendingRows, size_t(cap) * 4), *ny = nx + cap, *nz = ny + cap, *nw = nz + cap;
         int pendingSlot[MAXRAYS], pending = 0;
         auto blurDir = [&](int b, int s) {
             const int slot = b * S + s, k = blurSlot(bx[b], by[b], s, S);
             const SampleOffset& o = offsets[slot];
             smp[slot].view = uint8_t(1 + k);
-            smp[slot].square = uint8_t(((by[b] - y0) / 8) * (REFINE_TILE / 8) + (bx[b] - x0) / 8);
+            smp[slot].square =
+                uint16_t((b / perGroup) * TILE_SQUARES + ((by[b] - y0) / 8) * (REFINE_TILE / 8) + (bx[b] - x0) / 8);
             const Vec4 v = blurRayToWorld(*blur->views[size_t(k)], bx[b] + o.dx, by[b] + o.dy);
             nx[pending] = v.x, ny[pending] = v.y, nz[pending] = v.z, nw[pending] = v.w;
             pendingSlot[pending++] = slot;
@@ -570,50 +615,55 @@ struct Refiner {
             // pixel's chain starts where its square's ended; docs/render-tuning.md).
             const float* coneOut = nullptr;
             if (pm.skipEmpty && usePackets(scene)) {
-                squares.start(cam, x0, y0, x1, y1, 8);
+                // Each cone group's squares chained on their own: its pixels' cones are those of a
+                // batch of its own (CONE_BATCH).
                 int cones = 0;
-                for (int b = 0; b < batch; ++b) {
-                    double widest = 0, lo = INFINITY, hi = 0;
-                    const int square = squares.of(bx[b], by[b]);
-                    // A blurred pixel's rays start elsewhere than the frame's eye: no cone for it.
-                    if (known && !blurPx[b]) {
-                        // The same maxima and minima from the rows, in registers (squares.add's
-                        // through memory held each sample up): the square's share merged once.
-                        const int at = b * S;
-                        const Vec4 p = axes[b], q = squares.axis[square];
-                        double squareWidest = 0;
-                        for (int s = at; s < at + S; ++s) {
-                            if (!spanOk[s]) continue;
-                            // coneLean2 (glm::dot's order) to the pixel's axis and to the square's.
-                            const double dp = (rx[s] * p.x + ry[s] * p.y) + (rz[s] * p.z + rw[s] * p.w);
-                            const double dq = (rx[s] * q.x + ry[s] * q.y) + (rz[s] * q.z + rw[s] * q.w);
-                            widest = std::max(widest, 2.0 - 2.0 * dp);
-                            squareWidest = std::max(squareWidest, 2.0 - 2.0 * dq);
-                            lo = std::min(lo, spanT0[s]), hi = std::max(hi, spanT1[s]);
+                for (int g0 = 0; g0 < batch; g0 += perGroup) {
+                    const int g1 = std::min(batch, g0 + perGroup);
+                    squares.start(cam, x0, y0, x1, y1, 8);
+                    for (int b = g0; b < g1; ++b) {
+                        double widest = 0, lo = INFINITY, hi = 0;
+                        const int square = squares.of(bx[b], by[b]);
+                        // A blurred pixel's rays start elsewhere than the frame's eye: no cone for it.
+                        if (known && !blurPx[b]) {
+                            // The same maxima and minima from the rows, in registers (squares.add's
+                            // through memory held each sample up): the square's share merged once.
+                            const int at = b * S;
+                            const Vec4 p = axes[b], q = squares.axis[square];
+                            double squareWidest = 0;
+                            for (int s = at; s < at + S; ++s) {
+                                if (!spanOk[s]) continue;
+                                // coneLean2 (glm::dot's order) to the pixel's axis and to the square's.
+                                const double dp = (rx[s] * p.x + ry[s] * p.y) + (rz[s] * p.z + rw[s] * p.w);
+                                const double dq = (rx[s] * q.x + ry[s] * q.y) + (rz[s] * q.z + rw[s] * q.w);
+                                widest = std::max(widest, 2.0 - 2.0 * dp);
+                                squareWidest = std::max(squareWidest, 2.0 - 2.0 * dq);
+                                lo = std::min(lo, spanT0[s]), hi = std::max(hi, spanT1[s]);
+                            }
+                            squares.merge(square, squareWidest, lo, hi);
                         }
-                        squares.merge(square, squareWidest, lo, hi);
+                        for (int s = 0; s < (blurPx[b] || known ? 0 : S); ++s) {
+                            const Vec4& d = smp[b * S + s].dir;
+                            double a, e;
+                            if (!rayInterval(setup, cam.eye, d, a, e)) continue;
+                            widest = std::max(widest, coneLean2(d, axes[b]));
+                            lo = std::min(lo, a), hi = std::max(hi, e);
+                            squares.add(square, d, a, e);
+                        }
+                        squareOf[b] = square;
+                        if (!(hi > lo)) lo = hi = 0;  // no sample meets the set's sphere: nothing to chain
+                        cx[b] = float(axes[b].x), cy[b] = float(axes[b].y), cz[b] = float(axes[b].z),
+                        cw[b] = float(axes[b].w);
+                        spread[b] = coneSpread(widest);
+                        c0[b] = float(lo), c1[b] = float(hi);
+                        ++cones;
                     }
-                    for (int s = 0; s < (blurPx[b] || known ? 0 : S); ++s) {
-                        const Vec4& d = smp[b * S + s].dir;
-                        double a, e;
-                        if (!rayInterval(setup, cam.eye, d, a, e)) continue;
-                        widest = std::max(widest, coneLean2(d, axes[b]));
-                        lo = std::min(lo, a), hi = std::max(hi, e);
-                        squares.add(square, d, a, e);
+                    if (g1 - g0 > 1) {
+                        iters += squares.chain(pm);
+                        for (int b = g0; b < g1; ++b) c0[b] = std::min(std::max(c0[b], squares.out[squareOf[b]]), c1[b]);
                     }
-                    squareOf[b] = square;
-                    if (!(hi > lo)) lo = hi = 0;  // no sample meets the set's sphere: nothing to chain
-                    cx[b] = float(axes[b].x), cy[b] = float(axes[b].y), cz[b] = float(axes[b].z),
-                    cw[b] = float(axes[b].w);
-                    spread[b] = coneSpread(widest);
-                    c0[b] = float(lo), c1[b] = float(hi);
-                    ++cones;
                 }
-                if (batch > 1) {
-                    iters += squares.chain(pm);
-                    for (int b = 0; b < batch; ++b) c0[b] = std::min(std::max(c0[b], squares.out[squareOf[b]]), c1[b]);
-                }
-                iters += coneStart(pm, ConeBatch{size_t(cones), cx, cy, cz, cw, spread, c0, c1, cOut});
+                                iters += coneStart(pm, ConeBatch{size_t(cones), cx, cy, cz, cw, spread, c0, c1, cOut});
                 coneOut = cOut;
             }
             normalizePending();
