@@ -7,6 +7,10 @@
 set -euo pipefail
 J4D=${1:-build/julia4d}
 RUNS=${2:-3}
+if [[ ! -f $J4D || ! -x $J4D ]]; then
+  echo "compare-mandelbulber.sh: $J4D is not the julia4d executable (e.g. build/julia4d)" >&2
+  exit 2
+fi
 here=$(cd "$(dirname "$0")/.." && pwd)
 FRACT=${FRACT:-$here/../../shared/reference/mandelbulber2-julia.fract}
 [[ -f $FRACT ]] || FRACT=/work/shared/reference/mandelbulber2-julia.fract
@@ -18,7 +22,10 @@ best() {  # best wall time of RUNS runs of the command, in seconds
   for _ in $(seq "$RUNS"); do
     local s e
     s=$(date +%s.%N)
-    "$@" >/dev/null 2>&1
+    if ! "$@" >/dev/null 2>"$out/err"; then  # a failed run is no time: say so and stop
+      echo "compare-mandelbulber.sh: failed: $* : $(tail -n 1 "$out/err")" >&2
+      exit 1
+    fi
     e=$(date +%s.%N)
     b=$(echo "$e - $s" | bc -l | awk -v b="$b" '{ if (b == "" || $1 < b) print $1; else print b }')
   done
