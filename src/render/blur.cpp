@@ -118,7 +118,8 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
     for (int k = 0; k < n; ++k) {
         const size_t i = centre.index(us[k], vs[k]);
         even &= near(i);
-        for (int ch = 0; ch < 3; ++ch) enc[ch][k] = centre.rgba[i * 4 + size_t(ch)];
+        const float* c = centre.pixel(us[k], vs[k]);
+        for (int ch = 0; ch < 3; ++ch) enc[ch][k] = c[ch];
     }
     for (int ch = 0; ch < 3; ++ch)
         for (int k = 0; k < MAX_OFFSETS; ++k) even &= !(std::abs(gamma2(enc[ch][k]) - ownEnc[ch]) > float(contrast));

@@ -102,12 +102,12 @@ double focusDistance(const Scene& scene, const Camera& cam, const Image& centre)
 BlurFrame makeBlurFrame(const Scene& scene, const Camera& cam, const SceneAt& sceneAt, const Image& centre);
 
 /// The camera-space direction of slot view v's ray through image point (px, py) (pixel units,
-/// 0.5 = the first pixel's centre... as Camera::screen takes them), unit length, in world space.
+/// 0.5 = the first pixel's centre... as Camera::screen takes them), in world space, not yet of
+/// unit length: the refiner normalises a batch's at once (normalizeRows).
 inline Vec4 blurRayToWorld(const BlurView& v, double px, double py) {
     const Vec3 s = v.cam.screen(px, py);
     return v.cam.toWorld(Vec3(s.x - v.shift.x, s.y - v.shift.y, s.z));
 }
-inline Vec4 blurRay(const BlurView& v, double px, double py) { return glm::normalize(blurRayToWorld(v, px, py)); }
 
 /// Pixel coordinates (as Camera::screen's px, py) where camera c sees world point p; false
 /// behind the eye.

@@ -519,7 +519,7 @@ struct Refiner {
                   std::vector<MovedPixel>* moved = nullptr, double movedContrast = 0) const {
         constexpr int MAXRAYS = BLUR_BATCH;
         const int S = samples, first = firstStage(S);
-        const int perBatch = std::max(1, (blur ? BLUR_BATCH : REFINE_BATCH) / S);
+        const int perBatch = std::max(1, capacity() / S);
         // A cone group's pixels (the whole batch's without blur slots).
         const int perGroup = blur ? std::max(1, CONE_BATCH / S) : perBatch;
         const ScratchRef sc = scratch();
@@ -546,7 +546,7 @@ struct Refiner {
 
         // Sample s of batch pixel b through its blur slot: the slot's scene, eye and lens shift.
         // Its direction before normalisation goes to the pending rows; normalizePending, before
-        // a trace, gives the slots blurRay's directions in one vectorised loop.
+        // a trace, gives the slots their unit directions in one vectorised loop.
         thread_local std::vector<double> pendingRows;
         double *nx = atLeast(pendingRows, size_t(cap) * 4), *ny = nx + cap, *nz = ny + cap, *nw = nz + cap;
         int pendingSlot[MAXRAYS], pending = 0;
@@ -663,7 +663,7 @@ struct Refiner {
                         for (int b = g0; b < g1; ++b) c0[b] = std::min(std::max(c0[b], squares.out[squareOf[b]]), c1[b]);
                     }
                 }
-                                iters += coneStart(pm, ConeBatch{size_t(cones), cx, cy, cz, cw, spread, c0, c1, cOut});
+                iters += coneStart(pm, ConeBatch{size_t(cones), cx, cy, cz, cw, spread, c0, c1, cOut});
                 coneOut = cOut;
             }
             normalizePending();
