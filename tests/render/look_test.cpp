@@ -428,8 +428,8 @@ TEST_CASE("compositing passes recombine to the beauty image", "[look][passes]") 
                 const float* aux = img.auxPixel(x, y);
                 for (int c = 0; c < 3; ++c) {
                     double sum = (1 - px[3]) * s.shading.background.top[c];
-                    for (size_t k = 8; k < names.size(); ++k)
-                        if (names[k].back() == "RGB"[c]) sum += aux[k];
+                    for (size_t j = 8; j < names.size(); ++j)
+                        if (names[j].back() == "RGB"[c]) sum += aux[j];
                     worst = std::max(worst, std::abs(sum - px[c]));
                 }
             }
