@@ -69,9 +69,11 @@ HWY_INLINE V backStep(const OrbitConst<V>& c, const StepTerms<V>& t, V rNext, V 
 /// The backward pass over a traced orbit of norms (fractal/julia.h: certifiedRadius), then the share
 /// other samples may use (certSkipRadius): 64 u (|o| + tFar) and 2^-16 relative less.
 /// 0 (or less) for lanes without a certificate. K packets interleaved, as in orbits().
+/// slack (may be null) is, per packet, each lane's own 64 u |o| (originSlackOf: rays of
+/// several eyes), else c.originSlack.
 template <int K, class D, class V, class M>
 HWY_INLINE void certifiedSkips(D df, const OrbitConst<V>& c, const Orbit<M>* o, float* const* trace, const V* tFar,
-                               V* out) {
+                               V* out, const V* slack = nullptr) {
     const size_t N = hn::Lanes(df);
     const V zero = hn::Zero(df);
     V r[K];
@@ -87,7 +89,7 @@ HWY_INLINE void certifiedSkips(D df, const OrbitConst<V>& c, const Orbit<M>* o, 
     for (int h = 0; h < K; ++h) {
         const V rh = backStep(c, stepTerms(c, hn::LoadU(df, trace[h])), r[h], zero);
         const V usable = rh * hn::Set(df, float(1 - 1.0 / 65536)) -
-                         (c.originSlack + hn::Set(df, 64 * unitRoundoff<float>()) * tFar[h]);
+                         ((slack ? slack[h] : c.originSlack) + hn::Set(df, 64 * unitRoundoff<float>()) * tFar[h]);
         out[h] = hn::IfThenElse(o[h].escaped, usable, zero);
     }
 }
@@ -101,12 +103,17 @@ HWY_INLINE V certifiedSkip(D df, const OrbitConst<V>& c, const Orbit<M>& o, cons
     return out;
 }
 
+/// The positional rounding allowance's part from the eye (x, y, z, w): 64 u |o|, rounded up a
+/// little (OrbitConst::originSlack); the same float operations for a frame's eye and a ray's.
+inline float originSlackOf(float x, float y, float z, float w) {
+    const float originNorm = std::sqrt(x * x + y * y + z * z + w * w);
+    return 64 * unitRoundoff<float>() * originNorm * (1 + 1e-6f);
+}
+
 template <class A, class D>
 OrbitConst<hn::Vec<D>> orbitConst(D df, const PacketMarch& p) {
     const ::j4d::Q4<float> mu{p.mu[0], p.mu[1], p.mu[2], p.mu[3]};
     const CertConst<float> k = certConst<float>(A::NORM_MUL_BOUND, p.bailout2, mu);
-    const float originNorm = std::sqrt(p.origin[0] * p.origin[0] + p.origin[1] * p.origin[1] +
-                                       p.origin[2] * p.origin[2] + p.origin[3] * p.origin[3]);
     const double goOn2 = std::min(double(p.bailout2) * CERT_GO_ON, double(std::numeric_limits<float>::max()));
     // stepTerms' factors, rounded the safe way: with the estimate's error e, a_hi = fl(fl(x y)
     // hi) for hi >= (1 + 8u) / ((1 - e) (1 - u)^3), and a_lo's (1 - 8u) / ((1 + e) (1 + u)^3)
@@ -129,7 +136,7 @@ OrbitConst<hn::Vec<D>> orbitConst(D df, const PacketMarch& p) {
             hn::Set(df, float(goOn2)),
             p.maxIterations,
             {hn::Set(df, p.origin[0]), hn::Set(df, p.origin[1]), hn::Set(df, p.origin[2]), hn::Set(df, p.origin[3])},
-            hn::Set(df, 64 * unitRoundoff<float>() * originNorm * (1 + 1e-6f)),
+            hn::Set(df, originSlackOf(p.origin[0], p.origin[1], p.origin[2], p.origin[3])),
             hn::Set(df, down(lo * shrink)),
             hn::Set(df, up(double(k.bEsc) * shrink)),
             hn::Set(df, up(hi)),

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <limits>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include "fractal/detail.h"  // DETAIL_LOG2_FLOOR
@@ -59,9 +60,11 @@ struct RayList {
 /// inside, on where it is outside); the hit is where the last move lands. Every lane takes the
 /// same number of steps, so a packet's lanes all stay busy, and the scan's packets keep none of
 /// this state. Each lane's arithmetic is its own ray's. Returns f's applications.
-template <class A, int K, class D, class V>
+/// With EYES each ray's eye is its own, gathered from rays.ox .. ow (RayBatch) as the directions are.
+template <class A, int K, bool EYES, class D, class V>
 uint64_t bisect(D df, const OrbitConst<V>& c, const LevelConst<V>* level, int post, const RayList& hits,
-                const float* dx, const float* dy, const float* dz, const float* dw, float* tHit) {
+                const RayBatch& rays, float* tHit) {
+    const float *dx = rays.dx, *dy = rays.dy, *dz = rays.dz, *dw = rays.dw;
     using M = hn::Mask<D>;
     const hn::RebindToSigned<D> di;
     using VI = hn::Vec<decltype(di)>;
@@ -69,7 +72,7 @@ uint64_t bisect(D df, const OrbitConst<V>& c, const LevelConst<V>* level, int po
     const V half = hn::Set(df, 0.5f);
     uint64_t iterations = 0;
     for (size_t base = 0; base < n; base += N * K) {
-        Q4<V> dir[K];
+        Q4<V> dir[K], eye[K];
         V t[K], step[K];
         M active[K];
         float* none[K] = {};
@@ -80,6 +83,9 @@ uint64_t bisect(D df, const OrbitConst<V>& c, const LevelConst<V>* level, int po
             const VI ray = loadLanes(di, hits.ray.data(), from[h], lanes[h]);
             dir[h] = {hn::GatherIndex(df, dx, ray), hn::GatherIndex(df, dy, ray), hn::GatherIndex(df, dz, ray),
                       hn::GatherIndex(df, dw, ray)};
+            if constexpr (EYES)
+                eye[h] = {hn::GatherIndex(df, rays.ox, ray), hn::GatherIndex(df, rays.oy, ray),
+                          hn::GatherIndex(df, rays.oz, ray), hn::GatherIndex(df, rays.ow, ray)};
             t[h] = loadLanes(df, hits.t.data(), from[h], lanes[h]);
             step[h] = loadLanes(df, hits.step.data(), from[h], lanes[h]);
             active[h] = hn::FirstN(df, lanes[h]);
@@ -87,7 +93,7 @@ uint64_t bisect(D df, const OrbitConst<V>& c, const LevelConst<V>* level, int po
         for (int m = 1; m < post; ++m) {
             Q4<V> at[K];
             Orbit<M> o[K];
-            for (int h = 0; h < K; ++h) at[h] = c.at(t[h], dir[h]);
+            for (int h = 0; h < K; ++h) at[h] = EYES ? pointAt(eye[h], t[h], dir[h]) : c.at(t[h], dir[h]);
             if (level) {
                 M outside[K];
                 levelOrbits<K, A>(df, c, *level, at, t, active, iterations, outside);
@@ -146,12 +152,31 @@ struct RayGrids {
     }
 };
 
+/// With per-ray eyes (RayBatch::ox) under hybrid: each ray's 64 u |o| (originSlackOf), a whole
+/// packet past the last ray.
+inline const float* raySlacks(size_t lanes, const RayBatch& rays) {
+    thread_local std::vector<float> slack;
+    if (slack.size() < rays.count + lanes) slack.resize(rays.count + lanes);
+    for (size_t i = 0; i < rays.count; ++i) slack[i] = originSlackOf(rays.ox[i], rays.oy[i], rays.oz[i], rays.ow[i]);
+    return slack.data();
+}
+
+/// A lane's own eye (EYES: MarchPacketT): the eye and, under hybrid, its 64 u |o|.
+template <class V>
+struct LaneEyes {
+    Q4<V> eye;
+    V slack;
+};
+struct NoLaneEyes {};
+
 /// The packet marcher with lane refill: the rays stream through STREAMS packets of N lanes, and
 /// a lane whose ray is done takes the next ray once its packet has a second idle lane
 /// (refillThreshold; instead of the whole packet waiting for its slowest ray); the packets'
 /// orbits are interleaved (see orbits()). Each lane's arithmetic is its own ray's, in the same
 /// order as in a packet of its own, so which lane or packet a ray runs in never changes its result.
-template <class A>
+/// EYES: each ray's eye is its own (RayBatch::ox .. ow), a lane's as its direction is; the
+/// frame's one eye (PacketMarch::origin) compiles without them.
+template <class A, bool EYES>
 uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
     const size_t count = rays.count;
     const float *dx = rays.dx, *dy = rays.dy, *dz = rays.dz, *dw = rays.dw;
@@ -183,7 +208,7 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
     // One packet's rays: which ray each lane holds (lanes not active hold none), and per lane the
     // direction, the interval, the grid step and grid index k. The sample's grid position is
     // t0 + k dt, taken where it is needed (a vector less to keep, to refill and to update).
-    struct Stream {
+    struct Stream : std::conditional_t<EYES, LaneEyes<V>, NoLaneEyes> {
         VI ray;
         float* trace;
         Q4<V> dir;
@@ -199,6 +224,7 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
         S.ray = hn::Zero(di);
         S.trace = traces ? traces + size_t(h) * (size_t(traced) + 1) * N : nullptr;
         S.dir = {zero, zero, zero, zero};
+        if constexpr (EYES) S.eye = {zero, zero, zero, zero}, S.slack = zero;
         S.t0 = S.t1 = S.k = S.cov = zero;
         S.dt = S.perDt = one;
         S.active = S.relax = hn::FirstN(df, 0);
@@ -217,6 +243,7 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
     known_.start(count, N);
     thread_local RayGrids grid_;
     grid_.set(df, count, p, t0p, t1p, tStartp);
+    const float* slacks = EYES && p.skipEmpty ? raySlacks(N, rays) : nullptr;
     const bool pixel = p.detail;
     // The sample at grid position t: E(t) on the pixel grid.
     auto sampleAt = [&](V t) { return pixel ? detailExp2V(df, t) : t; };
@@ -230,6 +257,11 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
         S.ray = expandIota(di, take, int32_t(first), S.ray);
         S.dir = {expandLanes(df, take, dx + first, S.dir.r), expandLanes(df, take, dy + first, S.dir.i),
                  expandLanes(df, take, dz + first, S.dir.j), expandLanes(df, take, dw + first, S.dir.k)};
+        if constexpr (EYES) {
+            S.eye = {expandLanes(df, take, rays.ox + first, S.eye.r), expandLanes(df, take, rays.oy + first, S.eye.i),
+                     expandLanes(df, take, rays.oz + first, S.eye.j), expandLanes(df, take, rays.ow + first, S.eye.k)};
+            if (p.skipEmpty) S.slack = expandLanes(df, take, slacks + first, S.slack);
+        }
         S.t0 = expandLanes(df, take, (pixel ? grid_.u0.data() : t0p) + first, S.t0);
         S.t1 = expandLanes(df, take, t1p + first, S.t1);
         S.dt = expandLanes(df, take, grid_.dt.data() + first, S.dt);
@@ -254,7 +286,10 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
         Orbit<M> o[STREAMS];
         for (int h = 0; h < STREAMS; ++h) {
             ts[h] = sampleAt(st[h].t0 + st[h].k * st[h].dt);
-            at[h] = c.at(ts[h], st[h].dir);
+            if constexpr (EYES)
+                at[h] = pointAt(st[h].eye, ts[h], st[h].dir);
+            else
+                at[h] = c.at(ts[h], st[h].dir);
             act[h] = st[h].active;
             tr[h] = st[h].trace;
             skip[h] = reach[h] = one;
@@ -275,13 +310,14 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
             // Samples k+1 .. k+skip-1 lie within (skip - 1) dt < x dt <= the usable radius.
             // Written so that inf skips everything and NaN nothing.
             bool anyScanOut = false;
-            V t1s[STREAMS], radius[STREAMS];
+            V t1s[STREAMS], radius[STREAMS], slack[STREAMS];
             for (int h = 0; h < STREAMS; ++h) {
                 anyScanOut |= !hn::AllFalse(df, hn::And(st[h].active, o[h].escaped));
                 t1s[h] = st[h].t1;
+                if constexpr (EYES) slack[h] = st[h].slack;
             }
             if (anyScanOut) {
-                certifiedSkips<STREAMS>(df, c, o, tr, t1s, radius);
+                certifiedSkips<STREAMS>(df, c, o, tr, t1s, radius, EYES ? slack : nullptr);
                 for (int h = 0; h < STREAMS; ++h) {
                     // x: the radius in grid steps. A product with the lane's perDt, not a
                     // division a sample: its rounding (a few u) is inside perDt's 2^-20.
@@ -356,13 +392,13 @@ uint64_t MarchPacketT(const PacketMarch& p, const RayBatch& rays) {
         tHit[r] = pixel && known_.step[i] != 0 ? t0p[r] : known_.t[i];  // a cut: at t0 itself
         if (cut) cut[r] = known_.step[i] != 0;
     }
-    if (found_.n) iterations += bisect<A, STREAMS>(df, c, level, p.postSteps, found_, dx, dy, dz, dw, tHit);
+    if (found_.n) iterations += bisect<A, STREAMS, EYES>(df, c, level, p.postSteps, found_, rays, tHit);
     return iterations;
 }
 
 uint64_t MarchPacket(const PacketMarch& p, const RayBatch& rays) {
     return (withAlgebra)(p.algebra, [&](auto alg) {  // parenthesised: this target's types, not ADL's
-        return MarchPacketT<decltype(alg)>(p, rays);
+        return rays.ox ? MarchPacketT<decltype(alg), true>(p, rays) : MarchPacketT<decltype(alg), false>(p, rays);
     });
 }
 

@@ -17,13 +17,16 @@ namespace j4d {
 
 /// A batch of rays for the marcher, structure of arrays: ray i has the direction (dx, dy, dz,
 /// dw)[i] from the eye and the interval [t0[i], t1[i]]; tStart (may be null) and the outputs
-/// tHit and cut (may be null) are as marchPacket says.
+/// tHit and cut (may be null) are as marchPacket says. The eye is PacketMarch::origin, or where
+/// ox is not null ray i's own (ox, oy, oz, ow)[i]: rays of several eyes (a blurred frame's
+/// views) in one call, each marched as it would be with its eye as the origin.
 struct RayBatch {
     size_t count = 0;
     const float *dx = nullptr, *dy = nullptr, *dz = nullptr, *dw = nullptr;
     const float *t0 = nullptr, *t1 = nullptr, *tStart = nullptr;
     float* tHit = nullptr;
     uint8_t* cut = nullptr;
+    const float *ox = nullptr, *oy = nullptr, *oz = nullptr, *ow = nullptr;
 };
 
 /// Marches `count` rays given as structure-of-arrays directions and [t0, t1] intervals.

@@ -11,6 +11,12 @@ struct Orbit {
     int end;    // the last iteration any lane ran (the trace's last row)
 };
 
+/// The point at parameter t along direction d from the eye o: o + t d, lane by lane.
+template <class V>
+HWY_INLINE Q4<V> pointAt(const Q4<V>& o, V t, const Q4<V>& d) {
+    return {o.r + t * d.r, o.i + t * d.i, o.j + t * d.j, o.k + t * d.k};
+}
+
 template <class V>
 struct OrbitConst {
     Q4<V> mu;
@@ -27,9 +33,7 @@ struct OrbitConst {
     V invCG, shrinkSlack;    // 1 / (C + gamma), rounded down; shrink - slack
 
     /// The point at parameter t along direction d.
-    Q4<V> at(V t, const Q4<V>& d) const {
-        return {origin.r + t * d.r, origin.i + t * d.i, origin.j + t * d.j, origin.k + t * d.k};
-    }
+    Q4<V> at(V t, const Q4<V>& d) const { return pointAt(origin, t, d); }
 };
 
 /// Iterates f for the lanes in `active` until |q|^2 > stop2 or n iterations; counts them.

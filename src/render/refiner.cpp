@@ -173,6 +173,9 @@ struct Refiner {
     };
     std::vector<View> views;
     const BlurFrame* blur = nullptr;
+    /// A blurred frame whose views' marches differ only in their eyes: each batch's rays are
+    /// marched in one packet run (traceViews).
+    bool oneMarch = false;
     const uint8_t* blurred = nullptr;  // per pixel: markBlur's mark, not 0 = its samples take the blur slots
     float* meanVariance = nullptr;  // per pixel: a blurred pixel's variance of its samples' mean (refinePixels)
 
@@ -193,6 +196,8 @@ struct Refiner {
             blur = blurFrame, blurred = blurMarks;
             for (const auto& v : blur->views)
                 views.push_back({&v->scene, &v->cam, v->ctx.get(), &v->setup, makePacketMarch(v->scene, v->cam)});
+            oneMarch = true;
+            for (const View& v : views) oneMarch &= usePackets(*v.scene) && sameButEye(v.pm, pm);
         }
     }
 
@@ -247,6 +252,29 @@ struct Refiner {
         return v.data();
     }
 
+    /// A batch's rays for the packet marcher, as gatherRays leaves them: per ray the float
+    /// direction, stretch, cone start (ts) and eye (ox .. ow: several views' rays in one call),
+    /// its sample's slot, the clip that cuts it at t0 (clipBy) and its second stretch (cut.remove).
+    /// marchPacket's outputs th and cut.
+    struct RayArrays {
+        float *dx, *dy, *dz, *dw, *t0, *t1, *ts, *th, *ox, *oy, *oz, *ow;
+        int* slotOf;
+        uint8_t *cut, *clipBy, *has2;
+        KeptSpan* second;
+        /// The arrays from ray `at` on.
+        RayArrays from(size_t at) const {
+            auto f = [&](float* p) { return p ? p + at : nullptr; };
+            return {f(dx), f(dy), f(dz), f(dw),       f(t0),    f(t1),       f(ts),     f(th),      f(ox),
+                    f(oy), f(oz), f(ow), slotOf + at, cut + at, clipBy + at, has2 + at, second + at};
+        }
+    };
+    /// What gatherRays found of one view's rays.
+    struct Gathered {
+        size_t n = 0;            // rays that can meet the set
+        bool anySecond = false;  // one has a second stretch
+        bool starts = false;     // ts holds their cone starts
+    };
+
     /// Traces and shades the samples at `slots` (indices into `smp`, whose dir is set); passes
     /// go to pass[slot * passCount ...]. Returns the applications of f spent.
     /// With `known`, view 0's samples' stretches (KnownSpans).
@@ -254,7 +282,7 @@ struct Refiner {
                    uint64_t& secondary, const KnownSpans* known) const {
         if (views.size() == 1)
             return traceView(views[0], slots, count, blockOfSlot, coneOut, smp, pass, secondary, false, true, known);
-        // The samples by view (a counting sort keeps each view's in order): one packet run each.
+        // The samples by view (a counting sort keeps each view's in order).
         constexpr int V = BLUR_SLOTS + 1;
         int start[V + 1] = {};
         int order[BLUR_BATCH];
@@ -267,12 +295,69 @@ struct Refiner {
         // Through a lens alone the slots differ only in their eyes (the scene and the camera's
         // axes are the frame's), so their hits are shaded together, in full packets.
         const bool lensOnly = !blur->motion;
-        for (int v = 0; v < V; ++v)
-            if (start[v + 1] > start[v])
-                iters += traceView(views[size_t(v)], order + start[v], start[v + 1] - start[v], blockOfSlot,
-                                   v == 0 ? coneOut : nullptr, smp, pass, secondary, v > 0, !lensOnly,
-                                   v == 0 ? known : nullptr);
+        if (oneMarch) {
+            iters += traceViews(order, start, blockOfSlot, coneOut, smp, pass, secondary, !lensOnly, known);
+        } else {
+            for (int v = 0; v < V; ++v)
+                if (start[v + 1] > start[v])
+                    iters += traceView(views[size_t(v)], order + start[v], start[v + 1] - start[v], blockOfSlot,
+                                       v == 0 ? coneOut : nullptr, smp, pass, secondary, v > 0, !lensOnly,
+                                       v == 0 ? known : nullptr);
+        }
         if (lensOnly) iters += shadeView(views[0], order, count, smp, pass, secondary);
+        return iters;
+    }
+
+    /// trace() for the views of a blurred frame whose marches differ only in their eyes
+    /// (oneMarch): each view's rays gathered as traceView does, all of them marched in one packet
+    /// run with per-ray eyes (fuller packets than one run a view), then each view's second
+    /// stretches, close-ups and shading as traceView's. Each ray's march is what it is in its
+    /// view's own run. order[start[v] .. start[v + 1]) are view v's samples.
+    uint64_t traceViews(const int* order, const int* start, const int* blockOfSlot, const float* coneOut, Sample* smp,
+                        float* pass, uint64_t& secondary, bool shade, const KnownSpans* known) const {
+        constexpr int MAXRAYS = BLUR_BATCH;
+        constexpr int V = BLUR_SLOTS + 1;
+        alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], ts[MAXRAYS],
+            th[MAXRAYS], ox[MAXRAYS], oy[MAXRAYS], oz[MAXRAYS], ow[MAXRAYS];
+        int slotOf[MAXRAYS];
+        uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS];
+        thread_local std::vector<KeptSpan> seconds;
+        KeptSpan* second = atLeast(seconds, size_t(capacity()));
+        const RayArrays all{dx, dy, dz, dw, t0, t1, ts, th, ox, oy, oz, ow, slotOf, cut, clipBy, has2, second};
+        uint64_t iters = 0;
+        Gathered got[V];
+        size_t at[V + 1] = {};
+        bool starts = false, mixed = false, any = false;
+        for (int v = 0; v < V; ++v) {
+            at[v + 1] = at[v];
+            if (start[v + 1] == start[v]) continue;
+            const View& view = views[size_t(v)];
+            const RayArrays r = all.from(at[v]);
+            got[v] = gatherRays(view, order + start[v], start[v + 1] - start[v], blockOfSlot,
+                                v == 0 ? coneOut : nullptr, smp, v > 0, v == 0 ? known : nullptr, r, iters);
+            for (size_t i = 0; i < got[v].n; ++i)
+                r.ox[i] = view.pm.origin[0], r.oy[i] = view.pm.origin[1], r.oz[i] = view.pm.origin[2],
+                r.ow[i] = view.pm.origin[3];
+            if (got[v].n) mixed |= any && got[v].starts != starts, starts = got[v].starts, any = true;
+            at[v + 1] += got[v].n;
+        }
+        const size_t n = at[V];
+        if (n && !mixed) {
+            iters += marchPacket(views[0].pm,
+                                 RayBatch{n, dx, dy, dz, dw, t0, t1, starts ? ts : nullptr, th, cut, ox, oy, oz, ow});
+        } else if (n) {  // some views' rays with cone starts, some without: a run each, from its eye
+            for (int v = 0; v < V; ++v)
+                if (got[v].n) iters += marchRays(views[size_t(v)], got[v], all.from(at[v]));
+        }
+        for (int v = 0; v < V; ++v) {
+            if (start[v + 1] == start[v]) continue;
+            const View& view = views[size_t(v)];
+            if (got[v].n) iters += keepHits(view, got[v], all.from(at[v]), smp);
+            const int* slots = order + start[v];
+            const int count = start[v + 1] - start[v];
+            closeUps(view, slots, count, smp, iters);
+            if (shade) iters += shadeView(view, slots, count, smp, pass, secondary);
+        }
         return iters;
     }
 
@@ -286,15 +371,6 @@ struct Refiner {
         const size_t cap = size_t(capacity());
         const Camera& vcam = *view.cam;
         const MarchSetup& vsetup = *view.setup;
-        alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], ts[MAXRAYS],
-            th[MAXRAYS];
-        int slotOf[MAXRAYS];
-        uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS];
-        // cut.remove: overlap: the stretch past the removed region. Kept per thread: KeptSpan's
-        // default initialisers would clear 24 KB a batch, cut or not.
-        thread_local std::vector<KeptSpan> seconds;
-        KeptSpan* second = atLeast(seconds, cap);
-        bool anySecond = false;
         uint64_t iters = 0;
         if (!usePackets(*view.scene)) {
             for (int i = 0; i < count; ++i) {
@@ -305,99 +381,151 @@ struct Refiner {
                 sm.cut = h.hit ? h.cut : CUT_NONE;
             }
         } else {
-            // A blur slot's stretches, where they are the sphere clip alone, in one rowIntervals
-            // call from its eye (rayIntervals' bits), indexed as `slots`.
-            thread_local std::vector<double> viewRays;
-            thread_local std::vector<uint8_t> viewOks;
-            double* vx = atLeast(viewRays, cap * 6);
-            uint8_t* viewOk = atLeast(viewOks, cap);
-            const bool rowSpans = !known && sphereClipOnly(vsetup);
-            double* vt0 = vx + cap * 4;
-            double* vt1 = vt0 + cap;
-            if (rowSpans) {
-                double *vy = vx + cap, *vz = vy + cap, *vw = vz + cap;
-                for (int i = 0; i < count; ++i) {
-                    const Vec4& d = smp[slots[i]].dir;
-                    vx[i] = d.x, vy[i] = d.y, vz[i] = d.z, vw[i] = d.w;
-                }
-                rowIntervals(vsetup, vcam.eye, count, vx, vy, vz, vw, vt0, vt1, viewOk);
-            }
-            // Rays that can meet the set; each starts where its pixel's cone chain ended.
-            size_t n = 0;
-            for (int i = 0; i < count; ++i) {
-                Sample& sm = smp[slots[i]];
-                sm.t = INFINITY;
-                sm.cut = CUT_NONE;
-                const Vec4& d = sm.dir;
-                double a, e;
-                if (known) {
-                    if (!known->ok[slots[i]]) continue;
-                    a = known->t0[slots[i]], e = known->t1[slots[i]];
-                    clipBy[n] = CUT_NEAR, has2[n] = 0;
-                } else if (rowSpans) {
-                    if (!viewOk[i]) continue;
-                    a = vt0[i], e = vt1[i];
-                    clipBy[n] = CUT_NEAR, has2[n] = 0;
-                } else {
-                    KeptSpan spans[2];
-                    const int spanCount = rayIntervals(vsetup, vcam.eye, d, spans);
-                    if (!spanCount) continue;
-                    a = spans[0].t0, e = spans[0].t1;
-                    clipBy[n] = spans[0].code;
-                    has2[n] = spanCount > 1;
-                    if (spanCount > 1) second[n] = spans[1], anySecond = true;
-                }
-                dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
-                t0[n] = float(a), t1[n] = float(e);
-                if (coneOut) ts[n] = coneOut[blockOfSlot[slots[i]]];
-                slotOf[n] = slots[i];
-                ++n;
-            }
-            if (n && groupCone && view.pm.skipEmpty) {
-                // A blur slot's samples share its eye: one cone around those of each 8x8 square
-                // (a square's pixels share their slots, render/lens.h), all chained at once.
-                constexpr int SQUARES = TILE_SQUARES * CONE_GROUPS;
-                Vec4 sum[SQUARES];
-                double lo[SQUARES], hi[SQUARES], widest[SQUARES];
-                int coneOf[SQUARES], cones = 0;
-                std::fill_n(coneOf, SQUARES, -1);
-                for (size_t i = 0; i < n; ++i) {
-                    const int q = smp[slotOf[i]].square;
-                    if (coneOf[q] < 0) {
-                        coneOf[q] = cones++;
-                        sum[q] = Vec4(0), lo[q] = INFINITY, hi[q] = 0, widest[q] = 0;
-                    }
-                    sum[q] += Vec4(dx[i], dy[i], dz[i], dw[i]);
-                    lo[q] = std::min(lo[q], double(t0[i])), hi[q] = std::max(hi[q], double(t1[i]));
-                }
-                for (int q = 0; q < SQUARES; ++q)
-                    if (coneOf[q] >= 0) sum[q] = glm::normalize(sum[q]);
-                for (size_t i = 0; i < n; ++i) {
-                    const int q = smp[slotOf[i]].square;
-                    widest[q] = std::max(widest[q], coneLean2(Vec4(dx[i], dy[i], dz[i], dw[i]), sum[q]));
-                }
-                alignas(64) float ax[SQUARES], ay[SQUARES], az[SQUARES], aw[SQUARES], sp[SQUARES], a0[SQUARES],
-                    a1[SQUARES], out[SQUARES];
-                for (int q = 0; q < SQUARES; ++q) {
-                    const int c = coneOf[q];
-                    if (c < 0) continue;
-                    ax[c] = float(sum[q].x), ay[c] = float(sum[q].y), az[c] = float(sum[q].z), aw[c] = float(sum[q].w);
-                    sp[c] = coneSpread(widest[q] + 1e-6);  // the float directions' rounding
-                    a0[c] = float(lo[q]), a1[c] = float(hi[q]);
-                }
-                iters += coneStart(view.pm, ConeBatch{size_t(cones), ax, ay, az, aw, sp, a0, a1, out});
-                for (size_t i = 0; i < n; ++i) ts[i] = out[coneOf[smp[slotOf[i]].square]];
-                coneOut = ts;  // not null: ts is filled
-            }
-            if (n) {
-                iters += marchPacket(view.pm, RayBatch{n, dx, dy, dz, dw, t0, t1, coneOut ? ts : nullptr, th, cut});
-                if (anySecond) iters += marchSecondSpans(view.pm, n, dx, dy, dz, dw, second, has2, th, cut, clipBy);
-                for (size_t i = 0; i < n; ++i)
-                    if (std::isfinite(th[i]))
-                        smp[slotOf[i]].t = th[i], smp[slotOf[i]].cut = cut[i] ? clipBy[i] : CUT_NONE;
-            }
+            alignas(64) float dx[MAXRAYS], dy[MAXRAYS], dz[MAXRAYS], dw[MAXRAYS], t0[MAXRAYS], t1[MAXRAYS], ts[MAXRAYS],
+                th[MAXRAYS];
+            int slotOf[MAXRAYS];
+            uint8_t cut[MAXRAYS], clipBy[MAXRAYS], has2[MAXRAYS];
+            // cut.remove: overlap: the stretch past the removed region. Kept per thread: KeptSpan's
+            // default initialisers would clear 24 KB a batch, cut or not.
+            thread_local std::vector<KeptSpan> seconds;
+            KeptSpan* second = atLeast(seconds, cap);
+            const RayArrays r{dx,      dy,      dz,      dw,     t0,  t1,     ts,   th,    nullptr,
+                              nullptr, nullptr, nullptr, slotOf, cut, clipBy, has2, second};
+            const Gathered got = gatherRays(view, slots, count, blockOfSlot, coneOut, smp, groupCone, known, r, iters);
+            if (got.n) iters += marchRays(view, got, r) + keepHits(view, got, r, smp);
         }
-        // Close-ups: the hits whose pixel the float packets (or the grid) do not resolve, again in double.
+        closeUps(view, slots, count, smp, iters);
+        if (!shade) return iters;
+        return iters + shadeView(view, slots, count, smp, pass, secondary);
+    }
+
+    /// The packet rays of one view's samples at `slots` into r (as many as can meet the set,
+    /// each with its stretch and, with coneOut or groupCone's cones, its cone start); clears
+    /// every sample's hit. Adds the cones' applications of f to iters.
+    Gathered gatherRays(const View& view, const int* slots, int count, const int* blockOfSlot, const float* coneOut,
+                        Sample* smp, bool groupCone, const KnownSpans* known, const RayArrays& r,
+                        uint64_t& iters) const {
+        const size_t cap = size_t(capacity());
+        const Camera& vcam = *view.cam;
+        const MarchSetup& vsetup = *view.setup;
+        float *dx = r.dx, *dy = r.dy, *dz = r.dz, *dw = r.dw, *t0 = r.t0, *t1 = r.t1, *ts = r.ts;
+        int* slotOf = r.slotOf;
+        uint8_t *clipBy = r.clipBy, *has2 = r.has2;
+        KeptSpan* second = r.second;
+        Gathered got;
+        // A blur slot's stretches, where they are the sphere clip alone, in one rowIntervals
+        // call from its eye (rayIntervals' bits), indexed as `slots`; the kept vectors grow only
+        // for views that take them.
+        thread_local std::vector<double> viewRays;
+        thread_local std::vector<uint8_t> viewOks;
+        const bool rowSpans = !known && sphereClipOnly(vsetup);
+        double *vt0 = nullptr, *vt1 = nullptr;
+        uint8_t* viewOk = nullptr;
+        if (rowSpans) {
+            double* vx = atLeast(viewRays, cap * 6);
+            viewOk = atLeast(viewOks, cap);
+            vt0 = vx + cap * 4, vt1 = vt0 + cap;
+            double *vy = vx + cap, *vz = vy + cap, *vw = vz + cap;
+            for (int i = 0; i < count; ++i) {
+                const Vec4& d = smp[slots[i]].dir;
+                vx[i] = d.x, vy[i] = d.y, vz[i] = d.z, vw[i] = d.w;
+            }
+            rowIntervals(vsetup, vcam.eye, count, vx, vy, vz, vw, vt0, vt1, viewOk);
+        }
+        // Rays that can meet the set; each starts where its pixel's cone chain ended.
+        size_t n = 0;
+        for (int i = 0; i < count; ++i) {
+            Sample& sm = smp[slots[i]];
+            sm.t = INFINITY;
+            sm.cut = CUT_NONE;
+            const Vec4& d = sm.dir;
+            double a, e;
+            if (known) {
+                if (!known->ok[slots[i]]) continue;
+                a = known->t0[slots[i]], e = known->t1[slots[i]];
+                clipBy[n] = CUT_NEAR, has2[n] = 0;
+            } else if (rowSpans) {
+                if (!viewOk[i]) continue;
+                a = vt0[i], e = vt1[i];
+                clipBy[n] = CUT_NEAR, has2[n] = 0;
+            } else {
+                KeptSpan spans[2];
+                const int spanCount = rayIntervals(vsetup, vcam.eye, d, spans);
+                if (!spanCount) continue;
+                a = spans[0].t0, e = spans[0].t1;
+                clipBy[n] = spans[0].code;
+                has2[n] = spanCount > 1;
+                if (spanCount > 1) second[n] = spans[1], got.anySecond = true;
+            }
+            dx[n] = float(d.x), dy[n] = float(d.y), dz[n] = float(d.z), dw[n] = float(d.w);
+            t0[n] = float(a), t1[n] = float(e);
+            if (coneOut) ts[n] = coneOut[blockOfSlot[slots[i]]];
+            slotOf[n] = slots[i];
+            ++n;
+        }
+        got.n = n;
+        got.starts = coneOut != nullptr;
+        if (n && groupCone && view.pm.skipEmpty) {
+            // A blur slot's samples share its eye: one cone around those of each 8x8 square
+            // (a square's pixels share their slots, render/lens.h), all chained at once.
+            constexpr int SQUARES = TILE_SQUARES * CONE_GROUPS;
+            Vec4 sum[SQUARES];
+            double lo[SQUARES], hi[SQUARES], widest[SQUARES];
+            int coneOf[SQUARES], cones = 0;
+            std::fill_n(coneOf, SQUARES, -1);
+            for (size_t i = 0; i < n; ++i) {
+                const int q = smp[slotOf[i]].square;
+                if (coneOf[q] < 0) {
+                    coneOf[q] = cones++;
+                    sum[q] = Vec4(0), lo[q] = INFINITY, hi[q] = 0, widest[q] = 0;
+                }
+                sum[q] += Vec4(dx[i], dy[i], dz[i], dw[i]);
+                lo[q] = std::min(lo[q], double(t0[i])), hi[q] = std::max(hi[q], double(t1[i]));
+            }
+            for (int q = 0; q < SQUARES; ++q)
+                if (coneOf[q] >= 0) sum[q] = glm::normalize(sum[q]);
+            for (size_t i = 0; i < n; ++i) {
+                const int q = smp[slotOf[i]].square;
+                widest[q] = std::max(widest[q], coneLean2(Vec4(dx[i], dy[i], dz[i], dw[i]), sum[q]));
+            }
+            alignas(64) float ax[SQUARES], ay[SQUARES], az[SQUARES], aw[SQUARES], sp[SQUARES], a0[SQUARES], a1[SQUARES],
+                out[SQUARES];
+            for (int q = 0; q < SQUARES; ++q) {
+                const int c = coneOf[q];
+                if (c < 0) continue;
+                ax[c] = float(sum[q].x), ay[c] = float(sum[q].y), az[c] = float(sum[q].z), aw[c] = float(sum[q].w);
+                sp[c] = coneSpread(widest[q] + 1e-6);  // the float directions' rounding
+                a0[c] = float(lo[q]), a1[c] = float(hi[q]);
+            }
+            iters += coneStart(view.pm, ConeBatch{size_t(cones), ax, ay, az, aw, sp, a0, a1, out});
+            for (size_t i = 0; i < n; ++i) ts[i] = out[coneOf[smp[slotOf[i]].square]];
+            got.starts = true;
+        }
+        return got;
+    }
+
+    /// One packet run of a view's gathered rays from its eye; returns f's applications.
+    static uint64_t marchRays(const View& view, const Gathered& got, const RayArrays& r) {
+        return marchPacket(
+            view.pm, RayBatch{got.n, r.dx, r.dy, r.dz, r.dw, r.t0, r.t1, got.starts ? r.ts : nullptr, r.th, r.cut});
+    }
+
+    /// After the march of a view's gathered rays: their second stretches (cut.remove), then the
+    /// hits into their samples. Returns the second stretches' applications of f.
+    static uint64_t keepHits(const View& view, const Gathered& got, const RayArrays& r, Sample* smp) {
+        uint64_t iters = 0;
+        if (got.anySecond)
+            iters += marchSecondSpans(view.pm, got.n, r.dx, r.dy, r.dz, r.dw, r.second, r.has2, r.th, r.cut, r.clipBy);
+        for (size_t i = 0; i < got.n; ++i)
+            if (std::isfinite(r.th[i]))
+                smp[r.slotOf[i]].t = r.th[i], smp[r.slotOf[i]].cut = r.cut[i] ? r.clipBy[i] : CUT_NONE;
+        return iters;
+    }
+
+    /// Close-ups: the hits whose pixel the float packets (or the grid) do not resolve, again in double.
+    void closeUps(const View& view, const int* slots, int count, Sample* smp, uint64_t& iters) const {
+        const Camera& vcam = *view.cam;
+        const MarchSetup& vsetup = *view.setup;
         const HitPrecision precision = hitPrecision(*view.scene, vcam, vsetup);
         for (int i = 0; i < count; ++i) {
             Sample& sm = smp[slots[i]];
@@ -406,8 +534,6 @@ struct Refiner {
             sm.t = h.hit ? h.t : INFINITY;
             sm.cut = h.hit ? h.cut : CUT_NONE;
         }
-        if (!shade) return iters;
-        return iters + shadeView(view, slots, count, smp, pass, secondary);
     }
 
     /// Shades the traced samples at `slots` with view's scene and camera axes (each hit at its

@@ -760,6 +760,99 @@ TEST_CASE("the packet marcher's lane refill: a ray's result does not depend on i
     }
 }
 
+TEST_CASE("the packet marcher's per-ray eyes: rays of several eyes in one call march as in their eye's own",
+          "[march][simd]") {
+    // A blurred frame's views march together, each ray from its own eye (RayBatch::ox): every
+    // ray's hit, cut flag and iterations must be those of a call from its eye alone, on every
+    // instruction set. The eyes differ in direction and in distance (the certificate's slack).
+    Scene s = fig5(40, 30);
+    s.march.zResolution = 500;
+    s.march.nearPlane = 2.6;  // some rays start inside the set: cuts at near
+    const Vec4 eyes[] = {{0, 0, 3, 0}, {0.4, -0.3, 2.7, 0.2}, {-0.5, 0.35, 3.6, -0.3}};
+    constexpr int EYES = 3;
+    std::vector<float> dx, dy, dz, dw, t0, t1, ts, ox, oy, oz, ow;
+    std::vector<int> eyeOf;
+    std::vector<PacketMarch> pms;
+    for (int e = 0; e < EYES; ++e) {
+        Scene v = s;
+        v.camera.position = eyes[e];
+        const Camera cam = makeCamera(v.camera, 40, 30);
+        const MarchSetup setup = makeMarchSetup(v);
+        pms.push_back(packetMarchOf(v, cam));
+        for (int y = 0; y < 30; ++y)
+            for (int x = 0; x < 40; ++x) {
+                const Vec4 d = cam.ray(x, y);
+                double a = 0, b = 0;
+                if (!rayInterval(setup, cam.eye, d, a, b)) continue;
+                dx.push_back(float(d.x)), dy.push_back(float(d.y)), dz.push_back(float(d.z)), dw.push_back(float(d.w));
+                t0.push_back(float(a)), t1.push_back(float(b));
+                const size_t i = ts.size();
+                ts.push_back(i % 3 ? t0.back() : t0.back() + 0.04f * float(i % 5) * (t1.back() - t0.back()));
+                ox.push_back(pms[e].origin[0]), oy.push_back(pms[e].origin[1]), oz.push_back(pms[e].origin[2]);
+                ow.push_back(pms[e].origin[3]);
+                eyeOf.push_back(e);
+            }
+    }
+    // The eyes' rays shuffled together (deterministically), so packets hold lanes of every eye.
+    const size_t n = dx.size();
+    REQUIRE(n > 1500);
+    std::vector<size_t> order(n);
+    for (size_t i = 0; i < n; ++i) order[i] = (i * 7919) % n;  // 7919 is prime, n is not a multiple
+    REQUIRE(n % 7919 != 0);
+    auto shuffled = [&](const std::vector<float>& v) {
+        std::vector<float> o(n);
+        for (size_t i = 0; i < n; ++i) o[i] = v[order[i]];
+        return o;
+    };
+    const auto sx = shuffled(dx), sy = shuffled(dy), sz = shuffled(dz), sw = shuffled(dw), s0 = shuffled(t0),
+               s1 = shuffled(t1), sts = shuffled(ts), sox = shuffled(ox), soy = shuffled(oy), soz = shuffled(oz),
+               sow = shuffled(ow);
+    std::vector<int64_t> targets = simdTargets();
+    for (Method m : {Method::Fixed, Method::PostStep, Method::Hybrid})
+        for (int64_t target : targets) {
+            forceSimdTarget(target);
+            std::vector<float> alone(n), all(n);
+            std::vector<uint8_t> cutAlone(n), cutAll(n);
+            uint64_t itAlone = 0;
+            for (int e = 0; e < EYES; ++e) {
+                PacketMarch pm = pms[size_t(e)];
+                pm.postSteps = m == Method::Fixed ? 0 : 10, pm.skipEmpty = m == Method::Hybrid;
+                // This eye's rays (in the shuffled order), one call from its origin.
+                std::vector<float> ex, ey, ez, ew, e0, e1, ets, th;
+                std::vector<uint8_t> ec;
+                std::vector<size_t> at;
+                for (size_t i = 0; i < n; ++i) {
+                    if (eyeOf[order[i]] != e) continue;
+                    ex.push_back(sx[i]), ey.push_back(sy[i]), ez.push_back(sz[i]), ew.push_back(sw[i]);
+                    e0.push_back(s0[i]), e1.push_back(s1[i]), ets.push_back(sts[i]), at.push_back(i);
+                }
+                th.resize(at.size()), ec.resize(at.size());
+                itAlone += marchPacket(pm, RayBatch{at.size(), ex.data(), ey.data(), ez.data(), ew.data(), e0.data(),
+                                                    e1.data(), ets.data(), th.data(), ec.data()});
+                for (size_t k = 0; k < at.size(); ++k) alone[at[k]] = th[k], cutAlone[at[k]] = ec[k];
+            }
+            PacketMarch pm = pms[1];  // its origin is not used: every ray has its own
+            pm.postSteps = m == Method::Fixed ? 0 : 10, pm.skipEmpty = m == Method::Hybrid;
+            const uint64_t itAll = marchPacket(
+                pm, RayBatch{n, sx.data(), sy.data(), sz.data(), sw.data(), s0.data(), s1.data(), sts.data(),
+                             all.data(), cutAll.data(), sox.data(), soy.data(), soz.data(), sow.data()});
+            int differ = 0, hits = 0, cuts = 0;
+            for (size_t i = 0; i < n; ++i) {
+                if (!(alone[i] == all[i]) && !(std::isinf(alone[i]) && std::isinf(all[i]))) ++differ;
+                if (cutAlone[i] != cutAll[i]) ++differ;
+                hits += std::isfinite(all[i]);
+                cuts += cutAll[i];
+            }
+            INFO(toString(m) << " on " << simdTargetName(target) << ": " << hits << " hits, " << cuts << " cuts, "
+                             << differ << " differ; iterations " << itAll << " against " << itAlone);
+            CHECK(hits > 300);
+            CHECK(cuts > 10);
+            CHECK(differ == 0);
+            CHECK(itAll == itAlone);
+        }
+    forceSimdTarget(0);
+}
+
 TEST_CASE("cone chains: a cone's end does not depend on the other cones in the call", "[march][simd]") {
     // Cones of 4x4 pixel blocks over the whole image, chained all at once and one at a time.
     Scene s = fig5(64, 48);
