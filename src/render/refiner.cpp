@@ -759,6 +759,21 @@ struct Refiner {
     }
 };
 
+/// The refinement tiles, those with the most marked pixels first (ties row by row): a few tiles
+/// hold most of a frame's marks, and one of them taken last left the other threads waiting.
+std::vector<int> costliestFirst(const Camera& cam, const ByteBuffer& refine) {
+    const int columns = (cam.width + REFINE_TILE - 1) / REFINE_TILE, rows = (cam.height + REFINE_TILE - 1) / REFINE_TILE;
+    std::vector<int> marked(size_t(columns) * rows, 0), order(marked.size());
+    for (int y = 0; y < cam.height; ++y) {
+        const uint8_t* row = refine.data() + size_t(y) * cam.width;
+        int* counts = marked.data() + size_t(y / REFINE_TILE) * columns;
+        for (int x = 0; x < cam.width; ++x) counts[x / REFINE_TILE] += row[x] != 0;
+    }
+    for (size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return marked[a] > marked[b]; });
+    return order;
+}
+
 }  // namespace
 
 RefineCounts refinePixels(const Scene& scene, const Camera& cam, const ShadingContext& ctx, Image& img,
@@ -769,7 +784,7 @@ RefineCounts refinePixels(const Scene& scene, const Camera& cam, const ShadingCo
     refiner.meanVariance = spread;
     std::atomic<uint64_t> shadeIters{0}, traced{0}, secondary{0};
     std::mutex movedLock;
-    forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
+    forTilesInOrder(cam.width, cam.height, opt.threads, opt.cancel, costliestFirst(cam, refine), [&](int x0, int y0, int x1, int y1) {
         uint64_t n = 0, sec = 0;
         std::vector<MovedPixel> local;  // allocates only where a pixel moved
         shadeIters += refiner.tile(x0, y0, x1, y1, n, sec, moved ? &local : nullptr, movedContrast);

@@ -7,7 +7,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <type_traits>
+#include <vector>
 
+#include "core/check.h"
 #include "core/error.h"
 #include "core/tsan.h"
 
@@ -40,11 +42,16 @@ struct TileBody {
     const std::atomic<bool>* cancel;
     const char* fork;
     const char* join;
+    // Given an order, each call takes the next tile of it (a queue the threads share), not tile i.
+    const int* order;
+    std::atomic<int>* next;
 
     int width, height, side, columns;  // the image and its grid of side x side tiles
 
-    TileBody(Fn* f, const std::atomic<bool>* c, const char* fk, const char* jn, int w, int h, int s)
-        : fn(f), cancel(c), fork(fk), join(jn), width(w), height(h), side(s), columns((w + s - 1) / s) {
+    TileBody(Fn* f, const std::atomic<bool>* c, const char* fk, const char* jn, const int* o, std::atomic<int>* nx,
+             int w, int h, int s)
+        : fn(f), cancel(c), fork(fk), join(jn), order(o), next(nx), width(w), height(h), side(s),
+          columns((w + s - 1) / s) {
         tsanRelease(this);
     }
     TileBody(const TileBody& o)
@@ -52,6 +59,8 @@ struct TileBody {
           cancel(o.cancel),
           fork(o.fork),
           join(o.join),
+          order(o.order),
+          next(o.next),
           width(o.width),
           height(o.height),
           side(o.side),
@@ -60,18 +69,42 @@ struct TileBody {
     }
     TileBody& operator=(const TileBody&) = delete;
 
-    /// Tiles r.begin() .. r.end() - 1 of the grid, row by row.
+    /// Tiles r.begin() .. r.end() - 1 of the grid, row by row (or as many of the order's next).
     void operator()(const tbb::blocked_range<int>& r) const {
         tsanAcquire(this);
         tsanAcquire(fork);
-        for (int i = r.begin(); i != r.end(); ++i) {
+        for (int k = r.begin(); k != r.end(); ++k) {
             if (cancel && cancel->load(std::memory_order_relaxed)) break;
+            const int i = order ? order[next->fetch_add(1, std::memory_order_relaxed)] : k;
             const int x0 = (i % columns) * side, y0 = (i / columns) * side;
             (*fn)(x0, y0, std::min(x0 + side, width), std::min(y0 + side, height));
         }
         tsanRelease(join);
     }
 };
+
+/// forTiles and forTilesInOrder: the grid's tiles, in the order given or row by row (order null).
+template <class Fn>
+void runTiles(int width, int height, int threads, const std::atomic<bool>* cancel, Fn& fn, int side, const int* order) {
+    // More threads than TBB's workers (the cores) cannot run anyway; asking only earns a warning.
+    int cores = tbb::this_task_arena::max_concurrency();
+    int n = threads > 0 ? std::min(threads, cores) : cores;
+    // An arena a pass, on purpose: its end lets the workers go to sleep, where a kept arena
+    // (or the implicit one) keeps them spinning between passes (docs/performance.md, round five).
+    tbb::task_arena arena(n);
+    char fork = 0, join = 0;  // addresses only (ThreadSanitizer's fork and join)
+    tsanRelease(&fork);
+    std::atomic<int> next{0};
+    using Body = TileBody<Fn>;
+    const Body body(&fn, cancel, &fork, &join, order, &next, width, height, side);
+    const int tiles = body.columns * ((height + side - 1) / side);
+    arena.execute([&] {
+        // simple_partitioner with grain 1: one tile a task.
+        tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), body, tbb::simple_partitioner());
+    });
+    tsanAcquire(&join);
+    if (cancel && cancel->load()) throw Interrupted();
+}
 
 }  // namespace detail
 
@@ -82,23 +115,18 @@ struct TileBody {
 /// side 32: less than half the rays a depth-pass call was sized for.)
 template <class Fn>
 void forTiles(int width, int height, int threads, const std::atomic<bool>* cancel, Fn&& fn, int side = TILE) {
-    // More threads than TBB's workers (the cores) cannot run anyway; asking only earns a warning.
-    int cores = tbb::this_task_arena::max_concurrency();
-    int n = threads > 0 ? std::min(threads, cores) : cores;
-    // An arena a pass, on purpose: its end lets the workers go to sleep, where a kept arena
-    // (or the implicit one) keeps them spinning between passes (docs/performance.md, round five).
-    tbb::task_arena arena(n);
-    char fork = 0, join = 0;  // addresses only (ThreadSanitizer's fork and join)
-    detail::tsanRelease(&fork);
-    using Body = detail::TileBody<std::remove_reference_t<Fn>>;
-    const Body body(&fn, cancel, &fork, &join, width, height, side);
-    const int tiles = body.columns * ((height + side - 1) / side);
-    arena.execute([&] {
-        // simple_partitioner with grain 1: one tile a task.
-        tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), body, tbb::simple_partitioner());
-    });
-    detail::tsanAcquire(&join);
-    if (cancel && cancel->load()) throw Interrupted();
+    detail::runTiles(width, height, threads, cancel, fn, side, nullptr);
+}
+
+/// forTiles with the tiles taken in `order` (every tile index of the grid, row by row, once):
+/// the threads take its tiles one after another, so that, the costliest first, the pass does not
+/// end on one thread's costly last tile while the others wait. For passes whose tiles are
+/// independent of each other (the bits are the same in any order).
+template <class Fn>
+void forTilesInOrder(int width, int height, int threads, const std::atomic<bool>* cancel, const std::vector<int>& order,
+                     Fn&& fn, int side) {
+    J4D_CHECK(order.size() == size_t((width + side - 1) / side) * size_t((height + side - 1) / side));
+    detail::runTiles(width, height, threads, cancel, fn, side, order.data());
 }
 
 /// Runs fn on at most `threads` threads (0 = all cores), as forTiles counts them: the parallel

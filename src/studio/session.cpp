@@ -12,11 +12,13 @@
 #include "core/error.h"
 #include "core/frame_limits.h"
 #include "core/input_file.h"
+#include "core/parallel.h"
 #include "io/audio_decode.h"
 #include "io/image_io.h"
 #include "io/image_memory.h"
 #include "io/video.h"
 #include "render/renderer.h"
+#include "render/tiles.h"
 #include "scene/params.h"
 #include "studio/security.h"
 #include "studio/source_patch.h"
@@ -70,23 +72,29 @@ const char* kindName(ParamKind k) {
 }
 
 /// The image's bytes for the page. A PNG is stored, unfiltered: on loopback the bytes cost less
-/// than deflating them. The raw pixels are the PNG's bytes (the same dithered sRGB) with alpha.
-void encodeView(const Image& img, Session::Encoding encoding, ViewImage& v) {
+/// than deflating them. The raw pixels are the PNG's bytes (the same dithered sRGB) with alpha,
+/// their rows encoded on the render's threads (each row's bytes are its own arithmetic).
+void encodeView(const Image& img, Session::Encoding encoding, ViewImage& v, int threads) {
     if (encoding == Session::Encoding::Png) {
         v.png = encodePng(img, PngCompression::zlib(0));
         return;
     }
-    // The RGB bytes straight into the answer's buffer, spread to RGBA in place from the last
-    // pixel back (pixel i moves from 3i to 4i, never over a pixel still to move).
-    const size_t n = size_t(img.width) * size_t(img.height);
-    v.rgba.reserve(n * 4);
-    toSrgb8(img, v.rgba);
-    v.rgba.resize(n * 4);
-    unsigned char* p = v.rgba.data();
-    for (size_t i = n; i-- > 0;) {
-        const unsigned char r = p[i * 3], g = p[i * 3 + 1], b = p[i * 3 + 2];
-        p[i * 4] = r, p[i * 4 + 1] = g, p[i * 4 + 2] = b, p[i * 4 + 3] = 255;
-    }
+    const size_t w = size_t(img.width);
+    v.rgba.resize(w * size_t(img.height) * 4);
+    onThreads(threads, [&] {
+        parallelRanges(0, size_t(img.height), 8, [&](size_t y0, size_t y1) {
+            for (size_t y = y0; y < y1; ++y) {
+                // The row's RGB bytes into its RGBA bytes, spread to RGBA in place from the last
+                // pixel back (pixel i moves from 3i to 4i, never over a pixel still to move).
+                unsigned char* p = v.rgba.data() + y * w * 4;
+                toSrgb8Row(img, int(y), p);
+                for (size_t i = w; i-- > 0;) {
+                    const unsigned char r = p[i * 3], g = p[i * 3 + 1], b = p[i * 3 + 2];
+                    p[i * 4] = r, p[i * 4 + 1] = g, p[i * 4 + 2] = b, p[i * 4 + 3] = 255;
+                }
+            }
+        });
+    });
 }
 
 }  // namespace
@@ -377,7 +385,7 @@ ViewImage Session::renderView(const std::string& client, uint64_t gen, const Sce
             auto handed = Clock::now();
             ViewImage f;
             f.renderMs = msSince(t);
-            encodeView(centre, encoding, f);
+            encodeView(centre, encoding, f, m_threads);
             f.encodeMs = msSince(handed);
             f.width = centre.width;
             f.height = centre.height;
@@ -391,16 +399,16 @@ ViewImage Session::renderView(const std::string& client, uint64_t gen, const Sce
             }
             stepMs = msSince(handed);
         };
-    Image img;
+    Image& img = m_view;
     try {
-        img = render(s, opt, &st);
+        renderInto(img, s, opt, &st);
     } catch (const Interrupted&) {
         v.stale = true;
         return v;
     }
     v.renderMs = msSince(t) - stepMs;
     t = Clock::now();
-    encodeView(img, encoding, v);
+    encodeView(img, encoding, v, m_threads);
     v.encodeMs = msSince(t);
     v.width = img.width;
     v.height = img.height;

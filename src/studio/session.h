@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/audio.h"
+#include "core/image.h"
 #include "render/camera.h"
 #include "scene/scene.h"
 #include "studio/edit_timeline.h"
@@ -173,6 +174,9 @@ class Session {
     std::string m_clipFile;
 
     std::mutex m_renderMutex;  // one render at a time: both cores go to the newest view
+    // The view's image, rendered into afresh by every request (under m_renderMutex): a new image
+    // a request mapped its huge pages afresh, and the kernel zeroed them, every time.
+    Image m_view;
     std::mutex m_genMutex;
     struct Client {
         uint64_t latest = 0;  // the newest counter this client sent

@@ -235,6 +235,11 @@ TEST_CASE("the session renders timeline frames exactly and answers stale request
     ViewImage draft = session.renderView(5, session.frameScene(4), true);  // same generation: allowed
     REQUIRE_FALSE(draft.stale);
     CHECK(draft.width == previewScene(tl.frameScene(4)).image.width);
+    // The session renders every view into one kept image: the full view again, after the
+    // smaller draft, has the full view's bits.
+    ViewImage again = session.renderView(5, session.frameScene(4), false);
+    REQUIRE_FALSE(again.stale);
+    CHECK(again.png == full.png);
     CHECK_THROWS_AS(session.renderView(4, session.frameScene(4), false), InputError);  // older than the latest
 
     session.setKeys(3, {{"camera.rotate.xw", "10"}}, Interp::Linear);
