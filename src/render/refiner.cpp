@@ -767,7 +767,12 @@ std::vector<int> costliestFirst(const Camera& cam, const ByteBuffer& refine) {
     for (int y = 0; y < cam.height; ++y) {
         const uint8_t* row = refine.data() + size_t(y) * cam.width;
         int* counts = marked.data() + size_t(y / REFINE_TILE) * columns;
-        for (int x = 0; x < cam.width; ++x) counts[x / REFINE_TILE] += row[x] != 0;
+        for (int c = 0; c < columns; ++c) {
+            const int x0 = c * REFINE_TILE, x1 = std::min(x0 + REFINE_TILE, cam.width);
+            int n = 0;
+            for (int x = x0; x < x1; ++x) n += row[x] != 0;  // a tile's row: a loop the compiler vectorises
+            counts[c] += n;
+        }
     }
     for (size_t i = 0; i < order.size(); ++i) order[i] = int(i);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return marked[a] > marked[b]; });
