@@ -86,23 +86,24 @@ double surfaceJump(const Camera& cam, double t, double pixels) {
     return BLUR_DEPTH_FOOTPRINTS * t * 2.0 * cam.tanHalfFov / cam.height * std::max(1.0, pixels);
 }
 
-/// Whether the centre image at (x, y) + each of the n offsets is on pixel (x, y)'s surface (its
+/// Whether the centre image at (x, y) + each of the N offsets is on pixel (x, y)'s surface (its
 /// depth within `jump`; misses fail) and within `contrast` of it in every gamma-2 channel, read at
 /// the nearest pixel. With `mean`, adds weights[k] times the colour at offset k to it: the
 /// nearest pixel's, or with `bilinear` the 4 pixels' around the offset where all are on the
 /// surface; and into mean[3 ..) the first `passes` shading passes alike (shadePassesOf).
-bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* offsets, int n, double jump,
+/// N is the caller's count (evenPath's 4, evenDisc's 8): the colour test's lanes are the offsets'.
+template <int N>
+bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* offsets, double jump,
             double contrast, const double* weights = nullptr, float* mean = nullptr, bool bilinear = false,
             int passes = 0) {
-    constexpr int MAX_OFFSETS = 8;  // evenDisc's ring
-    if (n > MAX_OFFSETS) throw std::logic_error("evenAt: more offsets than it holds");
+    constexpr int n = N;
     const int w = centre.width, h = centre.height;
     const float* depth = centre.depth.data();
     const double t = depth[centre.index(x, y)];
     const float* own = centre.pixel(x, y);
     auto near = [&](size_t i) { return std::abs(depth[i] - t) <= jump; };      // NaN-safe
     const float ownEnc[3] = {gamma2(own[0]), gamma2(own[1]), gamma2(own[2])};  // once, not once an offset
-    int us[MAX_OFFSETS], vs[MAX_OFFSETS];  // the offsets' nearest pixels, for the mean's fallback
+    int us[N], vs[N];  // the offsets' nearest pixels, for the mean's fallback
     // The test's conditions for all offsets at once (one branch for the bounds, one for the rest):
     // a conjunction of comparisons without side effects gives the same answer in any order.
     bool inside = true;
@@ -113,8 +114,7 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
     }
     if (!inside) return false;
     bool even = true;
-    float enc[3][MAX_OFFSETS];  // channel-major: the square roots in whole vectors (past n: its own)
-    for (int ch = 0; ch < 3; ++ch) std::fill_n(enc[ch] + n, MAX_OFFSETS - n, own[ch]);
+    float enc[3][N];  // channel-major: the square roots in whole vectors
     for (int k = 0; k < n; ++k) {
         const size_t i = centre.index(us[k], vs[k]);
         even &= near(i);
@@ -122,7 +122,7 @@ bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* 
         for (int ch = 0; ch < 3; ++ch) enc[ch][k] = c[ch];
     }
     for (int ch = 0; ch < 3; ++ch)
-        for (int k = 0; k < MAX_OFFSETS; ++k) even &= !(std::abs(gamma2(enc[ch][k]) - ownEnc[ch]) > float(contrast));
+        for (int k = 0; k < N; ++k) even &= !(std::abs(gamma2(enc[ch][k]) - ownEnc[ch]) > float(contrast));
     if (!even) return false;
     // The mean only once all are even: a pixel that fails reads no more than its test.
     if (!mean) return true;
@@ -196,7 +196,7 @@ Path evenPath(const Image& centre, const Image& d0, const Image& d1, const Camer
     const float* own = centre.pixel(x, y);
     for (int ch = 0; ch < 3; ++ch) mean[ch] = 0.25f * own[ch];
     for (int ch = 0; ch < passes; ++ch) mean[3 + ch] = 0.25f * shadePassesOf(centre, i)[ch];
-    return evenAt(centre, x, y, path, 4, jump, BLUR_PATH_CONTRAST, weights, mean, false, passes) ? Path::Even
+    return evenAt<4>(centre, x, y, path, jump, BLUR_PATH_CONTRAST, weights, mean, false, passes) ? Path::Even
                                                                                                   : Path::Uneven;
 }
 
@@ -218,7 +218,7 @@ bool evenDisc(const Image& centre, const Camera& cam, int x, int y, double coc, 
     const float* own = centre.pixel(x, y);
     for (int ch = 0; ch < 3; ++ch) mean[ch] = float(1.0 / 9) * own[ch];
     for (int ch = 0; ch < passes; ++ch) mean[3 + ch] = float(1.0 / 9) * shadePassesOf(centre, centre.index(x, y))[ch];
-    return evenAt(centre, x, y, ring, 8, surfaceJump(cam, centre.depth[centre.index(x, y)], coc), BLUR_DISC_CONTRAST,
+    return evenAt<8>(centre, x, y, ring, surfaceJump(cam, centre.depth[centre.index(x, y)], coc), BLUR_DISC_CONTRAST,
                   weights, mean, true, passes);
 }
 

@@ -45,26 +45,45 @@ double shutterOpen(const CameraParams& c);
 /// lens points when `lens`, else the centre.
 std::vector<BlurSlot> blurSlots(const CameraParams& c, bool motion, bool lens);
 
+/// The slots of pixel (x, y)'s samples: its two hashes once, then slot(s, S) for each sample
+/// (the refiner asks for a pixel's samples one after another).
+struct PixelBlurSlots {
+    uint32_t h = 0, off = 0;
+    PixelBlurSlots() = default;
+    PixelBlurSlots(int x, int y)
+        : h(hashMix(uint32_t(x) * 0x2c1b3c6du ^ uint32_t(y) * 0x297a2d39u ^ 0x9e3779b9u)),
+          // The offset into the strata is the 64x64 block's (slot() below).
+          off(hashMix(uint32_t(x / 64) * 0x9e3779b1u ^ uint32_t(y / 64) * 0x85ebca77u ^ 0x27d4eb2fu) %
+              uint32_t(BLUR_SLOTS)) {}
+
+    /// The slot of sample s (0 .. S).
+    int slot(int s, int S) const {
+        // S a power of two (the usual 4, 16, 64): the same quotients and remainders by shifts
+        // and masks, where the divisions by S were most of a sample's bookkeeping.
+        const bool pow2 = (S & (S - 1)) == 0;
+        // The stratum j of [0, S): with S a multiple of 4, sample s's quarter is (s + h) mod 4 (the
+        // first stage's four samples cover the four quarters) and its place in it rotates by h too.
+        int j;
+        if (S % 4 == 0) {
+            const uint32_t q = uint32_t(S / 4);
+            // Quarters in the order 0 2 1 3: the first two samples lie in opposite halves.
+            constexpr uint32_t ORDER[4] = {0, 2, 1, 3};
+            const uint32_t r = uint32_t(s / 4) + (h >> 8);
+            j = int((ORDER[s % 4] + h) % 4u) * int(q) + int(pow2 ? r & (q - 1) : r % q);
+        } else {
+            j = int((uint32_t(s) + h) % uint32_t(S));
+        }
+        // Stratum j holds slots [j K / S, (j + 1) K / S); the offset in it is the 64x64 block's, so
+        // that a block's pixels share S slots (the renderer's packets of one slot fill up: a
+        // different offset per 8x8 square left them 8 rays at 720p) while other blocks take the others.
+        const uint64_t a = uint64_t(j) * BLUR_SLOTS + off;
+        return int(pow2 ? a >> __builtin_ctz(unsigned(S)) : a / uint64_t(S)) % BLUR_SLOTS;
+    }
+};
+
 /// The slot of sample s (0 .. S) of pixel (x, y).
 inline int blurSlot(int x, int y, int s, int S) {
-    const uint32_t h = hashMix(uint32_t(x) * 0x2c1b3c6du ^ uint32_t(y) * 0x297a2d39u ^ 0x9e3779b9u);
-    // The stratum j of [0, S): with S a multiple of 4, sample s's quarter is (s + h) mod 4 (the
-    // first stage's four samples cover the four quarters) and its place in it rotates by h too.
-    int j;
-    if (S % 4 == 0) {
-        const int q = S / 4;
-        // Quarters in the order 0 2 1 3: the first two samples lie in opposite halves.
-        constexpr uint32_t ORDER[4] = {0, 2, 1, 3};
-        j = int((ORDER[s % 4] + h) % 4u) * q + int((uint32_t(s / 4) + (h >> 8)) % uint32_t(q));
-    } else {
-        j = int((uint32_t(s) + h) % uint32_t(S));
-    }
-    // Stratum j holds slots [j K / S, (j + 1) K / S); the offset in it is the 64x64 block's, so
-    // that a block's pixels share S slots (the renderer's packets of one slot fill up: a
-    // different offset per 8x8 square left them 8 rays at 720p) while other blocks take the others.
-    const uint32_t sq = hashMix(uint32_t(x / 64) * 0x9e3779b1u ^ uint32_t(y / 64) * 0x85ebca77u ^ 0x27d4eb2fu);
-    const uint32_t off = sq % uint32_t(BLUR_SLOTS);
-    return int((uint64_t(j) * BLUR_SLOTS + off) / uint64_t(S)) % BLUR_SLOTS;
+    return PixelBlurSlots(x, y).slot(s, S);
 }
 
 /// A point of the unit square onto the unit disc (Shirley's concentric map) or, with blades >= 3,

@@ -676,12 +676,18 @@ struct Refiner {
         thread_local std::vector<double> pendingRows;
         double *nx = atLeast(pendingRows, size_t(cap) * 4), *ny = nx + cap, *nz = ny + cap, *nw = nz + cap;
         int pendingSlot[MAXRAYS], pending = 0;
+        // A blurred batch pixel's slot hashes and cone square, once for all its samples.
+        struct BlurPixel {
+            PixelBlurSlots slots;
+            uint16_t square = 0;
+        };
+        thread_local std::vector<BlurPixel> blurPixels;
+        BlurPixel* blurPixel = atLeast(blurPixels, size_t(perBatch));
         auto blurDir = [&](int b, int s) {
-            const int slot = b * S + s, k = blurSlot(bx[b], by[b], s, S);
+            const int slot = b * S + s, k = blurPixel[b].slots.slot(s, S);
             const SampleOffset& o = offsets[slot];
             smp[slot].view = uint8_t(1 + k);
-            smp[slot].square =
-                uint16_t((b / perGroup) * TILE_SQUARES + ((by[b] - y0) / 8) * (REFINE_TILE / 8) + (bx[b] - x0) / 8);
+            smp[slot].square = blurPixel[b].square;
             const Vec4 v = blurRayToWorld(*blur->views[size_t(k)], bx[b] + o.dx, by[b] + o.dy);
             nx[pending] = v.x, ny[pending] = v.y, nz[pending] = v.z, nw[pending] = v.w;
             pendingSlot[pending++] = slot;
@@ -715,6 +721,10 @@ struct Refiner {
                 // One whose depth steps off its surface (BLUR_STEPPED): one in each quarter first.
                 if (blurPx[b] && mark == Refine::Detail && !blur->lens && (blurred[i] & BLUR_STEPPED)) k0 = first;
                 whole[b] = k0 == S || uneven;
+                if (blurPx[b])
+                    blurPixel[b] = {PixelBlurSlots(bx[b], by[b]),
+                                    uint16_t((b / perGroup) * TILE_SQUARES + ((by[b] - y0) / 8) * (REFINE_TILE / 8) +
+                                             (bx[b] - x0) / 8)};
                 // A blurred pixel's positions for its first stage only (its cone needs no others).
                 pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S, blurPx[b] ? k0 : S);
                 const int at = b * S;
@@ -804,7 +814,7 @@ struct Refiner {
                         !disagree(smp + b * S, taken[b], &img.rgba[i * 4], img.depth[i], !blurPx[b]))
                         continue;
                     const int all = blurPx[b] && detail && !blur->lens ? motionDetail(S) : S;
-                    if (blurPx[b]) pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S, all);
+                    if (blurPx[b]) pixelSamples(bx[b], by[b], S, scene.image.filter, offsets + b * S, all, taken[b]);
                     for (int s = taken[b]; s < all; ++s) {
                         if (blurPx[b]) blurDir(b, s);
                         slots[count++] = b * S + s;

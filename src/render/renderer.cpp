@@ -352,24 +352,34 @@ void renderInto(Image& out, const Scene& given, const RenderOptions& opt, Render
             thread_local FloatBuffer gathered;  // written, and read, only at the gathered pixels
             markBlur(blur, cam, img, blur.motion ? &d0 : nullptr, c0, blur.motion ? &d1 : nullptr, c1, refine,
                      blurMarks, gathered, opt.threads, opt.cancel, grain ? &circles : nullptr);
-            uint64_t count = 0;
-            gatheredKept.assign(blurMarks.size(), 0);
+            std::atomic<uint64_t> count{0};
+            gatheredKept.resize(blurMarks.size());  // every pixel written below
             const size_t gatheredPassCount = size_t(gatheredPasses(img)), stride = 3 + gatheredPassCount;
-            for (size_t i = 0; i < blurMarks.size(); ++i) {
-                if (!adaptive) blurMarks[i] = uint8_t(Refine::Edge);
-                // A pixel moving over an even stretch of the centre image: that stretch's mean,
-                // its shading passes too (so that they still add up to its colour).
-                if (blurMarks[i] == BLUR_GATHERED) {
-                    gatheredKept[i] = 1;
-                    std::copy_n(&gathered[i * stride], 3, &img.rgba[i * 4]);
-                    std::copy_n(&gathered[i * stride + 3], gatheredPassCount, shadePassesOf(img, i));
-                    blurMarks[i] = uint8_t(Refine::None);
-                }
-                // An edge of the frame's own (the antialiasing's) is no guard band's.
-                if (refine[i] == uint8_t(Refine::Edge)) blurMarks[i] = blurLevel(blurMarks[i]);
-                refine[i] = std::max(refine[i], blurLevel(blurMarks[i]));
-                count += refine[i] != uint8_t(Refine::None);
-            }
+            // Per pixel, so on the render's threads (the same bits in any split); the tiles see
+            // the thread_local buffers through these references, not by their names.
+            std::vector<uint8_t>& marks = blurMarks;
+            ByteBuffer& gatheredAt = gatheredKept;
+            const FloatBuffer& means = gathered;
+            forTiles(cam.width, cam.height, opt.threads, opt.cancel, [&](int x0, int y0, int x1, int y1) {
+                uint64_t local = 0;
+                for (int y = y0; y < y1; ++y)
+                    for (size_t i = img.index(x0, y), end = img.index(x1 - 1, y) + 1; i < end; ++i) {
+                        if (!adaptive) marks[i] = uint8_t(Refine::Edge);
+                        // A pixel moving over an even stretch of the centre image: that stretch's mean,
+                        // its shading passes too (so that they still add up to its colour).
+                        gatheredAt[i] = marks[i] == BLUR_GATHERED;
+                        if (gatheredAt[i]) {
+                            std::copy_n(&means[i * stride], 3, &img.rgba[i * 4]);
+                            std::copy_n(&means[i * stride + 3], gatheredPassCount, shadePassesOf(img, i));
+                            marks[i] = uint8_t(Refine::None);
+                        }
+                        // An edge of the frame's own (the antialiasing's) is no guard band's.
+                        if (refine[i] == uint8_t(Refine::Edge)) marks[i] = blurLevel(marks[i]);
+                        refine[i] = std::max(refine[i], blurLevel(marks[i]));
+                        local += refine[i] != uint8_t(Refine::None);
+                    }
+                count += local;
+            }, SHADE_TILE);
             refinedCount = count;
         }
         if (grain) spread.resize(img.depth.size());  // written where a pixel takes lens samples

@@ -196,8 +196,9 @@ int firstStage(int n) {
     return n > 4 && evenSquare(n, side) ? 4 : n;
 }
 
-void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int count) {
+void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int count, int from) {
     if (count < 0 || count > n) count = n;
+    from = std::clamp(from, 0, count);
     const uint32_t pattern = pixelHash(x, y);
     int side;
     const bool quadrants = evenSquare(n, side);
@@ -220,11 +221,11 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int cou
         for (int c = 0; c < m && k < n; ++c, ++k) colOf[k] = cmj.column[c], rowOf[k] = cmj.row[r];
     // The slot of sample s (in cell k): the pattern has one sample in each of its side x side
     // cells, so each quadrant holds n / 4: the j-th sample of quadrant q goes to 4j + q. Only
-    // the slots below count get their jittered position, found in sample order until all are.
+    // the slots in [from, count) get their jittered position, found in sample order until all are.
     int filled[4] = {0, 0, 0, 0};
     int keptSlot[MAX], kept = 0;
     uint32_t keptCell[MAX], keptCol[MAX], keptRow[MAX];
-    for (int s = 0; s < last && kept < count; ++s) {
+    for (int s = 0; s < last && kept < count - from; ++s) {
         const uint32_t k = cells[s];
         int slot = s;
         if (quadrants) {
@@ -234,7 +235,7 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int cou
             const int q = (colOf[k] >= uint32_t(m / 2)) + 2 * (k >= uint32_t(n / 2));
             slot = 4 * filled[q]++ + q;
         }
-        if (slot >= count) continue;
+        if (slot >= count || slot < from) continue;
         keptSlot[kept] = slot, keptCell[kept] = k, keptCol[kept] = colOf[k], keptRow[kept] = rowOf[k];
         ++kept;
     }
@@ -253,12 +254,12 @@ void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int cou
         // Keep the tails finite: at most 3.7 sigma from the centre.
         constexpr double EDGE = 1e-4;
         uv[i] = std::clamp(u[i], EDGE, 1 - EDGE);
-        uv[count + i] = std::clamp(v[i], EDGE, 1 - EDGE);
+        uv[kept + i] = std::clamp(v[i], EDGE, 1 - EDGE);
     }
-    centralQuantiles(uv, at, 2 * count);
-    for (int i = 0; i < 2 * count; ++i)
+    centralQuantiles(uv, at, 2 * kept);
+    for (int i = 0; i < 2 * kept; ++i)
         if (uv[i] < QUANTILE_TAIL || uv[i] > 1 - QUANTILE_TAIL) at[i] = GAUSSIAN_SIGMA * tailQuantile(uv[i]);
-    for (int s = 0; s < count; ++s) out[keptSlot[s]] = {at[s], at[count + s]};
+    for (int s = 0; s < kept; ++s) out[keptSlot[s]] = {at[s], at[kept + s]};
 }
 
 Refine needsRefinement(const Image& img, const Camera& cam, int x, int y) {

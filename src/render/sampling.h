@@ -41,8 +41,9 @@ struct SampleOffset {
 /// the square of an even number (4, 16, 36, 64 ...) every run of four consecutive samples holds
 /// one sample of each quadrant of the pattern, so the first stage (firstStage(n) samples) is
 /// itself stratified 2x2. With count in [0, n), only out[0 .. count) (the same values: a
-/// blurred pixel's first stage, most of which stop there).
-void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int count = -1);
+/// blurred pixel's first stage, most of which stop there). With from > 0, only out[from .. count)
+/// (a blurred pixel's second stage, whose first stage's positions are already there).
+void pixelSamples(int x, int y, int n, Filter filter, SampleOffset* out, int count = -1, int from = 0);
 
 /// How many samples a refined pixel takes before deciding whether it needs all n: 4 when n
 /// is the square of an even number above 4, else n (one stage).

@@ -383,6 +383,22 @@ TEST_CASE("lens: the slots' pattern", "[blur][lens]") {
             CHECK(std::unique(k.begin(), k.end()) == k.end());
             CHECK(q == std::vector<int>{0, 1, 2, 3});
         }
+    // A pixel's slots as the divisions give them (PixelBlurSlots takes shifts where S is a power of two).
+    for (int S : {1, 2, 3, 4, 8, 12, 16, 32, 36, 64, 256})
+        for (int y = 0; y < 130; y += 3)
+            for (int x = 0; x < 130; x += 7) {
+                const uint32_t h = hashMix(uint32_t(x) * 0x2c1b3c6du ^ uint32_t(y) * 0x297a2d39u ^ 0x9e3779b9u);
+                const uint32_t off =
+                    hashMix(uint32_t(x / 64) * 0x9e3779b1u ^ uint32_t(y / 64) * 0x85ebca77u ^ 0x27d4eb2fu) % 64u;
+                const PixelBlurSlots px(x, y);
+                for (int i = 0; i < S; ++i) {
+                    const uint32_t q = uint32_t(std::max(1, S / 4));
+                    constexpr uint32_t ORDER[4] = {0, 2, 1, 3};
+                    const int j = S % 4 == 0 ? int((ORDER[i % 4] + h) % 4u) * int(q) + int((uint32_t(i / 4) + (h >> 8)) % q)
+                                             : int((uint32_t(i) + h) % uint32_t(S));
+                    REQUIRE(px.slot(i, S) == int((uint64_t(j) * BLUR_SLOTS + off) / uint64_t(S)) % BLUR_SLOTS);
+                }
+            }
     // Lens points: inside the unit disc, or inside the hexagon for 6 blades.
     for (int i = 0; i < 200; ++i) {
         const double u = (i % 20 + 0.5) / 20, v = (i / 20 + 0.5) / 10;

@@ -345,6 +345,14 @@ TEST_CASE("sample patterns: stratified, stage-ordered, and a pure function of th
                     REQUIRE(part[s].dx == a[s].dx);
                     REQUIRE(part[s].dy == a[s].dy);
                 }
+                // Its second stage (from k) writes the rest of the whole pattern's, and nothing below k.
+                SampleOffset rest[16];
+                for (auto& o : rest) o = {-7, -7};
+                pixelSamples(p, 2 * p + 5, 16, f, rest, 16, k);
+                for (int s = 0; s < 16; ++s) {
+                    REQUIRE(rest[s].dx == (s < k ? -7 : a[s].dx));
+                    REQUIRE(rest[s].dy == (s < k ? -7 : a[s].dy));
+                }
             }
     // The Gaussian warp: offsets spread with sigma GAUSSIAN_SIGMA.
     double sum2 = 0;
