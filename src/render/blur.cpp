@@ -306,16 +306,6 @@ BlurFrame makeBlurFrame(const Scene& scene, const Camera& cam, const SceneAt& sc
     return b;
 }
 
-bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py) {
-    const Vec4 d = p - c.eye;
-    const double z = glm::dot(d, c.forward);
-    if (!(z > 0)) return false;
-    const double sx = glm::dot(d, c.right) / z, sy = glm::dot(d, c.up) / z;
-    px = (sx / c.aspectTan + 1.0) / c.xScale - 0.5;
-    py = (1.0 - sy / c.tanHalfFov) / c.yScale - 0.5;
-    return true;
-}
-
 int gatheredPasses(const Image& centre) {
     static_assert(MAX_GATHERED_PASSES >= 9, "diffuse.RGB, specular.RGB, shadow, ao, fog");
     if (shadePassChannels().size() > size_t(MAX_GATHERED_PASSES))

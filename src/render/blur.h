@@ -111,7 +111,16 @@ inline Vec4 blurRayToWorld(const BlurView& v, double px, double py) {
 
 /// Pixel coordinates (as Camera::screen's px, py) where camera c sees world point p; false
 /// behind the eye.
-bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py);
+/// Inline: markBlur takes two a hit pixel.
+inline bool projectPoint(const Camera& c, const Vec4& p, double& px, double& py) {
+    const Vec4 d = p - c.eye;
+    const double z = glm::dot(d, c.forward);
+    if (!(z > 0)) return false;
+    const double sx = glm::dot(d, c.right) / z, sy = glm::dot(d, c.up) / z;
+    px = (sx / c.aspectTan + 1.0) / c.xScale - 0.5;
+    py = (1.0 - sy / c.tanHalfFov) / c.yScale - 0.5;
+    return true;
+}
 
 /// The shading passes a gathered pixel's mean carries after its linear RGB (markBlur's `gathered`:
 /// 3 + this many floats a pixel): all of shadePassChannels() when `centre` has them in its aux
