@@ -93,9 +93,8 @@ double surfaceJump(const Camera& cam, double t, double pixels) {
 /// surface; and into mean[3 ..) the first `passes` shading passes alike (shadePassesOf).
 /// N is the caller's count (evenPath's 4, evenDisc's 8): the colour test's lanes are the offsets'.
 template <int N>
-bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* offsets, double jump,
-            double contrast, const double* weights = nullptr, float* mean = nullptr, bool bilinear = false,
-            int passes = 0) {
+bool evenAt(const Image& centre, int x, int y, const std::pair<double, double>* offsets, double jump, double contrast,
+            const double* weights = nullptr, float* mean = nullptr, bool bilinear = false, int passes = 0) {
     constexpr int n = N;
     const int w = centre.width, h = centre.height;
     const float* depth = centre.depth.data();
@@ -197,7 +196,7 @@ Path evenPath(const Image& centre, const Image& d0, const Image& d1, const Camer
     for (int ch = 0; ch < 3; ++ch) mean[ch] = 0.25f * own[ch];
     for (int ch = 0; ch < passes; ++ch) mean[3 + ch] = 0.25f * shadePassesOf(centre, i)[ch];
     return evenAt<4>(centre, x, y, path, jump, BLUR_PATH_CONTRAST, weights, mean, false, passes) ? Path::Even
-                                                                                                  : Path::Uneven;
+                                                                                                 : Path::Uneven;
 }
 
 /// Whether pixel (x, y), a hit blurred by the lens over a circle of `coc` pixels, sees about
@@ -219,7 +218,7 @@ bool evenDisc(const Image& centre, const Camera& cam, int x, int y, double coc, 
     for (int ch = 0; ch < 3; ++ch) mean[ch] = float(1.0 / 9) * own[ch];
     for (int ch = 0; ch < passes; ++ch) mean[3 + ch] = float(1.0 / 9) * shadePassesOf(centre, centre.index(x, y))[ch];
     return evenAt<8>(centre, x, y, ring, surfaceJump(cam, centre.depth[centre.index(x, y)], coc), BLUR_DISC_CONTRAST,
-                  weights, mean, true, passes);
+                     weights, mean, true, passes);
 }
 
 }  // namespace

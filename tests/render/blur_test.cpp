@@ -394,8 +394,9 @@ TEST_CASE("lens: the slots' pattern", "[blur][lens]") {
                 for (int i = 0; i < S; ++i) {
                     const uint32_t q = uint32_t(std::max(1, S / 4));
                     constexpr uint32_t ORDER[4] = {0, 2, 1, 3};
-                    const int j = S % 4 == 0 ? int((ORDER[i % 4] + h) % 4u) * int(q) + int((uint32_t(i / 4) + (h >> 8)) % q)
-                                             : int((uint32_t(i) + h) % uint32_t(S));
+                    const int j = S % 4 == 0
+                                      ? int((ORDER[i % 4] + h) % 4u) * int(q) + int((uint32_t(i / 4) + (h >> 8)) % q)
+                                      : int((uint32_t(i) + h) % uint32_t(S));
                     REQUIRE(px.slot(i, S) == int((uint64_t(j) * BLUR_SLOTS + off) / uint64_t(S)) % BLUR_SLOTS);
                 }
             }
